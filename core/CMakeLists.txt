@@ -1,0 +1,10 @@
+file(GLOB MAGCAL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(magcal_core STATIC ${MAGCAL_CORE_SOURCES})
+add_library(magcal::core ALIAS magcal_core)
+target_include_directories(magcal_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(magcal_core PUBLIC Eigen3::Eigen)
+target_compile_options(magcal_core PRIVATE ${MAGCAL_FP_FLAGS} -Wall -Wextra -Wpedantic)
+# Eigen's own asserts stay on in tests builds only; the core checks its inputs itself.
+target_compile_definitions(magcal_core PUBLIC EIGEN_MPL2_ONLY)
+set_target_properties(magcal_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

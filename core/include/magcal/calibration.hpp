@@ -1,0 +1,116 @@
+// Multi-azimuth calibration: the document's MSE centre translation (steps
+// 21-27), the traditional method, and a joint fit with one shared shape.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "magcal/compensation.hpp"
+#include "magcal/coverage.hpp"
+#include "magcal/ellipse_fit.hpp"
+#include "magcal/geometry.hpp"
+#include "magcal/status.hpp"
+
+namespace magcal {
+
+enum class Method : int {
+  mse = 0,          // the document: fit, mean centre, translate, refit, average K_i and b_i
+  traditional = 1,  // fit each set, average K_i and b_i (no translation)
+  joint = 2,        // one shape shared by all azimuths, per-azimuth centre and radius
+};
+
+const char* method_name(Method m) noexcept;
+bool parse_method(const char* name, Method* out) noexcept;
+
+// How b is formed from the per-azimuth centres.
+enum class BiasModel : int {
+  mean = 0,      // b = mean of the b_i (the document, eq. 36)
+  harmonic = 1,  // b from c_i = b + m cos(psi_i) + n sin(psi_i) (needs >= 3 distinct azimuths)
+  automatic = 2, // harmonic when the azimuths separate b from the harmonic terms, else mean;
+                 // identical to mean for evenly spread azimuths
+};
+
+struct CalibrationOptions {
+  Method method = Method::joint;
+  FitMethod fit = FitMethod::geometric;  // per-azimuth estimator (the start of the joint fit)
+  KForm k_form = KForm::symmetric;
+  RadiusMode radius = RadiusMode::mean;
+  double reference_radius = 1.0;       // used when radius == reference; > 0
+  BiasModel bias = BiasModel::automatic;
+  double min_coverage_deg = 90.0;      // a set covering less fails with insufficient_coverage; [0, 360]
+  bool reject_outliers = true;         // robust refit; rejected samples reported per azimuth
+  double outlier_sigma = 5.0;          // rejection threshold in robust sigmas (MAD); > 0
+  bool exclude_saturated = true;       // drop clipped samples (plateaus at the extremes)
+  double saturation_low = 0, saturation_high = 0;  // explicit ADC limits when low < high; else auto
+  int max_iterations = 100;            // geometric and joint refinement; 1..10000
+  bool compute_uncertainty = true;
+};
+
+// The document's configuration, kept by name: MSE translation, its least
+// squares fit, its K form, the ellipse's own radius, b = mean.
+CalibrationOptions document_options();
+// Checks ranges; invalid_argument with the option's name.
+Error validate(const CalibrationOptions& o);
+
+// One azimuth's data as given to calibrate().
+struct AzimuthInput {
+  double azimuth_deg = 0;  // heading; only used by BiasModel::harmonic and reports
+  PointSpan points;
+};
+
+struct AzimuthReport {
+  double azimuth_deg = 0;
+  std::size_t samples = 0, used = 0;
+  std::vector<std::uint32_t> outliers;   // indices into this set's samples
+  std::vector<std::uint32_t> saturated;  // indices into this set's samples
+  Vec2 raw_centre{0, 0};     // step 22
+  Vec2 translation{0, 0};    // d_i = c_i - c* (step 24)
+  Mat2 K = Mat2::Identity();  // K_i (step 26)
+  Vec2 b{0, 0};              // b_i (step 26)
+  Ellipse ellipse;           // the fit that produced K_i, b_i (translated data for mse)
+  double radius = 0;         // mean radius of this azimuth's ellipse, input units
+  double rms_algebraic = 0, rms_geometric = 0;
+  Coverage coverage;
+  double turn_centre_spread = 0;  // RMS distance of per-turn centres from their mean (turns >= 2)
+  Vec2 centre_stderr{0, 0};       // standard error of this azimuth's centre
+  double predicted_roll_rms_deg = 0;  // roll error the centre's uncertainty predicts
+};
+
+struct AzimuthOffset {
+  bool valid = false;  // needs >= 3 distinct azimuths that span the circle
+  Vec2 b{0, 0}, m{0, 0}, n{0, 0};  // c(psi) = b + m cos psi + n sin psi
+  std::vector<double> roll_error_deg;  // per azimuth: the largest roll error the offset causes
+};
+
+struct Quality {
+  char grade = 'A';  // A best .. F unusable
+  std::vector<std::string> reasons;
+};
+
+struct CalibrationReport {
+  Mat2 K = Mat2::Identity();
+  Vec2 b{0, 0};
+  CalibrationOptions options;
+  std::vector<AzimuthReport> azimuths;  // input order
+  Vec2 optimal_centre{0, 0};            // c* (step 23)
+  // The document's figure: spread (max pairwise distance) of the calibrated
+  // circle centres K (c_i - b), on the raw data and on the translated data.
+  double centre_spread_raw = 0, centre_spread_translated = 0;
+  Vec2 b_stderr{0, 0};
+  Mat2 K_stderr = Mat2::Zero();
+  double predicted_roll_rms_deg = 0;
+  double output_radius = 0;  // radius of the calibrated circle (mean over azimuths)
+  AzimuthOffset azimuth_offset;
+  Quality quality;
+  int joint_iterations = 0;
+};
+
+// Calibrates from one set per azimuth (a set may hold several turns).
+// Errors name the set ("set 3 (azimuth 135 deg): ..."). Thread safe;
+// safe on untrusted input; no exception escapes.
+Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets,
+                                    const CalibrationOptions& options);
+
+}  // namespace magcal

@@ -1,0 +1,45 @@
+// The compensation coefficient K and zero bias b of one ellipse (METHOD.md 3):
+// h = K (h_m - b) maps the ellipse onto a circle of radius R.
+#pragma once
+
+#include "magcal/ellipse.hpp"
+#include "magcal/geometry.hpp"
+#include "magcal/status.hpp"
+
+namespace magcal {
+
+enum class KForm : int {
+  symmetric = 0,  // K = R U Lambda^1/2 U^T: unique, no rotation; safe to average
+  document = 1,   // K = R Lambda^1/2 U^T, U a proper rotation within 45 degrees of identity
+  // K = R Lambda^1/2 U^T with U exactly as the eigen solver returns it (det may
+  // be -1, sign and order left to rounding): the document as printed. Only for
+  // reproducing METHOD.md section 7's pitfall; never average it.
+  document_raw = 2,
+};
+
+enum class RadiusMode : int {
+  mean = 0,       // R = the ellipse's own mean radius sqrt(a1 a2): output stays in input units
+  unit = 1,       // R = 1
+  reference = 2,  // R = a given reference field magnitude
+};
+
+const char* k_form_name(KForm f) noexcept;
+bool parse_k_form(const char* name, KForm* out) noexcept;
+const char* radius_mode_name(RadiusMode r) noexcept;
+
+// Canonical eigen-decomposition Q = U diag(lambda) U^T with det U = +1 and the
+// rotation angle of U in (-45, 45] degrees, so that the choice is the same for
+// every azimuth whatever the solver returns (METHOD.md section 7).
+void canonical_eigen(const Mat2& Q, Mat2* U, Vec2* lambda);
+
+// K for a normalised ellipse matrix Q ((p-c)^T Q (p-c) = 1) and radius R.
+Mat2 compensation_matrix(const Mat2& Q, double R, KForm form);
+
+// Polar decomposition K = Rot * P: the rotation part (used to compare K's).
+Mat2 rotation_part(const Mat2& K);
+
+// Shape error of a calibration up to scale and rotation: with M = K S / sqrt|det(K S)|,
+// the Frobenius norm of M^T M - I. 0 for a perfect K.
+double shape_error(const Mat2& K, const Mat2& S_true);
+
+}  // namespace magcal

@@ -1,0 +1,29 @@
+// How much of a turn a set covers, and how many turns it holds.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "magcal/ellipse.hpp"
+#include "magcal/geometry.hpp"
+
+namespace magcal {
+
+struct Coverage {
+  double covered_deg = 0;      // 360 minus the largest gap
+  double largest_gap_deg = 0;  // widest arc with no sample (0.5 degree resolution)
+  double gap_start_deg = 0;    // where that gap starts, phase around the ellipse, degrees [0,360)
+  double swept_deg = 0;        // net angle swept in sample order (signed; |.|/360 = turns)
+  std::size_t turns = 0;       // complete turns in sample order (a turn may fall short by 10 deg)
+};
+
+// Phase of every used sample around the ellipse (the angle in the whitened
+// frame), computed on (p + shift). Thread safe, no allocation beyond the
+// fixed bin table.
+Coverage measure_coverage(const PointSpan& points, const Ellipse& e, const Vec2& shift = Vec2::Zero());
+
+// Sample indices where each complete turn starts, in sample order (the first
+// is 0); the last turn ends at count. Unwraps the phase around `e`.
+std::vector<std::size_t> turn_starts(const PointSpan& points, const Ellipse& e);
+
+}  // namespace magcal

@@ -1,0 +1,307 @@
+// The multi-azimuth calibration (METHOD.md section 4) and its report.
+#include "magcal/calibration.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "internal.hpp"
+
+namespace magcal {
+
+using detail::set_label;
+
+const char* method_name(Method m) noexcept {
+  switch (m) {
+    case Method::mse: return "mse";
+    case Method::traditional: return "traditional";
+    case Method::joint: return "joint";
+  }
+  return "unknown";
+}
+
+bool parse_method(const char* name, Method* out) noexcept {
+  if (!name || !out) return false;
+  for (Method m : {Method::mse, Method::traditional, Method::joint})
+    if (std::strcmp(name, method_name(m)) == 0) return *out = m, true;
+  return false;
+}
+
+CalibrationOptions document_options() {
+  CalibrationOptions o;
+  o.method = Method::mse;
+  o.fit = FitMethod::lsq;
+  o.k_form = KForm::document;
+  o.radius = RadiusMode::mean;
+  o.bias = BiasModel::mean;
+  o.reject_outliers = false;
+  o.exclude_saturated = false;
+  return o;
+}
+
+Error validate(const CalibrationOptions& o) {
+  auto bad = [](const char* what) { return Error{Status::invalid_argument, what}; };
+  if (static_cast<int>(o.method) < 0 || static_cast<int>(o.method) > 2) return bad("option method: unknown value");
+  if (static_cast<int>(o.fit) < 0 || static_cast<int>(o.fit) > 4) return bad("option fit: unknown value");
+  if (static_cast<int>(o.k_form) < 0 || static_cast<int>(o.k_form) > 2) return bad("option k_form: unknown value");
+  if (static_cast<int>(o.radius) < 0 || static_cast<int>(o.radius) > 2) return bad("option radius: unknown value");
+  if (static_cast<int>(o.bias) < 0 || static_cast<int>(o.bias) > 2) return bad("option bias: unknown value");
+  if (o.radius == RadiusMode::reference && !(o.reference_radius > 0 && std::isfinite(o.reference_radius)))
+    return bad("option reference_radius: must be a finite value > 0");
+  if (!(o.min_coverage_deg >= 0 && o.min_coverage_deg <= 360))
+    return bad("option min_coverage_deg: must be in [0, 360]");
+  if (!(o.outlier_sigma > 0 && std::isfinite(o.outlier_sigma))) return bad("option outlier_sigma: must be > 0");
+  if (!std::isfinite(o.saturation_low) || !std::isfinite(o.saturation_high))
+    return bad("option saturation_low/high: must be finite");
+  if (o.max_iterations < 1 || o.max_iterations > 10000) return bad("option max_iterations: must be in [1, 10000]");
+  return {};
+}
+
+namespace {
+
+double max_pairwise(const std::vector<Vec2>& v) {
+  double m = 0;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (std::size_t j = i + 1; j < v.size(); ++j) m = std::max(m, (v[i] - v[j]).norm());
+  return m;
+}
+
+double radius_for(const CalibrationOptions& o, double own) {
+  switch (o.radius) {
+    case RadiusMode::unit: return 1.0;
+    case RadiusMode::reference: return o.reference_radius;
+    case RadiusMode::mean: return own;
+  }
+  return own;
+}
+
+// RMS distance of per-turn centres from their mean, when a set holds >= 2 turns.
+double turn_spread(const PointSpan& p, const Ellipse& e, FitMethod fit, int iters) {
+  const auto starts = turn_starts(p, e);
+  if (starts.size() < 3) return 0;  // fewer than two complete turns
+  std::vector<Vec2> c;
+  for (std::size_t k = 0; k + 1 < starts.size(); ++k) {
+    PointSpan t{p.xy + 2 * starts[k], starts[k + 1] - starts[k], p.excluded ? p.excluded + starts[k] : nullptr};
+    auto f = fit_ellipse(t, fit == FitMethod::geometric ? FitMethod::taubin : fit, Vec2::Zero(), iters);
+    if (f.ok()) c.push_back(f.value.ellipse.centre);
+  }
+  if (c.size() < 2) return 0;
+  Vec2 m = Vec2::Zero();
+  for (auto& x : c) m += x;
+  m /= double(c.size());
+  double s = 0;
+  for (auto& x : c) s += (x - m).squaredNorm();
+  return std::sqrt(s / double(c.size()));
+}
+
+}  // namespace
+
+Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const CalibrationOptions& o) {
+  using R = Result<CalibrationReport>;
+  Error e = validate(o);
+  if (e.status != Status::ok) return R::failure(e);
+  if (sets.empty()) return R::failure(Status::too_few_samples, "no data sets: calibration needs at least one azimuth");
+  const std::size_t n = sets.size();
+  CalibrationReport rep;
+  rep.options = o;
+  rep.azimuths.resize(n);
+  std::vector<std::vector<std::uint8_t>> masks(n);
+  std::vector<PointSpan> spans(n);
+  std::vector<EllipseFit> first(n);
+
+  // Steps 21-22: validate and fit each set (robustly when asked).
+  for (std::size_t i = 0; i < n; ++i) {
+    const AzimuthInput& in = sets[i];
+    AzimuthReport& a = rep.azimuths[i];
+    const std::string who = set_label(i, in.azimuth_deg);
+    if (!std::isfinite(in.azimuth_deg)) return R::failure(Status::non_finite, who + ": the azimuth is not finite");
+    Error fe = check_finite(in.points);
+    if (fe.status != Status::ok) return R::failure(fe.status, who + ": " + fe.message);
+    a.azimuth_deg = in.azimuth_deg;
+    a.samples = in.points.count;
+    masks[i].assign(in.points.count, 0);
+    if (in.points.excluded)
+      for (std::size_t k = 0; k < in.points.count; ++k) masks[i][k] = in.points.excluded[k] ? 1 : 0;
+    if (o.exclude_saturated) {
+      std::vector<std::uint8_t> sat(in.points.count, 0);
+      detail::mark_saturated(in.points, o.saturation_low, o.saturation_high, sat);
+      for (std::size_t k = 0; k < in.points.count; ++k)
+        if (sat[k] && !masks[i][k]) masks[i][k] = 1, a.saturated.push_back(static_cast<std::uint32_t>(k));
+    }
+    spans[i] = PointSpan{in.points.xy, in.points.count, masks[i].data()};
+    Result<EllipseFit> f;
+    if (o.reject_outliers) {
+      std::vector<std::uint8_t> m = masks[i];
+      std::size_t rej = 0;
+      f = detail::robust_fit(spans[i], m, o.fit, o.outlier_sigma, o.max_iterations, &rej);
+      if (f.ok()) {
+        for (std::size_t k = 0; k < m.size(); ++k)
+          if (m[k] && !masks[i][k]) a.outliers.push_back(static_cast<std::uint32_t>(k));
+        masks[i] = m;
+        spans[i].excluded = masks[i].data();
+      }
+    } else {
+      f = fit_ellipse(spans[i], o.fit, Vec2::Zero(), o.max_iterations);
+    }
+    if (!f.ok()) return R::failure(f.error.status, who + ": " + f.error.message);
+    first[i] = f.value;
+    a.used = f.value.used;
+    a.raw_centre = f.value.ellipse.centre;
+    a.coverage = measure_coverage(spans[i], f.value.ellipse);
+    if (a.coverage.covered_deg < o.min_coverage_deg) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    ": covers only %.1f degrees of the turn (minimum %.1f); no samples from phase %.1f to %.1f deg",
+                    a.coverage.covered_deg, o.min_coverage_deg, a.coverage.gap_start_deg,
+                    std::fmod(a.coverage.gap_start_deg + a.coverage.largest_gap_deg, 360.0));
+      return R::failure(Status::insufficient_coverage, who + buf);
+    }
+  }
+
+  // Steps 23-24: the optimal centre and each set's translation.
+  Vec2 cstar = Vec2::Zero();
+  for (auto& a : rep.azimuths) cstar += a.raw_centre;
+  cstar /= double(n);
+  rep.optimal_centre = cstar;
+  for (auto& a : rep.azimuths) a.translation = a.raw_centre - cstar;
+
+  // Steps 25-26 (or the traditional or joint fit): per-azimuth K_i and b_i.
+  std::vector<Vec2> translated_centres(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    AzimuthReport& a = rep.azimuths[i];
+    EllipseFit fit = first[i];
+    Vec2 shift = Vec2::Zero();
+    if (o.method == Method::mse) {
+      shift = -a.translation;
+      auto f = fit_ellipse(spans[i], o.fit, shift, o.max_iterations);
+      if (!f.ok()) return R::failure(f.error.status, set_label(i, a.azimuth_deg) + " after translation: " + f.error.message);
+      fit = f.value;
+    }
+    a.ellipse = fit.ellipse;
+    a.radius = fit.ellipse.mean_radius();
+    a.K = compensation_matrix(fit.ellipse.Q, radius_for(o, a.radius), o.k_form);
+    a.b = fit.ellipse.centre;
+    ellipse_residuals(spans[i], fit.ellipse, shift, &a.rms_algebraic, &a.rms_geometric);
+    translated_centres[i] = fit.ellipse.centre + (o.method == Method::mse ? Vec2::Zero() : Vec2(-a.translation));
+  }
+
+  std::vector<Vec2> raw_centres(n);
+  for (std::size_t i = 0; i < n; ++i) raw_centres[i] = rep.azimuths[i].raw_centre;
+
+  if (o.method == Method::joint) {
+    std::vector<detail::JointSet> js(n);
+    for (std::size_t i = 0; i < n; ++i) js[i] = {spans[i], rep.azimuths[i].raw_centre};
+    auto jr = detail::joint_fit(js, o.max_iterations);
+    if (!jr.ok()) return R::failure(jr.error.status, "joint fit: " + jr.error.message);
+    rep.joint_iterations = jr.value.iterations;
+    Mat2 Ksum = Mat2::Zero();
+    Vec2 bsum = Vec2::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      AzimuthReport& a = rep.azimuths[i];
+      const double r = jr.value.radii[i];
+      const Mat2 Qn = jr.value.shape / (r * r);
+      a.ellipse.centre = jr.value.centres[i];
+      a.ellipse.Q = Qn;
+      Ellipse shaped = a.ellipse;
+      {
+        auto tmp = ellipse_from_conic(conic_from_ellipse(shaped));
+        if (tmp.ok()) a.ellipse = tmp.value;
+      }
+      a.radius = r;
+      a.K = compensation_matrix(Qn, radius_for(o, r), o.k_form);
+      a.b = jr.value.centres[i];
+      ellipse_residuals(spans[i], a.ellipse, Vec2::Zero(), &a.rms_algebraic, &a.rms_geometric);
+      raw_centres[i] = a.b;
+      translated_centres[i] = a.b - a.translation;
+      Ksum += a.K;
+      bsum += a.b;
+    }
+    rep.K = Ksum / double(n);
+    rep.b = bsum / double(n);
+  } else {
+    // Step 27: the averages (eq. 36).
+    Mat2 Ksum = Mat2::Zero();
+    Vec2 bsum = Vec2::Zero();
+    for (auto& a : rep.azimuths) Ksum += a.K, bsum += a.b;
+    rep.K = Ksum / double(n);
+    rep.b = bsum / double(n);
+  }
+  if (!rep.K.allFinite() || !(std::abs(rep.K.determinant()) > 1e-12 * rep.K.squaredNorm()))
+    return R::failure(Status::singular, "the averaged K is singular (the per-azimuth K_i cancel out)");
+
+  std::vector<double> az(n);
+  std::vector<Vec2> bs(n);
+  // The offset model uses the untranslated centres: translation (steps 24-25)
+  // erases exactly the per-azimuth information the model needs.
+  for (std::size_t i = 0; i < n; ++i) az[i] = rep.azimuths[i].azimuth_deg, bs[i] = raw_centres[i];
+  rep.azimuth_offset = detail::fit_azimuth_offset(az, bs);
+  if (o.bias == BiasModel::harmonic) {
+    if (!rep.azimuth_offset.valid)
+      return R::failure(Status::invalid_argument,
+                        "option bias=harmonic needs at least 3 distinct azimuths spread around the circle");
+    rep.b = rep.azimuth_offset.b;
+  } else if (o.bias == BiasModel::automatic && rep.azimuth_offset.valid) {
+    // The model's b is fitted to the same centres the mean would use; it
+    // differs from the mean only where the azimuths are unevenly spread.
+    Vec2 shift = Vec2::Zero();
+    for (std::size_t i = 0; i < n; ++i) shift += bs[i] - rep.azimuths[i].b;
+    rep.b = rep.azimuth_offset.b - shift / double(n);
+  }
+
+  // The document's figure: where the calibrated circles' centres land.
+  double rsum = 0;
+  std::vector<Vec2> cal_raw(n), cal_tr(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cal_raw[i] = rep.K * (raw_centres[i] - rep.b);
+    cal_tr[i] = rep.K * (translated_centres[i] - rep.b);
+    rsum += (rep.K * rep.azimuths[i].ellipse.Q.inverse() * rep.K.transpose()).trace() / 2;
+  }
+  rep.centre_spread_raw = max_pairwise(cal_raw);
+  rep.centre_spread_translated = max_pairwise(cal_tr);
+  rep.output_radius = std::sqrt(std::max(rsum / double(n), 0.0));
+  if (rep.azimuth_offset.valid) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double psi = az[i] * M_PI / 180.0;
+      const Vec2 off = rep.K * (rep.azimuth_offset.m * std::cos(psi) + rep.azimuth_offset.n * std::sin(psi));
+      const double ratio = rep.output_radius > 0 ? std::min(1.0, off.norm() / rep.output_radius) : 0;
+      rep.azimuth_offset.roll_error_deg.push_back(std::asin(ratio) * 180.0 / M_PI);
+    }
+  }
+
+  // Uncertainty: per-azimuth centre errors from the fit covariance; b's from
+  // their mean; K's from the spread of the K_i.
+  Vec2 bvar = Vec2::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    AzimuthReport& a = rep.azimuths[i];
+    a.turn_centre_spread = turn_spread(spans[i], first[i].ellipse, o.fit, o.max_iterations);
+    if (!o.compute_uncertainty) continue;
+    const EllipseUncertainty u = ellipse_uncertainty(spans[i], a.ellipse, Vec2::Zero());
+    a.centre_stderr = u.centre;
+    const double rad = a.radius > 0 ? a.radius : 1;
+    const double shape_deg = u.shape / 2 * 180.0 / M_PI;  // axis-ratio error -> roll error amplitude
+    const double centre_deg = u.centre.norm() / rad * 180.0 / M_PI;
+    a.predicted_roll_rms_deg = std::sqrt(centre_deg * centre_deg + shape_deg * shape_deg) / std::sqrt(2.0);
+    bvar += u.centre.cwiseProduct(u.centre);
+  }
+  if (o.compute_uncertainty) {
+    rep.b_stderr = bvar.cwiseSqrt() / double(n);
+    if (n >= 2) {
+      Mat2 mean = Mat2::Zero(), var = Mat2::Zero();
+      for (auto& a : rep.azimuths) mean += a.K;
+      mean /= double(n);
+      for (auto& a : rep.azimuths) var += (a.K - mean).cwiseProduct(a.K - mean);
+      rep.K_stderr = (var / double(n - 1)).cwiseSqrt() / std::sqrt(double(n));
+    }
+    double rad = 0;
+    for (auto& a : rep.azimuths) rad += a.radius;
+    rad /= double(n);
+    const double b_deg = rad > 0 ? rep.b_stderr.norm() / rad * 180.0 / M_PI / std::sqrt(2.0) : 0;
+    const double k_rel = rep.K.norm() > 0 ? rep.K_stderr.norm() / rep.K.norm() : 0;
+    const double k_deg = k_rel / 2 * 180.0 / M_PI / std::sqrt(2.0);
+    rep.predicted_roll_rms_deg = std::sqrt(b_deg * b_deg + k_deg * k_deg);
+  }
+  rep.quality = detail::grade(rep);
+  return R::success(std::move(rep));
+}
+
+}  // namespace magcal

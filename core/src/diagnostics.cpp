@@ -1,0 +1,90 @@
+// Azimuth-dependent offset model and the quality grade of a calibration.
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "internal.hpp"
+
+namespace magcal::detail {
+
+std::string set_label(std::size_t i, double azimuth_deg) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "set %zu (azimuth %g deg)", i, azimuth_deg);
+  return buf;
+}
+
+AzimuthOffset fit_azimuth_offset(const std::vector<double>& az, const std::vector<Vec2>& c) {
+  AzimuthOffset o;
+  const std::size_t n = az.size();
+  if (n < 3) return o;
+  Eigen::MatrixXd A(n, 3);
+  Eigen::MatrixXd Y(n, 2);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double psi = az[i] * M_PI / 180.0;
+    A(i, 0) = 1, A(i, 1) = std::cos(psi), A(i, 2) = std::sin(psi);
+    Y(i, 0) = c[i].x(), Y(i, 1) = c[i].y();
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const auto sv = svd.singularValues();
+  // Azimuths bunched on one side cannot separate b from the harmonic terms.
+  if (!(sv(2) > 0.1 * sv(0))) return o;
+  const Eigen::MatrixXd X = svd.solve(Y);
+  o.valid = true;
+  o.b = Vec2(X(0, 0), X(0, 1));
+  o.m = Vec2(X(1, 0), X(1, 1));
+  o.n = Vec2(X(2, 0), X(2, 1));
+  return o;
+}
+
+Quality grade(const CalibrationReport& r) {
+  Quality q;
+  int score = 0;  // 0 = A; each step down adds 1
+  auto add = [&](int severity, std::string why) {
+    score = std::max(score, severity);
+    q.reasons.push_back(std::move(why));
+  };
+  char buf[200];
+  if (r.azimuths.size() < 4) {
+    std::snprintf(buf, sizeof buf, "only %zu azimuths: K and b rest on few turns (8 is the document's choice)",
+                  r.azimuths.size());
+    add(1, buf);
+  }
+  for (std::size_t i = 0; i < r.azimuths.size(); ++i) {
+    const AzimuthReport& a = r.azimuths[i];
+    const std::string who = "azimuth " + std::to_string(static_cast<long long>(std::lround(a.azimuth_deg)));
+    if (a.coverage.covered_deg < 300) {
+      std::snprintf(buf, sizeof buf, "%s: only %.0f degrees of the turn covered (gap of %.0f deg from phase %.0f deg)",
+                    who.c_str(), a.coverage.covered_deg, a.coverage.largest_gap_deg, a.coverage.gap_start_deg);
+      add(a.coverage.covered_deg < 180 ? 3 : 2, buf);
+    }
+    const double frac = a.samples ? double(a.outliers.size()) / double(a.samples) : 0;
+    if (frac > 0.02) {
+      std::snprintf(buf, sizeof buf, "%s: %zu outliers rejected (%.1f%%)", who.c_str(), a.outliers.size(), 100 * frac);
+      add(frac > 0.1 ? 3 : 1, buf);
+    }
+    if (!a.saturated.empty()) {
+      std::snprintf(buf, sizeof buf, "%s: %zu clipped (saturated) samples excluded", who.c_str(), a.saturated.size());
+      add(a.saturated.size() > a.samples / 10 ? 3 : 1, buf);
+    }
+    if (a.radius > 0 && a.rms_geometric > 0.02 * a.radius) {
+      std::snprintf(buf, sizeof buf, "%s: residual %.2f%% of the radius (noisy or not an ellipse)", who.c_str(),
+                    100 * a.rms_geometric / a.radius);
+      add(2, buf);
+    }
+  }
+  if (r.predicted_roll_rms_deg > 1.0) {
+    std::snprintf(buf, sizeof buf, "predicted roll error from fit uncertainty %.2f deg RMS", r.predicted_roll_rms_deg);
+    add(r.predicted_roll_rms_deg > 3 ? 3 : 2, buf);
+  }
+  if (r.output_radius > 0 && r.centre_spread_raw > 0.1 * r.output_radius) {
+    std::snprintf(buf, sizeof buf,
+                  "calibrated centres spread %.1f%% of the radius across azimuths (axial coupling or drift)",
+                  100 * r.centre_spread_raw / r.output_radius);
+    add(1, buf);
+  }
+  q.grade = static_cast<char>('A' + std::min(score, 4));
+  return q;
+}
+
+}  // namespace magcal::detail

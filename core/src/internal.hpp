@@ -1,0 +1,46 @@
+// Pieces of calibrate() that live in their own files. Not installed.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "magcal/calibration.hpp"
+
+namespace magcal::detail {
+
+// Marks clipped samples: explicit limits when low < high, else plateaus at a
+// channel's extreme value (>= 3 samples and >= 0.5% of the set at exactly the
+// minimum or maximum). Returns how many were marked.
+std::size_t mark_saturated(const PointSpan& p, double low, double high, std::vector<std::uint8_t>& mask);
+
+// Robust refit: drops samples whose Sampson distance exceeds sigma_k robust
+// sigmas (MAD) and refits, until nothing changes (at most 5 rounds).
+Result<EllipseFit> robust_fit(const PointSpan& p, std::vector<std::uint8_t>& mask, FitMethod method,
+                              double sigma_k, int max_iterations, std::size_t* rejected);
+
+struct JointSet {
+  PointSpan points;  // with the mask of the set
+  Vec2 start_centre;
+};
+
+struct JointResult {
+  Mat2 shape = Mat2::Identity();  // symmetric, det 1: (p - c_i)^T shape (p - c_i) = r_i^2
+  std::vector<Vec2> centres;
+  std::vector<double> radii;
+  int iterations = 0;
+};
+
+// One shape shared by all sets, each with its own centre and radius: a
+// linear (direct, ellipse-specific) pass over every set's moments, then
+// Levenberg-Marquardt on Sampson distances of all samples together.
+Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterations);
+
+// c_i = b + m cos(psi_i) + n sin(psi_i), least squares.
+AzimuthOffset fit_azimuth_offset(const std::vector<double>& azimuth_deg, const std::vector<Vec2>& centres);
+
+Quality grade(const CalibrationReport& r);
+
+std::string set_label(std::size_t i, double azimuth_deg);
+
+}  // namespace magcal::detail

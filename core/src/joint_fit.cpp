@@ -1,0 +1,194 @@
+// Joint multi-azimuth fit: one ellipse shape (the sensor's K) shared by every
+// azimuth, each azimuth with its own centre and radius. Sharing the shape
+// pools every sample's information about K, which is what helps when each
+// turn alone is partial, noisy or short.
+#include <Eigen/Dense>
+#include <cmath>
+#include <string>
+
+#include "internal.hpp"
+#include "magcal/moments.hpp"
+
+namespace magcal::detail {
+namespace {
+
+using Mat3 = Eigen::Matrix3d;
+using Vec3 = Eigen::Vector3d;
+using MatX = Eigen::MatrixXd;
+using VecX = Eigen::VectorXd;
+
+// Shape with det 1 from two parameters: [[p, q], [q, (1 + q^2) / p]].
+Mat2 shape_of(double p, double q) {
+  Mat2 Q;
+  Q << p, q, q, (1 + q * q) / p;
+  return Q;
+}
+
+struct Params {
+  double p = 1, q = 0;
+  std::vector<Vec2> z;       // centres in each set's frame
+  std::vector<double> e;     // squared radii
+};
+
+struct Frames {
+  std::vector<Vec2> c0;
+  double s = 1;
+};
+
+// Sum of squared Sampson residuals; with `H`, `g` also the Gauss-Newton system.
+double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Params& t, MatX* H, VecX* g) {
+  const Mat2 Q = shape_of(t.p, t.q);
+  const double dr_dp = -(1 + t.q * t.q) / (t.p * t.p), dr_dq = 2 * t.q / t.p;
+  Mat2 dQp, dQq;
+  dQp << 1, 0, 0, dr_dp;
+  dQq << 0, 1, 1, dr_dq;
+  if (H) H->setZero(), g->setZero();
+  double cost = 0;
+  Eigen::Matrix<double, 5, 1> grad;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const PointSpan& pts = sets[i].points;
+    const int base = 2 + 3 * static_cast<int>(i);
+    Eigen::Matrix<double, 5, 5> Hl = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> gl = Eigen::Matrix<double, 5, 1>::Zero();
+    for (std::size_t k = 0; k < pts.count; ++k) {
+      if (!pts.used(k)) continue;
+      const Vec2 w = (pts.at(k) - fr.c0[i]) / fr.s - t.z[i];
+      const Vec2 gq = Q * w;
+      const double f = w.dot(gq) - t.e[i];
+      const double n = gq.norm();
+      if (!(n > 0)) continue;
+      const double r = f / (2 * n);
+      cost += r * r;
+      if (!H) continue;
+      const Vec2 gp = dQp * w, gqq = dQq * w;
+      const Vec2 gz = -Q.transpose() * gq;  // d n^2/2 / dz direction
+      const double df[5] = {w.dot(gp), w.dot(gqq), -2 * gq.x(), -2 * gq.y(), -1};
+      const double dn[5] = {gq.dot(gp) / n, gq.dot(gqq) / n, gz.x() / n, gz.y() / n, 0};
+      for (int j = 0; j < 5; ++j) grad(j) = df[j] / (2 * n) - f * dn[j] / (2 * n * n);
+      Hl.selfadjointView<Eigen::Lower>().rankUpdate(grad);
+      gl += grad * r;
+    }
+    if (!H) continue;
+    Hl = Hl.selfadjointView<Eigen::Lower>();
+    const int idx[5] = {0, 1, base, base + 1, base + 2};
+    for (int a = 0; a < 5; ++a) {
+      (*g)(idx[a]) += gl(a);
+      for (int b = 0; b < 5; ++b) (*H)(idx[a], idx[b]) += Hl(a, b);
+    }
+  }
+  return cost;
+}
+
+// Linear pass: the direct fit's reduced scatter summed over sets.
+Result<Params> linear_pass(const std::vector<JointSet>& sets, const Frames& fr) {
+  Mat3 M = Mat3::Zero();
+  std::vector<Mat3> T(sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    Moments m;
+    m.add(sets[i].points);
+    const Scatter6 S = m.scatter(fr.c0[i], fr.s) * static_cast<double>(m.count());
+    const Mat3 S1 = S.block<3, 3>(0, 0), S2 = S.block<3, 3>(0, 3), S3 = S.block<3, 3>(3, 3);
+    Eigen::LDLT<Mat3> l3(S3);
+    if (l3.info() != Eigen::Success || !(l3.rcond() > 1e-15))
+      return Result<Params>::failure(Status::singular, set_label(i, 0) + ": the joint fit's linear part is singular");
+    T[i] = -l3.solve(S2.transpose());
+    M += S1 + S2 * T[i];
+  }
+  Mat3 Mc;
+  Mc.row(0) = M.row(2) / 2;
+  Mc.row(1) = -M.row(1);
+  Mc.row(2) = M.row(0) / 2;
+  Eigen::EigenSolver<Mat3> es(Mc);
+  int best = -1;
+  double best_err = 0;
+  Vec3 a;
+  for (int k = 0; k < 3 && es.info() == Eigen::Success; ++k) {
+    const Vec3 v = es.eigenvectors().col(k).real();
+    const double cond = 4 * v(0) * v(2) - v(1) * v(1);
+    if (!(cond > 0)) continue;
+    const double err = v.dot(M * v) / cond;
+    if (best < 0 || err < best_err) best = k, best_err = err, a = v;
+  }
+  if (best < 0) return Result<Params>::failure(Status::not_ellipse, "the joint linear fit found no ellipse");
+  if (a(0) < 0) a = -a;
+  Mat2 Qa;
+  Qa << a(0), a(1) / 2, a(1) / 2, a(2);
+  const double dq = std::sqrt(Qa.determinant());
+  Params t;
+  const Mat2 Qs = Qa / dq;
+  t.p = Qs(0, 0), t.q = Qs(0, 1);
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const Vec3 l = T[i] * a;
+    const Vec2 z = -0.5 * Qa.ldlt().solve(Vec2(l(0), l(1)));
+    const double k = (z.dot(Qa * z) - l(2)) / dq;
+    if (!(k > 0) || !std::isfinite(k))
+      return Result<Params>::failure(Status::not_ellipse, set_label(i, 0) + ": no ellipse with the shared shape");
+    t.z.push_back(z);
+    t.e.push_back(k);
+  }
+  return Result<Params>::success(t);
+}
+
+}  // namespace
+
+Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterations) {
+  if (sets.empty()) return Result<JointResult>::failure(Status::too_few_samples, "no sets");
+  Frames fr;
+  double rs = 0;
+  for (const auto& s : sets) {
+    fr.c0.push_back(s.start_centre);
+    Moments m;
+    m.add(s.points);
+    rs += m.rms_radius();
+  }
+  fr.s = rs / static_cast<double>(sets.size());
+  if (!(fr.s > 0)) return Result<JointResult>::failure(Status::degenerate, "the sets have no spread");
+  auto lin = linear_pass(sets, fr);
+  if (!lin.ok()) return Result<JointResult>::failure(lin.error);
+  Params t = lin.value;
+  const int np = 2 + 3 * static_cast<int>(sets.size());
+  MatX H(np, np);
+  VecX g(np);
+  double cost = accumulate(sets, fr, t, &H, &g);
+  double lambda = 1e-3;
+  int it = 0;
+  for (; it < max_iterations; ++it) {
+    bool improved = false, done = false;
+    for (int tries = 0; tries < 12 && !improved; ++tries) {
+      MatX A = H;
+      A.diagonal() += lambda * H.diagonal().cwiseMax(1e-12);
+      const VecX step = A.ldlt().solve(-g);
+      if (!step.allFinite()) { lambda *= 8; continue; }
+      Params tn = t;
+      tn.p += step(0), tn.q += step(1);
+      bool ok = tn.p > 0;
+      for (std::size_t i = 0; i < sets.size() && ok; ++i) {
+        tn.z[i] += step.segment<2>(2 + 3 * i);
+        tn.e[i] += step(4 + 3 * i);
+        ok = tn.e[i] > 0;
+      }
+      if (!ok) { lambda *= 8; continue; }
+      const double cn = accumulate(sets, fr, tn, nullptr, nullptr);
+      if (cn <= cost) {
+        done = step.norm() < 1e-13 || (cost - cn) <= 1e-15 * (cost > 0 ? cost : 1);
+        t = tn;
+        cost = accumulate(sets, fr, t, &H, &g);
+        lambda = std::max(lambda / 4, 1e-12);
+        improved = true;
+      } else {
+        lambda *= 8;
+      }
+    }
+    if (!improved || done) break;
+  }
+  JointResult r;
+  r.shape = shape_of(t.p, t.q);
+  r.iterations = it;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    r.centres.push_back(fr.c0[i] + fr.s * t.z[i]);
+    r.radii.push_back(fr.s * std::sqrt(t.e[i]));
+  }
+  return Result<JointResult>::success(r);
+}
+
+}  // namespace magcal::detail

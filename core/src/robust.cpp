@@ -1,0 +1,71 @@
+#include <algorithm>
+#include <cmath>
+
+#include "internal.hpp"
+
+namespace magcal::detail {
+
+std::size_t mark_saturated(const PointSpan& p, double low, double high, std::vector<std::uint8_t>& mask) {
+  std::size_t marked = 0;
+  if (low < high) {
+    for (std::size_t i = 0; i < p.count; ++i) {
+      const double x = p.xy[2 * i], y = p.xy[2 * i + 1];
+      if (x <= low || x >= high || y <= low || y >= high) marked += mask[i] == 0, mask[i] = 1;
+    }
+    return marked;
+  }
+  // A clipped channel shows as a plateau: many samples at exactly its extreme.
+  const std::size_t min_run = std::max<std::size_t>(3, p.count / 200);
+  for (int axis = 0; axis < 2; ++axis) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (std::size_t i = 0; i < p.count; ++i) lo = std::min(lo, p.xy[2 * i + axis]), hi = std::max(hi, p.xy[2 * i + axis]);
+    std::size_t nlo = 0, nhi = 0;
+    for (std::size_t i = 0; i < p.count; ++i) nlo += p.xy[2 * i + axis] == lo, nhi += p.xy[2 * i + axis] == hi;
+    for (std::size_t i = 0; i < p.count; ++i) {
+      const double v = p.xy[2 * i + axis];
+      if ((v == lo && nlo >= min_run) || (v == hi && nhi >= min_run)) marked += mask[i] == 0, mask[i] = 1;
+    }
+  }
+  return marked;
+}
+
+Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& mask, FitMethod method, double sigma_k,
+                              int max_iterations, std::size_t* rejected) {
+  PointSpan p = p0;
+  p.excluded = mask.data();
+  std::vector<std::uint8_t> base = mask;  // samples excluded for other reasons stay excluded
+  std::vector<double> d;
+  d.reserve(p.count);
+  Result<EllipseFit> fit = fit_ellipse(p, method, Vec2::Zero(), max_iterations);
+  if (rejected) *rejected = 0;
+  for (int round = 0; round < 5 && fit.ok(); ++round) {
+    // Distances of every candidate sample, including ones rejected earlier, so
+    // that a sample wrongly rejected by a bad first fit comes back.
+    d.clear();
+    for (std::size_t i = 0; i < p.count; ++i)
+      if (!base[i] && !mask[i]) d.push_back(std::abs(sampson_distance(fit.value.ellipse, p.at(i))));
+    if (d.size() < 5) break;
+    auto mid = d.begin() + d.size() / 2;
+    std::nth_element(d.begin(), mid, d.end());
+    const double mad = *mid;
+    // 1.4826 * MAD of |d| estimates sigma for Gaussian noise; the floor keeps
+    // exact data from rejecting rounding noise.
+    const double sigma = std::max(1.4826 * mad, 1e-9 * fit.value.ellipse.mean_radius());
+    const double limit = sigma_k * sigma;
+    bool changed = false;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < p.count; ++i) {
+      if (base[i]) continue;
+      const bool out = std::abs(sampson_distance(fit.value.ellipse, p.at(i))) > limit;
+      if (out != (mask[i] != 0)) changed = true;
+      mask[i] = out ? 1 : 0;
+      count += out;
+    }
+    if (rejected) *rejected = count;
+    if (!changed) break;
+    fit = fit_ellipse(p, method, Vec2::Zero(), max_iterations);
+  }
+  return fit;
+}
+
+}  // namespace magcal::detail

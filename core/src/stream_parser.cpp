@@ -1,0 +1,274 @@
+#include "magcal/stream_parser.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+
+namespace magcal {
+namespace {
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// A short, printable excerpt of a line: safe to show whatever bytes it holds.
+std::string excerpt(const char* p, std::size_t n) {
+  std::string out;
+  const std::size_t lim = n < 40 ? n : 40;
+  for (std::size_t i = 0; i < lim; ++i) {
+    const unsigned char c = static_cast<unsigned char>(p[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02X", c);
+      out += b;
+    }
+  }
+  if (n > lim) out += "...";
+  return out;
+}
+
+// Parses a whole field as a finite double; strtod needs the NUL we place.
+bool parse_number(char* s, double* out) {
+  if (*s == '\0') return false;
+  // strtod also takes "inf", "nan" and hex floats: a sample is plain decimal.
+  for (const char* q = s; *q; ++q) {
+    const char c = *q;
+    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E'))
+      return false;
+  }
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (end == s || *end != '\0' || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+int find_name(const std::vector<std::string>& names, std::initializer_list<const char*> wanted) {
+  for (const char* w : wanted)
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (lower(names[i]) == w) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
+
+StreamParser::StreamParser(ParserOptions options) : opt_(std::move(options)) { buf_.reserve(256); }
+
+void StreamParser::reset() {
+  ParserOptions o = opt_;
+  *this = StreamParser(o);
+}
+
+void StreamParser::reject(Status why, std::string message) {
+  ++rejected_total_;
+  if (rejected_.size() < opt_.max_rejects_kept) rejected_.push_back({line_, why, std::move(message)});
+}
+
+Error StreamParser::feed(const char* data, std::size_t n, std::vector<ParsedSample>& out) {
+  if (opt_.max_line_length < 16 || opt_.max_line_length > (1u << 24))
+    return {Status::invalid_argument, "parser option max_line_length: must be in [16, 16777216]"};
+  if (n > 0 && data == nullptr) return {Status::invalid_argument, "null data pointer with a non-zero length"};
+  Error err;
+  const char* p = data;
+  const char* end = data + n;
+  while (p < end) {
+    const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+    const char* seg_end = nl ? nl : end;
+    const std::size_t len = static_cast<std::size_t>(seg_end - p);
+    if (!overflow_) {
+      const std::size_t room = opt_.max_line_length - buf_.size();
+      if (len > room) {
+        overflow_ = true;  // keep nothing more of this line: memory stays bounded
+      } else {
+        buf_.append(p, len);
+      }
+    }
+    p = seg_end;
+    if (nl) {
+      ++p;
+      end_line(out, err);
+      if (err.status != Status::ok) return err;
+    }
+  }
+  return err;
+}
+
+Error StreamParser::finish(std::vector<ParsedSample>& out) {
+  Error err;
+  if (!buf_.empty() || overflow_) end_line(out, err);
+  return err;
+}
+
+void StreamParser::end_line(std::vector<ParsedSample>& out, Error& err) {
+  ++line_;
+  if (overflow_) {
+    reject(Status::line_too_long, "line longer than " + std::to_string(opt_.max_line_length) + " bytes");
+    overflow_ = false;
+  } else {
+    parse_line(out, err);
+  }
+  buf_.clear();
+}
+
+bool StreamParser::resolve_columns(const std::vector<std::string>& names, bool is_header) {
+  auto pick = [&](const ColumnRef& ref, std::initializer_list<const char*> defaults, int* col, const char* what,
+                  bool required) -> bool {
+    if (!ref.name.empty()) {
+      if (!is_header) {
+        reject(Status::parse_error, std::string("column '") + ref.name + "' (" + what +
+                                        ") chosen by name, but the input has no header line");
+        return false;
+      }
+      *col = find_name(names, {lower(ref.name).c_str()});
+      if (*col < 0) {
+        std::string all;
+        for (auto& s : names) all += (all.empty() ? "" : ", ") + s;
+        reject(Status::parse_error, std::string("no column named '") + ref.name + "' (" + what + "); columns: " + all);
+        return false;
+      }
+      return true;
+    }
+    if (ref.index >= 0) return *col = ref.index, true;
+    if (is_header) *col = find_name(names, defaults);
+    (void)required;
+    return true;
+  };
+  if (!pick(opt_.x, {"x", "mag_x", "mx", "magx", "hx"}, &x_col_, "x", true)) return false;
+  if (!pick(opt_.y, {"y", "mag_y", "my", "magy", "hy"}, &y_col_, "y", true)) return false;
+  if (!pick(opt_.azimuth, {"azimuth_deg", "azimuth", "az", "heading_deg", "heading"}, &az_col_, "azimuth", false))
+    return false;
+  if (!pick(opt_.time, {"t_s", "t", "time", "timestamp", "time_s"}, &t_col_, "time", false)) return false;
+  if (x_col_ < 0 && y_col_ < 0 && !opt_.x.set() && !opt_.y.set()) {
+    const int n = static_cast<int>(names.size());
+    if (!opt_.azimuth.set() && az_col_ < 0 && n >= 3) az_col_ = 0;
+    if (az_col_ == 0 || (az_col_ < 0 && n == 2)) {
+      x_col_ = az_col_ == 0 ? 1 : 0;
+      y_col_ = x_col_ + 1;
+    }
+  }
+  if (x_col_ < 0 || y_col_ < 0) {
+    reject(Status::parse_error, "cannot tell which columns hold x and y; choose them by name or index");
+    return false;
+  }
+  return true;
+}
+
+void StreamParser::parse_line(std::vector<ParsedSample>& out, Error& err) {
+  char* s = buf_.data();
+  std::size_t n = buf_.size();
+  if (line_ == 1 && n >= 3 && std::memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3, n -= 3;
+  while (n > 0 && is_space(s[n - 1])) --n;
+  while (n > 0 && is_space(*s)) ++s, --n;
+  if (n == 0 || *s == '#') return;
+  s[n] = '\0';
+  if (delim_ == 0) {
+    delim_ = opt_.delimiter;
+    if (delim_ == 0) {
+      if (std::memchr(s, '\t', n)) delim_ = '\t';
+      else if (std::memchr(s, ';', n)) delim_ = ';';
+      else if (std::memchr(s, ',', n)) delim_ = ',';
+      else delim_ = ' ';
+    }
+  }
+  field_start_.clear();
+  field_end_.clear();
+  const bool ws = delim_ == ' ';
+  std::size_t i = 0;
+  while (i <= n) {
+    if (ws) {
+      while (i < n && is_space(s[i])) ++i;
+      if (i >= n) break;
+    }
+    std::size_t a = i;
+    while (i < n && (ws ? !is_space(s[i]) : s[i] != delim_)) ++i;
+    std::size_t b = i;
+    while (a < b && is_space(s[a])) ++a;
+    while (b > a && is_space(s[b - 1])) --b;
+    if (b > a + 1 && s[a] == '"' && s[b - 1] == '"') ++a, --b;
+    field_start_.push_back(static_cast<std::size_t>(a));
+    field_end_.push_back(static_cast<std::size_t>(b));
+    ++i;  // past the delimiter
+    if (ws && i > n) break;
+  }
+  const std::size_t nf = field_start_.size();
+  for (std::size_t k = 0; k < nf; ++k) s[field_end_[k]] = '\0';
+  auto field = [&](std::size_t k) { return s + field_start_[k]; };
+
+  if (!columns_known_) {
+    bool numeric = true;
+    double tmp;
+    for (std::size_t k = 0; k < nf && numeric; ++k) numeric = parse_number(field(k), &tmp);
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < nf; ++k) names.emplace_back(field(k));
+    if (!numeric) {
+      header_ = names;
+      if (resolve_columns(names, true)) columns_known_ = true;
+      return;
+    }
+    if (!resolve_columns(names, false)) return;
+    columns_known_ = true;
+  }
+  auto read = [&](int col, const char* what, double* v) -> bool {
+    if (col < 0) return true;
+    if (static_cast<std::size_t>(col) >= nf) {
+      reject(Status::parse_error, "expected at least " + std::to_string(col + 1) + " columns, found " +
+                                      std::to_string(nf) + ": '" + excerpt(s, std::strlen(s)) + "'");
+      return false;
+    }
+    char* f = field(static_cast<std::size_t>(col));
+    if (!parse_number(f, v)) {
+      std::string name = static_cast<std::size_t>(col) < header_.size() ? " '" + header_[col] + "'" : "";
+      reject(Status::parse_error, std::string("column ") + std::to_string(col) + name + " (" + what + "): '" +
+                                      excerpt(f, std::strlen(f)) + "' is not a finite number");
+      return false;
+    }
+    return true;
+  };
+  ParsedSample smp;
+  smp.line = line_;
+  smp.azimuth_deg = NAN;
+  smp.t = NAN;
+  if (!read(x_col_, "x", &smp.x) || !read(y_col_, "y", &smp.y) || !read(az_col_, "azimuth", &smp.azimuth_deg) ||
+      !read(t_col_, "time", &smp.t))
+    return;
+  if (samples_ >= opt_.max_samples) {
+    err = {Status::limit_exceeded, "line " + std::to_string(line_) + ": more than " +
+                                       std::to_string(opt_.max_samples) + " samples (the parser's max_samples cap)"};
+    return;
+  }
+  ++samples_;
+  out.push_back(smp);
+}
+
+SampleSets group_by_azimuth(const std::vector<ParsedSample>& samples) {
+  SampleSets sets;
+  std::map<double, std::size_t> index;
+  for (const auto& s : samples) {
+    const double az = std::isnan(s.azimuth_deg) ? 0.0 : s.azimuth_deg;
+    auto it = index.find(az);
+    std::size_t k;
+    if (it == index.end()) {
+      k = sets.azimuth_deg.size();
+      index.emplace(az, k);
+      sets.azimuth_deg.push_back(az);
+      sets.xy.emplace_back();
+      sets.line.emplace_back();
+    } else {
+      k = it->second;
+    }
+    sets.xy[k].push_back(s.x);
+    sets.xy[k].push_back(s.y);
+    sets.line[k].push_back(s.line);
+  }
+  return sets;
+}
+
+}  // namespace magcal

@@ -1,0 +1,6 @@
+add_library(magcal_eval STATIC evaluation.cpp)
+target_include_directories(magcal_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(magcal_eval PUBLIC magcal_core)
+target_compile_options(magcal_eval PRIVATE ${MAGCAL_FP_FLAGS})
+add_executable(magcal_evaluate evaluate_main.cpp)
+target_link_libraries(magcal_evaluate PRIVATE magcal_eval)

@@ -1,0 +1,252 @@
+#include "evaluation.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "magcal/compensation.hpp"
+#include "magcal/tracker.hpp"
+
+namespace magcal::eval {
+namespace {
+
+SimOptions base() {
+  SimOptions o;
+  o.noise = 4;
+  o.drift_per_turn = 0;
+  return o;
+}
+
+Simulation simulate_scenario(const Scenario& s, std::uint64_t seed) {
+  SimOptions o = s.sim;
+  o.seed = seed;
+  if (s.coverage_deg.empty()) return simulate(o).value;
+  Simulation all;
+  for (std::size_t i = 0; i < o.azimuths_deg.size(); ++i) {
+    SimOptions one = o;
+    one.azimuths_deg = {o.azimuths_deg[i]};
+    one.coverage_deg = s.coverage_deg[i % s.coverage_deg.size()];
+    one.seed = seed * 1000 + i;
+    auto r = simulate(one).value;
+    all.truth = r.truth;
+    all.sets.push_back(std::move(r.sets[0]));
+  }
+  return all;
+}
+
+Simulation held_out(const Scenario& s, std::uint64_t seed, bool drift) {
+  SimOptions o = base();
+  const SimOptions& f = s.sim;
+  o.scale_x = f.scale_x, o.scale_y = f.scale_y, o.soft_iron_angle_deg = f.soft_iron_angle_deg;
+  o.non_orthogonality_deg = f.non_orthogonality_deg, o.hard_iron = f.hard_iron, o.axial_coupling = f.axial_coupling;
+  o.field_horizontal = f.field_horizontal, o.field_vertical = f.field_vertical;
+  o.noise = std::min(f.noise, 4.0);
+  o.drift_per_turn = drift ? std::max(f.drift_per_turn, 20.0) : 0.0;
+  o.azimuths_deg.clear();
+  for (int k = 0; k < 8; ++k) o.azimuths_deg.push_back(22.5 + 45.0 * k);
+  o.turns_per_azimuth = 3;
+  o.seed = seed + 7777;
+  return simulate(o).value;
+}
+
+}  // namespace
+
+std::vector<Scenario> scenarios(bool fast) {
+  std::vector<Scenario> v;
+  auto add = [&](const char* name, SimOptions o, std::vector<double> cov = {}) { v.push_back({name, o, cov}); };
+  SimOptions o = base();
+  { SimOptions c = o; c.noise = 1; c.axial_coupling = Vec2::Zero(); add("clean", c); }
+  { SimOptions c = o; c.drift_per_turn = 20; add("typical", c); }
+  { SimOptions c = o; c.axial_coupling = Vec2(0.3, -0.15); c.drift_per_turn = 60; add("strong drift", c); }
+  { SimOptions c = o; c.hard_iron = Vec2(9000, -6000); add("hard iron 3x field", c); }
+  { SimOptions c = o; c.hard_iron = Vec2(2300, -1300); add("hard iron ~ field", c); }
+  { SimOptions c = o; add("partial turns 120-270", c, {120, 270, 180, 150, 240, 200, 130, 260}); }
+  { SimOptions c = o; c.outlier_fraction = 0.03; add("outliers 3%", c); }
+  { SimOptions c = o; c.saturation = 4200; add("ADC saturation", c); }
+  { SimOptions c = o; c.azimuths_deg = {0, 120, 240}; add("3 azimuths", c); }
+  { SimOptions c = o; c.azimuths_deg = {0, 90, 180, 270}; add("4 azimuths", c); }
+  { SimOptions c = o; c.azimuths_deg = {0, 20, 40, 60, 80, 100, 120}; add("uneven azimuths", c); }
+  { SimOptions c = o; c.noise = 60; add("high noise", c); }
+  { SimOptions c = o; c.turns_per_azimuth = 3; c.drift_per_turn = 20; add("3 turns per azimuth", c); }
+  { SimOptions c = o; c.scale_y = 0.995; c.non_orthogonality_deg = 0.2; add("near-circular", c); }
+  { SimOptions c = o; c.scale_x = 0.8; c.scale_y = 1.0; c.soft_iron_angle_deg = 0.5; c.non_orthogonality_deg = 0.3;
+    add("major axis near y", c); }
+  if (fast) {
+    std::vector<Scenario> f;
+    for (auto& s : v)
+      if (s.name == "typical" || s.name == "outliers 3%" || s.name == "partial turns 120-270" ||
+          s.name == "major axis near y")
+        f.push_back(s);
+    return f;
+  }
+  return v;
+}
+
+std::vector<MethodSpec> methods() {
+  std::vector<MethodSpec> v;
+  v.push_back({"truth (floor)", {}, 1});
+  v.push_back({"best the data allow", {}, 2});
+  CalibrationOptions d = document_options();
+  CalibrationOptions t = d;
+  t.method = Method::traditional;
+  v.push_back({"traditional (lsq)", t, 0});
+  CalibrationOptions raw = d;
+  raw.k_form = KForm::document_raw;
+  v.push_back({"document as printed (raw eigenvectors)", raw, 0});
+  v.push_back({"document (mse, lsq)", d, 0});
+  CalibrationOptions lit = d;
+  lit.fit = FitMethod::lsq_origin;
+  v.push_back({"document literal (lsq at origin)", lit, 0});
+  CalibrationOptions ds = d;
+  ds.k_form = KForm::symmetric;
+  v.push_back({"mse lsq symmetric K", ds, 0});
+  CalibrationOptions dir = ds;
+  dir.fit = FitMethod::direct;
+  v.push_back({"mse direct", dir, 0});
+  CalibrationOptions tau = ds;
+  tau.fit = FitMethod::taubin;
+  v.push_back({"mse taubin", tau, 0});
+  CalibrationOptions geo = CalibrationOptions();
+  geo.method = Method::mse;
+  v.push_back({"mse geometric robust", geo, 0});
+  v.push_back({"joint robust (default)", CalibrationOptions(), 0});
+  return v;
+}
+
+RollError held_out_error(const Calibration& cal, const Simulation& held, Mode mode) {
+  std::vector<double> err;
+  std::vector<double> roll;
+  for (const auto& set : held.sets) {
+    const std::size_t n = set.xy.size() / 2;
+    roll.assign(n, 0);
+    if (mode == Mode::tracked) {
+      RollTracker tr(cal);
+      for (std::size_t i = 0; i < n; ++i) roll[i] = tr.push(set.xy[2 * i], set.xy[2 * i + 1]);
+    } else if (mode == Mode::true_centre) {
+      for (const auto& t : set.turns) {
+        Calibration c = cal;
+        c.b = t.true_centre;
+        c.has_azimuth_offset = false;
+        apply_calibration(c, PointSpan{set.xy.data() + 2 * t.first, t.count}, nullptr, roll.data() + t.first);
+      }
+    } else {
+      apply_calibration(cal, PointSpan{set.xy.data(), n}, nullptr, roll.data(),
+                        mode == Mode::heading ? set.azimuth_deg : NAN);
+    }
+    const std::size_t from = set.turns.size() > 1 ? set.turns[1].first : 0;
+    for (std::size_t i = from; i < n; ++i) err.push_back(angle_diff_deg(roll[i], set.true_roll_deg[i]));
+  }
+  // One fixed reference offset: the circular mean of the error.
+  double sx = 0, sy = 0;
+  for (double e : err) sx += std::cos(e * M_PI / 180), sy += std::sin(e * M_PI / 180);
+  const double off = std::atan2(sy, sx) * 180 / M_PI;
+  RollError r;
+  double ss = 0;
+  for (double e : err) {
+    const double d = angle_diff_deg(e, off);
+    ss += d * d;
+    r.max = std::max(r.max, std::abs(d));
+  }
+  r.rms = err.empty() ? 0 : std::sqrt(ss / double(err.size()));
+  return r;
+}
+
+std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSpec>& ms, int seeds) {
+  std::vector<Row> rows;
+  for (const auto& s : sc) {
+    std::vector<Row> acc(ms.size());
+    for (int seed = 1; seed <= seeds; ++seed) {
+      const Simulation sim = simulate_scenario(s, static_cast<std::uint64_t>(seed));
+      const Simulation hd = held_out(s, seed, true), hn = held_out(s, seed, false);
+      std::vector<AzimuthInput> in;
+      for (const auto& set : sim.sets) in.push_back({set.azimuth_deg, PointSpan{set.xy.data(), set.xy.size() / 2}});
+      for (std::size_t k = 0; k < ms.size(); ++k) {
+        Row& row = acc[k];
+        Calibration cal;
+        double spread_raw = 0, spread_tr = 0;
+        if (ms[k].kind == 0) {
+          auto r = calibrate(in, ms[k].options);
+          if (!r.ok()) {
+            ++row.failures;
+            row.error = r.error.message;
+            continue;
+          }
+          cal = calibration_of(r.value);
+          spread_raw = r.value.centre_spread_raw, spread_tr = r.value.centre_spread_translated;
+        } else {
+          cal.K = sim.truth.K;
+          cal.b = sim.truth.b;
+          cal.has_azimuth_offset = true;
+          cal.m = sim.truth.m;
+          cal.n = sim.truth.n;
+          if (ms[k].kind == 2) {
+            Vec2 m = Vec2::Zero();
+            std::size_t c = 0;
+            for (const auto& set : sim.sets)
+              for (const auto& t : set.turns) m += t.true_centre, ++c;
+            cal.b = m / double(c);
+          }
+        }
+        const RollError ed = held_out_error(cal, hd, Mode::fixed), en = held_out_error(cal, hn, Mode::fixed);
+        row.drift.rms += ed.rms, row.drift.max += ed.max, row.nodrift.rms += en.rms, row.nodrift.max += en.max;
+        const RollError eh = held_out_error(cal, hn, cal.has_azimuth_offset ? Mode::heading : Mode::fixed);
+        const RollError ek = held_out_error(cal, hn, Mode::true_centre);
+        row.heading.rms += eh.rms, row.heading.max += eh.max, row.k_only.rms += ek.rms, row.k_only.max += ek.max;
+        if (k + 1 == ms.size()) {
+          const RollError et = held_out_error(cal, hd, Mode::tracked);
+          row.tracked.rms += et.rms, row.tracked.max += et.max;
+        }
+        row.b_error += (cal.b - sim.truth.b).norm();
+        row.k_shape += shape_error(cal.K, sim.truth.S);
+        row.spread_raw += spread_raw, row.spread_translated += spread_tr;
+      }
+    }
+    for (std::size_t k = 0; k < ms.size(); ++k) {
+      Row r = acc[k];
+      const int ok = seeds - r.failures;
+      r.scenario = s.name, r.method = ms[k].name, r.ok = ok > 0;
+      if (ok > 0) {
+        const double d = ok;
+        r.drift.rms /= d, r.drift.max /= d, r.nodrift.rms /= d, r.nodrift.max /= d, r.tracked.rms /= d;
+        r.tracked.max /= d, r.heading.rms /= d, r.heading.max /= d, r.k_only.rms /= d, r.k_only.max /= d;
+        r.b_error /= d, r.k_shape /= d, r.spread_raw /= d, r.spread_translated /= d;
+      }
+      rows.push_back(r);
+    }
+  }
+  return rows;
+}
+
+std::string format_table(const std::vector<Row>& rows) {
+  std::string out;
+  char buf[512];
+  std::string last;
+  for (const auto& r : rows) {
+    if (r.scenario != last) {
+      std::snprintf(buf, sizeof buf,
+                    "\n### %s\n\n| method | drift: RMS / max | no drift: RMS / max | heading known | K only | "
+                    "\\|b - b_true\\| | K shape err | spread raw | spread transl. |\n"
+                    "|---|---|---|---|---|---|---|---|---|\n",
+                    r.scenario.c_str());
+      out += buf;
+      last = r.scenario;
+    }
+    if (!r.ok) {
+      std::snprintf(buf, sizeof buf, "| %s | failed: %s | | | | | | | |\n", r.method.c_str(), r.error.c_str());
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "| %s%s | %.3f / %.2f | %.3f / %.2f | %.3f / %.2f | %.3f / %.2f | %.1f | %.4f | %.1f | %.1f |\n",
+                    r.method.c_str(), r.failures ? " (some seeds failed)" : "", r.drift.rms, r.drift.max,
+                    r.nodrift.rms, r.nodrift.max, r.heading.rms, r.heading.max, r.k_only.rms, r.k_only.max,
+                    r.b_error, r.k_shape, r.spread_raw, r.spread_translated);
+    }
+    out += buf;
+    if (r.tracked.rms > 0) {
+      std::snprintf(buf, sizeof buf, "| + run-time tracker | %.3f / %.2f | | | | | | | |\n", r.tracked.rms, r.tracked.max);
+      out += buf;
+    }
+  }
+  return out;
+}
+
+}  // namespace magcal::eval

@@ -1,0 +1,56 @@
+// A fixed, seeded suite of simulated scenarios run through every method, so
+// that accuracy claims can be reproduced by anyone (`magcal evaluate`).
+// Not part of the library: it depends on the simulator's ground truth.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "magcal/apply.hpp"
+#include "magcal/calibration.hpp"
+#include "magcal/simulator.hpp"
+
+namespace magcal::eval {
+
+struct Scenario {
+  std::string name;
+  SimOptions sim;                      // the fitting capture
+  std::vector<double> coverage_deg;    // per-azimuth arc when not empty (partial turns)
+};
+
+struct MethodSpec {
+  std::string name;
+  CalibrationOptions options;
+  int kind = 0;  // 0: calibrate(); 1: true K and b (the floor); 2: true K, mean of true fitting centres
+};
+
+struct RollError {
+  double rms = 0, max = 0;
+};
+
+struct Row {
+  std::string scenario, method;
+  bool ok = false;
+  std::string error;
+  int failures = 0;  // seeds whose calibration failed
+  RollError drift, nodrift, tracked;
+  RollError heading;  // no drift, with the fitted azimuth-dependent offset and a known heading
+  RollError k_only;   // no drift, each held-out turn's true centre as b: the error of K alone
+  double b_error = 0, k_shape = 0, spread_raw = 0, spread_translated = 0;
+};
+
+std::vector<Scenario> scenarios(bool fast);
+std::vector<MethodSpec> methods();
+
+// Held-out roll error of a calibration on turns at azimuths not used for
+// fitting (22.5 degrees off the fitting ones), after removing one fixed
+// reference offset. Scores turns 2.. of each held-out azimuth.
+enum class Mode { fixed, tracked, heading, true_centre };
+RollError held_out_error(const Calibration& cal, const Simulation& held, Mode mode);
+
+// Runs every method on every scenario over `seeds` seeds (means of the figures).
+std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSpec>& ms, int seeds);
+
+std::string format_table(const std::vector<Row>& rows);
+
+}  // namespace magcal::eval

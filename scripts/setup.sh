@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs what the build and the tests need, from Debian's archive only.
+# Idempotent: packages already present are skipped, so a warm machine pays nothing.
+set -euo pipefail
+want=(build-essential cmake libeigen3-dev doctest-dev nlohmann-json3-dev python3)
+case "${1:-}" in
+  --full) want+=(emscripten chromium valgrind clang libclang-rt-14-dev libbenchmark-dev) ;;
+  --main) ;;
+esac
+[ -n "${MAGCAL_EXTRA_PACKAGES:-}" ] && want+=(${MAGCAL_EXTRA_PACKAGES})
+missing=()
+for p in "${want[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi

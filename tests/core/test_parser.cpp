@@ -1,0 +1,153 @@
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+
+#include "magcal/stream_parser.hpp"
+
+using namespace magcal;
+
+namespace {
+std::vector<ParsedSample> parse_all(const std::string& text, ParserOptions o, StreamParser* keep = nullptr,
+                                    std::size_t chunk = 0) {
+  StreamParser p(o);
+  std::vector<ParsedSample> out;
+  if (chunk == 0) {
+    REQUIRE(p.feed(text.data(), text.size(), out).status == Status::ok);
+  } else {
+    for (std::size_t i = 0; i < text.size(); i += chunk)
+      REQUIRE(p.feed(text.data() + i, std::min(chunk, text.size() - i), out).status == Status::ok);
+  }
+  REQUIRE(p.finish(out).status == Status::ok);
+  if (keep) *keep = p;
+  return out;
+}
+}  // namespace
+
+const std::string kCsv =
+    "\xEF\xBB\xBF# capture of rig 4\r\nazimuth_deg,x,y\r\n0,1520,-3211\r\n\r\n0,1521.5,-3200\r\n"
+    "45,oops,12\r\n45,-1e3,2.5e2\r\n45,7,8";
+
+TEST_CASE("CSV with BOM, comment, header, CRLF, blank line and a bad line") {
+  StreamParser p;
+  auto s = parse_all(kCsv, {}, &p);
+  REQUIRE(s.size() == 4);
+  CHECK(s[0].azimuth_deg == 0);
+  CHECK(s[0].x == 1520);
+  CHECK(s[0].y == -3211);
+  CHECK(s[2].x == -1000);
+  CHECK(s[2].y == 250);
+  CHECK(s[3].line == 8);
+  REQUIRE(p.rejected_count() == 1);
+  CHECK(p.rejected()[0].line == 6);
+  CHECK(p.rejected()[0].reason == Status::parse_error);
+  CHECK(p.rejected()[0].message.find("'oops'") != std::string::npos);
+  CHECK(p.header().size() == 3);
+}
+
+TEST_CASE("chunks split at every byte position give the same samples") {
+  const auto whole = parse_all(kCsv, {});
+  for (std::size_t split = 1; split < kCsv.size(); ++split) {
+    StreamParser p;
+    std::vector<ParsedSample> out;
+    p.feed(kCsv.data(), split, out);
+    p.feed(kCsv.data() + split, kCsv.size() - split, out);
+    p.finish(out);
+    REQUIRE(out.size() == whole.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      CHECK(out[i].x == whole[i].x);
+      CHECK(out[i].line == whole[i].line);
+    }
+    CHECK(p.rejected_count() == 1);
+  }
+  const auto bytewise = parse_all(kCsv, {}, nullptr, 1);
+  CHECK(bytewise.size() == whole.size());
+}
+
+TEST_CASE("tab, semicolon and space separated input") {
+  for (const char* text : {"x\ty\n1\t2\n3\t4\n", "x;y\n1;2\n3;4\n", "1 2\n3   4\n", "  1, 2\n3 ,4 \n"}) {
+    CAPTURE(text);
+    auto s = parse_all(text, {});
+    REQUIRE(s.size() == 2);
+    CHECK(s[1].x == 3);
+    CHECK(s[1].y == 4);
+    CHECK(std::isnan(s[1].azimuth_deg));
+  }
+}
+
+TEST_CASE("columns by name and by index; the real data files' layouts") {
+  ParserOptions byname;
+  byname.x.name = "mag_y";
+  byname.y.name = "mag_z";
+  auto s = parse_all("t_s,mag_x,mag_y,mag_z\n0.01,0.25,-0.28,-0.39\n", byname);
+  REQUIRE(s.size() == 1);
+  CHECK(s[0].x == -0.28);
+  CHECK(s[0].y == -0.39);
+  CHECK(s[0].t == 0.01);  // t_s is found as the time column
+  ParserOptions byidx;
+  byidx.x.index = 2;
+  byidx.y.index = 3;
+  auto t = parse_all("1,-576458301540,-0.17579799999999995,-0.06372099999999983\n", byidx);
+  REQUIRE(t.size() == 1);
+  CHECK(t[0].x == -0.17579799999999995);
+  ParserOptions missing;
+  missing.x.name = "nope";
+  missing.y.name = "y";
+  StreamParser p;
+  auto u = parse_all("x,y\n1,2\n", missing, &p);
+  CHECK(u.empty());
+  CHECK(p.rejected_count() >= 1);
+  CHECK(p.rejected()[0].message.find("no column named 'nope'") != std::string::npos);
+}
+
+TEST_CASE("non-finite and non-decimal numbers are rejected, not parsed") {
+  StreamParser p;
+  auto s = parse_all("x,y\nnan,1\ninf,2\n0x10,3\n1e999,4\n5,6\n", {}, &p);
+  REQUIRE(s.size() == 1);
+  CHECK(p.rejected_count() == 4);
+}
+
+TEST_CASE("a line past the limit is rejected with bounded memory") {
+  ParserOptions o;
+  o.max_line_length = 64;
+  StreamParser p(o);
+  std::vector<ParsedSample> out;
+  std::string big(10 * 1024 * 1024, '7');  // 10 MB without a newline
+  for (std::size_t i = 0; i < big.size(); i += 65536) p.feed(big.data() + i, 65536, out);
+  p.feed("\n1,2\n", 5, out);
+  p.finish(out);
+  REQUIRE(out.size() == 1);
+  CHECK(out[0].line == 2);
+  REQUIRE(p.rejected_count() == 1);
+  CHECK(p.rejected()[0].reason == Status::line_too_long);
+  CHECK(p.rejected()[0].line == 1);
+}
+
+TEST_CASE("binary garbage and invalid UTF-8 are rejected line by line and shown escaped") {
+  StreamParser p;
+  const std::string text = std::string("x,y\n\xff\xfe\x00\x01,2\n1,2\n", 15);
+  auto s = parse_all(text, {}, &p);
+  REQUIRE(s.size() == 1);
+  REQUIRE(p.rejected_count() == 1);
+  CHECK(p.rejected()[0].message.find("\\xFF") != std::string::npos);
+}
+
+TEST_CASE("the sample cap gives limit_exceeded") {
+  ParserOptions o;
+  o.max_samples = 2;
+  StreamParser p(o);
+  std::vector<ParsedSample> out;
+  const std::string text = "1,2\n3,4\n5,6\n";
+  const Error e = p.feed(text.data(), text.size(), out);
+  CHECK(e.status == Status::limit_exceeded);
+  CHECK(out.size() == 2);
+}
+
+TEST_CASE("group_by_azimuth keeps first-appearance order and merges repeated blocks") {
+  auto s = parse_all("azimuth_deg,x,y\n90,1,1\n0,2,2\n90,3,3\n", {});
+  const SampleSets g = group_by_azimuth(s);
+  REQUIRE(g.azimuth_deg.size() == 2);
+  CHECK(g.azimuth_deg[0] == 90);
+  CHECK(g.xy[0].size() == 4);
+  CHECK(g.line[0][1] == 4);
+}

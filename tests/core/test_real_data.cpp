@@ -1,0 +1,173 @@
+// Real recordings by other people (../shared/data/real, read in place, never
+// copied). No ground truth: the checks are that the fit succeeds, the
+// calibrated data lie on a circle, and the roll angle tracks the gyro.
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "helpers.hpp"
+#include "magcal/stream_parser.hpp"
+
+using namespace magcal;
+
+namespace {
+
+const std::string kDir = MAGCAL_REAL_DATA_DIR;
+
+bool read_file(const std::string& path, std::string* out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  std::stringstream ss;
+  ss << f.rdbuf();
+  *out = ss.str();
+  return true;
+}
+
+std::vector<ParsedSample> parse(const std::string& text, ParserOptions o) {
+  StreamParser p(o);
+  std::vector<ParsedSample> s;
+  p.feed(text.data(), text.size(), s);
+  p.finish(s);
+  CHECK(p.rejected_count() == 0);
+  return s;
+}
+
+double spread_pct(const std::vector<double>& r) {
+  double m = 0, v = 0;
+  for (double x : r) m += x;
+  m /= r.size();
+  for (double x : r) v += (x - m) * (x - m);
+  return 100 * std::sqrt(v / r.size()) / m;
+}
+
+struct Outcome {
+  double before = 0, after = 0;
+  CalibrationReport rep;
+};
+
+Outcome calibrate_file(const std::vector<ParsedSample>& s) {
+  std::vector<double> xy;
+  for (auto& p : s) xy.push_back(p.x), xy.push_back(p.y);
+  auto r = calibrate({{0, PointSpan{xy.data(), s.size()}}}, CalibrationOptions());
+  REQUIRE_MESSAGE(r.ok(), r.error.message);
+  Outcome o;
+  o.rep = r.value;
+  std::vector<double> rb, ra;
+  Vec2 mean = Vec2::Zero();
+  for (std::size_t i = 0; i < s.size(); ++i) mean += Vec2(xy[2 * i], xy[2 * i + 1]);
+  mean /= double(s.size());
+  const Calibration c = calibration_of(r.value);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Vec2 p(xy[2 * i], xy[2 * i + 1]);
+    rb.push_back((p - mean).norm());
+    ra.push_back((c.K * (p - c.b)).norm());
+  }
+  o.before = spread_pct(rb), o.after = spread_pct(ra);
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("real data: calibrated radius spread shrinks on every file") {
+  struct File {
+    const char* path;
+    const char* x;
+    const char* y;
+    int xi, yi;
+  };
+  const File files[] = {
+      {"sebkm_sensor_fusion/mag_bug_fixed.csv", nullptr, nullptr, 2, 3},
+      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-z-pointing-up__hmc5883l_compass.csv", "mag_x", "mag_y", -1, -1},
+      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-x-pointing-forward__hmc5883l_compass.csv", "mag_y", "mag_z", -1,
+       -1},
+      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-y-pointing-left__hmc5883l_compass.csv", "mag_x", "mag_z", -1,
+       -1},
+  };
+  for (const File& f : files) {
+    std::string text;
+    if (!read_file(kDir + "/" + f.path, &text)) {
+      MESSAGE("skipped: " << kDir << "/" << f.path << " is absent (real data live outside the project)");
+      continue;
+    }
+    ParserOptions o;
+    if (f.x) o.x.name = f.x, o.y.name = f.y;
+    else o.x.index = f.xi, o.y.index = f.yi;
+    const auto s = parse(text, o);
+    REQUIRE(s.size() > 100);
+    const Outcome r = calibrate_file(s);
+    MESSAGE(std::string(f.path) << ": radius spread " << r.before << "% -> " << r.after << "%, turns "
+                   << r.rep.azimuths[0].coverage.turns << ", outliers " << r.rep.azimuths[0].outliers.size());
+    CHECK(r.after < 0.5 * r.before);
+    CHECK(r.rep.azimuths[0].coverage.turns >= 1);
+  }
+}
+
+TEST_CASE("real data: heading after calibration tracks the integrated gyro") {
+  std::string mag, gyro;
+  const std::string base = kDir + "/sunsided_sensor_fusion/set-2_rotate-ccw-around-z-pointing-up__";
+  if (!read_file(base + "hmc5883l_compass.csv", &mag) || !read_file(base + "mpu6050_gyroscope.csv", &gyro)) {
+    MESSAGE("skipped: the sunsided gyro recording is absent");
+    return;
+  }
+  ParserOptions om;
+  om.x.name = "mag_x", om.y.name = "mag_y";
+  const auto m = parse(mag, om);
+  ParserOptions og;
+  og.x.name = "gyro_z", og.y.name = "gyro_y";
+  const auto g = parse(gyro, og);
+  REQUIRE(g.size() > 100);
+  // Gyro bias from the first and last second, when the sensor rests.
+  double bias = 0;
+  int nb = 0;
+  const double t_end = g.back().t;
+  for (auto& s : g)
+    if (s.t < g.front().t + 1 || s.t > t_end - 1) bias += s.x, ++nb;
+  bias /= nb;
+  std::vector<double> gt, ga;  // integrated angle, degrees
+  double ang = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (i > 0) ang += (g[i].x - bias) * (g[i].t - g[i - 1].t);
+    gt.push_back(g[i].t), ga.push_back(ang);
+  }
+  const Outcome r = calibrate_file(m);
+  const Calibration c = calibration_of(r.rep);
+  // Unwrapped magnetic heading at the compass times; compare with the gyro
+  // angle interpolated there, after one fixed offset, in the better of the
+  // two senses (the axes' handedness is not documented).
+  std::vector<double> head;
+  double prev = 0, unwrapped = 0;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const Vec2 h = c.K * (Vec2(m[i].x, m[i].y) - c.b);
+    const double a = std::atan2(h.y(), h.x()) * 180 / M_PI;
+    if (i > 0) unwrapped += angle_diff_deg(a, prev);
+    prev = a;
+    head.push_back(unwrapped);
+  }
+  double best = 1e9, span = 0;
+  for (double sign : {1.0, -1.0}) {
+    std::vector<double> d;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      while (k + 1 < gt.size() && gt[k + 1] < m[i].t) ++k;
+      if (k + 1 >= gt.size() || m[i].t < gt[0]) continue;
+      const double w = (m[i].t - gt[k]) / (gt[k + 1] - gt[k]);
+      d.push_back(sign * head[i] - (ga[k] + w * (ga[k + 1] - ga[k])));
+    }
+    double mean = 0;
+    for (double x : d) mean += x;
+    mean /= d.size();
+    double ss = 0;
+    for (double x : d) ss += (x - mean) * (x - mean);
+    best = std::min(best, std::sqrt(ss / d.size()));
+  }
+  span = std::abs(ga.back());
+  MESSAGE("gyro integrated " << span << " deg; calibrated heading vs gyro: " << best << " deg RMS");
+  CHECK(span > 600);
+  // Hand-held about a vertical axis: tilt mixes the large vertical field into
+  // the plane, which no 2-D calibration removes (the radius spread stays near
+  // 10%). The bound is what that allows, not what a rig would give.
+  CHECK(best < 25);
+}
