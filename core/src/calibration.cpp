@@ -130,10 +130,13 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
     }
     spans[i] = PointSpan{in.points.xy, in.points.count, masks[i].data()};
     Result<EllipseFit> f;
+    // The joint fit's own refinement is geometric over all sets, so its
+    // per-azimuth start need not be.
+    const FitMethod per_set = o.method == Method::joint && o.fit == FitMethod::geometric ? FitMethod::taubin : o.fit;
     if (o.reject_outliers) {
       std::vector<std::uint8_t> m = masks[i];
       std::size_t rej = 0;
-      f = detail::robust_fit(spans[i], m, o.fit, o.outlier_sigma, o.max_iterations, &rej);
+      f = detail::robust_fit(spans[i], m, per_set, o.outlier_sigma, o.max_iterations, &rej);
       if (f.ok()) {
         for (std::size_t k = 0; k < m.size(); ++k)
           if (m[k] && !masks[i][k]) a.outliers.push_back(static_cast<std::uint32_t>(k));
@@ -141,7 +144,7 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
         spans[i].excluded = masks[i].data();
       }
     } else {
-      f = fit_ellipse(spans[i], o.fit, Vec2::Zero(), o.max_iterations);
+      f = fit_ellipse(spans[i], per_set, Vec2::Zero(), o.max_iterations);
     }
     if (!f.ok()) return R::failure(f.error.status, who + ": " + f.error.message);
     first[i] = f.value;

@@ -172,26 +172,36 @@ double sampson_distance(const Ellipse& e, const Vec2& p) {
 }
 
 void ellipse_residuals(const PointSpan& p, const Ellipse& e, const Vec2& shift, double* rms_alg, double* rms_geo) {
-  double sa = 0, sg = 0;
-  std::size_t n = 0;
+  // Squared Sampson distance f^2 / (4 |Q w|^2) needs no square root per sample.
+  double sa = 0, sg = 0, n = 0;
+  const double cx = e.centre.x() - shift.x(), cy = e.centre.y() - shift.y();
+  const double q11 = e.Q(0, 0), q12 = e.Q(0, 1), q22 = e.Q(1, 1);
   for (std::size_t i = 0; i < p.count; ++i) {
-    if (!p.used(i)) continue;
-    const Vec2 q = p.at(i) + shift;
-    const Vec2 w = q - e.centre;
-    const double f = w.dot(e.Q * w) - 1;
-    const double d = sampson_distance(e, q);
-    sa += f * f, sg += d * d, ++n;
+    const double wt = p.excluded == nullptr || p.excluded[i] == 0 ? 1.0 : 0.0;
+    const double wx = wt != 0 ? p.xy[2 * i] - cx : 1.0, wy = wt != 0 ? p.xy[2 * i + 1] - cy : 0.0;
+    const double gx = q11 * wx + q12 * wy, gy = q12 * wx + q22 * wy;
+    const double f = wx * gx + wy * gy - 1;
+    const double g2 = gx * gx + gy * gy;
+    sa += wt * f * f;
+    sg += g2 > 0 ? wt * f * f / (4 * g2) : 0.0;
+    n += wt;
   }
   if (rms_alg) *rms_alg = n ? std::sqrt(sa / n) : 0;
   if (rms_geo) *rms_geo = n ? std::sqrt(sg / n) : 0;
 }
 
 Result<EllipseFit> fit_ellipse(const PointSpan& points, FitMethod method, const Vec2& shift, int max_iterations) {
-  Error e = check_finite(points);
-  if (e.status != Status::ok) return Result<EllipseFit>::failure(e);
+  if (points.count > 0 && points.xy == nullptr)
+    return Result<EllipseFit>::failure(Status::invalid_argument, "null sample pointer with a non-zero count");
   if (!shift.allFinite()) return Result<EllipseFit>::failure(Status::non_finite, "the translation is not finite");
   Moments m;
   m.add(points);
+  // A NaN or infinity anywhere makes the sums non-finite; only then pay a
+  // second pass to name the sample.
+  if (!m.finite()) {
+    Error e = check_finite(points);
+    if (e.status != Status::ok) return Result<EllipseFit>::failure(e);
+  }
   m = m.translated(shift);
   Result<EllipseFit> r;
   if (method == FitMethod::geometric) {

@@ -51,18 +51,26 @@ double accumulate(const PointSpan& p, const Vec2& shift, const Frame& fr, const 
   if (Jtr) Jtr->setZero();
   std::size_t n = 0;
   Vec5 g;
+  double h[5][5] = {}, gr[5] = {};  // locals: see joint_fit.cpp
   for (std::size_t i = 0; i < p.count; ++i) {
     if (!p.used(i)) continue;
     const Vec2 u = (p.at(i) + shift - fr.c) / fr.s;
     const double r = residual(t, u, JtJ ? &g : nullptr);
     cost += r * r;
     if (JtJ) {
-      JtJ->selfadjointView<Eigen::Lower>().rankUpdate(g);
-      *Jtr += g * r;
+      for (int a = 0; a < 5; ++a) {
+        gr[a] += g(a) * r;
+        for (int b = a; b < 5; ++b) h[a][b] += g(a) * g(b);
+      }
     }
     ++n;
   }
-  if (JtJ) *JtJ = JtJ->selfadjointView<Eigen::Lower>();
+  if (JtJ) {
+    for (int a = 0; a < 5; ++a) {
+      (*Jtr)(a) = gr[a];
+      for (int b = 0; b < 5; ++b) (*JtJ)(a, b) = a <= b ? h[a][b] : h[b][a];
+    }
+  }
   if (used) *used = n;
   return cost;
 }
@@ -119,12 +127,15 @@ Result<EllipseFit> refine_geometric(const PointSpan& points, const Ellipse& star
         lambda *= 8;
         continue;
       }
-      const double cn = accumulate(points, shift, fr, tn, nullptr, nullptr, nullptr);
+      Mat5 Hn;
+      Vec5 gn;
+      std::size_t un = 0;
+      const double cn = accumulate(points, shift, fr, tn, &Hn, &gn, &un);
       if (cn <= cost) {
         const double rel = (cost - cn) / (cost > 0 ? cost : 1);
         t = tn;
         const bool small = step.norm() < 1e-13 || rel < 1e-15;
-        cost = accumulate(points, shift, fr, t, &JtJ, &Jtr, &used);
+        cost = cn, JtJ = Hn, Jtr = gn, used = un;
         lambda = std::max(lambda / 4, 1e-12);
         improved = true;
         if (small) it = max_iterations;  // converged

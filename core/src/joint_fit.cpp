@@ -44,12 +44,13 @@ double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Par
   dQq << 0, 1, 1, dr_dq;
   if (H) H->setZero(), g->setZero();
   double cost = 0;
-  Eigen::Matrix<double, 5, 1> grad;
+  double grad[5];
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const PointSpan& pts = sets[i].points;
     const int base = 2 + 3 * static_cast<int>(i);
-    Eigen::Matrix<double, 5, 5> Hl = Eigen::Matrix<double, 5, 5>::Zero();
-    Eigen::Matrix<double, 5, 1> gl = Eigen::Matrix<double, 5, 1>::Zero();
+    // The 5x5 block of this set, upper triangle in locals: a rank-1 update
+    // per sample through Eigen's general product is several times slower.
+    double h[5][5] = {}, gl[5] = {};
     for (std::size_t k = 0; k < pts.count; ++k) {
       if (!pts.used(k)) continue;
       const Vec2 w = (pts.at(k) - fr.c0[i]) / fr.s - t.z[i];
@@ -64,16 +65,18 @@ double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Par
       const Vec2 gz = -Q.transpose() * gq;  // d n^2/2 / dz direction
       const double df[5] = {w.dot(gp), w.dot(gqq), -2 * gq.x(), -2 * gq.y(), -1};
       const double dn[5] = {gq.dot(gp) / n, gq.dot(gqq) / n, gz.x() / n, gz.y() / n, 0};
-      for (int j = 0; j < 5; ++j) grad(j) = df[j] / (2 * n) - f * dn[j] / (2 * n * n);
-      Hl.selfadjointView<Eigen::Lower>().rankUpdate(grad);
-      gl += grad * r;
+      const double inv = 1 / (2 * n), fin = f / (2 * n * n);
+      for (int j = 0; j < 5; ++j) grad[j] = df[j] * inv - dn[j] * fin;
+      for (int a = 0; a < 5; ++a) {
+        gl[a] += grad[a] * r;
+        for (int b = a; b < 5; ++b) h[a][b] += grad[a] * grad[b];
+      }
     }
     if (!H) continue;
-    Hl = Hl.selfadjointView<Eigen::Lower>();
     const int idx[5] = {0, 1, base, base + 1, base + 2};
     for (int a = 0; a < 5; ++a) {
-      (*g)(idx[a]) += gl(a);
-      for (int b = 0; b < 5; ++b) (*H)(idx[a], idx[b]) += Hl(a, b);
+      (*g)(idx[a]) += gl[a];
+      for (int b = 0; b < 5; ++b) (*H)(idx[a], idx[b]) += a <= b ? h[a][b] : h[b][a];
     }
   }
   return cost;
@@ -147,8 +150,8 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
   if (!lin.ok()) return Result<JointResult>::failure(lin.error);
   Params t = lin.value;
   const int np = 2 + 3 * static_cast<int>(sets.size());
-  MatX H(np, np);
-  VecX g(np);
+  MatX H(np, np), Hn(np, np);
+  VecX g(np), gn(np);
   double cost = accumulate(sets, fr, t, &H, &g);
   double lambda = 1e-3;
   int it = 0;
@@ -168,11 +171,15 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
         ok = tn.e[i] > 0;
       }
       if (!ok) { lambda *= 8; continue; }
-      const double cn = accumulate(sets, fr, tn, nullptr, nullptr);
+      // The trial's cost and its Gauss-Newton system in one pass: accepted
+      // steps (the common case) then cost one pass, not two.
+      const double cn = accumulate(sets, fr, tn, &Hn, &gn);
       if (cn <= cost) {
         done = step.norm() < 1e-13 || (cost - cn) <= 1e-15 * (cost > 0 ? cost : 1);
         t = tn;
-        cost = accumulate(sets, fr, t, &H, &g);
+        cost = cn;
+        H.swap(Hn);
+        g.swap(gn);
         lambda = std::max(lambda / 4, 1e-12);
         improved = true;
       } else {

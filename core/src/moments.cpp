@@ -37,8 +37,35 @@ void Moments::add(double x, double y) noexcept {
 }
 
 void Moments::add(const PointSpan& p) noexcept {
-  for (std::size_t i = 0; i < p.count; ++i)
+  std::size_t i = 0;
+  // The first used sample sets the origin; the rest go through a loop with
+  // the sums in locals, so that the compiler keeps them in registers and
+  // vectorises (the member array would alias the input).
+  while (n_ == 0 && i < p.count) {
     if (p.used(i)) add(p.xy[2 * i], p.xy[2 * i + 1]);
+    ++i;
+  }
+  const double ox = origin_.x(), oy = origin_.y();
+  double s10 = 0, s01 = 0, s20 = 0, s11 = 0, s02 = 0, s30 = 0, s21 = 0, s12 = 0, s03 = 0;
+  double s40 = 0, s31 = 0, s22 = 0, s13 = 0, s04 = 0, cnt = 0;
+  const double* xy = p.xy;
+  const std::uint8_t* ex = p.excluded;
+  for (; i < p.count; ++i) {
+    const double w = ex == nullptr || ex[i] == 0 ? 1.0 : 0.0;
+    // Excluded samples may hold anything (NaN included): select, never multiply.
+    const double u = w != 0 ? xy[2 * i] - ox : 0.0, v = w != 0 ? xy[2 * i + 1] - oy : 0.0;
+    const double uw = u * w, vw = v * w;
+    const double u2 = u * uw, v2 = v * vw, uv = u * vw;
+    cnt += w;
+    s10 += uw, s01 += vw;
+    s20 += u2, s11 += uv, s02 += v2;
+    s30 += u2 * u, s21 += u2 * v, s12 += uv * v, s03 += v2 * v;
+    s40 += u2 * u * u, s31 += u2 * u * v, s22 += u2 * v * v, s13 += uv * v * v, s04 += v2 * v * v;
+  }
+  s_[0][0] += cnt, s_[1][0] += s10, s_[0][1] += s01, s_[2][0] += s20, s_[1][1] += s11, s_[0][2] += s02;
+  s_[3][0] += s30, s_[2][1] += s21, s_[1][2] += s12, s_[0][3] += s03;
+  s_[4][0] += s40, s_[3][1] += s31, s_[2][2] += s22, s_[1][3] += s13, s_[0][4] += s04;
+  n_ += static_cast<std::size_t>(cnt);
 }
 
 void Moments::clear() noexcept { *this = Moments(); }

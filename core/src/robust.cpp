@@ -36,7 +36,11 @@ Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& ma
   std::vector<std::uint8_t> base = mask;  // samples excluded for other reasons stay excluded
   std::vector<double> d;
   d.reserve(p.count);
-  Result<EllipseFit> fit = fit_ellipse(p, method, Vec2::Zero(), max_iterations);
+  // Rejection rounds use a moment fit (one pass each); the geometric fit, if
+  // asked for, refines once on the final inliers.
+  const FitMethod round_method = method == FitMethod::geometric ? FitMethod::taubin : method;
+  Result<EllipseFit> fit = fit_ellipse(p, round_method, Vec2::Zero(), max_iterations);
+  if (!fit.ok() && round_method != method) fit = fit_ellipse(p, method, Vec2::Zero(), max_iterations);
   if (rejected) *rejected = 0;
   for (int round = 0; round < 5 && fit.ok(); ++round) {
     // Distances of every candidate sample, including ones rejected earlier, so
@@ -63,7 +67,14 @@ Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& ma
     }
     if (rejected) *rejected = count;
     if (!changed) break;
-    fit = fit_ellipse(p, method, Vec2::Zero(), max_iterations);
+    fit = fit_ellipse(p, round_method, Vec2::Zero(), max_iterations);
+  }
+  if (fit.ok() && round_method != method) {
+    auto g = refine_geometric(p, fit.value.ellipse, Vec2::Zero(), max_iterations);
+    if (g.ok()) {
+      ellipse_residuals(p, g.value.ellipse, Vec2::Zero(), &g.value.rms_algebraic, &g.value.rms_geometric);
+      fit = g;
+    }
   }
   return fit;
 }

@@ -1,0 +1,144 @@
+// Speed of the fitting core, measured in one run: median of repeated calls.
+// Prints a Markdown table (time per call, samples per second) and, when built
+// with OpenCV, the ratio to cv::fitEllipse / fitEllipseDirect / fitEllipseAMS
+// on the same points. Usage: magcal_bench [--quick]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "magcal/apply.hpp"
+#include "magcal/calibration.hpp"
+#include "magcal/ellipse_fit.hpp"
+#include "magcal/simulator.hpp"
+#include "magcal/stream_parser.hpp"
+
+#ifdef MAGCAL_BENCH_OPENCV
+#include <opencv2/imgproc.hpp>
+#endif
+
+using namespace magcal;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+bool quick = false;
+volatile double sink = 0;
+
+// Median seconds per call over enough repetitions to fill ~0.3 s (at least 5).
+double time_it(const std::function<void()>& f) {
+  std::vector<double> t;
+  const auto start = Clock::now();
+  const double budget = quick ? 0.05 : 0.3;
+  while (t.size() < 5 || (std::chrono::duration<double>(Clock::now() - start).count() < budget && t.size() < 2000)) {
+    const auto a = Clock::now();
+    f();
+    t.push_back(std::chrono::duration<double>(Clock::now() - a).count());
+  }
+  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+  return t[t.size() / 2];
+}
+
+void row(const std::string& what, std::size_t n, double sec, double ratio = 0) {
+  char r[64] = "";
+  if (ratio > 0) std::snprintf(r, sizeof r, "%.1fx", ratio);
+  std::printf("| %s | %zu | %.3f | %.2f | %s |\n", what.c_str(), n, sec * 1e6, n / sec / 1e6, r);
+}
+
+std::vector<double> ellipse_samples(std::size_t n) {
+  SimOptions o;
+  o.azimuths_deg = {45};
+  o.samples_per_turn = static_cast<int>(n);
+  o.seed = 11;
+  return simulate(o).value.sets[0].xy;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) quick |= std::strcmp(argv[i], "--quick") == 0;
+  std::printf("| operation | samples | time per call (us) | Msamples/s | vs cv::fitEllipse |\n|---|---|---|---|---|\n");
+  const std::size_t sizes[] = {100, 1000, 10000, 100000, 1000000};
+  for (std::size_t n : sizes) {
+    if (quick && n > 10000) break;
+    const auto xy = ellipse_samples(n);
+    const PointSpan p{xy.data(), n};
+    double cv_time = 0;
+#ifdef MAGCAL_BENCH_OPENCV
+    std::vector<cv::Point2f> pts(n);
+    for (std::size_t i = 0; i < n; ++i) pts[i] = cv::Point2f(float(xy[2 * i]), float(xy[2 * i + 1]));
+    cv_time = time_it([&] { sink = sink + cv::fitEllipse(pts).center.x; });
+    row("cv::fitEllipse", n, cv_time);
+    row("cv::fitEllipseDirect", n, time_it([&] { sink = sink + cv::fitEllipseDirect(pts).center.x; }));
+    row("cv::fitEllipseAMS", n, time_it([&] { sink = sink + cv::fitEllipseAMS(pts).center.x; }));
+#endif
+    for (FitMethod m : {FitMethod::lsq, FitMethod::direct, FitMethod::taubin, FitMethod::geometric}) {
+      // Moments only (what a live refit pays), and the full call with residuals.
+      if (m != FitMethod::geometric) {
+        const double t = time_it([&] {
+          Moments mo;
+          mo.add(p);
+          sink = sink + fit_ellipse_moments(mo, m).value.ellipse.centre.x();
+        });
+        row(std::string("magcal ") + fit_method_name(m) + " (moments + solve)", n, t, cv_time > 0 ? cv_time / t : 0);
+      }
+      const double t = time_it([&] { sink = sink + fit_ellipse(p, m).value.ellipse.centre.x(); });
+      row(std::string("magcal ") + fit_method_name(m) + " (checked, with residuals)", n, t, cv_time > 0 ? cv_time / t : 0);
+    }
+  }
+  // Live refit: one new sample into the moments and a refit.
+  {
+    const auto xy = ellipse_samples(1000);
+    Moments mo;
+    mo.add(PointSpan{xy.data(), 1000});
+    const double t = time_it([&] {
+      for (int k = 0; k < 1000; ++k) {
+        mo.add(xy[2 * (k % 1000)], xy[2 * (k % 1000) + 1]);
+        sink = sink + fit_ellipse_moments(mo, FitMethod::direct).value.ellipse.centre.x();
+      }
+    });
+    row("live refit: add 1 sample + direct refit (per sample)", 1, t / 1000);
+  }
+  // Full calibrations, 8 azimuths.
+  for (int per : {1000, 100000}) {
+    if (quick && per > 1000) break;
+    SimOptions o;
+    o.samples_per_turn = per;
+    o.drift_per_turn = 10;
+    const auto sim = simulate(o).value;
+    std::vector<AzimuthInput> in;
+    for (const auto& s : sim.sets) in.push_back({s.azimuth_deg, PointSpan{s.xy.data(), s.xy.size() / 2}});
+    const std::size_t n = 8 * static_cast<std::size_t>(per);
+    row("calibrate 8 azimuths, default (joint, geometric, robust)", n,
+        time_it([&] { sink = sink + calibrate(in, CalibrationOptions()).value.b.x(); }));
+    row("calibrate 8 azimuths, document (mse, lsq)", n,
+        time_it([&] { sink = sink + calibrate(in, document_options()).value.b.x(); }));
+    // Parser throughput on the same capture as CSV text.
+    std::string csv = "azimuth_deg,x,y\n";
+    char line[96];
+    for (const auto& s : sim.sets)
+      for (std::size_t i = 0; i < s.xy.size() / 2; ++i) {
+        std::snprintf(line, sizeof line, "%g,%g,%g\n", s.azimuth_deg, s.xy[2 * i], s.xy[2 * i + 1]);
+        csv += line;
+      }
+    std::vector<ParsedSample> out;
+    out.reserve(n);
+    const double tp = time_it([&] {
+      StreamParser parser;
+      out.clear();
+      for (std::size_t i = 0; i < csv.size(); i += 65536)
+        parser.feed(csv.data() + i, std::min<std::size_t>(65536, csv.size() - i), out);
+      parser.finish(out);
+    });
+    std::printf("| stream parser, %.1f MB CSV | %zu | %.3f | %.2f | %.0f MB/s |\n", csv.size() / 1e6, n, tp * 1e6,
+                n / tp / 1e6, csv.size() / tp / 1e6);
+    Calibration c = calibration_of(calibrate(in, CalibrationOptions()).value);
+    std::vector<double> xy_out(2 * static_cast<std::size_t>(per)), roll(static_cast<std::size_t>(per));
+    row("apply calibration (x, y, roll)", static_cast<std::size_t>(per),
+        time_it([&] { apply_calibration(c, in[0].points, xy_out.data(), roll.data()); }));
+  }
+  return sink == 12345.678 ? 1 : 0;
+}
