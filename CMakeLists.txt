@@ -23,6 +23,10 @@ endif()
 # same digits: no FMA contraction, no fast-math.
 set(MAGCAL_FP_FLAGS -ffp-contract=off -fno-fast-math)
 
+if(MAGCAL_BUILD_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(MAGCAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -1,0 +1,374 @@
+/* magcal C API: calibration of dual-axis magnetometers by multi-azimuth
+ * ellipse fitting (see docs/ and METHOD.md for the method).
+ *
+ * Conventions that hold for every function below unless its comment says
+ * otherwise:
+ * - Units: samples are in the sensor's units (ADC counts); angles in degrees.
+ *   Sample arrays are interleaved x0, y0, x1, y1, ...
+ * - Errors: functions return a magcal_status; on failure the out-parameters
+ *   are left untouched (handles: set to NULL) and magcal_last_error() holds a
+ *   message naming the function, the argument and, for data, the set/sample/
+ *   line. Required pointers that are NULL and required counts that are 0 give
+ *   MAGCAL_INVALID_ARGUMENT. Handles stay usable after any error.
+ * - Ownership: a handle returned through `**out` belongs to the caller, who
+ *   frees it with the matching *_free function (which accepts NULL). Pointers
+ *   returned by getters are borrowed: valid until the handle is freed.
+ *   Input arrays are borrowed for the duration of the call only.
+ * - Thread safety: functions are reentrant; distinct handles may be used from
+ *   distinct threads; a handle is not safe to mutate from two threads at once
+ *   (const handles may be read concurrently). magcal_last_error is per thread.
+ * - Untrusted input: sample arrays, JSON text and parser bytes may come from
+ *   anywhere; they are validated, never trusted, with bounded memory.
+ * - No C++ exception crosses this boundary.
+ */
+#ifndef MAGCAL_H
+#define MAGCAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(_WIN32) && !defined(MAGCAL_STATIC)
+#  if defined(MAGCAL_BUILDING)
+#    define MAGCAL_API __declspec(dllexport)
+#  else
+#    define MAGCAL_API __declspec(dllimport)
+#  endif
+#elif defined(__GNUC__) || defined(__clang__)
+#  define MAGCAL_API __attribute__((visibility("default")))
+#else
+#  define MAGCAL_API
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- version ----------------------------------------------------------- */
+#define MAGCAL_VERSION_MAJOR 0
+#define MAGCAL_VERSION_MINOR 1
+#define MAGCAL_VERSION_PATCH 0
+#define MAGCAL_VERSION_NUMBER \
+  (MAGCAL_VERSION_MAJOR * 10000 + MAGCAL_VERSION_MINOR * 100 + MAGCAL_VERSION_PATCH)
+/* Highest calibration JSON schema version this library reads and writes. */
+#define MAGCAL_JSON_SCHEMA_VERSION 1
+
+/* Run-time version "MAJOR.MINOR.PATCH" (static storage). Compare with the
+ * macros to detect a header/library mismatch. */
+MAGCAL_API const char* magcal_version(void);
+/* Run-time MAGCAL_VERSION_NUMBER. */
+MAGCAL_API int magcal_version_number(void);
+
+/* ---- status ------------------------------------------------------------ */
+/* Pinned numbers, identical to magcal::Status: never renumbered. */
+typedef enum magcal_status {
+  MAGCAL_OK = 0,
+  MAGCAL_INVALID_ARGUMENT = 1,
+  MAGCAL_TOO_FEW_SAMPLES = 2,
+  MAGCAL_NON_FINITE = 3,
+  MAGCAL_DEGENERATE = 4,
+  MAGCAL_NOT_ELLIPSE = 5,
+  MAGCAL_INSUFFICIENT_COVERAGE = 6,
+  MAGCAL_SINGULAR = 7,
+  MAGCAL_SIZE_MISMATCH = 8,
+  MAGCAL_PARSE_ERROR = 9,
+  MAGCAL_LINE_TOO_LONG = 10,
+  MAGCAL_LIMIT_EXCEEDED = 11,
+  MAGCAL_SCHEMA_ERROR = 12,
+  MAGCAL_NO_CONVERGENCE = 13,
+  MAGCAL_OUT_OF_MEMORY = 14,
+  MAGCAL_INTERNAL = 15
+} magcal_status;
+
+/* Name without prefix, e.g. "TOO_FEW_SAMPLES"; "UNKNOWN" for other values.
+ * Static storage, never NULL. */
+MAGCAL_API const char* magcal_status_string(magcal_status s);
+/* Message of the last failed call on this thread ("" after a success).
+ * Valid until the next magcal_ call on the same thread. Never NULL. */
+MAGCAL_API const char* magcal_last_error(void);
+
+/* ---- calibration options ----------------------------------------------- */
+enum { MAGCAL_METHOD_MSE = 0, MAGCAL_METHOD_TRADITIONAL = 1, MAGCAL_METHOD_JOINT = 2 };
+enum {
+  MAGCAL_FIT_LSQ = 0, MAGCAL_FIT_DIRECT = 1, MAGCAL_FIT_TAUBIN = 2,
+  MAGCAL_FIT_GEOMETRIC = 3, MAGCAL_FIT_LSQ_ORIGIN = 4
+};
+enum { MAGCAL_K_SYMMETRIC = 0, MAGCAL_K_DOCUMENT = 1 };
+enum { MAGCAL_RADIUS_MEAN = 0, MAGCAL_RADIUS_UNIT = 1, MAGCAL_RADIUS_REFERENCE = 2 };
+enum { MAGCAL_BIAS_MEAN = 0, MAGCAL_BIAS_HARMONIC = 1, MAGCAL_BIAS_AUTOMATIC = 2 };
+
+/* Mirrors magcal::CalibrationOptions; see docs/calibration-json.md. */
+typedef struct magcal_calibration_options {
+  int method;               /* MAGCAL_METHOD_* */
+  int fit;                  /* MAGCAL_FIT_*: per-azimuth estimator */
+  int k_form;               /* MAGCAL_K_* */
+  int radius;               /* MAGCAL_RADIUS_* */
+  double reference_radius;  /* used with MAGCAL_RADIUS_REFERENCE; > 0 */
+  int bias;                 /* MAGCAL_BIAS_* */
+  double min_coverage_deg;  /* [0, 360] */
+  int reject_outliers;      /* boolean */
+  double outlier_sigma;     /* > 0, robust sigmas */
+  int exclude_saturated;    /* boolean */
+  double saturation_low;    /* explicit ADC limits when low < high, else auto */
+  double saturation_high;
+  int max_iterations;       /* 1..10000 */
+  int compute_uncertainty;  /* boolean */
+} magcal_calibration_options;
+
+/* The library's recommended defaults (joint fit, symmetric K). */
+MAGCAL_API magcal_calibration_options magcal_calibration_default_options(void);
+/* The source document's configuration: MSE translation, least squares,
+ * document K form, the ellipse's own radius, b = mean. */
+MAGCAL_API magcal_calibration_options magcal_document_options(void);
+/* MAGCAL_INVALID_ARGUMENT naming the first option out of range. */
+MAGCAL_API magcal_status magcal_validate_options(const magcal_calibration_options* options);
+
+/* ---- calibrate and the report ------------------------------------------ */
+typedef struct magcal_report magcal_report;
+
+/* Calibrates from n_sets sets (one per azimuth; a set may hold several
+ * turns). Set i has set_counts[i] samples, stored consecutively in xy after
+ * those of set i-1; azimuths_deg[i] is its heading (north 0, east positive).
+ * `options` may be NULL for the defaults. n_sets == 0 or a set with fewer
+ * than 5 usable samples gives MAGCAL_TOO_FEW_SAMPLES; NaN/inf gives
+ * MAGCAL_NON_FINITE; equal or collinear samples MAGCAL_DEGENERATE.
+ * Cost: linear in the samples (times max_iterations for joint/geometric). */
+MAGCAL_API magcal_status magcal_calibrate(const double* xy, const size_t* set_counts,
+                                          const double* azimuths_deg, size_t n_sets,
+                                          const magcal_calibration_options* options,
+                                          magcal_report** out);
+/* As magcal_calibrate, with the total sample count of xy (2*n_points doubles)
+ * checked against the sum of set_counts: a mismatch or an overflowing sum
+ * gives MAGCAL_SIZE_MISMATCH. Prefer it when xy comes from elsewhere. */
+MAGCAL_API magcal_status magcal_calibrate_checked(const double* xy, size_t n_points,
+                                                  const size_t* set_counts,
+                                                  const double* azimuths_deg, size_t n_sets,
+                                                  const magcal_calibration_options* options,
+                                                  magcal_report** out);
+MAGCAL_API void magcal_report_free(magcal_report* report);
+
+/* K row-major [k11 k12 k21 k22] and b [bx by]: h = K (h_m - b). */
+MAGCAL_API magcal_status magcal_report_K(const magcal_report* r, double K[4]);
+MAGCAL_API magcal_status magcal_report_b(const magcal_report* r, double b[2]);
+MAGCAL_API magcal_status magcal_report_options(const magcal_report* r,
+                                               magcal_calibration_options* out);
+/* Number of azimuth sets (input order); 0 for NULL. */
+MAGCAL_API size_t magcal_report_azimuth_count(const magcal_report* r);
+/* Total samples given and used (after outlier/saturation removal). */
+MAGCAL_API magcal_status magcal_report_sample_counts(const magcal_report* r, size_t* samples,
+                                                     size_t* used);
+
+typedef struct magcal_azimuth_info {
+  double azimuth_deg;
+  size_t samples, used, n_outliers, n_saturated;
+  double raw_centre[2];   /* step 22 fit centre, raw data */
+  double translation[2];  /* d_i = c_i - c* */
+  double K[4];            /* K_i row-major */
+  double b[2];            /* b_i */
+  double semi_axes[2];    /* major, minor of the ellipse behind K_i, b_i */
+  double angle_deg;       /* major axis from x, (-90, 90] */
+  double radius;          /* mean radius sqrt(a1 a2) */
+  double rms_algebraic, rms_geometric;
+  double coverage_deg, largest_gap_deg, gap_start_deg;
+  size_t turns;
+  double turn_centre_spread;
+  double centre_stderr[2];
+  double predicted_roll_rms_deg;
+} magcal_azimuth_info;
+
+/* Per-azimuth details; index >= count gives MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_report_azimuth(const magcal_report* r, size_t index,
+                                               magcal_azimuth_info* out);
+/* Indices (into that set's samples) rejected as outliers / as saturated.
+ * Writes min(cap, total) entries to `out` (may be NULL when cap == 0) and the
+ * total to *n_total. */
+MAGCAL_API magcal_status magcal_report_outliers(const magcal_report* r, size_t index,
+                                                uint32_t* out, size_t cap, size_t* n_total);
+MAGCAL_API magcal_status magcal_report_saturated(const magcal_report* r, size_t index,
+                                                 uint32_t* out, size_t cap, size_t* n_total);
+/* The document's figure: spread of calibrated circle centres, raw and after
+ * translation (input units after K). Either pointer may be NULL. */
+MAGCAL_API magcal_status magcal_report_centre_spread(const magcal_report* r, double* raw,
+                                                     double* translated);
+MAGCAL_API magcal_status magcal_report_optimal_centre(const magcal_report* r, double c[2]);
+MAGCAL_API magcal_status magcal_report_b_stderr(const magcal_report* r, double se[2]);
+MAGCAL_API magcal_status magcal_report_K_stderr(const magcal_report* r, double se[4]);
+/* Roll error (degrees RMS) the estimated uncertainty predicts, and the
+ * radius of the calibrated circle. */
+MAGCAL_API magcal_status magcal_report_predicted_roll(const magcal_report* r, double* rms_deg);
+MAGCAL_API magcal_status magcal_report_output_radius(const magcal_report* r, double* radius);
+/* Grade 'A' (best) .. 'F' (unusable); 0 for NULL. */
+MAGCAL_API char magcal_report_quality_grade(const magcal_report* r);
+MAGCAL_API size_t magcal_report_quality_reason_count(const magcal_report* r);
+/* Borrowed, NUL-terminated; NULL when index is out of range. */
+MAGCAL_API const char* magcal_report_quality_reason(const magcal_report* r, size_t index);
+
+typedef struct magcal_azimuth_offset {
+  int valid;  /* needs the harmonic bias model and >= 3 distinct azimuths */
+  double b[2], m[2], n[2]; /* centre(psi) = b + m cos psi + n sin psi */
+} magcal_azimuth_offset;
+MAGCAL_API magcal_status magcal_report_azimuth_offset(const magcal_report* r,
+                                                      magcal_azimuth_offset* out);
+
+/* The calibration JSON document (docs/calibration-json.md, with "report"),
+ * snprintf-style: *needed (may be NULL) gets the size including the NUL.
+ * Writes buf only when cap >= that size. Returns MAGCAL_OK when written or
+ * for a size query (buf NULL, cap 0); MAGCAL_LIMIT_EXCEEDED when cap is too
+ * small (buf untouched). */
+MAGCAL_API magcal_status magcal_report_json(const magcal_report* r, char* buf, size_t cap,
+                                            size_t* needed);
+
+/* ---- a calibration to apply -------------------------------------------- */
+typedef struct magcal_calibration magcal_calibration;
+
+MAGCAL_API magcal_status magcal_calibration_from_report(const magcal_report* r,
+                                                        magcal_calibration** out);
+/* From values: K row-major, b. Non-finite gives MAGCAL_NON_FINITE, det K == 0
+ * MAGCAL_SINGULAR. No azimuth offset. */
+MAGCAL_API magcal_status magcal_calibration_create(const double K[4], const double b[2],
+                                                   magcal_calibration** out);
+/* Reads a calibration JSON document of `len` bytes (no NUL needed). Malformed
+ * JSON gives MAGCAL_PARSE_ERROR (with the byte offset); a wrong schema, a
+ * newer version or a missing/mistyped field MAGCAL_SCHEMA_ERROR naming it;
+ * more than 16 MiB or nesting deeper than 64 MAGCAL_LIMIT_EXCEEDED. */
+MAGCAL_API magcal_status magcal_calibration_from_json(const char* text, size_t len,
+                                                      magcal_calibration** out);
+/* The calibration alone as JSON (no "report"); same contract as magcal_report_json. */
+MAGCAL_API magcal_status magcal_calibration_json(const magcal_calibration* c, char* buf,
+                                                 size_t cap, size_t* needed);
+MAGCAL_API void magcal_calibration_free(magcal_calibration* c);
+/* K, b and the optional azimuth offset; any pointer may be NULL. */
+MAGCAL_API magcal_status magcal_calibration_get(const magcal_calibration* c, double K[4],
+                                                double b[2], magcal_azimuth_offset* offset);
+/* Sets (offset->valid != 0) or clears the azimuth-dependent offset. */
+MAGCAL_API magcal_status magcal_calibration_set_azimuth_offset(magcal_calibration* c,
+                                                               const magcal_azimuth_offset* offset);
+
+/* h = K (h_m - b) for n samples; out_xy gets 2n doubles, out_roll_deg n
+ * angles in (-180, 180]; either may be NULL, not both. heading_deg is used
+ * only when finite and the calibration has an azimuth offset (pass NAN
+ * otherwise). Non-finite samples give non-finite outputs, not an error.
+ * Outputs may alias the input. */
+MAGCAL_API magcal_status magcal_apply(const magcal_calibration* c, const double* xy, size_t n,
+                                      double* out_xy, double* out_roll_deg, double heading_deg);
+/* Smallest signed difference a - b of two angles in degrees, in [-180, 180). */
+MAGCAL_API double magcal_angle_diff_deg(double a, double b);
+
+/* ---- one ellipse ------------------------------------------------------- */
+typedef struct magcal_ellipse {
+  double centre[2];
+  double Q[4];           /* (p - c)^T Q (p - c) = 1, row-major, symmetric */
+  double semi_major, semi_minor, angle_deg;
+  double conic[6];       /* A B C D E F of A x^2 + B xy + C y^2 + D x + E y + F = 0 */
+  size_t used;
+  double rms_algebraic;  /* dimensionless */
+  double rms_geometric;  /* input units (Sampson distance) */
+  int iterations;        /* geometric fit only */
+} magcal_ellipse;
+
+/* Fits one ellipse (fit_method MAGCAL_FIT_*) to n samples (n >= 5). */
+MAGCAL_API magcal_status magcal_fit_ellipse(const double* xy, size_t n, int fit_method,
+                                            magcal_ellipse* out);
+
+/* ---- incremental text parser ------------------------------------------- */
+typedef struct magcal_parser magcal_parser;
+
+/* A column by header name (when the name is non-NULL and non-empty) or by
+ * 0-based index (>= 0); neither: the parser's defaults (x/y and azimuth_deg
+ * by name, else 2 columns = x,y and 3+ = azimuth,x,y). Names are copied. */
+typedef struct magcal_parser_options {
+  const char* x_name;       int x_index;
+  const char* y_name;       int y_index;
+  const char* azimuth_name; int azimuth_index;
+  const char* time_name;    int time_index;
+  char delimiter;           /* 0: detect */
+  size_t max_line_length;   /* bytes; 16..1<<24 */
+  size_t max_samples;       /* total samples before MAGCAL_LIMIT_EXCEEDED */
+  size_t max_rejects_kept;  /* rejected lines kept in detail (all are counted) */
+} magcal_parser_options;
+
+typedef struct magcal_sample {
+  double x, y;
+  double azimuth_deg;  /* NaN without an azimuth column */
+  double t;            /* NaN without a time column */
+  uint64_t line;       /* 1-based source line */
+} magcal_sample;
+
+MAGCAL_API magcal_parser_options magcal_parser_default_options(void);
+/* `options` may be NULL for the defaults. */
+MAGCAL_API magcal_status magcal_parser_create(const magcal_parser_options* options,
+                                              magcal_parser** out);
+MAGCAL_API void magcal_parser_free(magcal_parser* p);
+/* Parses n bytes split anywhere (n == 0 is a no-op). Bad lines are counted
+ * and kept, not fatal; an error return means a limit was reached. Parsed
+ * samples queue in the parser until taken. */
+MAGCAL_API magcal_status magcal_parser_feed(magcal_parser* p, const char* bytes, size_t n);
+/* Flushes a last line without a newline. */
+MAGCAL_API magcal_status magcal_parser_finish(magcal_parser* p);
+/* Moves up to cap queued samples (oldest first) into out; *n_out gets how many. */
+MAGCAL_API magcal_status magcal_parser_take_samples(magcal_parser* p, magcal_sample* out,
+                                                    size_t cap, size_t* n_out);
+/* Samples queued, lines seen, lines rejected (all), rejected lines kept; 0 for NULL. */
+MAGCAL_API size_t magcal_parser_pending(const magcal_parser* p);
+MAGCAL_API uint64_t magcal_parser_lines(const magcal_parser* p);
+MAGCAL_API uint64_t magcal_parser_rejected_count(const magcal_parser* p);
+MAGCAL_API size_t magcal_parser_rejected_kept(const magcal_parser* p);
+/* Details of kept rejected line `index`; message borrowed. Any out may be NULL. */
+MAGCAL_API magcal_status magcal_parser_rejected(const magcal_parser* p, size_t index,
+                                                uint64_t* line, magcal_status* reason,
+                                                const char** message);
+/* 1 when the input has an azimuth column, 0 otherwise (or not yet known). */
+MAGCAL_API int magcal_parser_has_azimuth(const magcal_parser* p);
+/* Forgets all input and queued samples; keeps the options. */
+MAGCAL_API magcal_status magcal_parser_reset(magcal_parser* p);
+
+/* ---- simulator ----------------------------------------------------------- */
+typedef struct magcal_simulation magcal_simulation;
+
+/* Mirrors magcal::SimOptions. azimuths_deg NULL with n_azimuths 0 means the
+ * default 8 headings 0, 45, ..., 315; the array is copied. */
+typedef struct magcal_sim_options {
+  uint64_t seed;
+  const double* azimuths_deg; size_t n_azimuths;
+  int turns_per_azimuth, samples_per_turn;
+  double sample_rate_hz, field_horizontal, field_vertical;
+  double scale_x, scale_y, soft_iron_angle_deg, non_orthogonality_deg;
+  double hard_iron[2], axial_coupling[2];
+  double drift_per_turn, noise, quantisation, roll_rate_variation, coverage_deg;
+  double outlier_fraction, outlier_magnitude, saturation, start_roll_deg;
+} magcal_sim_options;
+
+typedef struct magcal_sim_truth {
+  double S[4], K[4];  /* sensitivity and its inverse, row-major */
+  double b[2], m[2], n[2];
+} magcal_sim_truth;
+
+/* One set; pointers borrowed from the simulation. */
+typedef struct magcal_sim_set {
+  double azimuth_deg;
+  size_t count;
+  const double* xy;             /* 2*count */
+  const double* t_s;            /* count */
+  const double* true_roll_deg;  /* count */
+  double true_radius;
+} magcal_sim_set;
+
+MAGCAL_API magcal_sim_options magcal_sim_default_options(void);
+/* Deterministic for given options on every platform. */
+MAGCAL_API magcal_status magcal_simulate(const magcal_sim_options* options,
+                                         magcal_simulation** out);
+MAGCAL_API void magcal_simulation_free(magcal_simulation* s);
+MAGCAL_API size_t magcal_simulation_set_count(const magcal_simulation* s);
+MAGCAL_API magcal_status magcal_simulation_set(const magcal_simulation* s, size_t index,
+                                               magcal_sim_set* out);
+/* All sets concatenated in the layout magcal_calibrate takes (borrowed). */
+MAGCAL_API magcal_status magcal_simulation_data(const magcal_simulation* s, const double** xy,
+                                                const size_t** set_counts,
+                                                const double** azimuths_deg, size_t* n_sets);
+MAGCAL_API magcal_status magcal_simulation_truth(const magcal_simulation* s,
+                                                 magcal_sim_truth* out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MAGCAL_H */

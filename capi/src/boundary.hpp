@@ -1,0 +1,85 @@
+// What every C entry point shares: the thread-local error message, the
+// catch-all guard, and the definitions of the opaque handles.
+#pragma once
+
+#include <cstddef>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "magcal.h"
+#include "magcal/apply.hpp"
+#include "magcal/calibration.hpp"
+#include "magcal/simulator.hpp"
+#include "magcal/status.hpp"
+#include "magcal/stream_parser.hpp"
+
+struct magcal_report {
+  magcal::CalibrationReport report;
+};
+
+struct magcal_calibration {
+  magcal::Calibration cal;
+};
+
+struct magcal_simulation {
+  magcal::Simulation sim;
+  // Concatenated copy in magcal_calibrate's layout, so a caller can pass it
+  // straight through without gathering the sets itself.
+  std::vector<double> xy;
+  std::vector<std::size_t> counts;
+  std::vector<double> azimuths;
+};
+
+struct magcal_parser {
+  explicit magcal_parser(magcal::ParserOptions o) : parser(std::move(o)) {}
+  magcal::StreamParser parser;
+  std::vector<magcal::ParsedSample> queue;
+  std::size_t head = 0;  // first sample not yet taken
+};
+
+namespace magcal_capi {
+
+void set_last_error(std::string message);
+void clear_last_error();
+
+// Records `message` prefixed with the function name and returns `s`.
+magcal_status fail(const char* fn, magcal_status s, const std::string& message);
+// Same, without allocating at the call site (safe outside guard()).
+magcal_status fail(const char* fn, magcal_status s, const char* message) noexcept;
+magcal_status fail(const char* fn, const magcal::Error& e);
+
+inline magcal_status to_c(magcal::Status s) { return static_cast<magcal_status>(static_cast<int>(s)); }
+
+// Runs `body` (returning magcal_status), turning any exception into a
+// status: nothing may unwind into C callers.
+template <class F>
+magcal_status guard(const char* fn, F&& body) noexcept {
+  try {
+    magcal_status s = body();
+    if (s == MAGCAL_OK) clear_last_error();
+    return s;
+  } catch (const std::bad_alloc&) {
+    return fail(fn, MAGCAL_OUT_OF_MEMORY, "out of memory");
+  } catch (const std::exception& e) {
+    return fail(fn, MAGCAL_INTERNAL, std::string("internal error: ") + e.what());
+  } catch (...) {
+    return fail(fn, MAGCAL_INTERNAL, "internal error: unknown exception");
+  }
+}
+
+// snprintf-style copy of `text` into buf (see magcal_report_json).
+magcal_status write_text(const char* fn, const std::string& text, char* buf, std::size_t cap,
+                         std::size_t* needed);
+
+// Conversions between the C options struct and the core's (the C one is
+// validated first: enums out of range give invalid_argument).
+magcal::Error options_from_c(const magcal_calibration_options& in, magcal::CalibrationOptions* out);
+magcal_calibration_options options_to_c(const magcal::CalibrationOptions& in);
+
+}  // namespace magcal_capi
+
+#define MAGCAL_REQUIRE(fn, cond, what) \
+  do {                                 \
+    if (!(cond)) return ::magcal_capi::fail(fn, MAGCAL_INVALID_ARGUMENT, what); \
+  } while (0)

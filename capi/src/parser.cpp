@@ -1,0 +1,155 @@
+// The incremental text parser handle. Samples queue inside the handle so a
+// caller can feed and drain at its own pace without a callback across the ABI.
+#include <cctype>
+#include <cstring>
+#include <memory>
+
+#include "boundary.hpp"
+
+using namespace magcal_capi;
+
+namespace {
+
+magcal::ColumnRef column(const char* name, int index) {
+  magcal::ColumnRef c;
+  if (name != nullptr && name[0] != '\0') c.name = name;
+  else if (index >= 0) c.index = index;
+  return c;
+}
+
+// Drops the taken prefix once it dominates, keeping take() amortised O(1)
+// without letting a long stream grow the queue forever.
+void compact(magcal_parser* p) {
+  if (p->head == p->queue.size()) {
+    p->queue.clear();
+    p->head = 0;
+  } else if (p->head > 4096 && p->head * 2 > p->queue.size()) {
+    p->queue.erase(p->queue.begin(), p->queue.begin() + static_cast<std::ptrdiff_t>(p->head));
+    p->head = 0;
+  }
+}
+
+}  // namespace
+
+extern "C" {
+
+magcal_parser_options magcal_parser_default_options(void) {
+  const magcal::ParserOptions d;
+  magcal_parser_options o;
+  std::memset(&o, 0, sizeof o);
+  o.x_index = o.y_index = o.azimuth_index = o.time_index = -1;
+  o.delimiter = d.delimiter;
+  o.max_line_length = d.max_line_length;
+  o.max_samples = d.max_samples;
+  o.max_rejects_kept = d.max_rejects_kept;
+  return o;
+}
+
+magcal_status magcal_parser_create(const magcal_parser_options* options, magcal_parser** out) {
+  static const char* fn = "magcal_parser_create";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, out != nullptr, "out is NULL");
+    *out = nullptr;
+    const magcal_parser_options o = options ? *options : magcal_parser_default_options();
+    if (o.max_line_length < 16 || o.max_line_length > (std::size_t(1) << 24))
+      return fail(fn, MAGCAL_INVALID_ARGUMENT,
+                  "option max_line_length = " + std::to_string(o.max_line_length) + " is out of range [16, 16777216]");
+    MAGCAL_REQUIRE(fn, o.max_samples > 0, "option max_samples is 0");
+    const unsigned char d = static_cast<unsigned char>(o.delimiter);
+    if (d != 0 && (d == '\n' || d == '\r' || d == '#' || d == '"' || d == '.' || d == '-' || d == '+' ||
+                   std::isalnum(d)))
+      return fail(fn, MAGCAL_INVALID_ARGUMENT,
+                  std::string("option delimiter '") + o.delimiter + "' cannot separate numbers");
+    magcal::ParserOptions po;
+    po.x = column(o.x_name, o.x_index);
+    po.y = column(o.y_name, o.y_index);
+    po.azimuth = column(o.azimuth_name, o.azimuth_index);
+    po.time = column(o.time_name, o.time_index);
+    po.delimiter = o.delimiter;
+    po.max_line_length = o.max_line_length;
+    po.max_samples = o.max_samples;
+    po.max_rejects_kept = o.max_rejects_kept;
+    *out = new magcal_parser(std::move(po));
+    return MAGCAL_OK;
+  });
+}
+
+void magcal_parser_free(magcal_parser* p) { delete p; }
+
+magcal_status magcal_parser_feed(magcal_parser* p, const char* bytes, size_t n) {
+  static const char* fn = "magcal_parser_feed";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, p != nullptr, "parser is NULL");
+    if (n == 0) return MAGCAL_OK;  // a zero-length read is normal in a stream loop
+    MAGCAL_REQUIRE(fn, bytes != nullptr, "bytes is NULL");
+    compact(p);
+    magcal::Error e = p->parser.feed(bytes, n, p->queue);
+    if (e.status != magcal::Status::ok) return fail(fn, e);
+    return MAGCAL_OK;
+  });
+}
+
+magcal_status magcal_parser_finish(magcal_parser* p) {
+  static const char* fn = "magcal_parser_finish";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, p != nullptr, "parser is NULL");
+    magcal::Error e = p->parser.finish(p->queue);
+    if (e.status != magcal::Status::ok) return fail(fn, e);
+    return MAGCAL_OK;
+  });
+}
+
+magcal_status magcal_parser_take_samples(magcal_parser* p, magcal_sample* out, size_t cap, size_t* n_out) {
+  static const char* fn = "magcal_parser_take_samples";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, p != nullptr, "parser is NULL");
+    MAGCAL_REQUIRE(fn, n_out != nullptr, "n_out is NULL");
+    MAGCAL_REQUIRE(fn, out != nullptr, "out is NULL");
+    MAGCAL_REQUIRE(fn, cap != 0, "cap is 0");
+    const std::size_t avail = p->queue.size() - p->head;
+    const std::size_t n = avail < cap ? avail : cap;
+    for (std::size_t i = 0; i < n; ++i) {
+      const magcal::ParsedSample& s = p->queue[p->head + i];
+      out[i] = magcal_sample{s.x, s.y, s.azimuth_deg, s.t, s.line};
+    }
+    p->head += n;
+    compact(p);
+    *n_out = n;
+    return MAGCAL_OK;
+  });
+}
+
+size_t magcal_parser_pending(const magcal_parser* p) { return p ? p->queue.size() - p->head : 0; }
+uint64_t magcal_parser_lines(const magcal_parser* p) { return p ? p->parser.lines() : 0; }
+uint64_t magcal_parser_rejected_count(const magcal_parser* p) { return p ? p->parser.rejected_count() : 0; }
+size_t magcal_parser_rejected_kept(const magcal_parser* p) { return p ? p->parser.rejected().size() : 0; }
+int magcal_parser_has_azimuth(const magcal_parser* p) { return p && p->parser.has_azimuth() ? 1 : 0; }
+
+magcal_status magcal_parser_rejected(const magcal_parser* p, size_t index, uint64_t* line, magcal_status* reason,
+                                     const char** message) {
+  static const char* fn = "magcal_parser_rejected";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, p != nullptr, "parser is NULL");
+    const auto& rej = p->parser.rejected();
+    MAGCAL_REQUIRE(fn, index < rej.size(),
+                   "index " + std::to_string(index) + " >= rejected lines kept " + std::to_string(rej.size()));
+    if (line) *line = rej[index].line;
+    if (reason) *reason = to_c(rej[index].reason);
+    if (message) *message = rej[index].message.c_str();
+    return MAGCAL_OK;
+  });
+}
+
+magcal_status magcal_parser_reset(magcal_parser* p) {
+  static const char* fn = "magcal_parser_reset";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, p != nullptr, "parser is NULL");
+    p->parser.reset();
+    p->queue.clear();
+    p->queue.shrink_to_fit();
+    p->head = 0;
+    return MAGCAL_OK;
+  });
+}
+
+}  // extern "C"

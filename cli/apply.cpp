@@ -1,0 +1,82 @@
+// magcal apply: calibration JSON + samples -> CSV x,y,roll_deg.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "input.hpp"
+#include "report_json.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: magcal apply --calibration FILE.json INPUT [options]\n"
+    "Applies h = K (h_m - b) and prints CSV x,y,roll_deg (INPUT '-' reads stdin).\n"
+    "  --calibration FILE.json   calibration written by magcal calibrate\n"
+    "  --heading DEG             heading for a calibration with an azimuth offset\n"
+    "                            (default: the input's azimuth column, if any)\n"
+    "  --x COL --y COL --azimuth COL   columns by header name or 0-based index\n"
+    "  --delimiter C             separator (or tab, space, comma, semicolon); default: detect\n";
+
+const std::vector<cli::OptionSpec> kSpec = {{"calibration", true}, {"heading", true}, {"x", true},
+                                            {"y", true},           {"azimuth", true}, {"delimiter", true}};
+
+}  // namespace
+
+int run_apply(int argc, char** argv) {
+  const char* cmd = "apply";
+  cli::Args a;
+  std::string err;
+  if (!cli::parse_args(argc, argv, 2, kSpec, &a, &err)) return cli::fail(cmd, err + "\n" + kUsage, 2);
+  if (a.help) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (a.positional.size() != 1) return cli::fail(cmd, "expected one INPUT file\n" + std::string(kUsage), 2);
+  const std::string* cal_path = a.value("calibration");
+  if (!cal_path) return cli::fail(cmd, "option --calibration FILE.json is required", 2);
+  double heading = std::numeric_limits<double>::quiet_NaN();
+  if (const std::string* v = a.value("heading"))
+    if (!cli::to_double("heading", *v, &heading, &err)) return cli::fail(cmd, err, 2);
+  magcal::ParserOptions po;
+  if (!cli::parser_options_from(a, &po, &err)) return cli::fail(cmd, err, 2);
+
+  std::string text;
+  if (!cli::read_text_file(cmd, *cal_path, magcal_capi::kMaxJsonBytes, &text)) return 1;
+  const magcal::Result<magcal::Calibration> cal = magcal_capi::calibration_from_json(text.data(), text.size());
+  if (!cal.ok())
+    return cli::fail(cmd, *cal_path + ": " + cal.error.message + " (" + magcal::status_name(cal.error.status) + ")");
+
+  std::fputs("x,y,roll_deg\n", stdout);
+  const bool fixed_heading = std::isfinite(heading);
+  std::vector<double> xy, out_xy, roll;
+  auto sink = [&](std::vector<magcal::ParsedSample>& batch) {
+    // One call per run of equal headings keeps apply_calibration vectorised.
+    std::size_t i = 0;
+    while (i < batch.size()) {
+      const double h = fixed_heading ? heading : batch[i].azimuth_deg;
+      std::size_t j = i;
+      xy.clear();
+      auto same_heading = [&](double a) { return fixed_heading || a == h || (std::isnan(a) && std::isnan(h)); };
+      while (j < batch.size() && same_heading(batch[j].azimuth_deg)) {
+        xy.push_back(batch[j].x);
+        xy.push_back(batch[j].y);
+        ++j;
+      }
+      out_xy.resize(xy.size());
+      roll.resize(xy.size() / 2);
+      magcal::PointSpan span;
+      span.xy = xy.data();
+      span.count = xy.size() / 2;
+      magcal::apply_calibration(cal.value, span, out_xy.data(), roll.data(), h);
+      for (std::size_t k = 0; k < roll.size(); ++k)
+        std::printf("%.10g,%.10g,%.6f\n", out_xy[2 * k], out_xy[2 * k + 1], roll[k]);
+      i = j;
+    }
+  };
+  cli::InputStats stats;
+  if (!cli::read_samples(cmd, a.positional[0], po, sink, &stats)) return 1;
+  if (stats.samples == 0) return cli::fail(cmd, a.positional[0] + ": no samples read");
+  return std::fflush(stdout) == 0 ? 0 : cli::fail(cmd, "cannot write to stdout");
+}

@@ -1,0 +1,177 @@
+#include "args.hpp"
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace cli {
+
+bool Args::has(const std::string& name) const {
+  for (const auto& f : flags)
+    if (f == name) return true;
+  return values.count(name) != 0;
+}
+
+const std::string* Args::value(const std::string& name) const {
+  auto it = values.find(name);
+  return it == values.end() ? nullptr : &it->second;
+}
+
+bool parse_args(int argc, char** argv, int first, const std::vector<OptionSpec>& spec, Args* out,
+                std::string* err) {
+  for (int i = first; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      out->help = true;
+      continue;
+    }
+    if (arg.size() < 3 || arg.compare(0, 2, "--") != 0) {
+      if (arg.size() > 1 && arg[0] == '-' && !(std::isdigit(static_cast<unsigned char>(arg[1])) || arg[1] == '.')) {
+        *err = "unknown option " + arg + " (options are spelled --name)";
+        return false;
+      }
+      out->positional.push_back(arg);
+      continue;
+    }
+    std::string name = arg.substr(2), value;
+    bool inline_value = false;
+    const auto eq = name.find('=');
+    if (eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      inline_value = true;
+    }
+    const OptionSpec* found = nullptr;
+    for (const auto& s : spec)
+      if (name == s.name) found = &s;
+    if (!found) {
+      *err = "unknown option --" + name;
+      return false;
+    }
+    if (!found->takes_value) {
+      if (inline_value) {
+        *err = "option --" + name + " takes no value";
+        return false;
+      }
+      out->flags.push_back(name);
+      continue;
+    }
+    if (!inline_value) {
+      if (i + 1 >= argc) {
+        *err = "option --" + name + " needs a value";
+        return false;
+      }
+      value = argv[++i];
+    }
+    out->values[name] = value;
+  }
+  return true;
+}
+
+bool to_double(const std::string& option, const std::string& text, double* out, std::string* err) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) {
+    *err = "option --" + option + ": '" + text + "' is not a finite number";
+    return false;
+  }
+  *out = v;
+  return true;
+}
+
+bool to_int(const std::string& option, const std::string& text, long long lo, long long hi, long long* out,
+            std::string* err) {
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
+    *err = "option --" + option + ": '" + text + "' is not an integer";
+    return false;
+  }
+  if (v < lo || v > hi) {
+    *err = "option --" + option + ": " + text + " is out of range [" + std::to_string(lo) + ", " +
+           std::to_string(hi) + "]";
+    return false;
+  }
+  *out = v;
+  return true;
+}
+
+bool to_u64(const std::string& option, const std::string& text, std::uint64_t* out, std::string* err) {
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || text[0] == '-' || end != text.c_str() + text.size() || errno == ERANGE) {
+    *err = "option --" + option + ": '" + text + "' is not a non-negative integer";
+    return false;
+  }
+  *out = v;
+  return true;
+}
+
+bool to_doubles(const std::string& option, const std::string& text, std::size_t min_count, std::size_t max_count,
+                std::vector<double>* out, std::string* err) {
+  out->clear();
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    double v;
+    if (!to_double(option, item, &v, err)) return false;
+    out->push_back(v);
+    if (out->size() > max_count) {
+      *err = "option --" + option + ": more than " + std::to_string(max_count) + " values";
+      return false;
+    }
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (out->size() < min_count) {
+    *err = "option --" + option + ": needs " + std::to_string(min_count) + " comma-separated values";
+    return false;
+  }
+  return true;
+}
+
+magcal::ColumnRef to_column(const std::string& text) {
+  magcal::ColumnRef c;
+  bool digits = !text.empty() && text.size() < 9;
+  for (char ch : text) digits = digits && std::isdigit(static_cast<unsigned char>(ch));
+  if (digits) c.index = std::atoi(text.c_str());
+  else c.name = text;
+  return c;
+}
+
+bool to_delimiter(const std::string& text, char* out, std::string* err) {
+  if (text == "tab" || text == "\\t") *out = '\t';
+  else if (text == "space") *out = ' ';
+  else if (text == "comma") *out = ',';
+  else if (text == "semicolon") *out = ';';
+  else if (text.size() == 1 && !std::isalnum(static_cast<unsigned char>(text[0])) && text[0] != '#' &&
+           text[0] != '.' && text[0] != '-' && text[0] != '+')
+    *out = text[0];
+  else {
+    *err = "option --delimiter: '" + text + "' is not a single separator character (or tab, space, comma, semicolon)";
+    return false;
+  }
+  return true;
+}
+
+bool parser_options_from(const Args& a, magcal::ParserOptions* po, std::string* err) {
+  if (const std::string* v = a.value("x")) po->x = to_column(*v);
+  if (const std::string* v = a.value("y")) po->y = to_column(*v);
+  if (const std::string* v = a.value("azimuth")) po->azimuth = to_column(*v);
+  if (const std::string* v = a.value("delimiter"))
+    if (!to_delimiter(*v, &po->delimiter, err)) return false;
+  return true;
+}
+
+int fail(const char* cmd, const std::string& message, int code) {
+  std::fprintf(stderr, "magcal %s: %s\n", cmd, message.c_str());
+  return code;
+}
+
+}  // namespace cli

@@ -1,0 +1,97 @@
+#include "input.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+#include "args.hpp"
+
+namespace cli {
+namespace {
+
+struct FileCloser {
+  void operator()(std::FILE* f) const {
+    if (f && f != stdin) std::fclose(f);
+  }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+File open_input(const std::string& path) {
+  if (path == "-") return File(stdin);
+  return File(std::fopen(path.c_str(), "rb"));
+}
+
+const char* display(const std::string& path) { return path == "-" ? "<stdin>" : path.c_str(); }
+
+// Rejected-line messages quote the input; keep raw bytes off the terminal.
+std::string printable(std::string s) {
+  for (char& ch : s)
+    if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) > 0x7e) ch = '?';
+  return s;
+}
+
+bool bad(const char* cmd, const std::string& message) {
+  fail(cmd, message);
+  return false;
+}
+
+}  // namespace
+
+bool read_samples(const char* cmd, const std::string& path, const magcal::ParserOptions& po,
+                  const std::function<void(std::vector<magcal::ParsedSample>&)>& sink, InputStats* stats) {
+  File f = open_input(path);
+  if (!f) return bad(cmd, std::string(display(path)) + ": cannot open: " + std::strerror(errno));
+  magcal::StreamParser parser(po);
+  std::vector<magcal::ParsedSample> batch;
+  std::vector<char> chunk(1 << 16);
+  magcal::Error err;
+  while (err.status == magcal::Status::ok) {
+    const std::size_t n = std::fread(chunk.data(), 1, chunk.size(), f.get());
+    if (n > 0) err = parser.feed(chunk.data(), n, batch);
+    if (err.status == magcal::Status::ok && !batch.empty()) {
+      sink(batch);
+      batch.clear();
+    }
+    if (n < chunk.size()) break;
+  }
+  if (std::ferror(f.get())) return bad(cmd, std::string(display(path)) + ": read error");
+  if (err.status == magcal::Status::ok) err = parser.finish(batch);
+  if (!batch.empty()) sink(batch);
+
+  // Every rejected line is counted; the first ones are shown with their numbers.
+  const std::size_t show = 20;
+  const auto& rejected = parser.rejected();
+  for (std::size_t i = 0; i < rejected.size() && i < show; ++i)
+    std::fprintf(stderr, "magcal %s: %s:%llu: %s (%s)\n", cmd, display(path),
+                 static_cast<unsigned long long>(rejected[i].line), printable(rejected[i].message).c_str(),
+                 magcal::status_name(rejected[i].reason));
+  if (parser.rejected_count() > show)
+    std::fprintf(stderr, "magcal %s: %s: %llu more rejected lines not shown\n", cmd, display(path),
+                 static_cast<unsigned long long>(parser.rejected_count() - show));
+  if (err.status != magcal::Status::ok)
+    return bad(cmd, std::string(display(path)) + ":" + std::to_string(parser.lines()) + ": " + err.message + " (" +
+                         magcal::status_name(err.status) + ")");
+  stats->lines = parser.lines();
+  stats->rejected = parser.rejected_count();
+  stats->samples = parser.samples();
+  stats->has_azimuth = parser.has_azimuth();
+  return true;
+}
+
+bool read_text_file(const char* cmd, const std::string& path, std::size_t max_bytes, std::string* out) {
+  File f = open_input(path);
+  if (!f) return bad(cmd, path + ": cannot open: " + std::strerror(errno));
+  out->clear();
+  char buf[1 << 14];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) {
+    if (out->size() + n > max_bytes)
+      return bad(cmd, path + ": larger than " + std::to_string(max_bytes) + " bytes");
+    out->append(buf, n);
+  }
+  if (std::ferror(f.get())) return bad(cmd, path + ": read error");
+  return true;
+}
+
+}  // namespace cli

@@ -1,0 +1,30 @@
+// Reading a sample file (or stdin) in chunks through magcal::StreamParser,
+// so input size is bounded only by the parser's caps, never by a slurp.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "magcal/stream_parser.hpp"
+
+namespace cli {
+
+struct InputStats {
+  std::uint64_t lines = 0;
+  std::uint64_t rejected = 0;
+  std::size_t samples = 0;
+  bool has_azimuth = false;
+};
+
+// Streams `path` ("-" = stdin) through a parser; `sink` receives each batch
+// of parsed samples. Rejected lines go to stderr as "PATH:LINE: message".
+// Returns false (after printing why) on an unreadable file or a parser limit.
+bool read_samples(const char* cmd, const std::string& path, const magcal::ParserOptions& po,
+                  const std::function<void(std::vector<magcal::ParsedSample>&)>& sink, InputStats* stats);
+
+// Reads a whole small text file (a calibration document), at most max_bytes.
+bool read_text_file(const char* cmd, const std::string& path, std::size_t max_bytes, std::string* out);
+
+}  // namespace cli

@@ -1,0 +1,41 @@
+// magcal: command-line front end. Each command lives in its own file.
+#include <cstdio>
+#include <cstring>
+
+#include "commands.hpp"
+#include "magcal.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: magcal COMMAND [options]   (magcal COMMAND --help for details)\n"
+    "commands:\n"
+    "  calibrate INPUT     calibrate from a capture (azimuth_deg,x,y CSV or similar)\n"
+    "  apply INPUT         apply a calibration JSON; prints x,y,roll_deg\n"
+    "  simulate            write a simulated capture with known truth\n"
+    "  evaluate            compare methods on simulated or held-out data\n"
+    "  version             print the library version\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  const char* c = argv[1];
+  if (!std::strcmp(c, "calibrate")) return run_calibrate(argc, argv);
+  if (!std::strcmp(c, "apply")) return run_apply(argc, argv);
+  if (!std::strcmp(c, "simulate")) return run_simulate(argc, argv);
+  if (!std::strcmp(c, "evaluate")) return run_evaluate(argc, argv);
+  if (!std::strcmp(c, "version") || !std::strcmp(c, "--version")) {
+    std::printf("magcal %s\n", magcal_version());
+    return 0;
+  }
+  if (!std::strcmp(c, "--help") || !std::strcmp(c, "-h") || !std::strcmp(c, "help")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  std::fprintf(stderr, "magcal: unknown command '%s'\n%s", c, kUsage);
+  return 2;
+}

@@ -1,0 +1,130 @@
+// magcal simulate: synthetic captures with known truth, as azimuth_deg,x,y CSV.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "magcal/simulator.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: magcal simulate [options]\n"
+    "Writes a simulated capture as CSV azimuth_deg,x,y (to stdout or --out).\n"
+    "  --seed N                  random seed (default 1)\n"
+    "  --azimuths A,B,...        headings in degrees (default 0,45,...,315)\n"
+    "  --turns N                 roll turns per azimuth (default 1)\n"
+    "  --samples N               samples per turn (default 360)\n"
+    "  --noise C                 Gaussian noise std dev, counts (default 4)\n"
+    "  --drift C                 offset random walk per turn, counts (default 0)\n"
+    "  --coverage DEG            arc per turn (default 360)\n"
+    "  --outliers FRAC           share of samples replaced by spikes (default 0)\n"
+    "  --saturation LEVEL        clip |h_m| per axis at this level (default 0: off)\n"
+    "  --hard-iron X,Y           true zero bias b, counts (default 1500,-900)\n"
+    "  --scale X,Y               sensitivities (default 1,0.8)\n"
+    "  --soft-iron-angle DEG     (default 25)     --non-orthogonality DEG (default 3)\n"
+    "  --field H,V               horizontal, vertical field (default 2000,2500)\n"
+    "  --axial X,Y               axial-field coupling (default 0.06,-0.04)\n"
+    "  --quantisation C          ADC step (default 1; 0 = none)\n"
+    "  --rate-variation V        roll rate variation, 0 <= V < 1 (default 0.3)\n"
+    "  --start-roll DEG          roll at the start of each set (default random)\n"
+    "  --truth                   print the true K and b to stderr\n"
+    "  --out FILE                write the CSV to FILE\n";
+
+const std::vector<cli::OptionSpec> kSpec = {
+    {"seed", true},         {"azimuths", true},        {"turns", true},           {"samples", true},
+    {"noise", true},        {"drift", true},           {"coverage", true},        {"outliers", true},
+    {"saturation", true},   {"hard-iron", true},       {"scale", true},           {"soft-iron-angle", true},
+    {"non-orthogonality", true}, {"field", true},      {"axial", true},           {"quantisation", true},
+    {"rate-variation", true}, {"start-roll", true},    {"truth", false},          {"out", true}};
+
+bool options_from(const cli::Args& a, magcal::SimOptions* o, std::string* err) {
+  if (const std::string* v = a.value("seed"))
+    if (!cli::to_u64("seed", *v, &o->seed, err)) return false;
+  if (const std::string* v = a.value("azimuths"))
+    if (!cli::to_doubles("azimuths", *v, 1, 100000, &o->azimuths_deg, err)) return false;
+  long long n;
+  if (const std::string* v = a.value("turns")) {
+    if (!cli::to_int("turns", *v, 1, 1000, &n, err)) return false;
+    o->turns_per_azimuth = static_cast<int>(n);
+  }
+  if (const std::string* v = a.value("samples")) {
+    if (!cli::to_int("samples", *v, 8, 10000000, &n, err)) return false;
+    o->samples_per_turn = static_cast<int>(n);
+  }
+  const struct {
+    const char* name;
+    double* field;
+  } scalars[] = {{"noise", &o->noise},
+                 {"drift", &o->drift_per_turn},
+                 {"coverage", &o->coverage_deg},
+                 {"outliers", &o->outlier_fraction},
+                 {"saturation", &o->saturation},
+                 {"soft-iron-angle", &o->soft_iron_angle_deg},
+                 {"non-orthogonality", &o->non_orthogonality_deg},
+                 {"quantisation", &o->quantisation},
+                 {"rate-variation", &o->roll_rate_variation},
+                 {"start-roll", &o->start_roll_deg}};
+  for (const auto& s : scalars)
+    if (const std::string* v = a.value(s.name))
+      if (!cli::to_double(s.name, *v, s.field, err)) return false;
+  std::vector<double> pair;
+  const struct {
+    const char* name;
+    double* x;
+    double* y;
+  } pairs[] = {{"hard-iron", &o->hard_iron(0), &o->hard_iron(1)},
+               {"scale", &o->scale_x, &o->scale_y},
+               {"field", &o->field_horizontal, &o->field_vertical},
+               {"axial", &o->axial_coupling(0), &o->axial_coupling(1)}};
+  for (const auto& p : pairs)
+    if (const std::string* v = a.value(p.name)) {
+      if (!cli::to_doubles(p.name, *v, 2, 2, &pair, err)) return false;
+      *p.x = pair[0];
+      *p.y = pair[1];
+    }
+  // The core names the field; the CLI user knows the option, so say both.
+  const magcal::Error e = magcal::validate(*o);
+  if (e.status != magcal::Status::ok) {
+    *err = "invalid simulation options: " + e.message;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int run_simulate(int argc, char** argv) {
+  const char* cmd = "simulate";
+  cli::Args a;
+  std::string err;
+  if (!cli::parse_args(argc, argv, 2, kSpec, &a, &err)) return cli::fail(cmd, err + "\n" + kUsage, 2);
+  if (a.help) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (!a.positional.empty()) return cli::fail(cmd, "unexpected argument '" + a.positional[0] + "'", 2);
+  magcal::SimOptions o;
+  if (!options_from(a, &o, &err)) return cli::fail(cmd, err, 2);
+  const magcal::Result<magcal::Simulation> sim = magcal::simulate(o);
+  if (!sim.ok()) return cli::fail(cmd, sim.error.message);
+
+  std::FILE* out = stdout;
+  const std::string* path = a.value("out");
+  if (path && !(out = std::fopen(path->c_str(), "wb")))
+    return cli::fail(cmd, *path + ": cannot write: " + std::strerror(errno));
+  std::fputs("azimuth_deg,x,y\n", out);
+  for (const magcal::SimSet& s : sim.value.sets)
+    for (std::size_t i = 0; i + 1 < s.xy.size(); i += 2)
+      std::fprintf(out, "%.17g,%.17g,%.17g\n", s.azimuth_deg, s.xy[i], s.xy[i + 1]);
+  const bool ok = !std::ferror(out);
+  if (path ? std::fclose(out) != 0 || !ok : std::fflush(out) != 0 || !ok)
+    return cli::fail(cmd, (path ? *path : std::string("stdout")) + ": write error");
+  if (a.has("truth")) {
+    const magcal::SimTruth& t = sim.value.truth;
+    std::fprintf(stderr, "true K = [[%.10g, %.10g], [%.10g, %.10g]]\ntrue b = [%.10g, %.10g]\n", t.K(0, 0), t.K(0, 1),
+                 t.K(1, 0), t.K(1, 1), t.b(0), t.b(1));
+  }
+  return 0;
+}

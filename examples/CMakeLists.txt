@@ -1,0 +1,12 @@
+# Small programs showing the two native ways in: the C API and the C++ core.
+# (examples/browser is served, not built.)
+add_executable(example_c_calibrate c/calibrate.c)
+target_link_libraries(example_c_calibrate PRIVATE magcal_shared m)
+set_target_properties(example_c_calibrate PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+
+add_executable(example_cpp_calibrate cpp/calibrate.cpp)
+target_link_libraries(example_cpp_calibrate PRIVATE magcal_core)
+target_compile_options(example_cpp_calibrate PRIVATE ${MAGCAL_FP_FLAGS})
+
+# Their ctest entries (capi.example_c, capi.example_cpp) live in tests/capi,
+# because add_test before the top level's enable_testing() is dropped.

@@ -1,0 +1,45 @@
+#!/usr/bin/env node
+// magcal (Node): the native CLI's commands, options and JSON, on the wasm core.
+import { readFileSync } from 'node:fs';
+import { createMagcal } from '../src/index.node.js';
+import { UsageError } from '../src/cli/args.js';
+import { CliError } from '../src/cli/input.js';
+import { runCalibrate } from '../src/cli/calibrate.js';
+import { runApply } from '../src/cli/apply.js';
+import { runSimulate } from '../src/cli/simulate.js';
+
+const usage = `usage: magcal COMMAND [options]   (magcal COMMAND --help for details)
+commands:
+  calibrate INPUT     calibrate from a capture (azimuth_deg,x,y CSV or similar)
+  apply INPUT         apply a calibration JSON; prints x,y,roll_deg
+  simulate            write a simulated capture with known truth
+  version             print the package version
+`;
+const commands = { calibrate: runCalibrate, apply: runApply, simulate: runSimulate };
+
+// A closed pipe (magcal apply ... | head) ends the output, not in a crash.
+process.stdout.on('error', (e) => {
+  if (/** @type {any} */ (e).code === 'EPIPE') process.exit(0);
+  throw e;
+});
+
+async function main(argv) {
+  const [cmd, ...rest] = argv;
+  if (cmd === undefined) return process.stderr.write(usage), 2;
+  if (cmd === '--help' || cmd === '-h' || cmd === 'help') return process.stdout.write(usage), 0;
+  if (cmd === 'version' || cmd === '--version') {
+    const pkg = JSON.parse(readFileSync(new URL('../package.json', import.meta.url), 'utf8'));
+    return process.stdout.write(`magcal ${pkg.version}\n`), 0;
+  }
+  const run = Object.hasOwn(commands, cmd) ? commands[/** @type {keyof typeof commands} */ (cmd)] : null;
+  if (!run) return process.stderr.write(`magcal: unknown command '${cmd}'\n${usage}`), 2;
+  try {
+    return await run(rest, createMagcal);
+  } catch (e) {
+    if (e instanceof UsageError) return process.stderr.write(`magcal ${cmd}: ${e.message}\n`), 2;
+    if (e instanceof CliError) return process.stderr.write(`magcal ${cmd}: ${e.message}\n`), 1;
+    throw e;
+  }
+}
+
+process.exitCode = await main(process.argv.slice(2));

@@ -1,0 +1,347 @@
+// Type declarations of the `magcal` package (hand-written; checked by
+// `tsc --noEmit --strict` against test/types.check.ts).
+
+/** Numeric input: a Float64Array is used without a copy; number[] must have no holes. */
+export type Numbers = Float64Array | ArrayLike<number>;
+/** 2-vector [x, y]. */
+export type Vec2 = [number, number];
+/** Row-major 2x2 matrix [[m11, m12], [m21, m22]]. */
+export type Mat2 = [[number, number], [number, number]];
+/** Samples as interleaved [x0, y0, x1, y1, ...] or as separate x and y arrays. */
+export type Points = Numbers | { x: Numbers; y: Numbers } | { xy: Numbers };
+
+/** Status names of the C API without the prefix; `code` of every MagcalError. */
+export type StatusCode =
+  | 'INVALID_ARGUMENT' | 'TOO_FEW_SAMPLES' | 'NON_FINITE' | 'DEGENERATE' | 'NOT_ELLIPSE'
+  | 'INSUFFICIENT_COVERAGE' | 'SINGULAR' | 'SIZE_MISMATCH' | 'PARSE_ERROR' | 'LINE_TOO_LONG'
+  | 'LIMIT_EXCEEDED' | 'SCHEMA_ERROR' | 'NO_CONVERGENCE' | 'OUT_OF_MEMORY' | 'INTERNAL';
+
+/** Status names indexed by the core's pinned numeric code (0 = 'OK'). */
+export declare const STATUS_NAMES: readonly ('OK' | StatusCode)[];
+/** The calibration JSON schema name, "magcal.calibration". */
+export declare const SCHEMA: string;
+/** The calibration JSON schema version this package writes and the newest it reads. */
+export declare const SCHEMA_VERSION: number;
+/** Samples accepted in one call (bounded by the 1 GB wasm heap); more gives LIMIT_EXCEEDED. */
+export declare const MAX_SAMPLES_PER_CALL: number;
+
+/** The one error class of the package; switch on `code`, the message is for people. */
+export declare class MagcalError extends Error {
+  constructor(code: StatusCode, message: string, details?: object);
+  readonly name: 'MagcalError';
+  /** Stable status name, e.g. 'TOO_FEW_SAMPLES'. */
+  readonly code: StatusCode;
+  /** Extra context: a parser error carries `{samples}` parsed before it. */
+  readonly details?: { samples?: ParsedBatch } & Record<string, unknown>;
+}
+
+export type Method = 'mse' | 'traditional' | 'joint';
+export type FitMethod = 'lsq' | 'direct' | 'taubin' | 'geometric' | 'lsq_origin';
+export type KForm = 'symmetric' | 'document';
+export type RadiusMode = 'mean' | 'unit' | 'reference';
+export type BiasModel = 'mean' | 'harmonic' | 'automatic';
+
+/** Calibration options as stored in a calibration (the JSON schema's `options`). */
+export interface CalibrationOptions {
+  method: Method;
+  fit: FitMethod;
+  kForm: KForm;
+  radius: RadiusMode;
+  /** Radius of the calibrated circle when radius = 'reference'; > 0. */
+  referenceRadius: number;
+  bias: BiasModel;
+  /** A set covering less of a turn fails with INSUFFICIENT_COVERAGE; [0, 360]. */
+  minCoverageDeg: number;
+  rejectOutliers: boolean;
+  /** Outlier threshold in robust sigmas; > 0. */
+  outlierSigma: number;
+  excludeSaturated: boolean;
+  /** Explicit ADC limits when saturationLow < saturationHigh; else detected. */
+  saturationLow: number;
+  saturationHigh: number;
+  /** 1..10000. */
+  maxIterations: number;
+}
+
+/** What calibrate() accepts: any subset, over the defaults of `preset`. */
+export interface CalibrateOptions extends Partial<CalibrationOptions> {
+  /** 'default' (joint, geometric, symmetric K) or 'document' (the patent's MSE method). */
+  preset?: 'default' | 'document';
+  /** Standard errors and predicted roll error (default true). */
+  computeUncertainty?: boolean;
+}
+
+/** One azimuth's data for calibrate(): x and y (or interleaved xy) in ADC counts. */
+export type AzimuthSet = { azimuthDeg: number } & ({ x: Numbers; y: Numbers } | { xy: Numbers });
+/** All sets in one interleaved buffer: counts[i] samples at azimuthsDeg[i], back to back. */
+export interface InterleavedSets {
+  xy: Numbers;
+  counts: Numbers;
+  azimuthsDeg: Numbers;
+}
+
+/** Per-azimuth details of a calibration (the schema's report.azimuths[i]). */
+export interface AzimuthReport {
+  azimuthDeg: number;
+  samples: number;
+  used: number;
+  /** Indices into this set's samples. */
+  outliers: number[];
+  saturated: number[];
+  rawCentre: Vec2;
+  /** The document's d_i = c_i - c*. */
+  translation: Vec2;
+  K: Mat2;
+  b: Vec2;
+  /** [semi-major, semi-minor], input units. */
+  semiAxes: Vec2;
+  angleDeg: number;
+  radius: number;
+  rmsAlgebraic: number;
+  rmsGeometric: number;
+  coverageDeg: number;
+  largestGapDeg: number;
+  gapStartDeg: number;
+  turns: number;
+  turnCentreSpread: number;
+  centreStderr: Vec2;
+  predictedRollRmsDeg: number;
+}
+
+/** Quality metrics of a calibration (the schema's `report`). Non-finite metrics are NaN. */
+export interface CalibrationReport {
+  optimalCentre: Vec2;
+  centreSpreadRaw: number;
+  centreSpreadTranslated: number;
+  bStderr: Vec2;
+  KStderr: Mat2;
+  predictedRollRmsDeg: number;
+  outputRadius: number;
+  jointIterations: number;
+  quality: { grade: string; reasons: string[] };
+  azimuths: AzimuthReport[];
+}
+
+/** b(psi) = b + m cos(psi) + n sin(psi) for a known heading psi. */
+export interface AzimuthOffset {
+  m: Vec2;
+  n: Vec2;
+}
+
+/**
+ * A calibration: h = K (h_m - b). What calibrate() returns (with options
+ * and report) and calibrationFromJSON() reads (options and report optional).
+ */
+export interface Calibration {
+  K: Mat2;
+  b: Vec2;
+  azimuthOffset: AzimuthOffset | null;
+  options?: CalibrationOptions;
+  report?: CalibrationReport;
+}
+
+/** A calibration as calibrate() returns it: options and report always present. */
+export interface CalibrationResult extends Calibration {
+  options: CalibrationOptions;
+  report: CalibrationReport;
+}
+
+/** One fitted ellipse (p - centre)^T Q (p - centre) = 1, input units. */
+export interface EllipseFit {
+  centre: Vec2;
+  Q: Mat2;
+  semiMajor: number;
+  semiMinor: number;
+  /** Major axis from the x axis, (-90, 90]. */
+  angleDeg: number;
+  meanRadius: number;
+  /** A x^2 + B xy + C y^2 + D x + E y + F = 0. */
+  conic: { A: number; B: number; C: number; D: number; E: number; F: number };
+  used: number;
+  rmsAlgebraic: number;
+  rmsGeometric: number;
+  iterations: number;
+}
+
+/** The ellipse fields coverage() and turnStarts() need (an EllipseFit will do). */
+export interface EllipseShape {
+  centre: Vec2;
+  semiMajor: number;
+  semiMinor: number;
+  angleDeg: number;
+}
+
+export interface Coverage {
+  coveredDeg: number;
+  largestGapDeg: number;
+  gapStartDeg: number;
+  /** Net angle swept in sample order (signed; |.|/360 = turns). */
+  sweptDeg: number;
+  turns: number;
+}
+
+export interface ApplyResult {
+  x: Float64Array;
+  y: Float64Array;
+  /** atan2(y, x) in degrees, (-180, 180]. */
+  rollDeg: Float64Array;
+}
+
+/** Simulator options (all optional; defaults are the core's SimOptions). */
+export interface SimulateOptions {
+  /** Below 2^64; a bigint or decimal string for seeds past 2^53. */
+  seed?: number | bigint | string;
+  azimuthsDeg?: Numbers;
+  turnsPerAzimuth?: number;
+  samplesPerTurn?: number;
+  sampleRateHz?: number;
+  fieldHorizontal?: number;
+  fieldVertical?: number;
+  scaleX?: number;
+  scaleY?: number;
+  softIronAngleDeg?: number;
+  nonOrthogonalityDeg?: number;
+  hardIron?: Numbers;
+  axialCoupling?: Numbers;
+  driftPerTurn?: number;
+  noise?: number;
+  quantisation?: number;
+  rollRateVariation?: number;
+  coverageDeg?: number;
+  outlierFraction?: number;
+  outlierMagnitude?: number;
+  saturation?: number;
+  /** < 0: random. */
+  startRollDeg?: number;
+}
+
+export interface SimulatedSet {
+  azimuthDeg: number;
+  x: Float64Array;
+  y: Float64Array;
+  /** Timestamps, seconds. */
+  t: Float64Array;
+  trueRollDeg: Float64Array;
+  turns: { turn: number; first: number; count: number; trueCentre: Vec2 }[];
+  trueRadius: number;
+}
+
+export interface Simulation {
+  truth: { S: Mat2; K: Mat2; b: Vec2; m: Vec2; n: Vec2 };
+  sets: SimulatedSet[];
+}
+
+export interface StreamParserOptions {
+  /** Column by header name or 0-based index; defaults: x/y (mag_x, mx), azimuth_deg/azimuth. */
+  x?: string | number;
+  y?: string | number;
+  azimuth?: string | number;
+  time?: string | number;
+  /** One character; '' (default) detects tab, ';', ',' or spaces. */
+  delimiter?: string;
+  /** Bytes; 16..2^24 (default 4096). Longer lines are rejected as LINE_TOO_LONG. */
+  maxLineLength?: number;
+  /** Samples kept before feed() throws LIMIT_EXCEEDED. */
+  maxSamples?: number;
+  /** Rejected lines kept in detail (all are counted). */
+  maxRejectsKept?: number;
+}
+
+/** Samples from one feed() or finish(), as columns. NaN where a column is absent. */
+export interface ParsedBatch {
+  count: number;
+  x: Float64Array;
+  y: Float64Array;
+  azimuthDeg: Float64Array;
+  t: Float64Array;
+  /** 1-based source line of each sample. */
+  line: Float64Array;
+}
+
+export interface RejectedLine {
+  line: number;
+  code: StatusCode;
+  message: string;
+}
+
+/** Incremental parser; call finish() (or close()) to free its wasm memory. */
+export interface StreamParser {
+  /** Parses a chunk split anywhere; throws only for LIMIT_EXCEEDED (details.samples holds the chunk's samples). */
+  feed(chunk: Uint8Array | ArrayBuffer | ArrayBufferView | string): ParsedBatch;
+  /** Flushes a last line without a newline and frees the parser. */
+  finish(): ParsedBatch;
+  /** Frees the parser without flushing. Idempotent. */
+  close(): void;
+  readonly rejected: RejectedLine[];
+  readonly rejectedCount: number;
+  readonly lines: number;
+  readonly samples: number;
+  readonly header: string[];
+  readonly hasAzimuth: boolean;
+  readonly hasTime: boolean;
+}
+
+/** Accumulated moments of a growing set: refits in O(1) per new sample. */
+export interface LiveFit {
+  add(points: Points): void;
+  addPoint(x: number, y: number): void;
+  readonly count: number;
+  /** Algebraic fits only (default 'taubin'); 'geometric' needs the samples. */
+  fit(options?: { method?: Exclude<FitMethod, 'geometric'> }): EllipseFit;
+  clear(): void;
+  close(): void;
+}
+
+/** The API over one loaded wasm module (see createMagcal()). */
+export interface Magcal {
+  /** True once the module trapped; createMagcal() then loads a new one. */
+  readonly aborted: boolean;
+  readonly statusNames: readonly string[];
+  /** Accepted names of each enum option, in the core's numeric order. */
+  readonly optionNames: { method: Method[]; fit: FitMethod[]; kForm: KForm[]; radius: RadiusMode[]; bias: BiasModel[] };
+  /** The core's defaults ('default') or the document's configuration ('document'). */
+  defaultOptions(preset?: 'default' | 'document'): CalibrationOptions & { computeUncertainty: boolean };
+  /** Fits one ellipse (default method 'geometric'). */
+  fitEllipse(points: Points, options?: { method?: FitMethod }): EllipseFit;
+  /** Calibrates from one set per azimuth. Errors name the set. */
+  calibrate(sets: AzimuthSet[] | InterleavedSets, options?: CalibrateOptions): CalibrationResult;
+  /** h = K (h_m - b) and the roll angle; headingDeg is used with an azimuth offset. */
+  apply(calibration: Calibration, x: Numbers, y: Numbers, options?: { headingDeg?: number }): ApplyResult;
+  /** The core's seeded simulator. */
+  simulate(options?: SimulateOptions): Simulation;
+  /** How much of a turn the samples cover around an ellipse. */
+  coverage(points: Points, ellipse: EllipseShape): Coverage;
+  /** Sample indices where each complete turn starts (the first is 0). */
+  turnStarts(points: Points, ellipse: EllipseShape): number[];
+  createStreamParser(options?: StreamParserOptions): StreamParser;
+  createLiveFit(): LiveFit;
+}
+
+/** Loads the wasm module once (later calls share it) and resolves to the API. */
+export declare function createMagcal(): Promise<Magcal>;
+
+/** Serialises a calibration to the versioned JSON document the native CLI writes. */
+export declare function calibrationToJSON(calibration: Calibration): string;
+/**
+ * Reads a calibration document: PARSE_ERROR for non-JSON, SCHEMA_ERROR naming
+ * the field for a wrong schema, a future version, a missing or mistyped field.
+ */
+export declare function calibrationFromJSON(json: string | Uint8Array | object): Calibration;
+
+/** Groups parser batches into one set per azimuth (order of first appearance), ready for calibrate(). */
+export declare function groupByAzimuth(
+  batches: ParsedBatch | ParsedBatch[],
+): { azimuthDeg: number; x: Float64Array; y: Float64Array; line: Float64Array }[];
+
+/** A worker (worker_threads in Node, a module Web Worker in browsers) with its own wasm instance. */
+export interface CalibrationWorker {
+  calibrate(sets: AzimuthSet[] | InterleavedSets, options?: CalibrateOptions): Promise<CalibrationResult>;
+  terminate(): void;
+}
+/** Starts a calibration worker; reuse it for many calls, terminate() when done. */
+export declare function createCalibrationWorker(): CalibrationWorker;
+/** One calibration off the main thread; rejects with MagcalError like calibrate() throws. */
+export declare function calibrateInWorker(
+  sets: AzimuthSet[] | InterleavedSets,
+  options?: CalibrateOptions,
+): Promise<CalibrationResult>;

@@ -1,0 +1,62 @@
+/**
+ * magcal apply: calibration JSON + samples -> CSV x,y,roll_deg (cli/apply.cpp).
+ * @module magcal/cli/apply
+ */
+import { readFileSync } from 'node:fs';
+import { calibrationFromJSON } from '../json.js';
+import { UsageError, parseArgs, parserOptions, toDouble } from './args.js';
+import { CliError, readSamples } from './input.js';
+import { fmtF, fmtG } from './format.js';
+
+export const usage = `usage: magcal apply --calibration FILE.json INPUT [options]
+Applies h = K (h_m - b) and prints CSV x,y,roll_deg (INPUT '-' reads stdin).
+  --calibration FILE.json   calibration written by magcal calibrate
+  --heading DEG             heading for a calibration with an azimuth offset
+                            (default: the input's azimuth column, if any)
+  --x COL --y COL --azimuth COL   columns by header name or 0-based index
+  --delimiter C             separator (or tab, space, comma, semicolon); default: detect
+`;
+
+const spec = { calibration: true, heading: true, x: true, y: true, azimuth: true, delimiter: true };
+
+/** @param {string[]} argv @param {() => Promise<any>} load */
+export async function runApply(argv, load) {
+  const a = parseArgs(argv, spec);
+  if (a.help) return process.stdout.write(usage), 0;
+  if (a.positional.length !== 1) throw new UsageError(`expected one INPUT file\n${usage}`);
+  const calPath = a.values.get('calibration');
+  if (calPath === undefined) throw new UsageError('option --calibration FILE.json is required');
+  const heading = a.values.has('heading') ? toDouble('heading', /** @type {string} */ (a.values.get('heading'))) : NaN;
+  const po = parserOptions(a);
+  let cal;
+  try {
+    cal = calibrationFromJSON(readFileSync(calPath === '-' ? 0 : calPath, 'utf8'));
+  } catch (e) {
+    const err = /** @type {any} */ (e);
+    throw new CliError(err.syscall ? `${calPath}: cannot open: ${err.message}` : `${calPath}: ${err.message} (${err.code})`);
+  }
+  const m = await load();
+  const fixed = Number.isFinite(heading);
+  const out = ['x,y,roll_deg\n'];
+  const flush = () => {
+    process.stdout.write(out.join(''));
+    out.length = 0;
+  };
+  const sink = (/** @type {import('../../index.d.ts').ParsedBatch} */ b) => {
+    // One call per run of equal headings, as the native CLI does.
+    let i = 0;
+    while (i < b.count) {
+      const h = fixed ? heading : b.azimuthDeg[i];
+      let j = i;
+      while (j < b.count && (fixed || b.azimuthDeg[j] === h || (Number.isNaN(h) && Number.isNaN(b.azimuthDeg[j])))) j++;
+      const r = m.apply(cal, b.x.subarray(i, j), b.y.subarray(i, j), { headingDeg: h });
+      for (let k = 0; k < r.x.length; k++) out.push(`${fmtG(r.x[k], 10)},${fmtG(r.y[k], 10)},${fmtF(r.rollDeg[k], 6)}\n`);
+      i = j;
+    }
+    if (out.length > 4096) flush();
+  };
+  const stats = await readSamples('apply', a.positional[0], m, po, sink);
+  flush();
+  if (stats.samples === 0) throw new CliError(`${a.positional[0]}: no samples read`);
+  return 0;
+}

@@ -1,0 +1,114 @@
+/**
+ * magcal calibrate: file -> parser -> sets per azimuth -> calibrate -> report
+ * (cli/calibrate.cpp, same options and JSON).
+ * @module magcal/cli/calibrate
+ */
+import { writeFileSync } from 'node:fs';
+import { calibrationToJSON } from '../json.js';
+import { groupByAzimuth } from '../parser.js';
+import { UsageError, parseArgs, parserOptions, toDouble, toInt } from './args.js';
+import { CliError, readSamples } from './input.js';
+import { printReport } from './report-text.js';
+
+export const usage = `usage: magcal calibrate INPUT [options]
+Calibrates from samples grouped by azimuth (INPUT '-' reads stdin).
+  --method mse|traditional|joint     multi-azimuth method (default joint)
+  --fit lsq|direct|taubin|geometric|lsq_origin   per-azimuth ellipse fit (default geometric)
+  --k-form document|symmetric        form of K (default symmetric)
+  --radius unit|mean|VALUE           calibrated circle radius (default mean)
+  --bias mean|harmonic|automatic     how b is formed from the centres (default automatic)
+  --document                         start from the source document's settings
+  --x COL --y COL --azimuth COL      columns by header name or 0-based index
+  --delimiter C                      separator (or tab, space, comma, semicolon); default: detect
+  --min-coverage DEG                 minimum arc per set (default 90)
+  --outlier-sigma S                  outlier threshold in robust sigmas (default 5)
+  --max-iterations N                 geometric/joint refinement limit (default 100)
+  --no-outliers                      keep outliers
+  --no-saturation                    keep clipped samples
+  --out FILE.json                    write the calibration JSON
+  --json                             print the JSON to stdout instead of the text report
+`;
+
+const spec = {
+  method: true, fit: true, 'k-form': true, radius: true, bias: true, document: false, x: true, y: true,
+  azimuth: true, delimiter: true, 'min-coverage': true, 'outlier-sigma': true, 'max-iterations': true,
+  'no-outliers': false, 'no-saturation': false, out: true, json: false,
+};
+
+/** CLI flags -> calibrate() options, with the native CLI's checks and messages. */
+function optionsFrom(a, m) {
+  /** @type {Record<string, unknown>} */
+  const o = { preset: a.flags.has('document') ? 'document' : 'default' };
+  const v = (/** @type {string} */ k) => a.values.get(k);
+  const pick = (/** @type {string} */ flag, /** @type {string} */ key, /** @type {string[]} */ names, /** @type {string} */ what) => {
+    if (!a.values.has(flag)) return;
+    if (!names.includes(v(flag))) throw new UsageError(`option --${flag}: unknown ${what} '${v(flag)}'`);
+    o[key] = v(flag);
+  };
+  pick('method', 'method', m.optionNames.method, 'method');
+  pick('fit', 'fit', m.optionNames.fit, 'fit');
+  pick('k-form', 'kForm', m.optionNames.kForm, 'form');
+  if (a.values.has('radius')) {
+    const r = v('radius');
+    if (r === 'unit' || r === 'mean') o.radius = r;
+    else {
+      let x;
+      try {
+        x = toDouble('radius', r);
+      } catch (e) {
+        throw new UsageError(`${/** @type {Error} */ (e).message} (or unit, mean)`);
+      }
+      if (x <= 0) throw new UsageError(`option --radius: ${r} must be > 0`);
+      Object.assign(o, { radius: 'reference', referenceRadius: x });
+    }
+  }
+  if (a.values.has('bias')) {
+    if (!m.optionNames.bias.includes(v('bias'))) throw new UsageError(`option --bias: unknown model '${v('bias')}' (${m.optionNames.bias.join(', ')})`);
+    o.bias = v('bias');
+  }
+  if (a.values.has('min-coverage')) {
+    o.minCoverageDeg = toDouble('min-coverage', v('min-coverage'));
+    if (o.minCoverageDeg < 0 || o.minCoverageDeg > 360) throw new UsageError(`option --min-coverage: ${v('min-coverage')} is out of range [0, 360]`);
+  }
+  if (a.values.has('outlier-sigma')) {
+    o.outlierSigma = toDouble('outlier-sigma', v('outlier-sigma'));
+    if (o.outlierSigma <= 0) throw new UsageError(`option --outlier-sigma: ${v('outlier-sigma')} must be > 0`);
+  }
+  if (a.values.has('max-iterations')) o.maxIterations = toInt('max-iterations', v('max-iterations'), 1, 10000);
+  if (a.flags.has('no-outliers')) o.rejectOutliers = false;
+  if (a.flags.has('no-saturation')) o.excludeSaturated = false;
+  return o;
+}
+
+/** @param {string[]} argv @param {() => Promise<any>} load */
+export async function runCalibrate(argv, load) {
+  const a = parseArgs(argv, spec);
+  if (a.help) return process.stdout.write(usage), 0;
+  if (a.positional.length !== 1) throw new UsageError(`expected one INPUT file\n${usage}`);
+  const m = await load();
+  const options = optionsFrom(a, m);
+  const po = parserOptions(a);
+  const input = a.positional[0];
+  const batches = [];
+  const stats = await readSamples('calibrate', input, m, po, (b) => b.count && batches.push(b));
+  if (stats.samples === 0) throw new CliError(`${input}: no samples read`);
+  const sets = groupByAzimuth(batches);
+  let cal;
+  try {
+    cal = m.calibrate(sets, options);
+  } catch (e) {
+    const err = /** @type {any} */ (e);
+    throw new CliError(`${input}: ${err.message} (${err.code})`);
+  }
+  const json = calibrationToJSON(cal);
+  if (a.values.has('out')) {
+    try {
+      writeFileSync(a.values.get('out'), json);
+    } catch (e) {
+      throw new CliError(`${a.values.get('out')}: cannot write: ${/** @type {Error} */ (e).message}`);
+    }
+  }
+  if (a.flags.has('json')) process.stdout.write(json);
+  else process.stdout.write(printReport(input, stats, cal));
+  return 0;
+}

@@ -1,0 +1,89 @@
+/**
+ * magcal simulate: a simulated capture as CSV azimuth_deg,x,y (cli/simulate.cpp).
+ * @module magcal/cli/simulate
+ */
+import { createWriteStream } from 'node:fs';
+import { UsageError, parseArgs, toDouble, toDoubles, toInt, toU64 } from './args.js';
+import { CliError } from './input.js';
+import { fmtG } from './format.js';
+
+export const usage = `usage: magcal simulate [options]
+Writes a simulated capture as CSV azimuth_deg,x,y (to stdout or --out).
+  --seed N                  random seed (default 1)
+  --azimuths A,B,...        headings in degrees (default 0,45,...,315)
+  --turns N                 roll turns per azimuth (default 1)
+  --samples N               samples per turn (default 360)
+  --noise C                 Gaussian noise std dev, counts (default 4)
+  --drift C                 offset random walk per turn, counts (default 0)
+  --coverage DEG            arc per turn (default 360)
+  --outliers FRAC           share of samples replaced by spikes (default 0)
+  --saturation LEVEL        clip |h_m| per axis at this level (default 0: off)
+  --hard-iron X,Y           true zero bias b, counts (default 1500,-900)
+  --scale X,Y               sensitivities (default 1,0.8)
+  --soft-iron-angle DEG     (default 25)     --non-orthogonality DEG (default 3)
+  --field H,V               horizontal, vertical field (default 2000,2500)
+  --axial X,Y               axial-field coupling (default 0.06,-0.04)
+  --quantisation C          ADC step (default 1; 0 = none)
+  --rate-variation V        roll rate variation, 0 <= V < 1 (default 0.3)
+  --start-roll DEG          roll at the start of each set (default random)
+  --truth                   print the true K and b to stderr
+  --out FILE                write the CSV to FILE
+`;
+
+const SCALARS = {
+  noise: 'noise', drift: 'driftPerTurn', coverage: 'coverageDeg', outliers: 'outlierFraction',
+  saturation: 'saturation', 'soft-iron-angle': 'softIronAngleDeg', 'non-orthogonality': 'nonOrthogonalityDeg',
+  quantisation: 'quantisation', 'rate-variation': 'rollRateVariation', 'start-roll': 'startRollDeg',
+};
+const PAIRS = { 'hard-iron': ['hardIron'], scale: ['scaleX', 'scaleY'], field: ['fieldHorizontal', 'fieldVertical'], axial: ['axialCoupling'] };
+const spec = { seed: true, azimuths: true, turns: true, samples: true, truth: false, out: true };
+for (const k of [...Object.keys(SCALARS), ...Object.keys(PAIRS)]) spec[k] = true;
+
+/** @param {string[]} argv @param {() => Promise<any>} load */
+export async function runSimulate(argv, load) {
+  const a = parseArgs(argv, spec);
+  if (a.help) return process.stdout.write(usage), 0;
+  if (a.positional.length) throw new UsageError(`unexpected argument '${a.positional[0]}'`);
+  const v = (/** @type {string} */ k) => /** @type {string} */ (a.values.get(k));
+  /** @type {Record<string, unknown>} */
+  const o = {};
+  if (a.values.has('seed')) o.seed = toU64('seed', v('seed'));
+  if (a.values.has('azimuths')) o.azimuthsDeg = toDoubles('azimuths', v('azimuths'), 1, 100000);
+  if (a.values.has('turns')) o.turnsPerAzimuth = toInt('turns', v('turns'), 1, 1000);
+  if (a.values.has('samples')) o.samplesPerTurn = toInt('samples', v('samples'), 8, 10000000);
+  for (const [flag, key] of Object.entries(SCALARS)) if (a.values.has(flag)) o[key] = toDouble(flag, v(flag));
+  for (const [flag, keys] of Object.entries(PAIRS)) {
+    if (!a.values.has(flag)) continue;
+    const p = toDoubles(flag, v(flag), 2, 2);
+    if (keys.length === 1) o[keys[0]] = p;
+    else [o[keys[0]], o[keys[1]]] = p;
+  }
+  const m = await load();
+  let sim;
+  try {
+    sim = m.simulate(o);
+  } catch (e) {
+    throw new UsageError(`invalid simulation options: ${/** @type {Error} */ (e).message}`);
+  }
+  const path = a.values.get('out');
+  const out = path === undefined ? process.stdout : createWriteStream(path);
+  const done = new Promise((resolve, reject) => {
+    out.on('error', (e) => reject(new CliError(`${path ?? 'stdout'}: cannot write: ${e.message}`)));
+    if (path !== undefined) out.on('finish', resolve);
+  });
+  const lines = ['azimuth_deg,x,y\n'];
+  for (const s of sim.sets) {
+    const az = fmtG(s.azimuthDeg, 17);
+    for (let i = 0; i < s.x.length; i++) lines.push(`${az},${fmtG(s.x[i], 17)},${fmtG(s.y[i], 17)}\n`);
+  }
+  out.write(lines.join(''));
+  if (path !== undefined) {
+    out.end();
+    await done;
+  }
+  if (a.flags.has('truth')) {
+    const t = sim.truth, g = (/** @type {number} */ x) => fmtG(x, 10);
+    process.stderr.write(`true K = [[${g(t.K[0][0])}, ${g(t.K[0][1])}], [${g(t.K[1][0])}, ${g(t.K[1][1])}]]\ntrue b = [${g(t.b[0])}, ${g(t.b[1])}]\n`);
+  }
+  return 0;
+}

@@ -1,0 +1,47 @@
+/**
+ * Calibration off the main thread in Node (worker_threads), so that a long
+ * calibration does not block an event loop serving other work.
+ * @module magcal/worker.node
+ */
+import { Worker } from 'node:worker_threads';
+import { client } from './worker/protocol.js';
+
+/**
+ * Starts a worker with its own wasm instance; reuse it for many calls and
+ * terminate() it when done. Sample arrays are copied to the worker (structured
+ * clone), so the caller's arrays stay usable.
+ * @returns {{calibrate: (sets: unknown, options?: unknown) => Promise<any>, terminate: () => void}}
+ */
+export function createCalibrationWorker() {
+  const w = new Worker(new URL('./worker/node-worker.js', import.meta.url));
+  // Referenced only while a request is pending: an idle worker never keeps
+  // the process alive, a busy one does.
+  let pending = 0;
+  const post = (/** @type {any} */ m) => {
+    if (pending++ === 0) w.ref();
+    w.postMessage(m);
+  };
+  const c = client(post, () => void w.terminate());
+  w.on('message', (r) => {
+    c.onReply(r);
+    if (--pending === 0) w.unref();
+  });
+  w.on('error', c.onFailure);
+  w.on('exit', (code) => c.onFailure(new Error(`worker exited with code ${code}`)));
+  w.unref();
+  return c.api;
+}
+
+/**
+ * One calibration in a fresh worker thread; resolves to what calibrate() returns.
+ * @param {unknown} sets @param {unknown} [options]
+ * @returns {Promise<any>}
+ */
+export async function calibrateInWorker(sets, options) {
+  const w = createCalibrationWorker();
+  try {
+    return await w.calibrate(sets, options);
+  } finally {
+    w.terminate();
+  }
+}

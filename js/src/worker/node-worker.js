@@ -1,0 +1,7 @@
+// worker_threads entry: loads its own wasm instance and calibrates on request.
+import { parentPort } from 'node:worker_threads';
+import { createMagcal } from '../index.node.js';
+import { handle } from './protocol.js';
+
+const api = createMagcal();
+parentPort?.on('message', async (msg) => parentPort?.postMessage(await handle(api, msg)));

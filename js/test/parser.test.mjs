@@ -1,0 +1,115 @@
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { groupByAzimuth } from '../src/index.node.js';
+import { m, sim, throwsCode } from './helpers/setup.js';
+
+/** A seeded PRNG for reproducible random splits (mulberry32). */
+function rng(seed) {
+  return () => {
+    seed = (seed + 0x6d2b79f5) | 0;
+    let t = Math.imul(seed ^ (seed >>> 15), 1 | seed);
+    t = (t + Math.imul(t ^ (t >>> 7), 61 | t)) ^ t;
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+function csv() {
+  let s = '\ufeff# capture\r\nazimuth_deg,x,y\r\n';
+  for (const set of sim.sets.slice(0, 3)) for (let i = 0; i < 50; i++) s += `${set.azimuthDeg},${set.x[i]},${set.y[i]}\r\n`;
+  s += 'garbage here\n\n0,1e999,2\n45,7,8';
+  return new TextEncoder().encode(s);
+}
+
+function parseAll(bytes, cut) {
+  const p = m.createStreamParser();
+  const batches = [];
+  let at = 0;
+  for (const n of cut) {
+    batches.push(p.feed(bytes.subarray(at, at + n)));
+    at += n;
+  }
+  batches.push(p.feed(bytes.subarray(at)));
+  batches.push(p.finish());
+  return { sets: groupByAzimuth(batches), rejected: p.rejected, count: p.rejectedCount, lines: p.lines, header: p.header };
+}
+
+test('random chunk splits give the same samples and rejects as one feed', () => {
+  const bytes = csv();
+  const whole = parseAll(bytes, []);
+  assert.equal(whole.sets.length, 3);
+  assert.deepEqual(whole.sets.map((s) => s.x.length), [50, 51, 50]);
+  assert.deepEqual(whole.header, ['azimuth_deg', 'x', 'y']);
+  assert.ok(whole.count >= 1 && whole.rejected.some((r) => r.line === 153), JSON.stringify(whole.rejected));
+  const rand = rng(42);
+  for (let trial = 0; trial < 200; trial++) {
+    const cut = [];
+    let left = bytes.length;
+    while (left > 0) {
+      const n = Math.min(left, Math.floor(rand() * (trial % 2 ? 8 : 300)));
+      cut.push(n);
+      left -= n;
+    }
+    assert.deepEqual(parseAll(bytes, cut), whole, `trial ${trial}`);
+  }
+  const oneByOne = parseAll(bytes, Array(bytes.length).fill(1));
+  assert.deepEqual(oneByOne, whole);
+});
+
+test('rejected lines carry line numbers and codes; samples keep theirs', () => {
+  const p = m.createStreamParser();
+  const b = p.feed('x,y\n1,2\nnope\n3,4\n');
+  assert.deepEqual(Array.from(b.line), [2, 4]);
+  assert.ok(Number.isNaN(b.azimuthDeg[0]));
+  p.finish();
+  assert.equal(p.rejectedCount, 1);
+  assert.equal(p.rejected[0].line, 3);
+  assert.equal(p.rejected[0].code, 'PARSE_ERROR');
+  throwsCode(() => p.feed('1,2\n'), 'INVALID_ARGUMENT', /finished/);
+});
+
+test('a line past maxLineLength is rejected as LINE_TOO_LONG, not buffered', () => {
+  const p = m.createStreamParser({ maxLineLength: 64 });
+  p.feed('1,2\n');
+  for (let i = 0; i < 100; i++) p.feed('9'.repeat(100_000));
+  const b = p.feed('\n3,4\n');
+  assert.deepEqual(Array.from(b.x), [3]);
+  p.finish();
+  assert.equal(p.rejected[0].code, 'LINE_TOO_LONG');
+  assert.equal(p.rejected[0].line, 2);
+});
+
+test('binary garbage and invalid UTF-8 are rejected lines, never a crash', () => {
+  // A first valid line fixes delimiter and columns (the core detects them
+  // from the first line), then garbage follows.
+  const p = m.createStreamParser();
+  assert.equal(p.feed('1,2\n').count, 1);
+  const junk = new Uint8Array(20000);
+  const r = rng(7);
+  for (let i = 0; i < junk.length; i++) junk[i] = Math.floor(r() * 256);
+  p.feed(junk);
+  p.feed(new Uint8Array([0xc3, 0x28, 0x0a, 0xff, 0xfe, 0x0a]));
+  const b = p.feed('\n1,2\n5,6\n');
+  assert.ok(b.count >= 1);
+  p.finish();
+  assert.ok(p.rejectedCount > 0);
+  for (const x of p.rejected) assert.equal(typeof x.message, 'string');
+});
+
+test('maxSamples is a hard cap: LIMIT_EXCEEDED with the samples parsed so far', () => {
+  const p = m.createStreamParser({ maxSamples: 3 });
+  const err = throwsCode(() => p.feed('1,2\n3,4\n5,6\n7,8\n9,10\n'), 'LIMIT_EXCEEDED');
+  assert.ok(err.details.samples.count <= 3);
+  p.close();
+  p.close();
+});
+
+test('columns by name and index, explicit delimiter, strings and ArrayBuffers', () => {
+  const p = m.createStreamParser({ x: 'mx', y: 'my', azimuth: 'heading' });
+  const b = p.feed(new TextEncoder().encode('t;heading;my;mx\n0;90;2;1\n').buffer);
+  assert.deepEqual([b.x[0], b.y[0], b.azimuthDeg[0]], [1, 2, 90]);
+  p.close();
+  const q = m.createStreamParser({ x: 2, y: 1, delimiter: '|' });
+  const c = q.feed('5|6|7\n');
+  q.finish();
+  assert.deepEqual([c.x[0], c.y[0]], [7, 6]);
+});

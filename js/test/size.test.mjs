@@ -1,0 +1,20 @@
+// Size budget of the web payload: .wasm + ES6 glue, gzip -9. The budget is
+// ~15% above the size measured when it was set; raise it only on purpose.
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { gzipSync } from 'node:zlib';
+
+const BUDGET_GZIP_BYTES = 168_000; // measured 146,553 (wasm 132,803 + glue 13,750, gzip -9), link -Oz
+
+test(`wasm + glue gzipped stay within ${BUDGET_GZIP_BYTES} bytes`, (t) => {
+  const size = (f) => {
+    const raw = readFileSync(new URL(`../dist/${f}`, import.meta.url));
+    return { raw: raw.length, gzip: gzipSync(raw, { level: 9 }).length };
+  };
+  const wasm = size('magcal_wasm.wasm');
+  const glue = size('magcal_wasm.mjs');
+  const total = wasm.gzip + glue.gzip;
+  t.diagnostic(`wasm ${wasm.raw} B (gzip ${wasm.gzip} B), glue ${glue.raw} B (gzip ${glue.gzip} B), total gzip ${total} B`);
+  assert.ok(total <= BUDGET_GZIP_BYTES, `gzipped total ${total} B exceeds the budget ${BUDGET_GZIP_BYTES} B`);
+});

@@ -1,0 +1,51 @@
+// Compile-only use of every declaration (tsc --noEmit --strict); never run.
+import {
+  createMagcal, calibrationToJSON, calibrationFromJSON, groupByAzimuth, calibrateInWorker,
+  createCalibrationWorker, MagcalError, STATUS_NAMES, SCHEMA, SCHEMA_VERSION, MAX_SAMPLES_PER_CALL,
+  type Calibration, type CalibrationResult, type EllipseFit, type StatusCode,
+} from 'magcal';
+
+async function use(): Promise<void> {
+  const m = await createMagcal();
+  const sim = m.simulate({ seed: 3n, azimuthsDeg: [0, 90, 180, 270], noise: 2 });
+  const cal: CalibrationResult = m.calibrate(sim.sets, { method: 'mse', fit: 'lsq', preset: 'document' });
+  const cal2 = m.calibrate({ xy: new Float64Array(20), counts: [10], azimuthsDeg: [0] });
+  const k11: number = cal.K[0][0] + cal2.b[1];
+  const grade: string = cal.report.quality.grade + cal.report.azimuths[0].rawCentre[0];
+  const text: string = calibrationToJSON(cal);
+  const back: Calibration = calibrationFromJSON(text);
+  const r = m.apply(back, sim.sets[0].x, [1, 2, 3], { headingDeg: 45 });
+  const roll: Float64Array = r.rollDeg;
+  const fit: EllipseFit = m.fitEllipse({ x: sim.sets[0].x, y: sim.sets[0].y }, { method: 'taubin' });
+  const turns: number[] = m.turnStarts(new Float64Array(8), fit);
+  const cov: number = m.coverage({ xy: [1, 2, 3, 4] }, fit).coveredDeg;
+  const p = m.createStreamParser({ x: 'mx', y: 2, delimiter: ',', maxLineLength: 1024 });
+  const b = p.feed(new Uint8Array([49, 44, 50, 10]));
+  const sets = groupByAzimuth([b, p.finish()]);
+  const n: number = p.rejectedCount + p.rejected.length + sets[0].x.length;
+  const live = m.createLiveFit();
+  live.addPoint(1, 2);
+  const lf: EllipseFit = live.fit({ method: 'direct' });
+  live.close();
+  const w = createCalibrationWorker();
+  const viaWorker: CalibrationResult = await w.calibrate(sim.sets);
+  w.terminate();
+  await calibrateInWorker(sim.sets, { rejectOutliers: false });
+  try {
+    m.calibrate([]);
+  } catch (e) {
+    if (e instanceof MagcalError) {
+      const code: StatusCode = e.code;
+      void code;
+    }
+  }
+  // @ts-expect-error an unknown method name is a type error
+  m.calibrate(sim.sets, { method: 'best' });
+  // @ts-expect-error sets need an azimuth
+  m.calibrate([{ x: [1], y: [2] }]);
+  // @ts-expect-error apply needs both axes
+  m.apply(back, [1]);
+  const names: readonly string[] = STATUS_NAMES;
+  void [k11, grade, roll, turns, cov, n, lf, viaWorker, names, SCHEMA, SCHEMA_VERSION, MAX_SAMPLES_PER_CALL, m.defaultOptions('document').computeUncertainty];
+}
+void use;

@@ -1,0 +1,30 @@
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { calibrateInWorker, createCalibrationWorker, MagcalError } from '../src/index.node.js';
+import { m, sim } from './helpers/setup.js';
+
+test('calibrateInWorker gives exactly what calibrate gives', async () => {
+  const options = { method: 'mse', fit: 'taubin' };
+  assert.deepEqual(await calibrateInWorker(sim.sets, options), m.calibrate(sim.sets, options));
+});
+
+test('errors from the worker are MagcalErrors with the same code', async () => {
+  await assert.rejects(calibrateInWorker([]), (e) => e instanceof MagcalError && e.code === 'TOO_FEW_SAMPLES');
+  await assert.rejects(calibrateInWorker('nope'), (e) => e instanceof MagcalError && e.code === 'INVALID_ARGUMENT');
+});
+
+test('one worker serves many calls, concurrently, while the main thread stays free', async () => {
+  const w = createCalibrationWorker();
+  try {
+    const big = m.simulate({ seed: 4, samplesPerTurn: 20_000 }).sets;
+    let ticks = 0;
+    const timer = setInterval(() => ticks++, 1);
+    const [a, b] = await Promise.all([w.calibrate(big), w.calibrate(sim.sets, { method: 'traditional' })]);
+    clearInterval(timer);
+    assert.equal(a.report.azimuths[0].samples, 20_000);
+    assert.equal(b.options.method, 'traditional');
+    assert.ok(ticks > 0, 'the event loop ran during the calibration');
+  } finally {
+    w.terminate();
+  }
+});

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Builds the Embind module with Debian's Emscripten into build-wasm/ and
+# copies the .wasm and its ES6 glue into js/dist/. Idempotent: reconfigures
+# only when there is no cache, rebuilds only what changed.
+# Env: MAGCAL_WASM_BUILD_DIR (default build-wasm), MAGCAL_WASM_LINK_OPT (-Oz).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${MAGCAL_WASM_BUILD_DIR:-$root/build-wasm}
+dist=$root/js/dist
+
+command -v emcmake >/dev/null || { echo "build-wasm: emcmake not found (apt-get install emscripten, or scripts/setup.sh --full)" >&2; exit 1; }
+
+cfg=(-DCMAKE_BUILD_TYPE=Release -DMAGCAL_BUILD_WASM=ON -DMAGCAL_BUILD_TESTS=OFF)
+[ -n "${MAGCAL_WASM_LINK_OPT:-}" ] && cfg+=("-DMAGCAL_WASM_LINK_OPT=${MAGCAL_WASM_LINK_OPT}")
+mkdir -p "$build"
+if [ ! -f "$build/CMakeCache.txt" ] || [ -n "${MAGCAL_WASM_LINK_OPT:-}" ]; then
+  # Our toolchain file and emulator replace emcmake's defaults (TOOLCHAIN.md).
+  emcmake cmake -S "$root" -B "$build" \
+    -DCMAKE_TOOLCHAIN_FILE="$root/wasm/toolchain.cmake" \
+    "-DCMAKE_CROSSCOMPILING_EMULATOR=node;--no-experimental-fetch" \
+    "${cfg[@]}" >"$build/configure.log" 2>&1 || { cat "$build/configure.log" >&2; exit 1; }
+fi
+cmake --build "$build" --target magcal_wasm -j2
+
+mkdir -p "$dist"
+for f in magcal_wasm.mjs magcal_wasm.wasm; do
+  cmp -s "$build/wasm/$f" "$dist/$f" || cp "$build/wasm/$f" "$dist/$f"
+done
+
+# Sizes, raw and gzip -9; js/test/size.test.mjs compares them with its budget.
+size_of() { stat -c %s "$1"; }
+gz_of() { gzip -9 -c "$1" | wc -c; }
+w=$dist/magcal_wasm.wasm g=$dist/magcal_wasm.mjs
+wr=$(size_of "$w") wg=$(gz_of "$w") gr=$(size_of "$g") gg=$(gz_of "$g")
+printf '{"wasm":{"raw":%d,"gzip":%d},"glue":{"raw":%d,"gzip":%d}}\n' "$wr" "$wg" "$gr" "$gg" >"$dist/sizes.json"
+printf 'build-wasm: magcal_wasm.wasm %d B (gzip -9 %d B), glue magcal_wasm.mjs %d B (gzip -9 %d B), total gzip %d B\n' \
+  "$wr" "$wg" "$gr" "$gg" $((wg + gg))

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Every test: installs what is missing, builds in clean folders, runs the
+# native suites (plain and ASan+UBSan), Valgrind on the C API tests, the
+# reduced evaluation, the wasm build with the JS tests, and the browser test.
+# Exits non-zero on the first failure.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh --full
+jobs=$(nproc)
+step() { printf '\n==== %s\n' "$*"; }
+
+step "native build and tests (build-ci/)"
+rm -rf build-ci
+cmake -S . -B build-ci -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build-ci -j"$jobs"
+ctest --test-dir build-ci --output-on-failure -j"$jobs"
+
+step "ASan + UBSan build of the C++ and C API tests (build-asan/)"
+rm -rf build-asan
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGCAL_SANITIZE=ON >/dev/null
+cmake --build build-asan -j"$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-asan --output-on-failure -j"$jobs" -E 'python|consumer|valgrind'
+
+if [ -x scripts/valgrind.sh ]; then
+  step "Valgrind on the C API tests"
+  bash scripts/valgrind.sh build-ci
+fi
+
+step "WebAssembly build and JS tests"
+bash scripts/test-js.sh
+
+if [ -f scripts/test-browser.sh ]; then
+  step "browser test (headless Chromium, mocked Web Serial)"
+  bash scripts/test-browser.sh
+fi
+
+step "all tests passed"

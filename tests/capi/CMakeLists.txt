@@ -1,0 +1,85 @@
+# C API tests (all named capi.*): C99 unit tests over the shared and static
+# libraries, the exported symbol list, the CLI, the Python example and an
+# outside project built against an install.
+set(MAGCAL_ROOT ${magcal_SOURCE_DIR})
+# cmake -D... must come before -P, so the script goes last; list items in
+# -DCMD and -DCOMPARE are separated by '|' (add_test would split on ';').
+function(cli_test name)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${ARGN} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+endfunction()
+
+foreach(t test_capi test_capi_parser)
+  add_executable(${t} ${t}.c)
+  target_link_libraries(${t} PRIVATE magcal_shared m)
+  set_target_properties(${t} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(${t} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+  add_test(NAME capi.${t} COMMAND ${t})
+endforeach()
+
+# The same test over libmagcal.a proves the archive is self-contained.
+add_executable(test_capi_static test_capi.c)
+target_link_libraries(test_capi_static PRIVATE magcal_static)
+set_target_properties(test_capi_static PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME capi.test_capi_static COMMAND test_capi_static)
+
+add_executable(test_capi_header_cxx header_cxx.cpp)
+target_link_libraries(test_capi_header_cxx PRIVATE magcal_shared)
+target_compile_options(test_capi_header_cxx PRIVATE -Wall -Wextra -Wpedantic -Werror)
+add_test(NAME capi.header_cxx COMMAND test_capi_header_cxx)
+
+add_test(NAME capi.symbols COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:magcal_shared> -DNM=${CMAKE_NM}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.cmake)
+
+add_test(NAME capi.consumer COMMAND ${CMAKE_COMMAND} -DBUILD_ROOT=${CMAKE_BINARY_DIR}
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+         "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+set_tests_properties(capi.consumer PROPERTIES TIMEOUT 300)
+
+if(TARGET example_c_calibrate)
+  add_test(NAME capi.example_c COMMAND example_c_calibrate)
+  add_test(NAME capi.example_cpp COMMAND example_cpp_calibrate)
+  set_tests_properties(capi.example_c capi.example_cpp PROPERTIES PASS_REGULAR_EXPRESSION "roll error: 0\\.[0-9]+ deg")
+endif()
+
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME capi.python_example
+           COMMAND ${Python3_EXECUTABLE} ${MAGCAL_ROOT}/examples/python/calibrate.py $<TARGET_FILE:magcal_shared>)
+  set_tests_properties(capi.python_example PROPERTIES PASS_REGULAR_EXPRESSION "K = .*b = .*azimuth")
+  add_test(NAME capi.python_example_csv
+           COMMAND ${Python3_EXECUTABLE} ${MAGCAL_ROOT}/examples/python/calibrate.py $<TARGET_FILE:magcal_shared>
+                   ${MAGCAL_ROOT}/examples/data/capture.csv)
+  set_tests_properties(capi.python_example_csv PROPERTIES PASS_REGULAR_EXPRESSION "K = .*b = .*azimuth")
+endif()
+
+if(TARGET magcal_cli)
+  set(CLI $<TARGET_FILE:magcal_cli>)
+  set(CAPTURE ${MAGCAL_ROOT}/examples/data/capture.csv)
+  set(OUT ${CMAKE_CURRENT_BINARY_DIR})
+  cli_test(capi.cli.help "-DCMD=${CLI}|calibrate|--help" "-DSTDOUT_RE=--method.*--out")
+  cli_test(capi.cli.help_commands "-DCMD=${CLI}|--help" "-DSTDOUT_RE=calibrate.*apply.*simulate")
+  cli_test(capi.cli.help_apply "-DCMD=${CLI}|apply|--help" "-DSTDOUT_RE=--calibration")
+  cli_test(capi.cli.help_simulate "-DCMD=${CLI}|simulate|--help" "-DSTDOUT_RE=--seed")
+  cli_test(capi.cli.calibrate "-DCMD=${CLI}|calibrate|${CAPTURE}|--out|${OUT}/capture.json"
+                   "-DSTDOUT_RE=K = .*b = .*azimuth.*quality: [A-F]")
+  set_tests_properties(capi.cli.calibrate PROPERTIES FIXTURES_SETUP capi_cli_json)
+  cli_test(capi.cli.calibrate_json_stdin "-DCMD=${CLI}|calibrate|-|--json|--method|mse|--fit|lsq" -DSTDIN=${CAPTURE}
+                   "-DSTDOUT_RE=\"schema\": \"magcal.calibration\".*\"method\": \"mse\"")
+  cli_test(capi.cli.calibrate_document "-DCMD=${CLI}|calibrate|${CAPTURE}|--document" "-DSTDOUT_RE=method mse, fit lsq, k_form document")
+  cli_test(capi.cli.apply "-DCMD=${CLI}|apply|--calibration|${OUT}/capture.json|${CAPTURE}"
+                   "-DSTDOUT_RE=^x,y,roll_deg\n-?[0-9][-0-9.e+]*,-?[0-9][-0-9.e+]*,-?[0-9][0-9.]*\n")
+  set_tests_properties(capi.cli.apply PROPERTIES FIXTURES_REQUIRED capi_cli_json)
+  cli_test(capi.cli.simulate "-DCMD=${CLI}|simulate|--seed|3|--azimuths|0,90|--samples|10|--turns|2"
+                   "-DSTDOUT_RE=^azimuth_deg,x,y\n(0,[^\n]+\n)+(90,[^\n]+\n)+$")
+  # The bundled capture is exactly what its documented command writes.
+  cli_test(capi.cli.simulate_capture "-DCMD=${CLI}|simulate|--seed|42|--drift|3|--out|${OUT}/capture42.csv"
+                   "-DCOMPARE=${OUT}/capture42.csv|${CAPTURE}")
+  cli_test(capi.cli.bad_input "-DCMD=${CLI}|calibrate|${CMAKE_CURRENT_SOURCE_DIR}/data/bad_capture.csv" -DEXPECT_RC=nonzero
+                   "-DSTDERR_RE=bad_capture.csv:3: .*TOO_FEW_SAMPLES")
+  cli_test(capi.cli.missing_file "-DCMD=${CLI}|calibrate|${OUT}/no_such_file.csv" -DEXPECT_RC=nonzero
+                   "-DSTDERR_RE=no_such_file.csv: cannot open")
+  cli_test(capi.cli.bad_option "-DCMD=${CLI}|calibrate|${CAPTURE}|--method|best" -DEXPECT_RC=2 "-DSTDERR_RE=--method")
+  cli_test(capi.cli.bad_value "-DCMD=${CLI}|simulate|--turns|many" -DEXPECT_RC=2 "-DSTDERR_RE=--turns")
+  cli_test(capi.cli.bad_calibration "-DCMD=${CLI}|apply|--calibration|${CAPTURE}|${CAPTURE}" -DEXPECT_RC=nonzero
+                   "-DSTDERR_RE=capture.csv: .*PARSE_ERROR")
+endif()

@@ -1,0 +1,207 @@
+// Multi-azimuth calibration and applying a calibration. The report object
+// mirrors the calibration JSON schema (docs/calibration-json.md) field for
+// field, in camelCase, so js/src/json.js is a pure renaming.
+#include <emscripten/bind.h>
+
+#include <cmath>
+
+#include "convert.hpp"
+#include "magcal/apply.hpp"
+#include "magcal/calibration.hpp"
+
+using emscripten::val;
+using namespace magcal;
+using namespace magcal_wasm;
+
+namespace {
+
+template <class E, class F>
+bool parse_by_name(const std::string& s, int n, F name_of, E* out) {
+  for (int i = 0; i < n; ++i)
+    if (s == name_of(static_cast<E>(i))) {
+      *out = static_cast<E>(i);
+      return true;
+    }
+  return false;
+}
+
+// The JS layer has already checked types and merged defaults; names are
+// checked here against the core's own tables.
+Error read_options(const val& o, CalibrationOptions* out) {
+  CalibrationOptions c;
+  auto bad = [](const char* field, const std::string& v) {
+    return Error{Status::invalid_argument, std::string("options.") + field + ": unknown value '" + v + "'"};
+  };
+  std::string s = o["method"].as<std::string>();
+  if (!parse_method(s.c_str(), &c.method)) return bad("method", s);
+  s = o["fit"].as<std::string>();
+  if (!parse_fit_method(s.c_str(), &c.fit)) return bad("fit", s);
+  s = o["kForm"].as<std::string>();
+  if (!parse_k_form(s.c_str(), &c.k_form)) return bad("kForm", s);
+  s = o["radius"].as<std::string>();
+  if (!parse_by_name<RadiusMode>(s, 3, radius_mode_name, &c.radius)) return bad("radius", s);
+  s = o["bias"].as<std::string>();
+  if (!parse_by_name<BiasModel>(s, kBiasModels, bias_name, &c.bias)) return bad("bias", s);
+  c.reference_radius = o["referenceRadius"].as<double>();
+  c.min_coverage_deg = o["minCoverageDeg"].as<double>();
+  c.reject_outliers = o["rejectOutliers"].as<bool>();
+  c.outlier_sigma = o["outlierSigma"].as<double>();
+  c.exclude_saturated = o["excludeSaturated"].as<bool>();
+  c.saturation_low = o["saturationLow"].as<double>();
+  c.saturation_high = o["saturationHigh"].as<double>();
+  c.max_iterations = o["maxIterations"].as<int>();
+  c.compute_uncertainty = o["computeUncertainty"].as<bool>();
+  *out = c;
+  return validate(c);
+}
+
+// `full` adds computeUncertainty, which the JSON schema does not carry: a
+// report's options hold exactly the schema's fields so JSON round-trips.
+val options_object(const CalibrationOptions& c, bool full) {
+  val o = val::object();
+  o.set("method", std::string(method_name(c.method)));
+  o.set("fit", std::string(fit_method_name(c.fit)));
+  o.set("kForm", std::string(k_form_name(c.k_form)));
+  o.set("radius", std::string(radius_mode_name(c.radius)));
+  o.set("referenceRadius", c.reference_radius);
+  o.set("bias", std::string(bias_name(c.bias)));
+  o.set("minCoverageDeg", c.min_coverage_deg);
+  o.set("rejectOutliers", c.reject_outliers);
+  o.set("outlierSigma", c.outlier_sigma);
+  o.set("excludeSaturated", c.exclude_saturated);
+  o.set("saturationLow", c.saturation_low);
+  o.set("saturationHigh", c.saturation_high);
+  o.set("maxIterations", c.max_iterations);
+  if (full) o.set("computeUncertainty", c.compute_uncertainty);
+  return o;
+}
+
+val azimuth_object(const AzimuthReport& a) {
+  val o = val::object();
+  o.set("azimuthDeg", a.azimuth_deg);
+  o.set("samples", static_cast<double>(a.samples));
+  o.set("used", static_cast<double>(a.used));
+  o.set("outliers", number_array(a.outliers));
+  o.set("saturated", number_array(a.saturated));
+  o.set("rawCentre", vec2(a.raw_centre));
+  o.set("translation", vec2(a.translation));
+  o.set("K", mat2(a.K));
+  o.set("b", vec2(a.b));
+  o.set("semiAxes", vec2(Vec2(a.ellipse.semi_major, a.ellipse.semi_minor)));
+  o.set("angleDeg", a.ellipse.angle_deg);
+  o.set("radius", a.radius);
+  o.set("rmsAlgebraic", a.rms_algebraic);
+  o.set("rmsGeometric", a.rms_geometric);
+  o.set("coverageDeg", a.coverage.covered_deg);
+  o.set("largestGapDeg", a.coverage.largest_gap_deg);
+  o.set("gapStartDeg", a.coverage.gap_start_deg);
+  o.set("turns", static_cast<double>(a.coverage.turns));
+  o.set("turnCentreSpread", a.turn_centre_spread);
+  o.set("centreStderr", vec2(a.centre_stderr));
+  o.set("predictedRollRmsDeg", a.predicted_roll_rms_deg);
+  return o;
+}
+
+val calibration_object(const CalibrationReport& r) {
+  val o = val::object();
+  o.set("K", mat2(r.K));
+  o.set("b", vec2(r.b));
+  const Calibration cal = calibration_of(r);
+  if (cal.has_azimuth_offset) {
+    val off = val::object();
+    off.set("m", vec2(cal.m));
+    off.set("n", vec2(cal.n));
+    o.set("azimuthOffset", off);
+  } else {
+    o.set("azimuthOffset", val::null());
+  }
+  o.set("options", options_object(r.options, false));
+  val rep = val::object();
+  rep.set("optimalCentre", vec2(r.optimal_centre));
+  rep.set("centreSpreadRaw", r.centre_spread_raw);
+  rep.set("centreSpreadTranslated", r.centre_spread_translated);
+  rep.set("bStderr", vec2(r.b_stderr));
+  rep.set("KStderr", mat2(r.K_stderr));
+  rep.set("predictedRollRmsDeg", r.predicted_roll_rms_deg);
+  rep.set("outputRadius", r.output_radius);
+  rep.set("jointIterations", r.joint_iterations);
+  val q = val::object();
+  q.set("grade", std::string(1, r.quality.grade));
+  val reasons = val::array();
+  for (const std::string& s : r.quality.reasons) reasons.call<void>("push", s);
+  q.set("reasons", reasons);
+  rep.set("quality", q);
+  val az = val::array();
+  for (const AzimuthReport& a : r.azimuths) az.call<void>("push", azimuth_object(a));
+  rep.set("azimuths", az);
+  o.set("report", rep);
+  return o;
+}
+
+// xy: all sets interleaved back to back; counts[i] samples in set i.
+val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options) {
+  CalibrationOptions opt;
+  Error e = read_options(options, &opt);
+  if (e.status != Status::ok) return status_object(e);
+  const std::vector<double> xy = to_doubles(xy_in);
+  const std::vector<double> counts = to_doubles(counts_in);
+  const std::vector<double> az = to_doubles(azimuths_in);
+  if (counts.size() != az.size())
+    return status_object({Status::size_mismatch, "counts and azimuths have different lengths"});
+  std::vector<AzimuthInput> sets(counts.size());
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    const double n = counts[i];
+    if (!(n >= 0) || n != std::floor(n) || n > double(xy.size() / 2 - at))
+      return status_object({Status::size_mismatch, "set " + std::to_string(i) + ": count does not fit the samples"});
+    sets[i].azimuth_deg = az[i];
+    sets[i].points = PointSpan{xy.data() + 2 * at, static_cast<std::size_t>(n), nullptr};
+    at += static_cast<std::size_t>(n);
+  }
+  if (2 * at != xy.size())
+    return status_object({Status::size_mismatch, "the set counts do not add up to the number of samples"});
+  Result<CalibrationReport> r = calibrate(sets, opt);
+  val o = status_object(r.error);
+  if (r.ok()) o.set("calibration", calibration_object(r.value));
+  return o;
+}
+
+val default_options_js(std::string preset) {
+  if (preset == "document") return options_object(document_options(), true);
+  return options_object(CalibrationOptions{}, true);
+}
+
+// cal: {K, b, azimuthOffset: null | {m, n}} as calibrate() returns it.
+val apply_js(val cal_in, val xy_in, double heading_deg) {
+  Calibration c;
+  c.K = read_mat2(cal_in["K"]);
+  c.b = read_vec2(cal_in["b"]);
+  val off = cal_in["azimuthOffset"];
+  if (!off.isNull() && !off.isUndefined()) {
+    c.has_azimuth_offset = true;
+    c.m = read_vec2(off["m"]);
+    c.n = read_vec2(off["n"]);
+  }
+  const std::vector<double> xy = to_doubles(xy_in);
+  const std::size_t n = xy.size() / 2;
+  std::vector<double> out(2 * n), roll(n);
+  apply_calibration(c, PointSpan{xy.data(), n, nullptr}, out.data(), roll.data(), heading_deg);
+  std::vector<double> x(n), y(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = out[2 * i];
+    y[i] = out[2 * i + 1];
+  }
+  val o = ok_object();
+  o.set("x", f64(x));
+  o.set("y", f64(y));
+  o.set("rollDeg", f64(roll));
+  return o;
+}
+
+}  // namespace
+
+EMSCRIPTEN_BINDINGS(magcal_calibrate) {
+  emscripten::function("calibrate", &calibrate_js);
+  emscripten::function("defaultOptions", &default_options_js);
+  emscripten::function("apply", &apply_js);
+}

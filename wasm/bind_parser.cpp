@@ -1,0 +1,128 @@
+// The core's incremental text parser as a class: JS feeds Uint8Array chunks
+// and gets columns of samples back. The caller must delete() it; the JS
+// wrapper (js/src/parser.js) does that in finish()/close().
+#include <emscripten/bind.h>
+
+#include "convert.hpp"
+#include "magcal/stream_parser.hpp"
+
+using emscripten::val;
+using namespace magcal;
+using namespace magcal_wasm;
+
+namespace {
+
+// A column given as a header name (string) or a 0-based index (number).
+ColumnRef column_of(const val& v) {
+  ColumnRef c;
+  if (v.isString()) c.name = v.as<std::string>();
+  else if (v.isNumber()) c.index = v.as<int>();
+  return c;
+}
+
+ParserOptions read_parser_options(const val& o) {
+  ParserOptions p;
+  p.x = column_of(o["x"]);
+  p.y = column_of(o["y"]);
+  p.azimuth = column_of(o["azimuth"]);
+  p.time = column_of(o["time"]);
+  const std::string d = o["delimiter"].as<std::string>();
+  p.delimiter = d.empty() ? 0 : d[0];
+  p.max_line_length = o["maxLineLength"].as<double>();
+  p.max_samples = o["maxSamples"].as<double>();
+  p.max_rejects_kept = o["maxRejectsKept"].as<double>();
+  return p;
+}
+
+class Parser {
+ public:
+  explicit Parser(val options) : p_(read_parser_options(options)) {}
+
+  val feed(val bytes_in) {
+    const std::vector<std::uint8_t> bytes = emscripten::convertJSArrayToNumberVector<std::uint8_t>(bytes_in);
+    out_.clear();
+    const Error e = p_.feed(reinterpret_cast<const char*>(bytes.data()), bytes.size(), out_);
+    return batch(e);
+  }
+
+  val finish() {
+    out_.clear();
+    return batch(p_.finish(out_));
+  }
+
+  val rejected() const {
+    val a = val::array();
+    for (const RejectedLine& r : p_.rejected()) {
+      val o = val::object();
+      o.set("line", static_cast<double>(r.line));
+      o.set("code", std::string(status_name(r.reason)));
+      o.set("message", r.message);
+      a.call<void>("push", o);
+    }
+    return a;
+  }
+
+  double rejected_count() const { return static_cast<double>(p_.rejected_count()); }
+  double lines() const { return static_cast<double>(p_.lines()); }
+  double samples() const { return static_cast<double>(p_.samples()); }
+  bool has_azimuth() const { return p_.has_azimuth(); }
+  bool has_time() const { return p_.has_time(); }
+  val header() const {
+    val a = val::array();
+    for (const std::string& h : p_.header()) a.call<void>("push", h);
+    return a;
+  }
+  void reset() { p_.reset(); }
+
+ private:
+  // Columns rather than one object per sample: a 1 MB chunk holds ~40k samples.
+  val batch(const Error& e) const {
+    const std::size_t n = out_.size();
+    std::vector<double> x(n), y(n), az(n), t(n), line(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] = out_[i].x;
+      y[i] = out_[i].y;
+      az[i] = out_[i].azimuth_deg;
+      t[i] = out_[i].t;
+      line[i] = static_cast<double>(out_[i].line);
+    }
+    val o = status_object(e);
+    o.set("count", static_cast<double>(n));
+    o.set("x", f64(x));
+    o.set("y", f64(y));
+    o.set("azimuthDeg", f64(az));
+    o.set("t", f64(t));
+    o.set("line", f64(line));
+    return o;
+  }
+
+  StreamParser p_;
+  std::vector<ParsedSample> out_;
+};
+
+val default_parser_options_js() {
+  const ParserOptions p;
+  val o = val::object();
+  o.set("maxLineLength", static_cast<double>(p.max_line_length));
+  o.set("maxSamples", static_cast<double>(p.max_samples));
+  o.set("maxRejectsKept", static_cast<double>(p.max_rejects_kept));
+  return o;
+}
+
+}  // namespace
+
+EMSCRIPTEN_BINDINGS(magcal_parser) {
+  emscripten::function("defaultParserOptions", &default_parser_options_js);
+  emscripten::class_<Parser>("Parser")
+      .constructor<val>()
+      .function("feed", &Parser::feed)
+      .function("finish", &Parser::finish)
+      .function("rejected", &Parser::rejected)
+      .function("rejectedCount", &Parser::rejected_count)
+      .function("lines", &Parser::lines)
+      .function("samples", &Parser::samples)
+      .function("hasAzimuth", &Parser::has_azimuth)
+      .function("hasTime", &Parser::has_time)
+      .function("header", &Parser::header)
+      .function("reset", &Parser::reset);
+}

@@ -1,0 +1,109 @@
+// Conversions between Embind values and core types, shared by the bind_*.cpp
+// files. Arrays cross in one bulk copy each way: inputs through
+// convertJSArrayToNumberVector (a single TypedArray.set), outputs as owned
+// typed arrays built from a momentary typed_memory_view, so nothing the JS
+// side keeps aliases the wasm heap (a view would go stale on memory growth).
+#pragma once
+
+#include <emscripten/val.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "magcal/calibration.hpp"
+#include "magcal/ellipse.hpp"
+#include "magcal/geometry.hpp"
+#include "magcal/status.hpp"
+
+namespace magcal_wasm {
+
+using emscripten::val;
+
+inline std::vector<double> to_doubles(const val& v) {
+  return emscripten::convertJSArrayToNumberVector<double>(v);
+}
+
+template <class T>
+val owned_copy(const char* ctor, const T* data, std::size_t n) {
+  // The constructor copies the view's contents before anything can grow memory.
+  return val::global(ctor).new_(emscripten::typed_memory_view(n, data));
+}
+
+inline val f64(const std::vector<double>& v) { return owned_copy("Float64Array", v.data(), v.size()); }
+inline val f64(const double* p, std::size_t n) { return owned_copy("Float64Array", p, n); }
+
+// Plain number[] (for small index lists that end up in JSON).
+inline val number_array(const std::vector<std::uint32_t>& v) {
+  return val::global("Array")["from"](owned_copy("Uint32Array", v.data(), v.size()));
+}
+
+inline val vec2(const magcal::Vec2& p) {
+  val a = val::array();
+  a.call<void>("push", p.x());
+  a.call<void>("push", p.y());
+  return a;
+}
+
+// Row-major nested [[m00, m01], [m10, m11]], as in the JSON schema.
+inline val mat2(const magcal::Mat2& m) {
+  val a = val::array();
+  for (int r = 0; r < 2; ++r) {
+    val row = val::array();
+    row.call<void>("push", m(r, 0));
+    row.call<void>("push", m(r, 1));
+    a.call<void>("push", row);
+  }
+  return a;
+}
+
+inline magcal::Vec2 read_vec2(const val& v) { return {v[0].as<double>(), v[1].as<double>()}; }
+
+inline magcal::Mat2 read_mat2(const val& v) {
+  magcal::Mat2 m;
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 2; ++c) m(r, c) = v[r][c].as<double>();
+  return m;
+}
+
+// The core has no name function for BiasModel (the C API keeps its own);
+// a switch without default makes -Wswitch flag a new enum value here.
+inline const char* bias_name(magcal::BiasModel b) {
+  switch (b) {
+    case magcal::BiasModel::mean: return "mean";
+    case magcal::BiasModel::harmonic: return "harmonic";
+    case magcal::BiasModel::automatic: return "automatic";
+  }
+  return "unknown";
+}
+constexpr int kBiasModels = 3;
+
+// Every binding returns {status, code, message, ...}; status 0 means ok.
+inline val status_object(const magcal::Error& e) {
+  val o = val::object();
+  o.set("status", static_cast<int>(e.status));
+  o.set("code", std::string(magcal::status_name(e.status)));
+  o.set("message", e.message);
+  return o;
+}
+
+inline val ok_object() { return status_object(magcal::Error{}); }
+
+inline val ellipse_object(const magcal::Ellipse& e) {
+  val o = val::object();
+  o.set("centre", vec2(e.centre));
+  o.set("Q", mat2(e.Q));
+  o.set("semiMajor", e.semi_major);
+  o.set("semiMinor", e.semi_minor);
+  o.set("angleDeg", e.angle_deg);
+  o.set("meanRadius", e.mean_radius());
+  return o;
+}
+
+// From {centre, semiMajor, semiMinor, angleDeg} (what fitEllipse returns).
+inline magcal::Ellipse read_ellipse(const val& o) {
+  return magcal::make_ellipse(read_vec2(o["centre"]), o["semiMajor"].as<double>(),
+                              o["semiMinor"].as<double>(), o["angleDeg"].as<double>());
+}
+
+}  // namespace magcal_wasm
