@@ -6,5 +6,7 @@ target_include_directories(magcal_core PUBLIC
 target_link_libraries(magcal_core PUBLIC Eigen3::Eigen)
 target_compile_options(magcal_core PRIVATE ${MAGCAL_FP_FLAGS} -Wall -Wextra -Wpedantic)
 # Eigen's own asserts stay on in tests builds only; the core checks its inputs itself.
-target_compile_definitions(magcal_core PUBLIC EIGEN_MPL2_ONLY)
+# No Eigen SIMD: wasm has none, and the same scalar code natively gives the
+# same digits as the wasm build (the hot loops are hand-written anyway).
+target_compile_definitions(magcal_core PUBLIC EIGEN_MPL2_ONLY EIGEN_DONT_VECTORIZE)
 set_target_properties(magcal_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

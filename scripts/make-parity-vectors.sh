@@ -5,7 +5,7 @@
 # Usage: scripts/make-parity-vectors.sh [path/to/native/magcal]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-cli=${1:-${MAGCAL_NATIVE_CLI:-$root/build-capi/bin/magcal}}
+cli=${1:-${MAGCAL_NATIVE_CLI:-$root/build/bin/magcal}}
 [ -x "$cli" ] || { echo "make-parity-vectors: native CLI not found at $cli" >&2; exit 1; }
 out=$root/tests/data
 mkdir -p "$out"

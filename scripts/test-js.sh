@@ -18,7 +18,7 @@ for cfg in "$js/tsconfig.json" "$js"/test/*/tsconfig.json; do
   echo "test-js: tsc --noEmit --strict -p ${cfg#"$js"/}: ok"
 done
 if [ -z "${MAGCAL_NATIVE_CLI:-}" ]; then
-  for c in "$root/build-capi/bin/magcal" "$root/build/bin/magcal"; do
+  for c in "$root/build-ci/bin/magcal" "$root/build/bin/magcal"; do
     [ -x "$c" ] && { export MAGCAL_NATIVE_CLI=$c; break; }
   done
 fi

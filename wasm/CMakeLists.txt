@@ -8,8 +8,7 @@ add_executable(magcal_wasm
   bind_fit.cpp
   bind_calibrate.cpp
   bind_simulate.cpp
-  bind_parser.cpp
-  eigen_lu_shim.cpp)
+  bind_parser.cpp)
 target_link_libraries(magcal_wasm PRIVATE magcal::core)
 target_compile_options(magcal_wasm PRIVATE ${MAGCAL_FP_FLAGS} -Wall -Wextra)
 set_target_properties(magcal_wasm PROPERTIES OUTPUT_NAME magcal_wasm SUFFIX ".mjs")

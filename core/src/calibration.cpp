@@ -27,6 +27,22 @@ bool parse_method(const char* name, Method* out) noexcept {
   return false;
 }
 
+const char* bias_model_name(BiasModel b) noexcept {
+  switch (b) {
+    case BiasModel::mean: return "mean";
+    case BiasModel::harmonic: return "harmonic";
+    case BiasModel::automatic: return "automatic";
+  }
+  return "unknown";
+}
+
+bool parse_bias_model(const char* name, BiasModel* out) noexcept {
+  if (!name || !out) return false;
+  for (BiasModel b : {BiasModel::mean, BiasModel::harmonic, BiasModel::automatic})
+    if (std::strcmp(name, bias_model_name(b)) == 0) return *out = b, true;
+  return false;
+}
+
 CalibrationOptions document_options() {
   CalibrationOptions o;
   o.method = Method::mse;
@@ -146,19 +162,24 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
     } else {
       f = fit_ellipse(spans[i], per_set, Vec2::Zero(), o.max_iterations);
     }
-    if (!f.ok()) return R::failure(f.error.status, who + ": " + f.error.message);
+    if (!f.ok()) {
+      // A failed fit of a short arc is reported as what it is: too little of
+      // the turn (measured around a circle fit, which any arc has).
+      auto c = circle_fit(spans[i]);
+      if (c.ok() && f.error.status != Status::non_finite && f.error.status != Status::too_few_samples) {
+        const Coverage cov = measure_coverage(spans[i], c.value);
+        if (cov.covered_deg < o.min_coverage_deg) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf, ": covers only %.1f degrees of the turn (minimum %.1f), and %s",
+                        cov.covered_deg, o.min_coverage_deg, f.error.message.c_str());
+          return R::failure(Status::insufficient_coverage, who + buf);
+        }
+      }
+      return R::failure(f.error.status, who + ": " + f.error.message);
+    }
     first[i] = f.value;
     a.used = f.value.used;
     a.raw_centre = f.value.ellipse.centre;
-    a.coverage = measure_coverage(spans[i], f.value.ellipse);
-    if (a.coverage.covered_deg < o.min_coverage_deg) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    ": covers only %.1f degrees of the turn (minimum %.1f); no samples from phase %.1f to %.1f deg",
-                    a.coverage.covered_deg, o.min_coverage_deg, a.coverage.gap_start_deg,
-                    std::fmod(a.coverage.gap_start_deg + a.coverage.largest_gap_deg, 360.0));
-      return R::failure(Status::insufficient_coverage, who + buf);
-    }
   }
 
   // Steps 23-24: the optimal centre and each set's translation.
@@ -229,6 +250,22 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
     rep.K = Ksum / double(n);
     rep.b = bsum / double(n);
   }
+  // Coverage is measured around the final ellipse of each azimuth: a poor
+  // single-set fit of a short noisy arc (a much larger ellipse) would make
+  // the arc look shorter than it is.
+  for (std::size_t i = 0; i < n; ++i) {
+    AzimuthReport& a = rep.azimuths[i];
+    const Vec2 shift = o.method == Method::mse ? Vec2(-a.translation) : Vec2::Zero();
+    a.coverage = measure_coverage(spans[i], a.ellipse, shift);
+    if (a.coverage.covered_deg < o.min_coverage_deg) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    ": covers only %.1f degrees of the turn (minimum %.1f); no samples from phase %.1f to %.1f deg",
+                    a.coverage.covered_deg, o.min_coverage_deg, a.coverage.gap_start_deg,
+                    std::fmod(a.coverage.gap_start_deg + a.coverage.largest_gap_deg, 360.0));
+      return R::failure(Status::insufficient_coverage, set_label(i, a.azimuth_deg) + buf);
+    }
+  }
   if (!rep.K.allFinite() || !(std::abs(rep.K.determinant()) > 1e-12 * rep.K.squaredNorm()))
     return R::failure(Status::singular, "the averaged K is singular (the per-azimuth K_i cancel out)");
 
@@ -289,10 +326,17 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
   if (o.compute_uncertainty) {
     rep.b_stderr = bvar.cwiseSqrt() / double(n);
     if (n >= 2) {
+      // The spread of independent per-azimuth K_i: for the joint fit, whose
+      // K_i are equal by construction, those of the per-azimuth start fits.
+      std::vector<Mat2> Ks(n);
+      for (std::size_t i = 0; i < n; ++i)
+        Ks[i] = o.method == Method::joint
+                    ? compensation_matrix(first[i].ellipse.Q, radius_for(o, first[i].ellipse.mean_radius()), o.k_form)
+                    : rep.azimuths[i].K;
       Mat2 mean = Mat2::Zero(), var = Mat2::Zero();
-      for (auto& a : rep.azimuths) mean += a.K;
+      for (auto& K : Ks) mean += K;
       mean /= double(n);
-      for (auto& a : rep.azimuths) var += (a.K - mean).cwiseProduct(a.K - mean);
+      for (auto& K : Ks) var += (K - mean).cwiseProduct(K - mean);
       rep.K_stderr = (var / double(n - 1)).cwiseSqrt() / std::sqrt(double(n));
     }
     double rad = 0;

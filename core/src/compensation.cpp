@@ -32,6 +32,13 @@ const char* radius_mode_name(RadiusMode r) noexcept {
   return "unknown";
 }
 
+bool parse_radius_mode(const char* name, RadiusMode* out) noexcept {
+  if (!name || !out) return false;
+  for (RadiusMode r : {RadiusMode::mean, RadiusMode::unit, RadiusMode::reference})
+    if (std::strcmp(name, radius_mode_name(r)) == 0) return *out = r, true;
+  return false;
+}
+
 void canonical_eigen(const Mat2& Q, Mat2* U, Vec2* lambda) {
   Eigen::SelfAdjointEigenSolver<Mat2> es(Q);
   Vec2 lam = es.eigenvalues();

@@ -69,6 +69,32 @@ Coverage measure_coverage(const PointSpan& p, const Ellipse& e, const Vec2& shif
   return cov;
 }
 
+Result<Ellipse> circle_fit(const PointSpan& p) {
+  Vec2 mean = Vec2::Zero();
+  double n = 0;
+  for (std::size_t i = 0; i < p.count; ++i)
+    if (p.used(i)) mean += p.at(i), n += 1;
+  if (n < 3) return Result<Ellipse>::failure(Status::too_few_samples, "a circle needs at least 3 samples");
+  mean /= n;
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < p.count; ++i) {
+    if (!p.used(i)) continue;
+    const Vec2 q = p.at(i) - mean;
+    const Eigen::Vector3d row(q.x(), q.y(), 1);
+    A += row * row.transpose();
+    r -= row * q.squaredNorm();
+  }
+  Eigen::LDLT<Eigen::Matrix3d> l(A);
+  if (l.info() != Eigen::Success || !(l.rcond() > 1e-13))
+    return Result<Ellipse>::failure(Status::degenerate, "the samples are collinear or equal");
+  const Eigen::Vector3d s = l.solve(r);
+  const Vec2 c(-s(0) / 2, -s(1) / 2);
+  const double rad2 = c.squaredNorm() - s(2);
+  if (!(rad2 > 0) || !std::isfinite(rad2)) return Result<Ellipse>::failure(Status::degenerate, "no circle fits");
+  return Result<Ellipse>::success(make_ellipse(mean + c, std::sqrt(rad2), std::sqrt(rad2), 0));
+}
+
 std::vector<std::size_t> turn_starts(const PointSpan& p, const Ellipse& e) {
   std::vector<std::size_t> starts;
   const Phaser phase(e);

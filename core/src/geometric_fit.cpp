@@ -116,7 +116,8 @@ Result<EllipseFit> refine_geometric(const PointSpan& points, const Ellipse& star
   double cost = accumulate(points, shift, fr, t, &JtJ, &Jtr, &used);
   double lambda = 1e-3;
   int it = 0;
-  for (; it < max_iterations; ++it) {
+  bool converged = false;
+  for (; it < max_iterations && !converged; ++it) {
     bool improved = false;
     for (int tries = 0; tries < 12 && !improved; ++tries) {
       Mat5 A = JtJ;
@@ -134,16 +135,25 @@ Result<EllipseFit> refine_geometric(const PointSpan& points, const Ellipse& star
       if (cn <= cost) {
         const double rel = (cost - cn) / (cost > 0 ? cost : 1);
         t = tn;
-        const bool small = step.norm() < 1e-13 || rel < 1e-15;
+        const bool small = step.norm() < 1e-10;  // see joint_fit.cpp
+        (void)rel;
         cost = cn, JtJ = Hn, Jtr = gn, used = un;
         lambda = std::max(lambda / 4, 1e-12);
         improved = true;
-        if (small) it = max_iterations;  // converged
+        converged = small;
       } else {
         lambda *= 8;
       }
     }
     if (!improved) break;  // no step lowers the cost: a minimum to rounding
+  }
+  // Gauss-Newton polish: see joint_fit.cpp.
+  for (int k = 0; k < 6; ++k) {
+    const Vec5 step = JtJ.ldlt().solve(-Jtr);
+    if (!step.allFinite() || step.norm() > 1e-6 || !valid_shape(t + step)) break;
+    t += step;
+    cost = accumulate(points, shift, fr, t, &JtJ, &Jtr, &used);
+    if (step.norm() < 1e-15) break;  // polish steps are not counted: their number is rounding's
   }
   EllipseFit f;
   f.ellipse = to_ellipse(t, fr);

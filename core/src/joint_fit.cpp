@@ -175,7 +175,10 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
       // steps (the common case) then cost one pass, not two.
       const double cn = accumulate(sets, fr, tn, &Hn, &gn);
       if (cn <= cost) {
-        done = step.norm() < 1e-13 || (cost - cn) <= 1e-15 * (cost > 0 ? cost : 1);
+        // Stop on the step, not on the cost: near the minimum the cost is
+        // flat (a 1e-15 change in it allows 3e-8 in the parameters), and
+        // native and wasm must land on the same digits.
+        done = step.norm() < 1e-10;
         t = tn;
         cost = cn;
         H.swap(Hn);
@@ -187,6 +190,26 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
       }
     }
     if (!improved || done) break;
+  }
+  // Polish with plain Gauss-Newton steps: near the minimum the cost is flat
+  // to rounding, so cost comparisons cannot place the parameters closer than
+  // about sqrt(eps); the gradient can. Quadratic convergence makes this a few
+  // passes, and native and wasm land on the same digits.
+  for (int k = 0; k < 6; ++k) {
+    const VecX step = H.ldlt().solve(-g);
+    if (!step.allFinite() || step.norm() > 1e-6) break;
+    Params tn = t;
+    tn.p += step(0), tn.q += step(1);
+    bool ok = tn.p > 0;
+    for (std::size_t i = 0; i < sets.size() && ok; ++i) {
+      tn.z[i] += step.segment<2>(2 + 3 * i);
+      tn.e[i] += step(4 + 3 * i);
+      ok = tn.e[i] > 0;
+    }
+    if (!ok) break;
+    t = tn;
+    cost = accumulate(sets, fr, t, &H, &g);
+    if (step.norm() < 1e-15) break;  // polish steps are not counted: their number is rounding's
   }
   JointResult r;
   r.shape = shape_of(t.p, t.q);

@@ -21,6 +21,14 @@ Mat2 rot(double deg) {
   return R;
 }
 
+// Two draws in a fixed order: as two arguments of one call their order would
+// be unspecified, and GCC and clang (wasm) pick opposite orders.
+Vec2 gaussian2(Rng& rng, double sigma) {
+  const double gx = rng.gaussian();
+  const double gy = rng.gaussian();
+  return Vec2(sigma * gx, sigma * gy);
+}
+
 double wrap180(double d) {
   d = std::fmod(d, 360.0);
   if (d <= -180) d += 360;
@@ -109,11 +117,11 @@ Result<Simulation> simulate(const SimOptions& o) {
     set.true_radius = rho;
     const Vec2 axial = o.axial_coupling * (o.field_horizontal * std::cos(psi));
     const double start = o.start_roll_deg >= 0 ? o.start_roll_deg : 360.0 * rng.uniform();
-    Vec2 drift(o.drift_per_turn * rng.gaussian(), o.drift_per_turn * rng.gaussian());
+    Vec2 drift = gaussian2(rng, o.drift_per_turn);
     const std::size_t per = static_cast<std::size_t>(o.samples_per_turn);
     set.xy.reserve(2 * per * o.turns_per_azimuth);
     for (int k = 0; k < o.turns_per_azimuth; ++k) {
-      const Vec2 next = drift + Vec2(o.drift_per_turn * rng.gaussian(), o.drift_per_turn * rng.gaussian());
+      const Vec2 next = drift + gaussian2(rng, o.drift_per_turn);
       SimTurn turn;
       turn.azimuth_deg = az;
       turn.turn = k;
@@ -130,7 +138,7 @@ Result<Simulation> simulate(const SimOptions& o) {
         const Vec2 h(rho * std::cos(tr), rho * std::sin(tr));
         const Vec2 dr = drift + (next - drift) * tau;
         Vec2 m = S * (h + axial + dr) + o.hard_iron;
-        m += Vec2(o.noise * rng.gaussian(), o.noise * rng.gaussian());
+        m += gaussian2(rng, o.noise);
         if (o.outlier_fraction > 0 && rng.uniform() < o.outlier_fraction) {
           const double a = 2 * M_PI * rng.uniform();
           m += o.outlier_magnitude * (0.5 + rng.uniform()) * Vec2(std::cos(a), std::sin(a));

@@ -169,6 +169,17 @@ void StreamParser::parse_line(std::vector<ParsedSample>& out, Error& err) {
   while (n > 0 && is_space(*s)) ++s, --n;
   if (n == 0 || *s == '#') return;
   s[n] = '\0';
+  if (!columns_known_) {
+    // Binary noise before the first real line (a serial port opened mid-
+    // stream) must not fix the delimiter or pass for a header.
+    for (std::size_t k = 0; k < n; ++k) {
+      const unsigned char c = static_cast<unsigned char>(s[k]);
+      if ((c < 0x20 && c != '\t') || c >= 0x7f) {
+        reject(Status::parse_error, "binary data before the first line: '" + excerpt(s, n) + "'");
+        return;
+      }
+    }
+  }
   if (delim_ == 0) {
     delim_ = opt_.delimiter;
     if (delim_ == 0) {
@@ -209,6 +220,20 @@ void StreamParser::parse_line(std::vector<ParsedSample>& out, Error& err) {
     std::vector<std::string> names;
     for (std::size_t k = 0; k < nf; ++k) names.emplace_back(field(k));
     if (!numeric) {
+      // A header names its columns: words, not arbitrary punctuation.
+      bool words = true;
+      for (const auto& nm : names) {
+        if (nm.empty() || !(std::isalpha(static_cast<unsigned char>(nm[0])) || nm[0] == '_')) words = false;
+        for (char c : nm)
+          if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ' ' || c == '.' || c == '-' ||
+                c == '(' || c == ')' || c == '/' || c == '[' || c == ']'))
+            words = false;
+      }
+      if (!words) {
+        reject(Status::parse_error, "neither a header nor numbers: '" + excerpt(s, std::strlen(s)) + "'");
+        delim_ = opt_.delimiter;  // detect again on the next line
+        return;
+      }
       header_ = names;
       if (resolve_columns(names, true)) columns_known_ = true;
       return;

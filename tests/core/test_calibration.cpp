@@ -114,23 +114,25 @@ TEST_CASE("eigenvector pitfalls: 8 azimuths, major axis near y and near-circular
 
 TEST_CASE("joint fit beats averaging the K_i on partial noisy turns") {
   double joint = 0, avg = 0;
-  for (int seed = 1; seed <= 6; ++seed) {
+  for (int seed = 1; seed <= 12; ++seed) {
     SimOptions o = no_drift();
     o.seed = seed;
     o.noise = 30;
-    o.coverage_deg = 140;
+    o.coverage_deg = 100;
+    o.samples_per_turn = 60;
     o.azimuths_deg = {0, 90, 180, 270};
     const auto sim = simulate(o).value;
     CalibrationOptions j, a;
     a.method = Method::traditional;
+    j.min_coverage_deg = a.min_coverage_deg = 0;  // single-set fits of these arcs are too poor to measure them
     auto rj = calibrate(inputs_of(sim), j), ra = calibrate(inputs_of(sim), a);
-    REQUIRE(rj.ok());
-    REQUIRE(ra.ok());
+    REQUIRE_MESSAGE(rj.ok(), rj.error.message);
+    REQUIRE_MESSAGE(ra.ok(), ra.error.message);
     joint += shape_error(rj.value.K, sim.truth.S);
     avg += shape_error(ra.value.K, sim.truth.S);
   }
-  MESSAGE("K shape error over 6 seeds: joint " << joint / 6 << ", averaged per-azimuth " << avg / 6);
-  CHECK(joint < 0.8 * avg);
+  MESSAGE("K shape error over 12 seeds: joint " << joint / 12 << ", averaged per-azimuth " << avg / 12);
+  CHECK(joint < 0.7 * avg);
 }
 
 TEST_CASE("outliers and clipped samples are rejected and reported per azimuth") {

@@ -32,6 +32,9 @@ enum class BiasModel : int {
                  // identical to mean for evenly spread azimuths
 };
 
+const char* bias_model_name(BiasModel b) noexcept;  // "mean", "harmonic", "automatic"
+bool parse_bias_model(const char* name, BiasModel* out) noexcept;
+
 struct CalibrationOptions {
   Method method = Method::joint;
   FitMethod fit = FitMethod::geometric;  // per-azimuth estimator (the start of the joint fit)

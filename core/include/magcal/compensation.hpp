@@ -26,6 +26,7 @@ enum class RadiusMode : int {
 const char* k_form_name(KForm f) noexcept;
 bool parse_k_form(const char* name, KForm* out) noexcept;
 const char* radius_mode_name(RadiusMode r) noexcept;
+bool parse_radius_mode(const char* name, RadiusMode* out) noexcept;  // "mean", "unit", "reference" 
 
 // Canonical eigen-decomposition Q = U diag(lambda) U^T with det U = +1 and the
 // rotation angle of U in (-45, 45] degrees, so that the choice is the same for

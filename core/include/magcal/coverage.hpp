@@ -6,6 +6,7 @@
 
 #include "magcal/ellipse.hpp"
 #include "magcal/geometry.hpp"
+#include "magcal/status.hpp"
 
 namespace magcal {
 
@@ -21,6 +22,11 @@ struct Coverage {
 // frame), computed on (p + shift). Thread safe, no allocation beyond the
 // fixed bin table.
 Coverage measure_coverage(const PointSpan& points, const Ellipse& e, const Vec2& shift = Vec2::Zero());
+
+// Kasa's algebraic circle fit, as an ellipse: a shape-free estimate that
+// exists for any arc that is not a line, used to measure coverage when no
+// ellipse can be fitted. Fails with degenerate for equal or collinear samples.
+Result<Ellipse> circle_fit(const PointSpan& points);
 
 // Sample indices where each complete turn starts, in sample order (the first
 // is 0); the last turn ends at count. Unwraps the phase around `e`.

@@ -1,0 +1,84 @@
+// Where samples come from: a Web Serial port, the core's simulator at
+// 100 Hz (so the page works without hardware), or a recorded CSV file.
+import { openSerialCapture, captureFromChunks } from '../../js/src/capture/index.js';
+
+/** Parser options from the form: blank = automatic, digits = column index, else a header name. */
+export function parserOptions(form) {
+  const col = (v) => (v.trim() === '' ? undefined : /^\d+$/.test(v.trim()) ? Number(v.trim()) : v.trim());
+  const o = { delimiter: form.delimiter.value, x: col(form.xcol.value), y: col(form.ycol.value), time: col(form.tcol.value) };
+  for (const k of Object.keys(o)) if (o[k] === undefined) delete o[k];
+  return o;
+}
+
+/**
+ * Connects to a serial port the user picks and streams it into the session.
+ * `report(kind, text)` tells the page what happens.
+ */
+export async function connectSerial(session, form, report) {
+  if (!('serial' in navigator)) {
+    report('error', 'This browser has no Web Serial API (use Chromium or Chrome on http://127.0.0.1 or https).');
+    return null;
+  }
+  let port;
+  try {
+    port = await navigator.serial.requestPort();
+  } catch (e) {
+    report('info', `No port chosen (${e.message}).`);
+    return null;
+  }
+  const baudRate = Number(form.baud.value);
+  const capture = await openSerialCapture(port, { session, baudRate, parser: parserOptions(form) });
+  report('ok', `Connected at ${baudRate} baud. Roll the carrier a full turn at the current azimuth.`);
+  let rejected = 0;
+  capture.addEventListener('rejected', (e) => {
+    rejected = e.detail.rejected;
+    report('rejects', `${rejected} unreadable line${rejected === 1 ? '' : 's'} skipped (last: line ${e.detail.lines.at(-1)?.line}: ${e.detail.lines.at(-1)?.message ?? ''})`);
+  });
+  capture.addEventListener('error', (e) => {
+    if (e.detail.error?.name !== 'NetworkError') report('warn', String(e.detail.error?.message ?? e.detail.error));
+  });
+  capture.addEventListener('close', (e) => {
+    const d = e.detail;
+    if (d.reason === 'error')
+      report('error', `The serial port was lost (${d.error?.message ?? d.error}). All ${session.totalSamples} samples are kept: connect again to continue.`, 'disconnected');
+    else report('info', `Port closed; ${d.samples} samples read from it.`, 'closed');
+  });
+  return capture;
+}
+
+/**
+ * Streams the core's simulator at 100 Hz: the set of the current azimuth
+ * plays while the page is at that azimuth, as if a person rolled the
+ * carrier there; pressing Next moves to the next set.
+ */
+export function startSimulator(magcal, session, report) {
+  const sim = magcal.simulate({ seed: Date.now() % 1e9, azimuthsDeg: session.azimuthsDeg, turnsPerAzimuth: 1, samplesPerTurn: 360, sampleRateHz: 100 });
+  const pos = new Map(sim.sets.map((s) => [s.azimuthDeg, 0]));
+  const start = performance.now();
+  let sent = 0;
+  const tick = () => {
+    const set = sim.sets.find((s) => s.azimuthDeg === session.currentAzimuthDeg);
+    const due = Math.floor(((performance.now() - start) / 1000) * 100);
+    const n = Math.max(0, due - sent);
+    sent = due;
+    if (!set || n === 0) return;
+    const i = pos.get(set.azimuthDeg);
+    const j = Math.min(set.x.length, i + n);
+    if (j > i) {
+      session.addSamples({ x: set.x.subarray(i, j), y: set.y.subarray(i, j), t: set.t.subarray(i, j) });
+      pos.set(set.azimuthDeg, j);
+      if (j === set.x.length) report('ok', `Simulated turn at ${set.azimuthDeg}° complete: press N for the next azimuth.`);
+    }
+  };
+  const timer = setInterval(tick, 20);
+  report('ok', 'Simulating a rolling magnetometer at 100 Hz (seeded core simulator).');
+  return { stop: () => clearInterval(timer), truth: sim.truth };
+}
+
+/** Imports a recorded CSV; rows with an azimuth column go to their azimuths. */
+export async function importCsv(file, session, form, report) {
+  const capture = captureFromChunks(file.stream(), session, { parser: parserOptions(form) });
+  const r = await capture.done;
+  report(r.reason === 'error' ? 'error' : 'ok', `Imported ${r.samples} samples from ${file.name}${r.rejected ? ` (${r.rejected} unreadable lines skipped)` : ''}.`);
+  return r;
+}

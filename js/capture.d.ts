@@ -1,0 +1,263 @@
+// Type declarations of `magcal/capture` (src/capture/index.js) and
+// `magcal/capture/node` (src/capture/node.js); hand-written, checked with
+// `npx tsc --noEmit --strict capture.d.ts test/capture/types.check.ts`.
+import type {
+  Magcal, MagcalError, CalibrateOptions, CalibrationResult, Calibration, EllipseFit, StreamParserOptions, RejectedLine,
+} from './index.js';
+
+export type TurnSelection = 'all' | number;
+
+export interface CaptureSessionOptions {
+  /** Azimuths in capture order (default 0, 45, ..., 315); no duplicates. */
+  azimuthsDeg: readonly number[];
+  /** Cap per azimuth (default 200000); more gives LIMIT_EXCEEDED. */
+  maxSamplesPerAzimuth: number;
+  /** Cap over the session (default 1000000). */
+  maxTotalSamples: number;
+  /** Refit the live ellipse every N samples (default 1). */
+  refitEvery: number;
+  /** Recompute coverage every N samples of an azimuth (default 25). */
+  coverageEvery: number;
+  /** ...and at most once per this many ms per azimuth (default 100; 0 = every coverageEvery samples). */
+  coverageIntervalMs: number;
+  liveFitMethod: 'lsq' | 'direct' | 'taubin' | 'lsq_origin';
+  /** Default selection of new azimuths: all turns, or 'one' (the first complete turn). */
+  turnSelection: 'all' | 'one';
+  calibrateOptions: CalibrateOptions;
+}
+
+/** Live coverage of one azimuth (detail of the 'coverage' event). */
+export interface AzimuthCoverage {
+  azimuthDeg: number;
+  samples: number;
+  coveredDeg: number;
+  largestGapDeg: number;
+  gapStartDeg: number;
+  sweptDeg: number;
+  /** Complete turns (a turn may fall 10 degrees short). */
+  turns: number;
+  turnStarts: number[];
+  /** Centre of the live fit, or null before one succeeded. */
+  centre: [number, number] | null;
+  selection: TurnSelection;
+  /** Samples calibrate() would use here (0: the selected turn is not complete). */
+  selectedSamples: number;
+}
+
+export interface SamplesBatch {
+  x: ArrayLike<number>;
+  y: ArrayLike<number>;
+  /** Timestamps; absent or NaN = receive time in epoch seconds. */
+  t?: ArrayLike<number>;
+  /** Per-sample azimuth (a recording's column); NaN or absent = the current azimuth. */
+  azimuthDeg?: ArrayLike<number>;
+}
+
+export interface SourceFormat {
+  header: string[];
+  delimiter: string;
+}
+
+export interface CaptureSessionEventMap {
+  samples: CustomEvent<{ added: number; total: number; azimuthDeg: number }>;
+  coverage: CustomEvent<AzimuthCoverage>;
+  turn: CustomEvent<{ azimuthDeg: number; turns: number }>;
+  azimuth: CustomEvent<{ azimuthDeg: number; index: number }>;
+  change: CustomEvent<{ reason: string; revision: number }>;
+  calibrated: CustomEvent<{ calibration: CalibrationResult }>;
+}
+
+/** The "magcal.session" version 1 document. */
+export interface SessionDocument {
+  schema: 'magcal.session';
+  version: 1;
+  createdAt: string;
+  savedAt: string;
+  options: CaptureSessionOptions;
+  currentAzimuthDeg: number;
+  sourceFormat: SourceFormat | null;
+  totalSamples: number;
+  /** x, y, t: base64 of little-endian float64. */
+  azimuths: { azimuthDeg: number; count: number; selection: TurnSelection; x: string; y: string; t: string }[];
+  /** A "magcal.calibration" document. */
+  calibration: object | null;
+  calibrationCurrent: boolean;
+}
+
+export declare const DEFAULT_AZIMUTHS: readonly number[];
+export declare const SESSION_DEFAULTS: Readonly<CaptureSessionOptions>;
+export declare const SESSION_SCHEMA: 'magcal.session';
+export declare const SESSION_VERSION: 1;
+
+export declare class CaptureSession extends EventTarget {
+  constructor(magcal: Magcal, options?: Partial<CaptureSessionOptions>);
+  static fromJSON(magcal: Magcal, json: string | object): CaptureSession;
+  readonly magcal: Magcal;
+  readonly options: CaptureSessionOptions;
+  /** Azimuths in list order (appended ones last). */
+  readonly azimuthsDeg: number[];
+  readonly currentAzimuthDeg: number;
+  readonly totalSamples: number;
+  readonly calibration: CalibrationResult | Calibration | null;
+  /** True when the calibration was computed from the samples as they are now. */
+  readonly calibrationCurrent: boolean;
+  readonly revision: number;
+  readonly sourceFormat: SourceFormat | null;
+  readonly createdAt: string;
+  addAzimuth(azimuthDeg: number): void;
+  removeAzimuth(azimuthDeg: number): void;
+  setAzimuth(azimuthDeg: number): number;
+  nextAzimuth(): number;
+  previousAzimuth(): number;
+  discard(azimuthDeg: number): void;
+  redo(azimuthDeg: number): number;
+  append(azimuthDeg: number): number;
+  selectTurns(azimuthDeg: number, selection: TurnSelection): void;
+  addSample(x: number, y: number, t?: number): number;
+  /** Adds up to the caps, then throws LIMIT_EXCEEDED (details {accepted, rejected}). */
+  addSamples(batch: SamplesBatch): number;
+  flushCoverage(): void;
+  coverage(): AzimuthCoverage[];
+  liveFit(azimuthDeg: number): EllipseFit | null;
+  samples(azimuthDeg: number): { azimuthDeg: number; x: Float64Array; y: Float64Array; t: Float64Array };
+  missingAzimuths(): number[];
+  /** Throws INSUFFICIENT_COVERAGE naming the azimuths without a complete turn. */
+  selectedSets(): { azimuthDeg: number; x: Float64Array; y: Float64Array }[];
+  calibrate(options?: CalibrateOptions): CalibrationResult;
+  setSourceFormat(format: SourceFormat | null): void;
+  /** FNV-1a of every sample's bytes, 8 hex digits. */
+  checksum(): string;
+  toJSON(): SessionDocument;
+  close(): void;
+  addEventListener<K extends keyof CaptureSessionEventMap>(type: K, listener: (ev: CaptureSessionEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
+  addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
+}
+
+export interface CaptureResult {
+  reason: 'end' | 'closed' | 'error';
+  error?: unknown;
+  /** Samples this capture added. */
+  samples: number;
+  /** Lines the parser rejected. */
+  rejected: number;
+}
+
+export interface StreamCaptureEventMap {
+  data: CustomEvent<{ added: number; samples: number; rejected: number }>;
+  rejected: CustomEvent<{ lines: RejectedLine[]; rejected: number }>;
+  error: CustomEvent<{ error: unknown }>;
+  close: CustomEvent<CaptureResult>;
+}
+
+export interface StreamCaptureOptions {
+  parser?: StreamParserOptions;
+  /** Drop bytes up to the first newline unless they are a header (a source opened mid-stream). */
+  skipPartialFirstLine?: boolean;
+}
+
+export declare class StreamCapture extends EventTarget {
+  constructor(session: CaptureSession, options?: StreamCaptureOptions);
+  readonly session: CaptureSession;
+  readonly samples: number;
+  readonly closed: boolean;
+  /** Settles with the close detail when the capture ends. */
+  done: Promise<CaptureResult>;
+  push(chunk: Uint8Array | string): void;
+  close(): Promise<CaptureResult>;
+  addEventListener<K extends keyof StreamCaptureEventMap>(type: K, listener: (ev: StreamCaptureEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
+  addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
+}
+
+/** The part of a Web Serial SerialPort the capture uses. */
+export interface SerialPortLike {
+  open(options: { baudRate: number } & Record<string, unknown>): Promise<void>;
+  close(): Promise<void>;
+  readonly readable: ReadableStream<Uint8Array> | null;
+}
+
+export declare class SerialCapture extends StreamCapture {
+  readonly port: SerialPortLike;
+}
+
+export interface SerialCaptureOptions extends StreamCaptureOptions {
+  session: CaptureSession;
+  /** Default 115200. */
+  baudRate?: number;
+  /** More SerialOptions (dataBits, parity, ...). */
+  serialOptions?: Record<string, unknown>;
+}
+
+export declare function openSerialCapture(port: SerialPortLike, options: SerialCaptureOptions): Promise<SerialCapture>;
+export declare function captureFromChunks(
+  source: ReadableStream<Uint8Array> | AsyncIterable<Uint8Array | string>, session: CaptureSession, options?: StreamCaptureOptions,
+): StreamCapture;
+
+export type SaveResult =
+  | { ok: true; chars: number; samples: number; savedAt: string }
+  | { ok: false; reason: 'too-large' | 'quota' | 'unavailable'; chars: number; samples: number; message: string };
+
+export interface StorageLike {
+  getItem(key: string): string | null;
+  setItem(key: string, value: string): void;
+  removeItem(key: string): void;
+}
+
+export interface SessionStore {
+  readonly key: string;
+  readonly maxChars: number;
+  save(session: CaptureSession): SaveResult;
+  peek(): { savedAt: string; totalSamples: number; azimuths: number; chars: number } | null;
+  load(magcal: Magcal): CaptureSession | null;
+  clear(): void;
+}
+
+export declare function createSessionStore(options?: { storage?: StorageLike | null; key?: string; maxChars?: number }): SessionStore;
+export declare function autoSave(
+  session: CaptureSession, store: SessionStore, options?: { delayMs?: number; onResult?: (r: SaveResult) => void },
+): { flush(): SaveResult; readonly pending: boolean; stop(): void };
+
+export interface Recording {
+  x: Float64Array;
+  y: Float64Array;
+  t: Float64Array;
+  azimuthDeg: Float64Array;
+  hasTime: boolean;
+  rejected: number;
+}
+export interface ReplayOptions {
+  /** Samples per second; default: the recorded timestamps. */
+  rateHz?: number;
+  /** Multiplies the rate (default 1). */
+  speed?: number;
+  signal?: AbortSignal;
+}
+export interface ReplayResult {
+  samples: number;
+  batches: number;
+  seconds: number;
+  samplesPerSecond: number;
+  maxLateMs: number;
+}
+export declare function parseRecording(magcal: Magcal, text: string | Uint8Array, parserOptions?: StreamParserOptions): Recording;
+export declare function replaySamples(
+  samples: { x: Float64Array; y: Float64Array; t?: Float64Array; azimuthDeg?: Float64Array }, session: CaptureSession, options?: ReplayOptions,
+): Promise<ReplayResult>;
+export declare function replayCsv(
+  text: string | Uint8Array, session: CaptureSession, options?: ReplayOptions & { parser?: StreamParserOptions },
+): Promise<ReplayResult & { rejected: number }>;
+
+/** `static const double MAGCAL_K[2][2] = ...; static const double MAGCAL_B[2] = ...;` */
+export declare function calibrationHeader(calibration: Calibration, options?: { prefix?: string }): string;
+
+export type { MagcalError };
+
+// Node only: exported by the `node` condition (src/capture/node.js).
+
+/** Any Node Readable (file, TCP socket, serial device opened as a file) or async iterable of chunks. */
+export type ReadableLike = AsyncIterable<Uint8Array | string> & { destroy?(error?: Error): unknown };
+/** Node only. Reads until the stream ends (last line flushed) or fails (samples kept). */
+export declare function captureFromStream(readable: ReadableLike, session: CaptureSession, options?: StreamCaptureOptions): StreamCapture;
+/** Node only. Replays a recorded CSV file at its recorded rate or at options.rateHz. */
+export declare function replayCsvFile(
+  path: string | URL, session: CaptureSession, options?: ReplayOptions & { parser?: StreamParserOptions },
+): Promise<ReplayResult & { rejected: number }>;

@@ -1,0 +1,185 @@
+/**
+ * The samples captured at one azimuth and the running ellipse fit over them.
+ * Storage grows by doubling so appending is amortised O(1) and a sample is
+ * never copied through a JS array (bit-exact doubles end to end).
+ * @module magcal/capture/azimuth-set
+ */
+
+/** Smallest sample count the live fit is tried on (a conic has 5 unknowns). */
+const MIN_FIT_SAMPLES = 6;
+
+/** Growable column of doubles. */
+export class Column {
+  /** @param {number} [capacity] */
+  constructor(capacity = 256) {
+    this.data = new Float64Array(capacity);
+    this.length = 0;
+  }
+
+  /** @param {number} n */
+  reserve(n) {
+    if (n <= this.data.length) return;
+    let cap = this.data.length || 256;
+    while (cap < n) cap *= 2;
+    const next = new Float64Array(cap);
+    next.set(this.data.subarray(0, this.length));
+    this.data = next;
+  }
+
+  /** @param {number} v */
+  push(v) {
+    if (this.length === this.data.length) this.reserve(this.length + 1);
+    this.data[this.length++] = v;
+  }
+
+  /** A view of the used part; valid until the next push. */
+  view() {
+    return this.data.subarray(0, this.length);
+  }
+
+  clear() {
+    this.length = 0;
+  }
+}
+
+/**
+ * One azimuth of a capture session: raw samples (x, y, timestamp), the turn
+ * selection, and a constant-time-per-sample live fit (moments in wasm).
+ */
+export class AzimuthSet {
+  /**
+   * @param {import('../../index.d.ts').Magcal} magcal
+   * @param {number} azimuthDeg
+   * @param {{refitEvery: number, liveFitMethod: string}} options
+   */
+  constructor(magcal, azimuthDeg, options) {
+    this.magcal = magcal;
+    this.azimuthDeg = azimuthDeg;
+    this.options = options;
+    this.x = new Column();
+    this.y = new Column();
+    this.t = new Column();
+    /** 'all' or the 0-based index of the complete turn used by calibrate(). */
+    this.selection = /** @type {'all' | number} */ ('all');
+    /** @type {import('../../index.d.ts').EllipseFit | null} */
+    this.fit = null;
+    this.fitError = /** @type {string | null} */ (null);
+    this.refits = 0;
+    this.refitAttempts = 0;
+    this.live = magcal.createLiveFit();
+    /** Coverage cached for `coverageAt` samples (recomputed lazily). */
+    this.coverageAt = -1;
+    /** @type {ReturnType<AzimuthSet['computeCoverage']> | null} */
+    this.coverageCache = null;
+  }
+
+  get count() {
+    return this.x.length;
+  }
+
+  /**
+   * Appends one sample and refits every `refitEvery` samples: the fit is
+   * what turn detection measures phase around, so it must follow the data.
+   * @param {number} x @param {number} y @param {number} t
+   */
+  push(x, y, t) {
+    this.x.push(x);
+    this.y.push(y);
+    this.t.push(t);
+    this.live.addPoint(x, y);
+    const n = this.x.length;
+    if (n >= MIN_FIT_SAMPLES && n % this.options.refitEvery === 0) this.refit();
+  }
+
+  /** Refits from the accumulated moments; keeps the last good fit on failure. */
+  refit() {
+    this.refitAttempts++;
+    try {
+      this.fit = this.live.fit({ method: /** @type {any} */ (this.options.liveFitMethod) });
+      this.fitError = null;
+      this.refits++;
+    } catch (e) {
+      // A short arc fits a hyperbola or nothing: normal at the start of a turn.
+      this.fitError = /** @type {Error} */ (e).message;
+    }
+  }
+
+  /** Rebuilds the live fit from the stored samples (after a restore). */
+  rebuild() {
+    this.live.clear();
+    if (this.count > 0) this.live.add({ x: this.x.view(), y: this.y.view() });
+    this.fit = null;
+    if (this.count >= MIN_FIT_SAMPLES) this.refit();
+    this.coverageAt = -1;
+  }
+
+  clear() {
+    this.x.clear();
+    this.y.clear();
+    this.t.clear();
+    this.live.clear();
+    this.fit = null;
+    this.fitError = null;
+    this.selection = 'all';
+    this.coverageAt = -1;
+  }
+
+  /** Points for the core's coverage functions (views, no copy). */
+  points() {
+    return { x: this.x.view(), y: this.y.view() };
+  }
+
+  /**
+   * Coverage of all samples around the current fit: O(n) in wasm, so the
+   * session throttles it; cached until a sample arrives.
+   */
+  coverage() {
+    if (this.coverageAt !== this.count || !this.coverageCache) {
+      this.coverageCache = this.computeCoverage();
+      this.coverageAt = this.count;
+    }
+    return this.coverageCache;
+  }
+
+  computeCoverage() {
+    const base = {
+      azimuthDeg: this.azimuthDeg, samples: this.count, coveredDeg: 0, largestGapDeg: 360, gapStartDeg: 0,
+      sweptDeg: 0, turns: 0, turnStarts: /** @type {number[]} */ ([]), centre: /** @type {[number, number] | null} */ (null),
+      selection: this.selection, selectedSamples: 0,
+    };
+    if (!this.fit || this.count < MIN_FIT_SAMPLES) return base;
+    const pts = this.points();
+    const c = this.magcal.coverage(pts, this.fit);
+    const starts = this.magcal.turnStarts(pts, this.fit);
+    const r = { ...base, ...c, turnStarts: starts, centre: this.fit.centre };
+    const range = this.selectedRange(r.turns, starts);
+    r.selectedSamples = range ? range[1] - range[0] : 0;
+    return r;
+  }
+
+  /**
+   * Sample index range [first, end) that calibrate() uses, or null when the
+   * selected turn does not exist (yet).
+   * @param {number} turns complete turns
+   * @param {number[]} starts turn start indices
+   * @returns {[number, number] | null}
+   */
+  selectedRange(turns, starts) {
+    if (this.selection === 'all') return [0, this.count];
+    const k = this.selection;
+    if (k >= turns || k >= starts.length) return null;
+    return [starts[k], k + 1 < starts.length ? starts[k + 1] : this.count];
+  }
+
+  /** The selected samples as copies, for calibrate(). */
+  selected() {
+    const cov = this.coverage();
+    const range = this.selectedRange(cov.turns, cov.turnStarts);
+    if (!range) return null;
+    return { x: this.x.view().slice(range[0], range[1]), y: this.y.view().slice(range[0], range[1]) };
+  }
+
+  close() {
+    this.live.close();
+  }
+}

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Browser test of examples/browser: Debian's Chromium driven by playwright-core
+# (from npm, never downloading a browser) against the page served on 127.0.0.1.
+# Exits non-zero on failure; screenshots go to tests/browser/out/.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$root"
+
+chromium="${CHROMIUM:-/usr/bin/chromium}"
+if [ ! -x "$chromium" ]; then
+  echo "test-browser: $chromium missing; installing Debian's chromium" >&2
+  MAGCAL_EXTRA_PACKAGES=chromium bash scripts/setup.sh --main
+fi
+command -v node >/dev/null || { echo "test-browser: Node.js 20 is needed" >&2; exit 1; }
+
+# The page loads the wasm build; build it once if it is not there.
+if [ ! -f js/dist/magcal_wasm.wasm ] || [ ! -f js/dist/magcal_wasm.mjs ]; then
+  bash scripts/build-wasm.sh
+fi
+
+# playwright-core only: it ships no browser and downloads none.
+export PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1
+if [ ! -d tests/browser/node_modules/playwright-core ]; then
+  (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
+fi
+
+cd tests/browser
+CHROMIUM="$chromium" node --test capture.test.mjs
+echo "test-browser: screenshots in tests/browser/out/"
