@@ -18,3 +18,23 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/capi/CMakeLists.txt AND NOT EMSCRIPTEN)
   add_subdirectory(capi)
 endif()
+
+# The CLI on each real recording (skipped when ../shared/data/real is absent).
+if(TARGET magcal_cli)
+  set(MAGCAL_REAL ${CMAKE_SOURCE_DIR}/../shared/data/real)
+  set(MAGCAL_SUNSIDED ${MAGCAL_REAL}/sunsided_sensor_fusion/set-2_rotate-ccw-around)
+  foreach(spec
+      "sebkm|${MAGCAL_REAL}/sebkm_sensor_fusion/mag_bug_fixed.csv|--x 2 --y 3"
+      "sunsided_z|${MAGCAL_SUNSIDED}-z-pointing-up__hmc5883l_compass.csv|--x mag_x --y mag_y"
+      "sunsided_x|${MAGCAL_SUNSIDED}-x-pointing-forward__hmc5883l_compass.csv|--x mag_y --y mag_z"
+      "sunsided_y|${MAGCAL_SUNSIDED}-y-pointing-left__hmc5883l_compass.csv|--x mag_x --y mag_z")
+    string(REPLACE "|" ";" parts "${spec}")
+    list(GET parts 0 name)
+    list(GET parts 1 file)
+    list(GET parts 2 args)
+    add_test(NAME real_data.cli.${name}
+      COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:magcal_cli> -DFILE=${file} "-DARGS=${args}"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/real_data_cli.cmake)
+    set_tests_properties(real_data.cli.${name} PROPERTIES SKIP_RETURN_CODE 77)
+  endforeach()
+endif()

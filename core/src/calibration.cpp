@@ -315,7 +315,9 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
     AzimuthReport& a = rep.azimuths[i];
     a.turn_centre_spread = turn_spread(spans[i], first[i].ellipse, o.fit, o.max_iterations);
     if (!o.compute_uncertainty) continue;
-    const EllipseUncertainty u = ellipse_uncertainty(spans[i], a.ellipse, Vec2::Zero());
+    // For MSE the azimuth's ellipse was fitted to the translated samples.
+    const Vec2 shift = o.method == Method::mse ? Vec2(-a.translation) : Vec2::Zero();
+    const EllipseUncertainty u = ellipse_uncertainty(spans[i], a.ellipse, shift);
     a.centre_stderr = u.centre;
     const double rad = a.radius > 0 ? a.radius : 1;
     const double shape_deg = u.shape / 2 * 180.0 / M_PI;  // axis-ratio error -> roll error amplitude

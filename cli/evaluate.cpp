@@ -1,0 +1,45 @@
+// `magcal evaluate`: the seeded accuracy suite of eval/ (every method on every
+// simulated scenario), printed as the Markdown table the README shows.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "commands.hpp"
+#include "evaluation.hpp"
+
+int run_evaluate(int argc, char** argv) {
+  bool fast = false;
+  int seeds = 5;
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::puts(
+          "usage: magcal evaluate [--fast] [--seeds N]\n\n"
+          "Runs a fixed, seeded suite of simulated scenarios (clean, typical, strong drift,\n"
+          "large hard iron, partial turns, outliers, saturation, few or uneven azimuths,\n"
+          "high noise, several turns, near-circular, major axis near y) through every\n"
+          "method and prints one table per scenario. Roll errors are in degrees on held-out\n"
+          "turns at azimuths not used for fitting, after one fixed reference offset.\n\n"
+          "  --fast     4 scenarios, 2 seeds (the reduced run of the test suite)\n"
+          "  --seeds N  seeds per scenario (default 5), figures are means over seeds");
+      return 0;
+    }
+    if (!std::strcmp(argv[i], "--fast")) {
+      fast = true;
+      seeds = 2;
+    } else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) {
+      char* end = nullptr;
+      const long v = std::strtol(argv[++i], &end, 10);
+      if (*end != '\0' || v < 1 || v > 1000) {
+        std::fprintf(stderr, "magcal evaluate: --seeds: '%s' is not a count in [1, 1000]\n", argv[i]);
+        return 2;
+      }
+      seeds = static_cast<int>(v);
+    } else {
+      std::fprintf(stderr, "magcal evaluate: unknown option '%s' (see --help)\n", argv[i]);
+      return 2;
+    }
+  }
+  const auto rows = magcal::eval::run(magcal::eval::scenarios(fast), magcal::eval::methods(), seeds);
+  std::fputs(magcal::eval::format_table(rows).c_str(), stdout);
+  return 0;
+}

@@ -1,0 +1,16 @@
+# Runs the native CLI on one real recording from ../shared/data/real, which
+# lives outside the project: absent file -> the test is skipped (exit code 77).
+# -D CLI=... -D FILE=... -D "ARGS=--x mag_y --y mag_z"
+if(NOT EXISTS "${FILE}")
+  message("skipped: ${FILE} is absent (real data live outside the project)")
+  cmake_language(EXIT 77)
+endif()
+separate_arguments(args UNIX_COMMAND "${ARGS}")
+execute_process(COMMAND ${CLI} calibrate ${FILE} ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "magcal calibrate ${FILE} failed (${rc}): ${err}")
+endif()
+if(NOT out MATCHES "quality: [ABCD]")
+  message(FATAL_ERROR "no quality grade in the report")
+endif()
