@@ -8,47 +8,62 @@ namespace magcal {
 
 RollTracker::RollTracker(const Calibration& c, TrackerOptions o) : cal_(c), opt_(o) {
   opt_.max_window = std::max<std::size_t>(opt_.max_window, 16);
-  if (!(opt_.refit_sweep_deg > 0 && opt_.refit_sweep_deg <= 3600)) opt_.refit_sweep_deg = 360;
+  if (!(opt_.refit_sweep_deg > 0 && opt_.refit_sweep_deg <= 3600)) opt_.refit_sweep_deg = 45;
   if (!(opt_.smoothing > 0 && opt_.smoothing <= 1)) opt_.smoothing = 1;
+  if (!(opt_.window_deg >= 90 && opt_.window_deg <= 3600)) opt_.window_deg = 270;
+  if (!(opt_.min_arc_deg >= 0 && opt_.min_arc_deg <= opt_.window_deg)) opt_.min_arc_deg = 200;
   ring_.assign(2 * opt_.max_window, 0.0);
+  sweep_.assign(opt_.max_window, 0.0);
 }
 
 void RollTracker::reset() {
-  head_ = size_ = since_ = refits_ = 0;
-  offset_ = Vec2::Zero();
-  swept_ = last_angle_ = 0;
+  head_ = size_ = count_ = refits_ = 0;
+  offset_ = centre_ = velocity_ = last_centre_ = Vec2::Zero();
+  mid_ = last_mid_ = total_sweep_ = since_refit_ = last_angle_ = 0;
   have_last_ = false;
 }
 
 double RollTracker::push(double x, double y) {
   const Vec2 h = cal_.K * (Vec2(x, y) - cal_.b);
   if (!h.allFinite()) return NAN;  // a bad sample never enters the window
-  ring_[2 * head_] = h.x();
-  ring_[2 * head_ + 1] = h.y();
-  head_ = (head_ + 1) % opt_.max_window;
-  size_ = std::min(size_ + 1, opt_.max_window);
+  if (opt_.predict_drift && refits_ >= 2) offset_ = centre_ + velocity_ * (double(count_) - mid_);
   const Vec2 c = h - offset_;
   const double a = std::atan2(c.y(), c.x());
   if (have_last_) {
     double d = a - last_angle_;
     if (d > M_PI) d -= 2 * M_PI;
     if (d < -M_PI) d += 2 * M_PI;
-    swept_ += d;
+    total_sweep_ += d;
+    since_refit_ += std::abs(d);
   }
   last_angle_ = a;
   have_last_ = true;
-  since_ = std::min(since_ + 1, opt_.max_window);
-  if (std::abs(swept_) * 180.0 / M_PI >= opt_.refit_sweep_deg) refit();
+  ring_[2 * head_] = h.x();
+  ring_[2 * head_ + 1] = h.y();
+  sweep_[head_] = total_sweep_;
+  head_ = (head_ + 1) % opt_.max_window;
+  size_ = std::min(size_ + 1, opt_.max_window);
+  ++count_;
+  if (since_refit_ * 180.0 / M_PI >= opt_.refit_sweep_deg) refit();
   return a * 180.0 / M_PI;
 }
 
 void RollTracker::refit() {
-  // Kasa's algebraic circle fit over the samples of the last sweep, centred
-  // on their mean: x^2 + y^2 + D x + E y + F = 0.
-  const std::size_t n = since_;
-  swept_ = 0;
-  since_ = 0;
-  if (n < 8) return;
+  since_refit_ = 0;
+  // The samples of the last window_deg of roll, newest first.
+  const double newest = sweep_[(head_ + opt_.max_window - 1) % opt_.max_window];
+  const double window = opt_.window_deg * M_PI / 180.0;
+  std::size_t n = 0;
+  double arc = 0;
+  while (n < size_) {
+    const std::size_t i = (head_ + opt_.max_window - 1 - n) % opt_.max_window;
+    arc = std::abs(newest - sweep_[i]);
+    ++n;
+    if (arc >= window) break;
+  }
+  if (n < 8 || arc * 180.0 / M_PI < opt_.min_arc_deg) return;
+  // Kasa's algebraic circle fit, centred on the samples' mean:
+  // x^2 + y^2 + D x + E y + F = 0.
   Vec2 mean = Vec2::Zero();
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t i = (head_ + opt_.max_window - 1 - k) % opt_.max_window;
@@ -67,10 +82,16 @@ void RollTracker::refit() {
   Eigen::LDLT<Eigen::Matrix3d> l(A);
   if (l.info() != Eigen::Success || !(l.rcond() > 1e-12)) return;
   const Eigen::Vector3d s = l.solve(r);
-  const Vec2 centre = mean + Vec2(-s(0) / 2, -s(1) / 2);
-  if (!centre.allFinite()) return;
-  offset_ += opt_.smoothing * (centre - offset_);
+  const Vec2 fitted = mean + Vec2(-s(0) / 2, -s(1) / 2);
+  if (!fitted.allFinite()) return;
+  // The fit describes the centre in the middle of its window.
+  const double mid = double(count_) - 0.5 * double(n + 1);
+  last_centre_ = centre_, last_mid_ = mid_;
+  centre_ = refits_ == 0 ? fitted : centre_ + opt_.smoothing * (fitted - centre_);
+  mid_ = mid;
+  if (refits_ >= 1 && mid_ > last_mid_) velocity_ = (centre_ - last_centre_) / (mid_ - last_mid_);
   ++refits_;
+  offset_ = opt_.predict_drift && refits_ >= 2 ? centre_ + velocity_ * (double(count_) - mid_) : centre_;
 }
 
 }  // namespace magcal
