@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --main
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMAGCAL_BUILD_TESTS=OFF >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)" --target magcal_cli >/dev/null
 mkdir -p out
 echo "== magcal calibrate examples/data/capture.csv (default method: joint fit)"
