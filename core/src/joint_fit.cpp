@@ -132,6 +132,19 @@ Result<Params> linear_pass(const std::vector<JointSet>& sets, const Frames& fr) 
   return Result<Params>::success(t);
 }
 
+// t + step, if the shape and every squared radius stay positive.
+bool stepped(const Params& t, const VecX& step, Params* out) {
+  *out = t;
+  out->p += step(0), out->q += step(1);
+  if (!(out->p > 0)) return false;
+  for (std::size_t i = 0; i < t.z.size(); ++i) {
+    out->z[i] += step.segment<2>(2 + 3 * i);
+    out->e[i] += step(4 + 3 * i);
+    if (!(out->e[i] > 0)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterations) {
@@ -162,15 +175,8 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
       A.diagonal() += lambda * H.diagonal().cwiseMax(1e-12);
       const VecX step = A.ldlt().solve(-g);
       if (!step.allFinite()) { lambda *= 8; continue; }
-      Params tn = t;
-      tn.p += step(0), tn.q += step(1);
-      bool ok = tn.p > 0;
-      for (std::size_t i = 0; i < sets.size() && ok; ++i) {
-        tn.z[i] += step.segment<2>(2 + 3 * i);
-        tn.e[i] += step(4 + 3 * i);
-        ok = tn.e[i] > 0;
-      }
-      if (!ok) { lambda *= 8; continue; }
+      Params tn;
+      if (!stepped(t, step, &tn)) { lambda *= 8; continue; }
       // The trial's cost and its Gauss-Newton system in one pass: accepted
       // steps (the common case) then cost one pass, not two.
       const double cn = accumulate(sets, fr, tn, &Hn, &gn);
@@ -198,15 +204,8 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
   for (int k = 0; k < 6; ++k) {
     const VecX step = H.ldlt().solve(-g);
     if (!step.allFinite() || step.norm() > 1e-6) break;
-    Params tn = t;
-    tn.p += step(0), tn.q += step(1);
-    bool ok = tn.p > 0;
-    for (std::size_t i = 0; i < sets.size() && ok; ++i) {
-      tn.z[i] += step.segment<2>(2 + 3 * i);
-      tn.e[i] += step(4 + 3 * i);
-      ok = tn.e[i] > 0;
-    }
-    if (!ok) break;
+    Params tn;
+    if (!stepped(t, step, &tn)) break;
     t = tn;
     cost = accumulate(sets, fr, t, &H, &g);
     if (step.norm() < 1e-15) break;  // polish steps are not counted: their number is rounding's
