@@ -6,6 +6,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "input.hpp"
+#include "magcal/tracker.hpp"
 #include "report_json.hpp"
 
 namespace {
@@ -17,10 +18,15 @@ const char* kUsage =
     "  --heading DEG             heading for a calibration with an azimuth offset\n"
     "                            (default: the input's azimuth column, if any)\n"
     "  --x COL --y COL --azimuth COL   columns by header name or 0-based index\n"
-    "  --delimiter C             separator (or tab, space, comma, semicolon); default: detect\n";
+    "  --delimiter C             separator (or tab, space, comma, semicolon); default: detect\n"
+    "  --track                   re-centre at run time (magcal::RollTracker): roll_deg is\n"
+    "                            measured around a centre re-fitted every 1/8 turn, which\n"
+    "                            removes slow offset drift; x,y stay K (h_m - b); no azimuth\n"
+    "                            offset (not with --heading)\n";
 
 const std::vector<cli::OptionSpec> kSpec = {{"calibration", true}, {"heading", true}, {"x", true},
-                                            {"y", true},           {"azimuth", true}, {"delimiter", true}};
+                                            {"y", true},           {"azimuth", true}, {"delimiter", true},
+                                            {"track", false}};
 
 }  // namespace
 
@@ -48,10 +54,31 @@ int run_apply(int argc, char** argv) {
   if (!cal.ok())
     return cli::fail(cmd, *cal_path + ": " + cal.error.message + " (" + magcal::status_name(cal.error.status) + ")");
 
+  const bool track = a.has("track");
+  if (track && a.value("heading")) return cli::fail(cmd, "--heading cannot be combined with --track", 2);
+
   std::fputs("x,y,roll_deg\n", stdout);
   const bool fixed_heading = std::isfinite(heading);
   std::vector<double> xy, out_xy, roll;
+  magcal::RollTracker tracker(cal.value);
+  auto track_sink = [&](std::vector<magcal::ParsedSample>& batch) {
+    // The tracker ignores any azimuth offset, so x,y do too (heading NaN).
+    xy.clear();
+    for (const magcal::ParsedSample& s : batch) {
+      xy.push_back(s.x);
+      xy.push_back(s.y);
+    }
+    out_xy.resize(xy.size());
+    roll.resize(xy.size() / 2);
+    magcal::PointSpan span;
+    span.xy = xy.data();
+    span.count = xy.size() / 2;
+    magcal::apply_calibration(cal.value, span, out_xy.data(), nullptr, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t k = 0; k < roll.size(); ++k)
+      std::printf("%.10g,%.10g,%.6f\n", out_xy[2 * k], out_xy[2 * k + 1], tracker.push(xy[2 * k], xy[2 * k + 1]));
+  };
   auto sink = [&](std::vector<magcal::ParsedSample>& batch) {
+    if (track) return track_sink(batch);
     // One call per run of equal headings keeps apply_calibration vectorised.
     std::size_t i = 0;
     while (i < batch.size()) {

@@ -1,5 +1,8 @@
 // magcal calibrate: file -> parser -> sets per azimuth -> calibrate -> report.
 #include <cerrno>
+#include <cmath>
+#include <limits>
+#include <map>
 #include <cstdio>
 #include <cstring>
 
@@ -108,15 +111,36 @@ int run_calibrate(int argc, char** argv) {
   if (!options_from(a, &opt, &err) || !cli::parser_options_from(a, &po, &err)) return cli::fail(cmd, err, 2);
 
   const std::string& input = a.positional[0];
-  std::vector<magcal::ParsedSample> samples;
+  // Grouped as the batches arrive, exactly as magcal::group_by_azimuth does
+  // (sets in order of first appearance, a missing azimuth counts as 0), so
+  // the whole input never sits in memory twice: on an 11 MB capture the
+  // intermediate ParsedSample copy cost more than the parsing.
+  magcal::SampleSets sets;
+  std::map<double, std::size_t> index;
+  std::size_t n_samples = 0, last_set = 0;
+  double last_az = std::numeric_limits<double>::quiet_NaN();
   cli::InputStats stats;
   auto sink = [&](std::vector<magcal::ParsedSample>& batch) {
-    samples.insert(samples.end(), batch.begin(), batch.end());
+    for (const magcal::ParsedSample& s : batch) {
+      const double az = std::isnan(s.azimuth_deg) ? 0.0 : s.azimuth_deg;
+      if (!(az == last_az)) {  // std::map's key equality, as in group_by_azimuth
+        auto it = index.find(az);
+        if (it == index.end()) {
+          it = index.emplace(az, sets.azimuth_deg.size()).first;
+          sets.azimuth_deg.push_back(az);
+          sets.xy.emplace_back();
+        }
+        last_set = it->second;
+        last_az = az;
+      }
+      sets.xy[last_set].push_back(s.x);
+      sets.xy[last_set].push_back(s.y);
+    }
+    n_samples += batch.size();
   };
   if (!cli::read_samples(cmd, input, po, sink, &stats)) return 1;
-  if (samples.empty()) return cli::fail(cmd, input + ": no samples read");
+  if (n_samples == 0) return cli::fail(cmd, input + ": no samples read");
 
-  const magcal::SampleSets sets = magcal::group_by_azimuth(samples);
   std::vector<magcal::AzimuthInput> in(sets.xy.size());
   for (std::size_t i = 0; i < in.size(); ++i) {
     in[i].azimuth_deg = sets.azimuth_deg[i];

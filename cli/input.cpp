@@ -44,7 +44,7 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
   if (!f) return bad(cmd, std::string(display(path)) + ": cannot open: " + std::strerror(errno));
   magcal::StreamParser parser(po);
   std::vector<magcal::ParsedSample> batch;
-  std::vector<char> chunk(1 << 16);
+  std::vector<char> chunk(1 << 20);  // big reads: fewer feed() calls and batches
   magcal::Error err;
   while (err.status == magcal::Status::ok) {
     const std::size_t n = std::fread(chunk.data(), 1, chunk.size(), f.get());

@@ -292,6 +292,44 @@ export interface LiveFit {
   close(): void;
 }
 
+/** Options of the run-time tracker (magcal::TrackerOptions); out-of-range values fall back to the defaults. */
+export interface TrackerOptions {
+  /** Samples kept for the circle fit (>= 16; default 4096, at most 2^24). */
+  maxWindow?: number;
+  /** Refit after the roll has swept this many degrees, (0, 3600]; default 45. */
+  refitSweepDeg?: number;
+  /** A window covering less arc (degrees) is not used; default 200. */
+  minArcDeg?: number;
+  /** New offset = old + smoothing * (fit - old), (0, 1]; default 1. */
+  smoothing?: number;
+  /** The fit uses the samples of the last windowDeg of roll, [90, 3600]; default 270. */
+  windowDeg?: number;
+  /** Extrapolate the centre's drift between refits; default true. */
+  predictDrift?: boolean;
+}
+
+/**
+ * Run-time re-centring for a carrier that keeps rolling: applies K, re-fits
+ * the calibrated circle's centre turn by turn and measures the roll around
+ * it, so slow offset drift is removed in operation. Bounded memory. Holds
+ * wasm memory: close() frees it.
+ */
+export interface RollTracker {
+  /**
+   * Pushes raw samples in order (numbers for one sample, or arrays of equal
+   * length); returns one roll angle in degrees, (-180, 180], per sample.
+   * A non-finite sample gives NaN and never enters the window.
+   */
+  push(x: number | Numbers, y: number | Numbers): Float64Array;
+  /** Current offset estimate in calibrated space (subtracted after K). */
+  readonly offset: [number, number];
+  /** Accepted refits since creation or the last reset(). */
+  readonly refits: number;
+  /** Forgets the window, the offset and the refit count; keeps the calibration. */
+  reset(): void;
+  close(): void;
+}
+
 /** The API over one loaded wasm module (see createMagcal()). */
 export interface Magcal {
   /** True once the module trapped; createMagcal() then loads a new one. */
@@ -315,6 +353,10 @@ export interface Magcal {
   turnStarts(points: Points, ellipse: EllipseShape): number[];
   createStreamParser(options?: StreamParserOptions): StreamParser;
   createLiveFit(): LiveFit;
+  /** The run-time tracker's defaults. */
+  defaultTrackerOptions(): Required<TrackerOptions>;
+  /** A run-time re-centring tracker over `calibration` (its azimuth offset is not used). */
+  createTracker(calibration: Calibration, options?: TrackerOptions): RollTracker;
 }
 
 /** Loads the wasm module once (later calls share it) and resolves to the API. */

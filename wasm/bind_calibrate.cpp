@@ -8,6 +8,7 @@
 #include "convert.hpp"
 #include "magcal/apply.hpp"
 #include "magcal/calibration.hpp"
+#include "magcal/tracker.hpp"
 
 using emscripten::val;
 using namespace magcal;
@@ -172,7 +173,7 @@ val default_options_js(std::string preset) {
 }
 
 // cal: {K, b, azimuthOffset: null | {m, n}} as calibrate() returns it.
-val apply_js(val cal_in, val xy_in, double heading_deg) {
+Calibration read_calibration(const val& cal_in) {
   Calibration c;
   c.K = read_mat2(cal_in["K"]);
   c.b = read_vec2(cal_in["b"]);
@@ -182,6 +183,11 @@ val apply_js(val cal_in, val xy_in, double heading_deg) {
     c.m = read_vec2(off["m"]);
     c.n = read_vec2(off["n"]);
   }
+  return c;
+}
+
+val apply_js(val cal_in, val xy_in, double heading_deg) {
+  const Calibration c = read_calibration(cal_in);
   const std::vector<double> xy = to_doubles(xy_in);
   const std::size_t n = xy.size() / 2;
   std::vector<double> out(2 * n), roll(n);
@@ -198,9 +204,61 @@ val apply_js(val cal_in, val xy_in, double heading_deg) {
   return o;
 }
 
+val tracker_options_object(const TrackerOptions& t) {
+  val o = val::object();
+  o.set("maxWindow", static_cast<double>(t.max_window));
+  o.set("refitSweepDeg", t.refit_sweep_deg);
+  o.set("minArcDeg", t.min_arc_deg);
+  o.set("smoothing", t.smoothing);
+  o.set("windowDeg", t.window_deg);
+  o.set("predictDrift", t.predict_drift);
+  return o;
+}
+
+val default_tracker_options_js() { return tracker_options_object(TrackerOptions{}); }
+
+// The run-time re-centring tracker. The JS layer checks the calibration and
+// merges the options with defaultTrackerOptions() before constructing it.
+class Tracker {
+ public:
+  Tracker(val cal, val o) : t_(read_calibration(cal), read(o)) {}
+  // xy interleaved -> roll angles in degrees, one per sample.
+  val push(val xy_in) {
+    const std::vector<double> xy = to_doubles(xy_in);
+    std::vector<double> roll(xy.size() / 2);
+    for (std::size_t i = 0; i < roll.size(); ++i) roll[i] = t_.push(xy[2 * i], xy[2 * i + 1]);
+    return f64(roll);
+  }
+  double push_one(double x, double y) { return t_.push(x, y); }
+  val offset() const { return vec2(t_.offset()); }
+  double refits() const { return static_cast<double>(t_.refits()); }
+  void reset() { t_.reset(); }
+
+ private:
+  static TrackerOptions read(const val& o) {
+    TrackerOptions t;
+    t.max_window = static_cast<std::size_t>(o["maxWindow"].as<double>());
+    t.refit_sweep_deg = o["refitSweepDeg"].as<double>();
+    t.min_arc_deg = o["minArcDeg"].as<double>();
+    t.smoothing = o["smoothing"].as<double>();
+    t.window_deg = o["windowDeg"].as<double>();
+    t.predict_drift = o["predictDrift"].as<bool>();
+    return t;
+  }
+  RollTracker t_;
+};
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(magcal_calibrate) {
+  emscripten::function("defaultTrackerOptions", &default_tracker_options_js);
+  emscripten::class_<Tracker>("Tracker")
+      .constructor<val, val>()
+      .function("push", &Tracker::push)
+      .function("pushOne", &Tracker::push_one)
+      .function("offset", &Tracker::offset)
+      .function("refits", &Tracker::refits)
+      .function("reset", &Tracker::reset);
   emscripten::function("calibrate", &calibrate_js);
   emscripten::function("defaultOptions", &default_options_js);
   emscripten::function("apply", &apply_js);

@@ -16,31 +16,27 @@ namespace {
 
 PointSpan span_of(const std::vector<double>& xy) { return PointSpan{xy.data(), xy.size() / 2, nullptr}; }
 
-val fit_object(const Result<EllipseFit>& r) {
-  val o = status_object(r.error);
-  if (!r.ok()) return o;
-  const EllipseFit& f = r.value;
-  val conic = val::object();
-  conic.set("A", f.conic.A);
-  conic.set("B", f.conic.B);
-  conic.set("C", f.conic.C);
-  conic.set("D", f.conic.D);
-  conic.set("E", f.conic.E);
-  conic.set("F", f.conic.F);
-  val fit = ellipse_object(f.ellipse);
-  fit.set("conic", conic);
-  fit.set("used", static_cast<double>(f.used));
-  fit.set("rmsAlgebraic", f.rms_algebraic);
-  fit.set("rmsGeometric", f.rms_geometric);
-  fit.set("iterations", f.iterations);
-  o.set("fit", fit);
-  return o;
-}
-
 bool method_of(const std::string& name, FitMethod* m, val* err) {
   if (parse_fit_method(name.c_str(), m)) return true;
   *err = status_object(Error{Status::invalid_argument, "unknown fit method '" + name + "'"});
   return false;
+}
+
+// A successful fit crosses as one Float64Array (kFitFields numbers, unpacked
+// by js/src/core.js): building the nested result object here costs ~30
+// Embind property calls, which dominated small fits. Failures cross as
+// the usual {status, code, message} object.
+constexpr int kFitFields = 20;
+val fit_packed(const Result<EllipseFit>& r) {
+  if (!r.ok()) return status_object(r.error);
+  const EllipseFit& f = r.value;
+  const Ellipse& e = f.ellipse;
+  const double v[kFitFields] = {e.centre.x(), e.centre.y(), e.Q(0, 0), e.Q(0, 1), e.Q(1, 0), e.Q(1, 1),
+                                e.semi_major, e.semi_minor, e.angle_deg, e.mean_radius(),
+                                f.conic.A, f.conic.B, f.conic.C, f.conic.D, f.conic.E, f.conic.F,
+                                static_cast<double>(f.used), f.rms_algebraic, f.rms_geometric,
+                                static_cast<double>(f.iterations)};
+  return f64(v, kFitFields);
 }
 
 val fit_ellipse_js(val xy_in, std::string method) {
@@ -48,33 +44,26 @@ val fit_ellipse_js(val xy_in, std::string method) {
   val err = val::undefined();
   if (!method_of(method, &m, &err)) return err;
   std::vector<double> xy = to_doubles(xy_in);
-  return fit_object(fit_ellipse(span_of(xy), m));
+  return fit_packed(fit_ellipse(span_of(xy), m));
 }
 
-val coverage_object(const Coverage& c) {
-  val o = val::object();
-  o.set("coveredDeg", c.covered_deg);
-  o.set("largestGapDeg", c.largest_gap_deg);
-  o.set("gapStartDeg", c.gap_start_deg);
-  o.set("sweptDeg", c.swept_deg);
-  o.set("turns", static_cast<double>(c.turns));
-  return o;
-}
-
-val coverage_js(val xy_in, val ellipse) {
+// The ellipse crosses as plain numbers (no property reads) and the result
+// as a Float64Array [coveredDeg, largestGapDeg, gapStartDeg, sweptDeg,
+// turns]: these run on every few samples of a live capture, where the
+// Embind object traffic used to cost several times the work itself.
+val coverage_js(val xy_in, double cx, double cy, double semi_major, double semi_minor, double angle_deg) {
   std::vector<double> xy = to_doubles(xy_in);
-  val o = ok_object();
-  o.set("coverage", coverage_object(measure_coverage(span_of(xy), read_ellipse(ellipse))));
-  return o;
+  const Coverage c = measure_coverage(span_of(xy), make_ellipse(Vec2(cx, cy), semi_major, semi_minor, angle_deg));
+  const double v[5] = {c.covered_deg, c.largest_gap_deg, c.gap_start_deg, c.swept_deg, static_cast<double>(c.turns)};
+  return f64(v, 5);
 }
 
-val turn_starts_js(val xy_in, val ellipse) {
+val turn_starts_js(val xy_in, double cx, double cy, double semi_major, double semi_minor, double angle_deg) {
   std::vector<double> xy = to_doubles(xy_in);
-  std::vector<std::size_t> starts = turn_starts(span_of(xy), read_ellipse(ellipse));
+  std::vector<std::size_t> starts =
+      turn_starts(span_of(xy), make_ellipse(Vec2(cx, cy), semi_major, semi_minor, angle_deg));
   std::vector<double> out(starts.begin(), starts.end());
-  val o = ok_object();
-  o.set("starts", f64(out));
-  return o;
+  return f64(out);
 }
 
 // Accumulated moments: a live capture refits in O(1) per new sample.
@@ -90,7 +79,7 @@ class MomentsFit {
     if (!method_of(method, &fm, &err)) return err;
     if (fm == FitMethod::geometric)
       return status_object(Error{Status::invalid_argument, "the geometric fit needs the samples, not moments"});
-    return fit_object(fit_ellipse_moments(m_, fm));
+    return fit_packed(fit_ellipse_moments(m_, fm));
   }
 
  private:

@@ -250,6 +250,49 @@ MAGCAL_API magcal_status magcal_calibration_set_azimuth_offset(magcal_calibratio
  * Outputs may alias the input. */
 MAGCAL_API magcal_status magcal_apply(const magcal_calibration* c, const double* xy, size_t n,
                                       double* out_xy, double* out_roll_deg, double heading_deg);
+/* ---- run-time re-centring tracker ------------------------------------- */
+/* For a carrier that keeps rolling: applies K (h = K (h_m - b)), then
+ * re-estimates the centre of the calibrated circle with a circle fit over
+ * the samples of the last window_deg of roll, every refit_sweep_deg, and
+ * (predict_drift) extrapolates the centre's drift between refits, so slow
+ * offset drift that no fixed calibration removes is removed in operation.
+ * The roll angle is atan2 of (h - offset). Memory is bounded by max_window
+ * samples; a push costs O(1) and a refit O(window). */
+typedef struct magcal_tracker magcal_tracker;
+
+/* Mirrors magcal::TrackerOptions. Out-of-range values are replaced by the
+ * defaults (max_window is raised to at least 16), as the core does. */
+typedef struct magcal_tracker_options {
+  size_t max_window;       /* samples kept for the circle fit; >= 16, default 4096 */
+  double refit_sweep_deg;  /* refit after the roll has swept this much; (0, 3600], default 45 */
+  double min_arc_deg;      /* a window covering less is not used; [0, window_deg], default 200 */
+  double smoothing;        /* new offset = old + smoothing * (fit - old); (0, 1], default 1 */
+  double window_deg;       /* the fit uses the last window_deg of roll; [90, 3600], default 270 */
+  int predict_drift;       /* boolean: extrapolate the centre's motion; default 1 */
+} magcal_tracker_options;
+
+MAGCAL_API magcal_tracker_options magcal_tracker_default_options(void);
+/* A tracker applying `c` (copied: c may be freed afterwards; its azimuth
+ * offset, if any, is not used). `options` may be NULL for the defaults;
+ * max_window above 1<<24 gives MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_tracker_create(const magcal_calibration* c,
+                                               const magcal_tracker_options* options,
+                                               magcal_tracker** out);
+MAGCAL_API void magcal_tracker_free(magcal_tracker* t);
+/* Pushes n raw samples (xy interleaved, 2n doubles) in order; out_roll_deg
+ * gets n roll angles in degrees, (-180, 180], each with the centre current
+ * when its sample arrived. A non-finite sample gives NaN and never enters
+ * the window (not an error). out_roll_deg may alias xy. */
+MAGCAL_API magcal_status magcal_tracker_push(magcal_tracker* t, const double* xy, size_t n,
+                                             double* out_roll_deg);
+/* Current offset estimate in calibrated space (subtracted after K). */
+MAGCAL_API magcal_status magcal_tracker_offset(const magcal_tracker* t, double offset[2]);
+/* Number of accepted refits since creation or the last reset; 0 for NULL. */
+MAGCAL_API size_t magcal_tracker_refits(const magcal_tracker* t);
+/* Forgets the window, the offset (back to 0) and the refit count; keeps the
+ * calibration and the options. */
+MAGCAL_API magcal_status magcal_tracker_reset(magcal_tracker* t);
+
 /* Smallest signed difference a - b of two angles in degrees, in [-180, 180). */
 MAGCAL_API double magcal_angle_diff_deg(double a, double b);
 

@@ -13,6 +13,7 @@
 #include "magcal/simulator.hpp"
 #include "magcal/status.hpp"
 #include "magcal/stream_parser.hpp"
+#include "magcal/tracker.hpp"
 
 struct magcal_report {
   magcal::CalibrationReport report;
@@ -20,6 +21,10 @@ struct magcal_report {
 
 struct magcal_calibration {
   magcal::Calibration cal;
+};
+
+struct magcal_tracker {
+  magcal::RollTracker tracker;
 };
 
 struct magcal_simulation {

@@ -33,39 +33,45 @@ struct Params {
 struct Frames {
   std::vector<Vec2> c0;
   double s = 1;
+  // Each set's used samples in its frame, (p - c0) / s, interleaved: computed
+  // once per fit instead of once per sample and pass (same values).
+  std::vector<std::vector<double>> w0;
 };
 
 // Sum of squared Sampson residuals; with `H`, `g` also the Gauss-Newton system.
 double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Params& t, MatX* H, VecX* g) {
   const Mat2 Q = shape_of(t.p, t.q);
   const double dr_dp = -(1 + t.q * t.q) / (t.p * t.p), dr_dq = 2 * t.q / t.p;
-  Mat2 dQp, dQq;
-  dQp << 1, 0, 0, dr_dp;
-  dQq << 0, 1, 1, dr_dq;
   if (H) H->setZero(), g->setZero();
   double cost = 0;
   double grad[5];
+  const double Q00 = Q(0, 0), Q01 = Q(0, 1), Q10 = Q(1, 0), Q11 = Q(1, 1);
   for (std::size_t i = 0; i < sets.size(); ++i) {
-    const PointSpan& pts = sets[i].points;
+    const double* w0 = fr.w0[i].data();
+    const std::size_t m = fr.w0[i].size() / 2;
+    const double zx = t.z[i].x(), zy = t.z[i].y(), ei = t.e[i];
     const int base = 2 + 3 * static_cast<int>(i);
     // The 5x5 block of this set, upper triangle in locals: a rank-1 update
     // per sample through Eigen's general product is several times slower.
+    // Scalar code with one division per sample (was seven): the same
+    // operations in the same order natively and in wasm.
     double h[5][5] = {}, gl[5] = {};
-    for (std::size_t k = 0; k < pts.count; ++k) {
-      if (!pts.used(k)) continue;
-      const Vec2 w = (pts.at(k) - fr.c0[i]) / fr.s - t.z[i];
-      const Vec2 gq = Q * w;
-      const double f = w.dot(gq) - t.e[i];
-      const double n = gq.norm();
+    for (std::size_t k = 0; k < m; ++k) {
+      const double wx = w0[2 * k] - zx, wy = w0[2 * k + 1] - zy;
+      const double gx = Q00 * wx + Q01 * wy, gy = Q10 * wx + Q11 * wy;  // Q w
+      const double f = (wx * gx + wy * gy) - ei;
+      const double n = std::sqrt(gx * gx + gy * gy);
       if (!(n > 0)) continue;
-      const double r = f / (2 * n);
+      const double rn = 1 / n, inv = 0.5 * rn;
+      const double r = f * inv;
       cost += r * r;
       if (!H) continue;
-      const Vec2 gp = dQp * w, gqq = dQq * w;
-      const Vec2 gz = -Q.transpose() * gq;  // d n^2/2 / dz direction
-      const double df[5] = {w.dot(gp), w.dot(gqq), -2 * gq.x(), -2 * gq.y(), -1};
-      const double dn[5] = {gq.dot(gp) / n, gq.dot(gqq) / n, gz.x() / n, gz.y() / n, 0};
-      const double inv = 1 / (2 * n), fin = f / (2 * n * n);
+      const double fin = r * rn;  // f / (2 n^2)
+      // d(Q w)/dp = (0, dr_dp wy), d(Q w)/dq = (wy, wx + dr_dq wy); -Q^T Q w for the centre.
+      const double gpy = dr_dp * wy, gqqy = wx + dr_dq * wy;
+      const double gzx = -(Q00 * gx + Q10 * gy), gzy = -(Q01 * gx + Q11 * gy);
+      const double df[5] = {wx * wx + wy * gpy, wx * wy + wy * gqqy, -2 * gx, -2 * gy, -1};
+      const double dn[5] = {(gx * wx + gy * gpy) * rn, (gx * wy + gy * gqqy) * rn, gzx * rn, gzy * rn, 0};
       for (int j = 0; j < 5; ++j) grad[j] = df[j] * inv - dn[j] * fin;
       for (int a = 0; a < 5; ++a) {
         gl[a] += grad[a] * r;
@@ -159,6 +165,18 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
   }
   fr.s = rs / static_cast<double>(sets.size());
   if (!(fr.s > 0)) return Result<JointResult>::failure(Status::degenerate, "the sets have no spread");
+  fr.w0.resize(sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const PointSpan& pts = sets[i].points;
+    std::vector<double>& w = fr.w0[i];
+    w.reserve(2 * pts.count);
+    for (std::size_t k = 0; k < pts.count; ++k) {
+      if (!pts.used(k)) continue;
+      const Vec2 q = (pts.at(k) - fr.c0[i]) / fr.s;
+      w.push_back(q.x());
+      w.push_back(q.y());
+    }
+  }
   auto lin = linear_pass(sets, fr);
   if (!lin.ok()) return Result<JointResult>::failure(lin.error);
   Params t = lin.value;

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -38,6 +39,38 @@ std::string excerpt(const char* p, std::size_t n) {
 // Parses a whole field as a finite double; strtod needs the NUL we place.
 bool parse_number(char* s, double* out) {
   if (*s == '\0') return false;
+  // Fast path for plain [+-]digits[.digits] with at most 15 digits (Clinger):
+  // the digits form an integer m < 10^15 < 2^53 and 10^frac (frac <= 15) is
+  // a double exactly, so m / 10^frac is one correctly rounded division: the
+  // same double as strtod's correctly rounded result, without the call.
+  {
+    static const double kPow10[16] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                      1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+    const char* q = s;
+    const bool neg = *q == '-';
+    if (*q == '-' || *q == '+') ++q;
+    std::uint64_t m = 0;
+    int digits = 0, frac = 0;
+    bool dot = false;
+    for (;; ++q) {
+      const char c = *q;
+      if (c >= '0' && c <= '9') {
+        if (++digits > 15) break;
+        m = m * 10 + static_cast<std::uint64_t>(c - '0');
+        frac += dot ? 1 : 0;
+      } else if (c == '.' && !dot) {
+        dot = true;
+      } else {
+        break;
+      }
+    }
+    if (*q == '\0' && digits > 0 && digits <= 15) {
+      double v = static_cast<double>(m);
+      if (frac > 0) v /= kPow10[frac];
+      *out = neg ? -v : v;
+      return true;
+    }
+  }
   // strtod also takes "inf", "nan" and hex floats: a sample is plain decimal.
   for (const char* q = s; *q; ++q) {
     const char c = *q;
@@ -75,6 +108,11 @@ void StreamParser::reject(Status why, std::string message) {
 Error StreamParser::feed(const char* data, std::size_t n, std::vector<ParsedSample>& out) {
   if (opt_.max_line_length < 16 || opt_.max_line_length > (1u << 24))
     return {Status::invalid_argument, "parser option max_line_length: must be in [16, 16777216]"};
+  // Same rule as magcal_parser_create: a delimiter that can occur inside a
+  // number (or a line break) would silently misread the columns.
+  const unsigned char d = static_cast<unsigned char>(opt_.delimiter);
+  if (d != 0 && (d == '\n' || d == '\r' || d == '#' || d == '"' || d == '.' || d == '-' || d == '+' || std::isalnum(d)))
+    return {Status::invalid_argument, "parser option delimiter (byte " + std::to_string(d) + "): cannot separate numbers"};
   if (n > 0 && data == nullptr) return {Status::invalid_argument, "null data pointer with a non-zero length"};
   Error err;
   const char* p = data;
@@ -236,9 +274,13 @@ void StreamParser::parse_line(std::vector<ParsedSample>& out, Error& err) {
       }
       header_ = names;
       if (resolve_columns(names, true)) columns_known_ = true;
+      else delim_ = opt_.delimiter;  // a rejected first line must not fix the delimiter
       return;
     }
-    if (!resolve_columns(names, false)) return;
+    if (!resolve_columns(names, false)) {
+      delim_ = opt_.delimiter;
+      return;
+    }
     columns_known_ = true;
   }
   auto read = [&](int col, const char* what, double* v) -> bool {

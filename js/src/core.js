@@ -65,6 +65,43 @@ function checkEllipse(e, name) {
 }
 
 /**
+ * A fit as the binding packs it (wasm/bind_fit.cpp fit_packed): one
+ * Float64Array on success, a {status, code, message} object on failure.
+ * @param {any} r
+ */
+function unpackFit(r) {
+  if (!(r instanceof Float64Array)) return check(r).fit;
+  return {
+    centre: [r[0], r[1]],
+    Q: [[r[2], r[3]], [r[4], r[5]]],
+    semiMajor: r[6],
+    semiMinor: r[7],
+    angleDeg: r[8],
+    meanRadius: r[9],
+    conic: { A: r[10], B: r[11], C: r[12], D: r[13], E: r[14], F: r[15] },
+    used: r[16],
+    rmsAlgebraic: r[17],
+    rmsGeometric: r[18],
+    iterations: r[19],
+  };
+}
+
+/**
+ * The calibration as the bindings read it (checked).
+ * @param {any} calibration
+ */
+function checkCalibration(calibration) {
+  if (calibration === null || typeof calibration !== 'object') invalid('calibration must be an object with K and b');
+  const off = calibration.azimuthOffset;
+  const cal = {
+    K: checkMat2(calibration.K, 'calibration.K'),
+    b: checkVec2(calibration.b, 'calibration.b'),
+    azimuthOffset: off == null ? null : { m: checkVec2(off.m, 'calibration.azimuthOffset.m'), n: checkVec2(off.n, 'calibration.azimuthOffset.n') },
+  };
+  return cal;
+}
+
+/**
  * Builds the API object over a loaded module (see index.d.ts for the docs
  * of each member).
  * @param {any} mod the Embind module
@@ -76,6 +113,7 @@ export function makeApi(mod) {
   const defaults = mod.defaultOptions('default');
   const documentDefaults = mod.defaultOptions('document');
   const calOptionDefaults = { preset: 'default', ...defaults };
+  const trackerDefaults = mod.defaultTrackerOptions();
 
   function calibrationOptions(options) {
     const o = mergeOptions(options, calOptionDefaults, 'options');
@@ -111,7 +149,7 @@ export function makeApi(mod) {
       if (!names.fit.includes(o.method)) invalid(`options.method must be one of ${names.fit.join(', ')}, got '${o.method}'`);
       const xy = toPoints(points, 'points');
       limit(xy.length / 2);
-      return check(call(() => mod.fitEllipse(xy, o.method))).fit;
+      return unpackFit(call(() => mod.fitEllipse(xy, o.method)));
     },
 
     /** Multi-azimuth calibration; sets = [{azimuthDeg, x, y}] or {xy, counts, azimuthsDeg}. */
@@ -123,14 +161,8 @@ export function makeApi(mod) {
 
     /** h = K (h_m - b) and roll in degrees, as owned Float64Arrays. */
     apply(calibration, x, y, options) {
-      if (calibration === null || typeof calibration !== 'object') invalid('calibration must be an object with K and b');
+      const cal = checkCalibration(calibration);
       const o = mergeOptions(options, { headingDeg: NaN }, 'options');
-      const off = calibration.azimuthOffset;
-      const cal = {
-        K: checkMat2(calibration.K, 'calibration.K'),
-        b: checkVec2(calibration.b, 'calibration.b'),
-        azimuthOffset: off == null ? null : { m: checkVec2(off.m, 'calibration.azimuthOffset.m'), n: checkVec2(off.n, 'calibration.azimuthOffset.n') },
-      };
       const xy = toPoints({ x, y }, 'samples');
       limit(xy.length / 2);
       const r = check(call(() => mod.apply(cal, xy, o.headingDeg)));
@@ -147,7 +179,8 @@ export function makeApi(mod) {
       const e = checkEllipse(ellipse, 'ellipse');
       const xy = toPoints(points, 'points');
       limit(xy.length / 2);
-      return check(call(() => mod.coverage(xy, e))).coverage;
+      const c = call(() => mod.coverage(xy, e.centre[0], e.centre[1], e.semiMajor, e.semiMinor, e.angleDeg));
+      return { coveredDeg: c[0], largestGapDeg: c[1], gapStartDeg: c[2], sweptDeg: c[3], turns: c[4] };
     },
 
     /** Sample indices where complete turns start (the first is 0). */
@@ -155,7 +188,55 @@ export function makeApi(mod) {
       const e = checkEllipse(ellipse, 'ellipse');
       const xy = toPoints(points, 'points');
       limit(xy.length / 2);
-      return Array.from(check(call(() => mod.turnStarts(xy, e))).starts);
+      return Array.from(call(() => mod.turnStarts(xy, e.centre[0], e.centre[1], e.semiMajor, e.semiMinor, e.angleDeg)));
+    },
+
+    /** The tracker's default options (magcal::TrackerOptions). */
+    defaultTrackerOptions() {
+      return { ...trackerDefaults };
+    },
+
+    /**
+     * Run-time re-centring tracker over a calibration: push raw samples, get
+     * roll angles measured around a centre re-fitted turn by turn. close()
+     * frees it.
+     */
+    createTracker(calibration, options) {
+      const cal = checkCalibration(calibration);
+      const o = mergeOptions(options, trackerDefaults, 'options');
+      for (const k of ['maxWindow', 'refitSweepDeg', 'minArcDeg', 'smoothing', 'windowDeg']) toFinite(o[k], `options.${k}`);
+      if (!Number.isInteger(o.maxWindow) || o.maxWindow < 0 || o.maxWindow > 1 << 24)
+        invalid(`options.maxWindow must be an integer in [0, ${1 << 24}], got ${o.maxWindow}`);
+      const t = call(() => new mod.Tracker(cal, o));
+      let closed = false;
+      const alive = () => {
+        if (closed) invalid('this tracker was closed');
+      };
+      return {
+        push(x, y) {
+          alive();
+          if (typeof x === 'number' && typeof y === 'number') return Float64Array.of(call(() => t.pushOne(x, y)));
+          const xy = toPoints({ x, y }, 'samples');
+          limit(xy.length / 2);
+          return call(() => t.push(xy));
+        },
+        get offset() {
+          alive();
+          return /** @type {[number, number]} */ (call(() => t.offset()));
+        },
+        get refits() {
+          alive();
+          return call(() => t.refits());
+        },
+        reset() {
+          alive();
+          call(() => t.reset());
+        },
+        close() {
+          if (!closed) t.delete();
+          closed = true;
+        },
+      };
     },
 
     /** Incremental text parser: feed Uint8Array chunks, get sample columns. */
@@ -187,7 +268,7 @@ export function makeApi(mod) {
         fit(options) {
           alive();
           const o = mergeOptions(options, { method: 'taubin' }, 'options');
-          return check(call(() => m.fit(String(o.method)))).fit;
+          return unpackFit(call(() => m.fit(String(o.method))));
         },
         clear() {
           alive();

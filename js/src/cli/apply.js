@@ -15,9 +15,13 @@ Applies h = K (h_m - b) and prints CSV x,y,roll_deg (INPUT '-' reads stdin).
                             (default: the input's azimuth column, if any)
   --x COL --y COL --azimuth COL   columns by header name or 0-based index
   --delimiter C             separator (or tab, space, comma, semicolon); default: detect
+  --track                   re-centre at run time (magcal::RollTracker): roll_deg is
+                            measured around a centre re-fitted every 1/8 turn, which
+                            removes slow offset drift; x,y stay K (h_m - b); no azimuth
+                            offset (not with --heading)
 `;
 
-const spec = { calibration: true, heading: true, x: true, y: true, azimuth: true, delimiter: true };
+const spec = { calibration: true, heading: true, x: true, y: true, azimuth: true, delimiter: true, track: false };
 
 /** @param {string[]} argv @param {() => Promise<any>} load */
 export async function runApply(argv, load) {
@@ -42,7 +46,18 @@ export async function runApply(argv, load) {
     process.stdout.write(out.join(''));
     out.length = 0;
   };
+  const track = a.flags.has('track');
+  if (track && a.values.has('heading')) throw new UsageError('--heading cannot be combined with --track');
+  const tracker = track ? m.createTracker(cal) : null;
+  const trackSink = (/** @type {import('../../index.d.ts').ParsedBatch} */ b) => {
+    // The tracker ignores any azimuth offset, so x,y do too (heading NaN).
+    const r = m.apply(cal, b.x.subarray(0, b.count), b.y.subarray(0, b.count), { headingDeg: NaN });
+    const roll = /** @type {import('../../index.d.ts').RollTracker} */ (tracker).push(b.x.subarray(0, b.count), b.y.subarray(0, b.count));
+    for (let k = 0; k < r.x.length; k++) out.push(`${fmtG(r.x[k], 10)},${fmtG(r.y[k], 10)},${fmtF(roll[k], 6)}\n`);
+    if (out.length > 4096) flush();
+  };
   const sink = (/** @type {import('../../index.d.ts').ParsedBatch} */ b) => {
+    if (track) return trackSink(b);
     // One call per run of equal headings, as the native CLI does.
     let i = 0;
     while (i < b.count) {
@@ -57,6 +72,7 @@ export async function runApply(argv, load) {
   };
   const stats = await readSamples('apply', a.positional[0], m, po, sink);
   flush();
+  if (tracker) tracker.close();
   if (stats.samples === 0) throw new CliError(`${a.positional[0]}: no samples read`);
   return 0;
 }

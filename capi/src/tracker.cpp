@@ -1,0 +1,88 @@
+// The run-time re-centring tracker handle.
+#include <limits>
+
+#include "boundary.hpp"
+
+using namespace magcal_capi;
+
+namespace {
+constexpr std::size_t kMaxTrackerWindow = std::size_t{1} << 24;
+}
+
+extern "C" {
+
+magcal_tracker_options magcal_tracker_default_options(void) {
+  const magcal::TrackerOptions d;
+  magcal_tracker_options o;
+  o.max_window = d.max_window;
+  o.refit_sweep_deg = d.refit_sweep_deg;
+  o.min_arc_deg = d.min_arc_deg;
+  o.smoothing = d.smoothing;
+  o.window_deg = d.window_deg;
+  o.predict_drift = d.predict_drift ? 1 : 0;
+  return o;
+}
+
+magcal_status magcal_tracker_create(const magcal_calibration* c, const magcal_tracker_options* options,
+                                    magcal_tracker** out) {
+  static const char* fn = "magcal_tracker_create";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, out != nullptr, "out is NULL");
+    *out = nullptr;
+    MAGCAL_REQUIRE(fn, c != nullptr, "calibration is NULL");
+    const magcal_tracker_options o = options ? *options : magcal_tracker_default_options();
+    if (o.max_window > kMaxTrackerWindow)
+      return fail(fn, MAGCAL_INVALID_ARGUMENT,
+                  "options.max_window = " + std::to_string(o.max_window) + " is above " +
+                      std::to_string(kMaxTrackerWindow));
+    magcal::TrackerOptions to;
+    to.max_window = o.max_window;
+    to.refit_sweep_deg = o.refit_sweep_deg;
+    to.min_arc_deg = o.min_arc_deg;
+    to.smoothing = o.smoothing;
+    to.window_deg = o.window_deg;
+    to.predict_drift = o.predict_drift != 0;
+    *out = new magcal_tracker{magcal::RollTracker(c->cal, to)};
+    return MAGCAL_OK;
+  });
+}
+
+void magcal_tracker_free(magcal_tracker* t) { delete t; }
+
+magcal_status magcal_tracker_push(magcal_tracker* t, const double* xy, size_t n, double* out_roll_deg) {
+  static const char* fn = "magcal_tracker_push";
+  MAGCAL_REQUIRE(fn, t != nullptr, "tracker is NULL");
+  MAGCAL_REQUIRE(fn, xy != nullptr, "xy is NULL");
+  MAGCAL_REQUIRE(fn, n != 0, "n is 0");
+  MAGCAL_REQUIRE(fn, out_roll_deg != nullptr, "out_roll_deg is NULL");
+  MAGCAL_REQUIRE(fn, n <= std::numeric_limits<std::size_t>::max() / (2 * sizeof(double)), "n is too large");
+  for (std::size_t i = 0; i < n; ++i) {
+    // Read both coordinates before writing: out_roll_deg may alias xy.
+    const double x = xy[2 * i], y = xy[2 * i + 1];
+    out_roll_deg[i] = t->tracker.push(x, y);
+  }
+  clear_last_error();
+  return MAGCAL_OK;
+}
+
+magcal_status magcal_tracker_offset(const magcal_tracker* t, double offset[2]) {
+  static const char* fn = "magcal_tracker_offset";
+  MAGCAL_REQUIRE(fn, t != nullptr, "tracker is NULL");
+  MAGCAL_REQUIRE(fn, offset != nullptr, "offset is NULL");
+  const magcal::Vec2 o = t->tracker.offset();
+  offset[0] = o.x();
+  offset[1] = o.y();
+  clear_last_error();
+  return MAGCAL_OK;
+}
+
+size_t magcal_tracker_refits(const magcal_tracker* t) { return t ? t->tracker.refits() : 0; }
+
+magcal_status magcal_tracker_reset(magcal_tracker* t) {
+  MAGCAL_REQUIRE("magcal_tracker_reset", t != nullptr, "tracker is NULL");
+  t->tracker.reset();
+  clear_last_error();
+  return MAGCAL_OK;
+}
+
+}  // extern "C"

@@ -1,0 +1,90 @@
+// The run-time re-centring tracker: API, errors, and the CLI's apply --track
+// against the native CLI (live, when MAGCAL_NATIVE_CLI is set).
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { MagcalError, calibrationToJSON } from '../src/index.node.js';
+import { m } from './helpers/setup.js';
+
+const cal = m.calibrate(m.simulate({ seed: 5 }).sets);
+const drifting = m.simulate({ seed: 99, azimuthsDeg: [30], turnsPerAzimuth: 12, driftPerTurn: 40 }).sets[0];
+
+/** Roll RMS in degrees after removing one constant rotation, from sample `skip`. */
+function rollRms(roll, truth, skip) {
+  const d = [];
+  for (let i = skip; i < roll.length; i++) d.push((((roll[i] - truth[i]) % 360) + 540) % 360 - 180);
+  const off = Math.atan2(d.reduce((a, v) => a + Math.sin((v * Math.PI) / 180), 0), d.reduce((a, v) => a + Math.cos((v * Math.PI) / 180), 0)) * (180 / Math.PI);
+  return Math.sqrt(d.reduce((a, v) => a + ((((v - off) % 360) + 540) % 360 - 180) ** 2, 0) / d.length);
+}
+
+test('defaultTrackerOptions mirrors the core', () => {
+  assert.deepEqual(m.defaultTrackerOptions(), { maxWindow: 4096, refitSweepDeg: 45, minArcDeg: 200, smoothing: 1, windowDeg: 270, predictDrift: true });
+});
+
+test('the tracker follows drift that the fixed calibration does not', () => {
+  const t = m.createTracker(cal);
+  const n = drifting.x.length, skip = Math.floor(n / 12);
+  const third = Math.floor(n / 3);
+  const a = t.push(drifting.x.subarray(0, third), drifting.y.subarray(0, third));
+  const b = t.push(drifting.x.subarray(third), drifting.y.subarray(third));
+  assert.ok(a instanceof Float64Array && a.length + b.length === n);
+  const roll = new Float64Array(n);
+  roll.set(a);
+  roll.set(b, third);
+  const fixed = m.apply(cal, drifting.x, drifting.y).rollDeg;
+  const rt = rollRms(roll, drifting.trueRollDeg, skip), rf = rollRms(fixed, drifting.trueRollDeg, skip);
+  assert.ok(rt < rf, `tracker ${rt} deg, fixed ${rf} deg`);
+  assert.ok(t.refits >= 12 * 8 - 16, `${t.refits} refits`);
+  const off = t.offset;
+  assert.ok(Array.isArray(off) && off.length === 2 && off.every(Number.isFinite));
+  // One sample at a time gives the same angles as batches; reset() forgets.
+  t.reset();
+  assert.equal(t.refits, 0);
+  assert.deepEqual(t.offset, [0, 0]);
+  for (let i = 0; i < 500; i++) assert.equal(t.push(drifting.x[i], drifting.y[i])[0], roll[i]);
+  assert.ok(Number.isNaN(t.push(NaN, 1)[0]));
+  t.close();
+  t.close();
+  assert.throws(() => t.push(1, 2), /closed/);
+});
+
+test('createTracker checks its inputs', () => {
+  assert.throws(() => m.createTracker(null), MagcalError);
+  assert.throws(() => m.createTracker({ K: [[1, 0]], b: [0, 0] }), /calibration\.K/);
+  assert.throws(() => m.createTracker(cal, { windowSize: 3 }), /unknown option 'windowSize'/);
+  assert.throws(() => m.createTracker(cal, { maxWindow: 2.5 }), /maxWindow/);
+  assert.throws(() => m.createTracker(cal, { predictDrift: 1 }), /predictDrift/);
+  const t = m.createTracker(cal, { maxWindow: 4, smoothing: 7 }); // out of range: the core's defaults
+  assert.throws(() => t.push([1, 2], [1]), (e) => e instanceof MagcalError && e.code === 'SIZE_MISMATCH');
+  t.close();
+});
+
+const bin = fileURLToPath(new URL('../bin/magcal.js', import.meta.url));
+const native = process.env.MAGCAL_NATIVE_CLI;
+
+test('apply --track: JS CLI output, and the native CLI byte for byte when available', (t) => {
+  const dir = mkdtempSync(join(tmpdir(), 'magcal-track-'));
+  const calPath = join(dir, 'cal.json'), csv = join(dir, 'in.csv');
+  writeFileSync(calPath, calibrationToJSON(cal));
+  const s = m.simulate({ seed: 4, azimuthsDeg: [0, 90], turnsPerAzimuth: 4, driftPerTurn: 30 }).sets;
+  let text = 'azimuth_deg,x,y\n';
+  for (const set of s) for (let i = 0; i < set.x.length; i++) text += `${set.azimuthDeg},${set.x[i]},${set.y[i]}\n`;
+  writeFileSync(csv, text);
+  const args = ['apply', '--track', '--calibration', calPath, csv];
+  const js = spawnSync(process.execPath, [bin, ...args], { encoding: 'utf8', maxBuffer: 1 << 26 });
+  assert.equal(js.status, 0, js.stderr);
+  const lines = js.stdout.trim().split('\n');
+  assert.equal(lines[0], 'x,y,roll_deg');
+  assert.equal(lines.length - 1, s[0].x.length + s[1].x.length);
+  const bad = spawnSync(process.execPath, [bin, 'apply', '--track', '--heading', '3', '--calibration', calPath, csv], { encoding: 'utf8' });
+  assert.equal(bad.status, 2);
+  assert.match(bad.stderr, /--heading cannot be combined with --track/);
+  if (!native) return t.diagnostic('MAGCAL_NATIVE_CLI not set: native comparison skipped');
+  const nat = spawnSync(native, args, { encoding: 'utf8', maxBuffer: 1 << 26 });
+  assert.equal(nat.status, 0, nat.stderr);
+  assert.equal(js.stdout, nat.stdout);
+});

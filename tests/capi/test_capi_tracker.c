@@ -1,0 +1,159 @@
+/* C API test, plain C99: the run-time re-centring tracker. A calibration
+ * from drift-free turns is applied to turns whose offset drifts; the
+ * tracker's roll must follow the true roll better than the fixed
+ * calibration's, and every error path gives its status. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "check.h"
+
+static const double kPi = 3.14159265358979323846;
+
+/* RMS of the roll error after removing one constant rotation. */
+static double roll_rms(const double* roll, const double* truth, size_t n, size_t skip) {
+  double ms = 0, mc = 0, off, ss = 0, d;
+  size_t i;
+  for (i = skip; i < n; ++i) {
+    d = magcal_angle_diff_deg(roll[i], truth[i]) * kPi / 180;
+    ms += sin(d);
+    mc += cos(d);
+  }
+  off = atan2(ms, mc) * 180 / kPi;
+  for (i = skip; i < n; ++i) {
+    d = magcal_angle_diff_deg(magcal_angle_diff_deg(roll[i], truth[i]), off);
+    ss += d * d;
+  }
+  return sqrt(ss / (double)(n - skip));
+}
+
+static magcal_calibration* calibration_without_drift(void) {
+  magcal_sim_options o = magcal_sim_default_options();
+  magcal_simulation* sim = NULL;
+  magcal_report* r = NULL;
+  magcal_calibration* cal = NULL;
+  const double* xy; const size_t* counts; const double* az; size_t n_sets = 0;
+  o.seed = 5;
+  CHECK_STATUS(magcal_simulate(&o, &sim), MAGCAL_OK);
+  CHECK_STATUS(magcal_simulation_data(sim, &xy, &counts, &az, &n_sets), MAGCAL_OK);
+  CHECK_STATUS(magcal_calibrate(xy, counts, az, n_sets, NULL, &r), MAGCAL_OK);
+  CHECK_STATUS(magcal_calibration_from_report(r, &cal), MAGCAL_OK);
+  magcal_report_free(r);
+  magcal_simulation_free(sim);
+  return cal;
+}
+
+static void test_options(void) {
+  magcal_tracker_options d = magcal_tracker_default_options();
+  CHECK(d.max_window == 4096 && d.refit_sweep_deg == 45 && d.min_arc_deg == 200 && d.smoothing == 1);
+  CHECK(d.window_deg == 270 && d.predict_drift == 1);
+}
+
+static void test_tracking(magcal_calibration* cal) {
+  magcal_sim_options o = magcal_sim_default_options();
+  magcal_simulation* sim = NULL;
+  magcal_sim_set set;
+  magcal_tracker* t = NULL;
+  double *fixed, *tracked, *batch, off[2] = {0, 0}, rms_fixed, rms_tracked;
+  size_t i, half;
+  const double one[2] = {1000, 2000};
+  double one_roll = 0;
+
+  /* One azimuth, many turns, a strong random-walk offset drift. */
+  o.seed = 99;
+  o.n_azimuths = 1;
+  {
+    static const double az[1] = {30};
+    o.azimuths_deg = az;
+  }
+  o.turns_per_azimuth = 12;
+  o.drift_per_turn = 40;
+  CHECK_STATUS(magcal_simulate(&o, &sim), MAGCAL_OK);
+  CHECK_STATUS(magcal_simulation_set(sim, 0, &set), MAGCAL_OK);
+  fixed = (double*)malloc(set.count * sizeof(double));
+  tracked = (double*)malloc(set.count * sizeof(double));
+  batch = (double*)malloc(2 * set.count * sizeof(double));
+
+  CHECK_STATUS(magcal_apply(cal, set.xy, set.count, NULL, fixed, NAN), MAGCAL_OK);
+  CHECK_STATUS(magcal_tracker_create(cal, NULL, &t), MAGCAL_OK);
+  CHECK(t != NULL);
+  CHECK(magcal_tracker_refits(t) == 0);
+  /* Pushed in two uneven batches: the result does not depend on batching. */
+  half = set.count / 3;
+  CHECK_STATUS(magcal_tracker_push(t, set.xy, half, tracked), MAGCAL_OK);
+  CHECK_STATUS(magcal_tracker_push(t, set.xy + 2 * half, set.count - half, tracked + half), MAGCAL_OK);
+  CHECK(magcal_tracker_refits(t) >= 12 * 8 - 16);
+  CHECK_STATUS(magcal_tracker_offset(t, off), MAGCAL_OK);
+  CHECK(isfinite(off[0]) && isfinite(off[1]) && (off[0] != 0 || off[1] != 0));
+  for (i = 0; i < set.count; ++i) CHECK(tracked[i] > -180.0000001 && tracked[i] <= 180);
+  /* Skip the first turn: the tracker has not re-centred yet. */
+  rms_fixed = roll_rms(fixed, set.true_roll_deg, set.count, set.count / 12);
+  rms_tracked = roll_rms(tracked, set.true_roll_deg, set.count, set.count / 12);
+  fprintf(stderr, "roll RMS: fixed calibration %.3f deg, tracker %.3f deg\n", rms_fixed, rms_tracked);
+  CHECK(rms_tracked < rms_fixed);
+
+  /* reset() forgets: the same input gives the same output again, and the
+   * output may alias the input. */
+  CHECK_STATUS(magcal_tracker_reset(t), MAGCAL_OK);
+  CHECK(magcal_tracker_refits(t) == 0);
+  CHECK_STATUS(magcal_tracker_offset(t, off), MAGCAL_OK);
+  CHECK(off[0] == 0 && off[1] == 0);
+  for (i = 0; i < 2 * set.count; ++i) batch[i] = set.xy[i];
+  CHECK_STATUS(magcal_tracker_push(t, batch, set.count, batch), MAGCAL_OK);
+  for (i = 0; i < set.count; ++i) CHECK(batch[i] == tracked[i]);
+
+  /* A non-finite sample gives NaN and does not disturb the window. */
+  {
+    const double bad[2] = {NAN, 1};
+    double r = 0;
+    CHECK_STATUS(magcal_tracker_push(t, bad, 1, &r), MAGCAL_OK);
+    CHECK(isnan(r));
+  }
+
+  /* Errors. */
+  CHECK_STATUS(magcal_tracker_push(NULL, one, 1, &one_roll), MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("magcal_tracker_push");
+  CHECK_STATUS(magcal_tracker_push(t, NULL, 1, &one_roll), MAGCAL_INVALID_ARGUMENT);
+  CHECK_STATUS(magcal_tracker_push(t, one, 0, &one_roll), MAGCAL_INVALID_ARGUMENT);
+  CHECK_STATUS(magcal_tracker_push(t, one, 1, NULL), MAGCAL_INVALID_ARGUMENT);
+  CHECK_STATUS(magcal_tracker_offset(NULL, off), MAGCAL_INVALID_ARGUMENT);
+  CHECK_STATUS(magcal_tracker_offset(t, NULL), MAGCAL_INVALID_ARGUMENT);
+  CHECK_STATUS(magcal_tracker_reset(NULL), MAGCAL_INVALID_ARGUMENT);
+  CHECK(magcal_tracker_refits(NULL) == 0);
+  CHECK_STATUS(magcal_tracker_push(t, one, 1, &one_roll), MAGCAL_OK); /* still usable */
+  CHECK(strcmp(magcal_last_error(), "") == 0);
+
+  magcal_tracker_free(t);
+  magcal_tracker_free(NULL);
+  free(fixed);
+  free(tracked);
+  free(batch);
+  magcal_simulation_free(sim);
+}
+
+static void test_create_errors(magcal_calibration* cal) {
+  magcal_tracker* t = (magcal_tracker*)&t;
+  magcal_tracker_options o = magcal_tracker_default_options();
+  CHECK_STATUS(magcal_tracker_create(NULL, NULL, &t), MAGCAL_INVALID_ARGUMENT);
+  CHECK(t == NULL);
+  CHECK_ERROR_MENTIONS("calibration");
+  CHECK_STATUS(magcal_tracker_create(cal, NULL, NULL), MAGCAL_INVALID_ARGUMENT);
+  o.max_window = (size_t)1 << 30;
+  CHECK_STATUS(magcal_tracker_create(cal, &o, &t), MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("max_window");
+  /* Out-of-range sweep and smoothing fall back to the defaults, as in the core. */
+  o = magcal_tracker_default_options();
+  o.max_window = 4;
+  o.refit_sweep_deg = -1;
+  o.smoothing = 7;
+  CHECK_STATUS(magcal_tracker_create(cal, &o, &t), MAGCAL_OK);
+  magcal_tracker_free(t);
+}
+
+int main(void) {
+  magcal_calibration* cal = calibration_without_drift();
+  test_options();
+  test_tracking(cal);
+  test_create_errors(cal);
+  magcal_calibration_free(cal);
+  return TEST_SUMMARY("test_capi_tracker");
+}
