@@ -2,7 +2,7 @@
 # Builds the Embind module with Debian's Emscripten into build-wasm/ and
 # copies the .wasm and its ES6 glue into js/dist/. Idempotent: reconfigures
 # only when there is no cache, rebuilds only what changed.
-# Env: MAGCAL_WASM_BUILD_DIR (default build-wasm), MAGCAL_WASM_LINK_OPT (-Oz).
+# Env: MAGCAL_WASM_BUILD_DIR (default build-wasm), MAGCAL_WASM_LINK_OPT (-O3).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${MAGCAL_WASM_BUILD_DIR:-$root/build-wasm}

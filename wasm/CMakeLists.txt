@@ -1,7 +1,9 @@
 # The Embind module: the core and nothing else. The JS package (js/) wraps it.
-# Sizes were measured for each link level; compiling at -O3 (Release) and
-# linking at -Oz gives the smallest .wasm for Eigen code (TOOLCHAIN.md).
-set(MAGCAL_WASM_LINK_OPT "-Oz" CACHE STRING "Optimisation level of the wasm link step")
+# Sizes were measured for each link level: linking at -Oz gives the smallest
+# .wasm for Eigen code (TOOLCHAIN.md), but:
+# -O3 at link: 1.4x native for a fit instead of 2.2x at -Oz, for 8 KB more gzip
+# (js/bench/bench.mjs; 158 KB against 150 KB gzip in all).
+set(MAGCAL_WASM_LINK_OPT "-O3" CACHE STRING "Optimisation level of the wasm link step")
 set(MAGCAL_WASM_MAX_MEMORY "1GB" CACHE STRING "Cap on the wasm heap (memory growth stops there)")
 
 add_executable(magcal_wasm

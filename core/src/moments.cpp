@@ -50,8 +50,20 @@ void Moments::add(const PointSpan& p) noexcept {
   double s40 = 0, s31 = 0, s22 = 0, s13 = 0, s04 = 0, cnt = 0;
   const double* xy = p.xy;
   const std::uint8_t* ex = p.excluded;
+  if (ex == nullptr) {
+    // No mask: the same sums in the same order, without the per-sample select.
+    for (; i < p.count; ++i) {
+      const double u = xy[2 * i] - ox, v = xy[2 * i + 1] - oy;
+      const double u2 = u * u, v2 = v * v, uv = u * v;
+      cnt += 1.0;
+      s10 += u, s01 += v;
+      s20 += u2, s11 += uv, s02 += v2;
+      s30 += u2 * u, s21 += u2 * v, s12 += uv * v, s03 += v2 * v;
+      s40 += u2 * u * u, s31 += u2 * u * v, s22 += u2 * v * v, s13 += uv * v * v, s04 += v2 * v * v;
+    }
+  }
   for (; i < p.count; ++i) {
-    const double w = ex == nullptr || ex[i] == 0 ? 1.0 : 0.0;
+    const double w = ex[i] == 0 ? 1.0 : 0.0;
     // Excluded samples may hold anything (NaN included): select, never multiply.
     const double u = w != 0 ? xy[2 * i] - ox : 0.0, v = w != 0 ? xy[2 * i + 1] - oy : 0.0;
     const double uw = u * w, vw = v * w;

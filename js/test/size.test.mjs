@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
 
-const BUDGET_GZIP_BYTES = 168_000; // measured 146,553 (wasm 132,803 + glue 13,750, gzip -9), link -Oz
+const BUDGET_GZIP_BYTES = 180_000; // measured 158,257 (wasm 144,416 + glue 13,841, gzip -9), link -O3: +14%
 
 test(`wasm + glue gzipped stay within ${BUDGET_GZIP_BYTES} bytes`, (t) => {
   const size = (f) => {
