@@ -3,6 +3,7 @@
 // pools every sample's information about K, which is what helps when each
 // turn alone is partial, noisy or short.
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -151,35 +152,10 @@ bool stepped(const Params& t, const VecX& step, Params* out) {
   return true;
 }
 
-}  // namespace
-
-Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterations) {
-  if (sets.empty()) return Result<JointResult>::failure(Status::too_few_samples, "no sets");
-  Frames fr;
-  double rs = 0;
-  for (const auto& s : sets) {
-    fr.c0.push_back(s.start_centre);
-    Moments m;
-    m.add(s.points);
-    rs += m.rms_radius();
-  }
-  fr.s = rs / static_cast<double>(sets.size());
-  if (!(fr.s > 0)) return Result<JointResult>::failure(Status::degenerate, "the sets have no spread");
-  fr.w0.resize(sets.size());
-  for (std::size_t i = 0; i < sets.size(); ++i) {
-    const PointSpan& pts = sets[i].points;
-    std::vector<double>& w = fr.w0[i];
-    w.reserve(2 * pts.count);
-    for (std::size_t k = 0; k < pts.count; ++k) {
-      if (!pts.used(k)) continue;
-      const Vec2 q = (pts.at(k) - fr.c0[i]) / fr.s;
-      w.push_back(q.x());
-      w.push_back(q.y());
-    }
-  }
-  auto lin = linear_pass(sets, fr);
-  if (!lin.ok()) return Result<JointResult>::failure(lin.error);
-  Params t = lin.value;
+// Levenberg-Marquardt from `t`, then (when `polish`) plain Gauss-Newton
+// steps. Returns the LM iterations taken.
+int levenberg_marquardt(const std::vector<JointSet>& sets, const Frames& fr, Params& t, int max_iterations,
+                        bool polish) {
   const int np = 2 + 3 * static_cast<int>(sets.size());
   MatX H(np, np), Hn(np, np);
   VecX g(np), gn(np);
@@ -219,7 +195,7 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
   // to rounding, so cost comparisons cannot place the parameters closer than
   // about sqrt(eps); the gradient can. Quadratic convergence makes this a few
   // passes, and native and wasm land on the same digits.
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < 6 && polish; ++k) {
     const VecX step = H.ldlt().solve(-g);
     if (!step.allFinite() || step.norm() > 1e-6) break;
     Params tn;
@@ -228,6 +204,35 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
     cost = accumulate(sets, fr, t, &H, &g);
     if (step.norm() < 1e-15) break;  // polish steps are not counted: their number is rounding's
   }
+  (void)cost;
+  return it;
+}
+
+// Undamped Gauss-Newton from a start close to the minimum, to convergence.
+// False (t unchanged) when a step is large or raises the cost.
+bool gauss_newton(const std::vector<JointSet>& sets, const Frames& fr, Params& t) {
+  const int np = 2 + 3 * static_cast<int>(sets.size());
+  MatX H(np, np), Hn(np, np);
+  VecX g(np), gn(np);
+  Params cur = t;
+  double cost = accumulate(sets, fr, cur, &H, &g);
+  for (int k = 0; k < 10; ++k) {
+    const VecX step = H.ldlt().solve(-g);
+    if (!step.allFinite() || step.norm() > 1e-2) return false;
+    Params tn;
+    if (!stepped(cur, step, &tn)) return false;
+    const double cn = accumulate(sets, fr, tn, &Hn, &gn);
+    if (cn > cost * (1 + 1e-9)) return false;
+    cur = tn, cost = cn;
+    H.swap(Hn);
+    g.swap(gn);
+    if (step.norm() < 1e-15) break;
+  }
+  t = cur;
+  return true;
+}
+
+Result<JointResult> finish(const std::vector<JointSet>& sets, const Frames& fr, const Params& t, int it) {
   JointResult r;
   r.shape = shape_of(t.p, t.q);
   r.iterations = it;
@@ -236,6 +241,60 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
     r.radii.push_back(fr.s * std::sqrt(t.e[i]));
   }
   return Result<JointResult>::success(r);
+}
+
+}  // namespace
+
+Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterations) {
+  if (sets.empty()) return Result<JointResult>::failure(Status::too_few_samples, "no sets");
+  Frames fr;
+  double rs = 0;
+  for (const auto& s : sets) {
+    fr.c0.push_back(s.start_centre);
+    Moments m;
+    m.add(s.points);
+    rs += m.rms_radius();
+  }
+  fr.s = rs / static_cast<double>(sets.size());
+  if (!(fr.s > 0)) return Result<JointResult>::failure(Status::degenerate, "the sets have no spread");
+  fr.w0.resize(sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const PointSpan& pts = sets[i].points;
+    std::vector<double>& w = fr.w0[i];
+    w.reserve(2 * pts.count);
+    for (std::size_t k = 0; k < pts.count; ++k) {
+      if (!pts.used(k)) continue;
+      const Vec2 q = (pts.at(k) - fr.c0[i]) / fr.s;
+      w.push_back(q.x());
+      w.push_back(q.y());
+    }
+  }
+  auto lin = linear_pass(sets, fr);
+  if (!lin.ok()) return Result<JointResult>::failure(lin.error);
+  Params t = lin.value;
+  // Long captures: converge on every k-th sample first (at most kCoarse per
+  // set), then finish on all of them: the full-data passes start next to the
+  // minimum and take a step or two, and the polish fixes the last digits.
+  constexpr std::size_t kCoarse = 4096;
+  std::size_t largest = 0;
+  for (const auto& w : fr.w0) largest = std::max(largest, w.size() / 2);
+  int it = 0;
+  if (largest > 2 * kCoarse) {
+    Frames coarse = fr;
+    for (std::size_t i = 0; i < sets.size(); ++i) {
+      const std::vector<double>& w = fr.w0[i];
+      const std::size_t m = w.size() / 2, stride = (m + kCoarse - 1) / kCoarse;
+      std::vector<double>& c = coarse.w0[i];
+      c.clear();
+      for (std::size_t k = 0; k < m; k += stride) c.push_back(w[2 * k]), c.push_back(w[2 * k + 1]);
+    }
+    it += levenberg_marquardt(sets, coarse, t, max_iterations, false);
+    // From the coarse minimum, Gauss-Newton on all samples converges in a
+    // few passes; a step that raises the cost sends it back to LM.
+    if (gauss_newton(sets, fr, t)) return finish(sets, fr, t, it);
+  }
+  it += levenberg_marquardt(sets, fr, t, std::max(1, max_iterations - it), true);
+  return finish(sets, fr, t, it);
 }
 
 }  // namespace magcal::detail
