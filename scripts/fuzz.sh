@@ -19,7 +19,7 @@ for t in "${targets[@]}"; do
   echo "== fuzz_$t for ${secs}s"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     ./build-fuzz/fuzz/fuzz_$t "$work" -max_total_time="$secs" -rss_limit_mb=2048 -max_len=65536 \
-    -artifact_prefix=build-fuzz/artifacts-$t/ -print_final_stats=1 2>&1 | grep -E 'stat::|Done|ERROR|SUMMARY|#[0-9]+ *DONE' || true
+    -artifact_prefix=build-fuzz/artifacts-$t/ -print_final_stats=1 2>&1 | grep -E 'stat::|Done|ERROR|SUMMARY|#[0-9]+[[:space:]]+(DONE|INITED)' || true
   if ls build-fuzz/artifacts-$t/crash-* build-fuzz/artifacts-$t/leak-* build-fuzz/artifacts-$t/timeout-* >/dev/null 2>&1; then
     echo "fuzz_$t found a problem: see build-fuzz/artifacts-$t/" >&2
     exit 1

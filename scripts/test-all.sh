@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test: installs what is missing, builds in clean folders, runs the
 # native suites (plain and ASan+UBSan), Valgrind on the C API tests, the
+# determinism check (-O0 vs -O3 CLI), the
 # reduced evaluation, the wasm build with the JS tests, and the browser test.
 # Exits non-zero on the first failure.
 set -euo pipefail
@@ -26,6 +27,9 @@ if [ -x scripts/valgrind.sh ]; then
   step "Valgrind on the C API tests"
   bash scripts/valgrind.sh build-ci
 fi
+
+step "determinism: byte-identical JSON across runs and -O0/-O3 (build-det-O0/, build-det-O3/)"
+MAGCAL_JOBS=$jobs bash scripts/determinism.sh
 
 step "WebAssembly build and JS tests"
 bash scripts/test-js.sh

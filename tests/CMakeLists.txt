@@ -1,7 +1,7 @@
 find_package(doctest REQUIRED)
 
 # One doctest binary per area of the core, so a failure names its area.
-set(MAGCAL_CORE_TESTS fit compensation calibration parser simulator tracker errors real_data evaluation)
+set(MAGCAL_CORE_TESTS fit compensation calibration parser simulator tracker errors bad_inputs real_data evaluation)
 add_library(magcal_doctest_main STATIC core/doctest_main.cpp)
 target_link_libraries(magcal_doctest_main PUBLIC doctest::doctest)
 target_compile_definitions(magcal_doctest_main PUBLIC DOCTEST_CONFIG_COLORS_NONE)
@@ -35,6 +35,9 @@ if(TARGET magcal_cli)
     add_test(NAME real_data.cli.${name}
       COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:magcal_cli> -DFILE=${file} "-DARGS=${args}"
               -P ${CMAKE_CURRENT_SOURCE_DIR}/real_data_cli.cmake)
-    set_tests_properties(real_data.cli.${name} PROPERTIES SKIP_RETURN_CODE 77)
+    if(NOT EXISTS ${file})
+      # Real data live outside the project: reported as "Not Run (Disabled)".
+      set_tests_properties(real_data.cli.${name} PROPERTIES DISABLED TRUE)
+    endif()
   endforeach()
 endif()

@@ -1,9 +1,9 @@
 # Runs the native CLI on one real recording from ../shared/data/real, which
-# lives outside the project: absent file -> the test is skipped (exit code 77).
+# lives outside the project (tests/CMakeLists.txt disables the test when the
+# file is absent at configure time).
 # -D CLI=... -D FILE=... -D "ARGS=--x mag_y --y mag_z"
 if(NOT EXISTS "${FILE}")
-  message("skipped: ${FILE} is absent (real data live outside the project)")
-  cmake_language(EXIT 77)
+  message(FATAL_ERROR "${FILE} is absent (real data live outside the project)")
 endif()
 separate_arguments(args UNIX_COMMAND "${ARGS}")
 execute_process(COMMAND ${CLI} calibrate ${FILE} ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
