@@ -137,7 +137,15 @@ export function calibrationToJSON(calibration) {
  */
 export function calibrationFromJSON(json) {
   let doc = json;
-  if (json instanceof Uint8Array) json = new TextDecoder().decode(json);
+  if (json instanceof Uint8Array) {
+    // Fatal decoding: invalid UTF-8 is an error, as in the C API, never
+    // silently replaced by U+FFFD.
+    try {
+      json = new TextDecoder('utf-8', { fatal: true }).decode(json);
+    } catch {
+      throw new MagcalError('PARSE_ERROR', 'calibration JSON is not valid UTF-8');
+    }
+  }
   if (typeof json === 'string') {
     if (json.length > MAX_JSON_BYTES)
       throw new MagcalError('LIMIT_EXCEEDED', `calibration document of ${json.length} characters exceeds ${MAX_JSON_BYTES}`);

@@ -307,14 +307,12 @@ test('bad input: invalid UTF-8', () => {
   assert.equal(q.feed('x,y\n\uD800,1\n2,3\n').count, 1);
   assert.equal(q.rejectedCount, 1);
   parserStillWorks(q);
-  // Invalid UTF-8 in the schema string of a document: not the schema.
-  throwsCode(() => calibrationFromJSON(enc('{"schema":"magcal.calibration\xC0","version":1,"K":[[1,0],[0,1]],"b":[0,0]}')), 'SCHEMA_ERROR', /schema/);
+  // Invalid UTF-8 anywhere in a document's bytes: PARSE_ERROR, as in the C API.
+  throwsCode(() => calibrationFromJSON(enc('{"schema":"magcal.calibration\xC0","version":1,"K":[[1,0],[0,1]],"b":[0,0]}')), 'PARSE_ERROR', /UTF-8/);
   stillWorks();
 });
 
-test('bad input: invalid UTF-8 in an ignored field of a calibration document', {
-  todo: 'js/src/json.js decodes bytes with a non-fatal TextDecoder; the C API gives PARSE_ERROR here',
-}, () => {
+test('bad input: invalid UTF-8 in an ignored field of a calibration document', () => {
   const bytes = Uint8Array.from('{"schema":"magcal.calibration","version":1,"K":[[1,0],[0,1]],"b":[0,0],"note":"\xC0\xAF"}', (c) => c.charCodeAt(0));
   throwsCode(() => calibrationFromJSON(bytes), 'PARSE_ERROR');
 });
