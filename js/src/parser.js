@@ -39,6 +39,25 @@ function bytesOf(chunk) {
 /** @param {any} r */
 const batchOf = (r) => ({ count: r.count, x: r.x, y: r.y, azimuthDeg: r.azimuthDeg, t: r.t, line: r.line });
 
+// Chunks cross into the wasm heap in slices of this size, so that one huge
+// chunk cannot exhaust the capped heap (the parser is incremental anyway).
+const SLICE_BYTES = 16 * 1024 * 1024;
+
+/** Concatenates batches field by field. @param {any[]} bs */
+function mergeBatches(bs) {
+  if (bs.length === 1) return bs[0];
+  const count = bs.reduce((n, b) => n + b.count, 0);
+  /** @type {any} */
+  const out = { count };
+  for (const k of ['x', 'y', 'azimuthDeg', 't', 'line']) {
+    const a = new /** @type {any} */ (bs[0][k].constructor)(count);
+    let at = 0;
+    for (const b of bs) a.set(b[k], at), (at += b[k].length);
+    out[k] = a;
+  }
+  return out;
+}
+
 /**
  * @param {any} mod Embind module
  * @param {(fn: () => any) => any} call guarded caller
@@ -82,7 +101,13 @@ export function createStreamParser(mod, call, options) {
     feed(chunk) {
       const bytes = bytesOf(chunk);
       const q = live();
-      return run(() => q.feed(bytes));
+      if (!(bytes instanceof Uint8Array) || bytes.length <= SLICE_BYTES) return run(() => q.feed(bytes));
+      const parts = [];
+      for (let i = 0; i < bytes.length; i += SLICE_BYTES) {
+        const part = bytes.subarray(i, i + SLICE_BYTES);
+        parts.push(run(() => q.feed(part)));
+      }
+      return mergeBatches(parts);
     },
     finish() {
       const q = live();

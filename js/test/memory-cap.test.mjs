@@ -16,7 +16,7 @@ test('a calibration past the per-call cap is LIMIT_EXCEEDED before it reaches th
   assert.equal(m.aborted, false);
 });
 
-test('a parser chunk larger than the whole wasm heap fails with a MagcalError; a new instance works', async () => {
+test('a parser chunk larger than the whole wasm heap never crashes: sliced, or a MagcalError and a new instance works', async () => {
   const m = await createMagcal();
   const p = m.createStreamParser();
   let err;
@@ -24,6 +24,14 @@ test('a parser chunk larger than the whole wasm heap fails with a MagcalError; a
     p.feed(new Uint8Array(GiB + 1));
   } catch (e) {
     err = e;
+  }
+  if (!err) {
+    // Fed in slices (js/src/parser.js): one line past the length cap,
+    // rejected when its newline comes.
+    p.feed('\n');
+    assert.equal(p.rejected[0].code, 'LINE_TOO_LONG');
+    assert.equal(m.aborted, false);
+    return;
   }
   assert.ok(err instanceof MagcalError, `expected a MagcalError, got ${err}`);
   assert.ok(['OUT_OF_MEMORY', 'LIMIT_EXCEEDED', 'INTERNAL'].includes(err.code), err.code);
@@ -39,16 +47,23 @@ test('a parser chunk larger than the whole wasm heap fails with a MagcalError; a
   }
 });
 
-test('the heap-cap failure is reported as OUT_OF_MEMORY or LIMIT_EXCEEDED', {
-  todo: 'js/src: parser.feed should refuse (LIMIT_EXCEEDED) or slice chunks this big; today the allocation abort surfaces as INTERNAL',
-}, async () => {
+test('a chunk larger than the heap cap is fed in slices, or fails with OUT_OF_MEMORY or LIMIT_EXCEEDED', async () => {
   const m = await createMagcal();
+  const p = m.createStreamParser();
   let err;
   try {
-    m.createStreamParser().feed(new Uint8Array(GiB + 1));
+    // 1 GiB + 1 of NUL bytes: one line, far past the line-length cap.
+    p.feed(new Uint8Array(GiB + 1));
+    p.feed('\n1,2\n');
   } catch (e) {
     err = e;
   }
-  assert.ok(err instanceof MagcalError);
-  assert.ok(['OUT_OF_MEMORY', 'LIMIT_EXCEEDED'].includes(err.code), err.code);
+  if (err) {
+    assert.ok(err instanceof MagcalError);
+    assert.ok(['OUT_OF_MEMORY', 'LIMIT_EXCEEDED'].includes(err.code), err.code);
+  } else {
+    assert.equal(p.rejectedCount, 1);
+    assert.equal(p.rejected[0].code, 'LINE_TOO_LONG');
+    assert.equal(p.samples, 1);
+  }
 });
