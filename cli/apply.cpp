@@ -34,12 +34,7 @@ int run_apply(int argc, char** argv) {
   const char* cmd = "apply";
   cli::Args a;
   std::string err;
-  if (!cli::parse_args(argc, argv, 2, kSpec, &a, &err)) return cli::fail(cmd, err + "\n" + kUsage, 2);
-  if (a.help) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 1) return cli::fail(cmd, "expected one INPUT file\n" + std::string(kUsage), 2);
+  if (const int rc = cli::begin_command(cmd, argc, argv, kSpec, kUsage, 1, &a); rc >= 0) return rc;
   const std::string* cal_path = a.value("calibration");
   if (!cal_path) return cli::fail(cmd, "option --calibration FILE.json is required", 2);
   double heading = std::numeric_limits<double>::quiet_NaN();

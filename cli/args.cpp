@@ -174,4 +174,19 @@ int fail(const char* cmd, const std::string& message, int code) {
   return code;
 }
 
+int begin_command(const char* cmd, int argc, char** argv, const std::vector<OptionSpec>& spec, const char* usage,
+                  std::size_t positional, Args* a) {
+  std::string err;
+  if (!parse_args(argc, argv, 2, spec, a, &err)) return fail(cmd, err + "\n" + usage, 2);
+  if (a->help) {
+    std::fputs(usage, stdout);
+    return 0;
+  }
+  if (a->positional.size() != positional) {
+    if (positional == 0) return fail(cmd, "unexpected argument '" + a->positional[0] + "'", 2);
+    return fail(cmd, "expected one INPUT file\n" + std::string(usage), 2);
+  }
+  return -1;
+}
+
 }  // namespace cli

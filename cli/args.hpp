@@ -51,4 +51,10 @@ bool parser_options_from(const Args& a, magcal::ParserOptions* po, std::string* 
 // Prints "magcal CMD: message" to stderr and returns `code`.
 int fail(const char* cmd, const std::string& message, int code = 1);
 
+// The start every subcommand shares: parses argv[2..], prints `usage` for
+// --help, checks the number of positional arguments. Returns -1 to go on,
+// otherwise the exit code (0 after --help, 2 for a usage error).
+int begin_command(const char* cmd, int argc, char** argv, const std::vector<OptionSpec>& spec, const char* usage,
+                  std::size_t positional, Args* a);
+
 }  // namespace cli

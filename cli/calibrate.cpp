@@ -100,12 +100,7 @@ int run_calibrate(int argc, char** argv) {
   const char* cmd = "calibrate";
   cli::Args a;
   std::string err;
-  if (!cli::parse_args(argc, argv, 2, kSpec, &a, &err)) return cli::fail(cmd, err + "\n" + kUsage, 2);
-  if (a.help) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 1) return cli::fail(cmd, "expected one INPUT file\n" + std::string(kUsage), 2);
+  if (const int rc = cli::begin_command(cmd, argc, argv, kSpec, kUsage, 1, &a); rc >= 0) return rc;
   magcal::CalibrationOptions opt;
   magcal::ParserOptions po;
   if (!options_from(a, &opt, &err) || !cli::parser_options_from(a, &po, &err)) return cli::fail(cmd, err, 2);

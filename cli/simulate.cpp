@@ -99,12 +99,7 @@ int run_simulate(int argc, char** argv) {
   const char* cmd = "simulate";
   cli::Args a;
   std::string err;
-  if (!cli::parse_args(argc, argv, 2, kSpec, &a, &err)) return cli::fail(cmd, err + "\n" + kUsage, 2);
-  if (a.help) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (!a.positional.empty()) return cli::fail(cmd, "unexpected argument '" + a.positional[0] + "'", 2);
+  if (const int rc = cli::begin_command(cmd, argc, argv, kSpec, kUsage, 0, &a); rc >= 0) return rc;
   magcal::SimOptions o;
   if (!options_from(a, &o, &err)) return cli::fail(cmd, err, 2);
   const magcal::Result<magcal::Simulation> sim = magcal::simulate(o);
