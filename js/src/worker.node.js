@@ -4,7 +4,7 @@
  * @module magcal/worker.node
  */
 import { Worker } from 'node:worker_threads';
-import { client } from './worker/protocol.js';
+import { calibrateOnce, client } from './worker/protocol.js';
 
 /**
  * Starts a worker with its own wasm instance; reuse it for many calls and
@@ -37,11 +37,6 @@ export function createCalibrationWorker() {
  * @param {unknown} sets @param {unknown} [options]
  * @returns {Promise<any>}
  */
-export async function calibrateInWorker(sets, options) {
-  const w = createCalibrationWorker();
-  try {
-    return await w.calibrate(sets, options);
-  } finally {
-    w.terminate();
-  }
+export function calibrateInWorker(sets, options) {
+  return calibrateOnce(createCalibrationWorker, sets, options);
 }

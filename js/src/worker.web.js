@@ -3,7 +3,7 @@
  * the page. The worker script is resolved next to this file.
  * @module magcal/worker.web
  */
-import { client } from './worker/protocol.js';
+import { calibrateOnce, client } from './worker/protocol.js';
 
 /**
  * Starts a Web Worker with its own wasm instance; reuse it, terminate() when done.
@@ -22,11 +22,6 @@ export function createCalibrationWorker() {
  * @param {unknown} sets @param {unknown} [options]
  * @returns {Promise<any>}
  */
-export async function calibrateInWorker(sets, options) {
-  const w = createCalibrationWorker();
-  try {
-    return await w.calibrate(sets, options);
-  } finally {
-    w.terminate();
-  }
+export function calibrateInWorker(sets, options) {
+  return calibrateOnce(createCalibrationWorker, sets, options);
 }

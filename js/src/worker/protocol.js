@@ -60,3 +60,19 @@ export function client(post, terminate) {
     },
   };
 }
+
+/**
+ * One calibration in a fresh worker made by `create`, terminated afterwards
+ * whatever the outcome (shared by the Node and the browser entry).
+ * @param {() => { calibrate: (s: unknown, o?: unknown) => Promise<any>, terminate: () => void }} create
+ * @param {unknown} sets @param {unknown} [options]
+ * @returns {Promise<any>}
+ */
+export async function calibrateOnce(create, sets, options) {
+  const w = create();
+  try {
+    return await w.calibrate(sets, options);
+  } finally {
+    w.terminate();
+  }
+}
