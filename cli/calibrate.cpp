@@ -1,10 +1,13 @@
 // magcal calibrate: file -> parser -> sets per azimuth -> calibrate -> report.
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <cstdio>
 #include <cstring>
+#include <exception>
+#include <vector>
 
 #include "args.hpp"
 #include "commands.hpp"
@@ -96,6 +99,22 @@ bool write_file(const std::string& path, const std::string& text) {
 
 }  // namespace
 
+// Any set may hold every sample of the file, so each new set reserves room
+// for the whole file's samples, estimated from the bytes read so far.
+// Reserved pages are never touched unless filled, so this costs address
+// space, not memory, and the samples are written once instead of copied at
+// each doubling (on an 11 MB capture the copies and their page faults cost
+// more than the parsing). Best effort: a refused reservation just grows.
+static void reserve_for_input(const cli::InputStats& stats, std::size_t samples_so_far, std::vector<double>* xy) {
+  if (stats.input_bytes == 0 || stats.bytes_read == 0 || samples_so_far == 0) return;
+  const double estimate = double(stats.input_bytes) / double(stats.bytes_read) * double(samples_so_far) * 1.05 + 1024;
+  const double cap = double(std::size_t(1) << 28);  // 268 M samples, 4 GiB of address space
+  try {
+    xy->reserve(2 * static_cast<std::size_t>(std::min(estimate, cap)));
+  } catch (const std::exception&) {
+  }
+}
+
 int run_calibrate(int argc, char** argv) {
   const char* cmd = "calibrate";
   cli::Args a;
@@ -124,6 +143,7 @@ int run_calibrate(int argc, char** argv) {
           it = index.emplace(az, sets.azimuth_deg.size()).first;
           sets.azimuth_deg.push_back(az);
           sets.xy.emplace_back();
+          reserve_for_input(stats, n_samples + batch.size(), &sets.xy.back());
         }
         last_set = it->second;
         last_az = az;

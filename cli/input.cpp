@@ -44,10 +44,21 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
   if (!f) return bad(cmd, std::string(display(path)) + ": cannot open: " + std::strerror(errno));
   magcal::StreamParser parser(po);
   std::vector<magcal::ParsedSample> batch;
-  std::vector<char> chunk(1 << 20);  // big reads: fewer feed() calls and batches
+  // 64 KB reads keep the chunk and its batch (about 4,000 samples) in cache;
+  // 1 MB reads were slower: a batch of 70,000 samples is 2.8 MB of fresh
+  // pages, and first-touch page faults are expensive on virtual machines.
+  std::vector<char> chunk(1 << 16);
+  stats->input_bytes = 0;
+  stats->bytes_read = 0;
+  if (f.get() != stdin && std::fseek(f.get(), 0, SEEK_END) == 0) {
+    const long size = std::ftell(f.get());
+    if (size > 0) stats->input_bytes = static_cast<std::uint64_t>(size);
+    std::rewind(f.get());
+  }
   magcal::Error err;
   while (err.status == magcal::Status::ok) {
     const std::size_t n = std::fread(chunk.data(), 1, chunk.size(), f.get());
+    stats->bytes_read += n;
     if (n > 0) err = parser.feed(chunk.data(), n, batch);
     if (err.status == magcal::Status::ok && !batch.empty()) {
       sink(batch);

@@ -12,6 +12,11 @@
 namespace cli {
 
 struct InputStats {
+  // Updated before each batch reaches the sink: the input's size when it is
+  // a regular file (0 otherwise) and the bytes read so far, so that a sink
+  // can size its buffers once instead of growing them.
+  std::uint64_t input_bytes = 0;
+  std::uint64_t bytes_read = 0;
   std::uint64_t lines = 0;
   std::uint64_t rejected = 0;
   std::size_t samples = 0;

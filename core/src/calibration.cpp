@@ -205,7 +205,8 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
     a.radius = fit.ellipse.mean_radius();
     a.K = compensation_matrix(fit.ellipse.Q, radius_for(o, a.radius), o.k_form);
     a.b = fit.ellipse.centre;
-    ellipse_residuals(spans[i], fit.ellipse, shift, &a.rms_algebraic, &a.rms_geometric);
+    // The joint fit replaces this ellipse and measures its own residuals.
+    if (o.method != Method::joint) ellipse_residuals(spans[i], fit.ellipse, shift, &a.rms_algebraic, &a.rms_geometric);
     translated_centres[i] = fit.ellipse.centre + (o.method == Method::mse ? Vec2::Zero() : Vec2(-a.translation));
   }
 

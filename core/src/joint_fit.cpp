@@ -34,8 +34,11 @@ struct Params {
 struct Frames {
   std::vector<Vec2> c0;
   double s = 1;
-  // Each set's used samples in its frame, (p - c0) / s, interleaved: computed
-  // once per fit instead of once per sample and pass (same values).
+  // Coarse passes: every k-th used sample of each set in its frame,
+  // (p - c0) / s, interleaved. Empty: the passes read the sets' samples and
+  // divide on the fly (the same values). A full-size copy would cost more
+  // than the division: on an 800,000-sample capture its first-touch page
+  // faults alone took about 45 ms on the 2-core test machine.
   std::vector<std::vector<double>> w0;
 };
 
@@ -48,8 +51,6 @@ double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Par
   double grad[5];
   const double Q00 = Q(0, 0), Q01 = Q(0, 1), Q10 = Q(1, 0), Q11 = Q(1, 1);
   for (std::size_t i = 0; i < sets.size(); ++i) {
-    const double* w0 = fr.w0[i].data();
-    const std::size_t m = fr.w0[i].size() / 2;
     const double zx = t.z[i].x(), zy = t.z[i].y(), ei = t.e[i];
     const int base = 2 + 3 * static_cast<int>(i);
     // The 5x5 block of this set, upper triangle in locals: a rank-1 update
@@ -57,16 +58,16 @@ double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Par
     // Scalar code with one division per sample (was seven): the same
     // operations in the same order natively and in wasm.
     double h[5][5] = {}, gl[5] = {};
-    for (std::size_t k = 0; k < m; ++k) {
-      const double wx = w0[2 * k] - zx, wy = w0[2 * k + 1] - zy;
+    auto sample = [&](double w0x, double w0y) {
+      const double wx = w0x - zx, wy = w0y - zy;
       const double gx = Q00 * wx + Q01 * wy, gy = Q10 * wx + Q11 * wy;  // Q w
       const double f = (wx * gx + wy * gy) - ei;
       const double n = std::sqrt(gx * gx + gy * gy);
-      if (!(n > 0)) continue;
+      if (!(n > 0)) return;
       const double rn = 1 / n, inv = 0.5 * rn;
       const double r = f * inv;
       cost += r * r;
-      if (!H) continue;
+      if (!H) return;
       const double fin = r * rn;  // f / (2 n^2)
       // d(Q w)/dp = (0, dr_dp wy), d(Q w)/dq = (wy, wx + dr_dq wy); -Q^T Q w for the centre.
       const double gpy = dr_dp * wy, gqqy = wx + dr_dq * wy;
@@ -78,6 +79,16 @@ double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Par
         gl[a] += grad[a] * r;
         for (int b = a; b < 5; ++b) h[a][b] += grad[a] * grad[b];
       }
+    };
+    if (!fr.w0.empty()) {
+      const double* w0 = fr.w0[i].data();
+      const std::size_t m = fr.w0[i].size() / 2;
+      for (std::size_t k = 0; k < m; ++k) sample(w0[2 * k], w0[2 * k + 1]);
+    } else {
+      const PointSpan& pts = sets[i].points;
+      const double cx = fr.c0[i].x(), cy = fr.c0[i].y(), sc = fr.s;
+      for (std::size_t k = 0; k < pts.count; ++k)
+        if (pts.used(k)) sample((pts.xy[2 * k] - cx) / sc, (pts.xy[2 * k + 1] - cy) / sc);
     }
     if (!H) continue;
     const int idx[5] = {0, 1, base, base + 1, base + 2};
@@ -90,12 +101,11 @@ double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Par
 }
 
 // Linear pass: the direct fit's reduced scatter summed over sets.
-Result<Params> linear_pass(const std::vector<JointSet>& sets, const Frames& fr) {
+Result<Params> linear_pass(const std::vector<JointSet>& sets, const std::vector<Moments>& mom, const Frames& fr) {
   Mat3 M = Mat3::Zero();
   std::vector<Mat3> T(sets.size());
   for (std::size_t i = 0; i < sets.size(); ++i) {
-    Moments m;
-    m.add(sets[i].points);
+    const Moments& m = mom[i];
     const Scatter6 S = m.scatter(fr.c0[i], fr.s) * static_cast<double>(m.count());
     const Mat3 S1 = S.block<3, 3>(0, 0), S2 = S.block<3, 3>(0, 3), S3 = S.block<3, 3>(3, 3);
     Eigen::LDLT<Mat3> l3(S3);
@@ -221,12 +231,18 @@ bool gauss_newton(const std::vector<JointSet>& sets, const Frames& fr, Params& t
     if (!step.allFinite() || step.norm() > 1e-2) return false;
     Params tn;
     if (!stepped(cur, step, &tn)) return false;
+    // Convergence is linear with a rate of about 1e-3 (the Sampson
+    // residuals are small, not zero): after a step this small the next would
+    // be below rounding, so it is taken without another pass over the data.
+    if (step.norm() < 1e-12) {
+      cur = tn;
+      break;
+    }
     const double cn = accumulate(sets, fr, tn, &Hn, &gn);
     if (cn > cost * (1 + 1e-9)) return false;
     cur = tn, cost = cn;
     H.swap(Hn);
     g.swap(gn);
-    if (step.norm() < 1e-15) break;
   }
   t = cur;
   return true;
@@ -248,45 +264,40 @@ Result<JointResult> finish(const std::vector<JointSet>& sets, const Frames& fr, 
 Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterations) {
   if (sets.empty()) return Result<JointResult>::failure(Status::too_few_samples, "no sets");
   Frames fr;
+  std::vector<Moments> mom(sets.size());
   double rs = 0;
-  for (const auto& s : sets) {
-    fr.c0.push_back(s.start_centre);
-    Moments m;
-    m.add(s.points);
-    rs += m.rms_radius();
+  std::size_t largest = 0;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    fr.c0.push_back(sets[i].start_centre);
+    mom[i].add(sets[i].points);
+    rs += mom[i].rms_radius();
+    largest = std::max(largest, mom[i].count());
   }
   fr.s = rs / static_cast<double>(sets.size());
   if (!(fr.s > 0)) return Result<JointResult>::failure(Status::degenerate, "the sets have no spread");
-  fr.w0.resize(sets.size());
-  for (std::size_t i = 0; i < sets.size(); ++i) {
-    const PointSpan& pts = sets[i].points;
-    std::vector<double>& w = fr.w0[i];
-    w.reserve(2 * pts.count);
-    for (std::size_t k = 0; k < pts.count; ++k) {
-      if (!pts.used(k)) continue;
-      const Vec2 q = (pts.at(k) - fr.c0[i]) / fr.s;
-      w.push_back(q.x());
-      w.push_back(q.y());
-    }
-  }
-  auto lin = linear_pass(sets, fr);
+  auto lin = linear_pass(sets, mom, fr);
   if (!lin.ok()) return Result<JointResult>::failure(lin.error);
   Params t = lin.value;
   // Long captures: converge on every k-th sample first (at most kCoarse per
   // set), then finish on all of them: the full-data passes start next to the
-  // minimum and take a step or two, and the polish fixes the last digits.
+  // minimum and take a few steps.
   constexpr std::size_t kCoarse = 4096;
-  std::size_t largest = 0;
-  for (const auto& w : fr.w0) largest = std::max(largest, w.size() / 2);
   int it = 0;
   if (largest > 2 * kCoarse) {
     Frames coarse = fr;
+    coarse.w0.resize(sets.size());
     for (std::size_t i = 0; i < sets.size(); ++i) {
-      const std::vector<double>& w = fr.w0[i];
-      const std::size_t m = w.size() / 2, stride = (m + kCoarse - 1) / kCoarse;
+      const PointSpan& pts = sets[i].points;
+      const std::size_t m = mom[i].count(), stride = (m + kCoarse - 1) / kCoarse;
       std::vector<double>& c = coarse.w0[i];
-      c.clear();
-      for (std::size_t k = 0; k < m; k += stride) c.push_back(w[2 * k]), c.push_back(w[2 * k + 1]);
+      c.reserve(2 * (m / stride + 1));
+      for (std::size_t k = 0, u = 0; k < pts.count; ++k) {
+        if (!pts.used(k)) continue;
+        if (u++ % stride) continue;
+        const Vec2 q = (pts.at(k) - fr.c0[i]) / fr.s;
+        c.push_back(q.x());
+        c.push_back(q.y());
+      }
     }
     it += levenberg_marquardt(sets, coarse, t, max_iterations, false);
     // From the coarse minimum, Gauss-Newton on all samples converges in a

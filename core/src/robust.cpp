@@ -2,6 +2,8 @@
 #include <cmath>
 
 #include "internal.hpp"
+#include "magcal/ellipse_fit.hpp"
+#include "magcal/moments.hpp"
 
 namespace magcal::detail {
 
@@ -39,25 +41,47 @@ std::size_t mark_saturated(const PointSpan& p, double low, double high, std::vec
   return marked;
 }
 
+namespace {
+
+// One rejection round's fit: moments and solve, without fit_ellipse's
+// residual pass (only the final fit's residuals are reported).
+Result<EllipseFit> round_fit(const PointSpan& p, FitMethod method) {
+  Moments m;
+  m.add(p);
+  if (!m.finite()) {
+    Error e = check_finite(p);
+    if (e.status != Status::ok) return Result<EllipseFit>::failure(e);
+  }
+  return fit_ellipse_moments(m, method);
+}
+
+}  // namespace
+
 Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& mask, FitMethod method, double sigma_k,
                               int max_iterations, std::size_t* rejected) {
   PointSpan p = p0;
   p.excluded = mask.data();
   std::vector<std::uint8_t> base = mask;  // samples excluded for other reasons stay excluded
-  std::vector<double> d;
+  std::vector<double> d, dist(p.count);
   d.reserve(p.count);
   // Rejection rounds use a moment fit (one pass each); the geometric fit, if
   // asked for, refines once on the final inliers.
   const FitMethod round_method = method == FitMethod::geometric ? FitMethod::taubin : method;
   Result<EllipseFit> fit = fit_ellipse(p, round_method, Vec2::Zero(), max_iterations);
   if (!fit.ok() && round_method != method) fit = fit_ellipse(p, method, Vec2::Zero(), max_iterations);
+  bool have_residuals = true;
   if (rejected) *rejected = 0;
   for (int round = 0; round < 5 && fit.ok(); ++round) {
     // Distances of every candidate sample, including ones rejected earlier, so
-    // that a sample wrongly rejected by a bad first fit comes back.
+    // that a sample wrongly rejected by a bad first fit comes back. One
+    // Sampson distance per sample and round: the median needs the current
+    // inliers' ones, the new mask all of them.
     d.clear();
-    for (std::size_t i = 0; i < p.count; ++i)
-      if (!base[i] && !mask[i]) d.push_back(std::abs(sampson_distance(fit.value.ellipse, p.at(i))));
+    for (std::size_t i = 0; i < p.count; ++i) {
+      if (base[i]) continue;
+      dist[i] = std::abs(sampson_distance(fit.value.ellipse, p.at(i)));
+      if (!mask[i]) d.push_back(dist[i]);
+    }
     if (d.size() < 5) break;
     auto mid = d.begin() + d.size() / 2;
     std::nth_element(d.begin(), mid, d.end());
@@ -70,22 +94,26 @@ Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& ma
     std::size_t count = 0;
     for (std::size_t i = 0; i < p.count; ++i) {
       if (base[i]) continue;
-      const bool out = std::abs(sampson_distance(fit.value.ellipse, p.at(i))) > limit;
+      const bool out = dist[i] > limit;
       if (out != (mask[i] != 0)) changed = true;
       mask[i] = out ? 1 : 0;
       count += out;
     }
     if (rejected) *rejected = count;
     if (!changed) break;
-    fit = fit_ellipse(p, round_method, Vec2::Zero(), max_iterations);
+    fit = round_fit(p, round_method);
+    have_residuals = false;
   }
   if (fit.ok() && round_method != method) {
     auto g = refine_geometric(p, fit.value.ellipse, Vec2::Zero(), max_iterations);
     if (g.ok()) {
       ellipse_residuals(p, g.value.ellipse, Vec2::Zero(), &g.value.rms_algebraic, &g.value.rms_geometric);
       fit = g;
+      have_residuals = true;
     }
   }
+  if (fit.ok() && !have_residuals)
+    ellipse_residuals(p, fit.value.ellipse, Vec2::Zero(), &fit.value.rms_algebraic, &fit.value.rms_geometric);
   return fit;
 }
 
