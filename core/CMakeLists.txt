@@ -10,3 +10,10 @@ target_compile_options(magcal_core PRIVATE ${MAGCAL_FP_FLAGS} -Wall -Wextra -Wpe
 # same digits as the wasm build (the hot loops are hand-written anyway).
 target_compile_definitions(magcal_core PUBLIC EIGEN_MPL2_ONLY EIGEN_DONT_VECTORIZE)
 set_target_properties(magcal_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# The moment sums are written in pairs of doubles (moments.cpp): f64x2 in
+# wasm. Only this file: auto-vectorised wasm elsewhere measured slower in
+# Node (parser 1.5x, calibration 1.25x). Needs wasm SIMD (every current
+# browser engine and Node >= 16).
+if(EMSCRIPTEN)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/moments.cpp PROPERTIES COMPILE_OPTIONS -msimd128)
+endif()

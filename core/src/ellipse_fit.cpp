@@ -74,7 +74,7 @@ Result<EllipseFit> fit_direct(const Scatter6& S, const Vec2& c, double s) {
     return Result<EllipseFit>::failure(Status::singular, "the direct fit's eigenproblem did not converge");
   int best = -1;
   double best_err = 0;
-  Vec3 a_best;
+  Vec3 a_best = Vec3::Zero();
   for (int k = 0; k < 3; ++k) {
     const Vec3 a = es.eigenvectors().col(k).real();
     const double cond = 4 * a(0) * a(2) - a(1) * a(1);

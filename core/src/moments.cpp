@@ -1,6 +1,7 @@
 #include "magcal/moments.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace magcal {
 namespace {
@@ -12,72 +13,101 @@ constexpr double kBinom[5][5] = {
 constexpr int kExpU[6] = {2, 1, 0, 1, 0, 0};
 constexpr int kExpV[6] = {0, 1, 2, 0, 1, 0};
 
+// The sums in pairs: w = [u, v] and its swap give [u^k, v^k] and
+// [u^(k-1) v, v^(k-1) u] lane by lane. GCC and Clang vector types lower to
+// SSE2 natively and to f64x2 in wasm (-msimd128 on this file); each lane is
+// the same IEEE operation on every target, so the digits do not depend on
+// it. A sample is one vector load: building vectors lane by lane from
+// scalars cost more in wasm than the arithmetic. One formula for every path
+// (single sample, batch, masked): a live fit fed sample by sample equals a
+// batch fit.
+#if defined(__GNUC__) || defined(__clang__)
+using D2 = double __attribute__((vector_size(16)));
+inline D2 load2(const double* p) {
+  D2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline D2 swap2(D2 v) { return __builtin_shufflevector(v, v, 1, 0); }
+inline double lane(D2 v, int k) { return v[k]; }
+inline D2 pair(double a, double b) { return D2{a, b}; }
+#else
+struct D2 {
+  double v[2];
+  D2 operator*(const D2& o) const { return {{v[0] * o.v[0], v[1] * o.v[1]}}; }
+  D2 operator-(const D2& o) const { return {{v[0] - o.v[0], v[1] - o.v[1]}}; }
+  D2& operator+=(const D2& o) { v[0] += o.v[0], v[1] += o.v[1]; return *this; }
+};
+inline D2 load2(const double* p) { return {{p[0], p[1]}}; }
+inline D2 swap2(D2 a) { return {{a.v[1], a.v[0]}}; }
+inline double lane(D2 a, int k) { return a.v[k]; }
+inline D2 pair(double a, double b) { return {{a, b}}; }
+#endif
+
 }  // namespace
+
+struct Moments::PairSums {
+  D2 a1 = pair(0, 0), a2 = pair(0, 0), a3 = pair(0, 0), b3 = pair(0, 0);
+  D2 a4 = pair(0, 0), b4 = pair(0, 0), c11 = pair(0, 0), c22 = pair(0, 0);
+  double cnt = 0;
+
+  // One sample w = [u, v] about the origin; w = 0 (an excluded sample) adds nothing.
+  inline void add(D2 w, double weight) {
+    const D2 ws = swap2(w);
+    const D2 p2 = w * w;    // u^2, v^2
+    const D2 p3 = p2 * w;   // u^3, v^3
+    const D2 q3 = p2 * ws;  // u^2 v, v^2 u
+    cnt += weight;
+    a1 += w, a2 += p2, a3 += p3, b3 += q3;
+    a4 += p3 * w;    // u^4, v^4
+    b4 += p3 * ws;   // u^3 v, v^3 u
+    c11 += w * ws;   // u v (both lanes)
+    c22 += q3 * ws;  // u^2 v^2 in lane 0
+  }
+};
+
+void Moments::store(const PairSums& p) noexcept {
+  s_[0][0] += p.cnt;
+  s_[1][0] += lane(p.a1, 0), s_[0][1] += lane(p.a1, 1);
+  s_[2][0] += lane(p.a2, 0), s_[1][1] += lane(p.c11, 0), s_[0][2] += lane(p.a2, 1);
+  s_[3][0] += lane(p.a3, 0), s_[2][1] += lane(p.b3, 0);
+  s_[1][2] += lane(p.b3, 1), s_[0][3] += lane(p.a3, 1);
+  s_[4][0] += lane(p.a4, 0), s_[3][1] += lane(p.b4, 0), s_[2][2] += lane(p.c22, 0);
+  s_[1][3] += lane(p.b4, 1), s_[0][4] += lane(p.a4, 1);
+  n_ += static_cast<std::size_t>(p.cnt);
+}
 
 void Moments::add(double x, double y) noexcept {
   if (n_ == 0) origin_ = Vec2(x, y);
-  const double u = x - origin_.x(), v = y - origin_.y();
-  const double u2 = u * u, v2 = v * v, uv = u * v;
-  s_[0][0] += 1;
-  s_[1][0] += u;
-  s_[0][1] += v;
-  s_[2][0] += u2;
-  s_[1][1] += uv;
-  s_[0][2] += v2;
-  s_[3][0] += u2 * u;
-  s_[2][1] += u2 * v;
-  s_[1][2] += u * v2;
-  s_[0][3] += v2 * v;
-  s_[4][0] += u2 * u2;
-  s_[3][1] += u2 * uv;
-  s_[2][2] += u2 * v2;
-  s_[1][3] += uv * v2;
-  s_[0][4] += v2 * v2;
-  ++n_;
+  PairSums p;
+  p.add(pair(x - origin_.x(), y - origin_.y()), 1.0);
+  store(p);
 }
 
 void Moments::add(const PointSpan& p) noexcept {
   std::size_t i = 0;
   // The first used sample sets the origin; the rest go through a loop with
-  // the sums in locals, so that the compiler keeps them in registers and
-  // vectorises (the member array would alias the input).
+  // the sums in locals, so that the compiler keeps them in registers (the
+  // member array would alias the input).
   while (n_ == 0 && i < p.count) {
     if (p.used(i)) add(p.xy[2 * i], p.xy[2 * i + 1]);
     ++i;
   }
-  const double ox = origin_.x(), oy = origin_.y();
-  double s10 = 0, s01 = 0, s20 = 0, s11 = 0, s02 = 0, s30 = 0, s21 = 0, s12 = 0, s03 = 0;
-  double s40 = 0, s31 = 0, s22 = 0, s13 = 0, s04 = 0, cnt = 0;
+  const D2 o = pair(origin_.x(), origin_.y());
   const double* xy = p.xy;
   const std::uint8_t* ex = p.excluded;
+  PairSums s;
   if (ex == nullptr) {
-    // No mask: the same sums in the same order, without the per-sample select.
+    for (; i < p.count; ++i) s.add(load2(xy + 2 * i) - o, 1.0);
+  } else {
+    const D2 zero = pair(0, 0);
     for (; i < p.count; ++i) {
-      const double u = xy[2 * i] - ox, v = xy[2 * i + 1] - oy;
-      const double u2 = u * u, v2 = v * v, uv = u * v;
-      cnt += 1.0;
-      s10 += u, s01 += v;
-      s20 += u2, s11 += uv, s02 += v2;
-      s30 += u2 * u, s21 += u2 * v, s12 += uv * v, s03 += v2 * v;
-      s40 += u2 * u * u, s31 += u2 * u * v, s22 += u2 * v * v, s13 += uv * v * v, s04 += v2 * v * v;
+      // Excluded samples may hold anything (NaN included): select, never multiply.
+      const bool use = ex[i] == 0;
+      s.add(use ? load2(xy + 2 * i) - o : zero, use ? 1.0 : 0.0);
     }
   }
-  for (; i < p.count; ++i) {
-    const double w = ex[i] == 0 ? 1.0 : 0.0;
-    // Excluded samples may hold anything (NaN included): select, never multiply.
-    const double u = w != 0 ? xy[2 * i] - ox : 0.0, v = w != 0 ? xy[2 * i + 1] - oy : 0.0;
-    const double uw = u * w, vw = v * w;
-    const double u2 = u * uw, v2 = v * vw, uv = u * vw;
-    cnt += w;
-    s10 += uw, s01 += vw;
-    s20 += u2, s11 += uv, s02 += v2;
-    s30 += u2 * u, s21 += u2 * v, s12 += uv * v, s03 += v2 * v;
-    s40 += u2 * u * u, s31 += u2 * u * v, s22 += u2 * v * v, s13 += uv * v * v, s04 += v2 * v * v;
-  }
-  s_[0][0] += cnt, s_[1][0] += s10, s_[0][1] += s01, s_[2][0] += s20, s_[1][1] += s11, s_[0][2] += s02;
-  s_[3][0] += s30, s_[2][1] += s21, s_[1][2] += s12, s_[0][3] += s03;
-  s_[4][0] += s40, s_[3][1] += s31, s_[2][2] += s22, s_[1][3] += s13, s_[0][4] += s04;
-  n_ += static_cast<std::size_t>(cnt);
+  store(s);
 }
 
 void Moments::clear() noexcept { *this = Moments(); }

@@ -31,9 +31,9 @@ function timeIt(f) {
   return t[t.length >> 1];
 }
 
-/** @type {{what: string, n: number, sec: number, extra?: string}[]} */
+/** @type {{what: string, n: number, sec: number, extra?: string, copy?: number}[]} */
 const rows = [];
-const row = (what, n, sec, extra) => rows.push({ what, n, sec, extra });
+const row = (what, n, sec, extra, copy) => rows.push({ what, n, sec, extra, copy });
 
 const ellipse = (n) => {
   const s = m.simulate({ seed: 11, azimuthsDeg: [45], samplesPerTurn: n }).sets[0];
@@ -45,6 +45,12 @@ const ellipse = (n) => {
 for (const n of [100, 1000, 10000, 100000, 1000000]) {
   if (quick && n > 10000) break;
   const xy = ellipse(n);
+  // Every fit from JS first copies the samples into the wasm heap (one
+  // TypedArray.set, a memcpy); timed alone on a same-size array so that the
+  // table can show the ratio of the computation itself.
+  const dst = new Float64Array(2 * n);
+  const copy = timeIt(() => dst.set(xy));
+  row('copy the samples into the wasm heap (TypedArray.set)', n, copy);
   for (const method of ['lsq', 'direct', 'taubin', 'geometric']) {
     if (method !== 'geometric') {
       const live = m.createLiveFit();
@@ -52,10 +58,10 @@ for (const n of [100, 1000, 10000, 100000, 1000000]) {
         live.clear();
         live.add(xy);
         sink += live.fit({ method }).centre[0];
-      }));
+      }), undefined, copy);
       live.close();
     }
-    row(`magcal ${method} (checked, with residuals)`, n, timeIt(() => (sink += m.fitEllipse(xy, { method }).centre[0])));
+    row(`magcal ${method} (checked, with residuals)`, n, timeIt(() => (sink += m.fitEllipse(xy, { method }).centre[0])), undefined, copy);
   }
 }
 {
@@ -119,6 +125,7 @@ console.log('|---|---|---|---|---|---|---|');
 for (const r of rows) {
   const nat = native.get(key(r));
   const ratio = nat ? (r.sec / nat).toFixed(2) : '';
+  if (nat && r.copy !== undefined) r.extra = `${((r.sec - r.copy) / nat).toFixed(2)} without the copy`;
   console.log(`| ${r.what} | ${r.n} | ${(r.sec * 1e6).toFixed(3)} | ${(r.n / r.sec / 1e6).toFixed(2)} | ${nat ? (nat * 1e6).toFixed(3) : ''} | ${ratio} | ${r.extra ?? ''} |`);
 }
 if (sink === 12345.678) console.log('');

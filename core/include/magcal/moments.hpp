@@ -41,6 +41,8 @@ class Moments {
   bool finite() const noexcept;
 
  private:
+  struct PairSums;  // a batch's sums in pairs (moments.cpp)
+  void store(const PairSums& sums) noexcept;
   double s_[5][5] = {};  // s_[a][b] = sum (x - ox)^a (y - oy)^b, a + b <= 4
   Vec2 origin_{0.0, 0.0};
   std::size_t n_ = 0;
