@@ -18,9 +18,8 @@ constexpr int kExpV[6] = {0, 1, 2, 0, 1, 0};
 // SSE2 natively and to f64x2 in wasm (-msimd128 on this file); each lane is
 // the same IEEE operation on every target, so the digits do not depend on
 // it. A sample is one vector load: building vectors lane by lane from
-// scalars cost more in wasm than the arithmetic. One formula for every path
-// (single sample, batch, masked): a live fit fed sample by sample equals a
-// batch fit.
+// scalars cost more in wasm than the arithmetic. One formula per sample for
+// every path (single sample, batch, masked).
 #if defined(__GNUC__) || defined(__clang__)
 using D2 = double __attribute__((vector_size(16)));
 inline D2 load2(const double* p) {
