@@ -194,7 +194,9 @@ std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSp
         row.heading.rms += eh.rms, row.heading.max += eh.max, row.k_only.rms += ek.rms, row.k_only.max += ek.max;
         if (k + 1 == ms.size()) {
           const RollError et = held_out_error(cal, hd, Mode::tracked);
+          const RollError etn = held_out_error(cal, hn, Mode::tracked);
           row.tracked.rms += et.rms, row.tracked.max += et.max;
+          row.tracked_nodrift.rms += etn.rms, row.tracked_nodrift.max += etn.max;
         }
         row.b_error += (cal.b - sim.truth.b).norm();
         row.k_shape += shape_error(cal.K, sim.truth.S);
@@ -208,7 +210,8 @@ std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSp
       if (ok > 0) {
         const double d = ok;
         r.drift.rms /= d, r.drift.max /= d, r.nodrift.rms /= d, r.nodrift.max /= d, r.tracked.rms /= d;
-        r.tracked.max /= d, r.heading.rms /= d, r.heading.max /= d, r.k_only.rms /= d, r.k_only.max /= d;
+        r.tracked.max /= d, r.tracked_nodrift.rms /= d, r.tracked_nodrift.max /= d;
+        r.heading.rms /= d, r.heading.max /= d, r.k_only.rms /= d, r.k_only.max /= d;
         r.b_error /= d, r.k_shape /= d, r.spread_raw /= d, r.spread_translated /= d;
       }
       rows.push_back(r);
@@ -242,7 +245,8 @@ std::string format_table(const std::vector<Row>& rows) {
     }
     out += buf;
     if (r.tracked.rms > 0) {
-      std::snprintf(buf, sizeof buf, "| + run-time tracker | %.3f / %.2f | | | | | | | |\n", r.tracked.rms, r.tracked.max);
+      std::snprintf(buf, sizeof buf, "| + run-time tracker | %.3f / %.2f | %.3f / %.2f | | | | | | |\n", r.tracked.rms,
+                    r.tracked.max, r.tracked_nodrift.rms, r.tracked_nodrift.max);
       out += buf;
     }
   }

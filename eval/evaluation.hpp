@@ -33,7 +33,7 @@ struct Row {
   bool ok = false;
   std::string error;
   int failures = 0;  // seeds whose calibration failed
-  RollError drift, nodrift, tracked;
+  RollError drift, nodrift, tracked, tracked_nodrift;
   RollError heading;  // no drift, with the fitted azimuth-dependent offset and a known heading
   RollError k_only;   // no drift, each held-out turn's true centre as b: the error of K alone
   double b_error = 0, k_shape = 0, spread_raw = 0, spread_translated = 0;

@@ -12,8 +12,14 @@ RollTracker::RollTracker(const Calibration& c, TrackerOptions o) : cal_(c), opt_
   if (!(opt_.smoothing > 0 && opt_.smoothing <= 1)) opt_.smoothing = 1;
   if (!(opt_.window_deg >= 90 && opt_.window_deg <= 3600)) opt_.window_deg = 270;
   if (!(opt_.min_arc_deg >= 0 && opt_.min_arc_deg <= opt_.window_deg)) opt_.min_arc_deg = 200;
-  ring_.assign(2 * opt_.max_window, 0.0);
-  sweep_.assign(opt_.max_window, 0.0);
+  if (opt_.method != TrackerMethod::kalman && opt_.method != TrackerMethod::window) opt_.method = TrackerMethod::kalman;
+  if (!(opt_.drift_per_turn > 0 && opt_.drift_per_turn <= 1)) opt_.drift_per_turn = 0.01;
+  if (!(opt_.noise >= 0 && std::isfinite(opt_.noise))) opt_.noise = 0;
+  if (!(opt_.gate_sigma >= 2 && std::isfinite(opt_.gate_sigma))) opt_.gate_sigma = 5;
+  if (opt_.method == TrackerMethod::window) {  // the filter keeps no samples
+    ring_.assign(2 * opt_.max_window, 0.0);
+    sweep_.assign(opt_.max_window, 0.0);
+  }
 }
 
 void RollTracker::reset() {
@@ -21,11 +27,18 @@ void RollTracker::reset() {
   offset_ = centre_ = velocity_ = last_centre_ = Vec2::Zero();
   mid_ = last_mid_ = total_sweep_ = since_refit_ = last_angle_ = 0;
   have_last_ = false;
+  for (double& v : x_) v = 0;
+  for (auto& row : P_)
+    for (double& v : row) v = 0;
+  r_var_ = 0;
+  gated_ = 0;
+  started_ = false;
 }
 
 double RollTracker::push(double x, double y) {
   const Vec2 h = cal_.K * (Vec2(x, y) - cal_.b);
   if (!h.allFinite()) return NAN;  // a bad sample never enters the window
+  if (opt_.method == TrackerMethod::kalman) return push_kalman(h);
   if (opt_.predict_drift && refits_ >= 2) offset_ = centre_ + velocity_ * (double(count_) - mid_);
   const Vec2 c = h - offset_;
   const double a = std::atan2(c.y(), c.x());
