@@ -8,22 +8,26 @@
 #include "evaluation.hpp"
 
 int run_evaluate(int argc, char** argv) {
-  bool fast = false;
+  bool fast = false, no_coupling = false;
   int seeds = 5;
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
       std::puts(
-          "usage: magcal evaluate [--fast] [--seeds N]\n\n"
+          "usage: magcal evaluate [--fast] [--seeds N] [--no-coupling]\n\n"
           "Runs a fixed, seeded suite of simulated scenarios (clean, typical, strong drift,\n"
           "large hard iron, partial turns, outliers, saturation, few or uneven azimuths,\n"
           "high noise, several turns, near-circular, major axis near y) through every\n"
           "method and prints one table per scenario. Roll errors are in degrees on held-out\n"
           "turns at azimuths not used for fitting, after one fixed reference offset.\n\n"
-          "  --fast     4 scenarios, 2 seeds (the reduced run of the test suite)\n"
-          "  --seeds N  seeds per scenario (default 5), figures are means over seeds");
+          "  --fast     6 scenarios, 2 seeds (the reduced run of the test suite)\n"
+          "  --seeds N  seeds per scenario (default 5), figures are means over seeds\n"
+          "  --no-coupling  every scenario without the axial field coupling, whose\n"
+          "             azimuth-dependent offset otherwise sets the no-drift floor");
       return 0;
     }
-    if (!std::strcmp(argv[i], "--fast")) {
+    if (!std::strcmp(argv[i], "--no-coupling")) {
+      no_coupling = true;
+    } else if (!std::strcmp(argv[i], "--fast")) {
       fast = true;
       seeds = 2;
     } else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) {
@@ -39,7 +43,7 @@ int run_evaluate(int argc, char** argv) {
       return 2;
     }
   }
-  const auto rows = magcal::eval::run(magcal::eval::scenarios(fast), magcal::eval::methods(), seeds);
+  const auto rows = magcal::eval::run(magcal::eval::scenarios(fast, no_coupling), magcal::eval::methods(), seeds);
   std::fputs(magcal::eval::format_table(rows).c_str(), stdout);
   return 0;
 }

@@ -51,7 +51,7 @@ Simulation held_out(const Scenario& s, std::uint64_t seed, bool drift) {
 
 }  // namespace
 
-std::vector<Scenario> scenarios(bool fast) {
+std::vector<Scenario> scenarios(bool fast, bool no_coupling) {
   std::vector<Scenario> v;
   auto add = [&](const char* name, SimOptions o, std::vector<double> cov = {}) { v.push_back({name, o, cov}); };
   SimOptions o = base();
@@ -61,6 +61,10 @@ std::vector<Scenario> scenarios(bool fast) {
   { SimOptions c = o; c.hard_iron = Vec2(9000, -6000); add("hard iron 3x field", c); }
   { SimOptions c = o; c.hard_iron = Vec2(2300, -1300); add("hard iron ~ field", c); }
   { SimOptions c = o; add("partial turns 120-270", c, {120, 270, 180, 150, 240, 200, 130, 260}); }
+  // The same arcs where they matter: noisier, and without the axial
+  // coupling whose azimuth-dependent offset otherwise sets the floor.
+  { SimOptions c = o; c.noise = 30; c.axial_coupling = Vec2::Zero();
+    add("partial turns, noise 30, no coupling", c, {120, 270, 180, 150, 240, 200, 130, 260}); }
   { SimOptions c = o; c.outlier_fraction = 0.03; add("outliers 3%", c); }
   { SimOptions c = o; c.saturation = 4200; add("ADC saturation", c); }
   { SimOptions c = o; c.azimuths_deg = {0, 120, 240}; add("3 azimuths", c); }
@@ -71,10 +75,13 @@ std::vector<Scenario> scenarios(bool fast) {
   { SimOptions c = o; c.scale_y = 0.995; c.non_orthogonality_deg = 0.2; add("near-circular", c); }
   { SimOptions c = o; c.scale_x = 0.8; c.scale_y = 1.0; c.soft_iron_angle_deg = 0.5; c.non_orthogonality_deg = 0.3;
     add("major axis near y", c); }
+  if (no_coupling)
+    for (auto& s : v) s.sim.axial_coupling = Vec2::Zero();
   if (fast) {
     std::vector<Scenario> f;
     for (auto& s : v)
       if (s.name == "typical" || s.name == "outliers 3%" || s.name == "partial turns 120-270" ||
+          s.name == "partial turns, noise 30, no coupling" || s.name == "ADC saturation" ||
           s.name == "major axis near y")
         f.push_back(s);
     return f;

@@ -39,7 +39,10 @@ struct Row {
   double b_error = 0, k_shape = 0, spread_raw = 0, spread_translated = 0;
 };
 
-std::vector<Scenario> scenarios(bool fast);
+// fast: the reduced set of the test suite. no_coupling: every scenario with
+// the axial field coupling removed, so that the no-drift column measures the
+// calibration and not the azimuth-dependent offset no fixed (K, b) removes.
+std::vector<Scenario> scenarios(bool fast, bool no_coupling = false);
 std::vector<MethodSpec> methods();
 
 // Held-out roll error of a calibration on turns at azimuths not used for

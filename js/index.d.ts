@@ -294,25 +294,38 @@ export interface LiveFit {
 
 /** Options of the run-time tracker (magcal::TrackerOptions); out-of-range values fall back to the defaults. */
 export interface TrackerOptions {
-  /** Samples kept for the circle fit (>= 16; default 4096, at most 2^24). */
+  /**
+   * 'kalman' (default): a recursive circle fit, an extended Kalman filter on
+   * the centre, its drift per turn and the radius, updated by every sample;
+   * O(1) memory. 'window': a circle fit over the last windowDeg of roll every
+   * refitSweepDeg.
+   */
+  method?: 'kalman' | 'window';
+  /** kalman: expected centre change per turn as a fraction of the radius, (0, 1]; default 0.01. */
+  driftPerTurn?: number;
+  /** kalman: sample noise in calibrated units (std dev); 0 = estimated as samples come; default 0. */
+  noise?: number;
+  /** kalman: residuals beyond this many standard deviations do not update the centre, >= 2; default 5. */
+  gateSigma?: number;
+  /** window: samples kept for the circle fit (>= 16; default 4096, at most 2^24). */
   maxWindow?: number;
-  /** Refit after the roll has swept this many degrees, (0, 3600]; default 45. */
+  /** window: refit after the roll has swept this many degrees, (0, 3600]; default 45. */
   refitSweepDeg?: number;
-  /** A window covering less arc (degrees) is not used; default 200. */
+  /** window: a window covering less arc (degrees) is not used; default 200. */
   minArcDeg?: number;
-  /** New offset = old + smoothing * (fit - old), (0, 1]; default 1. */
+  /** window: new offset = old + smoothing * (fit - old), (0, 1]; default 1. */
   smoothing?: number;
-  /** The fit uses the samples of the last windowDeg of roll, [90, 3600]; default 270. */
+  /** window: the fit uses the samples of the last windowDeg of roll, [90, 3600]; default 270. */
   windowDeg?: number;
-  /** Extrapolate the centre's drift between refits; default true. */
+  /** window: extrapolate the centre's drift between refits; default true. */
   predictDrift?: boolean;
 }
 
 /**
- * Run-time re-centring for a carrier that keeps rolling: applies K, re-fits
- * the calibrated circle's centre turn by turn and measures the roll around
- * it, so slow offset drift is removed in operation. Bounded memory. Holds
- * wasm memory: close() frees it.
+ * Run-time re-centring for a carrier that keeps rolling: applies K,
+ * re-estimates the calibrated circle's centre as samples come and measures
+ * the roll around it, so slow offset drift is removed in operation. Bounded
+ * memory. Holds wasm memory: close() frees it.
  */
 export interface RollTracker {
   /**
@@ -323,7 +336,7 @@ export interface RollTracker {
   push(x: number | Numbers, y: number | Numbers): Float64Array;
   /** Current offset estimate in calibrated space (subtracted after K). */
   readonly offset: [number, number];
-  /** Accepted refits since creation or the last reset(). */
+  /** Centre updates since creation or the last reset() (window: refits; kalman: samples used). */
   readonly refits: number;
   /** Forgets the window, the offset and the refit count; keeps the calibration. */
   reset(): void;

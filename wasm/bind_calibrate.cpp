@@ -212,6 +212,10 @@ val tracker_options_object(const TrackerOptions& t) {
   o.set("smoothing", t.smoothing);
   o.set("windowDeg", t.window_deg);
   o.set("predictDrift", t.predict_drift);
+  o.set("method", std::string(t.method == TrackerMethod::window ? "window" : "kalman"));
+  o.set("driftPerTurn", t.drift_per_turn);
+  o.set("noise", t.noise);
+  o.set("gateSigma", t.gate_sigma);
   return o;
 }
 
@@ -243,6 +247,10 @@ class Tracker {
     t.smoothing = o["smoothing"].as<double>();
     t.window_deg = o["windowDeg"].as<double>();
     t.predict_drift = o["predictDrift"].as<bool>();
+    t.method = o["method"].as<std::string>() == "window" ? TrackerMethod::window : TrackerMethod::kalman;
+    t.drift_per_turn = o["driftPerTurn"].as<double>();
+    t.noise = o["noise"].as<double>();
+    t.gate_sigma = o["gateSigma"].as<double>();
     return t;
   }
   RollTracker t_;

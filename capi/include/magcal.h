@@ -252,23 +252,38 @@ MAGCAL_API magcal_status magcal_apply(const magcal_calibration* c, const double*
                                       double* out_xy, double* out_roll_deg, double heading_deg);
 /* ---- run-time re-centring tracker ------------------------------------- */
 /* For a carrier that keeps rolling: applies K (h = K (h_m - b)), then
- * re-estimates the centre of the calibrated circle with a circle fit over
- * the samples of the last window_deg of roll, every refit_sweep_deg, and
- * (predict_drift) extrapolates the centre's drift between refits, so slow
- * offset drift that no fixed calibration removes is removed in operation.
- * The roll angle is atan2 of (h - offset). Memory is bounded by max_window
- * samples; a push costs O(1) and a refit O(window). */
+ * re-estimates the centre of the calibrated circle in operation, so slow
+ * offset drift that no fixed calibration removes is removed. The roll angle
+ * is atan2 of (h - offset). Two methods:
+ * MAGCAL_TRACKER_KALMAN (default): a recursive circle fit, an extended
+ *   Kalman filter on the centre, its drift per turn and the radius, updated
+ *   by every sample's radial residual (the roll swept is its clock). O(1)
+ *   memory and time per push; residuals beyond gate_sigma do not update it.
+ * MAGCAL_TRACKER_WINDOW: a circle fit over the samples of the last
+ *   window_deg of roll, every refit_sweep_deg, with (predict_drift) linear
+ *   extrapolation of the centre; memory bounded by max_window samples, a
+ *   refit costs O(window). */
 typedef struct magcal_tracker magcal_tracker;
 
+typedef enum magcal_tracker_method {
+  MAGCAL_TRACKER_KALMAN = 0,
+  MAGCAL_TRACKER_WINDOW = 1
+} magcal_tracker_method;
+
 /* Mirrors magcal::TrackerOptions. Out-of-range values are replaced by the
- * defaults (max_window is raised to at least 16), as the core does. */
+ * defaults (max_window is raised to at least 16), as the core does. Start
+ * from magcal_tracker_default_options(): fields may be added at the end. */
 typedef struct magcal_tracker_options {
-  size_t max_window;       /* samples kept for the circle fit; >= 16, default 4096 */
-  double refit_sweep_deg;  /* refit after the roll has swept this much; (0, 3600], default 45 */
-  double min_arc_deg;      /* a window covering less is not used; [0, window_deg], default 200 */
-  double smoothing;        /* new offset = old + smoothing * (fit - old); (0, 1], default 1 */
-  double window_deg;       /* the fit uses the last window_deg of roll; [90, 3600], default 270 */
-  int predict_drift;       /* boolean: extrapolate the centre's motion; default 1 */
+  size_t max_window;       /* window: samples kept for the circle fit; >= 16, default 4096 */
+  double refit_sweep_deg;  /* window: refit after the roll has swept this much; (0, 3600], default 45 */
+  double min_arc_deg;      /* window: a window covering less is not used; [0, window_deg], default 200 */
+  double smoothing;        /* window: new offset = old + smoothing * (fit - old); (0, 1], default 1 */
+  double window_deg;       /* window: the fit uses the last window_deg of roll; [90, 3600], default 270 */
+  int predict_drift;       /* window: boolean, extrapolate the centre's motion; default 1 */
+  int method;              /* magcal_tracker_method; default MAGCAL_TRACKER_KALMAN */
+  double drift_per_turn;   /* kalman: expected centre change per turn, fraction of the radius; (0, 1], default 0.01 */
+  double noise;            /* kalman: sample noise, calibrated units (std dev); 0 = estimated; default 0 */
+  double gate_sigma;       /* kalman: residuals beyond this many std devs are not used; >= 2, default 5 */
 } magcal_tracker_options;
 
 MAGCAL_API magcal_tracker_options magcal_tracker_default_options(void);
@@ -282,15 +297,16 @@ MAGCAL_API void magcal_tracker_free(magcal_tracker* t);
 /* Pushes n raw samples (xy interleaved, 2n doubles) in order; out_roll_deg
  * gets n roll angles in degrees, (-180, 180], each with the centre current
  * when its sample arrived. A non-finite sample gives NaN and never enters
- * the window (not an error). out_roll_deg may alias xy. */
+ * the estimate (not an error). out_roll_deg may alias xy. */
 MAGCAL_API magcal_status magcal_tracker_push(magcal_tracker* t, const double* xy, size_t n,
                                              double* out_roll_deg);
 /* Current offset estimate in calibrated space (subtracted after K). */
 MAGCAL_API magcal_status magcal_tracker_offset(const magcal_tracker* t, double offset[2]);
-/* Number of accepted refits since creation or the last reset; 0 for NULL. */
+/* Centre updates since creation or the last reset (window: accepted refits;
+ * kalman: samples that updated the filter); 0 for NULL. */
 MAGCAL_API size_t magcal_tracker_refits(const magcal_tracker* t);
-/* Forgets the window, the offset (back to 0) and the refit count; keeps the
- * calibration and the options. */
+/* Forgets the window or the filter state, the offset (back to 0) and the
+ * update count; keeps the calibration and the options. */
 MAGCAL_API magcal_status magcal_tracker_reset(magcal_tracker* t);
 
 /* Smallest signed difference a - b of two angles in degrees, in [-180, 180). */

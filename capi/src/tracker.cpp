@@ -20,6 +20,10 @@ magcal_tracker_options magcal_tracker_default_options(void) {
   o.smoothing = d.smoothing;
   o.window_deg = d.window_deg;
   o.predict_drift = d.predict_drift ? 1 : 0;
+  o.method = static_cast<int>(d.method);
+  o.drift_per_turn = d.drift_per_turn;
+  o.noise = d.noise;
+  o.gate_sigma = d.gate_sigma;
   return o;
 }
 
@@ -35,7 +39,14 @@ magcal_status magcal_tracker_create(const magcal_calibration* c, const magcal_tr
       return fail(fn, MAGCAL_INVALID_ARGUMENT,
                   "options.max_window = " + std::to_string(o.max_window) + " is above " +
                       std::to_string(kMaxTrackerWindow));
+    if (o.method != MAGCAL_TRACKER_KALMAN && o.method != MAGCAL_TRACKER_WINDOW)
+      return fail(fn, MAGCAL_INVALID_ARGUMENT,
+                  "options.method = " + std::to_string(o.method) + " is not a magcal_tracker_method");
     magcal::TrackerOptions to;
+    to.method = o.method == MAGCAL_TRACKER_WINDOW ? magcal::TrackerMethod::window : magcal::TrackerMethod::kalman;
+    to.drift_per_turn = o.drift_per_turn;
+    to.noise = o.noise;
+    to.gate_sigma = o.gate_sigma;
     to.max_window = o.max_window;
     to.refit_sweep_deg = o.refit_sweep_deg;
     to.min_arc_deg = o.min_arc_deg;

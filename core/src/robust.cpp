@@ -55,22 +55,32 @@ Result<EllipseFit> round_fit(const PointSpan& p, FitMethod method) {
   return fit_ellipse_moments(m, method);
 }
 
-}  // namespace
+// The median of v (reordered).
+double median(std::vector<double>& v) {
+  auto mid = v.begin() + v.size() / 2;
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
 
-Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& mask, FitMethod method, double sigma_k,
-                              int max_iterations, std::size_t* rejected) {
+struct Rounds {
+  Result<EllipseFit> fit;
+  std::vector<std::uint8_t> mask;
+  double sigma = 0;  // the last round's robust sigma
+  std::size_t rejected = 0;
+  bool have_residuals = true;
+};
+
+// MAD rejection rounds from a start fit: drop samples beyond sigma_k robust
+// sigmas, refit, until nothing changes (at most 5 rounds). `base` holds the
+// samples excluded for other reasons; they stay excluded.
+Rounds rejection_rounds(const PointSpan& p0, const std::vector<std::uint8_t>& base, std::vector<std::uint8_t> mask,
+                        Result<EllipseFit> fit, bool have_residuals, FitMethod method, double sigma_k) {
+  Rounds out;
+  out.mask = std::move(mask);
   PointSpan p = p0;
-  p.excluded = mask.data();
-  std::vector<std::uint8_t> base = mask;  // samples excluded for other reasons stay excluded
+  p.excluded = out.mask.data();
   std::vector<double> d, dist(p.count);
   d.reserve(p.count);
-  // Rejection rounds use a moment fit (one pass each); the geometric fit, if
-  // asked for, refines once on the final inliers.
-  const FitMethod round_method = method == FitMethod::geometric ? FitMethod::taubin : method;
-  Result<EllipseFit> fit = fit_ellipse(p, round_method, Vec2::Zero(), max_iterations);
-  if (!fit.ok() && round_method != method) fit = fit_ellipse(p, method, Vec2::Zero(), max_iterations);
-  bool have_residuals = true;
-  if (rejected) *rejected = 0;
   for (int round = 0; round < 5 && fit.ok(); ++round) {
     // Distances of every candidate sample, including ones rejected earlier, so
     // that a sample wrongly rejected by a bad first fit comes back. One
@@ -80,30 +90,105 @@ Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& ma
     for (std::size_t i = 0; i < p.count; ++i) {
       if (base[i]) continue;
       dist[i] = std::abs(sampson_distance(fit.value.ellipse, p.at(i)));
-      if (!mask[i]) d.push_back(dist[i]);
+      if (!out.mask[i]) d.push_back(dist[i]);
     }
     if (d.size() < 5) break;
-    auto mid = d.begin() + d.size() / 2;
-    std::nth_element(d.begin(), mid, d.end());
-    const double mad = *mid;
     // 1.4826 * MAD of |d| estimates sigma for Gaussian noise; the floor keeps
     // exact data from rejecting rounding noise.
-    const double sigma = std::max(1.4826 * mad, 1e-9 * fit.value.ellipse.mean_radius());
-    const double limit = sigma_k * sigma;
+    out.sigma = std::max(1.4826 * median(d), 1e-9 * fit.value.ellipse.mean_radius());
+    const double limit = sigma_k * out.sigma;
     bool changed = false;
     std::size_t count = 0;
     for (std::size_t i = 0; i < p.count; ++i) {
       if (base[i]) continue;
-      const bool out = dist[i] > limit;
-      if (out != (mask[i] != 0)) changed = true;
-      mask[i] = out ? 1 : 0;
-      count += out;
+      const bool o = dist[i] > limit;
+      if (o != (out.mask[i] != 0)) changed = true;
+      out.mask[i] = o ? 1 : 0;
+      count += o;
     }
-    if (rejected) *rejected = count;
+    out.rejected = count;
     if (!changed) break;
-    fit = round_fit(p, round_method);
+    fit = round_fit(p, method);
     have_residuals = false;
   }
+  out.fit = fit;
+  out.have_residuals = have_residuals;
+  return out;
+}
+
+// Candidate samples within `limit` of the fit: the consensus that decides
+// between starts (one common threshold, so a loose fit gains nothing).
+std::size_t consensus(const PointSpan& p, const std::vector<std::uint8_t>& base, const Ellipse& e, double limit) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p.count; ++i)
+    if (!base[i] && std::abs(sampson_distance(e, p.at(i))) <= limit) ++n;
+  return n;
+}
+
+// A start that gross outliers cannot pull: the samples in a robust annulus
+// around the median point, |p - med| within 4 MADs of the median radius.
+// Spikes land far outside it; an ellipse of moderate eccentricity fits in it.
+std::vector<std::uint8_t> annulus_mask(const PointSpan& p, const std::vector<std::uint8_t>& base) {
+  std::vector<double> xs, ys;
+  for (std::size_t i = 0; i < p.count; ++i)
+    if (!base[i]) xs.push_back(p.xy[2 * i]), ys.push_back(p.xy[2 * i + 1]);
+  std::vector<std::uint8_t> m = base;
+  if (xs.size() < 5) return m;
+  const Vec2 med(median(xs), median(ys));
+  std::vector<double> r;
+  for (std::size_t i = 0; i < p.count; ++i)
+    if (!base[i]) r.push_back((p.at(i) - med).norm());
+  std::vector<double> rr = r;
+  const double mr = median(rr);
+  for (double& v : rr) v = std::abs(v - mr);
+  const double mad = median(rr);
+  const double limit = 4 * 1.4826 * mad + 1e-9 * mr;
+  for (std::size_t i = 0, k = 0; i < p.count; ++i)
+    if (!base[i]) m[i] = std::abs(r[k++] - mr) > limit ? 1 : 0;
+  return m;
+}
+
+}  // namespace
+
+Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& mask, FitMethod method, double sigma_k,
+                              int max_iterations, std::size_t* rejected) {
+  PointSpan p = p0;
+  p.excluded = mask.data();
+  const std::vector<std::uint8_t> base = mask;  // samples excluded for other reasons stay excluded
+  std::size_t candidates = 0;
+  for (std::uint8_t b : base) candidates += b == 0;
+  // Rejection rounds use a moment fit (one pass each); the geometric fit, if
+  // asked for, refines once on the final inliers.
+  const FitMethod round_method = method == FitMethod::geometric ? FitMethod::taubin : method;
+  Result<EllipseFit> fit = fit_ellipse(p, round_method, Vec2::Zero(), max_iterations);
+  if (!fit.ok() && round_method != method) fit = fit_ellipse(p, method, Vec2::Zero(), max_iterations);
+  Rounds best = rejection_rounds(p0, base, base, fit, true, round_method, sigma_k);
+  // Gross outliers can pull the first fit so far that the rounds reject good
+  // samples and keep the spikes. When the rounds failed or rejected more than
+  // 5%, start again from a robust annulus and keep whichever result explains
+  // more samples within one common threshold.
+  if (!best.fit.ok() || best.rejected * 20 > candidates) {
+    std::vector<std::uint8_t> am = annulus_mask(p0, base);
+    PointSpan pa = p0;
+    pa.excluded = am.data();
+    Result<EllipseFit> start = round_fit(pa, round_method);
+    if (start.ok()) {
+      Rounds alt = rejection_rounds(p0, base, am, start, false, round_method, sigma_k);
+      if (alt.fit.ok()) {
+        bool take = !best.fit.ok();
+        if (!take) {
+          const double limit = sigma_k * std::min(best.sigma, alt.sigma);
+          take = consensus(p0, base, alt.fit.value.ellipse, limit) > consensus(p0, base, best.fit.value.ellipse, limit);
+        }
+        if (take) best = std::move(alt);
+      }
+    }
+  }
+  mask = best.mask;
+  p.excluded = mask.data();
+  fit = best.fit;
+  bool have_residuals = best.have_residuals;
+  if (rejected) *rejected = fit.ok() ? best.rejected : 0;
   if (fit.ok() && round_method != method) {
     auto g = refine_geometric(p, fit.value.ellipse, Vec2::Zero(), max_iterations);
     if (g.ok()) {

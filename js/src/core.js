@@ -198,13 +198,16 @@ export function makeApi(mod) {
 
     /**
      * Run-time re-centring tracker over a calibration: push raw samples, get
-     * roll angles measured around a centre re-fitted turn by turn. close()
-     * frees it.
+     * roll angles measured around a centre re-estimated as they come
+     * (default: a recursive circle fit; 'window': a windowed circle fit).
+     * close() frees it.
      */
     createTracker(calibration, options) {
       const cal = checkCalibration(calibration);
       const o = mergeOptions(options, trackerDefaults, 'options');
-      for (const k of ['maxWindow', 'refitSweepDeg', 'minArcDeg', 'smoothing', 'windowDeg']) toFinite(o[k], `options.${k}`);
+      for (const k of ['maxWindow', 'refitSweepDeg', 'minArcDeg', 'smoothing', 'windowDeg', 'driftPerTurn', 'noise', 'gateSigma'])
+        toFinite(o[k], `options.${k}`);
+      if (o.method !== 'kalman' && o.method !== 'window') invalid(`options.method must be 'kalman' or 'window', got ${JSON.stringify(o.method)}`);
       if (!Number.isInteger(o.maxWindow) || o.maxWindow < 0 || o.maxWindow > 1 << 24)
         invalid(`options.maxWindow must be an integer in [0, ${1 << 24}], got ${o.maxWindow}`);
       const t = call(() => new mod.Tracker(cal, o));

@@ -22,7 +22,10 @@ function rollRms(roll, truth, skip) {
 }
 
 test('defaultTrackerOptions mirrors the core', () => {
-  assert.deepEqual(m.defaultTrackerOptions(), { maxWindow: 4096, refitSweepDeg: 45, minArcDeg: 200, smoothing: 1, windowDeg: 270, predictDrift: true });
+  assert.deepEqual(m.defaultTrackerOptions(), {
+    maxWindow: 4096, refitSweepDeg: 45, minArcDeg: 200, smoothing: 1, windowDeg: 270, predictDrift: true,
+    method: 'kalman', driftPerTurn: 0.01, noise: 0, gateSigma: 5,
+  });
 });
 
 test('the tracker follows drift that the fixed calibration does not', () => {
@@ -52,12 +55,27 @@ test('the tracker follows drift that the fixed calibration does not', () => {
   assert.throws(() => t.push(1, 2), /closed/);
 });
 
+test('both tracker methods follow drift; the default filter more closely', () => {
+  const n = drifting.x.length, skip = Math.floor(n / 12);
+  const fixed = rollRms(m.apply(cal, drifting.x, drifting.y).rollDeg, drifting.trueRollDeg, skip);
+  const run = (options) => {
+    const t = m.createTracker(cal, options);
+    const r = rollRms(t.push(drifting.x, drifting.y), drifting.trueRollDeg, skip);
+    t.close();
+    return r;
+  };
+  const kalman = run(), window = run({ method: 'window' });
+  assert.ok(kalman < window && window < fixed, `kalman ${kalman} deg, window ${window} deg, fixed ${fixed} deg`);
+});
+
 test('createTracker checks its inputs', () => {
   assert.throws(() => m.createTracker(null), MagcalError);
   assert.throws(() => m.createTracker({ K: [[1, 0]], b: [0, 0] }), /calibration\.K/);
   assert.throws(() => m.createTracker(cal, { windowSize: 3 }), /unknown option 'windowSize'/);
   assert.throws(() => m.createTracker(cal, { maxWindow: 2.5 }), /maxWindow/);
   assert.throws(() => m.createTracker(cal, { predictDrift: 1 }), /predictDrift/);
+  assert.throws(() => m.createTracker(cal, { method: 'median' }), (e) => e instanceof MagcalError && /options\.method/.test(e.message));
+  assert.throws(() => m.createTracker(cal, { gateSigma: NaN }), /gateSigma/);
   const t = m.createTracker(cal, { maxWindow: 4, smoothing: 7 }); // out of range: the core's defaults
   assert.throws(() => t.push([1, 2], [1]), (e) => e instanceof MagcalError && e.code === 'SIZE_MISMATCH');
   t.close();

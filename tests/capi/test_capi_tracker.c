@@ -46,6 +46,7 @@ static void test_options(void) {
   magcal_tracker_options d = magcal_tracker_default_options();
   CHECK(d.max_window == 4096 && d.refit_sweep_deg == 45 && d.min_arc_deg == 200 && d.smoothing == 1);
   CHECK(d.window_deg == 270 && d.predict_drift == 1);
+  CHECK(d.method == MAGCAL_TRACKER_KALMAN && d.drift_per_turn == 0.01 && d.noise == 0 && d.gate_sigma == 5);
 }
 
 static void test_tracking(magcal_calibration* cal) {
@@ -90,6 +91,22 @@ static void test_tracking(magcal_calibration* cal) {
   rms_tracked = roll_rms(tracked, set.true_roll_deg, set.count, set.count / 12);
   fprintf(stderr, "roll RMS: fixed calibration %.3f deg, tracker %.3f deg\n", rms_fixed, rms_tracked);
   CHECK(rms_tracked < rms_fixed);
+
+  /* The window method also tracks, less closely than the default filter. */
+  {
+    magcal_tracker_options w = magcal_tracker_default_options();
+    magcal_tracker* tw = NULL;
+    double rms_window;
+    w.method = MAGCAL_TRACKER_WINDOW;
+    CHECK_STATUS(magcal_tracker_create(cal, &w, &tw), MAGCAL_OK);
+    CHECK_STATUS(magcal_tracker_push(tw, set.xy, set.count, batch), MAGCAL_OK);
+    rms_window = roll_rms(batch, set.true_roll_deg, set.count, set.count / 12);
+    fprintf(stderr, "roll RMS: window tracker %.3f deg\n", rms_window);
+    CHECK(rms_window < rms_fixed);
+    CHECK(rms_tracked < rms_window);
+    CHECK(magcal_tracker_refits(tw) >= 12 * 8 - 16);
+    magcal_tracker_free(tw);
+  }
 
   /* reset() forgets: the same input gives the same output again, and the
    * output may alias the input. */
@@ -140,11 +157,18 @@ static void test_create_errors(magcal_calibration* cal) {
   o.max_window = (size_t)1 << 30;
   CHECK_STATUS(magcal_tracker_create(cal, &o, &t), MAGCAL_INVALID_ARGUMENT);
   CHECK_ERROR_MENTIONS("max_window");
+  o = magcal_tracker_default_options();
+  o.method = 9;
+  CHECK_STATUS(magcal_tracker_create(cal, &o, &t), MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("method");
   /* Out-of-range sweep and smoothing fall back to the defaults, as in the core. */
   o = magcal_tracker_default_options();
   o.max_window = 4;
   o.refit_sweep_deg = -1;
   o.smoothing = 7;
+  o.drift_per_turn = -3;
+  o.gate_sigma = 0;
+  o.noise = -1;
   CHECK_STATUS(magcal_tracker_create(cal, &o, &t), MAGCAL_OK);
   magcal_tracker_free(t);
 }

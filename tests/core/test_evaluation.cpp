@@ -1,5 +1,6 @@
 // The reduced evaluation suite, with the acceptance criteria of the
-// accuracy issue asserted (the full table: `magcal evaluate`).
+// accuracy issue asserted (the full table: `magcal evaluate`, and
+// `magcal evaluate --no-coupling`).
 #include <doctest/doctest.h>
 
 #include <map>
@@ -8,23 +9,53 @@
 
 using namespace magcal;
 
-TEST_CASE("reduced evaluation: the default method is within 10% of the best the data allow") {
-  const auto rows = eval::run(eval::scenarios(true), eval::methods(), 2);
-  std::map<std::string, std::map<std::string, eval::Row>> t;
+namespace {
+
+using Table = std::map<std::string, std::map<std::string, eval::Row>>;
+
+Table reduced(bool no_coupling) {
+  const auto rows = eval::run(eval::scenarios(true, no_coupling), eval::methods(), 2);
+  Table t;
   for (const auto& r : rows) t[r.scenario][r.method] = r;
-  for (auto& [scenario, m] : t) {
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("reduced evaluation: the default method is within 10% of the best the data allow") {
+  for (auto& [scenario, m] : reduced(false)) {
     CAPTURE(scenario);
     const auto& best = m.at("best the data allow");
     const auto& def = m.at("joint robust (default)");
     const auto& doc = m.at("document (mse, lsq)");
     REQUIRE(def.ok);
     CHECK(def.failures == 0);
-    CHECK(def.nodrift.rms <= 1.10 * best.nodrift.rms);
-    // The tracker brings held-out turns with new drift back to the no-drift figure.
+    // Noisy partial arcs without the coupling floor: no estimator reaches the
+    // oracle (true K, true centres); the default stays within 25% of it.
+    const bool hard = scenario == "partial turns, noise 30, no coupling";
+    CHECK(def.nodrift.rms <= (hard ? 1.25 : 1.10) * best.nodrift.rms);
+    // The tracker brings held-out turns with new drift back to the no-drift
+    // figure, and to within 25% of its own no-drift figure.
     CHECK(def.tracked.rms <= 1.25 * def.nodrift.rms);
+    CHECK(def.tracked.rms <= 1.25 * def.tracked_nodrift.rms);
     if (scenario == "outliers 3%") CHECK(def.nodrift.rms < 0.8 * doc.nodrift.rms);
     if (scenario == "partial turns 120-270") CHECK(def.b_error < doc.b_error);
+    if (hard) CHECK(def.nodrift.rms < 0.5 * doc.nodrift.rms);
     if (scenario == "major axis near y")
       CHECK(def.nodrift.rms < 0.1 * m.at("document as printed (raw eigenvectors)").nodrift.rms);
+  }
+}
+
+TEST_CASE("reduced evaluation without the axial coupling: the calibration itself against the document's") {
+  for (auto& [scenario, m] : reduced(true)) {
+    CAPTURE(scenario);
+    const auto& best = m.at("best the data allow");
+    const auto& def = m.at("joint robust (default)");
+    const auto& doc = m.at("document (mse, lsq)");
+    REQUIRE(def.ok);
+    const bool hard = scenario == "partial turns, noise 30, no coupling";
+    CHECK(def.nodrift.rms <= (hard ? 1.25 : 1.10) * best.nodrift.rms);
+    if (scenario == "outliers 3%" || scenario == "ADC saturation" || hard) CHECK(def.nodrift.rms < 0.5 * doc.nodrift.rms);
+    if (scenario == "partial turns 120-270") CHECK(def.nodrift.rms < doc.nodrift.rms);
   }
 }
