@@ -20,13 +20,15 @@ const char* kUsage =
     "  --x COL --y COL --azimuth COL   columns by header name or 0-based index\n"
     "  --delimiter C             separator (or tab, space, comma, semicolon); default: detect\n"
     "  --track                   re-centre at run time (magcal::RollTracker): roll_deg is\n"
-    "                            measured around a centre re-fitted every 1/8 turn, which\n"
+    "                            measured around a centre re-estimated as samples come, which\n"
     "                            removes slow offset drift; x,y stay K (h_m - b); no azimuth\n"
-    "                            offset (not with --heading)\n";
+    "                            offset (not with --heading)\n"
+    "  --track-method NAME       kalman (default: recursive circle fit) or window (circle fit\n"
+    "                            over the last 3/4 turn every 1/8 turn)\n";
 
 const std::vector<cli::OptionSpec> kSpec = {{"calibration", true}, {"heading", true}, {"x", true},
                                             {"y", true},           {"azimuth", true}, {"delimiter", true},
-                                            {"track", false}};
+                                            {"track", false},      {"track-method", true}};
 
 }  // namespace
 
@@ -51,11 +53,17 @@ int run_apply(int argc, char** argv) {
 
   const bool track = a.has("track");
   if (track && a.value("heading")) return cli::fail(cmd, "--heading cannot be combined with --track", 2);
+  magcal::TrackerOptions to;
+  if (const std::string* v = a.value("track-method")) {
+    if (!track) return cli::fail(cmd, "--track-method needs --track", 2);
+    if (*v == "window") to.method = magcal::TrackerMethod::window;
+    else if (*v != "kalman") return cli::fail(cmd, "--track-method: '" + *v + "' is not kalman or window", 2);
+  }
 
   std::fputs("x,y,roll_deg\n", stdout);
   const bool fixed_heading = std::isfinite(heading);
   std::vector<double> xy, out_xy, roll;
-  magcal::RollTracker tracker(cal.value);
+  magcal::RollTracker tracker(cal.value, to);
   auto track_sink = [&](std::vector<magcal::ParsedSample>& batch) {
     // The tracker ignores any azimuth offset, so x,y do too (heading NaN).
     xy.clear();

@@ -101,8 +101,20 @@ test('apply --track: JS CLI output, and the native CLI byte for byte when availa
   const bad = spawnSync(process.execPath, [bin, 'apply', '--track', '--heading', '3', '--calibration', calPath, csv], { encoding: 'utf8' });
   assert.equal(bad.status, 2);
   assert.match(bad.stderr, /--heading cannot be combined with --track/);
+  const win = [...args, '--track-method', 'window'];
+  const jsw = spawnSync(process.execPath, [bin, ...win], { encoding: 'utf8', maxBuffer: 1 << 26 });
+  assert.equal(jsw.status, 0, jsw.stderr);
+  assert.notEqual(jsw.stdout, js.stdout);
+  const badm = spawnSync(process.execPath, [bin, ...args, '--track-method', 'median'], { encoding: 'utf8' });
+  assert.equal(badm.status, 2);
+  assert.match(badm.stderr, /--track-method: 'median' is not kalman or window/);
   if (!native) return t.diagnostic('MAGCAL_NATIVE_CLI not set: native comparison skipped');
-  const nat = spawnSync(native, args, { encoding: 'utf8', maxBuffer: 1 << 26 });
-  assert.equal(nat.status, 0, nat.stderr);
-  assert.equal(js.stdout, nat.stdout);
+  for (const [a, out] of [[args, js.stdout], [win, jsw.stdout]]) {
+    const nat = spawnSync(native, a, { encoding: 'utf8', maxBuffer: 1 << 26 });
+    assert.equal(nat.status, 0, nat.stderr);
+    assert.equal(out, nat.stdout);
+  }
+  const natm = spawnSync(native, [...args, '--track-method', 'median'], { encoding: 'utf8' });
+  assert.equal(natm.status, 2);
+  assert.match(natm.stderr, /--track-method: 'median' is not kalman or window/);
 });

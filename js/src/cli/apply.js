@@ -16,12 +16,14 @@ Applies h = K (h_m - b) and prints CSV x,y,roll_deg (INPUT '-' reads stdin).
   --x COL --y COL --azimuth COL   columns by header name or 0-based index
   --delimiter C             separator (or tab, space, comma, semicolon); default: detect
   --track                   re-centre at run time (magcal::RollTracker): roll_deg is
-                            measured around a centre re-fitted every 1/8 turn, which
+                            measured around a centre re-estimated as samples come, which
                             removes slow offset drift; x,y stay K (h_m - b); no azimuth
                             offset (not with --heading)
+  --track-method NAME       kalman (default: recursive circle fit) or window (circle fit
+                            over the last 3/4 turn every 1/8 turn)
 `;
 
-const spec = { calibration: true, heading: true, x: true, y: true, azimuth: true, delimiter: true, track: false };
+const spec = { calibration: true, heading: true, x: true, y: true, azimuth: true, delimiter: true, track: false, 'track-method': true };
 
 /** @param {string[]} argv @param {() => Promise<any>} load */
 export async function runApply(argv, load) {
@@ -48,7 +50,12 @@ export async function runApply(argv, load) {
   };
   const track = a.flags.has('track');
   if (track && a.values.has('heading')) throw new UsageError('--heading cannot be combined with --track');
-  const tracker = track ? m.createTracker(cal) : null;
+  const method = a.values.get('track-method');
+  if (method !== undefined) {
+    if (!track) throw new UsageError('--track-method needs --track');
+    if (method !== 'kalman' && method !== 'window') throw new UsageError(`--track-method: '${method}' is not kalman or window`);
+  }
+  const tracker = track ? m.createTracker(cal, method === undefined ? undefined : { method }) : null;
   const trackSink = (/** @type {import('../../index.d.ts').ParsedBatch} */ b) => {
     // The tracker ignores any azimuth offset, so x,y do too (heading NaN).
     const r = m.apply(cal, b.x.subarray(0, b.count), b.y.subarray(0, b.count), { headingDeg: NaN });
