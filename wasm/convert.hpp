@@ -24,18 +24,29 @@ inline std::vector<double> to_doubles(const val& v) {
   return emscripten::convertJSArrayToNumberVector<double>(v);
 }
 
-template <class T>
-val owned_copy(const char* ctor, const T* data, std::size_t n) {
-  // The constructor copies the view's contents before anything can grow memory.
-  return val::global(ctor).new_(emscripten::typed_memory_view(n, data));
+// The constructors, looked up once: a val::global() per result decoded the
+// name and searched the global object on every call of a small fit.
+inline const val& f64_ctor() {
+  static const val c = val::global("Float64Array");
+  return c;
+}
+inline const val& u32_ctor() {
+  static const val c = val::global("Uint32Array");
+  return c;
 }
 
-inline val f64(const std::vector<double>& v) { return owned_copy("Float64Array", v.data(), v.size()); }
-inline val f64(const double* p, std::size_t n) { return owned_copy("Float64Array", p, n); }
+template <class T>
+val owned_copy(const val& ctor, const T* data, std::size_t n) {
+  // The constructor copies the view's contents before anything can grow memory.
+  return ctor.new_(emscripten::typed_memory_view(n, data));
+}
+
+inline val f64(const std::vector<double>& v) { return owned_copy(f64_ctor(), v.data(), v.size()); }
+inline val f64(const double* p, std::size_t n) { return owned_copy(f64_ctor(), p, n); }
 
 // Plain number[] (for small index lists that end up in JSON).
 inline val number_array(const std::vector<std::uint32_t>& v) {
-  return val::global("Array")["from"](owned_copy("Uint32Array", v.data(), v.size()));
+  return val::global("Array")["from"](owned_copy(u32_ctor(), v.data(), v.size()));
 }
 
 inline val vec2(const magcal::Vec2& p) {
