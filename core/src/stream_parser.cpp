@@ -1,5 +1,6 @@
 #include "magcal/stream_parser.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +13,29 @@ namespace magcal {
 namespace {
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+// The delimiter a line suggests: tab, then semicolon, then comma, else spaces.
+char detect_delimiter(const char* s, std::size_t n) {
+  if (std::memchr(s, '\t', n)) return '\t';
+  if (std::memchr(s, ';', n)) return ';';
+  if (std::memchr(s, ',', n)) return ',';
+  return ' ';
+}
+
+// Fields of a line split by `d` (runs of spaces count as one for ' ').
+std::size_t count_fields(const char* s, std::size_t n, char d) {
+  std::size_t k = 0;
+  if (d != ' ') {
+    for (std::size_t i = 0; i < n; ++i) k += s[i] == d;
+    return k + 1;
+  }
+  for (std::size_t i = 0; i < n;) {
+    while (i < n && is_space(s[i])) ++i;
+    if (i < n) ++k;
+    while (i < n && !is_space(s[i])) ++i;
+  }
+  return k;
+}
 
 std::string lower(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -218,14 +242,30 @@ void StreamParser::parse_line(std::vector<ParsedSample>& out, Error& err) {
       }
     }
   }
+  if (header_provisional_) {
+    // An auto-detected header is confirmed by the next line. A device's
+    // banner ("boot ok", "magcal v1 ready") passes for a header and would fix
+    // the wrong delimiter: when this line cannot be read with the header's
+    // delimiter but suggests another one, the "header" was a stray line. It
+    // is rejected under its own line number, and this line starts over.
+    header_provisional_ = false;
+    const int need = std::max(std::max(x_col_, y_col_), std::max(az_col_, t_col_)) + 1;
+    const char alt = detect_delimiter(s, n);
+    if (count_fields(s, n, delim_) < static_cast<std::size_t>(need) && alt != delim_ &&
+        count_fields(s, n, alt) >= 2) {
+      ++rejected_total_;
+      if (rejected_.size() < opt_.max_rejects_kept)
+        rejected_.push_back({header_line_, Status::parse_error,
+                             "a stray line before the data, not a header: '" + header_text_ + "'"});
+      header_.clear();
+      columns_known_ = false;
+      delim_ = 0;
+    }
+  }
+  const std::string first_text = columns_known_ ? std::string() : excerpt(s, n);
   if (delim_ == 0) {
     delim_ = opt_.delimiter;
-    if (delim_ == 0) {
-      if (std::memchr(s, '\t', n)) delim_ = '\t';
-      else if (std::memchr(s, ';', n)) delim_ = ';';
-      else if (std::memchr(s, ',', n)) delim_ = ',';
-      else delim_ = ' ';
-    }
+    if (delim_ == 0) delim_ = detect_delimiter(s, n);
   }
   field_start_.clear();
   field_end_.clear();
@@ -273,8 +313,12 @@ void StreamParser::parse_line(std::vector<ParsedSample>& out, Error& err) {
         return;
       }
       header_ = names;
-      if (resolve_columns(names, true)) columns_known_ = true;
-      else delim_ = opt_.delimiter;  // a rejected first line must not fix the delimiter
+      if (resolve_columns(names, true)) {
+        columns_known_ = true;
+        if (opt_.delimiter == 0) header_provisional_ = true, header_line_ = line_, header_text_ = first_text;
+      } else {
+        delim_ = opt_.delimiter;  // a rejected first line must not fix the delimiter
+      }
       return;
     }
     if (!resolve_columns(names, false)) {

@@ -151,3 +151,50 @@ TEST_CASE("group_by_azimuth keeps first-appearance order and merges repeated blo
   CHECK(g.xy[0].size() == 4);
   CHECK(g.line[0][1] == 4);
 }
+
+TEST_CASE("a device banner before the data is a stray line, not a header") {
+  StreamParser p;
+  // "boot ok" looks like a two-column header with spaces; the data uses commas.
+  auto s = parse_all("boot ok\n1500,-900\n1510,-880\n", {}, &p);
+  REQUIRE(s.size() == 2);
+  CHECK(s[0].x == 1500);
+  CHECK(s[1].y == -880);
+  REQUIRE(p.rejected().size() == 1);
+  CHECK(p.rejected()[0].line == 1);
+  CHECK(p.rejected()[0].message.find("stray line before the data, not a header: 'boot ok'") != std::string::npos);
+
+  // A banner, then the real header: its names choose the columns, and every
+  // split of the input into chunks gives the same samples.
+  const std::string text = "magcal v1 ready\r\nt,x,y\r\n0.01,1500,-900\r\n0.02,1510,-880\r\n";
+  for (std::size_t chunk : {0, 1, 3, 7}) {
+    StreamParser q;
+    auto t = parse_all(text, {}, &q, chunk);
+    REQUIRE(t.size() == 2);
+    CHECK(t[0].x == 1500);
+    CHECK(t[0].t == 0.01);
+    CHECK(q.rejected().size() == 1);
+    CHECK(q.rejected()[0].line == 1);
+  }
+}
+
+TEST_CASE("a header followed by a truncated line stays the header") {
+  StreamParser p;
+  // The short line suggests no other delimiter: the header keeps its columns.
+  auto s = parse_all("t,x,y\n1500\n0.5,1500,-900\n", {}, &p);
+  REQUIRE(s.size() == 1);
+  CHECK(s[0].x == 1500);
+  CHECK(s[0].t == 0.5);
+  REQUIRE(p.rejected().size() == 1);
+  CHECK(p.rejected()[0].line == 2);
+  // A header with a trailing delimiter on the data lines is still the header.
+  auto u = parse_all("x,y\n1,2,\n3,4,\n", {});
+  REQUIRE(u.size() == 2);
+  CHECK(u[1].x == 3);
+  // An explicit delimiter: nothing is re-detected.
+  ParserOptions o;
+  o.delimiter = ' ';
+  StreamParser q(o);
+  auto v = parse_all("boot ok\n1500,-900\n", o, &q);
+  CHECK(v.empty());
+  CHECK(q.rejected_count() == 1);
+}

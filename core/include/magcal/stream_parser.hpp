@@ -84,6 +84,9 @@ class StreamParser {
   std::vector<RejectedLine> rejected_;
   std::vector<std::string> header_;
   bool columns_known_ = false;
+  bool header_provisional_ = false;  // detected, not yet confirmed by a data line
+  std::uint64_t header_line_ = 0;
+  std::string header_text_;
   char delim_ = 0;
   int x_col_ = -1, y_col_ = -1, az_col_ = -1, t_col_ = -1;
   std::size_t samples_ = 0;
