@@ -67,6 +67,19 @@ test('rejected lines carry line numbers and codes; samples keep theirs', () => {
   throwsCode(() => p.feed('1,2\n'), 'INVALID_ARGUMENT', /finished/);
 });
 
+test('a device banner before a serial stream is a stray line, not a header', () => {
+  const p = m.createStreamParser();
+  const a = p.feed('boot ok\r\nt,x');
+  const b = p.feed(',y\r\n0.01,1500,-900\r\n0.02,1510,-880\r\n');
+  p.finish();
+  assert.equal(a.count + b.count, 2);
+  assert.deepEqual(Array.from(b.x), [1500, 1510]);
+  assert.deepEqual(Array.from(b.t), [0.01, 0.02]);
+  assert.equal(p.rejectedCount, 1);
+  assert.equal(p.rejected[0].line, 1);
+  assert.match(p.rejected[0].message, /stray line before the data, not a header: 'boot ok'/);
+});
+
 test('a line past maxLineLength is rejected as LINE_TOO_LONG, not buffered', () => {
   const p = m.createStreamParser({ maxLineLength: 64 });
   p.feed('1,2\n');
