@@ -144,7 +144,7 @@ val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options) {
   CalibrationOptions opt;
   Error e = read_options(options, &opt);
   if (e.status != Status::ok) return status_object(e);
-  const std::vector<double> xy = to_doubles(xy_in);
+  const Doubles xy(xy_in);
   const std::vector<double> counts = to_doubles(counts_in);
   const std::vector<double> az = to_doubles(azimuths_in);
   if (counts.size() != az.size())
@@ -188,7 +188,7 @@ Calibration read_calibration(const val& cal_in) {
 
 val apply_js(val cal_in, val xy_in, double heading_deg) {
   const Calibration c = read_calibration(cal_in);
-  const std::vector<double> xy = to_doubles(xy_in);
+  const Doubles xy(xy_in);
   const std::size_t n = xy.size() / 2;
   std::vector<double> out(2 * n), roll(n);
   apply_calibration(c, PointSpan{xy.data(), n, nullptr}, out.data(), roll.data(), heading_deg);
@@ -228,7 +228,7 @@ class Tracker {
   Tracker(val cal, val o) : t_(read_calibration(cal), read(o)) {}
   // xy interleaved -> roll angles in degrees, one per sample.
   val push(val xy_in) {
-    const std::vector<double> xy = to_doubles(xy_in);
+    const Doubles xy(xy_in);
     std::vector<double> roll(xy.size() / 2);
     for (std::size_t i = 0; i < roll.size(); ++i) roll[i] = t_.push(xy[2 * i], xy[2 * i + 1]);
     return f64(roll);

@@ -14,7 +14,7 @@ using namespace magcal_wasm;
 
 namespace {
 
-PointSpan span_of(const std::vector<double>& xy) { return PointSpan{xy.data(), xy.size() / 2, nullptr}; }
+PointSpan span_of(const Doubles& xy) { return PointSpan{xy.data(), xy.size() / 2, nullptr}; }
 
 bool method_of(const std::string& name, FitMethod* m, val* err) {
   if (parse_fit_method(name.c_str(), m)) return true;
@@ -43,7 +43,7 @@ val fit_ellipse_js(val xy_in, std::string method) {
   FitMethod m;
   val err = val::undefined();
   if (!method_of(method, &m, &err)) return err;
-  std::vector<double> xy = to_doubles(xy_in);
+  const Doubles xy(xy_in);
   return fit_packed(fit_ellipse(span_of(xy), m));
 }
 
@@ -52,14 +52,14 @@ val fit_ellipse_js(val xy_in, std::string method) {
 // turns]: these run on every few samples of a live capture, where the
 // Embind object traffic used to cost several times the work itself.
 val coverage_js(val xy_in, double cx, double cy, double semi_major, double semi_minor, double angle_deg) {
-  std::vector<double> xy = to_doubles(xy_in);
+  const Doubles xy(xy_in);
   const Coverage c = measure_coverage(span_of(xy), make_ellipse(Vec2(cx, cy), semi_major, semi_minor, angle_deg));
   const double v[5] = {c.covered_deg, c.largest_gap_deg, c.gap_start_deg, c.swept_deg, static_cast<double>(c.turns)};
   return f64(v, 5);
 }
 
 val turn_starts_js(val xy_in, double cx, double cy, double semi_major, double semi_minor, double angle_deg) {
-  std::vector<double> xy = to_doubles(xy_in);
+  const Doubles xy(xy_in);
   std::vector<std::size_t> starts =
       turn_starts(span_of(xy), make_ellipse(Vec2(cx, cy), semi_major, semi_minor, angle_deg));
   std::vector<double> out(starts.begin(), starts.end());
@@ -69,7 +69,7 @@ val turn_starts_js(val xy_in, double cx, double cy, double semi_major, double se
 // Accumulated moments: a live capture refits in O(1) per new sample.
 class MomentsFit {
  public:
-  void add(val xy_in) { m_.add(span_of(to_doubles(xy_in))); }
+  void add(val xy_in) { m_.add(span_of(Doubles(xy_in))); }
   void add_point(double x, double y) { m_.add(x, y); }
   void clear() { m_.clear(); }
   double count() const { return static_cast<double>(m_.count()); }

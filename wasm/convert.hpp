@@ -8,6 +8,7 @@
 #include <emscripten/val.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,24 @@ using emscripten::val;
 inline std::vector<double> to_doubles(const val& v) {
   return emscripten::convertJSArrayToNumberVector<double>(v);
 }
+
+// An input array copied into the heap once (one TypedArray.set), without
+// the zero-fill of convertJSArrayToNumberVector's resize: for a fit, that
+// fill was a second write of every sample.
+class Doubles {
+ public:
+  explicit Doubles(const val& v) : n_(v["length"].as<std::size_t>()), p_(new double[n_ > 0 ? n_ : 1]) {
+    // The view is made after the allocation, which may grow memory.
+    val(emscripten::typed_memory_view(n_, p_.get())).call<void>("set", v);
+  }
+  const double* data() const { return p_.get(); }
+  std::size_t size() const { return n_; }
+  double operator[](std::size_t i) const { return p_[i]; }
+
+ private:
+  std::size_t n_;
+  std::unique_ptr<double[]> p_;
+};
 
 // The constructors, looked up once: a val::global() per result decoded the
 // name and searched the global object on every call of a small fit.
