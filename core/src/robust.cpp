@@ -148,25 +148,20 @@ std::vector<std::uint8_t> annulus_mask(const PointSpan& p, const std::vector<std
   return m;
 }
 
-}  // namespace
-
-Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& mask, FitMethod method, double sigma_k,
-                              int max_iterations, std::size_t* rejected) {
-  PointSpan p = p0;
-  p.excluded = mask.data();
-  const std::vector<std::uint8_t> base = mask;  // samples excluded for other reasons stay excluded
+// The rejection rounds from a plain fit and, when they look wrong, from a
+// robust annulus. Gross outliers can pull the first fit so far that the
+// rounds reject good samples and keep the spikes: when the rounds failed or
+// rejected more than 5%, start again from the annulus and keep whichever
+// result explains more samples within one common threshold.
+Rounds robust_rounds(const PointSpan& p0, const std::vector<std::uint8_t>& base, FitMethod round_method,
+                     FitMethod method, double sigma_k, int max_iterations) {
   std::size_t candidates = 0;
   for (std::uint8_t b : base) candidates += b == 0;
-  // Rejection rounds use a moment fit (one pass each); the geometric fit, if
-  // asked for, refines once on the final inliers.
-  const FitMethod round_method = method == FitMethod::geometric ? FitMethod::taubin : method;
+  PointSpan p = p0;
+  p.excluded = base.data();
   Result<EllipseFit> fit = fit_ellipse(p, round_method, Vec2::Zero(), max_iterations);
   if (!fit.ok() && round_method != method) fit = fit_ellipse(p, method, Vec2::Zero(), max_iterations);
   Rounds best = rejection_rounds(p0, base, base, fit, true, round_method, sigma_k);
-  // Gross outliers can pull the first fit so far that the rounds reject good
-  // samples and keep the spikes. When the rounds failed or rejected more than
-  // 5%, start again from a robust annulus and keep whichever result explains
-  // more samples within one common threshold.
   if (!best.fit.ok() || best.rejected * 20 > candidates) {
     std::vector<std::uint8_t> am = annulus_mask(p0, base);
     PointSpan pa = p0;
@@ -184,9 +179,60 @@ Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& ma
       }
     }
   }
+  return best;
+}
+
+}  // namespace
+
+Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& mask, FitMethod method, double sigma_k,
+                              int max_iterations, std::size_t* rejected) {
+  PointSpan p = p0;
+  p.excluded = mask.data();
+  const std::vector<std::uint8_t> base = mask;  // samples excluded for other reasons stay excluded
+  std::size_t candidates = 0;
+  for (std::uint8_t b : base) candidates += b == 0;
+  // Rejection rounds use a moment fit (one pass each); the geometric fit, if
+  // asked for, refines once on the final inliers.
+  const FitMethod round_method = method == FitMethod::geometric ? FitMethod::taubin : method;
+  constexpr std::size_t kCoarse = 16384;
+  Rounds best;
+  if (candidates > 2 * kCoarse) {
+    // Long captures: the rounds run on every k-th candidate (the same share
+    // of outliers, the same noise), then one pass over all samples applies
+    // the limit found there, and one refit follows. On 100,000 samples per
+    // azimuth this took the rounds from a fifth of a calibration to a tenth.
+    const std::size_t stride = (candidates + kCoarse - 1) / kCoarse;
+    std::vector<double> sub;
+    sub.reserve(2 * (candidates / stride + 1));
+    for (std::size_t i = 0, u = 0; i < p0.count; ++i)
+      if (!base[i] && u++ % stride == 0) sub.push_back(p0.xy[2 * i]), sub.push_back(p0.xy[2 * i + 1]);
+    const std::vector<std::uint8_t> sub_base(sub.size() / 2, 0);
+    const Rounds coarse =
+        robust_rounds(PointSpan{sub.data(), sub.size() / 2, nullptr}, sub_base, round_method, method, sigma_k,
+                      max_iterations);
+    best.mask = base;
+    best.fit = coarse.fit;
+    best.have_residuals = false;
+    if (coarse.fit.ok()) {
+      if (coarse.sigma > 0) {
+        const double limit = sigma_k * coarse.sigma;
+        for (std::size_t i = 0; i < p0.count; ++i) {
+          if (base[i]) continue;
+          const bool o = std::abs(sampson_distance(coarse.fit.value.ellipse, p0.at(i))) > limit;
+          best.mask[i] = o ? 1 : 0;
+          best.rejected += o;
+        }
+      }
+      PointSpan pm = p0;
+      pm.excluded = best.mask.data();
+      best.fit = round_fit(pm, round_method);
+    }
+  } else {
+    best = robust_rounds(p0, base, round_method, method, sigma_k, max_iterations);
+  }
   mask = best.mask;
   p.excluded = mask.data();
-  fit = best.fit;
+  Result<EllipseFit> fit = best.fit;
   bool have_residuals = best.have_residuals;
   if (rejected) *rejected = fit.ok() ? best.rejected : 0;
   if (fit.ok() && round_method != method) {
