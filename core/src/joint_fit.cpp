@@ -232,9 +232,11 @@ bool gauss_newton(const std::vector<JointSet>& sets, const Frames& fr, Params& t
     Params tn;
     if (!stepped(cur, step, &tn)) return false;
     // Convergence is linear with a rate of about 1e-3 (the Sampson
-    // residuals are small, not zero): after a step this small the next would
-    // be below rounding, so it is taken without another pass over the data.
-    if (step.norm() < 1e-12) {
+    // residuals are small, not zero; steps measured on 8 x 100,000 samples:
+    // 2e-4, 2e-7, 2e-10, 3e-13): after a step below 1e-9 what is left is
+    // about 1e-12 relative, so that step is taken without another pass over
+    // the data (3 passes instead of 5).
+    if (step.norm() < 1e-9) {
       cur = tn;
       break;
     }
