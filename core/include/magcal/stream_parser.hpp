@@ -77,8 +77,6 @@ class StreamParser {
   ParserOptions opt_;
   std::string buf_;
   bool overflow_ = false;
-  bool bom_checked_ = false;
-  bool pending_cr_ = false;
   std::uint64_t line_ = 0;
   std::uint64_t rejected_total_ = 0;
   std::vector<RejectedLine> rejected_;
