@@ -5,6 +5,7 @@
 // per-sample unknowns and no allocation.
 #include <Eigen/Dense>
 #include <cmath>
+#include <vector>
 
 #include "magcal/ellipse_fit.hpp"
 
@@ -19,51 +20,40 @@ struct Frame {
   double s;
 };
 
-// Residual and its gradient for parameters t = [cx, cy, q11, q12, q22] at u.
-inline double residual(const Vec5& t, const Vec2& u, Vec5* grad) {
-  const Vec2 w(u.x() - t(0), u.y() - t(1));
-  Mat2 Q;
-  Q << t(2), t(3), t(3), t(4);
-  const Vec2 g = Q * w;
-  const double f = w.dot(g) - 1;
-  const double n = g.norm();
-  if (!(n > 0)) {
-    if (grad) grad->setZero();
-    return 0;
-  }
-  const double r = f / (2 * n);
-  if (grad) {
-    Vec5 df, dn;
-    df << -2 * g.x(), -2 * g.y(), w.x() * w.x(), 2 * w.x() * w.y(), w.y() * w.y();
-    // dg/dc = -Q, dg/dq11 = [w0, 0], dg/dq12 = [w1, w0], dg/dq22 = [0, w1]
-    const Vec2 gq = -Q.transpose() * g;
-    dn << gq.x(), gq.y(), g.x() * w.x(), g.x() * w.y() + g.y() * w.x(), g.y() * w.y();
-    dn /= n;
-    *grad = df / (2 * n) - f * dn / (2 * n * n);
-  }
-  return r;
-}
-
+// Parameters t = [cx, cy, q11, q12, q22] in the frame: u = (p + shift - c) / s,
+// residual f / (2 |Q (u - c)|) with f = (u - c)^T Q (u - c) - 1.
 double accumulate(const PointSpan& p, const Vec2& shift, const Frame& fr, const Vec5& t, Mat5* JtJ, Vec5* Jtr,
                   std::size_t* used) {
+  // The residual() arithmetic in scalars with the sums in locals (as in
+  // joint_fit.cpp): Eigen's small temporaries per sample cost twice as much.
   double cost = 0;
-  if (JtJ) JtJ->setZero();
-  if (Jtr) Jtr->setZero();
   std::size_t n = 0;
-  Vec5 g;
-  double h[5][5] = {}, gr[5] = {};  // locals: see joint_fit.cpp
+  double h[5][5] = {}, gr[5] = {};
+  const double cx = t(0), cy = t(1), q11 = t(2), q12 = t(3), q22 = t(4);
+  const double sx = shift.x(), sy = shift.y(), fx = fr.c.x(), fy = fr.c.y(), isc = 1 / fr.s;
   for (std::size_t i = 0; i < p.count; ++i) {
     if (!p.used(i)) continue;
-    const Vec2 u = (p.at(i) + shift - fr.c) / fr.s;
-    const double r = residual(t, u, JtJ ? &g : nullptr);
-    cost += r * r;
-    if (JtJ) {
-      for (int a = 0; a < 5; ++a) {
-        gr[a] += g(a) * r;
-        for (int b = a; b < 5; ++b) h[a][b] += g(a) * g(b);
-      }
-    }
     ++n;
+    const double wx = (p.xy[2 * i] + sx - fx) * isc - cx, wy = (p.xy[2 * i + 1] + sy - fy) * isc - cy;
+    const double gx = q11 * wx + q12 * wy, gy = q12 * wx + q22 * wy;
+    const double f = wx * gx + wy * gy - 1;
+    const double nn = std::sqrt(gx * gx + gy * gy);
+    if (!(nn > 0)) continue;
+    const double rn = 1 / nn, inv = 0.5 * rn;  // one division per sample
+    const double r = f * inv;
+    cost += r * r;
+    if (!JtJ) continue;
+    // d f = [-2 g, w_x^2, 2 w_x w_y, w_y^2]; d|g| = [-Q g, g_x w_x, g_x w_y + g_y w_x, g_y w_y] / |g|.
+    const double fin = r * rn;
+    const double df[5] = {-2 * gx, -2 * gy, wx * wx, 2 * wx * wy, wy * wy};
+    const double dn[5] = {-(q11 * gx + q12 * gy) * rn, -(q12 * gx + q22 * gy) * rn, gx * wx * rn,
+                          (gx * wy + gy * wx) * rn, gy * wy * rn};
+    double g[5];
+    for (int a = 0; a < 5; ++a) g[a] = df[a] * inv - dn[a] * fin;
+    for (int a = 0; a < 5; ++a) {
+      gr[a] += g[a] * r;
+      for (int b = a; b < 5; ++b) h[a][b] += g[a] * g[b];
+    }
   }
   if (JtJ) {
     for (int a = 0; a < 5; ++a) {
@@ -104,16 +94,15 @@ Vec5 from_ellipse(const Ellipse& e, const Frame& fr) {
 
 }  // namespace
 
-Result<EllipseFit> refine_geometric(const PointSpan& points, const Ellipse& start, const Vec2& shift,
-                                    int max_iterations) {
-  const Frame fr{start.centre, start.mean_radius()};
-  if (!(fr.s > 0) || !std::isfinite(fr.s))
-    return Result<EllipseFit>::failure(Status::degenerate, "the starting ellipse has no size");
-  Vec5 t = from_ellipse(start, fr);
+namespace {
+
+// Levenberg-Marquardt from t to a step below 1e-10; then (when polish) plain
+// Gauss-Newton steps (see joint_fit.cpp). Returns the LM iterations.
+int levenberg_marquardt(const PointSpan& points, const Vec2& shift, const Frame& fr, Vec5& t, int max_iterations,
+                        bool polish, std::size_t* used) {
   Mat5 JtJ;
   Vec5 Jtr;
-  std::size_t used = 0;
-  double cost = accumulate(points, shift, fr, t, &JtJ, &Jtr, &used);
+  double cost = accumulate(points, shift, fr, t, &JtJ, &Jtr, used);
   double lambda = 1e-3;
   int it = 0;
   bool converged = false;
@@ -123,6 +112,13 @@ Result<EllipseFit> refine_geometric(const PointSpan& points, const Ellipse& star
       Mat5 A = JtJ;
       A.diagonal() += lambda * JtJ.diagonal().cwiseMax(1e-12);
       const Vec5 step = A.ldlt().solve(-Jtr);
+      // A step this small cannot be judged by the cost, which is flat to
+      // rounding here: retrying with more damping only repeated passes
+      // (up to 12). The polish below places the last digits.
+      if (step.norm() < 1e-10) {
+        converged = improved = true;
+        break;
+      }
       const Vec5 tn = t + step;
       if (!valid_shape(tn)) {
         lambda *= 8;
@@ -133,11 +129,9 @@ Result<EllipseFit> refine_geometric(const PointSpan& points, const Ellipse& star
       std::size_t un = 0;
       const double cn = accumulate(points, shift, fr, tn, &Hn, &gn, &un);
       if (cn <= cost) {
-        const double rel = (cost - cn) / (cost > 0 ? cost : 1);
         t = tn;
         const bool small = step.norm() < 1e-10;  // see joint_fit.cpp
-        (void)rel;
-        cost = cn, JtJ = Hn, Jtr = gn, used = un;
+        cost = cn, JtJ = Hn, Jtr = gn, *used = un;
         lambda = std::max(lambda / 4, 1e-12);
         improved = true;
         converged = small;
@@ -148,13 +142,72 @@ Result<EllipseFit> refine_geometric(const PointSpan& points, const Ellipse& star
     if (!improved) break;  // no step lowers the cost: a minimum to rounding
   }
   // Gauss-Newton polish: see joint_fit.cpp.
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < 6 && polish; ++k) {
     const Vec5 step = JtJ.ldlt().solve(-Jtr);
     if (!step.allFinite() || step.norm() > 1e-6 || !valid_shape(t + step)) break;
     t += step;
-    cost = accumulate(points, shift, fr, t, &JtJ, &Jtr, &used);
+    cost = accumulate(points, shift, fr, t, &JtJ, &Jtr, used);
     if (step.norm() < 1e-15) break;  // polish steps are not counted: their number is rounding's
   }
+  return it;
+}
+
+// Undamped Gauss-Newton on all samples from a start next to the minimum
+// (the coarse fit's); false (t unchanged) when a step is large or raises the
+// cost. A step below 1e-9 is taken without another pass (joint_fit.cpp).
+bool gauss_newton(const PointSpan& points, const Vec2& shift, const Frame& fr, Vec5& t, std::size_t* used) {
+  Mat5 JtJ;
+  Vec5 Jtr;
+  Vec5 cur = t;
+  double cost = accumulate(points, shift, fr, cur, &JtJ, &Jtr, used);
+  for (int k = 0; k < 10; ++k) {
+    const Vec5 step = JtJ.ldlt().solve(-Jtr);
+    if (!step.allFinite() || step.norm() > 1e-2 || !valid_shape(cur + step)) return false;
+    if (step.norm() < 1e-9) {
+      cur += step;
+      break;
+    }
+    Mat5 Hn;
+    Vec5 gn;
+    std::size_t un = 0;
+    const double cn = accumulate(points, shift, fr, cur + step, &Hn, &gn, &un);
+    if (cn > cost * (1 + 1e-9)) return false;
+    cur += step;
+    cost = cn, JtJ = Hn, Jtr = gn, *used = un;
+  }
+  t = cur;
+  return true;
+}
+
+}  // namespace
+
+Result<EllipseFit> refine_geometric(const PointSpan& points, const Ellipse& start, const Vec2& shift,
+                                    int max_iterations) {
+  const Frame fr{start.centre, start.mean_radius()};
+  if (!(fr.s > 0) || !std::isfinite(fr.s))
+    return Result<EllipseFit>::failure(Status::degenerate, "the starting ellipse has no size");
+  Vec5 t = from_ellipse(start, fr);
+  std::size_t used = 0, candidates = 0;
+  for (std::size_t i = 0; i < points.count; ++i) candidates += points.used(i);
+  // Long sets: converge on every k-th sample (at most kCoarse), then finish
+  // with Gauss-Newton on all of them, as the joint fit does: 10,000 samples
+  // took 8 full passes, now about 3 full passes and the coarse ones.
+  constexpr std::size_t kCoarse = 4096;
+  int it = 0;
+  bool done = false;
+  if (candidates > 2 * kCoarse) {
+    const std::size_t stride = (candidates + kCoarse - 1) / kCoarse;
+    std::vector<double> sub;
+    sub.reserve(2 * (candidates / stride + 1));
+    for (std::size_t i = 0, u = 0; i < points.count; ++i)
+      if (points.used(i) && u++ % stride == 0) sub.push_back(points.xy[2 * i]), sub.push_back(points.xy[2 * i + 1]);
+    std::size_t sub_used = 0;
+    it = levenberg_marquardt(PointSpan{sub.data(), sub.size() / 2, nullptr}, shift, fr, t, max_iterations, false,
+                             &sub_used);
+    done = gauss_newton(points, shift, fr, t, &used);
+    if (!done) t = from_ellipse(start, fr);  // back to the start: LM on all samples
+  }
+  if (!done) it = levenberg_marquardt(points, shift, fr, t, max_iterations, true, &used);
   EllipseFit f;
   f.ellipse = to_ellipse(t, fr);
   f.conic = conic_from_ellipse(f.ellipse);
