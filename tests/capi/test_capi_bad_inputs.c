@@ -1,12 +1,13 @@
 /* The bad-input table of docs/bad-inputs.md, C API layer (plain C99): one
  * function per row (test_<row>), each asserting the specific status, the
  * gist of magcal_last_error(), that out-handles are NULL after a failure,
- * and that the handle given (parser, calibration, report) still works.
+ * and that the handle given (parser, calibration, report) still works. The
+ * rows about text input and JSON are in test_capi_bad_text.c.
  * Leaks are caught by the ASan build (detect_leaks=1) and scripts/valgrind.sh. */
 #include <math.h>
 #include <stdlib.h>
 
-#include "check.h"
+#include "bad_inputs_helpers.h"
 
 #define N_RING 120
 
@@ -53,34 +54,6 @@ static void good_calibration_still_works(void) {
   CHECK(strcmp(magcal_last_error(), "") == 0);
   magcal_report_free(r);
 }
-
-/* The parser reads a good line after whatever it was fed before. */
-static void parser_still_works(magcal_parser* p) {
-  magcal_sample s[8];
-  size_t n = 0, i, last = 0;
-  CHECK_STATUS(magcal_parser_feed(p, "\n11,22\n", 7), MAGCAL_OK);
-  CHECK_STATUS(magcal_parser_finish(p), MAGCAL_OK);
-  do {
-    CHECK_STATUS(magcal_parser_take_samples(p, s, 8, &n), MAGCAL_OK);
-    for (i = 0; i < n; ++i) last = (s[i].x == 11 && s[i].y == 22) ? 1 : 0;
-  } while (n == 8);
-  CHECK(last == 1);
-}
-
-static magcal_parser* new_parser(const magcal_parser_options* o) {
-  magcal_parser* p = NULL;
-  CHECK_STATUS(magcal_parser_create(o, &p), MAGCAL_OK);
-  return p;
-}
-
-static magcal_status json_status(const char* text, size_t len) {
-  magcal_calibration* c = (magcal_calibration*)&len; /* must come back NULL on failure */
-  magcal_status s = magcal_calibration_from_json(text, len, &c);
-  CHECK((s == MAGCAL_OK) == (c != NULL));
-  magcal_calibration_free(c);
-  return s;
-}
-#define JSON_STATUS(lit) json_status((lit), strlen(lit))
 
 /* A calibration handle that must survive the errors made with it. */
 static magcal_calibration* identity(void) {
@@ -501,135 +474,6 @@ static void test_options_out_of_range(void) {
   good_calibration_still_works();
 }
 
-static void test_10mb_line_without_newline(void) {
-  const size_t big = 10u << 20, chunk = 65536;
-  char* buf = (char*)malloc(chunk);
-  magcal_parser* p = new_parser(NULL);
-  uint64_t line = 0;
-  magcal_status why = MAGCAL_OK;
-  const char* msg = NULL;
-  size_t off;
-  char* doc;
-  memset(buf, '7', chunk);
-  for (off = 0; off < big; off += chunk) CHECK_STATUS(magcal_parser_feed(p, buf, chunk), MAGCAL_OK);
-  CHECK_STATUS(magcal_parser_finish(p), MAGCAL_OK);
-  CHECK(magcal_parser_pending(p) == 0);
-  CHECK(magcal_parser_rejected_count(p) == 1);
-  CHECK_STATUS(magcal_parser_rejected(p, 0, &line, &why, &msg), MAGCAL_OK);
-  CHECK(line == 1 && why == MAGCAL_LINE_TOO_LONG && msg != NULL && strlen(msg) < 200);
-  parser_still_works(p);
-  magcal_parser_free(p);
-  /* The same 10 MB as a JSON document: under the 16 MiB cap, so read and rejected as malformed. */
-  doc = (char*)malloc(big);
-  memset(doc, ' ', big);
-  doc[0] = '{';
-  CHECK_STATUS(json_status(doc, big), MAGCAL_PARSE_ERROR);
-  CHECK_ERROR_MENTIONS("byte");
-  free(doc);
-  free(buf);
-}
-
-static void test_binary_garbage(void) {
-  char junk[65536];
-  size_t i, off, n;
-  uint32_t k = 12345;
-  const char* msg;
-  magcal_status why;
-  magcal_parser_options po = magcal_parser_default_options();
-  magcal_parser* p;
-  magcal_sample s[64];
-  po.max_rejects_kept = 50;
-  p = new_parser(&po);
-  for (i = 0; i < sizeof junk; ++i) {
-    k = k * 1103515245u + 12345u;
-    junk[i] = (char)(k >> 24);
-  }
-  for (off = 0; off < sizeof junk; off += 777) {
-    n = sizeof junk - off < 777 ? sizeof junk - off : 777;
-    CHECK_STATUS(magcal_parser_feed(p, junk + off, n), MAGCAL_OK);
-  }
-  CHECK_STATUS(magcal_parser_finish(p), MAGCAL_OK);
-  CHECK(magcal_parser_rejected_count(p) > 0);
-  CHECK(magcal_parser_rejected_kept(p) <= 50);
-  for (i = 0; i < magcal_parser_rejected_kept(p); ++i) {
-    CHECK_STATUS(magcal_parser_rejected(p, i, NULL, &why, &msg), MAGCAL_OK);
-    CHECK(why == MAGCAL_PARSE_ERROR || why == MAGCAL_LINE_TOO_LONG);
-    for (; *msg; ++msg) CHECK(*msg >= 0x20 && *msg < 0x7f);
-  }
-  do CHECK_STATUS(magcal_parser_take_samples(p, s, 64, &n), MAGCAL_OK);
-  while (n == 64);
-  CHECK_STATUS(magcal_parser_reset(p), MAGCAL_OK);
-  parser_still_works(p);
-  magcal_parser_free(p);
-  CHECK_STATUS(json_status(junk, sizeof junk), MAGCAL_PARSE_ERROR);
-  for (msg = magcal_last_error(); *msg; ++msg) CHECK(*msg >= 0x20 && *msg < 0x7f);
-  CHECK_STATUS(json_status("\0\0\0\0", 4), MAGCAL_PARSE_ERROR);
-}
-
-static void test_invalid_utf8(void) {
-  const char text[] = "x,y\n\xC0\xAF,1\n1,\x80\n\xE2\x82,3\n\xFF\xFE" "1,2\n5,6\n";
-  const char doc[] =
-      "{\"schema\":\"magcal.calibration\",\"version\":1,\"K\":[[1,0],[0,1]],\"b\":[0,0],\"note\":\"\xC0\xAF\"}";
-  magcal_parser* p = new_parser(NULL);
-  magcal_sample s[4];
-  size_t n = 0, i;
-  magcal_status why;
-  const char* msg;
-  CHECK_STATUS(magcal_parser_feed(p, text, sizeof text - 1), MAGCAL_OK);
-  CHECK_STATUS(magcal_parser_take_samples(p, s, 4, &n), MAGCAL_OK);
-  CHECK(n == 1 && s[0].x == 5 && s[0].line == 6);
-  CHECK(magcal_parser_rejected_count(p) == 4);
-  for (i = 0; i < 4; ++i) {
-    CHECK_STATUS(magcal_parser_rejected(p, i, NULL, &why, &msg), MAGCAL_OK);
-    CHECK(why == MAGCAL_PARSE_ERROR && strstr(msg, "\\x") != NULL);
-  }
-  parser_still_works(p);
-  magcal_parser_free(p);
-  /* In a JSON string, even one the reader would ignore: malformed. */
-  CHECK_STATUS(json_status(doc, sizeof doc - 1), MAGCAL_PARSE_ERROR);
-  CHECK_ERROR_MENTIONS("UTF-8");
-}
-
-static void test_future_schema_or_missing_fields(void) {
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":2,\"K\":[[1,0],[0,1]],\"b\":[0,0]}"),
-               MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("version 2 is newer than this library (1)");
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":99,\"K\":[[1,0],[0,1]],\"b\":[0,0],\"new\":{}}"), MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("newer");
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":1,\"K\":[[1,0],[0,1]]}"), MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("\"b\"");
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":1,\"b\":[0,0]}"), MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("\"K\"");
-  CHECK_STATUS(JSON_STATUS("{\"version\":1,\"K\":[[1,0],[0,1]],\"b\":[0,0]}"), MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("schema");
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":\"1\",\"K\":[[1,0],[0,1]],\"b\":[0,0]}"),
-               MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("version");
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":0,\"K\":[[1,0],[0,1]],\"b\":[0,0]}"),
-               MAGCAL_SCHEMA_ERROR);
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":1,\"K\":[[1,0],[0,1]],\"b\":[0,null]}"),
-               MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("b[1]");
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":1,\"K\":[[1,0],[0,1]],\"b\":[0,0]}"), MAGCAL_OK);
-}
-
-static void test_parser_sample_cap(void) {
-  magcal_parser_options po = magcal_parser_default_options();
-  magcal_parser* p;
-  magcal_sample s[8];
-  size_t n = 0;
-  const char text[] = "1,2\n3,4\n5,6\n7,8\n";
-  po.max_samples = 3;
-  p = new_parser(&po);
-  CHECK_STATUS(magcal_parser_feed(p, text, sizeof text - 1), MAGCAL_LIMIT_EXCEEDED);
-  CHECK_ERROR_MENTIONS("max_samples");
-  CHECK_STATUS(magcal_parser_take_samples(p, s, 8, &n), MAGCAL_OK);
-  CHECK(n == 3 && s[2].x == 5);
-  CHECK_STATUS(magcal_parser_reset(p), MAGCAL_OK);
-  parser_still_works(p);
-  magcal_parser_free(p);
-}
-
 int main(void) {
   test_empty_input();
   test_fewer_than_5_samples();
@@ -644,10 +488,5 @@ int main(void) {
   test_mismatched_lengths();
   test_null_pointers_and_zero_counts();
   test_options_out_of_range();
-  test_10mb_line_without_newline();
-  test_binary_garbage();
-  test_invalid_utf8();
-  test_future_schema_or_missing_fields();
-  test_parser_sample_cap();
   return TEST_SUMMARY("test_capi_bad_inputs");
 }
