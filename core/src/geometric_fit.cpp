@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "internal.hpp"
 #include "magcal/ellipse_fit.hpp"
 
 namespace magcal {
@@ -196,11 +197,7 @@ Result<EllipseFit> refine_geometric(const PointSpan& points, const Ellipse& star
   int it = 0;
   bool done = false;
   if (candidates > 2 * kCoarse) {
-    const std::size_t stride = (candidates + kCoarse - 1) / kCoarse;
-    std::vector<double> sub;
-    sub.reserve(2 * (candidates / stride + 1));
-    for (std::size_t i = 0, u = 0; i < points.count; ++i)
-      if (points.used(i) && u++ % stride == 0) sub.push_back(points.xy[2 * i]), sub.push_back(points.xy[2 * i + 1]);
+    const std::vector<double> sub = detail::strided_used(points, candidates, kCoarse);
     std::size_t sub_used = 0;
     it = levenberg_marquardt(PointSpan{sub.data(), sub.size() / 2, nullptr}, shift, fr, t, max_iterations, false,
                              &sub_used);

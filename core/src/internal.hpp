@@ -9,6 +9,18 @@
 
 namespace magcal::detail {
 
+// Every k-th used sample of `p` (k chosen so that at most about `most`
+// remain), interleaved: the coarse stage of the long-capture fits, which
+// converge on it and then finish on all samples.
+inline std::vector<double> strided_used(const PointSpan& p, std::size_t used, std::size_t most) {
+  const std::size_t stride = (used + most - 1) / most;
+  std::vector<double> sub;
+  sub.reserve(2 * (used / stride + 1));
+  for (std::size_t i = 0, u = 0; i < p.count; ++i)
+    if (p.used(i) && u++ % stride == 0) sub.push_back(p.xy[2 * i]), sub.push_back(p.xy[2 * i + 1]);
+  return sub;
+}
+
 // Marks clipped samples: explicit limits when low < high, else plateaus at a
 // channel's extreme value (>= 3 samples and >= 0.5% of the set at exactly the
 // minimum or maximum). Returns how many were marked.

@@ -289,16 +289,11 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
     Frames coarse = fr;
     coarse.w0.resize(sets.size());
     for (std::size_t i = 0; i < sets.size(); ++i) {
-      const PointSpan& pts = sets[i].points;
-      const std::size_t m = mom[i].count(), stride = (m + kCoarse - 1) / kCoarse;
       std::vector<double>& c = coarse.w0[i];
-      c.reserve(2 * (m / stride + 1));
-      for (std::size_t k = 0, u = 0; k < pts.count; ++k) {
-        if (!pts.used(k)) continue;
-        if (u++ % stride) continue;
-        const Vec2 q = (pts.at(k) - fr.c0[i]) / fr.s;
-        c.push_back(q.x());
-        c.push_back(q.y());
+      c = strided_used(sets[i].points, mom[i].count(), kCoarse);
+      for (std::size_t k = 0; k < c.size(); k += 2) {
+        const Vec2 q = (Vec2(c[k], c[k + 1]) - fr.c0[i]) / fr.s;
+        c[k] = q.x(), c[k + 1] = q.y();
       }
     }
     it += levenberg_marquardt(sets, coarse, t, max_iterations, false);

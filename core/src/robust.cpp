@@ -201,11 +201,7 @@ Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& ma
     // of outliers, the same noise), then one pass over all samples applies
     // the limit found there, and one refit follows. On 100,000 samples per
     // azimuth this took the rounds from a fifth of a calibration to a tenth.
-    const std::size_t stride = (candidates + kCoarse - 1) / kCoarse;
-    std::vector<double> sub;
-    sub.reserve(2 * (candidates / stride + 1));
-    for (std::size_t i = 0, u = 0; i < p0.count; ++i)
-      if (!base[i] && u++ % stride == 0) sub.push_back(p0.xy[2 * i]), sub.push_back(p0.xy[2 * i + 1]);
+    const std::vector<double> sub = strided_used(p, candidates, kCoarse);  // p.excluded is base here
     const std::vector<std::uint8_t> sub_base(sub.size() / 2, 0);
     const Rounds coarse =
         robust_rounds(PointSpan{sub.data(), sub.size() / 2, nullptr}, sub_base, round_method, method, sigma_k,
