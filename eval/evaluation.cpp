@@ -80,7 +80,7 @@ std::vector<Scenario> scenarios(bool fast, bool no_coupling) {
   if (fast) {
     std::vector<Scenario> f;
     for (auto& s : v)
-      if (s.name == "typical" || s.name == "outliers 3%" || s.name == "partial turns 120-270" ||
+      if (s.name == "clean" || s.name == "typical" || s.name == "outliers 3%" || s.name == "partial turns 120-270" ||
           s.name == "partial turns, noise 30, no coupling" || s.name == "ADC saturation" ||
           s.name == "major axis near y")
         f.push_back(s);
@@ -129,6 +129,18 @@ RollError held_out_error(const Calibration& cal, const Simulation& held, Mode mo
     if (mode == Mode::tracked) {
       RollTracker tr(cal);
       for (std::size_t i = 0; i < n; ++i) roll[i] = tr.push(set.xy[2 * i], set.xy[2 * i + 1]);
+    } else if (mode == Mode::smoothed) {
+      TrackerOptions to;
+      to.smooth_lag_deg = kSmoothLagDeg;
+      RollTracker tr(cal, to);
+      std::size_t got = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        tr.push(set.xy[2 * i], set.xy[2 * i + 1]);
+        got += tr.pop_smoothed(roll.data() + got, n - got);
+      }
+      tr.finish_smoothing();
+      got += tr.pop_smoothed(roll.data() + got, n - got);
+      if (got != n) std::fprintf(stderr, "evaluation: the smoother returned %zu rolls for %zu samples\n", got, n);
     } else if (mode == Mode::true_centre) {
       for (const auto& t : set.turns) {
         Calibration c = cal;
@@ -204,6 +216,10 @@ std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSp
           const RollError etn = held_out_error(cal, hn, Mode::tracked);
           row.tracked.rms += et.rms, row.tracked.max += et.max;
           row.tracked_nodrift.rms += etn.rms, row.tracked_nodrift.max += etn.max;
+          const RollError es = held_out_error(cal, hd, Mode::smoothed);
+          const RollError esn = held_out_error(cal, hn, Mode::smoothed);
+          row.smoothed.rms += es.rms, row.smoothed.max += es.max;
+          row.smoothed_nodrift.rms += esn.rms, row.smoothed_nodrift.max += esn.max;
         }
         row.b_error += (cal.b - sim.truth.b).norm();
         row.k_shape += shape_error(cal.K, sim.truth.S);
@@ -218,6 +234,7 @@ std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSp
         const double d = ok;
         r.drift.rms /= d, r.drift.max /= d, r.nodrift.rms /= d, r.nodrift.max /= d, r.tracked.rms /= d;
         r.tracked.max /= d, r.tracked_nodrift.rms /= d, r.tracked_nodrift.max /= d;
+        r.smoothed.rms /= d, r.smoothed.max /= d, r.smoothed_nodrift.rms /= d, r.smoothed_nodrift.max /= d;
         r.heading.rms /= d, r.heading.max /= d, r.k_only.rms /= d, r.k_only.max /= d;
         r.b_error /= d, r.k_shape /= d, r.spread_raw /= d, r.spread_translated /= d;
       }
@@ -254,6 +271,11 @@ std::string format_table(const std::vector<Row>& rows) {
     if (r.tracked.rms > 0) {
       std::snprintf(buf, sizeof buf, "| + run-time tracker | %.3f / %.2f | %.3f / %.2f | | | | | | |\n", r.tracked.rms,
                     r.tracked.max, r.tracked_nodrift.rms, r.tracked_nodrift.max);
+      out += buf;
+    }
+    if (r.smoothed.rms > 0) {
+      std::snprintf(buf, sizeof buf, "| + tracker, smoothed (lag %.0f deg) | %.3f / %.2f | %.3f / %.2f | | | | | | |\n",
+                    kSmoothLagDeg, r.smoothed.rms, r.smoothed.max, r.smoothed_nodrift.rms, r.smoothed_nodrift.max);
       out += buf;
     }
   }

@@ -34,6 +34,7 @@ struct Row {
   std::string error;
   int failures = 0;  // seeds whose calibration failed
   RollError drift, nodrift, tracked, tracked_nodrift;
+  RollError smoothed, smoothed_nodrift;  // the tracker's fixed-lag smoother (kSmoothLagDeg)
   RollError heading;  // no drift, with the fitted azimuth-dependent offset and a known heading
   RollError k_only;   // no drift, each held-out turn's true centre as b: the error of K alone
   double b_error = 0, k_shape = 0, spread_raw = 0, spread_translated = 0;
@@ -48,10 +49,13 @@ std::vector<MethodSpec> methods();
 // Held-out roll error of a calibration on turns at azimuths not used for
 // fitting (22.5 degrees off the fitting ones), after removing one fixed
 // reference offset. Scores turns 2.. of each held-out azimuth.
-enum class Mode { fixed, tracked, heading, true_centre };
+enum class Mode { fixed, tracked, smoothed, heading, true_centre };
 RollError held_out_error(const Calibration& cal, const Simulation& held, Mode mode);
 
 // Runs every method on every scenario over `seeds` seeds (means of the figures).
+// Lag of the tracker's smoother in the evaluation, degrees of roll.
+constexpr double kSmoothLagDeg = 180;
+
 std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSpec>& ms, int seeds);
 
 std::string format_table(const std::vector<Row>& rows);

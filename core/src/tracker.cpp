@@ -16,6 +16,10 @@ RollTracker::RollTracker(const Calibration& c, TrackerOptions o) : cal_(c), opt_
   if (!(opt_.drift_per_turn > 0 && opt_.drift_per_turn <= 1)) opt_.drift_per_turn = 0.01;
   if (!(opt_.noise >= 0 && std::isfinite(opt_.noise))) opt_.noise = 0;
   if (!(opt_.gate_sigma >= 2 && std::isfinite(opt_.gate_sigma))) opt_.gate_sigma = 5;
+  if (!(opt_.smooth_lag_deg >= 0 && opt_.smooth_lag_deg <= 3600)) opt_.smooth_lag_deg = 0;
+  if (opt_.method != TrackerMethod::kalman) opt_.smooth_lag_deg = 0;  // the window method keeps no filter history
+  opt_.smooth_max_samples = std::clamp<std::size_t>(opt_.smooth_max_samples, 64, std::size_t{1} << 20);
+  if (opt_.smooth_lag_deg > 0) hist_.resize(opt_.smooth_max_samples);
   if (opt_.method == TrackerMethod::window) {  // the filter keeps no samples
     ring_.assign(2 * opt_.max_window, 0.0);
     sweep_.assign(opt_.max_window, 0.0);
@@ -23,6 +27,9 @@ RollTracker::RollTracker(const Calibration& c, TrackerOptions o) : cal_(c), opt_
 }
 
 void RollTracker::reset() {
+  // Samples pushed before the reset still get their smoothed roll.
+  if (hist_size_ > 0) smooth_pass(true);
+  abs_sweep_ = since_pass_ = 0;
   head_ = size_ = count_ = refits_ = 0;
   offset_ = centre_ = velocity_ = last_centre_ = Vec2::Zero();
   mid_ = last_mid_ = total_sweep_ = since_refit_ = last_angle_ = 0;
@@ -37,7 +44,10 @@ void RollTracker::reset() {
 
 double RollTracker::push(double x, double y) {
   const Vec2 h = cal_.K * (Vec2(x, y) - cal_.b);
-  if (!h.allFinite()) return NAN;  // a bad sample never enters the window
+  if (!h.allFinite()) {  // a bad sample never enters the window or the filter
+    if (opt_.smooth_lag_deg > 0) record(h, kBad, 0, nullptr, NAN);
+    return NAN;
+  }
   if (opt_.method == TrackerMethod::kalman) return push_kalman(h);
   if (opt_.predict_drift && refits_ >= 2) offset_ = centre_ + velocity_ * (double(count_) - mid_);
   const Vec2 c = h - offset_;

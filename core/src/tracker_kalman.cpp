@@ -30,7 +30,11 @@ double RollTracker::kalman_angle(const Vec2& h) { return std::atan2(h.y() - x_[1
 double RollTracker::push_kalman(const Vec2& h) {
   if (!started_) {
     const double r0 = h.norm();
-    if (!(r0 > 0)) return std::atan2(h.y(), h.x()) * 180.0 / M_PI;
+    if (!(r0 > 0)) {
+      const double roll = std::atan2(h.y(), h.x()) * 180.0 / M_PI;
+      if (opt_.smooth_lag_deg > 0) record(h, kGated, 0, nullptr, roll);
+      return roll;
+    }
     started_ = true;
     for (auto& row : P_)
       for (double& v : row) v = 0;
@@ -44,6 +48,7 @@ double RollTracker::push_kalman(const Vec2& h) {
     last_angle_ = kalman_angle(h);
     have_last_ = true;
     ++count_;
+    if (opt_.smooth_lag_deg > 0) record(h, kUsed, -1, &P_[0][0], last_angle_ * 180.0 / M_PI);  // dt -1: the start
     return last_angle_ * 180.0 / M_PI;
   }
   // Predict over the roll swept since the last used sample. A sample the
@@ -77,6 +82,8 @@ double RollTracker::push_kalman(const Vec2& h) {
     // radius on every partial turn; measured with `magcal evaluate`).
     P_[4][4] += 0.01 * dr * dr * dt;
   }
+  double P_pred[kN][kN];
+  if (opt_.smooth_lag_deg > 0) std::memcpy(P_pred, P_, sizeof P_pred);
   // Update with the radial residual.
   const double ex = h.x() - x_[0], ey = h.y() - x_[1];
   const double rho = std::hypot(ex, ey);
@@ -121,11 +128,19 @@ double RollTracker::push_kalman(const Vec2& h) {
       P_[0][0] += pos * pos, P_[1][1] += pos * pos, P_[4][4] += pos * pos;
       gated_ = 0;
     }
-    return kalman_angle(h) * 180.0 / M_PI;
+    const double roll = kalman_angle(h) * 180.0 / M_PI;
+    if (opt_.smooth_lag_deg > 0) record(h, kGated, 0, nullptr, roll);
+    return roll;
   }
   total_sweep_ += d;
   offset_ = Vec2(x_[0], x_[1]);
   last_angle_ = kalman_angle(h);
+  if (opt_.smooth_lag_deg > 0) {
+    abs_sweep_ += std::abs(d);
+    since_pass_ += std::abs(d);
+    record(h, kUsed, dt, &P_pred[0][0], last_angle_ * 180.0 / M_PI);
+    if (since_pass_ >= 0.5 * opt_.smooth_lag_deg * M_PI / 180.0) smooth_pass(false);
+  }
   return last_angle_ * 180.0 / M_PI;
 }
 

@@ -158,3 +158,137 @@ TEST_CASE("tracker options out of range fall back to the defaults") {
   CHECK(bad.offset().x() == good.offset().x());
   CHECK(good.offset().x() == doctest::Approx(100).epsilon(0.01));
 }
+
+namespace {
+
+// Smoothed rolls of every sample of every set, popped after each push
+// (as a stream consumer would) and flushed at the end of each set.
+std::vector<std::vector<double>> smoothed_rolls(const Simulation& sim, const Calibration& c, TrackerOptions o,
+                                                std::size_t pop_every = 1) {
+  std::vector<std::vector<double>> out;
+  for (const auto& set : sim.sets) {
+    RollTracker t(c, o);
+    const std::size_t n = set.xy.size() / 2;
+    std::vector<double> roll(n + 1, -999);
+    std::size_t got = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      t.push(set.xy[2 * i], set.xy[2 * i + 1]);
+      if ((i + 1) % pop_every == 0) got += t.pop_smoothed(roll.data() + got, n + 1 - got);
+    }
+    t.finish_smoothing();
+    got += t.pop_smoothed(roll.data() + got, n + 1 - got);
+    CHECK(got == n);
+    CHECK(t.smoothed_available() == 0);
+    roll.resize(n);
+    out.push_back(roll);
+  }
+  return out;
+}
+
+double rms_after_first_turn(const Simulation& sim, const std::vector<std::vector<double>>& roll) {
+  double ss = 0;
+  std::size_t n = 0;
+  for (std::size_t s = 0; s < sim.sets.size(); ++s)
+    for (std::size_t i = sim.sets[s].turns[1].first; i < roll[s].size(); ++i)
+      ss += std::pow(angle_diff_deg(roll[s][i], sim.sets[s].true_roll_deg[i]), 2), ++n;
+  return std::sqrt(ss / double(n));
+}
+
+}  // namespace
+
+TEST_CASE("the smoother refines every sample's roll once, in order, and beats the causal filter on drift") {
+  SimOptions so;
+  so.drift_per_turn = 20;
+  so.noise = 1;
+  so.turns_per_azimuth = 4;
+  so.axial_coupling = Vec2::Zero();
+  const auto sim = simulate(so).value;
+  so.drift_per_turn = 0;
+  const auto calm = simulate(so).value;
+  Calibration c;
+  c.K = sim.truth.K, c.b = sim.truth.b;
+  TrackerOptions o;
+  o.smooth_lag_deg = 180;
+  const double causal = tracked_rms(sim, c, {});
+  const double smooth = rms_after_first_turn(sim, smoothed_rolls(sim, c, o));
+  const double smooth_calm = rms_after_first_turn(calm, smoothed_rolls(calm, c, o));
+  // The floor: the true K and b on drift-free turns.
+  double floor = 0;
+  {
+    std::size_t n = 0;
+    for (const auto& set : calm.sets) {
+      std::vector<double> roll(set.xy.size() / 2);
+      apply_calibration(c, PointSpan{set.xy.data(), roll.size()}, nullptr, roll.data());
+      for (std::size_t i = set.turns[1].first; i < roll.size(); ++i)
+        floor += std::pow(angle_diff_deg(roll[i], set.true_roll_deg[i]), 2), ++n;
+    }
+    floor = std::sqrt(floor / double(n));
+  }
+  MESSAGE("drift 20/turn, noise 1: causal " << causal << " deg, smoothed (lag 180) " << smooth
+                                            << " deg; smoothed without drift " << smooth_calm << " deg; fixed true "
+                                            << "calibration without drift " << floor << " deg");
+  CHECK(smooth < 0.7 * causal);
+  CHECK(smooth <= 1.25 * floor);
+  CHECK(smooth_calm <= 1.1 * floor);
+
+  // Popping rarely or every sample gives the same rolls; the causal rolls
+  // that push() returns do not change with smoothing on.
+  const auto every = smoothed_rolls(sim, c, o, 1), rarely = smoothed_rolls(sim, c, o, 1000);
+  CHECK(every == rarely);
+  RollTracker plain(c), smoothing(c, o);
+  for (std::size_t i = 0; i < sim.sets[0].xy.size() / 2; ++i) {
+    const double x = sim.sets[0].xy[2 * i], y = sim.sets[0].xy[2 * i + 1];
+    REQUIRE(plain.push(x, y) == smoothing.push(x, y));
+  }
+}
+
+TEST_CASE("the smoother keeps non-finite samples in place, survives a stalled roll and a reset") {
+  Calibration c;
+  TrackerOptions o;
+  o.smooth_lag_deg = 180;
+  o.smooth_max_samples = 64;  // the smallest history
+  RollTracker t(c, o);
+  std::vector<double> got;
+  auto drain = [&] {
+    double buf[16];
+    while (std::size_t k = t.pop_smoothed(buf, 16)) got.insert(got.end(), buf, buf + k);
+  };
+  std::size_t pushed = 0;
+  for (int i = 0; i < 720; ++i, ++pushed) {
+    const double a = i * M_PI / 180;
+    t.push(i == 100 ? NAN : 50 + 1000 * std::cos(a), 1000 * std::sin(a));
+    drain();
+  }
+  // The roll stalls: 500 samples at one angle, more than the history holds.
+  for (int i = 0; i < 500; ++i, ++pushed) t.push(1050, 0.5);
+  drain();
+  t.reset();  // what was pushed before still gets its roll
+  drain();
+  CHECK(got.size() == pushed);
+  for (int i = 0; i < 10; ++i, ++pushed) t.push(1000, i);
+  t.finish_smoothing();
+  drain();
+  REQUIRE(got.size() == pushed);
+  CHECK(std::isnan(got[100]));
+  for (std::size_t i = 0; i < got.size(); ++i)
+    if (i != 100) REQUIRE(std::isfinite(got[i]));
+  // Away from the start the smoothed centre is the true one (50, 0).
+  for (int i = 360; i < 540; ++i) CHECK(std::abs(angle_diff_deg(got[i], std::fmod(i + 180.0, 360.0) - 180.0)) < 0.01);
+  CHECK(t.pop_smoothed(nullptr, 0) == 0);
+}
+
+TEST_CASE("smoothing options out of range fall back to off / the bounds") {
+  Calibration c;
+  TrackerOptions o;
+  o.smooth_lag_deg = -5;
+  RollTracker off(c, o);
+  off.push(1, 0);
+  off.finish_smoothing();
+  CHECK(off.smoothed_available() == 0);  // off: no smoothed rolls at all
+  o.smooth_lag_deg = 90;
+  o.method = TrackerMethod::window;  // the window method has no filter history
+  RollTracker w(c, o);
+  w.push(1, 0);
+  w.finish_smoothing();
+  CHECK(w.smoothed_available() == 0);
+}

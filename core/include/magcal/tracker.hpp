@@ -8,11 +8,19 @@
 // - window: Kasa's circle fit over the last window_deg of roll every
 //   refit_sweep_deg, with linear extrapolation of the centre; memory is
 //   bounded by max_window samples.
+// With smooth_lag_deg > 0 (kalman only) the tracker also refines each
+// sample's roll once the carrier has rolled smooth_lag_deg further: a
+// fixed-lag Rauch-Tung-Striebel smoother over the filter's own history, so
+// the centre at a sample is estimated from the samples on both sides of it.
+// push() still returns the immediate (causal) roll; pop_smoothed() returns
+// the refined rolls in push order, one per pushed sample, later. Rolls wait
+// there until popped (8 bytes each): pop after every push batch.
 // Not thread safe (one tracker per sensor stream); safe on untrusted input
 // (non-finite samples return NaN and never enter the estimate).
 #pragma once
 
 #include <cstddef>
+#include <deque>
 #include <vector>
 
 #include "magcal/apply.hpp"
@@ -41,6 +49,13 @@ struct TrackerOptions {
   double smoothing = 1.0;         // new offset = old + smoothing * (fit - old); (0, 1]
   double window_deg = 270;        // the circle fit uses the samples of the last window_deg of roll
   bool predict_drift = true;      // extrapolate the centre's motion between refits
+  // kalman: refine each roll with the samples of the next smooth_lag_deg of
+  // roll (0 = off, no history kept). [0, 3600]
+  double smooth_lag_deg = 0;
+  // kalman with smoothing: samples of history kept (about 500 bytes each).
+  // When full (a roll that stalls), all of them are smoothed with the data
+  // there is. [64, 1 << 20]
+  std::size_t smooth_max_samples = 4096;
 };
 
 class RollTracker {
@@ -55,7 +70,30 @@ class RollTracker {
   std::size_t refits() const { return refits_; }
   void reset();
 
+  // Smoothed rolls (degrees, (-180, 180]; NaN for a non-finite sample) ready
+  // to be taken, oldest first; each pushed sample gets exactly one.
+  std::size_t smoothed_available() const { return ready_.size(); }
+  // Moves up to cap ready smoothed rolls to out; returns how many.
+  std::size_t pop_smoothed(double* out, std::size_t cap);
+  // End of the stream (a log's last sample): smooths every sample pushed so
+  // far with the data there is and makes them all ready. Pushing may go on.
+  void finish_smoothing();
+
  private:
+  enum EntryKind : int { kUsed = 0, kGated = 1, kBad = 2 };
+  struct SmoothEntry {
+    double h[2];      // calibrated sample
+    double x[5];      // filtered state after this sample (kUsed)
+    double P[25];     // its covariance
+    double Pp[25];    // predicted covariance before this sample's update
+    double dt = 0;    // turns from the previous used sample (-1: none, the filter started here)
+    double sweep = 0; // roll swept (absolute) when it arrived, radians
+    double roll = 0;  // the causal roll until smoothed, degrees
+    int kind = kUsed;
+  };
+  SmoothEntry& entry(std::size_t i) { return hist_[(hist_head_ + i) % hist_.size()]; }
+  void record(const Vec2& h, int kind, double dt, const double* P_pred, double roll);
+  void smooth_pass(bool all);
   void refit();
   double push_kalman(const Vec2& h);
   double kalman_angle(const Vec2& h);
@@ -78,6 +116,13 @@ class RollTracker {
   double total_sweep_ = 0, since_refit_ = 0, last_angle_ = 0;
   bool have_last_ = false;
   std::size_t refits_ = 0;
+  // Smoother history: a ring of samples not yet smoothed, oldest at
+  // hist_head_; smoothed rolls wait in ready_ until popped.
+  std::vector<SmoothEntry> hist_;
+  std::size_t hist_head_ = 0, hist_size_ = 0;
+  std::deque<double> ready_;
+  double abs_sweep_ = 0;   // roll swept in either direction, radians
+  double since_pass_ = 0;  // roll swept since the last smoothing pass, radians
 };
 
 }  // namespace magcal

@@ -1,0 +1,107 @@
+// The tracker's fixed-lag smoother: a Rauch-Tung-Striebel backward pass over
+// the Kalman filter's own history (tracker_kalman.cpp), run in blocks.
+//
+// Why: a causal filter knows the centre's component across the current
+// field direction only from samples a quarter turn back, so a centre that
+// drifts turn by turn shows up in the roll however the filter is tuned
+// (docs/evaluation.md). With the samples of the next half turn as well, the
+// centre at each sample is pinned from both sides.
+//
+// Why in blocks: smoothing one sample with lag L costs L backward steps;
+// a pass every L/2 of roll smooths every sample at least L behind the newest
+// at once, so each sample costs about three backward steps, and every
+// sample is smoothed with a lag between L and 1.5 L.
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstring>
+
+#include "magcal/tracker.hpp"
+
+namespace magcal {
+
+namespace {
+
+using Vec5 = Eigen::Matrix<double, 5, 1>;
+using Mat5 = Eigen::Matrix<double, 5, 5>;
+
+double roll_about(const double* h, const Vec5& x) { return std::atan2(h[1] - x(1), h[0] - x(0)) * 180.0 / M_PI; }
+
+}  // namespace
+
+void RollTracker::record(const Vec2& h, int kind, double dt, const double* P_pred, double roll) {
+  if (hist_size_ == hist_.size()) smooth_pass(true);  // full: the roll stalled, or a very long lag
+  SmoothEntry& e = entry(hist_size_++);
+  e.h[0] = h.x(), e.h[1] = h.y();
+  e.kind = kind;
+  e.dt = dt;
+  e.sweep = abs_sweep_;
+  e.roll = roll;
+  if (kind == kUsed) {
+    std::memcpy(e.x, x_, sizeof e.x);
+    std::memcpy(e.P, P_, sizeof e.P);
+    std::memcpy(e.Pp, P_pred, sizeof e.Pp);
+  }
+}
+
+void RollTracker::smooth_pass(bool all) {
+  since_pass_ = 0;
+  if (hist_size_ == 0) return;
+  const double lag = opt_.smooth_lag_deg * M_PI / 180.0;
+  const double newest = entry(hist_size_ - 1).sweep;
+  std::size_t done = 0;  // the oldest `done` entries are smoothed and released
+  if (all)
+    done = hist_size_;
+  else
+    while (done < hist_size_ && newest - entry(done).sweep >= lag) ++done;
+  if (done == 0) return;
+  // Backward from the newest used sample: x_s(k) = x(k) + G (x_s(j) - F x(k)),
+  // G = P(k) F^T Pp(j)^-1, j the next used sample after k. Only the means
+  // are needed, so the smoothed covariances are not carried.
+  Vec5 xs = Vec5::Zero();
+  bool have = false;
+  const SmoothEntry* next = nullptr;
+  for (std::size_t i = hist_size_; i-- > 0;) {
+    SmoothEntry& e = entry(i);
+    if (e.kind == kUsed) {
+      const Vec5 xk = Eigen::Map<const Vec5>(e.x);
+      if (!have) {
+        xs = xk;
+        have = true;
+      } else if (next->dt >= 0) {
+        const Mat5 Pk = Eigen::Map<const Eigen::Matrix<double, 5, 5, Eigen::RowMajor>>(e.P);
+        const Mat5 Pp = Eigen::Map<const Eigen::Matrix<double, 5, 5, Eigen::RowMajor>>(next->Pp);
+        Mat5 F = Mat5::Identity();
+        F(0, 2) = F(1, 3) = next->dt;
+        // G^T = Pp^-1 F Pk (both covariances symmetric).
+        const Eigen::LDLT<Mat5> l(Pp);
+        const Mat5 Gt = l.solve(F * Pk);
+        const Vec5 s = xk + Gt.transpose() * (xs - F * xk);
+        xs = l.info() == Eigen::Success && s.allFinite() ? s : xk;
+      } else {
+        xs = xk;  // the next one restarted the filter (dt -1): nothing links them
+      }
+      next = &e;
+      if (i < done) e.roll = roll_about(e.h, xs);
+    } else if (e.kind == kGated && have && i < done) {
+      e.roll = roll_about(e.h, xs);  // a spike: measured about the next used sample's centre
+    }
+  }
+  for (std::size_t i = 0; i < done; ++i) ready_.push_back(entry(i).kind == kBad ? NAN : entry(i).roll);
+  hist_head_ = (hist_head_ + done) % hist_.size();
+  hist_size_ -= done;
+}
+
+std::size_t RollTracker::pop_smoothed(double* out, std::size_t cap) {
+  const std::size_t n = std::min(cap, ready_.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i] = ready_.front();
+    ready_.pop_front();
+  }
+  return n;
+}
+
+void RollTracker::finish_smoothing() {
+  if (hist_size_ > 0) smooth_pass(true);
+}
+
+}  // namespace magcal
