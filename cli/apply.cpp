@@ -1,6 +1,7 @@
 // magcal apply: calibration JSON + samples -> CSV x,y,roll_deg.
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <limits>
 
 #include "args.hpp"
@@ -24,11 +25,15 @@ const char* kUsage =
     "                            removes slow offset drift; x,y stay K (h_m - b); no azimuth\n"
     "                            offset (not with --heading)\n"
     "  --track-method NAME       kalman (default: recursive circle fit) or window (circle fit\n"
-    "                            over the last 3/4 turn every 1/8 turn)\n";
+    "                            over the last 3/4 turn every 1/8 turn)\n"
+    "  --track-lag DEG           kalman: refine each roll with the samples of the next DEG\n"
+    "                            of roll (a fixed-lag smoother; 180 reaches the no-drift\n"
+    "                            accuracy in `magcal evaluate`); rows come out that much later\n";
 
 const std::vector<cli::OptionSpec> kSpec = {{"calibration", true}, {"heading", true}, {"x", true},
                                             {"y", true},           {"azimuth", true}, {"delimiter", true},
-                                            {"track", false},      {"track-method", true}};
+                                            {"track", false},      {"track-method", true},
+                                            {"track-lag", true}};
 
 }  // namespace
 
@@ -59,11 +64,30 @@ int run_apply(int argc, char** argv) {
     if (*v == "window") to.method = magcal::TrackerMethod::window;
     else if (*v != "kalman") return cli::fail(cmd, "--track-method: '" + *v + "' is not kalman or window", 2);
   }
+  if (const std::string* v = a.value("track-lag")) {
+    if (!track) return cli::fail(cmd, "--track-lag needs --track", 2);
+    if (!cli::to_double("track-lag", *v, &to.smooth_lag_deg, &err)) return cli::fail(cmd, err, 2);
+    if (!(to.smooth_lag_deg >= 0 && to.smooth_lag_deg <= 3600))
+      return cli::fail(cmd, "--track-lag: " + *v + " is not in [0, 3600] degrees", 2);
+    if (to.smooth_lag_deg > 0 && to.method != magcal::TrackerMethod::kalman)
+      return cli::fail(cmd, "--track-lag needs --track-method kalman", 2);
+  }
+  const bool smooth = track && to.smooth_lag_deg > 0;
 
   std::fputs("x,y,roll_deg\n", stdout);
   const bool fixed_heading = std::isfinite(heading);
   std::vector<double> xy, out_xy, roll;
   magcal::RollTracker tracker(cal.value, to);
+  std::deque<double> pending;  // smoothed: calibrated x,y of the rows whose roll is not ready yet
+  auto print_smoothed = [&] {
+    double r[256];
+    while (std::size_t got = tracker.pop_smoothed(r, 256))
+      for (std::size_t k = 0; k < got; ++k) {
+        std::printf("%.10g,%.10g,%.6f\n", pending[0], pending[1], r[k]);
+        pending.pop_front();
+        pending.pop_front();
+      }
+  };
   auto track_sink = [&](std::vector<magcal::ParsedSample>& batch) {
     // The tracker ignores any azimuth offset, so x,y do too (heading NaN).
     xy.clear();
@@ -77,8 +101,18 @@ int run_apply(int argc, char** argv) {
     span.xy = xy.data();
     span.count = xy.size() / 2;
     magcal::apply_calibration(cal.value, span, out_xy.data(), nullptr, std::numeric_limits<double>::quiet_NaN());
-    for (std::size_t k = 0; k < roll.size(); ++k)
-      std::printf("%.10g,%.10g,%.6f\n", out_xy[2 * k], out_xy[2 * k + 1], tracker.push(xy[2 * k], xy[2 * k + 1]));
+    if (!smooth) {
+      for (std::size_t k = 0; k < roll.size(); ++k)
+        std::printf("%.10g,%.10g,%.6f\n", out_xy[2 * k], out_xy[2 * k + 1], tracker.push(xy[2 * k], xy[2 * k + 1]));
+      return;
+    }
+    // Smoothed: a row waits until its refined roll is ready.
+    for (std::size_t k = 0; k < roll.size(); ++k) {
+      tracker.push(xy[2 * k], xy[2 * k + 1]);
+      pending.push_back(out_xy[2 * k]);
+      pending.push_back(out_xy[2 * k + 1]);
+    }
+    print_smoothed();
   };
   auto sink = [&](std::vector<magcal::ParsedSample>& batch) {
     if (track) return track_sink(batch);
@@ -106,7 +140,12 @@ int run_apply(int argc, char** argv) {
     }
   };
   cli::InputStats stats;
-  if (!cli::read_samples(cmd, a.positional[0], po, sink, &stats)) return 1;
+  const bool read = cli::read_samples(cmd, a.positional[0], po, sink, &stats);
+  if (smooth) {  // the last rows, also after a read error: every sample read gets its row
+    tracker.finish_smoothing();
+    print_smoothed();
+  }
+  if (!read) return 1;
   if (stats.samples == 0) return cli::fail(cmd, a.positional[0] + ": no samples read");
   return std::fflush(stdout) == 0 ? 0 : cli::fail(cmd, "cannot write to stdout");
 }

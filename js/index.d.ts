@@ -319,6 +319,15 @@ export interface TrackerOptions {
   windowDeg?: number;
   /** window: extrapolate the centre's drift between refits; default true. */
   predictDrift?: boolean;
+  /**
+   * kalman: also refine each sample's roll with the samples of the next
+   * smoothLagDeg of roll (a fixed-lag smoother), taken with smoothed();
+   * 0 = off (default); [0, 3600]. 180 reaches the no-drift accuracy in
+   * `magcal evaluate`.
+   */
+  smoothLagDeg?: number;
+  /** kalman with smoothing: samples of history kept (about 500 bytes each), [64, 2^20]; default 4096. */
+  smoothMaxSamples?: number;
 }
 
 /**
@@ -338,7 +347,16 @@ export interface RollTracker {
   readonly offset: [number, number];
   /** Centre updates since creation or the last reset() (window: refits; kalman: samples used). */
   readonly refits: number;
-  /** Forgets the window, the offset and the refit count; keeps the calibration. */
+  /**
+   * With smoothLagDeg > 0: the refined rolls ready so far, degrees, oldest
+   * first (NaN where the sample was not finite). Each pushed sample gets
+   * exactly one, once the carrier has rolled smoothLagDeg to 1.5 smoothLagDeg
+   * past it; they wait in the tracker until taken. Empty with smoothing off.
+   */
+  smoothed(): Float64Array;
+  /** End of a log: refines every sample pushed so far and returns all the refined rolls not yet taken. */
+  finish(): Float64Array;
+  /** Forgets the window, the offset and the refit count; keeps the calibration (refined rolls of earlier samples stay). */
   reset(): void;
   close(): void;
 }

@@ -216,6 +216,8 @@ val tracker_options_object(const TrackerOptions& t) {
   o.set("driftPerTurn", t.drift_per_turn);
   o.set("noise", t.noise);
   o.set("gateSigma", t.gate_sigma);
+  o.set("smoothLagDeg", t.smooth_lag_deg);
+  o.set("smoothMaxSamples", static_cast<double>(t.smooth_max_samples));
   return o;
 }
 
@@ -234,6 +236,16 @@ class Tracker {
     return f64(roll);
   }
   double push_one(double x, double y) { return t_.push(x, y); }
+  // Every refined roll ready, oldest first (the smoother).
+  val smoothed() {
+    std::vector<double> r(t_.smoothed_available());
+    t_.pop_smoothed(r.data(), r.size());
+    return f64(r);
+  }
+  val finish() {
+    t_.finish_smoothing();
+    return smoothed();
+  }
   val offset() const { return vec2(t_.offset()); }
   double refits() const { return static_cast<double>(t_.refits()); }
   void reset() { t_.reset(); }
@@ -251,6 +263,8 @@ class Tracker {
     t.drift_per_turn = o["driftPerTurn"].as<double>();
     t.noise = o["noise"].as<double>();
     t.gate_sigma = o["gateSigma"].as<double>();
+    t.smooth_lag_deg = o["smoothLagDeg"].as<double>();
+    t.smooth_max_samples = static_cast<std::size_t>(o["smoothMaxSamples"].as<double>());
     return t;
   }
   RollTracker t_;
@@ -264,6 +278,8 @@ EMSCRIPTEN_BINDINGS(magcal_calibrate) {
       .constructor<val, val>()
       .function("push", &Tracker::push)
       .function("pushOne", &Tracker::push_one)
+      .function("smoothed", &Tracker::smoothed)
+      .function("finish", &Tracker::finish)
       .function("offset", &Tracker::offset)
       .function("refits", &Tracker::refits)
       .function("reset", &Tracker::reset);

@@ -262,7 +262,13 @@ MAGCAL_API magcal_status magcal_apply(const magcal_calibration* c, const double*
  * MAGCAL_TRACKER_WINDOW: a circle fit over the samples of the last
  *   window_deg of roll, every refit_sweep_deg, with (predict_drift) linear
  *   extrapolation of the centre; memory bounded by max_window samples, a
- *   refit costs O(window). */
+ *   refit costs O(window).
+ * With smooth_lag_deg > 0 (kalman only) the tracker also refines each
+ * sample's roll once the carrier has rolled smooth_lag_deg further (a
+ * fixed-lag smoother: the centre at a sample is estimated from the samples
+ * on both sides of it). push still returns the immediate rolls; take the
+ * refined ones with magcal_tracker_smoothed, in push order, one per pushed
+ * sample, and call magcal_tracker_finish at the end of a log. */
 typedef struct magcal_tracker magcal_tracker;
 
 typedef enum magcal_tracker_method {
@@ -284,6 +290,12 @@ typedef struct magcal_tracker_options {
   double drift_per_turn;   /* kalman: expected centre change per turn, fraction of the radius; (0, 1], default 0.01 */
   double noise;            /* kalman: sample noise, calibrated units (std dev); 0 = estimated; default 0 */
   double gate_sigma;       /* kalman: residuals beyond this many std devs are not used; >= 2, default 5 */
+  double smooth_lag_deg;   /* kalman: refine each roll with the next smooth_lag_deg of roll; 0 = off (default);
+                              [0, 3600], else MAGCAL_INVALID_ARGUMENT (as is > 0 with the window method);
+                              180 reaches the no-drift accuracy in `magcal evaluate` */
+  size_t smooth_max_samples; /* kalman with smoothing: history kept, about 500 bytes per sample; raised to
+                              at least 64, above 1<<20 MAGCAL_INVALID_ARGUMENT; default 4096. When full
+                              (a stalled roll), everything in it is smoothed with the data there is. */
 } magcal_tracker_options;
 
 MAGCAL_API magcal_tracker_options magcal_tracker_default_options(void);
@@ -306,8 +318,23 @@ MAGCAL_API magcal_status magcal_tracker_offset(const magcal_tracker* t, double o
  * kalman: samples that updated the filter); 0 for NULL. */
 MAGCAL_API size_t magcal_tracker_refits(const magcal_tracker* t);
 /* Forgets the window or the filter state, the offset (back to 0) and the
- * update count; keeps the calibration and the options. */
+ * update count; keeps the calibration and the options. With smoothing, the
+ * samples pushed before are smoothed first and stay available. */
 MAGCAL_API magcal_status magcal_tracker_reset(magcal_tracker* t);
+/* Moves up to `cap` refined rolls (degrees, (-180, 180]; NaN where the
+ * sample was not finite) into out_roll_deg, oldest first, and sets *count
+ * to how many. Each pushed sample gets exactly one, later: those of the
+ * last smooth_lag_deg to 1.5 smooth_lag_deg of roll wait until the carrier
+ * has rolled on, or until magcal_tracker_finish. Refined rolls wait in the
+ * tracker (8 bytes each) until taken, so take them after every push.
+ * out_roll_deg may be NULL when cap is 0. With smoothing off, *count is 0. */
+MAGCAL_API magcal_status magcal_tracker_smoothed(magcal_tracker* t, double* out_roll_deg, size_t cap,
+                                                 size_t* count);
+/* Refined rolls ready to be taken by magcal_tracker_smoothed; 0 for NULL. */
+MAGCAL_API size_t magcal_tracker_smoothed_available(const magcal_tracker* t);
+/* End of a log: smooths every sample pushed so far with the data there is
+ * and makes all of their refined rolls available. Pushing may go on. */
+MAGCAL_API magcal_status magcal_tracker_finish(magcal_tracker* t);
 
 /* Smallest signed difference a - b of two angles in degrees, in [-180, 180). */
 MAGCAL_API double magcal_angle_diff_deg(double a, double b);

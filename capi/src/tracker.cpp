@@ -7,6 +7,7 @@ using namespace magcal_capi;
 
 namespace {
 constexpr std::size_t kMaxTrackerWindow = std::size_t{1} << 24;
+constexpr std::size_t kMaxSmoothSamples = std::size_t{1} << 20;
 }
 
 extern "C" {
@@ -24,6 +25,8 @@ magcal_tracker_options magcal_tracker_default_options(void) {
   o.drift_per_turn = d.drift_per_turn;
   o.noise = d.noise;
   o.gate_sigma = d.gate_sigma;
+  o.smooth_lag_deg = d.smooth_lag_deg;
+  o.smooth_max_samples = d.smooth_max_samples;
   return o;
 }
 
@@ -42,7 +45,20 @@ magcal_status magcal_tracker_create(const magcal_calibration* c, const magcal_tr
     if (o.method != MAGCAL_TRACKER_KALMAN && o.method != MAGCAL_TRACKER_WINDOW)
       return fail(fn, MAGCAL_INVALID_ARGUMENT,
                   "options.method = " + std::to_string(o.method) + " is not a magcal_tracker_method");
+    if (!(o.smooth_lag_deg >= 0 && o.smooth_lag_deg <= 3600))
+      return fail(fn, MAGCAL_INVALID_ARGUMENT,
+                  "options.smooth_lag_deg = " + std::to_string(o.smooth_lag_deg) + " is not in [0, 3600]");
+    if (o.smooth_lag_deg > 0 && o.method != MAGCAL_TRACKER_KALMAN)
+      return fail(fn, MAGCAL_INVALID_ARGUMENT,
+                  "options.smooth_lag_deg > 0 needs method MAGCAL_TRACKER_KALMAN (the window method keeps no "
+                  "filter history to smooth)");
+    if (o.smooth_max_samples > kMaxSmoothSamples)
+      return fail(fn, MAGCAL_INVALID_ARGUMENT,
+                  "options.smooth_max_samples = " + std::to_string(o.smooth_max_samples) + " is above " +
+                      std::to_string(kMaxSmoothSamples));
     magcal::TrackerOptions to;
+    to.smooth_lag_deg = o.smooth_lag_deg;
+    to.smooth_max_samples = o.smooth_max_samples;
     to.method = o.method == MAGCAL_TRACKER_WINDOW ? magcal::TrackerMethod::window : magcal::TrackerMethod::kalman;
     to.drift_per_turn = o.drift_per_turn;
     to.noise = o.noise;
@@ -67,13 +83,17 @@ magcal_status magcal_tracker_push(magcal_tracker* t, const double* xy, size_t n,
   MAGCAL_REQUIRE(fn, n != 0, "n is 0");
   MAGCAL_REQUIRE(fn, out_roll_deg != nullptr, "out_roll_deg is NULL");
   MAGCAL_REQUIRE(fn, n <= std::numeric_limits<std::size_t>::max() / (2 * sizeof(double)), "n is too large");
-  for (std::size_t i = 0; i < n; ++i) {
-    // Read both coordinates before writing: out_roll_deg may alias xy.
-    const double x = xy[2 * i], y = xy[2 * i + 1];
-    out_roll_deg[i] = t->tracker.push(x, y);
-  }
-  clear_last_error();
-  return MAGCAL_OK;
+  // With smoothing on, a push may allocate (the refined rolls wait in the
+  // tracker): a failure ends the call with the samples before it pushed.
+  return guard(fn, [&]() -> magcal_status {
+    for (std::size_t i = 0; i < n; ++i) {
+      // Read both coordinates before writing: out_roll_deg may alias xy.
+      const double x = xy[2 * i], y = xy[2 * i + 1];
+      out_roll_deg[i] = t->tracker.push(x, y);
+    }
+    clear_last_error();
+    return MAGCAL_OK;
+  });
 }
 
 magcal_status magcal_tracker_offset(const magcal_tracker* t, double offset[2]) {
@@ -91,9 +111,34 @@ size_t magcal_tracker_refits(const magcal_tracker* t) { return t ? t->tracker.re
 
 magcal_status magcal_tracker_reset(magcal_tracker* t) {
   MAGCAL_REQUIRE("magcal_tracker_reset", t != nullptr, "tracker is NULL");
-  t->tracker.reset();
+  return guard("magcal_tracker_reset", [&]() -> magcal_status {
+    t->tracker.reset();
+    clear_last_error();
+    return MAGCAL_OK;
+  });
+}
+
+magcal_status magcal_tracker_smoothed(magcal_tracker* t, double* out_roll_deg, size_t cap, size_t* count) {
+  static const char* fn = "magcal_tracker_smoothed";
+  MAGCAL_REQUIRE(fn, count != nullptr, "count is NULL");
+  *count = 0;
+  MAGCAL_REQUIRE(fn, t != nullptr, "tracker is NULL");
+  MAGCAL_REQUIRE(fn, out_roll_deg != nullptr || cap == 0, "out_roll_deg is NULL and cap is not 0");
+  *count = t->tracker.pop_smoothed(out_roll_deg, cap);
   clear_last_error();
   return MAGCAL_OK;
+}
+
+size_t magcal_tracker_smoothed_available(const magcal_tracker* t) { return t ? t->tracker.smoothed_available() : 0; }
+
+magcal_status magcal_tracker_finish(magcal_tracker* t) {
+  static const char* fn = "magcal_tracker_finish";
+  MAGCAL_REQUIRE(fn, t != nullptr, "tracker is NULL");
+  return guard(fn, [&]() -> magcal_status {
+    t->tracker.finish_smoothing();
+    clear_last_error();
+    return MAGCAL_OK;
+  });
 }
 
 }  // extern "C"

@@ -24,7 +24,7 @@ function rollRms(roll, truth, skip) {
 test('defaultTrackerOptions mirrors the core', () => {
   assert.deepEqual(m.defaultTrackerOptions(), {
     maxWindow: 4096, refitSweepDeg: 45, minArcDeg: 200, smoothing: 1, windowDeg: 270, predictDrift: true,
-    method: 'kalman', driftPerTurn: 0.01, noise: 0, gateSigma: 5,
+    method: 'kalman', driftPerTurn: 0.01, noise: 0, gateSigma: 5, smoothLagDeg: 0, smoothMaxSamples: 4096,
   });
 });
 
@@ -68,7 +68,41 @@ test('both tracker methods follow drift; the default filter more closely', () =>
   assert.ok(kalman < window && window < fixed, `kalman ${kalman} deg, window ${window} deg, fixed ${fixed} deg`);
 });
 
+test('the smoother refines every roll once, in order, closer to the truth than the causal roll', () => {
+  const d = m.simulate({ seed: 12, azimuthsDeg: [30], turnsPerAzimuth: 12, driftPerTurn: 20, noise: 1, axialCoupling: [0, 0] }).sets[0];
+  const truthCal = m.calibrate(m.simulate({ seed: 12, noise: 1, axialCoupling: [0, 0] }).sets);
+  const n = d.x.length, skip = Math.floor(n / 12);
+  const x = Float64Array.from(d.x);
+  x[400] = NaN;
+  const t = m.createTracker(truthCal, { smoothLagDeg: 180 });
+  const causal = [], smooth = [];
+  for (let i = 0; i < n; i += 250) {
+    causal.push(...t.push(x.subarray(i, i + 250), d.y.subarray(i, i + 250)));
+    smooth.push(...t.smoothed());
+  }
+  assert.ok(smooth.length < n, 'the last half turn waits for finish()');
+  smooth.push(...t.finish());
+  assert.equal(smooth.length, n);
+  assert.equal(t.smoothed().length, 0);
+  assert.ok(Number.isNaN(smooth[400]) && Number.isNaN(causal[400]));
+  // The causal rolls do not change with smoothing on.
+  const plain = m.createTracker(truthCal);
+  assert.deepEqual([...plain.push(x, d.y)].slice(0, 1000).map(String), causal.slice(0, 1000).map(String));
+  plain.close();
+  smooth[400] = causal[400] = d.trueRollDeg[400];
+  const rc = rollRms(causal, d.trueRollDeg, skip), rs = rollRms(smooth, d.trueRollDeg, skip);
+  assert.ok(rs < 0.8 * rc, `smoothed ${rs} deg, causal ${rc} deg`);
+  t.close();
+  const off = m.createTracker(truthCal);
+  off.push(d.x, d.y);
+  assert.equal(off.finish().length, 0);
+  off.close();
+});
+
 test('createTracker checks its inputs', () => {
+  assert.throws(() => m.createTracker(cal, { smoothLagDeg: 4000 }), /options\.smoothLagDeg must be in \[0, 3600\]/);
+  assert.throws(() => m.createTracker(cal, { smoothLagDeg: 90, method: 'window' }), /needs method 'kalman'/);
+  assert.throws(() => m.createTracker(cal, { smoothMaxSamples: 1.5 }), /smoothMaxSamples/);
   assert.throws(() => m.createTracker(null), MagcalError);
   assert.throws(() => m.createTracker({ K: [[1, 0]], b: [0, 0] }), /calibration\.K/);
   assert.throws(() => m.createTracker(cal, { windowSize: 3 }), /unknown option 'windowSize'/);
@@ -108,8 +142,22 @@ test('apply --track: JS CLI output, and the native CLI byte for byte when availa
   const badm = spawnSync(process.execPath, [bin, ...args, '--track-method', 'median'], { encoding: 'utf8' });
   assert.equal(badm.status, 2);
   assert.match(badm.stderr, /--track-method: 'median' is not kalman or window/);
+  const lagged = [...args, '--track-lag', '180'];
+  const jsl = spawnSync(process.execPath, [bin, ...lagged], { encoding: 'utf8', maxBuffer: 1 << 26 });
+  assert.equal(jsl.status, 0, jsl.stderr);
+  assert.equal(jsl.stdout.split('\n').length, js.stdout.split('\n').length);
+  assert.notEqual(jsl.stdout, js.stdout);
+  // The same x,y columns: only the roll is refined.
+  const cols = (text) => text.split('\n').map((l) => l.split(',').slice(0, 2).join(','));
+  assert.deepEqual(cols(jsl.stdout), cols(js.stdout));
+  const badl = spawnSync(process.execPath, [bin, ...win, '--track-lag', '90'], { encoding: 'utf8' });
+  assert.equal(badl.status, 2);
+  assert.match(badl.stderr, /--track-lag needs --track-method kalman/);
   if (!native) return t.diagnostic('MAGCAL_NATIVE_CLI not set: native comparison skipped');
-  for (const [a, out] of [[args, js.stdout], [win, jsw.stdout]]) {
+  const natl = spawnSync(native, [...win, '--track-lag', '90'], { encoding: 'utf8' });
+  assert.equal(natl.status, 2);
+  assert.match(natl.stderr, /--track-lag needs --track-method kalman/);
+  for (const [a, out] of [[args, js.stdout], [win, jsw.stdout], [lagged, jsl.stdout]]) {
     const nat = spawnSync(native, a, { encoding: 'utf8', maxBuffer: 1 << 26 });
     assert.equal(nat.status, 0, nat.stderr);
     assert.equal(out, nat.stdout);

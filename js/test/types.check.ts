@@ -27,6 +27,12 @@ async function use(): Promise<void> {
   live.addPoint(1, 2);
   const lf: EllipseFit = live.fit({ method: 'direct' });
   live.close();
+  const tr = m.createTracker(back, { smoothLagDeg: 180, smoothMaxSamples: 8192 });
+  const now: Float64Array = tr.push(sim.sets[0].x, sim.sets[0].y);
+  const later: Float64Array = tr.smoothed();
+  const rest: Float64Array = tr.finish();
+  void (now.length + later.length + rest.length);
+  tr.close();
   const w = createCalibrationWorker();
   const viaWorker: CalibrationResult = await w.calibrate(sim.sets);
   w.terminate();

@@ -4,6 +4,7 @@
  * calibration's, and every error path gives its status. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "check.h"
 
@@ -47,6 +48,88 @@ static void test_options(void) {
   CHECK(d.max_window == 4096 && d.refit_sweep_deg == 45 && d.min_arc_deg == 200 && d.smoothing == 1);
   CHECK(d.window_deg == 270 && d.predict_drift == 1);
   CHECK(d.method == MAGCAL_TRACKER_KALMAN && d.drift_per_turn == 0.01 && d.noise == 0 && d.gate_sigma == 5);
+  CHECK(d.smooth_lag_deg == 0 && d.smooth_max_samples == 4096);
+}
+
+/* The smoother: one refined roll per pushed sample, in order (NaN kept in
+ * place), taken in small pieces; closer to the truth than the causal roll
+ * on drifting turns. */
+static void test_smoothing(magcal_calibration* cal) {
+  magcal_sim_options o = magcal_sim_default_options();
+  magcal_simulation* sim = NULL;
+  magcal_sim_set set;
+  magcal_tracker_options to = magcal_tracker_default_options();
+  magcal_tracker* t = NULL;
+  double *causal, *smooth, piece[7], rms_causal, rms_smooth;
+  size_t i, got = 0, k = 0;
+  o.seed = 11;
+  o.turns_per_azimuth = 12;
+  o.drift_per_turn = 20;
+  o.noise = 1;
+  o.axial_coupling[0] = 0;
+  o.axial_coupling[1] = 0;
+  CHECK_STATUS(magcal_simulate(&o, &sim), MAGCAL_OK);
+  CHECK_STATUS(magcal_simulation_set(sim, 0, &set), MAGCAL_OK);
+  causal = (double*)malloc(set.count * sizeof(double));
+  smooth = (double*)malloc((set.count + 1) * sizeof(double));
+  to.smooth_lag_deg = 180;
+  CHECK_STATUS(magcal_tracker_create(cal, &to, &t), MAGCAL_OK);
+  for (i = 0; i < set.count; i += 100) {
+    const size_t n = set.count - i < 100 ? set.count - i : 100;
+    double xy[200];
+    memcpy(xy, set.xy + 2 * i, 2 * n * sizeof(double));
+    if (i == 500) xy[0] = NAN;
+    CHECK_STATUS(magcal_tracker_push(t, xy, n, causal + i), MAGCAL_OK);
+    do {
+      CHECK_STATUS(magcal_tracker_smoothed(t, piece, 7, &k), MAGCAL_OK);
+      if (got + k <= set.count) memcpy(smooth + got, piece, k * sizeof(double));
+      got += k;
+    } while (k > 0);
+  }
+  CHECK(got < set.count); /* the last half turn or more waits for finish */
+  CHECK(magcal_tracker_smoothed_available(t) == 0);
+  CHECK_STATUS(magcal_tracker_finish(t), MAGCAL_OK);
+  CHECK(magcal_tracker_smoothed_available(t) == set.count - got);
+  CHECK_STATUS(magcal_tracker_smoothed(t, smooth + got, set.count + 1 - got, &k), MAGCAL_OK);
+  got += k;
+  CHECK(got == set.count);
+  CHECK(isnan(causal[500]) && isnan(smooth[500]));
+  causal[500] = smooth[500] = set.true_roll_deg[500];
+  /* Against the truth after the first turn; the calibration comes from
+   * other data, so the constant rotation is removed as usual. */
+  rms_causal = roll_rms(causal, set.true_roll_deg, set.count, set.count / 12);
+  rms_smooth = roll_rms(smooth, set.true_roll_deg, set.count, set.count / 12);
+  fprintf(stderr, "roll RMS, drift 20/turn, noise 1: causal %.4f deg, smoothed (lag 180) %.4f deg\n", rms_causal,
+          rms_smooth);
+  CHECK(rms_smooth < 0.8 * rms_causal);
+
+  /* Errors. */
+  CHECK_STATUS(magcal_tracker_smoothed(t, NULL, 0, &k), MAGCAL_OK);
+  CHECK(k == 0);
+  CHECK_STATUS(magcal_tracker_smoothed(t, NULL, 3, &k), MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("out_roll_deg");
+  CHECK_STATUS(magcal_tracker_smoothed(t, piece, 3, NULL), MAGCAL_INVALID_ARGUMENT);
+  CHECK_STATUS(magcal_tracker_smoothed(NULL, piece, 3, &k), MAGCAL_INVALID_ARGUMENT);
+  CHECK_STATUS(magcal_tracker_finish(NULL), MAGCAL_INVALID_ARGUMENT);
+  CHECK(magcal_tracker_smoothed_available(NULL) == 0);
+  magcal_tracker_free(t);
+
+  to.smooth_lag_deg = 4000;
+  CHECK_STATUS(magcal_tracker_create(cal, &to, &t), MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("smooth_lag_deg");
+  to.smooth_lag_deg = NAN;
+  CHECK_STATUS(magcal_tracker_create(cal, &to, &t), MAGCAL_INVALID_ARGUMENT);
+  to.smooth_lag_deg = 90;
+  to.method = MAGCAL_TRACKER_WINDOW;
+  CHECK_STATUS(magcal_tracker_create(cal, &to, &t), MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("KALMAN");
+  to.method = MAGCAL_TRACKER_KALMAN;
+  to.smooth_max_samples = (size_t)1 << 21;
+  CHECK_STATUS(magcal_tracker_create(cal, &to, &t), MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("smooth_max_samples");
+  free(causal);
+  free(smooth);
+  magcal_simulation_free(sim);
 }
 
 static void test_tracking(magcal_calibration* cal) {
@@ -178,6 +261,7 @@ int main(void) {
   test_options();
   test_tracking(cal);
   test_create_errors(cal);
+  test_smoothing(cal);
   magcal_calibration_free(cal);
   return TEST_SUMMARY("test_capi_tracker");
 }

@@ -21,9 +21,12 @@ Applies h = K (h_m - b) and prints CSV x,y,roll_deg (INPUT '-' reads stdin).
                             offset (not with --heading)
   --track-method NAME       kalman (default: recursive circle fit) or window (circle fit
                             over the last 3/4 turn every 1/8 turn)
+  --track-lag DEG           kalman: refine each roll with the samples of the next DEG
+                            of roll (a fixed-lag smoother; 180 reaches the no-drift
+                            accuracy in \`magcal evaluate\`); rows come out that much later
 `;
 
-const spec = { calibration: true, heading: true, x: true, y: true, azimuth: true, delimiter: true, track: false, 'track-method': true };
+const spec = { calibration: true, heading: true, x: true, y: true, azimuth: true, delimiter: true, track: false, 'track-method': true, 'track-lag': true };
 
 /** @param {string[]} argv @param {() => Promise<any>} load */
 export async function runApply(argv, load) {
@@ -55,11 +58,37 @@ export async function runApply(argv, load) {
     if (!track) throw new UsageError('--track-method needs --track');
     if (method !== 'kalman' && method !== 'window') throw new UsageError(`--track-method: '${method}' is not kalman or window`);
   }
-  const tracker = track ? m.createTracker(cal, method === undefined ? undefined : { method }) : null;
+  let lag = 0;
+  if (a.values.has('track-lag')) {
+    const v = /** @type {string} */ (a.values.get('track-lag'));
+    if (!track) throw new UsageError('--track-lag needs --track');
+    lag = toDouble('track-lag', v);
+    if (!(lag >= 0 && lag <= 3600)) throw new UsageError(`--track-lag: ${v} is not in [0, 3600] degrees`);
+    if (lag > 0 && method !== undefined && method !== 'kalman') throw new UsageError('--track-lag needs --track-method kalman');
+  }
+  /** @type {import('../../index.d.ts').TrackerOptions} */
+  const to = {};
+  if (method !== undefined) to.method = /** @type {'kalman' | 'window'} */ (method);
+  if (lag > 0) to.smoothLagDeg = lag;
+  const tracker = track ? m.createTracker(cal, to) : null;
+  // Smoothed: a row waits until its refined roll is ready.
+  /** @type {number[]} */
+  let pending = [];
+  let pendingHead = 0;
+  const printSmoothed = (/** @type {Float64Array} */ r) => {
+    for (let k = 0; k < r.length; k++, pendingHead += 2) out.push(`${fmtG(pending[pendingHead], 10)},${fmtG(pending[pendingHead + 1], 10)},${fmtF(r[k], 6)}\n`);
+    if (pendingHead > 1 << 16) (pending = pending.slice(pendingHead)), (pendingHead = 0);
+    if (out.length > 4096) flush();
+  };
   const trackSink = (/** @type {import('../../index.d.ts').ParsedBatch} */ b) => {
     // The tracker ignores any azimuth offset, so x,y do too (heading NaN).
     const r = m.apply(cal, b.x.subarray(0, b.count), b.y.subarray(0, b.count), { headingDeg: NaN });
-    const roll = /** @type {import('../../index.d.ts').RollTracker} */ (tracker).push(b.x.subarray(0, b.count), b.y.subarray(0, b.count));
+    const tr = /** @type {import('../../index.d.ts').RollTracker} */ (tracker);
+    const roll = tr.push(b.x.subarray(0, b.count), b.y.subarray(0, b.count));
+    if (lag > 0) {
+      for (let k = 0; k < r.x.length; k++) pending.push(r.x[k], r.y[k]);
+      return printSmoothed(tr.smoothed());
+    }
     for (let k = 0; k < r.x.length; k++) out.push(`${fmtG(r.x[k], 10)},${fmtG(r.y[k], 10)},${fmtF(roll[k], 6)}\n`);
     if (out.length > 4096) flush();
   };
@@ -77,7 +106,13 @@ export async function runApply(argv, load) {
     }
     if (out.length > 4096) flush();
   };
-  const stats = await readSamples('apply', a.positional[0], m, po, sink);
+  let stats;
+  try {
+    stats = await readSamples('apply', a.positional[0], m, po, sink);
+  } finally {
+    // The last rows, also after a read error: every sample read gets its row.
+    if (tracker && lag > 0) printSmoothed(tracker.finish());
+  }
   flush();
   if (tracker) tracker.close();
   if (stats.samples === 0) throw new CliError(`${a.positional[0]}: no samples read`);
