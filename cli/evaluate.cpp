@@ -8,12 +8,12 @@
 #include "evaluation.hpp"
 
 int run_evaluate(int argc, char** argv) {
-  bool fast = false, no_coupling = false;
+  bool fast = false, no_coupling = false, sweep = false;
   int seeds = 5;
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
       std::puts(
-          "usage: magcal evaluate [--fast] [--seeds N] [--no-coupling]\n\n"
+          "usage: magcal evaluate [--fast] [--seeds N] [--no-coupling | --partial-noise-sweep]\n\n"
           "Runs a fixed, seeded suite of simulated scenarios (clean, typical, strong drift,\n"
           "large hard iron, partial turns, outliers, saturation, few or uneven azimuths,\n"
           "high noise, several turns, near-circular, major axis near y) through every\n"
@@ -22,11 +22,15 @@ int run_evaluate(int argc, char** argv) {
           "  --fast     7 scenarios, 2 seeds (the reduced run of the test suite)\n"
           "  --seeds N  seeds per scenario (default 5), figures are means over seeds\n"
           "  --no-coupling  every scenario without the axial field coupling, whose\n"
-          "             azimuth-dependent offset otherwise sets the no-drift floor");
+          "             azimuth-dependent offset otherwise sets the no-drift floor\n"
+          "  --partial-noise-sweep  instead: the partial-turn arcs (120-270 degrees)\n"
+          "             without the coupling at noise 4, 8, 12, 16, 24 and 30 counts");
       return 0;
     }
     if (!std::strcmp(argv[i], "--no-coupling")) {
       no_coupling = true;
+    } else if (!std::strcmp(argv[i], "--partial-noise-sweep")) {
+      sweep = true;
     } else if (!std::strcmp(argv[i], "--fast")) {
       fast = true;
       seeds = 2;
@@ -43,7 +47,12 @@ int run_evaluate(int argc, char** argv) {
       return 2;
     }
   }
-  const auto rows = magcal::eval::run(magcal::eval::scenarios(fast, no_coupling), magcal::eval::methods(), seeds);
+  if (sweep && (fast || no_coupling)) {
+    std::fputs("magcal evaluate: --partial-noise-sweep cannot be combined with --fast or --no-coupling\n", stderr);
+    return 2;
+  }
+  const auto sc = sweep ? magcal::eval::partial_noise_sweep() : magcal::eval::scenarios(fast, no_coupling);
+  const auto rows = magcal::eval::run(sc, magcal::eval::methods(), seeds);
   std::fputs(magcal::eval::format_table(rows).c_str(), stdout);
   return 0;
 }

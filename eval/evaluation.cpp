@@ -89,6 +89,18 @@ std::vector<Scenario> scenarios(bool fast, bool no_coupling) {
   return v;
 }
 
+std::vector<Scenario> partial_noise_sweep() {
+  std::vector<Scenario> v;
+  for (int noise : {4, 8, 12, 16, 24, 30}) {
+    SimOptions c = base();
+    c.noise = noise;
+    c.axial_coupling = Vec2::Zero();
+    v.push_back({"partial turns 120-270, no coupling, noise " + std::to_string(noise), c,
+                 {120, 270, 180, 150, 240, 200, 130, 260}});
+  }
+  return v;
+}
+
 std::vector<MethodSpec> methods() {
   std::vector<MethodSpec> v;
   v.push_back({"truth (floor)", {}, 1});

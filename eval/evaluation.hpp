@@ -44,6 +44,9 @@ struct Row {
 // the axial field coupling removed, so that the no-drift column measures the
 // calibration and not the azimuth-dependent offset no fixed (K, b) removes.
 std::vector<Scenario> scenarios(bool fast, bool no_coupling = false);
+// The partial-turn arcs of "partial turns 120-270" without the axial
+// coupling at rising noise: where averaging per-azimuth fits falls behind.
+std::vector<Scenario> partial_noise_sweep();
 std::vector<MethodSpec> methods();
 
 // Held-out roll error of a calibration on turns at azimuths not used for

@@ -41,3 +41,14 @@ if(TARGET magcal_cli)
     endif()
   endforeach()
 endif()
+
+# `magcal evaluate` options the doctest suite does not reach (it calls eval/
+# directly): the partial-turn noise sweep, and a combination it refuses.
+if(TARGET magcal_cli)
+  add_test(NAME cli.evaluate_partial_noise_sweep COMMAND magcal_cli evaluate --partial-noise-sweep --seeds 1)
+  set_tests_properties(cli.evaluate_partial_noise_sweep PROPERTIES
+    PASS_REGULAR_EXPRESSION "no coupling, noise 4\n.*no coupling, noise 30\n.*joint robust \\(default\\)")
+  add_test(NAME cli.evaluate_bad_combination COMMAND magcal_cli evaluate --partial-noise-sweep --fast)
+  set_tests_properties(cli.evaluate_bad_combination PROPERTIES
+    PASS_REGULAR_EXPRESSION "--partial-noise-sweep cannot be combined with --fast")
+endif()
