@@ -15,6 +15,7 @@
 #include "magcal/ellipse_fit.hpp"
 #include "magcal/simulator.hpp"
 #include "magcal/stream_parser.hpp"
+#include "magcal/tracker.hpp"
 
 #ifdef MAGCAL_BENCH_OPENCV
 #include <opencv2/imgproc.hpp>
@@ -139,6 +140,28 @@ int main(int argc, char** argv) {
     std::vector<double> xy_out(2 * static_cast<std::size_t>(per)), roll(static_cast<std::size_t>(per));
     row("apply calibration (x, y, roll)", static_cast<std::size_t>(per),
         time_it([&] { apply_calibration(c, in[0].points, xy_out.data(), roll.data()); }));
+    // The run-time tracker, per sample: what a rig streaming at a given rate
+    // spends on it. The smoother adds its backward pass (about three steps
+    // per sample) and its history (about 300 bytes per sample of lag).
+    const std::size_t m = static_cast<std::size_t>(per);
+    auto track = [&](TrackerOptions o) {
+      return time_it([&] {
+        RollTracker t(c, o);
+        double acc = 0;
+        for (std::size_t i = 0; i < m; ++i) acc += t.push(in[0].points.xy[2 * i], in[0].points.xy[2 * i + 1]);
+        if (o.smooth_lag_deg > 0) {
+          t.finish_smoothing();
+          acc += double(t.pop_smoothed(roll.data(), roll.size()));
+        }
+        sink = sink + acc;
+      });
+    };
+    TrackerOptions k, ks, w;
+    ks.smooth_lag_deg = 180;
+    w.method = TrackerMethod::window;
+    row("tracker, kalman (per push)", m, track(k));
+    row("tracker, kalman + smoother, lag 180 deg", m, track(ks));
+    row("tracker, window", m, track(w));
   }
   return sink == 12345.678 ? 1 : 0;
 }

@@ -293,7 +293,7 @@ typedef struct magcal_tracker_options {
   double smooth_lag_deg;   /* kalman: refine each roll with the next smooth_lag_deg of roll; 0 = off (default);
                               [0, 3600], else MAGCAL_INVALID_ARGUMENT (as is > 0 with the window method);
                               180 reaches the no-drift accuracy in `magcal evaluate` */
-  size_t smooth_max_samples; /* kalman with smoothing: history kept, about 500 bytes per sample; raised to
+  size_t smooth_max_samples; /* kalman with smoothing: history kept, about 300 bytes per sample; raised to
                               at least 64, above 1<<20 MAGCAL_INVALID_ARGUMENT; default 4096. When full
                               (a stalled roll), everything in it is smoothed with the data there is. */
 } magcal_tracker_options;

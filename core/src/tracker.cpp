@@ -19,7 +19,6 @@ RollTracker::RollTracker(const Calibration& c, TrackerOptions o) : cal_(c), opt_
   if (!(opt_.smooth_lag_deg >= 0 && opt_.smooth_lag_deg <= 3600)) opt_.smooth_lag_deg = 0;
   if (opt_.method != TrackerMethod::kalman) opt_.smooth_lag_deg = 0;  // the window method keeps no filter history
   opt_.smooth_max_samples = std::clamp<std::size_t>(opt_.smooth_max_samples, 64, std::size_t{1} << 20);
-  if (opt_.smooth_lag_deg > 0) hist_.resize(opt_.smooth_max_samples);
   if (opt_.method == TrackerMethod::window) {  // the filter keeps no samples
     ring_.assign(2 * opt_.max_window, 0.0);
     sweep_.assign(opt_.max_window, 0.0);
@@ -30,6 +29,7 @@ void RollTracker::reset() {
   // Samples pushed before the reset still get their smoothed roll.
   if (hist_size_ > 0) smooth_pass(true);
   abs_sweep_ = since_pass_ = 0;
+  last_used_ = 0;
   head_ = size_ = count_ = refits_ = 0;
   offset_ = centre_ = velocity_ = last_centre_ = Vec2::Zero();
   mid_ = last_mid_ = total_sweep_ = since_refit_ = last_angle_ = 0;

@@ -12,6 +12,7 @@
 // at once, so each sample costs about three backward steps, and every
 // sample is smoothed with a lag between L and 1.5 L.
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -29,17 +30,43 @@ double roll_about(const double* h, const Vec5& x) { return std::atan2(h[1] - x(1
 }  // namespace
 
 void RollTracker::record(const Vec2& h, int kind, double dt, const double* P_pred, double roll) {
-  if (hist_size_ == hist_.size()) smooth_pass(true);  // full: the roll stalled, or a very long lag
+  if (hist_size_ == hist_.size()) {
+    if (hist_.size() < opt_.smooth_max_samples) {
+      // Grow on demand: the history a lag needs depends on the sample rate.
+      std::vector<SmoothEntry> grown;
+      grown.reserve(std::min(opt_.smooth_max_samples, std::max<std::size_t>(64, 2 * hist_.size())));
+      for (std::size_t i = 0; i < hist_size_; ++i) grown.push_back(entry(i));
+      grown.resize(grown.capacity());
+      hist_ = std::move(grown);
+      hist_head_ = 0;
+    } else {
+      smooth_pass(true);  // full: the roll stalled, or a very long lag
+    }
+  }
+  if (kind == kUsed && dt >= 0 && last_used_ > hist_base_) {
+    // The previous used sample's gain G = P F^T Pp^-1 depends on filtered
+    // quantities only, so it is computed once, here, not on every pass.
+    SmoothEntry& k = entry(last_used_ - 1 - hist_base_);
+    const Mat5 Pk = Eigen::Map<const Eigen::Matrix<double, 5, 5, Eigen::RowMajor>>(last_P_);
+    const Mat5 Pp = Eigen::Map<const Eigen::Matrix<double, 5, 5, Eigen::RowMajor>>(P_pred);
+    Mat5 F = Mat5::Identity();
+    F(0, 2) = F(1, 3) = dt;
+    const Eigen::LDLT<Mat5> l(Pp);  // G^T = Pp^-1 F Pk (both covariances symmetric)
+    const Mat5 G = l.solve(F * Pk).transpose();
+    k.has_gain = l.info() == Eigen::Success && G.allFinite();
+    if (k.has_gain) Eigen::Map<Eigen::Matrix<double, 5, 5, Eigen::RowMajor>>(k.G) = G;
+  }
   SmoothEntry& e = entry(hist_size_++);
   e.h[0] = h.x(), e.h[1] = h.y();
   e.kind = kind;
   e.dt = dt;
   e.sweep = abs_sweep_;
   e.roll = roll;
+  e.has_gain = false;
   if (kind == kUsed) {
     std::memcpy(e.x, x_, sizeof e.x);
-    std::memcpy(e.P, P_, sizeof e.P);
-    std::memcpy(e.Pp, P_pred, sizeof e.Pp);
+    std::memcpy(last_P_, P_, sizeof last_P_);
+    last_used_ = hist_base_ + hist_size_;
   }
 }
 
@@ -55,8 +82,8 @@ void RollTracker::smooth_pass(bool all) {
     while (done < hist_size_ && newest - entry(done).sweep >= lag) ++done;
   if (done == 0) return;
   // Backward from the newest used sample: x_s(k) = x(k) + G (x_s(j) - F x(k)),
-  // G = P(k) F^T Pp(j)^-1, j the next used sample after k. Only the means
-  // are needed, so the smoothed covariances are not carried.
+  // j the next used sample after k. Only the means are needed, so the
+  // smoothed covariances are not carried.
   Vec5 xs = Vec5::Zero();
   bool have = false;
   const SmoothEntry* next = nullptr;
@@ -64,22 +91,15 @@ void RollTracker::smooth_pass(bool all) {
     SmoothEntry& e = entry(i);
     if (e.kind == kUsed) {
       const Vec5 xk = Eigen::Map<const Vec5>(e.x);
-      if (!have) {
-        xs = xk;
-        have = true;
-      } else if (next->dt >= 0) {
-        const Mat5 Pk = Eigen::Map<const Eigen::Matrix<double, 5, 5, Eigen::RowMajor>>(e.P);
-        const Mat5 Pp = Eigen::Map<const Eigen::Matrix<double, 5, 5, Eigen::RowMajor>>(next->Pp);
-        Mat5 F = Mat5::Identity();
-        F(0, 2) = F(1, 3) = next->dt;
-        // G^T = Pp^-1 F Pk (both covariances symmetric).
-        const Eigen::LDLT<Mat5> l(Pp);
-        const Mat5 Gt = l.solve(F * Pk);
-        const Vec5 s = xk + Gt.transpose() * (xs - F * xk);
-        xs = l.info() == Eigen::Success && s.allFinite() ? s : xk;
+      if (have && e.has_gain && next->dt >= 0) {
+        Vec5 pred = xk;
+        pred(0) += next->dt * xk(2);
+        pred(1) += next->dt * xk(3);
+        xs = xk + Eigen::Map<const Eigen::Matrix<double, 5, 5, Eigen::RowMajor>>(e.G) * (xs - pred);
       } else {
-        xs = xk;  // the next one restarted the filter (dt -1): nothing links them
+        xs = xk;  // the newest, or nothing links it to the later samples
       }
+      have = true;
       next = &e;
       if (i < done) e.roll = roll_about(e.h, xs);
     } else if (e.kind == kGated && have && i < done) {
@@ -87,6 +107,7 @@ void RollTracker::smooth_pass(bool all) {
     }
   }
   for (std::size_t i = 0; i < done; ++i) ready_.push_back(entry(i).kind == kBad ? NAN : entry(i).roll);
+  hist_base_ += done;
   hist_head_ = (hist_head_ + done) % hist_.size();
   hist_size_ -= done;
 }

@@ -52,7 +52,7 @@ struct TrackerOptions {
   // kalman: refine each roll with the samples of the next smooth_lag_deg of
   // roll (0 = off, no history kept). [0, 3600]
   double smooth_lag_deg = 0;
-  // kalman with smoothing: samples of history kept (about 500 bytes each).
+  // kalman with smoothing: samples of history kept (about 300 bytes each).
   // When full (a roll that stalls), all of them are smoothed with the data
   // there is. [64, 1 << 20]
   std::size_t smooth_max_samples = 4096;
@@ -84,12 +84,12 @@ class RollTracker {
   struct SmoothEntry {
     double h[2];      // calibrated sample
     double x[5];      // filtered state after this sample (kUsed)
-    double P[25];     // its covariance
-    double Pp[25];    // predicted covariance before this sample's update
+    double G[25];     // smoother gain towards the next used sample, once it has come (has_gain)
     double dt = 0;    // turns from the previous used sample (-1: none, the filter started here)
     double sweep = 0; // roll swept (absolute) when it arrived, radians
     double roll = 0;  // the causal roll until smoothed, degrees
     int kind = kUsed;
+    bool has_gain = false;
   };
   SmoothEntry& entry(std::size_t i) { return hist_[(hist_head_ + i) % hist_.size()]; }
   void record(const Vec2& h, int kind, double dt, const double* P_pred, double roll);
@@ -117,9 +117,13 @@ class RollTracker {
   bool have_last_ = false;
   std::size_t refits_ = 0;
   // Smoother history: a ring of samples not yet smoothed, oldest at
-  // hist_head_; smoothed rolls wait in ready_ until popped.
+  // hist_head_, grown by doubling up to smooth_max_samples; smoothed rolls
+  // wait in ready_ until popped.
   std::vector<SmoothEntry> hist_;
-  std::size_t hist_head_ = 0, hist_size_ = 0;
+  std::size_t hist_head_ = 0;                  // ring index of the oldest entry
+  std::size_t hist_base_ = 0, hist_size_ = 0;  // sequence number of the oldest entry; entries held
+  std::size_t last_used_ = 0;                  // sequence number + 1 of the newest used entry (0: none)
+  double last_P_[25] = {};                     // its filtered covariance, for its gain
   std::deque<double> ready_;
   double abs_sweep_ = 0;   // roll swept in either direction, radians
   double since_pass_ = 0;  // roll swept since the last smoothing pass, radians
