@@ -103,6 +103,18 @@ for (const per of [1000, 100000]) {
   const cal = m.calibrate(sets);
   const s0 = sim.sets[0];
   row('apply calibration (x, y, roll)', per, timeIt(() => (sink += m.apply(cal, s0.x, s0.y).rollDeg[0])));
+  // The tracker: one push of the whole set (the loop runs in wasm), as the
+  // native rows push sample by sample in C++.
+  const track = (options) =>
+    timeIt(() => {
+      const t = m.createTracker(cal, options);
+      sink += t.push(s0.x, s0.y)[0];
+      if (options.smoothLagDeg) sink += t.finish().length;
+      t.close();
+    });
+  row('tracker, kalman (per push)', per, track({}));
+  row('tracker, kalman + smoother, lag 180 deg', per, track({ smoothLagDeg: 180 }));
+  row('tracker, window', per, track({ method: 'window' }));
 }
 
 // Native rows from magcal_bench's Markdown table, matched by operation and samples.
