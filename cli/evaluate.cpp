@@ -19,7 +19,7 @@ int run_evaluate(int argc, char** argv) {
           "high noise, several turns, near-circular, major axis near y) through every\n"
           "method and prints one table per scenario. Roll errors are in degrees on held-out\n"
           "turns at azimuths not used for fitting, after one fixed reference offset.\n\n"
-          "  --fast     7 scenarios, 2 seeds (the reduced run of the test suite)\n"
+          "  --fast     8 scenarios, 2 seeds (the reduced run of the test suite)\n"
           "  --seeds N  seeds per scenario (default 5), figures are means over seeds\n"
           "  --no-coupling  every scenario without the axial field coupling, whose\n"
           "             azimuth-dependent offset otherwise sets the no-drift floor\n"

@@ -63,6 +63,11 @@ std::vector<Scenario> scenarios(bool fast, bool no_coupling) {
   { SimOptions c = o; add("partial turns 120-270", c, {120, 270, 180, 150, 240, 200, 130, 260}); }
   // The same arcs where they matter: noisier, and without the axial
   // coupling whose azimuth-dependent offset otherwise sets the floor.
+  // Noise 11 counts is 0.39% of the mean calibrated radius (2860 counts),
+  // the mean sample noise of the three HMC5883L recordings in
+  // ../shared/data/real (0.28-0.61%, test_real_data); the default 4 is 0.14%.
+  { SimOptions c = o; c.noise = 11; c.axial_coupling = Vec2::Zero();
+    add("partial turns, HMC5883L noise (11), no coupling", c, {120, 270, 180, 150, 240, 200, 130, 260}); }
   { SimOptions c = o; c.noise = 30; c.axial_coupling = Vec2::Zero();
     add("partial turns, noise 30, no coupling", c, {120, 270, 180, 150, 240, 200, 130, 260}); }
   { SimOptions c = o; c.outlier_fraction = 0.03; add("outliers 3%", c); }
@@ -82,6 +87,7 @@ std::vector<Scenario> scenarios(bool fast, bool no_coupling) {
     for (auto& s : v)
       if (s.name == "clean" || s.name == "typical" || s.name == "outliers 3%" || s.name == "partial turns 120-270" ||
           s.name == "partial turns, noise 30, no coupling" || s.name == "ADC saturation" ||
+          s.name == "partial turns, HMC5883L noise (11), no coupling" ||
           s.name == "major axis near y")
         f.push_back(s);
     return f;

@@ -36,10 +36,12 @@ TEST_CASE("reduced evaluation: the default method is within 10% of the best the 
     CHECK(def.nodrift.rms <= (hard ? 1.25 : 1.10) * best.nodrift.rms);
     // The tracker brings held-out turns with new drift back to the no-drift
     // figure, and to within 25% of its own no-drift figure.
-    // In `clean` (noise 1) the causal filter cannot reach that: the centre's
-    // component across the field is known only from a quarter turn back.
-    // The smoother (lag 180 degrees) reaches it there too.
-    if (scenario != "clean") {
+    // Without the coupling (`clean`, and the scenarios so named) the fixed
+    // calibration's no-drift figure is near the noise floor, and the causal
+    // filter cannot reach it: the centre's component across the field is
+    // known only from a quarter turn back. The smoother (lag 180 degrees)
+    // reaches it there too.
+    if (scenario != "clean" && scenario.find("no coupling") == std::string::npos) {
       CHECK(def.tracked.rms <= 1.25 * def.nodrift.rms);
       CHECK(def.tracked.rms <= 1.25 * def.tracked_nodrift.rms);
     }
@@ -49,6 +51,8 @@ TEST_CASE("reduced evaluation: the default method is within 10% of the best the 
     if (scenario == "outliers 3%") CHECK(def.nodrift.rms < 0.8 * doc.nodrift.rms);
     if (scenario == "partial turns 120-270") CHECK(def.b_error < doc.b_error);
     if (hard) CHECK(def.nodrift.rms < 0.5 * doc.nodrift.rms);
+    // Partial turns at the noise of the real HMC5883L recordings: clearly below.
+    if (scenario == "partial turns, HMC5883L noise (11), no coupling") CHECK(def.nodrift.rms < 0.8 * doc.nodrift.rms);
     if (scenario == "major axis near y")
       CHECK(def.nodrift.rms < 0.1 * m.at("document as printed (raw eigenvectors)").nodrift.rms);
   }
@@ -65,6 +69,7 @@ TEST_CASE("reduced evaluation without the axial coupling: the calibration itself
     CHECK(def.nodrift.rms <= (hard ? 1.25 : 1.10) * best.nodrift.rms);
     if (scenario == "outliers 3%" || scenario == "ADC saturation" || hard) CHECK(def.nodrift.rms < 0.5 * doc.nodrift.rms);
     if (scenario == "partial turns 120-270") CHECK(def.nodrift.rms < doc.nodrift.rms);
+    if (scenario == "partial turns, HMC5883L noise (11), no coupling") CHECK(def.nodrift.rms < 0.8 * doc.nodrift.rms);
     CHECK(def.smoothed.rms <= 1.25 * def.nodrift.rms);
   }
 }

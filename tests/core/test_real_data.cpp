@@ -3,6 +3,8 @@
 // calibrated data lie on a circle, and the roll angle tracks the gyro.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -43,8 +45,24 @@ double spread_pct(const std::vector<double>& r) {
   return 100 * std::sqrt(v / r.size()) / m;
 }
 
+// Sample noise as a percentage of the calibrated radius, from second
+// differences (white noise of std s gives std sqrt(6) s; the smooth roll
+// contributes only its curvature), made robust with the median.
+double noise_pct(const std::vector<Vec2>& h) {
+  std::vector<double> d;
+  double r = 0;
+  for (std::size_t i = 1; i + 1 < h.size(); ++i) {
+    const Vec2 e = h[i + 1] - 2 * h[i] + h[i - 1];
+    d.push_back(std::abs(e.x())), d.push_back(std::abs(e.y()));
+  }
+  for (const Vec2& p : h) r += p.norm();
+  r /= double(h.size());
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return 100 * d[d.size() / 2] / 0.6745 / std::sqrt(6.0) / r;
+}
+
 struct Outcome {
-  double before = 0, after = 0;
+  double before = 0, after = 0, noise = 0;
   CalibrationReport rep;
 };
 
@@ -56,6 +74,7 @@ Outcome calibrate_file(const std::vector<ParsedSample>& s) {
   Outcome o;
   o.rep = r.value;
   std::vector<double> rb, ra;
+  std::vector<Vec2> h;
   Vec2 mean = Vec2::Zero();
   for (std::size_t i = 0; i < s.size(); ++i) mean += Vec2(xy[2 * i], xy[2 * i + 1]);
   mean /= double(s.size());
@@ -63,9 +82,11 @@ Outcome calibrate_file(const std::vector<ParsedSample>& s) {
   for (std::size_t i = 0; i < s.size(); ++i) {
     const Vec2 p(xy[2 * i], xy[2 * i + 1]);
     rb.push_back((p - mean).norm());
-    ra.push_back((c.K * (p - c.b)).norm());
+    h.push_back(c.K * (p - c.b));
+    ra.push_back(h.back().norm());
   }
   o.before = spread_pct(rb), o.after = spread_pct(ra);
+  o.noise = noise_pct(h);
   return o;
 }
 
@@ -99,8 +120,12 @@ TEST_CASE("real data: calibrated radius spread shrinks on every file") {
     REQUIRE(s.size() > 100);
     const Outcome r = calibrate_file(s);
     MESSAGE(std::string(f.path) << ": radius spread " << r.before << "% -> " << r.after << "%, turns "
-                   << r.rep.azimuths[0].coverage.turns << ", outliers " << r.rep.azimuths[0].outliers.size());
+                   << r.rep.azimuths[0].coverage.turns << ", outliers " << r.rep.azimuths[0].outliers.size()
+                   << ", sample noise " << r.noise << "% of the radius (the simulator's default, 4 counts on its "
+                   << "2500-3200-count calibrated radius, is 0.13-0.16%)");
     CHECK(r.after < 0.5 * r.before);
+    CHECK(r.noise > 0.01);
+    CHECK(r.noise < 20);
     CHECK(r.rep.azimuths[0].coverage.turns >= 1);
   }
 }
