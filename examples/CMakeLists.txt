@@ -4,6 +4,10 @@ add_executable(example_c_calibrate c/calibrate.c)
 target_link_libraries(example_c_calibrate PRIVATE magcal_shared m)
 set_target_properties(example_c_calibrate PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
 
+add_executable(example_c_track c/track.c)
+target_link_libraries(example_c_track PRIVATE magcal_shared m)
+set_target_properties(example_c_track PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+
 add_executable(example_cpp_calibrate cpp/calibrate.cpp)
 target_link_libraries(example_cpp_calibrate PRIVATE magcal_core)
 target_compile_options(example_cpp_calibrate PRIVATE ${MAGCAL_FP_FLAGS})

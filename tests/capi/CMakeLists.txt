@@ -39,6 +39,9 @@ if(TARGET example_c_calibrate)
   add_test(NAME capi.example_c COMMAND example_c_calibrate)
   add_test(NAME capi.example_cpp COMMAND example_cpp_calibrate)
   set_tests_properties(capi.example_c capi.example_cpp PROPERTIES PASS_REGULAR_EXPRESSION "roll error: 0\\.[0-9]+ deg")
+  add_test(NAME capi.example_c_track COMMAND example_c_track)
+  set_tests_properties(capi.example_c_track PROPERTIES
+    PASS_REGULAR_EXPRESSION "fixed calibration [0-9.]+ deg, tracker 0\\.[0-9]+ deg, smoothed 0\\.[0-9]+ deg")
 endif()
 
 find_package(Python3 COMPONENTS Interpreter)
