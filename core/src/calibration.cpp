@@ -275,7 +275,17 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
   // The offset model uses the untranslated centres: translation (steps 24-25)
   // erases exactly the per-azimuth information the model needs.
   for (std::size_t i = 0; i < n; ++i) az[i] = rep.azimuths[i].azimuth_deg, bs[i] = raw_centres[i];
-  rep.azimuth_offset = detail::fit_azimuth_offset(az, bs);
+  // Each centre's covariance (shape shared, as the joint fit has it): a
+  // 120-degree arc pins its centre far less than a full turn, and the
+  // offset model weighs the centres by that (generalised least squares).
+  std::vector<EllipseUncertainty> unc(n);
+  std::vector<Mat2> cov(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 shift = o.method == Method::mse ? Vec2(-rep.azimuths[i].translation) : Vec2::Zero();
+    unc[i] = ellipse_uncertainty(spans[i], rep.azimuths[i].ellipse, shift);
+    cov[i] = unc[i].centre_cov_shared_shape;
+  }
+  rep.azimuth_offset = detail::fit_azimuth_offset(az, bs, &cov);
   if (o.bias == BiasModel::harmonic) {
     if (!rep.azimuth_offset.valid)
       return R::failure(Status::invalid_argument,
@@ -317,8 +327,7 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
     a.turn_centre_spread = turn_spread(spans[i], first[i].ellipse, o.fit, o.max_iterations);
     if (!o.compute_uncertainty) continue;
     // For MSE the azimuth's ellipse was fitted to the translated samples.
-    const Vec2 shift = o.method == Method::mse ? Vec2(-a.translation) : Vec2::Zero();
-    const EllipseUncertainty u = ellipse_uncertainty(spans[i], a.ellipse, shift);
+    const EllipseUncertainty& u = unc[i];
     a.centre_stderr = u.centre;
     const double rad = a.radius > 0 ? a.radius : 1;
     const double shape_deg = u.shape / 2 * 180.0 / M_PI;  // axis-ratio error -> roll error amplitude

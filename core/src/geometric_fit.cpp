@@ -236,6 +236,16 @@ EllipseUncertainty ellipse_uncertainty(const PointSpan& points, const Ellipse& e
   const double d11 = cov(2, 2), d22 = cov(4, 4), d12 = cov(3, 3), c1122 = cov(2, 4);
   u.shape = std::sqrt(std::max(0.0, d11 + d22 - 2 * c1122 + 4 * d12)) / 2;
   u.radius = std::sqrt(std::max(0.0, d11 + d22 + 2 * c1122)) / 4;
+  // Shape known, size free: the parameters (cx, cy, e) with Q = (1 + e) Q0.
+  Eigen::Matrix<double, 5, 3> T = Eigen::Matrix<double, 5, 3>::Zero();
+  T(0, 0) = T(1, 1) = 1;
+  T(2, 2) = t(2), T(3, 2) = t(3), T(4, 2) = t(4);
+  const Eigen::Matrix3d I3 = T.transpose() * JtJ * T;
+  Eigen::LDLT<Eigen::Matrix3d> l3(I3);
+  if (l3.info() == Eigen::Success && l3.rcond() > 1e-14) {
+    const Eigen::Matrix3d c3 = l3.solve(Eigen::Matrix3d::Identity()) * sigma2;
+    u.centre_cov_shared_shape = c3.topLeftCorner<2, 2>() * (fr.s * fr.s);
+  }
   return u;
 }
 

@@ -48,8 +48,11 @@ struct JointResult {
 // Levenberg-Marquardt on Sampson distances of all samples together.
 Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterations);
 
-// c_i = b + m cos(psi_i) + n sin(psi_i), least squares.
-AzimuthOffset fit_azimuth_offset(const std::vector<double>& azimuth_deg, const std::vector<Vec2>& centres);
+// c_i = b + m cos(psi_i) + n sin(psi_i), least squares; with `cov` (one
+// centre covariance per azimuth, all positive definite) weighted by their
+// inverses (generalised least squares), else unweighted.
+AzimuthOffset fit_azimuth_offset(const std::vector<double>& azimuth_deg, const std::vector<Vec2>& centres,
+                                 const std::vector<Mat2>* cov = nullptr);
 
 Quality grade(const CalibrationReport& r);
 

@@ -198,3 +198,46 @@ TEST_CASE("radius choices: unit, reference and the ellipse's own mean radius") {
   CHECK(rr.value.output_radius == doctest::Approx(50).epsilon(0.02));
   CHECK(rm.value.output_radius == doctest::Approx(rm.value.azimuths[0].radius).epsilon(0.2));
 }
+
+TEST_CASE("the offset model weighs each centre by its covariance: shorter noisy arcs count less") {
+  // The arcs of the evaluation's partial-turn scenarios, one set per azimuth.
+  const double arcs[8] = {120, 270, 180, 150, 240, 200, 130, 260};
+  auto capture = [&](std::uint64_t seed, double noise, double drift) {
+    Simulation all;
+    for (int i = 0; i < 8; ++i) {
+      SimOptions o = no_drift();
+      o.seed = seed * 1000 + i;
+      o.noise = noise;
+      o.drift_per_turn = drift;
+      o.turns_per_azimuth = drift > 0 ? 3 : 1;
+      o.axial_coupling = Vec2::Zero();
+      o.azimuths_deg = {45.0 * i};
+      if (drift == 0) o.coverage_deg = arcs[i];
+      auto r = simulate(o).value;
+      all.truth = r.truth;
+      all.sets.push_back(std::move(r.sets[0]));
+    }
+    return all;
+  };
+  for (const auto& [noise, drift] : {std::pair<double, double>{30, 0}, {4, 20}}) {
+    CAPTURE(noise);
+    CAPTURE(drift);
+    double weighted = 0, plain = 0;
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      const Simulation sim = capture(seed, noise, drift);
+      auto r = calibrate(inputs_of(sim), CalibrationOptions());
+      REQUIRE_MESSAGE(r.ok(), r.error.message);
+      CHECK(r.value.azimuth_offset.weighted);
+      Vec2 mean = Vec2::Zero();  // what the unweighted model gives for even azimuths
+      for (const auto& a : r.value.azimuths) mean += a.b;
+      mean /= double(r.value.azimuths.size());
+      weighted += (r.value.b - sim.truth.b).norm() / 10;
+      plain += (mean - sim.truth.b).norm() / 10;
+    }
+    MESSAGE("|b - b_true| over 10 seeds: weighted " << weighted << ", unweighted mean of the centres " << plain);
+    // Noisy partial arcs: clearly better. Drifting full turns (the centres
+    // scatter by more than their noise): the weights even out, no worse.
+    if (drift == 0) CHECK(weighted < 0.85 * plain);
+    else CHECK(weighted < 1.05 * plain);
+  }
+}

@@ -27,9 +27,11 @@ bool parse_method(const char* name, Method* out) noexcept;
 // How b is formed from the per-azimuth centres.
 enum class BiasModel : int {
   mean = 0,      // b = mean of the b_i (the document, eq. 36)
-  harmonic = 1,  // b from c_i = b + m cos(psi_i) + n sin(psi_i) (needs >= 3 distinct azimuths)
+  harmonic = 1,  // b from c_i = b + m cos(psi_i) + n sin(psi_i) (needs >= 3 distinct azimuths);
+                 // with 4 or more, each c_i weighted by its covariance plus the scatter the
+                 // noise does not explain (short noisy arcs weigh less, drift evens it out)
   automatic = 2, // harmonic when the azimuths separate b from the harmonic terms, else mean;
-                 // identical to mean for evenly spread azimuths
+                 // for evenly spread azimuths and equal arcs about the mean
 };
 
 const char* bias_model_name(BiasModel b) noexcept;  // "mean", "harmonic", "automatic"
@@ -48,7 +50,8 @@ struct CalibrationOptions {
   bool exclude_saturated = true;       // drop clipped samples (plateaus at the extremes)
   double saturation_low = 0, saturation_high = 0;  // explicit ADC limits when low < high; else auto
   int max_iterations = 100;            // geometric and joint refinement; 1..10000
-  bool compute_uncertainty = true;
+  bool compute_uncertainty = true;    // standard errors and predicted roll error in the report (the
+                                      // centre covariances the offset model weighs by are always computed)
 };
 
 // The document's configuration, kept by name: MSE translation, its least
@@ -84,6 +87,7 @@ struct AzimuthReport {
 struct AzimuthOffset {
   bool valid = false;  // needs >= 3 distinct azimuths that span the circle
   Vec2 b{0, 0}, m{0, 0}, n{0, 0};  // c(psi) = b + m cos psi + n sin psi
+  bool weighted = false;  // fitted with each centre's covariance (short arcs weigh less), else unweighted
   std::vector<double> roll_error_deg;  // per azimuth: the largest roll error the offset causes
 };
 

@@ -61,6 +61,10 @@ struct EllipseUncertainty {
   double shape = 0;   // std error of log(semi_major / semi_minor)
   double radius = 0;  // std error of the mean radius, relative
   double sigma = 0;   // residual std dev, input units
+  // Covariance of the centre (input units^2) with the shape known and the
+  // size free: what a fit sharing its shape with other azimuths knows of
+  // this azimuth's centre. Zero when it cannot be computed.
+  Mat2 centre_cov_shared_shape = Mat2::Zero();
 };
 EllipseUncertainty ellipse_uncertainty(const PointSpan& points, const Ellipse& e, const Vec2& shift);
 
