@@ -294,8 +294,9 @@ typedef struct magcal_tracker_options {
                               [0, 3600], else MAGCAL_INVALID_ARGUMENT (as is > 0 with the window method);
                               180 reaches the no-drift accuracy in `magcal evaluate` */
   size_t smooth_max_samples; /* kalman with smoothing: history kept, about 300 bytes per sample; raised to
-                              at least 64, above 1<<20 MAGCAL_INVALID_ARGUMENT; default 4096. When full
-                              (a stalled roll), everything in it is smoothed with the data there is. */
+                              at least 64, above 1<<20 MAGCAL_INVALID_ARGUMENT; default 4096. A lag needs
+                              about 1.5 lag's worth of samples; when full (a slow or stalled roll), the
+                              older half is smoothed with the data there is. */
 } magcal_tracker_options;
 
 MAGCAL_API magcal_tracker_options magcal_tracker_default_options(void);

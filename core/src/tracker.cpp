@@ -27,7 +27,7 @@ RollTracker::RollTracker(const Calibration& c, TrackerOptions o) : cal_(c), opt_
 
 void RollTracker::reset() {
   // Samples pushed before the reset still get their smoothed roll.
-  if (hist_size_ > 0) smooth_pass(true);
+  if (hist_size_ > 0) smooth_pass(hist_size_);
   abs_sweep_ = since_pass_ = 0;
   last_used_ = 0;
   head_ = size_ = count_ = refits_ = 0;

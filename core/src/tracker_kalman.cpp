@@ -139,7 +139,7 @@ double RollTracker::push_kalman(const Vec2& h) {
     abs_sweep_ += std::abs(d);
     since_pass_ += std::abs(d);
     record(h, kUsed, dt, &P_pred[0][0], last_angle_ * 180.0 / M_PI);
-    if (since_pass_ >= 0.5 * opt_.smooth_lag_deg * M_PI / 180.0) smooth_pass(false);
+    if (since_pass_ >= 0.5 * opt_.smooth_lag_deg * M_PI / 180.0) smooth_pass(0);
   }
   return last_angle_ * 180.0 / M_PI;
 }

@@ -40,7 +40,10 @@ void RollTracker::record(const Vec2& h, int kind, double dt, const double* P_pre
       hist_ = std::move(grown);
       hist_head_ = 0;
     } else {
-      smooth_pass(true);  // full: the roll stalled, or a very long lag
+      // Full: the roll is slow or stalled, or the lag is longer than the
+      // history holds. The older half goes with the data there is, so the
+      // newer half still has half a history of samples after it.
+      smooth_pass(hist_size_ / 2);
     }
   }
   if (kind == kUsed && dt >= 0 && last_used_ > hist_base_) {
@@ -70,16 +73,13 @@ void RollTracker::record(const Vec2& h, int kind, double dt, const double* P_pre
   }
 }
 
-void RollTracker::smooth_pass(bool all) {
+void RollTracker::smooth_pass(std::size_t at_least) {
   since_pass_ = 0;
   if (hist_size_ == 0) return;
   const double lag = opt_.smooth_lag_deg * M_PI / 180.0;
   const double newest = entry(hist_size_ - 1).sweep;
-  std::size_t done = 0;  // the oldest `done` entries are smoothed and released
-  if (all)
-    done = hist_size_;
-  else
-    while (done < hist_size_ && newest - entry(done).sweep >= lag) ++done;
+  std::size_t done = std::min(at_least, hist_size_);  // the oldest `done` entries are released
+  while (done < hist_size_ && newest - entry(done).sweep >= lag) ++done;
   if (done == 0) return;
   // Backward from the newest used sample: x_s(k) = x(k) + G (x_s(j) - F x(k)),
   // j the next used sample after k. Only the means are needed, so the
@@ -122,7 +122,7 @@ std::size_t RollTracker::pop_smoothed(double* out, std::size_t cap) {
 }
 
 void RollTracker::finish_smoothing() {
-  if (hist_size_ > 0) smooth_pass(true);
+  if (hist_size_ > 0) smooth_pass(hist_size_);
 }
 
 }  // namespace magcal

@@ -292,3 +292,22 @@ TEST_CASE("smoothing options out of range fall back to off / the bounds") {
   w.finish_smoothing();
   CHECK(w.smoothed_available() == 0);
 }
+
+TEST_CASE("a lag longer than the history holds: the older half is smoothed, still better than causal") {
+  SimOptions so;
+  so.azimuths_deg = {30};
+  so.turns_per_azimuth = 4;
+  so.samples_per_turn = 4000;  // lag 360 needs about 6000 samples; the default history holds 4096
+  so.drift_per_turn = 20;
+  so.noise = 1;
+  so.axial_coupling = Vec2::Zero();
+  const auto sim = simulate(so).value;
+  Calibration c;
+  c.K = sim.truth.K, c.b = sim.truth.b;
+  TrackerOptions o;
+  o.smooth_lag_deg = 360;
+  const double causal = tracked_rms(sim, c, {});
+  const double smooth = rms_after_first_turn(sim, smoothed_rolls(sim, c, o, 500));
+  MESSAGE("4000 samples/turn, lag 360, history 4096: causal " << causal << " deg, smoothed " << smooth << " deg");
+  CHECK(smooth < 0.8 * causal);
+}

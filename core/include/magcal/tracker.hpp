@@ -52,9 +52,10 @@ struct TrackerOptions {
   // kalman: refine each roll with the samples of the next smooth_lag_deg of
   // roll (0 = off, no history kept). [0, 3600]
   double smooth_lag_deg = 0;
-  // kalman with smoothing: samples of history kept (about 300 bytes each).
-  // When full (a roll that stalls), all of them are smoothed with the data
-  // there is. [64, 1 << 20]
+  // kalman with smoothing: samples of history kept (about 300 bytes each);
+  // a lag needs about 1.5 lag's worth of samples. When full (a slow or
+  // stalled roll, or a lag longer than this holds), the older half is
+  // smoothed with the data there is. [64, 1 << 20]
   std::size_t smooth_max_samples = 4096;
 };
 
@@ -93,7 +94,9 @@ class RollTracker {
   };
   SmoothEntry& entry(std::size_t i) { return hist_[(hist_head_ + i) % hist_.size()]; }
   void record(const Vec2& h, int kind, double dt, const double* P_pred, double roll);
-  void smooth_pass(bool all);
+  // Smooths and releases the entries at least one lag old, and at least the
+  // oldest `at_least` of them.
+  void smooth_pass(std::size_t at_least);
   void refit();
   double push_kalman(const Vec2& h);
   double kalman_angle(const Vec2& h);
