@@ -32,7 +32,9 @@ target_link_options(magcal_shared PRIVATE
   "LINKER:--no-undefined")
 set_target_properties(magcal_shared PROPERTIES
   OUTPUT_NAME magcal EXPORT_NAME magcal LINKER_LANGUAGE CXX
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  # While on 0.x a minor version may break the ABI (0.2 grew
+  # magcal_tracker_options), so the soname carries it: libmagcal.so.0.2.
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
   LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/magcal.map)
 
 # Self-contained archive: the core's objects go in too, so an installed

@@ -326,7 +326,7 @@ export interface TrackerOptions {
    * `magcal evaluate`.
    */
   smoothLagDeg?: number;
-  /** kalman with smoothing: samples of history kept (about 300 bytes each; a lag needs about 1.5 lag's worth), [64, 2^20]; default 4096. When full, the older half is smoothed with the data there is. */
+  /** kalman with smoothing: samples of history kept (about 300 bytes each; a lag needs about 1.5 lag's worth), at most 2^20, raised to at least 64; default 4096. When full, the older half is smoothed with the data there is. */
   smoothMaxSamples?: number;
 }
 

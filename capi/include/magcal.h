@@ -45,7 +45,7 @@ extern "C" {
 
 /* ---- version ----------------------------------------------------------- */
 #define MAGCAL_VERSION_MAJOR 0
-#define MAGCAL_VERSION_MINOR 1
+#define MAGCAL_VERSION_MINOR 2
 #define MAGCAL_VERSION_PATCH 0
 #define MAGCAL_VERSION_NUMBER \
   (MAGCAL_VERSION_MAJOR * 10000 + MAGCAL_VERSION_MINOR * 100 + MAGCAL_VERSION_PATCH)
@@ -278,7 +278,11 @@ typedef enum magcal_tracker_method {
 
 /* Mirrors magcal::TrackerOptions. Out-of-range values are replaced by the
  * defaults (max_window is raised to at least 16), as the core does. Start
- * from magcal_tracker_default_options(): fields may be added at the end. */
+ * from magcal_tracker_default_options(): fields may be added at the end in a
+ * later minor version. That keeps sources compatible but not binaries (the
+ * struct is passed by value and copied whole), so while on 0.x the soname
+ * carries the minor version: 0.2 added smooth_lag_deg and smooth_max_samples
+ * (libmagcal.so.0.2). */
 typedef struct magcal_tracker_options {
   size_t max_window;       /* window: samples kept for the circle fit; >= 16, default 4096 */
   double refit_sweep_deg;  /* window: refit after the roll has swept this much; (0, 3600], default 45 */
@@ -310,7 +314,10 @@ MAGCAL_API void magcal_tracker_free(magcal_tracker* t);
 /* Pushes n raw samples (xy interleaved, 2n doubles) in order; out_roll_deg
  * gets n roll angles in degrees, (-180, 180], each with the centre current
  * when its sample arrived. A non-finite sample gives NaN and never enters
- * the estimate (not an error). out_roll_deg may alias xy. */
+ * the estimate (not an error). out_roll_deg may alias xy. With smoothing
+ * on, a push may allocate: on MAGCAL_OUT_OF_MEMORY the samples before the
+ * failing one were pushed and their rolls written (an exception to the
+ * rule that outputs are untouched on failure). */
 MAGCAL_API magcal_status magcal_tracker_push(magcal_tracker* t, const double* xy, size_t n,
                                              double* out_roll_deg);
 /* Current offset estimate in calibrated space (subtracted after K). */

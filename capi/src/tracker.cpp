@@ -121,7 +121,6 @@ magcal_status magcal_tracker_reset(magcal_tracker* t) {
 magcal_status magcal_tracker_smoothed(magcal_tracker* t, double* out_roll_deg, size_t cap, size_t* count) {
   static const char* fn = "magcal_tracker_smoothed";
   MAGCAL_REQUIRE(fn, count != nullptr, "count is NULL");
-  *count = 0;
   MAGCAL_REQUIRE(fn, t != nullptr, "tracker is NULL");
   MAGCAL_REQUIRE(fn, out_roll_deg != nullptr || cap == 0, "out_roll_deg is NULL and cap is not 0");
   *count = t->tracker.pop_smoothed(out_roll_deg, cap);

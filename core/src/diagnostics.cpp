@@ -35,7 +35,15 @@ AzimuthOffset fit_azimuth_offset(const std::vector<double>& az, const std::vecto
   o.b = Vec2(X(0, 0), X(0, 1));
   o.m = Vec2(X(1, 0), X(1, 1));
   o.n = Vec2(X(2, 0), X(2, 1));
-  if (cov && cov->size() == n && n > 3) {
+  // Every centre needs a covariance of its own (positive definite): one
+  // that could not be computed would get the largest weight once tau^2 is
+  // added. Otherwise the fit stays unweighted.
+  bool all_pd = cov && cov->size() == n;
+  for (std::size_t i = 0; all_pd && i < n; ++i) {
+    const Mat2& C = (*cov)[i];
+    all_pd = C.allFinite() && C(0, 0) > 0 && C(0, 0) * C(1, 1) - C(0, 1) * C(1, 0) > 0;
+  }
+  if (all_pd && n > 3) {
     // The centres scatter by more than their sample noise when the offset
     // drifts or the model is not exact: that excess (tau^2 per axis, from
     // the unweighted residuals by the method of moments) is added to every

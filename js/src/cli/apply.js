@@ -110,11 +110,12 @@ export async function runApply(argv, load) {
   try {
     stats = await readSamples('apply', a.positional[0], m, po, sink);
   } finally {
-    // The last rows, also after a read error: every sample read gets its row.
+    // The last rows, also after a read error (as the native CLI): every
+    // sample read gets its row.
     if (tracker && lag > 0) printSmoothed(tracker.finish());
+    flush();
+    if (tracker) tracker.close();
   }
-  flush();
-  if (tracker) tracker.close();
   if (stats.samples === 0) throw new CliError(`${a.positional[0]}: no samples read`);
   return 0;
 }
