@@ -76,8 +76,9 @@ double tracked_median(const Simulation& sim, const Calibration& c, const Tracker
   return e[e.size() / 2];
 }
 
-Simulation drifting(double drift, std::uint64_t seed, double outliers = 0) {
+Simulation drifting(double drift, std::uint64_t seed, double outliers = 0, double noise = 4) {
   SimOptions o;
+  o.noise = noise;
   o.drift_per_turn = drift;
   o.turns_per_azimuth = 4;
   o.axial_coupling = Vec2::Zero();
@@ -197,14 +198,7 @@ double rms_after_first_turn(const Simulation& sim, const std::vector<std::vector
 }  // namespace
 
 TEST_CASE("the smoother refines every sample's roll once, in order, and beats the causal filter on drift") {
-  SimOptions so;
-  so.drift_per_turn = 20;
-  so.noise = 1;
-  so.turns_per_azimuth = 4;
-  so.axial_coupling = Vec2::Zero();
-  const auto sim = simulate(so).value;
-  so.drift_per_turn = 0;
-  const auto calm = simulate(so).value;
+  const auto sim = drifting(20, 1, 0, 1), calm = drifting(0, 1, 0, 1);
   Calibration c;
   c.K = sim.truth.K, c.b = sim.truth.b;
   TrackerOptions o;
