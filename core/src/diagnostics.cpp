@@ -41,7 +41,7 @@ AzimuthOffset fit_azimuth_offset(const std::vector<double>& az, const std::vecto
   bool all_pd = cov && cov->size() == n;
   for (std::size_t i = 0; all_pd && i < n; ++i) {
     const Mat2& C = (*cov)[i];
-    all_pd = C.allFinite() && C(0, 0) > 0 && C(0, 0) * C(1, 1) - C(0, 1) * C(1, 0) > 0;
+    all_pd = C.allFinite() && C(0, 0) > 0 && C.determinant() > 0;
   }
   if (all_pd && n > 3) {
     // The centres scatter by more than their sample noise when the offset
@@ -62,13 +62,11 @@ AzimuthOffset fit_azimuth_offset(const std::vector<double>& az, const std::vecto
     // whitened rows: with W_i = (cov_i + tau^2 I)^-1 = L_i L_i^T, minimise
     // sum |L_i^T (c_i - A_i x)|^2, x = [b; m; n], A_i = [I, cos psi_i I, sin psi_i I].
     // (The same SVD as the unweighted fit: no second solver in the wasm build.)
+    // Each cov_i + tau^2 I is positive definite, as cov_i is (checked above).
     Eigen::MatrixXd Aw(2 * n, 6), Yw(2 * n, 1);
-    bool ok = true;
-    for (std::size_t i = 0; i < n && ok; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       const Mat2 C = (*cov)[i] + tau2 * Mat2::Identity();
-      const double det = C(0, 0) * C(1, 1) - C(0, 1) * C(1, 0);
-      ok = C.allFinite() && C(0, 0) > 0 && det > 0;
-      if (!ok) break;
+      const double det = C.determinant();
       // W = C^-1 = [[a, b], [b, d]]; L = [[sqrt a, 0], [b / sqrt a, sqrt(d - b^2 / a)]].
       const double a = C(1, 1) / det, b = -C(0, 1) / det, d = C(0, 0) / det;
       const double l11 = std::sqrt(a), l21 = b / l11, l22 = std::sqrt(std::max(d - l21 * l21, 0.0));
@@ -80,14 +78,12 @@ AzimuthOffset fit_azimuth_offset(const std::vector<double>& az, const std::vecto
       Aw.middleRows(2 * i, 2) = Lt * Ai;
       Yw.middleRows(2 * i, 2) = Lt * c[i];
     }
-    if (ok) {
-      Eigen::JacobiSVD<Eigen::MatrixXd> w(Aw, Eigen::ComputeThinU | Eigen::ComputeThinV);
-      const Eigen::MatrixXd x = w.solve(Yw);
-      const auto ws = w.singularValues();
-      if (ws(5) > 1e-9 * ws(0) && x.allFinite()) {
-        o.b = Vec2(x(0, 0), x(1, 0)), o.m = Vec2(x(2, 0), x(3, 0)), o.n = Vec2(x(4, 0), x(5, 0));
-        o.weighted = true;
-      }
+    Eigen::JacobiSVD<Eigen::MatrixXd> w(Aw, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::MatrixXd x = w.solve(Yw);
+    const auto ws = w.singularValues();
+    if (ws(5) > 1e-9 * ws(0) && x.allFinite()) {
+      o.b = Vec2(x(0, 0), x(1, 0)), o.m = Vec2(x(2, 0), x(3, 0)), o.n = Vec2(x(4, 0), x(5, 0));
+      o.weighted = true;
     }
   }
   return o;
