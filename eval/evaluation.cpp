@@ -64,8 +64,8 @@ std::vector<Scenario> scenarios(bool fast, bool no_coupling) {
   // The same arcs where they matter: noisier, and without the axial
   // coupling whose azimuth-dependent offset otherwise sets the floor.
   // Noise 11 counts is 0.39% of the mean calibrated radius (2860 counts),
-  // the mean sample noise of the three HMC5883L recordings in
-  // ../shared/data/real (0.28-0.61%, test_real_data); the default 4 is 0.14%.
+  // the mean sample noise of the three HMC5883L recordings that
+  // tests/core/test_real_data.cpp reads (0.28-0.61%); the default 4 is 0.14%.
   { SimOptions c = o; c.noise = 11; c.axial_coupling = Vec2::Zero();
     add("partial turns, HMC5883L noise (11), no coupling", c, {120, 270, 180, 150, 240, 200, 130, 260}); }
   { SimOptions c = o; c.noise = 30; c.axial_coupling = Vec2::Zero();

@@ -14,7 +14,7 @@ cfg=(-DCMAKE_BUILD_TYPE=Release -DMAGCAL_BUILD_WASM=ON -DMAGCAL_BUILD_TESTS=OFF)
 [ -n "${MAGCAL_WASM_LINK_OPT:-}" ] && cfg+=("-DMAGCAL_WASM_LINK_OPT=${MAGCAL_WASM_LINK_OPT}")
 mkdir -p "$build"
 if [ ! -f "$build/CMakeCache.txt" ] || [ -n "${MAGCAL_WASM_LINK_OPT:-}" ]; then
-  # Our toolchain file and emulator replace emcmake's defaults (TOOLCHAIN.md).
+  # Our toolchain file and emulator replace emcmake's defaults (docs/toolchain.md).
   emcmake cmake -S "$root" -B "$build" \
     -DCMAKE_TOOLCHAIN_FILE="$root/wasm/toolchain.cmake" \
     "-DCMAKE_CROSSCOMPILING_EMULATOR=node;--no-experimental-fetch" \

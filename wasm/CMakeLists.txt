@@ -1,8 +1,7 @@
 # The Embind module: the core and nothing else. The JS package (js/) wraps it.
-# Sizes were measured for each link level: linking at -Oz gives the smallest
-# .wasm for Eigen code (TOOLCHAIN.md), but:
-# -O3 at link: 1.4x native for a fit instead of 2.2x at -Oz, for 8 KB more gzip
-# (js/bench/bench.mjs; 158 KB against 150 KB gzip in all).
+# Link level: -Oz gives the smallest .wasm for Eigen code, but -O3 makes a fit
+# about 1.4x native instead of 2.2x for about 8 KB more gzip (docs/toolchain.md,
+# docs/performance.md).
 set(MAGCAL_WASM_LINK_OPT "-O3" CACHE STRING "Optimisation level of the wasm link step")
 set(MAGCAL_WASM_MAX_MEMORY "1GB" CACHE STRING "Cap on the wasm heap (memory growth stops there)")
 
@@ -15,7 +14,7 @@ target_link_libraries(magcal_wasm PRIVATE magcal::core)
 target_compile_options(magcal_wasm PRIVATE ${MAGCAL_FP_FLAGS} -Wall -Wextra)
 set_target_properties(magcal_wasm PROPERTIES OUTPUT_NAME magcal_wasm SUFFIX ".mjs")
 # ENVIRONMENT=web: 3.1.6's ES6 glue breaks in Node's ESM scope, so Node gets a
-# small entry (js/src/load.node.js) that hands the .wasm bytes in as wasmBinary.
+# small entry (js/src/loader.node.js) that hands the .wasm bytes in as wasmBinary.
 # No exception machinery: the core returns status codes, the bindings return
 # {status, message} objects and the JS layer throws.
 target_link_options(magcal_wasm PRIVATE

@@ -49,8 +49,8 @@ val fit_ellipse_js(val xy_in, std::string method) {
 
 // The ellipse crosses as plain numbers (no property reads) and the result
 // as a Float64Array [coveredDeg, largestGapDeg, gapStartDeg, sweptDeg,
-// turns]: these run on every few samples of a live capture, where the
-// Embind object traffic used to cost several times the work itself.
+// turns]: these run on every few samples of a live capture, where
+// Embind object traffic would cost several times the work itself.
 val coverage_js(val xy_in, double cx, double cy, double semi_major, double semi_minor, double angle_deg) {
   const Doubles xy(xy_in);
   const Coverage c = measure_coverage(span_of(xy), make_ellipse(Vec2(cx, cy), semi_major, semi_minor, angle_deg));

@@ -26,8 +26,8 @@ inline std::vector<double> to_doubles(const val& v) {
 }
 
 // An input array copied into the heap once (one TypedArray.set), without
-// the zero-fill of convertJSArrayToNumberVector's resize: for a fit, that
-// fill was a second write of every sample.
+// the zero-fill of convertJSArrayToNumberVector's resize, which for a fit
+// would be a second write of every sample.
 class Doubles {
  public:
   explicit Doubles(const val& v) : n_(v["length"].as<std::size_t>()), p_(new double[n_ > 0 ? n_ : 1]) {

@@ -1,5 +1,5 @@
-# Debian's Emscripten 3.1.6 toolchain plus the two fixes this machine needs
-# (see TOOLCHAIN.md): emcc's JS optimiser finds Debian's node-acorn only with
+# Debian's Emscripten 3.1.6 toolchain plus the two fixes it needs with Node 20
+# (see docs/toolchain.md): emcc's JS optimiser finds Debian's node-acorn only with
 # NODE_PATH set *at link time*, which ENV{NODE_PATH} here would not do; and
 # emcmake's default test emulator passes a flag Node 20 rejects.
 include(/usr/share/emscripten/cmake/Modules/Platform/Emscripten.cmake)

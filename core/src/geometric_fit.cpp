@@ -191,8 +191,9 @@ Result<EllipseFit> refine_geometric(const PointSpan& points, const Ellipse& star
   std::size_t used = 0, candidates = 0;
   for (std::size_t i = 0; i < points.count; ++i) candidates += points.used(i);
   // Long sets: converge on every k-th sample (at most kCoarse), then finish
-  // with Gauss-Newton on all of them, as the joint fit does: 10,000 samples
-  // took 8 full passes, now about 3 full passes and the coarse ones.
+  // with Gauss-Newton on all of them, as the joint fit does: the iterations
+  // far from the minimum are paid on the subsample, and only the last few
+  // full passes see every sample.
   constexpr std::size_t kCoarse = 4096;
   int it = 0;
   bool done = false;

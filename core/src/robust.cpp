@@ -199,8 +199,8 @@ Result<EllipseFit> robust_fit(const PointSpan& p0, std::vector<std::uint8_t>& ma
   if (candidates > 2 * kCoarse) {
     // Long captures: the rounds run on every k-th candidate (the same share
     // of outliers, the same noise), then one pass over all samples applies
-    // the limit found there, and one refit follows. On 100,000 samples per
-    // azimuth this took the rounds from a fifth of a calibration to a tenth.
+    // the limit found there, and one refit follows: the rounds then cost the
+    // same on any length of capture, and the subsample still pins the limit.
     const std::vector<double> sub = strided_used(p, candidates, kCoarse);  // p.excluded is base here
     const std::vector<std::uint8_t> sub_base(sub.size() / 2, 0);
     const Rounds coarse =

@@ -1,11 +1,12 @@
-// Size budget of the web payload: .wasm + ES6 glue, gzip -9. The budget is
-// ~15% above the size measured when it was set; raise it only on purpose.
+// Size budget of the web payload: .wasm + ES6 glue, gzip -9. The budget sits
+// a little above the current size (docs/performance.md), so that growth is a
+// decision: raise it only on purpose.
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
 
-const BUDGET_GZIP_BYTES = 180_000; // measured 158,257 (wasm 144,416 + glue 13,841, gzip -9), link -O3: +14%
+const BUDGET_GZIP_BYTES = 180_000;
 
 test(`wasm + glue gzipped stay within ${BUDGET_GZIP_BYTES} bytes`, (t) => {
   const size = (f) => {

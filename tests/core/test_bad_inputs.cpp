@@ -370,9 +370,9 @@ TEST_CASE("bad input: binary garbage") {
 }
 
 TEST_CASE("bad input: a stray first line does not cost the next line") {
-  // Regression: a first line rejected as a header (one word) or as data (one
-  // number) used to fix the delimiter it was split with, so the first real
-  // line after it ("1,2", split on spaces) was rejected too.
+  // A first line rejected as a header (one word) or as data (one number)
+  // must not fix the delimiter it was split with; if it did, the first real
+  // line after it ("1,2", split on spaces) would be rejected too.
   for (std::string first : {"g", "Starting...", "5", "-"}) {
     CAPTURE(first);
     StreamParser p;

@@ -1,4 +1,4 @@
-// The compensation coefficient K and zero bias b of one ellipse (METHOD.md 3):
+// The compensation coefficient K and zero bias b of one ellipse (docs/method.md, section 3):
 // h = K (h_m - b) maps the ellipse onto a circle of radius R.
 #pragma once
 
@@ -13,7 +13,7 @@ enum class KForm : int {
   document = 1,   // K = R Lambda^1/2 U^T, U a proper rotation within 45 degrees of identity
   // K = R Lambda^1/2 U^T with U exactly as the eigen solver returns it (det may
   // be -1, sign and order left to rounding): the document as printed. Only for
-  // reproducing METHOD.md section 7's pitfall; never average it.
+  // reproducing the reflection pitfall (docs/method.md, section 8); never average it.
   document_raw = 2,
 };
 
@@ -30,7 +30,7 @@ bool parse_radius_mode(const char* name, RadiusMode* out) noexcept;  // "mean", 
 
 // Canonical eigen-decomposition Q = U diag(lambda) U^T with det U = +1 and the
 // rotation angle of U in (-45, 45] degrees, so that the choice is the same for
-// every azimuth whatever the solver returns (METHOD.md section 7).
+// every azimuth whatever the solver returns (docs/method.md, section 8).
 void canonical_eigen(const Mat2& Q, Mat2* U, Vec2* lambda);
 
 // K for a normalised ellipse matrix Q ((p-c)^T Q (p-c) = 1) and radius R.

@@ -1,5 +1,5 @@
 // A dual-axis magnetometer on a rolling carrier, with ground truth
-// (METHOD.md section 1). Seeded and reproducible: the same options give the
+// (docs/method.md, section 1). Seeded and reproducible: the same options give the
 // same samples on every platform (its own PRNG and Gaussian, no <random>
 // distributions, whose output differs between standard libraries).
 #pragma once
