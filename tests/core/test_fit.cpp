@@ -70,8 +70,9 @@ TEST_CASE("noisy partial arc: centre errors of the geometric and least-squares f
   std::nth_element(err_geo.begin(), err_geo.begin() + 20, err_geo.end());
   MESSAGE("median centre error on a 120 degree arc, noise 80: lsq " << err_lsq[20] << ", geometric " << err_geo[20]);
   // Measured, not hoped for: on a short noisy arc the per-set maximum-
-  // likelihood fit is no better than the document's least squares (README,
-  // "Estimators"); what helps there is the joint fit (test_calibration).
+  // likelihood fit is no better than the document's least squares
+  // (docs/evaluation.md, "Estimators"); what helps there is the joint fit
+  // (test_calibration).
   CHECK(err_geo[20] < 1.5 * err_lsq[20]);
   CHECK(err_lsq[20] < 600);
 }
