@@ -261,3 +261,70 @@ export declare function captureFromStream(readable: ReadableLike, session: Captu
 export declare function replayCsvFile(
   path: string | URL, session: CaptureSession, options?: ReplayOptions & { parser?: StreamParserOptions },
 ): Promise<ReplayResult & { rejected: number }>;
+
+/**
+ * Node only: serial port settings, Web Serial's names (as openSerialCapture)
+ * or the `serialport` package's own (rtscts, xon, xoff, hupcl, lock, ...).
+ */
+export interface SerialPortSettings {
+  dataBits?: 5 | 6 | 7 | 8;
+  stopBits?: 1 | 1.5 | 2;
+  parity?: 'none' | 'even' | 'odd' | 'mark' | 'space';
+  flowControl?: 'none' | 'hardware';
+  bufferSize?: number;
+  [serialportOption: string]: unknown;
+}
+export interface SerialPortCaptureOptions extends StreamCaptureOptions {
+  session: CaptureSession;
+  /** Default 115200. */
+  baudRate?: number;
+  serialOptions?: SerialPortSettings;
+  /** A SerialPort class to use instead of the `serialport` package's (e.g. its SerialPortMock). */
+  SerialPort?: new (options: Record<string, unknown>) => unknown;
+}
+/** Node only. A capture from one port opened with the `serialport` package. */
+export declare class SerialPortCapture extends StreamCapture {
+  /** The serialport SerialPort. */
+  readonly port: unknown;
+  readonly path: string;
+}
+/**
+ * Node only. Opens a serial port through the optional `serialport` package
+ * (imported on first use; INVALID_ARGUMENT saying how to install it when it
+ * is missing) and streams its lines into the session as openSerialCapture()
+ * does: a disconnect ends the capture with reason 'error' keeping every
+ * complete line; a new capture on the session drops the partial first line.
+ */
+export declare function openSerialPortCapture(path: string, options: SerialPortCaptureOptions): Promise<SerialPortCapture>;
+
+export interface SerialPortLinkOptions extends SerialPortCaptureOptions {
+  /** Reopen the port when it comes back after a disconnect (default true). */
+  reconnect?: boolean;
+  /** Retry interval while the port is gone, ms (default 250). */
+  retryMs?: number;
+}
+export interface SerialPortLinkResult {
+  reason: 'closed' | 'error';
+  connections: number;
+  /** Samples added over all connections. */
+  samples: number;
+  last: CaptureResult | null;
+}
+export interface SerialPortLinkEventMap extends StreamCaptureEventMap {
+  open: CustomEvent<{ capture: SerialPortCapture; connection: number }>;
+  disconnect: CustomEvent<{ result: CaptureResult; connection: number }>;
+  retry: CustomEvent<{ error: unknown; attempts: number }>;
+}
+/** Node only. A port reopened after every disconnect, feeding one session. */
+export declare class SerialPortLink extends EventTarget {
+  readonly path: string;
+  /** The open connection's capture, or null while the port is gone. */
+  readonly capture: SerialPortCapture | null;
+  readonly connections: number;
+  readonly done: Promise<SerialPortLinkResult>;
+  stop(): Promise<SerialPortLinkResult>;
+  addEventListener<K extends keyof SerialPortLinkEventMap>(type: K, listener: (ev: SerialPortLinkEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
+  addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
+}
+/** Node only. Opens `path` (rejects if that fails) and keeps capturing across disconnects. */
+export declare function captureSerialPort(path: string, options: SerialPortLinkOptions): Promise<SerialPortLink>;

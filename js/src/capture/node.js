@@ -1,7 +1,8 @@
 /**
- * Node adapters for capture sessions: any Readable (a file, a TCP socket,
- * a serial device opened as a file) and recorded CSV files replayed in
- * real time. Also re-exports everything of ./index.js.
+ * Node adapters for capture sessions: real serial ports (./serialport.js,
+ * over the optional `serialport` package), any Readable (a file, a TCP
+ * socket, a serial device opened as a file) and recorded CSV files replayed
+ * in real time. Also re-exports everything of ./index.js.
  * @module magcal/capture/node
  */
 import { readFile } from 'node:fs/promises';
@@ -9,6 +10,7 @@ import { StreamCapture, pump } from './feed.js';
 import { replayCsv } from './replay.js';
 
 export * from './index.js';
+export { openSerialPortCapture, captureSerialPort, SerialPortCapture, SerialPortLink } from './serialport.js';
 
 /**
  * Reads a Node readable stream into a session until it ends (a last line

@@ -32,3 +32,16 @@ async function main(): Promise<void> {
   await replayCsv('t,x,y\n0,1,2\n', s, { rateHz: 1000 });
 }
 void main;
+
+import { openSerialPortCapture, captureSerialPort, type SerialPortLinkResult } from '../../capture.js';
+async function serial(): Promise<void> {
+  const m = await createMagcal();
+  const session = new CaptureSession(m);
+  const c = await openSerialPortCapture('/dev/ttyUSB0', { session, baudRate: 115200, serialOptions: { parity: 'even', dataBits: 7 } });
+  console.log(c.path, (await c.close()).reason);
+  const link = await captureSerialPort('/dev/ttyACM0', { session, retryMs: 100 });
+  link.addEventListener('disconnect', (e) => console.log(e.detail.result.samples, e.detail.connection));
+  const r: SerialPortLinkResult = await link.stop();
+  console.log(r.connections);
+}
+void serial;
