@@ -1,14 +1,28 @@
 // The calibration page: wires a capture session to the controls, the
-// coverage table, the plots, the report and browser storage.
+// coverage table, the plots, the report and browser storage. Nothing is
+// lost without the user's say: a stored capture blocks capturing until the
+// user decides, imports are previewed and confirmed, Redo and New session
+// can be undone, and a session can be exported and opened as a file.
 import { createMagcal, MagcalError } from '../../js/src/index.web.js';
+import { createCalibrationWorker } from '../../js/src/worker.web.js';
 import { CaptureSession, createSessionStore, autoSave } from '../../js/src/capture/index.js';
-import { drawAll, colour } from './plots.js';
+import { drawAll, colour, figurePng } from './plots.js';
 import { renderReport, exportsOf, download } from './report.js';
-import { connectSerial, startSimulator, importCsv } from './sources.js';
+import { connectSerial, startSimulator, parserOptions } from './sources.js';
+import { previewFile, guessColumns, parseWholeFile, parserOptionsOf } from './importer.js';
 
 const $ = (id) => document.getElementById(id);
 const form = $('source-form');
 const canvases = { raw: $('plot-raw'), centres: $('plot-centres'), translated: $('plot-translated'), calibrated: $('plot-calibrated') };
+const prefs = {
+  get: (k, d) => { try { return localStorage.getItem(`magcal.pref.${k}`) ?? d; } catch { return d; } },
+  set: (k, v) => { try { localStorage.setItem(`magcal.pref.${k}`, v); } catch { /* private mode: not persisted */ } },
+};
+
+/** "1 sample", "2 samples", "12,345 samples" (grouping from 10,000). */
+export const num = (n) => (Math.abs(n) >= 10000 ? n.toLocaleString('en-US') : String(n));
+export const plural = (n, one, many = `${one}s`) => `${num(n)} ${n === 1 ? one : many}`;
+const MiB = (b) => (b < 1048576 ? `${Math.max(1, Math.round(b / 1024))} KB` : `${(b / 1048576).toFixed(b < 10485760 ? 1 : 0)} MB`);
 
 const magcal = await createMagcal();
 const store = createSessionStore();
@@ -19,23 +33,49 @@ let capture = null;
 let simulator = null;
 let frameQueued = false;
 let tableDirty = true;
+/** True while the restore offer is open: nothing may capture or save. */
+let restorePending = false;
+let importJob = null;
+let calibrating = null;
+let focusAz = null;
+let unit = prefs.get('unit', 'counts');
+let shortcutsOn = prefs.get('shortcuts', 'on') !== 'off';
+/**
+ * Session options from the URL: ?cap=N lowers the sample cap (to try
+ * what happens at the cap without a 50 MB file).
+ */
+const urlCap = Number(new URLSearchParams(location.search).get('cap'));
+const capOptions = Number.isSafeInteger(urlCap) && urlCap > 0 ? { maxTotalSamples: urlCap, maxSamplesPerAzimuth: Math.min(200_000, urlCap) } : {};
+const freshSession = (options = {}) => new CaptureSession(magcal, { ...capOptions, ...options });
+/** Files imported into a session (name, size, date), to warn before a second import. */
+const imported = new WeakMap();
 
-/** One status line per kind of news; errors are announced to screen readers. */
+/** The source status line; 'turn' news is cleared when the azimuth changes. */
 function report(kind, text, state) {
   const el = $('source-status');
-  el.textContent = text;
-  el.className = `status status-${kind}`;
-  if (state) el.dataset.state = state;
   if (kind === 'rejects') {
     $('reject-status').textContent = text;
-    el.className = 'status status-ok';
-    el.textContent = $('source-status').dataset.last ?? '';
-  } else el.dataset.last = text;
+    return;
+  }
+  el.textContent = text;
+  el.className = `status status-${kind === 'turn' ? 'ok' : kind}`;
+  el.dataset.kind = kind;
+  if (state) el.dataset.state = state;
+}
+
+/**
+ * The action status line. `until`: 'azimuth' clears it when the current
+ * azimuth changes, 'calibration' rewrites it when the calibration goes stale.
+ */
+function setAction(text, kind = 'ok', until = '') {
+  const el = $('action-status');
+  el.textContent = text;
+  el.className = text ? `status status-${kind}` : 'status';
+  el.dataset.until = until;
 }
 
 function showError(e) {
-  $('action-status').textContent = e instanceof MagcalError ? `${e.message} (${e.code})` : String(e?.message ?? e);
-  $('action-status').className = 'status status-error';
+  setAction(e instanceof MagcalError ? `${e.message} (${e.code})` : String(e?.message ?? e), 'error');
 }
 
 function saved(r) {
@@ -44,25 +84,57 @@ function saved(r) {
   el.dataset.ok = String(r.ok);
   el.className = r.ok ? 'status status-ok' : 'status status-error';
   el.textContent = r.ok
-    ? `Session saved in this browser: ${r.samples} samples (${(r.chars / 1024).toFixed(0)} KiB) at ${new Date(r.savedAt).toLocaleTimeString()}.`
-    : r.message;
+    ? `Session saved in this browser: ${plural(r.samples, 'sample')} (${(r.chars / 1024).toFixed(0)} KiB) at ${new Date(r.savedAt).toLocaleTimeString()}.`
+    : `${r.message[0].toUpperCase()}${r.message.slice(1)}.`;
+  $('save-export').hidden = r.ok;
 }
 
-/** Attaches the page to a (new or restored) session. */
-function useSession(s) {
+/**
+ * localStorage holds about 5 M characters; a session's document is about
+ * 32 characters a sample. Larger sessions are refused from the count alone,
+ * without serialising megabytes every 300 ms.
+ */
+const sizedStore = {
+  save(s) {
+    const estimate = 32 * s.totalSamples + 4096;
+    if (estimate > store.maxChars * 1.05)
+      return { ok: false, reason: 'too-large', chars: estimate, samples: s.totalSamples,
+        message: `the session (${plural(s.totalSamples, 'sample')}, about ${(estimate / 1e6).toFixed(1)} M characters) is larger than this browser's ${(store.maxChars / 1e6).toFixed(1)} M-character storage: it is NOT saved here, export it (Export session)` };
+    return store.save(s);
+  },
+};
+
+function startSaver() {
   saver?.stop();
-  session?.close();
+  saver = autoSave(session, sizedStore, { delayMs: 300, onResult: saved });
+}
+
+/** Attaches the page to a (new or restored) session; the old one is closed unless kept for an Undo. */
+function useSession(s, { closeOld = true } = {}) {
+  saver?.stop();
+  saver = null;
+  if (closeOld && session && session !== s) session.close();
   session = s;
   window.magcalApp.session = s;
-  for (const type of ['samples', 'coverage', 'azimuth', 'change', 'calibrated']) s.addEventListener(type, schedule);
+  for (const type of ['samples', 'coverage', 'change', 'calibrated']) s.addEventListener(type, schedule);
+  s.addEventListener('azimuth', onAzimuth);
   s.addEventListener('turn', (e) => {
-    $('action-status').textContent = `Turn ${e.detail.turns} complete at ${e.detail.azimuthDeg}°${e.detail.azimuthDeg === s.currentAzimuthDeg ? ' — press N for the next azimuth' : ''}.`;
-    $('action-status').className = 'status status-ok';
+    if (s !== session) return;
+    const here = e.detail.azimuthDeg === s.currentAzimuthDeg;
+    setAction(`Turn ${e.detail.turns} complete at ${e.detail.azimuthDeg}°${here ? ' — press N for the next azimuth' : ''}.`, 'ok', 'azimuth');
   });
-  saver = autoSave(s, store, { delayMs: 300, onResult: saved });
+  if (!restorePending) startSaver();
   $('azimuth-list').value = s.azimuthsDeg.join(', ');
   $('turn-selection').value = s.options.turnSelection;
+  if (focusAz !== null && !s.azimuthsDeg.includes(focusAz)) focusAz = null;
   tableDirty = true;
+  schedule();
+}
+
+/** Statuses about the previous azimuth stop being true when it changes. */
+function onAzimuth(e) {
+  if ($('action-status').dataset.until === 'azimuth') setAction('');
+  if ($('source-status').dataset.kind === 'turn' && simulator) report('ok', `Simulating at ${e.detail.azimuthDeg}° (100 Hz).`);
   schedule();
 }
 
@@ -77,24 +149,28 @@ function schedule() {
 
 function render() {
   renderCoverage();
-  drawAll(canvases, session, magcal);
+  renderLegend();
+  drawAll(canvases, session, magcal, { unit, focus: focusAz });
   const missing = session.missingAzimuths();
-  $('calibrate').disabled = false;
+  $('calibrate').disabled = !!calibrating || !!importJob;
   $('missing').textContent = missing.length ? `Still needed: a full turn at ${missing.map((a) => `${a}°`).join(', ')}.` : 'Every azimuth has a complete turn: press C to calibrate.';
-  $('total').textContent = `${session.totalSamples} samples`;
-  if (session.calibration && $('report').dataset.revision !== String(session.calibrationRevision) + session.calibrationCurrent) {
-    $('report').dataset.revision = String(session.calibrationRevision) + session.calibrationCurrent;
-    renderReport($('report'), session.calibration, session.calibrationCurrent);
+  $('total').textContent = plural(session.totalSamples, 'sample');
+  const rev = session.calibration ? `${session.calibrationRevision}${session.calibrationCurrent}${unit}` : '';
+  if (session.calibration && $('report').dataset.revision !== rev) {
+    $('report').dataset.revision = rev;
+    renderReport($('report'), session.calibration, session.calibrationCurrent, unit);
     const ex = exportsOf(session.calibration);
     $('export-json').textContent = ex.json;
     $('export-header').textContent = ex.header;
     for (const id of ['download-json', 'download-header']) $(id).disabled = false;
-  } else if (!session.calibration) {
+  } else if (!session.calibration && $('report').dataset.revision !== 'none') {
     renderReport($('report'), null, false);
-    $('report').dataset.revision = '';
+    $('report').dataset.revision = 'none';
     $('export-json').textContent = $('export-header').textContent = '';
     for (const id of ['download-json', 'download-header']) $(id).disabled = true;
   }
+  if ($('action-status').dataset.until === 'calibration' && !session.calibrationCurrent)
+    setAction('The samples changed since the last calibration: calibrate again (C).', 'warn');
 }
 
 /** The coverage table: one row per azimuth with a bar, numbers and actions. */
@@ -105,16 +181,18 @@ function renderCoverage() {
     body.innerHTML = '';
     cov.forEach((c, i) => {
       const tr = body.insertRow();
-      tr.dataset.az = String(c.azimuthDeg);
-      tr.innerHTML = `<th scope="row"><button type="button" class="az" title="Capture at this azimuth (key ${i + 1})">
-        <span class="swatch" style="background:${colour(i, cov.length)}"></span>${c.azimuthDeg}°</button></th>
-        <td class="bar-cell"><div class="bar" role="progressbar" aria-valuemin="0" aria-valuemax="360" aria-label="Coverage at ${c.azimuthDeg}°"><div class="fill"></div></div></td>
+      const a = c.azimuthDeg;
+      tr.dataset.az = String(a);
+      const key = i < 9 ? ` (key ${i + 1})` : '';
+      tr.innerHTML = `<th scope="row"><button type="button" class="az" title="Capture at ${a}°, appending${key}">
+        <span class="swatch" style="background:${colour(i, cov.length)}"></span><span class="visually-hidden">Capture at </span>${a}°</button></th>
+        <td class="bar-cell"><div class="bar" role="progressbar" aria-valuemin="0" aria-valuemax="360" aria-label="Coverage at ${a}°"><div class="fill"></div></div></td>
         <td class="numbers"></td>
-        <td><select class="sel" aria-label="Turns used at ${c.azimuthDeg}°"><option value="all">all turns</option><option value="0">turn 1</option><option value="1">turn 2</option><option value="2">turn 3</option></select></td>
-        <td><button type="button" class="redo" title="Discard and capture again">Redo</button></td>`;
-      tr.querySelector('.az').addEventListener('click', () => session.append(c.azimuthDeg));
-      tr.querySelector('.redo').addEventListener('click', () => session.redo(c.azimuthDeg));
-      tr.querySelector('.sel').addEventListener('change', (e) => session.selectTurns(c.azimuthDeg, e.target.value === 'all' ? 'all' : Number(e.target.value)));
+        <td class="use-cell"><select class="sel" aria-label="Turns used at ${a}°"><option value="all">all turns</option><option value="0">turn 1</option><option value="1">turn 2</option><option value="2">turn 3</option></select></td>
+        <td class="redo-cell"><button type="button" class="redo" title="Discard the samples at ${a}° and capture again (can be undone)">Redo<span class="visually-hidden"> azimuth ${a}°</span></button></td>`;
+      tr.querySelector('.az').addEventListener('click', () => !blocked() && session.append(a));
+      tr.querySelector('.redo').addEventListener('click', () => redoAzimuth(a));
+      tr.querySelector('.sel').addEventListener('change', (e) => session.selectTurns(a, e.target.value === 'all' ? 'all' : Number(e.target.value)));
     });
     tableDirty = false;
   }
@@ -126,25 +204,117 @@ function renderCoverage() {
     Object.assign(tr.dataset, { samples: String(c.samples), turns: String(c.turns), covered: c.coveredDeg.toFixed(1) });
     const bar = tr.querySelector('.bar');
     bar.setAttribute('aria-valuenow', c.coveredDeg.toFixed(0));
+    bar.setAttribute('aria-valuetext', `${c.coveredDeg.toFixed(0)}° of 360° covered`);
     bar.firstElementChild.style.width = `${(100 * c.coveredDeg) / 360}%`;
     tr.querySelector('.numbers').textContent = c.samples === 0 ? 'no samples'
-      : `${c.coveredDeg.toFixed(0)}° covered · gap ${c.largestGapDeg.toFixed(0)}° · ${c.turns} turn${c.turns === 1 ? '' : 's'} · ${c.samples} samples`;
+      : `${c.coveredDeg.toFixed(0)}° covered · gap ${c.largestGapDeg.toFixed(0)}° · ${plural(c.turns, 'turn')} · ${plural(c.samples, 'sample')}`;
     tr.querySelector('.sel').value = String(c.selection);
   });
-  const cur = session.currentAzimuthDeg;
-  $('current').textContent = `${cur}°`;
+  $('current').textContent = `${session.currentAzimuthDeg}°`;
 }
 
-function doCalibrate() {
-  try {
-    session.calibrate();
-    $('action-status').textContent = `Calibrated from ${session.totalSamples} samples at ${session.azimuthsDeg.length} azimuths.`;
-    $('action-status').className = 'status status-ok';
-    $('report').scrollIntoView({ block: 'nearest' });
-  } catch (e) {
-    showError(e);
-  }
+/** Legend buttons: one per azimuth; pressing one highlights it in every figure. */
+function renderLegend() {
+  const el = $('legend');
+  const key = `${session.azimuthsDeg.join(',')}|${focusAz}`;
+  if (el.dataset.key === key) return;
+  el.dataset.key = key;
+  el.innerHTML = '';
+  session.azimuthsDeg.forEach((a, i) => {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.setAttribute('aria-pressed', String(focusAz === a));
+    b.dataset.az = String(a);
+    b.innerHTML = `<span class="swatch" style="background:${colour(i, session.azimuthsDeg.length)}"></span>${a}°<span class="visually-hidden"> highlighted in the figures</span>`;
+    b.addEventListener('click', () => {
+      focusAz = focusAz === a ? null : a;
+      schedule();
+      requestAnimationFrame(() => el.querySelector(`button[data-az="${a}"]`)?.focus());
+    });
+    el.append(b);
+  });
 }
+
+// ---- Undo -------------------------------------------------------------------
+
+let undoable = null;
+let toastTimer = null;
+
+/** Shows `text` with an Undo button for 30 s; `commit` runs when it can no longer be undone. */
+function offerUndo(text, undo, commit = () => {}) {
+  settleUndo();
+  undoable = { undo, commit };
+  toast(text, true);
+}
+
+function toast(text, withUndo = false) {
+  clearTimeout(toastTimer);
+  $('toast-text').textContent = text;
+  $('undo').hidden = !withUndo;
+  $('toast-close').hidden = false;
+  $('toast').classList.add('show');
+  toastTimer = setTimeout(settleUndo, withUndo ? 30000 : 8000);
+}
+
+function settleUndo() {
+  clearTimeout(toastTimer);
+  if (undoable) undoable.commit();
+  undoable = null;
+  $('toast').classList.remove('show');
+  $('toast-text').textContent = '';
+  $('undo').hidden = $('toast-close').hidden = true;
+}
+
+function doUndo() {
+  const u = undoable;
+  undoable = null;
+  settleUndo();
+  if (u) u.undo();
+}
+
+/** Discards an azimuth to capture it again; Undo brings its samples back. */
+function redoAzimuth(az) {
+  if (blocked()) return;
+  const s = session;
+  const old = s.samples(az);
+  const selection = s.sets.get(az).selection;
+  s.redo(az);
+  simulator?.restart(az);
+  if (old.x.length === 0) return setAction(`Capturing ${az}° again.`, 'ok', 'azimuth');
+  setAction(`Capturing ${az}° again.`, 'ok', 'azimuth');
+  offerUndo(`Azimuth ${az}°: ${plural(old.x.length, 'sample')} discarded to capture it again.`, () => {
+    if (s !== session) return;
+    s.discard(az);
+    s.addSamples({ x: old.x, y: old.y, t: old.t, azimuthDeg: new Float64Array(old.x.length).fill(az) });
+    if (selection !== 'all') s.selectTurns(az, selection);
+    s.flushCoverage();
+    setAction(`Undone: the ${plural(old.x.length, 'sample')} at ${az}° are back.`, 'ok', 'azimuth');
+  });
+}
+
+/** Replaces the session; the previous one can be brought back with Undo. */
+function replaceSession(next, text) {
+  const old = session;
+  stopSources();
+  useSession(next, { closeOld: false });
+  saver?.flush();
+  if (old.totalSamples === 0) return old.close();
+  offerUndo(text ?? `New session started; the previous one (${plural(old.totalSamples, 'sample')}) can be brought back.`, () => {
+    stopSources();
+    useSession(old);
+    saver?.flush();
+    setAction(`Undone: the previous session (${plural(old.totalSamples, 'sample')}) is back.`, 'ok');
+  }, () => old !== session && old.close());
+}
+
+function newSession(options) {
+  replaceSession(freshSession({ ...options, turnSelection: $('turn-selection').value }));
+}
+
+// ---- Sources ----------------------------------------------------------------
+
+/** Capture is blocked while the restore offer or an import is open. */
+const blocked = () => restorePending || !!document.querySelector('dialog[open]');
 
 function stopSources() {
   simulator?.stop();
@@ -154,6 +324,7 @@ function stopSources() {
 }
 
 async function doConnect() {
+  if (blocked()) return;
   stopSources();
   if (capture && !capture.closed) await capture.close();
   try {
@@ -167,44 +338,347 @@ async function doConnect() {
 
 function toggleSimulate() {
   if (simulator) return stopSources();
+  if (blocked()) return;
   simulator = startSimulator(magcal, session, report);
   $('simulate').textContent = 'Stop simulating (S)';
   $('simulate').setAttribute('aria-pressed', 'true');
 }
 
+// ---- Import -----------------------------------------------------------------
+
+let preview = null;
+
+const fileKey = (f) => `${f.name}|${f.size}|${f.lastModified}`;
+
+function fillSelect(sel, names, value, none) {
+  sel.innerHTML = (none ? '<option value="-1">none</option>' : '<option value="-1">choose…</option>') +
+    names.map((n, j) => `<option value="${j}">${j + 1}: ${escapeHtml(n)}</option>`).join('');
+  sel.value = String(value);
+}
+
+const escapeHtml = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
+
+function mappingFromDialog() {
+  return { x: Number($('map-x').value), y: Number($('map-y').value), azimuth: Number($('map-azimuth').value), time: Number($('map-time').value) };
+}
+
+/** Fills the import dialog from a preview. */
+function showPreview(p) {
+  preview = p;
+  const m = p.mapping;
+  $('import-title').textContent = `Import ${p.file.name}`;
+  const parsed = p.batch.count;
+  const perByte = parsed / Math.max(1, p.whole ? p.file.size : Math.min(p.file.size, 262144));
+  const estimate = p.whole ? parsed : Math.round(perByte * p.file.size);
+  $('import-summary').textContent = `${MiB(p.file.size)}; ${p.hasHeader ? `header: ${p.header.join(', ')}` : 'no header line'}; ` +
+    `${plural(p.ncols, 'column')} separated by ${p.delimName}. ${p.whole ? 'The whole file' : 'The first part'} reads as ${plural(parsed, 'sample')}` +
+    `${p.info.rejectedCount ? ` and ${plural(p.info.rejectedCount, 'unreadable line')}` : ''}${p.whole ? '' : `; about ${plural(estimate, 'sample')} in all`}.`;
+  const warn = [];
+  if (p.needsConfirm)
+    warn.push(`This file has no header: check which columns hold x, y${m.azimuth >= 0 ? ', the azimuth' : ''} and the time. ` +
+      'The choice below is a guess from the values (a column that only counts up is not x or y; without an azimuth column every row goes to the current azimuth).');
+  const seen = imported.get(session)?.get(fileKey(p.file));
+  if (seen) warn.push(`This file (same name, size and date) was already imported into this session at ${seen}: importing it again appends its samples twice.`);
+  const budget = session.options.maxTotalSamples - session.totalSamples;
+  if (estimate > budget) warn.push(`The session can take ${plural(Math.max(0, budget), 'more sample')} (its cap is ${plural(session.options.maxTotalSamples, 'sample')}): the import will stop there and say how much was left out.`);
+  $('import-warning').hidden = warn.length === 0;
+  $('import-warning').textContent = warn.join(' ');
+  fillSelect($('map-x'), p.names, m.x, false);
+  fillSelect($('map-y'), p.names, m.y, false);
+  fillSelect($('map-azimuth'), p.names, m.azimuth, true);
+  fillSelect($('map-time'), p.names, m.time, true);
+  // The table: the raw first lines, the chosen columns marked.
+  const role = (j) => [m.x === j && 'x', m.y === j && 'y', m.azimuth === j && 'azimuth', m.time === j && 'time'].filter(Boolean).join(', ');
+  const table = $('import-preview');
+  table.tHead.innerHTML = `<tr><th scope="col">line</th>${p.names.map((n, j) => `<th scope="col" class="${role(j) ? 'used' : ''}">${escapeHtml(n)}${role(j) ? ` → ${role(j)}` : ''}</th>`).join('')}</tr>`;
+  const bad = new Set(p.info.rejected.map((r) => r.line));
+  table.tBodies[0].innerHTML = p.rows.map((r) => `<tr><th scope="row">${r.line}</th>${p.names.map((_, j) =>
+    `<td class="${bad.has(r.line) ? 'bad' : role(j) ? 'used' : ''}">${escapeHtml(r.fields[j] ?? '')}</td>`).join('')}</tr>`).join('');
+  // The parser's own messages for lines it could not read.
+  const probs = p.info.rejected.slice(0, 6).map((r) => `<li>line ${r.line}: ${escapeHtml(r.message)}</li>`).join('');
+  $('import-problems').innerHTML = p.error ? `<p class="status status-error">${escapeHtml(p.error)}</p>`
+    : p.info.rejectedCount ? `<p class="status ${parsed ? 'status-warn' : 'status-error'}">${plural(p.info.rejectedCount, 'line')} of the preview could not be read${parsed ? '' : ': nothing would be imported'}:</p><ul>${probs}</ul>` : '';
+  const azimuths = m.azimuth >= 0 ? [...new Set(p.batch.azimuthDeg)].filter(Number.isFinite) : [];
+  $('import-append-label').textContent = m.azimuth >= 0
+    ? `appended to this session, each row at its own azimuth (${azimuths.slice(0, 8).map((a) => `${a}°`).join(', ')}${azimuths.length > 8 ? ', …' : ''})`
+    : `appended to this session at the current azimuth, ${session.currentAzimuthDeg}°`;
+  const ok = m.x >= 0 && m.y >= 0 && m.x !== m.y && parsed > 0;
+  $('import-confirm').disabled = !ok;
+  $('import-confirm').textContent = ok ? `Import ${p.whole ? '' : 'about '}${plural(estimate, 'sample')}` : 'Import';
+}
+
+async function openImport(file) {
+  if (blocked() || importJob) return;
+  try {
+    const parser = parserOptions(form);
+    let p = await previewFile(magcal, file, { parser });
+    if (p.needsConfirm) {
+      const guess = guessColumns(p.dataRows, p.ncols);
+      p = { ...(await previewFile(magcal, file, { parser, mapping: guess })), needsConfirm: true };
+    }
+    showPreview(p);
+    $('import-dialog').showModal();
+    (p.needsConfirm ? $('map-x') : $('import-confirm').disabled ? $('import-cancel') : $('import-confirm')).focus();
+  } catch (e) {
+    report('error', `Could not read ${file.name}: ${e.message}`);
+  }
+}
+
+async function remap() {
+  const m = mappingFromDialog();
+  const p = await previewFile(magcal, preview.file, { parser: parserOptions(form), mapping: m });
+  showPreview({ ...p, needsConfirm: preview.needsConfirm });
+}
+
+function closeImportDialog() {
+  $('import-dialog').close();
+  $('import-button').focus();
+}
+
+/** Parses the confirmed file in a worker, then adds its samples in slices (the page keeps responding). */
+async function runImport() {
+  const p = preview;
+  const m = mappingFromDialog();
+  const replace = $('import-mode-replace').checked;
+  closeImportDialog();
+  const target = replace ? freshSession({ azimuthsDeg: session.azimuthsDeg, turnSelection: session.options.turnSelection }) : session;
+  if (!replace) stopSources();
+  const budget = target.options.maxTotalSamples - target.totalSamples;
+  const run = $('import-run');
+  run.hidden = false;
+  const label = $('import-progress-label');
+  const bar = $('import-progress');
+  label.textContent = `Reading ${p.file.name}…`;
+  bar.value = 0;
+  let stop = false;
+  const job = parseWholeFile(magcal, p.file, { parser: parserOptionsOf(m, parserOptions(form).delimiter), maxSamples: budget }, (done, total, samples) => {
+    bar.value = done / total;
+    label.textContent = `Reading ${p.file.name}: ${MiB(done)} of ${MiB(total)}, ${plural(samples, 'sample')}`;
+  });
+  importJob = { cancel: () => { stop = true; job.cancel(); } };
+  schedule();
+  let r;
+  let added = 0;
+  let addError = '';
+  try {
+    r = await job.promise;
+    if (!r.cancelled && !stop && !r.error) {
+      const c = r.columns;
+      const useAz = m.azimuth >= 0, useT = m.time >= 0;
+      const SLICE = 8192;
+      let last = performance.now();
+      for (let i = 0; i < r.samples && !stop; i += SLICE) {
+        const j = Math.min(r.samples, i + SLICE);
+        try {
+          added += target.addSamples({ x: c.x.subarray(i, j), y: c.y.subarray(i, j), t: useT ? c.t.subarray(i, j) : undefined, azimuthDeg: useAz ? c.azimuthDeg.subarray(i, j) : undefined });
+        } catch (e) {
+          added += e.details?.accepted ?? 0;
+          addError = e.message;
+          break;
+        }
+        if (performance.now() - last > 30) {
+          bar.value = j / r.samples;
+          label.textContent = `Adding samples: ${num(j)} of ${num(r.samples)}`;
+          await new Promise((res) => setTimeout(res, 0));
+          last = performance.now();
+        }
+      }
+      target.flushCoverage();
+    }
+  } catch (e) {
+    r = { error: e.message, rejected: [], rejectedCount: 0 };
+  } finally {
+    importJob = null;
+    run.hidden = true;
+  }
+  const name = p.file.name;
+  if (r.cancelled || (stop && added === 0)) {
+    if (replace) target.close();
+    report('info', `Import of ${name} cancelled: nothing was added.`);
+  } else {
+    if (added > 0) {
+      if (!imported.has(target)) imported.set(target, new Map());
+      imported.get(target).set(fileKey(p.file), new Date().toLocaleTimeString());
+    }
+    if (replace && added > 0) replaceSession(target, `Imported ${name} into a new session; the previous one can be brought back.`);
+    else if (replace) target.close();
+    reportImport(name, r, added, addError, stop, m, target);
+  }
+  schedule();
+  $('import-button').focus();
+}
+
+/** The import's outcome with the parser's own messages: nothing dropped silently. */
+function reportImport(name, r, added, addError, stopped, m, target) {
+  const parts = [];
+  const where = m.azimuth >= 0 ? 'at the azimuths of its rows' : `at ${target.currentAzimuthDeg}°`;
+  parts.push(added ? `Imported ${plural(added, 'sample')} from ${name} ${where}` : `Nothing imported from ${name}`);
+  if (stopped) parts.push('(cancelled part-way: the samples added so far are kept)');
+  const lines = [];
+  if (r.error) lines.push(`The parser stopped: ${r.error}`);
+  if (r.capMessage) lines.push(`Stopped at the session's cap of ${plural(target.options.maxTotalSamples, 'sample')} (parser: ${r.capMessage}); ${plural(r.linesNotRead, 'more line')} of the file ${r.linesNotRead === 1 ? 'was' : 'were'} not imported.`);
+  if (addError) lines.push(`Not all samples were added: ${addError}.`);
+  if (r.rejectedCount) lines.push(`${plural(r.rejectedCount, 'line')} could not be read and ${r.rejectedCount === 1 ? 'was' : 'were'} skipped.`);
+  const kind = added === 0 ? 'error' : lines.length ? 'warn' : 'ok';
+  const first = r.rejected?.[0];
+  report(kind, `${parts.join(' ')}.${lines.length ? ` ${lines[0]}` : ''}${!added && first && !r.error ? ` Line ${first.line}: ${first.message}` : ''}`, kind === 'error' ? 'import-failed' : 'imported');
+  const list = (r.rejected ?? []).slice(0, 10).map((x) => `<li>line ${x.line}: ${escapeHtml(x.message)}</li>`).join('');
+  $('import-report').innerHTML = lines.length > 1 || r.rejectedCount
+    ? `<details${added ? '' : ' open'}><summary>What was left out of ${escapeHtml(name)}</summary>${lines.map((l) => `<p>${escapeHtml(l)}</p>`).join('')}` +
+      (list ? `<ul>${list}</ul>${r.rejectedCount > 10 ? `<p>… and ${plural(r.rejectedCount - 10, 'more line')} (${r.rejected.length < r.rejectedCount ? 'not all kept in detail' : 'same kinds'}).</p>` : ''}` : '') + '</details>'
+    : '';
+}
+
+// ---- Calibrate (in a worker) ------------------------------------------------
+
+let calWorker = null;
+
+async function doCalibrate() {
+  if (blocked() || calibrating || importJob) return;
+  let sets;
+  try {
+    sets = session.selectedSets();
+  } catch (e) {
+    return showError(e);
+  }
+  const s = session;
+  const rev = s.revision;
+  const n = sets.reduce((a, x) => a + x.x.length, 0);
+  let cancel;
+  const cancelled = new Promise((_, reject) => (cancel = () => reject(Object.assign(new Error('cancelled'), { cancelled: true }))));
+  calibrating = { cancel };
+  $('calibrate-stop').hidden = false;
+  setAction(`Calibrating from ${plural(n, 'sample')}…`, 'ok');
+  schedule();
+  try {
+    let cal;
+    try {
+      calWorker ??= createCalibrationWorker();
+    } catch {
+      calWorker = null;
+    }
+    if (calWorker) cal = await Promise.race([calWorker.calibrate(sets, s.options.calibrateOptions), cancelled]);
+    else cal = s.magcal.calibrate(sets, s.options.calibrateOptions);
+    if (s !== session) return;
+    const current = s.revision === rev;
+    s.calibration = cal;
+    s.changed('calibrated');
+    s.calibrationRevision = current ? s.revision : rev;
+    s.emit('calibrated', { calibration: cal });
+    setAction(`Calibrated from ${plural(n, 'sample')} at ${plural(s.azimuthsDeg.length, 'azimuth')}.`, 'ok', 'calibration');
+    $('report').scrollIntoView({ block: 'nearest' });
+  } catch (e) {
+    if (e.cancelled) {
+      calWorker?.terminate();
+      calWorker = null;
+      setAction('Calibration cancelled.', 'warn');
+    } else showError(e);
+  } finally {
+    calibrating = null;
+    $('calibrate-stop').hidden = true;
+    schedule();
+  }
+}
+
+// ---- Sessions as files -------------------------------------------------------
+
+function exportSession() {
+  const stamp = new Date().toISOString().replace(/[:]/g, '-').replace(/\..*/, '');
+  download(`magcal-session-${stamp}.json`, JSON.stringify(session), 'application/json');
+  toast(`Session exported: ${plural(session.totalSamples, 'sample')} as a magcal.session file.`);
+}
+
+async function openSessionFile(file) {
+  try {
+    const next = CaptureSession.fromJSON(magcal, await file.text());
+    replaceSession(next, `Opened ${file.name} (${plural(next.totalSamples, 'sample')}); the previous session can be brought back.`);
+    setAction(`Opened ${file.name}: ${plural(next.totalSamples, 'sample')}; continue at ${next.currentAzimuthDeg}°.`, 'ok', 'azimuth');
+  } catch (e) {
+    setAction(`Could not open ${file.name}: ${e.message}`, 'error');
+  }
+  $('open-session').focus();
+}
+
+// ---- Wiring ------------------------------------------------------------------
+
 const actions = {
-  next: () => session.nextAzimuth(),
-  previous: () => session.previousAzimuth(),
-  redo: () => session.redo(session.currentAzimuthDeg),
+  next: () => !blocked() && session.nextAzimuth(),
+  previous: () => !blocked() && session.previousAzimuth(),
+  redo: () => redoAzimuth(session.currentAzimuthDeg),
   calibrate: doCalibrate,
   json: () => session.calibration && download('magcal-calibration.json', exportsOf(session.calibration).json, 'application/json'),
   header: () => session.calibration && download('magcal_calibration.h', exportsOf(session.calibration).header, 'text/x-c'),
 };
 
+function setShortcuts(on) {
+  shortcutsOn = on;
+  prefs.set('shortcuts', on ? 'on' : 'off');
+  $('shortcuts-enabled').checked = on;
+  $('keys-help').classList.toggle('off', !on);
+  $('keys-help').setAttribute('aria-label', on ? $('keys-help').textContent : 'Single-key shortcuts are off');
+}
+
+/** Single-key shortcuts: not while typing, in a dialog, or when turned off (WCAG 2.1.4). */
+function onKey(e) {
+  if (!shortcutsOn || e.ctrlKey || e.metaKey || e.altKey || e.defaultPrevented || blocked()) return;
+  const t = /** @type {HTMLElement} */ (e.target);
+  if (t.closest?.('select, textarea, [contenteditable="true"]')) return;
+  if (t.tagName === 'INPUT' && !['checkbox', 'radio', 'file', 'button'].includes(/** @type {HTMLInputElement} */ (t).type)) return;
+  const k = e.key.toLowerCase();
+  const digit = /^[1-9]$/.test(k) ? Number(k) - 1 : -1;
+  if (digit >= 0 && digit < session.azimuthsDeg.length) session.append(session.azimuthsDeg[digit]);
+  else if (k === 'n' || k === 'arrowright') actions.next();
+  else if (k === 'p' || k === 'arrowleft') actions.previous();
+  else if (k === 'r') actions.redo();
+  else if (k === 'c') actions.calibrate();
+  else if (k === 's') toggleSimulate();
+  else if (k === 'k') doConnect();
+  else if (k === 'e') actions.json();
+  else if (k === 'h') actions.header();
+  else return;
+  e.preventDefault();
+}
+
 function wire() {
   $('connect').addEventListener('click', doConnect);
   $('disconnect').addEventListener('click', () => capture?.close());
   $('simulate').addEventListener('click', toggleSimulate);
-  $('import').addEventListener('change', async (e) => {
+  $('import-button').addEventListener('click', () => !blocked() && !importJob && $('import').click());
+  $('import').addEventListener('change', (e) => {
     const file = e.target.files[0];
-    if (file) await importCsv(file, session, form, report).catch(showError);
     e.target.value = '';
+    if (file) openImport(file);
   });
+  for (const id of ['map-x', 'map-y', 'map-azimuth', 'map-time']) $(id).addEventListener('change', () => remap().catch(showError));
+  $('import-confirm').addEventListener('click', () => runImport().catch(showError));
+  $('import-cancel').addEventListener('click', closeImportDialog);
+  $('import-dialog').addEventListener('cancel', () => setTimeout(() => $('import-button').focus()));
+  $('import-stop').addEventListener('click', () => importJob?.cancel());
   $('next').addEventListener('click', actions.next);
   $('previous').addEventListener('click', actions.previous);
   $('redo-current').addEventListener('click', actions.redo);
   $('calibrate').addEventListener('click', actions.calibrate);
+  $('calibrate-stop').addEventListener('click', () => calibrating?.cancel());
   $('download-json').addEventListener('click', actions.json);
   $('download-header').addEventListener('click', actions.header);
-  $('new-session').addEventListener('click', () => {
-    if (session.totalSamples && !confirm('Start a new session? The current samples are discarded.')) return;
-    newSession();
+  $('new-session').addEventListener('click', () => !blocked() && newSession({ azimuthsDeg: session.azimuthsDeg }));
+  $('export-session').addEventListener('click', exportSession);
+  $('save-export').addEventListener('click', exportSession);
+  $('open-session').addEventListener('click', () => $('open-session-file').click());
+  $('open-session-file').addEventListener('change', (e) => {
+    const file = e.target.files[0];
+    e.target.value = '';
+    if (file) openSessionFile(file);
   });
+  $('undo').addEventListener('click', () => {
+    doUndo();
+    $('new-session').focus();
+  });
+  $('toast-close').addEventListener('click', settleUndo);
   $('azimuth-form').addEventListener('submit', (e) => {
     e.preventDefault();
     try {
       const list = $('azimuth-list').value.split(/[\s,;]+/).filter(Boolean).map(Number);
-      if (session.totalSamples && !confirm('Changing the azimuth list starts a new session. Continue?')) return;
       newSession({ azimuthsDeg: list });
     } catch (err) {
       showError(err);
@@ -213,62 +687,81 @@ function wire() {
   $('turn-selection').addEventListener('change', (e) => {
     for (const a of session.azimuthsDeg) session.selectTurns(a, e.target.value === 'one' ? 0 : 'all');
   });
-  document.addEventListener('keydown', (e) => {
-    if (e.ctrlKey || e.metaKey || e.altKey || e.target.closest('input, select, textarea')) return;
-    const k = e.key.toLowerCase();
-    const digit = /^[1-9]$/.test(k) ? Number(k) - 1 : -1;
-    if (digit >= 0 && digit < session.azimuthsDeg.length) session.append(session.azimuthsDeg[digit]);
-    else if (k === 'n' || k === 'arrowright') actions.next();
-    else if (k === 'p' || k === 'arrowleft') actions.previous();
-    else if (k === 'r') actions.redo();
-    else if (k === 'c') actions.calibrate();
-    else if (k === 's') toggleSimulate();
-    else if (k === 'k') doConnect();
-    else if (k === 'e') actions.json();
-    else if (k === 'h') actions.header();
-    else return;
-    e.preventDefault();
+  $('unit').value = unit;
+  $('unit').addEventListener('change', (e) => {
+    unit = e.target.value;
+    prefs.set('unit', unit);
+    schedule();
   });
+  setShortcuts(shortcutsOn);
+  $('shortcuts-enabled').addEventListener('change', (e) => setShortcuts(e.target.checked));
+  for (const b of document.querySelectorAll('button.png'))
+    b.addEventListener('click', async () => {
+      const blob = await figurePng($(b.dataset.canvas), session);
+      const url = URL.createObjectURL(blob);
+      const a = Object.assign(document.createElement('a'), { href: url, download: `magcal-${b.dataset.canvas}.png` });
+      document.body.append(a);
+      a.click();
+      a.remove();
+      setTimeout(() => URL.revokeObjectURL(url), 1000);
+    });
+  document.addEventListener('keydown', onKey);
+  // Canvases follow their CSS size (and the device pixel ratio).
+  new ResizeObserver(() => schedule()).observe($('plot-raw'));
   // A reload or a closed tab: save what the debounce has not written yet.
   addEventListener('pagehide', () => saver?.pending && saver.flush());
 }
 
-function newSession(options) {
-  stopSources();
-  useSession(new CaptureSession(magcal, { ...options, turnSelection: $('turn-selection').value }));
-  saver.flush();
-}
-
-/** Offers a session found in storage; a damaged one is reported, not thrown. */
-function offerRestore() {
-  const found = store.peek();
-  if (!found) return;
-  const banner = $('restore');
-  banner.hidden = false;
+/**
+ * Offers a session found in storage in a modal dialog: until the user
+ * chooses, nothing captures and nothing is saved over it.
+ */
+function offerRestore(found) {
+  restorePending = true;
+  const dlg = $('restore');
   $('restore-text').textContent = `A capture saved at ${new Date(found.savedAt).toLocaleString()} holds ${found.totalSamples} samples at ${found.azimuths} azimuths.`;
+  const done = (why) => {
+    restorePending = false;
+    dlg.close();
+    startSaver();
+    document.body.dataset.restore = why;
+    schedule();
+  };
   $('restore-yes').onclick = () => {
     try {
-      stopSources();
-      useSession(store.load(magcal));
-      $('action-status').textContent = `Restored ${session.totalSamples} samples; continue at ${session.currentAzimuthDeg}°.`;
-      $('action-status').className = 'status status-ok';
+      const s = store.load(magcal);
+      useSession(s);
+      done('restored');
+      setAction(`Restored ${plural(session.totalSamples, 'sample')}; continue at ${session.currentAzimuthDeg}°.`, 'ok', 'azimuth');
     } catch (e) {
-      showError(e);
+      done('failed');
+      setAction(`The saved capture could not be restored (${e.message}); it is kept in storage until a new capture is saved. Download it first with Export if you need it.`, 'error');
     }
-    banner.hidden = true;
+    $('connect').focus();
   };
   $('restore-no').onclick = () => {
     store.clear();
-    banner.hidden = true;
+    done('discarded');
+    setAction('The saved capture was discarded.', 'ok');
+    $('connect').focus();
   };
+  $('restore-both').onclick = () => {
+    const text = localStorage.getItem(store.key);
+    if (text) download(`magcal-session-saved-${String(found.savedAt).replace(/[:.]/g, '-')}.json`, text, 'application/json');
+    done('kept-both');
+    setAction('The saved capture was downloaded as a magcal.session file (open it later with Open session…); this is a new session.', 'ok');
+    $('connect').focus();
+  };
+  // Escape does not dismiss it: the choice matters.
+  dlg.addEventListener('cancel', (e) => e.preventDefault());
+  dlg.showModal();
   $('restore-yes').focus();
 }
 
 window.magcalApp = { magcal, session: null, store };
 wire();
 const found = store.peek();
-// Keep the stored capture until the user decides: a fresh session is only saved once it changes.
-session = null;
-useSession(new CaptureSession(magcal));
-if (found) offerRestore();
+restorePending = !!found;
+useSession(freshSession());
+if (found) offerRestore(found);
 document.body.dataset.ready = 'true';

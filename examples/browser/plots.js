@@ -1,25 +1,76 @@
 // The document's figures 3-6 drawn live on four canvases: raw ellipses per
 // azimuth, fitted centres and the optimal centre, the translated data, and
-// the calibrated circles. Only what changed since the last frame is redrawn
-// (one requestAnimationFrame per burst of samples).
+// the calibrated circle. Hand-drawn canvas rather than a plotting library:
+// at most 1,500 points per azimuth and figure are drawn (sub-sampled), so a
+// frame costs a few ms at any sample rate, the page stays dependency-free
+// (no bundler, works offline from a static folder), and the figures need
+// only equal-scale axes, ticks, ellipses and circles. Canvases are sized in
+// device pixels (devicePixelRatio), so they are sharp on 2x screens.
 
-/** Distinct colours per azimuth index (readable on white). */
-export const colour = (i, n) => `hsl(${Math.round((360 * i) / Math.max(n, 1))} 75% 42%)`;
+/**
+ * A palette that separates 12 azimuths (Tableau 10 plus two; every colour
+ * darker than the page's light grid), then distinct hues with alternating
+ * lightness beyond that.
+ */
+const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf', '#7f7f7f', '#a6a614', '#393b79', '#ad494a'];
+export const colour = (i, n) => (n <= PALETTE.length ? PALETTE[i % PALETTE.length] : `hsl(${Math.round((360 * i) / n)} 80% ${i % 2 ? 32 : 45}%)`);
 
+const plural = (n, w) => `${n} ${w}${n === 1 ? '' : 's'}`;
 const MAX_POINTS = 1500; // per set and plot: enough to see the shape, cheap at 1 kHz
+const FONT = 'system-ui, -apple-system, "Segoe UI", sans-serif';
+const MARGIN = { l: 62, r: 14, t: 30, b: 44 };
+/** Radial errors in Fig. 6 are drawn this many times larger. */
+export const RADIAL_GAIN = 10;
+/** Fig. 6's band: a calibration within ±1 % of the radius looks like one ring. */
+const BAND = 0.01;
 
-/** Bounds of several point clouds, padded, with equal x/y scale when `square`. */
-function frame(canvas, boxes, square) {
+/** Sizes the canvas backing store in device pixels; drawing is in CSS pixels. */
+function prepare(canvas) {
+  const dpr = Math.max(1, Math.min(4, globalThis.devicePixelRatio || 1));
+  const cssW = Math.round(canvas.clientWidth || 460);
+  const cssH = Math.round((cssW * 380) / 460);
+  const W = Math.round(cssW * dpr), H = Math.round(cssH * dpr);
+  if (canvas.width !== W || canvas.height !== H) Object.assign(canvas, { width: W, height: H });
+  const ctx = canvas.getContext('2d');
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  ctx.lineWidth = 1;
+  return { ctx, w: cssW, h: cssH };
+}
+
+/** 1-2-5 ticks covering [lo, hi]. */
+export function ticks(lo, hi, target = 5) {
+  const span = hi - lo;
+  if (!(span > 0) || !Number.isFinite(span)) return { values: [lo], step: 1 };
+  const raw = span / target;
+  const mag = 10 ** Math.floor(Math.log10(raw));
+  const f = raw / mag;
+  const step = (f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * mag;
+  const values = [];
+  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) values.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  return { values, step };
+}
+
+/** A tick label with as many decimals as the step needs (0.05 G is not "0.0"). */
+export function fmtTick(v, step) {
+  if (v !== 0 && (Math.abs(v) >= 1e6 || Math.abs(v) < 1e-4)) return v.toExponential(1);
+  const d = Math.max(0, Math.min(8, -Math.floor(Math.log10(step) + 1e-9)));
+  return v.toFixed(d).replace('-', '−');
+}
+
+/** Equal-scale frame around several boxes [x0, x1, y0, y1], padded 6 %. */
+function frame(w, h, boxes, minSpan = 0) {
   let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
   for (const b of boxes) {
+    if (!b.every(Number.isFinite)) continue;
     x0 = Math.min(x0, b[0]); x1 = Math.max(x1, b[1]); y0 = Math.min(y0, b[2]); y1 = Math.max(y1, b[3]);
   }
   if (!Number.isFinite(x0)) return null;
-  const w = canvas.width, h = canvas.height, pad = 28;
-  let sx = (w - 2 * pad) / Math.max(x1 - x0, 1e-9), sy = (h - 2 * pad) / Math.max(y1 - y0, 1e-9);
-  if (square) sx = sy = Math.min(sx, sy);
+  const span = Math.max(x1 - x0, y1 - y0, minSpan, 1e-9) * 1.12;
+  const pw = w - MARGIN.l - MARGIN.r, ph = h - MARGIN.t - MARGIN.b;
+  const s = Math.min(pw, ph) / span;
   const cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
-  return { X: (x) => w / 2 + (x - cx) * sx, Y: (y) => h / 2 - (y - cy) * sy, sx, x0, x1, y0, y1 };
+  const X0 = cx - pw / s / 2, Y0 = cy - ph / s / 2;
+  return { X: (x) => MARGIN.l + (x - X0) * s, Y: (y) => MARGIN.t + ph - (y - Y0) * s, s, x0: X0, x1: X0 + pw / s, y0: Y0, y1: Y0 + ph / s, pw, ph };
 }
 
 function boxOf(x, y, dx = 0, dy = 0) {
@@ -34,40 +85,96 @@ function boxOf(x, y, dx = 0, dy = 0) {
   return [x0, x1, y0, y1];
 }
 
-function clear(ctx, title) {
-  const { width: w, height: h } = ctx.canvas;
+function clear(g, title) {
+  const { ctx, w, h } = g;
   ctx.fillStyle = '#ffffff';
   ctx.fillRect(0, 0, w, h);
   ctx.strokeStyle = '#d0d4da';
   ctx.strokeRect(0.5, 0.5, w - 1, h - 1);
-  ctx.fillStyle = '#222';
-  ctx.font = '13px system-ui, sans-serif';
-  ctx.fillText(title, 8, 16);
+  ctx.fillStyle = '#1d2125';
+  ctx.font = `600 14px ${FONT}`;
+  ctx.textBaseline = 'alphabetic';
+  ctx.fillText(title, 8, 19);
 }
 
-function axes(ctx, f) {
-  ctx.strokeStyle = '#e6e8eb';
+/** Grid, ticks with labels and the axis titles (with the unit). */
+function axes(g, f, xl, yl) {
+  const { ctx, w, h } = g;
+  const tx = ticks(f.x0, f.x1, Math.max(3, Math.round(f.pw / 70)));
+  const ty = ticks(f.y0, f.y1, Math.max(3, Math.round(f.ph / 55)));
+  ctx.save();
   ctx.beginPath();
-  if (f.x0 <= 0 && f.x1 >= 0) ctx.moveTo(f.X(0), 0), ctx.lineTo(f.X(0), ctx.canvas.height);
-  if (f.y0 <= 0 && f.y1 >= 0) ctx.moveTo(0, f.Y(0)), ctx.lineTo(ctx.canvas.width, f.Y(0));
+  ctx.rect(MARGIN.l, MARGIN.t, f.pw, f.ph);
+  ctx.clip();
+  ctx.strokeStyle = '#eceef1';
+  ctx.beginPath();
+  for (const v of tx.values) ctx.moveTo(Math.round(f.X(v)) + 0.5, MARGIN.t), ctx.lineTo(Math.round(f.X(v)) + 0.5, MARGIN.t + f.ph);
+  for (const v of ty.values) ctx.moveTo(MARGIN.l, Math.round(f.Y(v)) + 0.5), ctx.lineTo(MARGIN.l + f.pw, Math.round(f.Y(v)) + 0.5);
   ctx.stroke();
+  ctx.strokeStyle = '#b9bfc6';
+  ctx.beginPath();
+  if (f.x0 <= 0 && f.x1 >= 0) ctx.moveTo(Math.round(f.X(0)) + 0.5, MARGIN.t), ctx.lineTo(Math.round(f.X(0)) + 0.5, MARGIN.t + f.ph);
+  if (f.y0 <= 0 && f.y1 >= 0) ctx.moveTo(MARGIN.l, Math.round(f.Y(0)) + 0.5), ctx.lineTo(MARGIN.l + f.pw, Math.round(f.Y(0)) + 0.5);
+  ctx.stroke();
+  ctx.restore();
+  ctx.strokeStyle = '#8d959e';
+  ctx.strokeRect(MARGIN.l + 0.5, MARGIN.t + 0.5, f.pw, f.ph);
+  ctx.fillStyle = '#3c434a';
+  ctx.font = `12px ${FONT}`;
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'top';
+  ctx.beginPath();
+  for (const v of tx.values) {
+    const x = f.X(v);
+    ctx.moveTo(x, MARGIN.t + f.ph), ctx.lineTo(x, MARGIN.t + f.ph + 4);
+    ctx.fillText(fmtTick(v, tx.step), x, MARGIN.t + f.ph + 6);
+  }
+  ctx.textAlign = 'right';
+  ctx.textBaseline = 'middle';
+  for (const v of ty.values) {
+    const y = f.Y(v);
+    ctx.moveTo(MARGIN.l - 4, y), ctx.lineTo(MARGIN.l, y);
+    ctx.fillText(fmtTick(v, ty.step), MARGIN.l - 6, y);
+  }
+  ctx.stroke();
+  ctx.font = `13px ${FONT}`;
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'bottom';
+  ctx.fillText(xl, MARGIN.l + f.pw / 2, h - 4);
+  ctx.save();
+  ctx.translate(13, MARGIN.t + f.ph / 2);
+  ctx.rotate(-Math.PI / 2);
+  ctx.textBaseline = 'middle';
+  ctx.fillText(yl, 0, 0);
+  ctx.restore();
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'alphabetic';
+  void w;
 }
 
-function dots(ctx, f, x, y, col, dx = 0, dy = 0) {
+function clipPlot(g, f) {
+  g.ctx.save();
+  g.ctx.beginPath();
+  g.ctx.rect(MARGIN.l, MARGIN.t, f.pw, f.ph);
+  g.ctx.clip();
+}
+
+function dots(ctx, f, x, y, col, dx = 0, dy = 0, size = 2.2) {
   const step = Math.max(1, Math.floor(x.length / MAX_POINTS));
   ctx.fillStyle = col;
-  for (let i = 0; i < x.length; i += step) ctx.fillRect(f.X(x[i] - dx) - 1, f.Y(y[i] - dy) - 1, 2.5, 2.5);
+  const h = size / 2;
+  for (let i = 0; i < x.length; i += step) ctx.fillRect(f.X(x[i] - dx) - h, f.Y(y[i] - dy) - h, size, size);
 }
 
-function ellipse(ctx, f, e, col) {
+function ellipse(ctx, f, e, col, width = 1.6, dx = 0, dy = 0) {
   ctx.strokeStyle = col;
-  ctx.lineWidth = 1.5;
+  ctx.lineWidth = width;
   ctx.beginPath();
   const t = (e.angleDeg * Math.PI) / 180;
-  for (let k = 0; k <= 96; k++) {
-    const a = (2 * Math.PI * k) / 96;
+  for (let k = 0; k <= 120; k++) {
+    const a = (2 * Math.PI * k) / 120;
     const u = e.semiMajor * Math.cos(a), v = e.semiMinor * Math.sin(a);
-    const x = e.centre[0] + u * Math.cos(t) - v * Math.sin(t), y = e.centre[1] + u * Math.sin(t) + v * Math.cos(t);
+    const x = e.centre[0] - dx + u * Math.cos(t) - v * Math.sin(t), y = e.centre[1] - dy + u * Math.sin(t) + v * Math.cos(t);
     k ? ctx.lineTo(f.X(x), f.Y(y)) : ctx.moveTo(f.X(x), f.Y(y));
   }
   ctx.stroke();
@@ -83,13 +190,32 @@ function cross(ctx, x, y, size, col) {
   ctx.lineWidth = 1;
 }
 
-function note(ctx, text) {
-  ctx.fillStyle = '#666';
-  ctx.font = '14px system-ui, sans-serif';
+function note(g, text) {
+  const { ctx, w, h } = g;
+  ctx.fillStyle = '#555e68';
+  ctx.font = `14px ${FONT}`;
   ctx.textAlign = 'center';
-  ctx.fillText(text, ctx.canvas.width / 2, ctx.canvas.height / 2);
+  ctx.fillText(text, w / 2, h / 2);
   ctx.textAlign = 'left';
 }
+
+function corner(g, text, col = '#1d2125', line = 0) {
+  const { ctx } = g;
+  ctx.font = `12px ${FONT}`;
+  const wd = ctx.measureText(text).width;
+  const y = MARGIN.t + 6 + 16 * line;
+  ctx.fillStyle = 'rgb(255 255 255 / 85%)';
+  ctx.fillRect(MARGIN.l + 4, y - 1, wd + 8, 16);
+  ctx.fillStyle = col;
+  ctx.textBaseline = 'top';
+  ctx.fillText(text, MARGIN.l + 8, y + 1);
+  ctx.textBaseline = 'alphabetic';
+}
+
+/** A set's colour, faded when another azimuth has the focus. */
+const tint = (s, focus) => (focus === null || focus === undefined || focus === s.az ? s.col : 'rgb(170 176 184 / 35%)');
+/** Focused set drawn last (on top). */
+const ordered = (sets, focus) => (focus === null || focus === undefined ? sets : [...sets.filter((s) => s.az !== focus), ...sets.filter((s) => s.az === focus)]);
 
 /**
  * The sets to draw: samples, colour and centre (the calibration's raw
@@ -105,8 +231,34 @@ function setsOf(session) {
   });
 }
 
-/** Draws all four figures. */
-export function drawAll(canvases, session, magcal) {
+/** Sub-sampled calibrated points, recomputed only when the samples or the calibration change. */
+const appliedCache = new WeakMap();
+function calibratedPoints(session, magcal, sets) {
+  const key = `${session.revision}`;
+  const rep = session.calibration.report;
+  const hit = appliedCache.get(session.calibration);
+  if (hit && hit.key === key) return hit.out;
+  const out = sets.map((s) => {
+    const step = Math.max(1, Math.floor(s.x.length / MAX_POINTS));
+    const n = Math.ceil(s.x.length / step);
+    const x = new Float64Array(n), y = new Float64Array(n);
+    // Each azimuth's own centre shift d_i removed first (the document's
+    // step 24), so every azimuth lands on the same circle when K and b hold.
+    const d = rep?.azimuths.find((a) => a.azimuthDeg === s.az)?.translation ?? [0, 0];
+    for (let i = 0, k = 0; i < s.x.length; i += step, k++) x[k] = s.x[i] - d[0], y[k] = s.y[i] - d[1];
+    return { ...s, ...magcal.apply(session.calibration, x, y) };
+  });
+  appliedCache.set(session.calibration, { key, out });
+  return out;
+}
+
+/**
+ * Draws all four figures.
+ * @param {{unit?: string, focus?: number | null}} [view]
+ */
+export function drawAll(canvases, session, magcal, view = {}) {
+  const unit = view.unit || 'counts';
+  const focus = view.focus ?? null;
   const sets = setsOf(session).filter((s) => s.x.length > 0);
   const withCentre = sets.filter((s) => s.centre);
   const rep = session.calibrationCurrent ? session.calibration.report : null;
@@ -115,73 +267,171 @@ export function drawAll(canvases, session, magcal) {
     : null;
 
   // Figure 3: raw samples, one ellipse per azimuth.
-  let ctx = canvases.raw.getContext('2d');
-  clear(ctx, 'Raw samples per azimuth (ADC counts)');
-  let f = frame(ctx.canvas, sets.map((s) => boxOf(s.x, s.y)), true);
-  if (!f) note(ctx, 'Waiting for samples…');
+  let g = prepare(canvases.raw);
+  clear(g, 'Raw samples and fitted ellipses');
+  let f = frame(g.w, g.h, sets.map((s) => boxOf(s.x, s.y)));
+  if (!f) note(g, 'Waiting for samples…');
   else {
-    axes(ctx, f);
-    for (const s of sets) {
-      dots(ctx, f, s.x, s.y, s.col);
-      if (s.fit) ellipse(ctx, f, s.fit, s.col);
-    }
+    axes(g, f, `x (${unit})`, `y (${unit})`);
+    clipPlot(g, f);
+    for (const s of ordered(sets, focus)) dots(g.ctx, f, s.x, s.y, tint(s, focus), 0, 0, 3);
+    for (const s of ordered(sets, focus)) if (s.fit) ellipse(g.ctx, f, s.fit, '#ffffff', 2.2), ellipse(g.ctx, f, s.fit, focus === null || focus === s.az ? '#1d2125' : 'rgb(120 126 134 / 40%)', 0.8);
+    g.ctx.restore();
+    corner(g, `${sets.length} of ${plural(session.azimuthsDeg.length, 'azimuth')}`);
   }
 
   // Figure 4: fitted centres and the optimal centre c* (their mean).
-  ctx = canvases.centres.getContext('2d');
-  clear(ctx, 'Fitted centres c_i and optimal centre c*');
-  f = withCentre.length ? frame(ctx.canvas, withCentre.map((s) => [s.centre[0] - 5, s.centre[0] + 5, s.centre[1] - 5, s.centre[1] + 5]), true) : null;
-  if (!f) note(ctx, 'Centres appear as the fits converge');
+  g = prepare(canvases.centres);
+  clear(g, 'Fitted centres cᵢ and optimal centre c*');
+  const radius = withCentre.length ? withCentre.reduce((a, s) => a + (s.fit ? (s.fit.semiMajor + s.fit.semiMinor) / 2 : 0), 0) / withCentre.length : 0;
+  f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => [s.centre[0], s.centre[0], s.centre[1], s.centre[1]]).concat([[opt[0], opt[0], opt[1], opt[1]]]), Math.max(radius * 0.02, 1e-6)) : null;
+  if (!f) note(g, 'Centres appear as the fits converge');
   else {
-    for (const s of withCentre) {
+    axes(g, f, `x (${unit})`, `y (${unit})`);
+    const ctx = g.ctx;
+    clipPlot(g, f);
+    const ox = f.X(opt[0]), oy = f.Y(opt[1]);
+    for (const s of ordered(withCentre, focus)) {
       // The translation d_i = c_i - c* that step 24 removes.
-      ctx.strokeStyle = s.col;
+      const col = tint(s, focus);
+      const px = f.X(s.centre[0]), py = f.Y(s.centre[1]);
+      ctx.strokeStyle = col;
+      ctx.lineWidth = 1.5;
       ctx.beginPath();
-      ctx.moveTo(f.X(opt[0]), f.Y(opt[1]));
-      ctx.lineTo(f.X(s.centre[0]), f.Y(s.centre[1]));
+      ctx.moveTo(ox, oy);
+      ctx.lineTo(px, py);
       ctx.stroke();
-      ctx.fillStyle = s.col;
+      ctx.fillStyle = col;
       ctx.beginPath();
-      ctx.arc(f.X(s.centre[0]), f.Y(s.centre[1]), 5, 0, 2 * Math.PI);
+      ctx.arc(px, py, 5, 0, 2 * Math.PI);
       ctx.fill();
-      ctx.fillText(`${s.az}°`, f.X(s.centre[0]) + 7, f.Y(s.centre[1]) - 6);
     }
-    cross(ctx, f.X(opt[0]), f.Y(opt[1]), 9, '#111');
-    ctx.fillStyle = '#111';
-    ctx.fillText(`c* = (${opt[0].toFixed(1)}, ${opt[1].toFixed(1)})`, 8, ctx.canvas.height - 10);
+    // Labels: the first of 12 spots around each centre, starting outwards
+    // from c*, that overlaps no other label, centre or c* itself.
+    ctx.font = `12px ${FONT}`;
+    const boxes = withCentre.map((s) => ({ x: f.X(s.centre[0]) - 6, y: f.Y(s.centre[1]) - 6, w: 12, h: 12 })).concat([{ x: ox - 10, y: oy - 10, w: 20, h: 20 }]);
+    const hits = (b) => boxes.some((o) => b.x < o.x + o.w && o.x < b.x + b.w && b.y < o.y + o.h && o.y < b.y + b.h);
+    for (const s of withCentre) {
+      const px = f.X(s.centre[0]), py = f.Y(s.centre[1]);
+      let a0 = Math.atan2(py - oy, px - ox);
+      if (!Number.isFinite(a0) || (px === ox && py === oy)) a0 = -Math.PI / 4;
+      const label = `${s.az}°`;
+      const wd = ctx.measureText(label).width;
+      let best = null;
+      for (let k = 0; k < 24 && !best; k++) {
+        const a = a0 + (k % 2 ? 1 : -1) * Math.ceil(k / 2) * (Math.PI / 6);
+        const r = k < 12 ? 10 : 22;
+        const cx = px + (r + wd / 2) * Math.cos(a), cy = py + (r + 6) * Math.sin(a);
+        const b = { x: cx - wd / 2, y: cy - 7, w: wd, h: 14 };
+        if (!hits(b)) best = b;
+      }
+      best ??= { x: px + 8, y: py - 18, w: wd, h: 14 };
+      boxes.push(best);
+      ctx.fillStyle = focus === null || focus === s.az ? '#1d2125' : '#8d959e';
+      ctx.textBaseline = 'middle';
+      ctx.fillText(label, best.x, best.y + 7);
+      ctx.textBaseline = 'alphabetic';
+    }
+    cross(ctx, ox, oy, 9, '#111');
+    ctx.restore();
+    corner(g, `c* = (${fmtTick(opt[0], 10 / f.s)}, ${fmtTick(opt[1], 10 / f.s)}) ${unit}`);
   }
 
   // Figure 5: every set translated by d_i = c_i - c*.
-  ctx = canvases.translated.getContext('2d');
-  clear(ctx, 'Translated data (samples − d_i)');
-  f = withCentre.length ? frame(ctx.canvas, withCentre.map((s) => boxOf(s.x, s.y, s.centre[0] - opt[0], s.centre[1] - opt[1])), true) : null;
-  if (!f) note(ctx, 'Needs fitted centres');
+  g = prepare(canvases.translated);
+  clear(g, 'Translated data (samples − dᵢ)');
+  f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => boxOf(s.x, s.y, s.centre[0] - opt[0], s.centre[1] - opt[1]))) : null;
+  if (!f) note(g, 'Needs fitted centres');
   else {
-    axes(ctx, f);
-    for (const s of withCentre) dots(ctx, f, s.x, s.y, s.col, s.centre[0] - opt[0], s.centre[1] - opt[1]);
-    cross(ctx, f.X(opt[0]), f.Y(opt[1]), 7, '#111');
+    axes(g, f, `x (${unit})`, `y (${unit})`);
+    clipPlot(g, f);
+    for (const s of ordered(withCentre, focus)) dots(g.ctx, f, s.x, s.y, tint(s, focus), s.centre[0] - opt[0], s.centre[1] - opt[1]);
+    cross(g.ctx, f.X(opt[0]), f.Y(opt[1]), 7, '#111');
+    g.ctx.restore();
+    corner(g, 'each azimuth moved by −dᵢ');
   }
 
-  // Figure 6: calibrated circles h = K (h_m - b).
-  ctx = canvases.calibrated.getContext('2d');
-  clear(ctx, 'Calibrated data h = K (h_m − b)');
+  // Figure 6: calibrated samples h = K (h_m - d_i - b), each azimuth scaled
+  // by its own mean radius (the field's horizontal part differs with the
+  // azimuth; the roll only needs circles). Radial errors are magnified, so a
+  // good calibration is visibly one thin ring inside the ±1 % band and a bad
+  // one (ellipses, wrong centre) visibly is not.
+  g = prepare(canvases.calibrated);
+  clear(g, 'Calibrated h = K (h_m − dᵢ − b) / rᵢ');
   if (!session.calibration) {
-    note(ctx, 'Calibrate to see the calibrated circles');
+    note(g, 'Calibrate to see the calibrated circle');
     return;
   }
-  const out = sets.map((s) => ({ ...s, ...magcal.apply(session.calibration, s.x, s.y) }));
-  const r = session.calibration.report?.outputRadius ?? 1;
-  f = frame(ctx.canvas, [[-r, r, -r, r], ...out.map((s) => boxOf(s.x, s.y))], true);
-  axes(ctx, f);
-  ctx.strokeStyle = '#999';
-  ctx.setLineDash([4, 4]);
+  const out = calibratedPoints(session, magcal, sets);
+  const lim = 1 + RADIAL_GAIN * BAND * 2.4;
+  f = frame(g.w, g.h, [[-lim, lim, -lim, lim]]);
+  axes(g, f, 'hₓ / rᵢ', 'hᵧ / rᵢ');
+  const ctx = g.ctx;
+  clipPlot(g, f);
+  const rIn = 1 - RADIAL_GAIN * BAND, rOut = 1 + RADIAL_GAIN * BAND;
+  ctx.fillStyle = 'rgb(31 122 58 / 14%)';
   ctx.beginPath();
-  ctx.arc(f.X(0), f.Y(0), r * f.sx, 0, 2 * Math.PI);
+  ctx.arc(f.X(0), f.Y(0), rOut * f.s, 0, 2 * Math.PI);
+  ctx.arc(f.X(0), f.Y(0), rIn * f.s, 0, 2 * Math.PI, true);
+  ctx.fill();
+  ctx.strokeStyle = '#5b636b';
+  ctx.setLineDash([5, 4]);
+  ctx.beginPath();
+  ctx.arc(f.X(0), f.Y(0), f.s, 0, 2 * Math.PI);
   ctx.stroke();
   ctx.setLineDash([]);
-  for (const s of out) dots(ctx, f, s.x, s.y, s.col);
-  if (!session.calibrationCurrent) {
-    ctx.fillStyle = '#a15c00';
-    ctx.fillText('samples changed since calibration: calibrate again', 8, ctx.canvas.height - 10);
+  let sum2 = 0, n = 0, worst = 0;
+  for (const s of ordered(out, focus)) {
+    let rsum = 0;
+    for (let i = 0; i < s.x.length; i++) rsum += Math.hypot(s.x[i], s.y[i]);
+    const ri = rsum / Math.max(1, s.x.length);
+    if (!(ri > 0)) continue;
+    ctx.fillStyle = tint(s, focus);
+    for (let i = 0; i < s.x.length; i++) {
+      const rho = Math.hypot(s.x[i], s.y[i]) / ri;
+      if (!(rho > 0)) continue;
+      const e = rho - 1;
+      sum2 += e * e, n++, (worst = Math.max(worst, Math.abs(e)));
+      const k = (1 + RADIAL_GAIN * e) / rho / ri;
+      ctx.fillRect(f.X(s.x[i] * k) - 1.2, f.Y(s.y[i] * k) - 1.2, 2.4, 2.4);
+    }
   }
+  ctx.restore();
+  const rms = n ? Math.sqrt(sum2 / n) : 0;
+  corner(g, `radial error ×${RADIAL_GAIN} · band ±${BAND * 100}%`);
+  corner(g, `RMS ${(100 * rms).toFixed(2)}% · max ${(100 * worst).toFixed(2)}%`, worst <= BAND ? '#1a6b32' : '#b3261e', 1);
+  if (!session.calibrationCurrent) corner(g, 'samples changed: calibrate again', '#8a4f00', 2);
+  canvases.calibrated.dataset.radiusRms = String(rms);
+  canvases.calibrated.dataset.radiusMax = String(worst);
+}
+
+/**
+ * A PNG of a figure with the azimuth legend under it (the canvas at its
+ * device resolution plus a legend strip).
+ * @returns {Promise<Blob>}
+ */
+export function figurePng(canvas, session) {
+  const dpr = canvas.width / (canvas.clientWidth || canvas.width);
+  const items = session.azimuthsDeg.map((az, i) => ({ label: `${az}°`, col: colour(i, session.azimuthsDeg.length) }));
+  const perRow = Math.max(1, Math.floor(canvas.width / (64 * dpr)));
+  const rows = Math.ceil(items.length / perRow);
+  const out = document.createElement('canvas');
+  out.width = canvas.width;
+  out.height = canvas.height + Math.round((rows * 20 + 8) * dpr);
+  const ctx = out.getContext('2d');
+  ctx.fillStyle = '#fff';
+  ctx.fillRect(0, 0, out.width, out.height);
+  ctx.drawImage(canvas, 0, 0);
+  ctx.scale(dpr, dpr);
+  ctx.font = `12px ${FONT}`;
+  items.forEach((it, k) => {
+    const x = 8 + (k % perRow) * 64, y = canvas.height / dpr + 6 + Math.floor(k / perRow) * 20;
+    ctx.fillStyle = it.col;
+    ctx.beginPath();
+    ctx.arc(x + 6, y + 7, 5, 0, 2 * Math.PI);
+    ctx.fill();
+    ctx.fillStyle = '#1d2125';
+    ctx.fillText(it.label, x + 15, y + 11);
+  });
+  return new Promise((resolve) => out.toBlob(resolve, 'image/png'));
 }

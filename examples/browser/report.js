@@ -3,38 +3,41 @@ import { calibrationToJSON } from '../../js/src/index.web.js';
 import { calibrationHeader } from '../../js/src/capture/index.js';
 
 const fmt = (v, d = 4) => (Number.isFinite(v) ? v.toFixed(d) : '—');
+/** Four significant digits at least: 0.2134 G is not "0.2". */
+const fmtU = (v) => (Number.isFinite(v) ? (Math.abs(v) >= 1000 ? v.toFixed(1) : Number(v.toPrecision(4)).toString()) : '—');
 const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 
 /** Renders the report of a calibration into `el` (full-precision K and b in data attributes). */
-export function renderReport(el, cal, current) {
+export function renderReport(el, cal, current, unit = 'counts') {
+  const u = esc(unit);
   if (!cal) {
     el.innerHTML = '<p class="muted">No calibration yet. Capture a full turn at every azimuth, then press <kbd>C</kbd>.</p>';
     return;
   }
   const r = cal.report;
   const rows = (r?.azimuths ?? []).map((a) => `<tr><td>${a.azimuthDeg}°</td><td>${a.samples}</td><td>${a.used}</td>
-    <td>${fmt(a.rawCentre[0], 1)}, ${fmt(a.rawCentre[1], 1)}</td><td>${fmt(a.translation[0], 1)}, ${fmt(a.translation[1], 1)}</td>
-    <td>${fmt(a.semiAxes[0], 1)} / ${fmt(a.semiAxes[1], 1)}</td><td>${fmt(a.rmsGeometric, 2)}</td>
+    <td>${fmtU(a.rawCentre[0])}, ${fmtU(a.rawCentre[1])}</td><td>${fmtU(a.translation[0])}, ${fmtU(a.translation[1])}</td>
+    <td>${fmtU(a.semiAxes[0])} / ${fmtU(a.semiAxes[1])}</td><td>${fmtU(a.rmsGeometric)}</td>
     <td>${fmt(a.coverageDeg, 1)}°</td><td>${a.turns}</td><td>${fmt(a.predictedRollRmsDeg, 3)}°</td></tr>`).join('');
   el.innerHTML = `
     ${current ? '' : '<p class="warn" role="status">The samples changed since this calibration: calibrate again.</p>'}
     <div class="kb" id="cal-values" data-k="${esc(JSON.stringify(cal.K))}" data-b="${esc(JSON.stringify(cal.b))}">
       <div><h3>K</h3><table class="matrix"><tr><td>${fmt(cal.K[0][0], 6)}</td><td>${fmt(cal.K[0][1], 6)}</td></tr>
         <tr><td>${fmt(cal.K[1][0], 6)}</td><td>${fmt(cal.K[1][1], 6)}</td></tr></table></div>
-      <div><h3>b (counts)</h3><table class="matrix"><tr><td>${fmt(cal.b[0], 3)}</td></tr><tr><td>${fmt(cal.b[1], 3)}</td></tr></table></div>
+      <div><h3>b (${u})</h3><table class="matrix"><tr><td>${fmtU(cal.b[0])}</td></tr><tr><td>${fmtU(cal.b[1])}</td></tr></table></div>
       ${r ? `<div><h3>Quality</h3><p class="grade grade-${esc(r.quality.grade)}" id="quality-grade">${esc(r.quality.grade)}</p>
         <ul>${r.quality.reasons.map((x) => `<li>${esc(x)}</li>`).join('') || '<li>no concerns</li>'}</ul></div>` : ''}
     </div>
     ${r ? `<dl class="metrics">
       <dt>Method</dt><dd>${esc(cal.options.method)} / ${esc(cal.options.fit)} fit</dd>
-      <dt>Optimal centre c*</dt><dd>${fmt(r.optimalCentre[0], 2)}, ${fmt(r.optimalCentre[1], 2)}</dd>
-      <dt>Centre spread, raw</dt><dd>${fmt(r.centreSpreadRaw, 2)} counts</dd>
-      <dt>Centre spread, translated</dt><dd>${fmt(r.centreSpreadTranslated, 2)} counts</dd>
+      <dt>Optimal centre c*</dt><dd>${fmtU(r.optimalCentre[0])}, ${fmtU(r.optimalCentre[1])} ${u}</dd>
+      <dt>Centre spread, raw</dt><dd>${fmtU(r.centreSpreadRaw)} ${u}</dd>
+      <dt>Centre spread, translated</dt><dd>${fmtU(r.centreSpreadTranslated)} ${u}</dd>
       <dt>Output radius</dt><dd>${fmt(r.outputRadius, 2)}</dd>
       <dt>Predicted roll error (RMS)</dt><dd>${fmt(r.predictedRollRmsDeg, 3)}°</dd>
     </dl>
-    <table class="azimuth-report"><thead><tr><th>Azimuth</th><th>Samples</th><th>Used</th><th>Raw centre</th><th>d_i</th>
-      <th>Semi-axes</th><th>RMS resid.</th><th>Coverage</th><th>Turns</th><th>Roll RMS</th></tr></thead><tbody>${rows}</tbody></table>` : ''}`;
+    <div class="table-scroll" tabindex="0" role="region" aria-label="Per-azimuth report"><table class="azimuth-report"><thead><tr><th scope="col">Azimuth</th><th scope="col">Samples</th><th scope="col">Used</th><th scope="col">Raw centre (${u})</th><th scope="col">d_i (${u})</th>
+      <th scope="col">Semi-axes (${u})</th><th scope="col">RMS resid.</th><th scope="col">Coverage</th><th scope="col">Turns</th><th scope="col">Roll RMS</th></tr></thead><tbody>${rows}</tbody></table></div>` : ''}`;
 }
 
 /** The two export texts of a calibration. */

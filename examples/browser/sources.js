@@ -1,6 +1,6 @@
 // Where samples come from: a Web Serial port, the core's simulator at
-// 100 Hz (so the page works without hardware), or a recorded CSV file.
-import { openSerialCapture, captureFromChunks } from '../../js/src/capture/index.js';
+// 100 Hz (so the page works without hardware). Recorded files: importer.js.
+import { openSerialCapture } from '../../js/src/capture/index.js';
 
 /** Parser options from the form: blank = automatic, digits = column index, else a header name. */
 export function parserOptions(form) {
@@ -32,7 +32,8 @@ export async function connectSerial(session, form, report) {
   let rejected = 0;
   capture.addEventListener('rejected', (e) => {
     rejected = e.detail.rejected;
-    report('rejects', `${rejected} unreadable line${rejected === 1 ? '' : 's'} skipped (last: line ${e.detail.lines.at(-1)?.line}: ${e.detail.lines.at(-1)?.message ?? ''})`);
+    const last = e.detail.lines.at(-1);
+    report('rejects', `${rejected} unreadable line${rejected === 1 ? '' : 's'} skipped${last ? ` (last: line ${last.line}: ${last.message})` : ''}`);
   });
   capture.addEventListener('error', (e) => {
     if (e.detail.error?.name !== 'NetworkError') report('warn', String(e.detail.error?.message ?? e.detail.error));
@@ -41,7 +42,7 @@ export async function connectSerial(session, form, report) {
     const d = e.detail;
     if (d.reason === 'error')
       report('error', `The serial port was lost (${d.error?.message ?? d.error}). All ${session.totalSamples} samples are kept: connect again to continue.`, 'disconnected');
-    else report('info', `Port closed; ${d.samples} samples read from it.`, 'closed');
+    else report('info', `Port closed; ${d.samples} sample${d.samples === 1 ? '' : 's'} read from it.`, 'closed');
   });
   return capture;
 }
@@ -67,18 +68,15 @@ export function startSimulator(magcal, session, report) {
     if (j > i) {
       session.addSamples({ x: set.x.subarray(i, j), y: set.y.subarray(i, j), t: set.t.subarray(i, j) });
       pos.set(set.azimuthDeg, j);
-      if (j === set.x.length) report('ok', `Simulated turn at ${set.azimuthDeg}° complete: press N for the next azimuth.`);
+      if (j === set.x.length) report('turn', `Simulated turn at ${set.azimuthDeg}° complete: press N for the next azimuth.`);
     }
   };
   const timer = setInterval(tick, 20);
   report('ok', 'Simulating a rolling magnetometer at 100 Hz (seeded core simulator).');
-  return { stop: () => clearInterval(timer), truth: sim.truth };
-}
-
-/** Imports a recorded CSV; rows with an azimuth column go to their azimuths. */
-export async function importCsv(file, session, form, report) {
-  const capture = captureFromChunks(file.stream(), session, { parser: parserOptions(form) });
-  const r = await capture.done;
-  report(r.reason === 'error' ? 'error' : 'ok', `Imported ${r.samples} samples from ${file.name}${r.rejected ? ` (${r.rejected} unreadable lines skipped)` : ''}.`);
-  return r;
+  return {
+    stop: () => clearInterval(timer),
+    truth: sim.truth,
+    /** Plays an azimuth's turn again from its start (after Redo or an undone Redo). */
+    restart: (az) => pos.has(az) && pos.set(az, 0),
+  };
 }

@@ -205,7 +205,8 @@ test('browser: capture 8 azimuths over (mock) Web Serial, disconnect, reload, ca
       return [c.id, n];
     })));
     // A blank plot with its placeholder note has about 600 such pixels.
-    for (const [id, n] of Object.entries(inked)) assert.ok(n > (id === 'plot-centres' ? 1500 : 5000), `${id}: only ${n} drawn pixels`);
+    // Fig. 6 of a good calibration is one thin ring: fewer pixels than a cloud.
+    for (const [id, n] of Object.entries(inked)) assert.ok(n > (id === 'plot-centres' ? 1500 : id === 'plot-calibrated' ? 3000 : 5000), `${id}: only ${n} drawn pixels`);
     for (const id of ['plot-raw', 'plot-centres', 'plot-translated', 'plot-calibrated']) {
       const path = `${OUT}${id}.png`;
       await page.locator(`#${id}`).screenshot({ path });

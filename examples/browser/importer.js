@@ -1,0 +1,200 @@
+// CSV import: a preview of the first rows with the columns the parser
+// would use (or, for a file without a header, the columns the user
+// confirms), then the whole file parsed with a fresh parser in a worker.
+import { parseFile } from './parse-file.js';
+
+const PREVIEW_BYTES = 256 * 1024;
+const PREVIEW_ROWS = 8;
+
+/** The core parser's delimiter rule for a line (tab, then ';', then ',', else spaces). */
+export const delimiterOf = (line) => (line.includes('\t') ? '\t' : line.includes(';') ? ';' : line.includes(',') ? ',' : ' ');
+const DELIM_NAMES = { '\t': 'tab', ';': 'semicolon', ',': 'comma', ' ': 'spaces' };
+
+/** Splits a line as the parser does (whitespace runs for ' ', quotes stripped). */
+export function fieldsOf(line, delim) {
+  const raw = delim === ' ' ? line.trim().split(/\s+/) : line.split(delim);
+  return raw.map((f) => f.trim().replace(/^"(.*)"$/, '$1'));
+}
+
+const num = (s) => (s !== '' && Number.isFinite(Number(s)) ? Number(s) : NaN);
+
+/**
+ * A guess at the columns of a file without a header, from the values: a
+ * column that only ever counts up is a sequence or a time; one with a few
+ * repeated values between -360 and 360 may be an azimuth; x and y are the
+ * last two of the others. Only ever shown for the user to confirm.
+ * @param {string[][]} rows numeric fields of data lines
+ */
+export function guessColumns(rows, ncols) {
+  const cols = Array.from({ length: ncols }, (_, j) => rows.map((r) => num(r[j])));
+  const increasing = cols.map((c) => c.length > 2 && c.every((v, i) => i === 0 || v > c[i - 1]));
+  const integerStep = cols.map((c, j) => increasing[j] && c.every((v, i) => i === 0 || v - c[i - 1] === 1));
+  const azimuthLike = cols.map((c, j) => {
+    if (increasing[j] || c.length < 20 || c.some((v) => !Number.isFinite(v) || v < -360 || v > 360)) return false;
+    const distinct = new Set(c).size;
+    return distinct <= Math.max(2, c.length / 50);
+  });
+  const others = cols.map((_, j) => j).filter((j) => !increasing[j] && !azimuthLike[j]);
+  const time = increasing.findIndex((inc, j) => inc && !integerStep[j]);
+  const m = {
+    x: others.length >= 2 ? others[others.length - 2] : Math.max(0, ncols - 2),
+    y: others.length >= 2 ? others[others.length - 1] : ncols - 1,
+    azimuth: azimuthLike.indexOf(true),
+    time: time >= 0 ? time : increasing.findIndex(Boolean),
+  };
+  if (m.time === m.x || m.time === m.y) m.time = -1;
+  return m;
+}
+
+/** Parser options for an explicit mapping (indices; -1 = none). */
+export function parserOptionsOf(mapping, delimiter) {
+  const o = { x: mapping.x, y: mapping.y };
+  if (delimiter) o.delimiter = delimiter;
+  if (mapping.azimuth >= 0) o.azimuth = mapping.azimuth;
+  if (mapping.time >= 0) o.time = mapping.time;
+  return o;
+}
+
+/** The column index whose values match `values` on the given raw rows. */
+function columnOf(values, lineNos, rawByLine, delim) {
+  const n = Math.min(values.length, 50);
+  if (!n) return -1;
+  const first = rawByLine.get(lineNos[0]);
+  if (!first) return -1;
+  const width = fieldsOf(first, delim).length;
+  for (let j = 0; j < width; j++) {
+    let ok = true;
+    for (let k = 0; k < n && ok; k++) {
+      const raw = rawByLine.get(lineNos[k]);
+      if (raw === undefined) continue;
+      const v = num(fieldsOf(raw, delim)[j]);
+      ok = Object.is(v, values[k]) || v === values[k];
+    }
+    if (ok) return j;
+  }
+  return -1;
+}
+
+/**
+ * Parses the first part of a file with a fresh parser.
+ * @param {any} magcal
+ * @param {File} file
+ * @param {{parser: object, mapping?: {x: number, y: number, azimuth: number, time: number}}} how
+ *   parser: the form's options (names or indices); mapping: explicit columns (wins)
+ */
+export async function previewFile(magcal, file, how) {
+  // The parser gets the bytes (as the whole import will); the table the text.
+  let bytes = new Uint8Array(await file.slice(0, PREVIEW_BYTES).arrayBuffer());
+  const whole = file.size <= PREVIEW_BYTES;
+  if (!whole && bytes.lastIndexOf(10) > 0) bytes = bytes.subarray(0, bytes.lastIndexOf(10) + 1);
+  const text = new TextDecoder().decode(bytes);
+  const lines = text.split('\n').map((l) => l.replace(/\r$/, ''));
+  if (!whole || lines.at(-1) === '') lines.pop();
+  const rawByLine = new Map(lines.map((l, i) => [i + 1, l]));
+  const firstReal = lines.find((l) => l.trim() && !l.trim().startsWith('#')) ?? '';
+  const delim = how.parser.delimiter || delimiterOf(firstReal);
+  const dataLines = lines.filter((l) => l.trim() && !l.trim().startsWith('#'));
+  const firstFields = fieldsOf(firstReal, delim);
+  const headerLike = firstFields.some((f) => Number.isNaN(num(f)));
+  const dataRows = dataLines.slice(headerLike ? 1 : 0, headerLike ? 401 : 400).map((l) => fieldsOf(l, delim));
+  const ncols = Math.max(firstFields.length, ...dataRows.slice(0, 20).map((r) => r.length));
+
+  const options = how.mapping ? parserOptionsOf(how.mapping, how.parser.delimiter) : { ...how.parser };
+  let batch = null;
+  let info = null;
+  let error = '';
+  try {
+    const p = magcal.createStreamParser(options);
+    try {
+      batch = p.feed(bytes);
+      const last = whole ? p.finish() : null;
+      if (last && last.count) {
+        const merged = {};
+        for (const k of ['x', 'y', 'azimuthDeg', 't', 'line']) {
+          merged[k] = new Float64Array(batch.count + last.count);
+          merged[k].set(batch[k]);
+          merged[k].set(last[k], batch.count);
+        }
+        batch = { count: batch.count + last.count, ...merged };
+      }
+    } catch (e) {
+      if (e?.details?.samples) batch = e.details.samples;
+      else error = e.message;
+    }
+    info = { header: p.header, hasAzimuth: p.hasAzimuth, hasTime: p.hasTime, rejected: p.rejected, rejectedCount: p.rejectedCount, lines: p.lines };
+    p.close();
+  } catch (e) {
+    error = e.message;
+    info = { header: [], hasAzimuth: false, hasTime: false, rejected: [], rejectedCount: 0, lines: 0 };
+  }
+  batch ??= { count: 0, x: new Float64Array(0), y: new Float64Array(0), azimuthDeg: new Float64Array(0), t: new Float64Array(0), line: new Float64Array(0) };
+
+  // Which columns the parser actually read, found from the values it returned.
+  let mapping = how.mapping;
+  if (!mapping) {
+    const lineNos = Array.from(batch.line.subarray(0, 50));
+    const find = (arr) => columnOf(Array.from(arr.subarray(0, 50)), lineNos, rawByLine, delim);
+    mapping = batch.count
+      ? { x: find(batch.x), y: find(batch.y), azimuth: info.hasAzimuth ? find(batch.azimuthDeg) : -1, time: info.hasTime ? find(batch.t) : -1 }
+      : { x: -1, y: -1, azimuth: -1, time: -1 };
+  }
+  const hasHeader = info.header.length > 0;
+  return {
+    file, whole, delim, delimName: DELIM_NAMES[delim] ?? JSON.stringify(delim), ncols, hasHeader,
+    header: info.header, names: Array.from({ length: ncols }, (_, j) => (hasHeader && info.header[j]) || `column ${j + 1}`),
+    mapping, explicit: !!how.mapping, batch, info, error, lines, dataRows,
+    rows: lines.slice(0, PREVIEW_ROWS + 4).map((l, i) => ({ line: i + 1, fields: fieldsOf(l, delim), text: l })).filter((r) => r.text.trim()).slice(0, PREVIEW_ROWS),
+    // Without a header and with 3 or more columns the parser's default
+    // (azimuth, x, y) is a guess: the user must confirm the columns.
+    needsConfirm: !hasHeader && ncols >= 3 && how.parser.x === undefined && how.parser.y === undefined,
+  };
+}
+
+/**
+ * Parses the whole file in a module worker (or here, if workers fail);
+ * returns {promise, cancel}.
+ */
+export function parseWholeFile(magcal, file, opts, onProgress) {
+  let worker = null;
+  try {
+    worker = new Worker(new URL('./import-worker.js', import.meta.url), { type: 'module' });
+  } catch {
+    worker = null;
+  }
+  if (!worker) {
+    let stop = false;
+    return {
+      promise: parseFile(magcal, file, opts, { cancelled: () => stop, progress: onProgress, yieldEvery: () => new Promise((r) => setTimeout(r, 0)) }),
+      cancel: () => (stop = true),
+    };
+  }
+  let settle;
+  const promise = new Promise((resolve, reject) => {
+    settle = resolve;
+    worker.onmessage = (e) => {
+      const m = e.data;
+      if (m.type === 'progress') onProgress?.(m.done, m.total, m.samples);
+      else if (m.type === 'done') {
+        worker.terminate();
+        if (m.result) resolve(m.result);
+        else reject(new Error(m.error));
+      }
+    };
+    worker.onerror = (e) => {
+      worker.terminate();
+      reject(new Error(`import worker failed: ${e.message ?? e}`));
+    };
+  });
+  worker.postMessage({ type: 'parse', file, parser: opts.parser, maxSamples: opts.maxSamples });
+  return {
+    promise,
+    cancel: () => {
+      worker.postMessage({ type: 'cancel' });
+      // A worker stuck in a long chunk is stopped outright after a moment.
+      setTimeout(() => {
+        worker.terminate();
+        settle?.({ cancelled: true, samples: 0, columns: null, rejected: [], rejectedCount: 0, lines: 0, header: [], capMessage: '', linesNotRead: 0, error: '' });
+      }, 500);
+    },
+  };
+}

@@ -1,0 +1,227 @@
+// The page as a test engineer uses it, one defect of issue 16 per test:
+// nothing lost (restore race, undo), nothing misread (imports with their
+// own header, header-less files, the parser's messages, the cap), any
+// screen and keyboard (390 px, shortcuts, names, axe-core), figures, and
+// no long main-thread task while importing and calibrating 800,000 samples.
+// Each test fails on the page before issue 16 (run it there with
+// MAGCAL_APP_ROOT pointing at a tree holding that page).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFile } from 'node:fs/promises';
+import { createMagcal } from '../../js/src/index.node.js';
+import { CaptureSession } from '../../js/src/capture/index.js';
+import { launch, OUT, here, sessionInfo, samplesAt, importFile, frames } from './helpers.mjs';
+
+const m = await createMagcal();
+const sim = m.simulate({ seed: 16 });
+const set = (k) => sim.sets[k];
+/** A CSV of a set's samples with the given header and column order. */
+const csv = (k, header, order = ['x', 'y']) =>
+  `${header ? `${header}\n` : ''}${Array.from(set(k).x, (_, i) => order.map((c) => String(set(k)[c][i])).join(',')).join('\n')}\n`;
+
+let env;
+before(async () => {
+  env = await launch();
+});
+after(async () => {
+  await env?.close();
+});
+
+/** A stored session of the first `n` simulated azimuths, as the page would have saved it. */
+function storedSession(n) {
+  const s = new CaptureSession(m);
+  for (let k = 0; k < n; k++) {
+    s.setAzimuth(set(k).azimuthDeg);
+    s.addSamples(set(k));
+  }
+  const out = { text: JSON.stringify(s), sum: s.checksum(), total: s.totalSamples };
+  s.close();
+  return out;
+}
+
+test('restore race: keys pressed before choosing do not replace the stored capture', async () => {
+  const { page, context, errors } = await env.open();
+  try {
+    const stored = storedSession(3);
+    await page.evaluate((t) => localStorage.setItem('magcal.session', t), stored.text);
+    await page.reload();
+    await page.waitForSelector('body[data-ready="true"]');
+    await page.waitForSelector('#restore', { state: 'visible' });
+    assert.match(await page.textContent('#restore-text'), new RegExp(`holds ${stored.total} samples at 8 azimuths`));
+    // The person presses S (simulate), then N and 1, instead of choosing.
+    for (const k of ['s', 'n', '1']) await page.keyboard.press(k);
+    await page.waitForTimeout(900);
+    assert.equal(await page.evaluate(() => localStorage.getItem('magcal.session')), stored.text, 'the stored capture is untouched while the offer is open');
+    await page.screenshot({ path: `${OUT}10-restore-dialog.png` });
+    await page.click('#restore-yes');
+    await page.waitForFunction(() => !document.querySelector('#restore[open]'));
+    const info = await sessionInfo(page);
+    assert.deepEqual({ total: info.total, sum: info.sum }, { total: stored.total, sum: stored.sum }, 'Restore brings back every stored sample');
+    // Capture works again once the user has chosen, and focus is not lost.
+    assert.notEqual(await page.evaluate(() => document.activeElement?.tagName), 'BODY');
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('two imports with different headers are each read with their own header (x,y then y,x)', async () => {
+  const { page, context, errors } = await env.open();
+  try {
+    const s1 = await importFile(page, 'first.csv', csv(0, 'x,y'), {
+      before: () => page.screenshot({ path: `${OUT}11-import-preview.png` }),
+    });
+    assert.match(s1, /Imported 360 samples from first\.csv/);
+    await page.keyboard.press('n');
+    await page.waitForFunction(() => document.querySelector('#current').textContent === '45°');
+    const s2 = await importFile(page, 'second.csv', csv(1, 'y,x', ['y', 'x']));
+    assert.match(s2, /Imported 360 samples from second\.csv/);
+    assert.deepEqual(await samplesAt(page, 0), { x: [...set(0).x], y: [...set(0).y] }, 'first file at 0°');
+    assert.deepEqual(await samplesAt(page, 45), { x: [...set(1).x], y: [...set(1).y] }, 'second file at 45°, x and y not swapped');
+    assert.doesNotMatch(s2, /unreadable|could not be read/, 'its header is not an unreadable line');
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('a header-less recording (seq,time,x,y) is not misread as azimuths: the columns are confirmed first', async () => {
+  const { page, context, errors } = await env.open();
+  try {
+    const k = 2;
+    const text = Array.from(set(k).x, (_, i) => `${i + 1},${(0.01 * i).toFixed(2)},${set(k).x[i]},${set(k).y[i]}`).join('\n') + '\n';
+    const status = await importFile(page, 'recording.txt', text, {
+      before: async () => {
+        assert.match(await page.textContent('#import-warning'), /no header/);
+        assert.deepEqual(await page.evaluate(() => ['map-x', 'map-y', 'map-azimuth', 'map-time'].map((id) => document.getElementById(id).value)), ['2', '3', '-1', '1']);
+        await page.screenshot({ path: `${OUT}12-import-headerless.png` });
+      },
+    });
+    assert.match(status, /Imported 360 samples from recording\.txt/);
+    const info = await sessionInfo(page);
+    assert.deepEqual(info.azimuths, [0, 45, 90, 135, 180, 225, 270, 315], 'no bogus azimuths');
+    assert.deepEqual(await samplesAt(page, 0), { x: [...set(k).x], y: [...set(k).y] });
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('broken files show the parser\'s own message, not "Imported 0 samples" in green', async () => {
+  const { page, context } = await env.open();
+  try {
+    // A misspelt column chosen in the form, then random bytes.
+    const cases = [
+      { name: 'misspelt.csv', bytes: Buffer.from(csv(0, 'magx,magy')), opts: { x: 'mgx' }, form: 'mgx' },
+      { name: 'noise.bin', bytes: Buffer.from(Array.from({ length: 3000 }, (_, i) => (i * 7919 + 13) % 251)), opts: {}, form: '' },
+    ];
+    for (const c of cases) {
+      const p = m.createStreamParser(c.opts);
+      p.feed(c.bytes);
+      p.finish();
+      const want = p.rejected[0].message;
+      await page.fill('#xcol', c.form);
+      await importFile(page, c.name, c.bytes, { confirm: false }).catch(() => {});
+      await page.waitForFunction((w) => document.body.innerText.includes(w), want, { timeout: 5000 }).catch(() => {});
+      const shown = await page.evaluate(() => document.body.innerText);
+      assert.ok(shown.includes(want), `${c.name}: the page shows the parser's message "${want}"`);
+      assert.doesNotMatch(await page.textContent('#source-status'), /Imported 0 samples/);
+      if (await page.isVisible('#import-dialog')) {
+        assert.equal(await page.isDisabled('#import-confirm'), true, 'nothing to import: the confirm button is off');
+        if (c.name === 'misspelt.csv') await page.screenshot({ path: `${OUT}13-import-broken.png` });
+        await page.click('#import-cancel');
+      }
+    }
+  } finally {
+    await context.close();
+  }
+});
+
+test('the sample cap is reported with the parser\'s message and what was left out', async () => {
+  const { page, context } = await env.open({ query: '?cap=1000' });
+  try {
+    // 5 turns of 360 samples under one header: 1,800 rows, 1,801 lines.
+    const rows = Array.from({ length: 5 }, () => csv(0, '')).join('');
+    const status = await importFile(page, 'long.csv', `x,y\n${rows}`);
+    assert.match(status, /Imported 1000 samples/);
+    assert.match(status, /cap of 1000 samples/);
+    assert.match(status, /line 1002: more than 1000 samples/, 'the parser\'s own message');
+    assert.match(status, /800 more lines of the file were not imported/);
+    assert.equal((await sessionInfo(page)).total, 1000);
+  } finally {
+    await context.close();
+  }
+});
+
+test('Redo and New session can be undone (button, R key)', async () => {
+  const { page, context, errors } = await env.open();
+  try {
+    await page.evaluate(([x, y, t]) => window.magcalApp.session.addSamples({ x, y, t }), [[...set(0).x], [...set(0).y], [...set(0).t]]);
+    await frames(page);
+    const before = await sessionInfo(page);
+    await page.getByRole('button', { name: 'Redo azimuth 0°' }).click({ timeout: 3000 });
+    await page.waitForFunction(() => window.magcalApp.session.totalSamples === 0);
+    await page.click('#undo', { timeout: 3000 });
+    assert.deepEqual(await sessionInfo(page), before, 'Undo brings back every sample of the redone azimuth');
+    // R on the keyboard, then Undo too.
+    await page.keyboard.press('r');
+    await page.waitForFunction(() => window.magcalApp.session.totalSamples === 0);
+    await page.click('#undo');
+    assert.deepEqual(await sessionInfo(page), before);
+    // New session: undoable as well.
+    await page.click('#new-session');
+    await page.waitForFunction(() => window.magcalApp.session.totalSamples === 0);
+    await page.click('#undo');
+    assert.deepEqual(await sessionInfo(page), before, 'Undo brings the previous session back');
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('Redo during Simulate is not stuck: the redone azimuth plays again', async () => {
+  const { page, context, errors } = await env.open();
+  try {
+    await page.keyboard.press('s');
+    const count = () => page.evaluate(() => window.magcalApp.session.sets.get(0).count);
+    // The simulated turn completes (360 samples at 100 Hz), then Redo.
+    await page.waitForFunction(() => window.magcalApp.session.sets.get(0).count >= 360, null, { timeout: 10_000 });
+    await page.locator('#coverage-body tr[data-az="0"] .redo').click();
+    await page.waitForFunction(() => window.magcalApp.session.sets.get(0).count < 20);
+    await page.waitForFunction(() => window.magcalApp.session.sets.get(0).count > 40, null, { timeout: 5000 }).catch(() => {});
+    assert.ok((await count()) > 40, 'the simulator plays the redone azimuth again');
+    await page.keyboard.press('s');
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('a session exported as magcal.session JSON opens bit for bit', async () => {
+  const { page, context } = await env.open();
+  try {
+    const stored = storedSession(4);
+    const s = CaptureSession.fromJSON(m, stored.text);
+    await page.evaluate((t) => {
+      // The page's own path for a document: Open session… with a file.
+      const dt = new DataTransfer();
+      dt.items.add(new File([t], 'in.json', { type: 'application/json' }));
+      const input = document.getElementById('open-session-file');
+      input.files = dt.files;
+      input.dispatchEvent(new Event('change'));
+    }, stored.text).catch(() => {});
+    await page.waitForFunction((n) => window.magcalApp.session.totalSamples === n, stored.total, { timeout: 3000 });
+    assert.equal((await sessionInfo(page)).sum, stored.sum, 'opened bit for bit');
+    const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 3000 }), page.click('#export-session', { timeout: 3000 })]);
+    const doc = JSON.parse(await readFile(await dl.path(), 'utf8'));
+    assert.equal(doc.schema, 'magcal.session');
+    const back = CaptureSession.fromJSON(m, doc);
+    assert.equal(back.checksum(), s.checksum(), 'the export holds the same samples');
+    back.close();
+    s.close();
+  } finally {
+    await context.close();
+  }
+});
+
+export { here };
