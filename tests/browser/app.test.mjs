@@ -225,3 +225,102 @@ test('a session exported as magcal.session JSON opens bit for bit', async () => 
 });
 
 export { here };
+
+/** Puts the 8 simulated azimuths into the page's session and calibrates with C. */
+async function captureAll(page) {
+  const sets = sim.sets.map((s) => ({ az: s.azimuthDeg, x: [...s.x], y: [...s.y], t: [...s.t] }));
+  await page.evaluate((all) => {
+    const s = window.magcalApp.session;
+    for (const a of all) {
+      s.setAzimuth(a.az);
+      s.addSamples(a);
+    }
+    s.flushCoverage();
+  }, sets);
+  await page.keyboard.press('c');
+  await page.waitForSelector('#cal-values', { timeout: 20_000 });
+  await frames(page);
+}
+
+/** axe-core's violations on the page as it is now (axe.min.js from tests/browser/node_modules). */
+async function axe(page) {
+  if (!(await page.evaluate(() => 'axe' in window))) await page.addScriptTag({ path: here('./node_modules/axe-core/axe.min.js') });
+  const r = await page.evaluate(() => window.axe.run(document, { resultTypes: ['violations'] }));
+  return r.violations.map((v) => `${v.id} (${v.impact}): ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(' | ')}`);
+}
+
+test('a 390 px phone (and 360 px): no horizontal scroll, every control on screen', async () => {
+  for (const width of [390, 360]) {
+    const { page, context } = await env.open({ width, height: 844 });
+    try {
+      const overflow = () => page.evaluate(() => ({ scroll: document.documentElement.scrollWidth, inner: innerWidth }));
+      let o = await overflow();
+      assert.ok(o.scroll <= o.inner, `${width} px, empty page: scrollWidth ${o.scroll} > ${o.inner}`);
+      await captureAll(page);
+      o = await overflow();
+      assert.ok(o.scroll <= o.inner, `${width} px, calibrated: scrollWidth ${o.scroll} > ${o.inner}`);
+      for (const id of ['simulate', 'redo-current', 'calibrate', 'import-button']) {
+        const box = await page.locator(`#${id}`).boundingBox();
+        assert.ok(box.x >= 0 && box.x + box.width <= width, `#${id} is off screen at ${width} px`);
+      }
+      const redo = await page.locator('#coverage-body tr[data-az="315"] .redo').boundingBox();
+      assert.ok(redo.x + redo.width <= width, `the last row's Redo is off screen at ${width} px`);
+      if (width === 390) await page.screenshot({ path: `${OUT}20-phone-390.png`, fullPage: true });
+    } finally {
+      await context.close();
+    }
+  }
+});
+
+test('axe-core: zero violations (calibrated page, import preview, restore offer)', async () => {
+  const { page, context } = await env.open();
+  try {
+    await captureAll(page);
+    assert.deepEqual(await axe(page), [], 'calibrated page');
+    await importFile(page, 'a.csv', csv(0, 'x,y'), { confirm: false });
+    assert.deepEqual(await axe(page), [], 'import preview open');
+    await page.click('#import-cancel');
+    await page.reload();
+    await page.waitForSelector('#restore', { state: 'visible' });
+    assert.deepEqual(await axe(page), [], 'restore offer open');
+  } finally {
+    await context.close();
+  }
+});
+
+test('keyboard: shortcuts can be turned off (and stay off), focus returns after an import, names say the azimuth', async () => {
+  const { page, context, errors } = await env.open();
+  try {
+    // Off: N does nothing; the choice survives a reload.
+    await page.check('#shortcuts-enabled', { timeout: 3000 }).catch(() => {});
+    await page.uncheck('#shortcuts-enabled', { timeout: 3000 });
+    await page.locator('body').press('n');
+    await frames(page);
+    assert.equal(await page.textContent('#current'), '0°', 'shortcuts off: N does nothing');
+    await page.reload();
+    await page.waitForSelector('body[data-ready="true"]');
+    assert.equal(await page.isChecked('#shortcuts-enabled'), false, 'the choice is kept');
+    await page.check('#shortcuts-enabled');
+    // A keyboard-only import: focus comes back to the import button, shortcuts work.
+    await page.focus('#import-button');
+    const [chooser] = await Promise.all([page.waitForEvent('filechooser', { timeout: 3000 }), page.keyboard.press('Enter')]);
+    await chooser.setFiles({ name: 'kb.csv', mimeType: 'text/csv', buffer: Buffer.from(csv(0, 'x,y')) });
+    await page.waitForSelector('#import-dialog[open]', { timeout: 3000 });
+    assert.equal(await page.evaluate(() => document.activeElement.id), 'import-confirm', 'the dialog takes the focus');
+    await page.keyboard.press('Enter');
+    await page.waitForFunction(() => document.querySelector('#source-status').textContent.includes('kb.csv'));
+    assert.equal(await page.evaluate(() => document.activeElement.id), 'import-button', 'focus is back on the import button');
+    await page.keyboard.press('n');
+    await page.waitForFunction(() => document.querySelector('#current').textContent === '45°', null, { timeout: 3000 });
+    // Row buttons are named by their azimuth; statuses that stopped being true are gone.
+    const names = await page.$$eval('#coverage-body .redo', (bs) => bs.map((b) => b.textContent.replace(/\s+/g, ' ').trim()));
+    assert.deepEqual(names, [0, 45, 90, 135, 180, 225, 270, 315].map((a) => `Redo azimuth ${a}°`));
+    assert.doesNotMatch(await page.textContent('#action-status'), /complete at 0°/, 'the turn message of 0° is cleared at 45°');
+    await page.evaluate(() => window.magcalApp.session.addSample(1, 2));
+    await frames(page);
+    assert.match(await page.textContent('#coverage-body tr[data-az="45"] .numbers'), /· 0 turns · 1 sample$/, 'plural forms');
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
