@@ -12,7 +12,7 @@
  * darker than the page's light grid), then distinct hues with alternating
  * lightness beyond that.
  */
-const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#17becf', '#7f7f7f', '#a6a614', '#393b79', '#ad494a'];
+const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b', '#e377c2', '#a6a614', '#17becf', '#7f7f7f', '#393b79', '#ad494a'];
 export const colour = (i, n) => (n <= PALETTE.length ? PALETTE[i % PALETTE.length] : `hsl(${Math.round((360 * i) / n)} 80% ${i % 2 ? 32 : 45}%)`);
 
 const plural = (n, w) => `${n} ${w}${n === 1 ? '' : 's'}`;
@@ -23,6 +23,13 @@ const MARGIN = { l: 62, r: 14, t: 30, b: 44 };
 export const RADIAL_GAIN = 10;
 /** Fig. 6's band: a calibration within ±1 % of the radius looks like one ring. */
 const BAND = 0.01;
+/**
+ * Fig. 6's radial scale: radius 1 + RADIAL_GAIN * e for small errors e,
+ * compressed smoothly (tanh) beyond that, so a bad calibration shows as a
+ * clearly non-circular ring instead of folding through the centre.
+ */
+const SPREAD = 0.45;
+const radial = (e) => 1 + SPREAD * Math.tanh((RADIAL_GAIN * e) / SPREAD);
 
 /** Sizes the canvas backing store in device pixels; drawing is in CSS pixels. */
 function prepare(canvas) {
@@ -152,6 +159,14 @@ function axes(g, f, xl, yl) {
   void w;
 }
 
+/** The figure's text alternative: what it shows and its axis ranges, with the unit. */
+function describe(canvas, text, f, unit) {
+  const t = f ? ticks(f.x0, f.x1) : null;
+  const range = f ? `; x from ${fmtTick(f.x0, t.step / 10)} to ${fmtTick(f.x1, t.step / 10)} ${unit}, y from ${fmtTick(f.y0, t.step / 10)} to ${fmtTick(f.y1, t.step / 10)} ${unit}` : '';
+  const label = `${text}${range}`;
+  if (canvas.getAttribute('aria-label') !== label) canvas.setAttribute('aria-label', label);
+}
+
 function clipPlot(g, f) {
   g.ctx.save();
   g.ctx.beginPath();
@@ -270,6 +285,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
   let g = prepare(canvases.raw);
   clear(g, 'Raw samples and fitted ellipses');
   let f = frame(g.w, g.h, sets.map((s) => boxOf(s.x, s.y)));
+  describe(canvases.raw, `Fig. 3: raw samples of ${plural(sets.length, 'azimuth')} with their fitted ellipses`, f, unit);
   if (!f) note(g, 'Waiting for samples…');
   else {
     axes(g, f, `x (${unit})`, `y (${unit})`);
@@ -285,6 +301,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
   clear(g, 'Fitted centres cᵢ and optimal centre c*');
   const radius = withCentre.length ? withCentre.reduce((a, s) => a + (s.fit ? (s.fit.semiMajor + s.fit.semiMinor) / 2 : 0), 0) / withCentre.length : 0;
   f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => [s.centre[0], s.centre[0], s.centre[1], s.centre[1]]).concat([[opt[0], opt[0], opt[1], opt[1]]]), Math.max(radius * 0.02, 1e-6)) : null;
+  describe(canvases.centres, `Fig. 4: ${plural(withCentre.length, 'fitted centre')} and the optimal centre c*${opt ? ` at (${opt[0].toPrecision(6)}, ${opt[1].toPrecision(6)}) ${unit}` : ''}`, f, unit);
   if (!f) note(g, 'Centres appear as the fits converge');
   else {
     axes(g, f, `x (${unit})`, `y (${unit})`);
@@ -341,6 +358,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
   g = prepare(canvases.translated);
   clear(g, 'Translated data (samples − dᵢ)');
   f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => boxOf(s.x, s.y, s.centre[0] - opt[0], s.centre[1] - opt[1]))) : null;
+  describe(canvases.translated, `Fig. 5: the samples of ${plural(withCentre.length, 'azimuth')} moved by minus their translation d_i`, f, unit);
   if (!f) note(g, 'Needs fitted centres');
   else {
     axes(g, f, `x (${unit})`, `y (${unit})`);
@@ -360,15 +378,16 @@ export function drawAll(canvases, session, magcal, view = {}) {
   clear(g, 'Calibrated h = K (h_m − dᵢ − b) / rᵢ');
   if (!session.calibration) {
     note(g, 'Calibrate to see the calibrated circle');
+    describe(canvases.calibrated, 'Fig. 6: no calibration yet');
     return;
   }
   const out = calibratedPoints(session, magcal, sets);
-  const lim = 1 + RADIAL_GAIN * BAND * 2.4;
+  const lim = 1 + SPREAD * 1.05;
   f = frame(g.w, g.h, [[-lim, lim, -lim, lim]]);
   axes(g, f, 'hₓ / rᵢ', 'hᵧ / rᵢ');
   const ctx = g.ctx;
   clipPlot(g, f);
-  const rIn = 1 - RADIAL_GAIN * BAND, rOut = 1 + RADIAL_GAIN * BAND;
+  const rIn = radial(-BAND), rOut = radial(BAND);
   ctx.fillStyle = 'rgb(31 122 58 / 14%)';
   ctx.beginPath();
   ctx.arc(f.X(0), f.Y(0), rOut * f.s, 0, 2 * Math.PI);
@@ -392,7 +411,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
       if (!(rho > 0)) continue;
       const e = rho - 1;
       sum2 += e * e, n++, (worst = Math.max(worst, Math.abs(e)));
-      const k = (1 + RADIAL_GAIN * e) / rho / ri;
+      const k = radial(e) / rho / ri;
       ctx.fillRect(f.X(s.x[i] * k) - 1.2, f.Y(s.y[i] * k) - 1.2, 2.4, 2.4);
     }
   }
@@ -401,6 +420,8 @@ export function drawAll(canvases, session, magcal, view = {}) {
   corner(g, `radial error ×${RADIAL_GAIN} · band ±${BAND * 100}%`);
   corner(g, `RMS ${(100 * rms).toFixed(2)}% · max ${(100 * worst).toFixed(2)}%`, worst <= BAND ? '#1a6b32' : '#b3261e', 1);
   if (!session.calibrationCurrent) corner(g, 'samples changed: calibrate again', '#8a4f00', 2);
+  describe(canvases.calibrated, `Fig. 6: calibrated samples, each azimuth scaled to its mean radius, radial error magnified ${RADIAL_GAIN} times; ` +
+    `radius error RMS ${(100 * rms).toFixed(2)}%, largest ${(100 * worst).toFixed(2)}%, ${worst <= BAND ? 'inside' : 'outside'} the ±${BAND * 100}% band`);
   canvases.calibrated.dataset.radiusRms = String(rms);
   canvases.calibrated.dataset.radiusMax = String(worst);
 }

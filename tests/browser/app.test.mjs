@@ -324,3 +324,54 @@ test('keyboard: shortcuts can be turned off (and stay off), focus returns after 
     await context.close();
   }
 });
+
+test('figures: HiDPI canvases, units on the axes, a palette and legend for 8 azimuths, Fig. 6 one ring when good, PNG export', async () => {
+  const { page, context, errors } = await env.open({ scale: 2 });
+  try {
+    await captureAll(page);
+    // Sharp on a 2x screen: the backing store is in device pixels.
+    const sizes = await page.$$eval('canvas', (cs) => cs.map((c) => ({ id: c.id, w: c.width, css: c.clientWidth })));
+    for (const c of sizes) assert.equal(c.w, 2 * Math.round(c.css), `${c.id}: ${c.w} device pixels for ${c.css} CSS pixels`);
+    // Axes carry the unit; choosing gauss relabels them and the report.
+    assert.match(await page.getAttribute('#plot-raw', 'aria-label'), /x from −?\d+ to \d+ counts/);
+    await page.selectOption('#unit', 'G');
+    await page.waitForFunction(() => / G$/.test(document.querySelector('#plot-raw').getAttribute('aria-label')));
+    assert.match(await page.textContent('#report'), /b \(G\)/);
+    await page.selectOption('#unit', 'counts');
+    // 8 azimuths, 8 clearly different colours (RGB distance > 80 between any two).
+    const cols = await page.$$eval('#legend .swatch', (ss) => ss.map((s) => getComputedStyle(s).backgroundColor.match(/\d+/g).map(Number)));
+    assert.equal(cols.length, 8, 'a legend entry per azimuth');
+    let closest = Infinity;
+    for (let i = 0; i < cols.length; i++) for (let j = 0; j < i; j++) closest = Math.min(closest, Math.hypot(...cols[i].map((v, k) => v - cols[j][k])));
+    assert.ok(closest > 80, `two azimuth colours are only ${closest.toFixed(0)} apart`);
+    // Focus one azimuth from the legend.
+    await page.click('#legend button[data-az="90"]');
+    await page.waitForSelector('#legend button[data-az="90"][aria-pressed="true"]');
+    await page.locator('.plots').screenshot({ path: `${OUT}31-plots-focus-90.png` });
+    await page.click('#legend button[data-az="90"]');
+    await frames(page);
+    // Fig. 6: a good calibration is one ring inside the ±1 % band...
+    const good = Number(await page.getAttribute('#plot-calibrated', 'data-radius-max'));
+    assert.ok(good < 0.01, `good calibration: largest radius error ${good}`);
+    await page.locator('.plots').screenshot({ path: `${OUT}30-plots-after.png` });
+    // ...and a bad one (K = I, b = c*: the ellipses left as they are) visibly is not.
+    await page.evaluate(() => {
+      const s = window.magcalApp.session;
+      s.calibration = { ...s.calibration, K: [[1, 0], [0, 1]] };
+      s.changed('test');
+      s.calibrationRevision = s.revision;
+    });
+    await frames(page);
+    const bad = Number(await page.getAttribute('#plot-calibrated', 'data-radius-max'));
+    assert.ok(bad > 0.05, `bad calibration: largest radius error ${bad}`);
+    await page.locator('#plot-calibrated').screenshot({ path: `${OUT}32-fig6-bad-calibration.png` });
+    // PNG export of a figure, at device resolution, with the legend under it.
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('button.png[data-canvas="plot-calibrated"]')]);
+    const png = await readFile(await dl.path());
+    assert.deepEqual([...png.subarray(1, 4)], [0x50, 0x4e, 0x47], 'a PNG file');
+    assert.equal(png.readUInt32BE(16), sizes.find((c) => c.id === 'plot-calibrated').w, 'at device resolution');
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});

@@ -13,7 +13,8 @@ import { CaptureSession } from '../../js/src/capture/index.js';
 import { startServer } from '../../examples/browser/serve.mjs';
 
 const here = (p) => fileURLToPath(new URL(p, import.meta.url));
-const OUT = here('./out/');
+// MAGCAL_APP_ROOT: serve another tree (the previous page, for before/after screenshots); MAGCAL_OUT: where screenshots go.
+const OUT = process.env.MAGCAL_OUT ?? here('./out/');
 const FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
   '--disable-sync', '--no-first-run', '--disable-quic'];
 
@@ -75,7 +76,7 @@ function checksumUpTo(kEnd, current) {
 
 test('browser: capture 8 azimuths over (mock) Web Serial, disconnect, reload, calibrate, export', { timeout: 180_000 }, async () => {
   await mkdir(OUT, { recursive: true });
-  const server = await startServer({ root: here('../..'), port: 0 });
+  const server = await startServer({ root: process.env.MAGCAL_APP_ROOT ?? here('../..'), port: 0 });
   const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: FLAGS });
   const errors = [];
   try {
