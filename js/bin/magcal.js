@@ -7,15 +7,17 @@ import { CliError } from '../src/cli/input.js';
 import { runCalibrate } from '../src/cli/calibrate.js';
 import { runApply } from '../src/cli/apply.js';
 import { runSimulate } from '../src/cli/simulate.js';
+import { runCapture } from '../src/cli/capture.js';
 
 const usage = `usage: magcal COMMAND [options]   (magcal COMMAND --help for details)
 commands:
   calibrate INPUT     calibrate from a capture (azimuth_deg,x,y CSV or similar)
   apply INPUT         apply a calibration JSON; prints x,y,roll_deg
   simulate            write a simulated capture with known truth
+  capture --port P    capture from a serial port into a session file
   version             print the package version
 `;
-const commands = { calibrate: runCalibrate, apply: runApply, simulate: runSimulate };
+const commands = { calibrate: runCalibrate, apply: runApply, simulate: runSimulate, capture: runCapture };
 
 // A closed pipe (magcal apply ... | head) ends the output, not in a crash.
 process.stdout.on('error', (e) => {

@@ -9,9 +9,11 @@ import { groupByAzimuth } from '../parser.js';
 import { UsageError, parseArgs, parserOptions, toDouble, toInt } from './args.js';
 import { CliError, readSamples } from './input.js';
 import { printReport } from './report-text.js';
+import { readSessionFile } from './capture.js';
 
 export const usage = `usage: magcal calibrate INPUT [options]
-Calibrates from samples grouped by azimuth (INPUT '-' reads stdin).
+Calibrates from samples grouped by azimuth (INPUT '-' reads stdin), or from a
+session saved by magcal capture (SESSION.json).
   --method mse|traditional|joint     multi-azimuth method (default joint)
   --fit lsq|direct|taubin|geometric|lsq_origin   per-azimuth ellipse fit (default geometric)
   --k-form document|symmetric        form of K (default symmetric)
@@ -90,9 +92,11 @@ export async function runCalibrate(argv, load) {
   const po = parserOptions(a);
   const input = a.positional[0];
   const batches = [];
-  const stats = await readSamples('calibrate', input, m, po, (b) => b.count && batches.push(b));
+  // A session saved by magcal capture, or samples as text.
+  const saved = readSessionFile(input, m);
+  const stats = saved ? saved.stats : await readSamples('calibrate', input, m, po, (b) => b.count && batches.push(b));
   if (stats.samples === 0) throw new CliError(`${input}: no samples read`);
-  const sets = groupByAzimuth(batches);
+  const sets = saved ? saved.sets : groupByAzimuth(batches);
   let cal;
   try {
     cal = m.calibrate(sets, options);
