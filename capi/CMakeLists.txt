@@ -71,3 +71,22 @@ string(REGEX REPLACE ".*MAJOR ([0-9]+).*MINOR ([0-9]+).*PATCH ([0-9]+).*" "\\1.\
 if(NOT _magcal_ver STREQUAL PROJECT_VERSION)
   message(FATAL_ERROR "capi/include/magcal.h says version ${_magcal_ver}, project() says ${PROJECT_VERSION}")
 endif()
+
+# pkg-config: lib/pkgconfig/magcal.pc, relocatable (prefix from ${pcfiledir},
+# so `cmake --install --prefix ANY` gives a working file).
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(MAGCAL_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  set(MAGCAL_PC_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
+else()
+  # ${pcfiledir} is <prefix>/<libdir>/pkgconfig: one ".." per component, plus one.
+  string(REGEX REPLACE "[^/]+" ".." _magcal_up "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+  set(MAGCAL_PC_PREFIX "\${pcfiledir}/${_magcal_up}")
+  set(MAGCAL_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+endif()
+if(IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(MAGCAL_PC_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}")
+else()
+  set(MAGCAL_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+endif()
+configure_file(cmake/magcal.pc.in ${CMAKE_CURRENT_BINARY_DIR}/magcal.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/magcal.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT capi)

@@ -35,6 +35,24 @@ add_test(NAME capi.consumer COMMAND ${CMAKE_COMMAND} -DBUILD_ROOT=${CMAKE_BINARY
          "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(capi.consumer PROPERTIES TIMEOUT 300)
 
+# The installed magcal.pc: a plain cc build with pkg-config's flags only.
+find_program(MAGCAL_PKG_CONFIG NAMES pkg-config pkgconf)
+if(MAGCAL_PKG_CONFIG)
+  add_test(NAME capi.pkgconfig COMMAND ${CMAKE_COMMAND} -DBUILD_ROOT=${CMAKE_BINARY_DIR}
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/pkgconfig -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+           -DCC=${CMAKE_C_COMPILER} -DPKG_CONFIG=${MAGCAL_PKG_CONFIG} -DVERSION=${PROJECT_VERSION}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_pkgconfig.cmake)
+  set_tests_properties(capi.pkgconfig PROPERTIES TIMEOUT 120)
+else()
+  message(WARNING "pkg-config not found: capi.pkgconfig is not run (apt-get install pkg-config)")
+endif()
+
+# magcal added by another project: tests, examples, CLI and eval default OFF.
+add_test(NAME capi.subproject_defaults
+         COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/subproject -B ${CMAKE_CURRENT_BINARY_DIR}/subproject
+                 -DMAGCAL_SOURCE=${MAGCAL_ROOT} -DCMAKE_BUILD_TYPE=Release "-G${CMAKE_GENERATOR}")
+set_tests_properties(capi.subproject_defaults PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "libraries only")
+
 if(TARGET example_c_calibrate)
   add_test(NAME capi.example_c COMMAND example_c_calibrate)
   add_test(NAME capi.example_cpp COMMAND example_cpp_calibrate)

@@ -1,0 +1,27 @@
+# A parent project that adds magcal with add_subdirectory(), as a user
+# vendoring it would: only the libraries are configured by default (no
+# tests, examples, CLI or evaluation tool), and the C API target links.
+#   cmake -S tests/capi/subproject -B ... -DMAGCAL_SOURCE=<repository root>
+cmake_minimum_required(VERSION 3.16)
+project(magcal_parent C CXX)
+option(PARENT_BUILD_TESTS "the parent's own option of the same kind" ON)
+add_subdirectory(${MAGCAL_SOURCE} magcal)
+foreach(t magcal_cli magcal_evaluate example_c_calibrate test_capi test_tracker)
+  if(TARGET ${t})
+    get_target_property(excluded ${t} EXCLUDE_FROM_ALL)
+    if(NOT excluded)
+      message(FATAL_ERROR "add_subdirectory(magcal) configured '${t}' by default")
+    endif()
+  endif()
+endforeach()
+foreach(o MAGCAL_BUILD_TESTS MAGCAL_BUILD_CLI MAGCAL_BUILD_EXAMPLES MAGCAL_BUILD_EVAL)
+  if(${o})
+    message(FATAL_ERROR "${o} defaults to ON in a parent project")
+  endif()
+endforeach()
+if(NOT TARGET magcal::magcal OR NOT TARGET magcal::magcal_static)
+  message(FATAL_ERROR "magcal::magcal / magcal::magcal_static missing")
+endif()
+add_executable(parent_app ${MAGCAL_SOURCE}/tests/capi/consumer/main.c)
+target_link_libraries(parent_app PRIVATE magcal::magcal)
+message(STATUS "magcal as a sub-project: libraries only (tests, examples, CLI, eval off)")
