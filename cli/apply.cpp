@@ -47,6 +47,8 @@ int run_apply(int argc, char** argv) {
   double heading = std::numeric_limits<double>::quiet_NaN();
   if (const std::string* v = a.value("heading"))
     if (!cli::to_double("heading", *v, &heading, &err)) return cli::fail(cmd, err, 2);
+  if (const magcal::Error he = magcal::check_heading(heading, "--heading"); he.status != magcal::Status::ok)
+    return cli::fail(cmd, he.message, 2);
   magcal::ParserOptions po;
   if (!cli::parser_options_from(a, &po, &err)) return cli::fail(cmd, err, 2);
 

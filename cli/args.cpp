@@ -150,8 +150,7 @@ bool to_delimiter(const std::string& text, char* out, std::string* err) {
   else if (text == "space") *out = ' ';
   else if (text == "comma") *out = ',';
   else if (text == "semicolon") *out = ';';
-  else if (text.size() == 1 && !std::isalnum(static_cast<unsigned char>(text[0])) && text[0] != '#' &&
-           text[0] != '.' && text[0] != '-' && text[0] != '+')
+  else if (text.size() == 1 && text[0] != 0 && magcal::valid_delimiter(text[0]))
     *out = text[0];
   else {
     *err = "option --delimiter: '" + text + "' is not a single separator character (or tab, space, comma, semicolon)";
@@ -161,11 +160,19 @@ bool to_delimiter(const std::string& text, char* out, std::string* err) {
 }
 
 bool parser_options_from(const Args& a, magcal::ParserOptions* po, std::string* err) {
-  if (const std::string* v = a.value("x")) po->x = to_column(*v);
-  if (const std::string* v = a.value("y")) po->y = to_column(*v);
-  if (const std::string* v = a.value("azimuth")) po->azimuth = to_column(*v);
+  for (const auto& [key, ref] : {std::pair{"x", &po->x}, std::pair{"y", &po->y}, std::pair{"azimuth", &po->azimuth}})
+    if (const std::string* v = a.value(key)) {
+      // "-1" is a mistyped index, not a column name (names start with a letter).
+      if (!v->empty() && ((*v)[0] == '-' || (*v)[0] == '+')) {
+        *err = std::string("option --") + key + ": '" + *v + "' is neither a 0-based column index nor a column name";
+        return false;
+      }
+      *ref = to_column(*v);
+    }
   if (const std::string* v = a.value("delimiter"))
     if (!to_delimiter(*v, &po->delimiter, err)) return false;
+  const magcal::Error e = magcal::validate(*po);
+  if (e.status != magcal::Status::ok) return *err = e.message, false;
   return true;
 }
 

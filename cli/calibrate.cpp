@@ -99,22 +99,6 @@ bool write_file(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-// Any set may hold every sample of the file, so each new set reserves room
-// for the whole file's samples, estimated from the bytes read so far.
-// Reserved pages are never touched unless filled, so this costs address
-// space, not memory, and the samples are written once instead of copied at
-// each doubling (on an 11 MB capture the copies and their page faults cost
-// more than the parsing). Best effort: a refused reservation just grows.
-static void reserve_for_input(const cli::InputStats& stats, std::size_t samples_so_far, std::vector<double>* xy) {
-  if (stats.input_bytes == 0 || stats.bytes_read == 0 || samples_so_far == 0) return;
-  const double estimate = double(stats.input_bytes) / double(stats.bytes_read) * double(samples_so_far) * 1.05 + 1024;
-  const double cap = double(std::size_t(1) << 28);  // 268 M samples, 4 GiB of address space
-  try {
-    xy->reserve(2 * static_cast<std::size_t>(std::min(estimate, cap)));
-  } catch (const std::exception&) {
-  }
-}
-
 int run_calibrate(int argc, char** argv) {
   const char* cmd = "calibrate";
   cli::Args a;
@@ -125,36 +109,23 @@ int run_calibrate(int argc, char** argv) {
   if (!options_from(a, &opt, &err) || !cli::parser_options_from(a, &po, &err)) return cli::fail(cmd, err, 2);
 
   const std::string& input = a.positional[0];
-  // Grouped as the batches arrive, exactly as magcal::group_by_azimuth does
-  // (sets in order of first appearance, a missing azimuth counts as 0), so
-  // the whole input never sits in memory twice: on an 11 MB capture the
-  // intermediate ParsedSample copy cost more than the parsing.
-  magcal::SampleSets sets;
-  std::map<double, std::size_t> index;
-  std::size_t n_samples = 0, last_set = 0;
-  double last_az = std::numeric_limits<double>::quiet_NaN();
+  if (const std::string* out = a.value("out"); out && cli::same_file(input, *out))
+    return cli::fail(cmd, *out + ": is the input file; refusing to write the calibration over it", 2);
+  // Grouped as the batches arrive (the core's SetGrouper, with its cap on
+  // sets), so the whole input never sits in memory twice.
+  magcal::SetGrouper grouper(magcal::limits::max_sets, false);
+  magcal::Error group_error;
+  std::size_t n_samples = 0;
   cli::InputStats stats;
   auto sink = [&](std::vector<magcal::ParsedSample>& batch) {
-    for (const magcal::ParsedSample& s : batch) {
-      const double az = std::isnan(s.azimuth_deg) ? 0.0 : s.azimuth_deg;
-      if (!(az == last_az)) {  // std::map's key equality, as in group_by_azimuth
-        auto it = index.find(az);
-        if (it == index.end()) {
-          it = index.emplace(az, sets.azimuth_deg.size()).first;
-          sets.azimuth_deg.push_back(az);
-          sets.xy.emplace_back();
-          reserve_for_input(stats, n_samples + batch.size(), &sets.xy.back());
-        }
-        last_set = it->second;
-        last_az = az;
-      }
-      sets.xy[last_set].push_back(s.x);
-      sets.xy[last_set].push_back(s.y);
-    }
+    if (group_error.status == magcal::Status::ok) group_error = grouper.add(batch.data(), batch.size());
     n_samples += batch.size();
   };
   if (!cli::read_samples(cmd, input, po, sink, &stats)) return 1;
+  if (group_error.status != magcal::Status::ok)
+    return cli::fail(cmd, input + ": " + group_error.message + " (" + magcal::status_name(group_error.status) + ")");
   if (n_samples == 0) return cli::fail(cmd, input + ": no samples read");
+  const magcal::SampleSets& sets = grouper.sets();
 
   std::vector<magcal::AzimuthInput> in(sets.xy.size());
   for (std::size_t i = 0; i < in.size(); ++i) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <sys/stat.h>
 
 #include "args.hpp"
 
@@ -55,6 +56,7 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
     if (size > 0) stats->input_bytes = static_cast<std::uint64_t>(size);
     std::rewind(f.get());
   }
+  errno = 0;
   magcal::Error err;
   while (err.status == magcal::Status::ok) {
     const std::size_t n = std::fread(chunk.data(), 1, chunk.size(), f.get());
@@ -66,7 +68,8 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
     }
     if (n < chunk.size()) break;
   }
-  if (std::ferror(f.get())) return bad(cmd, std::string(display(path)) + ": read error");
+  if (std::ferror(f.get()))
+    return bad(cmd, std::string(display(path)) + ": cannot read: " + std::strerror(errno ? errno : EIO));
   if (err.status == magcal::Status::ok) err = parser.finish(batch);
   if (!batch.empty()) sink(batch);
 
@@ -90,6 +93,12 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
   return true;
 }
 
+bool same_file(const std::string& a, const std::string& b) {
+  struct stat sa, sb;
+  if (a == "-" || b == "-" || ::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
 bool read_text_file(const char* cmd, const std::string& path, std::size_t max_bytes, std::string* out) {
   File f = open_input(path);
   if (!f) return bad(cmd, path + ": cannot open: " + std::strerror(errno));
@@ -101,7 +110,7 @@ bool read_text_file(const char* cmd, const std::string& path, std::size_t max_by
       return bad(cmd, path + ": larger than " + std::to_string(max_bytes) + " bytes");
     out->append(buf, n);
   }
-  if (std::ferror(f.get())) return bad(cmd, path + ": read error");
+  if (std::ferror(f.get())) return bad(cmd, path + ": cannot read: " + std::strerror(errno ? errno : EIO));
   return true;
 }
 

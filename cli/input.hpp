@@ -29,6 +29,9 @@ struct InputStats {
 bool read_samples(const char* cmd, const std::string& path, const magcal::ParserOptions& po,
                   const std::function<void(std::vector<magcal::ParsedSample>&)>& sink, InputStats* stats);
 
+// True when both paths name the same existing file (device and inode).
+bool same_file(const std::string& a, const std::string& b);
+
 // Reads a whole small text file (a calibration document), at most max_bytes.
 bool read_text_file(const char* cmd, const std::string& path, std::size_t max_bytes, std::string* out);
 

@@ -1,4 +1,5 @@
 // magcal: command-line front end. Each command lives in its own file.
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 
@@ -16,9 +17,19 @@ const char* kUsage =
     "  evaluate            compare methods on simulated or held-out data\n"
     "  version             print the library version\n";
 
-}  // namespace
+// A command's output that did not reach its destination (a full disk, a
+// closed pipe) is a failure with the system's reason, whatever the command
+// thought of its own work.
+int finished(const char* cmd, int rc) {
+  errno = 0;
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "magcal %s: cannot write to stdout: %s\n", cmd, errno ? std::strerror(errno) : "write error");
+    return rc == 0 ? 1 : rc;
+  }
+  return rc;
+}
 
-int main(int argc, char** argv) {
+int dispatch(int argc, char** argv) {
   if (argc < 2) {
     std::fputs(kUsage, stderr);
     return 2;
@@ -39,3 +50,7 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "magcal: unknown command '%s'\n%s", c, kUsage);
   return 2;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return finished(argc > 1 ? argv[1] : "", dispatch(argc, argv)); }

@@ -17,3 +17,12 @@ set_target_properties(magcal_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBI
 if(EMSCRIPTEN)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/moments.cpp PROPERTIES COMPILE_OPTIONS -msimd128)
 endif()
+
+# fast_float (Debian's libfast-float-dev, header-only) reads the numbers.
+# Only its own folder goes on the include path: under Emscripten the whole
+# of /usr/include would shadow the wasm sysroot's C library.
+find_path(MAGCAL_FAST_FLOAT_ROOT fast_float/fast_float.h NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+set(MAGCAL_FAST_FLOAT_INCLUDE ${CMAKE_BINARY_DIR}/third_party/include)
+file(MAKE_DIRECTORY ${MAGCAL_FAST_FLOAT_INCLUDE})
+file(CREATE_LINK ${MAGCAL_FAST_FLOAT_ROOT}/fast_float ${MAGCAL_FAST_FLOAT_INCLUDE}/fast_float SYMBOLIC)
+target_include_directories(magcal_core PRIVATE ${MAGCAL_FAST_FLOAT_INCLUDE})

@@ -12,7 +12,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<magcal::ParsedSample> s;
   p.feed(reinterpret_cast<const char*>(data), size, s);
   p.finish(s);
-  const magcal::SampleSets g = magcal::group_by_azimuth(s);
+  const auto grouped = magcal::group_by_azimuth(s);
+  if (!grouped.ok()) return 0;
+  const magcal::SampleSets& g = grouped.value;
   std::vector<magcal::AzimuthInput> in;
   for (size_t i = 0; i < g.xy.size(); ++i)
     in.push_back({g.azimuth_deg[i], magcal::PointSpan{g.xy[i].data(), g.xy[i].size() / 2}});

@@ -186,12 +186,18 @@ Calibration read_calibration(const val& cal_in) {
   return c;
 }
 
+// The core's rule for a calibration from outside (magcal::validate).
+val validate_calibration_js(val cal_in) { return status_object(validate(read_calibration(cal_in))); }
+
 val apply_js(val cal_in, val xy_in, double heading_deg) {
   const Calibration c = read_calibration(cal_in);
+  Error e = validate(c);
+  if (e.status != Status::ok) return status_object(e);
   const Doubles xy(xy_in);
   const std::size_t n = xy.size() / 2;
   std::vector<double> out(2 * n), roll(n);
-  apply_calibration(c, PointSpan{xy.data(), n, nullptr}, out.data(), roll.data(), heading_deg);
+  e = apply_calibration(c, PointSpan{xy.data(), n, nullptr}, out.data(), roll.data(), heading_deg);
+  if (e.status != Status::ok) return status_object(e);
   std::vector<double> x(n), y(n);
   for (std::size_t i = 0; i < n; ++i) {
     x[i] = out[2 * i];
@@ -286,4 +292,5 @@ EMSCRIPTEN_BINDINGS(magcal_calibrate) {
   emscripten::function("calibrate", &calibrate_js);
   emscripten::function("defaultOptions", &default_options_js);
   emscripten::function("apply", &apply_js);
+  emscripten::function("validateCalibration", &validate_calibration_js);
 }

@@ -415,6 +415,38 @@ MAGCAL_API int magcal_parser_has_azimuth(const magcal_parser* p);
 /* Forgets all input and queued samples; keeps the options. */
 MAGCAL_API magcal_status magcal_parser_reset(magcal_parser* p);
 
+/* What the parser has seen and detected, by id; ids are pinned, new ones
+ * are only appended, so a program built against this header keeps working
+ * against a newer library. The line counts add up:
+ * LINES = SAMPLES + SKIPPED + HEADER + REJECTED, after every feed.
+ * Returns -1 (and sets the last error) for a NULL parser or an unknown id. */
+enum {
+  MAGCAL_PARSER_LINES = 0,       /* lines seen */
+  MAGCAL_PARSER_SAMPLES = 1,     /* lines that gave a sample */
+  MAGCAL_PARSER_SKIPPED = 2,     /* blank lines and '#' comments */
+  MAGCAL_PARSER_HEADER = 3,      /* header lines (0 or 1) */
+  MAGCAL_PARSER_REJECTED = 4,    /* rejected lines (same as magcal_parser_rejected_count) */
+  MAGCAL_PARSER_DELIMITER = 5,   /* the delimiter byte in use; 0 until detected */
+  MAGCAL_PARSER_FIELDS = 6,      /* fields per line; 0 until detected */
+  MAGCAL_PARSER_X_COLUMN = 7,    /* 0-based columns used; -1 none or not yet known */
+  MAGCAL_PARSER_Y_COLUMN = 8,
+  MAGCAL_PARSER_AZIMUTH_COLUMN = 9,
+  MAGCAL_PARSER_TIME_COLUMN = 10,
+  MAGCAL_PARSER_CHECKSUMMED = 11 /* 1 once a data line carried a valid checksum */
+};
+MAGCAL_API int64_t magcal_parser_info(const magcal_parser* p, int id);
+
+/* Parameters set by id after magcal_parser_create and before the first
+ * feed (MAGCAL_INVALID_ARGUMENT afterwards, for an unknown id, or for a
+ * value outside magcal_parser_param_bounds). */
+enum { MAGCAL_PARSER_CHECKSUM = 0 };
+/* Values of MAGCAL_PARSER_CHECKSUM: an NMEA-style "*hh" at the end of a
+ * line, the XOR of the bytes before '*' (after a leading '$'). AUTO: checked
+ * where present, and required on every data line once one had it. */
+enum { MAGCAL_CHECKSUM_AUTO = 0, MAGCAL_CHECKSUM_REQUIRED = 1, MAGCAL_CHECKSUM_IGNORED = 2 };
+MAGCAL_API magcal_status magcal_parser_set(magcal_parser* p, int param, int value);
+MAGCAL_API magcal_status magcal_parser_param_bounds(int param, int* lowest, int* highest);
+
 /* ---- simulator ----------------------------------------------------------- */
 typedef struct magcal_simulation magcal_simulation;
 

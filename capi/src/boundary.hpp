@@ -41,6 +41,7 @@ struct magcal_parser {
   magcal::StreamParser parser;
   std::vector<magcal::ParsedSample> queue;
   std::size_t head = 0;  // first sample not yet taken
+  bool fed = false;      // parameters can change only before the first feed
 };
 
 namespace magcal_capi {

@@ -27,15 +27,11 @@ magcal_status magcal_calibration_create(const double K[4], const double b[2], ma
     *out = nullptr;
     MAGCAL_REQUIRE(fn, K != nullptr, "K is NULL");
     MAGCAL_REQUIRE(fn, b != nullptr, "b is NULL");
-    for (int i = 0; i < 4; ++i)
-      if (!std::isfinite(K[i])) return fail(fn, MAGCAL_NON_FINITE, "K[" + std::to_string(i) + "] is not finite");
-    for (int i = 0; i < 2; ++i)
-      if (!std::isfinite(b[i])) return fail(fn, MAGCAL_NON_FINITE, "b[" + std::to_string(i) + "] is not finite");
     magcal::Calibration c;
     c.K << K[0], K[1], K[2], K[3];
     c.b << b[0], b[1];
-    // A singular K maps the plane onto a line: the roll angle is lost.
-    if (c.K.determinant() == 0.0) return fail(fn, MAGCAL_SINGULAR, "K is singular (det K = 0)");
+    const magcal::Error e = magcal::validate(c);
+    if (e.status != magcal::Status::ok) return fail(fn, e);
     *out = new magcal_calibration{c};
     return MAGCAL_OK;
   });
@@ -79,11 +75,13 @@ magcal_status magcal_calibration_set_azimuth_offset(magcal_calibration* c, const
     c->cal.m.setZero();
     c->cal.n.setZero();
   } else {
-    for (double v : {offset->m[0], offset->m[1], offset->n[0], offset->n[1]})
-      if (!std::isfinite(v)) return fail(fn, MAGCAL_NON_FINITE, "offset m or n is not finite");
-    c->cal.has_azimuth_offset = true;
-    c->cal.m << offset->m[0], offset->m[1];
-    c->cal.n << offset->n[0], offset->n[1];
+    magcal::Calibration next = c->cal;
+    next.has_azimuth_offset = true;
+    next.m << offset->m[0], offset->m[1];
+    next.n << offset->n[0], offset->n[1];
+    const magcal::Error e = magcal::validate(next);
+    if (e.status != magcal::Status::ok) return fail(fn, e);
+    c->cal = next;
   }
   clear_last_error();
   return MAGCAL_OK;
@@ -101,7 +99,8 @@ magcal_status magcal_apply(const magcal_calibration* c, const double* xy, size_t
     magcal::PointSpan in;
     in.xy = xy;
     in.count = n;
-    magcal::apply_calibration(c->cal, in, out_xy, out_roll_deg, heading_deg);
+    const magcal::Error e = magcal::apply_calibration(c->cal, in, out_xy, out_roll_deg, heading_deg);
+    if (e.status != magcal::Status::ok) return fail(fn, e);
     return MAGCAL_OK;
   });
 }

@@ -51,15 +51,6 @@ magcal_status magcal_parser_create(const magcal_parser_options* options, magcal_
     MAGCAL_REQUIRE(fn, out != nullptr, "out is NULL");
     *out = nullptr;
     const magcal_parser_options o = options ? *options : magcal_parser_default_options();
-    if (o.max_line_length < 16 || o.max_line_length > (std::size_t(1) << 24))
-      return fail(fn, MAGCAL_INVALID_ARGUMENT,
-                  "option max_line_length = " + std::to_string(o.max_line_length) + " is out of range [16, 16777216]");
-    MAGCAL_REQUIRE(fn, o.max_samples > 0, "option max_samples is 0");
-    const unsigned char d = static_cast<unsigned char>(o.delimiter);
-    if (d != 0 && (d == '\n' || d == '\r' || d == '#' || d == '"' || d == '.' || d == '-' || d == '+' ||
-                   std::isalnum(d)))
-      return fail(fn, MAGCAL_INVALID_ARGUMENT,
-                  std::string("option delimiter '") + o.delimiter + "' cannot separate numbers");
     magcal::ParserOptions po;
     po.x = column(o.x_name, o.x_index);
     po.y = column(o.y_name, o.y_index);
@@ -69,6 +60,8 @@ magcal_status magcal_parser_create(const magcal_parser_options* options, magcal_
     po.max_line_length = o.max_line_length;
     po.max_samples = o.max_samples;
     po.max_rejects_kept = o.max_rejects_kept;
+    const magcal::Error e = magcal::validate(po);
+    if (e.status != magcal::Status::ok) return fail(fn, e);
     *out = new magcal_parser(std::move(po));
     return MAGCAL_OK;
   });
@@ -83,6 +76,7 @@ magcal_status magcal_parser_feed(magcal_parser* p, const char* bytes, size_t n) 
     if (n == 0) return MAGCAL_OK;  // a zero-length read is normal in a stream loop
     MAGCAL_REQUIRE(fn, bytes != nullptr, "bytes is NULL");
     compact(p);
+    p->fed = true;
     magcal::Error e = p->parser.feed(bytes, n, p->queue);
     if (e.status != magcal::Status::ok) return fail(fn, e);
     return MAGCAL_OK;
@@ -148,6 +142,56 @@ magcal_status magcal_parser_reset(magcal_parser* p) {
     p->queue.clear();
     p->queue.shrink_to_fit();
     p->head = 0;
+    p->fed = false;
+    return MAGCAL_OK;
+  });
+}
+
+int64_t magcal_parser_info(const magcal_parser* p, int id) {
+  static const char* fn = "magcal_parser_info";
+  if (p == nullptr) return fail(fn, MAGCAL_INVALID_ARGUMENT, "parser is NULL"), -1;
+  const magcal::StreamParser& q = p->parser;
+  const magcal::LineCounts& c = q.counts();
+  switch (id) {
+    case MAGCAL_PARSER_LINES: return static_cast<int64_t>(c.lines);
+    case MAGCAL_PARSER_SAMPLES: return static_cast<int64_t>(c.samples);
+    case MAGCAL_PARSER_SKIPPED: return static_cast<int64_t>(c.skipped);
+    case MAGCAL_PARSER_HEADER: return static_cast<int64_t>(c.header);
+    case MAGCAL_PARSER_REJECTED: return static_cast<int64_t>(c.rejected);
+    case MAGCAL_PARSER_DELIMITER: return static_cast<unsigned char>(q.delimiter());
+    case MAGCAL_PARSER_FIELDS: return static_cast<int64_t>(q.fields());
+    case MAGCAL_PARSER_X_COLUMN: return q.x_column();
+    case MAGCAL_PARSER_Y_COLUMN: return q.y_column();
+    case MAGCAL_PARSER_AZIMUTH_COLUMN: return q.azimuth_column();
+    case MAGCAL_PARSER_TIME_COLUMN: return q.time_column();
+    case MAGCAL_PARSER_CHECKSUMMED: return q.checksummed() ? 1 : 0;
+  }
+  return fail(fn, MAGCAL_INVALID_ARGUMENT, "unknown parser info id " + std::to_string(id)), -1;
+}
+
+magcal_status magcal_parser_param_bounds(int param, int* lowest, int* highest) {
+  static const char* fn = "magcal_parser_param_bounds";
+  MAGCAL_REQUIRE(fn, param == MAGCAL_PARSER_CHECKSUM, "unknown parser parameter " + std::to_string(param));
+  if (lowest) *lowest = MAGCAL_CHECKSUM_AUTO;
+  if (highest) *highest = MAGCAL_CHECKSUM_IGNORED;
+  clear_last_error();
+  return MAGCAL_OK;
+}
+
+magcal_status magcal_parser_set(magcal_parser* p, int param, int value) {
+  static const char* fn = "magcal_parser_set";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, p != nullptr, "parser is NULL");
+    int lo = 0, hi = 0;
+    const magcal_status b = magcal_parser_param_bounds(param, &lo, &hi);
+    if (b != MAGCAL_OK) return b;
+    MAGCAL_REQUIRE(fn, value >= lo && value <= hi,
+                   "value " + std::to_string(value) + " of parameter " + std::to_string(param) + " is outside [" +
+                       std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    MAGCAL_REQUIRE(fn, !p->fed, "parameters are set before the first magcal_parser_feed");
+    magcal::ParserOptions o = p->parser.options();
+    o.checksum = static_cast<magcal::Checksum>(value);
+    p->parser = magcal::StreamParser(std::move(o));
     return MAGCAL_OK;
   });
 }

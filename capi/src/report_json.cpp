@@ -237,6 +237,9 @@ CalResult read_document(const json& doc) {
       return schema_error(err);
     c.has_azimuth_offset = true;
   }
+  // The same rule as magcal_calibration_create: a document is a calibration only if it can be applied.
+  const magcal::Error e = magcal::validate(c);
+  if (e.status != magcal::Status::ok) return CalResult::failure(e.status, "calibration document: " + e.message);
   return CalResult::success(c);
 }
 

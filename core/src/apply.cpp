@@ -1,6 +1,10 @@
 #include "magcal/apply.hpp"
 
+#include <Eigen/SVD>
 #include <cmath>
+#include <cstdio>
+
+#include "magcal/limits.hpp"
 
 namespace magcal {
 
@@ -23,10 +27,52 @@ double angle_diff_deg(double a, double b) {
   return d;
 }
 
-void apply_calibration(const Calibration& c, const PointSpan& in, double* out_xy, double* out_roll, double heading) {
+Error validate(const Calibration& c) {
+  const char* names[4] = {"K[0][0]", "K[0][1]", "K[1][0]", "K[1][1]"};
+  for (int i = 0; i < 4; ++i)
+    if (!std::isfinite(c.K(i / 2, i % 2))) return {Status::non_finite, std::string(names[i]) + " is not finite"};
+  auto vec_ok = [](const Vec2& v, const char* name) -> Error {
+    for (int i = 0; i < 2; ++i) {
+      if (!std::isfinite(v(i))) return {Status::non_finite, std::string(name) + "[" + std::to_string(i) + "] is not finite"};
+      if (!(std::abs(v(i)) <= limits::max_abs_sample)) {
+        char b[120];
+        std::snprintf(b, sizeof b, "%s[%d] = %g is beyond the limit +-%g", name, i, v(i), limits::max_abs_sample);
+        return {Status::invalid_argument, b};
+      }
+    }
+    return {};
+  };
+  for (const auto& [v, name] : {std::pair{&c.b, "b"}, std::pair{&c.m, "m"}, std::pair{&c.n, "n"}}) {
+    Error e = vec_ok(*v, name);
+    if (e.status != Status::ok) return e;
+  }
+  const Vec2 sv = Eigen::JacobiSVD<Mat2>(c.K).singularValues();
+  char b[160];
+  if (!(sv(0) <= 1e12)) {
+    std::snprintf(b, sizeof b, "K is too large (largest singular value %g > 1e12)", sv(0));
+    return {Status::invalid_argument, b};
+  }
+  if (!(sv(1) > sv(0) * 1e-8)) {
+    std::snprintf(b, sizeof b, "K is singular or ill-conditioned (singular values %g and %g; condition > 1e8)", sv(0),
+                  sv(1));
+    return {Status::singular, b};
+  }
+  return {};
+}
+
+Error check_heading(double deg, const char* what) {
+  if (std::isnan(deg) || std::abs(deg) <= limits::max_abs_angle_deg) return {};
+  char b[120];
+  std::snprintf(b, sizeof b, "%s %g deg is beyond the limit +-%g deg", what, deg, limits::max_abs_angle_deg);
+  return {Status::invalid_argument, b};
+}
+
+Error apply_calibration(const Calibration& c, const PointSpan& in, double* out_xy, double* out_roll, double heading) {
+  Error e = check_heading(heading);
+  if (e.status != Status::ok) return e;
   Vec2 b = c.b;
   if (c.has_azimuth_offset && std::isfinite(heading)) {
-    const double psi = heading * M_PI / 180.0;
+    const double psi = std::fmod(heading, 360.0) * M_PI / 180.0;
     b += c.m * std::cos(psi) + c.n * std::sin(psi);
   }
   for (std::size_t i = 0; i < in.count; ++i) {
@@ -34,6 +80,7 @@ void apply_calibration(const Calibration& c, const PointSpan& in, double* out_xy
     if (out_xy) out_xy[2 * i] = h.x(), out_xy[2 * i + 1] = h.y();
     if (out_roll) out_roll[i] = std::atan2(h.y(), h.x()) * 180.0 / M_PI;
   }
+  return {};
 }
 
 }  // namespace magcal

@@ -1,9 +1,12 @@
-// The multi-azimuth calibration (METHOD.md section 4) and its report.
+// The multi-azimuth calibration (docs/method.md) and its report.
 #include "magcal/calibration.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
+
+#include "magcal/limits.hpp"
 
 #include "internal.hpp"
 
@@ -69,11 +72,45 @@ Error validate(const CalibrationOptions& o) {
   if (!(o.outlier_sigma > 0 && std::isfinite(o.outlier_sigma))) return bad("option outlier_sigma: must be > 0");
   if (!std::isfinite(o.saturation_low) || !std::isfinite(o.saturation_high))
     return bad("option saturation_low/high: must be finite");
-  if (o.max_iterations < 1 || o.max_iterations > 10000) return bad("option max_iterations: must be in [1, 10000]");
+  if (o.max_iterations < 1 || o.max_iterations > limits::max_iterations)
+    return Error{Status::invalid_argument,
+                 "option max_iterations: must be in [1, " + std::to_string(limits::max_iterations) + "]"};
   return {};
 }
 
 namespace {
+
+// Every input checked where it enters: the number of sets, each azimuth
+// (its conversion to radians and its harmonics must stay exact) and each
+// coordinate (squares and moment sums must stay finite).
+Error check_inputs(const std::vector<AzimuthInput>& sets) {
+  if (sets.empty()) return {Status::too_few_samples, "no data sets: calibration needs at least one azimuth"};
+  if (sets.size() > limits::max_sets)
+    return {Status::limit_exceeded, std::to_string(sets.size()) + " sets: more than the cap of " +
+                                        std::to_string(limits::max_sets) + " azimuths in one calibration"};
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const AzimuthInput& in = sets[i];
+    const std::string who = set_label(i, std::isfinite(in.azimuth_deg) ? in.azimuth_deg : 0);
+    if (!std::isfinite(in.azimuth_deg)) return {Status::non_finite, "set " + std::to_string(i) + ": the azimuth is not finite"};
+    if (!(std::abs(in.azimuth_deg) <= limits::max_abs_angle_deg)) {
+      char b[160];
+      std::snprintf(b, sizeof b, "set %zu: azimuth %g deg is beyond the limit +-%g deg", i, in.azimuth_deg,
+                    limits::max_abs_angle_deg);
+      return {Status::invalid_argument, b};
+    }
+    if (in.points.count > 0 && in.points.xy == nullptr) return {Status::invalid_argument, who + ": null sample pointer"};
+    Error fe = check_finite(in.points);
+    if (fe.status != Status::ok) return {fe.status, who + ": " + fe.message};
+    for (std::size_t k = 0; k < 2 * in.points.count; ++k)
+      if (!(std::abs(in.points.xy[k]) <= limits::max_abs_sample)) {
+        char b[160];
+        std::snprintf(b, sizeof b, ": sample %zu: %s = %g is beyond the limit +-%g", k / 2, k % 2 ? "y" : "x",
+                      in.points.xy[k], limits::max_abs_sample);
+        return {Status::invalid_argument, who + b};
+      }
+  }
+  return {};
+}
 
 double max_pairwise(const std::vector<Vec2>& v) {
   double m = 0;
@@ -116,7 +153,8 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
   using R = Result<CalibrationReport>;
   Error e = validate(o);
   if (e.status != Status::ok) return R::failure(e);
-  if (sets.empty()) return R::failure(Status::too_few_samples, "no data sets: calibration needs at least one azimuth");
+  e = check_inputs(sets);
+  if (e.status != Status::ok) return R::failure(e);
   const std::size_t n = sets.size();
   CalibrationReport rep;
   rep.options = o;
@@ -130,9 +168,6 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
     const AzimuthInput& in = sets[i];
     AzimuthReport& a = rep.azimuths[i];
     const std::string who = set_label(i, in.azimuth_deg);
-    if (!std::isfinite(in.azimuth_deg)) return R::failure(Status::non_finite, who + ": the azimuth is not finite");
-    Error fe = check_finite(in.points);
-    if (fe.status != Status::ok) return R::failure(fe.status, who + ": " + fe.message);
     a.azimuth_deg = in.azimuth_deg;
     a.samples = in.points.count;
     masks[i].assign(in.points.count, 0);

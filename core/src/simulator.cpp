@@ -1,7 +1,10 @@
 #include "magcal/simulator.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
+
+#include "magcal/limits.hpp"
 
 namespace magcal {
 namespace {
@@ -66,7 +69,10 @@ Error validate(const SimOptions& o) {
   auto bad = [](const std::string& w) { return Error{Status::invalid_argument, "simulator option " + w}; };
   if (o.azimuths_deg.empty() || o.azimuths_deg.size() > 10000) return bad("azimuths: 1 to 10000 azimuths");
   for (double a : o.azimuths_deg)
-    if (!std::isfinite(a)) return bad("azimuths: not finite");
+    if (!(std::abs(a) <= limits::max_abs_angle_deg)) return bad("azimuths: each must be finite and within +-1e6 deg");
+  if (!(std::abs(o.soft_iron_angle_deg) <= limits::max_abs_angle_deg) ||
+      !(std::abs(o.start_roll_deg) <= limits::max_abs_angle_deg))
+    return bad("soft_iron_angle_deg/start_roll_deg: must be within +-1e6 deg");
   if (o.turns_per_azimuth < 1 || o.turns_per_azimuth > 1000) return bad("turns_per_azimuth: must be in [1, 1000]");
   if (o.samples_per_turn < 8 || o.samples_per_turn > 10000000) return bad("samples_per_turn: must be in [8, 1e7]");
   if (double(o.samples_per_turn) * o.turns_per_azimuth * o.azimuths_deg.size() > 1e8)
@@ -155,6 +161,18 @@ Result<Simulation> simulate(const SimOptions& o) {
     }
     sim.sets.push_back(std::move(set));
   }
+  // Options that are each in range can still combine into samples past the
+  // library's own limit (a field of 1e308 overflows): an error, never output.
+  for (const SimSet& set : sim.sets)
+    for (double v : set.xy)
+      if (!(std::abs(v) <= limits::max_abs_sample)) {
+        char b[200];
+        std::snprintf(b, sizeof b,
+                      "simulator options give a sample of %g, beyond the sample limit +-%g (field, hard iron, "
+                      "outliers or scale too large)",
+                      v, limits::max_abs_sample);
+        return Result<Simulation>::failure(Status::invalid_argument, b);
+      }
   return Result<Simulation>::success(std::move(sim));
 }
 

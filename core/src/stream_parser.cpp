@@ -1,13 +1,12 @@
 #include "magcal/stream_parser.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
-#include <map>
+#include <limits>
+
+#include "decimal.hpp"
 
 namespace magcal {
 namespace {
@@ -37,15 +36,20 @@ std::size_t count_fields(const char* s, std::size_t n, char d) {
   return k;
 }
 
-std::string lower(std::string s) {
-  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
+char lower_ascii(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+
+bool equal_ignoring_case(const std::string& a, const char* b) {
+  const std::size_t n = std::strlen(b);
+  if (a.size() != n) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (lower_ascii(a[i]) != lower_ascii(b[i])) return false;
+  return true;
 }
 
 // A short, printable excerpt of a line: safe to show whatever bytes it holds.
 std::string excerpt(const char* p, std::size_t n) {
   std::string out;
-  const std::size_t lim = n < 40 ? n : 40;
+  const std::size_t lim = n < 60 ? n : 60;
   for (std::size_t i = 0; i < lim; ++i) {
     const unsigned char c = static_cast<unsigned char>(p[i]);
     if (c >= 0x20 && c < 0x7f) {
@@ -60,83 +64,106 @@ std::string excerpt(const char* p, std::size_t n) {
   return out;
 }
 
-// Parses a whole field as a finite double; strtod needs the NUL we place.
-bool parse_number(char* s, double* out) {
-  if (*s == '\0') return false;
-  // Fast path for plain [+-]digits[.digits] with at most 15 digits (Clinger):
-  // the digits form an integer m < 10^15 < 2^53 and 10^frac (frac <= 15) is
-  // a double exactly, so m / 10^frac is one correctly rounded division: the
-  // same double as strtod's correctly rounded result, without the call.
-  {
-    static const double kPow10[16] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                      1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
-    const char* q = s;
-    const bool neg = *q == '-';
-    if (*q == '-' || *q == '+') ++q;
-    std::uint64_t m = 0;
-    int digits = 0, frac = 0;
-    bool dot = false;
-    for (;; ++q) {
-      const char c = *q;
-      if (c >= '0' && c <= '9') {
-        if (++digits > 15) break;
-        m = m * 10 + static_cast<std::uint64_t>(c - '0');
-        frac += dot ? 1 : 0;
-      } else if (c == '.' && !dot) {
-        dot = true;
-      } else {
-        break;
-      }
-    }
-    if (*q == '\0' && digits > 0 && digits <= 15) {
-      double v = static_cast<double>(m);
-      if (frac > 0) v /= kPow10[frac];
-      *out = neg ? -v : v;
-      return true;
-    }
-  }
-  // strtod also takes "inf", "nan" and hex floats: a sample is plain decimal.
-  for (const char* q = s; *q; ++q) {
-    const char c = *q;
-    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E'))
-      return false;
-  }
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || *end != '\0' || !std::isfinite(v)) return false;
-  *out = v;
-  return true;
-}
-
 int find_name(const std::vector<std::string>& names, std::initializer_list<const char*> wanted) {
   for (const char* w : wanted)
     for (std::size_t i = 0; i < names.size(); ++i)
-      if (lower(names[i]) == w) return static_cast<int>(i);
+      if (equal_ignoring_case(names[i], w)) return static_cast<int>(i);
   return -1;
 }
 
+int hex_value(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  c = lower_ascii(c);
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  return -1;
+}
+
+std::string excerpt_of_names(const std::vector<std::string>& names) {
+  std::string all;
+  for (auto& s : names) all += (all.empty() ? "" : " ") + s;
+  return excerpt(all.data(), all.size());
+}
+
+// A header names its columns: words, not arbitrary punctuation.
+bool looks_like_names(const std::vector<std::string>& names) {
+  for (const auto& nm : names) {
+    if (nm.empty()) return false;
+    const unsigned char c0 = static_cast<unsigned char>(nm[0]);
+    if (!((c0 >= 'a' && c0 <= 'z') || (c0 >= 'A' && c0 <= 'Z') || c0 == '_' || c0 >= 0x80)) return false;
+    for (char ch : nm) {
+      const unsigned char c = static_cast<unsigned char>(ch);
+      const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c >= 0x80 ||
+                      std::strchr("_ .-()/[]", ch) != nullptr;
+      if (!ok) return false;
+    }
+  }
+  return true;
+}
+
+const char* const kXNames[] = {"x", "mag_x", "mx", "magx", "hx", "mag.x", "bx"};
+const char* const kYNames[] = {"y", "mag_y", "my", "magy", "hy", "mag.y", "by"};
+
 }  // namespace
 
-StreamParser::StreamParser(ParserOptions options) : opt_(std::move(options)) { buf_.reserve(256); }
+const char* checksum_name(Checksum c) noexcept {
+  switch (c) {
+    case Checksum::automatic: return "auto";
+    case Checksum::required: return "required";
+    case Checksum::ignored: return "ignored";
+  }
+  return "unknown";
+}
+
+bool parse_checksum(const char* name, Checksum* out) noexcept {
+  if (!name || !out) return false;
+  for (Checksum c : {Checksum::automatic, Checksum::required, Checksum::ignored})
+    if (std::strcmp(name, checksum_name(c)) == 0) return *out = c, true;
+  return false;
+}
+
+bool valid_delimiter(char d) noexcept {
+  const unsigned char c = static_cast<unsigned char>(d);
+  if (c == 0) return true;
+  if (c == '\n' || c == '\r' || c == '#' || c == '"' || c == '.' || c == '-' || c == '+' || c == '*') return false;
+  if ((c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z')) return false;
+  return c >= 0x20 ? c < 0x7f : c == '\t';
+}
+
+Error validate(const ParserOptions& o) {
+  auto bad = [](std::string m) { return Error{Status::invalid_argument, std::move(m)}; };
+  if (o.max_line_length < limits::min_line_length || o.max_line_length > limits::max_line_length)
+    return bad("parser option max_line_length = " + std::to_string(o.max_line_length) + ": must be in [" +
+               std::to_string(limits::min_line_length) + ", " + std::to_string(limits::max_line_length) + "]");
+  if (o.max_samples == 0) return bad("parser option max_samples: must be > 0");
+  if (!valid_delimiter(o.delimiter))
+    return bad("parser option delimiter (byte " + std::to_string(static_cast<unsigned char>(o.delimiter)) +
+               "): cannot separate numbers (a line break, a byte of a number or a letter, '#', '\"' or '*')");
+  const int c = static_cast<int>(o.checksum);
+  if (c < 0 || c > 2) return bad("parser option checksum: unknown value " + std::to_string(c));
+  for (const ColumnRef* r : {&o.x, &o.y, &o.azimuth, &o.time})
+    if (r->index < -1) return bad("parser option column index " + std::to_string(r->index) + ": must be >= 0");
+  return {};
+}
+
+StreamParser::StreamParser(ParserOptions options) : opt_(std::move(options)) {
+  option_error_ = validate(opt_);
+  buf_.reserve(256);
+}
 
 void StreamParser::reset() {
   ParserOptions o = opt_;
   *this = StreamParser(o);
 }
 
-void StreamParser::reject(Status why, std::string message) {
-  ++rejected_total_;
-  if (rejected_.size() < opt_.max_rejects_kept) rejected_.push_back({line_, why, std::move(message)});
+void StreamParser::reject_at(std::uint64_t line, Status why, std::string message) {
+  ++counts_.rejected;
+  if (rejected_.size() < opt_.max_rejects_kept) rejected_.push_back({line, why, std::move(message)});
 }
 
+void StreamParser::reject(Status why, std::string message) { reject_at(counts_.lines, why, std::move(message)); }
+
 Error StreamParser::feed(const char* data, std::size_t n, std::vector<ParsedSample>& out) {
-  if (opt_.max_line_length < 16 || opt_.max_line_length > (1u << 24))
-    return {Status::invalid_argument, "parser option max_line_length: must be in [16, 16777216]"};
-  // Same rule as magcal_parser_create: a delimiter that can occur inside a
-  // number (or a line break) would silently misread the columns.
-  const unsigned char d = static_cast<unsigned char>(opt_.delimiter);
-  if (d != 0 && (d == '\n' || d == '\r' || d == '#' || d == '"' || d == '.' || d == '-' || d == '+' || std::isalnum(d)))
-    return {Status::invalid_argument, "parser option delimiter (byte " + std::to_string(d) + "): cannot separate numbers"};
+  if (option_error_.status != Status::ok) return option_error_;
   if (n > 0 && data == nullptr) return {Status::invalid_argument, "null data pointer with a non-zero length"};
   Error err;
   const char* p = data;
@@ -146,8 +173,7 @@ Error StreamParser::feed(const char* data, std::size_t n, std::vector<ParsedSamp
     const char* seg_end = nl ? nl : end;
     const std::size_t len = static_cast<std::size_t>(seg_end - p);
     if (!overflow_) {
-      const std::size_t room = opt_.max_line_length - buf_.size();
-      if (len > room) {
+      if (len > opt_.max_line_length - buf_.size()) {
         overflow_ = true;  // keep nothing more of this line: memory stays bounded
       } else {
         buf_.append(p, len);
@@ -164,112 +190,87 @@ Error StreamParser::feed(const char* data, std::size_t n, std::vector<ParsedSamp
 }
 
 Error StreamParser::finish(std::vector<ParsedSample>& out) {
+  if (option_error_.status != Status::ok) return option_error_;
   Error err;
   if (!buf_.empty() || overflow_) end_line(out, err);
   return err;
 }
 
 void StreamParser::end_line(std::vector<ParsedSample>& out, Error& err) {
-  ++line_;
+  ++counts_.lines;
   if (overflow_) {
     reject(Status::line_too_long, "line longer than " + std::to_string(opt_.max_line_length) + " bytes");
     overflow_ = false;
   } else {
-    parse_line(out, err);
+    char* s = buf_.data();
+    std::size_t n = buf_.size();
+    if (counts_.lines == 1 && n >= 3 && std::memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3, n -= 3;
+    while (n > 0 && is_space(s[n - 1])) --n;
+    while (n > 0 && is_space(*s)) ++s, --n;
+    classify(Line{s, n}, out, err);
   }
   buf_.clear();
 }
 
-bool StreamParser::resolve_columns(const std::vector<std::string>& names, bool is_header) {
-  auto pick = [&](const ColumnRef& ref, std::initializer_list<const char*> defaults, int* col, const char* what,
-                  bool required) -> bool {
-    if (!ref.name.empty()) {
-      if (!is_header) {
-        reject(Status::parse_error, std::string("column '") + ref.name + "' (" + what +
-                                        ") chosen by name, but the input has no header line");
-        return false;
-      }
-      *col = find_name(names, {lower(ref.name).c_str()});
-      if (*col < 0) {
-        std::string all;
-        for (auto& s : names) all += (all.empty() ? "" : ", ") + s;
-        reject(Status::parse_error, std::string("no column named '") + ref.name + "' (" + what + "); columns: " + all);
-        return false;
-      }
-      return true;
+// Control bytes never belong to a sample line: a NUL or a framing error
+// inside a number would otherwise change the number silently.
+bool StreamParser::check_bytes(const Line& ln) {
+  for (std::size_t k = 0; k < ln.n; ++k) {
+    const unsigned char c = static_cast<unsigned char>(ln.s[k]);
+    if ((c < 0x20 && c != '\t') || c == 0x7f) {
+      char b[64];
+      std::snprintf(b, sizeof b, "control byte 0x%02X at byte %zu: '", c, k + 1);
+      reject(Status::parse_error, b + excerpt(ln.s, ln.n) + "'");
+      return false;
     }
-    if (ref.index >= 0) return *col = ref.index, true;
-    if (is_header) *col = find_name(names, defaults);
-    (void)required;
-    return true;
-  };
-  if (!pick(opt_.x, {"x", "mag_x", "mx", "magx", "hx"}, &x_col_, "x", true)) return false;
-  if (!pick(opt_.y, {"y", "mag_y", "my", "magy", "hy"}, &y_col_, "y", true)) return false;
-  if (!pick(opt_.azimuth, {"azimuth_deg", "azimuth", "az", "heading_deg", "heading"}, &az_col_, "azimuth", false))
-    return false;
-  if (!pick(opt_.time, {"t_s", "t", "time", "timestamp", "time_s"}, &t_col_, "time", false)) return false;
-  if (x_col_ < 0 && y_col_ < 0 && !opt_.x.set() && !opt_.y.set()) {
-    const int n = static_cast<int>(names.size());
-    if (!opt_.azimuth.set() && az_col_ < 0 && n >= 3) az_col_ = 0;
-    if (az_col_ == 0 || (az_col_ < 0 && n == 2)) {
-      x_col_ = az_col_ == 0 ? 1 : 0;
-      y_col_ = x_col_ + 1;
-    }
-  }
-  if (x_col_ < 0 || y_col_ < 0) {
-    reject(Status::parse_error, "cannot tell which columns hold x and y; choose them by name or index");
-    return false;
   }
   return true;
 }
 
-void StreamParser::parse_line(std::vector<ParsedSample>& out, Error& err) {
-  char* s = buf_.data();
-  std::size_t n = buf_.size();
-  if (line_ == 1 && n >= 3 && std::memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3, n -= 3;
-  while (n > 0 && is_space(s[n - 1])) --n;
-  while (n > 0 && is_space(*s)) ++s, --n;
-  if (n == 0 || *s == '#') return;
-  s[n] = '\0';
-  if (!columns_known_) {
-    // Binary noise before the first real line (a serial port opened mid-
-    // stream) must not fix the delimiter or pass for a header.
-    for (std::size_t k = 0; k < n; ++k) {
-      const unsigned char c = static_cast<unsigned char>(s[k]);
-      if ((c < 0x20 && c != '\t') || c >= 0x7f) {
-        reject(Status::parse_error, "binary data before the first line: '" + excerpt(s, n) + "'");
-        return;
-      }
+// Verifies and removes a trailing "*hh". False (line rejected) on a wrong
+// or, where required, a missing checksum.
+bool StreamParser::strip_checksum(Line& ln, bool header_possible) {
+  if (opt_.checksum == Checksum::ignored) return true;
+  const bool has = ln.n >= 3 && ln.s[ln.n - 3] == '*' && hex_value(ln.s[ln.n - 2]) >= 0 && hex_value(ln.s[ln.n - 1]) >= 0;
+  if (!has) {
+    // Checksums are a property of data lines; a header (it starts with a
+    // letter) may come without one.
+    const unsigned char c0 = static_cast<unsigned char>(ln.s[0]);
+    const bool header_like = header_possible && (((c0 | 0x20) >= 'a' && (c0 | 0x20) <= 'z') || c0 == '_' || c0 >= 0x80);
+    if ((opt_.checksum == Checksum::required || checksum_seen_) && !header_like) {
+      reject(Status::parse_error, std::string("no checksum '*hh' at the end of the line") +
+                                      (checksum_seen_ ? " (earlier lines carry one)" : "") + ": '" +
+                                      excerpt(ln.s, ln.n) + "'");
+      return false;
     }
+    return true;
   }
-  if (header_provisional_) {
-    // An auto-detected header is confirmed by the next line. A device's
-    // banner ("boot ok", "magcal v1 ready") passes for a header and would fix
-    // the wrong delimiter: when this line cannot be read with the header's
-    // delimiter but suggests another one, the "header" was a stray line. It
-    // is rejected under its own line number, and this line starts over.
-    header_provisional_ = false;
-    const int need = std::max(std::max(x_col_, y_col_), std::max(az_col_, t_col_)) + 1;
-    const char alt = detect_delimiter(s, n);
-    if (count_fields(s, n, delim_) < static_cast<std::size_t>(need) && alt != delim_ &&
-        count_fields(s, n, alt) >= 2) {
-      ++rejected_total_;
-      if (rejected_.size() < opt_.max_rejects_kept)
-        rejected_.push_back({header_line_, Status::parse_error,
-                             "a stray line before the data, not a header: '" + header_text_ + "'"});
-      header_.clear();
-      columns_known_ = false;
-      delim_ = 0;
-    }
+  const char* body = ln.s;
+  std::size_t body_n = ln.n - 3;
+  if (body_n > 0 && *body == '$') ++body, --body_n;
+  unsigned x = 0;
+  for (std::size_t k = 0; k < body_n; ++k) x ^= static_cast<unsigned char>(body[k]);
+  const unsigned said = static_cast<unsigned>(hex_value(ln.s[ln.n - 2]) * 16 + hex_value(ln.s[ln.n - 1]));
+  if (x != said) {
+    char b[96];
+    std::snprintf(b, sizeof b, "checksum mismatch (the line says %02X, its bytes give %02X): '", said, x);
+    reject(Status::parse_error, b + excerpt(ln.s, ln.n) + "'");
+    return false;
   }
-  const std::string first_text = columns_known_ ? std::string() : excerpt(s, n);
-  if (delim_ == 0) {
-    delim_ = opt_.delimiter;
-    if (delim_ == 0) delim_ = detect_delimiter(s, n);
-  }
+  checksum_seen_ = true;
+  ln.s = const_cast<char*>(body);
+  ln.n = body_n;
+  while (ln.n > 0 && is_space(ln.s[ln.n - 1])) --ln.n;
+  return true;
+}
+
+// Field boundaries into field_start_/field_end_ (trimmed, quotes removed).
+void StreamParser::split(const Line& ln, char delim) {
   field_start_.clear();
   field_end_.clear();
-  const bool ws = delim_ == ' ';
+  const char* s = ln.s;
+  const std::size_t n = ln.n;
+  const bool ws = delim == ' ';
   std::size_t i = 0;
   while (i <= n) {
     if (ws) {
@@ -277,109 +278,253 @@ void StreamParser::parse_line(std::vector<ParsedSample>& out, Error& err) {
       if (i >= n) break;
     }
     std::size_t a = i;
-    while (i < n && (ws ? !is_space(s[i]) : s[i] != delim_)) ++i;
+    while (i < n && (ws ? !is_space(s[i]) : s[i] != delim)) ++i;
     std::size_t b = i;
     while (a < b && is_space(s[a])) ++a;
     while (b > a && is_space(s[b - 1])) --b;
     if (b > a + 1 && s[a] == '"' && s[b - 1] == '"') ++a, --b;
-    field_start_.push_back(static_cast<std::size_t>(a));
-    field_end_.push_back(static_cast<std::size_t>(b));
+    field_start_.push_back(a);
+    field_end_.push_back(b);
     ++i;  // past the delimiter
     if (ws && i > n) break;
   }
-  const std::size_t nf = field_start_.size();
-  for (std::size_t k = 0; k < nf; ++k) s[field_end_[k]] = '\0';
-  auto field = [&](std::size_t k) { return s + field_start_[k]; };
+  // A trailing delimiter (some firmware ends every line with one) adds no field.
+  while (!field_start_.empty() && field_start_.back() == field_end_.back() && field_start_.size() > 1)
+    field_start_.pop_back(), field_end_.pop_back();
+}
 
-  if (!columns_known_) {
-    bool numeric = true;
-    double tmp;
-    for (std::size_t k = 0; k < nf && numeric; ++k) numeric = parse_number(field(k), &tmp);
-    std::vector<std::string> names;
-    for (std::size_t k = 0; k < nf; ++k) names.emplace_back(field(k));
-    if (!numeric) {
-      // A header names its columns: words, not arbitrary punctuation.
-      bool words = true;
-      for (const auto& nm : names) {
-        if (nm.empty() || !(std::isalpha(static_cast<unsigned char>(nm[0])) || nm[0] == '_')) words = false;
-        for (char c : nm)
-          if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ' ' || c == '.' || c == '-' ||
-                c == '(' || c == ')' || c == '/' || c == '[' || c == ']'))
-            words = false;
+// Columns from a header's names (or explicit indexes); x and y must be found.
+bool StreamParser::resolve_header(Layout& l) {
+  auto named = [&](const ColumnRef& ref, int* col, const char* what) -> bool {
+    if (!ref.name.empty()) {
+      *col = find_name(l.names, {ref.name.c_str()});
+      if (*col < 0) {
+        std::string all;
+        for (auto& s : l.names) all += (all.empty() ? "" : ", ") + s;
+        reject(Status::parse_error, std::string("no column named '") + ref.name + "' (" + what + "); columns: " + all);
+        return false;
       }
-      if (!words) {
-        reject(Status::parse_error, "neither a header nor numbers: '" + excerpt(s, std::strlen(s)) + "'");
-        delim_ = opt_.delimiter;  // detect again on the next line
-        return;
-      }
-      header_ = names;
-      if (resolve_columns(names, true)) {
-        columns_known_ = true;
-        if (opt_.delimiter == 0) header_provisional_ = true, header_line_ = line_, header_text_ = first_text;
-      } else {
-        delim_ = opt_.delimiter;  // a rejected first line must not fix the delimiter
-      }
-      return;
+    } else if (ref.index >= 0) {
+      *col = ref.index;
     }
-    if (!resolve_columns(names, false)) {
-      delim_ = opt_.delimiter;
-      return;
-    }
-    columns_known_ = true;
+    return true;
+  };
+  if (!named(opt_.x, &l.x, "x") || !named(opt_.y, &l.y, "y") || !named(opt_.azimuth, &l.az, "azimuth") ||
+      !named(opt_.time, &l.t, "time"))
+    return false;
+  auto defaults = [&](const ColumnRef& ref, int* col, const char* const* names, std::size_t k) {
+    if (ref.set()) return;
+    for (std::size_t j = 0; j < k && *col < 0; ++j) *col = find_name(l.names, {names[j]});
+  };
+  defaults(opt_.x, &l.x, kXNames, std::size(kXNames));
+  defaults(opt_.y, &l.y, kYNames, std::size(kYNames));
+  static const char* const az[] = {"azimuth_deg", "azimuth", "az", "heading_deg", "heading"};
+  static const char* const tm[] = {"t_s", "t", "time", "timestamp", "time_s"};
+  defaults(opt_.azimuth, &l.az, az, std::size(az));
+  defaults(opt_.time, &l.t, tm, std::size(tm));
+  if (l.x < 0 || l.y < 0) {
+    reject(Status::parse_error, "neither numbers nor a header with x and y columns (a device banner?): '" +
+                                    excerpt_of_names(l.names) + "'; if it is the header, choose the columns by name");
+    return false;
   }
-  auto read = [&](int col, const char* what, double* v) -> bool {
-    if (col < 0) return true;
-    if (static_cast<std::size_t>(col) >= nf) {
-      reject(Status::parse_error, "expected at least " + std::to_string(col + 1) + " columns, found " +
-                                      std::to_string(nf) + ": '" + excerpt(s, std::strlen(s)) + "'");
+  return true;
+}
+
+// Columns of a header-less line: 2 fields are x,y; 3 are azimuth,x,y;
+// anything else must be chosen (a 4-column log may start with a sequence
+// number and a time, neither of which is an azimuth).
+bool StreamParser::resolve_positional(Layout& l) {
+  for (const ColumnRef* r : {&opt_.x, &opt_.y, &opt_.azimuth, &opt_.time})
+    if (!r->name.empty()) {
+      reject(Status::parse_error, "column '" + r->name + "' chosen by name, but the input has no header line");
       return false;
     }
-    char* f = field(static_cast<std::size_t>(col));
-    if (!parse_number(f, v)) {
-      std::string name = static_cast<std::size_t>(col) < header_.size() ? " '" + header_[col] + "'" : "";
-      reject(Status::parse_error, std::string("column ") + std::to_string(col) + name + " (" + what + "): '" +
-                                      excerpt(f, std::strlen(f)) + "' is not a finite number");
+  l.x = opt_.x.index, l.y = opt_.y.index, l.az = opt_.azimuth.index, l.t = opt_.time.index;
+  if (l.x < 0 && l.y < 0) {
+    if (l.fields == 2 && l.az < 0) {
+      l.x = 0, l.y = 1;
+    } else if (l.fields == 3 && l.az < 0 && !opt_.azimuth.set()) {
+      l.az = 0, l.x = 1, l.y = 2;
+    } else if (l.az >= 0 && l.fields == 3) {
+      const int rest[3][2] = {{1, 2}, {0, 2}, {0, 1}};
+      if (l.az <= 2) l.x = rest[l.az][0], l.y = rest[l.az][1];
+    }
+  }
+  if (l.x < 0 || l.y < 0) {
+    reject(Status::parse_error, std::to_string(l.fields) +
+                                    " columns and no header: cannot tell which hold x and y; choose them by index");
+    return false;
+  }
+  return true;
+}
+
+// The first header or data line fixes the delimiter, the field count and
+// the columns. A rejected candidate fixes nothing: the next line starts over.
+StreamParser::Learnt StreamParser::learn_layout(const Line& ln) {
+  Layout l;
+  l.delim = opt_.delimiter != 0 ? opt_.delimiter : detect_delimiter(ln.s, ln.n);
+  split(ln, l.delim);
+  l.fields = field_start_.size();
+  l.line = counts_.lines;
+  bool numeric = true;
+  double tmp;
+  for (std::size_t k = 0; k < l.fields && numeric; ++k)
+    numeric = detail::parse_decimal(ln.s + field_start_[k], field_end_[k] - field_start_[k], &tmp);
+  if (numeric) {
+    if (!resolve_positional(l)) return Learnt::rejected;
+  } else {
+    for (std::size_t k = 0; k < l.fields; ++k)
+      l.names.emplace_back(ln.s + field_start_[k], field_end_[k] - field_start_[k]);
+    if (!looks_like_names(l.names)) {
+      bool binary = false;
+      for (std::size_t k = 0; k < ln.n && !binary; ++k) binary = static_cast<unsigned char>(ln.s[k]) >= 0x80;
+      reject(Status::parse_error, std::string(binary ? "binary data before the first line" : "neither a header nor numbers") +
+                                      ": '" + excerpt(ln.s, ln.n) + "'");
+      return Learnt::rejected;
+    }
+    if (!resolve_header(l)) return Learnt::rejected;
+  }
+  for (int c : {l.x, l.y, l.az, l.t})
+    if (c >= 0 && static_cast<std::size_t>(c) >= l.fields) {
+      reject(Status::parse_error, "column index " + std::to_string(c) + " chosen, but the " +
+                                      (numeric ? "first data line" : "header") + " has " +
+                                      std::to_string(l.fields) + " columns: '" + excerpt(ln.s, ln.n) + "'");
+      return Learnt::rejected;
+    }
+  l.known = true;
+  layout_ = std::move(l);
+  if (numeric) return Learnt::data;
+  ++counts_.header;
+  header_unconfirmed_ = opt_.delimiter == 0;
+  header_excerpt_ = excerpt(ln.s, ln.n);
+  return Learnt::header;
+}
+
+// A device's banner ("boot ok", "magcal v1 ready") can pass for a header
+// and fix the wrong delimiter. When the first line after it cannot be read
+// with the header's delimiter but suggests another one, the "header" was a
+// stray line: it is rejected under its own line number and the layout is
+// learnt again from this line.
+bool StreamParser::unconfirmed_header_was_stray(const Line& ln) {
+  header_unconfirmed_ = false;
+  const char alt = detect_delimiter(ln.s, ln.n);
+  if (count_fields(ln.s, ln.n, layout_.delim) == layout_.fields || alt == layout_.delim ||
+      count_fields(ln.s, ln.n, alt) < 2)
+    return false;
+  --counts_.header;
+  reject_at(layout_.line, Status::parse_error, "a stray line before the data, not a header: '" + header_excerpt_ + "'");
+  layout_ = Layout{};
+  return true;
+}
+
+void StreamParser::classify(Line ln, std::vector<ParsedSample>& out, Error& err) {
+  if (ln.n == 0 || *ln.s == '#') {
+    ++counts_.skipped;
+    return;
+  }
+  if (!check_bytes(ln)) return;
+  if (!layout_.known) {
+    Line body = ln;
+    if (!strip_checksum(body, true)) return;
+    if (learn_layout(body) == Learnt::data) read_sample(body, out, err);
+    return;
+  }
+  if (!strip_checksum(ln, false)) return;
+  if (header_unconfirmed_ && unconfirmed_header_was_stray(ln)) {
+    if (learn_layout(ln) == Learnt::data) read_sample(ln, out, err);
+    return;
+  }
+  read_sample(ln, out, err);
+}
+
+void StreamParser::read_sample(const Line& ln, std::vector<ParsedSample>& out, Error& err) {
+  split(ln, layout_.delim);
+  const std::size_t nf = field_start_.size();
+  if (nf != layout_.fields) {
+    const std::string where = layout_.names.empty() ? "the first data line" : "the header";
+    reject(Status::parse_error,
+           std::to_string(nf) + " fields where " + where + " (line " + std::to_string(layout_.line) + ") has " +
+               std::to_string(layout_.fields) +
+               (nf > layout_.fields ? " (two lines run together?)" : " (a truncated line?)") + ": '" +
+               excerpt(ln.s, ln.n) + "'");
+    return;
+  }
+  header_unconfirmed_ = false;
+  auto read = [&](int col, const char* what, double limit, double* v) -> bool {
+    if (col < 0) return true;
+    const char* f = ln.s + field_start_[col];
+    const std::size_t len = field_end_[col] - field_start_[col];
+    const std::string name = static_cast<std::size_t>(col) < layout_.names.size() ? " '" + layout_.names[col] + "'" : "";
+    if (!detail::parse_decimal(f, len, v)) {
+      reject(Status::parse_error, "column " + std::to_string(col) + name + " (" + what + "): '" + excerpt(f, len) +
+                                      "' is not a finite decimal number");
+      return false;
+    }
+    if (!(std::abs(*v) <= limit)) {
+      char b[64];
+      std::snprintf(b, sizeof b, "%g", limit);
+      reject(Status::parse_error, "column " + std::to_string(col) + name + " (" + what + "): " + excerpt(f, len) +
+                                      " is beyond the limit +-" + b);
       return false;
     }
     return true;
   };
   ParsedSample smp;
-  smp.line = line_;
+  smp.line = counts_.lines;
   smp.azimuth_deg = NAN;
   smp.t = NAN;
-  if (!read(x_col_, "x", &smp.x) || !read(y_col_, "y", &smp.y) || !read(az_col_, "azimuth", &smp.azimuth_deg) ||
-      !read(t_col_, "time", &smp.t))
+  if (!read(layout_.x, "x", limits::max_abs_sample, &smp.x) || !read(layout_.y, "y", limits::max_abs_sample, &smp.y) ||
+      !read(layout_.az, "azimuth", limits::max_abs_angle_deg, &smp.azimuth_deg) ||
+      !read(layout_.t, "time", std::numeric_limits<double>::max(), &smp.t))
     return;
-  if (samples_ >= opt_.max_samples) {
-    err = {Status::limit_exceeded, "line " + std::to_string(line_) + ": more than " +
+  if (counts_.samples >= opt_.max_samples) {
+    reject(Status::limit_exceeded, "the parser's max_samples cap");
+    err = {Status::limit_exceeded, "line " + std::to_string(counts_.lines) + ": more than " +
                                        std::to_string(opt_.max_samples) + " samples (the parser's max_samples cap)"};
     return;
   }
-  ++samples_;
+  ++counts_.samples;
   out.push_back(smp);
 }
 
-SampleSets group_by_azimuth(const std::vector<ParsedSample>& samples) {
-  SampleSets sets;
-  std::map<double, std::size_t> index;
-  for (const auto& s : samples) {
+SetGrouper::SetGrouper(std::size_t max_sets, bool keep_lines)
+    : max_sets_(max_sets), keep_lines_(keep_lines), last_az_(NAN) {}
+
+Error SetGrouper::add(const ParsedSample* samples, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const ParsedSample& s = samples[i];
     const double az = std::isnan(s.azimuth_deg) ? 0.0 : s.azimuth_deg;
-    auto it = index.find(az);
-    std::size_t k;
-    if (it == index.end()) {
-      k = sets.azimuth_deg.size();
-      index.emplace(az, k);
-      sets.azimuth_deg.push_back(az);
-      sets.xy.emplace_back();
-      sets.line.emplace_back();
-    } else {
-      k = it->second;
+    if (!(az == last_az_)) {
+      auto it = index_.find(az);
+      if (it == index_.end()) {
+        if (sets_.azimuth_deg.size() >= max_sets_) {
+          char b[200];
+          std::snprintf(b, sizeof b,
+                        "line %llu: more than %zu distinct azimuths (the cap on sets); is the azimuth column "
+                        "really an azimuth?",
+                        static_cast<unsigned long long>(s.line), max_sets_);
+          return {Status::limit_exceeded, b};
+        }
+        it = index_.emplace(az, sets_.azimuth_deg.size()).first;
+        sets_.azimuth_deg.push_back(az);
+        sets_.xy.emplace_back();
+        if (keep_lines_) sets_.line.emplace_back();
+      }
+      last_ = it->second;
+      last_az_ = az;
     }
-    sets.xy[k].push_back(s.x);
-    sets.xy[k].push_back(s.y);
-    sets.line[k].push_back(s.line);
+    sets_.xy[last_].push_back(s.x);
+    sets_.xy[last_].push_back(s.y);
+    if (keep_lines_) sets_.line[last_].push_back(s.line);
   }
-  return sets;
+  return {};
+}
+
+Result<SampleSets> group_by_azimuth(const std::vector<ParsedSample>& samples, std::size_t max_sets) {
+  SetGrouper g(max_sets);
+  Error e = g.add(samples.data(), samples.size());
+  if (e.status != Status::ok) return Result<SampleSets>::failure(std::move(e));
+  return Result<SampleSets>::success(g.take());
 }
 
 }  // namespace magcal

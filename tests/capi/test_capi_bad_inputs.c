@@ -175,7 +175,7 @@ static void test_nan_inf_anywhere(void) {
   CHECK_ERROR_MENTIONS("saturation");
   K[3] = INFINITY;
   CHECK_STATUS(magcal_calibration_create(K, b, &c2), MAGCAL_NON_FINITE);
-  CHECK_ERROR_MENTIONS("K[3]");
+  CHECK_ERROR_MENTIONS("K[1][1]");
   CHECK(c2 == NULL);
   K[3] = 1;
   b[1] = NAN;
@@ -296,8 +296,9 @@ static void test_values_near_double_range(void) {
   for (k = 0; k < 3; ++k) {
     ring(xy, N_RING, 360, 500, 300);
     for (i = 0; i < 2 * N_RING; ++i) xy[i] *= scales[k];
-    CHECK_STATUS(calibrate_one(xy, N_RING, NULL), MAGCAL_NON_FINITE);
-    CHECK_ERROR_MENTIONS("overflow");
+    /* past the library's coordinate limit (1e15): refused where it enters */
+    CHECK_STATUS(calibrate_one(xy, N_RING, NULL), MAGCAL_INVALID_ARGUMENT);
+    CHECK_ERROR_MENTIONS("beyond the limit");
     CHECK_STATUS(magcal_fit_ellipse(xy, N_RING, MAGCAL_FIT_GEOMETRIC, &e), MAGCAL_NON_FINITE);
   }
   ring(xy, N_RING, 360, 500, 300);

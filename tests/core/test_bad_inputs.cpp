@@ -233,13 +233,14 @@ TEST_CASE("bad input: a conic through the origin") {
 TEST_CASE("bad input: values near the double range") {
   // Fourth-order moments of |x| > ~1e77 overflow: a specific NON_FINITE error
   // saying so, never inf/NaN in a result.
+  // calibrate() refuses coordinates past limits::max_abs_sample at the door.
   for (double scale : {1e300, 1e150, 1e100}) {
     CAPTURE(scale);
     auto xy = ring(40);
     for (auto& v : xy) v *= scale;
     auto r = one_set(xy);
-    CHECK(r.error.status == Status::non_finite);
-    CHECK(mentions(r.error, "overflow"));
+    CHECK(r.error.status == Status::invalid_argument);
+    CHECK(mentions(r.error, "beyond the limit"));
     CHECK(fit_ellipse(PointSpan{xy.data(), 40}, FitMethod::geometric).error.status == Status::non_finite);
   }
   // +-DBL_MAX alternating: a plateau at both ends, excluded as saturated.
@@ -254,10 +255,13 @@ TEST_CASE("bad input: values near the double range") {
   // Text: a number past the double range is a rejected line.
   StreamParser p;
   std::vector<ParsedSample> out;
-  const std::string text = "1e308,1\n1e309,1\n";
+  const std::string text = "1e15,1\n1e308,1\n1e309,1\n";
   p.feed(text.data(), text.size(), out);
   CHECK(out.size() == 1);
-  CHECK(p.rejected_count() == 1);
+  CHECK(p.rejected_count() == 2);
+  REQUIRE(p.rejected().size() == 2);
+  CHECK(p.rejected()[0].message.find("beyond the limit") != std::string::npos);
+  CHECK(p.rejected()[1].message.find("not a finite decimal number") != std::string::npos);
   good_calibration_still_works();
   parser_still_works(p);
 }

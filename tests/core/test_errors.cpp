@@ -88,7 +88,7 @@ TEST_CASE("values near the double range do not crash") {
   for (auto& v : xy) v *= 1e300;
   auto r = one_set(xy);
   CHECK_FALSE(r.ok());
-  CHECK((r.error.status == Status::non_finite || r.error.status == Status::degenerate ||
+  CHECK((r.error.status == Status::invalid_argument || r.error.status == Status::non_finite || r.error.status == Status::degenerate ||
          r.error.status == Status::singular || r.error.status == Status::not_ellipse));
   auto tiny = circle(40);
   for (auto& v : tiny) v *= 1e-310;  // denormals

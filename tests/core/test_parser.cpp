@@ -145,7 +145,7 @@ TEST_CASE("the sample cap gives limit_exceeded") {
 
 TEST_CASE("group_by_azimuth keeps first-appearance order and merges repeated blocks") {
   auto s = parse_all("azimuth_deg,x,y\n90,1,1\n0,2,2\n90,3,3\n", {});
-  const SampleSets g = group_by_azimuth(s);
+  const SampleSets g = group_by_azimuth(s).value;
   REQUIRE(g.azimuth_deg.size() == 2);
   CHECK(g.azimuth_deg[0] == 90);
   CHECK(g.xy[0].size() == 4);
@@ -161,7 +161,7 @@ TEST_CASE("a device banner before the data is a stray line, not a header") {
   CHECK(s[1].y == -880);
   REQUIRE(p.rejected().size() == 1);
   CHECK(p.rejected()[0].line == 1);
-  CHECK(p.rejected()[0].message.find("stray line before the data, not a header: 'boot ok'") != std::string::npos);
+  CHECK(p.rejected()[0].message.find("(a device banner?): 'boot ok'") != std::string::npos);
 
   // A banner, then the real header: its names choose the columns, and every
   // split of the input into chunks gives the same samples.
@@ -196,5 +196,5 @@ TEST_CASE("a header followed by a truncated line stays the header") {
   StreamParser q(o);
   auto v = parse_all("boot ok\n1500,-900\n", o, &q);
   CHECK(v.empty());
-  CHECK(q.rejected_count() == 1);
+  CHECK(q.rejected_count() == 2);  // the banner, and a one-field line under ' '
 }

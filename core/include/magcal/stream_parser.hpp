@@ -1,17 +1,28 @@
 // Incremental parser for text sample streams (serial ports, CSV files).
 // Feed byte chunks split anywhere; complete lines come out as samples.
+//
 // Accepts comma, tab, semicolon or whitespace separated columns, an optional
 // header with column names, '#' comments, blank lines, CRLF or LF, a UTF-8
-// BOM. Lines it cannot read are counted and reported with their line number;
-// nothing is dropped silently. Memory is bounded by max_line_length and the
-// caps below, whatever the input.
+// BOM, and an optional NMEA-style checksum "*hh" at the end of each line.
+//
+// Every line is accounted for: it is a sample, a blank or comment line, a
+// header, or rejected with its line number and a reason (LineCounts adds up
+// to lines()). A line that does not have the shape of the data around it
+// (more fields than the header or the first data line: two lines run
+// together by a lost newline; fewer: a truncated line; control bytes; a
+// field that is not a plain decimal number) is rejected, never trimmed to
+// fit. Numbers are read locale-independently and exactly (correctly
+// rounded). Memory is bounded by max_line_length and the caps below,
+// whatever the input. Safe on untrusted input.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "magcal/limits.hpp"
 #include "magcal/status.hpp"
 
 namespace magcal {
@@ -23,16 +34,35 @@ struct ColumnRef {
   bool set() const { return !name.empty() || index >= 0; }
 };
 
+// Whether lines carry an NMEA-style checksum: "*" and two hex digits at the
+// end, the XOR of every byte before the '*' (after a leading '$', if any).
+enum class Checksum : int {
+  automatic = 0,  // checked where present; once a data line has one, every data line must
+  required = 1,   // every data line must carry a correct one
+  ignored = 2,    // no checksums: a '*' is an ordinary byte (and no number)
+};
+
+const char* checksum_name(Checksum c) noexcept;  // "auto", "required", "ignored"
+bool parse_checksum(const char* name, Checksum* out) noexcept;
+
 struct ParserOptions {
   // Defaults when unset: with a header, columns named x/y (or mag_x/mag_y,
-  // mx/my) and azimuth_deg/azimuth; without one, 2 columns = x,y and
-  // 3 or more = azimuth,x,y.
+  // mx/my, ...) and azimuth_deg/azimuth; without one, 2 columns = x,y and
+  // 3 = azimuth,x,y; 4 or more columns without a header must be chosen.
   ColumnRef x, y, azimuth, time;
   char delimiter = 0;  // 0: detect from the first line (tab, ';', ',', then spaces)
-  std::size_t max_line_length = 4096;        // bytes; 16..1<<24
-  std::size_t max_samples = 50'000'000;      // total samples kept before limit_exceeded
-  std::size_t max_rejects_kept = 1000;       // rejected lines kept in detail (all are counted)
+  Checksum checksum = Checksum::automatic;
+  std::size_t max_line_length = limits::default_line_length;  // bytes
+  std::size_t max_samples = limits::default_max_samples;      // samples kept before limit_exceeded; > 0
+  std::size_t max_rejects_kept = limits::default_max_rejects_kept;  // rejected lines kept in detail
 };
+
+// True when `d` can separate numbers: not a line break, not a byte that can
+// occur inside a number or a field ('.', '-', '+', digits, letters), not '#'
+// (comments), '"' (quotes) or '*' (checksums). 0 (detect) is valid.
+bool valid_delimiter(char d) noexcept;
+// Checks every option; invalid_argument names the option and its range.
+Error validate(const ParserOptions& o);
 
 struct ParsedSample {
   double x = 0, y = 0;
@@ -44,7 +74,16 @@ struct ParsedSample {
 struct RejectedLine {
   std::uint64_t line = 0;
   Status reason = Status::parse_error;
-  std::string message;  // what was wrong, with a short excerpt
+  std::string message;  // what was wrong, with a short printable excerpt
+};
+
+// What became of every line so far: the four counts add up to `lines`.
+struct LineCounts {
+  std::uint64_t lines = 0;
+  std::uint64_t samples = 0;   // lines that gave a sample
+  std::uint64_t skipped = 0;   // blank lines and '#' comments
+  std::uint64_t header = 0;    // header lines (0 or 1)
+  std::uint64_t rejected = 0;  // rejected lines (reasons kept for the first max_rejects_kept)
 };
 
 class StreamParser {
@@ -58,47 +97,97 @@ class StreamParser {
   // Flushes a last line without a newline.
   Error finish(std::vector<ParsedSample>& out);
 
-  std::uint64_t lines() const { return line_; }
-  std::uint64_t rejected_count() const { return rejected_total_; }
+  const LineCounts& counts() const { return counts_; }
+  std::uint64_t lines() const { return counts_.lines; }
+  std::uint64_t rejected_count() const { return counts_.rejected; }
+  std::size_t samples() const { return static_cast<std::size_t>(counts_.samples); }
   const std::vector<RejectedLine>& rejected() const { return rejected_; }
-  const std::vector<std::string>& header() const { return header_; }
-  bool has_azimuth() const { return az_col_ >= 0; }
-  bool has_time() const { return t_col_ >= 0; }
-  std::size_t samples() const { return samples_; }
+  // What the parser detected: the header's names (empty without one), the
+  // delimiter (0 until the first data or header line), the fields per line,
+  // the columns used (-1: none) and whether lines carry checksums.
+  const std::vector<std::string>& header() const { return layout_.names; }
+  char delimiter() const { return layout_.delim; }
+  std::size_t fields() const { return layout_.fields; }
+  int x_column() const { return layout_.x; }
+  int y_column() const { return layout_.y; }
+  int azimuth_column() const { return layout_.az; }
+  int time_column() const { return layout_.t; }
+  bool has_azimuth() const { return layout_.az >= 0; }
+  bool has_time() const { return layout_.t >= 0; }
+  bool checksummed() const { return checksum_seen_; }
   const ParserOptions& options() const { return opt_; }
   void reset();
 
  private:
+  // Where the values are: fixed by the header, or by the first data line.
+  struct Layout {
+    bool known = false;
+    char delim = 0;
+    std::size_t fields = 0;
+    int x = -1, y = -1, az = -1, t = -1;
+    std::vector<std::string> names;  // header names; empty without a header
+    std::uint64_t line = 0;          // the line that fixed it
+  };
+  struct Line {
+    char* s;
+    std::size_t n;
+  };
+
   void end_line(std::vector<ParsedSample>& out, Error& err);
-  void parse_line(std::vector<ParsedSample>& out, Error& err);
+  void classify(Line ln, std::vector<ParsedSample>& out, Error& err);
+  bool strip_checksum(Line& ln, bool header_possible);
+  bool check_bytes(const Line& ln);
+  void split(const Line& ln, char delim);
+  enum class Learnt { rejected, header, data };
+  Learnt learn_layout(const Line& ln);
+  bool unconfirmed_header_was_stray(const Line& ln);
+  bool resolve_header(Layout& l);
+  bool resolve_positional(Layout& l);
+  void read_sample(const Line& ln, std::vector<ParsedSample>& out, Error& err);
   void reject(Status why, std::string message);
-  bool resolve_columns(const std::vector<std::string>& fields, bool is_header);
+  void reject_at(std::uint64_t line, Status why, std::string message);
 
   ParserOptions opt_;
+  Error option_error_;
   std::string buf_;
   bool overflow_ = false;
-  std::uint64_t line_ = 0;
-  std::uint64_t rejected_total_ = 0;
+  LineCounts counts_;
   std::vector<RejectedLine> rejected_;
-  std::vector<std::string> header_;
-  bool columns_known_ = false;
-  bool header_provisional_ = false;  // detected, not yet confirmed by a data line
-  std::uint64_t header_line_ = 0;
-  std::string header_text_;
-  char delim_ = 0;
-  int x_col_ = -1, y_col_ = -1, az_col_ = -1, t_col_ = -1;
-  std::size_t samples_ = 0;
+  Layout layout_;
+  bool header_unconfirmed_ = false;  // an auto-detected header not yet followed by a data line
+  std::string header_excerpt_;
+  bool checksum_seen_ = false;
   std::vector<std::size_t> field_start_, field_end_;
 };
 
-// Groups parsed samples into one set per azimuth value, in order of first
-// appearance (rows of one azimuth need not be contiguous). Without an azimuth
-// column everything is one set at azimuth 0.
+// Groups samples into one set per azimuth value as they arrive, in order of
+// first appearance (rows of one azimuth need not be contiguous); without an
+// azimuth column everything is one set at azimuth 0. More than `max_sets`
+// distinct azimuths is limit_exceeded, raised as soon as it happens, so a
+// column that is not an azimuth costs neither time nor memory.
 struct SampleSets {
   std::vector<double> azimuth_deg;
-  std::vector<std::vector<double>> xy;        // interleaved
+  std::vector<std::vector<double>> xy;           // interleaved
   std::vector<std::vector<std::uint64_t>> line;  // source line of each sample
 };
-SampleSets group_by_azimuth(const std::vector<ParsedSample>& samples);
+
+class SetGrouper {
+ public:
+  explicit SetGrouper(std::size_t max_sets = limits::max_sets, bool keep_lines = true);
+  Error add(const ParsedSample* samples, std::size_t n);
+  const SampleSets& sets() const { return sets_; }
+  SampleSets take() { return std::move(sets_); }
+
+ private:
+  std::size_t max_sets_;
+  bool keep_lines_;
+  SampleSets sets_;
+  std::map<double, std::size_t> index_;
+  std::size_t last_ = 0;
+  double last_az_;
+};
+
+Result<SampleSets> group_by_azimuth(const std::vector<ParsedSample>& samples,
+                                    std::size_t max_sets = limits::max_sets);
 
 }  // namespace magcal

@@ -1,0 +1,39 @@
+// Every numeric limit of the library, in one place. The C API, the wasm
+// binding, the JS package and the CLIs read these (the JS package through
+// the binding's limits()), so a limit changes here and nowhere else.
+#pragma once
+
+#include <cstddef>
+
+namespace magcal::limits {
+
+// A sample coordinate's magnitude, in the input's units. Beyond 2^53
+// (about 9e15) integer counts lose their resolution, and squares of larger
+// values (moment sums, conic coefficients) leave the range where the fits'
+// rounding stays below the noise.
+inline constexpr double max_abs_sample = 1e15;
+
+// An azimuth or heading, in degrees. Far past any real heading, and small
+// enough that the conversion to radians and every harmonic of it stay exact
+// to well below a microdegree.
+inline constexpr double max_abs_angle_deg = 1e6;
+
+// The parser's line length bounds (bytes) and its default.
+inline constexpr std::size_t min_line_length = 16;
+inline constexpr std::size_t max_line_length = std::size_t(1) << 24;
+inline constexpr std::size_t default_line_length = 4096;
+
+// Samples a parser keeps before it stops with limit_exceeded, and the
+// rejected lines it keeps in detail (all of them are counted).
+inline constexpr std::size_t default_max_samples = 50'000'000;
+inline constexpr std::size_t default_max_rejects_kept = 1000;
+
+// Sets (azimuths) in one calibration. A turntable stepped by one degree
+// gives 360; a log whose azimuth column is really a timestamp gives one set
+// per line, which this cap turns into a clear error instead of hours of work.
+inline constexpr std::size_t max_sets = 10'000;
+
+// Iterations of the geometric and joint refinements.
+inline constexpr int max_iterations = 10'000;
+
+}  // namespace magcal::limits
