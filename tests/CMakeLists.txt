@@ -1,7 +1,8 @@
 find_package(doctest REQUIRED)
 
 # One doctest binary per area of the core, so a failure names its area.
-set(MAGCAL_CORE_TESTS fit compensation calibration parser simulator tracker errors bad_inputs real_data evaluation)
+set(MAGCAL_CORE_TESTS fit compensation calibration parser simulator tracker errors bad_inputs real_data evaluation
+  joint_fit corruption)
 add_library(magcal_doctest_main STATIC core/doctest_main.cpp)
 target_link_libraries(magcal_doctest_main PUBLIC doctest::doctest)
 target_compile_definitions(magcal_doctest_main PUBLIC DOCTEST_CONFIG_COLORS_NONE)
@@ -14,9 +15,17 @@ foreach(t ${MAGCAL_CORE_TESTS})
     MAGCAL_REAL_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data/real")
   add_test(NAME core.${t} COMMAND test_${t})
 endforeach()
+# The joint fit's block solve is tested directly (core/src/internal.hpp).
+target_include_directories(test_joint_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/capi/CMakeLists.txt AND NOT EMSCRIPTEN)
   add_subdirectory(capi)
+endif()
+
+# Every fuzz reproducer (fuzz/regressions/) and seed (fuzz/corpus/) replayed
+# through its fuzz target, without libFuzzer: ctest -R fuzz_regress.
+if(NOT EMSCRIPTEN AND TARGET magcal_static AND EXISTS ${PROJECT_SOURCE_DIR}/fuzz/regression_tests.cmake)
+  include(${PROJECT_SOURCE_DIR}/fuzz/regression_tests.cmake)
 endif()
 
 # The CLI on each real recording (skipped when ../shared/data/real is absent).
