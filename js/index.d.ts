@@ -418,3 +418,56 @@ export declare function calibrateInWorker(
   sets: AzimuthSet[] | InterleavedSets,
   options?: CalibrateOptions,
 ): Promise<CalibrationResult>;
+
+/** Statistics of the calibrated roll's error against a reference, degrees. */
+export interface VerificationStats {
+  count: number;
+  /** Circular mean of the errors: the offset between the sensor's and the reference's zero. */
+  meanDeg: number;
+  /** RMS and largest |error| after the zero (see VerifyOptions.zero). */
+  rmsDeg: number;
+  maxDeg: number;
+  /** The same without a zero. */
+  rawRmsDeg: number;
+  rawMaxDeg: number;
+}
+export interface VerifyOptions {
+  /** Deviation card bins over [0, 360) of the calibrated roll (default 12: 30 degrees each). */
+  bins?: number;
+  /** Offset removed before RMS and max: the overall mean (default), each azimuth's mean, or none. */
+  zero?: 'overall' | 'azimuth' | 'none';
+  /** Reference angle = referenceScale * reference + referenceOffsetDeg (default 1, 0). */
+  referenceScale?: number;
+  referenceOffsetDeg?: number;
+  /** Heading for a calibration with an azimuth offset (default: samples.azimuthDeg). */
+  headingDeg?: number;
+}
+export interface Verification {
+  /** Samples with a finite roll and reference; `skipped` the others. */
+  samples: number;
+  skipped: number;
+  zero: 'overall' | 'azimuth' | 'none';
+  overall: VerificationStats;
+  /** In order of first appearance; azimuthDeg null for samples without one. */
+  azimuths: (VerificationStats & { azimuthDeg: number | null })[];
+  /** The deviation card: the error by calibrated roll; meanDeg is the deviation at that reading. */
+  card: (VerificationStats & { fromDeg: number; toDeg: number })[];
+  /** error = A + B sin r + C cos r + D sin 2r + E cos 2r (r = calibrated roll), least squares; null when undetermined. */
+  coefficients: { A: number; B: number; C: number; D: number; E: number } | null;
+  /** RMS left after subtracting the fitted deviation. */
+  residualRmsDeg: number;
+  /** Per sample: the calibrated roll and its error (NaN where skipped). */
+  rollDeg: Float64Array;
+  errorDeg: Float64Array;
+}
+/**
+ * Compares the calibrated roll with a reference angle (encoder, turntable,
+ * integrated gyro with its bias removed): error = roll - reference wrapped
+ * to (-180, 180]. Pure JS, no wasm needed.
+ */
+export declare function verify(
+  calibration: Calibration,
+  samples: { x: Numbers; y: Numbers; azimuthDeg?: Numbers },
+  reference: Numbers,
+  options?: VerifyOptions,
+): Verification;

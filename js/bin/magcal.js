@@ -8,6 +8,7 @@ import { runCalibrate } from '../src/cli/calibrate.js';
 import { runApply } from '../src/cli/apply.js';
 import { runSimulate } from '../src/cli/simulate.js';
 import { runCapture } from '../src/cli/capture.js';
+import { runVerify } from '../src/cli/verify.js';
 
 const usage = `usage: magcal COMMAND [options]   (magcal COMMAND --help for details)
 commands:
@@ -15,9 +16,10 @@ commands:
   apply INPUT         apply a calibration JSON; prints x,y,roll_deg
   simulate            write a simulated capture with known truth
   capture --port P    capture from a serial port into a session file
+  verify INPUT        check a calibration against a reference angle column
   version             print the package version
 `;
-const commands = { calibrate: runCalibrate, apply: runApply, simulate: runSimulate, capture: runCapture };
+const commands = { calibrate: runCalibrate, apply: runApply, simulate: runSimulate, capture: runCapture, verify: runVerify };
 
 // A closed pipe (magcal apply ... | head) ends the output, not in a crash.
 process.stdout.on('error', (e) => {

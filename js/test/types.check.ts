@@ -55,3 +55,10 @@ async function use(): Promise<void> {
   void [k11, grade, roll, turns, cov, n, lf, viaWorker, names, SCHEMA, SCHEMA_VERSION, MAX_SAMPLES_PER_CALL, m.defaultOptions('document').computeUncertainty];
 }
 void use;
+
+import { verify, type Verification } from '../index.js';
+function checkVerify(cal: import('../index.js').Calibration): void {
+  const v: Verification = verify(cal, { x: [1, 2], y: [3, 4], azimuthDeg: [0, 0] }, [10, 20], { bins: 36, zero: 'azimuth', referenceScale: -1 });
+  console.log(v.overall.rmsDeg, v.coefficients?.B, v.card[0].fromDeg, v.azimuths[0].azimuthDeg);
+}
+void checkVerify;

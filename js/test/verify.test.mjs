@@ -1,0 +1,158 @@
+// magcal verify and verify(): a simulated rig with an encoder column. The
+// reported RMS is checked against the simulated error computed another way
+// (the wasm apply() against the simulator's true roll, or the injected
+// deviation's analytic RMS), and the deviation coefficients recover a
+// harmonic deviation added to the encoder.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { verify, calibrationToJSON } from '../src/index.node.js';
+import { wrapDeg } from '../src/verify.js';
+import { m } from './helpers/setup.js';
+import { bin } from './helpers/cli.js';
+
+const dir = mkdtempSync(join(tmpdir(), 'magcal-verify-'));
+const run = (args) => spawnSync(process.execPath, [bin, ...args], { encoding: 'utf8' });
+const RAD = Math.PI / 180;
+const within = (got, want, rel, what) => assert.ok(Math.abs(got - want) <= rel * Math.abs(want), `${what}: ${got} vs ${want} (${((100 * (got - want)) / want).toFixed(2)}%)`);
+
+/** A rig log azimuth_deg,x,y,encoder with encoder(set, i) degrees (4 decimals, as an encoder would print). */
+function rigCsv(sim, encoder) {
+  const lines = ['azimuth_deg,x,y,encoder'];
+  sim.sets.forEach((s, k) => {
+    for (let i = 0; i < s.x.length; i++) lines.push(`${s.azimuthDeg},${s.x[i]},${s.y[i]},${encoder(s, i, k).toFixed(4)}`);
+  });
+  return lines.join('\n') + '\n';
+}
+
+/** RMS of the true roll error after removing its circular mean, from the wasm apply() and atan2 wrapping. */
+function simulatedError(cal, sim, perAzimuth = false) {
+  const errs = sim.sets.map((s) => {
+    const r = m.apply(cal, s.x, s.y, { headingDeg: s.azimuthDeg }).rollDeg;
+    return Array.from(r, (v, i) => Math.atan2(Math.sin((v - s.trueRollDeg[i]) * RAD), Math.cos((v - s.trueRollDeg[i]) * RAD)) / RAD);
+  });
+  const all = errs.flat();
+  const mean = Math.atan2(all.reduce((a, e) => a + Math.sin(e * RAD), 0), all.reduce((a, e) => a + Math.cos(e * RAD), 0)) / RAD;
+  const rms = (v) => Math.sqrt(v.reduce((a, e) => a + (e - mean) ** 2, 0) / v.length);
+  return { mean, rms: rms(all), perAzimuth: perAzimuth ? errs.map(rms) : null };
+}
+
+test('magcal verify on a simulated rig with an encoder: RMS, max and mean offset match the simulated roll error', () => {
+  const sim = m.simulate({ seed: 41 });
+  const cal = m.calibrate(sim.sets);
+  const calPath = join(dir, 'cal.json'), csv = join(dir, 'rig.csv');
+  writeFileSync(calPath, calibrationToJSON(cal));
+  writeFileSync(csv, rigCsv(sim, (s, i) => s.trueRollDeg[i]));
+  const r = run(['verify', '--calibration', calPath, csv, '--reference', 'encoder', '--json']);
+  assert.equal(r.status, 0, r.stderr);
+  const doc = JSON.parse(r.stdout);
+  assert.equal(doc.schema, 'magcal.verification');
+  assert.equal(doc.samples, 8 * 360);
+  const want = simulatedError(cal, sim, true);
+  // The calibrated roll's error is about 0.1 deg; the constant is the frame
+  // rotation of the symmetric K against the simulator's S^-1.
+  assert.ok(want.rms > 0.03 && want.rms < 0.3, `simulated error ${want.rms}`);
+  within(doc.overall.rmsDeg, want.rms, 0.05, 'overall RMS');
+  assert.ok(Math.abs(doc.overall.meanDeg - want.mean) < 0.01, `mean offset ${doc.overall.meanDeg} vs ${want.mean}`);
+  assert.deepEqual(doc.azimuths.map((a) => a.azimuthDeg), sim.sets.map((s) => s.azimuthDeg));
+  doc.azimuths.forEach((a, k) => within(a.rmsDeg, want.perAzimuth[k], 0.05, `RMS at ${a.azimuthDeg}`));
+  assert.ok(doc.overall.maxDeg > doc.overall.rmsDeg * 2 && doc.overall.maxDeg < doc.overall.rmsDeg * 6, `max ${doc.overall.maxDeg}`);
+  assert.equal(doc.card.length, 12);
+  assert.equal(doc.card.reduce((n, c) => n + c.count, 0), 8 * 360);
+  assert.deepEqual(doc.card.map((c) => c.fromDeg), [0, 30, 60, 90, 120, 150, 180, 210, 240, 270, 300, 330]);
+  // No harmonic deviation left in a good calibration.
+  for (const k of ['B', 'C', 'D', 'E']) assert.ok(Math.abs(doc.coefficients[k]) < 0.03, `${k} = ${doc.coefficients[k]}`);
+  within(doc.coefficients.A, want.mean, 0.01, 'A');
+  // The text report says the same.
+  const t = run(['verify', '--calibration', calPath, csv, '--reference', 'encoder']);
+  assert.equal(t.status, 0, t.stderr);
+  assert.match(t.stdout, new RegExp(` overall +2880 +${doc.overall.meanDeg.toFixed(4)} +${doc.overall.rmsDeg.toFixed(4)} +${doc.overall.maxDeg.toFixed(4)}`));
+  assert.match(t.stdout, /deviation card: error by calibrated roll, 12 bins of 30.0 deg/);
+});
+
+test('verify recovers a harmonic deviation added to the encoder (A + B sin + C cos + D sin 2 + E cos 2) and its RMS', () => {
+  // Uniform roll rate so the deviation's RMS over the samples is the analytic one.
+  const sim = m.simulate({ seed: 43, rollRateVariation: 0 });
+  const t = sim.truth;
+  // The true calibration: the calibrated roll is the true roll plus noise only.
+  const truthCal = { K: t.K, b: t.b, azimuthOffset: { m: t.m, n: t.n } };
+  const dev = { A: 0.5, B: 1.0, C: -0.6, D: 0.3, E: 0.2 };
+  const f = (deg) => dev.A + dev.B * Math.sin(deg * RAD) + dev.C * Math.cos(deg * RAD) + dev.D * Math.sin(2 * deg * RAD) + dev.E * Math.cos(2 * deg * RAD);
+  // The sensor reads the true roll; the reference lags it by f: error = f(roll).
+  // The encoder is unwrapped across azimuths (k turns added): wrapping must not care.
+  const enc = (s, i, k) => s.trueRollDeg[i] - f(s.trueRollDeg[i]) + 360 * k;
+  const calPath = join(dir, 'truth.json'), csv = join(dir, 'rig-dev.csv');
+  writeFileSync(calPath, calibrationToJSON(truthCal));
+  writeFileSync(csv, rigCsv(sim, enc));
+  const noise = simulatedError(truthCal, sim).rms;
+  assert.ok(noise > 0.05 && noise < 0.2, `roll noise of the true calibration ${noise}`);
+  const r = run(['verify', '--calibration', calPath, csv, '--reference', 'encoder', '--json']);
+  assert.equal(r.status, 0, r.stderr);
+  const doc = JSON.parse(r.stdout);
+  for (const [k, v] of Object.entries(dev)) assert.ok(Math.abs(doc.coefficients[k] - v) < 0.02, `${k}: ${doc.coefficients[k]} vs ${v}`);
+  const harmonic2 = (dev.B ** 2 + dev.C ** 2 + dev.D ** 2 + dev.E ** 2) / 2;
+  within(doc.overall.rmsDeg, Math.sqrt(harmonic2 + noise ** 2), 0.05, 'RMS (overall mean removed)');
+  within(doc.overall.meanDeg, dev.A, 0.05, 'mean offset');
+  within(doc.residualRmsDeg, noise, 0.1, 'residual after the fitted deviation');
+  // Without a zero the constant counts too.
+  const none = JSON.parse(run(['verify', '--calibration', calPath, csv, '--reference', 'encoder', '--zero', 'none', '--json']).stdout);
+  within(none.overall.rmsDeg, Math.sqrt(dev.A ** 2 + harmonic2 + noise ** 2), 0.05, 'RMS (no zero)');
+  // The card's bin means follow the deviation at the bin centres (within the bin's spread of f).
+  for (const c of doc.card) {
+    const mid = (c.fromDeg + c.toDeg) / 2;
+    assert.ok(Math.abs(c.meanDeg - f(mid)) < 0.1, `card ${c.fromDeg}-${c.toDeg}: ${c.meanDeg} vs f(${mid}) = ${f(mid)}`);
+  }
+});
+
+test('verify(): a reference re-zeroed per azimuth (--zero azimuth), a reversed one (referenceScale -1), checks', () => {
+  const sim = m.simulate({ seed: 47 });
+  const cal = m.calibrate(sim.sets);
+  const flat = (fn) => Float64Array.from(sim.sets.flatMap((s, k) => Array.from(s.x, (_, i) => fn(s, i, k))));
+  const samples = { x: flat((s, i) => s.x[i]), y: flat((s, i) => s.y[i]), azimuthDeg: flat((s) => s.azimuthDeg) };
+  const base = verify(cal, samples, flat((s, i) => s.trueRollDeg[i]));
+  // A gyro integrated from zero at each azimuth: its zero differs per azimuth.
+  const gyro = verify(cal, samples, flat((s, i, k) => s.trueRollDeg[i] - 17 * k - 3), { zero: 'azimuth' });
+  base.azimuths.forEach((a, k) => assert.ok(Math.abs(wrapDeg(gyro.azimuths[k].meanDeg - a.meanDeg - 17 * k - 3)) < 1e-9, `offset at ${a.azimuthDeg}`));
+  const perAz = verify(cal, samples, flat((s, i) => s.trueRollDeg[i]), { zero: 'azimuth' });
+  assert.ok(Math.abs(gyro.overall.rmsDeg - perAz.overall.rmsDeg) < 1e-9);
+  assert.ok(perAz.overall.rmsDeg <= base.overall.rmsDeg + 1e-12, 'per-azimuth zeros remove at least as much');
+  // With the overall zero the per-azimuth offsets would count as error.
+  assert.ok(verify(cal, samples, flat((s, i, k) => s.trueRollDeg[i] - 17 * k)).overall.rmsDeg > 10);
+  // An encoder counting the other way, in counts of 4096 a turn.
+  const counts = flat((s, i) => (-s.trueRollDeg[i] * 4096) / 360);
+  const rev = verify(cal, samples, counts, { referenceScale: -360 / 4096 });
+  assert.ok(Math.abs(rev.overall.rmsDeg - base.overall.rmsDeg) < 1e-9);
+  // The per-sample outputs.
+  assert.equal(base.errorDeg.length, samples.x.length);
+  assert.ok(Math.abs(base.rollDeg[5] - m.apply(cal, [samples.x[5]], [samples.y[5]], { headingDeg: samples.azimuthDeg[5] }).rollDeg[0]) < 1e-9);
+  // Wrapping to (-180, 180].
+  assert.deepEqual([180, -180, 540, -190, 190, 0, 359.5, -0.5].map(wrapDeg), [180, 180, 180, 170, -170, 0, -0.5, -0.5]);
+  assert.throws(() => verify(cal, samples, [1, 2]), /same length/);
+  assert.throws(() => verify(cal, samples, counts, { zero: 'mean' }), /options.zero must be/);
+  assert.throws(() => verify({ K: [[1, 0]], b: [0, 0] }, samples, counts), /calibration.K must be 2x2/);
+});
+
+test('magcal verify: errors', () => {
+  const csv = join(dir, 'small.csv');
+  writeFileSync(csv, 'x,y,enc\n1,2,3\n');
+  const cal = join(dir, 'id.json');
+  writeFileSync(cal, calibrationToJSON({ K: [[1, 0], [0, 1]], b: [0, 0] }));
+  let r = run(['verify', '--calibration', cal, csv]);
+  assert.equal(r.status, 2);
+  assert.match(r.stderr, /--reference COL is required/);
+  r = run(['verify', '--calibration', cal, csv, '--reference', 'encoder']);
+  assert.equal(r.status, 1);
+  assert.match(r.stderr, /magcal verify: .*encoder/);
+  r = run(['verify', '--calibration', join(dir, 'none.json'), csv, '--reference', 'enc']);
+  assert.equal(r.status, 1);
+  assert.match(r.stderr, /none\.json: cannot open/);
+  r = run(['verify', '--calibration', cal, csv, '--reference', 'enc', '--zero', 'median']);
+  assert.equal(r.status, 2);
+  assert.match(r.stderr, /--zero: 'median' is not overall, azimuth or none/);
+  r = run(['verify', '--calibration', cal, csv, '--reference', 'enc', '--json']);
+  assert.equal(r.status, 0, r.stderr);
+  assert.equal(JSON.parse(r.stdout).coefficients, null, 'one sample determines no deviation');
+});
