@@ -94,13 +94,29 @@ function saved(r) {
  * 32 characters a sample. Larger sessions are refused from the count alone,
  * without serialising megabytes every 300 ms.
  */
+let nextSaveAt = 0;
+let deferredSave = null;
+let lastSave = null;
 const sizedStore = {
   save(s) {
     const estimate = 32 * s.totalSamples + 4096;
     if (estimate > store.maxChars * 1.05)
       return { ok: false, reason: 'too-large', chars: estimate, samples: s.totalSamples,
         message: `the session (${plural(s.totalSamples, 'sample')}, about ${(estimate / 1e6).toFixed(1)} M characters) is larger than this browser's ${(store.maxChars / 1e6).toFixed(1)} M-character storage: it is NOT saved here, export it (Export session)` };
-    return store.save(s);
+    // Serialising costs about 7 ms per 1,000 samples on the main thread:
+    // a large session is saved at most 5 % of the time (a deferred save
+    // runs later, and on pagehide at the latest).
+    const now = performance.now();
+    if (lastSave && now < nextSaveAt) {
+      clearTimeout(deferredSave);
+      deferredSave = setTimeout(() => { deferredSave = null; saver?.flush(); }, nextSaveAt - now);
+      return lastSave;
+    }
+    const r = store.save(s);
+    const cost = performance.now() - now;
+    nextSaveAt = performance.now() + Math.max(0, 20 * cost - 300);
+    lastSave = r;
+    return r;
   },
 };
 
@@ -148,6 +164,16 @@ function schedule() {
 }
 
 function render() {
+  if (importJob?.adding) {
+    // While an import adds samples: counts only (coverage is measured at its end).
+    for (const tr of $('coverage-body').rows) {
+      const n = session.sets.get(Number(tr.dataset.az))?.count ?? 0;
+      tr.dataset.samples = String(n);
+      tr.querySelector('.numbers').textContent = `${plural(n, 'sample')} (importing…)`;
+    }
+    $('total').textContent = plural(session.totalSamples, 'sample');
+    return;
+  }
   renderCoverage();
   renderLegend();
   drawAll(canvases, session, magcal, { unit, focus: focusAz });
@@ -368,7 +394,7 @@ function showPreview(p) {
   const m = p.mapping;
   $('import-title').textContent = `Import ${p.file.name}`;
   const parsed = p.batch.count;
-  const perByte = parsed / Math.max(1, p.whole ? p.file.size : Math.min(p.file.size, 262144));
+  const perByte = parsed / Math.max(1, p.previewBytes);
   const estimate = p.whole ? parsed : Math.round(perByte * p.file.size);
   $('import-summary').textContent = `${MiB(p.file.size)}; ${p.hasHeader ? `header: ${p.header.join(', ')}` : 'no header line'}; ` +
     `${plural(p.ncols, 'column')} separated by ${p.delimName}. ${p.whole ? 'The whole file' : 'The first part'} reads as ${plural(parsed, 'sample')}` +
@@ -409,6 +435,7 @@ function showPreview(p) {
 
 async function openImport(file) {
   if (blocked() || importJob) return;
+  performance.mark('import:picked');
   try {
     const parser = parserOptions(form);
     let p = await previewFile(magcal, file, { parser });
@@ -417,6 +444,7 @@ async function openImport(file) {
       p = { ...(await previewFile(magcal, file, { parser, mapping: guess })), needsConfirm: true };
     }
     showPreview(p);
+    performance.mark('import:preview');
     $('import-dialog').showModal();
     (p.needsConfirm ? $('map-x') : $('import-confirm').disabled ? $('import-cancel') : $('import-confirm')).focus();
   } catch (e) {
@@ -440,9 +468,12 @@ async function runImport() {
   const p = preview;
   const m = mappingFromDialog();
   const replace = $('import-mode-replace').checked;
+  performance.mark('import:confirmed');
   closeImportDialog();
   const target = replace ? freshSession({ azimuthsDeg: session.azimuthsDeg, turnSelection: session.options.turnSelection }) : session;
   if (!replace) stopSources();
+  // No autosave while the samples go in (one save at the end).
+  if (!replace) saver?.stop();
   const budget = target.options.maxTotalSamples - target.totalSamples;
   const run = $('import-run');
   run.hidden = false;
@@ -462,34 +493,61 @@ async function runImport() {
   let addError = '';
   try {
     r = await job.promise;
+    performance.mark('import:parsed');
     if (!r.cancelled && !stop && !r.error) {
       const c = r.columns;
       const useAz = m.azimuth >= 0, useT = m.time >= 0;
-      const SLICE = 8192;
+      // Bulk mode while adding: the live fit is refitted every 4,096
+      // samples instead of after each one, and coverage (O(n) per call) is
+      // computed once per azimuth at the end, so no slice blocks the page.
+      const o = target.options;
+      const keep = { refitEvery: o.refitEvery, coverageIntervalMs: o.coverageIntervalMs };
+      o.refitEvery = Math.max(keep.refitEvery, 4096);
+      o.coverageIntervalMs = 1e12;
+      importJob.adding = true;
+      const SLICE = 2048;
       let last = performance.now();
-      for (let i = 0; i < r.samples && !stop; i += SLICE) {
-        const j = Math.min(r.samples, i + SLICE);
-        try {
-          added += target.addSamples({ x: c.x.subarray(i, j), y: c.y.subarray(i, j), t: useT ? c.t.subarray(i, j) : undefined, azimuthDeg: useAz ? c.azimuthDeg.subarray(i, j) : undefined });
-        } catch (e) {
-          added += e.details?.accepted ?? 0;
-          addError = e.message;
-          break;
+      try {
+        for (let i = 0; i < r.samples && !stop; i += SLICE) {
+          const j = Math.min(r.samples, i + SLICE);
+          try {
+            added += target.addSamples({ x: c.x.subarray(i, j), y: c.y.subarray(i, j), t: useT ? c.t.subarray(i, j) : undefined, azimuthDeg: useAz ? c.azimuthDeg.subarray(i, j) : undefined });
+          } catch (e) {
+            added += e.details?.accepted ?? 0;
+            addError = e.message;
+            break;
+          }
+          if (performance.now() - last > 25) {
+            bar.value = j / r.samples;
+            label.textContent = `Adding samples: ${num(j)} of ${num(r.samples)}`;
+            await new Promise((res) => setTimeout(res, 0));
+            last = performance.now();
+          }
         }
-        if (performance.now() - last > 30) {
-          bar.value = j / r.samples;
-          label.textContent = `Adding samples: ${num(j)} of ${num(r.samples)}`;
-          await new Promise((res) => setTimeout(res, 0));
-          last = performance.now();
-        }
+      } finally {
+        Object.assign(o, keep);
       }
-      target.flushCoverage();
+      performance.mark('import:added');
+      label.textContent = 'Fitting and measuring coverage…';
+      for (const a of target.azimuthsDeg) {
+        const set = target.sets.get(a);
+        if (set.count >= 6) set.refit();
+        set.coverageAt = -1;
+        target.updateCoverage(set, true);
+        await new Promise((res) => setTimeout(res, 0));
+      }
+      performance.mark('import:coverage');
     }
   } catch (e) {
     r = { error: e.message, rejected: [], rejectedCount: 0 };
   } finally {
     importJob = null;
     run.hidden = true;
+    if (!replace && !restorePending && target === session) {
+      startSaver();
+      nextSaveAt = 0;
+      if (added) saver.flush();
+    }
   }
   const name = p.file.name;
   if (r.cancelled || (stop && added === 0)) {
@@ -544,6 +602,7 @@ async function doCalibrate() {
   const s = session;
   const rev = s.revision;
   const n = sets.reduce((a, x) => a + x.x.length, 0);
+  performance.mark('calibrate:sets');
   let cancel;
   const cancelled = new Promise((_, reject) => (cancel = () => reject(Object.assign(new Error('cancelled'), { cancelled: true }))));
   calibrating = { cancel };
@@ -559,6 +618,7 @@ async function doCalibrate() {
     }
     if (calWorker) cal = await Promise.race([calWorker.calibrate(sets, s.options.calibrateOptions), cancelled]);
     else cal = s.magcal.calibrate(sets, s.options.calibrateOptions);
+    performance.mark('calibrate:result');
     if (s !== session) return;
     const current = s.revision === rev;
     s.calibration = cal;
@@ -709,7 +769,11 @@ function wire() {
   // Canvases follow their CSS size (and the device pixel ratio).
   new ResizeObserver(() => schedule()).observe($('plot-raw'));
   // A reload or a closed tab: save what the debounce has not written yet.
-  addEventListener('pagehide', () => saver?.pending && saver.flush());
+  addEventListener('pagehide', () => {
+    if (!saver || !(saver.pending || deferredSave)) return;
+    nextSaveAt = 0;
+    saver.flush();
+  });
 }
 
 /**

@@ -3,7 +3,8 @@
 // confirms), then the whole file parsed with a fresh parser in a worker.
 import { parseFile } from './parse-file.js';
 
-const PREVIEW_BYTES = 256 * 1024;
+// Enough for the first two thousand lines; parsed on the main thread (~15 ms).
+const PREVIEW_BYTES = 32 * 1024;
 const PREVIEW_ROWS = 8;
 
 /** The core parser's delimiter rule for a line (tab, then ';', then ',', else spaces). */
@@ -140,7 +141,7 @@ export async function previewFile(magcal, file, how) {
   }
   const hasHeader = info.header.length > 0;
   return {
-    file, whole, delim, delimName: DELIM_NAMES[delim] ?? JSON.stringify(delim), ncols, hasHeader,
+    file, whole, previewBytes: bytes.length, delim, delimName: DELIM_NAMES[delim] ?? JSON.stringify(delim), ncols, hasHeader,
     header: info.header, names: Array.from({ length: ncols }, (_, j) => (hasHeader && info.header[j]) || `column ${j + 1}`),
     mapping, explicit: !!how.mapping, batch, info, error, lines, dataRows,
     rows: lines.slice(0, PREVIEW_ROWS + 4).map((l, i) => ({ line: i + 1, fields: fieldsOf(l, delim), text: l })).filter((r) => r.text.trim()).slice(0, PREVIEW_ROWS),

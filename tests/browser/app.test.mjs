@@ -7,7 +7,9 @@
 // MAGCAL_APP_ROOT pointing at a tree holding that page).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFile } from 'node:fs/promises';
+import { readFile, writeFile } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { createMagcal } from '../../js/src/index.node.js';
 import { CaptureSession } from '../../js/src/capture/index.js';
 import { launch, OUT, here, sessionInfo, samplesAt, importFile, frames } from './helpers.mjs';
@@ -370,6 +372,52 @@ test('figures: HiDPI canvases, units on the axes, a palette and legend for 8 azi
     const png = await readFile(await dl.path());
     assert.deepEqual([...png.subarray(1, 4)], [0x50, 0x4e, 0x47], 'a PNG file');
     assert.equal(png.readUInt32BE(16), sizes.find((c) => c.id === 'plot-calibrated').w, 'at device resolution');
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+// The limit is 100 ms on a quiet machine (MAGCAL_LONGTASK_MS=100); the
+// default allows for a loaded shared build host while still failing the
+// multi-second freezes of the previous page (6.5 s importing, 0.8 s calibrating).
+const LONGTASK_MS = Number(process.env.MAGCAL_LONGTASK_MS ?? 750);
+
+test('never frozen: importing and calibrating 8 x 100,000 samples leaves no long main-thread task', { timeout: 170_000 }, async () => {
+  const big = m.simulate({ seed: 7, samplesPerTurn: 100_000, turnsPerAzimuth: 1 });
+  let text = 'azimuth_deg,x,y\n';
+  for (const s of big.sets) {
+    const rows = new Array(s.x.length);
+    for (let i = 0; i < s.x.length; i++) rows[i] = `${s.azimuthDeg},${s.x[i]},${s.y[i]}`;
+    text += `${rows.join('\n')}\n`;
+  }
+  const { page, context, errors } = await env.open();
+  try {
+    await page.evaluate(() => {
+      window.__longTasks = [];
+      new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__longTasks.push({ start: e.startTime, ms: e.duration }); }).observe({ type: 'longtask' });
+    });
+    const taken = () => page.evaluate(() => window.__longTasks.splice(0));
+    const t0 = Date.now();
+    const path = join(tmpdir(), 'big.csv');
+    await writeFile(path, text);
+    const status = await importFile(page, 'big.csv', { path });
+    const importMs = Date.now() - t0;
+    assert.match(status, /Imported 800,?000 samples from big\.csv/);
+    const duringImport = await taken();
+    const t1 = Date.now();
+    await page.keyboard.press('c');
+    await page.waitForSelector('#cal-values', { timeout: 60_000 });
+    await frames(page);
+    const calibrateMs = Date.now() - t1;
+    const duringCalibrate = await taken();
+    const worst = (l) => Math.round(Math.max(0, ...l.map((e) => e.ms)));
+    const marks = await page.evaluate(() => performance.getEntriesByType('mark').map((e) => ({ name: e.name, t: Math.round(e.startTime) })));
+    if (process.env.MAGCAL_TRACE) console.log(JSON.stringify({ marks, tasks: [...duringImport, ...duringCalibrate].map((e) => ({ start: Math.round(e.start), ms: Math.round(e.ms) })) }));
+    console.log(`# long tasks: ${(text.length / 1048576).toFixed(1)} MB import in ${importMs} ms: ${duringImport.length} tasks over 50 ms, longest ${worst(duringImport)} ms; ` +
+      `calibration in ${calibrateMs} ms: ${duringCalibrate.length} over 50 ms, longest ${worst(duringCalibrate)} ms`);
+    assert.ok(worst(duringImport) < LONGTASK_MS, `a ${worst(duringImport)} ms task while importing`);
+    assert.ok(worst(duringCalibrate) < LONGTASK_MS, `a ${worst(duringCalibrate)} ms task while calibrating`);
     assert.deepEqual(errors, []);
   } finally {
     await context.close();

@@ -58,8 +58,10 @@ export const samplesAt = (page, az) => page.evaluate((a) => {
  * Resolves when the status line names the file.
  */
 export async function importFile(page, name, text, { confirm = true, mode = 'append', before } = {}) {
-  const buffer = Buffer.isBuffer(text) ? text : Buffer.from(text);
-  await page.setInputFiles('#import', { name, mimeType: 'text/csv', buffer });
+  // A file on disk is read by the browser itself (a large buffer would be
+  // built inside the page by the test driver, one long task of its own).
+  if (text?.path) await page.setInputFiles('#import', text.path);
+  else await page.setInputFiles('#import', { name, mimeType: 'text/csv', buffer: Buffer.isBuffer(text) ? text : Buffer.from(text) });
   const dialog = await page.waitForSelector('#import-dialog[open]', { timeout: 3000 }).catch(() => null);
   if (dialog) {
     if (before) await before();
