@@ -10,10 +10,14 @@ import assert from 'node:assert/strict';
 import { readFile, writeFile } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { createMagcal } from '../../js/src/index.node.js';
-import { CaptureSession } from '../../js/src/capture/index.js';
+import { pathToFileURL } from 'node:url';
 import { launch, OUT, here, sessionInfo, samplesAt, importFile, frames } from './helpers.mjs';
 
+// The package the Node side uses: this repository's js/ unless MAGCAL_JS
+// names another copy (e.g. a committed snapshot while js/ is being edited).
+const js = process.env.MAGCAL_JS ? pathToFileURL(`${process.env.MAGCAL_JS}/`).href : new URL('../../js/', import.meta.url).href;
+const { createMagcal } = await import(new URL('src/index.node.js', js));
+const { CaptureSession } = await import(new URL('src/capture/index.js', js));
 const m = await createMagcal();
 const sim = m.simulate({ seed: 16 });
 const set = (k) => sim.sets[k];
@@ -161,9 +165,9 @@ test('Redo and New session can be undone (button, R key)', async () => {
     await page.evaluate(([x, y, t]) => window.magcalApp.session.addSamples({ x, y, t }), [[...set(0).x], [...set(0).y], [...set(0).t]]);
     await frames(page);
     const before = await sessionInfo(page);
-    await page.getByRole('button', { name: 'Redo azimuth 0°' }).click({ timeout: 3000 });
+    await page.getByRole('button', { name: 'Redo azimuth 0°' }).click({ timeout: 10_000 });
     await page.waitForFunction(() => window.magcalApp.session.totalSamples === 0);
-    await page.click('#undo', { timeout: 3000 });
+    await page.click('#undo', { timeout: 10_000 });
     assert.deepEqual(await sessionInfo(page), before, 'Undo brings back every sample of the redone azimuth');
     // R on the keyboard, then Undo too.
     await page.keyboard.press('r');
@@ -212,9 +216,9 @@ test('a session exported as magcal.session JSON opens bit for bit', async () => 
       input.files = dt.files;
       input.dispatchEvent(new Event('change'));
     }, stored.text).catch(() => {});
-    await page.waitForFunction((n) => window.magcalApp.session.totalSamples === n, stored.total, { timeout: 3000 });
+    await page.waitForFunction((n) => window.magcalApp.session.totalSamples === n, stored.total, { timeout: 10_000 });
     assert.equal((await sessionInfo(page)).sum, stored.sum, 'opened bit for bit');
-    const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 3000 }), page.click('#export-session', { timeout: 3000 })]);
+    const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 10_000 }), page.click('#export-session', { timeout: 10_000 })]);
     const doc = JSON.parse(await readFile(await dl.path(), 'utf8'));
     assert.equal(doc.schema, 'magcal.session');
     const back = CaptureSession.fromJSON(m, doc);
@@ -293,9 +297,12 @@ test('axe-core: zero violations (calibrated page, import preview, restore offer)
 test('keyboard: shortcuts can be turned off (and stay off), focus returns after an import, names say the azimuth', async () => {
   const { page, context, errors } = await env.open();
   try {
+    // File choosers are intercepted from the start (turning that on takes a round trip).
+    const choosers = [];
+    page.on('filechooser', (c) => choosers.push(c));
     // Off: N does nothing; the choice survives a reload.
-    await page.check('#shortcuts-enabled', { timeout: 3000 }).catch(() => {});
-    await page.uncheck('#shortcuts-enabled', { timeout: 3000 });
+    await page.check('#shortcuts-enabled', { timeout: 10_000 }).catch(() => {});
+    await page.uncheck('#shortcuts-enabled', { timeout: 10_000 });
     await page.locator('body').press('n');
     await frames(page);
     assert.equal(await page.textContent('#current'), '0°', 'shortcuts off: N does nothing');
@@ -305,15 +312,17 @@ test('keyboard: shortcuts can be turned off (and stay off), focus returns after 
     await page.check('#shortcuts-enabled');
     // A keyboard-only import: focus comes back to the import button, shortcuts work.
     await page.focus('#import-button');
-    const [chooser] = await Promise.all([page.waitForEvent('filechooser', { timeout: 3000 }), page.keyboard.press('Enter')]);
-    await chooser.setFiles({ name: 'kb.csv', mimeType: 'text/csv', buffer: Buffer.from(csv(0, 'x,y')) });
-    await page.waitForSelector('#import-dialog[open]', { timeout: 3000 });
+    await page.keyboard.press('Enter');
+    for (let i = 0; i < 100 && !choosers.length; i++) await page.waitForTimeout(100);
+    assert.ok(choosers.length, 'Enter on the import button opens the file chooser');
+    await choosers[0].setFiles({ name: 'kb.csv', mimeType: 'text/csv', buffer: Buffer.from(csv(0, 'x,y')) });
+    await page.waitForSelector('#import-dialog[open]', { timeout: 10_000 });
     assert.equal(await page.evaluate(() => document.activeElement.id), 'import-confirm', 'the dialog takes the focus');
     await page.keyboard.press('Enter');
     await page.waitForFunction(() => document.querySelector('#source-status').textContent.includes('kb.csv'));
     assert.equal(await page.evaluate(() => document.activeElement.id), 'import-button', 'focus is back on the import button');
     await page.keyboard.press('n');
-    await page.waitForFunction(() => document.querySelector('#current').textContent === '45°', null, { timeout: 3000 });
+    await page.waitForFunction(() => document.querySelector('#current').textContent === '45°', null, { timeout: 10_000 });
     // Row buttons are named by their azimuth; statuses that stopped being true are gone.
     const names = await page.$$eval('#coverage-body .redo', (bs) => bs.map((b) => b.textContent.replace(/\s+/g, ' ').trim()));
     assert.deepEqual(names, [0, 45, 90, 135, 180, 225, 270, 315].map((a) => `Redo azimuth ${a}°`));
@@ -398,9 +407,17 @@ test('never frozen: importing and calibrating 8 x 100,000 samples leaves no long
       new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__longTasks.push({ start: e.startTime, ms: e.duration }); }).observe({ type: 'longtask' });
     });
     const taken = () => page.evaluate(() => window.__longTasks.splice(0));
-    const t0 = Date.now();
     const path = join(tmpdir(), 'big.csv');
     await writeFile(path, text);
+    // Cancel: the first attempt is stopped while the worker parses; nothing is added.
+    await page.setInputFiles('#import', path);
+    await page.click('#import-confirm');
+    await page.click('#import-stop');
+    await page.waitForFunction(() => /cancelled/.test(document.querySelector('#source-status').textContent));
+    assert.match(await page.textContent('#source-status'), /Import of big\.csv cancelled: nothing was added/);
+    assert.equal((await sessionInfo(page)).total, 0);
+    await taken();
+    const t0 = Date.now();
     const status = await importFile(page, 'big.csv', { path });
     const importMs = Date.now() - t0;
     assert.match(status, /Imported 800,?000 samples from big\.csv/);

@@ -222,3 +222,6 @@ test('browser: capture 8 azimuths over (mock) Web Serial, disconnect, reload, ca
     await server.close();
   }
 });
+
+// scripts/test-browser.sh runs this file: the page tests of issue 16 run with it.
+await import('./app.test.mjs');

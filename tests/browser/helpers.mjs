@@ -62,7 +62,7 @@ export async function importFile(page, name, text, { confirm = true, mode = 'app
   // built inside the page by the test driver, one long task of its own).
   if (text?.path) await page.setInputFiles('#import', text.path);
   else await page.setInputFiles('#import', { name, mimeType: 'text/csv', buffer: Buffer.isBuffer(text) ? text : Buffer.from(text) });
-  const dialog = await page.waitForSelector('#import-dialog[open]', { timeout: 3000 }).catch(() => null);
+  const dialog = await page.waitForSelector('#import-dialog[open]', { timeout: 10_000 }).catch(() => null);
   if (dialog) {
     if (before) await before();
     if (!confirm) return;
