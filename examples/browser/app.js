@@ -6,7 +6,7 @@
 import { createMagcal, MagcalError } from '../../js/src/index.web.js';
 import { createCalibrationWorker } from '../../js/src/worker.web.js';
 import { CaptureSession, createSessionStore, autoSave } from '../../js/src/capture/index.js';
-import { drawAll, colour, figurePng } from './plots.js';
+import { drawAll, colour, figurePng, zoomFigure, resetZoom } from './plots.js';
 import { renderReport, exportsOf, download } from './report.js';
 import { connectSerial, startSimulator, parserOptions } from './sources.js';
 import { previewFile, guessColumns, parseWholeFile, parserOptionsOf } from './importer.js';
@@ -765,6 +765,26 @@ function wire() {
       a.remove();
       setTimeout(() => URL.revokeObjectURL(url), 1000);
     });
+  // Zoom: the buttons under a figure, Ctrl + wheel (or a trackpad pinch)
+  // around the pointer, a double click back to the whole figure.
+  for (const b of document.querySelectorAll('button.zoom'))
+    b.addEventListener('click', () => {
+      zoomFigure($(b.dataset.canvas), Number(b.dataset.factor));
+      schedule();
+    });
+  for (const c of Object.values(canvases)) {
+    c.addEventListener('wheel', (e) => {
+      if (!e.ctrlKey) return;
+      e.preventDefault();
+      const r = c.getBoundingClientRect();
+      zoomFigure(c, e.deltaY < 0 ? 1.25 : 0.8, e.clientX - r.left, e.clientY - r.top);
+      schedule();
+    }, { passive: false });
+    c.addEventListener('dblclick', () => {
+      resetZoom(c);
+      schedule();
+    });
+  }
   document.addEventListener('keydown', onKey);
   // Canvases follow their CSS size (and the device pixel ratio).
   new ResizeObserver(() => schedule()).observe($('plot-raw'));

@@ -64,8 +64,30 @@ export function fmtTick(v, step) {
   return v.toFixed(d).replace('-', '−');
 }
 
-/** Equal-scale frame around several boxes [x0, x1, y0, y1], padded 6 %. */
-function frame(w, h, boxes, minSpan = 0) {
+/** Zoom per canvas id: {k: factor >= 1, cx, cy: the centre in data units}. */
+const zooms = new Map();
+
+/**
+ * Zooms a figure by `factor` keeping the data point under (px, py) (CSS
+ * pixels in the canvas; its centre when omitted) where it is. Zoom 1 is the
+ * automatic frame again.
+ */
+export function zoomFigure(canvas, factor, px, py) {
+  const f = canvas.__frame;
+  if (!f) return;
+  const z = zooms.get(canvas.id) ?? { k: 1, cx: (f.x0 + f.x1) / 2, cy: (f.y0 + f.y1) / 2 };
+  const k = Math.min(500, Math.max(1, z.k * factor));
+  if (k === 1) return zooms.delete(canvas.id);
+  const x = px === undefined ? (f.x0 + f.x1) / 2 : f.x0 + (px - MARGIN.l) / f.s;
+  const y = py === undefined ? (f.y0 + f.y1) / 2 : f.y0 + (MARGIN.t + f.ph - py) / f.s;
+  const cx = (f.x0 + f.x1) / 2, cy = (f.y0 + f.y1) / 2;
+  zooms.set(canvas.id, { k, cx: x + ((cx - x) * z.k) / k, cy: y + ((cy - y) * z.k) / k });
+}
+export const resetZoom = (canvas) => zooms.delete(canvas.id);
+export const zoomOf = (canvas) => zooms.get(canvas.id)?.k ?? 1;
+
+/** Equal-scale frame around several boxes [x0, x1, y0, y1], padded 6 %; zoomed when asked. */
+function frame(w, h, boxes, minSpan = 0, zoom = null) {
   let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
   for (const b of boxes) {
     if (!b.every(Number.isFinite)) continue;
@@ -74,8 +96,8 @@ function frame(w, h, boxes, minSpan = 0) {
   if (!Number.isFinite(x0)) return null;
   const span = Math.max(x1 - x0, y1 - y0, minSpan, 1e-9) * 1.12;
   const pw = w - MARGIN.l - MARGIN.r, ph = h - MARGIN.t - MARGIN.b;
-  const s = Math.min(pw, ph) / span;
-  const cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
+  const s = (Math.min(pw, ph) / span) * (zoom?.k ?? 1);
+  const cx = zoom ? zoom.cx : (x0 + x1) / 2, cy = zoom ? zoom.cy : (y0 + y1) / 2;
   const X0 = cx - pw / s / 2, Y0 = cy - ph / s / 2;
   return { X: (x) => MARGIN.l + (x - X0) * s, Y: (y) => MARGIN.t + ph - (y - Y0) * s, s, x0: X0, x1: X0 + pw / s, y0: Y0, y1: Y0 + ph / s, pw, ph };
 }
@@ -92,7 +114,7 @@ function boxOf(x, y, dx = 0, dy = 0) {
   return [x0, x1, y0, y1];
 }
 
-function clear(g, title) {
+function clear(g, title, zoom = 1) {
   const { ctx, w, h } = g;
   ctx.fillStyle = '#ffffff';
   ctx.fillRect(0, 0, w, h);
@@ -102,6 +124,14 @@ function clear(g, title) {
   ctx.font = `600 14px ${FONT}`;
   ctx.textBaseline = 'alphabetic';
   ctx.fillText(title, 8, 19);
+  if (zoom > 1) {
+    ctx.save();
+    ctx.font = `12px ${FONT}`;
+    ctx.textAlign = 'right';
+    ctx.fillStyle = '#555e68';
+    ctx.fillText(`zoom ×${zoom < 10 ? zoom.toFixed(1) : zoom.toFixed(0)}`, w - 8, h - 6);
+    ctx.restore();
+  }
 }
 
 /** Grid, ticks with labels and the axis titles (with the unit). */
@@ -283,8 +313,9 @@ export function drawAll(canvases, session, magcal, view = {}) {
 
   // Figure 3: raw samples, one ellipse per azimuth.
   let g = prepare(canvases.raw);
-  clear(g, 'Raw samples and fitted ellipses');
-  let f = frame(g.w, g.h, sets.map((s) => boxOf(s.x, s.y)));
+  clear(g, 'Raw samples and fitted ellipses', zoomOf(canvases.raw));
+  let f = frame(g.w, g.h, sets.map((s) => boxOf(s.x, s.y)), 0, zooms.get(canvases.raw.id));
+  canvases.raw.__frame = f;
   describe(canvases.raw, `Fig. 3: raw samples of ${plural(sets.length, 'azimuth')} with their fitted ellipses`, f, unit);
   if (!f) note(g, 'Waiting for samples…');
   else {
@@ -298,9 +329,10 @@ export function drawAll(canvases, session, magcal, view = {}) {
 
   // Figure 4: fitted centres and the optimal centre c* (their mean).
   g = prepare(canvases.centres);
-  clear(g, 'Fitted centres cᵢ and optimal centre c*');
+  clear(g, 'Fitted centres cᵢ and optimal centre c*', zoomOf(canvases.centres));
   const radius = withCentre.length ? withCentre.reduce((a, s) => a + (s.fit ? (s.fit.semiMajor + s.fit.semiMinor) / 2 : 0), 0) / withCentre.length : 0;
-  f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => [s.centre[0], s.centre[0], s.centre[1], s.centre[1]]).concat([[opt[0], opt[0], opt[1], opt[1]]]), Math.max(radius * 0.02, 1e-6)) : null;
+  f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => [s.centre[0], s.centre[0], s.centre[1], s.centre[1]]).concat([[opt[0], opt[0], opt[1], opt[1]]]), Math.max(radius * 0.02, 1e-6), zooms.get(canvases.centres.id)) : null;
+  canvases.centres.__frame = f;
   describe(canvases.centres, `Fig. 4: ${plural(withCentre.length, 'fitted centre')} and the optimal centre c*${opt ? ` at (${opt[0].toPrecision(6)}, ${opt[1].toPrecision(6)}) ${unit}` : ''}`, f, unit);
   if (!f) note(g, 'Centres appear as the fits converge');
   else {
@@ -356,8 +388,9 @@ export function drawAll(canvases, session, magcal, view = {}) {
 
   // Figure 5: every set translated by d_i = c_i - c*.
   g = prepare(canvases.translated);
-  clear(g, 'Translated data (samples − dᵢ)');
-  f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => boxOf(s.x, s.y, s.centre[0] - opt[0], s.centre[1] - opt[1]))) : null;
+  clear(g, 'Translated data (samples − dᵢ)', zoomOf(canvases.translated));
+  f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => boxOf(s.x, s.y, s.centre[0] - opt[0], s.centre[1] - opt[1])), 0, zooms.get(canvases.translated.id)) : null;
+  canvases.translated.__frame = f;
   describe(canvases.translated, `Fig. 5: the samples of ${plural(withCentre.length, 'azimuth')} moved by minus their translation d_i`, f, unit);
   if (!f) note(g, 'Needs fitted centres');
   else {
@@ -375,7 +408,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
   // good calibration is visibly one thin ring inside the ±1 % band and a bad
   // one (ellipses, wrong centre) visibly is not.
   g = prepare(canvases.calibrated);
-  clear(g, 'Calibrated h = K (h_m − dᵢ − b) / rᵢ');
+  clear(g, 'Calibrated h = K (h_m − dᵢ − b) / rᵢ', zoomOf(canvases.calibrated));
   if (!session.calibration) {
     note(g, 'Calibrate to see the calibrated circle');
     describe(canvases.calibrated, 'Fig. 6: no calibration yet');
@@ -383,7 +416,8 @@ export function drawAll(canvases, session, magcal, view = {}) {
   }
   const out = calibratedPoints(session, magcal, sets);
   const lim = 1 + SPREAD * 1.05;
-  f = frame(g.w, g.h, [[-lim, lim, -lim, lim]]);
+  f = frame(g.w, g.h, [[-lim, lim, -lim, lim]], 0, zooms.get(canvases.calibrated.id));
+  canvases.calibrated.__frame = f;
   axes(g, f, 'hₓ / rᵢ', 'hᵧ / rᵢ');
   const ctx = g.ctx;
   clipPlot(g, f);

@@ -255,9 +255,10 @@ async function axe(page) {
   return r.violations.map((v) => `${v.id} (${v.impact}): ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(' | ')}`);
 }
 
-test('a 390 px phone (and 360 px): no horizontal scroll, every control on screen', async () => {
-  for (const width of [390, 360]) {
-    const { page, context } = await env.open({ width, height: 844 });
+test('a 390 px phone (and 360 px, and a 1366 px screen at 200 % zoom): no horizontal scroll, every control on screen', async () => {
+  // 200 % zoom of a 1366 px window is a 683 CSS px viewport at 2 device pixels per CSS pixel.
+  for (const [width, scale] of [[390, 1], [360, 1], [683, 2]]) {
+    const { page, context } = await env.open({ width, height: 844, scale });
     try {
       const overflow = () => page.evaluate(() => ({ scroll: document.documentElement.scrollWidth, inner: innerWidth }));
       let o = await overflow();
@@ -355,6 +356,16 @@ test('figures: HiDPI canvases, units on the axes, a palette and legend for 8 azi
     let closest = Infinity;
     for (let i = 0; i < cols.length; i++) for (let j = 0; j < i; j++) closest = Math.min(closest, Math.hypot(...cols[i].map((v, k) => v - cols[j][k])));
     assert.ok(closest > 80, `two azimuth colours are only ${closest.toFixed(0)} apart`);
+    // Zoom: twice as close with the + button, back with a double click.
+    const xRange = async () => (await page.getAttribute('#plot-raw', 'aria-label')).match(/x from (−?[\d.]+) to (−?[\d.]+)/).slice(1).map((v) => Number(v.replace('−', '-')));
+    const [a0, a1] = await xRange();
+    await page.getByRole('button', { name: 'Zoom into Fig. 3' }).click({ timeout: 10_000 });
+    await frames(page);
+    const [b0, b1] = await xRange();
+    assert.ok(Math.abs((b1 - b0) / (a1 - a0) - 0.5) < 0.05, `zoomed x range ${b0}..${b1} from ${a0}..${a1}`);
+    await page.dblclick('#plot-raw');
+    await frames(page);
+    assert.deepEqual(await xRange(), [a0, a1], 'a double click shows the whole figure again');
     // Focus one azimuth from the legend.
     await page.click('#legend button[data-az="90"]');
     await page.waitForSelector('#legend button[data-az="90"][aria-pressed="true"]');
