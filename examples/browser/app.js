@@ -593,14 +593,24 @@ let calWorker = null;
 
 async function doCalibrate() {
   if (blocked() || calibrating || importJob) return;
-  let sets;
-  try {
-    sets = session.selectedSets();
-  } catch (e) {
-    return showError(e);
-  }
+  // What selectedSets() does, one azimuth per task (copies of 100,000
+  // samples each are a few ms apiece; all at once they were one long task).
   const s = session;
+  if (s.missingAzimuths().length) {
+    try {
+      s.selectedSets();
+    } catch (e) {
+      return showError(e);
+    }
+  }
+  calibrating = { cancel: () => {} };
   const rev = s.revision;
+  const sets = [];
+  for (const a of s.azimuthsDeg) {
+    sets.push({ azimuthDeg: a, ...s.sets.get(a).selected() });
+    await new Promise((r) => setTimeout(r, 0));
+  }
+  if (s !== session) return void (calibrating = null);
   const n = sets.reduce((a, x) => a + x.x.length, 0);
   performance.mark('calibrate:sets');
   let cancel;

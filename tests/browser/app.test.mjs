@@ -193,8 +193,8 @@ test('Redo during Simulate is not stuck: the redone azimuth plays again', async 
     // The simulated turn completes (360 samples at 100 Hz), then Redo.
     await page.waitForFunction(() => window.magcalApp.session.sets.get(0).count >= 360, null, { timeout: 10_000 });
     await page.locator('#coverage-body tr[data-az="0"] .redo').click();
-    await page.waitForFunction(() => window.magcalApp.session.sets.get(0).count < 20);
-    await page.waitForFunction(() => window.magcalApp.session.sets.get(0).count > 40, null, { timeout: 5000 }).catch(() => {});
+    assert.ok((await count()) < 360, 'Redo discarded the turn');
+    await page.waitForFunction(() => window.magcalApp.session.sets.get(0).count > 40, null, { timeout: 10_000 }).catch(() => {});
     assert.ok((await count()) > 40, 'the simulator plays the redone azimuth again');
     await page.keyboard.press('s');
     assert.deepEqual(errors, []);

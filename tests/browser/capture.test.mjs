@@ -8,11 +8,14 @@ import assert from 'node:assert/strict';
 import { mkdir, readFile, stat } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
-import { createMagcal, calibrationFromJSON } from '../../js/src/index.node.js';
-import { CaptureSession } from '../../js/src/capture/index.js';
+import { pathToFileURL } from 'node:url';
 import { startServer } from '../../examples/browser/serve.mjs';
 
 const here = (p) => fileURLToPath(new URL(p, import.meta.url));
+// The package the Node side uses: this repository's js/ unless MAGCAL_JS names another copy.
+const js = process.env.MAGCAL_JS ? pathToFileURL(`${process.env.MAGCAL_JS}/`).href : new URL('../../js/', import.meta.url).href;
+const { createMagcal, calibrationFromJSON } = await import(new URL('src/index.node.js', js));
+const { CaptureSession } = await import(new URL('src/capture/index.js', js));
 // MAGCAL_APP_ROOT: serve another tree (the previous page, for before/after screenshots); MAGCAL_OUT: where screenshots go.
 const OUT = process.env.MAGCAL_OUT ?? here('./out/');
 const FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
