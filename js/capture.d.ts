@@ -128,7 +128,10 @@ export declare class CaptureSession extends EventTarget {
   /** FNV-1a of every sample's bytes, 8 hex digits. */
   checksum(): string;
   toJSON(): SessionDocument;
+  /** Frees the live fits' wasm memory (a forgotten session's are freed when collected). */
   close(): void;
+  /** The same as close(), for `using`. */
+  [Symbol.dispose](): void;
   addEventListener<K extends keyof CaptureSessionEventMap>(type: K, listener: (ev: CaptureSessionEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
 }
@@ -164,6 +167,8 @@ export declare class StreamCapture extends EventTarget {
   done: Promise<CaptureResult>;
   push(chunk: Uint8Array | string): void;
   close(): Promise<CaptureResult>;
+  /** close(), for `await using`. */
+  [Symbol.asyncDispose](): Promise<void>;
   addEventListener<K extends keyof StreamCaptureEventMap>(type: K, listener: (ev: StreamCaptureEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
 }

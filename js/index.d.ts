@@ -1,6 +1,27 @@
 // Type declarations of the `magcal` package (hand-written; checked by
 // `tsc --noEmit --strict` against test/types.check.ts).
 
+declare global {
+  // For `using` (TypeScript 5.2+ with lib esnext.disposable, or Node 20's
+  // Symbol.dispose); merges with the lib's declaration where it exists.
+  interface SymbolConstructor {
+    readonly dispose: unique symbol;
+    readonly asyncDispose: unique symbol;
+  }
+}
+
+/**
+ * An object that owns wasm memory: close() frees it now (idempotent),
+ * `using x = ...` does the same at the end of the scope, and one that is
+ * forgotten is freed when garbage-collected (at the collector's pace).
+ */
+export interface WasmOwned {
+  /** Frees the wasm memory now; later calls do nothing. */
+  close(): void;
+  /** The same as close(), for `using`. */
+  [Symbol.dispose](): void;
+}
+
 /** Numeric input: a Float64Array is used without a copy; number[] must have no holes. */
 export type Numbers = Float64Array | ArrayLike<number>;
 /** 2-vector [x, y]. */
@@ -264,8 +285,8 @@ export interface RejectedLine {
   message: string;
 }
 
-/** Incremental parser; call finish() (or close()) to free its wasm memory. */
-export interface StreamParser {
+/** Incremental parser; finish(), close() or `using` frees its wasm memory (a forgotten one is freed when collected). */
+export interface StreamParser extends WasmOwned {
   /** Parses a chunk split anywhere; throws only for LIMIT_EXCEEDED (details.samples holds the chunk's samples). */
   feed(chunk: Uint8Array | ArrayBuffer | ArrayBufferView | string): ParsedBatch;
   /** Flushes a last line without a newline and frees the parser. */
@@ -281,8 +302,8 @@ export interface StreamParser {
   readonly hasTime: boolean;
 }
 
-/** Accumulated moments of a growing set: refits in O(1) per new sample. */
-export interface LiveFit {
+/** Accumulated moments of a growing set: refits in O(1) per new sample. Owns wasm memory (see WasmOwned). */
+export interface LiveFit extends WasmOwned {
   add(points: Points): void;
   addPoint(x: number, y: number): void;
   readonly count: number;
@@ -334,9 +355,9 @@ export interface TrackerOptions {
  * Run-time re-centring for a carrier that keeps rolling: applies K,
  * re-estimates the calibrated circle's centre as samples come and measures
  * the roll around it, so slow offset drift is removed in operation. Bounded
- * memory. Holds wasm memory: close() frees it.
+ * memory. Holds wasm memory: close() or `using` frees it (see WasmOwned).
  */
-export interface RollTracker {
+export interface RollTracker extends WasmOwned {
   /**
    * Pushes raw samples in order (numbers for one sample, or arrays of equal
    * length); returns one roll angle in degrees, (-180, 180], per sample.
@@ -365,6 +386,8 @@ export interface RollTracker {
 export interface Magcal {
   /** True once the module trapped; createMagcal() then loads a new one. */
   readonly aborted: boolean;
+  /** Bytes of wasm memory the instance holds (grows on demand, never shrinks). */
+  readonly heapBytes: number;
   readonly statusNames: readonly string[];
   /** Accepted names of each enum option, in the core's numeric order. */
   readonly optionNames: { method: Method[]; fit: FitMethod[]; kForm: KForm[]; radius: RadiusMode[]; bias: BiasModel[] };
@@ -390,8 +413,25 @@ export interface Magcal {
   createTracker(calibration: Calibration, options?: TrackerOptions): RollTracker;
 }
 
-/** Loads the wasm module once (later calls share it) and resolves to the API. */
-export declare function createMagcal(): Promise<Magcal>;
+/**
+ * Where the .wasm comes from; give at most one. Without options the glue
+ * finds `magcal_wasm.wasm` next to itself (`new URL(..., import.meta.url)`
+ * in browsers, the package's dist/ in Node).
+ */
+export interface CreateMagcalOptions {
+  /** URL of magcal_wasm.wasm (e.g. `import wasmUrl from 'magcal/wasm?url'` in Vite); in Node also a path or a file: URL. */
+  wasmUrl?: string | URL;
+  /** Emscripten's hook: maps a file name ('magcal_wasm.wasm') and the glue's folder to the URL (Node: path) to load. */
+  locateFile?: (path: string, prefix: string) => string;
+  /** The module's bytes, already fetched or read (no request is made). */
+  wasmBinary?: ArrayBuffer | Uint8Array;
+}
+
+/**
+ * Loads the wasm module and resolves to the API. Calls with the same wasm
+ * source (no options, the same URL, function or buffer) share one instance.
+ */
+export declare function createMagcal(options?: CreateMagcalOptions): Promise<Magcal>;
 
 /** Serialises a calibration to the versioned JSON document the native CLI writes. */
 export declare function calibrationToJSON(calibration: Calibration): string;
@@ -406,18 +446,7 @@ export declare function groupByAzimuth(
   batches: ParsedBatch | ParsedBatch[],
 ): { azimuthDeg: number; x: Float64Array; y: Float64Array; line: Float64Array }[];
 
-/** A worker (worker_threads in Node, a module Web Worker in browsers) with its own wasm instance. */
-export interface CalibrationWorker {
-  calibrate(sets: AzimuthSet[] | InterleavedSets, options?: CalibrateOptions): Promise<CalibrationResult>;
-  terminate(): void;
-}
-/** Starts a calibration worker; reuse it for many calls, terminate() when done. */
-export declare function createCalibrationWorker(): CalibrationWorker;
-/** One calibration off the main thread; rejects with MagcalError like calibrate() throws. */
-export declare function calibrateInWorker(
-  sets: AzimuthSet[] | InterleavedSets,
-  options?: CalibrateOptions,
-): Promise<CalibrationResult>;
+// Workers: `magcal/worker` (worker.d.ts), so that importing `magcal` never pulls a worker into a bundle.
 
 /** Statistics of the calibrated roll's error against a reference, degrees. */
 export interface VerificationStats {

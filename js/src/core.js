@@ -7,6 +7,7 @@ import { MagcalError, STATUS_NAMES, check, invalid } from './errors.js';
 import { limit, mergeOptions, normaliseSets, toFinite, toPoints } from './validate.js';
 import { createStreamParser } from './parser.js';
 import { simulateWith } from './simulate.js';
+import { own, release } from './dispose.js';
 
 /**
  * Wraps every binding call: a wasm trap (out of memory past the heap cap, or
@@ -132,6 +133,10 @@ export function makeApi(mod) {
     get aborted() {
       return state.broken;
     },
+    /** Bytes of wasm memory this instance holds (it grows on demand and never shrinks). */
+    get heapBytes() {
+      return mod.HEAP8.buffer.byteLength;
+    },
     /** @type {readonly string[]} */
     statusNames: STATUS_NAMES,
     /** Option names the core accepts, per enum option. */
@@ -200,7 +205,7 @@ export function makeApi(mod) {
      * Run-time re-centring tracker over a calibration: push raw samples, get
      * roll angles measured around a centre re-estimated as they come
      * (default: a recursive circle fit; 'window': a windowed circle fit).
-     * close() frees it.
+     * close() (or `using`) frees it; a forgotten one is freed when collected.
      */
     createTracker(calibration, options) {
       const cal = checkCalibration(calibration);
@@ -220,7 +225,7 @@ export function makeApi(mod) {
       const alive = () => {
         if (closed) invalid('this tracker was closed');
       };
-      return {
+      const tracker = {
         push(x, y) {
           alive();
           if (typeof x === 'number' && typeof y === 'number') return Float64Array.of(call(() => t.pushOne(x, y)));
@@ -248,11 +253,13 @@ export function makeApi(mod) {
           alive();
           call(() => t.reset());
         },
+        /** Frees the wasm memory now (also `using`, or forgotten: when collected). Idempotent. */
         close() {
-          if (!closed) t.delete();
+          if (!closed) release(tracker, t);
           closed = true;
         },
       };
+      return own(tracker, t);
     },
 
     /** Incremental text parser: feed Uint8Array chunks, get sample columns. */
@@ -267,7 +274,7 @@ export function makeApi(mod) {
       const alive = () => {
         if (closed) invalid('this live fit was closed');
       };
-      return {
+      const live = {
         add(points) {
           alive();
           const xy = toPoints(points, 'points');
@@ -290,11 +297,13 @@ export function makeApi(mod) {
           alive();
           m.clear();
         },
+        /** Frees the wasm memory now (also `using`, or forgotten: when collected). Idempotent. */
         close() {
-          if (!closed) m.delete();
+          if (!closed) release(live, m);
           closed = true;
         },
       };
+      return own(live, m);
     },
   };
   return api;

@@ -1,20 +1,47 @@
 /**
  * Loads the wasm module in Node. 3.1.6's ES6 glue cannot fetch or read the
  * .wasm itself in Node's ESM scope (TOOLCHAIN.md), so the bytes are read
- * here and handed over as `wasmBinary`.
+ * here and handed over as `wasmBinary`: from dist/ by default, from
+ * `wasmUrl` (a path, a file: URL, or http(s) through fetch), from the path
+ * `locateFile('magcal_wasm.wasm', distDir)` returns, or `wasmBinary` as given.
  * @module magcal/loader.node
  */
-import { readFileSync } from 'node:fs';
+import { readFile } from 'node:fs/promises';
+import { fileURLToPath, pathToFileURL } from 'node:url';
 
 const dist = new URL('../dist/', import.meta.url);
 
-/** @returns {Promise<any>} the Embind module */
-export async function loadModule() {
+/** @param {string} where a path or a URL @returns {Promise<Uint8Array>} */
+async function bytesFrom(where) {
+  if (/^https?:/i.test(where)) {
+    const r = await fetch(where);
+    if (!r.ok) throw new Error(`magcal: fetching ${where} gave HTTP ${r.status}`);
+    return new Uint8Array(await r.arrayBuffer());
+  }
+  const path = /^file:/i.test(where) ? fileURLToPath(where) : where;
+  return readFile(path);
+}
+
+/**
+ * @param {import('./loader.options.js').LoaderOptions} [o]
+ * @returns {Promise<any>} the Embind module
+ */
+export async function loadModule(o = {}) {
   let factory;
   try {
     ({ default: factory } = await import(new URL('magcal_wasm.mjs', dist).href));
   } catch (e) {
-    throw new Error(`magcal: the wasm build is missing from ${dist.pathname} (run scripts/build-wasm.sh): ${/** @type {Error} */ (e).message}`);
+    throw new Error(`magcal: the wasm build is missing from ${fileURLToPath(dist)} (run scripts/build-wasm.sh): ${/** @type {Error} */ (e).message}`);
   }
-  return factory({ wasmBinary: readFileSync(new URL('magcal_wasm.wasm', dist)) });
+  let wasmBinary;
+  if (o.wasmBinary) wasmBinary = o.wasmBinary instanceof Uint8Array ? o.wasmBinary : new Uint8Array(o.wasmBinary);
+  else {
+    const where = o.wasmUrl ?? (o.locateFile ? o.locateFile('magcal_wasm.wasm', fileURLToPath(dist)) : pathToFileURL(fileURLToPath(new URL('magcal_wasm.wasm', dist))).href);
+    try {
+      wasmBinary = await bytesFrom(String(where));
+    } catch (e) {
+      throw new Error(`magcal: cannot read the wasm from ${where}: ${/** @type {Error} */ (e).message}`);
+    }
+  }
+  return factory({ wasmBinary });
 }

@@ -1,12 +1,20 @@
 /**
- * Loads the wasm module in a browser (or a Web Worker): the glue finds
- * magcal_wasm.wasm next to itself through import.meta.url and compiles it
- * while it downloads. The server must send it as application/wasm.
+ * Loads the wasm module in a browser (or a Web Worker). By default the glue
+ * finds magcal_wasm.wasm next to itself through
+ * `new URL('magcal_wasm.wasm', import.meta.url)` and compiles it while it
+ * downloads (the server must send it as application/wasm). A bundler that
+ * does not follow that pattern (esbuild), or a dev server that moves the
+ * glue (Vite's dependency pre-bundling), needs `wasmUrl`, `locateFile` or
+ * `wasmBinary` (see the README's "Bundlers" section).
  * @module magcal/loader.web
  */
+import { glueOptions } from './loader.options.js';
 
-/** @returns {Promise<any>} the Embind module */
-export async function loadModule() {
+/**
+ * @param {import('./loader.options.js').LoaderOptions} [o]
+ * @returns {Promise<any>} the Embind module
+ */
+export async function loadModule(o = {}) {
   const { default: factory } = await import('../dist/magcal_wasm.mjs');
-  return factory();
+  return factory(glueOptions(o));
 }

@@ -5,6 +5,7 @@
  */
 import { MagcalError, check, invalid } from './errors.js';
 import { mergeOptions } from './validate.js';
+import { disposeSymbol } from './dispose.js';
 
 const encoder = new TextEncoder();
 
@@ -118,6 +119,7 @@ export function createStreamParser(mod, call, options) {
       }
     },
     close: release,
+    [disposeSymbol]: release,
     get rejected() { return info().rejected; },
     get rejectedCount() { return info().rejectedCount; },
     get lines() { return info().lines; },

@@ -15,9 +15,10 @@ const root = fileURLToPath(new URL('../../', import.meta.url));
 const types = { '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm', '.json': 'application/json', '.csv': 'text/plain', '.html': 'text/html' };
 
 const page = `<!doctype html><meta charset="utf-8">
-<script type="importmap">{"imports": {"magcal": "/js/src/index.web.js"}}</script>
+<script type="importmap">{"imports": {"magcal": "/js/src/index.web.js", "magcal/worker": "/js/src/worker.web.js"}}</script>
 <script type="module">
-  import { createMagcal, groupByAzimuth, calibrationToJSON, calibrateInWorker } from 'magcal';
+  import { createMagcal, groupByAzimuth, calibrationToJSON } from 'magcal';
+  import { calibrateInWorker } from 'magcal/worker';
   try {
     const m = await createMagcal();
     const bytes = new Uint8Array(await (await fetch('/tests/data/eight.csv')).arrayBuffer());

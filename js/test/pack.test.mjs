@@ -2,7 +2,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync, spawnSync } from 'node:child_process';
-import { mkdtempSync, writeFileSync, readFileSync, existsSync } from 'node:fs';
+import { mkdtempSync, writeFileSync, readFileSync, existsSync, cpSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -14,8 +14,10 @@ test('npm pack -> install in an empty folder -> import and npx magcal work', { t
   const work = mkdtempSync(join(tmpdir(), 'magcal-pack-'));
   const packed = JSON.parse(npm(['pack', '--json', '--pack-destination', work], pkgDir));
   const files = packed[0].files.map((f) => f.path);
-  for (const f of ['package.json', 'index.d.ts', 'src/index.node.js', 'src/index.web.js', 'bin/magcal.js', 'dist/magcal_wasm.wasm', 'dist/magcal_wasm.mjs'])
+  for (const f of ['package.json', 'LICENSE', 'index.d.ts', 'worker.d.ts', 'capture.d.ts', 'src/index.node.js', 'src/index.web.js',
+    'src/worker.web.js', 'src/worker/web-worker.js', 'bin/magcal.js', 'dist/magcal_wasm.wasm', 'dist/magcal_wasm.mjs'])
     assert.ok(files.includes(f), `${f} is in the package`);
+  assert.ok(!files.some((f) => f.startsWith('scripts/')), 'no build scripts packed');
   assert.ok(!files.some((f) => f.startsWith('test/') || f.startsWith('node_modules/')), 'no tests or deps packed');
 
   const app = join(work, 'app');
@@ -23,13 +25,29 @@ test('npm pack -> install in an empty folder -> import and npx magcal work', { t
   writeFileSync(join(app, 'package.json'), '{"name": "app", "private": true, "type": "module"}\n');
   npm(['install', '--no-audit', '--no-fund', '--offline', join(work, packed[0].filename)], app);
 
+  const installed = join(app, 'node_modules', 'magcal');
+  assert.equal(readFileSync(join(installed, 'LICENSE'), 'utf8'), readFileSync(join(pkgDir, '..', 'LICENSE'), 'utf8'), 'the tarball carries the repository LICENSE');
+  const meta = JSON.parse(readFileSync(join(installed, 'package.json'), 'utf8'));
+  assert.equal(meta.license, 'MIT');
+  assert.equal(meta.repository.url, 'git+https://github.com/magcal/magcal.git');
+  assert.deepEqual(meta.sideEffects, ['./src/worker/web-worker.js', './src/worker/node-worker.js'], 'only the worker scripts have side effects');
+
   writeFileSync(join(app, 'use.mjs'), `
     import { createMagcal, calibrationToJSON } from 'magcal';
+    import { calibrateInWorker } from 'magcal/worker';
+    import { createRequire } from 'node:module';
+    import { readFileSync } from 'node:fs';
+    const wasmPath = createRequire(import.meta.url).resolve('magcal/wasm');
     const m = await createMagcal();
-    const cal = m.calibrate(m.simulate({ seed: 8 }).sets);
-    console.log(JSON.parse(calibrationToJSON(cal)).schema);
+    const sets = m.simulate({ seed: 8 }).sets;
+    const cal = m.calibrate(sets);
+    const viaUrl = (await createMagcal({ wasmUrl: wasmPath })).calibrate(sets);
+    const viaBytes = (await createMagcal({ wasmBinary: readFileSync(wasmPath) })).calibrate(sets);
+    const viaWorker = await calibrateInWorker(sets);
+    console.log(JSON.parse(calibrationToJSON(cal)).schema, wasmPath.endsWith('magcal/dist/magcal_wasm.wasm'),
+      [viaUrl, viaBytes, viaWorker].every((c) => c.b[0] === cal.b[0] && c.K[1][0] === cal.K[1][0]));
   `);
-  assert.equal(execFileSync(process.execPath, ['use.mjs'], { cwd: app, encoding: 'utf8' }).trim(), 'magcal.calibration');
+  assert.equal(execFileSync(process.execPath, ['use.mjs'], { cwd: app, encoding: 'utf8' }).trim(), 'magcal.calibration true true');
 
   const csv = execFileSync('npx', ['--no', 'magcal', 'simulate', '--seed', '8'], { cwd: app, encoding: 'utf8' });
   writeFileSync(join(app, 'capture.csv'), csv);
@@ -37,4 +55,24 @@ test('npm pack -> install in an empty folder -> import and npx magcal work', { t
   assert.equal(r.status, 0, r.stderr);
   assert.ok(existsSync(join(app, 'cal.json')));
   assert.equal(JSON.parse(readFileSync(join(app, 'cal.json'), 'utf8')).version, 1);
+});
+
+test('npm pack of a checkout without the wasm build fails with a clear message', { timeout: 60_000 }, () => {
+  // A copy of the package as a clean checkout has it: sources, no dist/.
+  const clean = mkdtempSync(join(tmpdir(), 'magcal-clean-'));
+  for (const f of ['package.json', 'LICENSE', 'README.md', 'index.d.ts', 'worker.d.ts', 'capture.d.ts', 'src', 'bin', 'scripts'])
+    cpSync(join(pkgDir, f), join(clean, f), { recursive: true });
+  assert.ok(!existsSync(join(clean, 'dist')));
+  const r = spawnSync('npm', ['pack', '--dry-run', '--json'], { cwd: clean, encoding: 'utf8', env: { ...process.env, npm_config_update_notifier: 'false' } });
+  assert.notEqual(r.status, 0, 'packing without the wasm must fail');
+  assert.match(r.stderr, /magcal prepack: refusing to pack/);
+  assert.match(r.stderr, /dist\/magcal_wasm\.wasm is missing/);
+  assert.match(r.stderr, /dist\/magcal_wasm\.mjs is missing/);
+  assert.match(r.stderr, /scripts\/build-wasm\.sh/);
+
+  // With the build in place the same copy packs (the guard is what failed).
+  cpSync(join(pkgDir, 'dist'), join(clean, 'dist'), { recursive: true });
+  const ok = spawnSync('npm', ['pack', '--dry-run', '--json'], { cwd: clean, encoding: 'utf8', env: { ...process.env, npm_config_update_notifier: 'false' } });
+  assert.equal(ok.status, 0, ok.stderr);
+  assert.ok(JSON.parse(ok.stdout)[0].files.some((f) => f.path === 'LICENSE'));
 });

@@ -1,9 +1,9 @@
 // Compile-only use of every declaration (tsc --noEmit --strict); never run.
 import {
-  createMagcal, calibrationToJSON, calibrationFromJSON, groupByAzimuth, calibrateInWorker,
-  createCalibrationWorker, MagcalError, STATUS_NAMES, SCHEMA, SCHEMA_VERSION, MAX_SAMPLES_PER_CALL,
+  createMagcal, calibrationToJSON, calibrationFromJSON, groupByAzimuth, MagcalError, STATUS_NAMES, SCHEMA, SCHEMA_VERSION, MAX_SAMPLES_PER_CALL,
   type Calibration, type CalibrationResult, type EllipseFit, type StatusCode,
 } from 'magcal';
+import { calibrateInWorker, createCalibrationWorker, type CalibrationWorker } from 'magcal/worker';
 
 async function use(): Promise<void> {
   const m = await createMagcal();
@@ -33,10 +33,25 @@ async function use(): Promise<void> {
   const rest: Float64Array = tr.finish();
   void (now.length + later.length + rest.length);
   tr.close();
-  const w = createCalibrationWorker();
+  const w: CalibrationWorker = createCalibrationWorker({ wasmUrl: new URL('https://example.org/magcal_wasm.wasm') });
   const viaWorker: CalibrationResult = await w.calibrate(sim.sets);
   w.terminate();
-  await calibrateInWorker(sim.sets, { rejectOutliers: false });
+  await calibrateInWorker(sim.sets, { rejectOutliers: false }, { workerUrl: '/w.js', wasmBinary: new ArrayBuffer(8) });
+  // Where the wasm comes from: one of three options.
+  await createMagcal({ wasmUrl: '/assets/magcal_wasm.wasm' });
+  await createMagcal({ locateFile: (path, prefix) => prefix + path });
+  await createMagcal({ wasmBinary: new Uint8Array(8) });
+  // @ts-expect-error an unknown loader option is a type error
+  await createMagcal({ wasmPath: 'x' });
+  const heap: number = m.heapBytes;
+  // Disposal: `using` and [Symbol.dispose] on everything that owns wasm memory.
+  {
+    using t2 = m.createTracker(back);
+    using p2 = m.createStreamParser();
+    using l2 = m.createLiveFit();
+    void [t2.push(1, 2), p2.feed('1,2\n'), l2.count, heap];
+  }
+  m.createTracker(back)[Symbol.dispose]();
   try {
     m.calibrate([]);
   } catch (e) {

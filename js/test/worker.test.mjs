@@ -1,6 +1,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { calibrateInWorker, createCalibrationWorker, MagcalError } from '../src/index.node.js';
+import { MagcalError } from '../src/index.node.js';
+import { calibrateInWorker, createCalibrationWorker } from '../src/worker.node.js';
 import { m, sim } from './helpers/setup.js';
 
 test('calibrateInWorker gives exactly what calibrate gives', async () => {
@@ -27,4 +28,14 @@ test('one worker serves many calls, concurrently, while the main thread stays fr
   } finally {
     w.terminate();
   }
+});
+
+test('a worker takes the wasm from wasmBinary or wasmUrl; a bad wasmUrl rejects its calls', async () => {
+  const { readFileSync } = await import('node:fs');
+  const wasm = new URL('../dist/magcal_wasm.wasm', import.meta.url);
+  const ref = m.calibrate(sim.sets);
+  assert.deepEqual(await calibrateInWorker(sim.sets, undefined, { wasmBinary: readFileSync(wasm) }), ref);
+  assert.deepEqual(await calibrateInWorker(sim.sets, undefined, { wasmUrl: wasm }), ref);
+  await assert.rejects(calibrateInWorker(sim.sets, undefined, { wasmUrl: new URL('nope.wasm', wasm) }), (e) => e instanceof MagcalError && /nope\.wasm/.test(e.message));
+  assert.throws(() => createCalibrationWorker({ locateFile: () => 'x' }), (e) => e instanceof MagcalError && e.code === 'INVALID_ARGUMENT');
 });

@@ -4,6 +4,7 @@
  * never copied through a JS array (bit-exact doubles end to end).
  * @module magcal/capture/azimuth-set
  */
+import { disposeSymbol } from '../dispose.js';
 
 /** Smallest sample count the live fit is tried on (a conic has 5 unknowns). */
 const MIN_FIT_SAMPLES = 6;
@@ -181,5 +182,9 @@ export class AzimuthSet {
 
   close() {
     this.live.close();
+  }
+
+  [disposeSymbol]() {
+    this.close();
   }
 }

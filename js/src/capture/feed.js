@@ -6,6 +6,7 @@
  * @module magcal/capture/feed
  */
 import { MagcalError } from '../errors.js';
+import { disposeSymbol, asyncDisposeSymbol } from '../dispose.js';
 
 /** @param {string} v */
 const looksLikeHeader = (v) => {
@@ -63,6 +64,11 @@ export class StreamCapture extends EventTarget {
     this.closedByUser = true;
     this.cancel();
     return this.done;
+  }
+
+  /** `await using capture = ...`: close() at the end of the scope. */
+  async [asyncDisposeSymbol]() {
+    await this.close();
   }
 
   /** @param {string} type @param {object} detail */

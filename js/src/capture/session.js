@@ -5,6 +5,7 @@
  * @module magcal/capture/session
  */
 import { MagcalError } from '../errors.js';
+import { disposeSymbol } from '../dispose.js';
 import { AzimuthSet } from './azimuth-set.js';
 import { sessionFromJSON, sessionToJSON } from './serialise.js';
 import { fnv1a } from './encoding.js';
@@ -385,5 +386,10 @@ export class CaptureSession extends EventTarget {
   /** Frees the live fits' wasm memory; the session is unusable afterwards. */
   close() {
     for (const s of this.sets.values()) s.close();
+  }
+
+  /** `using session = ...`: close() at the end of the scope. */
+  [disposeSymbol]() {
+    this.close();
   }
 }

@@ -1,0 +1,133 @@
+// The packed tarball in real bundler apps (examples/bundlers/vite and
+// examples/bundlers/esbuild): each app is copied to a temporary folder, gets
+// its pinned devDependencies (npm ci) and the tarball, is built, served as
+// static files and run in headless Chromium, where it loads the wasm and
+// calibrates on the page and in the calibration worker.
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { createServer } from 'node:http';
+import { cpSync, existsSync, mkdtempSync, readFileSync } from 'node:fs';
+import { readFile } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import { join, normalize } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { createMagcal, calibrationToJSON } from '../src/index.node.js';
+
+const CHROMIUM = process.env.MAGCAL_CHROMIUM || '/usr/bin/chromium';
+const pkgDir = fileURLToPath(new URL('..', import.meta.url));
+const apps = fileURLToPath(new URL('../../examples/bundlers/', import.meta.url));
+const types = { '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm', '.html': 'text/html', '.css': 'text/css' };
+const env = { ...process.env, npm_config_update_notifier: 'false', npm_config_fund: 'false', npm_config_audit: 'false' };
+const run = (cmd, args, cwd) => execFileSync(cmd, args, { cwd, env, encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
+
+let chromium = null;
+try {
+  ({ chromium } = await import('playwright-core'));
+} catch {
+  /* not installed: skipped below */
+}
+const skip = process.env.MAGCAL_SKIP_BUNDLERS ? 'MAGCAL_SKIP_BUNDLERS is set'
+  : !chromium ? 'playwright-core not installed' : !existsSync(CHROMIUM) ? `${CHROMIUM} not found` : false;
+
+const work = skip ? '' : mkdtempSync(join(tmpdir(), 'magcal-bundlers-'));
+/** The tarball, packed once for both apps. */
+const tarball = skip ? '' : join(work, JSON.parse(run('npm', ['pack', '--json', '--pack-destination', work], pkgDir))[0].filename);
+
+/** Serves `root` on 127.0.0.1; `.wasm` as application/wasm. */
+async function serve(root) {
+  const server = createServer(async (req, res) => {
+    const path = decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname);
+    const file = normalize(join(root, path.endsWith('/') ? `${path}index.html` : path));
+    if (!file.startsWith(root)) return res.writeHead(403).end();
+    try {
+      const body = await readFile(file);
+      res.writeHead(200, { 'content-type': types[file.slice(file.lastIndexOf('.'))] ?? 'application/octet-stream' }).end(body);
+    } catch {
+      res.writeHead(404).end();
+    }
+  });
+  await new Promise((r) => server.listen(0, '127.0.0.1', r));
+  return { server, url: `http://127.0.0.1:${/** @type {any} */ (server.address()).port}/` };
+}
+
+/** Opens the page, waits for window.result, returns it with the page's errors and wasm responses. */
+async function runPage(url) {
+  const browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'],
+  });
+  try {
+    const page = await browser.newPage();
+    const errors = [];
+    const wasm = [];
+    page.on('pageerror', (e) => errors.push(String(e)));
+    // The browser's own favicon request is not the app's.
+    page.on('console', (m) => { if (m.type() === 'error' && !/Failed to load resource/.test(m.text())) errors.push(m.text()); });
+    page.on('response', (r) => {
+      if (r.url().endsWith('.wasm')) wasm.push({ url: r.url(), status: r.status(), type: r.headers()['content-type'] });
+      if (r.status() >= 400 && !r.url().endsWith('/favicon.ico')) errors.push(`HTTP ${r.status()} ${r.url()}`);
+    });
+    await page.goto(url);
+    await page.waitForFunction(() => /** @type {any} */ (window).result !== undefined, null, { timeout: 30_000 });
+    const result = await page.evaluate(() => /** @type {any} */ (window).result);
+    return { result, errors, wasm };
+  } finally {
+    await browser.close();
+  }
+}
+
+/** Copies an app, installs its lockfile's devDependencies and the tarball, builds it. */
+function prepare(name, buildArgs) {
+  const dir = join(work, name);
+  cpSync(join(apps, name), dir, { recursive: true, filter: (src) => !/node_modules|[/\\]dist$/.test(src) });
+  run('npm', ['ci', '--no-audit', '--no-fund'], dir);
+  run('npm', ['install', '--no-save', '--no-audit', '--no-fund', tarball], dir);
+  const installed = JSON.parse(readFileSync(join(dir, 'node_modules', 'magcal', 'package.json'), 'utf8'));
+  assert.equal(installed.version, JSON.parse(readFileSync(join(pkgDir, 'package.json'), 'utf8')).version);
+  assert.ok(!existsSync(join(dir, 'node_modules', 'magcal', 'test')), 'installed from the tarball, not linked to the source tree');
+  const log = run(buildArgs[0], buildArgs.slice(1), dir);
+  return { dir, log };
+}
+
+// What Node computes for the pages' input (simulate({seed: 11})): the same wasm, so the same digits.
+const node = skip ? null : await createMagcal();
+const expected = node ? calibrationToJSON(node.calibrate(node.simulate({ seed: 11 }).sets)) : '';
+
+/** The calibration on the page is Node's, digit for digit, and near the simulator's truth. */
+function checkResult({ result, errors, wasm }) {
+  assert.equal(result.error, undefined, result.error);
+  assert.deepEqual(errors, []);
+  assert.equal(result.json, expected, 'the page calibrates exactly as Node does');
+  assert.ok(Math.hypot(result.b[0] - result.truthB[0], result.b[1] - result.truthB[1]) < 5, `b ${result.b} vs truth ${result.truthB}`);
+  assert.equal(result.worker, true, 'the worker calibrates identically');
+  assert.ok(wasm.length >= 1 && wasm.every((w) => w.status === 200 && w.type === 'application/wasm'), JSON.stringify(wasm));
+}
+
+test('Vite 6 app: vite build of the packed tarball loads and calibrates in Chromium', { skip, timeout: 300_000 }, async () => {
+  const { dir, log } = prepare('vite', ['npx', '--no', 'vite', 'build']);
+  assert.match(log, /built in/);
+  const { server, url } = await serve(join(dir, 'dist'));
+  try {
+    const r = await runPage(url);
+    checkResult(r);
+    assert.equal(r.result.fallback, true, 'the default wasm lookup also works in the Vite build');
+    assert.match(r.result.wasmUrl, /\/assets\/magcal_wasm-[\w-]+\.wasm$/);
+    console.log(`# vite: b = ${r.result.b.map((v) => v.toFixed(2))}, wasm ${r.wasm.map((w) => new URL(w.url).pathname)}`);
+  } finally {
+    server.close();
+  }
+});
+
+test('esbuild app: the packed tarball bundled by esbuild loads and calibrates in Chromium', { skip, timeout: 300_000 }, async () => {
+  const { dir } = prepare('esbuild', ['node', 'build.mjs']);
+  const { server, url } = await serve(join(dir, 'dist'));
+  try {
+    const r = await runPage(url);
+    checkResult(r);
+    assert.match(r.result.wasmUrl, /^\/magcal_wasm-\w+\.wasm$/);
+    console.log(`# esbuild: b = ${r.result.b.map((v) => v.toFixed(2))}, wasm ${r.wasm.map((w) => new URL(w.url).pathname)}`);
+  } finally {
+    server.close();
+  }
+});
