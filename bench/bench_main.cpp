@@ -1,10 +1,16 @@
 // Speed of the fitting core, measured in one run: median of repeated calls.
 // Prints a Markdown table (time per call, samples per second) and, when built
 // with OpenCV, the ratio to cv::fitEllipse / fitEllipseDirect / fitEllipseAMS
-// on the same points. Usage: magcal_bench [--quick]
+// on the same points. Usage: magcal_bench [--quick] [--once] [--sets N --per M]
+// (--sets: only the many-sets calibration row, N sets of M samples, with the
+// process's peak RSS: run it alone to measure that row's memory).
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <string>
@@ -27,6 +33,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 bool quick = false;
+bool once = false;  // --once: one call per row (a slow baseline)
 volatile double sink = 0;
 
 // Median seconds per call over enough repetitions to fill ~0.3 s (at least 5).
@@ -34,7 +41,7 @@ double time_it(const std::function<void()>& f) {
   std::vector<double> t;
   const auto start = Clock::now();
   const double budget = quick ? 0.05 : 0.3;
-  while (t.size() < 5 || (std::chrono::duration<double>(Clock::now() - start).count() < budget && t.size() < 2000)) {
+  while (t.size() < (once ? 1u : 5u) || (std::chrono::duration<double>(Clock::now() - start).count() < budget && t.size() < 2000)) {
     const auto a = Clock::now();
     f();
     t.push_back(std::chrono::duration<double>(Clock::now() - a).count());
@@ -57,10 +64,80 @@ std::vector<double> ellipse_samples(std::size_t n) {
   return simulate(o).value.sets[0].xy;
 }
 
+// Peak resident set size of this process so far, MB.
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KB on Linux
+}
+
+// `sets` full turns of `per` samples each (evenly spaced phases from a random
+// start), one per azimuth spread over 360 degrees, on one ellipse whose
+// centre moves with the azimuth (b + m cos psi + n sin psi), noise 2 counts.
+// What a capture that starts a new set every few lines (a timestamp read as
+// the azimuth) hands calibrate().
+struct ManySets {
+  std::vector<std::vector<double>> xy;
+  std::vector<AzimuthInput> in;
+};
+ManySets many_sets(std::size_t sets, int per) {
+  ManySets m;
+  m.xy.resize(sets);
+  Rng rng(1234);
+  const double t = 25 * M_PI / 180, a = 2000, bb = 1600;
+  for (std::size_t i = 0; i < sets; ++i) {
+    const double az = 360.0 * double(i) / double(sets);
+    const double psi = az * M_PI / 180;
+    const double cx = 1500 + 60 * std::cos(psi) - 20 * std::sin(psi), cy = -900 - 40 * std::cos(psi) + 30 * std::sin(psi);
+    const double start = 2 * M_PI * rng.uniform();
+    for (int k = 0; k < per; ++k) {
+      const double ph = start + 2 * M_PI * k / per;
+      const double u = a * std::cos(ph), v = bb * std::sin(ph);
+      m.xy[i].push_back(cx + u * std::cos(t) - v * std::sin(t) + 2 * rng.gaussian());
+      m.xy[i].push_back(cy + u * std::sin(t) + v * std::cos(t) + 2 * rng.gaussian());
+    }
+  }
+  for (std::size_t i = 0; i < sets; ++i)
+    m.in.push_back({360.0 * double(i) / double(sets), PointSpan{m.xy[i].data(), m.xy[i].size() / 2}});
+  return m;
+}
+
+// calibrate() with the default options (method joint) on many short sets.
+// Five-sample sets pass the default options: an ellipse through 5 points
+// fits exactly (the robust refit has nothing to reject) and 5 evenly spaced
+// samples cover 288 degrees (minimum 90). Prints the row with the peak RSS.
+void many_sets_row(std::size_t sets, int per) {
+  const ManySets m = many_sets(sets, per);
+  Result<CalibrationReport> r;
+  const double t = time_it([&] { r = calibrate(m.in, CalibrationOptions()); });
+  if (!r.ok()) {
+    std::printf("| calibrate %zu sets x %d samples, default (joint): FAILED: %s | | | | |\n", sets, per,
+                r.error.message.c_str());
+    return;
+  }
+  sink = sink + r.value.b.x();
+  char what[160];
+  std::snprintf(what, sizeof what, "calibrate %zu sets x %d samples, default (joint); peak RSS %.0f MB, %d joint iterations",
+                sets, per, peak_rss_mb(), r.value.joint_iterations);
+  row(what, sets * static_cast<std::size_t>(per), t);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) quick |= std::strcmp(argv[i], "--quick") == 0;
+  std::size_t only_sets = 0;
+  int only_per = 5;
+  for (int i = 1; i < argc; ++i) {
+    quick |= std::strcmp(argv[i], "--quick") == 0;
+    once |= std::strcmp(argv[i], "--once") == 0;
+    if (std::strcmp(argv[i], "--sets") == 0 && i + 1 < argc) only_sets = std::strtoul(argv[++i], nullptr, 10);
+    if (std::strcmp(argv[i], "--per") == 0 && i + 1 < argc) only_per = std::atoi(argv[++i]);
+  }
+  if (only_sets > 0) {
+    std::printf("| operation | samples | time per call (us) | Msamples/s | |\n|---|---|---|---|---|\n");
+    many_sets_row(only_sets, only_per);
+    return 0;
+  }
   std::printf("| operation | samples | time per call (us) | Msamples/s | vs cv::fitEllipse |\n|---|---|---|---|---|\n");
   const std::size_t sizes[] = {100, 1000, 10000, 100000, 1000000};
   for (std::size_t n : sizes) {
@@ -163,5 +240,9 @@ int main(int argc, char** argv) {
     row("tracker, kalman + smoother, lag 180 deg", m, track(ks));
     row("tracker, window", m, track(w));
   }
+  // Many short sets: the joint fit's cost is linear in their number. Peak
+  // RSS here is the whole run's; use --sets N --per M for one row's.
+  many_sets_row(quick ? 1000 : 10000, 5);
+  many_sets_row(1000, 50);
   return sink == 12345.678 ? 1 : 0;
 }

@@ -43,6 +43,26 @@ struct JointResult {
   int iterations = 0;
 };
 
+// The joint fit's Gauss-Newton system (J^T J, J^T r), arrow-shaped: 2 shared
+// shape parameters (p, q) and 3 per set (centre z_i, squared radius e_i)
+// that couple only to the shared two. Stored as blocks, linear in the number
+// of sets; a step is laid out as (p, q, z_0, e_0, z_1, e_1, ...).
+struct JointSystem {
+  Mat2 shared = Mat2::Zero();                         // (p, q) x (p, q)
+  Vec2 shared_grad = Vec2::Zero();                    // (p, q)
+  std::vector<Eigen::Matrix<double, 2, 3>> coupling;  // (p, q) x set i
+  std::vector<Eigen::Matrix3d> block;                 // set i x set i
+  std::vector<Eigen::Vector3d> grad;                  // set i
+};
+
+// Solves (H + lambda diag(max(diag H, 1e-12))) step = -g (lambda = 0: the
+// undamped H) by eliminating each set's 3x3 block (LDLT): a 2x2 Schur
+// complement onto (p, q), then back-substitution per set. O(sets) time and
+// memory. `step` is resized to 2 + 3 sets; it may come out non-finite, which
+// the caller checks. `work` (optional) is reused scratch.
+void solve_joint_system(const JointSystem& s, double lambda, Eigen::VectorXd& step,
+                        std::vector<Eigen::Matrix<double, 3, 2>>* work = nullptr);
+
 // One shape shared by all sets, each with its own centre and radius: a
 // linear (direct, ellipse-specific) pass over every set's moments, then
 // Levenberg-Marquardt on Sampson distances of all samples together.

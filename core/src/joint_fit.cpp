@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "internal.hpp"
 #include "magcal/moments.hpp"
@@ -15,7 +17,8 @@ namespace {
 
 using Mat3 = Eigen::Matrix3d;
 using Vec3 = Eigen::Vector3d;
-using MatX = Eigen::MatrixXd;
+using Mat23 = Eigen::Matrix<double, 2, 3>;
+using Mat32 = Eigen::Matrix<double, 3, 2>;
 using VecX = Eigen::VectorXd;
 
 // Shape with det 1 from two parameters: [[p, q], [q, (1 + q^2) / p]].
@@ -42,17 +45,19 @@ struct Frames {
   std::vector<std::vector<double>> w0;
 };
 
-// Sum of squared Sampson residuals; with `H`, `g` also the Gauss-Newton system.
-double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Params& t, MatX* H, VecX* g) {
+// Sum of squared Sampson residuals; with `H` also the Gauss-Newton system.
+double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Params& t, JointSystem* H) {
   const Mat2 Q = shape_of(t.p, t.q);
   const double dr_dp = -(1 + t.q * t.q) / (t.p * t.p), dr_dq = 2 * t.q / t.p;
-  if (H) H->setZero(), g->setZero();
+  if (H) {
+    H->shared.setZero(), H->shared_grad.setZero();
+    H->coupling.resize(sets.size()), H->block.resize(sets.size()), H->grad.resize(sets.size());
+  }
   double cost = 0;
   double grad[5];
   const double Q00 = Q(0, 0), Q01 = Q(0, 1), Q10 = Q(1, 0), Q11 = Q(1, 1);
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const double zx = t.z[i].x(), zy = t.z[i].y(), ei = t.e[i];
-    const int base = 2 + 3 * static_cast<int>(i);
     // The 5x5 block of this set, upper triangle in locals: a rank-1 update
     // per sample through Eigen's general product is several times slower.
     // Scalar code with one division per sample (was seven): the same
@@ -91,10 +96,16 @@ double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Par
         if (pts.used(k)) sample((pts.xy[2 * k] - cx) / sc, (pts.xy[2 * k + 1] - cy) / sc);
     }
     if (!H) continue;
-    const int idx[5] = {0, 1, base, base + 1, base + 2};
-    for (int a = 0; a < 5; ++a) {
-      (*g)(idx[a]) += gl[a];
-      for (int b = 0; b < 5; ++b) (*H)(idx[a], idx[b]) += a <= b ? h[a][b] : h[b][a];
+    // Into the blocks (the shared ones summed over sets in order, as the
+    // dense matrix had them).
+    for (int a = 0; a < 2; ++a) {
+      H->shared_grad(a) += gl[a];
+      for (int b = 0; b < 2; ++b) H->shared(a, b) += a <= b ? h[a][b] : h[b][a];
+      for (int b = 0; b < 3; ++b) H->coupling[i](a, b) = h[a][2 + b];
+    }
+    for (int a = 0; a < 3; ++a) {
+      H->grad[i](a) = gl[2 + a];
+      for (int b = 0; b < 3; ++b) H->block[i](a, b) = a <= b ? h[2 + a][2 + b] : h[2 + b][2 + a];
     }
   }
   return cost;
@@ -149,6 +160,43 @@ Result<Params> linear_pass(const std::vector<JointSet>& sets, const std::vector<
   return Result<Params>::success(t);
 }
 
+}  // namespace
+
+void solve_joint_system(const JointSystem& s, double lambda, VecX& step, std::vector<Mat32>* work) {
+  const std::size_t n = s.block.size();
+  std::vector<Mat32> local;
+  std::vector<Mat32>& Y = work ? *work : local;
+  Y.resize(n);
+  step.resize(2 + 3 * static_cast<Eigen::Index>(n));
+  // Damping as the dense solve had it: each diagonal entry grows by
+  // lambda * max(entry, 1e-12).
+  auto damped = [lambda](auto A) {
+    if (lambda != 0) A.diagonal() += lambda * A.diagonal().cwiseMax(1e-12);
+    return A;
+  };
+  // [S C; C^T D_i] [x; y_i] = -[g; g_i]: y_i = -D_i^-1 (g_i + C_i^T x), and
+  // (S - sum C_i D_i^-1 C_i^T) x = -g + sum C_i D_i^-1 g_i. D_i^-1 g_i goes
+  // where y_i will be.
+  Mat2 schur = damped(s.shared);
+  Vec2 rhs = -s.shared_grad;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::LDLT<Mat3> l(damped(s.block[i]));
+    Y[i] = l.solve(s.coupling[i].transpose());
+    const Vec3 yi = l.solve(s.grad[i]);
+    schur -= s.coupling[i] * Y[i];
+    rhs += s.coupling[i] * yi;
+    step.segment<3>(2 + 3 * static_cast<Eigen::Index>(i)) = yi;
+  }
+  const Vec2 x = Eigen::LDLT<Mat2>(schur).solve(rhs);
+  step.head<2>() = x;
+  for (std::size_t i = 0; i < n; ++i) {
+    auto yi = step.segment<3>(2 + 3 * static_cast<Eigen::Index>(i));
+    yi = -(yi + Y[i] * x);
+  }
+}
+
+namespace {
+
 // t + step, if the shape and every squared radius stay positive.
 bool stepped(const Params& t, const VecX& step, Params* out) {
   *out = t;
@@ -166,24 +214,22 @@ bool stepped(const Params& t, const VecX& step, Params* out) {
 // steps. Returns the LM iterations taken.
 int levenberg_marquardt(const std::vector<JointSet>& sets, const Frames& fr, Params& t, int max_iterations,
                         bool polish) {
-  const int np = 2 + 3 * static_cast<int>(sets.size());
-  MatX H(np, np), Hn(np, np);
-  VecX g(np), gn(np);
-  double cost = accumulate(sets, fr, t, &H, &g);
+  JointSystem H, Hn;
+  VecX step;
+  std::vector<Mat32> work;
+  double cost = accumulate(sets, fr, t, &H);
   double lambda = 1e-3;
   int it = 0;
   for (; it < max_iterations; ++it) {
     bool improved = false, done = false;
     for (int tries = 0; tries < 12 && !improved; ++tries) {
-      MatX A = H;
-      A.diagonal() += lambda * H.diagonal().cwiseMax(1e-12);
-      const VecX step = A.ldlt().solve(-g);
+      solve_joint_system(H, lambda, step, &work);
       if (!step.allFinite()) { lambda *= 8; continue; }
       Params tn;
       if (!stepped(t, step, &tn)) { lambda *= 8; continue; }
       // The trial's cost and its Gauss-Newton system in one pass: accepted
       // steps (the common case) then cost one pass, not two.
-      const double cn = accumulate(sets, fr, tn, &Hn, &gn);
+      const double cn = accumulate(sets, fr, tn, &Hn);
       if (cn <= cost) {
         // Stop on the step, not on the cost: near the minimum the cost is
         // flat (a 1e-15 change in it allows 3e-8 in the parameters), and
@@ -191,8 +237,7 @@ int levenberg_marquardt(const std::vector<JointSet>& sets, const Frames& fr, Par
         done = step.norm() < 1e-10;
         t = tn;
         cost = cn;
-        H.swap(Hn);
-        g.swap(gn);
+        std::swap(H, Hn);
         lambda = std::max(lambda / 4, 1e-12);
         improved = true;
       } else {
@@ -206,12 +251,12 @@ int levenberg_marquardt(const std::vector<JointSet>& sets, const Frames& fr, Par
   // about sqrt(eps); the gradient can. Quadratic convergence makes this a few
   // passes, and native and wasm land on the same digits.
   for (int k = 0; k < 6 && polish; ++k) {
-    const VecX step = H.ldlt().solve(-g);
+    solve_joint_system(H, 0, step, &work);
     if (!step.allFinite() || step.norm() > 1e-6) break;
     Params tn;
     if (!stepped(t, step, &tn)) break;
     t = tn;
-    cost = accumulate(sets, fr, t, &H, &g);
+    cost = accumulate(sets, fr, t, &H);
     if (step.norm() < 1e-15) break;  // polish steps are not counted: their number is rounding's
   }
   (void)cost;
@@ -221,13 +266,13 @@ int levenberg_marquardt(const std::vector<JointSet>& sets, const Frames& fr, Par
 // Undamped Gauss-Newton from a start close to the minimum, to convergence.
 // False (t unchanged) when a step is large or raises the cost.
 bool gauss_newton(const std::vector<JointSet>& sets, const Frames& fr, Params& t) {
-  const int np = 2 + 3 * static_cast<int>(sets.size());
-  MatX H(np, np), Hn(np, np);
-  VecX g(np), gn(np);
+  JointSystem H, Hn;
+  VecX step;
+  std::vector<Mat32> work;
   Params cur = t;
-  double cost = accumulate(sets, fr, cur, &H, &g);
+  double cost = accumulate(sets, fr, cur, &H);
   for (int k = 0; k < 10; ++k) {
-    const VecX step = H.ldlt().solve(-g);
+    solve_joint_system(H, 0, step, &work);
     if (!step.allFinite() || step.norm() > 1e-2) return false;
     Params tn;
     if (!stepped(cur, step, &tn)) return false;
@@ -240,11 +285,10 @@ bool gauss_newton(const std::vector<JointSet>& sets, const Frames& fr, Params& t
       cur = tn;
       break;
     }
-    const double cn = accumulate(sets, fr, tn, &Hn, &gn);
+    const double cn = accumulate(sets, fr, tn, &Hn);
     if (cn > cost * (1 + 1e-9)) return false;
     cur = tn, cost = cn;
-    H.swap(Hn);
-    g.swap(gn);
+    std::swap(H, Hn);
   }
   t = cur;
   return true;
