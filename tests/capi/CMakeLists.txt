@@ -47,6 +47,21 @@ else()
   message(WARNING "pkg-config not found: capi.pkgconfig is not run (apt-get install pkg-config)")
 endif()
 
+# The Python package (capi/python): wheel around this libmagcal.so, installed
+# into a fresh venv over Debian's python3 (NumPy, pytest), pytest on it.
+find_program(MAGCAL_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(MAGCAL_DEBIAN_PYTHON)
+  execute_process(COMMAND ${MAGCAL_DEBIAN_PYTHON} -c "import numpy, pytest, setuptools, wheel"
+                  RESULT_VARIABLE _magcal_py_ok OUTPUT_QUIET ERROR_QUIET)
+  if(_magcal_py_ok EQUAL 0)
+    add_test(NAME capi.python_package COMMAND bash ${MAGCAL_ROOT}/capi/python/build_and_test.sh $<TARGET_FILE:magcal_shared>)
+    set_tests_properties(capi.python_package PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "[0-9]+ passed"
+                         FAIL_REGULAR_EXPRESSION "[0-9]+ failed")
+  else()
+    message(STATUS "capi.python_package not run: /usr/bin/python3 lacks numpy, pytest, setuptools or wheel")
+  endif()
+endif()
+
 # magcal added by another project: tests, examples, CLI and eval default OFF.
 add_test(NAME capi.subproject_defaults
          COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/subproject -B ${CMAKE_CURRENT_BINARY_DIR}/subproject

@@ -1,0 +1,274 @@
+"""magcal: dual-axis magnetometer calibration over libmagcal's C ABI.
+
+    import magcal, numpy as np
+    cal = magcal.calibrate([(0.0, x0, y0), (90.0, x1, y1), ...])   # or {az: (x, y)}
+    xy, roll = cal.apply(x, y)
+    with cal.tracker() as t: roll = t.push(x, y)
+    samples = magcal.parse(open("capture.csv", "rb").read())       # columns as arrays
+
+Arrays go to the library as one contiguous float64 buffer each (no Python
+loop per sample). Failures raise MagcalError subclasses named after the C
+API's status (magcal.TooFewSamples, code 'TOO_FEW_SAMPLES', ...).
+"""
+import ctypes as C
+
+import numpy as np
+
+from . import _abi
+
+__all__ = ["calibrate", "parse", "Calibration", "Tracker", "MagcalError", "STATUS_NAMES", "version"]
+
+_lib = _abi.load()
+STATUS_NAMES = _abi.STATUS_NAMES
+
+
+class MagcalError(Exception):
+    """Any non-OK status; `code` is the status name, e.g. 'TOO_FEW_SAMPLES'."""
+
+    code = "INTERNAL"
+
+    def __init__(self, message):
+        super().__init__(f"{self.code}: {message}")
+        self.message = message
+
+
+def _camel(name):
+    return "".join(p.capitalize() for p in name.lower().split("_"))
+
+
+# One exception class per status: magcal.TooFewSamples, magcal.NonFinite, ...
+_ERRORS = {}
+for _i, _name in enumerate(STATUS_NAMES[1:], start=1):
+    _cls = type(_camel(_name), (MagcalError,), {"code": _name})
+    _ERRORS[_i] = _cls
+    globals()[_cls.__name__] = _cls
+    __all__.append(_cls.__name__)
+
+
+def _check(status):
+    if status != 0:
+        raise _ERRORS.get(status, _ERRORS[15])(_lib.magcal_last_error().decode("utf-8", "replace"))
+
+
+def version():
+    return _lib.magcal_version().decode()
+
+
+def _f64(a, name):
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    if a.ndim != 1:
+        raise _ERRORS[1](f"{name} must be one-dimensional, got shape {a.shape}")
+    return a
+
+
+def _dptr(a):
+    return a.ctypes.data_as(_abi.c_double_p)
+
+
+def _interleave(x, y):
+    x, y = _f64(x, "x"), _f64(y, "y")
+    if x.shape != y.shape:
+        raise _ERRORS[8](f"x has {x.size} samples, y {y.size}")
+    xy = np.empty(2 * x.size)
+    xy[0::2], xy[1::2] = x, y
+    return xy
+
+
+def _options(method=None, fit=None, document=False, **extra):
+    o = _lib.magcal_document_options() if document else _lib.magcal_calibration_default_options()
+    if method is not None:
+        if method not in _abi.METHODS:
+            raise _ERRORS[1](f"method must be one of {', '.join(_abi.METHODS)}, got {method!r}")
+        o.method = _abi.METHODS[method]
+    if fit is not None:
+        if fit not in _abi.FITS:
+            raise _ERRORS[1](f"fit must be one of {', '.join(_abi.FITS)}, got {fit!r}")
+        o.fit = _abi.FITS[fit]
+    names = {f for f, _ in _abi.CalibrationOptions._fields_}
+    for k, v in extra.items():
+        if k not in names:
+            raise _ERRORS[1](f"unknown option {k!r}")
+        setattr(o, k, v)
+    return o
+
+
+class Calibration:
+    """K (2x2) and b (2,), with the report when it came from calibrate()."""
+
+    def __init__(self, handle, report=None):
+        self._h = C.c_void_p(handle)
+        K, b = (C.c_double * 4)(), (C.c_double * 2)()
+        _check(_lib.magcal_calibration_get(self._h, K, b, None))
+        self.K = np.array(K[:]).reshape(2, 2)
+        self.b = np.array(b[:])
+        self.grade = None
+        self.predicted_roll_rms_deg = None
+        self.report_json = None
+        if report is not None:
+            self.grade = _lib.magcal_report_quality_grade(report).decode()
+            rms = C.c_double()
+            if _lib.magcal_report_predicted_roll(report, C.byref(rms)) == 0:
+                self.predicted_roll_rms_deg = rms.value
+            self.report_json = _json_of(_lib.magcal_report_json, report)
+
+    @classmethod
+    def create(cls, K, b):
+        K = np.ascontiguousarray(K, dtype=np.float64).reshape(4)
+        b = np.ascontiguousarray(b, dtype=np.float64).reshape(2)
+        h = C.c_void_p()
+        _check(_lib.magcal_calibration_create(_dptr(K), _dptr(b), C.byref(h)))
+        return cls(h.value)
+
+    @classmethod
+    def from_json(cls, text):
+        data = text.encode() if isinstance(text, str) else bytes(text)
+        h = C.c_void_p()
+        _check(_lib.magcal_calibration_from_json(data, len(data), C.byref(h)))
+        return cls(h.value)
+
+    def to_json(self):
+        return _json_of(_lib.magcal_calibration_json, self._h)
+
+    def apply(self, x, y, heading_deg=float("nan")):
+        """(xy calibrated, shape (n, 2); roll in degrees, shape (n,))."""
+        xy = _interleave(x, y)
+        n = xy.size // 2
+        out, roll = np.empty(2 * n), np.empty(n)
+        _check(_lib.magcal_apply(self._h, _dptr(xy), n, _dptr(out), _dptr(roll), float(heading_deg)))
+        return out.reshape(n, 2), roll
+
+    def tracker(self, **options):
+        return Tracker(self, **options)
+
+    def close(self):
+        if self._h:
+            _lib.magcal_calibration_free(self._h)
+            self._h = C.c_void_p()
+
+    __del__ = close
+
+    def __repr__(self):
+        return f"Calibration(K={self.K.tolist()}, b={self.b.tolist()}, grade={self.grade!r})"
+
+
+def _json_of(fn, handle):
+    need = C.c_size_t()
+    fn(handle, None, 0, C.byref(need))
+    buf = C.create_string_buffer(need.value + 1)
+    _check(fn(handle, buf, need.value + 1, C.byref(need)))
+    return buf.value.decode()
+
+
+def _sets(sets):
+    """[(azimuth, x, y)], {azimuth: (x, y)} or [{'azimuth_deg', 'x', 'y'}] -> xy, counts, azimuths."""
+    if isinstance(sets, dict):
+        sets = [(az, xy[0], xy[1]) for az, xy in sets.items()]
+    az, xs, ys = [], [], []
+    for s in sets:
+        if isinstance(s, dict):
+            s = (s["azimuth_deg"], s["x"], s["y"])
+        a, x, y = s
+        x, y = _f64(x, "x"), _f64(y, "y")
+        if x.shape != y.shape:
+            raise _ERRORS[8](f"azimuth {a}: x has {x.size} samples, y {y.size}")
+        az.append(float(a)), xs.append(x), ys.append(y)
+    counts = np.array([x.size for x in xs], dtype=np.uintp)
+    return _interleave(np.concatenate(xs) if xs else [], np.concatenate(ys) if ys else []), counts, np.array(az)
+
+
+def calibrate(sets, method=None, fit=None, document=False, **options):
+    """Multi-azimuth calibration; `sets` is [(azimuth_deg, x, y), ...] or
+    {azimuth_deg: (x, y)} with NumPy arrays (or anything np.asarray takes)."""
+    xy, counts, az = _sets(sets)
+    o = _options(method, fit, document, **options)
+    rep = C.c_void_p()
+    _check(_lib.magcal_calibrate_checked(_dptr(xy), xy.size // 2, counts.ctypes.data_as(_abi.c_size_p),
+                                         _dptr(az), counts.size, C.byref(o), C.byref(rep)))
+    try:
+        h = C.c_void_p()
+        _check(_lib.magcal_calibration_from_report(rep, C.byref(h)))
+        return Calibration(h.value, rep)
+    finally:
+        _lib.magcal_report_free(rep)
+
+
+class Tracker:
+    """Run-time re-centring tracker (C API magcal_tracker_*); close() or `with`."""
+
+    def __init__(self, calibration, **options):
+        o = _lib.magcal_tracker_default_options()
+        names = {f for f, _ in _abi.TrackerOptions._fields_}
+        for k, v in options.items():
+            if k not in names:
+                raise _ERRORS[1](f"unknown tracker option {k!r}")
+            setattr(o, k, v)
+        h = C.c_void_p()
+        _check(_lib.magcal_tracker_create(calibration._h, C.byref(o), C.byref(h)))
+        self._h = h
+
+    def push(self, x, y):
+        xy = _interleave(x, y)
+        n = xy.size // 2
+        roll = np.empty(n)
+        _check(_lib.magcal_tracker_push(self._h, _dptr(xy), n, _dptr(roll)))
+        return roll
+
+    @property
+    def offset(self):
+        o = (C.c_double * 2)()
+        _check(_lib.magcal_tracker_offset(self._h, o))
+        return np.array(o[:])
+
+    def close(self):
+        if self._h:
+            _lib.magcal_tracker_free(self._h)
+            self._h = C.c_void_p()
+
+    __del__ = close
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def parse(data, chunk=1 << 22):
+    """Parses capture text (bytes; columns detected as the CLI does) with the
+    library's stream parser. Returns a dict of NumPy arrays x, y, azimuth_deg,
+    t, line plus the counts lines and rejected."""
+    data = data.encode() if isinstance(data, str) else bytes(data)
+    p = C.c_void_p()
+    _check(_lib.magcal_parser_create(None, C.byref(p)))
+    parts = []
+    try:
+        def drain():
+            n = _lib.magcal_parser_pending(p)
+            if n:
+                buf = np.empty(n, dtype=np.dtype([("x", "f8"), ("y", "f8"), ("azimuth_deg", "f8"), ("t", "f8"), ("line", "u8")]))
+                got = C.c_size_t()
+                _check(_lib.magcal_parser_take_samples(p, buf.ctypes.data_as(C.POINTER(_abi.Sample)), n, C.byref(got)))
+                parts.append(buf[: got.value])
+        for at in range(0, len(data), chunk):
+            piece = data[at:at + chunk]
+            _check(_lib.magcal_parser_feed(p, piece, len(piece)))
+            drain()
+        _check(_lib.magcal_parser_finish(p))
+        drain()
+        lines, rejected = _lib.magcal_parser_lines(p), _lib.magcal_parser_rejected_count(p)
+    finally:
+        _lib.magcal_parser_free(p)
+    s = np.concatenate(parts) if parts else np.empty(0, dtype=[("x", "f8"), ("y", "f8"), ("azimuth_deg", "f8"), ("t", "f8"), ("line", "u8")])
+    return {"x": s["x"].copy(), "y": s["y"].copy(), "azimuth_deg": s["azimuth_deg"].copy(), "t": s["t"].copy(),
+            "line": s["line"].copy(), "lines": lines, "rejected": rejected}
+
+
+def group_by_azimuth(parsed):
+    """Parsed samples -> {azimuth_deg: (x, y)} in order of first appearance (NaN azimuth counts as 0)."""
+    az = np.nan_to_num(parsed["azimuth_deg"], nan=0.0)
+    keys, first, inverse = np.unique(az, return_index=True, return_inverse=True)
+    out = {}
+    for k in np.argsort(first):
+        m = inverse == k
+        out[float(keys[k])] = (parsed["x"][m], parsed["y"][m])
+    return out

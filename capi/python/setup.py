@@ -1,0 +1,35 @@
+# Wheel of the magcal Python package carrying libmagcal.so:
+#   MAGCAL_LIB=/path/to/libmagcal.so python3 setup.py bdist_wheel   (or pip wheel --no-build-isolation .)
+import os
+import shutil
+
+from setuptools import setup
+from setuptools.dist import Distribution
+
+here = os.path.dirname(os.path.abspath(__file__))
+lib = os.environ.get("MAGCAL_LIB")
+if lib:
+    # The real file under the soname the ctypes loader looks for.
+    shutil.copyfile(os.path.realpath(lib), os.path.join(here, "magcal", "libmagcal.so"))
+
+
+class BinaryDistribution(Distribution):
+    """Carries a native library: a platform wheel, not py3-none-any."""
+
+    def has_ext_modules(self):
+        return True
+
+
+setup(
+    name="magcal",
+    version="0.2.0",
+    description="Dual-axis magnetometer calibration by multi-azimuth ellipse fitting (libmagcal over ctypes, NumPy in and out)",
+    license="MIT",
+    url="https://github.com/magcal/magcal",
+    packages=["magcal"],
+    package_data={"magcal": ["libmagcal.so"]},
+    install_requires=["numpy"],
+    python_requires=">=3.9",
+    distclass=BinaryDistribution,
+    zip_safe=False,
+)
