@@ -233,7 +233,7 @@ class Tracker:
         self.close()
 
 
-def parse(data, chunk=1 << 22):
+def parse(data, chunk=1 << 20):
     """Parses capture text (bytes; columns detected as the CLI does) with the
     library's stream parser. Returns a dict of NumPy arrays x, y, azimuth_deg,
     t, line plus the counts lines and rejected."""
