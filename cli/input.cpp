@@ -90,6 +90,7 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
   stats->rejected = parser.rejected_count();
   stats->samples = parser.samples();
   stats->has_azimuth = parser.has_azimuth();
+  stats->counts = parser.counts();
   return true;
 }
 

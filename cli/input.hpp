@@ -21,6 +21,7 @@ struct InputStats {
   std::uint64_t rejected = 0;
   std::size_t samples = 0;
   bool has_azimuth = false;
+  magcal::LineCounts counts;  // what became of every line
 };
 
 // Streams `path` ("-" = stdin) through a parser; `sink` receives each batch

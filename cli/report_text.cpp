@@ -1,5 +1,7 @@
 #include "report_text.hpp"
 
+#include <cmath>
+
 #include "magcal/apply.hpp"
 #include "report_json.hpp"
 
@@ -9,16 +11,21 @@ void print_report(std::FILE* out, const std::string& source, const InputStats& i
                   const magcal::CalibrationReport& r) {
   const magcal::CalibrationOptions& o = r.options;
   std::fprintf(out, "magcal calibration of %s\n", source == "-" ? "<stdin>" : source.c_str());
-  std::fprintf(out, "input: %llu lines, %zu samples in %zu azimuth sets, %llu rejected lines\n",
-               static_cast<unsigned long long>(input.lines), input.samples, r.azimuths.size(),
-               static_cast<unsigned long long>(input.rejected));
+  const magcal::LineCounts& c = input.counts;
+  std::fprintf(out, "input: %llu lines: %llu samples in %zu azimuth sets, %llu blank or comment, %llu header, %llu rejected\n",
+               static_cast<unsigned long long>(c.lines), static_cast<unsigned long long>(c.samples), r.azimuths.size(),
+               static_cast<unsigned long long>(c.skipped), static_cast<unsigned long long>(c.header),
+               static_cast<unsigned long long>(c.rejected));
   std::fprintf(out, "method %s, fit %s, k_form %s, radius %s, bias %s\n\n", magcal::method_name(o.method),
                magcal::fit_method_name(o.fit), magcal::k_form_name(o.k_form), magcal::radius_mode_name(o.radius),
                magcal_capi::bias_name(o.bias));
 
   std::fprintf(out, "K = [ %12.8f %12.8f ]    h = K (h_m - b)\n", r.K(0, 0), r.K(0, 1));
   std::fprintf(out, "    [ %12.8f %12.8f ]\n", r.K(1, 0), r.K(1, 1));
-  std::fprintf(out, "b = [ %12.4f %12.4f ]    stderr [ %.4f %.4f ]\n", r.b(0), r.b(1), r.b_stderr(0), r.b_stderr(1));
+  if (std::isfinite(r.b_stderr(0)))
+    std::fprintf(out, "b = [ %12.4f %12.4f ]    stderr [ %.4f %.4f ]\n", r.b(0), r.b(1), r.b_stderr(0), r.b_stderr(1));
+  else
+    std::fprintf(out, "b = [ %12.4f %12.4f ]    stderr unknown\n", r.b(0), r.b(1));
   std::fprintf(out, "calibrated radius %.4f; optimal centre c* [ %.4f %.4f ]\n\n", r.output_radius,
                r.optimal_centre(0), r.optimal_centre(1));
 
@@ -31,7 +38,10 @@ void print_report(std::FILE* out, const std::string& source, const InputStats& i
 
   std::fprintf(out, "\ncentre spread of calibrated circles: raw %.4f, translated %.4f\n", r.centre_spread_raw,
                r.centre_spread_translated);
-  std::fprintf(out, "predicted roll error: %.4f deg RMS\n", r.predicted_roll_rms_deg);
+  if (std::isfinite(r.predicted_roll_rms_deg))
+    std::fprintf(out, "predicted roll error: %.4f deg RMS\n", r.predicted_roll_rms_deg);
+  else
+    std::fprintf(out, "predicted roll error: unknown (one azimuth, or sets too small to measure their noise)\n");
   if (r.azimuth_offset.valid)
     std::fprintf(out, "azimuth offset: m [ %.4f %.4f ], n [ %.4f %.4f ]\n", r.azimuth_offset.m(0),
                  r.azimuth_offset.m(1), r.azimuth_offset.n(0), r.azimuth_offset.n(1));

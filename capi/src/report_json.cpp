@@ -259,6 +259,12 @@ std::string report_to_json(const magcal::CalibrationReport& r) {
                      {"output_radius", r.output_radius},
                      {"joint_iterations", r.joint_iterations},
                      {"quality", {{"grade", std::string(1, r.quality.grade)}, {"reasons", r.quality.reasons}}},
+                     {"input", r.input_known ? json{{"lines", r.input.lines},
+                                                    {"samples", r.input.samples},
+                                                    {"skipped", r.input.skipped},
+                                                    {"header", r.input.header},
+                                                    {"rejected", r.input.rejected}}
+                                             : json(nullptr)},
                      {"azimuths", std::move(azimuths)}};
   return to_text(j);
 }

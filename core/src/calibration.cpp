@@ -1,9 +1,11 @@
 // The multi-azimuth calibration (docs/method.md) and its report.
 #include "magcal/calibration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "magcal/limits.hpp"
@@ -112,12 +114,40 @@ Error check_inputs(const std::vector<AzimuthInput>& sets) {
   return {};
 }
 
-double max_pairwise(const std::vector<Vec2>& v) {
-  double m = 0;
-  for (std::size_t i = 0; i < v.size(); ++i)
-    for (std::size_t j = i + 1; j < v.size(); ++j) m = std::max(m, (v[i] - v[j]).norm());
-  return m;
+double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
+
+// The largest distance between two of the points: on their convex hull
+// (monotone chain), between antipodal vertices (rotating calipers), so
+// O(n log n) for any number of sets. The distance of the winning pair is
+// the same expression as a scan over all pairs gives.
+double max_pairwise(std::vector<Vec2> v) {
+  if (v.size() < 2) return 0;
+  std::sort(v.begin(), v.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::vector<Vec2> h(2 * v.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], v[i]) <= 0) --k;
+    h[k++] = v[i];
+  }
+  for (std::size_t i = v.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], v[i]) <= 0) --k;
+    h[k++] = v[i];
+  }
+  h.resize(k > 1 ? k - 1 : k);
+  const std::size_t m = h.size();
+  if (m == 1) return (v.front() - v.back()).norm();
+  if (m == 2) return (h[0] - h[1]).norm();
+  double best = 0;
+  for (std::size_t i = 0, j = 1; i < m; ++i) {
+    const std::size_t ni = (i + 1) % m;
+    while (cross(h[i], h[ni], h[(j + 1) % m]) > cross(h[i], h[ni], h[j])) j = (j + 1) % m;
+    best = std::max({best, (h[i] - h[j]).norm(), (h[ni] - h[j]).norm()});
+  }
+  return best;
+}
+
 
 double radius_for(const CalibrationOptions& o, double own) {
   switch (o.radius) {
@@ -148,6 +178,16 @@ double turn_spread(const PointSpan& p, const Ellipse& e, FitMethod fit, int iter
 }
 
 }  // namespace
+
+Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const CalibrationOptions& o,
+                                    const LineCounts& input) {
+  Result<CalibrationReport> r = calibrate(sets, o);
+  if (!r.ok()) return r;
+  r.value.input_known = true;
+  r.value.input = input;
+  r.value.quality = detail::grade(r.value);
+  return r;
+}
 
 Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const CalibrationOptions& o) {
   using R = Result<CalibrationReport>;
@@ -372,6 +412,12 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
   }
   if (o.compute_uncertainty) {
     rep.b_stderr = bvar.cwiseSqrt() / double(n);
+    // A set of 5 samples fits its ellipse exactly: its residuals say nothing
+    // about its noise, so b's error is unknown (NaN, written as null), not 0.
+    for (const auto& a : rep.azimuths)
+      if (a.used <= 5) rep.b_stderr = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+    // One set has no spread of K_i to measure K's error by: unknown, not 0.
+    if (n < 2) rep.K_stderr = Mat2::Constant(std::numeric_limits<double>::quiet_NaN());
     if (n >= 2) {
       // The spread of independent per-azimuth K_i: for the joint fit, whose
       // K_i are equal by construction, those of the per-azimuth start fits.

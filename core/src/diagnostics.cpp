@@ -125,6 +125,19 @@ Quality grade(const CalibrationReport& r) {
       add(2, buf);
     }
   }
+  if (r.input_known && r.input.rejected > 0) {
+    // Lines that were rejected are lines the device sent: a large share means
+    // a wrong format or a bad link, and the samples that passed share its cause.
+    const double share = double(r.input.rejected) / double(r.input.rejected + r.input.samples);
+    if (share > 0.01) {
+      std::snprintf(buf, sizeof buf, "%llu of %llu data lines rejected (%.1f%%): wrong format or a bad serial link?",
+                    static_cast<unsigned long long>(r.input.rejected),
+                    static_cast<unsigned long long>(r.input.rejected + r.input.samples), 100 * share);
+      add(share > 0.5 ? 4 : share > 0.1 ? 3 : 1, buf);
+    }
+  }
+  if (r.options.compute_uncertainty && std::isnan(r.predicted_roll_rms_deg))
+    add(1, "the predicted roll error is unknown: one azimuth, or a set too small to measure its noise");
   if (r.predicted_roll_rms_deg > 1.0) {
     std::snprintf(buf, sizeof buf, "predicted roll error from fit uncertainty %.2f deg RMS", r.predicted_roll_rms_deg);
     add(r.predicted_roll_rms_deg > 3 ? 3 : 2, buf);

@@ -213,6 +213,13 @@ Result<EllipseFit> fit_ellipse(const PointSpan& points, FitMethod method, const 
     r = fit_ellipse_moments(m, method);
   }
   if (!r.ok()) return r;
+  // Every estimator ends here: a result is an ellipse with finite, positive
+  // axes, or an error (a refinement can drift onto a line, Q singular).
+  const Ellipse& e = r.value.ellipse;
+  if (!(std::isfinite(e.semi_major) && std::isfinite(e.semi_minor) && e.semi_major > 0 && e.semi_minor > 0 &&
+        e.centre.allFinite() && e.Q.allFinite() && std::isfinite(e.angle_deg)))
+    return Result<EllipseFit>::failure(Status::degenerate,
+                                       "the fit degenerates to a line or a point (an ellipse axis is zero or not finite)");
   r.value.used = m.count();
   ellipse_residuals(points, r.value.ellipse, shift, &r.value.rms_algebraic, &r.value.rms_geometric);
   return r;

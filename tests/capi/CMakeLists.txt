@@ -8,7 +8,7 @@ function(cli_test name)
   add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${ARGN} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
 endfunction()
 
-foreach(t test_capi test_capi_parser test_capi_tracker test_capi_bad_inputs test_capi_bad_text)
+foreach(t test_capi test_capi_parser test_capi_tracker test_capi_bad_inputs test_capi_bad_text test_capi_locale)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE magcal_shared m)
   set_target_properties(${t} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)

@@ -11,6 +11,7 @@
 #include "magcal/coverage.hpp"
 #include "magcal/ellipse_fit.hpp"
 #include "magcal/geometry.hpp"
+#include "magcal/line_counts.hpp"
 #include "magcal/status.hpp"
 
 namespace magcal {
@@ -112,6 +113,10 @@ struct CalibrationReport {
   AzimuthOffset azimuth_offset;
   Quality quality;
   int joint_iterations = 0;
+  // The text input the sets came from, when the caller parsed one (the
+  // grade counts its rejected share); input_known false otherwise.
+  bool input_known = false;
+  LineCounts input;
 };
 
 // Calibrates from one set per azimuth (a set may hold several turns).
@@ -119,5 +124,9 @@ struct CalibrationReport {
 // safe on untrusted input; no exception escapes.
 Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets,
                                     const CalibrationOptions& options);
+// The same, for sets parsed from text: `input` (the parser's counts) goes
+// into the report, and the share of rejected lines into the grade.
+Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const CalibrationOptions& options,
+                                    const LineCounts& input);
 
 }  // namespace magcal

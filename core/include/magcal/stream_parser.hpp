@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "magcal/limits.hpp"
+#include "magcal/line_counts.hpp"
 #include "magcal/status.hpp"
 
 namespace magcal {
@@ -75,15 +76,6 @@ struct RejectedLine {
   std::uint64_t line = 0;
   Status reason = Status::parse_error;
   std::string message;  // what was wrong, with a short printable excerpt
-};
-
-// What became of every line so far: the four counts add up to `lines`.
-struct LineCounts {
-  std::uint64_t lines = 0;
-  std::uint64_t samples = 0;   // lines that gave a sample
-  std::uint64_t skipped = 0;   // blank lines and '#' comments
-  std::uint64_t header = 0;    // header lines (0 or 1)
-  std::uint64_t rejected = 0;  // rejected lines (reasons kept for the first max_rejects_kept)
 };
 
 class StreamParser {
