@@ -259,6 +259,9 @@ export async function runCapture(argv, load) {
     const n = session.totalSamples;
     if (n !== shown) {
       shown = n;
+      // Coverage is throttled per batch: bring it up to date once the data
+      // pauses, so a turn completed by the last samples is reported.
+      session.flushCoverage();
       emit('status', { azimuthDeg: Number.isNaN(current) ? null : current, samples: n, connected: link.capture !== null });
     }
     if (idleS > 0 && lastData > 0 && Date.now() - lastData > idleS * 1000) finish('idle');
