@@ -37,6 +37,8 @@ test('magcal capture --azimuth-column --progress json --calibrate over a pty; ma
       const r = await cli.exit;
       assert.equal(r.code, 0, r.stderr);
     } finally {
+      // A failed test must not leave the CLI waiting for its port (the test file would never end).
+      if (cli.child.exitCode === null) cli.child.kill('SIGKILL');
       await pty.stop();
     }
     const ev = cli.events;
@@ -103,6 +105,7 @@ test('magcal capture: Enter moves to the next azimuth, Ctrl-C (SIGINT) saves eve
     cli.child.kill('SIGINT');
     r = await cli.exit;
   } finally {
+    if (cli.child.exitCode === null && !r) cli.child.kill('SIGKILL');
     await pty.stop();
   }
   assert.equal(r.code, 0, r.stderr);

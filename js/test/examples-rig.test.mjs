@@ -61,8 +61,9 @@ test('rig.mjs --port over a socat pty with simulated-rig.mjs: the same bytes as 
   { skip: socatMissing(), timeout: 120_000 }, async () => {
     const pty = await startPtyPair(join(dir, 'dev'), join(dir, 'port'));
     const live = join(dir, 'live.json'), rec = join(dir, 'rec.csv'), again = join(dir, 'again.json');
+    let child;
     try {
-      const child = spawn(process.execPath, [rig, '--port', pty.port, '--record', rec, '--out', live, '--idle', '1.5'], { stdio: ['ignore', 'ignore', 'pipe'] });
+      child = spawn(process.execPath, [rig, '--port', pty.port, '--record', rec, '--out', live, '--idle', '1.5'], { stdio: ['ignore', 'ignore', 'pipe'] });
       let err = '';
       child.stderr.on('data', (d) => (err += d));
       const exit = new Promise((res) => child.on('close', res));
@@ -71,6 +72,7 @@ test('rig.mjs --port over a socat pty with simulated-rig.mjs: the same bytes as 
       assert.equal(w.status, 0, w.stderr);
       assert.equal(await exit, 0, err);
     } finally {
+      if (child && child.exitCode === null) child.kill('SIGKILL');
       await pty.stop();
     }
     assert.ok(readFileSync(rec).equals(readFileSync(recording)), 'the live recording is examples/data/rig-session.csv byte for byte');
