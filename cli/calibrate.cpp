@@ -133,7 +133,7 @@ int run_calibrate(int argc, char** argv) {
     in[i].points.xy = sets.xy[i].data();
     in[i].points.count = sets.xy[i].size() / 2;
   }
-  const magcal::Result<magcal::CalibrationReport> r = magcal::calibrate(in, opt);
+  const magcal::Result<magcal::CalibrationReport> r = magcal::calibrate(in, opt, stats.counts);
   if (!r.ok())
     return cli::fail(cmd, input + ": " + r.error.message + " (" + magcal::status_name(r.error.status) + ")");
 

@@ -21,7 +21,7 @@ endif()
 # fast_float (Debian's libfast-float-dev, header-only) reads the numbers.
 # Only its own folder goes on the include path: under Emscripten the whole
 # of /usr/include would shadow the wasm sysroot's C library.
-find_path(MAGCAL_FAST_FLOAT_ROOT fast_float/fast_float.h NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+find_path(MAGCAL_FAST_FLOAT_ROOT fast_float/fast_float.h PATHS /usr/include /usr/local/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
 set(MAGCAL_FAST_FLOAT_INCLUDE ${CMAKE_BINARY_DIR}/third_party/include)
 file(MAKE_DIRECTORY ${MAGCAL_FAST_FLOAT_INCLUDE})
 file(CREATE_LINK ${MAGCAL_FAST_FLOAT_ROOT}/fast_float ${MAGCAL_FAST_FLOAT_INCLUDE}/fast_float SYMBOLIC)

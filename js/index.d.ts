@@ -139,6 +139,8 @@ export interface CalibrationReport {
   predictedRollRmsDeg: number;
   outputRadius: number;
   jointIterations: number;
+  /** The parsed text input's line counts; null when the sets did not come from text. */
+  input: LineCounts | null;
   quality: { grade: string; reasons: string[] };
   azimuths: AzimuthReport[];
 }
@@ -266,6 +268,40 @@ export interface StreamParserOptions {
   maxSamples?: number;
   /** Rejected lines kept in detail (all are counted). */
   maxRejectsKept?: number;
+  /** NMEA-style "*hh" line checksums: 'auto' (default: checked where present, then required), 'required' or 'ignored'. */
+  checksum?: 'auto' | 'required' | 'ignored';
+}
+
+/** What became of every line: samples + skipped + header + rejected = lines. */
+export interface LineCounts {
+  lines: number;
+  samples: number;
+  /** Blank lines and '#' comments. */
+  skipped: number;
+  header: number;
+  rejected: number;
+}
+
+/** The layout the parser detected: delimiter ('' until known), fields per line, 0-based columns (-1: none). */
+export interface DetectedLayout {
+  delimiter: string;
+  fields: number;
+  x: number;
+  y: number;
+  azimuth: number;
+  time: number;
+  /** True once a data line carried a valid checksum. */
+  checksummed: boolean;
+}
+
+/** The library's limits (magcal/limits.hpp). */
+export interface Limits {
+  maxAbsSample: number;
+  maxAbsAngleDeg: number;
+  minLineLength: number;
+  maxLineLength: number;
+  maxSets: number;
+  maxIterations: number;
 }
 
 /** Samples from one feed() or finish(), as columns. NaN where a column is absent. */
@@ -300,6 +336,8 @@ export interface StreamParser extends WasmOwned {
   readonly header: string[];
   readonly hasAzimuth: boolean;
   readonly hasTime: boolean;
+  readonly counts: LineCounts;
+  readonly detected: DetectedLayout;
 }
 
 /** Accumulated moments of a growing set: refits in O(1) per new sample. Owns wasm memory (see WasmOwned). */
@@ -396,7 +434,8 @@ export interface Magcal {
   /** Fits one ellipse (default method 'geometric'). */
   fitEllipse(points: Points, options?: { method?: FitMethod }): EllipseFit;
   /** Calibrates from one set per azimuth. Errors name the set. */
-  calibrate(sets: AzimuthSet[] | InterleavedSets, options?: CalibrateOptions): CalibrationResult;
+  /** `input`: the parser's counts when the sets came from text; the report carries them and the grade counts the rejected share. */
+  calibrate(sets: AzimuthSet[] | InterleavedSets, options?: CalibrateOptions, input?: LineCounts | null): CalibrationResult;
   /** h = K (h_m - b) and the roll angle; headingDeg is used with an azimuth offset. */
   apply(calibration: Calibration, x: Numbers, y: Numbers, options?: { headingDeg?: number }): ApplyResult;
   /** The core's seeded simulator. */
@@ -409,6 +448,8 @@ export interface Magcal {
   createLiveFit(): LiveFit;
   /** The run-time tracker's defaults. */
   defaultTrackerOptions(): Required<TrackerOptions>;
+  /** The library's limits, from the core (one definition for every layer). */
+  limits(): Limits;
   /** A run-time re-centring tracker over `calibration` (its azimuth offset is not used). */
   createTracker(calibration: Calibration, options?: TrackerOptions): RollTracker;
 }
@@ -444,6 +485,8 @@ export declare function calibrationFromJSON(json: string | Uint8Array | object):
 /** Groups parser batches into one set per azimuth (order of first appearance), ready for calibrate(). */
 export declare function groupByAzimuth(
   batches: ParsedBatch | ParsedBatch[],
+  /** More distinct azimuths throw LIMIT_EXCEEDED; default limits().maxSets (10000). */
+  maxSets?: number,
 ): { azimuthDeg: number; x: Float64Array; y: Float64Array; line: Float64Array }[];
 
 // Workers: `magcal/worker` (worker.d.ts), so that importing `magcal` never pulls a worker into a bundle.

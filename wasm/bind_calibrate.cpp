@@ -132,6 +132,17 @@ val calibration_object(const CalibrationReport& r) {
   for (const std::string& s : r.quality.reasons) reasons.call<void>("push", s);
   q.set("reasons", reasons);
   rep.set("quality", q);
+  if (r.input_known) {
+    val in = val::object();
+    in.set("lines", static_cast<double>(r.input.lines));
+    in.set("samples", static_cast<double>(r.input.samples));
+    in.set("skipped", static_cast<double>(r.input.skipped));
+    in.set("header", static_cast<double>(r.input.header));
+    in.set("rejected", static_cast<double>(r.input.rejected));
+    rep.set("input", in);
+  } else {
+    rep.set("input", val::null());
+  }
   val az = val::array();
   for (const AzimuthReport& a : r.azimuths) az.call<void>("push", azimuth_object(a));
   rep.set("azimuths", az);
@@ -140,7 +151,8 @@ val calibration_object(const CalibrationReport& r) {
 }
 
 // xy: all sets interleaved back to back; counts[i] samples in set i.
-val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options) {
+// input: null, or the parser's line counts {lines, samples, skipped, header, rejected}.
+val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options, val input) {
   CalibrationOptions opt;
   Error e = read_options(options, &opt);
   if (e.status != Status::ok) return status_object(e);
@@ -161,7 +173,18 @@ val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options) {
   }
   if (2 * at != xy.size())
     return status_object({Status::size_mismatch, "the set counts do not add up to the number of samples"});
-  Result<CalibrationReport> r = calibrate(sets, opt);
+  Result<CalibrationReport> r;
+  if (input.isNull() || input.isUndefined()) {
+    r = calibrate(sets, opt);
+  } else {
+    LineCounts c;
+    c.lines = static_cast<std::uint64_t>(input["lines"].as<double>());
+    c.samples = static_cast<std::uint64_t>(input["samples"].as<double>());
+    c.skipped = static_cast<std::uint64_t>(input["skipped"].as<double>());
+    c.header = static_cast<std::uint64_t>(input["header"].as<double>());
+    c.rejected = static_cast<std::uint64_t>(input["rejected"].as<double>());
+    r = calibrate(sets, opt, c);
+  }
   val o = status_object(r.error);
   if (r.ok()) o.set("calibration", calibration_object(r.value));
   return o;

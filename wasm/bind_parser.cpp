@@ -28,11 +28,17 @@ ParserOptions read_parser_options(const val& o) {
   p.time = column_of(o["time"]);
   const std::string d = o["delimiter"].as<std::string>();
   p.delimiter = d.empty() ? 0 : d[0];
+  const val c = o["checksum"];
+  if (c.isString() && !parse_checksum(c.as<std::string>().c_str(), &p.checksum)) p.checksum = static_cast<Checksum>(-1);
   p.max_line_length = o["maxLineLength"].as<double>();
   p.max_samples = o["maxSamples"].as<double>();
   p.max_rejects_kept = o["maxRejectsKept"].as<double>();
   return p;
 }
+
+// The core's option rule (magcal::validate), for the JS layer to report
+// before constructing a parser.
+val validate_parser_options_js(val options) { return status_object(validate(read_parser_options(options))); }
 
 class Parser {
  public:
@@ -67,6 +73,28 @@ class Parser {
   double samples() const { return static_cast<double>(p_.samples()); }
   bool has_azimuth() const { return p_.has_azimuth(); }
   bool has_time() const { return p_.has_time(); }
+  // What became of every line, and what the parser detected.
+  val counts() const {
+    const LineCounts& c = p_.counts();
+    val o = val::object();
+    o.set("lines", static_cast<double>(c.lines));
+    o.set("samples", static_cast<double>(c.samples));
+    o.set("skipped", static_cast<double>(c.skipped));
+    o.set("header", static_cast<double>(c.header));
+    o.set("rejected", static_cast<double>(c.rejected));
+    return o;
+  }
+  val detected() const {
+    val o = val::object();
+    o.set("delimiter", p_.delimiter() ? std::string(1, p_.delimiter()) : std::string());
+    o.set("fields", static_cast<double>(p_.fields()));
+    o.set("x", p_.x_column());
+    o.set("y", p_.y_column());
+    o.set("azimuth", p_.azimuth_column());
+    o.set("time", p_.time_column());
+    o.set("checksummed", p_.checksummed());
+    return o;
+  }
   val header() const {
     val a = val::array();
     for (const std::string& h : p_.header()) a.call<void>("push", h);
@@ -106,6 +134,19 @@ val default_parser_options_js() {
   o.set("maxLineLength", static_cast<double>(p.max_line_length));
   o.set("maxSamples", static_cast<double>(p.max_samples));
   o.set("maxRejectsKept", static_cast<double>(p.max_rejects_kept));
+  o.set("checksum", std::string(checksum_name(p.checksum)));
+  return o;
+}
+
+// Every limit of the library (magcal/limits.hpp), so JS checks derive from it.
+val limits_js() {
+  val o = val::object();
+  o.set("maxAbsSample", limits::max_abs_sample);
+  o.set("maxAbsAngleDeg", limits::max_abs_angle_deg);
+  o.set("minLineLength", static_cast<double>(limits::min_line_length));
+  o.set("maxLineLength", static_cast<double>(limits::max_line_length));
+  o.set("maxSets", static_cast<double>(limits::max_sets));
+  o.set("maxIterations", limits::max_iterations);
   return o;
 }
 
@@ -113,6 +154,8 @@ val default_parser_options_js() {
 
 EMSCRIPTEN_BINDINGS(magcal_parser) {
   emscripten::function("defaultParserOptions", &default_parser_options_js);
+  emscripten::function("validateParserOptions", &validate_parser_options_js);
+  emscripten::function("limits", &limits_js);
   emscripten::class_<Parser>("Parser")
       .constructor<val>()
       .function("feed", &Parser::feed)
@@ -124,5 +167,7 @@ EMSCRIPTEN_BINDINGS(magcal_parser) {
       .function("hasAzimuth", &Parser::has_azimuth)
       .function("hasTime", &Parser::has_time)
       .function("header", &Parser::header)
+      .function("counts", &Parser::counts)
+      .function("detected", &Parser::detected)
       .function("reset", &Parser::reset);
 }

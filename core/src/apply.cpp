@@ -1,6 +1,5 @@
 #include "magcal/apply.hpp"
 
-#include <Eigen/SVD>
 #include <cmath>
 #include <cstdio>
 
@@ -46,7 +45,11 @@ Error validate(const Calibration& c) {
     Error e = vec_ok(*v, name);
     if (e.status != Status::ok) return e;
   }
-  const Vec2 sv = Eigen::JacobiSVD<Mat2>(c.K).singularValues();
+  // The singular values of a 2x2 matrix in closed form (no SVD template in
+  // the build): half the sum and difference of two hypotenuses.
+  const double k00 = c.K(0, 0), k01 = c.K(0, 1), k10 = c.K(1, 0), k11 = c.K(1, 1);
+  const double p = std::hypot(k00 + k11, k10 - k01), q = std::hypot(k00 - k11, k01 + k10);
+  const Vec2 sv((p + q) / 2, std::abs(p - q) / 2);
   char b[160];
   if (!(sv(0) <= 1e12)) {
     std::snprintf(b, sizeof b, "K is too large (largest singular value %g > 1e12)", sv(0));

@@ -88,10 +88,13 @@ function unpackFit(r) {
 }
 
 /**
- * The calibration as the bindings read it (checked).
+ * The calibration as the bindings read it: its shape checked here, its
+ * values by the core's rule (magcal::validate: finite, within the sample
+ * limit, K well conditioned), the same rule the C API and the JSON reader apply.
+ * @param {any} mod the Embind module
  * @param {any} calibration
  */
-function checkCalibration(calibration) {
+function checkCalibration(mod, calibration) {
   if (calibration === null || typeof calibration !== 'object') invalid('calibration must be an object with K and b');
   const off = calibration.azimuthOffset;
   const cal = {
@@ -99,7 +102,24 @@ function checkCalibration(calibration) {
     b: checkVec2(calibration.b, 'calibration.b'),
     azimuthOffset: off == null ? null : { m: checkVec2(off.m, 'calibration.azimuthOffset.m'), n: checkVec2(off.n, 'calibration.azimuthOffset.n') },
   };
+  check(mod.validateCalibration(cal));
   return cal;
+}
+
+/**
+ * A parser's line counts (StreamParser.counts), checked.
+ * @param {any} input
+ */
+function checkLineCounts(input) {
+  if (input === null || typeof input !== 'object') invalid('input must be the parser\'s counts {lines, samples, skipped, header, rejected}');
+  const out = {};
+  for (const k of ['lines', 'samples', 'skipped', 'header', 'rejected']) {
+    if (!Number.isSafeInteger(input[k]) || input[k] < 0) invalid(`input.${k} must be a non-negative integer, got ${input[k]}`);
+    out[k] = input[k];
+  }
+  if (out.samples + out.skipped + out.header + out.rejected !== out.lines)
+    invalid(`input counts do not add up: ${out.samples} + ${out.skipped} + ${out.header} + ${out.rejected} != ${out.lines} lines`);
+  return out;
 }
 
 /**
@@ -158,15 +178,16 @@ export function makeApi(mod) {
     },
 
     /** Multi-azimuth calibration; sets = [{azimuthDeg, x, y}] or {xy, counts, azimuthsDeg}. */
-    calibrate(sets, options) {
+    calibrate(sets, options, input) {
       const opts = calibrationOptions(options);
       const { xy, counts, azimuths } = normaliseSets(sets);
-      return check(call(() => mod.calibrate(xy, counts, azimuths, opts))).calibration;
+      const lines = input == null ? null : checkLineCounts(input);
+      return check(call(() => mod.calibrate(xy, counts, azimuths, opts, lines))).calibration;
     },
 
     /** h = K (h_m - b) and roll in degrees, as owned Float64Arrays. */
     apply(calibration, x, y, options) {
-      const cal = checkCalibration(calibration);
+      const cal = checkCalibration(mod, calibration);
       const o = mergeOptions(options, { headingDeg: NaN }, 'options');
       const xy = toPoints({ x, y }, 'samples');
       limit(xy.length / 2);
@@ -196,6 +217,11 @@ export function makeApi(mod) {
       return Array.from(call(() => mod.turnStarts(xy, e.centre[0], e.centre[1], e.semiMajor, e.semiMinor, e.angleDeg)));
     },
 
+    /** The library's limits (magcal/limits.hpp). */
+    limits() {
+      return { ...mod.limits() };
+    },
+
     /** The tracker's default options (magcal::TrackerOptions). */
     defaultTrackerOptions() {
       return { ...trackerDefaults };
@@ -208,7 +234,7 @@ export function makeApi(mod) {
      * close() (or `using`) frees it; a forgotten one is freed when collected.
      */
     createTracker(calibration, options) {
-      const cal = checkCalibration(calibration);
+      const cal = checkCalibration(mod, calibration);
       const o = mergeOptions(options, trackerDefaults, 'options');
       for (const k of ['maxWindow', 'refitSweepDeg', 'minArcDeg', 'smoothing', 'windowDeg', 'driftPerTurn', 'noise', 'gateSigma'])
         toFinite(o[k], `options.${k}`);

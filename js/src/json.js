@@ -40,6 +40,9 @@ const REPORT = [
   ['K_stderr', 'KStderr', 'mat2?'], ['predicted_roll_rms_deg', 'predictedRollRmsDeg', 'num?'],
   ['output_radius', 'outputRadius', 'num?'], ['joint_iterations', 'jointIterations', 'int'],
   ['quality', 'quality', [['grade', 'grade', 'str'], ['reasons', 'reasons', 'strs']]],
+  // The parsed text input's line counts; null when the sets did not come from text.
+  ['input', 'input', [['lines', 'lines', 'int'], ['samples', 'samples', 'int'], ['skipped', 'skipped', 'int'],
+    ['header', 'header', 'int'], ['rejected', 'rejected', 'int']], 'nullable'],
   ['azimuths', 'azimuths', [AZIMUTH]],
 ];
 const OFFSET = [['m', 'm', 'vec2'], ['n', 'n', 'vec2']];
@@ -95,9 +98,13 @@ function convert(v, kind, path, toJs) {
 function convertObject(o, table, path, toJs) {
   if (o === null || typeof o !== 'object' || Array.isArray(o)) fail(`field "${path}" must be an object, got ${what(o)}`);
   const out = {};
-  for (const [jsonKey, jsKey, kind] of table) {
+  for (const [jsonKey, jsKey, kind, nullable] of table) {
     const from = toJs ? jsonKey : jsKey;
     const p = path ? `${path}.${jsonKey}` : jsonKey;
+    if (nullable && (o[from] === null || !(from in o))) {
+      out[toJs ? jsKey : jsonKey] = null;
+      continue;
+    }
     if (!(from in o)) fail(`missing field "${p}"`);
     out[toJs ? jsKey : jsonKey] = convert(o[from], kind, p, toJs);
   }

@@ -71,12 +71,14 @@ export function createStreamParser(mod, call, options) {
   const o = mergeOptions(options == null ? options : rest, { delimiter: '', ...mod.defaultParserOptions() }, 'options');
   for (const k of columns) o[k] = column(given[k], `options.${k}`);
   if (typeof o.delimiter !== 'string' || o.delimiter.length > 1) invalid(`options.delimiter must be one character or '' (detect)`);
+  if (typeof o.checksum !== 'string') invalid(`options.checksum must be 'auto', 'required' or 'ignored'`);
   for (const k of ['maxLineLength', 'maxSamples', 'maxRejectsKept'])
     if (!Number.isSafeInteger(o[k]) || o[k] < 0) invalid(`options.${k} must be a non-negative integer, got ${o[k]}`);
-  if (o.maxLineLength < 16 || o.maxLineLength > 1 << 24) invalid(`options.maxLineLength must be in [16, ${1 << 24}], got ${o.maxLineLength}`);
+  // The ranges and the delimiter rule are the core's (magcal::validate).
+  check(mod.validateParserOptions(o));
 
   const p = call(() => new mod.Parser(o));
-  /** @type {null | {rejected: any[], rejectedCount: number, lines: number, samples: number, header: string[], hasAzimuth: boolean, hasTime: boolean}} */
+  /** @type {null | {rejected: any[], rejectedCount: number, lines: number, samples: number, header: string[], hasAzimuth: boolean, hasTime: boolean, counts: any, detected: any}} */
   let done = null;
   const live = () => {
     if (done) invalid('this parser was finished or closed');
@@ -84,7 +86,7 @@ export function createStreamParser(mod, call, options) {
   };
   const info = () => done || {
     rejected: p.rejected(), rejectedCount: p.rejectedCount(), lines: p.lines(), samples: p.samples(),
-    header: p.header(), hasAzimuth: p.hasAzimuth(), hasTime: p.hasTime(),
+    header: p.header(), hasAzimuth: p.hasAzimuth(), hasTime: p.hasTime(), counts: p.counts(), detected: p.detected(),
   };
   const release = () => {
     if (done) return;
@@ -127,6 +129,10 @@ export function createStreamParser(mod, call, options) {
     get header() { return info().header; },
     get hasAzimuth() { return info().hasAzimuth; },
     get hasTime() { return info().hasTime; },
+    /** What became of every line: samples + skipped + header + rejected = lines. */
+    get counts() { return info().counts; },
+    /** The delimiter, field count and columns the parser detected. */
+    get detected() { return info().detected; },
   };
   registry?.register(parser, p, parser);
   return parser;
@@ -134,26 +140,46 @@ export function createStreamParser(mod, call, options) {
 
 /**
  * Groups parsed batches into one set per azimuth, in order of first
- * appearance, as the core's group_by_azimuth does (a missing azimuth counts
- * as 0). The result can be passed to calibrate().
+ * appearance, as the core's SetGrouper does (a missing azimuth counts as 0;
+ * more than `maxSets` distinct azimuths is LIMIT_EXCEEDED). Counts first,
+ * then fills typed arrays: no per-sample JS arrays. The result can be passed
+ * to calibrate().
  * @param {Array<{count: number, x: Float64Array, y: Float64Array, azimuthDeg: Float64Array, line: Float64Array}>} batches
+ * @param {number} [maxSets]
  * @returns {Array<{azimuthDeg: number, x: Float64Array, y: Float64Array, line: Float64Array}>}
  */
-export function groupByAzimuth(batches) {
+// The default is magcal::limits::max_sets; js/test/corruption.test.mjs checks it against limits().
+export function groupByAzimuth(batches, maxSets = 10000) {
   if (!Array.isArray(batches)) batches = [batches];
-  /** @type {Map<number, {azimuthDeg: number, x: number[], y: number[], line: number[]}>} */
-  const sets = new Map();
+  /** @type {Map<number, number>} */
+  const index = new Map();
+  /** @type {number[]} */
+  const counts = [];
+  const keys = [];
   for (const b of batches) {
     for (let i = 0; i < b.count; i++) {
       const a = Number.isNaN(b.azimuthDeg[i]) ? 0 : b.azimuthDeg[i];
-      let s = sets.get(a);
-      if (!s) sets.set(a, (s = { azimuthDeg: a, x: [], y: [], line: [] }));
-      s.x.push(b.x[i]);
-      s.y.push(b.y[i]);
-      s.line.push(b.line[i]);
+      let k = index.get(a);
+      if (k === undefined) {
+        if (counts.length >= maxSets)
+          throw new MagcalError('LIMIT_EXCEEDED', `line ${b.line[i]}: more than ${maxSets} distinct azimuths (the cap on sets); is the azimuth column really an azimuth?`);
+        index.set(a, (k = counts.length));
+        counts.push(0);
+        keys.push(a);
+      }
+      counts[k]++;
     }
   }
-  return [...sets.values()].map((s) => ({
-    azimuthDeg: s.azimuthDeg, x: Float64Array.from(s.x), y: Float64Array.from(s.y), line: Float64Array.from(s.line),
-  }));
+  const sets = keys.map((a, k) => ({ azimuthDeg: a, x: new Float64Array(counts[k]), y: new Float64Array(counts[k]), line: new Float64Array(counts[k]) }));
+  const fill = new Array(sets.length).fill(0);
+  for (const b of batches) {
+    for (let i = 0; i < b.count; i++) {
+      const k = /** @type {number} */ (index.get(Number.isNaN(b.azimuthDeg[i]) ? 0 : b.azimuthDeg[i]));
+      const s = sets[k], at = fill[k]++;
+      s.x[at] = b.x[i];
+      s.y[at] = b.y[i];
+      s.line[at] = b.line[i];
+    }
+  }
+  return sets;
 }

@@ -149,7 +149,8 @@ test('bad input: values near the double range', () => {
   for (const scale of [1e300, 1e150, 1e100]) {
     const { x, y } = ring(40);
     const big = { x: x.map((v) => v * scale), y: y.map((v) => v * scale) };
-    throwsCode(() => one(big), 'NON_FINITE', /overflow/);
+    // calibrate() refuses coordinates past the core's limit (1e15) where they enter.
+    throwsCode(() => one(big), 'INVALID_ARGUMENT', /beyond the limit/);
     throwsCode(() => m.fitEllipse(big), 'NON_FINITE', /overflow/);
   }
   const { x, y } = ring(40);
@@ -204,8 +205,8 @@ test('bad input: options out of range', () => {
     [{ methd: 'mse' }, /unknown option 'methd'/],
   ];
   for (const [o, re] of cases) throwsCode(() => one(pts, o), 'INVALID_ARGUMENT', re);
-  throwsCode(() => m.createStreamParser({ maxLineLength: 15 }), 'INVALID_ARGUMENT', /maxLineLength/);
-  throwsCode(() => m.createStreamParser({ maxLineLength: (1 << 24) + 1 }), 'INVALID_ARGUMENT', /maxLineLength/);
+  throwsCode(() => m.createStreamParser({ maxLineLength: 15 }), 'INVALID_ARGUMENT', /max_line_length = 15: must be in \[16, 16777216\]/);
+  throwsCode(() => m.createStreamParser({ maxLineLength: (1 << 24) + 1 }), 'INVALID_ARGUMENT', /max_line_length/);
   throwsCode(() => m.createStreamParser({ maxSamples: -1 }), 'INVALID_ARGUMENT', /maxSamples/);
   throwsCode(() => m.createStreamParser({ delimiter: ',,' }), 'INVALID_ARGUMENT', /delimiter/);
   throwsCode(() => m.simulate({ samplesPerTurn: 2 }), 'INVALID_ARGUMENT');
@@ -213,12 +214,9 @@ test('bad input: options out of range', () => {
 });
 
 test('bad input: a delimiter that can be part of a number', () => {
-  // The core refuses it at the first feed (the C API already at create).
-  for (const delimiter of ['7', '.', '-', 'e']) {
-    const p = m.createStreamParser({ delimiter });
-    throwsCode(() => p.feed('172\n'), 'INVALID_ARGUMENT', /delimiter/);
-    p.close();
-  }
+  // The core's rule (magcal::valid_delimiter), at create as in the C API.
+  for (const delimiter of ['7', '.', '-', 'e', '*'])
+    throwsCode(() => m.createStreamParser({ delimiter }), 'INVALID_ARGUMENT', /delimiter .*cannot separate numbers/);
   stillWorks();
 });
 

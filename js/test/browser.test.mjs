@@ -27,8 +27,9 @@ const page = `<!doctype html><meta charset="utf-8">
     for (let at = 0; at < bytes.length; at += 777) batches.push(p.feed(bytes.subarray(at, at + 777)));
     batches.push(p.finish());
     const sets = groupByAzimuth(batches);
-    const cal = m.calibrate(sets);
+    const cal = m.calibrate(sets, undefined, p.counts);
     const viaWorker = await calibrateInWorker(sets);
+    viaWorker.report.input = cal.report.input;  // the worker is given arrays, not text
     window.result = { json: calibrationToJSON(cal), worker: calibrationToJSON(viaWorker) };
   } catch (e) {
     window.result = { error: String(e && e.stack || e) };

@@ -19,7 +19,7 @@ test('simulate -> calibrate --out -> apply', () => {
   assert.equal(csv.length, 4 * 360 + 2);
   const cal = run('calibrate', 'cap.csv', '--method', 'mse', '--fit', 'lsq', '--out', 'cal.json');
   assert.equal(cal.status, 0, cal.stderr);
-  assert.match(cal.stdout, /^magcal calibration of cap\.csv\ninput: 1441 lines, 1440 samples in 4 azimuth sets, 0 rejected lines/);
+  assert.match(cal.stdout, /^magcal calibration of cap\.csv\ninput: 1441 lines: 1440 samples in 4 azimuth sets, 0 blank or comment, 1 header, 0 rejected/);
   assert.match(cal.stdout, /quality: [A-F]/);
   const doc = calibrationFromJSON(readFileSync(join(dir, 'cal.json'), 'utf8'));
   assert.equal(doc.options.method, 'mse');

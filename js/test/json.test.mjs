@@ -4,7 +4,9 @@ import { readFileSync } from 'node:fs';
 import { calibrationToJSON, calibrationFromJSON, SCHEMA_VERSION } from '../src/index.node.js';
 import { m, sim, bits, throwsCode } from './helpers/setup.js';
 
-const cal = m.calibrate(sim.sets, { bias: 'harmonic' });
+// As if parsed from a CSV with a header line: the report then carries `input`.
+const nSamples = sim.sets.reduce((n, s) => n + s.x.length, 0);
+const cal = m.calibrate(sim.sets, { bias: 'harmonic' }, { lines: nSamples + 1, samples: nSamples, skipped: 0, header: 1, rejected: 0 });
 const doc = () => JSON.parse(calibrationToJSON(cal));
 
 /** Every number of two structures, pairwise, compared by bit pattern. */
@@ -44,7 +46,7 @@ test('the document has exactly the schema keys, snake_case', () => {
   assert.deepEqual(Object.keys(d.options), ['method', 'fit', 'k_form', 'radius', 'reference_radius', 'bias',
     'min_coverage_deg', 'reject_outliers', 'outlier_sigma', 'exclude_saturated', 'saturation_low', 'saturation_high', 'max_iterations']);
   assert.deepEqual(Object.keys(d.report), ['optimal_centre', 'centre_spread_raw', 'centre_spread_translated', 'b_stderr',
-    'K_stderr', 'predicted_roll_rms_deg', 'output_radius', 'joint_iterations', 'quality', 'azimuths']);
+    'K_stderr', 'predicted_roll_rms_deg', 'output_radius', 'joint_iterations', 'quality', 'input', 'azimuths']);
   assert.deepEqual(Object.keys(d.report.azimuths[0]), ['azimuth_deg', 'samples', 'used', 'outliers', 'saturated',
     'raw_centre', 'translation', 'K', 'b', 'semi_axes', 'angle_deg', 'radius', 'rms_algebraic', 'rms_geometric',
     'coverage_deg', 'largest_gap_deg', 'gap_start_deg', 'turns', 'turn_centre_spread', 'centre_stderr', 'predicted_roll_rms_deg']);

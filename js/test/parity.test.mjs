@@ -65,7 +65,7 @@ test('the API path (parser -> groupByAzimuth -> calibrate) matches too', () => {
   const c = manifest.cases.find((x) => x.args.length === 0);
   const p = m.createStreamParser();
   const batches = [p.feed(readFileSync(path(c.csv))), p.finish()];
-  const cal = m.calibrate(groupByAzimuth(batches));
+  const cal = m.calibrate(groupByAzimuth(batches), undefined, p.counts);
   const nat = JSON.parse(readFileSync(path(c.native), 'utf8'));
   const js = JSON.parse(calibrationToJSON(cal));
   assert.equal(JSON.stringify(js), JSON.stringify(JSON.parse(jsCli(['calibrate', path(c.csv), '--json']))), 'API and CLI agree exactly');

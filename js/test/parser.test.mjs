@@ -77,7 +77,7 @@ test('a device banner before a serial stream is a stray line, not a header', () 
   assert.deepEqual(Array.from(b.t), [0.01, 0.02]);
   assert.equal(p.rejectedCount, 1);
   assert.equal(p.rejected[0].line, 1);
-  assert.match(p.rejected[0].message, /stray line before the data, not a header: 'boot ok'/);
+  assert.match(p.rejected[0].message, /a device banner\?\): 'boot ok'/);
 });
 
 test('a line past maxLineLength is rejected as LINE_TOO_LONG, not buffered', () => {

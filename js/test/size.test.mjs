@@ -6,7 +6,12 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
 
-const BUDGET_GZIP_BYTES = 180_000;
+// Raised on purpose from 180,000 to 195,000: fast_float's correctly rounded,
+// locale-free number reading costs 8.8 KB gzip (its table of powers of five,
+// measured against strtod in the same build), and the hostile-input rules
+// (line accounting, checksums, calibration validation, limits, the set
+// grouper) about 8 KB more; 191,231 bytes when raised.
+const BUDGET_GZIP_BYTES = 195_000;
 
 test(`wasm + glue gzipped stay within ${BUDGET_GZIP_BYTES} bytes`, (t) => {
   const size = (f) => {

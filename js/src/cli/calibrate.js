@@ -99,7 +99,7 @@ export async function runCalibrate(argv, load) {
   const sets = saved ? saved.sets : groupByAzimuth(batches);
   let cal;
   try {
-    cal = m.calibrate(sets, options);
+    cal = m.calibrate(sets, options, saved ? null : stats.counts);
   } catch (e) {
     const err = /** @type {any} */ (e);
     throw new CliError(`${input}: ${err.message} (${err.code})`);

@@ -58,7 +58,7 @@ export async function readSamples(cmd, path, m, parserOptions, sink) {
     parser.close();
   }
   report(cmd, path, parser);
-  return { lines: parser.lines, rejected: parser.rejectedCount, samples: parser.samples, hasAzimuth: parser.hasAzimuth };
+  return { lines: parser.lines, rejected: parser.rejectedCount, samples: parser.samples, hasAzimuth: parser.hasAzimuth, counts: parser.counts };
 }
 
 /** Every rejected line is counted; the first ones are shown with their numbers. */
