@@ -450,6 +450,8 @@ export interface Magcal {
   defaultTrackerOptions(): Required<TrackerOptions>;
   /** The library's limits, from the core (one definition for every layer). */
   limits(): Limits;
+  /** Throws MagcalError (NON_FINITE, SINGULAR, INVALID_ARGUMENT) unless K, b and the offset pass the core's rule, as the C API and the JSON reader apply it. */
+  validateCalibration(calibration: { K: Mat2; b: Vec2; azimuthOffset?: { m: Vec2; n: Vec2 } | null }): void;
   /** A run-time re-centring tracker over `calibration` (its azimuth offset is not used). */
   createTracker(calibration: Calibration, options?: TrackerOptions): RollTracker;
 }

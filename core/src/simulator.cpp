@@ -167,10 +167,12 @@ Result<Simulation> simulate(const SimOptions& o) {
     for (double v : set.xy)
       if (!(std::abs(v) <= limits::max_abs_sample)) {
         char b[200];
+        char val[40] = "a non-finite sample";
+        if (std::isfinite(v)) std::snprintf(val, sizeof val, "a sample of %g", v);
         std::snprintf(b, sizeof b,
-                      "simulator options give a sample of %g, beyond the sample limit +-%g (field, hard iron, "
-                      "outliers or scale too large)",
-                      v, limits::max_abs_sample);
+                      "simulator options give %s, beyond the sample limit +-%g (field, hard iron, outliers or "
+                      "scale too large)",
+                      val, limits::max_abs_sample);
         return Result<Simulation>::failure(Status::invalid_argument, b);
       }
   return Result<Simulation>::success(std::move(sim));

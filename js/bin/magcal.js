@@ -21,11 +21,14 @@ commands:
 `;
 const commands = { calibrate: runCalibrate, apply: runApply, simulate: runSimulate, capture: runCapture, verify: runVerify };
 
-// A closed pipe (magcal apply ... | head) ends the output, not in a crash.
-process.stdout.on('error', (e) => {
-  if (/** @type {any} */ (e).code === 'EPIPE') process.exit(0);
-  throw e;
-});
+// A closed pipe (magcal apply ... | head) ends the output, not in a crash;
+// any other failed write (a full disk) is an error with the system's reason.
+const writeFailed = (/** @type {any} */ e, cmd = process.argv[2] ?? '') => {
+  if (e && e.code === 'EPIPE') process.exit(0);
+  process.stderr.write(`magcal ${cmd}: cannot write to stdout: ${e && e.message ? e.message : e}\n`);
+  process.exit(1);
+};
+process.stdout.on('error', writeFailed);
 
 async function main(argv) {
   const [cmd, ...rest] = argv;
@@ -42,6 +45,8 @@ async function main(argv) {
   } catch (e) {
     if (e instanceof UsageError) return process.stderr.write(`magcal ${cmd}: ${e.message}\n`), 2;
     if (e instanceof CliError) return process.stderr.write(`magcal ${cmd}: ${e.message}\n`), 1;
+    const err = /** @type {any} */ (e);
+    if (err && err.syscall === 'write' && typeof err.code === 'string') return writeFailed(err, cmd), 1;
     throw e;
   }
 }

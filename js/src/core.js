@@ -217,6 +217,11 @@ export function makeApi(mod) {
       return Array.from(call(() => mod.turnStarts(xy, e.centre[0], e.centre[1], e.semiMajor, e.semiMinor, e.angleDeg)));
     },
 
+    /** Throws unless the calibration passes the core's rule (magcal::validate). */
+    validateCalibration(calibration) {
+      checkCalibration(mod, calibration);
+    },
+
     /** The library's limits (magcal/limits.hpp). */
     limits() {
       return { ...mod.limits() };

@@ -45,6 +45,15 @@ export async function runApply(argv, load) {
     throw new CliError(err.syscall ? `${calPath}: cannot open: ${err.message}` : `${calPath}: ${err.message} (${err.code})`);
   }
   const m = await load();
+  // The core's rules, before any input is read (as the native CLI).
+  const maxAngle = m.limits().maxAbsAngleDeg;
+  if (Math.abs(heading) > maxAngle) throw new UsageError(`--heading ${heading} deg is beyond the limit +-${maxAngle} deg`);
+  try {
+    m.validateCalibration(cal);
+  } catch (e) {
+    const err = /** @type {any} */ (e);
+    throw new CliError(`${calPath}: calibration document: ${err.message} (${err.code})`);
+  }
   const fixed = Number.isFinite(heading);
   const out = ['x,y,roll_deg\n'];
   const flush = () => {

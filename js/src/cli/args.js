@@ -95,7 +95,13 @@ export function toDelimiter(text) {
 export function parserOptions(a) {
   /** @type {Record<string, string | number>} */
   const o = {};
-  for (const k of ['x', 'y', 'azimuth']) if (a.values.has(k)) o[k] = toColumn(/** @type {string} */ (a.values.get(k)));
+  for (const k of ['x', 'y', 'azimuth'])
+    if (a.values.has(k)) {
+      const v = /** @type {string} */ (a.values.get(k));
+      // "-1" is a mistyped index, not a column name (names start with a letter).
+      if (/^[-+]/.test(v)) throw new UsageError(`option --${k}: '${v}' is neither a 0-based column index nor a column name`);
+      o[k] = toColumn(v);
+    }
   if (a.values.has('delimiter')) o.delimiter = toDelimiter(/** @type {string} */ (a.values.get('delimiter')));
   return o;
 }

@@ -3,7 +3,7 @@
  * (cli/calibrate.cpp, same options and JSON).
  * @module magcal/cli/calibrate
  */
-import { writeFileSync } from 'node:fs';
+import { writeFileSync, statSync } from 'node:fs';
 import { calibrationToJSON } from '../json.js';
 import { groupByAzimuth } from '../parser.js';
 import { UsageError, parseArgs, parserOptions, toDouble, toInt } from './args.js';
@@ -82,6 +82,17 @@ function optionsFrom(a, m) {
   return o;
 }
 
+/** True when both paths name the same existing file. @param {string} a @param {string} b */
+function sameFile(a, b) {
+  if (a === '-' || b === '-') return false;
+  try {
+    const x = statSync(a), y = statSync(b);
+    return x.dev === y.dev && x.ino === y.ino;
+  } catch {
+    return false;
+  }
+}
+
 /** @param {string[]} argv @param {() => Promise<any>} load */
 export async function runCalibrate(argv, load) {
   const a = parseArgs(argv, spec);
@@ -91,6 +102,8 @@ export async function runCalibrate(argv, load) {
   const options = optionsFrom(a, m);
   const po = parserOptions(a);
   const input = a.positional[0];
+  if (a.values.has('out') && sameFile(input, /** @type {string} */ (a.values.get('out'))))
+    throw new UsageError(`${a.values.get('out')}: is the input file; refusing to write the calibration over it`);
   const batches = [];
   // A session saved by magcal capture, or samples as text.
   const saved = readSessionFile(input, m);
