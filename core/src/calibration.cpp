@@ -302,10 +302,17 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
       const Mat2 Qn = jr.value.shape / (r * r);
       a.ellipse.centre = jr.value.centres[i];
       a.ellipse.Q = Qn;
+      // Axes and angle from Q through the conic, about the ellipse's own
+      // centre: at a hard-iron offset of 1e12 the conic about the origin
+      // has coefficients of 1e24 and no digits left for the shape.
       Ellipse shaped = a.ellipse;
+      shaped.centre = Vec2::Zero();
       {
         auto tmp = ellipse_from_conic(conic_from_ellipse(shaped));
-        if (tmp.ok()) a.ellipse = tmp.value;
+        if (tmp.ok()) {
+          a.ellipse = tmp.value;
+          a.ellipse.centre = jr.value.centres[i];
+        }
       }
       a.radius = r;
       a.K = compensation_matrix(Qn, radius_for(o, r), o.k_form);
