@@ -47,6 +47,8 @@ async function main(argv) {
     if (e instanceof CliError) return process.stderr.write(`magcal ${cmd}: ${e.message}\n`), 1;
     const err = /** @type {any} */ (e);
     if (err && err.syscall === 'write' && typeof err.code === 'string') return writeFailed(err, cmd), 1;
+    // A library error that no command turned into its own message: still one line, with its code.
+    if (err && err.name === 'MagcalError') return process.stderr.write(`magcal ${cmd}: ${err.message} (${err.code})\n`), 1;
     throw e;
   }
 }

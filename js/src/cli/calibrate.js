@@ -109,7 +109,13 @@ export async function runCalibrate(argv, load) {
   const saved = readSessionFile(input, m);
   const stats = saved ? saved.stats : await readSamples('calibrate', input, m, po, (b) => b.count && batches.push(b));
   if (stats.samples === 0) throw new CliError(`${input}: no samples read`);
-  const sets = saved ? saved.sets : groupByAzimuth(batches);
+  let sets;
+  try {
+    sets = saved ? saved.sets : groupByAzimuth(batches);
+  } catch (e) {
+    const err = /** @type {any} */ (e);
+    throw new CliError(`${input}: ${err.message} (${err.code})`);
+  }
   let cal;
   try {
     cal = m.calibrate(sets, options, saved ? null : stats.counts);
