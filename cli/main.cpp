@@ -2,6 +2,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <exception>
+#include <new>
 
 #include "commands.hpp"
 #include "magcal.h"
@@ -53,4 +55,16 @@ int dispatch(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return finished(argc > 1 ? argv[1] : "", dispatch(argc, argv)); }
+int main(int argc, char** argv) {
+  const char* cmd = argc > 1 ? argv[1] : "";
+  try {
+    return finished(cmd, dispatch(argc, argv));
+  } catch (const std::bad_alloc&) {
+    // Under a memory limit (ulimit -v, a container) an allocation can fail anywhere.
+    std::fprintf(stderr, "magcal %s: out of memory (OUT_OF_MEMORY)\n", cmd);
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "magcal %s: internal error: %s (INTERNAL)\n", cmd, e.what());
+    return 1;
+  }
+}
