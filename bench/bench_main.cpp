@@ -244,5 +244,7 @@ int main(int argc, char** argv) {
   // RSS here is the whole run's; use --sets N --per M for one row's.
   many_sets_row(quick ? 1000 : 10000, 5);
   many_sets_row(1000, 50);
+  // 100,000 one-sample sets: past limits::max_sets, refused before any work.
+  many_sets_row(100000, 1);
   return sink == 12345.678 ? 1 : 0;
 }
