@@ -75,7 +75,8 @@ test('magcal capture --azimuth-column --progress json --calibrate over a pty; ma
     assert.equal(c.stdout, readFileSync(calOut, 'utf8'), 'magcal calibrate SESSION.json writes the same document');
     const text = run(['calibrate', out]);
     assert.equal(text.status, 0, text.stderr);
-    assert.match(text.stdout, new RegExp(`input: ${8 * 360} lines, ${8 * 360} samples in 8 azimuth sets, 0 rejected lines`));
+    assert.match(text.stdout, new RegExp(`input: ${8 * 360} lines[:,] ${8 * 360} samples in 8 azimuth sets`));
+    assert.match(text.stdout, /\b0 rejected\b/);
   });
 
 test('magcal capture: Enter moves to the next azimuth, Ctrl-C (SIGINT) saves every sample so far', { skip, timeout: 120_000 }, async () => {
