@@ -26,6 +26,7 @@
 #include "fuzz_input.hpp"
 #include "magcal.h"
 #include "magcal/apply.hpp"
+#include "magcal/limits.hpp"
 #include "magcal/tracker.hpp"
 
 namespace {
@@ -198,8 +199,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (std::size_t j = 0; j < n; ++j) {
         const magcal::Vec2 h = cal.K * (magcal::Vec2(xy[2 * j], xy[2 * j + 1]) - cal.b);
         roll[j] = t.push(xy[2 * j], xy[2 * j + 1]);
-        if (h.allFinite()) FUZZ_CHECK(roll_ok(roll[j]));
-        else FUZZ_CHECK(std::isnan(roll[j]));
+        // The tracker takes a sample only within the library's limits (magcal/limits.hpp); others give NaN.
+        const bool takes = h.allFinite() && std::abs(xy[2 * j]) <= magcal::limits::max_abs_sample &&
+                           std::abs(xy[2 * j + 1]) <= magcal::limits::max_abs_sample &&
+                           std::abs(h.x()) <= magcal::limits::max_abs_calibrated &&
+                           std::abs(h.y()) <= magcal::limits::max_abs_calibrated;
+        if (takes != roll_ok(roll[j]) || (!takes && !std::isnan(roll[j]))) {
+          std::fprintf(stderr, "sample %zu: raw %.17g %.17g, K (h_m - b) = %.17g %.17g, roll %.17g, offset %g %g\n",
+                       pushed + j, xy[2 * j], xy[2 * j + 1], h.x(), h.y(), roll[j], t.offset().x(), t.offset().y());
+          fuzz::fail(takes ? "RollTracker::push: a finite calibrated sample gives a roll that is not finite in [-180, 180]"
+                                   : "RollTracker::push: a non-finite calibrated sample gives a roll that is not NaN");
+        }
         causal.push_back(roll[j]);
       }
       pushed += n;

@@ -67,8 +67,10 @@ Error validate(const CalibrationOptions& o) {
   if (static_cast<int>(o.k_form) < 0 || static_cast<int>(o.k_form) > 2) return bad("option k_form: unknown value");
   if (static_cast<int>(o.radius) < 0 || static_cast<int>(o.radius) > 2) return bad("option radius: unknown value");
   if (static_cast<int>(o.bias) < 0 || static_cast<int>(o.bias) > 2) return bad("option bias: unknown value");
-  if (o.radius == RadiusMode::reference && !(o.reference_radius > 0 && std::isfinite(o.reference_radius)))
-    return bad("option reference_radius: must be a finite value > 0");
+  // K scales with the reference radius; past these bounds K itself leaves
+  // the range in which a calibration can be applied (magcal::validate).
+  if (o.radius == RadiusMode::reference && !(o.reference_radius >= 1e-12 && o.reference_radius <= 1e12))
+    return bad("option reference_radius: must be in [1e-12, 1e12]");
   if (!(o.min_coverage_deg >= 0 && o.min_coverage_deg <= 360))
     return bad("option min_coverage_deg: must be in [0, 360]");
   if (!(o.outlier_sigma > 0 && std::isfinite(o.outlier_sigma))) return bad("option outlier_sigma: must be > 0");
@@ -349,7 +351,9 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
       return R::failure(Status::insufficient_coverage, set_label(i, a.azimuth_deg) + buf);
     }
   }
-  if (!rep.K.allFinite() || !(std::abs(rep.K.determinant()) > 1e-12 * rep.K.squaredNorm()))
+  if (!rep.K.allFinite())
+    return R::failure(Status::non_finite, "the averaged K is not finite (the samples' scale and the radius are too far apart)");
+  if (!(std::abs(rep.K.determinant()) > 1e-12 * rep.K.squaredNorm()))
     return R::failure(Status::singular, "the averaged K is singular (the per-azimuth K_i cancel out)");
 
   std::vector<double> az(n);

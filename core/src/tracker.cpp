@@ -1,5 +1,7 @@
 #include "magcal/tracker.hpp"
 
+#include "magcal/limits.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -44,7 +46,12 @@ void RollTracker::reset() {
 
 double RollTracker::push(double x, double y) {
   const Vec2 h = cal_.K * (Vec2(x, y) - cal_.b);
-  if (!h.allFinite()) {  // a bad sample never enters the window or the filter
+  // A bad sample never enters the window or the filter: not finite, past the
+  // sample limit, or calibrated past what the estimators square without
+  // overflow (a calibration that magcal::validate would refuse).
+  const bool in_range = std::abs(x) <= limits::max_abs_sample && std::abs(y) <= limits::max_abs_sample &&
+                        std::abs(h.x()) <= limits::max_abs_calibrated && std::abs(h.y()) <= limits::max_abs_calibrated;
+  if (!in_range) {
     if (opt_.smooth_lag_deg > 0) record(h, kBad, 0, nullptr, NAN);
     return NAN;
   }

@@ -13,6 +13,10 @@ namespace magcal::limits {
 // rounding stays below the noise.
 inline constexpr double max_abs_sample = 1e15;
 
+// A calibrated coordinate K (h_m - b) the run-time tracker takes: its
+// estimators square and sum these, and stay finite below this.
+inline constexpr double max_abs_calibrated = 1e100;
+
 // An azimuth or heading, in degrees. Far past any real heading, and small
 // enough that the conversion to radians and every harmonic of it stay exact
 // to well below a microdegree.
