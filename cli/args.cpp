@@ -23,6 +23,10 @@ bool parse_args(int argc, char** argv, int first, const std::vector<OptionSpec>&
                 std::string* err) {
   for (int i = first; i < argc; ++i) {
     std::string arg = argv[i];
+    if (arg == "--") {  // the rest are operands, even when they start with '-'
+      for (++i; i < argc; ++i) out->positional.push_back(argv[i]);
+      break;
+    }
     if (arg == "--help" || arg == "-h") {
       out->help = true;
       continue;

@@ -45,6 +45,12 @@ int dispatch(int argc, char** argv) {
     std::printf("magcal %s\n", magcal_version());
     return 0;
   }
+  if (!std::strcmp(c, "help") && argc >= 3 && std::strcmp(argv[2], "help") != 0) {
+    // magcal help CMD: the command's own usage.
+    char help[] = "--help";
+    char* args[] = {argv[0], argv[2], help};
+    return dispatch(3, args);
+  }
   if (!std::strcmp(c, "--help") || !std::strcmp(c, "-h") || !std::strcmp(c, "help")) {
     std::fputs(kUsage, stdout);
     return 0;

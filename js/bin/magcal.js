@@ -31,6 +31,8 @@ const writeFailed = (/** @type {any} */ e, cmd = process.argv[2] ?? '') => {
 process.stdout.on('error', writeFailed);
 
 async function main(argv) {
+  // magcal help CMD: the command's own usage.
+  if (argv[0] === 'help' && argv.length >= 2 && argv[1] !== 'help') argv = [argv[1], '--help'];
   const [cmd, ...rest] = argv;
   if (cmd === undefined) return process.stderr.write(usage), 2;
   if (cmd === '--help' || cmd === '-h' || cmd === 'help') return process.stdout.write(usage), 0;

@@ -71,3 +71,24 @@ test('errors: usage exits 2, bad data exits 1, both say where', () => {
   assert.equal(r.status, 2);
   assert.match(r.stderr, /option --samples: 3 is out of range/);
 });
+
+test('both CLIs: help CMD, -- ends options, output errors and bad option values are errors', { skip: false }, () => {
+  const native = process.env.MAGCAL_NATIVE_CLI;
+  const clis = [(...a) => run(...a)];
+  if (native) clis.push((...a) => spawnSync(native, a, { encoding: 'utf8', cwd: dir }));
+  writeFileSync(join(dir, '-dash.csv'), readFileSync(new URL('../../examples/data/capture.csv', import.meta.url)));
+  for (const cli of clis) {
+    const h = cli('help', 'apply');
+    assert.equal(h.status, 0);
+    assert.match(h.stdout, /^usage: magcal apply --calibration FILE\.json INPUT/);
+    const d = cli('calibrate', '--', '-dash.csv');
+    assert.equal(d.status, 0, d.stderr);
+    assert.match(d.stdout, /^magcal calibration of -dash\.csv\ninput: 2881 lines: 2880 samples in 8 azimuth sets/);
+    const x = cli('calibrate', '--x', '-1', '--', '-dash.csv');
+    assert.equal(x.status, 2);
+    assert.match(x.stderr, /option --x: '-1' is neither a 0-based column index nor a column name/);
+    const same = cli('calibrate', '--out', join(dir, '-dash.csv'), '--', join(dir, '-dash.csv'));
+    assert.equal(same.status, 2);
+    assert.match(same.stderr, /is the input file; refusing to write the calibration over it/);
+  }
+});

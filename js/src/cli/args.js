@@ -15,6 +15,10 @@ export function parseArgs(argv, spec) {
   const out = { positional: [], values: new Map(), flags: new Set(), help: false };
   for (let i = 0; i < argv.length; i++) {
     const arg = argv[i];
+    if (arg === '--') {  // the rest are operands, even when they start with '-'
+      out.positional.push(...argv.slice(i + 1));
+      break;
+    }
     if (arg === '--help' || arg === '-h') {
       out.help = true;
       continue;
