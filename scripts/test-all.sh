@@ -18,13 +18,15 @@ ctest --test-dir build-ci --output-on-failure -j"$jobs"
 
 step "ASan + UBSan build of the C++ and C API tests (build-asan/)"
 rm -rf build-asan
+# Tests that link an outside program against the library (python, the
+# find_package and pkg-config consumers) need an uninstrumented host.
 # -O1 -g: Eigen code compiles several times faster than at -O2 under ASan,
 # and -O1 keeps the instrumented tests quick to run.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g -DNDEBUG" -DCMAKE_C_FLAGS_DEBUG="-O1 -g -DNDEBUG" \
   -DMAGCAL_SANITIZE=ON >/dev/null
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j"$jobs" -E 'python|consumer|valgrind'
+  ctest --test-dir build-asan --output-on-failure -j"$jobs" -E 'python|consumer|valgrind|pkgconfig'
 
 if [ -x scripts/valgrind.sh ]; then
   step "Valgrind on the C API tests"
