@@ -1,5 +1,5 @@
 /* magcal C API: calibration of dual-axis magnetometers by multi-azimuth
- * ellipse fitting (see docs/ and METHOD.md for the method).
+ * ellipse fitting (see docs/method.md for the method).
  *
  * Conventions that hold for every function below unless its comment says
  * otherwise:

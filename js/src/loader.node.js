@@ -1,6 +1,6 @@
 /**
  * Loads the wasm module in Node. 3.1.6's ES6 glue cannot fetch or read the
- * .wasm itself in Node's ESM scope (TOOLCHAIN.md), so the bytes are read
+ * .wasm itself in Node's ESM scope (docs/toolchain.md), so the bytes are read
  * here and handed over as `wasmBinary`: from dist/ by default, from
  * `wasmUrl` (a path, a file: URL, or http(s) through fetch), from the path
  * `locateFile('magcal_wasm.wasm', distDir)` returns, or `wasmBinary` as given.
