@@ -3,9 +3,9 @@
 // lost without the user's say: a stored capture blocks capturing until the
 // user decides, imports are previewed and confirmed, Redo and New session
 // can be undone, and a session can be exported and opened as a file.
-import { createMagcal, MagcalError } from '../../js/src/index.web.js';
-import { createCalibrationWorker } from '../../js/src/worker.web.js';
-import { CaptureSession, createSessionStore, autoSave } from '../../js/src/capture/index.js';
+import { createMagcal, MagcalError } from '../src/index.web.js';
+import { createCalibrationWorker } from '../src/worker.web.js';
+import { CaptureSession, createSessionStore, autoSave } from '../src/capture/index.js';
 import { drawAll, colour, figurePng, zoomFigure, resetZoom } from './plots.js';
 import { renderReport, exportsOf, download } from './report.js';
 import { connectSerial, startSimulator, parserOptions } from './sources.js';

@@ -1,6 +1,6 @@
 // The calibration report and the exports (JSON document, C header).
-import { calibrationToJSON } from '../../js/src/index.web.js';
-import { calibrationHeader } from '../../js/src/capture/index.js';
+import { calibrationToJSON } from '../src/index.web.js';
+import { calibrationHeader } from '../src/capture/index.js';
 
 const fmt = (v, d = 4) => (Number.isFinite(v) ? v.toFixed(d) : '—');
 /** Four significant digits at least: 0.2134 G is not "0.2". */

@@ -1,6 +1,6 @@
 // Where samples come from: a Web Serial port, the core's simulator at
 // 100 Hz (so the page works without hardware). Recorded files: importer.js.
-import { openSerialCapture } from '../../js/src/capture/index.js';
+import { openSerialCapture } from '../src/capture/index.js';
 
 /** Parser options from the form: blank = automatic, digits = column index, else a header name. */
 export function parserOptions(form) {

@@ -2,7 +2,7 @@
 // and cancel. Request {file, parser, maxSamples}; replies {type: 'progress',
 // done, total, samples} then {type: 'done', result} (columns transferred).
 // {type: 'cancel'} stops it between chunks.
-import { createMagcal } from '../../js/src/index.web.js';
+import { createMagcal } from '../src/index.web.js';
 import { parseFile } from './parse-file.js';
 
 const api = createMagcal();
