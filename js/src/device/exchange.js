@@ -1,0 +1,124 @@
+/**
+ * Sending a calibration over a byte link and checking what the device
+ * answers (docs/device-protocol.md): SET, wait for ACK or NAK, then GET and
+ * compare the read-back. Transport-free: the page adapts a Web Serial port,
+ * `magcal send` a serialport port. Lines that are not magcal messages (the
+ * device keeps printing samples) are skipped.
+ * @module magcal/device/exchange
+ */
+import { MagcalError } from '../errors.js';
+import { encodeSet, encodeGet, encodeMotionCal, parseLine, checkReadBack, NAK_CODES } from './protocol.js';
+
+/**
+ * Splits received bytes into lines; `next(ms)` resolves to the next line
+ * (without '\r\n') or null after `ms` without one. A line longer than
+ * `maxLine` bytes is cut there (its rest is dropped up to the next '\n').
+ * Not for concurrent next() calls.
+ */
+export class LineQueue {
+  constructor(maxLine = 4096) {
+    this.maxLine = maxLine;
+    /** @type {string[]} */
+    this.lines = [];
+    this.partial = '';
+    this.skipping = false;
+    this.decoder = new TextDecoder('utf-8', { fatal: false });
+    /** @type {(() => void) | null} */
+    this.wake = null;
+  }
+
+  /** @param {Uint8Array | string} chunk */
+  push(chunk) {
+    const text = typeof chunk === 'string' ? chunk : this.decoder.decode(chunk, { stream: true });
+    const parts = (this.partial + text).split('\n');
+    this.partial = parts.pop() ?? '';
+    for (const p of parts) {
+      if (!this.skipping) this.lines.push(p.replace(/\r$/, ''));
+      this.skipping = false;
+    }
+    if (this.partial.length > this.maxLine) {
+      if (!this.skipping) this.lines.push(this.partial.slice(0, this.maxLine));
+      this.partial = '';
+      this.skipping = true;
+    }
+    if (this.lines.length && this.wake) this.wake();
+  }
+
+  /** @param {number} ms @returns {Promise<string | null>} */
+  async next(ms) {
+    if (this.lines.length) return /** @type {string} */ (this.lines.shift());
+    /** @type {any} */
+    let timer;
+    await new Promise((r) => {
+      this.wake = () => r(undefined);
+      timer = setTimeout(r, ms);
+    });
+    clearTimeout(timer);
+    this.wake = null;
+    return this.lines.length ? /** @type {string} */ (this.lines.shift()) : null;
+  }
+}
+
+/**
+ * The next magcal message within `ms` (other lines skipped; a magcal line
+ * that fails its checksum is returned as {ok: false}).
+ * @param {LineQueue} q @param {number} ms
+ */
+async function nextMessage(q, ms) {
+  const end = Date.now() + ms;
+  for (;;) {
+    const left = end - Date.now();
+    if (left <= 0) return null;
+    const line = await q.next(left);
+    if (line === null) return null;
+    const p = parseLine(line);
+    if (p.ok || p.error !== 'not a magcal message') return { ...p, line };
+  }
+}
+
+/**
+ * Sends a calibration and checks the device's answer.
+ * @param {{write: (bytes: Uint8Array) => Promise<void>, lines: LineQueue}} link
+ *   write: sends bytes; lines: what the device sends back, pushed by the caller
+ * @param {Parameters<typeof encodeSet>[0]} cal
+ * @param {{id?: string, encoding?: 'magcal' | 'motioncal', timeoutMs?: number, readBack?: boolean}} [options]
+ *   timeoutMs: for each answer (default 2000); readBack: send GET after ACK (default true)
+ * @returns {Promise<{ok: boolean, encoding: string, sent: Uint8Array, id?: string, crc?: string, stage: string,
+ *   code?: string, message: string, readBack?: ReturnType<typeof checkReadBack>, droppedRotationDeg?: number}>}
+ *   ok: stored and (with readBack) read back equal; stage: where it ended (sent, ack, readback);
+ *   code: the NAK code, TIMEOUT or MISMATCH when not ok
+ */
+export async function sendCalibration(link, cal, options = {}) {
+  if (!link || typeof link.write !== 'function' || !(link.lines instanceof LineQueue))
+    throw new MagcalError('INVALID_ARGUMENT', 'sendCalibration needs a link {write(bytes), lines: LineQueue}');
+  const timeoutMs = options.timeoutMs ?? 2000;
+  if (!(timeoutMs > 0 && timeoutMs <= 600_000)) throw new MagcalError('INVALID_ARGUMENT', `timeoutMs must be in (0, 600000], got ${String(options.timeoutMs)}`);
+  if (options.encoding === 'motioncal') {
+    // Adafruit's receiver answers nothing the protocol defines: sent is all we know.
+    const mc = encodeMotionCal(cal);
+    await link.write(mc.bytes);
+    return { ok: true, encoding: 'motioncal', sent: mc.bytes, stage: 'sent', droppedRotationDeg: mc.droppedRotationDeg,
+      message: `sent the 68-byte MotionCal packet (no acknowledgement in that protocol; a rotation of ${mc.droppedRotationDeg.toFixed(4)} deg was left out)` };
+  }
+  if (options.encoding !== undefined && options.encoding !== 'magcal') throw new MagcalError('INVALID_ARGUMENT', `encoding must be 'magcal' or 'motioncal', got '${String(options.encoding)}'`);
+  const set = encodeSet(cal, { id: options.id });
+  const base = { encoding: 'magcal', sent: set.bytes, id: set.id, crc: set.crc };
+  await link.write(set.bytes);
+  const ack = await nextMessage(link.lines, timeoutMs);
+  if (!ack) return { ...base, ok: false, stage: 'sent', code: 'TIMEOUT', message: `no answer from the device within ${timeoutMs} ms (is it running a magcal receiver?)` };
+  if (!ack.ok) return { ...base, ok: false, stage: 'sent', code: 'BAD_REPLY', message: `the device's answer is unreadable: ${ack.error}` };
+  if (ack.verb === 'NAK') {
+    const code = ack.fields[0] ?? '?';
+    return { ...base, ok: false, stage: 'ack', code, message: `the device refused the calibration: NAK ${code} (${NAK_CODES[/** @type {keyof typeof NAK_CODES} */ (code)] ?? 'unknown code'}); nothing was stored` };
+  }
+  if (ack.verb !== 'ACK' || ack.fields[0] !== set.id || ack.fields[1] !== set.crc)
+    return { ...base, ok: false, stage: 'ack', code: 'MISMATCH', message: `the device acknowledged something else: ${ack.line}` };
+  if (options.readBack === false) return { ...base, ok: true, stage: 'ack', message: `stored on the device as ${set.id} (acknowledged)` };
+  await link.write(new TextEncoder().encode(encodeGet()));
+  const cal2 = await nextMessage(link.lines, timeoutMs);
+  if (!cal2) return { ...base, ok: false, stage: 'ack', code: 'TIMEOUT', message: `acknowledged, but no read-back within ${timeoutMs} ms` };
+  if (!cal2.ok) return { ...base, ok: false, stage: 'ack', code: 'BAD_REPLY', message: `acknowledged, but the read-back is unreadable: ${cal2.error}` };
+  const rb = checkReadBack(cal2, set);
+  if (!rb.ok) return { ...base, ok: false, stage: 'readback', code: 'MISMATCH', readBack: rb, message: `the read-back differs from what was sent: ${rb.problems.join('; ')}` };
+  return { ...base, ok: true, stage: 'readback', readBack: rb, message: `stored on the device as ${set.id} and read back equal (11 values within float precision)` };
+}

@@ -1,0 +1,12 @@
+/**
+ * `magcal/device`: writing a calibration to the firmware. The magcal line
+ * protocol (docs/device-protocol.md) and MotionCal's packet, the exchange
+ * with a device (ACK, NAK, read-back), and the C header export.
+ * @module magcal/device
+ */
+export {
+  PROTOCOL_VERSION, MAX_LINE, ID_PATTERN, NAK_CODES, crc32, crc16, calibrationFields, calibrationId, frame,
+  encodeSet, encodeGet, parseLine, checkReadBack, encodeMotionCal, decodeMotionCal,
+} from './protocol.js';
+export { LineQueue, sendCalibration } from './exchange.js';
+export { calibrationHeaderFile } from './header.js';

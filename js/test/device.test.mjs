@@ -1,0 +1,162 @@
+// magcal/device: the line protocol's bytes (against the golden file the C
+// receiver is tested on), the exchange with a device (ACK, NAK, timeout,
+// read-back), MotionCal's packet and the C header export.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import {
+  crc32, crc16, encodeSet, encodeGet, parseLine, frame, calibrationId, checkReadBack, encodeMotionCal, decodeMotionCal,
+  sendCalibration, LineQueue, calibrationHeaderFile, NAK_CODES,
+} from '../src/device/index.js';
+
+const golden = readFileSync(new URL('../../tests/data/device-protocol.golden', import.meta.url), 'utf8').split('\n');
+/** The golden file's cases: the calibration's numbers, the SET line, the expected ACK. */
+function cases() {
+  const out = [];
+  let c = null;
+  for (const l of golden) {
+    const [tag, ...rest] = l.split(' ');
+    const p = rest.join(' ');
+    if (tag === 'case') out.push((c = { name: p }));
+    else if (tag === 'values') c.v = p.split(' ').map(Number);
+    else if (tag === 'tx') c.tx = p;
+    else if (tag === 'rx') c.rx = p;
+    else if (tag === 'get') c.get = p;
+    else if (tag === 'motioncal') c.motioncal = p;
+  }
+  return out;
+}
+const calOf = (v) => ({ K: [[v[0], v[1]], [v[2], v[3]]], b: [v[4], v[5]], azimuthOffset: v[6] ? { m: [v[7], v[8]], n: [v[9], v[10]] } : null });
+
+test('CRC-32 and CRC-16 check values', () => {
+  assert.equal(crc32('123456789'), 0xcbf43926);
+  assert.equal(crc16(new TextEncoder().encode('123456789')), 0x4b37); // CRC-16/MODBUS
+});
+
+test('the encoder produces the golden bytes the C receiver is tested on', () => {
+  const cs = cases();
+  assert.equal(cs.length, 2);
+  for (const c of cs) {
+    const id = c.tx.split(',')[3];
+    const set = encodeSet(calOf(c.v), { id: c.name === 'plain' ? undefined : id });
+    assert.equal(set.line, `${c.tx}\n`, `${c.name}: SET line`);
+    assert.equal(Buffer.from(set.bytes).toString(), `${c.tx}\n`);
+    assert.equal(frame(`MAGCAL,1,ACK,${set.id},${set.crc}`), `${c.rx}\n`, `${c.name}: ACK`);
+    assert.equal(encodeGet(), `${c.get}\n`);
+    if (c.name === 'plain') assert.equal(set.id, calibrationId(calOf(c.v)), 'default id = CRC-32 of the numbers');
+    if (c.motioncal) {
+      const [field, hex] = c.motioncal.split(' ');
+      assert.equal(Buffer.from(encodeMotionCal(calOf(c.v), { fieldStrength: Number(field) }).bytes).toString('hex'), hex);
+    }
+  }
+});
+
+test('bad calibrations and ids are refused with a message naming the value', () => {
+  const ok = calOf([1, 0, 0, 1, 2, 3, 0, 0, 0, 0, 0]);
+  assert.throws(() => encodeSet({ ...ok, K: [[1, NaN], [0, 1]] }), /K\[0\]\[1\] must be a finite number, got NaN/);
+  assert.throws(() => encodeSet({ ...ok, K: [[1, 2], [2, 4]] }), /singular/);
+  assert.throws(() => encodeSet(ok, { id: 'has space' }), /calibration id must be 1 to 32/);
+  assert.throws(() => encodeSet(ok, { id: 'x'.repeat(33) }), /calibration id/);
+  assert.throws(() => encodeMotionCal({ ...ok, azimuthOffset: { m: [1, 0], n: [0, 1] } }), /no field for the azimuth offset/);
+});
+
+test('parseLine: checksum, version and non-magcal lines', () => {
+  const l = frame('MAGCAL,1,ACK,abc,0000ABCD');
+  assert.deepEqual(parseLine(l), { ok: true, verb: 'ACK', fields: ['abc', '0000ABCD'] });
+  assert.equal(parseLine('12.5,100,200').error, 'not a magcal message');
+  assert.match(parseLine(l.replace('abc', 'abd')).error, /checksum mismatch/);
+  assert.match(parseLine(frame('MAGCAL,2,ACK')).error, /protocol version 2/);
+  assert.match(parseLine('$MAGCAL,1,ACK').error, /no \*CRC/);
+});
+
+test('MotionCal: a non-symmetric K is sent as its symmetric factor, the rotation reported', () => {
+  const th = (3 * Math.PI) / 180;
+  const S = [[1.2, 0.1], [0.1, 0.9]];
+  const R = [[Math.cos(th), -Math.sin(th)], [Math.sin(th), Math.cos(th)]];
+  const K = [[R[0][0] * S[0][0] + R[0][1] * S[1][0], R[0][0] * S[0][1] + R[0][1] * S[1][1]], [R[1][0] * S[0][0] + R[1][1] * S[1][0], R[1][0] * S[0][1] + R[1][1] * S[1][1]]];
+  const mc = encodeMotionCal({ K, b: [10.5, -3.25], report: { outputRadius: 48 } });
+  assert.ok(Math.abs(mc.droppedRotationDeg - 3) < 1e-12, String(mc.droppedRotationDeg));
+  const d = decodeMotionCal(mc.bytes);
+  assert.ok(d.ok);
+  assert.deepEqual(d.hardIron, [10.5, -3.25, 0]);
+  assert.equal(d.field, 48);
+  for (const [i, j] of [[0, 0], [0, 1], [1, 1]]) assert.ok(Math.abs(d.softIron[i][j] - S[i][j]) < 1e-7, `S[${i}][${j}]`);
+  assert.equal(d.softIron[2][2], 1);
+  const bad = mc.bytes.slice();
+  bad[30] ^= 1;
+  assert.equal(decodeMotionCal(bad).ok, false);
+});
+
+/** An in-process device: the receiver's rules (examples/firmware) over a LineQueue link. */
+function device({ corrupt = false, silent = false, storeAsFloat = false, wrongId = false } = {}) {
+  const lines = new LineQueue();
+  const written = [];
+  let stored = null;
+  let n = 0;
+  const link = {
+    lines,
+    async write(bytes) {
+      written.push(...bytes);
+      let text = Buffer.from(bytes).toString();
+      if (corrupt && n++ === 0) text = text.slice(0, 30) + String.fromCharCode(text.charCodeAt(30) ^ 4) + text.slice(31);
+      if (silent) return;
+      const p = parseLine(text);
+      if (!p.ok) return setTimeout(() => lines.push(frame('MAGCAL,1,NAK,CRC')), 5);
+      if (p.verb === 'SET') {
+        const crc = text.trimEnd().slice(-8);
+        stored = { id: wrongId ? 'other' : p.fields[0], crc, v: p.fields.slice(1).map((s) => (storeAsFloat ? Math.fround(Number(s)) : Number(s))) };
+        // Sample lines from the sensor interleave with the answer.
+        setTimeout(() => lines.push(`12.5,100,200\n${frame(`MAGCAL,1,ACK,${p.fields[0]},${crc}`)}`), 5);
+      } else if (p.verb === 'GET') setTimeout(() => lines.push(frame(`MAGCAL,1,CAL,${stored.id},${stored.crc},${stored.v.join(',')}`)), 5);
+    },
+  };
+  return { link, written };
+}
+
+test('sendCalibration: ACK and read-back; NAK, timeout and a wrong read-back are reported', async () => {
+  const cal = calOf(cases()[1].v);
+  const d = device();
+  const r = await sendCalibration(d.link, cal, { id: 'board-1' });
+  assert.equal(r.ok, true, r.message);
+  assert.equal(r.stage, 'readback');
+  assert.equal(Buffer.from(d.written).toString(), encodeSet(cal, { id: 'board-1' }).line + encodeGet());
+  // A float device: within float precision is equal.
+  assert.equal((await sendCalibration(device({ storeAsFloat: true }).link, cal)).ok, true);
+  const nak = await sendCalibration(device({ corrupt: true }).link, cal);
+  assert.deepEqual([nak.ok, nak.code, nak.stage], [false, 'CRC', 'ack']);
+  assert.match(nak.message, new RegExp(`NAK CRC \\(${NAK_CODES.CRC.replace(/[()]/g, '\\$&')}\\); nothing was stored`));
+  const t = await sendCalibration(device({ silent: true }).link, cal, { timeoutMs: 50 });
+  assert.deepEqual([t.ok, t.code], [false, 'TIMEOUT']);
+  const w = await sendCalibration(device({ wrongId: true }).link, cal);
+  assert.deepEqual([w.ok, w.code, w.stage], [false, 'MISMATCH', 'readback']);
+  assert.match(w.message, /id other, sent /);
+});
+
+test('checkReadBack: a value off by more than float precision is named', () => {
+  const cal = calOf([1.5, 0.01, 0.01, 0.75, 120.5, -33.25, 0, 0, 0, 0, 0]);
+  const set = encodeSet(cal);
+  const f = [set.id, set.crc, 1.5, 0.01, 0.01, 0.75, 120.5 * (1 + 1e-6), -33.25, 0, 0, 0, 0, 0].map(String);
+  const r = checkReadBack({ verb: 'CAL', fields: f }, set);
+  assert.equal(r.ok, false);
+  assert.deepEqual(r.problems, [`b0 read back ${f[6]}, sent 120.5`]);
+});
+
+test('C header: include guard, azimuth offset, provenance; values read back exactly', () => {
+  const v = cases()[1].v;
+  const cal = { ...calOf(v), options: { method: 'joint', fit: 'geometric' }, report: { quality: { grade: 'A' }, outputRadius: 47.25 } };
+  const h = calibrationHeaderFile(cal, { id: 'rig-7', date: '2026-12-16T18:00:00Z' });
+  assert.match(h, /^#ifndef MAGCAL_CALIBRATION_H\n#define MAGCAL_CALIBRATION_H\n/);
+  assert.match(h, /#endif \/\* MAGCAL_CALIBRATION_H \*\/\n$/);
+  assert.match(h, /#define MAGCAL_CALIBRATION_ID "rig-7"/);
+  assert.match(h, /#define MAGCAL_CALIBRATION_DATE "2026-12-16T18:00:00Z"/);
+  assert.match(h, /#define MAGCAL_CALIBRATION_METHOD "joint \/ geometric fit"/);
+  assert.match(h, /#define MAGCAL_CALIBRATION_GRADE "A"/);
+  assert.match(h, /#define MAGCAL_HAS_AZIMUTH_OFFSET 1/);
+  const arr = (name) => h.match(new RegExp(`${name}\\[2\\] = \\{([^}]*)\\}`))[1].split(',').map(Number);
+  assert.deepEqual(arr('MAGCAL_M'), [v[7], v[8]]);
+  assert.deepEqual(arr('MAGCAL_N'), [v[9], v[10]]);
+  assert.deepEqual(arr('MAGCAL_B'), [v[4], v[5]]);
+  assert.ok(h.includes('MAGCAL_EXPECTED_RADIUS = 47.25;'));
+  assert.match(calibrationHeaderFile({ ...calOf(cases()[0].v) }, { prefix: 'IMU' }), /#define IMU_HAS_AZIMUTH_OFFSET 0\nstatic const double IMU_M\[2\] = \{0\.0, 0\.0\};/);
+  assert.throws(() => calibrationHeaderFile(cal, { prefix: '1x' }), /C identifier/);
+});
