@@ -2,7 +2,7 @@ find_package(doctest REQUIRED)
 
 # One doctest binary per area of the core, so a failure names its area.
 set(MAGCAL_CORE_TESTS fit compensation calibration parser simulator tracker errors bad_inputs real_data evaluation
-  joint_fit corruption)
+  joint_fit corruption atan2)
 add_library(magcal_doctest_main STATIC core/doctest_main.cpp)
 target_link_libraries(magcal_doctest_main PUBLIC doctest::doctest)
 target_compile_definitions(magcal_doctest_main PUBLIC DOCTEST_CONFIG_COLORS_NONE)
@@ -17,6 +17,8 @@ foreach(t ${MAGCAL_CORE_TESTS})
 endforeach()
 # The joint fit's block solve is tested directly (core/src/internal.hpp).
 target_include_directories(test_joint_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
+# fast_atan2 is internal to the core (core/src/fast_atan2.hpp).
+target_include_directories(test_atan2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/capi/CMakeLists.txt AND NOT EMSCRIPTEN)
   add_subdirectory(capi)
@@ -60,4 +62,20 @@ if(TARGET magcal_cli)
   add_test(NAME cli.evaluate_bad_combination COMMAND magcal_cli evaluate --partial-noise-sweep --fast)
   set_tests_properties(cli.evaluate_bad_combination PROPERTIES
     PASS_REGULAR_EXPRESSION "--partial-noise-sweep cannot be combined with --fast")
+endif()
+
+# The firmware's reference receiver (examples/firmware, plain C99, no
+# library): the golden bytes of the JS encoder, in double and in float.
+if(NOT EMSCRIPTEN)
+  foreach(real double float)
+    add_executable(test_fw_receiver_${real} ${PROJECT_SOURCE_DIR}/examples/firmware/test_receiver.c
+      ${PROJECT_SOURCE_DIR}/examples/firmware/magcal_receiver.c)
+    set_target_properties(test_fw_receiver_${real} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+    target_compile_definitions(test_fw_receiver_${real} PRIVATE MAGCAL_FW_REAL=${real})
+    target_link_libraries(test_fw_receiver_${real} PRIVATE m)
+    if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+      target_compile_options(test_fw_receiver_${real} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+    endif()
+    add_test(NAME firmware.receiver_${real} COMMAND test_fw_receiver_${real} ${CMAKE_CURRENT_SOURCE_DIR}/data/device-protocol.golden)
+  endforeach()
 endif()
