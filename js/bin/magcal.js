@@ -9,6 +9,8 @@ import { runApply } from '../src/cli/apply.js';
 import { runSimulate } from '../src/cli/simulate.js';
 import { runCapture } from '../src/cli/capture.js';
 import { runVerify } from '../src/cli/verify.js';
+import { runApp } from '../src/cli/app.js';
+import { runSend } from '../src/cli/send.js';
 
 const usage = `usage: magcal COMMAND [options]   (magcal COMMAND --help for details)
 commands:
@@ -17,9 +19,11 @@ commands:
   simulate            write a simulated capture with known truth
   capture --port P    capture from a serial port into a session file
   verify INPUT        check a calibration against a reference angle column
+  app                 serve the calibration page on 127.0.0.1 (or --build DIR)
+  send --port P       write a calibration to a device (ACK and read-back)
   version             print the package version
 `;
-const commands = { calibrate: runCalibrate, apply: runApply, simulate: runSimulate, capture: runCapture, verify: runVerify };
+const commands = { calibrate: runCalibrate, apply: runApply, simulate: runSimulate, capture: runCapture, verify: runVerify, app: runApp, send: runSend };
 
 // A closed pipe (magcal apply ... | head) ends the output, not in a crash;
 // any other failed write (a full disk) is an error with the system's reason.
