@@ -2,7 +2,7 @@ find_package(doctest REQUIRED)
 
 # One doctest binary per area of the core, so a failure names its area.
 set(MAGCAL_CORE_TESTS fit compensation calibration parser simulator tracker errors bad_inputs real_data evaluation
-  joint_fit corruption)
+  joint_fit corruption atan2 saturation prediction formats)
 add_library(magcal_doctest_main STATIC core/doctest_main.cpp)
 target_link_libraries(magcal_doctest_main PUBLIC doctest::doctest)
 target_compile_definitions(magcal_doctest_main PUBLIC DOCTEST_CONFIG_COLORS_NONE)
@@ -17,6 +17,8 @@ foreach(t ${MAGCAL_CORE_TESTS})
 endforeach()
 # The joint fit's block solve is tested directly (core/src/internal.hpp).
 target_include_directories(test_joint_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
+# fast_atan2 is internal to the core (core/src/fast_atan2.hpp).
+target_include_directories(test_atan2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/capi/CMakeLists.txt AND NOT EMSCRIPTEN)
   add_subdirectory(capi)

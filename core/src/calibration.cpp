@@ -94,9 +94,12 @@ Error check_inputs(const std::vector<AzimuthInput>& sets) {
                                         std::to_string(limits::max_sets) + " azimuths in one calibration"};
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const AzimuthInput& in = sets[i];
-    const std::string who = set_label(i, std::isfinite(in.azimuth_deg) ? in.azimuth_deg : 0);
-    if (!std::isfinite(in.azimuth_deg)) return {Status::non_finite, "set " + std::to_string(i) + ": the azimuth is not finite"};
-    if (!(std::abs(in.azimuth_deg) <= limits::max_abs_angle_deg)) {
+    const std::string who = set_label(i, std::isfinite(in.azimuth_deg) ? in.azimuth_deg : NAN, in.label);
+    if (std::isinf(in.azimuth_deg)) return {Status::non_finite, "set " + std::to_string(i) + ": the azimuth is infinite"};
+    if (in.label.size() > limits::max_label_length)
+      return {Status::invalid_argument, "set " + std::to_string(i) + ": label longer than " +
+                                            std::to_string(limits::max_label_length) + " bytes"};
+    if (std::abs(in.azimuth_deg) > limits::max_abs_angle_deg) {
       char b[160];
       std::snprintf(b, sizeof b, "set %zu: azimuth %g deg is beyond the limit +-%g deg", i, in.azimuth_deg,
                     limits::max_abs_angle_deg);
@@ -209,8 +212,10 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
   for (std::size_t i = 0; i < n; ++i) {
     const AzimuthInput& in = sets[i];
     AzimuthReport& a = rep.azimuths[i];
-    const std::string who = set_label(i, in.azimuth_deg);
+    const std::string who = set_label(i, in.azimuth_deg, in.label);
     a.azimuth_deg = in.azimuth_deg;
+    a.label = in.label;
+    a.first_line = in.first_line, a.last_line = in.last_line;
     a.samples = in.points.count;
     masks[i].assign(in.points.count, 0);
     if (in.points.excluded)
@@ -275,7 +280,7 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
     if (o.method == Method::mse) {
       shift = -a.translation;
       auto f = fit_ellipse(spans[i], o.fit, shift, o.max_iterations);
-      if (!f.ok()) return R::failure(f.error.status, set_label(i, a.azimuth_deg) + " after translation: " + f.error.message);
+      if (!f.ok()) return R::failure(f.error.status, set_label(i, a.azimuth_deg, a.label) + " after translation: " + f.error.message);
       fit = f.value;
     }
     a.ellipse = fit.ellipse;
@@ -348,7 +353,7 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
                     ": covers only %.1f degrees of the turn (minimum %.1f); no samples from phase %.1f to %.1f deg",
                     a.coverage.covered_deg, o.min_coverage_deg, a.coverage.gap_start_deg,
                     std::fmod(a.coverage.gap_start_deg + a.coverage.largest_gap_deg, 360.0));
-      return R::failure(Status::insufficient_coverage, set_label(i, a.azimuth_deg) + buf);
+      return R::failure(Status::insufficient_coverage, set_label(i, a.azimuth_deg, a.label) + buf);
     }
   }
   if (!rep.K.allFinite())
@@ -371,18 +376,41 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
     unc[i] = ellipse_uncertainty(spans[i], rep.azimuths[i].ellipse, shift);
     cov[i] = unc[i].centre_cov_shared_shape;
   }
-  rep.azimuth_offset = detail::fit_azimuth_offset(az, bs, &cov);
+  // Unknown azimuths (labels, turns) leave only the mean, which needs no angle.
+  std::size_t unknown = n;
+  for (std::size_t i = 0; i < n && unknown == n; ++i)
+    if (std::isnan(az[i])) unknown = i;
+  if (unknown == n) rep.azimuth_offset = detail::fit_azimuth_offset(az, bs, &cov);
+  if (o.bias == BiasModel::harmonic && unknown < n)
+    return R::failure(Status::invalid_argument, "option bias=harmonic needs the azimuth angles; " +
+                                                    set_label(unknown, az[unknown], rep.azimuths[unknown].label) +
+                                                    " has none (use bias mean or automatic)");
+  std::vector<double> spreads(n);
+  for (std::size_t i = 0; i < n; ++i)
+    spreads[i] = rep.azimuths[i].turn_centre_spread = turn_spread(spans[i], first[i].ellipse, o.fit, o.max_iterations);
+  // What the centres say about b's two estimators (their noise, the scatter
+  // between azimuths that drift adds, the coupling the mean keeps).
+  const detail::BiasStatistics bstat = detail::bias_statistics(az, bs, cov, spreads);
+  // The model's b replaces the mean where it is asked for, or, for
+  // automatic, where its expected error is lower: with azimuths bunched on
+  // one side and drift, extrapolating b + m cos psi + n sin psi to the far
+  // side amplifies the drift by more than the mean's coupling bias.
+  bool use_model = false;
   if (o.bias == BiasModel::harmonic) {
     if (!rep.azimuth_offset.valid)
       return R::failure(Status::invalid_argument,
                         "option bias=harmonic needs at least 3 distinct azimuths spread around the circle");
-    rep.b = rep.azimuth_offset.b;
+    use_model = true;
   } else if (o.bias == BiasModel::automatic && rep.azimuth_offset.valid) {
+    use_model = detail::harmonic_b_is_better(bstat);
+  }
+  if (use_model) {
     // The model's b is fitted to the same centres the mean would use; it
     // differs from the mean only where the azimuths are unevenly spread.
     Vec2 shift = Vec2::Zero();
     for (std::size_t i = 0; i < n; ++i) shift += bs[i] - rep.azimuths[i].b;
     rep.b = rep.azimuth_offset.b - shift / double(n);
+    rep.azimuth_offset.used_for_b = true;
   }
 
   // The document's figure: where the calibrated circles' centres land.
@@ -410,7 +438,6 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
   Vec2 bvar = Vec2::Zero();
   for (std::size_t i = 0; i < n; ++i) {
     AzimuthReport& a = rep.azimuths[i];
-    a.turn_centre_spread = turn_spread(spans[i], first[i].ellipse, o.fit, o.max_iterations);
     if (!o.compute_uncertainty) continue;
     // For MSE the azimuth's ellipse was fitted to the translated samples.
     const EllipseUncertainty& u = unc[i];
@@ -427,8 +454,22 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
     // about its noise, so b's error is unknown (NaN, written as null), not 0.
     for (const auto& a : rep.azimuths)
       if (a.used <= 5) rep.b_stderr = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
-    // One set has no spread of K_i to measure K's error by: unknown, not 0.
-    if (n < 2) rep.K_stderr = Mat2::Constant(std::numeric_limits<double>::quiet_NaN());
+    // One set has no spread of K_i to measure K's error by: its fit's
+    // covariance does (a short arc pins the shape far less than a turn).
+    // The log axis ratio's error e, split between the two anisotropic
+    // directions, moves K by K P_k e_k (P_1 = diag(1, -1)/2, P_2 = [[0, 1], [1, 0]]/2).
+    if (n < 2) {
+      const double e = unc[0].shape;
+      if (e > 0) {
+        Mat2 P1, P2;
+        P1 << 0.5, 0, 0, -0.5;
+        P2 << 0, 0.5, 0.5, 0;
+        const Mat2 d1 = rep.K * P1, d2 = rep.K * P2;
+        rep.K_stderr = ((d1.cwiseProduct(d1) + d2.cwiseProduct(d2)) * (e * e / 2)).cwiseSqrt();
+      } else {
+        rep.K_stderr = Mat2::Constant(std::numeric_limits<double>::quiet_NaN());
+      }
+    }
     if (n >= 2) {
       // The spread of independent per-azimuth K_i: for the joint fit, whose
       // K_i are equal by construction, those of the per-azimuth start fits.
@@ -449,8 +490,12 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
     const double b_deg = rad > 0 ? rep.b_stderr.norm() / rad * 180.0 / M_PI / std::sqrt(2.0) : 0;
     const double k_rel = rep.K.norm() > 0 ? rep.K_stderr.norm() / rep.K.norm() : 0;
     const double k_deg = k_rel / 2 * 180.0 / M_PI / std::sqrt(2.0);
-    rep.predicted_roll_rms_deg = std::sqrt(b_deg * b_deg + k_deg * k_deg);
+    const double statistical_deg = std::sqrt(b_deg * b_deg + k_deg * k_deg);
+    detail::predict_error(rep, unc, bstat);
+    // A set too small to show its noise leaves the prediction unknown.
+    if (!std::isfinite(statistical_deg)) rep.predicted_roll_rms_deg = std::numeric_limits<double>::quiet_NaN();
   }
+  rep.frame_rotation_deg = detail::frame_rotation_deg(rep.K);
   rep.quality = detail::grade(rep);
   return R::success(std::move(rep));
 }

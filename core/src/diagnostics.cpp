@@ -8,8 +8,10 @@
 
 namespace magcal::detail {
 
-std::string set_label(std::size_t i, double azimuth_deg) {
+std::string set_label(std::size_t i, double azimuth_deg, const std::string& label) {
   char buf[64];
+  if (!label.empty()) return "set " + std::to_string(i) + " (" + label + ")";
+  if (std::isnan(azimuth_deg)) return "set " + std::to_string(i) + " (azimuth unknown)";
   std::snprintf(buf, sizeof buf, "set %zu (azimuth %g deg)", i, azimuth_deg);
   return buf;
 }
@@ -104,7 +106,9 @@ Quality grade(const CalibrationReport& r) {
   }
   for (std::size_t i = 0; i < r.azimuths.size(); ++i) {
     const AzimuthReport& a = r.azimuths[i];
-    const std::string who = "azimuth " + std::to_string(static_cast<long long>(std::lround(a.azimuth_deg)));
+    const std::string who = !a.label.empty()            ? a.label
+                            : std::isnan(a.azimuth_deg) ? "set " + std::to_string(i)
+                                                        : "azimuth " + std::to_string(static_cast<long long>(std::lround(a.azimuth_deg)));
     if (a.coverage.covered_deg < 300) {
       std::snprintf(buf, sizeof buf, "%s: only %.0f degrees of the turn covered (gap of %.0f deg from phase %.0f deg)",
                     who.c_str(), a.coverage.covered_deg, a.coverage.largest_gap_deg, a.coverage.gap_start_deg);
@@ -125,6 +129,12 @@ Quality grade(const CalibrationReport& r) {
       add(2, buf);
     }
   }
+  for (const AzimuthReport& a : r.azimuths)
+    if (std::isnan(a.azimuth_deg)) {
+      add(0, "azimuth angles unknown (labelled sets or turns): b is the mean of the centres (bias mean), "
+             "which needs no angle; no azimuth-offset model");
+      break;
+    }
   if (r.input_known && r.input.rejected > 0) {
     // Lines that were rejected are lines the device sent: a large share means
     // a wrong format or a bad link, and the samples that passed share its cause.

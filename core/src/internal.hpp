@@ -21,9 +21,12 @@ inline std::vector<double> strided_used(const PointSpan& p, std::size_t used, st
   return sub;
 }
 
-// Marks clipped samples: explicit limits when low < high, else plateaus at a
-// channel's extreme value (>= 3 samples and >= 0.5% of the set at exactly the
-// minimum or maximum). Returns how many were marked.
+// Marks clipped samples (core/src/saturation.cpp): explicit limits when
+// low < high, else a plateau at a channel's extreme value that the ellipse
+// fitted to the other samples would go beyond (a natural, quantised extreme
+// repeats its value too, but the curve turns there). Samples the span
+// excludes are set in `mask` as well and never count. Returns how many
+// samples were marked as clipped.
 std::size_t mark_saturated(const PointSpan& p, double low, double high, std::vector<std::uint8_t>& mask);
 
 // Robust refit: drops samples whose Sampson distance exceeds sigma_k robust
@@ -74,8 +77,35 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
 AzimuthOffset fit_azimuth_offset(const std::vector<double>& azimuth_deg, const std::vector<Vec2>& centres,
                                  const std::vector<Mat2>* cov = nullptr);
 
+// What the centres say about b's two estimators and about a new turn's
+// centre (core/src/prediction.cpp). Covariances in input units^2.
+struct BiasStatistics {
+  Mat2 scatter = Mat2::Zero();   // the centres' scatter about their mean beyond their noise
+  int scatter_dof = 0;
+  Mat2 mean_cov = Mat2::Zero();  // the mean's covariance from its noise and that scatter
+  Mat2 mean_cov_total = Mat2::Zero();  // the mean's expected squared error, the coupling it keeps included
+  double turn_var = 0;           // drift between turns of a set, per axis
+  double tau2 = 0;               // excess scatter about the harmonic model, per axis (drift)
+  int tau_dof = 0;
+  bool harmonic_valid = false;
+  Vec2 b{0, 0}, m{0, 0}, n{0, 0};
+  Eigen::Matrix<double, 6, 6> harmonic_cov = Eigen::Matrix<double, 6, 6>::Zero();  // of [b; m; n]
+  Mat2 coupling = Mat2::Zero();  // the coupling offset's covariance over a new, uniform azimuth
+};
+
+BiasStatistics bias_statistics(const std::vector<double>& azimuth_deg, const std::vector<Vec2>& centres,
+                               const std::vector<Mat2>& centre_cov, const std::vector<double>& turn_spread);
+// Whether the harmonic model's b has the lower expected squared error.
+bool harmonic_b_is_better(const BiasStatistics& s);
+// Fills the report's predicted errors and their budget (needs K, b,
+// output_radius, azimuth_offset and the per-set residuals in place).
+void predict_error(CalibrationReport& rep, const std::vector<EllipseUncertainty>& unc, const BiasStatistics& s);
+// Angle of the rotation in K's polar decomposition, degrees.
+double frame_rotation_deg(const Mat2& K);
+
 Quality grade(const CalibrationReport& r);
 
-std::string set_label(std::size_t i, double azimuth_deg);
+// "set 3 (azimuth 135 deg)", "set 3 (north)" for a label, "set 3 (azimuth unknown)".
+std::string set_label(std::size_t i, double azimuth_deg, const std::string& label = {});
 
 }  // namespace magcal::detail

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "decimal.hpp"
+#include "line_format.hpp"
 
 namespace magcal {
 namespace {
@@ -46,8 +47,10 @@ bool equal_ignoring_case(const std::string& a, const char* b) {
   return true;
 }
 
+}  // namespace
+
 // A short, printable excerpt of a line: safe to show whatever bytes it holds.
-std::string excerpt(const char* p, std::size_t n) {
+std::string detail::excerpt(const char* p, std::size_t n) {
   std::string out;
   const std::size_t lim = n < 60 ? n : 60;
   for (std::size_t i = 0; i < lim; ++i) {
@@ -63,6 +66,9 @@ std::string excerpt(const char* p, std::size_t n) {
   if (n > lim) out += "...";
   return out;
 }
+
+namespace {
+using detail::excerpt;
 
 int find_name(const std::vector<std::string>& names, std::initializer_list<const char*> wanted) {
   for (const char* w : wanted)
@@ -84,8 +90,10 @@ std::string excerpt_of_names(const std::vector<std::string>& names) {
   return excerpt(all.data(), all.size());
 }
 
+}  // namespace
+
 // A header names its columns: words, not arbitrary punctuation.
-bool looks_like_names(const std::vector<std::string>& names) {
+bool detail::looks_like_names(const std::vector<std::string>& names) {
   for (const auto& nm : names) {
     if (nm.empty()) return false;
     const unsigned char c0 = static_cast<unsigned char>(nm[0]);
@@ -99,6 +107,9 @@ bool looks_like_names(const std::vector<std::string>& names) {
   }
   return true;
 }
+
+namespace {
+using detail::looks_like_names;
 
 const char* const kXNames[] = {"x", "mag_x", "mx", "magx", "hx", "mag.x", "bx"};
 const char* const kYNames[] = {"y", "mag_y", "my", "magy", "hy", "mag.y", "by"};
@@ -142,6 +153,13 @@ Error validate(const ParserOptions& o) {
   if (c < 0 || c > 2) return bad("parser option checksum: unknown value " + std::to_string(c));
   for (const ColumnRef* r : {&o.x, &o.y, &o.azimuth, &o.time})
     if (r->index < -1) return bad("parser option column index " + std::to_string(r->index) + ": must be >= 0");
+  const int f = static_cast<int>(o.format);
+  if (f < 0 || f > 3) return bad("parser option format: unknown value " + std::to_string(f));
+  if (o.last_line != 0 && o.first_line > o.last_line)
+    return bad("parser option rows " + std::to_string(o.first_line) + ":" + std::to_string(o.last_line) +
+               ": the first line is after the last");
+  if (std::isnan(o.time_min) || std::isnan(o.time_max) || !(o.time_min <= o.time_max))
+    return bad("parser option time: the range is empty or not a number (time_min must be <= time_max)");
   return {};
 }
 
@@ -368,8 +386,18 @@ StreamParser::Learnt StreamParser::learn_layout(const Line& ln) {
   l.line = counts_.lines;
   bool numeric = true;
   double tmp;
+  // A header-less line may carry a text label where the azimuth column is
+  // (the first of 3 columns, or the chosen index): it is still a data line.
+  const int label_col = opt_.azimuth.index >= 0 ? opt_.azimuth.index : (l.fields == 3 && !opt_.azimuth.set() ? 0 : -1);
   for (std::size_t k = 0; k < l.fields && numeric; ++k)
-    numeric = detail::parse_decimal(ln.s + field_start_[k], field_end_[k] - field_start_[k], &tmp);
+    numeric = detail::parse_decimal(ln.s + field_start_[k], field_end_[k] - field_start_[k], &tmp) ||
+              (static_cast<int>(k) == label_col && l.fields >= 2 && field_end_[k] > field_start_[k] &&
+               detail::label_like(ln.s + field_start_[k], field_end_[k] - field_start_[k]) && [&] {
+                 for (std::size_t j = 0; j < l.fields; ++j)
+                   if (j != k && !detail::parse_decimal(ln.s + field_start_[j], field_end_[j] - field_start_[j], &tmp))
+                     return false;
+                 return true;
+               }());
   if (numeric) {
     if (!resolve_positional(l)) return Learnt::rejected;
   } else {
@@ -417,19 +445,36 @@ bool StreamParser::unconfirmed_header_was_stray(const Line& ln) {
   return true;
 }
 
+bool StreamParser::outside_rows() const {
+  return counts_.lines < opt_.first_line || (opt_.last_line != 0 && counts_.lines > opt_.last_line);
+}
+
 void StreamParser::classify(Line ln, std::vector<ParsedSample>& out, Error& err) {
   if (ln.n == 0 || *ln.s == '#') {
     ++counts_.skipped;
+    return;
+  }
+  if (layout_.known && outside_rows()) {
+    ++counts_.skipped, ++unselected_;
     return;
   }
   if (!check_bytes(ln)) return;
   if (!layout_.known) {
     Line body = ln;
     if (!strip_checksum(body, true)) return;
+    const LineFormat f = opt_.format != LineFormat::automatic ? opt_.format : detail::detect_line_format(body.s, body.n);
+    if (f != LineFormat::csv) {
+      if (learn_named(body, f) == Learnt::data) read_sample(body, out, err);
+      return;
+    }
     if (learn_layout(body) == Learnt::data) read_sample(body, out, err);
     return;
   }
   if (!strip_checksum(ln, false)) return;
+  if (layout_.format != LineFormat::csv) {
+    if (split_format(ln)) read_sample(ln, out, err);
+    return;
+  }
   if (header_unconfirmed_ && unconfirmed_header_was_stray(ln)) {
     if (learn_layout(ln) == Learnt::data) read_sample(ln, out, err);
     return;
@@ -438,7 +483,7 @@ void StreamParser::classify(Line ln, std::vector<ParsedSample>& out, Error& err)
 }
 
 void StreamParser::read_sample(const Line& ln, std::vector<ParsedSample>& out, Error& err) {
-  split(ln, layout_.delim);
+  if (layout_.format == LineFormat::csv) split(ln, layout_.delim);  // the other formats split in split_format
   const std::size_t nf = field_start_.size();
   if (nf != layout_.fields) {
     const std::string where = layout_.names.empty() ? "the first data line" : "the header";
@@ -456,8 +501,11 @@ void StreamParser::read_sample(const Line& ln, std::vector<ParsedSample>& out, E
     const std::size_t len = field_end_[col] - field_start_[col];
     const std::string name = static_cast<std::size_t>(col) < layout_.names.size() ? " '" + layout_.names[col] + "'" : "";
     if (!detail::parse_decimal(f, len, v)) {
+      const std::string since = col == layout_.az ? " (the azimuth column holds numbers since line " +
+                                                        std::to_string(az_kind_line_) + ")"
+                                                  : "";
       reject(Status::parse_error, "column " + std::to_string(col) + name + " (" + what + "): '" + excerpt(f, len) +
-                                      "' is not a finite decimal number");
+                                      "' is not a finite decimal number" + since);
       return false;
     }
     if (!(std::abs(*v) <= limit)) {
@@ -474,9 +522,27 @@ void StreamParser::read_sample(const Line& ln, std::vector<ParsedSample>& out, E
   smp.azimuth_deg = NAN;
   smp.t = NAN;
   if (!read(layout_.x, "x", limits::max_abs_sample, &smp.x) || !read(layout_.y, "y", limits::max_abs_sample, &smp.y) ||
-      !read(layout_.az, "azimuth", limits::max_abs_angle_deg, &smp.azimuth_deg) ||
       !read(layout_.t, "time", std::numeric_limits<double>::max(), &smp.t))
     return;
+  if (layout_.az >= 0) {
+    const char* f = ln.s + field_start_[layout_.az];
+    const std::size_t len = field_end_[layout_.az] - field_start_[layout_.az];
+    if (az_kind_ == AzKind::numbers || (az_kind_ == AzKind::unknown && detail::parse_decimal(f, len, &smp.azimuth_deg))) {
+      if (!read(layout_.az, "azimuth", limits::max_abs_angle_deg, &smp.azimuth_deg)) return;
+      if (az_kind_ == AzKind::unknown) az_kind_ = AzKind::numbers, az_kind_line_ = counts_.lines;
+    } else if (!read_azimuth(f, len, smp, err)) {
+      return;
+    }
+  }
+  if (opt_.selects_time() && layout_.t < 0) {
+    err = {Status::invalid_argument, "line " + std::to_string(counts_.lines) +
+                                         ": a time selection needs a time column (choose it by name or index)"};
+    return;
+  }
+  if (outside_rows() || (opt_.selects_time() && !(smp.t >= opt_.time_min && smp.t <= opt_.time_max))) {
+    ++counts_.skipped, ++unselected_;
+    return;
+  }
   if (counts_.samples >= opt_.max_samples) {
     reject(Status::limit_exceeded, "the parser's max_samples cap");
     err = {Status::limit_exceeded, "line " + std::to_string(counts_.lines) + ": more than " +

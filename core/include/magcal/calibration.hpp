@@ -31,8 +31,9 @@ enum class BiasModel : int {
   harmonic = 1,  // b from c_i = b + m cos(psi_i) + n sin(psi_i) (needs >= 3 distinct azimuths);
                  // with 4 or more, each c_i weighted by its covariance plus the scatter the
                  // noise does not explain (short noisy arcs weigh less, drift evens it out)
-  automatic = 2, // harmonic when the azimuths separate b from the harmonic terms, else mean;
-                 // for evenly spread azimuths and equal arcs about the mean
+  automatic = 2, // harmonic where its predicted error of b (the centres' noise and their scatter,
+                 // drift included) is lower than the mean's, else mean; for evenly spread
+                 // azimuths and equal arcs the two agree
 };
 
 const char* bias_model_name(BiasModel b) noexcept;  // "mean", "harmonic", "automatic"
@@ -63,12 +64,19 @@ Error validate(const CalibrationOptions& o);
 
 // One azimuth's data as given to calibrate().
 struct AzimuthInput {
-  double azimuth_deg = 0;  // heading; only used by BiasModel::harmonic and reports
+  // Heading; only used by BiasModel::harmonic and reports. NaN: unknown (a
+  // labelled set or a turn of an unlabelled log): the bias model is then
+  // mean (automatic says so in the quality reasons; harmonic fails).
+  double azimuth_deg = 0;
   PointSpan points;
+  std::string label;                         // the set's name in reports and errors ("north", "turn 3"); may be empty
+  std::uint64_t first_line = 0, last_line = 0;  // the source rows it came from (0: not from text)
 };
 
 struct AzimuthReport {
-  double azimuth_deg = 0;
+  double azimuth_deg = 0;  // NaN: unknown (see AzimuthInput)
+  std::string label;
+  std::uint64_t first_line = 0, last_line = 0;  // source rows, as given in AzimuthInput
   std::size_t samples = 0, used = 0;
   std::vector<std::uint32_t> outliers;   // indices into this set's samples
   std::vector<std::uint32_t> saturated;  // indices into this set's samples
@@ -89,6 +97,7 @@ struct AzimuthOffset {
   bool valid = false;  // needs >= 3 distinct azimuths that span the circle
   Vec2 b{0, 0}, m{0, 0}, n{0, 0};  // c(psi) = b + m cos psi + n sin psi
   bool weighted = false;  // fitted with each centre's covariance (short arcs weigh less), else unweighted
+  bool used_for_b = false;  // b is the model's (harmonic, or automatic where its predicted error is lower)
   std::vector<double> roll_error_deg;  // per azimuth: the largest roll error the offset causes
 };
 
@@ -107,8 +116,26 @@ struct CalibrationReport {
   // circle centres K (c_i - b), on the raw data and on the translated data.
   double centre_spread_raw = 0, centre_spread_translated = 0;
   Vec2 b_stderr{0, 0};
-  Mat2 K_stderr = Mat2::Zero();
+  Mat2 K_stderr = Mat2::Zero();  // one set: from the fit's covariance; several: from the spread of the K_i
+  // The roll error a user will see, degrees RMS, on new turns at other
+  // azimuths taken like this capture (its noise, its turns, its drift), with
+  // the calibration applied as it is (no heading): sample noise, the
+  // uncertainty of K and b, and the scatter of the centres across azimuths
+  // and turns (axial coupling, drift). docs/method.md, section 9.
   double predicted_roll_rms_deg = 0;
+  double predicted_roll_sigma_deg = 0;     // 1-sigma uncertainty of that prediction
+  double predicted_heading_rms_deg = 0;    // the same with the heading known at run time (offset model
+                                           // applied); NaN when no offset model was fitted
+  double predicted_tracker_rms_deg = 0;    // the same with the run-time tracker (RollTracker, kalman)
+  // The budget: predicted_roll_rms_deg is the root sum of squares of these.
+  double roll_error_noise_deg = 0;    // a new turn's roll read from noisy samples (the residual)
+  double roll_error_k_deg = 0;        // K's uncertainty (fit covariance, pooled over the sets)
+  double roll_error_b_deg = 0;        // b's uncertainty (its estimator's covariance, scatter included)
+  double roll_error_scatter_deg = 0;  // a new turn's own centre off b: coupling across azimuths, drift
+  // Angle of the rotation in K's polar decomposition K = R P (R a rotation,
+  // P symmetric positive definite), degrees: every roll moves by it against
+  // a frame-preserving K. 0 for the symmetric K form.
+  double frame_rotation_deg = 0;
   double output_radius = 0;  // radius of the calibrated circle (mean over azimuths)
   AzimuthOffset azimuth_offset;
   Quality quality;

@@ -37,7 +37,32 @@ inline constexpr std::size_t default_max_rejects_kept = 1000;
 // per line, which this cap turns into a clear error instead of hours of work.
 inline constexpr std::size_t max_sets = 10'000;
 
+// Bytes of one azimuth label (text in the azimuth column, "north"); the
+// distinct labels a parser keeps are capped by max_sets.
+inline constexpr std::size_t max_label_length = 64;
+
+// A time value's magnitude (any unit): the bound of an open time selection.
+inline constexpr double max_time_value = 1.7976931348623157e308;
+
+// Splitting a log into roll turns: a turn belongs to the same rotation plane
+// as the others when its own ellipse's shape (Q scaled to determinant 1)
+// lies within this Frobenius distance of the median turn's, and its centre
+// within this fraction of the median radius. One plane's turns differ by
+// noise and by the azimuth offset (a few percent); another plane's ellipse
+// differs in shape or centre by tens of percent.
+inline constexpr double turn_shape_tolerance = 0.15;
+inline constexpr double turn_centre_tolerance = 0.25;
+
 // Iterations of the geometric and joint refinements.
 inline constexpr int max_iterations = 10'000;
+
+// Clipped-sample detection without explicit ADC limits (core/src/saturation.cpp):
+// a candidate plateau holds at least this many samples (and 1% of the set)
+// at a channel's extreme value, with a run of this many in a row; it counts
+// as clipped when the ellipse fitted to the other samples reaches past it by
+// more than this many residual sigmas plus one quantisation step.
+inline constexpr std::size_t saturation_min_samples = 5;
+inline constexpr std::size_t saturation_min_run = 3;
+inline constexpr double saturation_margin_sigma = 3.0;
 
 }  // namespace magcal::limits

@@ -4,6 +4,12 @@
 // Accepts comma, tab, semicolon or whitespace separated columns, an optional
 // header with column names, '#' comments, blank lines, CRLF or LF, a UTF-8
 // BOM, and an optional NMEA-style checksum "*hh" at the end of each line.
+// Besides such columns (LineFormat::csv) it reads the lines sensor firmware
+// prints: MotionCal / SensorLab "Raw:ax,ay,az,gx,gy,gz,mx,my,mz" (raw) and
+// key-value pairs "mx: 12 my: -40", "X=1,Y=2" (keyvalue); with
+// LineFormat::automatic the first data line decides, and format() says
+// which. The azimuth column may hold numbers (degrees) or text labels
+// ("north", "yaw1"): labels group the sets, their angle is unknown.
 //
 // Every line is accounted for: it is a sample, a blank or comment line, a
 // header, or rejected with its line number and a reason (LineCounts adds up
@@ -46,6 +52,22 @@ enum class Checksum : int {
 const char* checksum_name(Checksum c) noexcept;  // "auto", "required", "ignored"
 bool parse_checksum(const char* name, Checksum* out) noexcept;
 
+// How lines carry their values (docs/usage.md, "Input formats").
+enum class LineFormat : int {
+  automatic = 0,  // the first data line decides (raw, keyvalue, else csv)
+  csv = 1,        // delimited columns, optional header
+  // MotionCal / SensorLab "Raw:" lines: nine integers named ax ay az gx gy gz
+  // mx my mz (x, y default to mx, my). Other "Word:numbers" lines the same
+  // sketches print ("Uni:", "Cal1:") carry no raw sample: counted as skipped.
+  raw = 2,
+  // "key: value" or "key=value" pairs; the first data line's keys are the
+  // header (the same column-name rules), later lines must repeat them.
+  keyvalue = 3,
+};
+
+const char* line_format_name(LineFormat f) noexcept;  // "auto", "csv", "raw", "keyvalue"
+bool parse_line_format(const char* name, LineFormat* out) noexcept;
+
 struct ParserOptions {
   // Defaults when unset: with a header, columns named x/y (or mag_x/mag_y,
   // mx/my, ...) and azimuth_deg/azimuth; without one, 2 columns = x,y and
@@ -56,6 +78,15 @@ struct ParserOptions {
   std::size_t max_line_length = limits::default_line_length;  // bytes
   std::size_t max_samples = limits::default_max_samples;      // samples kept before limit_exceeded; > 0
   std::size_t max_rejects_kept = limits::default_max_rejects_kept;  // rejected lines kept in detail
+  LineFormat format = LineFormat::automatic;
+  // Selection. Rows: 1-based input line numbers, inclusive; 0 = open end.
+  // Once the layout is known, a line outside the rows is counted as skipped
+  // without being read (a header before `first_line` is still read). Time:
+  // samples whose time column lies outside [time_min, time_max] (the time
+  // column's units) are counted as skipped; a finite bound needs a time column.
+  std::uint64_t first_line = 0, last_line = 0;
+  double time_min = -limits::max_time_value, time_max = limits::max_time_value;
+  bool selects_time() const { return time_min > -limits::max_time_value || time_max < limits::max_time_value; }
 };
 
 // True when `d` can separate numbers: not a line break, not a byte that can
@@ -70,6 +101,9 @@ struct ParsedSample {
   double azimuth_deg = 0;  // NaN when there is no azimuth column
   double t = 0;            // NaN when there is no time column
   std::uint64_t line = 0;  // 1-based line number
+  // When the azimuth column holds text: the label's index in
+  // StreamParser::labels() (azimuth_deg is then NaN); -1 otherwise.
+  std::int32_t label = -1;
 };
 
 struct RejectedLine {
@@ -107,6 +141,17 @@ class StreamParser {
   bool has_azimuth() const { return layout_.az >= 0; }
   bool has_time() const { return layout_.t >= 0; }
   bool checksummed() const { return checksum_seen_; }
+  // The line format in use: the option, or what `automatic` detected
+  // (automatic until the first data line).
+  LineFormat format() const { return layout_.known ? layout_.format : opt_.format; }
+  // The distinct azimuth labels in order of first appearance (empty when the
+  // azimuth column holds numbers); at most limits::max_sets.
+  const std::vector<std::string>& labels() const { return labels_; }
+  bool labelled_azimuth() const { return az_kind_ == AzKind::labels; }
+  // Of counts().skipped: lines outside the row/time selection, and device
+  // lines without a sample ("Uni:" and the like in the raw format).
+  std::uint64_t unselected() const { return unselected_; }
+  std::uint64_t device_lines() const { return device_lines_; }
   const ParserOptions& options() const { return opt_; }
   void reset();
 
@@ -117,9 +162,11 @@ class StreamParser {
     char delim = 0;
     std::size_t fields = 0;
     int x = -1, y = -1, az = -1, t = -1;
-    std::vector<std::string> names;  // header names; empty without a header
+    std::vector<std::string> names;  // header names (or raw/keyvalue field names); empty without a header
     std::uint64_t line = 0;          // the line that fixed it
+    LineFormat format = LineFormat::csv;
   };
+  enum class AzKind { unknown, numbers, labels };
   struct Line {
     char* s;
     std::size_t n;
@@ -130,11 +177,16 @@ class StreamParser {
   bool strip_checksum(Line& ln, bool header_possible);
   bool check_bytes(const Line& ln);
   void split(const Line& ln, char delim);
-  enum class Learnt { rejected, header, data };
+  enum class Learnt { rejected, header, data, skipped };
   Learnt learn_layout(const Line& ln);
   bool unconfirmed_header_was_stray(const Line& ln);
   bool resolve_header(Layout& l);
   bool resolve_positional(Layout& l);
+  Learnt learn_named(Line& ln, LineFormat f);
+  bool split_format(Line& ln);
+  bool split_named(Line& ln, LineFormat f, std::vector<std::string>* keys);
+  bool outside_rows() const;
+  bool read_azimuth(const char* f, std::size_t len, ParsedSample& smp, Error& err);
   void read_sample(const Line& ln, std::vector<ParsedSample>& out, Error& err);
   void reject(Status why, std::string message);
   void reject_at(std::uint64_t line, Status why, std::string message);
@@ -150,23 +202,33 @@ class StreamParser {
   std::string header_excerpt_;
   bool checksum_seen_ = false;
   std::vector<std::size_t> field_start_, field_end_;
+  AzKind az_kind_ = AzKind::unknown;
+  std::uint64_t az_kind_line_ = 0;
+  std::vector<std::string> labels_;
+  std::map<std::string, std::int32_t> label_index_;
+  std::uint64_t unselected_ = 0, device_lines_ = 0;
 };
 
-// Groups samples into one set per azimuth value as they arrive, in order of
-// first appearance (rows of one azimuth need not be contiguous); without an
-// azimuth column everything is one set at azimuth 0. More than `max_sets`
-// distinct azimuths is limit_exceeded, raised as soon as it happens, so a
-// column that is not an azimuth costs neither time nor memory.
+// Groups samples into one set per azimuth value (or label) as they arrive,
+// in order of first appearance (rows of one azimuth need not be
+// contiguous); without an azimuth column everything is one set at azimuth
+// 0. A labelled set's azimuth is NaN (unknown) and its label is kept. More
+// than `max_sets` distinct azimuths is limit_exceeded, raised as soon as it
+// happens, so a column that is not an azimuth costs neither time nor memory.
 struct SampleSets {
-  std::vector<double> azimuth_deg;
+  std::vector<double> azimuth_deg;               // NaN: unknown (a labelled set, or a turn)
   std::vector<std::vector<double>> xy;           // interleaved
-  std::vector<std::vector<std::uint64_t>> line;  // source line of each sample
+  std::vector<std::vector<std::uint64_t>> line;  // source line of each sample (when kept)
+  std::vector<std::string> label;                // per set: the label, "turn N", or empty
+  std::vector<std::uint64_t> first_line, last_line;  // per set: its first and last source line
 };
 
 class SetGrouper {
  public:
   explicit SetGrouper(std::size_t max_sets = limits::max_sets, bool keep_lines = true);
-  Error add(const ParsedSample* samples, std::size_t n);
+  // `labels`: the parser's labels() (read for samples with a label; it must
+  // hold every label index they carry), or null to name them by index.
+  Error add(const ParsedSample* samples, std::size_t n, const std::vector<std::string>* labels = nullptr);
   const SampleSets& sets() const { return sets_; }
   SampleSets take() { return std::move(sets_); }
 
@@ -175,11 +237,26 @@ class SetGrouper {
   bool keep_lines_;
   SampleSets sets_;
   std::map<double, std::size_t> index_;
+  std::map<std::int32_t, std::size_t> label_sets_;
   std::size_t last_ = 0;
   double last_az_;
+  std::int32_t last_label_ = -2;
 };
 
 Result<SampleSets> group_by_azimuth(const std::vector<ParsedSample>& samples,
-                                    std::size_t max_sets = limits::max_sets);
+                                    std::size_t max_sets = limits::max_sets,
+                                    const std::vector<std::string>* labels = nullptr);
+
+// Splits samples, in input order, into complete roll turns, each its own
+// set (azimuth unknown, label "turn N"): for logs without azimuth labels.
+// The phase is unwrapped around one ellipse fitted to all samples (the turn
+// detection of measure_coverage and the capture session); samples after the
+// last complete turn are left out. Every turn's own ellipse is checked
+// against the others' (shape and centre, limits::turn_shape_tolerance and
+// turn_centre_tolerance): a log holding several rotation planes fails with
+// not_ellipse naming the rows where the fit breaks down and a row range to
+// select. Fails with too_few_samples / insufficient_coverage when there is
+// no complete turn. Thread safe; safe on untrusted samples.
+Result<SampleSets> split_turns(const std::vector<ParsedSample>& samples, std::size_t max_sets = limits::max_sets);
 
 }  // namespace magcal
