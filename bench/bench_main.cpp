@@ -1,10 +1,13 @@
 // Speed of the fitting core, measured in one run: median of repeated calls.
 // Prints a Markdown table (time per call, samples per second) and, when built
 // with OpenCV, the ratio to cv::fitEllipse / fitEllipseDirect / fitEllipseAMS
-// on the same points. Usage: magcal_bench [--quick] [--once] [--sets N --per M]
+// on the same points. Usage: magcal_bench [--quick] [--once] [--cpu] [--sets N --per M]
+// (--cpu: time by this thread's CPU clock instead of the wall clock, for a
+// machine shared with other work, where wall time counts their slices too)
 // (--sets: only the many-sets calibration row, N sets of M samples, with the
 // process's peak RSS: run it alone to measure that row's memory).
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -34,17 +37,26 @@ namespace {
 
 bool quick = false;
 bool once = false;  // --once: one call per row (a slow baseline)
+bool cpu_clock = false;  // --cpu
 volatile double sink = 0;
+
+// Seconds on the wall clock or on this thread's CPU clock (--cpu).
+double now() {
+  if (!cpu_clock) return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 // Median seconds per call over enough repetitions to fill ~0.3 s (at least 5).
 double time_it(const std::function<void()>& f) {
   std::vector<double> t;
-  const auto start = Clock::now();
+  const double start = now();
   const double budget = quick ? 0.05 : 0.3;
-  while (t.size() < (once ? 1u : 5u) || (std::chrono::duration<double>(Clock::now() - start).count() < budget && t.size() < 2000)) {
-    const auto a = Clock::now();
+  while (t.size() < (once ? 1u : 5u) || (now() - start < budget && t.size() < 2000)) {
+    const double a = now();
     f();
-    t.push_back(std::chrono::duration<double>(Clock::now() - a).count());
+    t.push_back(now() - a);
   }
   std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
   return t[t.size() / 2];
@@ -130,6 +142,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     quick |= std::strcmp(argv[i], "--quick") == 0;
     once |= std::strcmp(argv[i], "--once") == 0;
+    cpu_clock |= std::strcmp(argv[i], "--cpu") == 0;
     if (std::strcmp(argv[i], "--sets") == 0 && i + 1 < argc) only_sets = std::strtoul(argv[++i], nullptr, 10);
     if (std::strcmp(argv[i], "--per") == 0 && i + 1 < argc) only_per = std::atoi(argv[++i]);
   }

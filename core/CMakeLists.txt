@@ -17,6 +17,15 @@ set_target_properties(magcal_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBI
 if(EMSCRIPTEN)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/moments.cpp PROPERTIES COMPILE_OPTIONS -msimd128)
 endif()
+# apply's loop (src/fast_atan2.hpp, selects only) vectorises only where the
+# compiler may evaluate both sides of a select: no trapping math (the library
+# never reads the FP exception flags; the values are the same IEEE
+# operations, so native and wasm agree bit for bit). In wasm, f64x2.
+set(MAGCAL_APPLY_OPTIONS -fno-trapping-math)
+if(EMSCRIPTEN)
+  list(APPEND MAGCAL_APPLY_OPTIONS -msimd128)
+endif()
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/apply.cpp PROPERTIES COMPILE_OPTIONS "${MAGCAL_APPLY_OPTIONS}")
 
 # fast_float (Debian's libfast-float-dev, header-only) reads the numbers.
 # Only its own folder goes on the include path: under Emscripten the whole

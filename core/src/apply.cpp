@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "fast_atan2.hpp"
 #include "magcal/limits.hpp"
 
 namespace magcal {
@@ -63,6 +64,48 @@ Error validate(const Calibration& c) {
   return {};
 }
 
+namespace {
+
+struct Kernel {
+  double k00, k01, k10, k11, bx, by;
+};
+
+// h = K (p - b) and its angle in degrees, written out in scalars: the same
+// operations in the same order as Eigen's 2x2 product, so the rolls are
+// those of K * (p - b) up to the atan2's stated error (detail::fast_atan2).
+template <bool XY, bool ROLL>
+inline __attribute__((always_inline)) void apply_loop(const Kernel& k, const double* in, std::size_t n,
+                                                      double* out_xy, double* out_roll) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = in[2 * i] - k.bx, dy = in[2 * i + 1] - k.by;
+    const double hx = k.k00 * dx + k.k01 * dy, hy = k.k10 * dx + k.k11 * dy;
+    if (XY) out_xy[2 * i] = hx, out_xy[2 * i + 1] = hy;
+    if (ROLL) out_roll[i] = detail::fast_atan2(hy, hx) * detail::kDegPerRad;
+  }
+}
+
+// x86-64: an AVX2 clone next to the SSE2 baseline, picked once at load time
+// (ifunc). AVX2's four lanes and one-instruction selects measured 3x SSE2's
+// rate here; no FMA is enabled, and the lanes compute the same IEEE
+// operations, so both clones give the same bits (tests/core/test_atan2.cpp).
+#if defined(__x86_64__) && defined(__ELF__) && !defined(__EMSCRIPTEN__) && \
+    (defined(__clang__) ? __clang_major__ >= 14 : defined(__GNUC__) && __GNUC__ >= 8)
+#define MAGCAL_APPLY_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define MAGCAL_APPLY_CLONES
+#endif
+
+// One loop per output combination, so that each is a straight loop the
+// compiler vectorises (SSE2 / AVX2 natively, f64x2 in wasm).
+MAGCAL_APPLY_CLONES void apply_block(const Kernel& k, const double* in, std::size_t n, double* out_xy,
+                                     double* out_roll) {
+  if (out_xy && out_roll) apply_loop<true, true>(k, in, n, out_xy, out_roll);
+  else if (out_xy) apply_loop<true, false>(k, in, n, out_xy, out_roll);
+  else if (out_roll) apply_loop<false, true>(k, in, n, out_xy, out_roll);
+}
+
+}  // namespace
+
 Error check_heading(double deg, const char* what) {
   if (std::isnan(deg) || std::abs(deg) <= limits::max_abs_angle_deg) return {};
   char b[120];
@@ -78,11 +121,8 @@ Error apply_calibration(const Calibration& c, const PointSpan& in, double* out_x
     const double psi = std::fmod(heading, 360.0) * M_PI / 180.0;
     b += c.m * std::cos(psi) + c.n * std::sin(psi);
   }
-  for (std::size_t i = 0; i < in.count; ++i) {
-    const Vec2 h = c.K * (in.at(i) - b);
-    if (out_xy) out_xy[2 * i] = h.x(), out_xy[2 * i + 1] = h.y();
-    if (out_roll) out_roll[i] = std::atan2(h.y(), h.x()) * 180.0 / M_PI;
-  }
+  const Kernel k{c.K(0, 0), c.K(0, 1), c.K(1, 0), c.K(1, 1), b.x(), b.y()};
+  apply_block(k, in.xy, in.count, out_xy, out_roll);
   return {};
 }
 

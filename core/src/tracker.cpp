@@ -1,5 +1,6 @@
 #include "magcal/tracker.hpp"
 
+#include "fast_atan2.hpp"
 #include "magcal/limits.hpp"
 
 #include <Eigen/Dense>
@@ -58,7 +59,7 @@ double RollTracker::push(double x, double y) {
   if (opt_.method == TrackerMethod::kalman) return push_kalman(h);
   if (opt_.predict_drift && refits_ >= 2) offset_ = centre_ + velocity_ * (double(count_) - mid_);
   const Vec2 c = h - offset_;
-  const double a = std::atan2(c.y(), c.x());
+  const double a = detail::fast_atan2(c.y(), c.x());
   if (have_last_) {
     double d = a - last_angle_;
     if (d > M_PI) d -= 2 * M_PI;

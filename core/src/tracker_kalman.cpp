@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "fast_atan2.hpp"
 #include "magcal/tracker.hpp"
 
 namespace magcal {
@@ -25,13 +26,13 @@ constexpr std::size_t kGateRun = 32;  // consecutive gated samples that mean a r
 
 }  // namespace
 
-double RollTracker::kalman_angle(const Vec2& h) { return std::atan2(h.y() - x_[1], h.x() - x_[0]); }
+double RollTracker::kalman_angle(const Vec2& h) { return detail::fast_atan2(h.y() - x_[1], h.x() - x_[0]); }
 
 double RollTracker::push_kalman(const Vec2& h) {
   if (!started_) {
     const double r0 = h.norm();
     if (!(r0 > 0)) {
-      const double roll = std::atan2(h.y(), h.x()) * 180.0 / M_PI;
+      const double roll = detail::fast_atan2(h.y(), h.x()) * 180.0 / M_PI;
       if (opt_.smooth_lag_deg > 0) record(h, kGated, 0, nullptr, roll);
       return roll;
     }
@@ -86,7 +87,9 @@ double RollTracker::push_kalman(const Vec2& h) {
   if (opt_.smooth_lag_deg > 0) std::memcpy(P_pred, P_, sizeof P_pred);
   // Update with the radial residual.
   const double ex = h.x() - x_[0], ey = h.y() - x_[1];
-  const double rho = std::hypot(ex, ey);
+  // sqrt, not hypot: an IEEE operation, so native and wasm agree bit for bit
+  // (libm hypots differ); the squares cannot overflow within max_abs_calibrated.
+  const double rho = std::sqrt(ex * ex + ey * ey);
   bool used = false;
   if (rho > 1e-9 * x_[4]) {
     const double H[kN] = {-ex / rho, -ey / rho, 0, 0, -1};

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "fast_atan2.hpp"
 #include "magcal/tracker.hpp"
 
 namespace magcal {
@@ -25,7 +26,7 @@ namespace {
 using Vec5 = Eigen::Matrix<double, 5, 1>;
 using Mat5 = Eigen::Matrix<double, 5, 5>;
 
-double roll_about(const double* h, const Vec5& x) { return std::atan2(h[1] - x(1), h[0] - x(0)) * 180.0 / M_PI; }
+double roll_about(const double* h, const Vec5& x) { return detail::fast_atan2(h[1] - x(1), h[0] - x(0)) * 180.0 / M_PI; }
 
 }  // namespace
 
