@@ -7,40 +7,6 @@
 
 namespace magcal::detail {
 
-std::size_t mark_saturated(const PointSpan& p, double low, double high, std::vector<std::uint8_t>& mask) {
-  std::size_t marked = 0;
-  if (low < high) {
-    for (std::size_t i = 0; i < p.count; ++i) {
-      const double x = p.xy[2 * i], y = p.xy[2 * i + 1];
-      if (x <= low || x >= high || y <= low || y >= high) marked += mask[i] == 0, mask[i] = 1;
-    }
-    return marked;
-  }
-  // A clipped channel shows as a plateau: many samples at exactly its
-  // extreme, with runs of consecutive ones (the signal stays past the rail).
-  // Noise alone repeats an extreme value a few times, rarely in a row.
-  const std::size_t min_total = std::max<std::size_t>(5, p.count / 100);
-  for (int axis = 0; axis < 2; ++axis) {
-    double lo = INFINITY, hi = -INFINITY;
-    for (std::size_t i = 0; i < p.count; ++i) lo = std::min(lo, p.xy[2 * i + axis]), hi = std::max(hi, p.xy[2 * i + axis]);
-    std::size_t nlo = 0, nhi = 0, run_lo = 0, run_hi = 0, best_lo = 0, best_hi = 0;
-    for (std::size_t i = 0; i < p.count; ++i) {
-      const double v = p.xy[2 * i + axis];
-      nlo += v == lo, nhi += v == hi;
-      run_lo = v == lo ? run_lo + 1 : 0, run_hi = v == hi ? run_hi + 1 : 0;
-      best_lo = std::max(best_lo, run_lo), best_hi = std::max(best_hi, run_hi);
-    }
-    if (best_lo < 3) nlo = 0;
-    if (best_hi < 3) nhi = 0;
-    const std::size_t min_run = min_total;
-    for (std::size_t i = 0; i < p.count; ++i) {
-      const double v = p.xy[2 * i + axis];
-      if ((v == lo && nlo >= min_run) || (v == hi && nhi >= min_run)) marked += mask[i] == 0, mask[i] = 1;
-    }
-  }
-  return marked;
-}
-
 namespace {
 
 // One rejection round's fit: moments and solve, without fit_ellipse's

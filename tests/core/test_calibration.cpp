@@ -165,7 +165,10 @@ TEST_CASE("uncertainty, quality grade and the azimuth-dependent offset") {
   CHECK(r.value.predicted_roll_rms_deg > 0);
   CHECK(r.value.quality.grade >= 'C');
   REQUIRE_FALSE(r.value.quality.reasons.empty());
-  CHECK(r.value.quality.reasons[0].find("azimuth 0: only ") != std::string::npos);
+  // The reasons say what the short arcs cost in degrees.
+  bool coverage = false;
+  for (const auto& why : r.value.quality.reasons) coverage |= why.find("coverage 150 deg") != std::string::npos;
+  CHECK(coverage);
   REQUIRE(r.value.azimuth_offset.valid);
   CHECK((r.value.azimuth_offset.m - sim.truth.m).norm() < 5);
   CHECK(r.value.azimuth_offset.n.norm() < 5);

@@ -65,4 +65,13 @@ inline constexpr std::size_t saturation_min_samples = 5;
 inline constexpr std::size_t saturation_min_run = 3;
 inline constexpr double saturation_margin_sigma = 3.0;
 
+// The grade (core/src/diagnostics.cpp) follows the predicted roll error RMS
+// on new turns, degrees: A up to the first bound, B up to the second, C, D,
+// and E beyond the last. A share of rejected input lines beyond these caps
+// the grade at B, D and E (the prediction trusts the accepted lines), and
+// more outliers than this share in a set caps it at C.
+inline constexpr double grade_band_deg[4] = {0.25, 0.5, 1.0, 2.0};
+inline constexpr double grade_rejected_share[3] = {0.01, 0.1, 0.5};
+inline constexpr double grade_outlier_share = 0.1;
+
 }  // namespace magcal::limits

@@ -1,0 +1,156 @@
+// Clipped-sample detection (core/src/saturation.cpp): a plateau at a rail is
+// caught, a quantised curve's natural extreme is not.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "helpers.hpp"
+#include "magcal/stream_parser.hpp"
+
+using namespace magcal;
+
+namespace {
+
+std::vector<AzimuthInput> inputs(const Simulation& s) {
+  std::vector<AzimuthInput> in;
+  for (const auto& set : s.sets) in.push_back({set.azimuth_deg, PointSpan{set.xy.data(), set.xy.size() / 2}});
+  return in;
+}
+
+// The longest run of one channel's extreme value, in samples.
+std::size_t longest_extreme_run(const SimSet& set) {
+  std::size_t best = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    double hi = -INFINITY;
+    const std::size_t n = set.xy.size() / 2;
+    for (std::size_t i = 0; i < n; ++i) hi = std::max(hi, set.xy[2 * i + axis]);
+    std::size_t run = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      run = set.xy[2 * i + axis] == hi ? run + 1 : 0;
+      best = std::max(best, run);
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("saturation: the simulator's clipped capture is still caught") {
+  SimOptions o;
+  o.saturation = 4200;
+  auto sim = simulate(o);
+  REQUIRE(sim.ok());
+  auto r = calibrate(inputs(sim.value), CalibrationOptions());
+  REQUIRE(r.ok());
+  std::size_t clipped = 0, sets_clipped = 0;
+  for (const auto& a : r.value.azimuths) clipped += a.saturated.size(), sets_clipped += !a.saturated.empty();
+  // Count what the rail really clipped: samples at exactly +-4200.
+  std::size_t at_rail = 0;
+  for (const auto& set : sim.value.sets)
+    for (double v : set.xy) at_rail += std::abs(v) == 4200;
+  MESSAGE("clipped samples marked " << clipped << " in " << sets_clipped << " sets; coordinates at the rail "
+                                     << at_rail);
+  CHECK(at_rail > 100);
+  CHECK(clipped > 0.8 * double(at_rail) / 2);  // a clipped sample has one or two coordinates at the rail
+  CHECK(clipped <= at_rail);
+  // And the calibration is the truth's: the shape error stays at the noise.
+  CHECK(shape_error(r.value.K, sim.value.truth.S) < 0.01);
+}
+
+TEST_CASE("saturation: a quantised unclipped ellipse with repeats at its extremes loses no sample") {
+  for (double q : {8.0, 20.0, 50.0}) {
+    SimOptions o;
+    o.noise = 0.5;
+    o.quantisation = q;
+    o.samples_per_turn = 3000;  // a slow roll: the curve dwells on its extreme value
+    o.axial_coupling = Vec2::Zero();
+    auto sim = simulate(o);
+    REQUIRE(sim.ok());
+    // The repeats are real: tens of samples in a row at a channel's maximum,
+    // about 2 sqrt(2 q / r) / dphi of them.
+    const std::size_t run = longest_extreme_run(sim.value.sets[0]);
+    CHECK(run >= 30);  // 1% of the set in a row: the old count-and-run rule took these
+    auto r = calibrate(inputs(sim.value), CalibrationOptions());
+    REQUIRE(r.ok());
+    std::size_t clipped = 0;
+    for (const auto& a : r.value.azimuths) clipped += a.saturated.size();
+    MESSAGE("quantisation " << q << ": longest run at an extreme " << run << ", samples marked clipped " << clipped);
+    CHECK(clipped == 0);
+  }
+}
+
+TEST_CASE("saturation: explicit ADC limits still mark every sample at or past them") {
+  SimOptions o;
+  auto sim = simulate(o);
+  REQUIRE(sim.ok());
+  CalibrationOptions c;
+  c.saturation_low = -4000, c.saturation_high = 4000;
+  auto r = calibrate(inputs(sim.value), c);
+  REQUIRE(r.ok());
+  std::size_t expect = 0, got = 0;
+  for (const auto& set : sim.value.sets)
+    for (std::size_t i = 0; i < set.xy.size() / 2; ++i)
+      expect += std::abs(set.xy[2 * i]) >= 4000 || std::abs(set.xy[2 * i + 1]) >= 4000;
+  for (const auto& a : r.value.azimuths) got += a.saturated.size();
+  CHECK(got == expect);
+}
+
+namespace {
+
+bool read_text(const std::string& path, std::string* out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  std::stringstream ss;
+  ss << f.rdbuf();
+  *out = ss.str();
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("saturation: no real, unclipped recording loses a sample") {
+  // Integer counts (the HMC5883L's, written in gauss: 1/1090 steps; the
+  // LSM9DS1's) at slow rolls repeat their extreme values several times in a
+  // row where the curve turns; the old plateau rule took 13 of 139 samples
+  // of one of them and cut its coverage from 326 to 311 degrees.
+  struct File {
+    const char* path;
+    const char* x;
+    const char* y;
+    int xi, yi;
+  };
+  const File files[] = {
+      {"sebkm_sensor_fusion/mag_bug_fixed.csv", nullptr, nullptr, 2, 3},
+      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-z-pointing-up__hmc5883l_compass.csv", "mag_x", "mag_y", -1, -1},
+      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-x-pointing-forward__hmc5883l_compass.csv", "mag_y", "mag_z", -1,
+       -1},
+      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-y-pointing-left__hmc5883l_compass.csv", "mag_x", "mag_z", -1,
+       -1},
+  };
+  for (const File& f : files) {
+    std::string text;
+    const std::string path = std::string(MAGCAL_REAL_DATA_DIR) + "/" + f.path;
+    if (!read_text(path, &text)) {
+      MESSAGE("skipped: " << path << " is absent (real data live outside the project)");
+      continue;
+    }
+    ParserOptions o;
+    if (f.x) o.x.name = f.x, o.y.name = f.y;
+    else o.x.index = f.xi, o.y.index = f.yi;
+    StreamParser p(o);
+    std::vector<ParsedSample> s;
+    p.feed(text.data(), text.size(), s);
+    p.finish(s);
+    std::vector<double> xy;
+    for (auto& v : s) xy.push_back(v.x), xy.push_back(v.y);
+    auto r = calibrate({{0, PointSpan{xy.data(), s.size()}}}, CalibrationOptions());
+    REQUIRE_MESSAGE(r.ok(), r.error.message);
+    const AzimuthReport& a = r.value.azimuths[0];
+    MESSAGE(std::string(f.path) << ": " << s.size() << " samples, " << a.saturated.size() << " marked clipped, coverage "
+                   << a.coverage.covered_deg << " deg");
+    CHECK(a.saturated.empty());
+  }
+}
