@@ -54,5 +54,6 @@ int run_evaluate(int argc, char** argv) {
   const auto sc = sweep ? magcal::eval::partial_noise_sweep() : magcal::eval::scenarios(fast, no_coupling);
   const auto rows = magcal::eval::run(sc, magcal::eval::methods(), seeds);
   std::fputs(magcal::eval::format_table(rows).c_str(), stdout);
+  std::fputs(magcal::eval::format_prediction_summary(rows).c_str(), stdout);
   return 0;
 }

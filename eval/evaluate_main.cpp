@@ -16,5 +16,6 @@ int main(int argc, char** argv) {
   }
   const auto rows = magcal::eval::run(magcal::eval::scenarios(fast, no_coupling), magcal::eval::methods(), seeds);
   std::fputs(magcal::eval::format_table(rows).c_str(), stdout);
+  std::fputs(magcal::eval::format_prediction_summary(rows).c_str(), stdout);
   return 0;
 }

@@ -1,10 +1,13 @@
 #include "evaluation.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <map>
 
 #include "magcal/compensation.hpp"
+#include "magcal/limits.hpp"
 #include "magcal/tracker.hpp"
 
 namespace magcal::eval {
@@ -49,6 +52,48 @@ Simulation held_out(const Scenario& s, std::uint64_t seed, bool drift) {
   return simulate(o).value;
 }
 
+// Held-out turns taken like the capture: its noise, drift, turns per set
+// and roll rate, full turns at 8 azimuths 22.5 degrees off the usual
+// fitting ones, without outliers or clipping (sample defects, not
+// conditions). `turns` overrides the capture's turns per set when > 0.
+Simulation held_like(const Scenario& s, std::uint64_t seed, int turns) {
+  SimOptions o = s.sim;
+  o.azimuths_deg.clear();
+  for (int k = 0; k < 8; ++k) o.azimuths_deg.push_back(22.5 + 45.0 * k);
+  o.coverage_deg = 360;
+  o.outlier_fraction = 0;
+  o.saturation = 0;
+  if (turns > 0) o.turns_per_azimuth = turns;
+  o.seed = seed + 9999;
+  return simulate(o).value;
+}
+
+// The grade band an error falls in (limits::grade_band_deg).
+char band_of(double deg) {
+  int b = 0;
+  while (b < 4 && deg > limits::grade_band_deg[b]) ++b;
+  return static_cast<char>('A' + b);
+}
+
+// Roll error of every turn (no warm-up turn skipped): one fixed reference offset.
+RollError all_turns_error(const Calibration& cal, const Simulation& held, bool heading) {
+  Simulation h = held;
+  for (auto& set : h.sets) {
+    // A leading empty turn makes held_out_error score from the first real one.
+    SimTurn t0;
+    t0.first = 0, t0.count = 0;
+    set.turns.insert(set.turns.begin(), t0);
+  }
+  return held_out_error(cal, h, heading ? Mode::heading : Mode::fixed);
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : (v[m - 1] + v[m]) / 2;
+}
+
 }  // namespace
 
 std::vector<Scenario> scenarios(bool fast, bool no_coupling) {
@@ -75,6 +120,11 @@ std::vector<Scenario> scenarios(bool fast, bool no_coupling) {
   { SimOptions c = o; c.azimuths_deg = {0, 120, 240}; add("3 azimuths", c); }
   { SimOptions c = o; c.azimuths_deg = {0, 90, 180, 270}; add("4 azimuths", c); }
   { SimOptions c = o; c.azimuths_deg = {0, 20, 40, 60, 80, 100, 120}; add("uneven azimuths", c); }
+  // Bunched on one side with drift between turns: extrapolating the offset
+  // model to the far side amplifies the drift (issue 18: its b 116 counts
+  // off against the mean's 54), where the mean only keeps the coupling.
+  { SimOptions c = o; c.azimuths_deg = {0, 15, 30, 45, 60, 75}; c.drift_per_turn = 40;
+    add("bunched azimuths, drift", c); }
   { SimOptions c = o; c.noise = 60; add("high noise", c); }
   { SimOptions c = o; c.turns_per_azimuth = 3; c.drift_per_turn = 20; add("3 turns per azimuth", c); }
   { SimOptions c = o; c.scale_y = 0.995; c.non_orthogonality_deg = 0.2; add("near-circular", c); }
@@ -88,7 +138,7 @@ std::vector<Scenario> scenarios(bool fast, bool no_coupling) {
       if (s.name == "clean" || s.name == "typical" || s.name == "outliers 3%" || s.name == "partial turns 120-270" ||
           s.name == "partial turns, noise 30, no coupling" || s.name == "ADC saturation" ||
           s.name == "partial turns, HMC5883L noise (11), no coupling" ||
-          s.name == "major axis near y")
+          s.name == "major axis near y" || s.name == "bunched azimuths, drift")
         f.push_back(s);
     return f;
   }
@@ -134,6 +184,9 @@ std::vector<MethodSpec> methods() {
   CalibrationOptions geo = CalibrationOptions();
   geo.method = Method::mse;
   v.push_back({"mse geometric robust", geo, 0});
+  CalibrationOptions mean_b = CalibrationOptions();
+  mean_b.bias = BiasModel::mean;
+  v.push_back({"joint robust, bias mean", mean_b, 0});
   v.push_back({"joint robust (default)", CalibrationOptions(), 0});
   return v;
 }
@@ -195,6 +248,7 @@ std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSp
     for (int seed = 1; seed <= seeds; ++seed) {
       const Simulation sim = simulate_scenario(s, static_cast<std::uint64_t>(seed));
       const Simulation hd = held_out(s, seed, true), hn = held_out(s, seed, false);
+      const Simulation hl = held_like(s, seed, 0), hl3 = held_like(s, seed, 3);
       std::vector<AzimuthInput> in;
       for (const auto& set : sim.sets) in.push_back({set.azimuth_deg, PointSpan{set.xy.data(), set.xy.size() / 2}});
       for (std::size_t k = 0; k < ms.size(); ++k) {
@@ -210,6 +264,26 @@ std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSp
           }
           cal = calibration_of(r.value);
           spread_raw = r.value.centre_spread_raw, spread_tr = r.value.centre_spread_translated;
+          const CalibrationReport& rep = r.value;
+          if (std::isfinite(rep.predicted_roll_rms_deg) && rep.predicted_roll_rms_deg > 0) {
+            const double obs = all_turns_error(cal, hl, false).rms;
+            row.pred_fixed += rep.predicted_roll_rms_deg, row.obs_fixed += obs;
+            row.ratio.push_back(obs / rep.predicted_roll_rms_deg);
+            row.inside_band += std::abs(obs - rep.predicted_roll_rms_deg) <= rep.predicted_roll_sigma_deg;
+            row.grade_right += rep.quality.grade == band_of(obs);
+            ++row.runs;
+            if (cal.has_azimuth_offset && std::isfinite(rep.predicted_heading_rms_deg)) {
+              const double oh = all_turns_error(cal, hl, true).rms;
+              row.pred_heading += rep.predicted_heading_rms_deg, row.obs_heading += oh;
+              row.ratio_heading.push_back(oh / rep.predicted_heading_rms_deg);
+              ++row.heading_runs;
+            }
+            if (k + 1 == ms.size()) {
+              const double ot = held_out_error(cal, hl3, Mode::tracked).rms;
+              row.pred_tracker += rep.predicted_tracker_rms_deg, row.obs_tracker += ot;
+              row.ratio_tracker.push_back(ot / rep.predicted_tracker_rms_deg);
+            }
+          }
         } else {
           cal.K = sim.truth.K;
           cal.b = sim.truth.b;
@@ -256,6 +330,11 @@ std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSp
         r.heading.rms /= d, r.heading.max /= d, r.k_only.rms /= d, r.k_only.max /= d;
         r.b_error /= d, r.k_shape /= d, r.spread_raw /= d, r.spread_translated /= d;
       }
+      if (r.runs > 0) {
+        r.pred_fixed /= r.runs, r.obs_fixed /= r.runs;
+        if (!r.ratio_tracker.empty()) r.pred_tracker /= r.runs, r.obs_tracker /= r.runs;
+      }
+      if (r.heading_runs > 0) r.pred_heading /= r.heading_runs, r.obs_heading /= r.heading_runs;
       rows.push_back(r);
     }
   }
@@ -270,33 +349,77 @@ std::string format_table(const std::vector<Row>& rows) {
     if (r.scenario != last) {
       std::snprintf(buf, sizeof buf,
                     "\n### %s\n\n| method | drift: RMS / max | no drift: RMS / max | heading known | K only | "
-                    "\\|b - b_true\\| | K shape err | spread raw | spread transl. |\n"
-                    "|---|---|---|---|---|---|---|---|---|\n",
+                    "\\|b - b_true\\| | K shape err | spread raw | spread transl. | like the capture: predicted / "
+                    "observed |\n"
+                    "|---|---|---|---|---|---|---|---|---|---|\n",
                     r.scenario.c_str());
       out += buf;
       last = r.scenario;
     }
     if (!r.ok) {
-      std::snprintf(buf, sizeof buf, "| %s | failed: %s | | | | | | | |\n", r.method.c_str(), r.error.c_str());
+      std::snprintf(buf, sizeof buf, "| %s | failed: %s | | | | | | | | |\n", r.method.c_str(), r.error.c_str());
     } else {
+      char pv[96] = "";
+      if (r.runs > 0) {
+        std::snprintf(pv, sizeof pv, "%.3f / %.3f", r.pred_fixed, r.obs_fixed);
+        if (r.heading_runs > 0)
+          std::snprintf(pv + std::strlen(pv), sizeof pv - std::strlen(pv), "; heading %.3f / %.3f", r.pred_heading,
+                        r.obs_heading);
+      }
       std::snprintf(buf, sizeof buf,
-                    "| %s%s | %.3f / %.2f | %.3f / %.2f | %.3f / %.2f | %.3f / %.2f | %.1f | %.4f | %.1f | %.1f |\n",
+                    "| %s%s | %.3f / %.2f | %.3f / %.2f | %.3f / %.2f | %.3f / %.2f | %.1f | %.4f | %.1f | %.1f | %s |\n",
                     r.method.c_str(), r.failures ? " (some seeds failed)" : "", r.drift.rms, r.drift.max,
                     r.nodrift.rms, r.nodrift.max, r.heading.rms, r.heading.max, r.k_only.rms, r.k_only.max,
-                    r.b_error, r.k_shape, r.spread_raw, r.spread_translated);
+                    r.b_error, r.k_shape, r.spread_raw, r.spread_translated, pv);
     }
     out += buf;
     if (r.tracked.rms > 0) {
-      std::snprintf(buf, sizeof buf, "| + run-time tracker | %.3f / %.2f | %.3f / %.2f | | | | | | |\n", r.tracked.rms,
-                    r.tracked.max, r.tracked_nodrift.rms, r.tracked_nodrift.max);
+      char pv[64] = "";
+      if (!r.ratio_tracker.empty()) std::snprintf(pv, sizeof pv, "%.3f / %.3f", r.pred_tracker, r.obs_tracker);
+      std::snprintf(buf, sizeof buf, "| + run-time tracker | %.3f / %.2f | %.3f / %.2f | | | | | | | %s |\n", r.tracked.rms,
+                    r.tracked.max, r.tracked_nodrift.rms, r.tracked_nodrift.max, pv);
       out += buf;
     }
     if (r.smoothed.rms > 0) {
-      std::snprintf(buf, sizeof buf, "| + tracker, smoothed (lag %.0f deg) | %.3f / %.2f | %.3f / %.2f | | | | | | |\n",
+      std::snprintf(buf, sizeof buf, "| + tracker, smoothed (lag %.0f deg) | %.3f / %.2f | %.3f / %.2f | | | | | | | |\n",
                     kSmoothLagDeg, r.smoothed.rms, r.smoothed.max, r.smoothed_nodrift.rms, r.smoothed_nodrift.max);
       out += buf;
     }
   }
+  return out;
+}
+
+std::string format_prediction_summary(const std::vector<Row>& rows) {
+  // Rows of calibrate() with predictions: per scenario the default's median
+  // ratio observed / predicted in each mode, then totals over every such row.
+  std::string out =
+      "\n### Predicted against observed (the default, held-out turns taken like the capture)\n\n"
+      "| scenario | predicted | observed | median observed/predicted | inside 1-sigma | grade right | heading: "
+      "median ratio | tracker: median ratio |\n|---|---|---|---|---|---|---|---|\n";
+  char buf[400];
+  std::vector<double> all;
+  int inside = 0, right = 0, runs = 0, scen = 0, scen_in = 0;
+  std::vector<double> all_h, all_t;
+  for (const Row& r : rows) {
+    if (r.runs == 0 || r.method != "joint robust (default)") continue;
+    const double med = median_of(r.ratio);
+    std::snprintf(buf, sizeof buf, "| %s | %.3f | %.3f | %.2f | %d/%d | %d/%d | %.2f | %.2f |\n", r.scenario.c_str(),
+                  r.pred_fixed, r.obs_fixed, med, r.inside_band, r.runs, r.grade_right, r.runs,
+                  median_of(r.ratio_heading), median_of(r.ratio_tracker));
+    out += buf;
+    all.insert(all.end(), r.ratio.begin(), r.ratio.end());
+    all_h.insert(all_h.end(), r.ratio_heading.begin(), r.ratio_heading.end());
+    all_t.insert(all_t.end(), r.ratio_tracker.begin(), r.ratio_tracker.end());
+    inside += r.inside_band, right += r.grade_right, runs += r.runs;
+    ++scen, scen_in += med >= 0.67 && med <= 1.5;
+  }
+  std::snprintf(buf, sizeof buf,
+                "\nOver %d scenarios and %d runs: median observed/predicted %.2f (heading %.2f, tracker %.2f); "
+                "scenarios with their median ratio in [0.67, 1.5]: %d/%d; runs inside the predicted 1-sigma band "
+                "%.0f%%; grade in the band of the observed error %.0f%% (target 90%%).\n",
+                scen, runs, median_of(all), median_of(all_h), median_of(all_t), scen_in, scen,
+                runs ? 100.0 * inside / runs : 0.0, runs ? 100.0 * right / runs : 0.0);
+  out += buf;
   return out;
 }
 

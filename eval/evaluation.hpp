@@ -38,7 +38,22 @@ struct Row {
   RollError heading;  // no drift, with the fitted azimuth-dependent offset and a known heading
   RollError k_only;   // no drift, each held-out turn's true centre as b: the error of K alone
   double b_error = 0, k_shape = 0, spread_raw = 0, spread_translated = 0;
+  // The report's prediction against what held-out turns taken like the
+  // capture show (its noise, drift and turns; full turns at 8 new azimuths,
+  // no outliers or clipping): means over seeds, in degrees RMS. Only for
+  // calibrate() rows. heading: the offset model applied at the known
+  // heading; tracker: the run-time tracker, turns 2-3 of 3.
+  double pred_fixed = 0, obs_fixed = 0, pred_heading = 0, obs_heading = 0, pred_tracker = 0, obs_tracker = 0;
+  int heading_runs = 0;               // seeds with an offset model (pred_heading, obs_heading over these)
+  std::vector<double> ratio;          // per seed: observed / predicted, fixed
+  std::vector<double> ratio_heading, ratio_tracker;
+  int inside_band = 0;                // seeds whose observed lies within predicted +- its 1-sigma
+  int grade_right = 0;                // seeds whose grade is the band of the observed error
+  int runs = 0;                       // seeds with a report
 };
+
+// The calibration summary over rows (predicted against observed).
+std::string format_prediction_summary(const std::vector<Row>& rows);
 
 // fast: the reduced set of the test suite. no_coupling: every scenario with
 // the axial field coupling removed, so that the no-drift column measures the
