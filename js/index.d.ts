@@ -136,7 +136,23 @@ export interface CalibrationReport {
   centreSpreadTranslated: number;
   bStderr: Vec2;
   KStderr: Mat2;
+  /**
+   * Roll error RMS (degrees) predicted on new turns at other azimuths taken
+   * like the capture, calibration applied without a heading (docs/method.md, section 9).
+   */
   predictedRollRmsDeg: number;
+  /** 1-sigma uncertainty of predictedRollRmsDeg. */
+  predictedRollSigmaDeg: number;
+  /** The same with the heading known (offset model applied); NaN without a model. */
+  predictedHeadingRmsDeg: number;
+  /** The same with the run-time tracker. */
+  predictedTrackerRmsDeg: number;
+  /** predictedRollRmsDeg's parts (root sum of squares), degrees RMS. */
+  rollErrorBudget: { noiseDeg: number; KDeg: number; bDeg: number; scatterDeg: number };
+  /** Rotation (degrees) in K's polar decomposition K = R P: every roll moves by it against a symmetric K. */
+  frameRotationDeg: number;
+  /** True when b is the azimuth-offset model's (bias harmonic, or automatic where its predicted error is lower). */
+  bFromOffsetModel: boolean;
   outputRadius: number;
   jointIterations: number;
   /** The parsed text input's line counts; null when the sets did not come from text. */

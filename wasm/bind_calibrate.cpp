@@ -135,6 +135,19 @@ val calibration_object(const CalibrationReport& r) {
   if (r.input_known) {
     val in = val::object();
     in.set("lines", static_cast<double>(r.input.lines));
+  rep.set("predictedRollSigmaDeg", r.predicted_roll_sigma_deg);
+  rep.set("predictedHeadingRmsDeg", r.predicted_heading_rms_deg);
+  rep.set("predictedTrackerRmsDeg", r.predicted_tracker_rms_deg);
+  {
+    val budget = val::object();
+    budget.set("noiseDeg", r.roll_error_noise_deg);
+    budget.set("KDeg", r.roll_error_k_deg);
+    budget.set("bDeg", r.roll_error_b_deg);
+    budget.set("scatterDeg", r.roll_error_scatter_deg);
+    rep.set("rollErrorBudget", budget);
+  }
+  rep.set("frameRotationDeg", r.frame_rotation_deg);
+  rep.set("bFromOffsetModel", r.azimuth_offset.used_for_b);
     in.set("samples", static_cast<double>(r.input.samples));
     in.set("skipped", static_cast<double>(r.input.skipped));
     in.set("header", static_cast<double>(r.input.header));

@@ -498,3 +498,16 @@ MAGCAL_API magcal_status magcal_simulation_truth(const magcal_simulation* s,
 #endif
 
 #endif /* MAGCAL_H */
+/* The error a user will see (docs/method.md, section 9), degrees RMS, on new
+ * turns at other azimuths taken like the capture. Appended to the ABI. */
+typedef struct magcal_prediction {
+  double roll_rms_deg;      /* calibration applied without a heading (= magcal_report_predicted_roll) */
+  double roll_sigma_deg;    /* 1-sigma uncertainty of roll_rms_deg */
+  double heading_rms_deg;   /* with the heading known (offset model applied); NaN without a model */
+  double tracker_rms_deg;   /* with the run-time tracker */
+  double noise_deg, k_deg, b_deg, scatter_deg; /* the budget: roll_rms_deg is their root sum of squares */
+  double frame_rotation_deg; /* rotation in K's polar decomposition K = R P */
+  int b_from_model;          /* 1 when b is the azimuth-offset model's, 0 for the mean of the centres */
+} magcal_prediction;
+MAGCAL_API magcal_status magcal_report_prediction(const magcal_report* r, magcal_prediction* out);
+

@@ -220,6 +220,21 @@ static void put1(double v, double* out) { *out = v; }
 VEC_GETTER(magcal_report_predicted_roll, predicted_roll_rms_deg, put1, rms_deg)
 VEC_GETTER(magcal_report_output_radius, output_radius, put1, radius)
 
+magcal_status magcal_report_prediction(const magcal_report* r, magcal_prediction* out) {
+  MAGCAL_REQUIRE("magcal_report_prediction", r && out, r ? "out is NULL" : "report is NULL");
+  const magcal::CalibrationReport& p = r->report;
+  out->roll_rms_deg = p.predicted_roll_rms_deg;
+  out->roll_sigma_deg = p.predicted_roll_sigma_deg;
+  out->heading_rms_deg = p.predicted_heading_rms_deg;
+  out->tracker_rms_deg = p.predicted_tracker_rms_deg;
+  out->noise_deg = p.roll_error_noise_deg, out->k_deg = p.roll_error_k_deg;
+  out->b_deg = p.roll_error_b_deg, out->scatter_deg = p.roll_error_scatter_deg;
+  out->frame_rotation_deg = p.frame_rotation_deg;
+  out->b_from_model = p.azimuth_offset.used_for_b ? 1 : 0;
+  clear_last_error();
+  return MAGCAL_OK;
+}
+
 char magcal_report_quality_grade(const magcal_report* r) { return r ? r->report.quality.grade : 0; }
 
 size_t magcal_report_quality_reason_count(const magcal_report* r) {

@@ -40,6 +40,15 @@ const REPORT = [
   ['K_stderr', 'KStderr', 'mat2?'], ['predicted_roll_rms_deg', 'predictedRollRmsDeg', 'num?'],
   ['output_radius', 'outputRadius', 'num?'], ['joint_iterations', 'jointIterations', 'int'],
   ['quality', 'quality', [['grade', 'grade', 'str'], ['reasons', 'reasons', 'strs']]],
+  // The predicted error and K's frame rotation (docs/method.md, section 9); documents
+  // written before they existed lack them (null here).
+  ['predicted_roll_sigma_deg', 'predictedRollSigmaDeg', 'num?', 'nullable'],
+  ['predicted_heading_rms_deg', 'predictedHeadingRmsDeg', 'num?', 'nullable'],
+  ['predicted_tracker_rms_deg', 'predictedTrackerRmsDeg', 'num?', 'nullable'],
+  ['roll_error_budget', 'rollErrorBudget', [['noise_deg', 'noiseDeg', 'num?'], ['K_deg', 'KDeg', 'num?'],
+    ['b_deg', 'bDeg', 'num?'], ['scatter_deg', 'scatterDeg', 'num?']], 'nullable'],
+  ['frame_rotation_deg', 'frameRotationDeg', 'num?', 'nullable'],
+  ['b_from_offset_model', 'bFromOffsetModel', 'bool', 'nullable'],
   // The parsed text input's line counts; null when the sets did not come from text.
   ['input', 'input', [['lines', 'lines', 'int'], ['samples', 'samples', 'int'], ['skipped', 'skipped', 'int'],
     ['header', 'header', 'int'], ['rejected', 'rejected', 'int']], 'nullable'],
