@@ -25,7 +25,7 @@ namespace {
 constexpr double kBound = 1e-11;  // the bound fast_atan2.hpp states, radians
 
 // FNV-1a over the little-endian bytes of each double, as the JS test does.
-std::uint64_t fnv1a(const std::vector<double>& v, std::uint64_t h = 1469598103934665603ull) {
+std::uint64_t fnv1a(const std::vector<double>& v, std::uint64_t h = 0xcbf29ce484222325ull) {
   for (double d : v) {
     std::uint64_t bits;
     std::memcpy(&bits, &d, 8);
@@ -149,7 +149,7 @@ TEST_CASE("apply's vectorised loop gives the scalar fast_atan2's bits, and the g
   for (std::size_t i = 0; i < n; ++i) x[i] = out[2 * i], y[i] = out[2 * i + 1];
   const std::uint64_t h = fnv1a(roll, fnv1a(y, fnv1a(x)));
   INFO("apply hash " << hex(h));
-  CHECK(h == 0xc5e01817a66a3c25ull);
+  CHECK(h == 0xa4442d5814ffaa8full);
 }
 
 TEST_CASE("the tracker's rolls hash to the constants the wasm build gives") {
@@ -188,7 +188,7 @@ TEST_CASE("the tracker's rolls hash to the constants the wasm build gives") {
   window.method = TrackerMethod::window;
   const std::uint64_t hk = run(kalman), hs = run(smoothed), hw = run(window);
   INFO("tracker hashes " << hex(hk) << " " << hex(hs) << " " << hex(hw));
-  CHECK(hk == 0x3e3fe92aa2e8e94full);
-  CHECK(hs == 0xe32a59eb21bac06eull);
-  CHECK(hw == 0xbba23b795e5f793bull);
+  CHECK(hk == 0x75ad57b8dd8edaddull);
+  CHECK(hs == 0xf5414b3476f80600ull);
+  CHECK(hw == 0x61b643886e7c49c9ull);
 }
