@@ -360,6 +360,8 @@ export interface StreamParser extends WasmOwned {
 export interface LiveFit extends WasmOwned {
   add(points: Points): void;
   addPoint(x: number, y: number): void;
+  /** Adds the samples one at a time and refits after each, in one call; NaN where a refit failed (fewer than 5 samples so far). */
+  addEach(points: Points, options?: { method?: Exclude<FitMethod, 'geometric'> }): { centreX: Float64Array; centreY: Float64Array; semiMajor: Float64Array; semiMinor: Float64Array; angleDeg: Float64Array };
   readonly count: number;
   /** Algebraic fits only (default 'taubin'); 'geometric' needs the samples. */
   fit(options?: { method?: Exclude<FitMethod, 'geometric'> }): EllipseFit;

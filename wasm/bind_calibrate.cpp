@@ -3,6 +3,7 @@
 // field, in camelCase, so js/src/json.js is a pure renaming.
 #include <emscripten/bind.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "convert.hpp"
@@ -225,25 +226,23 @@ Calibration read_calibration(const val& cal_in) {
 // The core's rule for a calibration from outside (magcal::validate).
 val validate_calibration_js(val cal_in) { return status_object(validate(read_calibration(cal_in))); }
 
-val apply_js(val cal_in, val xy_in, double heading_deg) {
+// x and y (same length, checked by the JS layer) -> one Float64Array
+// [x..., y..., rollDeg...] (js/src/core.js splits it), or the status object.
+// Separate columns in and one array out: the JS interleaving and two of the
+// three result copies cost more than apply itself.
+val apply_js(val cal_in, val x_in, val y_in, double heading_deg) {
   const Calibration c = read_calibration(cal_in);
   Error e = validate(c);
   if (e.status != Status::ok) return status_object(e);
-  const Doubles xy(xy_in);
-  const std::size_t n = xy.size() / 2;
-  std::vector<double> out(2 * n), roll(n);
-  e = apply_calibration(c, PointSpan{xy.data(), n, nullptr}, out.data(), roll.data(), heading_deg);
+  const Doubles xs(x_in), ys(y_in);
+  const std::size_t n = std::min(xs.size(), ys.size());
+  std::vector<double> xy(2 * n), out(2 * n), res(3 * n);
+  for (std::size_t i = 0; i < n; ++i) xy[2 * i] = xs[i], xy[2 * i + 1] = ys[i];
+  // A separate output: an aliased one takes the loop's scalar version.
+  e = apply_calibration(c, PointSpan{xy.data(), n, nullptr}, out.data(), res.data() + 2 * n, heading_deg);
   if (e.status != Status::ok) return status_object(e);
-  std::vector<double> x(n), y(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    x[i] = out[2 * i];
-    y[i] = out[2 * i + 1];
-  }
-  val o = ok_object();
-  o.set("x", f64(x));
-  o.set("y", f64(y));
-  o.set("rollDeg", f64(roll));
-  return o;
+  for (std::size_t i = 0; i < n; ++i) res[i] = out[2 * i], res[n + i] = out[2 * i + 1];
+  return f64(res);
 }
 
 val tracker_options_object(const TrackerOptions& t) {
@@ -275,6 +274,14 @@ class Tracker {
     const Doubles xy(xy_in);
     std::vector<double> roll(xy.size() / 2);
     for (std::size_t i = 0; i < roll.size(); ++i) roll[i] = t_.push(xy[2 * i], xy[2 * i + 1]);
+    return f64(roll);
+  }
+  // The same from separate x and y columns (what the JS API takes), so the
+  // JS side does not interleave them first.
+  val push_columns(val x_in, val y_in) {
+    const Doubles xs(x_in), ys(y_in);
+    std::vector<double> roll(std::min(xs.size(), ys.size()));
+    for (std::size_t i = 0; i < roll.size(); ++i) roll[i] = t_.push(xs[i], ys[i]);
     return f64(roll);
   }
   double push_one(double x, double y) { return t_.push(x, y); }
@@ -319,6 +326,7 @@ EMSCRIPTEN_BINDINGS(magcal_calibrate) {
   emscripten::class_<Tracker>("Tracker")
       .constructor<val, val>()
       .function("push", &Tracker::push)
+      .function("pushColumns", &Tracker::push_columns)
       .function("pushOne", &Tracker::push_one)
       .function("smoothed", &Tracker::smoothed)
       .function("finish", &Tracker::finish)

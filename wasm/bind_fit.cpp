@@ -71,6 +71,34 @@ class MomentsFit {
  public:
   void add(val xy_in) { m_.add(span_of(Doubles(xy_in))); }
   void add_point(double x, double y) { m_.add(x, y); }
+  // A live view's per-sample step for a whole block in one call: adds the
+  // samples one at a time and refits after each. Returns 5 numbers per
+  // sample [cx, cy, semiMajor, semiMinor, angleDeg] (NaN where that fit
+  // failed, e.g. fewer than 5 samples so far), or the status object when the
+  // method is unknown or geometric. Crossing Embind per sample (addPoint +
+  // fit) cost more than the refit itself.
+  val add_each(val xy_in, std::string method) {
+    FitMethod fm;
+    val err = val::undefined();
+    if (!method_of(method, &fm, &err)) return err;
+    if (fm == FitMethod::geometric)
+      return status_object(Error{Status::invalid_argument, "the geometric fit needs the samples, not moments"});
+    const Doubles xy(xy_in);
+    const std::size_t n = xy.size() / 2;
+    std::vector<double> out(5 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      m_.add(xy[2 * i], xy[2 * i + 1]);
+      const Result<EllipseFit> r = fit_ellipse_moments(m_, fm);
+      double* o = &out[5 * i];
+      if (r.ok()) {
+        const Ellipse& e = r.value.ellipse;
+        o[0] = e.centre.x(), o[1] = e.centre.y(), o[2] = e.semi_major, o[3] = e.semi_minor, o[4] = e.angle_deg;
+      } else {
+        for (int k = 0; k < 5; ++k) o[k] = NAN;
+      }
+    }
+    return f64(out);
+  }
   void clear() { m_.clear(); }
   double count() const { return static_cast<double>(m_.count()); }
   val fit(std::string method) const {
@@ -123,6 +151,7 @@ EMSCRIPTEN_BINDINGS(magcal_fit) {
       .constructor<>()
       .function("add", &MomentsFit::add)
       .function("addPoint", &MomentsFit::add_point)
+      .function("addEach", &MomentsFit::add_each)
       .function("clear", &MomentsFit::clear)
       .function("count", &MomentsFit::count)
       .function("fit", &MomentsFit::fit);

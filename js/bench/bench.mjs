@@ -12,14 +12,41 @@ import { createMagcal } from '../src/index.node.js';
 
 const argv = process.argv.slice(2);
 const quick = argv.includes('--quick');
+// --cpu: this process's CPU time (process.cpuUsage) over batches of calls
+// instead of the wall clock per call, for a machine shared with other work;
+// the native benchmark then runs with --cpu too (its thread's CPU clock).
+const cpu = argv.includes('--cpu');
 const nativeBin = argv.find((a) => !a.startsWith('--')) ?? process.env.MAGCAL_NATIVE_BENCH;
 const m = await createMagcal();
 let sink = 0;
+
+const cpuNow = () => {
+  const u = process.cpuUsage();
+  return (u.user + u.system) / 1e6;
+};
 
 /** Median seconds per call. */
 function timeIt(f) {
   const budget = quick ? 0.05 : 0.3;
   for (let i = 0; i < 3; i++) f(); // warm up
+  if (cpu) {
+    // cpuUsage counts in microseconds: batches of at least 5 ms, the median batch mean.
+    const means = [];
+    const start = cpuNow();
+    while (means.length < 5 || (cpuNow() - start < budget && means.length < 200)) {
+      let calls = 0;
+      const a = cpuNow();
+      let b = a;
+      while (b - a < 0.005) {
+        f();
+        calls++;
+        b = cpuNow();
+      }
+      means.push((b - a) / calls);
+    }
+    means.sort((x, y) => x - y);
+    return means[means.length >> 1];
+  }
   const t = [];
   const start = performance.now();
   while (t.length < 5 || ((performance.now() - start) / 1000 < budget && t.length < 2000)) {
@@ -74,8 +101,11 @@ for (const n of [100, 1000, 10000, 100000, 1000000]) {
       sink += live.fit({ method: 'direct' }).centre[0];
     }
   });
-  live.close();
   row('live refit: add 1 sample + direct refit (per sample)', 1, t / 1000);
+  // The same work in one call per block of 1000 samples (addEach).
+  const tb = timeIt(() => (sink += live.addEach(xy, { method: 'direct' }).centreX[999]));
+  row('live refit, batched: addEach of 1000 samples, direct refit after each (per sample)', 1, tb / 1000);
+  live.close();
 }
 for (const per of [1000, 100000]) {
   if (quick && per > 1000) break;
@@ -121,7 +151,7 @@ for (const per of [1000, 100000]) {
 /** @type {Map<string, number>} */
 const native = new Map();
 if (nativeBin) {
-  const r = spawnSync(nativeBin, quick ? ['--quick'] : [], { encoding: 'utf8', maxBuffer: 1 << 24 });
+  const r = spawnSync(nativeBin, [...(quick ? ['--quick'] : []), ...(cpu ? ['--cpu'] : [])], { encoding: 'utf8', maxBuffer: 1 << 24 });
   if (r.status !== 0) throw new Error(`${nativeBin} failed: ${r.stderr}`);
   for (const line of r.stdout.split('\n')) {
     const c = line.split('|').map((x) => x.trim());

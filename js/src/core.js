@@ -4,7 +4,7 @@
  * @module magcal/core
  */
 import { MagcalError, STATUS_NAMES, check, invalid } from './errors.js';
-import { limit, mergeOptions, normaliseSets, toFinite, toPoints } from './validate.js';
+import { limit, mergeOptions, normaliseSets, toF64, toFinite, toPoints } from './validate.js';
 import { createStreamParser } from './parser.js';
 import { simulateWith } from './simulate.js';
 import { own, release } from './dispose.js';
@@ -189,10 +189,15 @@ export function makeApi(mod) {
     apply(calibration, x, y, options) {
       const cal = checkCalibration(mod, calibration);
       const o = mergeOptions(options, { headingDeg: NaN }, 'options');
-      const xy = toPoints({ x, y }, 'samples');
-      limit(xy.length / 2);
-      const r = check(call(() => mod.apply(cal, xy, o.headingDeg)));
-      return { x: r.x, y: r.y, rollDeg: r.rollDeg };
+      // x and y cross as they are (no interleaving in JS) and the result as
+      // one array [x..., y..., roll...]: one copy out instead of three.
+      const xs = toF64(x, 'samples.x'), ys = toF64(y, 'samples.y');
+      if (xs.length !== ys.length) throw new MagcalError('SIZE_MISMATCH', `samples: x has ${xs.length} values, y has ${ys.length}`);
+      limit(xs.length);
+      const r = call(() => mod.apply(cal, xs, ys, o.headingDeg));
+      if (!(r instanceof Float64Array)) check(r);
+      const n = xs.length;
+      return { x: r.subarray(0, n), y: r.subarray(n, 2 * n), rollDeg: r.subarray(2 * n, 3 * n) };
     },
 
     /** The core's seeded simulator with ground truth. */
@@ -260,9 +265,10 @@ export function makeApi(mod) {
         push(x, y) {
           alive();
           if (typeof x === 'number' && typeof y === 'number') return Float64Array.of(call(() => t.pushOne(x, y)));
-          const xy = toPoints({ x, y }, 'samples');
-          limit(xy.length / 2);
-          return call(() => t.push(xy));
+          const xs = toF64(x, 'samples.x'), ys = toF64(y, 'samples.y');
+          if (xs.length !== ys.length) throw new MagcalError('SIZE_MISMATCH', `samples: x has ${xs.length} values, y has ${ys.length}`);
+          limit(xs.length);
+          return call(() => t.pushColumns(xs, ys));
         },
         smoothed() {
           alive();
@@ -314,6 +320,29 @@ export function makeApi(mod) {
         addPoint(x, y) {
           alive();
           call(() => m.addPoint(toFinite(x, 'x'), toFinite(y, 'y')));
+        },
+        /**
+         * Adds the samples one at a time and refits after each, in one call
+         * (a live view's per-sample refit for a whole block): columns of n
+         * numbers each, NaN where that refit failed (fewer than 5 samples so far).
+         */
+        addEach(points, options) {
+          alive();
+          const o = mergeOptions(options, { method: 'taubin' }, 'options');
+          const xy = toPoints(points, 'points');
+          limit(xy.length / 2);
+          const r = call(() => m.addEach(xy, String(o.method)));
+          if (!(r instanceof Float64Array)) check(r);
+          const n = r.length / 5;
+          const cols = { centreX: new Float64Array(n), centreY: new Float64Array(n), semiMajor: new Float64Array(n), semiMinor: new Float64Array(n), angleDeg: new Float64Array(n) };
+          for (let i = 0; i < n; i++) {
+            cols.centreX[i] = r[5 * i];
+            cols.centreY[i] = r[5 * i + 1];
+            cols.semiMajor[i] = r[5 * i + 2];
+            cols.semiMinor[i] = r[5 * i + 3];
+            cols.angleDeg[i] = r[5 * i + 4];
+          }
+          return cols;
         },
         get count() {
           alive();
