@@ -3,6 +3,7 @@
 // arithmetic only, no libm), hashed the same way (FNV-1a over each double's
 // little-endian bytes), must give the constants the native test asserts.
 // A difference means a libm call or a contraction crept into the loop.
+// Also: the batched live refit (addEach) gives the per-sample calls' bits.
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { createMagcal } from '../src/index.node.js';
@@ -82,3 +83,35 @@ test('the tracker in wasm gives the native bits (kalman, smoother, window)', () 
   );
 });
 
+
+test('LiveFit.addEach gives the bits of addPoint + fit after each sample', () => {
+  const n = 300, x = new Float64Array(n), y = new Float64Array(n);
+  for (let i = 0; i < n; i++) {
+    x[i] = 1500 + 2000 * Math.cos(0.05 * i) + (i % 7) * 0.25;
+    y[i] = -900 + 1600 * Math.sin(0.05 * i) - (i % 5) * 0.5;
+  }
+  const one = m.createLiveFit(), batch = m.createLiveFit();
+  const r = batch.addEach({ x, y }, { method: 'direct' });
+  assert.equal(r.centreX.length, n);
+  assert.equal(batch.count, n);
+  let fitted = 0;
+  for (let i = 0; i < n; i++) {
+    one.addPoint(x[i], y[i]);
+    let f = null;
+    try {
+      f = one.fit({ method: 'direct' });
+    } catch {
+      // too few samples yet: addEach gives NaN there
+    }
+    if (f === null) {
+      assert.ok(Number.isNaN(r.centreX[i]) && Number.isNaN(r.angleDeg[i]), `sample ${i}`);
+      continue;
+    }
+    fitted++;
+    assert.deepEqual([r.centreX[i], r.centreY[i], r.semiMajor[i], r.semiMinor[i], r.angleDeg[i]], [f.centre[0], f.centre[1], f.semiMajor, f.semiMinor, f.angleDeg], `sample ${i}`);
+  }
+  assert.ok(fitted >= n - 5, `${fitted} fits`);
+  assert.throws(() => batch.addEach({ x, y }, { method: 'geometric' }), /geometric/);
+  one.close();
+  batch.close();
+});
