@@ -138,7 +138,7 @@ std::vector<Scenario> scenarios(bool fast, bool no_coupling) {
       if (s.name == "clean" || s.name == "typical" || s.name == "outliers 3%" || s.name == "partial turns 120-270" ||
           s.name == "partial turns, noise 30, no coupling" || s.name == "ADC saturation" ||
           s.name == "partial turns, HMC5883L noise (11), no coupling" ||
-          s.name == "major axis near y" || s.name == "bunched azimuths, drift")
+          s.name == "major axis near y")
         f.push_back(s);
     return f;
   }

@@ -11,6 +11,9 @@ message("${out}")
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "magcal calibrate ${FILE} failed (${rc}): ${err}")
 endif()
-if(NOT out MATCHES "quality: [ABCD]")
+# The grade follows the predicted roll error (docs/method.md, section 9): the
+# hand-held recording about a vertical axis, whose tilt leaves a 10% residual,
+# honestly grades E (6.3 deg predicted; its gyro says 18 deg).
+if(NOT out MATCHES "quality: [ABCDE]")
   message(FATAL_ERROR "no quality grade in the report")
 endif()
