@@ -92,8 +92,13 @@ export interface CalibrateOptions extends Partial<CalibrationOptions> {
   computeUncertainty?: boolean;
 }
 
-/** One azimuth's data for calibrate(): x and y (or interleaved xy) in ADC counts. */
-export type AzimuthSet = { azimuthDeg: number } & ({ x: Numbers; y: Numbers } | { xy: Numbers });
+/**
+ * One azimuth's data for calibrate(): x and y (or interleaved xy) in ADC counts.
+ * azimuthDeg NaN: unknown (a labelled set or a turn; the bias is then the mean);
+ * label and the source rows firstLine..lastLine go into the report.
+ */
+export type AzimuthSet = { azimuthDeg: number; label?: string | null; firstLine?: number; lastLine?: number } & (
+  { x: Numbers; y: Numbers } | { xy: Numbers });
 /** All sets in one interleaved buffer: counts[i] samples at azimuthsDeg[i], back to back. */
 export interface InterleavedSets {
   xy: Numbers;
@@ -103,7 +108,12 @@ export interface InterleavedSets {
 
 /** Per-azimuth details of a calibration (the schema's report.azimuths[i]). */
 export interface AzimuthReport {
+  /** NaN when unknown (a labelled set or a turn). */
   azimuthDeg: number;
+  /** The set's label ("north", "turn 3"), or null. */
+  label: string | null;
+  /** Source rows [first, last] the set came from, or null. */
+  rows: [number, number] | null;
   samples: number;
   used: number;
   /** Indices into this set's samples. */
@@ -159,6 +169,13 @@ export interface CalibrationReport {
   input: LineCounts | null;
   quality: { grade: string; reasons: string[] };
   azimuths: AzimuthReport[];
+  /**
+   * The report as text for a person, as `magcal calibrate` prints it after
+   * its title line (the core's one formatter). Present on results of
+   * calibrate(); not part of the JSON document, so absent after
+   * calibrationFromJSON().
+   */
+  text?: string;
 }
 
 /** b(psi) = b + m cos(psi) + n sin(psi) for a known heading psi. */
@@ -286,7 +303,16 @@ export interface StreamParserOptions {
   maxRejectsKept?: number;
   /** NMEA-style "*hh" line checksums: 'auto' (default: checked where present, then required), 'required' or 'ignored'. */
   checksum?: 'auto' | 'required' | 'ignored';
+  /** Line format (default 'auto': the first data line decides); docs/usage.md "Input formats". */
+  format?: LineFormat;
+  /** Input line numbers [first, last], 1-based, inclusive; null: open end. Lines outside are skipped. */
+  rows?: [number | null, number | null];
+  /** Samples whose time column lies in [t0, t1] (its units); null: open end. Needs a time column. */
+  timeRange?: [number | null, number | null];
 }
+
+/** 'csv' delimited columns; 'raw' MotionCal / SensorLab "Raw:" lines; 'keyvalue' "mx: 1 my: 2" pairs. */
+export type LineFormat = 'auto' | 'csv' | 'raw' | 'keyvalue';
 
 /** What became of every line: samples + skipped + header + rejected = lines. */
 export interface LineCounts {
@@ -308,6 +334,13 @@ export interface DetectedLayout {
   time: number;
   /** True once a data line carried a valid checksum. */
   checksummed: boolean;
+  /** The format in use: the option, or what 'auto' detected ('auto' until a data line). */
+  format: LineFormat;
+  /** True when the azimuth column holds text labels. */
+  labelled: boolean;
+  /** Of counts.skipped: lines outside rows/timeRange, and device lines without a sample ("Uni:"). */
+  unselected: number;
+  deviceLines: number;
 }
 
 /** The library's limits (magcal/limits.hpp). */
@@ -318,6 +351,7 @@ export interface Limits {
   maxLineLength: number;
   maxSets: number;
   maxIterations: number;
+  maxLabelLength: number;
 }
 
 /** Samples from one feed() or finish(), as columns. NaN where a column is absent. */
@@ -329,6 +363,8 @@ export interface ParsedBatch {
   t: Float64Array;
   /** 1-based source line of each sample. */
   line: Float64Array;
+  /** Index into parser.labels of each sample's azimuth label; -1 for a numeric azimuth. */
+  label: Int32Array;
 }
 
 export interface RejectedLine {
@@ -354,6 +390,8 @@ export interface StreamParser extends WasmOwned {
   readonly hasTime: boolean;
   readonly counts: LineCounts;
   readonly detected: DetectedLayout;
+  /** Azimuth labels in order of first appearance (batch.label indexes them); empty for a numeric azimuth column. */
+  readonly labels: string[];
 }
 
 /** Accumulated moments of a growing set: refits in O(1) per new sample. Owns wasm memory (see WasmOwned). */
@@ -463,6 +501,12 @@ export interface Magcal {
   /** Sample indices where each complete turn starts (the first is 0). */
   turnStarts(points: Points, ellipse: EllipseShape): number[];
   createStreamParser(options?: StreamParserOptions): StreamParser;
+  /**
+   * An unlabelled log's batches, in input order, into one set per complete roll turn
+   * ("turn 1", ...; azimuthDeg NaN). NOT_ELLIPSE naming the rows (and a rows selection)
+   * when the log holds several rotation planes; INSUFFICIENT_COVERAGE without a complete turn.
+   */
+  splitTurns(batches: ParsedBatch | ParsedBatch[]): GroupedSet[];
   createLiveFit(): LiveFit;
   /** The run-time tracker's defaults. */
   defaultTrackerOptions(): Required<TrackerOptions>;
@@ -507,7 +551,20 @@ export declare function groupByAzimuth(
   batches: ParsedBatch | ParsedBatch[],
   /** More distinct azimuths throw LIMIT_EXCEEDED; default limits().maxSets (10000). */
   maxSets?: number,
-): { azimuthDeg: number; x: Float64Array; y: Float64Array; line: Float64Array }[];
+  /** parser.labels, to name labelled sets (whose azimuthDeg is NaN). */
+  labels?: string[],
+): GroupedSet[];
+
+/** A set from groupByAzimuth() or splitTurns(), ready for calibrate(). */
+export interface GroupedSet {
+  azimuthDeg: number;
+  label: string | null;
+  x: Float64Array;
+  y: Float64Array;
+  line: Float64Array;
+  firstLine: number;
+  lastLine: number;
+}
 
 // Workers: `magcal/worker` (worker.d.ts), so that importing `magcal` never pulls a worker into a bundle.
 

@@ -101,6 +101,15 @@ val azimuth_object(const AzimuthReport& a) {
   o.set("turnCentreSpread", a.turn_centre_spread);
   o.set("centreStderr", vec2(a.centre_stderr));
   o.set("predictedRollRmsDeg", a.predicted_roll_rms_deg);
+  o.set("label", a.label.empty() ? val::null() : val(a.label));
+  if (a.first_line > 0) {
+    val rows = val::array();
+    rows.call<void>("push", static_cast<double>(a.first_line));
+    rows.call<void>("push", static_cast<double>(a.last_line));
+    o.set("rows", rows);
+  } else {
+    o.set("rows", val::null());
+  }
   return o;
 }
 
@@ -166,7 +175,8 @@ val calibration_object(const CalibrationReport& r) {
 
 // xy: all sets interleaved back to back; counts[i] samples in set i.
 // input: null, or the parser's line counts {lines, samples, skipped, header, rejected}.
-val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options, val input) {
+// meta: null, or per set {label: string | null, firstLine, lastLine} (checked in JS).
+val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options, val input, val meta) {
   CalibrationOptions opt;
   Error e = read_options(options, &opt);
   if (e.status != Status::ok) return status_object(e);
@@ -183,6 +193,12 @@ val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options, val inp
       return status_object({Status::size_mismatch, "set " + std::to_string(i) + ": count does not fit the samples"});
     sets[i].azimuth_deg = az[i];
     sets[i].points = PointSpan{xy.data() + 2 * at, static_cast<std::size_t>(n), nullptr};
+    if (meta.isArray()) {
+      const val m = meta[i];
+      if (m["label"].isString()) sets[i].label = m["label"].as<std::string>();
+      if (m["firstLine"].isNumber()) sets[i].first_line = static_cast<std::uint64_t>(m["firstLine"].as<double>());
+      if (m["lastLine"].isNumber()) sets[i].last_line = static_cast<std::uint64_t>(m["lastLine"].as<double>());
+    }
     at += static_cast<std::size_t>(n);
   }
   if (2 * at != xy.size())

@@ -33,6 +33,22 @@ ParserOptions read_parser_options(const val& o) {
   p.max_line_length = o["maxLineLength"].as<double>();
   p.max_samples = o["maxSamples"].as<double>();
   p.max_rejects_kept = o["maxRejectsKept"].as<double>();
+  const val f = o["format"];
+  if (f.isString() && !parse_line_format(f.as<std::string>().c_str(), &p.format)) p.format = static_cast<LineFormat>(-1);
+  // rows [first, last] and timeRange [min, max]; null or absent: open. The JS
+  // wrapper checks the types; the core checks the ranges.
+  const val rows = o["rows"];
+  if (rows.isArray()) {
+    const val a = rows[0], b = rows[1];
+    if (a.isNumber()) p.first_line = static_cast<std::uint64_t>(a.as<double>());
+    if (b.isNumber()) p.last_line = static_cast<std::uint64_t>(b.as<double>());
+  }
+  const val time = o["timeRange"];
+  if (time.isArray()) {
+    const val a = time[0], b = time[1];
+    if (a.isNumber()) p.time_min = a.as<double>();
+    if (b.isNumber()) p.time_max = b.as<double>();
+  }
   return p;
 }
 
@@ -93,11 +109,20 @@ class Parser {
     o.set("azimuth", p_.azimuth_column());
     o.set("time", p_.time_column());
     o.set("checksummed", p_.checksummed());
+    o.set("format", std::string(line_format_name(p_.format())));
+    o.set("labelled", p_.labelled_azimuth());
+    o.set("unselected", static_cast<double>(p_.unselected()));
+    o.set("deviceLines", static_cast<double>(p_.device_lines()));
     return o;
   }
   val header() const {
     val a = val::array();
     for (const std::string& h : p_.header()) a.call<void>("push", h);
+    return a;
+  }
+  val labels() const {
+    val a = val::array();
+    for (const std::string& l : p_.labels()) a.call<void>("push", l);
     return a;
   }
   void reset() { p_.reset(); }
@@ -107,12 +132,14 @@ class Parser {
   val batch(const Error& e) const {
     const std::size_t n = out_.size();
     std::vector<double> x(n), y(n), az(n), t(n), line(n);
+    std::vector<std::int32_t> label(n);
     for (std::size_t i = 0; i < n; ++i) {
       x[i] = out_[i].x;
       y[i] = out_[i].y;
       az[i] = out_[i].azimuth_deg;
       t[i] = out_[i].t;
       line[i] = static_cast<double>(out_[i].line);
+      label[i] = out_[i].label;
     }
     val o = status_object(e);
     o.set("count", static_cast<double>(n));
@@ -121,12 +148,49 @@ class Parser {
     o.set("azimuthDeg", f64(az));
     o.set("t", f64(t));
     o.set("line", f64(line));
+    o.set("label", owned_copy(val::global("Int32Array"), label.data(), n));
     return o;
   }
 
   StreamParser p_;
   std::vector<ParsedSample> out_;
 };
+
+// The core's split_turns over columns x, y, line (Float64Array): one set per
+// complete roll turn, {status, code, message, sets: [{label, azimuthDeg: NaN,
+// x, y, line, firstLine, lastLine}]}.
+val split_turns_js(val x_in, val y_in, val line_in) {
+  const std::vector<double> x = emscripten::convertJSArrayToNumberVector<double>(x_in);
+  const std::vector<double> y = emscripten::convertJSArrayToNumberVector<double>(y_in);
+  const std::vector<double> line = emscripten::convertJSArrayToNumberVector<double>(line_in);
+  if (x.size() != y.size() || x.size() != line.size())
+    return status_object(Error{Status::size_mismatch, "splitTurns: x, y and line differ in length"});
+  std::vector<ParsedSample> s(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    s[i].x = x[i], s[i].y = y[i], s[i].azimuth_deg = NAN;
+    s[i].line = line[i] >= 0 && line[i] < 9007199254740992.0 ? static_cast<std::uint64_t>(line[i]) : 0;
+  }
+  const Result<SampleSets> r = split_turns(s);
+  val o = status_object(r.error);
+  val sets = val::array();
+  for (std::size_t k = 0; r.ok() && k < r.value.xy.size(); ++k) {
+    const std::size_t n = r.value.xy[k].size() / 2;
+    std::vector<double> sx(n), sy(n), sl(n);
+    for (std::size_t i = 0; i < n; ++i)
+      sx[i] = r.value.xy[k][2 * i], sy[i] = r.value.xy[k][2 * i + 1], sl[i] = static_cast<double>(r.value.line[k][i]);
+    val e = val::object();
+    e.set("label", r.value.label[k]);
+    e.set("azimuthDeg", NAN);
+    e.set("x", f64(sx));
+    e.set("y", f64(sy));
+    e.set("line", f64(sl));
+    e.set("firstLine", static_cast<double>(r.value.first_line[k]));
+    e.set("lastLine", static_cast<double>(r.value.last_line[k]));
+    sets.call<void>("push", e);
+  }
+  o.set("sets", sets);
+  return o;
+}
 
 val default_parser_options_js() {
   const ParserOptions p;
@@ -135,6 +199,7 @@ val default_parser_options_js() {
   o.set("maxSamples", static_cast<double>(p.max_samples));
   o.set("maxRejectsKept", static_cast<double>(p.max_rejects_kept));
   o.set("checksum", std::string(checksum_name(p.checksum)));
+  o.set("format", std::string(line_format_name(p.format)));
   return o;
 }
 
@@ -147,6 +212,7 @@ val limits_js() {
   o.set("maxLineLength", static_cast<double>(limits::max_line_length));
   o.set("maxSets", static_cast<double>(limits::max_sets));
   o.set("maxIterations", limits::max_iterations);
+  o.set("maxLabelLength", static_cast<double>(limits::max_label_length));
   return o;
 }
 
@@ -156,6 +222,7 @@ EMSCRIPTEN_BINDINGS(magcal_parser) {
   emscripten::function("defaultParserOptions", &default_parser_options_js);
   emscripten::function("validateParserOptions", &validate_parser_options_js);
   emscripten::function("limits", &limits_js);
+  emscripten::function("splitTurns", &split_turns_js);
   emscripten::class_<Parser>("Parser")
       .constructor<val>()
       .function("feed", &Parser::feed)
@@ -169,5 +236,6 @@ EMSCRIPTEN_BINDINGS(magcal_parser) {
       .function("header", &Parser::header)
       .function("counts", &Parser::counts)
       .function("detected", &Parser::detected)
+      .function("labels", &Parser::labels)
       .function("reset", &Parser::reset);
 }

@@ -432,20 +432,48 @@ enum {
   MAGCAL_PARSER_Y_COLUMN = 8,
   MAGCAL_PARSER_AZIMUTH_COLUMN = 9,
   MAGCAL_PARSER_TIME_COLUMN = 10,
-  MAGCAL_PARSER_CHECKSUMMED = 11 /* 1 once a data line carried a valid checksum */
+  MAGCAL_PARSER_CHECKSUMMED = 11, /* 1 once a data line carried a valid checksum */
+  MAGCAL_PARSER_FORMAT_IN_USE = 12, /* MAGCAL_FORMAT_*: the option, or what AUTO detected (AUTO until a data line) */
+  MAGCAL_PARSER_LABELS = 13,      /* distinct azimuth labels (text in the azimuth column); see magcal_parser_label */
+  MAGCAL_PARSER_UNSELECTED = 14,  /* of SKIPPED: lines outside the row/time selection */
+  MAGCAL_PARSER_DEVICE_LINES = 15 /* of SKIPPED: device lines without a sample ("Uni:" in the raw format) */
 };
 MAGCAL_API int64_t magcal_parser_info(const magcal_parser* p, int id);
 
 /* Parameters set by id after magcal_parser_create and before the first
  * feed (MAGCAL_INVALID_ARGUMENT afterwards, for an unknown id, or for a
  * value outside magcal_parser_param_bounds). */
-enum { MAGCAL_PARSER_CHECKSUM = 0 };
+enum {
+  MAGCAL_PARSER_CHECKSUM = 0,
+  MAGCAL_PARSER_FORMAT = 1,      /* MAGCAL_FORMAT_* */
+  MAGCAL_PARSER_FIRST_LINE = 2,  /* rows: 1-based input line numbers, inclusive; 0 = open end */
+  MAGCAL_PARSER_LAST_LINE = 3
+};
+/* Values of MAGCAL_PARSER_FORMAT (magcal::LineFormat): AUTO detects from
+ * the first data line; CSV delimited columns; RAW MotionCal / SensorLab
+ * "Raw:ax,ay,az,gx,gy,gz,mx,my,mz" lines (x, y default to mx, my; other
+ * "Word:" lines such as "Uni:" are skipped); KEYVALUE "mx: 12 my: -40" or
+ * "X=1,Y=2" pairs, the keys resolved like header names. */
+enum { MAGCAL_FORMAT_AUTO = 0, MAGCAL_FORMAT_CSV = 1, MAGCAL_FORMAT_RAW = 2, MAGCAL_FORMAT_KEYVALUE = 3 };
 /* Values of MAGCAL_PARSER_CHECKSUM: an NMEA-style "*hh" at the end of a
  * line, the XOR of the bytes before '*' (after a leading '$'). AUTO: checked
  * where present, and required on every data line once one had it. */
 enum { MAGCAL_CHECKSUM_AUTO = 0, MAGCAL_CHECKSUM_REQUIRED = 1, MAGCAL_CHECKSUM_IGNORED = 2 };
 MAGCAL_API magcal_status magcal_parser_set(magcal_parser* p, int param, int value);
 MAGCAL_API magcal_status magcal_parser_param_bounds(int param, int* lowest, int* highest);
+/* Time selection, before the first feed like magcal_parser_set: samples
+ * whose time column lies outside [t_min, t_max] are counted as skipped
+ * (MAGCAL_PARSER_UNSELECTED); +-INFINITY for an open end. A finite bound
+ * needs a time column (feed fails with MAGCAL_INVALID_ARGUMENT otherwise). */
+MAGCAL_API magcal_status magcal_parser_select_time(magcal_parser* p, double t_min, double t_max);
+/* As magcal_parser_take_samples, with each sample's azimuth label index
+ * (magcal_parser_label; -1 for a numeric azimuth) into label_out (cap
+ * entries; may be NULL). A labelled sample's azimuth_deg is NaN. */
+MAGCAL_API magcal_status magcal_parser_take_labelled(magcal_parser* p, magcal_sample* out, int32_t* label_out,
+                                                     size_t cap, size_t* n_out);
+/* Azimuth label `index` (0 .. MAGCAL_PARSER_LABELS - 1), borrowed until
+ * magcal_parser_reset or _free; NULL out of range. */
+MAGCAL_API const char* magcal_parser_label(const magcal_parser* p, size_t index);
 
 /* ---- simulator ----------------------------------------------------------- */
 typedef struct magcal_simulation magcal_simulation;

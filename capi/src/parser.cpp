@@ -1,6 +1,8 @@
 // The incremental text parser handle. Samples queue inside the handle so a
 // caller can feed and drain at its own pace without a callback across the ABI.
 #include <cctype>
+#include <cmath>
+#include <limits>
 #include <cstring>
 #include <memory>
 
@@ -94,6 +96,11 @@ magcal_status magcal_parser_finish(magcal_parser* p) {
 }
 
 magcal_status magcal_parser_take_samples(magcal_parser* p, magcal_sample* out, size_t cap, size_t* n_out) {
+  return magcal_parser_take_labelled(p, out, nullptr, cap, n_out);
+}
+
+magcal_status magcal_parser_take_labelled(magcal_parser* p, magcal_sample* out, int32_t* label_out, size_t cap,
+                                          size_t* n_out) {
   static const char* fn = "magcal_parser_take_samples";
   return guard(fn, [&]() -> magcal_status {
     MAGCAL_REQUIRE(fn, p != nullptr, "parser is NULL");
@@ -105,6 +112,7 @@ magcal_status magcal_parser_take_samples(magcal_parser* p, magcal_sample* out, s
     for (std::size_t i = 0; i < n; ++i) {
       const magcal::ParsedSample& s = p->queue[p->head + i];
       out[i] = magcal_sample{s.x, s.y, s.azimuth_deg, s.t, s.line};
+      if (label_out) label_out[i] = s.label;
     }
     p->head += n;
     compact(p);
@@ -165,15 +173,27 @@ int64_t magcal_parser_info(const magcal_parser* p, int id) {
     case MAGCAL_PARSER_AZIMUTH_COLUMN: return q.azimuth_column();
     case MAGCAL_PARSER_TIME_COLUMN: return q.time_column();
     case MAGCAL_PARSER_CHECKSUMMED: return q.checksummed() ? 1 : 0;
+    case MAGCAL_PARSER_FORMAT_IN_USE: return static_cast<int64_t>(q.format());
+    case MAGCAL_PARSER_LABELS: return static_cast<int64_t>(q.labels().size());
+    case MAGCAL_PARSER_UNSELECTED: return static_cast<int64_t>(q.unselected());
+    case MAGCAL_PARSER_DEVICE_LINES: return static_cast<int64_t>(q.device_lines());
   }
   return fail(fn, MAGCAL_INVALID_ARGUMENT, "unknown parser info id " + std::to_string(id)), -1;
 }
 
 magcal_status magcal_parser_param_bounds(int param, int* lowest, int* highest) {
   static const char* fn = "magcal_parser_param_bounds";
-  MAGCAL_REQUIRE(fn, param == MAGCAL_PARSER_CHECKSUM, "unknown parser parameter " + std::to_string(param));
-  if (lowest) *lowest = MAGCAL_CHECKSUM_AUTO;
-  if (highest) *highest = MAGCAL_CHECKSUM_IGNORED;
+  // The bounds are the core's enums and line numbers (an int holds a row number).
+  int lo = 0, hi = 0;
+  switch (param) {
+    case MAGCAL_PARSER_CHECKSUM: lo = MAGCAL_CHECKSUM_AUTO, hi = MAGCAL_CHECKSUM_IGNORED; break;
+    case MAGCAL_PARSER_FORMAT: lo = static_cast<int>(magcal::LineFormat::automatic), hi = static_cast<int>(magcal::LineFormat::keyvalue); break;
+    case MAGCAL_PARSER_FIRST_LINE:
+    case MAGCAL_PARSER_LAST_LINE: lo = 0, hi = std::numeric_limits<int>::max(); break;
+    default: return fail(fn, MAGCAL_INVALID_ARGUMENT, "unknown parser parameter " + std::to_string(param));
+  }
+  if (lowest) *lowest = lo;
+  if (highest) *highest = hi;
   clear_last_error();
   return MAGCAL_OK;
 }
@@ -190,10 +210,38 @@ magcal_status magcal_parser_set(magcal_parser* p, int param, int value) {
                        std::to_string(lo) + ", " + std::to_string(hi) + "]");
     MAGCAL_REQUIRE(fn, !p->fed, "parameters are set before the first magcal_parser_feed");
     magcal::ParserOptions o = p->parser.options();
-    o.checksum = static_cast<magcal::Checksum>(value);
+    switch (param) {
+      case MAGCAL_PARSER_CHECKSUM: o.checksum = static_cast<magcal::Checksum>(value); break;
+      case MAGCAL_PARSER_FORMAT: o.format = static_cast<magcal::LineFormat>(value); break;
+      case MAGCAL_PARSER_FIRST_LINE: o.first_line = static_cast<std::uint64_t>(value); break;
+      case MAGCAL_PARSER_LAST_LINE: o.last_line = static_cast<std::uint64_t>(value); break;
+    }
+    const magcal::Error e = magcal::validate(o);
+    if (e.status != magcal::Status::ok) return fail(fn, e);
     p->parser = magcal::StreamParser(std::move(o));
     return MAGCAL_OK;
   });
+}
+
+magcal_status magcal_parser_select_time(magcal_parser* p, double t_min, double t_max) {
+  static const char* fn = "magcal_parser_select_time";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, p != nullptr, "parser is NULL");
+    MAGCAL_REQUIRE(fn, !p->fed, "the time selection is set before the first magcal_parser_feed");
+    magcal::ParserOptions o = p->parser.options();
+    // An infinite bound is the open end the core spells as its largest time.
+    o.time_min = std::isinf(t_min) && t_min < 0 ? -magcal::limits::max_time_value : t_min;
+    o.time_max = std::isinf(t_max) && t_max > 0 ? magcal::limits::max_time_value : t_max;
+    const magcal::Error e = magcal::validate(o);
+    if (e.status != magcal::Status::ok) return fail(fn, e);
+    p->parser = magcal::StreamParser(std::move(o));
+    return MAGCAL_OK;
+  });
+}
+
+const char* magcal_parser_label(const magcal_parser* p, size_t index) {
+  if (p == nullptr || index >= p->parser.labels().size()) return nullptr;
+  return p->parser.labels()[index].c_str();
 }
 
 }  // extern "C"

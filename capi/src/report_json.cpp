@@ -77,7 +77,10 @@ json azimuth_json(const magcal::AzimuthReport& a) {
               {"turns", a.coverage.turns},
               {"turn_centre_spread", a.turn_centre_spread},
               {"centre_stderr", vec(a.centre_stderr)},
-              {"predicted_roll_rms_deg", a.predicted_roll_rms_deg}};
+              {"predicted_roll_rms_deg", a.predicted_roll_rms_deg},
+              // A labelled set or a turn of an unlabelled log (azimuth_deg null), and its source rows.
+              {"label", a.label.empty() ? json(nullptr) : json(a.label)},
+              {"rows", a.first_line > 0 ? json::array({a.first_line, a.last_line}) : json(nullptr)}};
 }
 
 bool is_flat_array(const json& j) {

@@ -90,7 +90,15 @@ LineFormat detect_line_format(const char* s, std::size_t n) {
 bool label_like(const char* s, std::size_t n) {
   if (n == 0 || n > limits::max_label_length) return false;
   const unsigned char c0 = static_cast<unsigned char>(s[0]);
-  return is_alpha(s[0]) || s[0] == '_' || c0 >= 0x80;
+  if (!(is_alpha(s[0]) || s[0] == '_' || c0 >= 0x80)) return false;
+  // The spellings of a non-finite number are bad numbers, not labels.
+  for (const char* w : {"nan", "inf", "infinity"}) {
+    const std::size_t k = std::strlen(w);
+    bool same = n == k;
+    for (std::size_t i = 0; same && i < k; ++i) same = (s[i] | 0x20) == w[i];
+    if (same) return false;
+  }
+  return true;
 }
 
 }  // namespace detail

@@ -39,10 +39,12 @@ Error SetGrouper::add(const ParsedSample* samples, std::size_t n, const std::vec
           sets_.label.push_back(known ? (*labels)[static_cast<std::size_t>(s.label)]
                                       : "label " + std::to_string(s.label));
           sets_.azimuth_deg.push_back(NAN);
+          label_of_set_.push_back(s.label);
         } else {
           index_.emplace(az, found);
           sets_.label.emplace_back();
           sets_.azimuth_deg.push_back(az);
+          label_of_set_.push_back(-1);
         }
         sets_.xy.emplace_back();
         sets_.first_line.push_back(s.line);
@@ -59,6 +61,12 @@ Error SetGrouper::add(const ParsedSample* samples, std::size_t n, const std::vec
     if (keep_lines_) sets_.line[last_].push_back(s.line);
   }
   return {};
+}
+
+void SetGrouper::name_labels(const std::vector<std::string>& labels) {
+  for (std::size_t k = 0; k < label_of_set_.size(); ++k)
+    if (label_of_set_[k] >= 0 && static_cast<std::size_t>(label_of_set_[k]) < labels.size())
+      sets_.label[k] = labels[static_cast<std::size_t>(label_of_set_[k])];
 }
 
 Result<SampleSets> group_by_azimuth(const std::vector<ParsedSample>& samples, std::size_t max_sets,

@@ -5,7 +5,7 @@
  */
 import { MagcalError, STATUS_NAMES, check, invalid } from './errors.js';
 import { limit, mergeOptions, normaliseSets, toF64, toFinite, toPoints } from './validate.js';
-import { createStreamParser } from './parser.js';
+import { createStreamParser, splitTurns } from './parser.js';
 import { simulateWith } from './simulate.js';
 import { own, release } from './dispose.js';
 
@@ -180,9 +180,14 @@ export function makeApi(mod) {
     /** Multi-azimuth calibration; sets = [{azimuthDeg, x, y}] or {xy, counts, azimuthsDeg}. */
     calibrate(sets, options, input) {
       const opts = calibrationOptions(options);
-      const { xy, counts, azimuths } = normaliseSets(sets);
+      const { xy, counts, azimuths, meta } = normaliseSets(sets);
       const lines = input == null ? null : checkLineCounts(input);
-      return check(call(() => mod.calibrate(xy, counts, azimuths, opts, lines))).calibration;
+      return check(call(() => mod.calibrate(xy, counts, azimuths, opts, lines, meta))).calibration;
+    },
+
+    /** Batches of an unlabelled log into one set per complete roll turn (the core's split_turns). */
+    splitTurns(batches) {
+      return splitTurns(mod, call, batches);
     },
 
     /** h = K (h_m - b) and roll in degrees, as owned Float64Arrays. */

@@ -24,7 +24,7 @@ const OPTIONS = [
   ['max_iterations', 'maxIterations', 'int'],
 ];
 const AZIMUTH = [
-  ['azimuth_deg', 'azimuthDeg', 'num'], ['samples', 'samples', 'int'], ['used', 'used', 'int'],
+  ['azimuth_deg', 'azimuthDeg', 'num?'], ['samples', 'samples', 'int'], ['used', 'used', 'int'],
   ['outliers', 'outliers', 'ints'], ['saturated', 'saturated', 'ints'],
   ['raw_centre', 'rawCentre', 'vec2?'], ['translation', 'translation', 'vec2?'],
   ['K', 'K', 'mat2?'], ['b', 'b', 'vec2?'], ['semi_axes', 'semiAxes', 'vec2?'], ['angle_deg', 'angleDeg', 'num?'],
@@ -33,6 +33,8 @@ const AZIMUTH = [
   ['gap_start_deg', 'gapStartDeg', 'num?'], ['turns', 'turns', 'int'],
   ['turn_centre_spread', 'turnCentreSpread', 'num?'], ['centre_stderr', 'centreStderr', 'vec2?'],
   ['predicted_roll_rms_deg', 'predictedRollRmsDeg', 'num?'],
+  // A labelled set or a turn (azimuth_deg null) and its source rows [first, last]; null otherwise.
+  ['label', 'label', 'str', 'nullable'], ['rows', 'rows', 'ints', 'nullable'],
 ];
 const REPORT = [
   ['optimal_centre', 'optimalCentre', 'vec2?'], ['centre_spread_raw', 'centreSpreadRaw', 'num?'],

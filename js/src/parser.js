@@ -38,7 +38,23 @@ function bytesOf(chunk) {
 }
 
 /** @param {any} r */
-const batchOf = (r) => ({ count: r.count, x: r.x, y: r.y, azimuthDeg: r.azimuthDeg, t: r.t, line: r.line });
+const batchOf = (r) => ({ count: r.count, x: r.x, y: r.y, azimuthDeg: r.azimuthDeg, t: r.t, line: r.line, label: r.label });
+
+/**
+ * A selection [first, last]: either end a number or null (open).
+ * @param {unknown} v @param {string} name @param {boolean} lines 1-based line numbers (integers >= 1)
+ * @returns {[number | null, number | null] | undefined}
+ */
+function range(v, name, lines) {
+  if (v === undefined || v === null) return undefined;
+  if (!Array.isArray(v) || v.length !== 2) return invalid(`${name} must be [first, last] (either may be null), got ${String(v)}`);
+  return /** @type {[number | null, number | null]} */ (v.map((e) => {
+    if (e === null) return null;
+    if (lines ? !(Number.isSafeInteger(e) && e >= 1) : !(typeof e === 'number' && Number.isFinite(e)))
+      invalid(`${name} must hold ${lines ? '1-based line numbers' : 'finite times'} or null, got ${String(e)}`);
+    return e;
+  }));
+}
 
 // Chunks cross into the wasm heap in slices of this size, so that one huge
 // chunk cannot exhaust the capped heap (the parser is incremental anyway).
@@ -50,7 +66,8 @@ function mergeBatches(bs) {
   const count = bs.reduce((n, b) => n + b.count, 0);
   /** @type {any} */
   const out = { count };
-  for (const k of ['x', 'y', 'azimuthDeg', 't', 'line']) {
+  for (const k of ['x', 'y', 'azimuthDeg', 't', 'line', 'label']) {
+    if (!bs[0][k]) continue;
     const a = new /** @type {any} */ (bs[0][k].constructor)(count);
     let at = 0;
     for (const b of bs) a.set(b[k], at), (at += b[k].length);
@@ -67,9 +84,12 @@ function mergeBatches(bs) {
 export function createStreamParser(mod, call, options) {
   const columns = ['x', 'y', 'azimuth', 'time'];
   const given = options && typeof options === 'object' ? /** @type {Record<string, unknown>} */ (options) : {};
-  const rest = Object.fromEntries(Object.entries(given).filter(([k]) => !columns.includes(k)));
+  const rest = Object.fromEntries(Object.entries(given).filter(([k]) => !columns.includes(k) && k !== 'rows' && k !== 'timeRange'));
   const o = mergeOptions(options == null ? options : rest, { delimiter: '', ...mod.defaultParserOptions() }, 'options');
   for (const k of columns) o[k] = column(given[k], `options.${k}`);
+  o.rows = range(given.rows, 'options.rows', true);
+  o.timeRange = range(given.timeRange, 'options.timeRange', false);
+  if (typeof o.format !== 'string') invalid(`options.format must be 'auto', 'csv', 'raw' or 'keyvalue'`);
   if (typeof o.delimiter !== 'string' || o.delimiter.length > 1) invalid(`options.delimiter must be one character or '' (detect)`);
   if (typeof o.checksum !== 'string') invalid(`options.checksum must be 'auto', 'required' or 'ignored'`);
   for (const k of ['maxLineLength', 'maxSamples', 'maxRejectsKept'])
@@ -78,7 +98,7 @@ export function createStreamParser(mod, call, options) {
   check(mod.validateParserOptions(o));
 
   const p = call(() => new mod.Parser(o));
-  /** @type {null | {rejected: any[], rejectedCount: number, lines: number, samples: number, header: string[], hasAzimuth: boolean, hasTime: boolean, counts: any, detected: any}} */
+  /** @type {null | {rejected: any[], rejectedCount: number, lines: number, samples: number, header: string[], hasAzimuth: boolean, hasTime: boolean, counts: any, detected: any, labels: string[]}} */
   let done = null;
   const live = () => {
     if (done) invalid('this parser was finished or closed');
@@ -87,6 +107,7 @@ export function createStreamParser(mod, call, options) {
   const info = () => done || {
     rejected: p.rejected(), rejectedCount: p.rejectedCount(), lines: p.lines(), samples: p.samples(),
     header: p.header(), hasAzimuth: p.hasAzimuth(), hasTime: p.hasTime(), counts: p.counts(), detected: p.detected(),
+    labels: p.labels(),
   };
   const release = () => {
     if (done) return;
@@ -131,8 +152,10 @@ export function createStreamParser(mod, call, options) {
     get hasTime() { return info().hasTime; },
     /** What became of every line: samples + skipped + header + rejected = lines. */
     get counts() { return info().counts; },
-    /** The delimiter, field count and columns the parser detected. */
+    /** The delimiter, field count, columns and line format the parser detected. */
     get detected() { return info().detected; },
+    /** Azimuth labels (text in the azimuth column) in order of first appearance; batch.label indexes them. */
+    get labels() { return info().labels; },
   };
   registry?.register(parser, p, parser);
   return parser;
@@ -141,24 +164,33 @@ export function createStreamParser(mod, call, options) {
 /**
  * Groups parsed batches into one set per azimuth, in order of first
  * appearance, as the core's SetGrouper does (a missing azimuth counts as 0;
- * more than `maxSets` distinct azimuths is LIMIT_EXCEEDED). Counts first,
- * then fills typed arrays: no per-sample JS arrays. The result can be passed
- * to calibrate().
- * @param {Array<{count: number, x: Float64Array, y: Float64Array, azimuthDeg: Float64Array, line: Float64Array}>} batches
+ * a sample with a label (batch.label >= 0) goes to its label's set, whose
+ * azimuthDeg is NaN; more than `maxSets` distinct azimuths is
+ * LIMIT_EXCEEDED). Counts first, then fills typed arrays: no per-sample JS
+ * arrays. The result can be passed to calibrate().
+ * @param {Array<{count: number, x: Float64Array, y: Float64Array, azimuthDeg: Float64Array, line: Float64Array, label?: Int32Array}>} batches
  * @param {number} [maxSets]
- * @returns {Array<{azimuthDeg: number, x: Float64Array, y: Float64Array, line: Float64Array}>}
+ * @param {string[]} [labels] the parser's labels, to name labelled sets
+ * @returns {Array<{azimuthDeg: number, label: string | null, x: Float64Array, y: Float64Array, line: Float64Array, firstLine: number, lastLine: number}>}
  */
 // The default is magcal::limits::max_sets; js/test/corruption.test.mjs checks it against limits().
-export function groupByAzimuth(batches, maxSets = 10000) {
+export function groupByAzimuth(batches, maxSets = 10000, labels = []) {
   if (!Array.isArray(batches)) batches = [batches];
-  /** @type {Map<number, number>} */
+  // Numbers and labels never share a key: labels are kept as strings.
+  /** @type {Map<number | string, number>} */
   const index = new Map();
   /** @type {number[]} */
   const counts = [];
+  /** @type {(number | string)[]} */
   const keys = [];
+  const keyOf = (/** @type {any} */ b, /** @type {number} */ i) => {
+    const l = b.label ? b.label[i] : -1;
+    if (l >= 0) return `#${l}`;
+    return Number.isNaN(b.azimuthDeg[i]) ? 0 : b.azimuthDeg[i];
+  };
   for (const b of batches) {
     for (let i = 0; i < b.count; i++) {
-      const a = Number.isNaN(b.azimuthDeg[i]) ? 0 : b.azimuthDeg[i];
+      const a = keyOf(b, i);
       let k = index.get(a);
       if (k === undefined) {
         if (counts.length >= maxSets)
@@ -170,16 +202,38 @@ export function groupByAzimuth(batches, maxSets = 10000) {
       counts[k]++;
     }
   }
-  const sets = keys.map((a, k) => ({ azimuthDeg: a, x: new Float64Array(counts[k]), y: new Float64Array(counts[k]), line: new Float64Array(counts[k]) }));
+  const sets = keys.map((a, k) => {
+    const l = typeof a === 'string' ? Number(a.slice(1)) : -1;
+    return {
+      azimuthDeg: l >= 0 ? NaN : /** @type {number} */ (a),
+      label: l >= 0 ? (labels[l] ?? `label ${l}`) : null,
+      x: new Float64Array(counts[k]), y: new Float64Array(counts[k]), line: new Float64Array(counts[k]), firstLine: 0, lastLine: 0,
+    };
+  });
   const fill = new Array(sets.length).fill(0);
   for (const b of batches) {
     for (let i = 0; i < b.count; i++) {
-      const k = /** @type {number} */ (index.get(Number.isNaN(b.azimuthDeg[i]) ? 0 : b.azimuthDeg[i]));
+      const k = /** @type {number} */ (index.get(keyOf(b, i)));
       const s = sets[k], at = fill[k]++;
       s.x[at] = b.x[i];
       s.y[at] = b.y[i];
       s.line[at] = b.line[i];
+      if (at === 0) s.firstLine = b.line[i];
+      s.lastLine = b.line[i];
     }
   }
   return sets;
+}
+
+/**
+ * The core's split_turns: batches of an unlabelled log into one set per
+ * complete roll turn, in input order (label "turn N", azimuthDeg NaN).
+ * NOT_ELLIPSE naming the rows when the log holds several rotation planes.
+ * @param {any} mod @param {(fn: () => any) => any} call
+ * @param {Array<{count: number, x: Float64Array, y: Float64Array, line: Float64Array}>} batches
+ */
+export function splitTurns(mod, call, batches) {
+  if (!Array.isArray(batches)) batches = [batches];
+  const all = batches.length === 1 ? batches[0] : mergeBatches(batches.map((b) => ({ count: b.count, x: b.x, y: b.y, line: b.line })));
+  return check(call(() => mod.splitTurns(all.x, all.y, all.line))).sets;
 }

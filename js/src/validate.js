@@ -104,13 +104,21 @@ export function normaliseSets(sets) {
     const parts = [];
     const counts = new Float64Array(sets.length);
     const azimuths = new Float64Array(sets.length);
+    /** @type {any[] | null} */
+    let meta = null;
     let total = 0;
     for (let i = 0; i < sets.length; i++) {
       if (!(i in sets)) invalid(`sets[${i}] is missing (sparse array)`);
       const s = sets[i];
       if (s === null || typeof s !== 'object' || Array.isArray(s))
         invalid(`sets[${i}] must be an object {azimuthDeg, x, y}, got ${describe(s)}`);
-      azimuths[i] = toFinite(s.azimuthDeg, `sets[${i}].azimuthDeg`);
+      // NaN: the azimuth is unknown (a labelled set or a turn).
+      azimuths[i] = Number.isNaN(s.azimuthDeg) ? NaN : toFinite(s.azimuthDeg, `sets[${i}].azimuthDeg`);
+      const label = s.label ?? null, first = s.firstLine ?? 0, last = s.lastLine ?? 0;
+      if (label !== null && typeof label !== 'string') invalid(`sets[${i}].label must be a string or null, got ${describe(label)}`);
+      if (!Number.isSafeInteger(first) || !Number.isSafeInteger(last) || first < 0 || last < first)
+        invalid(`sets[${i}].firstLine/lastLine must be line numbers with firstLine <= lastLine`);
+      if (label !== null || first > 0) (meta ??= new Array(sets.length).fill(null))[i] = { label, firstLine: first, lastLine: last };
       const xy = toPoints(s, `sets[${i}]`);
       parts.push(xy);
       counts[i] = xy.length / 2;
@@ -123,7 +131,8 @@ export function normaliseSets(sets) {
       xy.set(p, at);
       at += p.length;
     }
-    return { xy, counts, azimuths };
+    if (meta) meta = meta.map((m) => m ?? { label: null, firstLine: 0, lastLine: 0 });
+    return { xy, counts, azimuths, meta };
   }
   if (sets === null || typeof sets !== 'object')
     invalid(`sets must be an array of {azimuthDeg, x, y} or {xy, counts, azimuthsDeg}, got ${describe(sets)}`);

@@ -77,7 +77,9 @@ test('bad input: NaN or infinity anywhere', () => {
     throwsCode(() => one(pts, raw), 'NON_FINITE', /sample 17/);
     throwsCode(() => m.fitEllipse(pts), 'NON_FINITE', /17/);
   }
-  throwsCode(() => m.calibrate([{ azimuthDeg: NaN, ...ring(50) }]), 'INVALID_ARGUMENT', /azimuthDeg/);
+  throwsCode(() => m.calibrate([{ azimuthDeg: Infinity, ...ring(50) }]), 'INVALID_ARGUMENT', /azimuthDeg/);
+  // NaN is an unknown azimuth (a labelled set): the mean bias, no error.
+  assert.ok(Number.isNaN(m.calibrate([{ azimuthDeg: NaN, ...ring(50) }]).report.azimuths[0].azimuthDeg));
   throwsCode(() => m.calibrate({ xy: new Float64Array(20), counts: [10], azimuthsDeg: [Infinity] }), 'INVALID_ARGUMENT', /azimuthsDeg\[0\]/);
   throwsCode(() => one(ring(50), { outlierSigma: NaN }), 'INVALID_ARGUMENT', /outlierSigma|outlier_sigma/);
   throwsCode(() => one(ring(50), { saturationLow: -Infinity, saturationHigh: Infinity }), 'INVALID_ARGUMENT', /saturation/);

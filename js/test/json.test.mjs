@@ -49,7 +49,8 @@ test('the document has exactly the schema keys, snake_case', () => {
     'K_stderr', 'predicted_roll_rms_deg', 'output_radius', 'joint_iterations', 'quality', 'input', 'azimuths']);
   assert.deepEqual(Object.keys(d.report.azimuths[0]), ['azimuth_deg', 'samples', 'used', 'outliers', 'saturated',
     'raw_centre', 'translation', 'K', 'b', 'semi_axes', 'angle_deg', 'radius', 'rms_algebraic', 'rms_geometric',
-    'coverage_deg', 'largest_gap_deg', 'gap_start_deg', 'turns', 'turn_centre_spread', 'centre_stderr', 'predicted_roll_rms_deg']);
+    'coverage_deg', 'largest_gap_deg', 'gap_start_deg', 'turns', 'turn_centre_spread', 'centre_stderr', 'predicted_roll_rms_deg',
+    'label', 'rows']);
   assert.deepEqual(Object.keys(d.azimuth_offset), ['m', 'n']);
 });
 

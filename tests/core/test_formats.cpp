@@ -329,6 +329,9 @@ TEST_CASE("corrupted lines in each format are rejected with their line numbers")
   CHECK(l.parser.rejected()[0].line == 3);
   CHECK(l.parser.rejected()[0].message.find("empty") != std::string::npos);
   CHECK(l.parser.rejected()[1].line == 4);
+  const Parsed nan = parse("azimuth,x,y\nNaN,1,2\n0,3,4\n");  // a bad number, not a label
+  CHECK_FALSE(nan.parser.labelled_azimuth());
+  CHECK(nan.parser.counts().rejected == 1);
   const Parsed n = parse("azimuth,x,y\n0,1,2\nnorth,3,4\n");
   REQUIRE(n.parser.rejected().size() == 1);
   CHECK(n.parser.rejected()[0].message.find("holds numbers since line 2") != std::string::npos);

@@ -229,6 +229,9 @@ class SetGrouper {
   // `labels`: the parser's labels() (read for samples with a label; it must
   // hold every label index they carry), or null to name them by index.
   Error add(const ParsedSample* samples, std::size_t n, const std::vector<std::string>* labels = nullptr);
+  // Names the labelled sets from the parser's labels() once they are known
+  // (for callers that group batches before the parser's end).
+  void name_labels(const std::vector<std::string>& labels);
   const SampleSets& sets() const { return sets_; }
   SampleSets take() { return std::move(sets_); }
 
@@ -238,6 +241,7 @@ class SetGrouper {
   SampleSets sets_;
   std::map<double, std::size_t> index_;
   std::map<std::int32_t, std::size_t> label_sets_;
+  std::vector<std::int32_t> label_of_set_;  // per set: its label index, -1 for a numeric azimuth
   std::size_t last_ = 0;
   double last_az_;
   std::int32_t last_label_ = -2;
