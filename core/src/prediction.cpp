@@ -193,10 +193,15 @@ void predict_error(CalibrationReport& rep, const std::vector<EllipseUncertainty>
   // The tracker re-centres every turn: b, coupling and drift go, its own
   // lag and noise come in. Both terms were measured on the simulator
   // (docs/evaluation.md): the filter's centre error adds about half the
-  // noise variance, and it trails a drifting centre by about a fifth of the
+  // noise variance, and it trails a drifting centre by about a tenth of the
   // drift per turn.
-  const double drift_turn = std::sqrt(2 * (s.tau2 + s.turn_var));  // 2-D, input units per turn
-  const double lag = r > 0 ? 0.2 * drift_turn * std::sqrt(std::abs(rep.K.determinant())) / r : 0;
+  // The drift per turn (a random walk's step, 2-D): from the spread of a
+  // set's own turns where it has several (about 2/3 of a step's variance
+  // per axis for three turns), else from the scatter between one-turn sets
+  // (a set's centre is 1.25 steps' variance away from the start).
+  const double step2 = s.turn_var > 0 ? 1.5 * s.turn_var : s.tau2 / 1.25;
+  const double drift_turn = std::sqrt(2 * step2);
+  const double lag = r > 0 ? 0.1 * drift_turn * std::sqrt(std::abs(rep.K.determinant())) / r : 0;
   rep.predicted_tracker_rms_deg = std::sqrt(1.5 * noise_var + k_var + lag * lag) * kDeg;
   if (!std::isfinite(rep.predicted_roll_rms_deg)) rep.predicted_roll_sigma_deg = nan;
 }
