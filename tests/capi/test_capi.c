@@ -99,6 +99,20 @@ static void test_calibrate_and_json(void) {
   CHECK(magcal_report_quality_grade(r) >= 'A' && magcal_report_quality_grade(r) <= 'F');
   for (i = 0; i < magcal_report_quality_reason_count(r); ++i) CHECK(magcal_report_quality_reason(r, i) != NULL);
   CHECK(magcal_report_quality_reason(r, 1000) == NULL);
+  {
+    /* The predicted error and its budget: a root sum of squares of the parts. */
+    magcal_prediction pr;
+    double rms = 0, sum;
+    CHECK_STATUS(magcal_report_prediction(r, &pr), MAGCAL_OK);
+    CHECK_STATUS(magcal_report_predicted_roll(r, &rms), MAGCAL_OK);
+    CHECK(pr.roll_rms_deg == rms && rms > 0 && pr.roll_sigma_deg > 0);
+    sum = pr.noise_deg * pr.noise_deg + pr.k_deg * pr.k_deg + pr.b_deg * pr.b_deg + pr.scatter_deg * pr.scatter_deg;
+    CHECK(fabs(sqrt(sum) - rms) < 1e-9 * rms);
+    CHECK(pr.tracker_rms_deg > 0 && pr.tracker_rms_deg < rms);
+    CHECK(fabs(pr.frame_rotation_deg) < 1e-9); /* the default K is symmetric */
+    CHECK_STATUS(magcal_report_prediction(NULL, &pr), MAGCAL_INVALID_ARGUMENT);
+    CHECK_STATUS(magcal_report_prediction(r, NULL), MAGCAL_INVALID_ARGUMENT);
+  }
 
   /* Calibrated roll tracks the true roll up to one constant rotation. */
   CHECK_STATUS(magcal_calibration_from_report(r, &cal), MAGCAL_OK);
