@@ -195,4 +195,13 @@ TEST_CASE("real data: heading after calibration tracks the integrated gyro") {
   // the plane, which no 2-D calibration removes (the radius spread stays near
   // 10%). The bound is what that allows, not what a rig would give.
   CHECK(best < 25);
+  // The report's prediction against this reference (docs/evaluation.md,
+  // "Real recordings"): 6.3 deg predicted, 18.2 observed. The residual about
+  // the ellipse is systematic here (tilt), and the gyro integral has its own
+  // error; the prediction is low by about 3x, and this holds it to that.
+  MESSAGE("predicted roll error " << r.rep.predicted_roll_rms_deg << " deg RMS, grade " << std::string(1, r.rep.quality.grade)
+                                  << "; observed against the gyro " << best << " deg");
+  CHECK(r.rep.predicted_roll_rms_deg > best / 4);
+  CHECK(r.rep.predicted_roll_rms_deg < best * 1.5);
+  CHECK(r.rep.quality.grade == 'E');
 }
