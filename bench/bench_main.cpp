@@ -231,8 +231,10 @@ int main(int argc, char** argv) {
                 n / tp / 1e6, csv.size() / tp / 1e6);
     Calibration c = calibration_of(calibrate(in, CalibrationOptions()).value);
     std::vector<double> xy_out(2 * static_cast<std::size_t>(per)), roll(static_cast<std::size_t>(per));
-    row("apply calibration (x, y, roll)", static_cast<std::size_t>(per),
-        time_it([&] { apply_calibration(c, in[0].points, xy_out.data(), roll.data()); }));
+    const double ta = time_it([&] { apply_calibration(c, in[0].points, xy_out.data(), roll.data()); });
+    row("apply calibration (x, y, roll)", static_cast<std::size_t>(per), ta);
+    // The native output buffers are always reused: the same figure.
+    row("apply calibration (x, y, roll), into reused arrays", static_cast<std::size_t>(per), ta);
     // The run-time tracker, per sample: what a rig streaming at a given rate
     // spends on it. The smoother adds its backward pass (about three steps
     // per sample) and its history (about 300 bytes per sample of lag).
@@ -255,6 +257,14 @@ int main(int argc, char** argv) {
     row("tracker, kalman (per push)", m, track(k));
     row("tracker, kalman + smoother, lag 180 deg", m, track(ks));
     row("tracker, window", m, track(w));
+    {
+      // A running tracker fed one block (what wasm's pushInto does).
+      RollTracker t(c, k);
+      row("tracker, kalman, block into a running tracker", m, time_it([&] {
+            for (std::size_t i = 0; i < m; ++i) roll[i] = t.push(in[0].points.xy[2 * i], in[0].points.xy[2 * i + 1]);
+            sink = sink + roll[0];
+          }));
+    }
   }
   // Many short sets: the joint fit's cost is linear in their number. Peak
   // RSS here is the whole run's; use --sets N --per M for one row's.

@@ -458,6 +458,8 @@ export interface RollTracker extends WasmOwned {
    * A non-finite sample gives NaN and never enters the window.
    */
   push(x: number | Numbers, y: number | Numbers): Float64Array;
+  /** push() with the rolls written into `out` (at least n values; no fresh array); returns out. */
+  pushInto(x: Numbers, y: Numbers, out: Float64Array): Float64Array;
   /** Current offset estimate in calibrated space (subtracted after K). */
   readonly offset: [number, number];
   /** Centre updates since creation or the last reset() (window: refits; kalman: samples used). */
@@ -493,7 +495,8 @@ export interface Magcal {
   /** `input`: the parser's counts when the sets came from text; the report carries them and the grade counts the rejected share. */
   calibrate(sets: AzimuthSet[] | InterleavedSets, options?: CalibrateOptions, input?: LineCounts | null): CalibrationResult;
   /** h = K (h_m - b) and the roll angle; headingDeg is used with an azimuth offset. */
-  apply(calibration: Calibration, x: Numbers, y: Numbers, options?: { headingDeg?: number }): ApplyResult;
+  /** With options.out ({x, y, rollDeg}, Float64Arrays of at least n) the results are written there and `out` is returned. */
+  apply(calibration: Calibration, x: Numbers, y: Numbers, options?: { headingDeg?: number; out?: ApplyResult }): ApplyResult;
   /** The core's seeded simulator. */
   simulate(options?: SimulateOptions): Simulation;
   /** How much of a turn the samples cover around an ellipse. */

@@ -246,7 +246,11 @@ val validate_calibration_js(val cal_in) { return status_object(validate(read_cal
 // [x..., y..., rollDeg...] (js/src/core.js splits it), or the status object.
 // Separate columns in and one array out: the JS interleaving and two of the
 // three result copies cost more than apply itself.
-val apply_js(val cal_in, val x_in, val y_in, double heading_deg) {
+// With `out` ({x, y, rollDeg}, Float64Arrays of at least n, checked by the
+// JS layer) the results are copied into those arrays instead and undefined
+// is returned: a fresh result array costs a page fault per 4 KB on first
+// touch, which at 100,000 samples was most of the call.
+val apply_js(val cal_in, val x_in, val y_in, double heading_deg, val out_in) {
   const Calibration c = read_calibration(cal_in);
   Error e = validate(c);
   if (e.status != Status::ok) return status_object(e);
@@ -258,6 +262,13 @@ val apply_js(val cal_in, val x_in, val y_in, double heading_deg) {
   e = apply_calibration(c, PointSpan{xy.data(), n, nullptr}, out.data(), res.data() + 2 * n, heading_deg);
   if (e.status != Status::ok) return status_object(e);
   for (std::size_t i = 0; i < n; ++i) res[i] = out[2 * i], res[n + i] = out[2 * i + 1];
+  if (!out_in.isUndefined()) {
+    // Each view is made and consumed before anything can grow memory.
+    out_in["x"].call<void>("set", val(emscripten::typed_memory_view(n, res.data())));
+    out_in["y"].call<void>("set", val(emscripten::typed_memory_view(n, res.data() + n)));
+    out_in["rollDeg"].call<void>("set", val(emscripten::typed_memory_view(n, res.data() + 2 * n)));
+    return val::undefined();
+  }
   return f64(res);
 }
 
@@ -294,10 +305,16 @@ class Tracker {
   }
   // The same from separate x and y columns (what the JS API takes), so the
   // JS side does not interleave them first.
-  val push_columns(val x_in, val y_in) {
+  // With `out` (a Float64Array of at least n, checked by the JS layer) the
+  // rolls are copied into it and undefined is returned (no fresh array).
+  val push_columns(val x_in, val y_in, val out) {
     const Doubles xs(x_in), ys(y_in);
     std::vector<double> roll(std::min(xs.size(), ys.size()));
     for (std::size_t i = 0; i < roll.size(); ++i) roll[i] = t_.push(xs[i], ys[i]);
+    if (!out.isUndefined()) {
+      out.call<void>("set", val(emscripten::typed_memory_view(roll.size(), roll.data())));
+      return val::undefined();
+    }
     return f64(roll);
   }
   double push_one(double x, double y) { return t_.push(x, y); }

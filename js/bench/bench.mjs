@@ -133,6 +133,10 @@ for (const per of [1000, 100000]) {
   const cal = m.calibrate(sets);
   const s0 = sim.sets[0];
   row('apply calibration (x, y, roll)', per, timeIt(() => (sink += m.apply(cal, s0.x, s0.y).rollDeg[0])));
+  // Into output arrays reused across calls, as the native row does (a fresh
+  // result array pays a page fault per 4 KB on first touch).
+  const out = { x: new Float64Array(per), y: new Float64Array(per), rollDeg: new Float64Array(per) };
+  row('apply calibration (x, y, roll), into reused arrays', per, timeIt(() => (sink += m.apply(cal, s0.x, s0.y, { out }).rollDeg[0])));
   // The tracker: one push of the whole set (the loop runs in wasm), as the
   // native rows push sample by sample in C++.
   const track = (options) =>
@@ -145,6 +149,13 @@ for (const per of [1000, 100000]) {
   row('tracker, kalman (per push)', per, track({}));
   row('tracker, kalman + smoother, lag 180 deg', per, track({ smoothLagDeg: 180 }));
   row('tracker, window', per, track({ method: 'window' }));
+  // A running tracker fed a block into a reused array (no construction, no fresh array).
+  {
+    const t = m.createTracker(cal, {});
+    const rolls = new Float64Array(per);
+    row('tracker, kalman, block into a running tracker', per, timeIt(() => (sink += t.pushInto(s0.x, s0.y, rolls)[0])));
+    t.close();
+  }
 }
 
 // Native rows from magcal_bench's Markdown table, matched by operation and samples.

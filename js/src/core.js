@@ -190,18 +190,32 @@ export function makeApi(mod) {
       return splitTurns(mod, call, batches);
     },
 
-    /** h = K (h_m - b) and roll in degrees, as owned Float64Arrays. */
+    /**
+     * h = K (h_m - b) and roll in degrees, as owned Float64Arrays; with
+     * options.out = {x, y, rollDeg} (Float64Arrays of at least n) written
+     * there instead (no fresh arrays: reuse them across blocks).
+     */
     apply(calibration, x, y, options) {
       const cal = checkCalibration(mod, calibration);
-      const o = mergeOptions(options, { headingDeg: NaN }, 'options');
+      const hasOut = options !== null && typeof options === 'object' && !Array.isArray(options) && options.out !== undefined;
+      const o = mergeOptions(hasOut ? { ...options, out: undefined } : options, { headingDeg: NaN }, 'options');
       // x and y cross as they are (no interleaving in JS) and the result as
       // one array [x..., y..., roll...]: one copy out instead of three.
       const xs = toF64(x, 'samples.x'), ys = toF64(y, 'samples.y');
       if (xs.length !== ys.length) throw new MagcalError('SIZE_MISMATCH', `samples: x has ${xs.length} values, y has ${ys.length}`);
       limit(xs.length);
-      const r = call(() => mod.apply(cal, xs, ys, o.headingDeg));
-      if (!(r instanceof Float64Array)) check(r);
       const n = xs.length;
+      if (hasOut) {
+        const out = options.out;
+        if (out === null || typeof out !== 'object') invalid('options.out must be {x, y, rollDeg} (Float64Arrays)');
+        for (const k of ['x', 'y', 'rollDeg'])
+          if (!(out[k] instanceof Float64Array) || out[k].length < n) invalid(`options.out.${k} must be a Float64Array of at least ${n} values`);
+        const r = call(() => mod.apply(cal, xs, ys, o.headingDeg, out));
+        if (r !== undefined) check(r);
+        return out;
+      }
+      const r = call(() => mod.apply(cal, xs, ys, o.headingDeg, undefined));
+      if (!(r instanceof Float64Array)) check(r);
       return { x: r.subarray(0, n), y: r.subarray(n, 2 * n), rollDeg: r.subarray(2 * n, 3 * n) };
     },
 
@@ -273,7 +287,17 @@ export function makeApi(mod) {
           const xs = toF64(x, 'samples.x'), ys = toF64(y, 'samples.y');
           if (xs.length !== ys.length) throw new MagcalError('SIZE_MISMATCH', `samples: x has ${xs.length} values, y has ${ys.length}`);
           limit(xs.length);
-          return call(() => t.pushColumns(xs, ys));
+          return call(() => t.pushColumns(xs, ys, undefined));
+        },
+        /** push(x, y) with the rolls written into `out` (a Float64Array of at least n); returns out. */
+        pushInto(x, y, out) {
+          alive();
+          const xs = toF64(x, 'samples.x'), ys = toF64(y, 'samples.y');
+          if (xs.length !== ys.length) throw new MagcalError('SIZE_MISMATCH', `samples: x has ${xs.length} values, y has ${ys.length}`);
+          limit(xs.length);
+          if (!(out instanceof Float64Array) || out.length < xs.length) invalid(`out must be a Float64Array of at least ${xs.length} values`);
+          call(() => t.pushColumns(xs, ys, out));
+          return out;
         },
         smoothed() {
           alive();

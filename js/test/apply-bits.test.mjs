@@ -115,3 +115,21 @@ test('LiveFit.addEach gives the bits of addPoint + fit after each sample', () =>
   one.close();
   batch.close();
 });
+
+test('apply and tracker.pushInto write into given arrays the numbers they return otherwise', () => {
+  const { x, y } = fixedInput(5000);
+  const cal = { K: [[1.25, 0.125], [-0.0625, 0.875]], b: [3.5, -7.25] };
+  const fresh = m.apply(cal, x, y);
+  const out = { x: new Float64Array(5000), y: new Float64Array(5000), rollDeg: new Float64Array(6000) };
+  assert.equal(m.apply(cal, x, y, { out }), out);
+  assert.deepEqual([out.x, out.y, out.rollDeg.subarray(0, 5000)], [fresh.x, fresh.y, fresh.rollDeg]);
+  assert.throws(() => m.apply(cal, x, y, { out: { x: out.x, y: out.y, rollDeg: new Float64Array(10) } }), /options\.out\.rollDeg must be a Float64Array of at least 5000/);
+  assert.throws(() => m.apply(cal, x, y, { out: 3 }), /options\.out/);
+  const a = m.createTracker(cal), b = m.createTracker(cal);
+  const rolls = new Float64Array(5000);
+  assert.equal(b.pushInto(x, y, rolls), rolls);
+  assert.deepEqual(rolls, a.push(x, y));
+  assert.throws(() => b.pushInto(x, y, new Float64Array(3)), /out must be a Float64Array of at least 5000/);
+  a.close();
+  b.close();
+});
