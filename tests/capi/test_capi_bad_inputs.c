@@ -143,7 +143,7 @@ static void test_nan_inf_anywhere(void) {
   double xy[2 * N_RING], K[4] = {1, 0, 0, 1}, b[2] = {0, 0}, out[2], roll;
   const double bad[3] = {NAN, INFINITY, -INFINITY};
   size_t n = N_RING, got = 0;
-  double az = NAN;
+  double az = INFINITY;  /* NaN is an unknown azimuth (a labelled set), not an error */
   int k;
   magcal_report* r = NULL;
   magcal_ellipse e;
@@ -163,7 +163,7 @@ static void test_nan_inf_anywhere(void) {
   }
   ring(xy, N_RING, 360, 500, 300);
   CHECK_STATUS(magcal_calibrate(xy, &n, &az, 1, NULL, &r), MAGCAL_NON_FINITE);
-  CHECK_ERROR_MENTIONS("azimuth is not finite");
+  CHECK_ERROR_MENTIONS("azimuth is infinite");
   CHECK(r == NULL);
   o.outlier_sigma = NAN;
   CHECK_STATUS(magcal_validate_options(&o), MAGCAL_INVALID_ARGUMENT);

@@ -111,9 +111,11 @@ TEST_CASE("bad input: NaN or infinity anywhere") {
     CHECK(fit_ellipse(PointSpan{xy.data(), 50}, FitMethod::taubin).error.status == Status::non_finite);
   }
   const auto ok = ring(50);
-  auto az = calibrate({{kNaN, PointSpan{ok.data(), 50}}}, {});
+  auto az = calibrate({{std::numeric_limits<double>::infinity(), PointSpan{ok.data(), 50}}}, {});
   CHECK(az.error.status == Status::non_finite);
-  CHECK(mentions(az.error, "azimuth is not finite"));
+  CHECK(mentions(az.error, "azimuth is infinite"));
+  // NaN is an unknown azimuth (a labelled set or a turn): the mean bias, no error.
+  CHECK(calibrate({{kNaN, PointSpan{ok.data(), 50}}}, {}).ok());
   // In options: every floating option rejects NaN/inf by name.
   CalibrationOptions o;
   o.outlier_sigma = kNaN;

@@ -39,10 +39,10 @@ TEST_CASE("NaN and infinity name the sample") {
   CHECK(r.error.message.find("sample 17") != std::string::npos);
   xy[2 * 17 + 1] = std::numeric_limits<double>::infinity();
   CHECK(one_set(xy).error.status == Status::non_finite);
-  std::vector<AzimuthInput> in{{NAN, PointSpan{circle(50).data(), 50}}};
+  std::vector<AzimuthInput> in{{std::numeric_limits<double>::infinity(), PointSpan{circle(50).data(), 50}}};
   auto c = circle(50);
   in[0].points.xy = c.data();
-  CHECK(calibrate(in, {}).error.status == Status::non_finite);
+  CHECK(calibrate(in, {}).error.status == Status::non_finite);  // NaN would be an unknown azimuth
 }
 
 TEST_CASE("all samples equal, and collinear samples, are degenerate") {
