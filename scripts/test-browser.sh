@@ -26,4 +26,6 @@ fi
 
 cd tests/browser
 CHROMIUM="$chromium" node --test capture.test.mjs
+# The app as installed from the packed package: live check, Send to device, offline.
+CHROMIUM="$chromium" node --test device.test.mjs
 echo "test-browser: screenshots in tests/browser/out/"

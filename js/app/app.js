@@ -10,6 +10,8 @@ import { drawAll, colour, figurePng, zoomFigure, resetZoom } from './plots.js';
 import { renderReport, exportsOf, download } from './report.js';
 import { connectSerial, startSimulator, parserOptions } from './sources.js';
 import { previewFile, guessColumns, parseWholeFile, parserOptionsOf } from './importer.js';
+import { createLiveCheck } from './live-check.js';
+import { createSendDialog } from './device-send.js';
 
 const $ = (id) => document.getElementById(id);
 const form = $('source-form');
@@ -188,12 +190,12 @@ function render() {
     const ex = exportsOf(session.calibration);
     $('export-json').textContent = ex.json;
     $('export-header').textContent = ex.header;
-    for (const id of ['download-json', 'download-header']) $(id).disabled = false;
+    for (const id of ['download-json', 'download-header', 'send-open', 'live-start']) $(id).disabled = false;
   } else if (!session.calibration && $('report').dataset.revision !== 'none') {
     renderReport($('report'), null, false);
     $('report').dataset.revision = 'none';
     $('export-json').textContent = $('export-header').textContent = '';
-    for (const id of ['download-json', 'download-header']) $(id).disabled = true;
+    for (const id of ['download-json', 'download-header', 'send-open', 'live-start']) $(id).disabled = true;
   }
   if ($('action-status').dataset.until === 'calibration' && !session.calibrationCurrent)
     setAction('The samples changed since the last calibration: calibrate again (C).', 'warn');
@@ -622,7 +624,8 @@ async function doCalibrate() {
   try {
     let cal;
     try {
-      calWorker ??= createCalibrationWorker();
+      // Started from this folder, so the service worker serves it offline too.
+      calWorker ??= createCalibrationWorker({ workerUrl: new URL('./calibration-worker.js', import.meta.url) });
     } catch {
       calWorker = null;
     }
@@ -709,7 +712,49 @@ function onKey(e) {
   e.preventDefault();
 }
 
+// ---- The port shared by capture, live check and Send to device ---------------
+
+/** A port no one reads (given back by the live check or Send while nothing else ran). */
+let idlePort = null;
+let resumeMode = 'none';
+/** Closes whatever reads the port (capture or live check); resolves to the port or null. */
+async function takePort() {
+  if (live.running) {
+    resumeMode = 'live';
+    return live.stop({ resume: false });
+  }
+  if (capture && !capture.closed) {
+    resumeMode = 'capture';
+    const port = capture.port;
+    await capture.close();
+    $('disconnect').disabled = true;
+    return port;
+  }
+  resumeMode = 'none';
+  const p = idlePort;
+  idlePort = null;
+  return p;
+}
+/** Gives a port back to what read it before takePort(). */
+async function givePort(port) {
+  const mode = resumeMode;
+  resumeMode = 'none';
+  idlePort = port;
+  if (mode === 'live') return live.start();
+  if (mode === 'capture') {
+    idlePort = null;
+    capture = await connectSerial(session, form, report, port);
+    $('disconnect').disabled = !capture;
+    capture?.done.then(() => ($('disconnect').disabled = true));
+  }
+}
+const liveEnv = { magcal, $, getSession: () => session, takePort, givePort, baudRate: () => Number(form.baud.value), parser: () => parserOptions(form),
+  calibrationId: () => exportsOf(session.calibration).id, focusBack: () => $('send-open').focus() };
+const live = createLiveCheck(liveEnv);
+const sender = createSendDialog(liveEnv);
+
 function wire() {
+  $('send-open').addEventListener('click', () => !blocked() && sender.open());
   $('connect').addEventListener('click', doConnect);
   $('disconnect').addEventListener('click', () => capture?.close());
   $('simulate').addEventListener('click', toggleSimulate);
@@ -852,10 +897,18 @@ function offerRestore(found) {
   $('restore-yes').focus();
 }
 
-window.magcalApp = { magcal, session: null, store };
+window.magcalApp = { magcal, session: null, store, live, sender };
 wire();
 const found = store.peek();
 restorePending = !!found;
 useSession(freshSession());
 if (found) offerRestore(found);
 document.body.dataset.ready = 'true';
+// Offline after one load: the service worker caches the page, the package
+// and the wasm, under the package's version (?nosw turns it off).
+if ('serviceWorker' in navigator && !new URLSearchParams(location.search).has('nosw')) {
+  fetch(new URL('../package.json', import.meta.url)).then((r) => r.json())
+    .then((pkg) => navigator.serviceWorker.register(new URL(`./sw.js?v=${encodeURIComponent(pkg.version)}`, import.meta.url)))
+    .then(() => navigator.serviceWorker.ready).then(() => (document.body.dataset.offline = 'ready'))
+    .catch((e) => { document.body.dataset.offline = `unavailable: ${e.message}`; });
+}

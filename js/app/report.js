@@ -1,6 +1,6 @@
 // The calibration report and the exports (JSON document, C header).
 import { calibrationToJSON } from '../src/index.web.js';
-import { calibrationHeader } from '../src/capture/index.js';
+import { calibrationHeaderFile, calibrationId } from '../src/device/index.js';
 
 const fmt = (v, d = 4) => (Number.isFinite(v) ? v.toFixed(d) : '—');
 /** Four significant digits at least: 0.2134 G is not "0.2". */
@@ -40,9 +40,9 @@ export function renderReport(el, cal, current, unit = 'counts') {
       <th scope="col">Semi-axes (${u})</th><th scope="col">RMS resid.</th><th scope="col">Coverage</th><th scope="col">Turns</th><th scope="col">Roll RMS</th></tr></thead><tbody>${rows}</tbody></table></div>` : ''}`;
 }
 
-/** The two export texts of a calibration. */
+/** The two export texts of a calibration (the header with include guard, azimuth offset and provenance), and its id. */
 export function exportsOf(cal) {
-  return { json: calibrationToJSON(cal), header: calibrationHeader(cal) };
+  return { json: calibrationToJSON(cal), header: calibrationHeaderFile(cal, { id: calibrationId(cal) }), id: calibrationId(cal) };
 }
 
 /** Offers `text` as a file download. */

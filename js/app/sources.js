@@ -12,16 +12,17 @@ export function parserOptions(form) {
 
 /**
  * Connects to a serial port the user picks and streams it into the session.
- * `report(kind, text)` tells the page what happens.
+ * `report(kind, text)` tells the page what happens; `given`: a port already
+ * chosen (the one the live check or Send to device borrowed), to capture on again.
  */
-export async function connectSerial(session, form, report) {
+export async function connectSerial(session, form, report, given = null) {
   if (!('serial' in navigator)) {
     report('error', 'This browser has no Web Serial API (use Chromium or Chrome on http://127.0.0.1 or https).');
     return null;
   }
-  let port;
+  let port = given;
   try {
-    port = await navigator.serial.requestPort();
+    port ??= await navigator.serial.requestPort();
   } catch (e) {
     report('info', `No port chosen (${e.message}).`);
     return null;

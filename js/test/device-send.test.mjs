@@ -96,7 +96,7 @@ test('magcal send over a pty: stored, acknowledged and read back; the bytes are 
 
 test('magcal send: a refused packet and a silent device fail with the reason', { skip, timeout: 60_000 }, async () => {
   const { dir, calPath } = setup();
-  for (const [mode, want] of [['corrupt', /refused the calibration: NAK CRC .*nothing was stored \(CRC\)/], ['silent', /no answer from the device within 300 ms.*\(TIMEOUT\)/]]) {
+  for (const [mode, want] of [['corrupt', /refused the calibration: NAK CRC, the checksum does not match .*nothing was stored \(CRC\)/], ['silent', /no answer from the device within 300 ms.*\(TIMEOUT\)/]]) {
     const pty = await startPtyPair(join(dir, `dev-${mode}`), join(dir, `port-${mode}`));
     const rx = await receiver(pty.device, mode);
     try {

@@ -124,7 +124,7 @@ test('sendCalibration: ACK and read-back; NAK, timeout and a wrong read-back are
   assert.equal((await sendCalibration(device({ storeAsFloat: true }).link, cal)).ok, true);
   const nak = await sendCalibration(device({ corrupt: true }).link, cal);
   assert.deepEqual([nak.ok, nak.code, nak.stage], [false, 'CRC', 'ack']);
-  assert.match(nak.message, new RegExp(`NAK CRC \\(${NAK_CODES.CRC.replace(/[()]/g, '\\$&')}\\); nothing was stored`));
+  assert.ok(nak.message.endsWith(`NAK CRC, ${NAK_CODES.CRC}; nothing was stored`), nak.message);
   const t = await sendCalibration(device({ silent: true }).link, cal, { timeoutMs: 50 });
   assert.deepEqual([t.ok, t.code], [false, 'TIMEOUT']);
   const w = await sendCalibration(device({ wrongId: true }).link, cal);

@@ -70,13 +70,6 @@ export function startServer({ root = packageRoot, port = 8080, host = '127.0.0.1
     }
     try {
       let s = await stat(file).catch(() => null);
-      if (!s && fallback) {
-        const to = fallback(path);
-        if (to) {
-          res.writeHead(302, { location: `${to}${search}` }).end();
-          return;
-        }
-      }
       if (s?.isDirectory()) {
         if (!path.endsWith('/')) {
           res.writeHead(301, { location: `${path}/` }).end();
@@ -84,6 +77,11 @@ export function startServer({ root = packageRoot, port = 8080, host = '127.0.0.1
         }
         file = join(file, 'index.html');
         s = await stat(file).catch(() => null);
+      }
+      const to = !s && fallback ? fallback(path) : null;
+      if (to) {
+        res.writeHead(302, { location: `${to}${search}` }).end();
+        return;
       }
       if (!s || !s.isFile()) {
         res.writeHead(404, { 'content-type': 'text/plain; charset=utf-8' }).end(`not found: ${path}`);

@@ -109,7 +109,7 @@ export async function sendCalibration(link, cal, options = {}) {
   if (!ack.ok) return { ...base, ok: false, stage: 'sent', code: 'BAD_REPLY', message: `the device's answer is unreadable: ${ack.error}` };
   if (ack.verb === 'NAK') {
     const code = ack.fields[0] ?? '?';
-    return { ...base, ok: false, stage: 'ack', code, message: `the device refused the calibration: NAK ${code} (${NAK_CODES[/** @type {keyof typeof NAK_CODES} */ (code)] ?? 'unknown code'}); nothing was stored` };
+    return { ...base, ok: false, stage: 'ack', code, message: `the device refused the calibration: NAK ${code}, ${NAK_CODES[/** @type {keyof typeof NAK_CODES} */ (code)] ?? 'a code this host does not know'}; nothing was stored` };
   }
   if (ack.verb !== 'ACK' || ack.fields[0] !== set.id || ack.fields[1] !== set.crc)
     return { ...base, ok: false, stage: 'ack', code: 'MISMATCH', message: `the device acknowledged something else: ${ack.line}` };

@@ -1,0 +1,354 @@
+// Live check: after Calibrate, the samples the device keeps sending are
+// calibrated with the core's apply() (the wasm, as `magcal apply` does) and
+// shown as the calibrated roll (a dial and a trace), the calibrated radius
+// against the calibration's output radius, the heading-corrected roll where
+// the heading (azimuth) is known and the calibration has an azimuth offset,
+// and, with a reference column (an encoder), the live error and the
+// deviation card of verify() (js/src/verify.js, the function behind
+// `magcal verify`). Live samples do not enter the capture session: they go
+// to this module through a session-shaped sink of the same stream parser.
+import { openSerialCapture } from '../src/capture/index.js';
+import { verify, wrapDeg } from '../src/verify.js';
+
+/** Samples kept for the trace and the deviation card (about 40 s at 100 Hz). */
+const KEEP = 4096;
+const TRACE = 600;
+const FONT = 'system-ui, -apple-system, "Segoe UI", sans-serif';
+
+class Ring {
+  constructor(n) {
+    this.a = new Float64Array(n);
+    this.n = 0;
+    this.i = 0;
+  }
+  push(v) {
+    this.a[this.i] = v;
+    this.i = (this.i + 1) % this.a.length;
+    this.n = Math.min(this.n + 1, this.a.length);
+  }
+  /** The last k values, oldest first. */
+  last(k = this.n) {
+    k = Math.min(k, this.n);
+    const out = new Float64Array(k);
+    for (let j = 0; j < k; j++) out[j] = this.a[(this.i - k + j + this.a.length) % this.a.length];
+    return out;
+  }
+  clear() {
+    this.n = this.i = 0;
+  }
+}
+
+const fmt = (v, d) => (Number.isFinite(v) ? v.toFixed(d) : '—');
+
+/**
+ * The live check panel. `env`: {magcal, $, getSession, takePort, givePort,
+ * baudRate, parser} — takePort() closes the capture and resolves to its
+ * port (or null), givePort(port) starts capturing on it again.
+ */
+export function createLiveCheck(env) {
+  const { magcal, $ } = env;
+  const rings = { x: new Ring(KEEP), y: new Ring(KEEP), roll: new Ring(KEEP), head: new Ring(KEEP), radius: new Ring(KEEP), ref: new Ring(KEEP) };
+  let live = null;
+  let cal = null;
+  let opts = null;
+  let queued = false;
+  let lastVerify = 0;
+  let trailing = 0;
+  let card = null;
+  let total = 0;
+  let expected = { value: NaN, basis: '' };
+
+  const status = (text, kind = 'ok') => {
+    const el = $('live-status');
+    el.textContent = text;
+    el.className = `status status-${kind}`;
+  };
+
+  function options() {
+    const ref = $('live-ref').value.trim();
+    const scale = $('live-ref-scale').value.trim() === '' ? 1 : Number($('live-ref-scale').value);
+    const heading = $('live-heading').value.trim() === '' ? null : Number($('live-heading').value);
+    if (!Number.isFinite(scale) || scale === 0) throw new Error(`reference scale must be a finite non-zero number, got '${$('live-ref-scale').value}'`);
+    if (heading !== null && !Number.isFinite(heading)) throw new Error(`heading must be a number of degrees, got '${$('live-heading').value}'`);
+    return { ref: ref === '' ? null : /^\d+$/.test(ref) ? Number(ref) : ref, scale, heading };
+  }
+
+  /** Calibrates a batch of live samples with the core and keeps them. */
+  function take(batch) {
+    const n = batch.x.length;
+    if (!n || !cal) return n;
+    const a = magcal.apply(cal, batch.x, batch.y);
+    const h = opts.heading !== null && cal.azimuthOffset ? magcal.apply(cal, batch.x, batch.y, { headingDeg: opts.heading }) : null;
+    for (let i = 0; i < n; i++) {
+      rings.x.push(batch.x[i]);
+      rings.y.push(batch.y[i]);
+      rings.roll.push(a.rollDeg[i]);
+      const hx = h ? h.x[i] : a.x[i], hy = h ? h.y[i] : a.y[i];
+      rings.head.push(h ? h.rollDeg[i] : NaN);
+      rings.radius.push(Math.hypot(hx, hy));
+      rings.ref.push(opts.ref !== null && batch.t ? opts.scale * batch.t[i] : NaN);
+    }
+    total += n;
+    schedule();
+    return n;
+  }
+
+  function schedule() {
+    if (queued) return;
+    queued = true;
+    requestAnimationFrame(() => {
+      queued = false;
+      render();
+    });
+  }
+
+  /** verify() over the kept samples that have a reference (at most twice a second). */
+  function updateCard(force) {
+    if (opts?.ref === null || !cal) return;
+    const now = performance.now();
+    if (!force && now - lastVerify < 500) {
+      // The last samples of a burst are counted too: once more when the interval is over.
+      clearTimeout(trailing);
+      trailing = setTimeout(() => render(), 500 - (now - lastVerify) + 1);
+      return;
+    }
+    lastVerify = now;
+    const ref = rings.ref.last();
+    const x = rings.x.last(), y = rings.y.last();
+    const keep = [];
+    for (let i = 0; i < ref.length; i++) if (Number.isFinite(ref[i])) keep.push(i);
+    if (keep.length < 2) return;
+    const pick = (c) => Float64Array.from(keep, (i) => c[i]);
+    try {
+      card = verify(cal, { x: pick(x), y: pick(y) }, pick(ref), { headingDeg: opts.heading ?? undefined, bins: 12 });
+    } catch (e) {
+      card = null;
+      status(`Deviation card: ${e.message}`, 'warn');
+    }
+  }
+
+  function render() {
+    if (!rings.roll.n) return;
+    updateCard(false);
+    const roll = rings.roll.last(1)[0];
+    const head = rings.head.last(1)[0];
+    const radius = rings.radius.last(TRACE);
+    const meanR = radius.reduce((s, v) => s + v, 0) / radius.length;
+    const el = $('live-values');
+    el.dataset.n = String(total);
+    el.dataset.roll = String(roll);
+    $('live-roll').textContent = `${fmt(roll, 2)}°`;
+    const want = expected.value;
+    el.dataset.radius = String(meanR);
+    el.dataset.expectedRadius = String(want);
+    $('live-radius').textContent = `${fmt(meanR, 3)} (expected ${fmt(want, 3)}, ${expected.basis}; ${fmt((100 * (meanR - want)) / want, 2)} %)`;
+    $('live-heading-roll').textContent = Number.isFinite(head) ? `${fmt(head, 2)}° at heading ${opts.heading}°` : opts.heading === null ? 'give the heading' : 'no azimuth offset in this calibration';
+    const ref = rings.ref.last(1)[0];
+    const offset = card ? card.overall.meanDeg : 0;
+    const err = Number.isFinite(ref) ? wrapDeg(roll - ref - offset) : NaN;
+    $('live-error').textContent = Number.isFinite(err) ? `${fmt(err, 3)}° (mounting offset ${fmt(offset, 2)}° removed)` : 'no reference column';
+    el.dataset.error = String(err);
+    drawDial($('live-dial'), roll, Number.isFinite(ref) ? ref + offset : NaN);
+    drawTrace($('live-trace'), rings.roll.last(TRACE), rings.ref.last(TRACE).map((r) => r + offset));
+    renderCard();
+  }
+
+  function renderCard() {
+    const box = $('live-card');
+    if (!card) {
+      box.innerHTML = opts?.ref === null ? '<p class="muted">Give the reference column (an encoder, degrees) to see the live error and the deviation card.</p>' : '';
+      return;
+    }
+    const o = card.overall;
+    box.dataset.rms = String(o.rmsDeg);
+    box.dataset.samples = String(card.samples);
+    box.innerHTML = `<p>Against the reference: ${card.samples} samples, mean offset ${fmt(o.meanDeg, 3)}°, RMS ${fmt(o.rmsDeg, 3)}°, max ${fmt(o.maxDeg, 3)}° (offset removed), as <code>magcal verify</code> computes it.</p>
+      <div class="table-scroll" tabindex="0" role="region" aria-label="Deviation card"><table class="azimuth-report"><caption>Deviation card: error by calibrated roll</caption>
+      <thead><tr><th scope="col">Roll from</th><th scope="col">to</th><th scope="col">Samples</th><th scope="col">Mean</th><th scope="col">RMS</th><th scope="col">Max</th></tr></thead>
+      <tbody>${card.card.map((c) => `<tr><td>${fmt(c.fromDeg, 0)}°</td><td>${fmt(c.toDeg, 0)}°</td><td>${c.count}</td><td>${c.count ? fmt(c.meanDeg, 3) : '—'}</td><td>${c.count ? fmt(c.rmsDeg, 3) : '—'}</td><td>${c.count ? fmt(c.maxDeg, 3) : '—'}</td></tr>`).join('')}</tbody></table></div>
+      ${card.coefficients ? `<p class="muted">A + B sin r + C cos r + D sin 2r + E cos 2r: ${['A', 'B', 'C', 'D', 'E'].map((k) => `${k} ${fmt(card.coefficients[k], 3)}`).join(', ')} °</p>` : ''}`;
+  }
+
+  /**
+   * The radius a good calibration gives here: the horizontal field differs
+   * with the azimuth, so at a known heading that was captured, the mean
+   * calibrated radius of that azimuth's samples; otherwise the output
+   * radius (the mean over the azimuths).
+   */
+  function expectedRadius(s) {
+    const set = opts.heading !== null ? s.sets.get(opts.heading) : null;
+    if (set && set.count > 0) {
+      const d = s.samples(opts.heading);
+      const a = magcal.apply(cal, d.x, d.y, cal.azimuthOffset ? { headingDeg: opts.heading } : undefined);
+      let sum = 0;
+      for (let i = 0; i < a.x.length; i++) sum += Math.hypot(a.x[i], a.y[i]);
+      return { value: sum / a.x.length, basis: `as captured at ${opts.heading}°` };
+    }
+    return { value: cal.report?.outputRadius ?? NaN, basis: 'the output radius, mean over the azimuths' };
+  }
+
+  async function start() {
+    const s = env.getSession();
+    if (!s.calibration) return status('Calibrate first (C): the live check applies that calibration.', 'error');
+    try {
+      opts = options();
+    } catch (e) {
+      return status(e.message, 'error');
+    }
+    const port = await env.takePort();
+    if (!port) return status('Connect the serial port first (Connect serial): the live check reads the device.', 'error');
+    cal = s.calibration;
+    expected = expectedRadius(s);
+    for (const r of Object.values(rings)) r.clear();
+    total = 0;
+    card = null;
+    // With a reference column the device prints a header naming it (or the
+    // columns are indices); without one, the capture's header is reused.
+    const sink = {
+      magcal, sourceFormat: opts.ref === null ? s.sourceFormat : null,
+      setSourceFormat(f) { this.sourceFormat = f; }, addSamples: take, flushCoverage() {},
+    };
+    const parser = { ...env.parser() };
+    if (opts.ref !== null) parser.time = opts.ref;
+    try {
+      live = await openSerialCapture(port, { session: sink, baudRate: env.baudRate(), parser });
+    } catch (e) {
+      status(`Could not open the port: ${e.message}`, 'error');
+      return env.givePort(port);
+    }
+    live.port = port;
+    live.done.then((d) => {
+      if (d.reason === 'error') status(`The port was lost (${d.error?.message ?? d.error}); ${total} live samples checked.`, 'error');
+    });
+    $('live-start').hidden = true;
+    $('live-stop').hidden = false;
+    $('live-panel').dataset.running = 'true';
+    status(`Live check running on calibration ${env.calibrationId()}: turn the carrier.`, 'ok');
+  }
+
+  /** Stops the live check; resolves to its port (still closed) or null. */
+  async function stop({ resume = true } = {}) {
+    if (!live) return null;
+    const l = live;
+    live = null;
+    await l.close();
+    updateCard(true);
+    render();
+    $('live-start').hidden = false;
+    $('live-stop').hidden = true;
+    $('live-panel').dataset.running = 'false';
+    status(`Live check stopped after ${total} samples.`, 'ok');
+    if (resume) await env.givePort(l.port);
+    return l.port;
+  }
+
+  // The empty dial and trace, sized in device pixels and kept so (sharp on a 2x screen).
+  const idle = () => {
+    if (rings.roll.n) return render();
+    drawDial($('live-dial'), NaN, NaN);
+    drawTrace($('live-trace'), [], []);
+  };
+  new ResizeObserver(() => requestAnimationFrame(idle)).observe($('live-dial'));
+  idle();
+  $('live-start').addEventListener('click', () => start());
+  $('live-stop').addEventListener('click', () => stop());
+  return {
+    start, stop,
+    get running() { return !!live; },
+    /** The last k calibrated rolls, and their references, for tests and exports. */
+    recent: (k) => ({ roll: [...rings.roll.last(k)], ref: [...rings.ref.last(k)], radius: [...rings.radius.last(k)], head: [...rings.head.last(k)], total }),
+    card: () => card,
+  };
+}
+
+/** Sizes a canvas in device pixels; returns its 2-D context in CSS pixels. */
+function prepare(c) {
+  const dpr = Math.max(1, Math.min(4, devicePixelRatio || 1));
+  const w = Math.round(c.clientWidth || 300), h = Math.round(c.clientHeight || 300);
+  if (c.width !== Math.round(w * dpr) || c.height !== Math.round(h * dpr)) Object.assign(c, { width: Math.round(w * dpr), height: Math.round(h * dpr) });
+  const ctx = c.getContext('2d');
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  return { ctx, w, h };
+}
+
+/** A roll dial: 0° at the right, counter-clockwise as atan2; the reference as a dashed needle. */
+function drawDial(c, roll, ref) {
+  const { ctx, w, h } = prepare(c);
+  const r = Math.min(w, h) / 2 - 26, cx = w / 2, cy = h / 2;
+  ctx.clearRect(0, 0, w, h);
+  ctx.strokeStyle = '#7d8690';
+  ctx.lineWidth = 1;
+  ctx.beginPath();
+  ctx.arc(cx, cy, r, 0, 2 * Math.PI);
+  ctx.stroke();
+  ctx.font = `11px ${FONT}`;
+  ctx.fillStyle = '#555e68';
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'middle';
+  for (let d = 0; d < 360; d += 30) {
+    const a = (d * Math.PI) / 180;
+    ctx.beginPath();
+    ctx.moveTo(cx + (r - 6) * Math.cos(a), cy - (r - 6) * Math.sin(a));
+    ctx.lineTo(cx + r * Math.cos(a), cy - r * Math.sin(a));
+    ctx.stroke();
+    if (d % 90 === 0) ctx.fillText(`${d}°`, cx + (r + 10) * Math.cos(a), cy - (r + 10) * Math.sin(a));
+  }
+  const needle = (deg, colour, dash) => {
+    const a = (deg * Math.PI) / 180;
+    ctx.setLineDash(dash);
+    ctx.strokeStyle = colour;
+    ctx.lineWidth = 3;
+    ctx.beginPath();
+    ctx.moveTo(cx, cy);
+    ctx.lineTo(cx + (r - 10) * Math.cos(a), cy - (r - 10) * Math.sin(a));
+    ctx.stroke();
+    ctx.setLineDash([]);
+  };
+  if (Number.isFinite(ref)) needle(ref, '#8a4f00', [6, 4]);
+  if (Number.isFinite(roll)) needle(roll, '#0b5cad', []);
+  ctx.fillStyle = '#1d2125';
+  ctx.font = `bold 16px ${FONT}`;
+  ctx.fillText(Number.isFinite(roll) ? `${roll.toFixed(1)}°` : '—', cx, cy + r / 2);
+}
+
+/** The calibrated roll (and the reference, dashed) over the last samples, -180..180. */
+function drawTrace(c, roll, ref) {
+  const { ctx, w, h } = prepare(c);
+  const l = 44, rgt = 8, t = 8, b = 22;
+  ctx.clearRect(0, 0, w, h);
+  ctx.font = `11px ${FONT}`;
+  ctx.fillStyle = '#555e68';
+  ctx.strokeStyle = '#d0d4da';
+  ctx.textAlign = 'right';
+  ctx.textBaseline = 'middle';
+  const y = (v) => t + ((180 - v) / 360) * (h - t - b);
+  for (const v of [-180, -90, 0, 90, 180]) {
+    ctx.beginPath();
+    ctx.moveTo(l, y(v));
+    ctx.lineTo(w - rgt, y(v));
+    ctx.stroke();
+    ctx.fillText(`${v}°`, l - 4, y(v));
+  }
+  ctx.textAlign = 'center';
+  ctx.fillText(`last ${roll.length} samples`, (l + w - rgt) / 2, h - 8);
+  const x = (i) => l + (i / Math.max(1, TRACE - 1)) * (w - l - rgt);
+  const line = (vals, colour, dash) => {
+    ctx.strokeStyle = colour;
+    ctx.lineWidth = 1.5;
+    ctx.setLineDash(dash);
+    ctx.beginPath();
+    let prev = NaN;
+    vals.forEach((v0, i) => {
+      const v = wrapDeg(v0);
+      if (!Number.isFinite(v)) return void (prev = NaN);
+      // A wrap from +180 to -180 is not drawn as a vertical line.
+      if (Number.isFinite(prev) && Math.abs(v - prev) < 180) ctx.lineTo(x(i), y(v));
+      else ctx.moveTo(x(i), y(v));
+      prev = v;
+    });
+    ctx.stroke();
+    ctx.setLineDash([]);
+  };
+  line(ref, '#8a4f00', [5, 3]);
+  line(roll, '#0b5cad', []);
+}
