@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "convert.hpp"
 #include "magcal/apply.hpp"
@@ -256,20 +257,22 @@ val apply_js(val cal_in, val x_in, val y_in, double heading_deg, val out_in) {
   if (e.status != Status::ok) return status_object(e);
   const Doubles xs(x_in), ys(y_in);
   const std::size_t n = std::min(xs.size(), ys.size());
-  std::vector<double> xy(2 * n), out(2 * n), res(3 * n);
+  // Uninitialised buffers (every element is written): a zero-fill of the
+  // 7 n doubles cost about a fifth of the call.
+  const std::unique_ptr<double[]> xy(new double[2 * n + 1]), out(new double[2 * n + 1]), res(new double[3 * n + 1]);
   for (std::size_t i = 0; i < n; ++i) xy[2 * i] = xs[i], xy[2 * i + 1] = ys[i];
   // A separate output: an aliased one takes the loop's scalar version.
-  e = apply_calibration(c, PointSpan{xy.data(), n, nullptr}, out.data(), res.data() + 2 * n, heading_deg);
+  e = apply_calibration(c, PointSpan{xy.get(), n, nullptr}, out.get(), res.get() + 2 * n, heading_deg);
   if (e.status != Status::ok) return status_object(e);
   for (std::size_t i = 0; i < n; ++i) res[i] = out[2 * i], res[n + i] = out[2 * i + 1];
   if (!out_in.isUndefined()) {
     // Each view is made and consumed before anything can grow memory.
-    out_in["x"].call<void>("set", val(emscripten::typed_memory_view(n, res.data())));
-    out_in["y"].call<void>("set", val(emscripten::typed_memory_view(n, res.data() + n)));
-    out_in["rollDeg"].call<void>("set", val(emscripten::typed_memory_view(n, res.data() + 2 * n)));
+    out_in["x"].call<void>("set", val(emscripten::typed_memory_view(n, res.get())));
+    out_in["y"].call<void>("set", val(emscripten::typed_memory_view(n, res.get() + n)));
+    out_in["rollDeg"].call<void>("set", val(emscripten::typed_memory_view(n, res.get() + 2 * n)));
     return val::undefined();
   }
-  return f64(res);
+  return f64(res.get(), 3 * n);
 }
 
 val tracker_options_object(const TrackerOptions& t) {
