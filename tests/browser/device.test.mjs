@@ -37,7 +37,7 @@ function serve(cmd, args, cwd, pattern) {
       const hit = out.match(pattern);
       if (hit) {
         clearTimeout(timer);
-        resolve({ url: hit[1], out: () => out, stop: () => new Promise((r) => { p.once('exit', r); p.kill('SIGTERM'); }) });
+        resolve({ url: hit[1], out: () => out, stop: () => new Promise((r) => { if (p.exitCode !== null || p.signalCode !== null) return r(undefined); p.once('exit', r); p.kill('SIGTERM'); }) });
       }
     };
     p.stdout.on('data', look);
@@ -62,7 +62,8 @@ before(async () => {
   ({ createMagcal: m } = await import(pathToFileURL(join(installed, 'src/index.node.js')).href));
   m = await m();
   enc = await import(pathToFileURL(join(installed, 'src/device/index.js')).href);
-  server = await serve('npx', ['--no', 'magcal', 'app', '--port', '0'], app, /serving (http:\/\/127\.0\.0\.1:\d+\/app\/)/);
+  // The installed command itself (what `npx magcal app` runs), so that stopping it stops the server.
+  server = await serve(join(app, 'node_modules', '.bin', 'magcal'), ['app', '--port', '0'], app, /serving (http:\/\/127\.0\.0\.1:\d+\/app\/)/);
   browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: FLAGS });
 });
 after(async () => {
@@ -257,6 +258,7 @@ test('static build (magcal app --build) from a plain static server, offline afte
     assert.ok(await page.evaluate(() => window.magcalApp.magcal.simulate({ seed: 1 }).sets.length === 8));
   } finally {
     await context.close();
+    await py.stop();
   }
   assert.ok((await stat(`${OUT}40-live-check.png`)).size > 5000);
 });
