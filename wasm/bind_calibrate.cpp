@@ -135,17 +135,6 @@ val calibration_object(const CalibrationReport& r) {
   rep.set("bStderr", vec2(r.b_stderr));
   rep.set("KStderr", mat2(r.K_stderr));
   rep.set("predictedRollRmsDeg", r.predicted_roll_rms_deg);
-  rep.set("outputRadius", r.output_radius);
-  rep.set("jointIterations", r.joint_iterations);
-  val q = val::object();
-  q.set("grade", std::string(1, r.quality.grade));
-  val reasons = val::array();
-  for (const std::string& s : r.quality.reasons) reasons.call<void>("push", s);
-  q.set("reasons", reasons);
-  rep.set("quality", q);
-  if (r.input_known) {
-    val in = val::object();
-    in.set("lines", static_cast<double>(r.input.lines));
   rep.set("predictedRollSigmaDeg", r.predicted_roll_sigma_deg);
   rep.set("predictedHeadingRmsDeg", r.predicted_heading_rms_deg);
   rep.set("predictedTrackerRmsDeg", r.predicted_tracker_rms_deg);
@@ -159,6 +148,17 @@ val calibration_object(const CalibrationReport& r) {
   }
   rep.set("frameRotationDeg", r.frame_rotation_deg);
   rep.set("bFromOffsetModel", r.azimuth_offset.used_for_b);
+  rep.set("outputRadius", r.output_radius);
+  rep.set("jointIterations", r.joint_iterations);
+  val q = val::object();
+  q.set("grade", std::string(1, r.quality.grade));
+  val reasons = val::array();
+  for (const std::string& s : r.quality.reasons) reasons.call<void>("push", s);
+  q.set("reasons", reasons);
+  rep.set("quality", q);
+  if (r.input_known) {
+    val in = val::object();
+    in.set("lines", static_cast<double>(r.input.lines));
     in.set("samples", static_cast<double>(r.input.samples));
     in.set("skipped", static_cast<double>(r.input.skipped));
     in.set("header", static_cast<double>(r.input.header));

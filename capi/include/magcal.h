@@ -521,11 +521,6 @@ MAGCAL_API magcal_status magcal_simulation_data(const magcal_simulation* s, cons
 MAGCAL_API magcal_status magcal_simulation_truth(const magcal_simulation* s,
                                                  magcal_sim_truth* out);
 
-#ifdef __cplusplus
-}
-#endif
-
-#endif /* MAGCAL_H */
 /* The error a user will see (docs/method.md, section 9), degrees RMS, on new
  * turns at other azimuths taken like the capture. Appended to the ABI. */
 typedef struct magcal_prediction {
@@ -539,3 +534,8 @@ typedef struct magcal_prediction {
 } magcal_prediction;
 MAGCAL_API magcal_status magcal_report_prediction(const magcal_report* r, magcal_prediction* out);
 
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MAGCAL_H */

@@ -81,35 +81,38 @@ BiasStatistics bias_statistics(const std::vector<double>& az, const std::vector<
     s.tau_dof = int(n - 3);
   }
   s.tau2 = tau2;
-  Eigen::Matrix<double, 6, 6> info = Eigen::Matrix<double, 6, 6>::Zero();
-  Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
+  // Dynamic sizes throughout: the same SVD the offset model uses, no second
+  // instantiation in the wasm build.
+  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(6, 6), rhs = Eigen::MatrixXd::Zero(6, 1);
   for (std::size_t i = 0; i < n; ++i) {
     Mat2 C = (cov[i].allFinite() ? cov[i] : Mat2::Zero()) + tau2 * Mat2::Identity();
     if (!(C.determinant() > 0)) C += (1e-12 * (1 + c[i].squaredNorm())) * Mat2::Identity();
     const Mat2 W = C.inverse();
     const double psi = az[i] * M_PI / 180.0;
-    Eigen::Matrix<double, 2, 6> Ai;
+    Eigen::MatrixXd Ai(2, 6);
     Ai << Mat2::Identity(), std::cos(psi) * Mat2::Identity(), std::sin(psi) * Mat2::Identity();
-    info += Ai.transpose() * W * Ai;
-    rhs += Ai.transpose() * W * c[i];
+    const Eigen::MatrixXd AtW = Ai.transpose() * Eigen::MatrixXd(W);
+    info += AtW * Ai;
+    rhs += AtW * Eigen::MatrixXd(c[i]);
   }
-  Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> w(info, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Eigen::MatrixXd> w(info, Eigen::ComputeThinU | Eigen::ComputeThinV);
   if (!(w.singularValues()(5) > 1e-12 * w.singularValues()(0))) return s;
-  const Eigen::Matrix<double, 6, 6> V = w.solve(Eigen::Matrix<double, 6, 6>::Identity());
-  const Eigen::Matrix<double, 6, 1> x = w.solve(rhs);
+  const Eigen::MatrixXd V = w.solve(Eigen::MatrixXd::Identity(6, 6));
+  const Eigen::MatrixXd x = w.solve(rhs);
   if (!V.allFinite() || !x.allFinite()) return s;
   s.harmonic_valid = true;
   s.harmonic_cov = V;
-  s.b = x.segment<2>(0), s.m = x.segment<2>(2), s.n = x.segment<2>(4);
+  s.b = Vec2(x(0, 0), x(1, 0)), s.m = Vec2(x(2, 0), x(3, 0)), s.n = Vec2(x(4, 0), x(5, 0));
   // The mean of the centres carries the coupling the azimuths do not cancel:
   // beta = mean(cos) m + mean(sin) n, estimated from (m, n) less their noise.
   double mc = 0, ms = 0;
   for (double a : az) mc += std::cos(a * M_PI / 180.0), ms += std::sin(a * M_PI / 180.0);
   mc /= double(n), ms /= double(n);
-  Eigen::Matrix<double, 2, 6> U = Eigen::Matrix<double, 2, 6>::Zero();
-  U.block<2, 2>(0, 2) = mc * Mat2::Identity();
-  U.block<2, 2>(0, 4) = ms * Mat2::Identity();
-  const Vec2 beta = U * x;
+  Eigen::MatrixXd U = Eigen::MatrixXd::Zero(2, 6);
+  U(0, 2) = U(1, 3) = mc;
+  U(0, 4) = U(1, 5) = ms;
+  const Eigen::MatrixXd bx = U * x;
+  const Vec2 beta(bx(0, 0), bx(1, 0));
   const Mat2 beta_noise = U * V * U.transpose();
   const double b2 = std::max(0.0, beta.squaredNorm() - beta_noise.trace());
   const double bn = beta.norm();

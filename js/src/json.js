@@ -40,8 +40,6 @@ const REPORT = [
   ['optimal_centre', 'optimalCentre', 'vec2?'], ['centre_spread_raw', 'centreSpreadRaw', 'num?'],
   ['centre_spread_translated', 'centreSpreadTranslated', 'num?'], ['b_stderr', 'bStderr', 'vec2?'],
   ['K_stderr', 'KStderr', 'mat2?'], ['predicted_roll_rms_deg', 'predictedRollRmsDeg', 'num?'],
-  ['output_radius', 'outputRadius', 'num?'], ['joint_iterations', 'jointIterations', 'int'],
-  ['quality', 'quality', [['grade', 'grade', 'str'], ['reasons', 'reasons', 'strs']]],
   // The predicted error and K's frame rotation (docs/method.md, section 9); documents
   // written before they existed lack them (null here).
   ['predicted_roll_sigma_deg', 'predictedRollSigmaDeg', 'num?', 'nullable'],
@@ -51,6 +49,8 @@ const REPORT = [
     ['b_deg', 'bDeg', 'num?'], ['scatter_deg', 'scatterDeg', 'num?']], 'nullable'],
   ['frame_rotation_deg', 'frameRotationDeg', 'num?', 'nullable'],
   ['b_from_offset_model', 'bFromOffsetModel', 'bool', 'nullable'],
+  ['output_radius', 'outputRadius', 'num?'], ['joint_iterations', 'jointIterations', 'int'],
+  ['quality', 'quality', [['grade', 'grade', 'str'], ['reasons', 'reasons', 'strs']]],
   // The parsed text input's line counts; null when the sets did not come from text.
   ['input', 'input', [['lines', 'lines', 'int'], ['samples', 'samples', 'int'], ['skipped', 'skipped', 'int'],
     ['header', 'header', 'int'], ['rejected', 'rejected', 'int']], 'nullable'],
@@ -112,7 +112,14 @@ function convertObject(o, table, path, toJs) {
   for (const [jsonKey, jsKey, kind, nullable] of table) {
     const from = toJs ? jsonKey : jsKey;
     const p = path ? `${path}.${jsonKey}` : jsonKey;
-    if (nullable && (o[from] === null || !(from in o))) {
+    // A nullable field may be absent (a document older than the field): null,
+    // or NaN for a number, as a null number reads. A present null stays null,
+    // except for a number, which converts to NaN like any 'num?'.
+    if (nullable && !(from in o)) {
+      out[toJs ? jsKey : jsonKey] = kind === 'num?' && toJs ? NaN : null;
+      continue;
+    }
+    if (nullable && o[from] === null && kind !== 'num?') {
       out[toJs ? jsKey : jsonKey] = null;
       continue;
     }
