@@ -70,7 +70,12 @@ echo "| pipeline | mean ms | min-max ms | / native default |"
 echo "|---|---|---|---|"
 base=""
 for i in "${!names[@]}"; do
-  read -r mean lo hi < <(mean_ms "${cmds[$i]}")
+  mean="" lo="" hi=""
+  read -r mean lo hi < <(mean_ms "${cmds[$i]}") || true
+  if [ -z "$mean" ]; then
+    echo "| ${names[$i]} | failed (run it alone to see why) | | |"
+    continue
+  fi
   [ -z "$base" ] && base=$mean
   echo "| ${names[$i]} | $mean | $lo-$hi | $(node -e "console.log(($mean/$base).toFixed(2))") |"
 done
