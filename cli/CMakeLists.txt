@@ -8,3 +8,8 @@ target_link_libraries(magcal_cli PRIVATE magcal_capi_objects magcal_core magcal_
 target_compile_options(magcal_cli PRIVATE ${MAGCAL_FP_FLAGS} -Wall -Wextra -Wpedantic)
 set_target_properties(magcal_cli PROPERTIES OUTPUT_NAME magcal RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 install(TARGETS magcal_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/generate.cmake)
+magcal_cli_generate(magcal_cli)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/magcal_cli_generated/magcal.bash
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions COMPONENT cli)

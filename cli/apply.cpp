@@ -12,36 +12,13 @@
 
 namespace {
 
-const char* kUsage =
-    "usage: magcal apply --calibration FILE.json INPUT [options]\n"
-    "Applies h = K (h_m - b) and prints CSV x,y,roll_deg (INPUT '-' reads stdin).\n"
-    "  --calibration FILE.json   calibration written by magcal calibrate\n"
-    "  --heading DEG             heading for a calibration with an azimuth offset\n"
-    "                            (default: the input's azimuth column, if any)\n"
-    "  --x COL --y COL --azimuth COL   columns by header name or 0-based index\n"
-    "  --delimiter C             separator (or tab, space, comma, semicolon); default: detect\n"
-    "  --track                   re-centre at run time (magcal::RollTracker): roll_deg is\n"
-    "                            measured around a centre re-estimated as samples come, which\n"
-    "                            removes slow offset drift; x,y stay K (h_m - b); no azimuth\n"
-    "                            offset (not with --heading)\n"
-    "  --track-method NAME       kalman (default: recursive circle fit) or window (circle fit\n"
-    "                            over the last 3/4 turn every 1/8 turn)\n"
-    "  --track-lag DEG           kalman: refine each roll with the samples of the next DEG\n"
-    "                            of roll (a fixed-lag smoother; 180 reaches the no-drift\n"
-    "                            accuracy in `magcal evaluate`); rows come out that much later\n";
-
-const std::vector<cli::OptionSpec> kSpec = {{"calibration", true}, {"heading", true}, {"x", true},
-                                            {"y", true},           {"azimuth", true}, {"delimiter", true},
-                                            {"track", false},      {"track-method", true},
-                                            {"track-lag", true}};
-
 }  // namespace
 
 int run_apply(int argc, char** argv) {
   const char* cmd = "apply";
   cli::Args a;
   std::string err;
-  if (const int rc = cli::begin_command(cmd, argc, argv, kSpec, kUsage, 1, &a); rc >= 0) return rc;
+  if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
   const std::string* cal_path = a.value("calibration");
   if (!cal_path) return cli::fail(cmd, "option --calibration FILE.json is required", 2);
   double heading = std::numeric_limits<double>::quiet_NaN();

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "errors.hpp"
+
 namespace cli {
 
 bool Args::has(const std::string& name) const {
@@ -19,7 +21,7 @@ const std::string* Args::value(const std::string& name) const {
   return it == values.end() ? nullptr : &it->second;
 }
 
-bool parse_args(int argc, char** argv, int first, const std::vector<OptionSpec>& spec, Args* out,
+bool parse_args(int argc, char** argv, int first, const std::vector<OptionDef>& spec, Args* out,
                 std::string* err) {
   for (int i = first; i < argc; ++i) {
     std::string arg = argv[i];
@@ -47,7 +49,7 @@ bool parse_args(int argc, char** argv, int first, const std::vector<OptionSpec>&
       name = name.substr(0, eq);
       inline_value = true;
     }
-    const OptionSpec* found = nullptr;
+    const OptionDef* found = nullptr;
     for (const auto& s : spec)
       if (name == s.name) found = &s;
     if (!found) {
@@ -163,6 +165,33 @@ bool to_delimiter(const std::string& text, char* out, std::string* err) {
   return true;
 }
 
+// "FIRST:LAST" with either side empty (open). Rows are 1-based line numbers
+// (at most 2^31 - 1, the C API's bound), times finite numbers.
+bool to_range(const std::string& option, const std::string& text, bool rows, double* lo, double* hi, std::string* err) {
+  const std::size_t colon = text.find(':');
+  if (colon == std::string::npos || text.find(':', colon + 1) != std::string::npos) {
+    *err = "option --" + option + ": '" + text + "' is not " + (rows ? "FIRST:LAST" : "T0:T1") + " (either may be empty)";
+    return false;
+  }
+  const std::string side[2] = {text.substr(0, colon), text.substr(colon + 1)};
+  double* out[2] = {lo, hi};
+  for (int k = 0; k < 2; ++k) {
+    if (side[k].empty()) continue;
+    if (rows) {
+      long long v;
+      if (!to_int(option, side[k], 1, 2147483647, &v, err)) return false;
+      *out[k] = static_cast<double>(v);
+    } else if (!to_double(option, side[k], out[k], err)) {
+      return false;
+    }
+  }
+  if (*lo > *hi) {
+    *err = "option --" + option + ": " + side[0] + " is after " + side[1];
+    return false;
+  }
+  return true;
+}
+
 bool parser_options_from(const Args& a, magcal::ParserOptions* po, std::string* err) {
   for (const auto& [key, ref] : {std::pair{"x", &po->x}, std::pair{"y", &po->y}, std::pair{"azimuth", &po->azimuth}})
     if (const std::string* v = a.value(key)) {
@@ -175,27 +204,56 @@ bool parser_options_from(const Args& a, magcal::ParserOptions* po, std::string* 
     }
   if (const std::string* v = a.value("delimiter"))
     if (!to_delimiter(*v, &po->delimiter, err)) return false;
+  if (const std::string* v = a.value("format"))
+    if (!magcal::parse_line_format(v->c_str(), &po->format))
+      return *err = "option --format: unknown format '" + *v + "' (auto, csv, raw, keyvalue)", false;
+  if (const std::string* v = a.value("rows")) {
+    double lo = 0, hi = 2147483647;
+    if (!to_range("rows", *v, true, &lo, &hi, err)) return false;
+    po->first_line = static_cast<std::uint64_t>(lo);
+    po->last_line = static_cast<std::uint64_t>(hi);
+  }
+  if (const std::string* v = a.value("time"))
+    if (!to_range("time", *v, false, &po->time_min, &po->time_max, err)) return false;
+  if (const std::string* v = a.value("time-column")) {
+    if (!v->empty() && ((*v)[0] == '-' || (*v)[0] == '+'))
+      return *err = "option --time-column: '" + *v + "' is neither a 0-based column index nor a column name", false;
+    po->time = to_column(*v);
+  }
   const magcal::Error e = magcal::validate(*po);
   if (e.status != magcal::Status::ok) return *err = e.message, false;
   return true;
 }
 
-int fail(const char* cmd, const std::string& message, int code) {
-  std::fprintf(stderr, "magcal %s: %s\n", cmd, message.c_str());
-  return code;
-}
-
-int begin_command(const char* cmd, int argc, char** argv, const std::vector<OptionSpec>& spec, const char* usage,
-                  std::size_t positional, Args* a) {
+int begin_command(const char* cmd, int argc, char** argv, Args* a) {
+  const CommandDef* def = find_command(cmd);
+  if (!def) return fail(cmd, "not a command of this CLI", 2);  // a dispatch table out of step with the definition
+  reset_error_state();
+  // --errors first, so that a usage error is reported in the form asked for.
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg == "--errors=json" || (arg == "--errors" && i + 1 < argc && std::string(argv[i + 1]) == "json"))
+      set_error_format(ErrorFormat::json);
+  }
   std::string err;
-  if (!parse_args(argc, argv, 2, spec, a, &err)) return fail(cmd, err + "\n" + usage, 2);
+  if (!parse_args(argc, argv, 2, def->options, a, &err)) return fail(cmd, err + "\n" + def->usage, 2);
+  if (const std::string* v = a->value("errors"); v && *v != "text" && *v != "json")
+    return fail(cmd, "option --errors: '" + *v + "' is not text or json", 2);
+  // Paths the command reads or writes: an error message that starts with
+  // one is about that file (--errors json puts it in "file").
+  for (const OptionDef& o : def->options)
+    if (const std::string* v = a->value(o.name); v && o.file) note_file(*v);
+  if (def->operand_file)
+    for (const std::string& p : a->positional) note_file(p);
   if (a->help) {
-    std::fputs(usage, stdout);
+    std::fputs(def->usage.c_str(), stdout);
     return 0;
   }
-  if (a->positional.size() != positional) {
-    if (positional == 0) return fail(cmd, "unexpected argument '" + a->positional[0] + "'", 2);
-    return fail(cmd, "expected one INPUT file\n" + std::string(usage), 2);
+  const std::size_t operands = static_cast<std::size_t>(def->operands);
+  if (a->positional.size() != operands) {
+    if (operands == 0) return fail(cmd, "unexpected argument '" + a->positional[0] + "'", 2);
+    return fail(cmd, "expected one INPUT file\n" + def->usage, 2);
   }
   return -1;
 }

@@ -7,14 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "definition.hpp"
+#include "errors.hpp"
 #include "magcal/stream_parser.hpp"
 
 namespace cli {
-
-struct OptionSpec {
-  const char* name;  // without the leading "--"
-  bool takes_value;
-};
 
 struct Args {
   std::vector<std::string> positional;
@@ -29,7 +26,7 @@ struct Args {
 
 // Parses argv[first..argc). "--name value" and "--name=value" both work; a
 // lone "-" is positional (stdin). On error, *err names the option.
-bool parse_args(int argc, char** argv, int first, const std::vector<OptionSpec>& spec, Args* out,
+bool parse_args(int argc, char** argv, int first, const std::vector<OptionDef>& spec, Args* out,
                 std::string* err);
 
 // Strict conversions of an option's value; *err says which option and why.
@@ -48,13 +45,11 @@ bool to_delimiter(const std::string& text, char* out, std::string* err);
 // Reads the column and delimiter options shared by calibrate and apply.
 bool parser_options_from(const Args& a, magcal::ParserOptions* po, std::string* err);
 
-// Prints "magcal CMD: message" to stderr and returns `code`.
-int fail(const char* cmd, const std::string& message, int code = 1);
-
-// The start every subcommand shares: parses argv[2..], prints `usage` for
-// --help, checks the number of positional arguments. Returns -1 to go on,
-// otherwise the exit code (0 after --help, 2 for a usage error).
-int begin_command(const char* cmd, int argc, char** argv, const std::vector<OptionSpec>& spec, const char* usage,
-                  std::size_t positional, Args* a);
+// The start every subcommand shares: finds `cmd` in the definition
+// (cli/commands.json), parses argv[2..] against its options, prints its
+// usage for --help, checks the number of operands and sets the error format
+// (--errors). Returns -1 to go on, otherwise the exit code (0 after --help,
+// 2 for a usage error).
+int begin_command(const char* cmd, int argc, char** argv, Args* a);
 
 }  // namespace cli

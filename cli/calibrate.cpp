@@ -17,32 +17,6 @@
 
 namespace {
 
-const char* kUsage =
-    "usage: magcal calibrate INPUT [options]\n"
-    "Calibrates from samples grouped by azimuth (INPUT '-' reads stdin).\n"
-    "  --method mse|traditional|joint     multi-azimuth method (default joint)\n"
-    "  --fit lsq|direct|taubin|geometric|lsq_origin   per-azimuth ellipse fit (default geometric)\n"
-    "  --k-form document|symmetric        form of K (default symmetric)\n"
-    "  --radius unit|mean|VALUE           calibrated circle radius (default mean)\n"
-    "  --bias mean|harmonic|automatic     how b is formed from the centres (default automatic)\n"
-    "  --document                         start from the source document's settings\n"
-    "  --x COL --y COL --azimuth COL      columns by header name or 0-based index\n"
-    "  --delimiter C                      separator (or tab, space, comma, semicolon); default: detect\n"
-    "  --min-coverage DEG                 minimum arc per set (default 90)\n"
-    "  --outlier-sigma S                  outlier threshold in robust sigmas (default 5)\n"
-    "  --max-iterations N                 geometric/joint refinement limit (default 100)\n"
-    "  --no-outliers                      keep outliers\n"
-    "  --no-saturation                    keep clipped samples\n"
-    "  --out FILE.json                    write the calibration JSON\n"
-    "  --json                             print the JSON to stdout instead of the text report\n";
-
-const std::vector<cli::OptionSpec> kSpec = {
-    {"method", true},        {"fit", true},         {"k-form", true},        {"radius", true},
-    {"bias", true},          {"document", false},   {"x", true},             {"y", true},
-    {"azimuth", true},       {"delimiter", true},   {"min-coverage", true},  {"outlier-sigma", true},
-    {"max-iterations", true}, {"no-outliers", false}, {"no-saturation", false}, {"out", true},
-    {"json", false}};
-
 bool bad(std::string* err, std::string message) {
   *err = std::move(message);
   return false;
@@ -103,35 +77,53 @@ int run_calibrate(int argc, char** argv) {
   const char* cmd = "calibrate";
   cli::Args a;
   std::string err;
-  if (const int rc = cli::begin_command(cmd, argc, argv, kSpec, kUsage, 1, &a); rc >= 0) return rc;
+  if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
   magcal::CalibrationOptions opt;
   magcal::ParserOptions po;
   if (!options_from(a, &opt, &err) || !cli::parser_options_from(a, &po, &err)) return cli::fail(cmd, err, 2);
+  const std::string* sets_by = a.value("sets");
+  if (sets_by && *sets_by != "azimuth" && *sets_by != "turns")
+    return cli::fail(cmd, "option --sets: unknown value '" + *sets_by + "' (azimuth, turns)", 2);
+  const bool by_turns = sets_by && *sets_by == "turns";
 
   const std::string& input = a.positional[0];
   if (const std::string* out = a.value("out"); out && cli::same_file(input, *out))
     return cli::fail(cmd, *out + ": is the input file; refusing to write the calibration over it", 2);
   // Grouped as the batches arrive (the core's SetGrouper, with its cap on
   // sets), so the whole input never sits in memory twice.
+  // --sets turns needs the whole log in order: the samples are kept instead.
   magcal::SetGrouper grouper(magcal::limits::max_sets, false);
   magcal::Error group_error;
   std::size_t n_samples = 0;
+  std::vector<magcal::ParsedSample> all;
   cli::InputStats stats;
   auto sink = [&](std::vector<magcal::ParsedSample>& batch) {
-    if (group_error.status == magcal::Status::ok) group_error = grouper.add(batch.data(), batch.size());
+    if (by_turns) all.insert(all.end(), batch.begin(), batch.end());
+    else if (group_error.status == magcal::Status::ok) group_error = grouper.add(batch.data(), batch.size());
     n_samples += batch.size();
   };
   if (!cli::read_samples(cmd, input, po, sink, &stats)) return 1;
   if (group_error.status != magcal::Status::ok)
     return cli::fail(cmd, input + ": " + group_error.message + " (" + magcal::status_name(group_error.status) + ")");
   if (n_samples == 0) return cli::fail(cmd, input + ": no samples read");
-  const magcal::SampleSets& sets = grouper.sets();
+  magcal::SampleSets turns;
+  if (by_turns) {
+    magcal::Result<magcal::SampleSets> t = magcal::split_turns(all);
+    if (!t.ok()) return cli::fail(cmd, input + ": " + t.error.message + " (" + magcal::status_name(t.error.status) + ")");
+    turns = std::move(t.value);
+    all = {};
+  }
+  grouper.name_labels(stats.labels);
+  const magcal::SampleSets& sets = by_turns ? turns : grouper.sets();
 
   std::vector<magcal::AzimuthInput> in(sets.xy.size());
   for (std::size_t i = 0; i < in.size(); ++i) {
     in[i].azimuth_deg = sets.azimuth_deg[i];
     in[i].points.xy = sets.xy[i].data();
     in[i].points.count = sets.xy[i].size() / 2;
+    in[i].label = sets.label[i];
+    in[i].first_line = sets.first_line[i];
+    in[i].last_line = sets.last_line[i];
   }
   const magcal::Result<magcal::CalibrationReport> r = magcal::calibrate(in, opt, stats.counts);
   if (!r.ok())
@@ -141,6 +133,6 @@ int run_calibrate(int argc, char** argv) {
   if (const std::string* out = a.value("out"))
     if (!write_file(*out, json)) return cli::fail(cmd, *out + ": cannot write: " + std::strerror(errno));
   if (a.has("json")) std::fputs(json.c_str(), stdout);
-  else cli::print_report(stdout, input, stats, r.value);
+  else cli::print_report(stdout, input, r.value);
   return 0;
 }

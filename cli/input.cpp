@@ -77,12 +77,8 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
   const std::size_t show = 20;
   const auto& rejected = parser.rejected();
   for (std::size_t i = 0; i < rejected.size() && i < show; ++i)
-    std::fprintf(stderr, "magcal %s: %s:%llu: %s (%s)\n", cmd, display(path),
-                 static_cast<unsigned long long>(rejected[i].line), printable(rejected[i].message).c_str(),
-                 magcal::status_name(rejected[i].reason));
-  if (parser.rejected_count() > show)
-    std::fprintf(stderr, "magcal %s: %s: %llu more rejected lines not shown\n", cmd, display(path),
-                 static_cast<unsigned long long>(parser.rejected_count() - show));
+    report_line(cmd, path, rejected[i].line, printable(rejected[i].message), magcal::status_name(rejected[i].reason));
+  if (parser.rejected_count() > show) report_more(cmd, path, parser.rejected_count() - show);
   if (err.status != magcal::Status::ok)
     return bad(cmd, std::string(display(path)) + ":" + std::to_string(parser.lines()) + ": " + err.message + " (" +
                          magcal::status_name(err.status) + ")");
@@ -91,6 +87,7 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
   stats->samples = parser.samples();
   stats->has_azimuth = parser.has_azimuth();
   stats->counts = parser.counts();
+  stats->labels = parser.labels();
   return true;
 }
 

@@ -4,20 +4,14 @@
 #include <cstring>
 #include <exception>
 #include <new>
+#include <string>
 
+#include "args.hpp"
 #include "commands.hpp"
+#include "definition.hpp"
 #include "magcal.h"
 
 namespace {
-
-const char* kUsage =
-    "usage: magcal COMMAND [options]   (magcal COMMAND --help for details)\n"
-    "commands:\n"
-    "  calibrate INPUT     calibrate from a capture (azimuth_deg,x,y CSV or similar)\n"
-    "  apply INPUT         apply a calibration JSON; prints x,y,roll_deg\n"
-    "  simulate            write a simulated capture with known truth\n"
-    "  evaluate            compare methods on simulated or held-out data\n"
-    "  version             print the library version\n";
 
 // A command's output that did not reach its destination (a full disk, a
 // closed pipe) is a failure with the system's reason, whatever the command
@@ -31,31 +25,54 @@ int finished(const char* cmd, int rc) {
   return rc;
 }
 
+int run_version(int argc, char** argv) {
+  cli::Args a;
+  if (const int rc = cli::begin_command("version", argc, argv, &a); rc >= 0) return rc;
+  std::printf("magcal %s\n", magcal_version());
+  return 0;
+}
+
+int run_completion(int argc, char** argv) {
+  cli::Args a;
+  if (const int rc = cli::begin_command("completion", argc, argv, &a); rc >= 0) return rc;
+  if (a.positional[0] != "bash") return cli::fail("completion", "'" + a.positional[0] + "': only bash is supported", 2);
+  std::fputs(cli::bash_completion(), stdout);
+  return 0;
+}
+
+// The implementations of the definition's commands (cli/commands.json).
+struct Runner {
+  const char* name;
+  int (*run)(int, char**);
+};
+constexpr Runner kRunners[] = {{"calibrate", run_calibrate}, {"apply", run_apply},           {"simulate", run_simulate},
+                               {"evaluate", run_evaluate},   {"completion", run_completion}, {"version", run_version}};
+
 int dispatch(int argc, char** argv) {
+  const std::string& usage = cli::program_usage();
   if (argc < 2) {
-    std::fputs(kUsage, stderr);
+    std::fputs(usage.c_str(), stderr);
     return 2;
   }
-  const char* c = argv[1];
-  if (!std::strcmp(c, "calibrate")) return run_calibrate(argc, argv);
-  if (!std::strcmp(c, "apply")) return run_apply(argc, argv);
-  if (!std::strcmp(c, "simulate")) return run_simulate(argc, argv);
-  if (!std::strcmp(c, "evaluate")) return run_evaluate(argc, argv);
-  if (!std::strcmp(c, "version") || !std::strcmp(c, "--version")) {
+  const std::string c = argv[1];
+  if (c == "--version") {
     std::printf("magcal %s\n", magcal_version());
     return 0;
   }
-  if (!std::strcmp(c, "help") && argc >= 3 && std::strcmp(argv[2], "help") != 0) {
+  if (c == "help" && argc >= 3 && std::strcmp(argv[2], "help") != 0) {
     // magcal help CMD: the command's own usage.
     char help[] = "--help";
     char* args[] = {argv[0], argv[2], help};
     return dispatch(3, args);
   }
-  if (!std::strcmp(c, "--help") || !std::strcmp(c, "-h") || !std::strcmp(c, "help")) {
-    std::fputs(kUsage, stdout);
+  if (c == "--help" || c == "-h" || c == "help") {
+    std::fputs(usage.c_str(), stdout);
     return 0;
   }
-  std::fprintf(stderr, "magcal: unknown command '%s'\n%s", c, kUsage);
+  if (cli::find_command(c))
+    for (const Runner& r : kRunners)
+      if (c == r.name) return r.run(argc, argv);
+  std::fprintf(stderr, "magcal: unknown command '%s'\n%s", c.c_str(), usage.c_str());
   return 2;
 }
 

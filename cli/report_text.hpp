@@ -1,15 +1,15 @@
-// The human-readable calibration report printed by `magcal calibrate`.
+// The human-readable calibration report printed by `magcal calibrate`: a
+// title naming the input, then the core's report text (magcal/report_text.hpp),
+// which the Node CLI prints too.
 #pragma once
 
 #include <cstdio>
 #include <string>
 
-#include "input.hpp"
 #include "magcal/calibration.hpp"
 
 namespace cli {
 
-void print_report(std::FILE* out, const std::string& source, const InputStats& input,
-                  const magcal::CalibrationReport& r);
+void print_report(std::FILE* out, const std::string& source, const magcal::CalibrationReport& r);
 
 }  // namespace cli

@@ -9,36 +9,6 @@
 
 namespace {
 
-const char* kUsage =
-    "usage: magcal simulate [options]\n"
-    "Writes a simulated capture as CSV azimuth_deg,x,y (to stdout or --out).\n"
-    "  --seed N                  random seed (default 1)\n"
-    "  --azimuths A,B,...        headings in degrees (default 0,45,...,315)\n"
-    "  --turns N                 roll turns per azimuth (default 1)\n"
-    "  --samples N               samples per turn (default 360)\n"
-    "  --noise C                 Gaussian noise std dev, counts (default 4)\n"
-    "  --drift C                 offset random walk per turn, counts (default 0)\n"
-    "  --coverage DEG            arc per turn (default 360)\n"
-    "  --outliers FRAC           share of samples replaced by spikes (default 0)\n"
-    "  --saturation LEVEL        clip |h_m| per axis at this level (default 0: off)\n"
-    "  --hard-iron X,Y           true zero bias b, counts (default 1500,-900)\n"
-    "  --scale X,Y               sensitivities (default 1,0.8)\n"
-    "  --soft-iron-angle DEG     (default 25)     --non-orthogonality DEG (default 3)\n"
-    "  --field H,V               horizontal, vertical field (default 2000,2500)\n"
-    "  --axial X,Y               axial-field coupling (default 0.06,-0.04)\n"
-    "  --quantisation C          ADC step (default 1; 0 = none)\n"
-    "  --rate-variation V        roll rate variation, 0 <= V < 1 (default 0.3)\n"
-    "  --start-roll DEG          roll at the start of each set (default random)\n"
-    "  --truth                   print the true K and b to stderr\n"
-    "  --out FILE                write the CSV to FILE\n";
-
-const std::vector<cli::OptionSpec> kSpec = {
-    {"seed", true},         {"azimuths", true},        {"turns", true},           {"samples", true},
-    {"noise", true},        {"drift", true},           {"coverage", true},        {"outliers", true},
-    {"saturation", true},   {"hard-iron", true},       {"scale", true},           {"soft-iron-angle", true},
-    {"non-orthogonality", true}, {"field", true},      {"axial", true},           {"quantisation", true},
-    {"rate-variation", true}, {"start-roll", true},    {"truth", false},          {"out", true}};
-
 bool options_from(const cli::Args& a, magcal::SimOptions* o, std::string* err) {
   if (const std::string* v = a.value("seed"))
     if (!cli::to_u64("seed", *v, &o->seed, err)) return false;
@@ -99,7 +69,7 @@ int run_simulate(int argc, char** argv) {
   const char* cmd = "simulate";
   cli::Args a;
   std::string err;
-  if (const int rc = cli::begin_command(cmd, argc, argv, kSpec, kUsage, 0, &a); rc >= 0) return rc;
+  if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
   magcal::SimOptions o;
   if (!options_from(a, &o, &err)) return cli::fail(cmd, err, 2);
   const magcal::Result<magcal::Simulation> sim = magcal::simulate(o);

@@ -17,6 +17,8 @@ function(magcal_fuzz_target exe name)
     list(FILTER cli_src EXCLUDE REGEX "/main\\.cpp$")
     add_executable(${exe} ${src} ${cli_src})
     target_include_directories(${exe} PRIVATE ${MAGCAL_FUZZ_DIR} ${MAGCAL_FUZZ_DIR}/../cli)
+    include(${MAGCAL_FUZZ_DIR}/../cli/generate.cmake)
+    magcal_cli_generate(${exe})
     # As cli/CMakeLists.txt links magcal_cli: the C API's objects (with
     # report_json) over the core, and the evaluation suite.
     target_link_libraries(${exe} PRIVATE magcal_capi_objects magcal_core magcal_eval)

@@ -27,6 +27,12 @@ for f in magcal_wasm.mjs magcal_wasm.wasm; do
   cmp -s "$build/wasm/$f" "$dist/$f" || cp "$build/wasm/$f" "$dist/$f"
 done
 
+# The command-line definition the Node CLI reads, and its bash completion
+# (generated from it as for the native CLI): one source, cli/commands.json.
+cmp -s "$root/cli/commands.json" "$dist/commands.json" || cp "$root/cli/commands.json" "$dist/commands.json"
+cmake -DDEFINITION="$root/cli/commands.json" -DCLI=node -DOUT="$dist/magcal.bash.new" -P "$root/cli/completion.cmake"
+if cmp -s "$dist/magcal.bash.new" "$dist/magcal.bash"; then rm "$dist/magcal.bash.new"; else mv "$dist/magcal.bash.new" "$dist/magcal.bash"; fi
+
 # Sizes, raw and gzip -9; js/test/size.test.mjs compares them with its budget.
 size_of() { stat -c %s "$1"; }
 gz_of() { gzip -9 -c "$1" | wc -c; }

@@ -10,6 +10,7 @@
 #include "convert.hpp"
 #include "magcal/apply.hpp"
 #include "magcal/calibration.hpp"
+#include "magcal/report_text.hpp"
 #include "magcal/tracker.hpp"
 
 using emscripten::val;
@@ -170,6 +171,7 @@ val calibration_object(const CalibrationReport& r) {
   val az = val::array();
   for (const AzimuthReport& a : r.azimuths) az.call<void>("push", azimuth_object(a));
   rep.set("azimuths", az);
+  rep.set("text", report_text(r));
   o.set("report", rep);
   return o;
 }

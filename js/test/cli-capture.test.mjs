@@ -75,8 +75,9 @@ test('magcal capture --azimuth-column --progress json --calibrate over a pty; ma
     assert.equal(c.stdout, readFileSync(calOut, 'utf8'), 'magcal calibrate SESSION.json writes the same document');
     const text = run(['calibrate', out]);
     assert.equal(text.status, 0, text.stderr);
-    assert.match(text.stdout, new RegExp(`input: ${8 * 360} lines[:,] ${8 * 360} samples in 8 azimuth sets`));
-    assert.match(text.stdout, /\b0 rejected\b/);
+    // A session was not read from text: the report says so instead of counting lines.
+    assert.match(text.stdout, new RegExp(`input: ${8 * 360} samples in 8 azimuth sets \\(not read from text\\)`));
+    assert.doesNotMatch(text.stdout, / lines: /);
   });
 
 test('magcal capture: Enter moves to the next azimuth, Ctrl-C (SIGINT) saves every sample so far', { skip, timeout: 120_000 }, async () => {
@@ -133,7 +134,7 @@ test('magcal capture: usage errors', () => {
     [['capture', '--port', 'p', '--out', 'o', '--azimuths', '0,90', '--azimuth-column', 'az'], /not both/],
     [['capture', '--port', 'p', '--out', 'o', '--progress', 'xml'], /--progress: 'xml' is not json/],
     [['capture', '--port', 'p', '--out', 'o', '--baud', 'fast'], /--baud: 'fast' is not an integer/],
-    [['capture', '--port', 'p', '--out', 'o', '--bogus'], /Unknown option '--bogus'/],
+    [['capture', '--port', 'p', '--out', 'o', '--bogus'], /unknown option --bogus/],
   ]) {
     const r = run(args);
     assert.equal(r.status, 2, `${args.join(' ')}: ${r.stderr}`);

@@ -3,36 +3,16 @@
  * @module magcal/cli/apply
  */
 import { readFileSync } from 'node:fs';
+import { beginCommand } from './definition.js';
 import { calibrationFromJSON } from '../json.js';
 import { UsageError, parseArgs, parserOptions, toDouble } from './args.js';
 import { CliError, readSamples } from './input.js';
 import { fmtF, fmtG } from './format.js';
 
-export const usage = `usage: magcal apply --calibration FILE.json INPUT [options]
-Applies h = K (h_m - b) and prints CSV x,y,roll_deg (INPUT '-' reads stdin).
-  --calibration FILE.json   calibration written by magcal calibrate
-  --heading DEG             heading for a calibration with an azimuth offset
-                            (default: the input's azimuth column, if any)
-  --x COL --y COL --azimuth COL   columns by header name or 0-based index
-  --delimiter C             separator (or tab, space, comma, semicolon); default: detect
-  --track                   re-centre at run time (magcal::RollTracker): roll_deg is
-                            measured around a centre re-estimated as samples come, which
-                            removes slow offset drift; x,y stay K (h_m - b); no azimuth
-                            offset (not with --heading)
-  --track-method NAME       kalman (default: recursive circle fit) or window (circle fit
-                            over the last 3/4 turn every 1/8 turn)
-  --track-lag DEG           kalman: refine each roll with the samples of the next DEG
-                            of roll (a fixed-lag smoother; 180 reaches the no-drift
-                            accuracy in \`magcal evaluate\`); rows come out that much later
-`;
-
-const spec = { calibration: true, heading: true, x: true, y: true, azimuth: true, delimiter: true, track: false, 'track-method': true, 'track-lag': true };
-
 /** @param {string[]} argv @param {() => Promise<any>} load */
 export async function runApply(argv, load) {
-  const a = parseArgs(argv, spec);
-  if (a.help) return process.stdout.write(usage), 0;
-  if (a.positional.length !== 1) throw new UsageError(`expected one INPUT file\n${usage}`);
+  const a = beginCommand('apply', argv);
+  if (!a) return 0;
   const calPath = a.values.get('calibration');
   if (calPath === undefined) throw new UsageError('option --calibration FILE.json is required');
   const heading = a.values.has('heading') ? toDouble('heading', /** @type {string} */ (a.values.get('heading'))) : NaN;

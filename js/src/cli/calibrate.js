@@ -4,38 +4,13 @@
  * @module magcal/cli/calibrate
  */
 import { writeFileSync, statSync } from 'node:fs';
+import { beginCommand } from './definition.js';
 import { calibrationToJSON } from '../json.js';
 import { groupByAzimuth } from '../parser.js';
 import { UsageError, parseArgs, parserOptions, toDouble, toInt } from './args.js';
 import { CliError, readSamples } from './input.js';
 import { printReport } from './report-text.js';
 import { readSessionFile } from './capture.js';
-
-export const usage = `usage: magcal calibrate INPUT [options]
-Calibrates from samples grouped by azimuth (INPUT '-' reads stdin), or from a
-session saved by magcal capture (SESSION.json).
-  --method mse|traditional|joint     multi-azimuth method (default joint)
-  --fit lsq|direct|taubin|geometric|lsq_origin   per-azimuth ellipse fit (default geometric)
-  --k-form document|symmetric        form of K (default symmetric)
-  --radius unit|mean|VALUE           calibrated circle radius (default mean)
-  --bias mean|harmonic|automatic     how b is formed from the centres (default automatic)
-  --document                         start from the source document's settings
-  --x COL --y COL --azimuth COL      columns by header name or 0-based index
-  --delimiter C                      separator (or tab, space, comma, semicolon); default: detect
-  --min-coverage DEG                 minimum arc per set (default 90)
-  --outlier-sigma S                  outlier threshold in robust sigmas (default 5)
-  --max-iterations N                 geometric/joint refinement limit (default 100)
-  --no-outliers                      keep outliers
-  --no-saturation                    keep clipped samples
-  --out FILE.json                    write the calibration JSON
-  --json                             print the JSON to stdout instead of the text report
-`;
-
-const spec = {
-  method: true, fit: true, 'k-form': true, radius: true, bias: true, document: false, x: true, y: true,
-  azimuth: true, delimiter: true, 'min-coverage': true, 'outlier-sigma': true, 'max-iterations': true,
-  'no-outliers': false, 'no-saturation': false, out: true, json: false,
-};
 
 /** CLI flags -> calibrate() options, with the native CLI's checks and messages. */
 function optionsFrom(a, m) {
@@ -95,12 +70,13 @@ function sameFile(a, b) {
 
 /** @param {string[]} argv @param {() => Promise<any>} load */
 export async function runCalibrate(argv, load) {
-  const a = parseArgs(argv, spec);
-  if (a.help) return process.stdout.write(usage), 0;
-  if (a.positional.length !== 1) throw new UsageError(`expected one INPUT file\n${usage}`);
+  const a = beginCommand('calibrate', argv);
+  if (!a) return 0;
   const m = await load();
   const options = optionsFrom(a, m);
   const po = parserOptions(a);
+  const setsBy = a.values.get('sets');
+  if (setsBy !== undefined && setsBy !== 'azimuth' && setsBy !== 'turns') throw new UsageError(`option --sets: unknown value '${setsBy}' (azimuth, turns)`);
   const input = a.positional[0];
   if (a.values.has('out') && sameFile(input, /** @type {string} */ (a.values.get('out'))))
     throw new UsageError(`${a.values.get('out')}: is the input file; refusing to write the calibration over it`);
@@ -111,7 +87,7 @@ export async function runCalibrate(argv, load) {
   if (stats.samples === 0) throw new CliError(`${input}: no samples read`);
   let sets;
   try {
-    sets = saved ? saved.sets : groupByAzimuth(batches);
+    sets = saved ? saved.sets : setsBy === 'turns' ? m.splitTurns(batches) : groupByAzimuth(batches, undefined, stats.labels);
   } catch (e) {
     const err = /** @type {any} */ (e);
     throw new CliError(`${input}: ${err.message} (${err.code})`);
@@ -132,6 +108,6 @@ export async function runCalibrate(argv, load) {
     }
   }
   if (a.flags.has('json')) process.stdout.write(json);
-  else process.stdout.write(printReport(input, stats, cal));
+  else process.stdout.write(printReport(input, cal));
   return 0;
 }

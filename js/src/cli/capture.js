@@ -6,58 +6,14 @@
  * --progress json: one JSON object per line per event on stdout).
  * @module magcal/cli/capture
  */
-import { parseArgs } from 'node:util';
 import { closeSync, openSync, readFileSync, readSync, renameSync, writeFileSync } from 'node:fs';
+import { beginCommand, optionValues } from './definition.js';
 import { CaptureSession, DEFAULT_AZIMUTHS } from '../capture/session.js';
 import { captureSerialPort } from '../capture/serialport.js';
 import { calibrationToJSON } from '../json.js';
 import { UsageError, toColumn, toDelimiter, toDouble, toDoubles, toInt } from './args.js';
 import { CliError } from './input.js';
 import { printReport } from './report-text.js';
-
-export const usage = `usage: magcal capture --port PATH --out SESSION.json [options]
-Captures samples from a serial port into a session, azimuth by azimuth, and
-saves it (magcal calibrate SESSION.json calibrates from it). The device prints
-lines such as x,y or azimuth_deg,x,y (with or without a header).
-  --port PATH               serial device (/dev/ttyUSB0, /dev/ttyACM0, COM3)
-  --baud N                  baud rate (default 115200; 8 data bits, no parity, 1 stop bit)
-  --azimuths A,B,...        azimuths in capture order (default 0,45,...,315);
-                            Enter moves to the next one, after the last one the
-                            capture ends; 'r' Enter redoes the current azimuth,
-                            'b' Enter goes back, 'q' Enter ends
-  --azimuth-column COL      the rig prints its azimuth in this column (header name
-                            or 0-based index): samples go to it and the capture
-                            moves on by itself (not with --azimuths)
-  --out FILE.json           the session file (written on every azimuth change,
-                            at the end and on Ctrl-C)
-  --calibrate               calibrate at the end; the report goes to stdout and the
-                            calibration into the session file
-  --calibration-out FILE    also write the calibration JSON to FILE (with --calibrate)
-  --progress json           one JSON object per line on stdout per event (open,
-                            azimuth, coverage, turn, status, rejected, disconnect,
-                            saved, calibrated, end) instead of the text display
-  --idle SECONDS            end when no sample arrived for this long (after the first)
-  --no-reconnect            end when the port is lost (default: wait for it to return)
-  --x COL --y COL           columns by header name or 0-based index
-  --delimiter C             separator (or tab, space, comma, semicolon); default: detect
-Ctrl-C saves the session so far and ends (exit status 0 when it was saved).
-`;
-
-const options = {
-  port: { type: 'string' }, baud: { type: 'string' }, azimuths: { type: 'string' }, 'azimuth-column': { type: 'string' },
-  out: { type: 'string' }, calibrate: { type: 'boolean' }, 'calibration-out': { type: 'string' }, progress: { type: 'string' },
-  idle: { type: 'string' }, 'no-reconnect': { type: 'boolean' }, x: { type: 'string' }, y: { type: 'string' },
-  delimiter: { type: 'string' }, help: { type: 'boolean', short: 'h' },
-};
-
-/** @param {string[]} argv */
-function parse(argv) {
-  try {
-    return parseArgs({ args: argv, options: /** @type {any} */ (options), strict: true, allowPositionals: true });
-  } catch (e) {
-    throw new UsageError(/** @type {Error} */ (e).message.replace(/\. To specify a positional.*$/s, ''));
-  }
-}
 
 const BAR = 24;
 /** A coverage bar: one cell per 15 degrees covered. @param {number} deg */
@@ -68,9 +24,9 @@ const bar = (deg) => {
 
 /** @param {string[]} argv @param {() => Promise<any>} load */
 export async function runCapture(argv, load) {
-  const { values: v, positionals } = parse(argv);
-  if (v.help) return process.stdout.write(usage), 0;
-  if (positionals.length) throw new UsageError(`unexpected argument '${positionals[0]}'`);
+  const a = beginCommand('capture', argv);
+  if (!a) return 0;
+  const v = optionValues(a);
   if (v.port === undefined) throw new UsageError('option --port PATH is required');
   if (v.out === undefined) throw new UsageError('option --out FILE.json is required');
   if (v.azimuths !== undefined && v['azimuth-column'] !== undefined) throw new UsageError('give --azimuths or --azimuth-column, not both');
@@ -302,7 +258,7 @@ export async function runCapture(argv, load) {
         }
       }
       emit('calibrated', { K: cal.K, b: cal.b, predictedRollRmsDeg: cal.report.predictedRollRmsDeg, quality: cal.report.quality.grade });
-      if (!json) process.stdout.write(printReport(out, { lines: session.totalSamples, samples: session.totalSamples, rejected: 0 }, cal));
+      if (!json) process.stdout.write(printReport(out, cal));
     } catch (e) {
       if (e instanceof CliError) throw e;
       const err = /** @type {any} */ (e);

@@ -4,6 +4,7 @@
  * @module magcal/cli/input
  */
 import { createReadStream, statSync } from 'node:fs';
+import { reportLine, reportMore } from './errors.js';
 
 export class CliError extends Error {}
 
@@ -58,14 +59,12 @@ export async function readSamples(cmd, path, m, parserOptions, sink) {
     parser.close();
   }
   report(cmd, path, parser);
-  return { lines: parser.lines, rejected: parser.rejectedCount, samples: parser.samples, hasAzimuth: parser.hasAzimuth, counts: parser.counts };
+  return { lines: parser.lines, rejected: parser.rejectedCount, samples: parser.samples, hasAzimuth: parser.hasAzimuth, counts: parser.counts, labels: parser.labels };
 }
 
 /** Every rejected line is counted; the first ones are shown with their numbers. */
 function report(cmd, path, parser) {
   const rejected = parser.rejected;
-  for (const r of rejected.slice(0, SHOW_REJECTED))
-    process.stderr.write(`magcal ${cmd}: ${display(path)}:${r.line}: ${r.message} (${r.code})\n`);
-  if (parser.rejectedCount > SHOW_REJECTED)
-    process.stderr.write(`magcal ${cmd}: ${display(path)}: ${parser.rejectedCount - SHOW_REJECTED} more rejected lines not shown\n`);
+  for (const r of rejected.slice(0, SHOW_REJECTED)) reportLine(cmd, path, r.line, r.message, r.code);
+  if (parser.rejectedCount > SHOW_REJECTED) reportMore(cmd, path, parser.rejectedCount - SHOW_REJECTED);
 }

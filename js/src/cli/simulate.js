@@ -3,32 +3,10 @@
  * @module magcal/cli/simulate
  */
 import { createWriteStream } from 'node:fs';
+import { beginCommand } from './definition.js';
 import { UsageError, parseArgs, toDouble, toDoubles, toInt, toU64 } from './args.js';
 import { CliError } from './input.js';
 import { fmtG } from './format.js';
-
-export const usage = `usage: magcal simulate [options]
-Writes a simulated capture as CSV azimuth_deg,x,y (to stdout or --out).
-  --seed N                  random seed (default 1)
-  --azimuths A,B,...        headings in degrees (default 0,45,...,315)
-  --turns N                 roll turns per azimuth (default 1)
-  --samples N               samples per turn (default 360)
-  --noise C                 Gaussian noise std dev, counts (default 4)
-  --drift C                 offset random walk per turn, counts (default 0)
-  --coverage DEG            arc per turn (default 360)
-  --outliers FRAC           share of samples replaced by spikes (default 0)
-  --saturation LEVEL        clip |h_m| per axis at this level (default 0: off)
-  --hard-iron X,Y           true zero bias b, counts (default 1500,-900)
-  --scale X,Y               sensitivities (default 1,0.8)
-  --soft-iron-angle DEG     (default 25)     --non-orthogonality DEG (default 3)
-  --field H,V               horizontal, vertical field (default 2000,2500)
-  --axial X,Y               axial-field coupling (default 0.06,-0.04)
-  --quantisation C          ADC step (default 1; 0 = none)
-  --rate-variation V        roll rate variation, 0 <= V < 1 (default 0.3)
-  --start-roll DEG          roll at the start of each set (default random)
-  --truth                   print the true K and b to stderr
-  --out FILE                write the CSV to FILE
-`;
 
 const SCALARS = {
   noise: 'noise', drift: 'driftPerTurn', coverage: 'coverageDeg', outliers: 'outlierFraction',
@@ -36,13 +14,10 @@ const SCALARS = {
   quantisation: 'quantisation', 'rate-variation': 'rollRateVariation', 'start-roll': 'startRollDeg',
 };
 const PAIRS = { 'hard-iron': ['hardIron'], scale: ['scaleX', 'scaleY'], field: ['fieldHorizontal', 'fieldVertical'], axial: ['axialCoupling'] };
-const spec = { seed: true, azimuths: true, turns: true, samples: true, truth: false, out: true };
-for (const k of [...Object.keys(SCALARS), ...Object.keys(PAIRS)]) spec[k] = true;
-
 /** @param {string[]} argv @param {() => Promise<any>} load */
 export async function runSimulate(argv, load) {
-  const a = parseArgs(argv, spec);
-  if (a.help) return process.stdout.write(usage), 0;
+  const a = beginCommand('simulate', argv);
+  if (!a) return 0;
   if (a.positional.length) throw new UsageError(`unexpected argument '${a.positional[0]}'`);
   const v = (/** @type {string} */ k) => /** @type {string} */ (a.values.get(k));
   /** @type {Record<string, unknown>} */

@@ -4,43 +4,13 @@
  * card and the deviation coefficients), as text or JSON. See ../verify.js.
  * @module magcal/cli/verify
  */
-import { parseArgs } from 'node:util';
 import { readFileSync } from 'node:fs';
+import { beginCommand, optionValues } from './definition.js';
 import { calibrationFromJSON } from '../json.js';
 import { verify } from '../verify.js';
 import { UsageError, toColumn, toDelimiter, toDouble, toInt } from './args.js';
 import { CliError, readSamples } from './input.js';
 import { fmtF, pad } from './format.js';
-
-export const usage = `usage: magcal verify --calibration FILE.json INPUT --reference COL [options]
-Compares the calibrated roll with a reference angle column (an encoder, a
-turntable, an integrated gyro with its bias removed): error = calibrated roll
-- reference, wrapped to (-180, 180] degrees. Prints per azimuth and overall the
-mean offset, RMS and max error, a deviation card (the error by calibrated roll)
-and the deviation coefficients A + B sin r + C cos r + D sin 2r + E cos 2r.
-  --calibration FILE.json   calibration (magcal calibrate --out) or a session
-                            saved by magcal capture --calibrate
-  --reference COL           the reference angle column, degrees (header name or index)
-  --reference-scale S       reference = S * column + offset (default 1; -1 for a
-                            reference turning the other way, 360/N for N counts a turn)
-  --reference-offset DEG    (default 0)
-  --zero overall|azimuth|none   offset removed before RMS and max: the overall mean
-                            (default), each azimuth's mean (a reference re-zeroed per
-                            azimuth), or none (a reference aligned with the sensor)
-  --bins N                  deviation card bins over 360 degrees (default 12)
-  --heading DEG             heading for a calibration with an azimuth offset
-                            (default: the input's azimuth column)
-  --x COL --y COL --azimuth COL   columns by header name or 0-based index
-  --delimiter C             separator (or tab, space, comma, semicolon); default: detect
-  --json                    print the result as JSON
-`;
-
-const options = {
-  calibration: { type: 'string' }, reference: { type: 'string' }, 'reference-scale': { type: 'string' },
-  'reference-offset': { type: 'string' }, zero: { type: 'string' }, bins: { type: 'string' }, heading: { type: 'string' },
-  x: { type: 'string' }, y: { type: 'string' }, azimuth: { type: 'string' }, delimiter: { type: 'string' },
-  json: { type: 'boolean' }, help: { type: 'boolean', short: 'h' },
-};
 
 /** Reads a calibration document, or the calibration inside a saved session. @param {string} path */
 export function readCalibration(path) {
@@ -71,15 +41,9 @@ export function readCalibration(path) {
 
 /** @param {string[]} argv @param {() => Promise<any>} load */
 export async function runVerify(argv, load) {
-  let parsed;
-  try {
-    parsed = parseArgs({ args: argv, options: /** @type {any} */ (options), strict: true, allowPositionals: true });
-  } catch (e) {
-    throw new UsageError(/** @type {Error} */ (e).message.replace(/\. To specify a positional.*$/s, ''));
-  }
-  const { values: v, positionals } = parsed;
-  if (v.help) return process.stdout.write(usage), 0;
-  if (positionals.length !== 1) throw new UsageError(`expected one INPUT file\n${usage}`);
+  const a = beginCommand('verify', argv);
+  if (!a) return 0;
+  const v = optionValues(a), positionals = a.positional;
   if (v.calibration === undefined) throw new UsageError('option --calibration FILE.json is required');
   if (v.reference === undefined) throw new UsageError('option --reference COL is required');
   /** @type {Parameters<typeof verify>[3]} */

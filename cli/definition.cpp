@@ -1,0 +1,109 @@
+#include "definition.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "generated/completion_text.hpp"
+#include "generated/definition_text.hpp"
+
+namespace cli {
+namespace {
+
+using json = nlohmann::json;
+constexpr const char* kThisCli = "native";
+
+bool for_this_cli(const json& entry) { return !entry.is_object() || entry.value("only", kThisCli) == kThisCli; }
+
+// "  LEFT" padded to `column`, or followed by three spaces when it is longer.
+std::string usage_line(const std::string& left, std::size_t column) {
+  std::string s = "  " + left;
+  s += s.size() + 2 <= column ? std::string(column - s.size(), ' ') : std::string(3, ' ');
+  return s;
+}
+
+OptionDef option_of(const json& o) {
+  OptionDef d;
+  d.name = o.at("name").get<std::string>();
+  d.takes_value = o.contains("value");
+  if (o.contains("choices")) d.choices = o.at("choices").get<std::vector<std::string>>();
+  d.file = o.value("complete", "") == "file";
+  return d;
+}
+
+void add_option_usage(std::string& usage, const json& o, std::size_t column) {
+  if (o.contains("usage") && o.at("usage").is_null()) return;  // listed on another option's line
+  std::string left = o.value("usage", "");
+  if (left.empty()) {
+    // --name a|b|c for a closed set of values, else --name VALUE.
+    std::string value = o.value("value", "");
+    if (o.contains("choices")) {
+      value.clear();
+      for (const json& c : o.at("choices")) value += (value.empty() ? "" : "|") + c.get<std::string>();
+    }
+    left = "--" + o.at("name").get<std::string>() + (o.contains("value") ? " " + value : "");
+  }
+  const std::vector<std::string> help = o.value("help", std::vector<std::string>{});
+  for (std::size_t i = 0; i < help.size(); ++i)
+    usage += (i == 0 ? usage_line(left, column) : std::string(column, ' ')) + help[i] + "\n";
+  if (help.empty()) usage += "  " + left + "\n";
+}
+
+CommandDef command_of(const json& c, const json& globals) {
+  CommandDef d;
+  d.name = c.at("name").get<std::string>();
+  d.summary_synopsis = c.value("summary_synopsis", d.name);
+  d.summary = c.value("summary", "");
+  d.operands = c.value("operands", 0);
+  d.operand_file = c.value("operand_complete", "") == "file";
+  d.own_options = c.value("own_options", false);
+  if (d.own_options) return d;
+  const std::size_t column = c.value("column", 28);
+  d.usage = "usage: magcal " + c.at("synopsis").get<std::string>() + "\n";
+  for (const json& line : c.value("description", json::array()))
+    if (for_this_cli(line)) d.usage += (line.is_string() ? line.get<std::string>() : line.at("text").get<std::string>()) + "\n";
+  for (const json* list : {&c.at("options"), &globals})
+    for (const json& o : *list)
+      if (for_this_cli(o)) {
+        d.options.push_back(option_of(o));
+        add_option_usage(d.usage, o, column);
+      }
+  for (const json& line : c.value("epilogue", json::array())) d.usage += line.get<std::string>() + "\n";
+  return d;
+}
+
+struct Definition {
+  std::vector<CommandDef> commands;
+  std::string usage;
+};
+
+const Definition& definition() {
+  // Parsed once; the text is this program's own, checked by the tests.
+  static const Definition def = [] {
+    Definition d;
+    const json doc = json::parse(kDefinitionJson);
+    const std::size_t column = doc.value("summary_column", 22);
+    d.usage = doc.at("usage").get<std::string>() + "\ncommands:\n";
+    for (const json& c : doc.at("commands"))
+      if (for_this_cli(c)) {
+        d.commands.push_back(command_of(c, doc.value("global_options", json::array())));
+        d.usage += usage_line(d.commands.back().summary_synopsis, column) + d.commands.back().summary + "\n";
+      }
+    return d;
+  }();
+  return def;
+}
+
+}  // namespace
+
+const std::vector<CommandDef>& commands() { return definition().commands; }
+
+const CommandDef* find_command(const std::string& name) {
+  for (const CommandDef& c : definition().commands)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+const std::string& program_usage() { return definition().usage; }
+
+const char* bash_completion() { return kCompletionScript; }
+
+}  // namespace cli

@@ -1,0 +1,38 @@
+// The command line as cli/commands.json defines it (embedded at build time):
+// the commands this CLI has, their options, operands and usage text. The
+// Node CLI reads the same file (js/src/cli/definition.js), so both accept the
+// same command lines and print the same usage.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace cli {
+
+struct OptionDef {
+  std::string name;                  // without the leading "--"
+  bool takes_value = false;
+  std::vector<std::string> choices;  // for completion and the name-table test; empty: free value
+  bool file = false;                 // the value is a path
+};
+
+struct CommandDef {
+  std::string name;
+  std::string summary_synopsis, summary;
+  int operands = 0;                  // positional arguments required
+  bool operand_file = false;         // the operands are paths
+  bool own_options = false;          // the command parses its own arguments
+  std::vector<OptionDef> options;    // the command's, then the global ones
+  std::string usage;                 // the --help text
+};
+
+// The commands of this CLI (the native one), in the definition's order.
+const std::vector<CommandDef>& commands();
+// nullptr when this CLI has no such command.
+const CommandDef* find_command(const std::string& name);
+// The top-level usage: the program line and one line per command.
+const std::string& program_usage();
+// The bash completion script generated from the definition (cli/completion.cmake).
+const char* bash_completion();
+
+}  // namespace cli

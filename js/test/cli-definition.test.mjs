@@ -1,0 +1,127 @@
+// One definition of the command line (cli/commands.json) drives both CLIs:
+// the same usage, the same options, choices that are the core's own names,
+// errors as JSON objects (--errors json) and a bash completion generated
+// from it. The native CLI is compared when MAGCAL_NATIVE_CLI names it.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { createMagcal } from '../src/index.node.js';
+
+const bin = fileURLToPath(new URL('../bin/magcal.js', import.meta.url));
+const native = process.env.MAGCAL_NATIVE_CLI;
+const definition = JSON.parse(readFileSync(new URL('../../cli/commands.json', import.meta.url), 'utf8'));
+const forCli = (cli) => (e) => typeof e !== 'object' || (e.only ?? cli) === cli;
+const shared = definition.commands.filter((c) => !c.only && !c.own_options).map((c) => c.name);
+
+const js = (args, input) => spawnSync(process.execPath, [bin, ...args], { encoding: 'utf8', input });
+const nat = (args, input) => spawnSync(/** @type {string} */ (native), args, { encoding: 'utf8', input });
+
+test('the packaged definition is the repository one', () => {
+  const dist = readFileSync(new URL('../dist/commands.json', import.meta.url), 'utf8');
+  assert.equal(dist, readFileSync(new URL('../../cli/commands.json', import.meta.url), 'utf8'), 'run scripts/build-wasm.sh');
+});
+
+test('every command of the definition answers --help with its options, and only those', () => {
+  for (const c of definition.commands.filter(forCli('node'))) {
+    const r = js(['help', c.name]);
+    assert.equal(r.status, 0, `${c.name}: ${r.stderr}`);
+    if (c.own_options) continue;
+    assert.match(r.stdout, new RegExp(`^usage: magcal ${c.synopsis.replace(/[[\]|.]/g, '\\$&')}\n`));
+    const listed = [...r.stdout.matchAll(/(?:^|\s)--([a-z][a-z-]*)/g)].map((m) => m[1]);
+    for (const o of [...c.options, ...definition.global_options].filter(forCli('node')))
+      assert.ok(listed.includes(o.name), `${c.name} --help lists --${o.name}`);
+  }
+  const top = js(['help']).stdout;
+  for (const c of definition.commands.filter(forCli('node'))) assert.match(top, new RegExp(`^  ${c.name}\\b`, 'm'));
+  for (const c of definition.commands.filter((e) => e.only === 'native')) assert.doesNotMatch(top, new RegExp(`^  ${c.name}\\b`, 'm'));
+});
+
+test('choices of enum options are exactly the core\'s names', async () => {
+  const m = await createMagcal();
+  let checked = 0;
+  for (const c of definition.commands)
+    for (const o of c.options ?? [])
+      if (o.enum) {
+        assert.deepEqual([...o.choices].sort(), [...m.optionNames[o.enum]].sort(), `${c.name} --${o.name}`);
+        checked++;
+      }
+  assert.ok(checked >= 4, `${checked} enum options checked`);
+});
+
+test('an option the definition does not declare is refused with the same message', () => {
+  const r = js(['calibrate', 'x.csv', '--nope']);
+  assert.equal(r.status, 2);
+  assert.match(r.stderr, /^magcal calibrate: unknown option --nope\nusage: magcal calibrate INPUT/);
+});
+
+test('--errors json: one JSON object per error with code, message, file and line', () => {
+  const dir = mkdtempSync(join(tmpdir(), 'magcal-errors-'));
+  const file = join(dir, 'bad.csv');
+  writeFileSync(file, 'x,y\n1,2\nfoo,3\n4,5,6\n');
+  const r = js(['calibrate', file, '--errors', 'json']);
+  assert.equal(r.status, 1);
+  const lines = r.stderr.trim().split('\n').map((l) => JSON.parse(l));
+  assert.deepEqual(lines.map((e) => [e.command, e.code, e.file, e.line]), [
+    ['calibrate', 'PARSE_ERROR', file, 3],
+    ['calibrate', 'PARSE_ERROR', file, 4],
+    ['calibrate', 'TOO_FEW_SAMPLES', file, null],
+  ]);
+  assert.match(lines[0].message, /'foo' is not a finite decimal number/);
+  assert.doesNotMatch(lines[2].message, /\(TOO_FEW_SAMPLES\)$/, 'the code moved out of the message');
+  const usage = js(['calibrate', '--errors=json', '--bogus', file]);
+  assert.equal(usage.status, 2);
+  assert.deepEqual(JSON.parse(usage.stderr), { command: 'calibrate', code: 'USAGE_ERROR', message: 'unknown option --bogus', file: null, line: null });
+  const missing = js(['apply', '--calibration', join(dir, 'none.json'), file, '--errors', 'json']);
+  const e = JSON.parse(missing.stderr.trim().split('\n')[0]);
+  assert.equal(e.file, join(dir, 'none.json'));
+  assert.equal(js(['calibrate', file, '--errors', 'xml']).status, 2);
+  if (native) {
+    for (const args of [['calibrate', file, '--errors', 'json'], ['calibrate', '--errors=json', '--bogus', file]]) {
+      const n = nat(args), j = js(args);
+      assert.equal(j.stderr, n.stderr, args.join(' '));
+      assert.equal(j.status, n.status);
+    }
+  }
+});
+
+test('both CLIs print the same usage for every shared command', { skip: !native && 'MAGCAL_NATIVE_CLI not set' }, () => {
+  for (const name of shared) {
+    if (name === 'calibrate') continue;  // its description names sessions, which only the Node CLI reads
+    assert.equal(js([name, '--help']).stdout, nat([name, '--help']).stdout, name);
+  }
+  const strip = (s) => s.replace(/\s*\(.*\)$/, '');
+  const optionLines = (s) => s.split('\n').filter((l) => l.startsWith('  --')).map(strip);
+  assert.deepEqual(optionLines(js(['calibrate', '--help']).stdout), optionLines(nat(['calibrate', '--help']).stdout));
+});
+
+/** The words bash completion offers after `words` (the last one being completed). */
+function complete(script, words) {
+  const cword = words.length - 1;
+  const sh = `${script}\nCOMP_WORDS=(${words.map((w) => `'${w}'`).join(' ')}); COMP_CWORD=${cword}; _magcal; printf '%s\\n' "\${COMPREPLY[@]}"`;
+  const r = spawnSync('bash', ['-c', sh], { encoding: 'utf8', cwd: tmpdir() });
+  assert.equal(r.status, 0, r.stderr);
+  return r.stdout.split('\n').filter(Boolean);
+}
+
+test('bash completion from the definition: commands, options, choices', () => {
+  const r = js(['completion', 'bash']);
+  assert.equal(r.status, 0, r.stderr);
+  const script = r.stdout;
+  assert.deepEqual(complete(script, ['magcal', 'ca']), ['calibrate', 'capture']);
+  assert.deepEqual(complete(script, ['magcal', 'calibrate', '--method', '']), ['mse', 'traditional', 'joint']);
+  const calibrate = definition.commands.find((c) => c.name === 'calibrate');
+  const all = complete(script, ['magcal', 'calibrate', '--']).sort();
+  const expected = ['--help', ...[...calibrate.options, ...definition.global_options].filter(forCli('node')).map((o) => `--${o.name}`)].sort();
+  assert.deepEqual(all, expected);
+  assert.deepEqual(complete(script, ['magcal', 'capture', '--progress', '']), ['json']);
+  assert.deepEqual(complete(script, ['magcal', 'completion', '']), ['bash']);
+  if (native) {
+    const n = nat(['completion', 'bash']).stdout;
+    assert.deepEqual(complete(n, ['magcal', 'ev']), ['evaluate']);
+    assert.deepEqual(complete(n, ['magcal', 'ca']), ['calibrate'], 'the native CLI has no capture');
+  }
+});
