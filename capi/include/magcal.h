@@ -192,8 +192,10 @@ MAGCAL_API magcal_status magcal_report_centre_spread(const magcal_report* r, dou
 MAGCAL_API magcal_status magcal_report_optimal_centre(const magcal_report* r, double c[2]);
 MAGCAL_API magcal_status magcal_report_b_stderr(const magcal_report* r, double se[2]);
 MAGCAL_API magcal_status magcal_report_K_stderr(const magcal_report* r, double se[4]);
-/* Roll error (degrees RMS) the estimated uncertainty predicts, and the
- * radius of the calibrated circle. */
+/* Roll error (degrees RMS) predicted on new turns at other azimuths taken
+ * like the capture, calibration applied without a heading (its parts and the
+ * other modes: magcal_report_prediction), and the radius of the calibrated
+ * circle. */
 MAGCAL_API magcal_status magcal_report_predicted_roll(const magcal_report* r, double* rms_deg);
 MAGCAL_API magcal_status magcal_report_output_radius(const magcal_report* r, double* radius);
 /* Grade 'A' (best) .. 'F' (unusable); 0 for NULL. */
