@@ -22,6 +22,7 @@ struct InputStats {
   std::size_t samples = 0;
   bool has_azimuth = false;
   magcal::LineCounts counts;  // what became of every line
+  std::vector<std::string> labels;  // the azimuth labels (the parser's labels()), at the end
 };
 
 // Streams `path` ("-" = stdin) through a parser; `sink` receives each batch

@@ -95,9 +95,32 @@ export function toDelimiter(text) {
   throw new UsageError(`option --delimiter: '${text}' is not a single separator character (or tab, space, comma, semicolon)`);
 }
 
+/**
+ * "FIRST:LAST" with either side empty (open), as cli/args.cpp's to_range:
+ * rows are 1-based line numbers up to 2^31 - 1, times finite numbers.
+ * @param {string} option @param {string} text @param {boolean} rows
+ * @returns {[number | null, number | null]}
+ */
+export function toRange(option, text, rows) {
+  const parts = text.split(':');
+  if (parts.length !== 2) throw new UsageError(`option --${option}: '${text}' is not ${rows ? 'FIRST:LAST' : 'T0:T1'} (either may be empty)`);
+  const v = parts.map((s) => {
+    if (s === '') return null;
+    if (rows) {
+      // strtoll's range: beyond it the native CLI says "not an integer" too.
+      if (/^[+-]?\d+$/.test(s) && (BigInt(s) > 9223372036854775807n || BigInt(s) < -9223372036854775808n))
+        throw new UsageError(`option --${option}: '${s}' is not an integer`);
+      return toInt(option, s, 1, 2147483647);
+    }
+    return toDouble(option, s);
+  });
+  if (v[0] !== null && v[1] !== null && v[0] > v[1]) throw new UsageError(`option --${option}: ${parts[0]} is after ${parts[1]}`);
+  return /** @type {[number | null, number | null]} */ (v);
+}
+
 /** Column and delimiter options shared by calibrate and apply. @param {ReturnType<typeof parseArgs>} a */
 export function parserOptions(a) {
-  /** @type {Record<string, string | number>} */
+  /** @type {Record<string, any>} */
   const o = {};
   for (const k of ['x', 'y', 'azimuth'])
     if (a.values.has(k)) {
@@ -107,5 +130,17 @@ export function parserOptions(a) {
       o[k] = toColumn(v);
     }
   if (a.values.has('delimiter')) o.delimiter = toDelimiter(/** @type {string} */ (a.values.get('delimiter')));
+  if (a.values.has('format')) {
+    const f = /** @type {string} */ (a.values.get('format'));
+    if (!['auto', 'csv', 'raw', 'keyvalue'].includes(f)) throw new UsageError(`option --format: unknown format '${f}' (auto, csv, raw, keyvalue)`);
+    o.format = f;
+  }
+  if (a.values.has('rows')) o.rows = toRange('rows', /** @type {string} */ (a.values.get('rows')), true);
+  if (a.values.has('time')) o.timeRange = toRange('time', /** @type {string} */ (a.values.get('time')), false);
+  if (a.values.has('time-column')) {
+    const v = /** @type {string} */ (a.values.get('time-column'));
+    if (/^[-+]/.test(v)) throw new UsageError(`option --time-column: '${v}' is neither a 0-based column index nor a column name`);
+    o.time = toColumn(v);
+  }
   return o;
 }
