@@ -45,7 +45,7 @@ Error read_options(const val& o, CalibrationOptions* out) {
   s = o["radius"].as<std::string>();
   if (!parse_by_name<RadiusMode>(s, 3, radius_mode_name, &c.radius)) return bad("radius", s);
   s = o["bias"].as<std::string>();
-  if (!parse_by_name<BiasModel>(s, kBiasModels, bias_name, &c.bias)) return bad("bias", s);
+  if (!parse_by_name<BiasModel>(s, bias_model_count, bias_model_name, &c.bias)) return bad("bias", s);
   c.reference_radius = o["referenceRadius"].as<double>();
   c.min_coverage_deg = o["minCoverageDeg"].as<double>();
   c.reject_outliers = o["rejectOutliers"].as<bool>();
@@ -68,7 +68,7 @@ val options_object(const CalibrationOptions& c, bool full) {
   o.set("kForm", std::string(k_form_name(c.k_form)));
   o.set("radius", std::string(radius_mode_name(c.radius)));
   o.set("referenceRadius", c.reference_radius);
-  o.set("bias", std::string(bias_name(c.bias)));
+  o.set("bias", std::string(bias_model_name(c.bias)));
   o.set("minCoverageDeg", c.min_coverage_deg);
   o.set("rejectOutliers", c.reject_outliers);
   o.set("outlierSigma", c.outlier_sigma);

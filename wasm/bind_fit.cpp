@@ -131,11 +131,11 @@ val names(int n, F name_of) {
 // Index in each list = the core's enum value.
 val enum_names_js() {
   val o = val::object();
-  o.set("method", names(3, [](int i) { return method_name(static_cast<Method>(i)); }));
-  o.set("fit", names(5, [](int i) { return fit_method_name(static_cast<FitMethod>(i)); }));
-  o.set("kForm", names(2, [](int i) { return k_form_name(static_cast<KForm>(i)); }));
-  o.set("radius", names(3, [](int i) { return radius_mode_name(static_cast<RadiusMode>(i)); }));
-  o.set("bias", names(kBiasModels, [](int i) { return bias_name(static_cast<BiasModel>(i)); }));
+  o.set("method", names(method_count, [](int i) { return method_name(static_cast<Method>(i)); }));
+  o.set("fit", names(fit_method_count, [](int i) { return fit_method_name(static_cast<FitMethod>(i)); }));
+  o.set("kForm", names(k_form_public_count, [](int i) { return k_form_name(static_cast<KForm>(i)); }));
+  o.set("radius", names(radius_mode_count, [](int i) { return radius_mode_name(static_cast<RadiusMode>(i)); }));
+  o.set("bias", names(bias_model_count, [](int i) { return bias_model_name(static_cast<BiasModel>(i)); }));
   return o;
 }
 

@@ -96,17 +96,6 @@ inline magcal::Mat2 read_mat2(const val& v) {
   return m;
 }
 
-// The core has no name function for BiasModel (the C API keeps its own);
-// a switch without default makes -Wswitch flag a new enum value here.
-inline const char* bias_name(magcal::BiasModel b) {
-  switch (b) {
-    case magcal::BiasModel::mean: return "mean";
-    case magcal::BiasModel::harmonic: return "harmonic";
-    case magcal::BiasModel::automatic: return "automatic";
-  }
-  return "unknown";
-}
-constexpr int kBiasModels = 3;
 
 // Every binding returns {status, code, message, ...}; status 0 means ok.
 inline val status_object(const magcal::Error& e) {

@@ -15,22 +15,8 @@ namespace {
 
 }  // namespace
 
-const char* bias_name(magcal::BiasModel b) noexcept {
-  switch (b) {
-    case magcal::BiasModel::mean: return "mean";
-    case magcal::BiasModel::harmonic: return "harmonic";
-    case magcal::BiasModel::automatic: return "automatic";
-  }
-  return "unknown";
-}
-
 bool parse_bias(const std::string& name, magcal::BiasModel* out) noexcept {
-  for (auto b : {magcal::BiasModel::mean, magcal::BiasModel::harmonic, magcal::BiasModel::automatic})
-    if (name == bias_name(b)) {
-      *out = b;
-      return true;
-    }
-  return false;
+  return magcal::parse_bias_model(name.c_str(), out);
 }
 
 namespace {
@@ -46,7 +32,7 @@ json options_json(const magcal::CalibrationOptions& o) {
               {"k_form", magcal::k_form_name(o.k_form)},
               {"radius", magcal::radius_mode_name(o.radius)},
               {"reference_radius", o.reference_radius},
-              {"bias", bias_name(o.bias)},
+              {"bias", magcal::bias_model_name(o.bias)},
               {"min_coverage_deg", o.min_coverage_deg},
               {"reject_outliers", o.reject_outliers},
               {"outlier_sigma", o.outlier_sigma},

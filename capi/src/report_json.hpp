@@ -16,7 +16,6 @@ constexpr std::size_t kMaxJsonBytes = 16u << 20;
 constexpr int kMaxJsonDepth = 64;
 
 // Option names as the JSON and the CLI spell them.
-const char* bias_name(magcal::BiasModel b) noexcept;
 bool parse_bias(const std::string& name, magcal::BiasModel* out) noexcept;
 
 // Full document with "options" and "report". May throw std::bad_alloc.

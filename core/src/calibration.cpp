@@ -62,11 +62,11 @@ CalibrationOptions document_options() {
 
 Error validate(const CalibrationOptions& o) {
   auto bad = [](const char* what) { return Error{Status::invalid_argument, what}; };
-  if (static_cast<int>(o.method) < 0 || static_cast<int>(o.method) > 2) return bad("option method: unknown value");
-  if (static_cast<int>(o.fit) < 0 || static_cast<int>(o.fit) > 4) return bad("option fit: unknown value");
-  if (static_cast<int>(o.k_form) < 0 || static_cast<int>(o.k_form) > 2) return bad("option k_form: unknown value");
-  if (static_cast<int>(o.radius) < 0 || static_cast<int>(o.radius) > 2) return bad("option radius: unknown value");
-  if (static_cast<int>(o.bias) < 0 || static_cast<int>(o.bias) > 2) return bad("option bias: unknown value");
+  if (static_cast<int>(o.method) < 0 || static_cast<int>(o.method) >= method_count) return bad("option method: unknown value");
+  if (static_cast<int>(o.fit) < 0 || static_cast<int>(o.fit) >= fit_method_count) return bad("option fit: unknown value");
+  if (static_cast<int>(o.k_form) < 0 || static_cast<int>(o.k_form) >= k_form_count) return bad("option k_form: unknown value");
+  if (static_cast<int>(o.radius) < 0 || static_cast<int>(o.radius) >= radius_mode_count) return bad("option radius: unknown value");
+  if (static_cast<int>(o.bias) < 0 || static_cast<int>(o.bias) >= bias_model_count) return bad("option bias: unknown value");
   // K scales with the reference radius; past these bounds K itself leaves
   // the range in which a calibration can be applied (magcal::validate).
   if (o.radius == RadiusMode::reference && !(o.reference_radius >= 1e-12 && o.reference_radius <= 1e12))

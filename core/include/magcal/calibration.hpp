@@ -21,6 +21,7 @@ enum class Method : int {
   traditional = 1,  // fit each set, average K_i and b_i (no translation)
   joint = 2,        // one shape shared by all azimuths, per-azimuth centre and radius
 };
+constexpr int method_count = 3;  // values 0 .. method_count - 1; every layer loops over these
 
 const char* method_name(Method m) noexcept;
 bool parse_method(const char* name, Method* out) noexcept;
@@ -35,6 +36,7 @@ enum class BiasModel : int {
                  // drift included) is lower than the mean's, else mean; for evenly spread
                  // azimuths and equal arcs the two agree
 };
+constexpr int bias_model_count = 3;
 
 const char* bias_model_name(BiasModel b) noexcept;  // "mean", "harmonic", "automatic"
 bool parse_bias_model(const char* name, BiasModel* out) noexcept;

@@ -16,12 +16,17 @@ enum class KForm : int {
   // reproducing the reflection pitfall (docs/method.md, section 8); never average it.
   document_raw = 2,
 };
+constexpr int k_form_count = 3;
+// The forms offered to users (CLI choices, JS names): document_raw, the last,
+// exists only to reproduce the pitfall in tests.
+constexpr int k_form_public_count = 2;
 
 enum class RadiusMode : int {
   mean = 0,       // R = the ellipse's own mean radius sqrt(a1 a2): output stays in input units
   unit = 1,       // R = 1
   reference = 2,  // R = a given reference field magnitude
 };
+constexpr int radius_mode_count = 3;
 
 const char* k_form_name(KForm f) noexcept;
 bool parse_k_form(const char* name, KForm* out) noexcept;

@@ -23,6 +23,7 @@ enum class FitMethod : int {
   geometric = 3,   // Levenberg-Marquardt on Sampson distances, started from Taubin
   lsq_origin = 4,  // the document's fit on raw coordinates (not translation-equivariant)
 };
+constexpr int fit_method_count = 5;
 
 const char* fit_method_name(FitMethod m) noexcept;  // "lsq", "direct", ...
 bool parse_fit_method(const char* name, FitMethod* out) noexcept;
