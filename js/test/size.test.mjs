@@ -11,7 +11,14 @@ import { gzipSync } from 'node:zlib';
 // measured against strtod in the same build), and the hostile-input rules
 // (line accounting, checksums, calibration validation, limits, the set
 // grouper) about 8 KB more; 191,231 bytes when raised.
-const BUDGET_GZIP_BYTES = 195_000;
+// Raised on purpose from 195,000 to 225,000 (221,164 B when raised): the
+// device line formats, labels, turn splitting and row/time selection of the
+// parser, the error prediction and the curve-aware saturation test, the
+// batched apply/tracker/live-fit entry points and the core's text report all
+// landed in one round (issues 12, 13, 18, 14) without a per-function
+// accounting (the release build strips names); moving the simulator and the
+// evaluation into a module loaded on demand (issue 13) is what is left.
+const BUDGET_GZIP_BYTES = 225_000;
 
 test(`wasm + glue gzipped stay within ${BUDGET_GZIP_BYTES} bytes`, (t) => {
   const size = (f) => {

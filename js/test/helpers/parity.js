@@ -20,7 +20,9 @@ export function scales(doc) {
   for (const f of UNIT_FIELDS.counts) table.set(f, counts);
   for (const f of UNIT_FIELDS.dimensionless) table.set(f, f === 'rms_algebraic' ? 1 : k);
   for (const f of UNIT_FIELDS.degrees) table.set(f, 1);
-  return (key) => table.get(key) ?? 0;
+  // Every angle in degrees (frame rotations, error budgets, ...) has the
+  // scale of one degree, whether or not it is listed above.
+  return (key) => table.get(key) ?? (key.endsWith('_deg') ? 1 : 0);
 }
 
 /**
