@@ -322,6 +322,11 @@ export interface LineCounts {
   skipped: number;
   header: number;
   rejected: number;
+  /**
+   * How the lines were read: the parser's format option, or what 'auto'
+   * detected; null (or absent, in counts written by hand) when not known.
+   */
+  format?: 'csv' | 'raw' | 'keyvalue' | null;
 }
 
 /** The layout the parser detected: delimiter ('' until known), fields per line, 0-based columns (-1: none). */

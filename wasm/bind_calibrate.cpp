@@ -164,6 +164,8 @@ val calibration_object(const CalibrationReport& r) {
     in.set("skipped", static_cast<double>(r.input.skipped));
     in.set("header", static_cast<double>(r.input.header));
     in.set("rejected", static_cast<double>(r.input.rejected));
+    if (r.input.format == LineFormat::automatic) in.set("format", val::null());
+    else in.set("format", std::string(line_format_name(r.input.format)));
     rep.set("input", in);
   } else {
     rep.set("input", val::null());
@@ -216,6 +218,11 @@ val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options, val inp
     c.skipped = static_cast<std::uint64_t>(input["skipped"].as<double>());
     c.header = static_cast<std::uint64_t>(input["header"].as<double>());
     c.rejected = static_cast<std::uint64_t>(input["rejected"].as<double>());
+    // The format the parser read (counts from parser.counts carry it); any
+    // other value, or none, is "not known".
+    const val format = input["format"];
+    if (format.isString() && !parse_line_format(format.as<std::string>().c_str(), &c.format))
+      c.format = LineFormat::automatic;
     r = calibrate(sets, opt, c);
   }
   val o = status_object(r.error);

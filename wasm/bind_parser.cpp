@@ -98,6 +98,8 @@ class Parser {
     o.set("skipped", static_cast<double>(c.skipped));
     o.set("header", static_cast<double>(c.header));
     o.set("rejected", static_cast<double>(c.rejected));
+    if (c.format == LineFormat::automatic) o.set("format", val::null());
+    else o.set("format", std::string(line_format_name(c.format)));
     return o;
   }
   val detected() const {

@@ -261,7 +261,10 @@ std::string report_to_json(const magcal::CalibrationReport& r) {
                                                     {"samples", r.input.samples},
                                                     {"skipped", r.input.skipped},
                                                     {"header", r.input.header},
-                                                    {"rejected", r.input.rejected}}
+                                                    {"rejected", r.input.rejected},
+                                                    {"format", r.input.format == magcal::LineFormat::automatic
+                                                                   ? json(nullptr)
+                                                                   : json(magcal::line_format_name(r.input.format))}}
                                              : json(nullptr)},
                      {"azimuths", std::move(azimuths)}};
   return to_text(j);

@@ -28,8 +28,12 @@ void input_line(std::string& out, const CalibrationReport& r) {
     return;
   }
   const LineCounts& c = r.input;
-  add(out, "input: %llu lines: %llu samples in %zu azimuth sets, %llu blank or comment, %llu header, %llu rejected\n",
+  add(out, "input: %llu lines: %llu samples in %zu azimuth sets, %llu blank or comment, %llu header, %llu rejected",
       ull(c.lines), ull(c.samples), r.azimuths.size(), ull(c.skipped), ull(c.header), ull(c.rejected));
+  // The format is named only when it is not plain CSV (the common case stays as it was).
+  if (c.format != LineFormat::automatic && c.format != LineFormat::csv)
+    add(out, " (%s lines)", line_format_name(c.format));
+  out += '\n';
 }
 
 void calibration_lines(std::string& out, const CalibrationReport& r) {

@@ -119,6 +119,12 @@ function checkLineCounts(input) {
   }
   if (out.samples + out.skipped + out.header + out.rejected !== out.lines)
     invalid(`input counts do not add up: ${out.samples} + ${out.skipped} + ${out.header} + ${out.rejected} != ${out.lines} lines`);
+  // How the lines were read, as the parser reports it; the core takes its
+  // own format names and reads anything else as "not known".
+  if (input.format != null) {
+    if (typeof input.format !== 'string') invalid(`input.format must be a format name or null, got ${typeof input.format}`);
+    out.format = input.format;
+  }
   return out;
 }
 

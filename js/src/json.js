@@ -53,7 +53,9 @@ const REPORT = [
   ['quality', 'quality', [['grade', 'grade', 'str'], ['reasons', 'reasons', 'strs']]],
   // The parsed text input's line counts; null when the sets did not come from text.
   ['input', 'input', [['lines', 'lines', 'int'], ['samples', 'samples', 'int'], ['skipped', 'skipped', 'int'],
-    ['header', 'header', 'int'], ['rejected', 'rejected', 'int']], 'nullable'],
+    ['header', 'header', 'int'], ['rejected', 'rejected', 'int'],
+    // How the lines were read (csv, raw, keyvalue); null when not known.
+    ['format', 'format', 'str', 'nullable']], 'nullable'],
   ['azimuths', 'azimuths', [AZIMUTH]],
 ];
 const OFFSET = [['m', 'm', 'vec2'], ['n', 'n', 'vec2']];

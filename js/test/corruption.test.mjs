@@ -142,7 +142,7 @@ test('corrupting channel (wasm): without checksums a changed digit passes (the l
 test('parser reports what it detected, and the set cap is the core\'s', () => {
   const p = m.createStreamParser();
   p.feed('# rig 4\nx;y;azimuth_deg\n1;2;0\n3;4;0\n1;2;3;4\n');
-  assert.deepEqual(p.counts, { lines: 5, samples: 2, skipped: 1, header: 1, rejected: 1 });
+  assert.deepEqual(p.counts, { lines: 5, samples: 2, skipped: 1, header: 1, rejected: 1, format: 'csv' });
   assert.equal(p.detected.delimiter, ';');
   assert.equal(p.detected.fields, 3);
   assert.equal(p.detected.azimuth, 2);

@@ -67,7 +67,17 @@ test('Raw:, key-value and labelled logs calibrate to the same K and b as CSV', (
   throwsCode(() => m.calibrate(sets, { bias: 'harmonic' }), 'INVALID_ARGUMENT');
 
   // Raw: has no azimuth: the turns of the same samples as plain x,y.
-  same(m.calibrate(m.splitTurns(raw.batches), {}, raw.counts), m.calibrate(m.splitTurns(flat.batches), {}, flat.counts));
+  const rawCal = m.calibrate(m.splitTurns(raw.batches), {}, raw.counts);
+  same(rawCal, m.calibrate(m.splitTurns(flat.batches), {}, flat.counts));
+  // The report says how the lines were read, in the document and the text.
+  assert.equal(raw.counts.format, 'raw');
+  assert.equal(rawCal.report.input.format, 'raw');
+  assert.match(rawCal.report.text, /^input: \d+ lines: .* rejected \(raw lines\)\n/);
+  assert.equal(JSON.parse(calibrationToJSON(rawCal)).report.input.format, 'raw');
+  assert.equal(calibrationFromJSON(calibrationToJSON(rawCal)).report.input.format, 'raw');
+  assert.equal(cal.report.input.format, 'csv');
+  assert.doesNotMatch(cal.report.text, /csv lines/);
+  assert.equal(m.calibrate(groupByAzimuth(csv.batches), {}, { ...csv.counts, format: undefined }).report.input.format, null);
   // mz as y, by name.
   const z = parse('Raw:1,2,3,4,5,6,7,8,9\n', { y: 'mz' });
   assert.equal(z.batches[0].y[0] ?? z.batches[1].y[0], 9);

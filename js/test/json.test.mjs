@@ -6,7 +6,7 @@ import { m, sim, bits, throwsCode } from './helpers/setup.js';
 
 // As if parsed from a CSV with a header line: the report then carries `input`.
 const nSamples = sim.sets.reduce((n, s) => n + s.x.length, 0);
-const cal = m.calibrate(sim.sets, { bias: 'harmonic' }, { lines: nSamples + 1, samples: nSamples, skipped: 0, header: 1, rejected: 0 });
+const cal = m.calibrate(sim.sets, { bias: 'harmonic' }, { lines: nSamples + 1, samples: nSamples, skipped: 0, header: 1, rejected: 0, format: 'csv' });
 // The text report is for people and not part of the document: the round
 // trips below compare everything else.
 assert.match(cal.report.text, /^input: \d+ lines: /);

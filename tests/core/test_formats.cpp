@@ -95,6 +95,10 @@ TEST_CASE("a MotionCal Raw: log gives the same samples and calibration as CSV") 
   const Parsed c = parse(csv), r = parse(raw, {}, 7);
   CHECK(r.parser.format() == LineFormat::raw);
   CHECK(c.parser.format() == LineFormat::csv);
+  // The counts carry the format into the report (report.input.format).
+  CHECK(r.parser.counts().format == LineFormat::raw);
+  CHECK(c.parser.counts().format == LineFormat::csv);
+  CHECK(StreamParser().counts().format == LineFormat::automatic);
   CHECK(r.parser.x_column() == 6);
   CHECK(r.parser.y_column() == 7);
   CHECK(r.parser.device_lines() == 9);  // one Uni:, eight Cal1:

@@ -5,6 +5,23 @@
 
 namespace magcal {
 
+// How lines carry their values (docs/usage.md, "Input formats").
+enum class LineFormat : int {
+  automatic = 0,  // the first data line decides (raw, keyvalue, else csv)
+  csv = 1,        // delimited columns, optional header
+  // MotionCal / SensorLab "Raw:" lines: nine integers named ax ay az gx gy gz
+  // mx my mz (x, y default to mx, my). Other "Word:numbers" lines the same
+  // sketches print ("Uni:", "Cal1:") carry no raw sample: counted as skipped.
+  raw = 2,
+  // "key: value" or "key=value" pairs; the first data line's keys are the
+  // header (the same column-name rules), later lines must repeat them.
+  keyvalue = 3,
+};
+
+const char* line_format_name(LineFormat f) noexcept;  // "auto", "csv", "raw", "keyvalue"
+bool parse_line_format(const char* name, LineFormat* out) noexcept;
+
+
 // The four counts add up to `lines`: every line is a sample, a blank or
 // comment line, a header, or rejected with its reason.
 struct LineCounts {
@@ -13,6 +30,10 @@ struct LineCounts {
   std::uint64_t skipped = 0;   // blank lines and '#' comments
   std::uint64_t header = 0;    // header lines (0 or 1)
   std::uint64_t rejected = 0;  // rejected lines (reasons kept for the first max_rejects_kept)
+  // How the lines were read: the parser's option, or what `automatic`
+  // detected; `automatic` here means not known (no data line yet, or counts
+  // that did not come from a parser).
+  LineFormat format = LineFormat::automatic;
 };
 
 }  // namespace magcal

@@ -52,21 +52,6 @@ enum class Checksum : int {
 const char* checksum_name(Checksum c) noexcept;  // "auto", "required", "ignored"
 bool parse_checksum(const char* name, Checksum* out) noexcept;
 
-// How lines carry their values (docs/usage.md, "Input formats").
-enum class LineFormat : int {
-  automatic = 0,  // the first data line decides (raw, keyvalue, else csv)
-  csv = 1,        // delimited columns, optional header
-  // MotionCal / SensorLab "Raw:" lines: nine integers named ax ay az gx gy gz
-  // mx my mz (x, y default to mx, my). Other "Word:numbers" lines the same
-  // sketches print ("Uni:", "Cal1:") carry no raw sample: counted as skipped.
-  raw = 2,
-  // "key: value" or "key=value" pairs; the first data line's keys are the
-  // header (the same column-name rules), later lines must repeat them.
-  keyvalue = 3,
-};
-
-const char* line_format_name(LineFormat f) noexcept;  // "auto", "csv", "raw", "keyvalue"
-bool parse_line_format(const char* name, LineFormat* out) noexcept;
 
 struct ParserOptions {
   // Defaults when unset: with a header, columns named x/y (or mag_x/mag_y,
@@ -123,7 +108,12 @@ class StreamParser {
   // Flushes a last line without a newline.
   Error finish(std::vector<ParsedSample>& out);
 
-  const LineCounts& counts() const { return counts_; }
+  // The counts so far and the line format in use (format(), below).
+  LineCounts counts() const {
+    LineCounts c = counts_;
+    c.format = format();
+    return c;
+  }
   std::uint64_t lines() const { return counts_.lines; }
   std::uint64_t rejected_count() const { return counts_.rejected; }
   std::size_t samples() const { return static_cast<std::size_t>(counts_.samples); }
