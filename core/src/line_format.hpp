@@ -38,12 +38,4 @@ bool split_key_values(const char* s, std::size_t n, std::vector<Span>& keys, std
 // otherwise.
 LineFormat detect_line_format(const char* s, std::size_t n);
 
-// Shared with stream_parser.cpp: a short printable excerpt of untrusted
-// bytes, whether header names look like names, and whether a field can be
-// the first azimuth label of a column (a letter or '_' first, printable,
-// at most limits::max_label_length bytes).
-std::string excerpt(const char* p, std::size_t n);
-bool looks_like_names(const std::vector<std::string>& names);
-bool label_like(const char* s, std::size_t n);
-
 }  // namespace magcal::detail

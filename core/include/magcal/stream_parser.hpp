@@ -162,22 +162,45 @@ class StreamParser {
     std::size_t n;
   };
 
+  enum class Learnt { rejected, header, data, skipped };
+
+  // One line's stages (stream_parser.cpp).
   void end_line(std::vector<ParsedSample>& out, Error& err);
-  void classify(Line ln, std::vector<ParsedSample>& out, Error& err);
-  bool strip_checksum(Line& ln, bool header_possible);
+  void handle_line(Line ln, std::vector<ParsedSample>& out, Error& err);
+  bool learn_from(Line& ln);
+  bool split_fields(Line& ln);
+  // Bytes and fields (stream_parser_text.cpp).
   bool check_bytes(const Line& ln);
   void split(const Line& ln, char delim);
-  enum class Learnt { rejected, header, data, skipped };
+  bool fields_match_layout(const Line& ln);
+  // Checksums (stream_parser_checksum.cpp).
+  bool strip_checksum(Line& ln, bool header_possible);
+  // The layout from the first lines (stream_parser_layout.cpp).
   Learnt learn_layout(const Line& ln);
+  Learnt learn_named(Line& ln, LineFormat f);
+  bool is_data_line(const Line& ln) const;
+  bool read_header(const Line& ln, Layout& l);
   bool unconfirmed_header_was_stray(const Line& ln);
+  // Which field is x, y, azimuth, time (stream_parser_columns.cpp).
   bool resolve_header(Layout& l);
   bool resolve_positional(Layout& l);
-  Learnt learn_named(Line& ln, LineFormat f);
+  bool columns_fit(const Layout& l, const Line& ln, const char* line_is, const char* unit);
+  // Raw and key-value lines (line_format.cpp).
   bool split_format(Line& ln);
   bool split_named(Line& ln, LineFormat f, std::vector<std::string>* keys);
-  bool outside_rows() const;
-  bool read_azimuth(const char* f, std::size_t len, ParsedSample& smp, Error& err);
+  // One sample's values (stream_parser_sample.cpp).
   void read_sample(const Line& ln, std::vector<ParsedSample>& out, Error& err);
+  bool read_number(const Line& ln, int col, const char* what, double limit, double* v);
+  bool read_azimuth(const Line& ln, ParsedSample& smp, Error& err);
+  bool read_label(const char* f, std::size_t len, ParsedSample& smp, Error& err);
+  bool selected(const ParsedSample& smp, Error& err);
+  // What became of each line (stream_parser_accounting.cpp).
+  bool skip_blank_or_comment(const Line& ln);
+  bool skip_outside_rows();
+  bool outside_rows() const;
+  void count_unselected();
+  void count_device_line();
+  void keep(const ParsedSample& smp, std::vector<ParsedSample>& out, Error& err);
   void reject(Status why, std::string message);
   void reject_at(std::uint64_t line, Status why, std::string message);
 

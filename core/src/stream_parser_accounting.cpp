@@ -1,0 +1,53 @@
+// What became of every line: each ends as a sample, a skipped line (blank,
+// comment, outside the selection, a device line without a sample), the
+// header, or rejected with its reason, so LineCounts adds up to lines().
+// The samples are capped by max_samples; the rejected lines kept in detail
+// by max_rejects_kept (all of them are counted).
+#include <string>
+#include <utility>
+
+#include "magcal/stream_parser.hpp"
+
+namespace magcal {
+
+bool StreamParser::skip_blank_or_comment(const Line& ln) {
+  if (ln.n != 0 && *ln.s != '#') return false;
+  ++counts_.skipped;
+  return true;
+}
+
+bool StreamParser::outside_rows() const {
+  return counts_.lines < opt_.first_line || (opt_.last_line != 0 && counts_.lines > opt_.last_line);
+}
+
+// Once the layout is known, a line outside the rows is not read at all
+// (before that, a header may lie before the first row).
+bool StreamParser::skip_outside_rows() {
+  if (!layout_.known || !outside_rows()) return false;
+  count_unselected();
+  return true;
+}
+
+void StreamParser::count_unselected() { ++counts_.skipped, ++unselected_; }
+
+void StreamParser::count_device_line() { ++counts_.skipped, ++device_lines_; }
+
+void StreamParser::keep(const ParsedSample& smp, std::vector<ParsedSample>& out, Error& err) {
+  if (counts_.samples >= opt_.max_samples) {
+    reject(Status::limit_exceeded, "the parser's max_samples cap");
+    err = {Status::limit_exceeded, "line " + std::to_string(counts_.lines) + ": more than " +
+                                       std::to_string(opt_.max_samples) + " samples (the parser's max_samples cap)"};
+    return;
+  }
+  ++counts_.samples;
+  out.push_back(smp);
+}
+
+void StreamParser::reject_at(std::uint64_t line, Status why, std::string message) {
+  ++counts_.rejected;
+  if (rejected_.size() < opt_.max_rejects_kept) rejected_.push_back({line, why, std::move(message)});
+}
+
+void StreamParser::reject(Status why, std::string message) { reject_at(counts_.lines, why, std::move(message)); }
+
+}  // namespace magcal
