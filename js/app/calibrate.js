@@ -1,0 +1,72 @@
+// Calibrate: the selected samples of every azimuth go to the calibration
+// worker (Cancel calibration stops it), and the result becomes the
+// session's calibration, current unless the samples changed meanwhile.
+import { createCalibrationWorker } from '../src/worker.web.js';
+import { $, state, blocked, yieldToPage } from './page.js';
+import { plural } from './text.js';
+import { setAction, showError } from './status.js';
+import { schedule } from './render.js';
+
+let calWorker = null;
+
+export async function doCalibrate() {
+  if (blocked() || state.calibrating || state.importJob) return;
+  // What selectedSets() does, one azimuth per task (copies of 100,000
+  // samples each are a few ms apiece; all at once they were one long task).
+  const s = state.session;
+  if (s.missingAzimuths().length) {
+    try {
+      s.selectedSets();
+    } catch (e) {
+      return showError(e);
+    }
+  }
+  state.calibrating = { cancel: () => {} };
+  const rev = s.revision;
+  const sets = [];
+  for (const a of s.azimuthsDeg) {
+    sets.push({ azimuthDeg: a, ...s.sets.get(a).selected() });
+    await yieldToPage();
+  }
+  if (s !== state.session) return void (state.calibrating = null);
+  const n = sets.reduce((a, x) => a + x.x.length, 0);
+  performance.mark('calibrate:sets');
+  let cancel;
+  const cancelled = new Promise((_, reject) => (cancel = () => reject(Object.assign(new Error('cancelled'), { cancelled: true }))));
+  state.calibrating = { cancel };
+  $('calibrate-stop').hidden = false;
+  setAction(`Calibrating from ${plural(n, 'sample')}…`, 'ok');
+  schedule();
+  try {
+    let cal;
+    try {
+      // Started from this folder, so the service worker serves it offline too.
+      calWorker ??= createCalibrationWorker({ workerUrl: new URL('./calibration-worker.js', import.meta.url) });
+    } catch {
+      calWorker = null;
+    }
+    if (calWorker) cal = await Promise.race([calWorker.calibrate(sets, s.options.calibrateOptions), cancelled]);
+    else cal = s.magcal.calibrate(sets, s.options.calibrateOptions);
+    performance.mark('calibrate:result');
+    if (s !== state.session) return;
+    const current = s.revision === rev;
+    s.calibration = cal;
+    s.changed('calibrated');
+    s.calibrationRevision = current ? s.revision : rev;
+    s.emit('calibrated', { calibration: cal });
+    setAction(`Calibrated from ${plural(n, 'sample')} at ${plural(s.azimuthsDeg.length, 'azimuth')}.`, 'ok', 'calibration');
+    $('report').scrollIntoView({ block: 'nearest' });
+  } catch (e) {
+    if (e.cancelled) {
+      calWorker?.terminate();
+      calWorker = null;
+      setAction('Calibration cancelled.', 'warn');
+    } else showError(e);
+  } finally {
+    state.calibrating = null;
+    $('calibrate-stop').hidden = true;
+    schedule();
+  }
+}
+
+export const cancelCalibration = () => state.calibrating?.cancel();

@@ -1,0 +1,34 @@
+// What every part of the page shares: the element lookup, the preferences
+// kept in localStorage, and one state object (the session shown, what is
+// running, the view choices), so that each module reads the same truth.
+
+export const $ = (id) => document.getElementById(id);
+
+export const prefs = {
+  get: (k, d) => { try { return localStorage.getItem(`magcal.pref.${k}`) ?? d; } catch { return d; } },
+  set: (k, v) => { try { localStorage.setItem(`magcal.pref.${k}`, v); } catch { /* private mode: not persisted */ } },
+};
+
+export const state = {
+  /** createMagcal()'s API (set once at start). */
+  magcal: /** @type {any} */ (null),
+  /** @type {import('../src/capture/index.js').CaptureSession} */
+  session: /** @type {any} */ (null),
+  /** True while the restore offer is open: nothing may capture or save. */
+  restorePending: false,
+  /** The running serial capture and simulator, if any. */
+  capture: /** @type {any} */ (null),
+  simulator: /** @type {any} */ (null),
+  /** The running import ({cancel, adding}) and calibration ({cancel}). */
+  importJob: /** @type {any} */ (null),
+  calibrating: /** @type {any} */ (null),
+  /** The azimuth highlighted in the figures (null: none). */
+  focusAz: /** @type {number | null} */ (null),
+  unit: prefs.get('unit', 'counts'),
+};
+
+/** Capture is blocked while the restore offer or any dialog is open. */
+export const blocked = () => state.restorePending || !!document.querySelector('dialog[open]');
+
+/** Lets the page (and an Undo) breathe between slices of a long job. */
+export const yieldToPage = () => new Promise((r) => setTimeout(r, 0));

@@ -1,0 +1,124 @@
+// The page's view of the session, redrawn at most once per animation
+// frame: the coverage table, the legend, the figures, the report and the
+// exports. Events from the table and legend are handled in app.js.
+import { drawAll, colour } from './plots.js';
+import { renderReport, exportsOf } from './report.js';
+import { $, state } from './page.js';
+import { plural } from './text.js';
+import { setAction } from './status.js';
+
+export const canvases = { raw: $('plot-raw'), centres: $('plot-centres'), translated: $('plot-translated'), calibrated: $('plot-calibrated') };
+let frameQueued = false;
+let tableDirty = true;
+
+/** Asks for a redraw in the next animation frame (many calls, one redraw). */
+export function schedule() {
+  if (frameQueued) return;
+  frameQueued = true;
+  requestAnimationFrame(() => {
+    frameQueued = false;
+    render();
+  });
+}
+
+/** The table's rows are built again on the next redraw (a new session or azimuth list). */
+export function rebuildTable() {
+  tableDirty = true;
+}
+
+function render() {
+  const session = state.session;
+  if (state.importJob?.adding) {
+    // While an import adds samples: counts only (coverage is measured at its end).
+    for (const tr of $('coverage-body').rows) {
+      const n = session.sets.get(Number(tr.dataset.az))?.count ?? 0;
+      tr.dataset.samples = String(n);
+      tr.querySelector('.numbers').textContent = `${plural(n, 'sample')} (importing…)`;
+    }
+    $('total').textContent = plural(session.totalSamples, 'sample');
+    return;
+  }
+  renderCoverage(session);
+  renderLegend(session);
+  drawAll(canvases, session, state.magcal, { unit: state.unit, focus: state.focusAz });
+  const missing = session.missingAzimuths();
+  $('calibrate').disabled = !!state.calibrating || !!state.importJob;
+  $('missing').textContent = missing.length ? `Still needed: a full turn at ${missing.map((a) => `${a}°`).join(', ')}.` : 'Every azimuth has a complete turn: press C to calibrate.';
+  $('total').textContent = plural(session.totalSamples, 'sample');
+  renderCalibration(session);
+  if ($('action-status').dataset.until === 'calibration' && !session.calibrationCurrent)
+    setAction('The samples changed since the last calibration: calibrate again (C).', 'warn');
+}
+
+/** The report and the export texts, rewritten only when the calibration (or the unit) changes. */
+function renderCalibration(session) {
+  const unit = state.unit;
+  const rev = session.calibration ? `${session.calibrationRevision}${session.calibrationCurrent}${unit}` : '';
+  if (session.calibration && $('report').dataset.revision !== rev) {
+    $('report').dataset.revision = rev;
+    renderReport($('report'), session.calibration, session.calibrationCurrent, unit);
+    const ex = exportsOf(session.calibration);
+    $('export-json').textContent = ex.json;
+    $('export-header').textContent = ex.header;
+    for (const id of ['download-json', 'download-header', 'send-open', 'live-start']) $(id).disabled = false;
+  } else if (!session.calibration && $('report').dataset.revision !== 'none') {
+    renderReport($('report'), null, false);
+    $('report').dataset.revision = 'none';
+    $('export-json').textContent = $('export-header').textContent = '';
+    for (const id of ['download-json', 'download-header', 'send-open', 'live-start']) $(id).disabled = true;
+  }
+}
+
+/** The coverage table: one row per azimuth with a bar, numbers and actions. */
+function renderCoverage(session) {
+  const body = $('coverage-body');
+  const cov = session.coverage();
+  if (tableDirty || body.rows.length !== cov.length) {
+    body.innerHTML = '';
+    cov.forEach((c, i) => {
+      const tr = body.insertRow();
+      const a = c.azimuthDeg;
+      tr.dataset.az = String(a);
+      const key = i < 9 ? ` (key ${i + 1})` : '';
+      tr.innerHTML = `<th scope="row"><button type="button" class="az" title="Capture at ${a}°, appending${key}">
+        <span class="swatch" style="background:${colour(i, cov.length)}"></span><span class="visually-hidden">Capture at </span>${a}°</button></th>
+        <td class="bar-cell"><div class="bar" role="progressbar" aria-valuemin="0" aria-valuemax="360" aria-label="Coverage at ${a}°"><div class="fill"></div></div></td>
+        <td class="numbers"></td>
+        <td class="use-cell"><select class="sel" aria-label="Turns used at ${a}°"><option value="all">all turns</option><option value="0">turn 1</option><option value="1">turn 2</option><option value="2">turn 3</option></select></td>
+        <td class="redo-cell"><button type="button" class="redo" title="Discard the samples at ${a}° and capture again (can be undone)">Redo<span class="visually-hidden"> azimuth ${a}°</span></button></td>`;
+    });
+    tableDirty = false;
+  }
+  cov.forEach((c, i) => {
+    const tr = body.rows[i];
+    const done = c.turns >= 1;
+    tr.classList.toggle('current', c.azimuthDeg === session.currentAzimuthDeg);
+    tr.classList.toggle('done', done);
+    Object.assign(tr.dataset, { samples: String(c.samples), turns: String(c.turns), covered: c.coveredDeg.toFixed(1) });
+    const bar = tr.querySelector('.bar');
+    bar.setAttribute('aria-valuenow', c.coveredDeg.toFixed(0));
+    bar.setAttribute('aria-valuetext', `${c.coveredDeg.toFixed(0)}° of 360° covered`);
+    bar.firstElementChild.style.width = `${(100 * c.coveredDeg) / 360}%`;
+    tr.querySelector('.numbers').textContent = c.samples === 0 ? 'no samples'
+      : `${c.coveredDeg.toFixed(0)}° covered · gap ${c.largestGapDeg.toFixed(0)}° · ${plural(c.turns, 'turn')} · ${plural(c.samples, 'sample')}`;
+    tr.querySelector('.sel').value = String(c.selection);
+  });
+  $('current').textContent = `${session.currentAzimuthDeg}°`;
+}
+
+/** Legend buttons: one per azimuth; pressing one highlights it in every figure. */
+function renderLegend(session) {
+  const el = $('legend');
+  const key = `${session.azimuthsDeg.join(',')}|${state.focusAz}`;
+  if (el.dataset.key === key) return;
+  el.dataset.key = key;
+  el.innerHTML = '';
+  session.azimuthsDeg.forEach((a, i) => {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.setAttribute('aria-pressed', String(state.focusAz === a));
+    b.dataset.az = String(a);
+    b.innerHTML = `<span class="swatch" style="background:${colour(i, session.azimuthsDeg.length)}"></span>${a}°<span class="visually-hidden"> highlighted in the figures</span>`;
+    el.append(b);
+  });
+}

@@ -1,0 +1,58 @@
+// The restore offer: a capture found in storage is offered in a modal
+// dialog, and until the user chooses (restore it, keep both, discard it)
+// nothing captures and nothing is saved over it.
+import { download } from './report.js';
+import { $, state } from './page.js';
+import { plural } from './text.js';
+import { setAction } from './status.js';
+import { schedule } from './render.js';
+import { store, startSaver } from './saving.js';
+import { useSession } from './sessions.js';
+
+/** A summary of the stored capture, or null; call before the first session is attached. */
+export function findStored() {
+  const found = store.peek();
+  state.restorePending = !!found;
+  return found;
+}
+
+export function offerRestore(found) {
+  state.restorePending = true;
+  const dlg = $('restore');
+  $('restore-text').textContent = `A capture saved at ${new Date(found.savedAt).toLocaleString()} holds ${found.totalSamples} samples at ${found.azimuths} azimuths.`;
+  const done = (why) => {
+    state.restorePending = false;
+    dlg.close();
+    startSaver();
+    document.body.dataset.restore = why;
+    schedule();
+  };
+  $('restore-yes').onclick = () => {
+    try {
+      useSession(store.load(state.magcal));
+      done('restored');
+      setAction(`Restored ${plural(state.session.totalSamples, 'sample')}; continue at ${state.session.currentAzimuthDeg}°.`, 'ok', 'azimuth');
+    } catch (e) {
+      done('failed');
+      setAction(`The saved capture could not be restored (${e.message}); it is kept in storage until a new capture is saved. Download it first with Export if you need it.`, 'error');
+    }
+    $('connect').focus();
+  };
+  $('restore-no').onclick = () => {
+    store.clear();
+    done('discarded');
+    setAction('The saved capture was discarded.', 'ok');
+    $('connect').focus();
+  };
+  $('restore-both').onclick = () => {
+    const text = localStorage.getItem(store.key);
+    if (text) download(`magcal-session-saved-${String(found.savedAt).replace(/[:.]/g, '-')}.json`, text, 'application/json');
+    done('kept-both');
+    setAction('The saved capture was downloaded as a magcal.session file (open it later with Open session…); this is a new session.', 'ok');
+    $('connect').focus();
+  };
+  // Escape does not dismiss it: the choice matters.
+  dlg.addEventListener('cancel', (e) => e.preventDefault());
+  dlg.showModal();
+  $('restore-yes').focus();
+}

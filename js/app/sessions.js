@@ -1,0 +1,88 @@
+// Which session the page shows, and the changes to it that can be undone:
+// a new session (New session, Set list, an import or a file opened into a
+// new session) and Redo of one azimuth. The previous samples come back
+// bit for bit with Undo.
+import { CaptureSession } from '../src/capture/index.js';
+import { $, state, blocked } from './page.js';
+import { plural } from './text.js';
+import { report, setAction } from './status.js';
+import { schedule, rebuildTable } from './render.js';
+import { startSaver, stopSaver, saveNow } from './saving.js';
+import { offerUndo } from './undo.js';
+import { stopSources } from './capture-control.js';
+
+/**
+ * Session options from the URL: ?cap=N lowers the sample cap (to try
+ * what happens at the cap without a 50 MB file).
+ */
+const urlCap = Number(new URLSearchParams(location.search).get('cap'));
+const capOptions = Number.isSafeInteger(urlCap) && urlCap > 0 ? { maxTotalSamples: urlCap, maxSamplesPerAzimuth: Math.min(200_000, urlCap) } : {};
+export const freshSession = (options = {}) => new CaptureSession(state.magcal, { ...capOptions, ...options });
+
+/** Attaches the page to a (new or restored) session; the old one is closed unless kept for an Undo. */
+export function useSession(s, { closeOld = true } = {}) {
+  stopSaver();
+  if (closeOld && state.session && state.session !== s) state.session.close();
+  state.session = s;
+  window.magcalApp.session = s;
+  for (const type of ['samples', 'coverage', 'change', 'calibrated']) s.addEventListener(type, schedule);
+  s.addEventListener('azimuth', onAzimuth);
+  s.addEventListener('turn', (e) => {
+    if (s !== state.session) return;
+    const here = e.detail.azimuthDeg === s.currentAzimuthDeg;
+    setAction(`Turn ${e.detail.turns} complete at ${e.detail.azimuthDeg}°${here ? ' — press N for the next azimuth' : ''}.`, 'ok', 'azimuth');
+  });
+  if (!state.restorePending) startSaver();
+  $('azimuth-list').value = s.azimuthsDeg.join(', ');
+  $('turn-selection').value = s.options.turnSelection;
+  if (state.focusAz !== null && !s.azimuthsDeg.includes(state.focusAz)) state.focusAz = null;
+  rebuildTable();
+  schedule();
+}
+
+/** Statuses about the previous azimuth stop being true when it changes. */
+function onAzimuth(e) {
+  if ($('action-status').dataset.until === 'azimuth') setAction('');
+  if ($('source-status').dataset.kind === 'turn' && state.simulator) report('ok', `Simulating at ${e.detail.azimuthDeg}° (100 Hz).`);
+  schedule();
+}
+
+/** Discards an azimuth to capture it again; Undo brings its samples back. */
+export function redoAzimuth(az) {
+  if (blocked()) return;
+  const s = state.session;
+  const old = s.samples(az);
+  const selection = s.sets.get(az).selection;
+  s.redo(az);
+  state.simulator?.restart(az);
+  setAction(`Capturing ${az}° again.`, 'ok', 'azimuth');
+  if (old.x.length === 0) return;
+  offerUndo(`Azimuth ${az}°: ${plural(old.x.length, 'sample')} discarded to capture it again.`, () => {
+    if (s !== state.session) return;
+    s.discard(az);
+    s.addSamples({ x: old.x, y: old.y, t: old.t, azimuthDeg: new Float64Array(old.x.length).fill(az) });
+    if (selection !== 'all') s.selectTurns(az, selection);
+    s.flushCoverage();
+    setAction(`Undone: the ${plural(old.x.length, 'sample')} at ${az}° are back.`, 'ok', 'azimuth');
+  });
+}
+
+/** Replaces the session; the previous one can be brought back with Undo. */
+export function replaceSession(next, text) {
+  const old = state.session;
+  stopSources();
+  useSession(next, { closeOld: false });
+  saveNow();
+  if (old.totalSamples === 0) return old.close();
+  offerUndo(text ?? `New session started; the previous one (${plural(old.totalSamples, 'sample')}) can be brought back.`, () => {
+    stopSources();
+    useSession(old);
+    saveNow();
+    setAction(`Undone: the previous session (${plural(old.totalSamples, 'sample')}) is back.`, 'ok');
+  }, () => old !== state.session && old.close());
+}
+
+/** A new, empty session with the given options (the azimuth list) and the page's turn choice. */
+export function newSession(options) {
+  replaceSession(freshSession({ ...options, turnSelection: $('turn-selection').value }));
+}
