@@ -6,18 +6,18 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn, spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, writeFileSync, readdirSync } from 'node:fs';
+import { existsSync, mkdtempSync, writeFileSync } from 'node:fs';
 import { open } from 'node:fs/promises';
 import { constants } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { socatMissing, startPtyPair, waitFor } from './helpers/pty.js';
+import { cReceiver } from './helpers/firmware.js';
 import { parseLine, frame, encodeSet, encodeGet } from '../src/device/index.js';
 
 const skip = socatMissing();
 const bin = fileURLToPath(new URL('../bin/magcal.js', import.meta.url));
-const repo = fileURLToPath(new URL('../..', import.meta.url));
 const cal = { K: [[1.0123, 0.0042], [0.0042, 0.9876]], b: [120.5, -33.25], azimuthOffset: { m: [1.5, -0.5], n: [0.25, 2] } };
 
 /** Runs the CLI asynchronously (the receiver runs in this process meanwhile). */
@@ -130,16 +130,6 @@ test('magcal send: usage errors and --dry-run', () => {
   assert.equal(r.status, 1);
   assert.match(r.stderr, /\/nonexistent\/tty: cannot open or write/);
 });
-
-/** The C receiver's binary, if built. */
-function cReceiver() {
-  if (process.env.MAGCAL_FW_RECEIVER) return process.env.MAGCAL_FW_RECEIVER;
-  for (const d of readdirSync(repo).filter((n) => n.startsWith('build'))) {
-    const p = join(repo, d, 'tests', 'test_fw_receiver_double');
-    if (existsSync(p)) return p;
-  }
-  return null;
-}
 
 test('magcal send to the C reference receiver on a pty (examples/firmware)', { skip: skip || (!cReceiver() && 'the C receiver is not built (ctest -R firmware builds it)'), timeout: 60_000 }, async () => {
   const { dir, calPath } = setup();

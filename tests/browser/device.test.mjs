@@ -11,13 +11,14 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync, spawn, spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, writeFileSync, readdirSync } from 'node:fs';
+import { existsSync, mkdtempSync, writeFileSync } from 'node:fs';
 import { stat } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
 import { OUT, here } from './helpers.mjs';
+import { cReceiver } from '../../js/test/helpers/firmware.js';
 
 const repo = fileURLToPath(new URL('../../', import.meta.url));
 const FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
@@ -88,16 +89,6 @@ function chunks(text, seed = 5) {
 const wrap = (d) => d - 360 * Math.round(d / 360);
 /** Circular mean of angle differences, degrees. */
 const circMean = (ds) => Math.atan2(ds.reduce((a, d) => a + Math.sin((d * Math.PI) / 180), 0), ds.reduce((a, d) => a + Math.cos((d * Math.PI) / 180), 0)) * (180 / Math.PI);
-
-/** The C receiver (examples/firmware), if a build directory holds it. */
-function cReceiver() {
-  if (process.env.MAGCAL_FW_RECEIVER) return process.env.MAGCAL_FW_RECEIVER;
-  for (const d of readdirSync(repo).filter((n) => n.startsWith('build'))) {
-    const p = join(repo, d, 'tests', 'test_fw_receiver_double');
-    if (existsSync(p)) return p;
-  }
-  return null;
-}
 
 test('installed app: capture, calibrate, live check against the truth, send to the device, reload offline', { timeout: 240_000 }, async () => {
   const context = await browser.newContext({ viewport: { width: 1366, height: 900 } });
