@@ -4,19 +4,23 @@
     cal = magcal.calibrate([(0.0, x0, y0), (90.0, x1, y1), ...])   # or {az: (x, y)}
     xy, roll = cal.apply(x, y)
     with cal.tracker() as t: roll = t.push(x, y)
-    samples = magcal.parse(open("capture.csv", "rb").read())       # columns as arrays
+    parsed = magcal.read("capture.csv")                            # columns as arrays
+    cal = magcal.calibrate(magcal.group_by_azimuth(parsed))
 
 Arrays go to the library as one contiguous float64 buffer each (no Python
 loop per sample). Failures raise MagcalError subclasses named after the C
 API's status (magcal.TooFewSamples, code 'TOO_FEW_SAMPLES', ...).
 """
 import ctypes as C
+from collections.abc import Mapping
 
 import numpy as np
 
-from . import _abi
+from . import _abi, _parse
+from ._parse import SampleSets
 
-__all__ = ["calibrate", "parse", "Calibration", "Tracker", "MagcalError", "STATUS_NAMES", "version"]
+__all__ = ["calibrate", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker", "MagcalError",
+           "STATUS_NAMES", "version"]
 
 _lib = _abi.load()
 STATUS_NAMES = _abi.STATUS_NAMES
@@ -160,8 +164,11 @@ def _json_of(fn, handle):
 
 
 def _sets(sets):
-    """[(azimuth, x, y)], {azimuth: (x, y)} or [{'azimuth_deg', 'x', 'y'}] -> xy, counts, azimuths."""
-    if isinstance(sets, dict):
+    """[(azimuth, x, y)], {azimuth: (x, y)}, [{'azimuth_deg', 'x', 'y'}] or
+    SampleSets -> xy (n, 2), counts, azimuths."""
+    if isinstance(sets, SampleSets):
+        return np.ascontiguousarray(sets.xy, dtype=np.float64), sets.counts, sets.azimuth_deg
+    if isinstance(sets, Mapping):
         sets = [(az, xy[0], xy[1]) for az, xy in sets.items()]
     az, xs, ys = [], [], []
     for s in sets:
@@ -173,16 +180,21 @@ def _sets(sets):
             raise _ERRORS[8](f"azimuth {a}: x has {x.size} samples, y {y.size}")
         az.append(float(a)), xs.append(x), ys.append(y)
     counts = np.array([x.size for x in xs], dtype=np.uintp)
-    return _interleave(np.concatenate(xs) if xs else [], np.concatenate(ys) if ys else []), counts, np.array(az)
+    xy, at = np.empty((int(counts.sum()), 2)), 0
+    for x, y in zip(xs, ys):
+        xy[at:at + x.size, 0], xy[at:at + x.size, 1] = x, y
+        at += x.size
+    return xy, counts, np.array(az, dtype=np.float64)
 
 
 def calibrate(sets, method=None, fit=None, document=False, **options):
-    """Multi-azimuth calibration; `sets` is [(azimuth_deg, x, y), ...] or
-    {azimuth_deg: (x, y)} with NumPy arrays (or anything np.asarray takes)."""
+    """Multi-azimuth calibration; `sets` is [(azimuth_deg, x, y), ...],
+    {azimuth_deg: (x, y)} with NumPy arrays (or anything np.asarray takes),
+    or the SampleSets of group_by_azimuth (passed to the library as they are)."""
     xy, counts, az = _sets(sets)
     o = _options(method, fit, document, **options)
     rep = C.c_void_p()
-    _check(_lib.magcal_calibrate_checked(_dptr(xy), xy.size // 2, counts.ctypes.data_as(_abi.c_size_p),
+    _check(_lib.magcal_calibrate_checked(_dptr(xy), xy.shape[0], counts.ctypes.data_as(_abi.c_size_p),
                                          _dptr(az), counts.size, C.byref(o), C.byref(rep)))
     try:
         h = C.c_void_p()
@@ -233,42 +245,25 @@ class Tracker:
         self.close()
 
 
-def parse(data, chunk=1 << 20):
-    """Parses capture text (bytes; columns detected as the CLI does) with the
-    library's stream parser. Returns a dict of NumPy arrays x, y, azimuth_deg,
-    t, line plus the counts lines and rejected."""
-    data = data.encode() if isinstance(data, str) else bytes(data)
-    p = C.c_void_p()
-    _check(_lib.magcal_parser_create(None, C.byref(p)))
-    parts = []
-    try:
-        def drain():
-            n = _lib.magcal_parser_pending(p)
-            if n:
-                buf = np.empty(n, dtype=np.dtype([("x", "f8"), ("y", "f8"), ("azimuth_deg", "f8"), ("t", "f8"), ("line", "u8")]))
-                got = C.c_size_t()
-                _check(_lib.magcal_parser_take_samples(p, buf.ctypes.data_as(C.POINTER(_abi.Sample)), n, C.byref(got)))
-                parts.append(buf[: got.value])
-        for at in range(0, len(data), chunk):
-            piece = data[at:at + chunk]
-            _check(_lib.magcal_parser_feed(p, piece, len(piece)))
-            drain()
-        _check(_lib.magcal_parser_finish(p))
-        drain()
-        lines, rejected = _lib.magcal_parser_lines(p), _lib.magcal_parser_rejected_count(p)
-    finally:
-        _lib.magcal_parser_free(p)
-    s = np.concatenate(parts) if parts else np.empty(0, dtype=[("x", "f8"), ("y", "f8"), ("azimuth_deg", "f8"), ("t", "f8"), ("line", "u8")])
-    return {"x": s["x"].copy(), "y": s["y"].copy(), "azimuth_deg": s["azimuth_deg"].copy(), "t": s["t"].copy(),
-            "line": s["line"].copy(), "lines": lines, "rejected": rejected}
+def parse(data, time=True, line=True):
+    """Parses capture text (bytes or any contiguous buffer, or str; columns
+    detected as the CLI does) with the library's stream parser, in place.
+    Returns a dict of NumPy arrays: xy (n, 2) and its column views x and y,
+    azimuth_deg (NaN without an azimuth column or for a text label), label
+    (index into labels, -1 for a numeric azimuth), t and line (unless
+    time=False / line=False); labels (the text azimuths), lines, rejected
+    (the counts) and errors [(line, status name, message)] of the rejected
+    lines the parser kept."""
+    return _parse.parse(_lib, _check, data, time, line)
+
+
+def read(source, time=True, line=True):
+    """parse() for a file name or a binary file object, read in 64 KiB blocks
+    (the file is never in memory as a whole)."""
+    return _parse.read(_lib, _check, source, time, line)
 
 
 def group_by_azimuth(parsed):
-    """Parsed samples -> {azimuth_deg: (x, y)} in order of first appearance (NaN azimuth counts as 0)."""
-    az = np.nan_to_num(parsed["azimuth_deg"], nan=0.0)
-    keys, first, inverse = np.unique(az, return_index=True, return_inverse=True)
-    out = {}
-    for k in np.argsort(first):
-        m = inverse == k
-        out[float(keys[k])] = (parsed["x"][m], parsed["y"][m])
-    return out
+    """Parsed samples -> SampleSets: one set per azimuth (NaN counts as 0) or
+    label, in order of first appearance, without a Python loop per sample."""
+    return _parse.group_by_azimuth(parsed)

@@ -82,12 +82,20 @@ def load():
         "magcal_tracker_offset": (C.c_int, [P, c_double_p]),
         "magcal_parser_create": (C.c_int, [P, C.POINTER(P)]),
         "magcal_parser_free": (None, [P]),
-        "magcal_parser_feed": (C.c_int, [P, C.c_char_p, C.c_size_t]),
+        # bytes or an address (the package feeds blocks of a buffer in place)
+        "magcal_parser_feed": (C.c_int, [P, P, C.c_size_t]),
         "magcal_parser_finish": (C.c_int, [P]),
         "magcal_parser_take_samples": (C.c_int, [P, C.POINTER(Sample), C.c_size_t, c_size_p]),
         "magcal_parser_pending": (C.c_size_t, [P]),
         "magcal_parser_lines": (C.c_uint64, [P]),
         "magcal_parser_rejected_count": (C.c_uint64, [P]),
+        "magcal_parser_rejected_kept": (C.c_size_t, [P]),
+        "magcal_parser_rejected": (C.c_int, [P, C.c_size_t, C.POINTER(C.c_uint64), C.POINTER(C.c_int),
+                                             C.POINTER(C.c_char_p)]),
+        "magcal_parser_info": (C.c_int64, [P, C.c_int]),
+        "magcal_parser_label": (C.c_char_p, [P, C.c_size_t]),
+        # x, y, xy_stride, azimuth_deg, t, line, label, cap, n_out (addresses: columns taken in place)
+        "magcal_parser_take_columns": (C.c_int, [P, P, P, C.c_size_t, P, P, P, P, C.c_size_t, c_size_p]),
     }
     for name, (res, args) in sigs.items():
         f = getattr(lib, name)

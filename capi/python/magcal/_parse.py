@@ -1,0 +1,215 @@
+"""Capture text -> NumPy columns -> sample sets, with no Python work per sample.
+
+The library's stream parser is fed in 64 KiB blocks straight from the
+caller's buffer or a reused read buffer (no copies of the text), and
+magcal_parser_take_columns writes each block's samples into preallocated
+NumPy columns, x and y interleaved as the calibration takes them. Grouping
+finds the runs of equal azimuth with NumPy; a capture recorded one heading
+after another is then already grouped and is calibrated without a copy.
+"""
+import ctypes as C
+import os
+from collections.abc import Mapping
+
+import numpy as np
+
+from ._abi import STATUS_NAMES
+
+# 64 KiB keeps the block and its ~5,000 parsed samples in cache (the native
+# CLI reads the same size); 1 MiB blocks measured slower.
+BLOCK = 1 << 16
+# A sample line holds at least "x,y" and its newline: 4 bytes per sample
+# bounds the count (the columns grow if a caller's parser options beat it).
+_MIN_LINE = 4
+
+
+class _Columns:
+    """Growable output columns; untouched capacity costs address space only."""
+
+    def __init__(self, cap, time, line):
+        self.n = 0
+        self._alloc(max(int(cap), 16), time, line)
+
+    def _alloc(self, cap, time, line):
+        self.cap = cap
+        self.xy = np.empty((cap, 2))
+        self.az = np.empty(cap)
+        self.label = np.empty(cap, dtype=np.int32)
+        self.t = np.empty(cap) if time else None
+        self.line = np.empty(cap, dtype=np.uint64) if line else None
+
+    def grow(self, need):
+        old, n = self, self.n
+        new = _Columns.__new__(_Columns)
+        new._alloc(max(2 * self.cap, n + need), self.t is not None, self.line is not None)
+        for name in ("xy", "az", "label", "t", "line"):
+            a = getattr(old, name)
+            if a is not None:
+                getattr(new, name)[:n] = a[:n]
+        self.__dict__.update(new.__dict__, n=n)
+
+    def take(self, lib, check, p, got):
+        """Moves every queued sample of parser p into the columns."""
+        while True:
+            pending = lib.magcal_parser_pending(p)
+            if pending == 0:
+                return
+            if pending > self.cap - self.n:
+                self.grow(pending)
+            n, xy = self.n, self.xy.ctypes.data
+            check(lib.magcal_parser_take_columns(
+                p, xy + 16 * n, xy + 16 * n + 8, 2, self.az.ctypes.data + 8 * n,
+                None if self.t is None else self.t.ctypes.data + 8 * n,
+                None if self.line is None else self.line.ctypes.data + 8 * n,
+                self.label.ctypes.data + 4 * n, self.cap - n, C.byref(got)))
+            self.n += got.value
+
+
+def _run(lib, check, feed_blocks, cap, time, line):
+    p = C.c_void_p()
+    check(lib.magcal_parser_create(None, C.byref(p)))
+    cols, got = _Columns(cap, time, line), C.c_size_t()
+    try:
+        for addr, k in feed_blocks():
+            check(lib.magcal_parser_feed(p, addr, k))
+            cols.take(lib, check, p, got)
+        check(lib.magcal_parser_finish(p))
+        cols.take(lib, check, p, got)
+        n = cols.n
+        out = {"xy": cols.xy[:n], "x": cols.xy[:n, 0], "y": cols.xy[:n, 1], "azimuth_deg": cols.az[:n],
+               "label": cols.label[:n]}
+        if time:
+            out["t"] = cols.t[:n]
+        if line:
+            out["line"] = cols.line[:n]
+        out["labels"] = [lib.magcal_parser_label(p, i).decode("utf-8", "replace")
+                         for i in range(lib.magcal_parser_info(p, 13))]  # MAGCAL_PARSER_LABELS
+        out["lines"] = lib.magcal_parser_lines(p)
+        out["rejected"] = lib.magcal_parser_rejected_count(p)
+        out["errors"] = _rejected(lib, check, p)
+        return out
+    finally:
+        lib.magcal_parser_free(p)
+
+
+def _rejected(lib, check, p):
+    """[(line, status name, message)] of the rejected lines the parser kept."""
+    out = []
+    line, reason, msg = C.c_uint64(), C.c_int(), C.c_char_p()
+    for i in range(lib.magcal_parser_rejected_kept(p)):
+        check(lib.magcal_parser_rejected(p, i, C.byref(line), C.byref(reason), C.byref(msg)))
+        name = STATUS_NAMES[reason.value] if 0 <= reason.value < len(STATUS_NAMES) else str(reason.value)
+        out.append((line.value, name, msg.value.decode("utf-8", "replace")))
+    return out
+
+
+def parse(lib, check, data, time=True, line=True):
+    if isinstance(data, str):
+        data = data.encode()
+    try:
+        view = np.frombuffer(data, dtype=np.uint8)  # any contiguous buffer, read-only too: no copy
+    except (TypeError, ValueError):
+        view = np.frombuffer(bytes(data), dtype=np.uint8)
+    base, size = view.ctypes.data, view.size
+
+    def blocks():
+        for at in range(0, size, BLOCK):
+            yield base + at, min(BLOCK, size - at)
+    return _run(lib, check, blocks, size // _MIN_LINE + 2, time, line)
+
+
+def read(lib, check, source, time=True, line=True):
+    own = not hasattr(source, "readinto")
+    f = open(source, "rb", buffering=0) if own else source
+    try:
+        try:
+            size = os.fstat(f.fileno()).st_size
+        except (AttributeError, OSError, ValueError):
+            size = 0
+        buf = bytearray(BLOCK)
+        mv, addr = memoryview(buf), C.addressof(C.c_char.from_buffer(buf))
+
+        def blocks():
+            while True:
+                k = f.readinto(mv)
+                if not k:
+                    return
+                yield addr, k
+        return _run(lib, check, blocks, size // _MIN_LINE + 2 if size else BLOCK, time, line)
+    finally:
+        if own:
+            f.close()
+
+
+class SampleSets(Mapping):
+    """Samples grouped by azimuth, in order of first appearance.
+
+    `xy` (n, 2) holds every set's samples one set after another; `counts`
+    and `azimuth_deg` have one entry per set (NaN for a labelled set, whose
+    angle is unknown); `keys()` are the azimuths, or the label text for
+    labelled sets. As a mapping, sets[key] is that set's (x, y) views, so a
+    SampleSets is what calibrate() takes; it passes `xy` without copying.
+    """
+
+    def __init__(self, xy, counts, azimuth_deg, keys):
+        self.xy = xy
+        self.counts = np.asarray(counts, dtype=np.uintp)
+        self.azimuth_deg = np.asarray(azimuth_deg, dtype=np.float64)
+        self._keys = list(keys)
+        ends = np.cumsum(self.counts)
+        self._index = {k: (int(e - c), int(e)) for k, c, e in zip(self._keys, self.counts, ends)}
+
+    def __getitem__(self, key):
+        a, b = self._index[key]
+        return self.xy[a:b, 0], self.xy[a:b, 1]
+
+    def __iter__(self):
+        return iter(self._keys)
+
+    def __len__(self):
+        return len(self._keys)
+
+    def __repr__(self):
+        return f"SampleSets({len(self)} sets, {self.xy.shape[0]} samples: " + \
+            ", ".join(f"{k!r}: {c}" for k, c in zip(self._keys, self.counts)) + ")"
+
+
+def group_by_azimuth(parsed):
+    """The CLI's grouping (the core's SetGrouper): one set per distinct
+    azimuth, a NaN azimuth counting as 0, and per label for text azimuths."""
+    xy = parsed["xy"] if "xy" in parsed else np.stack([parsed["x"], parsed["y"]], axis=1)
+    az = np.asarray(parsed["azimuth_deg"], dtype=np.float64)
+    label = parsed.get("label")
+    labelled = label is not None and len(parsed.get("labels", ())) > 0
+    n = az.size
+    if n == 0:
+        return SampleSets(np.empty((0, 2)), [], [], [])
+    if np.isnan(az).any():
+        az = np.where(np.isnan(az), 0.0, az)  # labelled samples' NaN too: the label tells them apart
+    change = az[1:] != az[:-1]
+    if labelled:
+        change |= label[1:] != label[:-1]
+    starts = np.concatenate(([0], np.flatnonzero(change) + 1))
+    lengths = np.diff(np.append(starts, n))
+    run_az = az[starts]
+    run_label = label[starts] if labelled else np.full(starts.size, -1, dtype=np.int32)
+    # Sets are the distinct (label, azimuth) pairs of the runs, numbered in
+    # order of first appearance.
+    runs = np.empty(starts.size, dtype=[("label", np.int32), ("az", np.float64)])
+    runs["label"], runs["az"] = run_label, run_az
+    _, first, inverse = np.unique(runs, return_index=True, return_inverse=True)
+    rank = np.empty(first.size, dtype=np.intp)
+    rank[np.argsort(first, kind="stable")] = np.arange(first.size)
+    run_set = rank[inverse.reshape(-1)]
+    first_run = np.sort(first)
+    counts = np.bincount(run_set, weights=lengths, minlength=first.size).astype(np.uintp)
+    set_label = run_label[first_run]
+    set_az = np.where(set_label >= 0, np.nan, run_az[first_run])
+    names = parsed.get("labels", [])
+    keys = [names[lb] if lb >= 0 else float(a) for lb, a in zip(set_label.tolist(), run_az[first_run].tolist())]
+    if first.size == starts.size:
+        grouped = xy  # every set is one run, already in order
+    else:
+        code = np.repeat(run_set.astype(np.uint16 if first.size <= 1 << 16 else np.intp), lengths)
+        grouped = xy[np.argsort(code, kind="stable")]
+    return SampleSets(np.ascontiguousarray(grouped), counts, set_az, keys)
