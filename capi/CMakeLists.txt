@@ -32,9 +32,11 @@ target_link_options(magcal_shared PRIVATE
   "LINKER:--no-undefined")
 set_target_properties(magcal_shared PROPERTIES
   OUTPUT_NAME magcal EXPORT_NAME magcal LINKER_LANGUAGE CXX
-  # While on 0.x a minor version may break the ABI (0.2 grew
-  # magcal_tracker_options), so the soname carries it: libmagcal.so.0.2.
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  # From 0.3 the ABI rule holds (capi/include/magcal.h: no struct or
+  # signature changes; growth by parameter and field name), so a minor
+  # version adds and never breaks: the soname is libmagcal.so.0. (0.2's was
+  # libmagcal.so.0.2: a 0.2 binary relinks once, without source changes.)
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/magcal.map)
 
 # Self-contained archive: the core's objects go in too, so an installed

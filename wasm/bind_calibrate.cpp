@@ -10,6 +10,8 @@
 #include "convert.hpp"
 #include "magcal/apply.hpp"
 #include "magcal/calibration.hpp"
+#include "magcal/option_table.hpp"
+#include "magcal/report_fields.hpp"
 #include "magcal/report_text.hpp"
 #include "magcal/tracker.hpp"
 
@@ -19,101 +21,118 @@ using namespace magcal_wasm;
 
 namespace {
 
-template <class E, class F>
-bool parse_by_name(const std::string& s, int n, F name_of, E* out) {
-  for (int i = 0; i < n; ++i)
-    if (s == name_of(static_cast<E>(i))) {
-      *out = static_cast<E>(i);
-      return true;
-    }
-  return false;
-}
-
-// The JS layer has already checked types and merged defaults; names are
-// checked here against the core's own tables.
-Error read_options(const val& o, CalibrationOptions* out) {
-  CalibrationOptions c;
-  auto bad = [](const char* field, const std::string& v) {
-    return Error{Status::invalid_argument, std::string("options.") + field + ": unknown value '" + v + "'"};
-  };
-  std::string s = o["method"].as<std::string>();
-  if (!parse_method(s.c_str(), &c.method)) return bad("method", s);
-  s = o["fit"].as<std::string>();
-  if (!parse_fit_method(s.c_str(), &c.fit)) return bad("fit", s);
-  s = o["kForm"].as<std::string>();
-  if (!parse_k_form(s.c_str(), &c.k_form)) return bad("kForm", s);
-  s = o["radius"].as<std::string>();
-  if (!parse_by_name<RadiusMode>(s, 3, radius_mode_name, &c.radius)) return bad("radius", s);
-  s = o["bias"].as<std::string>();
-  if (!parse_by_name<BiasModel>(s, bias_model_count, bias_model_name, &c.bias)) return bad("bias", s);
-  c.reference_radius = o["referenceRadius"].as<double>();
-  c.min_coverage_deg = o["minCoverageDeg"].as<double>();
-  c.reject_outliers = o["rejectOutliers"].as<bool>();
-  c.outlier_sigma = o["outlierSigma"].as<double>();
-  c.exclude_saturated = o["excludeSaturated"].as<bool>();
-  c.saturation_low = o["saturationLow"].as<double>();
-  c.saturation_high = o["saturationHigh"].as<double>();
-  c.max_iterations = o["maxIterations"].as<int>();
-  c.compute_uncertainty = o["computeUncertainty"].as<bool>();
-  *out = c;
-  return validate(c);
-}
-
-// `full` adds computeUncertainty, which the JSON schema does not carry: a
-// report's options hold exactly the schema's fields so JSON round-trips.
-val options_object(const CalibrationOptions& c, bool full) {
-  val o = val::object();
-  o.set("method", std::string(method_name(c.method)));
-  o.set("fit", std::string(fit_method_name(c.fit)));
-  o.set("kForm", std::string(k_form_name(c.k_form)));
-  o.set("radius", std::string(radius_mode_name(c.radius)));
-  o.set("referenceRadius", c.reference_radius);
-  o.set("bias", std::string(bias_model_name(c.bias)));
-  o.set("minCoverageDeg", c.min_coverage_deg);
-  o.set("rejectOutliers", c.reject_outliers);
-  o.set("outlierSigma", c.outlier_sigma);
-  o.set("excludeSaturated", c.exclude_saturated);
-  o.set("saturationLow", c.saturation_low);
-  o.set("saturationHigh", c.saturation_high);
-  o.set("maxIterations", c.max_iterations);
-  if (full) o.set("computeUncertainty", c.compute_uncertainty);
-  return o;
-}
-
-val azimuth_object(const AzimuthReport& a) {
-  val o = val::object();
-  o.set("azimuthDeg", a.azimuth_deg);
-  o.set("samples", static_cast<double>(a.samples));
-  o.set("used", static_cast<double>(a.used));
-  o.set("outliers", number_array(a.outliers));
-  o.set("saturated", number_array(a.saturated));
-  o.set("rawCentre", vec2(a.raw_centre));
-  o.set("translation", vec2(a.translation));
-  o.set("K", mat2(a.K));
-  o.set("b", vec2(a.b));
-  o.set("semiAxes", vec2(Vec2(a.ellipse.semi_major, a.ellipse.semi_minor)));
-  o.set("angleDeg", a.ellipse.angle_deg);
-  o.set("radius", a.radius);
-  o.set("rmsAlgebraic", a.rms_algebraic);
-  o.set("rmsGeometric", a.rms_geometric);
-  o.set("coverageDeg", a.coverage.covered_deg);
-  o.set("largestGapDeg", a.coverage.largest_gap_deg);
-  o.set("gapStartDeg", a.coverage.gap_start_deg);
-  o.set("turns", static_cast<double>(a.coverage.turns));
-  o.set("turnCentreSpread", a.turn_centre_spread);
-  o.set("centreStderr", vec2(a.centre_stderr));
-  o.set("predictedRollRmsDeg", a.predicted_roll_rms_deg);
-  o.set("label", a.label.empty() ? val::null() : val(a.label));
-  if (a.first_line > 0) {
-    val rows = val::array();
-    rows.call<void>("push", static_cast<double>(a.first_line));
-    rows.call<void>("push", static_cast<double>(a.last_line));
-    o.set("rows", rows);
+// One option from a JS object (its camelCase key). The JS layer has already
+// checked the types and merged the defaults; names and ranges are the core's.
+template <class Options>
+Error read_option(const val& o, const OptionSpec& spec, Options* out) {
+  const std::string key = camel_case(spec.name);
+  const val v = o[key];
+  double x = 0;
+  if (spec.kind == OptionKind::choice) {
+    const std::string name = v.as<std::string>();
+    int found = -1;
+    for (int i = static_cast<int>(spec.lowest); i <= static_cast<int>(spec.highest) + spec.hidden_choices; ++i)
+      if (name == spec.choice_name(i)) found = i;
+    if (found < 0)
+      return {Status::invalid_argument, "options." + key + ": unknown value '" + name + "' (" +
+                                            option_range_text(spec) + ")"};
+    x = found;
+  } else if (spec.kind == OptionKind::flag) {
+    x = v.as<bool>() ? 1 : 0;
   } else {
-    o.set("rows", val::null());
+    x = v.as<double>();
+  }
+  return set_option(*out, spec, x);
+}
+
+template <class Options>
+Error read_options(const val& o, OptionFamily family, Options* out) {
+  Options c;
+  std::size_t n = 0;
+  const OptionSpec* specs = option_specs(family, &n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Error e = read_option(o, specs[i], &c);
+    if (e.status != Status::ok) return e;
+  }
+  Error e = validate(c);
+  if (e.status == Status::ok) *out = c;
+  return e;
+}
+
+// `full` adds the options a report's JSON does not carry
+// (computeUncertainty), so a report's options round-trip through JSON.
+template <class Options>
+val options_object(const Options& c, OptionFamily family, bool full) {
+  val o = val::object();
+  std::size_t n = 0;
+  const OptionSpec* specs = option_specs(family, &n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const OptionSpec& s = specs[i];
+    if (!s.in_report && !full) continue;
+    const double v = get_option(c, s);
+    const std::string key = camel_case(s.name);
+    if (s.kind == OptionKind::choice) o.set(key, std::string(s.choice_name(static_cast<int>(v))));
+    else if (s.kind == OptionKind::flag) o.set(key, v != 0);
+    else o.set(key, v);
   }
   return o;
 }
+
+val field_object(const ReportField& f, const FieldValue& v) {
+  if (v.is_null) return val::null();
+  switch (f.kind) {
+    case FieldKind::number:
+    case FieldKind::count: return val(v.v[0]);
+    case FieldKind::flag: return val(v.v[0] != 0);
+    case FieldKind::vec2: return vec2(Vec2(v.v[0], v.v[1]));
+    case FieldKind::mat2: {
+      Mat2 m;
+      m << v.v[0], v.v[1], v.v[2], v.v[3];
+      return mat2(m);
+    }
+    case FieldKind::text: return val(v.text);
+    case FieldKind::indices: return number_array(*v.indices);
+    case FieldKind::texts: {
+      val a = val::array();
+      for (const std::string& t : *v.texts) a.call<void>("push", t);
+      return a;
+    }
+    case FieldKind::rows: return vec2(Vec2(v.v[0], v.v[1]));
+    case FieldKind::group:
+    case FieldKind::sets: break;
+  }
+  return val::null();
+}
+
+// The report object as the core's field table walks it, camelCase keys.
+class JsReport final : public ReportVisitor {
+ public:
+  JsReport() { stack_.push_back(val::object()); }
+  val take() { return stack_.front(); }
+  void leaf(const char* name, const ReportField& f, const FieldValue& v) override {
+    stack_.back().set(camel_case(name), field_object(f, v));
+  }
+  void absent_group(const char* name) override { stack_.back().set(camel_case(name), val::null()); }
+  void begin_group(const char* name) override { open(name, val::object()); }
+  void end_group() override { close(); }
+  void begin_sets(const char* name) override { open(name, val::array()); }
+  void end_sets() override { close(); }
+
+ private:
+  void open(const char* name, val v) {
+    names_.push_back(name ? camel_case(name) : std::string());
+    stack_.push_back(v);
+  }
+  void close() {
+    val done = stack_.back();
+    stack_.pop_back();
+    if (stack_.back().isArray()) stack_.back().call<void>("push", done);
+    else stack_.back().set(names_.back(), done);
+    names_.pop_back();
+  }
+  std::vector<val> stack_;
+  std::vector<std::string> names_;
+};
 
 val calibration_object(const CalibrationReport& r) {
   val o = val::object();
@@ -128,51 +147,10 @@ val calibration_object(const CalibrationReport& r) {
   } else {
     o.set("azimuthOffset", val::null());
   }
-  o.set("options", options_object(r.options, false));
-  val rep = val::object();
-  rep.set("optimalCentre", vec2(r.optimal_centre));
-  rep.set("centreSpreadRaw", r.centre_spread_raw);
-  rep.set("centreSpreadTranslated", r.centre_spread_translated);
-  rep.set("bStderr", vec2(r.b_stderr));
-  rep.set("KStderr", mat2(r.K_stderr));
-  rep.set("predictedRollRmsDeg", r.predicted_roll_rms_deg);
-  rep.set("predictedRollSigmaDeg", r.predicted_roll_sigma_deg);
-  rep.set("predictedHeadingRmsDeg", r.predicted_heading_rms_deg);
-  rep.set("predictedTrackerRmsDeg", r.predicted_tracker_rms_deg);
-  {
-    val budget = val::object();
-    budget.set("noiseDeg", r.roll_error_noise_deg);
-    budget.set("KDeg", r.roll_error_k_deg);
-    budget.set("bDeg", r.roll_error_b_deg);
-    budget.set("scatterDeg", r.roll_error_scatter_deg);
-    rep.set("rollErrorBudget", budget);
-  }
-  rep.set("frameRotationDeg", r.frame_rotation_deg);
-  rep.set("bFromOffsetModel", r.azimuth_offset.used_for_b);
-  rep.set("outputRadius", r.output_radius);
-  rep.set("jointIterations", r.joint_iterations);
-  val q = val::object();
-  q.set("grade", std::string(1, r.quality.grade));
-  val reasons = val::array();
-  for (const std::string& s : r.quality.reasons) reasons.call<void>("push", s);
-  q.set("reasons", reasons);
-  rep.set("quality", q);
-  if (r.input_known) {
-    val in = val::object();
-    in.set("lines", static_cast<double>(r.input.lines));
-    in.set("samples", static_cast<double>(r.input.samples));
-    in.set("skipped", static_cast<double>(r.input.skipped));
-    in.set("header", static_cast<double>(r.input.header));
-    in.set("rejected", static_cast<double>(r.input.rejected));
-    if (r.input.format == LineFormat::automatic) in.set("format", val::null());
-    else in.set("format", std::string(line_format_name(r.input.format)));
-    rep.set("input", in);
-  } else {
-    rep.set("input", val::null());
-  }
-  val az = val::array();
-  for (const AzimuthReport& a : r.azimuths) az.call<void>("push", azimuth_object(a));
-  rep.set("azimuths", az);
+  o.set("options", options_object(r.options, OptionFamily::calibration, false));
+  JsReport visitor;
+  visit_report(r, visitor);
+  val rep = visitor.take();
   rep.set("text", report_text(r));
   o.set("report", rep);
   return o;
@@ -183,7 +161,7 @@ val calibration_object(const CalibrationReport& r) {
 // meta: null, or per set {label: string | null, firstLine, lastLine} (checked in JS).
 val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options, val input, val meta) {
   CalibrationOptions opt;
-  Error e = read_options(options, &opt);
+  Error e = read_options(options, OptionFamily::calibration, &opt);
   if (e.status != Status::ok) return status_object(e);
   const Doubles xy(xy_in);
   const std::vector<double> counts = to_doubles(counts_in);
@@ -231,8 +209,8 @@ val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options, val inp
 }
 
 val default_options_js(std::string preset) {
-  if (preset == "document") return options_object(document_options(), true);
-  return options_object(CalibrationOptions{}, true);
+  if (preset == "document") return options_object(document_options(), OptionFamily::calibration, true);
+  return options_object(CalibrationOptions{}, OptionFamily::calibration, true);
 }
 
 // cal: {K, b, azimuthOffset: null | {m, n}} as calibrate() returns it.
@@ -284,24 +262,14 @@ val apply_js(val cal_in, val x_in, val y_in, double heading_deg, val out_in) {
   return f64(res.get(), 3 * n);
 }
 
-val tracker_options_object(const TrackerOptions& t) {
-  val o = val::object();
-  o.set("maxWindow", static_cast<double>(t.max_window));
-  o.set("refitSweepDeg", t.refit_sweep_deg);
-  o.set("minArcDeg", t.min_arc_deg);
-  o.set("smoothing", t.smoothing);
-  o.set("windowDeg", t.window_deg);
-  o.set("predictDrift", t.predict_drift);
-  o.set("method", std::string(t.method == TrackerMethod::window ? "window" : "kalman"));
-  o.set("driftPerTurn", t.drift_per_turn);
-  o.set("noise", t.noise);
-  o.set("gateSigma", t.gate_sigma);
-  o.set("smoothLagDeg", t.smooth_lag_deg);
-  o.set("smoothMaxSamples", static_cast<double>(t.smooth_max_samples));
-  return o;
-}
+val default_tracker_options_js() { return options_object(TrackerOptions{}, OptionFamily::tracker, true); }
 
-val default_tracker_options_js() { return tracker_options_object(TrackerOptions{}); }
+// The core's rule for tracker options (magcal::validate), checked before a
+// Tracker is made: its constructor cannot fail.
+val validate_tracker_options_js(val o) {
+  TrackerOptions t;
+  return status_object(read_options(o, OptionFamily::tracker, &t));
+}
 
 // The run-time re-centring tracker. The JS layer checks the calibration and
 // merges the options with defaultTrackerOptions() before constructing it.
@@ -347,26 +315,72 @@ class Tracker {
  private:
   static TrackerOptions read(const val& o) {
     TrackerOptions t;
-    t.max_window = static_cast<std::size_t>(o["maxWindow"].as<double>());
-    t.refit_sweep_deg = o["refitSweepDeg"].as<double>();
-    t.min_arc_deg = o["minArcDeg"].as<double>();
-    t.smoothing = o["smoothing"].as<double>();
-    t.window_deg = o["windowDeg"].as<double>();
-    t.predict_drift = o["predictDrift"].as<bool>();
-    t.method = o["method"].as<std::string>() == "window" ? TrackerMethod::window : TrackerMethod::kalman;
-    t.drift_per_turn = o["driftPerTurn"].as<double>();
-    t.noise = o["noise"].as<double>();
-    t.gate_sigma = o["gateSigma"].as<double>();
-    t.smooth_lag_deg = o["smoothLagDeg"].as<double>();
-    t.smooth_max_samples = static_cast<std::size_t>(o["smoothMaxSamples"].as<double>());
+    read_options(o, OptionFamily::tracker, &t);  // checked by validateTrackerOptions first
     return t;
   }
   RollTracker t_;
 };
 
+val option_description(const OptionSpec& s) {
+  val o = val::object();
+  o.set("id", s.id);
+  o.set("name", std::string(s.name));
+  o.set("js", camel_case(s.name));
+  o.set("kind", std::string(option_kind_name(s.kind)));
+  o.set("lowest", s.lowest);
+  o.set("highest", s.highest);
+  o.set("lowestOpen", s.lowest_open);
+  o.set("unit", std::string(s.unit));
+  val choices = val::array();
+  if (s.kind == OptionKind::choice)
+    for (int i = static_cast<int>(s.lowest); i <= static_cast<int>(s.highest) + s.hidden_choices; ++i)
+      choices.call<void>("push", std::string(s.choice_name(i)));
+  o.set("choices", choices);
+  o.set("hiddenChoices", s.hidden_choices);
+  o.set("inReport", s.in_report);
+  o.set("summary", std::string(s.summary));
+  return o;
+}
+
+val field_description(const ReportField& f) {
+  val o = val::object();
+  o.set("name", std::string(f.name));
+  o.set("js", camel_case(f.name));
+  o.set("kind", std::string(field_kind_name(f.kind)));
+  o.set("optional", f.optional);
+  o.set("unit", std::string(f.unit));
+  o.set("summary", std::string(f.summary));
+  return o;
+}
+
+// The core's option and report tables as plain data: the build writes them
+// to js/src/generated/description.js, from which the JS package's JSON
+// reader and writer and its option checks are derived.
+val describe_js() {
+  val d = val::object();
+  val options = val::object();
+  for (OptionFamily f : {OptionFamily::calibration, OptionFamily::tracker}) {
+    std::size_t n = 0;
+    const OptionSpec* specs = option_specs(f, &n);
+    val list = val::array();
+    for (std::size_t i = 0; i < n; ++i) list.call<void>("push", option_description(specs[i]));
+    options.set(f == OptionFamily::tracker ? "tracker" : "calibration", list);
+  }
+  d.set("options", options);
+  for (const bool per_azimuth : {false, true}) {
+    std::size_t n = 0;
+    const ReportField* fields = per_azimuth ? azimuth_fields(&n) : report_fields(&n);
+    val list = val::array();
+    for (std::size_t i = 0; i < n; ++i) list.call<void>("push", field_description(fields[i]));
+    d.set(per_azimuth ? "azimuth" : "report", list);
+  }
+  return d;
+}
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(magcal_calibrate) {
+  emscripten::function("describe", &describe_js);
   emscripten::function("defaultTrackerOptions", &default_tracker_options_js);
   emscripten::class_<Tracker>("Tracker")
       .constructor<val, val>()
@@ -378,6 +392,7 @@ EMSCRIPTEN_BINDINGS(magcal_calibrate) {
       .function("offset", &Tracker::offset)
       .function("refits", &Tracker::refits)
       .function("reset", &Tracker::reset);
+  emscripten::function("validateTrackerOptions", &validate_tracker_options_js);
   emscripten::function("calibrate", &calibrate_js);
   emscripten::function("defaultOptions", &default_options_js);
   emscripten::function("apply", &apply_js);

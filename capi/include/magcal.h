@@ -45,7 +45,7 @@ extern "C" {
 
 /* ---- version ----------------------------------------------------------- */
 #define MAGCAL_VERSION_MAJOR 0
-#define MAGCAL_VERSION_MINOR 2
+#define MAGCAL_VERSION_MINOR 3
 #define MAGCAL_VERSION_PATCH 0
 #define MAGCAL_VERSION_NUMBER \
   (MAGCAL_VERSION_MAJOR * 10000 + MAGCAL_VERSION_MINOR * 100 + MAGCAL_VERSION_PATCH)
@@ -96,7 +96,9 @@ enum { MAGCAL_K_SYMMETRIC = 0, MAGCAL_K_DOCUMENT = 1 };
 enum { MAGCAL_RADIUS_MEAN = 0, MAGCAL_RADIUS_UNIT = 1, MAGCAL_RADIUS_REFERENCE = 2 };
 enum { MAGCAL_BIAS_MEAN = 0, MAGCAL_BIAS_HARMONIC = 1, MAGCAL_BIAS_AUTOMATIC = 2 };
 
-/* Mirrors magcal::CalibrationOptions; see docs/calibration-json.md. */
+/* Mirrors magcal::CalibrationOptions as of 0.2, frozen (the ABI rule
+ * below): options added later are set by parameter (magcal_calibrate_with).
+ * Ranges: magcal_param_bounds, docs/calibration-json.md. */
 typedef struct magcal_calibration_options {
   int method;               /* MAGCAL_METHOD_* */
   int fit;                  /* MAGCAL_FIT_*: per-azimuth estimator */
@@ -278,15 +280,13 @@ typedef enum magcal_tracker_method {
   MAGCAL_TRACKER_WINDOW = 1
 } magcal_tracker_method;
 
-/* Mirrors magcal::TrackerOptions. Out-of-range values are replaced by the
- * defaults (max_window is raised to at least 16), as the core does. Start
- * from magcal_tracker_default_options(): fields may be added at the end in a
- * later minor version. That keeps sources compatible but not binaries (the
- * struct is passed by value and copied whole), so while on 0.x the soname
- * carries the minor version: 0.2 added smooth_lag_deg and smooth_max_samples
- * (libmagcal.so.0.2). */
+/* Mirrors magcal::TrackerOptions as of 0.2, frozen (the ABI rule below):
+ * options added later are set by parameter (magcal_tracker_create_with).
+ * Start from magcal_tracker_default_options(). Every value is checked by
+ * the core's rule (magcal/option_table.hpp): one out of its range is
+ * MAGCAL_INVALID_ARGUMENT naming it, never replaced. */
 typedef struct magcal_tracker_options {
-  size_t max_window;       /* window: samples kept for the circle fit; >= 16, default 4096 */
+  size_t max_window;       /* window: samples kept for the circle fit; [16, 1<<24], default 4096 */
   double refit_sweep_deg;  /* window: refit after the roll has swept this much; (0, 3600], default 45 */
   double min_arc_deg;      /* window: a window covering less is not used; [0, window_deg], default 200 */
   double smoothing;        /* window: new offset = old + smoothing * (fit - old); (0, 1], default 1 */
@@ -299,8 +299,8 @@ typedef struct magcal_tracker_options {
   double smooth_lag_deg;   /* kalman: refine each roll with the next smooth_lag_deg of roll; 0 = off (default);
                               [0, 3600], else MAGCAL_INVALID_ARGUMENT (as is > 0 with the window method);
                               180 reaches the no-drift accuracy in `magcal evaluate` */
-  size_t smooth_max_samples; /* kalman with smoothing: history kept, about 300 bytes per sample; raised to
-                              at least 64, above 1<<20 MAGCAL_INVALID_ARGUMENT; default 4096. A lag needs
+  size_t smooth_max_samples; /* kalman with smoothing: history kept, about 300 bytes per sample;
+                              [64, 1<<20], default 4096. A lag needs
                               about 1.5 lag's worth of samples; when full (a slow or stalled roll), the
                               older half is smoothed with the data there is. */
 } magcal_tracker_options;
@@ -308,7 +308,7 @@ typedef struct magcal_tracker_options {
 MAGCAL_API magcal_tracker_options magcal_tracker_default_options(void);
 /* A tracker applying `c` (copied: c may be freed afterwards; its azimuth
  * offset, if any, is not used). `options` may be NULL for the defaults;
- * max_window above 1<<24 gives MAGCAL_INVALID_ARGUMENT. */
+ * an option out of range gives MAGCAL_INVALID_ARGUMENT naming it. */
 MAGCAL_API magcal_status magcal_tracker_create(const magcal_calibration* c,
                                                const magcal_tracker_options* options,
                                                magcal_tracker** out);
@@ -535,6 +535,123 @@ typedef struct magcal_prediction {
   int b_from_model;          /* 1 when b is the azimuth-offset model's, 0 for the mean of the centres */
 } magcal_prediction;
 MAGCAL_API magcal_status magcal_report_prediction(const magcal_report* r, magcal_prediction* out);
+
+
+/* ---- options by parameter, report fields by name: the ABI that grows -----
+ * The ABI rule. From 0.3 on, no struct in this header changes its layout and
+ * no function changes its signature; what grows, grows by number or by name:
+ * - an option added later gets a new MAGCAL_PARAM_* number (pinned, never
+ *   reused), set and read on an opaque magcal_options handle, its bounds
+ *   queryable with magcal_param_bounds;
+ * - a report field added later is read by its JSON name with
+ *   magcal_report_field (the names are docs/calibration-json.md's).
+ * So a program built against an older header keeps working against a newer
+ * library (a test builds a consumer against the 0.2 header and runs it
+ * against this one), and an unknown parameter or field is a
+ * MAGCAL_INVALID_ARGUMENT naming it, never a misread struct. The option
+ * structs above (magcal_calibration_options, magcal_tracker_options) stay
+ * for existing callers, frozen: options added after 0.2 are reachable only
+ * by parameter. A dlopen user (Python's ctypes, say) needs no struct at all:
+ * every call below takes handles, numbers and strings.
+ *
+ * The parameters are the core's option table (magcal/option_table.hpp); the
+ * numbers below equal its ids (a test checks every one). */
+typedef struct magcal_options magcal_options;
+
+/* Presets for magcal_options_create. */
+enum {
+  MAGCAL_OPTIONS_DEFAULT = 0,   /* calibration: the library's defaults */
+  MAGCAL_OPTIONS_DOCUMENT = 1,  /* calibration: the document's configuration */
+  MAGCAL_OPTIONS_TRACKER = 2    /* the run-time tracker's defaults */
+};
+
+/* Calibration parameters (MAGCAL_OPTIONS_DEFAULT or _DOCUMENT handles). */
+enum {
+  MAGCAL_PARAM_METHOD = 100,            /* MAGCAL_METHOD_* */
+  MAGCAL_PARAM_FIT = 101,               /* MAGCAL_FIT_* */
+  MAGCAL_PARAM_K_FORM = 102,            /* MAGCAL_K_* */
+  MAGCAL_PARAM_RADIUS = 103,            /* MAGCAL_RADIUS_* */
+  MAGCAL_PARAM_REFERENCE_RADIUS = 104,  /* input units, checked only with MAGCAL_RADIUS_REFERENCE */
+  MAGCAL_PARAM_BIAS = 105,              /* MAGCAL_BIAS_* */
+  MAGCAL_PARAM_MIN_COVERAGE_DEG = 106,
+  MAGCAL_PARAM_REJECT_OUTLIERS = 107,   /* 0 or 1 */
+  MAGCAL_PARAM_OUTLIER_SIGMA = 108,
+  MAGCAL_PARAM_EXCLUDE_SATURATED = 109, /* 0 or 1 */
+  MAGCAL_PARAM_SATURATION_LOW = 110,
+  MAGCAL_PARAM_SATURATION_HIGH = 111,
+  MAGCAL_PARAM_MAX_ITERATIONS = 112,
+  MAGCAL_PARAM_COMPUTE_UNCERTAINTY = 113 /* 0 or 1 */
+};
+
+/* Tracker parameters (MAGCAL_OPTIONS_TRACKER handles). */
+enum {
+  MAGCAL_PARAM_TRACKER_METHOD = 200,    /* magcal_tracker_method */
+  MAGCAL_PARAM_DRIFT_PER_TURN = 201,
+  MAGCAL_PARAM_NOISE = 202,
+  MAGCAL_PARAM_GATE_SIGMA = 203,
+  MAGCAL_PARAM_MAX_WINDOW = 204,
+  MAGCAL_PARAM_REFIT_SWEEP_DEG = 205,
+  MAGCAL_PARAM_MIN_ARC_DEG = 206,
+  MAGCAL_PARAM_SMOOTHING = 207,
+  MAGCAL_PARAM_WINDOW_DEG = 208,
+  MAGCAL_PARAM_PREDICT_DRIFT = 209,     /* 0 or 1 */
+  MAGCAL_PARAM_SMOOTH_LAG_DEG = 210,
+  MAGCAL_PARAM_SMOOTH_MAX_SAMPLES = 211
+};
+
+/* A new options handle holding the preset's values. Free with
+ * magcal_options_free. An unknown preset: MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_options_create(int preset, magcal_options** out);
+MAGCAL_API void magcal_options_free(magcal_options* o);
+/* Sets one parameter. Every value is a double (choices and flags are whole
+ * numbers). Out of range, not a whole number where one is needed, or a
+ * parameter of the other family (a tracker parameter on calibration
+ * options): MAGCAL_INVALID_ARGUMENT naming the option and its range; the
+ * handle keeps its previous value. */
+MAGCAL_API magcal_status magcal_options_set(magcal_options* o, int param, double value);
+MAGCAL_API magcal_status magcal_options_get(const magcal_options* o, int param, double* value);
+/* The valid range of a parameter, inclusive (a bound that is exclusive,
+ * such as outlier_sigma > 0, is reported as is: check the set's status). */
+MAGCAL_API magcal_status magcal_param_bounds(int param, double* lowest, double* highest);
+/* The parameter's option name ("min_coverage_deg"; static storage), or NULL
+ * for an unknown number. */
+MAGCAL_API const char* magcal_param_name(int param);
+/* The name of a choice parameter's value ("joint" for MAGCAL_PARAM_METHOD,
+ * 2), or NULL when the parameter is not a choice or the value is not one. */
+MAGCAL_API const char* magcal_param_value_name(int param, int value);
+/* The parameter number of an option name of a preset's family
+ * (MAGCAL_OPTIONS_TRACKER for the tracker's), or -1 when there is none. */
+MAGCAL_API int magcal_param_id(int preset, const char* name);
+
+/* magcal_calibrate_checked with an options handle (NULL: the defaults); a
+ * tracker handle here is MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_calibrate_with(const double* xy, size_t n_points, const size_t* set_counts,
+                                               const double* azimuths_deg, size_t n_sets,
+                                               const magcal_options* options, magcal_report** out);
+/* magcal_tracker_create with an options handle (NULL: the defaults); a
+ * calibration handle here is MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_tracker_create_with(const magcal_calibration* c, const magcal_options* options,
+                                                    magcal_tracker** out);
+
+/* One numeric report field by its JSON name: "predicted_roll_rms_deg",
+ * "roll_error_budget.K_deg", "input.rejected"; per-azimuth fields
+ * ("coverage_deg", "K", "outliers") take the set's index in `azimuth`
+ * (ignored for report fields). *count gets the number of values: 1 for a
+ * number, count or flag (1/0), 2 for a vector or rows, 4 for a matrix
+ * (row-major), the list's length for index lists, 0 for a null field (an
+ * absent group, a numeric azimuth's rows); values gets min(cap, *count) of
+ * them (values may be NULL with cap 0 to ask for the count). NaN stands for
+ * a number not computed. An unknown name, a text field (use
+ * magcal_report_field_text) or an azimuth index out of range:
+ * MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_report_field(const magcal_report* r, const char* name, size_t azimuth,
+                                             double* values, size_t cap, size_t* count);
+/* A text field ("quality.grade", "input.format", "label") or one entry of a
+ * text list ("quality.reasons", entry `item`) as a NUL-terminated string,
+ * written like magcal_report_json (buf NULL and cap 0 ask for *needed). A
+ * null field gives "" with MAGCAL_OK. */
+MAGCAL_API magcal_status magcal_report_field_text(const magcal_report* r, const char* name, size_t azimuth,
+                                                  size_t item, char* buf, size_t cap, size_t* needed);
 
 #ifdef __cplusplus
 }

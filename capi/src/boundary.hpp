@@ -27,6 +27,13 @@ struct magcal_tracker {
   magcal::RollTracker tracker;
 };
 
+// Options by parameter (the ABI that grows): one family per handle.
+struct magcal_options {
+  bool tracker = false;  // MAGCAL_OPTIONS_TRACKER: `track` is used, else `cal`
+  magcal::CalibrationOptions cal;
+  magcal::TrackerOptions track;
+};
+
 struct magcal_simulation {
   magcal::Simulation sim;
   // Concatenated copy in magcal_calibrate's layout, so a caller can pass it
@@ -73,6 +80,15 @@ magcal_status guard(const char* fn, F&& body) noexcept {
     return fail(fn, MAGCAL_INTERNAL, "internal error: unknown exception");
   }
 }
+
+// The calibration behind magcal_calibrate, _checked and _with: the sets
+// checked and gathered, options already valid. n_points NULL: not checked.
+magcal_status calibrate_sets(const char* fn, const double* xy, const std::size_t* n_points,
+                             const std::size_t* set_counts, const double* azimuths_deg, std::size_t n_sets,
+                             const magcal::CalibrationOptions& options, magcal_report** out);
+// The tracker behind magcal_tracker_create and _with; options checked here.
+magcal_status create_tracker(const char* fn, const magcal_calibration* c, const magcal::TrackerOptions& options,
+                             magcal_tracker** out);
 
 // snprintf-style copy of `text` into buf (see magcal_report_json).
 magcal_status write_text(const char* fn, const std::string& text, char* buf, std::size_t cap,

@@ -32,6 +32,18 @@ magcal_status calibrate_impl(const char* fn, const double* xy, const std::size_t
     magcal::Error e = options_from_c(*options, &opt);
     if (e.status != magcal::Status::ok) return fail(fn, e);
   }
+  return calibrate_sets(fn, xy, n_points, set_counts, azimuths_deg, n_sets, opt, out);
+}
+
+}  // namespace
+
+namespace magcal_capi {
+
+magcal_status calibrate_sets(const char* fn, const double* xy, const std::size_t* n_points,
+                             const std::size_t* set_counts, const double* azimuths_deg, std::size_t n_sets,
+                             const magcal::CalibrationOptions& opt, magcal_report** out) {
+  MAGCAL_REQUIRE(fn, out != nullptr, "out is NULL");
+  *out = nullptr;
   if (n_sets == 0) return fail(fn, MAGCAL_TOO_FEW_SAMPLES, "n_sets is 0: no azimuth set given");
   MAGCAL_REQUIRE(fn, set_counts != nullptr, "set_counts is NULL");
   MAGCAL_REQUIRE(fn, azimuths_deg != nullptr, "azimuths_deg is NULL");
@@ -64,7 +76,7 @@ magcal_status calibrate_impl(const char* fn, const double* xy, const std::size_t
   return MAGCAL_OK;
 }
 
-}  // namespace
+}  // namespace magcal_capi
 
 extern "C" {
 

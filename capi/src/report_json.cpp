@@ -6,14 +6,13 @@
 #include <nlohmann/json.hpp>
 
 #include "boundary.hpp"
+#include "magcal/option_table.hpp"
+#include "magcal/report_fields.hpp"
 
 // ordered_json keeps the documented key order (schema, version, K, b, ...).
 using json = nlohmann::ordered_json;
 
 namespace magcal_capi {
-namespace {
-
-}  // namespace
 
 bool parse_bias(const std::string& name, magcal::BiasModel* out) noexcept {
   return magcal::parse_bias_model(name.c_str(), out);
@@ -26,48 +25,76 @@ json mat(const magcal::Mat2& m) {
   return json::array({json::array({m(0, 0), m(0, 1)}), json::array({m(1, 0), m(1, 1)})});
 }
 
+// The options the report carries, from the core's table: choices by name.
 json options_json(const magcal::CalibrationOptions& o) {
-  return json{{"method", magcal::method_name(o.method)},
-              {"fit", magcal::fit_method_name(o.fit)},
-              {"k_form", magcal::k_form_name(o.k_form)},
-              {"radius", magcal::radius_mode_name(o.radius)},
-              {"reference_radius", o.reference_radius},
-              {"bias", magcal::bias_model_name(o.bias)},
-              {"min_coverage_deg", o.min_coverage_deg},
-              {"reject_outliers", o.reject_outliers},
-              {"outlier_sigma", o.outlier_sigma},
-              {"exclude_saturated", o.exclude_saturated},
-              {"saturation_low", o.saturation_low},
-              {"saturation_high", o.saturation_high},
-              {"max_iterations", o.max_iterations}};
+  json j = json::object();
+  std::size_t n = 0;
+  const magcal::OptionSpec* specs = magcal::option_specs(magcal::OptionFamily::calibration, &n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const magcal::OptionSpec& s = specs[i];
+    if (!s.in_report) continue;
+    const double v = magcal::get_option(o, s);
+    switch (s.kind) {
+      case magcal::OptionKind::choice: j[s.name] = s.choice_name(static_cast<int>(v)); break;
+      case magcal::OptionKind::flag: j[s.name] = v != 0; break;
+      case magcal::OptionKind::integer: j[s.name] = static_cast<long long>(v); break;
+      case magcal::OptionKind::real: j[s.name] = v; break;
+    }
+  }
+  return j;
 }
 
-json azimuth_json(const magcal::AzimuthReport& a) {
-  return json{{"azimuth_deg", a.azimuth_deg},
-              {"samples", a.samples},
-              {"used", a.used},
-              {"outliers", a.outliers},
-              {"saturated", a.saturated},
-              {"raw_centre", vec(a.raw_centre)},
-              {"translation", vec(a.translation)},
-              {"K", mat(a.K)},
-              {"b", vec(a.b)},
-              {"semi_axes", json::array({a.ellipse.semi_major, a.ellipse.semi_minor})},
-              {"angle_deg", a.ellipse.angle_deg},
-              {"radius", a.radius},
-              {"rms_algebraic", a.rms_algebraic},
-              {"rms_geometric", a.rms_geometric},
-              {"coverage_deg", a.coverage.covered_deg},
-              {"largest_gap_deg", a.coverage.largest_gap_deg},
-              {"gap_start_deg", a.coverage.gap_start_deg},
-              {"turns", a.coverage.turns},
-              {"turn_centre_spread", a.turn_centre_spread},
-              {"centre_stderr", vec(a.centre_stderr)},
-              {"predicted_roll_rms_deg", a.predicted_roll_rms_deg},
-              // A labelled set or a turn of an unlabelled log (azimuth_deg null), and its source rows.
-              {"label", a.label.empty() ? json(nullptr) : json(a.label)},
-              {"rows", a.first_line > 0 ? json::array({a.first_line, a.last_line}) : json(nullptr)}};
+json field_json(const magcal::ReportField& f, const magcal::FieldValue& v) {
+  if (v.is_null) return nullptr;
+  switch (f.kind) {
+    case magcal::FieldKind::number: return v.v[0];
+    case magcal::FieldKind::count: return static_cast<std::uint64_t>(v.v[0]);
+    case magcal::FieldKind::flag: return v.v[0] != 0;
+    case magcal::FieldKind::vec2: return json::array({v.v[0], v.v[1]});
+    case magcal::FieldKind::mat2: return json::array({json::array({v.v[0], v.v[1]}), json::array({v.v[2], v.v[3]})});
+    case magcal::FieldKind::text: return v.text;
+    case magcal::FieldKind::indices: return *v.indices;
+    case magcal::FieldKind::texts: return *v.texts;
+    case magcal::FieldKind::rows:
+      return json::array({static_cast<std::uint64_t>(v.v[0]), static_cast<std::uint64_t>(v.v[1])});
+    case magcal::FieldKind::group:
+    case magcal::FieldKind::sets: break;
+  }
+  return nullptr;
 }
+
+// Builds the "report" object as the core's table walks it.
+class JsonReport final : public magcal::ReportVisitor {
+ public:
+  JsonReport() { stack_.push_back(json::object()); }
+  json take() { return std::move(stack_.front()); }
+  void leaf(const char* name, const magcal::ReportField& f, const magcal::FieldValue& v) override {
+    stack_.back()[name] = field_json(f, v);
+  }
+  void absent_group(const char* name) override { stack_.back()[name] = nullptr; }
+  void begin_group(const char* name) override {
+    names_.push_back(name ? name : "");
+    stack_.push_back(json::object());
+  }
+  void end_group() override { close(); }
+  void begin_sets(const char* name) override {
+    names_.push_back(name);
+    stack_.push_back(json::array());
+  }
+  void end_sets() override { close(); }
+
+ private:
+  void close() {
+    json done = std::move(stack_.back());
+    stack_.pop_back();
+    const std::string name = std::move(names_.back());
+    names_.pop_back();
+    if (stack_.back().is_array()) stack_.back().push_back(std::move(done));
+    else stack_.back()[name] = std::move(done);
+  }
+  std::vector<json> stack_;
+  std::vector<std::string> names_;
+};
 
 bool is_flat_array(const json& j) {
   if (!j.is_array()) return false;
@@ -237,36 +264,9 @@ CalResult read_document(const json& doc) {
 std::string report_to_json(const magcal::CalibrationReport& r) {
   json j = calibration_core(magcal::calibration_of(r));
   j["options"] = options_json(r.options);
-  json azimuths = json::array();
-  for (const auto& a : r.azimuths) azimuths.push_back(azimuth_json(a));
-  j["report"] = json{{"optimal_centre", vec(r.optimal_centre)},
-                     {"centre_spread_raw", r.centre_spread_raw},
-                     {"centre_spread_translated", r.centre_spread_translated},
-                     {"b_stderr", vec(r.b_stderr)},
-                     {"K_stderr", mat(r.K_stderr)},
-                     {"predicted_roll_rms_deg", r.predicted_roll_rms_deg},
-                     {"predicted_roll_sigma_deg", r.predicted_roll_sigma_deg},
-                     {"predicted_heading_rms_deg", r.predicted_heading_rms_deg},
-                     {"predicted_tracker_rms_deg", r.predicted_tracker_rms_deg},
-                     {"roll_error_budget", {{"noise_deg", r.roll_error_noise_deg},
-                                            {"K_deg", r.roll_error_k_deg},
-                                            {"b_deg", r.roll_error_b_deg},
-                                            {"scatter_deg", r.roll_error_scatter_deg}}},
-                     {"frame_rotation_deg", r.frame_rotation_deg},
-                     {"b_from_offset_model", r.azimuth_offset.used_for_b},
-                     {"output_radius", r.output_radius},
-                     {"joint_iterations", r.joint_iterations},
-                     {"quality", {{"grade", std::string(1, r.quality.grade)}, {"reasons", r.quality.reasons}}},
-                     {"input", r.input_known ? json{{"lines", r.input.lines},
-                                                    {"samples", r.input.samples},
-                                                    {"skipped", r.input.skipped},
-                                                    {"header", r.input.header},
-                                                    {"rejected", r.input.rejected},
-                                                    {"format", r.input.format == magcal::LineFormat::automatic
-                                                                   ? json(nullptr)
-                                                                   : json(magcal::line_format_name(r.input.format))}}
-                                             : json(nullptr)},
-                     {"azimuths", std::move(azimuths)}};
+  JsonReport report;
+  magcal::visit_report(r, report);
+  j["report"] = report.take();
   return to_text(j);
 }
 

@@ -5,10 +5,20 @@
 
 using namespace magcal_capi;
 
-namespace {
-constexpr std::size_t kMaxTrackerWindow = std::size_t{1} << 24;
-constexpr std::size_t kMaxSmoothSamples = std::size_t{1} << 20;
+namespace magcal_capi {
+
+magcal_status create_tracker(const char* fn, const magcal_calibration* c, const magcal::TrackerOptions& o,
+                             magcal_tracker** out) {
+  MAGCAL_REQUIRE(fn, out != nullptr, "out is NULL");
+  *out = nullptr;
+  MAGCAL_REQUIRE(fn, c != nullptr, "calibration is NULL");
+  const magcal::Error e = magcal::validate(o);
+  if (e.status != magcal::Status::ok) return fail(fn, e);
+  *out = new magcal_tracker{magcal::RollTracker(c->cal, o)};
+  return MAGCAL_OK;
 }
+
+}  // namespace magcal_capi
 
 extern "C" {
 
@@ -36,30 +46,11 @@ magcal_status magcal_tracker_create(const magcal_calibration* c, const magcal_tr
   return guard(fn, [&]() -> magcal_status {
     MAGCAL_REQUIRE(fn, out != nullptr, "out is NULL");
     *out = nullptr;
-    MAGCAL_REQUIRE(fn, c != nullptr, "calibration is NULL");
-    const magcal_tracker_options o = options ? *options : magcal_tracker_default_options();
-    if (o.max_window > kMaxTrackerWindow)
-      return fail(fn, MAGCAL_INVALID_ARGUMENT,
-                  "options.max_window = " + std::to_string(o.max_window) + " is above " +
-                      std::to_string(kMaxTrackerWindow));
-    if (o.method != MAGCAL_TRACKER_KALMAN && o.method != MAGCAL_TRACKER_WINDOW)
-      return fail(fn, MAGCAL_INVALID_ARGUMENT,
-                  "options.method = " + std::to_string(o.method) + " is not a magcal_tracker_method");
-    if (!(o.smooth_lag_deg >= 0 && o.smooth_lag_deg <= 3600))
-      return fail(fn, MAGCAL_INVALID_ARGUMENT,
-                  "options.smooth_lag_deg = " + std::to_string(o.smooth_lag_deg) + " is not in [0, 3600]");
-    if (o.smooth_lag_deg > 0 && o.method != MAGCAL_TRACKER_KALMAN)
-      return fail(fn, MAGCAL_INVALID_ARGUMENT,
-                  "options.smooth_lag_deg > 0 needs method MAGCAL_TRACKER_KALMAN (the window method keeps no "
-                  "filter history to smooth)");
-    if (o.smooth_max_samples > kMaxSmoothSamples)
-      return fail(fn, MAGCAL_INVALID_ARGUMENT,
-                  "options.smooth_max_samples = " + std::to_string(o.smooth_max_samples) + " is above " +
-                      std::to_string(kMaxSmoothSamples));
+    if (options == nullptr) return create_tracker(fn, c, magcal::TrackerOptions{}, out);
+    const magcal_tracker_options& o = *options;
+    // Every field as given: the core's validate() names what is out of range.
     magcal::TrackerOptions to;
-    to.smooth_lag_deg = o.smooth_lag_deg;
-    to.smooth_max_samples = o.smooth_max_samples;
-    to.method = o.method == MAGCAL_TRACKER_WINDOW ? magcal::TrackerMethod::window : magcal::TrackerMethod::kalman;
+    to.method = static_cast<magcal::TrackerMethod>(o.method);
     to.drift_per_turn = o.drift_per_turn;
     to.noise = o.noise;
     to.gate_sigma = o.gate_sigma;
@@ -69,8 +60,9 @@ magcal_status magcal_tracker_create(const magcal_calibration* c, const magcal_tr
     to.smoothing = o.smoothing;
     to.window_deg = o.window_deg;
     to.predict_drift = o.predict_drift != 0;
-    *out = new magcal_tracker{magcal::RollTracker(c->cal, to)};
-    return MAGCAL_OK;
+    to.smooth_lag_deg = o.smooth_lag_deg;
+    to.smooth_max_samples = o.smooth_max_samples;
+    return create_tracker(fn, c, to, out);
   });
 }
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "magcal/calibration.hpp"
-#include "magcal/limits.hpp"
+#include "magcal/option_table.hpp"
 
 namespace magcal {
 
@@ -53,25 +53,16 @@ CalibrationOptions document_options() {
   return o;
 }
 
+// The table's ranges (magcal/option_table.hpp), in its order: the first
+// option out of range is the one named.
 Error validate(const CalibrationOptions& o) {
-  auto bad = [](const char* what) { return Error{Status::invalid_argument, what}; };
-  if (static_cast<int>(o.method) < 0 || static_cast<int>(o.method) >= method_count) return bad("option method: unknown value");
-  if (static_cast<int>(o.fit) < 0 || static_cast<int>(o.fit) >= fit_method_count) return bad("option fit: unknown value");
-  if (static_cast<int>(o.k_form) < 0 || static_cast<int>(o.k_form) >= k_form_count) return bad("option k_form: unknown value");
-  if (static_cast<int>(o.radius) < 0 || static_cast<int>(o.radius) >= radius_mode_count) return bad("option radius: unknown value");
-  if (static_cast<int>(o.bias) < 0 || static_cast<int>(o.bias) >= bias_model_count) return bad("option bias: unknown value");
-  // K scales with the reference radius; past these bounds K itself leaves
-  // the range in which a calibration can be applied (magcal::validate).
-  if (o.radius == RadiusMode::reference && !(o.reference_radius >= 1e-12 && o.reference_radius <= 1e12))
-    return bad("option reference_radius: must be in [1e-12, 1e12]");
-  if (!(o.min_coverage_deg >= 0 && o.min_coverage_deg <= 360))
-    return bad("option min_coverage_deg: must be in [0, 360]");
-  if (!(o.outlier_sigma > 0 && std::isfinite(o.outlier_sigma))) return bad("option outlier_sigma: must be > 0");
-  if (!std::isfinite(o.saturation_low) || !std::isfinite(o.saturation_high))
-    return bad("option saturation_low/high: must be finite");
-  if (o.max_iterations < 1 || o.max_iterations > limits::max_iterations)
-    return Error{Status::invalid_argument,
-                 "option max_iterations: must be in [1, " + std::to_string(limits::max_iterations) + "]"};
+  std::size_t n = 0;
+  const OptionSpec* specs = option_specs(OptionFamily::calibration, &n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (specs[i].applies && !specs[i].applies(&o)) continue;
+    Error e = check_option(specs[i], get_option(o, specs[i]));
+    if (e.status != Status::ok) return e;
+  }
   return {};
 }
 

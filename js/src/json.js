@@ -6,58 +6,43 @@
  */
 import { MagcalError } from './errors.js';
 import { toJSONText } from './json-text.js';
+import description from './generated/description.js';
 
 export const SCHEMA = 'magcal.calibration';
 export const SCHEMA_VERSION = 1;
 /** Same cap as the C API reader (16 MiB). */
 const MAX_JSON_BYTES = 16 << 20;
 
-// [json key, JS key, kind]; a kind is a type name or a nested table (an
-// object) or [table] (an array of objects). 'num?' allows null (= NaN):
-// writers store non-finite metrics as null.
-const OPTIONS = [
-  ['method', 'method', 'str'], ['fit', 'fit', 'str'], ['k_form', 'kForm', 'str'], ['radius', 'radius', 'str'],
-  ['reference_radius', 'referenceRadius', 'num'], ['bias', 'bias', 'str'],
-  ['min_coverage_deg', 'minCoverageDeg', 'num'], ['reject_outliers', 'rejectOutliers', 'bool'],
-  ['outlier_sigma', 'outlierSigma', 'num'], ['exclude_saturated', 'excludeSaturated', 'bool'],
-  ['saturation_low', 'saturationLow', 'num'], ['saturation_high', 'saturationHigh', 'num'],
-  ['max_iterations', 'maxIterations', 'int'],
-];
-const AZIMUTH = [
-  ['azimuth_deg', 'azimuthDeg', 'num?'], ['samples', 'samples', 'int'], ['used', 'used', 'int'],
-  ['outliers', 'outliers', 'ints'], ['saturated', 'saturated', 'ints'],
-  ['raw_centre', 'rawCentre', 'vec2?'], ['translation', 'translation', 'vec2?'],
-  ['K', 'K', 'mat2?'], ['b', 'b', 'vec2?'], ['semi_axes', 'semiAxes', 'vec2?'], ['angle_deg', 'angleDeg', 'num?'],
-  ['radius', 'radius', 'num?'], ['rms_algebraic', 'rmsAlgebraic', 'num?'], ['rms_geometric', 'rmsGeometric', 'num?'],
-  ['coverage_deg', 'coverageDeg', 'num?'], ['largest_gap_deg', 'largestGapDeg', 'num?'],
-  ['gap_start_deg', 'gapStartDeg', 'num?'], ['turns', 'turns', 'int'],
-  ['turn_centre_spread', 'turnCentreSpread', 'num?'], ['centre_stderr', 'centreStderr', 'vec2?'],
-  ['predicted_roll_rms_deg', 'predictedRollRmsDeg', 'num?'],
-  // A labelled set or a turn (azimuth_deg null) and its source rows [first, last]; null otherwise.
-  ['label', 'label', 'str', 'nullable'], ['rows', 'rows', 'ints', 'nullable'],
-];
-const REPORT = [
-  ['optimal_centre', 'optimalCentre', 'vec2?'], ['centre_spread_raw', 'centreSpreadRaw', 'num?'],
-  ['centre_spread_translated', 'centreSpreadTranslated', 'num?'], ['b_stderr', 'bStderr', 'vec2?'],
-  ['K_stderr', 'KStderr', 'mat2?'], ['predicted_roll_rms_deg', 'predictedRollRmsDeg', 'num?'],
-  // The predicted error and K's frame rotation (docs/method.md, section 9); documents
-  // written before they existed lack them (null here).
-  ['predicted_roll_sigma_deg', 'predictedRollSigmaDeg', 'num?', 'nullable'],
-  ['predicted_heading_rms_deg', 'predictedHeadingRmsDeg', 'num?', 'nullable'],
-  ['predicted_tracker_rms_deg', 'predictedTrackerRmsDeg', 'num?', 'nullable'],
-  ['roll_error_budget', 'rollErrorBudget', [['noise_deg', 'noiseDeg', 'num?'], ['K_deg', 'KDeg', 'num?'],
-    ['b_deg', 'bDeg', 'num?'], ['scatter_deg', 'scatterDeg', 'num?']], 'nullable'],
-  ['frame_rotation_deg', 'frameRotationDeg', 'num?', 'nullable'],
-  ['b_from_offset_model', 'bFromOffsetModel', 'bool', 'nullable'],
-  ['output_radius', 'outputRadius', 'num?'], ['joint_iterations', 'jointIterations', 'int'],
-  ['quality', 'quality', [['grade', 'grade', 'str'], ['reasons', 'reasons', 'strs']]],
-  // The parsed text input's line counts; null when the sets did not come from text.
-  ['input', 'input', [['lines', 'lines', 'int'], ['samples', 'samples', 'int'], ['skipped', 'skipped', 'int'],
-    ['header', 'header', 'int'], ['rejected', 'rejected', 'int'],
-    // How the lines were read (csv, raw, keyvalue); null when not known.
-    ['format', 'format', 'str', 'nullable']], 'nullable'],
-  ['azimuths', 'azimuths', [AZIMUTH]],
-];
+// [json key, JS key, kind, nullable]; a kind is a type name or a nested
+// table (an object) or [table] (an array of objects). 'num?' allows null (=
+// NaN): writers store non-finite metrics as null. 'nullable': documents
+// written before the field existed may lack it (null, NaN for a number).
+// The tables come from the core's (src/generated/description.js, written
+// by the wasm build), so they cannot drift from what the native CLI writes.
+const OPTION_KIND = { choice: 'str', flag: 'bool', integer: 'int', real: 'num' };
+const FIELD_KIND = { number: 'num?', count: 'int', flag: 'bool', vec2: 'vec2?', mat2: 'mat2?', text: 'str', indices: 'ints', texts: 'strs', rows: 'ints' };
+
+const OPTIONS = description.options.calibration.filter((o) => o.inReport).map((o) => [o.name, o.js, OPTION_KIND[o.kind]]);
+
+/** The core's field list as a table; a group's fields follow it, named "GROUP.NAME". */
+function fieldTable(fields) {
+  const table = [];
+  for (let i = 0; i < fields.length; i++) {
+    const f = fields[i];
+    let kind = FIELD_KIND[f.kind];
+    if (f.kind === 'group') {
+      const children = [];
+      while (i + 1 < fields.length && fields[i + 1].name.startsWith(`${f.name}.`)) children.push(fields[++i]);
+      kind = fieldTable(children.map((c) => ({ ...c, name: c.name.slice(f.name.length + 1), js: c.js.split('.').pop() })));
+    } else if (f.kind === 'sets') {
+      kind = [AZIMUTH];
+    }
+    table.push([f.name, f.js, kind, f.optional ? 'nullable' : undefined]);
+  }
+  return table;
+}
+const AZIMUTH = fieldTable(description.azimuth);
+const REPORT = fieldTable(description.report);
 const OFFSET = [['m', 'm', 'vec2'], ['n', 'n', 'vec2']];
 
 const fail = (/** @type {string} */ m) => { throw new MagcalError('SCHEMA_ERROR', m); };

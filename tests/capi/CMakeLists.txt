@@ -8,7 +8,8 @@ function(cli_test name)
   add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${ARGN} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
 endfunction()
 
-foreach(t test_capi test_capi_parser test_capi_tracker test_capi_bad_inputs test_capi_bad_text test_capi_locale)
+foreach(t test_capi test_capi_parser test_capi_tracker test_capi_bad_inputs test_capi_bad_text test_capi_locale
+          test_capi_params test_capi_columns)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE magcal_shared m)
   set_target_properties(${t} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
@@ -119,3 +120,19 @@ if(TARGET magcal_cli)
   cli_test(capi.cli.bad_calibration "-DCMD=${CLI}|apply|--calibration|${CAPTURE}|${CAPTURE}" -DEXPECT_RC=nonzero
                    "-DSTDERR_RE=capture.csv: .*PARSE_ERROR")
 endif()
+
+# The ABI rule (capi/include/magcal.h): a consumer built against the 0.2
+# header runs against this library and prints what the same program prints
+# with options by parameter and fields by name.
+add_executable(test_capi_abi_v0_2 abi/consumer.c)
+target_include_directories(test_capi_abi_v0_2 BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi/v0.2)
+add_executable(test_capi_abi_current abi/consumer.c)
+target_compile_definitions(test_capi_abi_current PRIVATE MAGCAL_ABI_PARAMETERS)
+foreach(t test_capi_abi_v0_2 test_capi_abi_current)
+  target_link_libraries(${t} PRIVATE magcal_shared m)
+  set_target_properties(${t} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(${t} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+endforeach()
+add_test(NAME capi.abi_old_header
+         COMMAND ${CMAKE_COMMAND} -DOLD=$<TARGET_FILE:test_capi_abi_v0_2> -DNEW=$<TARGET_FILE:test_capi_abi_current>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/abi/compare.cmake)

@@ -122,7 +122,7 @@ static void test_smoothing(magcal_calibration* cal) {
   to.smooth_lag_deg = 90;
   to.method = MAGCAL_TRACKER_WINDOW;
   CHECK_STATUS(magcal_tracker_create(cal, &to, &t), MAGCAL_INVALID_ARGUMENT);
-  CHECK_ERROR_MENTIONS("KALMAN");
+  CHECK_ERROR_MENTIONS("kalman");
   to.method = MAGCAL_TRACKER_KALMAN;
   to.smooth_max_samples = (size_t)1 << 21;
   CHECK_STATUS(magcal_tracker_create(cal, &to, &t), MAGCAL_INVALID_ARGUMENT);
@@ -244,16 +244,25 @@ static void test_create_errors(magcal_calibration* cal) {
   o.method = 9;
   CHECK_STATUS(magcal_tracker_create(cal, &o, &t), MAGCAL_INVALID_ARGUMENT);
   CHECK_ERROR_MENTIONS("method");
-  /* Out-of-range sweep and smoothing fall back to the defaults, as in the core. */
-  o = magcal_tracker_default_options();
-  o.max_window = 4;
-  o.refit_sweep_deg = -1;
-  o.smoothing = 7;
-  o.drift_per_turn = -3;
-  o.gate_sigma = 0;
-  o.noise = -1;
-  CHECK_STATUS(magcal_tracker_create(cal, &o, &t), MAGCAL_OK);
-  magcal_tracker_free(t);
+  /* Every other range is the core's (magcal::validate): each value out of
+   * range is refused and named, as in every layer; none is replaced. */
+  {
+    const char* names[] = {"max_window", "refit_sweep_deg", "smoothing", "drift_per_turn", "gate_sigma", "noise",
+                           "window_deg", "min_arc_deg"};
+    for (int i = 0; i < 8; ++i) {
+      o = magcal_tracker_default_options();
+      if (i == 0) o.max_window = 4;
+      if (i == 1) o.refit_sweep_deg = -1;
+      if (i == 2) o.smoothing = 7;
+      if (i == 3) o.drift_per_turn = -3;
+      if (i == 4) o.gate_sigma = 0;
+      if (i == 5) o.noise = -1;
+      if (i == 6) o.window_deg = 10;
+      if (i == 7) o.min_arc_deg = 300; /* past window_deg (270) */
+      CHECK_STATUS(magcal_tracker_create(cal, &o, &t), MAGCAL_INVALID_ARGUMENT);
+      CHECK_ERROR_MENTIONS(names[i]);
+    }
+  }
 }
 
 int main(void) {

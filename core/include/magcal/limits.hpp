@@ -56,6 +56,14 @@ inline constexpr double turn_centre_tolerance = 0.25;
 // Iterations of the geometric and joint refinements.
 inline constexpr int max_iterations = 10'000;
 
+// The run-time tracker's memory bounds: samples in the window method's
+// circle fit (16 bytes each) and samples of smoother history (about 300
+// bytes each), so untrusted options cannot ask for gigabytes.
+inline constexpr std::size_t min_tracker_window = 16;
+inline constexpr std::size_t max_tracker_window = std::size_t(1) << 24;
+inline constexpr std::size_t min_smooth_samples = 64;
+inline constexpr std::size_t max_smooth_samples = std::size_t(1) << 20;
+
 // Clipped-sample detection without explicit ADC limits (core/src/saturation.cpp):
 // a candidate plateau holds at least this many samples (and 1% of the set)
 // at a channel's extreme value, with a run of this many in a row; it counts

@@ -25,10 +25,14 @@
 
 #include "magcal/apply.hpp"
 #include "magcal/geometry.hpp"
+#include "magcal/status.hpp"
 
 namespace magcal {
 
-enum class TrackerMethod { kalman = 0, window = 1 };
+enum class TrackerMethod : int { kalman = 0, window = 1 };
+constexpr int tracker_method_count = 2;
+const char* tracker_method_name(TrackerMethod m) noexcept;  // "kalman", "window"
+bool parse_tracker_method(const char* name, TrackerMethod* out) noexcept;
 
 struct TrackerOptions {
   TrackerMethod method = TrackerMethod::kalman;
@@ -59,6 +63,14 @@ struct TrackerOptions {
   std::size_t smooth_max_samples = 4096;
 };
 
+// invalid_argument naming the first option out of its range
+// (magcal/option_table.hpp) or a combination the tracker cannot run
+// (smoothing with the window method, min_arc_deg past window_deg).
+Error validate(const TrackerOptions& o);
+
+// Give it options that validate() accepts: every layer checks them first
+// and reports the error; the constructor only keeps an unchecked caller's
+// out-of-range values from breaking the estimator (it clamps them).
 class RollTracker {
  public:
   RollTracker(const Calibration& c, TrackerOptions o = {});

@@ -1,0 +1,40 @@
+// The tracker's method names and the one rule for its options.
+#include <cstring>
+
+#include "magcal/option_table.hpp"
+#include "magcal/tracker.hpp"
+
+namespace magcal {
+
+const char* tracker_method_name(TrackerMethod m) noexcept {
+  switch (m) {
+    case TrackerMethod::kalman: return "kalman";
+    case TrackerMethod::window: return "window";
+  }
+  return "unknown";
+}
+
+bool parse_tracker_method(const char* name, TrackerMethod* out) noexcept {
+  if (!name || !out) return false;
+  for (TrackerMethod m : {TrackerMethod::kalman, TrackerMethod::window})
+    if (std::strcmp(name, tracker_method_name(m)) == 0) return *out = m, true;
+  return false;
+}
+
+// The table's ranges, then the combinations no single range expresses.
+Error validate(const TrackerOptions& o) {
+  std::size_t n = 0;
+  const OptionSpec* specs = option_specs(OptionFamily::tracker, &n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Error e = check_option(specs[i], get_option(o, specs[i]));
+    if (e.status != Status::ok) return e;
+  }
+  if (o.smooth_lag_deg > 0 && o.method != TrackerMethod::kalman)
+    return {Status::invalid_argument,
+            "option smooth_lag_deg > 0 needs method kalman (the window method keeps no filter history to smooth)"};
+  if (o.min_arc_deg > o.window_deg)
+    return {Status::invalid_argument, "option min_arc_deg: must be at most window_deg"};
+  return {};
+}
+
+}  // namespace magcal

@@ -1,0 +1,543 @@
+/* magcal C API: calibration of dual-axis magnetometers by multi-azimuth
+ * ellipse fitting (see docs/method.md for the method).
+ *
+ * Conventions that hold for every function below unless its comment says
+ * otherwise:
+ * - Units: samples are in the sensor's units (ADC counts); angles in degrees.
+ *   Sample arrays are interleaved x0, y0, x1, y1, ...
+ * - Errors: functions return a magcal_status; on failure the out-parameters
+ *   are left untouched (handles: set to NULL) and magcal_last_error() holds a
+ *   message naming the function, the argument and, for data, the set/sample/
+ *   line. Required pointers that are NULL and required counts that are 0 give
+ *   MAGCAL_INVALID_ARGUMENT. Handles stay usable after any error.
+ * - Ownership: a handle returned through `**out` belongs to the caller, who
+ *   frees it with the matching *_free function (which accepts NULL). Pointers
+ *   returned by getters are borrowed: valid until the handle is freed.
+ *   Input arrays are borrowed for the duration of the call only.
+ * - Thread safety: functions are reentrant; distinct handles may be used from
+ *   distinct threads; a handle is not safe to mutate from two threads at once
+ *   (const handles may be read concurrently). magcal_last_error is per thread.
+ * - Untrusted input: sample arrays, JSON text and parser bytes may come from
+ *   anywhere; they are validated, never trusted, with bounded memory.
+ * - No C++ exception crosses this boundary.
+ */
+#ifndef MAGCAL_H
+#define MAGCAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(_WIN32) && !defined(MAGCAL_STATIC)
+#  if defined(MAGCAL_BUILDING)
+#    define MAGCAL_API __declspec(dllexport)
+#  else
+#    define MAGCAL_API __declspec(dllimport)
+#  endif
+#elif defined(__GNUC__) || defined(__clang__)
+#  define MAGCAL_API __attribute__((visibility("default")))
+#else
+#  define MAGCAL_API
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- version ----------------------------------------------------------- */
+#define MAGCAL_VERSION_MAJOR 0
+#define MAGCAL_VERSION_MINOR 2
+#define MAGCAL_VERSION_PATCH 0
+#define MAGCAL_VERSION_NUMBER \
+  (MAGCAL_VERSION_MAJOR * 10000 + MAGCAL_VERSION_MINOR * 100 + MAGCAL_VERSION_PATCH)
+/* Highest calibration JSON schema version this library reads and writes. */
+#define MAGCAL_JSON_SCHEMA_VERSION 1
+
+/* Run-time version "MAJOR.MINOR.PATCH" (static storage). Compare with the
+ * macros to detect a header/library mismatch. */
+MAGCAL_API const char* magcal_version(void);
+/* Run-time MAGCAL_VERSION_NUMBER. */
+MAGCAL_API int magcal_version_number(void);
+
+/* ---- status ------------------------------------------------------------ */
+/* Pinned numbers, identical to magcal::Status: never renumbered. */
+typedef enum magcal_status {
+  MAGCAL_OK = 0,
+  MAGCAL_INVALID_ARGUMENT = 1,
+  MAGCAL_TOO_FEW_SAMPLES = 2,
+  MAGCAL_NON_FINITE = 3,
+  MAGCAL_DEGENERATE = 4,
+  MAGCAL_NOT_ELLIPSE = 5,
+  MAGCAL_INSUFFICIENT_COVERAGE = 6,
+  MAGCAL_SINGULAR = 7,
+  MAGCAL_SIZE_MISMATCH = 8,
+  MAGCAL_PARSE_ERROR = 9,
+  MAGCAL_LINE_TOO_LONG = 10,
+  MAGCAL_LIMIT_EXCEEDED = 11,
+  MAGCAL_SCHEMA_ERROR = 12,
+  MAGCAL_NO_CONVERGENCE = 13,
+  MAGCAL_OUT_OF_MEMORY = 14,
+  MAGCAL_INTERNAL = 15
+} magcal_status;
+
+/* Name without prefix, e.g. "TOO_FEW_SAMPLES"; "UNKNOWN" for other values.
+ * Static storage, never NULL. */
+MAGCAL_API const char* magcal_status_string(magcal_status s);
+/* Message of the last failed call on this thread ("" after a success).
+ * Valid until the next magcal_ call on the same thread. Never NULL. */
+MAGCAL_API const char* magcal_last_error(void);
+
+/* ---- calibration options ----------------------------------------------- */
+enum { MAGCAL_METHOD_MSE = 0, MAGCAL_METHOD_TRADITIONAL = 1, MAGCAL_METHOD_JOINT = 2 };
+enum {
+  MAGCAL_FIT_LSQ = 0, MAGCAL_FIT_DIRECT = 1, MAGCAL_FIT_TAUBIN = 2,
+  MAGCAL_FIT_GEOMETRIC = 3, MAGCAL_FIT_LSQ_ORIGIN = 4
+};
+enum { MAGCAL_K_SYMMETRIC = 0, MAGCAL_K_DOCUMENT = 1 };
+enum { MAGCAL_RADIUS_MEAN = 0, MAGCAL_RADIUS_UNIT = 1, MAGCAL_RADIUS_REFERENCE = 2 };
+enum { MAGCAL_BIAS_MEAN = 0, MAGCAL_BIAS_HARMONIC = 1, MAGCAL_BIAS_AUTOMATIC = 2 };
+
+/* Mirrors magcal::CalibrationOptions; see docs/calibration-json.md. */
+typedef struct magcal_calibration_options {
+  int method;               /* MAGCAL_METHOD_* */
+  int fit;                  /* MAGCAL_FIT_*: per-azimuth estimator */
+  int k_form;               /* MAGCAL_K_* */
+  int radius;               /* MAGCAL_RADIUS_* */
+  double reference_radius;  /* used with MAGCAL_RADIUS_REFERENCE; > 0 */
+  int bias;                 /* MAGCAL_BIAS_* */
+  double min_coverage_deg;  /* [0, 360] */
+  int reject_outliers;      /* boolean */
+  double outlier_sigma;     /* > 0, robust sigmas */
+  int exclude_saturated;    /* boolean */
+  double saturation_low;    /* explicit ADC limits when low < high, else auto */
+  double saturation_high;
+  int max_iterations;       /* 1..10000 */
+  int compute_uncertainty;  /* boolean */
+} magcal_calibration_options;
+
+/* The library's recommended defaults (joint fit, symmetric K). */
+MAGCAL_API magcal_calibration_options magcal_calibration_default_options(void);
+/* The source document's configuration: MSE translation, least squares,
+ * document K form, the ellipse's own radius, b = mean. */
+MAGCAL_API magcal_calibration_options magcal_document_options(void);
+/* MAGCAL_INVALID_ARGUMENT naming the first option out of range. */
+MAGCAL_API magcal_status magcal_validate_options(const magcal_calibration_options* options);
+
+/* ---- calibrate and the report ------------------------------------------ */
+typedef struct magcal_report magcal_report;
+
+/* Calibrates from n_sets sets (one per azimuth; a set may hold several
+ * turns). Set i has set_counts[i] samples, stored consecutively in xy after
+ * those of set i-1; azimuths_deg[i] is its heading (north 0, east positive).
+ * `options` may be NULL for the defaults. n_sets == 0 or a set with fewer
+ * than 5 usable samples gives MAGCAL_TOO_FEW_SAMPLES; NaN/inf gives
+ * MAGCAL_NON_FINITE; equal or collinear samples MAGCAL_DEGENERATE.
+ * Cost: linear in the samples (times max_iterations for joint/geometric). */
+MAGCAL_API magcal_status magcal_calibrate(const double* xy, const size_t* set_counts,
+                                          const double* azimuths_deg, size_t n_sets,
+                                          const magcal_calibration_options* options,
+                                          magcal_report** out);
+/* As magcal_calibrate, with the total sample count of xy (2*n_points doubles)
+ * checked against the sum of set_counts: a mismatch or an overflowing sum
+ * gives MAGCAL_SIZE_MISMATCH. Prefer it when xy comes from elsewhere. */
+MAGCAL_API magcal_status magcal_calibrate_checked(const double* xy, size_t n_points,
+                                                  const size_t* set_counts,
+                                                  const double* azimuths_deg, size_t n_sets,
+                                                  const magcal_calibration_options* options,
+                                                  magcal_report** out);
+MAGCAL_API void magcal_report_free(magcal_report* report);
+
+/* K row-major [k11 k12 k21 k22] and b [bx by]: h = K (h_m - b). */
+MAGCAL_API magcal_status magcal_report_K(const magcal_report* r, double K[4]);
+MAGCAL_API magcal_status magcal_report_b(const magcal_report* r, double b[2]);
+MAGCAL_API magcal_status magcal_report_options(const magcal_report* r,
+                                               magcal_calibration_options* out);
+/* Number of azimuth sets (input order); 0 for NULL. */
+MAGCAL_API size_t magcal_report_azimuth_count(const magcal_report* r);
+/* Total samples given and used (after outlier/saturation removal). */
+MAGCAL_API magcal_status magcal_report_sample_counts(const magcal_report* r, size_t* samples,
+                                                     size_t* used);
+
+typedef struct magcal_azimuth_info {
+  double azimuth_deg;
+  size_t samples, used, n_outliers, n_saturated;
+  double raw_centre[2];   /* step 22 fit centre, raw data */
+  double translation[2];  /* d_i = c_i - c* */
+  double K[4];            /* K_i row-major */
+  double b[2];            /* b_i */
+  double semi_axes[2];    /* major, minor of the ellipse behind K_i, b_i */
+  double angle_deg;       /* major axis from x, (-90, 90] */
+  double radius;          /* mean radius sqrt(a1 a2) */
+  double rms_algebraic, rms_geometric;
+  double coverage_deg, largest_gap_deg, gap_start_deg;
+  size_t turns;
+  double turn_centre_spread;
+  double centre_stderr[2];
+  double predicted_roll_rms_deg;
+} magcal_azimuth_info;
+
+/* Per-azimuth details; index >= count gives MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_report_azimuth(const magcal_report* r, size_t index,
+                                               magcal_azimuth_info* out);
+/* Indices (into that set's samples) rejected as outliers / as saturated.
+ * Writes min(cap, total) entries to `out` (may be NULL when cap == 0) and the
+ * total to *n_total. */
+MAGCAL_API magcal_status magcal_report_outliers(const magcal_report* r, size_t index,
+                                                uint32_t* out, size_t cap, size_t* n_total);
+MAGCAL_API magcal_status magcal_report_saturated(const magcal_report* r, size_t index,
+                                                 uint32_t* out, size_t cap, size_t* n_total);
+/* The document's figure: spread of calibrated circle centres, raw and after
+ * translation (input units after K). Either pointer may be NULL. */
+MAGCAL_API magcal_status magcal_report_centre_spread(const magcal_report* r, double* raw,
+                                                     double* translated);
+MAGCAL_API magcal_status magcal_report_optimal_centre(const magcal_report* r, double c[2]);
+MAGCAL_API magcal_status magcal_report_b_stderr(const magcal_report* r, double se[2]);
+MAGCAL_API magcal_status magcal_report_K_stderr(const magcal_report* r, double se[4]);
+/* Roll error (degrees RMS) predicted on new turns at other azimuths taken
+ * like the capture, calibration applied without a heading (its parts and the
+ * other modes: magcal_report_prediction), and the radius of the calibrated
+ * circle. */
+MAGCAL_API magcal_status magcal_report_predicted_roll(const magcal_report* r, double* rms_deg);
+MAGCAL_API magcal_status magcal_report_output_radius(const magcal_report* r, double* radius);
+/* Grade 'A' (best) .. 'F' (unusable); 0 for NULL. */
+MAGCAL_API char magcal_report_quality_grade(const magcal_report* r);
+MAGCAL_API size_t magcal_report_quality_reason_count(const magcal_report* r);
+/* Borrowed, NUL-terminated; NULL when index is out of range. */
+MAGCAL_API const char* magcal_report_quality_reason(const magcal_report* r, size_t index);
+
+typedef struct magcal_azimuth_offset {
+  int valid;  /* needs the harmonic bias model and >= 3 distinct azimuths */
+  double b[2], m[2], n[2]; /* centre(psi) = b + m cos psi + n sin psi */
+} magcal_azimuth_offset;
+MAGCAL_API magcal_status magcal_report_azimuth_offset(const magcal_report* r,
+                                                      magcal_azimuth_offset* out);
+
+/* The calibration JSON document (docs/calibration-json.md, with "report"),
+ * snprintf-style: *needed (may be NULL) gets the size including the NUL.
+ * Writes buf only when cap >= that size. Returns MAGCAL_OK when written or
+ * for a size query (buf NULL, cap 0); MAGCAL_LIMIT_EXCEEDED when cap is too
+ * small (buf untouched). */
+MAGCAL_API magcal_status magcal_report_json(const magcal_report* r, char* buf, size_t cap,
+                                            size_t* needed);
+
+/* ---- a calibration to apply -------------------------------------------- */
+typedef struct magcal_calibration magcal_calibration;
+
+MAGCAL_API magcal_status magcal_calibration_from_report(const magcal_report* r,
+                                                        magcal_calibration** out);
+/* From values: K row-major, b. Non-finite gives MAGCAL_NON_FINITE, det K == 0
+ * MAGCAL_SINGULAR. No azimuth offset. */
+MAGCAL_API magcal_status magcal_calibration_create(const double K[4], const double b[2],
+                                                   magcal_calibration** out);
+/* Reads a calibration JSON document of `len` bytes (no NUL needed). Malformed
+ * JSON gives MAGCAL_PARSE_ERROR (with the byte offset); a wrong schema, a
+ * newer version or a missing/mistyped field MAGCAL_SCHEMA_ERROR naming it;
+ * more than 16 MiB or nesting deeper than 64 MAGCAL_LIMIT_EXCEEDED. */
+MAGCAL_API magcal_status magcal_calibration_from_json(const char* text, size_t len,
+                                                      magcal_calibration** out);
+/* The calibration alone as JSON (no "report"); same contract as magcal_report_json. */
+MAGCAL_API magcal_status magcal_calibration_json(const magcal_calibration* c, char* buf,
+                                                 size_t cap, size_t* needed);
+MAGCAL_API void magcal_calibration_free(magcal_calibration* c);
+/* K, b and the optional azimuth offset; any pointer may be NULL. */
+MAGCAL_API magcal_status magcal_calibration_get(const magcal_calibration* c, double K[4],
+                                                double b[2], magcal_azimuth_offset* offset);
+/* Sets (offset->valid != 0) or clears the azimuth-dependent offset. */
+MAGCAL_API magcal_status magcal_calibration_set_azimuth_offset(magcal_calibration* c,
+                                                               const magcal_azimuth_offset* offset);
+
+/* h = K (h_m - b) for n samples; out_xy gets 2n doubles, out_roll_deg n
+ * angles in (-180, 180]; either may be NULL, not both. heading_deg is used
+ * only when finite and the calibration has an azimuth offset (pass NAN
+ * otherwise). Non-finite samples give non-finite outputs, not an error.
+ * Outputs may alias the input. */
+MAGCAL_API magcal_status magcal_apply(const magcal_calibration* c, const double* xy, size_t n,
+                                      double* out_xy, double* out_roll_deg, double heading_deg);
+/* ---- run-time re-centring tracker ------------------------------------- */
+/* For a carrier that keeps rolling: applies K (h = K (h_m - b)), then
+ * re-estimates the centre of the calibrated circle in operation, so slow
+ * offset drift that no fixed calibration removes is removed. The roll angle
+ * is atan2 of (h - offset). Two methods:
+ * MAGCAL_TRACKER_KALMAN (default): a recursive circle fit, an extended
+ *   Kalman filter on the centre, its drift per turn and the radius, updated
+ *   by every sample's radial residual (the roll swept is its clock). O(1)
+ *   memory and time per push; residuals beyond gate_sigma do not update it.
+ * MAGCAL_TRACKER_WINDOW: a circle fit over the samples of the last
+ *   window_deg of roll, every refit_sweep_deg, with (predict_drift) linear
+ *   extrapolation of the centre; memory bounded by max_window samples, a
+ *   refit costs O(window).
+ * With smooth_lag_deg > 0 (kalman only) the tracker also refines each
+ * sample's roll once the carrier has rolled smooth_lag_deg further (a
+ * fixed-lag smoother: the centre at a sample is estimated from the samples
+ * on both sides of it). push still returns the immediate rolls; take the
+ * refined ones with magcal_tracker_smoothed, in push order, one per pushed
+ * sample, and call magcal_tracker_finish at the end of a log. */
+typedef struct magcal_tracker magcal_tracker;
+
+typedef enum magcal_tracker_method {
+  MAGCAL_TRACKER_KALMAN = 0,
+  MAGCAL_TRACKER_WINDOW = 1
+} magcal_tracker_method;
+
+/* Mirrors magcal::TrackerOptions. Out-of-range values are replaced by the
+ * defaults (max_window is raised to at least 16), as the core does. Start
+ * from magcal_tracker_default_options(): fields may be added at the end in a
+ * later minor version. That keeps sources compatible but not binaries (the
+ * struct is passed by value and copied whole), so while on 0.x the soname
+ * carries the minor version: 0.2 added smooth_lag_deg and smooth_max_samples
+ * (libmagcal.so.0.2). */
+typedef struct magcal_tracker_options {
+  size_t max_window;       /* window: samples kept for the circle fit; >= 16, default 4096 */
+  double refit_sweep_deg;  /* window: refit after the roll has swept this much; (0, 3600], default 45 */
+  double min_arc_deg;      /* window: a window covering less is not used; [0, window_deg], default 200 */
+  double smoothing;        /* window: new offset = old + smoothing * (fit - old); (0, 1], default 1 */
+  double window_deg;       /* window: the fit uses the last window_deg of roll; [90, 3600], default 270 */
+  int predict_drift;       /* window: boolean, extrapolate the centre's motion; default 1 */
+  int method;              /* magcal_tracker_method; default MAGCAL_TRACKER_KALMAN */
+  double drift_per_turn;   /* kalman: expected centre change per turn, fraction of the radius; (0, 1], default 0.01 */
+  double noise;            /* kalman: sample noise, calibrated units (std dev); 0 = estimated; default 0 */
+  double gate_sigma;       /* kalman: residuals beyond this many std devs are not used; >= 2, default 5 */
+  double smooth_lag_deg;   /* kalman: refine each roll with the next smooth_lag_deg of roll; 0 = off (default);
+                              [0, 3600], else MAGCAL_INVALID_ARGUMENT (as is > 0 with the window method);
+                              180 reaches the no-drift accuracy in `magcal evaluate` */
+  size_t smooth_max_samples; /* kalman with smoothing: history kept, about 300 bytes per sample; raised to
+                              at least 64, above 1<<20 MAGCAL_INVALID_ARGUMENT; default 4096. A lag needs
+                              about 1.5 lag's worth of samples; when full (a slow or stalled roll), the
+                              older half is smoothed with the data there is. */
+} magcal_tracker_options;
+
+MAGCAL_API magcal_tracker_options magcal_tracker_default_options(void);
+/* A tracker applying `c` (copied: c may be freed afterwards; its azimuth
+ * offset, if any, is not used). `options` may be NULL for the defaults;
+ * max_window above 1<<24 gives MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_tracker_create(const magcal_calibration* c,
+                                               const magcal_tracker_options* options,
+                                               magcal_tracker** out);
+MAGCAL_API void magcal_tracker_free(magcal_tracker* t);
+/* Pushes n raw samples (xy interleaved, 2n doubles) in order; out_roll_deg
+ * gets n roll angles in degrees, (-180, 180], each with the centre current
+ * when its sample arrived. A non-finite sample gives NaN and never enters
+ * the estimate (not an error). out_roll_deg may alias xy. With smoothing
+ * on, a push may allocate: on MAGCAL_OUT_OF_MEMORY the samples before the
+ * failing one were pushed and their rolls written (an exception to the
+ * rule that outputs are untouched on failure). */
+MAGCAL_API magcal_status magcal_tracker_push(magcal_tracker* t, const double* xy, size_t n,
+                                             double* out_roll_deg);
+/* Current offset estimate in calibrated space (subtracted after K). */
+MAGCAL_API magcal_status magcal_tracker_offset(const magcal_tracker* t, double offset[2]);
+/* Centre updates since creation or the last reset (window: accepted refits;
+ * kalman: samples that updated the filter); 0 for NULL. */
+MAGCAL_API size_t magcal_tracker_refits(const magcal_tracker* t);
+/* Forgets the window or the filter state, the offset (back to 0) and the
+ * update count; keeps the calibration and the options. With smoothing, the
+ * samples pushed before are smoothed first and stay available. */
+MAGCAL_API magcal_status magcal_tracker_reset(magcal_tracker* t);
+/* Moves up to `cap` refined rolls (degrees, (-180, 180]; NaN where the
+ * sample was not finite) into out_roll_deg, oldest first, and sets *count
+ * to how many. Each pushed sample gets exactly one, later: those of the
+ * last smooth_lag_deg to 1.5 smooth_lag_deg of roll wait until the carrier
+ * has rolled on, or until magcal_tracker_finish. Refined rolls wait in the
+ * tracker (8 bytes each) until taken, so take them after every push.
+ * out_roll_deg may be NULL when cap is 0. With smoothing off, *count is 0. */
+MAGCAL_API magcal_status magcal_tracker_smoothed(magcal_tracker* t, double* out_roll_deg, size_t cap,
+                                                 size_t* count);
+/* Refined rolls ready to be taken by magcal_tracker_smoothed; 0 for NULL. */
+MAGCAL_API size_t magcal_tracker_smoothed_available(const magcal_tracker* t);
+/* End of a log: smooths every sample pushed so far with the data there is
+ * and makes all of their refined rolls available. Pushing may go on. */
+MAGCAL_API magcal_status magcal_tracker_finish(magcal_tracker* t);
+
+/* Smallest signed difference a - b of two angles in degrees, in [-180, 180). */
+MAGCAL_API double magcal_angle_diff_deg(double a, double b);
+
+/* ---- one ellipse ------------------------------------------------------- */
+typedef struct magcal_ellipse {
+  double centre[2];
+  double Q[4];           /* (p - c)^T Q (p - c) = 1, row-major, symmetric */
+  double semi_major, semi_minor, angle_deg;
+  double conic[6];       /* A B C D E F of A x^2 + B xy + C y^2 + D x + E y + F = 0 */
+  size_t used;
+  double rms_algebraic;  /* dimensionless */
+  double rms_geometric;  /* input units (Sampson distance) */
+  int iterations;        /* geometric fit only */
+} magcal_ellipse;
+
+/* Fits one ellipse (fit_method MAGCAL_FIT_*) to n samples (n >= 5). */
+MAGCAL_API magcal_status magcal_fit_ellipse(const double* xy, size_t n, int fit_method,
+                                            magcal_ellipse* out);
+
+/* ---- incremental text parser ------------------------------------------- */
+typedef struct magcal_parser magcal_parser;
+
+/* A column by header name (when the name is non-NULL and non-empty) or by
+ * 0-based index (>= 0); neither: the parser's defaults (x/y and azimuth_deg
+ * by name, else 2 columns = x,y and 3+ = azimuth,x,y). Names are copied. */
+typedef struct magcal_parser_options {
+  const char* x_name;       int x_index;
+  const char* y_name;       int y_index;
+  const char* azimuth_name; int azimuth_index;
+  const char* time_name;    int time_index;
+  char delimiter;           /* 0: detect */
+  size_t max_line_length;   /* bytes; 16..1<<24 */
+  size_t max_samples;       /* total samples before MAGCAL_LIMIT_EXCEEDED */
+  size_t max_rejects_kept;  /* rejected lines kept in detail (all are counted) */
+} magcal_parser_options;
+
+typedef struct magcal_sample {
+  double x, y;
+  double azimuth_deg;  /* NaN without an azimuth column */
+  double t;            /* NaN without a time column */
+  uint64_t line;       /* 1-based source line */
+} magcal_sample;
+
+MAGCAL_API magcal_parser_options magcal_parser_default_options(void);
+/* `options` may be NULL for the defaults. */
+MAGCAL_API magcal_status magcal_parser_create(const magcal_parser_options* options,
+                                              magcal_parser** out);
+MAGCAL_API void magcal_parser_free(magcal_parser* p);
+/* Parses n bytes split anywhere (n == 0 is a no-op). Bad lines are counted
+ * and kept, not fatal; an error return means a limit was reached. Parsed
+ * samples queue in the parser until taken. */
+MAGCAL_API magcal_status magcal_parser_feed(magcal_parser* p, const char* bytes, size_t n);
+/* Flushes a last line without a newline. */
+MAGCAL_API magcal_status magcal_parser_finish(magcal_parser* p);
+/* Moves up to cap queued samples (oldest first) into out; *n_out gets how many. */
+MAGCAL_API magcal_status magcal_parser_take_samples(magcal_parser* p, magcal_sample* out,
+                                                    size_t cap, size_t* n_out);
+/* Samples queued, lines seen, lines rejected (all), rejected lines kept; 0 for NULL. */
+MAGCAL_API size_t magcal_parser_pending(const magcal_parser* p);
+MAGCAL_API uint64_t magcal_parser_lines(const magcal_parser* p);
+MAGCAL_API uint64_t magcal_parser_rejected_count(const magcal_parser* p);
+MAGCAL_API size_t magcal_parser_rejected_kept(const magcal_parser* p);
+/* Details of kept rejected line `index`; message borrowed. Any out may be NULL. */
+MAGCAL_API magcal_status magcal_parser_rejected(const magcal_parser* p, size_t index,
+                                                uint64_t* line, magcal_status* reason,
+                                                const char** message);
+/* 1 when the input has an azimuth column, 0 otherwise (or not yet known). */
+MAGCAL_API int magcal_parser_has_azimuth(const magcal_parser* p);
+/* Forgets all input and queued samples; keeps the options. */
+MAGCAL_API magcal_status magcal_parser_reset(magcal_parser* p);
+
+/* What the parser has seen and detected, by id; ids are pinned, new ones
+ * are only appended, so a program built against this header keeps working
+ * against a newer library. The line counts add up:
+ * LINES = SAMPLES + SKIPPED + HEADER + REJECTED, after every feed.
+ * Returns -1 (and sets the last error) for a NULL parser or an unknown id. */
+enum {
+  MAGCAL_PARSER_LINES = 0,       /* lines seen */
+  MAGCAL_PARSER_SAMPLES = 1,     /* lines that gave a sample */
+  MAGCAL_PARSER_SKIPPED = 2,     /* blank lines and '#' comments */
+  MAGCAL_PARSER_HEADER = 3,      /* header lines (0 or 1) */
+  MAGCAL_PARSER_REJECTED = 4,    /* rejected lines (same as magcal_parser_rejected_count) */
+  MAGCAL_PARSER_DELIMITER = 5,   /* the delimiter byte in use; 0 until detected */
+  MAGCAL_PARSER_FIELDS = 6,      /* fields per line; 0 until detected */
+  MAGCAL_PARSER_X_COLUMN = 7,    /* 0-based columns used; -1 none or not yet known */
+  MAGCAL_PARSER_Y_COLUMN = 8,
+  MAGCAL_PARSER_AZIMUTH_COLUMN = 9,
+  MAGCAL_PARSER_TIME_COLUMN = 10,
+  MAGCAL_PARSER_CHECKSUMMED = 11, /* 1 once a data line carried a valid checksum */
+  MAGCAL_PARSER_FORMAT_IN_USE = 12, /* MAGCAL_FORMAT_*: the option, or what AUTO detected (AUTO until a data line) */
+  MAGCAL_PARSER_LABELS = 13,      /* distinct azimuth labels (text in the azimuth column); see magcal_parser_label */
+  MAGCAL_PARSER_UNSELECTED = 14,  /* of SKIPPED: lines outside the row/time selection */
+  MAGCAL_PARSER_DEVICE_LINES = 15 /* of SKIPPED: device lines without a sample ("Uni:" in the raw format) */
+};
+MAGCAL_API int64_t magcal_parser_info(const magcal_parser* p, int id);
+
+/* Parameters set by id after magcal_parser_create and before the first
+ * feed (MAGCAL_INVALID_ARGUMENT afterwards, for an unknown id, or for a
+ * value outside magcal_parser_param_bounds). */
+enum {
+  MAGCAL_PARSER_CHECKSUM = 0,
+  MAGCAL_PARSER_FORMAT = 1,      /* MAGCAL_FORMAT_* */
+  MAGCAL_PARSER_FIRST_LINE = 2,  /* rows: 1-based input line numbers, inclusive; 0 = open end */
+  MAGCAL_PARSER_LAST_LINE = 3
+};
+/* Values of MAGCAL_PARSER_FORMAT (magcal::LineFormat): AUTO detects from
+ * the first data line; CSV delimited columns; RAW MotionCal / SensorLab
+ * "Raw:ax,ay,az,gx,gy,gz,mx,my,mz" lines (x, y default to mx, my; other
+ * "Word:" lines such as "Uni:" are skipped); KEYVALUE "mx: 12 my: -40" or
+ * "X=1,Y=2" pairs, the keys resolved like header names. */
+enum { MAGCAL_FORMAT_AUTO = 0, MAGCAL_FORMAT_CSV = 1, MAGCAL_FORMAT_RAW = 2, MAGCAL_FORMAT_KEYVALUE = 3 };
+/* Values of MAGCAL_PARSER_CHECKSUM: an NMEA-style "*hh" at the end of a
+ * line, the XOR of the bytes before '*' (after a leading '$'). AUTO: checked
+ * where present, and required on every data line once one had it. */
+enum { MAGCAL_CHECKSUM_AUTO = 0, MAGCAL_CHECKSUM_REQUIRED = 1, MAGCAL_CHECKSUM_IGNORED = 2 };
+MAGCAL_API magcal_status magcal_parser_set(magcal_parser* p, int param, int value);
+MAGCAL_API magcal_status magcal_parser_param_bounds(int param, int* lowest, int* highest);
+/* Time selection, before the first feed like magcal_parser_set: samples
+ * whose time column lies outside [t_min, t_max] are counted as skipped
+ * (MAGCAL_PARSER_UNSELECTED); +-INFINITY for an open end. A finite bound
+ * needs a time column (feed fails with MAGCAL_INVALID_ARGUMENT otherwise). */
+MAGCAL_API magcal_status magcal_parser_select_time(magcal_parser* p, double t_min, double t_max);
+/* As magcal_parser_take_samples, with each sample's azimuth label index
+ * (magcal_parser_label; -1 for a numeric azimuth) into label_out (cap
+ * entries; may be NULL). A labelled sample's azimuth_deg is NaN. */
+MAGCAL_API magcal_status magcal_parser_take_labelled(magcal_parser* p, magcal_sample* out, int32_t* label_out,
+                                                     size_t cap, size_t* n_out);
+/* Azimuth label `index` (0 .. MAGCAL_PARSER_LABELS - 1), borrowed until
+ * magcal_parser_reset or _free; NULL out of range. */
+MAGCAL_API const char* magcal_parser_label(const magcal_parser* p, size_t index);
+
+/* ---- simulator ----------------------------------------------------------- */
+typedef struct magcal_simulation magcal_simulation;
+
+/* Mirrors magcal::SimOptions. azimuths_deg NULL with n_azimuths 0 means the
+ * default 8 headings 0, 45, ..., 315; the array is copied. */
+typedef struct magcal_sim_options {
+  uint64_t seed;
+  const double* azimuths_deg; size_t n_azimuths;
+  int turns_per_azimuth, samples_per_turn;
+  double sample_rate_hz, field_horizontal, field_vertical;
+  double scale_x, scale_y, soft_iron_angle_deg, non_orthogonality_deg;
+  double hard_iron[2], axial_coupling[2];
+  double drift_per_turn, noise, quantisation, roll_rate_variation, coverage_deg;
+  double outlier_fraction, outlier_magnitude, saturation, start_roll_deg;
+} magcal_sim_options;
+
+typedef struct magcal_sim_truth {
+  double S[4], K[4];  /* sensitivity and its inverse, row-major */
+  double b[2], m[2], n[2];
+} magcal_sim_truth;
+
+/* One set; pointers borrowed from the simulation. */
+typedef struct magcal_sim_set {
+  double azimuth_deg;
+  size_t count;
+  const double* xy;             /* 2*count */
+  const double* t_s;            /* count */
+  const double* true_roll_deg;  /* count */
+  double true_radius;
+} magcal_sim_set;
+
+MAGCAL_API magcal_sim_options magcal_sim_default_options(void);
+/* Deterministic for given options on every platform. */
+MAGCAL_API magcal_status magcal_simulate(const magcal_sim_options* options,
+                                         magcal_simulation** out);
+MAGCAL_API void magcal_simulation_free(magcal_simulation* s);
+MAGCAL_API size_t magcal_simulation_set_count(const magcal_simulation* s);
+MAGCAL_API magcal_status magcal_simulation_set(const magcal_simulation* s, size_t index,
+                                               magcal_sim_set* out);
+/* All sets concatenated in the layout magcal_calibrate takes (borrowed). */
+MAGCAL_API magcal_status magcal_simulation_data(const magcal_simulation* s, const double** xy,
+                                                const size_t** set_counts,
+                                                const double** azimuths_deg, size_t* n_sets);
+MAGCAL_API magcal_status magcal_simulation_truth(const magcal_simulation* s,
+                                                 magcal_sim_truth* out);
+
+/* The error a user will see (docs/method.md, section 9), degrees RMS, on new
+ * turns at other azimuths taken like the capture. Appended to the ABI. */
+typedef struct magcal_prediction {
+  double roll_rms_deg;      /* calibration applied without a heading (= magcal_report_predicted_roll) */
+  double roll_sigma_deg;    /* 1-sigma uncertainty of roll_rms_deg */
+  double heading_rms_deg;   /* with the heading known (offset model applied); NaN without a model */
+  double tracker_rms_deg;   /* with the run-time tracker */
+  double noise_deg, k_deg, b_deg, scatter_deg; /* the budget: roll_rms_deg is their root sum of squares */
+  double frame_rotation_deg; /* rotation in K's polar decomposition K = R P */
+  int b_from_model;          /* 1 when b is the azimuth-offset model's, 0 for the mean of the centres */
+} magcal_prediction;
+MAGCAL_API magcal_status magcal_report_prediction(const magcal_report* r, magcal_prediction* out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MAGCAL_H */
