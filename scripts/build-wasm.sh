@@ -27,6 +27,10 @@ for f in magcal_wasm.mjs magcal_wasm.wasm; do
   cmp -s "$build/wasm/$f" "$dist/$f" || cp "$build/wasm/$f" "$dist/$f"
 done
 
+# The core's option and report tables as data (js/src/generated/): the JS
+# package's JSON reader and writer derive from them.
+node "$root/js/scripts/describe.mjs"
+
 # The command-line definition the Node CLI reads, and its bash completion
 # (generated from it as for the native CLI): one source, cli/commands.json.
 cmp -s "$root/cli/commands.json" "$dist/commands.json" || cp "$root/cli/commands.json" "$dist/commands.json"
