@@ -3,16 +3,14 @@
 // import map and no bundler; results must match the native parity vectors.
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { createServer } from 'node:http';
-import { readFile } from 'node:fs/promises';
 import { existsSync, readFileSync } from 'node:fs';
-import { join, normalize } from 'node:path';
+import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { compareDocs } from './helpers/parity.js';
+import { serveStatic, CHROMIUM_FLAGS } from './helpers/static-server.js';
 
 const CHROMIUM = process.env.MAGCAL_CHROMIUM || '/usr/bin/chromium';
 const root = fileURLToPath(new URL('../../', import.meta.url));
-const types = { '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm', '.json': 'application/json', '.csv': 'text/plain', '.html': 'text/html' };
 
 const page = `<!doctype html><meta charset="utf-8">
 <script type="importmap">{"imports": {"magcal": "/js/src/index.web.js", "magcal/worker": "/js/src/worker.web.js"}}</script>
@@ -45,31 +43,17 @@ try {
 const skip = !chromium ? 'playwright-core not installed' : !existsSync(CHROMIUM) ? `${CHROMIUM} not found` : false;
 
 test('browser entry in headless Chromium matches the native vectors', { skip, timeout: 60_000 }, async () => {
-  const server = createServer(async (req, res) => {
-    const url = new URL(req.url ?? '/', 'http://x');
-    if (url.pathname === '/smoke.html') return res.writeHead(200, { 'content-type': 'text/html' }).end(page);
-    const file = normalize(join(root, decodeURIComponent(url.pathname)));
-    if (!file.startsWith(root)) return res.writeHead(403).end();
-    try {
-      const body = await readFile(file);
-      res.writeHead(200, { 'content-type': types[file.slice(file.lastIndexOf('.'))] ?? 'application/octet-stream' }).end(body);
-    } catch {
-      res.writeHead(404).end();
-    }
-  });
-  await new Promise((r) => server.listen(0, '127.0.0.1', r));
-  const port = /** @type {any} */ (server.address()).port;
+  const server = await serveStatic(root, { pages: { '/smoke.html': page } });
   const browser = await chromium.launch({
     executablePath: CHROMIUM,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-      '--disable-sync', '--no-first-run', '--disable-quic'],
+    args: CHROMIUM_FLAGS,
     // Playwright gives each launch a fresh temporary profile (--user-data-dir).
   });
   try {
     const tab = await browser.newPage();
     const errors = [];
     tab.on('pageerror', (e) => errors.push(String(e)));
-    await tab.goto(`http://127.0.0.1:${port}/smoke.html`);
+    await tab.goto(`${server.url}smoke.html`);
     await tab.waitForFunction(() => /** @type {any} */ (window).result, null, { timeout: 30_000 });
     const result = await tab.evaluate(() => /** @type {any} */ (window).result);
     assert.equal(result.error, undefined, result.error);
@@ -82,6 +66,6 @@ test('browser entry in headless Chromium matches the native vectors', { skip, ti
     assert.equal(result.worker, result.json);
   } finally {
     await browser.close();
-    server.close();
+    await server.close();
   }
 });

@@ -6,18 +6,16 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { createServer } from 'node:http';
 import { cpSync, existsSync, mkdtempSync, readFileSync } from 'node:fs';
-import { readFile } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
-import { join, normalize } from 'node:path';
+import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { createMagcal, calibrationToJSON } from '../src/index.node.js';
+import { serveStatic, CHROMIUM_FLAGS } from './helpers/static-server.js';
 
 const CHROMIUM = process.env.MAGCAL_CHROMIUM || '/usr/bin/chromium';
 const pkgDir = fileURLToPath(new URL('..', import.meta.url));
 const apps = fileURLToPath(new URL('../../examples/bundlers/', import.meta.url));
-const types = { '.js': 'text/javascript', '.mjs': 'text/javascript', '.wasm': 'application/wasm', '.html': 'text/html', '.css': 'text/css' };
 const env = { ...process.env, npm_config_update_notifier: 'false', npm_config_fund: 'false', npm_config_audit: 'false' };
 const run = (cmd, args, cwd) => execFileSync(cmd, args, { cwd, env, encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
 
@@ -34,28 +32,11 @@ const work = skip ? '' : mkdtempSync(join(tmpdir(), 'magcal-bundlers-'));
 /** The tarball, packed once for both apps. */
 const tarball = skip ? '' : join(work, JSON.parse(run('npm', ['pack', '--json', '--pack-destination', work], pkgDir))[0].filename);
 
-/** Serves `root` on 127.0.0.1; `.wasm` as application/wasm. */
-async function serve(root) {
-  const server = createServer(async (req, res) => {
-    const path = decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname);
-    const file = normalize(join(root, path.endsWith('/') ? `${path}index.html` : path));
-    if (!file.startsWith(root)) return res.writeHead(403).end();
-    try {
-      const body = await readFile(file);
-      res.writeHead(200, { 'content-type': types[file.slice(file.lastIndexOf('.'))] ?? 'application/octet-stream' }).end(body);
-    } catch {
-      res.writeHead(404).end();
-    }
-  });
-  await new Promise((r) => server.listen(0, '127.0.0.1', r));
-  return { server, url: `http://127.0.0.1:${/** @type {any} */ (server.address()).port}/` };
-}
-
 /** Opens the page, waits for window.result, returns it with the page's errors and wasm responses. */
 async function runPage(url) {
   const browser = await chromium.launch({
     executablePath: CHROMIUM,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'],
+    args: CHROMIUM_FLAGS,
   });
   try {
     const page = await browser.newPage();
@@ -107,27 +88,27 @@ function checkResult({ result, errors, wasm }) {
 test('Vite 6 app: vite build of the packed tarball loads and calibrates in Chromium', { skip, timeout: 300_000 }, async () => {
   const { dir, log } = prepare('vite', ['npx', '--no', 'vite', 'build']);
   assert.match(log, /built in/);
-  const { server, url } = await serve(join(dir, 'dist'));
+  const server = await serveStatic(join(dir, 'dist'));
   try {
-    const r = await runPage(url);
+    const r = await runPage(server.url);
     checkResult(r);
     assert.equal(r.result.fallback, true, 'the default wasm lookup also works in the Vite build');
     assert.match(r.result.wasmUrl, /\/assets\/magcal_wasm-[\w-]+\.wasm$/);
     console.log(`# vite: b = ${r.result.b.map((v) => v.toFixed(2))}, wasm ${r.wasm.map((w) => new URL(w.url).pathname)}`);
   } finally {
-    server.close();
+    await server.close();
   }
 });
 
 test('esbuild app: the packed tarball bundled by esbuild loads and calibrates in Chromium', { skip, timeout: 300_000 }, async () => {
   const { dir } = prepare('esbuild', ['node', 'build.mjs']);
-  const { server, url } = await serve(join(dir, 'dist'));
+  const server = await serveStatic(join(dir, 'dist'));
   try {
-    const r = await runPage(url);
+    const r = await runPage(server.url);
     checkResult(r);
     assert.match(r.result.wasmUrl, /^\/magcal_wasm-\w+\.wasm$/);
     console.log(`# esbuild: b = ${r.result.b.map((v) => v.toFixed(2))}, wasm ${r.wasm.map((w) => new URL(w.url).pathname)}`);
   } finally {
-    server.close();
+    await server.close();
   }
 });

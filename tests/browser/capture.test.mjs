@@ -10,6 +10,7 @@ import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { pathToFileURL } from 'node:url';
 import { startServer } from '../../examples/browser/serve.mjs';
+import { CHROMIUM_FLAGS } from '../../js/test/helpers/static-server.js';
 
 const here = (p) => fileURLToPath(new URL(p, import.meta.url));
 // The package the Node side uses: this repository's js/ unless MAGCAL_JS names another copy.
@@ -18,8 +19,6 @@ const { createMagcal, calibrationFromJSON } = await import(new URL('src/index.no
 const { CaptureSession } = await import(new URL('src/capture/index.js', js));
 // MAGCAL_APP_ROOT: serve another tree (the previous page, for before/after screenshots); MAGCAL_OUT: where screenshots go.
 const OUT = process.env.MAGCAL_OUT ?? here('./out/');
-const FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-  '--disable-sync', '--no-first-run', '--disable-quic'];
 
 const m = await createMagcal();
 const sim = m.simulate({ seed: 21 });
@@ -80,7 +79,7 @@ function checksumUpTo(kEnd, current) {
 test('browser: capture 8 azimuths over (mock) Web Serial, disconnect, reload, calibrate, export', { timeout: 180_000 }, async () => {
   await mkdir(OUT, { recursive: true });
   const server = await startServer({ root: process.env.MAGCAL_APP_ROOT ?? here('../..'), port: 0 });
-  const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: FLAGS });
+  const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: CHROMIUM_FLAGS });
   const errors = [];
   try {
     const context = await browser.newContext({ viewport: { width: 1366, height: 900 }, acceptDownloads: true });

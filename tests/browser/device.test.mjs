@@ -19,10 +19,9 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
 import { OUT, here } from './helpers.mjs';
 import { cReceiver } from '../../js/test/helpers/firmware.js';
+import { CHROMIUM_FLAGS } from '../../js/test/helpers/static-server.js';
 
 const repo = fileURLToPath(new URL('../../', import.meta.url));
-const FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-  '--disable-sync', '--no-first-run', '--disable-quic'];
 const npm = (args, cwd) => execFileSync('npm', args, { cwd, encoding: 'utf8', env: { ...process.env, npm_config_update_notifier: 'false' } });
 
 let work, installed, m, enc, server, browser;
@@ -65,7 +64,7 @@ before(async () => {
   enc = await import(pathToFileURL(join(installed, 'src/device/index.js')).href);
   // The installed command itself (what `npx magcal app` runs), so that stopping it stops the server.
   server = await serve(join(app, 'node_modules', '.bin', 'magcal'), ['app', '--port', '0'], app, /serving (http:\/\/127\.0\.0\.1:\d+\/app\/)/);
-  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: FLAGS });
+  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: CHROMIUM_FLAGS });
 });
 after(async () => {
   await browser?.close();
