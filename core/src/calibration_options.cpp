@@ -1,5 +1,5 @@
-// The calibration options: their names, the document's preset and the one
-// rule that says which option values are valid (every layer reports it).
+// The calibration options: the document's preset and the one rule that
+// says which option values are valid (every layer reports it).
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -8,38 +8,6 @@
 #include "magcal/option_table.hpp"
 
 namespace magcal {
-
-const char* method_name(Method m) noexcept {
-  switch (m) {
-    case Method::mse: return "mse";
-    case Method::traditional: return "traditional";
-    case Method::joint: return "joint";
-  }
-  return "unknown";
-}
-
-bool parse_method(const char* name, Method* out) noexcept {
-  if (!name || !out) return false;
-  for (Method m : {Method::mse, Method::traditional, Method::joint})
-    if (std::strcmp(name, method_name(m)) == 0) return *out = m, true;
-  return false;
-}
-
-const char* bias_model_name(BiasModel b) noexcept {
-  switch (b) {
-    case BiasModel::mean: return "mean";
-    case BiasModel::harmonic: return "harmonic";
-    case BiasModel::automatic: return "automatic";
-  }
-  return "unknown";
-}
-
-bool parse_bias_model(const char* name, BiasModel* out) noexcept {
-  if (!name || !out) return false;
-  for (BiasModel b : {BiasModel::mean, BiasModel::harmonic, BiasModel::automatic})
-    if (std::strcmp(name, bias_model_name(b)) == 0) return *out = b, true;
-  return false;
-}
 
 CalibrationOptions document_options() {
   CalibrationOptions o;

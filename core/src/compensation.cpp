@@ -6,39 +6,6 @@
 
 namespace magcal {
 
-const char* k_form_name(KForm f) noexcept {
-  switch (f) {
-    case KForm::symmetric: return "symmetric";
-    case KForm::document: return "document";
-    case KForm::document_raw: return "document_raw";
-  }
-  return "unknown";
-}
-
-bool parse_k_form(const char* name, KForm* out) noexcept {
-  if (!name || !out) return false;
-  if (std::strcmp(name, "symmetric") == 0) return *out = KForm::symmetric, true;
-  if (std::strcmp(name, "document") == 0) return *out = KForm::document, true;
-  if (std::strcmp(name, "document_raw") == 0) return *out = KForm::document_raw, true;
-  return false;
-}
-
-const char* radius_mode_name(RadiusMode r) noexcept {
-  switch (r) {
-    case RadiusMode::mean: return "mean";
-    case RadiusMode::unit: return "unit";
-    case RadiusMode::reference: return "reference";
-  }
-  return "unknown";
-}
-
-bool parse_radius_mode(const char* name, RadiusMode* out) noexcept {
-  if (!name || !out) return false;
-  for (RadiusMode r : {RadiusMode::mean, RadiusMode::unit, RadiusMode::reference})
-    if (std::strcmp(name, radius_mode_name(r)) == 0) return *out = r, true;
-  return false;
-}
-
 void canonical_eigen(const Mat2& Q, Mat2* U, Vec2* lambda) {
   Eigen::SelfAdjointEigenSolver<Mat2> es(Q);
   Vec2 lam = es.eigenvalues();

@@ -112,24 +112,6 @@ Result<EllipseFit> fit_taubin(const Moments& m, const Scatter6& S, const Vec2& c
 
 }  // namespace
 
-const char* fit_method_name(FitMethod m) noexcept {
-  switch (m) {
-    case FitMethod::lsq: return "lsq";
-    case FitMethod::direct: return "direct";
-    case FitMethod::taubin: return "taubin";
-    case FitMethod::geometric: return "geometric";
-    case FitMethod::lsq_origin: return "lsq_origin";
-  }
-  return "unknown";
-}
-
-bool parse_fit_method(const char* name, FitMethod* out) noexcept {
-  if (!name || !out) return false;
-  for (FitMethod m : {FitMethod::lsq, FitMethod::direct, FitMethod::taubin, FitMethod::geometric, FitMethod::lsq_origin})
-    if (std::strcmp(name, fit_method_name(m)) == 0) return *out = m, true;
-  return false;
-}
-
 Error check_finite(const PointSpan& p) {
   if (p.count > 0 && p.xy == nullptr) return {Status::invalid_argument, "null sample pointer with a non-zero count"};
   for (std::size_t i = 0; i < p.count; ++i)

@@ -1,25 +1,10 @@
-// The tracker's method names and the one rule for its options.
+// The one rule for the tracker's options.
 #include <cstring>
 
 #include "magcal/option_table.hpp"
 #include "magcal/tracker.hpp"
 
 namespace magcal {
-
-const char* tracker_method_name(TrackerMethod m) noexcept {
-  switch (m) {
-    case TrackerMethod::kalman: return "kalman";
-    case TrackerMethod::window: return "window";
-  }
-  return "unknown";
-}
-
-bool parse_tracker_method(const char* name, TrackerMethod* out) noexcept {
-  if (!name || !out) return false;
-  for (TrackerMethod m : {TrackerMethod::kalman, TrackerMethod::window})
-    if (std::strcmp(name, tracker_method_name(m)) == 0) return *out = m, true;
-  return false;
-}
 
 // The table's ranges, then the combinations no single range expresses.
 Error validate(const TrackerOptions& o) {

@@ -124,8 +124,11 @@ endif()
 # The ABI rule (capi/include/magcal.h): a consumer built against the 0.2
 # header runs against this library and prints what the same program prints
 # with options by parameter and fields by name.
+# The 0.2 header is kept byte for byte as a fixture (not a source the
+# project edits) and copied where the consumer finds it as magcal.h.
+configure_file(abi/magcal-0.2.h.frozen ${CMAKE_CURRENT_BINARY_DIR}/abi-v0.2/magcal.h COPYONLY)
 add_executable(test_capi_abi_v0_2 abi/consumer.c)
-target_include_directories(test_capi_abi_v0_2 BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi/v0.2)
+target_include_directories(test_capi_abi_v0_2 BEFORE PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/abi-v0.2)
 add_executable(test_capi_abi_current abi/consumer.c)
 target_compile_definitions(test_capi_abi_current PRIVATE MAGCAL_ABI_PARAMETERS)
 foreach(t test_capi_abi_v0_2 test_capi_abi_current)

@@ -122,10 +122,7 @@ struct Names final : ReportVisitor {
 }  // namespace
 
 TEST_CASE("the report table walks every field once, groups null when absent, one entry per set") {
-  SimOptions so;
-  so.seed = 5;
-  so.samples_per_turn = 90;
-  const Simulation sim = simulate(so).value;
+  const Simulation sim = simulate(SimOptions{}).value;
   Result<CalibrationReport> r = calibrate(magcal::test::inputs_of(sim), CalibrationOptions{});
   REQUIRE(r.ok());
   Names v;

@@ -1,5 +1,5 @@
-/* One program, built twice: against the 0.2 header (tests/capi/abi/v0.2/,
- * the option structs) and against the current header with
+/* One program, built twice: against the 0.2 header (tests/capi/abi/
+ * magcal-0.2.h.frozen, the option structs) and against the current header with
  * MAGCAL_ABI_PARAMETERS (options by parameter, report fields by name). Both
  * builds link the current library and must print the same lines: a program
  * built against the older header keeps working, and the two styles agree to
