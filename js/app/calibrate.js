@@ -1,13 +1,27 @@
 // Calibrate: the selected samples of every azimuth go to the calibration
 // worker (Cancel calibration stops it), and the result becomes the
 // session's calibration, current unless the samples changed meanwhile.
-import { createCalibrationWorker } from '../src/worker.web.js';
+import { client } from '../src/worker/protocol.js';
 import { $, state, blocked, yieldToPage } from './page.js';
 import { plural } from './text.js';
 import { setAction, showError } from './status.js';
 import { schedule } from './render.js';
 
 let calWorker = null;
+
+/**
+ * The package's calibration worker (its protocol), started from this folder
+ * so the service worker serves it offline too. The sets are copies made for
+ * this one call, so their buffers are transferred, not cloned: cloning
+ * 800,000 samples (13 MB) was a 100-300 ms task on the page.
+ */
+function startWorker() {
+  const w = new Worker(new URL('./calibration-worker.js', import.meta.url), { type: 'module' });
+  const c = client((m) => w.postMessage(m, m.sets.flatMap((s) => [s.x.buffer, s.y.buffer])), () => w.terminate());
+  w.onmessage = (e) => c.onReply(e.data);
+  w.onerror = (e) => c.onFailure(e);
+  return c.api;
+}
 
 export async function doCalibrate() {
   if (blocked() || state.calibrating || state.importJob) return;
@@ -40,8 +54,7 @@ export async function doCalibrate() {
   try {
     let cal;
     try {
-      // Started from this folder, so the service worker serves it offline too.
-      calWorker ??= createCalibrationWorker({ workerUrl: new URL('./calibration-worker.js', import.meta.url) });
+      calWorker ??= startWorker();
     } catch {
       calWorker = null;
     }

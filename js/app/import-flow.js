@@ -8,6 +8,7 @@ import { $, state, blocked, yieldToPage } from './page.js';
 import { num, plural, MiB, escapeHtml } from './text.js';
 import { report } from './status.js';
 import { schedule } from './render.js';
+import { updateBounds } from './plots.js';
 import { startSaver, stopSaver, saveNow } from './saving.js';
 import { freshSession, replaceSession } from './sessions.js';
 import { stopSources } from './capture-control.js';
@@ -83,6 +84,8 @@ export async function openImport(file) {
       const guess = guessColumns(p.dataRows, p.ncols);
       p = { ...(await previewFile(state.magcal, file, { parser, mapping: guess })), needsConfirm: true };
     }
+    // The dialog's first layout in a task of its own, not after the parse.
+    await yieldToPage();
     showPreview(p);
     performance.mark('import:preview');
     $('import-dialog').showModal();
@@ -158,7 +161,7 @@ export async function runImport() {
             addError = e.message;
             break;
           }
-          if (performance.now() - last > 25) {
+          if (performance.now() - last > 10) {
             bar.value = j / r.samples;
             label.textContent = `Adding samples: ${num(j)} of ${num(r.samples)}`;
             await yieldToPage();
@@ -175,6 +178,7 @@ export async function runImport() {
         if (set.count >= 6) set.refit();
         set.coverageAt = -1;
         target.updateCoverage(set, true);
+        updateBounds(set);
         await yieldToPage();
       }
       performance.mark('import:coverage');

@@ -102,10 +102,10 @@ function frame(w, h, boxes, minSpan = 0, zoom = null) {
   return { X: (x) => MARGIN.l + (x - X0) * s, Y: (y) => MARGIN.t + ph - (y - Y0) * s, s, x0: X0, x1: X0 + pw / s, y0: Y0, y1: Y0 + ph / s, pw, ph };
 }
 
-function boxOf(x, y, dx = 0, dy = 0) {
-  let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
-  for (let i = 0; i < x.length; i++) {
-    const a = x[i] - dx, b = y[i] - dy;
+function boxOf(x, y, from = 0, box = [Infinity, -Infinity, Infinity, -Infinity]) {
+  let [x0, x1, y0, y1] = box;
+  for (let i = from; i < x.length; i++) {
+    const a = x[i], b = y[i];
     if (a < x0) x0 = a;
     if (a > x1) x1 = a;
     if (b < y0) y0 = b;
@@ -113,6 +113,29 @@ function boxOf(x, y, dx = 0, dy = 0) {
   }
   return [x0, x1, y0, y1];
 }
+
+/**
+ * Each azimuth's bounding box, extended by the samples added since the last
+ * frame instead of scanning all of them every frame (800,000 samples took
+ * 10-20 ms a frame). Samples are only appended, or cleared (Redo): a count
+ * that went down or a different first sample starts the box again.
+ */
+let bounds = new WeakMap();
+function boundsOf(set, x, y) {
+  const c = bounds.get(set);
+  if (c && x.length >= c.n && (c.n === 0 || (x[0] === c.x0 && y[0] === c.y0))) {
+    if (x.length > c.n) Object.assign(c, { box: boxOf(x, y, c.n, c.box), n: x.length, x0: x[0], y0: y[0] });
+    return c.box;
+  }
+  const box = boxOf(x, y);
+  bounds.set(set, { n: x.length, x0: x[0], y0: y[0], box });
+  return box;
+}
+/** Brings an azimuth's box up to date now (an import does it one azimuth per task, not all in its first frame). */
+export const updateBounds = (set) => void boundsOf(set, set.x.view(), set.y.view());
+/** Forgets every cached box (an azimuth's samples were discarded). */
+export const forgetBounds = () => (bounds = new WeakMap());
+const shifted = (b, dx, dy) => [b[0] - dx, b[1] - dx, b[2] - dy, b[3] - dy];
 
 function clear(g, title, zoom = 1) {
   const { ctx, w, h } = g;
@@ -204,11 +227,17 @@ function clipPlot(g, f) {
   g.ctx.clip();
 }
 
+/**
+ * At most MAX_POINTS squares of a set, as one path filled once: a fill per
+ * square cost 20-60 ms a frame for 8 azimuths in three figures.
+ */
 function dots(ctx, f, x, y, col, dx = 0, dy = 0, size = 2.2) {
   const step = Math.max(1, Math.floor(x.length / MAX_POINTS));
   ctx.fillStyle = col;
   const h = size / 2;
-  for (let i = 0; i < x.length; i += step) ctx.fillRect(f.X(x[i] - dx) - h, f.Y(y[i] - dy) - h, size, size);
+  ctx.beginPath();
+  for (let i = 0; i < x.length; i += step) ctx.rect(f.X(x[i] - dx) - h, f.Y(y[i] - dy) - h, size, size);
+  ctx.fill();
 }
 
 function ellipse(ctx, f, e, col, width = 1.6, dx = 0, dy = 0) {
@@ -272,7 +301,8 @@ function setsOf(session) {
   return session.azimuthsDeg.map((az, i) => {
     const s = session.sets.get(az);
     const r = rep?.azimuths.find((a) => a.azimuthDeg === az);
-    return { az, col: colour(i, n), x: s.x.view(), y: s.y.view(), fit: s.fit, centre: r ? r.rawCentre : s.fit?.centre ?? null };
+    const x = s.x.view(), y = s.y.view();
+    return { az, col: colour(i, n), x, y, box: boundsOf(s, x, y), fit: s.fit, centre: r ? r.rawCentre : s.fit?.centre ?? null };
   });
 }
 
@@ -298,8 +328,9 @@ function calibratedPoints(session, magcal, sets) {
 }
 
 /**
- * Draws all four figures.
- * @param {{unit?: string, focus?: number | null}} [view]
+ * Draws the four figures, or those named in `view.figures` ('raw',
+ * 'centres', 'translated', 'calibrated').
+ * @param {{unit?: string, focus?: number | null, figures?: string[]}} [view]
  */
 export function drawAll(canvases, session, magcal, view = {}) {
   const unit = view.unit || 'counts';
@@ -311,153 +342,165 @@ export function drawAll(canvases, session, magcal, view = {}) {
     ? [withCentre.reduce((a, s) => a + s.centre[0], 0) / withCentre.length, withCentre.reduce((a, s) => a + s.centre[1], 0) / withCentre.length]
     : null;
 
-  // Figure 3: raw samples, one ellipse per azimuth.
-  let g = prepare(canvases.raw);
-  clear(g, 'Raw samples and fitted ellipses', zoomOf(canvases.raw));
-  let f = frame(g.w, g.h, sets.map((s) => boxOf(s.x, s.y)), 0, zooms.get(canvases.raw.id));
-  canvases.raw.__frame = f;
-  describe(canvases.raw, `Fig. 3: raw samples of ${plural(sets.length, 'azimuth')} with their fitted ellipses`, f, unit);
-  if (!f) note(g, 'Waiting for samples…');
-  else {
-    axes(g, f, `x (${unit})`, `y (${unit})`);
-    clipPlot(g, f);
-    for (const s of ordered(sets, focus)) dots(g.ctx, f, s.x, s.y, tint(s, focus), 0, 0, 3);
-    for (const s of ordered(sets, focus)) if (s.fit) ellipse(g.ctx, f, s.fit, '#ffffff', 2.2), ellipse(g.ctx, f, s.fit, focus === null || focus === s.az ? '#1d2125' : 'rgb(120 126 134 / 40%)', 0.8);
-    g.ctx.restore();
-    corner(g, `${sets.length} of ${plural(session.azimuthsDeg.length, 'azimuth')}`);
+  const want = (k) => !view.figures || view.figures.includes(k);
+
+  if (want('raw')) {
+    // Figure 3: raw samples, one ellipse per azimuth.
+    const g = prepare(canvases.raw);
+    clear(g, 'Raw samples and fitted ellipses', zoomOf(canvases.raw));
+    const f = frame(g.w, g.h, sets.map((s) => s.box), 0, zooms.get(canvases.raw.id));
+    canvases.raw.__frame = f;
+    describe(canvases.raw, `Fig. 3: raw samples of ${plural(sets.length, 'azimuth')} with their fitted ellipses`, f, unit);
+    if (!f) note(g, 'Waiting for samples…');
+    else {
+      axes(g, f, `x (${unit})`, `y (${unit})`);
+      clipPlot(g, f);
+      for (const s of ordered(sets, focus)) dots(g.ctx, f, s.x, s.y, tint(s, focus), 0, 0, 3);
+      for (const s of ordered(sets, focus)) if (s.fit) ellipse(g.ctx, f, s.fit, '#ffffff', 2.2), ellipse(g.ctx, f, s.fit, focus === null || focus === s.az ? '#1d2125' : 'rgb(120 126 134 / 40%)', 0.8);
+      g.ctx.restore();
+      corner(g, `${sets.length} of ${plural(session.azimuthsDeg.length, 'azimuth')}`);
+    }
   }
 
-  // Figure 4: fitted centres and the optimal centre c* (their mean).
-  g = prepare(canvases.centres);
-  clear(g, 'Fitted centres cᵢ and optimal centre c*', zoomOf(canvases.centres));
-  const radius = withCentre.length ? withCentre.reduce((a, s) => a + (s.fit ? (s.fit.semiMajor + s.fit.semiMinor) / 2 : 0), 0) / withCentre.length : 0;
-  f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => [s.centre[0], s.centre[0], s.centre[1], s.centre[1]]).concat([[opt[0], opt[0], opt[1], opt[1]]]), Math.max(radius * 0.02, 1e-6), zooms.get(canvases.centres.id)) : null;
-  canvases.centres.__frame = f;
-  describe(canvases.centres, `Fig. 4: ${plural(withCentre.length, 'fitted centre')} and the optimal centre c*${opt ? ` at (${opt[0].toPrecision(6)}, ${opt[1].toPrecision(6)}) ${unit}` : ''}`, f, unit);
-  if (!f) note(g, 'Centres appear as the fits converge');
-  else {
-    axes(g, f, `x (${unit})`, `y (${unit})`);
+  if (want('centres')) {
+    // Figure 4: fitted centres and the optimal centre c* (their mean).
+    const g = prepare(canvases.centres);
+    clear(g, 'Fitted centres cᵢ and optimal centre c*', zoomOf(canvases.centres));
+    const radius = withCentre.length ? withCentre.reduce((a, s) => a + (s.fit ? (s.fit.semiMajor + s.fit.semiMinor) / 2 : 0), 0) / withCentre.length : 0;
+    const f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => [s.centre[0], s.centre[0], s.centre[1], s.centre[1]]).concat([[opt[0], opt[0], opt[1], opt[1]]]), Math.max(radius * 0.02, 1e-6), zooms.get(canvases.centres.id)) : null;
+    canvases.centres.__frame = f;
+    describe(canvases.centres, `Fig. 4: ${plural(withCentre.length, 'fitted centre')} and the optimal centre c*${opt ? ` at (${opt[0].toPrecision(6)}, ${opt[1].toPrecision(6)}) ${unit}` : ''}`, f, unit);
+    if (!f) note(g, 'Centres appear as the fits converge');
+    else {
+      axes(g, f, `x (${unit})`, `y (${unit})`);
+      const ctx = g.ctx;
+      clipPlot(g, f);
+      const ox = f.X(opt[0]), oy = f.Y(opt[1]);
+      for (const s of ordered(withCentre, focus)) {
+        // The translation d_i = c_i - c* that step 24 removes.
+        const col = tint(s, focus);
+        const px = f.X(s.centre[0]), py = f.Y(s.centre[1]);
+        ctx.strokeStyle = col;
+        ctx.lineWidth = 1.5;
+        ctx.beginPath();
+        ctx.moveTo(ox, oy);
+        ctx.lineTo(px, py);
+        ctx.stroke();
+        ctx.fillStyle = col;
+        ctx.beginPath();
+        ctx.arc(px, py, 5, 0, 2 * Math.PI);
+        ctx.fill();
+      }
+      // Labels: the first of 12 spots around each centre, starting outwards
+      // from c*, that overlaps no other label, centre or c* itself.
+      ctx.font = `12px ${FONT}`;
+      const boxes = withCentre.map((s) => ({ x: f.X(s.centre[0]) - 6, y: f.Y(s.centre[1]) - 6, w: 12, h: 12 })).concat([{ x: ox - 10, y: oy - 10, w: 20, h: 20 }]);
+      const hits = (b) => boxes.some((o) => b.x < o.x + o.w && o.x < b.x + b.w && b.y < o.y + o.h && o.y < b.y + b.h);
+      for (const s of withCentre) {
+        const px = f.X(s.centre[0]), py = f.Y(s.centre[1]);
+        let a0 = Math.atan2(py - oy, px - ox);
+        if (!Number.isFinite(a0) || (px === ox && py === oy)) a0 = -Math.PI / 4;
+        const label = `${s.az}°`;
+        const wd = ctx.measureText(label).width;
+        let best = null;
+        for (let k = 0; k < 24 && !best; k++) {
+          const a = a0 + (k % 2 ? 1 : -1) * Math.ceil(k / 2) * (Math.PI / 6);
+          const r = k < 12 ? 10 : 22;
+          const cx = px + (r + wd / 2) * Math.cos(a), cy = py + (r + 6) * Math.sin(a);
+          const b = { x: cx - wd / 2, y: cy - 7, w: wd, h: 14 };
+          if (!hits(b)) best = b;
+        }
+        best ??= { x: px + 8, y: py - 18, w: wd, h: 14 };
+        boxes.push(best);
+        ctx.fillStyle = focus === null || focus === s.az ? '#1d2125' : '#8d959e';
+        ctx.textBaseline = 'middle';
+        ctx.fillText(label, best.x, best.y + 7);
+        ctx.textBaseline = 'alphabetic';
+      }
+      cross(ctx, ox, oy, 9, '#111');
+      ctx.restore();
+      corner(g, `c* = (${fmtTick(opt[0], 10 / f.s)}, ${fmtTick(opt[1], 10 / f.s)}) ${unit}`);
+    }
+  }
+
+  if (want('translated')) {
+    // Figure 5: every set translated by d_i = c_i - c*.
+    const g = prepare(canvases.translated);
+    clear(g, 'Translated data (samples − dᵢ)', zoomOf(canvases.translated));
+    const f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => shifted(s.box, s.centre[0] - opt[0], s.centre[1] - opt[1])), 0, zooms.get(canvases.translated.id)) : null;
+    canvases.translated.__frame = f;
+    describe(canvases.translated, `Fig. 5: the samples of ${plural(withCentre.length, 'azimuth')} moved by minus their translation d_i`, f, unit);
+    if (!f) note(g, 'Needs fitted centres');
+    else {
+      axes(g, f, `x (${unit})`, `y (${unit})`);
+      clipPlot(g, f);
+      for (const s of ordered(withCentre, focus)) dots(g.ctx, f, s.x, s.y, tint(s, focus), s.centre[0] - opt[0], s.centre[1] - opt[1]);
+      cross(g.ctx, f.X(opt[0]), f.Y(opt[1]), 7, '#111');
+      g.ctx.restore();
+      corner(g, 'each azimuth moved by −dᵢ');
+    }
+  }
+
+  if (want('calibrated')) {
+    // Figure 6: calibrated samples h = K (h_m - d_i - b), each azimuth scaled
+    // by its own mean radius (the field's horizontal part differs with the
+    // azimuth; the roll only needs circles). Radial errors are magnified, so a
+    // good calibration is visibly one thin ring inside the ±1 % band and a bad
+    // one (ellipses, wrong centre) visibly is not.
+    const g = prepare(canvases.calibrated);
+    clear(g, 'Calibrated h = K (h_m − dᵢ − b) / rᵢ', zoomOf(canvases.calibrated));
+    if (!session.calibration) {
+      note(g, 'Calibrate to see the calibrated circle');
+      describe(canvases.calibrated, 'Fig. 6: no calibration yet');
+      return;
+    }
+    const out = calibratedPoints(session, magcal, sets);
+    const lim = 1 + SPREAD * 1.05;
+    const f = frame(g.w, g.h, [[-lim, lim, -lim, lim]], 0, zooms.get(canvases.calibrated.id));
+    canvases.calibrated.__frame = f;
+    axes(g, f, 'hₓ / rᵢ', 'hᵧ / rᵢ');
     const ctx = g.ctx;
     clipPlot(g, f);
-    const ox = f.X(opt[0]), oy = f.Y(opt[1]);
-    for (const s of ordered(withCentre, focus)) {
-      // The translation d_i = c_i - c* that step 24 removes.
-      const col = tint(s, focus);
-      const px = f.X(s.centre[0]), py = f.Y(s.centre[1]);
-      ctx.strokeStyle = col;
-      ctx.lineWidth = 1.5;
+    const rIn = radial(-BAND), rOut = radial(BAND);
+    ctx.fillStyle = 'rgb(31 122 58 / 14%)';
+    ctx.beginPath();
+    ctx.arc(f.X(0), f.Y(0), rOut * f.s, 0, 2 * Math.PI);
+    ctx.arc(f.X(0), f.Y(0), rIn * f.s, 0, 2 * Math.PI, true);
+    ctx.fill();
+    ctx.strokeStyle = '#5b636b';
+    ctx.setLineDash([5, 4]);
+    ctx.beginPath();
+    ctx.arc(f.X(0), f.Y(0), f.s, 0, 2 * Math.PI);
+    ctx.stroke();
+    ctx.setLineDash([]);
+    let sum2 = 0, n = 0, worst = 0;
+    for (const s of ordered(out, focus)) {
+      let rsum = 0;
+      for (let i = 0; i < s.x.length; i++) rsum += Math.hypot(s.x[i], s.y[i]);
+      const ri = rsum / Math.max(1, s.x.length);
+      if (!(ri > 0)) continue;
+      ctx.fillStyle = tint(s, focus);
       ctx.beginPath();
-      ctx.moveTo(ox, oy);
-      ctx.lineTo(px, py);
-      ctx.stroke();
-      ctx.fillStyle = col;
-      ctx.beginPath();
-      ctx.arc(px, py, 5, 0, 2 * Math.PI);
+      for (let i = 0; i < s.x.length; i++) {
+        const rho = Math.hypot(s.x[i], s.y[i]) / ri;
+        if (!(rho > 0)) continue;
+        const e = rho - 1;
+        sum2 += e * e, n++, (worst = Math.max(worst, Math.abs(e)));
+        const k = radial(e) / rho / ri;
+        ctx.rect(f.X(s.x[i] * k) - 1.2, f.Y(s.y[i] * k) - 1.2, 2.4, 2.4);
+      }
       ctx.fill();
     }
-    // Labels: the first of 12 spots around each centre, starting outwards
-    // from c*, that overlaps no other label, centre or c* itself.
-    ctx.font = `12px ${FONT}`;
-    const boxes = withCentre.map((s) => ({ x: f.X(s.centre[0]) - 6, y: f.Y(s.centre[1]) - 6, w: 12, h: 12 })).concat([{ x: ox - 10, y: oy - 10, w: 20, h: 20 }]);
-    const hits = (b) => boxes.some((o) => b.x < o.x + o.w && o.x < b.x + b.w && b.y < o.y + o.h && o.y < b.y + b.h);
-    for (const s of withCentre) {
-      const px = f.X(s.centre[0]), py = f.Y(s.centre[1]);
-      let a0 = Math.atan2(py - oy, px - ox);
-      if (!Number.isFinite(a0) || (px === ox && py === oy)) a0 = -Math.PI / 4;
-      const label = `${s.az}°`;
-      const wd = ctx.measureText(label).width;
-      let best = null;
-      for (let k = 0; k < 24 && !best; k++) {
-        const a = a0 + (k % 2 ? 1 : -1) * Math.ceil(k / 2) * (Math.PI / 6);
-        const r = k < 12 ? 10 : 22;
-        const cx = px + (r + wd / 2) * Math.cos(a), cy = py + (r + 6) * Math.sin(a);
-        const b = { x: cx - wd / 2, y: cy - 7, w: wd, h: 14 };
-        if (!hits(b)) best = b;
-      }
-      best ??= { x: px + 8, y: py - 18, w: wd, h: 14 };
-      boxes.push(best);
-      ctx.fillStyle = focus === null || focus === s.az ? '#1d2125' : '#8d959e';
-      ctx.textBaseline = 'middle';
-      ctx.fillText(label, best.x, best.y + 7);
-      ctx.textBaseline = 'alphabetic';
-    }
-    cross(ctx, ox, oy, 9, '#111');
     ctx.restore();
-    corner(g, `c* = (${fmtTick(opt[0], 10 / f.s)}, ${fmtTick(opt[1], 10 / f.s)}) ${unit}`);
+    const rms = n ? Math.sqrt(sum2 / n) : 0;
+    corner(g, `radial error ×${RADIAL_GAIN} · band ±${BAND * 100}%`);
+    corner(g, `RMS ${(100 * rms).toFixed(2)}% · max ${(100 * worst).toFixed(2)}%`, worst <= BAND ? '#1a6b32' : '#b3261e', 1);
+    if (!session.calibrationCurrent) corner(g, 'samples changed: calibrate again', '#8a4f00', 2);
+    describe(canvases.calibrated, `Fig. 6: calibrated samples, each azimuth scaled to its mean radius, radial error magnified ${RADIAL_GAIN} times; ` +
+      `radius error RMS ${(100 * rms).toFixed(2)}%, largest ${(100 * worst).toFixed(2)}%, ${worst <= BAND ? 'inside' : 'outside'} the ±${BAND * 100}% band`);
+    canvases.calibrated.dataset.radiusRms = String(rms);
+    canvases.calibrated.dataset.radiusMax = String(worst);
   }
-
-  // Figure 5: every set translated by d_i = c_i - c*.
-  g = prepare(canvases.translated);
-  clear(g, 'Translated data (samples − dᵢ)', zoomOf(canvases.translated));
-  f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => boxOf(s.x, s.y, s.centre[0] - opt[0], s.centre[1] - opt[1])), 0, zooms.get(canvases.translated.id)) : null;
-  canvases.translated.__frame = f;
-  describe(canvases.translated, `Fig. 5: the samples of ${plural(withCentre.length, 'azimuth')} moved by minus their translation d_i`, f, unit);
-  if (!f) note(g, 'Needs fitted centres');
-  else {
-    axes(g, f, `x (${unit})`, `y (${unit})`);
-    clipPlot(g, f);
-    for (const s of ordered(withCentre, focus)) dots(g.ctx, f, s.x, s.y, tint(s, focus), s.centre[0] - opt[0], s.centre[1] - opt[1]);
-    cross(g.ctx, f.X(opt[0]), f.Y(opt[1]), 7, '#111');
-    g.ctx.restore();
-    corner(g, 'each azimuth moved by −dᵢ');
-  }
-
-  // Figure 6: calibrated samples h = K (h_m - d_i - b), each azimuth scaled
-  // by its own mean radius (the field's horizontal part differs with the
-  // azimuth; the roll only needs circles). Radial errors are magnified, so a
-  // good calibration is visibly one thin ring inside the ±1 % band and a bad
-  // one (ellipses, wrong centre) visibly is not.
-  g = prepare(canvases.calibrated);
-  clear(g, 'Calibrated h = K (h_m − dᵢ − b) / rᵢ', zoomOf(canvases.calibrated));
-  if (!session.calibration) {
-    note(g, 'Calibrate to see the calibrated circle');
-    describe(canvases.calibrated, 'Fig. 6: no calibration yet');
-    return;
-  }
-  const out = calibratedPoints(session, magcal, sets);
-  const lim = 1 + SPREAD * 1.05;
-  f = frame(g.w, g.h, [[-lim, lim, -lim, lim]], 0, zooms.get(canvases.calibrated.id));
-  canvases.calibrated.__frame = f;
-  axes(g, f, 'hₓ / rᵢ', 'hᵧ / rᵢ');
-  const ctx = g.ctx;
-  clipPlot(g, f);
-  const rIn = radial(-BAND), rOut = radial(BAND);
-  ctx.fillStyle = 'rgb(31 122 58 / 14%)';
-  ctx.beginPath();
-  ctx.arc(f.X(0), f.Y(0), rOut * f.s, 0, 2 * Math.PI);
-  ctx.arc(f.X(0), f.Y(0), rIn * f.s, 0, 2 * Math.PI, true);
-  ctx.fill();
-  ctx.strokeStyle = '#5b636b';
-  ctx.setLineDash([5, 4]);
-  ctx.beginPath();
-  ctx.arc(f.X(0), f.Y(0), f.s, 0, 2 * Math.PI);
-  ctx.stroke();
-  ctx.setLineDash([]);
-  let sum2 = 0, n = 0, worst = 0;
-  for (const s of ordered(out, focus)) {
-    let rsum = 0;
-    for (let i = 0; i < s.x.length; i++) rsum += Math.hypot(s.x[i], s.y[i]);
-    const ri = rsum / Math.max(1, s.x.length);
-    if (!(ri > 0)) continue;
-    ctx.fillStyle = tint(s, focus);
-    for (let i = 0; i < s.x.length; i++) {
-      const rho = Math.hypot(s.x[i], s.y[i]) / ri;
-      if (!(rho > 0)) continue;
-      const e = rho - 1;
-      sum2 += e * e, n++, (worst = Math.max(worst, Math.abs(e)));
-      const k = radial(e) / rho / ri;
-      ctx.fillRect(f.X(s.x[i] * k) - 1.2, f.Y(s.y[i] * k) - 1.2, 2.4, 2.4);
-    }
-  }
-  ctx.restore();
-  const rms = n ? Math.sqrt(sum2 / n) : 0;
-  corner(g, `radial error ×${RADIAL_GAIN} · band ±${BAND * 100}%`);
-  corner(g, `RMS ${(100 * rms).toFixed(2)}% · max ${(100 * worst).toFixed(2)}%`, worst <= BAND ? '#1a6b32' : '#b3261e', 1);
-  if (!session.calibrationCurrent) corner(g, 'samples changed: calibrate again', '#8a4f00', 2);
-  describe(canvases.calibrated, `Fig. 6: calibrated samples, each azimuth scaled to its mean radius, radial error magnified ${RADIAL_GAIN} times; ` +
-    `radius error RMS ${(100 * rms).toFixed(2)}%, largest ${(100 * worst).toFixed(2)}%, ${worst <= BAND ? 'inside' : 'outside'} the ±${BAND * 100}% band`);
-  canvases.calibrated.dataset.radiusRms = String(rms);
-  canvases.calibrated.dataset.radiusMax = String(worst);
 }
 
 /**

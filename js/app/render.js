@@ -1,6 +1,7 @@
 // The page's view of the session, redrawn at most once per animation
-// frame: the coverage table, the legend, the figures, the report and the
-// exports. Events from the table and legend are handled in app.js.
+// frame: the coverage table, the legend, the report and the exports, then
+// the figures over the next two frames. Events from the table and legend
+// are handled in app.js.
 import { drawAll, colour } from './plots.js';
 import { renderReport, exportsOf } from './report.js';
 import { $, state } from './page.js';
@@ -40,7 +41,13 @@ function render() {
   }
   renderCoverage(session);
   renderLegend(session);
-  drawAll(canvases, session, state.magcal, { unit: state.unit, focus: state.focusAz });
+  // The figures in the next two frames, two at a time: the page, four
+  // canvases of 800,000 samples and the report in one frame were a task
+  // of 50-150 ms (layout, drawing and the canvases' commit).
+  requestAnimationFrame(() => {
+    drawFigures(['raw', 'centres']);
+    requestAnimationFrame(() => drawFigures(['translated', 'calibrated']));
+  });
   const missing = session.missingAzimuths();
   $('calibrate').disabled = !!state.calibrating || !!state.importJob;
   $('missing').textContent = missing.length ? `Still needed: a full turn at ${missing.map((a) => `${a}°`).join(', ')}.` : 'Every azimuth has a complete turn: press C to calibrate.';
@@ -49,6 +56,8 @@ function render() {
   if ($('action-status').dataset.until === 'calibration' && !session.calibrationCurrent)
     setAction('The samples changed since the last calibration: calibrate again (C).', 'warn');
 }
+
+const drawFigures = (figures) => drawAll(canvases, state.session, state.magcal, { unit: state.unit, focus: state.focusAz, figures });
 
 /** The report and the export texts, rewritten only when the calibration (or the unit) changes. */
 function renderCalibration(session) {

@@ -7,6 +7,7 @@ import { $, state, blocked } from './page.js';
 import { plural } from './text.js';
 import { report, setAction } from './status.js';
 import { schedule, rebuildTable } from './render.js';
+import { forgetBounds } from './plots.js';
 import { startSaver, stopSaver, saveNow } from './saving.js';
 import { offerUndo } from './undo.js';
 import { stopSources } from './capture-control.js';
@@ -27,6 +28,8 @@ export function useSession(s, { closeOld = true } = {}) {
   window.magcalApp.session = s;
   for (const type of ['samples', 'coverage', 'change', 'calibrated']) s.addEventListener(type, schedule);
   s.addEventListener('azimuth', onAzimuth);
+  // The figures keep each azimuth's bounding box as samples arrive.
+  s.addEventListener('change', (e) => e.detail.reason === 'discard' && forgetBounds());
   s.addEventListener('turn', (e) => {
     if (s !== state.session) return;
     const here = e.detail.azimuthDeg === s.currentAzimuthDeg;

@@ -1,7 +1,11 @@
 // How the page writes numbers, counts, sizes and user text into HTML.
 
-/** "1 sample", "2 samples", "12,345 samples" (grouping from 10,000). */
-export const num = (n) => (Math.abs(n) >= 10000 ? n.toLocaleString('en-US') : String(n));
+/**
+ * "1 sample", "2 samples", "12,345 samples" (grouping from 10,000). Whole
+ * numbers are grouped here: the first toLocaleString() of a page loads the
+ * locale data, a 20-30 ms pause on the main thread.
+ */
+export const num = (n) => (Math.abs(n) < 10000 ? String(n) : Number.isSafeInteger(n) ? String(n).replace(/\B(?=(\d{3})+$)/g, ',') : n.toLocaleString('en-US'));
 export const plural = (n, one, many = `${one}s`) => `${num(n)} ${n === 1 ? one : many}`;
 /** A file size: "12 KB", "3.4 MB", "52 MB". */
 export const MiB = (b) => (b < 1048576 ? `${Math.max(1, Math.round(b / 1024))} KB` : `${(b / 1048576).toFixed(b < 10485760 ? 1 : 0)} MB`);

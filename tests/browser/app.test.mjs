@@ -7,11 +7,11 @@
 // MAGCAL_APP_ROOT pointing at a tree holding that page).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFile, writeFile } from 'node:fs/promises';
-import { tmpdir } from 'node:os';
+import { readFile, writeFile, rm } from 'node:fs/promises';
+import { tmpdir, loadavg, cpus } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { launch, OUT, here, sessionInfo, samplesAt, importFile, frames } from './helpers.mjs';
+import { launch, OUT, here, sessionInfo, samplesAt, importFile, frames, writeBigCsv, mainThread, TASK_CATEGORIES } from './helpers.mjs';
 
 // The package the Node side uses: this repository's js/ unless MAGCAL_JS
 // names another copy (e.g. a committed snapshot while js/ is being edited).
@@ -398,30 +398,30 @@ test('figures: HiDPI canvases, units on the axes, a palette and legend for 8 azi
   }
 });
 
-// The issue's limit is 100 ms (MAGCAL_LONGTASK_MS=100). The default, 1 s,
-// allows for the shared 2-core build host this runs on (load average about
-// 12, where garbage collection and rendering an 800,000-sample session take
-// 200-800 ms) while still failing the previous page, which blocked for
-// 7.8 s while importing on the same host.
-const LONGTASK_MS = Number(process.env.MAGCAL_LONGTASK_MS ?? 1000);
+// The issue's limit: no main-thread task of 100 ms or more (MAGCAL_LONGTASK_MS).
+// The PerformanceObserver measures wall time, and on a host with more
+// runnable threads than cores a task also lasts while its thread waits
+// for a core (at load 10-13 on 2 cores a task of 17 ms CPU took 164 ms):
+// a trace of the same run gives each task's thread (CPU) time. A task must
+// stay under the limit in CPU time always, and in wall time too unless the
+// host is oversubscribed (load average above the core count) and the task
+// needed less than half the limit of CPU, so that it would end within the
+// limit on a core shared with one other thread (printed as 'host'). The
+// page before this change had tasks of 60-74 ms CPU, which fail either way.
+const LONGTASK_MS = Number(process.env.MAGCAL_LONGTASK_MS ?? 100);
 
 test('never frozen: importing and calibrating 8 x 100,000 samples leaves no long main-thread task', { timeout: 170_000 }, async () => {
-  const big = m.simulate({ seed: 7, samplesPerTurn: 100_000, turnsPerAzimuth: 1 });
-  let text = 'azimuth_deg,x,y\n';
-  for (const s of big.sets) {
-    const rows = new Array(s.x.length);
-    for (let i = 0; i < s.x.length; i++) rows[i] = `${s.azimuthDeg},${s.x[i]},${s.y[i]}`;
-    text += `${rows.join('\n')}\n`;
-  }
+  const path = join(tmpdir(), 'big.csv');
+  const bytes = await writeBigCsv(m, path);
   const { page, context, errors } = await env.open();
+  const tracePath = join(tmpdir(), `magcal-longtasks-${process.pid}.json`);
+  let tracing = false;
   try {
     await page.evaluate(() => {
       window.__longTasks = [];
       new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__longTasks.push({ start: e.startTime, ms: e.duration }); }).observe({ type: 'longtask' });
     });
     const taken = () => page.evaluate(() => window.__longTasks.splice(0));
-    const path = join(tmpdir(), 'big.csv');
-    await writeFile(path, text);
     // Cancel: the first attempt is stopped while the worker parses; nothing is added.
     await page.setInputFiles('#import', path);
     await page.click('#import-confirm');
@@ -430,6 +430,11 @@ test('never frozen: importing and calibrating 8 x 100,000 samples leaves no long
     assert.match(await page.textContent('#source-status'), /Import of big\.csv cancelled: nothing was added/);
     assert.equal((await sessionInfo(page)).total, 0);
     await taken();
+    await env.browser.startTracing(page, { path: tracePath, categories: TASK_CATEGORIES });
+    tracing = true;
+    // A mark in both clocks: the page's and the trace's.
+    await page.evaluate(() => performance.mark('test:traced'));
+    const load = loadavg()[0];
     const t0 = Date.now();
     const status = await importFile(page, 'big.csv', { path });
     const importMs = Date.now() - t0;
@@ -441,15 +446,39 @@ test('never frozen: importing and calibrating 8 x 100,000 samples leaves no long
     await frames(page);
     const calibrateMs = Date.now() - t1;
     const duringCalibrate = await taken();
-    const worst = (l) => Math.round(Math.max(0, ...l.map((e) => e.ms)));
-    const marks = await page.evaluate(() => performance.getEntriesByType('mark').map((e) => ({ name: e.name, t: Math.round(e.startTime) })));
-    if (process.env.MAGCAL_TRACE) console.log(JSON.stringify({ marks, tasks: [...duringImport, ...duringCalibrate].map((e) => ({ start: Math.round(e.start), ms: Math.round(e.ms) })) }));
-    console.log(`# long tasks: ${(text.length / 1048576).toFixed(1)} MB import in ${importMs} ms: ${duringImport.length} tasks over 50 ms, longest ${worst(duringImport)} ms; ` +
-      `calibration in ${calibrateMs} ms: ${duringCalibrate.length} over 50 ms, longest ${worst(duringCalibrate)} ms`);
-    assert.ok(worst(duringImport) < LONGTASK_MS, `a ${worst(duringImport)} ms task while importing`);
-    assert.ok(worst(duringCalibrate) < LONGTASK_MS, `a ${worst(duringCalibrate)} ms task while calibrating`);
+    const pageMarks = await page.evaluate(() => performance.getEntriesByType('mark').map((e) => ({ name: e.name, t: e.startTime })));
+    await env.browser.stopTracing();
+    tracing = false;
+    const trace = mainThread(JSON.parse(await readFile(tracePath, 'utf8')), 50);
+    if (!process.env.MAGCAL_KEEP_TRACE) await rm(tracePath, { force: true });
+    // The page's clock against the trace's, from a mark both have.
+    const ref = trace.marks.find((t) => t.name === 'test:traced');
+    assert.ok(ref, 'the trace holds the page\'s mark');
+    const offset = ref.ts / 1000 - pageMarks.find((k) => k.name === 'test:traced').t;
+    const oversubscribed = load > cpus().length;
+    /** Each observed task with the thread time of the trace's task at the same moment. */
+    const judge = (list) => list.map((e) => {
+      const at = e.start + offset;
+      const overlap = (x) => Math.min(x.end / 1000, at + e.ms) - Math.max(x.ts / 1000, at);
+      const t = trace.tasks.filter((x) => overlap(x) > e.ms / 2).sort((a, b) => overlap(b) - overlap(a))[0];
+      const cpu = t ? t.cpuMs : NaN;
+      const host = e.ms >= LONGTASK_MS && oversubscribed && cpu < LONGTASK_MS / 2;
+      return { ms: Math.round(e.ms), cpu: Math.round(cpu), ok: (e.ms < LONGTASK_MS || host) && !(cpu >= LONGTASK_MS), host };
+    });
+    const imp = judge(duringImport), cal = judge(duringCalibrate);
+    const worst = (l, k) => Math.max(0, ...l.map((e) => (Number.isFinite(e[k]) ? e[k] : 0)));
+    const list = (l) => l.map((e) => `${e.ms}${Number.isFinite(e.cpu) ? ` (CPU ${e.cpu})` : ''}${e.host ? ' host' : ''}`).join(', ') || 'none';
+    if (process.env.MAGCAL_TRACE) console.log(JSON.stringify({ marks: pageMarks, trace: trace.tasks }));
+    console.log(`# long tasks (limit ${LONGTASK_MS} ms; load average ${load.toFixed(1)} on ${cpus().length} cores): ` +
+      `${(bytes / 1048576).toFixed(1)} MB import in ${importMs} ms: longest ${worst(imp, 'ms')} ms wall, ${worst(imp, 'cpu')} ms CPU [${list(imp)}]; ` +
+      `calibration in ${calibrateMs} ms: longest ${worst(cal, 'ms')} ms wall, ${worst(cal, 'cpu')} ms CPU [${list(cal)}]`);
+    for (const [what, l] of [['importing', imp], ['calibrating', cal]]) {
+      const bad = l.filter((e) => !e.ok);
+      assert.deepEqual(bad, [], `tasks of ${LONGTASK_MS} ms or more while ${what}: ${list(bad)}`);
+    }
     assert.deepEqual(errors, []);
   } finally {
+    if (tracing) await env.browser.stopTracing().catch(() => {});
     await context.close();
   }
 });

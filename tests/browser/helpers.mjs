@@ -3,21 +3,20 @@
 // steps a person takes (import a file and confirm its preview).
 // MAGCAL_APP_ROOT serves another tree (e.g. the previous page, to check
 // that a test fails there); MAGCAL_OUT moves the screenshots.
-import { mkdir } from 'node:fs/promises';
+import { mkdir, writeFile } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../examples/browser/serve.mjs';
+import { CHROMIUM_FLAGS } from '../../js/test/helpers/static-server.js';
 
 export const here = (p) => fileURLToPath(new URL(p, import.meta.url));
 export const OUT = process.env.MAGCAL_OUT ?? here('./out/');
-const FLAGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-  '--disable-sync', '--no-first-run', '--disable-quic'];
 
 /** One server and one browser for a test file. */
 export async function launch() {
   await mkdir(OUT, { recursive: true });
   const server = await startServer({ root: process.env.MAGCAL_APP_ROOT ?? here('../..'), port: 0 });
-  const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: FLAGS });
+  const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: CHROMIUM_FLAGS });
   return {
     server, browser,
     /** A fresh profile (empty localStorage) with the mock serial port and the page loaded. */
@@ -74,5 +73,53 @@ export async function importFile(page, name, text, { confirm = true, mode = 'app
   return page.textContent('#source-status');
 }
 
-/** Waits for the page to have rendered (two animation frames). */
-export const frames = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+/** Waits for the page to have rendered: its redraw, then the figures over two more animation frames. */
+export const frames = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => requestAnimationFrame(r)))));
+
+/**
+ * Writes the never-frozen test's input to `path`: the simulator's 8 azimuths
+ * of 100,000 samples each (seed 7) as 'azimuth_deg,x,y' (10.5 MB).
+ * @returns {Promise<number>} its size in bytes
+ */
+export async function writeBigCsv(m, path) {
+  const big = m.simulate({ seed: 7, samplesPerTurn: 100_000, turnsPerAzimuth: 1 });
+  let text = 'azimuth_deg,x,y\n';
+  for (const s of big.sets) {
+    const rows = new Array(s.x.length);
+    for (let i = 0; i < s.x.length; i++) rows[i] = `${s.azimuthDeg},${s.x[i]},${s.y[i]}`;
+    text += `${rows.join('\n')}\n`;
+  }
+  await writeFile(path, text);
+  return text.length;
+}
+
+/** Trace categories for main-thread tasks with their thread (CPU) time and the page's marks. */
+export const TASK_CATEGORIES = ['devtools.timeline', 'toplevel', 'blink.user_timing'];
+
+/**
+ * The page's main thread in a Chromium trace (the CrRendererMain with the
+ * most events): its events, its top-level tasks of at least `minMs`
+ * ({ts, end (µs, trace clock), wallMs, cpuMs}) and the page's
+ * performance.mark()s ({name, ts}).
+ */
+export function mainThread(trace, minMs = 50) {
+  const events = trace.traceEvents ?? trace;
+  const names = new Map();
+  for (const e of events) if (e.ph === 'M' && e.name === 'thread_name') names.set(`${e.pid}:${e.tid}`, e.args.name);
+  const byThread = new Map();
+  for (const e of events) {
+    const k = `${e.pid}:${e.tid}`;
+    if (names.get(k) !== 'CrRendererMain') continue;
+    if (!byThread.has(k)) byThread.set(k, []);
+    byThread.get(k).push(e);
+  }
+  const [key, own] = [...byThread].sort((a, b) => b[1].length - a[1].length)[0];
+  const x = own.filter((e) => e.ph === 'X');
+  const runs = x.filter((e) => e.name === 'ThreadControllerImpl::RunTask' || e.name === 'RunTask').sort((a, b) => a.ts - b.ts);
+  // Outermost tasks only (a nested run loop runs tasks inside a task).
+  const outer = [];
+  for (const t of runs) if (!outer.length || t.ts >= outer.at(-1).ts + outer.at(-1).dur) outer.push(t);
+  const tasks = outer.filter((t) => t.dur / 1000 >= minMs).map((t) => ({ ts: t.ts, end: t.ts + t.dur, wallMs: t.dur / 1000, cpuMs: (t.tdur ?? t.dur) / 1000 }));
+  const marks = own.filter((e) => e.cat?.includes('blink.user_timing')).map((e) => ({ name: e.name, ts: e.ts }));
+  return { key, events: x, tasks, marks };
+}
