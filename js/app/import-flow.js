@@ -190,7 +190,7 @@ export async function runImport() {
     run.hidden = true;
     if (!replace && !state.restorePending && target === state.session) {
       startSaver();
-      if (added) saveNow({ force: true });
+      if (added) saveNow();
     }
   }
   const name = p.file.name;

@@ -1,12 +1,17 @@
 // The session kept in this browser (localStorage) so a reload loses
 // nothing: saved 300 ms after each change, never during the restore offer
-// or while an import adds samples, and flushed on pagehide.
-import { createSessionStore, autoSave } from '../src/capture/index.js';
+// or while an import adds samples, and flushed on pagehide. A session of
+// 5,000 samples or more is serialised in a worker (session-worker.js): on
+// the main thread it cost about 10 ms per 1,000 samples, a task of about
+// 1 s for 100,000; only the localStorage write itself stays here.
+import { createSessionStore } from '../src/capture/index.js';
 import { state } from './page.js';
 import { plural } from './text.js';
 import { saved } from './status.js';
 
 export const store = createSessionStore();
+/** From this many samples the document is written in the worker. */
+const WORKER_FROM = 5000;
 let saver = null;
 
 /**
@@ -14,56 +19,144 @@ let saver = null;
  * 32 characters a sample. Larger sessions are refused from the count alone,
  * without serialising megabytes every 300 ms.
  */
-let nextSaveAt = 0;
-let deferredSave = null;
-let lastSave = null;
-const sizedStore = {
-  save(s) {
-    const estimate = 32 * s.totalSamples + 4096;
-    if (estimate > store.maxChars * 1.05)
-      return { ok: false, reason: 'too-large', chars: estimate, samples: s.totalSamples,
-        message: `the session (${plural(s.totalSamples, 'sample')}, about ${(estimate / 1e6).toFixed(1)} M characters) is larger than this browser's ${(store.maxChars / 1e6).toFixed(1)} M-character storage: it is NOT saved here, export it (Export session)` };
-    // Serialising costs about 7 ms per 1,000 samples on the main thread:
-    // a large session is saved at most 5 % of the time (a deferred save
-    // runs later, and on pagehide at the latest).
-    const now = performance.now();
-    if (lastSave && now < nextSaveAt) {
-      clearTimeout(deferredSave);
-      deferredSave = setTimeout(() => { deferredSave = null; saver?.flush(); }, nextSaveAt - now);
-      return lastSave;
-    }
-    const r = store.save(s);
-    const cost = performance.now() - now;
-    nextSaveAt = performance.now() + Math.max(0, 20 * cost - 300);
-    lastSave = r;
-    return r;
-  },
-};
+function tooLarge(s) {
+  const estimate = 32 * s.totalSamples + 4096;
+  if (estimate <= store.maxChars * 1.05) return null;
+  return { ok: false, reason: 'too-large', chars: estimate, samples: s.totalSamples,
+    message: `the session (${plural(s.totalSamples, 'sample')}, about ${(estimate / 1e6).toFixed(1)} M characters) is larger than this browser's ${(store.maxChars / 1e6).toFixed(1)} M-character storage: it is NOT saved here, export it (Export session)` };
+}
 
-/** Saves the page's session after each change from now on. */
+// ---- The document in a worker -----------------------------------------------
+
+let worker = null;
+let nextId = 1;
+const waiting = new Map();
+
+function sessionWorker() {
+  if (worker) return worker;
+  worker = new Worker(new URL('./session-worker.js', import.meta.url), { type: 'module' });
+  worker.onmessage = (e) => {
+    const w = waiting.get(e.data.id);
+    waiting.delete(e.data.id);
+    if (e.data.error) w?.reject(new Error(e.data.error));
+    else w?.resolve(e.data.text);
+  };
+  worker.onerror = (e) => {
+    for (const w of waiting.values()) w.reject(new Error(`session worker failed: ${e.message ?? e}`));
+    waiting.clear();
+    worker = null;
+  };
+  return worker;
+}
+
+/**
+ * The session's magcal.session text (what JSON.stringify(session) gives):
+ * written in the worker for a large session, here for a small one.
+ * @returns {Promise<string>}
+ */
+export function sessionText(s) {
+  if (s.totalSamples < WORKER_FROM) return Promise.resolve(JSON.stringify(s));
+  let w;
+  try {
+    w = sessionWorker();
+  } catch {
+    return Promise.resolve(JSON.stringify(s));
+  }
+  // Copies of the columns (a few ms for 100,000 samples), transferred.
+  const sets = s.azimuthsDeg.map((a) => {
+    const set = s.sets.get(a);
+    return { azimuthDeg: a, selection: set.selection, x: set.x.view().slice(), y: set.y.view().slice(), t: set.t.view().slice() };
+  });
+  const meta = {
+    createdAt: s.createdAt, options: s.options, azimuthsDeg: [...s.azimuthsDeg], currentAzimuthDeg: s.currentAzimuthDeg,
+    sourceFormat: s.sourceFormat, totalSamples: s.totalSamples, calibration: s.calibration, calibrationCurrent: s.calibrationCurrent,
+  };
+  const id = nextId++;
+  return new Promise((resolve, reject) => {
+    waiting.set(id, { resolve, reject });
+    w.postMessage({ id, meta, sets }, sets.flatMap((c) => [c.x.buffer, c.y.buffer, c.t.buffer]));
+  });
+}
+
+/** Stores a document's text as the store does (same outcomes and messages). */
+function storeText(s, text) {
+  const samples = s.totalSamples;
+  if (text.length > store.maxChars)
+    return { ok: false, reason: 'too-large', chars: text.length, samples,
+      message: `the session (${text.length} characters, ${samples} samples) is larger than the ${store.maxChars}-character storage budget: it is NOT saved, export it` };
+  try {
+    // The one part left on the main thread (workers have no localStorage):
+    // 90-220 ms for the 3.2 M characters of 100,000 samples.
+    performance.mark('save:write');
+    localStorage.setItem(store.key, text);
+    performance.measure('save:write', 'save:write');
+  } catch (e) {
+    return { ok: false, reason: 'quota', chars: text.length, samples,
+      message: `browser storage is full (${e.name || 'error'}): the session (${samples} samples) is NOT saved, export it; the capture goes on in memory` };
+  }
+  return { ok: true, chars: text.length, samples, savedAt: new Date().toISOString() };
+}
+
+// ---- Saving after changes -----------------------------------------------------
+
+/** One save of `s` now: here for a small session (or `sync`), else in the worker, one at a time. */
+function save(sv, { sync = false } = {}) {
+  const s = sv.session;
+  const refused = tooLarge(s);
+  if (refused) return saved(refused);
+  if (sync || s.totalSamples < WORKER_FROM) return saved(store.save(s));
+  if (sv.inFlight) {
+    sv.again = true;
+    return;
+  }
+  sv.inFlight = sessionText(s).then((text) => {
+    // Not written once the page has moved on (another session, the restore offer).
+    if (saver === sv && !state.restorePending) saved(storeText(s, text));
+  }, (e) => {
+    if (saver === sv) saved(store.save(s));
+    console.warn(`magcal: the session worker failed (${e.message}); saved on the page`);
+  }).finally(() => {
+    sv.inFlight = null;
+    if (sv.again && saver === sv) {
+      sv.again = false;
+      save(sv);
+    }
+  });
+}
+
+/** Saves the page's session 300 ms after each change from now on. */
 export function startSaver() {
-  saver?.stop();
-  saver = autoSave(state.session, sizedStore, { delayMs: 300, onResult: saved });
+  stopSaver();
+  const sv = { session: state.session, timer: null, inFlight: null, again: false };
+  sv.onChange = () => {
+    if (sv.timer === null) sv.timer = setTimeout(() => { sv.timer = null; save(sv); }, 300);
+  };
+  sv.session.addEventListener('change', sv.onChange);
+  saver = sv;
 }
 
 /** No more saves until startSaver() (a new session, the restore offer, an import adding samples). */
 export function stopSaver() {
-  saver?.stop();
+  if (!saver) return;
+  saver.session.removeEventListener('change', saver.onChange);
+  clearTimeout(saver.timer);
   saver = null;
 }
 
-/** Saves now (a pending change, or `force`: at once even for a large session). */
-export function saveNow({ force = false } = {}) {
+/** Saves now (a new session at once, an import's samples in one save at its end). */
+export function saveNow() {
   if (!saver) return;
-  if (force) nextSaveAt = 0;
-  saver.flush();
+  clearTimeout(saver.timer);
+  saver.timer = null;
+  save(saver);
 }
 
-/** A reload or a closed tab: save what the debounce has not written yet. */
+/** A reload or a closed tab: save what is not written yet, here and now (a worker would not finish). */
 export function saveOnPagehide() {
   addEventListener('pagehide', () => {
-    if (!saver || !(saver.pending || deferredSave)) return;
-    nextSaveAt = 0;
-    saver.flush();
+    if (!saver || !(saver.timer !== null || saver.inFlight || saver.again)) return;
+    clearTimeout(saver.timer);
+    saver.timer = null;
+    save(saver, { sync: true });
   });
 }

@@ -8,12 +8,18 @@ import { plural } from './text.js';
 import { setAction } from './status.js';
 import { toast } from './undo.js';
 import { replaceSession } from './sessions.js';
+import { sessionText } from './saving.js';
 
-export function exportSession() {
+export async function exportSession() {
   const session = state.session;
   const stamp = new Date().toISOString().replace(/[:]/g, '-').replace(/\..*/, '');
-  download(`magcal-session-${stamp}.json`, JSON.stringify(session), 'application/json');
-  toast(`Session exported: ${plural(session.totalSamples, 'sample')} as a magcal.session file.`);
+  try {
+    // Written in the session worker when large (25 M characters for 800,000 samples).
+    download(`magcal-session-${stamp}.json`, await sessionText(session), 'application/json');
+    toast(`Session exported: ${plural(session.totalSamples, 'sample')} as a magcal.session file.`);
+  } catch (e) {
+    setAction(`The session could not be exported: ${e.message}`, 'error');
+  }
 }
 
 export async function openSessionFile(file) {
