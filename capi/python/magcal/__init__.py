@@ -96,8 +96,30 @@ def _options(method=None, fit=None, document=False, **extra):
     return o
 
 
-class Calibration:
+class _Handle:
+    """Owns one library handle: close(), `with`, or the garbage collector frees it."""
+
+    _h = C.c_void_p()
+    _free = None  # the magcal_*_free function's name
+
+    def close(self):
+        if self._h:
+            getattr(_lib, self._free)(self._h)
+            self._h = C.c_void_p()
+
+    __del__ = close
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+class Calibration(_Handle):
     """K (2x2) and b (2,), with the report when it came from calibrate()."""
+
+    _free = "magcal_calibration_free"
 
     def __init__(self, handle, report=None):
         self._h = C.c_void_p(handle)
@@ -144,13 +166,6 @@ class Calibration:
     def tracker(self, **options):
         return Tracker(self, **options)
 
-    def close(self):
-        if self._h:
-            _lib.magcal_calibration_free(self._h)
-            self._h = C.c_void_p()
-
-    __del__ = close
-
     def __repr__(self):
         return f"Calibration(K={self.K.tolist()}, b={self.b.tolist()}, grade={self.grade!r})"
 
@@ -178,7 +193,8 @@ def _sets(sets):
         x, y = _f64(x, "x"), _f64(y, "y")
         if x.shape != y.shape:
             raise _ERRORS[8](f"azimuth {a}: x has {x.size} samples, y {y.size}")
-        az.append(float(a)), xs.append(x), ys.append(y)
+        az.append(np.nan if isinstance(a, str) else float(a))  # a label: its angle is unknown
+        xs.append(x), ys.append(y)
     counts = np.array([x.size for x in xs], dtype=np.uintp)
     xy, at = np.empty((int(counts.sum()), 2)), 0
     for x, y in zip(xs, ys):
@@ -190,7 +206,8 @@ def _sets(sets):
 def calibrate(sets, method=None, fit=None, document=False, **options):
     """Multi-azimuth calibration; `sets` is [(azimuth_deg, x, y), ...],
     {azimuth_deg: (x, y)} with NumPy arrays (or anything np.asarray takes),
-    or the SampleSets of group_by_azimuth (passed to the library as they are)."""
+    or the SampleSets of group_by_azimuth (passed to the library as they are).
+    A str key is a label: a set whose azimuth is unknown (NaN)."""
     xy, counts, az = _sets(sets)
     o = _options(method, fit, document, **options)
     rep = C.c_void_p()
@@ -204,8 +221,10 @@ def calibrate(sets, method=None, fit=None, document=False, **options):
         _lib.magcal_report_free(rep)
 
 
-class Tracker:
+class Tracker(_Handle):
     """Run-time re-centring tracker (C API magcal_tracker_*); close() or `with`."""
+
+    _free = "magcal_tracker_free"
 
     def __init__(self, calibration, **options):
         o = _lib.magcal_tracker_default_options()
@@ -231,18 +250,6 @@ class Tracker:
         _check(_lib.magcal_tracker_offset(self._h, o))
         return np.array(o[:])
 
-    def close(self):
-        if self._h:
-            _lib.magcal_tracker_free(self._h)
-            self._h = C.c_void_p()
-
-    __del__ = close
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
 
 def parse(data, time=True, line=True):

@@ -26,7 +26,8 @@ def simulate(n_per_set=720, noise=1.0, seed=1, azimuths=range(0, 360, 45)):
 def test_the_wheel_carries_its_library():
     assert os.path.exists(os.path.join(os.path.dirname(magcal.__file__), "libmagcal.so"))
     assert "site-packages" in magcal.__file__
-    assert magcal.version() == "0.2.0"
+    from importlib.metadata import version
+    assert magcal.version() == version("magcal")  # the wheel is versioned as the library it carries
 
 
 def test_calibrate_recovers_b_and_the_shape_of_K():
@@ -102,3 +103,110 @@ def test_one_million_samples_without_python_loops():
     dt = time.perf_counter() - t0
     print(f"\ncalibrate 1,000,000 samples: {dt:.3f} s")
     assert np.abs(cal.b - B_TRUE).max() < 0.1
+
+
+# ---- the parse path: read/parse -> columns -> SampleSets -> calibrate ------
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "examples", "data")
+BUNDLED = ["capture.csv", "rig-session.csv", "labelled-keyvalue.txt", "motioncal-raw.txt"]
+SAMPLE = np.dtype([("x", "f8"), ("y", "f8"), ("azimuth_deg", "f8"), ("t", "f8"), ("line", "u8")])
+
+
+def previous_parse(data):
+    """The package's earlier path, kept here as the reference: the 40-byte
+    magcal_sample records through magcal_parser_take_labelled, split into
+    columns by NumPy."""
+    lib, C = magcal._lib, magcal._abi.C
+    lib.magcal_parser_take_labelled.argtypes = [C.c_void_p, C.c_void_p, C.c_void_p, C.c_size_t,
+                                                C.POINTER(C.c_size_t)]
+    p = C.c_void_p()
+    assert lib.magcal_parser_create(None, C.byref(p)) == 0
+    parts, labels = [], []
+    try:
+        assert lib.magcal_parser_feed(p, data, len(data)) == 0
+        assert lib.magcal_parser_finish(p) == 0
+        n = lib.magcal_parser_pending(p)
+        buf, lab, got = np.empty(n, dtype=SAMPLE), np.empty(n, dtype=np.int32), C.c_size_t()
+        if n:
+            assert lib.magcal_parser_take_labelled(p, buf.ctypes.data, lab.ctypes.data, n, C.byref(got)) == 0
+        parts = buf[:got.value]
+        labels = lab[:got.value]
+    finally:
+        lib.magcal_parser_free(p)
+    return parts, labels
+
+
+def loop_grouping(s, labels, names):
+    """The CLI's grouping written as a Python loop over samples (the reference)."""
+    groups = {}
+    for x, y, az, lab in zip(s["x"], s["y"], s["azimuth_deg"], labels):
+        key = names[lab] if lab >= 0 else (0.0 if np.isnan(az) else float(az))
+        groups.setdefault(key, ([], []))
+        groups[key][0].append(x), groups[key][1].append(y)
+    return {k: (np.array(x), np.array(y)) for k, (x, y) in groups.items()}
+
+
+@pytest.mark.parametrize("name", BUNDLED)
+def test_new_path_equals_previous_path_to_the_last_digit(name):
+    path = os.path.join(DATA, name)
+    data = open(path, "rb").read()
+    ref, ref_labels = previous_parse(data)
+    for p in (magcal.read(path), magcal.parse(data), magcal.read(open(path, "rb"))):
+        assert p["xy"].shape == (ref.size, 2) and p["xy"].flags.c_contiguous
+        assert np.array_equal(p["x"], ref["x"]) and np.array_equal(p["y"], ref["y"])
+        assert np.array_equal(p["azimuth_deg"], ref["azimuth_deg"], equal_nan=True)
+        assert np.array_equal(p["t"], ref["t"], equal_nan=True)
+        assert np.array_equal(p["line"], ref["line"]) and np.array_equal(p["label"], ref_labels)
+    sets = magcal.group_by_azimuth(p)
+    expected = loop_grouping(ref, ref_labels, p["labels"])
+    assert list(sets) == list(expected)
+    for k in expected:
+        assert np.array_equal(sets[k][0], expected[k][0]) and np.array_equal(sets[k][1], expected[k][1])
+    new, old = magcal.calibrate(sets), magcal.calibrate(expected)  # label keys: sets of unknown azimuth
+    assert np.array_equal(new.K, old.K) and np.array_equal(new.b, old.b)
+    assert new.report_json == old.report_json  # every digit of every figure in the report
+
+
+def test_the_bundled_capture_gives_the_native_clis_calibration():
+    cal = magcal.calibrate(magcal.group_by_azimuth(magcal.read(os.path.join(DATA, "capture.csv"))))
+    # magcal calibrate examples/data/capture.csv --json (K and b as printed with 17 digits)
+    assert cal.K.tolist() == [[0.9366205047892822, -0.11194443897749448], [-0.11194443897749447, 1.0810478227206675]]
+    assert cal.b.tolist() == [1499.741330683996, -899.3793445088121]
+
+
+def test_grouping_interleaved_nan_and_labelled_azimuths():
+    text = "azimuth_deg,x,y\n0,1,2\n90,3,4\n0,5,6\n90,9,10\n-0,11,12\n"
+    sets = magcal.group_by_azimuth(magcal.parse(text))
+    assert list(sets) == [0.0, 90.0]  # -0 joins azimuth 0; sets in order of first appearance
+    assert sets[0.0][0].tolist() == [1, 5, 11] and sets[90.0][1].tolist() == [4, 10]
+    assert sets.counts.tolist() == [3, 2] and sets.xy.flags.c_contiguous
+    no_azimuth = magcal.parse("1,2\n3,4\n")
+    assert np.isnan(no_azimuth["azimuth_deg"]).all()
+    assert list(magcal.group_by_azimuth(no_azimuth)) == [0.0]  # unknown azimuth: one set at 0, as the CLI
+    lab = magcal.parse("heading: north mx: 1 my: 2\nheading: east mx: 3 my: 4\nheading: north mx: 5 my: 6\n")
+    assert lab["labels"] == ["north", "east"] and lab["label"].tolist() == [0, 1, 0]
+    sets = magcal.group_by_azimuth(lab)
+    assert list(sets) == ["north", "east"] and sets["north"][0].tolist() == [1, 5]
+    assert np.isnan(sets.azimuth_deg).all()
+    empty = magcal.group_by_azimuth(magcal.parse(b""))
+    assert len(empty) == 0
+    with pytest.raises(magcal.TooFewSamples):
+        magcal.calibrate(empty)
+
+
+def test_a_stream_without_a_size_grows_its_columns_and_keeps_every_sample():
+    import io
+    n = 100_000  # more than the 65,536 samples a stream of unknown size starts with
+    text = "".join(f"{i % 8 * 45},{i},{-i}\n" for i in range(n)).encode()
+    p = magcal.read(io.BytesIO(text), time=False, line=False)
+    assert "t" not in p and "line" not in p
+    assert p["x"].size == n and p["x"][-1] == n - 1 and p["y"][12345] == -12345
+    sets = magcal.group_by_azimuth(p)
+    assert list(sets) == [float(a) for a in range(0, 360, 45)]
+    assert sets[45.0][0][:3].tolist() == [1, 9, 17]
+
+
+def test_rejected_lines_are_reported_with_their_status():
+    p = magcal.parse("azimuth_deg,x,y\n0,1,2\n0,oops,3\n0,4,5\n")
+    assert p["rejected"] == 1 and p["x"].tolist() == [1, 4]
+    (line, code, message), = p["errors"]
+    assert line == 3 and code == "PARSE_ERROR" and "'oops'" in message
