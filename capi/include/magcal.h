@@ -473,6 +473,15 @@ MAGCAL_API magcal_status magcal_parser_select_time(magcal_parser* p, double t_mi
  * entries; may be NULL). A labelled sample's azimuth_deg is NaN. */
 MAGCAL_API magcal_status magcal_parser_take_labelled(magcal_parser* p, magcal_sample* out, int32_t* label_out,
                                                      size_t cap, size_t* n_out);
+/* As magcal_parser_take_labelled, into separate arrays (one per field, as
+ * NumPy and other column stores keep them): sample i's x goes to
+ * x[i * xy_stride] and y to y[i * xy_stride] (xy_stride 1: two plain arrays;
+ * 2 with y = x + 1: the interleaved xy of magcal_calibrate_checked and
+ * magcal_apply), its azimuth_deg, t, line and label (-1 numeric) to [i] of
+ * the arrays given; azimuth_deg, t, line and label may each be NULL. */
+MAGCAL_API magcal_status magcal_parser_take_columns(magcal_parser* p, double* x, double* y, size_t xy_stride,
+                                                    double* azimuth_deg, double* t, uint64_t* line,
+                                                    int32_t* label, size_t cap, size_t* n_out);
 /* Azimuth label `index` (0 .. MAGCAL_PARSER_LABELS - 1), borrowed until
  * magcal_parser_reset or _free; NULL out of range. */
 MAGCAL_API const char* magcal_parser_label(const magcal_parser* p, size_t index);
