@@ -407,7 +407,8 @@ test('figures: HiDPI canvases, units on the axes, a palette and legend for 8 azi
 // host is oversubscribed (load average above the core count) and the task
 // needed less than half the limit of CPU, so that it would end within the
 // limit on a core shared with one other thread (printed as 'host'). The
-// page before this change had tasks of 60-74 ms CPU, which fail either way.
+// page before this change had tasks of 57-74 ms CPU, never excused: it failed
+// in 4 runs out of 4 at load 9.6-11.1.
 const LONGTASK_MS = Number(process.env.MAGCAL_LONGTASK_MS ?? 100);
 
 /** Observes long tasks from now on (PerformanceObserver); `taken()` returns and forgets those seen so far. */
