@@ -502,8 +502,16 @@ export interface Magcal {
   /** h = K (h_m - b) and the roll angle; headingDeg is used with an azimuth offset. */
   /** With options.out ({x, y, rollDeg}, Float64Arrays of at least n) the results are written there and `out` is returned. */
   apply(calibration: Calibration, x: Numbers, y: Numbers, options?: { headingDeg?: number; out?: ApplyResult }): ApplyResult;
-  /** The core's seeded simulator. */
+  /**
+   * The core's seeded simulator. Its code is a second module (dist/magcal_sim.mjs):
+   * createMagcal() loads it unless given `{simulator: 'onDemand'}`; then await
+   * loadSimulator() first, or simulate() throws INVALID_ARGUMENT.
+   */
   simulate(options?: SimulateOptions): Simulation;
+  /** True once the simulator's module is loaded. */
+  readonly simulatorLoaded: boolean;
+  /** Loads the simulator's module (once; later calls resolve at once). Rejects in a web worker's instance, which has none. */
+  loadSimulator(): Promise<void>;
   /** How much of a turn the samples cover around an ellipse. */
   coverage(points: Points, ellipse: EllipseShape): Coverage;
   /** Sample indices where each complete turn starts (the first is 0). */
@@ -538,6 +546,13 @@ export interface CreateMagcalOptions {
   locateFile?: (path: string, prefix: string) => string;
   /** The module's bytes, already fetched or read (no request is made). */
   wasmBinary?: ArrayBuffer | Uint8Array;
+  /**
+   * When the simulator's module (about 40 KB gzip, its wasm inlined) loads:
+   * 'atStart' (default: with the instance, so simulate() works at once) or
+   * 'onDemand' (a page that may never simulate loads the main module only;
+   * call loadSimulator() before simulate()).
+   */
+  simulator?: 'atStart' | 'onDemand';
 }
 
 /**

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Builds the Embind module with Debian's Emscripten into build-wasm/ and
-# copies the .wasm and its ES6 glue into js/dist/. Idempotent: reconfigures
+# Builds the Embind modules with Debian's Emscripten into build-wasm/ and
+# copies them into js/dist/: the main module (magcal_wasm.wasm and its ES6
+# glue magcal_wasm.mjs) and the simulator's, loaded on demand (magcal_sim.mjs,
+# its wasm inlined). Idempotent: reconfigures
 # only when there is no cache, rebuilds only what changed.
 # Env: MAGCAL_WASM_BUILD_DIR (default build-wasm), MAGCAL_WASM_LINK_OPT (-O3).
 set -euo pipefail
@@ -20,11 +22,15 @@ if [ ! -f "$build/CMakeCache.txt" ] || [ -n "${MAGCAL_WASM_LINK_OPT:-}" ]; then
     "-DCMAKE_CROSSCOMPILING_EMULATOR=node;--no-experimental-fetch" \
     "${cfg[@]}" >"$build/configure.log" 2>&1 || { cat "$build/configure.log" >&2; exit 1; }
 fi
-cmake --build "$build" --target magcal_wasm -j2
+cmake --build "$build" --target magcal_wasm magcal_sim -j2
 
+# Each file replaces its old copy by a rename, so a test reading js/dist/
+# meanwhile sees the old file or the new one, never half of one.
 mkdir -p "$dist"
-for f in magcal_wasm.mjs magcal_wasm.wasm; do
-  cmp -s "$build/wasm/$f" "$dist/$f" || cp "$build/wasm/$f" "$dist/$f"
+for f in magcal_wasm.mjs magcal_wasm.wasm magcal_sim.mjs; do
+  if ! cmp -s "$build/wasm/$f" "$dist/$f"; then
+    cp "$build/wasm/$f" "$dist/.$f.new" && mv -f "$dist/.$f.new" "$dist/$f"
+  fi
 done
 
 # The core's option and report tables as data (js/src/generated/): the JS
@@ -40,8 +46,8 @@ if cmp -s "$dist/magcal.bash.new" "$dist/magcal.bash"; then rm "$dist/magcal.bas
 # Sizes, raw and gzip -9; js/test/size.test.mjs compares them with its budget.
 size_of() { stat -c %s "$1"; }
 gz_of() { gzip -9 -c "$1" | wc -c; }
-w=$dist/magcal_wasm.wasm g=$dist/magcal_wasm.mjs
-wr=$(size_of "$w") wg=$(gz_of "$w") gr=$(size_of "$g") gg=$(gz_of "$g")
-printf '{"wasm":{"raw":%d,"gzip":%d},"glue":{"raw":%d,"gzip":%d}}\n' "$wr" "$wg" "$gr" "$gg" >"$dist/sizes.json"
-printf 'build-wasm: magcal_wasm.wasm %d B (gzip -9 %d B), glue magcal_wasm.mjs %d B (gzip -9 %d B), total gzip %d B\n' \
-  "$wr" "$wg" "$gr" "$gg" $((wg + gg))
+w=$dist/magcal_wasm.wasm g=$dist/magcal_wasm.mjs s=$dist/magcal_sim.mjs
+wr=$(size_of "$w") wg=$(gz_of "$w") gr=$(size_of "$g") gg=$(gz_of "$g") sr=$(size_of "$s") sg=$(gz_of "$s")
+printf '{"wasm":{"raw":%d,"gzip":%d},"glue":{"raw":%d,"gzip":%d},"sim":{"raw":%d,"gzip":%d}}\n' "$wr" "$wg" "$gr" "$gg" "$sr" "$sg" >"$dist/sizes.json"
+printf 'build-wasm: magcal_wasm.wasm %d B (gzip -9 %d B), glue magcal_wasm.mjs %d B (gzip -9 %d B), main module gzip %d B; simulator magcal_sim.mjs %d B (gzip -9 %d B), both gzip %d B\n' \
+  "$wr" "$wg" "$gr" "$gg" $((wg + gg)) "$sr" "$sg" $((wg + gg + sg))

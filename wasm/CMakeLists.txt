@@ -1,31 +1,57 @@
-# The Embind module: the core and nothing else. The JS package (js/) wraps it.
+# Two Embind modules over the core; the JS package (js/) wraps them.
+#   magcal_wasm: everything a page needs at start (fits, live fit, coverage,
+#     calibration, apply, tracker, parser).
+#   magcal_sim: the seeded simulator only, loaded on demand (js/src/simulate.js),
+#     so that a page that never simulates does not download it: it is 10.5 KB
+#     gzip of the main module (docs/performance.md, "Size of the web payload").
 # Link level: -Oz gives the smallest .wasm for Eigen code, but -O3 makes a fit
-# about 1.4x native instead of 2.2x for about 8 KB more gzip (docs/toolchain.md,
-# docs/performance.md).
-set(MAGCAL_WASM_LINK_OPT "-O3" CACHE STRING "Optimisation level of the wasm link step")
+# about 1.4x native instead of 2.2x for about 9 KB more gzip (docs/toolchain.md,
+# docs/performance.md), so the main module links at -O3. The simulator is not
+# a hot path in a page and links at -Oz.
+set(MAGCAL_WASM_LINK_OPT "-O3" CACHE STRING "Optimisation level of the main wasm module's link step")
+set(MAGCAL_WASM_SIM_LINK_OPT "-Oz" CACHE STRING "Optimisation level of the simulator module's link step")
 set(MAGCAL_WASM_MAX_MEMORY "1GB" CACHE STRING "Cap on the wasm heap (memory growth stops there)")
 
-add_executable(magcal_wasm
-  bind_fit.cpp
-  bind_calibrate.cpp
-  bind_simulate.cpp
-  bind_parser.cpp)
-target_link_libraries(magcal_wasm PRIVATE magcal::core)
-target_compile_options(magcal_wasm PRIVATE ${MAGCAL_FP_FLAGS} -Wall -Wextra)
-set_target_properties(magcal_wasm PROPERTIES OUTPUT_NAME magcal_wasm SUFFIX ".mjs")
 # ENVIRONMENT=web: 3.1.6's ES6 glue breaks in Node's ESM scope, so Node gets a
 # small entry (js/src/loader.node.js) that hands the .wasm bytes in as wasmBinary.
 # No exception machinery: the core returns status codes, the bindings return
 # {status, message} objects and the JS layer throws.
-target_link_options(magcal_wasm PRIVATE
+set(MAGCAL_WASM_COMMON_LINK_OPTIONS
   --bind
-  ${MAGCAL_WASM_LINK_OPT}
   -sMODULARIZE=1
   -sEXPORT_ES6=1
-  -sEXPORT_NAME=createMagcalModule
   -sENVIRONMENT=web
   -sFILESYSTEM=0
   -sALLOW_MEMORY_GROWTH=1
   -sMAXIMUM_MEMORY=${MAGCAL_WASM_MAX_MEMORY}
-  -sINCOMING_MODULE_JS_API=[wasmBinary,locateFile,instantiateWasm,print,printErr,onAbort]
   -sDISABLE_EXCEPTION_CATCHING=1)
+
+add_executable(magcal_wasm
+  bind_fit.cpp
+  bind_calibrate.cpp
+  bind_parser.cpp)
+target_link_libraries(magcal_wasm PRIVATE magcal::core)
+target_compile_options(magcal_wasm PRIVATE ${MAGCAL_FP_FLAGS} -Wall -Wextra)
+set_target_properties(magcal_wasm PROPERTIES OUTPUT_NAME magcal_wasm SUFFIX ".mjs")
+target_link_options(magcal_wasm PRIVATE
+  ${MAGCAL_WASM_COMMON_LINK_OPTIONS}
+  ${MAGCAL_WASM_LINK_OPT}
+  -sEXPORT_NAME=createMagcalModule
+  -sINCOMING_MODULE_JS_API=[wasmBinary,locateFile,instantiateWasm,print,printErr,onAbort])
+
+# SINGLE_FILE (the .wasm inlined as base64 in the glue, about 8 KB gzip more
+# than two files): the module on demand is one ES module, found by whatever
+# resolves the package's dynamic import (Node, a browser, Vite, esbuild)
+# without a second wasm URL for the caller to pass. emmalloc: 1.6 KB gzip
+# smaller than dlmalloc; the simulator allocates a few large arrays per call.
+add_executable(magcal_sim bind_simulate.cpp)
+target_link_libraries(magcal_sim PRIVATE magcal::core)
+target_compile_options(magcal_sim PRIVATE ${MAGCAL_FP_FLAGS} -Wall -Wextra)
+set_target_properties(magcal_sim PROPERTIES OUTPUT_NAME magcal_sim SUFFIX ".mjs")
+target_link_options(magcal_sim PRIVATE
+  ${MAGCAL_WASM_COMMON_LINK_OPTIONS}
+  ${MAGCAL_WASM_SIM_LINK_OPT}
+  -sEXPORT_NAME=createMagcalSimModule
+  -sSINGLE_FILE=1
+  -sMALLOC=emmalloc
+  -sINCOMING_MODULE_JS_API=[print,printErr,onAbort])

@@ -132,10 +132,31 @@ function checkLineCounts(input) {
  * Builds the API object over a loaded module (see index.d.ts for the docs
  * of each member).
  * @param {any} mod the Embind module
+ * @param {() => Promise<any>} [loadSim] loads the simulator's module (a
+ *   second wasm, loaded on demand: a page that never simulates does not
+ *   download it)
  */
-export function makeApi(mod) {
+export function makeApi(mod, loadSim) {
   const state = { broken: false };
   const call = (fn) => guarded(state, fn);
+  /** The simulator's module once loaded, its trap state, and the load under way. */
+  let sim = null;
+  let simState = { broken: false };
+  /** @type {Promise<void> | null} */
+  let simLoading = null;
+  const simCall = (fn) => {
+    try {
+      return guarded(simState, fn);
+    } finally {
+      // A trap leaves only the simulator's module unusable: the next
+      // loadSimulator() loads a fresh one.
+      if (simState.broken) {
+        sim = null;
+        simLoading = null;
+        simState = { broken: false };
+      }
+    }
+  };
   const names = mod.enumNames();
   const defaults = mod.defaultOptions('default');
   const documentDefaults = mod.defaultOptions('document');
@@ -225,9 +246,38 @@ export function makeApi(mod) {
       return { x: r.subarray(0, n), y: r.subarray(n, 2 * n), rollDeg: r.subarray(2 * n, 3 * n) };
     },
 
-    /** The core's seeded simulator with ground truth. */
+    /**
+     * The core's seeded simulator with ground truth. Its code is a second
+     * module: createMagcal() loads it unless given {simulator: 'onDemand'},
+     * in which case loadSimulator() must have resolved first.
+     */
     simulate(options) {
-      return simulateWith(mod, call, options);
+      if (!sim)
+        throw new MagcalError('INVALID_ARGUMENT', loadSim
+          ? 'the simulator is a module loaded on demand and is not loaded yet: await magcal.loadSimulator() first (or createMagcal() without {simulator: \'onDemand\'})'
+          : 'the simulator is not available in this instance (a worker loads the main module only)');
+      return simulateWith(sim, simCall, options);
+    },
+
+    /** True once the simulator's module is loaded (simulate() works). */
+    get simulatorLoaded() {
+      return sim !== null;
+    },
+
+    /** Loads the simulator's module (once; later calls resolve at once). */
+    loadSimulator() {
+      if (!loadSim) return Promise.reject(new MagcalError('INVALID_ARGUMENT', 'the simulator is not available in this instance (a worker loads the main module only)'));
+      if (!simLoading)
+        simLoading = loadSim().then(
+          (m) => {
+            sim = m;
+          },
+          (e) => {
+            simLoading = null;
+            throw new Error(`magcal: cannot load the simulator module (dist/magcal_sim.mjs): ${e && e.message}`);
+          },
+        );
+      return simLoading;
     },
 
     /** Arc of a turn the points cover around `ellipse`. */

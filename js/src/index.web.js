@@ -4,12 +4,12 @@
  * esbuild, webpack): it pulls in no worker; workers are in `magcal/worker`.
  * @module magcal
  */
-import { loadModule } from './loader.web.js';
+import { loadModule, loadSimModule } from './loader.web.js';
 import { instanceFactory } from './instance.js';
 
 /**
  * Loads the wasm module once per wasm source and resolves to the API object.
  * @type {(options?: import('../index.d.ts').CreateMagcalOptions) => Promise<import('../index.d.ts').Magcal>}
  */
-export const createMagcal = instanceFactory(loadModule);
+export const createMagcal = instanceFactory(loadModule, loadSimModule);
 export * from './common.js';

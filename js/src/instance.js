@@ -9,22 +9,26 @@ import { instanceKey, loaderOptions } from './loader.options.js';
 
 /**
  * @param {(options: import('./loader.options.js').LoaderOptions) => Promise<any>} load
+ * @param {() => Promise<any>} [loadSim] loads the simulator's module (none: simulate() is not available)
  * @returns {(options?: unknown) => Promise<any>} createMagcal
  */
-export function instanceFactory(load) {
+export function instanceFactory(load, loadSim) {
   /** @type {Map<unknown, Promise<any>>} */
   const pending = new Map();
   return async function createMagcal(options) {
     const o = loaderOptions(options);
     const key = instanceKey(o);
     const p = pending.get(key);
-    if (p) {
-      const api = await p.catch(() => null);
-      if (api && !api.aborted) return api;
+    let api = p ? await p.catch(() => null) : null;
+    if (!api || api.aborted) {
+      // First call, a failed load, or a module that trapped: (re)load.
+      const next = load(o).then((mod) => makeApi(mod, loadSim));
+      pending.set(key, next);
+      api = await next;
     }
-    // First call, a failed load, or a module that trapped: (re)load.
-    const next = load(o).then(makeApi);
-    pending.set(key, next);
-    return next;
+    // The simulator's module comes with the instance unless the caller
+    // defers it ({simulator: 'onDemand'}: the page loads the main module only).
+    if (loadSim && o.simulator !== 'onDemand') await api.loadSimulator();
+    return api;
   };
 }

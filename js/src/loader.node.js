@@ -45,3 +45,13 @@ export async function loadModule(o = {}) {
   }
   return factory({ wasmBinary });
 }
+
+/**
+ * The simulator's module (built with its wasm inlined: one file, no bytes to
+ * hand over), loaded on demand by magcal.loadSimulator().
+ * @returns {Promise<any>} the Embind module
+ */
+export async function loadSimModule() {
+  const { default: factory } = await import(new URL('magcal_sim.mjs', dist).href);
+  return factory();
+}

@@ -5,10 +5,14 @@
  */
 import { invalid } from './errors.js';
 
-const KEYS = ['wasmUrl', 'locateFile', 'wasmBinary'];
+/** Where the main module's wasm comes from (one of them at most). */
+const SOURCES = ['wasmUrl', 'locateFile', 'wasmBinary'];
+const KEYS = [...SOURCES, 'simulator'];
+/** When the simulator's module loads: with the instance, or on loadSimulator(). */
+const SIMULATOR = ['atStart', 'onDemand'];
 
 /**
- * @typedef {{wasmUrl?: string, locateFile?: (path: string, prefix: string) => string, wasmBinary?: Uint8Array | ArrayBuffer}} LoaderOptions
+ * @typedef {{wasmUrl?: string, locateFile?: (path: string, prefix: string) => string, wasmBinary?: Uint8Array | ArrayBuffer, simulator?: 'atStart' | 'onDemand'}} LoaderOptions
  */
 
 /**
@@ -20,8 +24,8 @@ export function loaderOptions(options) {
   if (typeof options !== 'object' || Array.isArray(options)) invalid(`createMagcal() options must be an object, got ${typeof options}`);
   const o = /** @type {Record<string, unknown>} */ (options);
   for (const k of Object.keys(o)) if (!KEYS.includes(k)) invalid(`createMagcal(): unknown option '${k}' (known: ${KEYS.join(', ')})`);
-  const given = KEYS.filter((k) => o[k] !== undefined);
-  if (given.length > 1) invalid(`createMagcal(): give one of ${KEYS.join(', ')}, not ${given.join(' and ')}`);
+  const given = SOURCES.filter((k) => o[k] !== undefined);
+  if (given.length > 1) invalid(`createMagcal(): give one of ${SOURCES.join(', ')}, not ${given.join(' and ')}`);
   /** @type {any} */
   const out = {};
   if (o.wasmUrl !== undefined) {
@@ -36,6 +40,11 @@ export function loaderOptions(options) {
     if (!(o.wasmBinary instanceof ArrayBuffer) && !(o.wasmBinary instanceof Uint8Array))
       invalid('createMagcal(): wasmBinary must be an ArrayBuffer or a Uint8Array');
     out.wasmBinary = o.wasmBinary;
+  }
+  if (o.simulator !== undefined) {
+    if (!SIMULATOR.includes(/** @type {any} */ (o.simulator)))
+      invalid(`createMagcal(): simulator must be one of ${SIMULATOR.map((v) => `'${v}'`).join(', ')}, got ${JSON.stringify(o.simulator)}`);
+    out.simulator = o.simulator;
   }
   return out;
 }

@@ -18,3 +18,14 @@ export async function loadModule(o = {}) {
   const { default: factory } = await import('../dist/magcal_wasm.mjs');
   return factory(glueOptions(o));
 }
+
+/**
+ * The simulator's module, loaded on demand by magcal.loadSimulator(). Its
+ * wasm is inlined in the glue, so this one dynamic import is all a bundler
+ * has to follow (no second wasm URL to pass).
+ * @returns {Promise<any>} the Embind module
+ */
+export async function loadSimModule() {
+  const { default: factory } = await import('../dist/magcal_sim.mjs');
+  return factory();
+}

@@ -15,7 +15,7 @@ test('npm pack -> install in an empty folder -> import and npx magcal work', { t
   const packed = JSON.parse(npm(['pack', '--json', '--pack-destination', work], pkgDir));
   const files = packed[0].files.map((f) => f.path);
   for (const f of ['package.json', 'LICENSE', 'index.d.ts', 'worker.d.ts', 'capture.d.ts', 'src/index.node.js', 'src/index.web.js',
-    'src/worker.web.js', 'src/worker/web-worker.js', 'bin/magcal.js', 'dist/magcal_wasm.wasm', 'dist/magcal_wasm.mjs'])
+    'src/worker.web.js', 'src/worker/web-worker.js', 'bin/magcal.js', 'dist/magcal_wasm.wasm', 'dist/magcal_wasm.mjs', 'dist/magcal_sim.mjs'])
     assert.ok(files.includes(f), `${f} is in the package`);
   assert.ok(!files.some((f) => f.startsWith('scripts/')), 'no build scripts packed');
   assert.ok(!files.some((f) => f.startsWith('test/') || f.startsWith('node_modules/')), 'no tests or deps packed');
@@ -44,10 +44,16 @@ test('npm pack -> install in an empty folder -> import and npx magcal work', { t
     const viaUrl = (await createMagcal({ wasmUrl: wasmPath })).calibrate(sets);
     const viaBytes = (await createMagcal({ wasmBinary: readFileSync(wasmPath) })).calibrate(sets);
     const viaWorker = await calibrateInWorker(sets);
+    // The simulator's module from the installed package, loaded on demand.
+    const lazy = await createMagcal({ wasmBinary: readFileSync(wasmPath), simulator: 'onDemand' });
+    let before = '';
+    try { lazy.simulate({ seed: 8 }); } catch (e) { before = e.code; }
+    await lazy.loadSimulator();
+    const same = lazy.simulate({ seed: 8 }).sets[3].x[7] === sets[3].x[7];
     console.log(JSON.parse(calibrationToJSON(cal)).schema, wasmPath.endsWith('magcal/dist/magcal_wasm.wasm'),
-      [viaUrl, viaBytes, viaWorker].every((c) => c.b[0] === cal.b[0] && c.K[1][0] === cal.K[1][0]));
+      [viaUrl, viaBytes, viaWorker].every((c) => c.b[0] === cal.b[0] && c.K[1][0] === cal.K[1][0]), before, same);
   `);
-  assert.equal(execFileSync(process.execPath, ['use.mjs'], { cwd: app, encoding: 'utf8' }).trim(), 'magcal.calibration true true');
+  assert.equal(execFileSync(process.execPath, ['use.mjs'], { cwd: app, encoding: 'utf8' }).trim(), 'magcal.calibration true true INVALID_ARGUMENT true');
 
   const csv = execFileSync('npx', ['--no', 'magcal', 'simulate', '--seed', '8'], { cwd: app, encoding: 'utf8' });
   writeFileSync(join(app, 'capture.csv'), csv);
@@ -68,6 +74,7 @@ test('npm pack of a checkout without the wasm build fails with a clear message',
   assert.match(r.stderr, /magcal prepack: refusing to pack/);
   assert.match(r.stderr, /dist\/magcal_wasm\.wasm is missing/);
   assert.match(r.stderr, /dist\/magcal_wasm\.mjs is missing/);
+  assert.match(r.stderr, /dist\/magcal_sim\.mjs is missing/);
   assert.match(r.stderr, /scripts\/build-wasm\.sh/);
 
   // With the build in place the same copy packs (the guard is what failed).

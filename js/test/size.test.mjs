@@ -1,33 +1,44 @@
-// Size budget of the web payload: .wasm + ES6 glue, gzip -9. The budget sits
-// a little above the current size (docs/performance.md), so that growth is a
-// decision: raise it only on purpose.
+// Size budgets of the web payload, gzip -9. A page loads the main module
+// (magcal_wasm.wasm + its ES6 glue) at start; the simulator's module
+// (magcal_sim.mjs, its wasm inlined) only when it simulates. Each budget sits
+// a little above the current size (docs/performance.md, "Size of the web
+// payload"), so that growth is a decision: raise it only on purpose.
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
 
-// Raised on purpose from 180,000 to 195,000: fast_float's correctly rounded,
-// locale-free number reading costs 8.8 KB gzip (its table of powers of five,
-// measured against strtod in the same build), and the hostile-input rules
-// (line accounting, checksums, calibration validation, limits, the set
-// grouper) about 8 KB more; 191,231 bytes when raised.
-// Raised on purpose from 195,000 to 225,000 (221,164 B when raised): the
-// device line formats, labels, turn splitting and row/time selection of the
-// parser, the error prediction and the curve-aware saturation test, the
-// batched apply/tracker/live-fit entry points and the core's text report all
-// landed in one round (issues 12, 13, 18, 14) without a per-function
-// accounting (the release build strips names); moving the simulator and the
-// evaluation into a module loaded on demand (issue 13) is what is left.
-const BUDGET_GZIP_BYTES = 225_000;
+// History of the single-module budget: 180,000 B; 195,000 B for fast_float
+// (8.8 KB) and the hostile-input rules; 225,000 B (221,164 B) when the device
+// line formats, error prediction, batched entry points and the core's text
+// report landed (issues 12, 13, 18, 14).
+// Split (issue 13): the simulator left the main module, which saved 10,252 B
+// gzip with the core of the day (239,507 B as one module, 229,255 B main).
+// The budgets below are that size plus about 2%; the 150 KiB target of issue
+// 13 is not reached (docs/performance.md says where the bytes are).
+const MAIN_BUDGET_GZIP_BYTES = 234_000;
+const SIM_BUDGET_GZIP_BYTES = 42_000;
+const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
-test(`wasm + glue gzipped stay within ${BUDGET_GZIP_BYTES} bytes`, (t) => {
-  const size = (f) => {
-    const raw = readFileSync(new URL(`../dist/${f}`, import.meta.url));
-    return { raw: raw.length, gzip: gzipSync(raw, { level: 9 }).length };
-  };
+const size = (f) => {
+  const raw = readFileSync(new URL(`../dist/${f}`, import.meta.url));
+  return { raw: raw.length, gzip: gzipSync(raw, { level: 9 }).length };
+};
+
+test(`main module (wasm + glue) gzipped stays within ${MAIN_BUDGET_GZIP_BYTES} bytes`, (t) => {
   const wasm = size('magcal_wasm.wasm');
   const glue = size('magcal_wasm.mjs');
-  const total = wasm.gzip + glue.gzip;
-  t.diagnostic(`wasm ${wasm.raw} B (gzip ${wasm.gzip} B), glue ${glue.raw} B (gzip ${glue.gzip} B), total gzip ${total} B`);
-  assert.ok(total <= BUDGET_GZIP_BYTES, `gzipped total ${total} B exceeds the budget ${BUDGET_GZIP_BYTES} B`);
+  const main = wasm.gzip + glue.gzip;
+  t.diagnostic(`wasm ${wasm.raw} B (gzip ${wasm.gzip} B), glue ${glue.raw} B (gzip ${glue.gzip} B), main module gzip ${main} B`);
+  assert.ok(main <= MAIN_BUDGET_GZIP_BYTES, `main module gzip ${main} B exceeds its budget ${MAIN_BUDGET_GZIP_BYTES} B`);
+});
+
+test(`simulator module and both modules gzipped stay within ${SIM_BUDGET_GZIP_BYTES} and ${BOTH_BUDGET_GZIP_BYTES} bytes`, (t) => {
+  const sim = size('magcal_sim.mjs');
+  const both = size('magcal_wasm.wasm').gzip + size('magcal_wasm.mjs').gzip + sim.gzip;
+  t.diagnostic(`simulator magcal_sim.mjs ${sim.raw} B (gzip ${sim.gzip} B), both modules gzip ${both} B`);
+  assert.ok(sim.gzip <= SIM_BUDGET_GZIP_BYTES, `simulator module gzip ${sim.gzip} B exceeds its budget ${SIM_BUDGET_GZIP_BYTES} B`);
+  assert.ok(both <= BOTH_BUDGET_GZIP_BYTES, `both modules gzip ${both} B exceed the budget ${BOTH_BUDGET_GZIP_BYTES} B`);
+  // The split is real: the main module carries no simulator bindings.
+  assert.ok(!readFileSync(new URL('../dist/magcal_wasm.wasm', import.meta.url)).includes('defaultSimOptions'), 'the simulator is not in the main module');
 });
