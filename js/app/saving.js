@@ -103,15 +103,20 @@ function storeText(s, text) {
 function save(sv, { sync = false } = {}) {
   const s = sv.session;
   const refused = tooLarge(s);
-  if (refused) return saved(refused);
-  if (sync || s.totalSamples < WORKER_FROM) return saved(store.save(s));
+  // Each save has a number: a document from the worker is written only if
+  // no later save (one on pagehide, here and now) was made meanwhile.
+  if (refused || sync || s.totalSamples < WORKER_FROM) {
+    sv.seq++;
+    return saved(refused ?? store.save(s));
+  }
   if (sv.inFlight) {
     sv.again = true;
     return;
   }
+  const seq = ++sv.seq;
   sv.inFlight = sessionText(s).then((text) => {
-    // Not written once the page has moved on (another session, the restore offer).
-    if (saver === sv && !state.restorePending) saved(storeText(s, text));
+    // Not written once the page has moved on (another session, the restore offer, a later save).
+    if (saver === sv && !state.restorePending && sv.seq === seq) saved(storeText(s, text));
   }, (e) => {
     if (saver === sv) saved(store.save(s));
     console.warn(`magcal: the session worker failed (${e.message}); saved on the page`);
@@ -127,7 +132,7 @@ function save(sv, { sync = false } = {}) {
 /** Saves the page's session 300 ms after each change from now on. */
 export function startSaver() {
   stopSaver();
-  const sv = { session: state.session, timer: null, inFlight: null, again: false };
+  const sv = { session: state.session, timer: null, inFlight: null, again: false, seq: 0 };
   sv.onChange = () => {
     if (sv.timer === null) sv.timer = setTimeout(() => { sv.timer = null; save(sv); }, 300);
   };
