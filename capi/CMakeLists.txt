@@ -61,9 +61,10 @@ set(MAGCAL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/magcal)
 install(EXPORT magcalTargets NAMESPACE magcal:: DESTINATION ${MAGCAL_CMAKE_DIR} COMPONENT capi)
 configure_package_config_file(cmake/magcalConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/magcalConfig.cmake INSTALL_DESTINATION ${MAGCAL_CMAKE_DIR})
-# 0.x: minor versions may break the ABI, so only the same minor is compatible.
+# The ABI rule (magcal.h): a minor version adds and never breaks, so any 0.x
+# request up to this version is compatible.
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/magcalConfigVersion.cmake
-  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/magcalConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/magcalConfigVersion.cmake
   DESTINATION ${MAGCAL_CMAKE_DIR} COMPONENT capi)
 

@@ -31,7 +31,7 @@ Error read_option(const val& o, const OptionSpec& spec, Options* out) {
   if (spec.kind == OptionKind::choice) {
     const std::string name = v.as<std::string>();
     int found = -1;
-    for (int i = static_cast<int>(spec.lowest); i <= static_cast<int>(spec.highest) + spec.hidden_choices; ++i)
+    for (int i = static_cast<int>(spec.lowest); i <= static_cast<int>(spec.highest); ++i)
       if (name == spec.choice_name(i)) found = i;
     if (found < 0)
       return {Status::invalid_argument, "options." + key + ": unknown value '" + name + "' (" +

@@ -28,7 +28,7 @@ Error validate(const CalibrationOptions& o) {
   const OptionSpec* specs = option_specs(OptionFamily::calibration, &n);
   for (std::size_t i = 0; i < n; ++i) {
     if (specs[i].applies && !specs[i].applies(&o)) continue;
-    Error e = check_option(specs[i], get_option(o, specs[i]));
+    Error e = check_option(specs[i], get_option(o, specs[i]), /*hidden_ok=*/true);
     if (e.status != Status::ok) return e;
   }
   return {};

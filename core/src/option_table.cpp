@@ -125,16 +125,18 @@ const OptionSpec kTracker[] = {
 #undef MAGCAL_CAL
 #undef MAGCAL_TRK
 
+// The shortest text that reads back as v: "360", "1e-12", "1e+12", "0.01".
 std::string number_text(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  // The shortest form that reads back the same (1e-12, not 9.9999999999999998e-13).
-  for (int p = 1; p <= 17; ++p) {
-    char s[32];
-    std::snprintf(s, sizeof s, "%.*g", p, v);
-    if (std::strtod(s, nullptr) == v) return s;
-  }
-  return b;
+  std::string best;
+  char b[64];
+  const auto consider = [&](const char* format, int precision) {
+    std::snprintf(b, sizeof b, format, precision, v);
+    if (std::strtod(b, nullptr) == v && (best.empty() || std::strlen(b) < best.size())) best = b;
+  };
+  for (int p = 1; p <= 17; ++p) consider("%.*g", p);
+  if (std::abs(v) < 1e17)
+    for (int p = 0; p <= 17; ++p) consider("%.*f", p);
+  return best.empty() ? std::to_string(v) : best;
 }
 
 }  // namespace
@@ -210,12 +212,12 @@ std::string option_range_text(const OptionSpec& s) {
   return (s.lowest_open ? "(" : "[") + number_text(s.lowest) + ", " + number_text(s.highest) + "]";
 }
 
-Error check_option(const OptionSpec& s, double v) {
+Error check_option(const OptionSpec& s, double v, bool hidden_ok) {
   const auto bad = [&](const std::string& what) {
     return Error{Status::invalid_argument, std::string("option ") + s.name + ": " + what};
   };
   if (s.kind == OptionKind::choice) {
-    const double top = s.highest + s.hidden_choices;
+    const double top = s.highest + (hidden_ok ? s.hidden_choices : 0);
     if (!(v >= s.lowest && v <= top) || v != std::floor(v))
       return bad("unknown value " + number_text(v) + " (" + option_range_text(s) + ")");
     return {};

@@ -67,12 +67,15 @@ const OptionSpec* find_option(OptionFamily family, const char* name) noexcept;
 std::string camel_case(const char* snake_name);
 
 // The one range rule: ok, or invalid_argument "option NAME: must be ...".
-Error check_option(const OptionSpec& spec, double value);
+// hidden_ok: also accept a choice's hidden values (validate() does; the
+// public setters do not).
+Error check_option(const OptionSpec& spec, double value, bool hidden_ok = false);
 // The range as text, for messages and help: "[0, 360]", "> 0", "mean, unit, reference".
 std::string option_range_text(const OptionSpec& spec);
 
 // Reads and writes one option of a struct of the spec's family (the caller
-// passes the matching struct; set_option checks the value first).
+// passes the matching struct; set_option checks the value first, hidden
+// choices refused).
 double get_option(const CalibrationOptions& o, const OptionSpec& spec);
 double get_option(const TrackerOptions& o, const OptionSpec& spec);
 Error set_option(CalibrationOptions& o, const OptionSpec& spec, double value);
