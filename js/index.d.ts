@@ -137,6 +137,8 @@ export interface AzimuthReport {
   turnCentreSpread: number;
   centreStderr: Vec2;
   predictedRollRmsDeg: number;
+  /** Degrees: the largest roll error the azimuth offset causes at this azimuth when no heading is given; NaN without an offset model. */
+  offsetRollErrorDeg: number;
 }
 
 /** Quality metrics of a calibration (the schema's `report`). Non-finite metrics are NaN. */

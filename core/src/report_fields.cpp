@@ -1,6 +1,7 @@
 // The report's field table (magcal/report_fields.hpp): one row per field.
 #include "magcal/report_fields.hpp"
 
+#include <cmath>
 #include <cstring>
 
 #include "magcal/apply.hpp"
@@ -158,6 +159,13 @@ const ReportField kAzimuth[] = {
      [](R, A a) { return text(a->label, true); }},
     {"rows", kRows, true, "", "[first, last] source line numbers; null when not from text",
      [](R, A a) { return rows(a->first_line, a->last_line); }},
+    {"offset_roll_error_deg", kNum, true, "deg",
+     "the largest roll error the azimuth offset causes here without a heading; null without an offset model",
+     [](R r, A a) {
+       const auto i = static_cast<std::size_t>(a - r.azimuths.data());
+       const std::vector<double>& e = r.azimuth_offset.roll_error_deg;
+       return num(i < e.size() ? e[i] : NAN);
+     }},
 };
 
 }  // namespace

@@ -135,7 +135,9 @@ static void test_calibrate_and_fields(void) {
   CHECK_STATUS(magcal_options_set(o, MAGCAL_PARAM_METHOD, MAGCAL_METHOD_TRADITIONAL), MAGCAL_OK);
   CHECK_STATUS(magcal_options_set(o, MAGCAL_PARAM_FIT, MAGCAL_FIT_DIRECT), MAGCAL_OK);
   CHECK_STATUS(magcal_calibrate_with(xy, total, counts, az, n_sets, o, &by_param), MAGCAL_OK);
-  CHECK_STATUS(magcal_calibrate_with(xy, total + 1, counts, az, n_sets, o, &by_param), MAGCAL_SIZE_MISMATCH);
+  magcal_report* mismatched = NULL;
+  CHECK_STATUS(magcal_calibrate_with(xy, total + 1, counts, az, n_sets, o, &mismatched), MAGCAL_SIZE_MISMATCH);
+  CHECK(mismatched == NULL);
   magcal_options_free(o);
   size_t n1 = 0, n2 = 0;
   CHECK_STATUS(magcal_report_json(by_struct, NULL, 0, &n1), MAGCAL_OK);
@@ -173,6 +175,11 @@ static void test_calibrate_and_fields(void) {
   CHECK(n == 1 && v[0] == info.coverage_deg);
   CHECK_STATUS(magcal_report_field(by_param, "samples", 2, v, 8, &n), MAGCAL_OK);
   CHECK(n == 1 && v[0] == (double)counts[2]);
+  /* A field added after the ABI rule, read with no new function: the roll
+   * error the offset model's coupling causes at azimuth 2 (8 azimuths
+   * spread around the circle: a model was fitted). */
+  CHECK_STATUS(magcal_report_field(by_param, "offset_roll_error_deg", 2, v, 8, &n), MAGCAL_OK);
+  CHECK(n == 1 && v[0] >= 0 && v[0] < 90);
   CHECK_STATUS(magcal_report_field(by_param, "rows", 2, v, 8, &n), MAGCAL_OK);
   CHECK(n == 0); /* not from text: null */
   CHECK_STATUS(magcal_report_field(by_param, "input.lines", 0, v, 8, &n), MAGCAL_OK);
