@@ -11,23 +11,33 @@ namespace magcal::detail {
 
 namespace {
 
-// RMS distance of per-turn centres from their mean, when a set holds >= 2 turns.
-double turn_spread(const PointSpan& p, const Ellipse& e, FitMethod fit, int iters) {
+// Each complete turn of a set fitted on its own, when the set holds >= 2.
+TurnStatistics turn_statistics(const PointSpan& p, const Ellipse& e, FitMethod fit, int iters) {
+  TurnStatistics ts;
   const auto starts = turn_starts(p, e);
-  if (starts.size() < 3) return 0;  // fewer than two complete turns
+  if (starts.size() < 3) return ts;  // fewer than two complete turns
   std::vector<Vec2> c;
+  double ss = 0;
+  std::size_t used = 0;
   for (std::size_t k = 0; k + 1 < starts.size(); ++k) {
     PointSpan t{p.xy + 2 * starts[k], starts[k + 1] - starts[k], p.excluded ? p.excluded + starts[k] : nullptr};
     auto f = fit_ellipse(t, fit == FitMethod::geometric ? FitMethod::taubin : fit, Vec2::Zero(), iters);
-    if (f.ok()) c.push_back(f.value.ellipse.centre);
+    if (!f.ok()) continue;
+    c.push_back(f.value.ellipse.centre);
+    const double geo = f.value.rms_geometric;
+    // Five parameters fitted per turn: the residual's degrees of freedom.
+    if (f.value.used > 5 && std::isfinite(geo))
+      ss += geo * geo * double(f.value.used) * double(f.value.used) / double(f.value.used - 5), used += f.value.used;
   }
-  if (c.size() < 2) return 0;
+  if (c.size() < 2) return ts;
   Vec2 m = Vec2::Zero();
   for (auto& x : c) m += x;
   m /= double(c.size());
   double s = 0;
   for (auto& x : c) s += (x - m).squaredNorm();
-  return std::sqrt(s / double(c.size()));
+  ts.spread = std::sqrt(s / double(c.size()));
+  if (used > 0) ts.residual_ms = ss / double(used), ts.samples = used;
+  return ts;
 }
 
 double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
@@ -109,13 +119,17 @@ Error choose_bias(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
     return {Status::invalid_argument, "option bias=harmonic needs the azimuth angles; " +
                                           set_label(unknown, az[unknown], rep.azimuths[unknown].label) +
                                           " has none (use bias mean or automatic)"};
-  std::vector<double> spreads(n);
-  for (std::size_t i = 0; i < n; ++i)
-    spreads[i] = rep.azimuths[i].turn_centre_spread =
-        turn_spread(w.spans[i], w.first[i].ellipse, o.fit, o.max_iterations);
+  std::vector<double> spreads(n), radius2(n);
+  w.turns.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    w.turns[i] = turn_statistics(w.spans[i], w.first[i].ellipse, o.fit, o.max_iterations);
+    spreads[i] = rep.azimuths[i].turn_centre_spread = w.turns[i].spread;
+    // The calibrated radius of this azimuth (the same as output_radius's terms).
+    radius2[i] = (rep.K * rep.azimuths[i].ellipse.Q.inverse() * rep.K.transpose()).trace() / 2;
+  }
   // What the centres say about b's two estimators (their noise, the scatter
   // between azimuths that drift adds, the coupling the mean keeps).
-  w.bias = bias_statistics(az, bs, cov, spreads);
+  w.bias = bias_statistics(az, bs, cov, spreads, radius2);
   const Result<bool> use_model = use_harmonic_b(o, rep, w.bias);
   if (!use_model.ok()) return use_model.error;
   if (use_model.value) {

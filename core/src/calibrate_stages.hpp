@@ -18,6 +18,7 @@ struct CalibrationWork {
   std::vector<Vec2> raw_centres;                 // the final centres, untranslated
   std::vector<Vec2> translated_centres;          // the same less each set's translation
   std::vector<EllipseUncertainty> unc;           // each set's fit covariance about its final ellipse
+  std::vector<TurnStatistics> turns;             // each set's turns fitted on their own
   BiasStatistics bias;                           // what the centres say about b (prediction.cpp)
 };
 

@@ -86,7 +86,7 @@ void estimate_uncertainty(const CalibrationOptions& o, CalibrationReport& rep, c
   per_set_errors(rep, w);
   rep.b_stderr = b_stderr(rep, w);
   rep.K_stderr = rep.azimuths.size() < 2 ? k_stderr_one_set(rep.K, w.unc[0].shape) : k_stderr_spread(o, rep, w);
-  predict_error(rep, w.unc, w.bias);
+  predict_error(rep, w.unc, w.bias, w.turns);
   if (!stderrs_known(rep)) rep.predicted_roll_rms_deg = kNan;
 }
 
