@@ -9,11 +9,6 @@ using namespace magcal_capi;
 
 extern "C" {
 
-// Declared in magcal.h once the header is open for it; until then here, for its export.
-MAGCAL_API magcal_status magcal_parser_take_columns(magcal_parser* p, double* x, double* y, size_t xy_stride,
-                                                    double* azimuth_deg, double* t, uint64_t* line, int32_t* label,
-                                                    size_t cap, size_t* n_out);
-
 magcal_status magcal_parser_take_columns(magcal_parser* p, double* x, double* y, size_t xy_stride,
                                          double* azimuth_deg, double* t, uint64_t* line, int32_t* label,
                                          size_t cap, size_t* n_out) {

@@ -6,11 +6,6 @@
 
 #include "check.h"
 
-/* Until magcal.h declares it (the library exports it either way). */
-MAGCAL_API magcal_status magcal_parser_take_columns(magcal_parser* p, double* x, double* y, size_t xy_stride,
-                                                    double* azimuth_deg, double* t, uint64_t* line, int32_t* label,
-                                                    size_t cap, size_t* n_out);
-
 enum { N_MAX = 20000 };
 
 typedef struct columns {
