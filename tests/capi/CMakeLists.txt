@@ -78,13 +78,13 @@ if(TARGET example_c_calibrate)
     PASS_REGULAR_EXPRESSION "fixed calibration [0-9.]+ deg, tracker 0\\.[0-9]+ deg, smoothed 0\\.[0-9]+ deg")
 endif()
 
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
+# The example uses the package (NumPy): Debian's python3, as capi.python_package.
+if(MAGCAL_DEBIAN_PYTHON AND _magcal_py_ok EQUAL 0)
   add_test(NAME capi.python_example
-           COMMAND ${Python3_EXECUTABLE} ${MAGCAL_ROOT}/examples/python/calibrate.py $<TARGET_FILE:magcal_shared>)
+           COMMAND ${MAGCAL_DEBIAN_PYTHON} ${MAGCAL_ROOT}/examples/python/calibrate.py $<TARGET_FILE:magcal_shared>)
   set_tests_properties(capi.python_example PROPERTIES PASS_REGULAR_EXPRESSION "K = .*b = .*azimuth")
   add_test(NAME capi.python_example_csv
-           COMMAND ${Python3_EXECUTABLE} ${MAGCAL_ROOT}/examples/python/calibrate.py $<TARGET_FILE:magcal_shared>
+           COMMAND ${MAGCAL_DEBIAN_PYTHON} ${MAGCAL_ROOT}/examples/python/calibrate.py $<TARGET_FILE:magcal_shared>
                    ${MAGCAL_ROOT}/examples/data/capture.csv)
   set_tests_properties(capi.python_example_csv PROPERTIES PASS_REGULAR_EXPRESSION "K = .*b = .*azimuth")
 endif()
