@@ -83,8 +83,16 @@ def main():
         tmp.close()
         subprocess.run([cli, "simulate", "--seed", "3", "--samples", "125000", "--out", tmp.name], check=True)
         a.csv = tmp.name
-    env = dict(os.environ, MAGCAL_LIB=lib)
+    # The package's bytecode is cached as an installed wheel's is (pip
+    # compiles it): without a cache every run would compile the source again
+    # (about 7 ms, where PYTHONDONTWRITEBYTECODE is set).
+    cache = tempfile.mkdtemp(prefix="magcal-pycache-")
+    env = dict(os.environ, MAGCAL_LIB=lib, PYTHONPYCACHEPREFIX=cache)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     py = sys.executable
+    # Warm-up, not counted: the file in the page cache, the bytecode cache written.
+    timed([cli, "calibrate", a.csv], env)
+    timed([py, os.path.abspath(__file__), "--child", a.csv], env)
     runs = {"native": [], "python": [], "python -c pass": [], "python -c 'import numpy'": []}
     stages, result = [], None
     try:
@@ -95,11 +103,13 @@ def main():
             runs["python"].append((cpu, wall))
             result = json.loads(out)
             stages.append(result["stages"])
-            runs["python -c pass"].append(timed([py, "-c", "pass"])[:2])
-            runs["python -c 'import numpy'"].append(timed([py, "-c", "import numpy"])[:2])
+            runs["python -c pass"].append(timed([py, "-c", "pass"], env)[:2])
+            runs["python -c 'import numpy'"].append(timed([py, "-c", "import numpy"], env)[:2])
     finally:
         if tmp:
             os.unlink(tmp.name)
+        import shutil
+        shutil.rmtree(cache, ignore_errors=True)
     med = {k: (statistics.median(c for c, _ in v), statistics.median(w for _, w in v)) for k, v in runs.items()}
     load = os.getloadavg()[0]
     print(f"{result['samples']:,} samples in {result['sets']} sets, {os.path.getsize(a.csv):,} bytes; "

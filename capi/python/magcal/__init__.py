@@ -267,6 +267,8 @@ def parse(data, time=True, line=True):
 def read(source, time=True, line=True):
     """parse() for a file name or a binary file object, read in 64 KiB blocks
     (the file is never in memory as a whole)."""
+    if hasattr(source, "read") and not hasattr(source, "readinto"):
+        raise _ERRORS[1]("read() takes a file name or a binary file (open(path, 'rb')), not a text file")
     return _parse.read(_lib, _check, source, time, line)
 
 

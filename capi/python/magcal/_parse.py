@@ -19,8 +19,15 @@ from ._abi import STATUS_NAMES
 # CLI reads the same size); 1 MiB blocks measured slower.
 BLOCK = 1 << 16
 # A sample line holds at least "x,y" and its newline: 4 bytes per sample
-# bounds the count (the columns grow if a caller's parser options beat it).
+# bounds the count. Columns that large cost address space only (pages never
+# written are never mapped), up to _MAX_START samples; a larger input grows
+# the columns by doubling.
 _MIN_LINE = 4
+_MAX_START = 1 << 24
+
+
+def _start_cap(size):
+    return min(size // _MIN_LINE + 2, _MAX_START)
 
 
 class _Columns:
@@ -115,7 +122,7 @@ def parse(lib, check, data, time=True, line=True):
     def blocks():
         for at in range(0, size, BLOCK):
             yield base + at, min(BLOCK, size - at)
-    return _run(lib, check, blocks, size // _MIN_LINE + 2, time, line)
+    return _run(lib, check, blocks, _start_cap(size), time, line)
 
 
 def read(lib, check, source, time=True, line=True):
@@ -135,7 +142,7 @@ def read(lib, check, source, time=True, line=True):
                 if not k:
                     return
                 yield addr, k
-        return _run(lib, check, blocks, size // _MIN_LINE + 2 if size else BLOCK, time, line)
+        return _run(lib, check, blocks, _start_cap(size) if size else BLOCK, time, line)
     finally:
         if own:
             f.close()

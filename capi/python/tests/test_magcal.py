@@ -210,3 +210,5 @@ def test_rejected_lines_are_reported_with_their_status():
     assert p["rejected"] == 1 and p["x"].tolist() == [1, 4]
     (line, code, message), = p["errors"]
     assert line == 3 and code == "PARSE_ERROR" and "'oops'" in message
+    with pytest.raises(magcal.InvalidArgument, match="binary file"):
+        magcal.read(open(os.path.join(DATA, "capture.csv")))  # text mode
