@@ -5,7 +5,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
+#include <initializer_list>
 #include <string>
+#include <utility>
 
 #include "../../eval/evaluation.hpp"
 #include "magcal/apply.hpp"
@@ -31,6 +34,19 @@ Parsed parse(const std::string& text, ParserOptions o = {}, std::size_t chunk = 
   const LineCounts& c = r.parser.counts();
   CHECK(c.samples + c.skipped + c.header + c.rejected == c.lines);
   return r;
+}
+
+// The rejected lines are these, in order: their line numbers, and a part of
+// each message (empty: any).
+void check_rejected(const StreamParser& p, std::initializer_list<std::pair<std::uint64_t, const char*>> want) {
+  REQUIRE(p.rejected().size() == want.size());
+  std::size_t i = 0;
+  for (const auto& [line, part] : want) {
+    const RejectedLine& r = p.rejected()[i++];
+    CAPTURE(r.message);
+    CHECK(r.line == line);
+    CHECK(r.message.find(part) != std::string::npos);
+  }
 }
 
 std::vector<AzimuthInput> inputs(const SampleSets& s) {
@@ -305,40 +321,23 @@ TEST_CASE("corrupted lines in each format are rejected with their line numbers")
                          "mx: 1 my: 2\nRaw:1,2,3,4,5,6,7,8,9Raw:1,2\nUni:1,2\nRaw:1,2,3,4,5,6,7,8,9\n");
   CHECK(r.samples.size() == 2);
   CHECK(r.parser.counts().skipped == 1);
-  REQUIRE(r.parser.rejected().size() == 4);
-  CHECK(r.parser.rejected()[0].line == 2);
-  CHECK(r.parser.rejected()[0].message.find("8 fields in a 'Raw:' line") != std::string::npos);
-  CHECK(r.parser.rejected()[1].line == 3);
-  CHECK(r.parser.rejected()[1].message.find("'x7' is not a finite decimal number") != std::string::npos);
-  CHECK(r.parser.rejected()[2].line == 4);
-  CHECK(r.parser.rejected()[2].message.find("not a MotionCal") != std::string::npos);
-  CHECK(r.parser.rejected()[3].line == 5);
+  check_rejected(r.parser, {{2, "8 fields in a 'Raw:' line"}, {3, "'x7' is not a finite decimal number"},
+                            {4, "not a MotionCal"}, {5, ""}});
 
   const Parsed k = parse("mx: 1 my: 2\nmx: 1 my: 2 mz: 3\nmx: 1 my: two\nmy: 1 mx: 2\nmx 1 my 2\nMX=5, MY=6\n");
   CHECK(k.samples.size() == 2);
   CHECK(k.samples[1].x == 5);
-  REQUIRE(k.parser.rejected().size() == 4);
-  CHECK(k.parser.rejected()[0].line == 2);
-  CHECK(k.parser.rejected()[0].message.find("other keys than line 1 (mx my)") != std::string::npos);
-  CHECK(k.parser.rejected()[1].line == 3);
-  CHECK(k.parser.rejected()[1].message.find("'two'") != std::string::npos);
-  CHECK(k.parser.rejected()[2].line == 4);
-  CHECK(k.parser.rejected()[3].line == 5);
-  CHECK(k.parser.rejected()[3].message.find("not key-value pairs") != std::string::npos);
+  check_rejected(k.parser, {{2, "other keys than line 1 (mx my)"}, {3, "'two'"}, {4, ""}, {5, "not key-value pairs"}});
 
   const Parsed l = parse("azimuth,x,y\nnorth,1,2\n,3,4\nnorth,5\n90,6,7\n");
   CHECK(l.samples.size() == 2);  // "90" is a label in a labelled column
   CHECK(l.parser.labels().size() == 2);
-  REQUIRE(l.parser.rejected().size() == 2);
-  CHECK(l.parser.rejected()[0].line == 3);
-  CHECK(l.parser.rejected()[0].message.find("empty") != std::string::npos);
-  CHECK(l.parser.rejected()[1].line == 4);
+  check_rejected(l.parser, {{3, "empty"}, {4, ""}});
   const Parsed nan = parse("azimuth,x,y\nNaN,1,2\n0,3,4\n");  // a bad number, not a label
   CHECK_FALSE(nan.parser.labelled_azimuth());
   CHECK(nan.parser.counts().rejected == 1);
   const Parsed n = parse("azimuth,x,y\n0,1,2\nnorth,3,4\n");
-  REQUIRE(n.parser.rejected().size() == 1);
-  CHECK(n.parser.rejected()[0].message.find("holds numbers since line 2") != std::string::npos);
+  check_rejected(n.parser, {{3, "holds numbers since line 2"}});
 
   // An explicit format rejects the others' lines.
   ParserOptions o;

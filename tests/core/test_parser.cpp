@@ -132,17 +132,6 @@ TEST_CASE("binary garbage and invalid UTF-8 are rejected line by line and shown 
   CHECK(p.rejected()[0].message.find("\\xFF") != std::string::npos);
 }
 
-TEST_CASE("the sample cap gives limit_exceeded") {
-  ParserOptions o;
-  o.max_samples = 2;
-  StreamParser p(o);
-  std::vector<ParsedSample> out;
-  const std::string text = "1,2\n3,4\n5,6\n";
-  const Error e = p.feed(text.data(), text.size(), out);
-  CHECK(e.status == Status::limit_exceeded);
-  CHECK(out.size() == 2);
-}
-
 TEST_CASE("group_by_azimuth keeps first-appearance order and merges repeated blocks") {
   auto s = parse_all("azimuth_deg,x,y\n90,1,1\n0,2,2\n90,3,3\n", {});
   const SampleSets g = group_by_azimuth(s).value;

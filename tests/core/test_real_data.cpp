@@ -1,39 +1,27 @@
-// Real recordings by other people (../shared/data/real, read in place, never
-// copied). No ground truth: the checks are that the fit succeeds, the
-// calibrated data lie on a circle, and the roll angle tracks the gyro.
+// Real recordings by other people (real_recordings.hpp). No ground truth:
+// the checks are that the fit succeeds, the calibrated data lie on a
+// circle, and the roll angle tracks the gyro.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <cstdint>
 #include <string>
 
 #include "helpers.hpp"
-#include "magcal/stream_parser.hpp"
+#include "real_recordings.hpp"
 
 using namespace magcal;
+using test::read_file;
+using test::real_data_path;
 
 namespace {
 
-const std::string kDir = MAGCAL_REAL_DATA_DIR;
-
-bool read_file(const std::string& path, std::string* out) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return false;
-  std::stringstream ss;
-  ss << f.rdbuf();
-  *out = ss.str();
-  return true;
-}
-
-std::vector<ParsedSample> parse(const std::string& text, ParserOptions o) {
-  StreamParser p(o);
-  std::vector<ParsedSample> s;
-  p.feed(text.data(), text.size(), s);
-  p.finish(s);
-  CHECK(p.rejected_count() == 0);
+// Every line of these recordings is a sample or the header.
+std::vector<ParsedSample> parse(const std::string& text, const ParserOptions& o) {
+  std::uint64_t rejected = 0;
+  auto s = test::parse_text(text, o, &rejected);
+  CHECK(rejected == 0);
   return s;
 }
 
@@ -67,8 +55,7 @@ struct Outcome {
 };
 
 Outcome calibrate_file(const std::vector<ParsedSample>& s) {
-  std::vector<double> xy;
-  for (auto& p : s) xy.push_back(p.x), xy.push_back(p.y);
+  const std::vector<double> xy = test::xy_of(s);
   auto r = calibrate({{0, PointSpan{xy.data(), s.size()}}}, CalibrationOptions());
   REQUIRE_MESSAGE(r.ok(), r.error.message);
   Outcome o;
@@ -93,30 +80,10 @@ Outcome calibrate_file(const std::vector<ParsedSample>& s) {
 }  // namespace
 
 TEST_CASE("real data: calibrated radius spread shrinks on every file") {
-  struct File {
-    const char* path;
-    const char* x;
-    const char* y;
-    int xi, yi;
-  };
-  const File files[] = {
-      {"sebkm_sensor_fusion/mag_bug_fixed.csv", nullptr, nullptr, 2, 3},
-      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-z-pointing-up__hmc5883l_compass.csv", "mag_x", "mag_y", -1, -1},
-      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-x-pointing-forward__hmc5883l_compass.csv", "mag_y", "mag_z", -1,
-       -1},
-      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-y-pointing-left__hmc5883l_compass.csv", "mag_x", "mag_z", -1,
-       -1},
-  };
-  for (const File& f : files) {
+  for (const test::RealRecording& f : test::kRealRecordings) {
     std::string text;
-    if (!read_file(kDir + "/" + f.path, &text)) {
-      MESSAGE("skipped: " << kDir << "/" << f.path << " is absent (real data live outside the project)");
-      continue;
-    }
-    ParserOptions o;
-    if (f.x) o.x.name = f.x, o.y.name = f.y;
-    else o.x.index = f.xi, o.y.index = f.yi;
-    const auto s = parse(text, o);
+    if (!test::read_recording(f, &text)) continue;
+    const auto s = parse(text, f.parser_options());
     REQUIRE(s.size() > 100);
     const Outcome r = calibrate_file(s);
     MESSAGE(std::string(f.path) << ": radius spread " << r.before << "% -> " << r.after << "%, turns "
@@ -132,7 +99,7 @@ TEST_CASE("real data: calibrated radius spread shrinks on every file") {
 
 TEST_CASE("real data: heading after calibration tracks the integrated gyro") {
   std::string mag, gyro;
-  const std::string base = kDir + "/sunsided_sensor_fusion/set-2_rotate-ccw-around-z-pointing-up__";
+  const std::string base = real_data_path("sunsided_sensor_fusion/set-2_rotate-ccw-around-z-pointing-up__");
   if (!read_file(base + "hmc5883l_compass.csv", &mag) || !read_file(base + "mpu6050_gyroscope.csv", &gyro)) {
     MESSAGE("skipped: the sunsided gyro recording is absent");
     return;

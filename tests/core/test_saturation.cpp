@@ -3,22 +3,15 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "helpers.hpp"
-#include "magcal/stream_parser.hpp"
+#include "real_recordings.hpp"
 
 using namespace magcal;
+using test::inputs_of;
 
 namespace {
-
-std::vector<AzimuthInput> inputs(const Simulation& s) {
-  std::vector<AzimuthInput> in;
-  for (const auto& set : s.sets) in.push_back({set.azimuth_deg, PointSpan{set.xy.data(), set.xy.size() / 2}});
-  return in;
-}
 
 // The longest run of one channel's extreme value, in samples.
 std::size_t longest_extreme_run(const SimSet& set) {
@@ -43,7 +36,7 @@ TEST_CASE("saturation: the simulator's clipped capture is still caught") {
   o.saturation = 4200;
   auto sim = simulate(o);
   REQUIRE(sim.ok());
-  auto r = calibrate(inputs(sim.value), CalibrationOptions());
+  auto r = calibrate(inputs_of(sim.value), CalibrationOptions());
   REQUIRE(r.ok());
   std::size_t clipped = 0, sets_clipped = 0;
   for (const auto& a : r.value.azimuths) clipped += a.saturated.size(), sets_clipped += !a.saturated.empty();
@@ -73,7 +66,7 @@ TEST_CASE("saturation: a quantised unclipped ellipse with repeats at its extreme
     // about 2 sqrt(2 q / r) / dphi of them.
     const std::size_t run = longest_extreme_run(sim.value.sets[0]);
     CHECK(run >= 30);  // 1% of the set in a row: the old count-and-run rule took these
-    auto r = calibrate(inputs(sim.value), CalibrationOptions());
+    auto r = calibrate(inputs_of(sim.value), CalibrationOptions());
     REQUIRE(r.ok());
     std::size_t clipped = 0;
     for (const auto& a : r.value.azimuths) clipped += a.saturated.size();
@@ -88,7 +81,7 @@ TEST_CASE("saturation: explicit ADC limits still mark every sample at or past th
   REQUIRE(sim.ok());
   CalibrationOptions c;
   c.saturation_low = -4000, c.saturation_high = 4000;
-  auto r = calibrate(inputs(sim.value), c);
+  auto r = calibrate(inputs_of(sim.value), c);
   REQUIRE(r.ok());
   std::size_t expect = 0, got = 0;
   for (const auto& set : sim.value.sets)
@@ -98,54 +91,16 @@ TEST_CASE("saturation: explicit ADC limits still mark every sample at or past th
   CHECK(got == expect);
 }
 
-namespace {
-
-bool read_text(const std::string& path, std::string* out) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return false;
-  std::stringstream ss;
-  ss << f.rdbuf();
-  *out = ss.str();
-  return true;
-}
-
-}  // namespace
-
 TEST_CASE("saturation: no real, unclipped recording loses a sample") {
   // Integer counts (the HMC5883L's, written in gauss: 1/1090 steps; the
   // LSM9DS1's) at slow rolls repeat their extreme values several times in a
   // row where the curve turns; the old plateau rule took 13 of 139 samples
   // of one of them and cut its coverage from 326 to 311 degrees.
-  struct File {
-    const char* path;
-    const char* x;
-    const char* y;
-    int xi, yi;
-  };
-  const File files[] = {
-      {"sebkm_sensor_fusion/mag_bug_fixed.csv", nullptr, nullptr, 2, 3},
-      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-z-pointing-up__hmc5883l_compass.csv", "mag_x", "mag_y", -1, -1},
-      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-x-pointing-forward__hmc5883l_compass.csv", "mag_y", "mag_z", -1,
-       -1},
-      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-y-pointing-left__hmc5883l_compass.csv", "mag_x", "mag_z", -1,
-       -1},
-  };
-  for (const File& f : files) {
+  for (const test::RealRecording& f : test::kRealRecordings) {
     std::string text;
-    const std::string path = std::string(MAGCAL_REAL_DATA_DIR) + "/" + f.path;
-    if (!read_text(path, &text)) {
-      MESSAGE("skipped: " << path << " is absent (real data live outside the project)");
-      continue;
-    }
-    ParserOptions o;
-    if (f.x) o.x.name = f.x, o.y.name = f.y;
-    else o.x.index = f.xi, o.y.index = f.yi;
-    StreamParser p(o);
-    std::vector<ParsedSample> s;
-    p.feed(text.data(), text.size(), s);
-    p.finish(s);
-    std::vector<double> xy;
-    for (auto& v : s) xy.push_back(v.x), xy.push_back(v.y);
+    if (!test::read_recording(f, &text)) continue;
+    const std::vector<ParsedSample> s = test::parse_text(text, f.parser_options());
+    const std::vector<double> xy = test::xy_of(s);
     auto r = calibrate({{0, PointSpan{xy.data(), s.size()}}}, CalibrationOptions());
     REQUIRE_MESSAGE(r.ok(), r.error.message);
     const AzimuthReport& a = r.value.azimuths[0];
