@@ -45,9 +45,9 @@ export function exportsOf(cal) {
   return { json: calibrationToJSON(cal), header: calibrationHeaderFile(cal, { id: calibrationId(cal) }), id: calibrationId(cal) };
 }
 
-/** Offers `text` as a file download. */
+/** Offers `text` (or a Blob) as a file download. */
 export function download(name, text, type) {
-  const url = URL.createObjectURL(new Blob([text], { type }));
+  const url = URL.createObjectURL(text instanceof Blob ? text : new Blob([text], { type }));
   const a = Object.assign(document.createElement('a'), { href: url, download: name });
   document.body.append(a);
   a.click();

@@ -5,7 +5,7 @@
 // the main thread it cost about 10 ms per 1,000 samples, a task of about
 // 1 s for 100,000; only the localStorage write itself stays here.
 import { createSessionStore } from '../src/capture/index.js';
-import { state } from './page.js';
+import { state, yieldToPage } from './page.js';
 import { plural } from './text.js';
 import { saved } from './status.js';
 
@@ -39,7 +39,7 @@ function sessionWorker() {
     const w = waiting.get(e.data.id);
     waiting.delete(e.data.id);
     if (e.data.error) w?.reject(new Error(e.data.error));
-    else w?.resolve(e.data.text);
+    else w?.resolve(e.data.blob ?? e.data.text);
   };
   worker.onerror = (e) => {
     for (const w of waiting.values()) w.reject(new Error(`session worker failed: ${e.message ?? e}`));
@@ -51,30 +51,37 @@ function sessionWorker() {
 
 /**
  * The session's magcal.session text (what JSON.stringify(session) gives):
- * written in the worker for a large session, here for a small one.
- * @returns {Promise<string>}
+ * written in the worker for a large session, here for a small one. With
+ * `blob`, a Blob of it (for a download).
+ * @returns {Promise<string | Blob>}
  */
-export function sessionText(s) {
-  if (s.totalSamples < WORKER_FROM) return Promise.resolve(JSON.stringify(s));
+export async function sessionText(s, { blob = false } = {}) {
+  const here = () => (blob ? new Blob([JSON.stringify(s)], { type: 'application/json' }) : JSON.stringify(s));
+  if (s.totalSamples < WORKER_FROM) return here();
   let w;
   try {
     w = sessionWorker();
   } catch {
-    return Promise.resolve(JSON.stringify(s));
+    return here();
   }
-  // Copies of the columns (a few ms for 100,000 samples), transferred.
-  const sets = s.azimuthsDeg.map((a) => {
+  // Copies of the columns, transferred: a few ms for 100,000 samples; for a
+  // larger session one azimuth per task (all 800,000 at once took 50 ms).
+  const sets = [];
+  for (const a of [...s.azimuthsDeg]) {
     const set = s.sets.get(a);
-    return { azimuthDeg: a, selection: set.selection, x: set.x.view().slice(), y: set.y.view().slice(), t: set.t.view().slice() };
-  });
+    if (!set) continue;
+    sets.push({ azimuthDeg: a, selection: set.selection, x: set.x.view().slice(), y: set.y.view().slice(), t: set.t.view().slice() });
+    if (s.totalSamples > 200_000) await yieldToPage();
+  }
+  // The rest as it is once the columns are copied (the count from the copies).
   const meta = {
-    createdAt: s.createdAt, options: s.options, azimuthsDeg: [...s.azimuthsDeg], currentAzimuthDeg: s.currentAzimuthDeg,
-    sourceFormat: s.sourceFormat, totalSamples: s.totalSamples, calibration: s.calibration, calibrationCurrent: s.calibrationCurrent,
+    createdAt: s.createdAt, options: s.options, azimuthsDeg: sets.map((c) => c.azimuthDeg), currentAzimuthDeg: s.currentAzimuthDeg,
+    sourceFormat: s.sourceFormat, totalSamples: sets.reduce((n, c) => n + c.x.length, 0), calibration: s.calibration, calibrationCurrent: s.calibrationCurrent,
   };
   const id = nextId++;
   return new Promise((resolve, reject) => {
     waiting.set(id, { resolve, reject });
-    w.postMessage({ id, meta, sets }, sets.flatMap((c) => [c.x.buffer, c.y.buffer, c.t.buffer]));
+    w.postMessage({ id, meta, sets, blob }, sets.flatMap((c) => [c.x.buffer, c.y.buffer, c.t.buffer]));
   });
 }
 

@@ -15,7 +15,7 @@ export async function exportSession() {
   const stamp = new Date().toISOString().replace(/[:]/g, '-').replace(/\..*/, '');
   try {
     // Written in the session worker when large (25 M characters for 800,000 samples).
-    download(`magcal-session-${stamp}.json`, await sessionText(session), 'application/json');
+    download(`magcal-session-${stamp}.json`, await sessionText(session, { blob: true }), 'application/json');
     toast(`Session exported: ${plural(session.totalSamples, 'sample')} as a magcal.session file.`);
   } catch (e) {
     setAction(`The session could not be exported: ${e.message}`, 'error');

@@ -1,7 +1,7 @@
 // Module worker: writes a capture session's magcal.session document off
 // the main thread (JSON of 100,000 samples was a task of about 1 s). Request
-// {id, meta, sets: [{azimuthDeg, selection, x, y, t}]} (the columns are
-// transferred copies); reply {id, text} or {id, error}. The document is the
+// {id, meta, sets: [{azimuthDeg, selection, x, y, t}], blob} (the columns
+// are transferred copies); reply {id, text}, {id, blob} or {id, error}. The document is the
 // package's own (sessionToJSON), so it is the text JSON.stringify(session)
 // gives on the page.
 import { sessionToJSON } from '../src/capture/serialise.js';
@@ -14,7 +14,12 @@ self.onmessage = (e) => {
       ...meta,
       sets: new Map(sets.map((s) => [s.azimuthDeg, { count: s.x.length, selection: s.selection, x: view(s.x), y: view(s.y), t: view(s.t) }])),
     };
-    self.postMessage({ id, text: JSON.stringify(sessionToJSON(session)) });
+    const text = JSON.stringify(sessionToJSON(session));
+    // A file to download comes back as a Blob (passed by reference): the
+    // text of 800,000 samples (25 M characters) copied to the page and
+    // encoded there was a task of about 1.8 s.
+    if (e.data.blob) self.postMessage({ id, blob: new Blob([text], { type: 'application/json' }) });
+    else self.postMessage({ id, text });
   } catch (err) {
     self.postMessage({ id, error: String(err?.message ?? err) });
   }

@@ -468,7 +468,7 @@ async function tracedLongTasks(page, taken, steps) {
   return { phases: judged, summary, failures };
 }
 
-test('never frozen: importing and calibrating 8 x 100,000 samples leaves no long main-thread task', { timeout: 170_000 }, async () => {
+test('never frozen: importing, calibrating and exporting 8 x 100,000 samples leaves no long main-thread task', { timeout: 170_000 }, async () => {
   const path = join(tmpdir(), 'big.csv');
   const bytes = await writeBigCsv(m, path);
   const { page, context, errors } = await env.open();
@@ -489,6 +489,11 @@ test('never frozen: importing and calibrating 8 x 100,000 samples leaves no long
       await page.waitForSelector('#cal-values', { timeout: 60_000 });
       await frames(page);
       await phase('calibration');
+      // Export session: 25 M characters, written in the session worker.
+      const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 60_000 }), page.click('#export-session')]);
+      await phase('session export');
+      const exported = await readFile(await dl.path(), 'utf8');
+      assert.equal(JSON.parse(exported).totalSamples, 800_000);
     });
     console.log(`# long tasks (${r.summary})`);
     assert.deepEqual(r.failures, [], `tasks of ${LONGTASK_MS} ms or more`);
