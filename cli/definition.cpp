@@ -20,6 +20,15 @@ std::string usage_line(const std::string& left, std::size_t column) {
   return s;
 }
 
+// "usage: magcal SYNOPSIS", one line per alternative of a synopsis list.
+std::string synopsis_lines(const json& synopsis) {
+  const std::vector<std::string> lines =
+      synopsis.is_array() ? synopsis.get<std::vector<std::string>>() : std::vector<std::string>{synopsis.get<std::string>()};
+  std::string out;
+  for (const std::string& line : lines) out += (out.empty() ? "usage: magcal " : "       magcal ") + line + "\n";
+  return out;
+}
+
 OptionDef option_of(const json& o) {
   OptionDef d;
   d.name = o.at("name").get<std::string>();
@@ -57,7 +66,7 @@ CommandDef command_of(const json& c, const json& globals) {
   d.own_options = c.value("own_options", false);
   if (d.own_options) return d;
   const std::size_t column = c.value("column", 28);
-  d.usage = "usage: magcal " + c.at("synopsis").get<std::string>() + "\n";
+  d.usage = synopsis_lines(c.at("synopsis"));
   for (const json& line : c.value("description", json::array()))
     if (for_this_cli(line)) d.usage += (line.is_string() ? line.get<std::string>() : line.at("text").get<std::string>()) + "\n";
   for (const json* list : {&c.at("options"), &globals})

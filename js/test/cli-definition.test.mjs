@@ -30,7 +30,8 @@ test('every command of the definition answers --help with its options, and only 
     const r = js(['help', c.name]);
     assert.equal(r.status, 0, `${c.name}: ${r.stderr}`);
     if (c.own_options) continue;
-    assert.match(r.stdout, new RegExp(`^usage: magcal ${c.synopsis.replace(/[[\]|.]/g, '\\$&')}\n`));
+    const synopsis = [c.synopsis].flat().map((l, i) => `${i === 0 ? 'usage:' : '      '} magcal ${l}\n`).join('');
+    assert.ok(r.stdout.startsWith(synopsis), `${c.name}: ${r.stdout.split('\n')[0]}`);
     const listed = [...r.stdout.matchAll(/(?:^|\s)--([a-z][a-z-]*)/g)].map((m) => m[1]);
     for (const o of [...c.options, ...definition.global_options].filter(forCli('node')))
       assert.ok(listed.includes(o.name), `${c.name} --help lists --${o.name}`);
@@ -38,6 +39,38 @@ test('every command of the definition answers --help with its options, and only 
   const top = js(['help']).stdout;
   for (const c of definition.commands.filter(forCli('node'))) assert.match(top, new RegExp(`^  ${c.name}\\b`, 'm'));
   for (const c of definition.commands.filter((e) => e.only === 'native')) assert.doesNotMatch(top, new RegExp(`^  ${c.name}\\b`, 'm'));
+});
+
+test('only the native evaluate parses its own options; app and send are declared', () => {
+  assert.deepEqual(definition.commands.filter((c) => c.own_options).map((c) => c.name), ['evaluate']);
+  const app = js(['help', 'app']);
+  assert.equal(app.status, 0, app.stderr);
+  assert.match(app.stdout, /^usage: magcal app \[--port N\] \[--host ADDR\] \[--open\]\n {7}magcal app --build DIR\n/);
+  for (const o of ['port N', 'host ADDR', 'open', 'build DIR', 'errors text\\|json']) assert.match(app.stdout, new RegExp(`^  --${o}\\b`, 'm'), `app --${o}`);
+  const send = js(['help', 'send']);
+  assert.equal(send.status, 0, send.stderr);
+  assert.match(send.stdout, /^usage: magcal send --port PATH --calibration FILE\.json \[options\]\n/);
+  for (const o of ['port PATH', 'calibration FILE\\.json', 'baud N', 'id ID', 'encoding magcal\\|motioncal', 'timeout MS', 'no-read-back', 'dry-run'])
+    assert.match(send.stdout, new RegExp(`^  --${o}\\b`, 'm'), `send --${o}`);
+  assert.equal(js(['send', '--help']).stdout, send.stdout);
+  // The definition's strict rules and messages, with the usage after a usage error.
+  let r = js(['app', '--nope']);
+  assert.equal(r.status, 2);
+  assert.ok(r.stderr.startsWith(`magcal app: unknown option --nope\n${app.stdout}`), r.stderr);
+  r = js(['app', 'extra']);
+  assert.equal(r.status, 2);
+  assert.match(r.stderr, /^magcal app: unexpected argument 'extra'$/m);
+  r = js(['app', '--open=yes']);
+  assert.match(r.stderr, /^magcal app: option --open takes no value$/m);
+  r = js(['app', '--build', 'out', '--port', '1']);
+  assert.equal(r.status, 2);
+  assert.match(r.stderr, /--build writes files: it takes no --port, --host or --open/);
+  r = js(['app', '--port', 'http', '--errors', 'json']);
+  assert.equal(r.status, 2);
+  assert.deepEqual(JSON.parse(r.stderr), { command: 'app', code: 'USAGE_ERROR', message: "option --port: 'http' is not an integer", file: null, line: null });
+  r = js(['send', '--calibration']);
+  assert.equal(r.status, 2);
+  assert.match(r.stderr, /^magcal send: option --calibration needs a value\nusage: magcal send /);
 });
 
 test('choices of enum options are exactly the core\'s names', async () => {
@@ -119,6 +152,11 @@ test('bash completion from the definition: commands, options, choices', () => {
   assert.deepEqual(all, expected);
   assert.deepEqual(complete(script, ['magcal', 'capture', '--progress', '']), ['json']);
   assert.deepEqual(complete(script, ['magcal', 'completion', '']), ['bash']);
+  assert.deepEqual(complete(script, ['magcal', 'app', '--']).sort(), ['--build', '--errors', '--help', '--host', '--open', '--port']);
+  assert.deepEqual(complete(script, ['magcal', 'send', '--']).sort(),
+    ['--baud', '--calibration', '--dry-run', '--encoding', '--errors', '--help', '--id', '--no-read-back', '--port', '--timeout']);
+  assert.deepEqual(complete(script, ['magcal', 'send', '--encoding', '']), ['magcal', 'motioncal']);
+  assert.deepEqual(complete(script, ['magcal', 'send', '--baud', '']), [], 'a free value');
   if (native) {
     const n = nat(['completion', 'bash']).stdout;
     assert.deepEqual(complete(n, ['magcal', 'ev']), ['evaluate']);

@@ -12,22 +12,9 @@ import { stat, mkdir, cp, writeFile, rm } from 'node:fs/promises';
 import { extname, join, normalize, resolve, sep } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { spawn } from 'node:child_process';
-import { parseArgs } from 'node:util';
 import { UsageError, toInt } from './args.js';
+import { beginCommand, optionValues } from './definition.js';
 import { CliError } from './input.js';
-
-export const usage = `usage: magcal app [--port N] [--host ADDR] [--open]
-       magcal app --build DIR
-Serves the calibration page (capture over Web Serial, calibrate, live check,
-send to the device) from this package on http://127.0.0.1:PORT/app/ until
-Ctrl+C; or writes it as a static folder (page, package sources, wasm, a
-service worker for offline use) that any static web server can serve.
-  --port N      port (default 8080; 0 = any free port)
-  --host ADDR   address to listen on (default 127.0.0.1; Web Serial needs
-                127.0.0.1, localhost or https)
-  --open        open the page in the default browser
-  --build DIR   write the static folder DIR (created; must be empty or absent)
-`;
 
 /** MIME types of the files the page loads. */
 export const MIME = {
@@ -156,14 +143,10 @@ function openBrowser(url) {
 
 /** @param {string[]} argv */
 export async function runApp(argv) {
-  let parsed;
-  try {
-    parsed = parseArgs({ args: argv, options: { port: { type: 'string' }, host: { type: 'string' }, open: { type: 'boolean' }, build: { type: 'string' }, help: { type: 'boolean', short: 'h' } }, strict: true, allowPositionals: false });
-  } catch (e) {
-    throw new UsageError(/** @type {Error} */ (e).message.replace(/\. To specify a positional.*$/s, ''));
-  }
-  const v = parsed.values;
-  if (v.help) return process.stdout.write(usage), 0;
+  // Options and usage: cli/commands.json.
+  const a = beginCommand('app', argv);
+  if (!a) return 0;
+  const v = optionValues(a);
   if (v.build !== undefined) {
     if (v.port !== undefined || v.open || v.host !== undefined) throw new UsageError('--build writes files: it takes no --port, --host or --open');
     if (v.build === '') throw new UsageError('option --build: needs a folder');

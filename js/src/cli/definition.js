@@ -18,6 +18,10 @@ function usageLine(/** @type {string} */ left, /** @type {number} */ column) {
   return s + (s.length + 2 <= column ? ' '.repeat(column - s.length) : '   ');
 }
 
+/** "usage: magcal SYNOPSIS", one line per alternative of a synopsis list. @param {string | string[]} synopsis */
+const synopsisLines = (synopsis) =>
+  (Array.isArray(synopsis) ? synopsis : [synopsis]).map((s, i) => `${i === 0 ? 'usage:' : '      '} magcal ${s}\n`).join('');
+
 /** @param {any} o @param {number} column */
 function optionUsage(o, column) {
   if (o.usage === null) return '';  // listed on another option's line
@@ -44,7 +48,7 @@ function commandOf(c, globals) {
   };
   if (c.own_options) return d;
   const column = c.column ?? 28;
-  let usage = `usage: magcal ${c.synopsis}\n`;
+  let usage = synopsisLines(c.synopsis);
   for (const line of c.description ?? []) if (forThisCli(line)) usage += `${typeof line === 'string' ? line : line.text}\n`;
   for (const o of [...c.options, ...globals]) {
     if (!forThisCli(o)) continue;

@@ -5,35 +5,12 @@
  * docs/device-protocol.md and ../device/.
  * @module magcal/cli/send
  */
-import { parseArgs } from 'node:util';
 import { UsageError, toInt } from './args.js';
+import { beginCommand, optionValues } from './definition.js';
 import { CliError } from './input.js';
 import { readCalibration } from './verify.js';
 import { sendCalibration, LineQueue, encodeSet, encodeMotionCal, ID_PATTERN } from '../device/index.js';
 import { loadSerialPort, serialPortOptions } from '../capture/serialport.js';
-
-export const usage = `usage: magcal send --port PATH --calibration FILE.json [options]
-Writes the calibration to the device on PATH and checks its answer: with the
-magcal encoding the device acknowledges (ACK) or refuses (NAK, with a reason)
-and the stored calibration is read back and compared (docs/device-protocol.md).
-Exit status 0 only when the device stored it and read it back equal.
-  --port PATH              serial device (/dev/ttyUSB0, /dev/ttyACM0, COM3)
-  --calibration FILE.json  calibration (magcal calibrate --out) or a saved session
-  --baud N                 baud rate (default 115200)
-  --id ID                  calibration id, 1-32 of A-Z a-z 0-9 . _ - (default: the
-                           calibration's own, CRC-32 of its numbers)
-  --encoding magcal|motioncal   magcal (default) or MotionCal's 68-byte packet
-                           (as Adafruit_Sensor_Calibration reads it; no answer)
-  --timeout MS             wait for each answer (default 2000)
-  --no-read-back           stop at the ACK
-  --dry-run                print what would be sent (no port is opened)
-`;
-
-const options = {
-  port: { type: 'string' }, calibration: { type: 'string' }, baud: { type: 'string' }, id: { type: 'string' },
-  encoding: { type: 'string' }, timeout: { type: 'string' }, 'no-read-back': { type: 'boolean' }, 'dry-run': { type: 'boolean' },
-  help: { type: 'boolean', short: 'h' },
-};
 
 /**
  * Opens a serialport port and runs `fn(link)`; the port is closed after.
@@ -55,14 +32,10 @@ export async function withSerialPortLink(path, baudRate, fn, SerialPort) {
 
 /** @param {string[]} argv */
 export async function runSend(argv) {
-  let parsed;
-  try {
-    parsed = parseArgs({ args: argv, options: /** @type {any} */ (options), strict: true, allowPositionals: false });
-  } catch (e) {
-    throw new UsageError(/** @type {Error} */ (e).message.replace(/\. To specify a positional.*$/s, ''));
-  }
-  const v = /** @type {Record<string, any>} */ (parsed.values);
-  if (v.help) return process.stdout.write(usage), 0;
+  // Options and usage: cli/commands.json.
+  const a = beginCommand('send', argv);
+  if (!a) return 0;
+  const v = optionValues(a);
   if (v.calibration === undefined) throw new UsageError('option --calibration FILE.json is required');
   if (v.port === undefined && !v['dry-run']) throw new UsageError('option --port PATH is required');
   const encoding = v.encoding ?? 'magcal';
