@@ -93,16 +93,21 @@ def main():
     # Warm-up, not counted: the file in the page cache, the bytecode cache written.
     timed([cli, "calibrate", a.csv], env)
     timed([py, os.path.abspath(__file__), "--child", a.csv], env)
+    size = os.path.getsize(a.csv)
     runs = {"native": [], "python": [], "python -c pass": [], "python -c 'import numpy'": []}
     stages, result = [], None
     try:
-        for _ in range(a.runs):  # interleaved, so a change in the machine's load hits both alike
-            cpu, wall, _ = timed([cli, "calibrate", a.csv], env)
-            runs["native"].append((cpu, wall))
-            cpu, wall, out = timed([py, os.path.abspath(__file__), "--child", a.csv], env)
-            runs["python"].append((cpu, wall))
-            result = json.loads(out)
-            stages.append(result["stages"])
+        for i in range(a.runs):
+            # Interleaved, the order alternating, so that a change in the
+            # machine's load hits both alike.
+            for which in (("native", "python") if i % 2 == 0 else ("python", "native")):
+                if which == "native":
+                    cpu, wall, _ = timed([cli, "calibrate", a.csv], env)
+                else:
+                    cpu, wall, out = timed([py, os.path.abspath(__file__), "--child", a.csv], env)
+                    result = json.loads(out)
+                    stages.append(result["stages"])
+                runs[which].append((cpu, wall))
             runs["python -c pass"].append(timed([py, "-c", "pass"], env)[:2])
             runs["python -c 'import numpy'"].append(timed([py, "-c", "import numpy"], env)[:2])
     finally:
@@ -112,7 +117,7 @@ def main():
         shutil.rmtree(cache, ignore_errors=True)
     med = {k: (statistics.median(c for c, _ in v), statistics.median(w for _, w in v)) for k, v in runs.items()}
     load = os.getloadavg()[0]
-    print(f"{result['samples']:,} samples in {result['sets']} sets, {os.path.getsize(a.csv):,} bytes; "
+    print(f"{result['samples']:,} samples in {result['sets']} sets, {size:,} bytes; "
           f"median of {a.runs} runs; load average {load:.1f} at the end")
     print(f"{'process':28s} {'CPU s':>7s} {'wall s':>7s}")
     for k, (c, w) in med.items():
@@ -120,6 +125,9 @@ def main():
     nc, nw = med["native"]
     pc, pw = med["python"]
     print(f"ratio python / native: CPU {pc / nc:.2f}x, wall {pw / nw:.2f}x (target 1.3x)")
+    pairs = list(zip(runs["python"], runs["native"]))
+    print("median of the per-run ratios: CPU %.2fx, wall %.2fx" % (
+        statistics.median(p[0] / n[0] for p, n in pairs), statistics.median(p[1] / n[1] for p, n in pairs)))
     print("python stages (median, in-process):")
     for name in stages[0]:
         c = statistics.median(s[name][0] for s in stages)
