@@ -212,3 +212,19 @@ def test_rejected_lines_are_reported_with_their_status():
     assert line == 3 and code == "PARSE_ERROR" and "'oops'" in message
     with pytest.raises(magcal.InvalidArgument, match="binary file"):
         magcal.read(open(os.path.join(DATA, "capture.csv")))  # text mode
+
+
+def test_parse_group_calibrate_make_no_python_call_per_sample():
+    import cProfile
+    import pstats
+    sets = simulate(n_per_set=25_000)  # 200,000 samples, 8.2 MB: 126 blocks of 64 KiB
+    text = "".join(f"{az:g},{x!r},{y!r}\n" for az, xs, ys in sets for x, y in zip(xs, ys)).encode()
+    blocks = len(text) // (1 << 16) + 1
+    prof = cProfile.Profile()
+    prof.enable()
+    cal = magcal.calibrate(magcal.group_by_azimuth(magcal.parse(text)))
+    prof.disable()
+    calls = pstats.Stats(prof).total_calls
+    # A few calls per 64 KiB block and per set; one per sample would be 200,000.
+    assert calls < 30 * blocks + 400, (calls, blocks)  # 2,208 for 126 blocks when written
+    assert np.abs(cal.b - B_TRUE).max() < 0.2
