@@ -12,13 +12,14 @@
 
 namespace {
 
+constexpr char cmd[] = "apply";  // the command, in its messages
+
 }  // namespace
 
 int run_apply(int argc, char** argv) {
-  const char* cmd = "apply";
   cli::Args a;
-  std::string err;
   if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
+  std::string err;
   const std::string* cal_path = a.value("calibration");
   if (!cal_path) return cli::fail(cmd, "option --calibration FILE.json is required", 2);
   double heading = std::numeric_limits<double>::quiet_NaN();

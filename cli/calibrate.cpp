@@ -17,6 +17,8 @@
 
 namespace {
 
+constexpr char cmd[] = "calibrate";  // the command, in its messages
+
 bool bad(std::string* err, std::string message) {
   *err = std::move(message);
   return false;
@@ -74,10 +76,9 @@ bool write_file(const std::string& path, const std::string& text) {
 }  // namespace
 
 int run_calibrate(int argc, char** argv) {
-  const char* cmd = "calibrate";
   cli::Args a;
-  std::string err;
   if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
+  std::string err;
   magcal::CalibrationOptions opt;
   magcal::ParserOptions po;
   if (!options_from(a, &opt, &err) || !cli::parser_options_from(a, &po, &err)) return cli::fail(cmd, err, 2);

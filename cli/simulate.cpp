@@ -9,6 +9,8 @@
 
 namespace {
 
+constexpr char cmd[] = "simulate";  // the command, in its messages
+
 bool options_from(const cli::Args& a, magcal::SimOptions* o, std::string* err) {
   if (const std::string* v = a.value("seed"))
     if (!cli::to_u64("seed", *v, &o->seed, err)) return false;
@@ -66,12 +68,10 @@ bool options_from(const cli::Args& a, magcal::SimOptions* o, std::string* err) {
 }  // namespace
 
 int run_simulate(int argc, char** argv) {
-  const char* cmd = "simulate";
   cli::Args a;
-  std::string err;
   if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
   magcal::SimOptions o;
-  if (!options_from(a, &o, &err)) return cli::fail(cmd, err, 2);
+  if (std::string err; !options_from(a, &o, &err)) return cli::fail(cmd, err, 2);
   const magcal::Result<magcal::Simulation> sim = magcal::simulate(o);
   if (!sim.ok()) return cli::fail(cmd, sim.error.message);
 

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "helpers.hpp"
 #include "magcal/ellipse_fit.hpp"
@@ -307,26 +309,24 @@ TEST_CASE("bad input: options out of range") {
     CHECK(mentions(r.error, c.name));
     CHECK(validate(o).status == Status::invalid_argument);
   }
-  // Parser options: a line limit outside [16, 1 << 24] or a digit delimiter.
+  // Parser options: a line limit outside [16, 1 << 24], or a delimiter
+  // that can be part of a number (it would misread every column). The
+  // parser refuses to read before any line.
+  std::vector<std::pair<ParserOptions, const char*>> bad_parser;
   for (std::size_t len : {std::size_t(3), std::size_t(1) << 25}) {
-    ParserOptions po;
-    po.max_line_length = len;
-    StreamParser p(po);
-    std::vector<ParsedSample> out;
-    const Error e = p.feed("1,2\n", 4, out);
-    CHECK(e.status == Status::invalid_argument);
-    CHECK(mentions(e, "max_line_length"));
-    CHECK(out.empty());
+    bad_parser.emplace_back(ParserOptions{}, "max_line_length");
+    bad_parser.back().first.max_line_length = len;
   }
-  // A delimiter that can be part of a number would misread every column.
   for (char d : {'7', '.', '-', 'e', '\n'}) {
-    ParserOptions po;
-    po.delimiter = d;
+    bad_parser.emplace_back(ParserOptions{}, "delimiter");
+    bad_parser.back().first.delimiter = d;
+  }
+  for (const auto& [po, name] : bad_parser) {
     StreamParser p(po);
     std::vector<ParsedSample> out;
     const Error e = p.feed("172\n", 4, out);
     CHECK(e.status == Status::invalid_argument);
-    CHECK(mentions(e, "delimiter"));
+    CHECK(mentions(e, name));
     CHECK(out.empty());
   }
   good_calibration_still_works();
