@@ -99,26 +99,29 @@ static void test_invalid_utf8(void) {
   CHECK_ERROR_MENTIONS("UTF-8");
 }
 
+/* Documents the reader refuses by their schema: from a newer library, or a
+ * field missing or of the wrong type; each message names what is wrong
+ * (NULL: not checked). */
 static void test_future_schema_or_missing_fields(void) {
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":2,\"K\":[[1,0],[0,1]],\"b\":[0,0]}"),
-               MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("version 2 is newer than this library (1)");
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":99,\"K\":[[1,0],[0,1]],\"b\":[0,0],\"new\":{}}"), MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("newer");
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":1,\"K\":[[1,0],[0,1]]}"), MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("\"b\"");
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":1,\"b\":[0,0]}"), MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("\"K\"");
-  CHECK_STATUS(JSON_STATUS("{\"version\":1,\"K\":[[1,0],[0,1]],\"b\":[0,0]}"), MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("schema");
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":\"1\",\"K\":[[1,0],[0,1]],\"b\":[0,0]}"),
-               MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("version");
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":0,\"K\":[[1,0],[0,1]],\"b\":[0,0]}"),
-               MAGCAL_SCHEMA_ERROR);
-  CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":1,\"K\":[[1,0],[0,1]],\"b\":[0,null]}"),
-               MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("b[1]");
+  static const struct {
+    const char* json;
+    const char* mentions;
+  } bad[] = {
+      {"{\"schema\":\"magcal.calibration\",\"version\":2,\"K\":[[1,0],[0,1]],\"b\":[0,0]}",
+       "version 2 is newer than this library (1)"},
+      {"{\"schema\":\"magcal.calibration\",\"version\":99,\"K\":[[1,0],[0,1]],\"b\":[0,0],\"new\":{}}", "newer"},
+      {"{\"schema\":\"magcal.calibration\",\"version\":1,\"K\":[[1,0],[0,1]]}", "\"b\""},
+      {"{\"schema\":\"magcal.calibration\",\"version\":1,\"b\":[0,0]}", "\"K\""},
+      {"{\"version\":1,\"K\":[[1,0],[0,1]],\"b\":[0,0]}", "schema"},
+      {"{\"schema\":\"magcal.calibration\",\"version\":\"1\",\"K\":[[1,0],[0,1]],\"b\":[0,0]}", "version"},
+      {"{\"schema\":\"magcal.calibration\",\"version\":0,\"K\":[[1,0],[0,1]],\"b\":[0,0]}", NULL},
+      {"{\"schema\":\"magcal.calibration\",\"version\":1,\"K\":[[1,0],[0,1]],\"b\":[0,null]}", "b[1]"},
+  };
+  size_t i;
+  for (i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+    CHECK_STATUS(JSON_STATUS(bad[i].json), MAGCAL_SCHEMA_ERROR);
+    if (bad[i].mentions) CHECK_ERROR_MENTIONS(bad[i].mentions);
+  }
   CHECK_STATUS(JSON_STATUS("{\"schema\":\"magcal.calibration\",\"version\":1,\"K\":[[1,0],[0,1]],\"b\":[0,0]}"), MAGCAL_OK);
 }
 
