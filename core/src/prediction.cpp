@@ -80,7 +80,8 @@ void fit_radius_model(const std::vector<double>& az, const std::vector<double>& 
 // share of the field along the roll axis, H cos(psi - psi_n), the same
 // vector u at every azimuth. psi_n comes from the radius model, so this needs
 // 2 parameters where b + m cos psi + n sin psi needs 4, and on azimuths
-// bunched on one side it is what pins the coupling at all. Returns tau^2.
+// bunched on one side it is what pins the coupling at all. False where the
+// radius does not show the north; tau^2 goes to *tau2_out.
 bool fit_constrained_coupling(const std::vector<double>& az, const std::vector<Vec2>& c, const std::vector<Mat2>& cov,
                               BiasStatistics& s, double* tau2_out) {
   const std::size_t n = az.size();
