@@ -13,8 +13,10 @@
 // - with the smoother on, each pushed sample gets exactly one smoothed roll
 //   (all of them after finish), NaN exactly where the causal roll was NaN,
 //   otherwise finite in [-180, 180]; with it off, none;
-// - the C API, when it accepts the calibration and the options, gives
-//   bit-identical rolls, offsets and smoothed rolls.
+// - the C API's parameters accept exactly the values in the core's ranges
+//   and its tracker exactly the options validate() accepts; when it accepts
+//   the calibration and the options, it gives bit-identical rolls, offsets
+//   and smoothed rolls.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -27,6 +29,7 @@
 #include "magcal.h"
 #include "magcal/apply.hpp"
 #include "magcal/limits.hpp"
+#include "magcal/option_table.hpp"
 #include "magcal/tracker.hpp"
 
 namespace {
@@ -68,66 +71,71 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     cal.b << in.any_double(), in.any_double();
   }
 
-  // The options, raw (the C API takes them as they are).
-  magcal_tracker_options co = magcal_tracker_default_options();
-  co.method = in.enum_value(2);
-  co.max_window = draw_size(in, 16, 8192, 4096);
-  co.refit_sweep_deg = in.option_double(1, 720);
-  co.min_arc_deg = in.option_double(0, 400);
-  co.smoothing = in.option_double(0.01, 1);
-  co.window_deg = in.option_double(90, 1000);
-  co.predict_drift = in.boolean();
-  co.drift_per_turn = in.option_double(1e-5, 1);
-  co.noise = in.byte() < 128 ? 0 : in.option_double(0, 100);
-  co.gate_sigma = in.option_double(2, 20);
+  // The options, raw: the core's validate() decides, in every layer.
+  magcal::TrackerOptions o;
+  o.method = static_cast<magcal::TrackerMethod>(in.enum_value(2));
+  o.max_window = draw_size(in, 16, 8192, 4096);
+  o.refit_sweep_deg = in.option_double(1, 720);
+  o.min_arc_deg = in.option_double(0, 400);
+  o.smoothing = in.option_double(0.01, 1);
+  o.window_deg = in.option_double(90, 1000);
+  o.predict_drift = in.boolean();
+  o.drift_per_turn = in.option_double(1e-5, 1);
+  o.noise = in.byte() < 128 ? 0 : in.option_double(0, 100);
+  o.gate_sigma = in.option_double(2, 20);
   {
     const std::uint8_t b = in.byte();
-    co.smooth_lag_deg = b < 96 ? 0 : b < 224 ? in.uniform(1, 720) : in.any_double();
+    o.smooth_lag_deg = b < 96 ? 0 : b < 224 ? in.uniform(1, 720) : in.any_double();
   }
-  co.smooth_max_samples = draw_size(in, 0, 8192, 4096);
+  o.smooth_max_samples = draw_size(in, 0, 8192, 4096);
   // The window method allocates max_window up front: keep a run small.
-  if (co.max_window > (std::size_t{1} << 16) && co.max_window <= (std::size_t{1} << 24)) co.max_window = 1 << 16;
-
-  magcal::TrackerOptions o;
-  o.method = static_cast<magcal::TrackerMethod>(co.method);
-  o.max_window = co.max_window > (std::size_t{1} << 24) ? 4096 : co.max_window;
-  o.refit_sweep_deg = co.refit_sweep_deg;
-  o.min_arc_deg = co.min_arc_deg;
-  o.smoothing = co.smoothing;
-  o.window_deg = co.window_deg;
-  o.predict_drift = co.predict_drift != 0;
-  o.drift_per_turn = co.drift_per_turn;
-  o.noise = co.noise;
-  o.gate_sigma = co.gate_sigma;
-  o.smooth_lag_deg = co.smooth_lag_deg;
-  o.smooth_max_samples = co.smooth_max_samples;
-  const bool kalman = co.method != 1;  // the core replaces an unknown method by kalman
+  if (o.max_window > (std::size_t{1} << 16) && o.max_window <= (std::size_t{1} << 24)) o.max_window = 1 << 16;
+  const bool valid = magcal::validate(o).status == magcal::Status::ok;
+  // The core's constructor only keeps an unchecked caller's values from
+  // breaking it; a window past the limit would still be allocated whole.
+  magcal::TrackerOptions core_o = o;
+  if (core_o.max_window > (std::size_t{1} << 24)) core_o.max_window = 4096;
+  const bool kalman = static_cast<int>(o.method) != 1;  // an unknown method runs as kalman
   const bool smoothing = kalman && o.smooth_lag_deg > 0 && o.smooth_lag_deg <= 3600;
 
-  magcal::RollTracker t(cal, o);
+  magcal::RollTracker t(cal, core_o);
   if (std::getenv("FUZZ_VERBOSE"))
     std::fprintf(stderr,
                  "K %g %g %g %g b %g %g; method %d max_window %zu refit_sweep %g min_arc %g smoothing %g window %g "
                  "predict %d drift %g noise %g gate %g lag %g smooth_max %zu\n",
-                 cal.K(0, 0), cal.K(0, 1), cal.K(1, 0), cal.K(1, 1), cal.b(0), cal.b(1), co.method, co.max_window, co.refit_sweep_deg,
-                 co.min_arc_deg, co.smoothing, co.window_deg, co.predict_drift, co.drift_per_turn, co.noise,
-                 co.gate_sigma, co.smooth_lag_deg, co.smooth_max_samples);
+                 cal.K(0, 0), cal.K(0, 1), cal.K(1, 0), cal.K(1, 1), cal.b(0), cal.b(1), static_cast<int>(o.method),
+                 o.max_window, o.refit_sweep_deg, o.min_arc_deg, o.smoothing, o.window_deg, int(o.predict_drift),
+                 o.drift_per_turn, o.noise, o.gate_sigma, o.smooth_lag_deg, o.smooth_max_samples);
 
+  // The same options through the C API's parameters, one per row of the
+  // core's option table: each set succeeds exactly when its value is in
+  // range, and the tracker is made exactly when validate() accepts them.
+  magcal_options* co = nullptr;
+  FUZZ_CHECK(magcal_options_create(MAGCAL_OPTIONS_TRACKER, &co) == MAGCAL_OK);
+  std::size_t n_specs = 0;
+  const magcal::OptionSpec* specs = magcal::option_specs(magcal::OptionFamily::tracker, &n_specs);
+  bool all_set = true;
+  for (std::size_t i = 0; i < n_specs; ++i) {
+    const double v = magcal::get_option(o, specs[i]);
+    const bool in_range = magcal::check_option(specs[i], v).status == magcal::Status::ok;
+    const magcal_status s = magcal_options_set(co, specs[i].id, v);
+    FUZZ_CHECK((s == MAGCAL_OK) == in_range);
+    all_set = all_set && in_range;
+  }
   magcal_calibration* cc = nullptr;
   const double Kr[4] = {cal.K(0, 0), cal.K(0, 1), cal.K(1, 0), cal.K(1, 1)}, br[2] = {cal.b(0), cal.b(1)};
   magcal_tracker* ct = nullptr;
   if (magcal_calibration_create(Kr, br, &cc) == MAGCAL_OK) {
-    const magcal_status s = magcal_tracker_create(cc, &co, &ct);
-    if (s != MAGCAL_OK) {
-      FUZZ_CHECK(ct == nullptr && s == MAGCAL_INVALID_ARGUMENT && magcal_last_error()[0] != '\0');
+    if (all_set) {
+      const magcal_status s = magcal_tracker_create_with(cc, co, &ct);
+      FUZZ_CHECK((s == MAGCAL_OK) == valid);
+      if (s != MAGCAL_OK) FUZZ_CHECK(ct == nullptr && s == MAGCAL_INVALID_ARGUMENT && magcal_last_error()[0] != '\0');
     }
     magcal_calibration_free(cc);  // the tracker keeps a copy
   } else {
     FUZZ_CHECK(cc == nullptr && magcal_last_error()[0] != '\0');
   }
-  // A tracker the C API accepted behaves as the core's with the same options,
-  // except that the C API refuses what the core would quietly replace.
-  if (ct) FUZZ_CHECK(co.method == 0 || co.method == 1);
+  magcal_options_free(co);
 
   // The stream: a circle of radius r in calibrated space around a drifting
   // centre, mapped back through K^-1 when K is invertible.

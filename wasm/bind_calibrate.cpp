@@ -45,6 +45,18 @@ Error read_option(const val& o, const OptionSpec& spec, Options* out) {
   return set_option(*out, spec, x);
 }
 
+// The core names an option "option snake_name"; a JS caller passed
+// "options.camelName", so messages say that.
+Error in_js_terms(Error e, OptionFamily family) {
+  const std::string prefix = "option ";
+  if (e.status == Status::ok || e.message.compare(0, prefix.size(), prefix) != 0) return e;
+  const std::size_t end = e.message.find_first_of(" :", prefix.size());
+  const std::string name = e.message.substr(prefix.size(), end - prefix.size());
+  if (find_option(family, name.c_str()) == nullptr) return e;
+  e.message = "options." + camel_case(name.c_str()) + e.message.substr(end);
+  return e;
+}
+
 template <class Options>
 Error read_options(const val& o, OptionFamily family, Options* out) {
   Options c;
@@ -52,11 +64,11 @@ Error read_options(const val& o, OptionFamily family, Options* out) {
   const OptionSpec* specs = option_specs(family, &n);
   for (std::size_t i = 0; i < n; ++i) {
     Error e = read_option(o, specs[i], &c);
-    if (e.status != Status::ok) return e;
+    if (e.status != Status::ok) return in_js_terms(e, family);
   }
   Error e = validate(c);
   if (e.status == Status::ok) *out = c;
-  return e;
+  return in_js_terms(e, family);
 }
 
 // `full` adds the options a report's JSON does not carry

@@ -321,16 +321,8 @@ export function makeApi(mod, loadSim) {
     createTracker(calibration, options) {
       const cal = checkCalibration(mod, calibration);
       const o = mergeOptions(options, trackerDefaults, 'options');
-      for (const k of ['maxWindow', 'refitSweepDeg', 'minArcDeg', 'smoothing', 'windowDeg', 'driftPerTurn', 'noise', 'gateSigma'])
-        toFinite(o[k], `options.${k}`);
-      if (o.method !== 'kalman' && o.method !== 'window') invalid(`options.method must be 'kalman' or 'window', got ${JSON.stringify(o.method)}`);
-      if (!Number.isInteger(o.maxWindow) || o.maxWindow < 0 || o.maxWindow > 1 << 24)
-        invalid(`options.maxWindow must be an integer in [0, ${1 << 24}], got ${o.maxWindow}`);
-      toFinite(o.smoothLagDeg, 'options.smoothLagDeg');
-      if (!(o.smoothLagDeg >= 0 && o.smoothLagDeg <= 3600)) invalid(`options.smoothLagDeg must be in [0, 3600] degrees, got ${o.smoothLagDeg}`);
-      if (o.smoothLagDeg > 0 && o.method !== 'kalman') invalid(`options.smoothLagDeg > 0 needs method 'kalman' (the window method keeps no filter history)`);
-      if (!Number.isInteger(o.smoothMaxSamples) || o.smoothMaxSamples < 0 || o.smoothMaxSamples > 1 << 20)
-        invalid(`options.smoothMaxSamples must be an integer in [0, ${1 << 20}], got ${o.smoothMaxSamples}`);
+      // Types here (mergeOptions), ranges and combinations in the core, as in every layer.
+      check(mod.validateTrackerOptions(o));
       const t = call(() => new mod.Tracker(cal, o));
       let closed = false;
       const alive = () => {

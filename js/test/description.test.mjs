@@ -53,11 +53,12 @@ test('index.d.ts: CalibrationOptions and TrackerOptions name exactly the core op
 test('index.d.ts: CalibrationReport, its groups and AzimuthReport name exactly the core fields', () => {
   const report = members('CalibrationReport');
   report.delete('text'); // the text report: a JS convenience, not a field of the document
-  assert.deepEqual([...report.keys()], jsNames(description.report));
+  // Member order in a TypeScript interface carries no meaning: compared as sets.
+  assert.deepEqual([...report.keys()].sort(), jsNames(description.report).sort());
   for (const g of description.report.filter((f) => f.kind === 'group')) {
     const type = report.get(g.js);
     const names = type.startsWith('{') ? inlineNames(type) : [...members(type.replace(/\s*\|\s*null$/, '')).keys()];
-    assert.deepEqual(names, jsNames(description.report, `${g.name}.`), g.name);
+    assert.deepEqual(names.sort(), jsNames(description.report, `${g.name}.`).sort(), g.name);
   }
   assert.deepEqual([...members('AzimuthReport').keys()].sort(), jsNames(description.azimuth).sort());
 });
@@ -72,7 +73,7 @@ test('docs/calibration-json.md: the example names exactly the core options and f
     assert.deepEqual(Object.keys(example.report[g.name]), top(description.report, `${g.name}.`), g.name);
   assert.deepEqual(Object.keys(example.report.azimuths[0]), top(description.azimuth));
   for (const o of description.options.calibration.filter((o) => o.kind === 'choice'))
-    assert.ok(schemaDoc.includes(`${o.name} \`${o.choices.join('|')}\``), `the doc lists ${o.name}'s values ${o.choices.join('|')}`);
+    assert.match(schemaDoc.replace(/\s+/g, ' '), new RegExp(`${o.name} \`${o.choices.join('\\|')}\``), `the doc lists ${o.name}'s values`);
 });
 
 test('the JS writer writes exactly the keys the core describes, in its order', async () => {
@@ -86,9 +87,9 @@ test('the JS writer writes exactly the keys the core describes, in its order', a
   assert.deepEqual(Object.keys(doc.options), description.options.calibration.filter((o) => o.inReport).map((o) => o.name));
   // Every option's range is the core's: one just past each bound is refused by name.
   for (const o of description.options.calibration.filter((o) => o.kind === 'real' && o.highest < 1e300)) {
-    assert.throws(() => m.calibrate(sim.sets, { [o.js]: o.highest * 2 + 1, radius: 'reference' }), new RegExp(o.name), o.name);
+    assert.throws(() => m.calibrate(sim.sets, { [o.js]: o.highest * 2 + 1, radius: 'reference' }), new RegExp(`options\\.${o.js}: must be`), o.name);
   }
   for (const o of description.options.tracker.filter((o) => o.kind !== 'choice' && o.kind !== 'flag' && o.lowest > 0)) {
-    assert.throws(() => m.createTracker(cal, { [o.js]: o.lowest / 2 - 1 }), new RegExp(o.name), o.name);
+    assert.throws(() => m.createTracker(cal, { [o.js]: o.lowest / 2 - 1 }), new RegExp(`options\\.${o.js}: must be`), o.name);
   }
 });

@@ -47,16 +47,7 @@ test('the document has exactly the schema keys, snake_case', () => {
   assert.deepEqual(Object.keys(d), ['schema', 'version', 'K', 'b', 'azimuth_offset', 'options', 'report']);
   assert.equal(d.schema, 'magcal.calibration');
   assert.equal(d.version, SCHEMA_VERSION);
-  assert.deepEqual(Object.keys(d.options), ['method', 'fit', 'k_form', 'radius', 'reference_radius', 'bias',
-    'min_coverage_deg', 'reject_outliers', 'outlier_sigma', 'exclude_saturated', 'saturation_low', 'saturation_high', 'max_iterations']);
-  assert.deepEqual(Object.keys(d.report), ['optimal_centre', 'centre_spread_raw', 'centre_spread_translated', 'b_stderr',
-    'K_stderr', 'predicted_roll_rms_deg', 'predicted_roll_sigma_deg', 'predicted_heading_rms_deg',
-    'predicted_tracker_rms_deg', 'roll_error_budget', 'frame_rotation_deg', 'b_from_offset_model', 'output_radius',
-    'joint_iterations', 'quality', 'input', 'azimuths']);
-  assert.deepEqual(Object.keys(d.report.azimuths[0]), ['azimuth_deg', 'samples', 'used', 'outliers', 'saturated',
-    'raw_centre', 'translation', 'K', 'b', 'semi_axes', 'angle_deg', 'radius', 'rms_algebraic', 'rms_geometric',
-    'coverage_deg', 'largest_gap_deg', 'gap_start_deg', 'turns', 'turn_centre_spread', 'centre_stderr', 'predicted_roll_rms_deg',
-    'label', 'rows']);
+  // The options' and the report's keys are the core's tables: description.test.mjs.
   assert.deepEqual(Object.keys(d.azimuth_offset), ['m', 'n']);
 });
 

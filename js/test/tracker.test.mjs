@@ -100,8 +100,8 @@ test('the smoother refines every roll once, in order, closer to the truth than t
 });
 
 test('createTracker checks its inputs', () => {
-  assert.throws(() => m.createTracker(cal, { smoothLagDeg: 4000 }), /options\.smoothLagDeg must be in \[0, 3600\]/);
-  assert.throws(() => m.createTracker(cal, { smoothLagDeg: 90, method: 'window' }), /needs method 'kalman'/);
+  assert.throws(() => m.createTracker(cal, { smoothLagDeg: 4000 }), /options\.smoothLagDeg: must be \[0, 3600\], got 4000/);
+  assert.throws(() => m.createTracker(cal, { smoothLagDeg: 90, method: 'window' }), /options\.smoothLagDeg > 0 needs method kalman/);
   assert.throws(() => m.createTracker(cal, { smoothMaxSamples: 1.5 }), /smoothMaxSamples/);
   assert.throws(() => m.createTracker(null), MagcalError);
   assert.throws(() => m.createTracker({ K: [[1, 0]], b: [0, 0] }), /calibration\.K/);
@@ -110,7 +110,11 @@ test('createTracker checks its inputs', () => {
   assert.throws(() => m.createTracker(cal, { predictDrift: 1 }), /predictDrift/);
   assert.throws(() => m.createTracker(cal, { method: 'median' }), (e) => e instanceof MagcalError && /options\.method/.test(e.message));
   assert.throws(() => m.createTracker(cal, { gateSigma: NaN }), /gateSigma/);
-  const t = m.createTracker(cal, { maxWindow: 4, smoothing: 7 }); // out of range: the core's defaults
+  // Out of range: refused with the core's range, as in every layer (never replaced by a default).
+  assert.throws(() => m.createTracker(cal, { maxWindow: 4 }), /options\.maxWindow: must be \[16, 16777216\], got 4/);
+  assert.throws(() => m.createTracker(cal, { smoothing: 7 }), /options\.smoothing: must be \(0, 1\], got 7/);
+  assert.throws(() => m.createTracker(cal, { minArcDeg: 300 }), /options\.minArcDeg: must be at most window_deg/);
+  const t = m.createTracker(cal, { maxWindow: 64, smoothing: 0.5 });
   assert.throws(() => t.push([1, 2], [1]), (e) => e instanceof MagcalError && e.code === 'SIZE_MISMATCH');
   t.close();
 });

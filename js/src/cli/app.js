@@ -16,6 +16,10 @@ import { UsageError, toInt } from './args.js';
 import { beginCommand, optionValues } from './definition.js';
 import { CliError } from './input.js';
 
+// The wasm build's files a page loads: the main module and the simulator's,
+// which createMagcal() loads with it.
+const DIST_MODULES = ['magcal_wasm.wasm', 'magcal_wasm.mjs', 'magcal_sim.mjs'];
+
 /** MIME types of the files the page loads. */
 export const MIME = {
   '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
@@ -115,13 +119,13 @@ export async function buildStatic(dir, root = packageRoot) {
     const { readdirSync } = await import('node:fs');
     if (readdirSync(out).length) throw new CliError(`${dir}: exists and is not empty (give a new or empty folder)`);
   }
-  for (const f of ['dist/magcal_wasm.wasm', 'dist/magcal_wasm.mjs', 'app/index.html'])
+  for (const f of [...DIST_MODULES.map((m) => `dist/${m}`), 'app/index.html'])
     if (!existsSync(join(root, f))) throw new CliError(`${join(root, f)} is missing (in a checkout: bash scripts/build-wasm.sh)`);
   await mkdir(join(out, 'dist'), { recursive: true });
   const skip = (/** @type {string} */ p) => /[\\/](cli|node_modules)([\\/]|$)/.test(p.slice(root.length)) || /\.node\.js$|node-worker\.js$|serialport\.js$|[\\/]node\.js$/.test(p);
   await cp(join(root, 'app'), join(out, 'app'), { recursive: true });
   await cp(join(root, 'src'), join(out, 'src'), { recursive: true, filter: (p) => !skip(p) });
-  for (const f of ['magcal_wasm.wasm', 'magcal_wasm.mjs']) await cp(join(root, 'dist', f), join(out, 'dist', f));
+  for (const f of DIST_MODULES) await cp(join(root, 'dist', f), join(out, 'dist', f));
   const pkg = JSON.parse(readFileSync(join(root, 'package.json'), 'utf8'));
   await writeFile(join(out, 'package.json'), `${JSON.stringify({ name: pkg.name, version: pkg.version, private: true, type: 'module' }, null, 2)}\n`);
   if (existsSync(join(root, 'LICENSE'))) await cp(join(root, 'LICENSE'), join(out, 'LICENSE'));
