@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
 """Calibrate with the magcal Python package (capi/python: NumPy over libmagcal).
 
-usage: calibrate.py [LIBMAGCAL] [CAPTURE.csv]
+usage: calibrate.py [LIBMAGCAL] [CAPTURE.csv] [OPTION=VALUE ...]
 
 With the wheel installed (`pip install magcal-*.whl`) nothing else is
 needed. From a source tree, LIBMAGCAL (or $MAGCAL_LIB) is the built
 libmagcal.so and the package is taken from capi/python. Without a capture
 the script simulates one in NumPy; with one it reads it through the
 library's stream parser (magcal.read). It prints K, b and the per-azimuth
-table of the report.
+table of the report. OPTION=VALUE pairs are calibration options by the
+library's names (method=mse fit=taubin min_coverage_deg=180
+reject_outliers=false; `magcal.options()` lists them with their ranges).
 """
 import json
 import os
@@ -57,12 +59,24 @@ def print_report(cal, names):
         az = f"{name:8.1f}" if isinstance(name, float) else f"{name:>8}"  # a label: azimuth unknown
         print(f"{az} {a['samples']:8d} {a['used']:6d} {a['raw_centre'][0]:10.2f} {a['raw_centre'][1]:10.2f} "
               f"{a['radius']:10.2f} {a['rms_geometric']:8.3f} {a['coverage_deg']:8.1f}")
+    rms = cal.predicted_roll_rms_deg  # None when the report could not predict it
     print(f"centre spread: raw {report['centre_spread_raw']:.3f}, translated {report['centre_spread_translated']:.3f}; "
-          f"quality {cal.grade}")
+          f"quality {cal.grade}, predicted roll error " + ("unknown" if rms is None else f"{rms:.3f} deg"))
+
+
+def option_value(text):
+    """A command-line value as calibrate() takes it: a number, a flag, else a choice's name."""
+    if text.lower() in ("true", "false"):
+        return text.lower() == "true"
+    try:
+        return float(text)
+    except ValueError:
+        return text
 
 
 def main(argv):
-    args = argv[1:]
+    args = [a for a in argv[1:] if "=" not in a]
+    options = {k: option_value(v) for k, v in (a.split("=", 1) for a in argv[1:] if "=" in a)}
     lib_path = os.environ.get("MAGCAL_LIB")
     if args and args[0].endswith((".so", ".dylib", ".dll")) or (args and ".so." in args[0]):
         lib_path = args.pop(0)
@@ -78,7 +92,7 @@ def main(argv):
         sets = simulated_sets()  # [(azimuth_deg, x, y)] with NumPy arrays
         names = [az for az, _, _ in sets]
     try:
-        cal = magcal.calibrate(sets)
+        cal = magcal.calibrate(sets, **options)  # an unknown name or a bad value: InvalidArgument
     except magcal.MagcalError as e:  # e.code is the status name, e.g. TOO_FEW_SAMPLES
         print(f"magcal error: {e}", file=sys.stderr)
         return 1

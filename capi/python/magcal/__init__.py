@@ -6,10 +6,14 @@
     with cal.tracker() as t: roll = t.push(x, y)
     parsed = magcal.read("capture.csv")                            # columns as arrays
     cal = magcal.calibrate(magcal.group_by_azimuth(parsed))
+    cal = magcal.calibrate(sets, method="mse", min_coverage_deg=180)  # options by name
+    magcal.options("tracker")                                      # names, defaults, ranges
 
 Arrays go to the library as one contiguous float64 buffer each (no Python
 loop per sample). Failures raise MagcalError subclasses named after the C
 API's status (magcal.TooFewSamples, code 'TOO_FEW_SAMPLES', ...).
+Options are set by name on the library's magcal_options handles and report
+values read by their JSON names: no C struct is mirrored (see _abi.py).
 """
 import ctypes as C
 from collections.abc import Mapping
@@ -19,7 +23,7 @@ import numpy as np
 from . import _abi, _parse
 from ._parse import SampleSets
 
-__all__ = ["calibrate", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker", "MagcalError",
+__all__ = ["calibrate", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker", "MagcalError",
            "STATUS_NAMES", "version"]
 
 _lib = _abi.load()
@@ -78,22 +82,120 @@ def _interleave(x, y):
     return xy
 
 
-def _options(method=None, fit=None, document=False, **extra):
-    o = _lib.magcal_document_options() if document else _lib.magcal_calibration_default_options()
-    if method is not None:
-        if method not in _abi.METHODS:
-            raise _ERRORS[1](f"method must be one of {', '.join(_abi.METHODS)}, got {method!r}")
-        o.method = _abi.METHODS[method]
-    if fit is not None:
-        if fit not in _abi.FITS:
-            raise _ERRORS[1](f"fit must be one of {', '.join(_abi.FITS)}, got {fit!r}")
-        o.fit = _abi.FITS[fit]
-    names = {f for f, _ in _abi.CalibrationOptions._fields_}
-    for k, v in extra.items():
-        if k not in names:
-            raise _ERRORS[1](f"unknown option {k!r}")
-        setattr(o, k, v)
-    return o
+# Option families: the preset a name is looked up in, and what the
+# messages call it.
+_FAMILIES = {_abi.OPTIONS_DEFAULT: "calibration", _abi.OPTIONS_DOCUMENT: "calibration",
+             _abi.OPTIONS_TRACKER: "tracker"}
+
+
+def _choices(param):
+    """{name: number} of a choice parameter ({} for a number or a flag):
+    the library names its values 0, 1, ... until the first without a name."""
+    out, v = {}, 0
+    while True:
+        name = _lib.magcal_param_value_name(param, v)
+        if name is None:
+            return out
+        out[name.decode()] = v
+        v += 1
+
+
+def _option_names(preset):
+    """The option names of a preset's family, as the library lists them
+    (parameter numbers are blocks of 100 per family: calibration 100.., tracker 200..)."""
+    base = 200 if preset == _abi.OPTIONS_TRACKER else 100
+    names = (_lib.magcal_param_name(i) for i in range(base, base + 100))
+    return [n.decode() for n in names if n is not None]
+
+
+def _param_value(param, name, value):
+    """A Python value as the double magcal_options_set takes: a choice's name
+    as its number, a bool as 0/1, a number as it is (the library checks it)."""
+    if isinstance(value, str):
+        choices = _choices(param)
+        if value in choices:
+            return float(choices[value])
+        if choices:
+            raise _ERRORS[1](f"{name} must be one of {', '.join(choices)}, got {value!r}")
+        raise _ERRORS[1](f"{name} takes a number, got {value!r}")
+    if isinstance(value, (bool, np.bool_)):
+        return 1.0 if value else 0.0
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise _ERRORS[1](f"{name} takes a number, got {value!r}") from None
+
+
+class _Options:
+    """A magcal_options handle holding a preset's values and the keyword
+    arguments set on it by name; None leaves the preset's value."""
+
+    def __init__(self, preset, options):
+        self._h = C.c_void_p()
+        _check(_lib.magcal_options_create(preset, C.byref(self._h)))
+        try:
+            for name, value in options.items():
+                if value is None:
+                    continue
+                param = _lib.magcal_param_id(preset, name.encode())
+                if param < 0:
+                    raise _ERRORS[1](f"unknown {_FAMILIES[preset]} option {name!r} "
+                                     f"(the options: {', '.join(_option_names(preset))})")
+                # Out of range: the library's message names the option and its range.
+                _check(_lib.magcal_options_set(self._h, param, _param_value(param, name, value)))
+        except BaseException:
+            self.close()
+            raise
+
+    def close(self):
+        if self._h:
+            _lib.magcal_options_free(self._h)
+            self._h = C.c_void_p()
+
+    def __enter__(self):
+        return self._h
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def options(kind="calibration"):
+    """The options calibrate() ("calibration" or "document", the presets) or
+    a tracker ("tracker") takes by keyword: {name: (default, lowest, highest,
+    choices)}, as the library reports them (choices {name: number}, empty
+    for a number or a flag). A newer library's new options appear here
+    without a change to the package."""
+    presets = {"calibration": _abi.OPTIONS_DEFAULT, "document": _abi.OPTIONS_DOCUMENT,
+               "tracker": _abi.OPTIONS_TRACKER}
+    if kind not in presets:
+        raise _ERRORS[1](f"kind must be one of {', '.join(presets)}, got {kind!r}")
+    preset, out = presets[kind], {}
+    with _Options(preset, {}) as h:
+        for name in _option_names(preset):
+            param = _lib.magcal_param_id(preset, name.encode())
+            v, lo, hi = C.c_double(), C.c_double(), C.c_double()
+            _check(_lib.magcal_options_get(h, param, C.byref(v)))
+            _check(_lib.magcal_param_bounds(param, C.byref(lo), C.byref(hi)))
+            choices = _choices(param)
+            names = {n: c for c, n in choices.items()}
+            default = names.get(int(v.value), v.value) if choices else v.value
+            out[name] = (default, lo.value, hi.value, choices)
+    return out
+
+
+def _report_number(report, name):
+    """A one-number report field by its JSON name; None when it is null."""
+    v, n = C.c_double(), C.c_size_t()
+    _check(_lib.magcal_report_field(report, name.encode(), 0, C.byref(v), 1, C.byref(n)))
+    return v.value if n.value else None
+
+
+def _report_text(report, name):
+    need = C.c_size_t()
+    _check(_lib.magcal_report_field_text(report, name.encode(), 0, 0, None, 0, C.byref(need)))
+    buf = C.create_string_buffer(need.value)
+    _check(_lib.magcal_report_field_text(report, name.encode(), 0, 0, buf, need.value, C.byref(need)))
+    return buf.value.decode()
 
 
 class _Handle:
@@ -131,10 +233,9 @@ class Calibration(_Handle):
         self.predicted_roll_rms_deg = None
         self.report_json = None
         if report is not None:
-            self.grade = _lib.magcal_report_quality_grade(report).decode()
-            rms = C.c_double()
-            if _lib.magcal_report_predicted_roll(report, C.byref(rms)) == 0:
-                self.predicted_roll_rms_deg = rms.value
+            # By the report's JSON names (docs/calibration-json.md), as any later field would be read.
+            self.grade = _report_text(report, "quality.grade")
+            self.predicted_roll_rms_deg = _report_number(report, "predicted_roll_rms_deg")
             self.report_json = _json_of(_lib.magcal_report_json, report)
 
     @classmethod
@@ -207,12 +308,19 @@ def calibrate(sets, method=None, fit=None, document=False, **options):
     """Multi-azimuth calibration; `sets` is [(azimuth_deg, x, y), ...],
     {azimuth_deg: (x, y)} with NumPy arrays (or anything np.asarray takes),
     or the SampleSets of group_by_azimuth (passed to the library as they are).
-    A str key is a label: a set whose azimuth is unknown (NaN)."""
+    A str key is a label: a set whose azimuth is unknown (NaN).
+
+    Options by the library's names (magcal.options() lists them): choices by
+    name (method="mse", fit="taubin", bias="harmonic"), flags as bools
+    (reject_outliers=False), numbers (min_coverage_deg=180), on the library's
+    defaults or, with document=True, the source document's configuration.
+    An unknown name or a value out of range raises InvalidArgument."""
     xy, counts, az = _sets(sets)
-    o = _options(method, fit, document, **options)
+    preset = _abi.OPTIONS_DOCUMENT if document else _abi.OPTIONS_DEFAULT
     rep = C.c_void_p()
-    _check(_lib.magcal_calibrate_checked(_dptr(xy), xy.shape[0], counts.ctypes.data_as(_abi.c_size_p),
-                                         _dptr(az), counts.size, C.byref(o), C.byref(rep)))
+    with _Options(preset, dict(options, method=method, fit=fit)) as o:
+        _check(_lib.magcal_calibrate_with(_dptr(xy), xy.shape[0], counts.ctypes.data_as(_abi.c_size_p),
+                                          _dptr(az), counts.size, o, C.byref(rep)))
     try:
         h = C.c_void_p()
         _check(_lib.magcal_calibration_from_report(rep, C.byref(h)))
@@ -222,19 +330,18 @@ def calibrate(sets, method=None, fit=None, document=False, **options):
 
 
 class Tracker(_Handle):
-    """Run-time re-centring tracker (C API magcal_tracker_*); close() or `with`."""
+    """Run-time re-centring tracker (C API magcal_tracker_*); close() or `with`.
+
+    Options by the library's names (magcal.options("tracker")), e.g.
+    method="window", window_deg=360, predict_drift=False, smooth_lag_deg=180
+    (then smoothed() gives the refined rolls)."""
 
     _free = "magcal_tracker_free"
 
     def __init__(self, calibration, **options):
-        o = _lib.magcal_tracker_default_options()
-        names = {f for f, _ in _abi.TrackerOptions._fields_}
-        for k, v in options.items():
-            if k not in names:
-                raise _ERRORS[1](f"unknown tracker option {k!r}")
-            setattr(o, k, v)
         h = C.c_void_p()
-        _check(_lib.magcal_tracker_create(calibration._h, C.byref(o), C.byref(h)))
+        with _Options(_abi.OPTIONS_TRACKER, options) as o:
+            _check(_lib.magcal_tracker_create_with(calibration._h, o, C.byref(h)))
         self._h = h
 
     def push(self, x, y):
@@ -250,6 +357,16 @@ class Tracker(_Handle):
         _check(_lib.magcal_tracker_offset(self._h, o))
         return np.array(o[:])
 
+    def smoothed(self):
+        """The refined rolls ready so far (smooth_lag_deg > 0), oldest first,
+        one per pushed sample over the calls; empty with smoothing off."""
+        out, got = np.empty(_lib.magcal_tracker_smoothed_available(self._h)), C.c_size_t()
+        _check(_lib.magcal_tracker_smoothed(self._h, _dptr(out), out.size, C.byref(got)))
+        return out[:got.value]
+
+    def finish(self):
+        """End of a log: every pushed sample's refined roll becomes available."""
+        _check(_lib.magcal_tracker_finish(self._h))
 
 
 def parse(data, time=True, line=True):

@@ -1,8 +1,10 @@
-"""The one place that mirrors the C ABI (capi/include/magcal.h): struct
-layouts and function prototypes. The option structs are passed by pointer
-here but returned by value from the *_default_options() calls, so a change
-to a struct in the header must be repeated here (the tests compare the
-defaults read through these mirrors with the header's documented ones)."""
+"""The function prototypes of the C ABI (capi/include/magcal.h) the package
+calls, and the library's loader. No C struct is mirrored here: options go
+through magcal_options handles by parameter name (magcal_param_id), report
+values are read by their JSON names (magcal_report_field), and parsed samples
+arrive in NumPy columns (magcal_parser_take_columns), so every call takes
+handles, numbers, strings and arrays, and a library that grows a struct or
+an option cannot be misread by an older copy of this file."""
 import ctypes as C
 import os
 
@@ -15,28 +17,8 @@ STATUS_NAMES = (
     "LIMIT_EXCEEDED", "SCHEMA_ERROR", "NO_CONVERGENCE", "OUT_OF_MEMORY", "INTERNAL",
 )
 
-METHODS = {"mse": 0, "traditional": 1, "joint": 2}
-FITS = {"lsq": 0, "direct": 1, "taubin": 2, "geometric": 3, "lsq_origin": 4}
-
-
-class CalibrationOptions(C.Structure):
-    _fields_ = [("method", C.c_int), ("fit", C.c_int), ("k_form", C.c_int), ("radius", C.c_int),
-                ("reference_radius", C.c_double), ("bias", C.c_int), ("min_coverage_deg", C.c_double),
-                ("reject_outliers", C.c_int), ("outlier_sigma", C.c_double), ("exclude_saturated", C.c_int),
-                ("saturation_low", C.c_double), ("saturation_high", C.c_double),
-                ("max_iterations", C.c_int), ("compute_uncertainty", C.c_int)]
-
-
-class TrackerOptions(C.Structure):
-    _fields_ = [("max_window", C.c_size_t), ("refit_sweep_deg", C.c_double), ("min_arc_deg", C.c_double),
-                ("smoothing", C.c_double), ("window_deg", C.c_double), ("predict_drift", C.c_int),
-                ("method", C.c_int), ("drift_per_turn", C.c_double), ("noise", C.c_double),
-                ("gate_sigma", C.c_double), ("smooth_lag_deg", C.c_double), ("smooth_max_samples", C.c_size_t)]
-
-
-class Sample(C.Structure):
-    _fields_ = [("x", C.c_double), ("y", C.c_double), ("azimuth_deg", C.c_double), ("t", C.c_double),
-                ("line", C.c_uint64)]
+# magcal_options_create presets (pinned numbers of the header's enum).
+OPTIONS_DEFAULT, OPTIONS_DOCUMENT, OPTIONS_TRACKER = 0, 1, 2
 
 
 def _find_library():
@@ -58,34 +40,45 @@ def load():
         "magcal_version": (C.c_char_p, []),
         "magcal_status_string": (C.c_char_p, [C.c_int]),
         "magcal_last_error": (C.c_char_p, []),
-        "magcal_calibration_default_options": (CalibrationOptions, []),
-        "magcal_document_options": (CalibrationOptions, []),
-        "magcal_calibrate_checked": (C.c_int, [c_double_p, C.c_size_t, c_size_p, c_double_p, C.c_size_t,
-                                               C.POINTER(CalibrationOptions), C.POINTER(P)]),
+        "magcal_options_create": (C.c_int, [C.c_int, C.POINTER(P)]),
+        "magcal_options_free": (None, [P]),
+        "magcal_options_set": (C.c_int, [P, C.c_int, C.c_double]),
+        "magcal_options_get": (C.c_int, [P, C.c_int, c_double_p]),
+        "magcal_param_bounds": (C.c_int, [C.c_int, c_double_p, c_double_p]),
+        "magcal_param_name": (C.c_char_p, [C.c_int]),
+        "magcal_param_value_name": (C.c_char_p, [C.c_int, C.c_int]),
+        "magcal_param_id": (C.c_int, [C.c_int, C.c_char_p]),
+        # xy, n_points, set_counts, azimuths_deg, n_sets, options, out
+        "magcal_calibrate_with": (C.c_int, [c_double_p, C.c_size_t, c_size_p, c_double_p, C.c_size_t, P,
+                                            C.POINTER(P)]),
         "magcal_report_free": (None, [P]),
-        "magcal_report_K": (C.c_int, [P, c_double_p]),
-        "magcal_report_b": (C.c_int, [P, c_double_p]),
-        "magcal_report_quality_grade": (C.c_char, [P]),
-        "magcal_report_predicted_roll": (C.c_int, [P, c_double_p]),
         "magcal_report_json": (C.c_int, [P, C.c_char_p, C.c_size_t, c_size_p]),
+        # report, name, azimuth, values, cap, count
+        "magcal_report_field": (C.c_int, [P, C.c_char_p, C.c_size_t, c_double_p, C.c_size_t, c_size_p]),
+        # report, name, azimuth, item, buf, cap, needed
+        "magcal_report_field_text": (C.c_int, [P, C.c_char_p, C.c_size_t, C.c_size_t, C.c_char_p, C.c_size_t,
+                                               c_size_p]),
         "magcal_calibration_from_report": (C.c_int, [P, C.POINTER(P)]),
         "magcal_calibration_create": (C.c_int, [c_double_p, c_double_p, C.POINTER(P)]),
         "magcal_calibration_from_json": (C.c_int, [C.c_char_p, C.c_size_t, C.POINTER(P)]),
         "magcal_calibration_json": (C.c_int, [P, C.c_char_p, C.c_size_t, c_size_p]),
         "magcal_calibration_free": (None, [P]),
+        # K, b, azimuth offset (a struct: always NULL here)
         "magcal_calibration_get": (C.c_int, [P, c_double_p, c_double_p, P]),
         "magcal_apply": (C.c_int, [P, c_double_p, C.c_size_t, c_double_p, c_double_p, C.c_double]),
-        "magcal_tracker_default_options": (TrackerOptions, []),
-        "magcal_tracker_create": (C.c_int, [P, C.POINTER(TrackerOptions), C.POINTER(P)]),
+        "magcal_tracker_create_with": (C.c_int, [P, P, C.POINTER(P)]),
         "magcal_tracker_free": (None, [P]),
         "magcal_tracker_push": (C.c_int, [P, c_double_p, C.c_size_t, c_double_p]),
         "magcal_tracker_offset": (C.c_int, [P, c_double_p]),
+        "magcal_tracker_smoothed": (C.c_int, [P, c_double_p, C.c_size_t, c_size_p]),
+        "magcal_tracker_smoothed_available": (C.c_size_t, [P]),
+        "magcal_tracker_finish": (C.c_int, [P]),
+        # The parser's options struct is never passed: NULL gives the defaults.
         "magcal_parser_create": (C.c_int, [P, C.POINTER(P)]),
         "magcal_parser_free": (None, [P]),
         # bytes or an address (the package feeds blocks of a buffer in place)
         "magcal_parser_feed": (C.c_int, [P, P, C.c_size_t]),
         "magcal_parser_finish": (C.c_int, [P]),
-        "magcal_parser_take_samples": (C.c_int, [P, C.POINTER(Sample), C.c_size_t, c_size_p]),
         "magcal_parser_pending": (C.c_size_t, [P]),
         "magcal_parser_lines": (C.c_uint64, [P]),
         "magcal_parser_rejected_count": (C.c_uint64, [P]),

@@ -228,3 +228,187 @@ def test_parse_group_calibrate_make_no_python_call_per_sample():
     # A few calls per 64 KiB block and per set; one per sample would be 200,000.
     assert calls < 30 * blocks + 400, (calls, blocks)  # 2,208 for 126 blocks when written
     assert np.abs(cal.b - B_TRUE).max() < 0.2
+
+
+# ---- options by name, report fields by name (the ABI that grows) ---------
+def capture_sets():
+    return magcal.group_by_azimuth(magcal.read(os.path.join(DATA, "capture.csv")))
+
+
+def test_options_by_name_reach_the_library():
+    import json
+    sets = simulate()
+    cal = magcal.calibrate(sets, method="mse", fit="taubin", min_coverage_deg=180, reject_outliers=False,
+                           max_iterations=7)
+    o = json.loads(cal.report_json)["options"]  # what the library calibrated with
+    assert (o["method"], o["fit"], o["min_coverage_deg"], o["reject_outliers"], o["max_iterations"]) == \
+        ("mse", "taubin", 180, False, 7)
+    assert o["k_form"] == "symmetric"  # the rest: the library's defaults
+    doc = json.loads(magcal.calibrate(sets, document=True, bias="harmonic").report_json)["options"]
+    assert (doc["method"], doc["fit"], doc["k_form"], doc["bias"]) == ("mse", "lsq", "document", "harmonic")
+    # A choice by number and numpy scalars are taken as the library's numbers.
+    again = magcal.calibrate(sets, method=0, fit="taubin", min_coverage_deg=np.float64(180),
+                             reject_outliers=np.bool_(False), max_iterations=np.int64(7))
+    assert again.report_json == cal.report_json
+    listed = magcal.options()
+    assert listed["method"] == ("joint", 0.0, 2.0, {"mse": 0, "traditional": 1, "joint": 2})
+    assert listed["min_coverage_deg"][1:3] == (0.0, 360.0) and len(listed) == 14
+    assert magcal.options("document")["k_form"][0] == "document"
+    assert magcal.options("tracker")["method"][3] == {"kalman": 0, "window": 1}
+
+
+def test_unknown_options_and_bad_values_name_the_option():
+    sets = simulate(n_per_set=100)
+    with pytest.raises(magcal.InvalidArgument, match=r"unknown calibration option 'min_coverage' \(the options: "
+                                                     r"method, fit, k_form, .*compute_uncertainty\)"):
+        magcal.calibrate(sets, min_coverage=180)
+    with pytest.raises(magcal.InvalidArgument, match="unknown calibration option 'smooth_lag_deg'"):
+        magcal.calibrate(sets, smooth_lag_deg=180)  # a tracker option
+    cal = magcal.calibrate(sets)
+    with pytest.raises(magcal.InvalidArgument, match="unknown tracker option 'fit'"):
+        cal.tracker(fit="lsq")
+    with pytest.raises(magcal.InvalidArgument, match="method must be one of mse, traditional, joint, got 'best'"):
+        magcal.calibrate(sets, method="best")
+    with pytest.raises(magcal.InvalidArgument, match="min_coverage_deg takes a number, got 'all'"):
+        magcal.calibrate(sets, min_coverage_deg="all")
+
+
+def test_out_of_range_values_raise_with_the_librarys_message():
+    sets = simulate(n_per_set=100)
+    for kwargs, words in [({"min_coverage_deg": 400}, ["min_coverage_deg", "[0, 360]", "400"]),
+                          ({"max_iterations": 2.5}, ["max_iterations"]),
+                          ({"method": 3}, ["method"])]:
+        with pytest.raises(magcal.InvalidArgument) as e:
+            magcal.calibrate(sets, **kwargs)
+        assert e.value.message == magcal._lib.magcal_last_error().decode()  # the library's own words
+        assert e.value.message.startswith("magcal_options_set")
+        for w in words:
+            assert w in e.value.message, (w, e.value.message)
+    cal = magcal.calibrate(sets)
+    with pytest.raises(magcal.InvalidArgument) as e:
+        cal.tracker(smooth_lag_deg=4000)
+    assert "smooth_lag_deg" in e.value.message and "[0, 3600]" in e.value.message and "4000" in e.value.message
+
+
+def drifting_roll(turns=20):
+    t = np.linspace(0, turns * 2 * np.pi, turns * 720)
+    drift = np.stack([np.linspace(0, 30, t.size), np.zeros(t.size)])
+    h = np.stack([np.cos(t), np.sin(t)]) * 500
+    m = (np.linalg.solve(K_TRUE, h + drift)).T + B_TRUE
+    return m[:, 0], m[:, 1], np.degrees(np.arctan2(np.sin(t), np.cos(t)))
+
+
+def test_tracker_options_by_name():
+    cal = magcal.calibrate(simulate())
+    x, y, truth = drifting_roll()
+    err = lambda r: np.abs((r - truth + 180) % 360 - 180)[-720:].max()
+    with cal.tracker() as kalman, cal.tracker(method="window", window_deg=360, predict_drift=False) as window:
+        rk, rw = kalman.push(x, y), window.push(x, y)
+    assert not np.array_equal(rk, rw)  # the method reached the library
+    fixed = err(cal.apply(x, y)[1])
+    assert err(rk) < fixed / 3 and err(rw) < fixed / 3, (err(rk), err(rw), fixed)
+    with cal.tracker(smooth_lag_deg=180) as t:
+        immediate = np.concatenate([t.push(x[i:i + 1000], y[i:i + 1000]) for i in range(0, x.size, 1000)])
+        early = t.smoothed()
+        t.finish()
+        refined = np.concatenate([early, t.smoothed()])
+    assert np.array_equal(immediate, rk)  # the smoother leaves push's rolls as they were
+    assert 0 < early.size < x.size and refined.size == x.size
+    assert err(refined) < err(rk), (err(refined), err(rk))
+    with cal.tracker() as t:
+        t.push(x, y)
+        assert t.smoothed().size == 0  # smoothing off
+
+
+# The previous path, kept here as the reference: the 0.2 option structs
+# (frozen by the header's ABI rule) filled field by field and passed to
+# magcal_calibrate_checked / magcal_tracker_create. The package has no such
+# mirror any more.
+def _frozen_structs():
+    C = magcal._abi.C
+
+    class CalibrationOptions(C.Structure):
+        _fields_ = [("method", C.c_int), ("fit", C.c_int), ("k_form", C.c_int), ("radius", C.c_int),
+                    ("reference_radius", C.c_double), ("bias", C.c_int), ("min_coverage_deg", C.c_double),
+                    ("reject_outliers", C.c_int), ("outlier_sigma", C.c_double), ("exclude_saturated", C.c_int),
+                    ("saturation_low", C.c_double), ("saturation_high", C.c_double),
+                    ("max_iterations", C.c_int), ("compute_uncertainty", C.c_int)]
+
+    class TrackerOptions(C.Structure):
+        _fields_ = [("max_window", C.c_size_t), ("refit_sweep_deg", C.c_double), ("min_arc_deg", C.c_double),
+                    ("smoothing", C.c_double), ("window_deg", C.c_double), ("predict_drift", C.c_int),
+                    ("method", C.c_int), ("drift_per_turn", C.c_double), ("noise", C.c_double),
+                    ("gate_sigma", C.c_double), ("smooth_lag_deg", C.c_double), ("smooth_max_samples", C.c_size_t)]
+    return CalibrationOptions, TrackerOptions
+
+
+def previous_calibrate(sets, document=False, **fields):
+    """(report JSON, K, b, predicted roll) by the struct path."""
+    lib, C = magcal._lib, magcal._abi.C
+    Opt, _ = _frozen_structs()
+    fn = lib.magcal_document_options if document else lib.magcal_calibration_default_options
+    fn.restype = Opt
+    o = fn()
+    for k, v in fields.items():
+        setattr(o, k, v)
+    lib.magcal_calibrate_checked.argtypes = [C.c_void_p, C.c_size_t, C.c_void_p, C.c_void_p, C.c_size_t,
+                                             C.POINTER(Opt), C.POINTER(C.c_void_p)]
+    xy, counts, az = np.ascontiguousarray(sets.xy), sets.counts, sets.azimuth_deg
+    rep = C.c_void_p()
+    assert lib.magcal_calibrate_checked(xy.ctypes.data, xy.shape[0], counts.ctypes.data, az.ctypes.data,
+                                        counts.size, C.byref(o), C.byref(rep)) == 0
+    try:
+        K, b, rms = (C.c_double * 4)(), (C.c_double * 2)(), C.c_double()
+        lib.magcal_report_K.argtypes = lib.magcal_report_b.argtypes = [C.c_void_p, C.c_void_p]
+        lib.magcal_report_predicted_roll.argtypes = [C.c_void_p, C.c_void_p]
+        assert lib.magcal_report_K(rep, K) == 0 and lib.magcal_report_b(rep, b) == 0
+        assert lib.magcal_report_predicted_roll(rep, C.byref(rms)) == 0
+        return magcal._json_of(lib.magcal_report_json, rep), list(K), list(b), rms.value
+    finally:
+        lib.magcal_report_free(rep)
+
+
+@pytest.mark.parametrize("document, by_name, fields", [
+    (False, {}, {}),
+    (False, {"method": "mse", "fit": "taubin", "min_coverage_deg": 180, "reject_outliers": False},
+     {"method": 0, "fit": 2, "min_coverage_deg": 180.0, "reject_outliers": 0}),
+    (True, {"bias": "harmonic", "outlier_sigma": 3.5, "max_iterations": 50},
+     {"bias": 1, "outlier_sigma": 3.5, "max_iterations": 50}),
+])
+def test_options_by_name_give_the_struct_paths_report_to_the_last_digit(document, by_name, fields):
+    import json
+    sets = capture_sets()
+    ref_json, ref_K, ref_b, ref_rms = previous_calibrate(sets, document, **fields)
+    cal = magcal.calibrate(sets, document=document, **by_name)
+    assert cal.report_json == ref_json  # every digit of every figure, the options included
+    doc = json.loads(ref_json)
+    assert cal.K.reshape(4).tolist() == ref_K == sum(doc["K"], [])
+    assert cal.b.tolist() == ref_b == doc["b"]
+    assert cal.predicted_roll_rms_deg == ref_rms == doc["report"]["predicted_roll_rms_deg"]
+    assert cal.grade == doc["report"]["quality"]["grade"]
+
+
+def test_tracker_options_by_name_give_the_struct_paths_rolls():
+    lib, C = magcal._lib, magcal._abi.C
+    _, TOpt = _frozen_structs()
+    lib.magcal_tracker_default_options.restype = TOpt
+    lib.magcal_tracker_create.argtypes = [C.c_void_p, C.POINTER(TOpt), C.POINTER(C.c_void_p)]
+    cal = magcal.calibrate(simulate())
+    x, y, _ = drifting_roll(turns=6)
+    xy = np.ascontiguousarray(np.stack([x, y], axis=1))
+    for by_name, fields in [({}, {}), ({"method": "window", "window_deg": 360, "predict_drift": False,
+                                        "max_window": 2000}, {"method": 1, "window_deg": 360.0, "predict_drift": 0,
+                                                              "max_window": 2000}),
+                            ({"gate_sigma": 3, "drift_per_turn": 0.05}, {"gate_sigma": 3.0, "drift_per_turn": 0.05})]:
+        o = lib.magcal_tracker_default_options()
+        for k, v in fields.items():
+            setattr(o, k, v)
+        h, ref = C.c_void_p(), np.empty(x.size)
+        assert lib.magcal_tracker_create(cal._h, C.byref(o), C.byref(h)) == 0
+        try:
+            assert lib.magcal_tracker_push(h, xy.ctypes.data_as(magcal._abi.c_double_p), x.size,
+                                           ref.ctypes.data_as(magcal._abi.c_double_p)) == 0
+        finally:
+            lib.magcal_tracker_free(h)
+        with cal.tracker(**by_name) as t:
+            assert np.array_equal(t.push(x, y), ref), by_name
