@@ -40,6 +40,18 @@ TurnStatistics turn_statistics(const PointSpan& p, const Ellipse& e, FitMethod f
   return ts;
 }
 
+// (1.4826 median |d|)^2 of the used samples' Sampson distances d.
+double robust_residual_ms(const PointSpan& p, const Ellipse& e, const Vec2& shift) {
+  std::vector<double> d;
+  d.reserve(p.count);
+  for (std::size_t i = 0; i < p.count; ++i)
+    if (p.used(i)) d.push_back(std::abs(sampson_distance(e, p.at(i) + shift)));
+  if (d.size() < 6) return 0;
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  const double s = 1.4826 * d[d.size() / 2];
+  return std::isfinite(s) ? s * s : 0;
+}
+
 double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
@@ -123,6 +135,7 @@ Error choose_bias(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
   w.turns.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     w.turns[i] = turn_statistics(w.spans[i], w.first[i].ellipse, o.fit, o.max_iterations);
+    w.turns[i].robust_ms = robust_residual_ms(w.spans[i], rep.azimuths[i].ellipse, sample_shift(o, rep.azimuths[i]));
     spreads[i] = rep.azimuths[i].turn_centre_spread = w.turns[i].spread;
     // The calibrated radius of this azimuth (the same as output_radius's terms).
     radius2[i] = (rep.K * rep.azimuths[i].ellipse.Q.inverse() * rep.K.transpose()).trace() / 2;

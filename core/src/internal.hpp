@@ -112,6 +112,9 @@ struct TurnStatistics {
   double spread = 0;       // RMS distance of the turn centres from their mean
   double residual_ms = 0;  // mean square geometric residual about each turn's ellipse, input units^2
   std::size_t samples = 0;
+  // (1.4826 MAD)^2 of the Sampson distances about the set's final ellipse:
+  // the typical noise, which spikes the outlier rule kept do not inflate.
+  double robust_ms = 0;
 };
 
 // radius2: each set's calibrated radius^2 (its ellipse through K).

@@ -295,8 +295,12 @@ void predict_error(CalibrationReport& rep, const std::vector<EllipseUncertainty>
   for (std::size_t i = 0; i < n; ++i) {
     const AzimuthReport& a = rep.azimuths[i];
     const bool own_turns = i < turns.size() && turns[i].samples > 0 && turns[i].residual_ms > 0;
-    const double ms = own_turns ? std::min(turns[i].residual_ms, a.rms_geometric * a.rms_geometric)
-                                : a.rms_geometric * a.rms_geometric;
+    double ms = own_turns ? std::min(turns[i].residual_ms, a.rms_geometric * a.rms_geometric)
+                          : a.rms_geometric * a.rms_geometric;
+    // Heavy tails (a mean square more than twice the robust one) are spikes
+    // the outlier rule kept: a new turn's roll is read from typical samples
+    // (and the tracker gates spikes), so the robust scale stands for them.
+    if (i < turns.size() && turns[i].robust_ms > 0 && ms > 2 * turns[i].robust_ms) ms = turns[i].robust_ms;
     if (a.radius > 0) ss += double(a.used) * ms / (a.radius * a.radius), w += double(a.used);
     if (unc[i].shape > 0) inv_shape += 1 / (unc[i].shape * unc[i].shape), sum_shape2 += unc[i].shape * unc[i].shape;
     else shape_known = false;
