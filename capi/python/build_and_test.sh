@@ -6,6 +6,9 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 lib=${1:?usage: build_and_test.sh LIBMAGCAL_SO}
+# Absolute: the wheel is built in a copy of the package elsewhere.
+[ -f "$lib" ] || { echo "build_and_test.sh: $lib: no such file" >&2; exit 1; }
+lib=$(realpath "$lib")
 py=${MAGCAL_PYTHON:-/usr/bin/python3}
 work=$(mktemp -d /tmp/magcal-py.XXXXXX)
 trap 'rm -rf "$work"' EXIT

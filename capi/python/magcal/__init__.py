@@ -23,8 +23,8 @@ import numpy as np
 from . import _abi, _parse
 from ._parse import SampleSets
 
-__all__ = ["calibrate", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker", "MagcalError",
-           "STATUS_NAMES", "version"]
+__all__ = ["calibrate", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker",
+           "MagcalError", "STATUS_NAMES", "version"]
 
 _lib = _abi.load()
 STATUS_NAMES = _abi.STATUS_NAMES
@@ -82,8 +82,7 @@ def _interleave(x, y):
     return xy
 
 
-# Option families: the preset a name is looked up in, and what the
-# messages call it.
+# What the messages call each preset's family of options.
 _FAMILIES = {_abi.OPTIONS_DEFAULT: "calibration", _abi.OPTIONS_DOCUMENT: "calibration",
              _abi.OPTIONS_TRACKER: "tracker"}
 
