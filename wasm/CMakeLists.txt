@@ -11,6 +11,17 @@
 set(MAGCAL_WASM_LINK_OPT "-O3" CACHE STRING "Optimisation level of the main wasm module's link step")
 set(MAGCAL_WASM_SIM_LINK_OPT "-Oz" CACHE STRING "Optimisation level of the simulator module's link step")
 set(MAGCAL_WASM_MAX_MEMORY "1GB" CACHE STRING "Cap on the wasm heap (memory growth stops there)")
+# Link-time optimisation of the core and the bindings together: the main
+# module 9.2 KB gzip smaller (230,028 -> 220,805 B) with the same bits and
+# no slower (docs/performance.md). The core library of a wasm build is only
+# linked by emcc, which reads the LLVM bitcode objects -flto leaves.
+option(MAGCAL_WASM_LTO "Compile the core and the bindings with -flto in the wasm build" ON)
+if(MAGCAL_WASM_LTO)
+  set(MAGCAL_WASM_LTO_FLAGS -flto)
+  target_compile_options(magcal_core PRIVATE ${MAGCAL_WASM_LTO_FLAGS})
+else()
+  set(MAGCAL_WASM_LTO_FLAGS)
+endif()
 
 # ENVIRONMENT=web: 3.1.6's ES6 glue breaks in Node's ESM scope, so Node gets a
 # small entry (js/src/loader.node.js) that hands the .wasm bytes in as wasmBinary.
@@ -18,6 +29,7 @@ set(MAGCAL_WASM_MAX_MEMORY "1GB" CACHE STRING "Cap on the wasm heap (memory grow
 # {status, message} objects and the JS layer throws.
 set(MAGCAL_WASM_COMMON_LINK_OPTIONS
   --bind
+  ${MAGCAL_WASM_LTO_FLAGS}
   -sMODULARIZE=1
   -sEXPORT_ES6=1
   -sENVIRONMENT=web
@@ -31,7 +43,7 @@ add_executable(magcal_wasm
   bind_calibrate.cpp
   bind_parser.cpp)
 target_link_libraries(magcal_wasm PRIVATE magcal::core)
-target_compile_options(magcal_wasm PRIVATE ${MAGCAL_FP_FLAGS} -Wall -Wextra)
+target_compile_options(magcal_wasm PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_LTO_FLAGS} -Wall -Wextra)
 set_target_properties(magcal_wasm PROPERTIES OUTPUT_NAME magcal_wasm SUFFIX ".mjs")
 target_link_options(magcal_wasm PRIVATE
   ${MAGCAL_WASM_COMMON_LINK_OPTIONS}
@@ -46,7 +58,7 @@ target_link_options(magcal_wasm PRIVATE
 # smaller than dlmalloc; the simulator allocates a few large arrays per call.
 add_executable(magcal_sim bind_simulate.cpp)
 target_link_libraries(magcal_sim PRIVATE magcal::core)
-target_compile_options(magcal_sim PRIVATE ${MAGCAL_FP_FLAGS} -Wall -Wextra)
+target_compile_options(magcal_sim PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_LTO_FLAGS} -Wall -Wextra)
 set_target_properties(magcal_sim PROPERTIES OUTPUT_NAME magcal_sim SUFFIX ".mjs")
 target_link_options(magcal_sim PRIVATE
   ${MAGCAL_WASM_COMMON_LINK_OPTIONS}

@@ -12,12 +12,15 @@ import { gzipSync } from 'node:zlib';
 // (8.8 KB) and the hostile-input rules; 225,000 B (221,164 B) when the device
 // line formats, error prediction, batched entry points and the core's text
 // report landed (issues 12, 13, 18, 14).
-// Split (issue 13): the simulator left the main module, which saved 10,252 B
-// gzip with the core of the day (239,507 B as one module, 229,255 B main).
-// The budgets below are that size plus about 2%; the 150 KiB target of issue
-// 13 is not reached (docs/performance.md says where the bytes are).
-const MAIN_BUDGET_GZIP_BYTES = 234_000;
-const SIM_BUDGET_GZIP_BYTES = 42_000;
+// Issue 13: the simulator left the main module (-10,252 B gzip -9 with the
+// core of the day: 239,507 B as one module, 229,255 B main), then the wasm
+// build gained LTO (-9.2 KB: 230,028 -> 220,805 B, same bits, no slower).
+// Budgets: the sizes when set (Node's zlib: main 223,258 B, simulator
+// 39,068 B; gzip -9 counts about 2 KB less) plus about 2%. The 150 KiB
+// target of issue 13 is not reached (docs/performance.md says where the
+// bytes are).
+const MAIN_BUDGET_GZIP_BYTES = 228_000;
+const SIM_BUDGET_GZIP_BYTES = 40_000;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
 const size = (f) => {
