@@ -13,6 +13,7 @@
 #include "magcal/option_table.hpp"
 #include "magcal/report_fields.hpp"
 #include "magcal/report_text.hpp"
+#include "magcal/stream_parser.hpp"
 #include "magcal/tracker.hpp"
 
 using emscripten::val;
@@ -365,7 +366,7 @@ val field_description(const ReportField& f) {
   return o;
 }
 
-// The core's option and report tables as plain data: the build writes them
+// The core's option and report tables and the delimiter rule as plain data: the build writes them
 // to js/src/generated/description.js, from which the JS package's JSON
 // reader and writer and its option checks are derived.
 val describe_js() {
@@ -386,6 +387,12 @@ val describe_js() {
     for (std::size_t i = 0; i < n; ++i) list.call<void>("push", field_description(fields[i]));
     d.set(per_azimuth ? "azimuth" : "report", list);
   }
+  // The parser's delimiter rule as the characters it accepts, for the CLI's
+  // --delimiter check (the same rule as the native CLI's).
+  std::string delimiters;
+  for (int c = 1; c < 256; ++c)
+    if (valid_delimiter(static_cast<char>(c))) delimiters += static_cast<char>(c);
+  d.set("delimiters", delimiters);
   return d;
 }
 

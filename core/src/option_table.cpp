@@ -8,6 +8,8 @@
 #include <limits>
 #include <type_traits>
 
+#include <fast_float/fast_float.h>
+
 #include "magcal/limits.hpp"
 
 namespace magcal {
@@ -129,9 +131,14 @@ const OptionSpec kTracker[] = {
 std::string number_text(double v) {
   std::string best;
   char b[64];
+  // Read back with fast_float, the parser's own reader (strtod would pull a
+  // second number reader into the wasm module).
   const auto consider = [&](const char* format, int precision) {
-    std::snprintf(b, sizeof b, format, precision, v);
-    if (std::strtod(b, nullptr) == v && (best.empty() || std::strlen(b) < best.size())) best = b;
+    const int n = std::snprintf(b, sizeof b, format, precision, v);
+    double back = NAN;
+    if (n <= 0 || n >= static_cast<int>(sizeof b)) return;
+    fast_float::from_chars(b, b + n, back);
+    if (back == v && (best.empty() || static_cast<std::size_t>(n) < best.size())) best = b;
   };
   for (int p = 1; p <= 17; ++p) consider("%.*g", p);
   if (std::abs(v) < 1e17)

@@ -90,5 +90,13 @@ test('both CLIs: help CMD, -- ends options, output errors and bad option values 
     const same = cli('calibrate', '--out', join(dir, '-dash.csv'), '--', join(dir, '-dash.csv'));
     assert.equal(same.status, 2);
     assert.match(same.stderr, /is the input file; refusing to write the calibration over it/);
+    // The delimiter rule is the core's in both CLIs: a quote or a star cannot
+    // separate numbers, a pipe can.
+    for (const bad of ['"', '*', '1', 'e']) {
+      const r = cli('calibrate', '--delimiter', bad, '--', '-dash.csv');
+      assert.equal(r.status, 2, bad);
+      assert.ok(r.stderr.includes(`option --delimiter: '${bad}' is not a single separator character`), r.stderr);
+    }
+    assert.equal(cli('calibrate', '--delimiter', '|', '--', '-dash.csv').status, 1); // accepted; the file is comma-separated
   }
 });

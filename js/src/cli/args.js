@@ -3,6 +3,7 @@
  * and refuse the same command lines with the same messages.
  * @module magcal/cli/args
  */
+import description from '../generated/description.js';
 
 export class UsageError extends Error {}
 
@@ -91,7 +92,8 @@ export const toColumn = (text) => (/^\d{1,8}$/.test(text) ? Number(text) : text)
 export function toDelimiter(text) {
   const named = { tab: '\t', '\\t': '\t', space: ' ', comma: ',', semicolon: ';' };
   if (Object.hasOwn(named, text)) return named[/** @type {keyof typeof named} */ (text)];
-  if (text.length === 1 && !/[A-Za-z0-9#.+-]/.test(text)) return text;
+  // The core's delimiter rule (magcal::valid_delimiter), as the native CLI checks it.
+  if (text.length === 1 && description.delimiters.includes(text)) return text;
   throw new UsageError(`option --delimiter: '${text}' is not a single separator character (or tab, space, comma, semicolon)`);
 }
 
