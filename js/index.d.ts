@@ -414,7 +414,7 @@ export interface LiveFit extends WasmOwned {
   close(): void;
 }
 
-/** Options of the run-time tracker (magcal::TrackerOptions); out-of-range values fall back to the defaults. */
+/** Options of the run-time tracker (magcal::TrackerOptions); a value out of its range is refused (INVALID_ARGUMENT naming it), as in every layer. */
 export interface TrackerOptions {
   /**
    * 'kalman' (default): a recursive circle fit, an extended Kalman filter on

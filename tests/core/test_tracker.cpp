@@ -144,12 +144,14 @@ TEST_CASE("the Kalman tracker ignores spikes and follows a real jump of the cent
   CHECK((t.offset() - jump).norm() < 2.0);
 }
 
-TEST_CASE("tracker options out of range fall back to the defaults") {
+TEST_CASE("tracker options out of range: validate() refuses them, an unchecked tracker runs on the defaults") {
   TrackerOptions o;
   o.method = static_cast<TrackerMethod>(7);
   o.drift_per_turn = -1;
   o.noise = NAN;
   o.gate_sigma = 0.5;
+  CHECK(validate(o).status == Status::invalid_argument);
+  CHECK(validate(o).message.find("option method") == 0);
   Calibration c;
   RollTracker bad(c, o), good(c, TrackerOptions{});
   for (int i = 0; i < 720; ++i) {
