@@ -1,7 +1,8 @@
 # Two Embind modules over the core; the JS package (js/) wraps them.
 #   magcal_wasm: everything a page needs at start (fits, live fit, coverage,
 #     calibration, apply, tracker, parser).
-#   magcal_sim: the seeded simulator only, loaded on demand (js/src/simulate.js),
+#   magcal_sim: the seeded simulator, and describe() for the build
+#     (js/scripts/describe.mjs), loaded on demand (js/src/simulate.js),
 #     so that a page that never simulates does not download it: it is 10.5 KB
 #     gzip of the main module (docs/performance.md, "Size of the web payload").
 # Link level: -Oz gives the smallest .wasm for Eigen code, but -O3 makes a fit
@@ -56,7 +57,7 @@ target_link_options(magcal_wasm PRIVATE
 # resolves the package's dynamic import (Node, a browser, Vite, esbuild)
 # without a second wasm URL for the caller to pass. emmalloc: 1.6 KB gzip
 # smaller than dlmalloc; the simulator allocates a few large arrays per call.
-add_executable(magcal_sim bind_simulate.cpp)
+add_executable(magcal_sim bind_simulate.cpp bind_describe.cpp)
 target_link_libraries(magcal_sim PRIVATE magcal::core)
 target_compile_options(magcal_sim PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_LTO_FLAGS} -Wall -Wextra)
 set_target_properties(magcal_sim PROPERTIES OUTPUT_NAME magcal_sim SUFFIX ".mjs")

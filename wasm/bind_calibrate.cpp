@@ -13,7 +13,6 @@
 #include "magcal/option_table.hpp"
 #include "magcal/report_fields.hpp"
 #include "magcal/report_text.hpp"
-#include "magcal/stream_parser.hpp"
 #include "magcal/tracker.hpp"
 
 using emscripten::val;
@@ -103,7 +102,7 @@ val field_object(const ReportField& f, const FieldValue& v) {
       m << v.v[0], v.v[1], v.v[2], v.v[3];
       return mat2(m);
     }
-    case FieldKind::text: return val(v.text);
+    case FieldKind::text: return val(std::string(v.text));
     case FieldKind::indices: return number_array(*v.indices);
     case FieldKind::texts: {
       val a = val::array();
@@ -334,72 +333,9 @@ class Tracker {
   RollTracker t_;
 };
 
-val option_description(const OptionSpec& s) {
-  val o = val::object();
-  o.set("id", s.id);
-  o.set("name", std::string(s.name));
-  o.set("js", camel_case(s.name));
-  o.set("kind", std::string(option_kind_name(s.kind)));
-  o.set("lowest", s.lowest);
-  o.set("highest", s.highest);
-  o.set("lowestOpen", s.lowest_open);
-  o.set("unit", std::string(s.unit));
-  val choices = val::array();
-  if (s.kind == OptionKind::choice)
-    for (int i = static_cast<int>(s.lowest); i <= static_cast<int>(s.highest) + s.hidden_choices; ++i)
-      choices.call<void>("push", std::string(s.choice_name(i)));
-  o.set("choices", choices);
-  o.set("hiddenChoices", s.hidden_choices);
-  o.set("inReport", s.in_report);
-  o.set("summary", std::string(s.summary));
-  return o;
-}
-
-val field_description(const ReportField& f) {
-  val o = val::object();
-  o.set("name", std::string(f.name));
-  o.set("js", camel_case(f.name));
-  o.set("kind", std::string(field_kind_name(f.kind)));
-  o.set("optional", f.optional);
-  o.set("unit", std::string(f.unit));
-  o.set("summary", std::string(f.summary));
-  return o;
-}
-
-// The core's option and report tables and the delimiter rule as plain data: the build writes them
-// to js/src/generated/description.js, from which the JS package's JSON
-// reader and writer and its option checks are derived.
-val describe_js() {
-  val d = val::object();
-  val options = val::object();
-  for (OptionFamily f : {OptionFamily::calibration, OptionFamily::tracker}) {
-    std::size_t n = 0;
-    const OptionSpec* specs = option_specs(f, &n);
-    val list = val::array();
-    for (std::size_t i = 0; i < n; ++i) list.call<void>("push", option_description(specs[i]));
-    options.set(f == OptionFamily::tracker ? "tracker" : "calibration", list);
-  }
-  d.set("options", options);
-  for (const bool per_azimuth : {false, true}) {
-    std::size_t n = 0;
-    const ReportField* fields = per_azimuth ? azimuth_fields(&n) : report_fields(&n);
-    val list = val::array();
-    for (std::size_t i = 0; i < n; ++i) list.call<void>("push", field_description(fields[i]));
-    d.set(per_azimuth ? "azimuth" : "report", list);
-  }
-  // The parser's delimiter rule as the characters it accepts, for the CLI's
-  // --delimiter check (the same rule as the native CLI's).
-  std::string delimiters;
-  for (int c = 1; c < 256; ++c)
-    if (valid_delimiter(static_cast<char>(c))) delimiters += static_cast<char>(c);
-  d.set("delimiters", delimiters);
-  return d;
-}
-
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(magcal_calibrate) {
-  emscripten::function("describe", &describe_js);
   emscripten::function("defaultTrackerOptions", &default_tracker_options_js);
   emscripten::class_<Tracker>("Tracker")
       .constructor<val, val>()

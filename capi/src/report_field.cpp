@@ -82,7 +82,7 @@ magcal_status magcal_report_field_text(const magcal_report* r, const char* name,
       return fail(fn, MAGCAL_INVALID_ARGUMENT,
                   std::string("report field '") + name + "' is not text: read it with magcal_report_field");
     if (v.is_null) return write_text(fn, std::string(), buf, cap, needed);
-    if (f->kind == magcal::FieldKind::text) return write_text(fn, v.text, buf, cap, needed);
+    if (f->kind == magcal::FieldKind::text) return write_text(fn, std::string(v.text), buf, cap, needed);
     if (item >= v.texts->size())
       return fail(fn, MAGCAL_INVALID_ARGUMENT,
                   "item " + std::to_string(item) + " is out of range ('" + name + "' has " +

@@ -52,7 +52,7 @@ json field_json(const magcal::ReportField& f, const magcal::FieldValue& v) {
     case magcal::FieldKind::flag: return v.v[0] != 0;
     case magcal::FieldKind::vec2: return json::array({v.v[0], v.v[1]});
     case magcal::FieldKind::mat2: return json::array({json::array({v.v[0], v.v[1]}), json::array({v.v[2], v.v[3]})});
-    case magcal::FieldKind::text: return v.text;
+    case magcal::FieldKind::text: return std::string(v.text);
     case magcal::FieldKind::indices: return *v.indices;
     case magcal::FieldKind::texts: return *v.texts;
     case magcal::FieldKind::rows:

@@ -32,11 +32,17 @@ FieldValue mat(const Mat2& m) {
   f.v[3] = m(1, 1);
   return f;
 }
-FieldValue text(std::string s, bool null_when_empty) {
+FieldValue text(const char* s, bool null_when_empty) {
   FieldValue f;
-  f.is_null = null_when_empty && s.empty();
-  f.text = std::move(s);
+  f.is_null = null_when_empty && *s == '\0';
+  f.text = s;
   return f;
+}
+
+// The grade as a one-letter string with static storage.
+const char* grade_text(char g) {
+  static const char kGrades[] = "A\0B\0C\0D\0E\0F";
+  return g >= 'A' && g <= 'F' ? kGrades + 2 * (g - 'A') : "?";
 }
 FieldValue present(bool yes) {
   FieldValue f;
@@ -103,7 +109,7 @@ const ReportField kReport[] = {
      [](R r, A) { return num(r.joint_iterations); }},
     {"quality", kGroup, false, "", "the grade and its reasons", [](R, A) { return present(true); }},
     {"quality.grade", kText, false, "", "A (best) to F (unusable), from the predicted error",
-     [](R r, A) { return text(std::string(1, r.quality.grade), false); }},
+     [](R r, A) { return text(grade_text(r.quality.grade), false); }},
     {"quality.reasons", kTexts, false, "", "what costs accuracy, each with its cost",
      [](R r, A) { return list(r.quality.reasons); }},
     {"input", kGroup, true, "", "the parsed text's line counts; null when the sets did not come from text",
@@ -118,7 +124,7 @@ const ReportField kReport[] = {
      [](R r, A) { return num(double(r.input.rejected)); }},
     {"input.format", kText, true, "", "how the lines were read (csv, raw, keyvalue); null when not known",
      [](R r, A) {
-       return text(r.input.format == LineFormat::automatic ? std::string() : line_format_name(r.input.format), true);
+       return text(r.input.format == LineFormat::automatic ? "" : line_format_name(r.input.format), true);
      }},
     {"azimuths", kSets, false, "", "one entry per set, in input order", [](R, A) { return present(true); }},
 };
@@ -156,7 +162,7 @@ const ReportField kAzimuth[] = {
     {"predicted_roll_rms_deg", kNum, false, "deg", "the roll error the centre's uncertainty predicts",
      [](R, A a) { return num(a->predicted_roll_rms_deg); }},
     {"label", kText, true, "", "the set's name (a text azimuth or a turn); null for a numeric azimuth",
-     [](R, A a) { return text(a->label, true); }},
+     [](R, A a) { return text(a->label.c_str(), true); }},
     {"rows", kRows, true, "", "[first, last] source line numbers; null when not from text",
      [](R, A a) { return rows(a->first_line, a->last_line); }},
     {"offset_roll_error_deg", kNum, true, "deg",

@@ -4,9 +4,11 @@
 // so a report field or an option added in the core reaches the JS package
 // without a JS edit. Run by scripts/build-wasm.sh after the module is built.
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { loadModule } from '../src/loader.node.js';
+import { loadSimModule } from '../src/loader.node.js';
 
-const mod = await loadModule();
+// describe() is in the simulator's module: the main module a page loads
+// carries none of it.
+const mod = await loadSimModule();
 const description = mod.describe();
 const dir = new URL('../src/generated/', import.meta.url);
 mkdirSync(dir, { recursive: true });

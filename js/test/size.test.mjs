@@ -15,12 +15,13 @@ import { gzipSync } from 'node:zlib';
 // Issue 13: the simulator left the main module (-10,252 B gzip -9 with the
 // core of the day: 239,507 B as one module, 229,255 B main), then the wasm
 // build gained LTO (-9.2 KB: 230,028 -> 220,805 B, same bits, no slower).
-// Budgets: the sizes when set (Node's zlib: main 223,258 B, simulator
-// 39,068 B; gzip -9 counts about 2 KB less) plus about 2%. The 150 KiB
-// target of issue 13 is not reached (docs/performance.md says where the
-// bytes are).
-const MAIN_BUDGET_GZIP_BYTES = 228_000;
-const SIM_BUDGET_GZIP_BYTES = 40_000;
+// Issue 14: describe() (the core's tables for the build) moved to the
+// simulator's module and report fields stopped copying strings: main
+// 223,258 -> 214,896 B, simulator 39,068 -> 46,805 B (Node's zlib).
+// Budgets: the sizes when set plus about 2%. The 150 KiB target of issue 13
+// is not reached (docs/performance.md says where the bytes are).
+const MAIN_BUDGET_GZIP_BYTES = 219_000;
+const SIM_BUDGET_GZIP_BYTES = 48_000;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
 const size = (f) => {

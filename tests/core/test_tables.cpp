@@ -147,7 +147,7 @@ TEST_CASE("the report table walks every field once, groups null when absent, one
   CHECK(find_report_field("roll_error_budget.K_deg", &per_azimuth) != nullptr);
   CHECK_FALSE(per_azimuth);
   const FieldValue grade = find_report_field("quality.grade", nullptr)->get(r.value, nullptr);
-  CHECK(grade.text == std::string(1, r.value.quality.grade));
+  CHECK(std::string(grade.text) == std::string(1, r.value.quality.grade));
   const FieldValue roll = find_report_field("predicted_roll_rms_deg", nullptr)->get(r.value, nullptr);
   CHECK(roll.v[0] == r.value.predicted_roll_rms_deg);
 }

@@ -39,7 +39,7 @@ const char* field_kind_name(FieldKind k) noexcept;
 struct FieldValue {
   bool is_null = false;
   double v[4] = {0, 0, 0, 0};  // number, count, flag (0/1), vec2 (2), mat2 (row-major, 4)
-  std::string text;
+  const char* text = "";       // text: borrowed from the report or static storage
   const std::vector<std::uint32_t>* indices = nullptr;
   const std::vector<std::string>* texts = nullptr;
 };
