@@ -39,32 +39,30 @@ set(MAGCAL_WASM_COMMON_LINK_OPTIONS
   -sMAXIMUM_MEMORY=${MAGCAL_WASM_MAX_MEMORY}
   -sDISABLE_EXCEPTION_CATCHING=1)
 
-add_executable(magcal_wasm
-  bind_fit.cpp
-  bind_calibrate.cpp
-  bind_parser.cpp)
-target_link_libraries(magcal_wasm PRIVATE magcal::core)
-target_compile_options(magcal_wasm PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_LTO_FLAGS} -Wall -Wextra)
-set_target_properties(magcal_wasm PROPERTIES OUTPUT_NAME magcal_wasm SUFFIX ".mjs")
-target_link_options(magcal_wasm PRIVATE
-  ${MAGCAL_WASM_COMMON_LINK_OPTIONS}
-  ${MAGCAL_WASM_LINK_OPT}
-  -sEXPORT_NAME=createMagcalModule
-  -sINCOMING_MODULE_JS_API=[wasmBinary,locateFile,instantiateWasm,print,printErr,onAbort])
+# One Embind module NAME.mjs over the core: its sources, link level and
+# link options of its own besides the common ones.
+function(magcal_wasm_module name)
+  cmake_parse_arguments(PARSE_ARGV 1 M "" "LINK_OPT" "SOURCES;LINK_OPTIONS")
+  add_executable(${name} ${M_SOURCES})
+  target_link_libraries(${name} PRIVATE magcal::core)
+  target_compile_options(${name} PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_LTO_FLAGS} -Wall -Wextra)
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME ${name} SUFFIX ".mjs")
+  target_link_options(${name} PRIVATE ${MAGCAL_WASM_COMMON_LINK_OPTIONS} ${M_LINK_OPT} ${M_LINK_OPTIONS})
+endfunction()
+
+magcal_wasm_module(magcal_wasm
+  SOURCES bind_fit.cpp bind_calibrate.cpp bind_parser.cpp
+  LINK_OPT ${MAGCAL_WASM_LINK_OPT}
+  LINK_OPTIONS -sEXPORT_NAME=createMagcalModule
+               -sINCOMING_MODULE_JS_API=[wasmBinary,locateFile,instantiateWasm,print,printErr,onAbort])
 
 # SINGLE_FILE (the .wasm inlined as base64 in the glue, about 8 KB gzip more
 # than two files): the module on demand is one ES module, found by whatever
 # resolves the package's dynamic import (Node, a browser, Vite, esbuild)
 # without a second wasm URL for the caller to pass. emmalloc: 1.6 KB gzip
 # smaller than dlmalloc; the simulator allocates a few large arrays per call.
-add_executable(magcal_sim bind_simulate.cpp bind_describe.cpp)
-target_link_libraries(magcal_sim PRIVATE magcal::core)
-target_compile_options(magcal_sim PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_LTO_FLAGS} -Wall -Wextra)
-set_target_properties(magcal_sim PROPERTIES OUTPUT_NAME magcal_sim SUFFIX ".mjs")
-target_link_options(magcal_sim PRIVATE
-  ${MAGCAL_WASM_COMMON_LINK_OPTIONS}
-  ${MAGCAL_WASM_SIM_LINK_OPT}
-  -sEXPORT_NAME=createMagcalSimModule
-  -sSINGLE_FILE=1
-  -sMALLOC=emmalloc
-  -sINCOMING_MODULE_JS_API=[print,printErr,onAbort])
+magcal_wasm_module(magcal_sim
+  SOURCES bind_simulate.cpp bind_describe.cpp
+  LINK_OPT ${MAGCAL_WASM_SIM_LINK_OPT}
+  LINK_OPTIONS -sEXPORT_NAME=createMagcalSimModule -sSINGLE_FILE=1 -sMALLOC=emmalloc
+               -sINCOMING_MODULE_JS_API=[print,printErr,onAbort])
