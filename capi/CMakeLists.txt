@@ -46,9 +46,10 @@ add_library(magcal_static STATIC
 add_library(magcal::magcal_static ALIAS magcal_static)
 target_include_directories(magcal_static PUBLIC ${MAGCAL_PUBLIC_INCLUDE})
 target_compile_definitions(magcal_static INTERFACE MAGCAL_STATIC)
-# A C program linking the archive must pull in the C++ runtime itself.
+# A C program linking the archive must pull in the C++ runtime itself (and
+# the threads calibrate() starts: src/parallel.cpp).
 if(NOT MSVC)
-  target_link_libraries(magcal_static INTERFACE stdc++ m)
+  target_link_libraries(magcal_static INTERFACE stdc++ m pthread)
 endif()
 set_target_properties(magcal_static PROPERTIES OUTPUT_NAME magcal EXPORT_NAME magcal_static LINKER_LANGUAGE CXX)
 

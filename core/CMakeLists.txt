@@ -10,6 +10,14 @@ target_compile_options(magcal_core PRIVATE ${MAGCAL_FP_FLAGS} -Wall -Wextra -Wpe
 # same digits as the wasm build (the hot loops are hand-written anyway).
 target_compile_definitions(magcal_core PUBLIC EIGEN_MPL2_ONLY EIGEN_DONT_VECTORIZE)
 set_target_properties(magcal_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# calibrate() spreads its per-azimuth stages over the cores natively
+# (src/parallel.cpp); the wasm build has no threads and runs them in order.
+if(EMSCRIPTEN)
+  target_compile_definitions(magcal_core PRIVATE MAGCAL_NO_THREADS)
+else()
+  find_package(Threads REQUIRED)
+  target_link_libraries(magcal_core PUBLIC Threads::Threads)
+endif()
 # The moment sums are written in pairs of doubles (moments.cpp): f64x2 in
 # wasm. Only this file: auto-vectorised wasm elsewhere measured slower in
 # Node (parser 1.5x, calibration 1.25x). Needs wasm SIMD (every current

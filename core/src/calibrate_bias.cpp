@@ -6,6 +6,7 @@
 #include <string>
 
 #include "calibrate_stages.hpp"
+#include "parallel.hpp"
 
 namespace magcal::detail {
 
@@ -92,8 +93,9 @@ double max_pairwise(std::vector<Vec2> v) {
 void centre_uncertainties(const CalibrationOptions& o, const CalibrationReport& rep, CalibrationWork& w) {
   const std::size_t n = rep.azimuths.size();
   w.unc.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
+  for_each_index(n, total_samples(w), [&](std::size_t i) {
     w.unc[i] = ellipse_uncertainty(w.spans[i], rep.azimuths[i].ellipse, sample_shift(o, rep.azimuths[i]));
+  });
 }
 
 // The model's b replaces the mean where it is asked for, or, for automatic,
@@ -133,13 +135,13 @@ Error choose_bias(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
                                           " has none (use bias mean or automatic)"};
   std::vector<double> spreads(n), radius2(n);
   w.turns.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  for_each_index(n, total_samples(w), [&](std::size_t i) {
     w.turns[i] = turn_statistics(w.spans[i], w.first[i].ellipse, o.fit, o.max_iterations);
     w.turns[i].robust_ms = robust_residual_ms(w.spans[i], rep.azimuths[i].ellipse, sample_shift(o, rep.azimuths[i]));
     spreads[i] = rep.azimuths[i].turn_centre_spread = w.turns[i].spread;
     // The calibrated radius of this azimuth (the same as output_radius's terms).
     radius2[i] = (rep.K * rep.azimuths[i].ellipse.Q.inverse() * rep.K.transpose()).trace() / 2;
-  }
+  });
   // What the centres say about b's two estimators (their noise, the scatter
   // between azimuths that drift adds, the coupling the mean keeps).
   w.bias = bias_statistics(az, bs, cov, spreads, radius2);

@@ -6,6 +6,7 @@
 
 #include "calibrate_stages.hpp"
 #include "magcal/limits.hpp"
+#include "parallel.hpp"
 
 namespace magcal::detail {
 
@@ -104,7 +105,10 @@ Error fit_sets(const std::vector<AzimuthInput>& sets, const CalibrationOptions& 
   w.masks.resize(n);
   w.spans.resize(n);
   w.first.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  std::vector<Error> failed(n);
+  std::size_t samples = 0;
+  for (const auto& in : sets) samples += in.points.count;
+  for_each_index(n, samples, [&](std::size_t i) {
     const AzimuthInput& in = sets[i];
     AzimuthReport& a = rep.azimuths[i];
     a.azimuth_deg = in.azimuth_deg;
@@ -114,11 +118,17 @@ Error fit_sets(const std::vector<AzimuthInput>& sets, const CalibrationOptions& 
     mask_set(in, o, a, w.masks[i]);
     w.spans[i] = PointSpan{in.points.xy, in.points.count, w.masks[i].data()};
     const Result<EllipseFit> f = fit_one_set(o, a, w.masks[i], w.spans[i]);
-    if (!f.ok()) return explain_failed_fit(w.spans[i], o, f.error, set_label(i, in.azimuth_deg, in.label));
+    if (!f.ok()) {
+      failed[i] = explain_failed_fit(w.spans[i], o, f.error, set_label(i, in.azimuth_deg, in.label));
+      return;
+    }
     w.first[i] = f.value;
     a.used = f.value.used;
     a.raw_centre = f.value.ellipse.centre;
-  }
+  });
+  // The first set that failed, as the loop in order would have stopped at.
+  for (const Error& e : failed)
+    if (e.status != Status::ok) return e;
   return {};
 }
 

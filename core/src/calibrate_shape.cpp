@@ -6,6 +6,7 @@
 #include <string>
 
 #include "calibrate_stages.hpp"
+#include "parallel.hpp"
 
 namespace magcal::detail {
 
@@ -16,14 +17,18 @@ namespace {
 Error per_azimuth_shapes(const CalibrationOptions& o, CalibrationReport& rep, CalibrationWork& w) {
   const std::size_t n = rep.azimuths.size();
   w.translated_centres.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  std::vector<Error> failed(n);
+  for_each_index(n, total_samples(w), [&](std::size_t i) {
     AzimuthReport& a = rep.azimuths[i];
     EllipseFit fit = w.first[i];
     Vec2 shift = Vec2::Zero();
     if (o.method == Method::mse) {
       shift = -a.translation;
       auto f = fit_ellipse(w.spans[i], o.fit, shift, o.max_iterations);
-      if (!f.ok()) return {f.error.status, set_label(i, a.azimuth_deg, a.label) + " after translation: " + f.error.message};
+      if (!f.ok()) {
+        failed[i] = {f.error.status, set_label(i, a.azimuth_deg, a.label) + " after translation: " + f.error.message};
+        return;
+      }
       fit = f.value;
     }
     a.ellipse = fit.ellipse;
@@ -33,7 +38,9 @@ Error per_azimuth_shapes(const CalibrationOptions& o, CalibrationReport& rep, Ca
     // The joint fit replaces this ellipse and measures its own residuals.
     if (o.method != Method::joint) ellipse_residuals(w.spans[i], fit.ellipse, shift, &a.rms_algebraic, &a.rms_geometric);
     w.translated_centres[i] = fit.ellipse.centre + (o.method == Method::mse ? Vec2::Zero() : Vec2(-a.translation));
-  }
+  });
+  for (const Error& e : failed)
+    if (e.status != Status::ok) return e;
   w.raw_centres.resize(n);
   for (std::size_t i = 0; i < n; ++i) w.raw_centres[i] = rep.azimuths[i].raw_centre;
   return {};
@@ -47,7 +54,7 @@ Error joint_shape(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
   auto jr = joint_fit(js, o.max_iterations);
   if (!jr.ok()) return {jr.error.status, "joint fit: " + jr.error.message};
   rep.joint_iterations = jr.value.iterations;
-  for (std::size_t i = 0; i < n; ++i) {
+  for_each_index(n, total_samples(w), [&](std::size_t i) {
     AzimuthReport& a = rep.azimuths[i];
     const double r = jr.value.radii[i];
     const Mat2 Qn = jr.value.shape / (r * r);
@@ -71,7 +78,7 @@ Error joint_shape(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
     ellipse_residuals(w.spans[i], a.ellipse, Vec2::Zero(), &a.rms_algebraic, &a.rms_geometric);
     w.raw_centres[i] = a.b;
     w.translated_centres[i] = a.b - a.translation;
-  }
+  });
   return {};
 }
 
@@ -88,9 +95,13 @@ void average_k_and_b(CalibrationReport& rep) {
 // single-set fit of a short noisy arc (a much larger ellipse) would make the
 // arc look shorter than it is.
 Error check_coverage(const CalibrationOptions& o, CalibrationReport& rep, const CalibrationWork& w) {
-  for (std::size_t i = 0; i < rep.azimuths.size(); ++i) {
+  const std::size_t n = rep.azimuths.size();
+  for_each_index(n, total_samples(w), [&](std::size_t i) {
     AzimuthReport& a = rep.azimuths[i];
     a.coverage = measure_coverage(w.spans[i], a.ellipse, sample_shift(o, a));
+  });
+  for (std::size_t i = 0; i < n; ++i) {
+    const AzimuthReport& a = rep.azimuths[i];
     if (a.coverage.covered_deg < o.min_coverage_deg) {
       char buf[160];
       std::snprintf(buf, sizeof buf,

@@ -22,6 +22,14 @@ struct CalibrationWork {
   BiasStatistics bias;                           // what the centres say about b (prediction.cpp)
 };
 
+// The samples of all sets: the work that decides whether a per-set stage
+// runs on worker threads (parallel.hpp).
+inline std::size_t total_samples(const CalibrationWork& w) {
+  std::size_t n = 0;
+  for (const PointSpan& s : w.spans) n += s.count;
+  return n;
+}
+
 // The radius the calibrated circle is scaled to.
 inline double radius_for(const CalibrationOptions& o, double own) {
   switch (o.radius) {

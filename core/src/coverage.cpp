@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "fast_atan2.hpp"
 #include "magcal/compensation.hpp"
 
 namespace magcal {
@@ -10,14 +11,16 @@ namespace {
 
 constexpr int kBins = 720;  // 0.5 degree
 
-// Phase around the ellipse: the angle in the frame where it is a circle.
+// Phase around the ellipse: the angle in the frame where it is a circle
+// (detail::fast_atan2: within 1e-11 rad, a pass over every sample without
+// a libm call per sample).
 struct Phaser {
   Mat2 W;
   Vec2 c;
   explicit Phaser(const Ellipse& e) : W(compensation_matrix(e.Q, 1.0, KForm::symmetric)), c(e.centre) {}
   double operator()(const Vec2& p) const {
     const Vec2 h = W * (p - c);
-    return std::atan2(h.y(), h.x());
+    return detail::fast_atan2(h.y(), h.x());
   }
 };
 

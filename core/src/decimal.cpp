@@ -1,6 +1,7 @@
 #include "decimal.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <fast_float/fast_float.h>
 
 namespace magcal::detail {
@@ -14,9 +15,20 @@ bool parse_decimal(const char* s, std::size_t n, double* out) noexcept {
     ++p;
     if (p < end && *p == '-') return false;
   }
-  const char* q = p < end && *p == '-' ? p + 1 : p;
-  bool digit = false;
-  while (q < end && *q >= '0' && *q <= '9') ++q, digit = true;
+  const bool negative = p < end && *p == '-';
+  const char* q = negative ? p + 1 : p;
+  const char* digits = q;
+  // Integer part, accumulated exactly: counts from a sensor are integers,
+  // and one of at most 15 digits is its own double (below 2^53), the value
+  // fast_float would return, so it needs no second pass.
+  std::uint64_t whole = 0;
+  while (q < end && *q >= '0' && *q <= '9') whole = whole * 10 + static_cast<unsigned>(*q - '0'), ++q;
+  bool digit = q != digits;
+  if (digit && q == end && q - digits <= 15) {
+    const double w = static_cast<double>(whole);
+    *out = negative ? -w : w;
+    return true;
+  }
   if (q < end && *q == '.') {
     ++q;
     while (q < end && *q >= '0' && *q <= '9') ++q, digit = true;

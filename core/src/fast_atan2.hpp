@@ -1,4 +1,5 @@
-// atan2 without libm, for the per-sample loops (apply, the tracker).
+// atan2 without libm, for the per-sample loops (apply, the tracker, the
+// phase of coverage and turn detection).
 //
 // Why not std::atan2: it is a call per sample that no compiler vectorises,
 // and glibc's and Emscripten's (musl's) differ in the last bit now and then,

@@ -11,6 +11,7 @@
 
 #include "internal.hpp"
 #include "magcal/moments.hpp"
+#include "parallel.hpp"
 
 namespace magcal::detail {
 namespace {
@@ -45,57 +46,83 @@ struct Frames {
   std::vector<std::vector<double>> w0;
 };
 
-// Sum of squared Sampson residuals; with `H` also the Gauss-Newton system.
-double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Params& t, JointSystem* H) {
+// One set's share of the cost and of the Gauss-Newton system.
+struct SetTerms {
+  double cost = 0;
+  double h[5][5] = {};  // upper triangle: (p, q, zx, zy, e) of this set
+  double g[5] = {};
+};
+
+// Sum of squared Sampson residuals of set i; with `system` its terms too.
+void accumulate_set(const JointSet& set, std::size_t i, const Frames& fr, const Params& t, bool system,
+                    SetTerms& out) {
   const Mat2 Q = shape_of(t.p, t.q);
   const double dr_dp = -(1 + t.q * t.q) / (t.p * t.p), dr_dq = 2 * t.q / t.p;
-  if (H) {
-    H->shared.setZero(), H->shared_grad.setZero();
-    H->coupling.resize(sets.size()), H->block.resize(sets.size()), H->grad.resize(sets.size());
-  }
-  double cost = 0;
-  double grad[5];
   const double Q00 = Q(0, 0), Q01 = Q(0, 1), Q10 = Q(1, 0), Q11 = Q(1, 1);
-  for (std::size_t i = 0; i < sets.size(); ++i) {
-    const double zx = t.z[i].x(), zy = t.z[i].y(), ei = t.e[i];
-    // The 5x5 block of this set, upper triangle in locals: a rank-1 update
-    // per sample through Eigen's general product is several times slower.
-    // Scalar code with one division per sample (was seven): the same
-    // operations in the same order natively and in wasm.
-    double h[5][5] = {}, gl[5] = {};
-    auto sample = [&](double w0x, double w0y) {
-      const double wx = w0x - zx, wy = w0y - zy;
-      const double gx = Q00 * wx + Q01 * wy, gy = Q10 * wx + Q11 * wy;  // Q w
-      const double f = (wx * gx + wy * gy) - ei;
-      const double n = std::sqrt(gx * gx + gy * gy);
-      if (!(n > 0)) return;
-      const double rn = 1 / n, inv = 0.5 * rn;
-      const double r = f * inv;
-      cost += r * r;
-      if (!H) return;
-      const double fin = r * rn;  // f / (2 n^2)
-      // d(Q w)/dp = (0, dr_dp wy), d(Q w)/dq = (wy, wx + dr_dq wy); -Q^T Q w for the centre.
-      const double gpy = dr_dp * wy, gqqy = wx + dr_dq * wy;
-      const double gzx = -(Q00 * gx + Q10 * gy), gzy = -(Q01 * gx + Q11 * gy);
-      const double df[5] = {wx * wx + wy * gpy, wx * wy + wy * gqqy, -2 * gx, -2 * gy, -1};
-      const double dn[5] = {(gx * wx + gy * gpy) * rn, (gx * wy + gy * gqqy) * rn, gzx * rn, gzy * rn, 0};
-      for (int j = 0; j < 5; ++j) grad[j] = df[j] * inv - dn[j] * fin;
-      for (int a = 0; a < 5; ++a) {
-        gl[a] += grad[a] * r;
-        for (int b = a; b < 5; ++b) h[a][b] += grad[a] * grad[b];
-      }
-    };
-    if (!fr.w0.empty()) {
-      const double* w0 = fr.w0[i].data();
-      const std::size_t m = fr.w0[i].size() / 2;
-      for (std::size_t k = 0; k < m; ++k) sample(w0[2 * k], w0[2 * k + 1]);
-    } else {
-      const PointSpan& pts = sets[i].points;
-      const double cx = fr.c0[i].x(), cy = fr.c0[i].y(), sc = fr.s;
-      for (std::size_t k = 0; k < pts.count; ++k)
-        if (pts.used(k)) sample((pts.xy[2 * k] - cx) / sc, (pts.xy[2 * k + 1] - cy) / sc);
+  const double zx = t.z[i].x(), zy = t.z[i].y(), ei = t.e[i];
+  // The 5x5 block of this set, upper triangle in locals: a rank-1 update
+  // per sample through Eigen's general product is several times slower.
+  // Scalar code with one division per sample (was seven): the same
+  // operations in the same order natively and in wasm.
+  double cost = 0;
+  double h[5][5] = {}, gl[5] = {}, grad[5];
+  auto sample = [&](double w0x, double w0y) {
+    const double wx = w0x - zx, wy = w0y - zy;
+    const double gx = Q00 * wx + Q01 * wy, gy = Q10 * wx + Q11 * wy;  // Q w
+    const double f = (wx * gx + wy * gy) - ei;
+    const double n = std::sqrt(gx * gx + gy * gy);
+    if (!(n > 0)) return;
+    const double rn = 1 / n, inv = 0.5 * rn;
+    const double r = f * inv;
+    cost += r * r;
+    if (!system) return;
+    const double fin = r * rn;  // f / (2 n^2)
+    // d(Q w)/dp = (0, dr_dp wy), d(Q w)/dq = (wy, wx + dr_dq wy); -Q^T Q w for the centre.
+    const double gpy = dr_dp * wy, gqqy = wx + dr_dq * wy;
+    const double gzx = -(Q00 * gx + Q10 * gy), gzy = -(Q01 * gx + Q11 * gy);
+    const double df[5] = {wx * wx + wy * gpy, wx * wy + wy * gqqy, -2 * gx, -2 * gy, -1};
+    const double dn[5] = {(gx * wx + gy * gpy) * rn, (gx * wy + gy * gqqy) * rn, gzx * rn, gzy * rn, 0};
+    for (int j = 0; j < 5; ++j) grad[j] = df[j] * inv - dn[j] * fin;
+    for (int a = 0; a < 5; ++a) {
+      gl[a] += grad[a] * r;
+      for (int b = a; b < 5; ++b) h[a][b] += grad[a] * grad[b];
     }
-    if (!H) continue;
+  };
+  if (!fr.w0.empty()) {
+    const double* w0 = fr.w0[i].data();
+    const std::size_t m = fr.w0[i].size() / 2;
+    for (std::size_t k = 0; k < m; ++k) sample(w0[2 * k], w0[2 * k + 1]);
+  } else {
+    const PointSpan& pts = set.points;
+    const double cx = fr.c0[i].x(), cy = fr.c0[i].y(), sc = fr.s;
+    for (std::size_t k = 0; k < pts.count; ++k)
+      if (pts.used(k)) sample((pts.xy[2 * k] - cx) / sc, (pts.xy[2 * k + 1] - cy) / sc);
+  }
+  out.cost = cost;
+  if (!system) return;
+  for (int a = 0; a < 5; ++a) {
+    out.g[a] = gl[a];
+    for (int b = 0; b < 5; ++b) out.h[a][b] = h[a][b];
+  }
+}
+
+// Sum of squared Sampson residuals; with `H` also the Gauss-Newton system.
+// The sets are accumulated on the worker threads (each its own terms),
+// then summed in set order: the same bits on any number of threads.
+double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Params& t, JointSystem* H) {
+  const std::size_t n = sets.size();
+  std::vector<SetTerms> terms(n);
+  std::size_t samples = 0;
+  for (std::size_t i = 0; i < n; ++i) samples += fr.w0.empty() ? sets[i].points.count : fr.w0[i].size() / 2;
+  for_each_index(n, samples, [&](std::size_t i) { accumulate_set(sets[i], i, fr, t, H != nullptr, terms[i]); });
+  double cost = 0;
+  for (const SetTerms& st : terms) cost += st.cost;
+  if (!H) return cost;
+  H->shared.setZero(), H->shared_grad.setZero();
+  H->coupling.resize(n), H->block.resize(n), H->grad.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& h = terms[i].h;
+    const double* gl = terms[i].g;
     // Into the blocks (the shared ones summed over sets in order, as the
     // dense matrix had them).
     for (int a = 0; a < 2; ++a) {

@@ -36,19 +36,22 @@ Error StreamParser::feed(const char* data, std::size_t n, std::vector<ParsedSamp
     const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
     const char* seg_end = nl ? nl : end;
     const std::size_t len = static_cast<std::size_t>(seg_end - p);
-    if (!overflow_) {
-      if (len > opt_.max_line_length - buf_.size()) {
-        overflow_ = true;  // keep nothing more of this line: memory stays bounded
-      } else {
-        buf_.append(p, len);
+    if (nl && buf_.empty() && !overflow_ && len <= opt_.max_line_length) {
+      // The whole line lies in this block: it is read where it is, without
+      // a copy (the common case; only lines cut by a block end are copied).
+      end_line(p, len, out, err);
+    } else {
+      if (!overflow_) {
+        if (len > opt_.max_line_length - buf_.size()) {
+          overflow_ = true;  // keep nothing more of this line: memory stays bounded
+        } else {
+          buf_.append(p, len);
+        }
       }
+      if (nl) end_buffered_line(out, err);
     }
-    p = seg_end;
-    if (nl) {
-      ++p;
-      end_line(out, err);
-      if (err.status != Status::ok) return err;
-    }
+    p = nl ? nl + 1 : end;
+    if (err.status != Status::ok) return err;
   }
   return err;
 }
@@ -56,26 +59,28 @@ Error StreamParser::feed(const char* data, std::size_t n, std::vector<ParsedSamp
 Error StreamParser::finish(std::vector<ParsedSample>& out) {
   if (option_error_.status != Status::ok) return option_error_;
   Error err;
-  if (!buf_.empty() || overflow_) end_line(out, err);
+  if (!buf_.empty() || overflow_) end_buffered_line(out, err);
   return err;
+}
+
+void StreamParser::end_buffered_line(std::vector<ParsedSample>& out, Error& err) {
+  end_line(buf_.data(), buf_.size(), out, err);
+  buf_.clear();
 }
 
 // A complete line is counted; then it is too long, or handled without its
 // BOM (first line only) and surrounding space.
-void StreamParser::end_line(std::vector<ParsedSample>& out, Error& err) {
+void StreamParser::end_line(const char* s, std::size_t n, std::vector<ParsedSample>& out, Error& err) {
   ++counts_.lines;
   if (overflow_) {
     reject(Status::line_too_long, "line longer than " + std::to_string(opt_.max_line_length) + " bytes");
     overflow_ = false;
-  } else {
-    char* s = buf_.data();
-    std::size_t n = buf_.size();
-    if (counts_.lines == 1 && n >= 3 && std::memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3, n -= 3;
-    while (n > 0 && detail::is_space(s[n - 1])) --n;
-    while (n > 0 && detail::is_space(*s)) ++s, --n;
-    handle_line(Line{s, n}, out, err);
+    return;
   }
-  buf_.clear();
+  if (counts_.lines == 1 && n >= 3 && std::memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3, n -= 3;
+  while (n > 0 && detail::is_space(s[n - 1])) --n;
+  while (n > 0 && detail::is_space(*s)) ++s, --n;
+  handle_line(Line{s, n}, out, err);
 }
 
 // A line's stages: lines without data are skipped (blank, comment, outside

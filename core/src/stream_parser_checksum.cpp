@@ -58,7 +58,7 @@ bool StreamParser::strip_checksum(Line& ln, bool header_possible) {
     return false;
   }
   checksum_seen_ = true;
-  ln.s = const_cast<char*>(body);
+  ln.s = body;
   ln.n = body_n;
   while (ln.n > 0 && detail::is_space(ln.s[ln.n - 1])) --ln.n;
   return true;

@@ -32,22 +32,30 @@ bool StreamParser::read_number(const Line& ln, int col, const char* what, double
   if (col < 0) return true;
   const char* f = ln.s + field_start_[col];
   const std::size_t len = field_end_[col] - field_start_[col];
-  const std::string name = static_cast<std::size_t>(col) < layout_.names.size() ? " '" + layout_.names[col] + "'" : "";
-  if (!detail::parse_decimal(f, len, v)) {
+  const bool parsed = detail::parse_decimal(f, len, v);
+  if (parsed && std::abs(*v) <= limit) return true;
+  reject_number(f, len, col, what, limit, parsed);
+  return false;
+}
+
+// Out of the per-sample path: the messages are built only for a bad value.
+void StreamParser::reject_number(const char* f, std::size_t len, int col, const char* what, double limit, bool parsed) {
+  const std::string column = column_name(col) + " (" + what + "): ";
+  if (!parsed) {
     const std::string since =
         col == layout_.az ? " (the azimuth column holds numbers since line " + std::to_string(az_kind_line_) + ")" : "";
-    reject(Status::parse_error, "column " + std::to_string(col) + name + " (" + what + "): '" + detail::excerpt(f, len) +
-                                    "' is not a finite decimal number" + since);
-    return false;
+    reject(Status::parse_error, column + "'" + detail::excerpt(f, len) + "' is not a finite decimal number" + since);
+    return;
   }
-  if (!(std::abs(*v) <= limit)) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%g", limit);
-    reject(Status::parse_error, "column " + std::to_string(col) + name + " (" + what + "): " + detail::excerpt(f, len) +
-                                    " is beyond the limit +-" + b);
-    return false;
-  }
-  return true;
+  char b[64];
+  std::snprintf(b, sizeof b, "%g", limit);
+  reject(Status::parse_error, column + detail::excerpt(f, len) + " is beyond the limit +-" + b);
+}
+
+// "column 2 'y'" (the header's name when there is one).
+std::string StreamParser::column_name(int col) const {
+  const bool named = static_cast<std::size_t>(col) < layout_.names.size();
+  return "column " + std::to_string(col) + (named ? " '" + layout_.names[col] + "'" : "");
 }
 
 // The azimuth column holds numbers once its first value is one, labels
@@ -66,16 +74,14 @@ bool StreamParser::read_azimuth(const Line& ln, ParsedSample& smp, Error& err) {
 // A text azimuth: every value of a label column is a label (any text, "90"
 // included); the distinct labels are capped by limits::max_sets.
 bool StreamParser::read_label(const char* f, std::size_t len, ParsedSample& smp, Error& err) {
-  const std::string col = "column " + std::to_string(layout_.az) +
-                          (static_cast<std::size_t>(layout_.az) < layout_.names.size() ? " '" + layout_.names[layout_.az] + "'" : "");
   if (az_kind_ == AzKind::unknown && !detail::label_like(f, len)) {
-    reject(Status::parse_error, col + " (azimuth): '" + detail::excerpt(f, len) +
+    reject(Status::parse_error, column_name(layout_.az) + " (azimuth): '" + detail::excerpt(f, len) +
                                     "' is neither a finite decimal number nor a label (a letter first, at most " +
                                     std::to_string(limits::max_label_length) + " bytes)");
     return false;
   }
   if (len == 0 || len > limits::max_label_length) {
-    reject(Status::parse_error, col + " (azimuth label): '" + detail::excerpt(f, len) + "' is " +
+    reject(Status::parse_error, column_name(layout_.az) + " (azimuth label): '" + detail::excerpt(f, len) + "' is " +
                                     (len == 0 ? "empty" : "longer than " + std::to_string(limits::max_label_length) + " bytes") +
                                     " (the column holds labels since line " + std::to_string(az_kind_line_) + ")");
     return false;

@@ -92,6 +92,14 @@ bool label_like(const char* s, std::size_t n) {
 // Control bytes never belong to a sample line: a NUL or a framing error
 // inside a number would otherwise change the number silently.
 bool StreamParser::check_bytes(const Line& ln) {
+  // One branch-free pass over the line (it vectorises); the byte and its
+  // position are looked for only in a line that has one.
+  bool any = false;
+  for (std::size_t k = 0; k < ln.n; ++k) {
+    const unsigned char c = static_cast<unsigned char>(ln.s[k]);
+    any |= ((c < 0x20) & (c != '\t')) | (c == 0x7f);
+  }
+  if (!any) return true;
   for (std::size_t k = 0; k < ln.n; ++k) {
     const unsigned char c = static_cast<unsigned char>(ln.s[k]);
     if ((c < 0x20 && c != '\t') || c == 0x7f) {

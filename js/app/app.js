@@ -26,8 +26,9 @@ import { actions, wireShortcuts } from './shortcuts.js';
 import { wireFigures } from './figure-controls.js';
 import { registerOffline } from './offline.js';
 
-// 1. The wasm core.
-state.magcal = await createMagcal();
+// 1. The wasm core. The simulator's module (a fifth of the bytes) is loaded
+// when Simulate is first pressed, not at start.
+state.magcal = await createMagcal({ simulator: 'onDemand' });
 
 // 2. The live check and Send to device, which borrow the capture's port.
 const liveEnv = {

@@ -39,9 +39,22 @@ export function disconnect() {
   state.capture?.close();
 }
 
-export function toggleSimulate() {
+/** Set while the simulator's module loads (the first Simulate only): a second press waits for it. */
+let simulatorLoading = null;
+
+export async function toggleSimulate() {
   if (state.simulator) return stopSources();
-  if (blocked()) return;
+  if (blocked() || simulatorLoading) return;
+  try {
+    simulatorLoading = state.magcal.loadSimulator();
+    await simulatorLoading;
+  } catch (e) {
+    report('error', `Could not load the simulator: ${e.message}`);
+    return;
+  } finally {
+    simulatorLoading = null;
+  }
+  if (state.simulator || blocked()) return;
   state.simulator = startSimulator(state.magcal, state.session, report);
   $('simulate').textContent = 'Stop simulating (S)';
   $('simulate').setAttribute('aria-pressed', 'true');

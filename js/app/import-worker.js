@@ -5,7 +5,7 @@
 import { createMagcal } from '../src/index.web.js';
 import { parseFile } from './parse-file.js';
 
-const api = createMagcal();
+const api = createMagcal({ simulator: 'onDemand' });  // it only parses
 let cancelled = false;
 let lastPost = 0;
 

@@ -10,7 +10,7 @@
 const VERSION = new URL(self.location.href).searchParams.get('v') || 'dev';
 const CACHE = `magcal-app-${VERSION}`;
 const ENTRIES = ['./', './index.html', './app.js', './style.css', './import-worker.js', './calibration-worker.js', '../package.json',
-  '../dist/magcal_wasm.wasm', '../dist/magcal_wasm.mjs'];
+  '../dist/magcal_wasm.wasm', '../dist/magcal_wasm.mjs', '../dist/magcal_sim.mjs'];
 const REFS = /(?:import|export)\s[^'"`;]*?from\s*['"]([^'"]+)['"]|import\s*\(\s*['"]([^'"]+)['"]\s*\)|import\s+['"]([^'"]+)['"]|new URL\(\s*['"]([^'"]+)['"]\s*,\s*import\.meta\.url\s*\)/g;
 
 async function precache() {

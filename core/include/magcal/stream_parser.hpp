@@ -158,14 +158,15 @@ class StreamParser {
   };
   enum class AzKind { unknown, numbers, labels };
   struct Line {
-    char* s;
+    const char* s;
     std::size_t n;
   };
 
   enum class Learnt { rejected, header, data, skipped };
 
   // One line's stages (stream_parser.cpp).
-  void end_line(std::vector<ParsedSample>& out, Error& err);
+  void end_line(const char* s, std::size_t n, std::vector<ParsedSample>& out, Error& err);
+  void end_buffered_line(std::vector<ParsedSample>& out, Error& err);
   void handle_line(Line ln, std::vector<ParsedSample>& out, Error& err);
   bool learn_from(Line& ln);
   bool split_fields(Line& ln);
@@ -191,6 +192,8 @@ class StreamParser {
   // One sample's values (stream_parser_sample.cpp).
   void read_sample(const Line& ln, std::vector<ParsedSample>& out, Error& err);
   bool read_number(const Line& ln, int col, const char* what, double limit, double* v);
+  void reject_number(const char* f, std::size_t len, int col, const char* what, double limit, bool parsed);
+  std::string column_name(int col) const;
   bool read_azimuth(const Line& ln, ParsedSample& smp, Error& err);
   bool read_label(const char* f, std::size_t len, ParsedSample& smp, Error& err);
   bool selected(const ParsedSample& smp, Error& err);
