@@ -228,7 +228,7 @@ test('installed app: capture, calibrate, live check against the truth, send to t
 test('static build (magcal app --build) from a plain static server, offline after one load', { timeout: 120_000 }, async () => {
   const dir = join(work, 'static');
   execFileSync(process.execPath, [join(installed, 'bin/magcal.js'), 'app', '--build', dir], { encoding: 'utf8' });
-  for (const f of ['index.html', 'app/index.html', 'app/sw.js', 'src/index.web.js', 'src/device/index.js', 'dist/magcal_wasm.wasm', 'package.json'])
+  for (const f of ['index.html', 'app/index.html', 'app/sw.js', 'src/index.web.js', 'src/device/index.js', 'dist/magcal_wasm.wasm', 'dist/magcal_sim.mjs', 'package.json'])
     assert.ok(existsSync(join(dir, f)), `${f} in the static build`);
   assert.ok(!existsSync(join(dir, 'src/cli')), 'no CLI in the static build');
   const py = await serve('python3', ['-u', '-m', 'http.server', '--bind', '127.0.0.1', '0'], dir, /Serving HTTP on 127\.0\.0\.1 port (\d+)/);
@@ -244,8 +244,12 @@ test('static build (magcal app --build) from a plain static server, offline afte
     await context.setOffline(true);
     await page.reload();
     await page.waitForSelector('body[data-ready="true"]', { timeout: 20_000 });
-    // The wasm works offline: the simulator runs.
-    assert.ok(await page.evaluate(() => window.magcalApp.magcal.simulate({ seed: 1 }).sets.length === 8));
+    // The wasm works offline, the simulator's module (loaded on demand, so
+    // the service worker must have cached it) included.
+    assert.ok(await page.evaluate(async () => {
+      await window.magcalApp.magcal.loadSimulator();
+      return window.magcalApp.magcal.simulate({ seed: 1 }).sets.length === 8;
+    }));
   } finally {
     await context.close();
     await py.stop();
