@@ -88,7 +88,10 @@ void StreamParser::end_line(const char* s, std::size_t n, std::vector<ParsedSamp
 // it; then its checksum, its fields, its values. Each stage that ends the
 // line accounts for it.
 void StreamParser::handle_line(Line ln, std::vector<ParsedSample>& out, Error& err) {
-  if (skip_blank_or_comment(ln) || skip_outside_rows() || !check_bytes(ln)) return;
+  if (skip_blank_or_comment(ln) || skip_outside_rows()) return;
+  // Most lines of a capture are plain delimited numbers: one pass splits them.
+  if (plain_lines_possible() && split_plain(ln)) return read_sample(ln, out, err);
+  if (!check_bytes(ln)) return;
   if (!layout_.known) {
     if (learn_from(ln)) read_sample(ln, out, err);
     return;
@@ -99,6 +102,15 @@ void StreamParser::handle_line(Line ln, std::vector<ParsedSample>& out, Error& e
     return;
   }
   if (split_fields(ln)) read_sample(ln, out, err);
+}
+
+// Where split_plain() may stand for the stages: a known delimited layout
+// (not whitespace-separated, whose fields need trimming), its header
+// confirmed, and no checksum asked for or seen (a checksummed line would
+// have to be verified).
+bool StreamParser::plain_lines_possible() const {
+  return layout_.known && layout_.format == LineFormat::csv && layout_.delim != ' ' && !header_unconfirmed_ &&
+         opt_.checksum != Checksum::required && !checksum_seen_;
 }
 
 // A line before the layout is known: a header (which may lack a checksum)

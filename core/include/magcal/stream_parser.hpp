@@ -173,6 +173,8 @@ class StreamParser {
   // Bytes and fields (stream_parser_text.cpp).
   bool check_bytes(const Line& ln);
   void split(const Line& ln, char delim);
+  bool plain_lines_possible() const;
+  bool split_plain(const Line& ln);
   bool fields_match_layout(const Line& ln);
   // Checksums (stream_parser_checksum.cpp).
   bool strip_checksum(Line& ln, bool header_possible);
@@ -218,6 +220,8 @@ class StreamParser {
   std::string header_excerpt_;
   bool checksum_seen_ = false;
   std::vector<std::size_t> field_start_, field_end_;
+  std::uint8_t plain_class_[256] = {};  // split_plain's byte classes, for plain_class_delim_
+  char plain_class_delim_ = 0;
   AzKind az_kind_ = AzKind::unknown;
   std::uint64_t az_kind_line_ = 0;
   std::vector<std::string> labels_;
