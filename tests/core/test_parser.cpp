@@ -1,6 +1,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <vector>
 #include <string>
 
 #include "magcal/stream_parser.hpp"
@@ -186,4 +188,74 @@ TEST_CASE("a header followed by a truncated line stays the header") {
   auto v = parse_all("boot ok\n1500,-900\n", o, &q);
   CHECK(v.empty());
   CHECK(q.rejected_count() == 2);  // the banner, and a one-field line under ' '
+}
+
+// A plain delimited line is split in one pass (StreamParser::split_plain),
+// every other line by the stages. A checksum on every line turns the one
+// pass off (checksummed lines must be verified), so the same text with and
+// without checksums compares the two: the same samples, counts and
+// rejected lines, on lines mutated with every byte that decides between
+// them (space, tab, quote, control bytes, DEL, UTF-8, delimiters).
+TEST_CASE("the one-pass split of plain lines reads what the stages read") {
+  const char alphabet[] = {' ', '\t', '"', ',', ';', 'x', 'e', '.', '-', '+', '\x01', '\x02', '\x7f', '\xc3', '0', '9'};
+  std::uint64_t state = 12345;
+  auto rnd = [&](std::uint64_t n) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (state >> 33) % n;
+  };
+  auto checksummed = [](const std::string& l) {
+    unsigned x = 0;
+    for (unsigned char c : l) x ^= c;
+    char b[4];
+    std::snprintf(b, sizeof b, "*%02X", x);
+    return l + b;
+  };
+  std::string plain = "azimuth_deg,x,y\n", summed = plain;
+  for (int i = 0; i < 4000; ++i) {
+    std::string l = std::to_string(45 * rnd(8)) + "," + std::to_string(int(rnd(8000)) - 4000) + "," +
+                    std::to_string(int(rnd(8000)) - 4000) + (rnd(4) == 0 ? ".5" : "");
+    for (std::uint64_t m = rnd(3) == 0 ? 1 + rnd(3) : 0; m > 0; --m) {
+      const std::size_t at = rnd(l.size() + 1);
+      if (rnd(2)) l.insert(at, 1, alphabet[rnd(sizeof alphabet)]);
+      else if (at < l.size()) l[at] = alphabet[rnd(sizeof alphabet)];
+    }
+    if (rnd(50) == 0) l += ",";  // a trailing delimiter
+    // The parser trims a line's ends before its checksum is read: so does the test.
+    while (!l.empty() && (l.back() == ' ' || l.back() == '\t')) l.pop_back();
+    while (!l.empty() && (l.front() == ' ' || l.front() == '\t')) l.erase(0, 1);
+    if (l.empty() || l[0] == '#') continue;
+    plain += l + "\n";
+    summed += checksummed(l) + "\n";
+  }
+  auto parse = [](const std::string& text, StreamParser& p) {
+    std::vector<ParsedSample> out;
+    p.feed(text.data(), text.size(), out);
+    p.finish(out);
+    return out;
+  };
+  ParserOptions po;
+  po.max_rejects_kept = 100000;
+  StreamParser a(po), b(po);
+  const auto sa = parse(plain, a), sb = parse(summed, b);
+  CHECK(b.checksummed());
+  CHECK_FALSE(a.checksummed());
+  REQUIRE(sa.size() == sb.size());
+  CHECK(sa.size() > 2000);
+  for (std::size_t i = 0; i < sa.size(); ++i) {
+    CHECK(sa[i].line == sb[i].line);
+    CHECK(sa[i].x == sb[i].x);
+    CHECK(sa[i].y == sb[i].y);
+    CHECK(sa[i].azimuth_deg == sb[i].azimuth_deg);
+  }
+  const LineCounts ca = a.counts(), cb = b.counts();
+  CHECK(ca.lines == cb.lines);
+  CHECK(ca.samples == cb.samples);
+  CHECK(ca.skipped == cb.skipped);
+  CHECK(ca.rejected == cb.rejected);
+  CHECK(ca.rejected > 300);
+  REQUIRE(a.rejected().size() == b.rejected().size());
+  for (std::size_t i = 0; i < a.rejected().size(); ++i) {
+    CHECK(a.rejected()[i].line == b.rejected()[i].line);
+    CHECK(a.rejected()[i].reason == b.rejected()[i].reason);
+  }
 }
