@@ -1,7 +1,8 @@
 // The stream parser's pipeline: bytes into lines (feed, finish, end_line),
 // then each line through its stages (handle_line). The stages live beside
-// this file: stream_parser_text.cpp (bytes and fields), _checksum.cpp,
-// _layout.cpp (the first lines fix delimiter, header and format),
+// this file: stream_parser_plain.cpp (the common line in one pass),
+// _text.cpp (bytes and fields), _checksum.cpp, _layout.cpp (the first
+// lines fix delimiter, header and format),
 // _columns.cpp (which field is x, y, azimuth, time), line_format.cpp (raw
 // and key-value lines), _sample.cpp (one sample's values and the
 // selection), _accounting.cpp (what became of each line), _options.cpp.
@@ -33,6 +34,13 @@ Error StreamParser::feed(const char* data, std::size_t n, std::vector<ParsedSamp
   const char* p = data;
   const char* end = data + n;
   while (p < end) {
+    // Most lines of a capture are plain delimited numbers: they are read a
+    // block at a time (stream_parser_plain.cpp) up to the first line that
+    // is anything else, which goes through the stages here.
+    if (buf_.empty() && !overflow_ && plain_lines_possible()) {
+      p = read_plain_lines(p, end, out);
+      if (p == end) break;
+    }
     const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
     const char* seg_end = nl ? nl : end;
     const std::size_t len = static_cast<std::size_t>(seg_end - p);
@@ -89,8 +97,6 @@ void StreamParser::end_line(const char* s, std::size_t n, std::vector<ParsedSamp
 // line accounts for it.
 void StreamParser::handle_line(Line ln, std::vector<ParsedSample>& out, Error& err) {
   if (skip_blank_or_comment(ln) || skip_outside_rows()) return;
-  // Most lines of a capture are plain delimited numbers: one pass splits them.
-  if (plain_lines_possible() && split_plain(ln)) return read_sample(ln, out, err);
   if (!check_bytes(ln)) return;
   if (!layout_.known) {
     if (learn_from(ln)) read_sample(ln, out, err);
@@ -102,15 +108,6 @@ void StreamParser::handle_line(Line ln, std::vector<ParsedSample>& out, Error& e
     return;
   }
   if (split_fields(ln)) read_sample(ln, out, err);
-}
-
-// Where split_plain() may stand for the stages: a known delimited layout
-// (not whitespace-separated, whose fields need trimming), its header
-// confirmed, and no checksum asked for or seen (a checksummed line would
-// have to be verified).
-bool StreamParser::plain_lines_possible() const {
-  return layout_.known && layout_.format == LineFormat::csv && layout_.delim != ' ' && !header_unconfirmed_ &&
-         opt_.checksum != Checksum::required && !checksum_seen_;
 }
 
 // A line before the layout is known: a header (which may lack a checksum)

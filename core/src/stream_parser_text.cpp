@@ -142,34 +142,6 @@ void StreamParser::split(const Line& ln, char delim) {
     field_start_.pop_back(), field_end_.pop_back();
 }
 
-// The common data line in one pass: delimited fields with nothing to trim,
-// unquote or strip (no space, quote, '*' or control byte), as many as the
-// layout's. False leaves the line to the stages (check_bytes,
-// strip_checksum, split), which accept or reject it with their messages;
-// for a line this takes, they would find the same fields.
-bool StreamParser::split_plain(const Line& ln) {
-  if (plain_class_delim_ != layout_.delim) {
-    // Per byte: 1 the delimiter, 2 a byte the stages would have to look at.
-    for (int c = 0; c < 256; ++c) plain_class_[c] = (c <= 0x20 || c == 0x7f || c == '"' || c == '*') ? 2 : 0;
-    plain_class_[static_cast<unsigned char>(layout_.delim)] = 1;
-    plain_class_delim_ = layout_.delim;
-  }
-  field_start_.clear();
-  field_end_.clear();
-  unsigned special = 0;
-  std::size_t a = 0;
-  for (std::size_t i = 0; i < ln.n; ++i) {
-    const unsigned k = plain_class_[static_cast<unsigned char>(ln.s[i])];
-    special |= k;
-    if (k == 1) field_start_.push_back(a), field_end_.push_back(i), a = i + 1;
-  }
-  if (special & 2) return false;
-  field_start_.push_back(a);
-  field_end_.push_back(ln.n);
-  while (field_start_.size() > 1 && field_start_.back() == field_end_.back()) field_start_.pop_back(), field_end_.pop_back();
-  return field_start_.size() == layout_.fields;
-}
-
 // A data line has as many fields as the line that fixed the layout; more
 // is two lines run together by a lost newline, fewer a truncated line.
 bool StreamParser::fields_match_layout(const Line& ln) {

@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <vector>
 #include <string>
@@ -197,7 +198,7 @@ TEST_CASE("a header followed by a truncated line stays the header") {
 // rejected lines, on lines mutated with every byte that decides between
 // them (space, tab, quote, control bytes, DEL, UTF-8, delimiters).
 TEST_CASE("the one-pass split of plain lines reads what the stages read") {
-  const char alphabet[] = {' ', '\t', '"', ',', ';', 'x', 'e', '.', '-', '+', '\x01', '\x02', '\x7f', '\xc3', '0', '9'};
+  const char alphabet[] = {' ', '\t', '"', ',', ';', 'x', 'e', '.', '-', '+', '\x01', '\x02', '\x7f', '\xc3', '0', '9', '\r', '#'};
   std::uint64_t state = 12345;
   auto rnd = [&](std::uint64_t n) {
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
@@ -210,7 +211,7 @@ TEST_CASE("the one-pass split of plain lines reads what the stages read") {
     std::snprintf(b, sizeof b, "*%02X", x);
     return l + b;
   };
-  std::string plain = "azimuth_deg,x,y\n", summed = plain;
+  std::string plain = "azimuth_deg,x,y\n", summed = plain, crlf = "azimuth_deg,x,y\r\n";
   for (int i = 0; i < 4000; ++i) {
     std::string l = std::to_string(45 * rnd(8)) + "," + std::to_string(int(rnd(8000)) - 4000) + "," +
                     std::to_string(int(rnd(8000)) - 4000) + (rnd(4) == 0 ? ".5" : "");
@@ -221,11 +222,13 @@ TEST_CASE("the one-pass split of plain lines reads what the stages read") {
     }
     if (rnd(50) == 0) l += ",";  // a trailing delimiter
     // The parser trims a line's ends before its checksum is read: so does the test.
-    while (!l.empty() && (l.back() == ' ' || l.back() == '\t')) l.pop_back();
-    while (!l.empty() && (l.front() == ' ' || l.front() == '\t')) l.erase(0, 1);
+    auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+    while (!l.empty() && space(l.back())) l.pop_back();
+    while (!l.empty() && space(l.front())) l.erase(0, 1);
     if (l.empty() || l[0] == '#') continue;
     plain += l + "\n";
     summed += checksummed(l) + "\n";
+    crlf += l + "\r\n";
   }
   auto parse = [](const std::string& text, StreamParser& p) {
     std::vector<ParsedSample> out;
@@ -258,4 +261,14 @@ TEST_CASE("the one-pass split of plain lines reads what the stages read") {
     CHECK(a.rejected()[i].line == b.rejected()[i].line);
     CHECK(a.rejected()[i].reason == b.rejected()[i].reason);
   }
+  // CRLF line ends read as LF ones, in blocks cut at every 61st byte (so
+  // lines, and CR LF pairs, straddle the blocks).
+  StreamParser c(po);
+  std::vector<ParsedSample> sc;
+  for (std::size_t at = 0; at < crlf.size(); at += 61) c.feed(crlf.data() + at, std::min<std::size_t>(61, crlf.size() - at), sc);
+  c.finish(sc);
+  REQUIRE(sc.size() == sa.size());
+  for (std::size_t i = 0; i < sa.size(); ++i) CHECK((sc[i].line == sa[i].line && sc[i].x == sa[i].x && sc[i].y == sa[i].y));
+  CHECK(c.counts().rejected == ca.rejected);
+  CHECK(c.rejected().size() == a.rejected().size());
 }

@@ -173,8 +173,9 @@ class StreamParser {
   // Bytes and fields (stream_parser_text.cpp).
   bool check_bytes(const Line& ln);
   void split(const Line& ln, char delim);
+  // The common line in one pass (stream_parser_plain.cpp).
   bool plain_lines_possible() const;
-  bool split_plain(const Line& ln);
+  const char* read_plain_lines(const char* p, const char* end, std::vector<ParsedSample>& out);
   bool fields_match_layout(const Line& ln);
   // Checksums (stream_parser_checksum.cpp).
   bool strip_checksum(Line& ln, bool header_possible);
@@ -220,7 +221,7 @@ class StreamParser {
   std::string header_excerpt_;
   bool checksum_seen_ = false;
   std::vector<std::size_t> field_start_, field_end_;
-  std::uint8_t plain_class_[256] = {};  // split_plain's byte classes, for plain_class_delim_
+  std::uint8_t plain_class_[256] = {};  // read_plain_lines' byte classes, for plain_class_delim_
   char plain_class_delim_ = 0;
   AzKind az_kind_ = AzKind::unknown;
   std::uint64_t az_kind_line_ = 0;
