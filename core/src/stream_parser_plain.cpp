@@ -23,23 +23,6 @@ namespace {
 // (the line's end when a newline follows), a byte only the stages judge.
 constexpr std::uint8_t kField = 0, kDelimiter = 1, kNewline = 2, kReturn = 3, kSpecial = 4;
 
-// An integer of at most 15 digits with an optional '-': the double
-// parse_decimal gives it (exact below 2^53), without its grammar pass.
-bool plain_integer(const char* p, const char* end, double* v) {
-  const bool negative = p < end && *p == '-';
-  p += negative;
-  if (p == end || end - p > 15) return false;
-  std::uint64_t w = 0;
-  for (; p < end; ++p) {
-    const unsigned d = static_cast<unsigned char>(*p) - static_cast<unsigned>('0');
-    if (d > 9) return false;
-    w = w * 10 + d;
-  }
-  const double x = static_cast<double>(w);
-  *v = negative ? -x : x;
-  return true;
-}
-
 }  // namespace
 
 // Where the one pass may stand for the stages: a known delimited layout
@@ -57,44 +40,52 @@ bool StreamParser::plain_lines_possible() const {
 // did not take (a line of another kind, one cut by the block's end, or
 // `end`). The lines taken are counted and their samples kept.
 const char* StreamParser::read_plain_lines(const char* p, const char* end, std::vector<ParsedSample>& out) {
-  if (plain_class_delim_ != layout_.delim) {
-    for (int c = 0; c < 256; ++c)
-      plain_class_[c] = (c < 0x20 || c == ' ' || c == 0x7f || c == '"' || c == '*' || c == '#') ? kSpecial : kField;
-    plain_class_['\n'] = kNewline;
-    plain_class_['\r'] = kReturn;
-    plain_class_[static_cast<unsigned char>(layout_.delim)] = kDelimiter;
-    plain_class_delim_ = layout_.delim;
-  }
+  if (plain_layout_line_ != layout_.line || plain_class_delim_ != layout_.delim) learn_plain_layout();
   const std::uint8_t* cls = plain_class_;
-  // The wanted columns and their limits, in the order read_sample reads them.
-  const int col[4] = {layout_.x, layout_.y, layout_.t, layout_.az};
+  const std::int8_t* role = plain_role_.data();
+  const std::size_t nfields = plain_role_.size();
+  // The limits of x, y, time and azimuth, as read_sample applies them.
   const double limit[4] = {limits::max_abs_sample, limits::max_abs_sample, std::numeric_limits<double>::max(),
                            limits::max_abs_angle_deg};
   const std::size_t max_len = opt_.max_line_length;
   while (p < end && counts_.samples < opt_.max_samples) {
-    ParsedSample smp;
-    smp.t = NAN, smp.azimuth_deg = NAN;
-    double* const dst[4] = {&smp.x, &smp.y, &smp.t, &smp.azimuth_deg};
+    double value[4] = {0, 0, NAN, NAN};
     const char* q = p;
     std::size_t field = 0, fields_to_last_value = 0;
-    bool line_end = false;
     for (;; ++field) {
       const char* a = q;
+      // An integer of at most 15 digits with an optional '-' is read while
+      // the field is scanned: it is its own double (below 2^53), the value
+      // parse_decimal gives it. (No delimiter is a digit or a sign:
+      // valid_delimiter.)
+      const bool negative = q < end && *q == '-';
+      q += negative;
+      const char* digits = q;
+      std::uint64_t whole = 0;
+      bool integer = true;
       unsigned k = kField;
-      while (q < end && (k = cls[static_cast<unsigned char>(*q)]) == kField) ++q;
-      if (q == end) return p;  // cut by the block's end: the stages buffer it
-      if (k == kSpecial) return p;
+      while (q < end && (k = cls[static_cast<unsigned char>(*q)]) == kField) {
+        const unsigned d = static_cast<unsigned char>(*q) - static_cast<unsigned>('0');
+        integer &= d <= 9;
+        whole = whole * 10 + d;
+        ++q;
+      }
+      if (q == end || k == kSpecial) return p;  // cut by the block's end, or for the stages
       if (k == kReturn && !(q + 1 < end && q[1] == '\n')) return p;
       if (q > a) fields_to_last_value = field + 1;
-      for (int c = 0; c < 4; ++c) {
-        if (col[c] != static_cast<int>(field)) continue;
+      const int r = field < nfields ? role[field] : -1;
+      if (r >= 0) {
         double v;
-        if (!plain_integer(a, q, &v) && !detail::parse_decimal(a, static_cast<std::size_t>(q - a), &v)) return p;
-        if (!(v <= limit[c] && v >= -limit[c])) return p;
-        *dst[c] = v;
+        if (integer && q > digits && q - digits <= 15) {
+          v = static_cast<double>(whole);
+          if (negative) v = -v;
+        } else if (!detail::parse_decimal(a, static_cast<std::size_t>(q - a), &v)) {
+          return p;
+        }
+        if (!(v <= limit[r] && v >= -limit[r])) return p;
+        value[r] = v;
       }
-      line_end = k != kDelimiter;
-      if (line_end) break;
+      if (k != kDelimiter) break;
       ++q;  // past the delimiter
     }
     // A trailing delimiter adds no field (split() drops trailing empty fields).
@@ -103,11 +94,28 @@ const char* StreamParser::read_plain_lines(const char* p, const char* end, std::
     if (fields != layout_.fields || length > max_len) return p;
     ++counts_.lines;
     ++counts_.samples;
+    ParsedSample& smp = out.emplace_back();
+    smp.x = value[0], smp.y = value[1], smp.t = value[2], smp.azimuth_deg = value[3];
     smp.line = counts_.lines;
-    out.push_back(smp);
     p = q + (*q == '\r' ? 2 : 1);  // past the newline
   }
   return p;
+}
+
+// The byte classes of the layout's delimiter and each field's role: 0-3
+// for x, y, time, azimuth (read_sample's order), -1 for a field not read.
+void StreamParser::learn_plain_layout() {
+  for (int c = 0; c < 256; ++c)
+    plain_class_[c] = (c < 0x20 || c == ' ' || c == 0x7f || c == '"' || c == '*' || c == '#') ? kSpecial : kField;
+  plain_class_[static_cast<unsigned char>('\n')] = kNewline;
+  plain_class_[static_cast<unsigned char>('\r')] = kReturn;
+  plain_class_[static_cast<unsigned char>(layout_.delim)] = kDelimiter;
+  plain_class_delim_ = layout_.delim;
+  plain_layout_line_ = layout_.line;
+  plain_role_.assign(layout_.fields, -1);
+  const int col[4] = {layout_.x, layout_.y, layout_.t, layout_.az};
+  for (int r = 0; r < 4; ++r)
+    if (col[r] >= 0 && static_cast<std::size_t>(col[r]) < plain_role_.size()) plain_role_[col[r]] = static_cast<std::int8_t>(r);
 }
 
 }  // namespace magcal

@@ -176,6 +176,7 @@ class StreamParser {
   // The common line in one pass (stream_parser_plain.cpp).
   bool plain_lines_possible() const;
   const char* read_plain_lines(const char* p, const char* end, std::vector<ParsedSample>& out);
+  void learn_plain_layout();
   bool fields_match_layout(const Line& ln);
   // Checksums (stream_parser_checksum.cpp).
   bool strip_checksum(Line& ln, bool header_possible);
@@ -221,8 +222,12 @@ class StreamParser {
   std::string header_excerpt_;
   bool checksum_seen_ = false;
   std::vector<std::size_t> field_start_, field_end_;
-  std::uint8_t plain_class_[256] = {};  // read_plain_lines' byte classes, for plain_class_delim_
+  // read_plain_lines' byte classes and field roles, for the layout of
+  // plain_layout_line_ with plain_class_delim_ (learn_plain_layout).
+  std::uint8_t plain_class_[256] = {};
   char plain_class_delim_ = 0;
+  std::uint64_t plain_layout_line_ = 0;
+  std::vector<std::int8_t> plain_role_;
   AzKind az_kind_ = AzKind::unknown;
   std::uint64_t az_kind_line_ = 0;
   std::vector<std::string> labels_;
