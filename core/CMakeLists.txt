@@ -25,15 +25,17 @@ endif()
 if(EMSCRIPTEN)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/moments.cpp PROPERTIES COMPILE_OPTIONS -msimd128)
 endif()
-# apply's loop (src/fast_atan2.hpp, selects only) vectorises only where the
+# The loops of fast_atan2 (src/fast_atan2.hpp, selects only: apply's and
+# the phase pass of coverage and turn detection) vectorise only where the
 # compiler may evaluate both sides of a select: no trapping math (the library
 # never reads the FP exception flags; the values are the same IEEE
 # operations, so native and wasm agree bit for bit). In wasm, f64x2.
-set(MAGCAL_APPLY_OPTIONS -fno-trapping-math)
+set(MAGCAL_SELECT_LOOP_OPTIONS -fno-trapping-math)
 if(EMSCRIPTEN)
-  list(APPEND MAGCAL_APPLY_OPTIONS -msimd128)
+  list(APPEND MAGCAL_SELECT_LOOP_OPTIONS -msimd128)
 endif()
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/apply.cpp PROPERTIES COMPILE_OPTIONS "${MAGCAL_APPLY_OPTIONS}")
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/apply.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/coverage.cpp
+  PROPERTIES COMPILE_OPTIONS "${MAGCAL_SELECT_LOOP_OPTIONS}")
 
 # fast_float (Debian's libfast-float-dev, header-only) reads the numbers.
 # Only its own folder goes on the include path: under Emscripten the whole

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "fast_atan2.hpp"
+#include "simd_clones.hpp"
 #include "magcal/limits.hpp"
 
 namespace magcal {
@@ -84,21 +85,12 @@ inline __attribute__((always_inline)) void apply_loop(const Kernel& k, const dou
   }
 }
 
-// x86-64: an AVX2 clone next to the SSE2 baseline, picked once at load time
-// (ifunc). AVX2's four lanes and one-instruction selects measured 3x SSE2's
-// rate here; no FMA is enabled, and the lanes compute the same IEEE
-// operations, so both clones give the same bits (tests/core/test_atan2.cpp).
-#if defined(__x86_64__) && defined(__ELF__) && !defined(__EMSCRIPTEN__) && \
-    (defined(__clang__) ? __clang_major__ >= 14 : defined(__GNUC__) && __GNUC__ >= 8)
-#define MAGCAL_APPLY_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define MAGCAL_APPLY_CLONES
-#endif
-
+// AVX2's four lanes and one-instruction selects measured 3x SSE2's rate
+// here (simd_clones.hpp).
 // One loop per output combination, so that each is a straight loop the
 // compiler vectorises (SSE2 / AVX2 natively, f64x2 in wasm).
-MAGCAL_APPLY_CLONES void apply_block(const Kernel& k, const double* in, std::size_t n, double* out_xy,
-                                     double* out_roll) {
+MAGCAL_SIMD_CLONES void apply_block(const Kernel& k, const double* in, std::size_t n, double* out_xy,
+                                    double* out_roll) {
   if (out_xy && out_roll) apply_loop<true, true>(k, in, n, out_xy, out_roll);
   else if (out_xy) apply_loop<true, false>(k, in, n, out_xy, out_roll);
   else if (out_roll) apply_loop<false, true>(k, in, n, out_xy, out_roll);

@@ -73,7 +73,8 @@ Error check_inputs(const std::vector<AzimuthInput>& sets) {
                                         std::to_string(limits::max_sets) + " azimuths in one calibration"};
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const AzimuthInput& in = sets[i];
-    const std::string who = set_label(i, std::isfinite(in.azimuth_deg) ? in.azimuth_deg : NAN, in.label);
+    // The set's name, formatted only for an error.
+    auto who = [&] { return set_label(i, std::isfinite(in.azimuth_deg) ? in.azimuth_deg : NAN, in.label); };
     if (std::isinf(in.azimuth_deg)) return {Status::non_finite, "set " + std::to_string(i) + ": the azimuth is infinite"};
     if (in.label.size() > limits::max_label_length)
       return {Status::invalid_argument, "set " + std::to_string(i) + ": label longer than " +
@@ -84,15 +85,15 @@ Error check_inputs(const std::vector<AzimuthInput>& sets) {
                     limits::max_abs_angle_deg);
       return {Status::invalid_argument, b};
     }
-    if (in.points.count > 0 && in.points.xy == nullptr) return {Status::invalid_argument, who + ": null sample pointer"};
+    if (in.points.count > 0 && in.points.xy == nullptr) return {Status::invalid_argument, who() + ": null sample pointer"};
     Error fe = check_finite(in.points);
-    if (fe.status != Status::ok) return {fe.status, who + ": " + fe.message};
+    if (fe.status != Status::ok) return {fe.status, who() + ": " + fe.message};
     for (std::size_t k = 0; k < 2 * in.points.count; ++k)
       if (!(std::abs(in.points.xy[k]) <= limits::max_abs_sample)) {
         char b[160];
         std::snprintf(b, sizeof b, ": sample %zu: %s = %g is beyond the limit +-%g", k / 2, k % 2 ? "y" : "x",
                       in.points.xy[k], limits::max_abs_sample);
-        return {Status::invalid_argument, who + b};
+        return {Status::invalid_argument, who() + b};
       }
   }
   return {};

@@ -1,9 +1,11 @@
 #include "magcal/coverage.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "fast_atan2.hpp"
+#include "simd_clones.hpp"
 #include "magcal/compensation.hpp"
 
 namespace magcal {
@@ -11,32 +13,61 @@ namespace {
 
 constexpr int kBins = 720;  // 0.5 degree
 
-// Phase around the ellipse: the angle in the frame where it is a circle
-// (detail::fast_atan2: within 1e-11 rad, a pass over every sample without
-// a libm call per sample).
+// Phase around the ellipse: the angle in the frame where it is a circle,
+// atan2 of W (p - c) (detail::fast_atan2: within 1e-11 rad, no libm call).
 struct Phaser {
-  Mat2 W;
-  Vec2 c;
-  explicit Phaser(const Ellipse& e) : W(compensation_matrix(e.Q, 1.0, KForm::symmetric)), c(e.centre) {}
-  double operator()(const Vec2& p) const {
-    const Vec2 h = W * (p - c);
-    return detail::fast_atan2(h.y(), h.x());
+  double w00, w01, w10, w11, cx, cy;
+  explicit Phaser(const Ellipse& e) {
+    const Mat2 W = compensation_matrix(e.Q, 1.0, KForm::symmetric);
+    w00 = W(0, 0), w01 = W(0, 1), w10 = W(1, 0), w11 = W(1, 1);
+    cx = e.centre.x(), cy = e.centre.y();
   }
 };
+
+// The phases of n samples into `out`, in scalars with the same operations
+// in the same order as Eigen's W * ((p + shift) - c); without a shift the
+// addition is left out (it would turn a -0 into +0). A straight loop of
+// selects (fast_atan2), so the compiler vectorises it: this file is built
+// without trapping math, like apply.cpp.
+template <bool SHIFTED>
+inline __attribute__((always_inline)) void phase_loop(const Phaser& ph, const double* xy, std::size_t n, double sx,
+                                                      double sy, double* out) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double px = SHIFTED ? xy[2 * i] + sx : xy[2 * i], py = SHIFTED ? xy[2 * i + 1] + sy : xy[2 * i + 1];
+    const double dx = px - ph.cx, dy = py - ph.cy;
+    out[i] = detail::fast_atan2(ph.w10 * dx + ph.w11 * dy, ph.w00 * dx + ph.w01 * dy);
+  }
+}
+
+MAGCAL_SIMD_CLONES void phase_block(const Phaser& ph, const double* xy, std::size_t n, const Vec2* shift, double* out) {
+  if (shift) phase_loop<true>(ph, xy, n, shift->x(), shift->y(), out);
+  else phase_loop<false>(ph, xy, n, 0, 0, out);
+}
+
+// Calls visit(i, phase) for every used sample with a finite phase, in
+// order, the phases computed a block at a time.
+template <typename Visit>
+void for_each_phase(const PointSpan& p, const Ellipse& e, const Vec2* shift, Visit visit) {
+  constexpr std::size_t kBlock = 512;
+  const Phaser ph(e);
+  double a[kBlock];
+  for (std::size_t from = 0; from < p.count; from += kBlock) {
+    const std::size_t n = std::min(kBlock, p.count - from);
+    phase_block(ph, p.xy + 2 * from, n, shift, a);
+    for (std::size_t k = 0; k < n; ++k)
+      if (p.used(from + k) && std::isfinite(a[k])) visit(from + k, a[k]);
+  }
+}
 
 }  // namespace
 
 Coverage measure_coverage(const PointSpan& p, const Ellipse& e, const Vec2& shift) {
   Coverage cov;
-  const Phaser phase(e);
   bool bins[kBins] = {};
   double prev = 0, swept = 0;
   bool first = true;
   std::size_t any = 0;
-  for (std::size_t i = 0; i < p.count; ++i) {
-    if (!p.used(i)) continue;
-    const double a = phase(p.at(i) + shift);
-    if (!std::isfinite(a)) continue;
+  for_each_phase(p, e, &shift, [&](std::size_t, double a) {
     double deg = a * 180.0 / M_PI;
     if (deg < 0) deg += 360;
     int b = static_cast<int>(deg * kBins / 360.0);
@@ -50,7 +81,7 @@ Coverage measure_coverage(const PointSpan& p, const Ellipse& e, const Vec2& shif
       swept += d;
     }
     prev = a, first = false;
-  }
+  });
   if (any == 0) return cov;
   // Longest circular run of empty bins.
   int best = 0, best_start = 0, run = 0, run_start = 0;
@@ -100,13 +131,9 @@ Result<Ellipse> circle_fit(const PointSpan& p) {
 
 std::vector<std::size_t> turn_starts(const PointSpan& p, const Ellipse& e) {
   std::vector<std::size_t> starts;
-  const Phaser phase(e);
   double prev = 0, swept = 0;
   bool first = true;
-  for (std::size_t i = 0; i < p.count; ++i) {
-    if (!p.used(i)) continue;
-    const double a = phase(p.at(i));
-    if (!std::isfinite(a)) continue;
+  for_each_phase(p, e, nullptr, [&](std::size_t i, double a) {
     if (first) {
       starts.push_back(i);
       first = false;
@@ -121,7 +148,7 @@ std::vector<std::size_t> turn_starts(const PointSpan& p, const Ellipse& e) {
       }
     }
     prev = a;
-  }
+  });
   return starts;
 }
 

@@ -66,7 +66,8 @@ void accumulate_set(const JointSet& set, std::size_t i, const Frames& fr, const 
   // operations in the same order natively and in wasm.
   double cost = 0;
   double h[5][5] = {}, gl[5] = {}, grad[5];
-  auto sample = [&](double w0x, double w0y) {
+  // Inlined into both loops below (clang left it a call per sample in wasm).
+  auto sample = [&](double w0x, double w0y) __attribute__((always_inline)) {
     const double wx = w0x - zx, wy = w0y - zy;
     const double gx = Q00 * wx + Q01 * wy, gy = Q10 * wx + Q11 * wy;  // Q w
     const double f = (wx * gx + wy * gy) - ei;
