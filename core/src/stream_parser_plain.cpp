@@ -22,6 +22,9 @@ namespace {
 // Byte classes: part of a field, the delimiter, the end of the line, a CR
 // (the line's end when a newline follows), a byte only the stages judge.
 constexpr std::uint8_t kField = 0, kDelimiter = 1, kNewline = 2, kReturn = 3, kSpecial = 4;
+// A field's role when two of x, y, time and azimuth share its column (the
+// options may choose one column twice): its line is left to the stages.
+constexpr std::int8_t kShared = 4;
 
 }  // namespace
 
@@ -48,7 +51,11 @@ const char* StreamParser::read_plain_lines(const char* p, const char* end, std::
   const double limit[4] = {limits::max_abs_sample, limits::max_abs_sample, std::numeric_limits<double>::max(),
                            limits::max_abs_angle_deg};
   const std::size_t max_len = opt_.max_line_length;
+  // The stages trim a line's ends first: leading tabs are no fields there.
+  // (Trailing ones are the trailing empty fields dropped below.)
+  const bool tab_delimited = layout_.delim == '\t';
   while (p < end && counts_.samples < opt_.max_samples) {
+    if (tab_delimited && *p == '\t') return p;
     double value[4] = {0, 0, NAN, NAN};
     const char* q = p;
     std::size_t field = 0, fields_to_last_value = 0;
@@ -75,6 +82,7 @@ const char* StreamParser::read_plain_lines(const char* p, const char* end, std::
       if (q > a) fields_to_last_value = field + 1;
       const int r = field < nfields ? role[field] : -1;
       if (r >= 0) {
+        if (r == kShared) return p;
         double v;
         if (integer && q > digits && q - digits <= 15) {
           v = static_cast<double>(whole);
@@ -103,7 +111,8 @@ const char* StreamParser::read_plain_lines(const char* p, const char* end, std::
 }
 
 // The byte classes of the layout's delimiter and each field's role: 0-3
-// for x, y, time, azimuth (read_sample's order), -1 for a field not read.
+// for x, y, time, azimuth (read_sample's order), -1 for a field not read,
+// kShared for a column chosen for two of them.
 void StreamParser::learn_plain_layout() {
   for (int c = 0; c < 256; ++c)
     plain_class_[c] = (c < 0x20 || c == ' ' || c == 0x7f || c == '"' || c == '*' || c == '#') ? kSpecial : kField;
@@ -115,7 +124,8 @@ void StreamParser::learn_plain_layout() {
   plain_role_.assign(layout_.fields, -1);
   const int col[4] = {layout_.x, layout_.y, layout_.t, layout_.az};
   for (int r = 0; r < 4; ++r)
-    if (col[r] >= 0 && static_cast<std::size_t>(col[r]) < plain_role_.size()) plain_role_[col[r]] = static_cast<std::int8_t>(r);
+    if (col[r] >= 0 && static_cast<std::size_t>(col[r]) < plain_role_.size())
+      plain_role_[col[r]] = plain_role_[col[r]] < 0 ? static_cast<std::int8_t>(r) : kShared;
 }
 
 }  // namespace magcal

@@ -272,3 +272,38 @@ TEST_CASE("the one-pass split of plain lines reads what the stages read") {
   CHECK(c.counts().rejected == ca.rejected);
   CHECK(c.rejected().size() == a.rejected().size());
 }
+
+TEST_CASE("the one pass reads a column chosen twice, and a tab-delimited line with leading tabs, as the stages do") {
+  // One column for two values (x and y, x and time, x and the azimuth):
+  // the one pass kept only the last role's value and limit (x read as 0, a
+  // value beyond x's limit accepted under time's).
+  ParserOptions same;
+  same.x.index = 0, same.y.index = 0, same.delimiter = ',';
+  auto s = parse_all("1\n2\n-3.5\n", same);
+  REQUIRE(s.size() == 3);
+  CHECK((s[1].x == 2 && s[1].y == 2 && s[2].x == -3.5 && s[2].y == -3.5));
+  ParserOptions timed;
+  timed.x.index = 0, timed.y.index = 1, timed.time.index = 0;
+  StreamParser p;
+  s = parse_all("1,2\n3,4\n1e16,5\n", timed, &p);
+  REQUIRE(s.size() == 2);
+  CHECK((s[1].x == 3 && s[1].y == 4 && s[1].t == 3));
+  REQUIRE(p.rejected().size() == 1);
+  CHECK(p.rejected()[0].line == 3);
+  CHECK(p.rejected()[0].message == "column 0 (x): 1e16 is beyond the limit +-1e+15");
+  ParserOptions azx;
+  azx.azimuth.index = 1, azx.x.index = 1, azx.y.index = 2;
+  s = parse_all("0,10,2\n1,20,4\n2,2e6,5\n", azx, &p);
+  REQUIRE(s.size() == 2);
+  CHECK((s[1].x == 20 && s[1].azimuth_deg == 20 && s[1].y == 4));
+  REQUIRE(p.rejected().size() == 1);
+  CHECK(p.rejected()[0].message == "column 1 (azimuth): 2e6 is beyond the limit +-1e+06");
+  // The stages trim a line's leading tabs before splitting it: "\t3\t4" has
+  // two fields, not three (the one pass read x = 3, y = 4).
+  s = parse_all("n\tx\ty\n0\t1\t2\n\t3\t4\n5\t6\t7\t\n", ParserOptions{}, &p);
+  REQUIRE(s.size() == 2);
+  CHECK((s[0].line == 2 && s[1].line == 4 && s[1].x == 6 && s[1].y == 7));
+  REQUIRE(p.rejected().size() == 1);
+  CHECK(p.rejected()[0].line == 3);
+  CHECK(p.rejected()[0].message == "2 fields where the header (line 1) has 3 (a truncated line?): '3\\x094'");
+}
