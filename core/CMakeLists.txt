@@ -31,11 +31,11 @@ endif()
 # never reads the FP exception flags; the values are the same IEEE
 # operations, so native and wasm agree bit for bit). In wasm, f64x2.
 set(MAGCAL_SELECT_LOOP_OPTIONS -fno-trapping-math)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/coverage.cpp PROPERTIES COMPILE_OPTIONS "${MAGCAL_SELECT_LOOP_OPTIONS}")
 if(EMSCRIPTEN)
   list(APPEND MAGCAL_SELECT_LOOP_OPTIONS -msimd128)
 endif()
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/apply.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/coverage.cpp
-  PROPERTIES COMPILE_OPTIONS "${MAGCAL_SELECT_LOOP_OPTIONS}")
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/apply.cpp PROPERTIES COMPILE_OPTIONS "${MAGCAL_SELECT_LOOP_OPTIONS}")
 
 # fast_float (Debian's libfast-float-dev, header-only) reads the numbers.
 # Only its own folder goes on the include path: under Emscripten the whole
