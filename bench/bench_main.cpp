@@ -24,6 +24,7 @@
 #include "magcal/ellipse_fit.hpp"
 #include "magcal/simulator.hpp"
 #include "magcal/stream_parser.hpp"
+#include "magcal/threads.hpp"
 #include "magcal/tracker.hpp"
 
 #ifdef MAGCAL_BENCH_OPENCV
@@ -210,6 +211,16 @@ int main(int argc, char** argv) {
         time_it([&] { sink = sink + calibrate(in, CalibrationOptions()).value.b.x(); }));
     row("calibrate 8 azimuths, document (mse, lsq)", n,
         time_it([&] { sink = sink + calibrate(in, document_options()).value.b.x(); }));
+    if (worker_threads() > 1 && n >= 20000) {
+      // The same on one thread (the wasm build has no others): the per-core
+      // figure beside the machine's.
+      set_worker_threads(1);
+      row("calibrate 8 azimuths, default (joint, geometric, robust), one thread", n,
+          time_it([&] { sink = sink + calibrate(in, CalibrationOptions()).value.b.x(); }));
+      row("calibrate 8 azimuths, document (mse, lsq), one thread", n,
+          time_it([&] { sink = sink + calibrate(in, document_options()).value.b.x(); }));
+      set_worker_threads(0);
+    }
     // Parser throughput on the same capture as CSV text.
     std::string csv = "azimuth_deg,x,y\n";
     char line[96];
