@@ -58,6 +58,16 @@ MAGCAL_API const char* magcal_version(void);
 /* Run-time MAGCAL_VERSION_NUMBER. */
 MAGCAL_API int magcal_version_number(void);
 
+/* ---- threads ------------------------------------------------------------ */
+/* magcal_calibrate* may start worker threads of its own for the length of a
+ * call on 20,000 samples or more (its per-azimuth stages; joined before it
+ * returns). This caps them process-wide, the calling thread included:
+ * 0 = the machine's cores (the default), 1 = the calling thread only. The
+ * result never depends on it. Thread safe; takes effect at the next call.
+ * Returns the threads a large calibration would now use (>= 1; 1 in a
+ * build without threads). Since 0.3. */
+MAGCAL_API unsigned magcal_set_worker_threads(unsigned n);
+
 /* ---- status ------------------------------------------------------------ */
 /* Pinned numbers, identical to magcal::Status: never renumbered. */
 typedef enum magcal_status {

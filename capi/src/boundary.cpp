@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "magcal/threads.hpp"
+
 namespace {
 thread_local std::string t_last_error;
 }
@@ -124,6 +126,11 @@ const char* magcal_version(void) {
 }
 
 int magcal_version_number(void) { return MAGCAL_VERSION_NUMBER; }
+
+unsigned magcal_set_worker_threads(unsigned n) {
+  magcal::set_worker_threads(n);
+  return magcal::worker_threads();
+}
 
 const char* magcal_status_string(magcal_status s) {
   const int v = static_cast<int>(s);

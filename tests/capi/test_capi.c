@@ -290,6 +290,39 @@ static void test_calibration_handle(void) {
   magcal_calibration_free(c);
 }
 
+/* The report of a calibration large enough for worker threads is the
+ * same JSON, byte for byte, on one thread and on the machine's cores. */
+static char* report_json_on(unsigned threads, const double* xy, const size_t* counts, const double* az, size_t n) {
+  magcal_report* r = NULL;
+  size_t needed = 0;
+  char* json;
+  CHECK(magcal_set_worker_threads(threads) >= 1);
+  CHECK_STATUS(magcal_calibrate(xy, counts, az, n, NULL, &r), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_json(r, NULL, 0, &needed), MAGCAL_OK);
+  json = (char*)malloc(needed);
+  CHECK_STATUS(magcal_report_json(r, json, needed, &needed), MAGCAL_OK);
+  magcal_report_free(r);
+  return json;
+}
+
+static void test_worker_threads(void) {
+  magcal_sim_options o = magcal_sim_default_options();
+  magcal_simulation* sim = NULL;
+  const double* xy; const size_t* counts; const double* az; size_t n = 0;
+  char *one, *all;
+  o.seed = 5;
+  o.samples_per_turn = 6000; /* 48,000 samples: threads start */
+  CHECK_STATUS(magcal_simulate(&o, &sim), MAGCAL_OK);
+  CHECK_STATUS(magcal_simulation_data(sim, &xy, &counts, &az, &n), MAGCAL_OK);
+  CHECK(magcal_set_worker_threads(1) == 1);
+  one = report_json_on(1, xy, counts, az, n);
+  all = report_json_on(0, xy, counts, az, n);
+  CHECK(one && all && strlen(one) > 1000 && strcmp(one, all) == 0);
+  free(one);
+  free(all);
+  magcal_simulation_free(sim);
+}
+
 static void test_free_null(void) {
   magcal_report_free(NULL);
   magcal_calibration_free(NULL);
@@ -305,6 +338,7 @@ int main(void) {
   test_calibrate_errors();
   test_json_errors();
   test_calibration_handle();
+  test_worker_threads();
   test_free_null();
   return TEST_SUMMARY("test_capi");
 }
