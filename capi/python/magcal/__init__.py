@@ -24,7 +24,7 @@ from . import _abi, _parse
 from ._parse import SampleSets
 
 __all__ = ["calibrate", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker",
-           "MagcalError", "STATUS_NAMES", "version"]
+           "MagcalError", "STATUS_NAMES", "version", "set_worker_threads"]
 
 _lib = _abi.load()
 STATUS_NAMES = _abi.STATUS_NAMES
@@ -60,6 +60,16 @@ def _check(status):
 
 def version():
     return _lib.magcal_version().decode()
+
+
+def set_worker_threads(n):
+    """Caps the threads calibrate() starts for large inputs (process-wide):
+    0 = the machine's cores (the default), 1 = the calling thread only. The
+    result never depends on it. Returns the threads a large calibration would
+    now use."""
+    if not isinstance(n, int) or n < 0 or n > 1 << 16:
+        raise _ERRORS[1](f"set_worker_threads takes an integer in [0, 65536], got {n!r}")
+    return int(_lib.magcal_set_worker_threads(n))
 
 
 def _f64(a, name):

@@ -38,6 +38,7 @@ def load():
     P = C.c_void_p
     sigs = {
         "magcal_version": (C.c_char_p, []),
+        "magcal_set_worker_threads": (C.c_uint, [C.c_uint]),
         "magcal_status_string": (C.c_char_p, [C.c_int]),
         "magcal_last_error": (C.c_char_p, []),
         "magcal_options_create": (C.c_int, [C.c_int, C.POINTER(P)]),

@@ -412,3 +412,14 @@ def test_tracker_options_by_name_give_the_struct_paths_rolls():
             lib.magcal_tracker_free(h)
         with cal.tracker(**by_name) as t:
             assert np.array_equal(t.push(x, y), ref), by_name
+
+
+def test_worker_threads_leave_the_result_unchanged():
+    sets = simulate(n_per_set=6000, noise=2.0, seed=4)  # 48,000 samples: threads start
+    assert magcal.set_worker_threads(1) == 1
+    one = magcal.calibrate(sets)
+    assert magcal.set_worker_threads(0) >= 1
+    every = magcal.calibrate(sets)
+    assert one.to_json() == every.to_json()
+    with pytest.raises(magcal.MagcalError):
+        magcal.set_worker_threads(-1)
