@@ -7,7 +7,18 @@
 // test_atan2.cpp checks apply's). Elsewhere (wasm, other CPUs) one version.
 #pragma once
 
-#if defined(__x86_64__) && defined(__ELF__) && !defined(__EMSCRIPTEN__) && \
+// ThreadSanitizer cannot run the clones' ifunc resolvers (they run before
+// its runtime starts): a TSan build has one version.
+#if defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define MAGCAL_TSAN 1
+#endif
+#endif
+#if defined(__SANITIZE_THREAD__)
+#define MAGCAL_TSAN 1
+#endif
+
+#if defined(__x86_64__) && defined(__ELF__) && !defined(__EMSCRIPTEN__) && !defined(MAGCAL_TSAN) && \
     (defined(__clang__) ? __clang_major__ >= 14 : defined(__GNUC__) && __GNUC__ >= 8)
 #define MAGCAL_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
 #else
