@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Determinism of the native build: the same input gives byte-identical
 # calibration JSON across runs and across optimisation levels. Builds only
-# the CLI, at -O0 (build-det-O0/) and at Release -O3 (build-det-O3/), runs
+# the CLI, at -O0 (build-det-O0/) and at Release -O3 (build-det-O3/, or the
+# build MAGCAL_DET_O3_DIR names), runs
 # `magcal calibrate --json` on examples/data/capture.csv and on every case of
 # tests/data/parity.json (tests/data/*.csv with their option sets), twice at
 # -O3, and compares the outputs byte for byte.
 # (Native vs wasm parity is enforced separately at 1e-12 relative by
 # js/test/parity.test.mjs; see docs/bad-inputs.md.)
-# Usage: scripts/determinism.sh            (MAGCAL_JOBS=N to change -j, default 2)
+# Usage: scripts/determinism.sh            (MAGCAL_JOBS=N to change -j, default 2;
+#   MAGCAL_DET_O3_DIR=DIR takes the Release CLI already built in DIR, e.g.
+#   the test command's build-ci/, instead of building build-det-O3/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${MAGCAL_JOBS:-2}
@@ -19,7 +22,13 @@ build() {  # dir, extra cmake args...
   cmake --build "$dir" -j"$jobs" --target magcal_cli >/dev/null
 }
 build build-det-O0 -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DCMAKE_C_FLAGS_DEBUG=-O0
-build build-det-O3 -DCMAKE_BUILD_TYPE=Release
+o3=${MAGCAL_DET_O3_DIR:-build-det-O3}
+if [ -z "${MAGCAL_DET_O3_DIR:-}" ]; then
+  build build-det-O3 -DCMAKE_BUILD_TYPE=Release
+elif ! grep -q '^CMAKE_BUILD_TYPE:STRING=Release$' "$o3/CMakeCache.txt" 2>/dev/null || [ ! -x "$o3/bin/magcal" ]; then
+  echo "determinism: $o3 holds no Release build of the CLI" >&2
+  exit 1
+fi
 
 # name|csv|args (space separated): the bundled capture, then the parity cases.
 cases=("capture-default|examples/data/capture.csv|" "capture-document|examples/data/capture.csv|--document")
@@ -31,14 +40,14 @@ for c in m["cases"]:
 EOF
 )
 
-out=build-det-O3/determinism
+out=$o3/determinism
 rm -rf "$out"
 mkdir -p "$out"
 fail=0
 for c in "${cases[@]}"; do
   IFS='|' read -r name csv args <<<"$c"
   # shellcheck disable=SC2086  # args are space-separated words on purpose
-  for run in O0:build-det-O0 O3a:build-det-O3 O3b:build-det-O3; do
+  for run in O0:build-det-O0 "O3a:$o3" "O3b:$o3"; do
     "${run#*:}/bin/magcal" calibrate "$csv" --json $args >"$out/$name.${run%%:*}.json"
   done
   if ! cmp -s "$out/$name.O3a.json" "$out/$name.O3b.json"; then

@@ -33,8 +33,8 @@ if [ -x scripts/valgrind.sh ]; then
   bash scripts/valgrind.sh build-ci
 fi
 
-step "determinism: byte-identical JSON across runs and -O0/-O3 (build-det-O0/, build-det-O3/)"
-MAGCAL_JOBS=$jobs bash scripts/determinism.sh
+step "determinism: byte-identical JSON across runs and -O0/-O3 (build-det-O0/ against build-ci/)"
+MAGCAL_JOBS=$jobs MAGCAL_DET_O3_DIR=build-ci bash scripts/determinism.sh
 
 step "WebAssembly build and JS tests"
 bash scripts/test-js.sh
