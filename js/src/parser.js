@@ -183,23 +183,31 @@ export function groupByAzimuth(batches, maxSets = 10000, labels = []) {
   const counts = [];
   /** @type {(number | string)[]} */
   const keys = [];
-  const keyOf = (/** @type {any} */ b, /** @type {number} */ i) => {
-    const l = b.label ? b.label[i] : -1;
-    if (l >= 0) return `#${l}`;
-    return Number.isNaN(b.azimuthDeg[i]) ? 0 : b.azimuthDeg[i];
-  };
+  // Each sample's set, found once: rows of one azimuth usually come
+  // together, so the set of the sample before is tried first and the map
+  // is asked only where the azimuth (or label) changes.
+  const total = batches.reduce((n, b) => n + b.count, 0);
+  const setOf = new Int32Array(total);
+  let lastLabel = -2, lastAz = NaN, lastSet = -1, at = 0;
   for (const b of batches) {
-    for (let i = 0; i < b.count; i++) {
-      const a = keyOf(b, i);
-      let k = index.get(a);
-      if (k === undefined) {
-        if (counts.length >= maxSets)
-          throw new MagcalError('LIMIT_EXCEEDED', `line ${b.line[i]}: more than ${maxSets} distinct azimuths (the cap on sets); is the azimuth column really an azimuth?`);
-        index.set(a, (k = counts.length));
-        counts.push(0);
-        keys.push(a);
+    const lab = b.label, azs = b.azimuthDeg;
+    for (let i = 0; i < b.count; i++, at++) {
+      const l = lab ? lab[i] : -1;
+      const az = l >= 0 ? 0 : Number.isNaN(azs[i]) ? 0 : azs[i];
+      if (l !== lastLabel || (l < 0 && az !== lastAz)) {
+        const key = l >= 0 ? `#${l}` : az;
+        let k = index.get(key);
+        if (k === undefined) {
+          if (counts.length >= maxSets)
+            throw new MagcalError('LIMIT_EXCEEDED', `line ${b.line[i]}: more than ${maxSets} distinct azimuths (the cap on sets); is the azimuth column really an azimuth?`);
+          index.set(key, (k = counts.length));
+          counts.push(0);
+          keys.push(key);
+        }
+        lastLabel = l, lastAz = az, lastSet = k;
       }
-      counts[k]++;
+      setOf[at] = lastSet;
+      counts[lastSet]++;
     }
   }
   const sets = keys.map((a, k) => {
@@ -210,15 +218,16 @@ export function groupByAzimuth(batches, maxSets = 10000, labels = []) {
       x: new Float64Array(counts[k]), y: new Float64Array(counts[k]), line: new Float64Array(counts[k]), firstLine: 0, lastLine: 0,
     };
   });
-  const fill = new Array(sets.length).fill(0);
+  const fill = new Int32Array(sets.length);
+  at = 0;
   for (const b of batches) {
-    for (let i = 0; i < b.count; i++) {
-      const k = /** @type {number} */ (index.get(keyOf(b, i)));
-      const s = sets[k], at = fill[k]++;
-      s.x[at] = b.x[i];
-      s.y[at] = b.y[i];
-      s.line[at] = b.line[i];
-      if (at === 0) s.firstLine = b.line[i];
+    for (let i = 0; i < b.count; i++, at++) {
+      const k = setOf[at];
+      const s = sets[k], j = fill[k]++;
+      s.x[j] = b.x[i];
+      s.y[j] = b.y[i];
+      s.line[j] = b.line[i];
+      if (j === 0) s.firstLine = b.line[i];
       s.lastLine = b.line[i];
     }
   }

@@ -126,3 +126,41 @@ test('columns by name and index, explicit delimiter, strings and ArrayBuffers', 
   q.finish();
   assert.deepEqual([c.x[0], c.y[0]], [7, 6]);
 });
+
+test('groupByAzimuth: interleaved azimuths, labels, NaN and -0 across batches group as one sample at a time would', () => {
+  const r = rng(77);
+  const azPool = [0, -0, 45, 90.5, NaN, 180, 1e-9];
+  const batches = [];
+  let line = 1;
+  for (let b = 0; b < 6; b++) {
+    const n = 1 + Math.floor(r() * 400);
+    const x = new Float64Array(n), y = new Float64Array(n), az = new Float64Array(n), ln = new Float64Array(n), label = new Int32Array(n);
+    let cur = azPool[Math.floor(r() * azPool.length)], curLabel = -1;
+    for (let i = 0; i < n; i++) {
+      if (r() < 0.1) cur = azPool[Math.floor(r() * azPool.length)];
+      if (r() < 0.05) curLabel = r() < 0.5 ? -1 : Math.floor(r() * 3);
+      x[i] = r() * 100, y[i] = r() * 100, az[i] = curLabel >= 0 ? NaN : cur, ln[i] = line++, label[i] = curLabel;
+    }
+    batches.push({ count: n, x, y, azimuthDeg: az, line: ln, label });
+  }
+  // The reference: one key per sample, sets in order of first appearance.
+  const order = [], members = new Map();
+  for (const b of batches)
+    for (let i = 0; i < b.count; i++) {
+      const key = b.label[i] >= 0 ? `#${b.label[i]}` : Number.isNaN(b.azimuthDeg[i]) ? 0 : b.azimuthDeg[i] === 0 ? 0 : b.azimuthDeg[i];
+      if (!members.has(key)) members.set(key, []), order.push(key);
+      members.get(key).push([b.x[i], b.y[i], b.line[i]]);
+    }
+  const sets = groupByAzimuth(batches, undefined, ['a', 'b', 'c']);
+  assert.equal(sets.length, order.length);
+  sets.forEach((s, k) => {
+    const want = members.get(order[k]);
+    const key = order[k];
+    if (typeof key === 'string') assert.equal(s.label, ['a', 'b', 'c'][Number(key.slice(1))]);
+    else assert.ok(Object.is(s.azimuthDeg, key) || s.azimuthDeg === key);
+    assert.deepEqual([...s.line], want.map((w) => w[2]));
+    assert.deepEqual([...s.x], want.map((w) => w[0]));
+    assert.equal(s.firstLine, want[0][2]);
+    assert.equal(s.lastLine, want.at(-1)[2]);
+  });
+});
