@@ -19,12 +19,11 @@ bool parse_decimal(const char* s, std::size_t n, double* out) noexcept {
   const char* q = negative ? p + 1 : p;
   const char* digits = q;
   // Integer part, accumulated exactly: counts from a sensor are integers,
-  // and one of at most 15 digits is its own double (below 2^53), the value
-  // fast_float would return, so it needs no second pass.
+  // and a short one (kExactIntegerDigits) needs no second pass.
   std::uint64_t whole = 0;
   while (q < end && *q >= '0' && *q <= '9') whole = whole * 10 + static_cast<unsigned>(*q - '0'), ++q;
   bool digit = q != digits;
-  if (digit && q == end && q - digits <= 15) {
+  if (digit && q == end && q - digits <= kExactIntegerDigits) {
     const double w = static_cast<double>(whole);
     *out = negative ? -w : w;
     return true;

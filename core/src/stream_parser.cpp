@@ -96,8 +96,7 @@ void StreamParser::end_line(const char* s, std::size_t n, std::vector<ParsedSamp
 // it; then its checksum, its fields, its values. Each stage that ends the
 // line accounts for it.
 void StreamParser::handle_line(Line ln, std::vector<ParsedSample>& out, Error& err) {
-  if (skip_blank_or_comment(ln) || skip_outside_rows()) return;
-  if (!check_bytes(ln)) return;
+  if (skip_blank_or_comment(ln) || skip_outside_rows() || !check_bytes(ln)) return;
   if (!layout_.known) {
     if (learn_from(ln)) read_sample(ln, out, err);
     return;

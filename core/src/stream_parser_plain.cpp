@@ -10,11 +10,10 @@
 // mutated lines).
 #include <cmath>
 #include <cstdint>
-#include <limits>
 
 #include "decimal.hpp"
-#include "magcal/limits.hpp"
 #include "magcal/stream_parser.hpp"
+#include "stream_parser_text.hpp"
 
 namespace magcal {
 namespace {
@@ -47,24 +46,21 @@ const char* StreamParser::read_plain_lines(const char* p, const char* end, std::
   const std::uint8_t* cls = plain_class_;
   const std::int8_t* role = plain_role_.data();
   const std::size_t nfields = plain_role_.size();
-  // The limits of x, y, time and azimuth, as read_sample applies them.
-  const double limit[4] = {limits::max_abs_sample, limits::max_abs_sample, std::numeric_limits<double>::max(),
-                           limits::max_abs_angle_deg};
+  const double* limit = detail::kValueLimit;
   const std::size_t max_len = opt_.max_line_length;
   // The stages trim a line's ends first: leading tabs are no fields there.
   // (Trailing ones are the trailing empty fields dropped below.)
   const bool tab_delimited = layout_.delim == '\t';
   while (p < end && counts_.samples < opt_.max_samples) {
     if (tab_delimited && *p == '\t') return p;
-    double value[4] = {0, 0, NAN, NAN};
+    double value[4] = {0, 0, NAN, NAN};  // by ValueRole: time and azimuth NaN when absent
     const char* q = p;
     std::size_t field = 0, fields_to_last_value = 0;
     for (;; ++field) {
       const char* a = q;
-      // An integer of at most 15 digits with an optional '-' is read while
-      // the field is scanned: it is its own double (below 2^53), the value
-      // parse_decimal gives it. (No delimiter is a digit or a sign:
-      // valid_delimiter.)
+      // A short integer (detail::kExactIntegerDigits) with an optional '-'
+      // is read while the field is scanned, as parse_decimal reads it. (No
+      // delimiter is a digit or a sign: valid_delimiter.)
       const bool negative = q < end && *q == '-';
       q += negative;
       const char* digits = q;
@@ -84,7 +80,7 @@ const char* StreamParser::read_plain_lines(const char* p, const char* end, std::
       if (r >= 0) {
         if (r == kShared) return p;
         double v;
-        if (integer && q > digits && q - digits <= 15) {
+        if (integer && q > digits && q - digits <= detail::kExactIntegerDigits) {
           v = static_cast<double>(whole);
           if (negative) v = -v;
         } else if (!detail::parse_decimal(a, static_cast<std::size_t>(q - a), &v)) {
@@ -110,8 +106,8 @@ const char* StreamParser::read_plain_lines(const char* p, const char* end, std::
   return p;
 }
 
-// The byte classes of the layout's delimiter and each field's role: 0-3
-// for x, y, time, azimuth (read_sample's order), -1 for a field not read,
+// The byte classes of the layout's delimiter and each field's role: its
+// detail::ValueRole (x, y, time, azimuth), -1 for a field not read,
 // kShared for a column chosen for two of them.
 void StreamParser::learn_plain_layout() {
   for (int c = 0; c < 256; ++c)
@@ -122,7 +118,9 @@ void StreamParser::learn_plain_layout() {
   plain_class_delim_ = layout_.delim;
   plain_layout_line_ = layout_.line;
   plain_role_.assign(layout_.fields, -1);
-  const int col[4] = {layout_.x, layout_.y, layout_.t, layout_.az};
+  int col[4];
+  col[detail::kValueX] = layout_.x, col[detail::kValueY] = layout_.y;
+  col[detail::kValueTime] = layout_.t, col[detail::kValueAzimuth] = layout_.az;
   for (int r = 0; r < 4; ++r)
     if (col[r] >= 0 && static_cast<std::size_t>(col[r]) < plain_role_.size())
       plain_role_[col[r]] = plain_role_[col[r]] < 0 ? static_cast<std::int8_t>(r) : kShared;

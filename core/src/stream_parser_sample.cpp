@@ -3,7 +3,6 @@
 // label (the column's first value decides), then the row and time selection.
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <string>
 #include <utility>
 
@@ -19,9 +18,10 @@ void StreamParser::read_sample(const Line& ln, std::vector<ParsedSample>& out, E
   smp.line = counts_.lines;
   smp.azimuth_deg = NAN;
   smp.t = NAN;
-  if (!read_number(ln, layout_.x, "x", limits::max_abs_sample, &smp.x) ||
-      !read_number(ln, layout_.y, "y", limits::max_abs_sample, &smp.y) ||
-      !read_number(ln, layout_.t, "time", std::numeric_limits<double>::max(), &smp.t) || !read_azimuth(ln, smp, err))
+  using detail::kValueLimit;
+  if (!read_number(ln, layout_.x, "x", kValueLimit[detail::kValueX], &smp.x) ||
+      !read_number(ln, layout_.y, "y", kValueLimit[detail::kValueY], &smp.y) ||
+      !read_number(ln, layout_.t, "time", kValueLimit[detail::kValueTime], &smp.t) || !read_azimuth(ln, smp, err))
     return;
   if (selected(smp, err)) keep(smp, out, err);
 }
@@ -66,7 +66,8 @@ bool StreamParser::read_azimuth(const Line& ln, ParsedSample& smp, Error& err) {
   const std::size_t len = field_end_[layout_.az] - field_start_[layout_.az];
   if (az_kind_ == AzKind::labels || (az_kind_ == AzKind::unknown && !detail::parse_decimal(f, len, &smp.azimuth_deg)))
     return read_label(f, len, smp, err);
-  if (!read_number(ln, layout_.az, "azimuth", limits::max_abs_angle_deg, &smp.azimuth_deg)) return false;
+  if (!read_number(ln, layout_.az, "azimuth", detail::kValueLimit[detail::kValueAzimuth], &smp.azimuth_deg))
+    return false;
   if (az_kind_ == AzKind::unknown) az_kind_ = AzKind::numbers, az_kind_line_ = counts_.lines;
   return true;
 }
