@@ -1,7 +1,8 @@
 // The figures' controls: PNG export, zoom by the buttons under each figure,
 // Ctrl + wheel (or a trackpad pinch) around the pointer, a double click
 // back to the whole figure, and a redraw when a canvas changes size.
-import { figurePng, zoomFigure, resetZoom } from './plots.js';
+import { figurePng } from './plots.js';
+import { zoomFigure, resetZoom } from './canvas-plot.js';
 import { $, state } from './page.js';
 import { canvases, schedule } from './render.js';
 

@@ -4,8 +4,8 @@
 // at most 1,500 points per azimuth and figure are drawn (sub-sampled), so a
 // frame costs a few ms at any sample rate, the page stays dependency-free
 // (no bundler, works offline from a static folder), and the figures need
-// only equal-scale axes, ticks, ellipses and circles. Canvases are sized in
-// device pixels (devicePixelRatio), so they are sharp on 2x screens.
+// only equal-scale axes, ticks, ellipses and circles (canvas-plot.js).
+import { axes, clear, clipPlot, corner, cross, describe, dots, ellipse, fmtTick, frame, note, prepare, ticks, zoomOf, zoomState, FONT, MAX_POINTS } from './canvas-plot.js';
 
 /**
  * A palette that separates 12 azimuths (Tableau 10 plus two; every colour
@@ -16,9 +16,6 @@ const PALETTE = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b
 export const colour = (i, n) => (n <= PALETTE.length ? PALETTE[i % PALETTE.length] : `hsl(${Math.round((360 * i) / n)} 80% ${i % 2 ? 32 : 45}%)`);
 
 const plural = (n, w) => `${n} ${w}${n === 1 ? '' : 's'}`;
-const MAX_POINTS = 1500; // per set and plot: enough to see the shape, cheap at 1 kHz
-const FONT = 'system-ui, -apple-system, "Segoe UI", sans-serif';
-const MARGIN = { l: 62, r: 14, t: 30, b: 44 };
 /** Radial errors in Fig. 6 are drawn this many times larger. */
 export const RADIAL_GAIN = 10;
 /** Fig. 6's band: a calibration within ±1 % of the radius looks like one ring. */
@@ -30,77 +27,6 @@ const BAND = 0.01;
  */
 const SPREAD = 0.45;
 const radial = (e) => 1 + SPREAD * Math.tanh((RADIAL_GAIN * e) / SPREAD);
-
-/** Sizes the canvas backing store in device pixels; drawing is in CSS pixels. */
-function prepare(canvas) {
-  const dpr = Math.max(1, Math.min(4, globalThis.devicePixelRatio || 1));
-  const cssW = Math.round(canvas.clientWidth || 460);
-  const cssH = Math.round((cssW * 380) / 460);
-  const W = Math.round(cssW * dpr), H = Math.round(cssH * dpr);
-  if (canvas.width !== W || canvas.height !== H) Object.assign(canvas, { width: W, height: H });
-  const ctx = canvas.getContext('2d');
-  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-  ctx.lineWidth = 1;
-  return { ctx, w: cssW, h: cssH };
-}
-
-/** 1-2-5 ticks covering [lo, hi]. */
-export function ticks(lo, hi, target = 5) {
-  const span = hi - lo;
-  if (!(span > 0) || !Number.isFinite(span)) return { values: [lo], step: 1 };
-  const raw = span / target;
-  const mag = 10 ** Math.floor(Math.log10(raw));
-  const f = raw / mag;
-  const step = (f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * mag;
-  const values = [];
-  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) values.push(Math.abs(v) < step * 1e-9 ? 0 : v);
-  return { values, step };
-}
-
-/** A tick label with as many decimals as the step needs (0.05 G is not "0.0"). */
-export function fmtTick(v, step) {
-  if (v !== 0 && (Math.abs(v) >= 1e6 || Math.abs(v) < 1e-4)) return v.toExponential(1);
-  const d = Math.max(0, Math.min(8, -Math.floor(Math.log10(step) + 1e-9)));
-  return v.toFixed(d).replace('-', '−');
-}
-
-/** Zoom per canvas id: {k: factor >= 1, cx, cy: the centre in data units}. */
-const zooms = new Map();
-
-/**
- * Zooms a figure by `factor` keeping the data point under (px, py) (CSS
- * pixels in the canvas; its centre when omitted) where it is. Zoom 1 is the
- * automatic frame again.
- */
-export function zoomFigure(canvas, factor, px, py) {
-  const f = canvas.__frame;
-  if (!f) return;
-  const z = zooms.get(canvas.id) ?? { k: 1, cx: (f.x0 + f.x1) / 2, cy: (f.y0 + f.y1) / 2 };
-  const k = Math.min(500, Math.max(1, z.k * factor));
-  if (k === 1) return zooms.delete(canvas.id);
-  const x = px === undefined ? (f.x0 + f.x1) / 2 : f.x0 + (px - MARGIN.l) / f.s;
-  const y = py === undefined ? (f.y0 + f.y1) / 2 : f.y0 + (MARGIN.t + f.ph - py) / f.s;
-  const cx = (f.x0 + f.x1) / 2, cy = (f.y0 + f.y1) / 2;
-  zooms.set(canvas.id, { k, cx: x + ((cx - x) * z.k) / k, cy: y + ((cy - y) * z.k) / k });
-}
-export const resetZoom = (canvas) => zooms.delete(canvas.id);
-export const zoomOf = (canvas) => zooms.get(canvas.id)?.k ?? 1;
-
-/** Equal-scale frame around several boxes [x0, x1, y0, y1], padded 6 %; zoomed when asked. */
-function frame(w, h, boxes, minSpan = 0, zoom = null) {
-  let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
-  for (const b of boxes) {
-    if (!b.every(Number.isFinite)) continue;
-    x0 = Math.min(x0, b[0]); x1 = Math.max(x1, b[1]); y0 = Math.min(y0, b[2]); y1 = Math.max(y1, b[3]);
-  }
-  if (!Number.isFinite(x0)) return null;
-  const span = Math.max(x1 - x0, y1 - y0, minSpan, 1e-9) * 1.12;
-  const pw = w - MARGIN.l - MARGIN.r, ph = h - MARGIN.t - MARGIN.b;
-  const s = (Math.min(pw, ph) / span) * (zoom?.k ?? 1);
-  const cx = zoom ? zoom.cx : (x0 + x1) / 2, cy = zoom ? zoom.cy : (y0 + y1) / 2;
-  const X0 = cx - pw / s / 2, Y0 = cy - ph / s / 2;
-  return { X: (x) => MARGIN.l + (x - X0) * s, Y: (y) => MARGIN.t + ph - (y - Y0) * s, s, x0: X0, x1: X0 + pw / s, y0: Y0, y1: Y0 + ph / s, pw, ph };
-}
 
 function boxOf(x, y, from = 0, box = [Infinity, -Infinity, Infinity, -Infinity]) {
   let [x0, x1, y0, y1] = box;
@@ -137,154 +63,6 @@ export const updateBounds = (set) => void boundsOf(set, set.x.view(), set.y.view
 export const forgetBounds = () => (bounds = new WeakMap());
 const shifted = (b, dx, dy) => [b[0] - dx, b[1] - dx, b[2] - dy, b[3] - dy];
 
-function clear(g, title, zoom = 1) {
-  const { ctx, w, h } = g;
-  ctx.fillStyle = '#ffffff';
-  ctx.fillRect(0, 0, w, h);
-  ctx.strokeStyle = '#d0d4da';
-  ctx.strokeRect(0.5, 0.5, w - 1, h - 1);
-  ctx.fillStyle = '#1d2125';
-  ctx.font = `600 14px ${FONT}`;
-  ctx.textBaseline = 'alphabetic';
-  ctx.fillText(title, 8, 19);
-  if (zoom > 1) {
-    ctx.save();
-    ctx.font = `12px ${FONT}`;
-    ctx.textAlign = 'right';
-    ctx.fillStyle = '#555e68';
-    ctx.fillText(`zoom ×${zoom < 10 ? zoom.toFixed(1) : zoom.toFixed(0)}`, w - 8, h - 6);
-    ctx.restore();
-  }
-}
-
-/** Grid, ticks with labels and the axis titles (with the unit). */
-function axes(g, f, xl, yl) {
-  const { ctx, w, h } = g;
-  const tx = ticks(f.x0, f.x1, Math.max(3, Math.round(f.pw / 70)));
-  const ty = ticks(f.y0, f.y1, Math.max(3, Math.round(f.ph / 55)));
-  ctx.save();
-  ctx.beginPath();
-  ctx.rect(MARGIN.l, MARGIN.t, f.pw, f.ph);
-  ctx.clip();
-  ctx.strokeStyle = '#eceef1';
-  ctx.beginPath();
-  for (const v of tx.values) ctx.moveTo(Math.round(f.X(v)) + 0.5, MARGIN.t), ctx.lineTo(Math.round(f.X(v)) + 0.5, MARGIN.t + f.ph);
-  for (const v of ty.values) ctx.moveTo(MARGIN.l, Math.round(f.Y(v)) + 0.5), ctx.lineTo(MARGIN.l + f.pw, Math.round(f.Y(v)) + 0.5);
-  ctx.stroke();
-  ctx.strokeStyle = '#b9bfc6';
-  ctx.beginPath();
-  if (f.x0 <= 0 && f.x1 >= 0) ctx.moveTo(Math.round(f.X(0)) + 0.5, MARGIN.t), ctx.lineTo(Math.round(f.X(0)) + 0.5, MARGIN.t + f.ph);
-  if (f.y0 <= 0 && f.y1 >= 0) ctx.moveTo(MARGIN.l, Math.round(f.Y(0)) + 0.5), ctx.lineTo(MARGIN.l + f.pw, Math.round(f.Y(0)) + 0.5);
-  ctx.stroke();
-  ctx.restore();
-  ctx.strokeStyle = '#8d959e';
-  ctx.strokeRect(MARGIN.l + 0.5, MARGIN.t + 0.5, f.pw, f.ph);
-  ctx.fillStyle = '#3c434a';
-  ctx.font = `12px ${FONT}`;
-  ctx.textAlign = 'center';
-  ctx.textBaseline = 'top';
-  ctx.beginPath();
-  for (const v of tx.values) {
-    const x = f.X(v);
-    ctx.moveTo(x, MARGIN.t + f.ph), ctx.lineTo(x, MARGIN.t + f.ph + 4);
-    ctx.fillText(fmtTick(v, tx.step), x, MARGIN.t + f.ph + 6);
-  }
-  ctx.textAlign = 'right';
-  ctx.textBaseline = 'middle';
-  for (const v of ty.values) {
-    const y = f.Y(v);
-    ctx.moveTo(MARGIN.l - 4, y), ctx.lineTo(MARGIN.l, y);
-    ctx.fillText(fmtTick(v, ty.step), MARGIN.l - 6, y);
-  }
-  ctx.stroke();
-  ctx.font = `13px ${FONT}`;
-  ctx.textAlign = 'center';
-  ctx.textBaseline = 'bottom';
-  ctx.fillText(xl, MARGIN.l + f.pw / 2, h - 4);
-  ctx.save();
-  ctx.translate(13, MARGIN.t + f.ph / 2);
-  ctx.rotate(-Math.PI / 2);
-  ctx.textBaseline = 'middle';
-  ctx.fillText(yl, 0, 0);
-  ctx.restore();
-  ctx.textAlign = 'left';
-  ctx.textBaseline = 'alphabetic';
-  void w;
-}
-
-/** The figure's text alternative: what it shows and its axis ranges, with the unit. */
-function describe(canvas, text, f, unit) {
-  const t = f ? ticks(f.x0, f.x1) : null;
-  const range = f ? `; x from ${fmtTick(f.x0, t.step / 10)} to ${fmtTick(f.x1, t.step / 10)} ${unit}, y from ${fmtTick(f.y0, t.step / 10)} to ${fmtTick(f.y1, t.step / 10)} ${unit}` : '';
-  const label = `${text}${range}`;
-  if (canvas.getAttribute('aria-label') !== label) canvas.setAttribute('aria-label', label);
-}
-
-function clipPlot(g, f) {
-  g.ctx.save();
-  g.ctx.beginPath();
-  g.ctx.rect(MARGIN.l, MARGIN.t, f.pw, f.ph);
-  g.ctx.clip();
-}
-
-/**
- * At most MAX_POINTS squares of a set, as one path filled once: a fill per
- * square cost 20-60 ms a frame for 8 azimuths in three figures.
- */
-function dots(ctx, f, x, y, col, dx = 0, dy = 0, size = 2.2) {
-  const step = Math.max(1, Math.floor(x.length / MAX_POINTS));
-  ctx.fillStyle = col;
-  const h = size / 2;
-  ctx.beginPath();
-  for (let i = 0; i < x.length; i += step) ctx.rect(f.X(x[i] - dx) - h, f.Y(y[i] - dy) - h, size, size);
-  ctx.fill();
-}
-
-function ellipse(ctx, f, e, col, width = 1.6, dx = 0, dy = 0) {
-  ctx.strokeStyle = col;
-  ctx.lineWidth = width;
-  ctx.beginPath();
-  const t = (e.angleDeg * Math.PI) / 180;
-  for (let k = 0; k <= 120; k++) {
-    const a = (2 * Math.PI * k) / 120;
-    const u = e.semiMajor * Math.cos(a), v = e.semiMinor * Math.sin(a);
-    const x = e.centre[0] - dx + u * Math.cos(t) - v * Math.sin(t), y = e.centre[1] - dy + u * Math.sin(t) + v * Math.cos(t);
-    k ? ctx.lineTo(f.X(x), f.Y(y)) : ctx.moveTo(f.X(x), f.Y(y));
-  }
-  ctx.stroke();
-  ctx.lineWidth = 1;
-}
-
-function cross(ctx, x, y, size, col) {
-  ctx.strokeStyle = col;
-  ctx.lineWidth = 2;
-  ctx.beginPath();
-  ctx.moveTo(x - size, y), ctx.lineTo(x + size, y), ctx.moveTo(x, y - size), ctx.lineTo(x, y + size);
-  ctx.stroke();
-  ctx.lineWidth = 1;
-}
-
-function note(g, text) {
-  const { ctx, w, h } = g;
-  ctx.fillStyle = '#555e68';
-  ctx.font = `14px ${FONT}`;
-  ctx.textAlign = 'center';
-  ctx.fillText(text, w / 2, h / 2);
-  ctx.textAlign = 'left';
-}
-
-function corner(g, text, col = '#1d2125', line = 0) {
-  const { ctx } = g;
-  ctx.font = `12px ${FONT}`;
-  const wd = ctx.measureText(text).width;
-  const y = MARGIN.t + 6 + 16 * line;
-  ctx.fillStyle = 'rgb(255 255 255 / 85%)';
-  ctx.fillRect(MARGIN.l + 4, y - 1, wd + 8, 16);
-  ctx.fillStyle = col;
-  ctx.textBaseline = 'top';
-  ctx.fillText(text, MARGIN.l + 8, y + 1);
-  ctx.textBaseline = 'alphabetic';
-}
 
 /** A set's colour, faded when another azimuth has the focus. */
 const tint = (s, focus) => (focus === null || focus === undefined || focus === s.az ? s.col : 'rgb(170 176 184 / 35%)');
@@ -348,7 +126,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
     // Figure 3: raw samples, one ellipse per azimuth.
     const g = prepare(canvases.raw);
     clear(g, 'Raw samples and fitted ellipses', zoomOf(canvases.raw));
-    const f = frame(g.w, g.h, sets.map((s) => s.box), 0, zooms.get(canvases.raw.id));
+    const f = frame(g.w, g.h, sets.map((s) => s.box), 0, zoomState(canvases.raw));
     canvases.raw.__frame = f;
     describe(canvases.raw, `Fig. 3: raw samples of ${plural(sets.length, 'azimuth')} with their fitted ellipses`, f, unit);
     if (!f) note(g, 'Waiting for samples…');
@@ -367,7 +145,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
     const g = prepare(canvases.centres);
     clear(g, 'Fitted centres cᵢ and optimal centre c*', zoomOf(canvases.centres));
     const radius = withCentre.length ? withCentre.reduce((a, s) => a + (s.fit ? (s.fit.semiMajor + s.fit.semiMinor) / 2 : 0), 0) / withCentre.length : 0;
-    const f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => [s.centre[0], s.centre[0], s.centre[1], s.centre[1]]).concat([[opt[0], opt[0], opt[1], opt[1]]]), Math.max(radius * 0.02, 1e-6), zooms.get(canvases.centres.id)) : null;
+    const f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => [s.centre[0], s.centre[0], s.centre[1], s.centre[1]]).concat([[opt[0], opt[0], opt[1], opt[1]]]), Math.max(radius * 0.02, 1e-6), zoomState(canvases.centres)) : null;
     canvases.centres.__frame = f;
     describe(canvases.centres, `Fig. 4: ${plural(withCentre.length, 'fitted centre')} and the optimal centre c*${opt ? ` at (${opt[0].toPrecision(6)}, ${opt[1].toPrecision(6)}) ${unit}` : ''}`, f, unit);
     if (!f) note(g, 'Centres appear as the fits converge');
@@ -427,7 +205,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
     // Figure 5: every set translated by d_i = c_i - c*.
     const g = prepare(canvases.translated);
     clear(g, 'Translated data (samples − dᵢ)', zoomOf(canvases.translated));
-    const f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => shifted(s.box, s.centre[0] - opt[0], s.centre[1] - opt[1])), 0, zooms.get(canvases.translated.id)) : null;
+    const f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => shifted(s.box, s.centre[0] - opt[0], s.centre[1] - opt[1])), 0, zoomState(canvases.translated)) : null;
     canvases.translated.__frame = f;
     describe(canvases.translated, `Fig. 5: the samples of ${plural(withCentre.length, 'azimuth')} moved by minus their translation d_i`, f, unit);
     if (!f) note(g, 'Needs fitted centres');
@@ -456,7 +234,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
     }
     const out = calibratedPoints(session, magcal, sets);
     const lim = 1 + SPREAD * 1.05;
-    const f = frame(g.w, g.h, [[-lim, lim, -lim, lim]], 0, zooms.get(canvases.calibrated.id));
+    const f = frame(g.w, g.h, [[-lim, lim, -lim, lim]], 0, zoomState(canvases.calibrated));
     canvases.calibrated.__frame = f;
     axes(g, f, 'hₓ / rᵢ', 'hᵧ / rᵢ');
     const ctx = g.ctx;
