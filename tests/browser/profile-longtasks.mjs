@@ -1,6 +1,6 @@
 // Where the page's long main-thread tasks go while importing and calibrating
 // 8 x 100,000 samples: the same steps as the `never frozen` test of
-// app.test.mjs, recorded with Chromium's tracing (timeline, GC and the V8
+// responsive.test.mjs, recorded with Chromium's tracing (timeline, GC and the V8
 // sampling profiler), then every main-thread task over LIMIT ms is listed
 // with what ran inside it (trace events by total time, and the functions
 // the sampling profiler saw, by self time).
