@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 
+#include "cramer_rao.hpp"
 #include "magcal/compensation.hpp"
 #include "magcal/limits.hpp"
 #include "magcal/tracker.hpp"
@@ -160,7 +161,8 @@ std::vector<Scenario> partial_noise_sweep() {
 std::vector<MethodSpec> methods() {
   std::vector<MethodSpec> v;
   v.push_back({"truth (floor)", {}, 1});
-  v.push_back({"best the data allow", {}, 2});
+  v.push_back({"oracle (true K, mean true centre)", {}, 2});
+  v.push_back({"best the data allow", {}, 3});
   CalibrationOptions d = document_options();
   CalibrationOptions t = d;
   t.method = Method::traditional;
@@ -241,6 +243,22 @@ RollError held_out_error(const Calibration& cal, const Simulation& held, Mode mo
   return r;
 }
 
+namespace {
+
+// The fixed calibration's figures on the held-out turns, added with weight w.
+void add_fixed_figures(Row& row, const Calibration& cal, const Simulation& sim, const Simulation& hd,
+                       const Simulation& hn, double w) {
+  const RollError ed = held_out_error(cal, hd, Mode::fixed), en = held_out_error(cal, hn, Mode::fixed);
+  const RollError eh = held_out_error(cal, hn, cal.has_azimuth_offset ? Mode::heading : Mode::fixed);
+  const RollError ek = held_out_error(cal, hn, Mode::true_centre);
+  row.drift.rms += w * ed.rms, row.drift.max += w * ed.max, row.nodrift.rms += w * en.rms, row.nodrift.max += w * en.max;
+  row.heading.rms += w * eh.rms, row.heading.max += w * eh.max, row.k_only.rms += w * ek.rms, row.k_only.max += w * ek.max;
+  row.b_error += w * (cal.b - sim.truth.b).norm();
+  row.k_shape += w * shape_error(cal.K, sim.truth.S);
+}
+
+}  // namespace
+
 std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSpec>& ms, int seeds) {
   std::vector<Row> rows;
   for (const auto& s : sc) {
@@ -298,11 +316,20 @@ std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSp
             cal.b = m / double(c);
           }
         }
-        const RollError ed = held_out_error(cal, hd, Mode::fixed), en = held_out_error(cal, hn, Mode::fixed);
-        row.drift.rms += ed.rms, row.drift.max += ed.max, row.nodrift.rms += en.rms, row.nodrift.max += en.max;
-        const RollError eh = held_out_error(cal, hn, cal.has_azimuth_offset ? Mode::heading : Mode::fixed);
-        const RollError ek = held_out_error(cal, hn, Mode::true_centre);
-        row.heading.rms += eh.rms, row.heading.max += eh.max, row.k_only.rms += ek.rms, row.k_only.max += ek.max;
+        if (ms[k].kind == 3) {
+          // The mean of each figure over draws from the Cramér-Rao bound.
+          const auto cr = cramer_rao_draws(sim, s.sim.noise, s.sim.quantisation, s.sim.saturation,
+                                           s.sim.drift_per_turn > 0, kCramerRaoDraws,
+                                           static_cast<std::uint64_t>(seed) * 7919 + 17);
+          if (cr.empty()) {
+            ++row.failures;
+            row.error = "the Fisher information of the capture is singular";
+            continue;
+          }
+          for (const Calibration& c : cr) add_fixed_figures(row, c, sim, hd, hn, 1.0 / double(cr.size()));
+          continue;
+        }
+        add_fixed_figures(row, cal, sim, hd, hn, 1.0);
         if (k + 1 == ms.size()) {
           const RollError et = held_out_error(cal, hd, Mode::tracked);
           const RollError etn = held_out_error(cal, hn, Mode::tracked);
@@ -313,8 +340,6 @@ std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSp
           row.smoothed.rms += es.rms, row.smoothed.max += es.max;
           row.smoothed_nodrift.rms += esn.rms, row.smoothed_nodrift.max += esn.max;
         }
-        row.b_error += (cal.b - sim.truth.b).norm();
-        row.k_shape += shape_error(cal.K, sim.truth.S);
         row.spread_raw += spread_raw, row.spread_translated += spread_tr;
       }
     }

@@ -21,7 +21,9 @@ struct Scenario {
 struct MethodSpec {
   std::string name;
   CalibrationOptions options;
-  int kind = 0;  // 0: calibrate(); 1: true K and b (the floor); 2: true K, mean of true fitting centres
+  // 0: calibrate(); 1: true K and b (the floor); 2: true K, mean of true fitting centres (an oracle);
+  // 3: draws from the Cramér-Rao bound of the joint model (cramer_rao.hpp)
+  int kind = 0;
 };
 
 struct RollError {
@@ -73,6 +75,8 @@ RollError held_out_error(const Calibration& cal, const Simulation& held, Mode mo
 // Runs every method on every scenario over `seeds` seeds (means of the figures).
 // Lag of the tracker's smoother in the evaluation, degrees of roll.
 constexpr double kSmoothLagDeg = 180;
+// Draws from the Cramér-Rao bound per seed for "best the data allow".
+constexpr int kCramerRaoDraws = 40;
 
 std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSpec>& ms, int seeds);
 

@@ -3,6 +3,7 @@
 // (steps 25-26, or the traditional or joint fit) and their averages (step 27).
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "calibrate_stages.hpp"
@@ -50,10 +51,16 @@ Error per_azimuth_shapes(const CalibrationOptions& o, CalibrationReport& rep, Ca
 Error joint_shape(const CalibrationOptions& o, CalibrationReport& rep, CalibrationWork& w) {
   const std::size_t n = rep.azimuths.size();
   std::vector<JointSet> js(n);
-  for (std::size_t i = 0; i < n; ++i) js[i] = {w.spans[i], rep.azimuths[i].raw_centre};
+  // The azimuths let the joint fit test the offset model for its centres;
+  // with bias=mean they are labels only, and the fit stays the free one.
+  const bool azimuths = o.bias != BiasModel::mean;
+  for (std::size_t i = 0; i < n; ++i)
+    js[i] = {w.spans[i], rep.azimuths[i].raw_centre,
+             azimuths ? rep.azimuths[i].azimuth_deg : std::numeric_limits<double>::quiet_NaN()};
   auto jr = joint_fit(js, o.max_iterations);
   if (!jr.ok()) return {jr.error.status, "joint fit: " + jr.error.message};
   rep.joint_iterations = jr.value.iterations;
+  rep.centre_model = jr.value.centre_model;
   for_each_index(n, total_samples(w), [&](std::size_t i) {
     AzimuthReport& a = rep.azimuths[i];
     const double r = jr.value.radii[i];

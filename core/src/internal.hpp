@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,7 @@ Result<EllipseFit> robust_fit(const PointSpan& p, std::vector<std::uint8_t>& mas
 struct JointSet {
   PointSpan points;  // with the mask of the set
   Vec2 start_centre;
+  double azimuth_deg = std::numeric_limits<double>::quiet_NaN();  // NaN: unknown
 };
 
 struct JointResult {
@@ -44,6 +46,7 @@ struct JointResult {
   std::vector<Vec2> centres;
   std::vector<double> radii;
   int iterations = 0;
+  CentreModelTest centre_model;
 };
 
 // The joint fit's Gauss-Newton system (J^T J, J^T r), arrow-shaped: 2 shared

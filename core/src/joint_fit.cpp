@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "internal.hpp"
+#include "joint_fit_terms.hpp"
 #include "magcal/moments.hpp"
 #include "parallel.hpp"
 
@@ -22,30 +23,6 @@ using Mat23 = Eigen::Matrix<double, 2, 3>;
 using Mat32 = Eigen::Matrix<double, 3, 2>;
 using VecX = Eigen::VectorXd;
 
-// Shape with det 1 from two parameters: [[p, q], [q, (1 + q^2) / p]].
-Mat2 shape_of(double p, double q) {
-  Mat2 Q;
-  Q << p, q, q, (1 + q * q) / p;
-  return Q;
-}
-
-struct Params {
-  double p = 1, q = 0;
-  std::vector<Vec2> z;       // centres in each set's frame
-  std::vector<double> e;     // squared radii
-};
-
-struct Frames {
-  std::vector<Vec2> c0;
-  double s = 1;
-  // Coarse passes: every k-th used sample of each set in its frame,
-  // (p - c0) / s, interleaved. Empty: the passes read the sets' samples and
-  // divide on the fly (the same values). A full-size copy would cost more
-  // than the division: on an 800,000-sample capture its first-touch page
-  // faults alone took about 45 ms on the 2-core test machine.
-  std::vector<std::vector<double>> w0;
-};
-
 // One set's share of the cost and of the Gauss-Newton system.
 struct SetTerms {
   double cost = 0;
@@ -54,7 +31,7 @@ struct SetTerms {
 };
 
 // Sum of squared Sampson residuals of set i; with `system` its terms too.
-void accumulate_set(const JointSet& set, std::size_t i, const Frames& fr, const Params& t, bool system,
+void accumulate_set(const JointSet& set, std::size_t i, const JointFrames& fr, const JointParams& t, bool system,
                     SetTerms& out) {
   const Mat2 Q = shape_of(t.p, t.q);
   const double dr_dp = -(1 + t.q * t.q) / (t.p * t.p), dr_dq = 2 * t.q / t.p;
@@ -107,15 +84,61 @@ void accumulate_set(const JointSet& set, std::size_t i, const Frames& fr, const 
   }
 }
 
+}  // namespace
+
+std::size_t frame_samples(const std::vector<JointSet>& sets, const JointFrames& fr) {
+  std::size_t samples = 0;
+  for (std::size_t i = 0; i < sets.size(); ++i) samples += fr.w0.empty() ? sets[i].points.count : fr.w0[i].size() / 2;
+  return samples;
+}
+
+std::size_t frame_samples_used(const std::vector<JointSet>& sets, const JointFrames& fr) {
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    if (!fr.w0.empty()) {
+      used += fr.w0[i].size() / 2;
+      continue;
+    }
+    const PointSpan& p = sets[i].points;
+    for (std::size_t k = 0; k < p.count; ++k) used += p.used(k);
+  }
+  return used;
+}
+
+double robust_noise_variance(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t) {
+  const Mat2 Q = shape_of(t.p, t.q);
+  std::vector<double> r2;
+  r2.reserve(frame_samples_used(sets, fr));
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const Vec2 z = t.z[i];
+    auto sample = [&](double w0x, double w0y) {
+      const Vec2 w(w0x - z.x(), w0y - z.y()), g = Q * w;
+      const double n = g.norm();
+      if (n > 0) r2.push_back(std::pow((w.dot(g) - t.e[i]) * 0.5 / n, 2));
+    };
+    if (!fr.w0.empty()) {
+      const std::vector<double>& w0 = fr.w0[i];
+      for (std::size_t k = 0; k + 1 < w0.size(); k += 2) sample(w0[k], w0[k + 1]);
+      continue;
+    }
+    const PointSpan& pts = sets[i].points;
+    for (std::size_t k = 0; k < pts.count; ++k)
+      if (pts.used(k)) sample((pts.xy[2 * k] - fr.c0[i].x()) / fr.s, (pts.xy[2 * k + 1] - fr.c0[i].y()) / fr.s);
+  }
+  if (r2.empty()) return 0;
+  auto mid = r2.begin() + std::ptrdiff_t(r2.size() / 2);
+  std::nth_element(r2.begin(), mid, r2.end());
+  // The median of chi-square with one degree of freedom.
+  return *mid / 0.45493642311957;
+}
+
 // Sum of squared Sampson residuals; with `H` also the Gauss-Newton system.
 // The sets are accumulated on the worker threads (each its own terms),
 // then summed in set order: the same bits on any number of threads.
-double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Params& t, JointSystem* H) {
+double accumulate(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t, JointSystem* H) {
   const std::size_t n = sets.size();
   std::vector<SetTerms> terms(n);
-  std::size_t samples = 0;
-  for (std::size_t i = 0; i < n; ++i) samples += fr.w0.empty() ? sets[i].points.count : fr.w0[i].size() / 2;
-  for_each_index(n, samples, [&](std::size_t i) { accumulate_set(sets[i], i, fr, t, H != nullptr, terms[i]); });
+  for_each_index(n, frame_samples(sets, fr), [&](std::size_t i) { accumulate_set(sets[i], i, fr, t, H != nullptr, terms[i]); });
   double cost = 0;
   for (const SetTerms& st : terms) cost += st.cost;
   if (!H) return cost;
@@ -139,8 +162,10 @@ double accumulate(const std::vector<JointSet>& sets, const Frames& fr, const Par
   return cost;
 }
 
+namespace {
+
 // Linear pass: the direct fit's reduced scatter summed over sets.
-Result<Params> linear_pass(const std::vector<JointSet>& sets, const std::vector<Moments>& mom, const Frames& fr) {
+Result<JointParams> linear_pass(const std::vector<JointSet>& sets, const std::vector<Moments>& mom, const JointFrames& fr) {
   Mat3 M = Mat3::Zero();
   std::vector<Mat3> T(sets.size());
   for (std::size_t i = 0; i < sets.size(); ++i) {
@@ -149,7 +174,7 @@ Result<Params> linear_pass(const std::vector<JointSet>& sets, const std::vector<
     const Mat3 S1 = S.block<3, 3>(0, 0), S2 = S.block<3, 3>(0, 3), S3 = S.block<3, 3>(3, 3);
     Eigen::LDLT<Mat3> l3(S3);
     if (l3.info() != Eigen::Success || !(l3.rcond() > 1e-15))
-      return Result<Params>::failure(Status::singular, set_label(i, 0) + ": the joint fit's linear part is singular");
+      return Result<JointParams>::failure(Status::singular, set_label(i, 0) + ": the joint fit's linear part is singular");
     T[i] = -l3.solve(S2.transpose());
     M += S1 + S2 * T[i];
   }
@@ -168,12 +193,12 @@ Result<Params> linear_pass(const std::vector<JointSet>& sets, const std::vector<
     const double err = v.dot(M * v) / cond;
     if (best < 0 || err < best_err) best = k, best_err = err, a = v;
   }
-  if (best < 0) return Result<Params>::failure(Status::not_ellipse, "the joint linear fit found no ellipse");
+  if (best < 0) return Result<JointParams>::failure(Status::not_ellipse, "the joint linear fit found no ellipse");
   if (a(0) < 0) a = -a;
   Mat2 Qa;
   Qa << a(0), a(1) / 2, a(1) / 2, a(2);
   const double dq = std::sqrt(Qa.determinant());
-  Params t;
+  JointParams t;
   const Mat2 Qs = Qa / dq;
   t.p = Qs(0, 0), t.q = Qs(0, 1);
   for (std::size_t i = 0; i < sets.size(); ++i) {
@@ -181,11 +206,11 @@ Result<Params> linear_pass(const std::vector<JointSet>& sets, const std::vector<
     const Vec2 z = -0.5 * Qa.ldlt().solve(Vec2(l(0), l(1)));
     const double k = (z.dot(Qa * z) - l(2)) / dq;
     if (!(k > 0) || !std::isfinite(k))
-      return Result<Params>::failure(Status::not_ellipse, set_label(i, 0) + ": no ellipse with the shared shape");
+      return Result<JointParams>::failure(Status::not_ellipse, set_label(i, 0) + ": no ellipse with the shared shape");
     t.z.push_back(z);
     t.e.push_back(k);
   }
-  return Result<Params>::success(t);
+  return Result<JointParams>::success(t);
 }
 
 }  // namespace
@@ -226,7 +251,7 @@ void solve_joint_system(const JointSystem& s, double lambda, VecX& step, std::ve
 namespace {
 
 // t + step, if the shape and every squared radius stay positive.
-bool stepped(const Params& t, const VecX& step, Params* out) {
+bool stepped(const JointParams& t, const VecX& step, JointParams* out) {
   *out = t;
   out->p += step(0), out->q += step(1);
   if (!(out->p > 0)) return false;
@@ -240,7 +265,7 @@ bool stepped(const Params& t, const VecX& step, Params* out) {
 
 // Levenberg-Marquardt from `t`, then (when `polish`) plain Gauss-Newton
 // steps. Returns the LM iterations taken.
-int levenberg_marquardt(const std::vector<JointSet>& sets, const Frames& fr, Params& t, int max_iterations,
+int levenberg_marquardt(const std::vector<JointSet>& sets, const JointFrames& fr, JointParams& t, int max_iterations,
                         bool polish) {
   JointSystem H, Hn;
   VecX step;
@@ -253,7 +278,7 @@ int levenberg_marquardt(const std::vector<JointSet>& sets, const Frames& fr, Par
     for (int tries = 0; tries < 12 && !improved; ++tries) {
       solve_joint_system(H, lambda, step, &work);
       if (!step.allFinite()) { lambda *= 8; continue; }
-      Params tn;
+      JointParams tn;
       if (!stepped(t, step, &tn)) { lambda *= 8; continue; }
       // The trial's cost and its Gauss-Newton system in one pass: accepted
       // steps (the common case) then cost one pass, not two.
@@ -281,7 +306,7 @@ int levenberg_marquardt(const std::vector<JointSet>& sets, const Frames& fr, Par
   for (int k = 0; k < 6 && polish; ++k) {
     solve_joint_system(H, 0, step, &work);
     if (!step.allFinite() || step.norm() > 1e-6) break;
-    Params tn;
+    JointParams tn;
     if (!stepped(t, step, &tn)) break;
     t = tn;
     cost = accumulate(sets, fr, t, &H);
@@ -293,16 +318,16 @@ int levenberg_marquardt(const std::vector<JointSet>& sets, const Frames& fr, Par
 
 // Undamped Gauss-Newton from a start close to the minimum, to convergence.
 // False (t unchanged) when a step is large or raises the cost.
-bool gauss_newton(const std::vector<JointSet>& sets, const Frames& fr, Params& t) {
+bool gauss_newton(const std::vector<JointSet>& sets, const JointFrames& fr, JointParams& t) {
   JointSystem H, Hn;
   VecX step;
   std::vector<Mat32> work;
-  Params cur = t;
+  JointParams cur = t;
   double cost = accumulate(sets, fr, cur, &H);
   for (int k = 0; k < 10; ++k) {
     solve_joint_system(H, 0, step, &work);
     if (!step.allFinite() || step.norm() > 1e-2) return false;
-    Params tn;
+    JointParams tn;
     if (!stepped(cur, step, &tn)) return false;
     // Convergence is linear with a rate of about 1e-3 (the Sampson
     // residuals are small, not zero; steps measured on 8 x 100,000 samples:
@@ -322,8 +347,10 @@ bool gauss_newton(const std::vector<JointSet>& sets, const Frames& fr, Params& t
   return true;
 }
 
-Result<JointResult> finish(const std::vector<JointSet>& sets, const Frames& fr, const Params& t, int it) {
+Result<JointResult> finish(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t, int it,
+                           const CentreModelTest& test) {
   JointResult r;
+  r.centre_model = test;
   r.shape = shape_of(t.p, t.q);
   r.iterations = it;
   for (std::size_t i = 0; i < sets.size(); ++i) {
@@ -337,7 +364,7 @@ Result<JointResult> finish(const std::vector<JointSet>& sets, const Frames& fr, 
 
 Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterations) {
   if (sets.empty()) return Result<JointResult>::failure(Status::too_few_samples, "no sets");
-  Frames fr;
+  JointFrames fr;
   std::vector<Moments> mom(sets.size());
   double rs = 0;
   std::size_t largest = 0;
@@ -351,14 +378,15 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
   if (!(fr.s > 0)) return Result<JointResult>::failure(Status::degenerate, "the sets have no spread");
   auto lin = linear_pass(sets, mom, fr);
   if (!lin.ok()) return Result<JointResult>::failure(lin.error);
-  Params t = lin.value;
+  JointParams t = lin.value;
   // Long captures: converge on every k-th sample first (at most kCoarse per
   // set), then finish on all of them: the full-data passes start next to the
   // minimum and take a few steps.
   constexpr std::size_t kCoarse = 4096;
   int it = 0;
+  CentreModelTest test;
   if (largest > 2 * kCoarse) {
-    Frames coarse = fr;
+    JointFrames coarse = fr;
     coarse.w0.resize(sets.size());
     for (std::size_t i = 0; i < sets.size(); ++i) {
       std::vector<double>& c = coarse.w0[i];
@@ -369,12 +397,19 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
       }
     }
     it += levenberg_marquardt(sets, coarse, t, max_iterations, false);
+    // The offset model is tested on the coarse samples; where it holds, the
+    // full-data passes refine the model's fit instead of the free one.
+    if (refit_on_offset_model(sets, coarse, max_iterations, t, &test)) {
+      if (fit_on_offset_model(sets, fr, max_iterations, t, nullptr)) return finish(sets, fr, t, it, test);
+      test.accepted = false;
+    }
     // From the coarse minimum, Gauss-Newton on all samples converges in a
     // few passes; a step that raises the cost sends it back to LM.
-    if (gauss_newton(sets, fr, t)) return finish(sets, fr, t, it);
+    if (gauss_newton(sets, fr, t)) return finish(sets, fr, t, it, test);
   }
   it += levenberg_marquardt(sets, fr, t, std::max(1, max_iterations - it), true);
-  return finish(sets, fr, t, it);
+  refit_on_offset_model(sets, fr, max_iterations, t, &test);
+  return finish(sets, fr, t, it, test);
 }
 
 }  // namespace magcal::detail

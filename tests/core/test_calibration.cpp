@@ -226,16 +226,19 @@ TEST_CASE("the offset model weighs each centre by its covariance: shorter noisy 
     CAPTURE(noise);
     CAPTURE(drift);
     double weighted = 0, plain = 0;
+    CalibrationOptions mean_b;
+    mean_b.bias = BiasModel::mean;
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
       const Simulation sim = capture(seed, noise, drift);
       auto r = calibrate(inputs_of(sim), CalibrationOptions());
+      // The mean of the free fit's centres: what the unweighted model gives
+      // for even azimuths.
+      auto rm = calibrate(inputs_of(sim), mean_b);
       REQUIRE_MESSAGE(r.ok(), r.error.message);
+      REQUIRE_MESSAGE(rm.ok(), rm.error.message);
       CHECK(r.value.azimuth_offset.weighted);
-      Vec2 mean = Vec2::Zero();  // what the unweighted model gives for even azimuths
-      for (const auto& a : r.value.azimuths) mean += a.b;
-      mean /= double(r.value.azimuths.size());
       weighted += (r.value.b - sim.truth.b).norm() / 10;
-      plain += (mean - sim.truth.b).norm() / 10;
+      plain += (rm.value.b - sim.truth.b).norm() / 10;
     }
     MESSAGE("|b - b_true| over 10 seeds: weighted " << weighted << ", unweighted mean of the centres " << plain);
     // Noisy partial arcs: clearly better. Drifting full turns (the centres

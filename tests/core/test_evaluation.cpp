@@ -30,10 +30,8 @@ TEST_CASE("reduced evaluation: the default method is within 10% of the best the 
     const auto& doc = m.at("document (mse, lsq)");
     REQUIRE(def.ok);
     CHECK(def.failures == 0);
-    // Noisy partial arcs without the coupling floor: no estimator reaches the
-    // oracle (true K, true centres); the default stays within 25% of it.
     const bool hard = scenario == "partial turns, noise 30, no coupling";
-    CHECK(def.nodrift.rms <= (hard ? 1.25 : 1.10) * best.nodrift.rms);
+    CHECK(def.nodrift.rms <= 1.10 * best.nodrift.rms);
     // The tracker brings held-out turns with new drift back to the no-drift
     // figure, and to within 25% of its own no-drift figure.
     // Without the coupling (`clean`, and the scenarios so named) the fixed
@@ -66,7 +64,7 @@ TEST_CASE("reduced evaluation without the axial coupling: the calibration itself
     const auto& doc = m.at("document (mse, lsq)");
     REQUIRE(def.ok);
     const bool hard = scenario == "partial turns, noise 30, no coupling";
-    CHECK(def.nodrift.rms <= (hard ? 1.25 : 1.10) * best.nodrift.rms);
+    CHECK(def.nodrift.rms <= 1.10 * best.nodrift.rms);
     if (scenario == "outliers 3%" || scenario == "ADC saturation" || hard) CHECK(def.nodrift.rms < 0.5 * doc.nodrift.rms);
     if (scenario == "partial turns 120-270") CHECK(def.nodrift.rms < doc.nodrift.rms);
     if (scenario == "partial turns, HMC5883L noise (11), no coupling") CHECK(def.nodrift.rms < 0.8 * doc.nodrift.rms);

@@ -92,20 +92,18 @@ TEST_CASE("prediction: observed / predicted where it missed (radius over the azi
   CHECK(median_of(rows[0].ratio) == doctest::Approx(1.0).epsilon(0.05));
 }
 
-TEST_CASE("default within 5% of the best the data allow (no drift), where the data allow it") {
+TEST_CASE("default within 5% of the best the data allow (no drift) in every scenario") {
   const auto rows = eval::run(eval::scenarios(false), {method("best the data allow"), method("joint robust (default)")}, 3);
   REQUIRE(rows.size() % 2 == 0);
   for (std::size_t i = 0; i + 1 < rows.size(); i += 2) {
     CAPTURE(rows[i].scenario);
     const double ratio = rows[i + 1].nodrift.rms / rows[i].nodrift.rms;
     MESSAGE(rows[i].scenario << ": default / best " << ratio);
-    // Noise 30 on 120-270 degree arcs: the oracle's true K is out of reach of
-    // these samples (the report's own K and b errors, 0.04 and 0.03 deg, add
-    // to the oracle's 0.092 as 0.104); the default is at 0.103, 12% above.
-    if (rows[i].scenario == "partial turns, noise 30, no coupling")
-      CHECK(ratio <= 1.15);
-    else
-      CHECK(ratio <= 1.05);
+    // "Best the data allow" is the Cramér-Rao bound of the joint model
+    // (eval/cramer_rao.hpp). Noisy partial arcs reach it only because the
+    // joint fit puts the centres on the azimuth-offset model where the
+    // centres follow it (docs/method.md).
+    CHECK(ratio <= 1.05);
   }
 }
 

@@ -95,6 +95,17 @@ struct AzimuthReport {
   double predicted_roll_rms_deg = 0;  // roll error the centre's uncertainty predicts
 };
 
+// The joint fit's test of the azimuth-offset model for its centres: where
+// the sets' centres follow c(psi) = b + m cos psi + n sin psi within their
+// noise, the shape is refitted with every centre on it (docs/method.md).
+struct CentreModelTest {
+  bool tried = false;     // joint fit, azimuths known, 5 to 64 sets, the model identifiable
+  bool accepted = false;  // the centres are the model's
+  double ratio = 0;       // likelihood ratio: (cost on the model - free cost) / noise variance
+  int dof = 0;            // its degrees of freedom, 2 sets - 6
+  double limit = 0;       // the 95% point of chi-square with dof degrees of freedom
+};
+
 struct AzimuthOffset {
   bool valid = false;  // needs >= 3 distinct azimuths that span the circle
   Vec2 b{0, 0}, m{0, 0}, n{0, 0};  // c(psi) = b + m cos psi + n sin psi
@@ -142,6 +153,7 @@ struct CalibrationReport {
   AzimuthOffset azimuth_offset;
   Quality quality;
   int joint_iterations = 0;
+  CentreModelTest centre_model;
   // The text input the sets came from, when the caller parsed one (the
   // grade counts its rejected share); input_known false otherwise.
   bool input_known = false;

@@ -1,0 +1,107 @@
+// The joint fit's test of the azimuth-offset model for its centres: taken
+// where the centres follow c(psi) = b + m cos psi + n sin psi, refused where
+// drift scatters them or spikes are left in, and worth its keep where it is
+// taken (a better shape on noisy partial arcs).
+#include <doctest/doctest.h>
+
+#include <string>
+
+#include "evaluation.hpp"
+#include "helpers.hpp"
+
+using namespace magcal;
+
+namespace {
+
+SimOptions eight_turns(std::uint64_t seed) {
+  SimOptions o;
+  o.seed = seed;
+  o.azimuths_deg = {0, 45, 90, 135, 180, 225, 270, 315};
+  o.axial_coupling = Vec2::Zero();
+  o.noise = 8;
+  return o;
+}
+
+CentreModelTest test_of(const SimOptions& o, const CalibrationOptions& c = CalibrationOptions()) {
+  auto sim = simulate(o);
+  REQUIRE(sim.ok());
+  auto r = calibrate(test::inputs_of(sim.value), c);
+  REQUIRE_MESSAGE(r.ok(), r.error.message);
+  return r.value.centre_model;
+}
+
+}  // namespace
+
+TEST_CASE("centre model: taken at about its 95% level where the centres follow it") {
+  int accepted = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const CentreModelTest t = test_of(eight_turns(seed));
+    REQUIRE(t.tried);
+    CHECK(t.dof == 10);
+    CHECK(t.limit == doctest::Approx(18.31).epsilon(0.01));  // chi-square(10), 95%
+    accepted += t.accepted;
+  }
+  // Binomial(20, 0.95): 16 or more in 99.7% of such suites.
+  CHECK(accepted >= 16);
+}
+
+TEST_CASE("centre model: the axial coupling follows it, drift between turns does not") {
+  SimOptions coupled = eight_turns(3);
+  coupled.axial_coupling = Vec2(0.08, -0.05);
+  CHECK(test_of(coupled).accepted);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    SimOptions o = eight_turns(seed);
+    o.drift_per_turn = 20;
+    const CentreModelTest t = test_of(o);
+    CAPTURE(seed);
+    CHECK(t.tried);
+    CHECK_FALSE(t.accepted);
+    CHECK(t.ratio > 10 * t.limit);
+  }
+}
+
+TEST_CASE("centre model: spikes left in the samples do not make the test lenient") {
+  // No outlier rejection: the spikes stay in the fit. The noise variance is
+  // the residuals' robust one, so the model's misfit shows.
+  CalibrationOptions keep;
+  keep.reject_outliers = false;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    SimOptions o = eight_turns(seed);
+    o.outlier_fraction = 0.01;
+    CAPTURE(seed);
+    CHECK_FALSE(test_of(o, keep).accepted);
+  }
+}
+
+TEST_CASE("centre model: not tried without the azimuths, with bias=mean or with fewer than 5 sets") {
+  SimOptions o = eight_turns(1);
+  CalibrationOptions mean;
+  mean.bias = BiasModel::mean;
+  CHECK_FALSE(test_of(o, mean).tried);
+  CalibrationOptions document = document_options();
+  CHECK_FALSE(test_of(o, document).tried);  // not the joint fit
+  o.azimuths_deg = {0, 90, 180, 270};
+  CHECK_FALSE(test_of(o).tried);
+  auto sim = simulate(eight_turns(2)).value;
+  auto in = test::inputs_of(sim);
+  for (auto& a : in) a.azimuth_deg = std::numeric_limits<double>::quiet_NaN();
+  auto r = calibrate(in, CalibrationOptions());
+  REQUIRE(r.ok());
+  CHECK_FALSE(r.value.centre_model.tried);
+}
+
+TEST_CASE("centre model: on noisy partial arcs the shape is better than the free fit's") {
+  // The free fit is what bias=mean keeps (the centres' model unused).
+  eval::MethodSpec free{"free", CalibrationOptions(), 0}, model{"model", CalibrationOptions(), 0};
+  free.options.bias = BiasModel::mean;
+  const auto sweep = eval::partial_noise_sweep();
+  const eval::Scenario& noisy = sweep.back();
+  REQUIRE(noisy.name.find("noise 30") != std::string::npos);
+  const auto rows = eval::run({noisy}, {free, model}, 10);
+  REQUIRE(rows.size() == 2);
+  MESSAGE("K shape error, 10 seeds: free " << rows[0].k_shape << ", on the model " << rows[1].k_shape
+                                          << "; held-out roll RMS " << rows[0].nodrift.rms << " / "
+                                          << rows[1].nodrift.rms << " deg");
+  CHECK(rows[1].k_shape < 0.8 * rows[0].k_shape);
+  CHECK(rows[1].nodrift.rms < 0.97 * rows[0].nodrift.rms);
+}
