@@ -26,18 +26,24 @@ Mat2 k_of(const Mat2& Q) {
   return es.eigenvectors() * es.eigenvalues().cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
 }
 
-// The fitting capture's noise-free samples of set `s`, each with its set's
-// centre subtracted (the turn's centre: drift inside a turn is not modelled).
-std::vector<Vec2> true_offsets(const SimSet& s, const Mat2& S, const Vec2& centre, double saturation) {
-  std::vector<Vec2> w;
-  for (const SimTurn& t : s.turns)
-    for (std::size_t j = t.first; j < t.first + t.count; ++j) {
-      const double a = s.true_roll_deg[j] * M_PI / 180.0;
-      const Vec2 x = t.true_centre + S * Vec2(s.true_radius * std::cos(a), s.true_radius * std::sin(a));
-      if (saturation > 0 && (std::abs(x.x()) >= saturation || std::abs(x.y()) >= saturation)) continue;
-      w.push_back(x - centre);
-    }
-  return w;
+// The fitting capture's noise-free samples of one turn about the turn's
+// centre at each sample (the drift inside the turn moves it linearly), with
+// each sample's place in the turn, -0.5 to 0.5.
+struct TrueOffset {
+  Vec2 w;
+  double tau;
+};
+
+std::vector<TrueOffset> true_offsets(const SimSet& s, const SimTurn& t, const Mat2& S, double saturation) {
+  std::vector<TrueOffset> out;
+  for (std::size_t j = t.first; j < t.first + t.count; ++j) {
+    const double a = s.true_roll_deg[j] * M_PI / 180.0;
+    const Vec2 w = S * Vec2(s.true_radius * std::cos(a), s.true_radius * std::sin(a));
+    const Vec2 x = t.true_centre + w;  // the shape's extent about the turn's mean centre decides clipping
+    if (saturation > 0 && (std::abs(x.x()) >= saturation || std::abs(x.y()) >= saturation)) continue;
+    out.push_back({w, (double(j - t.first) + 0.5) / double(t.count) - 0.5});
+  }
+  return out;
 }
 
 }  // namespace
@@ -56,39 +62,42 @@ std::vector<Calibration> cramer_rao_draws(const Simulation& fitting, double nois
   if (n == 0 || !(var > 0)) return {};
   // Parameters: p, q, each set's squared radius e_i, then the centres':
   // without drift the centres are b + m cos psi + n sin psi exactly (b, m,
-  // n: 6); with it each set's centre is its own (2 per set).
-  const Eigen::Index nc = drift ? Eigen::Index(2 * n) : 6;
+  // n: 6); with it each turn has its own centre and, since the drift moves
+  // it during the turn, its own linear drift (4 per turn).
+  std::size_t turns = 0;
+  for (const SimSet& s : fitting.sets) turns += s.turns.size();
+  const Eigen::Index nc = drift ? Eigen::Index(4 * turns) : 6;
   const Eigen::Index c0 = Eigen::Index(2 + n), dim = c0 + nc;
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(dim, dim);
   Vec2 oracle_b = Vec2::Zero();
-  std::size_t turns = 0;
-  std::vector<Eigen::MatrixXd> G(n);  // d c_i / d (centre parameters)
+  std::vector<Eigen::Index> turn_column;  // drift: each turn's centre columns
+  Eigen::VectorXd g(dim);
   for (std::size_t i = 0; i < n; ++i) {
     const SimSet& s = fitting.sets[i];
-    Vec2 c = Vec2::Zero();
-    std::size_t samples = 0;
-    for (const SimTurn& t : s.turns) c += t.true_centre * double(t.count), samples += t.count, oracle_b += t.true_centre, ++turns;
-    if (samples == 0) return {};
-    c /= double(samples);
-    G[i] = Eigen::MatrixXd::Zero(2, nc);
-    if (drift) {
-      G[i].block(0, Eigen::Index(2 * i), 2, 2).setIdentity();
-    } else {
-      const double psi = s.azimuth_deg * M_PI / 180.0;
-      G[i].block(0, 0, 2, 2).setIdentity();
-      G[i].block(0, 2, 2, 2) = std::cos(psi) * Mat2::Identity();
-      G[i].block(0, 4, 2, 2) = std::sin(psi) * Mat2::Identity();
-    }
-    Eigen::VectorXd g(dim);
-    for (const Vec2& w : true_offsets(s, fitting.truth.S, c, saturation)) {
-      const Vec2 Qw = Q * w;
-      const double n2 = 4 * Qw.squaredNorm();
-      if (!(n2 > 0)) continue;
-      g.setZero();
-      g(0) = w.dot(dQp * w), g(1) = w.dot(dQq * w);
-      g(Eigen::Index(2 + i)) = -1;
-      g.tail(nc) = G[i].transpose() * (-2 * Qw);
-      J.noalias() += g * g.transpose() / (var * n2);
+    if (s.turns.empty()) return {};
+    const double psi = s.azimuth_deg * M_PI / 180.0;
+    for (const SimTurn& t : s.turns) {
+      oracle_b += t.true_centre;
+      const Eigen::Index col = Eigen::Index(4 * turn_column.size());
+      turn_column.push_back(col);
+      for (const TrueOffset& o : true_offsets(s, t, fitting.truth.S, saturation)) {
+        const Vec2 Qw = Q * o.w;
+        const double n2 = 4 * Qw.squaredNorm();
+        if (!(n2 > 0)) continue;
+        const Vec2 dc = -2 * Qw;  // d f / d centre
+        g.setZero();
+        g(0) = o.w.dot(dQp * o.w), g(1) = o.w.dot(dQq * o.w);
+        g(Eigen::Index(2 + i)) = -1;
+        if (drift) {
+          g.segment<2>(c0 + col) = dc;
+          g.segment<2>(c0 + col + 2) = o.tau * dc;
+        } else {
+          g.segment<2>(c0) = dc;
+          g.segment<2>(c0 + 2) = std::cos(psi) * dc;
+          g.segment<2>(c0 + 4) = std::sin(psi) * dc;
+        }
+        J.noalias() += g * g.transpose() / (var * n2);
+      }
     }
   }
   oracle_b /= double(turns);
@@ -115,11 +124,12 @@ std::vector<Calibration> cramer_rao_draws(const Simulation& fitting, double nois
     cal.m = fitting.truth.m, cal.n = fitting.truth.n;
     const Eigen::VectorXd tc = t.tail(nc);
     if (drift) {
-      // The oracle's b (the mean of the true centres) and the mean of the
-      // centres' errors: the centres carry the drift, only their mean is b.
+      // The oracle's b (the mean of the true turn centres) and the mean of
+      // the turn centres' errors: the centres carry the drift, only their
+      // mean is b.
       Vec2 db = Vec2::Zero();
-      for (std::size_t i = 0; i < n; ++i) db += G[i] * tc;
-      cal.b = oracle_b + db / double(n);
+      for (const Eigen::Index col : turn_column) db += tc.segment<2>(col);
+      cal.b = oracle_b + db / double(turns);
     } else {
       cal.b = fitting.truth.b + tc.segment<2>(0);
       cal.m += tc.segment<2>(2), cal.n += tc.segment<2>(4);

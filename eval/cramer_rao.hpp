@@ -19,8 +19,10 @@ namespace magcal::eval {
 // with its own squared radius, and the centres
 // - without `drift`: c(psi) = b + m cos psi + n sin psi, which the capture
 //   then obeys exactly (b, m and n drawn);
-// - with `drift`: one free centre per set, b their mean as the oracle's
-//   (the mean of the true centres), m and n the truth's.
+// - with `drift`: each turn its own centre and its own linear drift within
+//   the turn (the simulator's random walk is linear inside a turn, and an
+//   estimator that does not know it must estimate it), b the mean of the
+//   turn centres as the oracle's, m and n the truth's.
 // Samples at or past `saturation` (> 0) carry no information and are left
 // out; outliers are not (so a lower bound). Empty when J is singular.
 // Deterministic in `seed`.

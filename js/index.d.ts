@@ -136,6 +136,8 @@ export interface AzimuthReport {
   turns: number;
   turnCentreSpread: number;
   centreStderr: Vec2;
+  /** Input units: the centre's motion from the set's first sample to its last; [0, 0] unless report.centreDrift.accepted. */
+  centreDrift: Vec2;
   predictedRollRmsDeg: number;
   /** Degrees: the largest roll error the azimuth offset causes at this azimuth when no heading is given; NaN without an offset model. */
   offsetRollErrorDeg: number;
@@ -167,6 +169,18 @@ export interface CalibrationReport {
   bFromOffsetModel: boolean;
   outputRadius: number;
   jointIterations: number;
+  /**
+   * The joint fit's test of the azimuth-offset model for its centres
+   * (docs/method.md, section 4); null when not tried (azimuths unknown,
+   * fewer than 5 or more than 64 sets, bias 'mean', or not the joint fit).
+   */
+  centreModel: { accepted: boolean; ratio: number; dof: number; limit: number } | null;
+  /**
+   * The joint fit's test of each set's centre drifting during the set
+   * (tried where centreModel is not accepted); accepted where the ratio
+   * exceeds the limit. Null when not tried.
+   */
+  centreDrift: { accepted: boolean; ratio: number; dof: number; limit: number } | null;
   /** The parsed text input's line counts; null when the sets did not come from text. */
   input: LineCounts | null;
   quality: { grade: string; reasons: string[] };

@@ -61,6 +61,7 @@ Error joint_shape(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
   if (!jr.ok()) return {jr.error.status, "joint fit: " + jr.error.message};
   rep.joint_iterations = jr.value.iterations;
   rep.centre_model = jr.value.centre_model;
+  rep.centre_drift = jr.value.centre_drift;
   for_each_index(n, total_samples(w), [&](std::size_t i) {
     AzimuthReport& a = rep.azimuths[i];
     const double r = jr.value.radii[i];
@@ -82,6 +83,7 @@ Error joint_shape(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
     a.radius = r;
     a.K = compensation_matrix(Qn, radius_for(o, r), o.k_form);
     a.b = jr.value.centres[i];
+    a.centre_drift = jr.value.drifts.empty() ? Vec2::Zero() : jr.value.drifts[i];
     ellipse_residuals(w.spans[i], a.ellipse, Vec2::Zero(), &a.rms_algebraic, &a.rms_geometric);
     w.raw_centres[i] = a.b;
     w.translated_centres[i] = a.b - a.translation;

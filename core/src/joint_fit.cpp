@@ -348,9 +348,13 @@ bool gauss_newton(const std::vector<JointSet>& sets, const JointFrames& fr, Join
 }
 
 Result<JointResult> finish(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t, int it,
-                           const CentreModelTest& test) {
+                           const CentreModelTest& test, const CentreModelTest& drift_test,
+                           const std::vector<Vec2>& drift) {
   JointResult r;
   r.centre_model = test;
+  r.centre_drift = drift_test;
+  if (drift_test.accepted)
+    for (const Vec2& v : drift) r.drifts.push_back(fr.s * v);
   r.shape = shape_of(t.p, t.q);
   r.iterations = it;
   for (std::size_t i = 0; i < sets.size(); ++i) {
@@ -384,32 +388,40 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
   // minimum and take a few steps.
   constexpr std::size_t kCoarse = 4096;
   int it = 0;
-  CentreModelTest test;
+  CentreModelTest test, drift_test;
+  std::vector<Vec2> drift(sets.size(), Vec2::Zero());
   if (largest > 2 * kCoarse) {
     JointFrames coarse = fr;
     coarse.w0.resize(sets.size());
+    coarse.t0.resize(sets.size());
     for (std::size_t i = 0; i < sets.size(); ++i) {
       std::vector<double>& c = coarse.w0[i];
-      c = strided_used(sets[i].points, mom[i].count(), kCoarse);
+      c = strided_used(sets[i].points, mom[i].count(), kCoarse, &coarse.t0[i]);
       for (std::size_t k = 0; k < c.size(); k += 2) {
         const Vec2 q = (Vec2(c[k], c[k + 1]) - fr.c0[i]) / fr.s;
         c[k] = q.x(), c[k + 1] = q.y();
       }
     }
     it += levenberg_marquardt(sets, coarse, t, max_iterations, false);
-    // The offset model is tested on the coarse samples; where it holds, the
-    // full-data passes refine the model's fit instead of the free one.
+    // The centre models are tested on the coarse samples; where one holds,
+    // the full-data passes refine its fit instead of the free one.
     if (refit_on_offset_model(sets, coarse, max_iterations, t, &test)) {
-      if (fit_on_offset_model(sets, fr, max_iterations, t, nullptr)) return finish(sets, fr, t, it, test);
+      if (fit_on_offset_model(sets, fr, max_iterations, true, t, nullptr))
+        return finish(sets, fr, t, it, test, drift_test, drift);
       test.accepted = false;
+    } else if (refit_with_centre_drift(sets, coarse, max_iterations, t, drift, &drift_test)) {
+      if (fit_with_centre_drift(sets, fr, max_iterations, true, t, drift))
+        return finish(sets, fr, t, it, test, drift_test, drift);
+      drift_test.accepted = false;
     }
     // From the coarse minimum, Gauss-Newton on all samples converges in a
     // few passes; a step that raises the cost sends it back to LM.
-    if (gauss_newton(sets, fr, t)) return finish(sets, fr, t, it, test);
+    if (gauss_newton(sets, fr, t)) return finish(sets, fr, t, it, test, drift_test, drift);
   }
   it += levenberg_marquardt(sets, fr, t, std::max(1, max_iterations - it), true);
-  refit_on_offset_model(sets, fr, max_iterations, t, &test);
-  return finish(sets, fr, t, it, test);
+  if (!refit_on_offset_model(sets, fr, max_iterations, t, &test))
+    refit_with_centre_drift(sets, fr, max_iterations, t, drift, &drift_test);
+  return finish(sets, fr, t, it, test, drift_test, drift);
 }
 
 }  // namespace magcal::detail

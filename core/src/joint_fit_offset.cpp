@@ -137,18 +137,10 @@ double minimise(const std::vector<JointSet>& sets, const JointFrames& fr, const 
   return cost;
 }
 
-// The 95% point of chi-square with k degrees of freedom (Wilson-Hilferty,
-// within 1% of the exact point for k >= 4).
-double chi2_95(int k) {
-  const double a = 2.0 / (9.0 * k);
-  const double c = 1 - a + 1.6448536269514722 * std::sqrt(a);
-  return k * c * c * c;
-}
-
 }  // namespace
 
-bool fit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations, JointParams& t,
-                         double* cost) {
+bool fit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations, bool near,
+                         JointParams& t, double* cost) {
   OffsetModel m;
   Vec6 beta;
   if (!model_of(sets, fr, &m) || !project(m, t.z, &beta)) return false;
@@ -157,6 +149,18 @@ bool fit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames& f
   x(0) = t.p, x(1) = t.q, x.segment<6>(2) = beta;
   for (std::size_t i = 0; i < n; ++i) x(8 + Eigen::Index(i)) = t.e[i];
   if (!valid(x)) return false;
+  if (near) {
+    auto system = [&](const VecX& at, MatX& A, VecX& g) {
+      JointSystem H;
+      const double c = accumulate(sets, fr, params_of(m, at), &H);
+      model_system(m, H, A, g);
+      return c;
+    };
+    if (!gauss_newton_dense(x, system, valid)) return false;
+    t = params_of(m, x);
+    if (cost) *cost = accumulate(sets, fr, t, nullptr);
+    return true;
+  }
   const double c = minimise(sets, fr, m, x, std::max(1, max_iterations));
   if (!std::isfinite(c)) return false;
   t = params_of(m, x);
@@ -176,7 +180,9 @@ bool refit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames&
   if (!(double(frame_samples_used(sets, fr)) > double(2 + 3 * n)) || !(noise > 0)) return false;
   JointParams on = t;
   double cost = 0;
-  if (!fit_on_offset_model(sets, fr, max_iterations, on, &cost)) return false;
+  if (!fit_on_offset_model(sets, fr, max_iterations, true, on, &cost) &&
+      !fit_on_offset_model(sets, fr, max_iterations, false, on, &cost))
+    return false;
   test->tried = true;
   test->dof = int(2 * n - 6);
   test->limit = chi2_95(test->dof);

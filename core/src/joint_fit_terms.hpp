@@ -2,6 +2,9 @@
 // its refit on the azimuth-offset model (joint_fit_offset.cpp). Not installed.
 #pragma once
 
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "internal.hpp"
@@ -31,7 +34,27 @@ struct JointFrames {
   // than the division: on an 800,000-sample capture its first-touch page
   // faults alone took about 45 ms on the 2-core test machine.
   std::vector<std::vector<double>> w0;
+  std::vector<std::vector<double>> t0;  // with w0: each coarse sample's set_time
 };
+
+// One sample's Sampson residual at w = x - centre (frame units) and its
+// gradient with respect to (p, q, centre.x, centre.y, e); NaN where the
+// conic's gradient vanishes. The maths of accumulate_set's inner loop, which
+// keeps its own copy in locals for speed.
+inline double sampson_terms(const Mat2& Q, double dr_dp, double dr_dq, double wx, double wy, double e,
+                            double grad[5]) {
+  const double gx = Q(0, 0) * wx + Q(0, 1) * wy, gy = Q(1, 0) * wx + Q(1, 1) * wy;
+  const double f = (wx * gx + wy * gy) - e;
+  const double n = std::sqrt(gx * gx + gy * gy);
+  if (!(n > 0)) return std::numeric_limits<double>::quiet_NaN();
+  const double rn = 1 / n, inv = 0.5 * rn, r = f * inv, fin = r * rn;
+  const double gpy = dr_dp * wy, gqqy = wx + dr_dq * wy;
+  const double gzx = -(Q(0, 0) * gx + Q(1, 0) * gy), gzy = -(Q(0, 1) * gx + Q(1, 1) * gy);
+  const double df[5] = {wx * wx + wy * gpy, wx * wy + wy * gqqy, -2 * gx, -2 * gy, -1};
+  const double dn[5] = {(gx * wx + gy * gpy) * rn, (gx * wy + gy * gqqy) * rn, gzx * rn, gzy * rn, 0};
+  for (int j = 0; j < 5; ++j) grad[j] = df[j] * inv - dn[j] * fin;
+  return r;
+}
 
 // The samples a pass over `fr` goes through, and of those the ones it uses
 // (the sets' masks).
@@ -42,15 +65,25 @@ std::size_t frame_samples_used(const std::vector<JointSet>& sets, const JointFra
 // Gauss-Newton system of the free model (a centre per set).
 double accumulate(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t, JointSystem* H);
 
+// The 95% point of chi-square with k degrees of freedom (Wilson-Hilferty,
+// within 1% of the exact point for k >= 2).
+inline double chi2_95(int k) {
+  const double a = 2.0 / (9.0 * k);
+  const double c = 1 - a + 1.6448536269514722 * std::sqrt(a);
+  return k * c * c * c;
+}
+
 // The noise variance (frame units squared) from the median of the squared
 // Sampson residuals: spikes the robust rounds left in do not inflate it.
 double robust_noise_variance(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t);
 
 // The minimum of the joint cost with every centre on the model, from `t`
 // (its centres first put on the model by least squares); `*cost` (may be
-// null) its cost. False, `t` unchanged, where the model cannot be fitted.
-bool fit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations, JointParams& t,
-                         double* cost);
+// null) its cost. `near`: `t` is the model's minimum on a subsample, so
+// undamped Gauss-Newton passes finish it (as the free fit's). False, `t`
+// unchanged, where the model cannot be fitted.
+bool fit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations, bool near,
+                         JointParams& t, double* cost);
 
 // Where the sets' azimuths are known and the free fit's centres follow
 // c(psi) = b + m cos psi + n sin psi within their noise, the fit with every
@@ -63,5 +96,52 @@ bool fit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames& f
 constexpr std::size_t kOffsetModelMaxSets = 64;
 bool refit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations,
                            JointParams& t, CentreModelTest* test);
+
+// Where the free fit's residuals show each set's centre moving during the
+// set (drift inside a turn, which a constant centre takes for shape), the
+// fit with set i's centre z_i + set_time v_i: 2 more parameters per set.
+// `t` (the free fit's minimum on `fr`) and `drift` (frame units, the motion
+// from the first sample to the last) are replaced by the drift model's
+// minimum when the likelihood ratio exceeds the 95% point of chi-square
+// with 2 n degrees of freedom; `*test` says what was found either way.
+// Needs 1 to kOffsetModelMaxSets sets, each a complete turn.
+bool refit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations,
+                             JointParams& t, std::vector<Vec2>& drift, CentreModelTest* test);
+// The drift model's minimum on `fr` from (`t`, `drift`), `near` as for
+// fit_on_offset_model; false, both unchanged, where it cannot be fitted.
+bool fit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations, bool near,
+                           JointParams& t, std::vector<Vec2>& drift);
+
+// Undamped Gauss-Newton from a start next to the minimum: `system(x, A, g)`
+// returns the cost and the normal equations at x. Convergence is linear
+// with a rate of about 1e-3 (see joint_fit.cpp's gauss_newton), so a step
+// below 1e-6 is taken without another pass: what is left is about 1e-9
+// relative, four orders below the statistical error of K on a million
+// samples, and a full-data pass saved (2 instead of 3 on 8 x 100,000).
+// False, x unchanged, when a step is large, leaves `valid` or raises the
+// cost.
+template <class System, class Valid>
+bool gauss_newton_dense(Eigen::VectorXd& x, System system, Valid valid) {
+  Eigen::MatrixXd A, An;
+  Eigen::VectorXd g, gn, cur = x;
+  double cost = system(cur, A, g);
+  for (int k = 0; k < 10; ++k) {
+    const Eigen::VectorXd step = A.ldlt().solve(-g);
+    if (!step.allFinite() || step.norm() > 1e-2 || !valid(cur + step)) return false;
+    if (step.norm() < 1e-6) {
+      cur += step;
+      break;
+    }
+    const double cn = system(cur + step, An, gn);
+    if (!(cn <= cost * (1 + 1e-9))) return false;
+    cur += step, cost = cn;
+    std::swap(A, An), std::swap(g, gn);
+  }
+  x = cur;
+  return true;
+}
+// The joint cost with set i's centre z_i + set_time v_i.
+double accumulate_with_drift(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t,
+                             const std::vector<Vec2>& drift);
 
 }  // namespace magcal::detail

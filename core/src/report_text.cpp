@@ -83,6 +83,14 @@ void summary_lines(std::string& out, const CalibrationReport& r) {
     add(out, "azimuth offset: m [ %.4f %.4f ], n [ %.4f %.4f ]\n", r.azimuth_offset.m(0), r.azimuth_offset.m(1),
         r.azimuth_offset.n(0), r.azimuth_offset.n(1));
   if (r.options.method == Method::joint) add(out, "joint iterations: %d\n", r.joint_iterations);
+  if (r.centre_model.tried)
+    add(out, "centres on the azimuth-offset model: %s (ratio %.1f, limit %.1f for %d degrees of freedom)\n",
+        r.centre_model.accepted ? "yes, the shape refitted on it" : "no, each set keeps its own", r.centre_model.ratio,
+        r.centre_model.limit, r.centre_model.dof);
+  if (r.centre_drift.tried)
+    add(out, "centres drifting during each set: %s (ratio %.1f, limit %.1f for %d degrees of freedom)\n",
+        r.centre_drift.accepted ? "yes, fitted with the drift" : "no", r.centre_drift.ratio, r.centre_drift.limit,
+        r.centre_drift.dof);
   add(out, "quality: %c\n", r.quality.grade);
   for (const std::string& reason : r.quality.reasons) {
     out += "  - ";

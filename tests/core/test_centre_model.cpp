@@ -4,7 +4,9 @@
 // taken (a better shape on noisy partial arcs).
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "evaluation.hpp"
 #include "helpers.hpp"
@@ -104,4 +106,96 @@ TEST_CASE("centre model: on noisy partial arcs the shape is better than the free
                                           << rows[1].nodrift.rms << " deg");
   CHECK(rows[1].k_shape < 0.8 * rows[0].k_shape);
   CHECK(rows[1].nodrift.rms < 0.97 * rows[0].nodrift.rms);
+}
+
+// The centre-drift model (each set's centre moving linearly over the set),
+// tried where the offset model is not taken.
+namespace {
+
+CalibrationReport report_of(const SimOptions& o, const CalibrationOptions& c = CalibrationOptions()) {
+  auto sim = simulate(o);
+  REQUIRE(sim.ok());
+  auto r = calibrate(test::inputs_of(sim.value), c);
+  REQUIRE_MESSAGE(r.ok(), r.error.message);
+  return r.value;
+}
+
+}  // namespace
+
+TEST_CASE("centre drift: taken where the centres drift within the turns, the drift measured") {
+  int accepted = 0;
+  double sq = 0, expected = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    SimOptions o = eight_turns(seed);
+    o.drift_per_turn = 20;
+    auto sim = simulate(o);
+    REQUIRE(sim.ok());
+    auto r = calibrate(test::inputs_of(sim.value), CalibrationOptions());
+    REQUIRE(r.ok());
+    const CalibrationReport& rep = r.value;
+    CAPTURE(seed);
+    CHECK_FALSE(rep.centre_model.accepted);
+    REQUIRE(rep.centre_drift.tried);
+    CHECK(rep.centre_drift.dof == 16);  // 2 per set
+    CHECK(rep.centre_drift.limit == doctest::Approx(26.30).epsilon(0.01));
+    if (!rep.centre_drift.accepted) continue;
+    ++accepted;
+    // Each turn's centre moves by S d, d the random walk's step over the
+    // turn (N(0, 20^2) per axis): E|S d|^2 = 400 |S|_F^2.
+    for (const auto& a : rep.azimuths) sq += a.centre_drift.squaredNorm(), expected += 400 * sim.value.truth.S.squaredNorm();
+  }
+  MESSAGE("reported centre motion RMS / expected: " << std::sqrt(sq / expected));
+  CHECK(std::sqrt(sq / expected) == doctest::Approx(1.0).epsilon(0.25));
+  CHECK(accepted >= 9);
+}
+
+TEST_CASE("centre drift: on steady centres refused at about its 95% level, the free fit kept") {
+  int accepted = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    SimOptions o = eight_turns(seed);
+    o.axial_coupling = Vec2(0.06, -0.04);
+    o.azimuths_deg = {0, 20, 40, 60, 80, 100, 120};  // bunched: the offset model may or may not hold
+    o.drift_per_turn = 0;
+    const CalibrationReport rep = report_of(o);
+    if (!rep.centre_drift.tried) continue;
+    accepted += rep.centre_drift.accepted;
+    if (!rep.centre_drift.accepted)
+      for (const auto& a : rep.azimuths) CHECK(a.centre_drift == Vec2::Zero());
+  }
+  // Binomial(20, 0.05): 3 or fewer in 98% of such suites.
+  CHECK(accepted <= 3);
+}
+
+TEST_CASE("centre drift: not tried on partial arcs or with spikes left in") {
+  SimOptions partial = eight_turns(4);
+  partial.drift_per_turn = 20;
+  partial.coverage_deg = 270;
+  CHECK_FALSE(report_of(partial).centre_drift.tried);
+  CalibrationOptions keep;
+  keep.reject_outliers = false;
+  SimOptions spiky = eight_turns(4);
+  spiky.drift_per_turn = 20;
+  spiky.outlier_fraction = 0.01;
+  CHECK_FALSE(report_of(spiky, keep).centre_drift.tried);
+}
+
+TEST_CASE("centre drift: on drifting turns the shape is close to the bound") {
+  // Rows of the evaluation: the default against the Cramer-Rao bound of the
+  // joint model with drift (eval/cramer_rao.hpp), 10 seeds.
+  std::vector<eval::MethodSpec> best_and_default;
+  for (const auto& m : eval::methods())
+    if (m.name == "best the data allow" || m.name == "joint robust (default)") best_and_default.push_back(m);
+  REQUIRE(best_and_default.size() == 2);
+  REQUIRE(best_and_default[0].name == "best the data allow");
+  std::vector<eval::Scenario> drifting;
+  for (const auto& s : eval::scenarios(false, /*no_coupling=*/true))
+    if (s.sim.drift_per_turn > 0) drifting.push_back(s);
+  REQUIRE(drifting.size() >= 3);
+  for (const auto& s : drifting) {
+    const auto rows = eval::run({s}, best_and_default, 10);
+    REQUIRE(rows.size() == 2);
+    CAPTURE(s.name);
+    MESSAGE(s.name << ": default/best held-out roll RMS " << rows[1].nodrift.rms / rows[0].nodrift.rms);
+    CHECK(rows[1].nodrift.rms < 1.05 * rows[0].nodrift.rms);
+  }
 }

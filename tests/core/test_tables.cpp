@@ -130,16 +130,27 @@ TEST_CASE("the report table walks every field once, groups null when absent, one
   CHECK(v.azimuth_entries == static_cast<int>(sim.sets.size()));
   std::size_t n = 0;
   const ReportField* f = report_fields(&n);
-  std::size_t leaves = 0;
+  // A null group is one entry, not its fields: without parsed text the
+  // input group; the centre-drift test, not tried where the centres follow
+  // the offset model (this capture).
+  auto null_group = [&](const std::string& field) {
+    const std::size_t dot = field.find('.');
+    return dot != std::string::npos &&
+           std::find(v.seen.begin(), v.seen.end(), field.substr(0, dot) + "=null") != v.seen.end();
+  };
+  CHECK(std::find(v.seen.begin(), v.seen.end(), "input=null") != v.seen.end());
+  CHECK(std::find(v.seen.begin(), v.seen.end(), "centre_drift=null") != v.seen.end());
+  CHECK(r.value.centre_model.accepted);
+  std::size_t entries = 0;
   std::set<std::string> names;
   for (std::size_t i = 0; i < n; ++i) {
     CHECK(names.insert(f[i].name).second);
-    if (f[i].kind != FieldKind::group && f[i].kind != FieldKind::sets && std::string(f[i].name).rfind("input.", 0) != 0)
-      ++leaves;
+    const bool leaf = f[i].kind != FieldKind::group && f[i].kind != FieldKind::sets;
+    if (leaf && !null_group(f[i].name)) ++entries;
+    if (f[i].kind == FieldKind::group && std::find(v.seen.begin(), v.seen.end(), std::string(f[i].name) + "=null") != v.seen.end())
+      ++entries;
   }
-  // Without parsed text the input group is one null, not its fields.
-  CHECK(std::find(v.seen.begin(), v.seen.end(), "input=null") != v.seen.end());
-  CHECK(v.seen.size() == leaves + 1);
+  CHECK(v.seen.size() == entries);
   CHECK(std::string(f[n - 1].name) == "azimuths");
   bool per_azimuth = false;
   CHECK(find_report_field("coverage_deg", &per_azimuth) != nullptr);

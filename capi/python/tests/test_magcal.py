@@ -169,8 +169,8 @@ def test_new_path_equals_previous_path_to_the_last_digit(name):
 def test_the_bundled_capture_gives_the_native_clis_calibration():
     cal = magcal.calibrate(magcal.group_by_azimuth(magcal.read(os.path.join(DATA, "capture.csv"))))
     # magcal calibrate examples/data/capture.csv --json (K and b as printed with 17 digits)
-    assert cal.K.tolist() == [[0.9366205047892822, -0.11194443897749448], [-0.11194443897749447, 1.0810478227206675]]
-    assert cal.b.tolist() == [1499.741330683996, -899.3793445088121]
+    assert cal.K.tolist() == [[0.9367103250187293, -0.11181964392316339], [-0.1118196439231634, 1.0809143507058687]]
+    assert cal.b.tolist() == [1499.5636748034565, -899.3794698349446]
 
 
 def test_grouping_interleaved_nan_and_labelled_azimuths():

@@ -92,17 +92,24 @@ struct AzimuthReport {
   Coverage coverage;
   double turn_centre_spread = 0;  // RMS distance of per-turn centres from their mean (turns >= 2)
   Vec2 centre_stderr{0, 0};       // standard error of this azimuth's centre
+  Vec2 centre_drift{0, 0};        // the centre's motion from the set's first sample to its last (report.centre_drift accepted; else 0)
   double predicted_roll_rms_deg = 0;  // roll error the centre's uncertainty predicts
 };
 
-// The joint fit's test of the azimuth-offset model for its centres: where
-// the sets' centres follow c(psi) = b + m cos psi + n sin psi within their
-// noise, the shape is refitted with every centre on it (docs/method.md).
+// One of the joint fit's tests of a model for its centres against the free
+// fit (a constant centre per set), by the likelihood ratio of the two nested
+// fits (docs/method.md, section 4):
+// - centre_model: the centres on c(psi) = b + m cos psi + n sin psi (joint
+//   fit, azimuths known, 5 to 64 sets, bias not mean); accepted where the
+//   ratio is at most the limit (the centres follow it within their noise);
+// - centre_drift: each set's centre moving linearly over the set (joint
+//   fit, 1 to 64 sets, tried where the first is not accepted); accepted
+//   where the ratio exceeds the limit (the drift is real).
 struct CentreModelTest {
-  bool tried = false;     // joint fit, azimuths known, 5 to 64 sets, the model identifiable
-  bool accepted = false;  // the centres are the model's
-  double ratio = 0;       // likelihood ratio: (cost on the model - free cost) / noise variance
-  int dof = 0;            // its degrees of freedom, 2 sets - 6
+  bool tried = false;
+  bool accepted = false;  // the fit is the model's
+  double ratio = 0;       // |cost difference| over the residuals' robust noise variance
+  int dof = 0;            // its degrees of freedom: 2 sets - 6, or 2 sets
   double limit = 0;       // the 95% point of chi-square with dof degrees of freedom
 };
 
@@ -154,6 +161,7 @@ struct CalibrationReport {
   Quality quality;
   int joint_iterations = 0;
   CentreModelTest centre_model;
+  CentreModelTest centre_drift;
   // The text input the sets came from, when the caller parsed one (the
   // grade counts its rejected share); input_known false otherwise.
   bool input_known = false;

@@ -1,0 +1,236 @@
+// The joint fit with each set's centre drifting linearly over the set (see
+// joint_fit_terms.hpp). Parameters: p, q, then per set (z.x, z.y, e, v.x,
+// v.y), z the centre at the set's middle and v its motion from the first
+// sample to the last; dense, since it is used for at most
+// kOffsetModelMaxSets sets.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "joint_fit_terms.hpp"
+#include "magcal/coverage.hpp"
+#include "parallel.hpp"
+
+namespace magcal::detail {
+
+namespace {
+
+using MatX = Eigen::MatrixXd;
+using VecX = Eigen::VectorXd;
+constexpr int kPerSet = 5;
+// Mean square over robust variance: about 1 for Gaussian noise, 0.6 for
+// uniform (quantisation), hundreds with a spike left in.
+constexpr double kHeavyTail = 2;
+
+struct DriftTerms {
+  double cost = 0;
+  double h[7][7] = {};
+  double g[7] = {};
+};
+
+Eigen::Index base_of(std::size_t i) { return 2 + kPerSet * Eigen::Index(i); }
+
+// Set i's cost and (with `system`) its 7x7 Gauss-Newton terms over
+// (p, q, z.x, z.y, e, v.x, v.y).
+void drift_set_terms(const JointSet& set, std::size_t i, const JointFrames& fr, const VecX& x, bool system,
+                     DriftTerms& out) {
+  const double p = x(0), q = x(1);
+  const Mat2 Q = shape_of(p, q);
+  const double dr_dp = -(1 + q * q) / (p * p), dr_dq = 2 * q / p;
+  const Eigen::Index b = base_of(i);
+  const double zx = x(b), zy = x(b + 1), e = x(b + 2), vx = x(b + 3), vy = x(b + 4);
+  // Accumulated in locals, written out once: through `out` the compiler
+  // keeps every term in memory (about 8x slower per sample).
+  double cost = 0, h[7][7] = {}, gl[7] = {};
+  auto sample = [&](double w0x, double w0y, double tau) __attribute__((always_inline)) {
+    double grad[7];
+    const double r = sampson_terms(Q, dr_dp, dr_dq, w0x - zx - tau * vx, w0y - zy - tau * vy, e, grad);
+    if (!std::isfinite(r)) return;
+    cost += r * r;
+    if (!system) return;
+    grad[5] = tau * grad[2], grad[6] = tau * grad[3];
+    for (int a = 0; a < 7; ++a) {
+      gl[a] += grad[a] * r;
+      for (int c = a; c < 7; ++c) h[a][c] += grad[a] * grad[c];
+    }
+  };
+  if (!fr.w0.empty()) {
+    const std::vector<double>& w0 = fr.w0[i];
+    const std::vector<double>& t0 = fr.t0[i];
+    for (std::size_t k = 0; k < t0.size(); ++k) sample(w0[2 * k], w0[2 * k + 1], t0[k]);
+  } else {
+    const PointSpan& pts = set.points;
+    const double cx = fr.c0[i].x(), cy = fr.c0[i].y(), sc = fr.s;
+    for (std::size_t k = 0; k < pts.count; ++k)
+      if (pts.used(k)) sample((pts.xy[2 * k] - cx) / sc, (pts.xy[2 * k + 1] - cy) / sc, set_time(k, pts.count));
+  }
+  out.cost = cost;
+  if (!system) return;
+  for (int a = 0; a < 7; ++a) {
+    out.g[a] = gl[a];
+    for (int c = a; c < 7; ++c) out.h[a][c] = h[a][c];
+  }
+}
+
+// The cost and, with `A`, the dense Gauss-Newton system (the sets' terms
+// summed in set order: the same bits on any number of threads).
+double drift_system(const std::vector<JointSet>& sets, const JointFrames& fr, const VecX& x, MatX* A, VecX* g) {
+  const std::size_t n = sets.size();
+  std::vector<DriftTerms> terms(n);
+  for_each_index(n, frame_samples(sets, fr), [&](std::size_t i) { drift_set_terms(sets[i], i, fr, x, A != nullptr, terms[i]); });
+  double cost = 0;
+  for (const DriftTerms& t : terms) cost += t.cost;
+  if (!A) return cost;
+  A->setZero(x.size(), x.size());
+  g->setZero(x.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Index b = base_of(i);
+    const Eigen::Index idx[7] = {0, 1, b, b + 1, b + 2, b + 3, b + 4};
+    for (int a = 0; a < 7; ++a) {
+      (*g)(idx[a]) += terms[i].g[a];
+      for (int c = a; c < 7; ++c) {
+        (*A)(idx[a], idx[c]) += terms[i].h[a][c];
+        if (a != c) (*A)(idx[c], idx[a]) += terms[i].h[a][c];
+      }
+    }
+  }
+  return cost;
+}
+
+VecX params_of(const JointParams& t, const std::vector<Vec2>& drift) {
+  VecX x(base_of(t.z.size()));
+  x(0) = t.p, x(1) = t.q;
+  for (std::size_t i = 0; i < t.z.size(); ++i) {
+    const Eigen::Index b = base_of(i);
+    x(b) = t.z[i].x(), x(b + 1) = t.z[i].y(), x(b + 2) = t.e[i], x(b + 3) = drift[i].x(), x(b + 4) = drift[i].y();
+  }
+  return x;
+}
+
+void unpack(const VecX& x, JointParams& t, std::vector<Vec2>& drift) {
+  t.p = x(0), t.q = x(1);
+  for (std::size_t i = 0; i < t.z.size(); ++i) {
+    const Eigen::Index b = base_of(i);
+    t.z[i] = Vec2(x(b), x(b + 1)), t.e[i] = x(b + 2), drift[i] = Vec2(x(b + 3), x(b + 4));
+  }
+}
+
+bool valid(const VecX& x, std::size_t n) {
+  if (!x.allFinite() || !(x(0) > 0)) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(x(base_of(i) + 2) > 0)) return false;
+  return true;
+}
+
+// Levenberg-Marquardt, then Gauss-Newton polish (as the free fit).
+double minimise(const std::vector<JointSet>& sets, const JointFrames& fr, VecX& x, int max_iterations) {
+  MatX A, An;
+  VecX g, gn;
+  double cost = drift_system(sets, fr, x, &A, &g);
+  double lambda = 1e-3;
+  for (int it = 0; it < max_iterations; ++it) {
+    bool improved = false, done = false;
+    for (int tries = 0; tries < 12 && !improved; ++tries) {
+      MatX D = A;
+      D.diagonal() += lambda * A.diagonal().cwiseMax(1e-12);
+      const VecX step = D.ldlt().solve(-g);
+      const VecX xn = x + step;
+      if (!step.allFinite() || !valid(xn, sets.size())) { lambda *= 8; continue; }
+      const double cn = drift_system(sets, fr, xn, &An, &gn);
+      if (cn <= cost) {
+        done = step.norm() < 1e-10;
+        x = xn, cost = cn;
+        std::swap(A, An), std::swap(g, gn);
+        lambda = std::max(lambda / 4, 1e-12);
+        improved = true;
+      } else {
+        lambda *= 8;
+      }
+    }
+    if (!improved || done) break;
+  }
+  for (int k = 0; k < 6; ++k) {
+    const VecX step = A.ldlt().solve(-g);
+    if (!step.allFinite() || step.norm() > 1e-6 || !valid(x + step, sets.size())) break;
+    x += step;
+    cost = drift_system(sets, fr, x, &A, &g);
+    if (step.norm() < 1e-15) break;
+  }
+  return cost;
+}
+
+// Every set holds a complete turn around the free fit's ellipse. On a
+// partial arc a linear drift of the centre along the arc is all but the same
+// curve as a change of shape, so the drift model would trade one for the
+// other (with coloured noise its test is also too lenient there).
+bool full_turns(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t) {
+  const Mat2 Q = shape_of(t.p, t.q);
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    Ellipse e;
+    e.centre = fr.c0[i] + fr.s * t.z[i];
+    e.Q = Q / (fr.s * fr.s * t.e[i]);
+    if (measure_coverage(sets[i].points, e).turns < 1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool fit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations, bool near,
+                           JointParams& t, std::vector<Vec2>& drift) {
+  if (sets.empty() || sets.size() > kOffsetModelMaxSets || drift.size() != sets.size()) return false;
+  VecX x = params_of(t, drift);
+  const std::size_t n = sets.size();
+  if (!valid(x, n)) return false;
+  if (near) {
+    auto system = [&](const VecX& at, MatX& A, VecX& g) { return drift_system(sets, fr, at, &A, &g); };
+    if (!gauss_newton_dense(x, system, [n](const VecX& at) { return valid(at, n); })) return false;
+    unpack(x, t, drift);
+    return true;
+  }
+  const double cost = minimise(sets, fr, x, std::max(1, max_iterations));
+  if (!std::isfinite(cost) || !valid(x, sets.size())) return false;
+  unpack(x, t, drift);
+  return true;
+}
+
+bool refit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations,
+                             JointParams& t, std::vector<Vec2>& drift, CentreModelTest* test) {
+  *test = CentreModelTest();
+  const std::size_t n = sets.size();
+  if (n == 0 || n > kOffsetModelMaxSets) return false;
+  if (!full_turns(sets, fr, t)) return false;
+  const double noise = robust_noise_variance(sets, fr, t);
+  if (!(double(frame_samples_used(sets, fr)) > double(kPerSet * n + 2)) || !(noise > 0)) return false;
+  const double free_cost = accumulate(sets, fr, t, nullptr);
+  const double used = double(frame_samples_used(sets, fr));
+  // Spikes the outlier rounds left in make the residuals heavy-tailed (their
+  // mean square far above the robust variance), and any added freedom then
+  // buys a large drop in cost by bending towards them: no test there.
+  if (free_cost / (used - double(3 * n + 2)) > kHeavyTail * noise) return false;
+  JointParams on = t;
+  std::vector<Vec2> v(n, Vec2::Zero());
+  // From the free minimum (v = 0) the drift model's minimum is usually a
+  // few Gauss-Newton steps away; LM where it is not.
+  if (!fit_with_centre_drift(sets, fr, max_iterations, true, on, v) &&
+      !fit_with_centre_drift(sets, fr, max_iterations, false, on, v))
+    return false;
+  const double cost = accumulate_with_drift(sets, fr, on, v);
+  test->tried = true;
+  test->dof = int(2 * n);
+  test->limit = chi2_95(test->dof);
+  // The drift model holds the free fit (v = 0): its cost can only be lower,
+  // and the difference over the noise variance is chi-square with 2 n
+  // degrees of freedom where the centres do not drift.
+  test->ratio = std::max(0.0, free_cost - cost) / noise;
+  test->accepted = test->ratio > test->limit;
+  if (test->accepted) t = on, drift = v;
+  return test->accepted;
+}
+
+double accumulate_with_drift(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t,
+                             const std::vector<Vec2>& drift) {
+  return drift_system(sets, fr, params_of(t, drift), nullptr, nullptr);
+}
+
+}  // namespace magcal::detail
