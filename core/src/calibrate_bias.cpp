@@ -41,12 +41,13 @@ TurnStatistics turn_statistics(const PointSpan& p, const Ellipse& e, FitMethod f
   return ts;
 }
 
-// (1.4826 median |d|)^2 of the used samples' Sampson distances d.
-double robust_residual_ms(const PointSpan& p, const Ellipse& e, const Vec2& shift) {
+// (1.4826 median |d|)^2 of the used samples' Sampson distances d, about
+// the centre moving by `drift` over the set (AzimuthReport::centre_drift).
+double robust_residual_ms(const PointSpan& p, const Ellipse& e, const Vec2& shift, const Vec2& drift) {
   std::vector<double> d;
   d.reserve(p.count);
   for (std::size_t i = 0; i < p.count; ++i)
-    if (p.used(i)) d.push_back(std::abs(sampson_distance(e, p.at(i) + shift)));
+    if (p.used(i)) d.push_back(std::abs(sampson_distance(e, p.at(i) + shift - set_time(i, p.count) * drift)));
   if (d.size() < 6) return 0;
   std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
   const double s = 1.4826 * d[d.size() / 2];
@@ -137,7 +138,8 @@ Error choose_bias(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
   w.turns.resize(n);
   for_each_index(n, total_samples(w), [&](std::size_t i) {
     w.turns[i] = turn_statistics(w.spans[i], w.first[i].ellipse, o.fit, o.max_iterations);
-    w.turns[i].robust_ms = robust_residual_ms(w.spans[i], rep.azimuths[i].ellipse, sample_shift(o, rep.azimuths[i]));
+    w.turns[i].robust_ms = robust_residual_ms(w.spans[i], rep.azimuths[i].ellipse, sample_shift(o, rep.azimuths[i]),
+                                             rep.azimuths[i].centre_drift);
     spreads[i] = rep.azimuths[i].turn_centre_spread = w.turns[i].spread;
     // The calibrated radius of this azimuth (the same as output_radius's terms).
     radius2[i] = (rep.K * rep.azimuths[i].ellipse.Q.inverse() * rep.K.transpose()).trace() / 2;

@@ -84,7 +84,8 @@ Error joint_shape(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
     a.K = compensation_matrix(Qn, radius_for(o, r), o.k_form);
     a.b = jr.value.centres[i];
     a.centre_drift = jr.value.drifts.empty() ? Vec2::Zero() : jr.value.drifts[i];
-    ellipse_residuals(w.spans[i], a.ellipse, Vec2::Zero(), &a.rms_algebraic, &a.rms_geometric);
+    // About the moving centre where the fit found it drifting: the noise, not the drift.
+    ellipse_residuals(w.spans[i], a.ellipse, Vec2::Zero(), &a.rms_algebraic, &a.rms_geometric, a.centre_drift);
     w.raw_centres[i] = a.b;
     w.translated_centres[i] = a.b - a.translation;
   });

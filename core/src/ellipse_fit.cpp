@@ -5,6 +5,8 @@
 #include <cstring>
 #include <string>
 
+#include "internal.hpp"
+
 namespace magcal {
 namespace {
 
@@ -153,14 +155,18 @@ double sampson_distance(const Ellipse& e, const Vec2& p) {
   return n > 0 ? f / (2 * n) : 0.0;
 }
 
-void ellipse_residuals(const PointSpan& p, const Ellipse& e, const Vec2& shift, double* rms_alg, double* rms_geo) {
+void ellipse_residuals(const PointSpan& p, const Ellipse& e, const Vec2& shift, double* rms_alg, double* rms_geo,
+                       const Vec2& drift) {
   // Squared Sampson distance f^2 / (4 |Q w|^2) needs no square root per sample.
   double sa = 0, sg = 0, n = 0;
   const double cx = e.centre.x() - shift.x(), cy = e.centre.y() - shift.y();
   const double q11 = e.Q(0, 0), q12 = e.Q(0, 1), q22 = e.Q(1, 1);
+  const bool drifting = drift != Vec2::Zero();
   for (std::size_t i = 0; i < p.count; ++i) {
     const double wt = p.excluded == nullptr || p.excluded[i] == 0 ? 1.0 : 0.0;
-    const double wx = wt != 0 ? p.xy[2 * i] - cx : 1.0, wy = wt != 0 ? p.xy[2 * i + 1] - cy : 0.0;
+    const double tau = drifting ? detail::set_time(i, p.count) : 0.0;
+    const double ux = drifting ? cx + tau * drift.x() : cx, uy = drifting ? cy + tau * drift.y() : cy;
+    const double wx = wt != 0 ? p.xy[2 * i] - ux : 1.0, wy = wt != 0 ? p.xy[2 * i + 1] - uy : 0.0;
     const double gx = q11 * wx + q12 * wy, gy = q12 * wx + q22 * wy;
     const double f = wx * gx + wy * gy - 1;
     const double g2 = gx * gx + gy * gy;

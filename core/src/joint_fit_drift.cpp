@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dense_least_squares.hpp"
 #include "joint_fit_terms.hpp"
 #include "magcal/coverage.hpp"
 #include "parallel.hpp"
@@ -122,43 +123,6 @@ bool valid(const VecX& x, std::size_t n) {
   return true;
 }
 
-// Levenberg-Marquardt, then Gauss-Newton polish (as the free fit).
-double minimise(const std::vector<JointSet>& sets, const JointFrames& fr, VecX& x, int max_iterations) {
-  MatX A, An;
-  VecX g, gn;
-  double cost = drift_system(sets, fr, x, &A, &g);
-  double lambda = 1e-3;
-  for (int it = 0; it < max_iterations; ++it) {
-    bool improved = false, done = false;
-    for (int tries = 0; tries < 12 && !improved; ++tries) {
-      MatX D = A;
-      D.diagonal() += lambda * A.diagonal().cwiseMax(1e-12);
-      const VecX step = D.ldlt().solve(-g);
-      const VecX xn = x + step;
-      if (!step.allFinite() || !valid(xn, sets.size())) { lambda *= 8; continue; }
-      const double cn = drift_system(sets, fr, xn, &An, &gn);
-      if (cn <= cost) {
-        done = step.norm() < 1e-10;
-        x = xn, cost = cn;
-        std::swap(A, An), std::swap(g, gn);
-        lambda = std::max(lambda / 4, 1e-12);
-        improved = true;
-      } else {
-        lambda *= 8;
-      }
-    }
-    if (!improved || done) break;
-  }
-  for (int k = 0; k < 6; ++k) {
-    const VecX step = A.ldlt().solve(-g);
-    if (!step.allFinite() || step.norm() > 1e-6 || !valid(x + step, sets.size())) break;
-    x += step;
-    cost = drift_system(sets, fr, x, &A, &g);
-    if (step.norm() < 1e-15) break;
-  }
-  return cost;
-}
-
 // Every set holds a complete turn around the free fit's ellipse. On a
 // partial arc a linear drift of the centre along the arc is all but the same
 // curve as a change of shape, so the drift model would trade one for the
@@ -182,14 +146,14 @@ bool fit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrames&
   VecX x = params_of(t, drift);
   const std::size_t n = sets.size();
   if (!valid(x, n)) return false;
+  const DenseSystem system = [&](const VecX& at, MatX* A, VecX* g) { return drift_system(sets, fr, at, A, g); };
+  const DenseValid inside = [n](const VecX& at) { return valid(at, n); };
   if (near) {
-    auto system = [&](const VecX& at, MatX& A, VecX& g) { return drift_system(sets, fr, at, &A, &g); };
-    if (!gauss_newton_dense(x, system, [n](const VecX& at) { return valid(at, n); })) return false;
-    unpack(x, t, drift);
-    return true;
+    if (!gauss_newton_dense(system, inside, x)) return false;
+  } else {
+    const double cost = levenberg_marquardt_dense(system, inside, x, std::max(1, max_iterations));
+    if (!std::isfinite(cost) || !valid(x, n)) return false;
   }
-  const double cost = minimise(sets, fr, x, std::max(1, max_iterations));
-  if (!std::isfinite(cost) || !valid(x, sets.size())) return false;
   unpack(x, t, drift);
   return true;
 }

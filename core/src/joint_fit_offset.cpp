@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dense_least_squares.hpp"
 #include "joint_fit_terms.hpp"
 
 namespace magcal::detail {
@@ -44,14 +45,21 @@ bool model_of(const std::vector<JointSet>& sets, const JointFrames& fr, OffsetMo
 }
 
 // beta from centres z by least squares; false where the azimuths do not
-// separate b, m and n.
+// separate b, m and n. The x and y rows of G share one regressor
+// u = (1, cos psi, sin psi), so the normal equations are two 3x3 systems
+// with the same Gram matrix W = sum u u^T.
 bool project(const OffsetModel& m, const std::vector<Vec2>& z, Vec6* beta) {
-  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
-  Vec6 r = Vec6::Zero();
-  for (std::size_t i = 0; i < m.G.size(); ++i) A += m.G[i].transpose() * m.G[i], r += m.G[i].transpose() * (z[i] - m.d[i]);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(A);
-  if (es.info() != Eigen::Success || !(es.eigenvalues()(0) > 1e-3 * es.eigenvalues()(5))) return false;
-  *beta = A.ldlt().solve(r);
+  Eigen::Matrix3d W = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 3, 2> r = Eigen::Matrix<double, 3, 2>::Zero();
+  for (std::size_t i = 0; i < m.G.size(); ++i) {
+    const Eigen::Vector3d u(m.G[i](0, 0), m.G[i](0, 2), m.G[i](0, 4));
+    W += u * u.transpose(), r += u * (z[i] - m.d[i]).transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(W, Eigen::EigenvaluesOnly);
+  if (!(es.eigenvalues()(0) > 1e-3 * es.eigenvalues()(2))) return false;
+  const Eigen::Matrix<double, 3, 2> x = W.inverse() * r;
+  for (int k = 0; k < 3; ++k) (*beta)(2 * k) = x(k, 0), (*beta)(2 * k + 1) = x(k, 1);
   return beta->allFinite();
 }
 
@@ -95,48 +103,6 @@ bool valid(const VecX& x) {
   return true;
 }
 
-// Levenberg-Marquardt on the model's parameters, then Gauss-Newton polish
-// (as the free fit: stop on the step, not on a flat cost).
-double minimise(const std::vector<JointSet>& sets, const JointFrames& fr, const OffsetModel& m, VecX& x,
-                int max_iterations) {
-  JointSystem H, Hn;
-  MatX A;
-  VecX g;
-  double cost = accumulate(sets, fr, params_of(m, x), &H);
-  double lambda = 1e-3;
-  for (int it = 0; it < max_iterations; ++it) {
-    model_system(m, H, A, g);
-    bool improved = false, done = false;
-    for (int tries = 0; tries < 12 && !improved; ++tries) {
-      MatX D = A;
-      D.diagonal() += lambda * A.diagonal().cwiseMax(1e-12);
-      const VecX step = D.ldlt().solve(-g);
-      const VecX xn = x + step;
-      if (!step.allFinite() || !valid(xn)) { lambda *= 8; continue; }
-      const double cn = accumulate(sets, fr, params_of(m, xn), &Hn);
-      if (cn <= cost) {
-        done = step.norm() < 1e-10;
-        x = xn, cost = cn;
-        std::swap(H, Hn);
-        lambda = std::max(lambda / 4, 1e-12);
-        improved = true;
-      } else {
-        lambda *= 8;
-      }
-    }
-    if (!improved || done) break;
-  }
-  for (int k = 0; k < 6; ++k) {
-    model_system(m, H, A, g);
-    const VecX step = A.ldlt().solve(-g);
-    if (!step.allFinite() || step.norm() > 1e-6 || !valid(x + step)) break;
-    x += step;
-    cost = accumulate(sets, fr, params_of(m, x), &H);
-    if (step.norm() < 1e-15) break;
-  }
-  return cost;
-}
-
 }  // namespace
 
 bool fit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations, bool near,
@@ -149,19 +115,20 @@ bool fit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames& f
   x(0) = t.p, x(1) = t.q, x.segment<6>(2) = beta;
   for (std::size_t i = 0; i < n; ++i) x(8 + Eigen::Index(i)) = t.e[i];
   if (!valid(x)) return false;
+  const DenseSystem system = [&](const VecX& at, MatX* A, VecX* g) {
+    if (!A) return accumulate(sets, fr, params_of(m, at), nullptr);
+    JointSystem H;
+    const double c = accumulate(sets, fr, params_of(m, at), &H);
+    model_system(m, H, *A, *g);
+    return c;
+  };
   if (near) {
-    auto system = [&](const VecX& at, MatX& A, VecX& g) {
-      JointSystem H;
-      const double c = accumulate(sets, fr, params_of(m, at), &H);
-      model_system(m, H, A, g);
-      return c;
-    };
-    if (!gauss_newton_dense(x, system, valid)) return false;
+    if (!gauss_newton_dense(system, valid, x)) return false;
     t = params_of(m, x);
     if (cost) *cost = accumulate(sets, fr, t, nullptr);
     return true;
   }
-  const double c = minimise(sets, fr, m, x, std::max(1, max_iterations));
+  const double c = levenberg_marquardt_dense(system, valid, x, std::max(1, max_iterations));
   if (!std::isfinite(c)) return false;
   t = params_of(m, x);
   if (cost) *cost = c;

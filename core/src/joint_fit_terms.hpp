@@ -112,34 +112,6 @@ bool refit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrame
 bool fit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations, bool near,
                            JointParams& t, std::vector<Vec2>& drift);
 
-// Undamped Gauss-Newton from a start next to the minimum: `system(x, A, g)`
-// returns the cost and the normal equations at x. Convergence is linear
-// with a rate of about 1e-3 (see joint_fit.cpp's gauss_newton), so a step
-// below 1e-6 is taken without another pass: what is left is about 1e-9
-// relative, four orders below the statistical error of K on a million
-// samples, and a full-data pass saved (2 instead of 3 on 8 x 100,000).
-// False, x unchanged, when a step is large, leaves `valid` or raises the
-// cost.
-template <class System, class Valid>
-bool gauss_newton_dense(Eigen::VectorXd& x, System system, Valid valid) {
-  Eigen::MatrixXd A, An;
-  Eigen::VectorXd g, gn, cur = x;
-  double cost = system(cur, A, g);
-  for (int k = 0; k < 10; ++k) {
-    const Eigen::VectorXd step = A.ldlt().solve(-g);
-    if (!step.allFinite() || step.norm() > 1e-2 || !valid(cur + step)) return false;
-    if (step.norm() < 1e-6) {
-      cur += step;
-      break;
-    }
-    const double cn = system(cur + step, An, gn);
-    if (!(cn <= cost * (1 + 1e-9))) return false;
-    cur += step, cost = cn;
-    std::swap(A, An), std::swap(g, gn);
-  }
-  x = cur;
-  return true;
-}
 // The joint cost with set i's centre z_i + set_time v_i.
 double accumulate_with_drift(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t,
                              const std::vector<Vec2>& drift);

@@ -357,9 +357,19 @@ void predict_error(CalibrationReport& rep, const std::vector<EllipseUncertainty>
   // drift per turn.
   // The drift per turn (a random walk's step, 2-D): from the spread of a
   // set's own turns where it has several (about 2/3 of a step's variance
-  // per axis for three turns), else from the scatter between one-turn sets
-  // (a set's centre is 1.25 steps' variance away from the start).
-  const double step2 = s.turn_var > 0 ? 1.5 * s.turn_var : s.tau2 / 1.25;
+  // per axis for three turns); else, where the joint fit found the centres
+  // drifting within their sets, from that motion (one turn's step per
+  // set); else from the scatter between one-turn sets (a set's centre is
+  // 1.25 steps' variance away from the start), which also holds whatever
+  // the centre model leaves unexplained.
+  double step2 = s.tau2 / 1.25;
+  if (s.turn_var > 0) {
+    step2 = 1.5 * s.turn_var;
+  } else if (rep.centre_drift.accepted && n > 0) {
+    double v2 = 0;
+    for (const AzimuthReport& a : rep.azimuths) v2 += a.centre_drift.squaredNorm();
+    step2 = v2 / double(2 * n);
+  }
   const double drift_turn = std::sqrt(2 * step2);
   const double lag = r > 0 ? 0.1 * drift_turn * std::sqrt(std::abs(rep.K.determinant())) / r : 0;
   rep.predicted_tracker_rms_deg = std::sqrt(1.5 * noise_var + k_var + lag * lag) * kDeg;

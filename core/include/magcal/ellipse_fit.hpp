@@ -69,9 +69,12 @@ struct EllipseUncertainty {
 };
 EllipseUncertainty ellipse_uncertainty(const PointSpan& points, const Ellipse& e, const Vec2& shift);
 
-// Residual statistics of an ellipse against samples (+ shift).
+// Residual statistics of an ellipse against samples (+ shift). With `drift`
+// the centre moves linearly by that much (input units) from the first
+// sample to the last, as AzimuthReport::centre_drift; e.centre is where it
+// is at the middle of the span.
 void ellipse_residuals(const PointSpan& points, const Ellipse& e, const Vec2& shift,
-                       double* rms_algebraic, double* rms_geometric);
+                       double* rms_algebraic, double* rms_geometric, const Vec2& drift = Vec2::Zero());
 
 // Sampson distance of one point from an ellipse (input units, signed).
 double sampson_distance(const Ellipse& e, const Vec2& p);
