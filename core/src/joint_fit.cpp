@@ -105,25 +105,28 @@ std::size_t frame_samples_used(const std::vector<JointSet>& sets, const JointFra
   return used;
 }
 
-double robust_noise_variance(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t) {
+double robust_noise_variance(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t,
+                             const std::vector<Vec2>* drift) {
   const Mat2 Q = shape_of(t.p, t.q);
   std::vector<double> r2;
   r2.reserve(frame_samples_used(sets, fr));
   for (std::size_t i = 0; i < sets.size(); ++i) {
-    const Vec2 z = t.z[i];
-    auto sample = [&](double w0x, double w0y) {
-      const Vec2 w(w0x - z.x(), w0y - z.y()), g = Q * w;
+    const Vec2 z = t.z[i], v = drift ? (*drift)[i] : Vec2::Zero();
+    auto sample = [&](double w0x, double w0y, double tau) {
+      const Vec2 w(w0x - z.x() - tau * v.x(), w0y - z.y() - tau * v.y()), g = Q * w;
       const double n = g.norm();
       if (n > 0) r2.push_back(std::pow((w.dot(g) - t.e[i]) * 0.5 / n, 2));
     };
     if (!fr.w0.empty()) {
       const std::vector<double>& w0 = fr.w0[i];
-      for (std::size_t k = 0; k + 1 < w0.size(); k += 2) sample(w0[k], w0[k + 1]);
+      for (std::size_t k = 0; k + 1 < w0.size(); k += 2) sample(w0[k], w0[k + 1], drift ? fr.t0[i][k / 2] : 0.0);
       continue;
     }
     const PointSpan& pts = sets[i].points;
     for (std::size_t k = 0; k < pts.count; ++k)
-      if (pts.used(k)) sample((pts.xy[2 * k] - fr.c0[i].x()) / fr.s, (pts.xy[2 * k + 1] - fr.c0[i].y()) / fr.s);
+      if (pts.used(k))
+        sample((pts.xy[2 * k] - fr.c0[i].x()) / fr.s, (pts.xy[2 * k + 1] - fr.c0[i].y()) / fr.s,
+               drift ? set_time(k, pts.count) : 0.0);
   }
   if (r2.empty()) return 0;
   auto mid = r2.begin() + std::ptrdiff_t(r2.size() / 2);

@@ -123,17 +123,24 @@ bool valid(const VecX& x, std::size_t n) {
   return true;
 }
 
-// Every set holds a complete turn around the free fit's ellipse. On a
-// partial arc a linear drift of the centre along the arc is all but the same
-// curve as a change of shape, so the drift model would trade one for the
-// other (with coloured noise its test is also too lenient there).
+// Every set holds (all but) a complete turn around the free fit's ellipse.
+// On a partial arc a linear drift of the centre along the arc is all but
+// the same curve as a change of shape, so the drift model would trade one
+// for the other (with coloured noise its test is also too lenient there).
+// Seen from the set's mid-turn centre, a drifting turn's ends move by up to
+// the drift's angle (a turn of the evaluation's strong drift, 60 counts per
+// axis on a radius of 2500, showed as little as 327 degrees), so a turn
+// counts from 300 degrees covered; the partial arcs of the evaluation and
+// of real half-turn recordings are 270 degrees and less.
+constexpr double kFullTurnDeg = 300;
+
 bool full_turns(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t) {
   const Mat2 Q = shape_of(t.p, t.q);
   for (std::size_t i = 0; i < sets.size(); ++i) {
     Ellipse e;
     e.centre = fr.c0[i] + fr.s * t.z[i];
     e.Q = Q / (fr.s * fr.s * t.e[i]);
-    if (measure_coverage(sets[i].points, e).turns < 1) return false;
+    if (!(measure_coverage(sets[i].points, e).covered_deg >= kFullTurnDeg)) return false;
   }
   return true;
 }
@@ -164,14 +171,9 @@ bool refit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrame
   const std::size_t n = sets.size();
   if (n == 0 || n > kOffsetModelMaxSets) return false;
   if (!full_turns(sets, fr, t)) return false;
-  const double noise = robust_noise_variance(sets, fr, t);
-  if (!(double(frame_samples_used(sets, fr)) > double(kPerSet * n + 2)) || !(noise > 0)) return false;
-  const double free_cost = accumulate(sets, fr, t, nullptr);
   const double used = double(frame_samples_used(sets, fr));
-  // Spikes the outlier rounds left in make the residuals heavy-tailed (their
-  // mean square far above the robust variance), and any added freedom then
-  // buys a large drop in cost by bending towards them: no test there.
-  if (free_cost / (used - double(3 * n + 2)) > kHeavyTail * noise) return false;
+  if (!(used > double(kPerSet * n + 2))) return false;
+  const double free_cost = accumulate(sets, fr, t, nullptr);
   JointParams on = t;
   std::vector<Vec2> v(n, Vec2::Zero());
   // From the free minimum (v = 0) the drift model's minimum is usually a
@@ -180,6 +182,13 @@ bool refit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrame
       !fit_with_centre_drift(sets, fr, max_iterations, false, on, v))
     return false;
   const double cost = accumulate_with_drift(sets, fr, on, v);
+  // The noise variance under the drift model (under the free fit a large
+  // drift would inflate it). Spikes the outlier rounds left in make the
+  // residuals heavy-tailed (their mean square far above the robust
+  // variance), and any added freedom then buys a large drop in cost by
+  // bending towards them: no test there.
+  const double noise = robust_noise_variance(sets, fr, on, &v);
+  if (!(noise > 0) || cost / (used - double(kPerSet * n + 2)) > kHeavyTail * noise) return false;
   test->tried = true;
   test->dof = int(2 * n);
   test->limit = chi2_95(test->dof);

@@ -75,7 +75,9 @@ inline double chi2_95(int k) {
 
 // The noise variance (frame units squared) from the median of the squared
 // Sampson residuals: spikes the robust rounds left in do not inflate it.
-double robust_noise_variance(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t);
+// With `drift`, about set i's centre z_i + set_time drift_i.
+double robust_noise_variance(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t,
+                             const std::vector<Vec2>* drift = nullptr);
 
 // The minimum of the joint cost with every centre on the model, from `t`
 // (its centres first put on the model by least squares); `*cost` (may be
