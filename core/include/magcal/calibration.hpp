@@ -103,7 +103,8 @@ struct AzimuthReport {
 //   fit, azimuths known, 5 to 64 sets, bias not mean); accepted where the
 //   ratio is at most the limit (the centres follow it within their noise);
 // - centre_drift: each set's centre moving linearly over the set (joint
-//   fit, 1 to 64 sets, tried where the first is not accepted); accepted
+//   fit, 1 to 64 sets each covering 300 degrees or more, residuals not
+//   heavy-tailed, tried where the first is not accepted); accepted
 //   where the ratio exceeds the limit (the drift is real).
 struct CentreModelTest {
   bool tried = false;
