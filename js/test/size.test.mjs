@@ -18,9 +18,13 @@ import { gzipSync } from 'node:zlib';
 // Issue 14: describe() (the core's tables for the build) moved to the
 // simulator's module and report fields stopped copying strings: main
 // 223,258 -> 214,896 B, simulator 39,068 -> 46,805 B (Node's zlib).
+// Issue 18: the joint fit's centre models (the azimuth-offset refit, the
+// centre-drift refit and their shared dense solver) added 39 KB of code:
+// main 218,313 -> 233,480 B, simulator (the report tables of describe())
+// 46,805 -> 47,595 B (docs/performance.md, "The centre models").
 // Budgets: the sizes when set plus about 2%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
-const MAIN_BUDGET_GZIP_BYTES = 219_000;
+const MAIN_BUDGET_GZIP_BYTES = 238_000;
 const SIM_BUDGET_GZIP_BYTES = 48_000;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
