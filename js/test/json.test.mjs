@@ -96,5 +96,18 @@ test('the written keys are exactly those of docs/calibration-json.md', () => {
   const example = JSON.parse(md.split('```json')[1].split('```')[0]);
   const shape = (v) => (Array.isArray(v) ? (v.length && typeof v[0] === 'object' && !Array.isArray(v[0]) ? [shape(v[0])] : 'array')
     : v && typeof v === 'object' ? Object.fromEntries(Object.keys(v).sort().map((k) => [k, shape(v[k])])) : typeof v);
-  assert.deepEqual(shape(doc()), shape(example));
+  // The example shows both centre tests tried (the offset model refused,
+  // the drift taken), as on a capture whose centres drift during the turns.
+  const drifting = m.simulate({ seed: 5, driftPerTurn: 20 });
+  const n = drifting.sets.reduce((k, s) => k + s.x.length, 0);
+  const dcal = m.calibrate(drifting.sets, { bias: 'harmonic' }, { lines: n + 1, samples: n, skipped: 0, header: 1, rejected: 0, format: 'csv' });
+  delete dcal.report.text;
+  const written = JSON.parse(calibrationToJSON(dcal));
+  assert.equal(written.report.centre_model.accepted, false);
+  assert.equal(written.report.centre_drift.accepted, true);
+  assert.deepEqual(shape(written), shape(example));
+  // Where a test is not tried its group is null (here the drift model's,
+  // after the offset model was taken), with the same keys otherwise.
+  assert.equal(doc().report.centre_drift, null);
+  assert.deepEqual(Object.keys(doc().report), Object.keys(written.report));
 });
