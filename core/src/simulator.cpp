@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <string>
 
+#include "fast_atan2.hpp"
 #include "magcal/limits.hpp"
+#include "portable_math.hpp"
 
 namespace magcal {
 namespace {
@@ -17,10 +19,18 @@ std::uint64_t splitmix(std::uint64_t& x) {
 }
 std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
+// Every sin, cos and log below is portable_math.hpp's, so that a capture is
+// the same bits natively and in wasm.
+Vec2 unit_deg(double deg) {
+  double s = 0, c = 0;
+  detail::sincos_deg(deg, &s, &c);
+  return Vec2(c, s);
+}
+
 Mat2 rot(double deg) {
-  const double t = deg * M_PI / 180.0;
+  const Vec2 u = unit_deg(deg);
   Mat2 R;
-  R << std::cos(t), -std::sin(t), std::sin(t), std::cos(t);
+  R << u.x(), -u.y(), u.y(), u.x();
   return R;
 }
 
@@ -56,12 +66,12 @@ std::uint64_t Rng::next() {
 double Rng::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
 
 double Rng::gaussian() {
-  // Marsaglia's polar method: only sqrt and log, which are correctly rounded
-  // or nearly so everywhere.
+  // Marsaglia's polar method: sqrt (correctly rounded everywhere) and a
+  // portable log (s >= 2^-104 here: normal).
   for (;;) {
     const double u = 2 * uniform() - 1, v = 2 * uniform() - 1;
     const double s = u * u + v * v;
-    if (s > 0 && s < 1) return u * std::sqrt(-2 * std::log(s) / s);
+    if (s > 0 && s < 1) return u * std::sqrt(-2 * detail::portable_log(s) / s);
   }
 }
 
@@ -103,8 +113,8 @@ Result<Simulation> simulate(const SimOptions& o) {
   Rng rng(o.seed);
   Simulation sim;
   Mat2 N;
-  const double d = o.non_orthogonality_deg * M_PI / 180.0;
-  N << 1, 0, std::sin(d), std::cos(d);
+  const Vec2 nd = unit_deg(o.non_orthogonality_deg);
+  N << 1, 0, nd.y(), nd.x();
   const Mat2 S = rot(o.soft_iron_angle_deg) * Vec2(o.scale_x, o.scale_y).asDiagonal() *
                  rot(-o.soft_iron_angle_deg) * N;
   sim.truth.S = S;
@@ -116,12 +126,12 @@ Result<Simulation> simulate(const SimOptions& o) {
   for (double az : o.azimuths_deg) {
     SimSet set;
     set.azimuth_deg = az;
-    const double psi = az * M_PI / 180.0;
-    const Vec2 h0(o.field_horizontal * std::sin(psi), o.field_vertical);
+    const Vec2 psi = unit_deg(az);  // (cos, sin) of the azimuth
+    const Vec2 h0(o.field_horizontal * psi.y(), o.field_vertical);
     const double rho = h0.norm();
-    const double theta0 = std::atan2(h0.y(), h0.x()) * 180.0 / M_PI;
+    const double theta0 = detail::fast_atan2(h0.y(), h0.x()) * detail::kDegPerRad;
     set.true_radius = rho;
-    const Vec2 axial = o.axial_coupling * (o.field_horizontal * std::cos(psi));
+    const Vec2 axial = o.axial_coupling * (o.field_horizontal * psi.x());
     const double start = o.start_roll_deg >= 0 ? o.start_roll_deg : 360.0 * rng.uniform();
     Vec2 drift = gaussian2(rng, o.drift_per_turn);
     const std::size_t per = static_cast<std::size_t>(o.samples_per_turn);
@@ -138,16 +148,15 @@ Result<Simulation> simulate(const SimOptions& o) {
       for (std::size_t j = 0; j < per; ++j) {
         const double tau = double(j) / double(per);
         const double phi =
-            turn_start + o.coverage_deg * (tau + o.roll_rate_variation * std::sin(2 * M_PI * tau) / (2 * M_PI));
+            turn_start + o.coverage_deg * (tau + o.roll_rate_variation * unit_deg(360.0 * tau).y() / (2 * M_PI));
         const double theta = theta0 + phi;
-        const double tr = theta * M_PI / 180.0;
-        const Vec2 h(rho * std::cos(tr), rho * std::sin(tr));
+        const Vec2 h = rho * unit_deg(theta);
         const Vec2 dr = drift + (next - drift) * tau;
         Vec2 m = S * (h + axial + dr) + o.hard_iron;
         m += gaussian2(rng, o.noise);
         if (o.outlier_fraction > 0 && rng.uniform() < o.outlier_fraction) {
-          const double a = 2 * M_PI * rng.uniform();
-          m += o.outlier_magnitude * (0.5 + rng.uniform()) * Vec2(std::cos(a), std::sin(a));
+          const Vec2 a = unit_deg(360.0 * rng.uniform());
+          m += o.outlier_magnitude * (0.5 + rng.uniform()) * a;
         }
         if (o.quantisation > 0) m = (m / o.quantisation).array().round().matrix() * o.quantisation;
         if (o.saturation > 0) m = m.cwiseMax(-o.saturation).cwiseMin(o.saturation);

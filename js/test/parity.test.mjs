@@ -91,34 +91,24 @@ test('live: the native CLI gives the same JSON', { skip: !native && 'MAGCAL_NATI
   t.diagnostic(`largest scaled relative difference over all cases ${worst.toExponential(2)}`);
 });
 
-// Byte identity of simulated CSVs is not reachable: glibc and musl sin/cos
-// differ in the last ulp, and a quantised sample can round the other way.
-// The test below enforces the documented bound instead.
-const SIM_TODO = 'libm: glibc and musl sin/cos differ in the last ulp (bound enforced below)';
-test('live: the native and the JS simulate write the same CSV, byte for byte', { skip: !native && 'MAGCAL_NATIVE_CLI not set', todo: SIM_TODO }, () => {
-  for (const args of [['--seed', '21'], ['--seed', '22', '--noise', '3.5', '--quantisation', '0', '--azimuths', '0,33.3,200']]) {
+// The simulator takes its sin, cos and log from core/src/portable_math.hpp
+// (no libm: glibc's and musl's differ in the last place), so a capture is
+// the same bytes natively and in wasm, unquantised %.17g values included.
+test('live: the native and the JS simulate write the same CSV, byte for byte', { skip: !native && 'MAGCAL_NATIVE_CLI not set' }, () => {
+  const cases = [
+    ['--seed', '21'],
+    ['--seed', '22', '--noise', '3.5', '--quantisation', '0', '--azimuths', '0,33.3,200'],
+    ['--seed', '23', '--noise', '0', '--quantisation', '0', '--azimuths', '0,33.3,200', '--samples', '50'],
+    ['--seed', '24', '--drift', '40', '--turns', '3', '--outliers', '0.05', '--quantisation', '0', '--start-roll', '1e5'],
+    ['--seed', '25', '--coverage', '137', '--saturation', '3000', '--non-orthogonality', '-7', '--soft-iron-angle', '-123.4'],
+  ];
+  for (const args of cases) {
     const r = spawnSync(native, ['simulate', ...args], { encoding: 'utf8', maxBuffer: 1 << 26 });
-    assert.equal(jsCli(['simulate', ...args]), r.stdout, `simulate ${args.join(' ')}`);
+    assert.equal(r.status, 0, r.stderr);
+    const js = jsCli(['simulate', ...args]);
+    if (js === r.stdout) continue;
+    const a = js.split('\n'), b = r.stdout.split('\n');
+    const i = a.findIndex((l, k) => l !== b[k]);
+    assert.fail(`simulate ${args.join(' ')}: line ${i + 1} differs: ${a[i]} (JS) vs ${b[i]} (native)`);
   }
-});
-
-// Without noise the RNG order does not matter: the CSVs then differ only by
-// the last-ulp differences of sin/cos between glibc and musl.
-test('noiseless simulate: same CSV layout and %.17g format, values to 1e-12', { skip: !native && 'MAGCAL_NATIVE_CLI not set' }, (t) => {
-  const args = ['--seed', '23', '--noise', '0', '--quantisation', '0', '--azimuths', '0,33.3,200', '--samples', '50'];
-  const nat = spawnSync(native, ['simulate', ...args], { encoding: 'utf8' }).stdout.split('\n');
-  const js = jsCli(['simulate', ...args]).split('\n');
-  assert.equal(js.length, nat.length);
-  assert.equal(js[0], nat[0]);
-  let same = 0;
-  for (let i = 1; i < js.length - 1; i++) {
-    const a = js[i].split(','), b = nat[i].split(',');
-    assert.equal(a[0], b[0], `line ${i + 1}: azimuth`);
-    for (const k of [1, 2]) {
-      assert.ok(Math.abs(a[k] - b[k]) <= 1e-12 * Math.abs(b[k]), `line ${i + 1}: ${a[k]} vs ${b[k]}`);
-      assert.equal(a[k].replace(/\d/g, '9').length <= 20, true);
-    }
-    if (js[i] === nat[i]) same++;
-  }
-  t.diagnostic(`${same} of ${js.length - 2} lines identical byte for byte`);
 });

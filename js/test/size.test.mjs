@@ -21,11 +21,12 @@ import { gzipSync } from 'node:zlib';
 // Issue 18: the joint fit's centre models (the azimuth-offset refit, the
 // centre-drift refit and their shared dense solver) added 39 KB of code:
 // main 218,313 -> 233,480 B, simulator (the report tables of describe())
-// 46,805 -> 47,595 B (docs/performance.md, "The centre models").
+// 46,805 -> 47,595 B (docs/performance.md, "The centre models"); then the
+// simulator's draws left libm (core/src/portable_math.hpp): 43,679 B.
 // Budgets: the sizes when set plus about 2%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
 const MAIN_BUDGET_GZIP_BYTES = 238_000;
-const SIM_BUDGET_GZIP_BYTES = 48_000;
+const SIM_BUDGET_GZIP_BYTES = 44_500;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
 const size = (f) => {
