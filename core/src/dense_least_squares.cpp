@@ -46,13 +46,13 @@ double levenberg_marquardt_dense(const DenseSystem& system, const DenseValid& va
   return cost;
 }
 
-bool gauss_newton_dense(const DenseSystem& system, const DenseValid& valid, VecX& x) {
+bool gauss_newton_dense(const DenseSystem& system, const DenseValid& valid, VecX& x, double max_step) {
   MatX A, An;
   VecX g, gn, cur = x;
   double cost = system(cur, &A, &g);
   for (int k = 0; k < 10; ++k) {
     const VecX step = A.ldlt().solve(-g);
-    if (!step.allFinite() || step.norm() > 1e-2 || !valid(cur + step)) return false;
+    if (!step.allFinite() || step.norm() > max_step || !valid(cur + step)) return false;
     if (step.norm() < 1e-6) {
       cur += step;
       break;

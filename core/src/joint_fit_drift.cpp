@@ -19,6 +19,8 @@ namespace {
 using MatX = Eigen::MatrixXd;
 using VecX = Eigen::VectorXd;
 constexpr int kPerSet = 5;
+// The longest Gauss-Newton step from a start taken as near (frame units).
+constexpr double kNearDriftStep = 0.5;
 // Mean square over robust variance: about 1 for Gaussian noise, 0.6 for
 // uniform (quantisation), hundreds with a spike left in.
 constexpr double kHeavyTail = 2;
@@ -156,7 +158,9 @@ bool fit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrames&
   const DenseSystem system = [&](const VecX& at, MatX* A, VecX* g) { return drift_system(sets, fr, at, A, g); };
   const DenseValid inside = [n](const VecX& at) { return valid(at, n); };
   if (near) {
-    if (!gauss_newton_dense(system, inside, x)) return false;
+    // From the free fit (v = 0) the first step is the drift itself, up to a
+    // good part of the radius (frame units): the cost check guards it.
+    if (!gauss_newton_dense(system, inside, x, kNearDriftStep)) return false;
   } else {
     const double cost = levenberg_marquardt_dense(system, inside, x, std::max(1, max_iterations));
     if (!std::isfinite(cost) || !valid(x, n)) return false;

@@ -18,6 +18,9 @@ using MatX = Eigen::MatrixXd;
 using VecX = Eigen::VectorXd;
 using Mat26 = Eigen::Matrix<double, 2, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
+// The longest Gauss-Newton step from a start taken as near (frame units):
+// the free fit's centres are next to the model's where the model holds.
+constexpr double kNearModelStep = 1e-2;
 
 // z_i = G_i beta + d_i: beta in frame units about the sets' mean start
 // centre o, d_i = (o - c0_i) / s (small: no digits lost to a large hard iron).
@@ -123,7 +126,7 @@ bool fit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames& f
     return c;
   };
   if (near) {
-    if (!gauss_newton_dense(system, valid, x)) return false;
+    if (!gauss_newton_dense(system, valid, x, kNearModelStep)) return false;
     t = params_of(m, x);
     if (cost) *cost = accumulate(sets, fr, t, nullptr);
     return true;
