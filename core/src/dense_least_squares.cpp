@@ -54,16 +54,15 @@ bool gauss_newton_dense(const DenseSystem& system, const DenseValid& valid, VecX
     const VecX step = A.ldlt().solve(-g);
     if (!step.allFinite() || step.norm() > max_step || !valid(cur + step)) return false;
     if (step.norm() < 1e-6) {
-      cur += step;
-      break;
+      x = cur + step;
+      return true;
     }
     const double cn = system(cur + step, &An, &gn);
     if (!(cn <= cost * (1 + 1e-9))) return false;
     cur += step, cost = cn;
     std::swap(A, An), std::swap(g, gn);
   }
-  x = cur;
-  return true;
+  return false;  // not near after all: ten steps without converging
 }
 
 }  // namespace magcal::detail

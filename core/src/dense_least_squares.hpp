@@ -28,7 +28,8 @@ double levenberg_marquardt_dense(const DenseSystem& system, const DenseValid& va
 // relative, four orders below the statistical error of K on a million
 // samples, and a full-data pass saved (2 instead of 3 on 8 x 100,000).
 // False, x unchanged, when a step is longer than `max_step` (the start was
-// not near enough), leaves `valid` or raises the cost.
+// not near enough), leaves `valid`, raises the cost, or ten steps do not
+// bring it below 1e-6.
 bool gauss_newton_dense(const DenseSystem& system, const DenseValid& valid, Eigen::VectorXd& x, double max_step);
 
 }  // namespace magcal::detail

@@ -106,7 +106,7 @@ std::size_t frame_samples_used(const std::vector<JointSet>& sets, const JointFra
 }
 
 double robust_noise_variance(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t,
-                             const std::vector<Vec2>* drift) {
+                             std::size_t parameters, const std::vector<Vec2>* drift) {
   const Mat2 Q = shape_of(t.p, t.q);
   std::vector<double> r2;
   r2.reserve(frame_samples_used(sets, fr));
@@ -128,11 +128,17 @@ double robust_noise_variance(const std::vector<JointSet>& sets, const JointFrame
         sample((pts.xy[2 * k] - fr.c0[i].x()) / fr.s, (pts.xy[2 * k + 1] - fr.c0[i].y()) / fr.s,
                drift ? set_time(k, pts.count) : 0.0);
   }
-  if (r2.empty()) return 0;
+  if (!(r2.size() > parameters)) return 0;
+  const double m = double(r2.size());
   auto mid = r2.begin() + std::ptrdiff_t(r2.size() / 2);
   std::nth_element(r2.begin(), mid, r2.end());
-  // The median of chi-square with one degree of freedom.
-  return *mid / 0.45493642311957;
+  // The median of chi-square with one degree of freedom; the residuals of
+  // a fit are smaller than the noise by the parameters it fitted, about
+  // m / (m - parameters) in variance (without it a test on 20 samples a
+  // set took a drift that was not there 8 times in 10). The floor is
+  // rounding in a frame whose radius is about 1: noiseless data test
+  // against it, not against 0.
+  return std::max(*mid / 0.45493642311957 * m / (m - double(parameters)), kNoiseFloor);
 }
 
 // Sum of squared Sampson residuals; with `H` also the Gauss-Newton system.
@@ -350,6 +356,17 @@ bool gauss_newton(const std::vector<JointSet>& sets, const JointFrames& fr, Join
   return true;
 }
 
+// The centre models' tests on the free fit t: the offset model, then the
+// drift where the offset model is not taken; t (and drift) become the
+// model's fit where one is.
+void test_centre_models(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations, JointParams& t,
+                        std::vector<Vec2>& drift, CentreModelTest& test, CentreModelTest& drift_test) {
+  drift_test = CentreModelTest();
+  std::fill(drift.begin(), drift.end(), Vec2::Zero());
+  if (!refit_on_offset_model(sets, fr, max_iterations, t, &test))
+    refit_with_centre_drift(sets, fr, max_iterations, t, drift, &drift_test);
+}
+
 Result<JointResult> finish(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t, int it,
                            const CentreModelTest& test, const CentreModelTest& drift_test,
                            const std::vector<Vec2>& drift) {
@@ -407,23 +424,28 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
     }
     it += levenberg_marquardt(sets, coarse, t, max_iterations, false);
     // The centre models are tested on the coarse samples; where one holds,
-    // the full-data passes refine its fit instead of the free one.
+    // the full-data passes refine its fit instead of the free one. Where
+    // that fit does not carry over to all samples, the free fit goes on and
+    // both tests are made again on all samples.
+    bool retest = false;
     if (refit_on_offset_model(sets, coarse, max_iterations, t, &test)) {
       if (fit_on_offset_model(sets, fr, max_iterations, true, t, nullptr))
         return finish(sets, fr, t, it, test, drift_test, drift);
-      test.accepted = false;
+      retest = true;
     } else if (refit_with_centre_drift(sets, coarse, max_iterations, t, drift, &drift_test)) {
       if (fit_with_centre_drift(sets, fr, max_iterations, true, t, drift))
         return finish(sets, fr, t, it, test, drift_test, drift);
-      drift_test.accepted = false;
+      retest = true;
     }
     // From the coarse minimum, Gauss-Newton on all samples converges in a
     // few passes; a step that raises the cost sends it back to LM.
-    if (gauss_newton(sets, fr, t)) return finish(sets, fr, t, it, test, drift_test, drift);
+    if (gauss_newton(sets, fr, t)) {
+      if (retest) test_centre_models(sets, fr, max_iterations, t, drift, test, drift_test);
+      return finish(sets, fr, t, it, test, drift_test, drift);
+    }
   }
   it += levenberg_marquardt(sets, fr, t, std::max(1, max_iterations - it), true);
-  if (!refit_on_offset_model(sets, fr, max_iterations, t, &test))
-    refit_with_centre_drift(sets, fr, max_iterations, t, drift, &drift_test);
+  test_centre_models(sets, fr, max_iterations, t, drift, test, drift_test);
   return finish(sets, fr, t, it, test, drift_test, drift);
 }
 

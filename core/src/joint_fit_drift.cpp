@@ -191,7 +191,7 @@ bool refit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrame
   // residuals heavy-tailed (their mean square far above the robust
   // variance), and any added freedom then buys a large drop in cost by
   // bending towards them: no test there.
-  const double noise = robust_noise_variance(sets, fr, on, &v);
+  const double noise = robust_noise_variance(sets, fr, on, kPerSet * n + 2, &v);
   if (!(noise > 0) || cost / (used - double(kPerSet * n + 2)) > kHeavyTail * noise) return false;
   test->tried = true;
   test->dof = int(2 * n);

@@ -146,7 +146,7 @@ bool refit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames&
   if (!model_of(sets, fr, &m) || !project(m, t.z, &beta)) return false;
   const std::size_t n = sets.size();
   const double free_cost = accumulate(sets, fr, t, nullptr);
-  const double noise = robust_noise_variance(sets, fr, t);
+  const double noise = robust_noise_variance(sets, fr, t, 3 * n + 2);  // the free fit's
   if (!(double(frame_samples_used(sets, fr)) > double(2 + 3 * n)) || !(noise > 0)) return false;
   JointParams on = t;
   double cost = 0;

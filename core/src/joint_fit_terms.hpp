@@ -1,5 +1,6 @@
 // The joint fit's parameters, frames and cost (joint_fit.cpp), shared with
-// its refit on the azimuth-offset model (joint_fit_offset.cpp). Not installed.
+// its refits on the azimuth-offset model (joint_fit_offset.cpp) and with the
+// centres drifting (joint_fit_drift.cpp). Not installed.
 #pragma once
 
 #include <Eigen/Dense>
@@ -74,10 +75,13 @@ inline double chi2_95(int k) {
 }
 
 // The noise variance (frame units squared) from the median of the squared
-// Sampson residuals: spikes the robust rounds left in do not inflate it.
-// With `drift`, about set i's centre z_i + set_time drift_i.
+// Sampson residuals of a fit with `parameters` parameters: spikes the
+// robust rounds left in do not inflate it. With `drift`, about set i's
+// centre z_i + set_time drift_i. 0 where there are no more residuals than
+// parameters; at least kNoiseFloor otherwise.
+constexpr double kNoiseFloor = 1e-24;
 double robust_noise_variance(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t,
-                             const std::vector<Vec2>* drift = nullptr);
+                             std::size_t parameters, const std::vector<Vec2>* drift = nullptr);
 
 // The minimum of the joint cost with every centre on the model, from `t`
 // (its centres first put on the model by least squares); `*cost` (may be

@@ -12,9 +12,10 @@
 //   Developed at SunPro, a Sun Microsystems, Inc. business.
 //   Permission to use, copy, modify, and distribute this software is freely
 //   granted, provided that this notice is preserved.
-// Accuracy: within 1-2 ulp of the exact value for the arguments the
-// simulator passes (angles within +-1e6 degrees, log of (0, 1)); not
-// correctly rounded, and not meant for anything but reproducible draws.
+// Accuracy: sin and cos within 3 ulp of the exact value for angles up to
+// +-1.4e6 degrees (the reduction in degrees stays exact far beyond), log
+// within 1 ulp; not correctly rounded, and not meant for anything but
+// reproducible draws.
 #pragma once
 
 #include <cmath>

@@ -199,3 +199,39 @@ TEST_CASE("centre drift: on drifting turns the shape is close to the bound") {
     CHECK(rows[1].nodrift.rms < 1.05 * rows[0].nodrift.rms);
   }
 }
+
+TEST_CASE("centre tests on short sets: the noise counts the parameters fitted") {
+  // 32 sets of 20 samples: the residuals of a fit with 3 or 5 parameters a
+  // set are 15-25% smaller than the noise; taken as the noise, the drift
+  // test took a drift that was not there in most seeds and the offset test
+  // refused a model that held.
+  SimOptions o = eight_turns(1);
+  o.azimuths_deg.clear();
+  for (int k = 0; k < 32; ++k) o.azimuths_deg.push_back(11.25 * k);
+  o.samples_per_turn = 20;
+  CalibrationOptions mean;
+  mean.bias = BiasModel::mean;  // no offset model: the drift test on every seed
+  int drift_taken = 0, drift_tried = 0, model_taken = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    o.seed = seed;
+    const CalibrationReport free = report_of(o, mean);
+    drift_tried += free.centre_drift.tried;
+    drift_taken += free.centre_drift.accepted;
+    model_taken += report_of(o).centre_model.accepted;
+  }
+  MESSAGE("drift taken " << drift_taken << " of " << drift_tried << "; offset model taken " << model_taken << " of 20");
+  CHECK(drift_tried >= 15);
+  CHECK(drift_taken <= 3);
+  CHECK(model_taken >= 16);
+}
+
+TEST_CASE("centre tests on noiseless data: no drift taken at rounding level") {
+  SimOptions o = eight_turns(2);
+  o.noise = 0;
+  o.quantisation = 0;
+  CalibrationOptions mean;
+  mean.bias = BiasModel::mean;
+  const CalibrationReport r = report_of(o, mean);
+  CHECK_FALSE(r.centre_drift.accepted);
+  for (const auto& a : r.azimuths) CHECK(a.centre_drift == Vec2::Zero());
+}

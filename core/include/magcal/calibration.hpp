@@ -109,7 +109,7 @@ struct AzimuthReport {
 struct CentreModelTest {
   bool tried = false;
   bool accepted = false;  // the fit is the model's
-  double ratio = 0;       // |cost difference| over the residuals' robust noise variance
+  double ratio = 0;       // the cost difference (>= 0) over the residuals' robust noise variance
   int dof = 0;            // its degrees of freedom: 2 sets - 6, or 2 sets
   double limit = 0;       // the 95% point of chi-square with dof degrees of freedom
 };
