@@ -44,7 +44,7 @@ void accumulate_set(const JointSet& set, std::size_t i, const JointFrames& fr, c
   double cost = 0;
   double h[5][5] = {}, gl[5] = {}, grad[5];
   // Inlined into both loops below (clang left it a call per sample in wasm).
-  auto sample = [&](double w0x, double w0y) __attribute__((always_inline)) {
+  auto sample = [&](double w0x, double w0y, double) __attribute__((always_inline)) {
     const double wx = w0x - zx, wy = w0y - zy;
     const double gx = Q00 * wx + Q01 * wy, gy = Q10 * wx + Q11 * wy;  // Q w
     const double f = (wx * gx + wy * gy) - ei;
@@ -66,16 +66,7 @@ void accumulate_set(const JointSet& set, std::size_t i, const JointFrames& fr, c
       for (int b = a; b < 5; ++b) h[a][b] += grad[a] * grad[b];
     }
   };
-  if (!fr.w0.empty()) {
-    const double* w0 = fr.w0[i].data();
-    const std::size_t m = fr.w0[i].size() / 2;
-    for (std::size_t k = 0; k < m; ++k) sample(w0[2 * k], w0[2 * k + 1]);
-  } else {
-    const PointSpan& pts = set.points;
-    const double cx = fr.c0[i].x(), cy = fr.c0[i].y(), sc = fr.s;
-    for (std::size_t k = 0; k < pts.count; ++k)
-      if (pts.used(k)) sample((pts.xy[2 * k] - cx) / sc, (pts.xy[2 * k + 1] - cy) / sc);
-  }
+  for_each_frame_sample<false>(set, i, fr, sample);
   out.cost = cost;
   if (!system) return;
   for (int a = 0; a < 5; ++a) {
@@ -117,16 +108,10 @@ double robust_noise_variance(const std::vector<JointSet>& sets, const JointFrame
       const double n = g.norm();
       if (n > 0) r2.push_back(std::pow((w.dot(g) - t.e[i]) * 0.5 / n, 2));
     };
-    if (!fr.w0.empty()) {
-      const std::vector<double>& w0 = fr.w0[i];
-      for (std::size_t k = 0; k + 1 < w0.size(); k += 2) sample(w0[k], w0[k + 1], drift ? fr.t0[i][k / 2] : 0.0);
-      continue;
-    }
-    const PointSpan& pts = sets[i].points;
-    for (std::size_t k = 0; k < pts.count; ++k)
-      if (pts.used(k))
-        sample((pts.xy[2 * k] - fr.c0[i].x()) / fr.s, (pts.xy[2 * k + 1] - fr.c0[i].y()) / fr.s,
-               drift ? set_time(k, pts.count) : 0.0);
+    if (drift)
+      for_each_frame_sample<true>(sets[i], i, fr, sample);
+    else
+      for_each_frame_sample<false>(sets[i], i, fr, sample);
   }
   if (!(r2.size() > parameters)) return 0;
   const double m = double(r2.size());

@@ -57,16 +57,7 @@ void drift_set_terms(const JointSet& set, std::size_t i, const JointFrames& fr, 
       for (int c = a; c < 7; ++c) h[a][c] += grad[a] * grad[c];
     }
   };
-  if (!fr.w0.empty()) {
-    const std::vector<double>& w0 = fr.w0[i];
-    const std::vector<double>& t0 = fr.t0[i];
-    for (std::size_t k = 0; k < t0.size(); ++k) sample(w0[2 * k], w0[2 * k + 1], t0[k]);
-  } else {
-    const PointSpan& pts = set.points;
-    const double cx = fr.c0[i].x(), cy = fr.c0[i].y(), sc = fr.s;
-    for (std::size_t k = 0; k < pts.count; ++k)
-      if (pts.used(k)) sample((pts.xy[2 * k] - cx) / sc, (pts.xy[2 * k + 1] - cy) / sc, set_time(k, pts.count));
-  }
+  for_each_frame_sample<true>(set, i, fr, sample);
   out.cost = cost;
   if (!system) return;
   for (int a = 0; a < 7; ++a) {

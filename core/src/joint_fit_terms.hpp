@@ -57,6 +57,27 @@ inline double sampson_terms(const Mat2& Q, double dr_dp, double dr_dq, double wx
   return r;
 }
 
+// Calls f(wx, wy, tau) for each sample a pass over set i goes through, in
+// the set's frame: the coarse samples where `fr` holds them, else every
+// used sample, (p - c0) / s divided on the fly. tau is the sample's
+// set_time with WithTime, 0 without (no division on the free fit's
+// passes). Inlined with `f` into each pass: a call per sample costs more
+// than the sample's own arithmetic.
+template <bool WithTime, class F>
+inline __attribute__((always_inline)) void for_each_frame_sample(const JointSet& set, std::size_t i,
+                                                                const JointFrames& fr, F&& f) {
+  if (!fr.w0.empty()) {
+    const double* w0 = fr.w0[i].data();
+    const std::size_t m = fr.w0[i].size() / 2;
+    for (std::size_t k = 0; k < m; ++k) f(w0[2 * k], w0[2 * k + 1], WithTime ? fr.t0[i][k] : 0.0);
+    return;
+  }
+  const PointSpan& pts = set.points;
+  const double cx = fr.c0[i].x(), cy = fr.c0[i].y(), sc = fr.s;
+  for (std::size_t k = 0; k < pts.count; ++k)
+    if (pts.used(k)) f((pts.xy[2 * k] - cx) / sc, (pts.xy[2 * k + 1] - cy) / sc, WithTime ? set_time(k, pts.count) : 0.0);
+}
+
 // The samples a pass over `fr` goes through, and of those the ones it uses
 // (the sets' masks).
 std::size_t frame_samples(const std::vector<JointSet>& sets, const JointFrames& fr);
