@@ -60,6 +60,8 @@ bool options_from(const cli::Args& a, magcal::CalibrationOptions* o, std::string
     o->max_iterations = static_cast<int>(n);
   }
   if (a.has("no-outliers")) o->reject_outliers = false;
+  if (a.has("no-offset-model")) o->offset_model = false;
+  if (a.has("no-centre-drift")) o->centre_drift = false;
   if (a.has("no-saturation")) o->exclude_saturated = false;
   const magcal::Error e = magcal::validate(*o);
   if (e.status != magcal::Status::ok) return bad(err, e.message);

@@ -90,6 +90,10 @@ export interface CalibrateOptions extends Partial<CalibrationOptions> {
   preset?: 'default' | 'document';
   /** Standard errors and predicted roll error (default true). */
   computeUncertainty?: boolean;
+  /** Joint: test the centres against the azimuth-offset model (default true). */
+  offsetModel?: boolean;
+  /** Joint: test each set's centre for a drift during the set (default true). */
+  centreDrift?: boolean;
 }
 
 /**

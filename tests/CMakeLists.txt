@@ -79,3 +79,19 @@ if(NOT EMSCRIPTEN)
     add_test(NAME firmware.receiver_${real} COMMAND test_fw_receiver_${real} ${CMAKE_CURRENT_SOURCE_DIR}/data/device-protocol.golden)
   endforeach()
 endif()
+
+# The real-data benchmark's fast subset with issue 26's criteria
+# (eval/real/benchmark.py --check): the vendored recordings always, the
+# ones outside the repository when ../shared/data/real is there (skipped
+# with a message otherwise). Needs Debian's python3 with NumPy.
+find_program(MAGCAL_REAL_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TARGET magcal_cli AND MAGCAL_REAL_PYTHON)
+  execute_process(COMMAND ${MAGCAL_REAL_PYTHON} -c "import numpy" RESULT_VARIABLE magcal_no_numpy OUTPUT_QUIET ERROR_QUIET)
+  if(magcal_no_numpy EQUAL 0)
+    add_test(NAME real_data.benchmark
+      COMMAND ${MAGCAL_REAL_PYTHON} ${PROJECT_SOURCE_DIR}/eval/real/benchmark.py --cli $<TARGET_FILE:magcal_cli> --fast --check)
+    set_tests_properties(real_data.benchmark PROPERTIES TIMEOUT 300 LABELS real-data)
+  else()
+    message(STATUS "real_data.benchmark not run: /usr/bin/python3 lacks numpy")
+  endif()
+endif()

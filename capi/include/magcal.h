@@ -599,7 +599,9 @@ enum {
   MAGCAL_PARAM_SATURATION_LOW = 110,
   MAGCAL_PARAM_SATURATION_HIGH = 111,
   MAGCAL_PARAM_MAX_ITERATIONS = 112,
-  MAGCAL_PARAM_COMPUTE_UNCERTAINTY = 113 /* 0 or 1 */
+  MAGCAL_PARAM_COMPUTE_UNCERTAINTY = 113, /* 0 or 1 */
+  MAGCAL_PARAM_OFFSET_MODEL = 114,        /* 0 or 1: joint, test the azimuth-offset model (default 1) */
+  MAGCAL_PARAM_CENTRE_DRIFT = 115         /* 0 or 1: joint, test centres drifting during a set (default 1) */
 };
 
 /* Tracker parameters (MAGCAL_OPTIONS_TRACKER handles). */

@@ -57,7 +57,7 @@ Error joint_shape(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
   for (std::size_t i = 0; i < n; ++i)
     js[i] = {w.spans[i], rep.azimuths[i].raw_centre,
              azimuths ? rep.azimuths[i].azimuth_deg : std::numeric_limits<double>::quiet_NaN()};
-  auto jr = joint_fit(js, o.max_iterations);
+  auto jr = joint_fit(js, {o.max_iterations, o.offset_model, o.centre_drift});
   if (!jr.ok()) return {jr.error.status, "joint fit: " + jr.error.message};
   rep.joint_iterations = jr.value.iterations;
   rep.centre_model = jr.value.centre_model;

@@ -83,8 +83,14 @@ void solve_joint_system(const JointSystem& s, double lambda, Eigen::VectorXd& st
 
 // One shape shared by all sets, each with its own centre and radius: a
 // linear (direct, ellipse-specific) pass over every set's moments, then
-// Levenberg-Marquardt on Sampson distances of all samples together.
-Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterations);
+// Levenberg-Marquardt on Sampson distances of all samples together; then
+// the centre models that `models` allows are tested (joint_fit_terms.hpp).
+struct JointModels {
+  int max_iterations = 100;
+  bool offset_model = true;  // CalibrationOptions::offset_model
+  bool centre_drift = true;  // CalibrationOptions::centre_drift
+};
+Result<JointResult> joint_fit(const std::vector<JointSet>& sets, const JointModels& models);
 
 // c_i = b + m cos(psi_i) + n sin(psi_i), least squares; with `cov` (one
 // centre covariance per azimuth, all positive definite) weighted by their

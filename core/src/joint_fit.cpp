@@ -126,6 +126,30 @@ double robust_noise_variance(const std::vector<JointSet>& sets, const JointFrame
   return std::max(*mid / 0.45493642311957 * m / (m - double(parameters)), kNoiseFloor);
 }
 
+double residual_correlation(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t,
+                            const std::vector<Vec2>* drift) {
+  const Mat2 Q = shape_of(t.p, t.q);
+  double lagged = 0, square = 0;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const Vec2 z = t.z[i], v = drift ? (*drift)[i] : Vec2::Zero();
+    double previous = std::numeric_limits<double>::quiet_NaN();
+    auto sample = [&](double w0x, double w0y, double tau) {
+      const Vec2 w(w0x - z.x() - tau * v.x(), w0y - z.y() - tau * v.y()), g = Q * w;
+      const double n = g.norm();
+      if (!(n > 0)) return;
+      const double r = (w.dot(g) - t.e[i]) * 0.5 / n;
+      if (std::isfinite(previous)) lagged += r * previous;
+      square += r * r, previous = r;
+    };
+    if (drift)
+      for_each_frame_sample<true>(sets[i], i, fr, sample);
+    else
+      for_each_frame_sample<false>(sets[i], i, fr, sample);
+  }
+  if (!(square > 0)) return 0;
+  return std::clamp(lagged / square, 0.0, kMaxResidualCorrelation);
+}
+
 // Sum of squared Sampson residuals; with `H` also the Gauss-Newton system.
 // The sets are accumulated on the worker threads (each its own terms),
 // then summed in set order: the same bits on any number of threads.
@@ -344,12 +368,13 @@ bool gauss_newton(const std::vector<JointSet>& sets, const JointFrames& fr, Join
 // The centre models' tests on the free fit t: the offset model, then the
 // drift where the offset model is not taken; t (and drift) become the
 // model's fit where one is.
-void test_centre_models(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations, JointParams& t,
-                        std::vector<Vec2>& drift, CentreModelTest& test, CentreModelTest& drift_test) {
+void test_centre_models(const std::vector<JointSet>& sets, const JointFrames& fr, const JointModels& models,
+                        JointParams& t, std::vector<Vec2>& drift, CentreModelTest& test, CentreModelTest& drift_test) {
+  test = CentreModelTest();
   drift_test = CentreModelTest();
   std::fill(drift.begin(), drift.end(), Vec2::Zero());
-  if (!refit_on_offset_model(sets, fr, max_iterations, t, &test))
-    refit_with_centre_drift(sets, fr, max_iterations, t, drift, &drift_test);
+  if (!(models.offset_model && refit_on_offset_model(sets, fr, models.max_iterations, t, &test)) && models.centre_drift)
+    refit_with_centre_drift(sets, fr, models.max_iterations, t, drift, &drift_test);
 }
 
 Result<JointResult> finish(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t, int it,
@@ -371,7 +396,8 @@ Result<JointResult> finish(const std::vector<JointSet>& sets, const JointFrames&
 
 }  // namespace
 
-Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterations) {
+Result<JointResult> joint_fit(const std::vector<JointSet>& sets, const JointModels& models) {
+  const int max_iterations = models.max_iterations;
   if (sets.empty()) return Result<JointResult>::failure(Status::too_few_samples, "no sets");
   JointFrames fr;
   std::vector<Moments> mom(sets.size());
@@ -413,11 +439,11 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
     // that fit does not carry over to all samples, the free fit goes on and
     // both tests are made again on all samples.
     bool retest = false;
-    if (refit_on_offset_model(sets, coarse, max_iterations, t, &test)) {
+    if (models.offset_model && refit_on_offset_model(sets, coarse, max_iterations, t, &test)) {
       if (fit_on_offset_model(sets, fr, max_iterations, true, t, nullptr))
         return finish(sets, fr, t, it, test, drift_test, drift);
       retest = true;
-    } else if (refit_with_centre_drift(sets, coarse, max_iterations, t, drift, &drift_test)) {
+    } else if (models.centre_drift && refit_with_centre_drift(sets, coarse, max_iterations, t, drift, &drift_test)) {
       if (fit_with_centre_drift(sets, fr, max_iterations, true, t, drift))
         return finish(sets, fr, t, it, test, drift_test, drift);
       retest = true;
@@ -425,12 +451,12 @@ Result<JointResult> joint_fit(const std::vector<JointSet>& sets, int max_iterati
     // From the coarse minimum, Gauss-Newton on all samples converges in a
     // few passes; a step that raises the cost sends it back to LM.
     if (gauss_newton(sets, fr, t)) {
-      if (retest) test_centre_models(sets, fr, max_iterations, t, drift, test, drift_test);
+      if (retest) test_centre_models(sets, fr, models, t, drift, test, drift_test);
       return finish(sets, fr, t, it, test, drift_test, drift);
     }
   }
   it += levenberg_marquardt(sets, fr, t, std::max(1, max_iterations - it), true);
-  test_centre_models(sets, fr, max_iterations, t, drift, test, drift_test);
+  test_centre_models(sets, fr, models, t, drift, test, drift_test);
   return finish(sets, fr, t, it, test, drift_test, drift);
 }
 

@@ -24,6 +24,13 @@ constexpr double kNearDriftStep = 0.5;
 // Mean square over robust variance: about 1 for Gaussian noise, 0.6 for
 // uniform (quantisation), hundreds with a spike left in.
 constexpr double kHeavyTail = 2;
+// The largest motion of a set's centre over the set, a fraction of its
+// radius, that the drift model may take. Hard iron that warms or a slowly
+// magnetised part moves the centre by a few percent of the radius in a
+// turn (the evaluation's strong drift: 3.4%); a fitted "drift" of half
+// the radius or more is a hand's tilt or a bent field, which the model
+// would turn into a wrong shape (a hand-held turn fitted 46% and 102%).
+constexpr double kMaxDriftOfRadius = 0.10;
 
 struct DriftTerms {
   double cost = 0;
@@ -138,6 +145,99 @@ bool full_turns(const std::vector<JointSet>& sets, const JointFrames& fr, const 
   return true;
 }
 
+// A system whose parameters where `frozen` is set do not move: their rows
+// and columns of A are the identity's, their gradient 0.
+DenseSystem freeze(const DenseSystem& system, std::vector<bool> frozen) {
+  return [system, frozen](const VecX& x, MatX* A, VecX* g) {
+    const double cost = system(x, A, g);
+    if (A)
+      for (Eigen::Index k = 0; k < x.size(); ++k)
+        if (frozen[std::size_t(k)]) A->row(k).setZero(), A->col(k).setZero(), (*A)(k, k) = 1, (*g)(k) = 0;
+    return cost;
+  };
+}
+
+// The sets `keep` of `sets`, with their frames and the parameters of `t`.
+struct Subset {
+  std::vector<JointSet> sets;
+  JointFrames fr;
+  JointParams t;
+};
+
+Subset subset(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t,
+              const std::vector<std::size_t>& keep) {
+  Subset s;
+  s.fr.s = fr.s;
+  s.t.p = t.p, s.t.q = t.q;
+  for (std::size_t i : keep) {
+    s.sets.push_back(sets[i]);
+    s.fr.c0.push_back(fr.c0[i]);
+    if (!fr.w0.empty()) s.fr.w0.push_back(fr.w0[i]), s.fr.t0.push_back(fr.t0[i]);
+    s.t.z.push_back(t.z[i]), s.t.e.push_back(t.e[i]);
+  }
+  return s;
+}
+
+// The joint fit of `s` from its parameters: with `drift`, each centre
+// drifting; without, the free fit (every drift held at 0). Its shape.
+bool fit_shape(const Subset& s, int max_iterations, bool drift, double* p, double* q) {
+  const std::size_t n = s.sets.size();
+  VecX x = params_of(s.t, std::vector<Vec2>(n, Vec2::Zero()));
+  std::vector<bool> frozen(std::size_t(x.size()), false);
+  if (!drift)
+    for (std::size_t i = 0; i < n; ++i) frozen[std::size_t(base_of(i) + 3)] = frozen[std::size_t(base_of(i) + 4)] = true;
+  const DenseSystem system = freeze([&](const VecX& at, MatX* A, VecX* g) { return drift_system(s.sets, s.fr, at, A, g); },
+                                    frozen);
+  const double cost = levenberg_marquardt_dense(system, [n](const VecX& at) { return valid(at, n); }, x,
+                                                std::max(1, max_iterations));
+  if (!std::isfinite(cost) || !valid(x, n)) return false;
+  *p = x(0), *q = x(1);
+  return true;
+}
+
+// Set j's cost with the shape (p, q) held and its own centre, radius and
+// drift fitted: how well a shape fitted without it describes it. Both
+// shapes are scored with the same freedom, so the drift given to the set
+// favours neither.
+double held_out_cost(const Subset& one, int max_iterations, double p, double q) {
+  VecX x = params_of(one.t, {Vec2::Zero()});
+  x(0) = p, x(1) = q;
+  std::vector<bool> frozen(std::size_t(x.size()), false);
+  frozen[0] = frozen[1] = true;
+  const DenseSystem system = freeze([&](const VecX& at, MatX* A, VecX* g) { return drift_system(one.sets, one.fr, at, A, g); },
+                                    frozen);
+  return levenberg_marquardt_dense(system, [](const VecX& at) { return valid(at, 1); }, x, std::max(1, max_iterations));
+}
+
+// Whether the drift model's shape describes sets it was not fitted to
+// better than the free fit's (docs/method.md, section 4): k-fold over the
+// sets (k = min(n, kHeldOutFolds), fold f holds out the sets i = f mod k),
+// each fold's two shapes scored on its held-out sets. A likelihood ratio
+// built for white noise takes correlated, systematic residuals (a tilting
+// hand) for a drift; data the fit did not see do not. False with one set:
+// nothing is left to hold out.
+constexpr std::size_t kHeldOutFolds = 8;
+bool drift_wins_held_out(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations,
+                         const JointParams& t, double* free_cost, double* drift_cost) {
+  const std::size_t n = sets.size(), k = std::min(n, kHeldOutFolds);
+  *free_cost = *drift_cost = 0;
+  if (n < 2) return false;
+  for (std::size_t f = 0; f < k; ++f) {
+    std::vector<std::size_t> train, test;
+    for (std::size_t i = 0; i < n; ++i) (i % k == f ? test : train).push_back(i);
+    const Subset s = subset(sets, fr, t, train);
+    double pf, qf, pd, qd;
+    if (!fit_shape(s, max_iterations, false, &pf, &qf) || !fit_shape(s, max_iterations, true, &pd, &qd)) return false;
+    for (std::size_t j : test) {
+      const Subset one = subset(sets, fr, t, {j});
+      const double a = held_out_cost(one, max_iterations, pf, qf), b = held_out_cost(one, max_iterations, pd, qd);
+      if (!std::isfinite(a) || !std::isfinite(b)) return false;
+      *free_cost += a, *drift_cost += b;
+    }
+  }
+  return *drift_cost < *free_cost;
+}
+
 }  // namespace
 
 bool fit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrames& fr, int max_iterations, bool near,
@@ -182,16 +282,25 @@ bool refit_with_centre_drift(const std::vector<JointSet>& sets, const JointFrame
   // residuals heavy-tailed (their mean square far above the robust
   // variance), and any added freedom then buys a large drop in cost by
   // bending towards them: no test there.
-  const double noise = robust_noise_variance(sets, fr, on, kPerSet * n + 2, &v);
-  if (!(noise > 0) || cost / (used - double(kPerSet * n + 2)) > kHeavyTail * noise) return false;
+  const double white = robust_noise_variance(sets, fr, on, kPerSet * n + 2, &v);
+  if (!(white > 0) || cost / (used - double(kPerSet * n + 2)) > kHeavyTail * white) return false;
   test->tried = true;
   test->dof = int(2 * n);
   test->limit = chi2_95(test->dof);
+  // Correlated residuals carry fewer independent samples than they count:
+  // the variance of a sum of m of them is m sigma^2 (1 + rho) / (1 - rho)
+  // for an AR(1) series, so the ratio is taken over that variance.
+  test->correlation = residual_correlation(sets, fr, on, &v);
+  const double noise = white * (1 + test->correlation) / (1 - test->correlation);
   // The drift model holds the free fit (v = 0): its cost can only be lower,
   // and the difference over the noise variance is chi-square with 2 n
   // degrees of freedom where the centres do not drift.
   test->ratio = std::max(0.0, free_cost - cost) / noise;
-  test->accepted = test->ratio > test->limit;
+  test->largest_limit = kMaxDriftOfRadius;
+  for (std::size_t i = 0; i < n; ++i)
+    test->largest = std::max(test->largest, v[i].norm() / std::sqrt(on.e[i]));
+  test->accepted = test->ratio > test->limit && test->largest <= test->largest_limit &&
+                   drift_wins_held_out(sets, fr, max_iterations, t, &test->held_out_free, &test->held_out_drift);
   if (test->accepted) t = on, drift = v;
   return test->accepted;
 }

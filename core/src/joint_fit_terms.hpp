@@ -104,6 +104,16 @@ constexpr double kNoiseFloor = 1e-24;
 double robust_noise_variance(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t,
                              std::size_t parameters, const std::vector<Vec2>* drift = nullptr);
 
+// The lag-1 autocorrelation of the signed Sampson residuals in each set's
+// sample order (with `drift`, about the drifting centre), pooled over the
+// sets, in [0, kMaxResidualCorrelation]: 0 for white noise; near 1 where
+// the residuals are systematic (a tilting hand-held turn, a field bent
+// with the heading, coloured sensor noise). A likelihood-ratio test over
+// m such residuals has about m (1 - rho) / (1 + rho) independent ones.
+constexpr double kMaxResidualCorrelation = 0.99;
+double residual_correlation(const std::vector<JointSet>& sets, const JointFrames& fr, const JointParams& t,
+                            const std::vector<Vec2>* drift = nullptr);
+
 // The minimum of the joint cost with every centre on the model, from `t`
 // (its centres first put on the model by least squares); `*cost` (may be
 // null) its cost. `near`: `t` is the model's minimum on a subsample, so

@@ -92,6 +92,11 @@ const OptionSpec kCalibration[] = {
      "iterations of the geometric and joint refinements", MAGCAL_CAL(max_iterations)},
     {113, C, "compute_uncertainty", flag_k, 0, 1, false, 0, "", nullptr, false, nullptr,
      "standard errors and the predicted roll error in the report", MAGCAL_CAL(compute_uncertainty)},
+    {114, C, "offset_model", flag_k, 0, 1, false, 0, "", nullptr, false, nullptr,
+     "joint: test the centres against the azimuth-offset model (off: each set keeps its own centre)",
+     MAGCAL_CAL(offset_model)},
+    {115, C, "centre_drift", flag_k, 0, 1, false, 0, "", nullptr, false, nullptr,
+     "joint: test each set's centre for a drift during the set (off: constant centres)", MAGCAL_CAL(centre_drift)},
 };
 
 const OptionSpec kTracker[] = {

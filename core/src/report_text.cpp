@@ -87,10 +87,17 @@ void summary_lines(std::string& out, const CalibrationReport& r) {
     add(out, "centres on the azimuth-offset model: %s (ratio %.1f, limit %.1f for %d degrees of freedom)\n",
         r.centre_model.accepted ? "yes, the shape refitted on it" : "no, each set keeps its own", r.centre_model.ratio,
         r.centre_model.limit, r.centre_model.dof);
-  if (r.centre_drift.tried)
-    add(out, "centres drifting during each set: %s (ratio %.1f, limit %.1f for %d degrees of freedom)\n",
-        r.centre_drift.accepted ? "yes, fitted with the drift" : "no", r.centre_drift.ratio, r.centre_drift.limit,
-        r.centre_drift.dof);
+  if (r.centre_drift.tried) {
+    const CentreModelTest& d = r.centre_drift;
+    const char* verdict = d.accepted                    ? "yes, fitted with the drift"
+                          : !(d.ratio > d.limit)         ? "no"
+                          : !(d.largest <= d.largest_limit) ? "no, the drift is implausibly large"
+                                                         : "no, it does not fit held-out sets better";
+    add(out,
+        "centres drifting during each set: %s (ratio %.1f, limit %.1f for %d degrees of freedom, residual "
+        "correlation %.2f; largest drift %.1f%% of the radius, limit %.0f%%)\n",
+        verdict, d.ratio, d.limit, d.dof, d.correlation, 100 * d.largest, 100 * d.largest_limit);
+  }
   add(out, "quality: %c\n", r.quality.grade);
   for (const std::string& reason : r.quality.reasons) {
     out += "  - ";

@@ -43,6 +43,21 @@ void RollTracker::reset() {
   r_var_ = 0;
   gated_ = 0;
   started_ = false;
+  fixed_sweep_ = fixed_angle_ = 0;
+  have_fixed_ = recentring_ = false;
+}
+
+double RollTracker::watch_fixed_roll(const Vec2& h) {
+  const double a = detail::fast_atan2(h.y(), h.x());
+  if (have_fixed_) {
+    double d = a - fixed_angle_;
+    if (d > M_PI) d -= 2 * M_PI;
+    if (d < -M_PI) d += 2 * M_PI;
+    fixed_sweep_ += d;
+  }
+  fixed_angle_ = a, have_fixed_ = true;
+  if (std::abs(fixed_sweep_) >= kRecentreAfterDeg * M_PI / 180) recentring_ = true;
+  return a * 180.0 / M_PI;
 }
 
 double RollTracker::push(double x, double y) {
@@ -56,7 +71,16 @@ double RollTracker::push(double x, double y) {
     if (opt_.smooth_lag_deg > 0) record(h, kBad, 0, nullptr, NAN);
     return NAN;
   }
-  if (opt_.method == TrackerMethod::kalman) return push_kalman(h);
+  const double fixed = watch_fixed_roll(h);
+  const double tracked = opt_.method == TrackerMethod::kalman ? push_kalman(h) : push_window(h);
+  return recentring_ && !too_noisy() || std::isnan(tracked) ? tracked : fixed;
+}
+
+bool RollTracker::too_noisy() const {
+  return opt_.method == TrackerMethod::kalman && started_ && r_var_ > kMaxNoiseOfRadius * kMaxNoiseOfRadius * x_[4] * x_[4];
+}
+
+double RollTracker::push_window(const Vec2& h) {
   if (opt_.predict_drift && refits_ >= 2) offset_ = centre_ + velocity_ * (double(count_) - mid_);
   const Vec2 c = h - offset_;
   const double a = detail::fast_atan2(c.y(), c.x());

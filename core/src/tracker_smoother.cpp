@@ -66,6 +66,7 @@ void RollTracker::record(const Vec2& h, int kind, double dt, const double* P_pre
   e.dt = dt;
   e.sweep = abs_sweep_;
   e.roll = roll;
+  e.fixed = !recentring_ || too_noisy();
   e.has_gain = false;
   if (kind == kUsed) {
     std::memcpy(e.x, x_, sizeof e.x);
@@ -107,7 +108,10 @@ void RollTracker::smooth_pass(std::size_t at_least) {
       e.roll = roll_about(e.h, xs);  // a spike: measured about the next used sample's centre
     }
   }
-  for (std::size_t i = 0; i < done; ++i) ready_.push_back(entry(i).kind == kBad ? NAN : entry(i).roll);
+  for (std::size_t i = 0; i < done; ++i) {
+    const SmoothEntry& e = entry(i);
+    ready_.push_back(e.kind == kBad ? NAN : e.fixed ? roll_about(e.h, Vec5::Zero()) : e.roll);
+  }
   hist_base_ += done;
   hist_head_ = (hist_head_ + done) % hist_.size();
   hist_size_ -= done;

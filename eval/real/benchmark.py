@@ -246,7 +246,8 @@ def key_scores(m: dict) -> list[tuple[str, float]]:
     return ks
 
 
-def check(results: list[dict]) -> list[str]:
+def check(results: list[dict]) -> list[tuple[str, str, str]]:
+    """(recording, criterion, message) for every criterion not met."""
     failures = []
     for r in results:
         if "skipped" in r:
@@ -254,25 +255,25 @@ def check(results: list[dict]) -> list[str]:
         if "tumble" in r:
             tb = r["tumble"]
             if not tb["refused"] and tb["grade"] not in ("D", "E"):
-                failures.append(f"{r['id']}: a tumble calibrated with grade {tb['grade']}")
+                failures.append((r["id"], "tumble", f"a tumble calibrated with grade {tb['grade']}"))
             continue
         if "error" in r:
-            failures.append(f"{r['id']}: {r['error']}")
+            failures.append((r["id"], "error", r["error"]))
             continue
         d = r["methods"]["default"]
         if "error" in d:
-            failures.append(f"{r['id']}: default failed: {d['error']}")
+            failures.append((r["id"], "error", f"default failed: {d['error']}"))
             continue
         for key, v in key_scores(d):
             best = min((r["methods"][f"plain {f}"].get(key, math.inf) for f in PLAIN), default=math.inf)
             if v > max(best * (1 + TOL_REL), best + TOL_ABS):
-                failures.append(f"{r['id']}: default {key} {v:.3f} against the best plain fit's {best:.3f}")
+                failures.append((r["id"], f"default {key}", f"default {key} {v:.3f} against the best plain fit's {best:.3f}"))
         if "tracker_deg" in d and d["tracker_deg"] > d["reference_deg"] * (1 + TRACK_REL):
-            failures.append(f"{r['id']}: tracker {d['tracker_deg']:.3f} deg against fixed {d['reference_deg']:.3f}")
+            failures.append((r["id"], "tracker", f"tracker {d['tracker_deg']:.3f} deg against fixed {d['reference_deg']:.3f}"))
         if "held_out_reference_deg" in d:
             ratio = d["held_out_reference_deg"] / d["predicted_deg"]
             if not RATIO[0] <= ratio <= RATIO[1]:
-                failures.append(f"{r['id']}: observed/predicted {ratio:.2f} outside [0.5, 2]")
+                failures.append((r["id"], "prediction", f"held-out observed/predicted {ratio:.2f} outside [0.5, 2]"))
     return failures
 
 
@@ -331,11 +332,18 @@ def main() -> int:
     print(markdown(results))
     if ns.check:
         failures = check(results)
-        ran = sum(1 for r in results if "skipped" not in r)
-        for f in failures:
-            print("FAIL " + f)
-        print(f"real-data benchmark: {ran} recordings run, {len(failures)} criteria failed")
-        return 1 if failures else 0
+        known = {(r["id"], k): why for r in recs for k, why in r.get("known_failures", {}).items()}
+        ran = {r["id"] for r in results if "skipped" not in r}
+        unexpected = [f for f in failures if (f[0], f[1]) not in known]
+        failed = {(f[0], f[1]) for f in failures}
+        fixed = [k for k in known if k[0] in ran and k not in failed]
+        for rid, _, msg in failures:
+            print(("KNOWN " if (rid, _) in known else "FAIL ") + f"{rid}: {msg}")
+        for rid, crit in fixed:
+            print(f"FIXED {rid}: '{crit}' now passes: remove it from known_failures")
+        print(f"real-data benchmark: {len(ran)} recordings run, {len(failures)} criteria not met "
+              f"({len(failures) - len(unexpected)} known), {len(fixed)} known failures now passing")
+        return 1 if unexpected or fixed else 0
     return 0
 
 

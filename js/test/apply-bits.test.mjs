@@ -42,7 +42,7 @@ function fixedInput(n) {
 
 // The constants asserted by tests/core/test_atan2.cpp.
 const APPLY_HASH = '0xa4442d5814ffaa8f';
-const TRACKER_HASHES = ['0x75ad57b8dd8edadd', '0xf5414b3476f80600', '0x61b643886e7c49c9'];
+const TRACKER_HASHES = ['0x052040fd05433e0d', '0x3ad8776608225b09', '0x5c5e24a4630eb56d'];
 
 const hex = (h) => `0x${h.toString(16).padStart(16, '0')}`;
 

@@ -188,7 +188,7 @@ TEST_CASE("the tracker's rolls hash to the constants the wasm build gives") {
   window.method = TrackerMethod::window;
   const std::uint64_t hk = run(kalman), hs = run(smoothed), hw = run(window);
   INFO("tracker hashes " << hex(hk) << " " << hex(hs) << " " << hex(hw));
-  CHECK(hk == 0x75ad57b8dd8edaddull);
-  CHECK(hs == 0xf5414b3476f80600ull);
-  CHECK(hw == 0x61b643886e7c49c9ull);
+  CHECK(hk == 0x052040fd05433e0dull);
+  CHECK(hs == 0x3ad8776608225b09ull);
+  CHECK(hw == 0x5c5e24a4630eb56dull);
 }

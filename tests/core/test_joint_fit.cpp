@@ -122,7 +122,7 @@ TEST_CASE("joint fit: thousands of five-sample sets share one shape") {
     xy[i] = test::ellipse_points(e, 5, 7.0 * double(i % 13));
     sets[i] = {PointSpan{xy[i].data(), 5}, e.centre + Vec2(3, -2)};
   }
-  auto r = detail::joint_fit(sets, 50);
+  auto r = detail::joint_fit(sets, {50});
   REQUIRE(r.ok());
   const Mat2 Q = r.value.shape;
   CHECK(Q.determinant() == doctest::Approx(1).epsilon(1e-9));

@@ -118,8 +118,27 @@ TEST_CASE("the Kalman tracker ignores spikes and follows a real jump of the cent
   const double clean = tracked_median(drifting(0, 5), c, {});
   MESSAGE("3% spikes, median |roll error|: gated " << with_spikes << " deg, ungated " << ungated
                                                    << " deg, no spikes " << clean << " deg");
-  CHECK(ungated > 3 * with_spikes);
   CHECK(with_spikes < 1.5 * clean);
+  // Ungated, the spikes drag the centre and inflate the filter's residuals
+  // past 2% of the radius: the tracker sees that its model does not hold
+  // and keeps the fixed calibration's roll (here the true one) instead of
+  // following them.
+  {
+    RollTracker gated(c), open(c, loose);
+    for (const auto& set : sim.sets)
+      for (std::size_t i = 0; i < set.xy.size() / 2; ++i) gated.push(set.xy[2 * i], set.xy[2 * i + 1]);
+    double fixed_gap = 0;
+    std::size_t k = 0;
+    for (const auto& set : sim.sets)
+      for (std::size_t i = 0; i < set.xy.size() / 2; ++i, ++k) {
+        const double got = open.push(set.xy[2 * i], set.xy[2 * i + 1]);
+        const Vec2 h = c.K * (Vec2(set.xy[2 * i], set.xy[2 * i + 1]) - c.b);
+        if (k > set.xy.size() / 2) fixed_gap = std::max(fixed_gap, std::abs(got - std::atan2(h.y(), h.x()) * 180 / M_PI));
+      }
+    MESSAGE("ungated: largest gap to the fixed roll after the first set " << fixed_gap << " deg");
+    CHECK(ungated < 1.5 * clean);
+    CHECK(fixed_gap < 0.01);
+  }
 
   // A 200-count jump of the offset (a magnetised part): the gate first
   // rejects it, then reopens and the centre follows within a turn or two.

@@ -54,6 +54,8 @@ struct CalibrationOptions {
   bool exclude_saturated = true;       // drop clipped samples (plateaus at the extremes)
   double saturation_low = 0, saturation_high = 0;  // explicit ADC limits when low < high; else auto
   int max_iterations = 100;            // geometric and joint refinement; 1..10000
+  bool offset_model = true;            // joint: test the centres against the azimuth-offset model
+  bool centre_drift = true;            // joint: test each set's centre for a drift during the set
   bool compute_uncertainty = true;    // standard errors and predicted roll error in the report (the
                                       // centre covariances the offset model weighs by are always computed)
 };
@@ -105,13 +107,27 @@ struct AzimuthReport {
 // - centre_drift: each set's centre moving linearly over the set (joint
 //   fit, 1 to 64 sets each covering 300 degrees or more, residuals not
 //   heavy-tailed, tried where the first is not accepted); accepted
-//   where the ratio exceeds the limit (the drift is real).
+//   where the ratio exceeds the limit (the drift is real) and the largest
+//   drift over a set is at most drift_limit of the radius (a motion no
+//   hard iron makes in one turn is the tilt of a hand-held turn, not a
+//   drift) and the drift model's shape fits held-out sets better than the
+//   free fit's (two or more sets). Real residuals are correlated (a tilting hand, a bent field):
+//   the noise variance is widened by (1 + rho) / (1 - rho), rho their
+//   lag-1 autocorrelation about the drift model, so that a test built for
+//   white noise does not take every systematic residual for a drift.
 struct CentreModelTest {
   bool tried = false;
   bool accepted = false;  // the fit is the model's
   double ratio = 0;       // the cost difference (>= 0) over the residuals' robust noise variance
   int dof = 0;            // its degrees of freedom: 2 sets - 6, or 2 sets
   double limit = 0;       // the 95% point of chi-square with dof degrees of freedom
+  double correlation = 0; // centre_drift: the residuals' lag-1 autocorrelation (0 where not positive)
+  double largest = 0;     // centre_drift: the largest drift over a set, a fraction of its radius
+  double largest_limit = 0;  // centre_drift: the plausibility bound on `largest`
+  // centre_drift, where the two tests above pass: the cost of the held-out
+  // sets under the free fit's shape and under the drift model's (k-fold
+  // over the sets); accepted only where the drift model's is lower.
+  double held_out_free = 0, held_out_drift = 0;
 };
 
 struct AzimuthOffset {

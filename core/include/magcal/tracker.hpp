@@ -15,6 +15,16 @@
 // push() still returns the immediate (causal) roll; pop_smoothed() returns
 // the refined rolls in push order, one per pushed sample, later. Rolls wait
 // there until popped (8 bytes each): pop after every push batch.
+// The tracker re-centres only once its centre is observable: until the
+// carrier has rolled a turn (300 degrees) about the fixed calibration's
+// centre (net, so a carrier standing still or rocking to and fro never counts),
+// push() returns the fixed calibration's roll and recentring() is false.
+// Over a short arc a circle's centre and radius trade against each other,
+// and a filter started there follows the noise: a hand-held capture whose
+// first seconds stood still put the tracked roll 4-6 degrees off the
+// fixed one. The same rule holds for the smoothed rolls. The kalman
+// method also returns the fixed roll while its residuals exceed 2% of the
+// radius (recentring() stays true: the estimate goes on).
 // Not thread safe (one tracker per sensor stream); safe on untrusted input
 // (non-finite samples return NaN and never enter the estimate).
 #pragma once
@@ -81,6 +91,10 @@ class RollTracker {
   Vec2 offset() const { return offset_; }
   // Centre updates so far: window refits, or samples that updated the filter.
   std::size_t refits() const { return refits_; }
+  // Whether the rolls now come from the re-estimated centre (a full turn
+  // has been swept since the start or the last reset) rather than from
+  // the fixed calibration.
+  bool recentring() const { return recentring_; }
   void reset();
 
   // Smoothed rolls (degrees, (-180, 180]; NaN for a non-finite sample) ready
@@ -101,6 +115,7 @@ class RollTracker {
     double dt = 0;    // turns from the previous used sample (-1: none, the filter started here)
     double sweep = 0; // roll swept (absolute) when it arrived, radians
     double roll = 0;  // the causal roll until smoothed, degrees
+    bool fixed = false;  // came before recentring(): its roll stays the fixed calibration's
     int kind = kUsed;
     bool has_gain = false;
   };
@@ -111,6 +126,19 @@ class RollTracker {
   void smooth_pass(std::size_t at_least);
   void refit();
   double push_kalman(const Vec2& h);
+  double push_window(const Vec2& h);
+  double watch_fixed_roll(const Vec2& h);  // updates recentring(); the fixed calibration's roll
+  // kalman: the residuals about the tracked circle exceed kMaxNoiseOfRadius
+  // of its radius. A sensor's noise is a fraction of a percent; residuals
+  // of several percent are a shape the circle does not have (a tilting
+  // hand-held turn, a bent field), which the filter would chase with its
+  // centre, turn by turn.
+  bool too_noisy() const;
+  static constexpr double kMaxNoiseOfRadius = 0.02;
+  // The net roll after which the centre counts as observable: a turn, as
+  // the joint fit counts one (a drifting turn seen from a fixed centre can
+  // show as little as 327 degrees).
+  static constexpr double kRecentreAfterDeg = 300;
   double kalman_angle(const Vec2& h);
   // kalman state: [cx, cy, vx, vy, r] (centre, drift per turn, radius) and its covariance.
   double x_[5] = {0, 0, 0, 0, 0};
@@ -118,6 +146,10 @@ class RollTracker {
   double r_var_ = 0;        // measurement variance, counts^2
   std::size_t gated_ = 0;   // consecutive samples outside the gate
   bool started_ = false;
+  // The net roll about the fixed centre since the start (radians) and the
+  // fixed roll of the last sample: what recentring() is decided by.
+  double fixed_sweep_ = 0, fixed_angle_ = 0;
+  bool have_fixed_ = false, recentring_ = false;
   Calibration cal_;
   TrackerOptions opt_;
   std::vector<double> ring_;   // calibrated samples, interleaved, capacity 2*max_window

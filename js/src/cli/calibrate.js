@@ -53,6 +53,8 @@ function optionsFrom(a, m) {
   }
   if (a.values.has('max-iterations')) o.maxIterations = toInt('max-iterations', v('max-iterations'), 1, 10000);
   if (a.flags.has('no-outliers')) o.rejectOutliers = false;
+  if (a.flags.has('no-offset-model')) o.offsetModel = false;
+  if (a.flags.has('no-centre-drift')) o.centreDrift = false;
   if (a.flags.has('no-saturation')) o.excludeSaturated = false;
   return o;
 }
