@@ -25,6 +25,10 @@ bool options_from(const cli::Args& a, magcal::SimOptions* o, std::string* err) {
     if (!cli::to_int("samples", *v, 8, 10000000, &n, err)) return false;
     o->samples_per_turn = static_cast<int>(n);
   }
+  if (const std::string* v = a.value("pauses")) {
+    if (!cli::to_int("pauses", *v, 0, 100, &n, err)) return false;
+    o->pauses_per_turn = static_cast<int>(n);
+  }
   const struct {
     const char* name;
     double* field;
@@ -37,7 +41,13 @@ bool options_from(const cli::Args& a, magcal::SimOptions* o, std::string* err) {
                  {"non-orthogonality", &o->non_orthogonality_deg},
                  {"quantisation", &o->quantisation},
                  {"rate-variation", &o->roll_rate_variation},
-                 {"start-roll", &o->start_roll_deg}};
+                 {"start-roll", &o->start_roll_deg},
+                 {"noise-correlation", &o->noise_correlation},
+                 {"wobble", &o->wobble_deg},
+                 {"pause-fraction", &o->pause_fraction},
+                 {"distortion", &o->distortion_deg},
+                 {"temperature-drift", &o->temperature_drift_pct},
+                 {"xy-skew", &o->xy_skew}};
   for (const auto& s : scalars)
     if (const std::string* v = a.value(s.name))
       if (!cli::to_double(s.name, *v, s.field, err)) return false;
@@ -86,6 +96,19 @@ int run_simulate(int argc, char** argv) {
   const bool ok = !std::ferror(out);
   if (path ? std::fclose(out) != 0 || !ok : std::fflush(out) != 0 || !ok)
     return cli::fail(cmd, (path ? *path : std::string("stdout")) + ": write error");
+  // The carrier's true roll of each sample, line for line with the capture:
+  // wobble and distortion move the measured field's angle off it.
+  if (const std::string* tp = a.value("truth-out")) {
+    std::FILE* tf = std::fopen(tp->c_str(), "wb");
+    if (!tf) return cli::fail(cmd, *tp + ": cannot write: " + std::strerror(errno));
+    std::fputs("azimuth_deg,turn,t_s,true_roll_deg\n", tf);
+    for (const magcal::SimSet& s : sim.value.sets)
+      for (const magcal::SimTurn& t : s.turns)
+        for (std::size_t i = t.first; i < t.first + t.count; ++i)
+          std::fprintf(tf, "%.17g,%d,%.17g,%.17g\n", s.azimuth_deg, t.turn, s.t_s[i], s.true_roll_deg[i]);
+    const bool tok = !std::ferror(tf);
+    if (std::fclose(tf) != 0 || !tok) return cli::fail(cmd, *tp + ": write error");
+  }
   if (a.has("truth")) {
     const magcal::SimTruth& t = sim.value.truth;
     std::fprintf(stderr, "true K = [[%.10g, %.10g], [%.10g, %.10g]]\ntrue b = [%.10g, %.10g]\n", t.K(0, 0), t.K(0, 1),

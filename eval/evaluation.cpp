@@ -45,6 +45,12 @@ Simulation held_out(const Scenario& s, std::uint64_t seed, bool drift) {
   o.non_orthogonality_deg = f.non_orthogonality_deg, o.hard_iron = f.hard_iron, o.axial_coupling = f.axial_coupling;
   o.field_horizontal = f.field_horizontal, o.field_vertical = f.field_vertical;
   o.noise = std::min(f.noise, 4.0);
+  // Conditions of the sensor and of how it is turned, which a user's later
+  // turns have too (the spin rate with them: the x/y skew is per sample).
+  o.samples_per_turn = f.samples_per_turn;
+  o.noise_correlation = f.noise_correlation, o.wobble_deg = f.wobble_deg;
+  o.pauses_per_turn = f.pauses_per_turn, o.pause_fraction = f.pause_fraction;
+  o.distortion_deg = f.distortion_deg, o.temperature_drift_pct = f.temperature_drift_pct, o.xy_skew = f.xy_skew;
   o.drift_per_turn = drift ? std::max(f.drift_per_turn, 20.0) : 0.0;
   o.azimuths_deg.clear();
   for (int k = 0; k < 8; ++k) o.azimuths_deg.push_back(22.5 + 45.0 * k);
@@ -86,6 +92,13 @@ RollError all_turns_error(const Calibration& cal, const Simulation& held, bool h
     set.turns.insert(set.turns.begin(), t0);
   }
   return held_out_error(cal, h, heading ? Mode::heading : Mode::fixed);
+}
+
+// A ratio to two places, or "-" where there is none (no run had it).
+std::string ratio_text(double v) {
+  char b[32] = "-";
+  if (std::isfinite(v)) std::snprintf(b, sizeof b, "%.2f", v);
+  return b;
 }
 
 double median_of(std::vector<double> v) {
@@ -155,6 +168,23 @@ std::vector<Scenario> partial_noise_sweep() {
     v.push_back({"partial turns 120-270, no coupling, noise " + std::to_string(noise), c,
                  {120, 270, 180, 150, 240, 200, 130, 260}});
   }
+  return v;
+}
+
+std::vector<Scenario> systematic_scenarios(bool no_coupling) {
+  std::vector<Scenario> v;
+  auto add = [&](const char* name, SimOptions o) { v.push_back({name, o, {}}); };
+  const SimOptions o = base();
+  // Noise of the HMC5883L recordings (11 counts, tests/core/test_real_data.cpp)
+  // correlated over about 20 samples, as their second differences show.
+  { SimOptions c = o; c.noise = 11; c.noise_correlation = 0.95; add("coloured noise (AR(1) 0.95, noise 11)", c); }
+  { SimOptions c = o; c.wobble_deg = 2; add("wobbling roll axis (2 deg)", c); }
+  { SimOptions c = o; c.pauses_per_turn = 3; c.pause_fraction = 0.3; add("pauses (3 per turn, 30% still)", c); }
+  { SimOptions c = o; c.distortion_deg = 1; add("field distortion (1 deg RMS)", c); }
+  { SimOptions c = o; c.temperature_drift_pct = 2; add("temperature drift (2% over the capture)", c); }
+  { SimOptions c = o; c.samples_per_turn = 24; c.xy_skew = 0.5; add("x/y skew (0.5 sample, 24 samples a turn)", c); }
+  if (no_coupling)
+    for (auto& s : v) s.sim.axial_coupling = Vec2::Zero();
   return v;
 }
 
@@ -290,6 +320,9 @@ std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSp
             row.inside_band += std::abs(obs - rep.predicted_roll_rms_deg) <= rep.predicted_roll_sigma_deg;
             row.grade_right += rep.quality.grade == band_of(obs);
             ++row.runs;
+            row.centre_model_tried += rep.centre_model.tried, row.centre_model_accepted += rep.centre_model.accepted;
+            row.centre_drift_tried += rep.centre_drift.tried, row.centre_drift_accepted += rep.centre_drift.accepted;
+            row.bias_from_offset_model += rep.azimuth_offset.used_for_b;
             if (cal.has_azimuth_offset && std::isfinite(rep.predicted_heading_rms_deg)) {
               const double oh = all_turns_error(cal, hl, true).rms;
               row.pred_heading += rep.predicted_heading_rms_deg, row.obs_heading += oh;
@@ -318,7 +351,15 @@ std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSp
         }
         if (ms[k].kind == 3) {
           // The mean of each figure over draws from the Cramér-Rao bound.
-          const auto cr = cramer_rao_draws(sim, s.sim.noise, s.sim.quantisation, s.sim.saturation,
+          // Coloured noise: the bound of white noise with the AR(1) spectral
+          // density at one cycle per turn, where the ellipse's parameters
+          // sit (Whittle's approximation; an idealised, not an exact, bound).
+          double noise = s.sim.noise;
+          if (s.sim.noise_correlation > 0) {
+            const double r = s.sim.noise_correlation, w = 2 * M_PI / double(s.sim.samples_per_turn);
+            noise *= std::sqrt((1 - r * r) / (1 - 2 * r * std::cos(w) + r * r));
+          }
+          const auto cr = cramer_rao_draws(sim, noise, s.sim.quantisation, s.sim.saturation,
                                            s.sim.drift_per_turn > 0, kCramerRaoDraws,
                                            static_cast<std::uint64_t>(seed) * 7919 + 17);
           if (cr.empty()) {
@@ -414,11 +455,79 @@ std::string format_table(const std::vector<Row>& rows) {
   return out;
 }
 
-std::string format_prediction_summary(const std::vector<Row>& rows) {
+std::string format_model_choices(const std::vector<Row>& rows) {
+  std::map<std::string, std::map<std::string, const Row*>> by;
+  std::vector<std::string> order;
+  for (const Row& r : rows) {
+    if (by.find(r.scenario) == by.end()) order.push_back(r.scenario);
+    by[r.scenario][r.method] = &r;
+  }
+  std::string out =
+      "\n### The default's optional models, per scenario\n\n"
+      "| scenario | truth (floor) | best the data allow | document (mse, lsq) | best method | default (joint) | "
+      "default / best | centre model taken | centre drift taken | b from the offset model | tracker: drift / no "
+      "drift | smoothed: drift / no drift | predicted / observed |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  char buf[900];
+  auto fig = [](const Row* r) { return r && r->ok ? r->nodrift.rms : NAN; };
+  for (const std::string& sc : order) {
+    const auto& m = by[sc];
+    auto get = [&](const char* name) -> const Row* {
+      auto it = m.find(name);
+      return it == m.end() ? nullptr : it->second;
+    };
+    const Row* def = get("joint robust (default)");
+    if (!def || !def->ok) continue;
+    // The best of the methods a user can run (calibrate() rows).
+    const Row* best_m = nullptr;
+    for (const auto& [name, r] : m)
+      if (r->ok && r->runs > 0 && r->failures == 0 && (!best_m || r->nodrift.rms < best_m->nodrift.rms)) best_m = r;
+    auto num = [](double v) {
+      char b[32];
+      if (std::isfinite(v)) std::snprintf(b, sizeof b, "%.3f", v);
+      else std::snprintf(b, sizeof b, "-");
+      return std::string(b);
+    };
+    const double bound = fig(get("best the data allow"));
+    std::snprintf(buf, sizeof buf,
+                  "| %s | %s | %s | %s | %s (%s) | %s | %s | %d/%d | %d/%d | %d/%d | %.3f / %.3f | %.3f / %.3f | %.3f / "
+                  "%.3f |\n",
+                  sc.c_str(), num(fig(get("truth (floor)"))).c_str(), num(bound).c_str(),
+                  num(fig(get("document (mse, lsq)"))).c_str(), best_m ? best_m->method.c_str() : "-",
+                  num(fig(best_m)).c_str(), num(def->nodrift.rms).c_str(),
+                  num(bound > 0 ? def->nodrift.rms / bound : NAN).c_str(), def->centre_model_accepted,
+                  def->centre_model_tried, def->centre_drift_accepted, def->centre_drift_tried,
+                  def->bias_from_offset_model, def->runs, def->tracked.rms, def->tracked_nodrift.rms, def->smoothed.rms,
+                  def->smoothed_nodrift.rms, def->pred_fixed, def->obs_fixed);
+    out += buf;
+  }
+  out +=
+      "\nNo drift column, degrees RMS, means over seeds. Centre model: the centres on b + m cos psi + n sin psi; "
+      "centre drift: each set's centre moving during the set; taken / tried over the seeds. b from the offset "
+      "model: in how many seeds b is the harmonic model's rather than the mean of the centres.\n";
+  return out;
+}
+
+std::string run_suite(bool fast, bool no_coupling, bool systematic_only, int seeds) {
+  const std::vector<Scenario> fixed = systematic_only ? std::vector<Scenario>() : scenarios(fast, no_coupling);
+  const std::vector<Scenario> sys = fast ? std::vector<Scenario>() : systematic_scenarios(no_coupling);
+  const auto rf = run(fixed, methods(), seeds), rs = run(sys, methods(), seeds);
+  std::vector<Row> all = rf;
+  all.insert(all.end(), rs.begin(), rs.end());
+  std::string out = format_table(all);
+  if (!rf.empty()) out += format_prediction_summary(rf);
+  if (!rs.empty())
+    out += format_prediction_summary(
+        rs, "Predicted against observed: the scenarios that break the simulator's assumptions");
+  out += format_model_choices(all);
+  return out;
+}
+
+std::string format_prediction_summary(const std::vector<Row>& rows, const std::string& title) {
   // Rows of calibrate() with predictions: per scenario the default's median
   // ratio observed / predicted in each mode, then totals over every such row.
   std::string out =
-      "\n### Predicted against observed (the default, held-out turns taken like the capture)\n\n"
+      "\n### " + title + "\n\n"
       "| scenario | predicted | observed | median observed/predicted | inside 1-sigma | grade right | heading: "
       "median ratio | tracker: median ratio |\n|---|---|---|---|---|---|---|---|\n";
   char buf[400];
@@ -428,9 +537,9 @@ std::string format_prediction_summary(const std::vector<Row>& rows) {
   for (const Row& r : rows) {
     if (r.runs == 0 || r.method != "joint robust (default)") continue;
     const double med = median_of(r.ratio);
-    std::snprintf(buf, sizeof buf, "| %s | %.3f | %.3f | %.2f | %d/%d | %d/%d | %.2f | %.2f |\n", r.scenario.c_str(),
-                  r.pred_fixed, r.obs_fixed, med, r.inside_band, r.runs, r.grade_right, r.runs,
-                  median_of(r.ratio_heading), median_of(r.ratio_tracker));
+    std::snprintf(buf, sizeof buf, "| %s | %.3f | %.3f | %s | %d/%d | %d/%d | %s | %s |\n", r.scenario.c_str(),
+                  r.pred_fixed, r.obs_fixed, ratio_text(med).c_str(), r.inside_band, r.runs, r.grade_right, r.runs,
+                  ratio_text(median_of(r.ratio_heading)).c_str(), ratio_text(median_of(r.ratio_tracker)).c_str());
     out += buf;
     all.insert(all.end(), r.ratio.begin(), r.ratio.end());
     all_h.insert(all_h.end(), r.ratio_heading.begin(), r.ratio_heading.end());
@@ -439,10 +548,11 @@ std::string format_prediction_summary(const std::vector<Row>& rows) {
     ++scen, scen_in += med >= 0.67 && med <= 1.5;
   }
   std::snprintf(buf, sizeof buf,
-                "\nOver %d scenarios and %d runs: median observed/predicted %.2f (heading %.2f, tracker %.2f); "
+                "\nOver %d scenarios and %d runs: median observed/predicted %s (heading %s, tracker %s); "
                 "scenarios with their median ratio in [0.67, 1.5]: %d/%d; runs inside the predicted 1-sigma band "
                 "%.0f%%; grade in the band of the observed error %.0f%% (target 90%%).\n",
-                scen, runs, median_of(all), median_of(all_h), median_of(all_t), scen_in, scen,
+                scen, runs, ratio_text(median_of(all)).c_str(), ratio_text(median_of(all_h)).c_str(),
+                ratio_text(median_of(all_t)).c_str(), scen_in, scen,
                 runs ? 100.0 * inside / runs : 0.0, runs ? 100.0 * right / runs : 0.0);
   out += buf;
   return out;

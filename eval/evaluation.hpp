@@ -52,10 +52,21 @@ struct Row {
   int inside_band = 0;                // seeds whose observed lies within predicted +- its 1-sigma
   int grade_right = 0;                // seeds whose grade is the band of the observed error
   int runs = 0;                       // seeds with a report
+  // calibrate() rows: per seed, which of the joint fit's optional models
+  // the report took (CentreModelTest, AzimuthOffset::used_for_b).
+  int centre_model_tried = 0, centre_model_accepted = 0;
+  int centre_drift_tried = 0, centre_drift_accepted = 0;
+  int bias_from_offset_model = 0;     // b from the harmonic offset model, not the mean of the centres
 };
 
 // The calibration summary over rows (predicted against observed).
-std::string format_prediction_summary(const std::vector<Row>& rows);
+std::string format_prediction_summary(
+    const std::vector<Row>& rows,
+    const std::string& title = "Predicted against observed (the default, held-out turns taken like the capture)");
+// Every scenario of `magcal evaluate` (and its --no-coupling): the fixed
+// suite, then, unless `fast`, the systematic ones; the model choices and a
+// summary per group.
+std::string run_suite(bool fast, bool no_coupling, bool systematic_only, int seeds);
 
 // fast: the reduced set of the test suite. no_coupling: every scenario with
 // the axial field coupling removed, so that the no-drift column measures the
@@ -64,6 +75,15 @@ std::vector<Scenario> scenarios(bool fast, bool no_coupling = false);
 // The partial-turn arcs of "partial turns 120-270" without the axial
 // coupling at rising noise: where averaging per-azimuth fits falls behind.
 std::vector<Scenario> partial_noise_sweep();
+// Captures that break the calibration's own assumptions (coloured noise, a
+// wobbling roll axis, pauses, a heading-dependent field distortion, a
+// temperature drift, x and y read one after the other at a fast spin). Their
+// held-out turns carry the same condition, so the truth row shows what no
+// 2-D calibration removes.
+std::vector<Scenario> systematic_scenarios(bool no_coupling = false);
+// Per scenario, the default against the document and the best methods and
+// the bound, and which optional models the default's fit took.
+std::string format_model_choices(const std::vector<Row>& rows);
 std::vector<MethodSpec> methods();
 
 // Held-out roll error of a calibration on turns at azimuths not used for

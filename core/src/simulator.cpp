@@ -1,5 +1,6 @@
 #include "magcal/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -104,6 +105,21 @@ Error validate(const SimOptions& o) {
   if (!(o.roll_rate_variation >= 0 && o.roll_rate_variation < 1)) return bad("roll_rate_variation: must be in [0, 1)");
   if (!(o.coverage_deg > 0 && o.coverage_deg <= 360)) return bad("coverage_deg: must be in (0, 360]");
   if (!(o.outlier_fraction >= 0 && o.outlier_fraction <= 0.5)) return bad("outlier_fraction: must be in [0, 0.5]");
+  const double sys[] = {o.noise_correlation, o.wobble_deg, o.pause_fraction, o.distortion_deg,
+                        o.temperature_drift_pct, o.xy_skew};
+  for (double v : sys)
+    if (!std::isfinite(v)) return bad("values: every value must be finite");
+  if (!(o.noise_correlation >= 0 && o.noise_correlation <= 0.999))
+    return bad("noise_correlation: must be in [0, 0.999]");
+  if (!(o.wobble_deg >= 0 && o.wobble_deg <= 20)) return bad("wobble_deg: must be in [0, 20]");
+  if (o.pauses_per_turn < 0 || o.pauses_per_turn > 100) return bad("pauses_per_turn: must be in [0, 100]");
+  if (!(o.pause_fraction > 0 && o.pause_fraction <= 0.9)) return bad("pause_fraction: must be in (0, 0.9]");
+  if (o.pauses_per_turn > 0 && o.pause_fraction * o.samples_per_turn < o.pauses_per_turn)
+    return bad("pauses_per_turn: each pause must hold at least one sample (pauses <= pause_fraction * samples_per_turn)");
+  // Beyond 10 degrees the bent direction can turn back (1 + d'(r) <= 0 at 19).
+  if (!(o.distortion_deg >= 0 && o.distortion_deg <= 10)) return bad("distortion_deg: must be in [0, 10]");
+  if (!(std::abs(o.temperature_drift_pct) <= 20)) return bad("temperature_drift_pct: must be within +-20");
+  if (!(o.xy_skew >= 0 && o.xy_skew <= 1)) return bad("xy_skew: must be in [0, 1]");
   return {};
 }
 
@@ -118,11 +134,36 @@ Result<Simulation> simulate(const SimOptions& o) {
   const Mat2 S = rot(o.soft_iron_angle_deg) * Vec2(o.scale_x, o.scale_y).asDiagonal() *
                  rot(-o.soft_iron_angle_deg) * N;
   sim.truth.S = S;
-  sim.truth.K = S.inverse();
+  if (o.xy_skew > 0) {
+    // y reads the field a mean coverage * skew / samples degrees of roll
+    // later: at a steady rate that is the linear map h -> (h_x, (R h)_y),
+    // which every ellipse fit takes into K. The truth includes it, so that
+    // only the rate's variation is left for no calibration to remove.
+    sim.truth.S.row(1) = S.row(1) * rot(o.coverage_deg * o.xy_skew / double(o.samples_per_turn));
+  }
+  sim.truth.K = sim.truth.S.inverse();
   sim.truth.b = o.hard_iron;
   sim.truth.m = S * o.axial_coupling * o.field_horizontal;
   sim.truth.n = Vec2::Zero();
   std::size_t global = 0;
+  const std::size_t per = static_cast<std::size_t>(o.samples_per_turn);
+  const std::size_t total = per * std::size_t(o.turns_per_azimuth) * o.azimuths_deg.size();
+  // Pauses: each holds `hold` samples; `moving` samples carry the turn's arc.
+  const std::size_t pauses = static_cast<std::size_t>(o.pauses_per_turn);
+  const std::size_t hold = pauses ? static_cast<std::size_t>(o.pause_fraction * double(per) / double(pauses)) : 0;
+  const std::size_t moving = per - pauses * hold;
+  std::vector<double> pause_at(pauses);  // sample position where pause k begins
+  for (std::size_t k = 0; k < pauses; ++k)
+    pause_at[k] = std::nearbyint((double(k) + 0.5) * double(moving) / double(pauses)) + double(k * hold);
+  // The turn's motion up to sample position x (fractional with the xy skew),
+  // as a share of the motion: the position less the pauses before it.
+  auto motion = [&](double x) {
+    if (!pauses) return x / double(per);
+    double m = x;
+    for (double p0 : pause_at) m -= std::min(std::max(x - p0, 0.0), double(hold));
+    return m / double(moving);
+  };
+  const double ar = o.noise_correlation, ar_innov = std::sqrt(1 - ar * ar);
   for (double az : o.azimuths_deg) {
     SimSet set;
     set.azimuth_deg = az;
@@ -131,10 +172,13 @@ Result<Simulation> simulate(const SimOptions& o) {
     const double rho = h0.norm();
     const double theta0 = detail::fast_atan2(h0.y(), h0.x()) * detail::kDegPerRad;
     set.true_radius = rho;
-    const Vec2 axial = o.axial_coupling * (o.field_horizontal * psi.x());
+    const double axial_field = o.field_horizontal * psi.x();
+    const Vec2 axial = o.axial_coupling * axial_field;
     const double start = o.start_roll_deg >= 0 ? o.start_roll_deg : 360.0 * rng.uniform();
     Vec2 drift = gaussian2(rng, o.drift_per_turn);
-    const std::size_t per = static_cast<std::size_t>(o.samples_per_turn);
+    double wobble_a = 0, wobble_c = 0;
+    if (o.wobble_deg > 0) wobble_a = 360.0 * rng.uniform(), wobble_c = 360.0 * rng.uniform();
+    Vec2 ar_noise(0, 0);
     set.xy.reserve(2 * per * o.turns_per_azimuth);
     for (int k = 0; k < o.turns_per_azimuth; ++k) {
       const Vec2 next = drift + gaussian2(rng, o.drift_per_turn);
@@ -144,16 +188,70 @@ Result<Simulation> simulate(const SimOptions& o) {
       turn.first = set.xy.size() / 2;
       turn.count = per;
       turn.true_centre = S * (axial + (drift + next) / 2) + o.hard_iron;
+      if (o.temperature_drift_pct != 0) {
+        const double mid = double(global) + 0.5 * double(per - 1);
+        turn.true_centre *= 1 + o.temperature_drift_pct / 100 * (mid / double(total - 1) - 0.5);
+      }
       const double turn_start = o.coverage_deg >= 360 ? start + 360.0 * k : start;
-      for (std::size_t j = 0; j < per; ++j) {
-        const double tau = double(j) / double(per);
+      // The measured sample, before noise, at sample position x = j + dx of
+      // the turn (dx = xy_skew for the y axis); theta is the carrier's roll.
+      auto clean_at = [&](std::size_t j, double dx, double* theta_out) {
+        const double x = double(j) + dx;
+        const double tau = x / double(per);
+        const double mo = motion(x);
         const double phi =
-            turn_start + o.coverage_deg * (tau + o.roll_rate_variation * unit_deg(360.0 * tau).y() / (2 * M_PI));
+            turn_start + o.coverage_deg * (mo + o.roll_rate_variation * unit_deg(360.0 * mo).y() / (2 * M_PI));
         const double theta = theta0 + phi;
-        const Vec2 h = rho * unit_deg(theta);
+        *theta_out = theta;
+        const double bend =
+            o.distortion_deg > 0 ? o.distortion_deg * (unit_deg(theta).y() + unit_deg(2 * theta + az).x()) : 0.0;
+        Vec2 h, ax = axial;
+        if (o.wobble_deg > 0) {
+          // The field in the frame of the tilted axis (Rodrigues, rotation by
+          // -eps about the in-plane axis perpendicular to the tilt u), then
+          // the roll turns its in-plane part.
+          const double t_turns = double(k) + tau;
+          const Vec2 tilt(o.wobble_deg * unit_deg(360.0 * t_turns + wobble_a).y(),
+                          o.wobble_deg * unit_deg(540.0 * t_turns + wobble_c).x());
+          const double eps = tilt.norm();
+          const Vec2& F = h0;
+          double fx = F.x(), fy = F.y(), fz = axial_field;
+          if (eps > 0) {
+            const Vec2 u = tilt / eps, ce_se = unit_deg(eps);
+            const double ce = ce_se.x(), se = ce_se.y();
+            const double kf = -u.y() * F.x() + u.x() * F.y();
+            fx = F.x() * ce - u.x() * axial_field * se - u.y() * kf * (1 - ce);
+            fy = F.y() * ce - u.y() * axial_field * se + u.x() * kf * (1 - ce);
+            fz = axial_field * ce + (u.x() * F.x() + u.y() * F.y()) * se;
+          }
+          const Vec2 r = unit_deg(phi + bend);
+          h = Vec2(r.x() * fx - r.y() * fy, r.y() * fx + r.x() * fy);
+          ax = o.axial_coupling * fz;
+        } else {
+          h = rho * unit_deg(o.distortion_deg > 0 ? theta + bend : theta);
+        }
         const Vec2 dr = drift + (next - drift) * tau;
-        Vec2 m = S * (h + axial + dr) + o.hard_iron;
-        m += gaussian2(rng, o.noise);
+        Vec2 m = S * (h + ax + dr) + o.hard_iron;
+        if (o.temperature_drift_pct != 0) {
+          const double u = (double(global) + dx) / double(total - 1);
+          m *= 1 + o.temperature_drift_pct / 100 * (u - 0.5);
+        }
+        return m;
+      };
+      for (std::size_t j = 0; j < per; ++j) {
+        double theta = 0;
+        Vec2 m = clean_at(j, 0.0, &theta);
+        if (o.xy_skew > 0) {
+          double theta_y = 0;
+          m.y() = clean_at(j, o.xy_skew, &theta_y).y();
+        }
+        if (ar > 0) {
+          const Vec2 w = gaussian2(rng, o.noise);
+          ar_noise = set.xy.empty() ? w : Vec2(ar * ar_noise + ar_innov * w);
+          m += ar_noise;
+        } else {
+          m += gaussian2(rng, o.noise);
+        }
         if (o.outlier_fraction > 0 && rng.uniform() < o.outlier_fraction) {
           const Vec2 a = unit_deg(360.0 * rng.uniform());
           m += o.outlier_magnitude * (0.5 + rng.uniform()) * a;

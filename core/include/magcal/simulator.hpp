@@ -34,6 +34,31 @@ struct SimOptions {
   double outlier_magnitude = 3000;   // spike size, counts
   double saturation = 0;             // clip |h_m| per axis at this level when > 0
   double start_roll_deg = -1;        // roll at the start of each set; < 0: random
+  // Systematic departures from the calibration's own model, as real
+  // hand-held recordings have them; each off by default (docs/evaluation.md,
+  // "Scenarios that break the simulator's assumptions").
+  // Each axis's noise is AR(1): e_j = r e_(j-1) + sqrt(1 - r^2) w_j, the same
+  // marginal std `noise`, restarted (stationary) at each set. [0, 0.999]
+  double noise_correlation = 0;
+  // The roll axis tilts in the world, its two tilt components W sin(360 t + a)
+  // and W cos(540 t + c) degrees (t in turns of time, a and c random per set),
+  // mixing the field along the axis into the plane. [0, 20] deg
+  double wobble_deg = 0;
+  // Stretches per turn where the roll stands still (evenly spread over the
+  // turn's motion); together they hold pause_fraction of the turn's samples.
+  int pauses_per_turn = 0;           // [0, 100]
+  double pause_fraction = 0.25;      // (0, 0.9]
+  // The in-plane field's direction is bent by d = D (sin r + cos(2r + psi))
+  // at roll r and azimuth psi, its length kept (the calibrated circle stays
+  // round): D is the RMS of d over an even turn. [0, 10] deg
+  double distortion_deg = 0;
+  // Gain and zero offset change linearly with time over the whole capture:
+  // each sample is (1 + P/100 (u - 1/2)) (S h + b), u from 0 at its first
+  // sample to 1 at its last; the truth is the capture's middle. [-20, 20] %
+  double temperature_drift_pct = 0;
+  // y is read this fraction of a sample period after x: at a fast spin the
+  // two axes see the field at different rolls. [0, 1]
+  double xy_skew = 0;
 };
 
 struct SimTurn {
@@ -41,20 +66,26 @@ struct SimTurn {
   int turn = 0;            // 0-based turn index within the azimuth
   std::size_t first = 0;   // index of its first sample in the set
   std::size_t count = 0;
-  Vec2 true_centre{0, 0};  // centre of this turn's ellipse (mean over the turn's drift)
+  Vec2 true_centre{0, 0};  // centre of this turn's ellipse (mean over the turn's drift; without wobble)
 };
 
 struct SimSet {
   double azimuth_deg = 0;
   std::vector<double> xy;          // interleaved measured samples
   std::vector<double> t_s;         // timestamps, seconds
-  std::vector<double> true_roll_deg;  // angle of the true in-plane field, degrees
+  // The carrier's roll, degrees: the angle the in-plane field has in an
+  // ideal turn. Wobble and distortion move the measured field's angle off
+  // it by what no 2-D calibration removes.
+  std::vector<double> true_roll_deg;
   std::vector<SimTurn> turns;
   double true_radius = 0;          // |h| in the sensor plane (field units)
 };
 
 struct SimTruth {
-  Mat2 S = Mat2::Identity();  // h_m = S (h + axial + drift) + b
+  // h_m = S (h + axial + drift) + b; with the x/y skew S also holds the
+  // skew's mean phase lag of y (its row 2 times a rotation), which a
+  // calibration absorbs: there h_m = S h + S0 (axial + drift) + b.
+  Mat2 S = Mat2::Identity();
   Mat2 K = Mat2::Identity();  // S^-1
   Vec2 b{0, 0};               // zero bias (hard iron + offset)
   Vec2 m{0, 0}, n{0, 0};      // centre(psi) = b + m cos psi + n sin psi
