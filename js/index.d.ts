@@ -285,6 +285,20 @@ export interface SimulateOptions {
   saturation?: number;
   /** < 0: random. */
   startRollDeg?: number;
+  /** AR(1) correlation of each axis's noise per sample, [0, 0.999]; the same marginal std. */
+  noiseCorrelation?: number;
+  /** Tilt of the roll axis wobbling over each turn, degrees per tilt component, [0, 20]. */
+  wobbleDeg?: number;
+  /** Stretches per turn where the roll stands still, integer [0, 100]. */
+  pausesPerTurn?: number;
+  /** Share of each turn's samples the pauses hold together, (0, 0.9]. */
+  pauseFraction?: number;
+  /** RMS over a turn of a roll- and heading-dependent bend of the field direction, degrees, [0, 10]. */
+  distortionDeg?: number;
+  /** Gain and zero offset change linearly over the whole capture by this percentage, [-20, 20]. */
+  temperatureDriftPct?: number;
+  /** y read this fraction of a sample period after x, [0, 1]. */
+  xySkew?: number;
 }
 
 export interface SimulatedSet {
@@ -293,6 +307,7 @@ export interface SimulatedSet {
   y: Float64Array;
   /** Timestamps, seconds. */
   t: Float64Array;
+  /** The carrier's roll; wobble and distortion move the measured field's angle off it. */
   trueRollDeg: Float64Array;
   turns: { turn: number; first: number; count: number; trueCentre: Vec2 }[];
   trueRadius: number;

@@ -39,6 +39,13 @@ SimOptions read_sim_options(const val& o) {
   s.outlier_magnitude = o["outlierMagnitude"].as<double>();
   s.saturation = o["saturation"].as<double>();
   s.start_roll_deg = o["startRollDeg"].as<double>();
+  s.noise_correlation = o["noiseCorrelation"].as<double>();
+  s.wobble_deg = o["wobbleDeg"].as<double>();
+  s.pauses_per_turn = o["pausesPerTurn"].as<int>();
+  s.pause_fraction = o["pauseFraction"].as<double>();
+  s.distortion_deg = o["distortionDeg"].as<double>();
+  s.temperature_drift_pct = o["temperatureDriftPct"].as<double>();
+  s.xy_skew = o["xySkew"].as<double>();
   return s;
 }
 
@@ -67,6 +74,13 @@ val default_sim_options_js() {
   o.set("outlierMagnitude", s.outlier_magnitude);
   o.set("saturation", s.saturation);
   o.set("startRollDeg", s.start_roll_deg);
+  o.set("noiseCorrelation", s.noise_correlation);
+  o.set("wobbleDeg", s.wobble_deg);
+  o.set("pausesPerTurn", s.pauses_per_turn);
+  o.set("pauseFraction", s.pause_fraction);
+  o.set("distortionDeg", s.distortion_deg);
+  o.set("temperatureDriftPct", s.temperature_drift_pct);
+  o.set("xySkew", s.xy_skew);
   return o;
 }
 

@@ -239,11 +239,15 @@ Result<Simulation> simulate(const SimOptions& o) {
         return m;
       };
       for (std::size_t j = 0; j < per; ++j) {
+        // One call site, so that the model is compiled once: pass 1 is y's
+        // later reading under the skew.
         double theta = 0;
-        Vec2 m = clean_at(j, 0.0, &theta);
-        if (o.xy_skew > 0) {
-          double theta_y = 0;
-          m.y() = clean_at(j, o.xy_skew, &theta_y).y();
+        Vec2 m(0, 0);
+        for (int pass = 0; pass < (o.xy_skew > 0 ? 2 : 1); ++pass) {
+          double th = 0;
+          const Vec2 v = clean_at(j, pass ? o.xy_skew : 0.0, &th);
+          if (pass == 0) m = v, theta = th;
+          else m.y() = v.y();
         }
         if (ar > 0) {
           const Vec2 w = gaussian2(rng, o.noise);

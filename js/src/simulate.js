@@ -33,7 +33,7 @@ export function simulateWith(mod, call, options) {
   o.seed = seed;
   for (const k of ['hardIron', 'axialCoupling'])
     if (o[k].length !== 2) invalid(`options.${k} must hold 2 numbers`);
-  for (const k of ['turnsPerAzimuth', 'samplesPerTurn'])
+  for (const k of ['turnsPerAzimuth', 'samplesPerTurn', 'pausesPerTurn'])
     if (!Number.isInteger(o[k])) invalid(`options.${k} must be an integer, got ${o[k]}`);
   limit(o.azimuthsDeg.length * Math.max(o.turnsPerAzimuth, 0) * Math.max(o.samplesPerTurn, 0));
   const sim = check(call(() => mod.simulate(o))).simulation;

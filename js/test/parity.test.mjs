@@ -101,6 +101,9 @@ test('live: the native and the JS simulate write the same CSV, byte for byte', {
     ['--seed', '23', '--noise', '0', '--quantisation', '0', '--azimuths', '0,33.3,200', '--samples', '50'],
     ['--seed', '24', '--drift', '40', '--turns', '3', '--outliers', '0.05', '--quantisation', '0', '--start-roll', '1e5'],
     ['--seed', '25', '--coverage', '137', '--saturation', '3000', '--non-orthogonality', '-7', '--soft-iron-angle', '-123.4'],
+    ['--seed', '26', '--noise-correlation', '0.9', '--wobble', '3', '--pauses', '2', '--pause-fraction', '0.4', '--distortion', '1.5',
+      '--temperature-drift', '-3', '--xy-skew', '0.4', '--samples', '60', '--turns', '2', '--quantisation', '0'],
+    ['--seed', '27', '--wobble', '20', '--distortion', '10', '--coverage', '200', '--xy-skew', '1'],
   ];
   for (const args of cases) {
     const r = spawnSync(native, ['simulate', ...args], { encoding: 'utf8', maxBuffer: 1 << 26 });

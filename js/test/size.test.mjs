@@ -23,10 +23,13 @@ import { gzipSync } from 'node:zlib';
 // main 218,313 -> 233,480 B, simulator (the report tables of describe())
 // 46,805 -> 47,595 B (docs/performance.md, "The centre models"); then the
 // simulator's draws left libm (core/src/portable_math.hpp): 43,679 B.
+// Issue 26: the simulator's six departures from the calibration's model
+// (coloured noise, wobble, pauses, distortion, temperature drift, x/y
+// skew) and their range checks: 46,327 B.
 // Budgets: the sizes when set plus about 2%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
 const MAIN_BUDGET_GZIP_BYTES = 238_000;
-const SIM_BUDGET_GZIP_BYTES = 44_500;
+const SIM_BUDGET_GZIP_BYTES = 47_300;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
 const size = (f) => {

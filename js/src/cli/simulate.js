@@ -2,7 +2,7 @@
  * magcal simulate: a simulated capture as CSV azimuth_deg,x,y (cli/simulate.cpp).
  * @module magcal/cli/simulate
  */
-import { createWriteStream } from 'node:fs';
+import { createWriteStream, writeFileSync } from 'node:fs';
 import { beginCommand } from './definition.js';
 import { UsageError, parseArgs, toDouble, toDoubles, toInt, toU64 } from './args.js';
 import { CliError } from './input.js';
@@ -12,6 +12,8 @@ const SCALARS = {
   noise: 'noise', drift: 'driftPerTurn', coverage: 'coverageDeg', outliers: 'outlierFraction',
   saturation: 'saturation', 'soft-iron-angle': 'softIronAngleDeg', 'non-orthogonality': 'nonOrthogonalityDeg',
   quantisation: 'quantisation', 'rate-variation': 'rollRateVariation', 'start-roll': 'startRollDeg',
+  'noise-correlation': 'noiseCorrelation', wobble: 'wobbleDeg', 'pause-fraction': 'pauseFraction',
+  distortion: 'distortionDeg', 'temperature-drift': 'temperatureDriftPct', 'xy-skew': 'xySkew',
 };
 const PAIRS = { 'hard-iron': ['hardIron'], scale: ['scaleX', 'scaleY'], field: ['fieldHorizontal', 'fieldVertical'], axial: ['axialCoupling'] };
 /** @param {string[]} argv @param {() => Promise<any>} load */
@@ -26,6 +28,7 @@ export async function runSimulate(argv, load) {
   if (a.values.has('azimuths')) o.azimuthsDeg = toDoubles('azimuths', v('azimuths'), 1, 100000);
   if (a.values.has('turns')) o.turnsPerAzimuth = toInt('turns', v('turns'), 1, 1000);
   if (a.values.has('samples')) o.samplesPerTurn = toInt('samples', v('samples'), 8, 10000000);
+  if (a.values.has('pauses')) o.pausesPerTurn = toInt('pauses', v('pauses'), 0, 100);
   for (const [flag, key] of Object.entries(SCALARS)) if (a.values.has(flag)) o[key] = toDouble(flag, v(flag));
   for (const [flag, keys] of Object.entries(PAIRS)) {
     if (!a.values.has(flag)) continue;
@@ -55,6 +58,22 @@ export async function runSimulate(argv, load) {
   if (path !== undefined) {
     out.end();
     await done;
+  }
+  // The carrier's true roll of each sample, line for line with the capture
+  // (cli/simulate.cpp writes the same bytes).
+  const truthPath = a.values.get('truth-out');
+  if (truthPath !== undefined) {
+    const rows = ['azimuth_deg,turn,t_s,true_roll_deg\n'];
+    for (const s of sim.sets) {
+      const az = fmtG(s.azimuthDeg, 17);
+      for (const t of s.turns)
+        for (let i = t.first; i < t.first + t.count; i++) rows.push(`${az},${t.turn},${fmtG(s.t[i], 17)},${fmtG(s.trueRollDeg[i], 17)}\n`);
+    }
+    try {
+      writeFileSync(truthPath, rows.join(''));
+    } catch (e) {
+      throw new CliError(`${truthPath}: cannot write: ${/** @type {Error} */ (e).message}`);
+    }
   }
   if (a.flags.has('truth')) {
     const t = sim.truth, g = (/** @type {number} */ x) => fmtG(x, 10);
