@@ -175,8 +175,9 @@ std::vector<Scenario> systematic_scenarios(bool no_coupling) {
   std::vector<Scenario> v;
   auto add = [&](const char* name, SimOptions o) { v.push_back({name, o, {}}); };
   const SimOptions o = base();
-  // Noise of the HMC5883L recordings (11 counts, tests/core/test_real_data.cpp)
-  // correlated over about 20 samples, as their second differences show.
+  // The noise level of the HMC5883L recordings (11 counts,
+  // tests/core/test_real_data.cpp), correlated over about 20 samples
+  // (1 / (1 - 0.95)); the short-arc study of docs/evaluation.md used 0.9 and 0.97.
   { SimOptions c = o; c.noise = 11; c.noise_correlation = 0.95; add("coloured noise (AR(1) 0.95, noise 11)", c); }
   { SimOptions c = o; c.wobble_deg = 2; add("wobbling roll axis (2 deg)", c); }
   { SimOptions c = o; c.pauses_per_turn = 3; c.pause_fraction = 0.3; add("pauses (3 per turn, 30% still)", c); }
