@@ -177,7 +177,8 @@ std::vector<Scenario> systematic_scenarios(bool no_coupling) {
   const SimOptions o = base();
   // The noise level of the HMC5883L recordings (11 counts,
   // tests/core/test_real_data.cpp), correlated over about 20 samples
-  // (1 / (1 - 0.95)); the short-arc study of docs/evaluation.md used 0.9 and 0.97.
+  // (1 / (1 - 0.95)): their calibrated radius less a 4th-order series in the
+  // roll has a lag-1 autocorrelation of 0.84-0.99 (docs/evaluation.md).
   { SimOptions c = o; c.noise = 11; c.noise_correlation = 0.95; add("coloured noise (AR(1) 0.95, noise 11)", c); }
   { SimOptions c = o; c.wobble_deg = 2; add("wobbling roll axis (2 deg)", c); }
   { SimOptions c = o; c.pauses_per_turn = 3; c.pause_fraction = 0.3; add("pauses (3 per turn, 30% still)", c); }
