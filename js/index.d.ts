@@ -168,6 +168,10 @@ export interface CalibrationReport {
   /** predictedRollRmsDeg's parts (root sum of squares), degrees RMS. */
   rollErrorBudget: { noiseDeg: number; KDeg: number; bDeg: number; scatterDeg: number };
   /** Rotation (degrees) in K's polar decomposition K = R P: every roll moves by it against a symmetric K. */
+  /** Lag-1 autocorrelation of the residuals; K's variance is widened by (1 + it) / (1 - it). */
+  residualCorrelation: number;
+  /** One heading, headings unknown or only partial arcs: an error that keeps the circle round is not seen. */
+  alongCircleUnseen: boolean;
   frameRotationDeg: number;
   /** True when b is the azimuth-offset model's (bias harmonic, or automatic where its predicted error is lower). */
   bFromOffsetModel: boolean;
@@ -184,7 +188,15 @@ export interface CalibrationReport {
    * (tried where centreModel is not accepted); accepted where the ratio
    * exceeds the limit. Null when not tried.
    */
-  centreDrift: { accepted: boolean; ratio: number; dof: number; limit: number } | null;
+  centreDrift: {
+    accepted: boolean; ratio: number; dof: number; limit: number;
+    /** The residuals' lag-1 autocorrelation; the noise variance is widened by (1 + it) / (1 - it). */
+    correlation: number;
+    /** The largest fitted drift over a set, a fraction of its radius, and its bound. */
+    largest: number; largestLimit: number;
+    /** Held-out sets' cost with the free fit's shape and with the drift model's. */
+    heldOutFree: number; heldOutDrift: number;
+  } | null;
   /** The parsed text input's line counts; null when the sets did not come from text. */
   input: LineCounts | null;
   quality: { grade: string; reasons: string[] };

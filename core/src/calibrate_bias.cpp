@@ -3,6 +3,7 @@
 // the model's b and the mean, and where the calibrated centres then land.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "calibrate_stages.hpp"
@@ -52,6 +53,20 @@ double robust_residual_ms(const PointSpan& p, const Ellipse& e, const Vec2& shif
   std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
   const double s = 1.4826 * d[d.size() / 2];
   return std::isfinite(s) ? s * s : 0;
+}
+
+// The lag-1 autocorrelation of the used samples' signed Sampson distances
+// about the same ellipse, in sample order, clamped to [0, 0.99].
+double residual_correlation(const PointSpan& p, const Ellipse& e, const Vec2& shift, const Vec2& drift) {
+  double lagged = 0, square = 0, previous = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < p.count; ++i) {
+    if (!p.used(i)) continue;
+    const double d = sampson_distance(e, p.at(i) + shift - set_time(i, p.count) * drift);
+    if (!std::isfinite(d)) continue;
+    if (std::isfinite(previous)) lagged += d * previous;
+    square += d * d, previous = d;
+  }
+  return square > 0 ? std::clamp(lagged / square, 0.0, 0.99) : 0.0;
 }
 
 double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
@@ -140,6 +155,8 @@ Error choose_bias(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
     w.turns[i] = turn_statistics(w.spans[i], w.first[i].ellipse, o.fit, o.max_iterations);
     w.turns[i].robust_ms = robust_residual_ms(w.spans[i], rep.azimuths[i].ellipse, sample_shift(o, rep.azimuths[i]),
                                              rep.azimuths[i].centre_drift);
+    w.turns[i].correlation = residual_correlation(w.spans[i], rep.azimuths[i].ellipse, sample_shift(o, rep.azimuths[i]),
+                                                  rep.azimuths[i].centre_drift);
     spreads[i] = rep.azimuths[i].turn_centre_spread = w.turns[i].spread;
     // The calibrated radius of this azimuth (the same as output_radius's terms).
     radius2[i] = (rep.K * rep.azimuths[i].ellipse.Q.inverse() * rep.K.transpose()).trace() / 2;

@@ -41,6 +41,7 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
   detail::estimate_uncertainty(o, rep, w);
   // 6. Grade: from the predicted error, with what K does to the frame.
   rep.frame_rotation_deg = detail::frame_rotation_deg(rep.K);
+  rep.along_circle_unseen = detail::along_circle_unseen(rep);
   rep.quality = detail::grade(rep);
   return R::success(std::move(rep));
 }

@@ -94,6 +94,20 @@ AzimuthOffset fit_azimuth_offset(const std::vector<double>& az, const std::vecto
   return o;
 }
 
+bool along_circle_unseen(const CalibrationReport& r) {
+  // Several turns at known, different headings show how the centre and the
+  // radius move with the heading; a field bent with the heading still
+  // hides in the angle, but a wrong fit of it shows in the spread of the
+  // centres. One heading, unknown headings or partial arcs show neither.
+  if (r.azimuths.size() < 2) return true;
+  bool every_partial = true;
+  for (const AzimuthReport& a : r.azimuths) {
+    if (std::isnan(a.azimuth_deg)) return true;
+    if (a.coverage.covered_deg >= 300) every_partial = false;
+  }
+  return every_partial;
+}
+
 Quality grade(const CalibrationReport& r) {
   // The grade follows the predicted roll error on new turns (the calibration
   // applied without a heading): bands in limits::grade_band_deg. Each reason
@@ -167,6 +181,14 @@ Quality grade(const CalibrationReport& r) {
                   r.output_radius > 0 ? 100 * r.centre_spread_raw / r.output_radius : 0.0, cost(r.roll_error_scatter_deg));
     add(0, buf);
   }
+  if (r.residual_correlation > 0.5 && std::isfinite(statistical)) {
+    std::snprintf(buf, sizeof buf,
+                  "residuals correlated from sample to sample (lag-1 %.2f): a shape the ellipse does not have "
+                  "(a tilting hand, a field bent with the heading) or coloured noise; K's uncertainty is widened "
+                  "%.1fx for it",
+                  r.residual_correlation, std::sqrt((1 + r.residual_correlation) / (1 - r.residual_correlation)));
+    add(0, buf);
+  }
   if (r.azimuths.size() == 1)
     add(1, "only 1 azimuth: how the centre moves with the heading (axial coupling) is not measured; the "
            "prediction counts only the drift between its turns (grade at best B)");
@@ -188,6 +210,11 @@ Quality grade(const CalibrationReport& r) {
              "which needs no angle; no azimuth-offset model");
       break;
     }
+  if (r.along_circle_unseen)
+    add(2, "what this capture cannot show: an error that keeps the calibrated circle round and bends the angle "
+           "along it (a field bent with the heading by a building or the rig's steel; the reference's lag). "
+           "It is not in the predicted error; only a reference shows it (magcal verify --reference COL). "
+           "Grade at best C");
   if (r.input_known && r.input.rejected > 0) {
     // Lines that were rejected are lines the device sent: a large share means
     // a wrong format or a bad link, and the samples that passed share its

@@ -136,6 +136,9 @@ struct TurnStatistics {
   // (1.4826 MAD)^2 of the Sampson distances about the set's final ellipse:
   // the typical noise, which spikes the outlier rule kept do not inflate.
   double robust_ms = 0;
+  // The lag-1 autocorrelation of those Sampson distances in sample order
+  // (signed), clamped to [0, 0.99]; CalibrationReport::residual_correlation.
+  double correlation = 0;
 };
 
 // radius2: each set's calibrated radius^2 (its ellipse through K).
@@ -146,6 +149,8 @@ BiasStatistics bias_statistics(const std::vector<double>& azimuth_deg, const std
 bool harmonic_b_is_better(const BiasStatistics& s);
 // Fills the report's predicted errors and their budget (needs K, b,
 // output_radius, azimuth_offset and the per-set residuals in place).
+// CalibrationReport::along_circle_unseen from the sets' headings and arcs.
+bool along_circle_unseen(const CalibrationReport& r);
 void predict_error(CalibrationReport& rep, const std::vector<EllipseUncertainty>& unc, const BiasStatistics& s,
                    const std::vector<TurnStatistics>& turns);
 // Angle of the rotation in K's polar decomposition, degrees.

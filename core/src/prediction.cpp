@@ -312,11 +312,22 @@ void predict_error(CalibrationReport& rep, const std::vector<EllipseUncertainty>
   double shape_var = 0;
   if (shape_known && n > 0)
     shape_var = rep.options.method == Method::joint ? 1 / inv_shape : sum_shape2 / double(n * n);
-  const double k_var = shape_known ? shape_var / 8 : nan;
+  // Correlated residuals: a covariance computed as if each residual were
+  // independent is too small by (1 + rho) / (1 - rho) (an AR(1) series of
+  // m terms carries about m (1 - rho) / (1 + rho) independent ones).
+  double rho = 0, rho_w = 0;
+  for (std::size_t i = 0; i < n && i < turns.size(); ++i)
+    rho += turns[i].correlation * double(rep.azimuths[i].used), rho_w += double(rep.azimuths[i].used);
+  rep.residual_correlation = rho_w > 0 ? rho / rho_w : 0;
+  const double widen = (1 + rep.residual_correlation) / (1 - rep.residual_correlation);
+  const double k_var = shape_known ? widen * shape_var / 8 : nan;
   // b: its estimator's covariance (the model's or the mean's), a constant
   // offset seen on the radius of each new azimuth (w0).
   const Mat2 Cb = rep.azimuth_offset.used_for_b ? Mat2(s.harmonic_cov.block<2, 2>(0, 0)) : s.mean_cov_expected;
-  const double b_var = s.w0 * roll_var(rep.K, Cb, r);
+  // With one set b's covariance is the ellipse fit's alone, which the
+  // correlation widens like K's; with several it holds the centres' own
+  // scatter, measured as it is.
+  const double b_var = (n == 1 ? widen : 1.0) * s.w0 * roll_var(rep.K, Cb, r);
   // A new turn's centre off the true b: the coupling at a new azimuth and
   // the drift of a turn, from the harmonic fit where there is one, else
   // from the centres' scatter about their mean (which then is all there is

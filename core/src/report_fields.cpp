@@ -99,6 +99,13 @@ const ReportField kReport[] = {
     {"roll_error_budget.b_deg", kNum, false, "deg", "b's uncertainty", [](R r, A) { return num(r.roll_error_b_deg); }},
     {"roll_error_budget.scatter_deg", kNum, false, "deg", "a new turn's centre off b (coupling, drift)",
      [](R r, A) { return num(r.roll_error_scatter_deg); }},
+    {"residual_correlation", kNum, true, "",
+     "lag-1 autocorrelation of the residuals; K's (one set: b's) variance widened by (1 + it) / (1 - it)",
+     [](R r, A) { return num(r.residual_correlation); }},
+    {"along_circle_unseen", kFlag, true, "",
+     "one heading, headings unknown or only partial arcs: an error that keeps the circle round is not seen "
+     "(check with a reference: verify)",
+     [](R r, A) { return flag(r.along_circle_unseen); }},
     {"frame_rotation_deg", kNum, true, "deg", "the rotation in K's polar decomposition: every roll moves by it",
      [](R r, A) { return num(r.frame_rotation_deg); }},
     {"b_from_offset_model", kFlag, true, "", "b is the azimuth-offset model's (harmonic or automatic)",

@@ -169,6 +169,21 @@ struct CalibrationReport {
   double roll_error_k_deg = 0;        // K's uncertainty (fit covariance, pooled over the sets)
   double roll_error_b_deg = 0;        // b's uncertainty (its estimator's covariance, scatter included)
   double roll_error_scatter_deg = 0;  // a new turn's own centre off b: coupling across azimuths, drift
+  // The lag-1 autocorrelation of the residuals about each set's final
+  // ellipse, in sample order, pooled by samples ([0, 0.99]). The
+  // covariances behind roll_error_k_deg (and, with one set, b's) assume
+  // independent residuals; where they are correlated (a tilting hand, a
+  // field bent with the heading, coloured noise) those variances are
+  // widened by (1 + it) / (1 - it).
+  double residual_correlation = 0;
+  // What the magnetometer alone cannot show here: an error that keeps the
+  // calibrated circle round and bends the angle along it (a field bent
+  // with the heading by a building or the rig's steel, a reference that
+  // lags). Set where the capture cannot tell such an error apart at all:
+  // one heading, headings unknown, or every set a partial arc. The quality
+  // reasons then say so and name what shows it (a reference: verify); the
+  // grade is at best C.
+  bool along_circle_unseen = false;
   // Angle of the rotation in K's polar decomposition K = R P (R a rotation,
   // P symmetric positive definite), degrees: every roll moves by it against
   // a frame-preserving K. 0 for the symmetric K form.
