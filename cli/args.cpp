@@ -251,7 +251,10 @@ int begin_command(const char* cmd, int argc, char** argv, Args* a) {
     return 0;
   }
   const std::size_t operands = static_cast<std::size_t>(def->operands);
-  if (a->positional.size() != operands) {
+  if (def->operands_variadic) {
+    if (a->positional.size() < operands)
+      return fail(cmd, "expected at least " + std::to_string(operands) + " operands\n" + def->usage, 2);
+  } else if (a->positional.size() != operands) {
     if (operands == 0) return fail(cmd, "unexpected argument '" + a->positional[0] + "'", 2);
     return fail(cmd, "expected one INPUT file\n" + def->usage, 2);
   }

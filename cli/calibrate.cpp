@@ -1,70 +1,18 @@
-// magcal calibrate: file -> parser -> sets per azimuth -> calibrate -> report.
-#include <algorithm>
+// magcal calibrate: file -> parser -> sets per azimuth -> calibrate -> report
+// (the work itself is cli/calibrate_file.cpp, shared with magcal batch).
 #include <cerrno>
-#include <cmath>
-#include <limits>
-#include <map>
 #include <cstdio>
 #include <cstring>
-#include <exception>
-#include <vector>
+#include <string>
 
 #include "args.hpp"
+#include "calibrate_file.hpp"
 #include "commands.hpp"
-#include "input.hpp"
-#include "report_json.hpp"
 #include "report_text.hpp"
 
 namespace {
 
 constexpr char cmd[] = "calibrate";  // the command, in its messages
-
-bool bad(std::string* err, std::string message) {
-  *err = std::move(message);
-  return false;
-}
-
-bool options_from(const cli::Args& a, magcal::CalibrationOptions* o, std::string* err) {
-  if (a.has("document")) *o = magcal::document_options();
-  if (const std::string* v = a.value("method"))
-    if (!magcal::parse_method(v->c_str(), &o->method)) return bad(err, "option --method: unknown method '" + *v + "'");
-  if (const std::string* v = a.value("fit"))
-    if (!magcal::parse_fit_method(v->c_str(), &o->fit)) return bad(err, "option --fit: unknown fit '" + *v + "'");
-  if (const std::string* v = a.value("k-form"))
-    if (!magcal::parse_k_form(v->c_str(), &o->k_form)) return bad(err, "option --k-form: unknown form '" + *v + "'");
-  if (const std::string* v = a.value("radius")) {
-    if (*v == "unit") o->radius = magcal::RadiusMode::unit;
-    else if (*v == "mean") o->radius = magcal::RadiusMode::mean;
-    else {
-      if (!cli::to_double("radius", *v, &o->reference_radius, err)) return bad(err, *err + " (or unit, mean)");
-      if (o->reference_radius <= 0) return bad(err, "option --radius: " + *v + " must be > 0");
-      o->radius = magcal::RadiusMode::reference;
-    }
-  }
-  if (const std::string* v = a.value("bias")) {
-    if (!magcal_capi::parse_bias(*v, &o->bias))
-      return bad(err, "option --bias: unknown model '" + *v + "' (mean, harmonic, automatic)");
-  }
-  if (const std::string* v = a.value("min-coverage")) {
-    if (!cli::to_double("min-coverage", *v, &o->min_coverage_deg, err)) return false;
-    if (o->min_coverage_deg < 0 || o->min_coverage_deg > 360)
-      return bad(err, "option --min-coverage: " + *v + " is out of range [0, 360]");
-  }
-  if (const std::string* v = a.value("outlier-sigma")) {
-    if (!cli::to_double("outlier-sigma", *v, &o->outlier_sigma, err)) return false;
-    if (o->outlier_sigma <= 0) return bad(err, "option --outlier-sigma: " + *v + " must be > 0");
-  }
-  if (const std::string* v = a.value("max-iterations")) {
-    long long n;
-    if (!cli::to_int("max-iterations", *v, 1, 10000, &n, err)) return false;
-    o->max_iterations = static_cast<int>(n);
-  }
-  if (a.has("no-outliers")) o->reject_outliers = false;
-  if (a.has("no-saturation")) o->exclude_saturated = false;
-  const magcal::Error e = magcal::validate(*o);
-  if (e.status != magcal::Status::ok) return bad(err, e.message);
-  return true;
-}
 
 bool write_file(const std::string& path, const std::string& text) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
@@ -79,61 +27,20 @@ int run_calibrate(int argc, char** argv) {
   cli::Args a;
   if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
   std::string err;
-  magcal::CalibrationOptions opt;
-  magcal::ParserOptions po;
-  if (!options_from(a, &opt, &err) || !cli::parser_options_from(a, &po, &err)) return cli::fail(cmd, err, 2);
-  const std::string* sets_by = a.value("sets");
-  if (sets_by && *sets_by != "azimuth" && *sets_by != "turns")
-    return cli::fail(cmd, "option --sets: unknown value '" + *sets_by + "' (azimuth, turns)", 2);
-  const bool by_turns = sets_by && *sets_by == "turns";
+  cli::CalibrateSettings settings;
+  if (!cli::calibrate_settings_from(a, &settings, &err)) return cli::fail(cmd, err, 2);
 
   const std::string& input = a.positional[0];
   if (const std::string* out = a.value("out"); out && cli::same_file(input, *out))
     return cli::fail(cmd, *out + ": is the input file; refusing to write the calibration over it", 2);
-  // Grouped as the batches arrive (the core's SetGrouper, with its cap on
-  // sets), so the whole input never sits in memory twice.
-  // --sets turns needs the whole log in order: the samples are kept instead.
-  magcal::SetGrouper grouper(magcal::limits::max_sets, false);
-  magcal::Error group_error;
-  std::size_t n_samples = 0;
-  std::vector<magcal::ParsedSample> all;
-  cli::InputStats stats;
-  auto sink = [&](std::vector<magcal::ParsedSample>& batch) {
-    if (by_turns) all.insert(all.end(), batch.begin(), batch.end());
-    else if (group_error.status == magcal::Status::ok) group_error = grouper.add(batch.data(), batch.size());
-    n_samples += batch.size();
-  };
-  if (!cli::read_samples(cmd, input, po, sink, &stats)) return 1;
-  if (group_error.status != magcal::Status::ok)
-    return cli::fail(cmd, input + ": " + group_error.message + " (" + magcal::status_name(group_error.status) + ")");
-  if (n_samples == 0) return cli::fail(cmd, input + ": no samples read");
-  magcal::SampleSets turns;
-  if (by_turns) {
-    magcal::Result<magcal::SampleSets> t = magcal::split_turns(all);
-    if (!t.ok()) return cli::fail(cmd, input + ": " + t.error.message + " (" + magcal::status_name(t.error.status) + ")");
-    turns = std::move(t.value);
-    all = {};
-  }
-  grouper.name_labels(stats.labels);
-  const magcal::SampleSets& sets = by_turns ? turns : grouper.sets();
+  cli::ReadHooks hooks;
+  hooks.report_rejected_as = cmd;
+  cli::FileCalibration cal;
+  if (!cli::calibrate_file(input, settings, hooks, &cal, &err)) return cli::fail(cmd, err);
 
-  std::vector<magcal::AzimuthInput> in(sets.xy.size());
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    in[i].azimuth_deg = sets.azimuth_deg[i];
-    in[i].points.xy = sets.xy[i].data();
-    in[i].points.count = sets.xy[i].size() / 2;
-    in[i].label = sets.label[i];
-    in[i].first_line = sets.first_line[i];
-    in[i].last_line = sets.last_line[i];
-  }
-  const magcal::Result<magcal::CalibrationReport> r = magcal::calibrate(in, opt, stats.counts);
-  if (!r.ok())
-    return cli::fail(cmd, input + ": " + r.error.message + " (" + magcal::status_name(r.error.status) + ")");
-
-  const std::string json = magcal_capi::report_to_json(r.value);
   if (const std::string* out = a.value("out"))
-    if (!write_file(*out, json)) return cli::fail(cmd, *out + ": cannot write: " + std::strerror(errno));
-  if (a.has("json")) std::fputs(json.c_str(), stdout);
-  else cli::print_report(stdout, input, r.value);
+    if (!write_file(*out, cal.json)) return cli::fail(cmd, *out + ": cannot write: " + std::strerror(errno));
+  if (a.has("json")) std::fputs(cal.json.c_str(), stdout);
+  else cli::print_report(stdout, input, cal.report);
   return 0;
 }

@@ -62,6 +62,7 @@ CommandDef command_of(const json& c, const json& globals) {
   d.summary_synopsis = c.value("summary_synopsis", d.name);
   d.summary = c.value("summary", "");
   d.operands = c.value("operands", 0);
+  d.operands_variadic = c.value("operands_variadic", false);
   d.operand_file = c.value("operand_complete", "") == "file";
   d.own_options = c.value("own_options", false);
   if (d.own_options) return d;

@@ -19,7 +19,8 @@ struct OptionDef {
 struct CommandDef {
   std::string name;
   std::string summary_synopsis, summary;
-  int operands = 0;                  // positional arguments required
+  int operands = 0;                  // positional arguments required (the least, when variadic)
+  bool operands_variadic = false;    // any number of operands from `operands` up
   bool operand_file = false;         // the operands are paths
   bool own_options = false;          // the command parses its own arguments
   std::vector<OptionDef> options;    // the command's, then the global ones

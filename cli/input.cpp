@@ -37,12 +37,27 @@ bool bad(const char* cmd, const std::string& message) {
   return false;
 }
 
+bool bad_to(std::string* err, const std::string& message) {
+  *err = message;
+  return false;
+}
+
 }  // namespace
 
 bool read_samples(const char* cmd, const std::string& path, const magcal::ParserOptions& po,
                   const std::function<void(std::vector<magcal::ParsedSample>&)>& sink, InputStats* stats) {
+  ReadHooks hooks;
+  hooks.report_rejected_as = cmd;
+  std::string err;
+  if (!read_samples(path, po, sink, stats, hooks, &err)) return bad(cmd, err);
+  return true;
+}
+
+bool read_samples(const std::string& path, const magcal::ParserOptions& po,
+                  const std::function<void(std::vector<magcal::ParsedSample>&)>& sink, InputStats* stats,
+                  const ReadHooks& hooks, std::string* error) {
   File f = open_input(path);
-  if (!f) return bad(cmd, std::string(display(path)) + ": cannot open: " + std::strerror(errno));
+  if (!f) return bad_to(error, std::string(display(path)) + ": cannot open: " + std::strerror(errno));
   magcal::StreamParser parser(po);
   std::vector<magcal::ParsedSample> batch;
   // 64 KB reads keep the chunk and its batch (about 4,000 samples) in cache;
@@ -61,6 +76,7 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
   while (err.status == magcal::Status::ok) {
     const std::size_t n = std::fread(chunk.data(), 1, chunk.size(), f.get());
     stats->bytes_read += n;
+    if (n > 0 && hooks.on_bytes) hooks.on_bytes(chunk.data(), n);
     if (n > 0) err = parser.feed(chunk.data(), n, batch);
     if (err.status == magcal::Status::ok && !batch.empty()) {
       sink(batch);
@@ -69,19 +85,21 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
     if (n < chunk.size()) break;
   }
   if (std::ferror(f.get()))
-    return bad(cmd, std::string(display(path)) + ": cannot read: " + std::strerror(errno ? errno : EIO));
+    return bad_to(error, std::string(display(path)) + ": cannot read: " + std::strerror(errno ? errno : EIO));
   if (err.status == magcal::Status::ok) err = parser.finish(batch);
   if (!batch.empty()) sink(batch);
 
   // Every rejected line is counted; the first ones are shown with their numbers.
-  const std::size_t show = 20;
-  const auto& rejected = parser.rejected();
-  for (std::size_t i = 0; i < rejected.size() && i < show; ++i)
-    report_line(cmd, path, rejected[i].line, printable(rejected[i].message), magcal::status_name(rejected[i].reason));
-  if (parser.rejected_count() > show) report_more(cmd, path, parser.rejected_count() - show);
+  if (const char* cmd = hooks.report_rejected_as) {
+    const std::size_t show = 20;
+    const auto& rejected = parser.rejected();
+    for (std::size_t i = 0; i < rejected.size() && i < show; ++i)
+      report_line(cmd, path, rejected[i].line, printable(rejected[i].message), magcal::status_name(rejected[i].reason));
+    if (parser.rejected_count() > show) report_more(cmd, path, parser.rejected_count() - show);
+  }
   if (err.status != magcal::Status::ok)
-    return bad(cmd, std::string(display(path)) + ":" + std::to_string(parser.lines()) + ": " + err.message + " (" +
-                         magcal::status_name(err.status) + ")");
+    return bad_to(error, std::string(display(path)) + ":" + std::to_string(parser.lines()) + ": " + err.message +
+                             " (" + magcal::status_name(err.status) + ")");
   stats->lines = parser.lines();
   stats->rejected = parser.rejected_count();
   stats->samples = parser.samples();

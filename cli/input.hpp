@@ -31,6 +31,23 @@ struct InputStats {
 bool read_samples(const char* cmd, const std::string& path, const magcal::ParserOptions& po,
                   const std::function<void(std::vector<magcal::ParsedSample>&)>& sink, InputStats* stats);
 
+// What a caller can ask of read_samples beyond the samples.
+struct ReadHooks {
+  // Every chunk of the input's bytes, in order, as read (a hash of the input
+  // in the same pass); may be empty.
+  std::function<void(const char*, std::size_t)> on_bytes;
+  // The command that prints rejected lines to stderr (report_line); nullptr:
+  // they are only counted in the stats.
+  const char* report_rejected_as = nullptr;
+};
+
+// The same, printing nothing but the rejected lines the hooks ask for: on
+// failure *err says why ("PATH: cannot open: reason", "PATH:LINE: message
+// (STATUS)"). Thread safe when report_rejected_as is nullptr.
+bool read_samples(const std::string& path, const magcal::ParserOptions& po,
+                  const std::function<void(std::vector<magcal::ParsedSample>&)>& sink, InputStats* stats,
+                  const ReadHooks& hooks, std::string* err);
+
 // True when both paths name the same existing file (device and inode).
 bool same_file(const std::string& a, const std::string& b);
 

@@ -45,8 +45,9 @@ struct Runner {
   const char* name;
   int (*run)(int, char**);
 };
-constexpr Runner kRunners[] = {{"calibrate", run_calibrate}, {"apply", run_apply},           {"simulate", run_simulate},
-                               {"evaluate", run_evaluate},   {"completion", run_completion}, {"version", run_version}};
+constexpr Runner kRunners[] = {{"calibrate", run_calibrate}, {"batch", run_batch},           {"history", run_history},
+                               {"apply", run_apply},         {"simulate", run_simulate},     {"evaluate", run_evaluate},
+                               {"completion", run_completion}, {"version", run_version}};
 
 int dispatch(int argc, char** argv) {
   const std::string& usage = cli::program_usage();

@@ -21,7 +21,12 @@ function(magcal_fuzz_target exe name)
     magcal_cli_generate(${exe})
     # As cli/CMakeLists.txt links magcal_cli: the C API's objects (with
     # report_json) over the core, and the evaluation suite.
-    target_link_libraries(${exe} PRIVATE magcal_capi_objects magcal_core magcal_eval)
+    # and what magcal batch needs (libcrypto, SQLite, threads).
+    find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+    find_package(SQLite3 REQUIRED)
+    find_package(Threads REQUIRED)
+    target_link_libraries(${exe} PRIVATE magcal_capi_objects magcal_core magcal_eval OpenSSL::Crypto SQLite::SQLite3
+      Threads::Threads)
   else()
     add_executable(${exe} ${src})
     target_include_directories(${exe} PRIVATE ${MAGCAL_FUZZ_DIR})

@@ -2,7 +2,8 @@
 # Installs what the build and the tests need, from Debian's archive only.
 # Idempotent: packages already present are skipped, so a warm machine pays nothing.
 set -euo pipefail
-want=(build-essential cmake libeigen3-dev doctest-dev nlohmann-json3-dev libfast-float-dev python3)
+# libssl-dev and libsqlite3-dev: magcal batch (SHA-256 of inputs, the SQLite record).
+want=(build-essential cmake libeigen3-dev doctest-dev nlohmann-json3-dev libfast-float-dev python3 libssl-dev libsqlite3-dev)
 case "${1:-}" in
   --full) want+=(emscripten chromium valgrind clang libclang-rt-14-dev libbenchmark-dev socat pkg-config locales python3-numpy python3-venv python3-pytest) ;;
   --main) ;;

@@ -79,3 +79,22 @@ if(NOT EMSCRIPTEN)
     add_test(NAME firmware.receiver_${real} COMMAND test_fw_receiver_${real} ${CMAKE_CURRENT_SOURCE_DIR}/data/device-protocol.golden)
   endforeach()
 endif()
+
+# magcal batch and history end to end (tests/cli/test_batch.py): 200 simulated
+# units and bad ones, made once by cli.batch.setup; Debian's python3 with
+# its standard library (sqlite3 reads the database).
+find_program(MAGCAL_BATCH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TARGET magcal_cli AND MAGCAL_BATCH_PYTHON)
+  set(MAGCAL_BATCH_WORK ${CMAKE_CURRENT_BINARY_DIR}/batch)
+  foreach(case setup equivalence jobs resume db operands errors)
+    add_test(NAME cli.batch.${case}
+      COMMAND ${MAGCAL_BATCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_batch.py $<TARGET_FILE:magcal_cli>
+              ${MAGCAL_BATCH_WORK} ${case})
+    set_tests_properties(cli.batch.${case} PROPERTIES TIMEOUT 120)
+    if(case STREQUAL "setup")
+      set_tests_properties(cli.batch.${case} PROPERTIES FIXTURES_SETUP magcal_batch_units)
+    else()
+      set_tests_properties(cli.batch.${case} PROPERTIES FIXTURES_REQUIRED magcal_batch_units)
+    endif()
+  endforeach()
+endif()

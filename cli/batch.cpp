@@ -1,0 +1,425 @@
+// magcal batch: many captures, one unit each, calibrated on a bounded pool
+// of threads; each unit's calibration document goes to DIR/<unit>.json, its
+// row to the summaries, the database and the resume record, in the run's
+// unit order whatever finished first. One unit at a time is held per
+// thread (and a few finished ones waiting for their turn to be written):
+// read, calibrate, write, drop.
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <new>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <sys/stat.h>
+
+#include "args.hpp"
+#include "batch_manifest.hpp"
+#include "batch_progress.hpp"
+#include "batch_record_sqlite.hpp"
+#include "batch_state.hpp"
+#include "batch_summary.hpp"
+#include "calibrate_file.hpp"
+#include "commands.hpp"
+#include "magcal.h"
+#include "magcal/threads.hpp"
+#include "sha256.hpp"
+
+namespace {
+
+constexpr char cmd[] = "batch";  // the command, in its messages
+// Exit status when the run completed but a unit failed or graded low.
+constexpr int kUnitsFailed = 3;
+
+// The calibrate options a unit may carry: those of `magcal calibrate`
+// except its outputs (--out, --json) and --errors.
+std::vector<cli::OptionDef> unit_option_spec() {
+  std::vector<cli::OptionDef> spec;
+  for (const cli::OptionDef& o : cli::find_command("calibrate")->options)
+    if (o.name != "out" && o.name != "json" && o.name != "errors") spec.push_back(o);
+  return spec;
+}
+
+// The unit's options in the definition's order, each once: the same options
+// given in another order or repeated give the same string (and so match a
+// previous run's record).
+std::vector<std::string> canonical_words(const cli::Args& a, const std::vector<cli::OptionDef>& spec) {
+  std::vector<std::string> words;
+  for (const cli::OptionDef& o : spec) {
+    if (o.takes_value) {
+      if (const std::string* v = a.value(o.name)) words.insert(words.end(), {"--" + o.name, *v});
+    } else if (a.has(o.name)) {
+      words.push_back("--" + o.name);
+    }
+  }
+  return words;
+}
+
+struct Plan {
+  cli::BatchUnit unit;
+  cli::CalibrateSettings settings;
+  std::string options;  // canonical, as recorded
+};
+
+bool plan_unit(const cli::BatchUnit& u, const std::vector<std::string>& common, const std::vector<cli::OptionDef>& spec,
+               Plan* p, std::string* err) {
+  if (u.file == "-") return *err = u.origin + ": unit " + u.unit + ": a batch cannot read a capture from stdin", false;
+  std::vector<std::string> words = common;
+  words.insert(words.end(), u.options.begin(), u.options.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  cli::Args a;
+  std::string why;
+  if (!cli::parse_args(static_cast<int>(argv.size()), argv.data(), 0, spec, &a, &why) ||
+      (a.help && (why = "--help is not a calibrate option", true)) ||
+      (!a.positional.empty() && (why = "'" + a.positional[0] + "' is not an option", true)) ||
+      !cli::calibrate_settings_from(a, &p->settings, &why))
+    return *err = u.origin + ": unit " + u.unit + ": options: " + why, false;
+  p->unit = u;
+  p->options = cli::join_words(canonical_words(a, spec));
+  return true;
+}
+
+struct Context {
+  std::string out_dir;  // empty: no files per unit
+  const cli::BatchState* state = nullptr;
+  bool force = false;
+  char min_grade = 'F';
+  std::string version;
+  std::optional<std::time_t> fixed_time;
+};
+
+struct UnitResult {
+  cli::UnitRecord record;
+  std::string calibration_json;    // the document, for the database; empty when the unit failed
+  std::string calibration_sha256;  // of that document
+  bool fresh = false;              // calibrated in this run: goes to the resume record
+};
+
+std::string now_utc(const Context& c) { return cli::iso_utc(c.fixed_time ? *c.fixed_time : std::time(nullptr)); }
+
+bool write_atomically(const std::string& path, const std::string& text, std::string* err) {
+  // A run killed mid-write leaves the old document or the new one, never half.
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) return *err = tmp + ": cannot write: " + std::strerror(errno), false;
+  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  const bool closed = std::fclose(f) == 0;
+  if (!wrote || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    *err = path + ": cannot write: " + std::strerror(errno ? errno : EIO);
+    std::remove(tmp.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool read_small(const std::string& path, std::string* out) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  char buf[1 << 14];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) out->append(buf, n);
+  const bool ok = !std::ferror(f);
+  std::fclose(f);
+  return ok;
+}
+
+void grade_against(const Context& c, cli::UnitRecord* r, const std::string& prefix) {
+  if (r->calibrated && r->grade > c.min_grade) {
+    r->status = "low_grade";
+    r->message = prefix + "grade " + std::string(1, r->grade) + " is below --min-grade " + std::string(1, c.min_grade);
+  }
+}
+
+void fail_unit(UnitResult* res, const std::string& message) {
+  res->record.calibrated = false;
+  res->record.status = "failed";
+  res->record.message = message.substr(0, message.find('\n'));
+}
+
+// The previous run's calibration, when the input, the options and the
+// library are the same and DIR/<unit>.json is still the document it wrote.
+bool reuse_previous(const Plan& p, const Context& c, const std::string& json_path, UnitResult* res) {
+  const cli::UnitState* prev = c.state ? c.state->find(p.unit.unit) : nullptr;
+  if (c.force || !prev || prev->record.options != p.options || prev->record.library_version != c.version) return false;
+  std::string hash, err, json;
+  if (!cli::sha256_file(p.unit.file, &hash, &err) || hash != prev->record.input_sha256) return false;
+  if (!read_small(json_path, &json) || cli::sha256_hex(json) != prev->calibration_sha256) return false;
+  res->record = prev->record;
+  res->record.file = p.unit.file;
+  res->record.status = "skipped";
+  res->record.message = "unchanged since " + prev->record.created_utc + " (same input, options and version)";
+  res->calibration_json = std::move(json);
+  res->calibration_sha256 = prev->calibration_sha256;
+  grade_against(c, &res->record, res->record.message + "; ");
+  return true;
+}
+
+void calibrate_unit(const Plan& p, const Context& c, UnitResult* res) {
+  cli::UnitRecord& r = res->record;
+  r.unit = p.unit.unit;
+  r.file = p.unit.file;
+  r.options = p.options;
+  r.library_version = c.version;
+  const std::string json_path = c.out_dir.empty() ? std::string() : c.out_dir + "/" + p.unit.unit + ".json";
+  if (!json_path.empty() && cli::same_file(p.unit.file, json_path))
+    return fail_unit(res, json_path + ": is the unit's input file; refusing to write the calibration over it");
+  if (!json_path.empty() && reuse_previous(p, c, json_path, res)) return;
+
+  cli::Sha256 hash;
+  cli::ReadHooks hooks;
+  hooks.on_bytes = [&hash](const char* data, std::size_t n) { hash.update(data, n); };
+  cli::FileCalibration cal;
+  std::string err;
+  if (!cli::calibrate_file(p.unit.file, p.settings, hooks, &cal, &err)) {
+    fail_unit(res, err);
+    // The hash of what is there, when it can be read (a parse error stops the first read early).
+    std::string whole, ignored;
+    if (cli::sha256_file(p.unit.file, &whole, &ignored)) r.input_sha256 = whole;
+    // A document left from an earlier run no longer belongs to this input.
+    if (!json_path.empty()) std::remove(json_path.c_str());
+    return;
+  }
+  r.input_sha256 = hash.hex();
+  const magcal::CalibrationReport& rep = cal.report;
+  r.calibrated = true;
+  r.grade = rep.quality.grade;
+  r.predicted_roll_rms_deg = rep.predicted_roll_rms_deg;
+  r.K[0] = rep.K(0, 0), r.K[1] = rep.K(0, 1), r.K[2] = rep.K(1, 0), r.K[3] = rep.K(1, 1);
+  r.b[0] = rep.b(0), r.b[1] = rep.b(1);
+  r.samples_used = 0;
+  r.samples_rejected = cal.stats.rejected;
+  for (const magcal::AzimuthReport& az : rep.azimuths) {
+    r.samples_used += az.used;
+    r.samples_rejected += az.samples - az.used;
+  }
+  r.created_utc = now_utc(c);
+  r.status = "ok";
+  if (!json_path.empty() && !write_atomically(json_path, cal.json, &err)) return fail_unit(res, err);
+  res->calibration_sha256 = cli::sha256_hex(cal.json);
+  res->calibration_json = std::move(cal.json);
+  res->fresh = !json_path.empty();
+  grade_against(c, &r, "");
+}
+
+std::unique_ptr<UnitResult> process(const Plan& p, const Context& c) {
+  auto res = std::make_unique<UnitResult>();
+  try {
+    calibrate_unit(p, c, res.get());
+  } catch (const std::bad_alloc&) {
+    fail_unit(res.get(), p.unit.file + ": out of memory (OUT_OF_MEMORY)");
+  } catch (const std::exception& e) {
+    fail_unit(res.get(), p.unit.file + ": internal error: " + e.what() + " (INTERNAL)");
+  }
+  if (res->record.created_utc.empty()) res->record.created_utc = now_utc(c);
+  res->record.unit = p.unit.unit;
+  res->record.file = p.unit.file;
+  res->record.options = p.options;
+  if (res->record.library_version.empty()) res->record.library_version = c.version;
+  return res;
+}
+
+bool make_dirs(const std::string& dir, std::string* err) {
+  std::string path;
+  std::size_t start = 0;
+  while (start <= dir.size()) {
+    std::size_t slash = dir.find('/', start);
+    if (slash == std::string::npos) slash = dir.size();
+    path = dir.substr(0, slash);
+    start = slash + 1;
+    if (path.empty()) continue;
+    if (::mkdir(path.c_str(), 0777) != 0 && errno != EEXIST)
+      return *err = path + ": cannot create the folder: " + std::strerror(errno), false;
+  }
+  struct stat st;
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) return *err = dir + ": not a folder", false;
+  return true;
+}
+
+// The time every unit is stamped with when the run must be reproducible.
+bool fixed_time_from(const cli::Args& a, std::optional<std::time_t>* out, std::string* err) {
+  if (const std::string* v = a.value("fixed-time")) {
+    std::time_t t;
+    if (!cli::parse_iso_utc(*v, &t))
+      return *err = "option --fixed-time: '" + *v + "' is not YYYY-MM-DDTHH:MM:SSZ (a real UTC time)", false;
+    *out = t;
+  } else if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e) {
+    std::uint64_t s;
+    if (!cli::to_u64("fixed-time", e, &s, err) || s > 253402300799ULL)
+      return *err = std::string("SOURCE_DATE_EPOCH: '") + e + "' is not a count of seconds since 1970 (up to 9999)", false;
+    *out = static_cast<std::time_t>(s);
+  }
+  return true;
+}
+
+std::string command_line(int argc, char** argv) {
+  std::vector<std::string> words(argv, argv + argc);
+  return cli::join_words(words);
+}
+
+}  // namespace
+
+int run_batch(int argc, char** argv) {
+  cli::Args a;
+  if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
+  std::string err;
+
+  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  if (const std::string* v = a.value("jobs")) {
+    long long n;
+    if (!cli::to_int("jobs", *v, 1, 1024, &n, &err)) return cli::fail(cmd, err, 2);
+    jobs = static_cast<unsigned>(n);
+  }
+  Context ctx;
+  ctx.version = magcal_version();
+  ctx.force = a.has("force");
+  if (const std::string* v = a.value("min-grade")) {
+    if (v->size() != 1 || (*v)[0] < 'A' || (*v)[0] > 'F')
+      return cli::fail(cmd, "option --min-grade: '" + *v + "' is not a grade A (best) to F", 2);
+    ctx.min_grade = (*v)[0];
+  }
+  cli::BatchProgress::Format progress_format = cli::BatchProgress::Format::none;
+  if (const std::string* v = a.value("progress")) {
+    if (*v == "text") progress_format = cli::BatchProgress::Format::text;
+    else if (*v == "jsonl") progress_format = cli::BatchProgress::Format::jsonl;
+    else return cli::fail(cmd, "option --progress: '" + *v + "' is not text or jsonl", 2);
+  }
+  if (!fixed_time_from(a, &ctx.fixed_time, &err)) return cli::fail(cmd, err, 2);
+  if (ctx.force && !a.value("out-dir")) return cli::fail(cmd, "option --force needs --out-dir (it is what is reused)", 2);
+
+  // The units, in the order of the manifest, then the operands.
+  std::vector<cli::BatchUnit> units;
+  if (const std::string* m = a.value("manifest"))
+    if (!cli::units_from_manifest(*m, &units, &err)) return cli::fail(cmd, err, 2);
+  if (!cli::units_from_operands(a.positional, &units, &err)) return cli::fail(cmd, err, 2);
+  if (units.empty()) return cli::fail(cmd, "no units: name capture files or folders, or give --manifest FILE.csv", 2);
+  if (!cli::check_unique_units(units, &err)) return cli::fail(cmd, err, 2);
+
+  // Every unit's options are read before any is calibrated: a mistyped
+  // option in row 900 stops the run at the start, not after an hour.
+  const std::vector<cli::OptionDef> spec = unit_option_spec();
+  std::vector<std::string> common;
+  for (const std::string& w : canonical_words(a, spec)) common.push_back(w);
+  std::vector<Plan> plans(units.size());
+  for (std::size_t i = 0; i < units.size(); ++i)
+    if (!plan_unit(units[i], common, spec, &plans[i], &err)) return cli::fail(cmd, err, 2);
+  units.clear();
+
+  cli::BatchState state;
+  if (const std::string* dir = a.value("out-dir")) {
+    ctx.out_dir = *dir;
+    while (ctx.out_dir.size() > 1 && ctx.out_dir.back() == '/') ctx.out_dir.pop_back();
+    if (!make_dirs(ctx.out_dir, &err) || !state.open(ctx.out_dir, &err)) return cli::fail(cmd, err);
+    ctx.state = &state;
+  }
+  cli::SummaryWriter summary;
+  const std::string* csv = a.value("summary");
+  const std::string* jsonl = a.value("summary-jsonl");
+  if (!summary.open(csv ? *csv : "", jsonl ? *jsonl : "", &err)) return cli::fail(cmd, err);
+  std::unique_ptr<cli::CalibrationDb> db;
+  std::int64_t run_id = 0;
+  if (const std::string* path = a.value("db")) {
+    db = cli::CalibrationDb::open_for_writing(*path, &err);
+    cli::RunInfo info;
+    info.started_utc = now_utc(ctx);
+    info.library_version = ctx.version;
+    info.command_line = command_line(argc, argv);
+    info.jobs = static_cast<int>(jobs);
+    info.units = plans.size();
+    if (!db || !db->begin_run(info, &run_id, &err)) return cli::fail(cmd, err);
+  }
+
+  // The pool's threads are the batch's parallelism; each calibration runs on
+  // the thread that took it (the same report on any thread count).
+  magcal::set_worker_threads(1);
+  const std::size_t n = plans.size();
+  jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, n));
+  // Finished units wait in order to be written; a unit is started only
+  // within this many of the next one to write, which bounds what waits.
+  const std::size_t window = 4 * static_cast<std::size_t>(jobs) + 4;
+  std::mutex mu;
+  std::condition_variable ready, room;
+  std::vector<std::unique_ptr<UnitResult>> slots(n);
+  std::size_t next = 0, written = 0;
+  bool stop = false;
+  auto worker = [&] {
+    while (true) {
+      std::size_t i;
+      {
+        std::unique_lock<std::mutex> lk(mu);
+        room.wait(lk, [&] { return stop || next >= n || next < written + window; });
+        if (stop || next >= n) return;
+        i = next++;
+      }
+      std::unique_ptr<UnitResult> res = process(plans[i], ctx);
+      {
+        std::lock_guard<std::mutex> lk(mu);
+        slots[i] = std::move(res);
+      }
+      ready.notify_one();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < jobs; ++t) pool.emplace_back(worker);
+
+  cli::BatchProgress progress(progress_format, n);
+  cli::RunTotals totals;
+  bool run_failed = false;
+  for (std::size_t w = 0; w < n && !run_failed; ++w) {
+    std::unique_ptr<UnitResult> res;
+    {
+      std::unique_lock<std::mutex> lk(mu);
+      ready.wait(lk, [&] { return slots[w] != nullptr; });
+      res = std::move(slots[w]);
+      written = w + 1;
+    }
+    room.notify_all();
+    const cli::UnitRecord& r = res->record;
+    if (r.status == "ok") ++totals.ok;
+    else if (r.status == "skipped") ++totals.skipped;
+    else if (r.status == "low_grade") ++totals.low_grade;
+    else ++totals.failed;
+    if (r.status == "failed" || r.status == "low_grade") cli::fail(cmd, "unit " + r.unit + ": " + r.message);
+    if (!summary.write(r, &err) || (db && !db->add(run_id, r, res->calibration_json, &err))) {
+      run_failed = true;
+      break;
+    }
+    if (res->fresh) {
+      cli::UnitState s;
+      s.record = r;
+      s.calibration_sha256 = res->calibration_sha256;
+      if (!state.put(s, &err)) {
+        run_failed = true;
+        break;
+      }
+    }
+    progress.unit_done(r.unit, r.status);
+  }
+  {
+    std::lock_guard<std::mutex> lk(mu);
+    stop = true;
+  }
+  room.notify_all();
+  for (std::thread& t : pool) t.join();
+  if (run_failed) return cli::fail(cmd, err);
+
+  totals.finished_utc = now_utc(ctx);
+  if (!summary.close(&err)) return cli::fail(cmd, err);
+  if (!ctx.out_dir.empty() && !state.compact(&err)) return cli::fail(cmd, err);
+  if (db && !db->finish_run(run_id, totals, &err)) return cli::fail(cmd, err);
+  progress.finish();
+  std::printf("magcal batch: %zu units: %llu ok, %llu skipped, %llu low grade, %llu failed\n", n,
+              static_cast<unsigned long long>(totals.ok), static_cast<unsigned long long>(totals.skipped),
+              static_cast<unsigned long long>(totals.low_grade), static_cast<unsigned long long>(totals.failed));
+  return totals.failed + totals.low_grade > 0 ? kUnitsFailed : 0;
+}
