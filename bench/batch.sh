@@ -5,7 +5,11 @@
 # --jobs 1 and --jobs 2; and the peak resident memory (/usr/bin/time -v) of
 # a batch of many units against a batch of one, per job count. Prints the
 # load average before and after: on a shared machine compare figures only
-# within one run. The figures in docs/performance.md ("Batch") come from it.
+# within one run (and the kernel's autogroup scheduling gives a terminal's
+# processes one share of the machine, however many threads they run: on a
+# busy machine --jobs 2 cannot show its wall-clock gain; the CPU column does
+# not depend on the load). The figures in docs/performance.md ("Batch")
+# come from it.
 #
 # Env: MAGCAL_BENCH_BUILD_DIR (default build; the CLI is built there in
 # Release), MAGCAL_BENCH_TMP (where the units are written; default a fresh
@@ -58,7 +62,7 @@ mean_s() {  # name command...: mean wall time in seconds over $runs runs after o
   local name=$1; shift
   if command -v hyperfine >/dev/null; then
     hyperfine --style none --warmup 1 --runs "$runs" --export-json "$tmp/h.json" "$*" >/dev/null 2>&1
-    python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['results'][0]; print(f\"{r['mean']:.3f} {r['min']:.3f} {r['max']:.3f}\")" "$tmp/h.json"
+    python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['results'][0]; print(f\"{r['mean']:.3f} {r['min']:.3f} {r['max']:.3f} {r['user'] + r['system']:.3f}\")" "$tmp/h.json"
   else
     "$@" >/dev/null 2>&1
     local t0 t1 sum=0 k
@@ -66,7 +70,7 @@ mean_s() {  # name command...: mean wall time in seconds over $runs runs after o
       t0=$(date +%s.%N); "$@" >/dev/null 2>&1; t1=$(date +%s.%N)
       sum=$(echo "$sum + $t1 - $t0" | bc -l)
     done
-    printf '%.3f - -\n' "$(echo "$sum / $runs" | bc -l)"
+    printf '%.3f - - -\n' "$(echo "$sum / $runs" | bc -l)"
   fi
 }
 
@@ -77,17 +81,17 @@ peak_kb() {  # command...: the peak resident set of the command, KiB
 declare -A T
 row() {  # key label command...
   local key=$1 label=$2; shift 2
-  read -r mean lo hi < <(mean_s "$label" "$@")
+  read -r mean lo hi cpu < <(mean_s "$label" "$@")
   T[$key]=$mean
-  printf '| %s | %s | %s - %s |\n' "$label" "$mean" "$lo" "$hi"
+  printf '| %s | %s | %s - %s | %s |\n' "$label" "$mean" "$lo" "$hi" "$cpu"
 }
 
 for set in small large; do
   n=$n_small; [ $set = large ] && n=$n_large
   echo
   echo "## $set units ($n), wall seconds (mean of $runs runs after a warm-up; min - max)"
-  echo "| command | mean s | range s |"
-  echo "|---|---|---|"
+  echo "| command | mean s | range s | CPU s (user + system) |"
+  echo "|---|---|---|---|"
   row "$set.j1" "magcal batch --jobs 1" "$cli" batch "$tmp/$set" --out-dir "$tmp/out-$set" --force --jobs 1 --summary "$tmp/s-$set.csv"
   row "$set.j2" "magcal batch --jobs 2" "$cli" batch "$tmp/$set" --out-dir "$tmp/out-$set" --force --jobs 2 --summary "$tmp/s-$set.csv"
   row "$set.loop" "one magcal calibrate process per unit" bash "$tmp/loop.sh" "$cli" "$tmp/$set" "$tmp/loop-$set"

@@ -351,7 +351,7 @@ int run_batch(int argc, char** argv) {
   std::condition_variable ready, room;
   std::vector<std::unique_ptr<UnitResult>> slots(n);
   std::size_t next = 0, written = 0;
-  bool stop = false;
+  bool stop = false, lost_unit = false;
   auto worker = [&] {
     while (true) {
       std::size_t i;
@@ -361,7 +361,20 @@ int run_batch(int argc, char** argv) {
         if (stop || next >= n) return;
         i = next++;
       }
-      std::unique_ptr<UnitResult> res = process(plans[i], ctx);
+      std::unique_ptr<UnitResult> res;
+      try {
+        res = process(plans[i], ctx);  // a unit's own failures are in its record
+      } catch (...) {
+        // Not even a record could be made (out of memory): the run stops.
+        {
+          std::lock_guard<std::mutex> lk(mu);
+          lost_unit = true;
+          stop = true;
+        }
+        ready.notify_all();
+        room.notify_all();
+        return;
+      }
       {
         std::lock_guard<std::mutex> lk(mu);
         slots[i] = std::move(res);
@@ -369,7 +382,22 @@ int run_batch(int argc, char** argv) {
       ready.notify_one();
     }
   };
+  // Stops and joins the workers on every way out of this function (an
+  // exception from the writer included: a joinable thread must not be destroyed).
   std::vector<std::thread> pool;
+  auto stop_pool = [&] {
+    {
+      std::lock_guard<std::mutex> lk(mu);
+      stop = true;
+    }
+    room.notify_all();
+    for (std::thread& t : pool)
+      if (t.joinable()) t.join();
+  };
+  struct Joiner {
+    const decltype(stop_pool)& f;
+    ~Joiner() { f(); }
+  } joiner{stop_pool};
   for (unsigned t = 0; t < jobs; ++t) pool.emplace_back(worker);
 
   cli::BatchProgress progress(progress_format, n);
@@ -379,7 +407,12 @@ int run_batch(int argc, char** argv) {
     std::unique_ptr<UnitResult> res;
     {
       std::unique_lock<std::mutex> lk(mu);
-      ready.wait(lk, [&] { return slots[w] != nullptr; });
+      ready.wait(lk, [&] { return slots[w] != nullptr || lost_unit; });
+      if (!slots[w]) {
+        err = "out of memory: a unit could not be recorded; the run stops (OUT_OF_MEMORY)";
+        run_failed = true;
+        break;
+      }
       res = std::move(slots[w]);
       written = w + 1;
     }
@@ -405,12 +438,7 @@ int run_batch(int argc, char** argv) {
     }
     progress.unit_done(r.unit, r.status);
   }
-  {
-    std::lock_guard<std::mutex> lk(mu);
-    stop = true;
-  }
-  room.notify_all();
-  for (std::thread& t : pool) t.join();
+  stop_pool();
   if (run_failed) return cli::fail(cmd, err);
 
   totals.finished_utc = now_utc(ctx);

@@ -16,6 +16,7 @@ Options are set by name on the library's magcal_options handles and report
 values read by their JSON names: no C struct is mirrored (see _abi.py).
 """
 import ctypes as C
+import os
 from collections.abc import Mapping
 
 import numpy as np
@@ -23,7 +24,7 @@ import numpy as np
 from . import _abi, _parse
 from ._parse import SampleSets
 
-__all__ = ["calibrate", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker",
+__all__ = ["calibrate", "calibrate_many", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker",
            "MagcalError", "STATUS_NAMES", "version", "set_worker_threads"]
 
 _lib = _abi.load()
@@ -336,6 +337,44 @@ def calibrate(sets, method=None, fit=None, document=False, **options):
         return Calibration(h.value, rep)
     finally:
         _lib.magcal_report_free(rep)
+
+
+def calibrate_many(captures, jobs=None, method=None, fit=None, document=False, **options):
+    """Calibrates many captures, one unit each, on a pool of `jobs` threads
+    (default: the machine's cores): each capture as calibrate() takes it,
+    the same options for all. Returns a list in the order of `captures`
+    holding, per unit, its Calibration or the MagcalError it raised, so one
+    bad capture does not stop the others; each result is the one
+    calibrate() gives for that capture alone, whatever `jobs`.
+
+    The library call releases the GIL (ctypes), so the threads calibrate at
+    once; each capture is held only while it is calibrated. A calibration
+    of 20,000 samples or more also starts the library's own threads: call
+    set_worker_threads(1) first to keep to `jobs` threads in all (the
+    results do not change). An option that is unknown or out of range
+    raises InvalidArgument before any unit is calibrated."""
+    import concurrent.futures
+
+    if jobs is None:
+        jobs = os.cpu_count() or 1
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or not 1 <= jobs <= 1024:
+        raise _ERRORS[1](f"calibrate_many: jobs takes an integer in [1, 1024], got {jobs!r}")
+    preset = _abi.OPTIONS_DOCUMENT if document else _abi.OPTIONS_DEFAULT
+    # Options are checked once, here, so a typo is not reported once per unit.
+    with _Options(preset, dict(options, method=method, fit=fit)):
+        pass
+
+    def one(capture):
+        try:
+            return calibrate(capture, method=method, fit=fit, document=document, **options)
+        except MagcalError as e:
+            return e
+
+    captures = list(captures)
+    if jobs == 1 or len(captures) <= 1:
+        return [one(c) for c in captures]
+    with concurrent.futures.ThreadPoolExecutor(max_workers=min(jobs, len(captures))) as pool:
+        return list(pool.map(one, captures))
 
 
 class Tracker(_Handle):

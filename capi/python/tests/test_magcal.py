@@ -423,3 +423,20 @@ def test_worker_threads_leave_the_result_unchanged():
     assert one.to_json() == every.to_json()
     with pytest.raises(magcal.MagcalError):
         magcal.set_worker_threads(-1)
+
+
+def test_calibrate_many_gives_each_captures_own_calibration_and_isolates_failures():
+    captures = [simulate(n_per_set=180, noise=2.0, seed=s) for s in range(1, 13)]
+    bad = [(0.0, np.array([1.0, 2.0]), np.array([3.0, 4.0]))]  # too few samples
+    units = captures[:5] + [bad] + captures[5:]
+    many = magcal.calibrate_many(units, jobs=2, min_coverage_deg=180)
+    assert len(many) == len(units)
+    assert isinstance(many[5], magcal.MagcalError) and type(many[5]).__name__ == "TooFewSamples", repr(many[5])
+    alone = [magcal.calibrate(c, min_coverage_deg=180).to_json() for c in captures]
+    got = [c.to_json() for i, c in enumerate(many) if i != 5]
+    assert got == alone  # to the last digit, in input order
+    assert [c.to_json() for c in magcal.calibrate_many(captures, jobs=1, min_coverage_deg=180)] == alone
+    with pytest.raises(magcal.MagcalError, match="min_coverage_deg"):
+        magcal.calibrate_many(captures, min_coverage_deg=400)
+    with pytest.raises(magcal.MagcalError, match="jobs"):
+        magcal.calibrate_many(captures, jobs=0)
