@@ -124,7 +124,10 @@ bool units_from_operands(const std::vector<std::string>& operands, std::vector<B
       while (const dirent* e = ::readdir(d)) {
         const std::string name = e->d_name;
         if (name.empty() || name[0] == '.' || !has_capture_extension(name)) continue;
-        files.push_back((op.back() == '/' ? op : op + "/") + name);
+        const std::string path = (op.back() == '/' ? op : op + "/") + name;
+        struct stat entry;
+        if (::stat(path.c_str(), &entry) == 0 && S_ISDIR(entry.st_mode)) continue;  // a folder named x.csv
+        files.push_back(path);
       }
       ::closedir(d);
       std::sort(files.begin(), files.end());

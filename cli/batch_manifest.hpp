@@ -20,7 +20,7 @@ struct BatchUnit {
 bool valid_unit_id(const std::string& id, std::string* why);
 
 // Operands in order: a directory gives its *.csv and *.txt files (not
-// hidden ones, not recursing) in byte order of their names, anything else is
+// hidden ones, not folders, not recursing) in byte order of their names, anything else is
 // one file (one that cannot be opened fails as its unit, not here). The
 // unit id is the file name without its last extension. False with *err on
 // an unreadable directory or a name that is not a valid unit id.

@@ -42,6 +42,7 @@ COLUMNS = ("unit,file,input_sha256,samples_used,samples_rejected,grade,predicted
 BAD = {
     "bad-truncated": "INSUFFICIENT_COVERAGE",
     "bad-missing": "cannot open: No such file",
+    "bad-unreadable": "cannot read: Is a directory",
     "bad-garbage": "no samples read",
 }
 ONE_AZIMUTH = "one-azimuth"
@@ -99,10 +100,12 @@ def setup():
         rows.append((unit, path, ""))
         if i == 50:  # the bad ones among the good, so order is tested across them
             rows.append(("bad-missing", os.path.join(UNITS, "no-such-file.csv"), ""))
+            rows.append(("bad-unreadable", os.path.join(UNITS, "a-folder.csv"), ""))
         if i == 120:
             rows.append(("bad-truncated", os.path.join(UNITS, "bad-truncated.csv"), ""))
             rows.append((ONE_AZIMUTH, os.path.join(UNITS, ONE_AZIMUTH + ".csv"), ""))
             rows.append(("bad-garbage", os.path.join(UNITS, "bad-garbage.csv"), ""))
+    os.makedirs(os.path.join(UNITS, "a-folder.csv"))  # opens, but cannot be read (root reads any file)
     with open(os.path.join(UNITS, "unit-0001.csv"), "rb") as f:
         head = f.read(200)
     with open(os.path.join(UNITS, "bad-truncated.csv"), "wb") as f:
@@ -142,7 +145,8 @@ def equivalence():
             check(any(k in r["message"] for k in BAD[u].split("|")), f"{u}: message {r['message']!r}")
             check(r["grade"] == "" and r["k11"] == "", f"{u}: no numbers for a failed unit")
             check(not os.path.exists(os.path.join(out, "cal", u + ".json")), f"{u}: no JSON for a failed unit")
-            check(u == "bad-missing" or r["input_sha256"] == sha256(m["file"]), f"{u}: hash of a bad but readable file")
+            unreadable = u in ("bad-missing", "bad-unreadable")
+            check(r["input_sha256"] == ("" if unreadable else sha256(m["file"])), f"{u}: hash {r['input_sha256']!r}")
             continue
         check(r["status"] == "ok", f"{u}: status {r['status']} {r['message']}")
         check(r["input_sha256"] == sha256(m["file"]), f"{u}: input_sha256")
@@ -287,6 +291,7 @@ def operands():
         shutil.copy(os.path.join(UNITS, u + ".csv"), folder)
     with open(os.path.join(folder, "notes.md"), "w") as f:
         f.write("not a capture\n")
+    os.makedirs(os.path.join(folder, "old.csv"))  # a folder is not a unit
     shutil.copy(os.path.join(UNITS, "unit-0011.csv"), os.path.join(out, "SN-4711.txt"))
     p = run("batch", folder, os.path.join(out, "SN-4711.txt"), "--summary", os.path.join(out, "s.csv"), "--progress",
             "jsonl", expect=0)
