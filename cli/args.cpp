@@ -256,7 +256,7 @@ int begin_command(const char* cmd, int argc, char** argv, Args* a) {
       return fail(cmd, "expected at least " + std::to_string(operands) + " operands\n" + def->usage, 2);
   } else if (a->positional.size() != operands) {
     if (operands == 0) return fail(cmd, "unexpected argument '" + a->positional[0] + "'", 2);
-    return fail(cmd, "expected one INPUT file\n" + def->usage, 2);
+    return fail(cmd, "expected one " + def->operand_name + "\n" + def->usage, 2);
   }
   return -1;
 }

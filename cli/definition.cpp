@@ -63,6 +63,7 @@ CommandDef command_of(const json& c, const json& globals) {
   d.summary = c.value("summary", "");
   d.operands = c.value("operands", 0);
   d.operands_variadic = c.value("operands_variadic", false);
+  d.operand_name = c.value("operand_name", "INPUT file");
   d.operand_file = c.value("operand_complete", "") == "file";
   d.own_options = c.value("own_options", false);
   if (d.own_options) return d;

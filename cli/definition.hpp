@@ -22,6 +22,7 @@ struct CommandDef {
   int operands = 0;                  // positional arguments required (the least, when variadic)
   bool operands_variadic = false;    // any number of operands from `operands` up
   bool operand_file = false;         // the operands are paths
+  std::string operand_name;          // in "expected one NAME": "INPUT file" unless the definition names it
   bool own_options = false;          // the command parses its own arguments
   std::vector<OptionDef> options;    // the command's, then the global ones
   std::string usage;                 // the --help text
