@@ -7,6 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 namespace cli {
 namespace {
 
@@ -79,9 +83,17 @@ const char* BatchState::file_name() { return ".magcal-batch.jsonl"; }
 
 BatchState::~BatchState() {
   if (append_) std::fclose(append_);
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock
 }
 
 bool BatchState::open(const std::string& dir, std::string* err) {
+  // Two runs on one folder would write the same documents and interleave
+  // their records: the second is refused while the first holds the lock.
+  const std::string lock = dir + "/.magcal-batch.lock";
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (lock_fd_ < 0) return bad(err, lock + ": cannot open: " + std::strerror(errno));
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0)
+    return bad(err, dir + ": another magcal batch is writing to this folder (" + lock + " is locked)");
   path_ = dir + "/" + file_name();
   std::ifstream in(path_, std::ios::binary);
   std::string line;

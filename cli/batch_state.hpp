@@ -22,7 +22,9 @@ struct UnitState {
 class BatchState {
  public:
   ~BatchState();
-  // Reads DIR/.magcal-batch.jsonl when it exists and opens it for appending.
+  // Takes DIR/.magcal-batch.lock (flock, held until destruction: one run
+  // per folder at a time), reads DIR/.magcal-batch.jsonl when it exists and
+  // opens it for appending.
   // Lines that are not a complete record (a write cut short) are ignored
   // with a warning on stderr. False with *err when it cannot be written.
   bool open(const std::string& dir, std::string* err);
@@ -40,6 +42,7 @@ class BatchState {
  private:
   std::string path_;
   std::FILE* append_ = nullptr;
+  int lock_fd_ = -1;
   std::map<std::string, UnitState> units_;    // as read by open()
   std::map<std::string, UnitState> updated_;  // put() in this run
 };

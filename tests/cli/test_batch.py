@@ -240,6 +240,12 @@ def resume():
     check(all(r["status"] in ("ok", "failed") for r in statuses(out).values()), "--force redoes every unit")
     batch(out, "--outlier-sigma", "6")
     check(sum(r["status"] == "skipped" for r in statuses(out).values()) == N_GOOD + 2, "skipped after --force")
+    # A second run on the same folder while one holds it is refused.
+    import fcntl
+    with open(os.path.join(out, "cal", ".magcal-batch.lock"), "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        p = batch(out, expect=1)
+        check("another magcal batch is writing to this folder" in p.stderr, p.stderr)
     print("resume: a rerun skips unchanged units and redoes exactly the changed ones")
 
 
