@@ -302,6 +302,21 @@ int run_batch(int argc, char** argv) {
   if (const std::string* m = a.value("manifest"))
     if (!cli::units_from_manifest(*m, &units, &err)) return cli::fail(cmd, err, 2);
   if (!cli::units_from_operands(a.positional, &units, &err)) return cli::fail(cmd, err, 2);
+  // The run's own outputs are not captures: a folder's summary.csv from the
+  // last run is passed over; one named as a unit is refused (it would be
+  // overwritten while it is read).
+  for (const char* output : {"summary", "summary-jsonl", "db"}) {
+    const std::string* path = a.value(output);
+    if (!path) continue;
+    for (std::size_t i = 0; i < units.size(); ++i) {
+      if (!cli::same_file(units[i].file, *path)) continue;
+      if (!units[i].from_folder)
+        return cli::fail(cmd, units[i].origin + ": unit " + units[i].unit + ": " + units[i].file + " is the --" + output +
+                                  " file",
+                         2);
+      units.erase(units.begin() + static_cast<std::ptrdiff_t>(i--));
+    }
+  }
   if (units.empty()) return cli::fail(cmd, "no units: name capture files or folders, or give --manifest FILE.csv", 2);
   if (!cli::check_unique_units(units, &err)) return cli::fail(cmd, err, 2);
 

@@ -118,7 +118,8 @@ bool units_from_operands(const std::vector<std::string>& operands, std::vector<B
   for (const std::string& op : operands) {
     struct stat st;
     std::vector<std::string> files;
-    if (::stat(op.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    const bool folder = ::stat(op.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+    if (folder) {
       DIR* d = ::opendir(op.c_str());
       if (!d) return bad(err, op + ": cannot read the folder: " + std::strerror(errno));
       while (const dirent* e = ::readdir(d)) {
@@ -139,6 +140,7 @@ bool units_from_operands(const std::vector<std::string>& operands, std::vector<B
       u.unit = stem_of(f);
       u.file = f;
       u.origin = f;
+      u.from_folder = folder;
       std::string why;
       if (!valid_unit_id(u.unit, &why)) return bad(err, f + ": " + why + "; name the unit in a --manifest");
       out->push_back(std::move(u));

@@ -13,6 +13,7 @@ struct BatchUnit {
   std::string file;                  // the capture, as it is opened
   std::vector<std::string> options;  // this unit's extra calibrate flags, as words ("--x", "mag_x")
   std::string origin;                // where it was named: "MANIFEST:LINE" or the operand
+  bool from_folder = false;          // found in a folder operand (not named by the user)
 };
 
 // A unit id names a file in the output folder: 1 to 128 of A-Z a-z 0-9 . _ -,

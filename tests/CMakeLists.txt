@@ -90,7 +90,7 @@ if(TARGET magcal_cli AND MAGCAL_BATCH_PYTHON)
     add_test(NAME cli.batch.${case}
       COMMAND ${MAGCAL_BATCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_batch.py $<TARGET_FILE:magcal_cli>
               ${MAGCAL_BATCH_WORK} ${case})
-    set_tests_properties(cli.batch.${case} PROPERTIES TIMEOUT 120)
+    set_tests_properties(cli.batch.${case} PROPERTIES TIMEOUT 300)  # the sanitizer build is slower
     if(case STREQUAL "setup")
       set_tests_properties(cli.batch.${case} PROPERTIES FIXTURES_SETUP magcal_batch_units)
     else()

@@ -307,6 +307,12 @@ def operands():
     check(events[-1]["event"] == "end" and events[-1]["done"] == 11 and events[-1]["failed"] == 0, str(events[-1]))
     p = run("batch", folder, "--progress", "text", expect=0)
     check("10/10 done, 0 failed" in p.stderr, p.stderr)
+    # The run's own summary in the folder is not a unit, on the first run or the next.
+    for _ in range(2):
+        run("batch", folder, "--summary", os.path.join(folder, "summary.csv"), expect=0)
+        check(len(read_summary(os.path.join(folder, "summary.csv"))) == 10, "the summary is not a unit")
+    p = run("batch", os.path.join(folder, "summary.csv"), "--summary", os.path.join(folder, "summary.csv"), expect=2)
+    check("is the --summary file" in p.stderr, p.stderr)
     print("operands: folders and files, ids from file names")
 
 
