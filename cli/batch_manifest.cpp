@@ -174,7 +174,9 @@ bool units_from_manifest(const std::string& path, std::vector<BatchUnit>* out, s
       for (std::size_t i = 0; i < fields.size(); ++i) {
         const std::string name = trim(fields[i]);
         int* slot = name == "unit" ? &col_unit : name == "file" ? &col_file : name == "options" ? &col_options : nullptr;
-        if (!slot) return bad(err, where + "unknown column '" + name + "' (the columns are unit, file, options)");
+        if (!slot)
+          return bad(err, where + "unknown column '" + name +
+                              "' (the first line is the header: unit,file and optionally options)");
         if (*slot >= 0) return bad(err, where + "column '" + name + "' appears twice");
         *slot = static_cast<int>(i);
       }
