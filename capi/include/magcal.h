@@ -652,6 +652,41 @@ MAGCAL_API magcal_status magcal_calibrate_with(const double* xy, size_t n_points
 MAGCAL_API magcal_status magcal_tracker_create_with(const magcal_calibration* c, const magcal_options* options,
                                                     magcal_tracker** out);
 
+/* ---- many captures at once --------------------------------------------- */
+/* The outcome of magcal_calibrate_many: per capture a status, a message and
+ * a report. Free with magcal_batch_free. Since 0.3. */
+typedef struct magcal_batch magcal_batch;
+
+/* Calibrates n captures with the same options (NULL: the defaults) on up to
+ * `jobs` threads started and joined within the call (0: the machine's cores,
+ * 1: the calling thread). Capture i is the arguments of
+ * magcal_calibrate_with: xy[i] (interleaved x,y), n_points[i] samples in
+ * n_sets[i] sets of set_counts[i][k] samples at azimuths_deg[i][k] degrees;
+ * the arrays are only read, during the call. Each capture runs on one
+ * thread and its report is the one magcal_calibrate_with gives, whatever
+ * `jobs` (a capture of 20,000 samples or more may also use the library's
+ * own threads, magcal_set_worker_threads). A capture that fails does not
+ * stop the others: its status and message are in the batch. Returns
+ * MAGCAL_OK once every capture was tried (read each with
+ * magcal_batch_result), MAGCAL_INVALID_ARGUMENT for a NULL out, a NULL
+ * array with n > 0 or tracker options, MAGCAL_OUT_OF_MEMORY. Thread safe.
+ * Since 0.3. */
+MAGCAL_API magcal_status magcal_calibrate_many(size_t n, const double* const* xy, const size_t* n_points,
+                                               const size_t* const* set_counts, const double* const* azimuths_deg,
+                                               const size_t* n_sets, const magcal_options* options, unsigned jobs,
+                                               magcal_batch** out);
+/* Capture i's status and message ("" when it succeeded; static until the
+ * batch is freed); status or message may be NULL. i out of range:
+ * MAGCAL_INVALID_ARGUMENT. Since 0.3. */
+MAGCAL_API magcal_status magcal_batch_result(const magcal_batch* b, size_t i, magcal_status* status,
+                                             const char** message);
+/* Moves capture i's report to the caller, who frees it with
+ * magcal_report_free. A capture that failed, or whose report was taken
+ * already, gives *out NULL and MAGCAL_INVALID_ARGUMENT. Since 0.3. */
+MAGCAL_API magcal_status magcal_batch_take_report(magcal_batch* b, size_t i, magcal_report** out);
+/* Frees the batch and the reports not taken; NULL is accepted. Since 0.3. */
+MAGCAL_API void magcal_batch_free(magcal_batch* b);
+
 /* One numeric report field by its JSON name: "predicted_roll_rms_deg",
  * "roll_error_budget.K_deg", "input.rejected"; per-azimuth fields
  * ("coverage_deg", "K", "outliers") take the set's index in `azimuth`

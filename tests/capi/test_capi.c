@@ -323,11 +323,82 @@ static void test_worker_threads(void) {
   magcal_simulation_free(sim);
 }
 
+/* Many captures at once: each report equals magcal_calibrate_with's, on any
+ * number of threads; a bad capture fails alone, with its own message. */
+static void test_calibrate_many(void) {
+  enum { N = 6 };
+  magcal_simulation* sims[N];
+  const double* xy[N]; const size_t* counts[N]; const double* az[N];
+  size_t n_points[N], n_sets[N];
+  const double bad_xy[4] = {1, 2, 3, 4};
+  const size_t bad_count = 2;
+  const double bad_az = 0;
+  magcal_batch* b = NULL;
+  magcal_report* r = NULL;
+  magcal_status s;
+  const char* message = NULL;
+  size_t i, k;
+  unsigned jobs;
+  for (i = 0; i < N; ++i) {
+    sims[i] = simulate_default(40 + i);
+    CHECK_STATUS(magcal_simulation_data(sims[i], &xy[i], &counts[i], &az[i], &n_sets[i]), MAGCAL_OK);
+    for (n_points[i] = 0, k = 0; k < n_sets[i]; ++k) n_points[i] += counts[i][k];
+  }
+  /* Capture 2: two samples, too few. */
+  xy[2] = bad_xy; counts[2] = &bad_count; az[2] = &bad_az; n_sets[2] = 1; n_points[2] = 2;
+  for (jobs = 0; jobs <= 3; ++jobs) {
+    CHECK_STATUS(magcal_calibrate_many(N, xy, n_points, counts, az, n_sets, NULL, jobs, &b), MAGCAL_OK);
+    for (i = 0; i < N; ++i) {
+      CHECK_STATUS(magcal_batch_result(b, i, &s, &message), MAGCAL_OK);
+      if (i == 2) {
+        CHECK(s == MAGCAL_TOO_FEW_SAMPLES && strstr(message, "magcal_calibrate_with") != NULL);
+        CHECK_STATUS(magcal_batch_take_report(b, i, &r), MAGCAL_INVALID_ARGUMENT);
+        CHECK(r == NULL);
+        continue;
+      }
+      CHECK(s == MAGCAL_OK && message[0] == 0);
+      CHECK_STATUS(magcal_batch_take_report(b, i, &r), MAGCAL_OK);
+      {
+        magcal_report* alone = NULL;
+        char *a = NULL, *m = NULL;
+        size_t na = 0, nm = 0;
+        CHECK_STATUS(magcal_calibrate_with(xy[i], n_points[i], counts[i], az[i], n_sets[i], NULL, &alone), MAGCAL_OK);
+        magcal_report_json(alone, NULL, 0, &na);
+        magcal_report_json(r, NULL, 0, &nm);
+        a = (char*)malloc(na);
+        m = (char*)malloc(nm);
+        CHECK_STATUS(magcal_report_json(alone, a, na, &na), MAGCAL_OK);
+        CHECK_STATUS(magcal_report_json(r, m, nm, &nm), MAGCAL_OK);
+        CHECK(strcmp(a, m) == 0);
+        free(a);
+        free(m);
+        magcal_report_free(alone);
+      }
+      magcal_report_free(r);
+      CHECK_STATUS(magcal_batch_take_report(b, i, &r), MAGCAL_INVALID_ARGUMENT); /* taken already */
+    }
+    CHECK_STATUS(magcal_batch_result(b, N, &s, &message), MAGCAL_INVALID_ARGUMENT);
+    CHECK(strstr(magcal_last_error(), "out of range") != NULL);
+    magcal_batch_free(b);
+    b = NULL;
+  }
+  /* Reports not taken are freed with the batch; an empty batch is fine. */
+  CHECK_STATUS(magcal_calibrate_many(N, xy, n_points, counts, az, n_sets, NULL, 2, &b), MAGCAL_OK);
+  magcal_batch_free(b);
+  CHECK_STATUS(magcal_calibrate_many(0, NULL, NULL, NULL, NULL, NULL, NULL, 0, &b), MAGCAL_OK);
+  magcal_batch_free(b);
+  CHECK_STATUS(magcal_calibrate_many(N, NULL, n_points, counts, az, n_sets, NULL, 0, &b), MAGCAL_INVALID_ARGUMENT);
+  CHECK(b == NULL);
+  CHECK_STATUS(magcal_calibrate_many(N, xy, n_points, counts, az, n_sets, NULL, 0, NULL), MAGCAL_INVALID_ARGUMENT);
+  for (i = 0; i < N; ++i) magcal_simulation_free(sims[i]);
+}
+
 static void test_free_null(void) {
   magcal_report_free(NULL);
   magcal_calibration_free(NULL);
   magcal_parser_free(NULL);
   magcal_simulation_free(NULL);
+  magcal_batch_free(NULL);
   CHECK(1);
 }
 
@@ -339,6 +410,7 @@ int main(void) {
   test_json_errors();
   test_calibration_handle();
   test_worker_threads();
+  test_calibrate_many();
   test_free_null();
   return TEST_SUMMARY("test_capi");
 }

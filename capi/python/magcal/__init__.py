@@ -16,7 +16,6 @@ Options are set by name on the library's magcal_options handles and report
 values read by their JSON names: no C struct is mirrored (see _abi.py).
 """
 import ctypes as C
-import os
 from collections.abc import Mapping
 
 import numpy as np
@@ -340,41 +339,58 @@ def calibrate(sets, method=None, fit=None, document=False, **options):
 
 
 def calibrate_many(captures, jobs=None, method=None, fit=None, document=False, **options):
-    """Calibrates many captures, one unit each, on a pool of `jobs` threads
-    (default: the machine's cores): each capture as calibrate() takes it,
-    the same options for all. Returns a list in the order of `captures`
-    holding, per unit, its Calibration or the MagcalError it raised, so one
-    bad capture does not stop the others; each result is the one
-    calibrate() gives for that capture alone, whatever `jobs`.
-
-    The library call releases the GIL (ctypes), so the threads calibrate at
-    once; each capture is held only while it is calibrated. A calibration
-    of 20,000 samples or more also starts the library's own threads: call
-    set_worker_threads(1) first to keep to `jobs` threads in all (the
-    results do not change). An option that is unknown or out of range
-    raises InvalidArgument before any unit is calibrated."""
-    import concurrent.futures
-
+    """Calibrates many captures, one unit each, in one library call
+    (magcal_calibrate_many) on `jobs` threads (default: the machine's
+    cores): each capture as calibrate() takes it, the same options for all.
+    Returns a list in the order of `captures` holding, per unit, its
+    Calibration or the MagcalError it failed with, so one bad capture does
+    not stop the others; each result is the one calibrate() gives for that
+    capture alone, whatever `jobs`. The GIL is released during the call
+    (ctypes). A capture that cannot be converted (a ragged array, x and y of
+    different lengths) is that unit's error too; an option that is unknown or
+    out of range raises InvalidArgument before any unit is calibrated."""
     if jobs is None:
-        jobs = os.cpu_count() or 1
-    if isinstance(jobs, bool) or not isinstance(jobs, int) or not 1 <= jobs <= 1024:
+        jobs = 0  # the library's: the machine's cores
+    elif isinstance(jobs, bool) or not isinstance(jobs, int) or not 1 <= jobs <= 1024:
         raise _ERRORS[1](f"calibrate_many: jobs takes an integer in [1, 1024], got {jobs!r}")
     preset = _abi.OPTIONS_DOCUMENT if document else _abi.OPTIONS_DEFAULT
-    # Options are checked once, here, so a typo is not reported once per unit.
-    with _Options(preset, dict(options, method=method, fit=fit)):
-        pass
-
-    def one(capture):
+    results, arrays, index = [], [], []
+    for c in captures:
         try:
-            return calibrate(capture, method=method, fit=fit, document=document, **options)
+            arrays.append(_sets(c))
+            index.append(len(results))
+            results.append(None)
         except MagcalError as e:
-            return e
-
-    captures = list(captures)
-    if jobs == 1 or len(captures) <= 1:
-        return [one(c) for c in captures]
-    with concurrent.futures.ThreadPoolExecutor(max_workers=min(jobs, len(captures))) as pool:
-        return list(pool.map(one, captures))
+            results.append(e)
+    n = len(arrays)
+    xy_p, az_p = (_abi.c_double_p * n)(), (_abi.c_double_p * n)()
+    counts_p = (_abi.c_size_p * n)()
+    n_points, n_sets = (C.c_size_t * n)(), (C.c_size_t * n)()
+    for k, (xy, counts, az) in enumerate(arrays):
+        xy_p[k], az_p[k] = _dptr(xy), _dptr(az)
+        counts_p[k] = counts.ctypes.data_as(_abi.c_size_p)
+        n_points[k], n_sets[k] = xy.shape[0], counts.size
+    batch = C.c_void_p()
+    with _Options(preset, dict(options, method=method, fit=fit)) as o:
+        _check(_lib.magcal_calibrate_many(n, xy_p, n_points, counts_p, az_p, n_sets, o, jobs, C.byref(batch)))
+    try:
+        status, message = C.c_int(), C.c_char_p()
+        for k in range(n):
+            _check(_lib.magcal_batch_result(batch, k, C.byref(status), C.byref(message)))
+            if status.value != 0:
+                results[index[k]] = _ERRORS.get(status.value, _ERRORS[15])(message.value.decode("utf-8", "replace"))
+                continue
+            rep = C.c_void_p()
+            _check(_lib.magcal_batch_take_report(batch, k, C.byref(rep)))
+            try:
+                h = C.c_void_p()
+                _check(_lib.magcal_calibration_from_report(rep, C.byref(h)))
+                results[index[k]] = Calibration(h.value, rep)
+            finally:
+                _lib.magcal_report_free(rep)
+    finally:
+        _lib.magcal_batch_free(batch)
+    return results
 
 
 class Tracker(_Handle):

@@ -52,6 +52,13 @@ def load():
         # xy, n_points, set_counts, azimuths_deg, n_sets, options, out
         "magcal_calibrate_with": (C.c_int, [c_double_p, C.c_size_t, c_size_p, c_double_p, C.c_size_t, P,
                                             C.POINTER(P)]),
+        # n, xy[], n_points[], set_counts[], azimuths_deg[], n_sets[], options, jobs, out: arrays of
+        # pointers, one per capture (no struct)
+        "magcal_calibrate_many": (C.c_int, [C.c_size_t, C.POINTER(c_double_p), c_size_p, C.POINTER(c_size_p),
+                                            C.POINTER(c_double_p), c_size_p, P, C.c_uint, C.POINTER(P)]),
+        "magcal_batch_result": (C.c_int, [P, C.c_size_t, C.POINTER(C.c_int), C.POINTER(C.c_char_p)]),
+        "magcal_batch_take_report": (C.c_int, [P, C.c_size_t, C.POINTER(P)]),
+        "magcal_batch_free": (None, [P]),
         "magcal_report_free": (None, [P]),
         "magcal_report_json": (C.c_int, [P, C.c_char_p, C.c_size_t, c_size_p]),
         # report, name, azimuth, values, cap, count

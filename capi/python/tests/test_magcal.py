@@ -436,6 +436,10 @@ def test_calibrate_many_gives_each_captures_own_calibration_and_isolates_failure
     got = [c.to_json() for i, c in enumerate(many) if i != 5]
     assert got == alone  # to the last digit, in input order
     assert [c.to_json() for c in magcal.calibrate_many(captures, jobs=1, min_coverage_deg=180)] == alone
+    ragged = [(0.0, np.zeros(3), np.zeros(4))]  # x and y of different lengths: that unit's error
+    mixed = magcal.calibrate_many([captures[0], ragged, captures[1]], min_coverage_deg=180)
+    assert type(mixed[1]).__name__ == "SizeMismatch" and [c.to_json() for c in (mixed[0], mixed[2])] == alone[:2]
+    assert magcal.calibrate_many([]) == []
     with pytest.raises(magcal.MagcalError, match="min_coverage_deg"):
         magcal.calibrate_many(captures, min_coverage_deg=400)
     with pytest.raises(magcal.MagcalError, match="jobs"):
