@@ -10,8 +10,8 @@ flags="-fsanitize=thread -O1 -g"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread \
   -DMAGCAL_BUILD_EXAMPLES=OFF >/dev/null
-cmake --build "$build" --target test_threads test_calibration test_parser magcal_cli -j"$(nproc)"
-for t in test_threads test_calibration test_parser; do
+cmake --build "$build" --target test_threads test_calibration test_parser test_capi magcal_cli -j"$(nproc)"
+for t in test_threads test_calibration test_parser capi/test_capi; do  # test_capi: magcal_calibrate_many's pool
   TSAN_OPTIONS=halt_on_error=1 "$build/tests/$t"
 done
 # magcal batch's pool of units (cli/batch.cpp): workers, the ordered writer,
