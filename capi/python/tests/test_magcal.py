@@ -252,7 +252,7 @@ def test_options_by_name_reach_the_library():
     assert again.report_json == cal.report_json
     listed = magcal.options()
     assert listed["method"] == ("joint", 0.0, 2.0, {"mse": 0, "traditional": 1, "joint": 2})
-    assert listed["min_coverage_deg"][1:3] == (0.0, 360.0) and len(listed) == 14
+    assert listed["min_coverage_deg"][1:3] == (0.0, 360.0) and len(listed) == 16
     assert magcal.options("document")["k_form"][0] == "document"
     assert magcal.options("tracker")["method"][3] == {"kalman": 0, "window": 1}
 
@@ -260,7 +260,7 @@ def test_options_by_name_reach_the_library():
 def test_unknown_options_and_bad_values_name_the_option():
     sets = simulate(n_per_set=100)
     with pytest.raises(magcal.InvalidArgument, match=r"unknown calibration option 'min_coverage' \(the options: "
-                                                     r"method, fit, k_form, .*compute_uncertainty\)"):
+                                                     r"method, fit, k_form, .*compute_uncertainty, offset_model, centre_drift\)"):
         magcal.calibrate(sets, min_coverage=180)
     with pytest.raises(magcal.InvalidArgument, match="unknown calibration option 'smooth_lag_deg'"):
         magcal.calibrate(sets, smooth_lag_deg=180)  # a tracker option
