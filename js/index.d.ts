@@ -188,15 +188,8 @@ export interface CalibrationReport {
    * (tried where centreModel is not accepted); accepted where the ratio
    * exceeds the limit. Null when not tried.
    */
-  centreDrift: {
-    accepted: boolean; ratio: number; dof: number; limit: number;
-    /** The residuals' lag-1 autocorrelation; the noise variance is widened by (1 + it) / (1 - it). */
-    correlation: number;
-    /** The largest fitted drift over a set, a fraction of its radius, and its bound. */
-    largest: number; largestLimit: number;
-    /** Held-out sets' cost with the free fit's shape and with the drift model's. */
-    heldOutFree: number; heldOutDrift: number;
-  } | null;
+  /** correlation: the residuals' lag-1 autocorrelation (noise widened by (1 + it) / (1 - it)); largest, largestLimit: the largest fitted drift over a set and its bound, fractions of the radius; heldOutFree, heldOutDrift: the held-out sets' cost under each shape. */
+  centreDrift: { accepted: boolean; ratio: number; dof: number; limit: number; correlation: number; largest: number; largestLimit: number; heldOutFree: number; heldOutDrift: number } | null;
   /** The parsed text input's line counts; null when the sets did not come from text. */
   input: LineCounts | null;
   quality: { grade: string; reasons: string[] };

@@ -25,10 +25,12 @@ import { gzipSync } from 'node:zlib';
 // simulator's draws left libm (core/src/portable_math.hpp): 43,679 B.
 // Issue 26: the simulator's six departures from the calibration's model
 // (coloured noise, wobble, pauses, distortion, temperature drift, x/y
-// skew) and their range checks: 46,327 B.
+// skew) and their range checks: 46,327 B; the centre-drift model's
+// held-out check, the residuals' correlation, the tracker's gate and their
+// report fields: main 233,480 -> 240,561 B.
 // Budgets: the sizes when set plus about 2%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
-const MAIN_BUDGET_GZIP_BYTES = 238_000;
+const MAIN_BUDGET_GZIP_BYTES = 242_000;
 const SIM_BUDGET_GZIP_BYTES = 47_300;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
