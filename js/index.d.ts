@@ -170,7 +170,7 @@ export interface CalibrationReport {
   /** Rotation (degrees) in K's polar decomposition K = R P: every roll moves by it against a symmetric K. */
   /** Lag-1 autocorrelation of the residuals; K's variance is widened by (1 + it) / (1 - it). */
   residualCorrelation: number;
-  /** One heading, headings unknown or only partial arcs: an error that keeps the circle round is not seen. */
+  /** One heading (a single arc) or headings unknown: an error that keeps the circle round is not seen. */
   alongCircleUnseen: boolean;
   frameRotationDeg: number;
   /** True when b is the azimuth-offset model's (bias harmonic, or automatic where its predicted error is lower). */

@@ -95,17 +95,14 @@ AzimuthOffset fit_azimuth_offset(const std::vector<double>& az, const std::vecto
 }
 
 bool along_circle_unseen(const CalibrationReport& r) {
-  // Several turns at known, different headings show how the centre and the
-  // radius move with the heading; a field bent with the heading still
-  // hides in the angle, but a wrong fit of it shows in the spread of the
-  // centres. One heading, unknown headings or partial arcs show neither.
+  // Turns at several known headings show how the centre and the radius
+  // move with the heading, and a calibration that is wrong along the circle
+  // shows as centres off their model. One heading (one arc, however long)
+  // or turns whose headings are unknown show nothing of it.
   if (r.azimuths.size() < 2) return true;
-  bool every_partial = true;
-  for (const AzimuthReport& a : r.azimuths) {
+  for (const AzimuthReport& a : r.azimuths)
     if (std::isnan(a.azimuth_deg)) return true;
-    if (a.coverage.covered_deg >= 300) every_partial = false;
-  }
-  return every_partial;
+  return false;
 }
 
 Quality grade(const CalibrationReport& r) {

@@ -103,7 +103,7 @@ const ReportField kReport[] = {
      "lag-1 autocorrelation of the residuals; K's (one set: b's) variance widened by (1 + it) / (1 - it)",
      [](R r, A) { return num(r.residual_correlation); }},
     {"along_circle_unseen", kFlag, true, "",
-     "one heading, headings unknown or only partial arcs: an error that keeps the circle round is not seen "
+     "one heading (a single arc) or headings unknown: an error that keeps the circle round is not seen "
      "(check with a reference: verify)",
      [](R r, A) { return flag(r.along_circle_unseen); }},
     {"frame_rotation_deg", kNum, true, "deg", "the rotation in K's polar decomposition: every roll moves by it",

@@ -180,7 +180,7 @@ struct CalibrationReport {
   // calibrated circle round and bends the angle along it (a field bent
   // with the heading by a building or the rig's steel, a reference that
   // lags). Set where the capture cannot tell such an error apart at all:
-  // one heading, headings unknown, or every set a partial arc. The quality
+  // one heading (a single arc) or headings unknown. The quality
   // reasons then say so and name what shows it (a reference: verify); the
   // grade is at best C.
   bool along_circle_unseen = false;
