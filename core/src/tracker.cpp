@@ -44,6 +44,7 @@ void RollTracker::reset() {
   gated_ = 0;
   started_ = false;
   fixed_sweep_ = fixed_angle_ = 0;
+  pending_sweep_ = 0;
   have_fixed_ = recentring_ = false;
 }
 

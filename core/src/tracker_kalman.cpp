@@ -61,7 +61,15 @@ double RollTracker::push_kalman(const Vec2& h) {
   double d = kalman_angle(h) - last_angle_;
   if (d > M_PI) d -= 2 * M_PI;
   if (d < -M_PI) d += 2 * M_PI;
-  const double dt = std::abs(d) / (2 * M_PI);
+  // Time is the net roll, released once it stands out of the angle's
+  // noise: a carrier standing still jitters by about sigma / r a sample,
+  // which counted as roll would loosen the filter turn after turn while
+  // every sample pins the centre from one side. A steady roll releases it
+  // at every sample, as before.
+  const double pending_before = pending_sweep_;
+  pending_sweep_ += d;
+  const double jitter = 3 * std::sqrt(r_var_) / x_[4];
+  const double dt = std::abs(pending_sweep_) > jitter ? std::abs(pending_sweep_) / (2 * M_PI) : 0.0;
   if (dt > 0) {
     x_[0] += x_[2] * dt;
     x_[1] += x_[3] * dt;
@@ -121,7 +129,9 @@ double RollTracker::push_kalman(const Vec2& h) {
     }
   }
   ++count_;
+  if (used && dt > 0) pending_sweep_ = 0;
   if (!used) {
+    pending_sweep_ = pending_before;
     std::memcpy(x_, x0, sizeof x0);
     std::memcpy(P_, P0, sizeof P0);
     // A spike, or the centre really jumped: after a long run, reopen the

@@ -146,6 +146,7 @@ class RollTracker {
   double r_var_ = 0;        // measurement variance, counts^2
   std::size_t gated_ = 0;   // consecutive samples outside the gate
   bool started_ = false;
+  double pending_sweep_ = 0;  // kalman: net roll not yet counted as time (radians)
   // The net roll about the fixed centre since the start (radians) and the
   // fixed roll of the last sample: what recentring() is decided by.
   double fixed_sweep_ = 0, fixed_angle_ = 0;
