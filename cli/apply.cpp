@@ -125,7 +125,7 @@ int run_apply(int argc, char** argv) {
     tracker.finish_smoothing();
     print_smoothed();
   }
-  if (!read) return 1;
+  if (!read) return stats.exit_code;
   if (stats.samples == 0) return cli::fail(cmd, a.positional[0] + ": no samples read");
   return std::fflush(stdout) == 0 ? 0 : cli::fail(cmd, "cannot write to stdout");
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "args.hpp"
+#include "magcal/option_table.hpp"
 #include "commands.hpp"
 #include "input.hpp"
 #include "report_json.hpp"
@@ -24,14 +25,29 @@ bool bad(std::string* err, std::string message) {
   return false;
 }
 
+// An enum option by the core's option table: its public names only (a
+// hidden choice, k_form document_raw, is for the core's own tests), in the
+// table's order, as the Node CLI takes them (optionNames) and as
+// cli/commands.json lists them (js/test/cli-definition.test.mjs checks all three).
+bool choice(const cli::Args& a, const char* flag, const char* option, const char* what, magcal::CalibrationOptions* o,
+            std::string* err) {
+  const std::string* v = a.value(flag);
+  if (!v) return true;
+  const magcal::OptionSpec* spec = magcal::find_option(magcal::OptionFamily::calibration, option);
+  for (int i = static_cast<int>(spec->lowest); i <= static_cast<int>(spec->highest); ++i)
+    if (*v == spec->choice_name(i)) {
+      const magcal::Error e = magcal::set_option(*o, *spec, i);
+      return e.status == magcal::Status::ok || bad(err, e.message);
+    }
+  return bad(err, std::string("option --") + flag + ": unknown " + what + " '" + *v + "' (" +
+                      magcal::option_range_text(*spec) + ")");
+}
+
 bool options_from(const cli::Args& a, magcal::CalibrationOptions* o, std::string* err) {
   if (a.has("document")) *o = magcal::document_options();
-  if (const std::string* v = a.value("method"))
-    if (!magcal::parse_method(v->c_str(), &o->method)) return bad(err, "option --method: unknown method '" + *v + "'");
-  if (const std::string* v = a.value("fit"))
-    if (!magcal::parse_fit_method(v->c_str(), &o->fit)) return bad(err, "option --fit: unknown fit '" + *v + "'");
-  if (const std::string* v = a.value("k-form"))
-    if (!magcal::parse_k_form(v->c_str(), &o->k_form)) return bad(err, "option --k-form: unknown form '" + *v + "'");
+  if (!choice(a, "method", "method", "method", o, err) || !choice(a, "fit", "fit", "fit", o, err) ||
+      !choice(a, "k-form", "k_form", "form", o, err) || !choice(a, "bias", "bias", "model", o, err))
+    return false;
   if (const std::string* v = a.value("radius")) {
     if (*v == "unit") o->radius = magcal::RadiusMode::unit;
     else if (*v == "mean") o->radius = magcal::RadiusMode::mean;
@@ -40,10 +56,6 @@ bool options_from(const cli::Args& a, magcal::CalibrationOptions* o, std::string
       if (o->reference_radius <= 0) return bad(err, "option --radius: " + *v + " must be > 0");
       o->radius = magcal::RadiusMode::reference;
     }
-  }
-  if (const std::string* v = a.value("bias")) {
-    if (!magcal_capi::parse_bias(*v, &o->bias))
-      return bad(err, "option --bias: unknown model '" + *v + "' (mean, harmonic, automatic)");
   }
   if (const std::string* v = a.value("min-coverage")) {
     if (!cli::to_double("min-coverage", *v, &o->min_coverage_deg, err)) return false;
@@ -103,7 +115,7 @@ int run_calibrate(int argc, char** argv) {
     else if (group_error.status == magcal::Status::ok) group_error = grouper.add(batch.data(), batch.size());
     n_samples += batch.size();
   };
-  if (!cli::read_samples(cmd, input, po, sink, &stats)) return 1;
+  if (!cli::read_samples(cmd, input, po, sink, &stats)) return stats.exit_code;
   if (group_error.status != magcal::Status::ok)
     return cli::fail(cmd, input + ": " + group_error.message + " (" + magcal::status_name(group_error.status) + ")");
   if (n_samples == 0) return cli::fail(cmd, input + ": no samples read");

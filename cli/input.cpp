@@ -73,15 +73,31 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
   if (err.status == magcal::Status::ok) err = parser.finish(batch);
   if (!batch.empty()) sink(batch);
 
+  // Header-less data whose x and y columns cannot be told: a choice the
+  // command line must make, so a usage error at its line, which stands for
+  // that line's rejection (rather than one rejection per line).
+  const bool usage = err.status == magcal::Status::invalid_argument && parser.x_column() < 0;
   // Every rejected line is counted; the first ones are shown with their numbers.
   const std::size_t show = 20;
   const auto& rejected = parser.rejected();
   for (std::size_t i = 0; i < rejected.size() && i < show; ++i)
-    report_line(cmd, path, rejected[i].line, printable(rejected[i].message), magcal::status_name(rejected[i].reason));
+    if (!usage || rejected[i].line != parser.lines())
+      report_line(cmd, path, rejected[i].line, printable(rejected[i].message), magcal::status_name(rejected[i].reason));
   if (parser.rejected_count() > show) report_more(cmd, path, parser.rejected_count() - show);
-  if (err.status != magcal::Status::ok)
-    return bad(cmd, std::string(display(path)) + ":" + std::to_string(parser.lines()) + ": " + err.message + " (" +
-                         magcal::status_name(err.status) + ")");
+  if (err.status != magcal::Status::ok) {
+    // The core's message starts with the line this one names already.
+    std::string message = err.message;
+    const std::string at = "line " + std::to_string(parser.lines()) + ": ";
+    if (message.compare(0, at.size(), at) == 0) message.erase(0, at.size());
+    const std::string where = std::string(display(path)) + ":" + std::to_string(parser.lines()) + ": ";
+    if (usage) {
+      stats->exit_code = 2;
+      message += ": --x N --y N [--azimuth N]";
+      fail(cmd, where + message, 2);
+      return false;
+    }
+    return bad(cmd, where + message + " (" + magcal::status_name(err.status) + ")");
+  }
   stats->lines = parser.lines();
   stats->rejected = parser.rejected_count();
   stats->samples = parser.samples();

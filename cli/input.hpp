@@ -21,6 +21,7 @@ struct InputStats {
   std::uint64_t rejected = 0;
   std::size_t samples = 0;
   bool has_azimuth = false;
+  int exit_code = 1;  // when read_samples fails: 2 for a usage error (columns or selection to choose)
   magcal::LineCounts counts;  // what became of every line
   std::vector<std::string> labels;  // the azimuth labels (the parser's labels()), at the end
 };

@@ -182,7 +182,7 @@ void check_report(const Case& c, const magcal::CalibrationReport& r) {
     FUZZ_CHECK(all_finite(r.azimuth_offset.b) && all_finite(r.azimuth_offset.m) && all_finite(r.azimuth_offset.n));
     for (double e : r.azimuth_offset.roll_error_deg) FUZZ_CHECK(fin(e) && e >= 0 && e <= 90);
   }
-  FUZZ_CHECK(r.quality.grade >= 'A' && r.quality.grade <= 'F');
+  FUZZ_CHECK(r.quality.grade >= 'A' && r.quality.grade <= 'E');
   for (const auto& why : r.quality.reasons) FUZZ_CHECK(!why.empty());
   FUZZ_CHECK(r.joint_iterations >= 0 && r.joint_iterations <= c.o.max_iterations);
 
@@ -273,7 +273,7 @@ void check_c_api(const Case& c, bool checked, bool mismatch, const magcal::Resul
   FUZZ_CHECK(magcal_report_predicted_roll(r, &pr) == MAGCAL_OK && stderr_ok(pr));
   FUZZ_CHECK(magcal_report_output_radius(r, &rad) == MAGCAL_OK && fin(rad) && rad > 0);
   const char g = magcal_report_quality_grade(r);
-  FUZZ_CHECK(g >= 'A' && g <= 'F');
+  FUZZ_CHECK(g >= 'A' && g <= 'E');
   const std::size_t nr = magcal_report_quality_reason_count(r);
   for (std::size_t k = 0; k < nr; ++k) FUZZ_CHECK(magcal_report_quality_reason(r, k) != nullptr);
   FUZZ_CHECK(magcal_report_quality_reason(r, nr) == nullptr);

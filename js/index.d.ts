@@ -321,7 +321,7 @@ export interface StreamParserOptions {
   checksum?: 'auto' | 'required' | 'ignored';
   /** Line format (default 'auto': the first data line decides); docs/usage.md "Input formats". */
   format?: LineFormat;
-  /** Input line numbers [first, last], 1-based, inclusive; null: open end. Lines outside are skipped. */
+  /** Input line numbers [first, last], 1-based, inclusive; null: open end. Lines outside are counted as unselected. */
   rows?: [number | null, number | null];
   /** Samples whose time column lies in [t0, t1] (its units); null: open end. Needs a time column. */
   timeRange?: [number | null, number | null];
@@ -330,12 +330,14 @@ export interface StreamParserOptions {
 /** 'csv' delimited columns; 'raw' MotionCal / SensorLab "Raw:" lines; 'keyvalue' "mx: 1 my: 2" pairs. */
 export type LineFormat = 'auto' | 'csv' | 'raw' | 'keyvalue';
 
-/** What became of every line: samples + skipped + header + rejected = lines. */
+/** What became of every line: samples + skipped + unselected + header + rejected = lines. */
 export interface LineCounts {
   lines: number;
   samples: number;
-  /** Blank lines and '#' comments. */
+  /** Blank lines, '#' comments and device lines without a sample ("Uni:"). */
   skipped: number;
+  /** Lines outside rows / timeRange (absent in counts written by hand: 0). */
+  unselected?: number;
   header: number;
   rejected: number;
   /**
@@ -359,7 +361,7 @@ export interface DetectedLayout {
   format: LineFormat;
   /** True when the azimuth column holds text labels. */
   labelled: boolean;
-  /** Of counts.skipped: lines outside rows/timeRange, and device lines without a sample ("Uni:"). */
+  /** counts.unselected: lines outside rows/timeRange; deviceLines, of counts.skipped: device lines without a sample ("Uni:"). */
   unselected: number;
   deviceLines: number;
 }

@@ -169,7 +169,8 @@ val calibration_object(const CalibrationReport& r) {
 }
 
 // xy: all sets interleaved back to back; counts[i] samples in set i.
-// input: null, or the parser's line counts {lines, samples, skipped, header, rejected}.
+// input: null, or the parser's line counts {lines, samples, skipped, unselected, header, rejected}
+// (checked in JS; unselected may be absent: 0).
 // meta: null, or per set {label: string | null, firstLine, lastLine} (checked in JS).
 val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options, val input, val meta) {
   CalibrationOptions opt;
@@ -206,6 +207,7 @@ val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options, val inp
     c.lines = static_cast<std::uint64_t>(input["lines"].as<double>());
     c.samples = static_cast<std::uint64_t>(input["samples"].as<double>());
     c.skipped = static_cast<std::uint64_t>(input["skipped"].as<double>());
+    if (input["unselected"].isNumber()) c.unselected = static_cast<std::uint64_t>(input["unselected"].as<double>());
     c.header = static_cast<std::uint64_t>(input["header"].as<double>());
     c.rejected = static_cast<std::uint64_t>(input["rejected"].as<double>());
     // The format the parser read (counts from parser.counts carry it); any

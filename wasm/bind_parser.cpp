@@ -96,6 +96,7 @@ class Parser {
     o.set("lines", static_cast<double>(c.lines));
     o.set("samples", static_cast<double>(c.samples));
     o.set("skipped", static_cast<double>(c.skipped));
+    o.set("unselected", static_cast<double>(c.unselected));
     o.set("header", static_cast<double>(c.header));
     o.set("rejected", static_cast<double>(c.rejected));
     if (c.format == LineFormat::automatic) o.set("format", val::null());

@@ -210,7 +210,7 @@ MAGCAL_API magcal_status magcal_report_K_stderr(const magcal_report* r, double s
  * circle. */
 MAGCAL_API magcal_status magcal_report_predicted_roll(const magcal_report* r, double* rms_deg);
 MAGCAL_API magcal_status magcal_report_output_radius(const magcal_report* r, double* radius);
-/* Grade 'A' (best) .. 'F' (unusable); 0 for NULL. */
+/* Grade 'A' (best) .. 'E' (worst: predicted roll error beyond 2 deg); 0 for NULL. */
 MAGCAL_API char magcal_report_quality_grade(const magcal_report* r);
 MAGCAL_API size_t magcal_report_quality_reason_count(const magcal_report* r);
 /* Borrowed, NUL-terminated; NULL when index is out of range. */
@@ -430,12 +430,12 @@ MAGCAL_API magcal_status magcal_parser_reset(magcal_parser* p);
 /* What the parser has seen and detected, by id; ids are pinned, new ones
  * are only appended, so a program built against this header keeps working
  * against a newer library. The line counts add up:
- * LINES = SAMPLES + SKIPPED + HEADER + REJECTED, after every feed.
+ * LINES = SAMPLES + SKIPPED + UNSELECTED + HEADER + REJECTED, after every feed.
  * Returns -1 (and sets the last error) for a NULL parser or an unknown id. */
 enum {
   MAGCAL_PARSER_LINES = 0,       /* lines seen */
   MAGCAL_PARSER_SAMPLES = 1,     /* lines that gave a sample */
-  MAGCAL_PARSER_SKIPPED = 2,     /* blank lines and '#' comments */
+  MAGCAL_PARSER_SKIPPED = 2,     /* blank lines, '#' comments and device lines (DEVICE_LINES) */
   MAGCAL_PARSER_HEADER = 3,      /* header lines (0 or 1) */
   MAGCAL_PARSER_REJECTED = 4,    /* rejected lines (same as magcal_parser_rejected_count) */
   MAGCAL_PARSER_DELIMITER = 5,   /* the delimiter byte in use; 0 until detected */
@@ -447,7 +447,7 @@ enum {
   MAGCAL_PARSER_CHECKSUMMED = 11, /* 1 once a data line carried a valid checksum */
   MAGCAL_PARSER_FORMAT_IN_USE = 12, /* MAGCAL_FORMAT_*: the option, or what AUTO detected (AUTO until a data line) */
   MAGCAL_PARSER_LABELS = 13,      /* distinct azimuth labels (text in the azimuth column); see magcal_parser_label */
-  MAGCAL_PARSER_UNSELECTED = 14,  /* of SKIPPED: lines outside the row/time selection */
+  MAGCAL_PARSER_UNSELECTED = 14,  /* lines outside the row/time selection (not in SKIPPED since 0.3) */
   MAGCAL_PARSER_DEVICE_LINES = 15 /* of SKIPPED: device lines without a sample ("Uni:" in the raw format) */
 };
 MAGCAL_API int64_t magcal_parser_info(const magcal_parser* p, int id);
@@ -474,7 +474,7 @@ enum { MAGCAL_CHECKSUM_AUTO = 0, MAGCAL_CHECKSUM_REQUIRED = 1, MAGCAL_CHECKSUM_I
 MAGCAL_API magcal_status magcal_parser_set(magcal_parser* p, int param, int value);
 MAGCAL_API magcal_status magcal_parser_param_bounds(int param, int* lowest, int* highest);
 /* Time selection, before the first feed like magcal_parser_set: samples
- * whose time column lies outside [t_min, t_max] are counted as skipped
+ * whose time column lies outside [t_min, t_max] are counted as unselected
  * (MAGCAL_PARSER_UNSELECTED); +-INFINITY for an open end. A finite bound
  * needs a time column (feed fails with MAGCAL_INVALID_ARGUMENT otherwise). */
 MAGCAL_API magcal_status magcal_parser_select_time(magcal_parser* p, double t_min, double t_max);

@@ -97,10 +97,14 @@ Coverage measure_coverage(const PointSpan& p, const Ellipse& e, const Vec2& shif
   cov.gap_start_deg = best_start * 360.0 / kBins;
   cov.covered_deg = 360.0 - cov.largest_gap_deg;
   cov.swept_deg = swept * 180.0 / M_PI;
-  // A turn that closes to within 10 degrees counts: a hand-held or braked
-  // carrier rarely stops exactly where it started.
-  cov.turns = static_cast<std::size_t>(std::floor((std::abs(cov.swept_deg) + 10.0) / 360.0));
+  const double step_deg = any > 1 ? std::abs(cov.swept_deg) / static_cast<double>(any - 1) : 0;
+  cov.turns = static_cast<std::size_t>(std::floor((std::abs(cov.swept_deg) + turn_closure_deg(step_deg)) / 360.0));
   return cov;
+}
+
+double turn_closure_deg(double step_deg) noexcept {
+  const double by_step = 1.5 * step_deg;
+  return by_step > 10.0 ? std::min(by_step, 90.0) : 10.0;  // a step of a quarter turn closes nothing
 }
 
 Result<Ellipse> circle_fit(const PointSpan& p) {

@@ -41,8 +41,8 @@ FieldValue text(const char* s, bool null_when_empty) {
 
 // The grade as a one-letter string with static storage.
 const char* grade_text(char g) {
-  static const char kGrades[] = "A\0B\0C\0D\0E\0F";
-  return g >= 'A' && g <= 'F' ? kGrades + 2 * (g - 'A') : "?";
+  static const char kGrades[] = "A\0B\0C\0D\0E";
+  return g >= 'A' && g <= 'E' ? kGrades + 2 * (g - 'A') : "?";
 }
 FieldValue present(bool yes) {
   FieldValue f;
@@ -130,7 +130,7 @@ const ReportField kReport[] = {
     {"centre_drift.limit", kNum, false, "", "accepted above: chi-square's 95% point",
      [](R r, A) { return num(r.centre_drift.limit); }},
     {"quality", kGroup, false, "", "the grade and its reasons", [](R, A) { return present(true); }},
-    {"quality.grade", kText, false, "", "A (best) to F (unusable), from the predicted error",
+    {"quality.grade", kText, false, "", "A (best) to E (predicted roll error beyond 2 deg), from the predicted error",
      [](R r, A) { return text(grade_text(r.quality.grade), false); }},
     {"quality.reasons", kTexts, false, "", "what costs accuracy, each with its cost",
      [](R r, A) { return list(r.quality.reasons); }},
@@ -139,8 +139,10 @@ const ReportField kReport[] = {
     {"input.lines", kCount, false, "lines", "lines read", [](R r, A) { return num(double(r.input.lines)); }},
     {"input.samples", kCount, false, "samples", "lines that gave a sample",
      [](R r, A) { return num(double(r.input.samples)); }},
-    {"input.skipped", kCount, false, "lines", "blank and comment lines",
+    {"input.skipped", kCount, false, "lines", "blank, comment and device lines (\"Uni:\")",
      [](R r, A) { return num(double(r.input.skipped)); }},
+    {"input.unselected", kCount, true, "lines", "lines outside the row or time selection (--rows, --time)",
+     [](R r, A) { return num(double(r.input.unselected)); }},
     {"input.header", kCount, false, "lines", "header lines", [](R r, A) { return num(double(r.input.header)); }},
     {"input.rejected", kCount, false, "lines", "lines that could not be read",
      [](R r, A) { return num(double(r.input.rejected)); }},

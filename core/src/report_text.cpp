@@ -28,8 +28,11 @@ void input_line(std::string& out, const CalibrationReport& r) {
     return;
   }
   const LineCounts& c = r.input;
-  add(out, "input: %llu lines: %llu samples in %zu azimuth sets, %llu blank or comment, %llu header, %llu rejected",
-      ull(c.lines), ull(c.samples), r.azimuths.size(), ull(c.skipped), ull(c.header), ull(c.rejected));
+  add(out, "input: %llu lines: %llu samples in %zu azimuth sets, %llu blank or comment", ull(c.lines), ull(c.samples),
+      r.azimuths.size(), ull(c.skipped));
+  // Named only when a selection left lines out (the common line stays as it was).
+  if (c.unselected > 0) add(out, ", %llu outside --rows/--time", ull(c.unselected));
+  add(out, ", %llu header, %llu rejected", ull(c.header), ull(c.rejected));
   // The format is named only when it is not plain CSV (the common case stays as it was).
   if (c.format != LineFormat::automatic && c.format != LineFormat::csv)
     add(out, " (%s lines)", line_format_name(c.format));
@@ -38,8 +41,11 @@ void input_line(std::string& out, const CalibrationReport& r) {
 
 void calibration_lines(std::string& out, const CalibrationReport& r) {
   const CalibrationOptions& o = r.options;
-  add(out, "method %s, fit %s, k_form %s, radius %s, bias %s\n\n", method_name(o.method), fit_method_name(o.fit),
-      k_form_name(o.k_form), radius_mode_name(o.radius), bias_model_name(o.bias));
+  // Under the joint fit the per-set fit only starts it: the joint fit ends
+  // at the same K whichever starts it (docs/usage.md, --fit).
+  add(out, "method %s, %s %s, k_form %s, radius %s, bias %s\n\n", method_name(o.method),
+      o.method == Method::joint ? "starting fit" : "fit", fit_method_name(o.fit), k_form_name(o.k_form),
+      radius_mode_name(o.radius), bias_model_name(o.bias));
   add(out, "K = [ %12.8f %12.8f ]    h = K (h_m - b)\n", r.K(0, 0), r.K(0, 1));
   add(out, "    [ %12.8f %12.8f ]\n", r.K(1, 0), r.K(1, 1));
   if (std::isfinite(r.b_stderr(0)))

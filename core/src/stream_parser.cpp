@@ -99,6 +99,7 @@ void StreamParser::handle_line(Line ln, std::vector<ParsedSample>& out, Error& e
   if (skip_blank_or_comment(ln) || skip_outside_rows() || !check_bytes(ln)) return;
   if (!layout_.known) {
     if (learn_from(ln)) read_sample(ln, out, err);
+    if (column_error_.status != Status::ok) err = column_error_;
     return;
   }
   if (!strip_checksum(ln, false)) return;

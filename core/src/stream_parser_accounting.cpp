@@ -1,6 +1,6 @@
 // What became of every line: each ends as a sample, a skipped line (blank,
-// comment, outside the selection, a device line without a sample), the
-// header, or rejected with its reason, so LineCounts adds up to lines().
+// comment, a device line without a sample), a line outside the selection,
+// the header, or rejected with its reason, so LineCounts adds up to lines().
 // The samples are capped by max_samples; the rejected lines kept in detail
 // by max_rejects_kept (all of them are counted).
 #include <string>
@@ -28,7 +28,7 @@ bool StreamParser::skip_outside_rows() {
   return true;
 }
 
-void StreamParser::count_unselected() { ++counts_.skipped, ++unselected_; }
+void StreamParser::count_unselected() { ++counts_.unselected; }
 
 void StreamParser::count_device_line() { ++counts_.skipped, ++device_lines_; }
 

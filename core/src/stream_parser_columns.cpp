@@ -85,8 +85,16 @@ bool StreamParser::resolve_positional(Layout& l) {
     }
   }
   if (l.x < 0 || l.y < 0) {
-    reject(Status::parse_error, std::to_string(l.fields) +
-                                    " columns and no header: cannot tell which hold x and y; choose them by index");
+    const std::string what = std::to_string(l.fields) + (l.fields == 1 ? " column" : " columns") +
+                             " and no header: cannot tell which hold x and y";
+    reject(Status::parse_error, what);
+    // Every line would be rejected alike: with two or more numbers a line is
+    // data whose columns were not chosen, an error of the options, raised once.
+    if (l.fields >= 2)
+      column_error_ = {Status::invalid_argument,
+                       "line " + std::to_string(counts_.lines) + ": " + what +
+                           (l.fields > 3 ? " (or an azimuth)" : "") + "; choose them by 0-based index, 0 to " +
+                           std::to_string(l.fields - 1)};
     return false;
   }
   return true;

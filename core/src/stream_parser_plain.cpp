@@ -30,11 +30,13 @@ constexpr std::int8_t kShared = 4;
 // Where the one pass may stand for the stages: a known delimited layout
 // (not whitespace-separated, whose fields need trimming), its header
 // confirmed, no checksum asked for or seen (a checksummed line must be
-// verified), an azimuth column, if any, known to hold numbers, and no row
+// verified), an azimuth and a time column, if any, known to hold numbers
+// (a line of time stamps is the stages'), and no row
 // or time selection.
 bool StreamParser::plain_lines_possible() const {
   return layout_.known && layout_.format == LineFormat::csv && layout_.delim != ' ' && !header_unconfirmed_ &&
          opt_.checksum != Checksum::required && !checksum_seen_ && (layout_.az < 0 || az_kind_ == AzKind::numbers) &&
+         (layout_.t < 0 || time_kind_ == TimeKind::numbers) &&
          opt_.first_line <= 1 && opt_.last_line == 0 && !opt_.selects_time();
 }
 

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "decimal.hpp"
+#include "time_stamp.hpp"
 #include "magcal/stream_parser.hpp"
 #include "stream_parser_text.hpp"
 
@@ -21,7 +22,7 @@ void StreamParser::read_sample(const Line& ln, std::vector<ParsedSample>& out, E
   using detail::kValueLimit;
   if (!read_number(ln, layout_.x, "x", kValueLimit[detail::kValueX], &smp.x) ||
       !read_number(ln, layout_.y, "y", kValueLimit[detail::kValueY], &smp.y) ||
-      !read_number(ln, layout_.t, "time", kValueLimit[detail::kValueTime], &smp.t) || !read_azimuth(ln, smp, err))
+      !read_time(ln, smp) || !read_azimuth(ln, smp, err))
     return;
   if (selected(smp, err)) keep(smp, out, err);
 }
@@ -56,6 +57,44 @@ void StreamParser::reject_number(const char* f, std::size_t len, int col, const 
 std::string StreamParser::column_name(int col) const {
   const bool named = static_cast<std::size_t>(col) < layout_.names.size();
   return "column " + std::to_string(col) + (named ? " '" + layout_.names[col] + "'" : "");
+}
+
+// The time column holds numbers, or ISO 8601 time stamps read as seconds
+// since the first stamp; its first time decides which. It is checked only
+// when asked for (chosen by name or index, or a time selection): a column
+// that merely has a default time name ("time" in an R export) is read when
+// it holds times and otherwise ignored, so it never rejects a line: a first
+// value that is no time drops the column (time_column() -1), a later one
+// leaves that sample's time NaN.
+bool StreamParser::read_time(const Line& ln, ParsedSample& smp) {
+  if (layout_.t < 0) return true;
+  const char* f = ln.s + field_start_[layout_.t];
+  const std::size_t len = field_end_[layout_.t] - field_start_[layout_.t];
+  const double limit = detail::kValueLimit[detail::kValueTime];
+  double v;
+  if (time_kind_ != TimeKind::stamps && detail::parse_decimal(f, len, &v) && std::abs(v) <= limit) {
+    if (time_kind_ == TimeKind::unknown) time_kind_ = TimeKind::numbers, time_kind_line_ = counts_.lines;
+    smp.t = v;
+    return true;
+  }
+  std::int64_t whole;
+  if (time_kind_ != TimeKind::numbers && detail::parse_time_stamp(f, len, &whole, &v)) {
+    if (time_kind_ == TimeKind::unknown)
+      time_kind_ = TimeKind::stamps, time_kind_line_ = counts_.lines, time_origin_ = whole, time_origin_fraction_ = v;
+    smp.t = static_cast<double>(whole - time_origin_) + (v - time_origin_fraction_);
+    return true;
+  }
+  if (!time_asked()) {
+    if (time_kind_ == TimeKind::unknown) layout_.t = -1;
+    return true;
+  }
+  const std::string since = time_kind_ == TimeKind::unknown ? ""
+                            : std::string(" (the time column holds ") +
+                                  (time_kind_ == TimeKind::numbers ? "numbers" : "ISO 8601 time stamps") + " since line " +
+                                  std::to_string(time_kind_line_) + ")";
+  reject(Status::parse_error, column_name(layout_.t) + " (time): '" + detail::excerpt(f, len) +
+                                  "' is neither a finite decimal number nor an ISO 8601 time stamp" + since);
+  return false;
 }
 
 // The azimuth column holds numbers once its first value is one, labels
@@ -107,7 +146,7 @@ bool StreamParser::read_label(const char* f, std::size_t len, ParsedSample& smp,
 }
 
 // Whether the sample lies in the rows and the time range; one outside is
-// counted as skipped. A time range without a time column is an error of
+// counted as unselected. A time range without a time column is an error of
 // the options, raised at the first sample.
 bool StreamParser::selected(const ParsedSample& smp, Error& err) {
   if (opt_.selects_time() && layout_.t < 0) {

@@ -111,14 +111,16 @@ function checkCalibration(mod, calibration) {
  * @param {any} input
  */
 function checkLineCounts(input) {
-  if (input === null || typeof input !== 'object') invalid('input must be the parser\'s counts {lines, samples, skipped, header, rejected}');
+  if (input === null || typeof input !== 'object') invalid('input must be the parser\'s counts {lines, samples, skipped, unselected, header, rejected}');
   const out = {};
-  for (const k of ['lines', 'samples', 'skipped', 'header', 'rejected']) {
-    if (!Number.isSafeInteger(input[k]) || input[k] < 0) invalid(`input.${k} must be a non-negative integer, got ${input[k]}`);
-    out[k] = input[k];
+  // unselected (lines outside the row or time selection) may be absent: 0.
+  for (const k of ['lines', 'samples', 'skipped', 'unselected', 'header', 'rejected']) {
+    const v = k === 'unselected' && input[k] === undefined ? 0 : input[k];
+    if (!Number.isSafeInteger(v) || v < 0) invalid(`input.${k} must be a non-negative integer, got ${v}`);
+    out[k] = v;
   }
-  if (out.samples + out.skipped + out.header + out.rejected !== out.lines)
-    invalid(`input counts do not add up: ${out.samples} + ${out.skipped} + ${out.header} + ${out.rejected} != ${out.lines} lines`);
+  if (out.samples + out.skipped + out.unselected + out.header + out.rejected !== out.lines)
+    invalid(`input counts do not add up: ${out.samples} + ${out.skipped} + ${out.unselected} + ${out.header} + ${out.rejected} != ${out.lines} lines`);
   // How the lines were read, as the parser reports it; the core takes its
   // own format names and reads anything else as "not known".
   if (input.format != null) {

@@ -150,7 +150,7 @@ export function createStreamParser(mod, call, options) {
     get header() { return info().header; },
     get hasAzimuth() { return info().hasAzimuth; },
     get hasTime() { return info().hasTime; },
-    /** What became of every line: samples + skipped + header + rejected = lines. */
+    /** What became of every line: samples + skipped + unselected + header + rejected = lines. */
     get counts() { return info().counts; },
     /** The delimiter, field count, columns and line format the parser detected. */
     get detected() { return info().detected; },

@@ -85,6 +85,32 @@ test('choices of enum options are exactly the core\'s names', async () => {
   assert.ok(checked >= 4, `${checked} enum options checked`);
 });
 
+test('both CLIs take exactly the choices of enum options: the others, the core\'s hidden ones too, refused alike', async () => {
+  const m = await createMagcal();
+  const calibrate = definition.commands.find((c) => c.name === 'calibrate');
+  let checked = 0;
+  for (const o of calibrate.options.filter((x) => x.enum)) {
+    // document_raw: the core's hidden k_form, for its own tests (it once passed the native CLI only).
+    for (const bad of ['nope', 'document_raw']) {
+      if (o.choices.includes(bad)) continue;
+      const args = ['calibrate', 'no-such-input.csv', `--${o.name}`, bad];
+      const r = js(args);
+      assert.equal(r.status, 2, args.join(' '));
+      const listed = r.stderr.match(/\(([^)]*)\)\n/);
+      assert.ok(listed, r.stderr);
+      assert.deepEqual(listed[1].split(', ').sort(), [...o.choices].sort(), `--${o.name}: the message lists the choices`);
+      assert.deepEqual(listed[1].split(', '), m.optionNames[o.enum], `--${o.name}: in the core's order`);
+      if (native) {
+        const n = nat(args);
+        assert.equal(n.status, 2, `native ${args.join(' ')}`);
+        assert.equal(n.stderr, r.stderr, `native ${args.join(' ')}`);
+      }
+      checked++;
+    }
+  }
+  assert.ok(checked >= 8, `${checked} refusals checked`);
+});
+
 test('an option the definition does not declare is refused with the same message', () => {
   const r = js(['calibrate', 'x.csv', '--nope']);
   assert.equal(r.status, 2);

@@ -86,3 +86,44 @@ test('several rotation planes: the error names the rows and the suggested --rows
   const ok = run('calibrate', 'planes.csv', '--sets', 'turns', '--rows', rows);
   assert.equal(ok.status, 0, ok.stderr);
 });
+
+test('real recordings decide (issue 26): time stamps, lines outside --rows, header-less columns, one turn per heading', () => {
+  // A time column of ISO 8601 stamps (an R export): read only when asked for.
+  const sim = m.simulate({ seed: 5 });
+  let stamped = 'time,x,y\n';
+  let plain = 'x,y\n';
+  let k = 0;
+  for (const s of sim.sets)
+    for (let i = 0; i < s.x.length; i++, k++) {
+      const t = new Date(Date.UTC(2013, 2, 25, 16, 34, 0) + 100 * k).toISOString().replace('T', ' ').replace('Z', '');
+      stamped += `${t},${s.x[i]},${s.y[i]}\n`;
+      plain += `${s.x[i]},${s.y[i]}\n`;
+    }
+  writeFileSync(join(dir, 'stamped.csv'), stamped);
+  writeFileSync(join(dir, 'plain.csv'), plain);
+  const st = run('calibrate', 'stamped.csv', '--sets', 'turns');
+  assert.equal(st.status, 0, st.stderr);
+  assert.equal(st.stderr, '');
+  // 0.1 s per sample: --time 36:72 is samples 360..720, the second heading.
+  const sel = run('calibrate', 'stamped.csv', '--sets', 'turns', '--time', '36:71.9', '--json');
+  assert.equal(sel.status, 0, sel.stderr);
+  const doc = JSON.parse(sel.stdout);
+  assert.equal(doc.report.input.samples, 360);
+  assert.equal(doc.report.input.unselected, sim.sets.length * 360 - 360);
+  // The turns of one turn per heading are the headings, each one turn.
+  const tr = run('calibrate', 'plain.csv', '--sets', 'turns');
+  assert.equal(tr.status, 0, tr.stderr);
+  assert.equal(tr.stdout.match(/^\s+turn \d+\s/gm).length, 8);
+  assert.doesNotMatch(tr.stdout, /^\s+turn \d+\s.*\s0\s+\d+\.\d+\s+\d+\.\.\d+$/m);
+  // Lines outside --rows are their own count, not blank or comment lines.
+  const rows = run('calibrate', 'plain.csv', '--rows', '2:1441');
+  assert.equal(rows.status, 0, rows.stderr);
+  assert.match(rows.stdout, /^input: 2881 lines: 1440 samples in 1 azimuth sets, 0 blank or comment, 1440 outside --rows\/--time, 1 header, 0 rejected$/m);
+  // Header-less lines of 4 numbers: one usage error naming what to choose.
+  writeFileSync(join(dir, 'four.csv'), Array.from({ length: 20 }, (_, i) => `${i},${2 * i},3,4`).join('\n') + '\n');
+  const four = run('calibrate', 'four.csv');
+  assert.equal(four.status, 2);
+  assert.equal(four.stderr, 'magcal calibrate: four.csv:1: 4 columns and no header: cannot tell which hold x and y (or an azimuth); choose them by 0-based index, 0 to 3: --x N --y N [--azimuth N]\n');
+  const fj = run('calibrate', 'four.csv', '--errors', 'json');
+  assert.equal(JSON.parse(fj.stderr).code, 'USAGE_ERROR');
+});

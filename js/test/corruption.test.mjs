@@ -106,7 +106,7 @@ function run(seed, checksum, digitsOnly) {
   for (const b of batches)
     for (let i = 0; i < b.count; i++, accepted++) misread += sent.has(`${b.azimuthDeg[i]},${b.x[i]},${b.y[i]}`) ? 0 : 1;
   const c = p.counts;
-  const addsUp = c.lines === newlines && c.samples + c.skipped + c.header + c.rejected === c.lines && c.samples === accepted;
+  const addsUp = c.lines === newlines && c.samples + c.skipped + c.unselected + c.header + c.rejected === c.lines && c.samples === accepted;
   return { accepted, misread, addsUp, batches };
 }
 
@@ -142,7 +142,7 @@ test('corrupting channel (wasm): without checksums a changed digit passes (the l
 test('parser reports what it detected, and the set cap is the core\'s', () => {
   const p = m.createStreamParser();
   p.feed('# rig 4\nx;y;azimuth_deg\n1;2;0\n3;4;0\n1;2;3;4\n');
-  assert.deepEqual(p.counts, { lines: 5, samples: 2, skipped: 1, header: 1, rejected: 1, format: 'csv' });
+  assert.deepEqual(p.counts, { lines: 5, samples: 2, skipped: 1, unselected: 0, header: 1, rejected: 1, format: 'csv' });
   assert.equal(p.detected.delimiter, ';');
   assert.equal(p.detected.fields, 3);
   assert.equal(p.detected.azimuth, 2);

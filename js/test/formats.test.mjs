@@ -16,7 +16,7 @@ function parse(text, options) {
   for (let i = 0; i < bytes.length; i += 777) batches.push(p.feed(bytes.subarray(i, i + 777)));
   batches.push(p.finish());
   const c = p.counts;
-  assert.equal(c.samples + c.skipped + c.header + c.rejected, c.lines);
+  assert.equal(c.samples + c.skipped + c.unselected + c.header + c.rejected, c.lines);
   return { batches, counts: c, detected: p.detected, labels: p.labels, rejected: p.rejected };
 }
 
@@ -143,8 +143,11 @@ test('rows and timeRange select; corrupted lines are rejected with line numbers'
   const t = parse(text, { timeRange: [2, 3] });
   assert.equal(t.counts.samples, 3);
   assert.equal(t.detected.unselected, 17);
+  assert.equal(t.counts.unselected, 17);  // their own count, not blank or comment lines
+  assert.equal(t.counts.skipped, 0);
   const rows = parse(text, { rows: [5, null] });
   assert.equal(rows.counts.samples, 17);
+  assert.equal(rows.counts.unselected, 3);
   throwsCode(() => m.createStreamParser({ rows: [9, 3] }), 'INVALID_ARGUMENT');
   throwsCode(() => m.createStreamParser({ rows: [0, 3] }), 'INVALID_ARGUMENT');
   throwsCode(() => m.createStreamParser({ format: 'nmea' }), 'INVALID_ARGUMENT');

@@ -23,9 +23,14 @@ import { gzipSync } from 'node:zlib';
 // main 218,313 -> 233,480 B, simulator (the report tables of describe())
 // 46,805 -> 47,595 B (docs/performance.md, "The centre models"); then the
 // simulator's draws left libm (core/src/portable_math.hpp): 43,679 B.
-// Budgets: the sizes when set plus about 2%. The 150 KiB target of issue 13
+// Issue 26: the turn splitter's partition (runs of one turn placed by their
+// circle residuals, the per-turn checks), ISO 8601 time stamps and the
+// unselected line count: main 241,197 B, both 284,990 B with them (the size
+// without them was not measured on this tree; the budget of 238,000 B had
+// about 2% over 233,480 B), budget 243,000 B.
+// Budgets: the sizes when set plus about 1-2%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
-const MAIN_BUDGET_GZIP_BYTES = 238_000;
+const MAIN_BUDGET_GZIP_BYTES = 243_000;
 const SIM_BUDGET_GZIP_BYTES = 44_500;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 

@@ -184,7 +184,7 @@ test('browser: capture 8 azimuths over (mock) Web Serial, disconnect, reload, ca
       assert.ok(rel(b[i], want.b[i]) <= 1e-9, `b[${i}] ${b[i]} vs ${want.b[i]}`);
       for (let j = 0; j < 2; j++) assert.ok(rel(K[i][j], want.K[i][j]) <= 1e-9, `K[${i}][${j}] ${K[i][j]} vs ${want.K[i][j]}`);
     }
-    assert.match(await page.textContent('#quality-grade'), /^[A-F]$/);
+    assert.match(await page.textContent('#quality-grade'), /^[A-E]$/);
     assert.equal(await page.locator('table.azimuth-report tbody tr').count(), 8);
 
     // Export: the downloaded JSON is a calibration document with the same K and b; the C header too.

@@ -119,6 +119,19 @@ if(TARGET magcal_cli)
   cli_test(capi.cli.bad_value "-DCMD=${CLI}|simulate|--turns|many" -DEXPECT_RC=2 "-DSTDERR_RE=--turns")
   cli_test(capi.cli.bad_calibration "-DCMD=${CLI}|apply|--calibration|${CAPTURE}|${CAPTURE}" -DEXPECT_RC=nonzero
                    "-DSTDERR_RE=capture.csv: .*PARSE_ERROR")
+  # The core's hidden k_form is refused like any unknown name, with the choices.
+  cli_test(capi.cli.hidden_choice "-DCMD=${CLI}|calibrate|${CAPTURE}|--k-form|document_raw" -DEXPECT_RC=2
+                   "-DSTDERR_RE=^magcal calibrate: option --k-form: unknown form 'document_raw' \\(symmetric, document\\)\n$")
+  # Header-less lines of 4 numbers: one usage error naming what to choose.
+  cli_test(capi.cli.header_less_columns "-DCMD=${CLI}|calibrate|${CMAKE_CURRENT_SOURCE_DIR}/data/four_columns.csv" -DEXPECT_RC=2
+                   "-DSTDERR_RE=^magcal calibrate: [^\n]*four_columns.csv:1: 4 columns and no header: [^\n]*0 to 3: --x N --y N \\[--azimuth N\\]\n$")
+  # Under the joint method --fit names only the starting fit.
+  cli_test(capi.cli.starting_fit "-DCMD=${CLI}|calibrate|${CAPTURE}|--fit|taubin" "-DSTDOUT_RE=method joint, starting fit taubin, k_form")
+  # Lines outside --rows are counted as such, in the text and the JSON.
+  cli_test(capi.cli.rows_counted "-DCMD=${CLI}|calibrate|${CAPTURE}|--rows|2:1441"
+                   "-DSTDOUT_RE=input: 2881 lines: 1440 samples in 4 azimuth sets, 0 blank or comment, 1440 outside --rows/--time, 1 header, 0 rejected")
+  cli_test(capi.cli.rows_counted_json "-DCMD=${CLI}|calibrate|${CAPTURE}|--rows|2:1441|--json"
+                   "-DSTDOUT_RE=\"skipped\": 0,[ \n]*\"unselected\": 1440,")
 endif()
 
 # The ABI rule (capi/include/magcal.h): a consumer built against the 0.2

@@ -96,7 +96,7 @@ static void test_calibrate_and_json(void) {
   CHECK_STATUS(magcal_report_azimuth(r, 8, &info), MAGCAL_INVALID_ARGUMENT);
   CHECK_STATUS(magcal_report_centre_spread(r, &spread_raw, &spread_tr), MAGCAL_OK);
   CHECK(spread_raw >= 0 && spread_tr >= 0);
-  CHECK(magcal_report_quality_grade(r) >= 'A' && magcal_report_quality_grade(r) <= 'F');
+  CHECK(magcal_report_quality_grade(r) >= 'A' && magcal_report_quality_grade(r) <= 'E');
   for (i = 0; i < magcal_report_quality_reason_count(r); ++i) CHECK(magcal_report_quality_reason(r, i) != NULL);
   CHECK(magcal_report_quality_reason(r, 1000) == NULL);
   {

@@ -204,7 +204,31 @@ static void test_simulator(void) {
   CHECK_STATUS(magcal_simulation_truth(NULL, NULL), MAGCAL_INVALID_ARGUMENT);
 }
 
+/* Lines outside the row selection are their own count (UNSELECTED), not
+ * blank or comment lines (SKIPPED); the five counts add up to LINES. */
+static void test_parser_unselected(void) {
+  static const char text[] = "# rig\nx,y\n1,2\n3,4\n\n5,6\n7,8\n";
+  magcal_parser* p = NULL;
+  magcal_sample s[8];
+  size_t n = 0;
+  CHECK_STATUS(magcal_parser_create(NULL, &p), MAGCAL_OK);
+  CHECK_STATUS(magcal_parser_set(p, MAGCAL_PARSER_FIRST_LINE, 4), MAGCAL_OK);
+  CHECK_STATUS(magcal_parser_set(p, MAGCAL_PARSER_LAST_LINE, 6), MAGCAL_OK);
+  CHECK_STATUS(magcal_parser_feed(p, text, sizeof text - 1), MAGCAL_OK);
+  CHECK_STATUS(magcal_parser_take_samples(p, s, 8, &n), MAGCAL_OK);
+  CHECK(n == 2);
+  CHECK(magcal_parser_info(p, MAGCAL_PARSER_LINES) == 7);
+  CHECK(magcal_parser_info(p, MAGCAL_PARSER_SKIPPED) == 2);    /* line 1 (comment), line 5 (blank) */
+  CHECK(magcal_parser_info(p, MAGCAL_PARSER_UNSELECTED) == 2); /* lines 3 and 7 */
+  CHECK(magcal_parser_info(p, MAGCAL_PARSER_SAMPLES) + magcal_parser_info(p, MAGCAL_PARSER_SKIPPED) +
+            magcal_parser_info(p, MAGCAL_PARSER_UNSELECTED) + magcal_parser_info(p, MAGCAL_PARSER_HEADER) +
+            magcal_parser_info(p, MAGCAL_PARSER_REJECTED) ==
+        7);
+  magcal_parser_free(p);
+}
+
 int main(void) {
+  test_parser_unselected();
   test_parser_splits();
   test_parser_options_and_errors();
   test_fit_ellipse();

@@ -13,6 +13,7 @@
 #include "../../eval/evaluation.hpp"
 #include "magcal/apply.hpp"
 #include "magcal/calibration.hpp"
+#include "magcal/report_text.hpp"
 #include "magcal/simulator.hpp"
 #include "magcal/stream_parser.hpp"
 
@@ -32,7 +33,7 @@ Parsed parse(const std::string& text, ParserOptions o = {}, std::size_t chunk = 
     REQUIRE(r.parser.feed(text.data() + i, std::min(chunk, text.size() - i), r.samples).status == Status::ok);
   REQUIRE(r.parser.finish(r.samples).status == Status::ok);
   const LineCounts& c = r.parser.counts();
-  CHECK(c.samples + c.skipped + c.header + c.rejected == c.lines);
+  CHECK(c.samples + c.skipped + c.unselected + c.header + c.rejected == c.lines);
   return r;
 }
 
@@ -223,7 +224,7 @@ TEST_CASE("an unlabelled continuous log split into turns calibrates as well as t
   CHECK(turns.value.label[0] == "turn 1");
   CHECK(turns.value.first_line[0] == 2);
   for (std::size_t k = 1; k < turns.value.xy.size(); ++k)
-    CHECK(turns.value.first_line[k] == turns.value.last_line[k - 1] + 1);
+    CHECK(turns.value.first_line[k] > turns.value.last_line[k - 1]);
   const CalibrationReport rt = calibrate_sets(turns.value);
   auto rl = calibrate(std::vector<AzimuthInput>([&] {
                         std::vector<AzimuthInput> in;
@@ -292,6 +293,14 @@ TEST_CASE("rows and time select a part of a log; every line still accounted for"
   CHECK(r.parser.counts().header == 1);
   CHECK(r.parser.counts().rejected == 0);  // the garbage line is outside the rows
   CHECK(r.parser.unselected() == 15);
+  // Their own category, not 'blank or comment': lines 3-4 and 11-23 lie
+  // outside the rows; line 1, the comment, is skipped.
+  CHECK(r.parser.counts().unselected == 15);
+  CHECK(r.parser.counts().skipped == 1);
+  CalibrationReport rep;
+  rep.input_known = true;
+  rep.input = r.parser.counts();
+  CHECK(report_text(rep).find(", 1 blank or comment, 15 outside --rows/--time, 1 header, 0 rejected") != std::string::npos);
   o = {};
   o.time_min = 2.0, o.time_max = 3.0;  // t = 0.5 (line - 3)
   const Parsed t = parse(text, o);

@@ -307,3 +307,77 @@ TEST_CASE("the one pass reads a column chosen twice, and a tab-delimited line wi
   CHECK(p.rejected()[0].line == 3);
   CHECK(p.rejected()[0].message == "2 fields where the header (line 1) has 3 (a truncated line?): '3\\x094'");
 }
+
+TEST_CASE("a text column named time is read only when a time selection asks for it; ISO 8601 stamps are seconds") {
+  // An R export's time stamps: no time selection, so no time asked for, and
+  // every line a sample (this was a PARSE_ERROR on every line).
+  StreamParser p;
+  auto s = parse_all("time,x,y\n2013-03-25 16:34:00,1,2\n2013-03-25 16:34:01.5,3,4\n", {}, &p);
+  REQUIRE(s.size() == 2);
+  CHECK(p.rejected_count() == 0);
+  CHECK(s[0].x == 1);
+  CHECK(s[1].t == 1.5);  // stamps: seconds since the first
+  // Text that is no time: the column is ignored, not read.
+  StreamParser q;
+  s = parse_all("time,x,y\nmonday,1,2\ntuesday,3,4\n", {}, &q);
+  REQUIRE(s.size() == 2);
+  CHECK(q.rejected_count() == 0);
+  CHECK_FALSE(q.has_time());
+  CHECK(std::isnan(s[0].t));
+  // Asked for: the selection works in seconds since the first stamp, across a
+  // zone, a 'T' and a day boundary; text in the column is then rejected.
+  ParserOptions o;
+  o.time_min = 60, o.time_max = 86400;
+  StreamParser r(o);
+  s = parse_all("time,x,y\n2020-02-28T23:59:00Z,1,2\n2020-02-29T00:00:00+00:00,3,4\n2020-02-29 01:00:00+01:00,5,6\n"
+                "2020-02-29T23:59:30-00:30,7,8\nlater,9,10\n",
+                o, &r);
+  REQUIRE(s.size() == 2);
+  CHECK(s[0].x == 3);
+  CHECK(s[0].t == 60);
+  CHECK(s[1].x == 5);  // 01:00+01:00 is 00:00 UTC
+  CHECK(r.counts().unselected == 2);
+  REQUIRE(r.rejected_count() == 1);
+  CHECK(r.rejected()[0].line == 6);
+  CHECK(r.rejected()[0].message.find("column 0 'time' (time): 'later' is neither a finite decimal number nor an ISO 8601 "
+                                     "time stamp (the time column holds ISO 8601 time stamps since line 2)") !=
+        std::string::npos);
+  const LineCounts c = r.counts();
+  CHECK(c.samples + c.skipped + c.unselected + c.header + c.rejected == c.lines);
+  // Chosen by name, a numeric time column is read as before.
+  ParserOptions by;
+  by.time.name = "t_s";
+  s = parse_all("t_s,x,y\n0.5,1,2\n", by);
+  CHECK(s[0].t == 0.5);
+}
+
+TEST_CASE("impossible time stamps are not times") {
+  ParserOptions o;
+  o.time.name = "time";
+  for (const char* bad : {"2021-02-29 00:00:00", "2021-13-01 00:00", "2021-01-01 24:00", "2021-01-01", "2021-01-01 10:61",
+                          "2021-01-01T10:00:00+25:00", "2021-01-01T10:00:00.", "2021-1-01 10:00"}) {
+    StreamParser p(o);
+    std::vector<ParsedSample> out;
+    const std::string text = std::string("time,x,y\n") + bad + ",1,2\n";
+    p.feed(text.data(), text.size(), out);
+    p.finish(out);
+    CHECK_MESSAGE(p.rejected_count() == 1, bad);
+  }
+}
+
+TEST_CASE("header-less lines of 4 or more numbers: one error naming the columns to choose, not one per line") {
+  StreamParser p;
+  std::vector<ParsedSample> out;
+  std::string text;
+  for (int i = 0; i < 20; ++i) text += std::to_string(i) + ",2,3,4\n";
+  const Error e = p.feed(text.data(), text.size(), out);
+  CHECK(e.status == Status::invalid_argument);
+  CHECK(e.message == "line 1: 4 columns and no header: cannot tell which hold x and y (or an azimuth); choose them by "
+                     "0-based index, 0 to 3");
+  CHECK(p.rejected_count() == 1);  // the line that raised it; the rest are not read
+  CHECK(out.empty());
+  // Chosen, they are read.
+  ParserOptions o;
+  o.x.index = 2, o.y.index = 3;
+  CHECK(parse_all(text, o).size() == 20);
+}

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 #include "helpers.hpp"
@@ -171,4 +172,52 @@ TEST_CASE("real data: heading after calibration tracks the integrated gyro") {
   CHECK(r.rep.predicted_roll_rms_deg > best / 4);
   CHECK(r.rep.predicted_roll_rms_deg < best * 1.5);
   CHECK(r.rep.quality.grade == 'E');
+}
+
+// The 3-D tumbles (negative cases): --sets turns must refuse them, and a
+// --rows selection it suggests must split cleanly when taken (before, it
+// suggested stretches that failed again).
+TEST_CASE("real data: --sets turns refuses the tumbles, and any --rows it suggests works") {
+  struct Tumble {
+    const char* path;
+    const char* x;
+    const char* y;
+  };
+  const Tumble tumbles[] = {
+      {"CK-Explorer_Mag-Acc-Calibration/acc_mag_log.csv", "mx", "my"},
+      {"CK-Explorer_Mag-Acc-Calibration/acc_mag_log.csv", "my", "mz"},
+      {"tomisuarez2_MagnetometerCalibration/noisy_raw_data.csv", "mx", "my"},
+      {"tomisuarez2_MagnetometerCalibration/filtered_raw_data.csv", "my", "mz"},
+      {"sebkm_sensor_fusion/sphere.csv", "8", "9"},
+      {"sebkm_sensor_fusion/sphere.csv", "9", "10"},
+      {"sebkm_sensor_fusion/sphere.csv", "8", "10"},
+  };
+  auto column = [](const char* c) {
+    ColumnRef r;
+    if (c[0] >= '0' && c[0] <= '9') r.index = std::stoi(c);
+    else r.name = c;
+    return r;
+  };
+  for (const Tumble& t : tumbles) {
+    std::string text;
+    const std::string path = test::real_data_path(t.path);
+    if (!test::read_file(path, &text)) {
+      MESSAGE("skipped: " << path << " is absent (real data live outside the project)");
+      continue;
+    }
+    CAPTURE(path);
+    ParserOptions o;
+    o.x = column(t.x), o.y = column(t.y);
+    const auto samples = test::parse_text(text, o);
+    REQUIRE(samples.size() > 100);
+    const auto r = split_turns(samples);
+    CHECK(r.error.status == Status::not_ellipse);
+    const std::size_t at = r.error.message.find("--rows ");
+    unsigned long long first = 0, last = 0;
+    if (at != std::string::npos && std::sscanf(r.error.message.c_str() + at, "--rows %llu:%llu", &first, &last) == 2) {
+      o.first_line = first, o.last_line = last;
+      const auto taken = split_turns(test::parse_text(text, o));
+      CHECK_MESSAGE(taken.ok(), taken.error.message);
+    }
+  }
 }

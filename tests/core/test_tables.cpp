@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <set>
 #include <string>
 
 #include "helpers.hpp"
+#include "magcal/limits.hpp"
 #include "magcal/option_table.hpp"
 #include "magcal/report_fields.hpp"
+#include "magcal/report_text.hpp"
 #include "magcal/simulator.hpp"
 
 using namespace magcal;
@@ -161,4 +164,45 @@ TEST_CASE("the report table walks every field once, groups null when absent, one
   CHECK(std::string(grade.text) == std::string(1, r.value.quality.grade));
   const FieldValue roll = find_report_field("predicted_roll_rms_deg", nullptr)->get(r.value, nullptr);
   CHECK(roll.v[0] == r.value.predicted_roll_rms_deg);
+}
+
+TEST_CASE("the grade's documentation names the grades the grader gives: A to E") {
+  bool per_azimuth = false;
+  const ReportField* g = find_report_field("quality.grade", &per_azimuth);
+  REQUIRE(g != nullptr);
+  const char worst = static_cast<char>('A' + std::size(limits::grade_band_deg));
+  CHECK(worst == 'E');
+  CHECK(std::string(g->summary).find(std::string("A (best) to ") + worst) != std::string::npos);
+  CHECK(std::string(g->summary).find('F') == std::string::npos);
+  // A calibration far past the last band gets the worst grade, no other.
+  SimOptions o;
+  o.noise = 400;
+  o.azimuths_deg = {0, 180};
+  const auto sim = simulate(o).value;
+  const auto r = calibrate(test::inputs_of(sim), CalibrationOptions{});
+  REQUIRE(r.ok());
+  CHECK(r.value.predicted_roll_rms_deg > limits::grade_band_deg[std::size(limits::grade_band_deg) - 1]);
+  CHECK(r.value.quality.grade == worst);
+  CHECK(std::string(g->get(r.value, nullptr).text) == std::string(1, worst));
+}
+
+TEST_CASE("under the joint method the per-set fit only starts it: the same K, reported as the starting fit") {
+  const auto sim = simulate(SimOptions{}).value;
+  Mat2 first = Mat2::Zero();
+  for (FitMethod f : {FitMethod::geometric, FitMethod::lsq, FitMethod::direct, FitMethod::taubin, FitMethod::lsq_origin}) {
+    CalibrationOptions o;
+    o.fit = f;
+    const auto r = calibrate(test::inputs_of(sim), o);
+    REQUIRE(r.ok());
+    if (f == FitMethod::geometric) first = r.value.K;
+    CHECK((r.value.K - first).norm() < 1e-8);
+    CHECK(report_text(r.value).find(std::string("method joint, starting fit ") + fit_method_name(f) + ",") !=
+          std::string::npos);
+  }
+  CalibrationOptions m;
+  m.method = Method::mse;
+  m.fit = FitMethod::lsq;
+  const auto r = calibrate(test::inputs_of(sim), m);
+  REQUIRE(r.ok());
+  CHECK(report_text(r.value).find("method mse, fit lsq,") != std::string::npos);
 }

@@ -123,7 +123,7 @@ struct AzimuthOffset {
 };
 
 struct Quality {
-  char grade = 'A';  // A best .. F unusable
+  char grade = 'A';  // A best .. E worst (limits::grade_band_deg: beyond 2 deg)
   std::vector<std::string> reasons;
 };
 

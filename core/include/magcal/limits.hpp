@@ -46,12 +46,21 @@ inline constexpr double max_time_value = 1.7976931348623157e308;
 
 // Splitting a log into roll turns: a turn belongs to the same rotation plane
 // as the others when its own ellipse's shape (Q scaled to determinant 1)
-// lies within this Frobenius distance of the median turn's, and its centre
-// within this fraction of the median radius. One plane's turns differ by
-// noise and by the azimuth offset (a few percent); another plane's ellipse
-// differs in shape or centre by tens of percent.
+// lies within this Frobenius distance of the median turn's, its centre
+// within turn_centre_step_tolerance of the median radius from the turn
+// before and within turn_centre_tolerance of it from the median centre.
+// One plane's turns differ in shape by noise only; their centres move with
+// the heading (the azimuth offset: about 10%, up to 15%, of the radius from
+// one heading to the next, so 8 headings' centres lie on a circle up to
+// 0.4 radii across). Another plane's ellipse differs in shape by tens of
+// percent, or its centre jumps.
 inline constexpr double turn_shape_tolerance = 0.15;
-inline constexpr double turn_centre_tolerance = 0.25;
+// A turn's samples lie within this RMS distance of its own ellipse, as a
+// fraction of its radius: sensor noise is a few percent at most, a tumble
+// (no single rotation plane) leaves ten percent and more.
+inline constexpr double turn_residual_tolerance = 0.08;
+inline constexpr double turn_centre_step_tolerance = 0.2;
+inline constexpr double turn_centre_tolerance = 0.5;
 
 // Iterations of the geometric and joint refinements.
 inline constexpr int max_iterations = 10'000;

@@ -22,12 +22,14 @@ const char* line_format_name(LineFormat f) noexcept;  // "auto", "csv", "raw", "
 bool parse_line_format(const char* name, LineFormat* out) noexcept;
 
 
-// The four counts add up to `lines`: every line is a sample, a blank or
-// comment line, a header, or rejected with its reason.
+// The five counts add up to `lines`: every line is a sample, a blank,
+// comment or device line, a line outside the selection, a header, or
+// rejected with its reason.
 struct LineCounts {
   std::uint64_t lines = 0;
-  std::uint64_t samples = 0;   // lines that gave a sample
-  std::uint64_t skipped = 0;   // blank lines and '#' comments
+  std::uint64_t samples = 0;     // lines that gave a sample
+  std::uint64_t skipped = 0;     // blank lines, '#' comments, device lines without a sample ("Uni:")
+  std::uint64_t unselected = 0;  // lines outside the row or time selection (--rows, --time)
   std::uint64_t header = 0;    // header lines (0 or 1)
   std::uint64_t rejected = 0;  // rejected lines (reasons kept for the first max_rejects_kept)
   // How the lines were read: the parser's option, or what `automatic`

@@ -11,9 +11,9 @@
 // which. The azimuth column may hold numbers (degrees) or text labels
 // ("north", "yaw1"): labels group the sets, their angle is unknown.
 //
-// Every line is accounted for: it is a sample, a blank or comment line, a
-// header, or rejected with its line number and a reason (LineCounts adds up
-// to lines()). A line that does not have the shape of the data around it
+// Every line is accounted for: it is a sample, a blank, comment or device
+// line, outside the row or time selection, a header, or rejected with its
+// line number and a reason (LineCounts adds up to lines()). A line that does not have the shape of the data around it
 // (more fields than the header or the first data line: two lines run
 // together by a lost newline; fewer: a truncated line; control bytes; a
 // field that is not a plain decimal number) is rejected, never trimmed to
@@ -65,10 +65,11 @@ struct ParserOptions {
   std::size_t max_rejects_kept = limits::default_max_rejects_kept;  // rejected lines kept in detail
   LineFormat format = LineFormat::automatic;
   // Selection. Rows: 1-based input line numbers, inclusive; 0 = open end.
-  // Once the layout is known, a line outside the rows is counted as skipped
-  // without being read (a header before `first_line` is still read). Time:
-  // samples whose time column lies outside [time_min, time_max] (the time
-  // column's units) are counted as skipped; a finite bound needs a time column.
+  // Once the layout is known, a line outside the rows is counted as
+  // unselected without being read (a header before `first_line` is still
+  // read). Time: samples whose time column lies outside [time_min, time_max]
+  // (the time column's units; seconds since the first for ISO 8601 stamps)
+  // are counted as unselected; a finite bound needs a time column.
   std::uint64_t first_line = 0, last_line = 0;
   double time_min = -limits::max_time_value, time_max = limits::max_time_value;
   bool selects_time() const { return time_min > -limits::max_time_value || time_max < limits::max_time_value; }
@@ -84,7 +85,7 @@ Error validate(const ParserOptions& o);
 struct ParsedSample {
   double x = 0, y = 0;
   double azimuth_deg = 0;  // NaN when there is no azimuth column
-  double t = 0;            // NaN when there is no time column
+  double t = 0;            // NaN when there is no time column (or, not asked for, no time in it)
   std::uint64_t line = 0;  // 1-based line number
   // When the azimuth column holds text: the label's index in
   // StreamParser::labels() (azimuth_deg is then NaN); -1 otherwise.
@@ -102,7 +103,10 @@ class StreamParser {
   explicit StreamParser(ParserOptions options = {});
 
   // Parses `n` bytes; appends samples to `out`. Returns an error only for
-  // option errors or limit_exceeded; bad lines are rejected, not fatal.
+  // option errors (invalid_argument, also for header-less data lines whose x
+  // and y columns cannot be told and were not chosen: the first such line is
+  // rejected and the error names the columns to choose) or limit_exceeded;
+  // bad lines are rejected, not fatal.
   // Not thread safe (one parser per stream).
   Error feed(const char* data, std::size_t n, std::vector<ParsedSample>& out);
   // Flushes a last line without a newline.
@@ -138,9 +142,10 @@ class StreamParser {
   // azimuth column holds numbers); at most limits::max_sets.
   const std::vector<std::string>& labels() const { return labels_; }
   bool labelled_azimuth() const { return az_kind_ == AzKind::labels; }
-  // Of counts().skipped: lines outside the row/time selection, and device
-  // lines without a sample ("Uni:" and the like in the raw format).
-  std::uint64_t unselected() const { return unselected_; }
+  // counts().unselected: lines outside the row/time selection; of
+  // counts().skipped: device lines without a sample ("Uni:" and the like in
+  // the raw format).
+  std::uint64_t unselected() const { return counts_.unselected; }
   std::uint64_t device_lines() const { return device_lines_; }
   const ParserOptions& options() const { return opt_; }
   void reset();
@@ -157,6 +162,7 @@ class StreamParser {
     LineFormat format = LineFormat::csv;
   };
   enum class AzKind { unknown, numbers, labels };
+  enum class TimeKind { unknown, numbers, stamps };
   struct Line {
     const char* s;
     std::size_t n;
@@ -198,6 +204,8 @@ class StreamParser {
   bool read_number(const Line& ln, int col, const char* what, double limit, double* v);
   void reject_number(const char* f, std::size_t len, int col, const char* what, double limit, bool parsed);
   std::string column_name(int col) const;
+  bool read_time(const Line& ln, ParsedSample& smp);
+  bool time_asked() const { return opt_.time.set() || opt_.selects_time(); }
   bool read_azimuth(const Line& ln, ParsedSample& smp, Error& err);
   bool read_label(const char* f, std::size_t len, ParsedSample& smp, Error& err);
   bool selected(const ParsedSample& smp, Error& err);
@@ -213,6 +221,7 @@ class StreamParser {
 
   ParserOptions opt_;
   Error option_error_;
+  Error column_error_;  // the columns of header-less data cannot be told (resolve_positional)
   std::string buf_;
   bool overflow_ = false;
   LineCounts counts_;
@@ -230,9 +239,13 @@ class StreamParser {
   std::vector<std::int8_t> plain_role_;
   AzKind az_kind_ = AzKind::unknown;
   std::uint64_t az_kind_line_ = 0;
+  TimeKind time_kind_ = TimeKind::unknown;
+  std::uint64_t time_kind_line_ = 0;
+  std::int64_t time_origin_ = 0;     // the first time stamp: whole seconds since 1970,
+  double time_origin_fraction_ = 0;  // and its fraction of a second
   std::vector<std::string> labels_;
   std::map<std::string, std::int32_t> label_index_;
-  std::uint64_t unselected_ = 0, device_lines_ = 0;
+  std::uint64_t device_lines_ = 0;
 };
 
 // Groups samples into one set per azimuth value (or label) as they arrive,
@@ -278,15 +291,19 @@ Result<SampleSets> group_by_azimuth(const std::vector<ParsedSample>& samples,
                                     const std::vector<std::string>* labels = nullptr);
 
 // Splits samples, in input order, into complete roll turns, each its own
-// set (azimuth unknown, label "turn N"): for logs without azimuth labels.
-// The phase is unwrapped around one ellipse fitted to all samples (the turn
-// detection of measure_coverage and the capture session); samples after the
-// last complete turn are left out. Every turn's own ellipse is checked
-// against the others' (shape and centre, limits::turn_shape_tolerance and
-// turn_centre_tolerance): a log holding several rotation planes fails with
-// not_ellipse naming the rows where the fit breaks down and a row range to
-// select. Fails with too_few_samples / insufficient_coverage when there is
-// no complete turn. Thread safe; safe on untrusted samples.
+// set (azimuth unknown, label "turn N"): for logs without azimuth labels,
+// one or more turns at each of several headings. The boundaries go where
+// the turn's centre moves (turn_splitter.cpp): in the frame of one ellipse
+// fitted to all samples, the partition into runs of one turn of the
+// unwrapped phase, and samples left out, whose circles leave the least
+// residual. Every turn's own ellipse is then checked (residual, shape and
+// centre against the turn before and the plane's median:
+// limits::turn_residual_tolerance, turn_shape_tolerance,
+// turn_centre_step_tolerance, turn_centre_tolerance): a log holding several
+// rotation planes fails with not_ellipse naming the rows where the fit
+// breaks down, and a row range to select only when that range splits
+// cleanly on its own. Fails with too_few_samples / insufficient_coverage
+// when there is no complete turn. Thread safe; safe on untrusted samples.
 Result<SampleSets> split_turns(const std::vector<ParsedSample>& samples, std::size_t max_sets = limits::max_sets);
 
 }  // namespace magcal

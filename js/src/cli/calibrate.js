@@ -19,7 +19,7 @@ function optionsFrom(a, m) {
   const v = (/** @type {string} */ k) => a.values.get(k);
   const pick = (/** @type {string} */ flag, /** @type {string} */ key, /** @type {string[]} */ names, /** @type {string} */ what) => {
     if (!a.values.has(flag)) return;
-    if (!names.includes(v(flag))) throw new UsageError(`option --${flag}: unknown ${what} '${v(flag)}'`);
+    if (!names.includes(v(flag))) throw new UsageError(`option --${flag}: unknown ${what} '${v(flag)}' (${names.join(', ')})`);
     o[key] = v(flag);
   };
   pick('method', 'method', m.optionNames.method, 'method');
@@ -39,10 +39,7 @@ function optionsFrom(a, m) {
       Object.assign(o, { radius: 'reference', referenceRadius: x });
     }
   }
-  if (a.values.has('bias')) {
-    if (!m.optionNames.bias.includes(v('bias'))) throw new UsageError(`option --bias: unknown model '${v('bias')}' (${m.optionNames.bias.join(', ')})`);
-    o.bias = v('bias');
-  }
+  pick('bias', 'bias', m.optionNames.bias, 'model');
   if (a.values.has('min-coverage')) {
     o.minCoverageDeg = toDouble('min-coverage', v('min-coverage'));
     if (o.minCoverageDeg < 0 || o.minCoverageDeg > 360) throw new UsageError(`option --min-coverage: ${v('min-coverage')} is out of range [0, 360]`);

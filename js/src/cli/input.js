@@ -5,6 +5,7 @@
  */
 import { createReadStream, statSync } from 'node:fs';
 import { reportLine, reportMore } from './errors.js';
+import { UsageError } from './args.js';
 
 export class CliError extends Error {}
 
@@ -51,9 +52,16 @@ export async function readSamples(cmd, path, m, parserOptions, sink) {
     }
   } catch (e) {
     const err = /** @type {any} */ (e);
-    report(cmd, path, parser);
+    // Header-less data whose x and y columns cannot be told: a choice the
+    // command line must make, one usage error at its line (cli/input.cpp).
+    const usage = err.code === 'INVALID_ARGUMENT' && parser.detected.x < 0;
+    report(cmd, path, parser, usage ? parser.lines : 0);
+    // The core's message starts with the line this one names already.
+    const at = `line ${parser.lines}: `;
+    const message = err.message?.startsWith(at) ? err.message.slice(at.length) : err.message;
+    if (usage) throw new UsageError(`${display(path)}:${parser.lines}: ${message}: --x N --y N [--azimuth N]`);
     if (err.code && err.code !== 'ENOENT' && err.code !== 'EACCES' && err.code !== 'EISDIR' && !err.syscall)
-      throw new CliError(`${display(path)}:${parser.lines}: ${err.message} (${err.code})`);
+      throw new CliError(`${display(path)}:${parser.lines}: ${message} (${err.code})`);
     throw new CliError(`${display(path)}: cannot read: ${err.message}`);
   } finally {
     parser.close();
@@ -62,9 +70,9 @@ export async function readSamples(cmd, path, m, parserOptions, sink) {
   return { lines: parser.lines, rejected: parser.rejectedCount, samples: parser.samples, hasAzimuth: parser.hasAzimuth, counts: parser.counts, labels: parser.labels };
 }
 
-/** Every rejected line is counted; the first ones are shown with their numbers. */
-function report(cmd, path, parser) {
+/** Every rejected line is counted; the first ones are shown with their numbers (but `usageLine`'s, which a usage error stands for). */
+function report(cmd, path, parser, usageLine = 0) {
   const rejected = parser.rejected;
-  for (const r of rejected.slice(0, SHOW_REJECTED)) reportLine(cmd, path, r.line, r.message, r.code);
+  for (const r of rejected.slice(0, SHOW_REJECTED)) if (r.line !== usageLine) reportLine(cmd, path, r.line, r.message, r.code);
   if (parser.rejectedCount > SHOW_REJECTED) reportMore(cmd, path, parser.rejectedCount - SHOW_REJECTED);
 }
