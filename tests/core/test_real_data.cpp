@@ -221,3 +221,41 @@ TEST_CASE("real data: --sets turns refuses the tumbles, and any --rows it sugges
     }
   }
 }
+
+// The recordings of one rotation plane split into their turns: two turns
+// each in the hand-held sunsided files, five in sebkm's (136 samples, 25 to
+// 27 a turn, each counted as one).
+TEST_CASE("real data: --sets turns splits the one-plane recordings into their turns") {
+  struct OnePlane {
+    const char* path;
+    const char* x;
+    const char* y;
+    std::size_t turns;
+  };
+  const OnePlane files[] = {
+      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-z-pointing-up__hmc5883l_compass.csv", "mag_x", "mag_y", 2},
+      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-x-pointing-forward__hmc5883l_compass.csv", "mag_y", "mag_z", 2},
+      {"sunsided_sensor_fusion/set-2_rotate-ccw-around-y-pointing-left__hmc5883l_compass.csv", "mag_x", "mag_z", 2},
+      {"sebkm_sensor_fusion/mag_bug_fixed.csv", "2", "3", 5},
+  };
+  for (const OnePlane& f : files) {
+    std::string text;
+    const std::string path = test::real_data_path(f.path);
+    if (!test::read_file(path, &text)) {
+      MESSAGE("skipped: " << path << " is absent (real data live outside the project)");
+      continue;
+    }
+    CAPTURE(path);
+    ParserOptions o;
+    if (f.x[0] >= '0' && f.x[0] <= '9') o.x.index = std::stoi(f.x), o.y.index = std::stoi(f.y);
+    else o.x.name = f.x, o.y.name = f.y;
+    const auto t = split_turns(test::parse_text(text, o));
+    REQUIRE_MESSAGE(t.ok(), t.error.message);
+    CHECK(t.value.xy.size() == f.turns);
+    std::vector<AzimuthInput> in;
+    for (std::size_t k = 0; k < t.value.xy.size(); ++k) in.push_back({NAN, PointSpan{t.value.xy[k].data(), t.value.xy[k].size() / 2}});
+    const auto r = calibrate(in, CalibrationOptions{});
+    REQUIRE_MESSAGE(r.ok(), r.error.message);
+    for (const AzimuthReport& a : r.value.azimuths) CHECK(a.coverage.turns == 1);
+  }
+}

@@ -56,9 +56,10 @@ inline constexpr double max_time_value = 1.7976931348623157e308;
 // percent, or its centre jumps.
 inline constexpr double turn_shape_tolerance = 0.15;
 // A turn's samples lie within this RMS distance of its own ellipse, as a
-// fraction of its radius: sensor noise is a few percent at most, a tumble
-// (no single rotation plane) leaves ten percent and more.
-inline constexpr double turn_residual_tolerance = 0.08;
+// fraction of its radius: noise and a hand-held wobble leave up to about 9%
+// (the sunsided z-up recording, direct fit); a run of a 3-D tumble is no
+// ellipse at all (the other checks refuse the recorded tumbles even at 20%).
+inline constexpr double turn_residual_tolerance = 0.12;
 inline constexpr double turn_centre_step_tolerance = 0.2;
 inline constexpr double turn_centre_tolerance = 0.5;
 
