@@ -36,7 +36,7 @@ int run_calibrate(int argc, char** argv) {
   cli::ReadHooks hooks;
   hooks.report_rejected_as = cmd;
   cli::FileCalibration cal;
-  if (!cli::calibrate_file(input, settings, hooks, &cal, &err)) return cli::fail(cmd, err);
+  if (!cli::calibrate_file(input, settings, hooks, &cal, &err)) return cli::fail(cmd, err, cal.stats.exit_code);
 
   if (const std::string* out = a.value("out"))
     if (!write_file(*out, cal.json)) return cli::fail(cmd, *out + ": cannot write: " + std::strerror(errno));

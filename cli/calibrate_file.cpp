@@ -3,6 +3,7 @@
 #include <utility>
 #include <vector>
 
+#include "magcal/option_table.hpp"
 #include "report_json.hpp"
 
 namespace cli {
@@ -13,14 +14,29 @@ bool bad(std::string* err, std::string message) {
   return false;
 }
 
+// An enum option by the core's option table: its public names only (a
+// hidden choice, k_form document_raw, is for the core's own tests), in the
+// table's order, as the Node CLI takes them (optionNames) and as
+// cli/commands.json lists them (js/test/cli-definition.test.mjs checks all three).
+bool choice(const Args& a, const char* flag, const char* option, const char* what, magcal::CalibrationOptions* o,
+            std::string* err) {
+  const std::string* v = a.value(flag);
+  if (!v) return true;
+  const magcal::OptionSpec* spec = magcal::find_option(magcal::OptionFamily::calibration, option);
+  for (int i = static_cast<int>(spec->lowest); i <= static_cast<int>(spec->highest); ++i)
+    if (*v == spec->choice_name(i)) {
+      const magcal::Error e = magcal::set_option(*o, *spec, i);
+      return e.status == magcal::Status::ok || bad(err, e.message);
+    }
+  return bad(err, std::string("option --") + flag + ": unknown " + what + " '" + *v + "' (" +
+                      magcal::option_range_text(*spec) + ")");
+}
+
 bool options_from(const Args& a, magcal::CalibrationOptions* o, std::string* err) {
   if (a.has("document")) *o = magcal::document_options();
-  if (const std::string* v = a.value("method"))
-    if (!magcal::parse_method(v->c_str(), &o->method)) return bad(err, "option --method: unknown method '" + *v + "'");
-  if (const std::string* v = a.value("fit"))
-    if (!magcal::parse_fit_method(v->c_str(), &o->fit)) return bad(err, "option --fit: unknown fit '" + *v + "'");
-  if (const std::string* v = a.value("k-form"))
-    if (!magcal::parse_k_form(v->c_str(), &o->k_form)) return bad(err, "option --k-form: unknown form '" + *v + "'");
+  if (!choice(a, "method", "method", "method", o, err) || !choice(a, "fit", "fit", "fit", o, err) ||
+      !choice(a, "k-form", "k_form", "form", o, err) || !choice(a, "bias", "bias", "model", o, err))
+    return false;
   if (const std::string* v = a.value("radius")) {
     if (*v == "unit") o->radius = magcal::RadiusMode::unit;
     else if (*v == "mean") o->radius = magcal::RadiusMode::mean;
@@ -29,10 +45,6 @@ bool options_from(const Args& a, magcal::CalibrationOptions* o, std::string* err
       if (o->reference_radius <= 0) return bad(err, "option --radius: " + *v + " must be > 0");
       o->radius = magcal::RadiusMode::reference;
     }
-  }
-  if (const std::string* v = a.value("bias")) {
-    if (!magcal_capi::parse_bias(*v, &o->bias))
-      return bad(err, "option --bias: unknown model '" + *v + "' (mean, harmonic, automatic)");
   }
   if (const std::string* v = a.value("min-coverage")) {
     if (!to_double("min-coverage", *v, &o->min_coverage_deg, err)) return false;

@@ -49,7 +49,10 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
   ReadHooks hooks;
   hooks.report_rejected_as = cmd;
   std::string err;
-  if (!read_samples(path, po, sink, stats, hooks, &err)) return bad(cmd, err);
+  if (!read_samples(path, po, sink, stats, hooks, &err)) {
+    fail(cmd, err, stats->exit_code);
+    return false;
+  }
   return true;
 }
 
@@ -89,17 +92,31 @@ bool read_samples(const std::string& path, const magcal::ParserOptions& po,
   if (err.status == magcal::Status::ok) err = parser.finish(batch);
   if (!batch.empty()) sink(batch);
 
+  // Header-less data whose x and y columns cannot be told: a choice the
+  // command line must make, so a usage error at its line, which stands for
+  // that line's rejection (rather than one rejection per line).
+  const bool usage = err.status == magcal::Status::invalid_argument && parser.x_column() < 0;
   // Every rejected line is counted; the first ones are shown with their numbers.
   if (const char* cmd = hooks.report_rejected_as) {
     const std::size_t show = 20;
     const auto& rejected = parser.rejected();
     for (std::size_t i = 0; i < rejected.size() && i < show; ++i)
-      report_line(cmd, path, rejected[i].line, printable(rejected[i].message), magcal::status_name(rejected[i].reason));
+      if (!usage || rejected[i].line != parser.lines())
+        report_line(cmd, path, rejected[i].line, printable(rejected[i].message), magcal::status_name(rejected[i].reason));
     if (parser.rejected_count() > show) report_more(cmd, path, parser.rejected_count() - show);
   }
-  if (err.status != magcal::Status::ok)
-    return bad_to(error, std::string(display(path)) + ":" + std::to_string(parser.lines()) + ": " + err.message +
-                             " (" + magcal::status_name(err.status) + ")");
+  if (err.status != magcal::Status::ok) {
+    // The core's message starts with the line this one names already.
+    std::string message = err.message;
+    const std::string at = "line " + std::to_string(parser.lines()) + ": ";
+    if (message.compare(0, at.size(), at) == 0) message.erase(0, at.size());
+    const std::string where = std::string(display(path)) + ":" + std::to_string(parser.lines()) + ": ";
+    if (usage) {
+      stats->exit_code = 2;
+      return bad_to(error, where + message + ": --x N --y N [--azimuth N]");
+    }
+    return bad_to(error, where + message + " (" + magcal::status_name(err.status) + ")");
+  }
   stats->lines = parser.lines();
   stats->rejected = parser.rejected_count();
   stats->samples = parser.samples();
