@@ -5,5 +5,6 @@
 int run_calibrate(int argc, char** argv);
 int run_apply(int argc, char** argv);
 int run_simulate(int argc, char** argv);
+int run_verify(int argc, char** argv);
 // Provided by cli/evaluate.cpp (a weak placeholder exists until then).
 int run_evaluate(int argc, char** argv);

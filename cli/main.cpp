@@ -46,7 +46,7 @@ struct Runner {
   int (*run)(int, char**);
 };
 constexpr Runner kRunners[] = {{"calibrate", run_calibrate}, {"apply", run_apply},           {"simulate", run_simulate},
-                               {"evaluate", run_evaluate},   {"completion", run_completion}, {"version", run_version}};
+                               {"verify", run_verify},       {"evaluate", run_evaluate},   {"completion", run_completion}, {"version", run_version}};
 
 int dispatch(int argc, char** argv) {
   const std::string& usage = cli::program_usage();

@@ -1,4 +1,4 @@
-// Which field is x, y, the azimuth and the time: chosen by name or index,
+// Which field is x, y, the azimuth, the time and the reference: chosen by name or index,
 // else the default names of a header (or of raw / key-value fields), else
 // the position in a header-less line.
 #include <cstring>
@@ -46,7 +46,7 @@ bool StreamParser::resolve_header(Layout& l) {
     return true;
   };
   if (!named(opt_.x, &l.x, "x") || !named(opt_.y, &l.y, "y") || !named(opt_.azimuth, &l.az, "azimuth") ||
-      !named(opt_.time, &l.t, "time"))
+      !named(opt_.time, &l.t, "time") || !named(opt_.reference, &l.ref, "reference"))
     return false;
   auto defaults = [&](const ColumnRef& ref, int* col, const char* const* names, std::size_t k) {
     if (ref.set()) return;
@@ -68,12 +68,13 @@ bool StreamParser::resolve_header(Layout& l) {
 // anything else must be chosen (a 4-column log may start with a sequence
 // number and a time, neither of which is an azimuth).
 bool StreamParser::resolve_positional(Layout& l) {
-  for (const ColumnRef* r : {&opt_.x, &opt_.y, &opt_.azimuth, &opt_.time})
+  for (const ColumnRef* r : {&opt_.x, &opt_.y, &opt_.azimuth, &opt_.time, &opt_.reference})
     if (!r->name.empty()) {
       reject(Status::parse_error, "column '" + r->name + "' chosen by name, but the input has no header line");
       return false;
     }
   l.x = opt_.x.index, l.y = opt_.y.index, l.az = opt_.azimuth.index, l.t = opt_.time.index;
+  l.ref = opt_.reference.index;
   if (l.x < 0 && l.y < 0) {
     if (l.fields == 2 && l.az < 0) {
       l.x = 0, l.y = 1;
@@ -95,7 +96,7 @@ bool StreamParser::resolve_positional(Layout& l) {
 // A column chosen by index must exist in the line that fixes the layout
 // ("the header has 3 columns", "the line has 9 fields").
 bool StreamParser::columns_fit(const Layout& l, const Line& ln, const char* line_is, const char* unit) {
-  for (int c : {l.x, l.y, l.az, l.t})
+  for (int c : {l.x, l.y, l.az, l.t, l.ref})
     if (c >= 0 && static_cast<std::size_t>(c) >= l.fields) {
       reject(Status::parse_error, "column index " + std::to_string(c) + " chosen, but " + line_is + " has " +
                                       std::to_string(l.fields) + " " + unit + ": '" + detail::excerpt(ln.s, ln.n) + "'");

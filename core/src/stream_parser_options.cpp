@@ -27,7 +27,7 @@ Error validate(const ParserOptions& o) {
   const int c = static_cast<int>(o.checksum);
   if (c < 0 || c > static_cast<int>(Checksum::ignored))
     return bad("parser option checksum: unknown value " + std::to_string(c));
-  for (const ColumnRef* r : {&o.x, &o.y, &o.azimuth, &o.time})
+  for (const ColumnRef* r : {&o.x, &o.y, &o.azimuth, &o.time, &o.reference})
     if (r->index < -1) return bad("parser option column index " + std::to_string(r->index) + ": must be >= 0");
   const int f = static_cast<int>(o.format);
   if (f < 0 || f > static_cast<int>(LineFormat::keyvalue))

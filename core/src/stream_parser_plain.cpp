@@ -21,9 +21,9 @@ namespace {
 // Byte classes: part of a field, the delimiter, the end of the line, a CR
 // (the line's end when a newline follows), a byte only the stages judge.
 constexpr std::uint8_t kField = 0, kDelimiter = 1, kNewline = 2, kReturn = 3, kSpecial = 4;
-// A field's role when two of x, y, time and azimuth share its column (the
-// options may choose one column twice): its line is left to the stages.
-constexpr std::int8_t kShared = 4;
+// A field's role when two of x, y, time, azimuth and reference share its
+// column (the options may choose one column twice): its line is left to the stages.
+constexpr std::int8_t kShared = detail::kValueRoles;
 
 }  // namespace
 
@@ -53,7 +53,7 @@ const char* StreamParser::read_plain_lines(const char* p, const char* end, std::
   const bool tab_delimited = layout_.delim == '\t';
   while (p < end && counts_.samples < opt_.max_samples) {
     if (tab_delimited && *p == '\t') return p;
-    double value[4] = {0, 0, NAN, NAN};  // by ValueRole: time and azimuth NaN when absent
+    double value[detail::kValueRoles] = {0, 0, NAN, NAN, NAN};  // by ValueRole: time, azimuth, reference NaN when absent
     const char* q = p;
     std::size_t field = 0, fields_to_last_value = 0;
     for (;; ++field) {
@@ -100,6 +100,7 @@ const char* StreamParser::read_plain_lines(const char* p, const char* end, std::
     ++counts_.samples;
     ParsedSample& smp = out.emplace_back();
     smp.x = value[0], smp.y = value[1], smp.t = value[2], smp.azimuth_deg = value[3];
+    smp.reference = value[detail::kValueReference];
     smp.line = counts_.lines;
     p = q + (*q == '\r' ? 2 : 1);  // past the newline
   }
@@ -107,7 +108,7 @@ const char* StreamParser::read_plain_lines(const char* p, const char* end, std::
 }
 
 // The byte classes of the layout's delimiter and each field's role: its
-// detail::ValueRole (x, y, time, azimuth), -1 for a field not read,
+// detail::ValueRole (x, y, time, azimuth, reference), -1 for a field not read,
 // kShared for a column chosen for two of them.
 void StreamParser::learn_plain_layout() {
   for (int c = 0; c < 256; ++c)
@@ -118,10 +119,11 @@ void StreamParser::learn_plain_layout() {
   plain_class_delim_ = layout_.delim;
   plain_layout_line_ = layout_.line;
   plain_role_.assign(layout_.fields, -1);
-  int col[4];
+  int col[detail::kValueRoles];
   col[detail::kValueX] = layout_.x, col[detail::kValueY] = layout_.y;
   col[detail::kValueTime] = layout_.t, col[detail::kValueAzimuth] = layout_.az;
-  for (int r = 0; r < 4; ++r)
+  col[detail::kValueReference] = layout_.ref;
+  for (int r = 0; r < detail::kValueRoles; ++r)
     if (col[r] >= 0 && static_cast<std::size_t>(col[r]) < plain_role_.size())
       plain_role_[col[r]] = plain_role_[col[r]] < 0 ? static_cast<std::int8_t>(r) : kShared;
 }

@@ -18,10 +18,12 @@ void StreamParser::read_sample(const Line& ln, std::vector<ParsedSample>& out, E
   smp.line = counts_.lines;
   smp.azimuth_deg = NAN;
   smp.t = NAN;
+  smp.reference = NAN;
   using detail::kValueLimit;
   if (!read_number(ln, layout_.x, "x", kValueLimit[detail::kValueX], &smp.x) ||
       !read_number(ln, layout_.y, "y", kValueLimit[detail::kValueY], &smp.y) ||
-      !read_number(ln, layout_.t, "time", kValueLimit[detail::kValueTime], &smp.t) || !read_azimuth(ln, smp, err))
+      !read_number(ln, layout_.t, "time", kValueLimit[detail::kValueTime], &smp.t) || !read_azimuth(ln, smp, err) ||
+      !read_number(ln, layout_.ref, "reference", kValueLimit[detail::kValueReference], &smp.reference))
     return;
   if (selected(smp, err)) keep(smp, out, err);
 }

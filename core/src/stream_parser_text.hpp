@@ -13,12 +13,14 @@
 
 namespace magcal::detail {
 
-// The bound on |value| of a sample's x, y, time and azimuth, in that order
-// (the order read_sample reads them in; the one pass of
+// The bound on |value| of a sample's x, y, time, azimuth and reference, in
+// that order (the order read_sample reads them in; the one pass of
 // stream_parser_plain.cpp applies the same).
-inline constexpr double kValueLimit[4] = {limits::max_abs_sample, limits::max_abs_sample,
-                                          std::numeric_limits<double>::max(), limits::max_abs_angle_deg};
-enum ValueRole { kValueX = 0, kValueY = 1, kValueTime = 2, kValueAzimuth = 3 };
+inline constexpr double kValueLimit[5] = {limits::max_abs_sample, limits::max_abs_sample,
+                                          std::numeric_limits<double>::max(), limits::max_abs_angle_deg,
+                                          std::numeric_limits<double>::max()};
+enum ValueRole { kValueX = 0, kValueY = 1, kValueTime = 2, kValueAzimuth = 3, kValueReference = 4 };
+inline constexpr int kValueRoles = 5;
 
 inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 inline bool is_alpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }

@@ -58,6 +58,9 @@ struct ParserOptions {
   // mx/my, ...) and azimuth_deg/azimuth; without one, 2 columns = x,y and
   // 3 = azimuth,x,y; 4 or more columns without a header must be chosen.
   ColumnRef x, y, azimuth, time;
+  // One more number carried through per sample (a reference angle for
+  // magcal verify); no default name: read only when chosen.
+  ColumnRef reference;
   char delimiter = 0;  // 0: detect from the first line (tab, ';', ',', then spaces)
   Checksum checksum = Checksum::automatic;
   std::size_t max_line_length = limits::default_line_length;  // bytes
@@ -85,6 +88,7 @@ struct ParsedSample {
   double x = 0, y = 0;
   double azimuth_deg = 0;  // NaN when there is no azimuth column
   double t = 0;            // NaN when there is no time column
+  double reference = 0;    // NaN when no reference column is chosen
   std::uint64_t line = 0;  // 1-based line number
   // When the azimuth column holds text: the label's index in
   // StreamParser::labels() (azimuth_deg is then NaN); -1 otherwise.
@@ -128,6 +132,7 @@ class StreamParser {
   int y_column() const { return layout_.y; }
   int azimuth_column() const { return layout_.az; }
   int time_column() const { return layout_.t; }
+  int reference_column() const { return layout_.ref; }
   bool has_azimuth() const { return layout_.az >= 0; }
   bool has_time() const { return layout_.t >= 0; }
   bool checksummed() const { return checksum_seen_; }
@@ -151,7 +156,7 @@ class StreamParser {
     bool known = false;
     char delim = 0;
     std::size_t fields = 0;
-    int x = -1, y = -1, az = -1, t = -1;
+    int x = -1, y = -1, az = -1, t = -1, ref = -1;
     std::vector<std::string> names;  // header names (or raw/keyvalue field names); empty without a header
     std::uint64_t line = 0;          // the line that fixed it
     LineFormat format = LineFormat::csv;

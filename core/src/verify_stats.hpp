@@ -1,0 +1,41 @@
+// What verify.cpp and verify_lag.cpp share: the error statistics of a
+// group, the circular mean, a small least-squares solve, the lag's input.
+// Not installed.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+#include "magcal/verify.hpp"
+
+namespace magcal::detail {
+
+inline constexpr double kRadPerDeg = 3.14159265358979323846 / 180;
+
+// Circular mean of angles from their sums of sines and cosines, degrees; NaN for none.
+double circular_mean_deg(double s, double c);
+
+// One group's errors: e raw, r after the zero.
+struct ErrorAccumulator {
+  std::size_t count = 0;
+  double s = 0, c = 0, sum2 = 0, max = 0, raw2 = 0, raw_max = 0;
+  void add(double e, double r);
+  ErrorStats result() const;
+};
+
+// x = ata^-1 aty (and the inverse where asked) for a small symmetric
+// positive system; false when it is singular or nearly so.
+bool solve_normal_equations(const Eigen::MatrixXd& ata, const Eigen::VectorXd& aty, Eigen::VectorXd* x,
+                            Eigen::MatrixXd* inverse);
+
+struct LagInput {
+  const VerifySamples& samples;
+  const std::vector<double>& roll_deg;  // per sample, NaN where skipped
+  const std::vector<double>& ref_deg;   // the reference angle after scale and offset, NaN where skipped
+  const std::vector<std::vector<std::size_t>>& sets;  // the scored samples of each set, in input order
+  VerifyZero zero;
+};
+LagEstimate estimate_lag(const LagInput& in);
+
+}  // namespace magcal::detail

@@ -1,0 +1,231 @@
+// verify(): the statistics against errors computed another way, the lag of
+// a simulated reference that lags by a known amount, the cases where the
+// lag cannot be told, bad input, and the JSON/text/field table.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+
+#include "magcal/simulator.hpp"
+#include "magcal/verify.hpp"
+#include "magcal/verify_fields.hpp"
+
+using namespace magcal;
+
+namespace {
+
+struct Rig {
+  std::vector<double> xy, az, ref, t, true_roll;
+  Calibration cal;
+  VerifySamples samples() const {
+    VerifySamples s;
+    s.xy = xy.data();
+    s.azimuth_deg = az.data();
+    s.reference = ref.data();
+    s.time = t.data();
+    s.count = az.size();
+    return s;
+  }
+};
+
+// A simulated rig whose reference reads the true roll of t - lag (the true
+// roll unwrapped and interpolated between samples, extrapolated before the
+// first), with the true calibration (the calibrated roll is the true roll
+// plus the sensor's noise).
+Rig rig(double lag_s, double rate_variation, std::uint64_t seed = 41) {
+  SimOptions o;
+  o.seed = seed;
+  o.roll_rate_variation = rate_variation;
+  const Simulation sim = simulate(o).value;
+  Rig r;
+  r.cal.K = sim.truth.K;
+  r.cal.b = sim.truth.b;
+  r.cal.has_azimuth_offset = true;
+  r.cal.m = sim.truth.m;
+  r.cal.n = sim.truth.n;
+  for (const SimSet& s : sim.sets) {
+    const std::size_t n = s.t_s.size();
+    std::vector<double> u(n);
+    for (std::size_t i = 0; i < n; ++i) u[i] = i == 0 ? s.true_roll_deg[0] : u[i - 1] + wrap_deg(s.true_roll_deg[i] - u[i - 1]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double tq = s.t_s[i] - lag_s;
+      std::size_t j = 1;
+      while (j + 1 < n && s.t_s[j] < tq) ++j;
+      const double f = (tq - s.t_s[j - 1]) / (s.t_s[j] - s.t_s[j - 1]);
+      r.ref.push_back(u[j - 1] + f * (u[j] - u[j - 1]));
+      r.xy.push_back(s.xy[2 * i]);
+      r.xy.push_back(s.xy[2 * i + 1]);
+      r.az.push_back(s.azimuth_deg);
+      r.t.push_back(s.t_s[i]);
+      r.true_roll.push_back(s.true_roll_deg[i]);
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("verify: the statistics are those of the calibrated roll against the reference") {
+  Rig r = rig(0, 0.3);
+  const Verification v = verify(r.cal, r.samples()).value;
+  REQUIRE(v.samples == 8 * 360);
+  CHECK(v.skipped == 0);
+  // The errors computed here from apply_calibration.
+  double s = 0, c = 0;
+  std::vector<double> e(r.az.size());
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    double roll;
+    PointSpan p{r.xy.data() + 2 * i, 1};
+    double xy[2];
+    REQUIRE(apply_calibration(r.cal, p, xy, &roll, r.az[i]).status == Status::ok);
+    e[i] = wrap_deg(roll - r.ref[i]);
+    CHECK(v.error_deg[i] == doctest::Approx(e[i]).epsilon(1e-12));
+    s += std::sin(e[i] * M_PI / 180), c += std::cos(e[i] * M_PI / 180);
+  }
+  const double mean = std::atan2(s, c) * 180 / M_PI;
+  double ss = 0, mx = 0;
+  for (double x : e) ss += (x - mean) * (x - mean), mx = std::max(mx, std::abs(x - mean));
+  CHECK(v.overall.mean_deg == doctest::Approx(mean).epsilon(1e-9));
+  CHECK(v.overall.rms_deg == doctest::Approx(std::sqrt(ss / e.size())).epsilon(1e-9));
+  CHECK(v.overall.max_deg == doctest::Approx(mx).epsilon(1e-9));
+  CHECK(v.overall.rms_deg > 0.03);
+  CHECK(v.overall.rms_deg < 0.3);
+  REQUIRE(v.azimuths.size() == 8);
+  CHECK(v.azimuths[1].azimuth_deg == 45);
+  std::size_t in_card = 0;
+  for (const CardBin& b : v.card) in_card += b.stats.count;
+  CHECK(in_card == v.samples);
+  REQUIRE(v.has_coefficients);
+  for (int k = 1; k < 5; ++k) CHECK(std::abs(v.coefficients[k]) < 0.03);
+  // A reference without lag: the lag found is within its error of 0.
+  REQUIRE(v.lag.determined);
+  CHECK(std::abs(v.lag.lag) < 4 * v.lag.standard_error + 1e-5);
+}
+
+TEST_CASE("verify: a reference lagging by 20 ms is found within 10%, and removing it leaves the noise") {
+  for (const double lag : {0.02, -0.005, 0.08}) {
+    CAPTURE(lag);
+    Rig r = rig(lag, 0.3);
+    for (VerifyZero z : {VerifyZero::overall, VerifyZero::azimuth, VerifyZero::none}) {
+      const std::string zero = verify_zero_name(z);
+      CAPTURE(zero);
+      VerifyOptions o;
+      o.zero = z;
+      const Verification v = verify(r.cal, r.samples(), o).value;
+      REQUIRE(v.lag.determined);
+      MESSAGE("lag ", lag, ": found ", v.lag.lag, " +- ", v.lag.standard_error, ", rms ", v.overall.rms_deg, " -> ",
+              v.lag.removed.rms_deg);
+      CHECK(std::abs(v.lag.lag - lag) < 0.1 * std::abs(lag));
+      CHECK(std::abs(v.lag.lag - lag) < 5 * v.lag.standard_error);
+      CHECK(v.lag.standard_error > 0);
+      CHECK(v.lag.standard_error < 0.05 * std::abs(lag));
+      CHECK(v.lag.rate_rms == doctest::Approx(100).epsilon(0.05));  // 360 samples a turn at 100 Hz
+      CHECK(v.lag.removed.rms_deg < 0.2);
+      CHECK(v.lag.removed.rms_deg < v.overall.rms_deg);
+      CHECK(v.lag.removed.count > v.samples * 9 / 10);
+    }
+  }
+}
+
+TEST_CASE("verify: where the lag cannot be told, it says why") {
+  Rig r = rig(0.02, 0.3);
+  VerifySamples s = r.samples();
+  s.time = nullptr;
+  Verification v = verify(r.cal, s).value;
+  CHECK_FALSE(v.lag.determined);
+  CHECK(v.lag.reason == "no time column");
+  CHECK(std::isnan(v.lag.lag));
+  // Constant-rate turns: the lag is a constant error, as an offset.
+  Rig flat = rig(0.02, 0);
+  v = verify(flat.cal, flat.samples()).value;
+  CHECK_FALSE(v.lag.determined);
+  CHECK(v.lag.reason.find("does not vary") != std::string::npos);
+  // ... but with no zero removed the offset is the lag's.
+  VerifyOptions none;
+  none.zero = VerifyZero::none;
+  v = verify(flat.cal, flat.samples(), none).value;
+  CHECK(v.lag.determined);
+  // Time stamps that go back.
+  std::swap(r.t[10], r.t[11]);
+  v = verify(r.cal, r.samples()).value;
+  CHECK_FALSE(v.lag.determined);
+  CHECK(v.lag.reason.find("do not increase") != std::string::npos);
+  CHECK(v.lag.reason.find("sample 11") != std::string::npos);
+}
+
+TEST_CASE("verify: non-finite references are counted and skipped, bad options and samples named") {
+  Rig r = rig(0, 0.3);
+  r.ref[5] = NAN;
+  r.ref[7] = INFINITY;
+  r.xy[2 * 9] = NAN;
+  r.t[20] = NAN;
+  Verification v = verify(r.cal, r.samples()).value;
+  CHECK(v.skipped == 3);
+  CHECK(v.reference_not_finite == 2);
+  CHECK(v.samples == 8 * 360 - 3);
+  CHECK(std::isnan(v.error_deg[5]));
+  CHECK(v.lag.time_skipped == 1);
+  const std::string text = verification_text(v, "rig.csv", "encoder");
+  CHECK(text.find("3 skipped (not finite; the reference in 2)") != std::string::npos);
+  const std::string json = verification_json(v, "rig.csv", "encoder");
+  CHECK(json.find("nan") == std::string::npos);
+  CHECK(json.find("\"referenceNotFinite\": 2,") != std::string::npos);
+
+  VerifyOptions o;
+  o.bins = 0;
+  Result<Verification> bad = verify(r.cal, r.samples(), o);
+  CHECK(bad.error.status == Status::invalid_argument);
+  CHECK(bad.error.message.find("option bins") != std::string::npos);
+  o = {};
+  o.reference_scale = 0;
+  CHECK(verify(r.cal, r.samples(), o).error.message.find("reference_scale") != std::string::npos);
+  std::vector<double> nan_ref(r.ref.size(), NAN);
+  VerifySamples s = r.samples();
+  s.reference = nan_ref.data();
+  bad = verify(r.cal, s);
+  CHECK(bad.error.status == Status::too_few_samples);
+  s = r.samples();
+  s.reference = nullptr;
+  CHECK(verify(r.cal, s).error.status == Status::invalid_argument);
+  Calibration k = r.cal;
+  k.K(0, 0) = NAN;
+  bad = verify(k, r.samples());
+  CHECK(bad.error.status == Status::non_finite);
+  CHECK(bad.error.message.find("calibration: K[0][0]") != std::string::npos);
+  r.az[3] = 1e300;
+  bad = verify(r.cal, r.samples());
+  CHECK(bad.error.status == Status::invalid_argument);
+  CHECK(bad.error.message.find("sample 3") != std::string::npos);
+  // One sample: no deviation coefficients, no lag.
+  s = r.samples();
+  s.count = 1;
+  v = verify(r.cal, s).value;
+  CHECK_FALSE(v.has_coefficients);
+  CHECK_FALSE(v.lag.determined);
+  CHECK(verification_json(v, "-", "enc").find("\"coefficients\": null") != std::string::npos);
+}
+
+TEST_CASE("verify: the field table reads what the struct holds, the JSON follows it") {
+  Rig r = rig(0.02, 0.3);
+  const Verification v = verify(r.cal, r.samples()).value;
+  const VerifyField* list = nullptr;
+  const VerifyField* f = find_verify_field("overall.rms_deg", &list);
+  REQUIRE(f);
+  CHECK(list == nullptr);
+  CHECK(f->get(v, 0).number == v.overall.rms_deg);
+  f = find_verify_field("card.count", &list);
+  REQUIRE(list);
+  CHECK(std::string(list->name) == "card");
+  CHECK(list->get(v, 0).number == 12);
+  CHECK(f->get(v, 3).number == v.card[3].stats.count);
+  CHECK(find_verify_field("lag.lag")->get(v, 0).number == v.lag.lag);
+  CHECK(find_verify_field("nothing") == nullptr);
+  CHECK(verify_field_key("lag.removed.raw_rms_deg") == "rawRmsDeg");
+  const std::string json = verification_json(v, "rig.csv", "encoder");
+  CHECK(json.rfind("{\n  \"schema\": \"magcal.verification\",\n  \"version\": 1,\n  \"input\": \"rig.csv\",", 0) == 0);
+  CHECK(json.find("\n  \"overall\": {\n    \"count\": 2880,\n    \"meanDeg\": ") != std::string::npos);
+  CHECK(json.find("\n  \"lag\": {\n    \"determined\": true,\n    \"reason\": null,\n    \"lag\": 0.0") != std::string::npos);
+  CHECK(json.find("\"fromDeg\": 30,\n      \"toDeg\": 60,") != std::string::npos);
+  const std::string text = verification_text(v, "rig.csv", "encoder");
+  CHECK(text.find("reference lag: 0.02") != std::string::npos);
+}
