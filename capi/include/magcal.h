@@ -674,6 +674,70 @@ MAGCAL_API magcal_status magcal_report_field(const magcal_report* r, const char*
 MAGCAL_API magcal_status magcal_report_field_text(const magcal_report* r, const char* name, size_t azimuth,
                                                   size_t item, char* buf, size_t cap, size_t* needed);
 
+/* ---- verification against a reference angle ------------------------------
+ * magcal_verify compares the calibrated roll (magcal_apply's) with a
+ * reference angle per sample (an encoder, a turntable's index, a gyro
+ * integral): error = calibrated roll - reference, wrapped to (-180, 180]
+ * degrees; per azimuth and overall the mean offset, RMS and largest error
+ * after the zero, and raw; the deviation card (the errors in bins of
+ * calibrated roll); the deviation coefficients A + B sin r + C cos r +
+ * D sin 2r + E cos 2r; and, with time stamps and a roll rate that varies,
+ * the reference's lag behind the magnetometer with its standard error and
+ * the errors with the lag removed (docs/usage.md, "magcal verify").
+ *
+ * Inputs (caller-owned, read during the call only): xy, n interleaved raw
+ * samples (input units); azimuths_deg (NULL: none), n headings in degrees,
+ * which group the samples into sets and, for a calibration with an azimuth
+ * offset, are its heading; reference, n values, in degrees after
+ * reference_scale; times (NULL: none), n time stamps in any unit (the lag is
+ * reported in it), increasing within each set. Options by name, as
+ * n_options pairs (option_names[k], option_values[k]): "reference_scale"
+ * (reference deg = scale * value + offset; default 1, finite, not 0),
+ * "reference_offset_deg" (default 0), "zero" (0 the overall mean offset
+ * removed, the default; 1 each azimuth's; 2 none), "bins" (deviation card
+ * bins, [1, 3600], default 12), "heading_deg" (overrides azimuths_deg for an
+ * azimuth offset; NaN: the azimuths). Untrusted input: any value may be NaN,
+ * infinite or huge; a sample whose roll or reference is not finite is
+ * skipped and counted ("skipped", "reference_not_finite"), a time stamp that
+ * is not finite is left out of the lag ("lag.time_skipped"). An unknown
+ * option, a value out of range, a bad calibration, a NULL array with n > 0:
+ * MAGCAL_INVALID_ARGUMENT (or the calibration's status) naming it; no
+ * usable sample: MAGCAL_TOO_FEW_SAMPLES. On success *out is a new handle
+ * (free with magcal_verification_free); on failure NULL. Thread safe
+ * (stateless); a handle is read-only after creation and may be read from
+ * several threads. */
+typedef struct magcal_verification magcal_verification;
+MAGCAL_API magcal_status magcal_verify(const magcal_calibration* c, const double* xy, size_t n,
+                                       const double* azimuths_deg, const double* reference, const double* times,
+                                       const char* const* option_names, const double* option_values,
+                                       size_t n_options, magcal_verification** out);
+MAGCAL_API void magcal_verification_free(magcal_verification* v);
+/* One numeric field by its dotted name (the JSON's keys in snake_case):
+ * "samples", "overall.rms_deg", "lag.lag", "lag.standard_error",
+ * "lag.removed.rms_deg", "coefficients.B", "lag.determined" (1/0); a list's
+ * name ("azimuths", "card") gives its entry count, and its members
+ * ("azimuths.azimuth_deg", "card.mean_deg") take the entry's index in
+ * `entry` (ignored otherwise). Degrees unless the name says otherwise; the
+ * lag in the time stamps' unit. NaN for a value not computed or null (an
+ * undetermined lag, absent coefficients, an unknown azimuth). An unknown
+ * name, a group's name, a text field or an entry out of range:
+ * MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_verification_field(const magcal_verification* v, const char* name, size_t entry,
+                                                   double* value);
+/* A text field ("zero", "lag.reason"; "" when null) written like
+ * magcal_report_json (buf NULL and cap 0 ask for *needed). */
+MAGCAL_API magcal_status magcal_verification_field_text(const magcal_verification* v, const char* name, char* buf,
+                                                        size_t cap, size_t* needed);
+/* Per input sample, the calibrated roll and its error, degrees (NaN where
+ * skipped): arrays of *n values owned by the handle, valid until it is freed. */
+MAGCAL_API magcal_status magcal_verification_samples(const magcal_verification* v, const double** roll_deg,
+                                                     const double** error_deg, size_t* n);
+/* `magcal verify`'s text report (json 0) or JSON (json 1), the bytes the
+ * CLIs print, naming `input` and `reference` (either may be NULL: ""); written
+ * like magcal_report_json. */
+MAGCAL_API magcal_status magcal_verification_report(const magcal_verification* v, int json, const char* input,
+                                                    const char* reference, char* buf, size_t cap, size_t* needed);
+
 #ifdef __cplusplus
 }
 #endif

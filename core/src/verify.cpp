@@ -57,6 +57,31 @@ Error validate(const VerifyOptions& o) {
   return check_heading(o.heading_deg, "option heading_deg");
 }
 
+Error set_verify_option(VerifyOptions* o, const char* name, double value) {
+  const std::string n = name ? name : "";
+  auto whole = [&](int* out) -> Error {
+    if (!(value == std::floor(value) && std::abs(value) <= 1e9))
+      return {Status::invalid_argument, "option " + n + ": must be a whole number"};
+    *out = static_cast<int>(value);
+    return {};
+  };
+  if (n == "reference_scale") o->reference_scale = value;
+  else if (n == "reference_offset_deg") o->reference_offset_deg = value;
+  else if (n == "heading_deg") o->heading_deg = value;
+  else if (n == "bins") return whole(&o->bins);
+  else if (n == "zero") {
+    int z = 0;
+    if (Error e = whole(&z); e.status != Status::ok) return e;
+    if (z < 0 || z > static_cast<int>(VerifyZero::none))
+      return {Status::invalid_argument, "option zero: must be 0 (overall), 1 (azimuth) or 2 (none), got " + std::to_string(z)};
+    o->zero = static_cast<VerifyZero>(z);
+  } else {
+    return {Status::invalid_argument, "no verify option named '" + n +
+                                          "' (reference_scale, reference_offset_deg, zero, bins, heading_deg)"};
+  }
+  return {};
+}
+
 namespace detail {
 
 void ErrorAccumulator::add(double e, double r) {

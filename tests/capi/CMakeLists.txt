@@ -17,6 +17,16 @@ foreach(t test_capi test_capi_parser test_capi_tracker test_capi_bad_inputs test
   add_test(NAME capi.${t} COMMAND ${t})
 endforeach()
 
+# magcal_verify against the native CLI's `magcal verify --json` on one capture.
+add_executable(test_capi_verify test_capi_verify.c)
+target_link_libraries(test_capi_verify PRIVATE magcal_shared m)
+set_target_properties(test_capi_verify PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(test_capi_verify PRIVATE -Wall -Wextra -Wpedantic -Werror)
+if(TARGET magcal_cli)
+  add_test(NAME capi.test_capi_verify COMMAND test_capi_verify ${MAGCAL_ROOT}/tests/data/verify-rig.csv
+           ${MAGCAL_ROOT}/tests/data/verify-cal.json $<TARGET_FILE:magcal_cli>)
+endif()
+
 # The same test over libmagcal.a proves the archive is self-contained.
 add_executable(test_capi_static test_capi.c)
 target_link_libraries(test_capi_static PRIVATE magcal_static)

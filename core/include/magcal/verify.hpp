@@ -46,6 +46,12 @@ struct VerifyOptions {
 };
 // invalid_argument naming the option ("option bins: must be in [1, 3600], got 0").
 Error validate(const VerifyOptions& o);
+// Sets one option by its name, for the layers that pass options by name (the
+// C API): "reference_scale", "reference_offset_deg", "zero" (0 overall,
+// 1 azimuth, 2 none), "bins" (a whole number), "heading_deg" (NaN: each
+// sample's azimuth). invalid_argument naming an unknown name or a value that
+// is not a whole number where one is needed; the range is validate()'s.
+Error set_verify_option(VerifyOptions* o, const char* name, double value);
 
 // The samples, caller-owned, read only during the call. Samples of one
 // azimuth value form a set (in order of first appearance; a non-finite or

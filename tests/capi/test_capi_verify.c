@@ -1,0 +1,142 @@
+/* magcal_verify over the C ABI against the native CLI: the rig capture
+ * tests/data/verify-rig.csv (magcal simulate --seed 41 with an encoder
+ * column that reads the true roll of t - 0.02 s) gives the same JSON bytes
+ * as `magcal verify --json`, the fields by name hold the CLI's numbers, the
+ * lag is found within 10%, and bad input is named.
+ * Usage: test_capi_verify RIG.csv CAL.json MAGCAL_CLI */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "magcal.h"
+
+static char* slurp(FILE* f, size_t* len) {
+  size_t cap = 1 << 16, n = 0;
+  char* s = malloc(cap);
+  size_t got;
+  while (s && (got = fread(s + n, 1, cap - n - 1, f)) > 0) {
+    n += got;
+    if (cap - n < 2) s = realloc(s, cap *= 2);
+  }
+  if (s) s[n] = '\0';
+  *len = n;
+  return s;
+}
+
+/* The number after the first occurrence of `key` at or after `from` in the JSON text. */
+static double json_number(const char* text, const char* from_key, const char* key) {
+  const char* p = strstr(text, from_key);
+  p = p ? strstr(p, key) : NULL;
+  return p ? strtod(p + strlen(key), NULL) : NAN;
+}
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    fprintf(stderr, "usage: test_capi_verify RIG.csv CAL.json MAGCAL_CLI\n");
+    return 2;
+  }
+  /* The capture: azimuth_deg,x,y,t_s,encoder. */
+  FILE* f = fopen(argv[1], "r");
+  CHECK(f != NULL);
+  static double xy[2 * 4000], az[4000], ref[4000], t[4000];
+  size_t n = 0;
+  char line[256];
+  CHECK(fgets(line, sizeof line, f) != NULL); /* header */
+  while (n < 4000 && fgets(line, sizeof line, f))
+    if (sscanf(line, "%lf,%lf,%lf,%lf,%lf", &az[n], &xy[2 * n], &xy[2 * n + 1], &t[n], &ref[n]) == 5) ++n;
+  fclose(f);
+  CHECK(n == 2880);
+  size_t len = 0;
+  f = fopen(argv[2], "r");
+  CHECK(f != NULL);
+  char* cal_text = slurp(f, &len);
+  fclose(f);
+  magcal_calibration* cal = NULL;
+  CHECK(magcal_calibration_from_json(cal_text, len, &cal) == MAGCAL_OK);
+
+  magcal_verification* v = NULL;
+  CHECK(magcal_verify(cal, xy, n, az, ref, t, NULL, NULL, 0, &v) == MAGCAL_OK);
+  size_t needed = 0;
+  CHECK(magcal_verification_report(v, 1, argv[1], "encoder", NULL, 0, &needed) == MAGCAL_OK);
+  char* json = malloc(needed + 1);
+  CHECK(magcal_verification_report(v, 1, argv[1], "encoder", json, needed + 1, &needed) == MAGCAL_OK);
+
+  /* The CLI on the same files. */
+  char cmd[4096];
+  snprintf(cmd, sizeof cmd, "'%s' verify --calibration '%s' '%s' --reference encoder --json", argv[3], argv[2], argv[1]);
+  FILE* p = popen(cmd, "r");
+  CHECK(p != NULL);
+  char* cli = slurp(p, &len);
+  CHECK(pclose(p) == 0);
+  CHECK(strcmp(json, cli) == 0);
+
+  /* Fields by name hold the CLI's numbers. */
+  double x = 0;
+  CHECK(magcal_verification_field(v, "samples", 0, &x) == MAGCAL_OK && x == 2880);
+  CHECK(magcal_verification_field(v, "overall.rms_deg", 0, &x) == MAGCAL_OK);
+  CHECK(fabs(x - json_number(cli, "\"overall\"", "\"rmsDeg\": ")) <= 1e-12 * x);
+  CHECK(magcal_verification_field(v, "lag.lag", 0, &x) == MAGCAL_OK);
+  CHECK(fabs(x - json_number(cli, "\"reason\"", "\"lag\": ")) <= 1e-12 * fabs(x));
+  printf("lag %.6g s (true 0.02)\n", x);
+  CHECK(fabs(x - 0.02) < 0.002);
+  double se = 0;
+  CHECK(magcal_verification_field(v, "lag.standard_error", 0, &se) == MAGCAL_OK && se > 0 && se < 0.001);
+  CHECK(magcal_verification_field(v, "lag.determined", 0, &x) == MAGCAL_OK && x == 1);
+  double removed = 0, without = 0;
+  CHECK(magcal_verification_field(v, "lag.removed.rms_deg", 0, &removed) == MAGCAL_OK);
+  CHECK(magcal_verification_field(v, "overall.rms_deg", 0, &without) == MAGCAL_OK);
+  CHECK(removed < 0.5 * without);
+  CHECK(magcal_verification_field(v, "azimuths", 0, &x) == MAGCAL_OK && x == 8);
+  CHECK(magcal_verification_field(v, "azimuths.azimuth_deg", 7, &x) == MAGCAL_OK && x == 315);
+  CHECK(magcal_verification_field(v, "card.count", 11, &x) == MAGCAL_OK && x > 0);
+  CHECK(magcal_verification_field(v, "card.count", 12, &x) == MAGCAL_INVALID_ARGUMENT);
+  CHECK(strstr(magcal_last_error(), "entry 12 is out of range ('card' has 12 entries)") != NULL);
+  CHECK(magcal_verification_field(v, "overall", 0, &x) == MAGCAL_INVALID_ARGUMENT);
+  CHECK(magcal_verification_field(v, "zero", 0, &x) == MAGCAL_INVALID_ARGUMENT);
+  char text[64];
+  CHECK(magcal_verification_field_text(v, "zero", text, sizeof text, &needed) == MAGCAL_OK && strcmp(text, "overall") == 0);
+  CHECK(magcal_verification_field_text(v, "lag.reason", text, sizeof text, &needed) == MAGCAL_OK && text[0] == '\0');
+  const double *roll = NULL, *err = NULL;
+  CHECK(magcal_verification_samples(v, &roll, &err, &needed) == MAGCAL_OK && needed == n && isfinite(roll[0]));
+  magcal_verification_free(v);
+
+  /* Options by name; without time stamps the lag is not determined, and says why. */
+  const char* names[] = {"zero", "bins"};
+  const double values[] = {1, 36};
+  CHECK(magcal_verify(cal, xy, n, az, ref, NULL, names, values, 2, &v) == MAGCAL_OK);
+  CHECK(magcal_verification_field(v, "card", 0, &x) == MAGCAL_OK && x == 36);
+  CHECK(magcal_verification_field(v, "lag.lag", 0, &x) == MAGCAL_OK && isnan(x));
+  CHECK(magcal_verification_field_text(v, "lag.reason", text, sizeof text, &needed) == MAGCAL_OK &&
+        strcmp(text, "no time column") == 0);
+  CHECK(magcal_verification_field_text(v, "zero", text, sizeof text, &needed) == MAGCAL_OK && strcmp(text, "azimuth") == 0);
+  magcal_verification_free(v);
+
+  /* Non-finite references are counted, bad options and input named. */
+  ref[3] = NAN;
+  ref[4] = INFINITY;
+  CHECK(magcal_verify(cal, xy, n, az, ref, t, NULL, NULL, 0, &v) == MAGCAL_OK);
+  CHECK(magcal_verification_field(v, "reference_not_finite", 0, &x) == MAGCAL_OK && x == 2);
+  CHECK(magcal_verification_field(v, "skipped", 0, &x) == MAGCAL_OK && x == 2);
+  magcal_verification_free(v);
+  const char* bad[] = {"bins"};
+  const double zero_bins[] = {0};
+  CHECK(magcal_verify(cal, xy, n, az, ref, t, bad, zero_bins, 1, &v) == MAGCAL_INVALID_ARGUMENT && v == NULL);
+  CHECK(strstr(magcal_last_error(), "option bins") != NULL);
+  const char* unknown[] = {"lag"};
+  CHECK(magcal_verify(cal, xy, n, az, ref, t, unknown, zero_bins, 1, &v) == MAGCAL_INVALID_ARGUMENT);
+  CHECK(strstr(magcal_last_error(), "no verify option named 'lag'") != NULL);
+  CHECK(magcal_verify(cal, xy, n, az, NULL, t, NULL, NULL, 0, &v) == MAGCAL_INVALID_ARGUMENT);
+  CHECK(magcal_verify(NULL, xy, n, az, ref, t, NULL, NULL, 0, &v) == MAGCAL_INVALID_ARGUMENT);
+  for (size_t i = 0; i < n; ++i) ref[i] = NAN;
+  CHECK(magcal_verify(cal, xy, n, az, ref, t, NULL, NULL, 0, &v) == MAGCAL_TOO_FEW_SAMPLES);
+
+  magcal_calibration_free(cal);
+  free(cal_text);
+  free(json);
+  free(cli);
+  printf("test_capi_verify: %d checks, %d failed\n", g_checks, g_failures);
+  return g_failures ? 1 : 0;
+}
