@@ -67,7 +67,8 @@ if(MAGCAL_DEBIAN_PYTHON)
   if(_magcal_py_ok EQUAL 0)
     add_test(NAME capi.python_package COMMAND bash ${MAGCAL_ROOT}/capi/python/build_and_test.sh $<TARGET_FILE:magcal_shared>)
     set_tests_properties(capi.python_package PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "[0-9]+ passed"
-                         FAIL_REGULAR_EXPRESSION "[0-9]+ failed")
+                         FAIL_REGULAR_EXPRESSION "[0-9]+ failed"
+                         ENVIRONMENT "MAGCAL_TEST_DATA=${MAGCAL_ROOT}/tests/data;MAGCAL_CLI=$<$<TARGET_EXISTS:magcal_cli>:$<TARGET_FILE:magcal_cli>>")
   else()
     message(STATUS "capi.python_package not run: /usr/bin/python3 lacks numpy, pytest, setuptools or wheel")
   endif()

@@ -23,7 +23,7 @@ import numpy as np
 from . import _abi, _parse
 from ._parse import SampleSets
 
-__all__ = ["calibrate", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker",
+__all__ = ["verify", "Verification", "calibrate", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker",
            "MagcalError", "STATUS_NAMES", "version", "set_worker_threads"]
 
 _lib = _abi.load()
@@ -402,3 +402,21 @@ def group_by_azimuth(parsed):
     """Parsed samples -> SampleSets: one set per azimuth (NaN counts as 0) or
     label, in order of first appearance, without a Python loop per sample."""
     return _parse.group_by_azimuth(parsed)
+
+
+from ._verify import Verification  # noqa: E402
+
+
+def verify(calibration, x, y, reference, azimuth_deg=None, t=None, **options):
+    """Compares the calibrated roll with a reference angle per sample (an
+    encoder, a turntable, a gyro integral): error = roll - reference in
+    (-180, 180] degrees, per azimuth and overall, a deviation card, the
+    deviation coefficients and, with time stamps t (any unit) whose roll rate
+    varies, the reference's lag behind the magnetometer. NumPy arrays (or
+    sequences) in, one value per sample. Options: reference_scale (reference
+    deg = scale * value + offset), reference_offset_deg, zero ('overall',
+    'azimuth', 'none'), bins, heading_deg. Returns a Verification (fields
+    by name, to_dict(), report())."""
+    from . import _verify
+    return _verify.verify(_lib, _check, lambda code, msg: _ERRORS[code](msg), calibration, x, y, reference,
+                          azimuth_deg, t, **options)

@@ -90,6 +90,16 @@ def load():
         "magcal_parser_label": (C.c_char_p, [P, C.c_size_t]),
         # x, y, xy_stride, azimuth_deg, t, line, label, cap, n_out (addresses: columns taken in place)
         "magcal_parser_take_columns": (C.c_int, [P, P, P, C.c_size_t, P, P, P, P, C.c_size_t, c_size_p]),
+        # calibration, xy, n, azimuths_deg, reference, times, option_names, option_values, n_options, out
+        "magcal_verify": (C.c_int, [P, c_double_p, C.c_size_t, c_double_p, c_double_p, c_double_p,
+                                    C.POINTER(C.c_char_p), c_double_p, C.c_size_t, C.POINTER(P)]),
+        "magcal_verification_free": (None, [P]),
+        "magcal_verification_field": (C.c_int, [P, C.c_char_p, C.c_size_t, c_double_p]),
+        "magcal_verification_field_text": (C.c_int, [P, C.c_char_p, C.c_char_p, C.c_size_t, c_size_p]),
+        "magcal_verification_samples": (C.c_int, [P, C.POINTER(c_double_p), C.POINTER(c_double_p), c_size_p]),
+        # verification, json, input, reference, buf, cap, needed
+        "magcal_verification_report": (C.c_int, [P, C.c_int, C.c_char_p, C.c_char_p, C.c_char_p, C.c_size_t,
+                                                 c_size_p]),
     }
     for name, (res, args) in sigs.items():
         f = getattr(lib, name)

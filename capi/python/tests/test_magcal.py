@@ -423,3 +423,76 @@ def test_worker_threads_leave_the_result_unchanged():
     assert one.to_json() == every.to_json()
     with pytest.raises(magcal.MagcalError):
         magcal.set_worker_threads(-1)
+
+
+def _rig():
+    """tests/data/verify-rig.csv: azimuth_deg,x,y,t_s,encoder; the encoder reads the true roll of t - 0.02 s."""
+    data = os.environ.get("MAGCAL_TEST_DATA")
+    if not data:
+        pytest.skip("MAGCAL_TEST_DATA not set (ctest sets it)")
+    a = np.loadtxt(os.path.join(data, "verify-rig.csv"), delimiter=",", skiprows=1)
+    with open(os.path.join(data, "verify-cal.json")) as f:
+        cal = magcal.Calibration.from_json(f.read())
+    return data, a, cal
+
+
+def test_verify_matches_the_cli_and_finds_the_lag():
+    import json
+    import subprocess
+    data, a, cal = _rig()
+    v = magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4], azimuth_deg=a[:, 0], t=a[:, 3])
+    lag, se = v.lag
+    print(f"python verify: lag {lag:.6g} +- {se:.3g} s (true 0.02)")
+    assert abs(lag - 0.02) < 0.002 and 0 < se < 0.001
+    assert v.field("lag.removed.rms_deg") < 0.5 * v.field("overall.rms_deg")
+    assert v.field("samples") == 2880 and v.field("azimuths") == 8
+    assert v.text("zero") == "overall" and v.text("lag.reason") == ""
+    assert v.roll_deg.shape == (2880,) and np.isfinite(v.error_deg).all()
+    cli = os.environ.get("MAGCAL_CLI")
+    if not cli:
+        pytest.skip("MAGCAL_CLI not set (ctest sets it)")
+    rig, calp = os.path.join(data, "verify-rig.csv"), os.path.join(data, "verify-cal.json")
+    out = subprocess.run([cli, "verify", "--calibration", calp, rig, "--reference", "encoder", "--json"],
+                         check=True, capture_output=True, text=True).stdout
+    doc, mine = json.loads(out), json.loads(v.report(json_=True, input=rig, reference="encoder"))
+    assert v.to_dict()["lag"] == mine["lag"]
+
+    def close(p, q, where):
+        if isinstance(p, dict):
+            assert p.keys() == q.keys(), where
+            for k in p:
+                close(p[k], q[k], f"{where}.{k}")
+        elif isinstance(p, list):
+            assert len(p) == len(q), where
+            for i, (u, w) in enumerate(zip(p, q)):
+                close(u, w, f"{where}[{i}]")
+        elif isinstance(p, float):
+            assert abs(p - q) <= 1e-12 * abs(q), f"{where}: {p} vs {q}"
+        else:
+            assert p == q, where
+    close(mine, doc, "verification")
+    assert doc["lag"]["lag"] == lag and doc["overall"]["rmsDeg"] == v.field("overall.rms_deg")
+    text = subprocess.run([cli, "verify", "--calibration", calp, rig, "--reference", "encoder"],
+                          check=True, capture_output=True, text=True).stdout
+    assert v.report(input=rig, reference="encoder") == text
+
+
+def test_verify_says_why_and_names_bad_input():
+    _, a, cal = _rig()
+    v = magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4], azimuth_deg=a[:, 0], zero="azimuth", bins=36)
+    assert v.lag is None and v.text("lag.reason") == "no time column" and v.field("card") == 36
+    assert np.isnan(v.field("lag.lag"))
+    ref = a[:, 4].copy()
+    ref[[3, 4]] = [np.nan, np.inf]
+    v = magcal.verify(cal, a[:, 1], a[:, 2], ref, azimuth_deg=a[:, 0], t=a[:, 3])
+    assert v.field("reference_not_finite") == 2 and v.field("skipped") == 2
+    with pytest.raises(magcal.InvalidArgument, match="option bins"):
+        magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4], bins=0)
+    with pytest.raises(magcal.SizeMismatch, match="same length"):
+        magcal.verify(cal, a[:, 1], a[:, 2], a[:10, 4])
+    with pytest.raises(magcal.InvalidArgument, match="zero must be"):
+        magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4], zero="median")
+    with pytest.raises(magcal.TooFewSamples):
+        magcal.verify(cal, a[:, 1], a[:, 2], np.full(len(a), np.nan))
+    with pytest.raises(magcal.InvalidArgument, match="no verification field named 'lag.nothing'"):
+        magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4]).field("lag.nothing")
