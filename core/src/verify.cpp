@@ -111,25 +111,23 @@ double circular_mean_deg(double s, double c) {
   return s == 0 && c == 0 ? std::numeric_limits<double>::quiet_NaN() : std::atan2(s, c) / kRadPerDeg;
 }
 
-bool solve_normal_equations(const Eigen::MatrixXd& ata, const Eigen::VectorXd& aty, Eigen::VectorXd* x,
-                            Eigen::MatrixXd* inverse) {
+bool solve_normal_equations(const Mat5& ata, const Vec5& aty, Vec5* x, Mat5* inverse) {
   // Scaled to a unit diagonal, so that the rank test is on the problem's
   // shape and not on the units of its columns.
-  const Eigen::Index p = ata.rows();
-  Eigen::VectorXd d(p);
-  for (Eigen::Index i = 0; i < p; ++i) {
+  Vec5 d;
+  for (int i = 0; i < 5; ++i) {
     if (!(ata(i, i) > 0) || !std::isfinite(ata(i, i))) return false;
     d(i) = 1 / std::sqrt(ata(i, i));
   }
-  const Eigen::MatrixXd s = d.asDiagonal() * ata * d.asDiagonal();
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(s);
+  const Mat5 s = d.asDiagonal() * ata * d.asDiagonal();
+  const Eigen::LDLT<Mat5> ldlt(s);
   if (ldlt.info() != Eigen::Success) return false;
-  const Eigen::VectorXd piv = ldlt.vectorD().cwiseAbs();
+  const Vec5 piv = ldlt.vectorD().cwiseAbs();
   // A pivot below 1e-9 of the largest: the columns are dependent to about
   // 3e-5 (the normal equations square the design's condition).
   if (!(piv.minCoeff() > 1e-9 * piv.maxCoeff())) return false;
-  *x = d.asDiagonal() * ldlt.solve(d.asDiagonal() * aty);
-  if (inverse) *inverse = d.asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(p, p)) * d.asDiagonal();
+  *x = d.asDiagonal() * ldlt.solve(Vec5(d.asDiagonal() * aty));
+  if (inverse) *inverse = d.asDiagonal() * ldlt.solve(Mat5::Identity()) * d.asDiagonal();
   return x->allFinite();
 }
 
@@ -217,8 +215,8 @@ Result<Verification> verify(const Calibration& c, const VerifySamples& in, const
   const double width = 360.0 / o.bins;
   detail::ErrorAccumulator overall;
   std::vector<detail::ErrorAccumulator> card(static_cast<std::size_t>(o.bins));
-  Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(5, 5);
-  Eigen::VectorXd aty = Eigen::VectorXd::Zero(5);
+  detail::Mat5 ata = detail::Mat5::Zero();
+  detail::Vec5 aty = detail::Vec5::Zero();
   std::vector<double> fit_y(n, nan), zeros(sets.size(), 0);
   for (std::size_t k = 0; k < sets.size(); ++k) {
     double z = 0;
@@ -251,7 +249,7 @@ Result<Verification> verify(const Calibration& c, const VerifySamples& in, const
   }
   v.overall = overall.result();
   for (std::size_t b = 0; b < card.size(); ++b) v.card.push_back({b * width, (b + 1) * width, card[b].result()});
-  Eigen::VectorXd coef;
+  detail::Vec5 coef;
   if (detail::solve_normal_equations(ata, aty, &coef, nullptr)) {
     v.has_coefficients = true;
     for (int p = 0; p < 5; ++p) v.coefficients[p] = coef(p);

@@ -138,8 +138,8 @@ LagEstimate estimate_lag(const LagInput& in) {
     auto group_of = [&](const Row& w) { return in.zero == VerifyZero::azimuth ? w.track : 0; };
     if (groups > 0)
       for (const Row& w : rows) sum[group_of(w)] += columns(w), ++cnt[group_of(w)];
-    Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(p, p);
-    Eigen::VectorXd aty = Eigen::VectorXd::Zero(p);
+    Mat5 ata = Mat5::Zero();
+    Vec5 aty = Vec5::Zero();
     double rate_ss = 0;
     std::vector<Eigen::Matrix<double, 6, 1>> centred(rows.size());
     for (std::size_t q = 0; q < rows.size(); ++q) {
@@ -150,8 +150,8 @@ LagEstimate estimate_lag(const LagInput& in) {
       aty.noalias() += x.head<5>() * x(5);
       rate_ss += rows[q].rate * rows[q].rate;
     }
-    Eigen::VectorXd beta;
-    Eigen::MatrixXd inv;
+    Vec5 beta;
+    Mat5 inv;
     // The rate's variation that neither the zero nor the harmonics explain:
     // below 1% (in RMS) of the rate itself, a lag cannot be told apart.
     const bool solved = solve_normal_equations(ata, aty, &beta, &inv);

@@ -24,10 +24,14 @@ struct ErrorAccumulator {
   ErrorStats result() const;
 };
 
-// x = ata^-1 aty (and the inverse where asked) for a small symmetric
-// positive system; false when it is singular or nearly so.
-bool solve_normal_equations(const Eigen::MatrixXd& ata, const Eigen::VectorXd& aty, Eigen::VectorXd* x,
-                            Eigen::MatrixXd* inverse);
+// Both least-squares problems of verify have five unknowns (the deviation's
+// A..E; the lag's four harmonics and the rate). Fixed-size matrices keep
+// Eigen's general matrix product out of the wasm modules.
+using Mat5 = Eigen::Matrix<double, 5, 5>;
+using Vec5 = Eigen::Matrix<double, 5, 1>;
+// x = ata^-1 aty (and the inverse where asked) for a symmetric positive
+// system; false when it is singular or nearly so.
+bool solve_normal_equations(const Mat5& ata, const Vec5& aty, Vec5* x, Mat5* inverse);
 
 struct LagInput {
   const VerifySamples& samples;
