@@ -328,6 +328,8 @@ export interface StreamParserOptions {
   y?: string | number;
   azimuth?: string | number;
   time?: string | number;
+  /** One more number per sample, carried through as batch.reference (magcal verify's reference angle); no default. */
+  reference?: string | number;
   /** One character; '' (default) detects tab, ';', ',' or spaces. */
   delimiter?: string;
   /** Bytes; 16..2^24 (default 4096). Longer lines are rejected as LINE_TOO_LONG. */
@@ -401,6 +403,8 @@ export interface ParsedBatch {
   y: Float64Array;
   azimuthDeg: Float64Array;
   t: Float64Array;
+  /** The column chosen as ParserOptions.reference (NaN when none). */
+  reference: Float64Array;
   /** 1-based source line of each sample. */
   line: Float64Array;
   /** Index into parser.labels of each sample's azimuth label; -1 for a numeric azimuth. */
@@ -538,6 +542,28 @@ export interface Magcal {
   /** With options.out ({x, y, rollDeg}, Float64Arrays of at least n) the results are written there and `out` is returned. */
   apply(calibration: Calibration, x: Numbers, y: Numbers, options?: { headingDeg?: number; out?: ApplyResult }): ApplyResult;
   /**
+   * Compares the calibrated roll with a reference angle (encoder, turntable,
+   * integrated gyro with its bias removed): error = roll - reference wrapped
+   * to (-180, 180]; with samples.t, also the reference's lag. The core's
+   * magcal::verify.
+   */
+  verify(
+    calibration: Calibration,
+    samples: { x: Numbers; y: Numbers; azimuthDeg?: Numbers | null; t?: Numbers | null },
+    reference: Numbers,
+    options?: VerifyOptions,
+  ): Verification;
+  /** verify() plus `text`: the core's text report ('text') or JSON ('json') of `magcal verify`. */
+  verifyReport(
+    calibration: Calibration,
+    samples: { x: Numbers; y: Numbers; azimuthDeg?: Numbers | null; t?: Numbers | null },
+    reference: Numbers,
+    options: VerifyOptions | undefined,
+    format: 'text' | 'json',
+    input: string,
+    referenceName: string,
+  ): Verification & { text: string };
+  /**
    * The core's seeded simulator. Its code is a second module (dist/magcal_sim.mjs):
    * createMagcal() loads it unless given `{simulator: 'onDemand'}`; then await
    * loadSimulator() first, or simulate() throws INVALID_ARGUMENT.
@@ -650,9 +676,10 @@ export interface VerifyOptions {
   headingDeg?: number;
 }
 export interface Verification {
-  /** Samples with a finite roll and reference; `skipped` the others. */
+  /** Samples with a finite roll and reference; `skipped` the others, `referenceNotFinite` of them with a non-finite reference. */
   samples: number;
   skipped: number;
+  referenceNotFinite: number;
   zero: 'overall' | 'azimuth' | 'none';
   overall: VerificationStats;
   /** In order of first appearance; azimuthDeg null for samples without one. */
@@ -663,18 +690,27 @@ export interface Verification {
   coefficients: { A: number; B: number; C: number; D: number; E: number } | null;
   /** RMS left after subtracting the fitted deviation. */
   residualRmsDeg: number;
+  /** The reference's lag behind the magnetometer: the reference at t reads the roll of t - lag. */
+  lag: VerificationLag;
   /** Per sample: the calibrated roll and its error (NaN where skipped). */
   rollDeg: Float64Array;
   errorDeg: Float64Array;
 }
-/**
- * Compares the calibrated roll with a reference angle (encoder, turntable,
- * integrated gyro with its bias removed): error = roll - reference wrapped
- * to (-180, 180]. Pure JS, no wasm needed.
- */
-export declare function verify(
-  calibration: Calibration,
-  samples: { x: Numbers; y: Numbers; azimuthDeg?: Numbers },
-  reference: Numbers,
-  options?: VerifyOptions,
-): Verification;
+export interface VerificationLag {
+  /** Whether the data tell it: time stamps increasing within each set and a roll rate that varies. */
+  determined: boolean;
+  /** Why not (null when determined). */
+  reason: string | null;
+  /** In the time stamps' units; NaN when not determined. */
+  lag: number;
+  /** Its standard error, residual autocorrelation allowed for. */
+  standardError: number;
+  /** RMS roll rate, degrees per time unit. */
+  rateRms: number;
+  /** Scored samples without a finite time stamp. */
+  timeSkipped: number;
+  /** The errors with the reference re-read at t + lag; null when not determined. */
+  removed: VerificationStats | null;
+}
+/** An angle difference wrapped to (-180, 180] degrees. */
+export declare function wrapDeg(d: number): number;

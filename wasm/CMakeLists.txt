@@ -1,7 +1,9 @@
 # Two Embind modules over the core; the JS package (js/) wraps them.
 #   magcal_wasm: everything a page needs at start (fits, live fit, coverage,
 #     calibration, apply, tracker, parser).
-#   magcal_sim: the seeded simulator, and describe() for the build
+#   magcal_sim: the seeded simulator, verify() (magcal::verify with its text
+#     and JSON: 26.6 KB gzip at -O3 in the main module, which a page needs
+#     only for a live check against a reference) and describe() for the build
 #     (js/scripts/describe.mjs), loaded on demand (js/src/simulate.js),
 #     so that a page that never simulates does not download it: it is 10.5 KB
 #     gzip of the main module (docs/performance.md, "Size of the web payload").
@@ -59,10 +61,11 @@ magcal_wasm_module(magcal_wasm
 # SINGLE_FILE (the .wasm inlined as base64 in the glue, about 8 KB gzip more
 # than two files): the module on demand is one ES module, found by whatever
 # resolves the package's dynamic import (Node, a browser, Vite, esbuild)
-# without a second wasm URL for the caller to pass. emmalloc: 1.6 KB gzip
-# smaller than dlmalloc; the simulator allocates a few large arrays per call.
+# without a second wasm URL for the caller to pass. dlmalloc: emmalloc was
+# 1.6 KB gzip smaller but Debian's 3.1.6 build of it has no calloc, which
+# verify's code (Eigen's zero-filled matrices) needs.
 magcal_wasm_module(magcal_sim
-  SOURCES bind_simulate.cpp bind_describe.cpp
+  SOURCES bind_simulate.cpp bind_describe.cpp bind_verify.cpp
   LINK_OPT ${MAGCAL_WASM_SIM_LINK_OPT}
-  LINK_OPTIONS -sEXPORT_NAME=createMagcalSimModule -sSINGLE_FILE=1 -sMALLOC=emmalloc
+  LINK_OPTIONS -sEXPORT_NAME=createMagcalSimModule -sSINGLE_FILE=1
                -sINCOMING_MODULE_JS_API=[print,printErr,onAbort])

@@ -225,20 +225,6 @@ val default_options_js(std::string preset) {
   return options_object(CalibrationOptions{}, OptionFamily::calibration, true);
 }
 
-// cal: {K, b, azimuthOffset: null | {m, n}} as calibrate() returns it.
-Calibration read_calibration(const val& cal_in) {
-  Calibration c;
-  c.K = read_mat2(cal_in["K"]);
-  c.b = read_vec2(cal_in["b"]);
-  val off = cal_in["azimuthOffset"];
-  if (!off.isNull() && !off.isUndefined()) {
-    c.has_azimuth_offset = true;
-    c.m = read_vec2(off["m"]);
-    c.n = read_vec2(off["n"]);
-  }
-  return c;
-}
-
 // The core's rule for a calibration from outside (magcal::validate).
 val validate_calibration_js(val cal_in) { return status_object(validate(read_calibration(cal_in))); }
 

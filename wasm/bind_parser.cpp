@@ -26,6 +26,7 @@ ParserOptions read_parser_options(const val& o) {
   p.y = column_of(o["y"]);
   p.azimuth = column_of(o["azimuth"]);
   p.time = column_of(o["time"]);
+  p.reference = column_of(o["reference"]);
   const std::string d = o["delimiter"].as<std::string>();
   p.delimiter = d.empty() ? 0 : d[0];
   const val c = o["checksum"];
@@ -110,6 +111,7 @@ class Parser {
     o.set("y", p_.y_column());
     o.set("azimuth", p_.azimuth_column());
     o.set("time", p_.time_column());
+    o.set("reference", p_.reference_column());
     o.set("checksummed", p_.checksummed());
     o.set("format", std::string(line_format_name(p_.format())));
     o.set("labelled", p_.labelled_azimuth());
@@ -133,13 +135,14 @@ class Parser {
   // Columns rather than one object per sample: a 1 MB chunk holds ~40k samples.
   val batch(const Error& e) const {
     const std::size_t n = out_.size();
-    std::vector<double> x(n), y(n), az(n), t(n), line(n);
+    std::vector<double> x(n), y(n), az(n), t(n), ref(n), line(n);
     std::vector<std::int32_t> label(n);
     for (std::size_t i = 0; i < n; ++i) {
       x[i] = out_[i].x;
       y[i] = out_[i].y;
       az[i] = out_[i].azimuth_deg;
       t[i] = out_[i].t;
+      ref[i] = out_[i].reference;
       line[i] = static_cast<double>(out_[i].line);
       label[i] = out_[i].label;
     }
@@ -149,6 +152,7 @@ class Parser {
     o.set("y", f64(y));
     o.set("azimuthDeg", f64(az));
     o.set("t", f64(t));
+    o.set("reference", f64(ref));
     o.set("line", f64(line));
     o.set("label", owned_copy(val::global("Int32Array"), label.data(), n));
     return o;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "magcal/apply.hpp"
 #include "magcal/calibration.hpp"
 #include "magcal/ellipse.hpp"
 #include "magcal/geometry.hpp"
@@ -98,6 +99,21 @@ inline magcal::Mat2 read_mat2(const val& v) {
 
 
 // Every binding returns {status, code, message, ...}; status 0 means ok.
+// cal: {K, b, azimuthOffset: null | {m, n}} as calibrate() returns it (the
+// JS layer has checked the shapes).
+inline magcal::Calibration read_calibration(const val& cal_in) {
+  magcal::Calibration c;
+  c.K = read_mat2(cal_in["K"]);
+  c.b = read_vec2(cal_in["b"]);
+  val off = cal_in["azimuthOffset"];
+  if (!off.isNull() && !off.isUndefined()) {
+    c.has_azimuth_offset = true;
+    c.m = read_vec2(off["m"]);
+    c.n = read_vec2(off["n"]);
+  }
+  return c;
+}
+
 inline val status_object(const magcal::Error& e) {
   val o = val::object();
   o.set("status", static_cast<int>(e.status));

@@ -13,7 +13,7 @@
 // Needs the `serialport` package for --port (npm install serialport).
 import { parseArgs } from 'node:util';
 import { createWriteStream, readFileSync, writeFileSync } from 'node:fs';
-import { createMagcal, verify, calibrationToJSON } from '../../js/src/index.node.js';
+import { createMagcal, calibrationToJSON } from '../../js/src/index.node.js';
 import { CaptureSession, StreamCapture, captureSerialPort, captureFromChunks } from '../../js/src/capture/node.js';
 
 const { values: o } = parseArgs({
@@ -114,7 +114,7 @@ for (const a of [...session.azimuthsDeg]) if (session.samples(a).x.length === 0 
 log(`capture ended (${end.reason}): ${session.totalSamples} samples in ${session.azimuthsDeg.length} azimuths`);
 
 const cal = session.calibrate();
-const v = verify(cal, { x: refs.x, y: refs.y, azimuthDeg: refs.az }, refs.ref, { zero: o.zero });
+const v = m.verify(cal, { x: refs.x, y: refs.y, azimuthDeg: refs.az }, refs.ref, { zero: o.zero });
 const { rollDeg, errorDeg, ...verification } = v;
 const result = {
   source: o.replay ? { replay: o.replay } : { port: o.port, baudRate: Number(o.baud), record: o.record ?? null },

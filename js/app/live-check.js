@@ -4,11 +4,11 @@
 // against the calibration's output radius, the heading-corrected roll where
 // the heading (azimuth) is known and the calibration has an azimuth offset,
 // and, with a reference column (an encoder), the live error and the
-// deviation card of verify() (js/src/verify.js, the function behind
+// deviation card of magcal.verify() (the core's, the function behind
 // `magcal verify`). Live samples do not enter the capture session: they go
 // to this module through a session-shaped sink of the same stream parser.
 import { openSerialCapture } from '../src/capture/index.js';
-import { verify, wrapDeg } from '../src/verify.js';
+import { wrapDeg } from '../src/verify.js';
 
 /** Samples kept for the trace and the deviation card (about 40 s at 100 Hz). */
 const KEEP = 4096;
@@ -119,8 +119,13 @@ export function createLiveCheck(env) {
     for (let i = 0; i < ref.length; i++) if (Number.isFinite(ref[i])) keep.push(i);
     if (keep.length < 2) return;
     const pick = (c) => Float64Array.from(keep, (i) => c[i]);
+    // verify() is in the module loaded on demand: the first card waits for it.
+    if (!magcal.simulatorLoaded) {
+      magcal.loadSimulator().then(() => render(), (e) => status(`Deviation card: ${e.message}`, 'warn'));
+      return;
+    }
     try {
-      card = verify(cal, { x: pick(x), y: pick(y) }, pick(ref), { headingDeg: opts.heading ?? undefined, bins: 12 });
+      card = magcal.verify(cal, { x: pick(x), y: pick(y) }, pick(ref), { headingDeg: opts.heading ?? undefined, bins: 12 });
     } catch (e) {
       card = null;
       status(`Deviation card: ${e.message}`, 'warn');

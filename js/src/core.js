@@ -7,6 +7,7 @@ import { MagcalError, STATUS_NAMES, check, invalid } from './errors.js';
 import { limit, mergeOptions, normaliseSets, toF64, toFinite, toPoints } from './validate.js';
 import { createStreamParser, splitTurns } from './parser.js';
 import { simulateWith } from './simulate.js';
+import { verifyWith } from './verify.js';
 import { own, release } from './dispose.js';
 
 /**
@@ -144,6 +145,14 @@ export function makeApi(mod, loadSim) {
   let simState = { broken: false };
   /** @type {Promise<void> | null} */
   let simLoading = null;
+  /** The module loaded on demand (simulator, verify), or the reason it is not there. @param {string} what */
+  const onDemand = (what) => {
+    if (!sim)
+      throw new MagcalError('INVALID_ARGUMENT', loadSim
+        ? `${what} is in the module loaded on demand, which is not loaded yet: await magcal.loadSimulator() first (or createMagcal() without {simulator: 'onDemand'})`
+        : `${what} is not available in this instance (a worker loads the main module only)`);
+    return sim;
+  };
   const simCall = (fn) => {
     try {
       return guarded(simState, fn);
@@ -247,16 +256,33 @@ export function makeApi(mod, loadSim) {
     },
 
     /**
+     * Verifies a calibration against a reference angle (magcal::verify):
+     * error = wrap(calibrated roll - (referenceScale * reference +
+     * referenceOffsetDeg)) in (-180, 180] degrees, per azimuth and overall
+     * (mean offset; RMS and max after the zero, and raw), the deviation card,
+     * the deviation coefficients and, with samples.t, the reference's lag
+     * (lag.lag in t's units, its standardError, lag.removed: the errors with
+     * the lag removed). Fields: docs/usage.md ("magcal verify"). Its code
+     * is in the module loaded on demand, with the simulator's.
+     */
+    verify(calibration, samples, reference, options) {
+      if (!calibration || typeof calibration !== 'object') invalid('verify needs a calibration (K, b)');
+      return verifyWith(onDemand('verify()'), simCall, checkCalibration(mod, calibration), samples, reference, options);
+    },
+
+    /** verify() and the core's text report or JSON of `magcal verify` (`text`), for the CLI. */
+    verifyReport(calibration, samples, reference, options, format, input, referenceName) {
+      if (!calibration || typeof calibration !== 'object') invalid('verify needs a calibration (K, b)');
+      return verifyWith(onDemand('verify()'), simCall, checkCalibration(mod, calibration), samples, reference, options, format, input, referenceName);
+    },
+
+    /**
      * The core's seeded simulator with ground truth. Its code is a second
      * module: createMagcal() loads it unless given {simulator: 'onDemand'},
      * in which case loadSimulator() must have resolved first.
      */
     simulate(options) {
-      if (!sim)
-        throw new MagcalError('INVALID_ARGUMENT', loadSim
-          ? 'the simulator is a module loaded on demand and is not loaded yet: await magcal.loadSimulator() first (or createMagcal() without {simulator: \'onDemand\'})'
-          : 'the simulator is not available in this instance (a worker loads the main module only)');
-      return simulateWith(sim, simCall, options);
+      return simulateWith(onDemand('the simulator'), simCall, options);
     },
 
     /** True once the simulator's module is loaded (simulate() works). */

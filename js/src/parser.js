@@ -38,7 +38,7 @@ function bytesOf(chunk) {
 }
 
 /** @param {any} r */
-const batchOf = (r) => ({ count: r.count, x: r.x, y: r.y, azimuthDeg: r.azimuthDeg, t: r.t, line: r.line, label: r.label });
+const batchOf = (r) => ({ count: r.count, x: r.x, y: r.y, azimuthDeg: r.azimuthDeg, t: r.t, reference: r.reference, line: r.line, label: r.label });
 
 /**
  * A selection [first, last]: either end a number or null (open).
@@ -66,7 +66,7 @@ function mergeBatches(bs) {
   const count = bs.reduce((n, b) => n + b.count, 0);
   /** @type {any} */
   const out = { count };
-  for (const k of ['x', 'y', 'azimuthDeg', 't', 'line', 'label']) {
+  for (const k of ['x', 'y', 'azimuthDeg', 't', 'reference', 'line', 'label']) {
     if (!bs[0][k]) continue;
     const a = new /** @type {any} */ (bs[0][k].constructor)(count);
     let at = 0;
@@ -82,7 +82,7 @@ function mergeBatches(bs) {
  * @param {unknown} options
  */
 export function createStreamParser(mod, call, options) {
-  const columns = ['x', 'y', 'azimuth', 'time'];
+  const columns = ['x', 'y', 'azimuth', 'time', 'reference'];
   const given = options && typeof options === 'object' ? /** @type {Record<string, unknown>} */ (options) : {};
   const rest = Object.fromEntries(Object.entries(given).filter(([k]) => !columns.includes(k) && k !== 'rows' && k !== 'timeRange'));
   const o = mergeOptions(options == null ? options : rest, { delimiter: '', ...mod.defaultParserOptions() }, 'options');

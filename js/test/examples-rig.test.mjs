@@ -9,7 +9,7 @@ import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { groupByAzimuth, verify } from '../src/index.node.js';
+import { groupByAzimuth } from '../src/index.node.js';
 import { m } from './helpers/setup.js';
 import { socatMissing, startPtyPair, waitFor } from './helpers/pty.js';
 
@@ -42,7 +42,7 @@ test('rig.mjs --replay examples/data/rig-session.csv: calibration and verificati
   const want = m.calibrate(f.sets);
   assert.deepEqual(res.calibration.K, want.K);
   assert.deepEqual(res.calibration.b, want.b);
-  const v = verify(want, { x: f.x, y: f.y, azimuthDeg: f.az }, f.enc);
+  const v = m.verify(want, { x: f.x, y: f.y, azimuthDeg: f.az }, f.enc);
   assert.equal(res.verification.overall.rmsDeg, v.overall.rmsDeg);
   assert.deepEqual(res.verification.coefficients, v.coefficients);
   // Against the simulator's truth (the rig is seed 61, encoder = true roll + 12.5 deg at 0.01 deg):

@@ -26,10 +26,16 @@ import { gzipSync } from 'node:zlib';
 // Issue 26: the simulator's six departures from the calibration's model
 // (coloured noise, wobble, pauses, distortion, temperature drift, x/y
 // skew) and their range checks: 46,327 B.
+// Issue 27: verify() moved from pure JS into the core. In the main module it
+// cost 26.6 KB (-O3), so it went to the module loaded on demand: simulator
+// module 46,865 -> 102,816 B (verify with its text and JSON, and dlmalloc
+// for calloc); the main module 239,613 -> 240,148 B (the parser's reference
+// column; 239,613 B was already above 238,000 before this), while the
+// page's js/src/verify.js went 3,902 -> 1,247 B.
 // Budgets: the sizes when set plus about 2%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
-const MAIN_BUDGET_GZIP_BYTES = 238_000;
-const SIM_BUDGET_GZIP_BYTES = 47_300;
+const MAIN_BUDGET_GZIP_BYTES = 241_000;
+const SIM_BUDGET_GZIP_BYTES = 104_900;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
 const size = (f) => {

@@ -71,9 +71,9 @@ async function use(): Promise<void> {
 }
 void use;
 
-import { verify, type Verification } from '../index.js';
-function checkVerify(cal: import('../index.js').Calibration): void {
-  const v: Verification = verify(cal, { x: [1, 2], y: [3, 4], azimuthDeg: [0, 0] }, [10, 20], { bins: 36, zero: 'azimuth', referenceScale: -1 });
-  console.log(v.overall.rmsDeg, v.coefficients?.B, v.card[0].fromDeg, v.azimuths[0].azimuthDeg);
+import { wrapDeg, type Verification } from '../index.js';
+function checkVerify(m: import('../index.js').Magcal, cal: import('../index.js').Calibration): void {
+  const v: Verification = m.verify(cal, { x: [1, 2], y: [3, 4], azimuthDeg: [0, 0], t: [0, 1] }, [10, 20], { bins: 36, zero: 'azimuth', referenceScale: -1 });
+  console.log(v.overall.rmsDeg, v.coefficients?.B, v.card[0].fromDeg, v.azimuths[0].azimuthDeg, v.lag.determined ? v.lag.lag : v.lag.reason, v.lag.removed?.rmsDeg, wrapDeg(190));
 }
 void checkVerify;

@@ -1,21 +1,27 @@
-// magcal verify and verify(): a simulated rig with an encoder column. The
-// reported RMS is checked against the simulated error computed another way
-// (the wasm apply() against the simulator's true roll, or the injected
-// deviation's analytic RMS), and the deviation coefficients recover a
-// harmonic deviation added to the encoder.
+// magcal verify and m.verify() (the core's, through the wasm): a simulated
+// rig with an encoder column. The reported RMS is checked against the
+// simulated error computed another way (the wasm apply() against the
+// simulator's true roll, or the injected deviation's analytic RMS), the
+// deviation coefficients recover a harmonic deviation added to the encoder,
+// a lagging encoder's lag is recovered, and the native CLI (MAGCAL_NATIVE_CLI)
+// prints the same text and the same JSON numbers (1e-12 relative).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { verify, calibrationToJSON } from '../src/index.node.js';
+import { fileURLToPath } from 'node:url';
+import { readFileSync } from 'node:fs';
+import { calibrationToJSON, calibrationFromJSON } from '../src/index.node.js';
 import { wrapDeg } from '../src/verify.js';
-import { m } from './helpers/setup.js';
+import { m, assertClose } from './helpers/setup.js';
 import { bin } from './helpers/cli.js';
 
 const dir = mkdtempSync(join(tmpdir(), 'magcal-verify-'));
 const run = (args) => spawnSync(process.execPath, [bin, ...args], { encoding: 'utf8' });
+const native = process.env.MAGCAL_NATIVE_CLI;
+const verify = (...a) => m.verify(...a);
 const RAD = Math.PI / 180;
 const within = (got, want, rel, what) => assert.ok(Math.abs(got - want) <= rel * Math.abs(want), `${what}: ${got} vs ${want} (${((100 * (got - want)) / want).toFixed(2)}%)`);
 
@@ -132,7 +138,7 @@ test('verify(): a reference re-zeroed per azimuth (--zero azimuth), a reversed o
   assert.deepEqual([180, -180, 540, -190, 190, 0, 359.5, -0.5].map(wrapDeg), [180, 180, 180, 170, -170, 0, -0.5, -0.5]);
   assert.throws(() => verify(cal, samples, [1, 2]), /same length/);
   assert.throws(() => verify(cal, samples, counts, { zero: 'mean' }), /options.zero must be/);
-  assert.throws(() => verify({ K: [[1, 0]], b: [0, 0] }, samples, counts), /calibration.K must be 2x2/);
+  assert.throws(() => verify({ K: [[1, 0]], b: [0, 0] }, samples, counts), /calibration\.K/);
 });
 
 test('magcal verify: errors', () => {
@@ -155,4 +161,44 @@ test('magcal verify: errors', () => {
   r = run(['verify', '--calibration', cal, csv, '--reference', 'enc', '--json']);
   assert.equal(r.status, 0, r.stderr);
   assert.equal(JSON.parse(r.stdout).coefficients, null, 'one sample determines no deviation');
+});
+
+const rig = fileURLToPath(new URL('../../tests/data/verify-rig.csv', import.meta.url));
+const rigCal = fileURLToPath(new URL('../../tests/data/verify-cal.json', import.meta.url));
+
+test('magcal verify finds the lag of an encoder that reads the true roll of t - 0.02 s, and scores the error without it', () => {
+  const r = run(['verify', '--calibration', rigCal, rig, '--reference', 'encoder', '--json']);
+  assert.equal(r.status, 0, r.stderr);
+  const doc = JSON.parse(r.stdout);
+  assert.equal(doc.lag.determined, true);
+  assert.ok(Math.abs(doc.lag.lag - 0.02) < 0.002, `lag ${doc.lag.lag}`);
+  assert.ok(doc.lag.standardError > 0 && doc.lag.standardError < 0.001);
+  assert.ok(doc.lag.removed.rmsDeg < 0.5 * doc.overall.rmsDeg, `${doc.lag.removed.rmsDeg} vs ${doc.overall.rmsDeg}`);
+  const t = run(['verify', '--calibration', rigCal, rig, '--reference', 'encoder']);
+  assert.match(t.stdout, /reference lag: 0\.020\d* \+- /);
+  // Without the time column, it says so.
+  const noTime = run(['verify', '--calibration', rigCal, rig, '--reference', 'encoder', '--time-column', 'x', '--json']);
+  assert.equal(noTime.status, 0, noTime.stderr);
+  assert.equal(JSON.parse(noTime.stdout).lag.determined, false);
+  const v = m.verify(calibrationFromJSON(readFileSync(rigCal, 'utf8')), { x: [1, 2, 3], y: [3, 2, 1] }, [0, 1, 2]);
+  assert.equal(v.lag.reason, 'no time column');
+});
+
+test('the native and the Node CLI print the same verification', { skip: !native && 'MAGCAL_NATIVE_CLI not set' }, () => {
+  for (const extra of [[], ['--zero', 'azimuth', '--bins', '36'], ['--reference-scale', '-1', '--reference-offset', '3']]) {
+    const args = ['verify', '--calibration', rigCal, rig, '--reference', 'encoder', ...extra];
+    const a = run(args), b = spawnSync(native, args, { encoding: 'utf8' });
+    assert.equal(a.status, 0, a.stderr);
+    assert.equal(b.status, 0, b.stderr);
+    assert.equal(a.stdout, b.stdout, `text of ${extra.join(' ')}`);
+    const ja = run([...args, '--json']), jb = spawnSync(native, [...args, '--json'], { encoding: 'utf8' });
+    const da = JSON.parse(ja.stdout), db = JSON.parse(jb.stdout);
+    assertClose(da, db, 1e-12, 'verification');
+    if (ja.stdout !== jb.stdout) console.log(`# JSON of ${extra.join(' ') || 'the defaults'}: the same numbers to 1e-12, not the same bytes`);
+  }
+  // Errors alike.
+  const bad = ['verify', '--calibration', rigCal, rig, '--reference', 'nothing'];
+  const a = run(bad), b = spawnSync(native, bad, { encoding: 'utf8' });
+  assert.equal(a.status, b.status);
+  assert.match(b.stderr, /no column named 'nothing' \(reference\)/);
 });

@@ -1,16 +1,16 @@
 /**
  * magcal verify: calibration + samples with a reference angle column ->
  * the calibrated roll's error against it (per azimuth, overall, a deviation
- * card and the deviation coefficients), as text or JSON. See ../verify.js.
+ * card, the deviation coefficients and the reference's lag), as the core's
+ * text report or JSON (magcal::verification_text / _json through the wasm),
+ * the same bytes as the native CLI (cli/verify.cpp).
  * @module magcal/cli/verify
  */
 import { readFileSync } from 'node:fs';
 import { beginCommand, optionValues } from './definition.js';
 import { calibrationFromJSON } from '../json.js';
-import { verify } from '../verify.js';
 import { UsageError, toColumn, toDelimiter, toDouble, toInt } from './args.js';
 import { CliError, readSamples } from './input.js';
-import { fmtF, pad } from './format.js';
 
 /** Reads a calibration document, or the calibration inside a saved session. @param {string} path */
 export function readCalibration(path) {
@@ -46,7 +46,7 @@ export async function runVerify(argv, load) {
   const v = optionValues(a), positionals = a.positional;
   if (v.calibration === undefined) throw new UsageError('option --calibration FILE.json is required');
   if (v.reference === undefined) throw new UsageError('option --reference COL is required');
-  /** @type {Parameters<typeof verify>[3]} */
+  /** @type {Record<string, any>} */
   const o = {};
   if (v['reference-scale'] !== undefined) {
     o.referenceScale = toDouble('reference-scale', v['reference-scale']);
@@ -55,65 +55,40 @@ export async function runVerify(argv, load) {
   if (v['reference-offset'] !== undefined) o.referenceOffsetDeg = toDouble('reference-offset', v['reference-offset']);
   if (v.zero !== undefined) {
     if (!['overall', 'azimuth', 'none'].includes(v.zero)) throw new UsageError(`option --zero: '${v.zero}' is not overall, azimuth or none`);
-    o.zero = /** @type {'overall' | 'azimuth' | 'none'} */ (v.zero);
+    o.zero = v.zero;
   }
   if (v.bins !== undefined) o.bins = toInt('bins', v.bins, 1, 3600);
   if (v.heading !== undefined) o.headingDeg = toDouble('heading', v.heading);
   /** @type {Record<string, string | number>} */
-  const po = { time: toColumn(v.reference) };
-  for (const k of /** @type {const} */ (['x', 'y', 'azimuth'])) if (v[k] !== undefined) po[k] = toColumn(/** @type {string} */ (v[k]));
+  const po = {};
+  for (const [k, opt] of /** @type {const} */ ([['x', 'x'], ['y', 'y'], ['azimuth', 'azimuth'], ['reference', 'reference'], ['time', 'time-column']])) {
+    const text = v[opt];
+    if (text === undefined) continue;
+    if (/^[-+]/.test(text)) throw new UsageError(`option --${opt}: '${text}' is neither a 0-based column index nor a column name`);
+    po[k] = toColumn(text);
+  }
   if (v.delimiter !== undefined) po.delimiter = toDelimiter(v.delimiter);
   const cal = readCalibration(v.calibration);
   const m = await load();
   const input = positionals[0];
-  // The reference column is read as the parser's time column: the same
-  // row gives x, y, the azimuth and the reference, or is rejected whole.
   /** @type {number[][]} */
-  const cols = [[], [], [], []];
+  const cols = [[], [], [], [], []];
+  let anyTime = false;
   const stats = await readSamples('verify', input, m, po, (b) => {
-    for (let i = 0; i < b.count; i++) cols[0].push(b.x[i]), cols[1].push(b.y[i]), cols[2].push(b.azimuthDeg[i]), cols[3].push(b.t[i]);
+    for (let i = 0; i < b.count; i++) {
+      cols[0].push(b.x[i]), cols[1].push(b.y[i]), cols[2].push(b.azimuthDeg[i]), cols[3].push(b.reference[i]), cols[4].push(b.t[i]);
+      anyTime ||= !Number.isNaN(b.t[i]);
+    }
   });
   if (stats.samples === 0) throw new CliError(`${input}: no samples read`);
-  if (cols[3].every((t) => Number.isNaN(t))) throw new CliError(`${input}: no reference column '${v.reference}' (give --reference as a header name or a 0-based index)`);
   let r;
   try {
-    r = verify(cal, { x: cols[0], y: cols[1], azimuthDeg: stats.hasAzimuth ? cols[2] : undefined }, cols[3], o);
+    const samples = { x: cols[0], y: cols[1], azimuthDeg: stats.hasAzimuth ? cols[2] : null, t: anyTime ? cols[4] : null };
+    r = m.verifyReport(cal, samples, cols[3], o, v.json ? 'json' : 'text', v.json || input !== '-' ? input : '<stdin>', String(v.reference));
   } catch (e) {
     const err = /** @type {any} */ (e);
     throw new CliError(`${input}: ${err.message} (${err.code})`);
   }
-  if (v.json) {
-    const { rollDeg, errorDeg, ...rest } = r;
-    process.stdout.write(`${JSON.stringify({ schema: 'magcal.verification', version: 1, input, reference: v.reference, ...rest }, (k, x) => (typeof x === 'number' && !Number.isFinite(x) ? null : x), 2)}\n`);
-  } else process.stdout.write(printVerification(input, String(v.reference), r));
+  process.stdout.write(r.text);
   return 0;
-}
-
-/**
- * The text report.
- * @param {string} input @param {string} reference @param {ReturnType<typeof verify>} r
- */
-export function printVerification(input, reference, r) {
-  const f = fmtF;
-  const zeroText = { overall: 'the overall mean offset removed', azimuth: "each azimuth's mean offset removed", none: 'no offset removed' }[r.zero];
-  const out = [];
-  out.push(`magcal verification of ${input === '-' ? '<stdin>' : input} against '${reference}': ${r.samples} samples, ${r.azimuths.length} azimuth${r.azimuths.length === 1 ? '' : 's'}${r.skipped ? `, ${r.skipped} skipped (not finite)` : ''}`);
-  out.push(`error = calibrated roll - reference, degrees, in (-180, 180]; rms and max with ${zeroText}`, '');
-  const row = (/** @type {string} */ name, /** @type {any} */ g) =>
-    [name.padStart(8), pad(g.count, 8), f(g.meanDeg, 4, 10), f(g.rmsDeg, 4, 9), f(g.maxDeg, 4, 9), f(g.rawRmsDeg, 4, 9)].join(' ');
-  out.push(['azimuth', 'samples', 'mean_off', 'rms', 'max', 'raw_rms'].map((h, i) => pad(h, [8, 8, 10, 9, 9, 9][i])).join(' '));
-  for (const a of r.azimuths) out.push(row(a.azimuthDeg === null ? '-' : f(a.azimuthDeg, 2), a));
-  out.push(row('overall', r.overall), '');
-  out.push(`deviation card: error by calibrated roll, ${r.card.length} bins of ${fmtF(360 / r.card.length, 1)} deg`);
-  out.push(['from', 'to', 'samples', 'mean', 'rms', 'max'].map((h, i) => pad(h, [8, 8, 8, 10, 9, 9][i])).join(' '));
-  for (const c of r.card)
-    out.push([f(c.fromDeg, 1, 8), f(c.toDeg, 1, 8), pad(c.count, 8), c.count ? f(c.meanDeg, 4, 10) : pad('-', 10), c.count ? f(c.rmsDeg, 4, 9) : pad('-', 9), c.count ? f(c.maxDeg, 4, 9) : pad('-', 9)].join(' '));
-  out.push('');
-  const c = r.coefficients;
-  if (c) {
-    out.push('deviation coefficients, error = A + B sin r + C cos r + D sin 2r + E cos 2r (r = calibrated roll):');
-    out.push(`  A ${f(c.A, 4)}  B ${f(c.B, 4)}  C ${f(c.C, 4)}  D ${f(c.D, 4)}  E ${f(c.E, 4)} deg`);
-    out.push(`  after removing the fitted deviation: ${f(r.residualRmsDeg, 4)} deg RMS`);
-  } else out.push('deviation coefficients: not determined (the rolls do not span enough of a turn)');
-  return out.join('\n') + '\n';
 }
