@@ -48,6 +48,7 @@ int run_verify(int argc, char** argv) {
     if (const magcal::Error he = magcal::check_heading(o.heading_deg, "--heading"); he.status != magcal::Status::ok)
       return cli::fail(cmd, he.message, 2);
   }
+  o.fit_correction = a.has("fit-correction");
   if (const magcal::Error e = magcal::validate(o); e.status != magcal::Status::ok) return cli::fail(cmd, e.message, 2);
   magcal::ParserOptions po;
   if (!reference->empty() && ((*reference)[0] == '-' || (*reference)[0] == '+'))

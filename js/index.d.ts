@@ -674,6 +674,8 @@ export interface VerifyOptions {
   referenceOffsetDeg?: number;
   /** Heading for a calibration with an azimuth offset (default: samples.azimuthDeg). */
   headingDeg?: number;
+  /** Fit a deviation correction (harmonics of the calibrated roll, order by held-out RMS): Verification.correction. */
+  fitCorrection?: boolean;
 }
 export interface Verification {
   /** Samples with a finite roll and reference; `skipped` the others, `referenceNotFinite` of them with a non-finite reference. */
@@ -692,6 +694,8 @@ export interface Verification {
   residualRmsDeg: number;
   /** The reference's lag behind the magnetometer: the reference at t reads the roll of t - lag. */
   lag: VerificationLag;
+  /** The deviation correction, with options.fitCorrection (else null). */
+  correction: VerificationCorrection | null;
   /** Per sample: the calibrated roll and its error (NaN where skipped). */
   rollDeg: Float64Array;
   errorDeg: Float64Array;
@@ -711,6 +715,19 @@ export interface VerificationLag {
   timeSkipped: number;
   /** The errors with the reference re-read at t + lag; null when not determined. */
   removed: VerificationStats | null;
+}
+/** correction(r) = constantDeg + sum sinDeg_k sin kr + cosDeg_k cos kr; corrected roll = roll - correction(roll). */
+export interface VerificationCorrection {
+  fitted: boolean;
+  reason: string | null;
+  /** The highest harmonic (2 to 8), the one with the smallest held-out RMS. */
+  order: number;
+  constantDeg: number;
+  terms: { k: number; sinDeg: number; cosDeg: number }[];
+  heldOut: { order: number; rmsDeg: number }[];
+  /** The errors after the correction; null when not fitted. */
+  overall: VerificationStats | null;
+  card: (VerificationStats & { fromDeg: number; toDeg: number })[];
 }
 /** An angle difference wrapped to (-180, 180] degrees. */
 export declare function wrapDeg(d: number): number;

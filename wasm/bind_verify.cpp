@@ -60,7 +60,7 @@ void members(const Verification& v, const VerifyField* f, std::size_t count, std
 
 // cal as apply()'s; x, y, reference: Float64Arrays of one length; azimuth
 // and time: the same or null; o: {referenceScale, referenceOffsetDeg, zero,
-// bins, headingDeg}; format '' (the object only), 'text' or 'json', with
+// bins, headingDeg, fitCorrection}; format '' (the object only), 'text' or 'json', with
 // the input's and the reference's names for them.
 val verify_js(val cal_in, val x_in, val y_in, val az_in, val ref_in, val time_in, val o, std::string format,
               std::string input, std::string reference) {
@@ -80,6 +80,7 @@ val verify_js(val cal_in, val x_in, val y_in, val az_in, val ref_in, val time_in
   const double bins = o["bins"].as<double>();
   opt.bins = bins >= 1 && bins <= verify_max_bins ? static_cast<int>(bins) : 0;
   opt.heading_deg = o["headingDeg"].as<double>();
+  opt.fit_correction = o["fitCorrection"].as<bool>();
   VerifySamples s;
   s.xy = xy.data();
   s.azimuth_deg = az ? az->data() : nullptr;

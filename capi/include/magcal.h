@@ -696,7 +696,9 @@ MAGCAL_API magcal_status magcal_report_field_text(const magcal_report* r, const 
  * "reference_offset_deg" (default 0), "zero" (0 the overall mean offset
  * removed, the default; 1 each azimuth's; 2 none), "bins" (deviation card
  * bins, [1, 3600], default 12), "heading_deg" (overrides azimuths_deg for an
- * azimuth offset; NaN: the azimuths). Untrusted input: any value may be NaN,
+ * azimuth offset; NaN: the azimuths), "fit_correction" (1: fit a deviation
+ * correction, harmonics of the calibrated roll whose order 2..8 has the
+ * smallest held-out RMS; fields "correction.*"). Untrusted input: any value may be NaN,
  * infinite or huge; a sample whose roll or reference is not finite is
  * skipped and counted ("skipped", "reference_not_finite"), a time stamp that
  * is not finite is left out of the lag ("lag.time_skipped"). An unknown

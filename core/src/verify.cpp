@@ -68,6 +68,10 @@ Error set_verify_option(VerifyOptions* o, const char* name, double value) {
   if (n == "reference_scale") o->reference_scale = value;
   else if (n == "reference_offset_deg") o->reference_offset_deg = value;
   else if (n == "heading_deg") o->heading_deg = value;
+  else if (n == "fit_correction") {
+    if (value != 0 && value != 1) return {Status::invalid_argument, "option fit_correction: must be 0 or 1"};
+    o->fit_correction = value != 0;
+  }
   else if (n == "bins") return whole(&o->bins);
   else if (n == "zero") {
     int z = 0;
@@ -77,7 +81,7 @@ Error set_verify_option(VerifyOptions* o, const char* name, double value) {
     o->zero = static_cast<VerifyZero>(z);
   } else {
     return {Status::invalid_argument, "no verify option named '" + n +
-                                          "' (reference_scale, reference_offset_deg, zero, bins, heading_deg)"};
+                                          "' (reference_scale, reference_offset_deg, zero, bins, heading_deg, fit_correction)"};
   }
   return {};
 }
@@ -217,7 +221,7 @@ Result<Verification> verify(const Calibration& c, const VerifySamples& in, const
   std::vector<detail::ErrorAccumulator> card(static_cast<std::size_t>(o.bins));
   detail::Mat5 ata = detail::Mat5::Zero();
   detail::Vec5 aty = detail::Vec5::Zero();
-  std::vector<double> fit_y(n, nan), zeros(sets.size(), 0);
+  std::vector<double> fit_y(n, nan), zeros(sets.size(), 0), after_zero(n, nan);
   for (std::size_t k = 0; k < sets.size(); ++k) {
     double z = 0;
     if (o.zero == VerifyZero::overall) {
@@ -232,6 +236,7 @@ Result<Verification> verify(const Calibration& c, const VerifySamples& in, const
     for (std::size_t i : sets[k]) {
       const double e = v.error_deg[i];
       const double r = wrap_deg(e - z);
+      after_zero[i] = r;
       group.add(e, r);
       overall.add(e, r);
       const double t = v.roll_deg[i] - 360 * std::floor(v.roll_deg[i] / 360);
@@ -263,6 +268,9 @@ Result<Verification> verify(const Calibration& c, const VerifySamples& in, const
       }
     v.residual_rms_deg = std::sqrt(s2 / static_cast<double>(v.samples));
   }
+
+  v.correction_asked = o.fit_correction;
+  if (o.fit_correction) v.correction = detail::fit_correction(v.roll_deg, v.error_deg, after_zero, sets, o.bins);
 
   detail::LagInput li{in, v.roll_deg, ref_deg, sets, o.zero};
   v.lag = detail::estimate_lag(li);

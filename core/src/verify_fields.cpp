@@ -30,13 +30,15 @@ VerifyValue text(const char* s, bool null_when_empty) {
 }
 
 // The statistics of one group of errors, wherever they are.
-enum Where { kOverall, kAzimuth, kCard, kRemoved };
+enum Where { kOverall, kAzimuth, kCard, kRemoved, kCorrected, kCorrectedCard };
 template <Where W>
 const ErrorStats& stats(V v, E e) {
   if constexpr (W == kOverall) return v.overall;
   else if constexpr (W == kAzimuth) return v.azimuths[e].stats;
   else if constexpr (W == kCard) return v.card[e].stats;
-  else return v.lag.removed;
+  else if constexpr (W == kRemoved) return v.lag.removed;
+  else if constexpr (W == kCorrected) return v.correction.overall;
+  else return v.correction.card[e].stats;
 }
 template <Where W> VerifyValue count_of(V v, E e) { return num(static_cast<double>(stats<W>(v, e).count)); }
 template <Where W> VerifyValue mean_of(V v, E e) { return num(stats<W>(v, e).mean_deg); }
@@ -103,6 +105,33 @@ const VerifyField kFields[] = {
     {"lag.removed", kGroup, "", "the errors with the reference re-read at t + lag; null: not determined",
      [](V v, E) { return present(v.lag.determined); }},
     MAGCAL_STATS_ROWS("lag.removed.", kRemoved),
+    {"correction", kGroup, "", "the deviation correction (--fit-correction); null when not asked",
+     [](V v, E) { return present(v.correction_asked); }},
+    {"correction.fitted", kFlag, "", "whether it was fitted", [](V v, E) { return num(v.correction.fitted ? 1 : 0); }},
+    {"correction.reason", kText, "", "why not (null when fitted)",
+     [](V v, E) { return text(v.correction.reason.c_str(), true); }},
+    {"correction.order", kCount, "", "the highest harmonic, chosen on held-out samples",
+     [](V v, E) { return num(v.correction.order); }},
+    {"correction.constant_deg", kNum, "deg", "c0", [](V v, E) { return num(v.correction.fitted ? v.correction.constant_deg : NAN); }},
+    {"correction.terms", kList, "", "a_k sin kr + b_k cos kr, k = 1..order",
+     [](V v, E) { return num(static_cast<double>(v.correction.sin_deg.size())); }},
+    {"correction.terms.k", kCount, "", "the harmonic", [](V, E e) { return num(static_cast<double>(e + 1)); }},
+    {"correction.terms.sin_deg", kNum, "deg", "a_k", [](V v, E e) { return num(v.correction.sin_deg[e]); }},
+    {"correction.terms.cos_deg", kNum, "deg", "b_k", [](V v, E e) { return num(v.correction.cos_deg[e]); }},
+    {"correction.held_out", kList, "", "the orders tried and their held-out RMS",
+     [](V v, E) { return num(static_cast<double>(v.correction.held_out_order.size())); }},
+    {"correction.held_out.order", kCount, "", "the order", [](V v, E e) { return num(v.correction.held_out_order[e]); }},
+    {"correction.held_out.rms_deg", kNum, "deg", "RMS on held-out samples (null: singular)",
+     [](V v, E e) { return num(v.correction.held_out_rms_deg[e]); }},
+    {"correction.overall", kGroup, "", "the errors after the correction; null when not fitted",
+     [](V v, E) { return present(v.correction.fitted); }},
+    MAGCAL_STATS_ROWS("correction.overall.", kCorrected),
+    {"correction.card", kList, "", "the deviation card after the correction",
+     [](V v, E) { return num(static_cast<double>(v.correction.card.size())); }},
+    {"correction.card.from_deg", kNum, "deg", "the bin's first calibrated roll",
+     [](V v, E e) { return num(v.correction.card[e].from_deg); }},
+    {"correction.card.to_deg", kNum, "deg", "the bin's end (excluded)", [](V v, E e) { return num(v.correction.card[e].to_deg); }},
+    MAGCAL_STATS_ROWS("correction.card.", kCorrectedCard),
 };
 #undef MAGCAL_STATS_ROWS
 
@@ -121,7 +150,9 @@ const VerifyField* find_verify_field(const char* name, const VerifyField** list)
       if (list)
         for (const VerifyField& g : kFields) {
           const std::size_t n = std::strlen(g.name);
-          if (g.kind == kList && std::strncmp(g.name, name, n) == 0 && name[n] == '.') *list = &g;
+          if (g.kind == kList && std::strncmp(g.name, name, n) == 0 && name[n] == '.' &&
+              (*list == nullptr || std::strlen((*list)->name) < n))
+            *list = &g;
         }
       return &f;
     }

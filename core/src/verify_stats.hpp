@@ -42,4 +42,10 @@ struct LagInput {
 };
 LagEstimate estimate_lag(const LagInput& in);
 
+// The deviation correction (verify_correction.cpp) of the errors after the
+// zero `r` (per sample, NaN where skipped) and raw `e`, in `bins` bins.
+DeviationCorrection fit_correction(const std::vector<double>& roll_deg, const std::vector<double>& e,
+                                   const std::vector<double>& r, const std::vector<std::vector<std::size_t>>& sets,
+                                   int bins);
+
 }  // namespace magcal::detail

@@ -72,6 +72,33 @@ std::string verification_text(const Verification& v, const std::string& input, c
     o += "deviation coefficients: not determined (the rolls do not span enough of a turn)\n";
   }
   o += "\n";
+  if (v.correction_asked) {
+    const DeviationCorrection& c = v.correction;
+    if (!c.fitted) {
+      o += "deviation correction: not fitted (" + c.reason + ")\n\n";
+    } else {
+      o += "deviation correction, error = C0 + sum a_k sin kr + b_k cos kr, k = 1.." + std::to_string(c.order) +
+           " (order by held-out RMS, one azimuth predicted from the others:";
+      for (std::size_t k = 0; k < c.held_out_order.size(); ++k)
+        o += std::string(k ? "," : "") + " " + std::to_string(c.held_out_order[k]) + " " + f(c.held_out_rms_deg[k], 4);
+      o += " deg):\n  C0 " + f(c.constant_deg, 4);
+      for (std::size_t k = 0; k < c.sin_deg.size(); ++k)
+        o += "  a" + std::to_string(k + 1) + " " + f(c.sin_deg[k], 4) + " b" + std::to_string(k + 1) + " " + f(c.cos_deg[k], 4);
+      o += " deg\n  corrected roll = roll - correction(roll): rms " + f(c.overall.rms_deg, 4) + ", max " +
+           f(c.overall.max_deg, 4) + " deg (before: rms " + f(v.overall.rms_deg, 4) + ", max " + f(v.overall.max_deg, 4) +
+           ")\n";
+      o += "deviation card after the correction\n";
+      o += pad("from", 8) + " " + pad("to", 8) + " " + pad("samples", 8) + " " + pad("mean", 10) + " " + pad("rms", 9) +
+           " " + pad("max", 9) + "\n";
+      for (const CardBin& b : c.card) {
+        const bool any = b.stats.count > 0;
+        o += f(b.from_deg, 1, 8) + " " + f(b.to_deg, 1, 8) + " " + pad(b.stats.count, 8) + " " +
+             (any ? f(b.stats.mean_deg, 4, 10) : pad("-", 10)) + " " + (any ? f(b.stats.rms_deg, 4, 9) : pad("-", 9)) +
+             " " + (any ? f(b.stats.max_deg, 4, 9) : pad("-", 9)) + "\n";
+      }
+      o += "\n";
+    }
+  }
   const LagEstimate& l = v.lag;
   if (l.determined) {
     o += "reference lag: " + g(l.lag) + " +- " + g(l.standard_error) +

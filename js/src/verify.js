@@ -14,7 +14,7 @@ import { limit, mergeOptions, toF64 } from './validate.js';
 /** An angle difference wrapped to (-180, 180] degrees (for display; verify() wraps in the core). @param {number} d */
 export const wrapDeg = (d) => d - 360 * Math.ceil((d - 180) / 360);
 
-const DEFAULTS = { bins: 12, zero: 'overall', referenceScale: 1, referenceOffsetDeg: 0, headingDeg: NaN };
+const DEFAULTS = { bins: 12, zero: 'overall', referenceScale: 1, referenceOffsetDeg: 0, headingDeg: NaN, fitCorrection: false };
 
 /**
  * @param {any} mod Embind module

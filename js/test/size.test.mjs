@@ -31,11 +31,13 @@ import { gzipSync } from 'node:zlib';
 // module 46,865 -> 102,816 B (verify with its text and JSON, and dlmalloc
 // for calloc); the main module 239,613 -> 240,148 B (the parser's reference
 // column; 239,613 B was already above 238,000 before this), while the
-// page's js/src/verify.js went 3,902 -> 1,247 B.
+// page's js/src/verify.js went 3,902 -> 1,247 B. Then verify's deviation
+// correction (issue 27, item 3): the module loaded on demand 102,816 ->
+// 112,100 B.
 // Budgets: the sizes when set plus about 2%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
 const MAIN_BUDGET_GZIP_BYTES = 241_000;
-const SIM_BUDGET_GZIP_BYTES = 104_900;
+const SIM_BUDGET_GZIP_BYTES = 114_400;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
 const size = (f) => {

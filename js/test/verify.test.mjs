@@ -185,7 +185,7 @@ test('magcal verify finds the lag of an encoder that reads the true roll of t - 
 });
 
 test('the native and the Node CLI print the same verification', { skip: !native && 'MAGCAL_NATIVE_CLI not set' }, () => {
-  for (const extra of [[], ['--zero', 'azimuth', '--bins', '36'], ['--reference-scale', '-1', '--reference-offset', '3']]) {
+  for (const extra of [[], ['--zero', 'azimuth', '--bins', '36'], ['--reference-scale', '-1', '--reference-offset', '3'], ['--fit-correction']]) {
     const args = ['verify', '--calibration', rigCal, rig, '--reference', 'encoder', ...extra];
     const a = run(args), b = spawnSync(native, args, { encoding: 'utf8' });
     assert.equal(a.status, 0, a.stderr);
@@ -201,4 +201,19 @@ test('the native and the Node CLI print the same verification', { skip: !native 
   const a = run(bad), b = spawnSync(native, bad, { encoding: 'utf8' });
   assert.equal(a.status, b.status);
   assert.match(b.stderr, /no column named 'nothing' \(reference\)/);
+});
+
+test('verify({fitCorrection}): a deviation of order 3 is found on held-out azimuths and removed', () => {
+  const sim = m.simulate({ seed: 43 });
+  const t = sim.truth;
+  const truthCal = { K: t.K, b: t.b, azimuthOffset: { m: t.m, n: t.n } };
+  const dev = (deg) => 0.4 * Math.sin(deg * RAD) - 0.3 * Math.cos(2 * deg * RAD) + 0.25 * Math.sin(3 * deg * RAD);
+  const flat = (fn) => Float64Array.from(sim.sets.flatMap((s) => Array.from(s.x, (_, i) => fn(s, i))));
+  const samples = { x: flat((s, i) => s.x[i]), y: flat((s, i) => s.y[i]), azimuthDeg: flat((s) => s.azimuthDeg) };
+  const v = m.verify(truthCal, samples, flat((s, i) => s.trueRollDeg[i] - dev(s.trueRollDeg[i])), { fitCorrection: true });
+  assert.equal(v.correction.fitted, true);
+  assert.ok(v.correction.order >= 3, `order ${v.correction.order}`);
+  assert.ok(Math.abs(v.correction.terms[2].sinDeg - 0.25) < 0.02, `a3 ${v.correction.terms[2].sinDeg}`);
+  assert.ok(v.correction.overall.rmsDeg < 0.15 && v.overall.rmsDeg > 0.3, `${v.overall.rmsDeg} -> ${v.correction.overall.rmsDeg}`);
+  assert.equal(m.verify(truthCal, samples, flat((s, i) => s.trueRollDeg[i])).correction, null);
 });

@@ -114,6 +114,28 @@ int main(int argc, char** argv) {
   CHECK(magcal_verification_field_text(v, "zero", text, sizeof text, &needed) == MAGCAL_OK && strcmp(text, "azimuth") == 0);
   magcal_verification_free(v);
 
+  /* The deviation correction by option: its order and card by name, the CLI's JSON bytes. */
+  const char* corr[] = {"fit_correction"};
+  const double one[] = {1};
+  CHECK(magcal_verify(cal, xy, n, az, ref, t, corr, one, 1, &v) == MAGCAL_OK);
+  CHECK(magcal_verification_field(v, "correction.fitted", 0, &x) == MAGCAL_OK && x == 1);
+  CHECK(magcal_verification_field(v, "correction.order", 0, &x) == MAGCAL_OK && x >= 2 && x <= 8);
+  CHECK(magcal_verification_field(v, "correction.card", 0, &x) == MAGCAL_OK && x == 12);
+  CHECK(magcal_verification_field(v, "correction.card.rms_deg", 11, &x) == MAGCAL_OK && x > 0);
+  CHECK(magcal_verification_field(v, "correction.terms.sin_deg", 0, &x) == MAGCAL_OK && isfinite(x));
+  CHECK(magcal_verification_report(v, 1, argv[1], "encoder", NULL, 0, &needed) == MAGCAL_OK);
+  char* cjson = malloc(needed + 1);
+  CHECK(magcal_verification_report(v, 1, argv[1], "encoder", cjson, needed + 1, &needed) == MAGCAL_OK);
+  snprintf(cmd, sizeof cmd, "'%s' verify --calibration '%s' '%s' --reference encoder --fit-correction --json", argv[3], argv[2], argv[1]);
+  p = popen(cmd, "r");
+  CHECK(p != NULL);
+  char* ccli = slurp(p, &len);
+  CHECK(pclose(p) == 0);
+  CHECK(strcmp(cjson, ccli) == 0);
+  free(cjson);
+  free(ccli);
+  magcal_verification_free(v);
+
   /* Non-finite references are counted, bad options and input named. */
   ref[3] = NAN;
   ref[4] = INFINITY;

@@ -229,3 +229,44 @@ TEST_CASE("verify: the field table reads what the struct holds, the JSON follows
   const std::string text = verification_text(v, "rig.csv", "encoder");
   CHECK(text.find("reference lag: 0.02") != std::string::npos);
 }
+
+TEST_CASE("verify: the deviation correction finds the order of a deviation on held-out samples and removes it") {
+  Rig r = rig(0, 0.3);
+  // The reference reads the true roll minus a deviation of order 3.
+  const double a1 = 0.4, b2 = -0.3, a3 = 0.25;
+  auto dev = [&](double deg) {
+    const double x = deg * M_PI / 180;
+    return a1 * std::sin(x) + b2 * std::cos(2 * x) + a3 * std::sin(3 * x);
+  };
+  for (std::size_t i = 0; i < r.ref.size(); ++i) r.ref[i] = r.true_roll[i] - dev(r.true_roll[i]);
+  VerifyOptions o;
+  o.fit_correction = true;
+  const Verification v = verify(r.cal, r.samples(), o).value;
+  const DeviationCorrection& c = v.correction;
+  REQUIRE(c.fitted);
+  MESSAGE("order ", c.order, ", rms ", v.overall.rms_deg, " -> ", c.overall.rms_deg);
+  CHECK(c.order >= 3);
+  CHECK(c.held_out_order.front() == 2);
+  CHECK(c.held_out_rms_deg[1] < 0.5 * c.held_out_rms_deg[0]);  // order 3 predicts held-out azimuths far better than 2
+  CHECK(c.sin_deg[0] == doctest::Approx(a1).epsilon(0.05));
+  CHECK(c.cos_deg[1] == doctest::Approx(b2).epsilon(0.05));
+  CHECK(c.sin_deg[2] == doctest::Approx(a3).epsilon(0.05));
+  CHECK(c.overall.rms_deg < 0.12);  // the noise of the calibrated roll is what is left
+  CHECK(v.overall.rms_deg > 0.3);
+  REQUIRE(c.card.size() == 12);
+  for (const CardBin& b : c.card) CHECK(std::abs(b.stats.mean_deg - v.overall.mean_deg) < 0.05);
+  const std::string text = verification_text(v, "rig.csv", "encoder");
+  CHECK(text.find("deviation card after the correction") != std::string::npos);
+  const std::string json = verification_json(v, "rig.csv", "encoder");
+  CHECK(json.find("\"correction\": {\n    \"fitted\": true,") != std::string::npos);
+  const VerifyField* list = nullptr;
+  REQUIRE(find_verify_field("correction.card.count", &list));
+  CHECK(std::string(list->name) == "correction.card");
+  // Not asked: null; too few samples: says so.
+  CHECK(verification_json(verify(r.cal, r.samples()).value, "-", "e").find("\"correction\": null") != std::string::npos);
+  VerifySamples s = r.samples();
+  s.count = 30;
+  const Verification few = verify(r.cal, s, o).value;
+  CHECK_FALSE(few.correction.fitted);
+  CHECK(few.correction.reason.find("too few samples") != std::string::npos);
+}

@@ -415,7 +415,8 @@ def verify(calibration, x, y, reference, azimuth_deg=None, t=None, **options):
     varies, the reference's lag behind the magnetometer. NumPy arrays (or
     sequences) in, one value per sample. Options: reference_scale (reference
     deg = scale * value + offset), reference_offset_deg, zero ('overall',
-    'azimuth', 'none'), bins, heading_deg. Returns a Verification (fields
+    'azimuth', 'none'), bins, heading_deg, fit_correction (a deviation correction:
+    fields 'correction.*'). Returns a Verification (fields
     by name, to_dict(), report())."""
     from . import _verify
     return _verify.verify(_lib, _check, lambda code, msg: _ERRORS[code](msg), calibration, x, y, reference,

@@ -70,7 +70,7 @@ class Verification:
 
 
 def verify(lib, check, invalid, calibration, x, y, reference, azimuth_deg=None, t=None, *, reference_scale=1.0,
-           reference_offset_deg=0.0, zero="overall", bins=12, heading_deg=float("nan")):
+           reference_offset_deg=0.0, zero="overall", bins=12, heading_deg=float("nan"), fit_correction=False):
     f64 = lambda a, name: np.ascontiguousarray(a, dtype=np.float64).reshape(-1)  # noqa: E731
     x, y, ref = f64(x, "x"), f64(y, "y"), f64(reference, "reference")
     az = None if azimuth_deg is None else f64(azimuth_deg, "azimuth_deg")
@@ -86,8 +86,9 @@ def verify(lib, check, invalid, calibration, x, y, reference, azimuth_deg=None, 
         raise invalid(1, f"bins must be an integer, got {bins!r}")
     xy = np.empty(2 * n)
     xy[0::2], xy[1::2] = x, y
-    names = ["reference_scale", "reference_offset_deg", "zero", "bins", "heading_deg"]
-    values = [float(reference_scale), float(reference_offset_deg), float(_ZERO[zero]), float(bins), float(heading_deg)]
+    names = ["reference_scale", "reference_offset_deg", "zero", "bins", "heading_deg", "fit_correction"]
+    values = [float(reference_scale), float(reference_offset_deg), float(_ZERO[zero]), float(bins), float(heading_deg),
+              1.0 if fit_correction else 0.0]
     c_names = (C.c_char_p * len(names))(*[s.encode() for s in names])
     c_values = (C.c_double * len(values))(*values)
     p = lambda a: None if a is None else a.ctypes.data_as(C.POINTER(C.c_double))  # noqa: E731

@@ -477,6 +477,15 @@ def test_verify_matches_the_cli_and_finds_the_lag():
     assert v.report(input=rig, reference="encoder") == text
 
 
+def test_verify_fits_a_correction():
+    _, a, cal = _rig()
+    v = magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4], azimuth_deg=a[:, 0], t=a[:, 3], fit_correction=True)
+    d = v.to_dict()["correction"]
+    assert d["fitted"] and 2 <= d["order"] <= 8 and len(d["card"]) == 12 and len(d["terms"]) == d["order"]
+    assert v.field("correction.order") == d["order"]
+    assert magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4]).to_dict()["correction"] is None
+
+
 def test_verify_says_why_and_names_bad_input():
     _, a, cal = _rig()
     v = magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4], azimuth_deg=a[:, 0], zero="azimuth", bins=36)

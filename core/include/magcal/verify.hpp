@@ -31,6 +31,7 @@ const char* verify_zero_name(VerifyZero z) noexcept;  // "overall", "azimuth", "
 bool parse_verify_zero(const char* name, VerifyZero* out) noexcept;
 
 inline constexpr int verify_max_bins = 3600;
+inline constexpr int verify_max_correction_order = 8;
 
 struct VerifyOptions {
   // reference angle (deg) = reference_scale * value + reference_offset_deg:
@@ -43,6 +44,8 @@ struct VerifyOptions {
   // The heading for a calibration with an azimuth offset; NaN: each
   // sample's azimuth (none known: no offset). Degrees, as check_heading().
   double heading_deg = std::numeric_limits<double>::quiet_NaN();
+  // Fit a deviation correction (DeviationCorrection below).
+  bool fit_correction = false;
 };
 // invalid_argument naming the option ("option bins: must be in [1, 3600], got 0").
 Error validate(const VerifyOptions& o);
@@ -109,6 +112,25 @@ struct LagEstimate {
   ErrorStats removed;
 };
 
+// A correction of the calibrated roll for the deviation that is left:
+// error(r) ~ c0 + sum_k (a_k sin kr + b_k cos kr), k = 1..order, r the
+// calibrated roll, fitted by least squares to the errors after the zero; the
+// order (2 to verify_max_correction_order) is the one with the smallest RMS
+// on held-out samples (each azimuth's samples predicted from the others'
+// fit; with one azimuth, five contiguous blocks). corrected roll = roll -
+// correction(roll).
+struct DeviationCorrection {
+  bool fitted = false;
+  std::string reason;  // why not fitted (empty when fitted)
+  int order = 0;
+  double constant_deg = 0;
+  std::vector<double> sin_deg, cos_deg;  // a_k, b_k for k = 1..order
+  std::vector<int> held_out_order;       // the orders tried
+  std::vector<double> held_out_rms_deg;  // their held-out RMS (NaN: singular)
+  ErrorStats overall;                    // the errors after the correction
+  std::vector<CardBin> card;             // the deviation card after it
+};
+
 struct Verification {
   std::size_t samples = 0;              // samples scored
   std::size_t skipped = 0;              // samples whose calibrated roll or reference is not finite
@@ -124,6 +146,8 @@ struct Verification {
   double coefficients[5] = {0, 0, 0, 0, 0};
   double residual_rms_deg = std::numeric_limits<double>::quiet_NaN();  // after removing the fitted deviation
   LagEstimate lag;
+  bool correction_asked = false;  // options.fit_correction
+  DeviationCorrection correction;
   // Per input sample: calibrated roll (-180, 180] and raw error, degrees; NaN where skipped.
   std::vector<double> roll_deg, error_deg;
 };

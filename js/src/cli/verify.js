@@ -59,6 +59,7 @@ export async function runVerify(argv, load) {
   }
   if (v.bins !== undefined) o.bins = toInt('bins', v.bins, 1, 3600);
   if (v.heading !== undefined) o.headingDeg = toDouble('heading', v.heading);
+  if (v['fit-correction']) o.fitCorrection = true;
   /** @type {Record<string, string | number>} */
   const po = {};
   for (const [k, opt] of /** @type {const} */ ([['x', 'x'], ['y', 'y'], ['azimuth', 'azimuth'], ['reference', 'reference'], ['time', 'time-column']])) {
