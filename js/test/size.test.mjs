@@ -29,10 +29,16 @@ import { gzipSync } from 'node:zlib';
 // held-out check, the residuals' correlation, the tracker's gate and their
 // report fields: main 233,480 -> 240,561 B; the turn splitter's partition,
 // ISO 8601 time stamps and the unselected line count: MAIN_MEASURED B.
+// Issue 27: verify() moved from pure JS into the core. In the main module it
+// cost 26.6 KB (-O3), so it went to the module loaded on demand: simulator
+// module 46,865 -> 102,816 B (verify with its text and JSON, and dlmalloc
+// for calloc), the main module +535 B (the parser's reference column),
+// while the page's js/src/verify.js went 3,902 -> 1,247 B. Then verify's
+// deviation correction: the module loaded on demand 102,816 -> 112,100 B.
 // Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
 const MAIN_BUDGET_GZIP_BYTES = 250_000;
-const SIM_BUDGET_GZIP_BYTES = 47_300;
+const SIM_BUDGET_GZIP_BYTES = 114_400;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
 const size = (f) => {
