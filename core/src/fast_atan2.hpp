@@ -80,4 +80,13 @@ inline double fast_atan2(double y, double x) {
   return (x != x || y != y) ? x + y : r;
 }
 
+// The step from angle `from` to angle `to` (radians, both in [-pi, pi]),
+// taken the short way round: in [-pi, pi].
+inline double angle_step(double from, double to) {
+  double d = to - from;
+  if (d > M_PI) d -= 2 * M_PI;
+  if (d < -M_PI) d += 2 * M_PI;
+  return d;
+}
+
 }  // namespace magcal::detail

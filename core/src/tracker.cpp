@@ -51,10 +51,7 @@ void RollTracker::reset() {
 double RollTracker::watch_fixed_roll(const Vec2& h) {
   const double a = detail::fast_atan2(h.y(), h.x());
   if (have_fixed_) {
-    double d = a - fixed_angle_;
-    if (d > M_PI) d -= 2 * M_PI;
-    if (d < -M_PI) d += 2 * M_PI;
-    fixed_sweep_ += d;
+    fixed_sweep_ += detail::angle_step(fixed_angle_, a);
   }
   fixed_angle_ = a, have_fixed_ = true;
   if (std::abs(fixed_sweep_) >= kRecentreAfterDeg * M_PI / 180) recentring_ = true;
@@ -86,9 +83,7 @@ double RollTracker::push_window(const Vec2& h) {
   const Vec2 c = h - offset_;
   const double a = detail::fast_atan2(c.y(), c.x());
   if (have_last_) {
-    double d = a - last_angle_;
-    if (d > M_PI) d -= 2 * M_PI;
-    if (d < -M_PI) d += 2 * M_PI;
+    const double d = detail::angle_step(last_angle_, a);
     total_sweep_ += d;
     since_refit_ += std::abs(d);
   }

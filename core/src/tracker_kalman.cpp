@@ -58,9 +58,7 @@ double RollTracker::push_kalman(const Vec2& h) {
   double x0[kN], P0[kN][kN];
   std::memcpy(x0, x_, sizeof x0);
   std::memcpy(P0, P_, sizeof P0);
-  double d = kalman_angle(h) - last_angle_;
-  if (d > M_PI) d -= 2 * M_PI;
-  if (d < -M_PI) d += 2 * M_PI;
+  const double d = detail::angle_step(last_angle_, kalman_angle(h));
   // Time is the net roll, released once it stands out of the angle's
   // noise: a carrier standing still jitters by about sigma / r a sample,
   // which counted as roll would loosen the filter turn after turn while

@@ -22,11 +22,13 @@ import numpy as np
 
 from . import _abi, _parse
 from ._parse import SampleSets
+from ._handle import _Handle
 
 __all__ = ["verify", "Verification", "calibrate", "calibrate_many", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker",
            "MagcalError", "STATUS_NAMES", "version", "set_worker_threads"]
 
 _lib = _abi.load()
+_Handle._lib = _lib
 STATUS_NAMES = _abi.STATUS_NAMES
 
 
@@ -205,26 +207,6 @@ def _report_text(report, name):
     buf = C.create_string_buffer(need.value)
     _check(_lib.magcal_report_field_text(report, name.encode(), 0, 0, buf, need.value, C.byref(need)))
     return buf.value.decode()
-
-
-class _Handle:
-    """Owns one library handle: close(), `with`, or the garbage collector frees it."""
-
-    _h = C.c_void_p()
-    _free = None  # the magcal_*_free function's name
-
-    def close(self):
-        if self._h:
-            getattr(_lib, self._free)(self._h)
-            self._h = C.c_void_p()
-
-    __del__ = close
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
 
 class Calibration(_Handle):

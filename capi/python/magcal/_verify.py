@@ -6,14 +6,18 @@ import json
 
 import numpy as np
 
+from ._handle import _Handle
+
 # The header's pinned numbers of the "zero" option.
 _ZERO = {"overall": 0, "azimuth": 1, "none": 2}
 
 
-class Verification:
+class Verification(_Handle):
     """The result: fields by their dotted names (field(), text()), the full
     document as the CLI's JSON (to_dict()), the text report (report()), and
     per sample roll_deg and error_deg (NumPy arrays, NaN where skipped)."""
+
+    _free = "magcal_verification_free"
 
     def __init__(self, lib, check, handle):
         self._lib, self._check, self._h = lib, check, C.c_void_p(handle)
@@ -55,18 +59,6 @@ class Verification:
         """(lag, standard error) in the time stamps' unit, or None when not determined (see text("lag.reason"))."""
         return (self.field("lag.lag"), self.field("lag.standard_error")) if self.field("lag.determined") else None
 
-    def close(self):
-        if self._h:
-            self._lib.magcal_verification_free(self._h)
-            self._h = C.c_void_p()
-
-    __del__ = close
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
 
 def verify(lib, check, invalid, calibration, x, y, reference, azimuth_deg=None, t=None, *, reference_scale=1.0,
