@@ -28,7 +28,8 @@ import { gzipSync } from 'node:zlib';
 // skew) and their range checks: 46,327 B; the centre-drift model's
 // held-out check, the residuals' correlation, the tracker's gate and their
 // report fields: main 233,480 -> 240,561 B; the turn splitter's partition,
-// ISO 8601 time stamps and the unselected line count: MAIN_MEASURED B.
+// ISO 8601 time stamps, the unselected line count and the
+// parser's reference column: main 248,744 B (Node's zlib).
 // Issue 27: verify() moved from pure JS into the core. In the main module it
 // cost 26.6 KB (-O3), so it went to the module loaded on demand: simulator
 // module 46,865 -> 102,816 B (verify with its text and JSON, and dlmalloc
