@@ -13,6 +13,7 @@
 #include <cstring>
 #include <ctime>
 #include <exception>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <new>
@@ -36,6 +37,15 @@
 #include "sha256.hpp"
 
 namespace {
+
+// The same place on disk: the same existing file, or the same path once
+// made absolute and normal (an output that does not exist yet).
+bool same_place(const std::string& a, const std::string& b) {
+  if (cli::same_file(a, b)) return true;
+  std::error_code ea, eb;
+  const auto pa = std::filesystem::weakly_canonical(a, ea), pb = std::filesystem::weakly_canonical(b, eb);
+  return !ea && !eb && pa == pb;
+}
 
 constexpr char cmd[] = "batch";  // the command, in its messages
 // Exit status when the run completed but a unit failed or graded low.
@@ -297,6 +307,23 @@ int run_batch(int argc, char** argv) {
   if (!fixed_time_from(a, &ctx.fixed_time, &err)) return cli::fail(cmd, err, 2);
   if (ctx.force && !a.value("out-dir")) return cli::fail(cmd, "option --force needs --out-dir (it is what is reused)", 2);
 
+  // The run's outputs: named, apart from each other and from the manifest
+  // (a summary written over the manifest, or two outputs over each other,
+  // would lose what was there without a word).
+  const char* const kOutputs[] = {"summary", "summary-jsonl", "db"};
+  for (std::size_t i = 0; i < std::size(kOutputs); ++i) {
+    const std::string* path = a.value(kOutputs[i]);
+    if (!path) continue;
+    if (path->empty()) return cli::fail(cmd, std::string("option --") + kOutputs[i] + ": the path is empty", 2);
+    if (const std::string* m = a.value("manifest"); m && same_place(*m, *path))
+      return cli::fail(cmd, std::string("option --") + kOutputs[i] + ": " + *path + " is the --manifest file", 2);
+    for (std::size_t j = 0; j < i; ++j)
+      if (const std::string* other = a.value(kOutputs[j]); other && same_place(*other, *path))
+        return cli::fail(cmd, std::string("option --") + kOutputs[i] + ": " + *path + " is also the --" + kOutputs[j] +
+                                  " file",
+                         2);
+  }
+
   // The units, in the order of the manifest, then the operands.
   std::vector<cli::BatchUnit> units;
   if (const std::string* m = a.value("manifest"))
@@ -319,6 +346,15 @@ int run_batch(int argc, char** argv) {
   }
   if (units.empty()) return cli::fail(cmd, "no units: name capture files or folders, or give --manifest FILE.csv", 2);
   if (!cli::check_unique_units(units, &err)) return cli::fail(cmd, err, 2);
+  // Nor may an output be a unit's calibration document in --out-dir.
+  if (const std::string* dir = a.value("out-dir"))
+    for (const char* output : kOutputs)
+      if (const std::string* path = a.value(output))
+        for (const cli::BatchUnit& u : units)
+          if (same_place(*dir + "/" + u.unit + ".json", *path))
+            return cli::fail(cmd, std::string("option --") + output + ": " + *path + " is unit " + u.unit +
+                                      "'s calibration in --out-dir",
+                             2);
 
   // Every unit's options are read before any is calibrated: a mistyped
   // option in row 900 stops the run at the start, not after an hour.

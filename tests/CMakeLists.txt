@@ -90,7 +90,7 @@ if(TARGET magcal_cli AND MAGCAL_REAL_PYTHON)
   if(magcal_no_numpy EQUAL 0)
     add_test(NAME real_data.benchmark
       COMMAND ${MAGCAL_REAL_PYTHON} ${PROJECT_SOURCE_DIR}/eval/real/benchmark.py --cli $<TARGET_FILE:magcal_cli> --fast --check)
-    set_tests_properties(real_data.benchmark PROPERTIES TIMEOUT 300 LABELS real-data)
+    set_tests_properties(real_data.benchmark PROPERTIES TIMEOUT 300)
   else()
     message(STATUS "real_data.benchmark not run: /usr/bin/python3 lacks numpy")
   endif()
@@ -114,3 +114,18 @@ if(TARGET magcal_cli AND MAGCAL_BATCH_PYTHON)
     endif()
   endforeach()
 endif()
+
+# Tiers (docs/testing.md): unit (the inner loop, scripts/check.sh), slow
+# (evaluations and end-to-end batches), real-data (recordings by other
+# people), consumer (programs built against the installed library).
+get_property(magcal_tests DIRECTORY PROPERTY TESTS)
+foreach(t IN LISTS magcal_tests)
+  if(t MATCHES "^real_data\\.")
+    set(tier real-data)
+  elseif(t MATCHES "^cli\\.(evaluate|batch)" OR t MATCHES "^core\\.(evaluation|quality|prediction|centre_model|systematic)$")
+    set(tier slow)
+  else()
+    set(tier unit)
+  endif()
+  set_property(TEST ${t} APPEND PROPERTY LABELS ${tier})
+endforeach()

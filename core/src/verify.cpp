@@ -44,8 +44,9 @@ Error validate(const VerifyOptions& o) {
     std::snprintf(b, sizeof b, "option reference_scale: must be a finite non-zero number, got %g", o.reference_scale);
     return bad(b);
   }
-  if (!std::isfinite(o.reference_offset_deg)) {
-    std::snprintf(b, sizeof b, "option reference_offset_deg: must be finite, got %g", o.reference_offset_deg);
+  if (!(std::abs(o.reference_offset_deg) <= limits::max_abs_angle_deg)) {
+    std::snprintf(b, sizeof b, "option reference_offset_deg: must be within +-%g deg, got %g", limits::max_abs_angle_deg,
+                  o.reference_offset_deg);
     return bad(b);
   }
   const int z = static_cast<int>(o.zero);
@@ -186,9 +187,12 @@ Result<Verification> verify(const Calibration& c, const VerifySamples& in, const
   std::size_t unknown_set = SIZE_MAX;
   detail::ErrorAccumulator all;
   for (std::size_t i = 0; i < n; ++i) {
-    const double ref = o.reference_scale * in.reference[i] + o.reference_offset_deg;
+    // Past +-max_abs_angle_deg the wrap to (-180, 180] keeps no digit of
+    // the angle (1e308 wraps to exactly 0, a perfect score): such a
+    // reference is not a reading, like a non-finite one.
+    double ref = o.reference_scale * in.reference[i] + o.reference_offset_deg;
+    if (!(std::abs(ref) <= limits::max_abs_angle_deg)) ref = nan, ++v.reference_not_finite;
     const double e = wrap_deg(v.roll_deg[i] - ref);
-    if (!std::isfinite(ref)) ++v.reference_not_finite;
     if (!std::isfinite(e) || !std::isfinite(ref)) {
       ++v.skipped;
       v.roll_deg[i] = nan;

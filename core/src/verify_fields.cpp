@@ -63,7 +63,7 @@ const VerifyField kFields[] = {
     {"samples", kCount, "samples", "samples scored", [](V v, E) { return num(static_cast<double>(v.samples)); }},
     {"skipped", kCount, "samples", "samples whose calibrated roll or reference is not finite",
      [](V v, E) { return num(static_cast<double>(v.skipped)); }},
-    {"reference_not_finite", kCount, "samples", "of skipped: the reference is not finite",
+    {"reference_not_finite", kCount, "samples", "of skipped: the reference angle is not finite or beyond +-1e6 deg",
      [](V v, E) { return num(static_cast<double>(v.reference_not_finite)); }},
     {"zero", kText, "", "offset removed before RMS and max: overall, azimuth or none",
      [](V v, E) { return text(verify_zero_name(v.zero), false); }},

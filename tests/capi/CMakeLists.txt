@@ -163,3 +163,14 @@ endforeach()
 add_test(NAME capi.abi_old_header
          COMMAND ${CMAKE_COMMAND} -DOLD=$<TARGET_FILE:test_capi_abi_v0_2> -DNEW=$<TARGET_FILE:test_capi_abi_current>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/abi/compare.cmake)
+
+# Tiers (docs/testing.md): programs built or installed against the library
+# are consumer; the rest unit.
+get_property(magcal_capi_tests DIRECTORY PROPERTY TESTS)
+foreach(t IN LISTS magcal_capi_tests)
+  if(t MATCHES "^capi\\.(consumer|pkgconfig|subproject_defaults|python_package|python_example|python_example_csv|example_c|example_cpp|example_c_track|abi_old_header)$")
+    set_property(TEST ${t} APPEND PROPERTY LABELS consumer)
+  else()
+    set_property(TEST ${t} APPEND PROPERTY LABELS unit)
+  endif()
+endforeach()

@@ -134,7 +134,7 @@ struct DeviationCorrection {
 struct Verification {
   std::size_t samples = 0;              // samples scored
   std::size_t skipped = 0;              // samples whose calibrated roll or reference is not finite
-  std::size_t reference_not_finite = 0;  // of skipped: a reference (after the scale) not finite
+  std::size_t reference_not_finite = 0;  // of skipped: a reference angle (after scale and offset) not finite or past +-limits::max_abs_angle_deg
   VerifyZero zero = VerifyZero::overall;
   ErrorStats overall;
   std::vector<AzimuthCheck> azimuths;  // in order of first appearance
