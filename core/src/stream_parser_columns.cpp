@@ -55,6 +55,12 @@ bool StreamParser::resolve_header(Layout& l) {
   defaults(opt_.x, &l.x, kXNames, std::size(kXNames));
   defaults(opt_.y, &l.y, kYNames, std::size(kYNames));
   defaults(opt_.azimuth, &l.az, kAzimuthNames, std::size(kAzimuthNames));
+  // "az" beside "ax" and "ay" is an accelerometer's z, not an azimuth (an
+  // IMU log's ax,ay,az,mx,my,mz): taken for one, every sample's g reading
+  // became its heading.
+  if (!opt_.azimuth.set() && l.az >= 0 && detail::equal_ignoring_case(l.names[std::size_t(l.az)], "az", 2) &&
+      find_name(l.names, {"ax"}) >= 0 && find_name(l.names, {"ay"}) >= 0)
+    l.az = -1;
   defaults(opt_.time, &l.t, kTimeNames, std::size(kTimeNames));
   if (l.x < 0 || l.y < 0) {
     reject(Status::parse_error, "neither numbers nor a header with x and y columns (a device banner?): '" +

@@ -381,3 +381,22 @@ TEST_CASE("header-less lines of 4 or more numbers: one error naming the columns 
   o.x.index = 2, o.y.index = 3;
   CHECK(parse_all(text, o).size() == 20);
 }
+
+TEST_CASE("an IMU log's az (accelerometer z beside ax and ay) is not taken for the azimuth") {
+  StreamParser p;
+  const auto s = parse_all("ax,ay,az,mx,my,mz\n-0.09,0.14,-1.02,-0.13,0.27,-0.17\n0.01,0.02,-0.99,-0.12,0.28,-0.16\n", {}, &p);
+  REQUIRE(s.size() == 2);
+  CHECK_FALSE(p.has_azimuth());
+  CHECK(s[0].x == doctest::Approx(-0.13));
+  CHECK(std::isnan(s[0].azimuth_deg));
+  // A lone az column is still the azimuth, and an explicit choice is kept.
+  StreamParser q;
+  const auto t = parse_all("az,mx,my\n90,1,2\n", {}, &q);
+  CHECK(q.has_azimuth());
+  CHECK(t[0].azimuth_deg == 90);
+  ParserOptions o;
+  o.azimuth.name = "az";
+  StreamParser r(o);
+  const auto u = parse_all("ax,ay,az,mx,my\n0,0,45,1,2\n", o, &r);
+  CHECK(u[0].azimuth_deg == 45);
+}
