@@ -24,12 +24,22 @@ while IFS= read -r f; do
   case " ${bins[*]} " in *" $f "*) ;; *) bins+=("$f") ;; esac
 done < <(find "$build" -type f -name 'test_capi_*' -perm -u+x ! -name '*.*' | sort)
 
+# The arguments a test takes (as tests/capi/CMakeLists.txt gives them).
+root=$(cd "$(dirname "$0")/.." && pwd)
+args_of() {
+  case "$1" in
+    test_capi_verify) echo "$root/tests/data/verify-rig.csv $root/tests/data/verify-cal.json $(cd "$build" && pwd)/bin/magcal" ;;
+    *) echo "" ;;
+  esac
+}
+
 fail=0
 for f in "${bins[@]}"; do
   log=$(mktemp)
   # The tests run from their folder, like ctest does.
+  read -r -a args <<<"$(args_of "$(basename "$f")")"
   if (cd "$(dirname "$f")" && valgrind --error-exitcode=1 --leak-check=full \
-        --errors-for-leak-kinds=definite,indirect --track-origins=yes -q "./$(basename "$f")") >"$log" 2>&1; then
+        --errors-for-leak-kinds=definite,indirect --track-origins=yes -q "./$(basename "$f")" ${args[@]+"${args[@]}"}) >"$log" 2>&1; then
     echo "valgrind: $(basename "$f"): clean ($(tail -n 1 "$log"))"
   else
     echo "valgrind: $(basename "$f"): FAILED" >&2
