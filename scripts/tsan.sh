@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ThreadSanitizer on the calibration's worker threads (core/src/parallel.cpp)
+# ThreadSanitizer on the calibration's worker threads (core/src/util/parallel.cpp)
 # and on magcal batch's pool of units (cli/batch.cpp): builds the core, the
 # thread tests and the CLI with -fsanitize=thread in build-tsan/ and runs them. Not part of scripts/test-all.sh (it adds a full build of the
 # core, about 4 minutes on 2 cores); run it after changing parallel code.

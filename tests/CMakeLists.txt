@@ -15,9 +15,9 @@ foreach(t ${MAGCAL_CORE_TESTS})
     MAGCAL_REAL_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data/real")
   add_test(NAME core.${t} COMMAND test_${t})
 endforeach()
-# The joint fit's block solve is tested directly (core/src/internal.hpp).
+# The joint fit's block solve is tested directly (core/src/joint/joint_fit.hpp).
 target_include_directories(test_joint_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
-# fast_atan2 is internal to the core (core/src/fast_atan2.hpp).
+# fast_atan2 is internal to the core (core/src/util/fast_atan2.hpp).
 target_include_directories(test_atan2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/capi/CMakeLists.txt AND NOT EMSCRIPTEN)
@@ -113,6 +113,12 @@ if(TARGET magcal_cli AND MAGCAL_BATCH_PYTHON)
       set_tests_properties(cli.batch.${case} PROPERTIES FIXTURES_REQUIRED magcal_batch_units)
     endif()
   endforeach()
+endif()
+
+# The core's stage folders include each other without a cycle, and the
+# public headers include no private one (docs/architecture.md, "Layers").
+if(MAGCAL_BATCH_PYTHON)
+  add_test(NAME core.include_layers COMMAND ${MAGCAL_BATCH_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/include-layers.py)
 endif()
 
 # Tiers (docs/testing.md): unit (the inner loop, scripts/check.sh), slow

@@ -1,5 +1,5 @@
 // The core's option and report tables (src/generated/description.js, written
-// by the wasm build from core/src/option_table.cpp and report_fields.cpp)
+// by the wasm build from core/src/tables/option_table.cpp and report_fields.cpp)
 // against what is written by hand beside them: the TypeScript types and the
 // JSON schema document must name exactly the fields and values the core
 // describes, and the JS JSON writer must write exactly the core's keys.

@@ -91,7 +91,7 @@ test('live: the native CLI gives the same JSON', { skip: !native && 'MAGCAL_NATI
   t.diagnostic(`largest scaled relative difference over all cases ${worst.toExponential(2)}`);
 });
 
-// The simulator takes its sin, cos and log from core/src/portable_math.hpp
+// The simulator takes its sin, cos and log from core/src/util/portable_math.hpp
 // (no libm: glibc's and musl's differ in the last place), so a capture is
 // the same bytes natively and in wasm, unquantised %.17g values included.
 test('live: the native and the JS simulate write the same CSV, byte for byte', { skip: !native && 'MAGCAL_NATIVE_CLI not set' }, () => {

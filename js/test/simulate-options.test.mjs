@@ -1,7 +1,7 @@
 // The simulator's systematic departures (coloured noise, wobble, pauses,
 // distortion, temperature drift, x/y skew) through the JS API and the Node
 // CLI: the same options and ranges as the native CLI (cli/commands.json,
-// core/src/simulator.cpp); byte parity with the native CLI is in
+// core/src/sim/simulator.cpp); byte parity with the native CLI is in
 // parity.test.mjs.
 import test from 'node:test';
 import assert from 'node:assert/strict';

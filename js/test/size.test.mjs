@@ -22,7 +22,7 @@ import { gzipSync } from 'node:zlib';
 // centre-drift refit and their shared dense solver) added 39 KB of code:
 // main 218,313 -> 233,480 B, simulator (the report tables of describe())
 // 46,805 -> 47,595 B (docs/performance.md, "The centre models"); then the
-// simulator's draws left libm (core/src/portable_math.hpp): 43,679 B.
+// simulator's draws left libm (core/src/util/portable_math.hpp): 43,679 B.
 // Issue 26: the simulator's six departures from the calibration's model
 // (coloured noise, wobble, pauses, distortion, temperature drift, x/y
 // skew) and their range checks: 46,327 B; the centre-drift model's

@@ -1,4 +1,4 @@
-// detail::fast_atan2 (core/src/fast_atan2.hpp): its stated error bound
+// detail::fast_atan2 (core/src/util/fast_atan2.hpp): its stated error bound
 // against std::atan2 over tens of millions of points, its special values,
 // and apply's vectorised loop giving the same bits as the scalar function
 // and as the wasm build (js/test/apply-bits.test.mjs checks the same hash).
@@ -13,7 +13,7 @@
 #include <random>
 #include <vector>
 
-#include "fast_atan2.hpp"
+#include "util/fast_atan2.hpp"
 #include "magcal/apply.hpp"
 #include "magcal/tracker.hpp"
 

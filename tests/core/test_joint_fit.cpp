@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "helpers.hpp"
-#include "internal.hpp"
+#include "joint/joint_fit.hpp"
 
 using namespace magcal;
 using detail::JointSystem;

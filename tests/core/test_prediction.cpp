@@ -1,6 +1,6 @@
 // The predicted roll error, the grade that follows it, the bias model chosen
-// by expected error and K's frame rotation (core/src/prediction.cpp,
-// core/src/diagnostics.cpp).
+// by expected error and K's frame rotation (core/src/calibrate/prediction.cpp,
+// core/src/calibrate/diagnostics.cpp).
 #include <doctest/doctest.h>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // Issue 18's targets where they run quickly: the prediction's ratio on the
-// scenarios it missed (core/src/prediction.cpp), the default against the
+// scenarios it missed (core/src/calibrate/prediction.cpp), the default against the
 // best the data allow, and the default against an algebraic fit on short
 // noisy arcs with coloured, quantised noise (simulated, and real half-turns).
 #include <doctest/doctest.h>

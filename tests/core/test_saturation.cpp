@@ -1,4 +1,4 @@
-// Clipped-sample detection (core/src/saturation.cpp): a plateau at a rail is
+// Clipped-sample detection (core/src/fit/saturation.cpp): a plateau at a rail is
 // caught, a quantised curve's natural extreme is not.
 #include <doctest/doctest.h>
 

@@ -74,7 +74,7 @@ inline constexpr std::size_t max_tracker_window = std::size_t(1) << 24;
 inline constexpr std::size_t min_smooth_samples = 64;
 inline constexpr std::size_t max_smooth_samples = std::size_t(1) << 20;
 
-// Clipped-sample detection without explicit ADC limits (core/src/saturation.cpp):
+// Clipped-sample detection without explicit ADC limits (core/src/fit/saturation.cpp):
 // a candidate plateau holds at least this many samples (and 1% of the set)
 // at a channel's extreme value, with a run of this many in a row; it counts
 // as clipped when the ellipse fitted to the other samples reaches past it by
@@ -83,7 +83,7 @@ inline constexpr std::size_t saturation_min_samples = 5;
 inline constexpr std::size_t saturation_min_run = 3;
 inline constexpr double saturation_margin_sigma = 3.0;
 
-// The grade (core/src/diagnostics.cpp) follows the predicted roll error RMS
+// The grade (core/src/calibrate/diagnostics.cpp) follows the predicted roll error RMS
 // on new turns, degrees: A up to the first bound, B up to the second, C, D,
 // and E beyond the last. A share of rejected input lines beyond these caps
 // the grade at B, D and E (the prediction trusts the accepted lines), and

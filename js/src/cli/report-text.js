@@ -1,6 +1,6 @@
 /**
  * The text report of `magcal calibrate`: a title naming the input, then the
- * core's report text (`report.text`, core/src/report_text.cpp), the same
+ * core's report text (`report.text`, core/src/report/report_text.cpp), the same
  * bytes the native CLI prints.
  * @module magcal/cli/report-text
  */
