@@ -57,7 +57,7 @@ install(TARGETS magcal_shared magcal_static EXPORT magcalTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT capi
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT capi
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT capi)
-install(FILES include/magcal.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT capi)
+install(FILES include/magcal.h include/magcal_compat_0_2.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT capi)
 set(MAGCAL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/magcal)
 install(EXPORT magcalTargets NAMESPACE magcal:: DESTINATION ${MAGCAL_CMAKE_DIR} COMPONENT capi)
 configure_package_config_file(cmake/magcalConfig.cmake.in

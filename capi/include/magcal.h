@@ -106,122 +106,135 @@ enum { MAGCAL_K_SYMMETRIC = 0, MAGCAL_K_DOCUMENT = 1 };
 enum { MAGCAL_RADIUS_MEAN = 0, MAGCAL_RADIUS_UNIT = 1, MAGCAL_RADIUS_REFERENCE = 2 };
 enum { MAGCAL_BIAS_MEAN = 0, MAGCAL_BIAS_HARMONIC = 1, MAGCAL_BIAS_AUTOMATIC = 2 };
 
-/* Mirrors magcal::CalibrationOptions as of 0.2, frozen (the ABI rule
- * below): options added later are set by parameter (magcal_calibrate_with).
- * Ranges: magcal_param_bounds, docs/calibration-json.md. */
-typedef struct magcal_calibration_options {
-  int method;               /* MAGCAL_METHOD_* */
-  int fit;                  /* MAGCAL_FIT_*: per-azimuth estimator */
-  int k_form;               /* MAGCAL_K_* */
-  int radius;               /* MAGCAL_RADIUS_* */
-  double reference_radius;  /* used with MAGCAL_RADIUS_REFERENCE; > 0 */
-  int bias;                 /* MAGCAL_BIAS_* */
-  double min_coverage_deg;  /* [0, 360] */
-  int reject_outliers;      /* boolean */
-  double outlier_sigma;     /* > 0, robust sigmas */
-  int exclude_saturated;    /* boolean */
-  double saturation_low;    /* explicit ADC limits when low < high, else auto */
-  double saturation_high;
-  int max_iterations;       /* 1..10000 */
-  int compute_uncertainty;  /* boolean */
-} magcal_calibration_options;
 
-/* The library's recommended defaults (joint fit, symmetric K). */
-MAGCAL_API magcal_calibration_options magcal_calibration_default_options(void);
-/* The source document's configuration: MSE translation, least squares,
- * document K form, the ellipse's own radius, b = mean. */
-MAGCAL_API magcal_calibration_options magcal_document_options(void);
-/* MAGCAL_INVALID_ARGUMENT naming the first option out of range. */
-MAGCAL_API magcal_status magcal_validate_options(const magcal_calibration_options* options);
+/* ---- options by parameter, report fields by name: the ABI that grows -----
+ * The ABI rule. From 0.3 on, no struct in this header changes its layout and
+ * no function changes its signature; what grows, grows by number or by name:
+ * - an option added later gets a new MAGCAL_PARAM_* number (pinned, never
+ *   reused), set and read on an opaque magcal_options handle, its bounds
+ *   queryable with magcal_param_bounds;
+ * - a report field added later is read by its JSON name with
+ *   magcal_report_field (the names are docs/calibration-json.md's).
+ * So a program built against an older header keeps working against a newer
+ * library (a test builds a consumer against the 0.2 header and runs it
+ * against this one), and an unknown parameter or field is a
+ * MAGCAL_INVALID_ARGUMENT naming it, never a misread struct. The option
+ * structs of 0.2 (magcal_compat_0_2.h) stay for existing callers, frozen: options added after 0.2 are reachable only
+ * by parameter. A dlopen user (Python's ctypes, say) needs no struct at all:
+ * every call below takes handles, numbers and strings.
+ *
+ * The parameters are the core's option table (magcal/option_table.hpp); the
+ * numbers below equal its ids (a test checks every one). */
+typedef struct magcal_options magcal_options;
+
+/* Presets for magcal_options_create. */
+enum {
+  MAGCAL_OPTIONS_DEFAULT = 0,   /* calibration: the library's defaults */
+  MAGCAL_OPTIONS_DOCUMENT = 1,  /* calibration: the document's configuration */
+  MAGCAL_OPTIONS_TRACKER = 2    /* the run-time tracker's defaults */
+};
+
+/* Calibration parameters (MAGCAL_OPTIONS_DEFAULT or _DOCUMENT handles). */
+enum {
+  MAGCAL_PARAM_METHOD = 100,            /* MAGCAL_METHOD_* */
+  MAGCAL_PARAM_FIT = 101,               /* MAGCAL_FIT_* */
+  MAGCAL_PARAM_K_FORM = 102,            /* MAGCAL_K_* */
+  MAGCAL_PARAM_RADIUS = 103,            /* MAGCAL_RADIUS_* */
+  MAGCAL_PARAM_REFERENCE_RADIUS = 104,  /* input units, checked only with MAGCAL_RADIUS_REFERENCE */
+  MAGCAL_PARAM_BIAS = 105,              /* MAGCAL_BIAS_* */
+  MAGCAL_PARAM_MIN_COVERAGE_DEG = 106,
+  MAGCAL_PARAM_REJECT_OUTLIERS = 107,   /* 0 or 1 */
+  MAGCAL_PARAM_OUTLIER_SIGMA = 108,
+  MAGCAL_PARAM_EXCLUDE_SATURATED = 109, /* 0 or 1 */
+  MAGCAL_PARAM_SATURATION_LOW = 110,
+  MAGCAL_PARAM_SATURATION_HIGH = 111,
+  MAGCAL_PARAM_MAX_ITERATIONS = 112,
+  MAGCAL_PARAM_COMPUTE_UNCERTAINTY = 113, /* 0 or 1 */
+  MAGCAL_PARAM_OFFSET_MODEL = 114,        /* 0 or 1: joint, test the azimuth-offset model (default 1) */
+  MAGCAL_PARAM_CENTRE_DRIFT = 115         /* 0 or 1: joint, test centres drifting during a set (default 1) */
+};
+
+/* Tracker parameters (MAGCAL_OPTIONS_TRACKER handles). */
+enum {
+  MAGCAL_PARAM_TRACKER_METHOD = 200,    /* magcal_tracker_method */
+  MAGCAL_PARAM_DRIFT_PER_TURN = 201,
+  MAGCAL_PARAM_NOISE = 202,
+  MAGCAL_PARAM_GATE_SIGMA = 203,
+  MAGCAL_PARAM_MAX_WINDOW = 204,
+  MAGCAL_PARAM_REFIT_SWEEP_DEG = 205,
+  MAGCAL_PARAM_MIN_ARC_DEG = 206,
+  MAGCAL_PARAM_SMOOTHING = 207,
+  MAGCAL_PARAM_WINDOW_DEG = 208,
+  MAGCAL_PARAM_PREDICT_DRIFT = 209,     /* 0 or 1 */
+  MAGCAL_PARAM_SMOOTH_LAG_DEG = 210,
+  MAGCAL_PARAM_SMOOTH_MAX_SAMPLES = 211
+};
+
+/* A new options handle holding the preset's values. Free with
+ * magcal_options_free. An unknown preset: MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_options_create(int preset, magcal_options** out);
+MAGCAL_API void magcal_options_free(magcal_options* o);
+/* Sets one parameter. Every value is a double (choices and flags are whole
+ * numbers). Out of range, not a whole number where one is needed, or a
+ * parameter of the other family (a tracker parameter on calibration
+ * options): MAGCAL_INVALID_ARGUMENT naming the option and its range; the
+ * handle keeps its previous value. */
+MAGCAL_API magcal_status magcal_options_set(magcal_options* o, int param, double value);
+MAGCAL_API magcal_status magcal_options_get(const magcal_options* o, int param, double* value);
+/* The valid range of a parameter, inclusive (a bound that is exclusive,
+ * such as outlier_sigma > 0, is reported as is: check the set's status). */
+MAGCAL_API magcal_status magcal_param_bounds(int param, double* lowest, double* highest);
+/* The parameter's option name ("min_coverage_deg"; static storage), or NULL
+ * for an unknown number. */
+MAGCAL_API const char* magcal_param_name(int param);
+/* The name of a choice parameter's value ("joint" for MAGCAL_PARAM_METHOD,
+ * 2), or NULL when the parameter is not a choice or the value is not one. */
+MAGCAL_API const char* magcal_param_value_name(int param, int value);
+/* The parameter number of an option name of a preset's family
+ * (MAGCAL_OPTIONS_TRACKER for the tracker's), or -1 when there is none. */
+MAGCAL_API int magcal_param_id(int preset, const char* name);
 
 /* ---- calibrate and the report ------------------------------------------ */
 typedef struct magcal_report magcal_report;
 
 /* Calibrates from n_sets sets (one per azimuth; a set may hold several
  * turns). Set i has set_counts[i] samples, stored consecutively in xy after
- * those of set i-1; azimuths_deg[i] is its heading (north 0, east positive).
- * `options` may be NULL for the defaults. n_sets == 0 or a set with fewer
- * than 5 usable samples gives MAGCAL_TOO_FEW_SAMPLES; NaN/inf gives
- * MAGCAL_NON_FINITE; equal or collinear samples MAGCAL_DEGENERATE.
- * Cost: linear in the samples (times max_iterations for joint/geometric). */
-MAGCAL_API magcal_status magcal_calibrate(const double* xy, const size_t* set_counts,
-                                          const double* azimuths_deg, size_t n_sets,
-                                          const magcal_calibration_options* options,
-                                          magcal_report** out);
-/* As magcal_calibrate, with the total sample count of xy (2*n_points doubles)
- * checked against the sum of set_counts: a mismatch or an overflowing sum
- * gives MAGCAL_SIZE_MISMATCH. Prefer it when xy comes from elsewhere. */
-MAGCAL_API magcal_status magcal_calibrate_checked(const double* xy, size_t n_points,
-                                                  const size_t* set_counts,
-                                                  const double* azimuths_deg, size_t n_sets,
-                                                  const magcal_calibration_options* options,
-                                                  magcal_report** out);
+ * those of set i-1; azimuths_deg[i] is its heading (north 0, east positive;
+ * NULL or NaN: unknown). xy holds 2*n_points doubles; a mismatch with the
+ * sum of set_counts, or an overflowing sum, gives MAGCAL_SIZE_MISMATCH.
+ * `options` may be NULL for the defaults (a tracker handle here is
+ * MAGCAL_INVALID_ARGUMENT). n_sets == 0 or a set with fewer than 5 usable
+ * samples gives MAGCAL_TOO_FEW_SAMPLES; NaN/inf MAGCAL_NON_FINITE; equal or
+ * collinear samples MAGCAL_DEGENERATE. Cost: linear in the samples (times
+ * max_iterations for joint/geometric). The one calibrate entry point of
+ * this API (the 0.2 ones are in magcal_compat_0_2.h). */
+MAGCAL_API magcal_status magcal_calibrate_with(const double* xy, size_t n_points, const size_t* set_counts,
+                                               const double* azimuths_deg, size_t n_sets,
+                                               const magcal_options* options, magcal_report** out);
+
 MAGCAL_API void magcal_report_free(magcal_report* report);
 
-/* K row-major [k11 k12 k21 k22] and b [bx by]: h = K (h_m - b). */
-MAGCAL_API magcal_status magcal_report_K(const magcal_report* r, double K[4]);
-MAGCAL_API magcal_status magcal_report_b(const magcal_report* r, double b[2]);
-MAGCAL_API magcal_status magcal_report_options(const magcal_report* r,
-                                               magcal_calibration_options* out);
 /* Number of azimuth sets (input order); 0 for NULL. */
 MAGCAL_API size_t magcal_report_azimuth_count(const magcal_report* r);
-/* Total samples given and used (after outlier/saturation removal). */
-MAGCAL_API magcal_status magcal_report_sample_counts(const magcal_report* r, size_t* samples,
-                                                     size_t* used);
-
-typedef struct magcal_azimuth_info {
-  double azimuth_deg;
-  size_t samples, used, n_outliers, n_saturated;
-  double raw_centre[2];   /* step 22 fit centre, raw data */
-  double translation[2];  /* d_i = c_i - c* */
-  double K[4];            /* K_i row-major */
-  double b[2];            /* b_i */
-  double semi_axes[2];    /* major, minor of the ellipse behind K_i, b_i */
-  double angle_deg;       /* major axis from x, (-90, 90] */
-  double radius;          /* mean radius sqrt(a1 a2) */
-  double rms_algebraic, rms_geometric;
-  double coverage_deg, largest_gap_deg, gap_start_deg;
-  size_t turns;
-  double turn_centre_spread;
-  double centre_stderr[2];
-  double predicted_roll_rms_deg;
-} magcal_azimuth_info;
-
-/* Per-azimuth details; index >= count gives MAGCAL_INVALID_ARGUMENT. */
-MAGCAL_API magcal_status magcal_report_azimuth(const magcal_report* r, size_t index,
-                                               magcal_azimuth_info* out);
-/* Indices (into that set's samples) rejected as outliers / as saturated.
- * Writes min(cap, total) entries to `out` (may be NULL when cap == 0) and the
- * total to *n_total. */
-MAGCAL_API magcal_status magcal_report_outliers(const magcal_report* r, size_t index,
-                                                uint32_t* out, size_t cap, size_t* n_total);
-MAGCAL_API magcal_status magcal_report_saturated(const magcal_report* r, size_t index,
-                                                 uint32_t* out, size_t cap, size_t* n_total);
-/* The document's figure: spread of calibrated circle centres, raw and after
- * translation (input units after K). Either pointer may be NULL. */
-MAGCAL_API magcal_status magcal_report_centre_spread(const magcal_report* r, double* raw,
-                                                     double* translated);
-MAGCAL_API magcal_status magcal_report_optimal_centre(const magcal_report* r, double c[2]);
-MAGCAL_API magcal_status magcal_report_b_stderr(const magcal_report* r, double se[2]);
-MAGCAL_API magcal_status magcal_report_K_stderr(const magcal_report* r, double se[4]);
-/* Roll error (degrees RMS) predicted on new turns at other azimuths taken
- * like the capture, calibration applied without a heading (its parts and the
- * other modes: magcal_report_prediction), and the radius of the calibrated
- * circle. */
-MAGCAL_API magcal_status magcal_report_predicted_roll(const magcal_report* r, double* rms_deg);
-MAGCAL_API magcal_status magcal_report_output_radius(const magcal_report* r, double* radius);
-/* Grade 'A' (best) .. 'E' (worst: predicted roll error beyond 2 deg); 0 for NULL. */
-MAGCAL_API char magcal_report_quality_grade(const magcal_report* r);
-MAGCAL_API size_t magcal_report_quality_reason_count(const magcal_report* r);
-/* Borrowed, NUL-terminated; NULL when index is out of range. */
-MAGCAL_API const char* magcal_report_quality_reason(const magcal_report* r, size_t index);
-
-typedef struct magcal_azimuth_offset {
-  int valid;  /* needs the harmonic bias model and >= 3 distinct azimuths */
-  double b[2], m[2], n[2]; /* centre(psi) = b + m cos psi + n sin psi */
-} magcal_azimuth_offset;
-MAGCAL_API magcal_status magcal_report_azimuth_offset(const magcal_report* r,
-                                                      magcal_azimuth_offset* out);
+/* One numeric report field by its JSON name: "predicted_roll_rms_deg",
+ * "roll_error_budget.K_deg", "input.rejected"; per-azimuth fields
+ * ("coverage_deg", "K", "outliers") take the set's index in `azimuth`
+ * (ignored for report fields). *count gets the number of values: 1 for a
+ * number, count or flag (1/0), 2 for a vector or rows, 4 for a matrix
+ * (row-major), the list's length for index lists, 0 for a null field (an
+ * absent group, a numeric azimuth's rows); values gets min(cap, *count) of
+ * them (values may be NULL with cap 0 to ask for the count). NaN stands for
+ * a number not computed. An unknown name, a text field (use
+ * magcal_report_field_text) or an azimuth index out of range:
+ * MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_report_field(const magcal_report* r, const char* name, size_t azimuth,
+                                             double* values, size_t cap, size_t* count);
+/* A text field ("quality.grade", "input.format", "label") or one entry of a
+ * text list ("quality.reasons", entry `item`) as a NUL-terminated string,
+ * written like magcal_report_json (buf NULL and cap 0 ask for *needed). A
+ * null field gives "" with MAGCAL_OK. */
+MAGCAL_API magcal_status magcal_report_field_text(const magcal_report* r, const char* name, size_t azimuth,
+                                                  size_t item, char* buf, size_t cap, size_t* needed);
 
 /* The calibration JSON document (docs/calibration-json.md, with "report"),
  * snprintf-style: *needed (may be NULL) gets the size including the NUL.
@@ -230,6 +243,13 @@ MAGCAL_API magcal_status magcal_report_azimuth_offset(const magcal_report* r,
  * small (buf untouched). */
 MAGCAL_API magcal_status magcal_report_json(const magcal_report* r, char* buf, size_t cap,
                                             size_t* needed);
+
+/* The azimuth-offset model, centre(psi) = b + m cos psi + n sin psi: a
+ * report's (magcal_report_field "azimuth_offset") or one set on a calibration. */
+typedef struct magcal_azimuth_offset {
+  int valid;  /* needs the harmonic bias model and >= 3 distinct azimuths */
+  double b[2], m[2], n[2]; /* centre(psi) = b + m cos psi + n sin psi */
+} magcal_azimuth_offset;
 
 /* ---- a calibration to apply -------------------------------------------- */
 typedef struct magcal_calibration magcal_calibration;
@@ -290,38 +310,13 @@ typedef enum magcal_tracker_method {
   MAGCAL_TRACKER_WINDOW = 1
 } magcal_tracker_method;
 
-/* Mirrors magcal::TrackerOptions as of 0.2, frozen (the ABI rule below):
- * options added later are set by parameter (magcal_tracker_create_with).
- * Start from magcal_tracker_default_options(). Every value is checked by
- * the core's rule (magcal/option_table.hpp): one out of its range is
- * MAGCAL_INVALID_ARGUMENT naming it, never replaced. */
-typedef struct magcal_tracker_options {
-  size_t max_window;       /* window: samples kept for the circle fit; [16, 1<<24], default 4096 */
-  double refit_sweep_deg;  /* window: refit after the roll has swept this much; (0, 3600], default 45 */
-  double min_arc_deg;      /* window: a window covering less is not used; [0, window_deg], default 200 */
-  double smoothing;        /* window: new offset = old + smoothing * (fit - old); (0, 1], default 1 */
-  double window_deg;       /* window: the fit uses the last window_deg of roll; [90, 3600], default 270 */
-  int predict_drift;       /* window: boolean, extrapolate the centre's motion; default 1 */
-  int method;              /* magcal_tracker_method; default MAGCAL_TRACKER_KALMAN */
-  double drift_per_turn;   /* kalman: expected centre change per turn, fraction of the radius; (0, 1], default 0.01 */
-  double noise;            /* kalman: sample noise, calibrated units (std dev); 0 = estimated; default 0 */
-  double gate_sigma;       /* kalman: residuals beyond this many std devs are not used; >= 2, default 5 */
-  double smooth_lag_deg;   /* kalman: refine each roll with the next smooth_lag_deg of roll; 0 = off (default);
-                              [0, 3600], else MAGCAL_INVALID_ARGUMENT (as is > 0 with the window method);
-                              180 reaches the no-drift accuracy in `magcal evaluate` */
-  size_t smooth_max_samples; /* kalman with smoothing: history kept, about 300 bytes per sample;
-                              [64, 1<<20], default 4096. A lag needs
-                              about 1.5 lag's worth of samples; when full (a slow or stalled roll), the
-                              older half is smoothed with the data there is. */
-} magcal_tracker_options;
-
-MAGCAL_API magcal_tracker_options magcal_tracker_default_options(void);
 /* A tracker applying `c` (copied: c may be freed afterwards; its azimuth
- * offset, if any, is not used). `options` may be NULL for the defaults;
- * an option out of range gives MAGCAL_INVALID_ARGUMENT naming it. */
-MAGCAL_API magcal_status magcal_tracker_create(const magcal_calibration* c,
-                                               const magcal_tracker_options* options,
-                                               magcal_tracker** out);
+ * offset, if any, is not used), with an options handle of the
+ * MAGCAL_OPTIONS_TRACKER family (NULL: the defaults; a calibration handle
+ * here is MAGCAL_INVALID_ARGUMENT). */
+MAGCAL_API magcal_status magcal_tracker_create_with(const magcal_calibration* c, const magcal_options* options,
+                                                    magcal_tracker** out);
+
 MAGCAL_API void magcal_tracker_free(magcal_tracker* t);
 /* Pushes n raw samples (xy interleaved, 2n doubles) in order; out_roll_deg
  * gets n roll angles in degrees, (-180, 180], each with the centre current
@@ -486,7 +481,7 @@ MAGCAL_API magcal_status magcal_parser_take_labelled(magcal_parser* p, magcal_sa
 /* As magcal_parser_take_labelled, into separate arrays (one per field, as
  * NumPy and other column stores keep them): sample i's x goes to
  * x[i * xy_stride] and y to y[i * xy_stride] (xy_stride 1: two plain arrays;
- * 2 with y = x + 1: the interleaved xy of magcal_calibrate_checked and
+ * 2 with y = x + 1: the interleaved xy of magcal_calibrate_with and
  * magcal_apply), its azimuth_deg, t, line and label (-1 numeric) to [i] of
  * the arrays given; azimuth_deg, t, line and label may each be NULL. */
 MAGCAL_API magcal_status magcal_parser_take_columns(magcal_parser* p, double* x, double* y, size_t xy_stride,
@@ -542,117 +537,7 @@ MAGCAL_API magcal_status magcal_simulation_data(const magcal_simulation* s, cons
 MAGCAL_API magcal_status magcal_simulation_truth(const magcal_simulation* s,
                                                  magcal_sim_truth* out);
 
-/* The error a user will see (docs/method.md, section 9), degrees RMS, on new
- * turns at other azimuths taken like the capture. Appended to the ABI. */
-typedef struct magcal_prediction {
-  double roll_rms_deg;      /* calibration applied without a heading (= magcal_report_predicted_roll) */
-  double roll_sigma_deg;    /* 1-sigma uncertainty of roll_rms_deg */
-  double heading_rms_deg;   /* with the heading known (offset model applied); NaN without a model */
-  double tracker_rms_deg;   /* with the run-time tracker */
-  double noise_deg, k_deg, b_deg, scatter_deg; /* the budget: roll_rms_deg is their root sum of squares */
-  double frame_rotation_deg; /* rotation in K's polar decomposition K = R P */
-  int b_from_model;          /* 1 when b is the azimuth-offset model's, 0 for the mean of the centres */
-} magcal_prediction;
-MAGCAL_API magcal_status magcal_report_prediction(const magcal_report* r, magcal_prediction* out);
 
-
-/* ---- options by parameter, report fields by name: the ABI that grows -----
- * The ABI rule. From 0.3 on, no struct in this header changes its layout and
- * no function changes its signature; what grows, grows by number or by name:
- * - an option added later gets a new MAGCAL_PARAM_* number (pinned, never
- *   reused), set and read on an opaque magcal_options handle, its bounds
- *   queryable with magcal_param_bounds;
- * - a report field added later is read by its JSON name with
- *   magcal_report_field (the names are docs/calibration-json.md's).
- * So a program built against an older header keeps working against a newer
- * library (a test builds a consumer against the 0.2 header and runs it
- * against this one), and an unknown parameter or field is a
- * MAGCAL_INVALID_ARGUMENT naming it, never a misread struct. The option
- * structs above (magcal_calibration_options, magcal_tracker_options) stay
- * for existing callers, frozen: options added after 0.2 are reachable only
- * by parameter. A dlopen user (Python's ctypes, say) needs no struct at all:
- * every call below takes handles, numbers and strings.
- *
- * The parameters are the core's option table (magcal/option_table.hpp); the
- * numbers below equal its ids (a test checks every one). */
-typedef struct magcal_options magcal_options;
-
-/* Presets for magcal_options_create. */
-enum {
-  MAGCAL_OPTIONS_DEFAULT = 0,   /* calibration: the library's defaults */
-  MAGCAL_OPTIONS_DOCUMENT = 1,  /* calibration: the document's configuration */
-  MAGCAL_OPTIONS_TRACKER = 2    /* the run-time tracker's defaults */
-};
-
-/* Calibration parameters (MAGCAL_OPTIONS_DEFAULT or _DOCUMENT handles). */
-enum {
-  MAGCAL_PARAM_METHOD = 100,            /* MAGCAL_METHOD_* */
-  MAGCAL_PARAM_FIT = 101,               /* MAGCAL_FIT_* */
-  MAGCAL_PARAM_K_FORM = 102,            /* MAGCAL_K_* */
-  MAGCAL_PARAM_RADIUS = 103,            /* MAGCAL_RADIUS_* */
-  MAGCAL_PARAM_REFERENCE_RADIUS = 104,  /* input units, checked only with MAGCAL_RADIUS_REFERENCE */
-  MAGCAL_PARAM_BIAS = 105,              /* MAGCAL_BIAS_* */
-  MAGCAL_PARAM_MIN_COVERAGE_DEG = 106,
-  MAGCAL_PARAM_REJECT_OUTLIERS = 107,   /* 0 or 1 */
-  MAGCAL_PARAM_OUTLIER_SIGMA = 108,
-  MAGCAL_PARAM_EXCLUDE_SATURATED = 109, /* 0 or 1 */
-  MAGCAL_PARAM_SATURATION_LOW = 110,
-  MAGCAL_PARAM_SATURATION_HIGH = 111,
-  MAGCAL_PARAM_MAX_ITERATIONS = 112,
-  MAGCAL_PARAM_COMPUTE_UNCERTAINTY = 113, /* 0 or 1 */
-  MAGCAL_PARAM_OFFSET_MODEL = 114,        /* 0 or 1: joint, test the azimuth-offset model (default 1) */
-  MAGCAL_PARAM_CENTRE_DRIFT = 115         /* 0 or 1: joint, test centres drifting during a set (default 1) */
-};
-
-/* Tracker parameters (MAGCAL_OPTIONS_TRACKER handles). */
-enum {
-  MAGCAL_PARAM_TRACKER_METHOD = 200,    /* magcal_tracker_method */
-  MAGCAL_PARAM_DRIFT_PER_TURN = 201,
-  MAGCAL_PARAM_NOISE = 202,
-  MAGCAL_PARAM_GATE_SIGMA = 203,
-  MAGCAL_PARAM_MAX_WINDOW = 204,
-  MAGCAL_PARAM_REFIT_SWEEP_DEG = 205,
-  MAGCAL_PARAM_MIN_ARC_DEG = 206,
-  MAGCAL_PARAM_SMOOTHING = 207,
-  MAGCAL_PARAM_WINDOW_DEG = 208,
-  MAGCAL_PARAM_PREDICT_DRIFT = 209,     /* 0 or 1 */
-  MAGCAL_PARAM_SMOOTH_LAG_DEG = 210,
-  MAGCAL_PARAM_SMOOTH_MAX_SAMPLES = 211
-};
-
-/* A new options handle holding the preset's values. Free with
- * magcal_options_free. An unknown preset: MAGCAL_INVALID_ARGUMENT. */
-MAGCAL_API magcal_status magcal_options_create(int preset, magcal_options** out);
-MAGCAL_API void magcal_options_free(magcal_options* o);
-/* Sets one parameter. Every value is a double (choices and flags are whole
- * numbers). Out of range, not a whole number where one is needed, or a
- * parameter of the other family (a tracker parameter on calibration
- * options): MAGCAL_INVALID_ARGUMENT naming the option and its range; the
- * handle keeps its previous value. */
-MAGCAL_API magcal_status magcal_options_set(magcal_options* o, int param, double value);
-MAGCAL_API magcal_status magcal_options_get(const magcal_options* o, int param, double* value);
-/* The valid range of a parameter, inclusive (a bound that is exclusive,
- * such as outlier_sigma > 0, is reported as is: check the set's status). */
-MAGCAL_API magcal_status magcal_param_bounds(int param, double* lowest, double* highest);
-/* The parameter's option name ("min_coverage_deg"; static storage), or NULL
- * for an unknown number. */
-MAGCAL_API const char* magcal_param_name(int param);
-/* The name of a choice parameter's value ("joint" for MAGCAL_PARAM_METHOD,
- * 2), or NULL when the parameter is not a choice or the value is not one. */
-MAGCAL_API const char* magcal_param_value_name(int param, int value);
-/* The parameter number of an option name of a preset's family
- * (MAGCAL_OPTIONS_TRACKER for the tracker's), or -1 when there is none. */
-MAGCAL_API int magcal_param_id(int preset, const char* name);
-
-/* magcal_calibrate_checked with an options handle (NULL: the defaults); a
- * tracker handle here is MAGCAL_INVALID_ARGUMENT. */
-MAGCAL_API magcal_status magcal_calibrate_with(const double* xy, size_t n_points, const size_t* set_counts,
-                                               const double* azimuths_deg, size_t n_sets,
-                                               const magcal_options* options, magcal_report** out);
-/* magcal_tracker_create with an options handle (NULL: the defaults); a
- * calibration handle here is MAGCAL_INVALID_ARGUMENT. */
-MAGCAL_API magcal_status magcal_tracker_create_with(const magcal_calibration* c, const magcal_options* options,
-                                                    magcal_tracker** out);
 
 /* ---- many captures at once --------------------------------------------- */
 /* The outcome of magcal_calibrate_many: per capture a status, a message and
@@ -688,26 +573,6 @@ MAGCAL_API magcal_status magcal_batch_result(const magcal_batch* b, size_t i, ma
 MAGCAL_API magcal_status magcal_batch_take_report(magcal_batch* b, size_t i, magcal_report** out);
 /* Frees the batch and the reports not taken; NULL is accepted. Since 0.3. */
 MAGCAL_API void magcal_batch_free(magcal_batch* b);
-
-/* One numeric report field by its JSON name: "predicted_roll_rms_deg",
- * "roll_error_budget.K_deg", "input.rejected"; per-azimuth fields
- * ("coverage_deg", "K", "outliers") take the set's index in `azimuth`
- * (ignored for report fields). *count gets the number of values: 1 for a
- * number, count or flag (1/0), 2 for a vector or rows, 4 for a matrix
- * (row-major), the list's length for index lists, 0 for a null field (an
- * absent group, a numeric azimuth's rows); values gets min(cap, *count) of
- * them (values may be NULL with cap 0 to ask for the count). NaN stands for
- * a number not computed. An unknown name, a text field (use
- * magcal_report_field_text) or an azimuth index out of range:
- * MAGCAL_INVALID_ARGUMENT. */
-MAGCAL_API magcal_status magcal_report_field(const magcal_report* r, const char* name, size_t azimuth,
-                                             double* values, size_t cap, size_t* count);
-/* A text field ("quality.grade", "input.format", "label") or one entry of a
- * text list ("quality.reasons", entry `item`) as a NUL-terminated string,
- * written like magcal_report_json (buf NULL and cap 0 ask for *needed). A
- * null field gives "" with MAGCAL_OK. */
-MAGCAL_API magcal_status magcal_report_field_text(const magcal_report* r, const char* name, size_t azimuth,
-                                                  size_t item, char* buf, size_t cap, size_t* needed);
 
 /* ---- verification against a reference angle ------------------------------
  * magcal_verify compares the calibrated roll (magcal_apply's) with a
@@ -774,6 +639,9 @@ MAGCAL_API magcal_status magcal_verification_samples(const magcal_verification* 
  * like magcal_report_json. */
 MAGCAL_API magcal_status magcal_verification_report(const magcal_verification* v, int json, const char* input,
                                                     const char* reference, char* buf, size_t cap, size_t* needed);
+
+/* ---- the 0.2 generation (frozen): option structs, one getter per figure */
+#include "magcal_compat_0_2.h"
 
 #ifdef __cplusplus
 }

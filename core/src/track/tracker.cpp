@@ -71,7 +71,7 @@ double RollTracker::push(double x, double y) {
   }
   const double fixed = watch_fixed_roll(h);
   const double tracked = opt_.method == TrackerMethod::kalman ? push_kalman(h) : push_window(h);
-  return recentring_ && !too_noisy() || std::isnan(tracked) ? tracked : fixed;
+  return (recentring_ && !too_noisy()) || std::isnan(tracked) ? tracked : fixed;
 }
 
 bool RollTracker::too_noisy() const {
