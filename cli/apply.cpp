@@ -30,11 +30,8 @@ int run_apply(int argc, char** argv) {
   magcal::ParserOptions po;
   if (!cli::parser_options_from(a, &po, &err)) return cli::fail(cmd, err, 2);
 
-  std::string text;
-  if (!cli::read_text_file(cmd, *cal_path, magcal_capi::kMaxJsonBytes, &text)) return 1;
-  const magcal::Result<magcal::Calibration> cal = magcal_capi::calibration_from_json(text.data(), text.size());
-  if (!cal.ok())
-    return cli::fail(cmd, *cal_path + ": " + cal.error.message + " (" + magcal::status_name(cal.error.status) + ")");
+  magcal::Calibration calibration;
+  if (!cli::read_calibration(cmd, *cal_path, &calibration)) return 1;
 
   const bool track = a.has("track");
   if (track && a.value("heading")) return cli::fail(cmd, "--heading cannot be combined with --track", 2);
@@ -57,7 +54,7 @@ int run_apply(int argc, char** argv) {
   std::fputs("x,y,roll_deg\n", stdout);
   const bool fixed_heading = std::isfinite(heading);
   std::vector<double> xy, out_xy, roll;
-  magcal::RollTracker tracker(cal.value, to);
+  magcal::RollTracker tracker(calibration, to);
   std::deque<double> pending;  // smoothed: calibrated x,y of the rows whose roll is not ready yet
   auto print_smoothed = [&] {
     double r[256];
@@ -80,7 +77,7 @@ int run_apply(int argc, char** argv) {
     magcal::PointSpan span;
     span.xy = xy.data();
     span.count = xy.size() / 2;
-    magcal::apply_calibration(cal.value, span, out_xy.data(), nullptr, std::numeric_limits<double>::quiet_NaN());
+    magcal::apply_calibration(calibration, span, out_xy.data(), nullptr, std::numeric_limits<double>::quiet_NaN());
     if (!smooth) {
       for (std::size_t k = 0; k < roll.size(); ++k)
         std::printf("%.10g,%.10g,%.6f\n", out_xy[2 * k], out_xy[2 * k + 1], tracker.push(xy[2 * k], xy[2 * k + 1]));
@@ -113,7 +110,7 @@ int run_apply(int argc, char** argv) {
       magcal::PointSpan span;
       span.xy = xy.data();
       span.count = xy.size() / 2;
-      magcal::apply_calibration(cal.value, span, out_xy.data(), roll.data(), h);
+      magcal::apply_calibration(calibration, span, out_xy.data(), roll.data(), h);
       for (std::size_t k = 0; k < roll.size(); ++k)
         std::printf("%.10g,%.10g,%.6f\n", out_xy[2 * k], out_xy[2 * k + 1], roll[k]);
       i = j;

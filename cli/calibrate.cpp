@@ -8,18 +8,12 @@
 #include "args.hpp"
 #include "calibrate_file.hpp"
 #include "commands.hpp"
+#include "input.hpp"
 #include "report_text.hpp"
 
 namespace {
 
 constexpr char cmd[] = "calibrate";  // the command, in its messages
-
-bool write_file(const std::string& path, const std::string& text) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return false;
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  return std::fclose(f) == 0 && ok;
-}
 
 }  // namespace
 
@@ -39,7 +33,7 @@ int run_calibrate(int argc, char** argv) {
   if (!cli::calibrate_file(input, settings, hooks, &cal, &err)) return cli::fail(cmd, err, cal.stats.exit_code);
 
   if (const std::string* out = a.value("out"))
-    if (!write_file(*out, cal.json)) return cli::fail(cmd, *out + ": cannot write: " + std::strerror(errno));
+    if (!cli::write_text_file(*out, cal.json)) return cli::fail(cmd, *out + ": cannot write: " + std::strerror(errno));
   if (a.has("json")) std::fputs(cal.json.c_str(), stdout);
   else cli::print_report(stdout, input, cal.report);
   return 0;

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 
 #include "args.hpp"
+#include "report_json.hpp"
 
 namespace cli {
 namespace {
@@ -145,6 +146,22 @@ bool read_text_file(const char* cmd, const std::string& path, std::size_t max_by
   }
   if (std::ferror(f.get())) return bad(cmd, path + ": cannot read: " + std::strerror(errno ? errno : EIO));
   return true;
+}
+
+bool read_calibration(const char* cmd, const std::string& path, magcal::Calibration* out) {
+  std::string text;
+  if (!read_text_file(cmd, path, magcal_capi::kMaxJsonBytes, &text)) return false;
+  const magcal::Result<magcal::Calibration> cal = magcal_capi::calibration_from_json(text.data(), text.size());
+  if (!cal.ok()) return bad(cmd, path + ": " + cal.error.message + " (" + magcal::status_name(cal.error.status) + ")");
+  *out = cal.value;
+  return true;
+}
+
+bool write_text_file(const std::string& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return false;
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  return std::fclose(f) == 0 && ok;
 }
 
 }  // namespace cli

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "magcal/apply.hpp"
 #include "magcal/stream_parser.hpp"
 
 namespace cli {
@@ -54,5 +55,12 @@ bool same_file(const std::string& a, const std::string& b);
 
 // Reads a whole small text file (a calibration document), at most max_bytes.
 bool read_text_file(const char* cmd, const std::string& path, std::size_t max_bytes, std::string* out);
+
+// Reads the calibration JSON at `path` (--calibration of apply and verify);
+// false after printing "cmd: path: why (STATUS)".
+bool read_calibration(const char* cmd, const std::string& path, magcal::Calibration* out);
+
+// Writes `text` to `path` whole; false with errno set.
+bool write_text_file(const std::string& path, const std::string& text);
 
 }  // namespace cli

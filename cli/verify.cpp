@@ -1,7 +1,9 @@
 // magcal verify: calibration JSON + samples with a reference angle column ->
 // the calibrated roll's error against it (magcal::verify), as the core's
 // text report or JSON, the same bytes as the Node CLI prints.
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -56,11 +58,13 @@ int run_verify(int argc, char** argv) {
   po.reference = cli::to_column(*reference);
   if (!cli::parser_options_from(a, &po, &err)) return cli::fail(cmd, err, 2);
 
-  std::string text;
-  if (!cli::read_text_file(cmd, *cal_path, magcal_capi::kMaxJsonBytes, &text)) return 1;
-  const magcal::Result<magcal::Calibration> cal = magcal_capi::calibration_from_json(text.data(), text.size());
-  if (!cal.ok())
-    return cli::fail(cmd, *cal_path + ": " + cal.error.message + " (" + magcal::status_name(cal.error.status) + ")");
+  const std::string* out_path = a.value("out");
+  if (out_path && !o.fit_correction)
+    return cli::fail(cmd, "--out writes the corrected calibration and needs --fit-correction", 2);
+  if (out_path && cli::same_file(*out_path, *cal_path))
+    return cli::fail(cmd, *out_path + ": is the --calibration file; write the corrected one beside it", 2);
+  magcal::Calibration calibration;
+  if (!cli::read_calibration(cmd, *cal_path, &calibration)) return 1;
 
   const std::string& input = a.positional[0];
   std::vector<double> xy, az, ref, t;
@@ -84,10 +88,17 @@ int run_verify(int argc, char** argv) {
   s.reference = ref.data();
   s.time = any_time ? t.data() : nullptr;
   s.count = ref.size();
-  const magcal::Result<magcal::Verification> r = magcal::verify(cal.value, s, o);
+  const magcal::Result<magcal::Verification> r = magcal::verify(calibration, s, o);
   if (!r.ok()) return cli::fail(cmd, input + ": " + r.error.message + " (" + magcal::status_name(r.error.status) + ")");
   const std::string out = a.has("json") ? magcal::verification_json(r.value, input, *reference)
                                         : magcal::verification_text(r.value, input == "-" ? "<stdin>" : input, *reference);
   std::fputs(out.c_str(), stdout);
+  if (out_path) {
+    // The report above says why when there is no correction to store.
+    const magcal::Result<magcal::Calibration> corrected = magcal::corrected_calibration(calibration, r.value);
+    if (!corrected.ok()) return cli::fail(cmd, "--out " + *out_path + ": " + corrected.error.message);
+    if (!cli::write_text_file(*out_path, magcal_capi::calibration_to_json(corrected.value)))
+      return cli::fail(cmd, *out_path + ": cannot write: " + std::strerror(errno));
+  }
   return 0;
 }

@@ -213,10 +213,25 @@ export interface AzimuthOffset {
  * A calibration: h = K (h_m - b). What calibrate() returns (with options
  * and report) and calibrationFromJSON() reads (options and report optional).
  */
+/**
+ * A correction of the calibrated roll (magcal verify --fit-correction):
+ * corrected = roll - (constantDeg + sum_k sinDeg[k-1] sin(k roll) +
+ * cosDeg[k-1] cos(k roll)), k = 1..order, degrees. apply() and the tracker
+ * apply it; calibrationToJSON() writes it (schema version 2).
+ */
+export interface RollCorrection {
+  order: number;
+  constantDeg: number;
+  sinDeg: number[];
+  cosDeg: number[];
+}
+
 export interface Calibration {
   K: Mat2;
   b: Vec2;
   azimuthOffset: AzimuthOffset | null;
+  /** null or absent: none. */
+  correction?: RollCorrection | null;
   options?: CalibrationOptions;
   report?: CalibrationReport;
 }
@@ -597,7 +612,7 @@ export interface Magcal {
   /** The library's limits, from the core (one definition for every layer). */
   limits(): Limits;
   /** Throws MagcalError (NON_FINITE, SINGULAR, INVALID_ARGUMENT) unless K, b and the offset pass the core's rule, as the C API and the JSON reader apply it. */
-  validateCalibration(calibration: { K: Mat2; b: Vec2; azimuthOffset?: { m: Vec2; n: Vec2 } | null }): void;
+  validateCalibration(calibration: { K: Mat2; b: Vec2; azimuthOffset?: { m: Vec2; n: Vec2 } | null; correction?: RollCorrection | null }): void;
   /** A run-time re-centring tracker over `calibration` (its azimuth offset is not used). */
   createTracker(calibration: Calibration, options?: TrackerOptions): RollTracker;
 }

@@ -7,6 +7,7 @@
 
 #include <emscripten/val.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -16,6 +17,7 @@
 #include "magcal/calibration.hpp"
 #include "magcal/ellipse.hpp"
 #include "magcal/geometry.hpp"
+#include "magcal/limits.hpp"
 #include "magcal/status.hpp"
 
 namespace magcal_wasm {
@@ -99,8 +101,10 @@ inline magcal::Mat2 read_mat2(const val& v) {
 
 
 // Every binding returns {status, code, message, ...}; status 0 means ok.
-// cal: {K, b, azimuthOffset: null | {m, n}} as calibrate() returns it (the
-// JS layer has checked the shapes).
+// cal: {K, b, azimuthOffset: null | {m, n}, correction?: null | {order,
+// constantDeg, sinDeg, cosDeg}} as calibrate() returns it (the JS layer has
+// checked the shapes; an order beyond the core's limit is kept for
+// validate() to name).
 inline magcal::Calibration read_calibration(const val& cal_in) {
   magcal::Calibration c;
   c.K = read_mat2(cal_in["K"]);
@@ -110,6 +114,16 @@ inline magcal::Calibration read_calibration(const val& cal_in) {
     c.has_azimuth_offset = true;
     c.m = read_vec2(off["m"]);
     c.n = read_vec2(off["n"]);
+  }
+  val corr = cal_in["correction"];
+  if (!corr.isNull() && !corr.isUndefined()) {
+    c.correction.order = corr["order"].as<int>();
+    c.correction.constant_deg = corr["constantDeg"].as<double>();
+    const int n = std::min(c.correction.order, magcal::limits::max_roll_correction_order);
+    for (int k = 0; k < n; ++k) {
+      c.correction.sin_deg[k] = corr["sinDeg"][k].as<double>();
+      c.correction.cos_deg[k] = corr["cosDeg"][k].as<double>();
+    }
   }
   return c;
 }

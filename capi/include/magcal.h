@@ -50,7 +50,7 @@ extern "C" {
 #define MAGCAL_VERSION_NUMBER \
   (MAGCAL_VERSION_MAJOR * 10000 + MAGCAL_VERSION_MINOR * 100 + MAGCAL_VERSION_PATCH)
 /* Highest calibration JSON schema version this library reads and writes. */
-#define MAGCAL_JSON_SCHEMA_VERSION 1
+#define MAGCAL_JSON_SCHEMA_VERSION 2
 
 /* Run-time version "MAJOR.MINOR.PATCH" (static storage). Compare with the
  * macros to detect a header/library mismatch. */
@@ -276,6 +276,22 @@ MAGCAL_API magcal_status magcal_calibration_get(const magcal_calibration* c, dou
 /* Sets (offset->valid != 0) or clears the azimuth-dependent offset. */
 MAGCAL_API magcal_status magcal_calibration_set_azimuth_offset(magcal_calibration* c,
                                                                const magcal_azimuth_offset* offset);
+/* The roll correction (docs/method.md, "The deviation correction"):
+ * corrected roll = roll - (constant_deg + sum_k sin_deg[k-1] sin(k roll) +
+ * cos_deg[k-1] cos(k roll)), k = 1..order, degrees; order 0 means none.
+ * magcal_apply and the tracker apply it; magcal_calibration_json writes
+ * it (schema version 2). At most MAGCAL_MAX_ROLL_CORRECTION_ORDER terms.
+ * Get: *order (may be NULL) and the first `order` terms of sin_deg and
+ * cos_deg (each may be NULL; room for MAGCAL_MAX_ROLL_CORRECTION_ORDER).
+ * Set: order 0 clears it (constant_deg must then be 0); otherwise the
+ * terms are checked as by magcal_calibration_create (finite, within +-180,
+ * a slope that keeps the roll one-to-one) and an error names the term.
+ * Since 0.3. */
+#define MAGCAL_MAX_ROLL_CORRECTION_ORDER 8
+MAGCAL_API magcal_status magcal_calibration_correction(const magcal_calibration* c, int* order,
+                                                       double* constant_deg, double* sin_deg, double* cos_deg);
+MAGCAL_API magcal_status magcal_calibration_set_correction(magcal_calibration* c, int order, double constant_deg,
+                                                           const double* sin_deg, const double* cos_deg);
 
 /* h = K (h_m - b) for n samples; out_xy gets 2n doubles, out_roll_deg n
  * angles in (-180, 180]; either may be NULL, not both. heading_deg is used
@@ -614,6 +630,11 @@ MAGCAL_API magcal_status magcal_verify(const magcal_calibration* c, const double
                                        const char* const* option_names, const double* option_values,
                                        size_t n_options, magcal_verification** out);
 MAGCAL_API void magcal_verification_free(magcal_verification* v);
+/* A new calibration: `c` with the correction `v` fitted (magcal_verify with
+ * the option fit_correction) as its roll correction. MAGCAL_INVALID_ARGUMENT
+ * naming why when none was fitted or `c` has one already. Since 0.3. */
+MAGCAL_API magcal_status magcal_calibration_corrected(const magcal_calibration* c, const magcal_verification* v,
+                                                      magcal_calibration** out);
 /* One numeric field by its dotted name (the JSON's keys in snake_case):
  * "samples", "overall.rms_deg", "lag.lag", "lag.standard_error",
  * "lag.removed.rms_deg", "coefficients.B", "lag.determined" (1/0); a list's

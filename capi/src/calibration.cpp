@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "boundary.hpp"
+#include "magcal/limits.hpp"
 
 using namespace magcal_capi;
 
@@ -83,6 +84,40 @@ magcal_status magcal_calibration_set_azimuth_offset(magcal_calibration* c, const
     if (e.status != magcal::Status::ok) return fail(fn, e);
     c->cal = next;
   }
+  clear_last_error();
+  return MAGCAL_OK;
+}
+
+magcal_status magcal_calibration_correction(const magcal_calibration* c, int* order, double* constant_deg,
+                                            double* sin_deg, double* cos_deg) {
+  static const char* fn = "magcal_calibration_correction";
+  MAGCAL_REQUIRE(fn, c != nullptr, "calibration is NULL");
+  const magcal::RollCorrection& r = c->cal.correction;
+  if (order) *order = r.order;
+  if (constant_deg) *constant_deg = r.constant_deg;
+  for (int k = 0; k < r.order; ++k) {
+    if (sin_deg) sin_deg[k] = r.sin_deg[k];
+    if (cos_deg) cos_deg[k] = r.cos_deg[k];
+  }
+  clear_last_error();
+  return MAGCAL_OK;
+}
+
+magcal_status magcal_calibration_set_correction(magcal_calibration* c, int order, double constant_deg,
+                                                const double* sin_deg, const double* cos_deg) {
+  static const char* fn = "magcal_calibration_set_correction";
+  MAGCAL_REQUIRE(fn, c != nullptr, "calibration is NULL");
+  MAGCAL_REQUIRE(fn, order >= 0 && order <= magcal::limits::max_roll_correction_order,
+                 "order is outside [0, MAGCAL_MAX_ROLL_CORRECTION_ORDER]");
+  MAGCAL_REQUIRE(fn, order == 0 || (sin_deg != nullptr && cos_deg != nullptr), "sin_deg or cos_deg is NULL");
+  magcal::Calibration next = c->cal;
+  next.correction = magcal::RollCorrection{};
+  next.correction.order = order;
+  next.correction.constant_deg = constant_deg;
+  for (int k = 0; k < order; ++k) next.correction.sin_deg[k] = sin_deg[k], next.correction.cos_deg[k] = cos_deg[k];
+  const magcal::Error e = magcal::validate(next);
+  if (e.status != magcal::Status::ok) return fail(fn, e);
+  c->cal = next;
   clear_last_error();
   return MAGCAL_OK;
 }

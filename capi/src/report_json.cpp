@@ -2,6 +2,8 @@
 // nlohmann type appears in any installed header).
 #include "report_json.hpp"
 
+#include "magcal/limits.hpp"
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -150,10 +152,16 @@ std::string to_text(const json& j) {
 json calibration_core(const magcal::Calibration& c) {
   json j = json::object();
   j["schema"] = "magcal.calibration";
-  j["version"] = kSchemaVersion;
+  j["version"] = c.correction.order > 0 ? 2 : 1;
   j["K"] = mat(c.K);
   j["b"] = vec(c.b);
   j["azimuth_offset"] = c.has_azimuth_offset ? json{{"m", vec(c.m)}, {"n", vec(c.n)}} : json(nullptr);
+  if (c.correction.order > 0) {
+    const auto& r = c.correction;
+    json sin = json::array(), cos = json::array();
+    for (int k = 0; k < r.order; ++k) sin.push_back(r.sin_deg[k]), cos.push_back(r.cos_deg[k]);
+    j["correction"] = json{{"order", r.order}, {"constant_deg", r.constant_deg}, {"sin_deg", sin}, {"cos_deg", cos}};
+  }
   return j;
 }
 
@@ -226,6 +234,39 @@ bool read_mat(const json& obj, const char* key, magcal::Mat2* out, std::string* 
   return true;
 }
 
+// "correction": {order, constant_deg, sin_deg: [order], cos_deg: [order]};
+// the limits are validate()'s, checked after.
+bool read_correction(const json& o, magcal::RollCorrection* out, std::string* err) {
+  if (!o.is_object()) {
+    *err = "field \"correction\" must be null or an object {order, constant_deg, sin_deg, cos_deg}";
+    return false;
+  }
+  for (const char* key : {"order", "constant_deg", "sin_deg", "cos_deg"})
+    if (!o.contains(key)) {
+      *err = std::string("missing field \"correction.") + key + "\"";
+      return false;
+    }
+  const json& order = o["order"];
+  if (!order.is_number_integer() || order.get<long long>() < 1 ||
+      order.get<long long>() > magcal::limits::max_roll_correction_order) {
+    *err = "field \"correction.order\" must be an integer in [1, " +
+           std::to_string(magcal::limits::max_roll_correction_order) + "], got " + order.dump();
+    return false;
+  }
+  out->order = static_cast<int>(order.get<long long>());
+  const auto n = static_cast<std::size_t>(out->order);
+  const json& c0 = o["constant_deg"];
+  if (!c0.is_number() || !std::isfinite(c0.get<double>())) {
+    *err = "field \"correction.constant_deg\" must be a finite number, got " + c0.dump();
+    return false;
+  }
+  out->constant_deg = c0.get<double>();
+  if (!read_numbers(o["sin_deg"], "correction.sin_deg", out->sin_deg.data(), n, err) ||
+      !read_numbers(o["cos_deg"], "correction.cos_deg", out->cos_deg.data(), n, err))
+    return false;
+  return true;
+}
+
 CalResult read_document(const json& doc) {
   if (!doc.is_object()) return schema_error("the document is not a JSON object");
   for (const char* key : {"schema", "version", "K", "b"})
@@ -252,6 +293,10 @@ CalResult read_document(const json& doc) {
     if (!read_vec(o, "m", "azimuth_offset.", &c.m, &err) || !read_vec(o, "n", "azimuth_offset.", &c.n, &err))
       return schema_error(err);
     c.has_azimuth_offset = true;
+  }
+  if (doc.contains("correction") && !doc["correction"].is_null()) {
+    if (v < 2) return schema_error("field \"correction\" needs schema version 2 (the document says " + std::to_string(v) + ")");
+    if (!read_correction(doc["correction"], &c.correction, &err)) return schema_error(err);
   }
   // The same rule as magcal_calibration_create: a document is a calibration only if it can be applied.
   const magcal::Error e = magcal::validate(c);

@@ -11,7 +11,10 @@
 
 namespace magcal_capi {
 
-constexpr int kSchemaVersion = 1;
+// The highest version read and written. A calibration without a roll
+// correction is still written as version 1, byte for byte what older
+// readers know; version 2 adds the "correction" object.
+constexpr int kSchemaVersion = 2;
 constexpr std::size_t kMaxJsonBytes = 16u << 20;
 constexpr int kMaxJsonDepth = 64;
 

@@ -72,6 +72,24 @@ magcal_status magcal_verify(const magcal_calibration* c, const double* xy, size_
 
 void magcal_verification_free(magcal_verification* v) { delete v; }
 
+magcal_status magcal_calibration_corrected(const magcal_calibration* c, const magcal_verification* v,
+                                           magcal_calibration** out) {
+  static const char* fn = "magcal_calibration_corrected";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, out != nullptr, "out is NULL");
+    *out = nullptr;
+    MAGCAL_REQUIRE(fn, c != nullptr, "calibration is NULL");
+    MAGCAL_REQUIRE(fn, v != nullptr, "verification is NULL");
+    if (c->cal.correction.order > 0)
+      return fail(fn, {magcal::Status::invalid_argument, "the calibration already has a roll correction"});
+    const magcal::Result<magcal::Calibration> r = magcal::corrected_calibration(c->cal, v->v);
+    if (!r.ok()) return fail(fn, r.error);
+    *out = new magcal_calibration{r.value};
+    clear_last_error();
+    return MAGCAL_OK;
+  });
+}
+
 magcal_status magcal_verification_field(const magcal_verification* v, const char* name, size_t entry,
                                         double* value) {
   static const char* fn = "magcal_verification_field";

@@ -89,6 +89,24 @@ function unpackFit(r) {
 }
 
 /**
+ * A roll correction's shape (null or {order, constantDeg, sinDeg, cosDeg},
+ * each list `order` numbers); its values are the core's to check.
+ * @param {any} c
+ */
+function checkCorrection(c) {
+  if (c == null) return null;
+  if (typeof c !== 'object') invalid('calibration.correction must be null or {order, constantDeg, sinDeg, cosDeg}');
+  if (!Number.isInteger(c.order) || c.order < 0) invalid(`calibration.correction.order must be a whole number >= 0, got ${c.order}`);
+  const list = (/** @type {any} */ v, /** @type {string} */ name) => {
+    if (!Array.isArray(v) || v.length !== c.order || !v.every((x) => typeof x === 'number'))
+      invalid(`calibration.correction.${name} must be an array of ${c.order} numbers`);
+    return v.slice();
+  };
+  if (typeof c.constantDeg !== 'number') invalid('calibration.correction.constantDeg must be a number');
+  return { order: c.order, constantDeg: c.constantDeg, sinDeg: list(c.sinDeg, 'sinDeg'), cosDeg: list(c.cosDeg, 'cosDeg') };
+}
+
+/**
  * The calibration as the bindings read it: its shape checked here, its
  * values by the core's rule (magcal::validate: finite, within the sample
  * limit, K well conditioned), the same rule the C API and the JSON reader apply.
@@ -102,6 +120,7 @@ function checkCalibration(mod, calibration) {
     K: checkMat2(calibration.K, 'calibration.K'),
     b: checkVec2(calibration.b, 'calibration.b'),
     azimuthOffset: off == null ? null : { m: checkVec2(off.m, 'calibration.azimuthOffset.m'), n: checkVec2(off.n, 'calibration.azimuthOffset.n') },
+    correction: checkCorrection(calibration.correction),
   };
   check(mod.validateCalibration(cal));
   return cal;

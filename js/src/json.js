@@ -1,5 +1,5 @@
 /**
- * Calibration <-> JSON (docs/calibration-json.md, schema version 1), the same
+ * Calibration <-> JSON (docs/calibration-json.md, schema versions 1 and 2), the same
  * document the native CLI writes. One table drives writing, reading and the
  * checks, so the two directions cannot drift apart. Pure JS: no wasm needed.
  * @module magcal/json
@@ -9,7 +9,8 @@ import { toJSONText } from './json-text.js';
 import description from './generated/description.js';
 
 export const SCHEMA = 'magcal.calibration';
-export const SCHEMA_VERSION = 1;
+/** The highest version read; a calibration without a correction is written as version 1. */
+export const SCHEMA_VERSION = 2;
 /** Same cap as the C API reader (16 MiB). */
 const MAX_JSON_BYTES = 16 << 20;
 
@@ -44,6 +45,7 @@ function fieldTable(fields) {
 const AZIMUTH = fieldTable(description.azimuth);
 const REPORT = fieldTable(description.report);
 const OFFSET = [['m', 'm', 'vec2'], ['n', 'n', 'vec2']];
+const CORRECTION = [['order', 'order', 'int'], ['constant_deg', 'constantDeg', 'num'], ['sin_deg', 'sinDeg', 'nums'], ['cos_deg', 'cosDeg', 'nums']];
 
 const fail = (/** @type {string} */ m) => { throw new MagcalError('SCHEMA_ERROR', m); };
 const what = (/** @type {unknown} */ v) => (v === null ? 'null' : Array.isArray(v) ? 'an array' : typeof v);
@@ -86,8 +88,9 @@ function convert(v, kind, path, toJs) {
     }
     case 'ints':
     case 'strs':
+    case 'nums':
       if (!Array.isArray(v)) fail(`field "${path}" must be an array, got ${what(v)}`);
-      return v.map((e, i) => convert(e, k === 'ints' ? 'int' : 'str', `${path}[${i}]`, toJs));
+      return v.map((e, i) => convert(e, k === 'ints' ? 'int' : k === 'nums' ? 'num' : 'str', `${path}[${i}]`, toJs));
     default:
       throw new Error(`bad kind ${kind}`);
   }
@@ -126,13 +129,15 @@ function convertObject(o, table, path, toJs) {
  */
 export function calibrationToJSON(calibration) {
   if (calibration === null || typeof calibration !== 'object') fail('calibration must be an object');
-  const doc = { schema: SCHEMA, version: SCHEMA_VERSION };
+  const corr = calibration.correction;
+  const doc = { schema: SCHEMA, version: corr != null && corr.order > 0 ? 2 : 1 };
   if (!('K' in calibration)) fail('missing field "K"');
   if (!('b' in calibration)) fail('missing field "b"');
   doc.K = convert(calibration.K, 'mat2', 'K', false);
   doc.b = convert(calibration.b, 'vec2', 'b', false);
   const off = calibration.azimuthOffset;
   doc.azimuth_offset = off == null ? null : convertObject(off, OFFSET, 'azimuth_offset', false);
+  if (corr != null && corr.order > 0) doc.correction = convertObject(corr, CORRECTION, 'correction', false);
   if (calibration.options != null) doc.options = convertObject(calibration.options, OPTIONS, 'options', false);
   if (calibration.report != null) doc.report = convertObject(calibration.report, REPORT, 'report', false);
   return toJSONText(doc);
@@ -177,6 +182,13 @@ export function calibrationFromJSON(json) {
   const cal = { K: convert(doc.K, 'mat2', 'K', true), b: convert(doc.b, 'vec2', 'b', true) };
   const off = doc.azimuth_offset;
   cal.azimuthOffset = off == null ? null : convertObject(off, OFFSET, 'azimuth_offset', true);
+  if (doc.correction != null) {
+    if (doc.version < 2) fail(`field "correction" needs schema version 2 (the document says ${doc.version})`);
+    cal.correction = convertObject(doc.correction, CORRECTION, 'correction', true);
+    for (const key of ['sinDeg', 'cosDeg'])
+      if (cal.correction[key].length !== cal.correction.order)
+        fail(`field "correction.${key === 'sinDeg' ? 'sin_deg' : 'cos_deg'}" must be an array of ${cal.correction.order} numbers`);
+  }
   if (doc.options != null) cal.options = convertObject(doc.options, OPTIONS, 'options', true);
   if (doc.report != null) cal.report = convertObject(doc.report, REPORT, 'report', true);
   return cal;

@@ -318,7 +318,7 @@ test('bad input: invalid UTF-8 in an ignored field of a calibration document', (
 });
 
 test('bad input: a calibration JSON from a future schema version or with missing fields', () => {
-  throwsCode(() => calibrationFromJSON(doc({ version: 2 })), 'SCHEMA_ERROR', /version 2 is newer than this library \(1\)/);
+  throwsCode(() => calibrationFromJSON(doc({ version: 3 })), 'SCHEMA_ERROR', /version 3 is newer than this library \(2\)/);
   throwsCode(() => calibrationFromJSON(JSON.stringify(doc({ version: 99, extra: {} }))), 'SCHEMA_ERROR', /newer/);
   for (const key of ['schema', 'version', 'K', 'b']) {
     const d = doc({});

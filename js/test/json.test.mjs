@@ -65,7 +65,9 @@ test('a future version, wrong schema, missing or mistyped fields are SCHEMA_ERRO
     mutate(d);
     throwsCode(() => calibrationFromJSON(JSON.stringify(d)), 'SCHEMA_ERROR', re);
   };
-  bad((d) => (d.version = 2), /calibration schema version 2 is newer than this library \(1\)/);
+  bad((d) => (d.version = 3), /calibration schema version 3 is newer than this library \(2\)/);
+  bad((d) => (d.correction = { order: 1, constant_deg: 0, sin_deg: [0], cos_deg: [0] }), /"correction" needs schema version 2/);
+  bad((d) => ((d.version = 2), (d.correction = { order: 2, constant_deg: 0, sin_deg: [0], cos_deg: [0, 0] })), /"correction.sin_deg" must be an array of 2 numbers/);
   bad((d) => (d.version = '1'), /field "version" must be an integer/);
   bad((d) => (d.version = 0), /not valid/);
   bad((d) => (d.schema = 'other'), /field "schema" must be "magcal.calibration"/);

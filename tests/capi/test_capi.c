@@ -237,9 +237,10 @@ static void test_json_errors(void) {
   CHECK_STATUS(from_json("{\"schema\":\"magcal.calibration\",\"version\":1,\"K\":[[1,0],[0,1]]"), MAGCAL_PARSE_ERROR);
   CHECK_ERROR_MENTIONS("byte");
   CHECK_STATUS(from_json("not json"), MAGCAL_PARSE_ERROR);
-  CHECK_STATUS(from_json("{\"schema\":\"magcal.calibration\",\"version\":2,\"K\":[[1,0],[0,1]],\"b\":[1,2]}"),
+  CHECK_STATUS(from_json("{\"schema\":\"magcal.calibration\",\"version\":3,\"K\":[[1,0],[0,1]],\"b\":[1,2]}"),
                MAGCAL_SCHEMA_ERROR);
-  CHECK_ERROR_MENTIONS("calibration schema version 2 is newer than this library (1)");
+  CHECK_ERROR_MENTIONS("calibration schema version 3 is newer than this library (2)");
+  CHECK_STATUS(from_json("{\"schema\":\"magcal.calibration\",\"version\":2,\"K\":[[1,0],[0,1]],\"b\":[1,2]}"), MAGCAL_OK);
   CHECK_STATUS(from_json("{\"schema\":\"magcal.calibration\",\"version\":1,\"b\":[1,2]}"), MAGCAL_SCHEMA_ERROR);
   CHECK_ERROR_MENTIONS("\"K\"");
   CHECK_STATUS(from_json("{\"schema\":\"magcal.calibration\",\"K\":[[1,0],[0,1]],\"b\":[1,2]}"), MAGCAL_SCHEMA_ERROR);

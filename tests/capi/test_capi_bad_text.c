@@ -107,8 +107,21 @@ static void test_future_schema_or_missing_fields(void) {
     const char* json;
     const char* mentions;
   } bad[] = {
-      {"{\"schema\":\"magcal.calibration\",\"version\":2,\"K\":[[1,0],[0,1]],\"b\":[0,0]}",
-       "version 2 is newer than this library (1)"},
+      {"{\"schema\":\"magcal.calibration\",\"version\":3,\"K\":[[1,0],[0,1]],\"b\":[0,0]}",
+       "version 3 is newer than this library (2)"},
+      {"{\"schema\":\"magcal.calibration\",\"version\":1,\"K\":[[1,0],[0,1]],\"b\":[0,0],"
+       "\"correction\":{\"order\":1,\"constant_deg\":0,\"sin_deg\":[0],\"cos_deg\":[0]}}",
+       "\"correction\" needs schema version 2"},
+      {"{\"schema\":\"magcal.calibration\",\"version\":2,\"K\":[[1,0],[0,1]],\"b\":[0,0],"
+       "\"correction\":{\"order\":9,\"constant_deg\":0,\"sin_deg\":[0],\"cos_deg\":[0]}}",
+       "\"correction.order\" must be an integer in [1, 8]"},
+      {"{\"schema\":\"magcal.calibration\",\"version\":2,\"K\":[[1,0],[0,1]],\"b\":[0,0],"
+       "\"correction\":{\"order\":2,\"constant_deg\":0,\"sin_deg\":[0],\"cos_deg\":[0,0]}}",
+       "\"correction.sin_deg\" must be an array of 2 numbers"},
+      {"{\"schema\":\"magcal.calibration\",\"version\":2,\"K\":[[1,0],[0,1]],\"b\":[0,0],"
+       "\"correction\":{\"order\":1,\"sin_deg\":[0],\"cos_deg\":[0]}}",
+       "missing field \"correction.constant_deg\""},
+
       {"{\"schema\":\"magcal.calibration\",\"version\":99,\"K\":[[1,0],[0,1]],\"b\":[0,0],\"new\":{}}", "newer"},
       {"{\"schema\":\"magcal.calibration\",\"version\":1,\"K\":[[1,0],[0,1]]}", "\"b\""},
       {"{\"schema\":\"magcal.calibration\",\"version\":1,\"b\":[0,0]}", "\"K\""},

@@ -134,6 +134,47 @@ int main(int argc, char** argv) {
   CHECK(strcmp(cjson, ccli) == 0);
   free(cjson);
   free(ccli);
+
+  /* The correction stored: a calibration of schema version 2 that applies it,
+   * read back term for term, the bytes the CLI's --out writes. */
+  magcal_calibration* corrected = NULL;
+  CHECK(magcal_calibration_corrected(cal, v, &corrected) == MAGCAL_OK && corrected != NULL);
+  int order = -1;
+  double c0 = NAN, sn[MAGCAL_MAX_ROLL_CORRECTION_ORDER], cs[MAGCAL_MAX_ROLL_CORRECTION_ORDER];
+  CHECK(magcal_calibration_correction(corrected, &order, &c0, sn, cs) == MAGCAL_OK);
+  CHECK(magcal_verification_field(v, "correction.order", 0, &x) == MAGCAL_OK && order == (int)x);
+  CHECK(magcal_verification_field(v, "correction.terms.sin_deg", 0, &x) == MAGCAL_OK && sn[0] == x);
+  CHECK(magcal_calibration_json(corrected, NULL, 0, &needed) == MAGCAL_OK);
+  char* v2 = malloc(needed);
+  CHECK(magcal_calibration_json(corrected, v2, needed, &needed) == MAGCAL_OK);
+  CHECK(strstr(v2, "\"version\": 2") != NULL && strstr(v2, "\"correction\": {") != NULL);
+  snprintf(cmd, sizeof cmd, "'%s' verify --calibration '%s' '%s' --reference encoder --fit-correction --out /dev/fd/3 3>&1 >/dev/null",
+           argv[3], argv[2], argv[1]);
+  p = popen(cmd, "r");
+  CHECK(p != NULL);
+  char* cli_v2 = slurp(p, &len);
+  CHECK(pclose(p) == 0);
+  CHECK(strcmp(v2, cli_v2) == 0);
+  free(cli_v2);
+  magcal_calibration* back = NULL;
+  CHECK(magcal_calibration_from_json(v2, strlen(v2), &back) == MAGCAL_OK);
+  double roll_a[8], roll_b[8], roll_plain[8];
+  CHECK(magcal_apply(corrected, xy, 8, NULL, roll_a, NAN) == MAGCAL_OK);
+  CHECK(magcal_apply(back, xy, 8, NULL, roll_b, NAN) == MAGCAL_OK);
+  CHECK(magcal_apply(cal, xy, 8, NULL, roll_plain, NAN) == MAGCAL_OK);
+  for (int i = 0; i < 8; ++i) CHECK(roll_a[i] == roll_b[i] && roll_a[i] != roll_plain[i]);
+  free(v2);
+  /* A second correction on top of the first is refused; a folding one too. */
+  magcal_calibration* twice = NULL;
+  CHECK(magcal_calibration_corrected(corrected, v, &twice) == MAGCAL_INVALID_ARGUMENT && twice == NULL);
+  CHECK(strstr(magcal_last_error(), "already has a roll correction") != NULL);
+  const double steep[2] = {0, 20}, flat[2] = {0, 0};
+  CHECK(magcal_calibration_set_correction(back, 2, 0, steep, flat) == MAGCAL_INVALID_ARGUMENT);
+  CHECK(strstr(magcal_last_error(), "would not turn once per turn") != NULL);
+  CHECK(magcal_calibration_set_correction(back, 0, 0, NULL, NULL) == MAGCAL_OK);
+  CHECK(magcal_calibration_correction(back, &order, NULL, NULL, NULL) == MAGCAL_OK && order == 0);
+  magcal_calibration_free(back);
+  magcal_calibration_free(corrected);
   magcal_verification_free(v);
 
   /* Non-finite references are counted, bad options and input named. */

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <string>
 
+#include "magcal/apply.hpp"
+#include "magcal/calibration.hpp"
 #include "magcal/simulator.hpp"
 #include "magcal/verify.hpp"
 #include "magcal/verify_fields.hpp"
@@ -32,11 +34,18 @@ struct Rig {
 // roll unwrapped and interpolated between samples, extrapolated before the
 // first), with the true calibration (the calibrated roll is the true roll
 // plus the sensor's noise).
-Rig rig(double lag_s, double rate_variation, std::uint64_t seed = 41) {
-  SimOptions o;
-  o.seed = seed;
-  o.roll_rate_variation = rate_variation;
-  const Simulation sim = simulate(o).value;
+// `drifting_rate`: the sample times are re-spaced so that the roll rate
+// also varies by 30% with a period of 1.37 turns, as a motor's speed wanders
+// independently of the roll (the simulator's own rate variation repeats
+// every turn, which at one heading a lag cannot be told from).
+Rig rig_of(const SimOptions& o, double lag_s, bool drifting_rate = false) {
+  Simulation sim = simulate(o).value;
+  if (drifting_rate)
+    for (SimSet& s : sim.sets) {
+      const double period = 1.37 * o.samples_per_turn, dt = 1 / o.sample_rate_hz;
+      for (std::size_t i = 1; i < s.t_s.size(); ++i)
+        s.t_s[i] = s.t_s[i - 1] + dt * (1 + 0.3 * std::sin(2 * M_PI * double(i) / period));
+    }
   Rig r;
   r.cal.K = sim.truth.K;
   r.cal.b = sim.truth.b;
@@ -61,6 +70,21 @@ Rig rig(double lag_s, double rate_variation, std::uint64_t seed = 41) {
     }
   }
   return r;
+}
+
+Rig rig(double lag_s, double rate_variation, std::uint64_t seed = 41) {
+  SimOptions o;
+  o.seed = seed;
+  o.roll_rate_variation = rate_variation;
+  return rig_of(o, lag_s);
+}
+
+// The samples [first, first + count) of a rig.
+VerifySamples part(const Rig& r, std::size_t first, std::size_t count) {
+  VerifySamples s = r.samples();
+  s.xy += 2 * first, s.azimuth_deg += first, s.reference += first, s.time += first;
+  s.count = count;
+  return s;
 }
 
 }  // namespace
@@ -269,4 +293,95 @@ TEST_CASE("verify: the deviation correction finds the order of a deviation on he
   const Verification few = verify(r.cal, s, o).value;
   CHECK_FALSE(few.correction.fitted);
   CHECK(few.correction.reason.find("too few samples") != std::string::npos);
+}
+
+TEST_CASE("verify: at one heading, a distorted field and a lagging encoder: the stored correction brings held-out turns "
+          "to the floor") {
+  // A spin rig: 8 turns at one heading, the field bent by 2 deg RMS with the
+  // roll, the encoder reading 30 ms late, the motor's speed wandering.
+  SimOptions o;
+  o.seed = 12;
+  o.azimuths_deg = {30};
+  o.turns_per_azimuth = 8;
+  o.distortion_deg = 2;
+  const double lag = 0.03;
+  const Rig r = rig_of(o, lag, true);
+  const std::size_t half = 4 * 360;
+  // The calibration from the first four turns' samples, as a rig makes it.
+  AzimuthInput in;
+  in.azimuth_deg = 30;
+  in.points = PointSpan{r.xy.data(), half};
+  const Result<CalibrationReport> rep = calibrate({in}, CalibrationOptions{});
+  REQUIRE(rep.ok());
+  const Calibration cal = calibration_of(rep.value);
+
+  VerifyOptions fit;
+  fit.fit_correction = true;
+  const Verification v = verify(cal, part(r, 0, half), fit).value;
+  INFO(v.lag.reason);
+  REQUIRE(v.lag.determined);
+  CHECK(v.lag.lag == doctest::Approx(lag).epsilon(0.1));
+  REQUIRE(v.correction.fitted);
+  CHECK(v.correction.lag_removed);
+  const Result<Calibration> corrected = corrected_calibration(cal, v);
+  REQUIRE(corrected.ok());
+
+  // Held out: the last four turns, with and without the correction.
+  const Verification before = verify(cal, part(r, half, half)).value;
+  const Verification after = verify(corrected.value, part(r, half, half)).value;
+  REQUIRE(before.lag.determined);
+  REQUIRE(after.lag.determined);
+  // The floor: the true calibration on the same roll without the distortion
+  // (the sensor's noise alone), zeroed the same way.
+  SimOptions plain = o;
+  plain.distortion_deg = 0;
+  const Rig f = rig_of(plain, 0);
+  double s = 0, c = 0;
+  std::vector<double> e;
+  for (std::size_t i = half; i < 2 * half; ++i) {
+    double roll, xy[2];
+    REQUIRE(apply_calibration(f.cal, PointSpan{f.xy.data() + 2 * i, 1}, xy, &roll, 30).status == Status::ok);
+    e.push_back(wrap_deg(roll - f.true_roll[i]));
+    s += std::sin(e.back() * M_PI / 180), c += std::cos(e.back() * M_PI / 180);
+  }
+  const double mean = std::atan2(s, c) * 180 / M_PI;
+  double ss = 0;
+  for (double x : e) ss += wrap_deg(x - mean) * wrap_deg(x - mean);
+  const double floor = std::sqrt(ss / static_cast<double>(e.size()));
+  MESSAGE("lag ", v.lag.lag, ", order ", v.correction.order, "; held out ", before.lag.removed.rms_deg, " -> ",
+          after.lag.removed.rms_deg, " deg, floor ", floor);
+  CHECK(before.lag.removed.rms_deg > 3 * floor);
+  CHECK(after.lag.removed.rms_deg < 1.1 * floor);
+  // And a second correction on top of the first is refused, naming why.
+  const Result<Verification> again = verify(corrected.value, part(r, 0, half), fit);
+  REQUIRE_FALSE(again.ok());
+  CHECK(again.error.message.find("already has a roll correction") != std::string::npos);
+}
+
+TEST_CASE("a roll correction: applied to every roll, its limits checked by validate()") {
+  Calibration c;
+  c.correction.order = 2;
+  c.correction.constant_deg = 0.5;
+  c.correction.sin_deg[0] = 1, c.correction.cos_deg[1] = -0.5;
+  REQUIRE(validate(c).status == Status::ok);
+  const double xy[] = {1, 0, 0, 1, -1, 0, 0, -1};
+  double roll[4];
+  REQUIRE(apply_calibration(c, PointSpan{xy, 4}, nullptr, roll).status == Status::ok);
+  for (int i = 0; i < 4; ++i) {
+    const double r = 90.0 * i <= 180 ? 90.0 * i : 90.0 * i - 360;
+    const double x = r * M_PI / 180;
+    CHECK(roll[i] == doctest::Approx(wrap_deg(r - (0.5 + std::sin(x) - 0.5 * std::cos(2 * x)))).epsilon(1e-12));
+  }
+  Calibration bad = c;
+  bad.correction.order = 9;
+  CHECK(validate(bad).message.find("correction.order = 9") != std::string::npos);
+  bad = c;
+  bad.correction.sin_deg[0] = NAN;
+  CHECK(validate(bad).status == Status::non_finite);
+  bad = c;
+  bad.correction.sin_deg[1] = 20;  // slope 2 * 20 deg/rad = 0.7 deg/deg: the corrected roll would fold back
+  CHECK(validate(bad).message.find("would not turn once per turn") != std::string::npos);
+  bad = c;
+  bad.correction.order = 0;
+  CHECK(validate(bad).message.find("correction.order is 0") != std::string::npos);
 }

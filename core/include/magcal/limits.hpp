@@ -21,6 +21,12 @@ inline constexpr double max_abs_calibrated = 1e100;
 // enough that the conversion to radians and every harmonic of it stay exact
 // to well below a microdegree.
 inline constexpr double max_abs_angle_deg = 1e6;
+// A calibration's roll correction (RollCorrection, magcal/apply.hpp): its
+// highest harmonic, and the most its slope may take from the roll's
+// (sum of k |c_k| in degrees per degree), so the corrected roll still turns
+// once, one-to-one, per turn of the carrier.
+inline constexpr int max_roll_correction_order = 8;
+inline constexpr double max_roll_correction_slope = 0.5;
 
 // The parser's line length bounds (bytes) and its default.
 inline constexpr std::size_t min_line_length = 16;

@@ -31,7 +31,7 @@ const char* verify_zero_name(VerifyZero z) noexcept;  // "overall", "azimuth", "
 bool parse_verify_zero(const char* name, VerifyZero* out) noexcept;
 
 inline constexpr int verify_max_bins = 3600;
-inline constexpr int verify_max_correction_order = 8;
+inline constexpr int verify_max_correction_order = limits::max_roll_correction_order;
 
 struct VerifyOptions {
   // reference angle (deg) = reference_scale * value + reference_offset_deg:
@@ -129,6 +129,9 @@ struct DeviationCorrection {
   std::vector<double> held_out_rms_deg;  // their held-out RMS (NaN: singular)
   ErrorStats overall;                    // the errors after the correction
   std::vector<CardBin> card;             // the deviation card after it
+  // Fitted to (and scored on) the errors with the reference's lag removed
+  // (LagEstimate::removed), as it is whenever the lag was determined.
+  bool lag_removed = false;
 };
 
 struct Verification {
@@ -160,6 +163,13 @@ struct Verification {
 // validate(c)'s status for a bad calibration; too_few_samples when no sample
 // has a finite roll and reference.
 Result<Verification> verify(const Calibration& c, const VerifySamples& samples, const VerifyOptions& options = {});
+
+// `c` with the correction `v` fitted (VerifyOptions::fit_correction) as its
+// RollCorrection, so that apply, the tracker and every binding give the
+// corrected roll. invalid_argument naming why when none was fitted, or
+// validate()'s error when the fitted one is too large to keep the roll
+// one-to-one (limits::max_roll_correction_slope).
+Result<Calibration> corrected_calibration(const Calibration& c, const Verification& v);
 
 // An angle difference wrapped to (-180, 180] degrees.
 double wrap_deg(double d);

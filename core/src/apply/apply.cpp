@@ -21,12 +21,67 @@ Calibration calibration_of(const CalibrationReport& r) {
   return c;
 }
 
+double corrected_roll(const RollCorrection& c, double roll_deg) {
+  if (c.order == 0) return roll_deg;
+  // angle_diff_deg wraps to [-180, 180); the roll's convention is (-180, 180].
+  const double r = angle_diff_deg(roll_deg - c.at(roll_deg), 0);
+  return r == -180 ? 180 : r;
+}
+
 double angle_diff_deg(double a, double b) {
   double d = std::fmod(a - b, 360.0);
   if (d < -180) d += 360;
   if (d >= 180) d -= 360;
   return d;
 }
+
+double RollCorrection::at(double roll_deg) const {
+  const double r = roll_deg * (M_PI / 180);
+  double sum = constant_deg;
+  for (int k = 1; k <= order; ++k) sum += sin_deg[k - 1] * std::sin(k * r) + cos_deg[k - 1] * std::cos(k * r);
+  return sum;
+}
+
+namespace {
+
+constexpr double kRadPerDeg = M_PI / 180;
+
+Error validate_correction(const RollCorrection& c) {
+  char b[160];
+  if (c.order < 0 || c.order > limits::max_roll_correction_order) {
+    std::snprintf(b, sizeof b, "correction.order = %d is outside [0, %d]", c.order, limits::max_roll_correction_order);
+    return {Status::invalid_argument, b};
+  }
+  auto term_ok = [&](double v, const std::string& name) -> Error {
+    if (!std::isfinite(v)) return {Status::non_finite, "correction." + name + " is not finite"};
+    if (!(std::abs(v) <= 180)) {
+      std::snprintf(b, sizeof b, "correction.%s = %g deg is beyond +-180 deg", name.c_str(), v);
+      return {Status::invalid_argument, b};
+    }
+    return {};
+  };
+  Error e = term_ok(c.constant_deg, "constant_deg");
+  if (e.status != Status::ok) return e;
+  if (c.order == 0 && c.constant_deg != 0)
+    return {Status::invalid_argument, "correction.constant_deg is set but correction.order is 0 (no correction)"};
+  double slope = 0;
+  for (int k = 1; k <= c.order; ++k) {
+    for (const auto& [v, name] : {std::pair{c.sin_deg[k - 1], "sin_deg"}, std::pair{c.cos_deg[k - 1], "cos_deg"}}) {
+      e = term_ok(v, std::string(name) + "[" + std::to_string(k - 1) + "]");
+      if (e.status != Status::ok) return e;
+    }
+    slope += k * std::hypot(c.sin_deg[k - 1], c.cos_deg[k - 1]) * kRadPerDeg;
+  }
+  if (!(slope <= limits::max_roll_correction_slope)) {
+    std::snprintf(b, sizeof b,
+                  "correction's slope %.3g deg/deg is beyond %g: the corrected roll would not turn once per turn",
+                  slope, limits::max_roll_correction_slope);
+    return {Status::invalid_argument, b};
+  }
+  return {};
+}
+
+}  // namespace
 
 Error validate(const Calibration& c) {
   const char* names[4] = {"K[0][0]", "K[0][1]", "K[1][0]", "K[1][1]"};
@@ -47,6 +102,8 @@ Error validate(const Calibration& c) {
     Error e = vec_ok(*v, name);
     if (e.status != Status::ok) return e;
   }
+  Error e = validate_correction(c.correction);
+  if (e.status != Status::ok) return e;
   // The singular values of a 2x2 matrix in closed form (no SVD template in
   // the build): half the sum and difference of two hypotenuses.
   const double k00 = c.K(0, 0), k01 = c.K(0, 1), k10 = c.K(1, 0), k11 = c.K(1, 1);
@@ -115,6 +172,8 @@ Error apply_calibration(const Calibration& c, const PointSpan& in, double* out_x
   }
   const Kernel k{c.K(0, 0), c.K(0, 1), c.K(1, 0), c.K(1, 1), b.x(), b.y()};
   apply_block(k, in.xy, in.count, out_xy, out_roll);
+  if (out_roll && c.correction.order > 0)
+    for (std::size_t i = 0; i < in.count; ++i) out_roll[i] = corrected_roll(c.correction, out_roll[i]);
   return {};
 }
 

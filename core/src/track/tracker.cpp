@@ -1,3 +1,4 @@
+#include "magcal/apply.hpp"
 #include "magcal/tracker.hpp"
 
 #include "util/fast_atan2.hpp"
@@ -71,7 +72,7 @@ double RollTracker::push(double x, double y) {
   }
   const double fixed = watch_fixed_roll(h);
   const double tracked = opt_.method == TrackerMethod::kalman ? push_kalman(h) : push_window(h);
-  return (recentring_ && !too_noisy()) || std::isnan(tracked) ? tracked : fixed;
+  return corrected_roll(cal_.correction, (recentring_ && !too_noisy()) || std::isnan(tracked) ? tracked : fixed);
 }
 
 bool RollTracker::too_noisy() const {

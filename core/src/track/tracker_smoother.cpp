@@ -120,7 +120,7 @@ void RollTracker::smooth_pass(std::size_t at_least) {
 std::size_t RollTracker::pop_smoothed(double* out, std::size_t cap) {
   const std::size_t n = std::min(cap, ready_.size());
   for (std::size_t i = 0; i < n; ++i) {
-    out[i] = ready_.front();
+    out[i] = corrected_roll(cal_.correction, ready_.front());
     ready_.pop_front();
   }
   return n;

@@ -138,11 +138,32 @@ bool solve_normal_equations(const Mat5& ata, const Vec5& aty, Vec5* x, Mat5* inv
 
 }  // namespace detail
 
+Result<Calibration> corrected_calibration(const Calibration& c, const Verification& v) {
+  using R = Result<Calibration>;
+  if (!v.correction_asked) return R::failure(Status::invalid_argument, "no correction: verify ran without fit_correction");
+  if (!v.correction.fitted) return R::failure(Status::invalid_argument, "no correction was fitted: " + v.correction.reason);
+  Calibration out = c;
+  out.correction = RollCorrection{};
+  out.correction.order = v.correction.order;
+  out.correction.constant_deg = v.correction.constant_deg;
+  for (int k = 0; k < v.correction.order; ++k)
+    out.correction.sin_deg[k] = v.correction.sin_deg[k], out.correction.cos_deg[k] = v.correction.cos_deg[k];
+  if (Error e = validate(out); e.status != Status::ok) return R::failure(e.status, "the fitted correction: " + e.message);
+  return R::success(out);
+}
+
 Result<Verification> verify(const Calibration& c, const VerifySamples& in, const VerifyOptions& o) {
   using R = Result<Verification>;
   using detail::kRadPerDeg;
   if (Error e = validate(o); e.status != Status::ok) return R::failure(e);
   if (Error e = validate(c); e.status != Status::ok) return R::failure(e.status, "calibration: " + e.message);
+  // A second correction would be fitted to rolls the first already bent and
+  // could not be stored beside it: fit from the calibration without one.
+  if (o.fit_correction && c.correction.order > 0)
+    return R::failure(Status::invalid_argument,
+                      "fit_correction: the calibration already has a roll correction (order " +
+                          std::to_string(c.correction.order) +
+                          "); fit a new one from the calibration without it, or verify without fit_correction");
   if (in.count > 0 && (in.xy == nullptr || in.reference == nullptr))
     return R::failure(Status::invalid_argument, in.xy == nullptr ? "samples: xy is null" : "samples: reference is null");
 
@@ -273,11 +294,24 @@ Result<Verification> verify(const Calibration& c, const VerifySamples& in, const
     v.residual_rms_deg = std::sqrt(s2 / static_cast<double>(v.samples));
   }
 
-  v.correction_asked = o.fit_correction;
-  if (o.fit_correction) v.correction = detail::fit_correction(v.roll_deg, v.error_deg, after_zero, sets, o.bins);
-
   detail::LagInput li{in, v.roll_deg, ref_deg, sets, o.zero};
-  v.lag = detail::estimate_lag(li);
+  detail::LagRemoved lag_removed;
+  v.lag = detail::estimate_lag(li, o.fit_correction ? &lag_removed : nullptr);
+
+  // The correction is of the field, not of the rig: where the reference's
+  // lag is known it is fitted to the errors with the lag removed, so that a
+  // rate that varies with the roll is not stored as a deviation.
+  v.correction_asked = o.fit_correction;
+  if (o.fit_correction && v.lag.determined) {
+    std::vector<std::vector<std::size_t>> kept(sets.size());
+    for (std::size_t k = 0; k < sets.size(); ++k)
+      for (std::size_t i : sets[k])
+        if (std::isfinite(lag_removed.r[i])) kept[k].push_back(i);
+    v.correction = detail::fit_correction(v.roll_deg, lag_removed.e, lag_removed.r, kept, o.bins);
+    v.correction.lag_removed = true;
+  } else if (o.fit_correction) {
+    v.correction = detail::fit_correction(v.roll_deg, v.error_deg, after_zero, sets, o.bins);
+  }
   return R::success(std::move(v));
 }
 

@@ -112,6 +112,8 @@ const VerifyField kFields[] = {
      [](V v, E) { return text(v.correction.reason.c_str(), true); }},
     {"correction.order", kCount, "", "the highest harmonic, chosen on held-out samples",
      [](V v, E) { return num(v.correction.order); }},
+    {"correction.lag_removed", kFlag, "", "fitted to the errors with the reference's lag removed (when it was determined)",
+     [](V v, E) { return num(v.correction.lag_removed ? 1 : 0); }},
     {"correction.constant_deg", kNum, "deg", "c0", [](V v, E) { return num(v.correction.fitted ? v.correction.constant_deg : NAN); }},
     {"correction.terms", kList, "", "a_k sin kr + b_k cos kr, k = 1..order",
      [](V v, E) { return num(static_cast<double>(v.correction.sin_deg.size())); }},

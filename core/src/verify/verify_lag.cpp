@@ -8,6 +8,7 @@
 // linearisation's error shrinks with the step.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "verify/verify_stats.hpp"
@@ -29,7 +30,7 @@ double reference_at(const Track& k, double tq) {
 }
 
 struct Row {
-  std::size_t track;
+  std::size_t track, sample;
   double e, r, roll, rate;  // raw error and error after the zero (deg), roll (deg), rate
 };
 
@@ -42,7 +43,7 @@ std::vector<Row> shifted_errors(const LagInput& in, const std::vector<Track>& tr
       const double tq = tr.t[j] + lag;
       if (!(tq >= tr.t.front() && tq <= tr.t.back())) continue;
       const double roll = in.roll_deg[tr.idx[j]];
-      rows.push_back({k, wrap_deg(roll - reference_at(tr, tq)), 0, roll, tr.rate[j]});
+      rows.push_back({k, tr.idx[j], wrap_deg(roll - reference_at(tr, tq)), 0, roll, tr.rate[j]});
     }
   }
   std::vector<double> s(tracks.size(), 0), c(tracks.size(), 0);
@@ -62,7 +63,7 @@ std::vector<Row> shifted_errors(const LagInput& in, const std::vector<Track>& tr
 
 }  // namespace
 
-LagEstimate estimate_lag(const LagInput& in) {
+LagEstimate estimate_lag(const LagInput& in, LagRemoved* removed) {
   LagEstimate L;
   const VerifySamples& s = in.samples;
   if (s.time == nullptr) {
@@ -191,7 +192,15 @@ LagEstimate estimate_lag(const LagInput& in) {
   L.lag = lag;
   L.standard_error = se;
   ErrorAccumulator acc;
-  for (const Row& w : shifted_errors(in, tracks, lag)) acc.add(w.e, w.r);
+  if (removed) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    removed->e.assign(in.roll_deg.size(), nan);
+    removed->r.assign(in.roll_deg.size(), nan);
+  }
+  for (const Row& w : shifted_errors(in, tracks, lag)) {
+    acc.add(w.e, w.r);
+    if (removed) removed->e[w.sample] = w.e, removed->r[w.sample] = w.r;
+  }
   L.removed = acc.result();
   return L;
 }

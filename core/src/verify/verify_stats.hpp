@@ -40,7 +40,13 @@ struct LagInput {
   const std::vector<std::vector<std::size_t>>& sets;  // the scored samples of each set, in input order
   VerifyZero zero;
 };
-LagEstimate estimate_lag(const LagInput& in);
+// The errors with the reference re-read at t + lag, per sample (NaN where
+// t + lag leaves the set's time span): raw `e` and after the zero `r`.
+struct LagRemoved {
+  std::vector<double> e, r;
+};
+// `removed` (may be null) is filled when the lag is determined.
+LagEstimate estimate_lag(const LagInput& in, LagRemoved* removed = nullptr);
 
 // The deviation correction (verify_correction.cpp) of the errors after the
 // zero `r` (per sample, NaN where skipped) and raw `e`, in `bins` bins.

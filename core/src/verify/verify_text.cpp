@@ -84,9 +84,10 @@ std::string verification_text(const Verification& v, const std::string& input, c
       o += " deg):\n  C0 " + f(c.constant_deg, 4);
       for (std::size_t k = 0; k < c.sin_deg.size(); ++k)
         o += "  a" + std::to_string(k + 1) + " " + f(c.sin_deg[k], 4) + " b" + std::to_string(k + 1) + " " + f(c.cos_deg[k], 4);
+      const ErrorStats& before = c.lag_removed ? v.lag.removed : v.overall;
       o += " deg\n  corrected roll = roll - correction(roll): rms " + f(c.overall.rms_deg, 4) + ", max " +
-           f(c.overall.max_deg, 4) + " deg (before: rms " + f(v.overall.rms_deg, 4) + ", max " + f(v.overall.max_deg, 4) +
-           ")\n";
+           f(c.overall.max_deg, 4) + " deg (before: rms " + f(before.rms_deg, 4) + ", max " + f(before.max_deg, 4) +
+           ")" + (c.lag_removed ? ", both with the reference's lag removed" : "") + "\n";
       o += "deviation card after the correction\n";
       o += pad("from", 8) + " " + pad("to", 8) + " " + pad("samples", 8) + " " + pad("mean", 10) + " " + pad("rms", 9) +
            " " + pad("max", 9) + "\n";
