@@ -46,7 +46,8 @@ test('the document has exactly the schema keys, snake_case', () => {
   const d = doc();
   assert.deepEqual(Object.keys(d), ['schema', 'version', 'K', 'b', 'azimuth_offset', 'options', 'report']);
   assert.equal(d.schema, 'magcal.calibration');
-  assert.equal(d.version, SCHEMA_VERSION);
+  assert.equal(d.version, 1);  // no correction: written as version 1 (SCHEMA_VERSION, 2, is what is read)
+  assert.equal(SCHEMA_VERSION, 2);
   // The options' and the report's keys are the core's tables: description.test.mjs.
   assert.deepEqual(Object.keys(d.azimuth_offset), ['m', 'n']);
 });
