@@ -37,6 +37,13 @@ export type StatusCode =
   | 'INSUFFICIENT_COVERAGE' | 'SINGULAR' | 'SIZE_MISMATCH' | 'PARSE_ERROR' | 'LINE_TOO_LONG'
   | 'LIMIT_EXCEEDED' | 'SCHEMA_ERROR' | 'NO_CONVERGENCE' | 'OUT_OF_MEMORY' | 'INTERNAL';
 
+/**
+ * `code` of a MagcalError: a status name, or 'LOAD_FAILED' (the package's
+ * own: a file it loads, the wasm, the simulator's module or a worker
+ * script, could not be loaded; `details` is `{url, option, reason}`).
+ */
+export type ErrorCode = StatusCode | 'LOAD_FAILED';
+
 /** Status names indexed by the core's pinned numeric code (0 = 'OK'). */
 export declare const STATUS_NAMES: readonly ('OK' | StatusCode)[];
 /** The calibration JSON schema name, "magcal.calibration". */
@@ -48,12 +55,15 @@ export declare const MAX_SAMPLES_PER_CALL: number;
 
 /** The one error class of the package; switch on `code`, the message is for people. */
 export declare class MagcalError extends Error {
-  constructor(code: StatusCode, message: string, details?: object);
+  constructor(code: ErrorCode, message: string, details?: object);
   readonly name: 'MagcalError';
-  /** Stable status name, e.g. 'TOO_FEW_SAMPLES'. */
-  readonly code: StatusCode;
-  /** Extra context: a parser error carries `{samples}` parsed before it. */
-  readonly details?: { samples?: ParsedBatch } & Record<string, unknown>;
+  /** Stable status name, e.g. 'TOO_FEW_SAMPLES', or 'LOAD_FAILED'. */
+  readonly code: ErrorCode;
+  /**
+   * Extra context: a parser error carries `{samples}` parsed before it; a
+   * LOAD_FAILED error the URL tried, the option that sets it and what happened.
+   */
+  readonly details?: { samples?: ParsedBatch; url?: string; option?: string; reason?: string } & Record<string, unknown>;
 }
 
 export type Method = 'mse' | 'traditional' | 'joint';
@@ -571,9 +581,9 @@ export interface Magcal {
     referenceName: string,
   ): Verification & { text: string };
   /**
-   * The core's seeded simulator. Its code is a second module (dist/magcal_sim.mjs):
-   * createMagcal() loads it unless given `{simulator: 'onDemand'}`; then await
-   * loadSimulator() first, or simulate() throws INVALID_ARGUMENT.
+   * The core's seeded simulator. Its code is a second module (dist/magcal_sim.mjs),
+   * loaded by loadSimulator() (or at start with `{simulator: 'atStart'}`);
+   * before that simulate() throws INVALID_ARGUMENT saying so.
    */
   simulate(options?: SimulateOptions): Simulation;
   /** True once the simulator's module is loaded. */
@@ -615,12 +625,19 @@ export interface CreateMagcalOptions {
   /** The module's bytes, already fetched or read (no request is made). */
   wasmBinary?: ArrayBuffer | Uint8Array;
   /**
-   * When the simulator's module (about 40 KB gzip, its wasm inlined) loads:
-   * 'atStart' (default: with the instance, so simulate() works at once) or
-   * 'onDemand' (a page that may never simulate loads the main module only;
-   * call loadSimulator() before simulate()).
+   * When the simulator's module (simulate(), verify(); about 110 KB gzip,
+   * its wasm inlined) loads: 'onDemand' (default: on loadSimulator(), so a
+   * page that only calibrates never downloads it) or 'atStart' (with the
+   * instance, so simulate() works at once).
    */
   simulator?: 'atStart' | 'onDemand';
+  /**
+   * URL of dist/magcal_sim.mjs when the package's own dynamic import of it
+   * cannot be used (a bundler that breaks it: serve the file as it is); in
+   * Node also a path. Imported as given, not bundled. The first
+   * createMagcal() of a wasm source decides it for that instance.
+   */
+  simulatorUrl?: string | URL;
 }
 
 /**

@@ -27,10 +27,13 @@ cmake --build "$build" --target magcal_wasm magcal_sim -j2
 # Each file replaces its old copy by a rename, so a test reading js/dist/
 # meanwhile sees the old file or the new one, never half of one.
 mkdir -p "$dist"
+# The glues are post-processed on the way (js/scripts/patch-glue.mjs says why).
 for f in magcal_wasm.mjs magcal_wasm.wasm magcal_sim.mjs; do
-  if ! cmp -s "$build/wasm/$f" "$dist/$f"; then
-    cp "$build/wasm/$f" "$dist/.$f.new" && mv -f "$dist/.$f.new" "$dist/$f"
-  fi
+  case $f in
+    *.mjs) node "$root/js/scripts/patch-glue.mjs" "$build/wasm/$f" "$dist/.$f.new" >/dev/null ;;
+    *) cp "$build/wasm/$f" "$dist/.$f.new" ;;
+  esac
+  if cmp -s "$dist/.$f.new" "$dist/$f"; then rm -f "$dist/.$f.new"; else mv -f "$dist/.$f.new" "$dist/$f"; fi
 done
 
 # The core's option and report tables as data (js/src/generated/): the JS

@@ -11,7 +11,7 @@ import { createMagcal } from '../../js/src/index.node.js';
 import { encodeSet, encodeGet, frame, encodeMotionCal, crc32 } from '../../js/src/device/index.js';
 
 const out = process.argv[2] ?? fileURLToPath(new URL('../../tests/data/device-protocol.golden', import.meta.url));
-const m = await createMagcal();
+const m = await createMagcal({ simulator: 'atStart' });
 
 /** The golden text (one record per line: TAG SPACE PAYLOAD). */
 export async function golden() {

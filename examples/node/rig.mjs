@@ -29,7 +29,7 @@ if (!o.port === !o.replay) {
   process.exit(2);
 }
 
-const m = await createMagcal();
+const m = await createMagcal({ simulator: 'atStart' });
 // The rig names the azimuth: the session files every sample under it.
 const session = new CaptureSession(m, { azimuthsDeg: [] });
 const parser = { azimuth: o['azimuth-column'] };

@@ -22,7 +22,7 @@ if (positionals.length !== 1) {
   console.error('usage: simulated-rig.mjs DEVICE [--seed N] [--baud N] [--encoder-offset DEG]');
   process.exit(2);
 }
-const m = await createMagcal();
+const m = await createMagcal({ simulator: 'atStart' });
 const sim = m.simulate({ seed: Number(o.seed) });
 const lines = ['azimuth_deg,x,y,encoder'];
 let turns = 0, prev = NaN;

@@ -151,7 +151,7 @@ export function makeApi(mod, loadSim) {
   const onDemand = (what) => {
     if (!sim)
       throw new MagcalError('INVALID_ARGUMENT', loadSim
-        ? `${what} is in the module loaded on demand, which is not loaded yet: await magcal.loadSimulator() first (or createMagcal() without {simulator: 'onDemand'})`
+        ? `${what} is in the module loaded on demand, which is not loaded yet: await magcal.loadSimulator() first (or createMagcal({ simulator: 'atStart' }))`
         : `${what} is not available in this instance (a worker loads the main module only)`);
     return sim;
   };
@@ -280,8 +280,8 @@ export function makeApi(mod, loadSim) {
 
     /**
      * The core's seeded simulator with ground truth. Its code is a second
-     * module: createMagcal() loads it unless given {simulator: 'onDemand'},
-     * in which case loadSimulator() must have resolved first.
+     * module: loadSimulator() must have resolved first (or createMagcal()
+     * was given {simulator: 'atStart'}).
      */
     simulate(options) {
       return simulateWith(onDemand('the simulator'), simCall, options);
@@ -302,7 +302,9 @@ export function makeApi(mod, loadSim) {
           },
           (e) => {
             simLoading = null;
-            throw new Error(`magcal: cannot load the simulator module (dist/magcal_sim.mjs): ${e && e.message}`);
+            // The loaders name the URL and the option (LOAD_FAILED); anything else is wrapped.
+            if (e instanceof MagcalError) throw e;
+            throw new MagcalError('LOAD_FAILED', `magcal: cannot load the simulator's module (dist/magcal_sim.mjs): ${e && e.message}`);
           },
         );
       return simLoading;

@@ -9,7 +9,7 @@ import { instanceKey, loaderOptions } from './loader.options.js';
 
 /**
  * @param {(options: import('./loader.options.js').LoaderOptions) => Promise<any>} load
- * @param {() => Promise<any>} [loadSim] loads the simulator's module (none: simulate() is not available)
+ * @param {(options: import('./loader.options.js').LoaderOptions) => Promise<any>} [loadSim] loads the simulator's module (none: simulate() is not available)
  * @returns {(options?: unknown) => Promise<any>} createMagcal
  */
 export function instanceFactory(load, loadSim) {
@@ -22,13 +22,14 @@ export function instanceFactory(load, loadSim) {
     let api = p ? await p.catch(() => null) : null;
     if (!api || api.aborted) {
       // First call, a failed load, or a module that trapped: (re)load.
-      const next = load(o).then((mod) => makeApi(mod, loadSim));
+      const next = load(o).then((mod) => makeApi(mod, loadSim && (() => loadSim(o))));
       pending.set(key, next);
       api = await next;
     }
-    // The simulator's module comes with the instance unless the caller
-    // defers it ({simulator: 'onDemand'}: the page loads the main module only).
-    if (loadSim && o.simulator !== 'onDemand') await api.loadSimulator();
+    // The simulator's module is a second download that a page which only
+    // calibrates never needs (and that some bundlers have broken): it loads
+    // on loadSimulator() unless the caller asks for it at start.
+    if (loadSim && o.simulator === 'atStart') await api.loadSimulator();
     return api;
   };
 }

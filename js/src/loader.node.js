@@ -8,19 +8,33 @@
  */
 import { readFile } from 'node:fs/promises';
 import { fileURLToPath, pathToFileURL } from 'node:url';
+import { loadFailed } from './load-error.js';
 
 const dist = new URL('../dist/', import.meta.url);
 
 /** @param {string} where a path or a URL @returns {Promise<Uint8Array>} */
 async function bytesFrom(where) {
   if (/^https?:/i.test(where)) {
-    const r = await fetch(where);
-    if (!r.ok) throw new Error(`magcal: fetching ${where} gave HTTP ${r.status}`);
+    let r;
+    try {
+      r = await fetch(where);
+    } catch (e) {
+      throw new Error(`the request failed (${/** @type {any} */ (e)?.cause?.code ?? /** @type {any} */ (e)?.message})`);
+    }
+    if (!r.ok) throw new Error(`HTTP ${r.status}${r.statusText ? ` ${r.statusText}` : ''}`);
     return new Uint8Array(await r.arrayBuffer());
   }
   const path = /^file:/i.test(where) ? fileURLToPath(where) : where;
-  return readFile(path);
+  try {
+    return await readFile(path);
+  } catch (e) {
+    const err = /** @type {any} */ (e);
+    throw new Error(err.code === 'ENOENT' ? `no such file (${path})` : `${err.code ?? ''} ${err.message}`.trim());
+  }
 }
+
+/** @param {Uint8Array} b */
+const isWasm = (b) => b.length >= 4 && b[0] === 0 && b[1] === 0x61 && b[2] === 0x73 && b[3] === 0x6d;
 
 /**
  * @param {import('./loader.options.js').LoaderOptions} [o]
@@ -28,30 +42,51 @@ async function bytesFrom(where) {
  */
 export async function loadModule(o = {}) {
   let factory;
+  const glue = new URL('magcal_wasm.mjs', dist);
   try {
-    ({ default: factory } = await import(new URL('magcal_wasm.mjs', dist).href));
+    ({ default: factory } = await import(glue.href));
   } catch (e) {
-    throw new Error(`magcal: the wasm build is missing from ${fileURLToPath(dist)} (run scripts/build-wasm.sh): ${/** @type {Error} */ (e).message}`);
+    throw loadFailed('the wasm glue', fileURLToPath(glue), /** @type {Error} */ (e).message, null, 'the package is incomplete: run scripts/build-wasm.sh');
   }
   let wasmBinary;
+  const option = o.locateFile ? 'createMagcal({ locateFile })' : 'createMagcal({ wasmUrl })';
+  let where = 'the wasmBinary bytes';
   if (o.wasmBinary) wasmBinary = o.wasmBinary instanceof Uint8Array ? o.wasmBinary : new Uint8Array(o.wasmBinary);
   else {
-    const where = o.wasmUrl ?? (o.locateFile ? o.locateFile('magcal_wasm.wasm', fileURLToPath(dist)) : pathToFileURL(fileURLToPath(new URL('magcal_wasm.wasm', dist))).href);
+    where = String(o.wasmUrl ?? (o.locateFile ? o.locateFile('magcal_wasm.wasm', fileURLToPath(dist)) : pathToFileURL(fileURLToPath(new URL('magcal_wasm.wasm', dist))).href));
     try {
-      wasmBinary = await bytesFrom(String(where));
+      wasmBinary = await bytesFrom(where);
     } catch (e) {
-      throw new Error(`magcal: cannot read the wasm from ${where}: ${/** @type {Error} */ (e).message}`);
+      throw loadFailed('the wasm module', where, /** @type {Error} */ (e).message, option);
     }
+    if (!isWasm(wasmBinary))
+      throw loadFailed('the wasm module', where, `${wasmBinary.length} bytes that are not wasm (they start ${JSON.stringify(new TextDecoder().decode(wasmBinary.subarray(0, 4)))})`, option);
   }
-  return factory({ wasmBinary });
+  try {
+    return await factory({ wasmBinary });
+  } catch (e) {
+    throw loadFailed('the wasm module', where, /** @type {Error} */ (e).message, o.wasmBinary ? 'createMagcal({ wasmBinary })' : option);
+  }
 }
 
 /**
  * The simulator's module (built with its wasm inlined: one file, no bytes to
- * hand over), loaded on demand by magcal.loadSimulator().
+ * hand over), loaded by magcal.loadSimulator(): from dist/, or from
+ * `simulatorUrl` (a path or a file: URL).
+ * @param {import('./loader.options.js').LoaderOptions} [o]
  * @returns {Promise<any>} the Embind module
  */
-export async function loadSimModule() {
-  const { default: factory } = await import(new URL('magcal_sim.mjs', dist).href);
+export async function loadSimModule(o = {}) {
+  const url = o.simulatorUrl === undefined ? new URL('magcal_sim.mjs', dist).href
+    : /^[a-z][a-z0-9+.-]*:/i.test(o.simulatorUrl) && !/^[a-z]:[\\/]/i.test(o.simulatorUrl) ? o.simulatorUrl : pathToFileURL(o.simulatorUrl).href;
+  let factory;
+  try {
+    ({ default: factory } = await import(url));
+  } catch (e) {
+    const err = /** @type {any} */ (e);
+    const reason = err.code === 'ERR_MODULE_NOT_FOUND' ? 'no such file' : `${err.code ?? ''} ${err.message}`.trim();
+    throw loadFailed("the simulator's module (dist/magcal_sim.mjs)", /^file:/.test(url) ? fileURLToPath(url) : url, reason, 'createMagcal({ simulatorUrl })',
+      'it is needed only by simulate(), verify() and describe()');
+  }
   return factory();
 }

@@ -7,12 +7,12 @@ import { invalid } from './errors.js';
 
 /** Where the main module's wasm comes from (one of them at most). */
 const SOURCES = ['wasmUrl', 'locateFile', 'wasmBinary'];
-const KEYS = [...SOURCES, 'simulator'];
-/** When the simulator's module loads: with the instance, or on loadSimulator(). */
+const KEYS = [...SOURCES, 'simulator', 'simulatorUrl'];
+/** When the simulator's module loads: on loadSimulator() (default), or with the instance. */
 const SIMULATOR = ['atStart', 'onDemand'];
 
 /**
- * @typedef {{wasmUrl?: string, locateFile?: (path: string, prefix: string) => string, wasmBinary?: Uint8Array | ArrayBuffer, simulator?: 'atStart' | 'onDemand'}} LoaderOptions
+ * @typedef {{wasmUrl?: string, locateFile?: (path: string, prefix: string) => string, wasmBinary?: Uint8Array | ArrayBuffer, simulator?: 'atStart' | 'onDemand', simulatorUrl?: string}} LoaderOptions
  */
 
 /**
@@ -45,6 +45,10 @@ export function loaderOptions(options) {
     if (!SIMULATOR.includes(/** @type {any} */ (o.simulator)))
       invalid(`createMagcal(): simulator must be one of ${SIMULATOR.map((v) => `'${v}'`).join(', ')}, got ${JSON.stringify(o.simulator)}`);
     out.simulator = o.simulator;
+  }
+  if (o.simulatorUrl !== undefined) {
+    if (typeof o.simulatorUrl !== 'string' && !(o.simulatorUrl instanceof URL)) invalid('createMagcal(): simulatorUrl must be a string or a URL');
+    out.simulatorUrl = String(o.simulatorUrl);
   }
   return out;
 }

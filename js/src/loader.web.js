@@ -8,24 +8,55 @@
  * `wasmBinary` (see the README's "Bundlers" section).
  * @module magcal/loader.web
  */
-import { glueOptions } from './loader.options.js';
+import { instantiate } from './instantiate.js';
+import { absolute, diagnose, loadFailed } from './load-error.js';
 
+/**
+ * Where an unbundled file of the package would be. The path is passed in a
+ * variable so that bundlers do not take it for an asset to emit.
+ * @param {string} rel
+ */
+const beside = (rel) => new URL(rel, import.meta.url).href;
+/** The URL a browser's failed dynamic import names in its message, if any. @param {unknown} e */
+const urlIn = (e) => /(?:https?|file|blob):\/\/[^\s'"]+/.exec(String(/** @type {any} */ (e)?.message ?? e))?.[0];
+
+const GLUE = '../dist/magcal_wasm.mjs';
+const SIM = '../dist/magcal_sim.mjs';
 /**
  * @param {import('./loader.options.js').LoaderOptions} [o]
  * @returns {Promise<any>} the Embind module
  */
 export async function loadModule(o = {}) {
-  const { default: factory } = await import('../dist/magcal_wasm.mjs');
-  return factory(glueOptions(o));
+  let factory;
+  try {
+    ({ default: factory } = await import('../dist/magcal_wasm.mjs'));
+  } catch (e) {
+    const url = urlIn(e) ?? beside(GLUE);
+    throw loadFailed('the wasm glue (dist/magcal_wasm.mjs)', url, String(/** @type {any} */ (e)?.message ?? e), null,
+      'src/loader.web.js imports it: the package is incomplete (run scripts/build-wasm.sh) or a bundler did not include it');
+  }
+  return instantiate(factory, o);
 }
 
 /**
- * The simulator's module, loaded on demand by magcal.loadSimulator(). Its
- * wasm is inlined in the glue, so this one dynamic import is all a bundler
- * has to follow (no second wasm URL to pass).
+ * The simulator's module, loaded by magcal.loadSimulator() (or at start
+ * with {simulator: 'atStart'}). Its wasm is inlined in the glue, so this one
+ * dynamic import is all a bundler has to follow (no second wasm URL to
+ * pass); `simulatorUrl` replaces it where a bundler cannot build it.
+ * @param {import('./loader.options.js').LoaderOptions} [o]
  * @returns {Promise<any>} the Embind module
  */
-export async function loadSimModule() {
-  const { default: factory } = await import('../dist/magcal_sim.mjs');
+export async function loadSimModule(o = {}) {
+  let factory;
+  try {
+    ({ default: factory } = o.simulatorUrl !== undefined
+      ? await import(/* webpackIgnore: true */ /* @vite-ignore */ o.simulatorUrl)
+      : await import('../dist/magcal_sim.mjs'));
+  } catch (e) {
+    const url = o.simulatorUrl !== undefined ? absolute(o.simulatorUrl) : urlIn(e) ?? beside(SIM);
+    const reason = await diagnose(url, 'script', e);
+    throw loadFailed("the simulator's module (dist/magcal_sim.mjs)", url, reason, "createMagcal({ simulatorUrl })",
+      'it is needed only by simulate(), verify() and describe()');
+  }
   return factory();
 }

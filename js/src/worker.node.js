@@ -7,6 +7,8 @@ import { Worker } from 'node:worker_threads';
 import { calibrateOnce, client } from './worker/protocol.js';
 import { loaderOptions } from './loader.options.js';
 import { invalid } from './errors.js';
+import { loadFailed } from './load-error.js';
+import { fileURLToPath } from 'node:url';
 
 /**
  * Starts a worker with its own wasm instance; reuse it for many calls and
@@ -21,7 +23,8 @@ export function createCalibrationWorker(options) {
   const { workerUrl, ...rest } = options && typeof options === 'object' ? /** @type {any} */ (options) : { options };
   const init = loaderOptions(options == null ? undefined : rest.options === undefined ? rest : options);
   if (init.locateFile) invalid('worker options: locateFile cannot cross to a worker thread; give wasmUrl or wasmBinary');
-  const w = new Worker(workerUrl ?? new URL('./worker/node-worker.js', import.meta.url), { workerData: { init } });
+  const script = workerUrl ?? new URL('./worker/node-worker.js', import.meta.url);
+  const w = new Worker(script, { workerData: { init } });
   // Referenced only while a request is pending: an idle worker never keeps
   // the process alive, a busy one does.
   let pending = 0;
@@ -34,8 +37,11 @@ export function createCalibrationWorker(options) {
     c.onReply(r);
     if (--pending === 0) w.unref();
   });
-  w.on('error', c.onFailure);
-  w.on('exit', (code) => c.onFailure(new Error(`worker exited with code ${code}`)));
+  w.on('error', (/** @type {any} */ e) => c.onFailure(['ERR_MODULE_NOT_FOUND', 'MODULE_NOT_FOUND', 'ENOENT'].includes(e?.code)
+    ? loadFailed('the calibration worker script', script instanceof URL && script.protocol === 'file:' ? fileURLToPath(script) : String(script), e.message,
+      'createCalibrationWorker({ workerUrl }) / calibrateInWorker(sets, options, { workerUrl })')
+    : e));
+  w.on('exit', (code) => c.onFailure(new Error(`worker exited with code ${code}`), true));
   w.unref();
   return c.api;
 }

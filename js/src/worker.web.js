@@ -5,7 +5,23 @@
  * @module magcal/worker.web
  */
 import { calibrateOnce, client } from './worker/protocol.js';
-import { invalid } from './errors.js';
+import { MagcalError, invalid } from './errors.js';
+import { diagnose, loadFailed } from './load-error.js';
+
+/**
+ * What a worker's error event means. An exception inside the worker comes
+ * as an ErrorEvent with its message and place; a script that could not be
+ * fetched or parsed comes as a bare Event, so the URL is asked again for the
+ * status.
+ * @param {Event} e @param {string} url
+ * @returns {Promise<MagcalError>}
+ */
+async function workerError(e, url) {
+  const ev = /** @type {any} */ (e);
+  if (ev.message) return new MagcalError('INTERNAL', `calibration worker (${ev.filename || url}:${ev.lineno ?? '?'}) failed: ${ev.message}`);
+  return loadFailed('the calibration worker script', url, await diagnose(url, 'script'), 'createCalibrationWorker({ workerUrl }) / calibrateInWorker(sets, options, { workerUrl })',
+    "a bundler emits it from 'magcal/worker/script'");
+}
 
 /**
  * @param {any} options
@@ -28,12 +44,14 @@ function workerOptions(options) {
  */
 export function createCalibrationWorker(options) {
   const o = workerOptions(options);
-  const w = o.workerUrl !== undefined
-    ? new Worker(o.workerUrl, { type: 'module' })
-    : new Worker(new URL('./worker/web-worker.js', import.meta.url), { type: 'module' });
+  const url = o.workerUrl !== undefined ? new URL(String(o.workerUrl), location.href) : new URL('./worker/web-worker.js', import.meta.url);
+  const w = o.workerUrl !== undefined ? new Worker(url, { type: 'module' }) : new Worker(new URL('./worker/web-worker.js', import.meta.url), { type: 'module' });
   const c = client((m) => w.postMessage(m), () => w.terminate());
   w.onmessage = (e) => c.onReply(e.data);
-  w.onerror = (e) => c.onFailure(e);
+  w.onerror = (e) => {
+    e.preventDefault();
+    c.onFailure(workerError(e, url.href));
+  };
   if (o.init) w.postMessage({ init: o.init });
   return c.api;
 }

@@ -72,7 +72,7 @@ function prepare(name, buildArgs) {
 }
 
 // What Node computes for the pages' input (simulate({seed: 11})): the same wasm, so the same digits.
-const node = skip ? null : await createMagcal();
+const node = skip ? null : await createMagcal({ simulator: 'atStart' });
 const expected = node ? calibrationToJSON(node.calibrate(node.simulate({ seed: 11 }).sets)) : '';
 
 /** The calibration on the page is Node's, digit for digit, and near the simulator's truth. */

@@ -77,7 +77,7 @@ test('docs/calibration-json.md: the example names exactly the core options and f
 });
 
 test('the JS writer writes exactly the keys the core describes, in its order', async () => {
-  const m = await createMagcal();
+  const m = await createMagcal({ simulator: 'atStart' });
   const sim = m.simulate({ seed: 4, samplesPerTurn: 60 });
   const cal = m.calibrate(sim.sets);
   const doc = JSON.parse(calibrationToJSON(cal));

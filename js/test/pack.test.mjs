@@ -38,14 +38,14 @@ test('npm pack -> install in an empty folder -> import and npx magcal work', { t
     import { createRequire } from 'node:module';
     import { readFileSync } from 'node:fs';
     const wasmPath = createRequire(import.meta.url).resolve('magcal/wasm');
-    const m = await createMagcal();
+    const m = await createMagcal({ simulator: 'atStart' });
     const sets = m.simulate({ seed: 8 }).sets;
     const cal = m.calibrate(sets);
     const viaUrl = (await createMagcal({ wasmUrl: wasmPath })).calibrate(sets);
     const viaBytes = (await createMagcal({ wasmBinary: readFileSync(wasmPath) })).calibrate(sets);
     const viaWorker = await calibrateInWorker(sets);
-    // The simulator's module from the installed package, loaded on demand.
-    const lazy = await createMagcal({ wasmBinary: readFileSync(wasmPath), simulator: 'onDemand' });
+    // The simulator's module from the installed package, loaded on demand (the default).
+    const lazy = await createMagcal({ wasmBinary: readFileSync(wasmPath) });
     let before = '';
     try { lazy.simulate({ seed: 8 }); } catch (e) { before = e.code; }
     await lazy.loadSimulator();

@@ -1,7 +1,7 @@
 // Compile-only use of every declaration (tsc --noEmit --strict); never run.
 import {
   createMagcal, calibrationToJSON, calibrationFromJSON, groupByAzimuth, MagcalError, STATUS_NAMES, SCHEMA, SCHEMA_VERSION, MAX_SAMPLES_PER_CALL,
-  type Calibration, type CalibrationResult, type EllipseFit, type StatusCode,
+  type Calibration, type CalibrationResult, type EllipseFit, type StatusCode, type ErrorCode,
 } from 'magcal';
 import { calibrateInWorker, createCalibrationWorker, type CalibrationWorker } from 'magcal/worker';
 
@@ -56,8 +56,11 @@ async function use(): Promise<void> {
     m.calibrate([]);
   } catch (e) {
     if (e instanceof MagcalError) {
-      const code: StatusCode = e.code;
-      void code;
+      const code: ErrorCode = e.code;
+      // @ts-expect-error LOAD_FAILED is the package's code, not a status of the core
+      const status: StatusCode = e.code;
+      if (code === 'LOAD_FAILED') void [e.details?.url, e.details?.option];
+      void [code, status];
     }
   }
   // @ts-expect-error an unknown method name is a type error

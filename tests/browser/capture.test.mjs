@@ -20,7 +20,7 @@ const { CaptureSession } = await import(new URL('src/capture/index.js', js));
 // MAGCAL_APP_ROOT: serve another tree (the previous page, for before/after screenshots); MAGCAL_OUT: where screenshots go.
 const OUT = process.env.MAGCAL_OUT ?? here('./out/');
 
-const m = await createMagcal();
+const m = await createMagcal({ simulator: 'atStart' });
 const sim = m.simulate({ seed: 21 });
 const enc = new TextEncoder();
 const lineOf = (k, i) => `${10 * k + sim.sets[k].t[i]},${sim.sets[k].x[i]},${sim.sets[k].y[i]}`;

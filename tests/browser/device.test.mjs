@@ -60,7 +60,7 @@ before(async () => {
   installed = join(app, 'node_modules', 'magcal');
   // Node uses the installed copy too: the encoder whose bytes the page must send.
   ({ createMagcal: m } = await import(pathToFileURL(join(installed, 'src/index.node.js')).href));
-  m = await m();
+  m = await m({ simulator: 'atStart' });
   enc = await import(pathToFileURL(join(installed, 'src/device/index.js')).href);
   // The installed command itself (what `npx magcal app` runs), so that stopping it stops the server.
   server = await serve(join(app, 'node_modules', '.bin', 'magcal'), ['app', '--port', '0'], app, /serving (http:\/\/127\.0\.0\.1:\d+\/app\/)/);

@@ -16,7 +16,7 @@ import { pathToFileURL } from 'node:url';
 // MAGCAL_JS: another copy of js/ for the Node side (as in app.test.mjs).
 const js = process.env.MAGCAL_JS ? pathToFileURL(`${process.env.MAGCAL_JS}/`).href : new URL('../../js/', import.meta.url).href;
 const { createMagcal } = await import(new URL('src/index.node.js', js));
-const m = await createMagcal();
+const m = await createMagcal({ simulator: 'atStart' });
 const path = join(tmpdir(), 'big-profile.csv');
 await writeBigCsv(m, path);
 

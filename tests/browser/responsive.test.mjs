@@ -13,7 +13,7 @@ import { launch, sessionInfo, importFile, frames, writeBigCsv, mainThread, TASK_
 // The package the Node side uses, as in app.test.mjs (MAGCAL_JS: another copy of js/).
 const js = process.env.MAGCAL_JS ? pathToFileURL(`${process.env.MAGCAL_JS}/`).href : new URL('../../js/', import.meta.url).href;
 const { createMagcal } = await import(new URL('src/index.node.js', js));
-const m = await createMagcal();
+const m = await createMagcal({ simulator: 'atStart' });
 
 let env;
 before(async () => {

@@ -7,6 +7,7 @@ import wasmUrl from 'magcal/wasm';
 const out = document.getElementById('out');
 try {
   const m = await createMagcal({ wasmUrl });
+  await m.loadSimulator();  // the simulator's module, on demand (a dynamic import the bundler split off)
   const { sets, truth } = m.simulate({ seed: 11 });
   const cal = m.calibrate(sets);
   const viaWorker = await calibrateInWorker(sets, undefined, { wasmUrl, workerUrl: '/magcal-worker.js' });

@@ -17,7 +17,7 @@ import { beginCommand, optionValues } from './definition.js';
 import { CliError } from './input.js';
 
 // The wasm build's files a page loads: the main module and the simulator's,
-// which createMagcal() loads with it.
+// which loadSimulator() loads when the page simulates.
 const DIST_MODULES = ['magcal_wasm.wasm', 'magcal_wasm.mjs', 'magcal_sim.mjs'];
 
 /** MIME types of the files the page loads. */

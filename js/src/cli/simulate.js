@@ -37,6 +37,7 @@ export async function runSimulate(argv, load) {
     else [o[keys[0]], o[keys[1]]] = p;
   }
   const m = await load();
+  await m.loadSimulator();
   let sim;
   try {
     sim = m.simulate(o);

@@ -71,6 +71,7 @@ export async function runVerify(argv, load) {
   if (v.delimiter !== undefined) po.delimiter = toDelimiter(v.delimiter);
   const cal = readCalibration(v.calibration);
   const m = await load();
+  await m.loadSimulator();
   const input = positionals[0];
   /** @type {number[][]} */
   const cols = [[], [], [], [], []];

@@ -17,7 +17,8 @@ export async function handle(apiPromise, msg) {
     return { id: msg.id, calibration: api.calibrate(msg.sets, msg.options) };
   } catch (e) {
     const err = /** @type {any} */ (e);
-    return { id: msg.id, error: { code: err.code || 'INTERNAL', message: String(err.message || err) } };
+    // A load failure's details (url, option, reason) are plain data and cross too.
+    return { id: msg.id, error: { code: err.code || 'INTERNAL', message: String(err.message || err), details: err.code === 'LOAD_FAILED' ? err.details : undefined } };
   }
 }
 
@@ -28,6 +29,8 @@ export async function handle(apiPromise, msg) {
  */
 export function client(post, terminate) {
   let next = 1;
+  /** Once the worker failed, every call rejects with its error (a dead worker answers nothing). @type {MagcalError | null} */
+  let failed = null;
   /** @type {Map<number, {resolve: (v: any) => void, reject: (e: any) => void}>} */
   const waiting = new Map();
   return {
@@ -36,13 +39,20 @@ export function client(post, terminate) {
       const w = waiting.get(reply.id);
       if (!w) return;
       waiting.delete(reply.id);
-      if (reply.error) w.reject(new MagcalError(reply.error.code, reply.error.message));
+      // The worker's own createMagcal() names createMagcal's option; the caller set it on the worker.
+      if (reply.error) w.reject(new MagcalError(reply.error.code, reply.error.code === 'LOAD_FAILED'
+        ? reply.error.message.replace(/createMagcal\(\{ (\w+) \}\)/, 'the worker option $1 (createCalibrationWorker({ $1 }))') : reply.error.message, reply.error.details));
       else w.resolve(reply.calibration);
     },
-    /** @param {unknown} e */
-    onFailure(e) {
-      const err = new MagcalError('INTERNAL', `calibration worker failed: ${/** @type {any} */ (e)?.message ?? e}`);
-      for (const w of waiting.values()) w.reject(err);
+    /**
+     * @param {unknown} e an error, or a promise of one (the cause may take a request to find)
+     * @param {boolean} [dead] the worker is gone (it exited, or its script never loaded)
+     */
+    async onFailure(e, dead = false) {
+      const got = await e;
+      const err = got instanceof MagcalError ? got : new MagcalError('INTERNAL', `calibration worker failed: ${/** @type {any} */ (got)?.message ?? got}`);
+      if (dead || err.code === 'LOAD_FAILED') failed ??= err;
+      for (const w of waiting.values()) w.reject(failed ?? err);
       waiting.clear();
     },
     api: {
@@ -50,6 +60,7 @@ export function client(post, terminate) {
       calibrate(sets, options) {
         const id = next++;
         return new Promise((resolve, reject) => {
+          if (failed) return reject(failed);
           waiting.set(id, { resolve, reject });
           post({ id, sets, options });
         });

@@ -3,10 +3,10 @@
 // can emit this worker as one file, also in the iife format (Vite's default).
 import factory from '../../dist/magcal_wasm.mjs';
 import { instanceFactory } from '../instance.js';
-import { glueOptions } from '../loader.options.js';
+import { instantiate } from '../instantiate.js';
 import { handle } from './protocol.js';
 
-const createMagcal = instanceFactory(async (o) => factory(glueOptions(o)));
+const createMagcal = instanceFactory((o) => instantiate(factory, o));
 /** @type {Promise<any> | null} */
 let api = null;
 self.onmessage = async (e) => {

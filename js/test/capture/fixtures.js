@@ -2,7 +2,7 @@
 // capture, and the CSV text a device would print for it.
 import { createMagcal } from '../../src/index.node.js';
 
-export const m = await createMagcal();
+export const m = await createMagcal({ simulator: 'atStart' });
 export const sim = m.simulate({ seed: 11 });
 
 /** A device's output: header, then "t,x,y" lines; azimuth k starts at t = 10 k s. */

@@ -3,7 +3,7 @@
 import assert from 'node:assert/strict';
 import { createMagcal } from '../../src/index.node.js';
 
-export const m = await createMagcal();
+export const m = await createMagcal({ simulator: 'atStart' });
 
 /** Default 8-azimuth capture (seeded, 360 samples per turn). */
 export const sim = m.simulate({ seed: 5 });
