@@ -35,6 +35,9 @@ for f in magcal_wasm.mjs magcal_wasm.wasm magcal_sim.mjs; do
   esac
   if cmp -s "$dist/.$f.new" "$dist/$f"; then rm -f "$dist/.$f.new"; else mv -f "$dist/.$f.new" "$dist/$f"; fi
 done
+# The main module's function names (emcc --emit-symbol-map), shipped beside
+# the .wasm rather than in it: a trace's wasm-function[N] is index N there.
+cmp -s "$build/wasm/magcal_wasm.mjs.symbols" "$dist/magcal_wasm.symbols" || cp "$build/wasm/magcal_wasm.mjs.symbols" "$dist/magcal_wasm.symbols"
 
 # The core's option and report tables as data (js/src/generated/): the JS
 # package's JSON reader and writer derive from them.

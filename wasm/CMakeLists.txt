@@ -56,7 +56,14 @@ magcal_wasm_module(magcal_wasm
   SOURCES bind_fit.cpp bind_calibrate.cpp bind_parser.cpp
   LINK_OPT ${MAGCAL_WASM_LINK_OPT}
   LINK_OPTIONS -sEXPORT_NAME=createMagcalModule
-               -sINCOMING_MODULE_JS_API=[wasmBinary,locateFile,instantiateWasm,print,printErr,onAbort])
+               -sINCOMING_MODULE_JS_API=[wasmBinary,locateFile,instantiateWasm,print,printErr,onAbort]
+               --emit-symbol-map)
+
+# --emit-symbol-map: the function names (index:name per line) in a file of
+# their own, magcal_wasm.symbols, that the package ships beside the .wasm: a
+# trace's wasm-function[N] is line N+1's name there. A name section inside
+# the .wasm would cost every page about 60 KB gzip; the separate file leaves
+# the .wasm's bytes as they were.
 
 # SINGLE_FILE (the .wasm inlined as base64 in the glue, about 8 KB gzip more
 # than two files): the module on demand is one ES module, found by whatever
