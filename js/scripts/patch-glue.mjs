@@ -22,6 +22,24 @@ const PATCHES = [
     '}Module["wasmFile"]=wasmBinaryFile;function getBinary(file){',
     /magcal_wasm/,
   ],
+  [
+    // webpack 5.114's own minifier (its production default) folds the two
+    // pops into del(ptr) -> destructors.pop()(destructors.pop()), which calls
+    // the pointer: "e.pop(...) is not a function" on the first call with a
+    // string argument. One splice of the pair leaves it nothing to reorder.
+    'run destructors in pairs',
+    'function runDestructors(destructors){while(destructors.length){var ptr=destructors.pop();var del=destructors.pop();del(ptr)}}',
+    'function runDestructors(destructors){while(destructors.length){var pair=destructors.splice(-2,2);pair[0](pair[1])}}',
+  ],
+  [
+    // The same minifier turns this if/else into a conditional expression and
+    // prints the if-branch (with ensureOverloadTable inlined) as a block:
+    // "Unexpected token '('" in the bundle. A throw statement (what
+    // throwBindingError does) cannot become an expression, so the if stays.
+    'keep exposePublicSymbol an if statement',
+    'if(undefined===numArguments||undefined!==Module[name].overloadTable&&undefined!==Module[name].overloadTable[numArguments]){throwBindingError("Cannot register public name \'"+name+"\' twice")}',
+    'if(undefined===numArguments||undefined!==Module[name].overloadTable&&undefined!==Module[name].overloadTable[numArguments]){throw new BindingError("Cannot register public name \'"+name+"\' twice")}',
+  ],
 ];
 
 const applied = [];

@@ -12,13 +12,16 @@ import { instantiate } from './instantiate.js';
 import { absolute, diagnose, loadFailed } from './load-error.js';
 
 /**
- * Where an unbundled file of the package would be. The path is passed in a
- * variable so that bundlers do not take it for an asset to emit.
+ * Where an unbundled file of the package would be. Neither the path nor
+ * import.meta.url is written inside the new URL(): a bundler would take a
+ * literal path for an asset to emit, and a variable one with import.meta.url
+ * for a module context to build.
  * @param {string} rel
  */
-const beside = (rel) => new URL(rel, import.meta.url).href;
+const here = import.meta.url;
+const beside = (rel) => new URL(rel, here).href;
 /** The URL a browser's failed dynamic import names in its message, if any. @param {unknown} e */
-const urlIn = (e) => /(?:https?|file|blob):\/\/[^\s'"]+/.exec(String(/** @type {any} */ (e)?.message ?? e))?.[0];
+const urlIn = (e) => /(?:https?|file|blob):\/\/[^\s'"()]+/.exec(String(/** @type {any} */ (e)?.message ?? e))?.[0];
 
 const GLUE = '../dist/magcal_wasm.mjs';
 const SIM = '../dist/magcal_sim.mjs';

@@ -8,17 +8,32 @@ import { calibrateOnce, client } from './worker/protocol.js';
 import { MagcalError, invalid } from './errors.js';
 import { diagnose, loadFailed } from './load-error.js';
 
+/** Where the unbundled worker script is, for messages (see createCalibrationWorker). */
+const DEFAULT_SCRIPT = './worker/web-worker.js';
+// A bundler replaces import.meta.url by the source file's path when it is
+// not inside a new URL('literal', ...) it can follow; kept apart so that it
+// never sees an expression to make a module context of.
+const here = import.meta.url;
+/** The unbundled file's URL, or null inside a bundle (a file: path on an http page). @param {string} rel */
+const beside = (rel) => {
+  const u = new URL(rel, here);
+  return u.protocol === 'file:' && globalThis.location?.protocol !== 'file:' ? null : u.href;
+};
+
 /**
  * What a worker's error event means. An exception inside the worker comes
  * as an ErrorEvent with its message and place; a script that could not be
  * fetched or parsed comes as a bare Event, so the URL is asked again for the
  * status.
- * @param {Event} e @param {string} url
+ * @param {Event} e @param {string | null} url the script's URL (null: chosen by a bundler, unknown here)
  * @returns {Promise<MagcalError>}
  */
 async function workerError(e, url) {
   const ev = /** @type {any} */ (e);
   if (ev.message) return new MagcalError('INTERNAL', `calibration worker (${ev.filename || url}:${ev.lineno ?? '?'}) failed: ${ev.message}`);
+  if (url === null)
+    return loadFailed('the calibration worker script', 'the URL the bundler gave it', 'the worker did not start (the browser gives no status for a worker script)',
+      'createCalibrationWorker({ workerUrl }) / calibrateInWorker(sets, options, { workerUrl })', "check that the bundle emitted the worker from 'magcal/worker', or bundle 'magcal/worker/script' as an entry and pass its URL");
   return loadFailed('the calibration worker script', url, await diagnose(url, 'script'), 'createCalibrationWorker({ workerUrl }) / calibrateInWorker(sets, options, { workerUrl })',
     "a bundler emits it from 'magcal/worker/script'");
 }
@@ -44,13 +59,16 @@ function workerOptions(options) {
  */
 export function createCalibrationWorker(options) {
   const o = workerOptions(options);
-  const url = o.workerUrl !== undefined ? new URL(String(o.workerUrl), location.href) : new URL('./worker/web-worker.js', import.meta.url);
+  // Only the new Worker(new URL(...)) below may spell the script's path: a
+  // bundler takes any other new URL('./worker/...', import.meta.url) for an
+  // asset and would emit the unbundled script a second time.
+  const url = o.workerUrl !== undefined ? new URL(String(o.workerUrl), location.href).href : beside(DEFAULT_SCRIPT);
   const w = o.workerUrl !== undefined ? new Worker(url, { type: 'module' }) : new Worker(new URL('./worker/web-worker.js', import.meta.url), { type: 'module' });
   const c = client((m) => w.postMessage(m), () => w.terminate());
   w.onmessage = (e) => c.onReply(e.data);
   w.onerror = (e) => {
     e.preventDefault();
-    c.onFailure(workerError(e, url.href));
+    c.onFailure(workerError(e, url));
   };
   if (o.init) w.postMessage({ init: o.init });
   return c.api;

@@ -1,8 +1,10 @@
-// The packed tarball in real bundler apps (examples/bundlers/vite and
-// examples/bundlers/esbuild): each app is copied to a temporary folder, gets
-// its pinned devDependencies (npm ci) and the tarball, is built, served as
-// static files and run in headless Chromium, where it loads the wasm and
-// calibrates on the page and in the calibration worker.
+// The packed tarball in real bundler apps (examples/bundlers/: Vite, build
+// and dev server; webpack 5, production and development; esbuild; Rollup):
+// each app is copied to a temporary folder, gets its pinned devDependencies
+// (npm ci) and the tarball, is built (or served by its dev server), served
+// as static files and run in headless Chromium, where it loads the wasm and
+// calibrates on the page and in the calibration worker. The webpack, Rollup
+// and Vite dev apps have no magcal-specific configuration.
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -112,3 +114,19 @@ test('esbuild app: the packed tarball bundled by esbuild loads and calibrates in
     await server.close();
   }
 });
+
+for (const mode of ['production', 'development']) {
+  test(`webpack 5 app, mode ${mode}, no magcal config: loads and calibrates in Chromium`, { skip, timeout: 300_000 }, async () => {
+    const { dir } = prepare('webpack', ['npm', 'run', mode === 'production' ? 'build' : 'build:dev']);
+    const server = await serveStatic(join(dir, 'dist'));
+    try {
+      cpSync(join(dir, 'index.html'), join(dir, 'dist', 'index.html'));
+      const r = await runPage(server.url);
+      checkResult(r);
+      assert.equal(r.result.simulatorBefore, false, 'createMagcal() left the simulator for loadSimulator()');
+      console.log(`# webpack ${mode}: b = ${r.result.b.map((v) => v.toFixed(2))}, wasm ${r.wasm.map((w) => new URL(w.url).pathname)}`);
+    } finally {
+      await server.close();
+    }
+  });
+}
