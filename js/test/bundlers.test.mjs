@@ -130,3 +130,18 @@ for (const mode of ['production', 'development']) {
     }
   });
 }
+
+test('Rollup 4 app (node-resolve, import-meta-assets): loads and calibrates in Chromium', { skip, timeout: 300_000 }, async () => {
+  const { dir } = prepare('rollup', ['npm', 'run', 'build']);
+  cpSync(join(dir, 'index.html'), join(dir, 'dist', 'index.html'));
+  const server = await serveStatic(join(dir, 'dist'));
+  try {
+    const r = await runPage(server.url);
+    checkResult(r);
+    assert.equal(r.result.simulatorBefore, false);
+    assert.match(r.result.wasmUrl, /^\/assets\/magcal_wasm-[\w-]+\.wasm$/, 'the glue\'s own lookup, emitted by the plugin');
+    console.log(`# rollup: b = ${r.result.b.map((v) => v.toFixed(2))}, wasm ${r.wasm.map((w) => new URL(w.url).pathname)}`);
+  } finally {
+    await server.close();
+  }
+});
