@@ -32,10 +32,10 @@ export async function instantiate(factory, o) {
     // The URL the glue used (scripts/patch-glue.mjs makes the glue record it).
     const url = absolute(m.wasmFile ? String(m.wasmFile) : o.wasmUrl ?? '(unknown URL)');
     const original = /** @type {any} */ (e)?.message ?? String(e);
-    if (o.wasmBinary) throw loadFailed('the wasm module', 'the wasmBinary bytes', original, 'createMagcal({ wasmBinary })');
+    if (o.wasmBinary) throw loadFailed('the wasm module', 'the wasmBinary bytes', original, null, "createMagcal({ wasmBinary }) must be given this package's magcal_wasm.wasm");
     const reason = await diagnose(url, 'wasm', `${original}${said.length ? ` (${said.join('; ')})` : ''}`);
     const option = o.locateFile ? 'createMagcal({ locateFile })' : WASM_OPTION;
-    throw loadFailed('the wasm module', url, reason, option, /HTML page/.test(reason) ? HTML_HINT : undefined);
+    throw loadFailed('the wasm module', url, reason, option, /HTML page/.test(reason) || /\/\.vite\/deps\//.test(url) ? HTML_HINT : undefined);
   } finally {
     loading = false;
   }

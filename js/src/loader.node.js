@@ -65,7 +65,9 @@ export async function loadModule(o = {}) {
   try {
     return await factory({ wasmBinary });
   } catch (e) {
-    throw loadFailed('the wasm module', where, /** @type {Error} */ (e).message, o.wasmBinary ? 'createMagcal({ wasmBinary })' : option);
+    // The bytes are wasm but not this glue's: another build or version.
+    throw loadFailed('the wasm module', where, /** @type {Error} */ (e).message, null,
+      `the .wasm must be the magcal_wasm.wasm built with this package's glue (${fileURLToPath(glue)}); ${o.wasmBinary ? 'createMagcal({ wasmBinary })' : option} gave another`);
   }
 }
 

@@ -8,6 +8,7 @@ import { calibrateOnce, client } from './worker/protocol.js';
 import { MagcalError, invalid } from './errors.js';
 import { diagnose, loadFailed } from './load-error.js';
 
+const PREBUNDLED_HINT = "a dev server that pre-bundles the package (Vite) moves the worker's entry away from its script: exclude magcal from pre-bundling (optimizeDeps: { exclude: ['magcal'] })";
 /** Where the unbundled worker script is, for messages (see createCalibrationWorker). */
 const DEFAULT_SCRIPT = './worker/web-worker.js';
 // A bundler replaces import.meta.url by the source file's path when it is
@@ -34,8 +35,9 @@ async function workerError(e, url) {
   if (url === null)
     return loadFailed('the calibration worker script', 'the URL the bundler gave it', 'the worker did not start (the browser gives no status for a worker script)',
       'createCalibrationWorker({ workerUrl }) / calibrateInWorker(sets, options, { workerUrl })', "check that the bundle emitted the worker from 'magcal/worker', or bundle 'magcal/worker/script' as an entry and pass its URL");
-  return loadFailed('the calibration worker script', url, await diagnose(url, 'script'), 'createCalibrationWorker({ workerUrl }) / calibrateInWorker(sets, options, { workerUrl })',
-    "a bundler emits it from 'magcal/worker/script'");
+  const reason = await diagnose(url, 'script');
+  return loadFailed('the calibration worker script', url, reason, 'createCalibrationWorker({ workerUrl }) / calibrateInWorker(sets, options, { workerUrl })',
+    /HTML page/.test(reason) || /\/\.vite\/deps\//.test(url) ? PREBUNDLED_HINT : "a bundler emits it from 'magcal/worker/script'");
 }
 
 /**

@@ -7,10 +7,11 @@
 // and Vite dev apps have no magcal-specific configuration.
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
-import { cpSync, existsSync, mkdtempSync, readFileSync } from 'node:fs';
+import { execFileSync, spawn } from 'node:child_process';
+import { cpSync, existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { createServer } from 'node:net';
 import { fileURLToPath } from 'node:url';
 import { createMagcal, calibrationToJSON } from '../src/index.node.js';
 import { serveStatic, CHROMIUM_FLAGS } from './helpers/static-server.js';
@@ -143,5 +144,53 @@ test('Rollup 4 app (node-resolve, import-meta-assets): loads and calibrates in C
     console.log(`# rollup: b = ${r.result.b.map((v) => v.toFixed(2))}, wasm ${r.wasm.map((w) => new URL(w.url).pathname)}`);
   } finally {
     await server.close();
+  }
+});
+
+/** Starts `vite` (its dev server) in dir on a free port; resolves to {url, stop}. */
+async function viteDev(dir, args = []) {
+  // A port free now (Vite's own default, 5173, may be another server's).
+  const port = await new Promise((r) => { const srv = createServer().listen(0, '127.0.0.1', () => { const a = srv.address(); srv.close(() => r(a.port)); }); });
+  return new Promise((resolve, reject) => {
+    // Vite's own script, not npx (which would take the flags for npm's).
+    const p = spawn(process.execPath, [join(dir, 'node_modules', 'vite', 'bin', 'vite.js'), '--host', '127.0.0.1', '--port', String(port), '--strictPort', ...args], { cwd: dir, env: { ...env, NO_COLOR: '1', FORCE_COLOR: '0' }, stdio: ['ignore', 'pipe', 'pipe'] });
+    let out = '';
+    const timer = setTimeout(() => { p.kill('SIGKILL'); reject(new Error(`vite did not start: ${out}`)); }, 60_000);
+    const look = (d) => {
+      out += d;
+      const hit = /Local:\s+(http:\/\/127\.0\.0\.1:\d+\/)/.exec(out);
+      if (hit) {
+        clearTimeout(timer);
+        resolve({ url: hit[1], out: () => out, stop: () => new Promise((r) => { if (p.exitCode !== null || p.signalCode !== null) return r(undefined); p.once('exit', r); p.kill('SIGTERM'); }) });
+      }
+    };
+    p.stdout.on('data', look);
+    p.stderr.on('data', look);
+    p.on('exit', (code) => { clearTimeout(timer); reject(new Error(`vite exited (${code}): ${out}`)); });
+  });
+}
+
+test('Vite 6 dev server: the app calibrates, and without optimizeDeps.exclude the error names the fix', { skip, timeout: 300_000 }, async () => {
+  const { dir } = prepare('vite', ['node', '-e', '']);
+  const dev = await viteDev(dir);
+  try {
+    const r = await runPage(dev.url);
+    checkResult(r);
+    assert.equal(r.result.fallback, true, 'the default lookup works in the dev server too');
+  } finally {
+    await dev.stop();
+  }
+  // The same app with a config that pre-bundles magcal (Vite's default):
+  // the explicit wasmUrl still works, the worker script and the default
+  // lookup do not, and the error says where and what to change.
+  writeFileSync(join(dir, 'prebundled.config.js'), "export default { build: { target: 'es2022' }, optimizeDeps: { esbuildOptions: { target: 'es2022' } } };\n");
+  const pre = await viteDev(dir, ['--config', 'prebundled.config.js', '--force']);
+  try {
+    const { result } = await runPage(pre.url);
+    assert.match(result.error, /LOAD_FAILED|cannot load the calibration worker script from http:\/\/127\.0\.0\.1:\d+\/node_modules\/\.vite\/deps\//, result.error);
+    assert.match(result.error, /optimizeDeps: \{ exclude: \['magcal'\] \}/);
+    assert.match(result.error, /workerUrl/);
+  } finally {
+    await pre.stop();
   }
 });
