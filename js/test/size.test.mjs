@@ -36,9 +36,12 @@ import { gzipSync } from 'node:zlib';
 // for calloc), the main module +535 B (the parser's reference column),
 // while the page's js/src/verify.js went 3,902 -> 1,247 B. Then verify's
 // deviation correction: the module loaded on demand 102,816 -> 112,100 B.
+// Issue 31: the main module links emmalloc (the simulator's module keeps
+// dlmalloc for verify's calloc) and its function names went to a separate
+// symbol file: 248,744 -> 244,682 B (same bits).
 // Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
-const MAIN_BUDGET_GZIP_BYTES = 250_000;
+const MAIN_BUDGET_GZIP_BYTES = 247_000;
 const SIM_BUDGET_GZIP_BYTES = 114_400;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
