@@ -190,8 +190,10 @@ export function groupByAzimuth(batches, maxSets = 10000, labels = []) {
   const setOf = new Int32Array(total);
   let lastLabel = -2, lastAz = NaN, lastSet = -1, at = 0;
   for (const b of batches) {
-    const lab = b.label, azs = b.azimuthDeg;
-    for (let i = 0; i < b.count; i++, at++) {
+    // Locals: a batch made by the bindings is a dictionary-mode object,
+    // whose property reads in the loop cost more than the loop's work.
+    const lab = b.label, azs = b.azimuthDeg, n = b.count;
+    for (let i = 0; i < n; i++, at++) {
       const l = lab ? lab[i] : -1;
       const az = l >= 0 ? 0 : Number.isNaN(azs[i]) ? 0 : azs[i];
       if (l !== lastLabel || (l < 0 && az !== lastAz)) {
@@ -218,17 +220,26 @@ export function groupByAzimuth(batches, maxSets = 10000, labels = []) {
       x: new Float64Array(counts[k]), y: new Float64Array(counts[k]), line: new Float64Array(counts[k]), firstLine: 0, lastLine: 0,
     };
   });
+  // Copied run by run (a run: consecutive samples of one set), three
+  // TypedArray.set calls each: a capture recorded one azimuth after another
+  // is a handful of runs, where a copy per sample cost about 300 ns in Node.
   const fill = new Int32Array(sets.length);
   at = 0;
   for (const b of batches) {
-    for (let i = 0; i < b.count; i++, at++) {
+    const n = b.count, bx = b.x, by = b.y, bl = b.line;
+    for (let i = 0; i < n; ) {
       const k = setOf[at];
-      const s = sets[k], j = fill[k]++;
-      s.x[j] = b.x[i];
-      s.y[j] = b.y[i];
-      s.line[j] = b.line[i];
-      if (j === 0) s.firstLine = b.line[i];
-      s.lastLine = b.line[i];
+      let end = i + 1;
+      while (end < n && setOf[at + end - i] === k) end++;
+      const s = sets[k], j = fill[k];
+      s.x.set(bx.subarray(i, end), j);
+      s.y.set(by.subarray(i, end), j);
+      s.line.set(bl.subarray(i, end), j);
+      if (j === 0) s.firstLine = bl[i];
+      s.lastLine = bl[end - 1];
+      fill[k] = j + end - i;
+      at += end - i;
+      i = end;
     }
   }
   return sets;
