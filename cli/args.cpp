@@ -71,6 +71,12 @@ bool parse_args(int argc, char** argv, int first, const std::vector<OptionDef>& 
       }
       value = argv[++i];
     }
+    // A second value would silently replace the first (a second --manifest
+    // dropping the first's units): every option is given once.
+    if (const auto it = out->values.find(name); it != out->values.end()) {
+      *err = "option --" + name + " given twice ('" + it->second + "', then '" + value + "')";
+      return false;
+    }
     out->values[name] = value;
   }
   return true;

@@ -340,6 +340,10 @@ def errors():
         check(not os.path.exists(os.path.join(out, "cal")), "nothing is written before the run starts")
     p = run("batch", expect=2)
     check("no units" in p.stderr, p.stderr)
+    # A second --manifest would replace the first's units: refused, both named.
+    first = manifest(f"unit,file\nA,{unit}\n")
+    p = run("batch", "--manifest", first, "--manifest", first, "--out-dir", os.path.join(out, "cal"), expect=2)
+    check("option --manifest given twice" in p.stderr, p.stderr)
     p = run("batch", unit, "--jobs", "0", expect=2)
     check("--jobs" in p.stderr, p.stderr)
     p = run("batch", unit, "--fixed-time", "2026-02-30T00:00:00Z", expect=2)
