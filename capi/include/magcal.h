@@ -775,6 +775,106 @@ MAGCAL_API magcal_status magcal_verification_samples(const magcal_verification* 
 MAGCAL_API magcal_status magcal_verification_report(const magcal_verification* v, int json, const char* input,
                                                     const char* reference, char* buf, size_t cap, size_t* needed);
 
+/* ---- parser columns and the simulator by name --------------------------- */
+/* The parser's column for `role` ("x", "y", "azimuth", "time") by header
+ * name (name non-NULL and non-empty; copied) or 0-based index (index >= 0);
+ * neither (NULL and -1) back to the default. Like magcal_parser_set: after
+ * magcal_parser_create, before the first feed, otherwise or for an unknown
+ * role MAGCAL_INVALID_ARGUMENT naming it. */
+MAGCAL_API magcal_status magcal_parser_set_column(magcal_parser* p, const char* role, const char* name, int index);
+/* The delimiter byte (0: detect from the first line); one that cannot
+ * separate numbers (a digit, '.', '-', '#', '*', ...) is refused. */
+MAGCAL_API magcal_status magcal_parser_set_delimiter(magcal_parser* p, int delimiter);
+/* magcal_simulate with options by name, n_options pairs (names[k],
+ * values[k]), over magcal::SimOptions' defaults: "seed" (an integer),
+ * "turns_per_azimuth", "samples_per_turn", "sample_rate_hz",
+ * "field_horizontal", "field_vertical", "scale_x", "scale_y",
+ * "soft_iron_angle_deg", "non_orthogonality_deg", "hard_iron_x",
+ * "hard_iron_y", "axial_coupling_x", "axial_coupling_y", "drift_per_turn",
+ * "noise", "quantisation", "roll_rate_variation", "coverage_deg",
+ * "outlier_fraction", "outlier_magnitude", "saturation", "start_roll_deg",
+ * "noise_correlation", "wobble_deg", "pauses_per_turn", "pause_fraction",
+ * "distortion_deg", "temperature_drift_pct", "xy_skew" (units and ranges:
+ * core/include/magcal/simulator.hpp); azimuths_deg NULL with n_azimuths 0:
+ * the default 8 headings. Arrays are read during the call only. An unknown
+ * name or a value out of range: MAGCAL_INVALID_ARGUMENT naming it. Free the
+ * result with magcal_simulation_free; thread safe (no shared state). */
+MAGCAL_API magcal_status magcal_simulate_with(const char* const* names, const double* values, size_t n_options,
+                                              const double* azimuths_deg, size_t n_azimuths,
+                                              magcal_simulation** out);
+/* A simulation's numbers by name, copied into values (the first cap of
+ * them; *count gets how many there are): "t_s" (seconds) and "true_roll_deg"
+ * per sample over all sets in magcal_simulation_data's order, "true_radius"
+ * per set (field units), "truth.S" and "truth.K" (4, row-major), "truth.b",
+ * "truth.m", "truth.n" (2, input units). Unknown name: MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_simulation_field(const magcal_simulation* s, const char* name, double* values,
+                                                 size_t cap, size_t* count);
+
+/* ---- device protocol --------------------------------------------------- */
+/* Storing a calibration on a device over a byte link (docs/device-protocol.md,
+ * core/include/magcal/device_protocol.hpp): the host's half of the magcal
+ * line protocol, version 1, and MotionCal's 68-byte packet. The bytes are
+ * the ones tests/data/device-protocol.golden pins and
+ * examples/firmware/magcal_receiver.c reads. Plain functions of their
+ * arguments: thread safe, no handle, nothing to free; every array is
+ * caller-owned and read or written during the call only. Text out is
+ * written like magcal_report_json (buf NULL and cap 0 ask for *needed). */
+
+/* Longest line (bytes, without '\n') a receiver accepts; a calibration id's
+ * room with its NUL; a CRC's room (8 hex digits and NUL). */
+#define MAGCAL_DEVICE_LINE_MAX 400
+#define MAGCAL_DEVICE_ID_CAP 33
+#define MAGCAL_DEVICE_CRC_CAP 9
+
+/* CRC-32 (IEEE 802.3: reflected 0xEDB88320, init and xorout 0xFFFFFFFF) and
+ * CRC-16 as Adafruit_Sensor_Calibration computes it (CRC-16/MODBUS) of n
+ * bytes (data may be NULL when n is 0). */
+MAGCAL_API uint32_t magcal_device_crc32(const unsigned char* data, size_t n);
+MAGCAL_API uint16_t magcal_device_crc16(const unsigned char* data, size_t n);
+/* The SET line that stores h = K (h_m - b(psi)) on a device, with its '\n':
+ * K (4, row-major), b (2, input unit), offset_mn NULL for no azimuth offset
+ * or {m0, m1, n0, n1} (b(psi) = b + m cos psi + n sin psi). id NULL or "":
+ * the calibration's default id (CRC-32 of its numbers, 8 hex digits), else
+ * 1 to 32 of [A-Za-z0-9._-]. id_out (MAGCAL_DEVICE_ID_CAP bytes) and crc_out
+ * (MAGCAL_DEVICE_CRC_CAP: the line's CRC, the one the device's ACK names)
+ * receive NUL-terminated text and may be NULL. A value not finite, K
+ * singular, a bad id: MAGCAL_INVALID_ARGUMENT naming it. */
+MAGCAL_API magcal_status magcal_device_encode_set(const double K[4], const double b[2], const double* offset_mn,
+                                                  const char* id, char* line, size_t cap, size_t* needed,
+                                                  char* id_out, char* crc_out);
+/* The GET line (the read-back request), with its '\n'. */
+MAGCAL_API magcal_status magcal_device_encode_get(char* line, size_t cap, size_t* needed);
+/* Reads one line a device sent (len bytes, with or without "\r\n"; any
+ * bytes: untrusted). A magcal message: MAGCAL_OK, *n_fields its field count
+ * with the verb first ("ACK", "NAK", "CAL", ...), and the first cap of them
+ * as byte ranges of `line`, starts[i] and lengths[i] (both may be NULL with
+ * cap 0). A line that is not a magcal message (the device's own output):
+ * MAGCAL_OK with *n_fields 0. A magcal line that is broken (checksum, frame,
+ * version, length): MAGCAL_PARSE_ERROR, magcal_last_error saying what. */
+MAGCAL_API magcal_status magcal_device_parse_line(const char* line, size_t len, size_t* starts, size_t* lengths,
+                                                  size_t cap, size_t* n_fields);
+/* What a NAK code means ("CRC", "FORMAT", "VERSION", "LENGTH", "VALUE",
+ * "VERB", "EMPTY"): static text, or NULL for a code this library does not know. */
+MAGCAL_API const char* magcal_device_nak_meaning(const char* code);
+/* Compares a device's read-back (reply: its CAL line) with the SET line that
+ * was sent (set_line, as magcal_device_encode_set wrote it): id, packet CRC
+ * and the 11 numbers within float precision (|got - sent| <= 2^-23 |sent| +
+ * FLT_MIN: a device may store float). *matches 1 when all agree, else 0 and
+ * the problems, one per line, into problems (written like
+ * magcal_report_json; may be NULL with cap 0). values (11, may be NULL)
+ * receives the numbers read back (NaN where unreadable). A set_line that is
+ * not a SET line: MAGCAL_INVALID_ARGUMENT; a reply that is not a CAL line is
+ * a mismatch, not an error. */
+MAGCAL_API magcal_status magcal_device_check_readback(const char* set_line, size_t set_len, const char* reply,
+                                                      size_t reply_len, int* matches, double* values,
+                                                      char* problems, size_t cap, size_t* needed);
+/* K and b (no azimuth offset) as MotionCal's 68-byte packet into out:
+ * 0x75 0x54, 16 float32 little endian, CRC-16; soft iron S of K = R S (R a
+ * rotation, whose angle goes to *dropped_rotation_deg, may be NULL),
+ * field_strength (finite, > 0, e.g. the report's output radius). */
+MAGCAL_API magcal_status magcal_device_encode_motioncal(const double K[4], const double b[2], double field_strength,
+                                                        unsigned char out[68], double* dropped_rotation_deg);
+
 #ifdef __cplusplus
 }
 #endif

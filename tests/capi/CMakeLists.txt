@@ -27,6 +27,18 @@ if(TARGET magcal_cli)
            ${MAGCAL_ROOT}/tests/data/verify-cal.json $<TARGET_FILE:magcal_cli>)
 endif()
 
+# magcal_device_*: the golden bytes, and the reference receiver
+# (examples/firmware) answering the host's lines, storing double and float.
+foreach(real double float)
+  add_executable(test_capi_device_${real} test_capi_device.c ${MAGCAL_ROOT}/examples/firmware/magcal_receiver.c)
+  target_include_directories(test_capi_device_${real} PRIVATE ${MAGCAL_ROOT}/examples/firmware)
+  target_compile_definitions(test_capi_device_${real} PRIVATE MAGCAL_FW_REAL=${real})
+  target_link_libraries(test_capi_device_${real} PRIVATE magcal_shared m)
+  set_target_properties(test_capi_device_${real} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(test_capi_device_${real} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+  add_test(NAME capi.device_${real} COMMAND test_capi_device_${real} ${MAGCAL_ROOT}/tests/data/device-protocol.golden)
+endforeach()
+
 # The same test over libmagcal.a proves the archive is self-contained.
 add_executable(test_capi_static test_capi.c)
 target_link_libraries(test_capi_static PRIVATE magcal_static)

@@ -1,0 +1,326 @@
+// The magcal device protocol (magcal/device_protocol.hpp): the one encoder
+// and reader of the host side, so the bytes do not depend on the host.
+#include "magcal/device_protocol.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+
+namespace magcal::device {
+
+namespace {
+
+constexpr std::array<std::uint32_t, 256> make_crc32_table() {
+  std::array<std::uint32_t, 256> t{};
+  for (std::uint32_t n = 0; n < 256; ++n) {
+    std::uint32_t c = n;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    t[n] = c;
+  }
+  return t;
+}
+constexpr std::array<std::uint32_t, 256> crc32_table = make_crc32_table();
+
+std::string hex8(std::uint32_t v) {
+  char buf[9];
+  std::snprintf(buf, sizeof buf, "%08X", static_cast<unsigned>(v));
+  return std::string(buf, 8);
+}
+
+bool is_hex8(std::string_view s) {
+  if (s.size() != 8) return false;
+  for (char c : s)
+    if (!((c >= '0' && c <= '9') || (c >= 'A' && c <= 'F'))) return false;
+  return true;
+}
+
+std::vector<std::string> split(std::string_view s, char sep) {
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  for (;;) {
+    const std::size_t k = s.find(sep, at);
+    if (k == std::string_view::npos) {
+      out.emplace_back(s.substr(at));
+      return out;
+    }
+    out.emplace_back(s.substr(at, k - at));
+    at = k + 1;
+  }
+}
+
+// The whole text as a double (strtod's grammar, nothing left over); NaN when
+// it is not one. from_chars is locale-independent, unlike strtod.
+double read_number(const std::string& s) {
+  double v = std::numeric_limits<double>::quiet_NaN();
+  const char* b = s.data();
+  const char* e = b + s.size();
+  if (b != e && *b == '+') ++b;  // strtod and JS's Number() accept a '+' sign
+  const auto r = std::from_chars(b, e, v);
+  if (r.ec == std::errc::result_out_of_range) {
+    // Overflow reads as an infinity, underflow as 0 (what strtod gives).
+    const bool neg = b != e && *b == '-';
+    std::size_t at = s.find_first_of("eE");
+    const bool big = at != std::string::npos && at + 1 < s.size() && s[at + 1] != '-';
+    if (r.ptr != e) return std::numeric_limits<double>::quiet_NaN();
+    return big ? (neg ? -HUGE_VAL : HUGE_VAL) : (neg ? -0.0 : 0.0);
+  }
+  if (r.ec != std::errc() || r.ptr != e) return std::numeric_limits<double>::quiet_NaN();
+  return v;
+}
+
+template <class T>
+Result<T> invalid(std::string message) {
+  return Result<T>::failure(Status::invalid_argument, std::move(message));
+}
+
+}  // namespace
+
+std::uint32_t crc32(const unsigned char* data, std::size_t n) noexcept {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < n; ++i) c = crc32_table[(c ^ data[i]) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+std::uint32_t crc32(std::string_view text) noexcept {
+  return crc32(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+}
+
+std::uint16_t crc16(const unsigned char* data, std::size_t n) noexcept {
+  std::uint32_t c = 0xFFFFu;
+  for (std::size_t i = 0; i < n; ++i) {
+    c ^= data[i];
+    for (int k = 0; k < 8; ++k) c = (c & 1u) ? (c >> 1) ^ 0xA001u : c >> 1;
+  }
+  return static_cast<std::uint16_t>(c & 0xFFFFu);
+}
+
+std::string format_number(double v) {
+  if (std::isnan(v)) return "NaN";
+  if (std::isinf(v)) return v > 0 ? "Infinity" : "-Infinity";
+  if (v == 0) return "0";
+  // Shortest round-trip digits (to_chars picks the closest of the shortest,
+  // as ECMAScript's Number::toString does), then ECMAScript's layout.
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, std::fabs(v), std::chars_format::scientific);
+  const std::string sci(buf, r.ptr);
+  const std::size_t e_at = sci.find('e');
+  std::string digits;
+  for (std::size_t i = 0; i < e_at; ++i)
+    if (sci[i] != '.') digits += sci[i];
+  const int exp10 = std::atoi(sci.c_str() + e_at + 1);
+  const int k = static_cast<int>(digits.size());
+  const int n = exp10 + 1;  // value = 0.digits * 10^n
+  std::string out = v < 0 ? "-" : "";
+  if (k <= n && n <= 21) {
+    out += digits;
+    out.append(static_cast<std::size_t>(n - k), '0');
+  } else if (0 < n && n <= 21) {
+    out += digits.substr(0, static_cast<std::size_t>(n));
+    out += '.';
+    out += digits.substr(static_cast<std::size_t>(n));
+  } else if (-6 < n && n <= 0) {
+    out += "0.";
+    out.append(static_cast<std::size_t>(-n), '0');
+    out += digits;
+  } else {
+    const int e = n - 1;
+    out += digits[0];
+    if (k > 1) {
+      out += '.';
+      out += digits.substr(1);
+    }
+    out += e >= 0 ? "e+" : "e-";
+    out += std::to_string(e >= 0 ? e : -e);
+  }
+  return out;
+}
+
+Result<std::vector<std::string>> calibration_fields(const DeviceCalibration& cal) {
+  using R = Result<std::vector<std::string>>;
+  // Names as the JS encoder reports them (js/src/device/protocol.js).
+  static const char* const names[11] = {"K[0][0]", "K[0][1]", "K[1][0]", "K[1][1]", "b[0]", "b[1]", "",
+                                        "azimuthOffset.m[0]", "azimuthOffset.m[1]", "azimuthOffset.n[0]",
+                                        "azimuthOffset.n[1]"};
+  const double off = cal.has_offset ? 1.0 : 0.0;
+  const double v[11] = {cal.K[0], cal.K[1], cal.K[2], cal.K[3], cal.b[0], cal.b[1], off,
+                        cal.m[0], cal.m[1], cal.n[0], cal.n[1]};
+  std::vector<std::string> f;
+  f.reserve(11);
+  for (int i = 0; i < 11; ++i) {
+    // Without an offset model m and n are sent as 0 whatever the struct holds.
+    const double x = (i >= 7 && !cal.has_offset) ? 0.0 : v[i];
+    if (!std::isfinite(x)) return R::failure(Status::invalid_argument, std::string(names[i]) + " must be a finite number, got " + format_number(x));
+    f.push_back(format_number(x));
+  }
+  const double det = cal.K[0] * cal.K[3] - cal.K[1] * cal.K[2];
+  if (!(std::isfinite(det) && det != 0))
+    return R::failure(Status::invalid_argument, "calibration.K is singular (det K = 0): it cannot be stored");
+  return R::success(std::move(f));
+}
+
+static std::string join(const std::vector<std::string>& f) {
+  std::string s;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (i) s += ',';
+    s += f[i];
+  }
+  return s;
+}
+
+Result<std::string> calibration_id(const DeviceCalibration& cal) {
+  auto f = calibration_fields(cal);
+  if (!f.ok()) return Result<std::string>::failure(f.error);
+  return Result<std::string>::success(hex8(crc32(join(f.value))));
+}
+
+bool valid_id(std::string_view id) noexcept {
+  if (id.empty() || id.size() > max_id) return false;
+  for (char c : id)
+    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+          c == '-'))
+      return false;
+  return true;
+}
+
+std::string frame(std::string_view body) {
+  std::string s = "$";
+  s += body;
+  s += '*';
+  s += hex8(crc32(body));
+  s += '\n';
+  return s;
+}
+
+Result<SetPacket> encode_set(const DeviceCalibration& cal, std::string_view id) {
+  auto f = calibration_fields(cal);
+  if (!f.ok()) return Result<SetPacket>::failure(f.error);
+  const std::string fields = join(f.value);
+  SetPacket p;
+  p.id = id.empty() ? hex8(crc32(fields)) : std::string(id);
+  if (!valid_id(p.id)) {
+    std::string shown;
+    for (char c : p.id.substr(0, 40)) shown += (c >= 0x20 && c < 0x7f) ? c : '?';
+    return invalid<SetPacket>("calibration id must be 1 to 32 of A-Z a-z 0-9 . _ -, got '" + shown + "'");
+  }
+  const std::string body = "MAGCAL," + std::to_string(protocol_version) + ",SET," + p.id + "," + fields;
+  p.line = frame(body);
+  p.crc = hex8(crc32(body));
+  if (p.line.size() - 1 > max_line)
+    return invalid<SetPacket>("the SET line is " + std::to_string(p.line.size() - 1) + " bytes, more than " +
+                              std::to_string(max_line));
+  return Result<SetPacket>::success(std::move(p));
+}
+
+std::string encode_get() { return frame("MAGCAL," + std::to_string(protocol_version) + ",GET"); }
+
+DeviceMessage parse_line(std::string_view s) {
+  DeviceMessage m;
+  if (!s.empty() && s.back() == '\n') s.remove_suffix(1);
+  if (!s.empty() && s.back() == '\r') s.remove_suffix(1);
+  auto bad = [&](std::string e) {
+    m.kind = LineKind::bad_message;
+    m.error = std::move(e);
+    return m;
+  };
+  if (s.substr(0, 8) != "$MAGCAL,") {
+    m.error = "not a magcal message";
+    return m;
+  }
+  if (s.size() > max_line) return bad("line longer than " + std::to_string(max_line) + " bytes");
+  const std::size_t star = s.rfind('*');
+  if (star == std::string_view::npos || s.size() - star != 9 || !is_hex8(s.substr(star + 1)))
+    return bad("no *CRC (8 hex digits) at the end");
+  const std::string_view body = s.substr(1, star - 1);
+  const std::string want = hex8(crc32(body));
+  if (want != s.substr(star + 1))
+    return bad("checksum mismatch (got " + std::string(s.substr(star + 1)) + ", the line gives " + want + ")");
+  std::vector<std::string> parts = split(body, ',');
+  if (parts.size() < 2 || parts[1] != std::to_string(protocol_version))
+    return bad("protocol version " + (parts.size() > 1 ? parts[1] : std::string()) + ", expected " +
+               std::to_string(protocol_version));
+  m.kind = LineKind::message;
+  m.verb = parts.size() > 2 ? parts[2] : std::string();
+  if (parts.size() > 3) m.fields.assign(parts.begin() + 3, parts.end());
+  return m;
+}
+
+const char* nak_meaning(std::string_view code) noexcept {
+  static const char* const table[][2] = {
+      {"CRC", "the checksum does not match the line (bytes lost or changed on the way)"},
+      {"FORMAT", "the line is not a well-formed magcal message (fields missing, extra or unreadable)"},
+      {"VERSION", "the protocol version is not one the device speaks"},
+      {"LENGTH", "the line is longer than the device accepts"},
+      {"VALUE", "a value is not finite, or K is singular"},
+      {"VERB", "the device does not know this message"},
+      {"EMPTY", "the device holds no calibration"},
+  };
+  for (const auto& e : table)
+    if (code == e[0]) return e[1];
+  return nullptr;
+}
+
+ReadBack check_readback(const DeviceMessage& reply, const SetPacket& sent) {
+  ReadBack rb;
+  const auto& f = reply.fields;
+  if (reply.kind != LineKind::message || reply.verb != "CAL" || f.size() != 13) {
+    rb.problems.push_back("expected CAL with 13 fields, got " +
+                          (reply.kind == LineKind::message ? reply.verb : std::string("no message")) + " with " +
+                          std::to_string(f.size()));
+    return rb;
+  }
+  if (f[0] != sent.id) rb.problems.push_back("id " + f[0] + ", sent " + sent.id);
+  if (f[1] != sent.crc) rb.problems.push_back("packet CRC " + f[1] + ", sent " + sent.crc);
+  const std::size_t star = sent.line.rfind('*');
+  const std::vector<std::string> sent_parts =
+      split(std::string_view(sent.line).substr(1, star == std::string::npos ? 0 : star - 1), ',');
+  static const char* const names[11] = {"K00", "K01", "K10", "K11", "b0", "b1", "off", "m0", "m1", "n0", "n1"};
+  for (std::size_t i = 0; i < 11; ++i) {
+    const double v = read_number(f[i + 2]);
+    const double w = i + 4 < sent_parts.size() ? read_number(sent_parts[i + 4]) : std::nan("");
+    rb.values.push_back(v);
+    if (!(std::fabs(v - w) <= std::ldexp(1.0, -23) * std::fabs(w) + 1.1754944e-38))
+      rb.problems.push_back(std::string(names[i]) + " read back " + f[i + 2] + ", sent " + format_number(w));
+  }
+  rb.ok = rb.problems.empty();
+  return rb;
+}
+
+Result<MotionCalPacket> encode_motioncal(const DeviceCalibration& cal, double field_strength) {
+  auto f = calibration_fields(cal);
+  if (!f.ok()) return Result<MotionCalPacket>::failure(f.error);
+  if (cal.has_offset)
+    return invalid<MotionCalPacket>(
+        "MotionCal's packet has no field for the azimuth offset model (m, n): use the magcal encoding, or calibrate "
+        "without an azimuth offset");
+  if (!(std::isfinite(field_strength) && field_strength > 0))
+    return invalid<MotionCalPacket>("fieldStrength must be a finite positive number, got " +
+                                    format_number(field_strength));
+  const double a = cal.K[0], b2 = cal.K[1], c = cal.K[2], d = cal.K[3];
+  // Polar decomposition of a 2x2: R is the rotation by atan2(c - b, a + d).
+  const double t = std::atan2(c - b2, a + d);
+  const double ct = std::cos(t), st = std::sin(t);
+  // S = R^T K (symmetric by the choice of t).
+  const double s00 = ct * a + st * c, s01 = ct * b2 + st * d, s11 = -st * b2 + ct * d;
+  const double vals[16] = {0, 0, 0, 0, 0, 0, cal.b[0], cal.b[1], 0, field_strength, s00, s11, 1, s01, 0, 0};
+  MotionCalPacket p;
+  p.bytes[0] = 0x75;
+  p.bytes[1] = 0x54;
+  for (int i = 0; i < 16; ++i) {
+    if (std::fabs(vals[i]) > 3.4028234e38)
+      return invalid<MotionCalPacket>("a MotionCal value (" + format_number(vals[i]) + ") does not fit a float32");
+    const float fv = static_cast<float>(vals[i]);
+    std::uint32_t u;
+    std::memcpy(&u, &fv, 4);
+    for (int k = 0; k < 4; ++k) p.bytes[2 + 4 * i + k] = static_cast<unsigned char>((u >> (8 * k)) & 0xFFu);
+  }
+  const std::uint16_t crc = crc16(p.bytes.data(), 66);
+  p.bytes[66] = static_cast<unsigned char>(crc & 0xFFu);
+  p.bytes[67] = static_cast<unsigned char>(crc >> 8);
+  p.dropped_rotation_deg = t * 180.0 / 3.14159265358979323846;
+  p.soft_iron = {s00, s01, s11};
+  return Result<MotionCalPacket>::success(p);
+}
+
+}  // namespace magcal::device
