@@ -868,12 +868,15 @@ MAGCAL_API const char* magcal_device_nak_meaning(const char* code);
 MAGCAL_API magcal_status magcal_device_check_readback(const char* set_line, size_t set_len, const char* reply,
                                                       size_t reply_len, int* matches, double* values,
                                                       char* problems, size_t cap, size_t* needed);
-/* K and b (no azimuth offset) as MotionCal's 68-byte packet into out:
- * 0x75 0x54, 16 float32 little endian, CRC-16; soft iron S of K = R S (R a
- * rotation, whose angle goes to *dropped_rotation_deg, may be NULL),
- * field_strength (finite, > 0, e.g. the report's output radius). */
-MAGCAL_API magcal_status magcal_device_encode_motioncal(const double K[4], const double b[2], double field_strength,
-                                                        unsigned char out[68], double* dropped_rotation_deg);
+/* K and b as MotionCal's 68-byte packet into out: 0x75 0x54, 16 float32
+ * little endian, CRC-16; soft iron S of K = R S (R a rotation, whose angle
+ * goes to *dropped_rotation_deg, may be NULL), field_strength (finite, > 0,
+ * e.g. the report's output radius). The packet has no field for an azimuth
+ * offset: offset_mn (as magcal_device_encode_set's) must be NULL, else
+ * MAGCAL_INVALID_ARGUMENT saying so. */
+MAGCAL_API magcal_status magcal_device_encode_motioncal(const double K[4], const double b[2], const double* offset_mn,
+                                                        double field_strength, unsigned char out[68],
+                                                        double* dropped_rotation_deg);
 
 #ifdef __cplusplus
 }

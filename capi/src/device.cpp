@@ -126,13 +126,14 @@ magcal_status magcal_device_check_readback(const char* set_line, size_t set_len,
   });
 }
 
-magcal_status magcal_device_encode_motioncal(const double K[4], const double b[2], double field_strength,
-                                             unsigned char out[68], double* dropped_rotation_deg) {
+magcal_status magcal_device_encode_motioncal(const double K[4], const double b[2], const double* offset_mn,
+                                             double field_strength, unsigned char out[68],
+                                             double* dropped_rotation_deg) {
   static const char* fn = "magcal_device_encode_motioncal";
   return guard(fn, [&]() -> magcal_status {
     MAGCAL_REQUIRE(fn, out != nullptr, "out is NULL");
     dev::DeviceCalibration cal;
-    if (magcal_status s = make_calibration(fn, K, b, nullptr, &cal)) return s;
+    if (magcal_status s = make_calibration(fn, K, b, offset_mn, &cal)) return s;
     auto p = dev::encode_motioncal(cal, field_strength);
     if (!p.ok()) return fail(fn, p.error);
     std::memcpy(out, p.value.bytes.data(), 68);

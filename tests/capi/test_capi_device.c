@@ -163,7 +163,12 @@ int main(int argc, char **argv) {
                                                 sizeof probs, NULL),
                    MAGCAL_OK);
       CHECK(matches == 1);
-      CHECK(back[0] == values[0] && back[5] == values[5] && back[6] == values[6]);
+      /* Exact from a double receiver; within float's rounding from a float one. */
+      {
+        int i;
+        const double tol = sizeof(magcal_fw_real) == sizeof(float) ? ldexp(1.0, -24) : 0.0;
+        for (i = 0; i < 11; i++) CHECK(fabs(back[i] - values[i]) <= tol * fabs(values[i]));
+      }
       readbacks++;
       /* A read-back with one digit changed is a mismatch that names the field. */
       {
@@ -197,7 +202,7 @@ int main(int argc, char **argv) {
       unsigned char pkt[68];
       char hex[137];
       int i;
-      CHECK_STATUS(magcal_device_encode_motioncal(values, values + 4, field_strength, pkt, &rot), MAGCAL_OK);
+      CHECK_STATUS(magcal_device_encode_motioncal(values, values + 4, NULL, field_strength, pkt, &rot), MAGCAL_OK);
       for (i = 0; i < 68; i++) snprintf(hex + 2 * i, 3, "%02x", pkt[i]);
       CHECK(strcmp(hex, p + 1) == 0);
       CHECK(fabs(rot) < 90);
