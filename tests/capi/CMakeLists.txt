@@ -70,19 +70,31 @@ else()
   message(WARNING "pkg-config not found: capi.pkgconfig is not run (apt-get install pkg-config)")
 endif()
 
-# The Python package (capi/python): wheel around this libmagcal.so, installed
-# into a fresh venv over Debian's python3 (NumPy, pytest), pytest on it.
+# The Python package (capi/python): its wheel (the in-tree backend, offline,
+# packaging this libmagcal.so) installed into a fresh venv over Debian's
+# python3 (NumPy, pytest; pyserial, pandas and mypy for the tests that need
+# them), pytest on it: a rig's capture on a pty, the CLI's numbers, the
+# firmware receiver over a pty.
 find_program(MAGCAL_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(MAGCAL_DEBIAN_PYTHON)
-  execute_process(COMMAND ${MAGCAL_DEBIAN_PYTHON} -c "import numpy, pytest, setuptools, wheel"
+  execute_process(COMMAND ${MAGCAL_DEBIAN_PYTHON} -c "import numpy, pytest, venv"
                   RESULT_VARIABLE _magcal_py_ok OUTPUT_QUIET ERROR_QUIET)
   if(_magcal_py_ok EQUAL 0)
     add_test(NAME capi.python_package COMMAND bash ${MAGCAL_ROOT}/capi/python/build_and_test.sh $<TARGET_FILE:magcal_shared>)
     set_tests_properties(capi.python_package PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "[0-9]+ passed"
                          FAIL_REGULAR_EXPRESSION "[0-9]+ failed"
-                         ENVIRONMENT "MAGCAL_TEST_DATA=${MAGCAL_ROOT}/tests/data;MAGCAL_CLI=$<$<TARGET_EXISTS:magcal_cli>:$<TARGET_FILE:magcal_cli>>")
+                         ENVIRONMENT "MAGCAL_TEST_DATA=${MAGCAL_ROOT}/tests/data;MAGCAL_CLI=$<$<TARGET_EXISTS:magcal_cli>:$<TARGET_FILE:magcal_cli>>;MAGCAL_RECEIVER=$<TARGET_FILE:test_fw_receiver_double>")
+    # The one command of the README, `pip install ./capi/python`, in a fresh
+    # venv: CMake builds libmagcal (in build/python-native, kept: a rerun
+    # only relinks) and the installed package runs its tests. The first run
+    # compiles the core once more (minutes on 2 cores).
+    add_test(NAME capi.python_install_from_source
+             COMMAND bash ${MAGCAL_ROOT}/capi/python/install_from_source.sh ${CMAKE_BINARY_DIR}/python-native)
+    set_tests_properties(capi.python_install_from_source PROPERTIES TIMEOUT 1800 PASS_REGULAR_EXPRESSION "[0-9]+ passed"
+                         FAIL_REGULAR_EXPRESSION "[0-9]+ failed"
+                         ENVIRONMENT "MAGCAL_CLI=$<$<TARGET_EXISTS:magcal_cli>:$<TARGET_FILE:magcal_cli>>;MAGCAL_RECEIVER=$<TARGET_FILE:test_fw_receiver_double>")
   else()
-    message(STATUS "capi.python_package not run: /usr/bin/python3 lacks numpy, pytest, setuptools or wheel")
+    message(STATUS "capi.python_package not run: /usr/bin/python3 lacks numpy, pytest or venv")
   endif()
 endif()
 

@@ -4,7 +4,10 @@
     cal = magcal.calibrate([(0.0, x0, y0), (90.0, x1, y1), ...])   # or {az: (x, y)}
     xy, roll = cal.apply(x, y)
     with cal.tracker() as t: roll = t.push(x, y)
-    parsed = magcal.read("capture.csv")                            # columns as arrays
+    parsed = magcal.read("capture.csv", x="mag_x", y="mag_y")      # columns as arrays; parser options
+    sim = magcal.simulate(seed=3, noise=2)                         # data with ground truth
+    res = magcal.capture("/dev/ttyUSB0", "session.json", idle_s=2)  # pyserial: a rig's port
+    magcal.send("/dev/ttyUSB0", cal)                               # store it on the device, read back
     cal = magcal.calibrate(magcal.group_by_azimuth(parsed))
     cal = magcal.calibrate(sets, method="mse", min_coverage_deg=180)  # options by name
     magcal.options("tracker")                                      # names, defaults, ranges
@@ -15,16 +18,22 @@ API's status (magcal.TooFewSamples, code 'TOO_FEW_SAMPLES', ...).
 Options are set by name on the library's magcal_options handles and report
 values read by their JSON names: no C struct is mirrored (see _abi.py).
 """
+from __future__ import annotations
+
 import ctypes as C
+import json as _json
+import os as _os
 from collections.abc import Mapping
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from . import _abi, _parse
+from . import _abi, _parse, device
 from ._parse import SampleSets
 from ._handle import _Handle
 
-__all__ = ["verify", "Verification", "calibrate", "calibrate_many", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker",
+__all__ = ["device", "simulate", "Simulation", "capture", "CaptureResult", "send", "SendResult", "read_session",
+           "verify", "Verification", "calibrate", "calibrate_many", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker",
            "MagcalError", "STATUS_NAMES", "version", "set_worker_threads"]
 
 _lib = _abi.load()
@@ -37,7 +46,7 @@ class MagcalError(Exception):
 
     code = "INTERNAL"
 
-    def __init__(self, message):
+    def __init__(self, message: str) -> None:
         super().__init__(f"{self.code}: {message}")
         self.message = message
 
@@ -55,16 +64,25 @@ for _i, _name in enumerate(STATUS_NAMES[1:], start=1):
     __all__.append(_cls.__name__)
 
 
-def _check(status):
+def _check(status: int) -> None:
     if status != 0:
         raise _ERRORS.get(status, _ERRORS[15])(_lib.magcal_last_error().decode("utf-8", "replace"))
 
 
-def version():
-    return _lib.magcal_version().decode()
+device._lib, device._check = _lib, _check
+_parse.invalid = lambda message: _ERRORS[1](message)  # type: ignore[assignment]
+InvalidArgument = _ERRORS[1]
 
 
-def set_worker_threads(n):
+def version() -> str:
+    """The library's version (magcal_version), which is the package's."""
+    return str(_lib.magcal_version().decode())
+
+
+__version__ = version()
+
+
+def set_worker_threads(n: int) -> int:
     """Caps the threads calibrate() starts for large inputs (process-wide):
     0 = the machine's cores (the default), 1 = the calling thread only. The
     result never depends on it. Returns the threads a large calibration would
@@ -214,7 +232,14 @@ class Calibration(_Handle):
 
     _free = "magcal_calibration_free"
 
-    def __init__(self, handle, report=None):
+    K: np.ndarray
+    b: np.ndarray
+    grade: Optional[str]
+    predicted_roll_rms_deg: Optional[float]
+    output_radius: Optional[float]
+    report_json: Optional[str]
+
+    def __init__(self, handle: Any, report: Any = None) -> None:
         self._h = C.c_void_p(handle)
         K, b = (C.c_double * 4)(), (C.c_double * 2)()
         _check(_lib.magcal_calibration_get(self._h, K, b, None))
@@ -222,15 +247,26 @@ class Calibration(_Handle):
         self.b = np.array(b[:])
         self.grade = None
         self.predicted_roll_rms_deg = None
+        self.output_radius = None
         self.report_json = None
         if report is not None:
             # By the report's JSON names (docs/calibration-json.md), as any later field would be read.
             self.grade = _report_text(report, "quality.grade")
             self.predicted_roll_rms_deg = _report_number(report, "predicted_roll_rms_deg")
+            self.output_radius = _report_number(report, "output_radius")
             self.report_json = _json_of(_lib.magcal_report_json, report)
 
+    @property
+    def azimuth_offset(self) -> Optional[Tuple[np.ndarray, np.ndarray]]:
+        """(m, n) of the azimuth offset model b(psi) = b + m cos psi + n sin
+        psi, input units; None without one (from the calibration document)."""
+        off = _json.loads(self.to_json()).get("azimuth_offset")
+        if not off:
+            return None
+        return np.array(off["m"], dtype=np.float64), np.array(off["n"], dtype=np.float64)
+
     @classmethod
-    def create(cls, K, b):
+    def create(cls, K: Any, b: Any) -> "Calibration":
         K = np.ascontiguousarray(K, dtype=np.float64).reshape(4)
         b = np.ascontiguousarray(b, dtype=np.float64).reshape(2)
         h = C.c_void_p()
@@ -238,24 +274,28 @@ class Calibration(_Handle):
         return cls(h.value)
 
     @classmethod
-    def from_json(cls, text):
+    def from_json(cls, text: Union[str, bytes]) -> "Calibration":
         data = text.encode() if isinstance(text, str) else bytes(text)
         h = C.c_void_p()
         _check(_lib.magcal_calibration_from_json(data, len(data), C.byref(h)))
         return cls(h.value)
 
-    def to_json(self):
+    def to_json(self) -> str:
         return _json_of(_lib.magcal_calibration_json, self._h)
 
-    def apply(self, x, y, heading_deg=float("nan")):
-        """(xy calibrated, shape (n, 2); roll in degrees, shape (n,))."""
+    def apply(self, x: Any, y: Any = None, heading_deg: float = float("nan")) -> Tuple[np.ndarray, np.ndarray]:
+        """(xy calibrated, shape (n, 2); roll in degrees, shape (n,)). x and
+        y: arrays of raw samples (input units); or x a pandas DataFrame with
+        columns x and y and y None."""
+        if y is None:
+            x, y = _frame_columns(x, ("x", "y"), "apply")
         xy = _interleave(x, y)
         n = xy.size // 2
         out, roll = np.empty(2 * n), np.empty(n)
         _check(_lib.magcal_apply(self._h, _dptr(xy), n, _dptr(out), _dptr(roll), float(heading_deg)))
         return out.reshape(n, 2), roll
 
-    def tracker(self, **options):
+    def tracker(self, **options: Any) -> "Tracker":
         return Tracker(self, **options)
 
     def __repr__(self):
@@ -270,9 +310,29 @@ def _json_of(fn, handle):
     return buf.value.decode()
 
 
-def _sets(sets):
-    """[(azimuth, x, y)], {azimuth: (x, y)}, [{'azimuth_deg', 'x', 'y'}] or
-    SampleSets -> xy (n, 2), counts, azimuths."""
+def _is_frame(a: Any) -> bool:
+    return hasattr(a, "columns") and hasattr(a, "to_numpy") and hasattr(a, "__getitem__")
+
+
+def _frame_columns(frame: Any, names: Sequence[str], where: str) -> List[np.ndarray]:
+    """Columns of a pandas DataFrame (or anything with .columns and
+    column access) as float64 arrays; a missing one is named."""
+    if not _is_frame(frame):
+        raise _ERRORS[1](f"{where}: give x and y arrays, or a DataFrame with columns {', '.join(names)}")
+    missing = [n for n in names if n not in frame.columns]
+    if missing:
+        raise _ERRORS[1](f"{where}: the DataFrame has no column {', '.join(map(repr, missing))} "
+                         f"(it has {', '.join(map(str, frame.columns))})")
+    return [np.ascontiguousarray(frame[n].to_numpy(dtype=np.float64)) for n in names]
+
+
+def _sets(sets: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """[(azimuth, x, y)], {azimuth: (x, y)}, [{'azimuth_deg', 'x', 'y'}],
+    a DataFrame with columns azimuth_deg, x, y, or SampleSets -> xy (n, 2),
+    counts, azimuths."""
+    if _is_frame(sets):
+        az, x, y = _frame_columns(sets, ("azimuth_deg", "x", "y"), "calibrate")
+        sets = _parse.group_by_azimuth({"x": x, "y": y, "azimuth_deg": az})
     if isinstance(sets, SampleSets):
         return np.ascontiguousarray(sets.xy, dtype=np.float64), sets.counts, sets.azimuth_deg
     if isinstance(sets, Mapping):
@@ -295,10 +355,12 @@ def _sets(sets):
     return xy, counts, np.array(az, dtype=np.float64)
 
 
-def calibrate(sets, method=None, fit=None, document=False, **options):
+def calibrate(sets: Any, method: Optional[str] = None, fit: Optional[str] = None, document: bool = False,
+              **options: Any) -> Calibration:
     """Multi-azimuth calibration; `sets` is [(azimuth_deg, x, y), ...],
     {azimuth_deg: (x, y)} with NumPy arrays (or anything np.asarray takes),
-    or the SampleSets of group_by_azimuth (passed to the library as they are).
+    or the SampleSets of group_by_azimuth (passed to the library as they are), or a
+    pandas DataFrame with columns azimuth_deg, x and y (grouped by azimuth).
     A str key is a label: a set whose azimuth is unknown (NaN).
 
     Options by the library's names (magcal.options() lists them): choices by
@@ -320,7 +382,8 @@ def calibrate(sets, method=None, fit=None, document=False, **options):
         _lib.magcal_report_free(rep)
 
 
-def calibrate_many(captures, jobs=None, method=None, fit=None, document=False, **options):
+def calibrate_many(captures: Sequence[Any], jobs: Optional[int] = None, method: Optional[str] = None,
+                   fit: Optional[str] = None, document: bool = False, **options: Any) -> List[Any]:
     """Calibrates many captures, one unit each, in one library call
     (magcal_calibrate_many) on `jobs` threads (default: the machine's
     cores): each capture as calibrate() takes it, the same options for all.
@@ -384,13 +447,13 @@ class Tracker(_Handle):
 
     _free = "magcal_tracker_free"
 
-    def __init__(self, calibration, **options):
+    def __init__(self, calibration: Calibration, **options: Any) -> None:
         h = C.c_void_p()
         with _Options(_abi.OPTIONS_TRACKER, options) as o:
             _check(_lib.magcal_tracker_create_with(calibration._h, o, C.byref(h)))
         self._h = h
 
-    def push(self, x, y):
+    def push(self, x: Any, y: Any) -> np.ndarray:
         xy = _interleave(x, y)
         n = xy.size // 2
         roll = np.empty(n)
@@ -398,24 +461,24 @@ class Tracker(_Handle):
         return roll
 
     @property
-    def offset(self):
+    def offset(self) -> np.ndarray:
         o = (C.c_double * 2)()
         _check(_lib.magcal_tracker_offset(self._h, o))
         return np.array(o[:])
 
-    def smoothed(self):
+    def smoothed(self) -> np.ndarray:
         """The refined rolls ready so far (smooth_lag_deg > 0), oldest first,
         one per pushed sample over the calls; empty with smoothing off."""
         out, got = np.empty(_lib.magcal_tracker_smoothed_available(self._h)), C.c_size_t()
         _check(_lib.magcal_tracker_smoothed(self._h, _dptr(out), out.size, C.byref(got)))
         return out[:got.value]
 
-    def finish(self):
+    def finish(self) -> None:
         """End of a log: every pushed sample's refined roll becomes available."""
         _check(_lib.magcal_tracker_finish(self._h))
 
 
-def parse(data, time=True, line=True):
+def parse(data: Any, time: bool = True, line: bool = True, **parser_options: Any) -> Dict[str, Any]:
     """Parses capture text (bytes or any contiguous buffer, or str; columns
     detected as the CLI does) with the library's stream parser, in place.
     Returns a dict of NumPy arrays: xy (n, 2) and its column views x and y,
@@ -423,19 +486,27 @@ def parse(data, time=True, line=True):
     (index into labels, -1 for a numeric azimuth), t and line (unless
     time=False / line=False); labels (the text azimuths), lines, rejected
     (the counts) and errors [(line, status name, message)] of the rejected
-    lines the parser kept."""
-    return _parse.parse(_lib, _check, data, time, line)
+    lines the parser kept.
+
+    Parser options (each checked by the library): x, y, azimuth, time (a
+    header name or a 0-based column index), delimiter (one character),
+    format ('auto', 'csv', 'raw', 'keyvalue'), checksum ('auto',
+    'required', 'ignored'), rows ((first, last) 1-based input lines,
+    inclusive, None for an open end), time_range ((t_min, t_max) in the
+    time column's unit). Untrusted input: any bytes; bad lines are counted
+    and kept in errors, never raised."""
+    return _parse.parse(_lib, _check, data, time, line, parser_options)
 
 
-def read(source, time=True, line=True):
+def read(source: Any, time: bool = True, line: bool = True, **parser_options: Any) -> Dict[str, Any]:
     """parse() for a file name or a binary file object, read in 64 KiB blocks
-    (the file is never in memory as a whole)."""
+    (the file is never in memory as a whole); the same parser options."""
     if hasattr(source, "read") and not hasattr(source, "readinto"):
         raise _ERRORS[1]("read() takes a file name or a binary file (open(path, 'rb')), not a text file")
-    return _parse.read(_lib, _check, source, time, line)
+    return _parse.read(_lib, _check, source, time, line, parser_options)
 
 
-def group_by_azimuth(parsed):
+def group_by_azimuth(parsed: Dict[str, Any]) -> SampleSets:
     """Parsed samples -> SampleSets: one set per azimuth (NaN counts as 0) or
     label, in order of first appearance, without a Python loop per sample."""
     return _parse.group_by_azimuth(parsed)
@@ -444,7 +515,8 @@ def group_by_azimuth(parsed):
 from ._verify import Verification  # noqa: E402
 
 
-def verify(calibration, x, y, reference, azimuth_deg=None, t=None, **options):
+def verify(calibration: Calibration, x: Any, y: Any, reference: Any, azimuth_deg: Any = None, t: Any = None,
+           **options: Any) -> Any:
     """Compares the calibrated roll with a reference angle per sample (an
     encoder, a turntable, a gyro integral): error = roll - reference in
     (-180, 180] degrees, per azimuth and overall, a deviation card, the
@@ -458,3 +530,113 @@ def verify(calibration, x, y, reference, azimuth_deg=None, t=None, **options):
     from . import _verify
     return _verify.verify(_lib, _check, lambda code, msg: _ERRORS[code](msg), calibration, x, y, reference,
                           azimuth_deg, t, **options)
+
+
+class Simulation(_Handle):
+    """A simulated capture with its ground truth (magcal_simulate_with):
+    `sets` (SampleSets: what calibrate() takes), `t_s` and `true_roll_deg`
+    per sample in the order of sets.xy, `truth` {'S', 'K' (2x2), 'b', 'm',
+    'n' (2,)}, `true_radius` per set. The arrays are copies: they outlive
+    the handle, which is freed at once."""
+
+    _free = "magcal_simulation_free"
+
+    def __init__(self, handle: Any) -> None:
+        self._h = C.c_void_p(handle)
+        xy, counts, az, n = _abi.c_double_p(), _abi.c_size_p(), _abi.c_double_p(), C.c_size_t()
+        _check(_lib.magcal_simulation_data(self._h, C.byref(xy), C.byref(counts), C.byref(az), C.byref(n)))
+        c = np.ctypeslib.as_array(counts, shape=(n.value,)).astype(np.uintp) if n.value else np.empty(0, np.uintp)
+        total = int(c.sum())
+        xy_a = np.ctypeslib.as_array(xy, shape=(total, 2)).copy() if total else np.empty((0, 2))
+        az_a = np.ctypeslib.as_array(az, shape=(n.value,)).copy() if n.value else np.empty(0)
+        self.sets = SampleSets(xy_a, c, az_a, az_a.tolist())
+        self.t_s = self.field("t_s")
+        self.true_roll_deg = self.field("true_roll_deg")
+        self.true_radius = self.field("true_radius")
+        self.truth = {k: self.field("truth." + k) for k in ("S", "K", "b", "m", "n")}
+        self.truth["S"], self.truth["K"] = self.truth["S"].reshape(2, 2), self.truth["K"].reshape(2, 2)
+        self.close()
+
+    def field(self, name: str) -> np.ndarray:
+        n = C.c_size_t()
+        _check(_lib.magcal_simulation_field(self._h, name.encode(), None, 0, C.byref(n)))
+        out = np.empty(n.value)
+        _check(_lib.magcal_simulation_field(self._h, name.encode(), _dptr(out), out.size, C.byref(n)))
+        return out
+
+    def __repr__(self) -> str:
+        return f"Simulation({self.sets!r})"
+
+
+def simulate(azimuths_deg: Optional[Sequence[float]] = None, **options: float) -> Simulation:
+    """Simulated multi-azimuth capture with ground truth (the core's
+    simulator, deterministic for given options on every platform). Options
+    by the library's names: seed, turns_per_azimuth, samples_per_turn,
+    sample_rate_hz, noise, hard_iron_x, ... (magcal.h: magcal_simulate_with);
+    azimuths_deg default 0, 45, ..., 315. An unknown name or a value out of
+    range raises InvalidArgument naming it."""
+    names = (C.c_char_p * max(1, len(options)))(*[k.encode() for k in options])
+    try:
+        values = np.array([float(v) for v in options.values()], dtype=np.float64)
+    except (TypeError, ValueError):
+        raise _ERRORS[1](f"simulate: every option takes a number, got {options!r}") from None
+    az = None if azimuths_deg is None else _f64(azimuths_deg, "azimuths_deg")
+    h = C.c_void_p()
+    _check(_lib.magcal_simulate_with(names, _dptr(values) if values.size else None, values.size,
+                                     None if az is None else _dptr(az), 0 if az is None else az.size, C.byref(h)))
+    return Simulation(h.value)
+
+
+from . import _serial  # noqa: E402
+from ._serial import CaptureResult, SendResult, read_session  # noqa: E402
+
+
+def capture(port: Any, out: Union[str, "_os.PathLike[str]", None] = None, *,
+            azimuths: Optional[Sequence[float]] = None, samples_per_azimuth: Optional[int] = None,
+            ready: Optional[Callable[[float, int], bool]] = None, baudrate: int = 115200,
+            idle_s: Optional[float] = None, duration_s: Optional[float] = None, max_samples: int = 1_000_000,
+            calibrate: bool = False, calibrate_options: Optional[Dict[str, Any]] = None,
+            **parser_options: Any) -> CaptureResult:
+    """Records a capture from a serial port (a device path, opened with
+    pyserial at `baudrate`, or an open port object with read() and write())
+    into per-azimuth sample sets, and writes them to `out` as the Node CLI's
+    `magcal capture --out` does (a "magcal.session" document, version 1,
+    written atomically). The device's lines go through the library's stream
+    parser with `parser_options` (as parse() takes them: x, y, azimuth,
+    time, delimiter, format, checksum).
+
+    Azimuths: from the data when the rig prints them (an azimuth column, by
+    default or chosen with azimuth=...), else the list `azimuths`, one after
+    another: the next one when `samples_per_azimuth` samples are in, or when
+    ready(azimuth_deg, samples) returns True. It ends when the list is done,
+    after idle_s seconds without data, after duration_s, at max_samples or
+    when the port closes (CaptureResult.reason says which). A sample's t is
+    its time column, else the receive time (seconds since the epoch).
+    calibrate=True calibrates the capture (calibrate_options as calibrate()
+    takes them) and stores the calibration in the session. Untrusted input:
+    the device's bytes; lines the parser refuses are counted in
+    CaptureResult.rejected. Not thread safe for one port."""
+    def stream(**opts: Any) -> Any:
+        return _parse.Stream(_lib, _check, opts)
+    return _serial.capture(stream, _calibrate, port, out, azimuths=azimuths,
+                           samples_per_azimuth=samples_per_azimuth, ready=ready, baudrate=baudrate, idle_s=idle_s,
+                           duration_s=duration_s, max_samples=max_samples, calibrate=calibrate,
+                           calibrate_options=calibrate_options, **parser_options)
+
+
+def send(port: Any, calibration: Calibration, *, id: Optional[str] = None, encoding: str = "magcal",
+         baudrate: int = 115200, timeout_s: float = 2.0, read_back: bool = True) -> SendResult:
+    """Stores a calibration on a device over a serial port (a path, opened
+    with pyserial, or an open port object) as the Node CLI's `magcal send`
+    does: the SET line (magcal.device.encode_set), wait up to timeout_s for
+    the ACK or NAK, then with read_back the GET line and the read-back
+    compared with what was sent. encoding='motioncal' writes MotionCal's
+    68-byte packet instead (no answer in that protocol). Lines that are not
+    magcal messages (the device's sample output) are skipped. A refusal,
+    timeout or mismatch is a SendResult with ok False and its code, not an
+    exception; a bad calibration or id raises InvalidArgument."""
+    return _serial.send(port, calibration, id=id, encoding=encoding, baudrate=baudrate, timeout_s=timeout_s,
+                        read_back=read_back)
+
+
+_calibrate = calibrate  # capture()'s parameter `calibrate` shadows the function

@@ -21,7 +21,7 @@ STATUS_NAMES = (
 OPTIONS_DEFAULT, OPTIONS_DOCUMENT, OPTIONS_TRACKER = 0, 1, 2
 
 
-def _find_library():
+def _find_library() -> str:
     """The libmagcal.so shipped in the wheel, else $MAGCAL_LIB."""
     env = os.environ.get("MAGCAL_LIB")
     if env:
@@ -33,7 +33,7 @@ def _find_library():
     raise OSError("libmagcal.so is not in the package and MAGCAL_LIB is not set")
 
 
-def load():
+def load() -> C.CDLL:
     lib = C.CDLL(_find_library())
     P = C.c_void_p
     sigs = {
@@ -107,6 +107,36 @@ def load():
         # verification, json, input, reference, buf, cap, needed
         "magcal_verification_report": (C.c_int, [P, C.c_int, C.c_char_p, C.c_char_p, C.c_char_p, C.c_size_t,
                                                  c_size_p]),
+        # Parser options by name / id, before the first feed.
+        "magcal_parser_set": (C.c_int, [P, C.c_int, C.c_int]),
+        "magcal_parser_select_time": (C.c_int, [P, C.c_double, C.c_double]),
+        "magcal_parser_set_column": (C.c_int, [P, C.c_char_p, C.c_char_p, C.c_int]),
+        "magcal_parser_set_delimiter": (C.c_int, [P, C.c_int]),
+        # names, values, n_options, azimuths_deg, n_azimuths, out
+        "magcal_simulate_with": (C.c_int, [C.POINTER(C.c_char_p), c_double_p, C.c_size_t, c_double_p, C.c_size_t,
+                                           C.POINTER(P)]),
+        "magcal_simulation_free": (None, [P]),
+        # simulation, xy, set_counts, azimuths_deg, n_sets (borrowed pointers)
+        "magcal_simulation_data": (C.c_int, [P, C.POINTER(c_double_p), C.POINTER(c_size_p), C.POINTER(c_double_p),
+                                             c_size_p]),
+        "magcal_simulation_field": (C.c_int, [P, C.c_char_p, c_double_p, C.c_size_t, c_size_p]),
+        # The device protocol: bytes and doubles only.
+        "magcal_device_crc32": (C.c_uint32, [C.c_char_p, C.c_size_t]),
+        "magcal_device_crc16": (C.c_uint16, [C.c_char_p, C.c_size_t]),
+        # K, b, offset_mn, id, line, cap, needed, id_out, crc_out
+        "magcal_device_encode_set": (C.c_int, [c_double_p, c_double_p, c_double_p, C.c_char_p, C.c_char_p,
+                                               C.c_size_t, c_size_p, C.c_char_p, C.c_char_p]),
+        "magcal_device_encode_get": (C.c_int, [C.c_char_p, C.c_size_t, c_size_p]),
+        # line, len, starts, lengths, cap, n_fields
+        "magcal_device_parse_line": (C.c_int, [C.c_char_p, C.c_size_t, c_size_p, c_size_p, C.c_size_t, c_size_p]),
+        "magcal_device_nak_meaning": (C.c_char_p, [C.c_char_p]),
+        # set_line, set_len, reply, reply_len, matches, values, problems, cap, needed
+        "magcal_device_check_readback": (C.c_int, [C.c_char_p, C.c_size_t, C.c_char_p, C.c_size_t,
+                                                   C.POINTER(C.c_int), c_double_p, C.c_char_p, C.c_size_t,
+                                                   c_size_p]),
+        # K, b, offset_mn, field_strength, out[68], dropped_rotation_deg
+        "magcal_device_encode_motioncal": (C.c_int, [c_double_p, c_double_p, c_double_p, C.c_double, C.c_char_p,
+                                                     c_double_p]),
     }
     for name, (res, args) in sigs.items():
         f = getattr(lib, name)

@@ -72,9 +72,107 @@ class _Columns:
             self.n += got.value
 
 
-def _run(lib, check, feed_blocks, cap, time, line):
+# magcal_parser_set ids and values (capi/include/magcal.h, pinned numbers).
+_PARSER_CHECKSUM, _PARSER_FORMAT, _PARSER_FIRST_LINE, _PARSER_LAST_LINE = 0, 1, 2, 3
+_FORMATS = {"auto": 0, "csv": 1, "raw": 2, "keyvalue": 3}
+_CHECKSUMS = {"auto": 0, "required": 1, "ignored": 2}
+# The package's InvalidArgument (set by magcal/__init__.py).
+invalid = ValueError
+OPTION_NAMES = ("x", "y", "azimuth", "time", "delimiter", "format", "checksum", "rows", "time_range")
+
+
+def configure(lib, check, p, options):
+    """Sets the parser options on a new parser handle p, each through the
+    library (which checks it): x, y, azimuth, time (a header name or a
+    0-based index), delimiter (one character), format ('auto', 'csv', 'raw',
+    'keyvalue'), checksum ('auto', 'required', 'ignored'), rows ((first,
+    last) 1-based input lines, inclusive; None or 0 for an open end),
+    time_range ((t_min, t_max) in the time column's unit; None: open)."""
+    for name, value in options.items():
+        if value is None:
+            continue
+        if name in ("x", "y", "azimuth", "time"):
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (str, int, np.integer)):
+                raise invalid(f"parser option {name} takes a column name (str) or a 0-based index (int), "
+                                f"got {value!r}")
+            if isinstance(value, str):
+                check(lib.magcal_parser_set_column(p, name.encode(), value.encode(), -1))
+            else:
+                check(lib.magcal_parser_set_column(p, name.encode(), None, int(value)))
+        elif name == "delimiter":
+            if not isinstance(value, str) or len(value.encode()) != 1:
+                raise invalid(f"parser option delimiter takes one ASCII character, got {value!r}")
+            check(lib.magcal_parser_set_delimiter(p, ord(value)))
+        elif name in ("format", "checksum"):
+            table = _FORMATS if name == "format" else _CHECKSUMS
+            if value not in table:
+                raise invalid(f"parser option {name} must be one of {', '.join(table)}, got {value!r}")
+            check(lib.magcal_parser_set(p, _PARSER_FORMAT if name == "format" else _PARSER_CHECKSUM, table[value]))
+        elif name == "rows":
+            first, last = value
+            check(lib.magcal_parser_set(p, _PARSER_FIRST_LINE, int(first or 0)))
+            check(lib.magcal_parser_set(p, _PARSER_LAST_LINE, int(last or 0)))
+        elif name == "time_range":
+            lo, hi = value
+            check(lib.magcal_parser_select_time(p, -np.inf if lo is None else float(lo),
+                                                np.inf if hi is None else float(hi)))
+        else:
+            raise invalid(f"unknown parser option {name!r} (the options: {', '.join(OPTION_NAMES)})")
+
+
+def _new_parser(lib, check, options):
     p = C.c_void_p()
     check(lib.magcal_parser_create(None, C.byref(p)))
+    try:
+        configure(lib, check, p, options)
+    except BaseException:
+        lib.magcal_parser_free(p)
+        raise
+    return p
+
+
+class Stream:
+    """The library's stream parser fed chunk by chunk (a serial port's
+    bytes): feed() returns the samples the chunk completed as columns x, y,
+    azimuth_deg, t (NaN where absent) and label."""
+
+    def __init__(self, lib, check, options):
+        self._lib, self._check = lib, check
+        self._p = _new_parser(lib, check, options)
+        self._got = C.c_size_t()
+
+    def _take(self):
+        cols = _Columns(max(self._lib.magcal_parser_pending(self._p), 16), True, False)
+        cols.take(self._lib, self._check, self._p, self._got)
+        n = cols.n
+        return {"x": cols.xy[:n, 0].copy(), "y": cols.xy[:n, 1].copy(), "azimuth_deg": cols.az[:n].copy(),
+                "t": cols.t[:n].copy(), "label": cols.label[:n].copy()}
+
+    def feed(self, data):
+        buf = bytes(data)
+        self._check(self._lib.magcal_parser_feed(self._p, buf, len(buf)))
+        return self._take()
+
+    def finish(self):
+        self._check(self._lib.magcal_parser_finish(self._p))
+        return self._take()
+
+    def lines(self):
+        return int(self._lib.magcal_parser_lines(self._p))
+
+    def errors(self):
+        return _rejected(self._lib, self._check, self._p)
+
+    def close(self):
+        if self._p:
+            self._lib.magcal_parser_free(self._p)
+            self._p = C.c_void_p()
+
+    __del__ = close
+
+
+def _run(lib, check, feed_blocks, cap, time, line, options=None):
+    p = _new_parser(lib, check, options or {})
     cols, got = _Columns(cap, time, line), C.c_size_t()
     try:
         for addr, k in feed_blocks():
@@ -110,7 +208,7 @@ def _rejected(lib, check, p):
     return out
 
 
-def parse(lib, check, data, time=True, line=True):
+def parse(lib, check, data, time=True, line=True, options=None):
     if isinstance(data, str):
         data = data.encode()
     try:
@@ -122,10 +220,10 @@ def parse(lib, check, data, time=True, line=True):
     def blocks():
         for at in range(0, size, BLOCK):
             yield base + at, min(BLOCK, size - at)
-    return _run(lib, check, blocks, _start_cap(size), time, line)
+    return _run(lib, check, blocks, _start_cap(size), time, line, options)
 
 
-def read(lib, check, source, time=True, line=True):
+def read(lib, check, source, time=True, line=True, options=None):
     own = not hasattr(source, "readinto")
     f = open(source, "rb", buffering=0) if own else source
     try:
@@ -142,7 +240,7 @@ def read(lib, check, source, time=True, line=True):
                 if not k:
                     return
                 yield addr, k
-        return _run(lib, check, blocks, _start_cap(size) if size else BLOCK, time, line)
+        return _run(lib, check, blocks, _start_cap(size) if size else BLOCK, time, line, options)
     finally:
         if own:
             f.close()
