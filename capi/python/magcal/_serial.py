@@ -147,7 +147,7 @@ def capture(lib_parse: Callable[..., Any], calibrate_fn: Callable[..., Any], por
         raise ValueError("azimuths is empty")
     cols: Dict[float, List[List[np.ndarray]]] = {a: [[], [], []] for a in order}
     counts: Dict[float, int] = {a: 0 for a in order}
-    index = 0
+    index = 0  # the current azimuth in list mode
     stream = lib_parse(**parser_options)
     ser, own = _open(port, baudrate)
     started = last_data = _time.time()
@@ -155,7 +155,7 @@ def capture(lib_parse: Callable[..., Any], calibrate_fn: Callable[..., Any], por
     total = 0
 
     def add(batch: Dict[str, np.ndarray]) -> None:
-        nonlocal total
+        nonlocal total, index
         n = batch["x"].size
         if n == 0:
             return
@@ -175,10 +175,21 @@ def capture(lib_parse: Callable[..., Any], calibrate_fn: Callable[..., Any], por
                     cols[a][k].append(col[sel])
                 counts[a] += int(sel.sum())
         else:
-            a = order[index]
-            for k, col in enumerate((batch["x"], batch["y"], t)):
-                cols[a][k].append(col)
-            counts[a] += n
+            # With samples_per_azimuth a batch is split where the quota ends:
+            # the rest belongs to the next azimuth (the last one keeps it).
+            at = 0
+            while at < n:
+                a = order[index]
+                take = n - at
+                if samples_per_azimuth is not None and index + 1 < len(order):
+                    take = min(take, max(0, samples_per_azimuth - counts[a]))
+                    if take == 0:
+                        index += 1
+                        continue
+                for k, col in enumerate((batch["x"], batch["y"], t)):
+                    cols[a][k].append(col[at:at + take])
+                counts[a] += take
+                at += take
         total += n
 
     try:

@@ -27,7 +27,9 @@ def test_the_wheel_carries_its_library():
     assert os.path.exists(os.path.join(os.path.dirname(magcal.__file__), "libmagcal.so"))
     assert "site-packages" in magcal.__file__
     from importlib.metadata import version
-    assert magcal.version() == version("magcal")  # the wheel is versioned as the library it carries
+    # The wheel is versioned as the library it carries; the distribution is
+    # magcal-roll (magcal on PyPI is another project), the import name magcal.
+    assert magcal.version() == version("magcal-roll") == magcal.__version__
 
 
 def test_calibrate_recovers_b_and_the_shape_of_K():
