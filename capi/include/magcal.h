@@ -810,6 +810,20 @@ MAGCAL_API magcal_status magcal_simulate_with(const char* const* names, const do
 MAGCAL_API magcal_status magcal_simulation_field(const magcal_simulation* s, const char* name, double* values,
                                                  size_t cap, size_t* count);
 
+/* Sets by turns (the CLI's --sets turns, magcal::split_turns): n samples
+ * xy (interleaved, input units, in input order: a log without azimuths
+ * holding one or more full roll turns at each of several headings) split
+ * into complete turns where the turn's centre moves. turn_of_sample (n
+ * entries) receives each sample's turn index, 0 .. *n_turns - 1 in input
+ * order, or -1 for a sample in no complete turn. lines (NULL: 1 .. n) are
+ * the samples' source lines, which the error messages name ("rows A:B").
+ * A log of several rotation planes: MAGCAL_NOT_ELLIPSE naming the rows; no
+ * complete turn: MAGCAL_TOO_FEW_SAMPLES or MAGCAL_INSUFFICIENT_COVERAGE.
+ * Arrays caller-owned, read or written during the call only; thread safe;
+ * any values (untrusted input). */
+MAGCAL_API magcal_status magcal_split_turns(const double* xy, size_t n, const uint64_t* lines, int32_t* turn_of_sample,
+                                            size_t* n_turns);
+
 /* ---- device protocol --------------------------------------------------- */
 /* Storing a calibration on a device over a byte link (docs/device-protocol.md,
  * core/include/magcal/device_protocol.hpp): the host's half of the magcal

@@ -17,6 +17,17 @@ loop per sample). Failures raise MagcalError subclasses named after the C
 API's status (magcal.TooFewSamples, code 'TOO_FEW_SAMPLES', ...).
 Options are set by name on the library's magcal_options handles and report
 values read by their JSON names: no C struct is mirrored (see _abi.py).
+
+Units: samples in the sensor's input units (ADC counts), angles in degrees,
+times in the time column's unit (seconds for simulate() and capture()).
+Ownership: every array returned is the caller's (a copy or a fresh array);
+handles (Calibration, Tracker, Verification) free their library object on
+close(), `with` or garbage collection. Thread safety: the functions share no
+state and may run on several threads (ctypes releases the GIL during a
+call); a Calibration or Verification may be read from several threads, a
+Tracker or a port is one thread's at a time. Untrusted input: parse(),
+read(), capture() and magcal.device.parse_line() take any bytes; bad lines
+are counted and reported, never raised.
 """
 from __future__ import annotations
 
@@ -32,7 +43,7 @@ from . import _abi, _parse, device
 from ._parse import SampleSets
 from ._handle import _Handle
 
-__all__ = ["device", "simulate", "Simulation", "capture", "CaptureResult", "send", "SendResult", "read_session",
+__all__ = ["device", "split_turns", "simulate", "Simulation", "capture", "CaptureResult", "send", "SendResult", "read_session",
            "verify", "Verification", "calibrate", "calibrate_many", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker",
            "MagcalError", "STATUS_NAMES", "version", "set_worker_threads"]
 
@@ -510,6 +521,38 @@ def group_by_azimuth(parsed: Dict[str, Any]) -> SampleSets:
     """Parsed samples -> SampleSets: one set per azimuth (NaN counts as 0) or
     label, in order of first appearance, without a Python loop per sample."""
     return _parse.group_by_azimuth(parsed)
+
+
+def split_turns(parsed: Any, y: Any = None, line: Any = None) -> SampleSets:
+    """Sets by turns (the CLI's --sets turns): samples of a log without
+    azimuths, in input order, split into complete roll turns where the
+    turn's centre moves (magcal_split_turns). `parsed` is parse()'s or
+    read()'s dict (its x, y and line), or x with y (and optionally the
+    source lines the error messages name). Returns SampleSets keyed
+    "turn 1", "turn 2", ... (azimuth unknown: NaN); samples in no complete
+    turn are left out. A log of several rotation planes raises NotEllipse
+    naming the rows to select."""
+    if y is None:
+        if _is_frame(parsed):
+            x, y = _frame_columns(parsed, ("x", "y"), "split_turns")
+        else:
+            x, y, line = parsed["x"], parsed["y"], parsed.get("line") if line is None else line
+    else:
+        x = parsed
+    xy = _interleave(x, y)
+    n = xy.size // 2
+    lines = None if line is None else np.ascontiguousarray(line, dtype=np.uint64)
+    if lines is not None and lines.size != n:
+        raise _ERRORS[8](f"split_turns: {lines.size} lines for {n} samples")
+    turn, k = np.empty(n, dtype=np.int32), C.c_size_t()
+    _check(_lib.magcal_split_turns(_dptr(xy), n, None if lines is None else lines.ctypes.data_as(C.POINTER(C.c_uint64)),
+                                   turn.ctypes.data_as(C.POINTER(C.c_int32)), C.byref(k)))
+    keep = np.flatnonzero(turn >= 0)
+    order = keep[np.argsort(turn[keep], kind="stable")]  # turns are runs in input order: a no-op sort
+    counts = np.bincount(turn[keep], minlength=k.value).astype(np.uintp)
+    grouped = xy.reshape(n, 2)[order]
+    return SampleSets(np.ascontiguousarray(grouped), counts, np.full(k.value, np.nan),
+                      [f"turn {i + 1}" for i in range(k.value)])
 
 
 from ._verify import Verification  # noqa: E402

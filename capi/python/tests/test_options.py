@@ -63,3 +63,26 @@ def test_pandas_frames_where_columns_are_expected():
     assert np.array_equal(roll, ref.apply(s.sets.xy[:, 0], s.sets.xy[:, 1])[1])
     with pytest.raises(magcal.MagcalError, match="the DataFrame has no column 'azimuth_deg'"):
         magcal.calibrate(df.rename(columns={"azimuth_deg": "heading"}))
+
+
+def test_split_turns_equals_the_cli(tmp_path):
+    import json
+    import os
+    import subprocess
+    cli = os.environ.get("MAGCAL_CLI")
+    s = magcal.simulate([0, 90, 180, 270], seed=4, turns_per_azimuth=2, samples_per_turn=200)
+    text = "x,y\n" + "".join(f"{x!r},{y!r}\n" for x, y in s.sets.xy.tolist())
+    parsed = magcal.parse(text.encode())
+    turns = magcal.split_turns(parsed)
+    assert list(turns)[:2] == ["turn 1", "turn 2"] and np.isnan(turns.azimuth_deg).all()
+    assert 6 <= len(turns) <= 8 and int(turns.counts.sum()) <= 1600
+    cal = magcal.calibrate(turns)
+    assert np.abs(cal.b - s.truth["b"]).max() < 10
+    if cli:
+        path = tmp_path / "turns.csv"
+        path.write_text(text)
+        out = json.loads(subprocess.run([cli, "calibrate", str(path), "--sets", "turns", "--json"], check=True,
+                                        capture_output=True).stdout)
+        assert cal.K.tolist() == out["K"] and cal.b.tolist() == out["b"]
+    with pytest.raises(magcal.MagcalError):
+        magcal.split_turns(np.arange(10.0), np.arange(10.0))  # a line is no turn
