@@ -47,6 +47,17 @@ for f in native/CMakeLists.txt native/core/src/device/device_protocol.cpp native
   grep -q "^magcal_roll-$version/$f\$" "$work/sdist.txt" || { echo "python: the sdist $sdist lacks $f" >&2; exit 1; }
 done
 echo "python: sdist $sdist carries $(grep -c '^magcal_roll-[^/]*/native/.*\.[ch]pp$' "$work/sdist.txt") C++ files"
+# Its native/ is a complete CMake tree for the library (configure only: the
+# compile is the one capi/python/install_from_source.sh measures).
+if command -v cmake >/dev/null; then
+  mkdir -p "$work/unpacked" && tar -xzf "$work/sdist/$sdist" -C "$work/unpacked"
+  cmake -S "$work/unpacked/magcal_roll-$version/native" -B "$work/sdist-build" -DCMAKE_BUILD_TYPE=Release \
+    -DMAGCAL_BUILD_TESTS=OFF -DMAGCAL_BUILD_CLI=OFF -DMAGCAL_BUILD_EXAMPLES=OFF -DMAGCAL_BUILD_EVAL=OFF \
+    >"$work/sdist-cmake.log" 2>&1 || { cat "$work/sdist-cmake.log" >&2; echo "python: the sdist's native/ does not configure" >&2; exit 1; }
+  grep -q "magcal_shared" "$work/sdist-build/capi/Makefile" 2>/dev/null || [ -f "$work/sdist-build/build.ninja" ] \
+    || { echo "python: the sdist's CMake tree has no magcal_shared target" >&2; exit 1; }
+  echo "python: the sdist's native/ configures with CMake"
+fi
 "$py" -m venv --system-site-packages "$work/venv"
 "$work/venv/bin/pip" install --no-deps --no-index -q "$wheel"
 # From outside the source tree, so `import magcal` is the installed wheel.

@@ -95,7 +95,7 @@ def _build_library():
     cmake = os.environ.get("MAGCAL_CMAKE", "cmake")
     if shutil.which(cmake) is None:
         raise BuildError(f"magcal_build: '{cmake}' not found: building libmagcal needs CMake 3.16+, a C++17 compiler, "
-                         "Eigen 3 and nlohmann-json (Debian: apt-get install cmake g++ libeigen3-dev nlohmann-json3-dev)")
+                         "Eigen 3, nlohmann-json and fast_float (Debian: apt-get install cmake g++ libeigen3-dev nlohmann-json3-dev libfast-float-dev)")
     os.makedirs(build, exist_ok=True)
     off = ["-DMAGCAL_BUILD_TESTS=OFF", "-DMAGCAL_BUILD_CLI=OFF", "-DMAGCAL_BUILD_EXAMPLES=OFF", "-DMAGCAL_BUILD_EVAL=OFF"]
     # CMake's output goes to stderr: pip shows it with -v and on failure.
