@@ -223,8 +223,8 @@ def capture(lib_parse: Callable[..., Any], calibrate_fn: Callable[..., Any], por
             if idle_s is not None and now - last_data >= idle_s:
                 reason = "idle"
                 break
-            if not chunk and own is False and hasattr(ser, "closed") and ser.closed:
-                break
+            if not chunk and getattr(ser, "closed", False):
+                break  # a port object the caller closed
         add(stream.finish())
     finally:
         if own:
