@@ -12,6 +12,7 @@ Environment (ctest sets them; a test that needs one is skipped without it):
 import json
 import os
 import subprocess
+import termios
 import threading
 import time
 
@@ -36,15 +37,22 @@ class FakeDevice:
     """Writes `text` to the master side of a pty in chunks (a rig at a
     high baud rate), then keeps the port open without data."""
 
-    def __init__(self, text, chunk=4096):
+    def __init__(self, text, chunk=4096, baud=115200):
         self.master, self.slave = os.openpty()
         _raw(self.slave)
         self.path = os.ttyname(self.slave)
         self.text, self.chunk = text, chunk
+        self.speed = getattr(termios, f"B{baud}")
         self.thread = threading.Thread(target=self._run, daemon=True)
 
     def _run(self):
-        time.sleep(0.2)  # the host opens the port first
+        # pyserial flushes the input when it opens the port, just after it
+        # sets the baud rate: write once that rate shows on the pty (and a
+        # moment more), or bytes written earlier are lost.
+        end = time.time() + 20
+        while termios.tcgetattr(self.slave)[5] != self.speed and time.time() < end:
+            time.sleep(0.01)
+        time.sleep(0.3)
         for i in range(0, len(self.text), self.chunk):
             os.write(self.master, self.text[i:i + self.chunk])
             time.sleep(0.002)
@@ -76,7 +84,7 @@ def sim():
 def captured(sim, tmp_path_factory):
     out = tmp_path_factory.mktemp("rig") / "session.json"
     text = _device_text(sim)
-    with FakeDevice(text) as dev:
+    with FakeDevice(text, baud=921600) as dev:
         res = magcal.capture(dev.path, out, idle_s=1.0, baudrate=921600)
     csv = out.with_suffix(".csv")
     csv.write_bytes(text)
