@@ -10,6 +10,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build=${1:?usage: install_from_source.sh BUILD_DIR}
 py=${MAGCAL_PYTHON:-/usr/bin/python3}
+export MAGCAL_TEST_DATA=${MAGCAL_TEST_DATA:-$root/tests/data}
 work=$(mktemp -d /tmp/magcal-pysrc.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 "$py" -m venv --system-site-packages "$work/venv"
