@@ -38,11 +38,13 @@ import { gzipSync } from 'node:zlib';
 // deviation correction: the module loaded on demand 102,816 -> 112,100 B.
 // Issue 31: the main module links emmalloc (the simulator's module keeps
 // dlmalloc for verify's calloc) and its function names went to a separate
-// symbol file: 248,744 -> 244,682 B (same bits).
+// symbol file: 248,744 -> 244,682 B (same bits). The roll correction stored
+// in a calibration (issue 27: its checks, the lag-removed fit, the
+// corrected calibration): the module loaded on demand 115,821 B.
 // Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
 const MAIN_BUDGET_GZIP_BYTES = 247_000;
-const SIM_BUDGET_GZIP_BYTES = 114_400;
+const SIM_BUDGET_GZIP_BYTES = 117_000;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
 const size = (f) => {
