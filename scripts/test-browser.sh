@@ -3,7 +3,7 @@
 # (from npm, never downloading a browser) against the page served on 127.0.0.1:
 # capture.test.mjs (the serial capture, then app.test.mjs: one test per defect
 # of issue 16, and responsive.test.mjs: the long-task limit of 100 ms) and device.test.mjs (the
-# app installed from the packed package). Exits non-zero on failure;
+# app installed from the packed package) and bench.test.mjs (issue 33). Exits non-zero on failure;
 # screenshots go to tests/browser/out/. Where the long tasks go:
 # node tests/browser/profile-longtasks.mjs [LIMIT_MS].
 set -euo pipefail
@@ -32,4 +32,6 @@ cd tests/browser
 CHROMIUM="$chromium" node --test capture.test.mjs
 # The app as installed from the packed package: live check, Send to device, offline.
 CHROMIUM="$chromium" node --test device.test.mjs
+# The page at the rig bench (issue 33): header-less devices, baud rate, device formats, caps.
+CHROMIUM="$chromium" node --test bench.test.mjs
 echo "test-browser: screenshots in tests/browser/out/"

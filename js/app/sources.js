@@ -1,11 +1,14 @@
 // Where samples come from: a Web Serial port, the core's simulator at
 // 100 Hz (so the page works without hardware). Recorded files: importer.js.
 import { openSerialCapture } from '../src/capture/index.js';
+import { watchCapture } from './readout.js';
 
 /** Parser options from the form: blank = automatic, digits = column index, else a header name. */
 export function parserOptions(form) {
   const col = (v) => (v.trim() === '' ? undefined : /^\d+$/.test(v.trim()) ? Number(v.trim()) : v.trim());
-  const o = { delimiter: form.delimiter.value, x: col(form.xcol.value), y: col(form.ycol.value), time: col(form.tcol.value) };
+  const az = form.azcol.value.trim();
+  // "none" (header-less streams): no azimuth column; explicit x and y keep the core from taking column 0.
+  const o = { delimiter: form.delimiter.value, x: col(form.xcol.value), y: col(form.ycol.value), time: col(form.tcol.value), azimuth: az === 'none' ? undefined : col(az) };
   for (const k of Object.keys(o)) if (o[k] === undefined) delete o[k];
   return o;
 }
@@ -28,8 +31,10 @@ export async function connectSerial(session, form, report, given = null) {
     return null;
   }
   const baudRate = Number(form.baud.value);
-  const capture = await openSerialCapture(port, { session, baudRate, parser: parserOptions(form) });
+  // A stream without a header is held until its columns are confirmed (readout.js).
+  const capture = await openSerialCapture(port, { session, baudRate, parser: parserOptions(form), confirmColumns: true });
   report('ok', `Connected at ${baudRate} baud. Roll the carrier a full turn at the current azimuth.`);
+  watchCapture(capture, baudRate);
   let rejected = 0;
   capture.addEventListener('rejected', (e) => {
     rejected = e.detail.rejected;
@@ -43,6 +48,7 @@ export async function connectSerial(session, form, report, given = null) {
     const d = e.detail;
     if (d.reason === 'error')
       report('error', `The serial port was lost (${d.error?.message ?? d.error}). All ${session.totalSamples} samples are kept: connect again to continue.`, 'disconnected');
+    else if (d.heldBytes) report('warn', `Port closed before its columns were confirmed: ${Math.round(d.heldBytes / 1024)} KiB of lines were not recorded; ${d.samples} sample${d.samples === 1 ? '' : 's'} read from it.`, 'closed');
     else report('info', `Port closed; ${d.samples} sample${d.samples === 1 ? '' : 's'} read from it.`, 'closed');
   });
   return capture;

@@ -8,6 +8,10 @@
 import { MagcalError } from '../errors.js';
 import { disposeSymbol, asyncDisposeSymbol } from '../dispose.js';
 
+// At most this many bytes wait for the columns to be confirmed (about 15
+// minutes of a 100 Hz "t,x,y" device).
+const HOLD_BYTES = 4 * 1024 * 1024;
+
 /** @param {string} v */
 const looksLikeHeader = (v) => {
   const fields = v.trim().split(/[\t;, ]+/).filter(Boolean);
@@ -23,12 +27,24 @@ const looksLikeHeader = (v) => {
 export class StreamCapture extends EventTarget {
   /**
    * @param {any} session CaptureSession
-   * @param {{parser?: import('../../index.d.ts').StreamParserOptions, skipPartialFirstLine?: boolean}} [options]
+   * @param {{parser?: import('../../index.d.ts').StreamParserOptions, skipPartialFirstLine?: boolean, confirmColumns?: boolean}} [options]
+   *   confirmColumns: a stream without a header whose lines have 3 or more
+   *   fields is held (nothing goes into the session) until
+   *   useColumns() names its columns; the core's positional default
+   *   (azimuth,x,y) would read a "t,x,y" device as azimuths.
    */
   constructor(session, options = {}) {
     super();
     this.session = session;
     const po = { ...(options.parser || {}) };
+    this.confirmColumns = options.confirmColumns === true && po.x === undefined && po.y === undefined;
+    /** Bytes fed while the columns wait for confirmation, replayed by useColumns(). @type {Uint8Array[]} */
+    this.held = [];
+    this.heldBytes = 0;
+    /** Bytes held beyond HOLD_BYTES, dropped (counted so the page can say so). */
+    this.heldDropped = 0;
+    /** True while samples are held for confirmation. */
+    this.holding = false;
     const fmt = session.sourceFormat;
     // A reconnected port starts mid-stream, after its header: replay the
     // header learnt earlier so columns chosen by name still resolve.
@@ -52,6 +68,8 @@ export class StreamCapture extends EventTarget {
     this.delimiter = '';
     this.lastRejectedLine = 0;
     this.lastError = '';
+    /** The last batch with samples (a raw readout shows its values). @type {any} */
+    this.lastBatch = null;
     /** @type {{reason: string, error?: unknown, samples: number, rejected: number} | null} */
     this.result = null;
     const decoder = new TextDecoder();
@@ -105,12 +123,99 @@ export class StreamCapture extends EventTarget {
   feedParser(bytes) {
     if (bytes.length === 0) return;
     if (this.sniff !== null) this.sniffDelimiter(bytes);
+    if (this.holding) return this.hold(bytes);
+    // Until the parser has fixed its columns every byte is kept, so that a
+    // layout that needs confirming can be parsed again from its start.
+    if (this.confirmColumns) this.hold(bytes, false);
+    let batch = null;
+    let error = null;
     try {
-      this.take(this.parser.feed(bytes));
+      batch = this.parser.feed(bytes);
     } catch (e) {
-      if (e instanceof MagcalError && e.details?.samples) this.take(/** @type {any} */ (e.details.samples));
-      this.report(e);
+      if (e instanceof MagcalError && e.details?.samples) batch = /** @type {any} */ (e.details.samples);
+      error = e;
     }
+    if (this.confirmColumns) {
+      if (this.unconfirmedLayout(error)) {
+        // The samples parsed so far were read with columns nobody chose:
+        // none go into the session; useColumns() parses the bytes again.
+        this.holding = true;
+        this.emit('columns', this.columnsInfo());
+        this.emit('held', { bytes: this.heldBytes, dropped: this.heldDropped });
+        return;
+      }
+      if (this.parser.header.length > 0 || this.parser.detected.fields > 0) {
+        // A header, or two fields (x,y): the columns are not a guess.
+        this.confirmColumns = false;
+        this.held = [];
+        this.heldBytes = 0;
+      }
+    }
+    if (batch) this.take(batch);
+    if (error) this.report(error);
+  }
+
+  /**
+   * True when the parser fixed its columns by position (no header, 3 or
+   * more fields, csv lines) or refused to guess them (4 or more fields).
+   * @param {unknown} error
+   */
+  unconfirmedLayout(error) {
+    if (error instanceof MagcalError && error.code === 'INVALID_ARGUMENT' && /no header/.test(error.message)) return true;
+    const d = this.parser.detected;
+    return this.parser.header.length === 0 && d.format === 'csv' && d.fields >= 3;
+  }
+
+  /** @param {Uint8Array} bytes @param {boolean} [tell] */
+  hold(bytes, tell = true) {
+    const copy = bytes.slice();
+    this.held.push(copy);
+    this.heldBytes += copy.length;
+    // The oldest bytes go first when the user waits very long: counted, never silently.
+    while (this.heldBytes > HOLD_BYTES && this.held.length > 1) {
+      const old = /** @type {Uint8Array} */ (this.held.shift());
+      this.heldBytes -= old.length;
+      this.heldDropped += old.length;
+    }
+    if (tell) this.emit('held', { bytes: this.heldBytes, dropped: this.heldDropped });
+  }
+
+  /** What the page shows while the columns wait: delimiter, fields, the first held bytes. */
+  columnsInfo() {
+    const d = this.parser.detected;
+    return { delimiter: d.delimiter || this.delimiter || ',', fields: d.fields, bytes: this.heldBytes };
+  }
+
+  /**
+   * Names the columns of a held stream (0-based indices or names; azimuth
+   * and time may be omitted) and parses everything held with them, then
+   * goes on live. Returns the samples added from the held bytes.
+   * @param {{x: number | string, y: number | string, azimuth?: number | string, time?: number | string}} columns
+   */
+  useColumns(columns) {
+    const po = { ...this.parserOptions };
+    for (const k of ['x', 'y', 'azimuth', 'time']) delete po[k];
+    for (const k of /** @type {const} */ (['x', 'y', 'azimuth', 'time'])) if (columns[k] !== undefined && columns[k] !== -1) po[k] = columns[k];
+    if (!po.delimiter) po.delimiter = this.columnsInfo().delimiter;
+    const fresh = this.session.magcal.createStreamParser(po);
+    this.parser.close();
+    this.parser = fresh;
+    this.parserOptions = po;
+    this.confirmColumns = false;
+    this.holding = false;
+    this.rejectedSeen = 0;
+    this.lastRejectedLine = 0;
+    const held = this.held;
+    this.held = [];
+    this.heldBytes = 0;
+    // A dropped head leaves the first held chunk mid-line: skip to its first newline.
+    if (this.heldDropped > 0 && held.length) {
+      const nl = held[0].indexOf(10);
+      held[0] = nl < 0 ? new Uint8Array(0) : held[0].subarray(nl + 1);
+    }
+    const before = this.samples;
+    for (const b of held) this.feedParser(b);
+    return this.samples - before;
   }
 
   /** @param {Uint8Array} bytes */
@@ -146,6 +251,7 @@ export class StreamCapture extends EventTarget {
       }
     }
     this.samples += added;
+    if (batch.count > 0) this.lastBatch = batch;
     const rejected = this.parser.rejectedCount;
     if (rejected > this.rejectedSeen) {
       const lines = this.parser.rejected.filter((/** @type {any} */ r) => r.line > this.lastRejectedLine);
@@ -184,6 +290,8 @@ export class StreamCapture extends EventTarget {
     }
     this.session.flushCoverage();
     this.result = { reason, samples: this.samples, rejected: this.parser.rejectedCount };
+    // Bytes still waiting for their columns are not samples: say how many.
+    if (this.holding) this.result.heldBytes = this.heldBytes + this.heldDropped;
     if (error !== undefined) this.result.error = error;
     if (reason === 'error') this.emit('error', { error });
     this.emit('close', this.result);

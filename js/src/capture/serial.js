@@ -71,7 +71,8 @@ export class SerialCapture extends StreamCapture {
  * the session is replayed so columns chosen by name still work.
  * @param {any} port a SerialPort (navigator.serial.requestPort())
  * @param {{session: any, baudRate?: number, serialOptions?: object,
- *   parser?: import('../../index.d.ts').StreamParserOptions, skipPartialFirstLine?: boolean}} options
+ *   parser?: import('../../index.d.ts').StreamParserOptions, skipPartialFirstLine?: boolean, confirmColumns?: boolean}} options
+ *   confirmColumns: hold a header-less stream of 3 or more columns until capture.useColumns() (StreamCapture)
  * @returns {Promise<SerialCapture>} capture; `capture.done` settles when it ends
  */
 export async function openSerialCapture(port, options) {
@@ -87,7 +88,7 @@ export async function openSerialCapture(port, options) {
     if (/** @type {any} */ (e)?.name !== 'InvalidStateError' || !port.readable) throw e;
   }
   const capture = new SerialCapture(o.session, port, {
-    parser: o.parser, skipPartialFirstLine: o.skipPartialFirstLine ?? true,
+    parser: o.parser, skipPartialFirstLine: o.skipPartialFirstLine ?? true, confirmColumns: o.confirmColumns === true,
   });
   capture.done = capture.run();
   return capture;
