@@ -47,12 +47,18 @@ export function guessColumns(rows, ncols) {
   return m;
 }
 
-/** Parser options for an explicit mapping (indices; -1 = none). */
-export function parserOptionsOf(mapping, delimiter) {
-  const o = { x: mapping.x, y: mapping.y };
+/**
+ * Parser options for an explicit mapping (indices; -1 = none). With the
+ * field names the parser reported (a header, Raw: or key-value lines) the
+ * columns are passed by name: an index into a key-value line's names is not
+ * a field index of the line.
+ */
+export function parserOptionsOf(mapping, delimiter, names = []) {
+  const ref = (j) => (names.length > 0 && names[j] !== undefined ? names[j] : j);
+  const o = { x: ref(mapping.x), y: ref(mapping.y) };
   if (delimiter) o.delimiter = delimiter;
-  if (mapping.azimuth >= 0) o.azimuth = mapping.azimuth;
-  if (mapping.time >= 0) o.time = mapping.time;
+  if (mapping.azimuth >= 0) o.azimuth = ref(mapping.azimuth);
+  if (mapping.time >= 0) o.time = ref(mapping.time);
   return o;
 }
 
@@ -100,7 +106,7 @@ export async function previewFile(magcal, file, how) {
   const dataRows = dataLines.slice(headerLike ? 1 : 0, headerLike ? 401 : 400).map((l) => fieldsOf(l, delim));
   const ncols = Math.max(firstFields.length, ...dataRows.slice(0, 20).map((r) => r.length));
 
-  const options = how.mapping ? parserOptionsOf(how.mapping, how.parser.delimiter) : { ...how.parser };
+  const options = how.mapping ? parserOptionsOf(how.mapping, how.parser.delimiter, how.names) : { ...how.parser };
   let batch = null;
   let info = null;
   let error = '';
@@ -122,16 +128,21 @@ export async function previewFile(magcal, file, how) {
       if (e?.details?.samples) batch = e.details.samples;
       else error = e.message;
     }
-    info = { header: p.header, hasAzimuth: p.hasAzimuth, hasTime: p.hasTime, rejected: p.rejected, rejectedCount: p.rejectedCount, lines: p.lines };
+    info = { header: p.header, hasAzimuth: p.hasAzimuth, hasTime: p.hasTime, rejected: p.rejected, rejectedCount: p.rejectedCount, lines: p.lines, detected: p.detected, labels: p.labels };
     p.close();
   } catch (e) {
     error = e.message;
-    info = { header: [], hasAzimuth: false, hasTime: false, rejected: [], rejectedCount: 0, lines: 0 };
+    info = { header: [], hasAzimuth: false, hasTime: false, rejected: [], rejectedCount: 0, lines: 0, detected: null, labels: [] };
   }
   batch ??= { count: 0, x: new Float64Array(0), y: new Float64Array(0), azimuthDeg: new Float64Array(0), t: new Float64Array(0), line: new Float64Array(0) };
 
-  // Which columns the parser actually read, found from the values it returned.
+  // Which columns the parser actually read: its own answer when the lines
+  // name their fields (a header, MotionCal's Raw: lines, key-value pairs),
+  // else found from the values it returned.
   let mapping = how.mapping;
+  const d = info.detected;
+  const named = info.header.length > 0 && d;
+  if (!mapping && named) mapping = { x: d.x, y: d.y, azimuth: d.azimuth, time: d.time };
   if (!mapping) {
     const lineNos = Array.from(batch.line.subarray(0, 50));
     const find = (arr) => columnOf(Array.from(arr.subarray(0, 50)), lineNos, rawByLine, delim);
@@ -140,9 +151,13 @@ export async function previewFile(magcal, file, how) {
       : { x: -1, y: -1, azimuth: -1, time: -1 };
   }
   const hasHeader = info.header.length > 0;
+  // Raw: and key-value lines do not split into their named fields by the
+  // delimiter: the table shows what the parser read from each line instead.
+  const format = d?.format ?? 'csv';
   return {
+    format, labels: info.labels ?? [],
     file, whole, previewBytes: bytes.length, delim, delimName: DELIM_NAMES[delim] ?? JSON.stringify(delim), ncols, hasHeader,
-    header: info.header, names: Array.from({ length: ncols }, (_, j) => (hasHeader && info.header[j]) || `column ${j + 1}`),
+    header: info.header, names: format === 'csv' ? Array.from({ length: ncols }, (_, j) => (hasHeader && info.header[j]) || `column ${j}`) : [...info.header],
     mapping, explicit: !!how.mapping, batch, info, error, lines, dataRows,
     rows: lines.slice(0, PREVIEW_ROWS + 4).map((l, i) => ({ line: i + 1, fields: fieldsOf(l, delim), text: l })).filter((r) => r.text.trim()).slice(0, PREVIEW_ROWS),
     // Without a header and with 3 or more columns the parser's default

@@ -22,7 +22,8 @@ class Columns {
         this[k] = a;
       }
     }
-    for (const k of this.names) this[k].set(batch[k].subarray(0, count), this.n);
+    // A batch without labels (numbers in the azimuth column) is label -1.
+    for (const k of this.names) if (batch[k]) this[k].set(batch[k].subarray(0, count), this.n); else this[k].fill(-1, this.n, this.n + count);
     this.n += count;
   }
   trimmed() {
@@ -46,7 +47,7 @@ const countNewlines = (bytes) => {
  */
 export async function parseFile(magcal, file, opts, hooks = {}) {
   const parser = magcal.createStreamParser({ ...opts.parser, maxSamples: Math.max(0, opts.maxSamples) });
-  const cols = new Columns(['x', 'y', 'azimuthDeg', 't', 'line']);
+  const cols = new Columns(['x', 'y', 'azimuthDeg', 't', 'line', 'label']);
   let capMessage = '';
   let linesNotRead = 0;
   let newlines = 0;
@@ -95,7 +96,7 @@ export async function parseFile(magcal, file, opts, hooks = {}) {
   } finally {
     info = {
       rejected: parser.rejected, rejectedCount: parser.rejectedCount, lines: parser.lines,
-      header: parser.header, hasAzimuth: parser.hasAzimuth, hasTime: parser.hasTime,
+      header: parser.header, hasAzimuth: parser.hasAzimuth, hasTime: parser.hasTime, labels: parser.labels,
     };
     parser.close();
   }

@@ -143,17 +143,22 @@ test('broken files show the parser\'s own message, not "Imported 0 samples" in g
   }
 });
 
-test('the sample cap is reported with the parser\'s message and what was left out', async () => {
+test('the sample cap is reported with what was left out (issue 33: per azimuth, cut on request only)', async () => {
   const { page, context } = await env.open({ query: '?cap=1000' });
   try {
     // 5 turns of 360 samples under one header: 1,800 rows, 1,801 lines.
     const rows = Array.from({ length: 5 }, () => csv(0, '')).join('');
-    const status = await importFile(page, 'long.csv', `x,y\n${rows}`);
-    assert.match(status, /Imported 1000 samples/);
-    assert.match(status, /cap of 1000 samples/);
-    assert.match(status, /line 1002: more than 1000 samples/, 'the parser\'s own message');
-    assert.match(status, /800 more lines of the file were not imported/);
+    await page.setInputFiles('#import', { name: 'long.csv', mimeType: 'text/csv', buffer: Buffer.from(`x,y\n${rows}`) });
+    await page.waitForSelector('#import-dialog[open]');
+    await page.click('#import-confirm');
+    await page.waitForSelector('#fit-dialog[open]');
+    assert.deepEqual(await page.$$eval('#fit-table tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent))), [['0°', '1800', '1000', '800', 'every 1.80th']]);
+    await page.click('#fit-first');
+    await page.waitForFunction(() => /long\.csv/.test(document.querySelector('#source-status').textContent) && !document.querySelector('#import-run:not([hidden])'));
+    const status = await page.textContent('#source-status');
+    assert.match(status, /^Imported 1000 samples from long\.csv at 0°\. 800 samples of 1800 did not fit under the session's caps \(1000 per azimuth, 1000 in all\) and were left out, the last ones at each azimuth: 0° kept 1000 of 1800\.$/);
     assert.equal((await sessionInfo(page)).total, 1000);
+    assert.deepEqual(await page.$$eval('#import-kept tbody tr', (trs) => trs.map((tr) => [tr.dataset.az, tr.dataset.n, tr.dataset.kept])), [['0', '1800', '1000']]);
   } finally {
     await context.close();
   }

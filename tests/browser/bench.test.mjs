@@ -6,7 +6,9 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
-import { readFile } from 'node:fs/promises';
+import { writeFile, stat, rm } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { launch, OUT, here, sessionInfo, samplesAt, importFile } from './helpers.mjs';
 
@@ -160,5 +162,117 @@ test('a complete set that keeps growing (the carrier moved on, N not pressed) is
     assert.deepEqual(errors, []);
   } finally {
     await context.close();
+  }
+});
+
+// The native CLI's counts for the bundled device-format files (its --json).
+const CLI = process.env.MAGCAL_CLI ?? here('../../build/bin/magcal');
+function cliCounts(file, args = []) {
+  if (!existsSync(CLI)) return null;
+  const doc = JSON.parse(execFileSync(CLI, ['calibrate', here(`../../examples/data/${file}`), ...args, '--json'], { encoding: 'utf8' }));
+  return doc.report.azimuths.map((a) => ({ label: a.label, samples: a.samples }));
+}
+const COMPASS = ['north', 'northeast', 'east', 'southeast', 'south', 'southwest', 'west', 'northwest'];
+const perAzimuth = (page) => page.evaluate(() => Object.fromEntries(window.magcalApp.session.azimuthsDeg.map((a) => [a, window.magcalApp.session.set(a).count])));
+
+test('examples/data/labelled-keyvalue.txt imports with the CLI\'s counts: one set per label, compass names at their bearing', async () => {
+  const { page, context, errors } = await env.open();
+  try {
+    const status = await importFile(page, 'labelled-keyvalue.txt', { path: here('../../examples/data/labelled-keyvalue.txt') }, {
+      before: async () => {
+        assert.match(await page.textContent('#import-warning'), /labels, one set each, placed compass names at their bearing: north → 0°, northeast → 45°, .*west → 270° \(the labels of the first part of the file/);
+        assert.deepEqual(await page.evaluate(() => ['map-x', 'map-y', 'map-azimuth', 'map-time'].map((id) => document.getElementById(id).selectedOptions[0].textContent)), ['mx (1)', 'my (2)', 'heading (0)', 't (3)']);
+        assert.match(await page.textContent('#import-confirm'), /^Import about 9\d\d samples$/);
+        await page.screenshot({ path: `${OUT}52-import-keyvalue.png` });
+      },
+    });
+    assert.match(status, /^Imported 960 samples from labelled-keyvalue\.txt at 8 azimuths \(labels, placed compass names at their bearing\)/);
+    const got = await perAzimuth(page);
+    const want = cliCounts('labelled-keyvalue.txt');
+    if (want) {
+      assert.deepEqual(want.map((w) => w.label), COMPASS);
+      assert.deepEqual(want.map((w, k) => got[45 * k]), want.map((w) => w.samples), 'the page holds the CLI\'s samples per label');
+      console.log(`# CLI per label: ${want.map((w) => `${w.label} ${w.samples}`).join(', ')}`);
+    } else console.log(`# ${CLI} not built: compared with the README's 8 x 120 only`);
+    assert.deepEqual(Object.values(got), Array(8).fill(120));
+    const s0 = await samplesAt(page, 0);
+    assert.deepEqual([s0.x[0], s0.y[0]], [1802, 1138], 'line 1 of the file at north');
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('examples/data/motioncal-raw.txt: mx, my read, the accelerometer\'s az is no azimuth, and "split into turns" gives the CLI\'s --sets turns', async () => {
+  const { page, context, errors } = await env.open();
+  try {
+    const status = await importFile(page, 'motioncal-raw.txt', { path: here('../../examples/data/motioncal-raw.txt') }, {
+      before: async () => {
+        assert.deepEqual(await page.evaluate(() => ['map-x', 'map-y', 'map-azimuth'].map((id) => document.getElementById(id).selectedOptions[0].textContent)), ['mx (6)', 'my (7)', 'none']);
+        assert.ok(await page.isVisible('#import-split'), 'the turn splitter is offered for a log without an azimuth');
+        await page.check('#import-split');
+        await page.screenshot({ path: `${OUT}53-import-motioncal-turns.png` });
+      },
+    });
+    assert.match(status, /^Imported 960 samples from motioncal-raw\.txt at 8 azimuths \(split into turns, placed in the log's order onto the azimuth list\)/);
+    const got = await perAzimuth(page);
+    assert.ok(!Object.keys(got).includes('8190'), 'no set at the accelerometer\'s 8190');
+    const want = cliCounts('motioncal-raw.txt', ['--sets', 'turns']);
+    if (want) {
+      assert.deepEqual(want.map((w) => w.label), Array.from({ length: 8 }, (_, k) => `turn ${k + 1}`));
+      assert.deepEqual(AZ8.map((a) => got[a]), want.map((w) => w.samples), 'turn k at the k-th azimuth, with the CLI\'s count');
+      console.log(`# CLI --sets turns: ${want.map((w) => `${w.label} ${w.samples}`).join(', ')}`);
+    }
+    assert.deepEqual(AZ8.map((a) => got[a]), Array(8).fill(120));
+    const s0 = await samplesAt(page, 0);
+    assert.deepEqual([s0.x[0], s0.y[0]], [1802, 1138], 'mx, my of the first Raw: line');
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('a capture over the caps (8 x 440,000 samples, 50 MB): per azimuth what was kept and what not, decimated evenly instead of cut', { timeout: 240_000 }, async () => {
+  const N = 440_000;
+  const big = m.simulate({ seed: 2, samplesPerTurn: N, turnsPerAzimuth: 1 });
+  const path = join(tmpdir(), `magcal-bench-${process.pid}.csv`);
+  const parts = ['azimuth_deg,x,y\n'];
+  for (const s of big.sets) {
+    const rows = new Array(N);
+    for (let i = 0; i < N; i++) rows[i] = `${s.azimuthDeg},${s.x[i]},${s.y[i]}`;
+    parts.push(`${rows.join('\n')}\n`);
+  }
+  await writeFile(path, parts.join(''));
+  const bytes = (await stat(path)).size;
+  const { page, context, errors } = await env.open();
+  try {
+    await page.setInputFiles('#import', path);
+    await page.waitForSelector('#import-dialog[open]', { timeout: 20_000 });
+    assert.match(await page.textContent('#import-warning'), /offers to decimate evenly instead of cutting/);
+    await page.click('#import-confirm');
+    await page.waitForSelector('#fit-dialog[open]', { timeout: 180_000 });
+    const rows = await page.$$eval('#fit-table tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)));
+    // 1,000,000 in all shared by 8 azimuths: 125,000 each, 315,000 each left out.
+    assert.deepEqual(rows, AZ8.map((a) => [`${a}°`, '440,000', '125,000', '315,000', 'every 3.52th']));
+    assert.match(await page.textContent('#fit-text'), /brings 3,520,000 samples; .* so 1,000,000 samples fit and 2,520,000 samples would not/);
+    await page.screenshot({ path: `${OUT}54-fit-dialog.png` });
+    await page.click('#fit-decimate');
+    await page.waitForFunction(() => document.querySelector('#source-status').dataset.state === 'imported' && !document.querySelector('#import-run:not([hidden])'), null, { timeout: 120_000 });
+    const st = await status(page);
+    assert.equal(st.kind, 'warn', 'not green: samples were left out');
+    assert.match(st.text, /^Imported 1,000,000 samples from magcal-bench-\d+\.csv at the azimuths of its rows\. 2,520,000 samples of 3,520,000 did not fit under the session's caps \(200,000 per azimuth, 1,000,000 in all\) and were left out, evenly spread \(decimated\): 0° kept 125,000 of 440,000, 45° kept 125,000 of 440,000, .*315° kept 125,000 of 440,000\.$/);
+    const kept = await page.$$eval('#import-kept tbody tr', (trs) => trs.map((tr) => [Number(tr.dataset.az), Number(tr.dataset.n), Number(tr.dataset.kept)]));
+    assert.deepEqual(kept, AZ8.map((a) => [a, N, 125_000]));
+    assert.deepEqual(Object.values(await perAzimuth(page)), Array(8).fill(125_000));
+    // Evenly: kept sample k is the file's sample floor(k * 440000 / 125000) at that azimuth.
+    const picks = await page.evaluate(() => { const s = window.magcalApp.session.set(270); const x = s.x.view(); return [x[0], x[1], x[2], x[62_500], x[124_999]]; });
+    const at = (k) => big.sets[6].x[Math.floor((k * N) / 125_000)];
+    assert.deepEqual(picks, [at(0), at(1), at(2), at(62_500), at(124_999)]);
+    await page.screenshot({ path: `${OUT}55-import-kept.png`, fullPage: true });
+    console.log(`# ${bytes} bytes, 3,520,000 samples: 125,000 kept and 315,000 left out at each of 8 azimuths (decimated)`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+    await rm(path, { force: true });
   }
 });
