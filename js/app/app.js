@@ -21,7 +21,7 @@ import { exportSession, openSessionFile } from './session-files.js';
 import { findStored, offerRestore } from './restore.js';
 import { openImport, remap, runImport, closeImportDialog, cancelImport } from './import-flow.js';
 import { cancelCalibration } from './calibrate.js';
-import { doConnect, disconnect, toggleSimulate, takePort, givePort, useLiveCheck } from './capture-control.js';
+import { doConnect, disconnect, toggleSimulate, takePort, givePort, useLiveCheck, togglePause } from './capture-control.js';
 import { actions, wireShortcuts } from './shortcuts.js';
 import { wireFigures } from './figure-controls.js';
 import { registerOffline } from './offline.js';
@@ -54,6 +54,9 @@ function filePicker(inputId, open) {
 // Source: serial port, simulator, CSV import (preview dialog, progress).
 $('connect').addEventListener('click', doConnect);
 $('disconnect').addEventListener('click', disconnect);
+$('pause').addEventListener('click', togglePause);
+$('stop-at-turn').checked = prefs.get('stopAtTurn', 'off') === 'on';
+$('stop-at-turn').addEventListener('change', (e) => prefs.set('stopAtTurn', e.target.checked ? 'on' : 'off'));
 $('simulate').addEventListener('click', toggleSimulate);
 $('import-button').addEventListener('click', () => !blocked() && !state.importJob && $('import').click());
 filePicker('import', openImport);

@@ -20,8 +20,18 @@ export function stopSources() {
 /** Streams a port (the user picks one when none is given) into the session; Disconnect follows whether it is open. */
 async function captureFrom(port = null) {
   state.capture = await connectSerial(state.session, form, report, port);
-  $('disconnect').disabled = !state.capture;
-  state.capture?.done.then(() => ($('disconnect').disabled = true));
+  // With "Stop at a full turn" the turn is looked for after every chunk
+  // (the session's own check runs every 25 samples and 100 ms: a fast
+  // device would run past the turn).
+  state.capture?.addEventListener('data', () => {
+    const s = state.session;
+    if ($('stop-at-turn').checked && !state.capture?.paused && s.sets.has(s.currentAzimuthDeg)) s.updateCoverage(s.set(s.currentAzimuthDeg), true);
+  });
+  pausedFor = '';
+  $('pause').textContent = 'Pause recording';
+  $('pause').setAttribute('aria-pressed', 'false');
+  $('disconnect').disabled = $('pause').disabled = !state.capture;
+  state.capture?.done.then(() => ($('disconnect').disabled = $('pause').disabled = true));
 }
 
 export async function doConnect() {
@@ -92,5 +102,47 @@ export async function givePort(port) {
   if (mode === 'capture') {
     idlePort = null;
     await captureFrom(port);
+  }
+}
+
+/** Why the capture is paused: 'turn' (a full turn at the current azimuth), 'user' (Pause), or ''. */
+let pausedFor = '';
+
+function setPaused(on, why) {
+  const c = state.capture;
+  if (!c || c.closed) return;
+  c.paused = on;
+  pausedFor = on ? why : '';
+  if (on) c.pausedSamples = 0;
+  $('pause').textContent = on ? 'Resume recording' : 'Pause recording';
+  $('pause').setAttribute('aria-pressed', String(on));
+}
+
+/** After a full turn at the current azimuth, with "Stop at a full turn" on: the port is read but not recorded. */
+export function pauseAtTurn(az) {
+  if (!$('stop-at-turn').checked || !state.capture || state.capture.closed || state.capture.paused) return;
+  setPaused(true, 'turn');
+  report('warn', `Recording paused: a full turn at ${az}° is complete. What the device sends now is read but not recorded; press N for the next azimuth (recording resumes there) or Resume recording.`, 'paused');
+}
+
+/** A new azimuth: a capture paused at the previous one's full turn records again. */
+export function resumeAfterTurn(az) {
+  if (pausedFor !== 'turn' || !state.capture?.paused) return;
+  const skipped = state.capture.pausedSamples;
+  setPaused(false, '');
+  report('ok', `Recording at ${az}°; ${skipped} sample${skipped === 1 ? '' : 's'} read while paused ${skipped === 1 ? 'was' : 'were'} not recorded.`, 'recording');
+}
+
+/** The Pause / Resume button. */
+export function togglePause() {
+  const c = state.capture;
+  if (!c || c.closed) return;
+  if (c.paused) {
+    const skipped = c.pausedSamples;
+    setPaused(false, '');
+    report('ok', `Recording at ${state.session.currentAzimuthDeg}° again; ${skipped} sample${skipped === 1 ? '' : 's'} read while paused ${skipped === 1 ? 'was' : 'were'} not recorded.`, 'recording');
+  } else {
+    setPaused(true, 'user');
+    report('warn', 'Recording paused: the port is read but nothing is recorded until Resume recording.', 'paused');
   }
 }

@@ -2,7 +2,9 @@
 // the package's encoder (js/src/device, docs/device-protocol.md), waits for
 // the device's ACK or NAK, reads the calibration back and compares it. The
 // port is borrowed from the capture (or the live check) and given back.
-import { encodeSet, encodeMotionCal, calibrationId, sendCalibration, LineQueue } from '../src/device/index.js';
+import { encodeSet, encodeMotionCal, calibrationId, sendCalibration, readCalibration, LineQueue } from '../src/device/index.js';
+
+const FIELD_NAMES = ['K00', 'K01', 'K10', 'K11', 'b0', 'b1', 'azimuth offset (0/1)', 'm0', 'm1', 'n0', 'n1'];
 
 const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 const hex = (b) => Array.from(b, (v) => v.toString(16).padStart(2, '0')).join(' ');
@@ -76,48 +78,126 @@ export function createSendDialog(env) {
     $('send-id').placeholder = calibrationId(c);
     $('send-result').textContent = '';
     $('send-result').className = 'status';
+    $('send-compare').innerHTML = '';
+    $('send-go').textContent = 'Send';
     delete $('send-dialog').dataset.outcome;
+    delete $('send-dialog').dataset.step;
     preview();
     $('send-dialog').showModal();
     $('send-go').focus();
   }
 
-  async function send() {
-    if (sending) return;
+  /**
+   * A port for an exchange: the one the capture or live check reads (taken
+   * from it and given back), else one the user picks now. Sending or reading
+   * back never starts a recording.
+   */
+  async function portForExchange() {
+    let port = await env.takePort();
+    if (port) return port;
+    if (!('serial' in navigator)) throw new Error('this browser has no Web Serial API (use Chromium or Chrome)');
+    port = await navigator.serial.requestPort().catch((e) => { throw new Error(`no port chosen (${e.message})`); });
+    return port;
+  }
+
+  /** Runs `fn(link)` on a borrowed port, shows errors in the dialog, gives the port back. */
+  async function exchange(busyText, fn) {
+    if (sending) return null;
     sending = true;
-    $('send-go').disabled = true;
+    for (const id of ['send-go', 'send-read']) $(id).disabled = true;
     const result = $('send-result');
     result.className = 'status';
-    result.textContent = 'Sending…';
-    const encoding = $('send-encoding').value;
+    result.textContent = busyText;
     let port = null;
     try {
-      port = await env.takePort();
-      if (!port) throw new Error('no serial port is connected: connect the device first (Connect serial)');
-      const r = await withSerialLink(port, env.baudRate(), (link) => sendCalibration(link, cal(), { id: encoding === 'magcal' ? idOf() : undefined, encoding, timeoutMs: 2000 }));
-      history.push({ ok: r.ok, code: r.code ?? null, stage: r.stage, message: r.message, sent: Array.from(r.sent), id: r.id ?? null });
-      result.textContent = r.ok ? `${r.message}.` : `Not stored: ${r.message}.`;
-      result.className = `status ${r.ok ? 'status-ok' : 'status-error'}`;
-      $('send-dialog').dataset.outcome = r.ok ? 'ok' : `failed-${r.code}`;
+      port = await portForExchange();
+      return await withSerialLink(port, env.baudRate(), fn);
     } catch (e) {
       history.push({ ok: false, code: 'ERROR', message: e.message, sent: [] });
       result.textContent = `Not sent: ${e.message}`;
       result.className = 'status status-error';
       $('send-dialog').dataset.outcome = 'failed-ERROR';
+      return null;
     } finally {
       if (port) await env.givePort(port);
       sending = false;
-      $('send-go').disabled = false;
+      for (const id of ['send-go', 'send-read']) $(id).disabled = false;
     }
+  }
+
+  /** The device's calibration beside the one to send (null: nothing to compare). */
+  function showCompare(held, set) {
+    const el = $('send-compare');
+    if (!held) {
+      el.innerHTML = '';
+      return;
+    }
+    if (!held.ok || held.empty) {
+      el.innerHTML = `<p>${esc(held.message[0].toUpperCase() + held.message.slice(1))}.</p>`;
+      return;
+    }
+    const want = set ? set.line.slice(1, set.line.lastIndexOf('*')).split(',').slice(4).map(Number) : null;
+    el.innerHTML = `<table class="preview" id="send-compare-table"><caption>On the device now${set ? ' and what Send writes' : ''}</caption>` +
+      `<thead><tr><th scope="col">value</th><th scope="col">on the device (${esc(held.id)})</th>${set ? `<th scope="col">new (${esc(set.id)})</th>` : ''}</tr></thead><tbody>` +
+      FIELD_NAMES.map((n, i) => `<tr><th scope="row">${esc(n)}</th><td>${held.values[i]}</td>${want ? `<td class="${want[i] === held.values[i] ? '' : 'used'}">${want[i]}</td>` : ''}</tr>`).join('') + '</tbody></table>';
+  }
+
+  /** Reads back what the device holds, changing nothing. */
+  async function readBack() {
+    const held = await exchange('Reading the device\'s calibration…', (link) => readCalibration(link, { timeoutMs: 2000 }));
+    if (!held) return;
+    showCompare(held, null);
+    $('send-result').textContent = held.ok ? `Read back: ${held.message}.` : `Could not read the device's calibration: ${held.message}.`;
+    $('send-result').className = `status ${held.ok ? 'status-ok' : 'status-error'}`;
+    $('send-dialog').dataset.outcome = held.ok ? (held.empty ? 'read-empty' : 'read') : 'read-failed';
+  }
+
+  /**
+   * Send: with the magcal encoding the device's calibration is read first;
+   * one that differs is shown beside the new one and replaced only when the
+   * user confirms (a second press, "Replace it").
+   */
+  async function send() {
+    const encoding = $('send-encoding').value;
+    const confirmed = $('send-dialog').dataset.step === 'confirm';
+    delete $('send-dialog').dataset.step;
+    $('send-go').textContent = 'Send';
+    const set = encoding === 'magcal' ? encodeSet(cal(), { id: idOf() }) : null;
+    const r = await exchange('Sending…', async (link) => {
+      if (set && !confirmed) {
+        const held = await readCalibration(link, { timeoutMs: 2000 });
+        const same = held.ok && !held.empty && held.crc === set.crc && held.id === set.id;
+        if (held.ok && !held.empty && !same) return { ask: held };
+        if (!held.ok) return { ask: held };
+      }
+      return sendCalibration(link, cal(), { id: set ? set.id : undefined, encoding, timeoutMs: 2000 });
+    });
+    if (!r) return;
+    const result = $('send-result');
+    if (r.ask) {
+      showCompare(r.ask, set);
+      $('send-dialog').dataset.step = 'confirm';
+      $('send-dialog').dataset.outcome = 'confirm';
+      $('send-go').textContent = 'Replace it on the device';
+      result.textContent = r.ask.ok ? `The device holds ${r.ask.id}: it will be overwritten. Compare, then press "Replace it on the device" (or Close to keep it).`
+        : `The device's calibration could not be read (${r.ask.message}): press "Replace it on the device" to send anyway.`;
+      result.className = 'status status-warn';
+      return;
+    }
+    history.push({ ok: r.ok, code: r.code ?? null, stage: r.stage, message: r.message, sent: Array.from(r.sent), id: r.id ?? null, ackLost: !!r.ackLost });
+    result.textContent = r.ok ? `${r.message[0].toUpperCase()}${r.message.slice(1)}.` : `Not stored: ${r.message}.`;
+    result.className = `status ${r.ok ? 'status-ok' : 'status-error'}`;
+    $('send-dialog').dataset.outcome = r.ok ? (r.ackLost ? 'ok-ack-lost' : 'ok') : `failed-${r.code}`;
   }
 
   $('send-encoding').addEventListener('change', preview);
   $('send-id').addEventListener('input', preview);
   $('send-go').addEventListener('click', () => send());
+  $('send-read').addEventListener('click', () => readBack());
   $('send-close').addEventListener('click', () => {
     $('send-dialog').close();
     env.focusBack();
   });
   $('send-dialog').addEventListener('cancel', () => setTimeout(env.focusBack));
-  return { open, send, history, esc };
+  return { open, send, readBack, history, esc };
 }

@@ -42,8 +42,10 @@ function showPreview(p) {
   const parsed = p.batch.count;
   const perByte = parsed / Math.max(1, p.previewBytes);
   const estimate = p.whole ? parsed : Math.round(perByte * p.file.size);
-  $('import-summary').textContent = `${MiB(p.file.size)}; ${p.hasHeader ? `header: ${p.header.join(', ')}` : 'no header line'}; ` +
-    `${plural(p.ncols, 'column')} separated by ${p.delimName}. ${p.whole ? 'The whole file' : 'The first part'} reads as ${plural(parsed, 'sample')}` +
+  const layout = p.format === 'raw' ? `MotionCal / SensorLab Raw: lines, fields ${p.header.join(', ')}.`
+    : p.format === 'keyvalue' ? `key-value lines, keys ${p.header.join(', ')}.`
+    : `${p.hasHeader ? `header: ${p.header.join(', ')}` : 'no header line'}; ${plural(p.ncols, 'column')} separated by ${p.delimName}.`;
+  $('import-summary').textContent = `${MiB(p.file.size)}; ${layout} ${p.whole ? 'The whole file' : 'The first part'} reads as ${plural(parsed, 'sample')}` +
     `${p.info.rejectedCount ? ` and ${plural(p.info.rejectedCount, 'unreadable line')}` : ''}${p.whole ? '' : `; about ${plural(estimate, 'sample')} in all`}.`;
   const warn = [];
   if (p.needsConfirm)

@@ -85,6 +85,10 @@ export function watchCapture(capture, baudRate) {
   });
   capture.addEventListener('columns', (e) => askColumns(e.detail));
   capture.addEventListener('held', () => draw());
+  capture.addEventListener('paused', () => {
+    last = capture.lastBatch;
+    draw();
+  });
 
   function rate() {
     if (times.length < 2) return null;
@@ -140,7 +144,9 @@ export function watchCapture(capture, baudRate) {
     const b = last;
     const k = b ? b.count - 1 : -1;
     const vals = k >= 0 ? `x ${b.x[k]}, y ${b.y[k]}${b.azimuthDeg && Number.isFinite(b.azimuthDeg[k]) ? `, azimuth ${b.azimuthDeg[k]}°` : ''}${b.t && Number.isFinite(b.t[k]) ? `, time ${b.t[k]}` : ''} (line ${b.line[k]})` : '—';
-    $('readout-values').textContent = held
+    $('readout-values').textContent = capture.paused
+      ? `Paused: ${plural(capture.pausedSamples, 'sample')} read since and not recorded (last: ${vals}); ${plural(capture.samples, 'sample')} recorded from this port.`
+      : held
       ? `Waiting for the columns: ${plural(linesSeen, 'line')} received and kept (${Math.round(capture.heldBytes / 1024)} KiB)${capture.heldDropped ? `; the oldest ${Math.round(capture.heldDropped / 1024)} KiB were dropped (waited too long)` : ''}; none recorded yet.`
       : `Last sample: ${vals}. ${plural(capture.samples, 'sample')} recorded from this port${r !== null ? `, ${r.toFixed(1)} samples/s` : ''}.`;
     $('raw-readout').dataset.rate = r === null ? '' : r.toFixed(1);

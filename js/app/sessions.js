@@ -10,7 +10,7 @@ import { schedule, rebuildTable } from './render.js';
 import { forgetBounds } from './plots.js';
 import { startSaver, stopSaver, saveNow } from './saving.js';
 import { offerUndo } from './undo.js';
-import { stopSources } from './capture-control.js';
+import { stopSources, pauseAtTurn, resumeAfterTurn } from './capture-control.js';
 
 /**
  * Session options from the URL: ?cap=N lowers the sample cap (to try
@@ -33,7 +33,10 @@ export function useSession(s, { closeOld = true } = {}) {
   s.addEventListener('turn', (e) => {
     if (s !== state.session) return;
     const here = e.detail.azimuthDeg === s.currentAzimuthDeg;
-    setAction(`Turn ${e.detail.turns} complete at ${e.detail.azimuthDeg}°${here ? ' — press N for the next azimuth' : ''}.`, 'ok', 'azimuth');
+    const missing = s.missingAzimuths();
+    const hint = !here ? '' : missing.length === 0 ? ' — every azimuth has a complete turn: press C to calibrate' : ` — press N for the next azimuth (still needed: ${missing.map((a) => `${a}°`).join(', ')})`;
+    setAction(`Turn ${e.detail.turns} complete at ${e.detail.azimuthDeg}°${hint}.`, 'ok', 'azimuth');
+    if (here) pauseAtTurn(e.detail.azimuthDeg);
   });
   if (!state.restorePending) startSaver();
   $('azimuth-list').value = s.azimuthsDeg.join(', ');
@@ -43,8 +46,9 @@ export function useSession(s, { closeOld = true } = {}) {
   schedule();
 }
 
-/** Statuses about the previous azimuth stop being true when it changes. */
+/** Statuses about the previous azimuth stop being true when it changes; a capture paused at a full turn records again. */
 function onAzimuth(e) {
+  resumeAfterTurn(e.detail.azimuthDeg);
   if ($('action-status').dataset.until === 'azimuth') setAction('');
   if ($('source-status').dataset.kind === 'turn' && state.simulator) report('ok', `Simulating at ${e.detail.azimuthDeg}° (100 Hz).`);
   schedule();

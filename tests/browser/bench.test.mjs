@@ -276,3 +276,101 @@ test('a capture over the caps (8 x 440,000 samples, 50 MB): per azimuth what was
     await rm(path, { force: true });
   }
 });
+
+/** A calibrated page: the bundled capture imported and calibrated (2,880 samples). */
+async function calibratedPage() {
+  const opened = await env.open();
+  await importFile(opened.page, 'capture.csv', { path: here('../../examples/data/capture.csv') });
+  await opened.page.keyboard.press('c');
+  await opened.page.waitForSelector('#cal-values', { timeout: 30_000 });
+  return opened;
+}
+
+test('Send and read-back without Connect (nothing recorded), the device\'s calibration shown before it is overwritten, a lost ACK resolved by the read-back', { timeout: 120_000 }, async () => {
+  const { page, context, errors } = await calibratedPage();
+  try {
+    const before = await sessionInfo(page);
+    assert.equal(before.total, 2880);
+    // No Connect: Send picks a port for the exchange only.
+    await page.click('#send-open');
+    await page.fill('#send-id', 'bench-1');
+    await page.click('#send-go');
+    await page.waitForSelector('#send-dialog[data-outcome="ok"]', { timeout: 10_000 });
+    assert.match(await page.textContent('#send-result'), /^Stored on the device as bench-1 and read back equal/);
+    assert.equal(await page.evaluate(() => window.__serialMock.ports.length), 1);
+    // The device keeps printing samples: nothing is recorded, the calibration stays current.
+    assert.deepEqual(await sessionInfo(page), before);
+    assert.equal(await page.evaluate(() => window.magcalApp.session.calibrationCurrent), true);
+    assert.equal(await page.isDisabled('#disconnect'), true, 'no capture was started');
+
+    // Read-back only: GET, nothing written to the store.
+    const storedBefore = await page.evaluate(() => JSON.stringify(window.__serialMock.device.stored));
+    await page.click('#send-read');
+    await page.waitForSelector('#send-dialog[data-outcome="read"]', { timeout: 10_000 });
+    assert.match(await page.textContent('#send-result'), /^Read back: the device holds bench-1 \([0-9A-F]{8}\)\.$/);
+    assert.equal(await page.evaluate(() => JSON.stringify(window.__serialMock.device.stored)), storedBefore);
+    const k00 = await page.textContent('#send-compare-table tbody tr:first-child td');
+    const K = JSON.parse(await page.getAttribute('#cal-values', 'data-k'));
+    assert.ok(Math.abs(Number(k00) - K[0][0]) <= 1e-12 * Math.abs(K[0][0]), `K00 on the device ${k00}, calibration ${K[0][0]}`);
+
+    // Another id: the old one is shown beside the new and replaced only on confirmation.
+    await page.fill('#send-id', 'bench-2');
+    await page.click('#send-go');
+    await page.waitForSelector('#send-dialog[data-outcome="confirm"]', { timeout: 10_000 });
+    assert.match(await page.textContent('#send-result'), /The device holds bench-1: it will be overwritten/);
+    assert.match(await page.textContent('#send-compare-table thead'), /on the device \(bench-1\).*new \(bench-2\)/);
+    assert.equal(await page.evaluate(() => window.__serialMock.device.stored.id), 'bench-1', 'nothing overwritten before the confirmation');
+    await page.screenshot({ path: `${OUT}56-send-compare.png` });
+    // The ACK of this SET is lost: the read-back shows it was stored.
+    await page.evaluate(() => { window.__serialMock.device.dropAck = true; });
+    await page.click('#send-go');
+    await page.waitForSelector('#send-dialog[data-outcome="ok-ack-lost"]', { timeout: 15_000 });
+    assert.match(await page.textContent('#send-result'), /^Stored on the device as bench-2: the acknowledgement was lost, and the read-back equals what was sent\.$/);
+    assert.equal(await page.evaluate(() => window.__serialMock.device.dropped.length), 1);
+    assert.equal(await page.evaluate(() => window.__serialMock.device.stored.id), 'bench-2');
+    await page.screenshot({ path: `${OUT}57-send-ack-lost.png` });
+    await page.click('#send-close');
+    assert.deepEqual(await sessionInfo(page), before, 'Send and read-back recorded nothing');
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('"Stop recording at a full turn" pauses the capture (samples counted, not recorded) until N; Pause/Resume by hand', async () => {
+  const { page, context, errors } = await env.open();
+  try {
+    await page.check('#stop-at-turn');
+    await connect(page);
+    await push(page, `t,x,y\n${tLines(0, 0, 360)}`, 11);
+    await page.waitForFunction(() => document.querySelector('#source-status').dataset.state === 'paused', null, { timeout: 10_000 });
+    const atTurn = (await sessionInfo(page)).total;
+    assert.ok(atTurn >= 340 && atTurn <= 360, `recorded up to the full turn: ${atTurn}`);
+    // The carrier is moved to the next heading before N: those 200 samples are not recorded at 0°.
+    await push(page, tLines(1, 0, 200, 200_000), 12);
+    await page.waitForTimeout(300);
+    assert.equal((await sessionInfo(page)).total, atTurn, 'nothing recorded while paused');
+    assert.match(await page.textContent('#readout-values'), /^Paused: \d+ samples read since and not recorded/);
+    assert.match(await page.textContent('#action-status'), /Turn 1 complete at 0° — press N for the next azimuth \(still needed: 45°, .*315°\)/);
+    await page.click('#next');
+    await page.waitForFunction(() => document.querySelector('#source-status').dataset.state === 'recording');
+    assert.match(await page.textContent('#source-status'), /^Recording at 45°; \d+ samples read while paused were not recorded\.$/);
+    const skipped = Number((await page.textContent('#source-status')).match(/; (\d+) samples/)[1]);
+    assert.equal(skipped, 200 + 360 - atTurn, 'every sample read while paused is counted');
+    await push(page, tLines(1, 200, 260, 200_000), 13);
+    await page.waitForFunction(() => window.magcalApp.session.set(45).count === 60);
+    // By hand.
+    await page.click('#pause');
+    await page.waitForFunction(() => document.querySelector('#source-status').dataset.state === 'paused');
+    await push(page, tLines(1, 260, 300, 200_000), 14);
+    await page.waitForTimeout(200);
+    assert.equal(await page.evaluate(() => window.magcalApp.session.set(45).count), 60);
+    await page.click('#pause');
+    await push(page, tLines(1, 300, 360, 200_000), 15);
+    await page.waitForFunction(() => window.magcalApp.session.set(45).count === 120);
+    assert.equal(await page.evaluate(() => window.magcalApp.session.set(0).count), atTurn, '0° kept only its own turn');
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});

@@ -184,19 +184,20 @@ test('installed app: capture, calibrate, live check against the truth, send to t
     await page.screenshot({ path: `${OUT}42-send-refused.png` });
     await page.click('#send-go');
     await page.waitForSelector('#send-dialog[data-outcome="ok"]', { timeout: 10_000 });
-    assert.match(await page.textContent('#send-result'), /stored on the device as board-17 and read back equal/);
+    assert.match(await page.textContent('#send-result'), /^Stored on the device as board-17 and read back equal/);
     await page.screenshot({ path: `${OUT}43-send-stored.png` });
     const dev = await page.evaluate(() => ({ written: window.__serialMock.device.written, replies: window.__serialMock.device.replies, stored: window.__serialMock.device.stored }));
     const bytes = Buffer.from(dev.written).toString('latin1');
-    assert.equal(bytes, set.line + set.line + enc.encodeGet(), 'the page sent exactly the encoder\'s SET (twice) and GET');
-    assert.deepEqual(dev.replies.slice(0, 2), [enc.frame('MAGCAL,1,NAK,CRC'), enc.frame(`MAGCAL,1,ACK,board-17,${set.crc}`)]);
+    // Each Send reads the device's calibration first (GET; it holds none), then SETs; the stored one is read back.
+    assert.equal(bytes, enc.encodeGet() + set.line + enc.encodeGet() + set.line + enc.encodeGet(), 'the page sent exactly GET, the encoder\'s SET, GET, SET and GET');
+    assert.deepEqual(dev.replies.slice(0, 4), [enc.frame('MAGCAL,1,NAK,EMPTY'), enc.frame('MAGCAL,1,NAK,CRC'), enc.frame('MAGCAL,1,NAK,EMPTY'), enc.frame(`MAGCAL,1,ACK,board-17,${set.crc}`)]);
     // The C reference receiver answers the same bytes as the simulated device.
     const rx = cReceiver();
     if (rx) {
       const corrupted = set.line.slice(0, 40) + String.fromCharCode(set.line.charCodeAt(40) ^ 4) + set.line.slice(41);
       const r = spawnSync(rx, ['--pipe'], { input: corrupted + set.line + enc.encodeGet(), encoding: 'latin1' });
       const lines = r.stdout.split('\n').filter(Boolean).map((l) => `${l}\n`);
-      assert.deepEqual(lines.slice(0, 2), dev.replies.slice(0, 2), 'C receiver: NAK CRC, then the same ACK');
+      assert.deepEqual(lines.slice(0, 2), [dev.replies[1], dev.replies[3]], 'C receiver: NAK CRC, then the same ACK');
       const back = enc.checkReadBack(enc.parseLine(lines[2]), set);
       assert.ok(back.ok, back.problems.join('; '));
       console.log('# the C receiver (examples/firmware) gave the same NAK and ACK bytes and an equal read-back');

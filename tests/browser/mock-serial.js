@@ -36,7 +36,7 @@
   const crc32 = (str) => { let c = 0xffffffff; for (let i = 0; i < str.length; i++) c = TABLE[(c ^ str.charCodeAt(i)) & 0xff] ^ (c >>> 8); return ((c ^ 0xffffffff) >>> 0).toString(16).toUpperCase().padStart(8, '0'); };
   const frame = (body) => `$${body}*${crc32(body)}\n`;
   const device = {
-    written: [], replies: [], stored: null, corruptNext: false, silent: false, line: null,
+    written: [], replies: [], dropped: [], stored: null, corruptNext: false, silent: false, dropAck: false, line: null,
     write(port, bytes) {
       for (const b of bytes) this.written.push(b);
       for (let b of bytes) {
@@ -49,6 +49,12 @@
         }
         const reply = this.handle(this.line.replace(/\r$/, ''));
         this.line = null;
+        // dropAck: the next ACK is lost on the way back (the calibration is stored).
+        if (reply && this.dropAck && reply.includes(',ACK,')) {
+          this.dropAck = false;
+          this.dropped.push(reply);
+          continue;
+        }
         if (reply && !this.silent) {
           this.replies.push(reply);
           port.controller?.enqueue(new TextEncoder().encode(reply));

@@ -68,6 +68,9 @@ export class StreamCapture extends EventTarget {
     this.delimiter = '';
     this.lastRejectedLine = 0;
     this.lastError = '';
+    /** While true, parsed samples are counted in pausedSamples and not added to the session. */
+    this.paused = false;
+    this.pausedSamples = 0;
     /** The last batch with samples (a raw readout shows its values). @type {any} */
     this.lastBatch = null;
     /** @type {{reason: string, error?: unknown, samples: number, rejected: number} | null} */
@@ -242,7 +245,12 @@ export class StreamCapture extends EventTarget {
       this.session.setSourceFormat({ header: [...this.parser.header], delimiter: delim });
     }
     let added = 0;
-    if (batch.count > 0) {
+    if (batch.count > 0 && this.paused) {
+      // Paused (a full turn done, or the user's Pause): read, counted, not recorded.
+      this.pausedSamples += batch.count;
+      this.lastBatch = batch;
+      this.emit('paused', { samples: this.pausedSamples });
+    } else if (batch.count > 0) {
       try {
         added = this.session.addSamples({ x: batch.x, y: batch.y, t: batch.t, azimuthDeg: batch.azimuthDeg });
       } catch (e) {

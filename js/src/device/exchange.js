@@ -105,8 +105,20 @@ export async function sendCalibration(link, cal, options = {}) {
   const base = { encoding: 'magcal', sent: set.bytes, id: set.id, crc: set.crc };
   await link.write(set.bytes);
   const ack = await nextMessage(link.lines, timeoutMs);
-  if (!ack) return { ...base, ok: false, stage: 'sent', code: 'TIMEOUT', message: `no answer from the device within ${timeoutMs} ms (is it running a magcal receiver?)` };
-  if (!ack.ok) return { ...base, ok: false, stage: 'sent', code: 'BAD_REPLY', message: `the device's answer is unreadable: ${ack.error}` };
+  if (!ack || !ack.ok) {
+    const lost = ack ? `the device's answer is unreadable: ${ack.error}` : `no answer from the device within ${timeoutMs} ms (is it running a magcal receiver?)`;
+    const code = ack ? 'BAD_REPLY' : 'TIMEOUT';
+    if (options.readBack === false) return { ...base, ok: false, stage: 'sent', code, message: lost };
+    // The SET may have been stored with its ACK lost on the way back: the
+    // read-back tells, instead of reporting "not stored" for a stored one.
+    const held = await readCalibration(link, { timeoutMs });
+    if (held.ok && !held.empty) {
+      const rb = checkReadBack(held.reply, set);
+      if (rb.ok) return { ...base, ok: true, stage: 'readback', ackLost: true, readBack: rb, message: `stored on the device as ${set.id}: ${ack ? 'the acknowledgement was unreadable' : 'the acknowledgement was lost'}, and the read-back equals what was sent` };
+      return { ...base, ok: false, stage: 'sent', code, readBack: rb, message: `${lost}; the read-back shows the device holds ${held.id} (${held.crc}), not this calibration: not stored` };
+    }
+    return { ...base, ok: false, stage: 'sent', code, message: `${lost}; ${held.ok ? 'the read-back shows the device holds no calibration: not stored' : `the read-back failed too (${held.message}): whether it was stored is not known`}` };
+  }
   if (ack.verb === 'NAK') {
     const code = ack.fields[0] ?? '?';
     return { ...base, ok: false, stage: 'ack', code, message: `the device refused the calibration: NAK ${code}, ${NAK_CODES[/** @type {keyof typeof NAK_CODES} */ (code)] ?? 'a code this host does not know'}; nothing was stored` };
@@ -121,4 +133,29 @@ export async function sendCalibration(link, cal, options = {}) {
   const rb = checkReadBack(cal2, set);
   if (!rb.ok) return { ...base, ok: false, stage: 'readback', code: 'MISMATCH', readBack: rb, message: `the read-back differs from what was sent: ${rb.problems.join('; ')}` };
   return { ...base, ok: true, stage: 'readback', readBack: rb, message: `stored on the device as ${set.id} and read back equal (11 values within float precision)` };
+}
+
+/**
+ * Reads the calibration the device holds (GET), without changing it.
+ * @param {{write: (bytes: Uint8Array) => Promise<void>, lines: LineQueue}} link
+ * @param {{timeoutMs?: number}} [options]
+ * @returns {Promise<{ok: boolean, empty: boolean, id?: string, crc?: string, values?: number[], reply?: any, message: string}>}
+ *   ok: the device answered readably; empty: it holds none (NAK EMPTY); values: its 11 numbers (K, b, offset flag, offset, radius, ...), as sent
+ */
+export async function readCalibration(link, options = {}) {
+  if (!link || typeof link.write !== 'function' || !(link.lines instanceof LineQueue))
+    throw new MagcalError('INVALID_ARGUMENT', 'readCalibration needs a link {write(bytes), lines: LineQueue}');
+  const timeoutMs = options.timeoutMs ?? 2000;
+  await link.write(new TextEncoder().encode(encodeGet()));
+  const r = await nextMessage(link.lines, timeoutMs);
+  if (!r) return { ok: false, empty: false, message: `no answer to GET within ${timeoutMs} ms` };
+  if (!r.ok) return { ok: false, empty: false, message: `the answer to GET is unreadable: ${r.error}` };
+  if (r.verb === 'NAK') {
+    const code = r.fields[0] ?? '?';
+    if (code === 'EMPTY') return { ok: true, empty: true, message: 'the device holds no calibration' };
+    return { ok: false, empty: false, message: `the device refused GET: NAK ${code}, ${NAK_CODES[/** @type {keyof typeof NAK_CODES} */ (code)] ?? 'a code this host does not know'}` };
+  }
+  if (r.verb !== 'CAL') return { ok: false, empty: false, message: `unexpected answer to GET: ${r.line}` };
+  const [id, crc, ...rest] = r.fields;
+  return { ok: true, empty: false, id, crc, values: rest.map(Number), reply: r, message: `the device holds ${id} (${crc})` };
 }

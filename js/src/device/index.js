@@ -8,5 +8,5 @@ export {
   PROTOCOL_VERSION, MAX_LINE, ID_PATTERN, NAK_CODES, crc32, crc16, calibrationFields, calibrationId, frame,
   encodeSet, encodeGet, parseLine, checkReadBack, encodeMotionCal, decodeMotionCal,
 } from './protocol.js';
-export { LineQueue, sendCalibration } from './exchange.js';
+export { LineQueue, sendCalibration, readCalibration } from './exchange.js';
 export { calibrationHeaderFile } from './header.js';
