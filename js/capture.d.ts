@@ -150,12 +150,19 @@ export interface StreamCaptureEventMap {
   rejected: CustomEvent<{ lines: RejectedLine[]; rejected: number }>;
   error: CustomEvent<{ error: unknown }>;
   close: CustomEvent<CaptureResult>;
+  /** A header-less stream of 3 or more columns is held (confirmColumns): name its columns with useColumns(). */
+  columns: CustomEvent<{ delimiter: string; fields: number; bytes: number }>;
+  held: CustomEvent<{ bytes: number; dropped: number }>;
+  /** Samples read while paused (not recorded). */
+  paused: CustomEvent<{ samples: number }>;
 }
 
 export interface StreamCaptureOptions {
   parser?: StreamParserOptions;
   /** Drop bytes up to the first newline unless they are a header (a source opened mid-stream). */
   skipPartialFirstLine?: boolean;
+  /** Hold a header-less stream of 3 or more columns (nothing recorded) until useColumns(). */
+  confirmColumns?: boolean;
 }
 
 export declare class StreamCapture extends EventTarget {
@@ -167,6 +174,16 @@ export declare class StreamCapture extends EventTarget {
   done: Promise<CaptureResult>;
   push(chunk: Uint8Array | string): void;
   close(): Promise<CaptureResult>;
+  /** True while a header-less stream waits for its columns (confirmColumns). */
+  readonly holding: boolean;
+  readonly heldBytes: number;
+  /** Bytes dropped from the head of the held stream (held longer than 4 MiB). */
+  readonly heldDropped: number;
+  /** Parses the held bytes with these columns (0-based or names; -1 or absent = none) and goes on live; returns the samples added. */
+  useColumns(columns: { x: number | string; y: number | string; azimuth?: number | string; time?: number | string }): number;
+  /** While true, parsed samples are counted in pausedSamples and not added to the session. */
+  paused: boolean;
+  pausedSamples: number;
   /** close(), for `await using`. */
   [Symbol.asyncDispose](): Promise<void>;
   addEventListener<K extends keyof StreamCaptureEventMap>(type: K, listener: (ev: StreamCaptureEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;

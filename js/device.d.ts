@@ -60,8 +60,16 @@ export interface SendResult {
   code?: string;
   message: string;
   readBack?: { ok: boolean; problems: string[]; values: number[] };
+  /** The ACK was lost or unreadable, and the read-back showed the calibration stored. */
+  ackLost?: boolean;
   droppedRotationDeg?: number;
 }
+
+/** GET: the calibration the device holds, changing nothing. */
+export function readCalibration(
+  link: { write: (bytes: Uint8Array) => Promise<void>; lines: LineQueue },
+  options?: { timeoutMs?: number },
+): Promise<{ ok: boolean; empty: boolean; id?: string; crc?: string; values?: number[]; reply?: unknown; message: string }>;
 
 /** SET, ACK/NAK, GET and compare; lines other than magcal messages are skipped. */
 export function sendCalibration(
