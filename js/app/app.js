@@ -14,7 +14,8 @@ import { createSendDialog } from './device-send.js';
 import { $, state, prefs, blocked } from './page.js';
 import { showError } from './status.js';
 import { schedule } from './render.js';
-import { store, saveOnPagehide } from './saving.js';
+import { store, saveOnPagehide, startSaver, stopSaver, saveNow } from './saving.js';
+import { claimWriter, takeOver, showNotWriter } from './writer-lock.js';
 import { settleUndo, doUndo } from './undo.js';
 import { freshSession, useSession, newSession, redoAzimuth } from './sessions.js';
 import { exportSession, openSessionFile } from './session-files.js';
@@ -131,10 +132,28 @@ $('send-open').addEventListener('click', () => !blocked() && sender.open());
 wireShortcuts();
 saveOnPagehide();
 
-// 4. A session: a new one, and the stored capture offered until the user chooses.
-const found = findStored();
+// 4. A session: a new one, and the stored capture offered until the user
+// chooses, in the one tab that writes it (writer-lock.js).
+const OTHER_TAB = 'Another tab of this page is saving its session in this browser: this tab\'s samples are NOT saved here. Export them, or save this tab\'s session here instead (the other tab then stops saving).';
+// The session is attached first (the page renders it while the lock is
+// asked for); it is not saved before the answer (startSaver checks).
 useSession(freshSession());
-if (found) offerRestore(found);
+const writes = await claimWriter(() => {
+  stopSaver();
+  showNotWriter('Another tab took over saving in this browser: this tab\'s session is NOT saved any more. Export it, or take saving back.');
+});
+const found = writes ? findStored() : null;
+if (!writes) showNotWriter(OTHER_TAB);
+else if (found) offerRestore(found);
+else startSaver();
+$('save-takeover').addEventListener('click', async () => {
+  if (!(await takeOver())) return;
+  state.notWriter = false;
+  $('save-takeover').hidden = true;
+  delete $('save-status').dataset.writer;
+  startSaver();
+  saveNow();
+});
 document.body.dataset.ready = 'true';
 
 // 5. Offline from the next load on.

@@ -16,6 +16,8 @@ export const state = {
   session: /** @type {any} */ (null),
   /** True while the restore offer is open: nothing may capture or save. */
   restorePending: false,
+  /** True in a tab that does not hold the writer lock: it does not save (writer-lock.js). */
+  notWriter: false,
   /** The running serial capture and simulator, if any. */
   capture: /** @type {any} */ (null),
   simulator: /** @type {any} */ (null),

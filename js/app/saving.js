@@ -8,6 +8,7 @@ import { createSessionStore } from '../src/capture/index.js';
 import { state, yieldToPage } from './page.js';
 import { plural } from './text.js';
 import { saved } from './status.js';
+import { isWriter } from './writer-lock.js';
 
 export const store = createSessionStore();
 /** From this many samples the document is written in the worker. */
@@ -139,6 +140,8 @@ function save(sv, { sync = false } = {}) {
 /** Saves the page's session 300 ms after each change from now on. */
 export function startSaver() {
   stopSaver();
+  // A tab that does not hold the writer lock never saves (writer-lock.js).
+  if (!isWriter()) return;
   const sv = { session: state.session, timer: null, inFlight: null, again: false, seq: 0 };
   sv.onChange = () => {
     if (sv.timer === null) sv.timer = setTimeout(() => { sv.timer = null; save(sv); }, 300);

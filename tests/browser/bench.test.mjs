@@ -374,3 +374,40 @@ test('"Stop recording at a full turn" pauses the capture (samples counted, not r
     await context.close();
   }
 });
+
+test('two tabs: one writes the stored session, the other says so and saves nothing until it takes over (the first is then told)', { timeout: 120_000 }, async () => {
+  const { page: a, context, errors } = await env.open();
+  try {
+    await importFile(a, 'capture.csv', { path: here('../../examples/data/capture.csv') });
+    await a.waitForFunction(() => document.querySelector('#save-status').dataset.samples === '2880');
+    const storedA = await a.evaluate(() => localStorage.getItem('magcal.session'));
+    // A second tab of the same browser profile.
+    const b = await context.newPage();
+    b.on('pageerror', (e) => errors.push(`pageerror b: ${e.message}`));
+    await b.goto(a.url());
+    await b.waitForSelector('body[data-ready="true"]');
+    assert.equal(await b.isVisible('#restore'), false, 'no restore offer in the tab that does not write');
+    assert.match(await b.textContent('#save-status'), /^Another tab of this page is saving its session in this browser: this tab's samples are NOT saved here/);
+    assert.equal(await b.isVisible('#save-takeover'), true);
+    await b.screenshot({ path: `${OUT}58-second-tab.png` });
+    // Tab b captures: the stored session stays tab a's.
+    await importFile(b, 'rig-session.csv', { path: here('../../examples/data/rig-session.csv') });
+    await b.waitForTimeout(800);
+    assert.equal(await b.evaluate(() => localStorage.getItem('magcal.session')), storedA, 'tab b did not save over tab a');
+    // Tab a goes on saving its own.
+    await a.click('#coverage-body tr[data-az="45"] button.redo');
+    await a.waitForFunction(() => document.querySelector('#save-status').dataset.samples === '2520');
+    // Tab b takes over: it saves its session, tab a is told and stops.
+    await b.click('#save-takeover');
+    await b.waitForFunction(() => document.querySelector('#save-status').dataset.ok === 'true');
+    const nB = await b.evaluate(() => window.magcalApp.session.totalSamples);
+    assert.equal(await b.evaluate(() => JSON.parse(localStorage.getItem('magcal.session')).totalSamples), nB);
+    await a.waitForFunction(() => /^Another tab took over saving/.test(document.querySelector('#save-status').textContent));
+    await a.click('#coverage-body tr[data-az="90"] button.redo');
+    await a.waitForTimeout(800);
+    assert.equal(await a.evaluate(() => JSON.parse(localStorage.getItem('magcal.session')).totalSamples), nB, 'tab a no longer saves');
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
