@@ -18,7 +18,7 @@ import { store, saveOnPagehide, startSaver, stopSaver, saveNow } from './saving.
 import { claimWriter, takeOver, showNotWriter } from './writer-lock.js';
 import { settleUndo, doUndo } from './undo.js';
 import { freshSession, useSession, newSession, redoAzimuth } from './sessions.js';
-import { exportSession, openSessionFile } from './session-files.js';
+import { exportSession, openSessionFile, exportSamplesCsv } from './session-files.js';
 import { findStored, offerRestore } from './restore.js';
 import { openImport, remap, runImport, closeImportDialog, cancelImport } from './import-flow.js';
 import { cancelCalibration } from './calibrate.js';
@@ -105,6 +105,7 @@ $('turn-selection').addEventListener('change', (e) => {
 // Sessions: new, export, open, undo.
 $('new-session').addEventListener('click', () => !blocked() && newSession({ azimuthsDeg: state.session.azimuthsDeg }));
 $('export-session').addEventListener('click', exportSession);
+$('export-csv').addEventListener('click', () => exportSamplesCsv().catch(showError));
 $('save-export').addEventListener('click', exportSession);
 $('open-session').addEventListener('click', () => $('open-session-file').click());
 filePicker('open-session-file', openSessionFile);

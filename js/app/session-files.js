@@ -3,7 +3,7 @@
 // session reads one into a new session (with Undo).
 import { CaptureSession } from '../src/capture/index.js';
 import { download } from './report.js';
-import { $, state } from './page.js';
+import { $, state, yieldToPage } from './page.js';
 import { plural } from './text.js';
 import { setAction } from './status.js';
 import { toast } from './undo.js';
@@ -20,6 +20,34 @@ export async function exportSession() {
   } catch (e) {
     setAction(`The session could not be exported: ${e.message}`, 'error');
   }
+}
+
+/**
+ * The samples as CSV (azimuth_deg,x,y,t, every sample, numbers written so
+ * they read back to the same double): what the native CLI reads too. The
+ * magcal.session document is one JSON line longer than the parsers' line
+ * limit (4096 bytes, a core rule kept), which only the Node CLI reads.
+ * Built an azimuth slice at a time so a large session does not block the page.
+ */
+export async function exportSamplesCsv() {
+  const session = state.session;
+  const stamp = new Date().toISOString().replace(/[:]/g, '-').replace(/\..*/, '');
+  const parts = [`# magcal page export ${new Date().toISOString()}: ${session.totalSamples} samples at ${session.azimuthsDeg.length} azimuths` +
+    `${session.options.turnSelection === 'one' ? '; the page calibrates from one turn per azimuth, this file holds all of them' : ''}\nazimuth_deg,x,y,t\n`];
+  const SLICE = 20000;
+  for (const a of session.azimuthsDeg) {
+    const s = session.set(a);
+    const x = s.x.view(), y = s.y.view(), t = s.t.view();
+    for (let i = 0; i < s.count; i += SLICE) {
+      const end = Math.min(s.count, i + SLICE);
+      const rows = new Array(end - i);
+      for (let j = i; j < end; j++) rows[j - i] = `${a},${x[j]},${y[j]},${t[j]}`;
+      parts.push(`${rows.join('\n')}\n`);
+      await yieldToPage();
+    }
+  }
+  download(`magcal-samples-${stamp}.csv`, new Blob(parts, { type: 'text/csv' }), 'text/csv');
+  toast(`Samples exported: ${plural(session.totalSamples, 'sample')} as CSV (azimuth_deg,x,y,t), read by magcal calibrate (native and Node).`);
 }
 
 export async function openSessionFile(file) {

@@ -411,3 +411,43 @@ test('two tabs: one writes the stored session, the other says so and saves nothi
     await context.close();
   }
 });
+
+test('exported samples (CSV) are read by the native and the Node CLI with the page\'s K and b; the session JSON only by the Node CLI', { timeout: 120_000 }, async () => {
+  const { page, context, errors } = await calibratedPage();
+  try {
+    const K = JSON.parse(await page.getAttribute('#cal-values', 'data-k'));
+    const b = JSON.parse(await page.getAttribute('#cal-values', 'data-b'));
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
+    const csvPath = join(tmpdir(), `magcal-bench-export-${process.pid}.csv`);
+    await dl.saveAs(csvPath);
+    const [dj] = await Promise.all([page.waitForEvent('download'), page.click('#export-session')]);
+    const jsonPath = join(tmpdir(), `magcal-bench-export-${process.pid}.json`);
+    await dj.saveAs(jsonPath);
+    const rel = (a, w) => Math.abs(a - w) / Math.max(Math.abs(w), 1e-300);
+    const node = JSON.parse(execFileSync(process.execPath, [here('../../js/bin/magcal.js'), 'calibrate', csvPath, '--json'], { encoding: 'utf8' }));
+    const runs = [['Node CLI', node]];
+    if (existsSync(CLI)) {
+      runs.push(['native CLI', JSON.parse(execFileSync(CLI, ['calibrate', csvPath, '--json'], { encoding: 'utf8' }))]);
+      // The session document is one line of JSON: the native parser's 4096-byte line limit refuses it (a core rule, kept).
+      let failed = null;
+      try { execFileSync(CLI, ['calibrate', jsonPath, '--json'], { encoding: 'utf8', stdio: 'pipe' }); } catch (e) { failed = String(e.stderr); }
+      assert.match(failed ?? '', /longer than|LINE_TOO_LONG|line/i, 'the native CLI does not read the session JSON');
+    } else console.log(`# ${CLI} not built: the native CLI part is skipped`);
+    for (const [who, doc] of runs) {
+      assert.equal(doc.report.azimuths.reduce((n, a) => n + a.samples, 0), 2880, who);
+      for (let i = 0; i < 2; i++) {
+        assert.ok(rel(doc.b[i], b[i]) <= 1e-9, `${who}: b[${i}] ${doc.b[i]} vs the page's ${b[i]}`);
+        for (let j = 0; j < 2; j++) assert.ok(rel(doc.K[i][j], K[i][j]) <= 1e-9, `${who}: K[${i}][${j}] ${doc.K[i][j]} vs ${K[i][j]}`);
+      }
+    }
+    // The Node CLI reads the session document too.
+    const fromJson = JSON.parse(execFileSync(process.execPath, [here('../../js/bin/magcal.js'), 'calibrate', jsonPath, '--json'], { encoding: 'utf8' }));
+    assert.ok(rel(fromJson.b[0], b[0]) <= 1e-9);
+    console.log(`# exported CSV: ${runs.map(([w]) => w).join(' and ')} give the page's K and b (1e-9 relative)`);
+    await rm(csvPath, { force: true });
+    await rm(jsonPath, { force: true });
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
