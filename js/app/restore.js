@@ -8,12 +8,27 @@ import { setAction } from './status.js';
 import { schedule } from './render.js';
 import { store, startSaver } from './saving.js';
 import { useSession } from './sessions.js';
+import { CaptureSession } from '../src/capture/index.js';
+import { idbGet, isMarker } from './idb.js';
 
 /** A summary of the stored capture, or null; call before the first session is attached. */
 export function findStored() {
   const found = store.peek();
   state.restorePending = !!found;
   return found;
+}
+
+/** The stored document's text: in localStorage, or in IndexedDB behind its marker. */
+async function storedText() {
+  const text = localStorage.getItem(store.key);
+  if (!isMarker(text)) return text;
+  const big = await idbGet();
+  if (typeof big !== 'string') throw new Error('the saved capture is missing from IndexedDB');
+  return big;
+}
+
+async function loadStored() {
+  return CaptureSession.fromJSON(state.magcal, await storedText());
 }
 
 export function offerRestore(found) {
@@ -27,9 +42,9 @@ export function offerRestore(found) {
     document.body.dataset.restore = why;
     schedule();
   };
-  $('restore-yes').onclick = () => {
+  $('restore-yes').onclick = async () => {
     try {
-      useSession(store.load(state.magcal));
+      useSession(await loadStored());
       done('restored');
       setAction(`Restored ${plural(state.session.totalSamples, 'sample')}; continue at ${state.session.currentAzimuthDeg}°.`, 'ok', 'azimuth');
     } catch (e) {
@@ -44,8 +59,8 @@ export function offerRestore(found) {
     setAction('The saved capture was discarded.', 'ok');
     $('connect').focus();
   };
-  $('restore-both').onclick = () => {
-    const text = localStorage.getItem(store.key);
+  $('restore-both').onclick = async () => {
+    const text = await storedText().catch(() => null);
     if (text) download(`magcal-session-saved-${String(found.savedAt).replace(/[:.]/g, '-')}.json`, text, 'application/json');
     done('kept-both');
     setAction('The saved capture was downloaded as a magcal.session file (open it later with Open session…); this is a new session.', 'ok');

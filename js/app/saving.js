@@ -1,4 +1,5 @@
-// The session kept in this browser (localStorage) so a reload loses
+// The session kept in this browser (localStorage, or IndexedDB for one
+// larger than localStorage holds, with a summary in localStorage) so a reload loses
 // nothing: saved 300 ms after each change, never during the restore offer
 // or while an import adds samples, and flushed on pagehide. A session of
 // 5,000 samples or more is serialised in a worker (session-worker.js): on
@@ -40,7 +41,7 @@ function sessionWorker() {
     const w = waiting.get(e.data.id);
     waiting.delete(e.data.id);
     if (e.data.error) w?.reject(new Error(e.data.error));
-    else w?.resolve(e.data.blob ?? e.data.text);
+    else w?.resolve(e.data.blob ?? e.data.idb ?? e.data.text);
   };
   worker.onerror = (e) => {
     for (const w of waiting.values()) w.reject(new Error(`session worker failed: ${e.message ?? e}`));
@@ -56,7 +57,7 @@ function sessionWorker() {
  * `blob`, a Blob of it (for a download).
  * @returns {Promise<string | Blob>}
  */
-export async function sessionText(s, { blob = false } = {}) {
+export async function sessionText(s, { blob = false, idb = false } = {}) {
   const here = () => (blob ? new Blob([JSON.stringify(s)], { type: 'application/json' }) : JSON.stringify(s));
   if (s.totalSamples < WORKER_FROM) return here();
   let w;
@@ -82,7 +83,7 @@ export async function sessionText(s, { blob = false } = {}) {
   const id = nextId++;
   return new Promise((resolve, reject) => {
     waiting.set(id, { resolve, reject });
-    w.postMessage({ id, meta, sets, blob }, sets.flatMap((c) => [c.x.buffer, c.y.buffer, c.t.buffer]));
+    w.postMessage({ id, meta, sets, blob, idb }, sets.flatMap((c) => [c.x.buffer, c.y.buffer, c.t.buffer]));
   });
 }
 
@@ -105,28 +106,43 @@ function storeText(s, text) {
   return { ok: true, chars: text.length, samples, savedAt: new Date().toISOString() };
 }
 
+/** The summary of a session kept in IndexedDB, in localStorage where the restore offer looks. */
+function storeMarker(s, r) {
+  try {
+    localStorage.setItem(store.key, r.marker);
+  } catch (e) {
+    return { ok: false, reason: 'quota', chars: r.chars, samples: s.totalSamples,
+      message: `browser storage is full (${e.name || 'error'}): the session (${s.totalSamples} samples) is NOT saved, export it` };
+  }
+  return { ok: true, chars: r.chars, samples: s.totalSamples, savedAt: new Date().toISOString(), where: 'IndexedDB' };
+}
+
 // ---- Saving after changes -----------------------------------------------------
 
 /** One save of `s` now: here for a small session (or `sync`), else in the worker, one at a time. */
 function save(sv, { sync = false } = {}) {
   const s = sv.session;
-  const refused = tooLarge(s);
+  const big = tooLarge(s);
+  // Larger than localStorage: IndexedDB, written by the worker (idb.js).
+  const useIdb = !!big && typeof indexedDB !== 'undefined';
+  // On pagehide an IndexedDB write would not finish: the last one stands.
+  if (useIdb && sync) return;
   // Each save has a number: a document from the worker is written only if
   // no later save (one on pagehide, here and now) was made meanwhile.
-  if (refused || sync || s.totalSamples < WORKER_FROM) {
+  if ((big && !useIdb) || sync || s.totalSamples < WORKER_FROM) {
     sv.seq++;
-    return saved(refused ?? store.save(s));
+    return saved(big && !useIdb ? big : store.save(s));
   }
   if (sv.inFlight) {
     sv.again = true;
     return;
   }
   const seq = ++sv.seq;
-  sv.inFlight = sessionText(s).then((text) => {
+  sv.inFlight = sessionText(s, { idb: useIdb }).then((text) => {
     // Not written once the page has moved on (another session, the restore offer, a later save).
-    if (saver === sv && !state.restorePending && sv.seq === seq) saved(storeText(s, text));
+    if (saver === sv && !state.restorePending && sv.seq === seq) saved(typeof text === 'string' ? storeText(s, text) : storeMarker(s, text));
   }, (e) => {
-    if (saver === sv) saved(store.save(s));
+    if (saver === sv) saved(useIdb ? { ok: false, reason: 'quota', chars: 0, samples: s.totalSamples, message: `the session (${s.totalSamples} samples) could not be saved in IndexedDB (${e.message}): it is NOT saved, export it` } : store.save(s));
     console.warn(`magcal: the session worker failed (${e.message}); saved on the page`);
   }).finally(() => {
     sv.inFlight = null;

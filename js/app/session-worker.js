@@ -5,8 +5,9 @@
 // package's own (sessionToJSON), so it is the text JSON.stringify(session)
 // gives on the page.
 import { sessionToJSON } from '../src/capture/serialise.js';
+import { idbPut, markerOf } from './idb.js';
 
-self.onmessage = (e) => {
+self.onmessage = async (e) => {
   const { id, meta, sets } = e.data;
   try {
     const view = (a) => ({ view: () => a });
@@ -14,7 +15,15 @@ self.onmessage = (e) => {
       ...meta,
       sets: new Map(sets.map((s) => [s.azimuthDeg, { count: s.x.length, selection: s.selection, x: view(s.x), y: view(s.y), t: view(s.t) }])),
     };
-    const text = JSON.stringify(sessionToJSON(session));
+    const doc = sessionToJSON(session);
+    const text = JSON.stringify(doc);
+    // Larger than localStorage holds: the document goes to IndexedDB from
+    // here, the page keeps only a summary (the marker) in localStorage.
+    if (e.data.idb) {
+      await idbPut(text);
+      self.postMessage({ id, idb: { marker: markerOf(doc, text.length), chars: text.length } });
+      return;
+    }
     // A file to download comes back as a Blob (passed by reference): the
     // text of 800,000 samples (25 M characters) copied to the page and
     // encoded there was a task of about 1.8 s.

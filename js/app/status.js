@@ -40,7 +40,7 @@ export function saved(r) {
   el.dataset.ok = String(r.ok);
   el.className = r.ok ? 'status status-ok' : 'status status-error';
   el.textContent = r.ok
-    ? `Session saved in this browser: ${plural(r.samples, 'sample')} (${(r.chars / 1024).toFixed(0)} KiB) at ${new Date(r.savedAt).toLocaleTimeString()}.`
+    ? `Session saved in this browser: ${plural(r.samples, 'sample')} (${(r.chars / 1024).toFixed(0)} KiB${r.where ? `, ${r.where}` : ''}) at ${new Date(r.savedAt).toLocaleTimeString()}.`
     : `${r.message[0].toUpperCase()}${r.message.slice(1)}.`;
   $('save-export').hidden = r.ok;
 }

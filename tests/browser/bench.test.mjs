@@ -8,7 +8,7 @@ import { execFileSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { writeFile, stat, rm } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
-import { join } from 'node:path';
+import { join, basename } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { launch, OUT, here, sessionInfo, samplesAt, importFile } from './helpers.mjs';
 
@@ -449,5 +449,32 @@ test('exported samples (CSV) are read by the native and the Node CLI with the pa
     assert.deepEqual(errors, []);
   } finally {
     await context.close();
+  }
+});
+
+test('a session larger than localStorage holds (200,000 samples) is saved in IndexedDB and restores bit for bit', { timeout: 180_000 }, async () => {
+  const big = m.simulate({ seed: 4, samplesPerTurn: 25_000, turnsPerAzimuth: 1 });
+  const path = join(tmpdir(), `magcal-bench-200k-${process.pid}.csv`);
+  await writeFile(path, `azimuth_deg,x,y\n${big.sets.map((s) => Array.from(s.x, (x, i) => `${s.azimuthDeg},${x},${s.y[i]}`).join('\n')).join('\n')}\n`);
+  const { page, context, errors } = await env.open();
+  try {
+    await importFile(page, basename(path), { path });
+    await page.waitForFunction(() => document.querySelector('#save-status').dataset.samples === '200000', null, { timeout: 60_000 });
+    const saveLine = await page.textContent('#save-status');
+    assert.match(saveLine, /^Session saved in this browser: 200,000 samples \(\d+ KiB, IndexedDB\)/, saveLine);
+    const kib = Number(saveLine.match(/\((\d+) KiB/)[1]);
+    assert.ok(kib * 1024 > 4_500_000, `${kib} KiB: more than localStorage's budget`);
+    const before = await sessionInfo(page);
+    await page.reload();
+    await page.waitForSelector('#restore', { state: 'visible' });
+    assert.match(await page.textContent('#restore-text'), /holds 200000 samples at 8 azimuths/);
+    await page.click('#restore-yes');
+    await page.waitForFunction(() => document.body.dataset.restore === 'restored', null, { timeout: 60_000 });
+    assert.deepEqual(await sessionInfo(page), before, 'restored bit for bit (count and checksum)');
+    console.log(`# 200,000 samples saved in IndexedDB (${kib} KiB) and restored`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+    await rm(path, { force: true });
   }
 });
