@@ -21,7 +21,7 @@ import { freshSession, useSession, newSession, redoAzimuth } from './sessions.js
 import { exportSession, openSessionFile, exportSamplesCsv } from './session-files.js';
 import { findStored, offerRestore } from './restore.js';
 import { openImport, remap, runImport, closeImportDialog, cancelImport } from './import-flow.js';
-import { cancelCalibration } from './calibrate.js';
+import { cancelCalibration, doCalibrate } from './calibrate.js';
 import { doConnect, disconnect, toggleSimulate, takePort, givePort, useLiveCheck, togglePause } from './capture-control.js';
 import { actions, wireShortcuts } from './shortcuts.js';
 import { wireFigures } from './figure-controls.js';
@@ -90,6 +90,7 @@ $('previous').addEventListener('click', actions.previous);
 $('redo-current').addEventListener('click', actions.redo);
 $('calibrate').addEventListener('click', actions.calibrate);
 $('calibrate-stop').addEventListener('click', cancelCalibration);
+$('calibrate-subset').addEventListener('click', () => doCalibrate({ subset: true }));
 $('azimuth-form').addEventListener('submit', (e) => {
   e.preventDefault();
   try {

@@ -23,12 +23,20 @@ function startWorker() {
   return c.api;
 }
 
-export async function doCalibrate() {
+/**
+ * Calibrates from every azimuth, or with `subset` from those with a complete
+ * turn only (a heading the rig cannot reach need not block the rest; the
+ * report and the status name what was left out).
+ */
+export async function doCalibrate({ subset = false } = {}) {
   if (blocked() || state.calibrating || state.importJob) return;
   // What selectedSets() does, one azimuth per task (copies of 100,000
   // samples each are a few ms apiece; all at once they were one long task).
   const s = state.session;
-  if (s.missingAzimuths().length) {
+  const missing = subset ? s.missingAzimuths() : [];
+  const use = s.azimuthsDeg.filter((a) => !missing.includes(a));
+  if (subset && use.length < 2) return setAction('Calibrating from a subset needs at least two azimuths with a complete turn.', 'error');
+  if (!subset && s.missingAzimuths().length) {
     try {
       s.selectedSets();
     } catch (e) {
@@ -38,7 +46,7 @@ export async function doCalibrate() {
   state.calibrating = { cancel: () => {} };
   const rev = s.revision;
   const sets = [];
-  for (const a of s.azimuthsDeg) {
+  for (const a of use) {
     sets.push({ azimuthDeg: a, ...s.sets.get(a).selected() });
     await yieldToPage();
   }
@@ -67,7 +75,8 @@ export async function doCalibrate() {
     s.changed('calibrated');
     s.calibrationRevision = current ? s.revision : rev;
     s.emit('calibrated', { calibration: cal });
-    setAction(`Calibrated from ${plural(n, 'sample')} at ${plural(s.azimuthsDeg.length, 'azimuth')}.`, 'ok', 'calibration');
+    setAction(missing.length ? `Calibrated from ${plural(n, 'sample')} at ${use.length} of ${plural(s.azimuthsDeg.length, 'azimuth')}, without ${missing.map((a) => `${a}°`).join(', ')} (no complete turn there).`
+      : `Calibrated from ${plural(n, 'sample')} at ${plural(s.azimuthsDeg.length, 'azimuth')}.`, missing.length ? 'warn' : 'ok', 'calibration');
     $('report').scrollIntoView({ block: 'nearest' });
   } catch (e) {
     if (e.cancelled) {

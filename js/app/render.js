@@ -50,6 +50,11 @@ function render() {
   });
   const missing = session.missingAzimuths();
   $('calibrate').disabled = !!state.calibrating || !!state.importJob;
+  // A heading that cannot be reached need not block the others.
+  const complete = session.azimuthsDeg.length - missing.length;
+  $('calibrate-subset').hidden = missing.length === 0 || complete < 2;
+  $('calibrate-subset').disabled = $('calibrate').disabled;
+  if (missing.length && complete >= 2) $('calibrate-subset').textContent = `Calibrate without ${missing.length > 3 ? `${missing.length} azimuths` : missing.map((a) => `${a}°`).join(', ')} (${complete} of ${session.azimuthsDeg.length})`;
   $('missing').textContent = missing.length ? `Still needed: a full turn at ${missing.map((a) => `${a}°`).join(', ')}.` : 'Every azimuth has a complete turn: press C to calibrate.';
   $('total').textContent = plural(session.totalSamples, 'sample');
   renderCalibration(session);

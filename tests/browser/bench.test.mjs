@@ -6,7 +6,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
-import { writeFile, stat, rm } from 'node:fs/promises';
+import { readFile, writeFile, stat, rm } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { join, basename } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -476,5 +476,32 @@ test('a session larger than localStorage holds (200,000 samples) is saved in Ind
   } finally {
     await context.close();
     await rm(path, { force: true });
+  }
+});
+
+test('an unreachable heading does not block Calibrate: calibrate from the complete azimuths, the rest named', { timeout: 120_000 }, async () => {
+  const { page, context, errors } = await env.open();
+  try {
+    // The bundled capture without 270°.
+    const text = (await readFile(here('../../examples/data/capture.csv'), 'utf8')).split('\n').filter((l) => !l.startsWith('270,')).join('\n');
+    await importFile(page, 'capture-no-270.csv', text);
+    await page.keyboard.press('c');
+    await page.waitForFunction(() => /no complete turn yet at azimuth 270°/.test(document.querySelector('#action-status').textContent));
+    assert.equal(await page.textContent('#calibrate-subset'), 'Calibrate without 270° (7 of 8)');
+    await page.click('#calibrate-subset');
+    await page.waitForSelector('#cal-values', { timeout: 30_000 });
+    await page.waitForFunction(() => /^Calibrated from/.test(document.querySelector('#action-status').textContent));
+    assert.match(await page.textContent('#action-status'), /^Calibrated from 2520 samples at 7 of 8 azimuths, without 270° \(no complete turn there\)\.$/);
+    assert.equal(await page.locator('table.azimuth-report tbody tr').count(), 7);
+    // The same numbers as calibrate() on those 7 sets.
+    const rows = text.split('\n').slice(1).filter(Boolean).map((l) => l.split(',').map(Number));
+    const by = new Map();
+    for (const [a, x, y] of rows) { if (!by.has(a)) by.set(a, { azimuthDeg: a, x: [], y: [] }); by.get(a).x.push(x); by.get(a).y.push(y); }
+    const want = m.calibrate([...by.values()].map((s) => ({ azimuthDeg: s.azimuthDeg, x: Float64Array.from(s.x), y: Float64Array.from(s.y) })));
+    const b = JSON.parse(await page.getAttribute('#cal-values', 'data-b'));
+    for (let i = 0; i < 2; i++) assert.ok(Math.abs(b[i] - want.b[i]) <= 1e-9 * Math.abs(want.b[i]), `b[${i}] ${b[i]} vs ${want.b[i]}`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
   }
 });
