@@ -114,6 +114,10 @@ $('undo').addEventListener('click', () => {
   doUndo();
   $('new-session').focus();
 });
+$('undo-last').addEventListener('click', () => {
+  doUndo();
+  if ($('undo-last').hidden) $('new-session').focus();
+});
 $('toast-close').addEventListener('click', settleUndo);
 
 // Figures: the legend highlights an azimuth; zoom, PNG.

@@ -66,11 +66,20 @@ export function redoAzimuth(az) {
   if (old.x.length === 0) return;
   offerUndo(`Azimuth ${az}°: ${plural(old.x.length, 'sample')} discarded to capture it again.`, () => {
     if (s !== state.session) return;
+    // Samples captured there since the Redo are set aside, not lost: one more Undo step.
+    const since = s.samples(az);
     s.discard(az);
     s.addSamples({ x: old.x, y: old.y, t: old.t, azimuthDeg: new Float64Array(old.x.length).fill(az) });
     if (selection !== 'all') s.selectTurns(az, selection);
     s.flushCoverage();
     setAction(`Undone: the ${plural(old.x.length, 'sample')} at ${az}° are back.`, 'ok', 'azimuth');
+    if (since.x.length) offerUndo(`Azimuth ${az}°: the ${plural(since.x.length, 'sample')} captured after the Redo were set aside.`, () => {
+      if (s !== state.session) return;
+      s.discard(az);
+      s.addSamples({ x: since.x, y: since.y, t: since.t, azimuthDeg: new Float64Array(since.x.length).fill(az) });
+      s.flushCoverage();
+      setAction(`Undone: the ${plural(since.x.length, 'sample')} captured at ${az}° after the Redo are back.`, 'ok', 'azimuth');
+    });
   });
 }
 

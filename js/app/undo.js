@@ -1,16 +1,30 @@
-// The toast under the page: a message for 8 s, or with an Undo button for
-// 30 s. Only the latest action can be undone; an older one is committed
-// (its `commit` runs) when a new one is offered or the time runs out.
+// Undo: the last UNDO_DEPTH actions (Redo, New session, Open, an import
+// into a new session) can be undone, latest first. The toast under the page
+// shows the latest with its Undo button for 30 s (a plain message for 8 s);
+// after that the Capture section's "Undo: …" button still reaches every
+// step. An action that falls off the stack is committed (its `commit` runs,
+// e.g. a replaced session's wasm memory is freed).
 import { $ } from './page.js';
 
-let undoable = null;
+export const UNDO_DEPTH = 10;
+/** @type {{text: string, undo: () => void, commit: () => void}[]} */
+const stack = [];
 let toastTimer = null;
 
-/** Shows `text` with an Undo button for 30 s; `commit` runs when it can no longer be undone. */
+function showStack() {
+  const top = stack.at(-1);
+  const b = $('undo-last');
+  b.hidden = !top;
+  if (top) b.textContent = `Undo: ${top.text.length > 60 ? `${top.text.slice(0, 57)}…` : top.text}${stack.length > 1 ? ` (${stack.length} steps)` : ''}`;
+  b.dataset.depth = String(stack.length);
+}
+
+/** Shows `text` with an Undo button for 30 s; `commit` runs when the action can no longer be undone. */
 export function offerUndo(text, undo, commit = () => {}) {
-  settleUndo();
-  undoable = { undo, commit };
+  stack.push({ text, undo, commit });
+  while (stack.length > UNDO_DEPTH) stack.shift().commit();
   toast(text, true);
+  showStack();
 }
 
 export function toast(text, withUndo = false) {
@@ -19,22 +33,23 @@ export function toast(text, withUndo = false) {
   $('undo').hidden = !withUndo;
   $('toast-close').hidden = false;
   $('toast').classList.add('show');
+  document.body.classList.add('toast-open');
   toastTimer = setTimeout(settleUndo, withUndo ? 30000 : 8000);
 }
 
-/** Closes the toast; what could be undone stays done. */
+/** Closes the toast; the actions stay undoable from the Capture section. */
 export function settleUndo() {
   clearTimeout(toastTimer);
-  if (undoable) undoable.commit();
-  undoable = null;
   $('toast').classList.remove('show');
+  document.body.classList.remove('toast-open');
   $('toast-text').textContent = '';
   $('undo').hidden = $('toast-close').hidden = true;
 }
 
+/** Undoes the latest action; the one before becomes the latest. */
 export function doUndo() {
-  const u = undoable;
-  undoable = null;
+  const u = stack.pop();
   settleUndo();
+  showStack();
   if (u) u.undo();
 }

@@ -505,3 +505,46 @@ test('an unreachable heading does not block Calibrate: calibrate from the comple
     await context.close();
   }
 });
+
+test('undo is deeper than one step (three Redos and a New session undone in turn), and the toast reads on a 390 px phone', { timeout: 120_000 }, async () => {
+  const { page, context, errors } = await env.open({ width: 390, height: 844 });
+  try {
+    await importFile(page, 'capture.csv', { path: here('../../examples/data/capture.csv') });
+    const before = await sessionInfo(page);
+    for (const a of [0, 45, 90]) await page.click(`#coverage-body tr[data-az="${a}"] button.redo`);
+    await page.click('#new-session');
+    await page.waitForFunction(() => window.magcalApp.session.totalSamples === 0);
+    // The toast: one wide box, a few lines, not one letter per line.
+    const box = await page.evaluate(() => {
+      const t = document.getElementById('toast-text');
+      const r = t.getBoundingClientRect();
+      return { width: r.width, lines: Math.round(r.height / parseFloat(getComputedStyle(t).lineHeight)), toast: document.getElementById('toast').getBoundingClientRect().width };
+    });
+    assert.ok(box.toast >= 340 && box.lines <= 4, `toast ${Math.round(box.toast)} px wide, its text ${box.lines} lines (${Math.round(box.width)} px)`);
+    await page.screenshot({ path: `${OUT}59-undo-toast-390.png` });
+    assert.equal(await page.getAttribute('#undo-last', 'data-depth'), '4');
+    await page.click('#undo');
+    assert.equal((await sessionInfo(page)).total, 2880 - 3 * 360);
+    // The toast is gone; the Capture section's button reaches the earlier steps.
+    for (let k = 0; k < 3; k++) await page.click('#undo-last');
+    const after = await sessionInfo(page);
+    assert.deepEqual([after.total, after.sum, after.azimuths], [before.total, before.sum, before.azimuths], 'every step undone: the capture as imported (the current azimuth is the last redone one)');
+    assert.equal(await page.isVisible('#undo-last'), false);
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
+
+test('1366 px: Redo stays on one line in every coverage row', async () => {
+  const { page, context } = await env.open({ width: 1366, height: 900 });
+  try {
+    await importFile(page, 'capture.csv', { path: here('../../examples/data/capture.csv') });
+    const heights = await page.$$eval('#coverage-body button.redo', (bs) => bs.map((b) => Math.round(b.getBoundingClientRect().height / parseFloat(getComputedStyle(b).lineHeight))));
+    assert.deepEqual(heights, Array(8).fill(heights[0]));
+    const lines = await page.$$eval('#coverage-body button.redo', (bs) => bs.map((b) => b.getClientRects().length && b.scrollHeight <= parseFloat(getComputedStyle(b).lineHeight) * 1.6 + parseFloat(getComputedStyle(b).paddingTop) * 2 + 2));
+    assert.deepEqual(lines, Array(8).fill(true), 'Redo wraps');
+  } finally {
+    await context.close();
+  }
+});
