@@ -83,6 +83,8 @@ export async function takePort() {
   if (state.capture && !state.capture.closed) {
     resumeMode = 'capture';
     const port = state.capture.port;
+    // Its close is a loan, not the end of the port: the status says so (sources.js).
+    state.capture.lent = true;
     await state.capture.close();
     $('disconnect').disabled = true;
     return port;

@@ -34,5 +34,5 @@ export const idbDelete = () => run('readwrite', (s) => s.delete(IDB_KEY));
  * restore offer shows (the same fields as the document's), and where the
  * document is.
  */
-export const markerOf = (doc, chars) => JSON.stringify({ schema: 'magcal.session.marker', in: 'indexeddb', savedAt: doc.savedAt, totalSamples: doc.totalSamples, azimuths: doc.azimuths.map((a) => ({ azimuthDeg: a.azimuthDeg })), chars });
+export const markerOf = (doc, chars) => JSON.stringify({ schema: 'magcal.session.marker', in: 'indexeddb', savedAt: doc.savedAt, totalSamples: doc.totalSamples, azimuths: doc.azimuths.map((a) => ({ azimuthDeg: a.azimuthDeg, count: a.count })), chars });
 export const isMarker = (text) => typeof text === 'string' && text.startsWith('{"schema":"magcal.session.marker"');

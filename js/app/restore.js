@@ -34,7 +34,9 @@ async function loadStored() {
 export function offerRestore(found) {
   state.restorePending = true;
   const dlg = $('restore');
-  $('restore-text').textContent = `A capture saved at ${new Date(found.savedAt).toLocaleString()} holds ${found.totalSamples} samples at ${found.azimuths} azimuths.`;
+  const w = found.withSamples ?? [];
+  const where = w.length === found.azimuths ? `${found.azimuths} azimuths` : `${w.length} of ${found.azimuths} azimuths${w.length ? ` (${w.map((a) => `${a}°`).join(', ')})` : ''}`;
+  $('restore-text').textContent = `A capture saved at ${new Date(found.savedAt).toLocaleString()} holds ${found.totalSamples} samples at ${where}.`;
   const done = (why) => {
     state.restorePending = false;
     dlg.close();

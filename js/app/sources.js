@@ -48,6 +48,7 @@ export async function connectSerial(session, form, report, given = null) {
     const d = e.detail;
     if (d.reason === 'error')
       report('error', `The serial port was lost (${d.error?.message ?? d.error}). All ${session.totalSamples} samples are kept: connect again to continue.`, 'disconnected');
+    else if (capture.lent) report('info', `The port is lent to the live check or Send to device: not recording meanwhile (${d.samples} sample${d.samples === 1 ? '' : 's'} recorded from it so far); recording resumes when it is given back.`, 'lent');
     else if (d.heldBytes) report('warn', `Port closed before its columns were confirmed: ${Math.round(d.heldBytes / 1024)} KiB of lines were not recorded; ${d.samples} sample${d.samples === 1 ? '' : 's'} read from it.`, 'closed');
     else report('info', `Port closed; ${d.samples} sample${d.samples === 1 ? '' : 's'} read from it.`, 'closed');
   });

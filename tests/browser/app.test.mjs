@@ -53,7 +53,7 @@ test('restore race: keys pressed before choosing do not replace the stored captu
     await page.reload();
     await page.waitForSelector('body[data-ready="true"]');
     await page.waitForSelector('#restore', { state: 'visible' });
-    assert.match(await page.textContent('#restore-text'), new RegExp(`holds ${stored.total} samples at 8 azimuths`));
+    assert.match(await page.textContent('#restore-text'), new RegExp(`holds ${stored.total} samples at 3 of 8 azimuths \\(0°, 45°, 90°\\)\\.$`));
     // The person presses S (simulate), then N and 1, instead of choosing.
     for (const k of ['s', 'n', '1']) await page.keyboard.press(k);
     await page.waitForTimeout(900);

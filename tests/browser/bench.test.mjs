@@ -548,3 +548,19 @@ test('1366 px: Redo stays on one line in every coverage row', async () => {
     await context.close();
   }
 });
+
+test('the live check borrowing the port is not reported as "Port closed"', { timeout: 120_000 }, async () => {
+  const { page, context, errors } = await calibratedPage();
+  try {
+    await connect(page);
+    await push(page, `t,x,y\n${tLines(0, 0, 20)}`, 16);
+    await page.waitForFunction(() => document.querySelector('#raw-readout').dataset.rate !== undefined && /20 samples recorded/.test(document.querySelector('#readout-values').textContent));
+    await page.click('#live-start');
+    await page.waitForFunction(() => document.querySelector('#source-status').dataset.state === 'lent', null, { timeout: 10_000 });
+    assert.match(await page.textContent('#source-status'), /^The port is lent to the live check or Send to device: not recording meanwhile \(20 samples recorded from it so far\)/);
+    assert.doesNotMatch(await page.textContent('#source-status'), /Port closed/);
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});

@@ -154,7 +154,7 @@ test('browser: capture 8 azimuths over (mock) Web Serial, disconnect, reload, ca
     await page.reload();
     await page.waitForSelector('body[data-ready="true"]');
     await page.waitForSelector('#restore', { state: 'visible' });
-    assert.match(await page.textContent('#restore-text'), new RegExp(`holds ${total} samples at 8 azimuths`));
+    assert.match(await page.textContent('#restore-text'), new RegExp(`holds ${total} samples at 6 of 8 azimuths \\(0°, 45°, 90°, 135°, 180°, 225°\\)\\.$`));
     await page.screenshot({ path: `${OUT}02-restore-offer.png` });
     await page.click('#restore-yes');
     const after = await page.evaluate(() => ({ sum: window.magcalApp.session.checksum(), n: window.magcalApp.session.totalSamples }));

@@ -47,14 +47,16 @@ export function createSessionStore(options = {}) {
     },
     /**
      * A stored session's summary without restoring it, or null.
-     * @returns {{savedAt: string, totalSamples: number, azimuths: number, chars: number} | null}
+     * @returns {{savedAt: string, totalSamples: number, azimuths: number, withSamples: number[], chars: number} | null}
      */
     peek() {
       const text = storage?.getItem(key);
       if (!text) return null;
       try {
         const d = JSON.parse(text);
-        return { savedAt: String(d.savedAt), totalSamples: Number(d.totalSamples), azimuths: d.azimuths.length, chars: text.length };
+        // withSamples: the azimuths that hold samples (a list of 8 may have 2 captured).
+        const filled = d.azimuths.filter((/** @type {any} */ a) => Number(a.count) > 0).map((/** @type {any} */ a) => Number(a.azimuthDeg));
+        return { savedAt: String(d.savedAt), totalSamples: Number(d.totalSamples), azimuths: d.azimuths.length, withSamples: filled, chars: text.length };
       } catch {
         return null;
       }
