@@ -401,6 +401,8 @@ export interface Limits {
   maxSets: number;
   maxIterations: number;
   maxLabelLength: number;
+  /** The quality grade's bands of the predicted roll error (degrees): A up to [0], B to [1], C to [2], D to [3], E above. */
+  gradeBandDeg: number[];
 }
 
 /** Samples from one feed() or finish(), as columns. NaN where a column is absent. */

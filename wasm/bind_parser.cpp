@@ -220,6 +220,10 @@ val limits_js() {
   o.set("maxSets", static_cast<double>(limits::max_sets));
   o.set("maxIterations", limits::max_iterations);
   o.set("maxLabelLength", static_cast<double>(limits::max_label_length));
+  // The quality grade's bands (predicted roll error, degrees): A up to the first, ... E above the last.
+  val bands = val::array();
+  for (double b : limits::grade_band_deg) bands.call<void>("push", b);
+  o.set("gradeBandDeg", bands);
   return o;
 }
 

@@ -12,7 +12,8 @@ import { parserOptions } from './sources.js';
 import { createLiveCheck } from './live-check.js';
 import { createSendDialog } from './device-send.js';
 import { $, state, prefs, blocked } from './page.js';
-import { showError } from './status.js';
+import { showError, setAction } from './status.js';
+import description from '../src/generated/description.js';
 import { schedule } from './render.js';
 import { store, saveOnPagehide, startSaver, stopSaver, saveNow } from './saving.js';
 import { claimWriter, takeOver, showNotWriter } from './writer-lock.js';
@@ -130,6 +131,26 @@ $('legend').addEventListener('click', (e) => {
   requestAnimationFrame(() => $('legend').querySelector(`button[data-az="${a}"]`)?.focus());
 });
 wireFigures();
+
+// Report: the method's options, from the core's option table (the
+// generated description) and its defaults; a change needs a new Calibrate.
+const defaults = state.magcal.defaultOptions();
+for (const sel of document.querySelectorAll('#method-form select[data-option]')) {
+  const spec = description.options.calibration.find((o) => o.js === sel.dataset.option);
+  const shown = spec.choices.slice(0, spec.choices.length - spec.hiddenChoices);
+  sel.innerHTML = shown.map((c) => `<option value="${c}">${c}${c === defaults[spec.js] ? ' (default)' : ''}</option>`).join('');
+  sel.value = defaults[spec.js];
+  sel.title = spec.summary;
+  sel.addEventListener('change', () => {
+    state.session.options.calibrateOptions = { ...state.session.options.calibrateOptions, [spec.js]: sel.value };
+    setAction(`${spec.name} = ${sel.value}: press C to calibrate with it.`, 'warn', 'calibration');
+  });
+}
+$('pass-deg').value = prefs.get('passDeg', '1');
+$('pass-deg').addEventListener('change', (e) => {
+  prefs.set('passDeg', e.target.value);
+  schedule();
+});
 
 // Exports and the live check.
 $('download-json').addEventListener('click', actions.json);

@@ -67,10 +67,10 @@ const drawFigures = (figures) => drawAll(canvases, state.session, state.magcal, 
 /** The report and the export texts, rewritten only when the calibration (or the unit) changes. */
 function renderCalibration(session) {
   const unit = state.unit;
-  const rev = session.calibration ? `${session.calibrationRevision}${session.calibrationCurrent}${unit}` : '';
+  const rev = session.calibration ? `${session.calibrationRevision}${session.calibrationCurrent}${unit}${$('pass-deg').value}` : '';
   if (session.calibration && $('report').dataset.revision !== rev) {
     $('report').dataset.revision = rev;
-    renderReport($('report'), session.calibration, session.calibrationCurrent, unit);
+    renderReport($('report'), session.calibration, session.calibrationCurrent, unit, { bands: state.magcal.limits().gradeBandDeg, passDeg: Number($('pass-deg').value) || NaN });
     const ex = exportsOf(session.calibration);
     $('export-json').textContent = ex.json;
     $('export-header').textContent = ex.header;

@@ -7,8 +7,22 @@ const fmt = (v, d = 4) => (Number.isFinite(v) ? v.toFixed(d) : '—');
 const fmtU = (v) => (Number.isFinite(v) ? (Math.abs(v) >= 1000 ? v.toFixed(1) : Number(v.toPrecision(4)).toString()) : '—');
 const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 
+/**
+ * The grade's bands (the core's limits().gradeBandDeg) and the pass/fail
+ * line against the user's limit on the predicted roll error.
+ */
+function verdict(r, opts) {
+  const bands = opts.bands ?? [];
+  const text = bands.length ? `A ≤ ${bands[0]}°, B ≤ ${bands[1]}°, C ≤ ${bands[2]}°, D ≤ ${bands[3]}°, E above (predicted roll error on new turns)` : '';
+  const limit = opts.passDeg;
+  const err = r.predictedRollRmsDeg;
+  const pass = Number.isFinite(limit) && Number.isFinite(err) ? err <= limit : null;
+  return `<p class="bands muted" id="grade-bands">${esc(text)}</p>` +
+    (pass === null ? '' : `<p id="pass-fail" class="verdict ${pass ? 'pass' : 'fail'}" data-pass="${pass}">${pass ? 'PASS' : 'FAIL'}: predicted roll error ${fmt(err, 3)}° ${pass ? '≤' : '>'} the limit of ${limit}°</p>`);
+}
+
 /** Renders the report of a calibration into `el` (full-precision K and b in data attributes). */
-export function renderReport(el, cal, current, unit = 'counts') {
+export function renderReport(el, cal, current, unit = 'counts', opts = {}) {
   const u = esc(unit);
   if (!cal) {
     el.innerHTML = '<p class="muted">No calibration yet. Capture a full turn at every azimuth, then press <kbd>C</kbd>.</p>';
@@ -26,6 +40,7 @@ export function renderReport(el, cal, current, unit = 'counts') {
         <tr><td>${fmt(cal.K[1][0], 6)}</td><td>${fmt(cal.K[1][1], 6)}</td></tr></table></div>
       <div><h3>b (${u})</h3><table class="matrix"><tr><td>${fmtU(cal.b[0])}</td></tr><tr><td>${fmtU(cal.b[1])}</td></tr></table></div>
       ${r ? `<div><h3>Quality</h3><p class="grade grade-${esc(r.quality.grade)}" id="quality-grade">${esc(r.quality.grade)}</p>
+        ${verdict(r, opts)}
         <ul>${r.quality.reasons.map((x) => `<li>${esc(x)}</li>`).join('') || '<li>no concerns</li>'}</ul></div>` : ''}
     </div>
     ${r ? `<dl class="metrics">
@@ -37,7 +52,9 @@ export function renderReport(el, cal, current, unit = 'counts') {
       <dt>Predicted roll error (RMS)</dt><dd>${fmt(r.predictedRollRmsDeg, 3)}°</dd>
     </dl>
     <div class="table-scroll" tabindex="0" role="region" aria-label="Per-azimuth report"><table class="azimuth-report"><thead><tr><th scope="col">Azimuth</th><th scope="col">Samples</th><th scope="col">Used</th><th scope="col">Raw centre (${u})</th><th scope="col">d_i (${u})</th>
-      <th scope="col">Semi-axes (${u})</th><th scope="col">RMS resid.</th><th scope="col">Coverage</th><th scope="col">Turns</th><th scope="col">Roll RMS</th></tr></thead><tbody>${rows}</tbody></table></div>` : ''}`;
+      <th scope="col">Semi-axes (${u})</th><th scope="col">RMS resid.</th><th scope="col">Coverage</th><th scope="col">Turns</th><th scope="col">Roll RMS</th></tr></thead><tbody>${rows}</tbody></table></div>
+    <details id="report-text-details"><summary>The full report, as <code>magcal calibrate</code> prints it (b uncertainty, offset model, drift)</summary>
+      <pre id="report-text" tabindex="0" role="region" aria-label="The text report">${esc(r.text ?? '')}</pre></details>` : ''}`;
 }
 
 /** The two export texts of a calibration (the header with include guard, azimuth offset and provenance), and its id. */

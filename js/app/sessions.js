@@ -41,6 +41,9 @@ export function useSession(s, { closeOld = true } = {}) {
   if (!state.restorePending) startSaver();
   $('azimuth-list').value = s.azimuthsDeg.join(', ');
   $('turn-selection').value = s.options.turnSelection;
+  // The report's option controls show this session's options (a restored one keeps its own).
+  const defaults = state.magcal.defaultOptions();
+  for (const sel of document.querySelectorAll('#method-form select[data-option]')) sel.value = s.options.calibrateOptions[sel.dataset.option] ?? defaults[sel.dataset.option];
   if (state.focusAz !== null && !s.azimuthsDeg.includes(state.focusAz)) state.focusAz = null;
   rebuildTable();
   schedule();

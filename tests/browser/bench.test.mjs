@@ -564,3 +564,42 @@ test('the live check borrowing the port is not reported as "Port closed"', { tim
     await context.close();
   }
 });
+
+test('the report: grade bands from the core, PASS/FAIL against a limit, the CLI\'s full text (b stderr, offset model, drift), method controls', { timeout: 120_000 }, async () => {
+  const { page, context, errors } = await calibratedPage();
+  try {
+    assert.equal(await page.textContent('#grade-bands'), 'A ≤ 0.25°, B ≤ 0.5°, C ≤ 1°, D ≤ 2°, E above (predicted roll error on new turns)');
+    const err = await page.evaluate(() => window.magcalApp.session.calibration.report.predictedRollRmsDeg);
+    // The bundled capture predicts about 1.55° (grade D): over a 1° limit.
+    assert.equal(await page.getAttribute('#pass-fail', 'data-pass'), String(err <= 1));
+    assert.equal(await page.textContent('#pass-fail'), `${err <= 1 ? 'PASS' : 'FAIL'}: predicted roll error ${err.toFixed(3)}° ${err <= 1 ? '≤' : '>'} the limit of 1°`);
+    await page.fill('#pass-deg', '2');
+    await page.dispatchEvent('#pass-deg', 'change');
+    await page.waitForFunction(() => document.querySelector('#pass-fail')?.dataset.pass === 'true');
+    // The text report is the core's, line for line what the CLI prints.
+    const text = await page.textContent('#report-text');
+    if (existsSync(CLI)) {
+      const cli = execFileSync(CLI, ['calibrate', here('../../examples/data/capture.csv')], { encoding: 'utf8' });
+      for (const start of ['K = ', 'b = ', 'centres on the azimuth-offset model', 'centres drifting during each set', 'predicted roll error:'])
+        assert.equal(text.split('\n').find((l) => l.startsWith(start)), cli.split('\n').find((l) => l.startsWith(start)), start);
+    }
+    assert.match(text, /^b = .*stderr \[/m);
+    await page.click('#report-text-details summary');
+    await page.screenshot({ path: `${OUT}60-report.png`, fullPage: true });
+    // Method controls: mse, calibrated again, equals calibrate() with that method.
+    await page.selectOption('#opt-method', 'mse');
+    assert.match(await page.textContent('#action-status'), /method = mse: press C/);
+    await page.keyboard.press('c');
+    await page.waitForFunction(() => window.magcalApp.session.calibration.options.method === 'mse' && window.magcalApp.session.calibrationCurrent);
+    const rows = (await readFile(here('../../examples/data/capture.csv'), 'utf8')).split('\n').slice(1).filter(Boolean).map((l) => l.split(',').map(Number));
+    const by = new Map();
+    for (const [a, x, y] of rows) { if (!by.has(a)) by.set(a, { x: [], y: [] }); by.get(a).x.push(x); by.get(a).y.push(y); }
+    const want = m.calibrate([...by].map(([a, s]) => ({ azimuthDeg: a, x: Float64Array.from(s.x), y: Float64Array.from(s.y) })), { method: 'mse' });
+    await page.waitForFunction(() => /mse/.test(document.querySelector('#report .metrics dd')?.textContent ?? ''));
+    const b = JSON.parse(await page.getAttribute('#cal-values', 'data-b'));
+    assert.deepEqual(b, want.b);
+    assert.deepEqual(errors, []);
+  } finally {
+    await context.close();
+  }
+});
