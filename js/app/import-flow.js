@@ -19,6 +19,8 @@ let preview = null;
 // The most samples one import reads (48 bytes each while they are sorted
 // per azimuth: 6,000,000 are 288 MB); more is reported as not read.
 const PARSE_CEILING = 6_000_000;
+/** Samples per task in the loops over a parsed file. */
+const CHUNK = 100_000;
 /** Files imported into a session (name, size, date), to warn before a second import. */
 const imported = new WeakMap();
 const fileKey = (f) => `${f.name}|${f.size}|${f.lastModified}`;
@@ -181,9 +183,11 @@ function targetsOf(r, m, p, target, split) {
     for (let i = 0; i < n; i++) az[i] = c.label[i] >= 0 ? place.azimuths[c.label[i]] : target.currentAzimuthDeg;
     return { az, names: labels, place, outside: 0 };
   }
-  const az = new Float64Array(n);
-  const useAz = m.azimuth >= 0;
-  for (let i = 0; i < n; i++) az[i] = useAz && Number.isFinite(c.azimuthDeg[i]) ? c.azimuthDeg[i] : target.currentAzimuthDeg;
+  // A row without an azimuth goes to the current one (NaN in the column).
+  const cur = target.currentAzimuthDeg;
+  if (m.azimuth < 0) return { az: new Float64Array(n).fill(cur), names: null, place: null, outside: 0 };
+  const az = c.azimuthDeg;
+  for (let i = 0; i < n; i++) if (az[i] !== az[i] || az[i] === Infinity || az[i] === -Infinity) az[i] = cur;
   return { az, names: null, place: null, outside: 0 };
 }
 
@@ -248,9 +252,30 @@ export async function runImport() {
         r = { ...r, error: where.error };
         throw Object.assign(new Error(where.error), { placed: true });
       }
-      // Per azimuth: what the file brings, what fits.
-      const incoming = new Map();
-      for (let i = 0; i < r.samples; i++) if (!Number.isNaN(where.az[i])) incoming.set(where.az[i], (incoming.get(where.az[i]) ?? 0) + 1);
+      // Per azimuth: what the file brings, what fits. Each sample's set is
+      // an index, found in the map only where the azimuth changes (rows of
+      // one azimuth come together), so 800,000 samples are a few ms.
+      const n = r.samples;
+      const setOf = new Int32Array(n).fill(-1);
+      const index = new Map();
+      const counts = [];
+      let lastAz = NaN, lastSet = -1;
+      const azs = where.az;
+      for (let i = 0; i < n; i++) {
+        // 100,000 samples per task: the loops over a large import stay short.
+        if (i % CHUNK === CHUNK - 1) await yieldToPage();
+        const az = azs[i];
+        if (az !== az) continue; // NaN: no set
+        if (az !== lastAz) {
+          let k = index.get(az);
+          if (k === undefined) index.set(az, (k = counts.length)), counts.push(0);
+          lastAz = az, lastSet = k;
+        }
+        setOf[i] = lastSet;
+        counts[lastSet]++;
+      }
+      const incoming = new Map([...index].map(([az, k]) => [az, counts[k]]));
+      await yieldToPage();
       const caps = target.options;
       const plan = fitPlan(incoming, (a) => target.sets.get(a)?.count ?? 0, caps, target.totalSamples);
       let how = 'all';
@@ -263,31 +288,32 @@ export async function runImport() {
       outcome = { plan, how, where, split };
       if (!stop) {
         // Which samples are kept: per azimuth all, the first `keep`, or `keep` spread evenly.
-        const keepOf = new Map(plan.rows.map((row) => [row.az, row]));
-        const seen = new Map();
-        const picks = new Map(plan.rows.map((row) => [row.az, how === 'decimate' && row.keep < row.n ? evenIndices(row.n, row.keep) : null]));
-        const pos = new Map(plan.rows.map((row) => [row.az, 0]));
-        const mask = new Uint8Array(r.samples);
+        const rowOf = [...index].map(([az]) => plan.rows.find((row) => row.az === az));
+        const keepN = Int32Array.from(rowOf, (row) => row.keep);
+        const picks = rowOf.map((row) => (how === 'decimate' && row.keep < row.n ? evenIndices(row.n, row.keep) : null));
+        const seen = new Int32Array(rowOf.length);
+        const pos = new Int32Array(rowOf.length);
+        const mask = new Uint8Array(n);
         let kept = 0;
-        for (let i = 0; i < r.samples; i++) {
-          const a = where.az[i];
-          if (Number.isNaN(a)) continue;
-          const row = keepOf.get(a);
-          const j = seen.get(a) ?? 0;
-          seen.set(a, j + 1);
-          const pick = picks.get(a);
+        for (let i = 0; i < n; i++) {
+          if (i % CHUNK === CHUNK - 1) await yieldToPage();
+          const k = setOf[i];
+          if (k < 0) continue;
+          const j = seen[k]++;
+          const pick = picks[k];
           let take;
           if (pick) {
-            const q = pos.get(a);
-            take = q < pick.length && pick[q] === j;
-            if (take) pos.set(a, q + 1);
-          } else take = j < row.keep;
+            take = pos[k] < pick.length && pick[pos[k]] === j;
+            if (take) pos[k]++;
+          } else take = j < keepN[k];
           if (take) (mask[i] = 1), kept++;
         }
+        await yieldToPage();
         const c = r.columns;
         const useT = m.time >= 0;
         const cols = { x: new Float64Array(kept), y: new Float64Array(kept), t: new Float64Array(kept), az: new Float64Array(kept) };
         for (let i = 0, k = 0; i < r.samples; i++) {
+          if (i % CHUNK === CHUNK - 1) await yieldToPage();
           if (!mask[i]) continue;
           cols.x[k] = c.x[i], cols.y[k] = c.y[i], cols.t[k] = useT ? c.t[i] : NaN, cols.az[k] = where.az[i];
           k++;

@@ -33,6 +33,9 @@ export function useSession(s, { closeOld = true } = {}) {
   s.addEventListener('turn', (e) => {
     if (s !== state.session) return;
     const here = e.detail.azimuthDeg === s.currentAzimuthDeg;
+    // While an import adds samples every set's coverage would be measured
+    // here (missingAzimuths), a long task: its end reports instead.
+    if (state.importJob) return;
     const missing = s.missingAzimuths();
     const hint = !here ? '' : missing.length === 0 ? ' — every azimuth has a complete turn: press C to calibrate' : ` — press N for the next azimuth (still needed: ${missing.map((a) => `${a}°`).join(', ')})`;
     setAction(`Turn ${e.detail.turns} complete at ${e.detail.azimuthDeg}°${hint}.`, 'ok', 'azimuth');

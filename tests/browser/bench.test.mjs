@@ -53,6 +53,13 @@ const status = (page) => page.evaluate(() => {
   return { text: el.textContent, kind: el.dataset.kind, state: el.dataset.state, cls: el.className };
 });
 
+/** axe-core's violations on the page as it is now (as app.test.mjs). */
+async function axe(page) {
+  if (!(await page.evaluate(() => 'axe' in window))) await page.addScriptTag({ path: here('./node_modules/axe-core/axe.min.js') });
+  const r = await page.evaluate(() => window.axe.run(document, { resultTypes: ['violations'] }));
+  return r.violations.map((v) => `${v.id} (${v.impact}): ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(' | ')}`);
+}
+
 async function connect(page) {
   await page.click('#connect');
   await page.waitForFunction(() => window.__serialMock.current?.readable);
@@ -84,6 +91,7 @@ test('header-less "t,x,y" device (header printed before the port opened): held u
     await page.selectOption('#col-azimuth', '-1');
     assert.equal(await page.textContent('#columns-warning'), '');
     await page.screenshot({ path: `${OUT}50-readout-columns.png`, fullPage: true });
+    assert.deepEqual(await axe(page), [], 'axe-core: the raw readout with its column pickers');
     await page.click('#columns-use');
     await page.waitForFunction(() => document.querySelector('#source-status').dataset.state === 'columns-confirmed');
     assert.match(await page.textContent('#source-status'), /x = column 1, y = column 2, no azimuth column .*time = column 0; 360 kept samples recorded/);
@@ -212,6 +220,7 @@ test('examples/data/motioncal-raw.txt: mx, my read, the accelerometer\'s az is n
         assert.ok(await page.isVisible('#import-split'), 'the turn splitter is offered for a log without an azimuth');
         await page.check('#import-split');
         await page.screenshot({ path: `${OUT}53-import-motioncal-turns.png` });
+        assert.deepEqual(await axe(page), [], 'axe-core: the import of Raw: lines with Split into turns');
       },
     });
     assert.match(status, /^Imported 960 samples from motioncal-raw\.txt at 8 azimuths \(split into turns, placed in the log's order onto the azimuth list\)/);
@@ -256,6 +265,7 @@ test('a capture over the caps (8 x 440,000 samples, 50 MB): per azimuth what was
     assert.deepEqual(rows, AZ8.map((a) => [`${a}°`, '440,000', '125,000', '315,000', 'every 3.52th']));
     assert.match(await page.textContent('#fit-text'), /brings 3,520,000 samples; .* so 1,000,000 samples fit and 2,520,000 samples would not/);
     await page.screenshot({ path: `${OUT}54-fit-dialog.png` });
+    assert.deepEqual(await axe(page), [], 'axe-core: the fit dialog');
     await page.click('#fit-decimate');
     await page.waitForFunction(() => document.querySelector('#source-status').dataset.state === 'imported' && !document.querySelector('#import-run:not([hidden])'), null, { timeout: 120_000 });
     const st = await status(page);
@@ -321,6 +331,7 @@ test('Send and read-back without Connect (nothing recorded), the device\'s calib
     assert.match(await page.textContent('#send-compare-table thead'), /on the device \(bench-1\).*new \(bench-2\)/);
     assert.equal(await page.evaluate(() => window.__serialMock.device.stored.id), 'bench-1', 'nothing overwritten before the confirmation');
     await page.screenshot({ path: `${OUT}56-send-compare.png` });
+    assert.deepEqual(await axe(page), [], 'axe-core: Send with the device\'s calibration beside the new one');
     // The ACK of this SET is lost: the read-back shows it was stored.
     await page.evaluate(() => { window.__serialMock.device.dropAck = true; });
     await page.click('#send-go');
@@ -585,6 +596,7 @@ test('the report: grade bands from the core, PASS/FAIL against a limit, the CLI\
     }
     assert.match(text, /^b = .*stderr \[/m);
     await page.click('#report-text-details summary');
+    assert.deepEqual(await axe(page), [], 'axe-core: the report with its controls and text');
     await page.screenshot({ path: `${OUT}60-report.png`, fullPage: true });
     // Method controls: mse, calibrated again, equals calibrate() with that method.
     await page.selectOption('#opt-method', 'mse');
