@@ -75,12 +75,16 @@ export function watchCapture(capture, baudRate) {
   capture.done.then(() => session.removeEventListener('turn', onTurn));
   capture.addEventListener('data', () => {
     const az = session.currentAzimuthDeg;
+    // Until the current set's turn is seen, look for it after every chunk
+    // (the session's own check waits 25 samples and 100 ms: a loaded page
+    // saw it 60 samples late and counted those as the turn's).
+    if (!completeAt.has(az) && session.sets.has(az) && session.set(az).count > 0) session.updateCoverage(session.set(az), true);
     const at = completeAt.get(az);
     if (at === undefined || grown.has(az)) return;
     const extra = session.set(az).count - at;
     if (extra > Math.max(20, at / 4)) {
       grown.add(az);
-      report('warn', `${az}° had a complete turn at ${plural(at, 'sample')} and has gained ${plural(extra, 'sample')} since: if the carrier is at another heading now, press N (Undo cannot split them; Redo ${az}° captures it again).`, 'grown');
+      report('warn', `${az}° had a complete turn at ${plural(at, 'sample')} and has gained ${plural(extra, 'sample')} since: if the carrier is at another heading now, press N for the next azimuth, or Redo ${az}° to capture it again.`, 'grown');
     }
   });
   capture.addEventListener('columns', (e) => askColumns(e.detail));

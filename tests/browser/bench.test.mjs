@@ -166,7 +166,10 @@ test('a complete set that keeps growing (the carrier moved on, N not pressed) is
     await page.waitForFunction(() => document.querySelector('#source-status').dataset.state === 'grown', null, { timeout: 10_000 });
     const st = await status(page);
     assert.equal(st.kind, 'warn');
-    assert.match(st.text, /^0° had a complete turn at 3\d\d samples and has gained \d+ samples since/);
+    const [, at, extra] = st.text.match(/^0° had a complete turn at (\d+) samples and has gained (\d+) samples since: if the carrier is at another heading now, press N/).map(Number);
+    assert.ok(at >= 340 && at <= 370, `the turn seen at ${at} samples`);
+    // Said once the gain passes a quarter of the turn (the 200 samples keep coming after).
+    assert.ok(extra > at / 4 && extra <= 200, `${extra} samples after it`);
     assert.deepEqual(errors, []);
   } finally {
     await context.close();
