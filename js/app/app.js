@@ -12,16 +12,18 @@ import { parserOptions } from './sources.js';
 import { createLiveCheck } from './live-check.js';
 import { createSendDialog } from './device-send.js';
 import { $, state, prefs, blocked } from './page.js';
-import { showError } from './status.js';
+import { showError, setAction } from './status.js';
+import description from '../src/generated/description.js';
 import { schedule } from './render.js';
-import { store, saveOnPagehide } from './saving.js';
+import { store, saveOnPagehide, startSaver, stopSaver, saveNow } from './saving.js';
+import { claimWriter, takeOver, showNotWriter } from './writer-lock.js';
 import { settleUndo, doUndo } from './undo.js';
 import { freshSession, useSession, newSession, redoAzimuth } from './sessions.js';
-import { exportSession, openSessionFile } from './session-files.js';
+import { exportSession, openSessionFile, exportSamplesCsv } from './session-files.js';
 import { findStored, offerRestore } from './restore.js';
 import { openImport, remap, runImport, closeImportDialog, cancelImport } from './import-flow.js';
-import { cancelCalibration } from './calibrate.js';
-import { doConnect, disconnect, toggleSimulate, takePort, givePort, useLiveCheck } from './capture-control.js';
+import { cancelCalibration, doCalibrate } from './calibrate.js';
+import { doConnect, disconnect, toggleSimulate, takePort, givePort, useLiveCheck, togglePause } from './capture-control.js';
 import { actions, wireShortcuts } from './shortcuts.js';
 import { wireFigures } from './figure-controls.js';
 import { registerOffline } from './offline.js';
@@ -54,6 +56,9 @@ function filePicker(inputId, open) {
 // Source: serial port, simulator, CSV import (preview dialog, progress).
 $('connect').addEventListener('click', doConnect);
 $('disconnect').addEventListener('click', disconnect);
+$('pause').addEventListener('click', togglePause);
+$('stop-at-turn').checked = prefs.get('stopAtTurn', 'off') === 'on';
+$('stop-at-turn').addEventListener('change', (e) => prefs.set('stopAtTurn', e.target.checked ? 'on' : 'off'));
 $('simulate').addEventListener('click', toggleSimulate);
 $('import-button').addEventListener('click', () => !blocked() && !state.importJob && $('import').click());
 filePicker('import', openImport);
@@ -86,6 +91,7 @@ $('previous').addEventListener('click', actions.previous);
 $('redo-current').addEventListener('click', actions.redo);
 $('calibrate').addEventListener('click', actions.calibrate);
 $('calibrate-stop').addEventListener('click', cancelCalibration);
+$('calibrate-subset').addEventListener('click', () => doCalibrate({ subset: true }));
 $('azimuth-form').addEventListener('submit', (e) => {
   e.preventDefault();
   try {
@@ -101,12 +107,17 @@ $('turn-selection').addEventListener('change', (e) => {
 // Sessions: new, export, open, undo.
 $('new-session').addEventListener('click', () => !blocked() && newSession({ azimuthsDeg: state.session.azimuthsDeg }));
 $('export-session').addEventListener('click', exportSession);
+$('export-csv').addEventListener('click', () => exportSamplesCsv().catch(showError));
 $('save-export').addEventListener('click', exportSession);
 $('open-session').addEventListener('click', () => $('open-session-file').click());
 filePicker('open-session-file', openSessionFile);
 $('undo').addEventListener('click', () => {
   doUndo();
   $('new-session').focus();
+});
+$('undo-last').addEventListener('click', () => {
+  doUndo();
+  if ($('undo-last').hidden) $('new-session').focus();
 });
 $('toast-close').addEventListener('click', settleUndo);
 
@@ -121,6 +132,26 @@ $('legend').addEventListener('click', (e) => {
 });
 wireFigures();
 
+// Report: the method's options, from the core's option table (the
+// generated description) and its defaults; a change needs a new Calibrate.
+const defaults = state.magcal.defaultOptions();
+for (const sel of document.querySelectorAll('#method-form select[data-option]')) {
+  const spec = description.options.calibration.find((o) => o.js === sel.dataset.option);
+  const shown = spec.choices.slice(0, spec.choices.length - spec.hiddenChoices);
+  sel.innerHTML = shown.map((c) => `<option value="${c}">${c}${c === defaults[spec.js] ? ' (default)' : ''}</option>`).join('');
+  sel.value = defaults[spec.js];
+  sel.title = spec.summary;
+  sel.addEventListener('change', () => {
+    state.session.options.calibrateOptions = { ...state.session.options.calibrateOptions, [spec.js]: sel.value };
+    setAction(`${spec.name} = ${sel.value}: press C to calibrate with it.`, 'warn', 'calibration');
+  });
+}
+$('pass-deg').value = prefs.get('passDeg', '1');
+$('pass-deg').addEventListener('change', (e) => {
+  prefs.set('passDeg', e.target.value);
+  schedule();
+});
+
 // Exports and the live check.
 $('download-json').addEventListener('click', actions.json);
 $('download-header').addEventListener('click', actions.header);
@@ -128,10 +159,28 @@ $('send-open').addEventListener('click', () => !blocked() && sender.open());
 wireShortcuts();
 saveOnPagehide();
 
-// 4. A session: a new one, and the stored capture offered until the user chooses.
-const found = findStored();
+// 4. A session: a new one, and the stored capture offered until the user
+// chooses, in the one tab that writes it (writer-lock.js).
+const OTHER_TAB = 'Another tab of this page is saving its session in this browser: this tab\'s samples are NOT saved here. Export them, or save this tab\'s session here instead (the other tab then stops saving).';
+// The session is attached first (the page renders it while the lock is
+// asked for); it is not saved before the answer (startSaver checks).
 useSession(freshSession());
-if (found) offerRestore(found);
+const writes = await claimWriter(() => {
+  stopSaver();
+  showNotWriter('Another tab took over saving in this browser: this tab\'s session is NOT saved any more. Export it, or take saving back.');
+});
+const found = writes ? findStored() : null;
+if (!writes) showNotWriter(OTHER_TAB);
+else if (found) offerRestore(found);
+else startSaver();
+$('save-takeover').addEventListener('click', async () => {
+  if (!(await takeOver())) return;
+  state.notWriter = false;
+  $('save-takeover').hidden = true;
+  delete $('save-status').dataset.writer;
+  startSaver();
+  saveNow();
+});
 document.body.dataset.ready = 'true';
 
 // 5. Offline from the next load on.

@@ -50,6 +50,11 @@ function render() {
   });
   const missing = session.missingAzimuths();
   $('calibrate').disabled = !!state.calibrating || !!state.importJob;
+  // A heading that cannot be reached need not block the others.
+  const complete = session.azimuthsDeg.length - missing.length;
+  $('calibrate-subset').hidden = missing.length === 0 || complete < 2;
+  $('calibrate-subset').disabled = $('calibrate').disabled;
+  if (missing.length && complete >= 2) $('calibrate-subset').textContent = `Calibrate without ${missing.length > 3 ? `${missing.length} azimuths` : missing.map((a) => `${a}°`).join(', ')} (${complete} of ${session.azimuthsDeg.length})`;
   $('missing').textContent = missing.length ? `Still needed: a full turn at ${missing.map((a) => `${a}°`).join(', ')}.` : 'Every azimuth has a complete turn: press C to calibrate.';
   $('total').textContent = plural(session.totalSamples, 'sample');
   renderCalibration(session);
@@ -62,10 +67,10 @@ const drawFigures = (figures) => drawAll(canvases, state.session, state.magcal, 
 /** The report and the export texts, rewritten only when the calibration (or the unit) changes. */
 function renderCalibration(session) {
   const unit = state.unit;
-  const rev = session.calibration ? `${session.calibrationRevision}${session.calibrationCurrent}${unit}` : '';
+  const rev = session.calibration ? `${session.calibrationRevision}${session.calibrationCurrent}${unit}${$('pass-deg').value}` : '';
   if (session.calibration && $('report').dataset.revision !== rev) {
     $('report').dataset.revision = rev;
-    renderReport($('report'), session.calibration, session.calibrationCurrent, unit);
+    renderReport($('report'), session.calibration, session.calibrationCurrent, unit, { bands: state.magcal.limits().gradeBandDeg, passDeg: Number($('pass-deg').value) || NaN });
     const ex = exportsOf(session.calibration);
     $('export-json').textContent = ex.json;
     $('export-header').textContent = ex.header;

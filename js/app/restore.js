@@ -8,6 +8,8 @@ import { setAction } from './status.js';
 import { schedule } from './render.js';
 import { store, startSaver } from './saving.js';
 import { useSession } from './sessions.js';
+import { CaptureSession } from '../src/capture/index.js';
+import { idbGet, isMarker } from './idb.js';
 
 /** A summary of the stored capture, or null; call before the first session is attached. */
 export function findStored() {
@@ -16,10 +18,25 @@ export function findStored() {
   return found;
 }
 
+/** The stored document's text: in localStorage, or in IndexedDB behind its marker. */
+async function storedText() {
+  const text = localStorage.getItem(store.key);
+  if (!isMarker(text)) return text;
+  const big = await idbGet();
+  if (typeof big !== 'string') throw new Error('the saved capture is missing from IndexedDB');
+  return big;
+}
+
+async function loadStored() {
+  return CaptureSession.fromJSON(state.magcal, await storedText());
+}
+
 export function offerRestore(found) {
   state.restorePending = true;
   const dlg = $('restore');
-  $('restore-text').textContent = `A capture saved at ${new Date(found.savedAt).toLocaleString()} holds ${found.totalSamples} samples at ${found.azimuths} azimuths.`;
+  const w = found.withSamples ?? [];
+  const where = w.length === found.azimuths ? `${found.azimuths} azimuths` : `${w.length} of ${found.azimuths} azimuths${w.length ? ` (${w.map((a) => `${a}°`).join(', ')})` : ''}`;
+  $('restore-text').textContent = `A capture saved at ${new Date(found.savedAt).toLocaleString()} holds ${found.totalSamples} samples at ${where}.`;
   const done = (why) => {
     state.restorePending = false;
     dlg.close();
@@ -27,9 +44,9 @@ export function offerRestore(found) {
     document.body.dataset.restore = why;
     schedule();
   };
-  $('restore-yes').onclick = () => {
+  $('restore-yes').onclick = async () => {
     try {
-      useSession(store.load(state.magcal));
+      useSession(await loadStored());
       done('restored');
       setAction(`Restored ${plural(state.session.totalSamples, 'sample')}; continue at ${state.session.currentAzimuthDeg}°.`, 'ok', 'azimuth');
     } catch (e) {
@@ -44,8 +61,8 @@ export function offerRestore(found) {
     setAction('The saved capture was discarded.', 'ok');
     $('connect').focus();
   };
-  $('restore-both').onclick = () => {
-    const text = localStorage.getItem(store.key);
+  $('restore-both').onclick = async () => {
+    const text = await storedText().catch(() => null);
     if (text) download(`magcal-session-saved-${String(found.savedAt).replace(/[:.]/g, '-')}.json`, text, 'application/json');
     done('kept-both');
     setAction('The saved capture was downloaded as a magcal.session file (open it later with Open session…); this is a new session.', 'ok');

@@ -10,7 +10,7 @@ import { schedule, rebuildTable } from './render.js';
 import { forgetBounds } from './plots.js';
 import { startSaver, stopSaver, saveNow } from './saving.js';
 import { offerUndo } from './undo.js';
-import { stopSources } from './capture-control.js';
+import { stopSources, pauseAtTurn, resumeAfterTurn } from './capture-control.js';
 
 /**
  * Session options from the URL: ?cap=N lowers the sample cap (to try
@@ -33,18 +33,28 @@ export function useSession(s, { closeOld = true } = {}) {
   s.addEventListener('turn', (e) => {
     if (s !== state.session) return;
     const here = e.detail.azimuthDeg === s.currentAzimuthDeg;
-    setAction(`Turn ${e.detail.turns} complete at ${e.detail.azimuthDeg}°${here ? ' — press N for the next azimuth' : ''}.`, 'ok', 'azimuth');
+    // While an import adds samples every set's coverage would be measured
+    // here (missingAzimuths), a long task: its end reports instead.
+    if (state.importJob) return;
+    const missing = s.missingAzimuths();
+    const hint = !here ? '' : missing.length === 0 ? ' — every azimuth has a complete turn: press C to calibrate' : ` — press N for the next azimuth (still needed: ${missing.map((a) => `${a}°`).join(', ')})`;
+    setAction(`Turn ${e.detail.turns} complete at ${e.detail.azimuthDeg}°${hint}.`, 'ok', 'azimuth');
+    if (here) pauseAtTurn(e.detail.azimuthDeg);
   });
   if (!state.restorePending) startSaver();
   $('azimuth-list').value = s.azimuthsDeg.join(', ');
   $('turn-selection').value = s.options.turnSelection;
+  // The report's option controls show this session's options (a restored one keeps its own).
+  const defaults = state.magcal.defaultOptions();
+  for (const sel of document.querySelectorAll('#method-form select[data-option]')) sel.value = s.options.calibrateOptions[sel.dataset.option] ?? defaults[sel.dataset.option];
   if (state.focusAz !== null && !s.azimuthsDeg.includes(state.focusAz)) state.focusAz = null;
   rebuildTable();
   schedule();
 }
 
-/** Statuses about the previous azimuth stop being true when it changes. */
+/** Statuses about the previous azimuth stop being true when it changes; a capture paused at a full turn records again. */
 function onAzimuth(e) {
+  resumeAfterTurn(e.detail.azimuthDeg);
   if ($('action-status').dataset.until === 'azimuth') setAction('');
   if ($('source-status').dataset.kind === 'turn' && state.simulator) report('ok', `Simulating at ${e.detail.azimuthDeg}° (100 Hz).`);
   schedule();
@@ -62,11 +72,20 @@ export function redoAzimuth(az) {
   if (old.x.length === 0) return;
   offerUndo(`Azimuth ${az}°: ${plural(old.x.length, 'sample')} discarded to capture it again.`, () => {
     if (s !== state.session) return;
+    // Samples captured there since the Redo are set aside, not lost: one more Undo step.
+    const since = s.samples(az);
     s.discard(az);
     s.addSamples({ x: old.x, y: old.y, t: old.t, azimuthDeg: new Float64Array(old.x.length).fill(az) });
     if (selection !== 'all') s.selectTurns(az, selection);
     s.flushCoverage();
     setAction(`Undone: the ${plural(old.x.length, 'sample')} at ${az}° are back.`, 'ok', 'azimuth');
+    if (since.x.length) offerUndo(`Azimuth ${az}°: the ${plural(since.x.length, 'sample')} captured after the Redo were set aside.`, () => {
+      if (s !== state.session) return;
+      s.discard(az);
+      s.addSamples({ x: since.x, y: since.y, t: since.t, azimuthDeg: new Float64Array(since.x.length).fill(az) });
+      s.flushCoverage();
+      setAction(`Undone: the ${plural(since.x.length, 'sample')} captured at ${az}° after the Redo are back.`, 'ok', 'azimuth');
+    });
   });
 }
 
