@@ -216,23 +216,34 @@ MAGCAL_API void magcal_report_free(magcal_report* report);
 
 /* Number of azimuth sets (input order); 0 for NULL. */
 MAGCAL_API size_t magcal_report_azimuth_count(const magcal_report* r);
-/* One numeric report field by its JSON name: "predicted_roll_rms_deg",
- * "roll_error_budget.K_deg", "input.rejected"; per-azimuth fields
- * ("coverage_deg", "K", "outliers") take the set's index in `azimuth`
- * (ignored for report fields). *count gets the number of values: 1 for a
+/* The `azimuth` of a calibration-wide report field: the field belongs to
+ * the whole calibration, not to one set. Since 0.3. */
+#define MAGCAL_WHOLE ((size_t)-1)
+/* One numeric report field by its JSON name. The address says which value:
+ * - calibration-wide, with azimuth MAGCAL_WHOLE: the document's "K", "b",
+ *   "azimuth_offset.m", "azimuth_offset.n" (the calibration
+ *   magcal_calibration_from_report makes) and the report's fields
+ *   ("predicted_roll_rms_deg", "roll_error_budget.K_deg", "input.rejected");
+ *   "azimuths" gives the number of sets;
+ * - one set's, with its index (input order) in `azimuth`: "azimuths.NAME"
+ *   ("azimuths.b", "azimuths.coverage_deg", "azimuths.outliers").
+ * Any other index for a calibration-wide field, MAGCAL_WHOLE or an index out
+ * of range for a set's, or a set's field without "azimuths." is
+ * MAGCAL_INVALID_ARGUMENT naming the way to ask: never one set's value where
+ * the calibration's was meant. *count gets the number of values: 1 for a
  * number, count or flag (1/0), 2 for a vector or rows, 4 for a matrix
  * (row-major), the list's length for index lists, 0 for a null field (an
- * absent group, a numeric azimuth's rows); values gets min(cap, *count) of
- * them (values may be NULL with cap 0 to ask for the count). NaN stands for
- * a number not computed. An unknown name, a text field (use
- * magcal_report_field_text) or an azimuth index out of range:
- * MAGCAL_INVALID_ARGUMENT. */
+ * absent group or azimuth offset, a numeric azimuth's rows); values gets
+ * min(cap, *count) of them (values may be NULL with cap 0 to ask for the
+ * count). NaN stands for a number not computed. An unknown name or a text
+ * field (use magcal_report_field_text): MAGCAL_INVALID_ARGUMENT. */
 MAGCAL_API magcal_status magcal_report_field(const magcal_report* r, const char* name, size_t azimuth,
                                              double* values, size_t cap, size_t* count);
-/* A text field ("quality.grade", "input.format", "label") or one entry of a
- * text list ("quality.reasons", entry `item`) as a NUL-terminated string,
- * written like magcal_report_json (buf NULL and cap 0 ask for *needed). A
- * null field gives "" with MAGCAL_OK. */
+/* A text field ("quality.grade", "input.format"; a set's "azimuths.label")
+ * or one entry of a text list ("quality.reasons", entry `item`) as a
+ * NUL-terminated string, addressed as magcal_report_field, written like
+ * magcal_report_json (buf NULL and cap 0 ask for *needed). A null field
+ * gives "" with MAGCAL_OK. */
 MAGCAL_API magcal_status magcal_report_field_text(const magcal_report* r, const char* name, size_t azimuth,
                                                   size_t item, char* buf, size_t cap, size_t* needed);
 
@@ -490,6 +501,67 @@ MAGCAL_API magcal_status magcal_parser_take_columns(magcal_parser* p, double* x,
 /* Azimuth label `index` (0 .. MAGCAL_PARSER_LABELS - 1), borrowed until
  * magcal_parser_reset or _free; NULL out of range. */
 MAGCAL_API const char* magcal_parser_label(const magcal_parser* p, size_t index);
+
+/* ---- samples into sets, as `magcal calibrate` forms them ----------------
+ * The core's grouping behind a handle, so a program with only dlopen needs
+ * no rule of its own: MAGCAL_SETS_BY_AZIMUTH, one set per distinct azimuth
+ * (a NaN azimuth counts as 0) or azimuth label, in order of first
+ * appearance, rows of one azimuth need not be contiguous, more than 10000
+ * distinct azimuths is MAGCAL_LIMIT_EXCEEDED naming the line; or
+ * MAGCAL_SETS_BY_TURNS, one set per complete roll turn of an unlabelled log
+ * (label "turn N", azimuth NaN), split at magcal_sets_finish (the
+ * CLI's --sets turns: MAGCAL_NOT_ELLIPSE naming the rows for a log holding
+ * several rotation planes). Feed with magcal_sets_add / _add_parser, then
+ * magcal_sets_finish, then read or calibrate. A handle is not safe to use
+ * from two threads at once; distinct handles are independent. Since 0.3. */
+typedef struct magcal_sets magcal_sets;
+enum { MAGCAL_SETS_BY_AZIMUTH = 0, MAGCAL_SETS_BY_TURNS = 1 };
+/* A new, empty handle; `by` another value: MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_sets_create(int by, magcal_sets** out);
+MAGCAL_API void magcal_sets_free(magcal_sets* s);
+/* Adds n samples in columns, magcal_parser_take_columns' layout: sample i's
+ * x at x[i * xy_stride], y at y[i * xy_stride]; azimuth_deg[i] (NULL: none,
+ * one set at 0), line[i] (source line; NULL: 0), label[i] (-1 a numeric
+ * azimuth, else a label index whose name magcal_sets_name_labels gives;
+ * NULL: none). The arrays are read during the call only; untrusted values
+ * are kept as they are (the calibration checks them). After
+ * magcal_sets_finish: MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_sets_add(magcal_sets* s, const double* x, const double* y, size_t xy_stride,
+                                         const double* azimuth_deg, const uint64_t* line, const int32_t* label,
+                                         size_t n);
+/* Moves every sample queued in the parser into the sets (the parser's
+ * queue is emptied, as by magcal_parser_take_samples) and takes the label
+ * names from it. */
+MAGCAL_API magcal_status magcal_sets_add_parser(magcal_sets* s, magcal_parser* p);
+/* The names of label indices 0 .. n-1 (copied), for samples added with
+ * labels; a label with no name is called "label N". */
+MAGCAL_API magcal_status magcal_sets_name_labels(magcal_sets* s, const char* const* names, size_t n);
+/* Ends the input and forms the sets (by turns: splits the log here, with
+ * split_turns' errors). Once only. */
+MAGCAL_API magcal_status magcal_sets_finish(magcal_sets* s);
+/* The number of sets; 0 before magcal_sets_finish or for NULL. */
+MAGCAL_API size_t magcal_sets_count(const magcal_sets* s);
+/* All sets concatenated in magcal_calibrate_with's layout, with each
+ * sample's source line in the same order (any pointer may be NULL;
+ * borrowed until the handle is freed). Before finish: MAGCAL_INVALID_ARGUMENT. */
+MAGCAL_API magcal_status magcal_sets_data(const magcal_sets* s, const double** xy, const size_t** set_counts,
+                                          const double** azimuths_deg, const uint64_t** lines, size_t* n_sets);
+/* Set `index`'s label ("" for a numeric azimuth; borrowed), first and last
+ * source line (0: not known); any out pointer may be NULL. */
+MAGCAL_API magcal_status magcal_sets_info(const magcal_sets* s, size_t index, const char** label,
+                                          uint64_t* first_line, uint64_t* last_line);
+/* Calibrates the finished sets like magcal_calibrate_with, with each set's
+ * label and rows, and, with a parser (may be NULL), its line counts (the
+ * report's "input" group and the grade's share of rejected lines): the
+ * report `magcal calibrate` gives for the same input and options. */
+MAGCAL_API magcal_status magcal_calibrate_sets(const magcal_sets* s, const magcal_parser* p,
+                                               const magcal_options* options, magcal_report** out);
+/* The report as text, the bytes `magcal calibrate` prints (a title naming
+ * `input`, "-" for standard input, then the report; input NULL: the report
+ * alone), written like magcal_report_json. Numbers use the C library's
+ * printf in the current LC_NUMERIC locale. */
+MAGCAL_API magcal_status magcal_report_text(const magcal_report* r, const char* input, char* buf, size_t cap,
+                                            size_t* needed);
 
 /* ---- simulator ----------------------------------------------------------- */
 typedef struct magcal_simulation magcal_simulation;

@@ -27,6 +27,20 @@ if(TARGET magcal_cli)
            ${MAGCAL_ROOT}/tests/data/verify-cal.json $<TARGET_FILE:magcal_cli>)
 endif()
 
+# A program with only dlopen/dlsym (links neither library) calibrates the
+# bundled capture and a turns log and prints the CLI's bytes.
+add_executable(test_capi_dlopen test_capi_dlopen.c)
+target_include_directories(test_capi_dlopen PRIVATE ${MAGCAL_ROOT}/capi/include)
+target_link_libraries(test_capi_dlopen PRIVATE ${CMAKE_DL_LIBS} m)
+set_target_properties(test_capi_dlopen PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(test_capi_dlopen PRIVATE -Wall -Wextra -Wpedantic -Werror)
+add_dependencies(test_capi_dlopen magcal_shared)
+if(TARGET magcal_cli)
+  add_test(NAME capi.test_capi_dlopen COMMAND test_capi_dlopen $<TARGET_FILE:magcal_shared>
+           ${MAGCAL_ROOT}/examples/data/capture.csv ${MAGCAL_ROOT}/examples/data/motioncal-raw.txt
+           $<TARGET_FILE:magcal_cli>)
+endif()
+
 # The same test over libmagcal.a proves the archive is self-contained.
 add_executable(test_capi_static test_capi.c)
 target_link_libraries(test_capi_static PRIVATE magcal_static)

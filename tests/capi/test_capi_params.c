@@ -164,49 +164,93 @@ static void test_calibrate_and_fields(void) {
   CHECK_STATUS(magcal_report_K(by_param, K), MAGCAL_OK);
   CHECK_STATUS(magcal_report_K_stderr(by_param, se), MAGCAL_OK);
   CHECK_STATUS(magcal_report_predicted_roll(by_param, &roll), MAGCAL_OK);
-  CHECK_STATUS(magcal_report_field(by_param, "K_stderr", 0, v, 8, &n), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_field(by_param, "K_stderr", MAGCAL_WHOLE, v, 8, &n), MAGCAL_OK);
   CHECK(n == 4 && v[0] == se[0] && v[1] == se[1] && v[2] == se[2] && v[3] == se[3]);
-  CHECK_STATUS(magcal_report_field(by_param, "predicted_roll_rms_deg", 0, v, 8, &n), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_field(by_param, "predicted_roll_rms_deg", MAGCAL_WHOLE, v, 8, &n), MAGCAL_OK);
   CHECK(n == 1 && v[0] == roll);
-  CHECK_STATUS(magcal_report_field(by_param, "roll_error_budget.noise_deg", 0, NULL, 0, &n), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_field(by_param, "roll_error_budget.noise_deg", MAGCAL_WHOLE, NULL, 0, &n), MAGCAL_OK);
   CHECK(n == 1);
+  CHECK_STATUS(magcal_report_field(by_param, "azimuths", MAGCAL_WHOLE, v, 8, &n), MAGCAL_OK);
+  CHECK(n == 1 && v[0] == (double)n_sets);
+  /* The calibration's K and b by name are the calibration's, not a set's. */
+  double b[2];
+  CHECK_STATUS(magcal_report_b(by_param, b), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_field(by_param, "b", MAGCAL_WHOLE, v, 8, &n), MAGCAL_OK);
+  CHECK(n == 2 && v[0] == b[0] && v[1] == b[1]);
+  CHECK_STATUS(magcal_report_field(by_param, "K", MAGCAL_WHOLE, v, 8, &n), MAGCAL_OK);
+  CHECK(n == 4 && v[0] == K[0] && v[1] == K[1] && v[2] == K[2] && v[3] == K[3]);
+  magcal_azimuth_offset off;
+  CHECK_STATUS(magcal_report_azimuth_offset(by_param, &off), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_field(by_param, "azimuth_offset.m", MAGCAL_WHOLE, v, 8, &n), MAGCAL_OK);
+  CHECK(off.valid ? n == 2 && v[0] == off.m[0] && v[1] == off.m[1] : n == 0);
+  CHECK_STATUS(magcal_report_field(by_param, "azimuth_offset.n", MAGCAL_WHOLE, v, 8, &n), MAGCAL_OK);
+  CHECK(off.valid ? n == 2 && v[0] == off.n[0] && v[1] == off.n[1] : n == 0);
   magcal_azimuth_info info;
   CHECK_STATUS(magcal_report_azimuth(by_param, 2, &info), MAGCAL_OK);
-  CHECK_STATUS(magcal_report_field(by_param, "coverage_deg", 2, v, 8, &n), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_field(by_param, "azimuths.b", 2, v, 8, &n), MAGCAL_OK);
+  CHECK(n == 2 && v[0] == info.b[0] && v[1] == info.b[1]);
+  CHECK(v[0] != b[0]); /* a set's b is its own (simulated drift and noise) */
+  CHECK_STATUS(magcal_report_field(by_param, "azimuths.coverage_deg", 2, v, 8, &n), MAGCAL_OK);
   CHECK(n == 1 && v[0] == info.coverage_deg);
-  CHECK_STATUS(magcal_report_field(by_param, "samples", 2, v, 8, &n), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_field(by_param, "azimuths.samples", 2, v, 8, &n), MAGCAL_OK);
   CHECK(n == 1 && v[0] == (double)counts[2]);
   /* A field added after the ABI rule, read with no new function: the roll
    * error the offset model's coupling causes at azimuth 2 (8 azimuths
    * spread around the circle: a model was fitted). */
-  CHECK_STATUS(magcal_report_field(by_param, "offset_roll_error_deg", 2, v, 8, &n), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_field(by_param, "azimuths.offset_roll_error_deg", 2, v, 8, &n), MAGCAL_OK);
   CHECK(n == 1 && v[0] >= 0 && v[0] < 90);
-  CHECK_STATUS(magcal_report_field(by_param, "rows", 2, v, 8, &n), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_field(by_param, "azimuths.rows", 2, v, 8, &n), MAGCAL_OK);
   CHECK(n == 0); /* not from text: null */
-  CHECK_STATUS(magcal_report_field(by_param, "input.lines", 0, v, 8, &n), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_field(by_param, "input.lines", MAGCAL_WHOLE, v, 8, &n), MAGCAL_OK);
   CHECK(n == 0); /* the input group is null without parsed text */
-  CHECK_STATUS(magcal_report_field(by_param, "coverage_deg", n_sets, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
+
+  /* An address that does not say which value is refused, with the way to ask. */
+  v[0] = 12345;
+  n = 77;
+  CHECK_STATUS(magcal_report_field(by_param, "b", 0, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("calibration-wide");
+  CHECK_ERROR_MENTIONS("MAGCAL_WHOLE");
+  CHECK_ERROR_MENTIONS("'azimuths.b'");
+  CHECK(v[0] == 12345 && n == 77); /* out-parameters untouched */
+  CHECK_STATUS(magcal_report_field(by_param, "predicted_roll_rms_deg", 0, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("MAGCAL_WHOLE");
+  CHECK_STATUS(magcal_report_field(by_param, "azimuths", 3, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
+  CHECK_STATUS(magcal_report_field(by_param, "coverage_deg", 2, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("'azimuths.coverage_deg'");
+  CHECK_STATUS(magcal_report_field(by_param, "azimuths.b", MAGCAL_WHOLE, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("field of one set");
+  CHECK_STATUS(magcal_report_field(by_param, "azimuths.coverage_deg", n_sets, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
   CHECK_ERROR_MENTIONS("out of range");
-  CHECK_STATUS(magcal_report_field(by_param, "no_such_field", 0, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
+  CHECK_STATUS(magcal_report_field(by_param, "azimuths.no_such", 0, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("no_such");
+  CHECK_STATUS(magcal_report_field(by_param, "no_such_field", MAGCAL_WHOLE, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
   CHECK_ERROR_MENTIONS("no_such_field");
-  CHECK_STATUS(magcal_report_field(by_param, "quality", 0, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
-  CHECK_STATUS(magcal_report_field(by_param, "quality.grade", 0, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
+  CHECK_STATUS(magcal_report_field(by_param, "quality", MAGCAL_WHOLE, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
+  CHECK_STATUS(magcal_report_field(by_param, "quality.grade", MAGCAL_WHOLE, v, 8, &n), MAGCAL_INVALID_ARGUMENT);
   CHECK_ERROR_MENTIONS("magcal_report_field_text");
 
   char grade[4];
   size_t needed = 0;
-  CHECK_STATUS(magcal_report_field_text(by_param, "quality.grade", 0, 0, grade, sizeof grade, &needed), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_field_text(by_param, "quality.grade", MAGCAL_WHOLE, 0, grade, sizeof grade, &needed),
+               MAGCAL_OK);
   CHECK(needed == 2 && grade[0] == magcal_report_quality_grade(by_param));
+  CHECK_STATUS(magcal_report_field_text(by_param, "quality.grade", 0, 0, grade, sizeof grade, &needed),
+               MAGCAL_INVALID_ARGUMENT);
   if (magcal_report_quality_reason_count(by_param) > 0) {
     char reason[512];
-    CHECK_STATUS(magcal_report_field_text(by_param, "quality.reasons", 0, 0, reason, sizeof reason, NULL), MAGCAL_OK);
+    CHECK_STATUS(magcal_report_field_text(by_param, "quality.reasons", MAGCAL_WHOLE, 0, reason, sizeof reason, NULL),
+                 MAGCAL_OK);
     CHECK(strcmp(reason, magcal_report_quality_reason(by_param, 0)) == 0);
   }
-  CHECK_STATUS(magcal_report_field_text(by_param, "quality.reasons", 0, 999, grade, sizeof grade, NULL),
+  CHECK_STATUS(magcal_report_field_text(by_param, "quality.reasons", MAGCAL_WHOLE, 999, grade, sizeof grade, NULL),
                MAGCAL_INVALID_ARGUMENT);
-  CHECK_STATUS(magcal_report_field_text(by_param, "label", 0, 0, grade, sizeof grade, &needed), MAGCAL_OK);
+  CHECK_STATUS(magcal_report_field_text(by_param, "azimuths.label", 0, 0, grade, sizeof grade, &needed), MAGCAL_OK);
   CHECK(needed == 1 && grade[0] == '\0'); /* a numeric azimuth has no label */
-  CHECK_STATUS(magcal_report_field_text(by_param, "K", 0, 0, grade, sizeof grade, NULL), MAGCAL_INVALID_ARGUMENT);
+  CHECK_STATUS(magcal_report_field_text(by_param, "label", 0, 0, grade, sizeof grade, &needed),
+               MAGCAL_INVALID_ARGUMENT);
+  CHECK_ERROR_MENTIONS("'azimuths.label'");
+  CHECK_STATUS(magcal_report_field_text(by_param, "K", MAGCAL_WHOLE, 0, grade, sizeof grade, NULL),
+               MAGCAL_INVALID_ARGUMENT);
 
   /* A tracker from a handle; calibration options refused. */
   magcal_calibration* cal = NULL;

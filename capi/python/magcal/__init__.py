@@ -197,15 +197,15 @@ def options(kind="calibration"):
 def _report_number(report, name):
     """A one-number report field by its JSON name; None when it is null."""
     v, n = C.c_double(), C.c_size_t()
-    _check(_lib.magcal_report_field(report, name.encode(), 0, C.byref(v), 1, C.byref(n)))
+    _check(_lib.magcal_report_field(report, name.encode(), _abi.WHOLE, C.byref(v), 1, C.byref(n)))
     return v.value if n.value else None
 
 
 def _report_text(report, name):
     need = C.c_size_t()
-    _check(_lib.magcal_report_field_text(report, name.encode(), 0, 0, None, 0, C.byref(need)))
+    _check(_lib.magcal_report_field_text(report, name.encode(), _abi.WHOLE, 0, None, 0, C.byref(need)))
     buf = C.create_string_buffer(need.value)
-    _check(_lib.magcal_report_field_text(report, name.encode(), 0, 0, buf, need.value, C.byref(need)))
+    _check(_lib.magcal_report_field_text(report, name.encode(), _abi.WHOLE, 0, buf, need.value, C.byref(need)))
     return buf.value.decode()
 
 

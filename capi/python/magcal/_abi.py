@@ -17,6 +17,9 @@ STATUS_NAMES = (
     "LIMIT_EXCEEDED", "SCHEMA_ERROR", "NO_CONVERGENCE", "OUT_OF_MEMORY", "INTERNAL",
 )
 
+# magcal_report_field's azimuth for a calibration-wide field (MAGCAL_WHOLE, SIZE_MAX).
+WHOLE = C.c_size_t(-1).value
+
 # magcal_options_create presets (pinned numbers of the header's enum).
 OPTIONS_DEFAULT, OPTIONS_DOCUMENT, OPTIONS_TRACKER = 0, 1, 2
 

@@ -14,5 +14,8 @@ namespace magcal {
 // "C" numeric locale the CLIs and wasm run in; a host that sets LC_NUMERIC
 // to a comma-decimal locale gets commas. Pure function; thread safe.
 std::string report_text(const CalibrationReport& r);
+// The whole text `magcal calibrate` prints: the title naming `source` (the
+// input file; "-" is standard input), then report_text(r).
+std::string report_text(const CalibrationReport& r, const std::string& source);
 
 }  // namespace magcal

@@ -124,4 +124,8 @@ std::string report_text(const CalibrationReport& r) {
   return out;
 }
 
+std::string report_text(const CalibrationReport& r, const std::string& source) {
+  return "magcal calibration of " + (source == "-" ? std::string("<stdin>") : source) + "\n" + report_text(r);
+}
+
 }  // namespace magcal

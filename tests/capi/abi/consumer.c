@@ -33,13 +33,18 @@ static void print_report(const char* what, const magcal_report* r) {
     /* The same figures by name, the way fields added after 0.2 are read. */
     double v[4];
     size_t n = 0;
-    CHECK(magcal_report_field(r, "predicted_roll_rms_deg", 0, v, 4, &n));
+    CHECK(magcal_report_field(r, "predicted_roll_rms_deg", MAGCAL_WHOLE, v, 4, &n));
     if (n != 1 || v[0] != roll) {
       fprintf(stderr, "predicted_roll_rms_deg by name: %zu values, %.17g vs %.17g\n", n, v[0], roll);
       exit(1);
     }
-    CHECK(magcal_report_field(r, "K", 3, v, 4, &n));
+    CHECK(magcal_report_field(r, "azimuths.K", 3, v, 4, &n));
     if (n != 4) exit(1);
+    CHECK(magcal_report_field(r, "K", MAGCAL_WHOLE, v, 4, &n));
+    if (n != 4 || v[0] != K[0] || v[1] != K[1] || v[2] != K[2] || v[3] != K[3]) {
+      fprintf(stderr, "K by name differs from magcal_report_K\n");
+      exit(1);
+    }
   }
 #endif
 }
