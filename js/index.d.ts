@@ -586,6 +586,16 @@ export interface Magcal {
   turnStarts(points: Points, ellipse: EllipseShape): number[];
   createStreamParser(options?: StreamParserOptions): StreamParser;
   /**
+   * Parser batches into one set per azimuth or label, in order of first
+   * appearance (the core's grouping, the CLI's), ready for calibrate(). More
+   * than limits().maxSets distinct azimuths throws LIMIT_EXCEEDED.
+   */
+  groupByAzimuth(
+    batches: ParsedBatch | ParsedBatch[],
+    /** parser.labels, to name labelled sets (whose azimuthDeg is NaN). */
+    labels?: string[],
+  ): GroupedSet[];
+  /**
    * An unlabelled log's batches, in input order, into one set per complete roll turn
    * ("turn 1", ...; azimuthDeg NaN). NOT_ELLIPSE naming the rows (and a rows selection)
    * when the log holds several rotation planes; INSUFFICIENT_COVERAGE without a complete turn.
@@ -636,15 +646,6 @@ export declare function calibrationToJSON(calibration: Calibration): string;
  * the field for a wrong schema, a future version, a missing or mistyped field.
  */
 export declare function calibrationFromJSON(json: string | Uint8Array | object): Calibration;
-
-/** Groups parser batches into one set per azimuth (order of first appearance), ready for calibrate(). */
-export declare function groupByAzimuth(
-  batches: ParsedBatch | ParsedBatch[],
-  /** More distinct azimuths throw LIMIT_EXCEEDED; default limits().maxSets (10000). */
-  maxSets?: number,
-  /** parser.labels, to name labelled sets (whose azimuthDeg is NaN). */
-  labels?: string[],
-): GroupedSet[];
 
 /** A set from groupByAzimuth() or splitTurns(), ready for calibrate(). */
 export interface GroupedSet {

@@ -29,13 +29,9 @@ Error read_option(const val& o, const OptionSpec& spec, Options* out) {
   const val v = o[key];
   double x = 0;
   if (spec.kind == OptionKind::choice) {
-    const std::string name = v.as<std::string>();
-    int found = -1;
-    for (int i = static_cast<int>(spec.lowest); i <= static_cast<int>(spec.highest); ++i)
-      if (name == spec.choice_name(i)) found = i;
-    if (found < 0)
-      return {Status::invalid_argument, "options." + key + ": unknown value '" + name + "' (" +
-                                            option_range_text(spec) + ")"};
+    int found = 0;
+    if (Error e = choice_from_name(spec, v.isString() ? v.as<std::string>() : std::string(), &found); e.status != Status::ok)
+      return e;
     x = found;
   } else if (spec.kind == OptionKind::flag) {
     x = v.as<bool>() ? 1 : 0;

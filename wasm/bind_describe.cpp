@@ -75,6 +75,12 @@ val describe_js() {
   for (int c = 1; c < 256; ++c)
     if (valid_delimiter(static_cast<char>(c))) delimiters += static_cast<char>(c);
   d.set("delimiters", delimiters);
+  // The status names by number (magcal/status.hpp), dense from 0, for the
+  // package's error codes.
+  val statuses = val::array();
+  for (int i = 0; i < 256 && std::string(status_name(static_cast<Status>(i))) != "UNKNOWN"; ++i)
+    statuses.call<void>("push", std::string(status_name(static_cast<Status>(i))));
+  d.set("statuses", statuses);
   return d;
 }
 

@@ -7,6 +7,7 @@
 #include "magcal/coverage.hpp"
 #include "magcal/ellipse_fit.hpp"
 #include "magcal/moments.hpp"
+#include "magcal/option_table.hpp"
 
 using emscripten::val;
 using namespace magcal;
@@ -16,9 +17,17 @@ namespace {
 
 PointSpan span_of(const Doubles& xy) { return PointSpan{xy.data(), xy.size() / 2, nullptr}; }
 
+// The fit method by the core's option table: the names and the message of
+// the calibration's `fit` option, said as the JS argument options.method.
 bool method_of(const std::string& name, FitMethod* m, val* err) {
-  if (parse_fit_method(name.c_str(), m)) return true;
-  *err = status_object(Error{Status::invalid_argument, "unknown fit method '" + name + "'"});
+  int v = 0;
+  Error e = choice_from_name(*find_option(OptionFamily::calibration, "fit"), name, &v);
+  if (e.status == Status::ok) {
+    *m = static_cast<FitMethod>(v);
+    return true;
+  }
+  e.message = "options.method" + e.message.substr(e.message.find(':'));
+  *err = status_object(e);
   return false;
 }
 

@@ -190,6 +190,12 @@ MAGCAL_API const char* magcal_param_name(int param);
 /* The name of a choice parameter's value ("joint" for MAGCAL_PARAM_METHOD,
  * 2), or NULL when the parameter is not a choice or the value is not one. */
 MAGCAL_API const char* magcal_param_value_name(int param, int value);
+/* The value of a choice parameter's name (the inverse of
+ * magcal_param_value_name): MAGCAL_INVALID_ARGUMENT "option method: unknown
+ * value 'best' (mse, traditional, joint)" for a name it does not have (the
+ * core's check and message, the one every binding reports), or for a
+ * parameter that is not a choice. Since 0.3. */
+MAGCAL_API magcal_status magcal_param_choice(int param, const char* name, int* value);
 /* The parameter number of an option name of a preset's family
  * (MAGCAL_OPTIONS_TRACKER for the tracker's), or -1 when there is none. */
 MAGCAL_API int magcal_param_id(int preset, const char* name);

@@ -98,6 +98,20 @@ const char* magcal_param_value_name(int param, int value) {
   return s->choice_name(value);
 }
 
+magcal_status magcal_param_choice(int param, const char* name, int* value) {
+  static const char* fn = "magcal_param_choice";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, name != nullptr, "name is NULL");
+    MAGCAL_REQUIRE(fn, value != nullptr, "value is NULL");
+    const magcal::OptionSpec* s = magcal::find_option(param);
+    if (s == nullptr) return fail(fn, MAGCAL_INVALID_ARGUMENT, "no parameter " + std::to_string(param));
+    int v = 0;
+    if (magcal::Error e = magcal::choice_from_name(*s, name, &v); e.status != magcal::Status::ok) return fail(fn, e);
+    *value = v;
+    return MAGCAL_OK;
+  });
+}
+
 int magcal_param_id(int preset, const char* name) {
   if (preset != MAGCAL_OPTIONS_DEFAULT && preset != MAGCAL_OPTIONS_DOCUMENT && preset != MAGCAL_OPTIONS_TRACKER)
     return -1;

@@ -4,6 +4,5 @@
  */
 export { MagcalError, STATUS_NAMES } from './errors.js';
 export { calibrationToJSON, calibrationFromJSON, SCHEMA, SCHEMA_VERSION } from './json.js';
-export { groupByAzimuth } from './parser.js';
 export { MAX_SAMPLES_PER_CALL } from './validate.js';
 export { wrapDeg } from './verify.js';

@@ -5,7 +5,7 @@
  */
 import { MagcalError, STATUS_NAMES, check, invalid } from './errors.js';
 import { limit, mergeOptions, normaliseSets, toF64, toFinite, toPoints } from './validate.js';
-import { createStreamParser, splitTurns } from './parser.js';
+import { createStreamParser, groupSets } from './parser.js';
 import { simulateWith } from './simulate.js';
 import { verifyWith } from './verify.js';
 import { own, release } from './dispose.js';
@@ -180,8 +180,7 @@ export function makeApi(mod, loadSim) {
     const base = o.preset === 'document' ? documentDefaults : defaults;
     const merged = { ...base };
     for (const k of Object.keys(defaults)) if (options && options[k] !== undefined) merged[k] = o[k];
-    for (const k of ['method', 'fit', 'kForm', 'radius', 'bias'])
-      if (!names[k].includes(merged[k])) invalid(`options.${k} must be one of ${names[k].join(', ')}, got '${merged[k]}'`);
+    // Choice names are checked by the core (choice_from_name), with its message.
     if (!Number.isInteger(merged.maxIterations)) invalid(`options.maxIterations must be an integer, got ${merged.maxIterations}`);
     return merged;
   }
@@ -209,7 +208,6 @@ export function makeApi(mod, loadSim) {
     /** Fits one ellipse to interleaved or {x, y} points (options.method, default 'geometric'). */
     fitEllipse(points, options) {
       const o = mergeOptions(options, { method: 'geometric' }, 'options');
-      if (!names.fit.includes(o.method)) invalid(`options.method must be one of ${names.fit.join(', ')}, got '${o.method}'`);
       const xy = toPoints(points, 'points');
       limit(xy.length / 2);
       return unpackFit(call(() => mod.fitEllipse(xy, o.method)));
@@ -223,9 +221,18 @@ export function makeApi(mod, loadSim) {
       return check(call(() => mod.calibrate(xy, counts, azimuths, opts, lines, meta))).calibration;
     },
 
+    /**
+     * Batches into one set per azimuth or azimuth label, in order of first
+     * appearance (the core's SetGrouper: the CLI's grouping); `labels`, the
+     * parser's labels, name the labelled sets. The result goes to calibrate().
+     */
+    groupByAzimuth(batches, labels = []) {
+      return groupSets(mod, call, batches, false, labels);
+    },
+
     /** Batches of an unlabelled log into one set per complete roll turn (the core's split_turns). */
     splitTurns(batches) {
-      return splitTurns(mod, call, batches);
+      return groupSets(mod, call, batches, true);
     },
 
     /**

@@ -6,16 +6,14 @@
  * stable, so callers switch on `err.code`, never on the message.
  * @module magcal/errors
  */
+import description from './generated/description.js';
 
 /**
- * Status names indexed by the core's numeric status code.
+ * Status names indexed by the core's numeric status code (the core's table,
+ * written into src/generated/description.js by the build).
  * @type {readonly string[]}
  */
-export const STATUS_NAMES = Object.freeze([
-  'OK', 'INVALID_ARGUMENT', 'TOO_FEW_SAMPLES', 'NON_FINITE', 'DEGENERATE', 'NOT_ELLIPSE',
-  'INSUFFICIENT_COVERAGE', 'SINGULAR', 'SIZE_MISMATCH', 'PARSE_ERROR', 'LINE_TOO_LONG',
-  'LIMIT_EXCEEDED', 'SCHEMA_ERROR', 'NO_CONVERGENCE', 'OUT_OF_MEMORY', 'INTERNAL',
-]);
+export const STATUS_NAMES = Object.freeze(/** @type {string[]} */ (description.statuses));
 
 /**
  * An error with a stable `code` (one of {@link STATUS_NAMES} except 'OK').

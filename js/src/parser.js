@@ -162,87 +162,28 @@ export function createStreamParser(mod, call, options) {
 }
 
 /**
- * Groups parsed batches into one set per azimuth, in order of first
- * appearance, as the core's SetGrouper does (a missing azimuth counts as 0;
- * a sample with a label (batch.label >= 0) goes to its label's set, whose
- * azimuthDeg is NaN; more than `maxSets` distinct azimuths is
- * LIMIT_EXCEEDED). Counts first, then fills typed arrays: no per-sample JS
- * arrays. The result can be passed to calibrate().
- * @param {Array<{count: number, x: Float64Array, y: Float64Array, azimuthDeg: Float64Array, line: Float64Array, label?: Int32Array}>} batches
- * @param {number} [maxSets]
- * @param {string[]} [labels] the parser's labels, to name labelled sets
- * @returns {Array<{azimuthDeg: number, label: string | null, x: Float64Array, y: Float64Array, line: Float64Array, firstLine: number, lastLine: number}>}
- */
-// The default is magcal::limits::max_sets; js/test/corruption.test.mjs checks it against limits().
-export function groupByAzimuth(batches, maxSets = 10000, labels = []) {
-  if (!Array.isArray(batches)) batches = [batches];
-  // Numbers and labels never share a key: labels are kept as strings.
-  /** @type {Map<number | string, number>} */
-  const index = new Map();
-  /** @type {number[]} */
-  const counts = [];
-  /** @type {(number | string)[]} */
-  const keys = [];
-  // Each sample's set, found once: rows of one azimuth usually come
-  // together, so the set of the sample before is tried first and the map
-  // is asked only where the azimuth (or label) changes.
-  const total = batches.reduce((n, b) => n + b.count, 0);
-  const setOf = new Int32Array(total);
-  let lastLabel = -2, lastAz = NaN, lastSet = -1, at = 0;
-  for (const b of batches) {
-    const lab = b.label, azs = b.azimuthDeg;
-    for (let i = 0; i < b.count; i++, at++) {
-      const l = lab ? lab[i] : -1;
-      const az = l >= 0 ? 0 : Number.isNaN(azs[i]) ? 0 : azs[i];
-      if (l !== lastLabel || (l < 0 && az !== lastAz)) {
-        const key = l >= 0 ? `#${l}` : az;
-        let k = index.get(key);
-        if (k === undefined) {
-          if (counts.length >= maxSets)
-            throw new MagcalError('LIMIT_EXCEEDED', `line ${b.line[i]}: more than ${maxSets} distinct azimuths (the cap on sets); is the azimuth column really an azimuth?`);
-          index.set(key, (k = counts.length));
-          counts.push(0);
-          keys.push(key);
-        }
-        lastLabel = l, lastAz = az, lastSet = k;
-      }
-      setOf[at] = lastSet;
-      counts[lastSet]++;
-    }
-  }
-  const sets = keys.map((a, k) => {
-    const l = typeof a === 'string' ? Number(a.slice(1)) : -1;
-    return {
-      azimuthDeg: l >= 0 ? NaN : /** @type {number} */ (a),
-      label: l >= 0 ? (labels[l] ?? `label ${l}`) : null,
-      x: new Float64Array(counts[k]), y: new Float64Array(counts[k]), line: new Float64Array(counts[k]), firstLine: 0, lastLine: 0,
-    };
-  });
-  const fill = new Int32Array(sets.length);
-  at = 0;
-  for (const b of batches) {
-    for (let i = 0; i < b.count; i++, at++) {
-      const k = setOf[at];
-      const s = sets[k], j = fill[k]++;
-      s.x[j] = b.x[i];
-      s.y[j] = b.y[i];
-      s.line[j] = b.line[i];
-      if (j === 0) s.firstLine = b.line[i];
-      s.lastLine = b.line[i];
-    }
-  }
-  return sets;
-}
-
-/**
- * The core's split_turns: batches of an unlabelled log into one set per
- * complete roll turn, in input order (label "turn N", azimuthDeg NaN).
- * NOT_ELLIPSE naming the rows when the log holds several rotation planes.
+ * Batches into sets by the core's rules (no grouping of its own here): by
+ * azimuth, the core's SetGrouper (one set per distinct azimuth, a missing
+ * azimuth counting as 0, or per label for batch.label >= 0, azimuthDeg NaN,
+ * named from `labels`; in order of first appearance; more than
+ * limits().maxSets distinct azimuths is LIMIT_EXCEEDED naming the line); by
+ * turns, the core's split_turns (one set per complete roll turn, label
+ * "turn N", NOT_ELLIPSE naming the rows when the log holds several rotation
+ * planes).
  * @param {any} mod @param {(fn: () => any) => any} call
- * @param {Array<{count: number, x: Float64Array, y: Float64Array, line: Float64Array}>} batches
+ * @param {Array<{count: number, x: Float64Array, y: Float64Array, azimuthDeg?: Float64Array, line: Float64Array, label?: Int32Array}>} batches
+ * @param {boolean} byTurns
+ * @param {string[]} [labels] the parser's labels, to name labelled sets
  */
-export function splitTurns(mod, call, batches) {
+export function groupSets(mod, call, batches, byTurns, labels = []) {
   if (!Array.isArray(batches)) batches = [batches];
-  const all = batches.length === 1 ? batches[0] : mergeBatches(batches.map((b) => ({ count: b.count, x: b.x, y: b.y, line: b.line })));
-  return check(call(() => mod.splitTurns(all.x, all.y, all.line))).sets;
+  // A batch's columns may be longer than its count: only the count is read.
+  const head = (/** @type {any} */ a, /** @type {number} */ n) => (a && a.length > n ? a.subarray(0, n) : a);
+  const all = mergeBatches(batches.map((b) => ({
+    count: b.count, x: head(b.x, b.count), y: head(b.y, b.count), azimuthDeg: head(b.azimuthDeg, b.count),
+    line: head(b.line, b.count), label: head(b.label, b.count),
+  })));
+  const cols = { x: all.x ?? [], y: all.y ?? [], azimuthDeg: all.azimuthDeg ?? [], line: all.line ?? [], label: all.label ?? [] };
+  if (!Array.isArray(labels)) invalid('labels must be an array of strings (the parser\'s labels)');
+  return check(call(() => mod.groupSets(cols, byTurns, labels.map(String)))).sets;
 }

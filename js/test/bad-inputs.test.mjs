@@ -192,7 +192,7 @@ test('bad input: null and undefined in place of data', () => {
 test('bad input: options out of range', () => {
   const pts = ring(60);
   const cases = [
-    [{ method: 'best' }, /options\.method must be one of/],
+    [{ method: 'best' }, /^options\.method: unknown value 'best' \(mse, traditional, joint\)$/],
     [{ fit: 'ransac' }, /options\.fit/],
     [{ kForm: 'x' }, /options\.kForm/],
     [{ radius: 'big' }, /options\.radius/],

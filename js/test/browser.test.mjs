@@ -15,7 +15,7 @@ const root = fileURLToPath(new URL('../../', import.meta.url));
 const page = `<!doctype html><meta charset="utf-8">
 <script type="importmap">{"imports": {"magcal": "/js/src/index.web.js", "magcal/worker": "/js/src/worker.web.js"}}</script>
 <script type="module">
-  import { createMagcal, groupByAzimuth, calibrationToJSON } from 'magcal';
+  import { createMagcal, calibrationToJSON } from 'magcal';
   import { calibrateInWorker } from 'magcal/worker';
   try {
     const m = await createMagcal();
@@ -24,7 +24,7 @@ const page = `<!doctype html><meta charset="utf-8">
     const batches = [];
     for (let at = 0; at < bytes.length; at += 777) batches.push(p.feed(bytes.subarray(at, at + 777)));
     batches.push(p.finish());
-    const sets = groupByAzimuth(batches);
+    const sets = m.groupByAzimuth(batches);
     const cal = m.calibrate(sets, undefined, p.counts);
     const viaWorker = await calibrateInWorker(sets);
     viaWorker.report.input = cal.report.input;  // the worker is given arrays, not text

@@ -3,7 +3,7 @@
 // the line counts add up to the lines received.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { createMagcal, groupByAzimuth } from '../src/index.node.js';
+import { createMagcal } from '../src/index.node.js';
 
 const m = await createMagcal();
 const enc = new TextEncoder();
@@ -148,11 +148,11 @@ test('parser reports what it detected, and the set cap is the core\'s', () => {
   assert.equal(p.detected.azimuth, 2);
   assert.match(p.rejected[0].message, /4 fields where the header \(line 2\) has 3 \(two lines run together\?\)/);
   p.close();
-  // groupByAzimuth's default cap equals magcal::limits::max_sets.
+  // m.groupByAzimuth's cap is the core's, magcal::limits::max_sets, and its message the core's: magcal::limits::max_sets.
   const n = 10001;
   const az = Float64Array.from({ length: n }, (_, i) => i);
   const batch = { count: n, x: new Float64Array(n), y: new Float64Array(n), azimuthDeg: az, t: new Float64Array(n), line: az };
-  assert.throws(() => groupByAzimuth([batch]), (e) => e.code === 'LIMIT_EXCEEDED' && /more than 10000 distinct azimuths/.test(e.message));
-  assert.equal(groupByAzimuth([{ ...batch, count: 10000 }]).length, 10000);
+  assert.throws(() => m.groupByAzimuth([batch]), (e) => e.code === 'LIMIT_EXCEEDED' && /^line 10000: more than 10000 distinct azimuths \(the cap on sets\)/.test(e.message));
+  assert.equal(m.groupByAzimuth([{ ...batch, count: 10000 }]).length, 10000);
   assert.equal(m.limits().maxSets, 10000);
 });

@@ -9,7 +9,6 @@ import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { groupByAzimuth } from '../src/index.node.js';
 import { m } from './helpers/setup.js';
 import { socatMissing, startPtyPair, waitFor } from './helpers/pty.js';
 
@@ -24,7 +23,7 @@ function fromFile() {
   const p = m.createStreamParser({ azimuth: 'azimuth_deg', time: 'encoder' });
   const batches = [p.feed(readFileSync(recording)), p.finish()];
   const col = (k) => batches.flatMap((b) => Array.from(b[k].subarray(0, b.count)));
-  return { sets: groupByAzimuth(batches), x: col('x'), y: col('y'), az: col('azimuthDeg'), enc: col('t'), rejected: p.rejectedCount };
+  return { sets: m.groupByAzimuth(batches), x: col('x'), y: col('y'), az: col('azimuthDeg'), enc: col('t'), rejected: p.rejectedCount };
 }
 
 test('rig.mjs --replay examples/data/rig-session.csv: calibration and verification as computed from the file', { timeout: 60_000 }, () => {

@@ -2,7 +2,7 @@
 // selection, through the wasm parser: each against the same samples in CSV.
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { groupByAzimuth, calibrationToJSON, calibrationFromJSON } from '../src/index.node.js';
+import { calibrationToJSON, calibrationFromJSON } from '../src/index.node.js';
 import { m, throwsCode } from './helpers/setup.js';
 
 const LABELS = ['north', 'ne', 'east', 'se', 'south', 'sw', 'west', 'nw'];
@@ -45,15 +45,15 @@ test('Raw:, key-value and labelled logs calibrate to the same K and b as CSV', (
   assert.deepEqual(lab.labels, LABELS);
   for (const r of [csv, kv, lab, raw]) assert.equal(r.counts.rejected, 0);
 
-  const cal = m.calibrate(groupByAzimuth(csv.batches), {}, csv.counts);
-  same(m.calibrate(groupByAzimuth(kv.batches), {}, kv.counts), cal);
+  const cal = m.calibrate(m.groupByAzimuth(csv.batches), {}, csv.counts);
+  same(m.calibrate(m.groupByAzimuth(kv.batches), {}, kv.counts), cal);
 
-  const sets = groupByAzimuth(lab.batches, undefined, lab.labels);
+  const sets = m.groupByAzimuth(lab.batches, lab.labels);
   assert.equal(sets.length, 8);
   assert.ok(Number.isNaN(sets[2].azimuthDeg));
   assert.equal(sets[2].label, 'east');
   const labelled = m.calibrate(sets, {}, lab.counts);
-  same(labelled, m.calibrate(groupByAzimuth(csv.batches), { bias: 'mean' }, csv.counts));
+  same(labelled, m.calibrate(m.groupByAzimuth(csv.batches), { bias: 'mean' }, csv.counts));
   const a = labelled.report.azimuths[2];
   assert.equal(a.label, 'east');
   assert.deepEqual(a.rows, [2 + 2 * 360, 1 + 3 * 360]);
@@ -77,7 +77,7 @@ test('Raw:, key-value and labelled logs calibrate to the same K and b as CSV', (
   assert.equal(calibrationFromJSON(calibrationToJSON(rawCal)).report.input.format, 'raw');
   assert.equal(cal.report.input.format, 'csv');
   assert.doesNotMatch(cal.report.text, /csv lines/);
-  assert.equal(m.calibrate(groupByAzimuth(csv.batches), {}, { ...csv.counts, format: undefined }).report.input.format, null);
+  assert.equal(m.calibrate(m.groupByAzimuth(csv.batches), {}, { ...csv.counts, format: undefined }).report.input.format, null);
   // mz as y, by name.
   const z = parse('Raw:1,2,3,4,5,6,7,8,9\n', { y: 'mz' });
   assert.equal(z.batches[0].y[0] ?? z.batches[1].y[0], 9);

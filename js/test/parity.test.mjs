@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { readFileSync, existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
-import { groupByAzimuth, calibrationToJSON } from '../src/index.node.js';
+import { calibrationToJSON } from '../src/index.node.js';
 import { m } from './helpers/setup.js';
 import { compareDocs } from './helpers/parity.js';
 
@@ -61,11 +61,11 @@ test(`target: ${TARGET} relative on every case`, () => {
   }
 });
 
-test('the API path (parser -> groupByAzimuth -> calibrate) matches too', () => {
+test('the API path (parser -> m.groupByAzimuth -> calibrate) matches too', () => {
   const c = manifest.cases.find((x) => x.args.length === 0);
   const p = m.createStreamParser();
   const batches = [p.feed(readFileSync(path(c.csv))), p.finish()];
-  const cal = m.calibrate(groupByAzimuth(batches), undefined, p.counts);
+  const cal = m.calibrate(m.groupByAzimuth(batches), undefined, p.counts);
   const nat = JSON.parse(readFileSync(path(c.native), 'utf8'));
   const js = JSON.parse(calibrationToJSON(cal));
   assert.equal(JSON.stringify(js), JSON.stringify(JSON.parse(jsCli(['calibrate', path(c.csv), '--json']))), 'API and CLI agree exactly');

@@ -1,6 +1,5 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { groupByAzimuth } from '../src/index.node.js';
 import { m, sim, throwsCode } from './helpers/setup.js';
 
 /** A seeded PRNG for reproducible random splits (mulberry32). */
@@ -30,7 +29,7 @@ function parseAll(bytes, cut) {
   }
   batches.push(p.feed(bytes.subarray(at)));
   batches.push(p.finish());
-  return { sets: groupByAzimuth(batches), rejected: p.rejected, count: p.rejectedCount, lines: p.lines, header: p.header };
+  return { sets: m.groupByAzimuth(batches), rejected: p.rejected, count: p.rejectedCount, lines: p.lines, header: p.header };
 }
 
 test('random chunk splits give the same samples and rejects as one feed', () => {
@@ -127,7 +126,7 @@ test('columns by name and index, explicit delimiter, strings and ArrayBuffers', 
   assert.deepEqual([c.x[0], c.y[0]], [7, 6]);
 });
 
-test('groupByAzimuth: interleaved azimuths, labels, NaN and -0 across batches group as one sample at a time would', () => {
+test('m.groupByAzimuth (the core\'s SetGrouper): interleaved azimuths, labels, NaN and -0 across batches group as one sample at a time would', () => {
   const r = rng(77);
   const azPool = [0, -0, 45, 90.5, NaN, 180, 1e-9];
   const batches = [];
@@ -151,7 +150,7 @@ test('groupByAzimuth: interleaved azimuths, labels, NaN and -0 across batches gr
       if (!members.has(key)) members.set(key, []), order.push(key);
       members.get(key).push([b.x[i], b.y[i], b.line[i]]);
     }
-  const sets = groupByAzimuth(batches, undefined, ['a', 'b', 'c']);
+  const sets = m.groupByAzimuth(batches, ['a', 'b', 'c']);
   assert.equal(sets.length, order.length);
   sets.forEach((s, k) => {
     const want = members.get(order[k]);

@@ -1,6 +1,6 @@
 // Compile-only use of every declaration (tsc --noEmit --strict); never run.
 import {
-  createMagcal, calibrationToJSON, calibrationFromJSON, groupByAzimuth, MagcalError, STATUS_NAMES, SCHEMA, SCHEMA_VERSION, MAX_SAMPLES_PER_CALL,
+  createMagcal, calibrationToJSON, calibrationFromJSON, MagcalError, STATUS_NAMES, SCHEMA, SCHEMA_VERSION, MAX_SAMPLES_PER_CALL,
   type Calibration, type CalibrationResult, type EllipseFit, type StatusCode,
 } from 'magcal';
 import { calibrateInWorker, createCalibrationWorker, type CalibrationWorker } from 'magcal/worker';
@@ -21,7 +21,7 @@ async function use(): Promise<void> {
   const cov: number = m.coverage({ xy: [1, 2, 3, 4] }, fit).coveredDeg;
   const p = m.createStreamParser({ x: 'mx', y: 2, delimiter: ',', maxLineLength: 1024 });
   const b = p.feed(new Uint8Array([49, 44, 50, 10]));
-  const sets = groupByAzimuth([b, p.finish()]);
+  const sets = m.groupByAzimuth([b, p.finish()], p.labels);
   const n: number = p.rejectedCount + p.rejected.length + sets[0].x.length;
   const live = m.createLiveFit();
   live.addPoint(1, 2);

@@ -29,7 +29,7 @@ __all__ = ["verify", "Verification", "calibrate", "calibrate_many", "options", "
 
 _lib = _abi.load()
 _Handle._lib = _lib
-STATUS_NAMES = _abi.STATUS_NAMES
+STATUS_NAMES = _abi.status_names(_lib)
 
 
 class MagcalError(Exception):
@@ -48,16 +48,17 @@ def _camel(name):
 
 # One exception class per status: magcal.TooFewSamples, magcal.NonFinite, ...
 _ERRORS = {}
+_BY_NAME = {}
 for _i, _name in enumerate(STATUS_NAMES[1:], start=1):
     _cls = type(_camel(_name), (MagcalError,), {"code": _name})
-    _ERRORS[_i] = _cls
+    _ERRORS[_i] = _BY_NAME[_name] = _cls
     globals()[_cls.__name__] = _cls
     __all__.append(_cls.__name__)
 
 
 def _check(status):
     if status != 0:
-        raise _ERRORS.get(status, _ERRORS[15])(_lib.magcal_last_error().decode("utf-8", "replace"))
+        raise _ERRORS.get(status, _BY_NAME["INTERNAL"])(_lib.magcal_last_error().decode("utf-8", "replace"))
 
 
 def version():
@@ -70,14 +71,14 @@ def set_worker_threads(n):
     result never depends on it. Returns the threads a large calibration would
     now use."""
     if not isinstance(n, int) or n < 0 or n > 1 << 16:
-        raise _ERRORS[1](f"set_worker_threads takes an integer in [0, 65536], got {n!r}")
+        raise _BY_NAME["INVALID_ARGUMENT"](f"set_worker_threads takes an integer in [0, 65536], got {n!r}")
     return int(_lib.magcal_set_worker_threads(n))
 
 
 def _f64(a, name):
     a = np.ascontiguousarray(a, dtype=np.float64)
     if a.ndim != 1:
-        raise _ERRORS[1](f"{name} must be one-dimensional, got shape {a.shape}")
+        raise _BY_NAME["INVALID_ARGUMENT"](f"{name} must be one-dimensional, got shape {a.shape}")
     return a
 
 
@@ -88,7 +89,7 @@ def _dptr(a):
 def _interleave(x, y):
     x, y = _f64(x, "x"), _f64(y, "y")
     if x.shape != y.shape:
-        raise _ERRORS[8](f"x has {x.size} samples, y {y.size}")
+        raise _BY_NAME["SIZE_MISMATCH"](f"x has {x.size} samples, y {y.size}")
     xy = np.empty(2 * x.size)
     xy[0::2], xy[1::2] = x, y
     return xy
@@ -123,18 +124,15 @@ def _param_value(param, name, value):
     """A Python value as the double magcal_options_set takes: a choice's name
     as its number, a bool as 0/1, a number as it is (the library checks it)."""
     if isinstance(value, str):
-        choices = _choices(param)
-        if value in choices:
-            return float(choices[value])
-        if choices:
-            raise _ERRORS[1](f"{name} must be one of {', '.join(choices)}, got {value!r}")
-        raise _ERRORS[1](f"{name} takes a number, got {value!r}")
+        v = C.c_int()  # the core's check and message (choice_from_name)
+        _check(_lib.magcal_param_choice(param, value.encode(), C.byref(v)))
+        return float(v.value)
     if isinstance(value, (bool, np.bool_)):
         return 1.0 if value else 0.0
     try:
         return float(value)
     except (TypeError, ValueError):
-        raise _ERRORS[1](f"{name} takes a number, got {value!r}") from None
+        raise _BY_NAME["INVALID_ARGUMENT"](f"{name} takes a number, got {value!r}") from None
 
 
 class _Options:
@@ -150,7 +148,7 @@ class _Options:
                     continue
                 param = _lib.magcal_param_id(preset, name.encode())
                 if param < 0:
-                    raise _ERRORS[1](f"unknown {_FAMILIES[preset]} option {name!r} "
+                    raise _BY_NAME["INVALID_ARGUMENT"](f"unknown {_FAMILIES[preset]} option {name!r} "
                                      f"(the options: {', '.join(_option_names(preset))})")
                 # Out of range: the library's message names the option and its range.
                 _check(_lib.magcal_options_set(self._h, param, _param_value(param, name, value)))
@@ -179,7 +177,7 @@ def options(kind="calibration"):
     presets = {"calibration": _abi.OPTIONS_DEFAULT, "document": _abi.OPTIONS_DOCUMENT,
                "tracker": _abi.OPTIONS_TRACKER}
     if kind not in presets:
-        raise _ERRORS[1](f"kind must be one of {', '.join(presets)}, got {kind!r}")
+        raise _BY_NAME["INVALID_ARGUMENT"](f"kind must be one of {', '.join(presets)}, got {kind!r}")
     preset, out = presets[kind], {}
     with _Options(preset, {}) as h:
         for name in _option_names(preset):
@@ -284,7 +282,7 @@ def _sets(sets):
         a, x, y = s
         x, y = _f64(x, "x"), _f64(y, "y")
         if x.shape != y.shape:
-            raise _ERRORS[8](f"azimuth {a}: x has {x.size} samples, y {y.size}")
+            raise _BY_NAME["SIZE_MISMATCH"](f"azimuth {a}: x has {x.size} samples, y {y.size}")
         az.append(np.nan if isinstance(a, str) else float(a))  # a label: its angle is unknown
         xs.append(x), ys.append(y)
     counts = np.array([x.size for x in xs], dtype=np.uintp)
@@ -334,7 +332,7 @@ def calibrate_many(captures, jobs=None, method=None, fit=None, document=False, *
     if jobs is None:
         jobs = 0  # the library's: the machine's cores
     elif isinstance(jobs, bool) or not isinstance(jobs, int) or not 1 <= jobs <= 1024:
-        raise _ERRORS[1](f"calibrate_many: jobs takes an integer in [1, 1024], got {jobs!r}")
+        raise _BY_NAME["INVALID_ARGUMENT"](f"calibrate_many: jobs takes an integer in [1, 1024], got {jobs!r}")
     preset = _abi.OPTIONS_DOCUMENT if document else _abi.OPTIONS_DEFAULT
     results, arrays, index = [], [], []
     for c in captures:
@@ -360,7 +358,7 @@ def calibrate_many(captures, jobs=None, method=None, fit=None, document=False, *
         for k in range(n):
             _check(_lib.magcal_batch_result(batch, k, C.byref(status), C.byref(message)))
             if status.value != 0:
-                results[index[k]] = _ERRORS.get(status.value, _ERRORS[15])(message.value.decode("utf-8", "replace"))
+                results[index[k]] = _ERRORS.get(status.value, _BY_NAME["INTERNAL"])(message.value.decode("utf-8", "replace"))
                 continue
             rep = C.c_void_p()
             _check(_lib.magcal_batch_take_report(batch, k, C.byref(rep)))
@@ -431,14 +429,14 @@ def read(source, time=True, line=True):
     """parse() for a file name or a binary file object, read in 64 KiB blocks
     (the file is never in memory as a whole)."""
     if hasattr(source, "read") and not hasattr(source, "readinto"):
-        raise _ERRORS[1]("read() takes a file name or a binary file (open(path, 'rb')), not a text file")
+        raise _BY_NAME["INVALID_ARGUMENT"]("read() takes a file name or a binary file (open(path, 'rb')), not a text file")
     return _parse.read(_lib, _check, source, time, line)
 
 
 def group_by_azimuth(parsed):
     """Parsed samples -> SampleSets: one set per azimuth (NaN counts as 0) or
     label, in order of first appearance, without a Python loop per sample."""
-    return _parse.group_by_azimuth(parsed)
+    return _parse.group_by_azimuth(_lib, _check, parsed)
 
 
 from ._verify import Verification  # noqa: E402

@@ -11,12 +11,6 @@ import os
 c_double_p = C.POINTER(C.c_double)
 c_size_p = C.POINTER(C.c_size_t)
 
-STATUS_NAMES = (
-    "OK", "INVALID_ARGUMENT", "TOO_FEW_SAMPLES", "NON_FINITE", "DEGENERATE", "NOT_ELLIPSE",
-    "INSUFFICIENT_COVERAGE", "SINGULAR", "SIZE_MISMATCH", "PARSE_ERROR", "LINE_TOO_LONG",
-    "LIMIT_EXCEEDED", "SCHEMA_ERROR", "NO_CONVERGENCE", "OUT_OF_MEMORY", "INTERNAL",
-)
-
 # magcal_report_field's azimuth for a calibration-wide field (MAGCAL_WHOLE, SIZE_MAX).
 WHOLE = C.c_size_t(-1).value
 
@@ -52,6 +46,7 @@ def load():
         "magcal_param_name": (C.c_char_p, [C.c_int]),
         "magcal_param_value_name": (C.c_char_p, [C.c_int, C.c_int]),
         "magcal_param_id": (C.c_int, [C.c_int, C.c_char_p]),
+        "magcal_param_choice": (C.c_int, [C.c_int, C.c_char_p, C.POINTER(C.c_int)]),
         # xy, n_points, set_counts, azimuths_deg, n_sets, options, out
         "magcal_calibrate_with": (C.c_int, [c_double_p, C.c_size_t, c_size_p, c_double_p, C.c_size_t, P,
                                             C.POINTER(P)]),
@@ -104,6 +99,19 @@ def load():
         "magcal_verify": (C.c_int, [P, c_double_p, C.c_size_t, c_double_p, c_double_p, c_double_p,
                                     C.POINTER(C.c_char_p), c_double_p, C.c_size_t, C.POINTER(P)]),
         "magcal_verification_free": (None, [P]),
+        # The core's grouping (magcal_sets): by, out / columns as magcal_parser_take_columns gives them
+        "magcal_sets_create": (C.c_int, [C.c_int, C.POINTER(P)]),
+        "magcal_sets_free": (None, [P]),
+        # sets, x, y, xy_stride, azimuth_deg, line, label, n (addresses of NumPy columns)
+        "magcal_sets_add": (C.c_int, [P, P, P, C.c_size_t, P, P, P, C.c_size_t]),
+        "magcal_sets_name_labels": (C.c_int, [P, C.POINTER(C.c_char_p), C.c_size_t]),
+        "magcal_sets_finish": (C.c_int, [P]),
+        "magcal_sets_count": (C.c_size_t, [P]),
+        # sets, xy, set_counts, azimuths_deg, lines, n_sets
+        "magcal_sets_data": (C.c_int, [P, C.POINTER(c_double_p), C.POINTER(c_size_p), C.POINTER(c_double_p),
+                                       C.POINTER(C.POINTER(C.c_uint64)), c_size_p]),
+        "magcal_sets_info": (C.c_int, [P, C.c_size_t, C.POINTER(C.c_char_p), C.POINTER(C.c_uint64),
+                                       C.POINTER(C.c_uint64)]),
         "magcal_verification_field": (C.c_int, [P, C.c_char_p, C.c_size_t, c_double_p]),
         "magcal_verification_field_text": (C.c_int, [P, C.c_char_p, C.c_char_p, C.c_size_t, c_size_p]),
         "magcal_verification_samples": (C.c_int, [P, C.POINTER(c_double_p), C.POINTER(c_double_p), c_size_p]),
@@ -116,3 +124,15 @@ def load():
         f.restype = res
         f.argtypes = args
     return lib
+
+
+def status_names(lib):
+    """The core's status names by number (magcal_status_string), up to the
+    first number it does not know: the package holds no table of its own."""
+    names = []
+    while len(names) < 256:
+        name = lib.magcal_status_string(len(names)).decode()
+        if name == "UNKNOWN":
+            break
+        names.append(name)
+    return tuple(names)

@@ -4,16 +4,14 @@ The library's stream parser is fed in 64 KiB blocks straight from the
 caller's buffer or a reused read buffer (no copies of the text), and
 magcal_parser_take_columns writes each block's samples into preallocated
 NumPy columns, x and y interleaved as the calibration takes them. Grouping
-finds the runs of equal azimuth with NumPy; a capture recorded one heading
-after another is then already grouped and is calibrated without a copy.
+is the library's (magcal_sets, the core's SetGrouper, the CLI's), handed the
+columns in place.
 """
 import ctypes as C
 import os
 from collections.abc import Mapping
 
 import numpy as np
-
-from ._abi import STATUS_NAMES
 
 # 64 KiB keeps the block and its ~5,000 parsed samples in cache (the native
 # CLI reads the same size); 1 MiB blocks measured slower.
@@ -105,7 +103,7 @@ def _rejected(lib, check, p):
     line, reason, msg = C.c_uint64(), C.c_int(), C.c_char_p()
     for i in range(lib.magcal_parser_rejected_kept(p)):
         check(lib.magcal_parser_rejected(p, i, C.byref(line), C.byref(reason), C.byref(msg)))
-        name = STATUS_NAMES[reason.value] if 0 <= reason.value < len(STATUS_NAMES) else str(reason.value)
+        name = lib.magcal_status_string(reason.value).decode()
         out.append((line.value, name, msg.value.decode("utf-8", "replace")))
     return out
 
@@ -181,42 +179,43 @@ class SampleSets(Mapping):
             ", ".join(f"{k!r}: {c}" for k, c in zip(self._keys, self.counts)) + ")"
 
 
-def group_by_azimuth(parsed):
-    """The CLI's grouping (the core's SetGrouper): one set per distinct
-    azimuth, a NaN azimuth counting as 0, and per label for text azimuths."""
+def group_by_azimuth(lib, check, parsed):
+    """The CLI's grouping, the core's SetGrouper through magcal_sets: one set
+    per distinct azimuth (a NaN azimuth counting as 0) or azimuth label, in
+    order of first appearance."""
     xy = parsed["xy"] if "xy" in parsed else np.stack([parsed["x"], parsed["y"]], axis=1)
-    az = np.asarray(parsed["azimuth_deg"], dtype=np.float64)
+    xy = np.ascontiguousarray(xy, dtype=np.float64)
+    n = xy.shape[0]
+    az = np.ascontiguousarray(parsed["azimuth_deg"], dtype=np.float64)
     label = parsed.get("label")
-    labelled = label is not None and len(parsed.get("labels", ())) > 0
-    n = az.size
-    if n == 0:
-        return SampleSets(np.empty((0, 2)), [], [], [])
-    if np.isnan(az).any():
-        az = np.where(np.isnan(az), 0.0, az)  # labelled samples' NaN too: the label tells them apart
-    change = az[1:] != az[:-1]
-    if labelled:
-        change |= label[1:] != label[:-1]
-    starts = np.concatenate(([0], np.flatnonzero(change) + 1))
-    lengths = np.diff(np.append(starts, n))
-    run_az = az[starts]
-    run_label = label[starts] if labelled else np.full(starts.size, -1, dtype=np.int32)
-    # Sets are the distinct (label, azimuth) pairs of the runs, numbered in
-    # order of first appearance.
-    runs = np.empty(starts.size, dtype=[("label", np.int32), ("az", np.float64)])
-    runs["label"], runs["az"] = run_label, run_az
-    _, first, inverse = np.unique(runs, return_index=True, return_inverse=True)
-    rank = np.empty(first.size, dtype=np.intp)
-    rank[np.argsort(first, kind="stable")] = np.arange(first.size)
-    run_set = rank[inverse.reshape(-1)]
-    first_run = np.sort(first)
-    counts = np.bincount(run_set, weights=lengths, minlength=first.size).astype(np.uintp)
-    set_label = run_label[first_run]
-    set_az = np.where(set_label >= 0, np.nan, run_az[first_run])
-    names = parsed.get("labels", [])
-    keys = [names[lb] if lb >= 0 else float(a) for lb, a in zip(set_label.tolist(), run_az[first_run].tolist())]
-    if first.size == starts.size:
-        grouped = xy  # every set is one run, already in order
-    else:
-        code = np.repeat(run_set.astype(np.uint16 if first.size <= 1 << 16 else np.intp), lengths)
-        grouped = xy[np.argsort(code, kind="stable")]
-    return SampleSets(np.ascontiguousarray(grouped), counts, set_az, keys)
+    label = None if label is None else np.ascontiguousarray(label, dtype=np.int32)
+    line = parsed.get("line")
+    line = None if line is None else np.ascontiguousarray(line, dtype=np.uint64)
+    if az.size != n or (label is not None and label.size != n) or (line is not None and line.size != n):
+        raise ValueError("group_by_azimuth: the columns differ in length")
+    s = C.c_void_p()
+    check(lib.magcal_sets_create(0, C.byref(s)))  # MAGCAL_SETS_BY_AZIMUTH
+    try:
+        names = [t.encode() for t in parsed.get("labels", ())]
+        check(lib.magcal_sets_name_labels(s, (C.c_char_p * max(len(names), 1))(*names), len(names)))
+        base = xy.ctypes.data
+        check(lib.magcal_sets_add(s, base, base + 8, 2, az.ctypes.data,
+                                  None if line is None else line.ctypes.data,
+                                  None if label is None else label.ctypes.data, n))
+        check(lib.magcal_sets_finish(s))
+        p_xy, p_counts, p_az, n_sets = C.POINTER(C.c_double)(), C.POINTER(C.c_size_t)(), C.POINTER(C.c_double)(), C.c_size_t()
+        check(lib.magcal_sets_data(s, C.byref(p_xy), C.byref(p_counts), C.byref(p_az), None, C.byref(n_sets)))
+        k = n_sets.value
+        if k == 0:
+            return SampleSets(np.empty((0, 2)), [], [], [])
+        counts = np.ctypeslib.as_array(p_counts, (k,)).copy()
+        set_az = np.ctypeslib.as_array(p_az, (k,)).copy()
+        grouped = np.ctypeslib.as_array(p_xy, (int(counts.sum()), 2)).copy()
+        keys, text = [], C.c_char_p()
+        for i in range(k):
+            check(lib.magcal_sets_info(s, i, C.byref(text), None, None))
+            name = text.value.decode("utf-8", "replace")
+            keys.append(name if name else float(set_az[i]))
+        return SampleSets(grouped, counts, set_az, keys)
+    finally:
+        lib.magcal_sets_free(s)

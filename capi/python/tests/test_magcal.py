@@ -267,9 +267,9 @@ def test_unknown_options_and_bad_values_name_the_option():
     cal = magcal.calibrate(sets)
     with pytest.raises(magcal.InvalidArgument, match="unknown tracker option 'fit'"):
         cal.tracker(fit="lsq")
-    with pytest.raises(magcal.InvalidArgument, match="method must be one of mse, traditional, joint, got 'best'"):
+    with pytest.raises(magcal.InvalidArgument, match=r"option method: unknown value 'best' \(mse, traditional, joint\)$"):
         magcal.calibrate(sets, method="best")
-    with pytest.raises(magcal.InvalidArgument, match="min_coverage_deg takes a number, got 'all'"):
+    with pytest.raises(magcal.InvalidArgument, match=r"option min_coverage_deg: takes a number, not a name \('all'\)"):
         magcal.calibrate(sets, min_coverage_deg="all")
 
 

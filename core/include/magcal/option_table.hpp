@@ -72,6 +72,11 @@ std::string camel_case(const char* snake_name);
 Error check_option(const OptionSpec& spec, double value, bool hidden_ok = false);
 // The range as text, for messages and help: "[0, 360]", "> 0", "mean, unit, reference".
 std::string option_range_text(const OptionSpec& spec);
+// A choice option's value from its public name (hidden choices refused):
+// ok, or invalid_argument "option NAME: unknown value 'TEXT' (a, b, c)", the
+// one check and message behind every surface that takes names (JS, Python,
+// C's magcal_param_choice).
+Error choice_from_name(const OptionSpec& spec, const std::string& name, int* value);
 
 // Reads and writes one option of a struct of the spec's family (the caller
 // passes the matching struct; set_option checks the value first, hidden

@@ -224,6 +224,19 @@ std::string option_range_text(const OptionSpec& s) {
   return (s.lowest_open ? "(" : "[") + number_text(s.lowest) + ", " + number_text(s.highest) + "]";
 }
 
+Error choice_from_name(const OptionSpec& s, const std::string& name, int* value) {
+  if (s.kind == OptionKind::choice)
+    for (int v = static_cast<int>(s.lowest); v <= static_cast<int>(s.highest); ++v)
+      if (name == s.choice_name(v)) {
+        *value = v;
+        return {};
+      }
+  if (s.kind != OptionKind::choice)
+    return {Status::invalid_argument, std::string("option ") + s.name + ": takes a number, not a name ('" + name + "')"};
+  return {Status::invalid_argument,
+          std::string("option ") + s.name + ": unknown value '" + name + "' (" + option_range_text(s) + ")"};
+}
+
 Error check_option(const OptionSpec& s, double v, bool hidden_ok) {
   const auto bad = [&](const std::string& what) {
     return Error{Status::invalid_argument, std::string("option ") + s.name + ": " + what};

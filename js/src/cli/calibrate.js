@@ -6,7 +6,6 @@
 import { writeFileSync, statSync } from 'node:fs';
 import { beginCommand } from './definition.js';
 import { calibrationToJSON } from '../json.js';
-import { groupByAzimuth } from '../parser.js';
 import { UsageError, parseArgs, parserOptions, toDouble, toInt } from './args.js';
 import { CliError, readSamples } from './input.js';
 import { printReport } from './report-text.js';
@@ -86,7 +85,7 @@ export async function runCalibrate(argv, load) {
   if (stats.samples === 0) throw new CliError(`${input}: no samples read`);
   let sets;
   try {
-    sets = saved ? saved.sets : setsBy === 'turns' ? m.splitTurns(batches) : groupByAzimuth(batches, undefined, stats.labels);
+    sets = saved ? saved.sets : setsBy === 'turns' ? m.splitTurns(batches) : m.groupByAzimuth(batches, stats.labels);
   } catch (e) {
     const err = /** @type {any} */ (e);
     throw new CliError(`${input}: ${err.message} (${err.code})`);
