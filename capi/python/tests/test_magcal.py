@@ -193,6 +193,22 @@ def test_grouping_interleaved_nan_and_labelled_azimuths():
         magcal.calibrate(empty)
 
 
+def test_grouping_is_the_librarys_with_its_cap_and_message():
+    n = 10_001  # one more distinct azimuth than the core's cap on sets
+    text = "azimuth_deg,x,y\n" + "".join(f"{i},{i},1\n" for i in range(n))
+    with pytest.raises(magcal.LimitExceeded,
+                       match=r"line 10002: more than 10000 distinct azimuths \(the cap on sets\)"):
+        magcal.group_by_azimuth(magcal.parse(text))
+    assert len(magcal.group_by_azimuth(magcal.parse(text[:text.index("\n10000,")]))) == 10_000
+
+
+def test_status_names_are_the_librarys():
+    assert magcal.STATUS_NAMES[0] == "OK" and magcal.STATUS_NAMES[-1] == "INTERNAL"
+    assert all(magcal._lib.magcal_status_string(i).decode() == name for i, name in enumerate(magcal.STATUS_NAMES))
+    assert magcal._lib.magcal_status_string(len(magcal.STATUS_NAMES)).decode() == "UNKNOWN"
+    assert magcal.TooFewSamples.code == "TOO_FEW_SAMPLES" and issubclass(magcal.Internal, magcal.MagcalError)
+
+
 def test_a_stream_without_a_size_grows_its_columns_and_keeps_every_sample():
     import io
     n = 100_000  # more than the 65,536 samples a stream of unknown size starts with
