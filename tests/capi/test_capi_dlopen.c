@@ -185,13 +185,14 @@ int main(int argc, char** argv) {
   size_t n = 0;
   ok(L.report_field(r, "b", MAGCAL_WHOLE, v, 4, &n), "field b");
   CHECK(n == 2 && fabs(v[0] - 1499.56) < 0.01 && fabs(v[1] - -899.38) < 0.01);
+  const double b[2] = {v[0], v[1]};
   ok(L.report_field(r, "azimuths.b", 0, v, 4, &n), "field azimuths.b");
   CHECK(n == 2 && fabs(v[0] - 1608.5) < 0.1 && fabs(v[1] - -949.3) < 0.1);
   CHECK(L.report_field(r, "b", 0, v, 4, &n) == MAGCAL_INVALID_ARGUMENT);
   ok(L.report_field(r, "input.samples", MAGCAL_WHOLE, v, 4, &n), "field input.samples");
   CHECK(n == 1 && v[0] == 2880);
-  printf("by azimuth: %zu sets, b = %.2f %.2f; JSON %zu bytes and text %zu bytes equal to the CLI's\n", n_sets,
-         1499.56, -899.38, strlen(json), strlen(text));
+  printf("by azimuth: %zu sets, b = %.2f %.2f (set 0's %.1f %.1f); JSON %zu bytes and text %zu bytes equal to the CLI's\n",
+         n_sets, b[0], b[1], v[0], v[1], strlen(json), strlen(text));
   free(cli_json), free(json), free(cli_text), free(text);
   L.report_free(r);
 

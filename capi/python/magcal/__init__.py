@@ -24,7 +24,7 @@ from . import _abi, _parse
 from ._parse import SampleSets
 from ._handle import _Handle
 
-__all__ = ["verify", "Verification", "calibrate", "calibrate_many", "options", "parse", "read", "group_by_azimuth", "SampleSets", "Calibration", "Tracker",
+__all__ = ["verify", "Verification", "calibrate", "calibrate_many", "options", "parse", "read", "group_by_azimuth", "split_turns", "SampleSets", "Calibration", "Tracker",
            "MagcalError", "STATUS_NAMES", "version", "set_worker_threads"]
 
 _lib = _abi.load()
@@ -221,11 +221,15 @@ class Calibration(_Handle):
         self.grade = None
         self.predicted_roll_rms_deg = None
         self.report_json = None
+        self.report_text = None
         if report is not None:
             # By the report's JSON names (docs/calibration-json.md), as any later field would be read.
             self.grade = _report_text(report, "quality.grade")
             self.predicted_roll_rms_deg = _report_number(report, "predicted_roll_rms_deg")
             self.report_json = _json_of(_lib.magcal_report_json, report)
+            # The CLI's text report without its title line (magcal_report_text).
+            self.report_text = _json_of(lambda h, buf, cap, need: _lib.magcal_report_text(h, None, buf, cap, need),
+                                        report)
 
     @classmethod
     def create(cls, K, b):
@@ -436,7 +440,15 @@ def read(source, time=True, line=True):
 def group_by_azimuth(parsed):
     """Parsed samples -> SampleSets: one set per azimuth (NaN counts as 0) or
     label, in order of first appearance, without a Python loop per sample."""
-    return _parse.group_by_azimuth(_lib, _check, parsed)
+    return _parse.group_sets(_lib, _check, parsed)
+
+
+def split_turns(parsed):
+    """Parsed samples of an unlabelled log -> SampleSets of one set per
+    complete roll turn ("turn 1", ...; azimuth unknown), the CLI's --sets
+    turns (the core's split_turns): NotEllipse naming the rows for a log
+    holding several rotation planes."""
+    return _parse.group_sets(_lib, _check, parsed, by_turns=True)
 
 
 from ._verify import Verification  # noqa: E402

@@ -59,6 +59,8 @@ def load():
         "magcal_batch_free": (None, [P]),
         "magcal_report_free": (None, [P]),
         "magcal_report_json": (C.c_int, [P, C.c_char_p, C.c_size_t, c_size_p]),
+        # report, input (NULL: no title), buf, cap, needed
+        "magcal_report_text": (C.c_int, [P, C.c_char_p, C.c_char_p, C.c_size_t, c_size_p]),
         # report, name, azimuth, values, cap, count
         "magcal_report_field": (C.c_int, [P, C.c_char_p, C.c_size_t, c_double_p, C.c_size_t, c_size_p]),
         # report, name, azimuth, item, buf, cap, needed

@@ -179,10 +179,11 @@ class SampleSets(Mapping):
             ", ".join(f"{k!r}: {c}" for k, c in zip(self._keys, self.counts)) + ")"
 
 
-def group_by_azimuth(lib, check, parsed):
-    """The CLI's grouping, the core's SetGrouper through magcal_sets: one set
-    per distinct azimuth (a NaN azimuth counting as 0) or azimuth label, in
-    order of first appearance."""
+def group_sets(lib, check, parsed, by_turns=False):
+    """The CLI's grouping through magcal_sets: by azimuth, the core's
+    SetGrouper (one set per distinct azimuth, a NaN azimuth counting as 0, or
+    azimuth label, in order of first appearance); by turns, split_turns (one
+    set per complete roll turn, keys "turn N")."""
     xy = parsed["xy"] if "xy" in parsed else np.stack([parsed["x"], parsed["y"]], axis=1)
     xy = np.ascontiguousarray(xy, dtype=np.float64)
     n = xy.shape[0]
@@ -194,7 +195,7 @@ def group_by_azimuth(lib, check, parsed):
     if az.size != n or (label is not None and label.size != n) or (line is not None and line.size != n):
         raise ValueError("group_by_azimuth: the columns differ in length")
     s = C.c_void_p()
-    check(lib.magcal_sets_create(0, C.byref(s)))  # MAGCAL_SETS_BY_AZIMUTH
+    check(lib.magcal_sets_create(1 if by_turns else 0, C.byref(s)))  # MAGCAL_SETS_BY_TURNS, _BY_AZIMUTH
     try:
         names = [t.encode() for t in parsed.get("labels", ())]
         check(lib.magcal_sets_name_labels(s, (C.c_char_p * max(len(names), 1))(*names), len(names)))

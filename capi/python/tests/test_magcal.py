@@ -202,6 +202,20 @@ def test_grouping_is_the_librarys_with_its_cap_and_message():
     assert len(magcal.group_by_azimuth(magcal.parse(text[:text.index("\n10000,")]))) == 10_000
 
 
+def test_split_turns_and_the_text_report_are_the_clis():
+    import subprocess
+    path = os.path.join(DATA, "motioncal-raw.txt")
+    sets = magcal.split_turns(magcal.read(path))
+    assert len(sets) >= 2 and list(sets)[0] == "turn 1" and np.isnan(sets.azimuth_deg).all()
+    cal = magcal.calibrate(sets)
+    cli = os.environ.get("MAGCAL_NATIVE_CLI")
+    if cli:  # the CLI's text is the title line, then the library's report text
+        out = subprocess.run([cli, "calibrate", path, "--sets", "turns"], capture_output=True, text=True, check=True)
+        assert out.stdout.split("\n", 1)[1].split("\n", 1)[1] == cal.report_text.split("\n", 1)[1]
+    assert cal.report_text.startswith("input:") or "turn 1" in cal.report_text
+    assert "turn 1" in cal.report_text
+
+
 def test_status_names_are_the_librarys():
     assert magcal.STATUS_NAMES[0] == "OK" and magcal.STATUS_NAMES[-1] == "INTERNAL"
     assert all(magcal._lib.magcal_status_string(i).decode() == name for i, name in enumerate(magcal.STATUS_NAMES))
