@@ -188,11 +188,12 @@ int main(int argc, char** argv) {
   const double b[2] = {v[0], v[1]};
   ok(L.report_field(r, "azimuths.b", 0, v, 4, &n), "field azimuths.b");
   CHECK(n == 2 && fabs(v[0] - 1608.5) < 0.1 && fabs(v[1] - -949.3) < 0.1);
+  const double b0[2] = {v[0], v[1]};
   CHECK(L.report_field(r, "b", 0, v, 4, &n) == MAGCAL_INVALID_ARGUMENT);
   ok(L.report_field(r, "input.samples", MAGCAL_WHOLE, v, 4, &n), "field input.samples");
   CHECK(n == 1 && v[0] == 2880);
   printf("by azimuth: %zu sets, b = %.2f %.2f (set 0's %.1f %.1f); JSON %zu bytes and text %zu bytes equal to the CLI's\n",
-         n_sets, b[0], b[1], v[0], v[1], strlen(json), strlen(text));
+         n_sets, b[0], b[1], b0[0], b0[1], strlen(json), strlen(text));
   free(cli_json), free(json), free(cli_text), free(text);
   L.report_free(r);
 

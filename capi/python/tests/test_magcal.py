@@ -202,18 +202,23 @@ def test_grouping_is_the_librarys_with_its_cap_and_message():
     assert len(magcal.group_by_azimuth(magcal.parse(text[:text.index("\n10000,")]))) == 10_000
 
 
-def test_split_turns_and_the_text_report_are_the_clis():
+def test_split_turns_gives_the_clis_turns_and_calibration():
+    import json
     import subprocess
     path = os.path.join(DATA, "motioncal-raw.txt")
     sets = magcal.split_turns(magcal.read(path))
-    assert len(sets) >= 2 and list(sets)[0] == "turn 1" and np.isnan(sets.azimuth_deg).all()
+    assert list(sets)[:2] == ["turn 1", "turn 2"] and np.isnan(sets.azimuth_deg).all()
     cal = magcal.calibrate(sets)
+    assert "method joint" in cal.report_text and "predicted" in cal.report_text
     cli = os.environ.get("MAGCAL_NATIVE_CLI")
-    if cli:  # the CLI's text is the title line, then the library's report text
-        out = subprocess.run([cli, "calibrate", path, "--sets", "turns"], capture_output=True, text=True, check=True)
-        assert out.stdout.split("\n", 1)[1].split("\n", 1)[1] == cal.report_text.split("\n", 1)[1]
-    assert cal.report_text.startswith("input:") or "turn 1" in cal.report_text
-    assert "turn 1" in cal.report_text
+    if not cli:
+        pytest.skip("MAGCAL_NATIVE_CLI not set")
+    out = subprocess.run([cli, "calibrate", path, "--sets", "turns", "--json"], capture_output=True, text=True,
+                         check=True)
+    doc = json.loads(out.stdout)
+    assert [a["samples"] for a in doc["report"]["azimuths"]] == sets.counts.tolist()
+    assert [a["label"] for a in doc["report"]["azimuths"]] == list(sets)
+    assert cal.K.tolist() == doc["K"] and cal.b.tolist() == doc["b"]
 
 
 def test_status_names_are_the_librarys():
