@@ -93,3 +93,11 @@ test('the JS writer writes exactly the keys the core describes, in its order', a
     assert.throws(() => m.createTracker(cal, { [o.js]: o.lowest / 2 - 1 }), new RegExp(`options\\.${o.js}: must be`), o.name);
   }
 });
+
+test('index.d.ts: StatusCode names exactly the core statuses but OK, in their pinned order', () => {
+  const m = dts.match(/export type StatusCode =([^;]+);/);
+  assert.ok(m, 'index.d.ts has no type StatusCode');
+  assert.deepEqual(['OK', ...literals(m[1])], description.statuses);
+  assert.equal(description.statuses.length, 16);
+  assert.equal(description.statuses[15], 'INTERNAL');
+});
