@@ -29,6 +29,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 args_of() {
   case "$1" in
     test_capi_verify) echo "$root/tests/data/verify-rig.csv $root/tests/data/verify-cal.json $(cd "$build" && pwd)/bin/magcal" ;;
+    test_capi_dlopen) echo "$(cd "$build" && pwd)/capi/libmagcal.so $root/examples/data/capture.csv $root/examples/data/motioncal-raw.txt $(cd "$build" && pwd)/bin/magcal" ;;
     *) echo "" ;;
   esac
 }
