@@ -4,6 +4,7 @@
 #include <emscripten/bind.h>
 
 #include "convert.hpp"
+#include "sets.hpp"
 #include "magcal/stream_parser.hpp"
 
 using emscripten::val;
@@ -163,66 +164,15 @@ class Parser {
   std::vector<ParsedSample> out_;
 };
 
-// Sets as JS: {status, code, message, sets: [{label (null: a numeric
-// azimuth), azimuthDeg, x, y, line, firstLine, lastLine}]}.
-val sets_js(const Error& error, const SampleSets* g) {
-  val o = status_object(error);
-  val sets = val::array();
-  for (std::size_t k = 0; g && k < g->xy.size(); ++k) {
-    const std::size_t n = g->xy[k].size() / 2;
-    std::vector<double> sx(n), sy(n), sl(n);
-    for (std::size_t i = 0; i < n; ++i)
-      sx[i] = g->xy[k][2 * i], sy[i] = g->xy[k][2 * i + 1], sl[i] = static_cast<double>(g->line[k][i]);
-    val e = val::object();
-    e.set("label", g->label[k].empty() ? val::null() : val(g->label[k]));
-    e.set("azimuthDeg", g->azimuth_deg[k]);
-    e.set("x", f64(sx));
-    e.set("y", f64(sy));
-    e.set("line", f64(sl));
-    e.set("firstLine", static_cast<double>(g->first_line[k]));
-    e.set("lastLine", static_cast<double>(g->last_line[k]));
-    sets.call<void>("push", e);
-  }
-  o.set("sets", sets);
-  return o;
-}
-
-// Columns x, y, azimuthDeg, line (Float64Array) and label (Int32Array, or
-// empty: none) as the core's samples; false when their lengths differ.
-bool samples_of(const val& cols, std::vector<ParsedSample>* out) {
-  const std::vector<double> x = emscripten::convertJSArrayToNumberVector<double>(cols["x"]);
-  const std::vector<double> y = emscripten::convertJSArrayToNumberVector<double>(cols["y"]);
-  const std::vector<double> az = emscripten::convertJSArrayToNumberVector<double>(cols["azimuthDeg"]);
-  const std::vector<double> line = emscripten::convertJSArrayToNumberVector<double>(cols["line"]);
-  const std::vector<int> label = emscripten::convertJSArrayToNumberVector<int>(cols["label"]);
-  const std::size_t n = x.size();
-  if (y.size() != n || line.size() != n || (!az.empty() && az.size() != n) || (!label.empty() && label.size() != n))
-    return false;
-  out->resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    ParsedSample& s = (*out)[i];
-    s.x = x[i], s.y = y[i], s.azimuth_deg = az.empty() ? NAN : az[i], s.label = label.empty() ? -1 : label[i];
-    s.line = line[i] >= 0 && line[i] < 9007199254740992.0 ? static_cast<std::uint64_t>(line[i]) : 0;
-  }
-  return true;
-}
-
-// The core's SetGrouper (one set per azimuth or label, the CLI's grouping)
-// or split_turns (one set per complete roll turn) over one batch of
-// columns; `labels` names label indices.
-val group_sets_js(val cols, bool by_turns, val labels_in) {
+// The core's split_turns (one set per complete roll turn) over one batch
+// of columns (sets.hpp). Grouping by azimuth (SetGrouper) is in the module
+// loaded on demand (bind_sets.cpp): the page does not group.
+val split_turns_js(val cols) {
   std::vector<ParsedSample> s;
   if (!samples_of(cols, &s))
     return status_object(Error{Status::size_mismatch, "the batch's columns differ in length"});
-  if (by_turns) {
-    const Result<SampleSets> r = split_turns(s);
-    return sets_js(r.error, r.ok() ? &r.value : nullptr);
-  }
-  std::vector<std::string> labels(labels_in["length"].as<std::size_t>());
-  for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = labels_in[i].as<std::string>();
-  SetGrouper g;
-  const Error e = g.add(s.data(), s.size(), &labels);
-  return sets_js(e, e.status == Status::ok ? &g.sets() : nullptr);
+  const Result<SampleSets> r = split_turns(s);
+  return sets_js(r.error, r.ok() ? &r.value : nullptr);
 }
 
 val default_parser_options_js() {
@@ -255,7 +205,7 @@ EMSCRIPTEN_BINDINGS(magcal_parser) {
   emscripten::function("defaultParserOptions", &default_parser_options_js);
   emscripten::function("validateParserOptions", &validate_parser_options_js);
   emscripten::function("limits", &limits_js);
-  emscripten::function("groupSets", &group_sets_js);
+  emscripten::function("splitTurns", &split_turns_js);
   emscripten::class_<Parser>("Parser")
       .constructor<val>()
       .function("feed", &Parser::feed)

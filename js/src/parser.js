@@ -170,7 +170,8 @@ export function createStreamParser(mod, call, options) {
  * turns, the core's split_turns (one set per complete roll turn, label
  * "turn N", NOT_ELLIPSE naming the rows when the log holds several rotation
  * planes).
- * @param {any} mod @param {(fn: () => any) => any} call
+ * @param {any} mod the main module (by turns) or the module loaded on demand (by azimuth)
+ * @param {(fn: () => any) => any} call
  * @param {Array<{count: number, x: Float64Array, y: Float64Array, azimuthDeg?: Float64Array, line: Float64Array, label?: Int32Array}>} batches
  * @param {boolean} byTurns
  * @param {string[]} [labels] the parser's labels, to name labelled sets
@@ -185,5 +186,5 @@ export function groupSets(mod, call, batches, byTurns, labels = []) {
   })));
   const cols = { x: all.x ?? [], y: all.y ?? [], azimuthDeg: all.azimuthDeg ?? [], line: all.line ?? [], label: all.label ?? [] };
   if (!Array.isArray(labels)) invalid('labels must be an array of strings (the parser\'s labels)');
-  return check(call(() => mod.groupSets(cols, byTurns, labels.map(String)))).sets;
+  return check(call(() => (byTurns ? mod.splitTurns(cols) : mod.groupByAzimuth(cols, labels.map(String))))).sets;
 }

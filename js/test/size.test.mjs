@@ -36,10 +36,15 @@ import { gzipSync } from 'node:zlib';
 // for calloc), the main module +535 B (the parser's reference column),
 // while the page's js/src/verify.js went 3,902 -> 1,247 B. Then verify's
 // deviation correction: the module loaded on demand 102,816 -> 112,100 B.
+// Issue 28: grouping by azimuth went from JS into the core's SetGrouper,
+// bound in the module loaded on demand (the page never groups): in the main
+// module it cost 1,765 B (main 248,935 -> 250,700 B), there the simulator
+// module went 112,585 -> 117,707 B and the main module 248,935 -> 248,802 B
+// (split_turns' binding now shares the sets' conversion with it).
 // Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
 const MAIN_BUDGET_GZIP_BYTES = 250_000;
-const SIM_BUDGET_GZIP_BYTES = 114_400;
+const SIM_BUDGET_GZIP_BYTES = 118_900;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
 const size = (f) => {
