@@ -4,6 +4,7 @@
 #include <emscripten/bind.h>
 
 #include "convert.hpp"
+#include "sets.hpp"
 #include "magcal/stream_parser.hpp"
 
 using emscripten::val;
@@ -163,40 +164,15 @@ class Parser {
   std::vector<ParsedSample> out_;
 };
 
-// The core's split_turns over columns x, y, line (Float64Array): one set per
-// complete roll turn, {status, code, message, sets: [{label, azimuthDeg: NaN,
-// x, y, line, firstLine, lastLine}]}.
-val split_turns_js(val x_in, val y_in, val line_in) {
-  const std::vector<double> x = emscripten::convertJSArrayToNumberVector<double>(x_in);
-  const std::vector<double> y = emscripten::convertJSArrayToNumberVector<double>(y_in);
-  const std::vector<double> line = emscripten::convertJSArrayToNumberVector<double>(line_in);
-  if (x.size() != y.size() || x.size() != line.size())
-    return status_object(Error{Status::size_mismatch, "splitTurns: x, y and line differ in length"});
-  std::vector<ParsedSample> s(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    s[i].x = x[i], s[i].y = y[i], s[i].azimuth_deg = NAN;
-    s[i].line = line[i] >= 0 && line[i] < 9007199254740992.0 ? static_cast<std::uint64_t>(line[i]) : 0;
-  }
+// The core's split_turns (one set per complete roll turn) over one batch
+// of columns (sets.hpp). Grouping by azimuth (SetGrouper) is in the module
+// loaded on demand (bind_sets.cpp): the page does not group.
+val split_turns_js(val cols) {
+  std::vector<ParsedSample> s;
+  if (!samples_of(cols, &s))
+    return status_object(Error{Status::size_mismatch, "the batch's columns differ in length"});
   const Result<SampleSets> r = split_turns(s);
-  val o = status_object(r.error);
-  val sets = val::array();
-  for (std::size_t k = 0; r.ok() && k < r.value.xy.size(); ++k) {
-    const std::size_t n = r.value.xy[k].size() / 2;
-    std::vector<double> sx(n), sy(n), sl(n);
-    for (std::size_t i = 0; i < n; ++i)
-      sx[i] = r.value.xy[k][2 * i], sy[i] = r.value.xy[k][2 * i + 1], sl[i] = static_cast<double>(r.value.line[k][i]);
-    val e = val::object();
-    e.set("label", r.value.label[k]);
-    e.set("azimuthDeg", NAN);
-    e.set("x", f64(sx));
-    e.set("y", f64(sy));
-    e.set("line", f64(sl));
-    e.set("firstLine", static_cast<double>(r.value.first_line[k]));
-    e.set("lastLine", static_cast<double>(r.value.last_line[k]));
-    sets.call<void>("push", e);
-  }
-  o.set("sets", sets);
-  return o;
+  return sets_js(r.error, r.ok() ? &r.value : nullptr);
 }
 
 val default_parser_options_js() {

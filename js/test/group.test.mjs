@@ -1,9 +1,9 @@
-// groupByAzimuth copies runs of one set at a time; on random batches
-// (runs of every length, NaN azimuths, labelled samples, several batches) it
-// gives exactly what a sample-by-sample grouping does.
+// m.groupByAzimuth (the core's SetGrouper through the wasm): on random
+// batches (runs of every length, NaN azimuths, labelled samples, several
+// batches) it gives exactly what a sample-by-sample grouping does.
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { groupByAzimuth } from '../src/parser.js';
+import { m } from './helpers/setup.js';
 
 /** The plain definition: each sample appended to its set, sets in order of first appearance. */
 function reference(batches, labels) {
@@ -20,7 +20,7 @@ function reference(batches, labels) {
     line: Float64Array.from(s.line), firstLine: s.line[0], lastLine: s.line[s.line.length - 1] }));
 }
 
-test('groupByAzimuth equals the sample-by-sample grouping on 300 random captures', () => {
+test('m.groupByAzimuth equals the sample-by-sample grouping on 300 random captures', () => {
   let seed = 7;
   const rnd = () => (seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648;
   let samples = 0;
@@ -40,7 +40,8 @@ test('groupByAzimuth equals the sample-by-sample grouping on 300 random captures
       samples += n;
       batches.push(b);
     }
-    assert.deepEqual(groupByAzimuth(batches, 10000, ['a', 'b']), reference(batches, ['a', 'b']), `case ${t}`);
+    const got = m.groupByAzimuth(batches, ['a', 'b']).map((g) => ({ azimuthDeg: g.azimuthDeg, label: g.label, x: g.x, y: g.y, line: g.line, firstLine: g.firstLine, lastLine: g.lastLine }));
+    assert.deepEqual(got, reference(batches, ['a', 'b']).filter((s) => s.x.length > 0), `case ${t}`);
   }
   assert.ok(samples > 10000, `${samples} samples`);
 });

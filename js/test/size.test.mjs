@@ -41,10 +41,13 @@ import { gzipSync } from 'node:zlib';
 // symbol file: 248,744 -> 244,682 B (same bits). The roll correction stored
 // in a calibration (issue 27: its checks, the lag-removed fit, the
 // corrected calibration): the module loaded on demand 115,821 B.
+// Issue 28: grouping by azimuth went from JS into the core's SetGrouper,
+// bound in the module loaded on demand (the page never groups): in the main
+// module it cost 1,765 B; in the module loaded on demand about 5.1 KB.
 // Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
 const MAIN_BUDGET_GZIP_BYTES = 247_000;
-const SIM_BUDGET_GZIP_BYTES = 117_000;
+const SIM_BUDGET_GZIP_BYTES = 122_000;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
 const size = (f) => {

@@ -195,6 +195,41 @@ def test_grouping_interleaved_nan_and_labelled_azimuths():
         magcal.calibrate(empty)
 
 
+def test_grouping_is_the_librarys_with_its_cap_and_message():
+    n = 10_001  # one more distinct azimuth than the core's cap on sets
+    text = "azimuth_deg,x,y\n" + "".join(f"{i},{i},1\n" for i in range(n))
+    with pytest.raises(magcal.LimitExceeded,
+                       match=r"line 10002: more than 10000 distinct azimuths \(the cap on sets\)"):
+        magcal.group_by_azimuth(magcal.parse(text))
+    assert len(magcal.group_by_azimuth(magcal.parse(text[:text.index("\n10000,")]))) == 10_000
+
+
+def test_split_turns_gives_the_clis_turns_and_calibration():
+    import json
+    import subprocess
+    path = os.path.join(DATA, "motioncal-raw.txt")
+    sets = magcal.split_turns(magcal.read(path))
+    assert list(sets)[:2] == ["turn 1", "turn 2"] and np.isnan(sets.azimuth_deg).all()
+    cal = magcal.calibrate(sets)
+    assert "method joint" in cal.report_text and "predicted" in cal.report_text
+    cli = os.environ.get("MAGCAL_NATIVE_CLI")
+    if not cli:
+        pytest.skip("MAGCAL_NATIVE_CLI not set")
+    out = subprocess.run([cli, "calibrate", path, "--sets", "turns", "--json"], capture_output=True, text=True,
+                         check=True)
+    doc = json.loads(out.stdout)
+    assert [a["samples"] for a in doc["report"]["azimuths"]] == sets.counts.tolist()
+    assert [a["label"] for a in doc["report"]["azimuths"]] == list(sets)
+    assert cal.K.tolist() == doc["K"] and cal.b.tolist() == doc["b"]
+
+
+def test_status_names_are_the_librarys():
+    assert magcal.STATUS_NAMES[0] == "OK" and magcal.STATUS_NAMES[-1] == "INTERNAL"
+    assert all(magcal._lib.magcal_status_string(i).decode() == name for i, name in enumerate(magcal.STATUS_NAMES))
+    assert magcal._lib.magcal_status_string(len(magcal.STATUS_NAMES)).decode() == "UNKNOWN"
+    assert magcal.TooFewSamples.code == "TOO_FEW_SAMPLES" and issubclass(magcal.Internal, magcal.MagcalError)
+
+
 def test_a_stream_without_a_size_grows_its_columns_and_keeps_every_sample():
     import io
     n = 100_000  # more than the 65,536 samples a stream of unknown size starts with
@@ -269,9 +304,9 @@ def test_unknown_options_and_bad_values_name_the_option():
     cal = magcal.calibrate(sets)
     with pytest.raises(magcal.InvalidArgument, match="unknown tracker option 'fit'"):
         cal.tracker(fit="lsq")
-    with pytest.raises(magcal.InvalidArgument, match="method must be one of mse, traditional, joint, got 'best'"):
+    with pytest.raises(magcal.InvalidArgument, match=r"option method: unknown value 'best' \(mse, traditional, joint\)$"):
         magcal.calibrate(sets, method="best")
-    with pytest.raises(magcal.InvalidArgument, match="min_coverage_deg takes a number, got 'all'"):
+    with pytest.raises(magcal.InvalidArgument, match=r"option min_coverage_deg: takes a number, not a name \('all'\)"):
         magcal.calibrate(sets, min_coverage_deg="all")
 
 
