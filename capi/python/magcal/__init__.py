@@ -345,7 +345,7 @@ def _sets(sets: Any) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     counts, azimuths."""
     if _is_frame(sets):
         az, x, y = _frame_columns(sets, ("azimuth_deg", "x", "y"), "calibrate")
-        sets = _parse.group_by_azimuth({"x": x, "y": y, "azimuth_deg": az})
+        sets = _parse.group_sets(_lib, _check, {"x": x, "y": y, "azimuth_deg": az})
     if isinstance(sets, SampleSets):
         return np.ascontiguousarray(sets.xy, dtype=np.float64), sets.counts, sets.azimuth_deg
     if isinstance(sets, Mapping):
