@@ -615,8 +615,7 @@ export interface Magcal {
   /**
    * Parser batches into one set per azimuth or label, in order of first
    * appearance (the core's grouping, the CLI's), ready for calibrate(). More
-   * than limits().maxSets distinct azimuths throws LIMIT_EXCEEDED. In the module loaded on
-   * demand (as verify() and simulate()): with {simulator: 'onDemand'}, await loadSimulator() first.
+   * than limits().maxSets distinct azimuths throws LIMIT_EXCEEDED.
    */
   groupByAzimuth(
     batches: ParsedBatch | ParsedBatch[],

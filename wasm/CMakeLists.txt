@@ -53,7 +53,7 @@ function(magcal_wasm_module name)
 endfunction()
 
 magcal_wasm_module(magcal_wasm
-  SOURCES bind_fit.cpp bind_calibrate.cpp bind_parser.cpp
+  SOURCES bind_fit.cpp bind_calibrate.cpp bind_parser.cpp bind_sets.cpp
   LINK_OPT ${MAGCAL_WASM_LINK_OPT}
   LINK_OPTIONS -sEXPORT_NAME=createMagcalModule
                -sINCOMING_MODULE_JS_API=[wasmBinary,locateFile,instantiateWasm,print,printErr,onAbort]
@@ -76,7 +76,7 @@ magcal_wasm_module(magcal_wasm
 # 1.6 KB gzip smaller but Debian's 3.1.6 build of it has no calloc, which
 # verify's code (Eigen's zero-filled matrices) needs.
 magcal_wasm_module(magcal_sim
-  SOURCES bind_simulate.cpp bind_describe.cpp bind_verify.cpp bind_sets.cpp
+  SOURCES bind_simulate.cpp bind_describe.cpp bind_verify.cpp
   LINK_OPT ${MAGCAL_WASM_SIM_LINK_OPT}
   LINK_OPTIONS -sEXPORT_NAME=createMagcalSimModule -sSINGLE_FILE=1
                -sINCOMING_MODULE_JS_API=[print,printErr,onAbort])

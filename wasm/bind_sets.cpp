@@ -1,6 +1,6 @@
-// The core's SetGrouper for JS (m.groupByAzimuth): in the module loaded on
-// demand, beside verify (which holds the same std::map), because the page
-// never groups and its main module stays as small as it can.
+// The core's SetGrouper for JS (m.groupByAzimuth): in the main module,
+// since reading a capture and calibrating it needs it, and the module
+// loaded on demand is no longer loaded by createMagcal().
 #include <emscripten/bind.h>
 
 #include <string>

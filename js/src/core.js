@@ -244,12 +244,9 @@ export function makeApi(mod, loadSim) {
      * Batches into one set per azimuth or azimuth label, in order of first
      * appearance (the core's SetGrouper: the CLI's grouping); `labels`, the
      * parser's labels, name the labelled sets. The result goes to calibrate().
-     * Needs the module loaded on demand (createMagcal() loads it unless told
-     * {simulator: 'onDemand'}; then await loadSimulator() first).
      */
     groupByAzimuth(batches, labels = []) {
-      // In the module loaded on demand: the page never groups, so its main module does not carry it.
-      return groupSets(onDemand('groupByAzimuth()'), simCall, batches, false, labels);
+      return groupSets(mod, call, batches, false, labels);
     },
 
     /** Batches of an unlabelled log into one set per complete roll turn (the core's split_turns). */

@@ -180,9 +180,11 @@ export function groupSets(mod, call, batches, byTurns, labels = []) {
   if (!Array.isArray(batches)) batches = [batches];
   // A batch's columns may be longer than its count: only the count is read.
   const head = (/** @type {any} */ a, /** @type {number} */ n) => (a && a.length > n ? a.subarray(0, n) : a);
+  // A batch without labels among labelled ones: its samples are numeric (-1).
+  const labelled = batches.some((b) => b.label);
   const all = mergeBatches(batches.map((b) => ({
     count: b.count, x: head(b.x, b.count), y: head(b.y, b.count), azimuthDeg: head(b.azimuthDeg, b.count),
-    line: head(b.line, b.count), label: head(b.label, b.count),
+    line: head(b.line, b.count), label: labelled ? (head(b.label, b.count) ?? new Int32Array(b.count).fill(-1)) : undefined,
   })));
   const cols = { x: all.x ?? [], y: all.y ?? [], azimuthDeg: all.azimuthDeg ?? [], line: all.line ?? [], label: all.label ?? [] };
   if (!Array.isArray(labels)) invalid('labels must be an array of strings (the parser\'s labels)');

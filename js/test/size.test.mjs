@@ -42,12 +42,14 @@ import { gzipSync } from 'node:zlib';
 // in a calibration (issue 27: its checks, the lag-removed fit, the
 // corrected calibration): the module loaded on demand 115,821 B.
 // Issue 28: grouping by azimuth went from JS into the core's SetGrouper,
-// bound in the module loaded on demand (the page never groups): in the main
-// module it cost 1,765 B; in the module loaded on demand about 5.1 KB.
+// in the main module (calibrating a capture needs it, and the module loaded
+// on demand is no longer loaded at start): main 244,682 -> 249,031 B with
+// the roll correction's checks and the page's additions; the module loaded
+// on demand 115,858 B.
 // Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
-const MAIN_BUDGET_GZIP_BYTES = 247_000;
-const SIM_BUDGET_GZIP_BYTES = 122_000;
+const MAIN_BUDGET_GZIP_BYTES = 250_000;
+const SIM_BUDGET_GZIP_BYTES = 117_000;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 
 const size = (f) => {
