@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "magcal/option_table.hpp"
+#include "preset_input.hpp"
 #include "report_json.hpp"
 
 namespace cli {
@@ -80,8 +81,34 @@ bool calibrate_settings_from(const Args& a, CalibrateSettings* s, std::string* e
   return true;
 }
 
+namespace {
+
+// A session read by the Node CLI (cli/preset_input.hpp): its sets as given,
+// without line counts, since nothing was parsed as text.
+bool calibrate_preset(const std::string& input, const PresetInput& p, const CalibrateSettings& s, FileCalibration* out,
+                      std::string* err) {
+  if (!p.error.empty()) return bad(err, input + ": " + p.error);
+  std::vector<magcal::AzimuthInput> in(p.xy.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    in[i].azimuth_deg = p.azimuth_deg[i];
+    in[i].points.xy = p.xy[i].data();
+    in[i].points.count = p.xy[i].size() / 2;
+    out->stats.samples += in[i].points.count;
+  }
+  out->stats.has_azimuth = true;
+  if (out->stats.samples == 0) return bad(err, input + ": no samples read");
+  magcal::Result<magcal::CalibrationReport> r = magcal::calibrate(in, s.options);
+  if (!r.ok()) return bad(err, input + ": " + r.error.message + " (" + magcal::status_name(r.error.status) + ")");
+  out->json = magcal_capi::report_to_json(r.value);
+  out->report = std::move(r.value);
+  return true;
+}
+
+}  // namespace
+
 bool calibrate_file(const std::string& input, const CalibrateSettings& s, const ReadHooks& hooks, FileCalibration* out,
                     std::string* err) {
+  if (const PresetInput* p = find_preset_input(input)) return calibrate_preset(input, *p, s, out, err);
   // Grouped as the batches arrive (the core's SetGrouper, with its cap on
   // sets), so the whole input never sits in memory twice.
   // --sets turns needs the whole log in order: the samples are kept instead.

@@ -9,7 +9,13 @@ namespace cli {
 namespace {
 
 using json = nlohmann::json;
+// Which CLI's view of the definition this build takes: the native one, or
+// the Node one (the wasm build of this CLI that js/bin/magcal.js runs).
+#ifdef MAGCAL_CLI_VIEW
+constexpr const char* kThisCli = MAGCAL_CLI_VIEW;
+#else
 constexpr const char* kThisCli = "native";
+#endif
 
 bool for_this_cli(const json& entry) { return !entry.is_object() || entry.value("only", kThisCli) == kThisCli; }
 

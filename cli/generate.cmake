@@ -1,14 +1,18 @@
 # magcal_cli_generate(<target>): embeds the command-line definition
 # (cli/commands.json) and the bash completion generated from it in a target
 # that compiles cli/ (the CLI itself, the CLI fuzz harness). Editing the JSON
-# re-runs the configuration.
+# re-runs the configuration. magcal_cli_generate(<target> node): the Node
+# CLI's completion (the wasm build of the CLI, run by js/bin/magcal.js).
 set(MAGCAL_CLI_DIR ${CMAKE_CURRENT_LIST_DIR})
 function(magcal_cli_generate target)
-  set(dir ${CMAKE_CURRENT_BINARY_DIR}/magcal_cli_generated)
+  set(CLI native)
+  if(ARGC GREATER 1)
+    set(CLI ${ARGV1})
+  endif()
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/${target}_generated)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
     ${MAGCAL_CLI_DIR}/commands.json ${MAGCAL_CLI_DIR}/completion.cmake)
   set(DEFINITION ${MAGCAL_CLI_DIR}/commands.json)
-  set(CLI native)
   set(OUT ${dir}/magcal.bash)
   include(${MAGCAL_CLI_DIR}/completion.cmake)
   file(READ ${DEFINITION} definition_text)

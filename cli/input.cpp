@@ -6,6 +6,8 @@
 #include <memory>
 #include <sys/stat.h>
 
+#include <nlohmann/json.hpp>
+
 #include "args.hpp"
 #include "report_json.hpp"
 
@@ -151,6 +153,16 @@ bool read_text_file(const char* cmd, const std::string& path, std::size_t max_by
 bool read_calibration(const char* cmd, const std::string& path, magcal::Calibration* out) {
   std::string text;
   if (!read_text_file(cmd, path, magcal_capi::kMaxJsonBytes, &text)) return false;
+  // A session ("schema": "magcal.session", js/src/capture/serialise.js)
+  // carries the calibration made at the end of the capture, if any.
+  const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
+  if (doc.is_object() && doc.value("schema", nlohmann::json()) == "magcal.session") {
+    const auto c = doc.find("calibration");
+    if (c == doc.end() || c->is_null())
+      return bad(cmd, path + ": the session holds no calibration (run magcal capture with --calibrate, or magcal calibrate " +
+                          path + " --out FILE.json)");
+    text = c->dump();
+  }
   const magcal::Result<magcal::Calibration> cal = magcal_capi::calibration_from_json(text.data(), text.size());
   if (!cal.ok()) return bad(cmd, path + ": " + cal.error.message + " (" + magcal::status_name(cal.error.status) + ")");
   *out = cal.value;

@@ -56,7 +56,8 @@ bool same_file(const std::string& a, const std::string& b);
 // Reads a whole small text file (a calibration document), at most max_bytes.
 bool read_text_file(const char* cmd, const std::string& path, std::size_t max_bytes, std::string* out);
 
-// Reads the calibration JSON at `path` (--calibration of apply and verify);
+// Reads the calibration JSON at `path` (--calibration of apply and verify),
+// or the calibration inside a session saved by magcal capture --calibrate;
 // false after printing "cmd: path: why (STATUS)".
 bool read_calibration(const char* cmd, const std::string& path, magcal::Calibration* out);
 

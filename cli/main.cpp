@@ -73,6 +73,11 @@ int dispatch(int argc, char** argv) {
   if (cli::find_command(c))
     for (const Runner& r : kRunners)
       if (c == r.name) return r.run(argc, argv);
+#ifdef MAGCAL_CLI_VIEW
+  // Left out of this build (wasm/cli_native_only.cpp): say why, not that they do not exist.
+  if (c == "batch") return run_batch(argc, argv);
+  if (c == "history") return run_history(argc, argv);
+#endif
   std::fprintf(stderr, "magcal: unknown command '%s'\n%s", c.c_str(), usage.c_str());
   return 2;
 }

@@ -80,6 +80,9 @@ for i in "${!names[@]}"; do
   echo "| ${names[$i]} | $mean | $lo-$hi | $(node -e "console.log(($mean/$base).toFixed(2))") |"
 done
 echo
+echo "## The Node CLI against the native one, and start-up (magcal --version)"
+MAGCAL_BENCH_RUNS=$runs bash "$root/scripts/bench-cli.sh" "$cli"
+echo
 echo "In-process stages (median of 5 runs after a warm-up):"
 "$py" "$root/bench/peer_opencv.py" "$capture" --repeat 5 "${cpu[@]}"
 node "$root/bench/peer_node.mjs" "$capture" --repeat 5 "${cpu[@]}"

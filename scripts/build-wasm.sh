@@ -2,7 +2,8 @@
 # Builds the Embind modules with Debian's Emscripten into build-wasm/ and
 # copies them into js/dist/: the main module (magcal_wasm.wasm and its ES6
 # glue magcal_wasm.mjs) and the simulator's, loaded on demand (magcal_sim.mjs,
-# its wasm inlined). Idempotent: reconfigures
+# its wasm inlined); and the C++ CLI for Node (magcal_cli.cjs and .wasm, run
+# by js/bin/magcal.js, never by the page; wasm/cli.cmake). Idempotent: reconfigures
 # only when there is no cache, rebuilds only what changed.
 # Env: MAGCAL_WASM_BUILD_DIR (default build-wasm), MAGCAL_WASM_LINK_OPT (-O3).
 set -euo pipefail
@@ -22,12 +23,12 @@ if [ ! -f "$build/CMakeCache.txt" ] || [ -n "${MAGCAL_WASM_LINK_OPT:-}" ]; then
     "-DCMAKE_CROSSCOMPILING_EMULATOR=node;--no-experimental-fetch" \
     "${cfg[@]}" >"$build/configure.log" 2>&1 || { cat "$build/configure.log" >&2; exit 1; }
 fi
-cmake --build "$build" --target magcal_wasm magcal_sim -j2
+cmake --build "$build" --target magcal_wasm magcal_sim magcal_cli_wasm -j2
 
 # Each file replaces its old copy by a rename, so a test reading js/dist/
 # meanwhile sees the old file or the new one, never half of one.
 mkdir -p "$dist"
-for f in magcal_wasm.mjs magcal_wasm.wasm magcal_sim.mjs; do
+for f in magcal_wasm.mjs magcal_wasm.wasm magcal_sim.mjs magcal_cli.cjs magcal_cli.wasm; do
   if ! cmp -s "$build/wasm/$f" "$dist/$f"; then
     cp "$build/wasm/$f" "$dist/.$f.new" && mv -f "$dist/.$f.new" "$dist/$f"
   fi
@@ -48,6 +49,9 @@ size_of() { stat -c %s "$1"; }
 gz_of() { gzip -9 -c "$1" | wc -c; }
 w=$dist/magcal_wasm.wasm g=$dist/magcal_wasm.mjs s=$dist/magcal_sim.mjs
 wr=$(size_of "$w") wg=$(gz_of "$w") gr=$(size_of "$g") gg=$(gz_of "$g") sr=$(size_of "$s") sg=$(gz_of "$s")
-printf '{"wasm":{"raw":%d,"gzip":%d},"glue":{"raw":%d,"gzip":%d},"sim":{"raw":%d,"gzip":%d}}\n' "$wr" "$wg" "$gr" "$gg" "$sr" "$sg" >"$dist/sizes.json"
+cw=$dist/magcal_cli.wasm cg=$dist/magcal_cli.cjs
+cr=$(( $(size_of "$cw") + $(size_of "$cg") )) cz=$(( $(gz_of "$cw") + $(gz_of "$cg") ))
+printf '{"wasm":{"raw":%d,"gzip":%d},"glue":{"raw":%d,"gzip":%d},"sim":{"raw":%d,"gzip":%d},"cli":{"raw":%d,"gzip":%d}}\n' "$wr" "$wg" "$gr" "$gg" "$sr" "$sg" "$cr" "$cz" >"$dist/sizes.json"
 printf 'build-wasm: magcal_wasm.wasm %d B (gzip -9 %d B), glue magcal_wasm.mjs %d B (gzip -9 %d B), main module gzip %d B; simulator magcal_sim.mjs %d B (gzip -9 %d B), both gzip %d B\n' \
   "$wr" "$wg" "$gr" "$gg" $((wg + gg)) "$sr" "$sg" $((wg + gg + sg))
+printf 'build-wasm: the Node CLI magcal_cli.wasm + .cjs %d B (gzip -9 %d B), not part of the page\n' "$cr" "$cz"

@@ -69,3 +69,4 @@ magcal_wasm_module(magcal_sim
   LINK_OPT ${MAGCAL_WASM_SIM_LINK_OPT}
   LINK_OPTIONS -sEXPORT_NAME=createMagcalSimModule -sSINGLE_FILE=1
                -sINCOMING_MODULE_JS_API=[print,printErr,onAbort])
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)

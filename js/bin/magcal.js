@@ -1,69 +1,97 @@
 #!/usr/bin/env node
-// magcal (Node): the native CLI's commands, options and JSON, on the wasm core.
-import { readFileSync } from 'node:fs';
-import { createMagcal } from '../src/index.node.js';
-import { UsageError } from '../src/cli/args.js';
-import { CliError } from '../src/cli/input.js';
-import { runCalibrate } from '../src/cli/calibrate.js';
-import { runApply } from '../src/cli/apply.js';
-import { runSimulate } from '../src/cli/simulate.js';
-import { runCapture } from '../src/cli/capture.js';
-import { runVerify } from '../src/cli/verify.js';
-import { bashCompletion, beginCommand, findCommand, programUsage } from '../src/cli/definition.js';
-import { fail } from '../src/cli/errors.js';
-import { runApp } from '../src/cli/app.js';
-import { runSend } from '../src/cli/send.js';
+// magcal (Node): the C++ CLI compiled to wasm (js/src/cli/wasm-cli.js) runs
+// every command it implements, so both CLIs are one program with one set of
+// handlers, checks and messages. Only what needs Node is JS: capture and send
+// (a serial port), app (the page's server), and reading a capture session
+// for magcal calibrate SESSION.json (the session format is the JS package's).
+import { closeSync, openSync, readFileSync, readSync } from 'node:fs';
+import { runWasmCli } from '../src/cli/wasm-cli.js';
 
-// The implementations of the definition's commands (cli/commands.json).
-const runners = {
-  calibrate: runCalibrate, apply: runApply, simulate: runSimulate, capture: runCapture, verify: runVerify,
-  app: runApp, send: runSend, completion: runCompletion, version: runVersion,
+/** @type {Record<string, () => Promise<(argv: string[], load: () => Promise<any>) => Promise<number>>>} */
+const nodeOnly = {
+  capture: async () => (await import('../src/cli/capture.js')).runCapture,
+  send: async () => (await import('../src/cli/send.js')).runSend,
+  app: async () => (await import('../src/cli/app.js')).runApp,
 };
 
-/** @param {string[]} argv */
-async function runVersion(argv) {
-  if (!beginCommand('version', argv)) return 0;
-  const pkg = JSON.parse(readFileSync(new URL('../package.json', import.meta.url), 'utf8'));
-  return process.stdout.write(`magcal ${pkg.version}\n`), 0;
-}
+const loadMagcal = async () => (await import('../src/index.node.js')).createMagcal();
 
-/** @param {string[]} argv */
-async function runCompletion(argv) {
-  const a = beginCommand('completion', argv);
-  if (!a) return 0;
-  if (a.positional[0] !== 'bash') throw new UsageError(`'${a.positional[0]}': only bash is supported`);
-  return process.stdout.write(bashCompletion()), 0;
-}
-
-// A closed pipe (magcal apply ... | head) ends the output, not in a crash;
-// any other failed write (a full disk) is an error with the system's reason.
-const writeFailed = (/** @type {any} */ e, cmd = process.argv[2] ?? '') => {
-  if (e && e.code === 'EPIPE') process.exit(0);
-  process.stderr.write(`magcal ${cmd}: cannot write to stdout: ${e && e.message ? e.message : e}\n`);
-  process.exit(1);
-};
-process.stdout.on('error', writeFailed);
-
-async function main(argv) {
-  // magcal help CMD: the command's own usage.
-  if (argv[0] === 'help' && argv.length >= 2 && argv[1] !== 'help') argv = [argv[1], '--help'];
-  const [cmd, ...rest] = argv;
-  if (cmd === undefined) return process.stderr.write(programUsage), 2;
-  if (cmd === '--help' || cmd === '-h' || cmd === 'help') return process.stdout.write(programUsage), 0;
-  if (cmd === '--version') return runVersion([]);
-  const run = findCommand(cmd) && Object.hasOwn(runners, cmd) ? runners[/** @type {keyof typeof runners} */ (cmd)] : null;
-  if (!run) return process.stderr.write(`magcal: unknown command '${cmd}'\n${programUsage}`), 2;
+/** @param {string} cmd @param {string[]} rest */
+async function runNodeOnly(cmd, rest) {
+  const [{ UsageError }, { CliError }, { fail }] = await Promise.all([
+    import('../src/cli/args.js'), import('../src/cli/input.js'), import('../src/cli/errors.js')]);
+  // A closed pipe (magcal capture ... | head) ends the output, not in a crash;
+  // any other failed write (a full disk) is an error with the system's reason.
+  const writeFailed = (/** @type {any} */ e) => {
+    if (e && e.code === 'EPIPE') process.exit(0);
+    process.stderr.write(`magcal ${cmd}: cannot write to stdout: ${e && e.message ? e.message : e}\n`);
+    process.exit(1);
+  };
+  process.stdout.on('error', writeFailed);
   try {
-    return await run(rest, createMagcal);
+    return await (await nodeOnly[cmd]())(rest, loadMagcal);
   } catch (e) {
     if (e instanceof UsageError) return fail(cmd, e.message, 2);
     if (e instanceof CliError) return fail(cmd, e.message, 1);
     const err = /** @type {any} */ (e);
-    if (err && err.syscall === 'write' && typeof err.code === 'string') return writeFailed(err, cmd), 1;
+    if (err && err.syscall === 'write' && typeof err.code === 'string') return writeFailed(err), 1;
     // A library error that no command turned into its own message: still one line, with its code.
     if (err && err.name === 'MagcalError') return fail(cmd, `${err.message} (${err.code})`, 1);
     throw e;
   }
+}
+
+/** True when `path` is a file whose text starts with '{' (a session; a capture is never JSON). */
+function looksLikeJson(/** @type {string} */ path) {
+  if (path === '-') return false;
+  try {
+    const fd = openSync(path, 'r');
+    const buf = Buffer.alloc(256);
+    const n = readSync(fd, buf, 0, buf.length, 0);
+    closeSync(fd);
+    return buf.subarray(0, n).toString('utf8').replace(/^\uFEFF/, '').trimStart().startsWith('{');
+  } catch {
+    return false; // the CLI reports what is wrong with the file
+  }
+}
+
+/**
+ * magcal calibrate SESSION.json: the operands that are sessions, read with
+ * the JS package into sets the C++ calibrates (cli/preset_input.hpp). The
+ * operands are found with the definition's options (those taking a value).
+ * @param {string[]} rest the arguments after "calibrate"
+ */
+async function sessionPresets(rest) {
+  if (!rest.some((a) => !a.startsWith('--') && looksLikeJson(a))) return [];
+  const doc = JSON.parse(readFileSync(new URL('../dist/commands.json', import.meta.url), 'utf8'));
+  const calibrate = doc.commands.find((/** @type {any} */ c) => c.name === 'calibrate');
+  const takesValue = new Set([...calibrate.options, ...doc.global_options].filter((o) => 'value' in o).map((o) => o.name));
+  const operands = [];
+  for (let i = 0; i < rest.length; i++) {
+    const a = rest[i];
+    if (a === '--') { operands.push(...rest.slice(i + 1)); break; }
+    if (a.startsWith('--')) { if (!a.includes('=') && takesValue.has(a.slice(2))) i++; continue; }
+    operands.push(a);
+  }
+  const sessions = operands.filter(looksLikeJson);
+  if (!sessions.length) return [];
+  const [{ readSessionFile }, m] = await Promise.all([import('../src/cli/capture.js'), loadMagcal()]);
+  return sessions.map((path) => {
+    try {
+      return { path, sets: /** @type {any} */ (readSessionFile(path, m)).sets };
+    } catch (e) {
+      const message = String(/** @type {Error} */ (e).message);
+      return { path, error: message.startsWith(`${path}: `) ? message.slice(path.length + 2) : message };
+    }
+  });
+}
+
+async function main(/** @type {string[]} */ argv) {
+  // magcal help CMD: the command's own usage.
+  if (argv[0] === 'help' && argv.length >= 2 && Object.hasOwn(nodeOnly, argv[1])) argv = [argv[1], '--help'];
+  const [cmd, ...rest] = argv;
+  if (cmd !== undefined && Object.hasOwn(nodeOnly, cmd)) return runNodeOnly(cmd, rest);
+  return runWasmCli(argv, cmd === 'calibrate' ? await sessionPresets(rest) : []);
 }
 
 process.exitCode = await main(process.argv.slice(2));

@@ -1,14 +1,15 @@
 // npm's prepack hook: refuses to pack a package without its wasm build or
 // its license (a clean checkout has no dist/; the glue and the .wasm are
 // build outputs of scripts/build-wasm.sh, not tracked files; so is the
-// simulator's module, magcal_sim.mjs, which the package loads on demand).
+// simulator's module, magcal_sim.mjs, which the package loads on demand, and
+// the CLI's, magcal_cli.cjs and .wasm, which bin/magcal.js runs).
 import { existsSync, statSync, readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 
 const pkg = fileURLToPath(new URL('..', import.meta.url));
 const dist = process.env.MAGCAL_DIST_DIR ?? `${pkg}dist/`;
 const problems = [];
-for (const f of ['magcal_wasm.wasm', 'magcal_wasm.mjs', 'magcal_sim.mjs', 'commands.json', 'magcal.bash']) {
+for (const f of ['magcal_wasm.wasm', 'magcal_wasm.mjs', 'magcal_sim.mjs', 'magcal_cli.cjs', 'magcal_cli.wasm', 'commands.json', 'magcal.bash']) {
   const p = `${dist}${f}`;
   if (!existsSync(p)) problems.push(`${p} is missing`);
   else if (statSync(p).size === 0) problems.push(`${p} is empty`);

@@ -41,7 +41,7 @@ test('every command of the definition answers --help with its options, and only 
   for (const c of definition.commands.filter((e) => e.only === 'native')) assert.doesNotMatch(top, new RegExp(`^  ${c.name}\\b`, 'm'));
 });
 
-test('only the native evaluate parses its own options; app and send are declared', () => {
+test('only evaluate parses its own options; app and send are declared', () => {
   assert.deepEqual(definition.commands.filter((c) => c.own_options).map((c) => c.name), ['evaluate']);
   const app = js(['help', 'app']);
   assert.equal(app.status, 0, app.stderr);

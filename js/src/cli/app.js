@@ -14,7 +14,7 @@ import { fileURLToPath } from 'node:url';
 import { spawn } from 'node:child_process';
 import { UsageError, toInt } from './args.js';
 import { beginCommand, optionValues } from './definition.js';
-import { CliError } from './input.js';
+import { CliError } from './errors.js';
 
 // The wasm build's files a page loads: the main module and the simulator's,
 // which createMagcal() loads with it.

@@ -1,6 +1,6 @@
 /**
- * The native CLI's strict argument rules (cli/args.cpp), so both CLIs accept
- * and refuse the same command lines with the same messages.
+ * The native CLI's strict argument rules (cli/args.cpp), for the commands
+ * only the Node CLI has (capture, send, app): the rest run the C++ CLI itself.
  * @module magcal/cli/args
  */
 import description from '../generated/description.js';
@@ -69,13 +69,6 @@ export function toInt(option, text, lo, hi) {
   return v;
 }
 
-/** @param {string} option @param {string} text */
-export function toU64(option, text) {
-  if (!/^\d+$/.test(text) || BigInt(text) >= 1n << 64n)
-    throw new UsageError(`option --${option}: '${text}' is not a non-negative integer`);
-  return BigInt(text);
-}
-
 /** @param {string} option @param {string} text @param {number} min @param {number} max */
 export function toDoubles(option, text, min, max) {
   const items = text.split(',');
@@ -95,54 +88,4 @@ export function toDelimiter(text) {
   // The core's delimiter rule (magcal::valid_delimiter), as the native CLI checks it.
   if (text.length === 1 && description.delimiters.includes(text)) return text;
   throw new UsageError(`option --delimiter: '${text}' is not a single separator character (or tab, space, comma, semicolon)`);
-}
-
-/**
- * "FIRST:LAST" with either side empty (open), as cli/args.cpp's to_range:
- * rows are 1-based line numbers up to 2^31 - 1, times finite numbers.
- * @param {string} option @param {string} text @param {boolean} rows
- * @returns {[number | null, number | null]}
- */
-export function toRange(option, text, rows) {
-  const parts = text.split(':');
-  if (parts.length !== 2) throw new UsageError(`option --${option}: '${text}' is not ${rows ? 'FIRST:LAST' : 'T0:T1'} (either may be empty)`);
-  const v = parts.map((s) => {
-    if (s === '') return null;
-    if (rows) {
-      // strtoll's range: beyond it the native CLI says "not an integer" too.
-      if (/^[+-]?\d+$/.test(s) && (BigInt(s) > 9223372036854775807n || BigInt(s) < -9223372036854775808n))
-        throw new UsageError(`option --${option}: '${s}' is not an integer`);
-      return toInt(option, s, 1, 2147483647);
-    }
-    return toDouble(option, s);
-  });
-  if (v[0] !== null && v[1] !== null && v[0] > v[1]) throw new UsageError(`option --${option}: ${parts[0]} is after ${parts[1]}`);
-  return /** @type {[number | null, number | null]} */ (v);
-}
-
-/** Column and delimiter options shared by calibrate and apply. @param {ReturnType<typeof parseArgs>} a */
-export function parserOptions(a) {
-  /** @type {Record<string, any>} */
-  const o = {};
-  for (const k of ['x', 'y', 'azimuth'])
-    if (a.values.has(k)) {
-      const v = /** @type {string} */ (a.values.get(k));
-      // "-1" is a mistyped index, not a column name (names start with a letter).
-      if (/^[-+]/.test(v)) throw new UsageError(`option --${k}: '${v}' is neither a 0-based column index nor a column name`);
-      o[k] = toColumn(v);
-    }
-  if (a.values.has('delimiter')) o.delimiter = toDelimiter(/** @type {string} */ (a.values.get('delimiter')));
-  if (a.values.has('format')) {
-    const f = /** @type {string} */ (a.values.get('format'));
-    if (!['auto', 'csv', 'raw', 'keyvalue'].includes(f)) throw new UsageError(`option --format: unknown format '${f}' (auto, csv, raw, keyvalue)`);
-    o.format = f;
-  }
-  if (a.values.has('rows')) o.rows = toRange('rows', /** @type {string} */ (a.values.get('rows')), true);
-  if (a.values.has('time')) o.timeRange = toRange('time', /** @type {string} */ (a.values.get('time')), false);
-  if (a.values.has('time-column')) {
-    const v = /** @type {string} */ (a.values.get('time-column'));
-    if (/^[-+]/.test(v)) throw new UsageError(`option --time-column: '${v}' is neither a 0-based column index nor a column name`);
-    o.time = toColumn(v);
-  }
-  return o;
 }

@@ -12,8 +12,7 @@ import { CaptureSession, DEFAULT_AZIMUTHS } from '../capture/session.js';
 import { captureSerialPort } from '../capture/serialport.js';
 import { calibrationToJSON } from '../json.js';
 import { UsageError, toColumn, toDelimiter, toDouble, toDoubles, toInt } from './args.js';
-import { CliError } from './input.js';
-import { printReport } from './report-text.js';
+import { CliError } from './errors.js';
 
 const BAR = 24;
 /** A coverage bar: one cell per 15 degrees covered. @param {number} deg */
@@ -258,7 +257,8 @@ export async function runCapture(argv, load) {
         }
       }
       emit('calibrated', { K: cal.K, b: cal.b, predictedRollRmsDeg: cal.report.predictedRollRmsDeg, quality: cal.report.quality.grade });
-      if (!json) process.stdout.write(printReport(out, cal));
+      // The report as magcal calibrate prints it (cli/report_text.cpp): a title, then the core's text.
+      if (!json) process.stdout.write(`magcal calibration of ${out}\n${cal.report.text}`);
     } catch (e) {
       if (e instanceof CliError) throw e;
       const err = /** @type {any} */ (e);

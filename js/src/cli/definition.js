@@ -1,8 +1,8 @@
 /**
  * The command line as cli/commands.json defines it (copied into dist/ by
- * scripts/build-wasm.sh): the commands this CLI has, their options, operands
- * and usage text. The native CLI reads the same file (cli/definition.cpp), so
- * both accept the same command lines and print the same usage.
+ * scripts/build-wasm.sh), for the commands only the Node CLI has (capture,
+ * send, app) and for finding calibrate's operands; every other command is the
+ * C++ CLI's (cli/definition.cpp reads the same file).
  * @module magcal/cli/definition
  */
 import { readFileSync } from 'node:fs';
@@ -65,16 +65,8 @@ const doc = JSON.parse(readFileSync(new URL('../../dist/commands.json', import.m
 const globals = doc.global_options ?? [];
 /** The commands of this CLI, in the definition's order. */
 export const commands = doc.commands.filter(forThisCli).map((/** @type {any} */ c) => commandOf(c, globals));
-/** The top-level usage: the program line and one line per command. */
-export const programUsage = `${doc.usage}\ncommands:\n${commands
-  .map((c) => `${usageLine(c.summarySynopsis, doc.summary_column ?? 22)}${c.summary}\n`)
-  .join('')}`;
-
 /** @param {string} name */
 export const findCommand = (name) => commands.find((c) => c.name === name) ?? null;
-
-/** The bash completion script generated from the definition (cli/completion.cmake). */
-export const bashCompletion = () => readFileSync(new URL('../../dist/magcal.bash', import.meta.url), 'utf8');
 
 /**
  * The start every command shares: parses `argv` against the command's

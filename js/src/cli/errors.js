@@ -6,6 +6,9 @@
  * @module magcal/cli/errors
  */
 
+/** A failure in the data or a file (exit status 1). */
+export class CliError extends Error {}
+
 let format = 'text';
 /** @type {string[]} */
 const files = [];
@@ -54,17 +57,4 @@ export function fail(cmd, message, status) {
   }
   emit(cmd, code, text, null, null);
   return status;
-}
-
-/** A rejected input line that does not stop the command. @param {string} cmd @param {string} file @param {number} line @param {string} message @param {string} code */
-export function reportLine(cmd, file, line, message, code) {
-  if (format === 'text') process.stderr.write(`magcal ${cmd}: ${display(file)}:${line}: ${message} (${code})\n`);
-  else emit(cmd, code, message, display(file), line);
-}
-
-/** The count of rejected lines not shown one by one. @param {string} cmd @param {string} file @param {number} more */
-export function reportMore(cmd, file, more) {
-  const text = `${more} more rejected lines not shown`;
-  if (format === 'text') process.stderr.write(`magcal ${cmd}: ${display(file)}: ${text}\n`);
-  else emit(cmd, 'PARSE_ERROR', text, display(file), null);
 }

@@ -5,10 +5,11 @@
  * docs/device-protocol.md and ../device/.
  * @module magcal/cli/send
  */
+import { readFileSync } from 'node:fs';
 import { UsageError, toInt } from './args.js';
 import { beginCommand, optionValues } from './definition.js';
-import { CliError } from './input.js';
-import { readCalibration } from './verify.js';
+import { CliError } from './errors.js';
+import { calibrationFromJSON } from '../json.js';
 import { sendCalibration, LineQueue, encodeSet, encodeMotionCal, ID_PATTERN } from '../device/index.js';
 import { loadSerialPort, serialPortOptions } from '../capture/serialport.js';
 
@@ -70,4 +71,31 @@ export async function runSend(argv) {
   }
   process.stderr.write(`magcal send: ${v.port}: ${r.message} (${r.code})\n`);
   return 1;
+}
+
+/** Reads a calibration document, or the calibration inside a saved session. @param {string} path */
+function readCalibration(path) {
+  let text;
+  try {
+    text = readFileSync(path === '-' ? 0 : path, 'utf8');
+  } catch (e) {
+    throw new CliError(`${path}: cannot open: ${/** @type {Error} */ (e).message}`);
+  }
+  try {
+    let doc;
+    try {
+      doc = JSON.parse(text);
+    } catch {
+      return calibrationFromJSON(text); // its PARSE_ERROR message
+    }
+    if (doc && doc.schema === 'magcal.session') {
+      if (!doc.calibration) throw new CliError(`${path}: the session holds no calibration (run magcal capture with --calibrate, or magcal calibrate ${path} --out FILE.json)`);
+      return calibrationFromJSON(doc.calibration);
+    }
+    return calibrationFromJSON(doc);
+  } catch (e) {
+    if (e instanceof CliError) throw e;
+    const err = /** @type {any} */ (e);
+    throw new CliError(`${path}: ${err.message} (${err.code})`);
+  }
 }

@@ -1,0 +1,108 @@
+// One CLI by construction: the Node CLI runs the C++ CLI compiled to wasm
+// (js/src/cli/wasm-cli.js) for every command the native one has, so both must
+// print the same bytes on stdout and stderr and end with the same status, for
+// good input and bad, text and JSON, usage errors, --help and --version. The
+// native binary comes from MAGCAL_NATIVE_CLI (scripts/test-js.sh finds
+// build/bin/magcal).
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { copyFileSync, mkdtempSync, readFileSync, writeFileSync, existsSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const bin = fileURLToPath(new URL('../bin/magcal.js', import.meta.url));
+const native = process.env.MAGCAL_NATIVE_CLI;
+const skip = !native && 'MAGCAL_NATIVE_CLI not set';
+const dir = mkdtempSync(join(tmpdir(), 'magcal-parity-'));
+const example = (f) => fileURLToPath(new URL(`../../examples/data/${f}`, import.meta.url));
+const opts = (input) => ({ cwd: dir, input, maxBuffer: 64 << 20 });
+const js = (args, input) => spawnSync(process.execPath, [bin, ...args], opts(input));
+const nat = (args, input) => spawnSync(/** @type {string} */ (native), args, opts(input));
+
+/** Runs `args` in both CLIs; stdout, stderr and the status must be equal byte for byte. Files named in `outputs` too. */
+function same(args, { input, outputs = [] } = {}) {
+  const what = `magcal ${args.join(' ')}`;
+  const n = nat(args, input);
+  const nOut = outputs.map((f) => (existsSync(join(dir, f)) ? readFileSync(join(dir, f)) : null));
+  const j = js(args, input);
+  const jOut = outputs.map((f) => (existsSync(join(dir, f)) ? readFileSync(join(dir, f)) : null));
+  assert.equal(j.status, n.status, `${what}: exit status (stderr: ${j.stderr})`);
+  assert.ok(j.stdout.equals(n.stdout), `${what}: stdout differs\n--- native\n${n.stdout.subarray(0, 2000)}\n--- node\n${j.stdout.subarray(0, 2000)}`);
+  assert.ok(j.stderr.equals(n.stderr), `${what}: stderr differs\n--- native\n${n.stderr}\n--- node\n${j.stderr}`);
+  outputs.forEach((f, i) => assert.deepEqual(jOut[i], nOut[i], `${what}: ${f} differs`));
+  return n;
+}
+
+test('setup: inputs for both CLIs', { skip }, () => {
+  copyFileSync(example('capture.csv'), join(dir, 'capture.csv'));
+  copyFileSync(example('rig-session.csv'), join(dir, 'rig.csv'));
+  writeFileSync(join(dir, 'bad.csv'), 'azimuth_deg,x,y\n0,1,2\n0,foo,3\n0,4,5,6\n');
+  writeFileSync(join(dir, 'notjson.json'), '{"schema": "magcal.calibration", "K": [1, 2');
+  writeFileSync(join(dir, 'empty.csv'), '');
+});
+
+test('--version, help and usage', { skip }, () => {
+  for (const args of [['--version'], ['version'], ['version', 'extra'], [], ['nosuch'], ['help', 'calibrate'], ['help', 'verify'],
+    ['calibrate', '--help'], ['apply', '-h'], ['simulate', '--help'], ['verify', '--help'], ['evaluate', '--help'],
+    ['completion'], ['completion', 'zsh'], ['version', '--errors', 'json', '--bogus']])
+    same(args);
+});
+
+test('calibrate: text report, --json, --out, stdin, options', { skip }, () => {
+  same(['calibrate', 'capture.csv']);
+  same(['calibrate', 'capture.csv', '--json', '--out', 'cal.json'], { outputs: ['cal.json'] });
+  same(['calibrate', '-', '--method', 'mse', '--fit', 'direct'], { input: readFileSync(join(dir, 'capture.csv')) });
+  same(['calibrate', 'capture.csv', '--radius', 'unit', '--k-form', 'document', '--bias', 'harmonic', '--no-outliers']);
+  same(['calibrate', 'capture.csv', '--rows', '2:1500', '--min-coverage', '30']);
+  same(['calibrate', 'capture.csv', '--sets', 'turns']);
+  same(['calibrate', 'rig.csv', '--document', '--json']);
+});
+
+test('calibrate: bad input, bad options and usage errors, as text and as --errors json', { skip }, () => {
+  for (const errors of [[], ['--errors', 'json']]) {
+    for (const args of [['bad.csv'], ['none.csv'], ['empty.csv'], ['capture.csv', '--bogus'], ['capture.csv', '--method', 'best'],
+      ['capture.csv', '--min-coverage', '400'], ['capture.csv', '--outlier-sigma', '0'], ['capture.csv', '--radius', '-2'],
+      ['capture.csv', '--radius', 'big'], ['capture.csv', '--max-iterations', '1e3'], ['capture.csv', '--rows', '9:3'],
+      ['capture.csv', '--delimiter', '*'], ['capture.csv', '--x', '-1'], [], ['a.csv', 'b.csv'], ['capture.csv', '--json=yes'],
+      ['capture.csv', '--out'], ['capture.csv', '--out', 'capture.csv'], ['capture.csv', '--out', 'nodir/cal.json']])
+      same(['calibrate', ...args, ...errors]);
+  }
+  same(['calibrate', 'capture.csv', '--errors', 'xml']);
+});
+
+test('apply and verify', { skip }, () => {
+  same(['calibrate', 'capture.csv', '--out', 'cal.json']);
+  same(['calibrate', 'rig.csv', '--out', 'rigcal.json']);
+  same(['apply', '--calibration', 'cal.json', 'capture.csv']);
+  same(['apply', '--calibration', 'cal.json', '-', '--heading', '45'], { input: readFileSync(join(dir, 'capture.csv')) });
+  same(['apply', '--calibration', 'cal.json', 'capture.csv', '--track', '--track-method', 'window']);
+  same(['verify', '--calibration', 'rigcal.json', 'rig.csv', '--reference', 'encoder']);
+  same(['verify', '--calibration', 'rigcal.json', 'rig.csv', '--reference', 'encoder', '--json', '--zero', 'azimuth', '--bins', '8']);
+  for (const errors of [[], ['--errors', 'json']]) {
+    for (const args of [['apply', 'capture.csv'], ['apply', '--calibration', 'none.json', 'capture.csv'],
+      ['apply', '--calibration', 'notjson.json', 'capture.csv'], ['apply', '--calibration', 'cal.json', 'bad.csv'],
+      ['apply', '--calibration', 'cal.json', 'capture.csv', '--heading', 'north'],
+      ['apply', '--calibration', 'cal.json', 'capture.csv', '--track', '--heading', '0'],
+      ['verify', '--calibration', 'rigcal.json', 'rig.csv'], ['verify', '--calibration', 'rigcal.json', 'rig.csv', '--reference', 'nope'],
+      ['verify', '--calibration', 'rigcal.json', 'rig.csv', '--reference', 'encoder', '--zero', 'median'],
+      ['verify', '--calibration', 'rigcal.json', 'rig.csv', '--reference', 'encoder', '--reference-scale', '0']])
+      same([...args, ...errors]);
+  }
+});
+
+test('simulate', { skip }, () => {
+  same(['simulate', '--seed', '7', '--samples', '90', '--turns', '2']);
+  same(['simulate', '--seed', '3', '--out', 'sim.csv', '--truth-out', 'truth.csv', '--truth', '--drift', '2'], { outputs: ['sim.csv', 'truth.csv'] });
+  for (const args of [['--noise', '-1'], ['--seed', 'x'], ['--azimuths', ''], ['--rate-variation', '1'], ['--wobble', '30'], ['extra']])
+    same(['simulate', ...args]);
+});
+
+test('commands only one CLI has say so', { skip }, () => {
+  const b = js(['batch', 'capture.csv']);
+  assert.equal(b.status, 2);
+  assert.equal(b.stderr.toString(), "magcal batch: only in the native magcal: it needs OpenSSL's libcrypto (SHA-256 of each input) and SQLite, which the wasm build of the CLI has not\n");
+  assert.equal(js(['history', 'u1', '--db', 'x.sqlite']).status, 2);
+  assert.equal(nat(['capture', '--port', '/dev/null']).status, 2, 'the native CLI has no capture');
+});
