@@ -148,13 +148,7 @@ test('--errors json: one JSON object per error with code, message, file and line
 });
 
 test('both CLIs print the same usage for every shared command', { skip: !native && 'MAGCAL_NATIVE_CLI not set' }, () => {
-  for (const name of shared) {
-    if (name === 'calibrate') continue;  // its description names sessions, which only the Node CLI reads
-    assert.equal(js([name, '--help']).stdout, nat([name, '--help']).stdout, name);
-  }
-  const strip = (s) => s.replace(/\s*\(.*\)$/, '');
-  const optionLines = (s) => s.split('\n').filter((l) => l.startsWith('  --')).map(strip);
-  assert.deepEqual(optionLines(js(['calibrate', '--help']).stdout), optionLines(nat(['calibrate', '--help']).stdout));
+  for (const name of shared) assert.equal(js([name, '--help']).stdout, nat([name, '--help']).stdout, name);
 });
 
 /** The words bash completion offers after `words` (the last one being completed). */

@@ -21,19 +21,51 @@ const opts = (input) => ({ cwd: dir, input, maxBuffer: 64 << 20 });
 const js = (args, input) => spawnSync(process.execPath, [bin, ...args], opts(input));
 const nat = (args, input) => spawnSync(/** @type {string} */ (native), args, opts(input));
 
-/** Runs `args` in both CLIs; stdout, stderr and the status must be equal byte for byte. Files named in `outputs` too. */
+// The numbers a command prints may differ in their last digits, and only
+// there: the native CLI's sin, cos, atan2, exp and log are glibc's, the wasm
+// build's musl's (every other operation is the same IEEE arithmetic:
+// docs/toolchain.md). Everything else, and all of stderr, is compared byte
+// for byte.
+const NUMBER = /[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?/g;
+/** The printed step of a number with a fraction or exponent: 1e-6 for "1.234567", 0.1 for "1.2345e+03"; 0 for an integer (a count). */
+function printedStep(/** @type {string} */ t) {
+  const m = /(?:\.(\d*))?(?:[eE]([+-]?\d+))?$/.exec(t);
+  if (!m || (m[1] === undefined && m[2] === undefined)) return 0;
+  return 10 ** (-(m[1]?.length ?? 0) + Number(m[2] ?? 0));
+}
+/** Equal but for numbers that agree to 1e-12 (relative, or absolute near 0) or within one printed step. */
+function sameButDigits(/** @type {string} */ a, /** @type {string} */ b) {
+  if (a === b) return true;
+  if (a.split(NUMBER).join('\0') !== b.split(NUMBER).join('\0')) return false;
+  const na = a.match(NUMBER) ?? [], nb = b.match(NUMBER) ?? [];
+  return na.length === nb.length && na.every((t, i) => {
+    const x = Number(t), y = Number(nb[i]);
+    return Math.abs(x - y) <= 1e-12 * Math.max(Math.abs(x), Math.abs(y), 1) ||
+      Math.abs(x - y) <= 1.000001 * Math.max(printedStep(t), printedStep(nb[i]));
+  });
+}
+
+/**
+ * Runs `args` in both CLIs: the same exit status, stderr byte for byte,
+ * stdout byte for byte but for the last digits of numbers; the files named in
+ * `outputs` as stdout.
+ */
 function same(args, { input, outputs = [] } = {}) {
   const what = `magcal ${args.join(' ')}`;
   const n = nat(args, input);
-  const nOut = outputs.map((f) => (existsSync(join(dir, f)) ? readFileSync(join(dir, f)) : null));
+  const nOut = outputs.map((f) => (existsSync(join(dir, f)) ? readFileSync(join(dir, f), 'utf8') : null));
   const j = js(args, input);
-  const jOut = outputs.map((f) => (existsSync(join(dir, f)) ? readFileSync(join(dir, f)) : null));
+  const jOut = outputs.map((f) => (existsSync(join(dir, f)) ? readFileSync(join(dir, f), 'utf8') : null));
   assert.equal(j.status, n.status, `${what}: exit status (stderr: ${j.stderr})`);
-  assert.ok(j.stdout.equals(n.stdout), `${what}: stdout differs\n--- native\n${n.stdout.subarray(0, 2000)}\n--- node\n${j.stdout.subarray(0, 2000)}`);
   assert.ok(j.stderr.equals(n.stderr), `${what}: stderr differs\n--- native\n${n.stderr}\n--- node\n${j.stderr}`);
-  outputs.forEach((f, i) => assert.deepEqual(jOut[i], nOut[i], `${what}: ${f} differs`));
-  return n;
+  assert.ok(sameButDigits(n.stdout.toString(), j.stdout.toString()),
+    `${what}: stdout differs\n--- native\n${n.stdout.subarray(0, 3000)}\n--- node\n${j.stdout.subarray(0, 3000)}`);
+  outputs.forEach((f, i) => assert.ok(nOut[i] !== null && jOut[i] !== null && sameButDigits(nOut[i], jOut[i]), `${what}: ${f} differs`));
+  return { n, j };
 }
+
+/** The usage lines of commands only one CLI has (batch, history natively; capture, app, send in Node). */
+const ownCommands = /^ {2}(batch|history|capture|app|send)\b.*\n/gm;
 
 test('setup: inputs for both CLIs', { skip }, () => {
   copyFileSync(example('capture.csv'), join(dir, 'capture.csv'));
@@ -44,7 +76,14 @@ test('setup: inputs for both CLIs', { skip }, () => {
 });
 
 test('--version, help and usage', { skip }, () => {
-  for (const args of [['--version'], ['version'], ['version', 'extra'], [], ['nosuch'], ['help', 'calibrate'], ['help', 'verify'],
+  // The program's usage: the same but for the lines of the commands only one CLI has.
+  for (const args of [[], ['nosuch'], ['--help'], ['help']]) {
+    const n = nat(args), j = js(args);
+    assert.equal(j.status, n.status, args.join(' '));
+    for (const k of ['stdout', 'stderr']) assert.equal(j[k].toString().replace(ownCommands, ''), n[k].toString().replace(ownCommands, ''), `${args.join(' ')}: ${k}`);
+  }
+  assert.match(js(['--help']).stdout.toString(), /^ {2}capture --port P\b/m);
+  for (const args of [['--version'], ['version'], ['version', 'extra'], ['help', 'calibrate'], ['help', 'verify'],
     ['calibrate', '--help'], ['apply', '-h'], ['simulate', '--help'], ['verify', '--help'], ['evaluate', '--help'],
     ['completion'], ['completion', 'zsh'], ['version', '--errors', 'json', '--bogus']])
     same(args);

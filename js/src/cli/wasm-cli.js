@@ -92,6 +92,13 @@ export async function runWasmCli(argv, presets = []) {
   // NODERAWFS calls every standard stream a terminal; the CLI asks (a
   // progress line on stderr for large inputs only on a terminal, as natively).
   for (const fd of [0, 1, 2]) m.FS.streams[fd].tty = isatty(fd);
+  // At exit the glue closes every stream it has, Node's descriptors 0-2
+  // among them, after flushing: they stay open for the rest of this process.
+  const closeAll = m.FS.quit;
+  m.FS.quit = () => {
+    for (const fd of [0, 1, 2]) m.FS.streams[fd] = null;
+    closeAll();
+  };
   guardStdioWrites();
   givePresets(m, presets);
   const ret = m.callMain(argv);
