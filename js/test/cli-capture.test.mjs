@@ -72,7 +72,10 @@ test('magcal capture --azimuth-column --progress json --calibrate over a pty; ma
       assert.equal(doc.schema, 'magcal.calibration');
       assert.deepEqual(JSON.stringify(doc.K ?? doc.calibration?.K), JSON.stringify(JSON.parse(JSON.stringify(want.K))));
     }
-    assert.equal(c.stdout, readFileSync(calOut, 'utf8'), 'magcal calibrate SESSION.json writes the same document');
+    // The same document; the capture writes it with the JS package's writer
+    // (calibrationToJSON), magcal calibrate with the C++ one, which spells
+    // whole numbers 1.0 where JS prints 1.
+    assert.deepEqual(JSON.parse(c.stdout), JSON.parse(readFileSync(calOut, 'utf8')), 'magcal calibrate SESSION.json writes the same document');
     const text = run(['calibrate', out]);
     assert.equal(text.status, 0, text.stderr);
     // A session was not read from text: the report says so instead of counting lines.
