@@ -18,8 +18,7 @@ const loadMagcal = async () => (await import('../src/index.node.js')).createMagc
 
 /** @param {string} cmd @param {string[]} rest */
 async function runNodeOnly(cmd, rest) {
-  const [{ UsageError }, { CliError }, { fail }] = await Promise.all([
-    import('../src/cli/args.js'), import('../src/cli/input.js'), import('../src/cli/errors.js')]);
+  const [{ UsageError }, { CliError, fail }] = await Promise.all([import('../src/cli/args.js'), import('../src/cli/errors.js')]);
   // A closed pipe (magcal capture ... | head) ends the output, not in a crash;
   // any other failed write (a full disk) is an error with the system's reason.
   const writeFailed = (/** @type {any} */ e) => {
