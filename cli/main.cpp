@@ -50,9 +50,10 @@ constexpr Runner kRunners[] = {{"calibrate", run_calibrate}, {"batch", run_batch
                                {"evaluate", run_evaluate},   {"completion", run_completion}, {"version", run_version}};
 
 int dispatch(int argc, char** argv) {
-  const std::string& usage = cli::program_usage();
+  // The usage is built from the definition when it is printed, not before:
+  // magcal --version needs none of it.
   if (argc < 2) {
-    std::fputs(usage.c_str(), stderr);
+    std::fputs(cli::program_usage().c_str(), stderr);
     return 2;
   }
   const std::string c = argv[1];
@@ -67,7 +68,7 @@ int dispatch(int argc, char** argv) {
     return dispatch(3, args);
   }
   if (c == "--help" || c == "-h" || c == "help") {
-    std::fputs(usage.c_str(), stdout);
+    std::fputs(cli::program_usage().c_str(), stdout);
     return 0;
   }
   if (cli::find_command(c))
@@ -78,7 +79,7 @@ int dispatch(int argc, char** argv) {
   if (c == "batch") return run_batch(argc, argv);
   if (c == "history") return run_history(argc, argv);
 #endif
-  std::fprintf(stderr, "magcal: unknown command '%s'\n%s", c.c_str(), usage.c_str());
+  std::fprintf(stderr, "magcal: unknown command '%s'\n%s", c.c_str(), cli::program_usage().c_str());
   return 2;
 }
 

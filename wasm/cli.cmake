@@ -36,6 +36,11 @@ target_include_directories(magcal_cli_wasm PRIVATE ${cli_dir} ${PROJECT_SOURCE_D
 target_link_libraries(magcal_cli_wasm PRIVATE magcal::core)
 target_compile_definitions(magcal_cli_wasm PRIVATE MAGCAL_BUILDING MAGCAL_STATIC MAGCAL_CLI_VIEW="node")
 target_compile_options(magcal_cli_wasm PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_LTO_FLAGS} -fexceptions -Wall -Wextra)
+# The definition (cli/commands.json, embedded) is parsed by every command:
+# without exceptions its JSON parser makes plain calls instead of one JS
+# round trip (invoke_*) per call that could throw, which cost most of the
+# start-up; the text is the build's own, so a parse error is a build bug.
+set_source_files_properties(${cli_dir}/definition.cpp PROPERTIES COMPILE_OPTIONS -fno-exceptions)
 set_target_properties(magcal_cli_wasm PROPERTIES OUTPUT_NAME magcal_cli SUFFIX ".cjs")
 target_link_options(magcal_cli_wasm PRIVATE
   ${MAGCAL_WASM_LTO_FLAGS} ${MAGCAL_CLI_WASM_LINK_OPT}

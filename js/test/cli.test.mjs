@@ -63,10 +63,10 @@ test('errors: usage exits 2, bad data exits 1, both say where', () => {
   assert.match(r.stderr, /bad\.csv:3: .*\(PARSE_ERROR\)/);
   assert.match(r.stderr, /bad\.csv:4: /);
   assert.match(r.stderr, /TOO_FEW_SAMPLES/);
-  writeFileSync(join(dir, 'future.json'), JSON.stringify({ schema: 'magcal.calibration', version: 2, K: [[1, 0], [0, 1]], b: [0, 0] }));
+  writeFileSync(join(dir, 'future.json'), JSON.stringify({ schema: 'magcal.calibration', version: 99, K: [[1, 0], [0, 1]], b: [0, 0] }));
   r = run('apply', '--calibration', 'future.json', 'bad.csv');
   assert.equal(r.status, 1);
-  assert.match(r.stderr, /version 2 is newer than this library \(1\) \(SCHEMA_ERROR\)/);
+  assert.match(r.stderr, /version 99 is newer than this library \(\d+\) \(SCHEMA_ERROR\)/);
   r = run('simulate', '--samples', '3');
   assert.equal(r.status, 2);
   assert.match(r.stderr, /option --samples: 3 is out of range/);
