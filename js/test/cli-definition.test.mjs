@@ -41,7 +41,7 @@ test('every command of the definition answers --help with its options, and only 
   for (const c of definition.commands.filter((e) => e.only === 'native')) assert.doesNotMatch(top, new RegExp(`^  ${c.name}\\b`, 'm'));
 });
 
-test('only the native evaluate parses its own options; app and send are declared', () => {
+test('only evaluate parses its own options; app and send are declared', () => {
   assert.deepEqual(definition.commands.filter((c) => c.own_options).map((c) => c.name), ['evaluate']);
   const app = js(['help', 'app']);
   assert.equal(app.status, 0, app.stderr);
@@ -148,13 +148,7 @@ test('--errors json: one JSON object per error with code, message, file and line
 });
 
 test('both CLIs print the same usage for every shared command', { skip: !native && 'MAGCAL_NATIVE_CLI not set' }, () => {
-  for (const name of shared) {
-    if (name === 'calibrate') continue;  // its description names sessions, which only the Node CLI reads
-    assert.equal(js([name, '--help']).stdout, nat([name, '--help']).stdout, name);
-  }
-  const strip = (s) => s.replace(/\s*\(.*\)$/, '');
-  const optionLines = (s) => s.split('\n').filter((l) => l.startsWith('  --')).map(strip);
-  assert.deepEqual(optionLines(js(['calibrate', '--help']).stdout), optionLines(nat(['calibrate', '--help']).stdout));
+  for (const name of shared) assert.equal(js([name, '--help']).stdout, nat([name, '--help']).stdout, name);
 });
 
 /** The words bash completion offers after `words` (the last one being completed). */
