@@ -41,6 +41,8 @@ struct magcal_simulation {
   std::vector<double> xy;
   std::vector<std::size_t> counts;
   std::vector<double> azimuths;
+  // Simulates `options` into a new handle (*out), or fails naming `fn`.
+  static magcal_status create(const char* fn, const magcal::SimOptions& options, magcal_simulation** out);
 };
 
 struct magcal_parser {

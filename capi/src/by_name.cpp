@@ -114,17 +114,7 @@ magcal_status magcal_simulate_with(const char* const* names, const double* value
         *hit->d = v;
       }
     }
-    magcal::Result<magcal::Simulation> r = magcal::simulate(s);
-    if (!r.ok()) return fail(fn, r.error);
-    auto h = std::make_unique<magcal_simulation>();
-    h->sim = std::move(r.value);
-    for (const magcal::SimSet& set : h->sim.sets) {
-      h->xy.insert(h->xy.end(), set.xy.begin(), set.xy.end());
-      h->counts.push_back(set.xy.size() / 2);
-      h->azimuths.push_back(set.azimuth_deg);
-    }
-    *out = h.release();
-    return MAGCAL_OK;
+    return magcal_simulation::create(fn, s, out);
   });
 }
 

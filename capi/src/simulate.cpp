@@ -88,17 +88,7 @@ magcal_status magcal_simulate(const magcal_sim_options* options, magcal_simulati
     s.outlier_magnitude = o.outlier_magnitude;
     s.saturation = o.saturation;
     s.start_roll_deg = o.start_roll_deg;
-    magcal::Result<magcal::Simulation> r = magcal::simulate(s);
-    if (!r.ok()) return fail(fn, r.error);
-    auto h = std::make_unique<magcal_simulation>();
-    h->sim = std::move(r.value);
-    for (const magcal::SimSet& set : h->sim.sets) {
-      h->xy.insert(h->xy.end(), set.xy.begin(), set.xy.end());
-      h->counts.push_back(set.xy.size() / 2);
-      h->azimuths.push_back(set.azimuth_deg);
-    }
-    *out = h.release();
-    return MAGCAL_OK;
+    return magcal_simulation::create(fn, s, out);
   });
 }
 
@@ -153,3 +143,17 @@ magcal_status magcal_simulation_truth(const magcal_simulation* s, magcal_sim_tru
 }
 
 }  // extern "C"
+
+magcal_status magcal_simulation::create(const char* fn, const magcal::SimOptions& options, magcal_simulation** out) {
+  magcal::Result<magcal::Simulation> r = magcal::simulate(options);
+  if (!r.ok()) return magcal_capi::fail(fn, r.error);
+  auto h = std::make_unique<magcal_simulation>();
+  h->sim = std::move(r.value);
+  for (const magcal::SimSet& set : h->sim.sets) {
+    h->xy.insert(h->xy.end(), set.xy.begin(), set.xy.end());
+    h->counts.push_back(set.xy.size() / 2);
+    h->azimuths.push_back(set.azimuth_deg);
+  }
+  *out = h.release();
+  return MAGCAL_OK;
+}
