@@ -18,7 +18,7 @@ import { launch, OUT, here, sessionInfo, samplesAt, importFile, frames } from '.
 const js = process.env.MAGCAL_JS ? pathToFileURL(`${process.env.MAGCAL_JS}/`).href : new URL('../../js/', import.meta.url).href;
 const { createMagcal } = await import(new URL('src/index.node.js', js));
 const { CaptureSession } = await import(new URL('src/capture/index.js', js));
-const m = await createMagcal();
+const m = await createMagcal({ simulator: 'atStart' });
 const sim = m.simulate({ seed: 16 });
 const set = (k) => sim.sets[k];
 /** A CSV of a set's samples with the given header and column order. */

@@ -14,7 +14,7 @@ import { launch, OUT, here, sessionInfo, samplesAt, importFile } from './helpers
 
 const js = process.env.MAGCAL_JS ? pathToFileURL(`${process.env.MAGCAL_JS}/`).href : new URL('../../js/', import.meta.url).href;
 const { createMagcal } = await import(new URL('src/index.node.js', js));
-const m = await createMagcal();
+const m = await createMagcal({ simulator: 'atStart' });
 const sim = m.simulate({ seed: 33 });
 const enc = new TextEncoder();
 const AZ8 = [0, 45, 90, 135, 180, 225, 270, 315];
