@@ -5,7 +5,7 @@ set -euo pipefail
 # libssl-dev and libsqlite3-dev: magcal batch (SHA-256 of inputs, the SQLite record).
 want=(build-essential cmake libeigen3-dev doctest-dev nlohmann-json3-dev libfast-float-dev python3 libssl-dev libsqlite3-dev)
 case "${1:-}" in
-  --full) want+=(emscripten chromium valgrind clang libclang-rt-14-dev libbenchmark-dev socat pkg-config locales python3-numpy python3-venv python3-pytest) ;;
+  --full) want+=(emscripten chromium valgrind clang libclang-rt-14-dev libbenchmark-dev socat pkg-config locales python3-numpy python3-venv python3-pytest python3-serial python3-mypy python3-pandas) ;;
   --main) ;;
 esac
 [ -n "${MAGCAL_EXTRA_PACKAGES:-}" ] && want+=(${MAGCAL_EXTRA_PACKAGES})
