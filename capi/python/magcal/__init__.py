@@ -311,6 +311,27 @@ class Calibration(_Handle):
     def tracker(self, **options: Any) -> "Tracker":
         return Tracker(self, **options)
 
+    def corrected(self, verification: Any) -> "Calibration":
+        """A new calibration: this one with the roll correction that
+        `verification` fitted (verify(..., fit_correction=True)), applied by
+        apply(), the tracker and to_json() (schema version 2). InvalidArgument
+        naming why when none was fitted or this one has a correction already."""
+        h = C.c_void_p()
+        _check(_lib.magcal_calibration_corrected(self._h, verification._h, C.byref(h)))
+        return Calibration(h.value)
+
+    @property
+    def correction(self) -> Optional[Dict[str, Any]]:
+        """The roll correction (corrected roll = roll - (constant_deg + sum_k
+        sin_deg[k-1] sin(k roll) + cos_deg[k-1] cos(k roll))), or None."""
+        order, c0 = C.c_int(), C.c_double()
+        sn, cs = (C.c_double * 8)(), (C.c_double * 8)()
+        _check(_lib.magcal_calibration_correction(self._h, C.byref(order), C.byref(c0), sn, cs))
+        if order.value == 0:
+            return None
+        k = order.value
+        return {"order": k, "constant_deg": c0.value, "sin_deg": np.array(sn[:k]), "cos_deg": np.array(cs[:k])}
+
     def __repr__(self):
         return f"Calibration(K={self.K.tolist()}, b={self.b.tolist()}, grade={self.grade!r})"
 

@@ -69,6 +69,8 @@ def load() -> C.CDLL:
         "magcal_calibration_from_report": (C.c_int, [P, C.POINTER(P)]),
         "magcal_calibration_create": (C.c_int, [c_double_p, c_double_p, C.POINTER(P)]),
         "magcal_calibration_from_json": (C.c_int, [C.c_char_p, C.c_size_t, C.POINTER(P)]),
+        "magcal_calibration_corrected": (C.c_int, [P, P, C.POINTER(P)]),
+        "magcal_calibration_correction": (C.c_int, [P, C.POINTER(C.c_int), c_double_p, c_double_p, c_double_p]),
         "magcal_calibration_json": (C.c_int, [P, C.c_char_p, C.c_size_t, c_size_p]),
         "magcal_calibration_free": (None, [P]),
         # K, b, azimuth offset (a struct: always NULL here)

@@ -542,6 +542,15 @@ def test_verify_fits_a_correction():
     assert d["fitted"] and 2 <= d["order"] <= 8 and len(d["card"]) == 12 and len(d["terms"]) == d["order"]
     assert v.field("correction.order") == d["order"]
     assert magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4]).to_dict()["correction"] is None
+    # Stored: applied, written as schema version 2, the CLI's --out bytes.
+    assert cal.correction is None
+    fixed = cal.corrected(v)
+    assert fixed.correction["order"] == d["order"] and fixed.correction["sin_deg"][0] == d["terms"][0]["sinDeg"]
+    assert '"version": 2' in fixed.to_json()
+    assert not np.array_equal(fixed.apply(a[:50, 1], a[:50, 2])[1], cal.apply(a[:50, 1], a[:50, 2])[1])
+    assert magcal.Calibration.from_json(fixed.to_json()).correction["order"] == d["order"]
+    with pytest.raises(magcal.InvalidArgument, match="already has a roll correction"):
+        fixed.corrected(v)
 
 
 def test_verify_says_why_and_names_bad_input():
