@@ -135,8 +135,8 @@ std::vector<Scenario> scenarios(bool fast, bool no_coupling) {
   { SimOptions c = o; c.azimuths_deg = {0, 90, 180, 270}; add("4 azimuths", c); }
   { SimOptions c = o; c.azimuths_deg = {0, 20, 40, 60, 80, 100, 120}; add("uneven azimuths", c); }
   // Bunched on one side with drift between turns: extrapolating the offset
-  // model to the far side amplifies the drift (issue 18: its b 116 counts
-  // off against the mean's 54), where the mean only keeps the coupling.
+  // model to the far side amplifies the drift (its b about twice as far off
+  // as the mean's), where the mean only keeps the coupling.
   { SimOptions c = o; c.azimuths_deg = {0, 15, 30, 45, 60, 75}; c.drift_per_turn = 40;
     add("bunched azimuths, drift", c); }
   { SimOptions c = o; c.noise = 60; add("high noise", c); }

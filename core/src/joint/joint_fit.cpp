@@ -41,8 +41,8 @@ void accumulate_set(const JointSet& set, std::size_t i, const JointFrames& fr, c
   const double zx = t.z[i].x(), zy = t.z[i].y(), ei = t.e[i];
   // The 5x5 block of this set, upper triangle in locals: a rank-1 update
   // per sample through Eigen's general product is several times slower.
-  // Scalar code with one division per sample (was seven): the same
-  // operations in the same order natively and in wasm.
+  // Scalar code with one division per sample: the same operations in the
+  // same order natively and in wasm.
   double cost = 0;
   double h[5][5] = {}, gl[5] = {}, grad[5];
   // Inlined into both loops below (clang left it a call per sample in wasm).

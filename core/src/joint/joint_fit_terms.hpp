@@ -33,8 +33,7 @@ struct JointFrames {
   // Coarse passes: every k-th used sample of each set in its frame,
   // (p - c0) / s, interleaved. Empty: the passes read the sets' samples and
   // divide on the fly (the same values). A full-size copy would cost more
-  // than the division: on an 800,000-sample capture its first-touch page
-  // faults alone took about 45 ms on the 2-core test machine.
+  // than the division (its first-touch page faults alone; docs/performance.md).
   std::vector<std::vector<double>> w0;
   std::vector<std::vector<double>> t0;  // with w0: each coarse sample's set_time
 };

@@ -20,8 +20,8 @@ namespace {
 
 std::atomic<unsigned> g_cap{0};
 
-// Below this many samples a thread's start (tens of microseconds) costs
-// more than it saves: a pass over 20,000 samples takes about 0.4 ms.
+// Below this many samples a thread's start costs more than it saves
+// (docs/performance.md, "Threads").
 constexpr std::size_t kMinSamplesForThreads = 20000;
 
 }  // namespace
