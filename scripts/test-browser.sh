@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Browser tests of the page (js/app): Debian's Chromium driven by playwright-core
 # (from npm, never downloading a browser) against the page served on 127.0.0.1:
-# capture.test.mjs (the serial capture, then app.test.mjs: one test per defect
-# of issue 16, and responsive.test.mjs: the long-task limit of 100 ms) and device.test.mjs (the
-# app installed from the packed package) and bench.test.mjs (issue 33). Exits non-zero on failure;
+# capture.test.mjs (the serial capture, then app.test.mjs: one test per page
+# defect found, and responsive.test.mjs: the long-task limit of 100 ms),
+# device.test.mjs (the app installed from the packed package, the C receiver
+# behind a fake port) and bench.test.mjs (the page at the rig bench). Exits non-zero on failure;
 # screenshots go to tests/browser/out/. Where the long tasks go:
 # node tests/browser/profile-longtasks.mjs [LIMIT_MS].
 set -euo pipefail

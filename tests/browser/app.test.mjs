@@ -1,10 +1,10 @@
-// The page as a test engineer uses it, one defect of issue 16 per test:
+// The page as a test engineer uses it, one defect found per test:
 // nothing lost (restore race, undo), nothing misread (imports with their
 // own header, header-less files, the parser's messages, the cap), any
 // screen and keyboard (390 px, shortcuts, names, axe-core) and figures. The
 // page with 800,000 samples (no long main-thread task) is
 // responsive.test.mjs.
-// Each test fails on the page before issue 16 (run it there with
+// Each test failed on the page before its fix (run it there with
 // MAGCAL_APP_ROOT pointing at a tree holding that page).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';

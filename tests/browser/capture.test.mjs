@@ -225,6 +225,6 @@ test('browser: capture 8 azimuths over (mock) Web Serial, disconnect, reload, ca
   }
 });
 
-// scripts/test-browser.sh runs this file: the page tests of issue 16 run with it.
+// scripts/test-browser.sh runs this file: the page tests of app.test.mjs run with it.
 await import('./app.test.mjs');
 await import('./responsive.test.mjs');

@@ -1,4 +1,4 @@
-// From the browser back to the device (issue 17), on the app as a user gets
+// From the browser back to the device, on the app as a user gets
 // it: the package is packed (npm pack js/), installed into an empty folder
 // and served by its own `npx magcal app`; Chromium captures 8 azimuths over
 // the mock serial port, calibrates, runs the live check on a new turn with

@@ -1,4 +1,4 @@
-// The page stays responsive with a large capture (issue 16): importing,
+// The page stays responsive with a large capture: importing,
 // calibrating and exporting 8 x 100,000 samples leaves no long main-thread
 // task, and a session of 100,000 samples is saved off the main thread and
 // restored bit for bit. Run by capture.test.mjs after app.test.mjs.
