@@ -52,7 +52,7 @@ export function toFinite(v, name, fallback) {
  * @param {Float64Array} x @param {Float64Array} y @param {string} name
  * @returns {Float64Array}
  */
-export function interleave(x, y, name) {
+function interleave(x, y, name) {
   if (x.length !== y.length)
     throw new MagcalError('SIZE_MISMATCH', `${name}: x has ${x.length} values, y has ${y.length}`);
   const xy = new Float64Array(2 * x.length);

@@ -113,7 +113,7 @@ export function startServer({ root = packageRoot, port = 8080, host = '127.0.0.1
  * @param {string} dir @param {string} [root] the package root
  * @returns {Promise<{files: number, version: string}>}
  */
-export async function buildStatic(dir, root = packageRoot) {
+async function buildStatic(dir, root = packageRoot) {
   const out = resolve(dir);
   if (existsSync(out)) {
     const { readdirSync } = await import('node:fs');

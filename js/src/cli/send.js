@@ -17,7 +17,7 @@ import { loadSerialPort, serialPortOptions } from '../capture/serialport.js';
  * Opens a serialport port and runs `fn(link)`; the port is closed after.
  * @param {string} path @param {number} baudRate @param {(link: any) => Promise<any>} fn @param {any} [SerialPort]
  */
-export async function withSerialPortLink(path, baudRate, fn, SerialPort) {
+async function withSerialPortLink(path, baudRate, fn, SerialPort) {
   const SP = SerialPort ?? (await loadSerialPort());
   const port = new SP({ ...serialPortOptions({ baudRate }), path, autoOpen: false });
   await new Promise((ok, fail) => port.open((/** @type {any} */ e) => (e ? fail(e) : ok(undefined))));
