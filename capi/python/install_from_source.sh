@@ -19,4 +19,12 @@ start=$(date +%s)
   || { cat "$work/pip.log" >&2; exit 1; }
 echo "python: pip install ./capi/python took $(( $(date +%s) - start )) s: $(grep -o 'Successfully installed.*' "$work/pip.log")"
 cd "$work" && "$work/venv/bin/python" -c 'import magcal, os; print("python: magcal", magcal.version(), "from", os.path.dirname(magcal.__file__))'
+# The README's Python snippet, as written there, from the repository root.
+"$work/venv/bin/python" - "$root/README.md" >"$work/readme.py" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+print(re.search(r"\*\*Python\*\*.*?```python\n(.*?)```", text, re.S).group(1))
+PY
+(cd "$root" && "$work/venv/bin/python" "$work/readme.py") || { echo "python: the README's snippet failed" >&2; exit 1; }
+echo "python: the README's snippet ran"
 "$work/venv/bin/python" -m pytest -q -rs "$here/tests" -p no:cacheprovider
