@@ -24,21 +24,25 @@ while IFS= read -r f; do
   case " ${bins[*]} " in *" $f "*) ;; *) bins+=("$f") ;; esac
 done < <(find "$build" -type f -name 'test_capi_*' -perm -u+x ! -name '*.*' | sort)
 
-# The arguments a test takes (as tests/capi/CMakeLists.txt gives them).
-root=$(cd "$(dirname "$0")/.." && pwd)
-args_of() {
-  case "$1" in
-    test_capi_verify) echo "$root/tests/data/verify-rig.csv $root/tests/data/verify-cal.json $(cd "$build" && pwd)/bin/magcal" ;;
-    test_capi_dlopen) echo "$(cd "$build" && pwd)/capi/libmagcal.so $root/examples/data/capture.csv $root/examples/data/motioncal-raw.txt $(cd "$build" && pwd)/bin/magcal" ;;
-    *) echo "" ;;
-  esac
-}
+# Each binary's arguments as ctest gives them (its first test's command
+# line, from ctest --show-only=json-v1), so that a test added to
+# tests/capi/CMakeLists.txt with arguments needs nothing here.
+declare -A args_of
+while IFS=$'\t' read -r name line; do
+  [ -n "${args_of[$name]+set}" ] || args_of[$name]=$line
+done < <(cd "$build" && ctest --show-only=json-v1 | python3 -c '
+import json, os, shlex, sys
+for t in json.load(sys.stdin)["tests"]:
+    c = t.get("command") or []
+    if c and os.path.basename(c[0]).startswith("test_capi"):
+        print(os.path.basename(c[0]) + "\t" + shlex.join(c[1:]))
+')
 
 fail=0
 for f in "${bins[@]}"; do
   log=$(mktemp)
   # The tests run from their folder, like ctest does.
-  read -r -a args <<<"$(args_of "$(basename "$f")")"
+  eval "args=(${args_of[$(basename "$f")]:-})"
   if (cd "$(dirname "$f")" && valgrind --error-exitcode=1 --leak-check=full \
         --errors-for-leak-kinds=definite,indirect --track-origins=yes -q "./$(basename "$f")" ${args[@]+"${args[@]}"}) >"$log" 2>&1; then
     echo "valgrind: $(basename "$f"): clean ($(tail -n 1 "$log"))"
