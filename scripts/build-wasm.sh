@@ -43,6 +43,12 @@ cmp -s "$build/wasm/magcal_wasm.mjs.symbols" "$dist/magcal_wasm.symbols" || cp "
 
 # The core's option and report tables as data (js/src/generated/): the JS
 # package's JSON reader and writer derive from them.
+# describe.mjs loads the package, whose modules import the file it writes:
+# on a clean clone a placeholder lets them load until the real one is written.
+if [ ! -f "$root/js/src/generated/description.js" ]; then
+  mkdir -p "$root/js/src/generated"
+  echo 'export default { statuses: [], options: { calibration: [], tracker: [] }, report: [], azimuth: [] };' > "$root/js/src/generated/description.js"
+fi
 node "$root/js/scripts/describe.mjs"
 
 # The command-line definition the Node CLI reads, and its bash completion
