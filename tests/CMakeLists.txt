@@ -1,5 +1,11 @@
 find_package(doctest REQUIRED)
 
+# Recordings by other people kept outside the repository (docs/evaluation.md,
+# "Real recordings"): read in place where present, skipped with a message
+# where not. The default is the folder the team keeps beside the checkout.
+set(MAGCAL_REAL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/real" CACHE PATH
+    "folder of the real recordings kept outside the repository")
+
 # One doctest binary per area of the core, so a failure names its area.
 set(MAGCAL_CORE_TESTS fit compensation calibration parser simulator tracker errors bad_inputs real_data evaluation
   joint_fit centre_model corruption atan2 saturation prediction formats tables quality threads systematic turns verify)
@@ -12,7 +18,7 @@ foreach(t ${MAGCAL_CORE_TESTS})
   target_include_directories(test_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
   target_compile_options(test_${t} PRIVATE ${MAGCAL_FP_FLAGS})
   target_compile_definitions(test_${t} PRIVATE
-    MAGCAL_REAL_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data/real")
+    MAGCAL_REAL_DATA_DIR="${MAGCAL_REAL_DATA_DIR}")
   add_test(NAME core.${t} COMMAND test_${t})
 endforeach()
 # The joint fit's block solve is tested directly (core/src/joint/joint_fit.hpp).
@@ -30,9 +36,9 @@ if(NOT EMSCRIPTEN AND TARGET magcal_static AND EXISTS ${PROJECT_SOURCE_DIR}/fuzz
   include(${PROJECT_SOURCE_DIR}/fuzz/regression_tests.cmake)
 endif()
 
-# The CLI on each real recording (skipped when ../shared/data/real is absent).
+# The CLI on each real recording (skipped when MAGCAL_REAL_DATA_DIR lacks it).
 if(TARGET magcal_cli)
-  set(MAGCAL_REAL ${CMAKE_SOURCE_DIR}/../shared/data/real)
+  set(MAGCAL_REAL ${MAGCAL_REAL_DATA_DIR})
   set(MAGCAL_SUNSIDED ${MAGCAL_REAL}/sunsided_sensor_fusion/set-2_rotate-ccw-around)
   foreach(spec
       "sebkm|${MAGCAL_REAL}/sebkm_sensor_fusion/mag_bug_fixed.csv|--x 2 --y 3"
@@ -82,14 +88,15 @@ endif()
 
 # The real-data benchmark's fast subset with issue 26's criteria
 # (eval/real/benchmark.py --check): the vendored recordings always, the
-# ones outside the repository when ../shared/data/real is there (skipped
+# ones outside the repository when MAGCAL_REAL_DATA_DIR holds them (skipped
 # with a message otherwise). Needs Debian's python3 with NumPy.
 find_program(MAGCAL_REAL_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(TARGET magcal_cli AND MAGCAL_REAL_PYTHON)
   execute_process(COMMAND ${MAGCAL_REAL_PYTHON} -c "import numpy" RESULT_VARIABLE magcal_no_numpy OUTPUT_QUIET ERROR_QUIET)
   if(magcal_no_numpy EQUAL 0)
     add_test(NAME real_data.benchmark
-      COMMAND ${MAGCAL_REAL_PYTHON} ${PROJECT_SOURCE_DIR}/eval/real/benchmark.py --cli $<TARGET_FILE:magcal_cli> --fast --check)
+      COMMAND ${MAGCAL_REAL_PYTHON} ${PROJECT_SOURCE_DIR}/eval/real/benchmark.py --cli $<TARGET_FILE:magcal_cli>
+              --data ${MAGCAL_REAL_DATA_DIR} --fast --check)
     set_tests_properties(real_data.benchmark PROPERTIES TIMEOUT 300)
   else()
     message(STATUS "real_data.benchmark not run: /usr/bin/python3 lacks numpy")

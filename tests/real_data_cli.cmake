@@ -1,4 +1,4 @@
-# Runs the native CLI on one real recording from ../shared/data/real, which
+# Runs the native CLI on one real recording from MAGCAL_REAL_DATA_DIR, which
 # lives outside the project (tests/CMakeLists.txt disables the test when the
 # file is absent at configure time).
 # -D CLI=... -D FILE=... -D "ARGS=--x mag_y --y mag_z"

@@ -3,11 +3,12 @@
 way each recording allows (docs/evaluation.md, "Real recordings: the
 benchmark").
 
-    eval/real/benchmark.py --cli build/bin/magcal [--fast] [--check] [--markdown]
+    eval/real/benchmark.py --cli build/bin/magcal [--data DIR] [--fast] [--check] [--markdown]
 
 Recordings are listed in eval/real/recordings.json and looked for under
-tests/data/real/ (vendored) and ../shared/data/real/ (outside the
-repository); an absent one is skipped with a message. Every calibration and
+tests/data/real/ (vendored) and then DIR (--data, else $MAGCAL_REAL_DATA_DIR:
+the recordings kept outside the repository); an absent one is skipped with
+a message. Every calibration and
 every roll comes from the magcal CLI (calibrate, apply), so the benchmark
 judges the product, not a copy of it. --check exits non-zero where the
 issue's criteria fail (the default against the best plain single-ellipse
@@ -30,7 +31,8 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
-SEARCH = [ROOT / "tests" / "data" / "real", ROOT.parent / "shared" / "data" / "real"]
+VENDORED = ROOT / "tests" / "data" / "real"
+SEARCH = [VENDORED]  # main() appends the outside folder
 
 PLAIN = ["lsq", "direct", "taubin", "geometric"]
 # (name, arguments, sets by turns?)
@@ -313,11 +315,15 @@ def markdown(results: list[dict]) -> str:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cli", required=True, help="the magcal CLI to run")
+    ap.add_argument("--data", default=os.environ.get("MAGCAL_REAL_DATA_DIR"),
+                    help="the recordings kept outside the repository (default $MAGCAL_REAL_DATA_DIR)")
     ap.add_argument("--fast", action="store_true", help="only the recordings marked fast")
     ap.add_argument("--check", action="store_true", help="exit 1 where a criterion fails")
     ap.add_argument("--markdown", action="store_true", help="print the tables as markdown")
     ap.add_argument("--json", help="write every figure to this file")
     ns = ap.parse_args()
+    if ns.data:
+        SEARCH.append(Path(ns.data))
     recs = json.loads((Path(__file__).with_name("recordings.json")).read_text())["recordings"]
     if ns.fast:
         recs = [r for r in recs if r.get("fast")]

@@ -1,5 +1,5 @@
 // The real recordings by other people that the core tests read
-// (MAGCAL_REAL_DATA_DIR, ../shared/data/real: read in place, never copied;
+// (MAGCAL_REAL_DATA_DIR, the CMake cache variable: read in place, never copied;
 // a test skips a file that is absent, with a message saying so), and which
 // columns hold the two magnetometer axes of each one's rotation plane.
 #pragma once
