@@ -31,6 +31,19 @@ std::string row(const std::string& name, const ErrorStats& s) {
          f(s.max_deg, 4, 9) + " " + f(s.raw_rms_deg, 4, 9);
 }
 
+// A deviation card: the header and one line per bin ("-" where a bin is empty).
+std::string card_table(const std::vector<CardBin>& card) {
+  std::string o = pad("from", 8) + " " + pad("to", 8) + " " + pad("samples", 8) + " " + pad("mean", 10) + " " +
+                  pad("rms", 9) + " " + pad("max", 9) + "\n";
+  for (const CardBin& b : card) {
+    const bool any = b.stats.count > 0;
+    o += f(b.from_deg, 1, 8) + " " + f(b.to_deg, 1, 8) + " " + pad(b.stats.count, 8) + " " +
+         (any ? f(b.stats.mean_deg, 4, 10) : pad("-", 10)) + " " + (any ? f(b.stats.rms_deg, 4, 9) : pad("-", 9)) +
+         " " + (any ? f(b.stats.max_deg, 4, 9) : pad("-", 9)) + "\n";
+  }
+  return o;
+}
+
 }  // namespace
 
 std::string verification_text(const Verification& v, const std::string& input, const std::string& reference) {
@@ -53,15 +66,7 @@ std::string verification_text(const Verification& v, const std::string& input, c
   o += row("overall", v.overall) + "\n\n";
   o += "deviation card: error by calibrated roll, " + std::to_string(v.card.size()) + " bins of " +
        f(360.0 / static_cast<double>(v.card.size()), 1) + " deg\n";
-  o += pad("from", 8) + " " + pad("to", 8) + " " + pad("samples", 8) + " " + pad("mean", 10) + " " + pad("rms", 9) +
-       " " + pad("max", 9) + "\n";
-  for (const CardBin& c : v.card) {
-    const bool any = c.stats.count > 0;
-    o += f(c.from_deg, 1, 8) + " " + f(c.to_deg, 1, 8) + " " + pad(c.stats.count, 8) + " " +
-         (any ? f(c.stats.mean_deg, 4, 10) : pad("-", 10)) + " " + (any ? f(c.stats.rms_deg, 4, 9) : pad("-", 9)) +
-         " " + (any ? f(c.stats.max_deg, 4, 9) : pad("-", 9)) + "\n";
-  }
-  o += "\n";
+  o += card_table(v.card) + "\n";
   if (v.has_coefficients) {
     const double* k = v.coefficients;
     o += "deviation coefficients, error = A + B sin r + C cos r + D sin 2r + E cos 2r (r = calibrated roll):\n";
@@ -89,15 +94,7 @@ std::string verification_text(const Verification& v, const std::string& input, c
            f(c.overall.max_deg, 4) + " deg (before: rms " + f(before.rms_deg, 4) + ", max " + f(before.max_deg, 4) +
            ")" + (c.lag_removed ? ", both with the reference's lag removed" : "") + "\n";
       o += "deviation card after the correction\n";
-      o += pad("from", 8) + " " + pad("to", 8) + " " + pad("samples", 8) + " " + pad("mean", 10) + " " + pad("rms", 9) +
-           " " + pad("max", 9) + "\n";
-      for (const CardBin& b : c.card) {
-        const bool any = b.stats.count > 0;
-        o += f(b.from_deg, 1, 8) + " " + f(b.to_deg, 1, 8) + " " + pad(b.stats.count, 8) + " " +
-             (any ? f(b.stats.mean_deg, 4, 10) : pad("-", 10)) + " " + (any ? f(b.stats.rms_deg, 4, 9) : pad("-", 9)) +
-             " " + (any ? f(b.stats.max_deg, 4, 9) : pad("-", 9)) + "\n";
-      }
-      o += "\n";
+      o += card_table(c.card) + "\n";
     }
   }
   const LagEstimate& l = v.lag;
