@@ -32,6 +32,7 @@
 #include "batch_summary.hpp"
 #include "calibrate_file.hpp"
 #include "commands.hpp"
+#include "heap_reuse.hpp"
 #include "magcal.h"
 #include "magcal/threads.hpp"
 #include "sha256.hpp"
@@ -393,6 +394,7 @@ int run_batch(int argc, char** argv) {
   // The pool's threads are the batch's parallelism; each calibration runs on
   // the thread that took it (the same report on any thread count).
   magcal::set_worker_threads(1);
+  cli::keep_freed_heap_for_reuse();
   const std::size_t n = plans.size();
   jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, n));
   // Finished units wait in order to be written; a unit is started only
