@@ -14,6 +14,19 @@ namespace {
 
 constexpr char cmd[] = "apply";  // the command, in its messages
 
+// One line on stderr: how many rolls came from the re-estimated centre and
+// how many from the fixed calibration, by the tracker's reason.
+void report_tracker_states(const std::size_t (&by_state)[magcal::tracker_state_count]) {
+  std::fprintf(stderr, "magcal apply: tracker:");
+  const char* sep = " ";
+  for (int s = 0; s < magcal::tracker_state_count; ++s) {
+    if (by_state[s] == 0) continue;
+    std::fprintf(stderr, "%s%zu %s", sep, by_state[s], magcal::tracker_state_name(static_cast<magcal::TrackerState>(s)));
+    sep = ", ";
+  }
+  std::fprintf(stderr, "%s\n", *sep == ' ' ? " no samples" : "");
+}
+
 }  // namespace
 
 int run_apply(int argc, char** argv) {
@@ -56,6 +69,14 @@ int run_apply(int argc, char** argv) {
   std::vector<double> xy, out_xy, roll;
   magcal::RollTracker tracker(calibration, to);
   std::deque<double> pending;  // smoothed: calibrated x,y of the rows whose roll is not ready yet
+  // Samples by where their roll came from, reported at the end: a tracker
+  // that kept the fixed calibration says so and why.
+  std::size_t by_state[magcal::tracker_state_count] = {};
+  auto push_tracked = [&](double x, double y) {
+    const double r = tracker.push(x, y);
+    ++by_state[static_cast<int>(tracker.state())];
+    return r;
+  };
   auto print_smoothed = [&] {
     double r[256];
     while (std::size_t got = tracker.pop_smoothed(r, 256))
@@ -80,12 +101,12 @@ int run_apply(int argc, char** argv) {
     magcal::apply_calibration(calibration, span, out_xy.data(), nullptr, std::numeric_limits<double>::quiet_NaN());
     if (!smooth) {
       for (std::size_t k = 0; k < roll.size(); ++k)
-        std::printf("%.10g,%.10g,%.6f\n", out_xy[2 * k], out_xy[2 * k + 1], tracker.push(xy[2 * k], xy[2 * k + 1]));
+        std::printf("%.10g,%.10g,%.6f\n", out_xy[2 * k], out_xy[2 * k + 1], push_tracked(xy[2 * k], xy[2 * k + 1]));
       return;
     }
     // Smoothed: a row waits until its refined roll is ready.
     for (std::size_t k = 0; k < roll.size(); ++k) {
-      tracker.push(xy[2 * k], xy[2 * k + 1]);
+      push_tracked(xy[2 * k], xy[2 * k + 1]);
       pending.push_back(out_xy[2 * k]);
       pending.push_back(out_xy[2 * k + 1]);
     }
@@ -122,6 +143,7 @@ int run_apply(int argc, char** argv) {
     tracker.finish_smoothing();
     print_smoothed();
   }
+  if (track) report_tracker_states(by_state);
   if (!read) return stats.exit_code;
   if (stats.samples == 0) return cli::fail(cmd, a.positional[0] + ": no samples read");
   return std::fflush(stdout) == 0 ? 0 : cli::fail(cmd, "cannot write to stdout");

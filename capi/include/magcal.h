@@ -365,6 +365,13 @@ MAGCAL_API magcal_status magcal_tracker_offset(const magcal_tracker* t, double o
 /* Centre updates since creation or the last reset (window: accepted refits;
  * kalman: samples that updated the filter); 0 for NULL. */
 MAGCAL_API size_t magcal_tracker_refits(const magcal_tracker* t);
+/* Where the last pushed sample's roll came from, by name (static storage;
+ * NULL for NULL): "not_observable" (the fixed calibration: less than a turn
+ * rolled since the start or the last reset), "recentring" (the re-estimated
+ * centre), "residuals_large" or "residuals_correlated" (the fixed
+ * calibration: the residuals say the tracker's model does not hold, above 2%
+ * of the radius or not white). */
+MAGCAL_API const char* magcal_tracker_state(const magcal_tracker* t);
 /* Forgets the window or the filter state, the offset (back to 0) and the
  * update count; keeps the calibration and the options. With smoothing, the
  * samples pushed before are smoothed first and stay available. */

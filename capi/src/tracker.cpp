@@ -101,6 +101,10 @@ magcal_status magcal_tracker_offset(const magcal_tracker* t, double offset[2]) {
 
 size_t magcal_tracker_refits(const magcal_tracker* t) { return t ? t->tracker.refits() : 0; }
 
+const char* magcal_tracker_state(const magcal_tracker* t) {
+  return t ? magcal::tracker_state_name(t->tracker.state()) : nullptr;
+}
+
 magcal_status magcal_tracker_reset(magcal_tracker* t) {
   MAGCAL_REQUIRE("magcal_tracker_reset", t != nullptr, "tracker is NULL");
   return guard("magcal_tracker_reset", [&]() -> magcal_status {

@@ -166,6 +166,7 @@ static void test_tracking(magcal_calibration* cal) {
   CHECK_STATUS(magcal_tracker_push(t, set.xy, half, tracked), MAGCAL_OK);
   CHECK_STATUS(magcal_tracker_push(t, set.xy + 2 * half, set.count - half, tracked + half), MAGCAL_OK);
   CHECK(magcal_tracker_refits(t) >= 12 * 8 - 16);
+  CHECK(strcmp(magcal_tracker_state(t), "recentring") == 0); /* white noise about a drifting centre */
   CHECK_STATUS(magcal_tracker_offset(t, off), MAGCAL_OK);
   CHECK(isfinite(off[0]) && isfinite(off[1]) && (off[0] != 0 || off[1] != 0));
   for (i = 0; i < set.count; ++i) CHECK(tracked[i] > -180.0000001 && tracked[i] <= 180);
@@ -195,6 +196,7 @@ static void test_tracking(magcal_calibration* cal) {
    * output may alias the input. */
   CHECK_STATUS(magcal_tracker_reset(t), MAGCAL_OK);
   CHECK(magcal_tracker_refits(t) == 0);
+  CHECK(strcmp(magcal_tracker_state(t), "not_observable") == 0);
   CHECK_STATUS(magcal_tracker_offset(t, off), MAGCAL_OK);
   CHECK(off[0] == 0 && off[1] == 0);
   for (i = 0; i < 2 * set.count; ++i) batch[i] = set.xy[i];
@@ -219,6 +221,7 @@ static void test_tracking(magcal_calibration* cal) {
   CHECK_STATUS(magcal_tracker_offset(t, NULL), MAGCAL_INVALID_ARGUMENT);
   CHECK_STATUS(magcal_tracker_reset(NULL), MAGCAL_INVALID_ARGUMENT);
   CHECK(magcal_tracker_refits(NULL) == 0);
+  CHECK(magcal_tracker_state(NULL) == NULL);
   CHECK_STATUS(magcal_tracker_push(t, one, 1, &one_roll), MAGCAL_OK); /* still usable */
   CHECK(strcmp(magcal_last_error(), "") == 0);
 

@@ -4,6 +4,9 @@
 #include "magcal/tracker.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
 #include <vector>
 
 using namespace magcal;
@@ -325,4 +328,36 @@ TEST_CASE("a lag longer than the history holds: the older half is smoothed, stil
   const double smooth = rms_after_first_turn(sim, smoothed_rolls(sim, c, o, 500));
   MESSAGE("4000 samples/turn, lag 360, history 4096: causal " << causal << " deg, smoothed " << smooth << " deg");
   CHECK(smooth < 0.8 * causal);
+}
+
+TEST_CASE("residuals that are not white (a shape the circle lacks) keep the fixed calibration, and state() says why") {
+  // A circle of radius 1000 whose radius swings by 1.5% three times a turn
+  // (a tilting hand brings the vertical field in and out), plus white noise
+  // of 0.2%, over four turns: the filter's model (a drifting centre, white
+  // noise) does not hold, and its innovations say so.
+  Calibration c;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 2.0);
+  RollTracker t(c);
+  std::size_t held = 0, after_a_turn = 0;
+  double fixed_err = 0, tracked_err = 0;
+  const int n = 4 * 720;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / 720.0;
+    const double r = 1000 * (1 + 0.015 * std::sin(3 * a + 0.4));
+    const double x = r * std::cos(a) + noise(rng), y = r * std::sin(a) + noise(rng);
+    const double roll = t.push(x, y);
+    if (i < 720) continue;
+    ++after_a_turn;
+    if (t.state() == TrackerState::residuals_correlated) ++held;
+    const double truth = std::remainder(a * 180 / M_PI, 360.0);
+    fixed_err += std::pow(angle_diff_deg(std::atan2(y, x) * 180 / M_PI, truth), 2);
+    tracked_err += std::pow(angle_diff_deg(roll, truth), 2);
+  }
+  MESSAGE("held for " << held << " of " << after_a_turn << " samples after the first turn");
+  CHECK(held > 0.95 * after_a_turn);
+  CHECK(tracked_err <= fixed_err * 1.0001);
+  CHECK(std::string(tracker_state_name(t.state())) == "residuals_correlated");
+  t.reset();
+  CHECK(t.state() == TrackerState::not_observable);
 }

@@ -164,6 +164,10 @@ struct CalibrationReport {
   double predicted_heading_rms_deg = 0;    // the same with the heading known at run time (offset model
                                            // applied); NaN when no offset model was fitted
   double predicted_tracker_rms_deg = 0;    // the same with the run-time tracker (RollTracker, kalman)
+  // The tracker's own rule, run on this capture, keeps the fixed calibration
+  // for most of it (residuals not white, or above 2% of the radius): then
+  // predicted_tracker_rms_deg is predicted_roll_rms_deg.
+  bool tracker_holds_fixed = false;
   // The budget: predicted_roll_rms_deg is the root sum of squares of these.
   double roll_error_noise_deg = 0;    // a new turn's roll read from noisy samples (the residual)
   double roll_error_k_deg = 0;        // K's uncertainty (fit covariance, pooled over the sets)

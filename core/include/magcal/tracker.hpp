@@ -23,8 +23,12 @@
 // and a filter started there follows the noise: a hand-held capture whose
 // first seconds stood still put the tracked roll 4-6 degrees off the
 // fixed one. The same rule holds for the smoothed rolls. The kalman
-// method also returns the fixed roll while its residuals exceed 2% of the
-// radius (recentring() stays true: the estimate goes on).
+// method also returns the fixed roll while its residuals say that its model
+// (a circle whose centre drifts, white noise about it) does not hold: while
+// they exceed 2% of the radius, or while consecutive innovations are
+// correlated (a tilting hand, a pause, a bent field: systematic residuals
+// the filter would chase with its centre). recentring() stays true there:
+// the estimate goes on, and state() says which rule holds the fixed roll.
 // Not thread safe (one tracker per sensor stream); safe on untrusted input
 // (non-finite samples return NaN and never enter the estimate).
 #pragma once
@@ -40,6 +44,17 @@
 namespace magcal {
 
 enum class TrackerMethod : int { kalman = 0, window = 1 };
+
+// Where push()'s roll comes from, and why.
+enum class TrackerState : int {
+  not_observable = 0,        // the fixed calibration's: less than a turn rolled yet
+  recentring = 1,            // the re-estimated centre's
+  residuals_large = 2,       // the fixed calibration's: residuals above 2% of the radius
+  residuals_correlated = 3,  // the fixed calibration's: innovations not white
+};
+constexpr int tracker_state_count = 4;
+// "not_observable", "recentring", "residuals_large", "residuals_correlated".
+const char* tracker_state_name(TrackerState s) noexcept;
 constexpr int tracker_method_count = 2;
 const char* tracker_method_name(TrackerMethod m) noexcept;  // "kalman", "window"
 bool parse_tracker_method(const char* name, TrackerMethod* out) noexcept;
@@ -95,6 +110,8 @@ class RollTracker {
   // has been swept since the start or the last reset) rather than from
   // the fixed calibration.
   bool recentring() const { return recentring_; }
+  // Where the last push()'s roll came from (see the comment at the top).
+  TrackerState state() const;
   void reset();
 
   // Smoothed rolls (degrees, (-180, 180]; NaN for a non-finite sample) ready
@@ -135,6 +152,32 @@ class RollTracker {
   // centre, turn by turn.
   bool too_noisy() const;
   static constexpr double kMaxNoiseOfRadius = 0.02;
+  // kalman: the lag-1 autocorrelation of the normalised innovations, an
+  // exponential average over about kInnovationMemory used samples. White
+  // noise about a tracked circle keeps it near 0 (within 0.12 in 99% of the
+  // simulated captures' samples); real hand-held and robot captures show
+  // 0.4-0.95. Above kMaxInnovationCorrelation the fixed roll is returned,
+  // until it falls below kWhiteInnovationCorrelation again (hysteresis: a
+  // roll that switched on every excursion would jump by the centre's
+  // change each time).
+  // Only residuals above kMinCorrelatedOfRadius of the radius count: a
+  // noise-free capture's innovations are the filter's own (correlated but
+  // vanishing) convergence, not a shape it chases. And only while the
+  // tracked centre stays within kShapePull residual RMS of the fixed one: a
+  // shape of residuals of RMS s pulls a circle's centre by about s (its
+  // first harmonic is a centre shift), so a centre that moved several
+  // times further is a real drift, which the tracker is there to follow
+  // (real hand-held captures: at most 3.4 s; a drift of 6% of the radius
+  // under a 0.2% shape: 30 s).
+  void watch_innovation(double normalised);
+  bool residuals_correlated() const;
+  bool holds_fixed() const;  // push()'s roll is the fixed calibration's
+  static constexpr double kInnovationMemory = 256;
+  static constexpr double kMaxInnovationCorrelation = 0.3;
+  static constexpr double kWhiteInnovationCorrelation = 0.2;
+  static constexpr std::size_t kMinInnovations = 64;
+  static constexpr double kMinCorrelatedOfRadius = 0.002;
+  static constexpr double kShapePull = 5;
   // The net roll after which the centre counts as observable: a turn, as
   // the joint fit counts one (a drifting turn seen from a fixed centre can
   // show as little as 327 degrees).
@@ -144,6 +187,9 @@ class RollTracker {
   double x_[5] = {0, 0, 0, 0, 0};
   double P_[5][5] = {};
   double r_var_ = 0;        // measurement variance, counts^2
+  double innov_prev_ = 0, innov_sq_ = 0, innov_lag_ = 0;  // watch_innovation's averages
+  std::size_t innovations_ = 0;
+  bool correlated_ = false;
   std::size_t gated_ = 0;   // consecutive samples outside the gate
   bool started_ = false;
   double pending_sweep_ = 0;  // kalman: net roll not yet counted as time (radians)

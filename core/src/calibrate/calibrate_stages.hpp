@@ -74,6 +74,11 @@ void calibrated_centres(CalibrationReport& rep, const CalibrationWork& w);
 // centres, b and K, and the predicted roll errors (prediction.cpp).
 void estimate_uncertainty(const CalibrationOptions& o, CalibrationReport& rep, const CalibrationWork& w);
 
-// 6. Grade: grade() (diagnostics.cpp), with frame_rotation_deg() first.
+// 6. The tracker on this capture (tracker_on_capture.cpp): the run-time
+// tracker's rule run over the sets; where it would keep the fixed
+// calibration, the tracker's predicted error is the fixed one.
+void predict_tracker_on_capture(const std::vector<AzimuthInput>& sets, CalibrationReport& rep);
+
+// 7. Grade: grade() (diagnostics.cpp), with frame_rotation_deg() first.
 
 }  // namespace magcal::detail

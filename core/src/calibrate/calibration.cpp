@@ -39,7 +39,9 @@ Result<CalibrationReport> calibrate(const std::vector<AzimuthInput>& sets, const
   detail::calibrated_centres(rep, w);
   // 5. Uncertainty: standard errors and the predicted roll errors.
   detail::estimate_uncertainty(o, rep, w);
-  // 6. Grade: from the predicted error, with what K does to the frame.
+  // 6. The tracker's rule on this capture: the fixed prediction where it would hold.
+  detail::predict_tracker_on_capture(sets, rep);
+  // 7. Grade: from the predicted error, with what K does to the frame.
   rep.frame_rotation_deg = detail::frame_rotation_deg(rep.K);
   rep.along_circle_unseen = detail::along_circle_unseen(rep);
   rep.quality = detail::grade(rep);

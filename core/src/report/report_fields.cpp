@@ -91,6 +91,10 @@ const ReportField kReport[] = {
      [](R r, A) { return num(r.predicted_heading_rms_deg); }},
     {"predicted_tracker_rms_deg", kNum, true, "deg", "the same with the run-time tracker",
      [](R r, A) { return num(r.predicted_tracker_rms_deg); }},
+    {"tracker_holds_fixed", kFlag, true, "",
+     "the run-time tracker, run on this capture, keeps the fixed calibration for most of it (its residuals "
+     "are not white, or above 2% of the radius): its prediction is the fixed one",
+     [](R r, A) { return flag(r.tracker_holds_fixed); }},
     {"roll_error_budget", kGroup, true, "", "the parts of predicted_roll_rms_deg (root sum of squares)",
      [](R, A) { return present(true); }},
     {"roll_error_budget.noise_deg", kNum, false, "deg", "a new turn's roll read from noisy samples",

@@ -1,4 +1,4 @@
-// The names of every option enum, one table each, in value order: the
+// The names of every option enum (and of the tracker's state), one table each, in value order: the
 // option table, the JSON, the CLIs and the JS package all read these.
 #include "magcal/calibration.hpp"
 #include "magcal/compensation.hpp"
@@ -18,6 +18,7 @@ const char* const kKForms[] = {"symmetric", "document", "document_raw"};
 const char* const kRadii[] = {"mean", "unit", "reference"};
 const char* const kBiases[] = {"mean", "harmonic", "automatic"};
 const char* const kTrackerMethods[] = {"kalman", "window"};
+const char* const kTrackerStates[] = {"not_observable", "recentring", "residuals_large", "residuals_correlated"};
 
 static_assert(sizeof kMethods / sizeof *kMethods == method_count);
 static_assert(sizeof kFits / sizeof *kFits == fit_method_count);
@@ -25,6 +26,7 @@ static_assert(sizeof kKForms / sizeof *kKForms == k_form_count);
 static_assert(sizeof kRadii / sizeof *kRadii == radius_mode_count);
 static_assert(sizeof kBiases / sizeof *kBiases == bias_model_count);
 static_assert(sizeof kTrackerMethods / sizeof *kTrackerMethods == tracker_method_count);
+static_assert(sizeof kTrackerStates / sizeof *kTrackerStates == tracker_state_count);
 
 }  // namespace
 
@@ -42,5 +44,6 @@ const char* tracker_method_name(TrackerMethod m) noexcept { return enum_name(kTr
 bool parse_tracker_method(const char* name, TrackerMethod* out) noexcept {
   return parse_enum(kTrackerMethods, name, out);
 }
+const char* tracker_state_name(TrackerState s) noexcept { return enum_name(kTrackerStates, s); }
 
 }  // namespace magcal

@@ -43,6 +43,9 @@ void RollTracker::reset() {
     for (double& v : row) v = 0;
   r_var_ = 0;
   gated_ = 0;
+  innov_prev_ = innov_sq_ = innov_lag_ = 0;
+  innovations_ = 0;
+  correlated_ = false;
   started_ = false;
   fixed_sweep_ = fixed_angle_ = 0;
   pending_sweep_ = 0;
@@ -72,12 +75,22 @@ double RollTracker::push(double x, double y) {
   }
   const double fixed = watch_fixed_roll(h);
   const double tracked = opt_.method == TrackerMethod::kalman ? push_kalman(h) : push_window(h);
-  return corrected_roll(cal_.correction, (recentring_ && !too_noisy()) || std::isnan(tracked) ? tracked : fixed);
+  return corrected_roll(cal_.correction, !holds_fixed() || std::isnan(tracked) ? tracked : fixed);
 }
 
 bool RollTracker::too_noisy() const {
   return opt_.method == TrackerMethod::kalman && started_ && r_var_ > kMaxNoiseOfRadius * kMaxNoiseOfRadius * x_[4] * x_[4];
 }
+
+bool RollTracker::holds_fixed() const { return state() != TrackerState::recentring; }
+
+TrackerState RollTracker::state() const {
+  if (!recentring_) return TrackerState::not_observable;
+  if (too_noisy()) return TrackerState::residuals_large;
+  if (opt_.method == TrackerMethod::kalman && residuals_correlated()) return TrackerState::residuals_correlated;
+  return TrackerState::recentring;
+}
+
 
 double RollTracker::push_window(const Vec2& h) {
   if (opt_.predict_drift && refits_ >= 2) offset_ = centre_ + velocity_ * (double(count_) - mid_);

@@ -26,6 +26,24 @@ constexpr std::size_t kGateRun = 32;  // consecutive gated samples that mean a r
 
 }  // namespace
 
+void RollTracker::watch_innovation(double z) {
+  const double alpha = std::max(1.0 / kInnovationMemory, 1.0 / double(innovations_ + 1));
+  innov_sq_ = (1 - alpha) * innov_sq_ + alpha * z * z;
+  if (innovations_ > 0) innov_lag_ = (1 - alpha) * innov_lag_ + alpha * z * innov_prev_;
+  innov_prev_ = z;
+  if (++innovations_ < kMinInnovations || !(innov_sq_ > 0)) return;
+  const double rho = innov_lag_ / innov_sq_;
+  if (rho > kMaxInnovationCorrelation) correlated_ = true;
+  else if (rho < kWhiteInnovationCorrelation) correlated_ = false;
+}
+
+bool RollTracker::residuals_correlated() const {
+  if (!correlated_ || !started_ || !(r_var_ > kMinCorrelatedOfRadius * kMinCorrelatedOfRadius * x_[4] * x_[4]))
+    return false;
+  const double moved2 = x_[0] * x_[0] + x_[1] * x_[1];
+  return moved2 < kShapePull * kShapePull * r_var_;
+}
+
 double RollTracker::kalman_angle(const Vec2& h) { return detail::fast_atan2(h.y() - x_[1], h.x() - x_[0]); }
 
 double RollTracker::push_kalman(const Vec2& h) {
@@ -111,6 +129,7 @@ double RollTracker::push_kalman(const Vec2& h) {
     if (!(y * y > opt_.gate_sigma * opt_.gate_sigma * S)) {
       used = true;
       gated_ = 0;
+      watch_innovation(y / std::sqrt(S));
       for (int a = 0; a < kN; ++a) x_[a] += PH[a] / S * y;
       for (int a = 0; a < kN; ++a)
         for (int k = 0; k < kN; ++k) P_[a][k] -= PH[a] * PH[k] / S;

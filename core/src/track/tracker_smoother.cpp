@@ -66,7 +66,7 @@ void RollTracker::record(const Vec2& h, int kind, double dt, const double* P_pre
   e.dt = dt;
   e.sweep = abs_sweep_;
   e.roll = roll;
-  e.fixed = !recentring_ || too_noisy();
+  e.fixed = holds_fixed();
   e.has_gain = false;
   if (kind == kUsed) {
     std::memcpy(e.x, x_, sizeof e.x);
