@@ -1,5 +1,6 @@
 #include "calibrate_file.hpp"
 
+#include <climits>
 #include <utility>
 #include <vector>
 
@@ -15,56 +16,73 @@ bool bad(std::string* err, std::string message) {
   return false;
 }
 
-// An enum option by the core's option table: its public names only (a
-// hidden choice, k_form document_raw, is for the core's own tests), in the
-// table's order, as the Node CLI takes them (optionNames) and as
-// cli/commands.json lists them (js/test/cli-definition.test.mjs checks all three).
-bool choice(const Args& a, const char* flag, const char* option, const char* what, magcal::CalibrationOptions* o,
-            std::string* err) {
-  const std::string* v = a.value(flag);
-  if (!v) return true;
-  const magcal::OptionSpec* spec = magcal::find_option(magcal::OptionFamily::calibration, option);
-  for (int i = static_cast<int>(spec->lowest); i <= static_cast<int>(spec->highest); ++i)
-    if (*v == spec->choice_name(i)) {
-      const magcal::Error e = magcal::set_option(*o, *spec, i);
-      return e.status == magcal::Status::ok || bad(err, e.message);
-    }
-  return bad(err, std::string("option --") + flag + ": unknown " + what + " '" + *v + "' (" +
-                      magcal::option_range_text(*spec) + ")");
+// The core's one message form, "option NAME: ...", as the flag typed.
+std::string as_flag(const OptionDef& d, const magcal::OptionSpec& spec, const std::string& message) {
+  const std::string core = std::string("option ") + spec.name + ":";
+  const std::string rest = message.rfind(core, 0) == 0 ? message.substr(core.size()) : " " + message;
+  return "option --" + d.name + ":" + rest;
 }
 
+const magcal::OptionSpec* table_option(const std::string& name) {
+  return name.empty() ? nullptr : magcal::find_option(magcal::OptionFamily::calibration, name.c_str());
+}
+
+bool store(const OptionDef& d, const magcal::OptionSpec& spec, double value, magcal::CalibrationOptions* o,
+           std::string* err) {
+  const magcal::Error e = magcal::set_option(*o, spec, value);
+  return e.status == magcal::Status::ok || bad(err, as_flag(d, spec, e.message));
+}
+
+// A value that names none of the choice's names: a number for
+// number_option, with the choice set to number_choice (--radius 1000).
+bool store_number(const OptionDef& d, const magcal::OptionSpec& spec, const std::string& text,
+                  magcal::CalibrationOptions* o, std::string* err) {
+  const magcal::OptionSpec* number = table_option(d.number_option);
+  int choice = 0;
+  if (!number || magcal::choice_from_name(spec, d.number_choice, &choice).status != magcal::Status::ok)
+    return bad(err, "option --" + d.name + ": the definition names no option '" + d.number_option + "' or choice '" +
+                        d.number_choice + "'");
+  double value = 0;
+  if (!to_double(d.name, text, &value, err)) {
+    std::string others;
+    for (int i = static_cast<int>(spec.lowest); i <= static_cast<int>(spec.highest); ++i)
+      if (i != choice) others += (others.empty() ? "" : ", ") + std::string(spec.choice_name(i));
+    return bad(err, *err + " (or " + others + ")");
+  }
+  return store(d, spec, choice, o, err) && store(d, *number, value, o, err);
+}
+
+// One command-line option through the core's option table: a choice by
+// its public name, a number checked by the table's range, a flag's value.
+bool from_table(const OptionDef& d, const Args& a, magcal::CalibrationOptions* o, std::string* err) {
+  const magcal::OptionSpec* spec = table_option(d.option);
+  if (!spec) return bad(err, "option --" + d.name + ": the definition names no calibration option '" + d.option + "'");
+  if (!a.has(d.name)) return true;
+  if (d.has_set_to) return store(d, *spec, d.set_to, o, err);
+  const std::string& text = *a.value(d.name);
+  if (spec->kind == magcal::OptionKind::choice) {
+    int value = 0;
+    const magcal::Error e =
+        text == d.number_choice ? magcal::Error{magcal::Status::invalid_argument, ""} : magcal::choice_from_name(*spec, text, &value);
+    if (e.status == magcal::Status::ok) return store(d, *spec, value, o, err);
+    if (!d.number_option.empty()) return store_number(d, *spec, text, o, err);
+    return bad(err, as_flag(d, *spec, e.message));
+  }
+  if (spec->kind == magcal::OptionKind::integer) {
+    long long n = 0;
+    if (!to_int(d.name, text, LLONG_MIN, LLONG_MAX, &n, err)) return false;
+    return store(d, *spec, static_cast<double>(n), o, err);
+  }
+  double value = 0;
+  return to_double(d.name, text, &value, err) && store(d, *spec, value, o, err);
+}
+
+// Every option of `calibrate` that names a table row (batch's are a subset
+// of them); --document first, the preset the others change.
 bool options_from(const Args& a, magcal::CalibrationOptions* o, std::string* err) {
   if (a.has("document")) *o = magcal::document_options();
-  if (!choice(a, "method", "method", "method", o, err) || !choice(a, "fit", "fit", "fit", o, err) ||
-      !choice(a, "k-form", "k_form", "form", o, err) || !choice(a, "bias", "bias", "model", o, err))
-    return false;
-  if (const std::string* v = a.value("radius")) {
-    if (*v == "unit") o->radius = magcal::RadiusMode::unit;
-    else if (*v == "mean") o->radius = magcal::RadiusMode::mean;
-    else {
-      if (!to_double("radius", *v, &o->reference_radius, err)) return bad(err, *err + " (or unit, mean)");
-      if (o->reference_radius <= 0) return bad(err, "option --radius: " + *v + " must be > 0");
-      o->radius = magcal::RadiusMode::reference;
-    }
-  }
-  if (const std::string* v = a.value("min-coverage")) {
-    if (!to_double("min-coverage", *v, &o->min_coverage_deg, err)) return false;
-    if (o->min_coverage_deg < 0 || o->min_coverage_deg > 360)
-      return bad(err, "option --min-coverage: " + *v + " is out of range [0, 360]");
-  }
-  if (const std::string* v = a.value("outlier-sigma")) {
-    if (!to_double("outlier-sigma", *v, &o->outlier_sigma, err)) return false;
-    if (o->outlier_sigma <= 0) return bad(err, "option --outlier-sigma: " + *v + " must be > 0");
-  }
-  if (const std::string* v = a.value("max-iterations")) {
-    long long n;
-    if (!to_int("max-iterations", *v, 1, 10000, &n, err)) return false;
-    o->max_iterations = static_cast<int>(n);
-  }
-  if (a.has("no-outliers")) o->reject_outliers = false;
-  if (a.has("no-offset-model")) o->offset_model = false;
-  if (a.has("no-centre-drift")) o->centre_drift = false;
-  if (a.has("no-saturation")) o->exclude_saturated = false;
+  for (const OptionDef& d : find_command("calibrate")->options)
+    if (!d.option.empty() && !from_table(d, a, o, err)) return false;
   const magcal::Error e = magcal::validate(*o);
   if (e.status != magcal::Status::ok) return bad(err, e.message);
   return true;

@@ -41,6 +41,11 @@ OptionDef option_of(const json& o) {
   d.takes_value = o.contains("value");
   if (o.contains("choices")) d.choices = o.at("choices").get<std::vector<std::string>>();
   d.file = o.value("complete", "") == "file";
+  d.option = o.value("option", "");
+  d.has_set_to = o.contains("set_to");
+  if (d.has_set_to) d.set_to = o.at("set_to").get<double>();
+  d.number_option = o.value("number_option", "");
+  d.number_choice = o.value("number_choice", "");
   return d;
 }
 

@@ -14,6 +14,16 @@ struct OptionDef {
   bool takes_value = false;
   std::vector<std::string> choices;  // for completion and the name-table test; empty: free value
   bool file = false;                 // the value is a path
+  // The core's calibration option this sets (its name in the option table,
+  // core/src/tables/option_table.cpp), "" for none: its kind, choices, range
+  // and message come from the table.
+  std::string option;
+  bool has_set_to = false;           // a flag: sets `option` to set_to
+  double set_to = 0;
+  // A value that is not one of `option`'s choices is a number for
+  // number_option, and `option` becomes number_choice (--radius 1000:
+  // radius reference, reference_radius 1000); "" for none.
+  std::string number_option, number_choice;
 };
 
 struct CommandDef {

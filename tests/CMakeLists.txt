@@ -8,7 +8,8 @@ set(MAGCAL_REAL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/real" CACHE PATH
 
 # One doctest binary per area of the core, so a failure names its area.
 set(MAGCAL_CORE_TESTS fit compensation calibration parser simulator tracker errors bad_inputs real_data evaluation
-  joint_fit centre_model corruption atan2 saturation prediction formats tables quality threads systematic turns verify)
+  joint_fit centre_model corruption atan2 saturation prediction formats tables quality threads systematic turns verify
+  harmonic_fit)
 add_library(magcal_doctest_main STATIC core/doctest_main.cpp)
 target_link_libraries(magcal_doctest_main PUBLIC doctest::doctest)
 target_compile_definitions(magcal_doctest_main PUBLIC DOCTEST_CONFIG_COLORS_NONE)
@@ -23,6 +24,8 @@ foreach(t ${MAGCAL_CORE_TESTS})
 endforeach()
 # The joint fit's block solve is tested directly (core/src/joint/joint_fit.hpp).
 target_include_directories(test_joint_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
+# The one harmonic centre fit is internal to the core (core/src/calibrate/harmonic_fit.hpp).
+target_include_directories(test_harmonic_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
 # fast_atan2 is internal to the core (core/src/util/fast_atan2.hpp).
 target_include_directories(test_atan2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
 
@@ -120,6 +123,13 @@ if(TARGET magcal_cli AND MAGCAL_BATCH_PYTHON)
       set_tests_properties(cli.batch.${case} PROPERTIES FIXTURES_REQUIRED magcal_batch_units)
     endif()
   endforeach()
+endif()
+
+# Every calibrate option of cli/commands.json reaches the core's option table.
+if(TARGET magcal_cli AND MAGCAL_BATCH_PYTHON)
+  add_test(NAME cli.calibrate_options
+    COMMAND ${MAGCAL_BATCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_calibrate_options.py $<TARGET_FILE:magcal_cli>
+            ${PROJECT_SOURCE_DIR}/cli/commands.json ${PROJECT_SOURCE_DIR}/examples/data/capture.csv)
 endif()
 
 # The core's stage folders include each other without a cycle, and the

@@ -715,14 +715,16 @@ MAGCAL_API magcal_status magcal_calibration_corrected(const magcal_calibration* 
                                                       magcal_calibration** out);
 /* One numeric field by its dotted name (the JSON's keys in snake_case):
  * "samples", "overall.rms_deg", "lag.lag", "lag.standard_error",
- * "lag.removed.rms_deg", "coefficients.B", "lag.determined" (1/0); a list's
- * name ("azimuths", "card") gives its entry count, and its members
- * ("azimuths.azimuth_deg", "card.mean_deg") take the entry's index in
- * `entry` (ignored otherwise). Degrees unless the name says otherwise; the
- * lag in the time stamps' unit. NaN for a value not computed or null (an
+ * "lag.removed.rms_deg", "coefficients.B", "lag.determined" (1/0), each
+ * with entry MAGCAL_WHOLE; a list's name ("azimuths", "card") gives its
+ * entry count (entry MAGCAL_WHOLE), and its members ("azimuths.azimuth_deg",
+ * "card.mean_deg") take the entry's index in `entry`, as magcal_report_field
+ * addresses a report's. Degrees unless the name says otherwise; the lag in
+ * the time stamps' unit. NaN for a value not computed or null (an
  * undetermined lag, absent coefficients, an unknown azimuth). An unknown
- * name, a group's name, a text field or an entry out of range:
- * MAGCAL_INVALID_ARGUMENT. */
+ * name, a group's name, a text field, an index for a field that has one
+ * value, MAGCAL_WHOLE for a list's member or an entry out of range:
+ * MAGCAL_INVALID_ARGUMENT, the message naming the way to ask. */
 MAGCAL_API magcal_status magcal_verification_field(const magcal_verification* v, const char* name, size_t entry,
                                                    double* value);
 /* A text field ("zero", "lag.reason"; "" when null) written like
@@ -773,20 +775,6 @@ MAGCAL_API magcal_status magcal_simulate_with(const char* const* names, const do
  * "truth.m", "truth.n" (2, input units). Unknown name: MAGCAL_INVALID_ARGUMENT. */
 MAGCAL_API magcal_status magcal_simulation_field(const magcal_simulation* s, const char* name, double* values,
                                                  size_t cap, size_t* count);
-
-/* Sets by turns (the CLI's --sets turns, magcal::split_turns): n samples
- * xy (interleaved, input units, in input order: a log without azimuths
- * holding one or more full roll turns at each of several headings) split
- * into complete turns where the turn's centre moves. turn_of_sample (n
- * entries) receives each sample's turn index, 0 .. *n_turns - 1 in input
- * order, or -1 for a sample in no complete turn. lines (NULL: 1 .. n) are
- * the samples' source lines, which the error messages name ("rows A:B").
- * A log of several rotation planes: MAGCAL_NOT_ELLIPSE naming the rows; no
- * complete turn: MAGCAL_TOO_FEW_SAMPLES or MAGCAL_INSUFFICIENT_COVERAGE.
- * Arrays caller-owned, read or written during the call only; thread safe;
- * any values (untrusted input). */
-MAGCAL_API magcal_status magcal_split_turns(const double* xy, size_t n, const uint64_t* lines, int32_t* turn_of_sample,
-                                            size_t* n_turns);
 
 /* ---- device protocol --------------------------------------------------- */
 /* Storing a calibration on a device over a byte link (docs/device-protocol.md,

@@ -16,6 +16,9 @@ struct magcal_verification {
 
 namespace {
 
+// entry: the index within a list for a list's members; MAGCAL_WHOLE for
+// any other field, whose value has no entry (as magcal_report_field asks),
+// so an index that would be ignored is an error, not a silent answer.
 magcal_status find_field(const char* fn, const magcal_verification* v, const char* name, std::size_t entry,
                          const magcal::VerifyField** field) {
   MAGCAL_REQUIRE(fn, v != nullptr, "verification is NULL");
@@ -24,8 +27,17 @@ magcal_status find_field(const char* fn, const magcal_verification* v, const cha
   const magcal::VerifyField* f = magcal::find_verify_field(name, &list);
   if (f == nullptr || f->kind == magcal::VerifyFieldKind::group)
     return fail(fn, MAGCAL_INVALID_ARGUMENT, std::string("no verification field named '") + name + "'");
-  if (list) {
+  if (list == nullptr || list == f) {
+    if (entry != MAGCAL_WHOLE)
+      return fail(fn, MAGCAL_INVALID_ARGUMENT,
+                  std::string("verification field '") + name + "' has one value: pass MAGCAL_WHOLE as entry, not " +
+                      std::to_string(entry));
+  } else {
     const std::size_t n = static_cast<std::size_t>(list->get(v->v, 0).number);
+    if (entry == MAGCAL_WHOLE)
+      return fail(fn, MAGCAL_INVALID_ARGUMENT,
+                  std::string("verification field '") + name + "' is one per entry of '" + list->name +
+                      "': pass the entry's index (0 .. " + std::to_string(n) + " - 1), not MAGCAL_WHOLE");
     if (entry >= n)
       return fail(fn, MAGCAL_INVALID_ARGUMENT,
                   "entry " + std::to_string(entry) + " is out of range ('" + list->name + "' has " +
@@ -100,7 +112,7 @@ magcal_status magcal_verification_field(const magcal_verification* v, const char
     if (f->kind == magcal::VerifyFieldKind::text)
       return fail(fn, MAGCAL_INVALID_ARGUMENT,
                   std::string("verification field '") + name + "' is text: read it with magcal_verification_field_text");
-    const magcal::VerifyValue x = f->get(v->v, entry);
+    const magcal::VerifyValue x = f->get(v->v, entry == MAGCAL_WHOLE ? 0 : entry);
     *value = x.is_null ? std::numeric_limits<double>::quiet_NaN() : x.number;
     return MAGCAL_OK;
   });
@@ -111,7 +123,7 @@ magcal_status magcal_verification_field_text(const magcal_verification* v, const
   static const char* fn = "magcal_verification_field_text";
   return guard(fn, [&]() -> magcal_status {
     const magcal::VerifyField* f = nullptr;
-    if (magcal_status s = find_field(fn, v, name, 0, &f); s != MAGCAL_OK) return s;
+    if (magcal_status s = find_field(fn, v, name, MAGCAL_WHOLE, &f); s != MAGCAL_OK) return s;
     if (f->kind != magcal::VerifyFieldKind::text)
       return fail(fn, MAGCAL_INVALID_ARGUMENT,
                   std::string("verification field '") + name + "' is not text: read it with magcal_verification_field");

@@ -147,3 +147,31 @@ test('magcal capture: usage errors', () => {
   assert.equal(r.status, 1);
   assert.match(r.stderr, /magcal capture: \/nonexistent\/tty: cannot open: .*No such file or directory/);
 });
+
+test('magcal capture --calibrate at a terminal prints the report magcal calibrate SESSION.json prints', { skip, timeout: 120_000 }, async () => {
+  const dir = mkdtempSync(join(tmpdir(), 'magcal-cli-text-'));
+  const pty = await startPtyPair(join(dir, 'dev'), join(dir, 'port'));
+  const out = join(dir, 'session.json');
+  const cli = startCli(['capture', '--port', pty.port, '--azimuth-column', 'az', '--out', out, '--idle', '1.5', '--calibrate']);
+  let r;
+  try {
+    // Text mode has no events: the port is open once stderr says so.
+    await new Promise((resolve, reject) => {
+      let seen = '';
+      cli.child.stderr.on('data', (d) => { seen += d; if (seen.includes(' open at ')) resolve(undefined); });
+      cli.child.on('close', () => reject(new Error(`the CLI exited before opening the port: ${seen}`)));
+    });
+    const lines = ['az,x,y'];
+    for (const s of sim.sets) for (let i = 0; i < s.x.length; i++) lines.push(`${s.azimuthDeg},${s.x[i]},${s.y[i]}`);
+    await writePaced(pty.device, enc(lines.join('\n') + '\n'));
+    r = await cli.exit;
+  } finally {
+    if (cli.child.exitCode === null && !r) cli.child.kill('SIGKILL');
+    await pty.stop();
+  }
+  assert.equal(r.code, 0, r.stderr);
+  const c = run(['calibrate', out]);
+  assert.equal(c.status, 0, c.stderr);
+  assert.match(r.stdout, /^magcal calibration of .*session\.json\ninput: 2880 samples in 8 azimuth sets/);
+  assert.equal(r.stdout, c.stdout, 'the title and the report are the C++ CLI\'s');
+});

@@ -19,6 +19,7 @@ const shared = definition.commands.filter((c) => !c.only && !c.own_options).map(
 
 const js = (args, input) => spawnSync(process.execPath, [bin, ...args], { encoding: 'utf8', input });
 const nat = (args, input) => spawnSync(/** @type {string} */ (native), args, { encoding: 'utf8', input });
+const camel = (snake) => snake.replace(/_([a-zA-Z])/g, (_, c) => c.toUpperCase());
 
 test('the packaged definition is the repository one', () => {
   const dist = readFileSync(new URL('../dist/commands.json', import.meta.url), 'utf8');
@@ -78,8 +79,8 @@ test('choices of enum options are exactly the core\'s names', async () => {
   let checked = 0;
   for (const c of definition.commands)
     for (const o of c.options ?? [])
-      if (o.enum) {
-        assert.deepEqual([...o.choices].sort(), [...m.optionNames[o.enum]].sort(), `${c.name} --${o.name}`);
+      if (o.option && o.choices && !o.number_option) {
+        assert.deepEqual([...o.choices].sort(), [...m.optionNames[camel(o.option)]].sort(), `${c.name} --${o.name}`);
         checked++;
       }
   assert.ok(checked >= 4, `${checked} enum options checked`);
@@ -89,7 +90,7 @@ test('both CLIs take exactly the choices of enum options: the others, the core\'
   const m = await createMagcal();
   const calibrate = definition.commands.find((c) => c.name === 'calibrate');
   let checked = 0;
-  for (const o of calibrate.options.filter((x) => x.enum)) {
+  for (const o of calibrate.options.filter((x) => x.option && x.choices && !x.number_option)) {
     // document_raw: the core's hidden k_form, for its own tests (it once passed the native CLI only).
     for (const bad of ['nope', 'document_raw']) {
       if (o.choices.includes(bad)) continue;
@@ -99,7 +100,7 @@ test('both CLIs take exactly the choices of enum options: the others, the core\'
       const listed = r.stderr.match(/\(([^)]*)\)\n/);
       assert.ok(listed, r.stderr);
       assert.deepEqual(listed[1].split(', ').sort(), [...o.choices].sort(), `--${o.name}: the message lists the choices`);
-      assert.deepEqual(listed[1].split(', '), m.optionNames[o.enum], `--${o.name}: in the core's order`);
+      assert.deepEqual(listed[1].split(', '), m.optionNames[camel(o.option)], `--${o.name}: in the core's order`);
       if (native) {
         const n = nat(args);
         assert.equal(n.status, 2, `native ${args.join(' ')}`);

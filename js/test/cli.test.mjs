@@ -51,7 +51,7 @@ test('errors: usage exits 2, bad data exits 1, both say where', () => {
   assert.equal(r.status, 2);
   assert.match(r.stderr, /unknown option --metod/);
   r = run('calibrate', 'x.csv', '--method', 'best');
-  assert.match(r.stderr, /option --method: unknown method 'best'/);
+  assert.match(r.stderr, /option --method: unknown value 'best'/);
   r = run('calibrate', 'missing.csv');
   assert.equal(r.status, 1);
   assert.match(r.stderr, /missing\.csv: cannot open/);

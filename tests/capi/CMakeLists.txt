@@ -170,7 +170,7 @@ if(TARGET magcal_cli)
                    "-DSTDERR_RE=capture.csv: .*PARSE_ERROR")
   # The core's hidden k_form is refused like any unknown name, with the choices.
   cli_test(capi.cli.hidden_choice "-DCMD=${CLI}|calibrate|${CAPTURE}|--k-form|document_raw" -DEXPECT_RC=2
-                   "-DSTDERR_RE=^magcal calibrate: option --k-form: unknown form 'document_raw' \\(symmetric, document\\)\n$")
+                   "-DSTDERR_RE=^magcal calibrate: option --k-form: unknown value 'document_raw' \\(symmetric, document\\)\n$")
   # Header-less lines of 4 numbers: one usage error naming what to choose.
   cli_test(capi.cli.header_less_columns "-DCMD=${CLI}|calibrate|${CMAKE_CURRENT_SOURCE_DIR}/data/four_columns.csv" -DEXPECT_RC=2
                    "-DSTDERR_RE=^magcal calibrate: [^\n]*four_columns.csv:1: 4 columns and no header: [^\n]*0 to 3: --x N --y N \\[--azimuth N\\]\n$")

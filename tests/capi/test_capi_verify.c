@@ -75,27 +75,41 @@ int main(int argc, char** argv) {
 
   /* Fields by name hold the CLI's numbers. */
   double x = 0;
-  CHECK(magcal_verification_field(v, "samples", 0, &x) == MAGCAL_OK && x == 2880);
-  CHECK(magcal_verification_field(v, "overall.rms_deg", 0, &x) == MAGCAL_OK);
+  CHECK(magcal_verification_field(v, "samples", MAGCAL_WHOLE, &x) == MAGCAL_OK && x == 2880);
+  CHECK(magcal_verification_field(v, "overall.rms_deg", MAGCAL_WHOLE, &x) == MAGCAL_OK);
   CHECK(fabs(x - json_number(cli, "\"overall\"", "\"rmsDeg\": ")) <= 1e-12 * x);
-  CHECK(magcal_verification_field(v, "lag.lag", 0, &x) == MAGCAL_OK);
+  CHECK(magcal_verification_field(v, "lag.lag", MAGCAL_WHOLE, &x) == MAGCAL_OK);
   CHECK(fabs(x - json_number(cli, "\"reason\"", "\"lag\": ")) <= 1e-12 * fabs(x));
   printf("lag %.6g s (true 0.02)\n", x);
   CHECK(fabs(x - 0.02) < 0.002);
   double se = 0;
-  CHECK(magcal_verification_field(v, "lag.standard_error", 0, &se) == MAGCAL_OK && se > 0 && se < 0.001);
-  CHECK(magcal_verification_field(v, "lag.determined", 0, &x) == MAGCAL_OK && x == 1);
+  CHECK(magcal_verification_field(v, "lag.standard_error", MAGCAL_WHOLE, &se) == MAGCAL_OK && se > 0 && se < 0.001);
+  CHECK(magcal_verification_field(v, "lag.determined", MAGCAL_WHOLE, &x) == MAGCAL_OK && x == 1);
   double removed = 0, without = 0;
-  CHECK(magcal_verification_field(v, "lag.removed.rms_deg", 0, &removed) == MAGCAL_OK);
-  CHECK(magcal_verification_field(v, "overall.rms_deg", 0, &without) == MAGCAL_OK);
+  CHECK(magcal_verification_field(v, "lag.removed.rms_deg", MAGCAL_WHOLE, &removed) == MAGCAL_OK);
+  CHECK(magcal_verification_field(v, "overall.rms_deg", MAGCAL_WHOLE, &without) == MAGCAL_OK);
   CHECK(removed < 0.5 * without);
-  CHECK(magcal_verification_field(v, "azimuths", 0, &x) == MAGCAL_OK && x == 8);
+  CHECK(magcal_verification_field(v, "azimuths", MAGCAL_WHOLE, &x) == MAGCAL_OK && x == 8);
   CHECK(magcal_verification_field(v, "azimuths.azimuth_deg", 7, &x) == MAGCAL_OK && x == 315);
   CHECK(magcal_verification_field(v, "card.count", 11, &x) == MAGCAL_OK && x > 0);
   CHECK(magcal_verification_field(v, "card.count", 12, &x) == MAGCAL_INVALID_ARGUMENT);
   CHECK(strstr(magcal_last_error(), "entry 12 is out of range ('card' has 12 entries)") != NULL);
-  CHECK(magcal_verification_field(v, "overall", 0, &x) == MAGCAL_INVALID_ARGUMENT);
-  CHECK(magcal_verification_field(v, "zero", 0, &x) == MAGCAL_INVALID_ARGUMENT);
+  CHECK(magcal_verification_field(v, "overall", MAGCAL_WHOLE, &x) == MAGCAL_INVALID_ARGUMENT);
+  /* An index a field would ignore is refused, and so is MAGCAL_WHOLE for a
+   * list's member; each message names the way to ask (magcal_report_field's rule). */
+  x = -1;
+  CHECK(magcal_verification_field(v, "samples", 0, &x) == MAGCAL_INVALID_ARGUMENT && x == -1);
+  CHECK(strstr(magcal_last_error(), "verification field 'samples' has one value: pass MAGCAL_WHOLE as entry, not 0") != NULL);
+  CHECK(magcal_verification_field(v, "azimuths", 3, &x) == MAGCAL_INVALID_ARGUMENT);
+  CHECK(strstr(magcal_last_error(), "'azimuths' has one value: pass MAGCAL_WHOLE as entry, not 3") != NULL);
+  CHECK(magcal_verification_field(v, "lag.removed.rms_deg", 7, &x) == MAGCAL_INVALID_ARGUMENT);
+  CHECK(magcal_verification_field(v, "azimuths.azimuth_deg", MAGCAL_WHOLE, &x) == MAGCAL_INVALID_ARGUMENT);
+  CHECK(strstr(magcal_last_error(), "verification field 'azimuths.azimuth_deg' is one per entry of 'azimuths': pass "
+                                    "the entry's index (0 .. 8 - 1), not MAGCAL_WHOLE") != NULL);
+  CHECK(magcal_verification_field(v, "azimuths.azimuth_deg", 8, &x) == MAGCAL_INVALID_ARGUMENT);
+  CHECK(strstr(magcal_last_error(), "entry 8 is out of range ('azimuths' has 8 entries)") != NULL);
+  CHECK(x == -1);
+  CHECK(magcal_verification_field(v, "zero", MAGCAL_WHOLE, &x) == MAGCAL_INVALID_ARGUMENT);
   char text[64];
   CHECK(magcal_verification_field_text(v, "zero", text, sizeof text, &needed) == MAGCAL_OK && strcmp(text, "overall") == 0);
   CHECK(magcal_verification_field_text(v, "lag.reason", text, sizeof text, &needed) == MAGCAL_OK && text[0] == '\0');
@@ -107,8 +121,8 @@ int main(int argc, char** argv) {
   const char* names[] = {"zero", "bins"};
   const double values[] = {1, 36};
   CHECK(magcal_verify(cal, xy, n, az, ref, NULL, names, values, 2, &v) == MAGCAL_OK);
-  CHECK(magcal_verification_field(v, "card", 0, &x) == MAGCAL_OK && x == 36);
-  CHECK(magcal_verification_field(v, "lag.lag", 0, &x) == MAGCAL_OK && isnan(x));
+  CHECK(magcal_verification_field(v, "card", MAGCAL_WHOLE, &x) == MAGCAL_OK && x == 36);
+  CHECK(magcal_verification_field(v, "lag.lag", MAGCAL_WHOLE, &x) == MAGCAL_OK && isnan(x));
   CHECK(magcal_verification_field_text(v, "lag.reason", text, sizeof text, &needed) == MAGCAL_OK &&
         strcmp(text, "no time column") == 0);
   CHECK(magcal_verification_field_text(v, "zero", text, sizeof text, &needed) == MAGCAL_OK && strcmp(text, "azimuth") == 0);
@@ -118,9 +132,9 @@ int main(int argc, char** argv) {
   const char* corr[] = {"fit_correction"};
   const double one[] = {1};
   CHECK(magcal_verify(cal, xy, n, az, ref, t, corr, one, 1, &v) == MAGCAL_OK);
-  CHECK(magcal_verification_field(v, "correction.fitted", 0, &x) == MAGCAL_OK && x == 1);
-  CHECK(magcal_verification_field(v, "correction.order", 0, &x) == MAGCAL_OK && x >= 2 && x <= 8);
-  CHECK(magcal_verification_field(v, "correction.card", 0, &x) == MAGCAL_OK && x == 12);
+  CHECK(magcal_verification_field(v, "correction.fitted", MAGCAL_WHOLE, &x) == MAGCAL_OK && x == 1);
+  CHECK(magcal_verification_field(v, "correction.order", MAGCAL_WHOLE, &x) == MAGCAL_OK && x >= 2 && x <= 8);
+  CHECK(magcal_verification_field(v, "correction.card", MAGCAL_WHOLE, &x) == MAGCAL_OK && x == 12);
   CHECK(magcal_verification_field(v, "correction.card.rms_deg", 11, &x) == MAGCAL_OK && x > 0);
   CHECK(magcal_verification_field(v, "correction.terms.sin_deg", 0, &x) == MAGCAL_OK && isfinite(x));
   CHECK(magcal_verification_report(v, 1, argv[1], "encoder", NULL, 0, &needed) == MAGCAL_OK);
@@ -142,7 +156,7 @@ int main(int argc, char** argv) {
   int order = -1;
   double c0 = NAN, sn[MAGCAL_MAX_ROLL_CORRECTION_ORDER], cs[MAGCAL_MAX_ROLL_CORRECTION_ORDER];
   CHECK(magcal_calibration_correction(corrected, &order, &c0, sn, cs) == MAGCAL_OK);
-  CHECK(magcal_verification_field(v, "correction.order", 0, &x) == MAGCAL_OK && order == (int)x);
+  CHECK(magcal_verification_field(v, "correction.order", MAGCAL_WHOLE, &x) == MAGCAL_OK && order == (int)x);
   CHECK(magcal_verification_field(v, "correction.terms.sin_deg", 0, &x) == MAGCAL_OK && sn[0] == x);
   CHECK(magcal_calibration_json(corrected, NULL, 0, &needed) == MAGCAL_OK);
   char* v2 = malloc(needed);
@@ -181,8 +195,8 @@ int main(int argc, char** argv) {
   ref[3] = NAN;
   ref[4] = INFINITY;
   CHECK(magcal_verify(cal, xy, n, az, ref, t, NULL, NULL, 0, &v) == MAGCAL_OK);
-  CHECK(magcal_verification_field(v, "reference_not_finite", 0, &x) == MAGCAL_OK && x == 2);
-  CHECK(magcal_verification_field(v, "skipped", 0, &x) == MAGCAL_OK && x == 2);
+  CHECK(magcal_verification_field(v, "reference_not_finite", MAGCAL_WHOLE, &x) == MAGCAL_OK && x == 2);
+  CHECK(magcal_verification_field(v, "skipped", MAGCAL_WHOLE, &x) == MAGCAL_OK && x == 2);
   magcal_verification_free(v);
   const char* bad[] = {"bins"};
   const double zero_bins[] = {0};

@@ -549,7 +549,7 @@ def group_by_azimuth(parsed: Dict[str, Any]) -> SampleSets:
 def split_turns(parsed: Any, y: Any = None, line: Any = None) -> SampleSets:
     """Sets by turns (the CLI's --sets turns): samples of a log without
     azimuths, in input order, split into complete roll turns where the
-    turn's centre moves (magcal_split_turns). `parsed` is parse()'s or
+    turn's centre moves (magcal_sets, MAGCAL_SETS_BY_TURNS). `parsed` is parse()'s or
     read()'s dict (its x, y and line), or x with y (and optionally the
     source lines the error messages name). Returns SampleSets keyed
     "turn 1", "turn 2", ... (azimuth unknown: NaN); samples in no complete
@@ -564,18 +564,12 @@ def split_turns(parsed: Any, y: Any = None, line: Any = None) -> SampleSets:
         x = parsed
     xy = _interleave(x, y)
     n = xy.size // 2
-    lines = None if line is None else np.ascontiguousarray(line, dtype=np.uint64)
-    if lines is not None and lines.size != n:
+    # Lines 1 .. n unless given: the rows the error messages name.
+    lines = np.arange(1, n + 1, dtype=np.uint64) if line is None else np.ascontiguousarray(line, dtype=np.uint64)
+    if lines.size != n:
         raise _ERRORS[8](f"split_turns: {lines.size} lines for {n} samples")
-    turn, k = np.empty(n, dtype=np.int32), C.c_size_t()
-    _check(_lib.magcal_split_turns(_dptr(xy), n, None if lines is None else lines.ctypes.data_as(C.POINTER(C.c_uint64)),
-                                   turn.ctypes.data_as(C.POINTER(C.c_int32)), C.byref(k)))
-    keep = np.flatnonzero(turn >= 0)
-    order = keep[np.argsort(turn[keep], kind="stable")]  # turns are runs in input order: a no-op sort
-    counts = np.bincount(turn[keep], minlength=k.value).astype(np.uintp)
-    grouped = xy.reshape(n, 2)[order]
-    return SampleSets(np.ascontiguousarray(grouped), counts, np.full(k.value, np.nan),
-                      [f"turn {i + 1}" for i in range(k.value)])
+    return _parse.group_sets(_lib, _check, {"xy": xy.reshape(n, 2), "azimuth_deg": np.full(n, np.nan), "line": lines},
+                             by_turns=True)
 
 
 from ._verify import Verification  # noqa: E402

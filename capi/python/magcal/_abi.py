@@ -136,8 +136,6 @@ def load() -> C.CDLL:
                                              c_size_p]),
         "magcal_simulation_field": (C.c_int, [P, C.c_char_p, c_double_p, C.c_size_t, c_size_p]),
         # xy, n, lines, turn_of_sample, n_turns
-        "magcal_split_turns": (C.c_int, [c_double_p, C.c_size_t, C.POINTER(C.c_uint64), C.POINTER(C.c_int32),
-                                         c_size_p]),
         # The device protocol: bytes and doubles only.
         "magcal_device_crc32": (C.c_uint32, [C.c_char_p, C.c_size_t]),
         "magcal_device_crc16": (C.c_uint16, [C.c_char_p, C.c_size_t]),

@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 
+from . import _abi
 from ._handle import _Handle
 
 # The header's pinned numbers of the "zero" option.
@@ -26,11 +27,14 @@ class Verification(_Handle):
         self.roll_deg = np.ctypeslib.as_array(roll, (n.value,)).copy() if n.value else np.empty(0)
         self.error_deg = np.ctypeslib.as_array(err, (n.value,)).copy() if n.value else np.empty(0)
 
-    def field(self, name, entry=0):
-        """A numeric field ("overall.rms_deg", "lag.lag", "card.mean_deg" with
-        the bin's index); NaN where null; a list's name gives its length."""
+    def field(self, name, entry=None):
+        """A numeric field ("overall.rms_deg", "lag.lag"; "card.mean_deg" with
+        the bin's index as entry); NaN where null; a list's name gives its
+        length. An entry for a field of one value, or none for a list's
+        member, raises InvalidArgument naming the way to ask."""
         v = C.c_double()
-        self._check(self._lib.magcal_verification_field(self._h, name.encode(), entry, C.byref(v)))
+        which = _abi.WHOLE if entry is None else entry
+        self._check(self._lib.magcal_verification_field(self._h, name.encode(), which, C.byref(v)))
         return v.value
 
     def text(self, name):

@@ -572,3 +572,9 @@ def test_verify_says_why_and_names_bad_input():
         magcal.verify(cal, a[:, 1], a[:, 2], np.full(len(a), np.nan))
     with pytest.raises(magcal.InvalidArgument, match="no verification field named 'lag.nothing'"):
         magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4]).field("lag.nothing")
+    v = magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4], azimuth_deg=a[:, 0])
+    assert v.field("azimuths.azimuth_deg", 7) == 315
+    with pytest.raises(magcal.InvalidArgument, match="'samples' has one value: pass MAGCAL_WHOLE as entry, not 2"):
+        v.field("samples", 2)
+    with pytest.raises(magcal.InvalidArgument, match="is one per entry of 'azimuths': pass the entry's index"):
+        v.field("azimuths.azimuth_deg")

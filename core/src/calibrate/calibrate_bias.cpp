@@ -128,6 +128,17 @@ Result<bool> use_harmonic_b(const CalibrationOptions& o, const CalibrationReport
   return Result<bool>::success(o.bias == BiasModel::automatic && rep.azimuth_offset.valid && harmonic_b_is_better(s));
 }
 
+// The model as the report's azimuth offset, where the azimuths are spread
+// enough for it to stand for b and the heading.
+AzimuthOffset azimuth_offset(const HarmonicFit& h) {
+  AzimuthOffset o;
+  if (!h.fitted || !h.spread) return o;
+  o.valid = true;
+  o.b = h.b, o.m = h.m, o.n = h.n;
+  o.weighted = h.weighted;
+  return o;
+}
+
 }  // namespace
 
 Error choose_bias(const CalibrationOptions& o, CalibrationReport& rep, CalibrationWork& w) {
@@ -144,7 +155,6 @@ Error choose_bias(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
   std::size_t unknown = n;
   for (std::size_t i = 0; i < n && unknown == n; ++i)
     if (std::isnan(az[i])) unknown = i;
-  if (unknown == n) rep.azimuth_offset = fit_azimuth_offset(az, bs, &cov);
   if (o.bias == BiasModel::harmonic && unknown < n)
     return {Status::invalid_argument, "option bias=harmonic needs the azimuth angles; " +
                                           set_label(unknown, az[unknown], rep.azimuths[unknown].label) +
@@ -161,9 +171,14 @@ Error choose_bias(const CalibrationOptions& o, CalibrationReport& rep, Calibrati
     // The calibrated radius of this azimuth (the same as output_radius's terms).
     radius2[i] = (rep.K * rep.azimuths[i].ellipse.Q.inverse() * rep.K.transpose()).trace() / 2;
   });
+  // One fit of the harmonic model: the azimuth offset the report carries
+  // and the covariance that decides whether its b is used.
+  const double turn_var = turn_variance(spreads);
+  const HarmonicFit h = fit_harmonic_centres(az, bs, cov, turn_var);
+  rep.azimuth_offset = azimuth_offset(h);
   // What the centres say about b's two estimators (their noise, the scatter
   // between azimuths that drift adds, the coupling the mean keeps).
-  w.bias = bias_statistics(az, bs, cov, spreads, radius2);
+  w.bias = bias_statistics(az, bs, cov, turn_var, h, radius2);
   const Result<bool> use_model = use_harmonic_b(o, rep, w.bias);
   if (!use_model.ok()) return use_model.error;
   if (use_model.value) {

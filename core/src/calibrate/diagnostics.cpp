@@ -1,5 +1,4 @@
-// Azimuth-dependent offset model and the quality grade of a calibration.
-#include <Eigen/Dense>
+// The quality grade of a calibration and what a capture cannot show.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,81 +9,6 @@
 #include "magcal/limits.hpp"
 
 namespace magcal::detail {
-
-AzimuthOffset fit_azimuth_offset(const std::vector<double>& az, const std::vector<Vec2>& c,
-                                 const std::vector<Mat2>* cov) {
-  AzimuthOffset o;
-  const std::size_t n = az.size();
-  if (n < 3) return o;
-  Eigen::MatrixXd A(n, 3);
-  Eigen::MatrixXd Y(n, 2);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double psi = az[i] * M_PI / 180.0;
-    A(i, 0) = 1, A(i, 1) = std::cos(psi), A(i, 2) = std::sin(psi);
-    Y(i, 0) = c[i].x(), Y(i, 1) = c[i].y();
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const auto sv = svd.singularValues();
-  // Azimuths bunched on one side cannot separate b from the harmonic terms.
-  if (!(sv(2) > 0.1 * sv(0))) return o;
-  const Eigen::MatrixXd X = svd.solve(Y);
-  o.valid = true;
-  o.b = Vec2(X(0, 0), X(0, 1));
-  o.m = Vec2(X(1, 0), X(1, 1));
-  o.n = Vec2(X(2, 0), X(2, 1));
-  // Every centre needs a covariance of its own (positive definite): one
-  // that could not be computed would get the largest weight once tau^2 is
-  // added. Otherwise the fit stays unweighted.
-  bool all_pd = cov && cov->size() == n;
-  for (std::size_t i = 0; all_pd && i < n; ++i) {
-    const Mat2& C = (*cov)[i];
-    all_pd = C.allFinite() && C(0, 0) > 0 && C.determinant() > 0;
-  }
-  if (all_pd && n > 3) {
-    // The centres scatter by more than their sample noise when the offset
-    // drifts or the model is not exact: that excess (tau^2 per axis, from
-    // the unweighted residuals by the method of moments) is added to every
-    // covariance, so weights stay even where noise is not what limits them.
-    double ss = 0, tr = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double psi = az[i] * M_PI / 180.0;
-      const Vec2 fit(X(0, 0) + X(1, 0) * std::cos(psi) + X(2, 0) * std::sin(psi),
-                     X(0, 1) + X(1, 1) * std::cos(psi) + X(2, 1) * std::sin(psi));
-      ss += (c[i] - fit).squaredNorm();
-      tr += (*cov)[i].trace();
-    }
-    const double dof = double(n - 3);
-    const double tau2 = std::max(0.0, (ss - tr * dof / double(n)) / (2 * dof));
-    // Generalised least squares, solved as ordinary least squares on
-    // whitened rows: with W_i = (cov_i + tau^2 I)^-1 = L_i L_i^T, minimise
-    // sum |L_i^T (c_i - A_i x)|^2, x = [b; m; n], A_i = [I, cos psi_i I, sin psi_i I].
-    // (The same SVD as the unweighted fit: no second solver in the wasm build.)
-    // Each cov_i + tau^2 I is positive definite, as cov_i is (checked above).
-    Eigen::MatrixXd Aw(2 * n, 6), Yw(2 * n, 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Mat2 C = (*cov)[i] + tau2 * Mat2::Identity();
-      const double det = C.determinant();
-      // W = C^-1 = [[a, b], [b, d]]; L = [[sqrt a, 0], [b / sqrt a, sqrt(d - b^2 / a)]].
-      const double a = C(1, 1) / det, b = -C(0, 1) / det, d = C(0, 0) / det;
-      const double l11 = std::sqrt(a), l21 = b / l11, l22 = std::sqrt(std::max(d - l21 * l21, 0.0));
-      Mat2 Lt;
-      Lt << l11, l21, 0, l22;
-      const double psi = az[i] * M_PI / 180.0;
-      Eigen::Matrix<double, 2, 6> Ai;
-      Ai << Mat2::Identity(), std::cos(psi) * Mat2::Identity(), std::sin(psi) * Mat2::Identity();
-      Aw.middleRows(2 * i, 2) = Lt * Ai;
-      Yw.middleRows(2 * i, 2) = Lt * c[i];
-    }
-    Eigen::JacobiSVD<Eigen::MatrixXd> w(Aw, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const Eigen::MatrixXd x = w.solve(Yw);
-    const auto ws = w.singularValues();
-    if (ws(5) > 1e-9 * ws(0) && x.allFinite()) {
-      o.b = Vec2(x(0, 0), x(1, 0)), o.m = Vec2(x(2, 0), x(3, 0)), o.n = Vec2(x(4, 0), x(5, 0));
-      o.weighted = true;
-    }
-  }
-  return o;
-}
 
 bool along_circle_unseen(const CalibrationReport& r) {
   // Turns at several known headings show how the centre and the radius

@@ -126,8 +126,18 @@ bool fit_constrained_coupling(const std::vector<double>& az, const std::vector<V
 
 }  // namespace
 
+double turn_variance(const std::vector<double>& turn_spread) {
+  // Drift between the turns of a set, per axis: what a set of one turn
+  // cannot show and a harmonic fit of three azimuths has no residual for.
+  double turn_var = 0;
+  int nt = 0;
+  for (double t : turn_spread)
+    if (t > 0) turn_var += t * t / 2, ++nt;
+  return nt ? turn_var / nt : 0;
+}
+
 BiasStatistics bias_statistics(const std::vector<double>& az, const std::vector<Vec2>& c,
-                               const std::vector<Mat2>& cov, const std::vector<double>& turn_spread,
+                               const std::vector<Mat2>& cov, double turn_var, const HarmonicFit& h,
                                const std::vector<double>& radius2) {
   BiasStatistics s;
   const std::size_t n = az.size();
@@ -143,13 +153,6 @@ BiasStatistics bias_statistics(const std::vector<double>& az, const std::vector<
     mean_cov += C, cbar += c[i];
   }
   mean_cov /= double(n), cbar /= double(n);
-  // Drift between the turns of a set, per axis: what a set of one turn
-  // cannot show and a harmonic fit of three azimuths has no residual for.
-  double turn_var = 0;
-  int nt = 0;
-  for (double t : turn_spread)
-    if (t > 0) turn_var += t * t / 2, ++nt;
-  if (nt) turn_var /= nt;
   s.turn_var = turn_var;
   // The centres' scatter about their mean beyond their own noise (2-D).
   if (n >= 2) {
@@ -165,52 +168,15 @@ BiasStatistics bias_statistics(const std::vector<double>& az, const std::vector<
   // coupling the azimuths leave in it.
   s.mean_cov = (mean_cov + s.scatter) / double(n);
   s.mean_cov_total = s.mean_cov_expected = s.mean_cov;
-  // Harmonic model, generalised least squares with the excess scatter tau^2
-  // (per axis) that makes the residuals fit: its b's covariance, and the
-  // coupling (m, n) with theirs.
-  if (n < 3) return s;
-  for (double a : az)
-    if (!std::isfinite(a)) return s;  // unknown azimuths: no model
-  Eigen::MatrixXd A(n, 3);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double psi = az[i] * M_PI / 180.0;
-    A(i, 0) = 1, A(i, 1) = std::cos(psi), A(i, 2) = std::sin(psi);
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  if (!(svd.singularValues()(2) > 1e-6 * svd.singularValues()(0))) return s;
-  double tau2 = turn_var;
-  if (n > 3) {
-    Eigen::MatrixXd Y(n, 2);
-    for (std::size_t i = 0; i < n; ++i) Y(i, 0) = c[i].x(), Y(i, 1) = c[i].y();
-    const Eigen::MatrixXd X = svd.solve(Y);
-    const Eigen::MatrixXd R = Y - A * X;
-    const double dof = double(n - 3);
-    tau2 = std::max(0.0, (R.squaredNorm() - mean_cov.trace() * dof) / (2 * dof));
-    s.tau_dof = int(n - 3);
-  }
-  s.tau2 = tau2;
-  // Dynamic sizes throughout: the same SVD the offset model uses, no second
-  // instantiation in the wasm build.
-  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(6, 6), rhs = Eigen::MatrixXd::Zero(6, 1);
-  for (std::size_t i = 0; i < n; ++i) {
-    Mat2 C = (cov[i].allFinite() ? cov[i] : Mat2::Zero()) + tau2 * Mat2::Identity();
-    if (!(C.determinant() > 0)) C += (1e-12 * (1 + c[i].squaredNorm())) * Mat2::Identity();
-    const Mat2 W = C.inverse();
-    const double psi = az[i] * M_PI / 180.0;
-    Eigen::MatrixXd Ai(2, 6);
-    Ai << Mat2::Identity(), std::cos(psi) * Mat2::Identity(), std::sin(psi) * Mat2::Identity();
-    const Eigen::MatrixXd AtW = Ai.transpose() * Eigen::MatrixXd(W);
-    info += AtW * Ai;
-    rhs += AtW * Eigen::MatrixXd(c[i]);
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> w(info, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  if (!(w.singularValues()(5) > 1e-12 * w.singularValues()(0))) return s;
-  const Eigen::MatrixXd V = w.solve(Eigen::MatrixXd::Identity(6, 6));
-  const Eigen::MatrixXd x = w.solve(rhs);
-  if (!V.allFinite() || !x.allFinite()) return s;
-  s.harmonic_valid = true;
-  s.harmonic_cov = V;
-  s.b = Vec2(x(0, 0), x(1, 0)), s.m = Vec2(x(2, 0), x(3, 0)), s.n = Vec2(x(4, 0), x(5, 0));
+  // The harmonic model (fitted once, harmonic_fit.cpp): its b's covariance,
+  // and the coupling (m, n) with theirs.
+  if (!h.fitted) return s;
+  s.harmonic = h;
+  s.tau2 = h.tau2, s.tau_dof = h.tau_dof;
+  const double tau2 = h.tau2;
+  const Eigen::MatrixXd V = h.cov;
+  Eigen::MatrixXd x(6, 1);
+  x << h.b, h.m, h.n;
   // The mean of the centres carries the coupling the azimuths do not cancel:
   // beta = mean(cos) m + mean(sin) n, estimated from (m, n) less their noise.
   double mc = 0, ms = 0;
@@ -242,13 +208,14 @@ BiasStatistics bias_statistics(const std::vector<double>& az, const std::vector<
   // there, E[m m^T] cos^2 + E[n n^T] sin^2 + (E[m n^T] + E[n m^T]) sin cos with
   // E[m m^T] = m m^T + V_m (as for beta), weighed by the radius there.
   const Mat2 Vm = V.block<2, 2>(2, 2), Vn = V.block<2, 2>(4, 4), Vmn = V.block<2, 2>(2, 4);
+  const Vec2 &m = h.m, &nn = h.n;
   const double wc = over_circle(s, [](double p) { return 2 * std::cos(p) * std::cos(p); });
   const double ws = over_circle(s, [](double p) { return 2 * std::sin(p) * std::sin(p); });
   const double wcs = over_circle(s, [](double p) { return 2 * std::sin(p) * std::cos(p); });
-  s.coupling = (wc * (s.m * s.m.transpose() + Vm) + ws * (s.n * s.n.transpose() + Vn) +
-                wcs * (s.m * s.n.transpose() + s.n * s.m.transpose() + Vmn + Vmn.transpose()) / 2) /
+  s.coupling = (wc * (m * m.transpose() + Vm) + ws * (nn * nn.transpose() + Vn) +
+                wcs * (m * nn.transpose() + nn * m.transpose() + Vmn + Vmn.transpose()) / 2) /
                2;
-  const double q = (s.m.squaredNorm() + s.n.squaredNorm()) / 2, vq = (Vm.trace() + Vn.trace()) / 2;
+  const double q = (m.squaredNorm() + nn.squaredNorm()) / 2, vq = (Vm.trace() + Vn.trace()) / 2;
   s.coupling_rel_sd = q + vq > 0 ? std::sqrt(2 * q * vq + vq * vq) / (q + vq) : 0;
   // Where the radius shows the north, the coupling as one vector: on
   // azimuths bunched on one side m and n are an extrapolation each, the one
@@ -276,8 +243,8 @@ BiasStatistics bias_statistics(const std::vector<double>& az, const std::vector<
 }
 
 bool harmonic_b_is_better(const BiasStatistics& s) {
-  if (!s.harmonic_valid) return false;
-  return s.harmonic_cov.block<2, 2>(0, 0).trace() < s.mean_cov_total.trace();
+  if (!s.harmonic.fitted) return false;
+  return s.harmonic.cov.block<2, 2>(0, 0).trace() < s.mean_cov_total.trace();
 }
 
 void predict_error(CalibrationReport& rep, const std::vector<EllipseUncertainty>& unc, const BiasStatistics& s,
@@ -323,7 +290,7 @@ void predict_error(CalibrationReport& rep, const std::vector<EllipseUncertainty>
   const double k_var = shape_known ? widen * shape_var / 8 : nan;
   // b: its estimator's covariance (the model's or the mean's), a constant
   // offset seen on the radius of each new azimuth (w0).
-  const Mat2 Cb = rep.azimuth_offset.used_for_b ? Mat2(s.harmonic_cov.block<2, 2>(0, 0)) : s.mean_cov_expected;
+  const Mat2 Cb = rep.azimuth_offset.used_for_b ? Mat2(s.harmonic.cov.block<2, 2>(0, 0)) : s.mean_cov_expected;
   // With one set b's covariance is the ellipse fit's alone, which the
   // correlation widens like K's; with several it holds the centres' own
   // scatter, measured as it is.
@@ -332,10 +299,10 @@ void predict_error(CalibrationReport& rep, const std::vector<EllipseUncertainty>
   // the drift of a turn, from the harmonic fit where there is one, else
   // from the centres' scatter about their mean (which then is all there is
   // to know of it: one set shows neither and the prediction leaves it out).
-  const Mat2 drift = (s.w0 * ((s.harmonic_valid ? s.tau2 : 0.0) + s.turn_var)) * Mat2::Identity();
-  const Mat2 Cs = s.harmonic_valid ? Mat2(s.coupling + drift) : Mat2(s.w0 * s.scatter + drift);
+  const Mat2 drift = (s.w0 * ((s.harmonic.fitted ? s.tau2 : 0.0) + s.turn_var)) * Mat2::Identity();
+  const Mat2 Cs = s.harmonic.fitted ? Mat2(s.coupling + drift) : Mat2(s.w0 * s.scatter + drift);
   const double scatter_var = roll_var(rep.K, Cs, r);
-  const double coupling_var = s.harmonic_valid ? roll_var(rep.K, s.coupling, r) : 0;
+  const double coupling_var = s.harmonic.fitted ? roll_var(rep.K, s.coupling, r) : 0;
   rep.roll_error_noise_deg = std::sqrt(noise_var) * kDeg;
   rep.roll_error_k_deg = std::sqrt(k_var) * kDeg;
   rep.roll_error_b_deg = std::sqrt(b_var) * kDeg;
@@ -346,7 +313,7 @@ void predict_error(CalibrationReport& rep, const std::vector<EllipseUncertainty>
   // error of about sqrt(2 / dof); the noise from many samples is known well;
   // the coupling's from the standard error of its estimate.
   auto rel = [](int dof) { return dof > 0 ? std::sqrt(2.0 / dof) : 1.0; };
-  const int dof_s = s.harmonic_valid ? std::max(s.tau_dof, 0) + 2 : s.scatter_dof;
+  const int dof_s = s.harmonic.fitted ? std::max(s.tau_dof, 0) + 2 : s.scatter_dof;
   const double u2 = std::pow(0.1 * noise_var, 2) + std::pow(0.3 * (std::isfinite(k_var) ? k_var : 0), 2) +
                     std::pow(rel(s.scatter_dof) * b_var, 2) + std::pow(rel(dof_s) * (scatter_var - coupling_var), 2) +
                     std::pow(std::max(s.coupling_rel_sd, rel(dof_s)) * coupling_var, 2);
@@ -354,8 +321,8 @@ void predict_error(CalibrationReport& rep, const std::vector<EllipseUncertainty>
       total > 0 ? std::max(0.5 * std::sqrt(u2) / total, 0.1) * rep.predicted_roll_rms_deg : 0;
   // Heading known: the offset model applied, so what is left of the centre
   // is the model's own error (b, m, n averaged over a new azimuth) and the drift.
-  if (rep.azimuth_offset.valid && s.harmonic_valid) {
-    const auto& V = s.harmonic_cov;
+  if (rep.azimuth_offset.valid && s.harmonic.fitted) {
+    const auto& V = s.harmonic.cov;
     const Mat2 Ch = s.w0 * (V.block<2, 2>(0, 0) + (V.block<2, 2>(2, 2) + V.block<2, 2>(4, 4)) / 2) + drift;
     rep.predicted_heading_rms_deg = std::sqrt(noise_var + k_var + roll_var(rep.K, Ch, r)) * kDeg;
   } else {

@@ -4,15 +4,10 @@
 #include <cstddef>
 #include <vector>
 
+#include "calibrate/harmonic_fit.hpp"
 #include "magcal/calibration.hpp"
 
 namespace magcal::detail {
-
-// c_i = b + m cos(psi_i) + n sin(psi_i), least squares; with `cov` (one
-// centre covariance per azimuth, all positive definite) weighted by their
-// inverses (generalised least squares), else unweighted.
-AzimuthOffset fit_azimuth_offset(const std::vector<double>& azimuth_deg, const std::vector<Vec2>& centres,
-                                 const std::vector<Mat2>* cov = nullptr);
 
 // What the centres say about b's two estimators and about a new turn's
 // centre (calibrate/prediction.cpp). Covariances in input units^2.
@@ -23,11 +18,9 @@ struct BiasStatistics {
   Mat2 mean_cov_total = Mat2::Zero();  // the mean's squared error, the coupling it keeps included (less its noise)
   Mat2 mean_cov_expected = Mat2::Zero();  // the same as the prediction expects it (the coupling's uncertainty in)
   double turn_var = 0;           // drift between turns of a set, per axis
-  double tau2 = 0;               // excess scatter about the harmonic model, per axis (drift)
+  double tau2 = 0;               // excess scatter about the centre model, per axis (drift)
   int tau_dof = 0;
-  bool harmonic_valid = false;
-  Vec2 b{0, 0}, m{0, 0}, n{0, 0};
-  Eigen::Matrix<double, 6, 6> harmonic_cov = Eigen::Matrix<double, 6, 6>::Zero();  // of [b; m; n]
+  HarmonicFit harmonic;          // the harmonic model (harmonic.fitted: there is one)
   Mat2 coupling = Mat2::Zero();  // the coupling offset's covariance over a new, uniform azimuth
   // The field's geometry (docs/method.md, section 9): the calibrated radius^2
   // over the azimuth, rho^2 = r0 + rc cos 2psi + rs sin 2psi, and where its
@@ -57,9 +50,13 @@ struct TurnStatistics {
   double correlation = 0;
 };
 
+// Drift between the turns of a set, per axis, from the sets' turn centre
+// spreads (0 where no set holds two turns).
+double turn_variance(const std::vector<double>& turn_spread);
+// harmonic: the one fit of the centres' harmonic model (harmonic_fit.hpp);
 // radius2: each set's calibrated radius^2 (its ellipse through K).
 BiasStatistics bias_statistics(const std::vector<double>& azimuth_deg, const std::vector<Vec2>& centres,
-                               const std::vector<Mat2>& centre_cov, const std::vector<double>& turn_spread,
+                               const std::vector<Mat2>& centre_cov, double turn_var, const HarmonicFit& harmonic,
                                const std::vector<double>& radius2);
 // Whether the harmonic model's b has the lower expected squared error.
 bool harmonic_b_is_better(const BiasStatistics& s);

@@ -13,6 +13,7 @@ import { captureSerialPort } from '../capture/serialport.js';
 import { calibrationToJSON } from '../json.js';
 import { UsageError, toColumn, toDelimiter, toDouble, toDoubles, toInt } from './args.js';
 import { CliError } from './errors.js';
+import { runWasmCli } from './wasm-cli.js';
 
 const BAR = 24;
 /** A coverage bar: one cell per 15 degrees covered. @param {number} deg */
@@ -257,8 +258,9 @@ export async function runCapture(argv, load) {
         }
       }
       emit('calibrated', { K: cal.K, b: cal.b, predictedRollRmsDeg: cal.report.predictedRollRmsDeg, quality: cal.report.quality.grade });
-      // The report as magcal calibrate prints it (cli/report_text.cpp): a title, then the core's text.
-      if (!json) process.stdout.write(`magcal calibration of ${out}\n${cal.report.text}`);
+      // The report is the one magcal calibrate prints for the saved session:
+      // the C++ CLI's, on the same sets (the core's title and text).
+      if (!json) status = await runWasmCli(['calibrate', out], [{ path: out, sets: session.selectedSets() }]);
     } catch (e) {
       if (e instanceof CliError) throw e;
       const err = /** @type {any} */ (e);
