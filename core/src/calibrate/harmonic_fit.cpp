@@ -59,7 +59,15 @@ bool solve_whitened(const std::vector<double>& az, const std::vector<Vec2>& c, c
   const auto s = w.singularValues();
   if (!(s(5) > kFitLimit * s(0))) return false;
   const Eigen::MatrixXd x = w.solve(Yw);
-  const Eigen::MatrixXd V = w.matrixV() * s.cwiseInverse().cwiseAbs2().asDiagonal() * w.matrixV().transpose();
+  // Plain loops: no new product expression in the wasm build.
+  const Eigen::MatrixXd& Vs = w.matrixV();
+  Eigen::Matrix<double, 6, 6> V;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) {
+      double v = 0;
+      for (int k = 0; k < 6; ++k) v += Vs(i, k) * Vs(j, k) / (s(k) * s(k));
+      V(i, j) = v;
+    }
   if (!x.allFinite() || !V.allFinite()) return false;
   h.b = Vec2(x(0, 0), x(1, 0)), h.m = Vec2(x(2, 0), x(3, 0)), h.n = Vec2(x(4, 0), x(5, 0));
   h.cov = V;
