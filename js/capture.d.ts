@@ -104,7 +104,8 @@ export declare class CaptureSession extends EventTarget {
   readonly revision: number;
   readonly sourceFormat: SourceFormat | null;
   readonly createdAt: string;
-  addAzimuth(azimuthDeg: number): void;
+  /** options.silent: no 'change' event (the constructor's own azimuths). */
+  addAzimuth(azimuthDeg: number, options?: { silent?: boolean }): void;
   removeAzimuth(azimuthDeg: number): void;
   setAzimuth(azimuthDeg: number): number;
   nextAzimuth(): number;
@@ -132,6 +133,14 @@ export declare class CaptureSession extends EventTarget {
   close(): void;
   /** The same as close(), for `using`. */
   [Symbol.dispose](): void;
+  /** Dispatches a CustomEvent of this type with this detail (the page's own events on the session). */
+  emit(type: string, detail?: object): void;
+  /** Bumps the revision and fires 'change' with this reason. */
+  changed(reason: string): void;
+  /** One azimuth's state (throws naming the azimuth when it is not in the list); its shape is internal, for updateCoverage(). */
+  set(azimuthDeg: number): any;
+  /** Fires 'coverage' (and 'turn' when a turn completed) for set(azimuthDeg) now when `force`, else once enough samples arrived. */
+  updateCoverage(set: any, force: boolean): void;
   addEventListener<K extends keyof CaptureSessionEventMap>(type: K, listener: (ev: CaptureSessionEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
 }
@@ -186,6 +195,10 @@ export declare class StreamCapture extends EventTarget {
   pausedSamples: number;
   /** close(), for `await using`. */
   [Symbol.asyncDispose](): Promise<void>;
+  /** What the page shows while the columns wait: the delimiter, the fields, the bytes held. */
+  columnsInfo(): { delimiter: string; fields: number; bytes: number };
+  /** Dispatches a CustomEvent of this type with this detail. */
+  emit(type: string, detail?: object): void;
   addEventListener<K extends keyof StreamCaptureEventMap>(type: K, listener: (ev: StreamCaptureEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
 }
@@ -198,6 +211,8 @@ export interface SerialPortLike {
 }
 
 export declare class SerialCapture extends StreamCapture {
+  /** Over a port already open; openSerialCapture() opens it and starts reading. */
+  constructor(session: CaptureSession, port: SerialPortLike, options?: StreamCaptureOptions);
   readonly port: SerialPortLike;
 }
 
@@ -306,6 +321,8 @@ export interface SerialPortCaptureOptions extends StreamCaptureOptions {
 }
 /** Node only. A capture from one port opened with the `serialport` package. */
 export declare class SerialPortCapture extends StreamCapture {
+  /** Over a serialport SerialPort not open yet; openSerialPortCapture() opens it and starts reading. */
+  constructor(session: CaptureSession, port: unknown, options?: StreamCaptureOptions);
   /** The serialport SerialPort. */
   readonly port: unknown;
   readonly path: string;
@@ -339,12 +356,16 @@ export interface SerialPortLinkEventMap extends StreamCaptureEventMap {
 }
 /** Node only. A port reopened after every disconnect, feeding one session. */
 export declare class SerialPortLink extends EventTarget {
+  /** Not connected yet; captureSerialPort() connects it. */
+  constructor(path: string, options: SerialPortLinkOptions);
   readonly path: string;
   /** The open connection's capture, or null while the port is gone. */
   readonly capture: SerialPortCapture | null;
   readonly connections: number;
   readonly done: Promise<SerialPortLinkResult>;
   stop(): Promise<SerialPortLinkResult>;
+  /** Dispatches a CustomEvent of this type with this detail. */
+  emit(type: string, detail?: object): void;
   addEventListener<K extends keyof SerialPortLinkEventMap>(type: K, listener: (ev: SerialPortLinkEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
 }
