@@ -21,11 +21,11 @@ const bar = (deg) => {
   return '#'.repeat(n) + '-'.repeat(BAR - n);
 };
 
-/** @param {string[]} argv @param {() => Promise<any>} load */
-export async function runCapture(argv, load) {
-  const a = beginCommand('capture', argv);
-  if (!a) return 0;
-  const v = optionValues(a);
+/**
+ * The command's options, checked (UsageError naming the option).
+ * @param {Record<string, any>} v optionValues() of the command line
+ */
+function captureOptions(v) {
   if (v.port === undefined) throw new UsageError('option --port PATH is required');
   if (v.out === undefined) throw new UsageError('option --out FILE.json is required');
   if (v.azimuths !== undefined && v['azimuth-column'] !== undefined) throw new UsageError('give --azimuths or --azimuth-column, not both');
@@ -43,155 +43,209 @@ export async function runCapture(argv, load) {
   if (v.y !== undefined) parser.y = toColumn(v.y);
   if (columnMode) parser.azimuth = toColumn(/** @type {string} */ (v['azimuth-column']));
   if (v.delimiter !== undefined) parser.delimiter = toDelimiter(v.delimiter);
-
   const json = v.progress === 'json';
-  const tty = !json && !!process.stderr.isTTY;
-  const m = await load();
-  // Column mode: azimuths come from the data (the first one replaces the placeholder 0).
-  const session = new CaptureSession(m, { azimuthsDeg: columnMode ? [] : azimuths });
-  const out = /** @type {string} */ (v.out);
-
-  /** @param {string} event @param {object} [detail] */
-  const emit = (event, detail = {}) => {
-    if (json) process.stdout.write(`${JSON.stringify({ event, t: Date.now() / 1000, ...detail })}\n`);
+  return {
+    port: /** @type {string} */ (v.port), out: /** @type {string} */ (v.out), baudRate, columnMode, azimuthColumn: v['azimuth-column'],
+    azimuths, idleS, parser, json, tty: !json && !!process.stderr.isTTY, reconnect: !v['no-reconnect'],
+    calibrate: !!v.calibrate, calibrationOut: /** @type {string | undefined} */ (v['calibration-out']),
   };
+}
+
+/** @typedef {ReturnType<typeof captureOptions>} CaptureOptions */
+
+/**
+ * What the command says: JSON events on stdout (--progress json), else
+ * text on stderr, with a live line rewritten in place on a terminal.
+ * @param {CaptureOptions} o
+ */
+function progressOutput(o) {
   let live = false;
-  /** Text display on stderr: a live line on a terminal, plain lines otherwise. @param {string} line */
-  const say = (line) => {
-    if (json) return;
-    if (live) process.stderr.write('\r\x1b[K');
-    live = false;
-    process.stderr.write(`${line}\n`);
+  const endLive = () => {
+    if (live) process.stderr.write('\n'), (live = false);
   };
-  /** @param {any} c coverage */
-  const statusLine = (c) => `${String(c.azimuthDeg).padStart(6)}°  [${bar(c.coveredDeg)}] ${c.coveredDeg.toFixed(0).padStart(3)}° covered, gap ${c.largestGapDeg.toFixed(0).padStart(3)}°, ${c.turns} turn${c.turns === 1 ? '' : 's'}, ${c.samples} samples`;
-  const showLive = (/** @type {any} */ c) => {
-    if (!tty) return;
-    process.stderr.write(`\r\x1b[K${statusLine(c)}`);
-    live = true;
+  return {
+    /** @param {string} event @param {object} [detail] */
+    emit(event, detail = {}) {
+      if (o.json) process.stdout.write(`${JSON.stringify({ event, t: Date.now() / 1000, ...detail })}\n`);
+    },
+    /** A plain line (ends the live line first). @param {string} line */
+    say(line) {
+      if (o.json) return;
+      if (live) process.stderr.write('\r\x1b[K');
+      live = false;
+      process.stderr.write(`${line}\n`);
+    },
+    /** The live line of an azimuth's coverage (terminals only). @param {any} c */
+    showLive(c) {
+      if (!o.tty) return;
+      process.stderr.write(`\r\x1b[K${statusLine(c)}`);
+      live = true;
+    },
+    endLive,
   };
+}
 
-  let current = columnMode ? NaN : session.currentAzimuthDeg;
-  let promptedTurn = false;
-  const index = () => session.azimuthsDeg.indexOf(current);
-  const announce = (/** @type {string} */ how) => {
-    promptedTurn = false;
-    emit('azimuth', { azimuthDeg: current, index: index(), of: columnMode ? null : session.azimuthsDeg.length, how });
-    if (columnMode) say(`azimuth ${current}° (from the rig's ${v['azimuth-column']} column)`);
-    else say(`azimuth ${current}° (${index() + 1} of ${session.azimuthsDeg.length}): roll the carrier at least one full turn, then press Enter`);
-  };
+/** @typedef {ReturnType<typeof progressOutput>} ProgressOutput */
 
-  // Saving: atomically (a Ctrl-C during a write leaves the previous file).
-  let savedSamples = -1;
-  const save = (/** @type {string} */ why) => {
-    const text = JSON.stringify(session);
-    try {
-      writeFileSync(`${out}.tmp`, text);
-      renameSync(`${out}.tmp`, out);
-    } catch (e) {
-      throw new CliError(`${out}: cannot write: ${/** @type {Error} */ (e).message}`);
-    }
-    savedSamples = session.totalSamples;
-    emit('saved', { path: out, samples: session.totalSamples, azimuths: session.azimuthsDeg.length, why });
-  };
+/** @param {any} c coverage */
+const statusLine = (c) => `${String(c.azimuthDeg).padStart(6)}°  [${bar(c.coveredDeg)}] ${c.coveredDeg.toFixed(0).padStart(3)}° covered, gap ${c.largestGapDeg.toFixed(0).padStart(3)}°, ${c.turns} turn${c.turns === 1 ? '' : 's'}, ${c.samples} samples`;
 
+/**
+ * The state one capture run shares between its steps: the session, where
+ * it is saved, the azimuth being captured, and how it ends.
+ * @param {CaptureOptions} o @param {CaptureSession} session @param {ProgressOutput} io
+ */
+function captureRun(o, session, io) {
+  /** @type {(reason: string) => void} */
+  let finish = () => {};
+  const run = {
+    o, session, io,
+    current: o.columnMode ? NaN : session.currentAzimuthDeg,
+    promptedTurn: false,
+    lastData: 0,
+    savedSamples: -1,
+    ended: /** @type {Promise<string>} */ (new Promise((resolve) => { finish = resolve; })),
+    /** @param {string} reason */
+    finish: (reason) => finish(reason),
+    index: () => session.azimuthsDeg.indexOf(run.current),
+    /** Says which azimuth to capture now. @param {string} how */
+    announce(how) {
+      run.promptedTurn = false;
+      io.emit('azimuth', { azimuthDeg: run.current, index: run.index(), of: o.columnMode ? null : session.azimuthsDeg.length, how });
+      if (o.columnMode) io.say(`azimuth ${run.current}° (from the rig's ${o.azimuthColumn} column)`);
+      else io.say(`azimuth ${run.current}° (${run.index() + 1} of ${session.azimuthsDeg.length}): roll the carrier at least one full turn, then press Enter`);
+    },
+    /** Saves atomically (a Ctrl-C during a write leaves the previous file). @param {string} why */
+    save(why) {
+      const text = JSON.stringify(session);
+      try {
+        writeFileSync(`${o.out}.tmp`, text);
+        renameSync(`${o.out}.tmp`, o.out);
+      } catch (e) {
+        throw new CliError(`${o.out}: cannot write: ${/** @type {Error} */ (e).message}`);
+      }
+      run.savedSamples = session.totalSamples;
+      io.emit('saved', { path: o.out, samples: session.totalSamples, azimuths: session.azimuthsDeg.length, why });
+    },
+  };
+  return run;
+}
+
+/** @typedef {ReturnType<typeof captureRun>} CaptureRun */
+
+/** Coverage and turns of the session, reported; a complete turn prompts for the next azimuth. @param {CaptureRun} run */
+function followSession(run) {
+  const { o, session, io } = run;
   session.addEventListener('coverage', (e) => {
     const c = /** @type {any} */ (e).detail;
-    emit('coverage', {
+    io.emit('coverage', {
       azimuthDeg: c.azimuthDeg, samples: c.samples, coveredDeg: c.coveredDeg, largestGapDeg: c.largestGapDeg, turns: c.turns,
     });
-    if (c.azimuthDeg === current) showLive(c);
+    if (c.azimuthDeg === run.current) io.showLive(c);
   });
   session.addEventListener('turn', (e) => {
     const d = /** @type {any} */ (e).detail;
-    emit('turn', d);
-    if (!tty) say(`  ${d.azimuthDeg}°: ${d.turns} complete turn${d.turns === 1 ? '' : 's'}`);
-    if (!columnMode && d.azimuthDeg === current && !promptedTurn) {
-      promptedTurn = true;
-      const i = index();
+    io.emit('turn', d);
+    if (!o.tty) io.say(`  ${d.azimuthDeg}°: ${d.turns} complete turn${d.turns === 1 ? '' : 's'}`);
+    if (!o.columnMode && d.azimuthDeg === run.current && !run.promptedTurn) {
+      run.promptedTurn = true;
+      const i = run.index();
       const next = i + 1 < session.azimuthsDeg.length ? `Enter: next azimuth (${session.azimuthsDeg[i + 1]}°)` : 'Enter: finish';
-      emit('prompt', { azimuthDeg: current, message: next });
-      if (tty) say(`  turn complete at ${current}°; ${next}`);
+      io.emit('prompt', { azimuthDeg: run.current, message: next });
+      if (o.tty) io.say(`  turn complete at ${run.current}°; ${next}`);
     }
   });
+}
 
-  let link;
+/** Opens the port (CliError naming it when that fails). @param {CaptureRun} run */
+async function openLink(run) {
+  const { o, session } = run;
   try {
-    link = await captureSerialPort(/** @type {string} */ (v.port), { session, baudRate, parser, reconnect: !v['no-reconnect'] });
+    return await captureSerialPort(o.port, { session, baudRate: o.baudRate, parser: o.parser, reconnect: o.reconnect });
   } catch (e) {
     const err = /** @type {any} */ (e);
     session.close();
-    throw new CliError(`${v.port}: cannot open: ${err.message}${err.code && !String(err.message).includes(err.code) ? ` (${err.code})` : ''}`);
+    throw new CliError(`${o.port}: cannot open: ${err.message}${err.code && !String(err.message).includes(err.code) ? ` (${err.code})` : ''}`);
   }
-  emit('open', { port: v.port, baudRate, connection: 1 });
-  say(`magcal capture: ${v.port} open at ${baudRate} baud; Ctrl-C saves and ends`);
-  if (!columnMode) announce('start');
+}
 
-  let lastData = 0;
-  /** @type {(reason: string) => void} */
-  let finish = () => {};
-  const ended = new Promise((resolve) => { finish = resolve; });
-  /** Samples per azimuth after the last chunk: in column mode the rig moved on when another azimuth grows. */
+/**
+ * In column mode, the rig moved on when another azimuth's samples grow.
+ * @param {CaptureRun} run @param {Map<number, number>} counts samples per azimuth after the last chunk
+ */
+function followAzimuthColumn(run, counts) {
+  const { session, io } = run;
+  let moved = NaN;
+  for (const a of session.azimuthsDeg) {
+    const n = session.sets.get(a).count;
+    if (n > (counts.get(a) ?? 0) && a !== run.current) moved = a;
+    counts.set(a, n);
+  }
+  if (Number.isNaN(moved)) return;
+  io.endLive();
+  const first = Number.isNaN(run.current);
+  run.current = moved;
+  if (!first) run.save('azimuth');
+  run.announce('column');
+  session.flushCoverage();
+}
+
+/** The port's events, reported; a disconnect saves. @param {CaptureRun} run @param {any} link */
+function followLink(run, link) {
+  const { o, session, io } = run;
   const counts = new Map();
   link.addEventListener('data', () => {
-    lastData = Date.now();
-    if (!columnMode) return;
-    let moved = NaN;
-    for (const a of session.azimuthsDeg) {
-      const n = session.sets.get(a).count;
-      if (n > (counts.get(a) ?? 0) && a !== current) moved = a;
-      counts.set(a, n);
-    }
-    if (Number.isNaN(moved)) return;
-    if (live) process.stderr.write('\n'), (live = false);
-    const first = Number.isNaN(current);
-    current = moved;
-    if (!first) save('azimuth');
-    announce('column');
-    session.flushCoverage();
+    run.lastData = Date.now();
+    if (o.columnMode) followAzimuthColumn(run, counts);
   });
-  link.addEventListener('rejected', (e) => {
-    for (const r of /** @type {any} */ (e).detail.lines) {
-      emit('rejected', { line: r.line, code: r.code, message: r.message });
-      say(`magcal capture: ${v.port}: line ${r.line}: ${r.message} (${r.code})`);
+  link.addEventListener('rejected', (/** @type {any} */ e) => {
+    for (const r of e.detail.lines) {
+      io.emit('rejected', { line: r.line, code: r.code, message: r.message });
+      io.say(`magcal capture: ${o.port}: line ${r.line}: ${r.message} (${r.code})`);
     }
   });
-  link.addEventListener('error', (e) => {
-    const err = /** @type {any} */ (e).detail.error;
+  link.addEventListener('error', (/** @type {any} */ e) => {
+    const err = e.detail.error;
     if (err && err.disconnected) return; // reported as a disconnect
-    emit('error', { message: String(err?.message ?? err), code: err?.code ?? null });
+    io.emit('error', { message: String(err?.message ?? err), code: err?.code ?? null });
   });
-  link.addEventListener('disconnect', (e) => {
-    const d = /** @type {any} */ (e).detail;
-    emit('disconnect', { reason: d.result.reason, message: String(d.result.error?.message ?? ''), samples: session.totalSamples });
-    say(`magcal capture: ${v.port} lost (${d.result.error?.message ?? d.result.reason}); ${v['no-reconnect'] ? 'ending' : 'waiting for it to come back'} (${session.totalSamples} samples kept)`);
-    save('disconnect');
+  link.addEventListener('disconnect', (/** @type {any} */ e) => {
+    const d = e.detail;
+    io.emit('disconnect', { reason: d.result.reason, message: String(d.result.error?.message ?? ''), samples: session.totalSamples });
+    io.say(`magcal capture: ${o.port} lost (${d.result.error?.message ?? d.result.reason}); ${o.reconnect ? 'waiting for it to come back' : 'ending'} (${session.totalSamples} samples kept)`);
+    run.save('disconnect');
   });
-  link.addEventListener('open', (e) => {
-    const d = /** @type {any} */ (e).detail;
-    emit('open', { port: v.port, baudRate, connection: d.connection });
-    say(`magcal capture: ${v.port} open again (connection ${d.connection})`);
+  link.addEventListener('open', (/** @type {any} */ e) => {
+    const d = e.detail;
+    io.emit('open', { port: o.port, baudRate: o.baudRate, connection: d.connection });
+    io.say(`magcal capture: ${o.port} open again (connection ${d.connection})`);
   });
-  link.done.then(() => finish('port-closed'), () => finish('port-closed'));
+  link.done.then(() => run.finish('port-closed'), () => run.finish('port-closed'));
+}
 
-  // Enter and commands on stdin (a rig script may write them too).
-  const onLine = (/** @type {string} */ raw) => {
-    const cmd = raw.trim().toLowerCase();
-    if (cmd === 'q' || cmd === 'quit' || cmd === 'stop') return finish('stopped');
-    if (columnMode) return;
-    session.flushCoverage();
-    if (cmd === '' || cmd === 'n' || cmd === 'next') {
-      if (index() + 1 >= session.azimuthsDeg.length) return finish('complete');
-      current = session.nextAzimuth();
-    } else if (cmd === 'b' || cmd === 'back') {
-      current = session.previousAzimuth();
-    } else if (cmd === 'r' || cmd === 'redo') {
-      current = session.redo(current);
-    } else return say(`magcal capture: '${raw.trim()}': Enter = next azimuth, r = redo, b = back, q = finish`);
-    if (live) process.stderr.write('\n'), (live = false);
-    save('azimuth');
-    announce(cmd === '' ? 'enter' : cmd);
-  };
+/** One command line on stdin: Enter (next), r (redo), b (back), q (finish). @param {CaptureRun} run @param {string} raw */
+function onCommand(run, raw) {
+  const { o, session, io } = run;
+  const cmd = raw.trim().toLowerCase();
+  if (cmd === 'q' || cmd === 'quit' || cmd === 'stop') return run.finish('stopped');
+  if (o.columnMode) return;
+  session.flushCoverage();
+  if (cmd === '' || cmd === 'n' || cmd === 'next') {
+    if (run.index() + 1 >= session.azimuthsDeg.length) return run.finish('complete');
+    run.current = session.nextAzimuth();
+  } else if (cmd === 'b' || cmd === 'back') {
+    run.current = session.previousAzimuth();
+  } else if (cmd === 'r' || cmd === 'redo') {
+    run.current = session.redo(run.current);
+  } else return io.say(`magcal capture: '${raw.trim()}': Enter = next azimuth, r = redo, b = back, q = finish`);
+  io.endLive();
+  run.save('azimuth');
+  run.announce(cmd === '' ? 'enter' : cmd);
+}
+
+/** Enter and commands on stdin (a rig script may write them too); returns the function that stops reading. @param {CaptureRun} run */
+function readCommands(run) {
+  if (process.stdin.destroyed) return () => {};
   let pending = '';
   const onStdin = (/** @type {Buffer} */ chunk) => {
     pending += chunk.toString('utf8');
@@ -199,75 +253,106 @@ export async function runCapture(argv, load) {
     while ((nl = pending.indexOf('\n')) >= 0) {
       const line = pending.slice(0, nl);
       pending = pending.slice(nl + 1);
-      onLine(line);
+      onCommand(run, line);
     }
   };
-  const stdinOn = !process.stdin.destroyed;
-  if (stdinOn) {
-    process.stdin.on('data', onStdin);
-    process.stdin.on('error', () => {});
-  }
+  process.stdin.on('data', onStdin);
+  process.stdin.on('error', () => {});
+  return () => {
+    process.stdin.off('data', onStdin);
+    process.stdin.destroy();
+  };
+}
 
-  // A status line per 250 ms while samples come, for rig scripts.
+/** A status event per 250 ms while samples come (for rig scripts), and the --idle end; returns the timer. @param {CaptureRun} run @param {any} link */
+function statusTimer(run, link) {
+  const { o, session } = run;
   let shown = -1;
-  const timer = setInterval(() => {
+  return setInterval(() => {
     const n = session.totalSamples;
     if (n !== shown) {
       shown = n;
       // Coverage is throttled per batch: bring it up to date once the data
       // pauses, so a turn completed by the last samples is reported.
       session.flushCoverage();
-      emit('status', { azimuthDeg: Number.isNaN(current) ? null : current, samples: n, connected: link.capture !== null });
+      run.io.emit('status', { azimuthDeg: Number.isNaN(run.current) ? null : run.current, samples: n, connected: link.capture !== null });
     }
-    if (idleS > 0 && lastData > 0 && Date.now() - lastData > idleS * 1000) finish('idle');
+    if (o.idleS > 0 && run.lastData > 0 && Date.now() - run.lastData > o.idleS * 1000) run.finish('idle');
   }, 250);
+}
+
+/** --calibrate: the calibration and its report; 1 when it cannot be computed (the samples stay saved). @param {CaptureRun} run */
+function calibrateAtEnd(run) {
+  const { o, session, io } = run;
+  try {
+    const cal = session.calibrate();
+    run.save('calibrated');
+    const doc = calibrationToJSON(cal);
+    if (o.calibrationOut !== undefined) {
+      try {
+        writeFileSync(o.calibrationOut, doc);
+      } catch (e) {
+        throw new CliError(`${o.calibrationOut}: cannot write: ${/** @type {Error} */ (e).message}`);
+      }
+    }
+    io.emit('calibrated', { K: cal.K, b: cal.b, predictedRollRmsDeg: cal.report.predictedRollRmsDeg, quality: cal.report.quality.grade });
+    // The report as magcal calibrate prints it (cli/report_text.cpp): a title, then the core's text.
+    if (!o.json) process.stdout.write(`magcal calibration of ${o.out}\n${cal.report.text}`);
+    return 0;
+  } catch (e) {
+    if (e instanceof CliError) throw e;
+    const err = /** @type {any} */ (e);
+    io.emit('error', { message: err.message, code: err.code ?? null });
+    io.say(`magcal capture: cannot calibrate: ${err.message} (${err.code}); the samples are saved in ${o.out}`);
+    return 1;
+  }
+}
+
+/** The end: the session saved without empty azimuths, a summary, --calibrate. @param {CaptureRun} run @param {string} reason */
+function endCapture(run, reason) {
+  const { o, session, io } = run;
+  io.endLive();
+  // Azimuths without a sample (the column mode's placeholder, a list not finished) are not saved.
+  for (const a of [...session.azimuthsDeg]) if (session.samples(a).x.length === 0 && session.azimuthsDeg.length > 1) session.removeAzimuth(a);
+  run.save('end');
+  const summary = session.coverage().map((c) => ({ azimuthDeg: c.azimuthDeg, samples: c.samples, turns: c.turns, coveredDeg: c.coveredDeg }));
+  io.say(`magcal capture: ${reason}; ${session.totalSamples} samples in ${session.azimuthsDeg.length} azimuths saved to ${o.out}`);
+  for (const c of session.coverage()) io.say(statusLine(c));
+  const status = o.calibrate ? calibrateAtEnd(run) : 0;
+  io.emit('end', { reason, samples: session.totalSamples, saved: run.savedSamples === session.totalSamples, azimuths: summary });
+  return status;
+}
+
+/** @param {string[]} argv @param {() => Promise<any>} load */
+export async function runCapture(argv, load) {
+  const a = beginCommand('capture', argv);
+  if (!a) return 0;
+  const o = captureOptions(optionValues(a));
+  const m = await load();
+  // Column mode: azimuths come from the data (the first one replaces the placeholder 0).
+  const session = new CaptureSession(m, { azimuthsDeg: o.columnMode ? [] : o.azimuths });
+  const run = captureRun(o, session, progressOutput(o));
+  followSession(run);
+  const link = await openLink(run);
+  run.io.emit('open', { port: o.port, baudRate: o.baudRate, connection: 1 });
+  run.io.say(`magcal capture: ${o.port} open at ${o.baudRate} baud; Ctrl-C saves and ends`);
+  if (!o.columnMode) run.announce('start');
+  followLink(run, link);
+  const stopReading = readCommands(run);
+  const timer = statusTimer(run, link);
   let interrupts = 0;
   const onSigint = () => {
     if (++interrupts > 1) process.exit(130);
-    finish('interrupted');
+    run.finish('interrupted');
   };
   process.on('SIGINT', onSigint);
 
-  const reason = await ended;
+  const reason = await run.ended;
   clearInterval(timer);
   await link.stop();
   session.flushCoverage();
-  if (stdinOn) {
-    process.stdin.off('data', onStdin);
-    process.stdin.destroy();
-  }
-  if (live) process.stderr.write('\n'), (live = false);
-  // Azimuths without a sample (the column mode's placeholder, a list not finished) are not saved.
-  for (const a of [...session.azimuthsDeg]) if (session.samples(a).x.length === 0 && session.azimuthsDeg.length > 1) session.removeAzimuth(a);
-  save('end');
-  const summary = session.coverage().map((c) => ({ azimuthDeg: c.azimuthDeg, samples: c.samples, turns: c.turns, coveredDeg: c.coveredDeg }));
-  say(`magcal capture: ${reason}; ${session.totalSamples} samples in ${session.azimuthsDeg.length} azimuths saved to ${out}`);
-  for (const c of session.coverage()) say(statusLine(c));
-  let status = 0;
-  if (v.calibrate) {
-    try {
-      const cal = session.calibrate();
-      save('calibrated');
-      const doc = calibrationToJSON(cal);
-      if (v['calibration-out'] !== undefined) {
-        try {
-          writeFileSync(v['calibration-out'], doc);
-        } catch (e) {
-          throw new CliError(`${v['calibration-out']}: cannot write: ${/** @type {Error} */ (e).message}`);
-        }
-      }
-      emit('calibrated', { K: cal.K, b: cal.b, predictedRollRmsDeg: cal.report.predictedRollRmsDeg, quality: cal.report.quality.grade });
-      // The report as magcal calibrate prints it (cli/report_text.cpp): a title, then the core's text.
-      if (!json) process.stdout.write(`magcal calibration of ${out}\n${cal.report.text}`);
-    } catch (e) {
-      if (e instanceof CliError) throw e;
-      const err = /** @type {any} */ (e);
-      emit('error', { message: err.message, code: err.code ?? null });
-      say(`magcal capture: cannot calibrate: ${err.message} (${err.code}); the samples are saved in ${out}`);
-      status = 1;
-    }
-  }
-  emit('end', { reason, samples: session.totalSamples, saved: savedSamples === session.totalSamples, azimuths: summary });
+  stopReading();
+  const status = endCapture(run, reason);
   process.off('SIGINT', onSigint);
   session.close();
   return status;
