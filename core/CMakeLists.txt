@@ -30,8 +30,8 @@ else()
   target_link_libraries(magcal_core PUBLIC Threads::Threads)
 endif()
 # The moment sums are written in pairs of doubles (moments.cpp): f64x2 in
-# wasm. Only this file: auto-vectorised wasm elsewhere measured slower in
-# Node (parser 1.5x, calibration 1.25x). Needs wasm SIMD (every current
+# wasm. Only this file: auto-vectorised wasm elsewhere is slower in Node
+# (docs/performance.md, "Measurements behind the code"). Needs wasm SIMD (every current
 # browser engine and Node >= 16).
 if(EMSCRIPTEN)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/fit/moments.cpp PROPERTIES COMPILE_OPTIONS -msimd128)

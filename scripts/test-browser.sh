@@ -33,6 +33,6 @@ cd tests/browser
 CHROMIUM="$chromium" node --test capture.test.mjs
 # The app as installed from the packed package: live check, Send to device, offline.
 CHROMIUM="$chromium" node --test device.test.mjs
-# The page at the rig bench (issue 33): header-less devices, baud rate, device formats, caps.
+# The page at the rig bench: header-less devices, baud rate, device formats, caps.
 CHROMIUM="$chromium" node --test bench.test.mjs
 echo "test-browser: screenshots in tests/browser/out/"

@@ -138,21 +138,4 @@ inline val status_object(const magcal::Error& e) {
 
 inline val ok_object() { return status_object(magcal::Error{}); }
 
-inline val ellipse_object(const magcal::Ellipse& e) {
-  val o = val::object();
-  o.set("centre", vec2(e.centre));
-  o.set("Q", mat2(e.Q));
-  o.set("semiMajor", e.semi_major);
-  o.set("semiMinor", e.semi_minor);
-  o.set("angleDeg", e.angle_deg);
-  o.set("meanRadius", e.mean_radius());
-  return o;
-}
-
-// From {centre, semiMajor, semiMinor, angleDeg} (what fitEllipse returns).
-inline magcal::Ellipse read_ellipse(const val& o) {
-  return magcal::make_ellipse(read_vec2(o["centre"]), o["semiMajor"].as<double>(),
-                              o["semiMinor"].as<double>(), o["angleDeg"].as<double>());
-}
-
 }  // namespace magcal_wasm

@@ -16,10 +16,6 @@ using json = nlohmann::ordered_json;
 
 namespace magcal_capi {
 
-bool parse_bias(const std::string& name, magcal::BiasModel* out) noexcept {
-  return magcal::parse_bias_model(name.c_str(), out);
-}
-
 namespace {
 
 json vec(const magcal::Vec2& v) { return json::array({v(0), v(1)}); }

@@ -18,9 +18,6 @@ constexpr int kSchemaVersion = 2;
 constexpr std::size_t kMaxJsonBytes = 16u << 20;
 constexpr int kMaxJsonDepth = 64;
 
-// Option names as the JSON and the CLI spell them.
-bool parse_bias(const std::string& name, magcal::BiasModel* out) noexcept;
-
 // Full document with "options" and "report". May throw std::bad_alloc.
 std::string report_to_json(const magcal::CalibrationReport& r);
 // K, b and the azimuth offset only.

@@ -86,7 +86,7 @@ export function toPoints(p, name) {
  * @param {unknown} v @param {string} name
  * @returns {Float64Array}
  */
-export function toCounts(v, name) {
+function toCounts(v, name) {
   const c = toF64(v, name);
   for (let i = 0; i < c.length; i++)
     if (!Number.isInteger(c[i]) || c[i] < 0) invalid(`${name}[${i}] must be a non-negative integer, got ${c[i]}`);

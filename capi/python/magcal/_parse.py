@@ -14,7 +14,7 @@ from collections.abc import Mapping
 import numpy as np
 
 # 64 KiB keeps the block and its ~5,000 parsed samples in cache (the native
-# CLI reads the same size); 1 MiB blocks measured slower.
+# CLI reads the same size); larger blocks fall out of it (docs/performance.md).
 BLOCK = 1 << 16
 # A sample line holds at least "x,y" and its newline: 4 bytes per sample
 # bounds the count. Columns that large cost address space only (pages never

@@ -144,8 +144,8 @@ inline __attribute__((always_inline)) void apply_loop(const Kernel& k, const dou
 
 // One loop per output combination, so that each is a straight loop the
 // compiler vectorises (SSE2 / AVX2 natively, f64x2 in wasm); AVX2's four
-// lanes and one-instruction selects measured 3x SSE2's rate here
-// (simd_clones.hpp).
+// lanes and one-instruction selects are worth a clone here (simd_clones.hpp;
+// the figures: docs/performance.md, "Measurements behind the code").
 MAGCAL_SIMD_CLONES void apply_block(const Kernel& k, const double* in, std::size_t n, double* out_xy,
                                     double* out_roll) {
   if (out_xy && out_roll) apply_loop<true, true>(k, in, n, out_xy, out_roll);

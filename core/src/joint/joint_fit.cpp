@@ -350,10 +350,9 @@ bool gauss_newton(const std::vector<JointSet>& sets, const JointFrames& fr, Join
     JointParams tn;
     if (!stepped(cur, step, &tn)) return false;
     // Convergence is linear with a rate of about 1e-3 (the Sampson
-    // residuals are small, not zero; steps measured on 8 x 100,000 samples:
-    // 2e-4, 2e-7, 2e-10, 3e-13): after a step below 1e-9 what is left is
-    // about 1e-12 relative, so that step is taken without another pass over
-    // the data (3 passes instead of 5).
+    // residuals are small, not zero; the step sizes: docs/performance.md):
+    // after a step below 1e-9 what is left is about 1e-12 relative, so that
+    // step is taken without another pass over the data.
     if (step.norm() < 1e-9) {
       cur = tn;
       break;

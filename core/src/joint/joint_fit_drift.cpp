@@ -50,7 +50,7 @@ void drift_set_terms(const JointSet& set, std::size_t i, const JointFrames& fr, 
   const Eigen::Index b = base_of(i);
   const double zx = x(b), zy = x(b + 1), e = x(b + 2), vx = x(b + 3), vy = x(b + 4);
   // Accumulated in locals, written out once: through `out` the compiler
-  // keeps every term in memory (about 8x slower per sample).
+  // keeps every term in memory (docs/performance.md).
   double cost = 0, h[7][7] = {}, gl[7] = {};
   auto sample = [&](double w0x, double w0y, double tau) __attribute__((always_inline)) {
     double grad[7];

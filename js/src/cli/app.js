@@ -29,7 +29,7 @@ export const MIME = {
 };
 
 /** The package's root folder (js/ in the repository, node_modules/magcal installed). */
-export const packageRoot = fileURLToPath(new URL('../../', import.meta.url));
+const packageRoot = fileURLToPath(new URL('../../', import.meta.url));
 
 /**
  * A static server over `root` on `host`: GET and HEAD only, no listing,

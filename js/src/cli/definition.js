@@ -66,7 +66,7 @@ const globals = doc.global_options ?? [];
 /** The commands of this CLI, in the definition's order. */
 export const commands = doc.commands.filter(forThisCli).map((/** @type {any} */ c) => commandOf(c, globals));
 /** @param {string} name */
-export const findCommand = (name) => commands.find((c) => c.name === name) ?? null;
+const findCommand = (name) => commands.find((c) => c.name === name) ?? null;
 
 /**
  * The start every command shares: parses `argv` against the command's
