@@ -122,6 +122,18 @@ if(TARGET magcal_cli AND MAGCAL_BATCH_PYTHON)
   endforeach()
 endif()
 
+# Every option of cli/commands.json is exercised by some test
+# (tests/cli/option_coverage.py), and the options nothing else reached are
+# checked by their effect (tests/cli/test_options.py).
+if(MAGCAL_BATCH_PYTHON)
+  add_test(NAME cli.option_coverage COMMAND ${MAGCAL_BATCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/option_coverage.py ${PROJECT_SOURCE_DIR})
+endif()
+if(TARGET magcal_cli AND MAGCAL_BATCH_PYTHON)
+  add_test(NAME cli.options COMMAND ${MAGCAL_BATCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_options.py $<TARGET_FILE:magcal_cli>
+           ${CMAKE_CURRENT_BINARY_DIR}/options)
+  set_tests_properties(cli.options PROPERTIES TIMEOUT 300)
+endif()
+
 # The core's stage folders include each other without a cycle, and the
 # public headers include no private one (docs/architecture.md, "Layers").
 if(MAGCAL_BATCH_PYTHON)

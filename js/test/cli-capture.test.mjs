@@ -130,6 +130,39 @@ test('magcal capture: Enter moves to the next azimuth, Ctrl-C (SIGINT) saves eve
   assert.match(c.stderr, /magcal calibrate: .*session\.json: no complete turn yet at azimuth 90° \(180 samples, \d+° covered\).*\(INSUFFICIENT_COVERAGE\)/);
 });
 
+test('magcal capture --x --y --delimiter picks named columns; --no-reconnect ends at the disconnect', { skip, timeout: 120_000 }, async () => {
+  const dir = mkdtempSync(join(tmpdir(), 'magcal-cli-cols-'));
+  const pty = await startPtyPair(join(dir, 'dev'), join(dir, 'port'));
+  const out = join(dir, 'session.json');
+  const cli = startCli(['capture', '--port', pty.port, '--azimuth-column', 'az', '--x', 'mag_x', '--y', 'mag_y',
+    '--delimiter', ';', '--no-reconnect', '--out', out, '--progress', 'json']);
+  let r;
+  try {
+    await cli.waitEvent((e) => e.event === 'open');
+    // y before x and a column between them: only the names place them.
+    const lines = ['az;mag_y;temp;mag_x'];
+    for (const s of sim.sets.slice(0, 2)) for (let i = 0; i < s.x.length; i++) lines.push(`${s.azimuthDeg};${s.y[i]};21.5;${s.x[i]}`);
+    await writePaced(pty.device, enc(lines.join('\n') + '\n'));
+    await cli.waitEvent((e) => e.event === 'status' && e.samples === 2 * 360);
+    await pty.stop();
+    r = await cli.exit;
+  } finally {
+    if (cli.child.exitCode === null && !r) cli.child.kill('SIGKILL');
+    await pty.stop();
+  }
+  assert.equal(r.code, 0, r.stderr);
+  assert.ok(cli.events.some((e) => e.event === 'disconnect'), 'the disconnect is reported');
+  assert.ok(!cli.events.some((e) => e.event === 'open' && e.connection === 2), 'no reconnection');
+  const end = cli.events.at(-1);
+  assert.deepEqual([end.event, end.reason, end.samples], ['end', 'port-closed', 2 * 360]);
+  const session = CaptureSession.fromJSON(m, readFileSync(out, 'utf8'));
+  for (const s of sim.sets.slice(0, 2)) {
+    assert.deepEqual(Array.from(session.samples(s.azimuthDeg).x), Array.from(s.x));
+    assert.deepEqual(Array.from(session.samples(s.azimuthDeg).y), Array.from(s.y));
+  }
+  session.close();
+});
+
 test('magcal capture: usage errors', () => {
   for (const [args, msg] of [
     [['capture', '--out', 'x.json'], /--port PATH is required/],
