@@ -206,7 +206,7 @@ add_test(NAME capi.abi_old_header
 # are consumer; the rest unit.
 get_property(magcal_capi_tests DIRECTORY PROPERTY TESTS)
 foreach(t IN LISTS magcal_capi_tests)
-  if(t MATCHES "^capi\\.(consumer|pkgconfig|subproject_defaults|python_package|python_example|python_example_csv|example_c|example_cpp|example_c_track|abi_old_header)$")
+  if(t MATCHES "^capi\\.(consumer|pkgconfig|subproject_defaults|python_package|python_install_from_source|python_example|python_example_csv|example_c|example_cpp|example_c_track|abi_old_header)$")
     set_property(TEST ${t} APPEND PROPERTY LABELS consumer)
   else()
     set_property(TEST ${t} APPEND PROPERTY LABELS unit)
