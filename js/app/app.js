@@ -27,6 +27,7 @@ import { doConnect, disconnect, toggleSimulate, takePort, givePort, useLiveCheck
 import { actions, wireShortcuts } from './shortcuts.js';
 import { wireFigures } from './figure-controls.js';
 import { registerOffline } from './offline.js';
+import { wireCertificate } from './certificate.js';
 
 // 1. The wasm core. The simulator's module (a fifth of the bytes) is loaded
 // when Simulate is first pressed, not at start.
@@ -156,6 +157,7 @@ $('pass-deg').addEventListener('change', (e) => {
 $('download-json').addEventListener('click', actions.json);
 $('download-header').addEventListener('click', actions.header);
 $('send-open').addEventListener('click', () => !blocked() && sender.open());
+wireCertificate(live);
 wireShortcuts();
 saveOnPagehide();
 

@@ -74,12 +74,12 @@ function renderCalibration(session) {
     const ex = exportsOf(session.calibration);
     $('export-json').textContent = ex.json;
     $('export-header').textContent = ex.header;
-    for (const id of ['download-json', 'download-header', 'send-open', 'live-start']) $(id).disabled = false;
+    for (const id of ['download-json', 'download-header', 'send-open', 'live-start', 'print-certificate']) $(id).disabled = false;
   } else if (!session.calibration && $('report').dataset.revision !== 'none') {
     renderReport($('report'), null, false);
     $('report').dataset.revision = 'none';
     $('export-json').textContent = $('export-header').textContent = '';
-    for (const id of ['download-json', 'download-header', 'send-open', 'live-start']) $(id).disabled = true;
+    for (const id of ['download-json', 'download-header', 'send-open', 'live-start', 'print-certificate']) $(id).disabled = true;
   }
 }
 

@@ -7,17 +7,21 @@ const fmt = (v, d = 4) => (Number.isFinite(v) ? v.toFixed(d) : '—');
 const fmtU = (v) => (Number.isFinite(v) ? (Math.abs(v) >= 1000 ? v.toFixed(1) : Number(v.toPrecision(4)).toString()) : '—');
 const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 
-/**
- * The grade's bands (the core's limits().gradeBandDeg) and the pass/fail
- * line against the user's limit on the predicted roll error.
- */
+/** The grade's bands (the core's limits().gradeBandDeg) as one line. */
+export const bandsText = (bands = []) => (bands.length ? `A ≤ ${bands[0]}°, B ≤ ${bands[1]}°, C ≤ ${bands[2]}°, D ≤ ${bands[3]}°, E above (predicted roll error on new turns)` : '');
+
+/** Pass (true), fail (false) or no verdict (null): the predicted roll error against the user's limit, both in degrees. */
+export function passes(r, limitDeg) {
+  const err = r?.predictedRollRmsDeg;
+  return Number.isFinite(limitDeg) && Number.isFinite(err) ? err <= limitDeg : null;
+}
+
+/** The grade's bands and the pass/fail line against the user's limit on the predicted roll error. */
 function verdict(r, opts) {
-  const bands = opts.bands ?? [];
-  const text = bands.length ? `A ≤ ${bands[0]}°, B ≤ ${bands[1]}°, C ≤ ${bands[2]}°, D ≤ ${bands[3]}°, E above (predicted roll error on new turns)` : '';
   const limit = opts.passDeg;
   const err = r.predictedRollRmsDeg;
-  const pass = Number.isFinite(limit) && Number.isFinite(err) ? err <= limit : null;
-  return `<p class="bands muted" id="grade-bands">${esc(text)}</p>` +
+  const pass = passes(r, limit);
+  return `<p class="bands muted" id="grade-bands">${esc(bandsText(opts.bands))}</p>` +
     (pass === null ? '' : `<p id="pass-fail" class="verdict ${pass ? 'pass' : 'fail'}" data-pass="${pass}">${pass ? 'PASS' : 'FAIL'}: predicted roll error ${fmt(err, 3)}° ${pass ? '≤' : '>'} the limit of ${limit}°</p>`);
 }
 

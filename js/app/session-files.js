@@ -23,17 +23,16 @@ export async function exportSession() {
 }
 
 /**
- * The samples as CSV (azimuth_deg,x,y,t, every sample, numbers written so
- * they read back to the same double): what the native CLI reads too. The
- * magcal.session document is one JSON line longer than the parsers' line
- * limit (4096 bytes, a core rule kept), which only the Node CLI reads.
- * Built an azimuth slice at a time so a large session does not block the page.
+ * The samples as CSV lines (azimuth_deg,x,y,t, every sample, numbers
+ * written so they read back to the same double): what the native CLI reads
+ * too, and what the certificate's SHA-256 is taken over. The magcal.session
+ * document is one JSON line longer than the parsers' line limit (4096
+ * bytes, a core rule kept), which only the Node CLI reads. Built an azimuth
+ * slice at a time so a large session does not block the page.
+ * @returns {Promise<string[]>} the header line, then slices of rows
  */
-export async function exportSamplesCsv() {
-  const session = state.session;
-  const stamp = new Date().toISOString().replace(/[:]/g, '-').replace(/\..*/, '');
-  const parts = [`# magcal page export ${new Date().toISOString()}: ${session.totalSamples} samples at ${session.azimuthsDeg.length} azimuths` +
-    `${session.options.turnSelection === 'one' ? '; the page calibrates from one turn per azimuth, this file holds all of them' : ''}\nazimuth_deg,x,y,t\n`];
+export async function samplesCsv(session) {
+  const parts = ['azimuth_deg,x,y,t\n'];
   const SLICE = 20000;
   for (const a of session.azimuthsDeg) {
     const s = session.set(a);
@@ -46,7 +45,16 @@ export async function exportSamplesCsv() {
       await yieldToPage();
     }
   }
-  download(`magcal-samples-${stamp}.csv`, new Blob(parts, { type: 'text/csv' }), 'text/csv');
+  return parts;
+}
+
+/** Export samples (CSV): the lines of samplesCsv under a comment naming the export. */
+export async function exportSamplesCsv() {
+  const session = state.session;
+  const stamp = new Date().toISOString().replace(/[:]/g, '-').replace(/\..*/, '');
+  const comment = `# magcal page export ${new Date().toISOString()}: ${session.totalSamples} samples at ${session.azimuthsDeg.length} azimuths` +
+    `${session.options.turnSelection === 'one' ? '; the page calibrates from one turn per azimuth, this file holds all of them' : ''}\n`;
+  download(`magcal-samples-${stamp}.csv`, new Blob([comment, ...(await samplesCsv(session))], { type: 'text/csv' }), 'text/csv');
   toast(`Samples exported: ${plural(session.totalSamples, 'sample')} as CSV (azimuth_deg,x,y,t), read by magcal calibrate (native and Node).`);
 }
 
