@@ -17,7 +17,7 @@ export function prepare(canvas) {
   const ctx = canvas.getContext('2d');
   ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
   ctx.lineWidth = 1;
-  return { ctx, w: cssW, h: cssH };
+  return { ctx, w: cssW, h: cssH, canvas };
 }
 
 /** 1-2-5 ticks covering [lo, hi]. */
@@ -54,7 +54,7 @@ export function zoomFigure(canvas, factor, px, py) {
   const z = zooms.get(canvas.id) ?? { k: 1, cx: (f.x0 + f.x1) / 2, cy: (f.y0 + f.y1) / 2 };
   const k = Math.min(500, Math.max(1, z.k * factor));
   if (k === 1) return zooms.delete(canvas.id);
-  const x = px === undefined ? (f.x0 + f.x1) / 2 : f.x0 + (px - MARGIN.l) / f.s;
+  const x = px === undefined ? (f.x0 + f.x1) / 2 : f.x0 + (px - f.l) / f.s;
   const y = py === undefined ? (f.y0 + f.y1) / 2 : f.y0 + (MARGIN.t + f.ph - py) / f.s;
   const cx = (f.x0 + f.x1) / 2, cy = (f.y0 + f.y1) / 2;
   zooms.set(canvas.id, { k, cx: x + ((cx - x) * z.k) / k, cy: y + ((cy - y) * z.k) / k });
@@ -64,8 +64,8 @@ export const zoomOf = (canvas) => zooms.get(canvas.id)?.k ?? 1;
 /** The canvas's zoom for frame(), or undefined at the automatic frame. */
 export const zoomState = (canvas) => zooms.get(canvas.id);
 
-/** Equal-scale frame around several boxes [x0, x1, y0, y1], padded 6 %; zoomed when asked. */
-export function frame(w, h, boxes, minSpan = 0, zoom = null) {
+/** Equal-scale frame around several boxes [x0, x1, y0, y1], padded 6 %; zoomed when asked; `left`: the left margin. */
+function frameWith(w, h, boxes, minSpan, zoom, left) {
   let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
   for (const b of boxes) {
     if (!b.every(Number.isFinite)) continue;
@@ -73,11 +73,36 @@ export function frame(w, h, boxes, minSpan = 0, zoom = null) {
   }
   if (!Number.isFinite(x0)) return null;
   const span = Math.max(x1 - x0, y1 - y0, minSpan, 1e-9) * 1.12;
-  const pw = w - MARGIN.l - MARGIN.r, ph = h - MARGIN.t - MARGIN.b;
+  const pw = w - left - MARGIN.r, ph = h - MARGIN.t - MARGIN.b;
   const s = (Math.min(pw, ph) / span) * (zoom?.k ?? 1);
   const cx = zoom ? zoom.cx : (x0 + x1) / 2, cy = zoom ? zoom.cy : (y0 + y1) / 2;
   const X0 = cx - pw / s / 2, Y0 = cy - ph / s / 2;
-  return { X: (x) => MARGIN.l + (x - X0) * s, Y: (y) => MARGIN.t + ph - (y - Y0) * s, s, x0: X0, x1: X0 + pw / s, y0: Y0, y1: Y0 + ph / s, pw, ph };
+  return { X: (x) => left + (x - X0) * s, Y: (y) => MARGIN.t + ph - (y - Y0) * s, s, x0: X0, x1: X0 + pw / s, y0: Y0, y1: Y0 + ph / s, pw, ph, l: left };
+}
+
+const TICK_FONT = `12px ${FONT}`, TITLE_FONT = `13px ${FONT}`;
+/** Gaps (CSS px): tick mark, tick label to the frame, the y title to the tick labels and to the canvas edge. */
+const GAP = { tick: 6, title: 6, edge: 4 };
+const tickTargets = (f) => ({ x: Math.max(3, Math.round(f.pw / 70)), y: Math.max(3, Math.round(f.ph / 55)) });
+
+/** The widest y tick label of a frame, in CSS px. */
+function widestYTick(ctx, f) {
+  const ty = ticks(f.y0, f.y1, tickTargets(f).y);
+  ctx.font = TICK_FONT;
+  return Math.max(0, ...ty.values.map((v) => ctx.measureText(fmtTick(v, ty.step)).width));
+}
+
+/**
+ * The equal-scale frame with a left margin wide enough for the y tick
+ * labels and the y title beside them (wide labels such as "−40000" ran
+ * into the title at the fixed margin). Measured once at the default margin,
+ * then framed again when the labels need more.
+ */
+export function frame(g, boxes, minSpan = 0, zoom = null) {
+  const f = frameWith(g.w, g.h, boxes, minSpan, zoom, MARGIN.l);
+  if (!f) return null;
+  const need = Math.ceil(GAP.edge + 13 + GAP.title + widestYTick(g.ctx, f) + GAP.tick);
+  return need <= MARGIN.l ? f : frameWith(g.w, g.h, boxes, minSpan, zoom, need);
 }
 
 export function clear(g, title, zoom = 1) {
@@ -100,59 +125,100 @@ export function clear(g, title, zoom = 1) {
   }
 }
 
-/** Grid, ticks with labels and the axis titles (with the unit). */
-export function axes(g, f, xl, yl) {
-  const { ctx, w, h } = g;
-  const tx = ticks(f.x0, f.x1, Math.max(3, Math.round(f.pw / 70)));
-  const ty = ticks(f.y0, f.y1, Math.max(3, Math.round(f.ph / 55)));
+/** The grid lines at the ticks and the zero lines, inside the frame. */
+function grid(ctx, f, tx, ty) {
+  const { l } = f, t = MARGIN.t;
   ctx.save();
   ctx.beginPath();
-  ctx.rect(MARGIN.l, MARGIN.t, f.pw, f.ph);
+  ctx.rect(l, t, f.pw, f.ph);
   ctx.clip();
   ctx.strokeStyle = '#eceef1';
   ctx.beginPath();
-  for (const v of tx.values) ctx.moveTo(Math.round(f.X(v)) + 0.5, MARGIN.t), ctx.lineTo(Math.round(f.X(v)) + 0.5, MARGIN.t + f.ph);
-  for (const v of ty.values) ctx.moveTo(MARGIN.l, Math.round(f.Y(v)) + 0.5), ctx.lineTo(MARGIN.l + f.pw, Math.round(f.Y(v)) + 0.5);
+  for (const v of tx.values) ctx.moveTo(Math.round(f.X(v)) + 0.5, t), ctx.lineTo(Math.round(f.X(v)) + 0.5, t + f.ph);
+  for (const v of ty.values) ctx.moveTo(l, Math.round(f.Y(v)) + 0.5), ctx.lineTo(l + f.pw, Math.round(f.Y(v)) + 0.5);
   ctx.stroke();
   ctx.strokeStyle = '#b9bfc6';
   ctx.beginPath();
-  if (f.x0 <= 0 && f.x1 >= 0) ctx.moveTo(Math.round(f.X(0)) + 0.5, MARGIN.t), ctx.lineTo(Math.round(f.X(0)) + 0.5, MARGIN.t + f.ph);
-  if (f.y0 <= 0 && f.y1 >= 0) ctx.moveTo(MARGIN.l, Math.round(f.Y(0)) + 0.5), ctx.lineTo(MARGIN.l + f.pw, Math.round(f.Y(0)) + 0.5);
+  if (f.x0 <= 0 && f.x1 >= 0) ctx.moveTo(Math.round(f.X(0)) + 0.5, t), ctx.lineTo(Math.round(f.X(0)) + 0.5, t + f.ph);
+  if (f.y0 <= 0 && f.y1 >= 0) ctx.moveTo(l, Math.round(f.Y(0)) + 0.5), ctx.lineTo(l + f.pw, Math.round(f.Y(0)) + 0.5);
   ctx.stroke();
   ctx.restore();
-  ctx.strokeStyle = '#8d959e';
-  ctx.strokeRect(MARGIN.l + 0.5, MARGIN.t + 0.5, f.pw, f.ph);
+}
+
+/** A text's box {x, y, w, h} (CSS px) drawn at (x, y) with the context's alignment and baseline. */
+function textBox(ctx, text, x, y) {
+  const m = ctx.measureText(text);
+  return { x: x - m.actualBoundingBoxLeft, y: y - m.actualBoundingBoxAscent, w: m.actualBoundingBoxLeft + m.actualBoundingBoxRight, h: m.actualBoundingBoxAscent + m.actualBoundingBoxDescent };
+}
+
+/** Tick marks and labels on both axes; returns the labels' boxes. */
+function tickLabels(ctx, f, tx, ty) {
+  const bottom = MARGIN.t + f.ph;
+  const boxes = { x: [], y: [] };
   ctx.fillStyle = '#3c434a';
-  ctx.font = `12px ${FONT}`;
+  ctx.font = TICK_FONT;
   ctx.textAlign = 'center';
   ctx.textBaseline = 'top';
   ctx.beginPath();
   for (const v of tx.values) {
-    const x = f.X(v);
-    ctx.moveTo(x, MARGIN.t + f.ph), ctx.lineTo(x, MARGIN.t + f.ph + 4);
-    ctx.fillText(fmtTick(v, tx.step), x, MARGIN.t + f.ph + 6);
+    const x = f.X(v), label = fmtTick(v, tx.step);
+    ctx.moveTo(x, bottom), ctx.lineTo(x, bottom + 4);
+    ctx.fillText(label, x, bottom + GAP.tick);
+    boxes.x.push({ text: label, ...textBox(ctx, label, x, bottom + GAP.tick) });
   }
   ctx.textAlign = 'right';
   ctx.textBaseline = 'middle';
   for (const v of ty.values) {
-    const y = f.Y(v);
-    ctx.moveTo(MARGIN.l - 4, y), ctx.lineTo(MARGIN.l, y);
-    ctx.fillText(fmtTick(v, ty.step), MARGIN.l - 6, y);
+    const y = f.Y(v), label = fmtTick(v, ty.step);
+    ctx.moveTo(f.l - 4, y), ctx.lineTo(f.l, y);
+    ctx.fillText(label, f.l - GAP.tick, y);
+    boxes.y.push({ text: label, ...textBox(ctx, label, f.l - GAP.tick, y) });
   }
   ctx.stroke();
-  ctx.font = `13px ${FONT}`;
+  return boxes;
+}
+
+/** The axis titles: x centred under the tick labels, y turned a quarter left of the widest y tick label; returns their boxes. */
+function titles(ctx, f, h, xl, yl, yTicks) {
+  ctx.font = TITLE_FONT;
   ctx.textAlign = 'center';
   ctx.textBaseline = 'bottom';
-  ctx.fillText(xl, MARGIN.l + f.pw / 2, h - 4);
-  ctx.save();
-  ctx.translate(13, MARGIN.t + f.ph / 2);
-  ctx.rotate(-Math.PI / 2);
+  const xc = f.l + f.pw / 2;
+  ctx.fillText(xl, xc, h - 4);
+  const x = textBox(ctx, xl, xc, h - 4);
+  const left = Math.min(f.l - GAP.tick, ...yTicks.map((b) => b.x));
   ctx.textBaseline = 'middle';
+  const m = ctx.measureText(yl);
+  const thick = m.actualBoundingBoxAscent + m.actualBoundingBoxDescent;
+  const cx = Math.max(GAP.edge + thick / 2, left - GAP.title - thick / 2), cy = MARGIN.t + f.ph / 2;
+  ctx.save();
+  ctx.translate(cx, cy);
+  ctx.rotate(-Math.PI / 2);
   ctx.fillText(yl, 0, 0);
   ctx.restore();
+  // Turned a quarter left: the text's width runs up the page, its ascent to the left.
+  const y = { x: cx - m.actualBoundingBoxAscent, y: cy - m.actualBoundingBoxRight, w: thick, h: m.actualBoundingBoxLeft + m.actualBoundingBoxRight };
+  return { x: { text: xl, ...x }, y: { text: yl, ...y } };
+}
+
+/**
+ * Grid, ticks with labels and the axis titles (with the unit). The boxes of
+ * every label are kept as the canvas's `__layout` ({ticks: {x, y}, titles:
+ * {x, y}}, CSS px), which the browser tests compare for overlaps.
+ */
+export function axes(g, f, xl, yl) {
+  const { ctx, h } = g;
+  const n = tickTargets(f);
+  const tx = ticks(f.x0, f.x1, n.x), ty = ticks(f.y0, f.y1, n.y);
+  grid(ctx, f, tx, ty);
+  ctx.strokeStyle = '#8d959e';
+  ctx.strokeRect(f.l + 0.5, MARGIN.t + 0.5, f.pw, f.ph);
+  const tickBoxes = tickLabels(ctx, f, tx, ty);
+  const titleBoxes = titles(ctx, f, h, xl, yl, tickBoxes.y);
   ctx.textAlign = 'left';
   ctx.textBaseline = 'alphabetic';
-  void w;
+  g.left = f.l;
+  if (g.canvas) g.canvas.__layout = { ticks: tickBoxes, titles: titleBoxes, frame: { x: f.l, y: MARGIN.t, w: f.pw, h: f.ph } };
 }
 
 /** The figure's text alternative: what it shows and its axis ranges, with the unit. */
@@ -166,7 +232,7 @@ export function describe(canvas, text, f, unit) {
 export function clipPlot(g, f) {
   g.ctx.save();
   g.ctx.beginPath();
-  g.ctx.rect(MARGIN.l, MARGIN.t, f.pw, f.ph);
+  g.ctx.rect(f.l, MARGIN.t, f.pw, f.ph);
   g.ctx.clip();
 }
 
@@ -218,13 +284,14 @@ export function note(g, text) {
 
 export function corner(g, text, col = '#1d2125', line = 0) {
   const { ctx } = g;
+  const left = g.left ?? MARGIN.l;
   ctx.font = `12px ${FONT}`;
   const wd = ctx.measureText(text).width;
   const y = MARGIN.t + 6 + 16 * line;
   ctx.fillStyle = 'rgb(255 255 255 / 85%)';
-  ctx.fillRect(MARGIN.l + 4, y - 1, wd + 8, 16);
+  ctx.fillRect(left + 4, y - 1, wd + 8, 16);
   ctx.fillStyle = col;
   ctx.textBaseline = 'top';
-  ctx.fillText(text, MARGIN.l + 8, y + 1);
+  ctx.fillText(text, left + 8, y + 1);
   ctx.textBaseline = 'alphabetic';
 }

@@ -146,7 +146,8 @@ export function createLiveCheck(env) {
     const want = expected.value;
     el.dataset.radius = String(meanR);
     el.dataset.expectedRadius = String(want);
-    $('live-radius').textContent = `${fmt(meanR, 3)} (expected ${fmt(want, 3)}, ${expected.basis}; ${fmt((100 * (meanR - want)) / want, 2)} %)`;
+    const u = env.unit?.() ?? 'counts';
+    $('live-radius').textContent = `${fmt(meanR, 3)} ${u} (expected ${fmt(want, 3)} ${u}, ${expected.basis}; ${fmt((100 * (meanR - want)) / want, 2)} %)`;
     $('live-heading-roll').textContent = Number.isFinite(head) ? `${fmt(head, 2)}° at heading ${opts.heading}°` : opts.heading === null ? 'give the heading' : 'no azimuth offset in this calibration';
     const ref = rings.ref.last(1)[0];
     const offset = card ? card.overall.meanDeg : 0;
@@ -169,9 +170,9 @@ export function createLiveCheck(env) {
     box.dataset.samples = String(card.samples);
     box.innerHTML = `<p>Against the reference: ${card.samples} samples, mean offset ${fmt(o.meanDeg, 3)}°, RMS ${fmt(o.rmsDeg, 3)}°, max ${fmt(o.maxDeg, 3)}° (offset removed), as <code>magcal verify</code> computes it.</p>
       <div class="table-scroll" tabindex="0" role="region" aria-label="Deviation card"><table class="azimuth-report"><caption>Deviation card: error by calibrated roll</caption>
-      <thead><tr><th scope="col">Roll from</th><th scope="col">to</th><th scope="col">Samples</th><th scope="col">Mean</th><th scope="col">RMS</th><th scope="col">Max</th></tr></thead>
-      <tbody>${card.card.map((c) => `<tr><td>${fmt(c.fromDeg, 0)}°</td><td>${fmt(c.toDeg, 0)}°</td><td>${c.count}</td><td>${c.count ? fmt(c.meanDeg, 3) : '—'}</td><td>${c.count ? fmt(c.rmsDeg, 3) : '—'}</td><td>${c.count ? fmt(c.maxDeg, 3) : '—'}</td></tr>`).join('')}</tbody></table></div>
-      ${card.coefficients ? `<p class="muted">A + B sin r + C cos r + D sin 2r + E cos 2r: ${['A', 'B', 'C', 'D', 'E'].map((k) => `${k} ${fmt(card.coefficients[k], 3)}`).join(', ')} °</p>` : ''}`;
+      <thead><tr><th scope="col">Roll from (°)</th><th scope="col">to (°)</th><th scope="col">Samples</th><th scope="col">Mean (°)</th><th scope="col">RMS (°)</th><th scope="col">Max (°)</th></tr></thead>
+      <tbody>${card.card.map((c) => `<tr><td>${fmt(c.fromDeg, 0)}</td><td>${fmt(c.toDeg, 0)}</td><td>${c.count}</td><td>${c.count ? fmt(c.meanDeg, 3) : '—'}</td><td>${c.count ? fmt(c.rmsDeg, 3) : '—'}</td><td>${c.count ? fmt(c.maxDeg, 3) : '—'}</td></tr>`).join('')}</tbody></table></div>
+      ${card.coefficients ? `<p class="muted">A + B sin r + C cos r + D sin 2r + E cos 2r: ${['A', 'B', 'C', 'D', 'E'].map((k) => `${k} ${fmt(card.coefficients[k], 3)}°`).join(', ')}</p>` : ''}`;
   }
 
   /**

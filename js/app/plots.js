@@ -126,7 +126,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
     // Figure 3: raw samples, one ellipse per azimuth.
     const g = prepare(canvases.raw);
     clear(g, 'Raw samples and fitted ellipses', zoomOf(canvases.raw));
-    const f = frame(g.w, g.h, sets.map((s) => s.box), 0, zoomState(canvases.raw));
+    const f = frame(g, sets.map((s) => s.box), 0, zoomState(canvases.raw));
     canvases.raw.__frame = f;
     describe(canvases.raw, `Fig. 3: raw samples of ${plural(sets.length, 'azimuth')} with their fitted ellipses`, f, unit);
     if (!f) note(g, 'Waiting for samples…');
@@ -145,7 +145,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
     const g = prepare(canvases.centres);
     clear(g, 'Fitted centres cᵢ and optimal centre c*', zoomOf(canvases.centres));
     const radius = withCentre.length ? withCentre.reduce((a, s) => a + (s.fit ? (s.fit.semiMajor + s.fit.semiMinor) / 2 : 0), 0) / withCentre.length : 0;
-    const f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => [s.centre[0], s.centre[0], s.centre[1], s.centre[1]]).concat([[opt[0], opt[0], opt[1], opt[1]]]), Math.max(radius * 0.02, 1e-6), zoomState(canvases.centres)) : null;
+    const f = withCentre.length ? frame(g, withCentre.map((s) => [s.centre[0], s.centre[0], s.centre[1], s.centre[1]]).concat([[opt[0], opt[0], opt[1], opt[1]]]), Math.max(radius * 0.02, 1e-6), zoomState(canvases.centres)) : null;
     canvases.centres.__frame = f;
     describe(canvases.centres, `Fig. 4: ${plural(withCentre.length, 'fitted centre')} and the optimal centre c*${opt ? ` at (${opt[0].toPrecision(6)}, ${opt[1].toPrecision(6)}) ${unit}` : ''}`, f, unit);
     if (!f) note(g, 'Centres appear as the fits converge');
@@ -205,7 +205,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
     // Figure 5: every set translated by d_i = c_i - c*.
     const g = prepare(canvases.translated);
     clear(g, 'Translated data (samples − dᵢ)', zoomOf(canvases.translated));
-    const f = withCentre.length ? frame(g.w, g.h, withCentre.map((s) => shifted(s.box, s.centre[0] - opt[0], s.centre[1] - opt[1])), 0, zoomState(canvases.translated)) : null;
+    const f = withCentre.length ? frame(g, withCentre.map((s) => shifted(s.box, s.centre[0] - opt[0], s.centre[1] - opt[1])), 0, zoomState(canvases.translated)) : null;
     canvases.translated.__frame = f;
     describe(canvases.translated, `Fig. 5: the samples of ${plural(withCentre.length, 'azimuth')} moved by minus their translation d_i`, f, unit);
     if (!f) note(g, 'Needs fitted centres');
@@ -234,7 +234,7 @@ export function drawAll(canvases, session, magcal, view = {}) {
     }
     const out = calibratedPoints(session, magcal, sets);
     const lim = 1 + SPREAD * 1.05;
-    const f = frame(g.w, g.h, [[-lim, lim, -lim, lim]], 0, zoomState(canvases.calibrated));
+    const f = frame(g, [[-lim, lim, -lim, lim]], 0, zoomState(canvases.calibrated));
     canvases.calibrated.__frame = f;
     axes(g, f, 'hₓ / rᵢ', 'hᵧ / rᵢ');
     const ctx = g.ctx;

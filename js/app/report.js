@@ -33,10 +33,11 @@ export function renderReport(el, cal, current, unit = 'counts', opts = {}) {
     return;
   }
   const r = cal.report;
-  const rows = (r?.azimuths ?? []).map((a) => `<tr><td>${a.azimuthDeg}°</td><td>${a.samples}</td><td>${a.used}</td>
+  // Units in the column headers, bare numbers in the cells: one unit per quantity (degrees, the samples' unit).
+  const rows = (r?.azimuths ?? []).map((a) => `<tr><td>${a.azimuthDeg}</td><td>${a.samples}</td><td>${a.used}</td>
     <td>${fmtU(a.rawCentre[0])}, ${fmtU(a.rawCentre[1])}</td><td>${fmtU(a.translation[0])}, ${fmtU(a.translation[1])}</td>
     <td>${fmtU(a.semiAxes[0])} / ${fmtU(a.semiAxes[1])}</td><td>${fmtU(a.rmsGeometric)}</td>
-    <td>${fmt(a.coverageDeg, 1)}°</td><td>${a.turns}</td><td>${fmt(a.predictedRollRmsDeg, 3)}°</td></tr>`).join('');
+    <td>${fmt(a.coverageDeg, 1)}</td><td>${a.turns}</td><td>${fmt(a.predictedRollRmsDeg, 3)}</td></tr>`).join('');
   el.innerHTML = `
     ${current ? '' : '<p class="warn" role="status">The samples changed since this calibration: calibrate again.</p>'}
     <div class="kb" id="cal-values" data-k="${esc(JSON.stringify(cal.K))}" data-b="${esc(JSON.stringify(cal.b))}">
@@ -52,11 +53,11 @@ export function renderReport(el, cal, current, unit = 'counts', opts = {}) {
       <dt>Optimal centre c*</dt><dd>${fmtU(r.optimalCentre[0])}, ${fmtU(r.optimalCentre[1])} ${u}</dd>
       <dt>Centre spread, raw</dt><dd>${fmtU(r.centreSpreadRaw)} ${u}</dd>
       <dt>Centre spread, translated</dt><dd>${fmtU(r.centreSpreadTranslated)} ${u}</dd>
-      <dt>Output radius</dt><dd>${fmt(r.outputRadius, 2)}</dd>
+      <dt>Output radius</dt><dd>${fmt(r.outputRadius, 2)} ${u}</dd>
       <dt>Predicted roll error (RMS)</dt><dd>${fmt(r.predictedRollRmsDeg, 3)}°</dd>
     </dl>
-    <div class="table-scroll" tabindex="0" role="region" aria-label="Per-azimuth report"><table class="azimuth-report"><thead><tr><th scope="col">Azimuth</th><th scope="col">Samples</th><th scope="col">Used</th><th scope="col">Raw centre (${u})</th><th scope="col">d_i (${u})</th>
-      <th scope="col">Semi-axes (${u})</th><th scope="col">RMS resid.</th><th scope="col">Coverage</th><th scope="col">Turns</th><th scope="col">Roll RMS</th></tr></thead><tbody>${rows}</tbody></table></div>
+    <div class="table-scroll" tabindex="0" role="region" aria-label="Per-azimuth report"><table class="azimuth-report"><thead><tr><th scope="col">Azimuth (°)</th><th scope="col">Samples</th><th scope="col">Used</th><th scope="col">Raw centre (${u})</th><th scope="col">d_i (${u})</th>
+      <th scope="col">Semi-axes (${u})</th><th scope="col">RMS residual (${u})</th><th scope="col">Coverage (°)</th><th scope="col">Turns</th><th scope="col">Roll RMS (°)</th></tr></thead><tbody>${rows}</tbody></table></div>
     <details id="report-text-details"><summary>The full report, as <code>magcal calibrate</code> prints it (b uncertainty, offset model, drift)</summary>
       <pre id="report-text" tabindex="0" role="region" aria-label="The text report">${esc(r.text ?? '')}</pre></details>` : ''}`;
 }
