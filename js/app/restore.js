@@ -6,7 +6,7 @@ import { $, state } from './page.js';
 import { plural } from './text.js';
 import { setAction } from './status.js';
 import { schedule } from './render.js';
-import { store, startSaver } from './saving.js';
+import { store, startSaver, discardStored } from './saving.js';
 import { useSession } from './sessions.js';
 import { CaptureSession } from '../src/capture/index.js';
 import { idbGet, isMarker } from './idb.js';
@@ -55,10 +55,14 @@ export function offerRestore(found) {
     }
     $('connect').focus();
   };
-  $('restore-no').onclick = () => {
-    store.clear();
+  $('restore-no').onclick = async () => {
+    try {
+      await discardStored();
+      setAction('The saved capture was discarded.', 'ok');
+    } catch (e) {
+      setAction(`The saved capture's summary was discarded, its samples in IndexedDB not (${e.message}).`, 'error');
+    }
     done('discarded');
-    setAction('The saved capture was discarded.', 'ok');
     $('connect').focus();
   };
   $('restore-both').onclick = async () => {

@@ -10,6 +10,7 @@ import { state, yieldToPage } from './page.js';
 import { plural } from './text.js';
 import { saved } from './status.js';
 import { isWriter } from './writer-lock.js';
+import { idbDelete } from './idb.js';
 
 export const store = createSessionStore();
 /** From this many samples the document is written in the worker. */
@@ -117,6 +118,29 @@ function storeMarker(s, r) {
   return { ok: true, chars: r.chars, samples: s.totalSamples, savedAt: new Date().toISOString(), where: 'IndexedDB' };
 }
 
+/**
+ * Once a session is saved in localStorage, an earlier copy in IndexedDB
+ * (behind the marker it replaced) is deleted: nothing is kept that no
+ * summary points to. Passes the save's outcome through.
+ */
+let idbMayHold = typeof indexedDB !== 'undefined';
+const heldInIdb = (outcome) => ((idbMayHold = true), outcome);
+function dropIdbCopy(outcome) {
+  if (outcome.ok && idbMayHold) {
+    idbMayHold = false;
+    idbDelete().catch((e) => console.warn(`magcal: the earlier IndexedDB copy could not be deleted (${e.message})`));
+  }
+  return outcome;
+}
+
+/** Deletes the stored session: the summary or document in localStorage and the document in IndexedDB. */
+export async function discardStored() {
+  store.clear();
+  if (typeof indexedDB === 'undefined') return;
+  await idbDelete();
+  idbMayHold = false;
+}
+
 // ---- Saving after changes -----------------------------------------------------
 
 /** One save of `s` now: here for a small session (or `sync`), else in the worker, one at a time. */
@@ -131,7 +155,7 @@ function save(sv, { sync = false } = {}) {
   // no later save (one on pagehide, here and now) was made meanwhile.
   if ((big && !useIdb) || sync || s.totalSamples < WORKER_FROM) {
     sv.seq++;
-    return saved(big && !useIdb ? big : store.save(s));
+    return saved(dropIdbCopy(big && !useIdb ? big : store.save(s)));
   }
   if (sv.inFlight) {
     sv.again = true;
@@ -140,7 +164,7 @@ function save(sv, { sync = false } = {}) {
   const seq = ++sv.seq;
   sv.inFlight = sessionText(s, { idb: useIdb }).then((text) => {
     // Not written once the page has moved on (another session, the restore offer, a later save).
-    if (saver === sv && !state.restorePending && sv.seq === seq) saved(typeof text === 'string' ? storeText(s, text) : storeMarker(s, text));
+    if (saver === sv && !state.restorePending && sv.seq === seq) saved(typeof text === 'string' ? dropIdbCopy(storeText(s, text)) : heldInIdb(storeMarker(s, text)));
   }, (e) => {
     if (saver === sv) saved(useIdb ? { ok: false, reason: 'quota', chars: 0, samples: s.totalSamples, message: `the session (${s.totalSamples} samples) could not be saved in IndexedDB (${e.message}): it is NOT saved, export it` } : store.save(s));
     console.warn(`magcal: the session worker failed (${e.message}); saved on the page`);
@@ -182,10 +206,23 @@ export function saveNow() {
   save(saver);
 }
 
-/** A reload or a closed tab: save what is not written yet, here and now (a worker would not finish). */
+/** Whether a save is due: a change not yet written, or a save in flight or queued. */
+const pending = (sv) => !!sv && (sv.timer !== null || !!sv.inFlight || sv.again);
+
+/**
+ * A hidden tab (switched away, minimised, about to close): what is not
+ * written yet is saved at once, without the 300 ms wait; the worker's
+ * IndexedDB write finishes while the hidden tab lives. A reload or a closed
+ * tab (pagehide): saved here and now; an IndexedDB write started then does
+ * not finish in Chromium (measured: a put issued in pagehide is not there
+ * after the close), so a large session keeps its last write.
+ */
 export function saveOnPagehide() {
+  addEventListener('visibilitychange', () => {
+    if (document.visibilityState === 'hidden' && saver && saver.timer !== null) saveNow();
+  });
   addEventListener('pagehide', () => {
-    if (!saver || !(saver.timer !== null || saver.inFlight || saver.again)) return;
+    if (!pending(saver)) return;
     clearTimeout(saver.timer);
     saver.timer = null;
     save(saver, { sync: true });
