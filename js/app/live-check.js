@@ -9,6 +9,7 @@
 // to this module through a session-shaped sink of the same stream parser.
 import { openSerialCapture } from '../src/capture/index.js';
 import { wrapDeg } from '../src/verify.js';
+import { fitAndApply, beforeAfterHtml } from './live-correction.js';
 
 /** Samples kept for the trace and the deviation card (about 40 s at 100 Hz). */
 const KEEP = 4096;
@@ -102,6 +103,34 @@ export function createLiveCheck(env) {
     });
   }
 
+  /** The kept samples that have a reference ({samples: {x, y}, reference}), or null under two. */
+  function referenced() {
+    const ref = rings.ref.last();
+    const x = rings.x.last(), y = rings.y.last();
+    const keep = [];
+    for (let i = 0; i < ref.length; i++) if (Number.isFinite(ref[i])) keep.push(i);
+    if (keep.length < 2) return null;
+    const pick = (c) => Float64Array.from(keep, (i) => c[i]);
+    return { samples: { x: pick(x), y: pick(y) }, reference: pick(ref) };
+  }
+
+  /** Fits the core's correction on the kept samples, shows the card before and after, and carries on with it. */
+  async function applyCorrection() {
+    const kept = referenced();
+    if (!kept || !cal) return status('The correction needs live samples with a reference.', 'error');
+    try {
+      const r = await fitAndApply(magcal, env.getSession(), kept.samples, kept.reference, opts.heading);
+      cal = r.calibration;
+      $('live-correction').innerHTML = beforeAfterHtml(r.verification);
+      $('live-correct').hidden = true;
+      updateCard(true);
+      render();
+      status(`Correction of order ${r.calibration.correction.order} applied: the calibration carries it (saved, and in the JSON, schema version 2). Send to device writes K, b and the azimuth offset only: the device protocol has no roll correction.`, 'ok');
+    } catch (e) {
+      status(`The correction: ${e.message}`, 'error');
+    }
+  }
+
   /** verify() over the kept samples that have a reference (at most twice a second). */
   function updateCard(force) {
     if (opts?.ref === null || !cal) return;
@@ -113,19 +142,15 @@ export function createLiveCheck(env) {
       return;
     }
     lastVerify = now;
-    const ref = rings.ref.last();
-    const x = rings.x.last(), y = rings.y.last();
-    const keep = [];
-    for (let i = 0; i < ref.length; i++) if (Number.isFinite(ref[i])) keep.push(i);
-    if (keep.length < 2) return;
-    const pick = (c) => Float64Array.from(keep, (i) => c[i]);
+    const kept = referenced();
+    if (!kept) return;
     // verify() is in the module loaded on demand: the first card waits for it.
     if (!magcal.simulatorLoaded) {
       magcal.loadSimulator().then(() => render(), (e) => status(`Deviation card: ${e.message}`, 'warn'));
       return;
     }
     try {
-      card = magcal.verify(cal, { x: pick(x), y: pick(y) }, pick(ref), { headingDeg: opts.heading ?? undefined, bins: 12 });
+      card = magcal.verify(cal, kept.samples, kept.reference, { headingDeg: opts.heading ?? undefined, bins: 12 });
     } catch (e) {
       card = null;
       status(`Deviation card: ${e.message}`, 'warn');
@@ -161,6 +186,7 @@ export function createLiveCheck(env) {
 
   function renderCard() {
     const box = $('live-card');
+    $('live-correct').hidden = !(card?.coefficients && cal && !cal.correction);
     if (!card) {
       box.innerHTML = opts?.ref === null ? '<p class="muted">Give the reference column (an encoder, degrees) to see the live error and the deviation card.</p>' : '';
       return;
@@ -208,6 +234,7 @@ export function createLiveCheck(env) {
     for (const r of Object.values(rings)) r.clear();
     total = 0;
     card = null;
+    $('live-correction').innerHTML = '';
     // With a reference column the device prints a header naming it (or the
     // columns are indices); without one, the capture's header is reused.
     const sink = {
@@ -258,6 +285,7 @@ export function createLiveCheck(env) {
   idle();
   $('live-start').addEventListener('click', () => start());
   $('live-stop').addEventListener('click', () => stop());
+  $('live-correct').addEventListener('click', () => applyCorrection());
   return {
     start, stop,
     get running() { return !!live; },
