@@ -1,6 +1,7 @@
 // Calibrate: the selected samples of every azimuth go to the calibration
 // worker (Cancel calibration stops it), and the result becomes the
 // session's calibration, current unless the samples changed meanwhile.
+import { labelOf } from './set-labels.js';
 import { client } from '../src/worker/protocol.js';
 import { $, state, blocked, yieldToPage } from './page.js';
 import { plural } from './text.js';
@@ -47,7 +48,9 @@ export async function doCalibrate({ subset = false } = {}) {
   const rev = s.revision;
   const sets = [];
   for (const a of use) {
-    sets.push({ azimuthDeg: a, ...s.sets.get(a).selected() });
+    // A set known by a name only is calibrated as the core does: heading unknown, the name in the report.
+    const label = labelOf(s, a);
+    sets.push({ azimuthDeg: label === null ? a : NaN, label, ...s.sets.get(a).selected() });
     await yieldToPage();
   }
   if (s !== state.session) return void (state.calibrating = null);

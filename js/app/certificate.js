@@ -39,7 +39,7 @@ async function certificateFacts(session, card) {
   const [sha256, version] = await Promise.all([samplesCsv(session).then((parts) => sha256Hex(new Blob(parts))), libraryVersion()]);
   return {
     unitId: $('cert-unit-id').value.trim(), date: new Date().toISOString().replace(/\.\d+Z$/, 'Z'), version, sha256,
-    calibrationId: exportsOf(cal).id, samples: session.totalSamples, azimuths: [...session.azimuthsDeg], used: r.azimuths.map((a) => a.azimuthDeg),
+    calibrationId: exportsOf(cal).id, samples: session.totalSamples, azimuths: [...session.azimuthsDeg], used: r.azimuths.map((a) => (Number.isNaN(a.azimuthDeg) ? a.label : `${a.azimuthDeg}°`)),
     method: `${cal.options.method} / ${cal.options.fit} fit`, K: cal.K, b: cal.b, bStderr: r.bStderr, unit: state.unit,
     predictedDeg: r.predictedRollRmsDeg, grade: r.quality.grade, bands: bandsText(state.magcal.limits().gradeBandDeg),
     limitDeg, pass: passes(r, limitDeg), correction: cal.correction ?? null, card,
@@ -67,7 +67,7 @@ function certificateHtml(f) {
       <dt>Library</dt><dd id="cert-version">magcal ${esc(f.version)}</dd>
       <dt>Calibration id</dt><dd id="cert-id">${esc(f.calibrationId)}</dd>
       <dt>Inputs</dt><dd>${plural(f.samples, 'sample')} at ${f.azimuths.length} azimuths (${f.azimuths.map((a) => `${a}°`).join(', ')})</dd>
-      <dt>Calibrated from</dt><dd id="cert-used">${f.used.map((a) => `${a}°`).join(', ')}</dd>
+      <dt>Calibrated from</dt><dd id="cert-used">${esc(f.used.join(', '))}</dd>
       <dt>Inputs' SHA-256</dt><dd><code id="cert-sha256">${f.sha256}</code><br><span class="muted">of the samples as Export samples (CSV) writes them, from its header line azimuth_deg,x,y,t on</span></dd>
       <dt>Method</dt><dd>${esc(f.method)}</dd>
     </dl>

@@ -4,6 +4,7 @@
 // added in slices, with a report of everything that was left out and why.
 import { previewFile, guessColumns, parseWholeFile, parserOptionsOf } from './importer.js';
 import { placeSets, fitPlan, evenIndices } from './placement.js';
+import { holdLabels } from './set-labels.js';
 import { parserOptions } from './sources.js';
 import { $, state, blocked, yieldToPage } from './page.js';
 import { num, plural, MiB, escapeHtml } from './text.js';
@@ -66,7 +67,7 @@ function showPreview(p) {
   if (labels.length) {
     const place = placeSets(labels, state.session.azimuthsDeg);
     warn.push(place.error ? `The azimuth column holds labels: ${place.error}.`
-      : `The azimuth column holds labels, one set each, placed ${place.rule}: ${labels.map((l, k) => `${l} → ${place.azimuths[k]}°`).join(', ')}${p.whole ? '' : ' (the labels of the first part of the file; the rest are placed by the same rule)'}.`);
+      : `The azimuth column holds labels, one set each, ${place.rule}: ${labels.map((l, k) => `${l} (slot ${place.azimuths[k]}°)`).join(', ')}${p.whole ? '' : ' (the labels of the first part of the file; the rest are placed by the same rule)'}.`);
   }
   $('import-split-row').hidden = m.azimuth >= 0;
   $('import-warning').hidden = warn.length === 0;
@@ -286,6 +287,7 @@ export async function runImport() {
         if (how === 'cancel') stop = true;
       }
       outcome = { plan, how, where, split };
+      if (!stop && where.names) holdLabels(target, where.names, where.place.azimuths);
       if (!stop) {
         // Which samples are kept: per azimuth all, the first `keep`, or `keep` spread evenly.
         const rowOf = [...index].map(([az]) => plan.rows.find((row) => row.az === az));

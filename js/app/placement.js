@@ -1,27 +1,21 @@
 // Where an import's samples go, and how many of them fit. Sets known only
 // by a name (text labels in the azimuth column, or the core's "turn N" from
-// splitting an unlabelled log) are placed on azimuths: compass names at
-// their bearing, anything else on the session's list in the log's order.
-// Then the per-azimuth and total caps: what is kept, what is not, and,
-// when asked, an even decimation instead of a cut.
-
-const COMPASS = {
-  north: 0, n: 0, northeast: 45, ne: 45, east: 90, e: 90, southeast: 135, se: 135,
-  south: 180, s: 180, southwest: 225, sw: 225, west: 270, w: 270, northwest: 315, nw: 315,
-};
+// splitting an unlabelled log) have no heading, by the core's rule (as
+// `magcal calibrate` reads the same file: compass names are names too);
+// the page holds them on the session's list in the log's order and
+// calibrates them as unknown headings (set-labels.js). Then the
+// per-azimuth and total caps: what is kept, what is not, and, when asked,
+// an even decimation instead of a cut.
 
 /**
- * @param {string[]} names the sets' names in order of first appearance
+ * @param {string[]} names the sets' names in order of first appearance (the core's grouping)
  * @param {number[]} list the session's azimuths
  * @returns {{azimuths: number[], rule: string, error: string}}
  */
 export function placeSets(names, list) {
-  const compass = names.map((n) => COMPASS[n.trim().toLowerCase().replace(/[\s_-]/g, '')]);
-  if (names.length && compass.every((a) => a !== undefined) && new Set(compass).size === compass.length)
-    return { azimuths: compass, rule: 'compass names at their bearing', error: '' };
   if (names.length > list.length)
     return { azimuths: [], rule: '', error: `${names.length} sets (${names.slice(0, 3).join(', ')}${names.length > 3 ? ', …' : ''}) but the azimuth list has ${list.length}: set a list of ${names.length} azimuths first (Capture, Azimuths)` };
-  return { azimuths: names.map((_, k) => list[k]), rule: 'in the log\'s order onto the azimuth list', error: '' };
+  return { azimuths: names.map((_, k) => list[k]), rule: 'in the log\'s order on the azimuth list, headings unknown (as magcal calibrate)', error: '' };
 }
 
 /**

@@ -5,6 +5,7 @@
 // frame costs a few ms at any sample rate, the page stays dependency-free
 // (no bundler, works offline from a static folder), and the figures need
 // only equal-scale axes, ticks, ellipses and circles (canvas-plot.js).
+import { labelOf } from './set-labels.js';
 import { axes, clear, clipPlot, corner, cross, describe, dots, ellipse, fmtTick, frame, note, prepare, ticks, zoomOf, zoomState, FONT, MAX_POINTS } from './canvas-plot.js';
 
 /**
@@ -69,6 +70,12 @@ const tint = (s, focus) => (focus === null || focus === undefined || focus === s
 /** Focused set drawn last (on top). */
 const ordered = (sets, focus) => (focus === null || focus === undefined ? sets : [...sets.filter((s) => s.az !== focus), ...sets.filter((s) => s.az === focus)]);
 
+/** The report's entry of the set at azimuth slot `az`: by its azimuth, or by its name for a set of unknown heading. */
+function entryOf(rep, session, az) {
+  const label = labelOf(session, az);
+  return rep?.azimuths.find((a) => (label === null ? a.azimuthDeg === az : a.label === label));
+}
+
 /**
  * The sets to draw: samples, colour and centre (the calibration's raw
  * centre when it is current, else the live fit's).
@@ -78,7 +85,7 @@ function setsOf(session) {
   const rep = session.calibrationCurrent ? session.calibration.report : null;
   return session.azimuthsDeg.map((az, i) => {
     const s = session.sets.get(az);
-    const r = rep?.azimuths.find((a) => a.azimuthDeg === az);
+    const r = entryOf(rep, session, az);
     const x = s.x.view(), y = s.y.view();
     return { az, col: colour(i, n), x, y, box: boundsOf(s, x, y), fit: s.fit, centre: r ? r.rawCentre : s.fit?.centre ?? null };
   });
@@ -97,7 +104,7 @@ function calibratedPoints(session, magcal, sets) {
     const x = new Float64Array(n), y = new Float64Array(n);
     // Each azimuth's own centre shift d_i removed first (the document's
     // step 24), so every azimuth lands on the same circle when K and b hold.
-    const d = rep?.azimuths.find((a) => a.azimuthDeg === s.az)?.translation ?? [0, 0];
+    const d = entryOf(rep, session, s.az)?.translation ?? [0, 0];
     for (let i = 0, k = 0; i < s.x.length; i += step, k++) x[k] = s.x[i] - d[0], y[k] = s.y[i] - d[1];
     return { ...s, ...magcal.apply(session.calibration, x, y) };
   });

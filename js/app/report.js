@@ -34,7 +34,7 @@ export function renderReport(el, cal, current, unit = 'counts', opts = {}) {
   }
   const r = cal.report;
   // Units in the column headers, bare numbers in the cells: one unit per quantity (degrees, the samples' unit).
-  const rows = (r?.azimuths ?? []).map((a) => `<tr><td>${a.azimuthDeg}</td><td>${a.samples}</td><td>${a.used}</td>
+  const rows = (r?.azimuths ?? []).map((a) => `<tr><td>${Number.isNaN(a.azimuthDeg) ? esc(a.label ?? '?') : a.azimuthDeg}</td><td>${a.samples}</td><td>${a.used}</td>
     <td>${fmtU(a.rawCentre[0])}, ${fmtU(a.rawCentre[1])}</td><td>${fmtU(a.translation[0])}, ${fmtU(a.translation[1])}</td>
     <td>${fmtU(a.semiAxes[0])} / ${fmtU(a.semiAxes[1])}</td><td>${fmtU(a.rmsGeometric)}</td>
     <td>${fmt(a.coverageDeg, 1)}</td><td>${a.turns}</td><td>${fmt(a.predictedRollRmsDeg, 3)}</td></tr>`).join('');

@@ -10,6 +10,7 @@ import { store, startSaver, discardStored } from './saving.js';
 import { useSession } from './sessions.js';
 import { CaptureSession } from '../src/capture/index.js';
 import { idbGet, isMarker } from './idb.js';
+import { restoreLabels } from './set-labels.js';
 
 /** A summary of the stored capture, or null; call before the first session is attached. */
 export function findStored() {
@@ -28,7 +29,9 @@ async function storedText() {
 }
 
 async function loadStored() {
-  return CaptureSession.fromJSON(state.magcal, await storedText());
+  const session = CaptureSession.fromJSON(state.magcal, await storedText());
+  restoreLabels(session);
+  return session;
 }
 
 export function offerRestore(found) {

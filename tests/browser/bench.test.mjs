@@ -186,18 +186,18 @@ function cliCounts(file, args = []) {
 const COMPASS = ['north', 'northeast', 'east', 'southeast', 'south', 'southwest', 'west', 'northwest'];
 const perAzimuth = (page) => page.evaluate(() => Object.fromEntries(window.magcalApp.session.azimuthsDeg.map((a) => [a, window.magcalApp.session.set(a).count])));
 
-test('examples/data/labelled-keyvalue.txt imports with the CLI\'s counts: one set per label, compass names at their bearing', async () => {
+test('examples/data/labelled-keyvalue.txt imports with the CLI\'s counts: one set per label, headings unknown as in the CLI', async () => {
   const { page, context, errors } = await env.open();
   try {
     const status = await importFile(page, 'labelled-keyvalue.txt', { path: here('../../examples/data/labelled-keyvalue.txt') }, {
       before: async () => {
-        assert.match(await page.textContent('#import-warning'), /labels, one set each, placed compass names at their bearing: north → 0°, northeast → 45°, .*west → 270° \(the labels of the first part of the file/);
+        assert.match(await page.textContent('#import-warning'), /labels, one set each, in the log's order on the azimuth list, headings unknown \(as magcal calibrate\): north \(slot 0°\), northeast \(slot 45°\), .*west \(slot 270°\) \(the labels of the first part of the file/);
         assert.deepEqual(await page.evaluate(() => ['map-x', 'map-y', 'map-azimuth', 'map-time'].map((id) => document.getElementById(id).selectedOptions[0].textContent)), ['mx (1)', 'my (2)', 'heading (0)', 't (3)']);
         assert.match(await page.textContent('#import-confirm'), /^Import about 9\d\d samples$/);
         await page.screenshot({ path: `${OUT}52-import-keyvalue.png` });
       },
     });
-    assert.match(status, /^Imported 960 samples from labelled-keyvalue\.txt at 8 azimuths \(labels, placed compass names at their bearing\)/);
+    assert.match(status, /^Imported 960 samples from labelled-keyvalue\.txt at 8 azimuths \(labels, placed in the log's order on the azimuth list, headings unknown \(as magcal calibrate\)\)/);
     const got = await perAzimuth(page);
     const want = cliCounts('labelled-keyvalue.txt');
     if (want) {
