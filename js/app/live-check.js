@@ -49,86 +49,29 @@ const fmt = (v, d) => (Number.isFinite(v) ? v.toFixed(d) : '—');
 export function createLiveCheck(env) {
   const { magcal, $ } = env;
   const rings = { x: new Ring(KEEP), y: new Ring(KEEP), roll: new Ring(KEEP), head: new Ring(KEEP), radius: new Ring(KEEP), ref: new Ring(KEEP) };
-  let live = null;
-  let cal = null;
-  let opts = null;
-  let queued = false;
-  let lastVerify = 0;
-  let trailing = 0;
-  let card = null;
-  let total = 0;
-  let expected = { value: NaN, basis: '' };
-
-  const status = (text, kind = 'ok') => {
-    const el = $('live-status');
-    el.textContent = text;
-    el.className = `status status-${kind}`;
-  };
-
-  function options() {
-    const ref = $('live-ref').value.trim();
-    const scale = $('live-ref-scale').value.trim() === '' ? 1 : Number($('live-ref-scale').value);
-    const heading = $('live-heading').value.trim() === '' ? null : Number($('live-heading').value);
-    if (!Number.isFinite(scale) || scale === 0) throw new Error(`reference scale must be a finite non-zero number, got '${$('live-ref-scale').value}'`);
-    if (heading !== null && !Number.isFinite(heading)) throw new Error(`heading must be a number of degrees, got '${$('live-heading').value}'`);
-    return { ref: ref === '' ? null : /^\d+$/.test(ref) ? Number(ref) : ref, scale, heading };
-  }
+  // The running check (its port), the calibration it applies, the form's options.
+  let live = null, cal = null, opts = null;
+  // The last deviation card, when it was made, the timer of the one after a burst.
+  let card = null, lastVerify = 0, trailing = 0;
+  let total = 0, expected = { value: NaN, basis: '' };
 
   /** Calibrates a batch of live samples with the core and keeps them. */
   function take(batch) {
-    const n = batch.x.length;
-    if (!n || !cal) return n;
-    const a = magcal.apply(cal, batch.x, batch.y);
-    const h = opts.heading !== null && cal.azimuthOffset ? magcal.apply(cal, batch.x, batch.y, { headingDeg: opts.heading }) : null;
-    for (let i = 0; i < n; i++) {
-      rings.x.push(batch.x[i]);
-      rings.y.push(batch.y[i]);
-      rings.roll.push(a.rollDeg[i]);
-      const hx = h ? h.x[i] : a.x[i], hy = h ? h.y[i] : a.y[i];
-      rings.head.push(h ? h.rollDeg[i] : NaN);
-      rings.radius.push(Math.hypot(hx, hy));
-      rings.ref.push(opts.ref !== null && batch.t ? opts.scale * batch.t[i] : NaN);
-    }
-    total += n;
-    schedule();
+    const n = cal ? keepBatch(magcal, rings, cal, opts, batch) : batch.x.length;
+    total += cal ? n : 0;
+    if (cal && n) schedule();
     return n;
   }
 
-  function schedule() {
-    if (queued) return;
-    queued = true;
-    requestAnimationFrame(() => {
-      queued = false;
-      render();
-    });
-  }
-
-  /** The kept samples that have a reference ({samples: {x, y}, reference}), or null under two. */
-  function referenced() {
-    const ref = rings.ref.last();
-    const x = rings.x.last(), y = rings.y.last();
-    const keep = [];
-    for (let i = 0; i < ref.length; i++) if (Number.isFinite(ref[i])) keep.push(i);
-    if (keep.length < 2) return null;
-    const pick = (c) => Float64Array.from(keep, (i) => c[i]);
-    return { samples: { x: pick(x), y: pick(y) }, reference: pick(ref) };
-  }
+  const schedule = frameOnce(() => render());
 
   /** Fits the core's correction on the kept samples, shows the card before and after, and carries on with it. */
   async function applyCorrection() {
-    const kept = referenced();
-    if (!kept || !cal) return status('The correction needs live samples with a reference.', 'error');
-    try {
-      const r = await fitAndApply(magcal, env.getSession(), kept.samples, kept.reference, opts.heading);
-      cal = r.calibration;
-      $('live-correction').innerHTML = beforeAfterHtml(r.verification);
-      $('live-correct').hidden = true;
-      updateCard(true);
-      render();
-      status(`Correction of order ${r.calibration.correction.order} applied: the calibration carries it (saved, and in the JSON, schema version 2). Send to device writes K, b and the azimuth offset only: the device protocol has no roll correction.`, 'ok');
-    } catch (e) {
-      status(`The correction: ${e.message}`, 'error');
-    }
+    const next = await correctLive(env, rings, cal, opts);
+    if (!next) return;
+    cal = next;
+    updateCard(true);
+    render();
   }
 
   /** verify() over the kept samples that have a reference (at most twice a second). */
@@ -142,121 +85,41 @@ export function createLiveCheck(env) {
       return;
     }
     lastVerify = now;
-    const kept = referenced();
-    if (!kept) return;
-    // verify() is in the module loaded on demand: the first card waits for it.
-    if (!magcal.simulatorLoaded) {
-      magcal.loadSimulator().then(() => render(), (e) => status(`Deviation card: ${e.message}`, 'warn'));
-      return;
-    }
-    try {
-      card = magcal.verify(cal, kept.samples, kept.reference, { headingDeg: opts.heading ?? undefined, bins: 12 });
-    } catch (e) {
-      card = null;
-      status(`Deviation card: ${e.message}`, 'warn');
-    }
+    const next = verifyKept(env, rings, cal, opts.heading, render);
+    if (next !== undefined) card = next;
   }
 
   function render() {
     if (!rings.roll.n) return;
     updateCard(false);
-    const roll = rings.roll.last(1)[0];
-    const head = rings.head.last(1)[0];
-    const radius = rings.radius.last(TRACE);
-    const meanR = radius.reduce((s, v) => s + v, 0) / radius.length;
-    const el = $('live-values');
-    el.dataset.n = String(total);
-    el.dataset.roll = String(roll);
-    $('live-roll').textContent = `${fmt(roll, 2)}°`;
-    const want = expected.value;
-    el.dataset.radius = String(meanR);
-    el.dataset.expectedRadius = String(want);
-    const u = env.unit?.() ?? 'counts';
-    $('live-radius').textContent = `${fmt(meanR, 3)} ${u} (expected ${fmt(want, 3)} ${u}, ${expected.basis}; ${fmt((100 * (meanR - want)) / want, 2)} %)`;
-    $('live-heading-roll').textContent = Number.isFinite(head) ? `${fmt(head, 2)}° at heading ${opts.heading}°` : opts.heading === null ? 'give the heading' : 'no azimuth offset in this calibration';
-    const ref = rings.ref.last(1)[0];
-    const offset = card ? card.overall.meanDeg : 0;
-    const err = Number.isFinite(ref) ? wrapDeg(roll - ref - offset) : NaN;
-    $('live-error').textContent = Number.isFinite(err) ? `${fmt(err, 3)}° (mounting offset ${fmt(offset, 2)}° removed)` : 'no reference column';
-    el.dataset.error = String(err);
-    drawDial($('live-dial'), roll, Number.isFinite(ref) ? ref + offset : NaN);
-    drawTrace($('live-trace'), rings.roll.last(TRACE), rings.ref.last(TRACE).map((r) => r + offset));
-    renderCard();
-  }
-
-  function renderCard() {
-    const box = $('live-card');
-    $('live-correct').hidden = !(card?.coefficients && cal && !cal.correction);
-    if (!card) {
-      box.innerHTML = opts?.ref === null ? '<p class="muted">Give the reference column (an encoder, degrees) to see the live error and the deviation card.</p>' : '';
-      return;
-    }
-    const o = card.overall;
-    box.dataset.rms = String(o.rmsDeg);
-    box.dataset.samples = String(card.samples);
-    box.innerHTML = `<p>Against the reference: ${card.samples} samples, mean offset ${fmt(o.meanDeg, 3)}°, RMS ${fmt(o.rmsDeg, 3)}°, max ${fmt(o.maxDeg, 3)}° (offset removed), as <code>magcal verify</code> computes it.</p>
-      <div class="table-scroll" tabindex="0" role="region" aria-label="Deviation card"><table class="azimuth-report"><caption>Deviation card: error by calibrated roll</caption>
-      <thead><tr><th scope="col">Roll from (°)</th><th scope="col">to (°)</th><th scope="col">Samples</th><th scope="col">Mean (°)</th><th scope="col">RMS (°)</th><th scope="col">Max (°)</th></tr></thead>
-      <tbody>${card.card.map((c) => `<tr><td>${fmt(c.fromDeg, 0)}</td><td>${fmt(c.toDeg, 0)}</td><td>${c.count}</td><td>${c.count ? fmt(c.meanDeg, 3) : '—'}</td><td>${c.count ? fmt(c.rmsDeg, 3) : '—'}</td><td>${c.count ? fmt(c.maxDeg, 3) : '—'}</td></tr>`).join('')}</tbody></table></div>
-      ${card.coefficients ? `<p class="muted">A + B sin r + C cos r + D sin 2r + E cos 2r: ${['A', 'B', 'C', 'D', 'E'].map((k) => `${k} ${fmt(card.coefficients[k], 3)}°`).join(', ')}</p>` : ''}`;
-  }
-
-  /**
-   * The radius a good calibration gives here: the horizontal field differs
-   * with the azimuth, so at a known heading that was captured, the mean
-   * calibrated radius of that azimuth's samples; otherwise the output
-   * radius (the mean over the azimuths).
-   */
-  function expectedRadius(s) {
-    const set = opts.heading !== null ? s.sets.get(opts.heading) : null;
-    if (set && set.count > 0) {
-      const d = s.samples(opts.heading);
-      const a = magcal.apply(cal, d.x, d.y, cal.azimuthOffset ? { headingDeg: opts.heading } : undefined);
-      let sum = 0;
-      for (let i = 0; i < a.x.length; i++) sum += Math.hypot(a.x[i], a.y[i]);
-      return { value: sum / a.x.length, basis: `as captured at ${opts.heading}°` };
-    }
-    return { value: cal.report?.outputRadius ?? NaN, basis: 'the output radius, mean over the azimuths' };
+    drawLive(env, rings, { total, expected, card, opts, cal });
   }
 
   async function start() {
     const s = env.getSession();
-    if (!s.calibration) return status('Calibrate first (C): the live check applies that calibration.', 'error');
-    try {
-      opts = options();
-    } catch (e) {
-      return status(e.message, 'error');
-    }
+    const o = startOptions($, s);
+    if (!o) return;
+    opts = o;
     const port = await env.takePort();
-    if (!port) return status('Connect the serial port first (Connect serial): the live check reads the device.', 'error');
+    if (!port) return say($, 'Connect the serial port first (Connect serial): the live check reads the device.', 'error');
     cal = s.calibration;
-    expected = expectedRadius(s);
+    expected = expectedRadius(magcal, cal, s, opts.heading);
     for (const r of Object.values(rings)) r.clear();
     total = 0;
     card = null;
     $('live-correction').innerHTML = '';
-    // With a reference column the device prints a header naming it (or the
-    // columns are indices); without one, the capture's header is reused.
-    const sink = {
-      magcal, sourceFormat: opts.ref === null ? s.sourceFormat : null,
-      setSourceFormat(f) { this.sourceFormat = f; }, addSamples: take, flushCoverage() {},
-    };
-    const parser = { ...env.parser() };
-    if (opts.ref !== null) parser.time = opts.ref;
     try {
-      live = await openSerialCapture(port, { session: sink, baudRate: env.baudRate(), parser });
+      live = await openLive(env, port, s, opts, take);
     } catch (e) {
-      status(`Could not open the port: ${e.message}`, 'error');
+      say($, `Could not open the port: ${e.message}`, 'error');
       return env.givePort(port);
     }
     live.port = port;
     live.done.then((d) => {
-      if (d.reason === 'error') status(`The port was lost (${d.error?.message ?? d.error}); ${total} live samples checked.`, 'error');
+      if (d.reason === 'error') say($, `The port was lost (${d.error?.message ?? d.error}); ${total} live samples checked.`, 'error');
     });
-    $('live-start').hidden = true;
-    $('live-stop').hidden = false;
-    $('live-panel').dataset.running = 'true';
-    status(`Live check running on calibration ${env.calibrationId()}: turn the carrier.`, 'ok');
+    showRunning($, true);
+    say($, `Live check running on calibration ${env.calibrationId()}: turn the carrier.`, 'ok');
   }
 
   /** Stops the live check; resolves to its port (still closed) or null. */
@@ -267,15 +130,76 @@ export function createLiveCheck(env) {
     await l.close();
     updateCard(true);
     render();
-    $('live-start').hidden = false;
-    $('live-stop').hidden = true;
-    $('live-panel').dataset.running = 'false';
-    status(`Live check stopped after ${total} samples.`, 'ok');
+    showRunning($, false);
+    say($, `Live check stopped after ${total} samples.`, 'ok');
     if (resume) await env.givePort(l.port);
     return l.port;
   }
 
-  // The empty dial and trace, sized in device pixels and kept so (sharp on a 2x screen).
+  wirePanel($, rings, { render, start, stop, applyCorrection });
+  return {
+    start, stop,
+    get running() { return !!live; },
+    /** The last k calibrated rolls, and their references, for tests and exports. */
+    recent: (k) => ({ roll: [...rings.roll.last(k)], ref: [...rings.ref.last(k)], radius: [...rings.radius.last(k)], head: [...rings.head.last(k)], total }),
+    card: () => card,
+  };
+}
+
+/** Calls `fn` in the next animation frame, once however often asked before it. */
+function frameOnce(fn) {
+  let queued = false;
+  return () => {
+    if (queued) return;
+    queued = true;
+    requestAnimationFrame(() => {
+      queued = false;
+      fn();
+    });
+  };
+}
+
+/** The options to start with, or null (and the reason in the status) when there is no calibration or the form is wrong. */
+function startOptions($, s) {
+  if (!s.calibration) return say($, 'Calibrate first (C): the live check applies that calibration.', 'error'), null;
+  try {
+    return readOptions($);
+  } catch (e) {
+    return say($, e.message, 'error'), null;
+  }
+}
+
+/** The readouts, the dial, the trace and the deviation card (with the correction offered when there is none yet). */
+function drawLive(env, rings, { total, expected, card, opts, cal }) {
+  const { $ } = env;
+  const { roll, ref, offset } = showValues($, rings, { total, expected, card, heading: opts.heading, unit: env.unit?.() ?? 'counts' });
+  drawDial($('live-dial'), roll, Number.isFinite(ref) ? ref + offset : NaN);
+  drawTrace($('live-trace'), rings.roll.last(TRACE), rings.ref.last(TRACE).map((r) => r + offset));
+  const box = $('live-card');
+  $('live-correct').hidden = !(card?.coefficients && cal && !cal.correction);
+  if (card) Object.assign(box.dataset, { rms: String(card.overall.rmsDeg), samples: String(card.samples) });
+  box.innerHTML = cardHtml(card, opts?.ref === null);
+}
+
+/** A line in the live check's status. */
+function say($, text, kind = 'ok') {
+  const el = $('live-status');
+  el.textContent = text;
+  el.className = `status status-${kind}`;
+}
+
+/** Start or Stop shown, and the panel marked running or not. */
+function showRunning($, running) {
+  $('live-start').hidden = running;
+  $('live-stop').hidden = !running;
+  $('live-panel').dataset.running = String(running);
+}
+
+/**
+ * The empty dial and trace (sized in device pixels and kept so: sharp on a
+ * 2x screen), redrawn on resize; the panel's buttons.
+ */
+function wirePanel($, rings, { render, start, stop, applyCorrection }) {
   const idle = () => {
     if (rings.roll.n) return render();
     drawDial($('live-dial'), NaN, NaN);
@@ -286,13 +210,147 @@ export function createLiveCheck(env) {
   $('live-start').addEventListener('click', () => start());
   $('live-stop').addEventListener('click', () => stop());
   $('live-correct').addEventListener('click', () => applyCorrection());
-  return {
-    start, stop,
-    get running() { return !!live; },
-    /** The last k calibrated rolls, and their references, for tests and exports. */
-    recent: (k) => ({ roll: [...rings.roll.last(k)], ref: [...rings.ref.last(k)], radius: [...rings.radius.last(k)], head: [...rings.head.last(k)], total }),
-    card: () => card,
+}
+
+/**
+ * The deviation card of the kept samples with a reference (the core's
+ * verify()); undefined when there is nothing new to show: too few samples,
+ * or the on-demand module still loading (`render` runs once it is there).
+ */
+function verifyKept(env, rings, cal, heading, render) {
+  const kept = referencedSamples(rings);
+  if (!kept) return undefined;
+  const { magcal, $ } = env;
+  if (!magcal.simulatorLoaded) {
+    magcal.loadSimulator().then(() => render(), (e) => say($, `Deviation card: ${e.message}`, 'warn'));
+    return undefined;
+  }
+  try {
+    return magcal.verify(cal, kept.samples, kept.reference, { headingDeg: heading ?? undefined, bins: 12 });
+  } catch (e) {
+    say($, `Deviation card: ${e.message}`, 'warn');
+    return null;
+  }
+}
+
+/** Fits the core's correction on the kept samples and shows the card before and after; resolves to the corrected calibration, or null. */
+async function correctLive(env, rings, cal, opts) {
+  const { $ } = env;
+  const kept = referencedSamples(rings);
+  if (!kept || !cal) return say($, 'The correction needs live samples with a reference.', 'error'), null;
+  try {
+    const r = await fitAndApply(env.magcal, env.getSession(), kept.samples, kept.reference, opts.heading);
+    $('live-correction').innerHTML = beforeAfterHtml(r.verification);
+    $('live-correct').hidden = true;
+    say($, `Correction of order ${r.calibration.correction.order} applied: the calibration carries it (saved, and in the JSON, schema version 2). Send to device writes K, b and the azimuth offset only: the device protocol has no roll correction.`, 'ok');
+    return r.calibration;
+  } catch (e) {
+    say($, `The correction: ${e.message}`, 'error');
+    return null;
+  }
+}
+
+/** Calibrates a batch with the core (and at the heading, when known) and keeps it in the rings; returns its size. */
+function keepBatch(magcal, rings, cal, opts, batch) {
+  const n = batch.x.length;
+  if (!n) return 0;
+  const a = magcal.apply(cal, batch.x, batch.y);
+  const h = opts.heading !== null && cal.azimuthOffset ? magcal.apply(cal, batch.x, batch.y, { headingDeg: opts.heading }) : null;
+  for (let i = 0; i < n; i++) {
+    rings.x.push(batch.x[i]);
+    rings.y.push(batch.y[i]);
+    rings.roll.push(a.rollDeg[i]);
+    const hx = h ? h.x[i] : a.x[i], hy = h ? h.y[i] : a.y[i];
+    rings.head.push(h ? h.rollDeg[i] : NaN);
+    rings.radius.push(Math.hypot(hx, hy));
+    rings.ref.push(opts.ref !== null && batch.t ? opts.scale * batch.t[i] : NaN);
+  }
+  return n;
+}
+
+/** The kept samples that have a reference ({samples: {x, y}, reference}), or null under two. */
+function referencedSamples(rings) {
+  const ref = rings.ref.last();
+  const x = rings.x.last(), y = rings.y.last();
+  const keep = [];
+  for (let i = 0; i < ref.length; i++) if (Number.isFinite(ref[i])) keep.push(i);
+  if (keep.length < 2) return null;
+  const pick = (c) => Float64Array.from(keep, (i) => c[i]);
+  return { samples: { x: pick(x), y: pick(y) }, reference: pick(ref) };
+}
+
+/**
+ * Reads the device on `port` into `take` through a session-shaped sink of
+ * the stream parser. With a reference column the device prints a header
+ * naming it (or the columns are indices); without one, the capture's
+ * header is reused.
+ */
+function openLive(env, port, s, opts, take) {
+  const sink = {
+    magcal: env.magcal, sourceFormat: opts.ref === null ? s.sourceFormat : null,
+    setSourceFormat(f) { this.sourceFormat = f; }, addSamples: take, flushCoverage() {},
   };
+  const parser = { ...env.parser() };
+  if (opts.ref !== null) parser.time = opts.ref;
+  return openSerialCapture(port, { session: sink, baudRate: env.baudRate(), parser });
+}
+
+/** The check's options from the form: the reference column (name or index), its scale, the heading. */
+function readOptions($) {
+  const ref = $('live-ref').value.trim();
+  const scale = $('live-ref-scale').value.trim() === '' ? 1 : Number($('live-ref-scale').value);
+  const heading = $('live-heading').value.trim() === '' ? null : Number($('live-heading').value);
+  if (!Number.isFinite(scale) || scale === 0) throw new Error(`reference scale must be a finite non-zero number, got '${$('live-ref-scale').value}'`);
+  if (heading !== null && !Number.isFinite(heading)) throw new Error(`heading must be a number of degrees, got '${$('live-heading').value}'`);
+  return { ref: ref === '' ? null : /^\d+$/.test(ref) ? Number(ref) : ref, scale, heading };
+}
+
+/**
+ * The radius a good calibration gives here: the horizontal field differs
+ * with the azimuth, so at a known heading that was captured, the mean
+ * calibrated radius of that azimuth's samples; otherwise the output
+ * radius (the mean over the azimuths).
+ */
+function expectedRadius(magcal, cal, s, heading) {
+  const set = heading !== null ? s.sets.get(heading) : null;
+  if (set && set.count > 0) {
+    const d = s.samples(heading);
+    const a = magcal.apply(cal, d.x, d.y, cal.azimuthOffset ? { headingDeg: heading } : undefined);
+    let sum = 0;
+    for (let i = 0; i < a.x.length; i++) sum += Math.hypot(a.x[i], a.y[i]);
+    return { value: sum / a.x.length, basis: `as captured at ${heading}°` };
+  }
+  return { value: cal.report?.outputRadius ?? NaN, basis: 'the output radius, mean over the azimuths' };
+}
+
+/** The readouts (roll, radius against the expected one, heading-corrected roll, live error); returns what the dial and trace draw. */
+function showValues($, rings, { total, expected, card, heading, unit: u }) {
+  const roll = rings.roll.last(1)[0];
+  const head = rings.head.last(1)[0];
+  const radius = rings.radius.last(TRACE);
+  const meanR = radius.reduce((s, v) => s + v, 0) / radius.length;
+  const el = $('live-values');
+  const want = expected.value;
+  const ref = rings.ref.last(1)[0];
+  const offset = card ? card.overall.meanDeg : 0;
+  const err = Number.isFinite(ref) ? wrapDeg(roll - ref - offset) : NaN;
+  Object.assign(el.dataset, { n: String(total), roll: String(roll), radius: String(meanR), expectedRadius: String(want), error: String(err) });
+  $('live-roll').textContent = `${fmt(roll, 2)}°`;
+  $('live-radius').textContent = `${fmt(meanR, 3)} ${u} (expected ${fmt(want, 3)} ${u}, ${expected.basis}; ${fmt((100 * (meanR - want)) / want, 2)} %)`;
+  $('live-heading-roll').textContent = Number.isFinite(head) ? `${fmt(head, 2)}° at heading ${heading}°` : heading === null ? 'give the heading' : 'no azimuth offset in this calibration';
+  $('live-error').textContent = Number.isFinite(err) ? `${fmt(err, 3)}° (mounting offset ${fmt(offset, 2)}° removed)` : 'no reference column';
+  return { roll, ref, offset };
+}
+
+/** The deviation card's markup (degrees), or the hint to give a reference column. */
+function cardHtml(card, noReference) {
+  if (!card) return noReference ? '<p class="muted">Give the reference column (an encoder, degrees) to see the live error and the deviation card.</p>' : '';
+  const o = card.overall;
+  return `<p>Against the reference: ${card.samples} samples, mean offset ${fmt(o.meanDeg, 3)}°, RMS ${fmt(o.rmsDeg, 3)}°, max ${fmt(o.maxDeg, 3)}° (offset removed), as <code>magcal verify</code> computes it.</p>
+    <div class="table-scroll" tabindex="0" role="region" aria-label="Deviation card"><table class="azimuth-report"><caption>Deviation card: error by calibrated roll</caption>
+    <thead><tr><th scope="col">Roll from (°)</th><th scope="col">to (°)</th><th scope="col">Samples</th><th scope="col">Mean (°)</th><th scope="col">RMS (°)</th><th scope="col">Max (°)</th></tr></thead>
+    <tbody>${card.card.map((c) => `<tr><td>${fmt(c.fromDeg, 0)}</td><td>${fmt(c.toDeg, 0)}</td><td>${c.count}</td><td>${c.count ? fmt(c.meanDeg, 3) : '—'}</td><td>${c.count ? fmt(c.rmsDeg, 3) : '—'}</td><td>${c.count ? fmt(c.maxDeg, 3) : '—'}</td></tr>`).join('')}</tbody></table></div>
+    ${card.coefficients ? `<p class="muted">A + B sin r + C cos r + D sin 2r + E cos 2r: ${['A', 'B', 'C', 'D', 'E'].map((k) => `${k} ${fmt(card.coefficients[k], 3)}°`).join(', ')}</p>` : ''}`;
 }
 
 /** Sizes a canvas in device pixels; returns its 2-D context in CSS pixels. */

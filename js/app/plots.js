@@ -113,181 +113,197 @@ function calibratedPoints(session, magcal, sets) {
 }
 
 /**
- * Draws the four figures, or those named in `view.figures` ('raw',
- * 'centres', 'translated', 'calibrated').
- * @param {{unit?: string, focus?: number | null, figures?: string[]}} [view]
+ * What the four figures share: the unit, the highlighted azimuth, the sets
+ * with samples, those with a centre, and the optimal centre (the
+ * calibration's when current, else the mean of the live centres).
  */
-export function drawAll(canvases, session, magcal, view = {}) {
-  const unit = view.unit || 'counts';
-  const focus = view.focus ?? null;
+function figureView(session, view) {
   const sets = setsOf(session).filter((s) => s.x.length > 0);
   const withCentre = sets.filter((s) => s.centre);
   const rep = session.calibrationCurrent ? session.calibration.report : null;
   const opt = rep ? rep.optimalCentre : withCentre.length
     ? [withCentre.reduce((a, s) => a + s.centre[0], 0) / withCentre.length, withCentre.reduce((a, s) => a + s.centre[1], 0) / withCentre.length]
     : null;
+  return { unit: view.unit || 'counts', focus: view.focus ?? null, sets, withCentre, opt };
+}
 
-  const want = (k) => !view.figures || view.figures.includes(k);
-
-  if (want('raw')) {
-    // Figure 3: raw samples, one ellipse per azimuth.
-    const g = prepare(canvases.raw);
-    clear(g, 'Raw samples and fitted ellipses', zoomOf(canvases.raw));
-    const f = frame(g, sets.map((s) => s.box), 0, zoomState(canvases.raw));
-    canvases.raw.__frame = f;
-    describe(canvases.raw, `Fig. 3: raw samples of ${plural(sets.length, 'azimuth')} with their fitted ellipses`, f, unit);
-    if (!f) note(g, 'Waiting for samples…');
-    else {
-      axes(g, f, `x (${unit})`, `y (${unit})`);
-      clipPlot(g, f);
-      for (const s of ordered(sets, focus)) dots(g.ctx, f, s.x, s.y, tint(s, focus), 0, 0, 3);
-      for (const s of ordered(sets, focus)) if (s.fit) ellipse(g.ctx, f, s.fit, '#ffffff', 2.2), ellipse(g.ctx, f, s.fit, focus === null || focus === s.az ? '#1d2125' : 'rgb(120 126 134 / 40%)', 0.8);
-      g.ctx.restore();
-      corner(g, `${sets.length} of ${plural(session.azimuthsDeg.length, 'azimuth')}`);
-    }
-  }
-
-  if (want('centres')) {
-    // Figure 4: fitted centres and the optimal centre c* (their mean).
-    const g = prepare(canvases.centres);
-    clear(g, 'Fitted centres cᵢ and optimal centre c*', zoomOf(canvases.centres));
-    const radius = withCentre.length ? withCentre.reduce((a, s) => a + (s.fit ? (s.fit.semiMajor + s.fit.semiMinor) / 2 : 0), 0) / withCentre.length : 0;
-    const f = withCentre.length ? frame(g, withCentre.map((s) => [s.centre[0], s.centre[0], s.centre[1], s.centre[1]]).concat([[opt[0], opt[0], opt[1], opt[1]]]), Math.max(radius * 0.02, 1e-6), zoomState(canvases.centres)) : null;
-    canvases.centres.__frame = f;
-    describe(canvases.centres, `Fig. 4: ${plural(withCentre.length, 'fitted centre')} and the optimal centre c*${opt ? ` at (${opt[0].toPrecision(6)}, ${opt[1].toPrecision(6)}) ${unit}` : ''}`, f, unit);
-    if (!f) note(g, 'Centres appear as the fits converge');
-    else {
-      axes(g, f, `x (${unit})`, `y (${unit})`);
-      const ctx = g.ctx;
-      clipPlot(g, f);
-      const ox = f.X(opt[0]), oy = f.Y(opt[1]);
-      for (const s of ordered(withCentre, focus)) {
-        // The translation d_i = c_i - c* that step 24 removes.
-        const col = tint(s, focus);
-        const px = f.X(s.centre[0]), py = f.Y(s.centre[1]);
-        ctx.strokeStyle = col;
-        ctx.lineWidth = 1.5;
-        ctx.beginPath();
-        ctx.moveTo(ox, oy);
-        ctx.lineTo(px, py);
-        ctx.stroke();
-        ctx.fillStyle = col;
-        ctx.beginPath();
-        ctx.arc(px, py, 5, 0, 2 * Math.PI);
-        ctx.fill();
-      }
-      // Labels: the first of 12 spots around each centre, starting outwards
-      // from c*, that overlaps no other label, centre or c* itself.
-      ctx.font = `12px ${FONT}`;
-      const boxes = withCentre.map((s) => ({ x: f.X(s.centre[0]) - 6, y: f.Y(s.centre[1]) - 6, w: 12, h: 12 })).concat([{ x: ox - 10, y: oy - 10, w: 20, h: 20 }]);
-      const hits = (b) => boxes.some((o) => b.x < o.x + o.w && o.x < b.x + b.w && b.y < o.y + o.h && o.y < b.y + b.h);
-      for (const s of withCentre) {
-        const px = f.X(s.centre[0]), py = f.Y(s.centre[1]);
-        let a0 = Math.atan2(py - oy, px - ox);
-        if (!Number.isFinite(a0) || (px === ox && py === oy)) a0 = -Math.PI / 4;
-        const label = `${s.az}°`;
-        const wd = ctx.measureText(label).width;
-        let best = null;
-        for (let k = 0; k < 24 && !best; k++) {
-          const a = a0 + (k % 2 ? 1 : -1) * Math.ceil(k / 2) * (Math.PI / 6);
-          const r = k < 12 ? 10 : 22;
-          const cx = px + (r + wd / 2) * Math.cos(a), cy = py + (r + 6) * Math.sin(a);
-          const b = { x: cx - wd / 2, y: cy - 7, w: wd, h: 14 };
-          if (!hits(b)) best = b;
-        }
-        best ??= { x: px + 8, y: py - 18, w: wd, h: 14 };
-        boxes.push(best);
-        ctx.fillStyle = focus === null || focus === s.az ? '#1d2125' : '#8d959e';
-        ctx.textBaseline = 'middle';
-        ctx.fillText(label, best.x, best.y + 7);
-        ctx.textBaseline = 'alphabetic';
-      }
-      cross(ctx, ox, oy, 9, '#111');
-      ctx.restore();
-      corner(g, `c* = (${fmtTick(opt[0], 10 / f.s)}, ${fmtTick(opt[1], 10 / f.s)}) ${unit}`);
-    }
-  }
-
-  if (want('translated')) {
-    // Figure 5: every set translated by d_i = c_i - c*.
-    const g = prepare(canvases.translated);
-    clear(g, 'Translated data (samples − dᵢ)', zoomOf(canvases.translated));
-    const f = withCentre.length ? frame(g, withCentre.map((s) => shifted(s.box, s.centre[0] - opt[0], s.centre[1] - opt[1])), 0, zoomState(canvases.translated)) : null;
-    canvases.translated.__frame = f;
-    describe(canvases.translated, `Fig. 5: the samples of ${plural(withCentre.length, 'azimuth')} moved by minus their translation d_i`, f, unit);
-    if (!f) note(g, 'Needs fitted centres');
-    else {
-      axes(g, f, `x (${unit})`, `y (${unit})`);
-      clipPlot(g, f);
-      for (const s of ordered(withCentre, focus)) dots(g.ctx, f, s.x, s.y, tint(s, focus), s.centre[0] - opt[0], s.centre[1] - opt[1]);
-      cross(g.ctx, f.X(opt[0]), f.Y(opt[1]), 7, '#111');
-      g.ctx.restore();
-      corner(g, 'each azimuth moved by −dᵢ');
-    }
-  }
-
-  if (want('calibrated')) {
-    // Figure 6: calibrated samples h = K (h_m - d_i - b), each azimuth scaled
-    // by its own mean radius (the field's horizontal part differs with the
-    // azimuth; the roll only needs circles). Radial errors are magnified, so a
-    // good calibration is visibly one thin ring inside the ±1 % band and a bad
-    // one (ellipses, wrong centre) visibly is not.
-    const g = prepare(canvases.calibrated);
-    clear(g, 'Calibrated h = K (h_m − dᵢ − b) / rᵢ', zoomOf(canvases.calibrated));
-    if (!session.calibration) {
-      note(g, 'Calibrate to see the calibrated circle');
-      describe(canvases.calibrated, 'Fig. 6: no calibration yet');
-      return;
-    }
-    const out = calibratedPoints(session, magcal, sets);
-    const lim = 1 + SPREAD * 1.05;
-    const f = frame(g, [[-lim, lim, -lim, lim]], 0, zoomState(canvases.calibrated));
-    canvases.calibrated.__frame = f;
-    axes(g, f, 'hₓ / rᵢ', 'hᵧ / rᵢ');
-    const ctx = g.ctx;
+/** Figure 3: raw samples, one ellipse per azimuth. */
+function drawRaw(canvas, session, magcal, v) {
+  const { unit, focus, sets } = v;
+  const g = prepare(canvas);
+  clear(g, 'Raw samples and fitted ellipses', zoomOf(canvas));
+  const f = frame(g, sets.map((s) => s.box), 0, zoomState(canvas));
+  canvas.__frame = f;
+  describe(canvas, `Fig. 3: raw samples of ${plural(sets.length, 'azimuth')} with their fitted ellipses`, f, unit);
+  if (!f) note(g, 'Waiting for samples…');
+  else {
+    axes(g, f, `x (${unit})`, `y (${unit})`);
     clipPlot(g, f);
-    const rIn = radial(-BAND), rOut = radial(BAND);
-    ctx.fillStyle = 'rgb(31 122 58 / 14%)';
-    ctx.beginPath();
-    ctx.arc(f.X(0), f.Y(0), rOut * f.s, 0, 2 * Math.PI);
-    ctx.arc(f.X(0), f.Y(0), rIn * f.s, 0, 2 * Math.PI, true);
-    ctx.fill();
-    ctx.strokeStyle = '#5b636b';
-    ctx.setLineDash([5, 4]);
-    ctx.beginPath();
-    ctx.arc(f.X(0), f.Y(0), f.s, 0, 2 * Math.PI);
-    ctx.stroke();
-    ctx.setLineDash([]);
-    let sum2 = 0, n = 0, worst = 0;
-    for (const s of ordered(out, focus)) {
-      let rsum = 0;
-      for (let i = 0; i < s.x.length; i++) rsum += Math.hypot(s.x[i], s.y[i]);
-      const ri = rsum / Math.max(1, s.x.length);
-      if (!(ri > 0)) continue;
-      ctx.fillStyle = tint(s, focus);
-      ctx.beginPath();
-      for (let i = 0; i < s.x.length; i++) {
-        const rho = Math.hypot(s.x[i], s.y[i]) / ri;
-        if (!(rho > 0)) continue;
-        const e = rho - 1;
-        sum2 += e * e, n++, (worst = Math.max(worst, Math.abs(e)));
-        const k = radial(e) / rho / ri;
-        ctx.rect(f.X(s.x[i] * k) - 1.2, f.Y(s.y[i] * k) - 1.2, 2.4, 2.4);
-      }
-      ctx.fill();
-    }
-    ctx.restore();
-    const rms = n ? Math.sqrt(sum2 / n) : 0;
-    corner(g, `radial error ×${RADIAL_GAIN} · band ±${BAND * 100}%`);
-    corner(g, `RMS ${(100 * rms).toFixed(2)}% · max ${(100 * worst).toFixed(2)}%`, worst <= BAND ? '#1a6b32' : '#b3261e', 1);
-    if (!session.calibrationCurrent) corner(g, 'samples changed: calibrate again', '#8a4f00', 2);
-    describe(canvases.calibrated, `Fig. 6: calibrated samples, each azimuth scaled to its mean radius, radial error magnified ${RADIAL_GAIN} times; ` +
-      `radius error RMS ${(100 * rms).toFixed(2)}%, largest ${(100 * worst).toFixed(2)}%, ${worst <= BAND ? 'inside' : 'outside'} the ±${BAND * 100}% band`);
-    canvases.calibrated.dataset.radiusRms = String(rms);
-    canvases.calibrated.dataset.radiusMax = String(worst);
+    for (const s of ordered(sets, focus)) dots(g.ctx, f, s.x, s.y, tint(s, focus), 0, 0, 3);
+    for (const s of ordered(sets, focus)) if (s.fit) ellipse(g.ctx, f, s.fit, '#ffffff', 2.2), ellipse(g.ctx, f, s.fit, focus === null || focus === s.az ? '#1d2125' : 'rgb(120 126 134 / 40%)', 0.8);
+    g.ctx.restore();
+    corner(g, `${sets.length} of ${plural(session.azimuthsDeg.length, 'azimuth')}`);
   }
 }
 
+/** Figure 4: fitted centres and the optimal centre c* (their mean). */
+function drawCentres(canvas, session, magcal, v) {
+  const { unit, focus, withCentre, opt } = v;
+  const g = prepare(canvas);
+  clear(g, 'Fitted centres cᵢ and optimal centre c*', zoomOf(canvas));
+  const radius = withCentre.length ? withCentre.reduce((a, s) => a + (s.fit ? (s.fit.semiMajor + s.fit.semiMinor) / 2 : 0), 0) / withCentre.length : 0;
+  const f = withCentre.length ? frame(g, withCentre.map((s) => [s.centre[0], s.centre[0], s.centre[1], s.centre[1]]).concat([[opt[0], opt[0], opt[1], opt[1]]]), Math.max(radius * 0.02, 1e-6), zoomState(canvas)) : null;
+  canvas.__frame = f;
+  describe(canvas, `Fig. 4: ${plural(withCentre.length, 'fitted centre')} and the optimal centre c*${opt ? ` at (${opt[0].toPrecision(6)}, ${opt[1].toPrecision(6)}) ${unit}` : ''}`, f, unit);
+  if (!f) note(g, 'Centres appear as the fits converge');
+  else {
+    axes(g, f, `x (${unit})`, `y (${unit})`);
+    const ctx = g.ctx;
+    clipPlot(g, f);
+    const ox = f.X(opt[0]), oy = f.Y(opt[1]);
+    for (const s of ordered(withCentre, focus)) {
+      // The translation d_i = c_i - c* that step 24 removes.
+      const col = tint(s, focus);
+      const px = f.X(s.centre[0]), py = f.Y(s.centre[1]);
+      ctx.strokeStyle = col;
+      ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      ctx.moveTo(ox, oy);
+      ctx.lineTo(px, py);
+      ctx.stroke();
+      ctx.fillStyle = col;
+      ctx.beginPath();
+      ctx.arc(px, py, 5, 0, 2 * Math.PI);
+      ctx.fill();
+    }
+    // Labels: the first of 12 spots around each centre, starting outwards
+    // from c*, that overlaps no other label, centre or c* itself.
+    ctx.font = `12px ${FONT}`;
+    const boxes = withCentre.map((s) => ({ x: f.X(s.centre[0]) - 6, y: f.Y(s.centre[1]) - 6, w: 12, h: 12 })).concat([{ x: ox - 10, y: oy - 10, w: 20, h: 20 }]);
+    const hits = (b) => boxes.some((o) => b.x < o.x + o.w && o.x < b.x + b.w && b.y < o.y + o.h && o.y < b.y + b.h);
+    for (const s of withCentre) {
+      const px = f.X(s.centre[0]), py = f.Y(s.centre[1]);
+      let a0 = Math.atan2(py - oy, px - ox);
+      if (!Number.isFinite(a0) || (px === ox && py === oy)) a0 = -Math.PI / 4;
+      const label = `${s.az}°`;
+      const wd = ctx.measureText(label).width;
+      let best = null;
+      for (let k = 0; k < 24 && !best; k++) {
+        const a = a0 + (k % 2 ? 1 : -1) * Math.ceil(k / 2) * (Math.PI / 6);
+        const r = k < 12 ? 10 : 22;
+        const cx = px + (r + wd / 2) * Math.cos(a), cy = py + (r + 6) * Math.sin(a);
+        const b = { x: cx - wd / 2, y: cy - 7, w: wd, h: 14 };
+        if (!hits(b)) best = b;
+      }
+      best ??= { x: px + 8, y: py - 18, w: wd, h: 14 };
+      boxes.push(best);
+      ctx.fillStyle = focus === null || focus === s.az ? '#1d2125' : '#8d959e';
+      ctx.textBaseline = 'middle';
+      ctx.fillText(label, best.x, best.y + 7);
+      ctx.textBaseline = 'alphabetic';
+    }
+    cross(ctx, ox, oy, 9, '#111');
+    ctx.restore();
+    corner(g, `c* = (${fmtTick(opt[0], 10 / f.s)}, ${fmtTick(opt[1], 10 / f.s)}) ${unit}`);
+  }
+}
+
+/** Figure 5: every set translated by d_i = c_i - c*. */
+function drawTranslated(canvas, session, magcal, v) {
+  const { unit, focus, withCentre, opt } = v;
+  const g = prepare(canvas);
+  clear(g, 'Translated data (samples − dᵢ)', zoomOf(canvas));
+  const f = withCentre.length ? frame(g, withCentre.map((s) => shifted(s.box, s.centre[0] - opt[0], s.centre[1] - opt[1])), 0, zoomState(canvas)) : null;
+  canvas.__frame = f;
+  describe(canvas, `Fig. 5: the samples of ${plural(withCentre.length, 'azimuth')} moved by minus their translation d_i`, f, unit);
+  if (!f) note(g, 'Needs fitted centres');
+  else {
+    axes(g, f, `x (${unit})`, `y (${unit})`);
+    clipPlot(g, f);
+    for (const s of ordered(withCentre, focus)) dots(g.ctx, f, s.x, s.y, tint(s, focus), s.centre[0] - opt[0], s.centre[1] - opt[1]);
+    cross(g.ctx, f.X(opt[0]), f.Y(opt[1]), 7, '#111');
+    g.ctx.restore();
+    corner(g, 'each azimuth moved by −dᵢ');
+  }
+}
+
+/**
+ * Figure 6: calibrated samples h = K (h_m - d_i - b), each azimuth scaled
+ * by its own mean radius (the field's horizontal part differs with the
+ * azimuth; the roll only needs circles). Radial errors are magnified, so a
+ * good calibration is visibly one thin ring inside the ±1 % band and a bad
+ * one (ellipses, wrong centre) visibly is not.
+ */
+function drawCalibrated(canvas, session, magcal, v) {
+  const { focus, sets } = v;
+  const g = prepare(canvas);
+  clear(g, 'Calibrated h = K (h_m − dᵢ − b) / rᵢ', zoomOf(canvas));
+  if (!session.calibration) {
+    note(g, 'Calibrate to see the calibrated circle');
+    describe(canvas, 'Fig. 6: no calibration yet');
+    return;
+  }
+  const out = calibratedPoints(session, magcal, sets);
+  const lim = 1 + SPREAD * 1.05;
+  const f = frame(g, [[-lim, lim, -lim, lim]], 0, zoomState(canvas));
+  canvas.__frame = f;
+  axes(g, f, 'hₓ / rᵢ', 'hᵧ / rᵢ');
+  const ctx = g.ctx;
+  clipPlot(g, f);
+  const rIn = radial(-BAND), rOut = radial(BAND);
+  ctx.fillStyle = 'rgb(31 122 58 / 14%)';
+  ctx.beginPath();
+  ctx.arc(f.X(0), f.Y(0), rOut * f.s, 0, 2 * Math.PI);
+  ctx.arc(f.X(0), f.Y(0), rIn * f.s, 0, 2 * Math.PI, true);
+  ctx.fill();
+  ctx.strokeStyle = '#5b636b';
+  ctx.setLineDash([5, 4]);
+  ctx.beginPath();
+  ctx.arc(f.X(0), f.Y(0), f.s, 0, 2 * Math.PI);
+  ctx.stroke();
+  ctx.setLineDash([]);
+  let sum2 = 0, n = 0, worst = 0;
+  for (const s of ordered(out, focus)) {
+    let rsum = 0;
+    for (let i = 0; i < s.x.length; i++) rsum += Math.hypot(s.x[i], s.y[i]);
+    const ri = rsum / Math.max(1, s.x.length);
+    if (!(ri > 0)) continue;
+    ctx.fillStyle = tint(s, focus);
+    ctx.beginPath();
+    for (let i = 0; i < s.x.length; i++) {
+      const rho = Math.hypot(s.x[i], s.y[i]) / ri;
+      if (!(rho > 0)) continue;
+      const e = rho - 1;
+      sum2 += e * e, n++, (worst = Math.max(worst, Math.abs(e)));
+      const k = radial(e) / rho / ri;
+      ctx.rect(f.X(s.x[i] * k) - 1.2, f.Y(s.y[i] * k) - 1.2, 2.4, 2.4);
+    }
+    ctx.fill();
+  }
+  ctx.restore();
+  const rms = n ? Math.sqrt(sum2 / n) : 0;
+  corner(g, `radial error ×${RADIAL_GAIN} · band ±${BAND * 100}%`);
+  corner(g, `RMS ${(100 * rms).toFixed(2)}% · max ${(100 * worst).toFixed(2)}%`, worst <= BAND ? '#1a6b32' : '#b3261e', 1);
+  if (!session.calibrationCurrent) corner(g, 'samples changed: calibrate again', '#8a4f00', 2);
+  describe(canvas, `Fig. 6: calibrated samples, each azimuth scaled to its mean radius, radial error magnified ${RADIAL_GAIN} times; ` +
+    `radius error RMS ${(100 * rms).toFixed(2)}%, largest ${(100 * worst).toFixed(2)}%, ${worst <= BAND ? 'inside' : 'outside'} the ±${BAND * 100}% band`);
+  canvas.dataset.radiusRms = String(rms);
+  canvas.dataset.radiusMax = String(worst);
+}
+
+/**
+ * Draws the four figures, or those named in `view.figures` ('raw',
+ * 'centres', 'translated', 'calibrated').
+ * @param {{unit?: string, focus?: number | null, figures?: string[]}} [view]
+ */
+export function drawAll(canvases, session, magcal, view = {}) {
+  const v = figureView(session, view);
+  const want = (k) => !view.figures || view.figures.includes(k);
+  if (want('raw')) drawRaw(canvases.raw, session, magcal, v);
+  if (want('centres')) drawCentres(canvases.centres, session, magcal, v);
+  if (want('translated')) drawTranslated(canvases.translated, session, magcal, v);
+  if (want('calibrated')) drawCalibrated(canvases.calibrated, session, magcal, v);
+}
 /**
  * A PNG of a figure with the azimuth legend under it (the canvas at its
  * device resolution plus a legend strip).
