@@ -210,6 +210,117 @@ function askFit(plan, name, caps) {
   });
 }
 
+/**
+ * Each sample's set as an index (-1: no azimuth), found in the map only
+ * where the azimuth changes (rows of one azimuth come together), so 800,000
+ * samples are a few ms; with the samples per set. 100,000 samples per task.
+ */
+async function setIndex(azs, n) {
+  const setOf = new Int32Array(n).fill(-1);
+  const index = new Map();
+  const counts = [];
+  let lastAz = NaN, lastSet = -1;
+  for (let i = 0; i < n; i++) {
+    if (i % CHUNK === CHUNK - 1) await yieldToPage();
+    const az = azs[i];
+    if (az !== az) continue; // NaN: no set
+    if (az !== lastAz) {
+      let k = index.get(az);
+      if (k === undefined) index.set(az, (k = counts.length)), counts.push(0);
+      lastAz = az, lastSet = k;
+    }
+    setOf[i] = lastSet;
+    counts[lastSet]++;
+  }
+  return { setOf, index, counts };
+}
+
+/** Which samples are kept (mask[i] = 1): per azimuth all, the first `keep`, or `keep` spread evenly. */
+async function keptMask(setOf, index, plan, how, n) {
+  const rowOf = [...index].map(([az]) => plan.rows.find((row) => row.az === az));
+  const keepN = Int32Array.from(rowOf, (row) => row.keep);
+  const picks = rowOf.map((row) => (how === 'decimate' && row.keep < row.n ? evenIndices(row.n, row.keep) : null));
+  const seen = new Int32Array(rowOf.length);
+  const pos = new Int32Array(rowOf.length);
+  const mask = new Uint8Array(n);
+  let kept = 0;
+  for (let i = 0; i < n; i++) {
+    if (i % CHUNK === CHUNK - 1) await yieldToPage();
+    const k = setOf[i];
+    if (k < 0) continue;
+    const j = seen[k]++;
+    const pick = picks[k];
+    let take;
+    if (pick) {
+      take = pos[k] < pick.length && pick[pos[k]] === j;
+      if (take) pos[k]++;
+    } else take = j < keepN[k];
+    if (take) (mask[i] = 1), kept++;
+  }
+  return { mask, kept };
+}
+
+/** The kept samples' columns (x, y, t, azimuth). */
+async function keptColumns(r, mask, kept, az, useT) {
+  const c = r.columns;
+  const cols = { x: new Float64Array(kept), y: new Float64Array(kept), t: new Float64Array(kept), az: new Float64Array(kept) };
+  for (let i = 0, k = 0; i < r.samples; i++) {
+    if (i % CHUNK === CHUNK - 1) await yieldToPage();
+    if (!mask[i]) continue;
+    cols.x[k] = c.x[i], cols.y[k] = c.y[i], cols.t[k] = useT ? c.t[i] : NaN, cols.az[k] = az[i];
+    k++;
+  }
+  return cols;
+}
+
+/**
+ * Adds the columns to the session in slices, in bulk mode: the live fit is
+ * refitted every 4,096 samples instead of after each one, and coverage
+ * (O(n) per call) is computed once per azimuth at the end, so no slice
+ * blocks the page. `progress(j)` about every 10 ms; stops when `stopped()`.
+ */
+async function addInBulk(target, cols, kept, useT, stopped, progress) {
+  const o = target.options;
+  const keep = { refitEvery: o.refitEvery, coverageIntervalMs: o.coverageIntervalMs };
+  o.refitEvery = Math.max(keep.refitEvery, 4096);
+  o.coverageIntervalMs = 1e12;
+  const SLICE = 2048;
+  let added = 0, addError = '';
+  let last = performance.now();
+  try {
+    for (let i = 0; i < kept && !stopped(); i += SLICE) {
+      const j = Math.min(kept, i + SLICE);
+      try {
+        added += target.addSamples({ x: cols.x.subarray(i, j), y: cols.y.subarray(i, j), t: useT ? cols.t.subarray(i, j) : undefined, azimuthDeg: cols.az.subarray(i, j) });
+      } catch (e) {
+        added += e.details?.accepted ?? 0;
+        addError = e.message;
+        break;
+      }
+      if (performance.now() - last > 10) {
+        progress(j);
+        await yieldToPage();
+        last = performance.now();
+      }
+    }
+  } finally {
+    Object.assign(o, keep);
+  }
+  return { added, addError };
+}
+
+/** After the samples are in: each azimuth refitted, its coverage measured and its bounding box made, one per task. */
+async function measureImported(target) {
+  for (const a of target.azimuthsDeg) {
+    const set = target.sets.get(a);
+    if (set.count >= 6) set.refit();
+    set.coverageAt = -1;
+    target.updateCoverage(set, true);
+    updateBounds(set);
+    await yieldToPage();
+  }
+}
+
 /** Parses the confirmed file in a worker, then adds its samples in slices (the page keeps responding). */
 export async function runImport() {
   const p = preview;
@@ -253,28 +364,8 @@ export async function runImport() {
         r = { ...r, error: where.error };
         throw Object.assign(new Error(where.error), { placed: true });
       }
-      // Per azimuth: what the file brings, what fits. Each sample's set is
-      // an index, found in the map only where the azimuth changes (rows of
-      // one azimuth come together), so 800,000 samples are a few ms.
       const n = r.samples;
-      const setOf = new Int32Array(n).fill(-1);
-      const index = new Map();
-      const counts = [];
-      let lastAz = NaN, lastSet = -1;
-      const azs = where.az;
-      for (let i = 0; i < n; i++) {
-        // 100,000 samples per task: the loops over a large import stay short.
-        if (i % CHUNK === CHUNK - 1) await yieldToPage();
-        const az = azs[i];
-        if (az !== az) continue; // NaN: no set
-        if (az !== lastAz) {
-          let k = index.get(az);
-          if (k === undefined) index.set(az, (k = counts.length)), counts.push(0);
-          lastAz = az, lastSet = k;
-        }
-        setOf[i] = lastSet;
-        counts[lastSet]++;
-      }
+      const { setOf, index, counts } = await setIndex(where.az, n);
       const incoming = new Map([...index].map(([az, k]) => [az, counts[k]]));
       await yieldToPage();
       const caps = target.options;
@@ -289,77 +380,18 @@ export async function runImport() {
       outcome = { plan, how, where, split };
       if (!stop && where.names) holdLabels(target, where.names, where.place.azimuths);
       if (!stop) {
-        // Which samples are kept: per azimuth all, the first `keep`, or `keep` spread evenly.
-        const rowOf = [...index].map(([az]) => plan.rows.find((row) => row.az === az));
-        const keepN = Int32Array.from(rowOf, (row) => row.keep);
-        const picks = rowOf.map((row) => (how === 'decimate' && row.keep < row.n ? evenIndices(row.n, row.keep) : null));
-        const seen = new Int32Array(rowOf.length);
-        const pos = new Int32Array(rowOf.length);
-        const mask = new Uint8Array(n);
-        let kept = 0;
-        for (let i = 0; i < n; i++) {
-          if (i % CHUNK === CHUNK - 1) await yieldToPage();
-          const k = setOf[i];
-          if (k < 0) continue;
-          const j = seen[k]++;
-          const pick = picks[k];
-          let take;
-          if (pick) {
-            take = pos[k] < pick.length && pick[pos[k]] === j;
-            if (take) pos[k]++;
-          } else take = j < keepN[k];
-          if (take) (mask[i] = 1), kept++;
-        }
+        const { mask, kept } = await keptMask(setOf, index, plan, how, n);
         await yieldToPage();
-        const c = r.columns;
         const useT = m.time >= 0;
-        const cols = { x: new Float64Array(kept), y: new Float64Array(kept), t: new Float64Array(kept), az: new Float64Array(kept) };
-        for (let i = 0, k = 0; i < r.samples; i++) {
-          if (i % CHUNK === CHUNK - 1) await yieldToPage();
-          if (!mask[i]) continue;
-          cols.x[k] = c.x[i], cols.y[k] = c.y[i], cols.t[k] = useT ? c.t[i] : NaN, cols.az[k] = where.az[i];
-          k++;
-        }
-        // Bulk mode while adding: the live fit is refitted every 4,096
-        // samples instead of after each one, and coverage (O(n) per call) is
-        // computed once per azimuth at the end, so no slice blocks the page.
-        const o = target.options;
-        const keep = { refitEvery: o.refitEvery, coverageIntervalMs: o.coverageIntervalMs };
-        o.refitEvery = Math.max(keep.refitEvery, 4096);
-        o.coverageIntervalMs = 1e12;
+        const cols = await keptColumns(r, mask, kept, where.az, useT);
         state.importJob.adding = true;
-        const SLICE = 2048;
-        let last = performance.now();
-        try {
-          for (let i = 0; i < kept && !stop; i += SLICE) {
-            const j = Math.min(kept, i + SLICE);
-            try {
-              added += target.addSamples({ x: cols.x.subarray(i, j), y: cols.y.subarray(i, j), t: useT ? cols.t.subarray(i, j) : undefined, azimuthDeg: cols.az.subarray(i, j) });
-            } catch (e) {
-              added += e.details?.accepted ?? 0;
-              addError = e.message;
-              break;
-            }
-            if (performance.now() - last > 10) {
-              bar.value = j / kept;
-              label.textContent = `Adding samples: ${num(j)} of ${num(kept)}`;
-              await yieldToPage();
-              last = performance.now();
-            }
-          }
-        } finally {
-          Object.assign(o, keep);
-        }
+        ({ added, addError } = await addInBulk(target, cols, kept, useT, () => stop, (j) => {
+          bar.value = j / kept;
+          label.textContent = `Adding samples: ${num(j)} of ${num(kept)}`;
+        }));
         performance.mark('import:added');
         label.textContent = 'Fitting and measuring coverage…';
-        for (const a of target.azimuthsDeg) {
-          const set = target.sets.get(a);
-          if (set.count >= 6) set.refit();
-          set.coverageAt = -1;
-          target.updateCoverage(set, true);
-          updateBounds(set);
-          await yieldToPage();
-        }
+        await measureImported(target);
         performance.mark('import:coverage');
       }
     }

@@ -64,41 +64,14 @@ export function watchCapture(capture, baudRate) {
     checkAzimuths();
     draw();
   });
-  capture.addEventListener('rejected', () => checkBaud());
-  // A set that keeps growing after its turn was complete may be taking
-  // samples from the next heading: counted from the completion on.
-  const completeAt = new Map();
-  const grown = new Set();
-  const onTurn = (e) => { if (!completeAt.has(e.detail.azimuthDeg)) completeAt.set(e.detail.azimuthDeg, state.session.set(e.detail.azimuthDeg).count); };
-  const session = state.session;
-  session.addEventListener('turn', onTurn);
-  capture.done.then(() => session.removeEventListener('turn', onTurn));
-  capture.addEventListener('data', () => {
-    const az = session.currentAzimuthDeg;
-    // Until the current set's turn is seen, look for it after every chunk
-    // (the session's own check waits 25 samples and 100 ms: a loaded page
-    // saw it 60 samples late and counted those as the turn's).
-    if (!completeAt.has(az) && session.sets.has(az) && session.set(az).count > 0) session.updateCoverage(session.set(az), true);
-    const at = completeAt.get(az);
-    if (at === undefined || grown.has(az)) return;
-    const extra = session.set(az).count - at;
-    if (extra > Math.max(20, at / 4)) {
-      grown.add(az);
-      report('warn', `${az}° had a complete turn at ${plural(at, 'sample')} and has gained ${plural(extra, 'sample')} since: if the carrier is at another heading now, press N for the next azimuth, or Redo ${az}° to capture it again.`, 'grown');
-    }
-  });
+  capture.addEventListener('rejected', () => { baudWarned ||= warnBaud(capture, lines, baudRate); });
+  watchGrowth(capture, state.session);
   capture.addEventListener('columns', (e) => askColumns(e.detail));
   capture.addEventListener('held', () => draw());
   capture.addEventListener('paused', () => {
     last = capture.lastBatch;
     draw();
   });
-
-  function rate() {
-    if (times.length < 2) return null;
-    const [t0, n0] = times[0], [t1, n1] = times.at(-1);
-    return t1 > t0 ? ((n1 - n0) * 1000) / (t1 - t0) : null;
-  }
 
   function checkAzimuths() {
     const b = capture.lastBatch;
@@ -111,31 +84,8 @@ export function watchCapture(capture, baudRate) {
     }
   }
 
-  function checkBaud() {
-    if (baudWarned) return;
-    const rejected = capture.parser.rejectedCount;
-    const total = capture.parser.lines;
-    const binary = lines.slice(-50).filter((l) => /[\u0000-\u0008\u000e-\u001f\ufffd]/.test(l)).length;
-    if (total >= 20 && (rejected > total / 2 || binary > 25)) {
-      baudWarned = true;
-      report('error', `Connected at ${baudRate} baud, but ${plural(rejected, 'line')} of ${total} could not be read${binary ? ` and ${binary} of the last 50 hold control or invalid bytes` : ''}: ` +
-        'is the baud rate right? Disconnect, choose the device\'s baud rate and connect again.', 'unreadable');
-    }
-  }
-
   function askColumns(info) {
-    const rows = lines.filter((l) => l.trim() && !l.trim().startsWith('#')).slice(-200).map((l) => fieldsOf(l, info.delimiter));
-    const ncols = info.fields || Math.max(0, ...rows.map((r) => r.length));
-    const guess = guessColumns(rows, ncols);
-    const opts = (none) => (none ? '<option value="-1">none</option>' : '') + Array.from({ length: ncols }, (_, j) => `<option value="${j}">column ${j}</option>`).join('');
-    for (const [id, none] of [['col-x', false], ['col-y', false], ['col-azimuth', true], ['col-time', true]]) $(id).innerHTML = opts(none);
-    $('col-x').value = String(Math.max(0, guess.x));
-    $('col-y').value = String(Math.max(0, guess.y));
-    $('col-azimuth').value = String(guess.azimuth);
-    $('col-time').value = String(guess.time);
-    $('readout-columns').hidden = false;
-    report('warn', `The device sends ${ncols} columns and no header: nothing is recorded until you confirm which columns hold x, y, the azimuth and the time (Device lines, below). ` +
-      'Its lines are kept meanwhile and read with the columns you confirm.', 'columns-needed');
+    showColumnChoice(lines, info);
     checkChoice();
     draw();
   }
@@ -144,15 +94,8 @@ export function watchCapture(capture, baudRate) {
     const held = capture.holding;
     const shown = lines.slice(-TAIL_LINES);
     $('readout-lines').textContent = shown.length ? shown.join('\n') : '(nothing yet)';
-    const r = rate();
-    const b = last;
-    const k = b ? b.count - 1 : -1;
-    const vals = k >= 0 ? `x ${b.x[k]}, y ${b.y[k]}${b.azimuthDeg && Number.isFinite(b.azimuthDeg[k]) ? `, azimuth ${b.azimuthDeg[k]}°` : ''}${b.t && Number.isFinite(b.t[k]) ? `, time ${b.t[k]}` : ''} (line ${b.line[k]})` : '—';
-    $('readout-values').textContent = capture.paused
-      ? `Paused: ${plural(capture.pausedSamples, 'sample')} read since and not recorded (last: ${vals}); ${plural(capture.samples, 'sample')} recorded from this port.`
-      : held
-      ? `Waiting for the columns: ${plural(linesSeen, 'line')} received and kept (${Math.round(capture.heldBytes / 1024)} KiB)${capture.heldDropped ? `; the oldest ${Math.round(capture.heldDropped / 1024)} KiB were dropped (waited too long)` : ''}; none recorded yet.`
-      : `Last sample: ${vals}. ${plural(capture.samples, 'sample')} recorded from this port${r !== null ? `, ${r.toFixed(1)} samples/s` : ''}.`;
+    const r = rateOf(times);
+    $('readout-values').textContent = valuesLine(capture, last, linesSeen, r);
     $('raw-readout').dataset.rate = r === null ? '' : r.toFixed(1);
     $('raw-readout').dataset.holding = String(held);
   }
@@ -172,27 +115,100 @@ export function watchCapture(capture, baudRate) {
   $('col-x').onchange = checkChoice;
   $('col-y').onchange = checkChoice;
   $('columns-use').onclick = () => {
-    if (!checkChoice()) return;
-    const c = { x: Number($('col-x').value), y: Number($('col-y').value), azimuth: Number($('col-azimuth').value), time: Number($('col-time').value) };
-    const at = state.session.currentAzimuthDeg;
-    let added = 0;
-    try {
-      added = capture.useColumns(c);
-    } catch (e) {
-      report('error', `Could not use these columns: ${e.message}`);
-      return;
-    }
-    $('readout-columns').hidden = true;
-    // The next connection reads the same device: keep the choice in the form.
-    const form = $('source-form');
-    form.xcol.value = String(c.x);
-    form.ycol.value = String(c.y);
-    form.azcol.value = c.azimuth >= 0 ? String(c.azimuth) : 'none';
-    form.tcol.value = c.time >= 0 ? String(c.time) : '';
-    report('ok', `Columns confirmed: x = column ${c.x}, y = column ${c.y}, ${c.azimuth >= 0 ? `azimuth = column ${c.azimuth}` : `no azimuth column (samples go to the current azimuth, ${at}°)`}` +
-      `${c.time >= 0 ? `, time = column ${c.time}` : ''}; ${plural(added, 'kept sample')} recorded.`, 'columns-confirmed');
-    draw();
+    if (checkChoice() && useColumns(capture)) draw();
   };
   draw();
   return { draw };
+}
+
+/**
+ * A set that keeps growing after its turn was complete may be taking
+ * samples from the next heading: counted from the completion on, and
+ * called out once per azimuth.
+ */
+function watchGrowth(capture, session) {
+  const completeAt = new Map();
+  const grown = new Set();
+  const onTurn = (e) => { if (!completeAt.has(e.detail.azimuthDeg)) completeAt.set(e.detail.azimuthDeg, session.set(e.detail.azimuthDeg).count); };
+  session.addEventListener('turn', onTurn);
+  capture.done.then(() => session.removeEventListener('turn', onTurn));
+  capture.addEventListener('data', () => {
+    const az = session.currentAzimuthDeg;
+    // Until the current set's turn is seen, look for it after every chunk
+    // (the session's own check waits 25 samples and 100 ms: a loaded page
+    // saw it 60 samples late and counted those as the turn's).
+    if (!completeAt.has(az) && session.sets.has(az) && session.set(az).count > 0) session.updateCoverage(session.set(az), true);
+    const at = completeAt.get(az);
+    if (at === undefined || grown.has(az)) return;
+    const extra = session.set(az).count - at;
+    if (extra > Math.max(20, at / 4)) {
+      grown.add(az);
+      report('warn', `${az}° had a complete turn at ${plural(at, 'sample')} and has gained ${plural(extra, 'sample')} since: if the carrier is at another heading now, press N for the next azimuth, or Redo ${az}° to capture it again.`, 'grown');
+    }
+  });
+}
+
+/** The column choice for a header-less stream, guessed from its last lines, shown with the reason nothing is recorded yet. */
+function showColumnChoice(lines, info) {
+  const rows = lines.filter((l) => l.trim() && !l.trim().startsWith('#')).slice(-200).map((l) => fieldsOf(l, info.delimiter));
+  const ncols = info.fields || Math.max(0, ...rows.map((r) => r.length));
+  const guess = guessColumns(rows, ncols);
+  const opts = (none) => (none ? '<option value="-1">none</option>' : '') + Array.from({ length: ncols }, (_, j) => `<option value="${j}">column ${j}</option>`).join('');
+  for (const [id, none] of [['col-x', false], ['col-y', false], ['col-azimuth', true], ['col-time', true]]) $(id).innerHTML = opts(none);
+  $('col-x').value = String(Math.max(0, guess.x));
+  $('col-y').value = String(Math.max(0, guess.y));
+  $('col-azimuth').value = String(guess.azimuth);
+  $('col-time').value = String(guess.time);
+  $('readout-columns').hidden = false;
+  report('warn', `The device sends ${ncols} columns and no header: nothing is recorded until you confirm which columns hold x, y, the azimuth and the time (Device lines, below). ` +
+    'Its lines are kept meanwhile and read with the columns you confirm.', 'columns-needed');
+}
+
+/** The readout's line: the last sample's values, what is held or paused, the rate. */
+function valuesLine(capture, b, linesSeen, r) {
+  const k = b ? b.count - 1 : -1;
+  const vals = k >= 0 ? `x ${b.x[k]}, y ${b.y[k]}${b.azimuthDeg && Number.isFinite(b.azimuthDeg[k]) ? `, azimuth ${b.azimuthDeg[k]}°` : ''}${b.t && Number.isFinite(b.t[k]) ? `, time ${b.t[k]}` : ''} (line ${b.line[k]})` : '—';
+  if (capture.paused) return `Paused: ${plural(capture.pausedSamples, 'sample')} read since and not recorded (last: ${vals}); ${plural(capture.samples, 'sample')} recorded from this port.`;
+  if (capture.holding) return `Waiting for the columns: ${plural(linesSeen, 'line')} received and kept (${Math.round(capture.heldBytes / 1024)} KiB)${capture.heldDropped ? `; the oldest ${Math.round(capture.heldDropped / 1024)} KiB were dropped (waited too long)` : ''}; none recorded yet.`;
+  return `Last sample: ${vals}. ${plural(capture.samples, 'sample')} recorded from this port${r !== null ? `, ${r.toFixed(1)} samples/s` : ''}.`;
+}
+
+/** Use these columns: the held lines are read with them, and the choice is kept in the Source form for the next connection. */
+function useColumns(capture) {
+  const c = { x: Number($('col-x').value), y: Number($('col-y').value), azimuth: Number($('col-azimuth').value), time: Number($('col-time').value) };
+  const at = state.session.currentAzimuthDeg;
+  let added = 0;
+  try {
+    added = capture.useColumns(c);
+  } catch (e) {
+    report('error', `Could not use these columns: ${e.message}`);
+    return false;
+  }
+  $('readout-columns').hidden = true;
+  const form = $('source-form');
+  form.xcol.value = String(c.x);
+  form.ycol.value = String(c.y);
+  form.azcol.value = c.azimuth >= 0 ? String(c.azimuth) : 'none';
+  form.tcol.value = c.time >= 0 ? String(c.time) : '';
+  report('ok', `Columns confirmed: x = column ${c.x}, y = column ${c.y}, ${c.azimuth >= 0 ? `azimuth = column ${c.azimuth}` : `no azimuth column (samples go to the current azimuth, ${at}°)`}` +
+    `${c.time >= 0 ? `, time = column ${c.time}` : ''}; ${plural(added, 'kept sample')} recorded.`, 'columns-confirmed');
+  return true;
+}
+
+/** Samples per second over the last 3 s of data events, or null. */
+function rateOf(times) {
+  if (times.length < 2) return null;
+  const [t0, n0] = times[0], [t1, n1] = times.at(-1);
+  return t1 > t0 ? ((n1 - n0) * 1000) / (t1 - t0) : null;
+}
+
+/** Most lines unreadable or the last ones full of control bytes: the baud rate is called into question (once); returns whether it was. */
+function warnBaud(capture, lines, baudRate) {
+  const rejected = capture.parser.rejectedCount;
+  const total = capture.parser.lines;
+  const binary = lines.slice(-50).filter((l) => /[\u0000-\u0008\u000e-\u001f\ufffd]/.test(l)).length;
+  if (!(total >= 20 && (rejected > total / 2 || binary > 25))) return false;
+  report('error', `Connected at ${baudRate} baud, but ${plural(rejected, 'line')} of ${total} could not be read${binary ? ` and ${binary} of the last 50 hold control or invalid bytes` : ''}: ` +
+    'is the baud rate right? Disconnect, choose the device\'s baud rate and connect again.', 'unreadable');
+  return true;
 }
