@@ -14,6 +14,11 @@ function open() {
   });
 }
 
+/**
+ * @param {IDBTransactionMode} mode
+ * @param {(store: IDBObjectStore) => IDBRequest} fn
+ * @returns {Promise<any>}
+ */
 function run(mode, fn) {
   return open().then((db) => new Promise((resolve, reject) => {
     const tx = db.transaction(STORE, mode);
@@ -24,6 +29,7 @@ function run(mode, fn) {
 }
 
 /** Stores the session document's text. */
+/** @param {string} text */
 export const idbPut = (text) => run('readwrite', (s) => s.put(text, IDB_KEY));
 /** The stored text, or undefined. */
 export const idbGet = () => run('readonly', (s) => s.get(IDB_KEY));
@@ -34,5 +40,10 @@ export const idbDelete = () => run('readwrite', (s) => s.delete(IDB_KEY));
  * restore offer shows (the same fields as the document's), and where the
  * document is.
  */
+/**
+ * @param {{savedAt: string, totalSamples: number, azimuths: {azimuthDeg: number, count: number}[]}} doc
+ * @param {number} chars
+ */
 export const markerOf = (doc, chars) => JSON.stringify({ schema: 'magcal.session.marker', in: 'indexeddb', savedAt: doc.savedAt, totalSamples: doc.totalSamples, azimuths: doc.azimuths.map((a) => ({ azimuthDeg: a.azimuthDeg, count: a.count })), chars });
+/** @param {unknown} text */
 export const isMarker = (text) => typeof text === 'string' && text.startsWith('{"schema":"magcal.session.marker"');

@@ -2,17 +2,29 @@
 // kept in localStorage, and one state object (the session shown, what is
 // running, the view choices), so that each module reads the same truth.
 
-export const $ = (id) => document.getElementById(id);
+/**
+ * The element with this id in the page's own markup (a missing one is a
+ * defect of the page, named here rather than as a null further on).
+ * @param {string} id
+ * @returns {HTMLElement}
+ */
+export function $(id) {
+  const el = document.getElementById(id);
+  if (!el) throw new Error(`page: no element #${id}`);
+  return el;
+}
 
 export const prefs = {
+  /** @param {string} k @param {string} d */
   get: (k, d) => { try { return localStorage.getItem(`magcal.pref.${k}`) ?? d; } catch { return d; } },
+  /** @param {string} k @param {string} v */
   set: (k, v) => { try { localStorage.setItem(`magcal.pref.${k}`, v); } catch { /* private mode: not persisted */ } },
 };
 
 export const state = {
   /** createMagcal()'s API (set once at start). */
   magcal: /** @type {any} */ (null),
-  /** @type {import('../src/capture/index.js').CaptureSession} */
+  /** @type {import('../capture.d.ts').CaptureSession} */
   session: /** @type {any} */ (null),
   /** True while the restore offer is open: nothing may capture or save. */
   restorePending: false,

@@ -6,9 +6,11 @@
 // which name. It is kept per session, and for the stored session in
 // localStorage under its createdAt, so that a restore calibrates the same.
 const KEY = 'magcal.setLabels';
+/** @typedef {{createdAt: number}} Session the capture session (only its identity and createdAt are read) */
+/** @type {WeakMap<Session, Map<number, string>>} */
 const bySession = new WeakMap();
 
-/** The stored session's slot names, written beside it. */
+/** The stored session's slot names, written beside it. @param {Session} session */
 function persist(session) {
   try {
     const slots = [...(bySession.get(session) ?? new Map())];
@@ -16,7 +18,10 @@ function persist(session) {
   } catch { /* private mode: the names last as long as the tab */ }
 }
 
-/** Records that the slots `azimuths[k]` of `session` hold the sets named `names[k]`. */
+/**
+ * Records that the slots `azimuths[k]` of `session` hold the sets named `names[k]`.
+ * @param {Session} session @param {string[]} names @param {number[]} azimuths
+ */
 export function holdLabels(session, names, azimuths) {
   const map = bySession.get(session) ?? new Map();
   names.forEach((name, k) => map.set(azimuths[k], String(name)));
@@ -24,10 +29,10 @@ export function holdLabels(session, names, azimuths) {
   persist(session);
 }
 
-/** The name of the set held at azimuth slot `az`, or null (a set with a known heading). */
+/** The name of the set held at azimuth slot `az`, or null (a set with a known heading). @param {Session} session @param {number} az */
 export const labelOf = (session, az) => bySession.get(session)?.get(az) ?? null;
 
-/** After a restore: the names stored with that session, if they are its own. */
+/** After a restore: the names stored with that session, if they are its own. @param {Session} session */
 export function restoreLabels(session) {
   try {
     const saved = JSON.parse(localStorage.getItem(KEY) ?? 'null');

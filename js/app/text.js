@@ -5,8 +5,14 @@
  * numbers are grouped here: the first toLocaleString() of a page loads the
  * locale data, a 20-30 ms pause on the main thread.
  */
+/** @param {number} n */
 export const num = (n) => (Math.abs(n) < 10000 ? String(n) : Number.isSafeInteger(n) ? String(n).replace(/\B(?=(\d{3})+$)/g, ',') : n.toLocaleString('en-US'));
+/** @param {number} n @param {string} one @param {string} [many] */
 export const plural = (n, one, many = `${one}s`) => `${num(n)} ${n === 1 ? one : many}`;
 /** A file size: "12 KB", "3.4 MB", "52 MB". */
+/** @param {number} b */
 export const MiB = (b) => (b < 1048576 ? `${Math.max(1, Math.round(b / 1024))} KB` : `${(b / 1048576).toFixed(b < 10485760 ? 1 : 0)} MB`);
-export const escapeHtml = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
+/** @type {Record<string, string>} */
+const ENTITIES = { '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' };
+/** @param {unknown} s */
+export const escapeHtml = (s) => String(s).replace(/[&<>"]/g, (c) => ENTITIES[c]);

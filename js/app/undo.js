@@ -9,7 +9,8 @@ import { $ } from './page.js';
 export const UNDO_DEPTH = 10;
 /** @type {{text: string, undo: () => void, commit: () => void}[]} */
 const stack = [];
-let toastTimer = null;
+/** @type {ReturnType<typeof setTimeout> | undefined} */
+let toastTimer;
 
 function showStack() {
   const top = stack.at(-1);
@@ -20,13 +21,15 @@ function showStack() {
 }
 
 /** Shows `text` with an Undo button for 30 s; `commit` runs when the action can no longer be undone. */
+/** @param {string} text @param {() => void} undo @param {() => void} [commit] */
 export function offerUndo(text, undo, commit = () => {}) {
   stack.push({ text, undo, commit });
-  while (stack.length > UNDO_DEPTH) stack.shift().commit();
+  while (stack.length > UNDO_DEPTH) stack.shift()?.commit();
   toast(text, true);
   showStack();
 }
 
+/** A message under the page (8 s), or one with Undo (30 s). @param {string} text */
 export function toast(text, withUndo = false) {
   clearTimeout(toastTimer);
   $('toast-text').textContent = text;

@@ -8,12 +8,14 @@ import { $, state } from './page.js';
 
 const NAME = 'magcal.session.writer';
 let writer = false;
+/** @type {(e: unknown) => void} */
 let lost = () => {};
 
 /** True when this tab may save (always, without Web Locks: nothing to coordinate with). */
 export const isWriter = () => writer;
 
 /** Holds the lock from `request` until it is stolen; resolves to whether it was granted. */
+/** @param {LockOptions} options @param {(e: unknown) => void} onLost @returns {Promise<boolean>} */
 function hold(options, onLost) {
   return new Promise((granted) => {
     navigator.locks.request(NAME, options, (lock) => {
@@ -36,6 +38,7 @@ function hold(options, onLost) {
 
 /**
  * Asks for the lock at start; `onLost` runs when another tab takes it.
+ * @param {(e: unknown) => void} onLost
  * @returns {Promise<boolean>} whether this tab writes
  */
 export async function claimWriter(onLost) {
@@ -53,7 +56,7 @@ export function takeOver() {
   return hold({ steal: true }, lost);
 }
 
-/** The save line of a tab that does not write. */
+/** The save line of a tab that does not write. @param {string} text */
 export function showNotWriter(text) {
   const el = $('save-status');
   el.className = 'status status-error';
