@@ -2,25 +2,40 @@
 // an equal-scale frame with zoom, ticks and axes, and the marks (dots,
 // ellipses, crosses, notes). plots.js draws the document's figures with
 // them.
+/** @typedef {{x: number, y: number, w: number, h: number, text?: string}} LabelBox a text's box, CSS px */
+/** @typedef {{X: (x: number) => number, Y: (y: number) => number, s: number, x0: number, x1: number, y0: number, y1: number, pw: number, ph: number, l: number}} Frame */
+/** @typedef {{ticks: {x: LabelBox[], y: LabelBox[]}, titles: {x: LabelBox, y: LabelBox}, frame: {x: number, y: number, w: number, h: number}}} Layout */
+/** @typedef {HTMLCanvasElement & {__frame?: Frame | null, __layout?: Layout}} FigureCanvas */
+/** @typedef {{ctx: CanvasRenderingContext2D, w: number, h: number, canvas?: FigureCanvas, left?: number}} Graphics */
+/** @typedef {{k: number, cx: number, cy: number}} Zoom */
+/** @typedef {{values: number[], step: number}} Ticks */
+/** @typedef {{centre: number[], semiMajor: number, semiMinor: number, angleDeg: number}} Ellipse */
 export const FONT = 'system-ui, -apple-system, "Segoe UI", sans-serif';
 export const MARGIN = { l: 62, r: 14, t: 30, b: 44 };
 /** Squares drawn per set and plot: enough to see the shape, cheap at 1 kHz. */
 export const MAX_POINTS = 1500;
 
-/** Sizes the canvas backing store in device pixels; drawing is in CSS pixels. */
+/**
+ * Sizes the canvas backing store in device pixels; drawing is in CSS pixels.
+ * @param {FigureCanvas} canvas
+ * @returns {Graphics & {canvas: FigureCanvas}}
+ */
 export function prepare(canvas) {
   const dpr = Math.max(1, Math.min(4, globalThis.devicePixelRatio || 1));
   const cssW = Math.round(canvas.clientWidth || 460);
   const cssH = Math.round((cssW * 380) / 460);
   const W = Math.round(cssW * dpr), H = Math.round(cssH * dpr);
   if (canvas.width !== W || canvas.height !== H) Object.assign(canvas, { width: W, height: H });
-  const ctx = canvas.getContext('2d');
+  const ctx = /** @type {CanvasRenderingContext2D} */ (canvas.getContext('2d'));
   ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
   ctx.lineWidth = 1;
   return { ctx, w: cssW, h: cssH, canvas };
 }
 
-/** 1-2-5 ticks covering [lo, hi]. */
+/**
+ * 1-2-5 ticks covering [lo, hi].
+ * @param {number} lo @param {number} hi @returns {Ticks}
+ */
 export function ticks(lo, hi, target = 5) {
   const span = hi - lo;
   if (!(span > 0) || !Number.isFinite(span)) return { values: [lo], step: 1 };
@@ -34,6 +49,7 @@ export function ticks(lo, hi, target = 5) {
 }
 
 /** A tick label with as many decimals as the step needs (0.05 G is not "0.0"). */
+/** @param {number} v @param {number} step */
 export function fmtTick(v, step) {
   if (v !== 0 && (Math.abs(v) >= 1e6 || Math.abs(v) < 1e-4)) return v.toExponential(1);
   const d = Math.max(0, Math.min(8, -Math.floor(Math.log10(step) + 1e-9)));
@@ -41,12 +57,14 @@ export function fmtTick(v, step) {
 }
 
 /** Zoom per canvas id: {k: factor >= 1, cx, cy: the centre in data units}. */
+/** @type {Map<string, Zoom>} */
 const zooms = new Map();
 
 /**
  * Zooms a figure by `factor` keeping the data point under (px, py) (CSS
  * pixels in the canvas; its centre when omitted) where it is. Zoom 1 is the
  * automatic frame again.
+ * @param {FigureCanvas} canvas @param {number} factor @param {number} [px] @param {number} [py]
  */
 export function zoomFigure(canvas, factor, px, py) {
   const f = canvas.__frame;
@@ -59,12 +77,18 @@ export function zoomFigure(canvas, factor, px, py) {
   const cx = (f.x0 + f.x1) / 2, cy = (f.y0 + f.y1) / 2;
   zooms.set(canvas.id, { k, cx: x + ((cx - x) * z.k) / k, cy: y + ((cy - y) * z.k) / k });
 }
+/** @param {HTMLCanvasElement} canvas */
 export const resetZoom = (canvas) => zooms.delete(canvas.id);
+/** @param {HTMLCanvasElement} canvas */
 export const zoomOf = (canvas) => zooms.get(canvas.id)?.k ?? 1;
-/** The canvas's zoom for frame(), or undefined at the automatic frame. */
+/** The canvas's zoom for frame(), or undefined at the automatic frame. @param {HTMLCanvasElement} canvas */
 export const zoomState = (canvas) => zooms.get(canvas.id);
 
-/** Equal-scale frame around several boxes [x0, x1, y0, y1], padded 6 %; zoomed when asked; `left`: the left margin. */
+/**
+ * Equal-scale frame around several boxes [x0, x1, y0, y1], padded 6 %; zoomed when asked; `left`: the left margin.
+ * @param {number} w @param {number} h @param {number[][]} boxes @param {number} minSpan @param {Zoom | null | undefined} zoom @param {number} left
+ * @returns {Frame | null}
+ */
 function frameWith(w, h, boxes, minSpan, zoom, left) {
   let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
   for (const b of boxes) {
@@ -83,9 +107,10 @@ function frameWith(w, h, boxes, minSpan, zoom, left) {
 const TICK_FONT = `12px ${FONT}`, TITLE_FONT = `13px ${FONT}`;
 /** Gaps (CSS px): tick mark, tick label to the frame, the y title to the tick labels and to the canvas edge. */
 const GAP = { tick: 6, title: 6, edge: 4 };
+/** @param {Frame} f */
 const tickTargets = (f) => ({ x: Math.max(3, Math.round(f.pw / 70)), y: Math.max(3, Math.round(f.ph / 55)) });
 
-/** The widest y tick label of a frame, in CSS px. */
+/** The widest y tick label of a frame, in CSS px. @param {CanvasRenderingContext2D} ctx @param {Frame} f */
 function widestYTick(ctx, f) {
   const ty = ticks(f.y0, f.y1, tickTargets(f).y);
   ctx.font = TICK_FONT;
@@ -97,6 +122,7 @@ function widestYTick(ctx, f) {
  * labels and the y title beside them (wide labels such as "−40000" ran
  * into the title at the fixed margin). Measured once at the default margin,
  * then framed again when the labels need more.
+ * @param {Graphics} g @param {number[][]} boxes @param {Zoom | null | undefined} [zoom]
  */
 export function frame(g, boxes, minSpan = 0, zoom = null) {
   const f = frameWith(g.w, g.h, boxes, minSpan, zoom, MARGIN.l);
@@ -105,6 +131,7 @@ export function frame(g, boxes, minSpan = 0, zoom = null) {
   return need <= MARGIN.l ? f : frameWith(g.w, g.h, boxes, minSpan, zoom, need);
 }
 
+/** @param {Graphics} g @param {string} title */
 export function clear(g, title, zoom = 1) {
   const { ctx, w, h } = g;
   ctx.fillStyle = '#ffffff';
@@ -125,7 +152,7 @@ export function clear(g, title, zoom = 1) {
   }
 }
 
-/** The grid lines at the ticks and the zero lines, inside the frame. */
+/** The grid lines at the ticks and the zero lines, inside the frame. @param {CanvasRenderingContext2D} ctx @param {Frame} f @param {Ticks} tx @param {Ticks} ty */
 function grid(ctx, f, tx, ty) {
   const { l } = f, t = MARGIN.t;
   ctx.save();
@@ -145,15 +172,19 @@ function grid(ctx, f, tx, ty) {
   ctx.restore();
 }
 
-/** A text's box {x, y, w, h} (CSS px) drawn at (x, y) with the context's alignment and baseline. */
+/**
+ * A text's box {x, y, w, h} (CSS px) drawn at (x, y) with the context's alignment and baseline.
+ * @param {CanvasRenderingContext2D} ctx @param {string} text @param {number} x @param {number} y @returns {LabelBox}
+ */
 function textBox(ctx, text, x, y) {
   const m = ctx.measureText(text);
   return { x: x - m.actualBoundingBoxLeft, y: y - m.actualBoundingBoxAscent, w: m.actualBoundingBoxLeft + m.actualBoundingBoxRight, h: m.actualBoundingBoxAscent + m.actualBoundingBoxDescent };
 }
 
-/** Tick marks and labels on both axes; returns the labels' boxes. */
+/** Tick marks and labels on both axes; returns the labels' boxes. @param {CanvasRenderingContext2D} ctx @param {Frame} f @param {Ticks} tx @param {Ticks} ty */
 function tickLabels(ctx, f, tx, ty) {
   const bottom = MARGIN.t + f.ph;
+  /** @type {{x: LabelBox[], y: LabelBox[]}} */
   const boxes = { x: [], y: [] };
   ctx.fillStyle = '#3c434a';
   ctx.font = TICK_FONT;
@@ -178,7 +209,10 @@ function tickLabels(ctx, f, tx, ty) {
   return boxes;
 }
 
-/** The axis titles: x centred under the tick labels, y turned a quarter left of the widest y tick label; returns their boxes. */
+/**
+ * The axis titles: x centred under the tick labels, y turned a quarter left of the widest y tick label; returns their boxes.
+ * @param {CanvasRenderingContext2D} ctx @param {Frame} f @param {number} h @param {string} xl @param {string} yl @param {LabelBox[]} yTicks
+ */
 function titles(ctx, f, h, xl, yl, yTicks) {
   ctx.font = TITLE_FONT;
   ctx.textAlign = 'center';
@@ -205,6 +239,7 @@ function titles(ctx, f, h, xl, yl, yTicks) {
  * Grid, ticks with labels and the axis titles (with the unit). The boxes of
  * every label are kept as the canvas's `__layout` ({ticks: {x, y}, titles:
  * {x, y}}, CSS px), which the browser tests compare for overlaps.
+ * @param {Graphics} g @param {Frame} f @param {string} xl @param {string} yl
  */
 export function axes(g, f, xl, yl) {
   const { ctx, h } = g;
@@ -221,14 +256,18 @@ export function axes(g, f, xl, yl) {
   if (g.canvas) g.canvas.__layout = { ticks: tickBoxes, titles: titleBoxes, frame: { x: f.l, y: MARGIN.t, w: f.pw, h: f.ph } };
 }
 
-/** The figure's text alternative: what it shows and its axis ranges, with the unit. */
+/**
+ * The figure's text alternative: what it shows and its axis ranges, with the unit.
+ * @param {HTMLCanvasElement} canvas @param {string} text @param {Frame | null} [f] @param {string} [unit]
+ */
 export function describe(canvas, text, f, unit) {
   const t = f ? ticks(f.x0, f.x1) : null;
-  const range = f ? `; x from ${fmtTick(f.x0, t.step / 10)} to ${fmtTick(f.x1, t.step / 10)} ${unit}, y from ${fmtTick(f.y0, t.step / 10)} to ${fmtTick(f.y1, t.step / 10)} ${unit}` : '';
+  const range = f && t ? `; x from ${fmtTick(f.x0, t.step / 10)} to ${fmtTick(f.x1, t.step / 10)} ${unit}, y from ${fmtTick(f.y0, t.step / 10)} to ${fmtTick(f.y1, t.step / 10)} ${unit}` : '';
   const label = `${text}${range}`;
   if (canvas.getAttribute('aria-label') !== label) canvas.setAttribute('aria-label', label);
 }
 
+/** @param {Graphics} g @param {Frame} f */
 export function clipPlot(g, f) {
   g.ctx.save();
   g.ctx.beginPath();
@@ -239,6 +278,7 @@ export function clipPlot(g, f) {
 /**
  * At most MAX_POINTS squares of a set, as one path filled once: a fill per
  * square cost 20-60 ms a frame for 8 azimuths in three figures.
+ * @param {CanvasRenderingContext2D} ctx @param {Frame} f @param {ArrayLike<number>} x @param {ArrayLike<number>} y @param {string} col
  */
 export function dots(ctx, f, x, y, col, dx = 0, dy = 0, size = 2.2) {
   const step = Math.max(1, Math.floor(x.length / MAX_POINTS));
@@ -249,6 +289,7 @@ export function dots(ctx, f, x, y, col, dx = 0, dy = 0, size = 2.2) {
   ctx.fill();
 }
 
+/** @param {CanvasRenderingContext2D} ctx @param {Frame} f @param {Ellipse} e @param {string} col */
 export function ellipse(ctx, f, e, col, width = 1.6, dx = 0, dy = 0) {
   ctx.strokeStyle = col;
   ctx.lineWidth = width;
@@ -264,6 +305,7 @@ export function ellipse(ctx, f, e, col, width = 1.6, dx = 0, dy = 0) {
   ctx.lineWidth = 1;
 }
 
+/** @param {CanvasRenderingContext2D} ctx @param {number} x @param {number} y @param {number} size @param {string} col */
 export function cross(ctx, x, y, size, col) {
   ctx.strokeStyle = col;
   ctx.lineWidth = 2;
@@ -273,6 +315,7 @@ export function cross(ctx, x, y, size, col) {
   ctx.lineWidth = 1;
 }
 
+/** @param {Graphics} g @param {string} text */
 export function note(g, text) {
   const { ctx, w, h } = g;
   ctx.fillStyle = '#555e68';
@@ -282,6 +325,7 @@ export function note(g, text) {
   ctx.textAlign = 'left';
 }
 
+/** @param {Graphics} g @param {string} text */
 export function corner(g, text, col = '#1d2125', line = 0) {
   const { ctx } = g;
   const left = g.left ?? MARGIN.l;
