@@ -6,7 +6,7 @@
 // (no bundler, works offline from a static folder), and the figures need
 // only equal-scale axes, ticks, ellipses and circles (canvas-plot.js).
 import { labelOf } from './set-labels.js';
-import { axes, clear, clipPlot, corner, cross, describe, dots, ellipse, fmtTick, frame, note, prepare, ticks, zoomOf, zoomState, FONT, MAX_POINTS } from './canvas-plot.js';
+import { axes, clear, clipPlot, corner, cross, describe, dots, ellipse, fmtTick, frame, note, prepare, ticks, zoomOf, zoomState, FONT, MARGIN, MAX_POINTS } from './canvas-plot.js';
 
 /**
  * A palette that separates 12 azimuths (Tableau 10 plus two; every colour
@@ -176,36 +176,49 @@ function drawCentres(canvas, session, magcal, v) {
       ctx.arc(px, py, 5, 0, 2 * Math.PI);
       ctx.fill();
     }
-    // Labels: the first of 12 spots around each centre, starting outwards
-    // from c*, that overlaps no other label, centre or c* itself.
-    ctx.font = `12px ${FONT}`;
-    const boxes = withCentre.map((s) => ({ x: f.X(s.centre[0]) - 6, y: f.Y(s.centre[1]) - 6, w: 12, h: 12 })).concat([{ x: ox - 10, y: oy - 10, w: 20, h: 20 }]);
-    const hits = (b) => boxes.some((o) => b.x < o.x + o.w && o.x < b.x + b.w && b.y < o.y + o.h && o.y < b.y + b.h);
-    for (const s of withCentre) {
-      const px = f.X(s.centre[0]), py = f.Y(s.centre[1]);
-      let a0 = Math.atan2(py - oy, px - ox);
-      if (!Number.isFinite(a0) || (px === ox && py === oy)) a0 = -Math.PI / 4;
-      const label = `${s.az}°`;
-      const wd = ctx.measureText(label).width;
-      let best = null;
-      for (let k = 0; k < 24 && !best; k++) {
-        const a = a0 + (k % 2 ? 1 : -1) * Math.ceil(k / 2) * (Math.PI / 6);
-        const r = k < 12 ? 10 : 22;
-        const cx = px + (r + wd / 2) * Math.cos(a), cy = py + (r + 6) * Math.sin(a);
-        const b = { x: cx - wd / 2, y: cy - 7, w: wd, h: 14 };
-        if (!hits(b)) best = b;
-      }
-      best ??= { x: px + 8, y: py - 18, w: wd, h: 14 };
-      boxes.push(best);
-      ctx.fillStyle = focus === null || focus === s.az ? '#1d2125' : '#8d959e';
-      ctx.textBaseline = 'middle';
-      ctx.fillText(label, best.x, best.y + 7);
-      ctx.textBaseline = 'alphabetic';
-    }
+    canvas.__labels = labelCentres(ctx, f, withCentre, ox, oy, focus);
     cross(ctx, ox, oy, 9, '#111');
     ctx.restore();
     corner(g, `c* = (${fmtTick(opt[0], 10 / f.s)}, ${fmtTick(opt[1], 10 / f.s)}) ${unit}`);
   }
+}
+
+/**
+ * Each centre's azimuth label at the first of 24 spots around it, starting
+ * outwards from c*, that lies inside the frame (the plot is clipped to it)
+ * and overlaps no other label, centre or c* itself; returns the label boxes.
+ */
+function labelCentres(ctx, f, withCentre, ox, oy, focus) {
+  ctx.font = `12px ${FONT}`;
+  const boxes = withCentre.map((s) => ({ x: f.X(s.centre[0]) - 6, y: f.Y(s.centre[1]) - 6, w: 12, h: 12 })).concat([{ x: ox - 10, y: oy - 10, w: 20, h: 20 }]);
+  const hits = (b) => boxes.some((o) => b.x < o.x + o.w && o.x < b.x + b.w && b.y < o.y + o.h && o.y < b.y + b.h);
+  const top = MARGIN.t, left = f.l, right = f.l + f.pw, bottom = MARGIN.t + f.ph;
+  const inside = (b) => b.x >= left && b.x + b.w <= right && b.y >= top && b.y + b.h <= bottom;
+  const labels = [];
+  for (const s of withCentre) {
+    const px = f.X(s.centre[0]), py = f.Y(s.centre[1]);
+    let a0 = Math.atan2(py - oy, px - ox);
+    if (!Number.isFinite(a0) || (px === ox && py === oy)) a0 = -Math.PI / 4;
+    const label = `${s.az}°`;
+    const wd = ctx.measureText(label).width;
+    let best = null;
+    for (let k = 0; k < 24 && !best; k++) {
+      const a = a0 + (k % 2 ? 1 : -1) * Math.ceil(k / 2) * (Math.PI / 6);
+      const r = k < 12 ? 10 : 22;
+      const cx = px + (r + wd / 2) * Math.cos(a), cy = py + (r + 6) * Math.sin(a);
+      const b = { x: cx - wd / 2, y: cy - 7, w: wd, h: 14 };
+      if (inside(b) && !hits(b)) best = b;
+    }
+    // No free spot: beside the centre, moved inside the frame.
+    best ??= { x: Math.min(Math.max(px + 8, left), right - wd), y: Math.min(Math.max(py - 18, top), bottom - 14), w: wd, h: 14 };
+    boxes.push(best);
+    labels.push({ text: label, ...best });
+    ctx.fillStyle = focus === null || focus === s.az ? '#1d2125' : '#8d959e';
+    ctx.textBaseline = 'middle';
+    ctx.fillText(label, best.x, best.y + 7);
+    ctx.textBaseline = 'alphabetic';
+  }
+  return labels;
 }
 
 /** Figure 5: every set translated by d_i = c_i - c*. */

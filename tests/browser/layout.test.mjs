@@ -53,6 +53,10 @@ for (const [name, k, dx, dy, width] of [['wide numbers (−40000 counts)', 25, -
         for (const t of l.ticks.y) assert.ok(t.x >= 0 && t.x + t.w <= l.frame.x, `${id}: y tick '${t.text}' between the canvas edge and the frame`);
         if (k === 25) assert.ok(l.ticks.y.some((t) => t.text.length >= 6), `${id}: the case has wide y labels (${l.ticks.y.map((t) => t.text).join(' ')})`);
       }
+      // Fig. 4: every centre's label inside the frame it is clipped to.
+      const fig4 = await page.evaluate(() => { const c = document.getElementById('plot-centres'); return { labels: c.__labels, frame: c.__layout.frame }; });
+      assert.equal(fig4.labels.length, 8);
+      for (const b of fig4.labels) assert.ok(b.x >= fig4.frame.x && b.x + b.w <= fig4.frame.x + fig4.frame.w && b.y >= fig4.frame.y && b.y + b.h <= fig4.frame.y + fig4.frame.h, `Fig. 4: label ${b.text} ${JSON.stringify(b)} inside the frame ${JSON.stringify(fig4.frame)}`);
       assert.deepEqual(errors, []);
     } finally {
       await context.close();
