@@ -4,7 +4,8 @@
 # capture.test.mjs (the serial capture, then app.test.mjs: one test per page
 # defect found, and responsive.test.mjs: the long-task limit of 100 ms),
 # device.test.mjs (the app installed from the packed package, the C receiver
-# behind a fake port) and bench.test.mjs (the page at the rig bench). Exits non-zero on failure;
+# behind a fake port), bench.test.mjs (the page at the rig bench) and its second part
+# (certificate, layout, storage, correction, labels). Exits non-zero on failure;
 # screenshots go to tests/browser/out/. Where the long tasks go:
 # node tests/browser/profile-longtasks.mjs [LIMIT_MS].
 set -euo pipefail
@@ -35,4 +36,9 @@ CHROMIUM="$chromium" node --test capture.test.mjs
 CHROMIUM="$chromium" node --test device.test.mjs
 # The page at the rig bench (issue 33): header-less devices, baud rate, device formats, caps.
 CHROMIUM="$chromium" node --test bench.test.mjs
+# The rig bench, second part: the certificate, figure layout and units,
+# storage, the live check's roll correction, labels by the core's rule.
+for f in certificate layout storage correction labels; do
+  CHROMIUM="$chromium" node --test "$f.test.mjs"
+done
 echo "test-browser: screenshots in tests/browser/out/"
