@@ -162,7 +162,7 @@ test('installed app: capture, calibrate, live check against the truth, send to t
     const at90 = m.apply(cal, sim.sets[2].x, sim.sets[2].y, { headingDeg: 90 });
     assert.ok(Math.abs(expected - at90.x.reduce((a, x, i) => a + Math.hypot(x, at90.y[i]), 0) / at90.x.length) < 1e-9 * expected, 'expected radius: the 90° capture\'s');
     assert.ok(Math.abs(radius / expected - 1) < 0.01, `calibrated radius ${radius} vs ${expected}`);
-    assert.match(await page.textContent('#live-radius'), /expected [\d.]+, as captured at 90°/);
+    assert.match(await page.textContent('#live-radius'), /^[\d.]+ counts \(expected [\d.]+ counts, as captured at 90°; /);
     // The deviation card is verify()'s (what magcal verify prints) on these samples.
     const card = await page.evaluate(() => { const c = window.magcalApp.live.card(); return { samples: c.samples, rms: c.overall.rmsDeg, mean: c.overall.meanDeg }; });
     assert.ok(Math.abs(wrap(card.mean - (zero - 12.5))) < 0.05, `mounting offset ${card.mean} vs ${zero - 12.5}`);
