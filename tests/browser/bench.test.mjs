@@ -226,7 +226,7 @@ test('examples/data/motioncal-raw.txt: mx, my read, the accelerometer\'s az is n
         assert.deepEqual(await axe(page), [], 'axe-core: the import of Raw: lines with Split into turns');
       },
     });
-    assert.match(status, /^Imported 960 samples from motioncal-raw\.txt at 8 azimuths \(split into turns, placed in the log's order onto the azimuth list\)/);
+    assert.match(status, /^Imported 960 samples from motioncal-raw\.txt at 8 azimuths \(split into turns, placed in the log's order on the azimuth list, headings unknown \(as magcal calibrate\)\)/);
     const got = await perAzimuth(page);
     assert.ok(!Object.keys(got).includes('8190'), 'no set at the accelerometer\'s 8190');
     const want = cliCounts('motioncal-raw.txt', ['--sets', 'turns']);
