@@ -6,10 +6,11 @@ import { $, state } from './page.js';
 import { plural } from './text.js';
 import { setAction } from './status.js';
 import { schedule } from './render.js';
-import { store, startSaver } from './saving.js';
+import { store, startSaver, discardStored } from './saving.js';
 import { useSession } from './sessions.js';
 import { CaptureSession } from '../src/capture/index.js';
 import { idbGet, isMarker } from './idb.js';
+import { restoreLabels } from './set-labels.js';
 
 /** A summary of the stored capture, or null; call before the first session is attached. */
 export function findStored() {
@@ -28,7 +29,9 @@ async function storedText() {
 }
 
 async function loadStored() {
-  return CaptureSession.fromJSON(state.magcal, await storedText());
+  const session = CaptureSession.fromJSON(state.magcal, await storedText());
+  restoreLabels(session);
+  return session;
 }
 
 export function offerRestore(found) {
@@ -55,10 +58,14 @@ export function offerRestore(found) {
     }
     $('connect').focus();
   };
-  $('restore-no').onclick = () => {
-    store.clear();
+  $('restore-no').onclick = async () => {
+    try {
+      await discardStored();
+      setAction('The saved capture was discarded.', 'ok');
+    } catch (e) {
+      setAction(`The saved capture's summary was discarded, its samples in IndexedDB not (${e.message}).`, 'error');
+    }
     done('discarded');
-    setAction('The saved capture was discarded.', 'ok');
     $('connect').focus();
   };
   $('restore-both').onclick = async () => {
