@@ -1,11 +1,4 @@
 file(GLOB_RECURSE MAGCAL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-# The device protocol writes numbers with std::to_chars for doubles, which
-# the libc++ of Debian's Emscripten 3.1.6 does not have; the wasm build binds
-# no device code yet (the JS package keeps its own encoder, pinned to the
-# same bytes by tests/data/device-protocol.golden).
-if(EMSCRIPTEN)
-  list(FILTER MAGCAL_CORE_SOURCES EXCLUDE REGEX "/src/device/")
-endif()
 add_library(magcal_core STATIC ${MAGCAL_CORE_SOURCES})
 add_library(magcal::core ALIAS magcal_core)
 target_include_directories(magcal_core PUBLIC

@@ -80,4 +80,13 @@ magcal_wasm_module(magcal_sim
   LINK_OPT ${MAGCAL_WASM_SIM_LINK_OPT}
   LINK_OPTIONS -sEXPORT_NAME=createMagcalSimModule -sSINGLE_FILE=1
                -sINCOMING_MODULE_JS_API=[print,printErr,onAbort])
+
+# The device protocol (bind_device.cpp) for the page's Send to device and the
+# Node CLI's `magcal send`: its own small module, on demand like the
+# simulator's, so the main module (at its size budget) carries none of it.
+magcal_wasm_module(magcal_device
+  SOURCES bind_device.cpp
+  LINK_OPT -Oz
+  LINK_OPTIONS -sEXPORT_NAME=createMagcalDeviceModule -sSINGLE_FILE=1 -sMALLOC=emmalloc
+               -sINCOMING_MODULE_JS_API=[print,printErr,onAbort])
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)

@@ -12,11 +12,18 @@
  *
  * Define MAGCAL_FW_REAL as float (default double) before including this
  * header, and compile magcal_receiver.c with the same definition.
+ * MAGCAL_FW_PROTOCOL (default 2) is the highest protocol version the
+ * receiver speaks: 2 stores the roll correction of a version-2 SET (and
+ * still takes version 1); 1 builds a version-1 receiver (smaller buffers),
+ * which answers NAK,VERSION to any line of another version.
+ *
+ *   if (rx.stored) roll = magcal_fw_corrected_roll(&rx.cal, roll);
  *
  * Untrusted input: every byte from the link may be anything; a line is
  * stored only when its CRC-32, its version, its field count and every number
- * (finite, fully read, K non-singular) are right, and nothing is stored
- * otherwise. Thread safety: one receiver per link; no shared state.
+ * (finite, fully read, K non-singular; the correction's order 0 to 8, its
+ * terms within +-180 deg and its slope within 0.5, the host library's
+ * limits) are right, and nothing is stored otherwise. Thread safety: one receiver per link; no shared state.
  */
 #ifndef MAGCAL_RECEIVER_H
 #define MAGCAL_RECEIVER_H
@@ -33,10 +40,24 @@ typedef MAGCAL_FW_REAL magcal_fw_real;
 extern "C" {
 #endif
 
-/* Longest line accepted, without '\n' (js/src/device/protocol.js MAX_LINE). */
-#define MAGCAL_FW_LINE_MAX 400
+#ifndef MAGCAL_FW_PROTOCOL
+#define MAGCAL_FW_PROTOCOL 2
+#endif
+#if MAGCAL_FW_PROTOCOL != 1 && MAGCAL_FW_PROTOCOL != 2
+#error "MAGCAL_FW_PROTOCOL must be 1 or 2"
+#endif
+/* Highest order of the roll correction (the host library's limit). */
+#define MAGCAL_FW_CORRECTION_MAX 8
+#if MAGCAL_FW_PROTOCOL == 2
+/* Longest line accepted, without '\n' (magcal::device::max_line_v2). */
+#define MAGCAL_FW_LINE_MAX 800
 /* Room a reply needs, with its '\n' and a terminating NUL. */
+#define MAGCAL_FW_REPLY_MAX 848
+#else
+/* Longest line accepted, without '\n' (magcal::device::max_line). */
+#define MAGCAL_FW_LINE_MAX 400
 #define MAGCAL_FW_REPLY_MAX 448
+#endif
 
 typedef struct {
   magcal_fw_real K[2][2]; /* h = K (h_m - b(psi)) */
@@ -45,6 +66,12 @@ typedef struct {
   magcal_fw_real m[2], n[2];
   char id[33];            /* calibration id, NUL-terminated */
   char crc[9];            /* CRC-32 of the SET line that stored it, 8 hex digits */
+  int version;            /* protocol version of that SET line (1 or 2) */
+  /* Roll correction, degrees (order 0: none): the term subtracted from the
+   * calibrated roll r is c0 + sum_k s[k-1] sin(k r) + c[k-1] cos(k r). */
+  int correction_order;
+  magcal_fw_real correction_c0;
+  magcal_fw_real correction_s[MAGCAL_FW_CORRECTION_MAX], correction_c[MAGCAL_FW_CORRECTION_MAX];
 } magcal_fw_calibration;
 
 typedef struct {
@@ -75,6 +102,12 @@ size_t magcal_fw_feed(magcal_fw_receiver *rx, unsigned char byte, char *out, siz
  */
 int magcal_fw_apply(const magcal_fw_calibration *cal, magcal_fw_real hx, magcal_fw_real hy,
                     int use_heading, magcal_fw_real heading_deg, magcal_fw_real out[2]);
+
+/*
+ * The calibrated roll (degrees) with the stored correction applied, wrapped
+ * to (-180, 180]; the roll itself when there is none. NaN stays NaN.
+ */
+magcal_fw_real magcal_fw_corrected_roll(const magcal_fw_calibration *cal, magcal_fw_real roll_deg);
 
 /* CRC-32 (IEEE 802.3, reflected 0xEDB88320, init and xorout 0xFFFFFFFF). */
 uint32_t magcal_fw_crc32(const unsigned char *p, size_t n);

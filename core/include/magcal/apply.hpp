@@ -51,6 +51,12 @@ Calibration calibration_of(const CalibrationReport& r);
 // invalid_argument, naming the field.
 Error validate(const Calibration& c);
 
+// The correction's part of validate(): order 0 to
+// limits::max_roll_correction_order, finite terms within +-180 deg, a slope
+// within limits::max_roll_correction_slope. The device protocol's version 2
+// sends only a correction that passes it.
+Error validate_correction(const RollCorrection& c);
+
 // Writes calibrated x, y (interleaved, 2*count) and roll in degrees (-180, 180]
 // to caller-owned arrays (either may be null). The roll has the
 // calibration's correction applied; x, y are K (p - b) only. `heading_deg` is used only

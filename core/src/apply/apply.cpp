@@ -46,6 +46,8 @@ namespace {
 
 constexpr double kRadPerDeg = M_PI / 180;
 
+}  // namespace
+
 Error validate_correction(const RollCorrection& c) {
   char b[160];
   if (c.order < 0 || c.order > limits::max_roll_correction_order) {
@@ -80,8 +82,6 @@ Error validate_correction(const RollCorrection& c) {
   }
   return {};
 }
-
-}  // namespace
 
 Error validate(const Calibration& c) {
   const char* names[4] = {"K[0][0]", "K[0][1]", "K[1][0]", "K[1][1]"};

@@ -3,6 +3,7 @@
 #include "magcal/device_protocol.hpp"
 
 #include <charconv>
+#include <fast_float/fast_float.h>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -51,23 +52,72 @@ std::vector<std::string> split(std::string_view s, char sep) {
 }
 
 // The whole text as a double (strtod's grammar, nothing left over); NaN when
-// it is not one. from_chars is locale-independent, unlike strtod.
+// it is not one. fast_float (the parser's reader) is locale-independent,
+// unlike strtod, and builds in wasm, unlike std::from_chars for doubles.
 double read_number(const std::string& s) {
   double v = std::numeric_limits<double>::quiet_NaN();
   const char* b = s.data();
   const char* e = b + s.size();
   if (b != e && *b == '+') ++b;  // strtod and JS's Number() accept a '+' sign
-  const auto r = std::from_chars(b, e, v);
-  if (r.ec == std::errc::result_out_of_range) {
-    // Overflow reads as an infinity, underflow as 0 (what strtod gives).
-    const bool neg = b != e && *b == '-';
-    std::size_t at = s.find_first_of("eE");
-    const bool big = at != std::string::npos && at + 1 < s.size() && s[at + 1] != '-';
-    if (r.ptr != e) return std::numeric_limits<double>::quiet_NaN();
-    return big ? (neg ? -HUGE_VAL : HUGE_VAL) : (neg ? -0.0 : 0.0);
-  }
+  // Overflow reads as an infinity, underflow as 0 (what strtod gives).
+  const auto r = fast_float::from_chars(b, e, v);
   if (r.ec != std::errc() || r.ptr != e) return std::numeric_limits<double>::quiet_NaN();
   return v;
+}
+
+// `sci` ("d.ddde+x") with its last significant digit moved by step (+1 or
+// -1), carrying into the exponent ("9.9e+0" + 1 is "1.0e+1"); empty when
+// that leaves the digits' range (below "1.0...").
+std::string step_last_digit(const std::string& sci, int step) {
+  const std::size_t e_at = sci.find('e');
+  std::string digits;
+  for (std::size_t i = 0; i < e_at; ++i)
+    if (sci[i] != '.') digits += sci[i];
+  int exp10 = std::atoi(sci.c_str() + e_at + 1);
+  std::size_t i = digits.size();
+  const char wrap = step > 0 ? '9' : '0';
+  while (i > 0 && digits[i - 1] == wrap) digits[--i] = step > 0 ? '0' : '9';
+  if (i == 0) {
+    if (step < 0) return {};
+    digits.insert(digits.begin(), '1');
+    digits.pop_back();
+    ++exp10;
+  } else {
+    digits[i - 1] = static_cast<char>(digits[i - 1] + step);
+  }
+  if (digits[0] == '0') {  // "1.00e+5" - 1 is "9.99e+4": the same count of digits
+    if (digits.size() == 1) return {};
+    digits.erase(digits.begin());
+    digits += '9';
+    --exp10;
+  }
+  std::string out(1, digits[0]);
+  if (digits.size() > 1) out += '.' + digits.substr(1);
+  char e[16];
+  std::snprintf(e, sizeof e, "e%+d", exp10);
+  return out + e;
+}
+
+// "d.ddde[+-]x", the fewest significant digits that read back as v (v > 0,
+// finite), and of those the closest to v. snprintf's "%.*e" is correctly
+// rounded, so the first precision whose text reads back is the shortest;
+// only where v's rounding interval is lopsided (v a power of two) can the
+// correctly rounded text miss while its neighbour on the other side of v
+// reads back, so that neighbour is tried too. (std::to_chars for doubles
+// would do all this, but Emscripten 3.1.6's libc++ lacks it.)
+std::string shortest_scientific(double v) {
+  char buf[40];
+  for (int p = 0; p <= 16; ++p) {
+    const int n = std::snprintf(buf, sizeof buf, "%.*e", p, v);
+    std::string text(buf, static_cast<std::size_t>(n));
+    if (read_number(text) == v) return text;
+    for (int step : {-1, 1}) {
+      std::string other = step_last_digit(text, step);
+      if (!other.empty() && read_number(other) == v) return other;
+    }
+  }
+  std::snprintf(buf, sizeof buf, "%.16e", v);  // 17 digits always read back
+  return buf;
 }
 
 template <class T>
@@ -100,11 +150,9 @@ std::string format_number(double v) {
   if (std::isnan(v)) return "NaN";
   if (std::isinf(v)) return v > 0 ? "Infinity" : "-Infinity";
   if (v == 0) return "0";
-  // Shortest round-trip digits (to_chars picks the closest of the shortest,
-  // as ECMAScript's Number::toString does), then ECMAScript's layout.
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, std::fabs(v), std::chars_format::scientific);
-  const std::string sci(buf, r.ptr);
+  // Shortest round-trip digits, the closest of the shortest (as ECMAScript's
+  // Number::toString picks them), then ECMAScript's layout.
+  const std::string sci = shortest_scientific(std::fabs(v));
   const std::size_t e_at = sci.find('e');
   std::string digits;
   for (std::size_t i = 0; i < e_at; ++i)
@@ -169,10 +217,68 @@ static std::string join(const std::vector<std::string>& f) {
   return s;
 }
 
-Result<std::string> calibration_id(const DeviceCalibration& cal) {
+Result<std::vector<std::string>> correction_fields(const RollCorrection& c) {
+  using R = Result<std::vector<std::string>>;
+  const Error e = validate_correction(c);
+  if (e.status != Status::ok) return R::failure(e);
+  std::vector<std::string> f{std::to_string(c.order)};
+  if (c.order == 0) return R::success(std::move(f));
+  f.push_back(format_number(c.constant_deg));
+  for (int k = 0; k < c.order; ++k) {
+    f.push_back(format_number(c.sin_deg[k]));
+    f.push_back(format_number(c.cos_deg[k]));
+  }
+  return R::success(std::move(f));
+}
+
+namespace {
+
+// The numbers a SET line of `version` carries, and the id's text: the 11,
+// then (version 2) the correction's; the id covers the correction whenever
+// there is one, so it is the same in either version.
+struct SetFields {
+  std::string line;  // the numbers of the line, joined by ','
+  std::string id;    // the default id's text
+};
+Result<SetFields> set_fields(const DeviceCalibration& cal, int version) {
   auto f = calibration_fields(cal);
+  if (!f.ok()) return Result<SetFields>::failure(f.error);
+  auto c = correction_fields(cal.correction);
+  if (!c.ok()) return Result<SetFields>::failure(c.error);
+  SetFields out;
+  out.line = join(f.value);
+  out.id = out.line;
+  if (cal.correction.order > 0) out.id += "," + join(c.value);
+  if (version >= protocol_version_correction) out.line += "," + join(c.value);
+  return Result<SetFields>::success(std::move(out));
+}
+
+}  // namespace
+
+Result<std::string> calibration_id(const DeviceCalibration& cal) {
+  auto f = set_fields(cal, protocol_version);
   if (!f.ok()) return Result<std::string>::failure(f.error);
-  return Result<std::string>::success(hex8(crc32(join(f.value))));
+  return Result<std::string>::success(hex8(crc32(f.value.id)));
+}
+
+DeviceVersion version_of(int message_version) noexcept {
+  return message_version >= protocol_version_correction ? DeviceVersion::v2 : DeviceVersion::v1;
+}
+
+int set_version(const DeviceCalibration& cal, DeviceVersion device) noexcept {
+  return cal.correction.order > 0 && device != DeviceVersion::v1 ? protocol_version_correction : protocol_version;
+}
+
+Fallback fallback_after_nak(int sent_version, DeviceVersion device, std::string_view code, int correction_order) {
+  Fallback f;
+  if (sent_version < protocol_version_correction || device == DeviceVersion::v2) return f;
+  f.retry_v1 = code == "VERSION" || code == "FORMAT" || code == "LENGTH";
+  if (f.retry_v1)
+    f.note = "the device speaks protocol version 1 only (NAK " + std::string(code) +
+             " to version 2): sent in version 1 without the roll correction (order " +
+             std::to_string(correction_order) +
+             "), which stays on the host: apply it there (magcal apply, or the corrected roll of the library)";
+  return f;
 }
 
 bool valid_id(std::string_view id) noexcept {
@@ -193,23 +299,25 @@ std::string frame(std::string_view body) {
   return s;
 }
 
-Result<SetPacket> encode_set(const DeviceCalibration& cal, std::string_view id) {
-  auto f = calibration_fields(cal);
+Result<SetPacket> encode_set(const DeviceCalibration& cal, std::string_view id, int version) {
+  if (version != protocol_version && version != protocol_version_correction)
+    return invalid<SetPacket>("protocol version " + std::to_string(version) + " is not 1 or 2");
+  auto f = set_fields(cal, version);
   if (!f.ok()) return Result<SetPacket>::failure(f.error);
-  const std::string fields = join(f.value);
   SetPacket p;
-  p.id = id.empty() ? hex8(crc32(fields)) : std::string(id);
+  p.id = id.empty() ? hex8(crc32(f.value.id)) : std::string(id);
   if (!valid_id(p.id)) {
     std::string shown;
     for (char c : p.id.substr(0, 40)) shown += (c >= 0x20 && c < 0x7f) ? c : '?';
     return invalid<SetPacket>("calibration id must be 1 to 32 of A-Z a-z 0-9 . _ -, got '" + shown + "'");
   }
-  const std::string body = "MAGCAL," + std::to_string(protocol_version) + ",SET," + p.id + "," + fields;
+  const std::string body = "MAGCAL," + std::to_string(version) + ",SET," + p.id + "," + f.value.line;
   p.line = frame(body);
   p.crc = hex8(crc32(body));
-  if (p.line.size() - 1 > max_line)
+  const std::size_t limit = version == protocol_version ? max_line : max_line_v2;
+  if (p.line.size() - 1 > limit)
     return invalid<SetPacket>("the SET line is " + std::to_string(p.line.size() - 1) + " bytes, more than " +
-                              std::to_string(max_line));
+                              std::to_string(limit));
   return Result<SetPacket>::success(std::move(p));
 }
 
@@ -228,7 +336,7 @@ DeviceMessage parse_line(std::string_view s) {
     m.error = "not a magcal message";
     return m;
   }
-  if (s.size() > max_line) return bad("line longer than " + std::to_string(max_line) + " bytes");
+  if (s.size() > max_line_v2) return bad("line longer than " + std::to_string(max_line_v2) + " bytes");
   const std::size_t star = s.rfind('*');
   if (star == std::string_view::npos || s.size() - star != 9 || !is_hex8(s.substr(star + 1)))
     return bad("no *CRC (8 hex digits) at the end");
@@ -237,51 +345,75 @@ DeviceMessage parse_line(std::string_view s) {
   if (want != s.substr(star + 1))
     return bad("checksum mismatch (got " + std::string(s.substr(star + 1)) + ", the line gives " + want + ")");
   std::vector<std::string> parts = split(body, ',');
-  if (parts.size() < 2 || parts[1] != std::to_string(protocol_version))
-    return bad("protocol version " + (parts.size() > 1 ? parts[1] : std::string()) + ", expected " +
-               std::to_string(protocol_version));
+  if (parts.size() < 2 || (parts[1] != "1" && parts[1] != "2"))
+    return bad("protocol version " + (parts.size() > 1 ? parts[1] : std::string()) + ", expected 1 or 2");
   m.kind = LineKind::message;
+  m.version = parts[1][0] - '0';
   m.verb = parts.size() > 2 ? parts[2] : std::string();
   if (parts.size() > 3) m.fields.assign(parts.begin() + 3, parts.end());
   return m;
 }
 
+namespace {
+struct NakCode {
+  const char* code;
+  const char* meaning;
+};
+constexpr NakCode nak_table[] = {
+    {"CRC", "the checksum does not match the line (bytes lost or changed on the way)"},
+    {"FORMAT", "the line is not a well-formed magcal message (fields missing, extra or unreadable)"},
+    {"VERSION", "the protocol version is not one the device speaks"},
+    {"LENGTH", "the line is longer than the device accepts"},
+    {"VALUE", "a value is not finite, or K is singular"},
+    {"VERB", "the device does not know this message"},
+    {"EMPTY", "the device holds no calibration"},
+};
+constexpr std::size_t nak_count = sizeof nak_table / sizeof nak_table[0];
+}  // namespace
+
 const char* nak_meaning(std::string_view code) noexcept {
-  static const char* const table[][2] = {
-      {"CRC", "the checksum does not match the line (bytes lost or changed on the way)"},
-      {"FORMAT", "the line is not a well-formed magcal message (fields missing, extra or unreadable)"},
-      {"VERSION", "the protocol version is not one the device speaks"},
-      {"LENGTH", "the line is longer than the device accepts"},
-      {"VALUE", "a value is not finite, or K is singular"},
-      {"VERB", "the device does not know this message"},
-      {"EMPTY", "the device holds no calibration"},
-  };
-  for (const auto& e : table)
-    if (code == e[0]) return e[1];
+  for (const auto& e : nak_table)
+    if (code == e.code) return e.meaning;
   return nullptr;
+}
+
+const char* const* nak_codes() noexcept {
+  static const std::array<const char*, nak_count + 1> codes = [] {
+    std::array<const char*, nak_count + 1> c{};
+    for (std::size_t i = 0; i < nak_count; ++i) c[i] = nak_table[i].code;
+    return c;
+  }();
+  return codes.data();
 }
 
 ReadBack check_readback(const DeviceMessage& reply, const SetPacket& sent) {
   ReadBack rb;
   const auto& f = reply.fields;
-  if (reply.kind != LineKind::message || reply.verb != "CAL" || f.size() != 13) {
-    rb.problems.push_back("expected CAL with 13 fields, got " +
+  const std::size_t star = sent.line.rfind('*');
+  const std::vector<std::string> sent_parts =
+      split(std::string_view(sent.line).substr(1, star == std::string::npos ? 0 : star - 1), ',');
+  // The sent numbers start after "MAGCAL,<version>,SET,<id>".
+  const std::size_t numbers = sent_parts.size() > 4 ? sent_parts.size() - 4 : 0;
+  if (reply.kind != LineKind::message || reply.verb != "CAL" || f.size() != numbers + 2) {
+    rb.problems.push_back("expected CAL with " + std::to_string(numbers + 2) + " fields, got " +
                           (reply.kind == LineKind::message ? reply.verb : std::string("no message")) + " with " +
                           std::to_string(f.size()));
     return rb;
   }
   if (f[0] != sent.id) rb.problems.push_back("id " + f[0] + ", sent " + sent.id);
   if (f[1] != sent.crc) rb.problems.push_back("packet CRC " + f[1] + ", sent " + sent.crc);
-  const std::size_t star = sent.line.rfind('*');
-  const std::vector<std::string> sent_parts =
-      split(std::string_view(sent.line).substr(1, star == std::string::npos ? 0 : star - 1), ',');
   static const char* const names[11] = {"K00", "K01", "K10", "K11", "b0", "b1", "off", "m0", "m1", "n0", "n1"};
-  for (std::size_t i = 0; i < 11; ++i) {
+  for (std::size_t i = 0; i < numbers; ++i) {
     const double v = read_number(f[i + 2]);
-    const double w = i + 4 < sent_parts.size() ? read_number(sent_parts[i + 4]) : std::nan("");
+    const double w = read_number(sent_parts[i + 4]);
     rb.values.push_back(v);
+    const std::size_t t = i - 11;  // the correction's: order, C0, s1, c1, ...
+    const std::string name = i < 11 ? names[i]
+                             : t == 0 ? std::string("order")
+                             : t == 1 ? std::string("C0")
+                                      : (t % 2 == 0 ? "s" : "c") + std::to_string(t / 2);
     if (!(std::fabs(v - w) <= std::ldexp(1.0, -23) * std::fabs(w) + 1.1754944e-38))
-      rb.problems.push_back(std::string(names[i]) + " read back " + f[i + 2] + ", sent " + format_number(w));
+      rb.problems.push_back(name + " read back " + f[i + 2] + ", sent " + format_number(w));
   }
   rb.ok = rb.problems.empty();
   return rb;

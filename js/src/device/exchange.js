@@ -7,7 +7,7 @@
  * @module magcal/device/exchange
  */
 import { MagcalError } from '../errors.js';
-import { encodeSet, encodeGet, encodeMotionCal, parseLine, checkReadBack, NAK_CODES } from './protocol.js';
+import { encodeSet, encodeGet, encodeMotionCal, parseLine, checkReadBack, fallbackAfterNak, NAK_CODES } from './protocol.js';
 
 /**
  * Splits received bytes into lines; `next(ms)` resolves to the next line
@@ -81,8 +81,11 @@ async function nextMessage(q, ms) {
  * @param {{write: (bytes: Uint8Array) => Promise<void>, lines: LineQueue}} link
  *   write: sends bytes; lines: what the device sends back, pushed by the caller
  * @param {Parameters<typeof encodeSet>[0]} cal
- * @param {{id?: string, encoding?: 'magcal' | 'motioncal', timeoutMs?: number, readBack?: boolean}} [options]
- *   timeoutMs: for each answer (default 2000); readBack: send GET after ACK (default true)
+ * @param {{id?: string, encoding?: 'magcal' | 'motioncal', timeoutMs?: number, readBack?: boolean, deviceVersion?: 0 | 1 | 2}} [options]
+ *   timeoutMs: for each answer (default 2000); readBack: send GET after ACK (default true);
+ *   deviceVersion: the protocol version the device speaks, 0 (default) not known. A calibration with a
+ *   roll correction goes out in version 2 unless the device speaks 1; a version-1 device's refusal of it
+ *   (fallbackAfterNak) sends it again in version 1, the correction left on the host (`fallback.note`).
  * @returns {Promise<{ok: boolean, encoding: string, sent: Uint8Array, id?: string, crc?: string, stage: string,
  *   code?: string, message: string, readBack?: ReturnType<typeof checkReadBack>, droppedRotationDeg?: number}>}
  *   ok: stored and (with readBack) read back equal; stage: where it ended (sent, ack, readback);
@@ -101,8 +104,26 @@ export async function sendCalibration(link, cal, options = {}) {
       message: `sent the 68-byte MotionCal packet (no acknowledgement in that protocol; a rotation of ${mc.droppedRotationDeg.toFixed(4)} deg was left out)` };
   }
   if (options.encoding !== undefined && options.encoding !== 'magcal') throw new MagcalError('INVALID_ARGUMENT', `encoding must be 'magcal' or 'motioncal', got '${String(options.encoding)}'`);
-  const set = encodeSet(cal, { id: options.id });
-  const base = { encoding: 'magcal', sent: set.bytes, id: set.id, crc: set.crc };
+  const deviceVersion = options.deviceVersion ?? 0;
+  const set = encodeSet(cal, { id: options.id, deviceVersion });
+  const first = await sendSet(link, set, options, timeoutMs);
+  if (first.ok || first.stage !== 'ack' || !first.code) return first;
+  // A version-1 receiver refuses the correction's packet: the core decides
+  // whether that refusal means "send it again without the correction".
+  const fb = fallbackAfterNak(set.version, deviceVersion, first.code, cal.correction?.order ?? 0);
+  if (!fb.retryV1) return first;
+  const again = await sendSet(link, encodeSet(cal, { id: set.id, version: 1 }), options, timeoutMs);
+  return { ...again, fallback: { from: set.version, code: first.code, note: fb.note }, message: `${again.message}; ${fb.note}` };
+}
+
+/**
+ * One SET (already encoded) and what the device answers to it.
+ * @param {{write: (bytes: Uint8Array) => Promise<void>, lines: LineQueue}} link
+ * @param {ReturnType<typeof encodeSet>} set
+ * @param {{readBack?: boolean}} options @param {number} timeoutMs
+ */
+async function sendSet(link, set, options, timeoutMs) {
+  const base = { encoding: 'magcal', sent: set.bytes, id: set.id, crc: set.crc, version: set.version };
   await link.write(set.bytes);
   const ack = await nextMessage(link.lines, timeoutMs);
   if (!ack || !ack.ok) {
@@ -132,7 +153,7 @@ export async function sendCalibration(link, cal, options = {}) {
   if (!cal2.ok) return { ...base, ok: false, stage: 'ack', code: 'BAD_REPLY', message: `acknowledged, but the read-back is unreadable: ${cal2.error}` };
   const rb = checkReadBack(cal2, set);
   if (!rb.ok) return { ...base, ok: false, stage: 'readback', code: 'MISMATCH', readBack: rb, message: `the read-back differs from what was sent: ${rb.problems.join('; ')}` };
-  return { ...base, ok: true, stage: 'readback', readBack: rb, message: `stored on the device as ${set.id} and read back equal (11 values within float precision)` };
+  return { ...base, ok: true, stage: 'readback', readBack: rb, message: `stored on the device as ${set.id} and read back equal (${rb.values.length} values within float precision)` };
 }
 
 /**
