@@ -3,7 +3,7 @@
 # fuzz/regressions/ and fuzz/corpus/ through the same targets with the
 # normal toolchain (fuzz/regression_tests.cmake, included from tests/).
 set(MAGCAL_FUZZ_DIR ${CMAKE_CURRENT_LIST_DIR})
-set(MAGCAL_FUZZ_TARGETS parser calibrate json csv tracker apply)
+set(MAGCAL_FUZZ_TARGETS parser calibrate json csv tracker apply receiver)
 # The CLI harness compiles cli/ (all but main.cpp) into the target as it is.
 if(EXISTS ${MAGCAL_FUZZ_DIR}/../cli/main.cpp)
   list(APPEND MAGCAL_FUZZ_TARGETS cli)
@@ -31,6 +31,10 @@ function(magcal_fuzz_target exe name)
     add_executable(${exe} ${src})
     target_include_directories(${exe} PRIVATE ${MAGCAL_FUZZ_DIR})
     target_link_libraries(${exe} PRIVATE magcal_static magcal_core)
+    if(name STREQUAL "receiver")  # the firmware's C receiver, against the core's encoder
+      target_sources(${exe} PRIVATE ${MAGCAL_FUZZ_DIR}/../examples/firmware/magcal_receiver.c)
+      target_include_directories(${exe} PRIVATE ${MAGCAL_FUZZ_DIR}/../examples/firmware)
+    endif()
     if(name STREQUAL "apply")  # also calls the C++ JSON reader the CLI uses
       target_include_directories(${exe} PRIVATE ${MAGCAL_FUZZ_DIR}/../capi/src)
     endif()

@@ -23,16 +23,16 @@ if [ ! -f "$build/CMakeCache.txt" ] || [ -n "${MAGCAL_WASM_LINK_OPT:-}" ]; then
     "-DCMAKE_CROSSCOMPILING_EMULATOR=node;--no-experimental-fetch" \
     "${cfg[@]}" >"$build/configure.log" 2>&1 || { cat "$build/configure.log" >&2; exit 1; }
 fi
-cmake --build "$build" --target magcal_wasm magcal_sim magcal_cli_wasm -j2
+cmake --build "$build" --target magcal_wasm magcal_sim magcal_device magcal_cli_wasm -j2
 
 # Each file replaces its old copy by a rename, so a test reading js/dist/
 # meanwhile sees the old file or the new one, never half of one.
 mkdir -p "$dist"
 # The glues the bundlers see are post-processed on the way (js/scripts/patch-glue.mjs
 # says why); the CLI's CommonJS glue runs in Node only and is copied as built.
-for f in magcal_wasm.mjs magcal_wasm.wasm magcal_sim.mjs magcal_cli.cjs magcal_cli.wasm; do
+for f in magcal_wasm.mjs magcal_wasm.wasm magcal_sim.mjs magcal_device.mjs magcal_cli.cjs magcal_cli.wasm; do
   case $f in
-    magcal_wasm.mjs|magcal_sim.mjs) node "$root/js/scripts/patch-glue.mjs" "$build/wasm/$f" "$dist/.$f.new" >/dev/null ;;
+    magcal_wasm.mjs|magcal_sim.mjs|magcal_device.mjs) node "$root/js/scripts/patch-glue.mjs" "$build/wasm/$f" "$dist/.$f.new" >/dev/null ;;
     *) cp "$build/wasm/$f" "$dist/.$f.new" ;;
   esac
   if cmp -s "$dist/.$f.new" "$dist/$f"; then rm -f "$dist/.$f.new"; else mv -f "$dist/.$f.new" "$dist/$f"; fi
@@ -60,11 +60,13 @@ if cmp -s "$dist/magcal.bash.new" "$dist/magcal.bash"; then rm "$dist/magcal.bas
 # Sizes, raw and gzip -9; js/test/size.test.mjs compares them with its budget.
 size_of() { stat -c %s "$1"; }
 gz_of() { gzip -9 -c "$1" | wc -c; }
-w=$dist/magcal_wasm.wasm g=$dist/magcal_wasm.mjs s=$dist/magcal_sim.mjs
+w=$dist/magcal_wasm.wasm g=$dist/magcal_wasm.mjs s=$dist/magcal_sim.mjs d=$dist/magcal_device.mjs
 wr=$(size_of "$w") wg=$(gz_of "$w") gr=$(size_of "$g") gg=$(gz_of "$g") sr=$(size_of "$s") sg=$(gz_of "$s")
+dr=$(size_of "$d") dg=$(gz_of "$d")
 cw=$dist/magcal_cli.wasm cg=$dist/magcal_cli.cjs
 cr=$(( $(size_of "$cw") + $(size_of "$cg") )) cz=$(( $(gz_of "$cw") + $(gz_of "$cg") ))
-printf '{"wasm":{"raw":%d,"gzip":%d},"glue":{"raw":%d,"gzip":%d},"sim":{"raw":%d,"gzip":%d},"cli":{"raw":%d,"gzip":%d}}\n' "$wr" "$wg" "$gr" "$gg" "$sr" "$sg" "$cr" "$cz" >"$dist/sizes.json"
+printf '{"wasm":{"raw":%d,"gzip":%d},"glue":{"raw":%d,"gzip":%d},"sim":{"raw":%d,"gzip":%d},"device":{"raw":%d,"gzip":%d},"cli":{"raw":%d,"gzip":%d}}\n' "$wr" "$wg" "$gr" "$gg" "$sr" "$sg" "$dr" "$dg" "$cr" "$cz" >"$dist/sizes.json"
 printf 'build-wasm: magcal_wasm.wasm %d B (gzip -9 %d B), glue magcal_wasm.mjs %d B (gzip -9 %d B), main module gzip %d B; simulator magcal_sim.mjs %d B (gzip -9 %d B), both gzip %d B\n' \
   "$wr" "$wg" "$gr" "$gg" $((wg + gg)) "$sr" "$sg" $((wg + gg + sg))
+printf 'build-wasm: the device protocol magcal_device.mjs %d B (gzip -9 %d B), loaded by magcal/device\n' "$dr" "$dg"
 printf 'build-wasm: the Node CLI magcal_cli.wasm + .cjs %d B (gzip -9 %d B), not part of the page\n' "$cr" "$cz"

@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets (clang, ASan+UBSan) and runs each for
 # SECONDS (default 60) on a working copy of its seed corpus in fuzz/corpus.
 # Usage: scripts/fuzz.sh [SECONDS] [target ...]
-#   (targets: parser calibrate json csv tracker apply cli; default all)
+#   (targets: parser calibrate json csv tracker apply receiver cli; default all)
 # Every input that crashes, leaks or runs past FUZZ_TIMEOUT seconds (default
 # 25) is left in build-fuzz/artifacts-TARGET/; copy each distinct one into
 # fuzz/regressions/TARGET/ so that ctest replays it (fuzz_regress.TARGET).
@@ -13,7 +13,7 @@ bash scripts/setup.sh --full
 secs=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(parser calibrate json csv tracker apply cli)
+[ ${#targets[@]} -eq 0 ] && targets=(parser calibrate json csv tracker apply receiver cli)
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGCAL_BUILD_FUZZ=ON \
   -DMAGCAL_BUILD_TESTS=OFF -DMAGCAL_BUILD_CLI=OFF -DMAGCAL_BUILD_EXAMPLES=OFF >/dev/null
 cmake --build build-fuzz -j"$(nproc)" --target $(printf 'fuzz_%s ' "${targets[@]}")

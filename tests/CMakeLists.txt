@@ -72,18 +72,26 @@ if(TARGET magcal_cli)
 endif()
 
 # The firmware's reference receiver (examples/firmware, plain C99, no
-# library): the golden bytes of the JS encoder, in double and in float.
+# library): the golden bytes of the core's encoder, in double and in float,
+# as a version-2 receiver and as a version-1 one (MAGCAL_FW_PROTOCOL=1, which
+# refuses the version-2 case with NAK,VERSION and stores its fallback).
 if(NOT EMSCRIPTEN)
-  foreach(real double float)
-    add_executable(test_fw_receiver_${real} ${PROJECT_SOURCE_DIR}/examples/firmware/test_receiver.c
-      ${PROJECT_SOURCE_DIR}/examples/firmware/magcal_receiver.c)
-    set_target_properties(test_fw_receiver_${real} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-    target_compile_definitions(test_fw_receiver_${real} PRIVATE MAGCAL_FW_REAL=${real})
-    target_link_libraries(test_fw_receiver_${real} PRIVATE m)
-    if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-      target_compile_options(test_fw_receiver_${real} PRIVATE -Wall -Wextra -Wpedantic -Werror)
-    endif()
-    add_test(NAME firmware.receiver_${real} COMMAND test_fw_receiver_${real} ${CMAKE_CURRENT_SOURCE_DIR}/data/device-protocol.golden)
+  foreach(protocol 2 1)
+    foreach(real double float)
+      set(name ${real})
+      if(protocol EQUAL 1)
+        set(name ${real}_v1)
+      endif()
+      add_executable(test_fw_receiver_${name} ${PROJECT_SOURCE_DIR}/examples/firmware/test_receiver.c
+        ${PROJECT_SOURCE_DIR}/examples/firmware/magcal_receiver.c)
+      set_target_properties(test_fw_receiver_${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+      target_compile_definitions(test_fw_receiver_${name} PRIVATE MAGCAL_FW_REAL=${real} MAGCAL_FW_PROTOCOL=${protocol})
+      target_link_libraries(test_fw_receiver_${name} PRIVATE m)
+      if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+        target_compile_options(test_fw_receiver_${name} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+      endif()
+      add_test(NAME firmware.receiver_${name} COMMAND test_fw_receiver_${name} ${CMAKE_CURRENT_SOURCE_DIR}/data/device-protocol.golden)
+    endforeach()
   endforeach()
 endif()
 

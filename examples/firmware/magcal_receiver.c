@@ -113,7 +113,7 @@ static int correction_ok(const magcal_fw_calibration *c) {
   for (k = 0; k < c->correction_order; k++) {
     const double a = (double)c->correction_s[k], b = (double)c->correction_c[k];
     if (!(fabs(a) <= 180 && fabs(b) <= 180)) return 0;
-    slope += (k + 1) * sqrt(a * a + b * b) * 3.14159265358979323846 / 180.0;
+    slope += (k + 1) * hypot(a, b) * (3.14159265358979323846 / 180.0); /* as the library sums it */
   }
   return slope <= 0.5;
 }
@@ -189,6 +189,8 @@ static const char *read_set(const char *const *f, const char *const *fe, size_t 
     const double det = (double)v[0] * (double)v[3] - (double)v[1] * (double)v[2];
     if (!(det != 0.0 && isfinite(det))) return "VALUE";
   }
+  /* Without the offset model m and n are 0, as every host writes them. */
+  if (f[10][0] == '0' && (v[7] != 0 || v[8] != 0 || v[9] != 0 || v[10] != 0)) return "VALUE";
   c->K[0][0] = v[0], c->K[0][1] = v[1], c->K[1][0] = v[2], c->K[1][1] = v[3];
   c->b[0] = v[4], c->b[1] = v[5];
   c->has_offset = f[10][0] == '1';

@@ -1,10 +1,13 @@
 /*
  * Native test of the reference receiver against tests/data/device-protocol.golden
- * (the exact bytes js/src/device encodes; examples/firmware/make-golden.mjs):
+ * (the exact bytes the core's encoder writes; examples/firmware/make-golden.mjs):
  * each SET is stored and acknowledged with the expected bytes, read back
  * equal, every corrupted, truncated or malformed line is refused with its
  * NAK code and changes nothing, apply() equals the library's apply within
- * the precision of magcal_fw_real, and the MotionCal packet decodes.
+ * the precision of magcal_fw_real, the corrected roll equals the library's,
+ * and the MotionCal packet decodes. Built with MAGCAL_FW_PROTOCOL=1, the
+ * version-2 case must be refused with NAK,VERSION and its fallback (the same
+ * calibration in version 1) stored.
  *
  *   test_receiver GOLDEN          run the test (exit 0 when all pass)
  *   test_receiver --pipe          a receiver on stdin/stdout (replies only),
@@ -49,18 +52,23 @@ static const char *feed(magcal_fw_receiver *rx, const char *s, int nl) {
   return reply;
 }
 
+/* "$MAGCAL,<1 or 2>,NAK,<code>*": a NAK in either version. */
 static int is_nak(const char *reply, const char *code) {
   char want[64];
   snprintf(want, sizeof want, "$MAGCAL,1,NAK,%s*", code);
+  if (strncmp(reply, want, strlen(want)) == 0) return 1;
+  want[8] = '2';
   return strncmp(reply, want, strlen(want)) == 0;
 }
 
-/* The CAL read-back's fields: id, crc and 11 numbers. */
-static int parse_cal(const char *reply, char id[40], char crc[16], double v[11]) {
+#define VALUES_MAX (11 + 2 + 2 * MAGCAL_FW_CORRECTION_MAX)
+
+/* The CAL read-back's fields: id, crc and the numbers (count returned, -1 if unreadable). */
+static int parse_cal(const char *reply, char id[40], char crc[16], double v[VALUES_MAX]) {
   char buf[MAGCAL_FW_REPLY_MAX];
   char *p, *tok;
   int i = 0;
-  if (strncmp(reply, "$MAGCAL,1,CAL,", 14) != 0) return -1;
+  if (strncmp(reply, "$MAGCAL,1,CAL,", 14) != 0 && strncmp(reply, "$MAGCAL,2,CAL,", 14) != 0) return -1;
   strncpy(buf, reply + 14, sizeof buf - 1);
   buf[sizeof buf - 1] = '\0';
   p = strrchr(buf, '*');
@@ -69,9 +77,9 @@ static int parse_cal(const char *reply, char id[40], char crc[16], double v[11])
   for (tok = strtok(buf, ","); tok; tok = strtok(NULL, ","), i++) {
     if (i == 0) snprintf(id, 40, "%s", tok);
     else if (i == 1) snprintf(crc, 16, "%s", tok);
-    else if (i < 13) v[i - 2] = strtod(tok, NULL);
+    else if (i - 2 < VALUES_MAX) v[i - 2] = strtod(tok, NULL);
   }
-  return i == 13 ? 0 : -1;
+  return i >= 13 && i - 2 <= VALUES_MAX ? i - 2 : -1;
 }
 
 static int pipe_mode(void) {
@@ -93,10 +101,11 @@ int main(int argc, char **argv) {
   static char line[4096];
   FILE *f;
   magcal_fw_receiver rx;
-  double values[11] = {0};
+  double values[VALUES_MAX] = {0};
   char tx[1024] = "", rxline[512] = "", id[40] = "", crc[16] = "";
-  int cases = 0, applies = 0, bads = 0, motioncal = 0;
-  double worst_apply = 0;
+  int cases = 0, applies = 0, bads = 0, motioncal = 0, rolls = 0, fallbacks = 0, nvalues = 0;
+  int skip = 0; /* a version-1 build past the refusal of a version-2 case */
+  double worst_apply = 0, worst_roll = 0;
   if (argc == 2 && strcmp(argv[1], "--pipe") == 0) return pipe_mode();
   if (argc != 2) {
     fprintf(stderr, "usage: test_receiver GOLDEN | --pipe\n");
@@ -119,12 +128,49 @@ int main(int argc, char **argv) {
     if (strcmp(line, "case") == 0) {
       magcal_fw_init(&rx);
       cases++;
+      skip = 0;
+    } else if (skip) {
+      continue; /* the version-2 case's refusals are the version-2 build's to check */
     } else if (strcmp(line, "values") == 0) {
-      char *p = payload;
-      int i;
-      for (i = 0; i < 11; i++) values[i] = strtod(p, &p);
+      char *p = payload, *end;
+      for (nvalues = 0; nvalues < VALUES_MAX; nvalues++) {
+        values[nvalues] = strtod(p, &end);
+        if (end == p) break;
+        p = end;
+      }
     } else if (strcmp(line, "tx") == 0) {
       snprintf(tx, sizeof tx, "%s", payload);
+    } else if (strcmp(line, "rx") == 0 && MAGCAL_FW_PROTOCOL == 1 && strncmp(tx, "$MAGCAL,2,", 10) == 0) {
+      continue; /* a version-1 receiver's answer is the rx1 line */
+    } else if (strcmp(line, "rx1") == 0) {
+      if (MAGCAL_FW_PROTOCOL == 1) {
+        const char *r = feed(&rx, tx, 1);
+        snprintf(rxline, sizeof rxline, "%s\n", payload);
+        CHECK(strcmp(r, rxline) == 0, "version-1 receiver, case %d: got '%s', want '%s'", cases, r, rxline);
+        CHECK(rx.stored == 0, "nothing stored after NAK,VERSION");
+      }
+    } else if (strcmp(line, "fallback") == 0) {
+      if (MAGCAL_FW_PROTOCOL == 1) {
+        /* The host's fallback: the same calibration in version 1, stored without the correction. */
+        const char *r = feed(&rx, payload, 1);
+        CHECK(strncmp(r, "$MAGCAL,1,ACK,", 14) == 0, "the version-1 fallback is acknowledged: '%s'", r);
+        CHECK(rx.stored == 1 && rx.cal.correction_order == 0 && rx.cal.version == 1, "the fallback stores no correction");
+        fallbacks++;
+        skip = 1;
+      }
+    } else if (strcmp(line, "roll") == 0) {
+      double raw, want;
+      if (sscanf(payload, "%lf %lf", &raw, &want) != 2) {
+        CHECK(0, "unreadable roll line '%s'", payload);
+        continue;
+      }
+      {
+        const double got = (double)magcal_fw_corrected_roll(&rx.cal, (magcal_fw_real)raw);
+        const double e = fabs(fmod(got - want + 540.0, 360.0) - 180.0);
+        worst_roll = fmax(worst_roll, e);
+        CHECK(e <= (IS_FLOAT ? 2e-4 : 1e-9), "corrected roll of %.17g: %.17g, library %.17g", raw, got, want);
+      }
+      rolls++;
     } else if (strcmp(line, "rx") == 0) {
       /* The SET bytes stored and acknowledged with exactly these bytes. */
       const char *r = feed(&rx, tx, 1);
@@ -133,10 +179,10 @@ int main(int argc, char **argv) {
       CHECK(rx.stored == 1, "stored after the ACK");
     } else if (strcmp(line, "get") == 0) {
       const char *r = feed(&rx, payload, 1);
-      double v[11];
+      double v[VALUES_MAX];
       int i;
-      CHECK(parse_cal(r, id, crc, v) == 0, "read-back is a CAL line: '%s'", r);
-      for (i = 0; i < 11; i++) {
+      CHECK(parse_cal(r, id, crc, v) == nvalues, "read-back is a CAL line with %d numbers: '%s'", nvalues, r);
+      for (i = 0; i < nvalues; i++) {
         /* %.9g of a float reads back as the same float; %.17g of a double as the same double. */
         if (IS_FLOAT) CHECK((float)v[i] == (float)values[i], "read-back value %d: %.9g, sent %.17g", i, v[i], values[i]);
         else CHECK(v[i] == values[i], "read-back value %d: %.17g, sent %.17g", i, v[i], values[i]);
@@ -223,8 +269,9 @@ int main(int argc, char **argv) {
     }
   }
   fclose(f);
-  CHECK(cases == 2 && applies >= 10 && bads >= 20 && motioncal == 1, "golden file complete: %d cases, %d applies, %d refusals, %d MotionCal", cases, applies, bads, motioncal);
-  printf("test_receiver (%s): %d checks, %d failed; %d cases, %d applies (worst relative error %.3g), %d refused lines, %d MotionCal packet\n",
-         IS_FLOAT ? "float" : "double", checks, failures, cases, applies, worst_apply, bads, motioncal);
+  CHECK(cases == 3 && applies >= 10 && bads >= (MAGCAL_FW_PROTOCOL == 1 ? 20 : 30) && motioncal == 1, "golden file complete: %d cases, %d applies, %d refusals, %d MotionCal", cases, applies, bads, motioncal);
+  CHECK(MAGCAL_FW_PROTOCOL == 1 ? fallbacks == 1 : rolls >= 5, "version %d: %d fallbacks, %d corrected rolls", MAGCAL_FW_PROTOCOL, fallbacks, rolls);
+  printf("test_receiver (%s, version %d): %d checks, %d failed; %d cases, %d applies (worst relative error %.3g), %d corrected rolls (worst %.3g deg), %d refused lines, %d fallbacks, %d MotionCal packet\n",
+         IS_FLOAT ? "float" : "double", MAGCAL_FW_PROTOCOL, checks, failures, cases, applies, worst_apply, rolls, worst_roll, bads, fallbacks, motioncal);
   return failures ? 1 : 0;
 }

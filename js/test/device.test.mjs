@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import {
   crc32, crc16, encodeSet, encodeGet, parseLine, frame, calibrationId, checkReadBack, encodeMotionCal, decodeMotionCal,
-  sendCalibration, LineQueue, calibrationHeaderFile, NAK_CODES,
+  sendCalibration, LineQueue, calibrationHeaderFile, NAK_CODES, fallbackAfterNak,
 } from '../src/device/index.js';
 
 const golden = readFileSync(new URL('../../tests/data/device-protocol.golden', import.meta.url), 'utf8').split('\n');
@@ -23,10 +23,13 @@ function cases() {
     else if (tag === 'rx') c.rx = p;
     else if (tag === 'get') c.get = p;
     else if (tag === 'motioncal') c.motioncal = p;
+    else if (tag === 'fallback') c.fallback = p;
   }
   return out;
 }
-const calOf = (v) => ({ K: [[v[0], v[1]], [v[2], v[3]]], b: [v[4], v[5]], azimuthOffset: v[6] ? { m: [v[7], v[8]], n: [v[9], v[10]] } : null });
+/** The golden values: the 11 numbers, then (version 2) order, C0, s1, c1, ... */
+const calOf = (v) => ({ K: [[v[0], v[1]], [v[2], v[3]]], b: [v[4], v[5]], azimuthOffset: v[6] ? { m: [v[7], v[8]], n: [v[9], v[10]] } : null,
+  correction: v.length > 11 && v[11] > 0 ? { order: v[11], constantDeg: v[12], sinDeg: v.slice(13).filter((_, i) => i % 2 === 0), cosDeg: v.slice(13).filter((_, i) => i % 2 === 1) } : null });
 
 test('CRC-32 and CRC-16 check values', () => {
   assert.equal(crc32('123456789'), 0xcbf43926);
@@ -35,13 +38,15 @@ test('CRC-32 and CRC-16 check values', () => {
 
 test('the encoder produces the golden bytes the C receiver is tested on', () => {
   const cs = cases();
-  assert.equal(cs.length, 2);
+  assert.deepEqual(cs.map((c) => c.name), ['plain', 'offset', 'correction']);
   for (const c of cs) {
     const id = c.tx.split(',')[3];
     const set = encodeSet(calOf(c.v), { id: c.name === 'plain' ? undefined : id });
     assert.equal(set.line, `${c.tx}\n`, `${c.name}: SET line`);
+    assert.equal(set.version, c.name === 'correction' ? 2 : 1, `${c.name}: version 2 only with a correction`);
     assert.equal(Buffer.from(set.bytes).toString(), `${c.tx}\n`);
-    assert.equal(frame(`MAGCAL,1,ACK,${set.id},${set.crc}`), `${c.rx}\n`, `${c.name}: ACK`);
+    assert.equal(frame(`MAGCAL,${set.version},ACK,${set.id},${set.crc}`), `${c.rx}\n`, `${c.name}: ACK`);
+    if (c.fallback) assert.equal(encodeSet(calOf(c.v), { id, version: 1 }).line, `${c.fallback}\n`, 'the version-1 fallback line');
     assert.equal(encodeGet(), `${c.get}\n`);
     if (c.name === 'plain') assert.equal(set.id, calibrationId(calOf(c.v)), 'default id = CRC-32 of the numbers');
     if (c.motioncal) {
@@ -62,10 +67,11 @@ test('bad calibrations and ids are refused with a message naming the value', () 
 
 test('parseLine: checksum, version and non-magcal lines', () => {
   const l = frame('MAGCAL,1,ACK,abc,0000ABCD');
-  assert.deepEqual(parseLine(l), { ok: true, verb: 'ACK', fields: ['abc', '0000ABCD'] });
+  assert.deepEqual(parseLine(l), { ok: true, version: 1, verb: 'ACK', fields: ['abc', '0000ABCD'] });
+  assert.deepEqual(parseLine(frame('MAGCAL,2,ACK,abc,0000ABCD')), { ok: true, version: 2, verb: 'ACK', fields: ['abc', '0000ABCD'] });
   assert.equal(parseLine('12.5,100,200').error, 'not a magcal message');
   assert.match(parseLine(l.replace('abc', 'abd')).error, /checksum mismatch/);
-  assert.match(parseLine(frame('MAGCAL,2,ACK')).error, /protocol version 2/);
+  assert.match(parseLine(frame('MAGCAL,3,ACK')).error, /protocol version 3, expected 1 or 2/);
   assert.match(parseLine('$MAGCAL,1,ACK').error, /no \*CRC/);
 });
 
@@ -88,7 +94,7 @@ test('MotionCal: a non-symmetric K is sent as its symmetric factor, the rotation
 });
 
 /** An in-process device: the receiver's rules (examples/firmware) over a LineQueue link. */
-function device({ corrupt = false, silent = false, storeAsFloat = false, wrongId = false } = {}) {
+function device({ corrupt = false, silent = false, storeAsFloat = false, wrongId = false, v1Only = false } = {}) {
   const lines = new LineQueue();
   const written = [];
   let stored = null;
@@ -102,12 +108,13 @@ function device({ corrupt = false, silent = false, storeAsFloat = false, wrongId
       if (silent) return;
       const p = parseLine(text);
       if (!p.ok) return setTimeout(() => lines.push(frame('MAGCAL,1,NAK,CRC')), 5);
+      if (v1Only && p.version !== 1) return setTimeout(() => lines.push(frame('MAGCAL,1,NAK,VERSION')), 5);
       if (p.verb === 'SET') {
         const crc = text.trimEnd().slice(-8);
-        stored = { id: wrongId ? 'other' : p.fields[0], crc, v: p.fields.slice(1).map((s) => (storeAsFloat ? Math.fround(Number(s)) : Number(s))) };
+        stored = { version: p.version, id: wrongId ? 'other' : p.fields[0], crc, v: p.fields.slice(1).map((s) => (storeAsFloat ? Math.fround(Number(s)) : Number(s))) };
         // Sample lines from the sensor interleave with the answer.
-        setTimeout(() => lines.push(`12.5,100,200\n${frame(`MAGCAL,1,ACK,${p.fields[0]},${crc}`)}`), 5);
-      } else if (p.verb === 'GET') setTimeout(() => lines.push(frame(`MAGCAL,1,CAL,${stored.id},${stored.crc},${stored.v.join(',')}`)), 5);
+        setTimeout(() => lines.push(`12.5,100,200\n${frame(`MAGCAL,${p.version},ACK,${p.fields[0]},${crc}`)}`), 5);
+      } else if (p.verb === 'GET') setTimeout(() => lines.push(frame(`MAGCAL,${stored.version},CAL,${stored.id},${stored.crc},${stored.v.join(',')}`)), 5);
     },
   };
   return { link, written };
@@ -130,6 +137,37 @@ test('sendCalibration: ACK and read-back; NAK, timeout and a wrong read-back are
   const w = await sendCalibration(device({ wrongId: true }).link, cal);
   assert.deepEqual([w.ok, w.code, w.stage], [false, 'MISMATCH', 'readback']);
   assert.match(w.message, /id other, sent /);
+});
+
+test('version 2: the correction is sent and read back; a version-1 device gets it in version 1, the correction left on the host', async () => {
+  const c = cases()[2];
+  const cal = calOf(c.v);
+  const d = device();
+  const r = await sendCalibration(d.link, cal, { id: 'rig-7.v2' });
+  assert.equal(r.ok, true, r.message);
+  assert.equal(r.version, 2);
+  assert.equal(r.readBack.values.length, 11 + 2 + 2 * cal.correction.order);
+  assert.equal(r.fallback, undefined);
+  assert.equal(Buffer.from(d.written).toString(), `${c.tx}\n${encodeGet()}`);
+  const old = device({ v1Only: true });
+  const f = await sendCalibration(old.link, cal, { id: 'rig-7.v2' });
+  assert.equal(f.ok, true, f.message);
+  assert.deepEqual([f.version, f.fallback.from, f.fallback.code], [1, 2, 'VERSION']);
+  assert.match(f.message, /speaks protocol version 1 only \(NAK VERSION to version 2\).*roll correction \(order 3\).*stays on the host/);
+  assert.equal(Buffer.from(old.written).toString(), `${c.tx}\n${c.fallback}\n${encodeGet()}`);
+  // Known to speak version 1: straight to version 1, no refusal needed.
+  const known = device({ v1Only: true });
+  const k = await sendCalibration(known.link, cal, { id: 'rig-7.v2', deviceVersion: 1 });
+  assert.deepEqual([k.ok, k.version, Buffer.from(known.written).toString()], [true, 1, `${c.fallback}\n${encodeGet()}`]);
+  // The core's rule: only a refusal that means "version 1 here", only to a device not known to speak 2.
+  assert.equal(fallbackAfterNak(2, 0, 'VERSION', 3).retryV1, true);
+  assert.equal(fallbackAfterNak(2, 0, 'FORMAT', 3).retryV1, true);
+  assert.equal(fallbackAfterNak(2, 0, 'CRC', 3).retryV1, false);
+  assert.equal(fallbackAfterNak(2, 2, 'FORMAT', 3).retryV1, false);
+  assert.equal(fallbackAfterNak(1, 0, 'VERSION', 0).retryV1, false);
+  // The correction's limits are the core's.
+  assert.throws(() => encodeSet({ ...cal, correction: { ...cal.correction, constantDeg: 200 } }), /correction.constant_deg = 200 deg is beyond \+-180/);
+  assert.throws(() => encodeSet({ ...cal, correction: { order: 9, constantDeg: 0, sinDeg: Array(9).fill(0), cosDeg: Array(9).fill(0) } }), /correction.order = 9 is outside \[0, 8\]/);
 });
 
 test('checkReadBack: a value off by more than float precision is named', () => {

@@ -98,6 +98,7 @@ int main(int argc, char **argv) {
   double values[11] = {0};
   char sent[512] = "", id[MAGCAL_DEVICE_ID_CAP], crc[MAGCAL_DEVICE_CRC_CAP];
   int cases = 0, bads = 0, motioncal = 0, readbacks = 0;
+  int v2 = 0; /* a version-2 case: the C ABI has no version-2 encoder yet (the JS test and the receivers cover it) */
   magcal_fw_receiver rx_d;
   if (argc != 2) {
     fprintf(stderr, "usage: test_capi_device GOLDEN\n");
@@ -115,6 +116,10 @@ int main(int argc, char **argv) {
     rest = strchr(golden_line, ' ');
     if (!rest || golden_line[0] == '#') continue;
     *rest++ = '\0';
+    if (strcmp(golden_line, "tx") == 0) v2 = strncmp(rest, "$MAGCAL,2,", 10) == 0;
+    if (v2 && (strcmp(golden_line, "tx") == 0 || strcmp(golden_line, "rx") == 0 || strcmp(golden_line, "get") == 0 ||
+               strcmp(golden_line, "readback") == 0))
+      continue;
     if (strcmp(golden_line, "values") == 0) {
       int i;
       char *p = rest;
@@ -210,7 +215,7 @@ int main(int argc, char **argv) {
     }
   }
   fclose(f);
-  CHECK(cases == 2 && readbacks == 2 && bads >= 9 && motioncal == 1);
+  CHECK(cases == 3 && readbacks == 2 && bads >= 9 && motioncal == 1);
   check_numbers();
   check_errors();
   printf("device: %d cases, %d read-backs, %d bad lines, %d MotionCal packet\n", cases, readbacks, bads, motioncal);

@@ -5,8 +5,8 @@
  * @module magcal/device
  */
 export {
-  PROTOCOL_VERSION, MAX_LINE, ID_PATTERN, NAK_CODES, crc32, crc16, calibrationFields, calibrationId, frame,
-  encodeSet, encodeGet, parseLine, checkReadBack, encodeMotionCal, decodeMotionCal,
+  PROTOCOL_VERSION, PROTOCOL_VERSION_CORRECTION, MAX_LINE, MAX_LINE_V2, ID_PATTERN, NAK_CODES, crc32, crc16, calibrationFields,
+  calibrationId, frame, encodeSet, encodeGet, parseLine, checkReadBack, fallbackAfterNak, encodeMotionCal, decodeMotionCal,
 } from './protocol.js';
 export { LineQueue, sendCalibration, readCalibration } from './exchange.js';
 export { calibrationHeaderFile } from './header.js';
