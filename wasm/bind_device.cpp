@@ -169,6 +169,7 @@ val limits() {
   o.set("maxLine", static_cast<unsigned>(dev::max_line));
   o.set("maxLineV2", static_cast<unsigned>(dev::max_line_v2));
   o.set("maxId", static_cast<unsigned>(dev::max_id));
+  o.set("maxCorrectionOrder", magcal::limits::max_roll_correction_order);
   return o;
 }
 

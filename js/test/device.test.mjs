@@ -3,12 +3,16 @@
 // read-back), MotionCal's packet and the C header export.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { readFileSync, mkdtempSync, writeFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { execFileSync } from 'node:child_process';
 import {
   crc32, crc16, encodeSet, encodeGet, parseLine, frame, calibrationId, checkReadBack, encodeMotionCal, decodeMotionCal,
   sendCalibration, LineQueue, calibrationHeaderFile, NAK_CODES, fallbackAfterNak,
 } from '../src/device/index.js';
 
+const hasCc = () => { try { execFileSync('cc', ['--version'], { stdio: 'ignore' }); return true; } catch { return false; } };
 const golden = readFileSync(new URL('../../tests/data/device-protocol.golden', import.meta.url), 'utf8').split('\n');
 /** The golden file's cases: the calibration's numbers, the SET line, the expected ACK. */
 function cases() {
@@ -197,4 +201,47 @@ test('C header: include guard, azimuth offset, provenance; values read back exac
   assert.ok(h.includes('MAGCAL_EXPECTED_RADIUS = 47.25;'));
   assert.match(calibrationHeaderFile({ ...calOf(cases()[0].v) }, { prefix: 'IMU' }), /#define IMU_HAS_AZIMUTH_OFFSET 0\nstatic const double IMU_M\[2\] = \{0\.0, 0\.0\};/);
   assert.throws(() => calibrationHeaderFile(cal, { prefix: '1x' }), /C identifier/);
+});
+
+test('C header: the correction compiled in C gives the core\'s corrected roll', { skip: !hasCc() && 'no cc' }, async () => {
+  const { createMagcal } = await import('../src/index.node.js');
+  const m = await createMagcal();
+  const cal = calOf(cases()[2].v);
+  const dir = mkdtempSync(join(tmpdir(), 'magcal-header-'));
+  writeFileSync(join(dir, 'cal.h'), calibrationHeaderFile(cal, { id: 'rig-7.v2', date: '2026-12-25T00:00:00Z' }));
+  // The firmware's loop: the calibrated roll, then the header's correction.
+  writeFileSync(join(dir, 'roll.c'), `#include <math.h>
+#include <stdio.h>
+#include "cal.h"
+int main(void) {
+  double r;
+  while (scanf("%lf", &r) == 1) {
+    double t = r * 3.14159265358979323846 / 180.0, c = MAGCAL_CORRECTION_C0, out;
+    int k;
+    for (k = 1; k <= MAGCAL_CORRECTION_ORDER; k++) c += MAGCAL_CORRECTION_SIN[k - 1] * sin(k * t) + MAGCAL_CORRECTION_COS[k - 1] * cos(k * t);
+    out = fmod(r - c, 360.0);
+    if (out <= -180.0) out += 360.0;
+    if (out > 180.0) out -= 360.0;
+    printf("%.17g\\n", out);
+  }
+  return 0;
+}
+`);
+  execFileSync('cc', ['-std=c99', '-Wall', '-Werror', '-o', join(dir, 'roll'), join(dir, 'roll.c'), '-lm']);
+  const xs = [], ys = [];
+  for (let i = 0; i < 72; i++) {
+    const a = (i * 5 + 0.3) * Math.PI / 180;
+    xs.push(1500 + 900 * Math.cos(a)), ys.push(-900 + 820 * Math.sin(a));
+  }
+  const raw = m.apply({ ...cal, correction: null }, xs, ys).rollDeg;
+  const want = m.apply(cal, xs, ys).rollDeg;
+  const got = execFileSync(join(dir, 'roll'), { input: Array.from(raw, String).join('\n') }).toString().trim().split('\n').map(Number);
+  assert.equal(got.length, 72);
+  let worst = 0;
+  got.forEach((g, i) => { worst = Math.max(worst, Math.abs(((g - want[i] + 540) % 360) - 180)); });
+  assert.ok(worst <= 1e-9, `worst difference ${worst} deg`);
+  assert.ok(Math.max(...Array.from(raw, (r, i) => Math.abs(((r - want[i] + 540) % 360) - 180))) > 0.3, 'the correction changes the roll');
+  const plain = calibrationHeaderFile(calOf(cases()[0].v));
+  assert.match(plain, /#define MAGCAL_CORRECTION_ORDER 0\nstatic const double MAGCAL_CORRECTION_C0 = 0\.0;/);
+  rmSync(dir, { recursive: true });
 });

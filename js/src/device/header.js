@@ -1,13 +1,15 @@
 /**
  * A calibration as a complete C header for firmware: include guard, K and
  * b (h = K (h_m - b)), the azimuth offset model when there is one
- * (b(psi) = b + m cos psi + n sin psi), and provenance (date, method,
- * grade, calibration id). The K/b lines are calibrationHeader()'s.
+ * (b(psi) = b + m cos psi + n sin psi), the roll correction (order 0 when
+ * there is none; the terms in arrays of the core's largest order, zero past
+ * the order), and provenance (date, method, grade, calibration id). The
+ * K/b lines are calibrationHeader()'s.
  * @module magcal/device/header
  */
 import { MagcalError } from '../errors.js';
 import { calibrationHeader } from '../capture/export.js';
-import { calibrationId } from './protocol.js';
+import { calibrationId, MAX_CORRECTION_ORDER } from './protocol.js';
 
 /** @param {number} v */
 const lit = (v) => {
@@ -18,8 +20,23 @@ const lit = (v) => {
 /** Text safe inside a C comment and a string literal. @param {unknown} s */
 const safe = (s) => String(s).replace(/[^\x20-\x7e]/g, '?').replace(/\*\//g, '* /').replace(/["\\]/g, "'");
 
+/** The correction's lines: order, C0 and the sine and cosine terms, zero-padded to `max` terms. */
+function correctionLines(/** @type {string} */ p, /** @type {any} */ c, /** @type {number} */ max) {
+  const order = c?.order ?? 0;
+  const terms = (/** @type {number[]} */ v) => Array.from({ length: max }, (_, k) => lit(k < order ? v[k] : 0)).join(', ');
+  return [
+    '/* Roll correction, degrees: corrected roll = roll - (C0 + sum_{k=1..ORDER} SIN[k-1] sin(k roll) + COS[k-1] cos(k roll)),',
+    ' * roll the calibrated roll atan2(h_y, h_x); ORDER 0: none. */',
+    `#define ${p}_CORRECTION_ORDER ${order}`,
+    `static const double ${p}_CORRECTION_C0 = ${lit(order ? c.constantDeg : 0)};`,
+    `static const double ${p}_CORRECTION_SIN[${max}] = {${terms(c?.sinDeg)}};`,
+    `static const double ${p}_CORRECTION_COS[${max}] = {${terms(c?.cosDeg)}};`,
+  ];
+}
+
 /**
  * @param {{K: number[][], b: number[], azimuthOffset?: {m: number[], n: number[]} | null,
+ *   correction?: {order: number, constantDeg: number, sinDeg: number[], cosDeg: number[]} | null,
  *   options?: {method?: string, fit?: string}, report?: {quality?: {grade?: string}, outputRadius?: number}}} cal
  * @param {{prefix?: string, id?: string, date?: Date | string}} [options]
  *   prefix: C name prefix (default MAGCAL); id: default calibrationId(cal); date: default now (ISO 8601 UTC)
@@ -49,6 +66,7 @@ export function calibrationHeaderFile(cal, options = {}) {
     `#define ${p}_HAS_AZIMUTH_OFFSET ${off ? 1 : 0}`,
     `static const double ${p}_M[2] = {${off ? `${lit(off.m[0])}, ${lit(off.m[1])}` : '0.0, 0.0'}};`,
     `static const double ${p}_N[2] = {${off ? `${lit(off.n[0])}, ${lit(off.n[1])}` : '0.0, 0.0'}};`,
+    ...correctionLines(p, cal.correction, MAX_CORRECTION_ORDER),
     ...(Number.isFinite(cal.report?.outputRadius) ? [`static const double ${p}_EXPECTED_RADIUS = ${lit(/** @type {number} */ (cal.report?.outputRadius))};`] : []),
     `#endif /* ${guard} */`,
     '',

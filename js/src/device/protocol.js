@@ -27,6 +27,8 @@ export const PROTOCOL_VERSION_CORRECTION = /** @type {number} */ (LIMITS.protoco
 export const MAX_LINE = /** @type {number} */ (LIMITS.maxLine);
 /** The same for a version-2 receiver. */
 export const MAX_LINE_V2 = /** @type {number} */ (LIMITS.maxLineV2);
+/** Highest order of the roll correction (the core's limits::max_roll_correction_order). */
+export const MAX_CORRECTION_ORDER = /** @type {number} */ (LIMITS.maxCorrectionOrder);
 /** A calibration id: 1 to MAX_ID of [A-Za-z0-9._-] (the core's valid_id). */
 export const ID_PATTERN = new RegExp(`^[A-Za-z0-9._-]{1,${LIMITS.maxId}}$`);
 /** NAK codes a receiver sends, and what each means (the core's table). */
