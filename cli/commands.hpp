@@ -8,5 +8,6 @@ int run_simulate(int argc, char** argv);
 int run_batch(int argc, char** argv);
 int run_history(int argc, char** argv);
 int run_verify(int argc, char** argv);
+int run_send(int argc, char** argv);
 // Provided by cli/evaluate.cpp (a weak placeholder exists until then).
 int run_evaluate(int argc, char** argv);

@@ -47,7 +47,8 @@ struct Runner {
 };
 constexpr Runner kRunners[] = {{"calibrate", run_calibrate}, {"batch", run_batch},           {"history", run_history},
                                {"apply", run_apply},         {"simulate", run_simulate},     {"verify", run_verify},
-                               {"evaluate", run_evaluate},   {"completion", run_completion}, {"version", run_version}};
+                               {"send", run_send},           {"evaluate", run_evaluate},     {"completion", run_completion},
+                               {"version", run_version}};
 
 int dispatch(int argc, char** argv) {
   // The usage is built from the definition when it is printed, not before:

@@ -95,6 +95,25 @@ if(NOT EMSCRIPTEN)
   endforeach()
 endif()
 
+# Native magcal send over a pseudo-terminal (socat) to the reference
+# receiver: a calibration with a roll correction stored by a version-2
+# receiver and read back bit for bit; refused by a version-1 one with
+# NAK,VERSION and sent again in version 1 (tests/cli/test_send.py; exit 77,
+# skipped, without socat).
+find_program(MAGCAL_SEND_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TARGET magcal_cli AND MAGCAL_SEND_PYTHON AND NOT EMSCRIPTEN)
+  foreach(mode v2 v1)
+    set(receiver test_fw_receiver_double)
+    if(mode STREQUAL "v1")
+      set(receiver test_fw_receiver_double_v1)
+    endif()
+    add_test(NAME cli.send_${mode}
+      COMMAND ${MAGCAL_SEND_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_send.py $<TARGET_FILE:magcal_cli>
+              $<TARGET_FILE:${receiver}> ${CMAKE_CURRENT_SOURCE_DIR}/data/verify-cal-corrected.json ${mode})
+    set_tests_properties(cli.send_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  endforeach()
+endif()
+
 # The real-data benchmark's fast subset with issue 26's criteria
 # (eval/real/benchmark.py --check): the vendored recordings always, the
 # ones outside the repository when MAGCAL_REAL_DATA_DIR holds them (skipped

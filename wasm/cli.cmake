@@ -25,7 +25,7 @@ file(CREATE_LINK ${MAGCAL_NLOHMANN_DIR}/nlohmann ${nlohmann_link_dir}/nlohmann S
 set(MAGCAL_CLI_WASM_LINK_OPT "-O3" CACHE STRING "Optimisation level of the wasm CLI's link step")
 set(cli_dir ${PROJECT_SOURCE_DIR}/cli)
 file(GLOB cli_sources CONFIGURE_DEPENDS ${cli_dir}/*.cpp)
-list(FILTER cli_sources EXCLUDE REGEX "/(batch[^/]*|history|sha256)\\.cpp$")
+list(FILTER cli_sources EXCLUDE REGEX "/(batch[^/]*|history|sha256|send)\\.cpp$")
 file(GLOB capi_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/capi/src/*.cpp)
 set(eval_sources ${PROJECT_SOURCE_DIR}/eval/evaluation.cpp ${PROJECT_SOURCE_DIR}/eval/cramer_rao.cpp)
 

@@ -11,3 +11,7 @@ constexpr char kWhy[] =
 
 int run_batch(int, char**) { return cli::fail("batch", kWhy, 2); }
 int run_history(int, char**) { return cli::fail("history", kWhy, 2); }
+
+// The Node CLI's send is JS (js/src/cli/send.js: serialport for the port,
+// the core's encoder in wasm for the bytes); it never runs this one.
+int run_send(int, char**) { return cli::fail("send", "the Node CLI sends with js/src/cli/send.js", 2); }

@@ -144,3 +144,25 @@ test('magcal send to the C reference receiver on a pty (examples/firmware)', { s
     proc.kill('SIGTERM');
   }
 });
+
+test('magcal send with a roll correction: version 2 to the C receiver, version 1 (the correction on the host) to a version-1 one', { skip: skip || ((!cReceiver() || !cReceiver(1)) && 'the C receivers are not built (ctest -R firmware builds them)'), timeout: 90_000 }, async () => {
+  const calPath = fileURLToPath(new URL('../../tests/data/verify-cal-corrected.json', import.meta.url));
+  const dir = mkdtempSync(join(tmpdir(), 'magcal-send-v2-'));
+  for (const protocol of /** @type {const} */ ([2, 1])) {
+    const port = join(dir, `port${protocol}`);
+    const proc = spawn('socat', [`pty,raw,echo=0,link=${port}`, `EXEC:${cReceiver(protocol)} --pipe`], { stdio: 'ignore' });
+    try {
+      await waitFor(() => existsSync(port), 'socat to create the pty', 10_000);
+      const r = await runCli(['send', '--port', port, '--calibration', calPath, '--timeout', '5000']);
+      assert.equal(r.status, 0, r.stderr);
+      if (protocol === 2) {
+        assert.match(r.stdout, /read back equal \(17 values within float precision\)/);
+        assert.doesNotMatch(r.stdout, /version 1/);
+      } else {
+        assert.match(r.stdout, /read back equal \(11 values within float precision\); the device speaks protocol version 1 only \(NAK VERSION to version 2\).*roll correction \(order 2\).*stays on the host/);
+      }
+    } finally {
+      proc.kill('SIGTERM');
+    }
+  }
+});
