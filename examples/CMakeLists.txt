@@ -14,3 +14,10 @@ target_compile_options(example_cpp_calibrate PRIVATE ${MAGCAL_FP_FLAGS})
 
 # Their ctest entries (capi.example_c, capi.example_cpp) live in tests/capi,
 # because add_test before the top level's enable_testing() is dropped.
+
+# A rig session against its reference (the C API's verify, the fitted
+# correction, the calibration saved as JSON v2); its ctest (capi.example_c_rig)
+# compares it with magcal verify --fit-correction on the same file.
+add_executable(example_c_rig c/rig.c)
+target_link_libraries(example_c_rig PRIVATE magcal_shared m)
+set_target_properties(example_c_rig PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)

@@ -118,6 +118,21 @@ add_test(NAME capi.subproject_defaults
                  -DMAGCAL_SOURCE=${MAGCAL_ROOT} -DCMAKE_BUILD_TYPE=Release "-G${CMAKE_GENERATOR}")
 set_tests_properties(capi.subproject_defaults PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION "libraries only")
 
+if(TARGET example_c_rig AND TARGET magcal_cli)
+  add_test(NAME capi.example_c_rig
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:magcal_cli> -DEXAMPLE=$<TARGET_FILE:example_c_rig>
+            -DCAL=${MAGCAL_ROOT}/tests/data/verify-cal.json -DSESSION=${MAGCAL_ROOT}/tests/data/verify-rig.csv
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_c_rig -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_rig.cmake)
+endif()
+find_program(MAGCAL_RIG_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TARGET magcal_cli AND MAGCAL_RIG_PYTHON)
+  add_test(NAME capi.example_python_rig
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:magcal_cli> -DEXAMPLE=${MAGCAL_ROOT}/examples/python/rig.py
+            -DPYTHON=${MAGCAL_RIG_PYTHON}
+            -DCAL=${MAGCAL_ROOT}/tests/data/verify-cal.json -DSESSION=${MAGCAL_ROOT}/tests/data/verify-rig.csv
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_python_rig -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_rig.cmake)
+  set_tests_properties(capi.example_python_rig PROPERTIES ENVIRONMENT "MAGCAL_LIB=$<TARGET_FILE:magcal_shared>")
+endif()
 if(TARGET example_c_calibrate)
   add_test(NAME capi.example_c COMMAND example_c_calibrate)
   add_test(NAME capi.example_cpp COMMAND example_cpp_calibrate)
