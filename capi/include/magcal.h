@@ -820,6 +820,26 @@ MAGCAL_API uint16_t magcal_device_crc16(const unsigned char* data, size_t n);
 MAGCAL_API magcal_status magcal_device_encode_set(const double K[4], const double b[2], const double* offset_mn,
                                                   const char* id, char* line, size_t cap, size_t* needed,
                                                   char* id_out, char* crc_out);
+/* Protocol version 2 (docs/device-protocol.md): the SET line of calibration
+ * `c`, with its roll correction in version 2. version 0: the core's choice
+ * for a device that speaks device_version (0 not known, 1 or 2): 2 when `c`
+ * has a correction and the device is not known to speak only 1, else 1;
+ * version 1 or 2 forces it (1 leaves the correction out). The version
+ * written goes to *version_out (may be NULL); id, line, id_out and crc_out
+ * as magcal_device_encode_set's. A correction beyond the core's limits:
+ * MAGCAL_INVALID_ARGUMENT (or MAGCAL_NON_FINITE) naming the term. */
+MAGCAL_API magcal_status magcal_device_encode_calibration(const magcal_calibration* c, const char* id, int version,
+                                                          int device_version, char* line, size_t cap, size_t* needed,
+                                                          char* id_out, char* crc_out, int* version_out);
+/* After the device answered NAK `code` to a SET sent in sent_version, to a
+ * device that speaks device_version (0 not known): *retry_v1 1 when the host
+ * should send the same calibration again in version 1 (the correction, of
+ * correction_order terms, then stays on the host), and the sentence saying
+ * so for the user into note (written like magcal_report_json; may be NULL
+ * with cap 0). The one rule every host follows (the CLIs, the page, Python). */
+MAGCAL_API magcal_status magcal_device_fallback_after_nak(int sent_version, int device_version, const char* code,
+                                                          int correction_order, int* retry_v1, char* note, size_t cap,
+                                                          size_t* needed);
 /* The GET line (the read-back request), with its '\n'. */
 MAGCAL_API magcal_status magcal_device_encode_get(char* line, size_t cap, size_t* needed);
 /* Reads one line a device sent (len bytes, with or without "\r\n"; any

@@ -58,6 +58,45 @@ magcal_status magcal_device_encode_set(const double K[4], const double b[2], con
   });
 }
 
+magcal_status magcal_device_encode_calibration(const magcal_calibration* c, const char* id, int version,
+                                               int device_version, char* line, size_t cap, size_t* needed,
+                                               char* id_out, char* crc_out, int* version_out) {
+  static const char* fn = "magcal_device_encode_calibration";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, c != nullptr, "calibration is NULL");
+    MAGCAL_REQUIRE(fn, version >= 0 && version <= 2, "version must be 0 (the core's choice), 1 or 2");
+    MAGCAL_REQUIRE(fn, device_version >= 0 && device_version <= 2, "device_version must be 0 (not known), 1 or 2");
+    const magcal::Calibration& k = c->cal;
+    const double K[4] = {k.K(0, 0), k.K(0, 1), k.K(1, 0), k.K(1, 1)}, b[2] = {k.b(0), k.b(1)};
+    const double mn[4] = {k.m(0), k.m(1), k.n(0), k.n(1)};
+    dev::DeviceCalibration cal;
+    if (magcal_status s = make_calibration(fn, K, b, k.has_azimuth_offset ? mn : nullptr, &cal)) return s;
+    cal.correction = k.correction;
+    const dev::DeviceVersion device = device_version == 0 ? dev::DeviceVersion::unknown : dev::version_of(device_version);
+    const int v = version == 0 ? dev::set_version(cal, device) : version;
+    auto p = dev::encode_set(cal, id ? std::string_view(id) : std::string_view(), v);
+    if (!p.ok()) return fail(fn, p.error);
+    copy_cstr(p.value.id, id_out, MAGCAL_DEVICE_ID_CAP);
+    copy_cstr(p.value.crc, crc_out, MAGCAL_DEVICE_CRC_CAP);
+    if (version_out) *version_out = v;
+    return write_text(fn, p.value.line, line, cap, needed);
+  });
+}
+
+magcal_status magcal_device_fallback_after_nak(int sent_version, int device_version, const char* code,
+                                               int correction_order, int* retry_v1, char* note, size_t cap,
+                                               size_t* needed) {
+  static const char* fn = "magcal_device_fallback_after_nak";
+  return guard(fn, [&]() -> magcal_status {
+    MAGCAL_REQUIRE(fn, retry_v1 != nullptr, "retry_v1 is NULL");
+    MAGCAL_REQUIRE(fn, code != nullptr, "code is NULL");
+    const dev::DeviceVersion device = device_version == 0 ? dev::DeviceVersion::unknown : dev::version_of(device_version);
+    const dev::Fallback f = dev::fallback_after_nak(sent_version, device, code, correction_order);
+    *retry_v1 = f.retry_v1 ? 1 : 0;
+    return write_text(fn, f.note, note, cap, needed);
+  });
+}
+
 magcal_status magcal_device_encode_get(char* line, size_t cap, size_t* needed) {
   static const char* fn = "magcal_device_encode_get";
   return guard(fn, [&]() -> magcal_status { return write_text(fn, dev::encode_get(), line, cap, needed); });
@@ -109,8 +148,9 @@ magcal_status magcal_device_check_readback(const char* set_line, size_t set_len,
     MAGCAL_REQUIRE(fn, reply != nullptr || reply_len == 0, "reply is NULL but reply_len is not 0");
     const std::string_view sent_text(set_line, set_len);
     const dev::DeviceMessage sent = dev::parse_line(sent_text);
-    MAGCAL_REQUIRE(fn, sent.kind == dev::LineKind::message && sent.verb == "SET" && sent.fields.size() == 12,
-                   "set_line is not a SET line with 12 fields (write it with magcal_device_encode_set)");
+    MAGCAL_REQUIRE(fn, sent.kind == dev::LineKind::message && sent.verb == "SET" &&
+                       (sent.fields.size() == 12 || (sent.version == 2 && sent.fields.size() >= 13)),
+                   "set_line is not a SET line (write it with magcal_device_encode_set or _encode_calibration)");
     dev::SetPacket packet;
     packet.line = std::string(sent_text);
     packet.id = sent.fields[0];

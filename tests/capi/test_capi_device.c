@@ -98,7 +98,8 @@ int main(int argc, char **argv) {
   double values[11] = {0};
   char sent[512] = "", id[MAGCAL_DEVICE_ID_CAP], crc[MAGCAL_DEVICE_CRC_CAP];
   int cases = 0, bads = 0, motioncal = 0, readbacks = 0;
-  int v2 = 0; /* a version-2 case: the C ABI has no version-2 encoder yet (the JS test and the receivers cover it) */
+  double all[11 + 2 + 2 * 8] = {0};
+  int nall = 0, fallbacks = 0;
   magcal_fw_receiver rx_d;
   if (argc != 2) {
     fprintf(stderr, "usage: test_capi_device GOLDEN\n");
@@ -116,18 +117,60 @@ int main(int argc, char **argv) {
     rest = strchr(golden_line, ' ');
     if (!rest || golden_line[0] == '#') continue;
     *rest++ = '\0';
-    if (strcmp(golden_line, "tx") == 0) v2 = strncmp(rest, "$MAGCAL,2,", 10) == 0;
-    if (v2 && (strcmp(golden_line, "tx") == 0 || strcmp(golden_line, "rx") == 0 || strcmp(golden_line, "get") == 0 ||
-               strcmp(golden_line, "readback") == 0))
-      continue;
     if (strcmp(golden_line, "values") == 0) {
       int i;
-      char *p = rest;
-      for (i = 0; i < 11; i++) values[i] = strtod(p, &p);
+      char *p = rest, *end;
+      for (nall = 0; nall < (int)(sizeof all / sizeof all[0]); nall++) {
+        all[nall] = strtod(p, &end);
+        if (end == p) break;
+        p = end;
+      }
+      for (i = 0; i < 11; i++) values[i] = all[i];
       cases++;
+    } else if (strcmp(golden_line, "tx") == 0 && nall > 11) {
+      /* Version 2: the calibration handle with its correction, the core's choice of version. */
+      magcal_calibration *c = NULL;
+      magcal_azimuth_offset off;
+      double s[8], co[8];
+      int k, order = (int)all[11], version = 0;
+      const char *id_start = rest + strlen("$MAGCAL,2,SET,");
+      char want_id[40];
+      size_t n = (size_t)(strchr(id_start, ',') - id_start);
+      memcpy(want_id, id_start, n);
+      want_id[n] = '\0';
+      for (k = 0; k < order; k++) s[k] = all[13 + 2 * k], co[k] = all[14 + 2 * k];
+      memset(&off, 0, sizeof off);
+      off.valid = values[6] != 0;
+      off.b[0] = values[4], off.b[1] = values[5];
+      off.m[0] = values[7], off.m[1] = values[8], off.n[0] = values[9], off.n[1] = values[10];
+      CHECK_STATUS(magcal_calibration_create(values, values + 4, &c), MAGCAL_OK);
+      CHECK_STATUS(magcal_calibration_set_azimuth_offset(c, &off), MAGCAL_OK);
+      CHECK_STATUS(magcal_calibration_set_correction(c, order, all[12], s, co), MAGCAL_OK);
+      CHECK_STATUS(magcal_device_encode_calibration(c, want_id, 0, 0, sent, sizeof sent, NULL, id, crc, &version), MAGCAL_OK);
+      strip(sent);
+      CHECK(version == 2 && strcmp(sent, rest) == 0);
+      if (strcmp(sent, rest) != 0) fprintf(stderr, "sent   %s\ngolden %s\n", sent, rest);
+      /* Known to speak version 1 only: version 1 at once. */
+      {
+        char v1[512];
+        CHECK_STATUS(magcal_device_encode_calibration(c, want_id, 0, 1, v1, sizeof v1, NULL, NULL, NULL, &version), MAGCAL_OK);
+        CHECK(version == 1 && strncmp(v1, "$MAGCAL,1,SET,", 14) == 0);
+      }
+      magcal_calibration_free(c);
+    } else if (strcmp(golden_line, "fallback") == 0) {
+      /* The core's rule through the C ABI: NAK VERSION to version 2 from an unknown device: retry in version 1. */
+      int retry = 0;
+      char note[512];
+      CHECK_STATUS(magcal_device_fallback_after_nak(2, 0, "VERSION", (int)all[11], &retry, note, sizeof note, NULL), MAGCAL_OK);
+      CHECK(retry == 1 && strstr(note, "stays on the host") != NULL);
+      CHECK_STATUS(magcal_device_fallback_after_nak(2, 2, "FORMAT", (int)all[11], &retry, NULL, 0, NULL), MAGCAL_OK);
+      CHECK(retry == 0);
+      CHECK_STATUS(magcal_device_fallback_after_nak(2, 0, "CRC", (int)all[11], &retry, NULL, 0, NULL), MAGCAL_OK);
+      CHECK(retry == 0);
+      fallbacks++;
     } else if (strcmp(golden_line, "tx") == 0) {
       /* The id is the golden's (the default one in the plain case: id NULL must give it). */
-      const char *id_start = rest + strlen("$MAGCAL,1,SET,");
+      const char *id_start = rest + strlen("$MAGCAL,1,SET,"); /* a version-1 case */
       char want_id[40];
       size_t k = (size_t)(strchr(id_start, ',') - id_start), needed = 0;
       const double mn[4] = {values[7], values[8], values[9], values[10]};
@@ -215,7 +258,7 @@ int main(int argc, char **argv) {
     }
   }
   fclose(f);
-  CHECK(cases == 3 && readbacks == 2 && bads >= 9 && motioncal == 1);
+  CHECK(cases == 3 && readbacks == 3 && bads >= 9 && motioncal == 1 && fallbacks == 1);
   check_numbers();
   check_errors();
   printf("device: %d cases, %d read-backs, %d bad lines, %d MotionCal packet\n", cases, readbacks, bads, motioncal);

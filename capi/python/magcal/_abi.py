@@ -144,6 +144,13 @@ def load() -> C.CDLL:
         # K, b, offset_mn, id, line, cap, needed, id_out, crc_out
         "magcal_device_encode_set": (C.c_int, [c_double_p, c_double_p, c_double_p, C.c_char_p, C.c_char_p,
                                                C.c_size_t, c_size_p, C.c_char_p, C.c_char_p]),
+        # calibration, id, version, device_version, line, cap, needed, id_out, crc_out, version_out
+        "magcal_device_encode_calibration": (C.c_int, [C.c_void_p, C.c_char_p, C.c_int, C.c_int, C.c_char_p,
+                                                       C.c_size_t, c_size_p, C.c_char_p, C.c_char_p,
+                                                       C.POINTER(C.c_int)]),
+        # sent_version, device_version, code, correction_order, retry_v1, note, cap, needed
+        "magcal_device_fallback_after_nak": (C.c_int, [C.c_int, C.c_int, C.c_char_p, C.c_int, C.POINTER(C.c_int),
+                                                       C.c_char_p, C.c_size_t, c_size_p]),
         "magcal_device_encode_get": (C.c_int, [C.c_char_p, C.c_size_t, c_size_p]),
         # line, len, starts, lengths, cap, n_fields
         "magcal_device_parse_line": (C.c_int, [C.c_char_p, C.c_size_t, c_size_p, c_size_p, C.c_size_t, c_size_p]),

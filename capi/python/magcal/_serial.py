@@ -265,6 +265,8 @@ class SendResult:
     code: Optional[str] = None
     readback: Optional[_device.ReadBack] = None
     dropped_rotation_deg: Optional[float] = None
+    version: int = 1
+    fallback: Optional[str] = None  # sent again in version 1: why, and that the correction stays on the host
 
 
 class _Lines:
@@ -315,46 +317,65 @@ def send(port: Port, calibration: Any, *, id: Optional[str] = None, encoding: st
             # Adafruit's receiver answers nothing the protocol defines: sent is all there is to know.
             return SendResult(True, "sent", "sent the 68-byte MotionCal packet (no acknowledgement in that "
                               f"protocol; a rotation of {rot:.4f} deg was left out)", pkt, dropped_rotation_deg=rot)
-        p = _device.encode_set(calibration, id=id)
         lines = _Lines(ser)
-        ser.write(p.line)
-        _flush(ser)
-        base: Dict[str, Any] = dict(sent=p.line, id=p.id, crc=p.crc)
-        ack = lines.message(timeout_s)
-        if ack is None:
-            return SendResult(False, "sent", f"no answer from the device within {timeout_s} s (is it running a "
-                              "magcal receiver?)", code="TIMEOUT", **base)
-        if not ack.ok:
-            return SendResult(False, "sent", f"the device's answer is unreadable: {ack.error}", code="BAD_REPLY",
-                              **base)
-        if ack.verb == "NAK":
-            code = ack.fields[0] if ack.fields else "?"
-            meaning = _device.nak_meaning(code) or "a code this host does not know"
-            return SendResult(False, "ack", f"the device refused the calibration: NAK {code}, {meaning}; nothing "
-                              "was stored", code=code, **base)
-        if ack.verb != "ACK" or ack.fields[:2] != (p.id, p.crc):
-            return SendResult(False, "ack", f"the device acknowledged something else: {ack.line!r}", code="MISMATCH",
-                              **base)
-        if not read_back:
-            return SendResult(True, "ack", f"stored on the device as {p.id} (acknowledged)", **base)
-        ser.write(_device.encode_get())
-        _flush(ser)
-        cal = lines.message(timeout_s)
-        if cal is None:
-            return SendResult(False, "ack", f"acknowledged, but no read-back within {timeout_s} s", code="TIMEOUT",
-                              **base)
-        if not cal.ok:
-            return SendResult(False, "ack", f"acknowledged, but the read-back is unreadable: {cal.error}",
-                              code="BAD_REPLY", **base)
-        rb = _device.check_readback(p, cal.line)
-        if not rb.ok:
-            return SendResult(False, "readback", "the read-back differs from what was sent: " + "; ".join(rb.problems),
-                              code="MISMATCH", readback=rb, **base)
-        return SendResult(True, "readback", f"stored on the device as {p.id} and read back equal (11 values within "
-                          "float precision)", readback=rb, **base)
+        if hasattr(calibration, "_h"):  # a magcal.Calibration: its correction goes in version 2
+            p, version = _device.encode_calibration(calibration, id=id)
+        else:
+            p, version = _device.encode_set(calibration, id=id), 1
+        r = _send_set(ser, lines, p, version, timeout_s, read_back)
+        if r.ok or r.stage != "ack" or r.code is None:
+            return r
+        order = int(calibration.correction["order"]) if getattr(calibration, "correction", None) else 0
+        retry, note = _device.fallback_after_nak(version, 0, r.code, order)
+        if not retry:
+            return r
+        p1, _ = _device.encode_calibration(calibration, id=p.id, version=1)
+        r = _send_set(ser, lines, p1, 1, timeout_s, read_back)
+        r.message, r.fallback = f"{r.message}; {note}", note
+        return r
     finally:
         if own:
             ser.close()
+
+
+def _send_set(ser: Any, lines: "_Lines", p: Any, version: int, timeout_s: float, read_back: bool) -> SendResult:
+    """One SET line and the device's answers to it (and GET with read_back)."""
+    ser.write(p.line)
+    _flush(ser)
+    base: Dict[str, Any] = dict(sent=p.line, id=p.id, crc=p.crc, version=version)
+    ack = lines.message(timeout_s)
+    if ack is None:
+        return SendResult(False, "sent", f"no answer from the device within {timeout_s} s (is it running a "
+                          "magcal receiver?)", code="TIMEOUT", **base)
+    if not ack.ok:
+        return SendResult(False, "sent", f"the device's answer is unreadable: {ack.error}", code="BAD_REPLY",
+                          **base)
+    if ack.verb == "NAK":
+        code = ack.fields[0] if ack.fields else "?"
+        meaning = _device.nak_meaning(code) or "a code this host does not know"
+        return SendResult(False, "ack", f"the device refused the calibration: NAK {code}, {meaning}; nothing "
+                          "was stored", code=code, **base)
+    if ack.verb != "ACK" or ack.fields[:2] != (p.id, p.crc):
+        return SendResult(False, "ack", f"the device acknowledged something else: {ack.line!r}", code="MISMATCH",
+                          **base)
+    if not read_back:
+        return SendResult(True, "ack", f"stored on the device as {p.id} (acknowledged)", **base)
+    ser.write(_device.encode_get())
+    _flush(ser)
+    cal = lines.message(timeout_s)
+    if cal is None:
+        return SendResult(False, "ack", f"acknowledged, but no read-back within {timeout_s} s", code="TIMEOUT",
+                          **base)
+    if not cal.ok:
+        return SendResult(False, "ack", f"acknowledged, but the read-back is unreadable: {cal.error}",
+                          code="BAD_REPLY", **base)
+    rb = _device.check_readback(p, cal.line)
+    if not rb.ok:
+        return SendResult(False, "readback", "the read-back differs from what was sent: " + "; ".join(rb.problems),
+                          code="MISMATCH", readback=rb, **base)
+    numbers = len(p.line.split(b"*")[0].split(b",")) - 4  # after MAGCAL,<version>,SET,<id>
+    return SendResult(True, "readback", f"stored on the device as {p.id} and read back equal "
+                      f"({numbers} values within float precision)", readback=rb, **base)
 
 
 def _flush(ser: Any) -> None:

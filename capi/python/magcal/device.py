@@ -25,6 +25,8 @@ _check: Callable[[int], None] = lambda status: None
 
 #: Longest line (bytes, without the newline) a receiver accepts.
 LINE_MAX = 400
+# A version-2 line (the roll correction): magcal::device::max_line_v2.
+LINE_MAX_V2 = 800
 _ID_CAP, _CRC_CAP = 33, 9
 
 Bytes = Union[bytes, bytearray, memoryview, str]
@@ -109,6 +111,33 @@ def encode_set(calibration: Any, id: Optional[str] = None,
     _check(_lib.magcal_device_encode_set(_dp(K), _dp(b), _dp(mn), None if id is None else id.encode(), line,
                                          len(line), C.byref(need), id_out, crc_out))
     return SetPacket(line.value, id_out.value.decode(), crc_out.value.decode())
+
+
+def encode_calibration(calibration: Any, id: Optional[str] = None, version: int = 0,
+                       device_version: int = 0) -> Tuple[SetPacket, int]:
+    """The SET line of a magcal.Calibration with its roll correction (protocol
+    version 2 when it has one, docs/device-protocol.md), and the version
+    written. version 0: the core's choice for a device that speaks
+    device_version (0 not known, 1 or 2); 1 leaves the correction out.
+    InvalidArgument names a bad value, term or id."""
+    need = C.c_size_t()
+    line = C.create_string_buffer(LINE_MAX_V2 + 2)
+    id_out, crc_out = C.create_string_buffer(_ID_CAP), C.create_string_buffer(_CRC_CAP)
+    written = C.c_int()
+    _check(_lib.magcal_device_encode_calibration(calibration._h, None if id is None else id.encode(), version,
+                                                 device_version, line, len(line), C.byref(need), id_out, crc_out,
+                                                 C.byref(written)))
+    return SetPacket(line.value, id_out.value.decode(), crc_out.value.decode()), written.value
+
+
+def fallback_after_nak(sent_version: int, device_version: int, code: str, correction_order: int) -> Tuple[bool, str]:
+    """The core's rule after a NAK to a SET: (send it again in version 1?,
+    the sentence telling the user the correction stays on the host)."""
+    retry, need = C.c_int(), C.c_size_t()
+    note = C.create_string_buffer(512)
+    _check(_lib.magcal_device_fallback_after_nak(sent_version, device_version, code.encode(), correction_order,
+                                                 C.byref(retry), note, len(note), C.byref(need)))
+    return bool(retry.value), note.value.decode()
 
 
 def encode_get() -> bytes:

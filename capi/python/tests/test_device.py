@@ -20,7 +20,7 @@ def _cases():
             if tag == "case":
                 cur = {"name": rest}
                 cases.append(cur)
-            elif tag in ("values", "tx", "rx", "get", "motioncal") and cur is not None:
+            elif tag in ("values", "tx", "rx", "get", "motioncal", "fallback") and cur is not None:
                 cur[tag] = rest
     return cases
 
@@ -71,3 +71,76 @@ def test_untrusted_lines_never_raise():
 def test_bad_calibration_values_are_named():
     with pytest.raises(magcal.MagcalError, match="singular"):
         magcal.device.encode_set(magcal.Calibration.create([[1.0, 2.0], [2.0, 4.0 + 1e-300]], [0, 0]))
+
+
+def test_version_2_line_and_the_fallback_rule_are_the_cores():
+    c = next(c for c in _cases() if c["name"] == "correction")
+    cal = magcal.Calibration.from_json(_json_of(c))
+    gold_id = c["tx"].split(",")[3]
+    pkt, version = magcal.device.encode_calibration(cal, id=gold_id)
+    assert version == 2 and pkt.line == (c["tx"] + "\n").encode()
+    v1, version = magcal.device.encode_calibration(cal, id=gold_id, version=1)
+    assert version == 1 and v1.line == (c["fallback"] + "\n").encode()
+    assert magcal.device.encode_calibration(cal, id=gold_id, device_version=1)[1] == 1
+    retry, note = magcal.device.fallback_after_nak(2, 0, "VERSION", 3)
+    assert retry and "stays on the host" in note
+    assert magcal.device.fallback_after_nak(2, 2, "FORMAT", 3) == (False, "")
+    assert magcal.device.fallback_after_nak(2, 0, "CRC", 3) == (False, "")
+
+
+def _json_of(c):
+    """The golden correction case as calibration JSON (schema v2)."""
+    import json
+    v = [float(t) for t in c["values"].split()]
+    order = int(v[11])
+    terms = v[13:]
+    return json.dumps({"schema": "magcal.calibration", "version": 2, "K": [v[0:2], v[2:4]], "b": v[4:6],
+                       "azimuth_offset": {"m": v[7:9], "n": v[9:11]},
+                       "correction": {"order": order, "constant_deg": v[12], "sin_deg": terms[0::2],
+                                      "cos_deg": terms[1::2]}})
+
+
+class _V1Device:
+    """A serial port whose device speaks protocol version 1 only (as the
+    reference receiver built with MAGCAL_FW_PROTOCOL=1 answers)."""
+
+    def __init__(self):
+        self.written, self.out, self.stored = [], bytearray(), None
+        self.timeout = 0.1
+
+    def write(self, b):
+        self.written.append(bytes(b))
+        for line in bytes(b).splitlines():
+            m = magcal.device.parse_line(line)
+            if m.ok and not line.startswith(b"$MAGCAL,1,"):
+                self._reply("MAGCAL,1,NAK,VERSION")
+            elif m.ok and m.verb == "SET":
+                self.stored = (m.fields, line[-8:].decode())
+                self._reply(f"MAGCAL,1,ACK,{m.fields[0]},{self.stored[1]}")
+            elif m.ok and m.verb == "GET":
+                self._reply(f"MAGCAL,1,CAL,{self.stored[0][0]},{self.stored[1]}," + ",".join(self.stored[0][1:]))
+
+    def _reply(self, body):
+        self.out += f"${body}*{magcal.device.crc32(body.encode()):08X}\n".encode()
+
+    def read(self, n=1):
+        b, self.out = bytes(self.out[:n]), self.out[n:]
+        return b
+
+    @property
+    def in_waiting(self):
+        return len(self.out)
+
+    def flush(self):
+        pass
+
+
+def test_send_falls_back_to_version_1_and_says_the_correction_stays_on_the_host():
+    c = next(c for c in _cases() if c["name"] == "correction")
+    cal = magcal.Calibration.from_json(_json_of(c))
+    port = _V1Device()
+    r = magcal.send(port, cal, id="rig-7.v2", timeout_s=2)
+    assert r.ok, r.message
+    assert r.version == 1 and "stays on the host" in r.fallback
+    assert port.written[0] == (c["tx"] + "\n").encode() and port.written[1] == (c["fallback"] + "\n").encode()
+    assert "read back equal (11 values" in r.message
