@@ -46,11 +46,15 @@ import { gzipSync } from 'node:zlib';
 // on demand is no longer loaded at start): main 244,682 -> 249,031 B with
 // the roll correction's checks and the page's additions; the module loaded
 // on demand 115,858 B.
+// Issue 27 (the device half): the device protocol's module (the core's
+// encoder, wasm/bind_device.cpp, its wasm inlined) loaded by magcal/device:
+// 63,862 B (-Oz, without LTO, Node's zlib); the main module unchanged.
 // Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
 const MAIN_BUDGET_GZIP_BYTES = 250_000;
 const SIM_BUDGET_GZIP_BYTES = 117_000;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
+const DEVICE_BUDGET_GZIP_BYTES = 64_500;
 
 const size = (f) => {
   const raw = readFileSync(new URL(`../dist/${f}`, import.meta.url));
@@ -73,4 +77,12 @@ test(`simulator module and both modules gzipped stay within ${SIM_BUDGET_GZIP_BY
   assert.ok(both <= BOTH_BUDGET_GZIP_BYTES, `both modules gzip ${both} B exceed the budget ${BOTH_BUDGET_GZIP_BYTES} B`);
   // The split is real: the main module carries no simulator bindings.
   assert.ok(!readFileSync(new URL('../dist/magcal_wasm.wasm', import.meta.url)).includes('defaultSimOptions'), 'the simulator is not in the main module');
+});
+
+test(`device protocol module gzipped stays within ${DEVICE_BUDGET_GZIP_BYTES} bytes, and the main module has none of it`, (t) => {
+  const dev = size('magcal_device.mjs');
+  t.diagnostic(`device protocol magcal_device.mjs ${dev.raw} B (gzip ${dev.gzip} B)`);
+  assert.ok(dev.gzip <= DEVICE_BUDGET_GZIP_BYTES, `device module gzip ${dev.gzip} B exceeds its budget ${DEVICE_BUDGET_GZIP_BYTES} B`);
+  for (const f of ['magcal_wasm.wasm', 'magcal_wasm.mjs'])
+    assert.ok(!readFileSync(new URL(`../dist/${f}`, import.meta.url)).includes('checkReadBack'), `the device protocol is not in ${f}`);
 });
