@@ -62,8 +62,9 @@ def test_untrusted_lines_never_raise():
                  b"$MAGCAL,1,ACK,a,b*ZZZZZZZZ"):
         m = magcal.device.parse_line(junk)
         assert not m.ok
-    assert magcal.device.parse_line(b"$MAGCAL,2,ACK*" + f"{magcal.device.crc32('MAGCAL,2,ACK'):08X}".encode()).error \
-        .endswith("protocol version 2, expected 1")
+    assert magcal.device.parse_line(b"$MAGCAL,3,ACK*" + f"{magcal.device.crc32('MAGCAL,3,ACK'):08X}".encode()).error \
+        .endswith("protocol version 3, expected 1 or 2")
+    assert magcal.device.parse_line(b"$MAGCAL,2,ACK*" + f"{magcal.device.crc32('MAGCAL,2,ACK'):08X}".encode()).ok
     assert magcal.device.nak_meaning("EMPTY") == "the device holds no calibration"
     assert magcal.device.nak_meaning("WHAT") is None
 
