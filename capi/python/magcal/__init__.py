@@ -698,7 +698,12 @@ def send(port: Any, calibration: Calibration, *, id: Optional[str] = None, encod
     the ACK or NAK, then with read_back the GET line and the read-back
     compared with what was sent. encoding='motioncal' writes MotionCal's
     68-byte packet instead (no answer in that protocol). Lines that are not
-    magcal messages (the device's sample output) are skipped. A refusal,
+    magcal messages (the device's sample output) are skipped. A Calibration
+    with a roll correction goes out in protocol version 2
+    (magcal.device.encode_calibration); a device that refuses it as a
+    version-1 one gets it again in version 1 without the correction (the
+    core's rule, magcal.device.fallback_after_nak), and SendResult.fallback
+    says the correction stays on the host. A refusal,
     timeout or mismatch is a SendResult with ok False and its code, not an
     exception; a bad calibration or id raises InvalidArgument."""
     return _serial.send(port, calibration, id=id, encoding=encoding, baudrate=baudrate, timeout_s=timeout_s,
