@@ -48,13 +48,15 @@ import { gzipSync } from 'node:zlib';
 // on demand 115,858 B.
 // Issue 27 (the device half): the device protocol's module (the core's
 // encoder, wasm/bind_device.cpp, its wasm inlined) loaded by magcal/device:
-// 63,862 B (-Oz, without LTO, Node's zlib); the main module unchanged.
+// 70,650 B (scripts/build-wasm.sh: the core at -O3 with LTO, linked -Oz;
+// 63,862 B with the three files compiled -Oz by hand); the main module
+// 249,031 -> 249,024 B, the simulator's 115,858 -> 115,900 B.
 // Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
 const MAIN_BUDGET_GZIP_BYTES = 250_000;
 const SIM_BUDGET_GZIP_BYTES = 117_000;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
-const DEVICE_BUDGET_GZIP_BYTES = 64_500;
+const DEVICE_BUDGET_GZIP_BYTES = 71_500;
 
 const size = (f) => {
   const raw = readFileSync(new URL(`../dist/${f}`, import.meta.url));
