@@ -9,7 +9,7 @@ set(MAGCAL_REAL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/real" CACHE PATH
 # One doctest binary per area of the core, so a failure names its area.
 set(MAGCAL_CORE_TESTS fit compensation calibration parser simulator tracker errors bad_inputs real_data evaluation
   joint_fit centre_model corruption atan2 saturation prediction formats tables quality threads systematic turns verify
-  harmonic_fit)
+  harmonic_fit device)
 add_library(magcal_doctest_main STATIC core/doctest_main.cpp)
 target_link_libraries(magcal_doctest_main PUBLIC doctest::doctest)
 target_compile_definitions(magcal_doctest_main PUBLIC DOCTEST_CONFIG_COLORS_NONE)
@@ -74,18 +74,45 @@ if(TARGET magcal_cli)
 endif()
 
 # The firmware's reference receiver (examples/firmware, plain C99, no
-# library): the golden bytes of the JS encoder, in double and in float.
+# library): the golden bytes of the core's encoder, in double and in float,
+# as a version-2 receiver and as a version-1 one (MAGCAL_FW_PROTOCOL=1, which
+# refuses the version-2 case with NAK,VERSION and stores its fallback).
 if(NOT EMSCRIPTEN)
-  foreach(real double float)
-    add_executable(test_fw_receiver_${real} ${PROJECT_SOURCE_DIR}/examples/firmware/test_receiver.c
-      ${PROJECT_SOURCE_DIR}/examples/firmware/magcal_receiver.c)
-    set_target_properties(test_fw_receiver_${real} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-    target_compile_definitions(test_fw_receiver_${real} PRIVATE MAGCAL_FW_REAL=${real})
-    target_link_libraries(test_fw_receiver_${real} PRIVATE m)
-    if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-      target_compile_options(test_fw_receiver_${real} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+  foreach(protocol 2 1)
+    foreach(real double float)
+      set(name ${real})
+      if(protocol EQUAL 1)
+        set(name ${real}_v1)
+      endif()
+      add_executable(test_fw_receiver_${name} ${PROJECT_SOURCE_DIR}/examples/firmware/test_receiver.c
+        ${PROJECT_SOURCE_DIR}/examples/firmware/magcal_receiver.c)
+      set_target_properties(test_fw_receiver_${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+      target_compile_definitions(test_fw_receiver_${name} PRIVATE MAGCAL_FW_REAL=${real} MAGCAL_FW_PROTOCOL=${protocol})
+      target_link_libraries(test_fw_receiver_${name} PRIVATE m)
+      if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+        target_compile_options(test_fw_receiver_${name} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+      endif()
+      add_test(NAME firmware.receiver_${name} COMMAND test_fw_receiver_${name} ${CMAKE_CURRENT_SOURCE_DIR}/data/device-protocol.golden)
+    endforeach()
+  endforeach()
+endif()
+
+# Native magcal send over a pseudo-terminal (socat) to the reference
+# receiver: a calibration with a roll correction stored by a version-2
+# receiver and read back bit for bit; refused by a version-1 one with
+# NAK,VERSION and sent again in version 1 (tests/cli/test_send.py; exit 77,
+# skipped, without socat).
+find_program(MAGCAL_SEND_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TARGET magcal_cli AND MAGCAL_SEND_PYTHON AND NOT EMSCRIPTEN)
+  foreach(mode v2 v1)
+    set(receiver test_fw_receiver_double)
+    if(mode STREQUAL "v1")
+      set(receiver test_fw_receiver_double_v1)
     endif()
-    add_test(NAME firmware.receiver_${real} COMMAND test_fw_receiver_${real} ${CMAKE_CURRENT_SOURCE_DIR}/data/device-protocol.golden)
+    add_test(NAME cli.send_${mode}
+      COMMAND ${MAGCAL_SEND_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_send.py $<TARGET_FILE:magcal_cli>
+              $<TARGET_FILE:${receiver}> ${CMAKE_CURRENT_SOURCE_DIR}/data/verify-cal-corrected.json ${mode})
+    set_tests_properties(cli.send_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
   endforeach()
 endif()
 
