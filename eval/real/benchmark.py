@@ -135,6 +135,70 @@ def score_reference(roll: np.ndarray, t: np.ndarray, ref: np.ndarray) -> float:
     return best
 
 
+def aligned_reference(roll: np.ndarray, t: np.ndarray, ref: np.ndarray) -> np.ndarray:
+    """The gyro angle as a heading in the roll's frame: the turning direction
+    matched and the offset and linear drift (the gyro's unknown bias) fitted
+    to this roll, as score_reference does. What verify takes as --reference."""
+    h = np.unwrap(np.radians(roll)) * 180 / math.pi
+    A = np.vstack([np.ones_like(t), t - t.mean()]).T
+    best = None
+    for sign in (1, -1):
+        e = h - sign * ref
+        c, *_ = np.linalg.lstsq(A, e, rcond=None)
+        rms = float(np.sqrt(np.mean((e - A @ c) ** 2)))
+        if best is None or rms < best[0]:
+            best = (rms, sign * ref + A @ c)
+    return best[1]
+
+
+def correction_held_out(cli: "Cli", rec: dict, header, rows, t, ref, masks, tmp: Path) -> dict:
+    """The deviation correction held out: for each turn, the default
+    calibrated on the other turns, the correction fitted by magcal verify
+    --fit-correction against the gyro on those turns, both scored on the
+    turn left out (each against the gyro with its own offset and drift)."""
+    pair = rec["pair"]
+    plain, corrected, orders = [], [], []
+    for j, mj in enumerate(masks):
+        train = tmp / f"{rec['id']}-ctrain-{j}.csv"
+        write_subset(header, rows, ~mj, train)
+        test = tmp / f"{rec['id']}-ctest-{j}.csv"
+        write_subset(header, rows, mj, test)
+        args = ["--x", pair[0], "--y", pair[1]] + (["--sets", "turns"] if len(masks) > 2 else [])
+        cal, err = cli.calibrate(train, args)
+        if cal is None:
+            return {"error": err}
+        roll = cli.apply(cal, train, pair)[:, 2]
+        ref_train = aligned_reference(roll, t[~mj], ref[~mj])
+        withref = tmp / f"{rec['id']}-cref-{j}.csv"
+        with open(withref, "w") as f:
+            f.write(",".join(header + ["gyro_heading_deg"]) + "\n")
+            for i, r in zip(np.flatnonzero(~mj), ref_train):
+                f.write(",".join(rows[i] + [repr(float(r))]) + "\n")
+        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+            json.dump(cal, f)
+            cal_path = f.name
+        out_path = tmp / f"{rec['id']}-ccal-{j}.json"
+        try:
+            p = subprocess.run([cli.exe, "verify", "--calibration", cal_path, str(withref), "--x", pair[0], "--y", pair[1],
+                                "--reference", "gyro_heading_deg", "--fit-correction", "--out", str(out_path)],
+                               capture_output=True, text=True)
+        finally:
+            os.unlink(cal_path)
+        if p.returncode != 0 and "no correction was fitted" in p.stderr:
+            cal2 = cal  # verify found no order that predicts held-out samples better than none
+            orders.append(0)
+        elif p.returncode != 0:
+            return {"error": p.stderr.strip().splitlines()[-1] if p.stderr.strip() else f"exit {p.returncode}"}
+        else:
+            cal2 = json.loads(out_path.read_text())
+            orders.append(cal2["correction"]["order"])
+        plain.append(score_reference(cli.apply(cal, test, pair)[:, 2], t[mj], ref[mj]))
+        corrected.append(score_reference(cli.apply(cal2, test, pair)[:, 2], t[mj], ref[mj]))
+    rms = lambda v: float(np.sqrt(np.mean(np.square(v))))
+    return {"held_out_reference_deg": rms(plain), "held_out_corrected_deg": rms(corrected),
+            "per_turn": [[float(a), float(b)] for a, b in zip(plain, corrected)], "orders": orders}
+
+
 def circularity(xy: np.ndarray) -> float:
     r = np.hypot(xy[:, 0], xy[:, 1])
     return float(100 * r.std() / r.mean())
@@ -233,6 +297,8 @@ def run_recording(cli: Cli, rec: dict, tmp: Path) -> dict:
         if ho_ref:
             m["held_out_reference_deg"] = float(np.sqrt(np.mean(np.square(ho_ref))))
         out["methods"][name] = m
+    if ref is not None and len(masks) > 1:
+        out["correction"] = correction_held_out(cli, rec, header, rows, t, ref, masks, tmp)
     return out
 
 
@@ -272,6 +338,13 @@ def check(results: list[dict]) -> list[tuple[str, str, str]]:
                 failures.append((r["id"], f"default {key}", f"default {key} {v:.3f} against the best plain fit's {best:.3f}"))
         if "tracker_deg" in d and d["tracker_deg"] > d["reference_deg"] * (1 + TRACK_REL):
             failures.append((r["id"], "tracker", f"tracker {d['tracker_deg']:.3f} deg against fixed {d['reference_deg']:.3f}"))
+        c = r.get("correction")
+        if c is not None:
+            if "error" in c:
+                failures.append((r["id"], "correction", f"the correction could not be fitted: {c['error']}"))
+            elif c["held_out_corrected_deg"] > c["held_out_reference_deg"] * (1 + TOL_REL):
+                failures.append((r["id"], "correction", f"held out, the correction makes it worse: "
+                                 f"{c['held_out_corrected_deg']:.3f} against {c['held_out_reference_deg']:.3f} deg"))
         if "held_out_reference_deg" in d:
             ratio = d["held_out_reference_deg"] / d["predicted_deg"]
             if not RATIO[0] <= ratio <= RATIO[1]:
@@ -309,6 +382,13 @@ def markdown(results: list[dict]) -> str:
             lines.append("| " + " | ".join([name] + [fmt(m.get(k)) for k in (
                 "reference_deg", "held_out_reference_deg", "circularity_pct", "held_out_circularity_pct",
                 "predicted_deg", "grade", "tracker_deg")]) + " |")
+        c = r.get("correction")
+        if c is not None and "error" not in c:
+            lines.append(f"| default + deviation correction (fitted on the other turns against the gyro; orders "
+                         f"{', '.join(map(str, c['orders']))}) | | {fmt(c['held_out_corrected_deg'])} "
+                         f"(without: {fmt(c['held_out_reference_deg'])}) | | | | | |")
+        elif c is not None:
+            lines.append(f"| default + deviation correction | failed: {c['error'][:80]} | | | | | | |")
     return "\n".join(lines)
 
 

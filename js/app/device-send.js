@@ -43,6 +43,74 @@ export async function withSerialLink(port, baudRate, fn) {
   }
 }
 
+/** @typedef {{ $: (id: string) => any, cal: () => any, idOf: () => string }} Dialog */
+
+/** The packet the dialog would send, or why it cannot. @param {Dialog} d */
+function preview(d) {
+  const { $ } = d;
+  const c = d.cal();
+  const out = $('send-packet');
+  try {
+    if ($('send-encoding').value === 'motioncal') {
+      const mc = encodeMotionCal(c);
+      out.textContent = `${hex(mc.bytes)}\n(68 bytes; rotation left out of the symmetric soft iron: ${mc.droppedRotationDeg.toFixed(4)}°)`;
+    } else out.textContent = encodeSet(c, { id: d.idOf() }).line;
+    $('send-go').disabled = false;
+    $('send-problem').textContent = '';
+  } catch (e) {
+    out.textContent = '';
+    $('send-go').disabled = true;
+    $('send-problem').textContent = e.message;
+  }
+}
+
+/** @param {Dialog} d */
+function openDialog(d) {
+  const { $ } = d;
+  const c = d.cal();
+  if (!c) return;
+  $('send-id').placeholder = calibrationId(c);
+  $('send-result').textContent = '';
+  $('send-result').className = 'status';
+  $('send-compare').innerHTML = '';
+  $('send-go').textContent = 'Send';
+  delete $('send-dialog').dataset.outcome;
+  delete $('send-dialog').dataset.step;
+  preview(d);
+  $('send-dialog').showModal();
+  $('send-go').focus();
+}
+
+/**
+ * A port for an exchange: the one the capture or live check reads (taken
+ * from it and given back), else one the user picks now. Sending or reading
+ * back never starts a recording.
+ */
+async function portForExchange(env) {
+  let port = await env.takePort();
+  if (port) return port;
+  if (!('serial' in navigator)) throw new Error('this browser has no Web Serial API (use Chromium or Chrome)');
+  port = await navigator.serial.requestPort().catch((e) => { throw new Error(`no port chosen (${e.message})`); });
+  return port;
+}
+
+/** The device's calibration beside the one to send (null: nothing to compare). */
+function showCompare($, held, set) {
+  const el = $('send-compare');
+  if (!held) {
+    el.innerHTML = '';
+    return;
+  }
+  if (!held.ok || held.empty) {
+    el.innerHTML = `<p>${esc(held.message[0].toUpperCase() + held.message.slice(1))}.</p>`;
+    return;
+  }
+  const want = set ? set.line.slice(1, set.line.lastIndexOf('*')).split(',').slice(4).map(Number) : null;
+  el.innerHTML = `<table class="preview" id="send-compare-table"><caption>On the device now${set ? ' and what Send writes' : ''}</caption>` +
+    `<thead><tr><th scope="col">value</th><th scope="col">on the device (${esc(held.id)})</th>${set ? `<th scope="col">new (${esc(set.id)})</th>` : ''}</tr></thead><tbody>` +
+    FIELD_NAMES.map((n, i) => `<tr><th scope="row">${esc(n)}</th><td>${held.values[i]}</td>${want ? `<td class="${want[i] === held.values[i] ? '' : 'used'}">${want[i]}</td>` : ''}</tr>`).join('') + '</tbody></table>';
+}
+
 /**
  * The dialog. `env`: {$, getSession, takePort, givePort, baudRate, focusBack}.
  * Each attempt is kept in `history` (sent bytes, outcome) for the page's tests.
@@ -54,51 +122,8 @@ export function createSendDialog(env) {
 
   const cal = () => env.getSession().calibration;
   const idOf = () => ($('send-id').value.trim() || calibrationId(cal()));
-
-  function preview() {
-    const c = cal();
-    const out = $('send-packet');
-    try {
-      if ($('send-encoding').value === 'motioncal') {
-        const mc = encodeMotionCal(c);
-        out.textContent = `${hex(mc.bytes)}\n(68 bytes; rotation left out of the symmetric soft iron: ${mc.droppedRotationDeg.toFixed(4)}°)`;
-      } else out.textContent = encodeSet(c, { id: idOf() }).line;
-      $('send-go').disabled = false;
-      $('send-problem').textContent = '';
-    } catch (e) {
-      out.textContent = '';
-      $('send-go').disabled = true;
-      $('send-problem').textContent = e.message;
-    }
-  }
-
-  function open() {
-    const c = cal();
-    if (!c) return;
-    $('send-id').placeholder = calibrationId(c);
-    $('send-result').textContent = '';
-    $('send-result').className = 'status';
-    $('send-compare').innerHTML = '';
-    $('send-go').textContent = 'Send';
-    delete $('send-dialog').dataset.outcome;
-    delete $('send-dialog').dataset.step;
-    preview();
-    $('send-dialog').showModal();
-    $('send-go').focus();
-  }
-
-  /**
-   * A port for an exchange: the one the capture or live check reads (taken
-   * from it and given back), else one the user picks now. Sending or reading
-   * back never starts a recording.
-   */
-  async function portForExchange() {
-    let port = await env.takePort();
-    if (port) return port;
-    if (!('serial' in navigator)) throw new Error('this browser has no Web Serial API (use Chromium or Chrome)');
-    port = await navigator.serial.requestPort().catch((e) => { throw new Error(`no port chosen (${e.message})`); });
-    return port;
-  }
+  /** @type {Dialog} */
+  const d = { $, cal, idOf };
 
   /** Runs `fn(link)` on a borrowed port, shows errors in the dialog, gives the port back. */
   async function exchange(busyText, fn) {
@@ -110,7 +135,7 @@ export function createSendDialog(env) {
     result.textContent = busyText;
     let port = null;
     try {
-      port = await portForExchange();
+      port = await portForExchange(env);
       return await withSerialLink(port, env.baudRate(), fn);
     } catch (e) {
       history.push({ ok: false, code: 'ERROR', message: e.message, sent: [] });
@@ -125,28 +150,12 @@ export function createSendDialog(env) {
     }
   }
 
-  /** The device's calibration beside the one to send (null: nothing to compare). */
-  function showCompare(held, set) {
-    const el = $('send-compare');
-    if (!held) {
-      el.innerHTML = '';
-      return;
-    }
-    if (!held.ok || held.empty) {
-      el.innerHTML = `<p>${esc(held.message[0].toUpperCase() + held.message.slice(1))}.</p>`;
-      return;
-    }
-    const want = set ? set.line.slice(1, set.line.lastIndexOf('*')).split(',').slice(4).map(Number) : null;
-    el.innerHTML = `<table class="preview" id="send-compare-table"><caption>On the device now${set ? ' and what Send writes' : ''}</caption>` +
-      `<thead><tr><th scope="col">value</th><th scope="col">on the device (${esc(held.id)})</th>${set ? `<th scope="col">new (${esc(set.id)})</th>` : ''}</tr></thead><tbody>` +
-      FIELD_NAMES.map((n, i) => `<tr><th scope="row">${esc(n)}</th><td>${held.values[i]}</td>${want ? `<td class="${want[i] === held.values[i] ? '' : 'used'}">${want[i]}</td>` : ''}</tr>`).join('') + '</tbody></table>';
-  }
 
   /** Reads back what the device holds, changing nothing. */
   async function readBack() {
     const held = await exchange('Reading the device\'s calibration…', (link) => readCalibration(link, { timeoutMs: 2000 }));
     if (!held) return;
-    showCompare(held, null);
+    showCompare($, held, null);
     $('send-result').textContent = held.ok ? `Read back: ${held.message}.` : `Could not read the device's calibration: ${held.message}.`;
     $('send-result').className = `status ${held.ok ? 'status-ok' : 'status-error'}`;
     $('send-dialog').dataset.outcome = held.ok ? (held.empty ? 'read-empty' : 'read') : 'read-failed';
@@ -175,7 +184,7 @@ export function createSendDialog(env) {
     if (!r) return;
     const result = $('send-result');
     if (r.ask) {
-      showCompare(r.ask, set);
+      showCompare($, r.ask, set);
       $('send-dialog').dataset.step = 'confirm';
       $('send-dialog').dataset.outcome = 'confirm';
       $('send-go').textContent = 'Replace it on the device';
@@ -190,8 +199,8 @@ export function createSendDialog(env) {
     $('send-dialog').dataset.outcome = r.ok ? (r.ackLost ? 'ok-ack-lost' : 'ok') : `failed-${r.code}`;
   }
 
-  $('send-encoding').addEventListener('change', preview);
-  $('send-id').addEventListener('input', preview);
+  $('send-encoding').addEventListener('change', () => preview(d));
+  $('send-id').addEventListener('input', () => preview(d));
   $('send-go').addEventListener('click', () => send());
   $('send-read').addEventListener('click', () => readBack());
   $('send-close').addEventListener('click', () => {
@@ -199,5 +208,5 @@ export function createSendDialog(env) {
     env.focusBack();
   });
   $('send-dialog').addEventListener('cancel', () => setTimeout(env.focusBack));
-  return { open, send, readBack, history, esc };
+  return { open: () => openDialog(d), send, readBack, history, esc };
 }

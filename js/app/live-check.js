@@ -242,7 +242,7 @@ async function correctLive(env, rings, cal, opts) {
     const r = await fitAndApply(env.magcal, env.getSession(), kept.samples, kept.reference, opts.heading);
     $('live-correction').innerHTML = beforeAfterHtml(r.verification);
     $('live-correct').hidden = true;
-    say($, `Correction of order ${r.calibration.correction.order} applied: the calibration carries it (saved, and in the JSON, schema version 2). Send to device writes K, b and the azimuth offset only: the device protocol has no roll correction.`, 'ok');
+    say($, `Correction of order ${r.calibration.correction.order} applied: the calibration carries it (saved, and in the JSON, schema version 2). Send to device sends it in protocol version 2 (a version-1 device gets K, b and the azimuth offset, and the page says the correction stays here).`, 'ok');
     return r.calibration;
   } catch (e) {
     say($, `The correction: ${e.message}`, 'error');

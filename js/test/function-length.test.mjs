@@ -12,7 +12,7 @@ import { fileURLToPath } from 'node:url';
 import ts from 'typescript';
 
 /** Folders of js/ whose files are checked. */
-const FOLDERS = ['src', 'bin', 'scripts'];
+const FOLDERS = ['src', 'bin', 'scripts', 'app'];
 const MAX_LINES = 100;
 const jsRoot = fileURLToPath(new URL('../', import.meta.url));
 

@@ -40,7 +40,7 @@ test('a deviation on the live card: the core\'s correction fitted, the card befo
     assert.ok(got.beforeRms > 0.5 && got.afterRms < got.beforeRms / 4, `the correction removes the deviation: RMS ${got.beforeRms} -> ${got.afterRms} deg`);
     console.log(`# correction of order ${got.order}: live RMS ${got.beforeRms.toFixed(3)} -> ${got.afterRms.toFixed(3)} deg`);
     assert.equal(await page.locator('#live-correction table').count(), 2, 'the card before and after');
-    assert.match(await page.textContent('#live-status'), /^Correction of order \d applied: the calibration carries it .* the device protocol has no roll correction\.$/);
+    assert.match(await page.textContent('#live-status'), /^Correction of order \d applied: the calibration carries it .* the page says the correction stays here\)\.$/);
     assert.equal(await page.isHidden('#live-correct'), true, 'offered once per calibration');
 
     // The calibration carries it: the package's own mapping of the fit, the JSON v2, the card recomputed with it.
