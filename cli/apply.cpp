@@ -123,6 +123,10 @@ int run_apply(int argc, char** argv) {
     print_smoothed();
   }
   if (!read) return stats.exit_code;
-  if (stats.samples == 0) return cli::fail(cmd, a.positional[0] + ": no samples read");
+  if (stats.samples == 0) {
+    int code = 1;
+    const std::string why = cli::no_samples_error(a.positional[0], stats, &code);
+    return cli::fail(cmd, why, code);
+  }
   return std::fflush(stdout) == 0 ? 0 : cli::fail(cmd, "cannot write to stdout");
 }

@@ -32,6 +32,7 @@
 #include "batch_summary.hpp"
 #include "calibrate_file.hpp"
 #include "commands.hpp"
+#include "errors.hpp"
 #include "heap_reuse.hpp"
 #include "magcal.h"
 #include "magcal/threads.hpp"
@@ -49,6 +50,15 @@ bool same_place(const std::string& a, const std::string& b) {
 }
 
 constexpr char cmd[] = "batch";  // the command, in its messages
+// The wasm CLI (Node) has no threads: its units run one at a time, and
+// --jobs above 1 is refused rather than quietly ignored.
+#if defined(__EMSCRIPTEN__) && !defined(__EMSCRIPTEN_PTHREADS__)
+constexpr long long kMaxJobs = 1;
+constexpr char kJobsWhy[] = " (the Node CLI runs one unit at a time: --jobs 1; the native magcal runs units in parallel)";
+#else
+constexpr long long kMaxJobs = 1024;
+constexpr char kJobsWhy[] = "";
+#endif
 // Exit status when the run completed but a unit failed or graded low.
 constexpr int kUnitsFailed = 3;
 
@@ -176,6 +186,19 @@ bool reuse_previous(const Plan& p, const Context& c, const std::string& json_pat
   return true;
 }
 
+// "; the previous calibration DIR/<unit>.json (of 2026-...) is kept", or
+// nothing when there is none.
+std::string kept_previous(const Plan& p, const Context& c, const std::string& json_path) {
+  struct stat st;
+  if (::stat(json_path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return std::string();
+  // Its date, when it is still the document the resume record names.
+  const cli::UnitState* prev = c.state ? c.state->find(p.unit.unit) : nullptr;
+  std::string json;
+  const bool dated = prev && read_small(json_path, &json) && cli::sha256_hex(json) == prev->calibration_sha256;
+  return "; the previous calibration " + json_path + (dated ? " (of " + prev->record.created_utc + ")" : "") +
+         " is kept";
+}
+
 void calibrate_unit(const Plan& p, const Context& c, UnitResult* res) {
   cli::UnitRecord& r = res->record;
   r.unit = p.unit.unit;
@@ -197,8 +220,10 @@ void calibrate_unit(const Plan& p, const Context& c, UnitResult* res) {
     // The hash of what is there, when it can be read (a parse error stops the first read early).
     std::string whole, ignored;
     if (cli::sha256_file(p.unit.file, &whole, &ignored)) r.input_sha256 = whole;
-    // A document left from an earlier run no longer belongs to this input.
-    if (!json_path.empty()) std::remove(json_path.c_str());
+    // The last good calibration stays in place (a new one replaces it only
+    // by a rename once it is whole): a unit that fails on a rerun keeps
+    // what the line can still use, and its row says so.
+    if (!json_path.empty()) r.message += kept_previous(p, c, json_path);
     return;
   }
   r.input_sha256 = hash.hex();
@@ -285,10 +310,10 @@ int run_batch(int argc, char** argv) {
   if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
   std::string err;
 
-  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  unsigned jobs = static_cast<unsigned>(std::min<long long>(kMaxJobs, std::max(1u, std::thread::hardware_concurrency())));
   if (const std::string* v = a.value("jobs")) {
     long long n;
-    if (!cli::to_int("jobs", *v, 1, 1024, &n, &err)) return cli::fail(cmd, err, 2);
+    if (!cli::to_int("jobs", *v, 1, kMaxJobs, &n, &err)) return cli::fail(cmd, err + kJobsWhy, 2);
     jobs = static_cast<unsigned>(n);
   }
   Context ctx;
@@ -325,11 +350,17 @@ int run_batch(int argc, char** argv) {
                          2);
   }
 
-  // The units, in the order of the manifest, then the operands.
+  // The units, in the order of the manifest, then the operands. Every bad
+  // row, duplicate and unit option is reported before the run stops: one
+  // look at the manifest fixes them all.
   std::vector<cli::BatchUnit> units;
+  std::vector<std::string> problems;
   if (const std::string* m = a.value("manifest"))
-    if (!cli::units_from_manifest(*m, &units, &err)) return cli::fail(cmd, err, 2);
-  if (!cli::units_from_operands(a.positional, &units, &err)) return cli::fail(cmd, err, 2);
+    if (!cli::units_from_manifest(*m, &units, &problems) && units.empty() && problems.size() == 1)
+      return cli::fail(cmd, problems[0], 2);
+  std::vector<cli::FolderNote> notes;
+  if (!cli::units_from_operands(a.positional, &units, &notes, &err)) return cli::fail(cmd, err, 2);
+  for (const cli::FolderNote& n : notes) cli::note(cmd, n.folder, n.text);
   // The run's own outputs are not captures: a folder's summary.csv from the
   // last run is passed over; one named as a unit is refused (it would be
   // overwritten while it is read).
@@ -345,8 +376,9 @@ int run_batch(int argc, char** argv) {
       units.erase(units.begin() + static_cast<std::ptrdiff_t>(i--));
     }
   }
-  if (units.empty()) return cli::fail(cmd, "no units: name capture files or folders, or give --manifest FILE.csv", 2);
-  if (!cli::check_unique_units(units, &err)) return cli::fail(cmd, err, 2);
+  if (units.empty() && problems.empty())
+    return cli::fail(cmd, "no units: name capture files or folders, or give --manifest FILE.csv", 2);
+  cli::check_unique_units(units, &problems);
   // Nor may an output be a unit's calibration document in --out-dir.
   if (const std::string* dir = a.value("out-dir"))
     for (const char* output : kOutputs)
@@ -364,9 +396,19 @@ int run_batch(int argc, char** argv) {
   for (const std::string& w : canonical_words(a, spec)) common.push_back(w);
   std::vector<Plan> plans(units.size());
   for (std::size_t i = 0; i < units.size(); ++i)
-    if (!plan_unit(units[i], common, spec, &plans[i], &err)) return cli::fail(cmd, err, 2);
+    if (!plan_unit(units[i], common, spec, &plans[i], &err)) problems.push_back(err);
   units.clear();
+  if (!problems.empty()) {
+    for (const std::string& p : problems) cli::fail(cmd, p, 2);
+    return cli::fail(cmd, std::to_string(problems.size()) + (problems.size() == 1 ? " problem" : " problems") +
+                              " in the units; nothing was calibrated", 2);
+  }
 
+  // The database first: one that cannot be opened (a newer schema; none in
+  // the Node CLI) stops the run before a folder or a summary is written.
+  std::unique_ptr<cli::CalibrationDb> db;
+  if (const std::string* path = a.value("db"))
+    if (!(db = cli::CalibrationDb::open_for_writing(*path, &err))) return cli::fail(cmd, err);
   cli::BatchState state;
   if (const std::string* dir = a.value("out-dir")) {
     ctx.out_dir = *dir;
@@ -378,17 +420,15 @@ int run_batch(int argc, char** argv) {
   const std::string* csv = a.value("summary");
   const std::string* jsonl = a.value("summary-jsonl");
   if (!summary.open(csv ? *csv : "", jsonl ? *jsonl : "", &err)) return cli::fail(cmd, err);
-  std::unique_ptr<cli::CalibrationDb> db;
   std::int64_t run_id = 0;
-  if (const std::string* path = a.value("db")) {
-    db = cli::CalibrationDb::open_for_writing(*path, &err);
+  if (db) {
     cli::RunInfo info;
     info.started_utc = now_utc(ctx);
     info.library_version = ctx.version;
     info.command_line = command_line(argc, argv);
     info.jobs = static_cast<int>(jobs);
     info.units = plans.size();
-    if (!db || !db->begin_run(info, &run_id, &err)) return cli::fail(cmd, err);
+    if (!db->begin_run(info, &run_id, &err)) return cli::fail(cmd, err);
   }
 
   // The pool's threads are the batch's parallelism; each calibration runs on
@@ -451,14 +491,25 @@ int run_batch(int argc, char** argv) {
     const decltype(stop_pool)& f;
     ~Joiner() { f(); }
   } joiner{stop_pool};
-  for (unsigned t = 0; t < jobs; ++t) pool.emplace_back(worker);
+  // One job runs on this thread, unit by unit, as the writer reaches it
+  // (the same order, the same rows): no thread is started.
+  if (jobs > 1)
+    for (unsigned t = 0; t < jobs; ++t) pool.emplace_back(worker);
 
   cli::BatchProgress progress(progress_format, n);
   cli::RunTotals totals;
   bool run_failed = false;
   for (std::size_t w = 0; w < n && !run_failed; ++w) {
     std::unique_ptr<UnitResult> res;
-    {
+    if (pool.empty()) {
+      try {
+        res = process(plans[w], ctx);  // one job: this thread calibrates the unit
+      } catch (...) {
+        err = "out of memory: a unit could not be recorded; the run stops (OUT_OF_MEMORY)";
+        run_failed = true;
+        break;
+      }
+    } else {
       std::unique_lock<std::mutex> lk(mu);
       ready.wait(lk, [&] { return slots[w] != nullptr || lost_unit; });
       if (!slots[w]) {

@@ -114,28 +114,70 @@ bool valid_unit_id(const std::string& id, std::string* why) {
   return true;
 }
 
-bool units_from_operands(const std::vector<std::string>& operands, std::vector<BatchUnit>* out, std::string* err) {
+namespace {
+
+// What a folder operand holds: its captures, and what it passed over.
+struct FolderScan {
+  std::vector<std::string> files;               // the captures, sorted
+  std::vector<std::string> hidden, other, dirs;  // names passed over, by kind
+};
+
+bool scan_folder(const std::string& op, FolderScan* scan, std::string* err) {
+  DIR* d = ::opendir(op.c_str());
+  if (!d) return bad(err, op + ": cannot read the folder: " + std::strerror(errno));
+  while (const dirent* e = ::readdir(d)) {
+    const std::string name = e->d_name;
+    if (name == "." || name == "..") continue;
+    const std::string path = (op.back() == '/' ? op : op + "/") + name;
+    struct stat entry;
+    if (name[0] == '.') scan->hidden.push_back(name);
+    else if (::stat(path.c_str(), &entry) == 0 && S_ISDIR(entry.st_mode)) scan->dirs.push_back(name);
+    else if (!has_capture_extension(name)) scan->other.push_back(name);
+    else scan->files.push_back(path);
+  }
+  ::closedir(d);
+  for (auto* v : {&scan->files, &scan->hidden, &scan->other, &scan->dirs}) std::sort(v->begin(), v->end());
+  return true;
+}
+
+// "2 files not named *.csv or *.txt (notes.md, a.json)": a kind, counted,
+// with the first few names.
+std::string passed_over(const std::vector<std::string>& names, const char* one, const char* many) {
+  std::string text = std::to_string(names.size()) + " " + (names.size() == 1 ? one : many) + " (";
+  for (std::size_t i = 0; i < names.size() && i < 3; ++i) text += (i ? ", " : "") + names[i];
+  return text + (names.size() > 3 ? ", ...)" : ")");
+}
+
+std::string passed_over_text(const FolderScan& scan) {
+  std::string text;
+  auto add = [&](const std::vector<std::string>& names, const char* one, const char* many) {
+    if (!names.empty()) text += (text.empty() ? "" : ", ") + passed_over(names, one, many);
+  };
+  add(scan.other, "file not named *.csv or *.txt", "files not named *.csv or *.txt");
+  add(scan.dirs, "folder", "folders");
+  add(scan.hidden, "hidden entry", "hidden entries");
+  return text;
+}
+
+}  // namespace
+
+bool units_from_operands(const std::vector<std::string>& operands, std::vector<BatchUnit>* out,
+                         std::vector<FolderNote>* notes, std::string* err) {
   for (const std::string& op : operands) {
     struct stat st;
-    std::vector<std::string> files;
+    FolderScan scan;
     const bool folder = ::stat(op.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
     if (folder) {
-      DIR* d = ::opendir(op.c_str());
-      if (!d) return bad(err, op + ": cannot read the folder: " + std::strerror(errno));
-      while (const dirent* e = ::readdir(d)) {
-        const std::string name = e->d_name;
-        if (name.empty() || name[0] == '.' || !has_capture_extension(name)) continue;
-        const std::string path = (op.back() == '/' ? op : op + "/") + name;
-        struct stat entry;
-        if (::stat(path.c_str(), &entry) == 0 && S_ISDIR(entry.st_mode)) continue;  // a folder named x.csv
-        files.push_back(path);
-      }
-      ::closedir(d);
-      std::sort(files.begin(), files.end());
+      if (!scan_folder(op, &scan, err)) return false;
+      const std::string over = passed_over_text(scan);
+      // A folder that gives no unit is a wrong path or a wrong folder, not an empty part of the run.
+      if (scan.files.empty())
+        return bad(err, op + ": the folder holds no capture (*.csv, *.txt)" + (over.empty() ? "" : "; passed over " + over));
+      if (!over.empty()) notes->push_back({op, "passed over " + over});
     } else {
-      files.push_back(op);
+      scan.files.push_back(op);
     }
-    for (const std::string& f : files) {
+    for (const std::string& f : scan.files) {
       BatchUnit u;
       u.unit = stem_of(f);
       u.file = f;
@@ -149,15 +191,18 @@ bool units_from_operands(const std::vector<std::string>& operands, std::vector<B
   return true;
 }
 
-bool units_from_manifest(const std::string& path, std::vector<BatchUnit>* out, std::string* err) {
-  std::string text;
-  if (!read_whole(path, &text, err)) return false;
+bool units_from_manifest(const std::string& path, std::vector<BatchUnit>* out, std::vector<std::string>* problems) {
+  std::string text, err;
+  if (!read_whole(path, &text, &err)) return problems->push_back(err), false;
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
   const std::string base = folder_of(path);
   int col_unit = -1, col_file = -1, col_options = -1;
   std::size_t columns = 0;
   bool header = false;
   std::size_t line_no = 0, start = 0;
+  // A bad row is reported and the next one read: every bad row in one run,
+  // not one per attempt. A bad header stops the reading (no row can be read).
+  auto row_problem = [&](const std::string& where, const std::string& what) { problems->push_back(where + what); };
   while (start < text.size()) {
     std::size_t end = text.find('\n', start);
     if (end == std::string::npos) end = text.size();
@@ -169,38 +214,54 @@ bool units_from_manifest(const std::string& path, std::vector<BatchUnit>* out, s
     if (trim(line).empty() || trim(line)[0] == '#') continue;
     std::vector<std::string> fields;
     std::string why;
-    if (!split_csv_line(line, &fields, &why)) return bad(err, where + why);
+    if (!split_csv_line(line, &fields, &why)) {
+      if (!header) return problems->push_back(where + why), false;
+      row_problem(where, why);
+      continue;
+    }
     if (!header) {
       for (std::size_t i = 0; i < fields.size(); ++i) {
         const std::string name = trim(fields[i]);
         int* slot = name == "unit" ? &col_unit : name == "file" ? &col_file : name == "options" ? &col_options : nullptr;
         if (!slot)
-          return bad(err, where + "unknown column '" + name +
-                              "' (the first line is the header: unit,file and optionally options)");
-        if (*slot >= 0) return bad(err, where + "column '" + name + "' appears twice");
+          return problems->push_back(where + "unknown column '" + name +
+                                     "' (the first line is the header: unit,file and optionally options)"),
+                 false;
+        if (*slot >= 0) return problems->push_back(where + "column '" + name + "' appears twice"), false;
         *slot = static_cast<int>(i);
       }
       if (col_unit < 0 || col_file < 0)
-        return bad(err, where + "the header must name the columns unit and file (options is optional)");
+        return problems->push_back(where + "the header must name the columns unit and file (options is optional)"),
+               false;
       columns = fields.size();
       header = true;
       continue;
     }
-    if (fields.size() != columns)
-      return bad(err, where + std::to_string(fields.size()) + " fields, the header has " + std::to_string(columns));
+    if (fields.size() != columns) {
+      row_problem(where, std::to_string(fields.size()) + " fields, the header has " + std::to_string(columns));
+      continue;
+    }
     BatchUnit u;
     u.unit = trim(fields[col_unit]);
     u.file = trim(fields[col_file]);
     u.origin = path + ":" + std::to_string(line_no);
-    if (!valid_unit_id(u.unit, &why)) return bad(err, where + why);
-    if (u.file.empty()) return bad(err, where + "unit " + u.unit + ": the file is empty");
+    if (!valid_unit_id(u.unit, &why)) {
+      row_problem(where, why);
+      continue;
+    }
+    if (u.file.empty()) {
+      row_problem(where, "unit " + u.unit + ": the file is empty");
+      continue;
+    }
     if (u.file[0] != '/' && !base.empty()) u.file = base + u.file;
-    if (col_options >= 0 && !split_words(fields[col_options], &u.options, &why))
-      return bad(err, where + "options: " + why);
+    if (col_options >= 0 && !split_words(fields[col_options], &u.options, &why)) {
+      row_problem(where, "options: " + why);
+      continue;
+    }
     out->push_back(std::move(u));
   }
-  if (!header) return bad(err, path + ": no header line (unit,file[,options])");
-  return true;
+  if (!header) return problems->push_back(path + ": no header line (unit,file[,options])"), false;
+  return problems->empty();
 }
 
 bool split_words(const std::string& text, std::vector<std::string>* words, std::string* err) {
@@ -238,15 +299,16 @@ std::string join_words(const std::vector<std::string>& words) {
   return out;
 }
 
-bool check_unique_units(const std::vector<BatchUnit>& units, std::string* err) {
+bool check_unique_units(const std::vector<BatchUnit>& units, std::vector<std::string>* problems) {
   std::map<std::string, const BatchUnit*> seen;
+  const std::size_t before = problems->size();
   for (const BatchUnit& u : units) {
     auto [it, fresh] = seen.emplace(u.unit, &u);
     if (!fresh)
-      return bad(err, u.origin + ": unit " + u.unit + " is also named by " + it->second->origin +
+      problems->push_back(u.origin + ": unit " + u.unit + " is also named by " + it->second->origin +
                           " (each unit writes its own <unit>.json)");
   }
-  return true;
+  return problems->size() == before;
 }
 
 }  // namespace cli

@@ -125,7 +125,7 @@ bool calibrate_file(const std::string& input, const CalibrateSettings& s, const 
   if (!read_samples(input, s.parser, sink, &stats, hooks, err)) return false;
   if (group_error.status != magcal::Status::ok)
     return bad(err, input + ": " + group_error.message + " (" + magcal::status_name(group_error.status) + ")");
-  if (n_samples == 0) return bad(err, input + ": no samples read");
+  if (n_samples == 0) return bad(err, no_samples_error(input, stats, &stats.exit_code));
   magcal::SampleSets turns;
   if (s.by_turns) {
     magcal::Result<magcal::SampleSets> t = magcal::split_turns(all);

@@ -97,4 +97,10 @@ void report_more(const char* cmd, const std::string& file, std::uint64_t more) {
   else emit(cmd, "PARSE_ERROR", text, &f, nullptr);
 }
 
+void note(const char* cmd, const std::string& file, const std::string& message) {
+  const std::string f = display(file);
+  if (g_format == ErrorFormat::text) std::fprintf(stderr, "magcal %s: %s: note: %s\n", cmd, f.c_str(), message.c_str());
+  else emit(cmd, "NOTE", message, &f, nullptr);
+}
+
 }  // namespace cli

@@ -30,5 +30,8 @@ void report_line(const char* cmd, const std::string& file, std::uint64_t line, c
                  const char* status);
 // The count of rejected lines not shown one by one.
 void report_more(const char* cmd, const std::string& file, std::uint64_t more);
+// Something the command did that is not an error but must not pass unseen
+// ("DIR: note: passed over 2 folders (a, b)"; code NOTE in JSON).
+void note(const char* cmd, const std::string& file, const std::string& message);
 
 }  // namespace cli

@@ -59,6 +59,12 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
   return true;
 }
 
+namespace {
+std::string missing_column_text(const std::string& path, const magcal::RejectedLine& r) {
+  return std::string(display(path)) + ":" + std::to_string(r.line) + ": " + printable(r.message);
+}
+}  // namespace
+
 bool read_samples(const std::string& path, const magcal::ParserOptions& po,
                   const std::function<void(std::vector<magcal::ParsedSample>&)>& sink, InputStats* stats,
                   const ReadHooks& hooks, std::string* error) {
@@ -99,6 +105,8 @@ bool read_samples(const std::string& path, const magcal::ParserOptions& po,
   // command line must make, so a usage error at its line, which stands for
   // that line's rejection (rather than one rejection per line).
   const bool usage = err.status == magcal::Status::invalid_argument && parser.x_column() < 0;
+  const magcal::RejectedLine* missing = parser.missing_column();
+  if (missing) stats->missing_column = missing_column_text(path, *missing);
   // Every rejected line is counted; the first ones are shown with their numbers.
   if (const char* cmd = hooks.report_rejected_as) {
     const std::size_t show = 20;
@@ -114,6 +122,12 @@ bool read_samples(const std::string& path, const magcal::ParserOptions& po,
     const std::string at = "line " + std::to_string(parser.lines()) + ": ";
     if (message.compare(0, at.size(), at) == 0) message.erase(0, at.size());
     const std::string where = std::string(display(path)) + ":" + std::to_string(parser.lines()) + ": ";
+    // Header-less lines after a header that lacked the chosen column: that
+    // column is the error, not the columns of the lines after it.
+    if (usage && missing) {
+      stats->missing_column = missing_column_text(path, *missing);
+      return bad_to(error, no_samples_error(path, *stats, &stats->exit_code));
+    }
     if (usage) {
       stats->exit_code = 2;
       return bad_to(error, where + message + ": --x N --y N [--azimuth N]");
@@ -127,6 +141,12 @@ bool read_samples(const std::string& path, const magcal::ParserOptions& po,
   stats->counts = parser.counts();
   stats->labels = parser.labels();
   return true;
+}
+
+std::string no_samples_error(const std::string& path, const InputStats& stats, int* exit_code) {
+  *exit_code = stats.missing_column.empty() ? 1 : 2;
+  if (!stats.missing_column.empty()) return stats.missing_column + "; no samples read (PARSE_ERROR)";
+  return path + ": no samples read";
 }
 
 bool same_file(const std::string& a, const std::string& b) {

@@ -23,6 +23,10 @@ struct InputStats {
   std::size_t samples = 0;
   bool has_azimuth = false;
   int exit_code = 1;  // when read_samples fails: 2 for a usage error (columns or selection to choose)
+  // "PATH:LINE: message" of the first line rejected for a column the options
+  // chose that the input does not have (StreamParser::missing_column); empty
+  // when none. With no sample read, it is why.
+  std::string missing_column;
   magcal::LineCounts counts;  // what became of every line
   std::vector<std::string> labels;  // the azimuth labels (the parser's labels()), at the end
 };
@@ -49,6 +53,13 @@ struct ReadHooks {
 bool read_samples(const std::string& path, const magcal::ParserOptions& po,
                   const std::function<void(std::vector<magcal::ParsedSample>&)>& sink, InputStats* stats,
                   const ReadHooks& hooks, std::string* err);
+
+// Why no sample was read from `path`: the column the options chose that the
+// input lacks ("PATH:1: no column named 'mag_x' (x); ...; no samples read
+// (PARSE_ERROR)", *exit_code 2: the options do not fit the input, whether
+// the column was named or given by index), else "PATH: no samples read"
+// (*exit_code 1). One rule for calibrate, batch, apply and verify.
+std::string no_samples_error(const std::string& path, const InputStats& stats, int* exit_code);
 
 // True when both paths name the same existing file (device and inode).
 bool same_file(const std::string& a, const std::string& b);

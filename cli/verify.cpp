@@ -81,7 +81,11 @@ int run_verify(int argc, char** argv) {
   };
   cli::InputStats stats;
   if (!cli::read_samples(cmd, input, po, sink, &stats)) return 1;
-  if (stats.samples == 0) return cli::fail(cmd, input + ": no samples read");
+  if (stats.samples == 0) {
+    int code = 1;
+    const std::string why = cli::no_samples_error(input, stats, &code);
+    return cli::fail(cmd, why, code);
+  }
   magcal::VerifySamples s;
   s.xy = xy.data();
   s.azimuth_deg = stats.has_azimuth ? az.data() : nullptr;

@@ -109,7 +109,7 @@ endif()
 find_program(MAGCAL_BATCH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(TARGET magcal_cli AND MAGCAL_BATCH_PYTHON)
   set(MAGCAL_BATCH_WORK ${CMAKE_CURRENT_BINARY_DIR}/batch)
-  foreach(case setup equivalence jobs resume db operands errors)
+  foreach(case setup equivalence jobs resume db operands errors findings)
     add_test(NAME cli.batch.${case}
       COMMAND ${MAGCAL_BATCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_batch.py $<TARGET_FILE:magcal_cli>
               ${MAGCAL_BATCH_WORK} ${case})

@@ -17,6 +17,9 @@ case uses them, each in its own WORKDIR/CASE folder:
                schema version 1; magcal history lists a unit's rows
   operands     files and folders as operands; unit ids from file names; exit 0 when all are good
   errors       manifest and option errors name the line and stop the run before it starts
+  findings     every bad manifest row in one run; what a folder passes over is noted, an
+               empty folder refused; a unit failing on a rerun keeps its previous JSON;
+               a missing column is named, with one exit status for name and index
 """
 import csv
 import hashlib
@@ -303,7 +306,11 @@ def operands():
             "jsonl", expect=0)
     rows = read_summary(os.path.join(out, "s.csv"))
     check([r["unit"] for r in rows] == good_units()[:10] + ["SN-4711"], f"units {[r['unit'] for r in rows]}")
-    events = [json.loads(line) for line in p.stderr.splitlines()]
+    # What the folder passed over is noted first (findings tests the note itself).
+    lines = p.stderr.splitlines()
+    check(lines[0] == f"magcal batch: {folder}: note: passed over 1 file not named *.csv or *.txt (notes.md), "
+          "1 folder (old.csv)", lines[0])
+    events = [json.loads(line) for line in lines[1:]]
     check(events[-1]["event"] == "end" and events[-1]["done"] == 11 and events[-1]["failed"] == 0, str(events[-1]))
     p = run("batch", folder, "--progress", "text", expect=0)
     check("10/10 done, 0 failed" in p.stderr, p.stderr)
@@ -353,5 +360,75 @@ def errors():
     print("errors: bad manifests and options stop the run with their place")
 
 
+def findings():
+    import re
+    out = fresh("findings")
+    unit = os.path.join(UNITS, "unit-0001.csv")
+    # Every bad row of a manifest, each with its line, in one run.
+    m = os.path.join(out, "m.csv")
+    with open(m, "w") as f:
+        f.write(f"unit,file,options\nA,{unit},\n../x,{unit},\nB\nC,{unit},--colour red\nA,{unit},\n"
+                f"D,\"{unit}\n")
+    p = run("batch", "--manifest", m, "--out-dir", os.path.join(out, "cal"), expect=2)
+    for want in (r"m\.csv:3: the unit id '\.\./x'", r"m\.csv:4: 1 fields, the header has 3",
+                 r"m\.csv:5: unit C: options: unknown option --colour", r"m\.csv:6: unit A is also named by .*m\.csv:2",
+                 r"m\.csv:7: unterminated quoted field", r"5 problems in the units; nothing was calibrated"):
+        check(re.search(want, p.stderr), f"manifest: {want} not in {p.stderr!r}")
+    check(not os.path.exists(os.path.join(out, "cal")), "nothing is written when a row is bad")
+    # A folder: what it passes over is noted by kind; one without a capture is refused.
+    folder = os.path.join(out, "in")
+    os.makedirs(os.path.join(folder, "old.csv"))
+    for name in ("notes.md", ".hidden.csv"):
+        with open(os.path.join(folder, name), "w") as f:
+            f.write("not a capture\n")
+    p = run("batch", folder, unit, expect=2)
+    check("in: the folder holds no capture (*.csv, *.txt); passed over 1 file not named *.csv or *.txt (notes.md), "
+          "1 folder (old.csv), 1 hidden entry (.hidden.csv)" in p.stderr, p.stderr)
+    empty = os.path.join(out, "empty")
+    os.makedirs(empty)
+    p = run("batch", empty, unit, expect=2)
+    check("empty: the folder holds no capture (*.csv, *.txt)\n" in p.stderr, p.stderr)
+    shutil.copy(unit, folder)
+    p = run("batch", folder, "--errors", "json", expect=0)
+    notes = [json.loads(line) for line in p.stderr.splitlines()]
+    check(notes == [{"command": "batch", "code": "NOTE", "message": "passed over 1 file not named *.csv or *.txt "
+                     "(notes.md), 1 folder (old.csv), 1 hidden entry (.hidden.csv)", "file": folder, "line": None}],
+          f"folder note: {notes}")
+    # A rerun whose unit now fails keeps the last good calibration, and says so.
+    caps = os.path.join(out, "caps")
+    os.makedirs(caps)
+    cap = os.path.join(caps, "SN-1.csv")
+    shutil.copy(unit, cap)
+    cal, summary = os.path.join(out, "keep"), os.path.join(out, "keep.csv")
+    run("batch", cap, "--out-dir", cal, "--summary", summary, "--fixed-time", FIXED, expect=0)
+    with open(os.path.join(cal, "SN-1.json"), "rb") as f:
+        good = f.read()
+    with open(unit, "rb") as src, open(cap, "wb") as dst:
+        dst.write(src.read(200))  # cut inside the first azimuth
+    run("batch", cap, "--out-dir", cal, "--summary", summary, "--fixed-time", FIXED, expect=3)
+    row = read_summary(summary)[0]
+    check(row["status"] == "failed" and "INSUFFICIENT_COVERAGE" in row["message"], str(row))
+    check(row["message"].endswith(f"; the previous calibration {cal}/SN-1.json (of {FIXED}) is kept"), row["message"])
+    with open(os.path.join(cal, "SN-1.json"), "rb") as f:
+        check(f.read() == good, "the previous calibration is kept byte for byte")
+    check(not any(n.endswith(".tmp") for n in os.listdir(cal)), f"no temporary left: {os.listdir(cal)}")
+    # A column the options choose that the capture lacks: named as calibrate
+    # names it, and one exit status (2) for a name and an index.
+    columns = [
+        (["--x", "nope"], "unit-0001.csv:1: no column named 'nope' (x); columns: azimuth_deg, x, y"),
+        (["--x", "9"], "unit-0001.csv:1: column index 9 chosen, but the header has 3 columns"),
+        (["--x", "9", "--y", "10"], "unit-0001.csv:1: column index 9 chosen, but the header has 3 columns"),
+        (["--azimuth", "heading"], "unit-0001.csv:1: no column named 'heading' (azimuth)"),
+    ]
+    for opts, want in columns:
+        p = run("calibrate", unit, *opts, expect=2)
+        check(want in p.stderr.splitlines()[-1], f"calibrate {opts}: {p.stderr.splitlines()[-1]!r}")
+        run("batch", unit, *opts, "--summary", summary, expect=3)
+        row = read_summary(summary)[0]
+        check(row["status"] == "failed" and want in row["message"] and "no samples read" in row["message"],
+              f"batch {opts}: {row['message']!r}")
+    print("findings: every bad row named; folders noted; a failed rerun keeps its JSON; columns named")
+
+
 {"setup": setup, "equivalence": equivalence, "jobs": jobs, "resume": resume, "db": db, "operands": operands,
- "errors": errors}[CASE]()
+ "errors": errors, "findings": findings}[CASE]()

@@ -123,6 +123,10 @@ class StreamParser {
   std::uint64_t rejected_count() const;
   std::size_t samples() const;
   const std::vector<RejectedLine>& rejected() const;
+  // The first line rejected because a column the options chose (by name or
+  // by index) is not in the input; null when there is none. When no sample
+  // was read, this is the error to report: the options do not fit the input.
+  const RejectedLine* missing_column() const;
   // What the parser detected: the header's names (empty without one), the
   // delimiter (0 until the first data or header line), the fields per line,
   // the columns used (-1: none) and whether lines carry checksums.

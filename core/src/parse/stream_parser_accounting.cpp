@@ -50,4 +50,13 @@ void StreamParser::Impl::reject_at(std::uint64_t line, Status why, std::string m
 
 void StreamParser::Impl::reject(Status why, std::string message) { reject_at(counts_.lines, why, std::move(message)); }
 
+// Kept apart from the other rejections (which may be dropped past
+// max_rejects_kept): a line may be rejected for a chosen column that a later
+// header has (a banner before it), so this is an error only at the end, when
+// nothing was read.
+void StreamParser::Impl::reject_missing_column(std::string message) {
+  if (!missing_column_.line) missing_column_ = {counts_.lines, Status::parse_error, message};
+  reject(Status::parse_error, std::move(message));
+}
+
 }  // namespace magcal

@@ -22,6 +22,7 @@ std::uint64_t StreamParser::lines() const { return impl_->lines(); }
 std::uint64_t StreamParser::rejected_count() const { return impl_->rejected_count(); }
 std::size_t StreamParser::samples() const { return impl_->samples(); }
 const std::vector<RejectedLine>& StreamParser::rejected() const { return impl_->rejected(); }
+const RejectedLine* StreamParser::missing_column() const { return impl_->missing_column(); }
 const std::vector<std::string>& StreamParser::header() const { return impl_->header(); }
 char StreamParser::delimiter() const { return impl_->delimiter(); }
 std::size_t StreamParser::fields() const { return impl_->fields(); }

@@ -37,7 +37,7 @@ bool StreamParser::Impl::resolve_header(Layout& l) {
       if (*col < 0) {
         std::string all;
         for (auto& s : l.names) all += (all.empty() ? "" : ", ") + s;
-        reject(Status::parse_error, std::string("no column named '") + ref.name + "' (" + what + "); columns: " + all);
+        reject_missing_column(std::string("no column named '") + ref.name + "' (" + what + "); columns: " + all);
         return false;
       }
     } else if (ref.index >= 0) {
@@ -76,7 +76,7 @@ bool StreamParser::Impl::resolve_header(Layout& l) {
 bool StreamParser::Impl::resolve_positional(Layout& l) {
   for (const ColumnRef* r : {&opt_.x, &opt_.y, &opt_.azimuth, &opt_.time, &opt_.reference})
     if (!r->name.empty()) {
-      reject(Status::parse_error, "column '" + r->name + "' chosen by name, but the input has no header line");
+      reject_missing_column("column '" + r->name + "' chosen by name, but the input has no header line");
       return false;
     }
   l.x = opt_.x.index, l.y = opt_.y.index, l.az = opt_.azimuth.index, l.t = opt_.time.index;
@@ -112,8 +112,8 @@ bool StreamParser::Impl::resolve_positional(Layout& l) {
 bool StreamParser::Impl::columns_fit(const Layout& l, const Line& ln, const char* line_is, const char* unit) {
   for (int c : {l.x, l.y, l.az, l.t, l.ref})
     if (c >= 0 && static_cast<std::size_t>(c) >= l.fields) {
-      reject(Status::parse_error, "column index " + std::to_string(c) + " chosen, but " + line_is + " has " +
-                                      std::to_string(l.fields) + " " + unit + ": '" + detail::excerpt(ln.s, ln.n) + "'");
+      reject_missing_column("column index " + std::to_string(c) + " chosen, but " + line_is + " has " +
+                            std::to_string(l.fields) + " " + unit + ": '" + detail::excerpt(ln.s, ln.n) + "'");
       return false;
     }
   return true;

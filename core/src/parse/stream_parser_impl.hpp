@@ -26,6 +26,7 @@ struct StreamParser::Impl {
   std::uint64_t rejected_count() const { return counts_.rejected; }
   std::size_t samples() const { return static_cast<std::size_t>(counts_.samples); }
   const std::vector<RejectedLine>& rejected() const { return rejected_; }
+  const RejectedLine* missing_column() const { return missing_column_.line ? &missing_column_ : nullptr; }
   const std::vector<std::string>& header() const { return layout_.names; }
   char delimiter() const { return layout_.delim; }
   std::size_t fields() const { return layout_.fields; }
@@ -111,6 +112,7 @@ struct StreamParser::Impl {
   void keep(const ParsedSample& smp, std::vector<ParsedSample>& out, Error& err);
   void reject(Status why, std::string message);
   void reject_at(std::uint64_t line, Status why, std::string message);
+  void reject_missing_column(std::string message);
 
   ParserOptions opt_;
   Error option_error_;
@@ -119,6 +121,7 @@ struct StreamParser::Impl {
   bool overflow_ = false;
   LineCounts counts_;
   std::vector<RejectedLine> rejected_;
+  RejectedLine missing_column_;  // line 0: none (reject_missing_column)
   Layout layout_;
   bool header_unconfirmed_ = false;  // an auto-detected header not yet followed by a data line
   std::string header_excerpt_;
