@@ -31,7 +31,7 @@ struct UnitRecord {
 };
 
 // The column names, in order, shared by the CSV header, the JSONL keys and
-// the database's calibrations table.
+// the database's calibrations table: the core's table (magcal/batch_summary.hpp).
 const std::vector<std::string>& summary_columns();
 
 // Shortest text that reads back as the same double; "" for NaN or infinity

@@ -569,6 +569,15 @@ export interface Magcal {
   defaultOptions(preset?: 'default' | 'document'): CalibrationOptions & { computeUncertainty: boolean };
   /** Fits one ellipse (default method 'geometric'). */
   fitEllipse(points: Points, options?: { method?: FitMethod }): EllipseFit;
+  /**
+   * Many units, each calibrated as calibrate() would; a unit that fails
+   * (bad sets, too few samples, a fit that does not converge) is its own
+   * result with status 'failed' and the error's code and message, not the
+   * call's. options.minGrade: a grade worse than it is 'low_grade' (the
+   * calibration is still returned), as `magcal batch --min-grade`. Throws
+   * for a units list that is not one, and when the instance aborts.
+   */
+  calibrateMany(units: BatchUnit[], options?: CalibrateOptions & { minGrade?: Grade }): BatchUnitResult[];
   /** Calibrates from one set per azimuth. Errors name the set. */
   /** `input`: the parser's counts when the sets came from text; the report carries them and the grade counts the rejected share. */
   calibrate(sets: AzimuthSet[] | InterleavedSets, options?: CalibrateOptions, input?: LineCounts | null): CalibrationResult;
@@ -773,3 +782,71 @@ export interface VerificationCorrection {
 }
 /** An angle difference wrapped to (-180, 180] degrees. */
 export declare function wrapDeg(d: number): number;
+
+/** A quality grade, A (best) to F. */
+export type Grade = 'A' | 'B' | 'C' | 'D' | 'E' | 'F';
+/** One unit of calibrateMany(): its id, its sets (as calibrate() takes them), its own options over the call's, its parser counts. */
+export interface BatchUnit {
+  unit: string;
+  sets: AzimuthSet[] | InterleavedSets;
+  options?: CalibrateOptions;
+  input?: LineCounts | null;
+}
+/** What became of one unit of calibrateMany(). */
+export interface BatchUnitResult {
+  unit: string;
+  status: 'ok' | 'low_grade' | 'failed';
+  /** The error's status name when failed ('NOT_ELLIPSE', 'INVALID_ARGUMENT', ...), else null. */
+  code: string | null;
+  /** Why it failed or graded low; '' when ok. */
+  message: string;
+  /** null when failed. */
+  calibration: CalibrationResult | null;
+}
+/**
+ * One row of the batch summary, keyed by the columns' names in camelCase
+ * (SUMMARY_COLUMNS are the snake_case names the CSV header carries). The
+ * numbers are null for a unit that was not calibrated.
+ */
+export interface SummaryRecord {
+  unit: string;
+  file: string;
+  inputSha256: string;
+  samplesUsed: number;
+  samplesRejected: number;
+  grade: Grade | null;
+  predictedRollRmsDeg: number | null;
+  k11: number | null;
+  k12: number | null;
+  k21: number | null;
+  k22: number | null;
+  bX: number | null;
+  bY: number | null;
+  status: 'ok' | 'skipped' | 'low_grade' | 'failed';
+  message: string;
+  libraryVersion: string;
+  options: string;
+  /** YYYY-MM-DDTHH:MM:SSZ. */
+  createdUtc: string;
+}
+/** The batch summary's columns, in order: the header of `magcal batch --summary` (the core's table). */
+export declare const SUMMARY_COLUMNS: readonly string[];
+/** The version of the core this package carries, as the summary's library_version records it. */
+export declare const LIBRARY_VERSION: string;
+/**
+ * A unit's summary record from its calibrateMany() result; `extra` gives
+ * what the calibration does not know (the capture's file name and SHA-256,
+ * the options as text, the time: default now, the library version:
+ * default LIBRARY_VERSION). samplesRejected counts the rejected input lines
+ * (the report's input counts, when given) and the samples the fits left out.
+ */
+export declare function summaryRecord(
+  result: BatchUnitResult,
+  extra?: { file?: string; inputSha256?: string; options?: string; createdUtc?: string; libraryVersion?: string },
+): SummaryRecord;
+/** One record's CSV fields, as `magcal batch --summary` writes them (shortest round-trip numbers, '' for none). */
+export declare function summaryFields(record: SummaryRecord): string[];
+/** The summary CSV (header and one row per record, "\n" line ends): the bytes of `magcal batch --summary` for the same records. */
+export declare function batchSummaryCsv(records: Iterable<SummaryRecord>): string;
+/** The shortest text that reads back as the same double, in C++'s std::to_chars form ("2.5e-07"); '' for NaN and infinities. */
+export declare function numberText(v: number): string;

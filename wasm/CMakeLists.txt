@@ -80,4 +80,7 @@ magcal_wasm_module(magcal_sim
   LINK_OPT ${MAGCAL_WASM_SIM_LINK_OPT}
   LINK_OPTIONS -sEXPORT_NAME=createMagcalSimModule -sSINGLE_FILE=1
                -sINCOMING_MODULE_JS_API=[print,printErr,onAbort])
+# describe() names the library's version (what magcal_version() returns;
+# capi/CMakeLists.txt checks magcal.h against the same project version).
+target_compile_definitions(magcal_sim PRIVATE MAGCAL_LIBRARY_VERSION="${PROJECT_VERSION}")
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)

@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "magcal/batch_summary.hpp"
 #include "magcal/option_table.hpp"
 #include "magcal/report_fields.hpp"
 #include "magcal/stream_parser.hpp"
@@ -81,6 +82,30 @@ val describe_js() {
   for (int i = 0; i < 256 && std::string(status_name(static_cast<Status>(i))) != "UNKNOWN"; ++i)
     statuses.call<void>("push", std::string(status_name(static_cast<Status>(i))));
   d.set("statuses", statuses);
+  // The batch summary's columns (magcal/batch_summary.hpp), for the
+  // package's summary rows: one "name js kind documentField element" line
+  // each ("-": a column of the run). A string, not objects, appended in
+  // place: this module's size is budgeted (js/test/size.test.mjs), and
+  // objects or string temporaries here cost 1.4 KB gzip.
+  std::size_t n_columns = 0;
+  const SummaryColumn* columns = summary_columns(&n_columns);
+  std::string summary;
+  for (std::size_t i = 0; i < n_columns; ++i) {
+    const SummaryColumn& c = columns[i];
+    summary.append(c.name).append(" ").append(camel_case(c.name)).append(" ").append(field_kind_name(c.kind));
+    summary.append(" ").append(*c.document_field ? c.document_field : "-").append(" ");
+    summary.push_back(static_cast<char>('0' + c.element));
+    summary.push_back('\n');
+  }
+  d.set("summaryColumns", summary);
+  std::size_t n_status = 0;
+  const char* const* unit_statuses = summary_statuses(&n_status);
+  summary.clear();
+  for (std::size_t i = 0; i < n_status; ++i) summary.append(i ? " " : "").append(unit_statuses[i]);
+  d.set("summaryStatuses", summary);
+  // The library_version column's value: the version of the core that
+  // calibrates (the native CLI's magcal_version()).
+  d.set("libraryVersion", MAGCAL_LIBRARY_VERSION);
   return d;
 }
 

@@ -12,9 +12,10 @@
 #     by catching nlohmann's parse_error, and main() turns bad_alloc into
 #     OUT_OF_MEMORY. Only the CLI's and the C API's code is compiled with
 #     -fexceptions; the core's hot loops have no landing pads.
-#   batch and history are left out: they need OpenSSL's libcrypto (SHA-256
-#     of each input) and SQLite, neither of which is in Debian's Emscripten
-#     sysroot; cli_native_only.cpp says so when they are asked for.
+#   batch runs one unit at a time (no threads here) and hashes with Node's
+#     node:crypto (cli_sha256_node.cpp) instead of OpenSSL's libcrypto;
+#     SQLite is not in Debian's Emscripten sysroot, so --db and history are
+#     left out and cli_native_only.cpp says so when they are asked for.
 # nlohmann's CMake target adds -isystem /usr/include, which puts the host's C
 # headers before the sysroot's ('bits/libc-header-start.h' file not found):
 # the header comes in through a folder holding only a link to it.
@@ -25,12 +26,12 @@ file(CREATE_LINK ${MAGCAL_NLOHMANN_DIR}/nlohmann ${nlohmann_link_dir}/nlohmann S
 set(MAGCAL_CLI_WASM_LINK_OPT "-O3" CACHE STRING "Optimisation level of the wasm CLI's link step")
 set(cli_dir ${PROJECT_SOURCE_DIR}/cli)
 file(GLOB cli_sources CONFIGURE_DEPENDS ${cli_dir}/*.cpp)
-list(FILTER cli_sources EXCLUDE REGEX "/(batch[^/]*|history|sha256)\\.cpp$")
+list(FILTER cli_sources EXCLUDE REGEX "/(batch_record_sqlite|history|sha256)\\.cpp$")
 file(GLOB capi_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/capi/src/*.cpp)
 set(eval_sources ${PROJECT_SOURCE_DIR}/eval/evaluation.cpp ${PROJECT_SOURCE_DIR}/eval/cramer_rao.cpp)
 
 add_executable(magcal_cli_wasm ${cli_sources} ${capi_sources} ${eval_sources} ${CMAKE_CURRENT_LIST_DIR}/cli_native_only.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/cli_session.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/cli_session.cpp ${CMAKE_CURRENT_LIST_DIR}/cli_sha256_node.cpp)
 target_include_directories(magcal_cli_wasm PRIVATE ${cli_dir} ${PROJECT_SOURCE_DIR}/capi/include
   ${PROJECT_SOURCE_DIR}/capi/src ${PROJECT_SOURCE_DIR}/eval ${nlohmann_link_dir})
 target_link_libraries(magcal_cli_wasm PRIVATE magcal::core)

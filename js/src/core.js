@@ -9,6 +9,7 @@ import { createStreamParser, groupSets } from './parser.js';
 import { simulateWith } from './simulate.js';
 import { verifyWith } from './verify.js';
 import { own, release } from './dispose.js';
+import { calibrateManyWith } from './batch.js';
 
 /**
  * Wraps every binding call: a wasm trap (out of memory past the heap cap, or
@@ -238,6 +239,15 @@ export function makeApi(mod, loadSim) {
       const { xy, counts, azimuths, meta } = normaliseSets(sets);
       const lines = input == null ? null : checkLineCounts(input);
       return check(call(() => mod.calibrate(xy, counts, azimuths, opts, lines, meta))).calibration;
+    },
+
+    /**
+     * Many units, each calibrated as calibrate() would: [{unit, sets,
+     * options?, input?}] -> [{unit, status, code, message, calibration}],
+     * a unit that fails being its own result (js/src/batch.js).
+     */
+    calibrateMany(units, options) {
+      return calibrateManyWith((sets, o, input) => api.calibrate(sets, o, input), units, options);
     },
 
     /**

@@ -7,7 +7,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { copyFileSync, mkdtempSync, readFileSync, writeFileSync, existsSync } from 'node:fs';
+import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync, existsSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -39,6 +39,8 @@ function sameButDigits(/** @type {string} */ a, /** @type {string} */ b) {
   if (a.split(NUMBER).join('\0') !== b.split(NUMBER).join('\0')) return false;
   const na = a.match(NUMBER) ?? [], nb = b.match(NUMBER) ?? [];
   return na.length === nb.length && na.every((t, i) => {
+    // The same text is equal even where it is no finite number (a hash's "7e930").
+    if (t === nb[i]) return true;
     const x = Number(t), y = Number(nb[i]);
     return Math.abs(x - y) <= 1e-12 * Math.max(Math.abs(x), Math.abs(y), 1) ||
       Math.abs(x - y) <= 1.000001 * Math.max(printedStep(t), printedStep(nb[i]));
@@ -64,8 +66,8 @@ function same(args, { input, outputs = [] } = {}) {
   return { n, j };
 }
 
-/** The usage lines of commands only one CLI has (batch, history natively; capture, app, send in Node). */
-const ownCommands = /^ {2}(batch|history|capture|app|send)\b.*\n/gm;
+/** The usage lines of commands only one CLI has (history natively; capture, app, send in Node). */
+const ownCommands = /^ {2}(history|capture|app|send)\b.*\n/gm;
 
 test('setup: inputs for both CLIs', { skip }, () => {
   copyFileSync(example('capture.csv'), join(dir, 'capture.csv'));
@@ -138,10 +140,54 @@ test('simulate', { skip }, () => {
     same(['simulate', ...args]);
 });
 
-test('commands only one CLI has say so', { skip }, () => {
-  const b = js(['batch', 'capture.csv']);
-  assert.equal(b.status, 2);
-  assert.equal(b.stderr.toString(), "magcal batch: only in the native magcal: it needs OpenSSL's libcrypto (SHA-256 of each input) and SQLite, which the wasm build of the CLI has not\n");
-  assert.equal(js(['history', 'u1', '--db', 'x.sqlite']).status, 2);
+/** Runs `args` in a fresh folder of its own for each CLI (a batch's out-dir would be the other's resume record), with the inputs copied in. */
+function sameInFolders(name, args, outputs) {
+  const run = (/** @type {'n' | 'j'} */ who) => {
+    const cwd = join(dir, `${name}-${who}`);
+    mkdirSync(cwd, { recursive: true });
+    for (const f of ['capture.csv', 'rig.csv', 'bad.csv']) copyFileSync(join(dir, f), join(cwd, f));
+    const o = { cwd, maxBuffer: 64 << 20 };
+    const r = who === 'n' ? spawnSync(/** @type {string} */ (native), args, o) : spawnSync(process.execPath, [bin, ...args], o);
+    return { r, files: outputs.map((f) => (existsSync(join(cwd, f)) ? readFileSync(join(cwd, f), 'utf8') : null)) };
+  };
+  const n = run('n'), j = run('j');
+  const what = `magcal ${args.join(' ')}`;
+  assert.equal(j.r.status, n.r.status, `${what}: exit status (stderr: ${j.r.stderr})`);
+  assert.ok(j.r.stderr.equals(n.r.stderr), `${what}: stderr differs\n--- native\n${n.r.stderr}\n--- node\n${j.r.stderr}`);
+  assert.ok(sameButDigits(n.r.stdout.toString(), j.r.stdout.toString()), `${what}: stdout`);
+  outputs.forEach((f, i) => assert.ok(n.files[i] !== null && j.files[i] !== null && sameButDigits(n.files[i], j.files[i]),
+    `${what}: ${f} differs\n--- native\n${n.files[i]}\n--- node\n${j.files[i]}`));
+  return { n, j };
+}
+
+test('batch: the same unit documents, summaries, messages and exit status', { skip }, () => {
+  const T = '2026-12-24T12:00:00Z';
+  const outputs = ['s.csv', 's.jsonl', 'cal/capture.json', 'cal/rig.json', 'cal/bad.json'];
+  const args = ['batch', 'capture.csv', 'rig.csv', 'bad.csv', 'none.csv', '--out-dir', 'cal', '--summary', 's.csv',
+    '--summary-jsonl', 's.jsonl', '--fixed-time', T, '--jobs', '1'];
+  const { n } = sameInFolders('batch', args, outputs.slice(0, 4));
+  const rows = n.files[0].trim().split('\n').map((l) => l.split(','));
+  assert.deepEqual(rows.slice(1).map((r) => [r[0], r[13]]), [['capture', 'ok'], ['rig', 'ok'], ['bad', 'failed'], ['none', 'failed']]);
+  assert.equal(n.r.status, 3);
+  // A rerun: the Node CLI reads the resume record and the hashes as the native one does.
+  sameInFolders('batch', args, outputs.slice(0, 4));
+  assert.match(readFileSync(join(dir, 'batch-j', 's.csv'), 'utf8'), /\ncapture,capture\.csv,[0-9a-f]{64},.*,skipped,"unchanged since 2026-12-24T12:00:00Z/);
+  for (const errors of [[], ['--errors', 'json']]) {
+    for (const a of [['capture.csv', '--x', 'nope', '--summary', 'e.csv'], ['--manifest', 'none.csv'], [], ['capture.csv', '--min-grade', 'Z'], ['capture.csv', '--fixed-time', 'noon']])
+      same(['batch', ...a, ...errors]);
+  }
+});
+
+test('what only one CLI has says so: --db, --jobs above 1 and history in Node', { skip }, () => {
+  const db = js(['batch', 'capture.csv', '--db', 'x.sqlite']);
+  assert.equal(db.status, 1);
+  assert.equal(db.stderr.toString(), 'magcal batch: option --db: only in the native magcal: the batch database is SQLite, which the wasm build of the CLI has not; the summaries (--summary, --summary-jsonl) and --out-dir work\n');
+  assert.ok(!existsSync(join(dir, 'x.sqlite')));
+  const jobs = js(['batch', 'capture.csv', '--jobs', '2']);
+  assert.equal(jobs.status, 2);
+  assert.match(jobs.stderr.toString(), /^magcal batch: option --jobs: .* \(the Node CLI runs one unit at a time: --jobs 1; the native magcal runs units in parallel\)\n$/);
+  const h = js(['history', 'u1', '--db', 'x.sqlite']);
+  assert.equal(h.status, 2);
+  assert.equal(h.stderr.toString(), 'magcal history: only in the native magcal: the batch database is SQLite, which the wasm build of the CLI has not\n');
   assert.equal(nat(['capture', '--port', '/dev/null']).status, 2, 'the native CLI has no capture');
 });

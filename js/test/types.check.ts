@@ -2,6 +2,7 @@
 import {
   createMagcal, calibrationToJSON, calibrationFromJSON, MagcalError, STATUS_NAMES, SCHEMA, SCHEMA_VERSION, MAX_SAMPLES_PER_CALL,
   type Calibration, type CalibrationResult, type EllipseFit, type StatusCode, type ErrorCode,
+  batchSummaryCsv, summaryRecord, summaryFields, numberText, SUMMARY_COLUMNS, LIBRARY_VERSION, type BatchUnitResult, type SummaryRecord,
 } from 'magcal';
 import { calibrateInWorker, createCalibrationWorker, type CalibrationWorker } from 'magcal/worker';
 
@@ -10,6 +11,10 @@ async function use(): Promise<void> {
   const sim = m.simulate({ seed: 3n, azimuthsDeg: [0, 90, 180, 270], noise: 2 });
   const cal: CalibrationResult = m.calibrate(sim.sets, { method: 'mse', fit: 'lsq', preset: 'document' });
   const cal2 = m.calibrate({ xy: new Float64Array(20), counts: [10], azimuthsDeg: [0] });
+  const many: BatchUnitResult[] = m.calibrateMany([{ unit: 'SN-1', sets: sim.sets, options: { method: 'mse' } }], { minGrade: 'C' });
+  const rec: SummaryRecord = summaryRecord(many[0], { file: 'a.csv', inputSha256: '00', createdUtc: '2026-12-24T12:00:00Z' });
+  const csv: string = batchSummaryCsv([rec]) + summaryFields(rec).join() + numberText(rec.k11 ?? NaN) + SUMMARY_COLUMNS[0] + LIBRARY_VERSION;
+  const failed: boolean = many[0].status === 'failed' && many[0].calibration === null && csv.length > 0;
   const k11: number = cal.K[0][0] + cal2.b[1];
   const grade: string = cal.report.quality.grade + cal.report.azimuths[0].rawCentre[0];
   const text: string = calibrationToJSON(cal);
