@@ -35,4 +35,6 @@ CHROMIUM="$chromium" node --test capture.test.mjs
 CHROMIUM="$chromium" node --test device.test.mjs
 # The page at the rig bench (issue 33): header-less devices, baud rate, device formats, caps.
 CHROMIUM="$chromium" node --test bench.test.mjs
+# Export batch summary: the page's session in the columns of magcal batch --summary.
+CHROMIUM="$chromium" node --test batch-summary.test.mjs
 echo "test-browser: screenshots in tests/browser/out/"

@@ -20,6 +20,7 @@ import { claimWriter, takeOver, showNotWriter } from './writer-lock.js';
 import { settleUndo, doUndo } from './undo.js';
 import { freshSession, useSession, newSession, redoAzimuth } from './sessions.js';
 import { exportSession, openSessionFile, exportSamplesCsv } from './session-files.js';
+import { exportBatchSummary } from './batch-summary.js';
 import { findStored, offerRestore } from './restore.js';
 import { openImport, remap, runImport, closeImportDialog, cancelImport } from './import-flow.js';
 import { cancelCalibration, doCalibrate } from './calibrate.js';
@@ -108,6 +109,7 @@ $('turn-selection').addEventListener('change', (e) => {
 $('new-session').addEventListener('click', () => !blocked() && newSession({ azimuthsDeg: state.session.azimuthsDeg }));
 $('export-session').addEventListener('click', exportSession);
 $('export-csv').addEventListener('click', () => exportSamplesCsv().catch(showError));
+$('export-summary').addEventListener('click', exportBatchSummary);
 $('save-export').addEventListener('click', exportSession);
 $('open-session').addEventListener('click', () => $('open-session-file').click());
 filePicker('open-session-file', openSessionFile);
