@@ -149,9 +149,10 @@ test('magcal verify: errors', () => {
   let r = run(['verify', '--calibration', cal, csv]);
   assert.equal(r.status, 2);
   assert.match(r.stderr, /--reference COL is required/);
+  // A column the options chose that the input lacks: named, a usage error (2) as for --x by name or index.
   r = run(['verify', '--calibration', cal, csv, '--reference', 'encoder']);
-  assert.equal(r.status, 1);
-  assert.match(r.stderr, /magcal verify: .*encoder/);
+  assert.equal(r.status, 2);
+  assert.match(r.stderr, /magcal verify: .*small\.csv:1: no column named 'encoder' \(reference\); columns: x, y, enc; no samples read \(PARSE_ERROR\)\n$/);
   r = run(['verify', '--calibration', join(dir, 'none.json'), csv, '--reference', 'enc']);
   assert.equal(r.status, 1);
   assert.match(r.stderr, /none\.json: cannot open/);
