@@ -41,4 +41,6 @@ CHROMIUM="$chromium" node --test bench.test.mjs
 for f in certificate layout storage correction labels; do
   CHROMIUM="$chromium" node --test "$f.test.mjs"
 done
+# Export batch summary: the page's session in the columns of magcal batch --summary.
+CHROMIUM="$chromium" node --test batch-summary.test.mjs
 echo "test-browser: screenshots in tests/browser/out/"

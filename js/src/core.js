@@ -16,6 +16,7 @@ import { applyCalibration } from './apply.js';
 import { createTracker } from './tracker.js';
 import { createLiveFit } from './live-fit.js';
 import { onDemandModule } from './on-demand.js';
+import { calibrateManyWith } from './batch.js';
 
 /**
  * calibrate()'s options over a preset's defaults: only the options the
@@ -41,6 +42,13 @@ function calibrationOptions(options, presets) {
  * @param {{default: object, document: object}} presets the core's defaults per preset
  */
 function calibrationMembers(mod, call, presets) {
+  /** Multi-azimuth calibration; sets = [{azimuthDeg, x, y}] or {xy, counts, azimuthsDeg}. */
+  function calibrate(sets, options, input) {
+    const opts = calibrationOptions(options, presets);
+    const { xy, counts, azimuths, meta } = normaliseSets(sets);
+    const lines = input == null ? null : checkLineCounts(input);
+    return check(call(() => mod.calibrate(xy, counts, azimuths, opts, lines, meta))).calibration;
+  }
   return {
     /** The core's default options, or the document's configuration ('document'). */
     defaultOptions(preset = 'default') {
@@ -48,12 +56,15 @@ function calibrationMembers(mod, call, presets) {
       return { ...(preset === 'document' ? presets.document : presets.default) };
     },
 
-    /** Multi-azimuth calibration; sets = [{azimuthDeg, x, y}] or {xy, counts, azimuthsDeg}. */
-    calibrate(sets, options, input) {
-      const opts = calibrationOptions(options, presets);
-      const { xy, counts, azimuths, meta } = normaliseSets(sets);
-      const lines = input == null ? null : checkLineCounts(input);
-      return check(call(() => mod.calibrate(xy, counts, azimuths, opts, lines, meta))).calibration;
+    calibrate,
+
+    /**
+     * Many units, each calibrated as calibrate() would: [{unit, sets,
+     * options?, input?}] -> [{unit, status, code, message, calibration}],
+     * a unit that fails being its own result (js/src/batch.js).
+     */
+    calibrateMany(units, options) {
+      return calibrateManyWith(calibrate, units, options);
     },
 
     /**
