@@ -10,13 +10,12 @@ import { readFile, writeFile, stat, rm } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { join, basename } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { launch, OUT, here, sessionInfo, samplesAt, importFile } from './helpers.mjs';
+import { launch, OUT, here, sessionInfo, samplesAt, importFile, chunks } from './helpers.mjs';
 
 const js = process.env.MAGCAL_JS ? pathToFileURL(`${process.env.MAGCAL_JS}/`).href : new URL('../../js/', import.meta.url).href;
 const { createMagcal } = await import(new URL('src/index.node.js', js));
 const m = await createMagcal({ simulator: 'atStart' });
 const sim = m.simulate({ seed: 33 });
-const enc = new TextEncoder();
 const AZ8 = [0, 45, 90, 135, 180, 225, 270, 315];
 
 /** Lines "t_ms,x,y" of set k, samples [from, to), time stamps in ms as a logger prints them. */
@@ -25,19 +24,6 @@ const tLines = (k, from, to, t0 = 100_000) => Array.from({ length: to - from }, 
   return `${t0 + 10 * i},${sim.sets[k].x[i]},${sim.sets[k].y[i]}\n`;
 }).join('');
 
-/** Irregular chunks (1..61 bytes) as plain arrays for page.evaluate. */
-function chunks(str, seed = 5) {
-  const bytes = typeof str === 'string' ? enc.encode(str) : str;
-  const out = [];
-  let s = seed;
-  for (let i = 0; i < bytes.length;) {
-    s = (s * 1103515245 + 12345) % 2147483648;
-    const n = 1 + (s % 61);
-    out.push(Array.from(bytes.subarray(i, i + n)));
-    i += n;
-  }
-  return out;
-}
 
 let env;
 before(async () => {

@@ -5,7 +5,7 @@
 // saved session.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, OUT } from './helpers.mjs';
+import { launch, OUT, reloadAndRestore } from './helpers.mjs';
 import { liveCheckedPage, axe } from './live-helpers.mjs';
 import { calibrationFromJSON } from '../../js/src/index.node.js';
 
@@ -61,12 +61,7 @@ test('a deviation on the live card: the core\'s correction fitted, the card befo
 
     // Saved with the session: after a reload and Restore the calibration still carries it.
     await page.click('#live-stop');
-    await page.waitForFunction(() => document.querySelector('#save-status').dataset.ok === 'true');
-    await page.waitForTimeout(600);
-    await page.reload();
-    await page.waitForSelector('#restore', { state: 'visible' });
-    await page.click('#restore-yes');
-    await page.waitForFunction(() => document.body.dataset.restore === 'restored');
+    await reloadAndRestore(page);
     assert.deepEqual(await page.evaluate(() => window.magcalApp.session.calibration?.correction), carried);
     assert.deepEqual(errors, []);
   } finally {

@@ -123,3 +123,27 @@ export function mainThread(trace, minMs = 50) {
   const marks = own.filter((e) => e.cat?.includes('blink.user_timing')).map((e) => ({ name: e.name, ts: e.ts }));
   return { key, events: x, tasks, marks };
 }
+
+/** Irregular chunks (1..61 bytes) of a string or bytes, as plain arrays for page.evaluate. */
+export function chunks(str, seed = 5) {
+  const bytes = typeof str === 'string' ? new TextEncoder().encode(str) : str;
+  const out = [];
+  let s = seed;
+  for (let i = 0; i < bytes.length;) {
+    s = (s * 1103515245 + 12345) % 2147483648;
+    const n = 1 + (s % 61);
+    out.push(Array.from(bytes.subarray(i, i + n)));
+    i += n;
+  }
+  return out;
+}
+
+/** Reloads the page and restores the stored session, once the last save is done. */
+export async function reloadAndRestore(page) {
+  await page.waitForFunction(() => document.querySelector('#save-status').dataset.ok === 'true');
+  await page.waitForTimeout(600);
+  await page.reload();
+  await page.waitForSelector('#restore', { state: 'visible' });
+  await page.click('#restore-yes');
+  await page.waitForFunction(() => document.body.dataset.restore === 'restored');
+}

@@ -6,7 +6,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
-import { launch, OUT, here, importFile } from './helpers.mjs';
+import { launch, OUT, here, importFile, reloadAndRestore } from './helpers.mjs';
 
 let env;
 before(async () => {
@@ -52,12 +52,7 @@ test('compass labels: the page\'s sets and calibration are the CLI\'s (labels, u
     assert.deepEqual((await page.locator('#report table.azimuth-report tbody td:first-child').allTextContents()), COMPASS);
     await page.locator('#report').screenshot({ path: `${OUT}72-compass-labels.png` });
     // Restored: the same calibration again (the names are kept with the stored session).
-    await page.waitForFunction(() => document.querySelector('#save-status').dataset.ok === 'true');
-    await page.waitForTimeout(600);
-    await page.reload();
-    await page.waitForSelector('#restore', { state: 'visible' });
-    await page.click('#restore-yes');
-    await page.waitForFunction(() => document.body.dataset.restore === 'restored');
+    await reloadAndRestore(page);
     await page.keyboard.press('c');
     await page.waitForFunction(() => window.magcalApp.session.calibrationCurrent && window.magcalApp.session.calibration.report.azimuths[0].label === 'north', null, { timeout: 30_000 });
     const again = await page.evaluate(() => window.magcalApp.session.calibration.b);

@@ -5,25 +5,11 @@ import { writeFile, rm } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { join, basename } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { here, importFile } from './helpers.mjs';
+import { here, importFile, chunks } from './helpers.mjs';
 
 const js = process.env.MAGCAL_JS ? pathToFileURL(`${process.env.MAGCAL_JS}/`).href : new URL('../../js/', import.meta.url).href;
 const { createMagcal } = await import(new URL('src/index.node.js', js));
 export const m = await createMagcal({ simulator: 'atStart' });
-
-/** Irregular chunks (1..61 bytes) as plain arrays for page.evaluate. */
-export function chunks(str, seed = 5) {
-  const bytes = new TextEncoder().encode(str);
-  const out = [];
-  let s = seed;
-  for (let i = 0; i < bytes.length;) {
-    s = (s * 1103515245 + 12345) % 2147483648;
-    const n = 1 + (s % 61);
-    out.push(Array.from(bytes.subarray(i, i + n)));
-    i += n;
-  }
-  return out;
-}
 
 /** axe-core's violations on the page as it is now. */
 export async function axe(page) {
