@@ -438,8 +438,12 @@ int run_batch(int argc, char** argv) {
   const std::size_t n = plans.size();
   jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, n));
   // Finished units wait in order to be written; a unit is started only
-  // within this many of the next one to write, which bounds what waits.
-  const std::size_t window = 4 * static_cast<std::size_t>(jobs) + 4;
+  // within this many of the next one to write, which bounds what waits (a
+  // finished unit holds its document, a few kB). A short window stalls the
+  // workers whenever the writer thread waits for a core: on two cores, 4 *
+  // jobs + 4 left the second job at 1.78x the first on small units, 64 *
+  // jobs gives 1.81x (docs/performance.md, "Batch").
+  const std::size_t window = 64 * static_cast<std::size_t>(jobs);
   std::mutex mu;
   std::condition_variable ready, room;
   std::vector<std::unique_ptr<UnitResult>> slots(n);
