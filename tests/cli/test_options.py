@@ -197,7 +197,7 @@ def verify_options():
     plain = relayout(src, path("v-plain.csv"), ["azimuth_deg", "x", "y"], ",", ("ref", ref))
     odd = relayout(src, path("v-odd.csv"), ["heading", "mag_a", "mag_b"], ";", ("ref", ref))
     want = json.loads(run("verify", "--calibration", path("v.json"), plain, "--reference", "ref", "--json").stdout)
-    run("verify", "--calibration", path("v.json"), odd, "--reference", "ref", "--json", expect=1)
+    run("verify", "--calibration", path("v.json"), odd, "--reference", "ref", "--json", expect=2)  # a column the input lacks
     got = json.loads(run("verify", "--calibration", path("v.json"), odd, "--reference", "ref", "--json",
                          "--x", "mag_a", "--y", "mag_b", "--azimuth", "heading", "--delimiter", ";").stdout)
     check("verify --x --y --azimuth --delimiter read another layout to the same result",
