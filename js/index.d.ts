@@ -175,6 +175,12 @@ export interface CalibrationReport {
   predictedHeadingRmsDeg: number;
   /** The same with the run-time tracker. */
   predictedTrackerRmsDeg: number;
+  /**
+   * The run-time tracker, run on this capture, keeps the fixed calibration for
+   * most of it (its residuals are not white, or above 2% of the radius); then
+   * predictedTrackerRmsDeg is predictedRollRmsDeg.
+   */
+  trackerHoldsFixed: boolean;
   /** predictedRollRmsDeg's parts (root sum of squares), degrees RMS. */
   rollErrorBudget: { noiseDeg: number; KDeg: number; bDeg: number; scatterDeg: number };
   /** Rotation (degrees) in K's polar decomposition K = R P: every roll moves by it against a symmetric K. */
