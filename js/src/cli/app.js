@@ -16,9 +16,10 @@ import { UsageError, toInt } from './args.js';
 import { beginCommand, optionValues } from './definition.js';
 import { CliError } from './errors.js';
 
-// The wasm build's files a page loads: the main module and the simulator's,
-// which loadSimulator() loads when the page simulates.
-const DIST_MODULES = ['magcal_wasm.wasm', 'magcal_wasm.mjs', 'magcal_sim.mjs'];
+// The wasm build's files a page loads: the main module, the simulator's,
+// which loadSimulator() loads when the page simulates, and the device
+// protocol's, which magcal/device loads.
+const DIST_MODULES = ['magcal_wasm.wasm', 'magcal_wasm.mjs', 'magcal_sim.mjs', 'magcal_device.mjs'];
 
 /** MIME types of the files the page loads. */
 export const MIME = {
