@@ -98,8 +98,10 @@ test('a change saved when the tab closes at once (localStorage) and when it hide
     await p.click('#new-session');
     await importFile(p, basename(path), { path });
     await p.waitForFunction(() => document.querySelector('#save-status').dataset.samples === '200000', null, { timeout: 90_000 });
-    const savedAt = await p.textContent('#save-status');
     const hidden = await p.evaluate(() => {
+      // The save line is cleared first: the next save's line can read the
+      // same as the last one (the same size and second).
+      document.querySelector('#save-status').textContent = '';
       window.magcalApp.session.nextAzimuth();
       Object.defineProperty(document, 'visibilityState', { value: 'hidden', configurable: true });
       document.dispatchEvent(new Event('visibilitychange'));
@@ -108,7 +110,7 @@ test('a change saved when the tab closes at once (localStorage) and when it hide
     });
     void hidden;
     const want = await sessionInfo(p);
-    await p.waitForFunction((before) => document.querySelector('#save-status').textContent !== before, savedAt, { timeout: 60_000 });
+    await p.waitForFunction(() => document.querySelector('#save-status').textContent !== '', null, { timeout: 60_000 });
     await p.close();
     p = await reopen(context, url);
     await p.waitForSelector('#restore', { state: 'visible' });
