@@ -34,11 +34,13 @@ if [ "$js" = never ]; then
 elif [ -f js/dist/magcal_wasm.mjs ] && [ -d js/node_modules ]; then
   # Not here: bundlers, pack, browser (builds and Chromium), the serial and
   # device suites (socat, serialport), examples-rig, memory-cap (slow).
+  # One file per core at a time: Node's default is one fewer than the cores,
+  # a single file on this 2-core machine.
   (cd js
   find test -maxdepth 1 -name "*.test.mjs" \
     ! -name bundlers.test.mjs ! -name pack.test.mjs ! -name browser.test.mjs ! -name cli-capture.test.mjs \
     ! -name device-send.test.mjs ! -name examples-rig.test.mjs ! -name memory-cap.test.mjs | sort |
-    MAGCAL_NATIVE_CLI=$PWD/../$build/bin/magcal xargs node --test --test-reporter=dot)
+    MAGCAL_NATIVE_CLI=$PWD/../$build/bin/magcal xargs node --test --test-concurrency="$jobs" --test-reporter=dot)
   touch "$stamp"
 else
   echo "check: js/dist or js/node_modules is absent: the JS tests were not run (bash scripts/build-wasm.sh)"

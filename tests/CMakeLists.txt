@@ -20,8 +20,15 @@ foreach(t ${MAGCAL_CORE_TESTS})
   target_compile_options(test_${t} PRIVATE ${MAGCAL_FP_FLAGS})
   target_compile_definitions(test_${t} PRIVATE
     MAGCAL_REAL_DATA_DIR="${MAGCAL_REAL_DATA_DIR}")
-  add_test(NAME core.${t} COMMAND test_${t})
+  set(filter)
+  if(t STREQUAL device)
+    set(filter --test-case-exclude=*random*)
+  endif()
+  add_test(NAME core.${t} COMMAND test_${t} ${filter})
 endforeach()
+# The device formatter's million random values are most of core.device's
+# time: the unit tier runs the other cases, the slow tier those.
+add_test(NAME core.device_random COMMAND test_device --test-case=*random*)
 # The joint fit's block solve is tested directly (core/src/joint/joint_fit.hpp).
 target_include_directories(test_joint_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
 # The one harmonic centre fit is internal to the core (core/src/calibrate/harmonic_fit.hpp).
@@ -184,7 +191,7 @@ get_property(magcal_tests DIRECTORY PROPERTY TESTS)
 foreach(t IN LISTS magcal_tests)
   if(t MATCHES "^real_data\\.")
     set(tier real-data)
-  elseif(t MATCHES "^cli\\.(evaluate|batch)" OR t MATCHES "^core\\.(evaluation|quality|prediction|centre_model|systematic)$")
+  elseif(t MATCHES "^cli\\.(evaluate|batch)" OR t MATCHES "^core\\.(evaluation|quality|prediction|centre_model|systematic|device_random)$")
     set(tier slow)
   else()
     set(tier unit)
