@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "magcal/batch_summary.hpp"
+#include "magcal/number_text.hpp"
 
 namespace cli {
 namespace {
@@ -85,65 +86,9 @@ const std::vector<std::string>& summary_columns() {
   return cols;
 }
 
-namespace {
-
-// The shortest decimal m x 10^e10 (m without trailing zeros) that reads back
-// as v > 0, the closest to v of those: %.*e gives the correctly rounded
-// digits at each length, and where they do not read back a neighbour in the
-// last digit may (5.684341886080802e-14 for 2^-44, where %.15e rounds to ...801).
-void shortest_decimal(double v, std::uint64_t* m, int* e10) {
-  char buf[64];
-  for (int p = 0; p < 17; ++p) {
-    std::snprintf(buf, sizeof buf, "%.*e", p, v);
-    const char* e_at = std::strchr(buf, 'e');
-    std::uint64_t digits = 0;
-    for (const char* c = buf; c < e_at; ++c)
-      if (*c != '.') digits = digits * 10 + static_cast<std::uint64_t>(*c - '0');
-    const int exp = std::atoi(e_at + 1) - p;  // value = digits x 10^exp
-    long double best_gap = -1;
-    for (const std::uint64_t cand : {digits, digits + 1, digits - 1}) {
-      std::snprintf(buf, sizeof buf, "%llue%d", static_cast<unsigned long long>(cand), exp);
-      if (cand == 0 || std::strtod(buf, nullptr) != v) continue;
-      const long double gap = std::fabs(std::strtold(buf, nullptr) - static_cast<long double>(v));
-      if (best_gap < 0 || gap < best_gap) best_gap = gap, *m = cand, *e10 = exp;
-      if (cand == digits) break;  // the correctly rounded digits read back: they are the closest
-    }
-    if (best_gap >= 0) break;
-  }
-  while (*m % 10 == 0) *m /= 10, ++*e10;
-}
-
-}  // namespace
-
-// Laid out as std::to_chars(first, last, v) does: fixed or scientific,
-// whichever is shorter, fixed on a tie, a whole number in its exact digits.
-// Written out because the wasm CLI's libc++ has no floating-point to_chars;
-// js/src/batch.js numberText is the same rule.
-std::string number_text(double v) {
-  if (!std::isfinite(v)) return std::string();
-  if (v == 0) return std::signbit(v) ? "-0" : "0";
-  std::uint64_t m = 0;
-  int e10 = 0;
-  shortest_decimal(std::fabs(v), &m, &e10);
-  const std::string sign = v < 0 ? "-" : "";
-  const std::string digits = std::to_string(m);
-  const int k = static_cast<int>(digits.size());
-  const int e = e10 + k - 1;  // v = d.ddd x 10^e
-  const std::string exp_digits = std::to_string(e < 0 ? -e : e);
-  const std::string sci = sign + digits[0] + (k > 1 ? "." + digits.substr(1) : std::string()) + (e < 0 ? "e-" : "e+") +
-                          (exp_digits.size() < 2 ? "0" : "") + exp_digits;
-  std::string fixed;
-  if (e < 0) {
-    fixed = sign + "0." + std::string(static_cast<std::size_t>(-e - 1), '0') + digits;
-  } else if (e + 1 >= k) {
-    char buf[400];
-    std::snprintf(buf, sizeof buf, "%.0f", v);  // exact for a whole number
-    fixed = buf;
-  } else {
-    fixed = sign + digits.substr(0, static_cast<std::size_t>(e + 1)) + "." + digits.substr(static_cast<std::size_t>(e + 1));
-  }
-  return sci.size() < fixed.size() ? sci : fixed;
-}
+// The core's shortest text (magcal/number_text.hpp); an empty field for
+// NaN and the infinities.
+std::string number_text(double v) { return std::isfinite(v) ? magcal::number_text(v) : std::string(); }
 
 SummaryWriter::~SummaryWriter() {
   std::string ignored;

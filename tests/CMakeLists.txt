@@ -9,7 +9,7 @@ set(MAGCAL_REAL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data/real" CACHE PATH
 # One doctest binary per area of the core, so a failure names its area.
 set(MAGCAL_CORE_TESTS fit compensation calibration parser simulator tracker errors bad_inputs real_data evaluation
   joint_fit centre_model corruption atan2 saturation prediction formats tables quality threads systematic turns verify
-  harmonic_fit device)
+  harmonic_fit device number_text)
 add_library(magcal_doctest_main STATIC core/doctest_main.cpp)
 target_link_libraries(magcal_doctest_main PUBLIC doctest::doctest)
 target_compile_definitions(magcal_doctest_main PUBLIC DOCTEST_CONFIG_COLORS_NONE)

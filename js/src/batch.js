@@ -32,7 +32,9 @@ export const LIBRARY_VERSION = description.libraryVersion ?? '';
 
 /**
  * The shortest text that reads back as the same double, in the form C++'s
- * std::to_chars writes it (the native CLI's summaries): the fixed or the
+ * std::to_chars writes it, as the core's magcal::number_text does for the
+ * native CLI's summaries (core/include/magcal/number_text.hpp; the digits
+ * here are JS's own shortest ones, so only the layout is restated): the fixed or the
  * scientific form, whichever is shorter, fixed on a tie, an exponent of at
  * least two digits ("1e-07"), a whole number in its exact digits; '' for
  * NaN and infinities.

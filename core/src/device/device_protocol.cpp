@@ -2,8 +2,8 @@
 // and reader of the host side, so the bytes do not depend on the host.
 #include "magcal/device_protocol.hpp"
 
-#include <charconv>
-#include <fast_float/fast_float.h>
+#include "util/shortest_decimal.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -51,75 +51,6 @@ std::vector<std::string> split(std::string_view s, char sep) {
   }
 }
 
-// The whole text as a double (strtod's grammar, nothing left over); NaN when
-// it is not one. fast_float (the parser's reader) is locale-independent,
-// unlike strtod, and builds in wasm, unlike std::from_chars for doubles.
-double read_number(const std::string& s) {
-  double v = std::numeric_limits<double>::quiet_NaN();
-  const char* b = s.data();
-  const char* e = b + s.size();
-  if (b != e && *b == '+') ++b;  // strtod and JS's Number() accept a '+' sign
-  // Overflow reads as an infinity, underflow as 0 (what strtod gives).
-  const auto r = fast_float::from_chars(b, e, v);
-  if (r.ec != std::errc() || r.ptr != e) return std::numeric_limits<double>::quiet_NaN();
-  return v;
-}
-
-// `sci` ("d.ddde+x") with its last significant digit moved by step (+1 or
-// -1), carrying into the exponent ("9.9e+0" + 1 is "1.0e+1"); empty when
-// that leaves the digits' range (below "1.0...").
-std::string step_last_digit(const std::string& sci, int step) {
-  const std::size_t e_at = sci.find('e');
-  std::string digits;
-  for (std::size_t i = 0; i < e_at; ++i)
-    if (sci[i] != '.') digits += sci[i];
-  int exp10 = std::atoi(sci.c_str() + e_at + 1);
-  std::size_t i = digits.size();
-  const char wrap = step > 0 ? '9' : '0';
-  while (i > 0 && digits[i - 1] == wrap) digits[--i] = step > 0 ? '0' : '9';
-  if (i == 0) {
-    if (step < 0) return {};
-    digits.insert(digits.begin(), '1');
-    digits.pop_back();
-    ++exp10;
-  } else {
-    digits[i - 1] = static_cast<char>(digits[i - 1] + step);
-  }
-  if (digits[0] == '0') {  // "1.00e+5" - 1 is "9.99e+4": the same count of digits
-    if (digits.size() == 1) return {};
-    digits.erase(digits.begin());
-    digits += '9';
-    --exp10;
-  }
-  std::string out(1, digits[0]);
-  if (digits.size() > 1) out += '.' + digits.substr(1);
-  char e[16];
-  std::snprintf(e, sizeof e, "e%+d", exp10);
-  return out + e;
-}
-
-// "d.ddde[+-]x", the fewest significant digits that read back as v (v > 0,
-// finite), and of those the closest to v. snprintf's "%.*e" is correctly
-// rounded, so the first precision whose text reads back is the shortest;
-// only where v's rounding interval is lopsided (v a power of two) can the
-// correctly rounded text miss while its neighbour on the other side of v
-// reads back, so that neighbour is tried too. (std::to_chars for doubles
-// would do all this, but Emscripten 3.1.6's libc++ lacks it.)
-std::string shortest_scientific(double v) {
-  char buf[40];
-  for (int p = 0; p <= 16; ++p) {
-    const int n = std::snprintf(buf, sizeof buf, "%.*e", p, v);
-    std::string text(buf, static_cast<std::size_t>(n));
-    if (read_number(text) == v) return text;
-    for (int step : {-1, 1}) {
-      std::string other = step_last_digit(text, step);
-      if (!other.empty() && read_number(other) == v) return other;
-    }
-  }
-  std::snprintf(buf, sizeof buf, "%.16e", v);  // 17 digits always read back
-  return buf;
-}
-
 template <class T>
 Result<T> invalid(std::string message) {
   return Result<T>::failure(Status::invalid_argument, std::move(message));
@@ -152,14 +83,10 @@ std::string format_number(double v) {
   if (v == 0) return "0";
   // Shortest round-trip digits, the closest of the shortest (as ECMAScript's
   // Number::toString picks them), then ECMAScript's layout.
-  const std::string sci = shortest_scientific(std::fabs(v));
-  const std::size_t e_at = sci.find('e');
-  std::string digits;
-  for (std::size_t i = 0; i < e_at; ++i)
-    if (sci[i] != '.') digits += sci[i];
-  const int exp10 = std::atoi(sci.c_str() + e_at + 1);
+  const detail::ShortestDecimal d = detail::shortest_decimal(std::fabs(v));
+  const std::string& digits = d.digits;
   const int k = static_cast<int>(digits.size());
-  const int n = exp10 + 1;  // value = 0.digits * 10^n
+  const int n = d.exponent + 1;  // value = 0.digits * 10^n
   std::string out = v < 0 ? "-" : "";
   if (k <= n && n <= 21) {
     out += digits;
@@ -404,8 +331,8 @@ ReadBack check_readback(const DeviceMessage& reply, const SetPacket& sent) {
   if (f[1] != sent.crc) rb.problems.push_back("packet CRC " + f[1] + ", sent " + sent.crc);
   static const char* const names[11] = {"K00", "K01", "K10", "K11", "b0", "b1", "off", "m0", "m1", "n0", "n1"};
   for (std::size_t i = 0; i < numbers; ++i) {
-    const double v = read_number(f[i + 2]);
-    const double w = read_number(sent_parts[i + 4]);
+    const double v = detail::read_number(f[i + 2]);
+    const double w = detail::read_number(sent_parts[i + 4]);
     rb.values.push_back(v);
     const std::size_t t = i - 11;  // the correction's: order, C0, s1, c1, ...
     const std::string name = i < 11 ? names[i]

@@ -8,9 +8,9 @@
 #include <limits>
 #include <type_traits>
 
-#include <fast_float/fast_float.h>
 
 #include "magcal/limits.hpp"
+#include "magcal/number_text.hpp"
 
 namespace magcal {
 namespace {
@@ -131,25 +131,6 @@ const OptionSpec kTracker[] = {
 
 #undef MAGCAL_CAL
 #undef MAGCAL_TRK
-
-// The shortest text that reads back as v: "360", "1e-12", "1e+12", "0.01".
-std::string number_text(double v) {
-  std::string best;
-  char b[64];
-  // Read back with fast_float, the parser's own reader (strtod would pull a
-  // second number reader into the wasm module).
-  const auto consider = [&](const char* format, int precision) {
-    const int n = std::snprintf(b, sizeof b, format, precision, v);
-    double back = NAN;
-    if (n <= 0 || n >= static_cast<int>(sizeof b)) return;
-    fast_float::from_chars(b, b + n, back);
-    if (back == v && (best.empty() || static_cast<std::size_t>(n) < best.size())) best = b;
-  };
-  for (int p = 1; p <= 17; ++p) consider("%.*g", p);
-  if (std::abs(v) < 1e17)
-    for (int p = 0; p <= 17; ++p) consider("%.*f", p);
-  return best.empty() ? std::to_string(v) : best;
-}
 
 }  // namespace
 
