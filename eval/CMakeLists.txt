@@ -1,4 +1,4 @@
-add_library(magcal_eval STATIC evaluation.cpp cramer_rao.cpp)
+add_library(magcal_eval STATIC scenarios.cpp runner.cpp tables.cpp cramer_rao.cpp)
 target_include_directories(magcal_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(magcal_eval PUBLIC magcal_core)
 target_compile_options(magcal_eval PRIVATE ${MAGCAL_FP_FLAGS})

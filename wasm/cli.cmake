@@ -28,7 +28,8 @@ set(cli_dir ${PROJECT_SOURCE_DIR}/cli)
 file(GLOB cli_sources CONFIGURE_DEPENDS ${cli_dir}/*.cpp)
 list(FILTER cli_sources EXCLUDE REGEX "/(batch_record_sqlite|history|sha256|send)\.cpp$")
 file(GLOB capi_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/capi/src/*.cpp)
-set(eval_sources ${PROJECT_SOURCE_DIR}/eval/evaluation.cpp ${PROJECT_SOURCE_DIR}/eval/cramer_rao.cpp)
+set(eval_sources ${PROJECT_SOURCE_DIR}/eval/scenarios.cpp ${PROJECT_SOURCE_DIR}/eval/runner.cpp
+  ${PROJECT_SOURCE_DIR}/eval/tables.cpp ${PROJECT_SOURCE_DIR}/eval/cramer_rao.cpp)
 
 add_executable(magcal_cli_wasm ${cli_sources} ${capi_sources} ${eval_sources} ${CMAKE_CURRENT_LIST_DIR}/cli_native_only.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cli_session.cpp ${CMAKE_CURRENT_LIST_DIR}/cli_sha256_node.cpp)
