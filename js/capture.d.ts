@@ -10,9 +10,9 @@ export type TurnSelection = 'all' | number;
 export interface CaptureSessionOptions {
   /** Azimuths in capture order (default 0, 45, ..., 315); no duplicates. */
   azimuthsDeg: readonly number[];
-  /** Cap per azimuth (default 200000); more gives LIMIT_EXCEEDED. */
+  /** Cap per azimuth (default 500000: 12 MB of x, y, t doubles); more gives LIMIT_EXCEEDED. */
   maxSamplesPerAzimuth: number;
-  /** Cap over the session (default 1000000). */
+  /** Cap over the session (default 4000000: 96 MB). */
   maxTotalSamples: number;
   /** Refit the live ellipse every N samples (default 1). */
   refitEvery: number;
@@ -92,6 +92,8 @@ export declare const SESSION_VERSION: 1;
 export declare class CaptureSession extends EventTarget {
   constructor(magcal: Magcal, options?: Partial<CaptureSessionOptions>);
   static fromJSON(magcal: Magcal, json: string | object): CaptureSession;
+  /** fromJSON in steps, awaiting `pause()` (default: a macrotask) after each azimuth; columns may be Float64Arrays (a binary store's form). */
+  static fromJSONAsync(magcal: Magcal, json: string | object, pause?: () => Promise<unknown>): Promise<CaptureSession>;
   readonly magcal: Magcal;
   readonly options: CaptureSessionOptions;
   /** Azimuths in list order (appended ones last). */

@@ -174,7 +174,12 @@ const writes = await claimWriter(() => {
   showNotWriter('Another tab took over saving in this browser: this tab\'s session is NOT saved any more. Export it, or take saving back.');
 });
 const found = writes ? findStored() : null;
-if (!writes) showNotWriter(OTHER_TAB);
+if (!writes) {
+  // What the writing tab keeps stored (its summary in localStorage), so this tab sees the session it would take over.
+  const kept = store.peek();
+  showNotWriter(kept ? `${OTHER_TAB} It keeps ${kept.totalSamples.toLocaleString('en-US')} samples at ${kept.withSamples.length} azimuths, last saved at ${new Date(kept.savedAt).toLocaleTimeString()}.` : OTHER_TAB);
+  if (kept) $('save-status').dataset.storedSamples = String(kept.totalSamples);
+}
 else if (found) offerRestore(found);
 else startSaver();
 $('save-takeover').addEventListener('click', async () => {

@@ -2,14 +2,14 @@
 // dialog, and until the user chooses (restore it, keep both, discard it)
 // nothing captures and nothing is saved over it.
 import { download } from './report.js';
-import { $, state } from './page.js';
+import { $, state, yieldToPage } from './page.js';
 import { plural } from './text.js';
 import { setAction } from './status.js';
 import { schedule } from './render.js';
-import { store, startSaver, discardStored } from './saving.js';
+import { store, startSaver, discardStored, noteStored, saveNow, sessionText } from './saving.js';
 import { useSession } from './sessions.js';
-import { CaptureSession } from '../src/capture/index.js';
-import { idbGet, isMarker } from './idb.js';
+import { CaptureSession, SESSION_DEFAULTS } from '../src/capture/index.js';
+import { idbGet, idbReadColumns, isMarker, BINARY_SCHEMA } from './idb.js';
 import { restoreLabels } from './set-labels.js';
 
 /** A summary of the stored capture, or null; call before the first session is attached. */
@@ -19,19 +19,45 @@ export function findStored() {
   return found;
 }
 
-/** The stored document's text: in localStorage, or in IndexedDB behind its marker. */
-async function storedText() {
+/**
+ * The stored document: the magcal.session text in localStorage, or behind
+ * its marker the IndexedDB record: the binary form (idb.js; its columns
+ * read back as Float64Arrays) or the previous form's text (a page before
+ * the binary form wrote it: still read, and written again as binary).
+ * @returns {Promise<{doc: string | object, binary: boolean, idb: boolean}>}
+ */
+async function storedDoc() {
   const text = localStorage.getItem(store.key);
-  if (!isMarker(text)) return text;
+  if (!isMarker(text)) return { doc: text, binary: false, idb: false };
   const big = await idbGet();
-  if (typeof big !== 'string') throw new Error('the saved capture is missing from IndexedDB');
-  return big;
+  if (typeof big === 'string') return { doc: big, binary: false, idb: true };
+  if (big?.schema !== BINARY_SCHEMA) throw new Error('the saved capture is missing from IndexedDB');
+  return { doc: await idbReadColumns(big), binary: true, idb: true };
 }
 
+/** The caps of the page before 8 x 400,000 samples fitted: a session stored with them gets today's. */
+const OLD_CAPS = { maxSamplesPerAzimuth: 200_000, maxTotalSamples: 1_000_000 };
+
 async function loadStored() {
-  const session = CaptureSession.fromJSON(state.magcal, await storedText());
+  const { doc, binary, idb } = await storedDoc();
+  // Parsed here to bring the caps up to date; a damaged text goes on as it is (fromJSON names the fault).
+  let d = doc;
+  if (typeof doc === 'string') {
+    try {
+      d = JSON.parse(doc);
+    } catch {
+      d = doc;
+    }
+  }
+  const o = typeof d === 'object' ? d?.options : null;
+  if (o && o.maxSamplesPerAzimuth === OLD_CAPS.maxSamplesPerAzimuth && o.maxTotalSamples === OLD_CAPS.maxTotalSamples)
+    d.options = { ...o, maxSamplesPerAzimuth: SESSION_DEFAULTS.maxSamplesPerAzimuth, maxTotalSamples: SESSION_DEFAULTS.maxTotalSamples };
+  performance.mark('restore:build');
+  // One azimuth per task (8 x 400,000 samples at once: the live fits' rebuild and the copies).
+  const session = await CaptureSession.fromJSONAsync(state.magcal, d, yieldToPage);
+  performance.measure('restore:build', 'restore:build');
   restoreLabels(session);
-  return session;
+  return { session, binary, idb };
 }
 
 export function offerRestore(found) {
@@ -49,8 +75,14 @@ export function offerRestore(found) {
   };
   $('restore-yes').onclick = async () => {
     try {
-      useSession(await loadStored());
+      const { session, binary, idb } = await loadStored();
+      useSession(session);
+      // The binary form is what IndexedDB holds: the next save writes only
+      // what changes. Any other stored form is written again now (a session
+      // of the previous IndexedDB form becomes binary).
+      if (binary) noteStored(session);
       done('restored');
+      if (!binary && idb) saveNow();
       setAction(`Restored ${plural(state.session.totalSamples, 'sample')}; continue at ${state.session.currentAzimuthDeg}°.`, 'ok', 'azimuth');
     } catch (e) {
       done('failed');
@@ -69,8 +101,18 @@ export function offerRestore(found) {
     $('connect').focus();
   };
   $('restore-both').onclick = async () => {
-    const text = await storedText().catch(() => null);
-    if (text) download(`magcal-session-saved-${String(found.savedAt).replace(/[:.]/g, '-')}.json`, text, 'application/json');
+    // The stored capture as a magcal.session file: the text as stored, or
+    // the binary form's session written as text (in the session worker).
+    const file = await storedDoc().then(async ({ doc, binary }) => {
+      if (!binary) return doc;
+      const s = await CaptureSession.fromJSONAsync(state.magcal, doc, yieldToPage);
+      try {
+        return await sessionText(s, { blob: true });
+      } finally {
+        s.close();
+      }
+    }).catch(() => null);
+    if (file) download(`magcal-session-saved-${String(found.savedAt).replace(/[:.]/g, '-')}.json`, file, 'application/json');
     done('kept-both');
     setAction('The saved capture was downloaded as a magcal.session file (open it later with Open session…); this is a new session.', 'ok');
     $('connect').focus();

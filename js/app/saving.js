@@ -5,12 +5,18 @@
 // 5,000 samples or more is serialised in a worker (session-worker.js): on
 // the main thread it cost about 10 ms per 1,000 samples, a task of about
 // 1 s for 100,000; only the localStorage write itself stays here.
+// In IndexedDB the session is binary (idb.js: chunks of Float64Arrays),
+// written by the worker; a save copies and writes only the chunks samples
+// were appended to since the last write (a whole azimuth again after a
+// Redo or a discard), so during a capture each save is small and a closed
+// tab loses at most the last 300 ms and the write in flight.
 import { createSessionStore } from '../src/capture/index.js';
+import { sessionToJSON } from '../src/capture/serialise.js';
 import { state, yieldToPage } from './page.js';
 import { plural } from './text.js';
 import { saved } from './status.js';
 import { isWriter } from './writer-lock.js';
-import { idbDelete } from './idb.js';
+import { idbDelete, BINARY_SCHEMA, CHUNK } from './idb.js';
 
 export const store = createSessionStore();
 /** From this many samples the document is written in the worker. */
@@ -58,7 +64,7 @@ function sessionWorker() {
  * `blob`, a Blob of it (for a download).
  * @returns {Promise<string | Blob>}
  */
-export async function sessionText(s, { blob = false, idb = false } = {}) {
+export async function sessionText(s, { blob = false } = {}) {
   const here = () => (blob ? new Blob([JSON.stringify(s)], { type: 'application/json' }) : JSON.stringify(s));
   if (s.totalSamples < WORKER_FROM) return here();
   let w;
@@ -84,8 +90,94 @@ export async function sessionText(s, { blob = false, idb = false } = {}) {
   const id = nextId++;
   return new Promise((resolve, reject) => {
     waiting.set(id, { resolve, reject });
-    w.postMessage({ id, meta, sets, blob, idb }, sets.flatMap((c) => [c.x.buffer, c.y.buffer, c.t.buffer]));
+    w.postMessage({ id, meta, sets, blob }, sets.flatMap((c) => [c.x.buffer, c.y.buffer, c.t.buffer]));
   });
+}
+
+
+// ---- The binary form in IndexedDB -----------------------------------------------
+
+/**
+ * What IndexedDB holds, per azimuth: the set object, its epoch and the
+ * samples written (a prefix of the set's while set and epoch match), or
+ * null when unknown (the next write replaces everything).
+ * @type {Map<number, {set: any, epoch: number, count: number}> | null}
+ */
+let idbHeld = null;
+
+/** A restored session is what IndexedDB holds: its next save writes only what changes. */
+export function noteStored(s) {
+  idbHeld = new Map([...s.sets].map(([az, set]) => [az, { set, epoch: set.epoch, count: set.count }]));
+}
+
+/**
+ * The session's document without samples (the binary form's, idb.js):
+ * `counts` the samples copied per azimuth.
+ */
+function binaryDoc(s, counts) {
+  const none = new Float64Array(0);
+  const view = () => none;
+  const azimuthsDeg = [...counts.keys()];
+  const sets = new Map(azimuthsDeg.map((a) => [a, { count: counts.get(a), selection: counts.sel.get(a), x: { view }, y: { view }, t: { view } }]));
+  const total = [...counts.values()].reduce((n, c) => n + c, 0);
+  const doc = sessionToJSON({ createdAt: s.createdAt, options: s.options, azimuthsDeg, currentAzimuthDeg: s.currentAzimuthDeg, sourceFormat: s.sourceFormat,
+    totalSamples: total, sets, calibration: s.calibration, calibrationCurrent: s.calibrationCurrent });
+  doc.azimuths = doc.azimuths.map(({ azimuthDeg, count, selection }) => ({ azimuthDeg, count, selection }));
+  return { ...doc, schema: BINARY_SCHEMA, version: 2, chunk: CHUNK, bytes: 24 * total };
+}
+
+/**
+ * Writes the session's binary form in the worker: copies of the chunks
+ * that changed since the last write (at most about 500,000 samples per task,
+ * then a yield), transferred. Resolves to {marker, chars}.
+ */
+async function binarySave(s) {
+  const w = sessionWorker();
+  const held = idbHeld;
+  const writes = [];
+  const rewrite = [];
+  const counts = /** @type {Map<number, number> & {sel?: Map<number, any>}} */ (new Map());
+  counts.sel = new Map();
+  const next = new Map();
+  let copied = 0;
+  for (const az of [...s.azimuthsDeg]) {
+    const set = s.sets.get(az);
+    if (!set) continue;
+    const n = set.count;
+    const prev = held?.get(az);
+    const same = prev && prev.set === set && prev.epoch === set.epoch && prev.count <= n;
+    if (prev && !same) rewrite.push(az);
+    // From the chunk the last write ended in (it is rewritten whole).
+    const first = same ? (prev.count === n ? Math.ceil(n / CHUNK) : Math.floor(prev.count / CHUNK)) : 0;
+    const x = set.x.view();
+    const y = set.y.view();
+    const t = set.t.view();
+    for (let k = first; k * CHUNK < n; k++) {
+      const a = k * CHUNK;
+      const b = Math.min(n, a + CHUNK);
+      writes.push({ az, k, x: x.slice(a, b), y: y.slice(a, b), t: t.slice(a, b) });
+      copied += b - a;
+    }
+    counts.set(az, n);
+    counts.sel.set(az, set.selection);
+    next.set(az, { set, epoch: set.epoch, count: n });
+    if (copied >= 500_000) {
+      copied = 0;
+      await yieldToPage();
+    }
+  }
+  const drop = held ? [...held.keys()].filter((a) => !counts.has(a)) : [];
+  const doc = binaryDoc(s, counts);
+  const id = nextId++;
+  // Unknown until the write commits (a failed or lost write leaves it unknown: the next one writes all).
+  idbHeld = null;
+  const r = await new Promise((resolve, reject) => {
+    waiting.set(id, { resolve, reject });
+    w.postMessage({ id, binary: { doc, writes, rewrite, drop, clearAll: !held } }, writes.flatMap((c) => [c.x.buffer, c.y.buffer, c.t.buffer]));
+  });
+  idbHeld = next;
+  performance.mark('save:binary-done');
+  return { ...r, written: writes.reduce((m, c) => m + c.x.length, 0) };
 }
 
 /** Stores a document's text as the store does (same outcomes and messages). */
@@ -128,6 +220,7 @@ const heldInIdb = (outcome) => ((idbMayHold = true), outcome);
 function dropIdbCopy(outcome) {
   if (outcome.ok && idbMayHold) {
     idbMayHold = false;
+    idbHeld = null;
     idbDelete().catch((e) => console.warn(`magcal: the earlier IndexedDB copy could not be deleted (${e.message})`));
   }
   return outcome;
@@ -137,6 +230,7 @@ function dropIdbCopy(outcome) {
 export async function discardStored() {
   store.clear();
   if (typeof indexedDB === 'undefined') return;
+  idbHeld = null;
   await idbDelete();
   idbMayHold = false;
 }
@@ -162,7 +256,7 @@ function save(sv, { sync = false } = {}) {
     return;
   }
   const seq = ++sv.seq;
-  sv.inFlight = sessionText(s, { idb: useIdb }).then((text) => {
+  sv.inFlight = (useIdb ? binarySave(s) : sessionText(s)).then((text) => {
     // Not written once the page has moved on (another session, the restore offer, a later save).
     if (saver === sv && !state.restorePending && sv.seq === seq) saved(typeof text === 'string' ? dropIdbCopy(storeText(s, text)) : heldInIdb(storeMarker(s, text)));
   }, (e) => {

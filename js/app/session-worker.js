@@ -4,12 +4,21 @@
 // are transferred copies); reply {id, text}, {id, blob} or {id, error}. The document is the
 // package's own (sessionToJSON), so it is the text JSON.stringify(session)
 // gives on the page.
+// Request {id, binary: {doc, writes, rewrite, drop, clearAll}}: writes the
+// session's binary form to IndexedDB (idb.js: the chunks of samples that
+// changed and the document, one transaction); reply {id, idb: {marker, chars}}.
 import { sessionToJSON } from '../src/capture/serialise.js';
-import { idbPut, markerOf } from './idb.js';
+import { idbPutBinary, markerOf } from './idb.js';
 
 self.onmessage = async (e) => {
   const { id, meta, sets } = e.data;
   try {
+    if (e.data.binary) {
+      const w = e.data.binary;
+      await idbPutBinary(w);
+      self.postMessage({ id, idb: { marker: markerOf(w.doc, w.doc.bytes), chars: w.doc.bytes } });
+      return;
+    }
     const view = (a) => ({ view: () => a });
     const session = {
       ...meta,
@@ -17,13 +26,6 @@ self.onmessage = async (e) => {
     };
     const doc = sessionToJSON(session);
     const text = JSON.stringify(doc);
-    // Larger than localStorage holds: the document goes to IndexedDB from
-    // here, the page keeps only a summary (the marker) in localStorage.
-    if (e.data.idb) {
-      await idbPut(text);
-      self.postMessage({ id, idb: { marker: markerOf(doc, text.length), chars: text.length } });
-      return;
-    }
     // A file to download comes back as a Blob (passed by reference): the
     // text of 800,000 samples (25 M characters) copied to the page and
     // encoded there was a task of about 1.8 s.

@@ -2,7 +2,7 @@
 // a new session (New session, Set list, an import or a file opened into a
 // new session) and Redo of one azimuth. The previous samples come back
 // bit for bit with Undo.
-import { CaptureSession } from '../src/capture/index.js';
+import { CaptureSession, SESSION_DEFAULTS } from '../src/capture/index.js';
 import { $, state, blocked } from './page.js';
 import { plural } from './text.js';
 import { report, setAction } from './status.js';
@@ -17,7 +17,7 @@ import { stopSources, pauseAtTurn, resumeAfterTurn } from './capture-control.js'
  * what happens at the cap without a 50 MB file).
  */
 const urlCap = Number(new URLSearchParams(location.search).get('cap'));
-const capOptions = Number.isSafeInteger(urlCap) && urlCap > 0 ? { maxTotalSamples: urlCap, maxSamplesPerAzimuth: Math.min(200_000, urlCap) } : {};
+const capOptions = Number.isSafeInteger(urlCap) && urlCap > 0 ? { maxTotalSamples: urlCap, maxSamplesPerAzimuth: Math.min(SESSION_DEFAULTS.maxSamplesPerAzimuth, urlCap) } : {};
 export const freshSession = (options = {}) => new CaptureSession(state.magcal, { ...capOptions, ...options });
 
 /** Attaches the page to a (new or restored) session; the old one is closed unless kept for an Undo. */

@@ -68,6 +68,12 @@ export class AzimuthSet {
     this.refits = 0;
     this.refitAttempts = 0;
     this.live = magcal.createLiveFit();
+    /**
+     * Bumped whenever samples are removed (clear): while it and `count` are
+     * what a store wrote, the stored samples are a prefix of these (the
+     * page's IndexedDB save writes only what was appended since).
+     */
+    this.epoch = 0;
     /** Coverage cached for `coverageAt` samples (recomputed lazily). */
     this.coverageAt = -1;
     /** @type {ReturnType<AzimuthSet['computeCoverage']> | null} */
@@ -115,6 +121,7 @@ export class AzimuthSet {
   }
 
   clear() {
+    this.epoch++;
     this.x.clear();
     this.y.clear();
     this.t.clear();

@@ -51,11 +51,55 @@ function need(v, path, type) {
 }
 
 /**
+ * A column of the document: base64 text (the JSON form), or a Float64Array
+ * of `count` doubles (the binary form a store such as IndexedDB keeps).
+ * @param {any} v @param {number} count @param {(m: string) => never} f
+ */
+function column(v, count, f) {
+  if (!(v instanceof Float64Array)) return decodeDoubles(v, count, f);
+  if (v.length !== count) f(`holds ${v.length} doubles, expected ${count}`);
+  return v;
+}
+
+/**
  * @param {any} Session the CaptureSession class
  * @param {any} magcal
- * @param {string | object} json
+ * @param {string | object} json the document; its columns base64 text or Float64Arrays
  */
 export function sessionFromJSON(Session, magcal, json) {
+  const steps = build(Session, magcal, json);
+  let r = steps.next();
+  while (!r.done) r = steps.next();
+  return r.value;
+}
+
+/**
+ * sessionFromJSON in steps: `pause()` is awaited after each azimuth's
+ * samples are read (a page yields there, so that a large session is not
+ * one long task).
+ * @param {any} Session @param {any} magcal @param {string | object} json
+ * @param {() => Promise<unknown>} pause
+ */
+export async function sessionFromJSONAsync(Session, magcal, json, pause) {
+  const steps = build(Session, magcal, json);
+  let r = steps.next();
+  while (!r.done) {
+    try {
+      await pause();
+    } catch (e) {
+      steps.return(undefined);
+      throw e;
+    }
+    r = steps.next();
+  }
+  return r.value;
+}
+
+/**
+ * @param {any} Session @param {any} magcal @param {string | object} json
+ * @returns {Generator<undefined, any, undefined>}
+ */
+function* build(Session, magcal, json) {
   let doc = json;
   if (typeof json === 'string') {
     if (json.length > MAX_TEXT) throw new MagcalError('LIMIT_EXCEEDED', `session document of ${json.length} characters exceeds ${MAX_TEXT}`);
@@ -82,11 +126,12 @@ export function sessionFromJSON(Session, magcal, json) {
     throw e;
   }
   try {
-    d.azimuths.forEach((/** @type {any} */ a, /** @type {number} */ i) => {
+    for (let i = 0; i < d.azimuths.length; i++) {
+      const a = d.azimuths[i];
       const p = `azimuths[${i}]`;
       need(a, p, 'object');
       const count = need(a.count, `${p}.count`, 'int');
-      const cols = ['x', 'y', 't'].map((k) => decodeDoubles(a[k], count, (m) => fail(`field "${p}.${k}" ${m}`)));
+      const cols = ['x', 'y', 't'].map((k) => column(a[k], count, (m) => fail(`field "${p}.${k}" ${m}`)));
       for (let j = 0; j < count; j++)
         if (!Number.isFinite(cols[0][j]) || !Number.isFinite(cols[1][j])) fail(`field "${p}" sample ${j} is not finite`);
       if (a.selection !== 'all' && !(Number.isSafeInteger(a.selection) && a.selection >= 0))
@@ -100,7 +145,8 @@ export function sessionFromJSON(Session, magcal, json) {
       }
       s.selection = a.selection;
       s.rebuild();
-    });
+      yield;
+    }
     if (session.totalSamples > session.options.maxTotalSamples) fail('the samples exceed options.maxTotalSamples');
     if (!session.sets.has(d.currentAzimuthDeg)) fail(`field "currentAzimuthDeg" ${d.currentAzimuthDeg} is not one of the azimuths`);
     session.currentAzimuthDeg = d.currentAzimuthDeg;

@@ -7,7 +7,7 @@
 import { MagcalError } from '../errors.js';
 import { disposeSymbol } from '../dispose.js';
 import { AzimuthSet } from './azimuth-set.js';
-import { sessionFromJSON, sessionToJSON } from './serialise.js';
+import { sessionFromJSON, sessionFromJSONAsync, sessionToJSON } from './serialise.js';
 import { fnv1a } from './encoding.js';
 
 /** The document's eight azimuths. */
@@ -16,9 +16,13 @@ export const DEFAULT_AZIMUTHS = Object.freeze([0, 45, 90, 135, 180, 225, 270, 31
 /** Session defaults; every one can be overridden in the constructor. */
 export const SESSION_DEFAULTS = Object.freeze({
   azimuthsDeg: DEFAULT_AZIMUTHS,
-  /** 24 bytes a sample: 200k samples = 4.8 MB per azimuth, 2000 s at 100 Hz. */
-  maxSamplesPerAzimuth: 200_000,
-  maxTotalSamples: 1_000_000,
+  /**
+   * 24 bytes a sample (x, y, t doubles): 500k samples = 12 MB per azimuth
+   * (its columns grow by doubling, so up to 12.6 MB reserved), 5000 s at
+   * 100 Hz; 4M in all = 96 MB, room for 8 x 400,000 (76.8 MB).
+   */
+  maxSamplesPerAzimuth: 500_000,
+  maxTotalSamples: 4_000_000,
   /** Refit the live ellipse every this many samples (1 = after each one). */
   refitEvery: 1,
   /** Coverage (O(n) in wasm) is recomputed every this many samples of a set... */
@@ -381,6 +385,19 @@ export class CaptureSession extends EventTarget {
    */
   static fromJSON(magcal, json) {
     return sessionFromJSON(CaptureSession, magcal, json);
+  }
+
+  /**
+   * fromJSON in steps: awaits `pause()` (default: a macrotask) after each
+   * azimuth, so a page restoring millions of samples stays responsive. The
+   * document's columns may be Float64Arrays instead of base64 text (the
+   * binary form a page keeps in IndexedDB).
+   * @param {import('../../index.d.ts').Magcal} magcal
+   * @param {string | object} json
+   * @param {() => Promise<unknown>} [pause]
+   */
+  static fromJSONAsync(magcal, json, pause = () => new Promise((r) => setTimeout(r, 0))) {
+    return sessionFromJSONAsync(CaptureSession, magcal, json, pause);
   }
 
   /** Frees the live fits' wasm memory; the session is unusable afterwards. */
