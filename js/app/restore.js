@@ -6,10 +6,10 @@ import { $, state, yieldToPage } from './page.js';
 import { plural } from './text.js';
 import { setAction } from './status.js';
 import { schedule } from './render.js';
-import { store, startSaver, discardStored, noteStored, saveNow, sessionText } from './saving.js';
+import { store, startSaver, discardStored, noteStored, saveNow, sessionText, coverageInWorker, readColumns } from './saving.js';
 import { useSession } from './sessions.js';
 import { CaptureSession, SESSION_DEFAULTS } from '../src/capture/index.js';
-import { idbGet, idbReadColumns, isMarker, BINARY_SCHEMA } from './idb.js';
+import { idbGet, isMarker, BINARY_SCHEMA } from './idb.js';
 import { restoreLabels } from './set-labels.js';
 
 /** A summary of the stored capture, or null; call before the first session is attached. */
@@ -22,7 +22,7 @@ export function findStored() {
 /**
  * The stored document: the magcal.session text in localStorage, or behind
  * its marker the IndexedDB record: the binary form (idb.js; its columns
- * read back as Float64Arrays) or the previous form's text (a page before
+ * read back as Float64Arrays in the session worker) or the previous form's text (a page before
  * the binary form wrote it: still read, and written again as binary).
  * @returns {Promise<{doc: string | object, binary: boolean, idb: boolean}>}
  */
@@ -32,14 +32,17 @@ async function storedDoc() {
   const big = await idbGet();
   if (typeof big === 'string') return { doc: big, binary: false, idb: true };
   if (big?.schema !== BINARY_SCHEMA) throw new Error('the saved capture is missing from IndexedDB');
-  return { doc: await idbReadColumns(big), binary: true, idb: true };
+  return { doc: await readColumns(big), binary: true, idb: true };
 }
 
 /** The caps of the page before 8 x 400,000 samples fitted: a session stored with them gets today's. */
 const OLD_CAPS = { maxSamplesPerAzimuth: 200_000, maxTotalSamples: 1_000_000 };
 
 async function loadStored() {
+  // Marks for the tests and the docs' times: reading the store, then building the session.
+  performance.mark('restore:read');
   const { doc, binary, idb } = await storedDoc();
+  performance.measure('restore:read', 'restore:read');
   // Parsed here to bring the caps up to date; a damaged text goes on as it is (fromJSON names the fault).
   let d = doc;
   if (typeof doc === 'string') {
@@ -56,6 +59,10 @@ async function loadStored() {
   // One azimuth per task (8 x 400,000 samples at once: the live fits' rebuild and the copies).
   const session = await CaptureSession.fromJSONAsync(state.magcal, d, yieldToPage);
   performance.measure('restore:build', 'restore:build');
+  // The coverage of a large azimuth (50-75 ms for 400,000 samples) in the worker, one azimuth after another.
+  performance.mark('restore:coverage');
+  for (const set of session.sets.values()) if (set.count >= 20_000) await coverageInWorker(set);
+  performance.measure('restore:coverage', 'restore:coverage');
   restoreLabels(session);
   return { session, binary, idb };
 }

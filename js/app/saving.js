@@ -16,7 +16,7 @@ import { state, yieldToPage } from './page.js';
 import { plural } from './text.js';
 import { saved } from './status.js';
 import { isWriter } from './writer-lock.js';
-import { idbDelete, BINARY_SCHEMA, CHUNK } from './idb.js';
+import { idbDelete, idbReadColumns, BINARY_SCHEMA, CHUNK } from './idb.js';
 
 export const store = createSessionStore();
 /** From this many samples the document is written in the worker. */
@@ -48,7 +48,7 @@ function sessionWorker() {
     const w = waiting.get(e.data.id);
     waiting.delete(e.data.id);
     if (e.data.error) w?.reject(new Error(e.data.error));
-    else w?.resolve(e.data.blob ?? e.data.idb ?? e.data.text);
+    else w?.resolve(e.data.blob ?? e.data.idb ?? e.data.cov ?? e.data.columns ?? e.data.text);
   };
   worker.onerror = (e) => {
     for (const w of waiting.values()) w.reject(new Error(`session worker failed: ${e.message ?? e}`));
@@ -132,6 +132,7 @@ function binaryDoc(s, counts) {
  * then a yield), transferred. Resolves to {marker, chars}.
  */
 async function binarySave(s) {
+  const t0 = performance.now();
   const w = sessionWorker();
   const held = idbHeld;
   const writes = [];
@@ -168,6 +169,7 @@ async function binarySave(s) {
   }
   const drop = held ? [...held.keys()].filter((a) => !counts.has(a)) : [];
   const doc = binaryDoc(s, counts);
+  const written = writes.reduce((m, c) => m + c.x.length, 0);
   const id = nextId++;
   // Unknown until the write commits (a failed or lost write leaves it unknown: the next one writes all).
   idbHeld = null;
@@ -176,8 +178,56 @@ async function binarySave(s) {
     w.postMessage({ id, binary: { doc, writes, rewrite, drop, clearAll: !held } }, writes.flatMap((c) => [c.x.buffer, c.y.buffer, c.t.buffer]));
   });
   idbHeld = next;
-  performance.mark('save:binary-done');
-  return { ...r, written: writes.reduce((m, c) => m + c.x.length, 0) };
+  // For the tests and the docs' times: samples written, of how many, and how long from the first copy to the commit.
+  performance.mark('save:binary-done', { detail: { written, total: doc.totalSamples, ms: performance.now() - t0 } });
+  return r;
+}
+
+/**
+ * Caches an azimuth's coverage computed in the session worker (its own
+ * wasm: the same result as on the page), so that a restored session's
+ * first render measures no coverage of 400,000 samples here. Resolves to
+ * whether it did (false: the page computes it when it needs it).
+ */
+export async function coverageInWorker(set) {
+  if (!set.fit || set.count < 6) return false;
+  const n = set.count;
+  const fit = set.fit;
+  const x = set.x.view().slice();
+  const y = set.y.view().slice();
+  const id = nextId++;
+  try {
+    const w = sessionWorker();
+    const { c, starts } = await new Promise((resolve, reject) => {
+      waiting.set(id, { resolve, reject });
+      w.postMessage({ id, coverage: { x, y, fit } }, [x.buffer, y.buffer]);
+    });
+    if (set.count !== n || set.fit !== fit) return false;
+    set.useCoverage(c, starts);
+    return true;
+  } catch (e) {
+    console.warn(`magcal: coverage in the session worker failed (${e.message}); measured on the page`);
+    return false;
+  }
+}
+
+/**
+ * The binary form's document with its samples, read from IndexedDB in the
+ * session worker and transferred (idb.js idbReadColumns); on the page when
+ * there is no worker.
+ */
+export async function readColumns(doc) {
+  let w;
+  try {
+    w = sessionWorker();
+  } catch {
+    return idbReadColumns(doc);
+  }
+  const id = nextId++;
+  return new Promise((resolve, reject) => {
+    waiting.set(id, { resolve, reject });
+    w.postMessage({ id, readColumns: doc });
+  });
 }
 
 /** Stores a document's text as the store does (same outcomes and messages). */

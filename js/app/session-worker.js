@@ -7,12 +7,36 @@
 // Request {id, binary: {doc, writes, rewrite, drop, clearAll}}: writes the
 // session's binary form to IndexedDB (idb.js: the chunks of samples that
 // changed and the document, one transaction); reply {id, idb: {marker, chars}}.
+// Request {id, coverage: {x, y, fit}}: magcal.coverage() and turnStarts() of
+// the points around the fit, in this worker's own wasm (the same functions:
+// the same result; 400,000 samples cost 50-75 ms, a task the page's restore
+// leaves here); reply {id, cov: {c, starts}}.
+// Request {id, readColumns: doc}: the binary form's samples read from
+// IndexedDB here (on the page, deserialising 77 MB of chunks set off
+// garbage collections of about 50 ms each); reply {id, columns: doc with its
+// Float64Arrays, transferred}.
+import { createMagcal } from '../src/index.web.js';
 import { sessionToJSON } from '../src/capture/serialise.js';
-import { idbPutBinary, markerOf } from './idb.js';
+import { idbPutBinary, idbReadColumns, markerOf } from './idb.js';
+
+/** @type {Promise<any> | null} */
+let magcal = null;
 
 self.onmessage = async (e) => {
   const { id, meta, sets } = e.data;
   try {
+    if (e.data.readColumns) {
+      const full = await idbReadColumns(e.data.readColumns);
+      self.postMessage({ id, columns: full }, full.azimuths.flatMap((a) => [a.x.buffer, a.y.buffer, a.t.buffer]));
+      return;
+    }
+    if (e.data.coverage) {
+      const { x, y, fit } = e.data.coverage;
+      const api = await (magcal ??= createMagcal({ simulator: 'onDemand' }));
+      const pts = { x, y };
+      self.postMessage({ id, cov: { c: api.coverage(pts, fit), starts: api.turnStarts(pts, fit) } });
+      return;
+    }
     if (e.data.binary) {
       const w = e.data.binary;
       await idbPutBinary(w);

@@ -3,7 +3,10 @@
 // steps a person takes (import a file and confirm its preview).
 // MAGCAL_APP_ROOT serves another tree (e.g. the previous page, to check
 // that a test fails there); MAGCAL_OUT moves the screenshots.
-import { mkdir, writeFile } from 'node:fs/promises';
+import { mkdir, writeFile, readFile, rm } from 'node:fs/promises';
+import { tmpdir, loadavg, cpus } from 'node:os';
+import { join } from 'node:path';
+import assert from 'node:assert/strict';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../examples/browser/serve.mjs';
@@ -146,4 +149,77 @@ export async function reloadAndRestore(page) {
   await page.waitForSelector('#restore', { state: 'visible' });
   await page.click('#restore-yes');
   await page.waitForFunction(() => document.body.dataset.restore === 'restored');
+}
+
+// ---- Long main-thread tasks (responsive.test.mjs, session-size.test.mjs) ----
+
+// The issue's limit: no main-thread task of 100 ms or more (MAGCAL_LONGTASK_MS).
+// The PerformanceObserver measures wall time, and on a host with more
+// runnable threads than cores a task also lasts while its thread waits
+// for a core (at load 10-13 on 2 cores a task of 17 ms CPU took 164 ms):
+// a trace of the same run gives each task's thread (CPU) time. A task must
+// stay under the limit in CPU time always, and in wall time too unless the
+// host is oversubscribed (load average above the core count) and the task
+// needed less than half the limit of CPU, so that it would end within the
+// limit on a core shared with one other thread (printed as 'host'). The
+// page before this change had tasks of 57-74 ms CPU, never excused: it failed
+// in 4 runs out of 4 at load 9.6-11.1.
+export const LONGTASK_MS = Number(process.env.MAGCAL_LONGTASK_MS ?? 100);
+
+/** Observes long tasks from now on (PerformanceObserver); `taken()` returns and forgets those seen so far. */
+export async function observeLongTasks(page) {
+  await page.evaluate(() => {
+    window.__longTasks = [];
+    new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__longTasks.push({ start: e.startTime, ms: e.duration }); }).observe({ type: 'longtask' });
+  });
+  return () => page.evaluate(() => window.__longTasks.splice(0));
+}
+
+/**
+ * Runs `steps(phase)` traced; each `phase(name)` closes a phase with the long
+ * tasks observed since the previous one. Returns, per phase, each task's wall
+ * time, the thread (CPU) time of the trace's task at that moment, and
+ * whether it is within the limit (see LONGTASK_MS), with a printable summary.
+ * `browser`: the one the page is in (its tracing).
+ */
+export async function tracedLongTasks(browser, page, taken, steps) {
+  const tracePath = join(tmpdir(), `magcal-longtasks-${process.pid}.json`);
+  await taken();
+  await browser.startTracing(page, { path: tracePath, categories: TASK_CATEGORIES });
+  const phases = [];
+  const load = loadavg()[0];
+  try {
+    // A mark in both clocks: the page's and the trace's.
+    await page.evaluate(() => performance.mark('test:traced'));
+    let t = Date.now();
+    await steps(async (name) => {
+      phases.push({ name, ms: Date.now() - t, tasks: await taken() });
+      t = Date.now();
+    });
+  } finally {
+    await browser.stopTracing();
+  }
+  const pageMark = await page.evaluate(() => performance.getEntriesByName('test:traced').at(-1).startTime);
+  const trace = mainThread(JSON.parse(await readFile(tracePath, 'utf8')), 50);
+  if (process.env.MAGCAL_TRACE) console.log(JSON.stringify({ trace: trace.tasks, phases }));
+  if (!process.env.MAGCAL_KEEP_TRACE) await rm(tracePath, { force: true });
+  const ref = trace.marks.find((x) => x.name === 'test:traced');
+  assert.ok(ref, 'the trace holds the page\'s mark');
+  const offset = ref.ts / 1000 - pageMark;
+  const oversubscribed = load > cpus().length;
+  // Tasks from before the mark are the start of tracing, not the page's.
+  const judged = phases.map((p) => ({ ...p, tasks: p.tasks.filter((e) => e.start >= pageMark).map((e) => {
+    const at = e.start + offset;
+    const overlap = (x) => Math.min(x.end / 1000, at + e.ms) - Math.max(x.ts / 1000, at);
+    const task = trace.tasks.filter((x) => overlap(x) > e.ms / 2).sort((a, b) => overlap(b) - overlap(a))[0];
+    const cpu = task ? task.cpuMs : NaN;
+    const host = e.ms >= LONGTASK_MS && oversubscribed && cpu < LONGTASK_MS / 2;
+    return { start: e.start, ms: Math.round(e.ms), cpu: Math.round(cpu), ok: (e.ms < LONGTASK_MS || host) && !(cpu >= LONGTASK_MS), host };
+  }) }));
+  const worst = (l, k) => Math.max(0, ...l.map((e) => (Number.isFinite(e[k]) ? e[k] : 0)));
+  const list = (l) => l.map((e) => `${e.ms}${Number.isFinite(e.cpu) ? ` (CPU ${e.cpu})` : ''}${e.host ? ' host' : ''}`).join(', ') || 'none';
+  const summary = `limit ${LONGTASK_MS} ms; load average ${load.toFixed(1)} on ${cpus().length} cores: ` + judged.map((p) =>
+    `${p.name} in ${p.ms} ms: longest ${worst(p.tasks, 'ms')} ms wall, ${worst(p.tasks, 'cpu')} ms CPU [${list(p.tasks)}]`).join('; ');
+  const failures = judged.flatMap((p) => (p.tasks.some((e) => !e.ok) ? [`${p.name}: ${list(p.tasks.filter((e) => !e.ok))}`] : []));
+  return { phases: judged, summary, failures };
 }

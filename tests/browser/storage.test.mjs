@@ -17,14 +17,14 @@ after(async () => {
   await env?.close();
 });
 
-/** The IndexedDB record of the stored session (its length in characters), or null. */
+/** The IndexedDB record of the stored session (its size: characters of the text form, bytes of samples of the binary form), or null. */
 const idbRecord = (page) => page.evaluate(() => new Promise((resolve, reject) => {
   const r = indexedDB.open('magcal', 1);
   r.onupgradeneeded = () => r.result.createObjectStore('sessions');
   r.onerror = () => reject(r.error);
   r.onsuccess = () => {
     const get = r.result.transaction('sessions').objectStore('sessions').get('magcal.session');
-    get.onsuccess = () => { r.result.close(); resolve(typeof get.result === 'string' ? get.result.length : get.result ?? null); };
+    get.onsuccess = () => { r.result.close(); resolve(typeof get.result === 'string' ? get.result.length : get.result?.bytes ?? get.result ?? null); };
     get.onerror = () => reject(get.error);
   };
 }));

@@ -113,8 +113,24 @@ export class AzimuthSet {
 
   /** Rebuilds the live fit from the stored samples (after a restore). */
   rebuild() {
+    const steps = this.rebuildSteps(Infinity);
+    while (!steps.next().done);
+  }
+
+  /**
+   * rebuild() in steps of `chunk` samples (a yield after each), so a caller
+   * can pause between them: 400,000 samples into the moments were a task of
+   * about 40 ms.
+   * @param {number} [chunk]
+   */
+  *rebuildSteps(chunk = 100_000) {
     this.live.clear();
-    if (this.count > 0) this.live.add({ x: this.x.view(), y: this.y.view() });
+    const x = this.x.view();
+    const y = this.y.view();
+    for (let i = 0; i < x.length; i += chunk) {
+      this.live.add({ x: x.subarray(i, i + chunk), y: y.subarray(i, i + chunk) });
+      if (i + chunk < x.length) yield;
+    }
     this.fit = null;
     if (this.count >= MIN_FIT_SAMPLES) this.refit();
     this.coverageAt = -1;
@@ -149,17 +165,39 @@ export class AzimuthSet {
     return this.coverageCache;
   }
 
-  computeCoverage() {
-    const base = {
+  /** Coverage before a fit: nothing covered. */
+  baseCoverage() {
+    return {
       azimuthDeg: this.azimuthDeg, samples: this.count, coveredDeg: 0, largestGapDeg: 360, gapStartDeg: 0,
       sweptDeg: 0, turns: 0, turnStarts: /** @type {number[]} */ ([]), centre: /** @type {[number, number] | null} */ (null),
       selection: this.selection, selectedSamples: 0,
     };
+  }
+
+  computeCoverage() {
+    const base = this.baseCoverage();
     if (!this.fit || this.count < MIN_FIT_SAMPLES) return base;
     const pts = this.points();
-    const c = this.magcal.coverage(pts, this.fit);
-    const starts = this.magcal.turnStarts(pts, this.fit);
-    const r = { ...base, ...c, turnStarts: starts, centre: this.fit.centre };
+    return this.coverageOf(base, this.magcal.coverage(pts, this.fit), this.magcal.turnStarts(pts, this.fit));
+  }
+
+  /**
+   * Caches the coverage from magcal.coverage() and turnStarts() of these
+   * samples around this.fit computed elsewhere (a worker with its own wasm:
+   * the same functions, the same result), for the current count.
+   * @param {ReturnType<import('../../index.d.ts').Magcal['coverage']>} c
+   * @param {number[]} starts
+   */
+  useCoverage(c, starts) {
+    if (!this.fit || this.count < MIN_FIT_SAMPLES) return;
+    this.coverageCache = this.coverageOf(this.baseCoverage(), c, starts);
+    this.coverageAt = this.count;
+  }
+
+  /** @param {any} base @param {any} c @param {number[]} starts */
+  coverageOf(base, c, starts) {
+    const fit = /** @type {import('../../index.d.ts').EllipseFit} */ (this.fit);
+    const r = { ...base, ...c, turnStarts: starts, centre: fit.centre };
     const range = this.selectedRange(r.turns, starts);
     r.selectedSamples = range ? range[1] - range[0] : 0;
     return r;

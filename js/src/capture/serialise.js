@@ -126,6 +126,7 @@ function* build(Session, magcal, json) {
     throw e;
   }
   try {
+    yield;
     for (let i = 0; i < d.azimuths.length; i++) {
       const a = d.azimuths[i];
       const p = `azimuths[${i}]`;
@@ -144,7 +145,8 @@ function* build(Session, magcal, json) {
         s[k].length = count;
       }
       s.selection = a.selection;
-      s.rebuild();
+      yield;
+      yield* s.rebuildSteps();
       yield;
     }
     if (session.totalSamples > session.options.maxTotalSamples) fail('the samples exceed options.maxTotalSamples');
