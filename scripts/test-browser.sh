@@ -5,7 +5,8 @@
 # defect found, and responsive.test.mjs: the long-task limit of 100 ms),
 # device.test.mjs (the app installed from the packed package, the C receiver
 # behind a fake port), bench.test.mjs (the page at the rig bench) and its second part
-# (certificate, layout, storage, correction, labels). Exits non-zero on failure;
+# (certificate, layout, storage, correction, labels), and session-size.test.mjs
+# (8 x 400,000 samples stored and restored). Exits non-zero on failure;
 # screenshots go to tests/browser/out/. Where the long tasks go:
 # node tests/browser/profile-longtasks.mjs [LIMIT_MS].
 set -euo pipefail
@@ -43,4 +44,6 @@ for f in certificate layout storage correction labels; do
 done
 # Export batch summary: the page's session in the columns of magcal batch --summary.
 CHROMIUM="$chromium" node --test batch-summary.test.mjs
+# A session of 8 x 400,000 samples through a reload, a second tab and a closed tab (binary IndexedDB form).
+CHROMIUM="$chromium" node --test session-size.test.mjs
 echo "test-browser: screenshots in tests/browser/out/"

@@ -106,7 +106,7 @@ export function idbReadColumns(doc) {
       db.close();
       const short = azimuths.find((/** @type {any} */ a) => a.filled !== a.count);
       if (short) reject(new Error(`the saved capture is incomplete in IndexedDB: ${short.filled} of ${short.count} samples at ${short.azimuthDeg}°`));
-      else resolve({ ...doc, schema: 'magcal.session', version: 1, azimuths: azimuths.map(({ filled, ...a }) => a) });
+      else resolve({ ...doc, schema: 'magcal.session', version: 1, azimuths: azimuths.map((/** @type {any} */ a) => ({ azimuthDeg: a.azimuthDeg, count: a.count, selection: a.selection, x: a.x, y: a.y, t: a.t })) });
     };
     tx.onerror = tx.onabort = () => {
       db.close();

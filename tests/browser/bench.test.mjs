@@ -230,7 +230,10 @@ test('examples/data/motioncal-raw.txt: mx, my read, the accelerometer\'s az is n
   }
 });
 
-test('a capture over the caps (8 x 440,000 samples, 50 MB): per azimuth what was kept and what not, decimated evenly instead of cut', { timeout: 240_000 }, async () => {
+// The page's caps take 8 x 440,000 now (500,000 per azimuth, 4,000,000 in
+// all): ?cap=1000000 puts the session at the cap the 50 MB capture of the
+// issue was cut by, so that the offer to decimate is tried at that size.
+test('a capture over the caps (8 x 440,000 samples, 50 MB, ?cap=1000000): per azimuth what was kept and what not, decimated evenly instead of cut', { timeout: 240_000 }, async () => {
   const N = 440_000;
   const big = m.simulate({ seed: 2, samplesPerTurn: N, turnsPerAzimuth: 1 });
   const path = join(tmpdir(), `magcal-bench-${process.pid}.csv`);
@@ -242,7 +245,7 @@ test('a capture over the caps (8 x 440,000 samples, 50 MB): per azimuth what was
   }
   await writeFile(path, parts.join(''));
   const bytes = (await stat(path)).size;
-  const { page, context, errors } = await env.open();
+  const { page, context, errors } = await env.open({ query: '?cap=1000000' });
   try {
     await page.setInputFiles('#import', path);
     await page.waitForSelector('#import-dialog[open]', { timeout: 20_000 });
@@ -259,7 +262,7 @@ test('a capture over the caps (8 x 440,000 samples, 50 MB): per azimuth what was
     await page.waitForFunction(() => document.querySelector('#source-status').dataset.state === 'imported' && !document.querySelector('#import-run:not([hidden])'), null, { timeout: 120_000 });
     const st = await status(page);
     assert.equal(st.kind, 'warn', 'not green: samples were left out');
-    assert.match(st.text, /^Imported 1,000,000 samples from magcal-bench-\d+\.csv at the azimuths of its rows\. 2,520,000 samples of 3,520,000 did not fit under the session's caps \(200,000 per azimuth, 1,000,000 in all\) and were left out, evenly spread \(decimated\): 0° kept 125,000 of 440,000, 45° kept 125,000 of 440,000, .*315° kept 125,000 of 440,000\.$/);
+    assert.match(st.text, /^Imported 1,000,000 samples from magcal-bench-\d+\.csv at the azimuths of its rows\. 2,520,000 samples of 3,520,000 did not fit under the session's caps \(500,000 per azimuth, 1,000,000 in all\) and were left out, evenly spread \(decimated\): 0° kept 125,000 of 440,000, 45° kept 125,000 of 440,000, .*315° kept 125,000 of 440,000\.$/);
     const kept = await page.$$eval('#import-kept tbody tr', (trs) => trs.map((tr) => [Number(tr.dataset.az), Number(tr.dataset.n), Number(tr.dataset.kept)]));
     assert.deepEqual(kept, AZ8.map((a) => [a, N, 125_000]));
     assert.deepEqual(Object.values(await perAzimuth(page)), Array(8).fill(125_000));
