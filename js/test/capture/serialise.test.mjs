@@ -128,3 +128,33 @@ test('calibrationHeader writes C that reads back the same doubles', () => {
   assert.match(text, /static const double MAGCAL_K\[2\]\[2\] = \{\{1\.0, -0\.11184530856184241\}, \{1e-7, 2\.0\}\};/);
   assert.match(text, /static const double MAGCAL_B\[2\] = \{1500\.0, -900\.0150106848547\};/);
 });
+
+test('fromJSONAsync reads columns given as Float64Arrays (a binary store\'s form) in steps, bit for bit; a wrong length names the field', async () => {
+  const s = fill(new CaptureSession(m, {}));
+  s.setAzimuth(400);
+  s.addSamples({ x: [-0, 5e-324], y: [0.1 + 0.2, -1e-300], t: [-0, 2] });
+  const doc = JSON.parse(JSON.stringify(s));
+  // The same document with its columns as arrays of doubles instead of base64.
+  for (const a of doc.azimuths) Object.assign(a, s.samples(a.azimuthDeg));
+  let pauses = 0;
+  const r = await CaptureSession.fromJSONAsync(m, doc, async () => { pauses++; });
+  assert.equal(r.checksum(), s.checksum());
+  assert.ok(Object.is(r.samples(400).x[0], -0));
+  assert.ok(pauses > s.azimuthsDeg.length, `paused between azimuths (${pauses})`);
+  assert.deepEqual(r.coverage(), s.coverage(), 'the live fits rebuilt in steps give the same coverage');
+  doc.azimuths[1].x = doc.azimuths[1].x.subarray(1);
+  assert.throws(() => CaptureSession.fromJSON(m, doc), /field "azimuths\[1\]\.x" holds \d+ doubles, expected \d+/);
+  r.close();
+  s.close();
+});
+
+test('an azimuth\'s epoch changes when its samples are removed, not when samples are appended', () => {
+  const s = fill(new CaptureSession(m, {}));
+  const set = s.set(0);
+  const e = set.epoch;
+  s.addSamples({ x: [1, 2], y: [3, 4], azimuthDeg: [0, 0] });
+  assert.equal(set.epoch, e);
+  s.redo(0);
+  assert.equal(set.epoch, e + 1);
+  s.close();
+});
