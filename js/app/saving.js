@@ -128,7 +128,7 @@ function binaryDoc(s, counts) {
 
 /**
  * Writes the session's binary form in the worker: copies of the chunks
- * that changed since the last write (at most about 500,000 samples per task,
+ * that changed since the last write (at most about 131,072 samples (8 chunks) per task,
  * then a yield), transferred. Resolves to {marker, chars}.
  */
 async function binarySave(s) {
@@ -162,7 +162,7 @@ async function binarySave(s) {
     counts.set(az, n);
     counts.sel.set(az, set.selection);
     next.set(az, { set, epoch: set.epoch, count: n });
-    if (copied >= 500_000) {
+    if (copied >= 131_072) {
       copied = 0;
       await yieldToPage();
     }
