@@ -7,7 +7,15 @@
 // (the magcal.session text) still restores and is written again as binary.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
+import { readFile } from 'node:fs/promises';
+import { pathToFileURL } from 'node:url';
 import { launch, sessionInfo, observeLongTasks, tracedLongTasks, LONGTASK_MS } from './helpers.mjs';
+
+// The package the Node side uses, as in app.test.mjs (MAGCAL_JS: another copy of js/).
+const js = process.env.MAGCAL_JS ? pathToFileURL(`${process.env.MAGCAL_JS}/`).href : new URL('../../js/', import.meta.url).href;
+const { createMagcal } = await import(new URL('src/index.node.js', js));
+const { CaptureSession } = await import(new URL('src/capture/index.js', js));
+const m = await createMagcal();
 
 let env;
 before(async () => {
@@ -226,6 +234,13 @@ test('a session stored in the previous IndexedDB form (text) restores, with the 
     await page.click('#restore-yes');
     await page.waitForFunction(() => document.body.dataset.restore === 'restored', null, { timeout: 120_000 });
     assert.deepEqual(await sessionInfo(page), want, 'and the binary form restores bit for bit');
+    // Keep both: the binary form downloaded as a magcal.session file, the same samples.
+    await page.reload();
+    await page.waitForSelector('#restore', { state: 'visible' });
+    const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 120_000 }), page.click('#restore-both')]);
+    const file = CaptureSession.fromJSON(m, await readFile(await dl.path(), 'utf8'));
+    assert.deepEqual([file.totalSamples, file.checksum()], [want.total, want.sum], 'the downloaded file holds the stored samples bit for bit');
+    file.close();
     assert.deepEqual(errors, []);
   } finally {
     await context.close();
