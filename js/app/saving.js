@@ -359,7 +359,9 @@ const pending = (sv) => !!sv && (sv.timer !== null || !!sv.inFlight || sv.again)
  * IndexedDB write finishes while the hidden tab lives. A reload or a closed
  * tab (pagehide): saved here and now; an IndexedDB write started then does
  * not finish in Chromium (measured: a put issued in pagehide is not there
- * after the close), so a large session keeps its last write.
+ * after the close), so a large session keeps its last write: made at most
+ * 300 ms after a change, and small (only the chunks appended to), so a close
+ * loses the last 300 ms and the write in flight at most.
  */
 export function saveOnPagehide() {
   addEventListener('visibilitychange', () => {
