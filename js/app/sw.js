@@ -7,6 +7,19 @@
 // file list has to be kept in step with the sources), and the wasm.
 // Requests are answered from the network while there is one (a changed file
 // is seen at once, and the cache is refreshed), from the cache otherwise.
+
+/**
+ * The parts of the service worker's global scope used here: the page's type
+ * check loads lib.dom, which has no ServiceWorkerGlobalScope (lib.webworker
+ * cannot be loaded beside it).
+ * @typedef {Event & { waitUntil(p: Promise<unknown>): void }} ExtendableEvent
+ * @typedef {ExtendableEvent & { readonly request: Request, respondWith(r: Promise<Response>): void }} FetchEvent
+ * @typedef {{ skipWaiting(): Promise<void>, clients: { claim(): Promise<void> },
+ *   addEventListener: ((type: 'install' | 'activate', fn: (e: ExtendableEvent) => void) => void)
+ *     & ((type: 'fetch', fn: (e: FetchEvent) => void) => void) }} WorkerScope
+ */
+const worker = /** @type {WorkerScope} */ (/** @type {unknown} */ (self));
+
 const VERSION = new URL(self.location.href).searchParams.get('v') || 'dev';
 const CACHE = `magcal-app-${VERSION}`;
 const ENTRIES = ['./', './index.html', './app.js', './style.css', './import-worker.js', './calibration-worker.js', '../package.json',
@@ -15,11 +28,11 @@ const REFS = /(?:import|export)\s[^'"`;]*?from\s*['"]([^'"]+)['"]|import\s*\(\s*
 
 async function precache() {
   const cache = await caches.open(CACHE);
+  /** @type {Set<string>} */
   const seen = new Set();
   const entries = new Set(ENTRIES.map((p) => new URL(p, self.location.href).href));
   const queue = [...entries];
-  while (queue.length) {
-    const url = queue.shift();
+  for (let url = queue.shift(); url !== undefined; url = queue.shift()) {
     if (seen.has(url) || new URL(url).origin !== self.location.origin) continue;
     seen.add(url);
     const res = await fetch(url, { cache: 'no-cache' });
@@ -38,12 +51,12 @@ async function precache() {
   }
 }
 
-self.addEventListener('install', (e) => e.waitUntil(precache().then(() => self.skipWaiting())));
-self.addEventListener('activate', (e) => e.waitUntil((async () => {
+worker.addEventListener('install', (e) => e.waitUntil(precache().then(() => worker.skipWaiting())));
+worker.addEventListener('activate', (e) => e.waitUntil((async () => {
   for (const k of await caches.keys()) if (k.startsWith('magcal-app-') && k !== CACHE) await caches.delete(k);
-  await self.clients.claim();
+  await worker.clients.claim();
 })()));
-self.addEventListener('fetch', (e) => {
+worker.addEventListener('fetch', (e) => {
   const req = e.request;
   if (req.method !== 'GET' || new URL(req.url).origin !== self.location.origin) return;
   e.respondWith((async () => {
