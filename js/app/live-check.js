@@ -8,8 +8,26 @@
 // `magcal verify`). Live samples do not enter the capture session: they go
 // to this module through a session-shaped sink of the same stream parser.
 import { openSerialCapture } from '../src/capture/index.js';
-import { wrapDeg } from '../src/verify.js';
+import { wrapDeg } from '../src/index.web.js';
 import { fitAndApply, beforeAfterHtml } from './live-correction.js';
+import { messageOf } from './text.js';
+
+/** @typedef {import('../index.d.ts').Magcal} Magcal */
+/** @typedef {import('../index.d.ts').Calibration} Calibration */
+/** @typedef {import('../index.d.ts').Verification} Verification */
+/** @typedef {import('../capture.d.ts').SerialPortLike} SerialPortLike */
+/** @typedef {import('./session-internals').AppSession} AppSession */
+/** The page's element lookup (page.js $). @typedef {(id: string) => HTMLElement} Lookup */
+/**
+ * What the live check gets from the page (app.js liveEnv).
+ * @typedef {{ magcal: Magcal, $: Lookup, getSession: () => AppSession, takePort(): Promise<SerialPortLike | null>,
+ *   givePort(port: SerialPortLike): Promise<void>, baudRate: () => number, parser: () => import('../index.d.ts').StreamParserOptions,
+ *   calibrationId: () => string, unit?: () => string }} LiveEnv
+ */
+/** The reference column (name or index; null: none), its scale, the heading (null: unknown). @typedef {{ref: string | number | null, scale: number, heading: number | null}} LiveOptions */
+/** @typedef {{x: Ring, y: Ring, roll: Ring, head: Ring, radius: Ring, ref: Ring}} Rings */
+/** The radius a good calibration gives here, and what it is. @typedef {{value: number, basis: string}} Expected */
+/** A batch of live samples (a ParsedBatch of the sink's parser). @typedef {{x: Float64Array, y: Float64Array, t?: Float64Array}} LiveBatch */
 
 /** Samples kept for the trace and the deviation card (about 40 s at 100 Hz). */
 const KEEP = 4096;
@@ -17,11 +35,13 @@ const TRACE = 600;
 const FONT = 'system-ui, -apple-system, "Segoe UI", sans-serif';
 
 class Ring {
+  /** @param {number} n */
   constructor(n) {
     this.a = new Float64Array(n);
     this.n = 0;
     this.i = 0;
   }
+  /** @param {number} v */
   push(v) {
     this.a[this.i] = v;
     this.i = (this.i + 1) % this.a.length;
@@ -39,25 +59,46 @@ class Ring {
   }
 }
 
-const fmt = (v, d) => (Number.isFinite(v) ? v.toFixed(d) : '—');
+/**
+ * The element with this id, of this class (throws naming it otherwise).
+ * @template {typeof HTMLElement} C
+ * @param {Lookup} $ @param {string} id @param {C} type
+ * @returns {InstanceType<C>}
+ */
+function elementOf($, id, type) {
+  const el = $(id);
+  if (!(el instanceof type)) throw new Error(`live check: #${id} is not a ${type.name}`);
+  return /** @type {InstanceType<C>} */ (el);
+}
+const inputValue = (/** @type {Lookup} */ $, /** @type {string} */ id) => elementOf($, id, HTMLInputElement).value;
+
+const fmt = (/** @type {number} */ v, /** @type {number} */ d) => (Number.isFinite(v) ? v.toFixed(d) : '—');
 
 /**
  * The live check panel. `env`: {magcal, $, getSession, takePort, givePort,
  * baudRate, parser} — takePort() closes the capture and resolves to its
  * port (or null), givePort(port) starts capturing on it again.
+ * @param {LiveEnv} env
  */
 export function createLiveCheck(env) {
   const { magcal, $ } = env;
   const rings = { x: new Ring(KEEP), y: new Ring(KEEP), roll: new Ring(KEEP), head: new Ring(KEEP), radius: new Ring(KEEP), ref: new Ring(KEEP) };
   // The running check (its port), the calibration it applies, the form's options.
-  let live = null, cal = null, opts = null;
+  /** @type {import('../capture.d.ts').SerialCapture | null} */
+  let live = null;
+  /** @type {Calibration | null} */
+  let cal = null;
+  /** @type {LiveOptions | null} */
+  let opts = null;
   // The last deviation card, when it was made, the timer of the one after a burst.
-  let card = null, lastVerify = 0, trailing = 0;
+  /** @type {Verification | null} */
+  let card = null;
+  let lastVerify = 0, trailing = 0;
   let total = 0, expected = { value: NaN, basis: '' };
 
-  /** Calibrates a batch of live samples with the core and keeps them. */
+  /** Calibrates a batch of live samples with the core and keeps them. @param {LiveBatch} batch */
   function take(batch) {
-    const n = cal ? keepBatch(magcal, rings, cal, opts, batch) : batch.x.length;
+    const n = cal && opts ? keepBatch(magcal, rings, cal, opts, batch) : batch.x.length;
     total += cal ? n : 0;
     if (cal && n) schedule();
     return n;
@@ -74,7 +115,7 @@ export function createLiveCheck(env) {
     render();
   }
 
-  /** verify() over the kept samples that have a reference (at most twice a second). */
+  /** verify() over the kept samples that have a reference (at most twice a second). @param {boolean} force */
   function updateCard(force) {
     if (opts?.ref === null || !cal) return;
     const now = performance.now();
@@ -85,12 +126,12 @@ export function createLiveCheck(env) {
       return;
     }
     lastVerify = now;
-    const next = verifyKept(env, rings, cal, opts.heading, render);
+    const next = verifyKept(env, rings, cal, opts?.heading ?? null, render);
     if (next !== undefined) card = next;
   }
 
   function render() {
-    if (!rings.roll.n) return;
+    if (!rings.roll.n || !opts) return;
     updateCard(false);
     drawLive(env, rings, { total, expected, card, opts, cal });
   }
@@ -102,21 +143,23 @@ export function createLiveCheck(env) {
     opts = o;
     const port = await env.takePort();
     if (!port) return say($, 'Connect the serial port first (Connect serial): the live check reads the device.', 'error');
-    cal = s.calibration;
-    expected = expectedRadius(magcal, cal, s, opts.heading);
+    // startOptions() gave options: the session has a calibration.
+    const c = /** @type {Calibration} */ (s.calibration);
+    cal = c;
+    expected = expectedRadius(magcal, c, s, o.heading);
     for (const r of Object.values(rings)) r.clear();
     total = 0;
     card = null;
     $('live-correction').innerHTML = '';
     try {
-      live = await openLive(env, port, s, opts, take);
+      live = await openLive(env, port, s, o, take);
     } catch (e) {
-      say($, `Could not open the port: ${e.message}`, 'error');
+      say($, `Could not open the port: ${messageOf(e)}`, 'error');
       return env.givePort(port);
     }
-    live.port = port;
+    // (live.port is this port: openSerialCapture() keeps it.)
     live.done.then((d) => {
-      if (d.reason === 'error') say($, `The port was lost (${d.error?.message ?? d.error}); ${total} live samples checked.`, 'error');
+      if (d.reason === 'error') say($, `The port was lost (${messageOf(d.error)}); ${total} live samples checked.`, 'error');
     });
     showRunning($, true);
     say($, `Live check running on calibration ${env.calibrationId()}: turn the carrier.`, 'ok');
@@ -141,12 +184,12 @@ export function createLiveCheck(env) {
     start, stop,
     get running() { return !!live; },
     /** The last k calibrated rolls, and their references, for tests and exports. */
-    recent: (k) => ({ roll: [...rings.roll.last(k)], ref: [...rings.ref.last(k)], radius: [...rings.radius.last(k)], head: [...rings.head.last(k)], total }),
+    recent: (/** @type {number} */ k) => ({ roll: [...rings.roll.last(k)], ref: [...rings.ref.last(k)], radius: [...rings.radius.last(k)], head: [...rings.head.last(k)], total }),
     card: () => card,
   };
 }
 
-/** Calls `fn` in the next animation frame, once however often asked before it. */
+/** Calls `fn` in the next animation frame, once however often asked before it. @param {() => void} fn */
 function frameOnce(fn) {
   let queued = false;
   return () => {
@@ -159,36 +202,44 @@ function frameOnce(fn) {
   };
 }
 
-/** The options to start with, or null (and the reason in the status) when there is no calibration or the form is wrong. */
+/**
+ * The options to start with, or null (and the reason in the status) when there is no calibration or the form is wrong.
+ * @param {Lookup} $ @param {AppSession} s
+ * @returns {LiveOptions | null}
+ */
 function startOptions($, s) {
   if (!s.calibration) return say($, 'Calibrate first (C): the live check applies that calibration.', 'error'), null;
   try {
     return readOptions($);
   } catch (e) {
-    return say($, e.message, 'error'), null;
+    return say($, messageOf(e), 'error'), null;
   }
 }
 
-/** The readouts, the dial, the trace and the deviation card (with the correction offered when there is none yet). */
+/**
+ * The readouts, the dial, the trace and the deviation card (with the correction offered when there is none yet).
+ * @param {LiveEnv} env @param {Rings} rings
+ * @param {{total: number, expected: Expected, card: Verification | null, opts: LiveOptions, cal: Calibration | null}} now
+ */
 function drawLive(env, rings, { total, expected, card, opts, cal }) {
   const { $ } = env;
   const { roll, ref, offset } = showValues($, rings, { total, expected, card, heading: opts.heading, unit: env.unit?.() ?? 'counts' });
-  drawDial($('live-dial'), roll, Number.isFinite(ref) ? ref + offset : NaN);
-  drawTrace($('live-trace'), rings.roll.last(TRACE), rings.ref.last(TRACE).map((r) => r + offset));
+  drawDial(elementOf($, 'live-dial', HTMLCanvasElement), roll, Number.isFinite(ref) ? ref + offset : NaN);
+  drawTrace(elementOf($, 'live-trace', HTMLCanvasElement), rings.roll.last(TRACE), rings.ref.last(TRACE).map((r) => r + offset));
   const box = $('live-card');
   $('live-correct').hidden = !(card?.coefficients && cal && !cal.correction);
   if (card) Object.assign(box.dataset, { rms: String(card.overall.rmsDeg), samples: String(card.samples) });
   box.innerHTML = cardHtml(card, opts?.ref === null);
 }
 
-/** A line in the live check's status. */
+/** A line in the live check's status. @param {Lookup} $ @param {string} text @param {'ok' | 'warn' | 'error'} [kind] */
 function say($, text, kind = 'ok') {
   const el = $('live-status');
   el.textContent = text;
   el.className = `status status-${kind}`;
 }
 
-/** Start or Stop shown, and the panel marked running or not. */
+/** Start or Stop shown, and the panel marked running or not. @param {Lookup} $ @param {boolean} running */
 function showRunning($, running) {
   $('live-start').hidden = running;
   $('live-stop').hidden = !running;
@@ -198,12 +249,14 @@ function showRunning($, running) {
 /**
  * The empty dial and trace (sized in device pixels and kept so: sharp on a
  * 2x screen), redrawn on resize; the panel's buttons.
+ * @param {Lookup} $ @param {Rings} rings
+ * @param {{render: () => void, start: () => Promise<void>, stop: () => Promise<unknown>, applyCorrection: () => Promise<void>}} actions
  */
 function wirePanel($, rings, { render, start, stop, applyCorrection }) {
   const idle = () => {
     if (rings.roll.n) return render();
-    drawDial($('live-dial'), NaN, NaN);
-    drawTrace($('live-trace'), [], []);
+    drawDial(elementOf($, 'live-dial', HTMLCanvasElement), NaN, NaN);
+    drawTrace(elementOf($, 'live-trace', HTMLCanvasElement), new Float64Array(0), new Float64Array(0));
   };
   new ResizeObserver(() => requestAnimationFrame(idle)).observe($('live-dial'));
   idle();
@@ -216,41 +269,50 @@ function wirePanel($, rings, { render, start, stop, applyCorrection }) {
  * The deviation card of the kept samples with a reference (the core's
  * verify()); undefined when there is nothing new to show: too few samples,
  * or the on-demand module still loading (`render` runs once it is there).
+ * @param {LiveEnv} env @param {Rings} rings @param {Calibration} cal @param {number | null} heading @param {() => void} render
+ * @returns {Verification | null | undefined}
  */
 function verifyKept(env, rings, cal, heading, render) {
   const kept = referencedSamples(rings);
   if (!kept) return undefined;
   const { magcal, $ } = env;
   if (!magcal.simulatorLoaded) {
-    magcal.loadSimulator().then(() => render(), (e) => say($, `Deviation card: ${e.message}`, 'warn'));
+    magcal.loadSimulator().then(() => render(), (e) => say($, `Deviation card: ${messageOf(e)}`, 'warn'));
     return undefined;
   }
   try {
     return magcal.verify(cal, kept.samples, kept.reference, { headingDeg: heading ?? undefined, bins: 12 });
   } catch (e) {
-    say($, `Deviation card: ${e.message}`, 'warn');
+    say($, `Deviation card: ${messageOf(e)}`, 'warn');
     return null;
   }
 }
 
-/** Fits the core's correction on the kept samples and shows the card before and after; resolves to the corrected calibration, or null. */
+/**
+ * Fits the core's correction on the kept samples and shows the card before and after; resolves to the corrected calibration, or null.
+ * @param {LiveEnv} env @param {Rings} rings @param {Calibration | null} cal @param {LiveOptions | null} opts (set whenever cal is)
+ * @returns {Promise<Calibration | null>}
+ */
 async function correctLive(env, rings, cal, opts) {
   const { $ } = env;
   const kept = referencedSamples(rings);
-  if (!kept || !cal) return say($, 'The correction needs live samples with a reference.', 'error'), null;
+  if (!kept || !cal || !opts) return say($, 'The correction needs live samples with a reference.', 'error'), null;
   try {
     const r = await fitAndApply(env.magcal, env.getSession(), kept.samples, kept.reference, opts.heading);
     $('live-correction').innerHTML = beforeAfterHtml(r.verification);
     $('live-correct').hidden = true;
-    say($, `Correction of order ${r.calibration.correction.order} applied: the calibration carries it (saved, and in the JSON, schema version 2). Send to device sends it in protocol version 2 (a version-1 device gets K, b and the azimuth offset, and the page says the correction stays here).`, 'ok');
+    say($, `Correction of order ${r.calibration.correction?.order} applied: the calibration carries it (saved, and in the JSON, schema version 2). Send to device sends it in protocol version 2 (a version-1 device gets K, b and the azimuth offset, and the page says the correction stays here).`, 'ok');
     return r.calibration;
   } catch (e) {
-    say($, `The correction: ${e.message}`, 'error');
+    say($, `The correction: ${messageOf(e)}`, 'error');
     return null;
   }
 }
 
-/** Calibrates a batch with the core (and at the heading, when known) and keeps it in the rings; returns its size. */
+/**
+ * Calibrates a batch with the core (and at the heading, when known) and keeps it in the rings; returns its size.
+ * @param {Magcal} magcal @param {Rings} rings @param {Calibration} cal @param {LiveOptions} opts @param {LiveBatch} batch
+ */
 function keepBatch(magcal, rings, cal, opts, batch) {
   const n = batch.x.length;
   if (!n) return 0;
@@ -268,14 +330,15 @@ function keepBatch(magcal, rings, cal, opts, batch) {
   return n;
 }
 
-/** The kept samples that have a reference ({samples: {x, y}, reference}), or null under two. */
+/** The kept samples that have a reference ({samples: {x, y}, reference}), or null under two. @param {Rings} rings */
 function referencedSamples(rings) {
   const ref = rings.ref.last();
   const x = rings.x.last(), y = rings.y.last();
+  /** @type {number[]} */
   const keep = [];
   for (let i = 0; i < ref.length; i++) if (Number.isFinite(ref[i])) keep.push(i);
   if (keep.length < 2) return null;
-  const pick = (c) => Float64Array.from(keep, (i) => c[i]);
+  const pick = (/** @type {Float64Array} */ c) => Float64Array.from(keep, (i) => c[i]);
   return { samples: { x: pick(x), y: pick(y) }, reference: pick(ref) };
 }
 
@@ -284,24 +347,29 @@ function referencedSamples(rings) {
  * the stream parser. With a reference column the device prints a header
  * naming it (or the columns are indices); without one, the capture's
  * header is reused.
+ * @param {LiveEnv} env @param {SerialPortLike} port @param {AppSession} s @param {LiveOptions} opts @param {(batch: LiveBatch) => number} take
  */
 function openLive(env, port, s, opts, take) {
   const sink = {
     magcal: env.magcal, sourceFormat: opts.ref === null ? s.sourceFormat : null,
+    /** @param {import('../capture.d.ts').SourceFormat | null} f */
     setSourceFormat(f) { this.sourceFormat = f; }, addSamples: take, flushCoverage() {},
   };
   const parser = { ...env.parser() };
   if (opts.ref !== null) parser.time = opts.ref;
-  return openSerialCapture(port, { session: sink, baudRate: env.baudRate(), parser });
+  // The sink is the part of a session a capture feeds (src/capture/feed.js), not a CaptureSession.
+  const session = /** @type {import('../capture.d.ts').CaptureSession} */ (/** @type {unknown} */ (sink));
+  return openSerialCapture(port, { session, baudRate: env.baudRate(), parser });
 }
 
-/** The check's options from the form: the reference column (name or index), its scale, the heading. */
+/** The check's options from the form: the reference column (name or index), its scale, the heading. @param {Lookup} $ @returns {LiveOptions} */
 function readOptions($) {
-  const ref = $('live-ref').value.trim();
-  const scale = $('live-ref-scale').value.trim() === '' ? 1 : Number($('live-ref-scale').value);
-  const heading = $('live-heading').value.trim() === '' ? null : Number($('live-heading').value);
-  if (!Number.isFinite(scale) || scale === 0) throw new Error(`reference scale must be a finite non-zero number, got '${$('live-ref-scale').value}'`);
-  if (heading !== null && !Number.isFinite(heading)) throw new Error(`heading must be a number of degrees, got '${$('live-heading').value}'`);
+  const ref = inputValue($, 'live-ref').trim();
+  const scaleText = inputValue($, 'live-ref-scale'), headingText = inputValue($, 'live-heading');
+  const scale = scaleText.trim() === '' ? 1 : Number(scaleText);
+  const heading = headingText.trim() === '' ? null : Number(headingText);
+  if (!Number.isFinite(scale) || scale === 0) throw new Error(`reference scale must be a finite non-zero number, got '${scaleText}'`);
+  if (heading !== null && !Number.isFinite(heading)) throw new Error(`heading must be a number of degrees, got '${headingText}'`);
   return { ref: ref === '' ? null : /^\d+$/.test(ref) ? Number(ref) : ref, scale, heading };
 }
 
@@ -310,20 +378,27 @@ function readOptions($) {
  * with the azimuth, so at a known heading that was captured, the mean
  * calibrated radius of that azimuth's samples; otherwise the output
  * radius (the mean over the azimuths).
+ * @param {Magcal} magcal @param {Calibration} cal @param {AppSession} s @param {number | null} heading
+ * @returns {Expected}
  */
 function expectedRadius(magcal, cal, s, heading) {
   const set = heading !== null ? s.sets.get(heading) : null;
-  if (set && set.count > 0) {
+  if (heading !== null && set && set.count > 0) {
     const d = s.samples(heading);
     const a = magcal.apply(cal, d.x, d.y, cal.azimuthOffset ? { headingDeg: heading } : undefined);
     let sum = 0;
     for (let i = 0; i < a.x.length; i++) sum += Math.hypot(a.x[i], a.y[i]);
     return { value: sum / a.x.length, basis: `as captured at ${heading}°` };
   }
-  return { value: cal.report?.outputRadius ?? NaN, basis: 'the output radius, mean over the azimuths' };
+  const report = 'report' in cal ? /** @type {import('../index.d.ts').CalibrationResult} */ (cal).report : undefined;
+  return { value: report?.outputRadius ?? NaN, basis: 'the output radius, mean over the azimuths' };
 }
 
-/** The readouts (roll, radius against the expected one, heading-corrected roll, live error); returns what the dial and trace draw. */
+/**
+ * The readouts (roll, radius against the expected one, heading-corrected roll, live error); returns what the dial and trace draw.
+ * @param {Lookup} $ @param {Rings} rings
+ * @param {{total: number, expected: Expected, card: Verification | null, heading: number | null, unit: string}} now
+ */
 function showValues($, rings, { total, expected, card, heading, unit: u }) {
   const roll = rings.roll.last(1)[0];
   const head = rings.head.last(1)[0];
@@ -342,28 +417,31 @@ function showValues($, rings, { total, expected, card, heading, unit: u }) {
   return { roll, ref, offset };
 }
 
-/** The deviation card's markup (degrees), or the hint to give a reference column. */
+/** The deviation card's markup (degrees), or the hint to give a reference column. @param {Verification | null} card @param {boolean} noReference */
 function cardHtml(card, noReference) {
   if (!card) return noReference ? '<p class="muted">Give the reference column (an encoder, degrees) to see the live error and the deviation card.</p>' : '';
-  const o = card.overall;
+  const o = card.overall, co = card.coefficients;
   return `<p>Against the reference: ${card.samples} samples, mean offset ${fmt(o.meanDeg, 3)}°, RMS ${fmt(o.rmsDeg, 3)}°, max ${fmt(o.maxDeg, 3)}° (offset removed), as <code>magcal verify</code> computes it.</p>
     <div class="table-scroll" tabindex="0" role="region" aria-label="Deviation card"><table class="azimuth-report"><caption>Deviation card: error by calibrated roll</caption>
     <thead><tr><th scope="col">Roll from (°)</th><th scope="col">to (°)</th><th scope="col">Samples</th><th scope="col">Mean (°)</th><th scope="col">RMS (°)</th><th scope="col">Max (°)</th></tr></thead>
     <tbody>${card.card.map((c) => `<tr><td>${fmt(c.fromDeg, 0)}</td><td>${fmt(c.toDeg, 0)}</td><td>${c.count}</td><td>${c.count ? fmt(c.meanDeg, 3) : '—'}</td><td>${c.count ? fmt(c.rmsDeg, 3) : '—'}</td><td>${c.count ? fmt(c.maxDeg, 3) : '—'}</td></tr>`).join('')}</tbody></table></div>
-    ${card.coefficients ? `<p class="muted">A + B sin r + C cos r + D sin 2r + E cos 2r: ${['A', 'B', 'C', 'D', 'E'].map((k) => `${k} ${fmt(card.coefficients[k], 3)}°`).join(', ')}</p>` : ''}`;
+    ${co ? `<p class="muted">A + B sin r + C cos r + D sin 2r + E cos 2r: ${COEFFICIENTS.map((k) => `${k} ${fmt(co[k], 3)}°`).join(', ')}</p>` : ''}`;
 }
 
-/** Sizes a canvas in device pixels; returns its 2-D context in CSS pixels. */
+const COEFFICIENTS = /** @type {const} */ (['A', 'B', 'C', 'D', 'E']);
+
+/** Sizes a canvas in device pixels; returns its 2-D context in CSS pixels. @param {HTMLCanvasElement} c */
 function prepare(c) {
   const dpr = Math.max(1, Math.min(4, devicePixelRatio || 1));
   const w = Math.round(c.clientWidth || 300), h = Math.round(c.clientHeight || 300);
   if (c.width !== Math.round(w * dpr) || c.height !== Math.round(h * dpr)) Object.assign(c, { width: Math.round(w * dpr), height: Math.round(h * dpr) });
   const ctx = c.getContext('2d');
+  if (!ctx) throw new Error(`live check: no 2d context for #${c.id}`);
   ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
   return { ctx, w, h };
 }
 
-/** A roll dial: 0° at the right, counter-clockwise as atan2; the reference as a dashed needle. */
+/** A roll dial: 0° at the right, counter-clockwise as atan2; the reference as a dashed needle. @param {HTMLCanvasElement} c @param {number} roll @param {number} ref */
 function drawDial(c, roll, ref) {
   const { ctx, w, h } = prepare(c);
   const r = Math.min(w, h) / 2 - 26, cx = w / 2, cy = h / 2;
@@ -385,7 +463,7 @@ function drawDial(c, roll, ref) {
     ctx.stroke();
     if (d % 90 === 0) ctx.fillText(`${d}°`, cx + (r + 10) * Math.cos(a), cy - (r + 10) * Math.sin(a));
   }
-  const needle = (deg, colour, dash) => {
+  const needle = (/** @type {number} */ deg, /** @type {string} */ colour, /** @type {number[]} */ dash) => {
     const a = (deg * Math.PI) / 180;
     ctx.setLineDash(dash);
     ctx.strokeStyle = colour;
@@ -403,7 +481,7 @@ function drawDial(c, roll, ref) {
   ctx.fillText(Number.isFinite(roll) ? `${roll.toFixed(1)}°` : '—', cx, cy + r / 2);
 }
 
-/** The calibrated roll (and the reference, dashed) over the last samples, -180..180. */
+/** The calibrated roll (and the reference, dashed) over the last samples, -180..180. @param {HTMLCanvasElement} c @param {Float64Array} roll @param {Float64Array} ref */
 function drawTrace(c, roll, ref) {
   const { ctx, w, h } = prepare(c);
   const l = 44, rgt = 8, t = 8, b = 22;
@@ -413,7 +491,7 @@ function drawTrace(c, roll, ref) {
   ctx.strokeStyle = '#d0d4da';
   ctx.textAlign = 'right';
   ctx.textBaseline = 'middle';
-  const y = (v) => t + ((180 - v) / 360) * (h - t - b);
+  const y = (/** @type {number} */ v) => t + ((180 - v) / 360) * (h - t - b);
   for (const v of [-180, -90, 0, 90, 180]) {
     ctx.beginPath();
     ctx.moveTo(l, y(v));
@@ -423,8 +501,8 @@ function drawTrace(c, roll, ref) {
   }
   ctx.textAlign = 'center';
   ctx.fillText(`last ${roll.length} samples`, (l + w - rgt) / 2, h - 8);
-  const x = (i) => l + (i / Math.max(1, TRACE - 1)) * (w - l - rgt);
-  const line = (vals, colour, dash) => {
+  const x = (/** @type {number} */ i) => l + (i / Math.max(1, TRACE - 1)) * (w - l - rgt);
+  const line = (/** @type {Float64Array} */ vals, /** @type {string} */ colour, /** @type {number[]} */ dash) => {
     ctx.strokeStyle = colour;
     ctx.lineWidth = 1.5;
     ctx.setLineDash(dash);
