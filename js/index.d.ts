@@ -642,7 +642,7 @@ export interface Magcal {
    * ("turn 1", ...; azimuthDeg NaN). NOT_ELLIPSE naming the rows (and a rows selection)
    * when the log holds several rotation planes; INSUFFICIENT_COVERAGE without a complete turn.
    */
-  splitTurns(batches: ParsedBatch | ParsedBatch[]): GroupedSet[];
+  splitTurns(batches: TurnBatch | TurnBatch[]): GroupedSet[];
   createLiveFit(): LiveFit;
   /** The run-time tracker's defaults. */
   defaultTrackerOptions(): Required<TrackerOptions>;
@@ -695,6 +695,9 @@ export declare function calibrationToJSON(calibration: Calibration): string;
  * the field for a wrong schema, a future version, a missing or mistyped field.
  */
 export declare function calibrationFromJSON(json: string | Uint8Array | object): Calibration;
+
+/** What splitTurns() reads of a batch (a ParsedBatch is one): the samples and their source lines. */
+export type TurnBatch = Pick<ParsedBatch, 'count' | 'x' | 'y' | 'line'> & Partial<Pick<ParsedBatch, 'azimuthDeg' | 'label'>>;
 
 /** A set from groupByAzimuth() or splitTurns(), ready for calibrate(). */
 export interface GroupedSet {

@@ -8,7 +8,10 @@ import { thrown, messageOf } from './text.js';
 /** @typedef {import('../index.d.ts').StreamParserOptions} StreamParserOptions */
 /** @typedef {import('./parse-file.js').ParsedFile} ParsedFile */
 /** Columns by 0-based index; -1: none. @typedef {{x: number, y: number, azimuth: number, time: number}} Mapping */
-/** The preview's samples (a ParsedBatch, or two of them joined). @typedef {{count: number, x: Float64Array, y: Float64Array, azimuthDeg: Float64Array, t: Float64Array, line: Float64Array}} PreviewBatch */
+/**
+ * The preview's samples (a ParsedBatch, or two of them joined: then without labels).
+ * @typedef {{count: number, x: Float64Array, y: Float64Array, azimuthDeg: Float64Array, t: Float64Array, line: Float64Array, label?: Int32Array}} PreviewBatch
+ */
 /**
  * What the preview's parser said about the file.
  * @typedef {{header: string[], hasAzimuth: boolean, hasTime: boolean, rejected: import('../index.d.ts').RejectedLine[], rejectedCount: number,

@@ -73,7 +73,8 @@ export const state = {
   capture: /** @type {any} */ (null),
   simulator: /** @type {any} */ (null),
   /** The running import ({cancel, adding}) and calibration ({cancel}). */
-  importJob: /** @type {any} */ (null),
+  /** @type {{cancel: () => void, adding?: boolean} | null} */
+  importJob: null,
   calibrating: /** @type {any} */ (null),
   /** The azimuth highlighted in the figures (null: none). */
   focusAz: /** @type {number | null} */ (null),
