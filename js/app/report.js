@@ -2,21 +2,33 @@
 import { calibrationToJSON } from '../src/index.web.js';
 import { calibrationHeaderFile, calibrationId } from '../src/device/index.js';
 
-const fmt = (v, d = 4) => (Number.isFinite(v) ? v.toFixed(d) : '—');
-/** Four significant digits at least: 0.2134 G is not "0.2". */
-const fmtU = (v) => (Number.isFinite(v) ? (Math.abs(v) >= 1000 ? v.toFixed(1) : Number(v.toPrecision(4)).toString()) : '—');
-const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
+/** @typedef {import('../index.d.ts').Calibration} Calibration */
 
-/** The grade's bands (the core's limits().gradeBandDeg) as one line. */
+/** @param {number} v @param {number} [d] */
+const fmt = (v, d = 4) => (Number.isFinite(v) ? v.toFixed(d) : '—');
+/** Four significant digits at least: 0.2134 G is not "0.2". @param {number} v */
+const fmtU = (v) => (Number.isFinite(v) ? (Math.abs(v) >= 1000 ? v.toFixed(1) : Number(v.toPrecision(4)).toString()) : '—');
+/** @param {unknown} s */
+const esc = (s) => String(s).replace(/[&<>"]/g, (c) => (/** @type {Record<string, string>} */ ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }))[c]);
+
+/** The grade's bands (the core's limits().gradeBandDeg) as one line. @param {number[]} [bands] */
 export const bandsText = (bands = []) => (bands.length ? `A ≤ ${bands[0]}°, B ≤ ${bands[1]}°, C ≤ ${bands[2]}°, D ≤ ${bands[3]}°, E above (predicted roll error on new turns)` : '');
 
-/** Pass (true), fail (false) or no verdict (null): the predicted roll error against the user's limit, both in degrees. */
+/**
+ * Pass (true), fail (false) or no verdict (null): the predicted roll error against the user's limit, both in degrees.
+ * @param {{ predictedRollRmsDeg?: number } | null | undefined} r @param {number | undefined} limitDeg
+ * @returns {boolean | null}
+ */
 export function passes(r, limitDeg) {
   const err = r?.predictedRollRmsDeg;
-  return Number.isFinite(limitDeg) && Number.isFinite(err) ? err <= limitDeg : null;
+  return typeof limitDeg === 'number' && typeof err === 'number' && Number.isFinite(limitDeg) && Number.isFinite(err) ? err <= limitDeg : null;
 }
 
-/** The grade's bands and the pass/fail line against the user's limit on the predicted roll error. */
+/**
+ * The grade's bands and the pass/fail line against the user's limit on the predicted roll error.
+ * @typedef {{ passDeg?: number, bands?: number[] }} ReportOptions
+ * @param {import('../index.d.ts').CalibrationReport} r @param {ReportOptions} opts
+ */
 function verdict(r, opts) {
   const limit = opts.passDeg;
   const err = r.predictedRollRmsDeg;
@@ -25,7 +37,10 @@ function verdict(r, opts) {
     (pass === null ? '' : `<p id="pass-fail" class="verdict ${pass ? 'pass' : 'fail'}" data-pass="${pass}">${pass ? 'PASS' : 'FAIL'}: predicted roll error ${fmt(err, 3)}° ${pass ? '≤' : '>'} the limit of ${limit}°</p>`);
 }
 
-/** Renders the report of a calibration into `el` (full-precision K and b in data attributes). */
+/**
+ * Renders the report of a calibration into `el` (full-precision K and b in data attributes).
+ * @param {HTMLElement} el @param {Calibration | null | undefined} cal @param {boolean} current @param {string} [unit] @param {ReportOptions} [opts]
+ */
 export function renderReport(el, cal, current, unit = 'counts', opts = {}) {
   const u = esc(unit);
   if (!cal) {
@@ -33,6 +48,8 @@ export function renderReport(el, cal, current, unit = 'counts', opts = {}) {
     return;
   }
   const r = cal.report;
+  // A calibration with a report has its options too (calibrate() and the JSON reader give both).
+  const options = /** @type {import('../index.d.ts').CalibrationOptions} */ (cal.options);
   // Units in the column headers, bare numbers in the cells: one unit per quantity (degrees, the samples' unit).
   const rows = (r?.azimuths ?? []).map((a) => `<tr><td>${Number.isNaN(a.azimuthDeg) ? esc(a.label ?? '?') : a.azimuthDeg}</td><td>${a.samples}</td><td>${a.used}</td>
     <td>${fmtU(a.rawCentre[0])}, ${fmtU(a.rawCentre[1])}</td><td>${fmtU(a.translation[0])}, ${fmtU(a.translation[1])}</td>
@@ -49,7 +66,7 @@ export function renderReport(el, cal, current, unit = 'counts', opts = {}) {
         <ul>${r.quality.reasons.map((x) => `<li>${esc(x)}</li>`).join('') || '<li>no concerns</li>'}</ul></div>` : ''}
     </div>
     ${r ? `<dl class="metrics">
-      <dt>Method</dt><dd>${esc(cal.options.method)} / ${esc(cal.options.fit)} fit</dd>
+      <dt>Method</dt><dd>${esc(options.method)} / ${esc(options.fit)} fit</dd>
       <dt>Optimal centre c*</dt><dd>${fmtU(r.optimalCentre[0])}, ${fmtU(r.optimalCentre[1])} ${u}</dd>
       <dt>Centre spread, raw</dt><dd>${fmtU(r.centreSpreadRaw)} ${u}</dd>
       <dt>Centre spread, translated</dt><dd>${fmtU(r.centreSpreadTranslated)} ${u}</dd>
@@ -62,12 +79,12 @@ export function renderReport(el, cal, current, unit = 'counts', opts = {}) {
       <pre id="report-text" tabindex="0" role="region" aria-label="The text report">${esc(r.text ?? '')}</pre></details>` : ''}`;
 }
 
-/** The two export texts of a calibration (the header with include guard, azimuth offset and provenance), and its id. */
+/** The two export texts of a calibration (the header with include guard, azimuth offset and provenance), and its id. @param {Calibration} cal */
 export function exportsOf(cal) {
   return { json: calibrationToJSON(cal), header: calibrationHeaderFile(cal, { id: calibrationId(cal) }), id: calibrationId(cal) };
 }
 
-/** Offers `text` (or a Blob) as a file download. */
+/** Offers `text` (or a Blob) as a file download. @param {string} name @param {string | Blob} text @param {string} [type] */
 export function download(name, text, type) {
   const url = URL.createObjectURL(text instanceof Blob ? text : new Blob([text], { type }));
   const a = Object.assign(document.createElement('a'), { href: url, download: name });
