@@ -4,23 +4,38 @@
 // port is borrowed from the capture (or the live check) and given back.
 import { encodeSet, encodeMotionCal, calibrationId, sendCalibration, readCalibration, LineQueue } from '../src/device/index.js';
 
+/** @typedef {import('../device.d.ts').DeviceCalibration} DeviceCalibration */
+/** @typedef {{ write: (bytes: Uint8Array) => Promise<void>, lines: LineQueue }} Link */
+/** @typedef {Awaited<ReturnType<typeof readCalibration>>} HeldCalibration */
+/**
+ * The part of a Web Serial SerialPort an exchange uses.
+ * @typedef {{ open(options: { baudRate: number }): Promise<void>, close(): Promise<void>,
+ *   readable: ReadableStream<Uint8Array> | null, writable: WritableStream<Uint8Array> | null }} SerialPortLink
+ */
+
 const FIELD_NAMES = ['K00', 'K01', 'K10', 'K11', 'b0', 'b1', 'azimuth offset (0/1)', 'm0', 'm1', 'n0', 'n1'];
 
-const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
+/** @param {unknown} s */
+const esc = (s) => String(s).replace(/[&<>"]/g, (c) => (/** @type {Record<string, string>} */ ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }))[c]);
+/** @param {Uint8Array} b */
 const hex = (b) => Array.from(b, (v) => v.toString(16).padStart(2, '0')).join(' ');
 
 /**
  * Runs `fn(link)` on a Web Serial port opened for it: link.write() writes
  * bytes, link.lines receives what the device sends. The port is closed after.
+ * @template T
+ * @param {SerialPortLink} port @param {number} baudRate @param {(link: Link) => Promise<T>} fn
+ * @returns {Promise<T>}
  */
 export async function withSerialLink(port, baudRate, fn) {
   try {
     await port.open({ baudRate });
   } catch (e) {
-    if (e?.name !== 'InvalidStateError') throw e;
+    if (/** @type {{ name?: unknown } | null | undefined} */ (e)?.name !== 'InvalidStateError') throw e;
   }
   if (!port.writable) throw new Error('the port cannot be written to');
-  const reader = port.readable.getReader();
+  // Open and writable: readable is there too (Web Serial sets both on open).
+  const reader = /** @type {ReadableStream<Uint8Array>} */ (port.readable).getReader();
   const writer = port.writable.getWriter();
   const lines = new LineQueue();
   const pump = (async () => {
@@ -43,7 +58,27 @@ export async function withSerialLink(port, baudRate, fn) {
   }
 }
 
-/** @typedef {{ $: (id: string) => any, cal: () => any, idOf: () => string }} Dialog */
+/**
+ * The page's element lookup (page.js $: throws naming a missing element).
+ * @typedef {(id: string) => HTMLElement} Lookup
+ */
+/** @typedef {{ $: Lookup, cal: () => DeviceCalibration, idOf: () => string }} Dialog */
+
+/**
+ * The element with this id, of this class (throws naming it otherwise).
+ * @template {typeof HTMLElement} C
+ * @param {Lookup} $ @param {string} id @param {C} type
+ * @returns {InstanceType<C>}
+ */
+function elementAs($, id, type) {
+  const el = $(id);
+  if (!(el instanceof type)) throw new Error(`device-send: #${id} is not a ${type.name}`);
+  return /** @type {InstanceType<C>} */ (el);
+}
+const input = (/** @type {Lookup} */ $, /** @type {string} */ id) => elementAs($, id, HTMLInputElement);
+const select = (/** @type {Lookup} */ $, /** @type {string} */ id) => elementAs($, id, HTMLSelectElement);
+const button = (/** @type {Lookup} */ $, /** @type {string} */ id) => elementAs($, id, HTMLButtonElement);
+const dialog = (/** @type {Lookup} */ $, /** @type {string} */ id) => elementAs($, id, HTMLDialogElement);
 
 /** The packet the dialog would send, or why it cannot. @param {Dialog} d */
 function preview(d) {
@@ -51,16 +86,16 @@ function preview(d) {
   const c = d.cal();
   const out = $('send-packet');
   try {
-    if ($('send-encoding').value === 'motioncal') {
+    if (select($, 'send-encoding').value === 'motioncal') {
       const mc = encodeMotionCal(c);
       out.textContent = `${hex(mc.bytes)}\n(68 bytes; rotation left out of the symmetric soft iron: ${mc.droppedRotationDeg.toFixed(4)}°)`;
     } else out.textContent = encodeSet(c, { id: d.idOf() }).line;
-    $('send-go').disabled = false;
+    button($, 'send-go').disabled = false;
     $('send-problem').textContent = '';
   } catch (e) {
     out.textContent = '';
-    $('send-go').disabled = true;
-    $('send-problem').textContent = e.message;
+    button($, 'send-go').disabled = true;
+    $('send-problem').textContent = /** @type {Error} */ (e).message;
   }
 }
 
@@ -69,7 +104,7 @@ function openDialog(d) {
   const { $ } = d;
   const c = d.cal();
   if (!c) return;
-  $('send-id').placeholder = calibrationId(c);
+  input($, 'send-id').placeholder = calibrationId(c);
   $('send-result').textContent = '';
   $('send-result').className = 'status';
   $('send-compare').innerHTML = '';
@@ -77,7 +112,7 @@ function openDialog(d) {
   delete $('send-dialog').dataset.outcome;
   delete $('send-dialog').dataset.step;
   preview(d);
-  $('send-dialog').showModal();
+  dialog($, 'send-dialog').showModal();
   $('send-go').focus();
 }
 
@@ -85,16 +120,22 @@ function openDialog(d) {
  * A port for an exchange: the one the capture or live check reads (taken
  * from it and given back), else one the user picks now. Sending or reading
  * back never starts a recording.
+ * @param {SendEnv} env
+ * @returns {Promise<SerialPortLink>}
  */
 async function portForExchange(env) {
   let port = await env.takePort();
   if (port) return port;
   if (!('serial' in navigator)) throw new Error('this browser has no Web Serial API (use Chromium or Chrome)');
-  port = await navigator.serial.requestPort().catch((e) => { throw new Error(`no port chosen (${e.message})`); });
+  const serial = /** @type {{ requestPort(): Promise<SerialPortLink> }} */ (navigator.serial);
+  port = await serial.requestPort().catch((/** @type {Error} */ e) => { throw new Error(`no port chosen (${e.message})`); });
   return port;
 }
 
-/** The device's calibration beside the one to send (null: nothing to compare). */
+/**
+ * The device's calibration beside the one to send (null: nothing to compare).
+ * @param {Lookup} $ @param {HeldCalibration | null} held @param {ReturnType<typeof encodeSet> | null} set
+ */
 function showCompare($, held, set) {
   const el = $('send-compare');
   if (!held) {
@@ -105,31 +146,44 @@ function showCompare($, held, set) {
     el.innerHTML = `<p>${esc(held.message[0].toUpperCase() + held.message.slice(1))}.</p>`;
     return;
   }
+  const values = /** @type {number[]} */ (held.values); // read and not empty: the device's numbers
   const want = set ? set.line.slice(1, set.line.lastIndexOf('*')).split(',').slice(4).map(Number) : null;
   el.innerHTML = `<table class="preview" id="send-compare-table"><caption>On the device now${set ? ' and what Send writes' : ''}</caption>` +
     `<thead><tr><th scope="col">value</th><th scope="col">on the device (${esc(held.id)})</th>${set ? `<th scope="col">new (${esc(set.id)})</th>` : ''}</tr></thead><tbody>` +
-    FIELD_NAMES.map((n, i) => `<tr><th scope="row">${esc(n)}</th><td>${held.values[i]}</td>${want ? `<td class="${want[i] === held.values[i] ? '' : 'used'}">${want[i]}</td>` : ''}</tr>`).join('') + '</tbody></table>';
+    FIELD_NAMES.map((n, i) => `<tr><th scope="row">${esc(n)}</th><td>${values[i]}</td>${want ? `<td class="${want[i] === values[i] ? '' : 'used'}">${want[i]}</td>` : ''}</tr>`).join('') + '</tbody></table>';
 }
 
 /**
  * The dialog. `env`: {$, getSession, takePort, givePort, baudRate, focusBack}.
  * Each attempt is kept in `history` (sent bytes, outcome) for the page's tests.
+ * @typedef {{ $: Lookup, getSession: () => { calibration: DeviceCalibration | null },
+ *   takePort: () => Promise<SerialPortLink | null>, givePort: (port: SerialPortLink) => Promise<void>,
+ *   baudRate: () => number, focusBack: () => void }} SendEnv
+ * @typedef {{ ok: boolean, code: string | null, message: string, sent: number[], stage?: string, id?: string | null, ackLost?: boolean }} Attempt
+ * @param {SendEnv} env
  */
 export function createSendDialog(env) {
   const { $ } = env;
+  /** @type {Attempt[]} */
   const history = [];
   let sending = false;
 
-  const cal = () => env.getSession().calibration;
-  const idOf = () => ($('send-id').value.trim() || calibrationId(cal()));
+  // The dialog opens only with a calibration (openDialog), so the one it sends is there.
+  const cal = () => /** @type {DeviceCalibration} */ (env.getSession().calibration);
+  const idOf = () => (input($, 'send-id').value.trim() || calibrationId(cal()));
   /** @type {Dialog} */
   const d = { $, cal, idOf };
 
-  /** Runs `fn(link)` on a borrowed port, shows errors in the dialog, gives the port back. */
+  /**
+   * Runs `fn(link)` on a borrowed port, shows errors in the dialog, gives the port back.
+   * @template T
+   * @param {string} busyText @param {(link: Link) => Promise<T>} fn
+   * @returns {Promise<T | null>}
+   */
   async function exchange(busyText, fn) {
     if (sending) return null;
     sending = true;
-    for (const id of ['send-go', 'send-read']) $(id).disabled = true;
+    for (const id of ['send-go', 'send-read']) button($, id).disabled = true;
     const result = $('send-result');
     result.className = 'status';
     result.textContent = busyText;
@@ -138,15 +192,15 @@ export function createSendDialog(env) {
       port = await portForExchange(env);
       return await withSerialLink(port, env.baudRate(), fn);
     } catch (e) {
-      history.push({ ok: false, code: 'ERROR', message: e.message, sent: [] });
-      result.textContent = `Not sent: ${e.message}`;
+      history.push({ ok: false, code: 'ERROR', message: /** @type {Error} */ (e).message, sent: [] });
+      result.textContent = `Not sent: ${/** @type {Error} */ (e).message}`;
       result.className = 'status status-error';
       $('send-dialog').dataset.outcome = 'failed-ERROR';
       return null;
     } finally {
       if (port) await env.givePort(port);
       sending = false;
-      for (const id of ['send-go', 'send-read']) $(id).disabled = false;
+      for (const id of ['send-go', 'send-read']) button($, id).disabled = false;
     }
   }
 
@@ -167,7 +221,7 @@ export function createSendDialog(env) {
    * user confirms (a second press, "Replace it").
    */
   async function send() {
-    const encoding = $('send-encoding').value;
+    const encoding = /** @type {'magcal' | 'motioncal'} */ (select($, 'send-encoding').value);
     const confirmed = $('send-dialog').dataset.step === 'confirm';
     delete $('send-dialog').dataset.step;
     $('send-go').textContent = 'Send';
@@ -183,7 +237,7 @@ export function createSendDialog(env) {
     });
     if (!r) return;
     const result = $('send-result');
-    if (r.ask) {
+    if ('ask' in r) {
       showCompare($, r.ask, set);
       $('send-dialog').dataset.step = 'confirm';
       $('send-dialog').dataset.outcome = 'confirm';
@@ -204,7 +258,7 @@ export function createSendDialog(env) {
   $('send-go').addEventListener('click', () => send());
   $('send-read').addEventListener('click', () => readBack());
   $('send-close').addEventListener('click', () => {
-    $('send-dialog').close();
+    dialog($, 'send-dialog').close();
     env.focusBack();
   });
   $('send-dialog').addEventListener('cancel', () => setTimeout(env.focusBack));
