@@ -24,7 +24,7 @@ export const prefs = {
 export const state = {
   /** createMagcal()'s API (set once at start). */
   magcal: /** @type {any} */ (null),
-  /** @type {import('../capture.d.ts').CaptureSession} */
+  /** @type {import('./session-internals').AppSession} (the page's view: session-internals.d.ts) */
   session: /** @type {any} */ (null),
   /** True while the restore offer is open: nothing may capture or save. */
   restorePending: false,

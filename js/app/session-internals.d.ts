@@ -1,0 +1,42 @@
+// The members of a CaptureSession (src/capture/session.js) that the page
+// uses though js/capture.d.ts leaves them out of the published API: the
+// per-azimuth sets, and the calibration with its revision, which the page
+// sets itself (a calibration from the worker, a fitted correction). For the
+// page's type check only (js/app/tsconfig.json).
+import type { CaptureSession, TurnSelection } from '../capture.d.ts';
+import type { Calibration, CalibrationResult, EllipseFit } from '../index.d.ts';
+
+/** A growing column of samples (src/capture/azimuth-set.js Column). */
+export interface SampleColumn {
+  readonly length: number;
+  /** The samples so far (a view of the column's buffer, valid until the next push). */
+  view(): Float64Array;
+}
+
+/** One azimuth's samples, live fit and turn selection (src/capture/azimuth-set.js AzimuthSet). */
+export interface SessionSet {
+  readonly azimuthDeg: number;
+  readonly count: number;
+  readonly x: SampleColumn;
+  readonly y: SampleColumn;
+  readonly t: SampleColumn;
+  /** 'all' or the 0-based index of the complete turn calibrate() uses. */
+  selection: TurnSelection;
+  fit: EllipseFit | null;
+  fitError: string | null;
+  /** Samples the cached coverage is for (-1: recompute). */
+  coverageAt: number;
+  refit(): void;
+  /** The selected turn's samples (copies), or null when it is not complete. */
+  selected(): { x: Float64Array; y: Float64Array } | null;
+}
+
+/** The page's view of a CaptureSession. */
+export interface AppSession extends CaptureSession {
+  readonly sets: Map<number, SessionSet>;
+  calibration: CalibrationResult | Calibration | null;
+  /** The revision the calibration was computed at (calibrationCurrent compares it with revision). */
+  calibrationRevision: number;
+  set(azimuthDeg: number): SessionSet;
+  updateCoverage(set: SessionSet, force: boolean): void;
+}
