@@ -7,10 +7,17 @@
 import { sessionToJSON } from '../src/capture/serialise.js';
 import { idbPut, markerOf } from './idb.js';
 
-self.onmessage = async (e) => {
+/**
+ * One request: the session's parts but its columns (meta), and the columns.
+ * @typedef {Omit<import('../src/capture/serialise.js').SerialisableSession, 'sets'>} SessionMeta
+ * @typedef {{ azimuthDeg: number, selection: import('../capture.d.ts').TurnSelection, x: Float64Array, y: Float64Array, t: Float64Array }} SessionColumns
+ * @typedef {{ id: number, meta: SessionMeta, sets: SessionColumns[], blob?: boolean, idb?: boolean }} SessionRequest
+ */
+
+self.onmessage = async (/** @type {MessageEvent<SessionRequest>} */ e) => {
   const { id, meta, sets } = e.data;
   try {
-    const view = (a) => ({ view: () => a });
+    const view = (/** @type {Float64Array} */ a) => ({ view: () => a });
     const session = {
       ...meta,
       sets: new Map(sets.map((s) => [s.azimuthDeg, { count: s.x.length, selection: s.selection, x: view(s.x), y: view(s.y), t: view(s.t) }])),
@@ -30,6 +37,6 @@ self.onmessage = async (e) => {
     if (e.data.blob) self.postMessage({ id, blob: new Blob([text], { type: 'application/json' }) });
     else self.postMessage({ id, text });
   } catch (err) {
-    self.postMessage({ id, error: String(err?.message ?? err) });
+    self.postMessage({ id, error: String(/** @type {{ message?: unknown } | null | undefined} */ (err)?.message ?? err) });
   }
 };
