@@ -14,6 +14,21 @@ export function $(id) {
   return el;
 }
 
+/**
+ * The element with this id, which must be of this class (an input, a
+ * canvas...): a missing or a different element is a defect of the page,
+ * named here rather than as an undefined property further on.
+ * @template {typeof HTMLElement} C
+ * @param {string} id
+ * @param {C} type
+ * @returns {InstanceType<C>}
+ */
+export function $as(id, type) {
+  const el = $(id);
+  if (!(el instanceof type)) throw new Error(`page: #${id} is not a ${type.name}`);
+  return /** @type {InstanceType<C>} */ (el);
+}
+
 export const prefs = {
   /** @param {string} k @param {string} d */
   get: (k, d) => { try { return localStorage.getItem(`magcal.pref.${k}`) ?? d; } catch { return d; } },
