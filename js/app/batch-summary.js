@@ -10,7 +10,7 @@ import { setAction } from './status.js';
 import { toast } from './undo.js';
 import { sessionText } from './saving.js';
 
-/** SHA-256 of a text as hex (the summary's input_sha256: here of the session document Export session writes). */
+/** SHA-256 of a text as hex (the summary's input_sha256: here of the session document Export session writes). @param {string} text */
 async function sha256Hex(text) {
   const digest = await crypto.subtle.digest('SHA-256', new TextEncoder().encode(text));
   return Array.from(new Uint8Array(digest), (b) => b.toString(16).padStart(2, '0')).join('');
@@ -19,12 +19,15 @@ async function sha256Hex(text) {
 /**
  * The session's result as calibrateMany() gives it; a session without a
  * complete turn at every azimuth is a failed unit (its message names them).
+ * @param {import('./session-internals').AppSession} session @param {string} unit
+ * @returns {import('../index.d.ts').BatchUnitResult}
  */
 function resultOf(session, unit) {
   let sets;
   try {
     sets = session.selectedSets();
-  } catch (e) {
+  } catch (err) {
+    const e = /** @type {{ code?: string, message: string }} */ (err); // INSUFFICIENT_COVERAGE, a MagcalError
     return { unit, status: 'failed', code: e.code ?? 'INTERNAL', message: e.message, calibration: null };
   }
   return state.magcal.calibrateMany([{ unit, sets, options: session.options.calibrateOptions }])[0];
@@ -35,7 +38,7 @@ export async function exportBatchSummary() {
   const createdUtc = new Date().toISOString().replace(/\.\d+Z$/, 'Z');
   const stamp = createdUtc.replace(/[:]/g, '-').replace(/Z$/, '');
   try {
-    const text = await sessionText(session, {});
+    const text = /** @type {string} */ (await sessionText(session, {})); // without `blob`: the text
     // The unit is the session (the page knows no serial number): named by its checksum.
     const unit = `session-${session.checksum()}`;
     const result = resultOf(session, unit);
@@ -44,6 +47,6 @@ export async function exportBatchSummary() {
     download(`magcal-summary-${stamp}.csv`, batchSummaryCsv([record]), 'text/csv');
     toast(`Batch summary exported: unit ${unit}, ${result.status}${result.status === 'failed' ? ` (${result.message})` : `, grade ${record.grade}`}.`);
   } catch (e) {
-    setAction(`The batch summary could not be exported: ${e.message}`, 'error');
+    setAction(`The batch summary could not be exported: ${/** @type {Error} */ (e).message}`, 'error');
   }
 }

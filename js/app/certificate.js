@@ -7,16 +7,19 @@
 // the calibration's or the core's; this file only lays them out.
 import { exportsOf, bandsText, passes } from './report.js';
 import { samplesCsv } from './session-files.js';
-import { $, state } from './page.js';
+import { $, $as, state } from './page.js';
 import { escapeHtml as esc, plural } from './text.js';
 import { setAction } from './status.js';
 
+/** @typedef {import('../index.d.ts').Verification} Verification */
+
+/** @param {number} v @param {number} d */
 const fmt = (v, d) => (Number.isFinite(v) ? v.toFixed(d) : '—');
-/** Four significant digits at least, as the report writes b. */
+/** Four significant digits at least, as the report writes b. @param {number} v */
 const fmtU = (v) => (Number.isFinite(v) ? (Math.abs(v) >= 1000 ? v.toFixed(1) : Number(v.toPrecision(4)).toString()) : '—');
 const UNIT_ID = /^[A-Za-z0-9._\-/ ]{1,64}$/;
 
-/** Lower-case hex SHA-256 of a Blob (Web Crypto). */
+/** Lower-case hex SHA-256 of a Blob (Web Crypto). @param {Blob} blob */
 async function sha256Hex(blob) {
   const digest = await crypto.subtle.digest('SHA-256', await blob.arrayBuffer());
   return Array.from(new Uint8Array(digest), (b) => b.toString(16).padStart(2, '0')).join('');
@@ -31,14 +34,18 @@ async function libraryVersion() {
   }
 }
 
-/** Everything the certificate states, gathered from the session, the calibration, the core's limits and the live check. */
+/**
+ * Everything the certificate states, gathered from the session, the calibration, the core's limits and the live check.
+ * @param {import('./session-internals').AppSession} session one with a current calibration (printCertificate checks)
+ * @param {Verification | null} card
+ */
 async function certificateFacts(session, card) {
-  const cal = session.calibration;
+  const cal = /** @type {import('../index.d.ts').CalibrationResult} */ (session.calibration);
   const r = cal.report;
-  const limitDeg = Number($('pass-deg').value);
+  const limitDeg = Number($as('pass-deg', HTMLInputElement).value);
   const [sha256, version] = await Promise.all([samplesCsv(session).then((parts) => sha256Hex(new Blob(parts))), libraryVersion()]);
   return {
-    unitId: $('cert-unit-id').value.trim(), date: new Date().toISOString().replace(/\.\d+Z$/, 'Z'), version, sha256,
+    unitId: $as('cert-unit-id', HTMLInputElement).value.trim(), date: new Date().toISOString().replace(/\.\d+Z$/, 'Z'), version, sha256,
     calibrationId: exportsOf(cal).id, samples: session.totalSamples, azimuths: [...session.azimuthsDeg], used: r.azimuths.map((a) => (Number.isNaN(a.azimuthDeg) ? a.label : `${a.azimuthDeg}°`)),
     method: `${cal.options.method} / ${cal.options.fit} fit`, K: cal.K, b: cal.b, bStderr: r.bStderr, unit: state.unit,
     predictedDeg: r.predictedRollRmsDeg, grade: r.quality.grade, bands: bandsText(state.magcal.limits().gradeBandDeg),
@@ -46,7 +53,7 @@ async function certificateFacts(session, card) {
   };
 }
 
-/** The deviation card of the live check (degrees), or a line saying there is none. */
+/** The deviation card of the live check (degrees), or a line saying there is none. @param {Verification | null} card */
 function cardHtml(card) {
   if (!card) return '<p id="cert-card" data-present="false">No verification against a reference in this session (the live check with a reference column makes one).</p>';
   const o = card.overall;
@@ -56,7 +63,10 @@ function cardHtml(card) {
     <thead><tr><th scope="col">Roll (°)</th><th scope="col">Samples</th><th scope="col">Mean (°)</th><th scope="col">RMS (°)</th><th scope="col">Max (°)</th></tr></thead><tbody>${rows}</tbody></table></div>`;
 }
 
-/** The certificate's markup: identification, inputs, calibration, verdict, verification. */
+/**
+ * The certificate's markup: identification, inputs, calibration, verdict, verification.
+ * @param {Awaited<ReturnType<typeof certificateFacts>>} f
+ */
 function certificateHtml(f) {
   const u = esc(f.unit);
   const verdict = f.pass === null ? 'no verdict (give a limit in degrees)' : `${f.pass ? 'PASS' : 'FAIL'}: predicted roll error ${fmt(f.predictedDeg, 3)}° ${f.pass ? '≤' : '>'} the limit of ${f.limitDeg}°`;
@@ -87,10 +97,14 @@ function certificateHtml(f) {
     ${cardHtml(f.card)}`;
 }
 
-/** Print certificate: checks there is a current calibration and a unit id, fills the printable view, opens the print dialog. */
+/**
+ * Print certificate: checks there is a current calibration and a unit id, fills the printable view, opens the print dialog.
+ * @typedef {{ card(): Verification | null }} LiveCheck
+ * @param {LiveCheck} live
+ */
 async function printCertificate(live) {
   const session = state.session;
-  const unitId = $('cert-unit-id').value.trim();
+  const unitId = $as('cert-unit-id', HTMLInputElement).value.trim();
   if (!session.calibration) return setAction('Calibrate first (C): the certificate states a calibration.', 'error');
   if (!session.calibrationCurrent) return setAction('The samples changed since this calibration: calibrate again (C) before printing its certificate.', 'error');
   if (!UNIT_ID.test(unitId)) return setAction(`Unit id: give 1 to 64 letters, digits, spaces or . _ - /, got '${unitId}'.`, 'error');
@@ -101,7 +115,7 @@ async function printCertificate(live) {
   window.print();
 }
 
-/** The Print certificate button; `live` is the live check (its deviation card, if any). */
+/** The Print certificate button; `live` is the live check (its deviation card, if any). @param {LiveCheck} live */
 export function wireCertificate(live) {
-  $('print-certificate').addEventListener('click', () => printCertificate(live).catch((e) => setAction(`The certificate could not be made: ${e.message}`, 'error')));
+  $('print-certificate').addEventListener('click', () => printCertificate(live).catch((/** @type {Error} */ e) => setAction(`The certificate could not be made: ${e.message}`, 'error')));
 }
