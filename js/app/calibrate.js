@@ -8,6 +8,13 @@ import { plural } from './text.js';
 import { setAction, showError } from './status.js';
 import { schedule } from './render.js';
 
+/**
+ * One azimuth's selected turn as the worker gets it (copies: their buffers are transferred).
+ * @typedef {{ azimuthDeg: number, label: string | null, x: Float64Array, y: Float64Array }} CalibrationSet
+ */
+/** @typedef {ReturnType<typeof client<CalibrationSet[]>>['api']} CalibrationApi */
+
+/** @type {CalibrationApi | null} */
 let calWorker = null;
 
 /**
@@ -15,10 +22,11 @@ let calWorker = null;
  * so the service worker serves it offline too. The sets are copies made for
  * this one call, so their buffers are transferred, not cloned: cloning
  * 800,000 samples (13 MB) was a 100-300 ms task on the page.
+ * @returns {CalibrationApi}
  */
 function startWorker() {
   const w = new Worker(new URL('./calibration-worker.js', import.meta.url), { type: 'module' });
-  const c = client((m) => w.postMessage(m, m.sets.flatMap((s) => [s.x.buffer, s.y.buffer])), () => w.terminate());
+  const c = client((/** @type {import('../src/worker/protocol.js').CalibrationRequest<CalibrationSet[]>} */ m) => w.postMessage(m, m.sets.flatMap((s) => [s.x.buffer, s.y.buffer])), () => w.terminate());
   w.onmessage = (e) => c.onReply(e.data);
   w.onerror = (e) => c.onFailure(e);
   return c.api;
@@ -28,6 +36,7 @@ function startWorker() {
  * Calibrates from every azimuth, or with `subset` from those with a complete
  * turn only (a heading the rig cannot reach need not block the rest; the
  * report and the status name what was left out).
+ * @param {{ subset?: boolean }} [options]
  */
 export async function doCalibrate({ subset = false } = {}) {
   if (blocked() || state.calibrating || state.importJob) return;
@@ -46,17 +55,21 @@ export async function doCalibrate({ subset = false } = {}) {
   }
   state.calibrating = { cancel: () => {} };
   const rev = s.revision;
+  /** @type {CalibrationSet[]} */
   const sets = [];
   for (const a of use) {
     // A set known by a name only is calibrated as the core does: heading unknown, the name in the report.
     const label = labelOf(s, a);
-    sets.push({ azimuthDeg: label === null ? a : NaN, label, ...s.sets.get(a).selected() });
+    // Every azimuth used has a complete turn (selectedSets() or missingAzimuths() above), so a selection.
+    const turn = /** @type {{ x: Float64Array, y: Float64Array }} */ (/** @type {import('./session-internals').SessionSet} */ (s.sets.get(a)).selected());
+    sets.push({ azimuthDeg: label === null ? a : NaN, label, ...turn });
     await yieldToPage();
   }
   if (s !== state.session) return void (state.calibrating = null);
   const n = sets.reduce((a, x) => a + x.x.length, 0);
   performance.mark('calibrate:sets');
-  let cancel;
+  let cancel = () => {};
+  /** @type {Promise<never>} */
   const cancelled = new Promise((_, reject) => (cancel = () => reject(Object.assign(new Error('cancelled'), { cancelled: true }))));
   state.calibrating = { cancel };
   $('calibrate-stop').hidden = false;
@@ -82,7 +95,7 @@ export async function doCalibrate({ subset = false } = {}) {
       : `Calibrated from ${plural(n, 'sample')} at ${plural(s.azimuthsDeg.length, 'azimuth')}.`, missing.length ? 'warn' : 'ok', 'calibration');
     $('report').scrollIntoView({ block: 'nearest' });
   } catch (e) {
-    if (e.cancelled) {
+    if (/** @type {{ cancelled?: boolean }} */ (e).cancelled) {
       calWorker?.terminate();
       calWorker = null;
       setAction('Calibration cancelled.', 'warn');

@@ -6,7 +6,7 @@
 // which name. It is kept per session, and for the stored session in
 // localStorage under its createdAt, so that a restore calibrates the same.
 const KEY = 'magcal.setLabels';
-/** @typedef {{createdAt: number}} Session the capture session (only its identity and createdAt are read) */
+/** @typedef {{createdAt: string}} Session the capture session (only its identity and createdAt are read) */
 /** @type {WeakMap<Session, Map<number, string>>} */
 const bySession = new WeakMap();
 
