@@ -2,13 +2,19 @@
 // is shared with the live check and Send to device: takePort() closes
 // whatever reads it and givePort() gives it back to that reader.
 import { connectSerial, startSimulator } from './sources.js';
-import { $, state, blocked } from './page.js';
+import { $, $as, state, blocked } from './page.js';
 import { report } from './status.js';
 
-const form = $('source-form');
-/** The live check (set once it exists: it borrows the port through takePort). */
+/** @typedef {import('./device-send.js').SerialPortLink} SerialPortLink */
+/**
+ * The live check as the port's owners see it (live-check.js createLiveCheck).
+ * @typedef {{ readonly running: boolean, start(): Promise<void>, stop(options?: { resume?: boolean }): Promise<SerialPortLink | null> }} LiveCheck
+ */
+
+const form = $as('source-form', HTMLFormElement);
+/** The live check (set once it exists: it borrows the port through takePort). @type {LiveCheck | null} */
 let live = null;
-export const useLiveCheck = (l) => (live = l);
+export const useLiveCheck = (/** @type {LiveCheck} */ l) => (live = l);
 
 export function stopSources() {
   state.simulator?.stop();
@@ -17,7 +23,10 @@ export function stopSources() {
   $('simulate').setAttribute('aria-pressed', 'false');
 }
 
-/** Streams a port (the user picks one when none is given) into the session; Disconnect follows whether it is open. */
+/**
+ * Streams a port (the user picks one when none is given) into the session; Disconnect follows whether it is open.
+ * @param {SerialPortLink | null} [port]
+ */
 async function captureFrom(port = null) {
   state.capture = await connectSerial(state.session, form, report, port);
   // With "Stop at a full turn" the turn is looked for after every chunk
@@ -25,13 +34,13 @@ async function captureFrom(port = null) {
   // device would run past the turn).
   state.capture?.addEventListener('data', () => {
     const s = state.session;
-    if ($('stop-at-turn').checked && !state.capture?.paused && s.sets.has(s.currentAzimuthDeg)) s.updateCoverage(s.set(s.currentAzimuthDeg), true);
+    if ($as('stop-at-turn', HTMLInputElement).checked && !state.capture?.paused && s.sets.has(s.currentAzimuthDeg)) s.updateCoverage(s.set(s.currentAzimuthDeg), true);
   });
   pausedFor = '';
   $('pause').textContent = 'Pause recording';
   $('pause').setAttribute('aria-pressed', 'false');
-  $('disconnect').disabled = $('pause').disabled = !state.capture;
-  state.capture?.done.then(() => ($('disconnect').disabled = $('pause').disabled = true));
+  $as('disconnect', HTMLButtonElement).disabled = $as('pause', HTMLButtonElement).disabled = !state.capture;
+  state.capture?.done.then(() => ($as('disconnect', HTMLButtonElement).disabled = $as('pause', HTMLButtonElement).disabled = true));
 }
 
 export async function doConnect() {
@@ -41,7 +50,7 @@ export async function doConnect() {
   try {
     await captureFrom();
   } catch (e) {
-    report('error', `Could not open the port: ${e.message}`);
+    report('error', `Could not open the port: ${/** @type {Error} */ (e).message}`);
   }
 }
 
@@ -50,6 +59,7 @@ export function disconnect() {
 }
 
 /** Set while the simulator's module loads (the first Simulate only): a second press waits for it. */
+/** @type {Promise<void> | null} */
 let simulatorLoading = null;
 
 export async function toggleSimulate() {
@@ -59,7 +69,7 @@ export async function toggleSimulate() {
     simulatorLoading = state.magcal.loadSimulator();
     await simulatorLoading;
   } catch (e) {
-    report('error', `Could not load the simulator: ${e.message}`);
+    report('error', `Could not load the simulator: ${/** @type {Error} */ (e).message}`);
     return;
   } finally {
     simulatorLoading = null;
@@ -71,10 +81,12 @@ export async function toggleSimulate() {
 }
 
 /** A port no one reads (given back by the live check or Send while nothing else ran). */
+/** @type {SerialPortLink | null} */
 let idlePort = null;
+/** @type {'none' | 'live' | 'capture'} */
 let resumeMode = 'none';
 
-/** Closes whatever reads the port (capture or live check); resolves to the port or null. */
+/** Closes whatever reads the port (capture or live check); resolves to the port or null. @returns {Promise<SerialPortLink | null>} */
 export async function takePort() {
   if (live?.running) {
     resumeMode = 'live';
@@ -86,7 +98,7 @@ export async function takePort() {
     // Its close is a loan, not the end of the port: the status says so (sources.js).
     state.capture.lent = true;
     await state.capture.close();
-    $('disconnect').disabled = true;
+    $as('disconnect', HTMLButtonElement).disabled = true;
     return port;
   }
   resumeMode = 'none';
@@ -95,21 +107,22 @@ export async function takePort() {
   return p;
 }
 
-/** Gives a port back to what read it before takePort(). */
+/** Gives a port back to what read it before takePort(). @param {SerialPortLink} port @returns {Promise<void>} */
 export async function givePort(port) {
   const mode = resumeMode;
   resumeMode = 'none';
   idlePort = port;
-  if (mode === 'live') return live.start();
+  if (mode === 'live') return /** @type {LiveCheck} */ (live).start(); // 'live': taken from the running check
   if (mode === 'capture') {
     idlePort = null;
     await captureFrom(port);
   }
 }
 
-/** Why the capture is paused: 'turn' (a full turn at the current azimuth), 'user' (Pause), or ''. */
+/** Why the capture is paused: 'turn' (a full turn at the current azimuth), 'user' (Pause), or ''. @type {'' | 'turn' | 'user'} */
 let pausedFor = '';
 
+/** @param {boolean} on @param {'' | 'turn' | 'user'} why */
 function setPaused(on, why) {
   const c = state.capture;
   if (!c || c.closed) return;
@@ -120,14 +133,14 @@ function setPaused(on, why) {
   $('pause').setAttribute('aria-pressed', String(on));
 }
 
-/** After a full turn at the current azimuth, with "Stop at a full turn" on: the port is read but not recorded. */
+/** After a full turn at the current azimuth, with "Stop at a full turn" on: the port is read but not recorded. @param {number} az */
 export function pauseAtTurn(az) {
-  if (!$('stop-at-turn').checked || !state.capture || state.capture.closed || state.capture.paused) return;
+  if (!$as('stop-at-turn', HTMLInputElement).checked || !state.capture || state.capture.closed || state.capture.paused) return;
   setPaused(true, 'turn');
   report('warn', `Recording paused: a full turn at ${az}° is complete. What the device sends now is read but not recorded; press N for the next azimuth (recording resumes there) or Resume recording.`, 'paused');
 }
 
-/** A new azimuth: a capture paused at the previous one's full turn records again. */
+/** A new azimuth: a capture paused at the previous one's full turn records again. @param {number} az */
 export function resumeAfterTurn(az) {
   if (pausedFor !== 'turn' || !state.capture?.paused) return;
   const skipped = state.capture.pausedSamples;
