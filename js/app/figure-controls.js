@@ -3,13 +3,14 @@
 // back to the whole figure, and a redraw when a canvas changes size.
 import { figurePng } from './plots.js';
 import { zoomFigure, resetZoom } from './canvas-plot.js';
-import { $, state } from './page.js';
+import { $as, state } from './page.js';
 import { canvases, schedule } from './render.js';
 
 export function wireFigures() {
-  for (const b of document.querySelectorAll('button.png'))
+  for (const b of document.querySelectorAll('button.png')) {
+    if (!(b instanceof HTMLButtonElement)) continue;
     b.addEventListener('click', async () => {
-      const blob = await figurePng($(b.dataset.canvas), state.session);
+      const blob = await figurePng($as(String(b.dataset.canvas), HTMLCanvasElement), state.session);
       const url = URL.createObjectURL(blob);
       const a = Object.assign(document.createElement('a'), { href: url, download: `magcal-${b.dataset.canvas}.png` });
       document.body.append(a);
@@ -17,11 +18,14 @@ export function wireFigures() {
       a.remove();
       setTimeout(() => URL.revokeObjectURL(url), 1000);
     });
-  for (const b of document.querySelectorAll('button.zoom'))
+  }
+  for (const b of document.querySelectorAll('button.zoom')) {
+    if (!(b instanceof HTMLButtonElement)) continue;
     b.addEventListener('click', () => {
-      zoomFigure($(b.dataset.canvas), Number(b.dataset.factor));
+      zoomFigure($as(String(b.dataset.canvas), HTMLCanvasElement), Number(b.dataset.factor));
       schedule();
     });
+  }
   for (const c of Object.values(canvases)) {
     c.addEventListener('wheel', (e) => {
       if (!e.ctrlKey) return;
@@ -36,5 +40,5 @@ export function wireFigures() {
     });
   }
   // Canvases follow their CSS size (and the device pixel ratio).
-  new ResizeObserver(() => schedule()).observe($('plot-raw'));
+  new ResizeObserver(() => schedule()).observe($as('plot-raw', HTMLCanvasElement));
 }

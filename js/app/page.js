@@ -29,6 +29,22 @@ export function $as(id, type) {
   return /** @type {InstanceType<C>} */ (el);
 }
 
+/**
+ * The first element under `root` that matches `selector`, which must be of
+ * this class (default: any HTMLElement); throws naming what is missing.
+ * @template {typeof HTMLElement} [C=typeof HTMLElement]
+ * @param {ParentNode} root
+ * @param {string} selector
+ * @param {C} [type]
+ * @returns {InstanceType<C>}
+ */
+export function $within(root, selector, type) {
+  const el = root.querySelector(selector);
+  const cls = type ?? HTMLElement;
+  if (!(el instanceof cls)) throw new Error(`page: no ${cls.name} ${selector}${el ? ` (a ${el.constructor.name})` : ''}`);
+  return /** @type {InstanceType<C>} */ (el);
+}
+
 export const prefs = {
   /** @param {string} k @param {string} d */
   get: (k, d) => { try { return localStorage.getItem(`magcal.pref.${k}`) ?? d; } catch { return d; } },
@@ -37,7 +53,7 @@ export const prefs = {
 };
 
 export const state = {
-  /** createMagcal()'s API (set once at start). */
+  /** @type {import('../index.d.ts').Magcal} createMagcal()'s API (set once at start). */
   magcal: /** @type {any} */ (null),
   /** @type {import('./session-internals').AppSession} (the page's view: session-internals.d.ts) */
   session: /** @type {any} */ (null),

@@ -4,11 +4,19 @@
 // are handled in app.js.
 import { drawAll, colour } from './plots.js';
 import { renderReport, exportsOf } from './report.js';
-import { $, state } from './page.js';
+import { $, $as, $within, state } from './page.js';
 import { plural } from './text.js';
 import { setAction } from './status.js';
 
-export const canvases = { raw: $('plot-raw'), centres: $('plot-centres'), translated: $('plot-translated'), calibrated: $('plot-calibrated') };
+/** @typedef {import('./session-internals').AppSession} AppSession */
+
+/** The four figures' canvases, by figure name. */
+export const canvases = {
+  raw: $as('plot-raw', HTMLCanvasElement), centres: $as('plot-centres', HTMLCanvasElement),
+  translated: $as('plot-translated', HTMLCanvasElement), calibrated: $as('plot-calibrated', HTMLCanvasElement),
+};
+/** @typedef {keyof typeof canvases} FigureName */
+const button = (/** @type {string} */ id) => $as(id, HTMLButtonElement);
 let frameQueued = false;
 let tableDirty = true;
 
@@ -31,10 +39,10 @@ function render() {
   const session = state.session;
   if (state.importJob?.adding) {
     // While an import adds samples: counts only (coverage is measured at its end).
-    for (const tr of $('coverage-body').rows) {
+    for (const tr of $as('coverage-body', HTMLTableSectionElement).rows) {
       const n = session.sets.get(Number(tr.dataset.az))?.count ?? 0;
       tr.dataset.samples = String(n);
-      tr.querySelector('.numbers').textContent = `${plural(n, 'sample')} (importing…)`;
+      $within(tr, '.numbers').textContent = `${plural(n, 'sample')} (importing…)`;
     }
     $('total').textContent = plural(session.totalSamples, 'sample');
     return;
@@ -49,11 +57,11 @@ function render() {
     requestAnimationFrame(() => drawFigures(['translated', 'calibrated']));
   });
   const missing = session.missingAzimuths();
-  $('calibrate').disabled = !!state.calibrating || !!state.importJob;
+  button('calibrate').disabled = !!state.calibrating || !!state.importJob;
   // A heading that cannot be reached need not block the others.
   const complete = session.azimuthsDeg.length - missing.length;
   $('calibrate-subset').hidden = missing.length === 0 || complete < 2;
-  $('calibrate-subset').disabled = $('calibrate').disabled;
+  button('calibrate-subset').disabled = button('calibrate').disabled;
   if (missing.length && complete >= 2) $('calibrate-subset').textContent = `Calibrate without ${missing.length > 3 ? `${missing.length} azimuths` : missing.map((a) => `${a}°`).join(', ')} (${complete} of ${session.azimuthsDeg.length})`;
   $('missing').textContent = missing.length ? `Still needed: a full turn at ${missing.map((a) => `${a}°`).join(', ')}.` : 'Every azimuth has a complete turn: press C to calibrate.';
   $('total').textContent = plural(session.totalSamples, 'sample');
@@ -62,30 +70,37 @@ function render() {
     setAction('The samples changed since the last calibration: calibrate again (C).', 'warn');
 }
 
-const drawFigures = (figures) => drawAll(canvases, state.session, state.magcal, { unit: state.unit, focus: state.focusAz, figures });
+const drawFigures = (/** @type {FigureName[]} */ figures) => drawAll(canvases, state.session, state.magcal, { unit: state.unit, focus: state.focusAz, figures });
 
-/** The report and the export texts, rewritten only when the calibration (or the unit) changes. */
+/**
+ * The report and the export texts, rewritten only when the calibration (or the unit) changes.
+ * @param {AppSession} session
+ */
 function renderCalibration(session) {
   const unit = state.unit;
-  const rev = session.calibration ? `${session.calibrationRevision}${session.calibrationCurrent}${unit}${$('pass-deg').value}` : '';
+  const passDeg = $as('pass-deg', HTMLInputElement);
+  const rev = session.calibration ? `${session.calibrationRevision}${session.calibrationCurrent}${unit}${passDeg.value}` : '';
   if (session.calibration && $('report').dataset.revision !== rev) {
     $('report').dataset.revision = rev;
-    renderReport($('report'), session.calibration, session.calibrationCurrent, unit, { bands: state.magcal.limits().gradeBandDeg, passDeg: Number($('pass-deg').value) || NaN });
+    renderReport($('report'), session.calibration, session.calibrationCurrent, unit, { bands: state.magcal.limits().gradeBandDeg, passDeg: Number(passDeg.value) || NaN });
     const ex = exportsOf(session.calibration);
     $('export-json').textContent = ex.json;
     $('export-header').textContent = ex.header;
-    for (const id of ['download-json', 'download-header', 'send-open', 'live-start', 'print-certificate']) $(id).disabled = false;
+    for (const id of ['download-json', 'download-header', 'send-open', 'live-start', 'print-certificate']) button(id).disabled = false;
   } else if (!session.calibration && $('report').dataset.revision !== 'none') {
     renderReport($('report'), null, false);
     $('report').dataset.revision = 'none';
     $('export-json').textContent = $('export-header').textContent = '';
-    for (const id of ['download-json', 'download-header', 'send-open', 'live-start', 'print-certificate']) $(id).disabled = true;
+    for (const id of ['download-json', 'download-header', 'send-open', 'live-start', 'print-certificate']) button(id).disabled = true;
   }
 }
 
-/** The coverage table: one row per azimuth with a bar, numbers and actions. */
+/**
+ * The coverage table: one row per azimuth with a bar, numbers and actions.
+ * @param {AppSession} session
+ */
 function renderCoverage(session) {
-  const body = $('coverage-body');
+  const body = $as('coverage-body', HTMLTableSectionElement);
   const cov = session.coverage();
   if (tableDirty || body.rows.length !== cov.length) {
     body.innerHTML = '';
@@ -109,18 +124,21 @@ function renderCoverage(session) {
     tr.classList.toggle('current', c.azimuthDeg === session.currentAzimuthDeg);
     tr.classList.toggle('done', done);
     Object.assign(tr.dataset, { samples: String(c.samples), turns: String(c.turns), covered: c.coveredDeg.toFixed(1) });
-    const bar = tr.querySelector('.bar');
+    const bar = $within(tr, '.bar');
     bar.setAttribute('aria-valuenow', c.coveredDeg.toFixed(0));
     bar.setAttribute('aria-valuetext', `${c.coveredDeg.toFixed(0)}° of 360° covered`);
-    bar.firstElementChild.style.width = `${(100 * c.coveredDeg) / 360}%`;
-    tr.querySelector('.numbers').textContent = c.samples === 0 ? 'no samples'
+    $within(bar, '.fill').style.width = `${(100 * c.coveredDeg) / 360}%`;
+    $within(tr, '.numbers').textContent = c.samples === 0 ? 'no samples'
       : `${c.coveredDeg.toFixed(0)}° covered · gap ${c.largestGapDeg.toFixed(0)}° · ${plural(c.turns, 'turn')} · ${plural(c.samples, 'sample')}`;
-    tr.querySelector('.sel').value = String(c.selection);
+    $within(tr, '.sel', HTMLSelectElement).value = String(c.selection);
   });
   $('current').textContent = `${session.currentAzimuthDeg}°`;
 }
 
-/** Legend buttons: one per azimuth; pressing one highlights it in every figure. */
+/**
+ * Legend buttons: one per azimuth; pressing one highlights it in every figure.
+ * @param {AppSession} session
+ */
 function renderLegend(session) {
   const el = $('legend');
   const key = `${session.azimuthsDeg.join(',')}|${state.focusAz}`;

@@ -2,7 +2,7 @@
 // shortcuts: ignored while typing, while a dialog or the restore offer is
 // open, and when turned off (WCAG 2.1.4; the choice is kept).
 import { exportsOf, download } from './report.js';
-import { $, state, prefs, blocked } from './page.js';
+import { $, $as, state, prefs, blocked } from './page.js';
 import { redoAzimuth } from './sessions.js';
 import { doCalibrate } from './calibrate.js';
 import { doConnect, toggleSimulate } from './capture-control.js';
@@ -18,14 +18,16 @@ export const actions = {
 
 let shortcutsOn = prefs.get('shortcuts', 'on') !== 'off';
 
+/** @param {boolean} on */
 function setShortcuts(on) {
   shortcutsOn = on;
   prefs.set('shortcuts', on ? 'on' : 'off');
-  $('shortcuts-enabled').checked = on;
+  $as('shortcuts-enabled', HTMLInputElement).checked = on;
   $('keys-help').classList.toggle('off', !on);
   $('keys-help').setAttribute('aria-label', on ? $('keys-help').textContent : 'Single-key shortcuts are off');
 }
 
+/** @param {KeyboardEvent} e */
 function onKey(e) {
   if (!shortcutsOn || e.ctrlKey || e.metaKey || e.altKey || e.defaultPrevented || blocked()) return;
   const t = /** @type {HTMLElement} */ (e.target);
@@ -50,6 +52,7 @@ function onKey(e) {
 /** Listens for the keys, with the checkbox that turns them off. */
 export function wireShortcuts() {
   setShortcuts(shortcutsOn);
-  $('shortcuts-enabled').addEventListener('change', (e) => setShortcuts(e.target.checked));
+  const box = $as('shortcuts-enabled', HTMLInputElement);
+  box.addEventListener('change', () => setShortcuts(box.checked));
   document.addEventListener('keydown', onKey);
 }

@@ -5,7 +5,12 @@ import { MagcalError } from '../src/index.web.js';
 import { $ } from './page.js';
 import { plural } from './text.js';
 
-/** The source status line; 'turn' news is cleared when the azimuth changes. */
+/**
+ * The source status line; 'turn' news is cleared when the azimuth changes.
+ * @param {'ok' | 'info' | 'warn' | 'error' | 'turn' | 'rejects'} kind
+ * @param {string} text
+ * @param {string} [state] the source's state (data-state), if it changed
+ */
 export function report(kind, text, state) {
   const el = $('source-status');
   if (kind === 'rejects') {
@@ -21,6 +26,9 @@ export function report(kind, text, state) {
 /**
  * The action status line. `until`: 'azimuth' clears it when the current
  * azimuth changes, 'calibration' rewrites it when the calibration goes stale.
+ * @param {string} text
+ * @param {'ok' | 'info' | 'warn' | 'error'} [kind]
+ * @param {'' | 'azimuth' | 'calibration'} [until]
  */
 export function setAction(text, kind = 'ok', until = '') {
   const el = $('action-status');
@@ -29,11 +37,15 @@ export function setAction(text, kind = 'ok', until = '') {
   el.dataset.until = until;
 }
 
+/** @param {unknown} e what was thrown */
 export function showError(e) {
-  setAction(e instanceof MagcalError ? `${e.message} (${e.code})` : String(e?.message ?? e), 'error');
+  setAction(e instanceof MagcalError ? `${e.message} (${e.code})` : String(/** @type {{ message?: unknown } | null | undefined} */ (e)?.message ?? e), 'error');
 }
 
-/** The save line after each save (or refusal), with the export button when it failed. */
+/**
+ * The save line after each save (or refusal), with the export button when it failed.
+ * @param {import('../capture.d.ts').SaveResult & { where?: string }} r
+ */
 export function saved(r) {
   const el = $('save-status');
   el.dataset.samples = String(r.samples);
