@@ -3,34 +3,54 @@
 // import or from the serial port). Runs in the import worker, or on the
 // main thread when workers are not available; the same code either way.
 
+/** @typedef {import('../index.d.ts').ParsedBatch} ParsedBatch */
+/** @typedef {'x' | 'y' | 'azimuthDeg' | 't' | 'line' | 'label'} ColumnName */
+/** @typedef {Record<ColumnName, Float64Array>} ColumnData */
+
 const CHUNK = 1 << 20; // bytes read and parsed per step (a few ms of work)
+/** @type {ColumnName[]} */
+const COLUMNS = ['x', 'y', 'azimuthDeg', 't', 'line', 'label'];
 
 /** Growable Float64Array columns. */
 class Columns {
-  constructor(names) {
-    this.names = names;
+  constructor() {
     this.n = 0;
     this.cap = 0;
-    for (const k of names) this[k] = new Float64Array(0);
+    /** @type {ColumnData} */
+    this.data = { x: new Float64Array(0), y: new Float64Array(0), azimuthDeg: new Float64Array(0), t: new Float64Array(0), line: new Float64Array(0), label: new Float64Array(0) };
   }
+  /** @param {ParsedBatch} batch @param {number} [count] */
   add(batch, count = batch.count) {
     if (this.n + count > this.cap) {
       this.cap = Math.max(this.n + count, this.cap * 2, 4096);
-      for (const k of this.names) {
+      for (const k of COLUMNS) {
         const a = new Float64Array(this.cap);
-        a.set(this[k].subarray(0, this.n));
-        this[k] = a;
+        a.set(this.data[k].subarray(0, this.n));
+        this.data[k] = a;
       }
     }
     // A batch without labels (numbers in the azimuth column) is label -1.
-    for (const k of this.names) if (batch[k]) this[k].set(batch[k].subarray(0, count), this.n); else this[k].fill(-1, this.n, this.n + count);
+    for (const k of COLUMNS) {
+      const from = batch[k];
+      if (from) this.data[k].set(from.subarray(0, count), this.n); else this.data[k].fill(-1, this.n, this.n + count);
+    }
     this.n += count;
   }
+  /** @returns {ColumnData} */
   trimmed() {
-    return Object.fromEntries(this.names.map((k) => [k, this[k].slice(0, this.n)]));
+    return /** @type {ColumnData} */ (Object.fromEntries(COLUMNS.map((k) => [k, this.data[k].slice(0, this.n)])));
   }
 }
 
+/**
+ * What was thrown, as an object whose fields may be read (anything else
+ * reads as one without fields).
+ * @param {unknown} e
+ * @returns {{ code?: unknown, message?: unknown, details?: { samples?: ParsedBatch } }}
+ */
+const thrown = (e) => (typeof e === 'object' && e !== null ? e : {});
+
+/** @param {Uint8Array} bytes */
 const countNewlines = (bytes) => {
   let n = 0;
   for (let i = 0; i < bytes.length; i++) if (bytes[i] === 10) n++;
@@ -38,23 +58,29 @@ const countNewlines = (bytes) => {
 };
 
 /**
- * @param {any} magcal createMagcal()'s API
+ * @typedef {{cancelled: boolean, samples: number, columns: ColumnData, rejected: import('../index.d.ts').RejectedLine[], rejectedCount: number,
+ *   lines: number, header: string[], hasAzimuth: boolean, hasTime: boolean, labels: string[], capMessage: string, linesNotRead: number,
+ *   error: string}} ParsedFile
+ */
+
+/**
+ * @param {import('../index.d.ts').Magcal} magcal createMagcal()'s API
  * @param {Blob} file
- * @param {{parser: object, maxSamples: number}} opts parser options (explicit columns) and the sample budget
+ * @param {{parser: import('../index.d.ts').StreamParserOptions, maxSamples: number}} opts parser options (explicit columns) and the sample budget
  * @param {{progress?: (done: number, total: number, samples: number) => void, cancelled?: () => boolean, yieldEvery?: () => Promise<void>}} hooks
- * @returns {Promise<{cancelled: boolean, samples: number, columns: any, rejected: any[], rejectedCount: number, lines: number,
- *   header: string[], hasAzimuth: boolean, hasTime: boolean, capMessage: string, linesNotRead: number, error: string}>}
+ * @returns {Promise<ParsedFile>}
  */
 export async function parseFile(magcal, file, opts, hooks = {}) {
   const parser = magcal.createStreamParser({ ...opts.parser, maxSamples: Math.max(0, opts.maxSamples) });
-  const cols = new Columns(['x', 'y', 'azimuthDeg', 't', 'line', 'label']);
+  const cols = new Columns();
   let capMessage = '';
   let linesNotRead = 0;
   let newlines = 0;
   let lastByte = 10;
   let error = '';
   let cancelled = false;
-  let info = null;
+  /** @type {Pick<ParsedFile, 'rejected' | 'rejectedCount' | 'lines' | 'header' | 'hasAzimuth' | 'hasTime' | 'labels'>} (set in finally) */
+  let info;
   try {
     for (let at = 0; at < file.size; at += CHUNK) {
       if (hooks.cancelled?.()) {
@@ -68,11 +94,12 @@ export async function parseFile(magcal, file, opts, hooks = {}) {
         try {
           cols.add(parser.feed(bytes));
         } catch (e) {
-          if (e?.code !== 'LIMIT_EXCEEDED') throw e;
+          const t = thrown(e);
+          if (t.code !== 'LIMIT_EXCEEDED') throw e;
           // The parser's own message ("line N: more than M samples ..."); the
           // rest of the file is only counted, so the report can say how much.
-          capMessage = e.message;
-          if (e.details?.samples) cols.add(e.details.samples);
+          capMessage = String(t.message);
+          if (t.details?.samples) cols.add(t.details.samples);
         }
       }
       hooks.progress?.(Math.min(file.size, at + CHUNK), file.size, cols.n);
@@ -82,17 +109,18 @@ export async function parseFile(magcal, file, opts, hooks = {}) {
       try {
         cols.add(parser.finish());
       } catch (e) {
-        if (e?.code !== 'LIMIT_EXCEEDED') throw e;
-        capMessage = e.message;
-        if (e.details?.samples) cols.add(e.details.samples);
+        const t = thrown(e);
+        if (t.code !== 'LIMIT_EXCEEDED') throw e;
+        capMessage = String(t.message);
+        if (t.details?.samples) cols.add(t.details.samples);
       }
     }
     if (capMessage && !cancelled) {
       const total = newlines + (lastByte !== 10 && file.size > 0 ? 1 : 0);
-      linesNotRead = Math.max(0, total - (cols.n ? cols.line[cols.n - 1] : 0));
+      linesNotRead = Math.max(0, total - (cols.n ? cols.data.line[cols.n - 1] : 0));
     }
   } catch (e) {
-    error = e?.message ?? String(e);
+    error = String(thrown(e).message ?? e);
   } finally {
     info = {
       rejected: parser.rejected, rejectedCount: parser.rejectedCount, lines: parser.lines,
