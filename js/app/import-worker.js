@@ -5,11 +5,18 @@
 import { createMagcal } from '../src/index.web.js';
 import { parseFile } from './parse-file.js';
 
+/**
+ * One request: parse this file, or stop the one being parsed.
+ * @typedef {{ type: 'cancel' } | { type?: undefined, file: Blob, parser: import('../index.d.ts').StreamParserOptions, maxSamples: number }} ImportRequest
+ */
+/** The worker's global scope, as used here (lib.dom types `self` as a Window). */
+const scope = /** @type {{ postMessage(message: unknown, transfer?: Transferable[]): void }} */ (/** @type {unknown} */ (self));
+
 const api = createMagcal({ simulator: 'onDemand' });  // it only parses
 let cancelled = false;
 let lastPost = 0;
 
-self.onmessage = async (e) => {
+self.onmessage = async (/** @type {MessageEvent<ImportRequest>} */ e) => {
   const msg = e.data;
   if (msg.type === 'cancel') {
     cancelled = true;
@@ -26,11 +33,11 @@ self.onmessage = async (e) => {
         const now = performance.now();
         if (now - lastPost < 50 && done < total) return;
         lastPost = now;
-        self.postMessage({ type: 'progress', done, total, samples });
+        scope.postMessage({ type: 'progress', done, total, samples });
       },
     });
-    self.postMessage({ type: 'done', result }, Object.values(result.columns).map((a) => a.buffer));
+    scope.postMessage({ type: 'done', result }, Object.values(result.columns).map((a) => a.buffer));
   } catch (err) {
-    self.postMessage({ type: 'done', result: null, error: String(err?.message ?? err) });
+    scope.postMessage({ type: 'done', result: null, error: String(/** @type {{ message?: unknown } | null | undefined} */ (err)?.message ?? err) });
   }
 };
