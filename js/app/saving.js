@@ -15,6 +15,14 @@ import { idbDelete } from './idb.js';
 export const store = createSessionStore();
 /** From this many samples the document is written in the worker. */
 const WORKER_FROM = 5000;
+/**
+ * The saver of one session: its change listener, the timer of the save due, the save in flight.
+ * @typedef {{ session: AppSession, timer: number | null, inFlight: Promise<void> | null, again: boolean, seq: number, onChange: () => void }} Saver
+ * @typedef {import('./session-internals').AppSession} AppSession
+ * @typedef {import('../capture.d.ts').SaveResult} SaveResult
+ * @typedef {{ marker: string, chars: number }} IdbWritten what the worker wrote to IndexedDB (the marker for localStorage)
+ */
+/** @type {Saver | null} */
 let saver = null;
 
 /**
@@ -22,6 +30,7 @@ let saver = null;
  * 32 characters a sample. Larger sessions are refused from the count alone,
  * without serialising megabytes every 300 ms.
  */
+/** @param {AppSession} s @returns {SaveResult | null} */
 function tooLarge(s) {
   const estimate = 32 * s.totalSamples + 4096;
   if (estimate <= store.maxChars * 1.05) return null;
@@ -31,8 +40,10 @@ function tooLarge(s) {
 
 // ---- The document in a worker -----------------------------------------------
 
+/** @type {Worker | null} */
 let worker = null;
 let nextId = 1;
+/** @type {Map<number, { resolve: (v: string | Blob | IdbWritten) => void, reject: (e: Error) => void }>} */
 const waiting = new Map();
 
 function sessionWorker() {
@@ -56,7 +67,8 @@ function sessionWorker() {
  * The session's magcal.session text (what JSON.stringify(session) gives):
  * written in the worker for a large session, here for a small one. With
  * `blob`, a Blob of it (for a download).
- * @returns {Promise<string | Blob>}
+ * @param {AppSession} s @param {{ blob?: boolean, idb?: boolean }} [options]
+ * @returns {Promise<string | Blob | IdbWritten>} with `idb`, what the worker wrote to IndexedDB
  */
 export async function sessionText(s, { blob = false, idb = false } = {}) {
   const here = () => (blob ? new Blob([JSON.stringify(s)], { type: 'application/json' }) : JSON.stringify(s));
@@ -69,6 +81,7 @@ export async function sessionText(s, { blob = false, idb = false } = {}) {
   }
   // Copies of the columns, transferred: a few ms for 100,000 samples; for a
   // larger session one azimuth per task (all 800,000 at once took 50 ms).
+  /** @type {import('./session-worker.js').SessionColumns[]} */
   const sets = [];
   for (const a of [...s.azimuthsDeg]) {
     const set = s.sets.get(a);
@@ -89,6 +102,7 @@ export async function sessionText(s, { blob = false, idb = false } = {}) {
 }
 
 /** Stores a document's text as the store does (same outcomes and messages). */
+/** @param {AppSession} s @param {string} text @returns {SaveResult} */
 function storeText(s, text) {
   const samples = s.totalSamples;
   if (text.length > store.maxChars)
@@ -102,18 +116,19 @@ function storeText(s, text) {
     performance.measure('save:write', 'save:write');
   } catch (e) {
     return { ok: false, reason: 'quota', chars: text.length, samples,
-      message: `browser storage is full (${e.name || 'error'}): the session (${samples} samples) is NOT saved, export it; the capture goes on in memory` };
+      message: `browser storage is full (${/** @type {Error} */ (e).name || 'error'}): the session (${samples} samples) is NOT saved, export it; the capture goes on in memory` };
   }
   return { ok: true, chars: text.length, samples, savedAt: new Date().toISOString() };
 }
 
 /** The summary of a session kept in IndexedDB, in localStorage where the restore offer looks. */
+/** @param {AppSession} s @param {IdbWritten} r @returns {SaveResult & { where?: string }} */
 function storeMarker(s, r) {
   try {
     localStorage.setItem(store.key, r.marker);
   } catch (e) {
     return { ok: false, reason: 'quota', chars: r.chars, samples: s.totalSamples,
-      message: `browser storage is full (${e.name || 'error'}): the session (${s.totalSamples} samples) is NOT saved, export it` };
+      message: `browser storage is full (${/** @type {Error} */ (e).name || 'error'}): the session (${s.totalSamples} samples) is NOT saved, export it` };
   }
   return { ok: true, chars: r.chars, samples: s.totalSamples, savedAt: new Date().toISOString(), where: 'IndexedDB' };
 }
@@ -124,7 +139,8 @@ function storeMarker(s, r) {
  * summary points to. Passes the save's outcome through.
  */
 let idbMayHold = typeof indexedDB !== 'undefined';
-const heldInIdb = (outcome) => ((idbMayHold = true), outcome);
+const heldInIdb = (/** @type {SaveResult} */ outcome) => ((idbMayHold = true), outcome);
+/** @param {SaveResult} outcome */
 function dropIdbCopy(outcome) {
   if (outcome.ok && idbMayHold) {
     idbMayHold = false;
@@ -144,6 +160,7 @@ export async function discardStored() {
 // ---- Saving after changes -----------------------------------------------------
 
 /** One save of `s` now: here for a small session (or `sync`), else in the worker, one at a time. */
+/** @param {Saver} sv @param {{ sync?: boolean }} [options] */
 function save(sv, { sync = false } = {}) {
   const s = sv.session;
   const big = tooLarge(s);
@@ -164,7 +181,7 @@ function save(sv, { sync = false } = {}) {
   const seq = ++sv.seq;
   sv.inFlight = sessionText(s, { idb: useIdb }).then((text) => {
     // Not written once the page has moved on (another session, the restore offer, a later save).
-    if (saver === sv && !state.restorePending && sv.seq === seq) saved(typeof text === 'string' ? dropIdbCopy(storeText(s, text)) : heldInIdb(storeMarker(s, text)));
+    if (saver === sv && !state.restorePending && sv.seq === seq) saved(typeof text === 'string' ? dropIdbCopy(storeText(s, text)) : heldInIdb(storeMarker(s, /** @type {IdbWritten} */ (text))));
   }, (e) => {
     if (saver === sv) saved(useIdb ? { ok: false, reason: 'quota', chars: 0, samples: s.totalSamples, message: `the session (${s.totalSamples} samples) could not be saved in IndexedDB (${e.message}): it is NOT saved, export it` } : store.save(s));
     console.warn(`magcal: the session worker failed (${e.message}); saved on the page`);
@@ -182,7 +199,7 @@ export function startSaver() {
   stopSaver();
   // A tab that does not hold the writer lock never saves (writer-lock.js).
   if (!isWriter()) return;
-  const sv = { session: state.session, timer: null, inFlight: null, again: false, seq: 0 };
+  const sv = /** @type {Saver} */ ({ session: state.session, timer: null, inFlight: null, again: false, seq: 0 });
   sv.onChange = () => {
     if (sv.timer === null) sv.timer = setTimeout(() => { sv.timer = null; save(sv); }, 300);
   };
@@ -194,19 +211,20 @@ export function startSaver() {
 export function stopSaver() {
   if (!saver) return;
   saver.session.removeEventListener('change', saver.onChange);
-  clearTimeout(saver.timer);
+  clearTimeout(saver.timer ?? undefined);
   saver = null;
 }
 
 /** Saves now (a new session at once, an import's samples in one save at its end). */
 export function saveNow() {
   if (!saver) return;
-  clearTimeout(saver.timer);
+  clearTimeout(saver.timer ?? undefined);
   saver.timer = null;
   save(saver);
 }
 
 /** Whether a save is due: a change not yet written, or a save in flight or queued. */
+/** @type {(sv: Saver | null) => sv is Saver} */
 const pending = (sv) => !!sv && (sv.timer !== null || !!sv.inFlight || sv.again);
 
 /**
@@ -223,7 +241,7 @@ export function saveOnPagehide() {
   });
   addEventListener('pagehide', () => {
     if (!pending(saver)) return;
-    clearTimeout(saver.timer);
+    clearTimeout(saver.timer ?? undefined);
     saver.timer = null;
     save(saver, { sync: true });
   });
