@@ -2,22 +2,40 @@
 // would use (or, for a file without a header, the columns the user
 // confirms), then the whole file parsed with a fresh parser in a worker.
 import { parseFile } from './parse-file.js';
+import { thrown, messageOf } from './text.js';
+
+/** @typedef {import('../index.d.ts').Magcal} Magcal */
+/** @typedef {import('../index.d.ts').StreamParserOptions} StreamParserOptions */
+/** @typedef {import('./parse-file.js').ParsedFile} ParsedFile */
+/** Columns by 0-based index; -1: none. @typedef {{x: number, y: number, azimuth: number, time: number}} Mapping */
+/** The preview's samples (a ParsedBatch, or two of them joined). @typedef {{count: number, x: Float64Array, y: Float64Array, azimuthDeg: Float64Array, t: Float64Array, line: Float64Array}} PreviewBatch */
+/**
+ * What the preview's parser said about the file.
+ * @typedef {{header: string[], hasAzimuth: boolean, hasTime: boolean, rejected: import('../index.d.ts').RejectedLine[], rejectedCount: number,
+ *   lines: number, detected: import('../index.d.ts').DetectedLayout | null, labels: string[]}} PreviewInfo
+ */
+/**
+ * A whole-file parse stopped by cancel() before the worker answered.
+ * @typedef {{cancelled: true, samples: 0, columns: null, rejected: never[], rejectedCount: 0, lines: 0, header: never[], capMessage: '',
+ *   linesNotRead: 0, error: ''}} CancelledParse
+ */
 
 // Enough for the first two thousand lines; parsed on the main thread (~15 ms).
 const PREVIEW_BYTES = 32 * 1024;
 const PREVIEW_ROWS = 8;
 
 /** The core parser's delimiter rule for a line (tab, then ';', then ',', else spaces). */
-export const delimiterOf = (line) => (line.includes('\t') ? '\t' : line.includes(';') ? ';' : line.includes(',') ? ',' : ' ');
+export const delimiterOf = (/** @type {string} */ line) => (line.includes('\t') ? '\t' : line.includes(';') ? ';' : line.includes(',') ? ',' : ' ');
+/** @type {Record<string, string>} */
 const DELIM_NAMES = { '\t': 'tab', ';': 'semicolon', ',': 'comma', ' ': 'spaces' };
 
-/** Splits a line as the parser does (whitespace runs for ' ', quotes stripped). */
+/** Splits a line as the parser does (whitespace runs for ' ', quotes stripped). @param {string} line @param {string} delim */
 export function fieldsOf(line, delim) {
   const raw = delim === ' ' ? line.trim().split(/\s+/) : line.split(delim);
   return raw.map((f) => f.trim().replace(/^"(.*)"$/, '$1'));
 }
 
-const num = (s) => (s !== '' && Number.isFinite(Number(s)) ? Number(s) : NaN);
+const num = (/** @type {string} */ s) => (s !== '' && Number.isFinite(Number(s)) ? Number(s) : NaN);
 
 /**
  * A guess at the columns of a file without a header, from the values: a
@@ -25,6 +43,8 @@ const num = (s) => (s !== '' && Number.isFinite(Number(s)) ? Number(s) : NaN);
  * repeated values between -360 and 360 may be an azimuth; x and y are the
  * last two of the others. Only ever shown for the user to confirm.
  * @param {string[][]} rows numeric fields of data lines
+ * @param {number} ncols
+ * @returns {Mapping}
  */
 export function guessColumns(rows, ncols) {
   const cols = Array.from({ length: ncols }, (_, j) => rows.map((r) => num(r[j])));
@@ -52,9 +72,14 @@ export function guessColumns(rows, ncols) {
  * field names the parser reported (a header, Raw: or key-value lines) the
  * columns are passed by name: an index into a key-value line's names is not
  * a field index of the line.
+ * @param {Mapping} mapping
+ * @param {string | undefined} delimiter
+ * @param {string[]} [names]
+ * @returns {StreamParserOptions}
  */
 export function parserOptionsOf(mapping, delimiter, names = []) {
-  const ref = (j) => (names.length > 0 && names[j] !== undefined ? names[j] : j);
+  const ref = (/** @type {number} */ j) => (names.length > 0 && names[j] !== undefined ? names[j] : j);
+  /** @type {StreamParserOptions} */
   const o = { x: ref(mapping.x), y: ref(mapping.y) };
   if (delimiter) o.delimiter = delimiter;
   if (mapping.azimuth >= 0) o.azimuth = ref(mapping.azimuth);
@@ -62,7 +87,10 @@ export function parserOptionsOf(mapping, delimiter, names = []) {
   return o;
 }
 
-/** The column index whose values match `values` on the given raw rows. */
+/**
+ * The column index whose values match `values` on the given raw rows.
+ * @param {number[]} values @param {number[]} lineNos @param {Map<number, string>} rawByLine @param {string} delim
+ */
 function columnOf(values, lineNos, rawByLine, delim) {
   const n = Math.min(values.length, 50);
   if (!n) return -1;
@@ -84,10 +112,10 @@ function columnOf(values, lineNos, rawByLine, delim) {
 
 /**
  * Parses the first part of a file with a fresh parser.
- * @param {any} magcal
+ * @param {Magcal} magcal
  * @param {File} file
- * @param {{parser: object, mapping?: {x: number, y: number, azimuth: number, time: number}}} how
- *   parser: the form's options (names or indices); mapping: explicit columns (wins)
+ * @param {{parser: StreamParserOptions, mapping?: Mapping, names?: string[]}} how
+ *   parser: the form's options (names or indices); mapping: explicit columns (wins); names: the fields the parser named
  */
 export async function previewFile(magcal, file, how) {
   // The parser gets the bytes (as the whole import will); the table the text.
@@ -107,31 +135,35 @@ export async function previewFile(magcal, file, how) {
   const ncols = Math.max(firstFields.length, ...dataRows.slice(0, 20).map((r) => r.length));
 
   const options = how.mapping ? parserOptionsOf(how.mapping, how.parser.delimiter, how.names) : { ...how.parser };
+  /** @type {PreviewBatch | null} */
   let batch = null;
-  let info = null;
+  /** @type {PreviewInfo} */
+  let info;
   let error = '';
   try {
     const p = magcal.createStreamParser(options);
     try {
-      batch = p.feed(bytes);
+      const first = p.feed(bytes);
+      batch = first;
       const last = whole ? p.finish() : null;
       if (last && last.count) {
-        const merged = {};
-        for (const k of ['x', 'y', 'azimuthDeg', 't', 'line']) {
-          merged[k] = new Float64Array(batch.count + last.count);
-          merged[k].set(batch[k]);
-          merged[k].set(last[k], batch.count);
-        }
-        batch = { count: batch.count + last.count, ...merged };
+        const join = (/** @type {'x' | 'y' | 'azimuthDeg' | 't' | 'line'} */ k) => {
+          const a = new Float64Array(first.count + last.count);
+          a.set(first[k]);
+          a.set(last[k], first.count);
+          return a;
+        };
+        batch = { count: first.count + last.count, x: join('x'), y: join('y'), azimuthDeg: join('azimuthDeg'), t: join('t'), line: join('line') };
       }
     } catch (e) {
-      if (e?.details?.samples) batch = e.details.samples;
-      else error = e.message;
+      const samples = thrown(e).details?.samples;
+      if (samples) batch = samples;
+      else error = messageOf(e);
     }
     info = { header: p.header, hasAzimuth: p.hasAzimuth, hasTime: p.hasTime, rejected: p.rejected, rejectedCount: p.rejectedCount, lines: p.lines, detected: p.detected, labels: p.labels };
     p.close();
   } catch (e) {
-    error = e.message;
+    error = messageOf(e);
     info = { header: [], hasAzimuth: false, hasTime: false, rejected: [], rejectedCount: 0, lines: 0, detected: null, labels: [] };
   }
   batch ??= { count: 0, x: new Float64Array(0), y: new Float64Array(0), azimuthDeg: new Float64Array(0), t: new Float64Array(0), line: new Float64Array(0) };
@@ -145,7 +177,7 @@ export async function previewFile(magcal, file, how) {
   if (!mapping && named) mapping = { x: d.x, y: d.y, azimuth: d.azimuth, time: d.time };
   if (!mapping) {
     const lineNos = Array.from(batch.line.subarray(0, 50));
-    const find = (arr) => columnOf(Array.from(arr.subarray(0, 50)), lineNos, rawByLine, delim);
+    const find = (/** @type {Float64Array} */ arr) => columnOf(Array.from(arr.subarray(0, 50)), lineNos, rawByLine, delim);
     mapping = batch.count
       ? { x: find(batch.x), y: find(batch.y), azimuth: info.hasAzimuth ? find(batch.azimuthDeg) : -1, time: info.hasTime ? find(batch.t) : -1 }
       : { x: -1, y: -1, azimuth: -1, time: -1 };
@@ -169,8 +201,14 @@ export async function previewFile(magcal, file, how) {
 /**
  * Parses the whole file in a module worker (or here, if workers fail);
  * returns {promise, cancel}.
+ * @param {Magcal} magcal
+ * @param {File} file
+ * @param {{parser: StreamParserOptions, maxSamples: number}} opts
+ * @param {(done: number, total: number, samples: number) => void} [onProgress]
+ * @returns {{promise: Promise<ParsedFile | CancelledParse>, cancel: () => void}}
  */
 export function parseWholeFile(magcal, file, opts, onProgress) {
+  /** @type {Worker | null} */
   let worker = null;
   try {
     worker = new Worker(new URL('./import-worker.js', import.meta.url), { type: 'module' });
@@ -184,10 +222,13 @@ export function parseWholeFile(magcal, file, opts, onProgress) {
       cancel: () => (stop = true),
     };
   }
+  /** @type {((r: CancelledParse) => void) | undefined} */
   let settle;
+  /** @type {Promise<ParsedFile | CancelledParse>} */
   const promise = new Promise((resolve, reject) => {
     settle = resolve;
     worker.onmessage = (e) => {
+      /** @type {{type: 'progress', done: number, total: number, samples: number} | {type: 'done', result?: ParsedFile, error?: string}} */
       const m = e.data;
       if (m.type === 'progress') onProgress?.(m.done, m.total, m.samples);
       else if (m.type === 'done') {

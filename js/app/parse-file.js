@@ -3,6 +3,8 @@
 // import or from the serial port). Runs in the import worker, or on the
 // main thread when workers are not available; the same code either way.
 
+import { thrown, messageOf } from './text.js';
+
 /** @typedef {import('../index.d.ts').ParsedBatch} ParsedBatch */
 /** @typedef {'x' | 'y' | 'azimuthDeg' | 't' | 'line' | 'label'} ColumnName */
 /** @typedef {Record<ColumnName, Float64Array>} ColumnData */
@@ -41,14 +43,6 @@ class Columns {
     return /** @type {ColumnData} */ (Object.fromEntries(COLUMNS.map((k) => [k, this.data[k].slice(0, this.n)])));
   }
 }
-
-/**
- * What was thrown, as an object whose fields may be read (anything else
- * reads as one without fields).
- * @param {unknown} e
- * @returns {{ code?: unknown, message?: unknown, details?: { samples?: ParsedBatch } }}
- */
-const thrown = (e) => (typeof e === 'object' && e !== null ? e : {});
 
 /** @param {Uint8Array} bytes */
 const countNewlines = (bytes) => {
@@ -120,7 +114,7 @@ export async function parseFile(magcal, file, opts, hooks = {}) {
       linesNotRead = Math.max(0, total - (cols.n ? cols.data.line[cols.n - 1] : 0));
     }
   } catch (e) {
-    error = String(thrown(e).message ?? e);
+    error = messageOf(e);
   } finally {
     info = {
       rejected: parser.rejected, rejectedCount: parser.rejectedCount, lines: parser.lines,

@@ -16,3 +16,15 @@ export const MiB = (b) => (b < 1048576 ? `${Math.max(1, Math.round(b / 1024))} K
 const ENTITIES = { '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' };
 /** @param {unknown} s */
 export const escapeHtml = (s) => String(s).replace(/[&<>"]/g, (c) => ENTITIES[c]);
+
+/**
+ * What was thrown, as an object whose fields may be read (anything else
+ * reads as one without fields): the page's errors are MagcalError or Error,
+ * but a catch sees unknown.
+ * @param {unknown} e
+ * @returns {{ code?: unknown, message?: unknown, name?: unknown,
+ *   details?: { samples?: import('../index.d.ts').ParsedBatch } & Record<string, unknown> }}
+ */
+export const thrown = (e) => (typeof e === 'object' && e !== null ? e : {});
+/** The message of what was thrown (a thrown string or value as its text). @param {unknown} e */
+export const messageOf = (e) => String(thrown(e).message ?? e);
