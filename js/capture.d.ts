@@ -152,6 +152,8 @@ export interface CaptureResult {
   samples: number;
   /** Lines the parser rejected. */
   rejected: number;
+  /** Bytes still held, not recorded, when a header-less stream closed before useColumns() (confirmColumns); absent otherwise. */
+  heldBytes?: number;
 }
 
 export interface StreamCaptureEventMap {

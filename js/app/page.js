@@ -45,6 +45,14 @@ export function $within(root, selector, type) {
   return /** @type {InstanceType<C>} */ (el);
 }
 
+/**
+ * The Source form (index.html #source-form) and its named controls.
+ * @typedef {HTMLFormElement & { baud: HTMLSelectElement, delimiter: HTMLSelectElement, xcol: HTMLInputElement,
+ *   ycol: HTMLInputElement, azcol: HTMLInputElement, tcol: HTMLInputElement, unit: HTMLSelectElement }} SourceForm
+ */
+/** @returns {SourceForm} the Source form (its controls are the page's markup: names checked by the browser tests) */
+export const sourceForm = () => /** @type {SourceForm} */ ($as('source-form', HTMLFormElement));
+
 export const prefs = {
   /** @param {string} k @param {string} d */
   get: (k, d) => { try { return localStorage.getItem(`magcal.pref.${k}`) ?? d; } catch { return d; } },
