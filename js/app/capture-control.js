@@ -2,7 +2,7 @@
 // is shared with the live check and Send to device: takePort() closes
 // whatever reads it and givePort() gives it back to that reader.
 import { connectSerial, startSimulator } from './sources.js';
-import { $, $as, state, blocked } from './page.js';
+import { $, $as, sourceForm, state, blocked } from './page.js';
 import { report } from './status.js';
 
 /** @typedef {import('./device-send.js').SerialPortLink} SerialPortLink */
@@ -11,7 +11,7 @@ import { report } from './status.js';
  * @typedef {{ readonly running: boolean, start(): Promise<void>, stop(options?: { resume?: boolean }): Promise<SerialPortLink | null> }} LiveCheck
  */
 
-const form = $as('source-form', HTMLFormElement);
+const form = sourceForm();
 /** The live check (set once it exists: it borrows the port through takePort). @type {LiveCheck | null} */
 let live = null;
 export const useLiveCheck = (/** @type {LiveCheck} */ l) => (live = l);

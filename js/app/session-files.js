@@ -10,15 +10,17 @@ import { toast } from './undo.js';
 import { replaceSession } from './sessions.js';
 import { sessionText } from './saving.js';
 
+/** @typedef {import('./session-internals').AppSession} AppSession */
+
 export async function exportSession() {
   const session = state.session;
   const stamp = new Date().toISOString().replace(/[:]/g, '-').replace(/\..*/, '');
   try {
     // Written in the session worker when large (25 M characters for 800,000 samples).
-    download(`magcal-session-${stamp}.json`, await sessionText(session, { blob: true }), 'application/json');
+    download(`magcal-session-${stamp}.json`, /** @type {Blob} */ (await sessionText(session, { blob: true })), 'application/json');
     toast(`Session exported: ${plural(session.totalSamples, 'sample')} as a magcal.session file.`);
   } catch (e) {
-    setAction(`The session could not be exported: ${e.message}`, 'error');
+    setAction(`The session could not be exported: ${/** @type {Error} */ (e).message}`, 'error');
   }
 }
 
@@ -29,6 +31,7 @@ export async function exportSession() {
  * document is one JSON line longer than the parsers' line limit (4096
  * bytes, a core rule kept), which only the Node CLI reads. Built an azimuth
  * slice at a time so a large session does not block the page.
+ * @param {AppSession} session
  * @returns {Promise<string[]>} the header line, then slices of rows
  */
 export async function samplesCsv(session) {
@@ -39,7 +42,7 @@ export async function samplesCsv(session) {
     const x = s.x.view(), y = s.y.view(), t = s.t.view();
     for (let i = 0; i < s.count; i += SLICE) {
       const end = Math.min(s.count, i + SLICE);
-      const rows = new Array(end - i);
+      const rows = /** @type {string[]} */ (new Array(end - i));
       for (let j = i; j < end; j++) rows[j - i] = `${a},${x[j]},${y[j]},${t[j]}`;
       parts.push(`${rows.join('\n')}\n`);
       await yieldToPage();
@@ -58,13 +61,14 @@ export async function exportSamplesCsv() {
   toast(`Samples exported: ${plural(session.totalSamples, 'sample')} as CSV (azimuth_deg,x,y,t), read by magcal calibrate (native and Node).`);
 }
 
+/** @param {File} file */
 export async function openSessionFile(file) {
   try {
     const next = CaptureSession.fromJSON(state.magcal, await file.text());
     replaceSession(next, `Opened ${file.name} (${plural(next.totalSamples, 'sample')}); the previous session can be brought back.`);
     setAction(`Opened ${file.name}: ${plural(next.totalSamples, 'sample')}; continue at ${next.currentAzimuthDeg}°.`, 'ok', 'azimuth');
   } catch (e) {
-    setAction(`Could not open ${file.name}: ${e.message}`, 'error');
+    setAction(`Could not open ${file.name}: ${/** @type {Error} */ (e).message}`, 'error');
   }
   $('open-session').focus();
 }

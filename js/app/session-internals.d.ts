@@ -31,12 +31,26 @@ export interface SessionSet {
   selected(): { x: Float64Array; y: Float64Array } | null;
 }
 
-/** The page's view of a CaptureSession. */
+// Within the page's check every CaptureSession has them, so a session made
+// here (new CaptureSession, fromJSON) is an AppSession without a cast.
+declare module '../capture.js' {
+  interface CaptureSession {
+    readonly sets: Map<number, SessionSet>;
+    /** The revision the calibration was computed at (calibrationCurrent compares it with revision). */
+    calibrationRevision: number;
+  }
+}
+
+/** The page's view of a CaptureSession: its calibration is written by the page too (calibrate.js, live-correction.js). */
 export interface AppSession extends CaptureSession {
-  readonly sets: Map<number, SessionSet>;
   calibration: CalibrationResult | Calibration | null;
-  /** The revision the calibration was computed at (calibrationCurrent compares it with revision). */
-  calibrationRevision: number;
   set(azimuthDeg: number): SessionSet;
   updateCoverage(set: SessionSet, force: boolean): void;
+}
+
+declare global {
+  interface Window {
+    /** The page's handle for its tests (app.js sets it; sessions.js keeps `session` the one shown). */
+    magcalApp: { session: AppSession | null } & Record<string, unknown>;
+  }
 }

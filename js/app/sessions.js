@@ -3,7 +3,7 @@
 // new session) and Redo of one azimuth. The previous samples come back
 // bit for bit with Undo.
 import { CaptureSession } from '../src/capture/index.js';
-import { $, state, blocked } from './page.js';
+import { $, $as, state, blocked } from './page.js';
 import { plural } from './text.js';
 import { report, setAction } from './status.js';
 import { schedule, rebuildTable } from './render.js';
@@ -12,15 +12,20 @@ import { startSaver, stopSaver, saveNow } from './saving.js';
 import { offerUndo } from './undo.js';
 import { stopSources, pauseAtTurn, resumeAfterTurn } from './capture-control.js';
 
+/** @typedef {import('./session-internals').AppSession} AppSession */
+/** @typedef {import('../capture.d.ts').CaptureSessionEventMap} SessionEvents */
+
 /**
  * Session options from the URL: ?cap=N lowers the sample cap (to try
  * what happens at the cap without a 50 MB file).
  */
 const urlCap = Number(new URLSearchParams(location.search).get('cap'));
 const capOptions = Number.isSafeInteger(urlCap) && urlCap > 0 ? { maxTotalSamples: urlCap, maxSamplesPerAzimuth: Math.min(200_000, urlCap) } : {};
+/** @type {(options?: Partial<import('../capture.d.ts').CaptureSessionOptions>) => AppSession} */
 export const freshSession = (options = {}) => new CaptureSession(state.magcal, { ...capOptions, ...options });
 
 /** Attaches the page to a (new or restored) session; the old one is closed unless kept for an Undo. */
+/** @param {AppSession} s @param {{ closeOld?: boolean }} [options] */
 export function useSession(s, { closeOld = true } = {}) {
   stopSaver();
   if (closeOld && state.session && state.session !== s) state.session.close();
@@ -29,8 +34,8 @@ export function useSession(s, { closeOld = true } = {}) {
   for (const type of ['samples', 'coverage', 'change', 'calibrated']) s.addEventListener(type, schedule);
   s.addEventListener('azimuth', onAzimuth);
   // The figures keep each azimuth's bounding box as samples arrive.
-  s.addEventListener('change', (e) => e.detail.reason === 'discard' && forgetBounds());
-  s.addEventListener('turn', (e) => {
+  s.addEventListener('change', (/** @type {SessionEvents['change']} */ e) => e.detail.reason === 'discard' && forgetBounds());
+  s.addEventListener('turn', (/** @type {SessionEvents['turn']} */ e) => {
     if (s !== state.session) return;
     const here = e.detail.azimuthDeg === s.currentAzimuthDeg;
     // While an import adds samples every set's coverage would be measured
@@ -42,17 +47,21 @@ export function useSession(s, { closeOld = true } = {}) {
     if (here) pauseAtTurn(e.detail.azimuthDeg);
   });
   if (!state.restorePending) startSaver();
-  $('azimuth-list').value = s.azimuthsDeg.join(', ');
-  $('turn-selection').value = s.options.turnSelection;
+  $as('azimuth-list', HTMLInputElement).value = s.azimuthsDeg.join(', ');
+  $as('turn-selection', HTMLSelectElement).value = s.options.turnSelection;
   // The report's option controls show this session's options (a restored one keeps its own).
   const defaults = state.magcal.defaultOptions();
-  for (const sel of document.querySelectorAll('#method-form select[data-option]')) sel.value = s.options.calibrateOptions[sel.dataset.option] ?? defaults[sel.dataset.option];
+  for (const sel of /** @type {NodeListOf<HTMLSelectElement>} */ (document.querySelectorAll('#method-form select[data-option]'))) {
+    const option = /** @type {'method' | 'fit' | 'kForm' | 'bias'} */ (sel.dataset.option); // the markup's four
+    sel.value = s.options.calibrateOptions[option] ?? defaults[option];
+  }
   if (state.focusAz !== null && !s.azimuthsDeg.includes(state.focusAz)) state.focusAz = null;
   rebuildTable();
   schedule();
 }
 
 /** Statuses about the previous azimuth stop being true when it changes; a capture paused at a full turn records again. */
+/** @param {SessionEvents['azimuth']} e */
 function onAzimuth(e) {
   resumeAfterTurn(e.detail.azimuthDeg);
   if ($('action-status').dataset.until === 'azimuth') setAction('');
@@ -61,11 +70,12 @@ function onAzimuth(e) {
 }
 
 /** Discards an azimuth to capture it again; Undo brings its samples back. */
+/** @param {number} az */
 export function redoAzimuth(az) {
   if (blocked()) return;
   const s = state.session;
   const old = s.samples(az);
-  const selection = s.sets.get(az).selection;
+  const selection = /** @type {import('./session-internals').SessionSet} */ (s.sets.get(az)).selection; // samples(az) threw for an azimuth not in the list
   s.redo(az);
   state.simulator?.restart(az);
   setAction(`Capturing ${az}° again.`, 'ok', 'azimuth');
@@ -90,6 +100,7 @@ export function redoAzimuth(az) {
 }
 
 /** Replaces the session; the previous one can be brought back with Undo. */
+/** @param {AppSession} next @param {string} [text] */
 export function replaceSession(next, text) {
   const old = state.session;
   stopSources();
@@ -105,6 +116,7 @@ export function replaceSession(next, text) {
 }
 
 /** A new, empty session with the given options (the azimuth list) and the page's turn choice. */
+/** @param {Partial<import('../capture.d.ts').CaptureSessionOptions>} options */
 export function newSession(options) {
-  replaceSession(freshSession({ ...options, turnSelection: $('turn-selection').value }));
+  replaceSession(freshSession({ ...options, turnSelection: /** @type {'all' | 'one'} */ ($as('turn-selection', HTMLSelectElement).value) }));
 }
