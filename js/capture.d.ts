@@ -245,7 +245,8 @@ export interface SessionStore {
   readonly key: string;
   readonly maxChars: number;
   save(session: CaptureSession): SaveResult;
-  peek(): { savedAt: string; totalSamples: number; azimuths: number; chars: number } | null;
+  /** A summary of the stored session without reading it: `azimuths` in its list, `withSamples` those that hold samples. */
+  peek(): { savedAt: string; totalSamples: number; azimuths: number; withSamples: number[]; chars: number } | null;
   load(magcal: Magcal): CaptureSession | null;
   clear(): void;
 }

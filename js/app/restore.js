@@ -2,7 +2,7 @@
 // dialog, and until the user chooses (restore it, keep both, discard it)
 // nothing captures and nothing is saved over it.
 import { download } from './report.js';
-import { $, state } from './page.js';
+import { $, $as, state } from './page.js';
 import { plural } from './text.js';
 import { setAction } from './status.js';
 import { schedule } from './render.js';
@@ -29,18 +29,20 @@ async function storedText() {
 }
 
 async function loadStored() {
-  const session = CaptureSession.fromJSON(state.magcal, await storedText());
+  // Null only if the store was emptied since the offer: fromJSON refuses it (SCHEMA_ERROR), as a damaged one.
+  const session = CaptureSession.fromJSON(state.magcal, /** @type {string} */ (await storedText()));
   restoreLabels(session);
   return session;
 }
 
+/** @param {NonNullable<ReturnType<typeof findStored>>} found */
 export function offerRestore(found) {
   state.restorePending = true;
-  const dlg = $('restore');
+  const dlg = $as('restore', HTMLDialogElement);
   const w = found.withSamples ?? [];
   const where = w.length === found.azimuths ? `${found.azimuths} azimuths` : `${w.length} of ${found.azimuths} azimuths${w.length ? ` (${w.map((a) => `${a}°`).join(', ')})` : ''}`;
   $('restore-text').textContent = `A capture saved at ${new Date(found.savedAt).toLocaleString()} holds ${found.totalSamples} samples at ${where}.`;
-  const done = (why) => {
+  const done = (/** @type {string} */ why) => {
     state.restorePending = false;
     dlg.close();
     startSaver();
@@ -54,7 +56,7 @@ export function offerRestore(found) {
       setAction(`Restored ${plural(state.session.totalSamples, 'sample')}; continue at ${state.session.currentAzimuthDeg}°.`, 'ok', 'azimuth');
     } catch (e) {
       done('failed');
-      setAction(`The saved capture could not be restored (${e.message}); it is kept in storage until a new capture is saved. Download it first with Export if you need it.`, 'error');
+      setAction(`The saved capture could not be restored (${/** @type {Error} */ (e).message}); it is kept in storage until a new capture is saved. Download it first with Export if you need it.`, 'error');
     }
     $('connect').focus();
   };
@@ -63,7 +65,7 @@ export function offerRestore(found) {
       await discardStored();
       setAction('The saved capture was discarded.', 'ok');
     } catch (e) {
-      setAction(`The saved capture's summary was discarded, its samples in IndexedDB not (${e.message}).`, 'error');
+      setAction(`The saved capture's summary was discarded, its samples in IndexedDB not (${/** @type {Error} */ (e).message}).`, 'error');
     }
     done('discarded');
     $('connect').focus();
