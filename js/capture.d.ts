@@ -143,6 +143,8 @@ export declare class CaptureSession extends EventTarget {
   updateCoverage(set: any, force: boolean): void;
   addEventListener<K extends keyof CaptureSessionEventMap>(type: K, listener: (ev: CaptureSessionEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
+  removeEventListener<K extends keyof CaptureSessionEventMap>(type: K, listener: (ev: CaptureSessionEventMap[K]) => void, options?: boolean | EventListenerOptions): void;
+  removeEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | EventListenerOptions): void;
 }
 
 export interface CaptureResult {
@@ -203,6 +205,8 @@ export declare class StreamCapture extends EventTarget {
   emit(type: string, detail?: object): void;
   addEventListener<K extends keyof StreamCaptureEventMap>(type: K, listener: (ev: StreamCaptureEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
+  removeEventListener<K extends keyof StreamCaptureEventMap>(type: K, listener: (ev: StreamCaptureEventMap[K]) => void, options?: boolean | EventListenerOptions): void;
+  removeEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | EventListenerOptions): void;
 }
 
 /** The part of a Web Serial SerialPort the capture uses. */
@@ -371,6 +375,8 @@ export declare class SerialPortLink extends EventTarget {
   emit(type: string, detail?: object): void;
   addEventListener<K extends keyof SerialPortLinkEventMap>(type: K, listener: (ev: SerialPortLinkEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
+  removeEventListener<K extends keyof SerialPortLinkEventMap>(type: K, listener: (ev: SerialPortLinkEventMap[K]) => void, options?: boolean | EventListenerOptions): void;
+  removeEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | EventListenerOptions): void;
 }
 /** Node only. Opens `path` (rejects if that fails) and keeps capturing across disconnects. */
 export declare function captureSerialPort(path: string, options: SerialPortLinkOptions): Promise<SerialPortLink>;

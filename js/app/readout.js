@@ -7,15 +7,25 @@
 // that are mostly unreadable (a wrong baud rate), a complete set that keeps
 // growing.
 import { guessColumns, fieldsOf } from './importer.js';
-import { $, state } from './page.js';
-import { plural } from './text.js';
+import { $, $as, state, sourceForm } from './page.js';
+import { plural, messageOf } from './text.js';
 import { report } from './status.js';
+
+/** @typedef {import('../index.d.ts').ParsedBatch} ParsedBatch */
+/**
+ * A capture as the readout watches it: with the parser's last batch and the
+ * parser itself (src/capture/feed.js keeps both; capture.d.ts leaves them out).
+ * @typedef {import('../capture.d.ts').StreamCapture & { lastBatch: ParsedBatch | null, parser: import('../index.d.ts').StreamParser }} WatchedCapture
+ */
+/** [time (ms), samples recorded] of the recent data events. @typedef {[number, number][]} Times */
+
+const select = (/** @type {string} */ id) => $as(id, HTMLSelectElement);
 
 const TAIL_LINES = 8;
 /** Distinct azimuths one capture may bring before its azimuth column is suspect. */
 const MAX_AZIMUTHS = 16;
 
-/** A column that looks like a time stamp or a counter: rising in at least 90 % of steps, many distinct values. */
+/** A column that looks like a time stamp or a counter: rising in at least 90 % of steps, many distinct values. @param {number[]} values */
 export function countsLikeTime(values) {
   const v = values.filter(Number.isFinite);
   if (v.length < 10) return false;
@@ -26,7 +36,7 @@ export function countsLikeTime(values) {
 
 /**
  * Watches one capture and fills the readout panel.
- * @param {any} capture StreamCapture @param {number} baudRate
+ * @param {WatchedCapture} capture @param {number} baudRate
  */
 export function watchCapture(capture, baudRate) {
   const panel = $('raw-readout');
@@ -35,12 +45,16 @@ export function watchCapture(capture, baudRate) {
   const decoder = new TextDecoder();
   let text = '';
   /** The device's last complete lines (raw), newest last. */
+  /** @type {string[]} */
   let lines = [];
   let linesSeen = 0;
+  /** @type {Times} */
   const times = [];
+  /** @type {Set<number>} */
   const azimuths = new Set();
   let azWarned = false;
   let baudWarned = false;
+  /** @type {ParsedBatch | null} */
   let last = null;
   const origPush = capture.push.bind(capture);
   // The bytes as they arrive, before the parser: what the device printed.
@@ -84,6 +98,7 @@ export function watchCapture(capture, baudRate) {
     }
   }
 
+  /** @param {{ delimiter: string, fields: number }} info */
   function askColumns(info) {
     showColumnChoice(lines, info);
     checkChoice();
@@ -102,13 +117,13 @@ export function watchCapture(capture, baudRate) {
 
   /** Flags an azimuth choice whose values count up like a time. */
   function checkChoice() {
-    const az = Number($('col-azimuth').value);
+    const az = Number(select('col-azimuth').value);
     const rows = lines.filter((l) => l.trim() && !l.trim().startsWith('#')).slice(-200).map((l) => fieldsOf(l, capture.columnsInfo().delimiter));
     const bad = az >= 0 && countsLikeTime(rows.map((r) => Number(r[az])));
-    const same = new Set(['col-x', 'col-y'].map((id) => $(id).value)).size < 2;
+    const same = new Set(['col-x', 'col-y'].map((id) => select(id).value)).size < 2;
     $('columns-warning').textContent = same ? 'x and y must be two different columns.'
       : bad ? `Column ${az} counts up like a time or a counter (${rows.slice(-3).map((r) => r[az]).join(', ')}…): it is not an azimuth. Choose "none" to record every sample at the current azimuth.` : '';
-    $('columns-use').disabled = same;
+    $as('columns-use', HTMLButtonElement).disabled = same;
     return !same;
   }
   $('col-azimuth').onchange = checkChoice;
@@ -125,11 +140,14 @@ export function watchCapture(capture, baudRate) {
  * A set that keeps growing after its turn was complete may be taking
  * samples from the next heading: counted from the completion on, and
  * called out once per azimuth.
+ * @param {WatchedCapture} capture @param {import('./session-internals').AppSession} session
  */
 function watchGrowth(capture, session) {
+  /** @type {Map<number, number>} */
   const completeAt = new Map();
+  /** @type {Set<number>} */
   const grown = new Set();
-  const onTurn = (e) => { if (!completeAt.has(e.detail.azimuthDeg)) completeAt.set(e.detail.azimuthDeg, session.set(e.detail.azimuthDeg).count); };
+  const onTurn = (/** @type {import('../capture.d.ts').CaptureSessionEventMap['turn']} */ e) => { if (!completeAt.has(e.detail.azimuthDeg)) completeAt.set(e.detail.azimuthDeg, session.set(e.detail.azimuthDeg).count); };
   session.addEventListener('turn', onTurn);
   capture.done.then(() => session.removeEventListener('turn', onTurn));
   capture.addEventListener('data', () => {
@@ -148,44 +166,53 @@ function watchGrowth(capture, session) {
   });
 }
 
-/** The column choice for a header-less stream, guessed from its last lines, shown with the reason nothing is recorded yet. */
+/**
+ * The column choice for a header-less stream, guessed from its last lines, shown with the reason nothing is recorded yet.
+ * @param {string[]} lines @param {{ delimiter: string, fields: number }} info
+ */
 function showColumnChoice(lines, info) {
   const rows = lines.filter((l) => l.trim() && !l.trim().startsWith('#')).slice(-200).map((l) => fieldsOf(l, info.delimiter));
   const ncols = info.fields || Math.max(0, ...rows.map((r) => r.length));
   const guess = guessColumns(rows, ncols);
-  const opts = (none) => (none ? '<option value="-1">none</option>' : '') + Array.from({ length: ncols }, (_, j) => `<option value="${j}">column ${j}</option>`).join('');
-  for (const [id, none] of [['col-x', false], ['col-y', false], ['col-azimuth', true], ['col-time', true]]) $(id).innerHTML = opts(none);
-  $('col-x').value = String(Math.max(0, guess.x));
-  $('col-y').value = String(Math.max(0, guess.y));
-  $('col-azimuth').value = String(guess.azimuth);
-  $('col-time').value = String(guess.time);
+  const opts = (/** @type {boolean} */ none) => (none ? '<option value="-1">none</option>' : '') + Array.from({ length: ncols }, (_, j) => `<option value="${j}">column ${j}</option>`).join('');
+  for (const [id, none] of /** @type {[string, boolean][]} */ ([['col-x', false], ['col-y', false], ['col-azimuth', true], ['col-time', true]])) select(id).innerHTML = opts(none);
+  select('col-x').value = String(Math.max(0, guess.x));
+  select('col-y').value = String(Math.max(0, guess.y));
+  select('col-azimuth').value = String(guess.azimuth);
+  select('col-time').value = String(guess.time);
   $('readout-columns').hidden = false;
   report('warn', `The device sends ${ncols} columns and no header: nothing is recorded until you confirm which columns hold x, y, the azimuth and the time (Device lines, below). ` +
     'Its lines are kept meanwhile and read with the columns you confirm.', 'columns-needed');
 }
 
-/** The readout's line: the last sample's values, what is held or paused, the rate. */
+/**
+ * The readout's line: the last sample's values, what is held or paused, the rate.
+ * @param {WatchedCapture} capture @param {ParsedBatch | null} b @param {number} linesSeen @param {number | null} r
+ */
 function valuesLine(capture, b, linesSeen, r) {
   const k = b ? b.count - 1 : -1;
-  const vals = k >= 0 ? `x ${b.x[k]}, y ${b.y[k]}${b.azimuthDeg && Number.isFinite(b.azimuthDeg[k]) ? `, azimuth ${b.azimuthDeg[k]}°` : ''}${b.t && Number.isFinite(b.t[k]) ? `, time ${b.t[k]}` : ''} (line ${b.line[k]})` : '—';
+  const vals = b && k >= 0 ? `x ${b.x[k]}, y ${b.y[k]}${b.azimuthDeg && Number.isFinite(b.azimuthDeg[k]) ? `, azimuth ${b.azimuthDeg[k]}°` : ''}${b.t && Number.isFinite(b.t[k]) ? `, time ${b.t[k]}` : ''} (line ${b.line[k]})` : '—';
   if (capture.paused) return `Paused: ${plural(capture.pausedSamples, 'sample')} read since and not recorded (last: ${vals}); ${plural(capture.samples, 'sample')} recorded from this port.`;
   if (capture.holding) return `Waiting for the columns: ${plural(linesSeen, 'line')} received and kept (${Math.round(capture.heldBytes / 1024)} KiB)${capture.heldDropped ? `; the oldest ${Math.round(capture.heldDropped / 1024)} KiB were dropped (waited too long)` : ''}; none recorded yet.`;
   return `Last sample: ${vals}. ${plural(capture.samples, 'sample')} recorded from this port${r !== null ? `, ${r.toFixed(1)} samples/s` : ''}.`;
 }
 
-/** Use these columns: the held lines are read with them, and the choice is kept in the Source form for the next connection. */
+/**
+ * Use these columns: the held lines are read with them, and the choice is kept in the Source form for the next connection.
+ * @param {WatchedCapture} capture
+ */
 function useColumns(capture) {
-  const c = { x: Number($('col-x').value), y: Number($('col-y').value), azimuth: Number($('col-azimuth').value), time: Number($('col-time').value) };
+  const c = { x: Number(select('col-x').value), y: Number(select('col-y').value), azimuth: Number(select('col-azimuth').value), time: Number(select('col-time').value) };
   const at = state.session.currentAzimuthDeg;
   let added = 0;
   try {
     added = capture.useColumns(c);
   } catch (e) {
-    report('error', `Could not use these columns: ${e.message}`);
+    report('error', `Could not use these columns: ${messageOf(e)}`);
     return false;
   }
   $('readout-columns').hidden = true;
-  const form = $('source-form');
+  const form = sourceForm();
   form.xcol.value = String(c.x);
   form.ycol.value = String(c.y);
   form.azcol.value = c.azimuth >= 0 ? String(c.azimuth) : 'none';
@@ -195,14 +222,17 @@ function useColumns(capture) {
   return true;
 }
 
-/** Samples per second over the last 3 s of data events, or null. */
+/** Samples per second over the last 3 s of data events, or null. @param {Times} times */
 function rateOf(times) {
   if (times.length < 2) return null;
-  const [t0, n0] = times[0], [t1, n1] = times.at(-1);
+  const [t0, n0] = times[0], [t1, n1] = times[times.length - 1];
   return t1 > t0 ? ((n1 - n0) * 1000) / (t1 - t0) : null;
 }
 
-/** Most lines unreadable or the last ones full of control bytes: the baud rate is called into question (once); returns whether it was. */
+/**
+ * Most lines unreadable or the last ones full of control bytes: the baud rate is called into question (once); returns whether it was.
+ * @param {WatchedCapture} capture @param {string[]} lines @param {number} baudRate
+ */
 function warnBaud(capture, lines, baudRate) {
   const rejected = capture.parser.rejectedCount;
   const total = capture.parser.lines;
