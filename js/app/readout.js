@@ -13,10 +13,11 @@ import { report } from './status.js';
 
 /** @typedef {import('../index.d.ts').ParsedBatch} ParsedBatch */
 /**
- * A capture as the readout watches it: with the parser's last batch and the
- * parser itself (src/capture/feed.js keeps both; capture.d.ts leaves them out).
- * @typedef {import('../capture.d.ts').StreamCapture & { lastBatch: ParsedBatch | null, parser: import('../index.d.ts').StreamParser }} WatchedCapture
+ * What the readout reads of a capture beyond capture.d.ts: the parser's last
+ * batch and the parser itself (src/capture/feed.js keeps both).
+ * @typedef {{ lastBatch: ParsedBatch | null, parser: import('../index.d.ts').StreamParser }} CaptureInternals
  */
+/** @typedef {import('../capture.d.ts').StreamCapture & CaptureInternals} WatchedCapture */
 /** [time (ms), samples recorded] of the recent data events. @typedef {[number, number][]} Times */
 
 const select = (/** @type {string} */ id) => $as(id, HTMLSelectElement);

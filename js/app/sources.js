@@ -7,7 +7,10 @@ import { thrown, messageOf } from './text.js';
 /** @typedef {import('./page.js').SourceForm} SourceForm */
 /** @typedef {import('./session-internals').AppSession} AppSession */
 /** @typedef {import('../capture.d.ts').SerialPortLike} SerialPortLike */
-/** The page's serial capture: lent while the live check or Send to device has its port (capture-control.js). @typedef {import('../capture.d.ts').SerialCapture & { lent?: boolean }} PageCapture */
+/**
+ * The page's serial capture, with what the readout reads of it (readout.js), lent while the live check or Send to device has its port (capture-control.js).
+ * @typedef {import('../capture.d.ts').SerialCapture & import('./readout.js').CaptureInternals & { lent?: boolean }} PageCapture
+ */
 /** The status line's report (status.js). @typedef {typeof import('./status.js').report} Report */
 
 /**
@@ -45,8 +48,7 @@ export async function connectSerial(session, form, report, given = null) {
   }
   const baudRate = Number(form.baud.value);
   // A stream without a header is held until its columns are confirmed (readout.js).
-  /** @type {PageCapture} */
-  const capture = await openSerialCapture(port, { session, baudRate, parser: parserOptions(form), confirmColumns: true });
+  const capture = /** @type {PageCapture} */ (await openSerialCapture(port, { session, baudRate, parser: parserOptions(form), confirmColumns: true }));
   report('ok', `Connected at ${baudRate} baud. Roll the carrier a full turn at the current azimuth.`);
   watchCapture(capture, baudRate);
   let rejected = 0;
