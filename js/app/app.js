@@ -11,7 +11,7 @@ import { exportsOf } from './report.js';
 import { parserOptions } from './sources.js';
 import { createLiveCheck } from './live-check.js';
 import { createSendDialog } from './device-send.js';
-import { $, state, prefs, blocked } from './page.js';
+import { $, $as, state, prefs, blocked, sourceForm } from './page.js';
 import { showError, setAction } from './status.js';
 import description from '../src/generated/description.js';
 import { schedule } from './render.js';
@@ -37,20 +37,33 @@ state.magcal = await createMagcal({ simulator: 'onDemand' });
 // 2. The live check and Send to device, which borrow the capture's port.
 const liveEnv = {
   magcal: state.magcal, $, getSession: () => state.session, takePort, givePort,
-  baudRate: () => Number($('source-form').baud.value), parser: () => parserOptions($('source-form')),
-  calibrationId: () => exportsOf(state.session.calibration).id, focusBack: () => $('send-open').focus(), unit: () => state.unit,
+  baudRate: () => Number(sourceForm().baud.value), parser: () => parserOptions(sourceForm()),
+  calibrationId: () => exportsOf(calibrationShown()).id, focusBack: () => $('send-open').focus(), unit: () => state.unit,
 };
 const live = createLiveCheck(liveEnv);
 const sender = createSendDialog(liveEnv);
 useLiveCheck(live);
 window.magcalApp = { magcal: state.magcal, session: null, store, live, sender };
 
+/** The calibration shown (the live check and Send to device run only with one). */
+function calibrationShown() {
+  const cal = state.session.calibration;
+  if (!cal) throw new Error('page: no calibration');
+  return cal;
+}
+
 // 3. The controls.
-/** A hidden file input behind a button: `open(file)` with the picked file. */
+const input = (/** @type {string} */ id) => $as(id, HTMLInputElement);
+const select = (/** @type {string} */ id) => $as(id, HTMLSelectElement);
+/** The element an event happened on, if it is an element (delegated clicks and changes). @param {Event} e */
+const targetOf = (e) => (e.target instanceof Element ? e.target : null);
+
+/** A hidden file input behind a button: `open(file)` with the picked file. @param {string} inputId @param {(file: File) => unknown} open */
 function filePicker(inputId, open) {
-  $(inputId).addEventListener('change', (e) => {
-    const file = e.target.files[0];
-    e.target.value = '';
+  const el = input(inputId);
+  el.addEventListener('change', () => {
+    const file = el.files?.[0];
+    el.value = '';
     if (file) open(file);
   });
 }
@@ -59,8 +72,8 @@ function filePicker(inputId, open) {
 $('connect').addEventListener('click', doConnect);
 $('disconnect').addEventListener('click', disconnect);
 $('pause').addEventListener('click', togglePause);
-$('stop-at-turn').checked = prefs.get('stopAtTurn', 'off') === 'on';
-$('stop-at-turn').addEventListener('change', (e) => prefs.set('stopAtTurn', e.target.checked ? 'on' : 'off'));
+input('stop-at-turn').checked = prefs.get('stopAtTurn', 'off') === 'on';
+input('stop-at-turn').addEventListener('change', () => prefs.set('stopAtTurn', input('stop-at-turn').checked ? 'on' : 'off'));
 $('simulate').addEventListener('click', toggleSimulate);
 $('import-button').addEventListener('click', () => !blocked() && !state.importJob && $('import').click());
 filePicker('import', openImport);
@@ -69,41 +82,42 @@ $('import-confirm').addEventListener('click', () => runImport().catch(showError)
 $('import-cancel').addEventListener('click', closeImportDialog);
 $('import-dialog').addEventListener('cancel', () => setTimeout(() => $('import-button').focus()));
 $('import-stop').addEventListener('click', cancelImport);
-$('unit').value = state.unit;
-$('unit').addEventListener('change', (e) => {
-  state.unit = e.target.value;
+select('unit').value = state.unit;
+select('unit').addEventListener('change', () => {
+  state.unit = select('unit').value;
   prefs.set('unit', state.unit);
   schedule();
 });
 
 // Capture: the coverage table's buttons, the azimuth list, calibrate.
 $('coverage-body').addEventListener('click', (e) => {
-  const b = e.target.closest('button');
+  const b = targetOf(e)?.closest('button');
   const a = Number(b?.closest('tr')?.dataset.az);
   if (b?.classList.contains('az')) !blocked() && state.session.append(a);
   else if (b?.classList.contains('redo')) redoAzimuth(a);
 });
 $('coverage-body').addEventListener('change', (e) => {
-  if (!e.target.classList.contains('sel')) return;
-  const v = e.target.value;
-  state.session.selectTurns(Number(e.target.closest('tr').dataset.az), v === 'all' ? 'all' : Number(v));
+  const t = targetOf(e);
+  if (!(t instanceof HTMLSelectElement) || !t.classList.contains('sel')) return;
+  const v = t.value;
+  state.session.selectTurns(Number(t.closest('tr')?.dataset.az), v === 'all' ? 'all' : Number(v));
 });
 $('next').addEventListener('click', actions.next);
 $('previous').addEventListener('click', actions.previous);
 $('redo-current').addEventListener('click', actions.redo);
-$('calibrate').addEventListener('click', actions.calibrate);
+$('calibrate').addEventListener('click', () => actions.calibrate());
 $('calibrate-stop').addEventListener('click', cancelCalibration);
 $('calibrate-subset').addEventListener('click', () => doCalibrate({ subset: true }));
 $('azimuth-form').addEventListener('submit', (e) => {
   e.preventDefault();
   try {
-    newSession({ azimuthsDeg: $('azimuth-list').value.split(/[\s,;]+/).filter(Boolean).map(Number) });
+    newSession({ azimuthsDeg: input('azimuth-list').value.split(/[\s,;]+/).filter(Boolean).map(Number) });
   } catch (err) {
     showError(err);
   }
 });
-$('turn-selection').addEventListener('change', (e) => {
-  for (const a of state.session.azimuthsDeg) state.session.selectTurns(a, e.target.value === 'one' ? 0 : 'all');
+$('turn-selection').addEventListener('change', () => {
+  for (const a of state.session.azimuthsDeg) state.session.selectTurns(a, select('turn-selection').value === 'one' ? 0 : 'all');
 });
 
 // Sessions: new, export, open, undo.
@@ -126,32 +140,38 @@ $('toast-close').addEventListener('click', settleUndo);
 
 // Figures: the legend highlights an azimuth; zoom, PNG.
 $('legend').addEventListener('click', (e) => {
-  const b = e.target.closest('button[data-az]');
-  if (!b) return;
+  const b = targetOf(e)?.closest('button[data-az]');
+  if (!(b instanceof HTMLElement)) return;
   const a = Number(b.dataset.az);
   state.focusAz = state.focusAz === a ? null : a;
   schedule();
-  requestAnimationFrame(() => $('legend').querySelector(`button[data-az="${a}"]`)?.focus());
+  requestAnimationFrame(() => {
+    const again = $('legend').querySelector(`button[data-az="${a}"]`);
+    if (again instanceof HTMLElement) again.focus();
+  });
 });
 wireFigures();
 
 // Report: the method's options, from the core's option table (the
 // generated description) and its defaults; a change needs a new Calibrate.
-const defaults = state.magcal.defaultOptions();
+/** The defaults by option name. @type {Map<string, unknown>} */
+const defaults = new Map(Object.entries(state.magcal.defaultOptions()));
 for (const sel of document.querySelectorAll('#method-form select[data-option]')) {
+  if (!(sel instanceof HTMLSelectElement)) continue;
   const spec = description.options.calibration.find((o) => o.js === sel.dataset.option);
+  if (!spec) throw new Error(`page: no calibration option ${sel.dataset.option} in the core's table`);
   const shown = spec.choices.slice(0, spec.choices.length - spec.hiddenChoices);
-  sel.innerHTML = shown.map((c) => `<option value="${c}">${c}${c === defaults[spec.js] ? ' (default)' : ''}</option>`).join('');
-  sel.value = defaults[spec.js];
+  sel.innerHTML = shown.map((c) => `<option value="${c}">${c}${c === defaults.get(spec.js) ? ' (default)' : ''}</option>`).join('');
+  sel.value = String(defaults.get(spec.js));
   sel.title = spec.summary;
   sel.addEventListener('change', () => {
     state.session.options.calibrateOptions = { ...state.session.options.calibrateOptions, [spec.js]: sel.value };
     setAction(`${spec.name} = ${sel.value}: press C to calibrate with it.`, 'warn', 'calibration');
   });
 }
-$('pass-deg').value = prefs.get('passDeg', '1');
-$('pass-deg').addEventListener('change', (e) => {
-  prefs.set('passDeg', e.target.value);
+input('pass-deg').value = prefs.get('passDeg', '1');
+input('pass-deg').addEventListener('change', () => {
+  prefs.set('passDeg', input('pass-deg').value);
   schedule();
 });
 

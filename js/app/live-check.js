@@ -15,13 +15,14 @@ import { messageOf } from './text.js';
 /** @typedef {import('../index.d.ts').Magcal} Magcal */
 /** @typedef {import('../index.d.ts').Calibration} Calibration */
 /** @typedef {import('../index.d.ts').Verification} Verification */
-/** @typedef {import('../capture.d.ts').SerialPortLike} SerialPortLike */
+/** The page's Web Serial port (device-send.js). @typedef {import('./device-send.js').SerialPortLink} SerialPortLink */
+/** A capture on the page's port. @typedef {import('../capture.d.ts').SerialCapture & {port: SerialPortLink}} LiveCapture */
 /** @typedef {import('./session-internals').AppSession} AppSession */
 /** The page's element lookup (page.js $). @typedef {(id: string) => HTMLElement} Lookup */
 /**
  * What the live check gets from the page (app.js liveEnv).
- * @typedef {{ magcal: Magcal, $: Lookup, getSession: () => AppSession, takePort(): Promise<SerialPortLike | null>,
- *   givePort(port: SerialPortLike): Promise<void>, baudRate: () => number, parser: () => import('../index.d.ts').StreamParserOptions,
+ * @typedef {{ magcal: Magcal, $: Lookup, getSession: () => AppSession, takePort(): Promise<SerialPortLink | null>,
+ *   givePort(port: SerialPortLink): Promise<void>, baudRate: () => number, parser: () => import('../index.d.ts').StreamParserOptions,
  *   calibrationId: () => string, unit?: () => string }} LiveEnv
  */
 /** The reference column (name or index; null: none), its scale, the heading (null: unknown). @typedef {{ref: string | number | null, scale: number, heading: number | null}} LiveOptions */
@@ -84,7 +85,7 @@ export function createLiveCheck(env) {
   const { magcal, $ } = env;
   const rings = { x: new Ring(KEEP), y: new Ring(KEEP), roll: new Ring(KEEP), head: new Ring(KEEP), radius: new Ring(KEEP), ref: new Ring(KEEP) };
   // The running check (its port), the calibration it applies, the form's options.
-  /** @type {import('../capture.d.ts').SerialCapture | null} */
+  /** @type {LiveCapture | null} */
   let live = null;
   /** @type {Calibration | null} */
   let cal = null;
@@ -347,7 +348,8 @@ function referencedSamples(rings) {
  * the stream parser. With a reference column the device prints a header
  * naming it (or the columns are indices); without one, the capture's
  * header is reused.
- * @param {LiveEnv} env @param {SerialPortLike} port @param {AppSession} s @param {LiveOptions} opts @param {(batch: LiveBatch) => number} take
+ * @param {LiveEnv} env @param {SerialPortLink} port @param {AppSession} s @param {LiveOptions} opts @param {(batch: LiveBatch) => number} take
+ * @returns {Promise<LiveCapture>}
  */
 function openLive(env, port, s, opts, take) {
   const sink = {
@@ -359,7 +361,8 @@ function openLive(env, port, s, opts, take) {
   if (opts.ref !== null) parser.time = opts.ref;
   // The sink is the part of a session a capture feeds (src/capture/feed.js), not a CaptureSession.
   const session = /** @type {import('../capture.d.ts').CaptureSession} */ (/** @type {unknown} */ (sink));
-  return openSerialCapture(port, { session, baudRate: env.baudRate(), parser });
+  // (capture.port is the port it was opened on)
+  return /** @type {Promise<LiveCapture>} */ (openSerialCapture(port, { session, baudRate: env.baudRate(), parser }));
 }
 
 /** The check's options from the form: the reference column (name or index), its scale, the heading. @param {Lookup} $ @returns {LiveOptions} */

@@ -13,11 +13,8 @@ const app = fileURLToPath(new URL('../app/', import.meta.url));
 const tsc = fileURLToPath(new URL('../node_modules/typescript/bin/tsc', import.meta.url));
 const config = JSON.parse(readFileSync(`${app}tsconfig.json`, 'utf8'));
 
-/** Not yet checked: their JSDoc types are still to be written (strict: implicit any, possibly-null elements). */
-const NOT_YET = ['app.js', 'batch-summary.js', 'calibrate.js', 'calibration-worker.js', 'capture-control.js', 'certificate.js',
-  'figure-controls.js', 'import-flow.js', 'importer.js', 'live-check.js', 'parse-file.js', 'plots.js',
-  'readout.js', 'render.js', 'restore.js', 'saving.js', 'session-files.js', 'sessions.js', 'shortcuts.js',
-  'sources.js', 'status.js', 'sw.js'];
+/** Not yet checked (none today: a new file joins tsconfig.json's files, or this list with the reason). */
+const NOT_YET = [];
 
 test('js/app type-checks under strict with checkJs (tsc -p js/app)', () => {
   const o = config.compilerOptions;
