@@ -415,16 +415,12 @@ export async function runImport() {
     bar.value = done / total;
     label.textContent = `Reading ${p.file.name}: ${MiB(done)} of ${MiB(total)}, ${plural(samples, 'sample')}`;
   });
-  /** @type {{cancel: () => void, adding?: boolean}} */
-  const importJob = { cancel: () => { stop = true; job.cancel(); } };
-  state.importJob = importJob;
+  state.importJob = { cancel: () => { stop = true; job.cancel(); } };
   schedule();
-  /** @type {ImportResult | undefined} */
-  let r;
+  let r = /** @type {ImportResult | undefined} */ (undefined);
   let added = 0;
   let addError = '';
-  /** @type {Outcome | null} */
-  let outcome = null;
+  let outcome = /** @type {Outcome | null} */ (null);
   try {
     r = await job.promise;
     performance.mark('import:parsed');
@@ -440,8 +436,7 @@ export async function runImport() {
       await yieldToPage();
       const caps = target.options;
       const plan = fitPlan(incoming, (a) => target.sets.get(a)?.count ?? 0, caps, target.totalSamples);
-      /** @type {How} */
-      let how = 'all';
+      let how = /** @type {How} */ ('all');
       if (plan.cut) {
         run.hidden = true;
         how = await askFit(plan, p.file.name, caps);
@@ -455,7 +450,7 @@ export async function runImport() {
         await yieldToPage();
         const useT = m.time >= 0;
         const cols = await keptColumns(r, mask, kept, where.az, useT);
-        importJob.adding = true;
+        state.importJob.adding = true;
         ({ added, addError } = await addInBulk(target, cols, kept, useT, () => stop, (j) => {
           bar.value = j / kept;
           label.textContent = `Adding samples: ${num(j)} of ${num(kept)}`;
@@ -467,7 +462,6 @@ export async function runImport() {
       }
     }
   } catch (e) {
-    // An error placing the samples was put in r already.
     if (!(e instanceof Error && 'placed' in e) || !r) r = { error: messageOf(e), rejected: [], rejectedCount: 0 };
   } finally {
     state.importJob = null;

@@ -85,16 +85,9 @@ export function createLiveCheck(env) {
   const { magcal, $ } = env;
   const rings = { x: new Ring(KEEP), y: new Ring(KEEP), roll: new Ring(KEEP), head: new Ring(KEEP), radius: new Ring(KEEP), ref: new Ring(KEEP) };
   // The running check (its port), the calibration it applies, the form's options.
-  /** @type {LiveCapture | null} */
-  let live = null;
-  /** @type {Calibration | null} */
-  let cal = null;
-  /** @type {LiveOptions | null} */
-  let opts = null;
+  let live = /** @type {LiveCapture | null} */ (null), cal = /** @type {Calibration | null} */ (null), opts = /** @type {LiveOptions | null} */ (null);
   // The last deviation card, when it was made, the timer of the one after a burst.
-  /** @type {Verification | null} */
-  let card = null;
-  let lastVerify = 0, trailing = 0;
+  let card = /** @type {Verification | null} */ (null), lastVerify = 0, trailing = 0;
   let total = 0, expected = { value: NaN, basis: '' };
 
   /** Calibrates a batch of live samples with the core and keeps them. @param {LiveBatch} batch */
@@ -144,10 +137,8 @@ export function createLiveCheck(env) {
     opts = o;
     const port = await env.takePort();
     if (!port) return say($, 'Connect the serial port first (Connect serial): the live check reads the device.', 'error');
-    // startOptions() gave options: the session has a calibration.
-    const c = /** @type {Calibration} */ (s.calibration);
-    cal = c;
-    expected = expectedRadius(magcal, c, s, o.heading);
+    cal = /** @type {Calibration} */ (s.calibration); // (startOptions() checked there is one)
+    expected = expectedRadius(magcal, cal, s, o.heading);
     for (const r of Object.values(rings)) r.clear();
     total = 0;
     card = null;
