@@ -14,9 +14,9 @@ const tsc = fileURLToPath(new URL('../node_modules/typescript/bin/tsc', import.m
 const config = JSON.parse(readFileSync(`${app}tsconfig.json`, 'utf8'));
 
 /** Not yet checked: their JSDoc types are still to be written (strict: implicit any, possibly-null elements). */
-const NOT_YET = ['app.js', 'batch-summary.js', 'calibrate.js', 'calibration-worker.js', 'capture-control.js', 'certificate.js',
+const NOT_YET = ['app.js', 'calibration-worker.js',
   'figure-controls.js', 'import-flow.js', 'importer.js', 'live-check.js', 'parse-file.js', 'plots.js',
-  'readout.js', 'render.js', 'restore.js', 'saving.js', 'session-files.js', 'sessions.js', 'shortcuts.js',
+  'readout.js', 'render.js', 'shortcuts.js',
   'sources.js', 'status.js', 'sw.js'];
 
 test('js/app type-checks under strict with checkJs (tsc -p js/app)', () => {
