@@ -164,21 +164,17 @@ function showCompare($, held, set) {
  */
 export function createSendDialog(env) {
   const { $ } = env;
-  /** @type {Attempt[]} */
-  const history = [];
+  const history = /** @type {Attempt[]} */ ([]);
   let sending = false;
 
-  // The dialog opens only with a calibration (openDialog), so the one it sends is there.
-  const cal = () => /** @type {DeviceCalibration} */ (env.getSession().calibration);
+  const cal = () => /** @type {DeviceCalibration} */ (env.getSession().calibration); // the dialog opens only with one (openDialog)
   const idOf = () => (input($, 'send-id').value.trim() || calibrationId(cal()));
   /** @type {Dialog} */
   const d = { $, cal, idOf };
 
   /**
    * Runs `fn(link)` on a borrowed port, shows errors in the dialog, gives the port back.
-   * @template T
-   * @param {string} busyText @param {(link: Link) => Promise<T>} fn
-   * @returns {Promise<T | null>}
+   * @template T @param {string} busyText @param {(link: Link) => Promise<T>} fn @returns {Promise<T | null>}
    */
   async function exchange(busyText, fn) {
     if (sending) return null;
