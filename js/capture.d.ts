@@ -145,6 +145,8 @@ export declare class CaptureSession extends EventTarget {
   updateCoverage(set: any, force: boolean): void;
   addEventListener<K extends keyof CaptureSessionEventMap>(type: K, listener: (ev: CaptureSessionEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
+  removeEventListener<K extends keyof CaptureSessionEventMap>(type: K, listener: (ev: CaptureSessionEventMap[K]) => void, options?: boolean | EventListenerOptions): void;
+  removeEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | EventListenerOptions): void;
 }
 
 export interface CaptureResult {
@@ -154,6 +156,8 @@ export interface CaptureResult {
   samples: number;
   /** Lines the parser rejected. */
   rejected: number;
+  /** Bytes still held, not recorded, when a header-less stream closed before useColumns() (confirmColumns); absent otherwise. */
+  heldBytes?: number;
 }
 
 export interface StreamCaptureEventMap {
@@ -203,6 +207,8 @@ export declare class StreamCapture extends EventTarget {
   emit(type: string, detail?: object): void;
   addEventListener<K extends keyof StreamCaptureEventMap>(type: K, listener: (ev: StreamCaptureEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
+  removeEventListener<K extends keyof StreamCaptureEventMap>(type: K, listener: (ev: StreamCaptureEventMap[K]) => void, options?: boolean | EventListenerOptions): void;
+  removeEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | EventListenerOptions): void;
 }
 
 /** The part of a Web Serial SerialPort the capture uses. */
@@ -245,7 +251,8 @@ export interface SessionStore {
   readonly key: string;
   readonly maxChars: number;
   save(session: CaptureSession): SaveResult;
-  peek(): { savedAt: string; totalSamples: number; azimuths: number; chars: number } | null;
+  /** A summary of the stored session without reading it: `azimuths` in its list, `withSamples` those that hold samples. */
+  peek(): { savedAt: string; totalSamples: number; azimuths: number; withSamples: number[]; chars: number } | null;
   load(magcal: Magcal): CaptureSession | null;
   clear(): void;
 }
@@ -370,6 +377,8 @@ export declare class SerialPortLink extends EventTarget {
   emit(type: string, detail?: object): void;
   addEventListener<K extends keyof SerialPortLinkEventMap>(type: K, listener: (ev: SerialPortLinkEventMap[K]) => void, options?: boolean | AddEventListenerOptions): void;
   addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions): void;
+  removeEventListener<K extends keyof SerialPortLinkEventMap>(type: K, listener: (ev: SerialPortLinkEventMap[K]) => void, options?: boolean | EventListenerOptions): void;
+  removeEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: boolean | EventListenerOptions): void;
 }
 /** Node only. Opens `path` (rejects if that fails) and keeps capturing across disconnects. */
 export declare function captureSerialPort(path: string, options: SerialPortLinkOptions): Promise<SerialPortLink>;

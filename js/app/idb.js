@@ -69,8 +69,8 @@ export const idbPutBinary = (w) => run('readwrite', (s) => {
  * Reads the binary form's samples back into the document (x, y, t
  * Float64Arrays per azimuth), a chunk per task (a cursor step), so that
  * 3.2 M samples are no long task. Throws when a chunk is missing or short.
- * @param {any} doc the document idbGet() gave
- * @returns {Promise<any>} the document with its columns
+ * @param {import('./session-internals').BinarySessionDocument} doc the document idbGet() gave
+ * @returns {Promise<import('./session-internals').ColumnSessionDocument>} the document with its columns
  */
 export function idbReadColumns(doc) {
   const azimuths = doc.azimuths.map((/** @type {any} */ a) => ({ ...a, x: new Float64Array(a.count), y: new Float64Array(a.count), t: new Float64Array(a.count), filled: 0 }));

@@ -14,6 +14,45 @@ export function $(id) {
   return el;
 }
 
+/**
+ * The element with this id, which must be of this class (an input, a
+ * canvas...): a missing or a different element is a defect of the page,
+ * named here rather than as an undefined property further on.
+ * @template {typeof HTMLElement} C
+ * @param {string} id
+ * @param {C} type
+ * @returns {InstanceType<C>}
+ */
+export function $as(id, type) {
+  const el = $(id);
+  if (!(el instanceof type)) throw new Error(`page: #${id} is not a ${type.name}`);
+  return /** @type {InstanceType<C>} */ (el);
+}
+
+/**
+ * The first element under `root` that matches `selector`, which must be of
+ * this class (default: any HTMLElement); throws naming what is missing.
+ * @template {typeof HTMLElement} [C=typeof HTMLElement]
+ * @param {ParentNode} root
+ * @param {string} selector
+ * @param {C} [type]
+ * @returns {InstanceType<C>}
+ */
+export function $within(root, selector, type) {
+  const el = root.querySelector(selector);
+  const cls = type ?? HTMLElement;
+  if (!(el instanceof cls)) throw new Error(`page: no ${cls.name} ${selector}${el ? ` (a ${el.constructor.name})` : ''}`);
+  return /** @type {InstanceType<C>} */ (el);
+}
+
+/**
+ * The Source form (index.html #source-form) and its named controls.
+ * @typedef {HTMLFormElement & { baud: HTMLSelectElement, delimiter: HTMLSelectElement, xcol: HTMLInputElement,
+ *   ycol: HTMLInputElement, azcol: HTMLInputElement, tcol: HTMLInputElement, unit: HTMLSelectElement }} SourceForm
+ */
+/** @returns {SourceForm} the Source form (its controls are the page's markup: names checked by the browser tests) */
+export const sourceForm = () => /** @type {SourceForm} */ ($as('source-form', HTMLFormElement));
+
 export const prefs = {
   /** @param {string} k @param {string} d */
   get: (k, d) => { try { return localStorage.getItem(`magcal.pref.${k}`) ?? d; } catch { return d; } },
@@ -22,9 +61,9 @@ export const prefs = {
 };
 
 export const state = {
-  /** createMagcal()'s API (set once at start). */
+  /** @type {import('../index.d.ts').Magcal} createMagcal()'s API (set once at start). */
   magcal: /** @type {any} */ (null),
-  /** @type {import('../capture.d.ts').CaptureSession} */
+  /** @type {import('./session-internals').AppSession} (the page's view: session-internals.d.ts) */
   session: /** @type {any} */ (null),
   /** True while the restore offer is open: nothing may capture or save. */
   restorePending: false,
@@ -34,7 +73,8 @@ export const state = {
   capture: /** @type {any} */ (null),
   simulator: /** @type {any} */ (null),
   /** The running import ({cancel, adding}) and calibration ({cancel}). */
-  importJob: /** @type {any} */ (null),
+  /** @type {{cancel: () => void, adding?: boolean} | null} */
+  importJob: null,
   calibrating: /** @type {any} */ (null),
   /** The azimuth highlighted in the figures (null: none). */
   focusAz: /** @type {number | null} */ (null),

@@ -2,7 +2,7 @@
 // dialog, and until the user chooses (restore it, keep both, discard it)
 // nothing captures and nothing is saved over it.
 import { download } from './report.js';
-import { $, state, yieldToPage } from './page.js';
+import { $, $as, state, yieldToPage } from './page.js';
 import { plural } from './text.js';
 import { setAction } from './status.js';
 import { schedule } from './render.js';
@@ -24,7 +24,7 @@ export function findStored() {
  * its marker the IndexedDB record: the binary form (idb.js; its columns
  * read back as Float64Arrays in the session worker) or the previous form's text (a page before
  * the binary form wrote it: still read, and written again as binary).
- * @returns {Promise<{doc: string | object, binary: boolean, idb: boolean}>}
+ * @returns {Promise<{doc: string | null, binary: false, idb: boolean} | {doc: import('./session-internals').ColumnSessionDocument, binary: true, idb: true}>}
  */
 async function storedDoc() {
   const text = localStorage.getItem(store.key);
@@ -44,6 +44,7 @@ async function loadStored() {
   const { doc, binary, idb } = await storedDoc();
   performance.measure('restore:read', 'restore:read');
   // Parsed here to bring the caps up to date; a damaged text goes on as it is (fromJSON names the fault).
+  /** @type {string | null | {options?: Partial<import('../capture.d.ts').CaptureSessionOptions>}} */
   let d = doc;
   if (typeof doc === 'string') {
     try {
@@ -53,11 +54,12 @@ async function loadStored() {
     }
   }
   const o = typeof d === 'object' ? d?.options : null;
-  if (o && o.maxSamplesPerAzimuth === OLD_CAPS.maxSamplesPerAzimuth && o.maxTotalSamples === OLD_CAPS.maxTotalSamples)
+  if (d && typeof d === 'object' && o && o.maxSamplesPerAzimuth === OLD_CAPS.maxSamplesPerAzimuth && o.maxTotalSamples === OLD_CAPS.maxTotalSamples)
     d.options = { ...o, maxSamplesPerAzimuth: SESSION_DEFAULTS.maxSamplesPerAzimuth, maxTotalSamples: SESSION_DEFAULTS.maxTotalSamples };
   performance.mark('restore:build');
   // One azimuth per task (8 x 400,000 samples at once: the live fits' rebuild and the copies).
-  const session = await CaptureSession.fromJSONAsync(state.magcal, d, yieldToPage);
+  // Null only if the store was emptied since the offer: fromJSON refuses it (SCHEMA_ERROR), as a damaged one.
+  const session = await CaptureSession.fromJSONAsync(state.magcal, /** @type {string | object} */ (d), yieldToPage);
   performance.measure('restore:build', 'restore:build');
   // The coverage of a large azimuth (50-75 ms for 400,000 samples) in the worker, one azimuth after another.
   performance.mark('restore:coverage');
@@ -67,13 +69,14 @@ async function loadStored() {
   return { session, binary, idb };
 }
 
+/** @param {NonNullable<ReturnType<typeof findStored>>} found */
 export function offerRestore(found) {
   state.restorePending = true;
-  const dlg = $('restore');
+  const dlg = $as('restore', HTMLDialogElement);
   const w = found.withSamples ?? [];
   const where = w.length === found.azimuths ? `${found.azimuths} azimuths` : `${w.length} of ${found.azimuths} azimuths${w.length ? ` (${w.map((a) => `${a}°`).join(', ')})` : ''}`;
   $('restore-text').textContent = `A capture saved at ${new Date(found.savedAt).toLocaleString()} holds ${found.totalSamples} samples at ${where}.`;
-  const done = (why) => {
+  const done = (/** @type {string} */ why) => {
     state.restorePending = false;
     dlg.close();
     startSaver();
@@ -93,7 +96,7 @@ export function offerRestore(found) {
       setAction(`Restored ${plural(state.session.totalSamples, 'sample')}; continue at ${state.session.currentAzimuthDeg}°.`, 'ok', 'azimuth');
     } catch (e) {
       done('failed');
-      setAction(`The saved capture could not be restored (${e.message}); it is kept in storage until a new capture is saved. Download it first with Export if you need it.`, 'error');
+      setAction(`The saved capture could not be restored (${/** @type {Error} */ (e).message}); it is kept in storage until a new capture is saved. Download it first with Export if you need it.`, 'error');
     }
     $('connect').focus();
   };
@@ -102,7 +105,7 @@ export function offerRestore(found) {
       await discardStored();
       setAction('The saved capture was discarded.', 'ok');
     } catch (e) {
-      setAction(`The saved capture's summary was discarded, its samples in IndexedDB not (${e.message}).`, 'error');
+      setAction(`The saved capture's summary was discarded, its samples in IndexedDB not (${/** @type {Error} */ (e).message}).`, 'error');
     }
     done('discarded');
     $('connect').focus();
@@ -114,7 +117,7 @@ export function offerRestore(found) {
       if (!binary) return doc;
       const s = await CaptureSession.fromJSONAsync(state.magcal, doc, yieldToPage);
       try {
-        return await sessionText(s, { blob: true });
+        return /** @type {Blob} */ (await sessionText(s, { blob: true }));
       } finally {
         s.close();
       }

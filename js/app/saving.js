@@ -13,7 +13,7 @@
 import { createSessionStore } from '../src/capture/index.js';
 import { sessionToJSON } from '../src/capture/serialise.js';
 import { state, yieldToPage } from './page.js';
-import { plural } from './text.js';
+import { plural, messageOf } from './text.js';
 import { saved } from './status.js';
 import { isWriter } from './writer-lock.js';
 import { idbDelete, idbReadColumns, BINARY_SCHEMA, CHUNK } from './idb.js';
@@ -21,6 +21,14 @@ import { idbDelete, idbReadColumns, BINARY_SCHEMA, CHUNK } from './idb.js';
 export const store = createSessionStore();
 /** From this many samples the document is written in the worker. */
 const WORKER_FROM = 5000;
+/**
+ * The saver of one session: its change listener, the timer of the save due, the save in flight.
+ * @typedef {{ session: AppSession, timer: number | null, inFlight: Promise<void> | null, again: boolean, seq: number, onChange: () => void }} Saver
+ * @typedef {import('./session-internals').AppSession} AppSession
+ * @typedef {import('../capture.d.ts').SaveResult} SaveResult
+ * @typedef {{ marker: string, chars: number }} IdbWritten what the worker wrote to IndexedDB (the marker for localStorage)
+ */
+/** @type {Saver | null} */
 let saver = null;
 
 /**
@@ -28,6 +36,7 @@ let saver = null;
  * 32 characters a sample. Larger sessions are refused from the count alone,
  * without serialising megabytes every 300 ms.
  */
+/** @param {AppSession} s @returns {SaveResult | null} */
 function tooLarge(s) {
   const estimate = 32 * s.totalSamples + 4096;
   if (estimate <= store.maxChars * 1.05) return null;
@@ -37,8 +46,14 @@ function tooLarge(s) {
 
 // ---- The document in a worker -----------------------------------------------
 
+/** @type {Worker | null} */
 let worker = null;
 let nextId = 1;
+/**
+ * The requests in flight, by id: each resolves to what its kind of reply carries.
+ * @typedef {string | Blob | IdbWritten | import('./session-internals').ColumnSessionDocument | { c: unknown, starts: unknown }} WorkerReply
+ * @type {Map<number, { resolve: (v: any) => void, reject: (e: Error) => void }>}
+ */
 const waiting = new Map();
 
 function sessionWorker() {
@@ -62,7 +77,8 @@ function sessionWorker() {
  * The session's magcal.session text (what JSON.stringify(session) gives):
  * written in the worker for a large session, here for a small one. With
  * `blob`, a Blob of it (for a download).
- * @returns {Promise<string | Blob>}
+ * @param {AppSession} s @param {{ blob?: boolean, idb?: boolean }} [options]
+ * @returns {Promise<string | Blob | IdbWritten>} with `idb`, what the worker wrote to IndexedDB
  */
 export async function sessionText(s, { blob = false } = {}) {
   const here = () => (blob ? new Blob([JSON.stringify(s)], { type: 'application/json' }) : JSON.stringify(s));
@@ -75,6 +91,7 @@ export async function sessionText(s, { blob = false } = {}) {
   }
   // Copies of the columns, transferred: a few ms for 100,000 samples; for a
   // larger session one azimuth per task (all 800,000 at once took 50 ms).
+  /** @type {import('./session-worker.js').SessionColumns[]} */
   const sets = [];
   for (const a of [...s.azimuthsDeg]) {
     const set = s.sets.get(a);
@@ -101,11 +118,11 @@ export async function sessionText(s, { blob = false } = {}) {
  * What IndexedDB holds, per azimuth: the set object, its epoch and the
  * samples written (a prefix of the set's while set and epoch match), or
  * null when unknown (the next write replaces everything).
- * @type {Map<number, {set: any, epoch: number, count: number}> | null}
+ * @type {Map<number, {set: import('./session-internals').SessionSet, epoch: number, count: number}> | null}
  */
 let idbHeld = null;
 
-/** A restored session is what IndexedDB holds: its next save writes only what changes. */
+/** A restored session is what IndexedDB holds: its next save writes only what changes. @param {AppSession} s */
 export function noteStored(s) {
   idbHeld = new Map([...s.sets].map(([az, set]) => [az, { set, epoch: set.epoch, count: set.count }]));
 }
@@ -113,32 +130,37 @@ export function noteStored(s) {
 /**
  * The session's document without samples (the binary form's, idb.js):
  * `counts` the samples copied per azimuth.
+ * @param {AppSession} s @param {Map<number, number> & {sel: Map<number, import('../capture.d.ts').TurnSelection>}} counts
+ * @returns {import('./session-internals').BinarySessionDocument}
  */
 function binaryDoc(s, counts) {
   const none = new Float64Array(0);
   const view = () => none;
   const azimuthsDeg = [...counts.keys()];
-  const sets = new Map(azimuthsDeg.map((a) => [a, { count: counts.get(a), selection: counts.sel.get(a), x: { view }, y: { view }, t: { view } }]));
+  const sets = new Map(azimuthsDeg.map((a) => [a, { count: counts.get(a) ?? 0, selection: counts.sel.get(a) ?? 'all', x: { view }, y: { view }, t: { view } }]));
   const total = [...counts.values()].reduce((n, c) => n + c, 0);
   const doc = sessionToJSON({ createdAt: s.createdAt, options: s.options, azimuthsDeg, currentAzimuthDeg: s.currentAzimuthDeg, sourceFormat: s.sourceFormat,
     totalSamples: total, sets, calibration: s.calibration, calibrationCurrent: s.calibrationCurrent });
-  doc.azimuths = doc.azimuths.map(({ azimuthDeg, count, selection }) => ({ azimuthDeg, count, selection }));
-  return { ...doc, schema: BINARY_SCHEMA, version: 2, chunk: CHUNK, bytes: 24 * total };
+  const azimuths = doc.azimuths.map(({ azimuthDeg, count, selection }) => ({ azimuthDeg, count, selection }));
+  return { ...doc, azimuths, schema: BINARY_SCHEMA, version: 2, chunk: CHUNK, bytes: 24 * total };
 }
 
 /**
  * Writes the session's binary form in the worker: copies of the chunks
  * that changed since the last write (at most about 131,072 samples (8 chunks) per task,
  * then a yield), transferred. Resolves to {marker, chars}.
+ * @param {AppSession} s @returns {Promise<IdbWritten>}
  */
 async function binarySave(s) {
   const t0 = performance.now();
   const w = sessionWorker();
   const held = idbHeld;
+  /** @type {{az: number, k: number, x: Float64Array, y: Float64Array, t: Float64Array}[]} */
   const writes = [];
+  /** @type {number[]} */
   const rewrite = [];
-  const counts = /** @type {Map<number, number> & {sel?: Map<number, any>}} */ (new Map());
-  counts.sel = new Map();
+  const counts = /** @type {Map<number, number> & {sel: Map<number, import('../capture.d.ts').TurnSelection>}} */ (
+    Object.assign(new Map(), { sel: new Map() }));
   const next = new Map();
   let copied = 0;
   for (const az of [...s.azimuthsDeg]) {
@@ -188,6 +210,7 @@ async function binarySave(s) {
  * wasm: the same result as on the page), so that a restored session's
  * first render measures no coverage of 400,000 samples here. Resolves to
  * whether it did (false: the page computes it when it needs it).
+ * @param {import('./session-internals').SessionSet} set
  */
 export async function coverageInWorker(set) {
   if (!set.fit || set.count < 6) return false;
@@ -206,7 +229,7 @@ export async function coverageInWorker(set) {
     set.useCoverage(c, starts);
     return true;
   } catch (e) {
-    console.warn(`magcal: coverage in the session worker failed (${e.message}); measured on the page`);
+    console.warn(`magcal: coverage in the session worker failed (${messageOf(e)}); measured on the page`);
     return false;
   }
 }
@@ -215,6 +238,8 @@ export async function coverageInWorker(set) {
  * The binary form's document with its samples, read from IndexedDB in the
  * session worker and transferred (idb.js idbReadColumns); on the page when
  * there is no worker.
+ * @param {import('./session-internals').BinarySessionDocument} doc
+ * @returns {Promise<import('./session-internals').ColumnSessionDocument>}
  */
 export async function readColumns(doc) {
   let w;
@@ -231,6 +256,7 @@ export async function readColumns(doc) {
 }
 
 /** Stores a document's text as the store does (same outcomes and messages). */
+/** @param {AppSession} s @param {string} text @returns {SaveResult} */
 function storeText(s, text) {
   const samples = s.totalSamples;
   if (text.length > store.maxChars)
@@ -244,18 +270,19 @@ function storeText(s, text) {
     performance.measure('save:write', 'save:write');
   } catch (e) {
     return { ok: false, reason: 'quota', chars: text.length, samples,
-      message: `browser storage is full (${e.name || 'error'}): the session (${samples} samples) is NOT saved, export it; the capture goes on in memory` };
+      message: `browser storage is full (${/** @type {Error} */ (e).name || 'error'}): the session (${samples} samples) is NOT saved, export it; the capture goes on in memory` };
   }
   return { ok: true, chars: text.length, samples, savedAt: new Date().toISOString() };
 }
 
 /** The summary of a session kept in IndexedDB, in localStorage where the restore offer looks. */
+/** @param {AppSession} s @param {IdbWritten} r @returns {SaveResult & { where?: string }} */
 function storeMarker(s, r) {
   try {
     localStorage.setItem(store.key, r.marker);
   } catch (e) {
     return { ok: false, reason: 'quota', chars: r.chars, samples: s.totalSamples,
-      message: `browser storage is full (${e.name || 'error'}): the session (${s.totalSamples} samples) is NOT saved, export it` };
+      message: `browser storage is full (${/** @type {Error} */ (e).name || 'error'}): the session (${s.totalSamples} samples) is NOT saved, export it` };
   }
   return { ok: true, chars: r.chars, samples: s.totalSamples, savedAt: new Date().toISOString(), where: 'IndexedDB' };
 }
@@ -266,7 +293,8 @@ function storeMarker(s, r) {
  * summary points to. Passes the save's outcome through.
  */
 let idbMayHold = typeof indexedDB !== 'undefined';
-const heldInIdb = (outcome) => ((idbMayHold = true), outcome);
+const heldInIdb = (/** @type {SaveResult} */ outcome) => ((idbMayHold = true), outcome);
+/** @param {SaveResult} outcome */
 function dropIdbCopy(outcome) {
   if (outcome.ok && idbMayHold) {
     idbMayHold = false;
@@ -288,6 +316,7 @@ export async function discardStored() {
 // ---- Saving after changes -----------------------------------------------------
 
 /** One save of `s` now: here for a small session (or `sync`), else in the worker, one at a time. */
+/** @param {Saver} sv @param {{ sync?: boolean }} [options] */
 function save(sv, { sync = false } = {}) {
   const s = sv.session;
   const big = tooLarge(s);
@@ -308,7 +337,7 @@ function save(sv, { sync = false } = {}) {
   const seq = ++sv.seq;
   sv.inFlight = (useIdb ? binarySave(s) : sessionText(s)).then((text) => {
     // Not written once the page has moved on (another session, the restore offer, a later save).
-    if (saver === sv && !state.restorePending && sv.seq === seq) saved(typeof text === 'string' ? dropIdbCopy(storeText(s, text)) : heldInIdb(storeMarker(s, text)));
+    if (saver === sv && !state.restorePending && sv.seq === seq) saved(typeof text === 'string' ? dropIdbCopy(storeText(s, text)) : heldInIdb(storeMarker(s, /** @type {IdbWritten} */ (text))));
   }, (e) => {
     if (saver === sv) saved(useIdb ? { ok: false, reason: 'quota', chars: 0, samples: s.totalSamples, message: `the session (${s.totalSamples} samples) could not be saved in IndexedDB (${e.message}): it is NOT saved, export it` } : store.save(s));
     console.warn(`magcal: the session worker failed (${e.message}); saved on the page`);
@@ -326,7 +355,7 @@ export function startSaver() {
   stopSaver();
   // A tab that does not hold the writer lock never saves (writer-lock.js).
   if (!isWriter()) return;
-  const sv = { session: state.session, timer: null, inFlight: null, again: false, seq: 0 };
+  const sv = /** @type {Saver} */ ({ session: state.session, timer: null, inFlight: null, again: false, seq: 0 });
   sv.onChange = () => {
     if (sv.timer === null) sv.timer = setTimeout(() => { sv.timer = null; save(sv); }, 300);
   };
@@ -338,19 +367,20 @@ export function startSaver() {
 export function stopSaver() {
   if (!saver) return;
   saver.session.removeEventListener('change', saver.onChange);
-  clearTimeout(saver.timer);
+  clearTimeout(saver.timer ?? undefined);
   saver = null;
 }
 
 /** Saves now (a new session at once, an import's samples in one save at its end). */
 export function saveNow() {
   if (!saver) return;
-  clearTimeout(saver.timer);
+  clearTimeout(saver.timer ?? undefined);
   saver.timer = null;
   save(saver);
 }
 
 /** Whether a save is due: a change not yet written, or a save in flight or queued. */
+/** @type {(sv: Saver | null) => sv is Saver} */
 const pending = (sv) => !!sv && (sv.timer !== null || !!sv.inFlight || sv.again);
 
 /**
@@ -369,7 +399,7 @@ export function saveOnPagehide() {
   });
   addEventListener('pagehide', () => {
     if (!pending(saver)) return;
-    clearTimeout(saver.timer);
+    clearTimeout(saver.timer ?? undefined);
     saver.timer = null;
     save(saver, { sync: true });
   });

@@ -22,12 +22,22 @@ import { idbPutBinary, idbReadColumns, markerOf } from './idb.js';
 /** @type {Promise<any> | null} */
 let magcal = null;
 
-self.onmessage = async (e) => {
+/**
+ * One request: the session's parts but its columns (meta), and the columns.
+ * @typedef {Omit<import('../src/capture/serialise.js').SerialisableSession, 'sets'>} SessionMeta
+ * @typedef {{ azimuthDeg: number, selection: import('../capture.d.ts').TurnSelection, x: Float64Array, y: Float64Array, t: Float64Array }} SessionColumns
+ * @typedef {{ id: number, meta: SessionMeta, sets: SessionColumns[], blob?: boolean, idb?: boolean,
+ *   readColumns?: import('./session-internals').BinarySessionDocument,
+ *   coverage?: { x: Float64Array, y: Float64Array, fit: import('../index.d.ts').EllipseFit },
+ *   binary?: Parameters<typeof idbPutBinary>[0] & { doc: import('./session-internals').BinarySessionDocument } }} SessionRequest
+ */
+
+self.onmessage = async (/** @type {MessageEvent<SessionRequest>} */ e) => {
   const { id, meta, sets } = e.data;
   try {
     if (e.data.readColumns) {
       const full = await idbReadColumns(e.data.readColumns);
-      self.postMessage({ id, columns: full }, full.azimuths.flatMap((a) => [a.x.buffer, a.y.buffer, a.t.buffer]));
+      self.postMessage({ id, columns: full }, { transfer: full.azimuths.flatMap((a) => [a.x.buffer, a.y.buffer, a.t.buffer]) });
       return;
     }
     if (e.data.coverage) {
@@ -43,7 +53,7 @@ self.onmessage = async (e) => {
       self.postMessage({ id, idb: { marker: markerOf(w.doc, w.doc.bytes), chars: w.doc.bytes } });
       return;
     }
-    const view = (a) => ({ view: () => a });
+    const view = (/** @type {Float64Array} */ a) => ({ view: () => a });
     const session = {
       ...meta,
       sets: new Map(sets.map((s) => [s.azimuthDeg, { count: s.x.length, selection: s.selection, x: view(s.x), y: view(s.y), t: view(s.t) }])),
@@ -56,6 +66,6 @@ self.onmessage = async (e) => {
     if (e.data.blob) self.postMessage({ id, blob: new Blob([text], { type: 'application/json' }) });
     else self.postMessage({ id, text });
   } catch (err) {
-    self.postMessage({ id, error: String(err?.message ?? err) });
+    self.postMessage({ id, error: String(/** @type {{ message?: unknown } | null | undefined} */ (err)?.message ?? err) });
   }
 };
