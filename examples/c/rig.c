@@ -1,6 +1,7 @@
 /*
  * A rig session with a reference angle through the C API: read the capture
- * (azimuth_deg,x,y,t_s,encoder, as tests/data/verify-rig.csv), verify the
+ * (azimuth_deg,x,y,t_s,encoder, as tests/data/verify-rig-distorted.csv: a
+ * field bent by roll and heading, an encoder 20 ms late), verify the
  * calibration against the encoder with a fitted deviation correction, print
  * the report (the deviation card before and after the correction: the
  * bytes `magcal verify --fit-correction` prints) and save the corrected

@@ -4,9 +4,10 @@
 
 usage: rig.py CALIBRATION.json SESSION.csv OUT.json
 
-Reads the capture (azimuth_deg,x,y,t_s,encoder, as tests/data/verify-rig.csv),
-verifies the calibration against the encoder with a fitted deviation
-correction, prints the report (the deviation card before and after the
+Reads the capture (azimuth_deg,x,y,t_s,encoder, as
+tests/data/verify-rig-distorted.csv: a field bent by roll and heading, an
+encoder 20 ms late), verifies the calibration against the encoder with a
+fitted deviation correction, prints the report (the deviation card before and after the
 correction: the bytes `magcal verify --fit-correction` prints) and saves the
 corrected calibration (JSON schema v2). From a source tree, $MAGCAL_LIB is the
 built libmagcal.so and the package is taken from capi/python.

@@ -24,13 +24,14 @@ test('a version-2 calibration reads and writes back byte for byte', () => {
 
 test('apply() applies the correction; the rolls equal the native CLI\'s', (t) => {
   const cal = calibrationFromJSON(text);
-  const rows = readFileSync(data('verify-rig.csv'), 'utf8').trim().split('\n').slice(1, 201).map((l) => l.split(',').map(Number));
+  const rows = readFileSync(data('verify-rig-distorted.csv'), 'utf8').trim().split('\n').slice(1, 201).map((l) => l.split(',').map(Number));
   const x = rows.map((r) => r[1]), y = rows.map((r) => r[2]);
   const corrected = m.apply(cal, x, y).rollDeg;
   const plain = m.apply({ ...cal, correction: null }, x, y).rollDeg;
   let moved = 0;
   for (let i = 0; i < x.length; i++) moved = Math.max(moved, Math.abs(corrected[i] - plain[i]));
-  assert.ok(moved > 1e-4 && moved < 1, `the correction moves the roll by ${moved} deg`);
+  // verify-cal-corrected.json: order 2 fitted on verify-rig-distorted.csv, its sin r term the simulator's 1 deg.
+  assert.ok(moved > 0.1 && moved < 1.5, `the correction moves the roll by ${moved} deg`);
   // A correction that would fold the roll back is the core's to refuse.
   assert.throws(() => m.apply({ ...cal, correction: { order: 1, constantDeg: 0, sinDeg: [40], cosDeg: [0] } }, x, y), /would not turn once per turn/);
   if (!native) return t.skip('MAGCAL_NATIVE_CLI not set: the native apply is not compared');

@@ -166,6 +166,9 @@ test('magcal verify: errors', () => {
 
 const rig = fileURLToPath(new URL('../../tests/data/verify-rig.csv', import.meta.url));
 const rigCal = fileURLToPath(new URL('../../tests/data/verify-cal.json', import.meta.url));
+// The same rig with the field bent by roll and heading (scripts/make-verify-rig.py).
+const distorted = fileURLToPath(new URL('../../tests/data/verify-rig-distorted.csv', import.meta.url));
+const distortedCal = fileURLToPath(new URL('../../tests/data/verify-cal-distorted.json', import.meta.url));
 
 test('magcal verify finds the lag of an encoder that reads the true roll of t - 0.02 s, and scores the error without it', () => {
   const r = run(['verify', '--calibration', rigCal, rig, '--reference', 'encoder', '--json']);
@@ -186,8 +189,9 @@ test('magcal verify finds the lag of an encoder that reads the true roll of t - 
 });
 
 test('the native and the Node CLI print the same verification', { skip: !native && 'MAGCAL_NATIVE_CLI not set' }, () => {
-  for (const extra of [[], ['--zero', 'azimuth', '--bins', '36'], ['--reference-scale', '-1', '--reference-offset', '3'], ['--fit-correction']]) {
-    const args = ['verify', '--calibration', rigCal, rig, '--reference', 'encoder', ...extra];
+  const onRig = [[], ['--zero', 'azimuth', '--bins', '36'], ['--reference-scale', '-1', '--reference-offset', '3'], ['--fit-correction']];
+  for (const [file, calFile, extra] of [...onRig.map((e) => [rig, rigCal, e]), [distorted, distortedCal, ['--fit-correction']]]) {
+    const args = ['verify', '--calibration', calFile, file, '--reference', 'encoder', ...extra];
     const a = run(args), b = spawnSync(native, args, { encoding: 'utf8' });
     assert.equal(a.status, 0, a.stderr);
     assert.equal(b.status, 0, b.stderr);
@@ -202,6 +206,25 @@ test('the native and the Node CLI print the same verification', { skip: !native 
   const a = run(bad), b = spawnSync(native, bad, { encoding: 'utf8' });
   assert.equal(a.status, b.status);
   assert.match(b.stderr, /no column named 'nothing' \(reference\)/);
+});
+
+test('--fit-correction: no correction without a deviation of the roll (order 0 wins held out), one with it', () => {
+  const none = run(['verify', '--calibration', rigCal, rig, '--reference', 'encoder', '--fit-correction', '--json']);
+  assert.equal(none.status, 0, none.stderr);
+  const c = JSON.parse(none.stdout).correction;
+  assert.equal(c.fitted, false);
+  assert.equal(c.order, 0);
+  assert.equal(c.heldOut[0].order, 0);
+  for (const h of c.heldOut.slice(1)) assert.ok(h.rmsDeg >= c.heldOut[0].rmsDeg, `order ${h.order}: ${h.rmsDeg} vs ${c.heldOut[0].rmsDeg}`);
+  assert.match(c.reason, /no harmonic order predicts held-out samples better than none/);
+  const bent = run(['verify', '--calibration', distortedCal, distorted, '--reference', 'encoder', '--fit-correction', '--json']);
+  assert.equal(bent.status, 0, bent.stderr);
+  const d = JSON.parse(bent.stdout).correction;
+  assert.equal(d.fitted, true);
+  assert.ok(d.order >= 2, `order ${d.order}`);
+  // The simulator's bend is 1 deg (sin r + cos(2r + heading)): the sin r term is the part common to the headings.
+  assert.ok(Math.abs(d.terms[0].sinDeg - 1) < 0.1, `a1 ${d.terms[0].sinDeg}`);
+  assert.ok(d.heldOut.find((h) => h.order === d.order).rmsDeg < 0.9 * d.heldOut[0].rmsDeg);
 });
 
 test('verify({fitCorrection}): a deviation of order 3 is found on held-out azimuths and removed', () => {

@@ -24,7 +24,8 @@ set_target_properties(test_capi_verify PROPERTIES C_STANDARD 99 C_STANDARD_REQUI
 target_compile_options(test_capi_verify PRIVATE -Wall -Wextra -Wpedantic -Werror)
 if(TARGET magcal_cli)
   add_test(NAME capi.test_capi_verify COMMAND test_capi_verify ${MAGCAL_ROOT}/tests/data/verify-rig.csv
-           ${MAGCAL_ROOT}/tests/data/verify-cal.json $<TARGET_FILE:magcal_cli>)
+           ${MAGCAL_ROOT}/tests/data/verify-cal.json $<TARGET_FILE:magcal_cli>
+           ${MAGCAL_ROOT}/tests/data/verify-rig-distorted.csv ${MAGCAL_ROOT}/tests/data/verify-cal-distorted.json)
 endif()
 
 # magcal_device_*: the golden bytes, and the reference receiver
@@ -121,7 +122,7 @@ set_tests_properties(capi.subproject_defaults PROPERTIES TIMEOUT 120 PASS_REGULA
 if(TARGET example_c_rig AND TARGET magcal_cli)
   add_test(NAME capi.example_c_rig
     COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:magcal_cli> -DEXAMPLE=$<TARGET_FILE:example_c_rig>
-            -DCAL=${MAGCAL_ROOT}/tests/data/verify-cal.json -DSESSION=${MAGCAL_ROOT}/tests/data/verify-rig.csv
+            -DCAL=${MAGCAL_ROOT}/tests/data/verify-cal-distorted.json -DSESSION=${MAGCAL_ROOT}/tests/data/verify-rig-distorted.csv
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_c_rig -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_rig.cmake)
 endif()
 find_program(MAGCAL_RIG_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -129,7 +130,7 @@ if(TARGET magcal_cli AND MAGCAL_RIG_PYTHON)
   add_test(NAME capi.example_python_rig
     COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:magcal_cli> -DEXAMPLE=${MAGCAL_ROOT}/examples/python/rig.py
             -DPYTHON=${MAGCAL_RIG_PYTHON}
-            -DCAL=${MAGCAL_ROOT}/tests/data/verify-cal.json -DSESSION=${MAGCAL_ROOT}/tests/data/verify-rig.csv
+            -DCAL=${MAGCAL_ROOT}/tests/data/verify-cal-distorted.json -DSESSION=${MAGCAL_ROOT}/tests/data/verify-rig-distorted.csv
             -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_python_rig -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_rig.cmake)
   set_tests_properties(capi.example_python_rig PROPERTIES ENVIRONMENT "MAGCAL_LIB=$<TARGET_FILE:magcal_shared>")
 endif()

@@ -1,9 +1,13 @@
 /* magcal_verify over the C ABI against the native CLI: the rig capture
  * tests/data/verify-rig.csv (magcal simulate --seed 41 with an encoder
- * column that reads the true roll of t - 0.02 s) gives the same JSON bytes
- * as `magcal verify --json`, the fields by name hold the CLI's numbers, the
- * lag is found within 10%, and bad input is named.
- * Usage: test_capi_verify RIG.csv CAL.json MAGCAL_CLI */
+ * column that reads the true roll of t - 0.02 s; scripts/make-verify-rig.py)
+ * gives the same JSON bytes as `magcal verify --json`, the fields by name
+ * hold the CLI's numbers, the lag is found within 10%, no correction is
+ * fitted (no deviation that is a function of the roll: order 0, with the
+ * reason), and bad input is named. The deviation correction is fitted on
+ * tests/data/verify-rig-distorted.csv (the same with the field bent by roll
+ * and heading, --distortion 1 --pauses 2).
+ * Usage: test_capi_verify RIG.csv CAL.json MAGCAL_CLI DISTORTED.csv DISTORTED_CAL.json */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -33,29 +37,44 @@ static double json_number(const char* text, const char* from_key, const char* ke
   return p ? strtod(p + strlen(key), NULL) : NAN;
 }
 
-int main(int argc, char** argv) {
-  if (argc < 4) {
-    fprintf(stderr, "usage: test_capi_verify RIG.csv CAL.json MAGCAL_CLI\n");
-    return 2;
-  }
-  /* The capture: azimuth_deg,x,y,t_s,encoder. */
-  FILE* f = fopen(argv[1], "r");
+/* A capture azimuth_deg,x,y,t_s,encoder: its sample count. */
+static size_t read_rig(const char* path, double* xy, double* az, double* ref, double* t) {
+  FILE* f = fopen(path, "r");
   CHECK(f != NULL);
-  static double xy[2 * 4000], az[4000], ref[4000], t[4000];
+  if (!f) return 0;
   size_t n = 0;
   char line[256];
   CHECK(fgets(line, sizeof line, f) != NULL); /* header */
   while (n < 4000 && fgets(line, sizeof line, f))
     if (sscanf(line, "%lf,%lf,%lf,%lf,%lf", &az[n], &xy[2 * n], &xy[2 * n + 1], &t[n], &ref[n]) == 5) ++n;
   fclose(f);
-  CHECK(n == 2880);
+  return n;
+}
+
+static magcal_calibration* read_calibration(const char* path, char** text) {
   size_t len = 0;
-  f = fopen(argv[2], "r");
+  FILE* f = fopen(path, "r");
   CHECK(f != NULL);
-  char* cal_text = slurp(f, &len);
+  if (!f) return NULL;
+  *text = slurp(f, &len);
   fclose(f);
   magcal_calibration* cal = NULL;
-  CHECK(magcal_calibration_from_json(cal_text, len, &cal) == MAGCAL_OK);
+  CHECK(magcal_calibration_from_json(*text, len, &cal) == MAGCAL_OK);
+  return cal;
+}
+
+int main(int argc, char** argv) {
+  if (argc < 6) {
+    fprintf(stderr, "usage: test_capi_verify RIG.csv CAL.json MAGCAL_CLI DISTORTED.csv DISTORTED_CAL.json\n");
+    return 2;
+  }
+  static double xy[2 * 4000], az[4000], ref[4000], t[4000];
+  const size_t n = read_rig(argv[1], xy, az, ref, t);
+  CHECK(n == 2880);
+  size_t len = 0;
+  char* cal_text = NULL;
+  magcal_calibration* cal = read_calibration(argv[2], &cal_text);
+  CHECK(cal != NULL);
 
   magcal_verification* v = NULL;
   CHECK(magcal_verify(cal, xy, n, az, ref, t, NULL, NULL, 0, &v) == MAGCAL_OK);
@@ -128,19 +147,41 @@ int main(int argc, char** argv) {
   CHECK(magcal_verification_field_text(v, "zero", text, sizeof text, &needed) == MAGCAL_OK && strcmp(text, "azimuth") == 0);
   magcal_verification_free(v);
 
-  /* The deviation correction by option: its order and card by name, the CLI's JSON bytes. */
+  /* No deviation that is a function of the roll (the lag removed, the
+   * noise is what is left): no harmonic order predicts the held-out
+   * azimuths better than none, so no correction, and the reason. */
   const char* corr[] = {"fit_correction"};
   const double one[] = {1};
   CHECK(magcal_verify(cal, xy, n, az, ref, t, corr, one, 1, &v) == MAGCAL_OK);
+  CHECK(magcal_verification_field(v, "correction.fitted", MAGCAL_WHOLE, &x) == MAGCAL_OK && x == 0);
+  CHECK(magcal_verification_field(v, "correction.order", MAGCAL_WHOLE, &x) == MAGCAL_OK && x == 0);
+  CHECK(magcal_verification_field(v, "correction.held_out.order", 0, &x) == MAGCAL_OK && x == 0);
+  char reason[256];
+  CHECK(magcal_verification_field_text(v, "correction.reason", reason, sizeof reason, &needed) == MAGCAL_OK);
+  CHECK(strstr(reason, "no harmonic order predicts held-out samples better than none") != NULL);
+  printf("no distortion: %s\n", reason);
+  magcal_calibration* none = NULL;
+  CHECK(magcal_calibration_corrected(cal, v, &none) == MAGCAL_INVALID_ARGUMENT && none == NULL);
+  magcal_verification_free(v);
+
+  /* The deviation correction by option on the distorted capture: its order
+   * and card by name, the CLI's JSON bytes. */
+  static double dxy[2 * 4000], daz[4000], dref[4000], dt[4000];
+  const size_t dn = read_rig(argv[4], dxy, daz, dref, dt);
+  CHECK(dn == 2880);
+  char* dcal_text = NULL;
+  magcal_calibration* dcal = read_calibration(argv[5], &dcal_text);
+  CHECK(dcal != NULL);
+  CHECK(magcal_verify(dcal, dxy, dn, daz, dref, dt, corr, one, 1, &v) == MAGCAL_OK);
   CHECK(magcal_verification_field(v, "correction.fitted", MAGCAL_WHOLE, &x) == MAGCAL_OK && x == 1);
   CHECK(magcal_verification_field(v, "correction.order", MAGCAL_WHOLE, &x) == MAGCAL_OK && x >= 2 && x <= 8);
   CHECK(magcal_verification_field(v, "correction.card", MAGCAL_WHOLE, &x) == MAGCAL_OK && x == 12);
   CHECK(magcal_verification_field(v, "correction.card.rms_deg", 11, &x) == MAGCAL_OK && x > 0);
   CHECK(magcal_verification_field(v, "correction.terms.sin_deg", 0, &x) == MAGCAL_OK && isfinite(x));
-  CHECK(magcal_verification_report(v, 1, argv[1], "encoder", NULL, 0, &needed) == MAGCAL_OK);
+  CHECK(magcal_verification_report(v, 1, argv[4], "encoder", NULL, 0, &needed) == MAGCAL_OK);
   char* cjson = malloc(needed + 1);
-  CHECK(magcal_verification_report(v, 1, argv[1], "encoder", cjson, needed + 1, &needed) == MAGCAL_OK);
-  snprintf(cmd, sizeof cmd, "'%s' verify --calibration '%s' '%s' --reference encoder --fit-correction --json", argv[3], argv[2], argv[1]);
+  CHECK(magcal_verification_report(v, 1, argv[4], "encoder", cjson, needed + 1, &needed) == MAGCAL_OK);
+  snprintf(cmd, sizeof cmd, "'%s' verify --calibration '%s' '%s' --reference encoder --fit-correction --json", argv[3], argv[5], argv[4]);
   p = popen(cmd, "r");
   CHECK(p != NULL);
   char* ccli = slurp(p, &len);
@@ -152,7 +193,7 @@ int main(int argc, char** argv) {
   /* The correction stored: a calibration of schema version 2 that applies it,
    * read back term for term, the bytes the CLI's --out writes. */
   magcal_calibration* corrected = NULL;
-  CHECK(magcal_calibration_corrected(cal, v, &corrected) == MAGCAL_OK && corrected != NULL);
+  CHECK(magcal_calibration_corrected(dcal, v, &corrected) == MAGCAL_OK && corrected != NULL);
   int order = -1;
   double c0 = NAN, sn[MAGCAL_MAX_ROLL_CORRECTION_ORDER], cs[MAGCAL_MAX_ROLL_CORRECTION_ORDER];
   CHECK(magcal_calibration_correction(corrected, &order, &c0, sn, cs) == MAGCAL_OK);
@@ -163,7 +204,7 @@ int main(int argc, char** argv) {
   CHECK(magcal_calibration_json(corrected, v2, needed, &needed) == MAGCAL_OK);
   CHECK(strstr(v2, "\"version\": 2") != NULL && strstr(v2, "\"correction\": {") != NULL);
   snprintf(cmd, sizeof cmd, "'%s' verify --calibration '%s' '%s' --reference encoder --fit-correction --out /dev/fd/3 3>&1 >/dev/null",
-           argv[3], argv[2], argv[1]);
+           argv[3], argv[5], argv[4]);
   p = popen(cmd, "r");
   CHECK(p != NULL);
   char* cli_v2 = slurp(p, &len);
@@ -173,9 +214,9 @@ int main(int argc, char** argv) {
   magcal_calibration* back = NULL;
   CHECK(magcal_calibration_from_json(v2, strlen(v2), &back) == MAGCAL_OK);
   double roll_a[8], roll_b[8], roll_plain[8];
-  CHECK(magcal_apply(corrected, xy, 8, NULL, roll_a, NAN) == MAGCAL_OK);
-  CHECK(magcal_apply(back, xy, 8, NULL, roll_b, NAN) == MAGCAL_OK);
-  CHECK(magcal_apply(cal, xy, 8, NULL, roll_plain, NAN) == MAGCAL_OK);
+  CHECK(magcal_apply(corrected, dxy, 8, NULL, roll_a, NAN) == MAGCAL_OK);
+  CHECK(magcal_apply(back, dxy, 8, NULL, roll_b, NAN) == MAGCAL_OK);
+  CHECK(magcal_apply(dcal, dxy, 8, NULL, roll_plain, NAN) == MAGCAL_OK);
   for (int i = 0; i < 8; ++i) CHECK(roll_a[i] == roll_b[i] && roll_a[i] != roll_plain[i]);
   free(v2);
   /* A second correction on top of the first is refused; a folding one too. */
@@ -190,6 +231,8 @@ int main(int argc, char** argv) {
   magcal_calibration_free(back);
   magcal_calibration_free(corrected);
   magcal_verification_free(v);
+  magcal_calibration_free(dcal);
+  free(dcal_text);
 
   /* Non-finite references are counted, bad options and input named. */
   ref[3] = NAN;

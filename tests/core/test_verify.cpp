@@ -270,8 +270,11 @@ TEST_CASE("verify: the deviation correction finds the order of a deviation on he
   REQUIRE(c.fitted);
   MESSAGE("order ", c.order, ", rms ", v.overall.rms_deg, " -> ", c.overall.rms_deg);
   CHECK(c.order >= 3);
-  CHECK(c.held_out_order.front() == 2);
-  CHECK(c.held_out_rms_deg[1] < 0.5 * c.held_out_rms_deg[0]);  // order 3 predicts held-out azimuths far better than 2
+  REQUIRE(c.held_out_order.size() >= 3);
+  CHECK(c.held_out_order[0] == 0);  // no correction, tried first
+  CHECK(c.held_out_order[1] == 2);
+  CHECK(c.held_out_rms_deg[1] < 0.9 * c.held_out_rms_deg[0]);
+  CHECK(c.held_out_rms_deg[2] < 0.5 * c.held_out_rms_deg[1]);  // order 3 predicts held-out azimuths far better than 2
   CHECK(c.sin_deg[0] == doctest::Approx(a1).epsilon(0.05));
   CHECK(c.cos_deg[1] == doctest::Approx(b2).epsilon(0.05));
   CHECK(c.sin_deg[2] == doctest::Approx(a3).epsilon(0.05));
@@ -293,6 +296,29 @@ TEST_CASE("verify: the deviation correction finds the order of a deviation on he
   const Verification few = verify(r.cal, s, o).value;
   CHECK_FALSE(few.correction.fitted);
   CHECK(few.correction.reason.find("too few samples") != std::string::npos);
+}
+
+TEST_CASE("verify: without a deviation that is a function of the roll, order 0 wins on held-out samples: no "
+          "correction, with the reason") {
+  // The true calibration, a reference that reads the true roll: what is left
+  // is the sensor's noise, which no harmonic predicts on held-out azimuths.
+  Rig r = rig(0, 0.3);
+  VerifyOptions o;
+  o.fit_correction = true;
+  const Verification v = verify(r.cal, r.samples(), o).value;
+  const DeviationCorrection& c = v.correction;
+  MESSAGE("held out: order ", c.held_out_order[0], " ", c.held_out_rms_deg[0], ", order ", c.held_out_order[1], " ",
+          c.held_out_rms_deg[1]);
+  CHECK_FALSE(c.fitted);
+  CHECK(c.order == 0);
+  CHECK(c.held_out_order.front() == 0);
+  for (std::size_t k = 1; k < c.held_out_rms_deg.size(); ++k) CHECK(c.held_out_rms_deg[k] >= c.held_out_rms_deg[0]);
+  CHECK(c.reason.find("no harmonic order predicts held-out samples better than none") != std::string::npos);
+  CHECK(c.sin_deg.empty());
+  // corrected_calibration refuses to store a correction that was not fitted.
+  CHECK_FALSE(corrected_calibration(r.cal, v).ok());
+  const std::string json = verification_json(v, "rig.csv", "encoder");
+  CHECK(json.find("\"correction\": {\n    \"fitted\": false,") != std::string::npos);
 }
 
 TEST_CASE("verify: at one heading, a distorted field and a lagging encoder: the stored correction brings held-out turns "

@@ -483,13 +483,16 @@ def test_calibrate_many_gives_each_captures_own_calibration_and_isolates_failure
         magcal.calibrate_many(captures, jobs=0)
 
 
-def _rig():
-    """tests/data/verify-rig.csv: azimuth_deg,x,y,t_s,encoder; the encoder reads the true roll of t - 0.02 s."""
+def _rig(distorted=False):
+    """tests/data/verify-rig.csv: azimuth_deg,x,y,t_s,encoder; the encoder reads the true roll of t - 0.02 s.
+    distorted: tests/data/verify-rig-distorted.csv, the same with the field bent by roll and heading
+    (scripts/make-verify-rig.py)."""
     data = os.environ.get("MAGCAL_TEST_DATA")
     if not data:
         pytest.skip("MAGCAL_TEST_DATA not set (ctest sets it)")
-    a = np.loadtxt(os.path.join(data, "verify-rig.csv"), delimiter=",", skiprows=1)
-    with open(os.path.join(data, "verify-cal.json")) as f:
+    rig, cal = ("verify-rig-distorted.csv", "verify-cal-distorted.json") if distorted else ("verify-rig.csv", "verify-cal.json")
+    a = np.loadtxt(os.path.join(data, rig), delimiter=",", skiprows=1)
+    with open(os.path.join(data, cal)) as f:
         cal = magcal.Calibration.from_json(f.read())
     return data, a, cal
 
@@ -535,8 +538,21 @@ def test_verify_matches_the_cli_and_finds_the_lag():
     assert v.report(input=rig, reference="encoder") == text
 
 
-def test_verify_fits_a_correction():
+def test_verify_fits_no_correction_without_a_deviation():
+    # No distortion: what is left after the lag is noise, which no harmonic
+    # predicts on held-out azimuths better than none (order 0).
     _, a, cal = _rig()
+    v = magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4], azimuth_deg=a[:, 0], t=a[:, 3], fit_correction=True)
+    d = v.to_dict()["correction"]
+    assert not d["fitted"] and d["order"] == 0
+    assert "no harmonic order predicts held-out samples better than none" in d["reason"]
+    assert v.field("correction.held_out.order", 0) == 0
+    with pytest.raises(magcal.InvalidArgument, match="no correction was fitted"):
+        cal.corrected(v)
+
+
+def test_verify_fits_a_correction():
+    _, a, cal = _rig(distorted=True)
     v = magcal.verify(cal, a[:, 1], a[:, 2], a[:, 4], azimuth_deg=a[:, 0], t=a[:, 3], fit_correction=True)
     d = v.to_dict()["correction"]
     assert d["fitted"] and 2 <= d["order"] <= 8 and len(d["card"]) == 12 and len(d["terms"]) == d["order"]

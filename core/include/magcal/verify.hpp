@@ -115,10 +115,12 @@ struct LagEstimate {
 // A correction of the calibrated roll for the deviation that is left:
 // error(r) ~ c0 + sum_k (a_k sin kr + b_k cos kr), k = 1..order, r the
 // calibrated roll, fitted by least squares to the errors after the zero; the
-// order (2 to verify_max_correction_order) is the one with the smallest RMS
-// on held-out samples (each azimuth's samples predicted from the others'
-// fit; with one azimuth, five contiguous blocks). corrected roll = roll -
-// correction(roll).
+// order (0, the constant alone: no correction, or 2 to
+// verify_max_correction_order) is the one with the smallest RMS on held-out
+// samples (each azimuth's samples predicted from the others' fit; with one
+// azimuth, five contiguous blocks); a harmonic order is taken only where it
+// predicts them better than order 0 (otherwise fitted is false, with the
+// reason). corrected roll = roll - correction(roll).
 struct DeviationCorrection {
   bool fitted = false;
   std::string reason;  // why not fitted (empty when fitted)

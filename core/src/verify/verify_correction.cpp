@@ -112,8 +112,14 @@ DeviationCorrection fit_correction(const std::vector<double>& roll, const std::v
     c.reason = "too few samples for a correction of order 2 (" + std::to_string(n) + "; 50 needed)";
     return c;
   }
+  // Order 0 (the constant alone: no correction of the roll, the zero being
+  // outside the correction's reach) is tried first, and a harmonic order is
+  // taken only where it predicts the held-out samples better: a deviation
+  // that is not a function of the roll the same way on every held-out part
+  // (a deviation that turns with the heading, a hand's wobble, the
+  // reference's own drift, the noise) gets no correction.
   double best = std::numeric_limits<double>::infinity();
-  for (int order = 2; order <= max_order; ++order) {
+  for (int order = 0; order <= max_order; order = order == 0 ? 2 : order + 1) {
     double ss = 0;
     std::size_t m = 0;
     bool ok = true;
@@ -135,6 +141,11 @@ DeviationCorrection fit_correction(const std::vector<double>& roll, const std::v
     if (rms < best) best = rms, c.order = order;
   }
   Vec coef;
+  if (c.order == 0 && std::isfinite(best)) {
+    c.reason = "no harmonic order predicts held-out samples better than none (the deviation is not a function of "
+               "the roll on this capture): no correction";
+    return c;
+  }
   if (c.order == 0 || !fit(roll, r, sets, c.order, [](std::size_t, std::size_t) { return true; }, &coef)) {
     c.order = 0;
     c.reason = "the calibrated rolls do not span enough of a turn for a correction of order 2";
