@@ -777,7 +777,7 @@ export interface VerificationLag {
 export interface VerificationCorrection {
   fitted: boolean;
   reason: string | null;
-  /** The highest harmonic (2 to 8), the one with the smallest held-out RMS. */
+  /** The highest harmonic (2 to 8), the one with the smallest held-out RMS; 0 when not fitted (order 0, no correction, predicts the held-out samples best, or too few samples). */
   order: number;
   constantDeg: number;
   terms: { k: number; sinDeg: number; cosDeg: number }[];

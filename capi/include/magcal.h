@@ -699,7 +699,8 @@ MAGCAL_API void magcal_batch_free(magcal_batch* b);
  * bins, [1, 3600], default 12), "heading_deg" (overrides azimuths_deg for an
  * azimuth offset; NaN: the azimuths), "fit_correction" (1: fit a deviation
  * correction, harmonics of the calibrated roll whose order 2..8 has the
- * smallest held-out RMS; fields "correction.*"). Untrusted input: any value may be NaN,
+ * smallest held-out RMS, none where order 0 (no correction) predicts the
+ * held-out samples better; fields "correction.*"). Untrusted input: any value may be NaN,
  * infinite or huge; a sample whose roll or reference is not finite is
  * skipped and counted ("skipped", "reference_not_finite"), a time stamp that
  * is not finite is left out of the lag ("lag.time_skipped"). An unknown

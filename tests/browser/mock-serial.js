@@ -3,7 +3,11 @@
 // in headless Chromium. The test drives it: push() delivers byte chunks on
 // the open port, disconnect() fails its stream as an unplugged USB adapter
 // does ("NetworkError: The device has been lost."); device is a simulated
-// magcal receiver on the port's write side (see below).
+// magcal receiver on the port's write side (see below). relay: a test that
+// has exposed window.__serialRelayWrite (page.exposeFunction) and set
+// relay = true puts a real device behind the port instead (the C receiver
+// in a child process, tests/browser/device-relay.mjs): what the page writes
+// goes to it, and its replies come back through deliver().
 (() => {
   const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
   const mock = {
@@ -20,6 +24,19 @@
       }
       await sleep(20);
     },
+    relay: false,
+    /** The relayed device's reply bytes onto the open port (and into device.replies, as lines). */
+    deliver(bytes) {
+      const port = mock.current;
+      const text = String.fromCharCode(...bytes);
+      mock.relayed += text;
+      for (let nl; (nl = mock.relayed.indexOf('\n')) >= 0;) {
+        device.replies.push(mock.relayed.slice(0, nl + 1));
+        mock.relayed = mock.relayed.slice(nl + 1);
+      }
+      port?.controller?.enqueue(new Uint8Array(bytes));
+    },
+    relayed: '',
     disconnect() {
       const port = mock.current;
       port.readable = null;
@@ -94,7 +111,14 @@
       if (this.readable) throw new DOMException('The port is already open.', 'InvalidStateError');
       this.openOptions = options;
       this.readable = new ReadableStream({ start: (c) => { this.controller = c; } });
-      this.writable = new WritableStream({ write: (chunk) => device.write(this, new Uint8Array(chunk)) });
+      this.writable = new WritableStream({
+        write: async (chunk) => {
+          const bytes = new Uint8Array(chunk);
+          if (!mock.relay) return device.write(this, bytes);
+          for (const b of bytes) device.written.push(b);
+          await window.__serialRelayWrite(Array.from(bytes));
+        },
+      });
       mock.current = this;
     }
     async close() {

@@ -80,7 +80,14 @@ std::string verification_text(const Verification& v, const std::string& input, c
   if (v.correction_asked) {
     const DeviationCorrection& c = v.correction;
     if (!c.fitted) {
-      o += "deviation correction: not fitted (" + c.reason + ")\n\n";
+      o += "deviation correction: not fitted (" + c.reason + ")";
+      if (!c.held_out_order.empty()) {
+        o += "; held-out RMS by order:";
+        for (std::size_t k = 0; k < c.held_out_order.size(); ++k)
+          o += std::string(k ? "," : "") + " " + std::to_string(c.held_out_order[k]) + " " + f(c.held_out_rms_deg[k], 4);
+        o += " deg";
+      }
+      o += "\n\n";
     } else {
       o += "deviation correction, error = C0 + sum a_k sin kr + b_k cos kr, k = 1.." + std::to_string(c.order) +
            " (order by held-out RMS, one azimuth predicted from the others:";
