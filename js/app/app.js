@@ -38,7 +38,7 @@ state.magcal = await createMagcal({ simulator: 'onDemand' });
 const liveEnv = {
   magcal: state.magcal, $, getSession: () => state.session, takePort, givePort,
   baudRate: () => Number($('source-form').baud.value), parser: () => parserOptions($('source-form')),
-  calibrationId: () => exportsOf(state.session.calibration).id, focusBack: () => $('send-open').focus(), unit: () => state.unit,
+  calibrationId: () => exportsOf(state.session.calibration).id ?? 'of this session', focusBack: () => $('send-open').focus(), unit: () => state.unit,
 };
 const live = createLiveCheck(liveEnv);
 const sender = createSendDialog(liveEnv);

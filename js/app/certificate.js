@@ -5,7 +5,7 @@
 // roll error, the grade with its bands, PASS/FAIL against the user's limit
 // and, when the live check made one, the deviation card. Every number is
 // the calibration's or the core's; this file only lays them out.
-import { exportsOf, bandsText, passes } from './report.js';
+import { exportsOfLoaded, bandsText, passes } from './report.js';
 import { samplesCsv } from './session-files.js';
 import { $, state } from './page.js';
 import { escapeHtml as esc, plural } from './text.js';
@@ -39,7 +39,7 @@ async function certificateFacts(session, card) {
   const [sha256, version] = await Promise.all([samplesCsv(session).then((parts) => sha256Hex(new Blob(parts))), libraryVersion()]);
   return {
     unitId: $('cert-unit-id').value.trim(), date: new Date().toISOString().replace(/\.\d+Z$/, 'Z'), version, sha256,
-    calibrationId: exportsOf(cal).id, samples: session.totalSamples, azimuths: [...session.azimuthsDeg], used: r.azimuths.map((a) => (Number.isNaN(a.azimuthDeg) ? a.label : `${a.azimuthDeg}°`)),
+    calibrationId: (await exportsOfLoaded(cal)).id, samples: session.totalSamples, azimuths: [...session.azimuthsDeg], used: r.azimuths.map((a) => (Number.isNaN(a.azimuthDeg) ? a.label : `${a.azimuthDeg}°`)),
     method: `${cal.options.method} / ${cal.options.fit} fit`, K: cal.K, b: cal.b, bStderr: r.bStderr, unit: state.unit,
     predictedDeg: r.predictedRollRmsDeg, grade: r.quality.grade, bands: bandsText(state.magcal.limits().gradeBandDeg),
     limitDeg, pass: passes(r, limitDeg), correction: cal.correction ?? null, card,

@@ -2,7 +2,9 @@
 // the package's encoder (js/src/device, docs/device-protocol.md), waits for
 // the device's ACK or NAK, reads the calibration back and compares it. The
 // port is borrowed from the capture (or the live check) and given back.
-import { encodeSet, encodeMotionCal, calibrationId, sendCalibration, readCalibration, LineQueue } from '../src/device/index.js';
+// The device module (the core's encoder) is imported when the dialog opens
+// (device-lazy.js), not at page start.
+import { loadDevice } from './device-lazy.js';
 
 const FIELD_NAMES = ['K00', 'K01', 'K10', 'K11', 'b0', 'b1', 'azimuth offset (0/1)', 'm0', 'm1', 'n0', 'n1'];
 
@@ -20,6 +22,7 @@ export async function withSerialLink(port, baudRate, fn) {
     if (e?.name !== 'InvalidStateError') throw e;
   }
   if (!port.writable) throw new Error('the port cannot be written to');
+  const { LineQueue } = await loadDevice();
   const reader = port.readable.getReader();
   const writer = port.writable.getWriter();
   const lines = new LineQueue();
@@ -43,13 +46,14 @@ export async function withSerialLink(port, baudRate, fn) {
   }
 }
 
-/** @typedef {{ $: (id: string) => any, cal: () => any, idOf: () => string }} Dialog */
+/** @typedef {{ $: (id: string) => any, cal: () => any, idOf: () => string, dev: typeof import('../src/device/index.js') }} Dialog */
 
 /** The packet the dialog would send, or why it cannot. @param {Dialog} d */
 function preview(d) {
   const { $ } = d;
   const c = d.cal();
   const out = $('send-packet');
+  const { encodeSet, encodeMotionCal } = d.dev;
   try {
     if ($('send-encoding').value === 'motioncal') {
       const mc = encodeMotionCal(c);
@@ -65,11 +69,12 @@ function preview(d) {
 }
 
 /** @param {Dialog} d */
-function openDialog(d) {
+async function openDialog(d) {
   const { $ } = d;
+  d.dev = await loadDevice();
   const c = d.cal();
   if (!c) return;
-  $('send-id').placeholder = calibrationId(c);
+  $('send-id').placeholder = d.dev.calibrationId(c);
   $('send-result').textContent = '';
   $('send-result').className = 'status';
   $('send-compare').innerHTML = '';
@@ -121,9 +126,9 @@ export function createSendDialog(env) {
   let sending = false;
 
   const cal = () => env.getSession().calibration;
-  const idOf = () => ($('send-id').value.trim() || calibrationId(cal()));
   /** @type {Dialog} */
-  const d = { $, cal, idOf };
+  const d = { $, cal, idOf: () => ($('send-id').value.trim() || d.dev.calibrationId(cal())), dev: /** @type {any} */ (null) };
+  const idOf = () => d.idOf();
 
   /** Runs `fn(link)` on a borrowed port, shows errors in the dialog, gives the port back. */
   async function exchange(busyText, fn) {
@@ -153,6 +158,7 @@ export function createSendDialog(env) {
 
   /** Reads back what the device holds, changing nothing. */
   async function readBack() {
+    const { readCalibration } = d.dev ?? await loadDevice();
     const held = await exchange('Reading the device\'s calibration…', (link) => readCalibration(link, { timeoutMs: 2000 }));
     if (!held) return;
     showCompare($, held, null);
@@ -167,6 +173,8 @@ export function createSendDialog(env) {
    * user confirms (a second press, "Replace it").
    */
   async function send() {
+    d.dev ??= await loadDevice();
+    const { encodeSet, readCalibration, sendCalibration } = d.dev;
     const encoding = $('send-encoding').value;
     const confirmed = $('send-dialog').dataset.step === 'confirm';
     delete $('send-dialog').dataset.step;

@@ -3,10 +3,10 @@
 // the figures over the next two frames. Events from the table and legend
 // are handled in app.js.
 import { drawAll, colour } from './plots.js';
-import { renderReport, exportsOf } from './report.js';
+import { renderReport, exportsOf, exportsOfLoaded } from './report.js';
 import { $, state } from './page.js';
 import { plural } from './text.js';
-import { setAction } from './status.js';
+import { setAction, showError } from './status.js';
 
 export const canvases = { raw: $('plot-raw'), centres: $('plot-centres'), translated: $('plot-translated'), calibrated: $('plot-calibrated') };
 let frameQueued = false;
@@ -73,7 +73,12 @@ function renderCalibration(session) {
     renderReport($('report'), session.calibration, session.calibrationCurrent, unit, { bands: state.magcal.limits().gradeBandDeg, passDeg: Number($('pass-deg').value) || NaN });
     const ex = exportsOf(session.calibration);
     $('export-json').textContent = ex.json;
-    $('export-header').textContent = ex.header;
+    $('export-header').textContent = ex.header ?? '';
+    if (ex.header === null) {
+      // The C header needs the device module: loaded now, the first time a calibration is shown.
+      const cal = session.calibration;
+      exportsOfLoaded(cal).then((e) => { if ($('report').dataset.revision === rev && session.calibration === cal) $('export-header').textContent = e.header; }, (e) => showError(e));
+    }
     for (const id of ['download-json', 'download-header', 'send-open', 'live-start', 'print-certificate']) $(id).disabled = false;
   } else if (!session.calibration && $('report').dataset.revision !== 'none') {
     renderReport($('report'), null, false);

@@ -1,6 +1,6 @@
 // The calibration report and the exports (JSON document, C header).
 import { calibrationToJSON } from '../src/index.web.js';
-import { calibrationHeaderFile, calibrationId } from '../src/device/index.js';
+import { device, loadDevice } from './device-lazy.js';
 
 const fmt = (v, d = 4) => (Number.isFinite(v) ? v.toFixed(d) : '—');
 /** Four significant digits at least: 0.2134 G is not "0.2". */
@@ -62,9 +62,21 @@ export function renderReport(el, cal, current, unit = 'counts', opts = {}) {
       <pre id="report-text" tabindex="0" role="region" aria-label="The text report">${esc(r.text ?? '')}</pre></details>` : ''}`;
 }
 
-/** The two export texts of a calibration (the header with include guard, azimuth offset and provenance), and its id. */
+/**
+ * The two export texts of a calibration (the header with include guard,
+ * azimuth offset and provenance), and its id. The header and the id come
+ * from the device module (loaded on demand, device-lazy.js): null until it
+ * is loaded; exportsOfLoaded() waits for it.
+ */
 export function exportsOf(cal) {
-  return { json: calibrationToJSON(cal), header: calibrationHeaderFile(cal, { id: calibrationId(cal) }), id: calibrationId(cal) };
+  const id = device ? device.calibrationId(cal) : null;
+  return { json: calibrationToJSON(cal), header: device ? device.calibrationHeaderFile(cal, { id }) : null, id };
+}
+
+/** exportsOf() with the device module loaded first. */
+export async function exportsOfLoaded(cal) {
+  await loadDevice();
+  return exportsOf(cal);
 }
 
 /** Offers `text` (or a Blob) as a file download. */

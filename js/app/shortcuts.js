@@ -1,7 +1,7 @@
 // The actions a button and a single key share, and the single-key
 // shortcuts: ignored while typing, while a dialog or the restore offer is
 // open, and when turned off (WCAG 2.1.4; the choice is kept).
-import { exportsOf, download } from './report.js';
+import { exportsOf, exportsOfLoaded, download } from './report.js';
 import { $, state, prefs, blocked } from './page.js';
 import { redoAzimuth } from './sessions.js';
 import { doCalibrate } from './calibrate.js';
@@ -13,7 +13,7 @@ export const actions = {
   redo: () => redoAzimuth(state.session.currentAzimuthDeg),
   calibrate: doCalibrate,
   json: () => state.session.calibration && download('magcal-calibration.json', exportsOf(state.session.calibration).json, 'application/json'),
-  header: () => state.session.calibration && download('magcal_calibration.h', exportsOf(state.session.calibration).header, 'text/x-c'),
+  header: () => state.session.calibration && exportsOfLoaded(state.session.calibration).then((e) => download('magcal_calibration.h', e.header, 'text/x-c')),
 };
 
 let shortcutsOn = prefs.get('shortcuts', 'on') !== 'off';

@@ -14,7 +14,7 @@ const tsc = fileURLToPath(new URL('../node_modules/typescript/bin/tsc', import.m
 const config = JSON.parse(readFileSync(`${app}tsconfig.json`, 'utf8'));
 
 /** Not yet checked: their JSDoc types are still to be written (strict: implicit any, possibly-null elements). */
-const NOT_YET = ['app.js', 'batch-summary.js', 'calibrate.js', 'calibration-worker.js', 'capture-control.js', 'certificate.js', 'device-send.js',
+const NOT_YET = ['app.js', 'batch-summary.js', 'calibrate.js', 'calibration-worker.js', 'capture-control.js', 'certificate.js', 'device-lazy.js', 'device-send.js',
   'figure-controls.js', 'import-flow.js', 'import-worker.js', 'importer.js', 'live-check.js', 'live-correction.js', 'parse-file.js', 'plots.js',
   'readout.js', 'render.js', 'report.js', 'restore.js', 'saving.js', 'session-files.js', 'session-worker.js', 'sessions.js', 'shortcuts.js',
   'sources.js', 'status.js', 'sw.js'];

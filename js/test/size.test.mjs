@@ -51,10 +51,14 @@ import { gzipSync } from 'node:zlib';
 // 70,650 B (scripts/build-wasm.sh: the core at -O3 with LTO, linked -Oz;
 // 63,862 B with the three files compiled -Oz by hand); the main module
 // 249,031 -> 249,024 B, the simulator's 115,858 -> 115,900 B.
+// Issue 27, verify's order choice with order 0 (no correction) first and
+// its reason, and the held-out RMS by order in the text when none is fitted:
+// the module loaded on demand 116,759 -> 117,207 B (the main module and
+// the device's unchanged).
 // Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
 const MAIN_BUDGET_GZIP_BYTES = 250_000;
-const SIM_BUDGET_GZIP_BYTES = 117_000;
+const SIM_BUDGET_GZIP_BYTES = 118_300;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 const DEVICE_BUDGET_GZIP_BYTES = 71_500;
 

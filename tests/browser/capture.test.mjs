@@ -91,6 +91,9 @@ test('browser: capture 8 azimuths over (mock) Web Serial, disconnect, reload, ca
     await page.goto(`${server.url}/examples/browser/`);
     await page.waitForSelector('body[data-ready="true"]');
     assert.equal(await page.isVisible('#restore'), false, 'a fresh profile has nothing to restore');
+    // The device protocol's module (70 KB gzip) is not loaded at page start: the first calibration (its id and C header) loads it.
+    const deviceLoaded = () => page.evaluate(() => performance.getEntriesByType('resource').some((e) => /magcal_device\.mjs|\/src\/device\//.test(e.name)));
+    assert.equal(await deviceLoaded(), false, 'no device module at page start');
 
     const row = (az) => page.locator(`#coverage-body tr[data-az="${az}"]`);
     const waitRow = (az, samples) => page.waitForFunction(([a, n]) => {
@@ -174,6 +177,7 @@ test('browser: capture 8 azimuths over (mock) Web Serial, disconnect, reload, ca
     assert.match(await page.textContent('#missing'), /Every azimuth has a complete turn/);
 
     // Calibrate with the key; compare with Node on the same samples.
+    assert.equal(await deviceLoaded(), false, 'no device module while capturing');
     await page.keyboard.press('c');
     await page.waitForSelector('#cal-values');
     const K = JSON.parse(await page.getAttribute('#cal-values', 'data-k'));
@@ -195,6 +199,8 @@ test('browser: capture 8 azimuths over (mock) Web Serial, disconnect, reload, ca
     assert.deepEqual(cal.K, K);
     assert.deepEqual(cal.b, b);
     assert.equal(cal.report.azimuths.length, 8);
+    await page.waitForFunction(() => document.querySelector('#export-header').textContent.length > 0, null, { timeout: 10_000 });
+    assert.equal(await deviceLoaded(), true, 'the calibration loaded the device module for its C header');
     const header = await page.textContent('#export-header');
     assert.match(header, /static const double MAGCAL_K\[2\]\[2\] = \{\{[-\d.e]+, [-\d.e]+\}, \{[-\d.e]+, [-\d.e]+\}\};/);
     assert.ok(header.includes(`static const double MAGCAL_B[2] = {${b.map((v) => (/[.e]/.test(String(v)) ? String(v) : `${v}.0`)).join(', ')}};`));

@@ -205,6 +205,7 @@ test('installed app: capture, calibrate, live check against the truth, send to t
     await page.click('#send-close');
 
     // The C header carries the guard, the offset and the provenance.
+    await page.waitForFunction(() => document.querySelector('#export-header').textContent.length > 0, null, { timeout: 10_000 });
     const header = await page.textContent('#export-header');
     assert.match(header, /^#ifndef MAGCAL_CALIBRATION_H/);
     assert.match(header, new RegExp(`#define MAGCAL_CALIBRATION_ID "${enc.calibrationId(cal)}"`));
