@@ -490,7 +490,8 @@ def _rig(distorted=False):
     data = os.environ.get("MAGCAL_TEST_DATA")
     if not data:
         pytest.skip("MAGCAL_TEST_DATA not set (ctest sets it)")
-    rig, cal = ("verify-rig-distorted.csv", "verify-cal-distorted.json") if distorted else ("verify-rig.csv", "verify-cal.json")
+    rig, cal = (("verify-rig-distorted.csv", "verify-cal-distorted.json") if distorted
+                else ("verify-rig.csv", "verify-cal.json"))
     a = np.loadtxt(os.path.join(data, rig), delimiter=",", skiprows=1)
     with open(os.path.join(data, cal)) as f:
         cal = magcal.Calibration.from_json(f.read())
