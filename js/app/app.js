@@ -38,7 +38,7 @@ state.magcal = await createMagcal({ simulator: 'onDemand' });
 const liveEnv = {
   magcal: state.magcal, $, getSession: () => state.session, takePort, givePort,
   baudRate: () => Number(sourceForm().baud.value), parser: () => parserOptions(sourceForm()),
-  calibrationId: () => exportsOf(calibrationShown()).id, focusBack: () => $('send-open').focus(), unit: () => state.unit,
+  calibrationId: () => exportsOf(calibrationShown()).id ?? 'of this session', focusBack: () => $('send-open').focus(), unit: () => state.unit,
 };
 const live = createLiveCheck(liveEnv);
 const sender = createSendDialog(liveEnv);

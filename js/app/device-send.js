@@ -2,11 +2,14 @@
 // the package's encoder (js/src/device, docs/device-protocol.md), waits for
 // the device's ACK or NAK, reads the calibration back and compares it. The
 // port is borrowed from the capture (or the live check) and given back.
-import { encodeSet, encodeMotionCal, calibrationId, sendCalibration, readCalibration, LineQueue } from '../src/device/index.js';
+// The device module (the core's encoder) is imported when the dialog opens
+// (device-lazy.js), not at page start.
+import { loadDevice } from './device-lazy.js';
 
 /** @typedef {import('../device.d.ts').DeviceCalibration} DeviceCalibration */
-/** @typedef {{ write: (bytes: Uint8Array) => Promise<void>, lines: LineQueue }} Link */
-/** @typedef {Awaited<ReturnType<typeof readCalibration>>} HeldCalibration */
+/** @typedef {typeof import('../src/device/index.js')} DeviceModule */
+/** @typedef {{ write: (bytes: Uint8Array) => Promise<void>, lines: InstanceType<DeviceModule['LineQueue']> }} Link */
+/** @typedef {Awaited<ReturnType<DeviceModule['readCalibration']>>} HeldCalibration */
 /**
  * The part of a Web Serial SerialPort an exchange uses.
  * @typedef {{ open(options: { baudRate: number }): Promise<void>, close(): Promise<void>,
@@ -34,6 +37,7 @@ export async function withSerialLink(port, baudRate, fn) {
     if (/** @type {{ name?: unknown } | null | undefined} */ (e)?.name !== 'InvalidStateError') throw e;
   }
   if (!port.writable) throw new Error('the port cannot be written to');
+  const { LineQueue } = await loadDevice();
   // Open and writable: readable is there too (Web Serial sets both on open).
   const reader = /** @type {ReadableStream<Uint8Array>} */ (port.readable).getReader();
   const writer = port.writable.getWriter();
@@ -62,7 +66,7 @@ export async function withSerialLink(port, baudRate, fn) {
  * The page's element lookup (page.js $: throws naming a missing element).
  * @typedef {(id: string) => HTMLElement} Lookup
  */
-/** @typedef {{ $: Lookup, cal: () => DeviceCalibration, idOf: () => string }} Dialog */
+/** @typedef {{ $: Lookup, cal: () => DeviceCalibration, idOf: () => string, dev: DeviceModule | null }} Dialog */
 
 /**
  * The element with this id, of this class (throws naming it otherwise).
@@ -85,6 +89,8 @@ function preview(d) {
   const { $ } = d;
   const c = d.cal();
   const out = $('send-packet');
+  if (!d.dev) return; // loaded when the dialog opened (openDialog)
+  const { encodeSet, encodeMotionCal } = d.dev;
   try {
     if (select($, 'send-encoding').value === 'motioncal') {
       const mc = encodeMotionCal(c);
@@ -100,11 +106,12 @@ function preview(d) {
 }
 
 /** @param {Dialog} d */
-function openDialog(d) {
+async function openDialog(d) {
   const { $ } = d;
+  d.dev = await loadDevice();
   const c = d.cal();
   if (!c) return;
-  input($, 'send-id').placeholder = calibrationId(c);
+  input($, 'send-id').placeholder = d.dev.calibrationId(c);
   $('send-result').textContent = '';
   $('send-result').className = 'status';
   $('send-compare').innerHTML = '';
@@ -134,7 +141,7 @@ async function portForExchange(env) {
 
 /**
  * The device's calibration beside the one to send (null: nothing to compare).
- * @param {Lookup} $ @param {HeldCalibration | null} held @param {ReturnType<typeof encodeSet> | null} set
+ * @param {Lookup} $ @param {HeldCalibration | null} held @param {ReturnType<DeviceModule['encodeSet']> | null} set
  */
 function showCompare($, held, set) {
   const el = $('send-compare');
@@ -168,9 +175,8 @@ export function createSendDialog(env) {
   let sending = false;
 
   const cal = () => /** @type {DeviceCalibration} */ (env.getSession().calibration); // the dialog opens only with one (openDialog)
-  const idOf = () => (input($, 'send-id').value.trim() || calibrationId(cal()));
   /** @type {Dialog} */
-  const d = { $, cal, idOf };
+  const d = { $, cal, idOf: () => (input($, 'send-id').value.trim() || (d.dev ? d.dev.calibrationId(cal()) : '')), dev: null };
 
   /**
    * Runs `fn(link)` on a borrowed port, shows errors in the dialog, gives the port back.
@@ -203,6 +209,7 @@ export function createSendDialog(env) {
 
   /** Reads back what the device holds, changing nothing. */
   async function readBack() {
+    const { readCalibration } = d.dev ?? await loadDevice();
     const held = await exchange('Reading the device\'s calibration…', (link) => readCalibration(link, { timeoutMs: 2000 }));
     if (!held) return;
     showCompare($, held, null);
@@ -217,11 +224,13 @@ export function createSendDialog(env) {
    * user confirms (a second press, "Replace it").
    */
   async function send() {
+    d.dev ??= await loadDevice();
+    const { encodeSet, readCalibration, sendCalibration } = d.dev;
     const encoding = /** @type {'magcal' | 'motioncal'} */ (select($, 'send-encoding').value);
     const confirmed = $('send-dialog').dataset.step === 'confirm';
     delete $('send-dialog').dataset.step;
     $('send-go').textContent = 'Send';
-    const set = encoding === 'magcal' ? encodeSet(cal(), { id: idOf() }) : null;
+    const set = encoding === 'magcal' ? encodeSet(cal(), { id: d.idOf() }) : null;
     const r = await exchange('Sending…', async (link) => {
       if (set && !confirmed) {
         const held = await readCalibration(link, { timeoutMs: 2000 });

@@ -1,6 +1,6 @@
 // The calibration report and the exports (JSON document, C header).
 import { calibrationToJSON } from '../src/index.web.js';
-import { calibrationHeaderFile, calibrationId } from '../src/device/index.js';
+import { device, loadDevice } from './device-lazy.js';
 
 /** @typedef {import('../index.d.ts').Calibration} Calibration */
 
@@ -79,9 +79,29 @@ export function renderReport(el, cal, current, unit = 'counts', opts = {}) {
       <pre id="report-text" tabindex="0" role="region" aria-label="The text report">${esc(r.text ?? '')}</pre></details>` : ''}`;
 }
 
-/** The two export texts of a calibration (the header with include guard, azimuth offset and provenance), and its id. @param {Calibration} cal */
+/**
+ * The two export texts of a calibration (the header with include guard,
+ * azimuth offset and provenance), and its id. The header and the id come
+ * from the device module (loaded on demand, device-lazy.js): null until it
+ * is loaded; exportsOfLoaded() waits for it.
+ * @param {Calibration} cal
+ * @returns {{ json: string, header: string | null, id: string | null }}
+ */
 export function exportsOf(cal) {
-  return { json: calibrationToJSON(cal), header: calibrationHeaderFile(cal, { id: calibrationId(cal) }), id: calibrationId(cal) };
+  const json = calibrationToJSON(cal);
+  if (!device) return { json, header: null, id: null };
+  const id = device.calibrationId(cal);
+  return { json, header: device.calibrationHeaderFile(cal, { id }), id };
+}
+
+/**
+ * exportsOf() with the device module loaded first: the header and the id are there.
+ * @param {Calibration} cal @returns {Promise<{ json: string, header: string, id: string }>}
+ */
+export async function exportsOfLoaded(cal) {
+  const dev = await loadDevice();
+  const id = dev.calibrationId(cal);
+  return { json: calibrationToJSON(cal), header: dev.calibrationHeaderFile(cal, { id }), id };
 }
 
 /** Offers `text` (or a Blob) as a file download. @param {string} name @param {string | Blob} text @param {string} [type] */
