@@ -84,7 +84,7 @@ std::string format_number(double v) {
   // Shortest round-trip digits, the closest of the shortest (as ECMAScript's
   // Number::toString picks them), then ECMAScript's layout.
   const detail::ShortestDecimal d = detail::shortest_decimal(std::fabs(v));
-  const std::string& digits = d.digits;
+  const std::string digits(d.digits, static_cast<std::size_t>(d.count));
   const int k = static_cast<int>(digits.size());
   const int n = d.exponent + 1;  // value = 0.digits * 10^n
   std::string out = v < 0 ? "-" : "";
@@ -331,8 +331,8 @@ ReadBack check_readback(const DeviceMessage& reply, const SetPacket& sent) {
   if (f[1] != sent.crc) rb.problems.push_back("packet CRC " + f[1] + ", sent " + sent.crc);
   static const char* const names[11] = {"K00", "K01", "K10", "K11", "b0", "b1", "off", "m0", "m1", "n0", "n1"};
   for (std::size_t i = 0; i < numbers; ++i) {
-    const double v = detail::read_number(f[i + 2]);
-    const double w = detail::read_number(sent_parts[i + 4]);
+    const double v = detail::read_number(f[i + 2].data(), f[i + 2].size());
+    const double w = detail::read_number(sent_parts[i + 4].data(), sent_parts[i + 4].size());
     rb.values.push_back(v);
     const std::size_t t = i - 11;  // the correction's: order, C0, s1, c1, ...
     const std::string name = i < 11 ? names[i]

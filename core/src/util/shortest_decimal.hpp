@@ -3,23 +3,26 @@
 // protocol's fields). Not installed.
 #pragma once
 
-#include <string>
+#include <cstddef>
 
 namespace magcal::detail {
 
-// v = d.ddd x 10^exponent with `digits` = "dddd" (no trailing zeros): the
-// fewest significant digits that read back as v, and of those the closest
-// to v, as std::to_chars and ECMAScript's Number::toString choose them.
+// v = d.ddd x 10^exponent with digits[0..count) = "dddd": the fewest
+// significant digits that read back as v, and of those the closest to v,
+// as std::to_chars and ECMAScript's Number::toString choose them. Plain
+// characters, not std::string: the main wasm module carries this.
 // For finite v > 0 only.
 struct ShortestDecimal {
-  std::string digits;
+  char digits[20] = {};
+  int count = 0;
   int exponent = 0;
 };
 ShortestDecimal shortest_decimal(double v);
 
-// The whole text as a double (strtod's grammar, nothing left over, a '+'
-// sign accepted); NaN when it is not one. fast_float is locale-independent,
-// unlike strtod, and builds in wasm, unlike std::from_chars for doubles.
-double read_number(const std::string& s);
+// The text [s, s + n) as a double (strtod's grammar, nothing left over, a
+// '+' sign accepted); NaN when it is not one. fast_float is
+// locale-independent, unlike strtod, and builds in wasm, unlike
+// std::from_chars for doubles.
+double read_number(const char* s, std::size_t n);
 
 }  // namespace magcal::detail
