@@ -38,6 +38,9 @@ struct HistoryRow {
 };
 
 // One open database. Not thread safe: the batch writes from one thread.
+// Natively libsqlite3 (batch_record_sqlite.cpp); in the Node CLI SQLite from
+// npm through JS (wasm/cli_db_node.cpp, js/src/cli/sqlite-db.js): the same
+// schema and rows, so either CLI reads and appends to the other's files.
 class CalibrationDb {
  public:
   ~CalibrationDb();
@@ -61,7 +64,9 @@ class CalibrationDb {
   CalibrationDb() = default;
   bool exec(const char* sql, std::string* err);
   bool fail(const std::string& what, std::string* err);
-  sqlite3* db_ = nullptr;
+  sqlite3* db_ = nullptr;  // natively; the Node CLI's is handle_ (wasm/cli_db_node.cpp)
+  std::int64_t handle_ = 0;
+  bool dirty_ = false;  // Node: written since the file was last saved
   std::string path_;
   bool in_transaction_ = false;
   int pending_ = 0;

@@ -9,6 +9,7 @@
 
 #include "convert.hpp"
 #include "magcal/apply.hpp"
+#include "magcal/calibrate_many.hpp"
 #include "magcal/calibration.hpp"
 #include "magcal/option_table.hpp"
 #include "magcal/report_fields.hpp"
@@ -164,25 +165,28 @@ val calibration_object(const CalibrationReport& r) {
   return o;
 }
 
+// One unit: {xy, counts, azimuths, options, input, meta}.
 // xy: all sets interleaved back to back; counts[i] samples in set i.
 // input: null, or the parser's line counts {lines, samples, skipped, unselected, header, rejected}
 // (checked in JS; unselected may be absent: 0).
 // meta: null, or per set {label: string | null, firstLine, lastLine} (checked in JS).
-val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options, val input, val meta) {
-  CalibrationOptions opt;
-  Error e = read_options(options, OptionFamily::calibration, &opt);
-  if (e.status != Status::ok) return status_object(e);
-  const Doubles xy(xy_in);
-  const std::vector<double> counts = to_doubles(counts_in);
-  const std::vector<double> az = to_doubles(azimuths_in);
-  if (counts.size() != az.size())
-    return status_object({Status::size_mismatch, "counts and azimuths have different lengths"});
-  std::vector<AzimuthInput> sets(counts.size());
+// The samples are copied into `xy` (they must outlive the call); an error
+// keeps the unit from the core.
+Error read_capture(const val& u, std::unique_ptr<Doubles>* xy_out, Capture* c) {
+  if (Error e = read_options(u["options"], OptionFamily::calibration, &c->options); e.status != Status::ok) return e;
+  *xy_out = std::make_unique<Doubles>(u["xy"]);
+  const Doubles& xy = **xy_out;
+  const std::vector<double> counts = to_doubles(u["counts"]);
+  const std::vector<double> az = to_doubles(u["azimuths"]);
+  if (counts.size() != az.size()) return {Status::size_mismatch, "counts and azimuths have different lengths"};
+  const val meta = u["meta"];
+  std::vector<AzimuthInput>& sets = c->sets;
+  sets.resize(counts.size());
   std::size_t at = 0;
   for (std::size_t i = 0; i < counts.size(); ++i) {
     const double n = counts[i];
     if (!(n >= 0) || n != std::floor(n) || n > double(xy.size() / 2 - at))
-      return status_object({Status::size_mismatch, "set " + std::to_string(i) + ": count does not fit the samples"});
+      return {Status::size_mismatch, "set " + std::to_string(i) + ": count does not fit the samples"};
     sets[i].azimuth_deg = az[i];
     sets[i].points = PointSpan{xy.data() + 2 * at, static_cast<std::size_t>(n), nullptr};
     if (meta.isArray()) {
@@ -193,29 +197,53 @@ val calibrate_js(val xy_in, val counts_in, val azimuths_in, val options, val inp
     }
     at += static_cast<std::size_t>(n);
   }
-  if (2 * at != xy.size())
-    return status_object({Status::size_mismatch, "the set counts do not add up to the number of samples"});
-  Result<CalibrationReport> r;
-  if (input.isNull() || input.isUndefined()) {
-    r = calibrate(sets, opt);
-  } else {
-    LineCounts c;
-    c.lines = static_cast<std::uint64_t>(input["lines"].as<double>());
-    c.samples = static_cast<std::uint64_t>(input["samples"].as<double>());
-    c.skipped = static_cast<std::uint64_t>(input["skipped"].as<double>());
-    if (input["unselected"].isNumber()) c.unselected = static_cast<std::uint64_t>(input["unselected"].as<double>());
-    c.header = static_cast<std::uint64_t>(input["header"].as<double>());
-    c.rejected = static_cast<std::uint64_t>(input["rejected"].as<double>());
+  if (2 * at != xy.size()) return {Status::size_mismatch, "the set counts do not add up to the number of samples"};
+  const val input = u["input"];
+  if (!input.isNull() && !input.isUndefined()) {
+    LineCounts lc;
+    lc.lines = static_cast<std::uint64_t>(input["lines"].as<double>());
+    lc.samples = static_cast<std::uint64_t>(input["samples"].as<double>());
+    lc.skipped = static_cast<std::uint64_t>(input["skipped"].as<double>());
+    if (input["unselected"].isNumber()) lc.unselected = static_cast<std::uint64_t>(input["unselected"].as<double>());
+    lc.header = static_cast<std::uint64_t>(input["header"].as<double>());
+    lc.rejected = static_cast<std::uint64_t>(input["rejected"].as<double>());
     // The format the parser read (counts from parser.counts carry it); any
     // other value, or none, is "not known".
     const val format = input["format"];
-    if (format.isString() && !parse_line_format(format.as<std::string>().c_str(), &c.format))
-      c.format = LineFormat::automatic;
-    r = calibrate(sets, opt, c);
+    if (format.isString() && !parse_line_format(format.as<std::string>().c_str(), &lc.format))
+      lc.format = LineFormat::automatic;
+    c->input = lc;
   }
-  val o = status_object(r.error);
-  if (r.ok()) o.set("calibration", calibration_object(r.value));
-  return o;
+  return {};
+}
+
+// The units (an array of read_capture's objects) -> per unit, in order, the
+// status object with `calibration` when it succeeded: the core's
+// calibrate_many (one job: the wasm build has no threads). calibrate() is
+// the batch of one.
+val calibrate_many_js(val units) {
+  const std::size_t n = units["length"].as<std::size_t>();
+  std::vector<Error> errors(n);
+  std::vector<std::unique_ptr<Doubles>> samples(n);
+  std::vector<Capture> captures;
+  std::vector<std::size_t> index;
+  for (std::size_t i = 0; i < n; ++i) {
+    Capture c;
+    errors[i] = read_capture(units[i], &samples[i], &c);
+    if (errors[i].status != Status::ok) continue;
+    captures.push_back(std::move(c));
+    index.push_back(i);
+  }
+  std::vector<Result<CalibrationReport>> results = calibrate_many(captures, 1);
+  std::vector<val> out(n, val::null());
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    val o = status_object(results[k].error);
+    if (results[k].ok()) o.set("calibration", calibration_object(results[k].value));
+    out[index[k]] = o;
+  }
+  val a = val::array();
+  for (std::size_t i = 0; i < n; ++i) a.call<void>("push", out[i].isNull() ? status_object(errors[i]) : out[i]);
+  return a;
 }
 
 val default_options_js(std::string preset) {
@@ -332,7 +360,7 @@ EMSCRIPTEN_BINDINGS(magcal_calibrate) {
       .function("refits", &Tracker::refits)
       .function("reset", &Tracker::reset);
   emscripten::function("validateTrackerOptions", &validate_tracker_options_js);
-  emscripten::function("calibrate", &calibrate_js);
+  emscripten::function("calibrateMany", &calibrate_many_js);
   emscripten::function("defaultOptions", &default_options_js);
   emscripten::function("apply", &apply_js);
   emscripten::function("validateCalibration", &validate_calibration_js);

@@ -14,8 +14,9 @@
 #     -fexceptions; the core's hot loops have no landing pads.
 #   batch runs one unit at a time (no threads here) and hashes with Node's
 #     node:crypto (cli_sha256_node.cpp) instead of OpenSSL's libcrypto;
-#     SQLite is not in Debian's Emscripten sysroot, so --db and history are
-#     left out and cli_native_only.cpp says so when they are asked for.
+#     SQLite is not in Debian's Emscripten sysroot: --db and history use
+#     SQLite from npm (sql.js) through JS instead (cli_db_node.cpp,
+#     js/src/cli/sqlite-db.js), loaded only by the commands that need it.
 # nlohmann's CMake target adds -isystem /usr/include, which puts the host's C
 # headers before the sysroot's ('bits/libc-header-start.h' file not found):
 # the header comes in through a folder holding only a link to it.
@@ -26,11 +27,11 @@ file(CREATE_LINK ${MAGCAL_NLOHMANN_DIR}/nlohmann ${nlohmann_link_dir}/nlohmann S
 set(MAGCAL_CLI_WASM_LINK_OPT "-O3" CACHE STRING "Optimisation level of the wasm CLI's link step")
 set(cli_dir ${PROJECT_SOURCE_DIR}/cli)
 file(GLOB cli_sources CONFIGURE_DEPENDS ${cli_dir}/*.cpp)
-list(FILTER cli_sources EXCLUDE REGEX "/(batch_record_sqlite|history|sha256|send)\.cpp$")
+list(FILTER cli_sources EXCLUDE REGEX "/(batch_record_sqlite|sha256|send)\.cpp$")
 file(GLOB capi_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/capi/src/*.cpp)
 set(eval_sources ${PROJECT_SOURCE_DIR}/eval/evaluation.cpp ${PROJECT_SOURCE_DIR}/eval/cramer_rao.cpp)
 
-add_executable(magcal_cli_wasm ${cli_sources} ${capi_sources} ${eval_sources} ${CMAKE_CURRENT_LIST_DIR}/cli_native_only.cpp
+add_executable(magcal_cli_wasm ${cli_sources} ${capi_sources} ${eval_sources} ${CMAKE_CURRENT_LIST_DIR}/cli_native_only.cpp ${CMAKE_CURRENT_LIST_DIR}/cli_db_node.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cli_session.cpp ${CMAKE_CURRENT_LIST_DIR}/cli_sha256_node.cpp)
 target_include_directories(magcal_cli_wasm PRIVATE ${cli_dir} ${PROJECT_SOURCE_DIR}/capi/include
   ${PROJECT_SOURCE_DIR}/capi/src ${PROJECT_SOURCE_DIR}/eval ${nlohmann_link_dir})

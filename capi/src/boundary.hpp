@@ -83,6 +83,11 @@ magcal_status guard(const char* fn, F&& body) noexcept {
   }
 }
 
+// The sets of one capture in the C layout, checked (n_sets 0, NULL arrays,
+// counts that overflow or do not add up to *n_points; n_points NULL: not
+// checked) and gathered into `sets` (views of xy).
+magcal::Error gather_sets(const double* xy, const std::size_t* n_points, const std::size_t* set_counts,
+                          const double* azimuths_deg, std::size_t n_sets, std::vector<magcal::AzimuthInput>* sets);
 // The calibration behind magcal_calibrate, _checked and _with: the sets
 // checked and gathered, options already valid. n_points NULL: not checked.
 magcal_status calibrate_sets(const char* fn, const double* xy, const std::size_t* n_points,

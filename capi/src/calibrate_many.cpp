@@ -1,16 +1,14 @@
-// magcal_calibrate_many: many captures, one calibration each, on a pool of
-// threads that lives for the call. Each capture is calibrated exactly as
-// magcal_calibrate_with would on the thread that takes it; results go to
-// the capture's own slot, so nothing depends on which thread did the work.
-#include <algorithm>
-#include <atomic>
+// magcal_calibrate_many: a thin shell over the core's calibrate_many (its
+// pool of threads, results in input order whatever the thread count). Here
+// only the C layout is checked and gathered per capture, and each outcome
+// is turned into a status, a message and a report handle.
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "boundary.hpp"
 #include "magcal.h"
+#include "magcal/calibrate_many.hpp"
 
 struct magcal_batch {
   std::vector<magcal_status> status;
@@ -47,36 +45,39 @@ magcal_status magcal_calibrate_many(size_t n, const double* const* xy, const siz
     batch->status.assign(n, MAGCAL_INTERNAL);
     batch->message.assign(n, std::string());
     batch->report.assign(n, nullptr);
-
-    std::atomic<std::size_t> next{0};
-    auto work = [&] {
-      for (std::size_t i; (i = next.fetch_add(1)) < n;) {
-        magcal_report* r = nullptr;
-        // The capture's own failure, its message from this thread's last error.
-        const magcal_status s = guard("magcal_calibrate_with", [&] {
-          return calibrate_sets("magcal_calibrate_with", xy[i], &n_points[i], set_counts[i], azimuths_deg[i],
-                                n_sets[i], opt, &r);
-        });
-        batch->status[i] = s;
-        batch->report[i] = r;
-        if (s != MAGCAL_OK) {
-          try {
-            batch->message[i] = magcal_last_error();
-          } catch (...) {  // no memory for the text: the status still says what
-          }
-        }
+    // Each capture's message names the function that calibrates one
+    // (magcal_calibrate_with), as its last error there would.
+    static const std::string prefix = "magcal_calibrate_with: ";
+    // The captures whose layout holds go to the core; `index` maps them back.
+    std::vector<magcal::Capture> captures;
+    std::vector<std::size_t> index;
+    captures.reserve(n);
+    index.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      magcal::Capture c;
+      magcal::Error e = gather_sets(xy[i], &n_points[i], set_counts[i], azimuths_deg[i], n_sets[i], &c.sets);
+      if (e.status != magcal::Status::ok) {
+        batch->status[i] = to_c(e.status);
+        batch->message[i] = prefix + e.message;
+        continue;
       }
-    };
-    unsigned threads = jobs != 0 ? jobs : std::max(1u, std::thread::hardware_concurrency());
-    threads = static_cast<unsigned>(std::min<std::size_t>(threads, n));
-    std::vector<std::thread> pool;
-    try {
-      for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    } catch (...) {
-      // Fewer threads than asked (a thread limit): the ones started and this one do the work.
+      c.options = opt;
+      captures.push_back(std::move(c));
+      index.push_back(i);
     }
-    work();
-    for (std::thread& t : pool) t.join();
+    std::vector<magcal::Result<magcal::CalibrationReport>> results = magcal::calibrate_many(captures, jobs);
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      const std::size_t i = index[k];
+      magcal::Result<magcal::CalibrationReport>& r = results[k];
+      batch->status[i] = to_c(r.error.status);
+      if (!r.ok()) {
+        batch->message[i] = prefix + r.error.message;
+        continue;
+      }
+      auto handle = std::make_unique<magcal_report>();
+      handle->report = std::move(r.value);
+      batch->report[i] = handle.release();
+    }
     *out = batch.release();
     return MAGCAL_OK;
   });

@@ -39,35 +39,44 @@ magcal_status calibrate_impl(const char* fn, const double* xy, const std::size_t
 
 namespace magcal_capi {
 
-magcal_status calibrate_sets(const char* fn, const double* xy, const std::size_t* n_points,
-                             const std::size_t* set_counts, const double* azimuths_deg, std::size_t n_sets,
-                             const magcal::CalibrationOptions& opt, magcal_report** out) {
-  MAGCAL_REQUIRE(fn, out != nullptr, "out is NULL");
-  *out = nullptr;
-  if (n_sets == 0) return fail(fn, MAGCAL_TOO_FEW_SAMPLES, "n_sets is 0: no azimuth set given");
-  MAGCAL_REQUIRE(fn, set_counts != nullptr, "set_counts is NULL");
-  MAGCAL_REQUIRE(fn, azimuths_deg != nullptr, "azimuths_deg is NULL");
+magcal::Error gather_sets(const double* xy, const std::size_t* n_points, const std::size_t* set_counts,
+                          const double* azimuths_deg, std::size_t n_sets, std::vector<magcal::AzimuthInput>* sets) {
+  using magcal::Status;
+  if (n_sets == 0) return {Status::too_few_samples, "n_sets is 0: no azimuth set given"};
+  if (set_counts == nullptr) return {Status::invalid_argument, "set_counts is NULL"};
+  if (azimuths_deg == nullptr) return {Status::invalid_argument, "azimuths_deg is NULL"};
   // Sum with an overflow check: counts come from the caller and may be garbage.
   std::size_t total = 0;
   const std::size_t max_points = std::numeric_limits<std::size_t>::max() / (2 * sizeof(double));
   for (std::size_t i = 0; i < n_sets; ++i) {
     if (set_counts[i] > max_points - total)
-      return fail(fn, MAGCAL_SIZE_MISMATCH, "set_counts overflow at set " + std::to_string(i));
+      return {Status::size_mismatch, "set_counts overflow at set " + std::to_string(i)};
     total += set_counts[i];
   }
   if (n_points != nullptr && *n_points != total)
-    return fail(fn, MAGCAL_SIZE_MISMATCH,
-                "set_counts add up to " + std::to_string(total) + " samples but n_points is " +
-                    std::to_string(*n_points));
-  MAGCAL_REQUIRE(fn, xy != nullptr || total == 0, "xy is NULL");
-  std::vector<magcal::AzimuthInput> sets(n_sets);
+    return {Status::size_mismatch, "set_counts add up to " + std::to_string(total) + " samples but n_points is " +
+                                       std::to_string(*n_points)};
+  if (xy == nullptr && total != 0) return {Status::invalid_argument, "xy is NULL"};
+  sets->assign(n_sets, magcal::AzimuthInput{});
   std::size_t offset = 0;
   for (std::size_t i = 0; i < n_sets; ++i) {
-    sets[i].azimuth_deg = azimuths_deg[i];
-    sets[i].points.xy = xy ? xy + 2 * offset : nullptr;
-    sets[i].points.count = set_counts[i];
+    (*sets)[i].azimuth_deg = azimuths_deg[i];
+    (*sets)[i].points.xy = xy ? xy + 2 * offset : nullptr;
+    (*sets)[i].points.count = set_counts[i];
     offset += set_counts[i];
   }
+  return {};
+}
+
+magcal_status calibrate_sets(const char* fn, const double* xy, const std::size_t* n_points,
+                             const std::size_t* set_counts, const double* azimuths_deg, std::size_t n_sets,
+                             const magcal::CalibrationOptions& opt, magcal_report** out) {
+  MAGCAL_REQUIRE(fn, out != nullptr, "out is NULL");
+  *out = nullptr;
+  std::vector<magcal::AzimuthInput> sets;
+  if (magcal::Error e = gather_sets(xy, n_points, set_counts, azimuths_deg, n_sets, &sets);
+      e.status != magcal::Status::ok)
+    return fail(fn, e);
   magcal::Result<magcal::CalibrationReport> r = magcal::calibrate(sets, opt);
   if (!r.ok()) return fail(fn, r.error);
   auto handle = std::make_unique<magcal_report>();

@@ -137,34 +137,62 @@ export function batchSummaryCsv(records) {
 }
 
 /**
- * Calibrates each unit with `calibrate` (the instance's, that is the
- * core's): a unit that fails is its own result (status 'failed', the
+ * Calibrates the units in one call of the core's calibrate_many (`runMany`,
+ * the instance's one wasm binding): `prepare` turns a unit's sets, options
+ * and input into the binding's arguments as calibrate() does (its checks
+ * included), `runMany` takes them all and gives one status object per unit,
+ * in order. A unit that fails is its own result (status 'failed', the
  * error's code and message), not the call's; a grade worse than
  * options.minGrade is 'low_grade', as in `magcal batch --min-grade`.
- * @param {(sets: any, options: any, input: any) => any} calibrate
+ * @param {(sets: any, options: any, input: any) => any} prepare
+ * @param {(args: any[]) => any[]} runMany
  * @param {Array<{unit: string, sets: any, options?: object, input?: any}>} units
  * @param {object & {minGrade?: string}} [options] shared by every unit; a unit's own options override them
  */
-export function calibrateManyWith(calibrate, units, options = {}) {
+export function calibrateManyWith(prepare, runMany, units, options = {}) {
   if (!Array.isArray(units)) invalid('units must be an array of {unit, sets}');
   const { minGrade = 'F', ...common } = options ?? {};
   if (typeof minGrade !== 'string' || !/^[A-F]$/.test(minGrade)) invalid(`options.minGrade must be a grade A (best) to F, got ${JSON.stringify(minGrade)}`);
-  return units.map((u, i) => {
+  units.forEach((u, i) => {
     if (u == null || typeof u !== 'object' || typeof u.unit !== 'string' || u.unit === '') invalid(`units[${i}].unit must be a non-empty string`);
+  });
+  const failed = (/** @type {any} */ u, /** @type {string} */ code, /** @type {string} */ message) =>
+    ({ unit: u.unit, status: STATUSES[3] ?? 'failed', code, message, calibration: null });
+  /** @type {any[]} */
+  const results = new Array(units.length);
+  /** @type {any[]} */
+  const args = [];
+  /** @type {number[]} */
+  const index = [];
+  units.forEach((u, i) => {
     try {
-      const calibration = calibrate(u.sets, { ...common, ...(u.options ?? {}) }, u.input ?? null);
-      const grade = calibration.report.quality.grade;
-      const low = grade > minGrade;
-      return {
-        unit: u.unit,
-        status: low ? STATUSES[2] ?? 'low_grade' : STATUSES[0] ?? 'ok',
-        code: null,
-        message: low ? `grade ${grade} is below minGrade ${minGrade}` : '',
-        calibration,
-      };
+      args.push(prepare(u.sets, { ...common, ...(u.options ?? {}) }, u.input ?? null));
+      index.push(i);
     } catch (e) {
       if (!(e instanceof MagcalError) || e.code === 'INTERNAL' || e.code === 'OUT_OF_MEMORY') throw e;
-      return { unit: u.unit, status: STATUSES[3] ?? 'failed', code: e.code, message: e.message, calibration: null };
+      results[i] = failed(u, e.code, e.message);
     }
   });
+  const done = args.length > 0 ? runMany(args) : [];
+  done.forEach((r, k) => {
+    const u = units[index[k]];
+    if (r.status !== 0) {
+      const code = r.code || 'INTERNAL';
+      // The instance's own failures stay the call's, as calibrate()'s would.
+      if (code === 'INTERNAL' || code === 'OUT_OF_MEMORY') throw new MagcalError(code, r.message);
+      results[index[k]] = failed(u, code, r.message);
+      return;
+    }
+    const calibration = r.calibration;
+    const grade = calibration.report.quality.grade;
+    const low = grade > minGrade;
+    results[index[k]] = {
+      unit: u.unit,
+      status: low ? STATUSES[2] ?? 'low_grade' : STATUSES[0] ?? 'ok',
+      code: null,
+      message: low ? `grade ${grade} is below minGrade ${minGrade}` : '',
+      calibration,
+    };
+  });
+  return results;
 }

@@ -42,12 +42,18 @@ function calibrationOptions(options, presets) {
  * @param {{default: object, document: object}} presets the core's defaults per preset
  */
 function calibrationMembers(mod, call, presets) {
-  /** Multi-azimuth calibration; sets = [{azimuthDeg, x, y}] or {xy, counts, azimuthsDeg}. */
-  function calibrate(sets, options, input) {
+  /** One unit's arguments of the calibrateMany binding, checked as calibrate() checks them. */
+  function captureArgs(sets, options, input) {
     const opts = calibrationOptions(options, presets);
     const { xy, counts, azimuths, meta } = normaliseSets(sets);
     const lines = input == null ? null : checkLineCounts(input);
-    return check(call(() => mod.calibrate(xy, counts, azimuths, opts, lines, meta))).calibration;
+    return { xy, counts, azimuths, options: opts, input: lines, meta };
+  }
+  /** The core's calibrate_many over the units' arguments: one status object per unit, in order. */
+  const runMany = (args) => call(() => mod.calibrateMany(args));
+  /** Multi-azimuth calibration; sets = [{azimuthDeg, x, y}] or {xy, counts, azimuthsDeg}: a batch of one. */
+  function calibrate(sets, options, input) {
+    return check(runMany([captureArgs(sets, options, input)])[0]).calibration;
   }
   return {
     /** The core's default options, or the document's configuration ('document'). */
@@ -61,10 +67,11 @@ function calibrationMembers(mod, call, presets) {
     /**
      * Many units, each calibrated as calibrate() would: [{unit, sets,
      * options?, input?}] -> [{unit, status, code, message, calibration}],
-     * a unit that fails being its own result (js/src/batch.js).
+     * a unit that fails being its own result (js/src/batch.js); one call
+     * of the core's calibrate_many (the wasm build runs one job).
      */
     calibrateMany(units, options) {
-      return calibrateManyWith(calibrate, units, options);
+      return calibrateManyWith(captureArgs, runMany, units, options);
     },
 
     /**

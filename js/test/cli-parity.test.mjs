@@ -7,7 +7,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync, existsSync } from 'node:fs';
+import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, writeFileSync, existsSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -66,8 +66,8 @@ function same(args, { input, outputs = [] } = {}) {
   return { n, j };
 }
 
-/** The usage lines of commands only one CLI has (history natively; capture, app, send in Node). */
-const ownCommands = /^ {2}(history|capture|app|send)\b.*\n/gm;
+/** The usage lines of commands only one CLI has (capture, app, send in Node). */
+const ownCommands = /^ {2}(capture|app|send)\b.*\n/gm;
 
 test('setup: inputs for both CLIs', { skip }, () => {
   copyFileSync(example('capture.csv'), join(dir, 'capture.csv'));
@@ -178,16 +178,95 @@ test('batch: the same unit documents, summaries, messages and exit status', { sk
   }
 });
 
-test('what only one CLI has says so: --db, --jobs above 1 and history in Node', { skip }, () => {
-  const db = js(['batch', 'capture.csv', '--db', 'x.sqlite']);
-  assert.equal(db.status, 1);
-  assert.equal(db.stderr.toString(), 'magcal batch: option --db: only in the native magcal: the batch database is SQLite, which the wasm build of the CLI has not; the summaries (--summary, --summary-jsonl) and --out-dir work\n');
-  assert.ok(!existsSync(join(dir, 'x.sqlite')));
+test('what only one CLI has says so: --jobs above 1 in Node', { skip }, () => {
   const jobs = js(['batch', 'capture.csv', '--jobs', '2']);
   assert.equal(jobs.status, 2);
   assert.match(jobs.stderr.toString(), /^magcal batch: option --jobs: .* \(the Node CLI runs one unit at a time: --jobs 1; the native magcal runs units in parallel\)\n$/);
-  const h = js(['history', 'u1', '--db', 'x.sqlite']);
-  assert.equal(h.status, 2);
-  assert.equal(h.stderr.toString(), 'magcal history: only in the native magcal: the batch database is SQLite, which the wasm build of the CLI has not\n');
   assert.equal(nat(['capture', '--port', '/dev/null']).status, 2, 'the native CLI has no capture');
+});
+
+/** The rows of a batch database, read with sql.js (the Node CLI's SQLite). */
+async function dbRows(/** @type {string} */ file) {
+  const SQL = await (await import('sql.js')).default();
+  const db = new SQL.Database(readFileSync(file));
+  const q = (/** @type {string} */ sql) => db.exec(sql)[0]?.values ?? [];
+  const out = {
+    version: q('PRAGMA user_version')[0][0],
+    runs: q('SELECT id, jobs, units, ok, skipped, low_grade, failed, finished_utc IS NOT NULL FROM runs ORDER BY id'),
+    perUnitAndRun: q('SELECT unit, run_id, count(*) FROM calibrations GROUP BY unit, run_id ORDER BY run_id, unit'),
+    rows: q('SELECT count(*) FROM calibrations')[0][0],
+  };
+  db.close();
+  return out;
+}
+
+test('batch --db and history: one database, either CLI writes it and reads it, rows appended per run', { skip }, async () => {
+  const cwd = join(dir, 'db');
+  mkdirSync(cwd, { recursive: true });
+  for (const f of ['capture.csv', 'rig.csv', 'bad.csv']) copyFileSync(join(dir, f), join(cwd, f));
+  const o = { cwd, maxBuffer: 64 << 20 };
+  const runN = (/** @type {string[]} */ a) => spawnSync(/** @type {string} */ (native), a, o);
+  const runJ = (/** @type {string[]} */ a) => spawnSync(process.execPath, [bin, ...a], o);
+  const T = '2026-12-24T12:00:00Z';
+  const batch = (/** @type {string} */ db) => ['batch', 'capture.csv', 'rig.csv', 'bad.csv', 'none.csv', '--db', db, '--fixed-time', T, '--jobs', '1'];
+  const units = ['bad', 'capture', 'none', 'rig'];
+  // A database of each CLI's own: the same exit status, messages and rows.
+  const n = runN(batch('native.sqlite')), j = runJ(batch('node.sqlite'));
+  assert.equal(n.status, 3, `native batch: ${n.stderr}`);
+  assert.equal(j.status, n.status, `node batch: ${j.stderr}`);
+  assert.ok(j.stderr.equals(n.stderr), `stderr differs\n--- native\n${n.stderr}\n--- node\n${j.stderr}`);
+  const rn = await dbRows(join(cwd, 'native.sqlite')), rj = await dbRows(join(cwd, 'node.sqlite'));
+  assert.deepEqual(rj, rn, 'the same runs and rows');
+  assert.equal(rn.version, 1);
+  assert.deepEqual(rn.perUnitAndRun, units.map((u) => [u, 1, 1]), 'one row per unit and run');
+  assert.deepEqual(rn.runs, [[1, 1, 4, 2, 0, 0, 2, 1]]);
+  for (const unit of ['capture', 'bad']) {
+    for (const extra of [[], ['--json']]) {
+      // Each CLI's file, read by both: the same bytes; and the two files' histories agree but for last digits.
+      const hn = runN(['history', unit, '--db', 'native.sqlite', ...extra]), hj = runJ(['history', unit, '--db', 'native.sqlite', ...extra]);
+      assert.equal(hn.status, 0, `native history ${unit}: ${hn.stderr}`);
+      assert.equal(hj.status, 0, `node history ${unit}: ${hj.stderr}`);
+      assert.ok(hj.stdout.equals(hn.stdout), `history ${unit} ${extra} of the native file differs\n--- native\n${hn.stdout}\n--- node\n${hj.stdout}`);
+      const gn = runN(['history', unit, '--db', 'node.sqlite', ...extra]), gj = runJ(['history', unit, '--db', 'node.sqlite', ...extra]);
+      assert.ok(gj.stdout.equals(gn.stdout), `history ${unit} ${extra} of the Node file differs`);
+      assert.ok(sameButDigits(hn.stdout.toString(), gn.stdout.toString().replaceAll('node.sqlite', 'native.sqlite')), `history ${unit} ${extra}: the two files`);
+    }
+  }
+  // Appending: the native CLI to the Node file, then the Node CLI again (a rerun appends, as natively).
+  assert.equal(runN(batch('node.sqlite')).status, 3);
+  const again = runJ(batch('node.sqlite'));
+  assert.equal(again.status, 3, `node rerun: ${again.stderr}`);
+  const r3 = await dbRows(join(cwd, 'node.sqlite'));
+  assert.equal(r3.runs.length, 3);
+  assert.equal(r3.rows, 12);
+  assert.deepEqual(r3.perUnitAndRun, [1, 2, 3].flatMap((run) => units.map((u) => [u, run, 1])));
+  const hn = runN(['history', 'capture', '--db', 'node.sqlite']), hj = runJ(['history', 'capture', '--db', 'node.sqlite']);
+  assert.ok(hj.stdout.equals(hn.stdout), 'history after the appends');
+  assert.match(hj.stdout.toString(), /^unit capture: 3 calibration records in node\.sqlite\n/);
+  assert.ok(!readdirSync(cwd).some((f) => f.endsWith('.tmp')), 'no temporary file left');
+  // The errors of a file that is none, or not there, or a unit with no row: the same in both.
+  for (const a of [['history', 'capture', '--db', 'none.sqlite'], ['history', 'capture', '--db', 'capture.csv'],
+    ['history', 'u9', '--db', 'node.sqlite'], ['history', 'capture'], ['batch', 'capture.csv', '--db', 'capture.csv']]) {
+    const x = runN(a), y = runJ(a);
+    assert.equal(y.status, x.status, `magcal ${a.join(' ')}: exit status (stderr: ${y.stderr})`);
+    assert.ok(y.stderr.equals(x.stderr), `magcal ${a.join(' ')}: stderr differs\n--- native\n${x.stderr}\n--- node\n${y.stderr}`);
+  }
+});
+
+test('the Node CLI does not overwrite a database another writer changed meanwhile', async () => {
+  const { loadSqliteBridge } = await import('../src/cli/sqlite-db.js');
+  const b = await loadSqliteBridge();
+  const cwd = mkdtempSync(join(tmpdir(), 'magcal-db-'));
+  const file = join(cwd, 'x.sqlite');
+  const { handle } = b.call({ op: 'open', path: file, write: true });
+  assert.deepEqual(b.call({ op: 'exec', handle, sql: 'CREATE TABLE t (a REAL)' }), {});
+  assert.deepEqual(b.call({ op: 'query', handle, sql: 'INSERT INTO t VALUES (?)', params: [0.1] }), { rows: [] });
+  assert.deepEqual(b.call({ op: 'save', handle }), {});
+  assert.deepEqual(b.call({ op: 'query', handle, sql: 'SELECT a, typeof(a) FROM t', params: [] }), { rows: [[0.1, 'real']] });
+  writeFileSync(file, 'another writer');
+  const r = b.call({ op: 'save', handle });
+  assert.match(r.error, /changed since this run read it .*: not overwritten; this run's database is .*x\.sqlite\.\d+\.tmp$/);
+  assert.equal(readFileSync(file, 'utf8'), 'another writer');
+  b.call({ op: 'close', handle });
+  assert.match(b.call({ op: 'open', path: join(cwd, 'none.sqlite'), write: false }).error, /unable to open database file/);
 });

@@ -9,6 +9,7 @@
 import fs, { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { isatty } from 'node:tty';
+import { needsDatabase } from './sqlite-db.js';
 
 const require = createRequire(import.meta.url);
 const dist = new URL('../../dist/', import.meta.url);
@@ -101,6 +102,8 @@ export async function runWasmCli(argv, presets = []) {
   };
   guardStdioWrites();
   givePresets(m, presets);
+  // The batch database (wasm/cli_db_node.cpp): sql.js, loaded only when asked for.
+  if (needsDatabase(argv)) m.magcalDb = await (await import('./sqlite-db.js')).loadSqliteBridge();
   const ret = m.callMain(argv);
   return typeof ret === 'number' && status === 0 ? ret : status;
 }

@@ -1,0 +1,50 @@
+// The batch database's schema, one SQL step per version: the native CLI's
+// CalibrationDb (batch_record_sqlite.cpp, libsqlite3) and the Node CLI's
+// (wasm/cli_db_node.cpp, SQLite from npm) migrate a file with the same steps,
+// so either reads and appends to the other's files.
+#pragma once
+
+#include "batch_record_sqlite.hpp"
+
+namespace cli {
+
+// Version 1: the first schema. A later version adds a step here (ALTER
+// TABLE ..., CREATE INDEX ...) and raises kBatchSchemaVersion; files of
+// every earlier version then migrate on their next open for writing.
+inline constexpr const char* kSchemaSteps[] = {
+    // 0 -> 1
+    "CREATE TABLE runs ("
+    " id INTEGER PRIMARY KEY,"
+    " started_utc TEXT NOT NULL,"
+    " finished_utc TEXT,"
+    " library_version TEXT NOT NULL,"
+    " command_line TEXT NOT NULL,"
+    " jobs INTEGER NOT NULL,"
+    " units INTEGER NOT NULL,"
+    " ok INTEGER, skipped INTEGER, low_grade INTEGER, failed INTEGER);"
+    "CREATE TABLE calibrations ("
+    " id INTEGER PRIMARY KEY,"
+    " run_id INTEGER NOT NULL REFERENCES runs(id),"
+    " unit TEXT NOT NULL,"
+    " file TEXT NOT NULL,"
+    " input_sha256 TEXT,"
+    " options TEXT NOT NULL,"
+    " library_version TEXT NOT NULL,"
+    " created_utc TEXT NOT NULL,"
+    " status TEXT NOT NULL,"
+    " message TEXT NOT NULL,"
+    " grade TEXT,"
+    " predicted_roll_rms_deg REAL,"
+    " k11 REAL, k12 REAL, k21 REAL, k22 REAL,"
+    " b_x REAL, b_y REAL,"
+    " samples_used INTEGER NOT NULL,"
+    " samples_rejected INTEGER NOT NULL,"
+    " calibration_json TEXT);"
+    "CREATE INDEX calibrations_unit ON calibrations(unit, id);"
+    "CREATE INDEX calibrations_run ON calibrations(run_id);",
+};
+static_assert(sizeof kSchemaSteps / sizeof kSchemaSteps[0] == kBatchSchemaVersion,
+              "one migration step per schema version");
+
+
+}  // namespace cli
