@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "helpers.hpp"
+#include "magcal/calibrate_many.hpp"
 #include "magcal/report_fields.hpp"
 #include "magcal/threads.hpp"
 
@@ -77,4 +78,63 @@ TEST_CASE("the first failing set is reported, whatever the threads") {
     REQUIRE_FALSE(r.ok());
     CHECK(r.error.message.find("set 3") != std::string::npos);
   }
+}
+
+// calibrate_many (the C ABI's magcal_calibrate_many, JS calibrateMany):
+// capture i's result is calibrate()'s of it, in input order, on any number
+// of jobs; a bad capture is its own error and stops no other.
+TEST_CASE("calibrate_many: each result is calibrate()'s, in input order, the same on any jobs") {
+  std::vector<Simulation> sims;
+  for (std::uint64_t seed = 1; seed <= 9; ++seed) {
+    SimOptions so;
+    so.seed = seed;
+    so.samples_per_turn = 120;
+    sims.push_back(simulate(so).value);
+  }
+  std::vector<Capture> captures;
+  for (const Simulation& s : sims) {
+    Capture c;
+    c.sets = inputs_of(s);
+    captures.push_back(std::move(c));
+  }
+  captures[3].sets.resize(1);              // one azimuth: the default bias model needs more
+  captures[5].sets.clear();                // no set at all
+  captures[7].options.min_coverage_deg = 500;  // options out of range
+  captures[8].options = document_options();
+  LineCounts lc;
+  lc.lines = lc.samples = 2000;
+  captures[6].input = lc;
+  const auto one = calibrate_many(captures, 1);
+  REQUIRE(one.size() == captures.size());
+  for (std::size_t i = 0; i < captures.size(); ++i) {
+    CAPTURE(i);
+    const auto r = captures[i].input ? calibrate(captures[i].sets, captures[i].options, *captures[i].input)
+                                     : calibrate(captures[i].sets, captures[i].options);
+    CHECK(one[i].error.status == r.error.status);
+    CHECK(one[i].error.message == r.error.message);
+    if (r.ok()) {
+      Dump a, b;
+      visit_report(r.value, a);
+      visit_report(one[i].value, b);
+      CHECK(a.bytes == b.bytes);
+    }
+  }
+  CHECK(!one[5].ok());
+  CHECK(!one[7].ok());
+  CHECK(one[0].ok());
+  CHECK(one[8].ok());
+  for (unsigned jobs : {2u, 3u, 0u, 64u}) {
+    CAPTURE(jobs);
+    const auto many = calibrate_many(captures, jobs);
+    REQUIRE(many.size() == one.size());
+    for (std::size_t i = 0; i < one.size(); ++i) {
+      CHECK(many[i].error.status == one[i].error.status);
+      CHECK(many[i].error.message == one[i].error.message);
+      Dump a, b;
+      visit_report(one[i].value, a);
+      visit_report(many[i].value, b);
+      CHECK(a.bytes == b.bytes);
+    }
+  }
+  CHECK(calibrate_many({}, 2).empty());
 }
