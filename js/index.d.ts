@@ -576,7 +576,9 @@ export interface Magcal {
   /** Fits one ellipse (default method 'geometric'). */
   fitEllipse(points: Points, options?: { method?: FitMethod }): EllipseFit;
   /**
-   * Many units, each calibrated as calibrate() would; a unit that fails
+   * Many units, each calibrated as calibrate() would, in one call of the
+   * core's calibrate_many (the C API's magcal_calibrate_many, Python's
+   * magcal.calibrate_many; one job in wasm); a unit that fails
    * (bad sets, too few samples, a fit that does not converge) is its own
    * result with status 'failed' and the error's code and message, not the
    * call's. options.minGrade: a grade worse than it is 'low_grade' (the

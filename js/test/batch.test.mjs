@@ -70,6 +70,37 @@ test('calibrateMany: each unit as calibrate() would, a failure its own result', 
   assert.throws(() => m.calibrateMany([], { minGrade: 'G' }), { code: 'INVALID_ARGUMENT', message: /minGrade/ });
 });
 
+test("calibrateMany: the core's calibrate_many, each result calibrate()'s in full, in input order", () => {
+  const good = parseCapture(captureBytes);
+  const units = [
+    { unit: 'a', ...good },
+    { unit: 'b', ...good, options: { minCoverageDeg: 500 } },
+    { unit: 'c', sets: [{ azimuthDeg: 0, ...ring(200) }, { azimuthDeg: 90, ...ring(150) }], options: { preset: 'document' } },
+    { unit: 'd', sets: { xy: new Float64Array(8), counts: [3], azimuthsDeg: [0] } },
+    { unit: 'e', ...good, options: { method: 'mse' } },
+  ];
+  const results = m.calibrateMany(units);
+  assert.deepEqual(results.map((r) => r.unit), ['a', 'b', 'c', 'd', 'e']);
+  units.forEach((u, i) => {
+    let alone;
+    try {
+      alone = m.calibrate(u.sets, u.options ?? {}, u.input ?? null);
+    } catch (e) {
+      alone = e;
+    }
+    if (alone instanceof Error) {
+      assert.equal(results[i].status, 'failed', u.unit);
+      assert.equal(results[i].code, /** @type {any} */ (alone).code, u.unit);
+      assert.equal(results[i].message, alone.message, u.unit);
+    } else {
+      assert.equal(JSON.stringify(results[i].calibration), JSON.stringify(alone), `${u.unit}: the whole result`);
+    }
+  });
+  assert.deepEqual(results.map((r) => r.status), ['ok', 'failed', 'ok', 'failed', 'ok']);
+  assert.equal(results[1].code, 'INVALID_ARGUMENT');
+  assert.deepEqual(m.calibrateMany([]), []);
+});
+
 test('the summary CSV: the CLI columns, numbers only for calibrated units, quoting', () => {
   assert.equal(SUMMARY_COLUMNS.length, 18);
   assert.deepEqual([SUMMARY_COLUMNS[0], SUMMARY_COLUMNS[7], SUMMARY_COLUMNS[17]], ['unit', 'k11', 'created_utc']);
