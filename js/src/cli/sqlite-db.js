@@ -75,47 +75,55 @@ export async function loadSqliteBridge() {
     renameSync(tmp, d.path);
     d.stamp = stamp(d.path);
   }
+  /** One request; SQLite's and the file system's errors are its answer, {error}. */
+  function answer(/** @type {any} */ req) {
+    switch (req.op) {
+      case 'open': {
+        const exists = existsSync(req.path);
+        if (!exists && !req.write) return { error: 'unable to open database file' };
+        const before = stamp(req.path);
+        let bytes;
+        try {
+          bytes = exists ? readFileSync(req.path) : undefined;
+        } catch (e) {
+          return { error: `unable to open database file (${/** @type {any} */ (e).code ?? e})` };
+        }
+        const db = new SQL.Database(bytes);
+        const h = next++;
+        open.set(h, { db, path: req.path, write: req.write, stamp: before });
+        return { handle: h };
+      }
+      case 'exec':
+        get(req.handle).db.exec(req.sql);
+        return {};
+      case 'query': {
+        const st = get(req.handle).db.prepare(req.sql);
+        try {
+          st.bind(req.params);
+          const rows = [];
+          while (st.step()) rows.push(st.get());
+          return { rows };
+        } finally {
+          st.free();
+        }
+      }
+      case 'save':
+        save(get(req.handle));
+        return {};
+      case 'close':
+        get(req.handle).db.close();
+        open.delete(req.handle);
+        return {};
+      default:
+        return { error: `unknown request ${req.op}` };
+    }
+  }
   return {
     call(/** @type {any} */ req) {
-      switch (req.op) {
-        case 'open': {
-          const exists = existsSync(req.path);
-          if (!exists && !req.write) return { error: 'unable to open database file' };
-          const before = stamp(req.path);
-          let bytes;
-          try {
-            bytes = exists ? readFileSync(req.path) : undefined;
-          } catch (e) {
-            return { error: `unable to open database file (${/** @type {any} */ (e).code ?? e})` };
-          }
-          const db = new SQL.Database(bytes);
-          const h = next++;
-          open.set(h, { db, path: req.path, write: req.write, stamp: before });
-          return { handle: h };
-        }
-        case 'exec':
-          get(req.handle).db.exec(req.sql);
-          return {};
-        case 'query': {
-          const st = get(req.handle).db.prepare(req.sql);
-          try {
-            st.bind(req.params);
-            const rows = [];
-            while (st.step()) rows.push(st.get());
-            return { rows };
-          } finally {
-            st.free();
-          }
-        }
-        case 'save':
-          save(get(req.handle));
-          return {};
-        case 'close':
-          get(req.handle).db.close();
-          open.delete(req.handle);
-          return {};
-        default:
-          return { error: `unknown request ${req.op}` };
+      try {
+        return answer(req);
+      } catch (e) {
+        return { error: String(e && /** @type {any} */ (e).message ? /** @type {any} */ (e).message : e) };
       }
     },
   };
