@@ -246,7 +246,8 @@ test('batch --db and history: one database, either CLI writes it and reads it, r
   assert.ok(!readdirSync(cwd).some((f) => f.endsWith('.tmp')), 'no temporary file left');
   // The errors of a file that is none, or not there, or a unit with no row: the same in both.
   for (const a of [['history', 'capture', '--db', 'none.sqlite'], ['history', 'capture', '--db', 'capture.csv'],
-    ['history', 'u9', '--db', 'node.sqlite'], ['history', 'capture'], ['batch', 'capture.csv', '--db', 'capture.csv']]) {
+    ['history', 'u9', '--db', 'node.sqlite'], ['history', 'capture'], ['batch', 'capture.csv', '--db', 'capture.csv'],
+    ['batch', 'capture.csv', '--db', 'nodir/x.sqlite']]) {
     const x = runN(a), y = runJ(a);
     assert.equal(y.status, x.status, `magcal ${a.join(' ')}: exit status (stderr: ${y.stderr})`);
     assert.ok(y.stderr.equals(x.stderr), `magcal ${a.join(' ')}: stderr differs\n--- native\n${x.stderr}\n--- node\n${y.stderr}`);

@@ -15,7 +15,8 @@
  * database").
  * @module magcal/cli/sqlite-db
  */
-import { closeSync, existsSync, fsyncSync, openSync, readFileSync, renameSync, statSync, writeSync } from 'node:fs';
+import { accessSync, closeSync, constants, existsSync, fsyncSync, openSync, readFileSync, renameSync, statSync, writeSync } from 'node:fs';
+import { dirname } from 'node:path';
 
 /** The file's identity when read, to notice another writer. @param {string} path */
 function stamp(path) {
@@ -81,6 +82,14 @@ export async function loadSqliteBridge() {
       case 'open': {
         const exists = existsSync(req.path);
         if (!exists && !req.write) return { error: 'unable to open database file' };
+        // A file that could not be created fails here, as SQLite's open does natively.
+        if (!exists) {
+          try {
+            accessSync(dirname(req.path) || '.', constants.W_OK);
+          } catch {
+            return { error: 'unable to open database file' };
+          }
+        }
         const before = stamp(req.path);
         let bytes;
         try {
