@@ -225,24 +225,22 @@ val calibrate_many_js(val units) {
   const std::size_t n = units["length"].as<std::size_t>();
   std::vector<Error> errors(n);
   std::vector<std::unique_ptr<Doubles>> samples(n);
-  std::vector<Capture> captures;
-  std::vector<std::size_t> index;
+  // One capture per unit, read in place; a unit that cannot be read goes
+  // with no set (the core refuses it at once) and keeps its own error.
+  std::vector<Capture> captures(n);
   for (std::size_t i = 0; i < n; ++i) {
-    Capture c;
-    errors[i] = read_capture(units[i], &samples[i], &c);
-    if (errors[i].status != Status::ok) continue;
-    captures.push_back(std::move(c));
-    index.push_back(i);
+    errors[i] = read_capture(units[i], &samples[i], &captures[i]);
+    if (errors[i].status != Status::ok) captures[i].sets.clear();
   }
-  std::vector<Result<CalibrationReport>> results = calibrate_many(captures, 1);
-  std::vector<val> out(n, val::null());
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    val o = status_object(results[k].error);
-    if (results[k].ok()) o.set("calibration", calibration_object(results[k].value));
-    out[index[k]] = o;
-  }
+  const std::vector<Result<CalibrationReport>> results = calibrate_many(captures, 1);
   val a = val::array();
-  for (std::size_t i = 0; i < n; ++i) a.call<void>("push", out[i].isNull() ? status_object(errors[i]) : out[i]);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Result<CalibrationReport>& r = results[i];
+    const Error& e = errors[i].status != Status::ok ? errors[i] : r.error;
+    val o = status_object(e);
+    if (e.status == Status::ok) o.set("calibration", calibration_object(r.value));
+    a.call<void>("push", o);
+  }
   return a;
 }
 

@@ -29,9 +29,10 @@ struct Capture {
 // pool of up to `jobs` threads that lives for the call (0: the machine's
 // cores; 1: the calling thread; builds without threads, wasm, always use
 // the calling thread). Capture i's outcome is result i, whatever `jobs` and
-// whichever thread took it: a failed capture is its own error (an
-// exception inside one, out of memory included, becomes that capture's
-// out_of_memory or internal status) and never stops the others.
+// whichever thread took it: a failed capture is its own error and never
+// stops the others (natively an exception inside one, out of memory
+// included, becomes that capture's out_of_memory or internal status; in a
+// build without threads it leaves the call, as calibrate()'s would).
 std::vector<Result<CalibrationReport>> calibrate_many(const std::vector<Capture>& captures, unsigned jobs);
 
 }  // namespace magcal

@@ -15,6 +15,7 @@
 #endif
 
 namespace magcal {
+#ifndef MAGCAL_NO_THREADS
 namespace {
 
 // One capture, its exceptions its own status (nothing unwinds into the pool).
@@ -43,13 +44,17 @@ void calibrate_one(const Capture& c, Result<CalibrationReport>* out) noexcept {
 }
 
 }  // namespace
+#endif
 
 std::vector<Result<CalibrationReport>> calibrate_many(const std::vector<Capture>& captures, unsigned jobs) {
   const std::size_t n = captures.size();
   std::vector<Result<CalibrationReport>> results(n);
 #ifdef MAGCAL_NO_THREADS
+  // In order on this thread; an exception leaves the call, as calibrate()'s.
   (void)jobs;
-  for (std::size_t i = 0; i < n; ++i) calibrate_one(captures[i], &results[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    results[i] = captures[i].input ? calibrate(captures[i].sets, captures[i].options, *captures[i].input)
+                                   : calibrate(captures[i].sets, captures[i].options);
 #else
   std::atomic<std::size_t> next{0};
   auto work = [&] {
