@@ -223,23 +223,25 @@ Error read_capture(const val& u, std::unique_ptr<Doubles>* xy_out, Capture* c) {
 // the batch of one.
 val calibrate_many_js(val units) {
   const std::size_t n = units["length"].as<std::size_t>();
-  std::vector<Error> errors(n);
+  val a = val::array();
+  std::vector<char> failed(n);
   std::vector<std::unique_ptr<Doubles>> samples(n);
   // One capture per unit, read in place; a unit that cannot be read goes
-  // with no set (the core refuses it at once) and keeps its own error.
+  // with no set (the core refuses it at once) and its result is its error.
   std::vector<Capture> captures(n);
   for (std::size_t i = 0; i < n; ++i) {
-    errors[i] = read_capture(units[i], &samples[i], &captures[i]);
-    if (errors[i].status != Status::ok) captures[i].sets.clear();
+    const Error e = read_capture(units[i], &samples[i], &captures[i]);
+    if (e.status == Status::ok) continue;
+    failed[i] = 1;
+    captures[i].sets.clear();
+    a.set(i, status_object(e));
   }
   const std::vector<Result<CalibrationReport>> results = calibrate_many(captures, 1);
-  val a = val::array();
   for (std::size_t i = 0; i < n; ++i) {
-    const Result<CalibrationReport>& r = results[i];
-    const Error& e = errors[i].status != Status::ok ? errors[i] : r.error;
-    val o = status_object(e);
-    if (e.status == Status::ok) o.set("calibration", calibration_object(r.value));
-    a.call<void>("push", o);
+    if (failed[i]) continue;
+    val o = status_object(results[i].error);
+    if (results[i].ok()) o.set("calibration", calibration_object(results[i].value));
+    a.set(i, o);
   }
   return a;
 }
