@@ -51,6 +51,10 @@ import { gzipSync } from 'node:zlib';
 // 70,650 B (scripts/build-wasm.sh: the core at -O3 with LTO, linked -Oz;
 // 63,862 B with the three files compiled -Oz by hand); the main module
 // 249,031 -> 249,024 B, the simulator's 115,858 -> 115,900 B.
+// Issue 32: calibrate() and calibrateMany() through one binding over the
+// core's calibrate_many (magcal/calibrate_many.hpp, one job in wasm):
+// main 249,368 -> 249,966 B (the binding's per-unit reading and the
+// results vector; a first version, results pushed back, was 250,977 B).
 // Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
 const MAIN_BUDGET_GZIP_BYTES = 250_000;
