@@ -55,6 +55,15 @@ import { gzipSync } from 'node:zlib';
 // its reason, and the held-out RMS by order in the text when none is fitted:
 // the module loaded on demand 116,759 -> 117,207 B (the main module and
 // the device's unchanged).
+// Issue 32: calibrate() and calibrateMany() through one binding over the
+// core's calibrate_many (magcal/calibrate_many.hpp, one job in wasm):
+// main 249,368 -> 249,966 B (the binding's per-unit reading and the
+// results vector; a first version, results pushed back, was 250,977 B).
+// Issue 28, one shortest-number text in the core (magcal::number_text, the
+// CLI's summaries and the option table's messages, over the device
+// protocol's digits): main 249,368 -> 250,086 B with issue 27's order-0
+// rule (the option table's own %g search was smaller than the shortest
+// digits with their neighbour check); with issue 32's above, MEASURED_MAIN.
 // Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
 const MAIN_BUDGET_GZIP_BYTES = 250_000;
