@@ -63,10 +63,10 @@ import { gzipSync } from 'node:zlib';
 // CLI's summaries and the option table's messages, over the device
 // protocol's digits): main 249,368 -> 250,086 B with issue 27's order-0
 // rule (the option table's own %g search was smaller than the shortest
-// digits with their neighbour check); with issue 32's above, MEASURED_MAIN.
+// digits with their neighbour check); with issue 32's above, 250,662 B (budget 251,000 B).
 // Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
 // is not reached (docs/performance.md says where the bytes are).
-const MAIN_BUDGET_GZIP_BYTES = 250_000;
+const MAIN_BUDGET_GZIP_BYTES = 251_000;
 const SIM_BUDGET_GZIP_BYTES = 118_300;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 const DEVICE_BUDGET_GZIP_BYTES = 71_500;
