@@ -160,6 +160,8 @@ test('browser: capture 8 azimuths over (mock) Web Serial, disconnect, reload, ca
     assert.match(await page.textContent('#restore-text'), new RegExp(`holds ${total} samples at 6 of 8 azimuths \\(0°, 45°, 90°, 135°, 180°, 225°\\)\\.$`));
     await page.screenshot({ path: `${OUT}02-restore-offer.png` });
     await page.click('#restore-yes');
+    // The restore runs in steps (an azimuth per task): done when the body says so.
+    await page.waitForFunction(() => document.body.dataset.restore === 'restored');
     const after = await page.evaluate(() => ({ sum: window.magcalApp.session.checksum(), n: window.magcalApp.session.totalSamples }));
     assert.deepEqual(after, before, 'restored bit for bit (count and checksum)');
     await atAzimuth(270);

@@ -217,6 +217,8 @@ test('installed app: capture, calibrate, live check against the truth, send to t
     await page.waitForSelector('body[data-ready="true"]', { timeout: 20_000 });
     await page.waitForSelector('#restore', { state: 'visible' });
     await page.click('#restore-yes');
+    // The restore runs in steps (an azimuth per task): done when the body says so.
+    await page.waitForFunction(() => document.body.dataset.restore === 'restored');
     await page.keyboard.press('c');
     await page.waitForFunction(() => /Calibrated from/.test(document.querySelector('#action-status').textContent), null, { timeout: 30_000 });
     await page.screenshot({ path: `${OUT}44-offline.png` });
