@@ -50,12 +50,9 @@ double column_number(sqlite3_stmt* s, int i) {
 bool migrate_batch_schema(sqlite3* db, std::string* err) {
   const int v = user_version(db);
   if (v < 0) return bad(err, std::string("cannot read the schema version: ") + sqlite3_errmsg(db));
-  if (v > kBatchSchemaVersion)
-    return bad(err, "schema version " + std::to_string(v) + " is newer than this magcal's (" +
-                        std::to_string(kBatchSchemaVersion) + ")");
+  if (const std::string why = schema_refusal(v, false); !why.empty()) return bad(err, why);
   for (int step = v; step < kBatchSchemaVersion; ++step) {
-    const std::string sql = std::string("BEGIN IMMEDIATE;") + kSchemaSteps[step] +
-                            "PRAGMA user_version = " + std::to_string(step + 1) + ";COMMIT;";
+    const std::string sql = migration_sql(step);
     char* msg = nullptr;
     if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &msg) != SQLITE_OK) {
       const std::string why = msg ? msg : sqlite3_errmsg(db);
@@ -117,13 +114,8 @@ std::unique_ptr<CalibrationDb> CalibrationDb::open_for_reading(const std::string
     d->fail("not a database", err);
     return nullptr;
   }
-  if (v == 0) {
-    *err = path + ": not a magcal batch database (schema version 0)";
-    return nullptr;
-  }
-  if (v > kBatchSchemaVersion) {
-    *err = path + ": schema version " + std::to_string(v) + " is newer than this magcal's (" +
-           std::to_string(kBatchSchemaVersion) + ")";
+  if (const std::string why = schema_refusal(v, true); !why.empty()) {
+    *err = path + ": " + why;
     return nullptr;
   }
   return d;

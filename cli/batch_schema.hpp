@@ -4,6 +4,8 @@
 // so either reads and appends to the other's files.
 #pragma once
 
+#include <string>
+
 #include "batch_record_sqlite.hpp"
 
 namespace cli {
@@ -46,5 +48,20 @@ inline constexpr const char* kSchemaSteps[] = {
 static_assert(sizeof kSchemaSteps / sizeof kSchemaSteps[0] == kBatchSchemaVersion,
               "one migration step per schema version");
 
+// Why a file at schema version v is refused (empty: it is not): a version
+// newer than this magcal's always, and for reading (history) version 0, a
+// file no batch wrote.
+inline std::string schema_refusal(int v, bool reading) {
+  if (reading && v == 0) return "not a magcal batch database (schema version 0)";
+  if (v > kBatchSchemaVersion)
+    return "schema version " + std::to_string(v) + " is newer than this magcal's (" +
+           std::to_string(kBatchSchemaVersion) + ")";
+  return {};
+}
 
+// Migration step `step` (to version step + 1) in its own transaction.
+inline std::string migration_sql(int step) {
+  return std::string("BEGIN IMMEDIATE;") + kSchemaSteps[step] + "PRAGMA user_version = " + std::to_string(step + 1) +
+         ";COMMIT;";
+}
 }  // namespace cli

@@ -114,14 +114,12 @@ std::unique_ptr<CalibrationDb> CalibrationDb::open_for_writing(const std::string
     *err = path + ": cannot read the schema version: " + why;
     return nullptr;
   }
-  if (v > kBatchSchemaVersion) {
-    *err = path + ": schema version " + std::to_string(v) + " is newer than this magcal's (" +
-           std::to_string(kBatchSchemaVersion) + ")";
+  if (const std::string refused = schema_refusal(v, false); !refused.empty()) {
+    *err = path + ": " + refused;
     return nullptr;
   }
   for (int step = v; step < kBatchSchemaVersion; ++step) {
-    const std::string sql = std::string("BEGIN IMMEDIATE;") + kSchemaSteps[step] + "PRAGMA user_version = " +
-                            std::to_string(step + 1) + ";COMMIT;";
+    const std::string sql = migration_sql(step);
     const json m = request({{"op", "exec"}, {"handle", d->handle_}, {"sql", sql}});
     if (m.contains("error")) {
       request({{"op", "exec"}, {"handle", d->handle_}, {"sql", "ROLLBACK"}});
@@ -149,13 +147,8 @@ std::unique_ptr<CalibrationDb> CalibrationDb::open_for_reading(const std::string
     *err = path + ": not a database: " + why;
     return nullptr;
   }
-  if (v == 0) {
-    *err = path + ": not a magcal batch database (schema version 0)";
-    return nullptr;
-  }
-  if (v > kBatchSchemaVersion) {
-    *err = path + ": schema version " + std::to_string(v) + " is newer than this magcal's (" +
-           std::to_string(kBatchSchemaVersion) + ")";
+  if (const std::string refused = schema_refusal(v, true); !refused.empty()) {
+    *err = path + ": " + refused;
     return nullptr;
   }
   return d;
