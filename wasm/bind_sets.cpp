@@ -1,6 +1,6 @@
 // The core's SetGrouper for JS (m.groupByAzimuth): in the main module,
 // since reading a capture and calibrating it needs it, and the module
-// loaded on demand is no longer loaded by createMagcal().
+// loaded on demand (the simulator's) is not loaded by createMagcal().
 #include <emscripten/bind.h>
 
 #include <string>
