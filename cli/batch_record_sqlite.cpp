@@ -124,8 +124,7 @@ std::unique_ptr<CalibrationDb> CalibrationDb::open_for_reading(const std::string
 bool CalibrationDb::begin_run(const RunInfo& info, std::int64_t* run_id, std::string* err) {
   Stmt st;
   if (sqlite3_prepare_v2(db_,
-                         "INSERT INTO runs (started_utc, library_version, command_line, jobs, units) "
-                         "VALUES (?, ?, ?, ?, ?)",
+                         kInsertRun,
                          -1, &st.s, nullptr) != SQLITE_OK)
     return fail("cannot record the run", err);
   sqlite3_bind_text(st.s, 1, info.started_utc.c_str(), -1, SQLITE_TRANSIENT);
@@ -148,10 +147,7 @@ bool CalibrationDb::add(std::int64_t run_id, const UnitRecord& r, const std::str
   }
   Stmt st;
   if (sqlite3_prepare_v2(db_,
-                         "INSERT INTO calibrations (run_id, unit, file, input_sha256, options, library_version, "
-                         "created_utc, status, message, grade, predicted_roll_rms_deg, k11, k12, k21, k22, b_x, b_y, "
-                         "samples_used, samples_rejected, calibration_json) "
-                         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                         kInsertCalibration,
                          -1, &st.s, nullptr) != SQLITE_OK)
     return fail("cannot record unit " + r.unit, err);
   sqlite3_bind_int64(st.s, 1, run_id);
@@ -172,7 +168,7 @@ bool CalibrationDb::add(std::int64_t run_id, const UnitRecord& r, const std::str
   sqlite3_bind_int64(st.s, 19, static_cast<sqlite3_int64>(r.samples_rejected));
   bind_text_or_null(st.s, 20, calibration_json);
   if (sqlite3_step(st.s) != SQLITE_DONE) return fail("cannot record unit " + r.unit, err);
-  if (++pending_ >= 64) {
+  if (++pending_ >= kRowsPerCommit) {
     pending_ = 0;
     in_transaction_ = false;
     if (!exec("COMMIT", err)) return false;
@@ -187,8 +183,7 @@ bool CalibrationDb::finish_run(std::int64_t run_id, const RunTotals& t, std::str
   }
   Stmt st;
   if (sqlite3_prepare_v2(db_,
-                         "UPDATE runs SET finished_utc = ?, ok = ?, skipped = ?, low_grade = ?, failed = ? "
-                         "WHERE id = ?",
+                         kFinishRun,
                          -1, &st.s, nullptr) != SQLITE_OK)
     return fail("cannot finish the run", err);
   sqlite3_bind_text(st.s, 1, t.finished_utc.c_str(), -1, SQLITE_TRANSIENT);
@@ -206,10 +201,7 @@ bool CalibrationDb::finish_run(std::int64_t run_id, const RunTotals& t, std::str
 bool CalibrationDb::history(const std::string& unit, std::vector<HistoryRow>* rows, std::string* err) {
   Stmt st;
   if (sqlite3_prepare_v2(db_,
-                         "SELECT id, run_id, unit, file, input_sha256, options, library_version, created_utc, "
-                         "status, message, grade, predicted_roll_rms_deg, k11, k12, k21, k22, b_x, b_y, "
-                         "samples_used, samples_rejected, calibration_json "
-                         "FROM calibrations WHERE unit = ? ORDER BY id",
+                         kSelectHistory,
                          -1, &st.s, nullptr) != SQLITE_OK)
     return fail("cannot read the calibrations", err);
   sqlite3_bind_text(st.s, 1, unit.c_str(), -1, SQLITE_TRANSIENT);

@@ -1,7 +1,8 @@
 // The batch database's schema, one SQL step per version: the native CLI's
 // CalibrationDb (batch_record_sqlite.cpp, libsqlite3) and the Node CLI's
-// (wasm/cli_db_node.cpp, SQLite from npm) migrate a file with the same steps,
-// so either reads and appends to the other's files.
+// (wasm/cli_db_node.cpp, SQLite from npm) migrate a file with the same steps
+// and run the same statements, so either reads and appends to the other's
+// files.
 #pragma once
 
 #include <string>
@@ -47,6 +48,25 @@ inline constexpr const char* kSchemaSteps[] = {
 };
 static_assert(sizeof kSchemaSteps / sizeof kSchemaSteps[0] == kBatchSchemaVersion,
               "one migration step per schema version");
+
+// The statements both CalibrationDb implementations run, with their
+// parameters in this order.
+inline constexpr const char* kInsertRun =
+    "INSERT INTO runs (started_utc, library_version, command_line, jobs, units) VALUES (?, ?, ?, ?, ?)";
+inline constexpr const char* kInsertCalibration =
+    "INSERT INTO calibrations (run_id, unit, file, input_sha256, options, library_version, "
+    "created_utc, status, message, grade, predicted_roll_rms_deg, k11, k12, k21, k22, b_x, b_y, "
+    "samples_used, samples_rejected, calibration_json) "
+    "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
+inline constexpr const char* kFinishRun =
+    "UPDATE runs SET finished_utc = ?, ok = ?, skipped = ?, low_grade = ?, failed = ? WHERE id = ?";
+inline constexpr const char* kSelectHistory =
+    "SELECT id, run_id, unit, file, input_sha256, options, library_version, created_utc, "
+    "status, message, grade, predicted_roll_rms_deg, k11, k12, k21, k22, b_x, b_y, "
+    "samples_used, samples_rejected, calibration_json "
+    "FROM calibrations WHERE unit = ? ORDER BY id";
+// Rows recorded per transaction: a killed run keeps all but its last ones.
+inline constexpr int kRowsPerCommit = 64;
 
 // Why a file at schema version v is refused (empty: it is not): a version
 // newer than this magcal's always, and for reading (history) version 0, a

@@ -170,8 +170,7 @@ CalibrationDb::~CalibrationDb() {
 bool CalibrationDb::begin_run(const RunInfo& info, std::int64_t* run_id, std::string* err) {
   json rows;
   if (!query(handle_,
-             "INSERT INTO runs (started_utc, library_version, command_line, jobs, units) "
-             "VALUES (?, ?, ?, ?, ?)",
+             kInsertRun,
              json::array({info.started_utc, info.library_version, info.command_line, info.jobs, info.units}), nullptr,
              err))
     return fail("cannot record the run", err);
@@ -200,14 +199,11 @@ bool CalibrationDb::add(std::int64_t run_id, const UnitRecord& r, const std::str
   params.push_back(r.samples_rejected);
   params.push_back(text_or_null(calibration_json));
   if (!query(handle_,
-             "INSERT INTO calibrations (run_id, unit, file, input_sha256, options, library_version, "
-             "created_utc, status, message, grade, predicted_roll_rms_deg, k11, k12, k21, k22, b_x, b_y, "
-             "samples_used, samples_rejected, calibration_json) "
-             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+             kInsertCalibration,
              params, nullptr, err))
     return fail("cannot record unit " + r.unit, err);
   dirty_ = true;
-  if (++pending_ >= 64) {
+  if (++pending_ >= kRowsPerCommit) {
     pending_ = 0;
     in_transaction_ = false;
     if (!exec("COMMIT", err)) return false;
@@ -220,7 +216,7 @@ bool CalibrationDb::finish_run(std::int64_t run_id, const RunTotals& t, std::str
     if (!exec("BEGIN IMMEDIATE", err)) return false;
     in_transaction_ = true;
   }
-  if (!query(handle_, "UPDATE runs SET finished_utc = ?, ok = ?, skipped = ?, low_grade = ?, failed = ? WHERE id = ?",
+  if (!query(handle_, kFinishRun,
              json::array({t.finished_utc, t.ok, t.skipped, t.low_grade, t.failed, run_id}), nullptr, err))
     return fail("cannot finish the run", err);
   in_transaction_ = false;
@@ -235,10 +231,7 @@ bool CalibrationDb::finish_run(std::int64_t run_id, const RunTotals& t, std::str
 bool CalibrationDb::history(const std::string& unit, std::vector<HistoryRow>* out, std::string* err) {
   json rows;
   if (!query(handle_,
-             "SELECT id, run_id, unit, file, input_sha256, options, library_version, created_utc, "
-             "status, message, grade, predicted_roll_rms_deg, k11, k12, k21, k22, b_x, b_y, "
-             "samples_used, samples_rejected, calibration_json "
-             "FROM calibrations WHERE unit = ? ORDER BY id",
+             kSelectHistory,
              json::array({unit}), &rows, err))
     return fail("cannot read the calibrations", err);
   for (const json& row : rows) {
