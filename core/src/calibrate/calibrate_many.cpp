@@ -1,18 +1,18 @@
-// calibrate_many: a pool of threads that lives for the call, each taking
-// the next capture and writing only that capture's slot, so the results
-// are those of the plain loop whatever the thread count.
+// calibrate_many: the threads of util/parallel's pool for the length of the
+// call, each taking the next capture and writing only that capture's slot,
+// so the results are those of the plain loop whatever the thread count.
 #include "magcal/calibrate_many.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <exception>
 #include <new>
 #include <string>
 
 #ifndef MAGCAL_NO_THREADS
-#include <system_error>
 #include <thread>
 #endif
+
+#include "util/parallel.hpp"
 
 namespace magcal {
 #ifndef MAGCAL_NO_THREADS
@@ -56,21 +56,8 @@ std::vector<Result<CalibrationReport>> calibrate_many(const std::vector<Capture>
     results[i] = captures[i].input ? calibrate(captures[i].sets, captures[i].options, *captures[i].input)
                                    : calibrate(captures[i].sets, captures[i].options);
 #else
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < n;) calibrate_one(captures[i], &results[i]);
-  };
-  unsigned threads = jobs != 0 ? jobs : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, n));
-  std::vector<std::thread> pool;
-  try {
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  } catch (...) {
-    // Fewer threads than asked (a thread limit, no memory): the ones
-    // started and this one do the work.
-  }
-  work();
-  for (std::thread& t : pool) t.join();
+  const unsigned threads = jobs != 0 ? jobs : std::max(1u, std::thread::hardware_concurrency());
+  detail::for_each_index_on(n, threads, [&](std::size_t i) { calibrate_one(captures[i], &results[i]); });
 #endif
   return results;
 }

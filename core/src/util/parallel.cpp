@@ -11,7 +11,6 @@
 #include "magcal/threads.hpp"
 
 #ifndef MAGCAL_NO_THREADS
-#include <system_error>
 #include <thread>
 #endif
 
@@ -41,7 +40,11 @@ unsigned worker_threads() noexcept {
 namespace detail {
 
 void for_each_index(std::size_t n, std::size_t samples, const std::function<void(std::size_t)>& fn) {
-  const std::size_t threads = samples < kMinSamplesForThreads ? 1 : std::min<std::size_t>(worker_threads(), n);
+  for_each_index_on(n, samples < kMinSamplesForThreads ? 1 : worker_threads(), fn);
+}
+
+void for_each_index_on(std::size_t n, std::size_t threads, const std::function<void(std::size_t)>& fn) {
+  threads = std::min(threads, n);
   if (threads <= 1) {
     for (std::size_t i = 0; i < n; ++i) fn(i);
     return;
@@ -58,15 +61,12 @@ void for_each_index(std::size_t n, std::size_t samples, const std::function<void
     }
   };
   std::vector<std::thread> helpers;
-  helpers.reserve(threads - 1);
-  // A thread that cannot be started (a process at its limit) leaves its
-  // share to the others.
-  for (std::size_t t = 1; t < threads; ++t) {
-    try {
-      helpers.emplace_back(work, t);
-    } catch (const std::system_error&) {
-      break;
-    }
+  // A thread that cannot be started (a process at its limit, no memory for
+  // it) leaves its share to the others.
+  try {
+    helpers.reserve(threads - 1);
+    for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(work, t);
+  } catch (...) {
   }
   work(0);
   for (auto& h : helpers) h.join();
