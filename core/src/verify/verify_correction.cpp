@@ -93,6 +93,20 @@ bool fit(const std::vector<double>& roll, const std::vector<double>& r, const st
   return true;
 }
 
+// The turn of each sample of one set, in sample order: 0 until the
+// calibrated roll has travelled a full turn from the first sample (net, so
+// that a hand turning back does not count twice), then 1, and so on.
+std::vector<std::size_t> turn_of_samples(const std::vector<double>& roll, const std::vector<std::size_t>& set) {
+  std::vector<std::size_t> turn(set.size(), 0);
+  double travelled = 0;
+  for (std::size_t j = 1; j < set.size(); ++j) {
+    const double step = wrap_deg(roll[set[j]] - roll[set[j - 1]]);
+    if (std::isfinite(step)) travelled += step;
+    turn[j] = static_cast<std::size_t>(std::fabs(travelled) / 360);
+  }
+  return turn;
+}
+
 }  // namespace
 
 DeviationCorrection fit_correction(const std::vector<double>& roll, const std::vector<double>& e,
@@ -101,15 +115,24 @@ DeviationCorrection fit_correction(const std::vector<double>& roll, const std::v
   DeviationCorrection c;
   std::size_t n = 0;
   for (const auto& s : sets) n += s.size();
-  // Folds: each azimuth's samples, or with one azimuth five contiguous blocks.
+  // Folds: each azimuth's samples, or with one azimuth each turn. A
+  // correction claims that the deviation repeats; only a part the fit did
+  // not see can show that, and blocks of one turn cannot (a gap of that
+  // turn is interpolated from its neighbours, the next turn may differ).
   const bool by_set = sets.size() >= 2;
-  const std::size_t folds = by_set ? sets.size() : 5;
-  auto fold_of = [&](std::size_t k, std::size_t j) { return by_set ? k : j * 5 / sets[0].size(); };
+  const std::vector<std::size_t> turn = by_set ? std::vector<std::size_t>() : turn_of_samples(roll, sets[0]);
+  const std::size_t folds = by_set ? sets.size() : (turn.empty() ? 0 : turn.back() + 1);
+  auto fold_of = [&](std::size_t k, std::size_t j) { return by_set ? k : turn[j]; };
   // At least 10 samples per unknown of the highest order tried.
   int max_order = verify_max_correction_order;
   while (max_order >= 2 && static_cast<std::size_t>(2 * max_order + 1) * 10 > n) --max_order;
   if (max_order < 2) {
     c.reason = "too few samples for a correction of order 2 (" + std::to_string(n) + "; 50 needed)";
+    return c;
+  }
+  if (folds < 2) {
+    c.reason = "one azimuth and less than two turns: nothing held out can show that a deviation repeats (capture two "
+               "turns or two azimuths)";
     return c;
   }
   // Order 0 (the constant alone: no correction of the roll, the zero being
