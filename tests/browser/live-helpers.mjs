@@ -19,7 +19,7 @@ export async function axe(page) {
 }
 
 /**
- * The simulated rig (seed 33) imported and calibrated, then a new turn at
+ * The simulated rig (seed 33) imported and calibrated, then two new turns at
  * 90° through the live check with an encoder column: the true roll plus a
  * 12.5° mounting offset plus `deviation(trueRollDeg)` degrees. Resolves
  * when the deviation card counts every live sample.
@@ -39,7 +39,9 @@ export async function liveCheckedPage(env, { deviation = () => 0 } = {}) {
   await page.waitForSelector('#cal-values', { timeout: 30_000 });
   await page.click('#connect');
   await page.waitForFunction(() => window.__serialMock.current?.readable);
-  const live = m.simulate({ seed: 34, azimuthsDeg: [90] }).sets[0];
+  // Two turns: at one heading the correction's held-out test is one turn
+  // predicted from the other (docs/method.md, "The deviation correction").
+  const live = m.simulate({ seed: 34, azimuthsDeg: [90], turnsPerAzimuth: 2 }).sets[0];
   await page.fill('#live-ref', 'enc');
   await page.fill('#live-heading', '90');
   await page.click('#live-start');

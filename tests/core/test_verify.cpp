@@ -349,6 +349,13 @@ TEST_CASE("verify: at one heading, a distorted field and a lagging encoder: the 
   CHECK(v.lag.lag == doctest::Approx(lag).epsilon(0.1));
   REQUIRE(v.correction.fitted);
   CHECK(v.correction.lag_removed);
+  // At one heading the held-out parts are the turns (four here); one turn
+  // alone holds nothing out and gets no correction.
+  CHECK(v.correction.held_out_order.size() >= 2);
+  const Verification one_turn = verify(cal, part(r, 0, 360), fit).value;
+  CHECK_FALSE(one_turn.correction.fitted);
+  CHECK(one_turn.correction.held_out_order.empty());
+  CHECK(one_turn.correction.reason.find("nothing held out can show that a deviation repeats") != std::string::npos);
   const Result<Calibration> corrected = corrected_calibration(cal, v);
   REQUIRE(corrected.ok());
 
