@@ -2,6 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "magcal/number_text.hpp"
+#include "magcal/option_table.hpp"
+
 #include "generated/completion_text.hpp"
 #include "generated/definition_text.hpp"
 
@@ -49,6 +52,24 @@ OptionDef option_of(const json& o) {
   return d;
 }
 
+// The core's default of a calibration option, as the help states it: the
+// choice's name or the number (the option table's, so that no help text
+// restates a default the core may change).
+std::string default_text(const std::string& option) {
+  const magcal::OptionSpec* spec = magcal::find_option(magcal::OptionFamily::calibration, option.c_str());
+  if (!spec) return "?";
+  const double v = magcal::get_option(magcal::CalibrationOptions{}, *spec);
+  return spec->choice_name ? spec->choice_name(static_cast<int>(v)) : magcal::number_text(v);
+}
+
+// A help line with "{default}" replaced by the option's default.
+std::string help_line(std::string line, const json& o) {
+  static const std::string kDefault = "{default}";
+  const std::size_t at = line.find(kDefault);
+  if (at != std::string::npos) line.replace(at, kDefault.size(), default_text(o.value("option", "")));
+  return line;
+}
+
 void add_option_usage(std::string& usage, const json& o, std::size_t column) {
   if (o.contains("usage") && o.at("usage").is_null()) return;  // listed on another option's line
   std::string left = o.value("usage", "");
@@ -63,7 +84,7 @@ void add_option_usage(std::string& usage, const json& o, std::size_t column) {
   }
   const std::vector<std::string> help = o.value("help", std::vector<std::string>{});
   for (std::size_t i = 0; i < help.size(); ++i)
-    usage += (i == 0 ? usage_line(left, column) : std::string(column, ' ')) + help[i] + "\n";
+    usage += (i == 0 ? usage_line(left, column) : std::string(column, ' ')) + help_line(help[i], o) + "\n";
   if (help.empty()) usage += "  " + left + "\n";
 }
 
