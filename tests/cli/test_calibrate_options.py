@@ -76,6 +76,14 @@ for o in command["options"]:
         refused([flag, OUTSIDE.get(row, "1e300")], rf"^magcal calibrate: option {flag}: must be [^\n]+, got [^\n]+\n$")
 
 check(checked >= 12, f"only {checked} options name a table row")
+# batch applies calibrate's options to every unit: it offers each of them
+# the same (the input and output options of one file aside).
+commands = {c["name"]: c for c in json.load(open(definition))["commands"]}
+batch = {o["name"]: o for o in commands["batch"]["options"]}
+for o in command["options"]:
+    if o["name"] in ("out", "json"):
+        continue
+    check(batch.get(o["name"]) == o, f"batch --{o['name']}: not calibrate's option ({batch.get(o['name'])!r})")
 for f in failures:
     print("FAIL:", f)
 print(f"{checked} calibrate options through the option table, {len(failures)} failures")

@@ -231,8 +231,8 @@ def batch_options():
         (unit, ["--method", "mse"], True), (unit, ["--fit", "taubin"], True), (unit, ["--k-form", "document"], True),
         (unit, ["--radius", "unit"], True), (unit, ["--bias", "mean"], True), (unit, ["--document"], True),
         (unit, ["--rows", "2:1800"], True), (unit, ["--min-coverage", "30"], False),
-        (unit, ["--max-iterations", "1"], True), (unit, ["--no-outliers"], True), (unit, ["--no-saturation"], True),
-        (unit, ["--format", "csv"], False), (unit, ["--sets", "azimuth"], False),
+        (unit, ["--max-iterations", "1"], True), (unit, ["--no-outliers"], True), (unit, ["--no-saturation"], True), (unit, ["--no-offset-model"], False),
+        (unit, ["--no-centre-drift"], False), (unit, ["--format", "csv"], False), (unit, ["--sets", "azimuth"], False),
         (odd, ["--x", "mag_a", "--y", "mag_b", "--azimuth", "heading", "--delimiter", ";"], None),
         (timed, ["--time", ":10", "--time-column", "stamp"], True),
     ]
