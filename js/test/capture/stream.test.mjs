@@ -84,7 +84,9 @@ test('serial: close() stops reading cleanly', async () => {
   const chunks = chunksOf(enc(deviceText(sim.sets.slice(0, 1))));
   const port = mockPort(chunks, { keepOpen: true });
   const c = await openSerialCapture(port, { session });
-  await new Promise((r) => setTimeout(r, 20));
+  // Close while reading: once the first lines are in (a fixed pause is too
+  // short on a loaded machine), with the port still open.
+  for (let waited = 0; session.totalSamples === 0 && waited < 10_000; waited += 10) await new Promise((r) => setTimeout(r, 10));
   const r = await c.close();
   assert.equal(r.reason, 'closed');
   assert.equal(port.closed, 1);
