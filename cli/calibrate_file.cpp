@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "magcal/option_table.hpp"
-#include "preset_input.hpp"
 #include "report_json.hpp"
+#include "session_input.hpp"
 
 namespace cli {
 namespace {
@@ -101,16 +101,16 @@ bool calibrate_settings_from(const Args& a, CalibrateSettings* s, std::string* e
 
 namespace {
 
-// A session read by the Node CLI (cli/preset_input.hpp): its sets as given,
-// without line counts, since nothing was parsed as text.
-bool calibrate_preset(const std::string& input, const PresetInput& p, const CalibrateSettings& s, FileCalibration* out,
-                      std::string* err) {
-  if (!p.error.empty()) return bad(err, input + ": " + p.error);
-  std::vector<magcal::AzimuthInput> in(p.xy.size());
+// A capture session (cli/session_input.hpp): its selected sets, without
+// line counts, since nothing was parsed as text.
+bool calibrate_session(const std::string& input, const CalibrateSettings& s, FileCalibration* out, std::string* err) {
+  SessionSets sets;
+  if (!read_session(input, &sets, err)) return bad(err, input + ": " + *err);
+  std::vector<magcal::AzimuthInput> in(sets.xy.size());
   for (std::size_t i = 0; i < in.size(); ++i) {
-    in[i].azimuth_deg = p.azimuth_deg[i];
-    in[i].points.xy = p.xy[i].data();
-    in[i].points.count = p.xy[i].size() / 2;
+    in[i].azimuth_deg = sets.azimuth_deg[i];
+    in[i].points.xy = sets.xy[i].data();
+    in[i].points.count = sets.xy[i].size() / 2;
     out->stats.samples += in[i].points.count;
   }
   out->stats.has_azimuth = true;
@@ -126,7 +126,7 @@ bool calibrate_preset(const std::string& input, const PresetInput& p, const Cali
 
 bool calibrate_file(const std::string& input, const CalibrateSettings& s, const ReadHooks& hooks, FileCalibration* out,
                     std::string* err) {
-  if (const PresetInput* p = find_preset_input(input)) return calibrate_preset(input, *p, s, out, err);
+  if (looks_like_session(input)) return calibrate_session(input, s, out, err);
   // Grouped as the batches arrive (the core's SetGrouper, with its cap on
   // sets), so the whole input never sits in memory twice.
   // --sets turns needs the whole log in order: the samples are kept instead.

@@ -166,6 +166,14 @@ if(TARGET magcal_cli AND MAGCAL_BATCH_PYTHON)
             ${PROJECT_SOURCE_DIR}/cli/commands.json ${PROJECT_SOURCE_DIR}/examples/data/capture.csv)
 endif()
 
+# magcal calibrate and batch on the page's exported session, and the
+# refusals of bad sessions (tests/cli/test_session.py).
+if(TARGET magcal_cli AND MAGCAL_BATCH_PYTHON)
+  add_test(NAME cli.session
+    COMMAND ${MAGCAL_BATCH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_session.py $<TARGET_FILE:magcal_cli>
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/session-page.json ${CMAKE_CURRENT_BINARY_DIR}/session)
+endif()
+
 # Every option of cli/commands.json is exercised by some test
 # (tests/cli/option_coverage.py), and the options nothing else reached are
 # checked by their effect (tests/cli/test_options.py).

@@ -33,7 +33,7 @@ set(eval_sources ${PROJECT_SOURCE_DIR}/eval/scenarios.cpp ${PROJECT_SOURCE_DIR}/
   ${PROJECT_SOURCE_DIR}/eval/tables.cpp ${PROJECT_SOURCE_DIR}/eval/cramer_rao.cpp)
 
 add_executable(magcal_cli_wasm ${cli_sources} ${capi_sources} ${eval_sources} ${CMAKE_CURRENT_LIST_DIR}/cli_native_only.cpp ${CMAKE_CURRENT_LIST_DIR}/cli_db_node.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/cli_session.cpp ${CMAKE_CURRENT_LIST_DIR}/cli_sha256_node.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/cli_sha256_node.cpp)
 target_include_directories(magcal_cli_wasm PRIVATE ${cli_dir} ${PROJECT_SOURCE_DIR}/capi/include
   ${PROJECT_SOURCE_DIR}/capi/src ${PROJECT_SOURCE_DIR}/eval ${nlohmann_link_dir})
 target_link_libraries(magcal_cli_wasm PRIVATE magcal::core)

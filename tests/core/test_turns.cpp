@@ -11,8 +11,11 @@
 
 #include "../../eval/evaluation.hpp"
 #include "magcal/calibration.hpp"
+#include "magcal/ellipse.hpp"
+#include "magcal/moments.hpp"
 #include "magcal/simulator.hpp"
 #include "magcal/stream_parser.hpp"
+#include "magcal/turn_selection.hpp"
 
 using namespace magcal;
 
@@ -138,4 +141,74 @@ TEST_CASE("a sparse turn (25 samples) counts as a complete turn") {
   REQUIRE(r.ok());
   // 25 samples 14.4 deg apart sweep 345.6 deg: one turn, not 0.
   for (const AzimuthReport& a : r.value.azimuths) CHECK(a.coverage.turns == 1);
+}
+
+TEST_CASE("turn selection: all samples, one turn, or none when the turn is not there yet") {
+  const std::vector<std::size_t> starts{0, 100, 230};
+  const auto all = selected_range(TurnSelection{}, 3, starts, 300);
+  REQUIRE(all);
+  CHECK((all->first == 0 && all->end == 300));
+  const auto second = selected_range(TurnSelection{false, 1}, 3, starts, 300);
+  REQUIRE(second);
+  CHECK((second->first == 100 && second->end == 230));
+  // The last start's turn ends at the last sample.
+  const auto last = selected_range(TurnSelection{false, 2}, 3, starts, 300);
+  REQUIRE(last);
+  CHECK((last->first == 230 && last->end == 300));
+  CHECK_FALSE(selected_range(TurnSelection{false, 3}, 3, starts, 300));
+  // A start past the complete turns (the turn still under way) is not selectable.
+  CHECK_FALSE(selected_range(TurnSelection{false, 2}, 2, starts, 300));
+  CHECK_FALSE(selected_range(TurnSelection{false, 0}, 0, {}, 300));
+}
+
+TEST_CASE("a session set of two turns: each turn selectable, the first of them by index 0") {
+  SimOptions o;
+  o.seed = 5;
+  o.turns_per_azimuth = 2;
+  o.samples_per_turn = 180;
+  o.azimuths_deg = {0};
+  const Simulation sim = simulate(o).value;
+  const std::vector<double>& xy = sim.sets[0].xy;
+  const PointSpan points{xy.data(), xy.size() / 2, nullptr};
+  const SessionSetSelection all = select_session_samples(points, TurnSelection{}, FitMethod::taubin);
+  REQUIRE(all.fitted);
+  CHECK(all.coverage.turns == 2);
+  REQUIRE(all.turn_starts.size() >= 2);
+  CHECK(all.turn_starts[0] == 0);
+  CHECK(all.usable());
+  CHECK((all.range->first == 0 && all.range->end == 360));
+  const SessionSetSelection second = select_session_samples(points, TurnSelection{false, 1}, FitMethod::taubin);
+  REQUIRE(second.usable());
+  CHECK(second.range->first == all.turn_starts[1]);
+  CHECK_FALSE(select_session_samples(points, TurnSelection{false, 2}, FitMethod::taubin).usable());
+  // No fit from moments for the geometric method, and none on five samples: nothing covered.
+  for (const SessionSetSelection& none : {select_session_samples(points, TurnSelection{}, FitMethod::geometric),
+                                          select_session_samples(PointSpan{xy.data(), 5, nullptr}, TurnSelection{}, FitMethod::taubin)}) {
+    CHECK_FALSE(none.fitted);
+    CHECK_FALSE(none.usable());
+    CHECK(none.coverage.covered_deg == 0);
+    CHECK(none.coverage.largest_gap_deg == 360);
+  }
+}
+
+TEST_CASE("a session set's moments are summed in chunks of session_fit_chunk, as the capture restores it") {
+  SimOptions o;
+  o.seed = 9;
+  o.samples_per_turn = 150'000;
+  o.azimuths_deg = {0};
+  const Simulation sim = simulate(o).value;
+  const std::vector<double>& xy = sim.sets[0].xy;
+  const PointSpan points{xy.data(), xy.size() / 2, nullptr};
+  Moments m;
+  m.add(PointSpan{xy.data(), session_fit_chunk, nullptr});
+  m.add(PointSpan{xy.data() + 2 * session_fit_chunk, points.count - session_fit_chunk, nullptr});
+  const Result<EllipseFit> f = fit_ellipse_moments(m, FitMethod::taubin);
+  REQUIRE(f.ok());
+  const Ellipse e = make_ellipse(f.value.ellipse.centre, f.value.ellipse.semi_major, f.value.ellipse.semi_minor,
+                                 f.value.ellipse.angle_deg);
+  const SessionSetSelection s = select_session_samples(points, TurnSelection{}, FitMethod::taubin);
+  const Coverage c = measure_coverage(points, e);
+  CHECK(s.coverage.covered_deg == c.covered_deg);
+  CHECK(s.coverage.swept_deg == c.swept_deg);
+  CHECK(s.turn_starts == turn_starts(points, e));
 }

@@ -43,6 +43,15 @@ inline constexpr std::size_t default_max_rejects_kept = 1000;
 // per line, which this cap turns into a clear error instead of hours of work.
 inline constexpr std::size_t max_sets = 10'000;
 
+// A capture session ("magcal.session", docs/usage.md, "Capture sessions"): the
+// default caps on its samples per azimuth and in total (24 bytes a sample:
+// 12 MB and 96 MB; a document may lower or raise them in its options), and
+// the largest document a reader parses (base64 columns: about 32 characters
+// a sample).
+inline constexpr std::size_t session_max_samples_per_azimuth = 500'000;
+inline constexpr std::size_t session_max_total_samples = 4'000'000;
+inline constexpr std::size_t session_max_text_bytes = std::size_t(256) << 20;
+
 // Bytes of one azimuth label (text in the azimuth column, "north"); the
 // distinct labels a parser keeps are capped by max_sets.
 inline constexpr std::size_t max_label_length = 64;

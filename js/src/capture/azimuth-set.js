@@ -124,6 +124,8 @@ export class AzimuthSet {
    * @param {number} [chunk]
    */
   *rebuildSteps(chunk = 100_000) {
+    // The moments are summed in the core's session_fit_chunk (100,000), so
+    // that a restored set's live fit is the one the CLIs fit to the file.
     this.live.clear();
     const x = this.x.view();
     const y = this.y.view();
@@ -205,7 +207,14 @@ export class AzimuthSet {
 
   /**
    * Sample index range [first, end) that calibrate() uses, or null when the
-   * selected turn does not exist (yet).
+   * selected turn does not exist (yet). The core's selected_range
+   * (core/include/magcal/turn_selection.hpp) is the same rule, which both
+   * CLIs apply to a session file (cli/session_input.cpp). It stays written
+   * here too because the page applies it on every coverage update of a live
+   * capture, to the coverage and turn starts it already holds (measured on
+   * the page or in its session worker): three comparisons, not worth a call
+   * into the main module. js/test/session-selection.test.mjs checks that a
+   * session's selected samples here are the CLI's.
    * @param {number} turns complete turns
    * @param {number[]} starts turn start indices
    * @returns {[number, number] | null}

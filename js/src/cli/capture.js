@@ -6,7 +6,7 @@
  * --progress json: one JSON object per line per event on stdout).
  * @module magcal/cli/capture
  */
-import { closeSync, openSync, readFileSync, readSync, renameSync, writeFileSync } from 'node:fs';
+import { renameSync, writeFileSync } from 'node:fs';
 import { beginCommand, optionValues } from './definition.js';
 import { CaptureSession, DEFAULT_AZIMUTHS } from '../capture/session.js';
 import { captureSerialPort } from '../capture/serialport.js';
@@ -298,8 +298,8 @@ async function calibrateAtEnd(run) {
     }
     io.emit('calibrated', { K: cal.K, b: cal.b, predictedRollRmsDeg: cal.report.predictedRollRmsDeg, quality: cal.report.quality.grade });
     // The report is the one magcal calibrate prints for the saved session:
-    // the C++ CLI's, on the same sets (the core's title and text).
-    return o.json ? 0 : await runWasmCli(['calibrate', o.out], [{ path: o.out, sets: session.selectedSets() }]);
+    // the C++ CLI's, reading the file just saved (the core's turn selection).
+    return o.json ? 0 : await runWasmCli(['calibrate', o.out]);
   } catch (e) {
     if (e instanceof CliError) throw e;
     const err = /** @type {any} */ (e);
@@ -357,42 +357,4 @@ export async function runCapture(argv, load) {
   process.off('SIGINT', onSigint);
   session.close();
   return status;
-}
-
-/**
- * A saved session for magcal calibrate: null when `path` is not one (stdin,
- * or a file that does not start with '{'), else its selected samples per
- * azimuth and input statistics for the report.
- * @param {string} path @param {import('../../index.d.ts').Magcal} m
- */
-export function readSessionFile(path, m) {
-  if (path === '-') return null;
-  let head = '';
-  try {
-    const fd = openSync(path, 'r');
-    const buf = Buffer.alloc(256);
-    const n = readSync(fd, buf, 0, buf.length, 0);
-    closeSync(fd);
-    head = buf.subarray(0, n).toString('utf8').replace(/^\uFEFF/, '').trimStart();
-  } catch {
-    return null; // readSamples reports what is wrong with the file
-  }
-  if (!head.startsWith('{')) return null;
-  let session;
-  try {
-    session = CaptureSession.fromJSON(m, readFileSync(path, 'utf8'));
-  } catch (e) {
-    const err = /** @type {any} */ (e);
-    throw new CliError(`${path}: not a magcal.session document: ${err.message}${err.code ? ` (${err.code})` : ''}`);
-  }
-  try {
-    const sets = session.selectedSets();
-    const samples = session.totalSamples;
-    return { sets, stats: { lines: samples, samples, rejected: 0, hasAzimuth: true } };
-  } catch (e) {
-    const err = /** @type {any} */ (e);
-    throw new CliError(`${path}: ${err.message} (${err.code})`);
-  } finally {
-    session.close();
-  }
 }

@@ -15,13 +15,6 @@ const require = createRequire(import.meta.url);
 const dist = new URL('../../dist/', import.meta.url);
 
 /**
- * A session's sets for magcal calibrate SESSION.json, read by the JS
- * package (the session format is the capture's, js/src/capture/), or why
- * there are none.
- * @typedef {{path: string, sets?: {azimuthDeg: number, x: ArrayLike<number>, y: ArrayLike<number>}[], error?: string}} PresetInput
- */
-
-/**
  * NODERAWFS writes stdout and stderr with fs.writeSync on descriptors 1 and 2.
  * A closed pipe (magcal apply ... | head) ends the output quietly, as the
  * native CLI ends by SIGPIPE, not with a write error; a descriptor someone
@@ -44,42 +37,12 @@ function guardStdioWrites() {
   };
 }
 
-/** Copies `text` as a NUL-terminated UTF-8 string into the module's heap. */
-function cString(/** @type {any} */ m, /** @type {string} */ text) {
-  const bytes = new TextEncoder().encode(text);
-  const p = m._malloc(bytes.length + 1);
-  m.HEAPU8.set(bytes, p);
-  m.HEAPU8[p + bytes.length] = 0;
-  return p;
-}
-
-/** Hands the preset inputs to the CLI (wasm/cli_session.cpp). @param {any} m @param {PresetInput[]} presets */
-function givePresets(m, presets) {
-  for (const p of presets) {
-    const path = cString(m, p.path);
-    if (p.error !== undefined) {
-      const msg = cString(m, p.error);
-      m._magcal_cli_preset_error(path, msg);
-      m._free(msg);
-    }
-    for (const s of p.sets ?? []) {
-      const n = s.x.length;
-      const xy = m._malloc(16 * n);
-      const heap = new Float64Array(m.HEAPF64.buffer, xy, 2 * n);
-      for (let i = 0; i < n; i++) (heap[2 * i] = s.x[i]), (heap[2 * i + 1] = s.y[i]);
-      m._magcal_cli_preset_set(path, s.azimuthDeg, xy, n);
-      m._free(xy);
-    }
-    m._free(path);
-  }
-}
-
 /**
  * Runs the C++ CLI's main with `argv` (the arguments after "magcal").
- * @param {string[]} argv @param {PresetInput[]} [presets]
+ * @param {string[]} argv
  * @returns {Promise<number>} the exit status
  */
-export async function runWasmCli(argv, presets = []) {
+export async function runWasmCli(argv) {
   const create = require(new URL('magcal_cli.cjs', dist).pathname);
   let status = 0;
   const m = await create({
@@ -101,7 +64,6 @@ export async function runWasmCli(argv, presets = []) {
     closeAll();
   };
   guardStdioWrites();
-  givePresets(m, presets);
   // The batch database (wasm/cli_db_node.cpp): sql.js, loaded only when asked for.
   if (needsDatabase(argv)) m.magcalDb = await (await import('./sqlite-db.js')).loadSqliteBridge();
   const ret = m.callMain(argv);
