@@ -145,7 +145,7 @@ function sameInFolders(name, args, outputs) {
   const run = (/** @type {'n' | 'j'} */ who) => {
     const cwd = join(dir, `${name}-${who}`);
     mkdirSync(cwd, { recursive: true });
-    for (const f of ['capture.csv', 'rig.csv', 'bad.csv']) copyFileSync(join(dir, f), join(cwd, f));
+    for (const f of ['capture.csv', 'rig.csv', 'bad.csv', 'session.json']) copyFileSync(join(dir, f), join(cwd, f));
     const o = { cwd, maxBuffer: 64 << 20 };
     const r = who === 'n' ? spawnSync(/** @type {string} */ (native), args, o) : spawnSync(process.execPath, [bin, ...args], o);
     return { r, files: outputs.map((f) => (existsSync(join(cwd, f)) ? readFileSync(join(cwd, f), 'utf8') : null)) };
@@ -176,6 +176,43 @@ test('batch: the same unit documents, summaries, messages and exit status', { sk
     for (const a of [['capture.csv', '--x', 'nope', '--summary', 'e.csv'], ['--manifest', 'none.csv'], [], ['capture.csv', '--min-grade', 'Z'], ['capture.csv', '--fixed-time', 'noon']])
       same(['batch', ...a, ...errors]);
   }
+});
+
+test('calibrate and batch: capture sessions, the page\'s export and bad ones', { skip }, () => {
+  const page = readFileSync(fileURLToPath(new URL('../../tests/data/session-page.json', import.meta.url)), 'utf8');
+  writeFileSync(join(dir, 'session.json'), page);
+  const doc = JSON.parse(page);
+  const b64 = (/** @type {number[]} */ v) => Buffer.from(new Float64Array(v).buffer).toString('base64');
+  const column = (/** @type {string} */ text) => Array.from(new Float64Array(new Uint8Array(Buffer.from(text, 'base64')).buffer));
+  /** @type {[string, (d: any) => void][]} */
+  const edits = [
+    ['schema', (d) => { d.schema = 'magcal.calibration'; }],
+    ['version', (d) => { d.version = 2; }],
+    ['lengths', (d) => { d.azimuths[1].y = b64(column(d.azimuths[1].y).slice(1)); }],
+    ['nonfinite', (d) => { const x = column(d.azimuths[0].x); x[3] = Infinity; d.azimuths[0].x = b64(x); }],
+    ['emptyset', (d) => { Object.assign(d.azimuths[2], { count: 0, x: '', y: '', t: '' }); }],
+    ['noturn', (d) => { d.azimuths[3].selection = 5; }],
+    ['cap', (d) => { d.options.maxSamplesPerAzimuth = 10; }],
+    ['selection', (d) => { d.azimuths[0].selection = null; }],
+  ];
+  for (const [name, edit] of edits) {
+    const d = structuredClone(doc);
+    edit(d);
+    writeFileSync(join(dir, `session-${name}.json`), JSON.stringify(d));
+  }
+  writeFileSync(join(dir, 'session-malformed.json'), page.slice(0, 500));
+  same(['calibrate', 'session.json']);
+  same(['calibrate', 'session.json', '--json', '--out', 'session-cal.json'], { outputs: ['session-cal.json'] });
+  same(['calibrate', 'session.json', '--method', 'mse', '--fit', 'direct', '--document']);
+  for (const errors of [[], ['--errors', 'json']])
+    for (const name of [...edits.map(([n]) => n), 'malformed']) {
+      const { n } = same(['calibrate', `session-${name}.json`, ...errors]);
+      assert.equal(n.status, 1, `${name}: ${n.stderr}`);
+    }
+  const T = '2026-12-24T12:00:00Z';
+  const { n } = sameInFolders('batch-session', ['batch', 'session.json', 'capture.csv', '--out-dir', 'cal', '--summary', 's.csv',
+    '--fixed-time', T, '--jobs', '1'], ['s.csv', 'cal/session.json']);
+  assert.equal(n.r.status, 0, n.r.stderr.toString());
 });
 
 test('what only one CLI has says so: --jobs above 1 in Node', { skip }, () => {

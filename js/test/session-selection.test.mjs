@@ -53,7 +53,7 @@ function agree(/** @type {string} */ name, /** @type {string} */ text) {
     const doc = JSON.parse(r.stdout.toString());
     const cal = m.calibrate(sets);
     assert.deepEqual(doc.report.azimuths.map((/** @type {any} */ a) => a.samples), sets.map((x) => x.x.length), `${name}: samples per azimuth`);
-    assert.deepEqual(doc.report.azimuths.map((/** @type {any} */ a) => a.azimuthDeg), sets.map((x) => x.azimuthDeg), `${name}: azimuths`);
+    assert.deepEqual(doc.report.azimuths.map((/** @type {any} */ a) => a.azimuth_deg), sets.map((x) => x.azimuthDeg), `${name}: azimuths`);
     const K = cal.K.flat ? cal.K.flat() : Array.from(cal.K);
     const cliK = doc.K.flat ? doc.K.flat() : Array.from(doc.K);
     K.forEach((k, i) => assert.ok(Math.abs(k - cliK[i]) <= 1e-12 * Math.max(1, Math.abs(k)), `${name}: K[${i}] ${k} vs ${cliK[i]}`));

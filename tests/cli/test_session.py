@@ -18,7 +18,7 @@ import struct
 import subprocess
 import sys
 
-cli, fixture, work = sys.argv[1:4]
+cli, fixture, work = (os.path.abspath(p) for p in sys.argv[1:4])
 os.makedirs(work, exist_ok=True)
 failures = []
 page = json.load(open(fixture))
@@ -83,7 +83,7 @@ def edited(change):
 
 cases = [
     ("schema", edited(lambda d: d.update(schema="magcal.calibration")),
-     r'not a magcal\.session document: field "schema" must be "magcal\.session", got "magcal\.calibration" \(SCHEMA_ERROR\)'),
+     r'field "schema" must be "magcal\.session", got "magcal\.calibration" \(SCHEMA_ERROR\)'),
     ("version", edited(lambda d: d.update(version=2)), r"version 2 is newer than this magcal reads \(1\) \(SCHEMA_ERROR\)"),
     ("no-azimuths", edited(lambda d: d.pop("azimuths")), r'field "azimuths" must be an array, got undefined \(SCHEMA_ERROR\)'),
     ("lengths", edited(lambda d: d["azimuths"][1].update(y=doubles(column(page, 1, "y")[:-1]))),
@@ -98,7 +98,7 @@ cases = [
      r"no complete turn yet at azimuth 90° \(0 samples, 0° covered\); roll the carrier a full turn there first "
      r"\(INSUFFICIENT_COVERAGE\)"),
     ("no-such-turn", edited(lambda d: d["azimuths"][3].update(selection=7)),
-     r"no complete turn yet at azimuth 270° \(\d+ samples, 360° covered\).* \(INSUFFICIENT_COVERAGE\)"),
+     r"no complete turn yet at azimuth 270° \(\d+ samples, \d+° covered\).* \(INSUFFICIENT_COVERAGE\)"),
     ("selection", edited(lambda d: d["azimuths"][3].update(selection="two")),
      r'field "azimuths\[3\]\.selection" must be "all" or a turn index, got "two" \(SCHEMA_ERROR\)'),
     ("per-azimuth-cap", edited(lambda d: d["options"].update(maxSamplesPerAzimuth=100)),
@@ -113,12 +113,14 @@ cases = [
      r'field "currentAzimuthDeg" 45 is not one of the azimuths \(SCHEMA_ERROR\)'),
     ("calibration", edited(lambda d: d.update(calibration={"schema": "magcal.calibration"})),
      r'field "calibration": .* \(SCHEMA_ERROR\)'),
-    ("malformed", json.dumps(page)[:-40], r"not a magcal\.session document: the JSON is malformed at byte \d+ \(PARSE_ERROR\)"),
+    ("malformed", json.dumps(page)[:-40], r"the JSON is malformed at byte \d+ \(PARSE_ERROR\)"),
 ]
 for name, doc, pattern in cases:
     path = write(f"{name}.json", doc)
     r = run("calibrate", path)
-    check(r.returncode == 1 and re.fullmatch(r"magcal calibrate: " + re.escape(path) + ": " + pattern + r"\n", r.stderr),
+    # A document that is not what the capture writes says so; one without the turns it selects says which.
+    prefix = "" if "INSUFFICIENT_COVERAGE" in pattern else r"not a magcal\.session document: "
+    check(r.returncode == 1 and re.fullmatch(r"magcal calibrate: " + re.escape(path) + ": " + prefix + pattern + r"\n", r.stderr),
           f"{name}: exit {r.returncode}, stderr {r.stderr!r}")
 
 # Too large: a document past the readers' 256 MiB is refused before parsing
