@@ -319,6 +319,8 @@ bool read_session(const std::string& path, SessionSets* out, Refusal* r) {
     d = json::parse(text);
   } catch (const json::parse_error& e) {
     return *r = {kNotSession + std::string("the JSON is malformed at byte ") + std::to_string(e.byte), "PARSE_ERROR"}, false;
+  } catch (const json::exception& e) {  // a number out of range
+    return *r = {kNotSession + std::string("the JSON is malformed: ") + e.what(), "PARSE_ERROR"}, false;
   }
   text = std::string();
   SessionOptions opts;
