@@ -145,7 +145,7 @@ function sameInFolders(name, args, outputs) {
   const run = (/** @type {'n' | 'j'} */ who) => {
     const cwd = join(dir, `${name}-${who}`);
     mkdirSync(cwd, { recursive: true });
-    for (const f of ['capture.csv', 'rig.csv', 'bad.csv', 'session.json']) copyFileSync(join(dir, f), join(cwd, f));
+    for (const f of ['capture.csv', 'rig.csv', 'bad.csv', 'session.json']) if (existsSync(join(dir, f))) copyFileSync(join(dir, f), join(cwd, f));
     const o = { cwd, maxBuffer: 64 << 20 };
     const r = who === 'n' ? spawnSync(/** @type {string} */ (native), args, o) : spawnSync(process.execPath, [bin, ...args], o);
     return { r, files: outputs.map((f) => (existsSync(join(cwd, f)) ? readFileSync(join(cwd, f), 'utf8') : null)) };

@@ -33,8 +33,8 @@ function captured(sim, selections) {
   return s;
 }
 
-/** The CLI on the file against this package on the same text, restored as the page restores it. */
-function agree(/** @type {string} */ name, /** @type {string} */ text) {
+/** The CLI on the file against this package on the same text, restored as the page restores it; `calibrates`: which of the two outcomes is expected. */
+function agree(/** @type {string} */ name, /** @type {string} */ text, calibrates = true) {
   const path = join(dir, `${name}.json`);
   writeFileSync(path, text);
   const r = spawnSync(process.execPath, [bin, 'calibrate', path, '--json'], { maxBuffer: 64 << 20 });
@@ -45,10 +45,12 @@ function agree(/** @type {string} */ name, /** @type {string} */ text) {
       sets = s.selectedSets();
     } catch (e) {
       const err = /** @type {any} */ (e);
+      assert.ok(!calibrates, `${name}: the package refuses: ${err.message}`);
       assert.equal(r.status, 1, `${name}: the CLI calibrated what the package refuses (${err.message})`);
       assert.equal(r.stderr.toString(), `magcal calibrate: ${path}: ${err.message} (${err.code})\n`, name);
       return;
     }
+    assert.ok(calibrates, `${name}: the package calibrates what should be refused`);
     assert.equal(r.status, 0, `${name}: ${r.stderr}`);
     const doc = JSON.parse(r.stdout.toString());
     const cal = m.calibrate(sets);
@@ -71,7 +73,7 @@ test('every selection of a two-turn capture, and a turn not there', () => {
   for (const [name, sel] of /** @type {[string, Record<number, 'all' | number>][]} */ ([
     ['all', {}], ['first', { 0: 0, 120: 0, 240: 0 }], ['second', { 0: 1, 120: 1, 240: 'all' }], ['third', { 120: 2 }]])) {
     const s = captured(sim, sel);
-    agree(name, JSON.stringify(s));
+    agree(name, JSON.stringify(s), name !== 'third');
     s.close();
   }
 });
@@ -89,6 +91,6 @@ test('too few samples and an unfitted set: the same refusal', () => {
   s.addAzimuth(180);
   s.setAzimuth(180);
   s.addSamples({ x: [1, 2, 3], y: [1, 2, 4] });
-  agree('few', JSON.stringify(s));
+  agree('few', JSON.stringify(s), false);
   s.close();
 });
