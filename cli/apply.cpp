@@ -12,7 +12,7 @@
 
 namespace {
 
-constexpr char cmd[] = "apply";  // the command, in its messages
+constexpr char kApplyCmd[] = "apply";  // the command, in its messages
 
 // One line on stderr: how many rolls came from the re-estimated centre and
 // how many from the fixed calibration, by the tracker's reason.
@@ -31,36 +31,36 @@ void report_tracker_states(const std::size_t (&by_state)[magcal::tracker_state_c
 
 int run_apply(int argc, char** argv) {
   cli::Args a;
-  if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
+  if (const int rc = cli::begin_command(kApplyCmd, argc, argv, &a); rc >= 0) return rc;
   std::string err;
   const std::string* cal_path = a.value("calibration");
-  if (!cal_path) return cli::fail(cmd, "option --calibration FILE.json is required", 2);
+  if (!cal_path) return cli::fail(kApplyCmd, "option --calibration FILE.json is required", 2);
   double heading = std::numeric_limits<double>::quiet_NaN();
   if (const std::string* v = a.value("heading"))
-    if (!cli::to_double("heading", *v, &heading, &err)) return cli::fail(cmd, err, 2);
+    if (!cli::to_double("heading", *v, &heading, &err)) return cli::fail(kApplyCmd, err, 2);
   if (const magcal::Error he = magcal::check_heading(heading, "--heading"); he.status != magcal::Status::ok)
-    return cli::fail(cmd, he.message, 2);
+    return cli::fail(kApplyCmd, he.message, 2);
   magcal::ParserOptions po;
-  if (!cli::parser_options_from(a, &po, &err)) return cli::fail(cmd, err, 2);
+  if (!cli::parser_options_from(a, &po, &err)) return cli::fail(kApplyCmd, err, 2);
 
   magcal::Calibration calibration;
-  if (!cli::read_calibration(cmd, *cal_path, &calibration)) return 1;
+  if (!cli::read_calibration(kApplyCmd, *cal_path, &calibration)) return 1;
 
   const bool track = a.has("track");
-  if (track && a.value("heading")) return cli::fail(cmd, "--heading cannot be combined with --track", 2);
+  if (track && a.value("heading")) return cli::fail(kApplyCmd, "--heading cannot be combined with --track", 2);
   magcal::TrackerOptions to;
   if (const std::string* v = a.value("track-method")) {
-    if (!track) return cli::fail(cmd, "--track-method needs --track", 2);
+    if (!track) return cli::fail(kApplyCmd, "--track-method needs --track", 2);
     if (*v == "window") to.method = magcal::TrackerMethod::window;
-    else if (*v != "kalman") return cli::fail(cmd, "--track-method: '" + *v + "' is not kalman or window", 2);
+    else if (*v != "kalman") return cli::fail(kApplyCmd, "--track-method: '" + *v + "' is not kalman or window", 2);
   }
   if (const std::string* v = a.value("track-lag")) {
-    if (!track) return cli::fail(cmd, "--track-lag needs --track", 2);
-    if (!cli::to_double("track-lag", *v, &to.smooth_lag_deg, &err)) return cli::fail(cmd, err, 2);
+    if (!track) return cli::fail(kApplyCmd, "--track-lag needs --track", 2);
+    if (!cli::to_double("track-lag", *v, &to.smooth_lag_deg, &err)) return cli::fail(kApplyCmd, err, 2);
     if (!(to.smooth_lag_deg >= 0 && to.smooth_lag_deg <= 3600))
-      return cli::fail(cmd, "--track-lag: " + *v + " is not in [0, 3600] degrees", 2);
+      return cli::fail(kApplyCmd, "--track-lag: " + *v + " is not in [0, 3600] degrees", 2);
     if (to.smooth_lag_deg > 0 && to.method != magcal::TrackerMethod::kalman)
-      return cli::fail(cmd, "--track-lag needs --track-method kalman", 2);
+      return cli::fail(kApplyCmd, "--track-lag needs --track-method kalman", 2);
   }
   const bool smooth = track && to.smooth_lag_deg > 0;
 
@@ -138,7 +138,7 @@ int run_apply(int argc, char** argv) {
     }
   };
   cli::InputStats stats;
-  const bool read = cli::read_samples(cmd, a.positional[0], po, sink, &stats);
+  const bool read = cli::read_samples(kApplyCmd, a.positional[0], po, sink, &stats);
   if (smooth) {  // the last rows, also after a read error: every sample read gets its row
     tracker.finish_smoothing();
     print_smoothed();
@@ -148,7 +148,7 @@ int run_apply(int argc, char** argv) {
   if (stats.samples == 0) {
     int code = 1;
     const std::string why = cli::no_samples_error(a.positional[0], stats, &code);
-    return cli::fail(cmd, why, code);
+    return cli::fail(kApplyCmd, why, code);
   }
-  return std::fflush(stdout) == 0 ? 0 : cli::fail(cmd, "cannot write to stdout");
+  return std::fflush(stdout) == 0 ? 0 : cli::fail(kApplyCmd, "cannot write to stdout");
 }

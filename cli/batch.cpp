@@ -49,7 +49,7 @@ bool same_place(const std::string& a, const std::string& b) {
   return !ea && !eb && pa == pb;
 }
 
-constexpr char cmd[] = "batch";  // the command, in its messages
+constexpr char kBatchCmd[] = "batch";  // the command, in its messages
 // The wasm CLI (Node) has no threads: its units run one at a time, and
 // --jobs above 1 is refused rather than quietly ignored.
 #if defined(__EMSCRIPTEN__) && !defined(__EMSCRIPTEN_PTHREADS__)
@@ -307,13 +307,13 @@ std::string command_line(int argc, char** argv) {
 
 int run_batch(int argc, char** argv) {
   cli::Args a;
-  if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
+  if (const int rc = cli::begin_command(kBatchCmd, argc, argv, &a); rc >= 0) return rc;
   std::string err;
 
   unsigned jobs = static_cast<unsigned>(std::min<long long>(kMaxJobs, std::max(1u, std::thread::hardware_concurrency())));
   if (const std::string* v = a.value("jobs")) {
     long long n;
-    if (!cli::to_int("jobs", *v, 1, kMaxJobs, &n, &err)) return cli::fail(cmd, err + kJobsWhy, 2);
+    if (!cli::to_int("jobs", *v, 1, kMaxJobs, &n, &err)) return cli::fail(kBatchCmd, err + kJobsWhy, 2);
     jobs = static_cast<unsigned>(n);
   }
   Context ctx;
@@ -321,17 +321,17 @@ int run_batch(int argc, char** argv) {
   ctx.force = a.has("force");
   if (const std::string* v = a.value("min-grade")) {
     if (v->size() != 1 || (*v)[0] < 'A' || (*v)[0] > 'F')
-      return cli::fail(cmd, "option --min-grade: '" + *v + "' is not a grade A (best) to F", 2);
+      return cli::fail(kBatchCmd, "option --min-grade: '" + *v + "' is not a grade A (best) to F", 2);
     ctx.min_grade = (*v)[0];
   }
   cli::BatchProgress::Format progress_format = cli::BatchProgress::Format::none;
   if (const std::string* v = a.value("progress")) {
     if (*v == "text") progress_format = cli::BatchProgress::Format::text;
     else if (*v == "jsonl") progress_format = cli::BatchProgress::Format::jsonl;
-    else return cli::fail(cmd, "option --progress: '" + *v + "' is not text or jsonl", 2);
+    else return cli::fail(kBatchCmd, "option --progress: '" + *v + "' is not text or jsonl", 2);
   }
-  if (!fixed_time_from(a, &ctx.fixed_time, &err)) return cli::fail(cmd, err, 2);
-  if (ctx.force && !a.value("out-dir")) return cli::fail(cmd, "option --force needs --out-dir (it is what is reused)", 2);
+  if (!fixed_time_from(a, &ctx.fixed_time, &err)) return cli::fail(kBatchCmd, err, 2);
+  if (ctx.force && !a.value("out-dir")) return cli::fail(kBatchCmd, "option --force needs --out-dir (it is what is reused)", 2);
 
   // The run's outputs: named, apart from each other and from the manifest
   // (a summary written over the manifest, or two outputs over each other,
@@ -340,12 +340,12 @@ int run_batch(int argc, char** argv) {
   for (std::size_t i = 0; i < std::size(kOutputs); ++i) {
     const std::string* path = a.value(kOutputs[i]);
     if (!path) continue;
-    if (path->empty()) return cli::fail(cmd, std::string("option --") + kOutputs[i] + ": the path is empty", 2);
+    if (path->empty()) return cli::fail(kBatchCmd, std::string("option --") + kOutputs[i] + ": the path is empty", 2);
     if (const std::string* m = a.value("manifest"); m && same_place(*m, *path))
-      return cli::fail(cmd, std::string("option --") + kOutputs[i] + ": " + *path + " is the --manifest file", 2);
+      return cli::fail(kBatchCmd, std::string("option --") + kOutputs[i] + ": " + *path + " is the --manifest file", 2);
     for (std::size_t j = 0; j < i; ++j)
       if (const std::string* other = a.value(kOutputs[j]); other && same_place(*other, *path))
-        return cli::fail(cmd, std::string("option --") + kOutputs[i] + ": " + *path + " is also the --" + kOutputs[j] +
+        return cli::fail(kBatchCmd, std::string("option --") + kOutputs[i] + ": " + *path + " is also the --" + kOutputs[j] +
                                   " file",
                          2);
   }
@@ -357,10 +357,10 @@ int run_batch(int argc, char** argv) {
   std::vector<std::string> problems;
   if (const std::string* m = a.value("manifest"))
     if (!cli::units_from_manifest(*m, &units, &problems) && units.empty() && problems.size() == 1)
-      return cli::fail(cmd, problems[0], 2);
+      return cli::fail(kBatchCmd, problems[0], 2);
   std::vector<cli::FolderNote> notes;
-  if (!cli::units_from_operands(a.positional, &units, &notes, &err)) return cli::fail(cmd, err, 2);
-  for (const cli::FolderNote& n : notes) cli::note(cmd, n.folder, n.text);
+  if (!cli::units_from_operands(a.positional, &units, &notes, &err)) return cli::fail(kBatchCmd, err, 2);
+  for (const cli::FolderNote& n : notes) cli::note(kBatchCmd, n.folder, n.text);
   // The run's own outputs are not captures: a folder's summary.csv from the
   // last run is passed over; one named as a unit is refused (it would be
   // overwritten while it is read).
@@ -370,14 +370,14 @@ int run_batch(int argc, char** argv) {
     for (std::size_t i = 0; i < units.size(); ++i) {
       if (!cli::same_file(units[i].file, *path)) continue;
       if (!units[i].from_folder)
-        return cli::fail(cmd, units[i].origin + ": unit " + units[i].unit + ": " + units[i].file + " is the --" + output +
+        return cli::fail(kBatchCmd, units[i].origin + ": unit " + units[i].unit + ": " + units[i].file + " is the --" + output +
                                   " file",
                          2);
       units.erase(units.begin() + static_cast<std::ptrdiff_t>(i--));
     }
   }
   if (units.empty() && problems.empty())
-    return cli::fail(cmd, "no units: name capture files or folders, or give --manifest FILE.csv", 2);
+    return cli::fail(kBatchCmd, "no units: name capture files or folders, or give --manifest FILE.csv", 2);
   cli::check_unique_units(units, &problems);
   // Nor may an output be a unit's calibration document in --out-dir.
   if (const std::string* dir = a.value("out-dir"))
@@ -385,7 +385,7 @@ int run_batch(int argc, char** argv) {
       if (const std::string* path = a.value(output))
         for (const cli::BatchUnit& u : units)
           if (same_place(*dir + "/" + u.unit + ".json", *path))
-            return cli::fail(cmd, std::string("option --") + output + ": " + *path + " is unit " + u.unit +
+            return cli::fail(kBatchCmd, std::string("option --") + output + ": " + *path + " is unit " + u.unit +
                                       "'s calibration in --out-dir",
                              2);
 
@@ -399,8 +399,8 @@ int run_batch(int argc, char** argv) {
     if (!plan_unit(units[i], common, spec, &plans[i], &err)) problems.push_back(err);
   units.clear();
   if (!problems.empty()) {
-    for (const std::string& p : problems) cli::fail(cmd, p, 2);
-    return cli::fail(cmd, std::to_string(problems.size()) + (problems.size() == 1 ? " problem" : " problems") +
+    for (const std::string& p : problems) cli::fail(kBatchCmd, p, 2);
+    return cli::fail(kBatchCmd, std::to_string(problems.size()) + (problems.size() == 1 ? " problem" : " problems") +
                               " in the units; nothing was calibrated", 2);
   }
 
@@ -408,18 +408,18 @@ int run_batch(int argc, char** argv) {
   // the Node CLI) stops the run before a folder or a summary is written.
   std::unique_ptr<cli::CalibrationDb> db;
   if (const std::string* path = a.value("db"))
-    if (!(db = cli::CalibrationDb::open_for_writing(*path, &err))) return cli::fail(cmd, err);
+    if (!(db = cli::CalibrationDb::open_for_writing(*path, &err))) return cli::fail(kBatchCmd, err);
   cli::BatchState state;
   if (const std::string* dir = a.value("out-dir")) {
     ctx.out_dir = *dir;
     while (ctx.out_dir.size() > 1 && ctx.out_dir.back() == '/') ctx.out_dir.pop_back();
-    if (!make_dirs(ctx.out_dir, &err) || !state.open(ctx.out_dir, &err)) return cli::fail(cmd, err);
+    if (!make_dirs(ctx.out_dir, &err) || !state.open(ctx.out_dir, &err)) return cli::fail(kBatchCmd, err);
     ctx.state = &state;
   }
   cli::SummaryWriter summary;
   const std::string* csv = a.value("summary");
   const std::string* jsonl = a.value("summary-jsonl");
-  if (!summary.open(csv ? *csv : "", jsonl ? *jsonl : "", &err)) return cli::fail(cmd, err);
+  if (!summary.open(csv ? *csv : "", jsonl ? *jsonl : "", &err)) return cli::fail(kBatchCmd, err);
   std::int64_t run_id = 0;
   if (db) {
     cli::RunInfo info;
@@ -428,7 +428,7 @@ int run_batch(int argc, char** argv) {
     info.command_line = command_line(argc, argv);
     info.jobs = static_cast<int>(jobs);
     info.units = plans.size();
-    if (!db->begin_run(info, &run_id, &err)) return cli::fail(cmd, err);
+    if (!db->begin_run(info, &run_id, &err)) return cli::fail(kBatchCmd, err);
   }
 
   // The pool's threads are the batch's parallelism; each calibration runs on
@@ -530,7 +530,7 @@ int run_batch(int argc, char** argv) {
     else if (r.status == "skipped") ++totals.skipped;
     else if (r.status == "low_grade") ++totals.low_grade;
     else ++totals.failed;
-    if (r.status == "failed" || r.status == "low_grade") cli::fail(cmd, "unit " + r.unit + ": " + r.message);
+    if (r.status == "failed" || r.status == "low_grade") cli::fail(kBatchCmd, "unit " + r.unit + ": " + r.message);
     if (!summary.write(r, &err) || (db && !db->add(run_id, r, res->calibration_json, &err))) {
       run_failed = true;
       break;
@@ -547,12 +547,12 @@ int run_batch(int argc, char** argv) {
     progress.unit_done(r.unit, r.status);
   }
   stop_pool();
-  if (run_failed) return cli::fail(cmd, err);
+  if (run_failed) return cli::fail(kBatchCmd, err);
 
   totals.finished_utc = now_utc(ctx);
-  if (!summary.close(&err)) return cli::fail(cmd, err);
-  if (!ctx.out_dir.empty() && !state.compact(&err)) return cli::fail(cmd, err);
-  if (db && !db->finish_run(run_id, totals, &err)) return cli::fail(cmd, err);
+  if (!summary.close(&err)) return cli::fail(kBatchCmd, err);
+  if (!ctx.out_dir.empty() && !state.compact(&err)) return cli::fail(kBatchCmd, err);
+  if (db && !db->finish_run(run_id, totals, &err)) return cli::fail(kBatchCmd, err);
   progress.finish();
   std::printf("magcal batch: %zu units: %llu ok, %llu skipped, %llu low grade, %llu failed\n", n,
               static_cast<unsigned long long>(totals.ok), static_cast<unsigned long long>(totals.skipped),

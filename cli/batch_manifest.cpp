@@ -10,16 +10,13 @@
 #include <dirent.h>
 #include <sys/stat.h>
 
+#include "errors.hpp"
+
 namespace cli {
 namespace {
 
 constexpr std::size_t kMaxManifestBytes = std::size_t(64) << 20;
 constexpr std::size_t kMaxUnitId = 128;
-
-bool bad(std::string* err, std::string message) {
-  *err = std::move(message);
-  return false;
-}
 
 std::string stem_of(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');

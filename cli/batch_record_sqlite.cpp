@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 
 #include "batch_schema.hpp"
+#include "errors.hpp"
 
 namespace cli {
 namespace {
@@ -13,11 +14,6 @@ struct Stmt {
   sqlite3_stmt* s = nullptr;
   ~Stmt() { sqlite3_finalize(s); }
 };
-
-bool bad(std::string* err, std::string message) {
-  *err = std::move(message);
-  return false;
-}
 
 int user_version(sqlite3* db) {
   Stmt st;

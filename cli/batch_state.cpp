@@ -11,15 +11,12 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include "errors.hpp"
+
 namespace cli {
 namespace {
 
 using json = nlohmann::ordered_json;
-
-bool bad(std::string* err, std::string message) {
-  *err = std::move(message);
-  return false;
-}
 
 json to_json(const UnitState& s) {
   const UnitRecord& r = s.record;

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "errors.hpp"
 #include "magcal/batch_summary.hpp"
 #include "magcal/number_text.hpp"
 
@@ -66,11 +67,6 @@ json json_of(const UnitRecord& r) {
   o[cols[16]] = r.options;
   o[cols[17]] = r.created_utc;
   return o;
-}
-
-bool bad(std::string* err, std::string message) {
-  *err = std::move(message);
-  return false;
 }
 
 }  // namespace

@@ -13,27 +13,27 @@
 
 namespace {
 
-constexpr char cmd[] = "calibrate";  // the command, in its messages
+constexpr char kCalibrateCmd[] = "calibrate";  // the command, in its messages
 
 }  // namespace
 
 int run_calibrate(int argc, char** argv) {
   cli::Args a;
-  if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
+  if (const int rc = cli::begin_command(kCalibrateCmd, argc, argv, &a); rc >= 0) return rc;
   std::string err;
   cli::CalibrateSettings settings;
-  if (!cli::calibrate_settings_from(a, &settings, &err)) return cli::fail(cmd, err, 2);
+  if (!cli::calibrate_settings_from(a, &settings, &err)) return cli::fail(kCalibrateCmd, err, 2);
 
   const std::string& input = a.positional[0];
   if (const std::string* out = a.value("out"); out && cli::same_file(input, *out))
-    return cli::fail(cmd, *out + ": is the input file; refusing to write the calibration over it", 2);
+    return cli::fail(kCalibrateCmd, *out + ": is the input file; refusing to write the calibration over it", 2);
   cli::ReadHooks hooks;
-  hooks.report_rejected_as = cmd;
+  hooks.report_rejected_as = kCalibrateCmd;
   cli::FileCalibration cal;
-  if (!cli::calibrate_file(input, settings, hooks, &cal, &err)) return cli::fail(cmd, err, cal.stats.exit_code);
+  if (!cli::calibrate_file(input, settings, hooks, &cal, &err)) return cli::fail(kCalibrateCmd, err, cal.stats.exit_code);
 
   if (const std::string* out = a.value("out"))
-    if (!cli::write_text_file(*out, cal.json)) return cli::fail(cmd, *out + ": cannot write: " + std::strerror(errno));
+    if (!cli::write_text_file(*out, cal.json)) return cli::fail(kCalibrateCmd, *out + ": cannot write: " + std::strerror(errno));
   if (a.has("json")) std::fputs(cal.json.c_str(), stdout);
   else cli::print_report(stdout, input, cal.report);
   return 0;

@@ -4,17 +4,13 @@
 #include <utility>
 #include <vector>
 
+#include "errors.hpp"
 #include "magcal/option_table.hpp"
 #include "preset_input.hpp"
 #include "report_json.hpp"
 
 namespace cli {
 namespace {
-
-bool bad(std::string* err, std::string message) {
-  *err = std::move(message);
-  return false;
-}
 
 // The core's one message form, "option NAME: ...", as the flag typed.
 std::string as_flag(const OptionDef& d, const magcal::OptionSpec& spec, const std::string& message) {

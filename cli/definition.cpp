@@ -8,7 +8,7 @@
 namespace cli {
 namespace {
 
-using json = nlohmann::json;
+using plain_json = nlohmann::json;
 // Which CLI's view of the definition this build takes: the native one, or
 // the Node one (the wasm build of this CLI that js/bin/magcal.js runs).
 #ifdef MAGCAL_CLI_VIEW
@@ -17,7 +17,7 @@ constexpr const char* kThisCli = MAGCAL_CLI_VIEW;
 constexpr const char* kThisCli = "native";
 #endif
 
-bool for_this_cli(const json& entry) { return !entry.is_object() || entry.value("only", kThisCli) == kThisCli; }
+bool for_this_cli(const plain_json& entry) { return !entry.is_object() || entry.value("only", kThisCli) == kThisCli; }
 
 // "  LEFT" padded to `column`, or followed by three spaces when it is longer.
 std::string usage_line(const std::string& left, std::size_t column) {
@@ -27,7 +27,7 @@ std::string usage_line(const std::string& left, std::size_t column) {
 }
 
 // "usage: magcal SYNOPSIS", one line per alternative of a synopsis list.
-std::string synopsis_lines(const json& synopsis) {
+std::string synopsis_lines(const plain_json& synopsis) {
   const std::vector<std::string> lines =
       synopsis.is_array() ? synopsis.get<std::vector<std::string>>() : std::vector<std::string>{synopsis.get<std::string>()};
   std::string out;
@@ -35,7 +35,7 @@ std::string synopsis_lines(const json& synopsis) {
   return out;
 }
 
-OptionDef option_of(const json& o) {
+OptionDef option_of(const plain_json& o) {
   OptionDef d;
   d.name = o.at("name").get<std::string>();
   d.takes_value = o.contains("value");
@@ -49,7 +49,7 @@ OptionDef option_of(const json& o) {
   return d;
 }
 
-void add_option_usage(std::string& usage, const json& o, std::size_t column) {
+void add_option_usage(std::string& usage, const plain_json& o, std::size_t column) {
   if (o.contains("usage") && o.at("usage").is_null()) return;  // listed on another option's line
   std::string left = o.value("usage", "");
   if (left.empty()) {
@@ -57,7 +57,7 @@ void add_option_usage(std::string& usage, const json& o, std::size_t column) {
     std::string value = o.value("value", "");
     if (o.contains("choices")) {
       value.clear();
-      for (const json& c : o.at("choices")) value += (value.empty() ? "" : "|") + c.get<std::string>();
+      for (const plain_json& c : o.at("choices")) value += (value.empty() ? "" : "|") + c.get<std::string>();
     }
     left = "--" + o.at("name").get<std::string>() + (o.contains("value") ? " " + value : "");
   }
@@ -67,7 +67,7 @@ void add_option_usage(std::string& usage, const json& o, std::size_t column) {
   if (help.empty()) usage += "  " + left + "\n";
 }
 
-CommandDef command_of(const json& c, const json& globals) {
+CommandDef command_of(const plain_json& c, const plain_json& globals) {
   CommandDef d;
   d.name = c.at("name").get<std::string>();
   d.summary_synopsis = c.value("summary_synopsis", d.name);
@@ -80,15 +80,15 @@ CommandDef command_of(const json& c, const json& globals) {
   if (d.own_options) return d;
   const std::size_t column = c.value("column", 28);
   d.usage = synopsis_lines(c.at("synopsis"));
-  for (const json& line : c.value("description", json::array()))
+  for (const plain_json& line : c.value("description", plain_json::array()))
     if (for_this_cli(line)) d.usage += (line.is_string() ? line.get<std::string>() : line.at("text").get<std::string>()) + "\n";
-  for (const json* list : {&c.at("options"), &globals})
-    for (const json& o : *list)
+  for (const plain_json* list : {&c.at("options"), &globals})
+    for (const plain_json& o : *list)
       if (for_this_cli(o)) {
         d.options.push_back(option_of(o));
         add_option_usage(d.usage, o, column);
       }
-  for (const json& line : c.value("epilogue", json::array())) d.usage += line.get<std::string>() + "\n";
+  for (const plain_json& line : c.value("epilogue", plain_json::array())) d.usage += line.get<std::string>() + "\n";
   return d;
 }
 
@@ -101,12 +101,12 @@ const Definition& definition() {
   // Parsed once; the text is this program's own, checked by the tests.
   static const Definition def = [] {
     Definition d;
-    const json doc = json::parse(kDefinitionJson);
+    const plain_json doc = plain_json::parse(kDefinitionJson);
     const std::size_t column = doc.value("summary_column", 22);
     d.usage = doc.at("usage").get<std::string>() + "\ncommands:\n";
-    for (const json& c : doc.at("commands"))
+    for (const plain_json& c : doc.at("commands"))
       if (for_this_cli(c)) {
-        d.commands.push_back(command_of(c, doc.value("global_options", json::array())));
+        d.commands.push_back(command_of(c, doc.value("global_options", plain_json::array())));
         d.usage += usage_line(d.commands.back().summary_synopsis, column) + d.commands.back().summary + "\n";
       }
     return d;

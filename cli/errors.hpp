@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 
 namespace cli {
 
@@ -24,6 +25,13 @@ void note_file(const std::string& path);
 // JSON form moves it into "code" (else USAGE_ERROR for code 2, ERROR).
 // Only the first line of a message is kept in JSON (the rest is usage text).
 int fail(const char* cmd, const std::string& message, int code = 1);
+
+// Stores `message` in *err and returns false: the error out-parameter of the
+// batch and file helpers ("return bad(err, ...)").
+inline bool bad(std::string* err, std::string message) {
+  *err = std::move(message);
+  return false;
+}
 
 // A rejected input line that does not stop the command.
 void report_line(const char* cmd, const std::string& file, std::uint64_t line, const std::string& message,

@@ -15,7 +15,7 @@
 
 namespace {
 
-constexpr char cmd[] = "history";
+constexpr char kHistoryCmd[] = "history";
 using json = nlohmann::ordered_json;
 
 json json_number(bool present, double v) { return present && std::isfinite(v) ? json(v) : json(nullptr); }
@@ -51,14 +51,14 @@ json row_json(const cli::HistoryRow& h) {
 
 int run_history(int argc, char** argv) {
   cli::Args a;
-  if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
+  if (const int rc = cli::begin_command(kHistoryCmd, argc, argv, &a); rc >= 0) return rc;
   const std::string* path = a.value("db");
-  if (!path) return cli::fail(cmd, "option --db FILE.sqlite is required", 2);
+  if (!path) return cli::fail(kHistoryCmd, "option --db FILE.sqlite is required", 2);
   const std::string& unit = a.positional[0];
   std::string err;
   std::unique_ptr<cli::CalibrationDb> db = cli::CalibrationDb::open_for_reading(*path, &err);
   std::vector<cli::HistoryRow> rows;
-  if (!db || !db->history(unit, &rows, &err)) return cli::fail(cmd, err);
+  if (!db || !db->history(unit, &rows, &err)) return cli::fail(kHistoryCmd, err);
   if (a.has("json")) {
     json out = json::array();
     for (const cli::HistoryRow& h : rows) out.push_back(row_json(h));
@@ -79,6 +79,6 @@ int run_history(int argc, char** argv) {
       if (!r.message.empty()) std::printf("%58s %s\n", "", r.message.c_str());
     }
   }
-  if (rows.empty()) return cli::fail(cmd, "unit " + unit + ": no calibration recorded in " + *path);
+  if (rows.empty()) return cli::fail(kHistoryCmd, "unit " + unit + ": no calibration recorded in " + *path);
   return 0;
 }

@@ -26,7 +26,7 @@ File open_input(const std::string& path) {
   return File(std::fopen(path.c_str(), "rb"));
 }
 
-const char* display(const std::string& path) { return path == "-" ? "<stdin>" : path.c_str(); }
+const char* display_path(const std::string& path) { return path == "-" ? "<stdin>" : path.c_str(); }
 
 // Rejected-line messages quote the input; keep raw bytes off the terminal.
 std::string printable(std::string s) {
@@ -61,7 +61,7 @@ bool read_samples(const char* cmd, const std::string& path, const magcal::Parser
 
 namespace {
 std::string missing_column_text(const std::string& path, const magcal::RejectedLine& r) {
-  return std::string(display(path)) + ":" + std::to_string(r.line) + ": " + printable(r.message);
+  return std::string(display_path(path)) + ":" + std::to_string(r.line) + ": " + printable(r.message);
 }
 }  // namespace
 
@@ -69,7 +69,7 @@ bool read_samples(const std::string& path, const magcal::ParserOptions& po,
                   const std::function<void(std::vector<magcal::ParsedSample>&)>& sink, InputStats* stats,
                   const ReadHooks& hooks, std::string* error) {
   File f = open_input(path);
-  if (!f) return bad_to(error, std::string(display(path)) + ": cannot open: " + std::strerror(errno));
+  if (!f) return bad_to(error, std::string(display_path(path)) + ": cannot open: " + std::strerror(errno));
   magcal::StreamParser parser(po);
   std::vector<magcal::ParsedSample> batch;
   // 64 KB reads keep the chunk and its batch (about 4,000 samples) in cache;
@@ -97,7 +97,7 @@ bool read_samples(const std::string& path, const magcal::ParserOptions& po,
     if (n < chunk.size()) break;
   }
   if (std::ferror(f.get()))
-    return bad_to(error, std::string(display(path)) + ": cannot read: " + std::strerror(errno ? errno : EIO));
+    return bad_to(error, std::string(display_path(path)) + ": cannot read: " + std::strerror(errno ? errno : EIO));
   if (err.status == magcal::Status::ok) err = parser.finish(batch);
   if (!batch.empty()) sink(batch);
 
@@ -121,7 +121,7 @@ bool read_samples(const std::string& path, const magcal::ParserOptions& po,
     std::string message = err.message;
     const std::string at = "line " + std::to_string(parser.lines()) + ": ";
     if (message.compare(0, at.size(), at) == 0) message.erase(0, at.size());
-    const std::string where = std::string(display(path)) + ":" + std::to_string(parser.lines()) + ": ";
+    const std::string where = std::string(display_path(path)) + ":" + std::to_string(parser.lines()) + ": ";
     // Header-less lines after a header that lacked the chosen column: that
     // column is the error, not the columns of the lines after it.
     if (usage && missing) {

@@ -23,7 +23,7 @@ namespace dev = magcal::device;
 
 namespace {
 
-constexpr char cmd[] = "send";  // the command, in its messages
+constexpr char kSendCmd[] = "send";  // the command, in its messages
 
 dev::DeviceCalibration device_calibration(const magcal::Calibration& c) {
   dev::DeviceCalibration d;
@@ -179,7 +179,7 @@ struct SendOptions {
 bool read_options(const cli::Args& a, SendOptions* o, int* rc) {
   std::string err;
   auto usage = [&](const std::string& m) {
-    *rc = cli::fail(cmd, m, 2);
+    *rc = cli::fail(kSendCmd, m, 2);
     return false;
   };
   if (const std::string* v = a.value("encoding")) {
@@ -229,19 +229,19 @@ Outcome exchange(int fd, const dev::DeviceCalibration& cal, const dev::SetPacket
 
 int run_send(int argc, char** argv) {
   cli::Args a;
-  if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
+  if (const int rc = cli::begin_command(kSendCmd, argc, argv, &a); rc >= 0) return rc;
   const std::string* cal_path = a.value("calibration");
-  if (!cal_path) return cli::fail(cmd, "option --calibration FILE.json is required", 2);
+  if (!cal_path) return cli::fail(kSendCmd, "option --calibration FILE.json is required", 2);
   const std::string* port = a.value("port");
-  if (!port && !a.has("dry-run")) return cli::fail(cmd, "option --port PATH is required", 2);
+  if (!port && !a.has("dry-run")) return cli::fail(kSendCmd, "option --port PATH is required", 2);
   SendOptions o;
   int rc = 0;
   if (!read_options(a, &o, &rc)) return rc;
   speed_t speed = B115200;
   if (!baud_constant(o.baud, &speed))
-    return cli::fail(cmd, "option --baud: " + std::to_string(o.baud) + " is not one of 9600 19200 38400 57600 115200 230400 460800 921600", 2);
+    return cli::fail(kSendCmd, "option --baud: " + std::to_string(o.baud) + " is not one of 9600 19200 38400 57600 115200 230400 460800 921600", 2);
   magcal::Calibration calibration;
-  if (!cli::read_calibration(cmd, *cal_path, &calibration)) return 1;
+  if (!cli::read_calibration(kSendCmd, *cal_path, &calibration)) return 1;
   const dev::DeviceCalibration cal = device_calibration(calibration);
 
   std::string bytes;
@@ -249,18 +249,18 @@ int run_send(int argc, char** argv) {
   if (o.motioncal) {
     // Adafruit's receiver answers nothing the protocol defines: sent is all we know.
     const auto mc = dev::encode_motioncal(cal, 1.0);
-    if (!mc.ok()) return cli::fail(cmd, *cal_path + ": " + mc.error.message);
+    if (!mc.ok()) return cli::fail(kSendCmd, *cal_path + ": " + mc.error.message);
     bytes.assign(reinterpret_cast<const char*>(mc.value.bytes.data()), mc.value.bytes.size());
     if (o.dry_run) return std::printf("%s\n", hex(mc.value.bytes.data(), mc.value.bytes.size()).c_str()) < 0;
   } else {
     const auto p = dev::encode_set(cal, o.id, dev::set_version(cal, dev::DeviceVersion::unknown));
-    if (!p.ok()) return cli::fail(cmd, *cal_path + ": " + p.error.message);
+    if (!p.ok()) return cli::fail(kSendCmd, *cal_path + ": " + p.error.message);
     set = p.value;
     if (o.dry_run) return std::fputs(set.line.c_str(), stdout) < 0;
   }
 
   const int fd = open_port(*port, speed);
-  if (fd < 0) return cli::fail(cmd, *port + ": cannot open: " + std::strerror(errno));
+  if (fd < 0) return cli::fail(kSendCmd, *port + ": cannot open: " + std::strerror(errno));
   Outcome r;
   if (o.motioncal) {
     r.ok = write_all(fd, bytes);

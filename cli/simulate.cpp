@@ -9,7 +9,7 @@
 
 namespace {
 
-constexpr char cmd[] = "simulate";  // the command, in its messages
+constexpr char kSimulateCmd[] = "simulate";  // the command, in its messages
 
 bool options_from(const cli::Args& a, magcal::SimOptions* o, std::string* err) {
   if (const std::string* v = a.value("seed"))
@@ -79,35 +79,35 @@ bool options_from(const cli::Args& a, magcal::SimOptions* o, std::string* err) {
 
 int run_simulate(int argc, char** argv) {
   cli::Args a;
-  if (const int rc = cli::begin_command(cmd, argc, argv, &a); rc >= 0) return rc;
+  if (const int rc = cli::begin_command(kSimulateCmd, argc, argv, &a); rc >= 0) return rc;
   magcal::SimOptions o;
-  if (std::string err; !options_from(a, &o, &err)) return cli::fail(cmd, err, 2);
+  if (std::string err; !options_from(a, &o, &err)) return cli::fail(kSimulateCmd, err, 2);
   const magcal::Result<magcal::Simulation> sim = magcal::simulate(o);
-  if (!sim.ok()) return cli::fail(cmd, sim.error.message);
+  if (!sim.ok()) return cli::fail(kSimulateCmd, sim.error.message);
 
   std::FILE* out = stdout;
   const std::string* path = a.value("out");
   if (path && !(out = std::fopen(path->c_str(), "wb")))
-    return cli::fail(cmd, *path + ": cannot write: " + std::strerror(errno));
+    return cli::fail(kSimulateCmd, *path + ": cannot write: " + std::strerror(errno));
   std::fputs("azimuth_deg,x,y\n", out);
   for (const magcal::SimSet& s : sim.value.sets)
     for (std::size_t i = 0; i + 1 < s.xy.size(); i += 2)
       std::fprintf(out, "%.17g,%.17g,%.17g\n", s.azimuth_deg, s.xy[i], s.xy[i + 1]);
   const bool ok = !std::ferror(out);
   if (path ? std::fclose(out) != 0 || !ok : std::fflush(out) != 0 || !ok)
-    return cli::fail(cmd, (path ? *path : std::string("stdout")) + ": write error");
+    return cli::fail(kSimulateCmd, (path ? *path : std::string("stdout")) + ": write error");
   // The carrier's true roll of each sample, line for line with the capture:
   // wobble and distortion move the measured field's angle off it.
   if (const std::string* tp = a.value("truth-out")) {
     std::FILE* tf = std::fopen(tp->c_str(), "wb");
-    if (!tf) return cli::fail(cmd, *tp + ": cannot write: " + std::strerror(errno));
+    if (!tf) return cli::fail(kSimulateCmd, *tp + ": cannot write: " + std::strerror(errno));
     std::fputs("azimuth_deg,turn,t_s,true_roll_deg\n", tf);
     for (const magcal::SimSet& s : sim.value.sets)
       for (const magcal::SimTurn& t : s.turns)
         for (std::size_t i = t.first; i < t.first + t.count; ++i)
           std::fprintf(tf, "%.17g,%d,%.17g,%.17g\n", s.azimuth_deg, t.turn, s.t_s[i], s.true_roll_deg[i]);
     const bool tok = !std::ferror(tf);
-    if (std::fclose(tf) != 0 || !tok) return cli::fail(cmd, *tp + ": write error");
+    if (std::fclose(tf) != 0 || !tok) return cli::fail(kSimulateCmd, *tp + ": write error");
   }
   if (a.has("truth")) {
     const magcal::SimTruth& t = sim.value.truth;

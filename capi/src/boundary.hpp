@@ -66,6 +66,14 @@ magcal_status fail(const char* fn, const magcal::Error& e);
 
 inline magcal_status to_c(magcal::Status s) { return static_cast<magcal_status>(static_cast<int>(s)); }
 
+// A 2x2 matrix into the C API's row-major double[4].
+inline void put4(const magcal::Mat2& m, double* out) {
+  out[0] = m(0, 0);
+  out[1] = m(0, 1);
+  out[2] = m(1, 0);
+  out[3] = m(1, 1);
+}
+
 // Runs `body` (returning magcal_status), turning any exception into a
 // status: nothing may unwind into C callers.
 template <class F>

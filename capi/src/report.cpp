@@ -14,13 +14,6 @@ void put2(const magcal::Vec2& v, double* out) {
   out[1] = v(1);
 }
 
-void put4(const magcal::Mat2& m, double* out) {
-  out[0] = m(0, 0);
-  out[1] = m(0, 1);
-  out[2] = m(1, 0);
-  out[3] = m(1, 1);
-}
-
 magcal_status calibrate_impl(const char* fn, const double* xy, const std::size_t* n_points,
                              const std::size_t* set_counts, const double* azimuths_deg,
                              std::size_t n_sets, const magcal_calibration_options* options,

@@ -6,17 +6,6 @@
 
 using namespace magcal_capi;
 
-namespace {
-
-void put4(const magcal::Mat2& m, double* out) {
-  out[0] = m(0, 0);
-  out[1] = m(0, 1);
-  out[2] = m(1, 0);
-  out[3] = m(1, 1);
-}
-
-}  // namespace
-
 extern "C" {
 
 magcal_sim_options magcal_sim_default_options(void) {

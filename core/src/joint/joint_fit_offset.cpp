@@ -99,7 +99,7 @@ void model_system(const OffsetModel& m, const JointSystem& H, MatX& A, VecX& g) 
   A = A.selfadjointView<Eigen::Upper>();
 }
 
-bool valid(const VecX& x) {
+bool valid_offset(const VecX& x) {
   if (!x.allFinite() || !(x(0) > 0)) return false;
   for (Eigen::Index k = 8; k < x.size(); ++k)
     if (!(x(k) > 0)) return false;
@@ -117,7 +117,7 @@ bool fit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames& f
   VecX x(8 + Eigen::Index(n));
   x(0) = t.p, x(1) = t.q, x.segment<6>(2) = beta;
   for (std::size_t i = 0; i < n; ++i) x(8 + Eigen::Index(i)) = t.e[i];
-  if (!valid(x)) return false;
+  if (!valid_offset(x)) return false;
   const DenseSystem system = [&](const VecX& at, MatX* A, VecX* g) {
     if (!A) return accumulate(sets, fr, params_of(m, at), nullptr);
     JointSystem H;
@@ -126,12 +126,12 @@ bool fit_on_offset_model(const std::vector<JointSet>& sets, const JointFrames& f
     return c;
   };
   if (near) {
-    if (!gauss_newton_dense(system, valid, x, kNearModelStep)) return false;
+    if (!gauss_newton_dense(system, valid_offset, x, kNearModelStep)) return false;
     t = params_of(m, x);
     if (cost) *cost = accumulate(sets, fr, t, nullptr);
     return true;
   }
-  const double c = levenberg_marquardt_dense(system, valid, x, std::max(1, max_iterations));
+  const double c = levenberg_marquardt_dense(system, valid_offset, x, std::max(1, max_iterations));
   if (!std::isfinite(c)) return false;
   t = params_of(m, x);
   if (cost) *cost = c;

@@ -5,6 +5,9 @@
 #include <cstring>
 
 namespace magcal {
+// Named, so that its helpers (num, kNum, ...) and the report table's
+// (report_fields.cpp) of the same names can share a unity-build TU.
+namespace verify_table {
 namespace {
 
 using V = const Verification&;
@@ -138,21 +141,22 @@ const VerifyField kFields[] = {
 #undef MAGCAL_STATS_ROWS
 
 }  // namespace
+}  // namespace verify_table
 
 const VerifyField* verify_fields(std::size_t* count) noexcept {
-  if (count) *count = sizeof kFields / sizeof kFields[0];
-  return kFields;
+  if (count) *count = sizeof verify_table::kFields / sizeof verify_table::kFields[0];
+  return verify_table::kFields;
 }
 
 const VerifyField* find_verify_field(const char* name, const VerifyField** list) noexcept {
   if (list) *list = nullptr;
   if (name == nullptr) return nullptr;
-  for (const VerifyField& f : kFields)
+  for (const VerifyField& f : verify_table::kFields)
     if (std::strcmp(f.name, name) == 0) {
       if (list)
-        for (const VerifyField& g : kFields) {
+        for (const VerifyField& g : verify_table::kFields) {
           const std::size_t n = std::strlen(g.name);
-          if (g.kind == kList && std::strncmp(g.name, name, n) == 0 && name[n] == '.' &&
+          if (g.kind == verify_table::kList && std::strncmp(g.name, name, n) == 0 && name[n] == '.' &&
               (*list == nullptr || std::strlen((*list)->name) < n))
             *list = &g;
         }
