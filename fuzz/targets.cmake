@@ -4,7 +4,7 @@
 # normal toolchain (fuzz/regression_tests.cmake, included from tests/).
 set(MAGCAL_FUZZ_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(MAGCAL_FUZZ_TARGETS parser calibrate json csv tracker apply receiver)
-# The CLI harness compiles cli/ (all but main.cpp) into the target as it is.
+# The CLI harness runs cli/ (all but main.cpp) in process, as it is.
 if(EXISTS ${MAGCAL_FUZZ_DIR}/../cli/main.cpp)
   list(APPEND MAGCAL_FUZZ_TARGETS cli)
 endif()
@@ -12,7 +12,14 @@ endif()
 # magcal_fuzz_target(<executable> <target name> <extra sources...>)
 function(magcal_fuzz_target exe name)
   set(src ${MAGCAL_FUZZ_DIR}/fuzz_${name}.cpp ${ARGN})
-  if(name STREQUAL "cli")
+  if(name STREQUAL "cli" AND TARGET magcal_cli_objects)
+    # The CLI's own objects (cli/CMakeLists.txt: all of cli/ but main.cpp),
+    # compiled once for both; the object libraries linked directly, as
+    # only those give their objects.
+    add_executable(${exe} ${src})
+    target_include_directories(${exe} PRIVATE ${MAGCAL_FUZZ_DIR})
+    target_link_libraries(${exe} PRIVATE magcal_cli_objects magcal_capi_objects)
+  elseif(name STREQUAL "cli")
     file(GLOB cli_src CONFIGURE_DEPENDS ${MAGCAL_FUZZ_DIR}/../cli/*.cpp)
     list(FILTER cli_src EXCLUDE REGEX "/main\\.cpp$")
     add_executable(${exe} ${src} ${cli_src})
