@@ -21,7 +21,10 @@ build() {  # dir, extra cmake args...
   cmake -S . -B "$dir" -DMAGCAL_BUILD_TESTS=OFF -DMAGCAL_BUILD_EXAMPLES=OFF "$@" >/dev/null
   cmake --build "$dir" -j"$jobs" --target magcal_cli >/dev/null
 }
-build build-det-O0 -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DCMAKE_C_FLAGS_DEBUG=-O0
+# -O0 as a unity build (CMake's batches of 8 sources), so Eigen's headers are
+# parsed once per batch: the grouping changes which code a file sees, not
+# the arithmetic, and the comparison below is what proves it.
+build build-det-O0 -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DCMAKE_C_FLAGS_DEBUG=-O0 -DCMAKE_UNITY_BUILD=ON
 o3=${MAGCAL_DET_O3_DIR:-build-det-O3}
 if [ -z "${MAGCAL_DET_O3_DIR:-}" ]; then
   build build-det-O3 -DCMAKE_BUILD_TYPE=Release

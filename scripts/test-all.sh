@@ -6,14 +6,32 @@
 # Exits non-zero on the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh --full
 jobs=$(nproc)
-step() { printf '\n==== %s\n' "$*"; }
+# Each step's elapsed time, printed as it ends and again at the end, so a
+# log shows where the time went.
+times=()
+step_name=
+step_start=$SECONDS
+end_step() {
+  [ -n "$step_name" ] || return 0
+  local took=$((SECONDS - step_start))
+  times+=("$(printf '%4d s  %s' "$took" "$step_name")")
+  printf '==== %s: %d s\n' "$step_name" "$took"
+}
+step() {
+  end_step
+  step_name=$*
+  step_start=$SECONDS
+  printf '\n==== %s\n' "$*"
+}
+step "setup (scripts/setup.sh --full)"
+bash scripts/setup.sh --full
 
-step "native build and tests (build-ci/)"
+step "native build (build-ci/)"
 rm -rf build-ci
 cmake -S . -B build-ci -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build-ci -j"$jobs"
+step "native tests (ctest in build-ci/)"
 ctest --test-dir build-ci --output-on-failure -j"$jobs"
 
 step "ASan + UBSan build of the C++ and C API tests (build-asan/)"
@@ -22,9 +40,15 @@ rm -rf build-asan
 # find_package and pkg-config consumers) need an uninstrumented host.
 # -O1 -g: Eigen code compiles several times faster than at -O2 under ASan,
 # and -O1 keeps the instrumented tests quick to run.
+# A unity build (CMake's batches of 8 sources per target): each batch parses
+# Eigen and instantiates its templates once instead of eight times. build-ci/
+# stays one file per translation unit, so a missing #include still fails
+# there. MAGCAL_BUILD_EVAL=OFF: the evaluation tool, which no test runs (the
+# library the tests link is still built).
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g -DNDEBUG" -DCMAKE_C_FLAGS_DEBUG="-O1 -g -DNDEBUG" \
-  -DMAGCAL_SANITIZE=ON >/dev/null
+  -DMAGCAL_SANITIZE=ON -DCMAKE_UNITY_BUILD=ON -DMAGCAL_BUILD_EVAL=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
+step "ASan + UBSan tests (ctest in build-asan/)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs" -E 'python|consumer|valgrind|pkgconfig'
 
@@ -44,4 +68,8 @@ if [ -f scripts/test-browser.sh ]; then
   bash scripts/test-browser.sh
 fi
 
-step "all tests passed"
+end_step
+printf '\n==== elapsed per step\n'
+printf '%s\n' "${times[@]}"
+printf '%4d s  total\n' "$SECONDS"
+printf '\n==== all tests passed\n'

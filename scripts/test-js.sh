@@ -22,4 +22,13 @@ if [ -z "${MAGCAL_NATIVE_CLI:-}" ]; then
     [ -x "$c" ] && { export MAGCAL_NATIVE_CLI=$c; break; }
   done
 fi
-cd "$js" && find test -name "*.test.mjs" | sort | xargs node --test
+# Every file under test/, in two runs: the files scripts/check.sh runs, one
+# per core at a time (Node's default is one fewer than the cores: a single
+# file on a 2-core machine); then, one at a time, those it leaves out (they
+# pack and bundle the package, drive Chromium, or talk over ptys and serial
+# ports with timeouts) and test/capture/.
+cd "$js"
+serial='^test/(bundlers|pack|browser|cli-capture|device-send|examples-rig|memory-cap)\.test\.mjs$|^test/capture/'
+all=$(find test -name "*.test.mjs" | sort)
+grep -Ev "$serial" <<<"$all" | xargs node --test --test-concurrency="$(nproc)"
+grep -E "$serial" <<<"$all" | xargs node --test

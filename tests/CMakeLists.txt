@@ -198,3 +198,17 @@ foreach(t IN LISTS magcal_tests)
   endif()
   set_property(TEST ${t} APPEND PROPERTY LABELS ${tier})
 endforeach()
+
+# A parallel ctest in a clean folder (the test command's) has no timings to
+# order by: the long tests first, so that none starts last while the other
+# cores idle. Seconds in Release (CTestCostData.txt, 2026-12-25);
+# capi.python_install_from_source has its own (tests/capi).
+foreach(spec core.device_random=35 cli.option_coverage=11 core.centre_model=9 core.quality=8 core.evaluation=5
+    cli.options=4 real_data.benchmark=3)
+  string(REPLACE "=" ";" spec "${spec}")
+  list(GET spec 0 t)
+  list(GET spec 1 cost)
+  if(TEST ${t})
+    set_tests_properties(${t} PROPERTIES COST ${cost})
+  endif()
+endforeach()

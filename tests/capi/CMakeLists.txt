@@ -105,7 +105,9 @@ if(MAGCAL_DEBIAN_PYTHON)
     # compiles the core once more (minutes on 2 cores).
     add_test(NAME capi.python_install_from_source
              COMMAND bash ${MAGCAL_ROOT}/capi/python/install_from_source.sh ${CMAKE_BINARY_DIR}/python-native)
-    set_tests_properties(capi.python_install_from_source PROPERTIES TIMEOUT 1800 PASS_REGULAR_EXPRESSION "[0-9]+ passed"
+    # The longest test by far (it compiles the core): COST makes a parallel
+    # ctest in a clean folder, which has no timings yet, start it first.
+    set_tests_properties(capi.python_install_from_source PROPERTIES COST 1000 TIMEOUT 1800 PASS_REGULAR_EXPRESSION "[0-9]+ passed"
                          FAIL_REGULAR_EXPRESSION "[0-9]+ failed"
                          ENVIRONMENT "MAGCAL_CLI=$<$<TARGET_EXISTS:magcal_cli>:$<TARGET_FILE:magcal_cli>>;MAGCAL_RECEIVER=$<TARGET_FILE:test_fw_receiver_double>")
   else()
