@@ -25,6 +25,22 @@ if(MAGCAL_WASM_LTO)
 else()
   set(MAGCAL_WASM_LTO_FLAGS)
 endif()
+# No RTTI in the core and the Embind modules: nothing there uses typeid or
+# dynamic_cast, and with RTTI every std::function's lambda kept a type_info
+# and its mangled name (7.3 KB of the data section) and the main module
+# linked libc++abi's __dynamic_cast. Embind then names types by address
+# (EMSCRIPTEN_HAS_UNBOUND_TYPE_NAMES=0): a binding that uses an unregistered
+# type fails to compile instead of naming it at run time. The wasm CLI
+# (cli.cmake) keeps RTTI for its own code: it catches by type; libc++
+# places std::function's target()/target_type() after operator() in the
+# vtable, so its calls into the core's std::functions are the same either way.
+option(MAGCAL_WASM_RTTI "Compile the core and the Embind modules of the wasm build with RTTI" OFF)
+if(MAGCAL_WASM_RTTI)
+  set(MAGCAL_WASM_RTTI_FLAGS)
+else()
+  set(MAGCAL_WASM_RTTI_FLAGS -fno-rtti -DEMSCRIPTEN_HAS_UNBOUND_TYPE_NAMES=0)
+  target_compile_options(magcal_core PRIVATE -fno-rtti)
+endif()
 
 # ENVIRONMENT=web: 3.1.6's ES6 glue breaks in Node's ESM scope, so Node gets a
 # small entry (js/src/loader.node.js) that hands the .wasm bytes in as wasmBinary.
@@ -47,7 +63,7 @@ function(magcal_wasm_module name)
   cmake_parse_arguments(PARSE_ARGV 1 M "" "LINK_OPT" "SOURCES;LINK_OPTIONS")
   add_executable(${name} ${M_SOURCES})
   target_link_libraries(${name} PRIVATE magcal::core)
-  target_compile_options(${name} PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_LTO_FLAGS} -Wall -Wextra)
+  target_compile_options(${name} PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_LTO_FLAGS} ${MAGCAL_WASM_RTTI_FLAGS} -Wall -Wextra)
   set_target_properties(${name} PROPERTIES OUTPUT_NAME ${name} SUFFIX ".mjs")
   target_link_options(${name} PRIVATE ${MAGCAL_WASM_COMMON_LINK_OPTIONS} ${M_LINK_OPT} ${M_LINK_OPTIONS})
 endfunction()
