@@ -40,6 +40,11 @@ if(MAGCAL_WASM_RTTI)
 else()
   set(MAGCAL_WASM_RTTI_FLAGS -fno-rtti -DEMSCRIPTEN_HAS_UNBOUND_TYPE_NAMES=0)
   target_compile_options(magcal_core PRIVATE -fno-rtti)
+  # At the link too: emcc then takes the embind library built without RTTI
+  # (libembind.a, not libembind-rtti.a). With the RTTI one, its type ids of
+  # val and std::string (typeid addresses) differ from the bindings' and
+  # every binding fails at its first call ("due to unbound types").
+  set(MAGCAL_WASM_RTTI_LINK_FLAGS -fno-rtti)
 endif()
 
 # ENVIRONMENT=web: 3.1.6's ES6 glue breaks in Node's ESM scope, so Node gets a
@@ -65,7 +70,7 @@ function(magcal_wasm_module name)
   target_link_libraries(${name} PRIVATE magcal::core)
   target_compile_options(${name} PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_LTO_FLAGS} ${MAGCAL_WASM_RTTI_FLAGS} -Wall -Wextra)
   set_target_properties(${name} PROPERTIES OUTPUT_NAME ${name} SUFFIX ".mjs")
-  target_link_options(${name} PRIVATE ${MAGCAL_WASM_COMMON_LINK_OPTIONS} ${M_LINK_OPT} ${M_LINK_OPTIONS})
+  target_link_options(${name} PRIVATE ${MAGCAL_WASM_COMMON_LINK_OPTIONS} ${MAGCAL_WASM_RTTI_LINK_FLAGS} ${M_LINK_OPT} ${M_LINK_OPTIONS})
 endfunction()
 
 magcal_wasm_module(magcal_wasm
