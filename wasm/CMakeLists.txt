@@ -46,6 +46,27 @@ else()
   # every binding fails at its first call ("due to unbound types").
   set(MAGCAL_WASM_RTTI_LINK_FLAGS -fno-rtti)
 endif()
+# The core's files that run once per call, not per sample (the report's
+# fields and text, the tables, the grade, the number text, the parser's
+# option checks and counts, calibrate_many's frame) and the bindings, which
+# only move values between JS and the core: compiled -Oz (minsize), which
+# LTO keeps per function, so they are smaller while the fits, the parser's
+# per-line code and the tracker stay at -O3 (docs/performance.md).
+option(MAGCAL_WASM_COLD_OZ "Compile the cold parts of the core and the bindings at -Oz in the wasm build" ON)
+set(MAGCAL_WASM_COLD_SOURCES
+  report/report_fields.cpp report/report_text.cpp
+  tables/batch_summary.cpp tables/enum_names.cpp tables/option_table.cpp tables/status.cpp
+  calibrate/calibrate_many.cpp calibrate/calibration.cpp calibrate/calibration_options.cpp calibrate/diagnostics.cpp
+  util/number_text.cpp util/shortest_decimal.cpp util/set_label.cpp
+  parse/stream_parser_options.cpp parse/stream_parser_accounting.cpp
+  track/tracker_options.cpp)
+if(MAGCAL_WASM_COLD_OZ)
+  list(TRANSFORM MAGCAL_WASM_COLD_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/core/src/)
+  set_property(SOURCE ${MAGCAL_WASM_COLD_SOURCES} TARGET_DIRECTORY magcal_core APPEND PROPERTY COMPILE_OPTIONS -Oz)
+  set(MAGCAL_WASM_BIND_OPT -Oz)
+else()
+  set(MAGCAL_WASM_BIND_OPT)
+endif()
 
 # ENVIRONMENT=web: 3.1.6's ES6 glue breaks in Node's ESM scope, so Node gets a
 # small entry (js/src/loader.node.js) that hands the .wasm bytes in as wasmBinary.
@@ -68,7 +89,7 @@ function(magcal_wasm_module name)
   cmake_parse_arguments(PARSE_ARGV 1 M "" "LINK_OPT" "SOURCES;LINK_OPTIONS")
   add_executable(${name} ${M_SOURCES})
   target_link_libraries(${name} PRIVATE magcal::core)
-  target_compile_options(${name} PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_LTO_FLAGS} ${MAGCAL_WASM_RTTI_FLAGS} -Wall -Wextra)
+  target_compile_options(${name} PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_LTO_FLAGS} ${MAGCAL_WASM_RTTI_FLAGS} ${MAGCAL_WASM_BIND_OPT} -Wall -Wextra)
   set_target_properties(${name} PROPERTIES OUTPUT_NAME ${name} SUFFIX ".mjs")
   target_link_options(${name} PRIVATE ${MAGCAL_WASM_COMMON_LINK_OPTIONS} ${MAGCAL_WASM_RTTI_LINK_FLAGS} ${M_LINK_OPT} ${M_LINK_OPTIONS})
 endfunction()
