@@ -40,10 +40,11 @@ import sys
 # (area, pattern): first match wins, so the specific areas come first.
 AREAS = [
     ('Embind runtime (registration, invokers, wire types)',
-     r'^(void |bool |int |double |unsigned [a-z]+ |char const\* )?emscripten::|_embind_|__embind|^embind_|EmscriptenBindingInitializer|raw_destructor|getActualType'),
+     r'^(void |bool |int |double |unsigned [a-z]+ |char const\* )?emscripten::|_embind_|__embind|^embind_|EmscriptenBindingInitializer|raw_destructor|getActualType|__getTypeName'),
     ('bindings (wasm/bind_*.cpp, convert.hpp, sets.hpp)',
      r'^([^:]*[ *&])?(\(anonymous namespace\)|magcal_wasm)::|^emscripten::val \(anonymous|JsReport'),
-    ('verify and its correction fit (core/src/verify)', r'[Vv]erif|RollCorrection|correction|corrected_roll|lag_removed'),
+    ('verify (core/src/verify; in the module loaded on demand)', r'[Vv]erif|lag_removed'),
+    ('roll correction stored in a calibration (corrected_roll, its checks)', r'RollCorrection|correction|corrected_roll'),
     ('device protocol (core/src/device)', r'[Dd]evice|ReadBack|checkReadBack'),
     ('simulator (core/src/sim)', r'[Ss]imulat|SimOptions'),
     ('centre models (joint/joint_fit_offset.cpp, joint_fit_drift.cpp, dense_least_squares.cpp)',
@@ -75,7 +76,7 @@ AREAS = [
      r'^([^(]*[ *&])?std::|operator new|operator delete|__cxxabiv1|__cxa_|__dynamic_cast|is_equal\(std::type_info|type_info'),
     ('libc: malloc, printf, libm, string',
      r'^(dl|em)?(malloc|free|calloc|realloc|sbrk|memcpy|__memcpy|memset|memmove|memchr|memcmp|strlen|strcmp|strncmp|atoi|snprintf|vsnprintf|vfprintf|printf_core|'
-     r'fmt_[a-z]|pop_arg|pad|out|getint|frexp|scalbn|lround|round|hypot|fmod|atan2?|sin|cos|tan|exp|log|log10|pow|sqrt|__sin|__cos|__tan|__rem_pio2(_large)?|'
+     r'fmt_[a-z]+|pop_arg(_long_double)?|__vfprintf_internal|sn_write|pad|out|remainder|sq|claim_more_memory|attempt_allocate|getint|frexp|scalbn|lround|round|hypot|fmod|atan2?|sin|cos|tan|exp|log|log10|pow|sqrt|__sin|__cos|__tan|__rem_pio2(_large)?|'
      r'__towrite|__lockfile|__unlockfile|__fwritex|checkint|R|abort_message|strtod|__stpcpy|wctomb|__wcrtomb|frexpl|__lctrans.*|__errno_location|'
      r'emscripten_builtin_.*|__emscripten_stdout_.*|sbrk|stackSave|stackRestore|stackAlloc|_emscripten_stack.*|__set_stack_limits|__wasm_call_ctors|__ashlti3|__lshrti3|__multi3|__trunctfdf2|__extenddftf2|__fpclassifyl|__signbitl)$'),
 ]
