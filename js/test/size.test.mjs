@@ -64,12 +64,21 @@ import { gzipSync } from 'node:zlib';
 // protocol's digits): main 249,368 -> 250,086 B with issue 27's order-0
 // rule (the option table's own %g search was smaller than the shortest
 // digits with their neighbour check); with issue 32's above, 250,662 B (budget 251,000 B).
-// Budgets: the sizes when set plus about 1%. The 150 KiB target of issue 13
-// is not reached (docs/performance.md says where the bytes are).
-const MAIN_BUDGET_GZIP_BYTES = 251_000;
-const SIM_BUDGET_GZIP_BYTES = 118_300;
+// Issues 31 and 28 (the main module must not grow; under 200,000 B wanted),
+// measured per area by scripts/wasm-size-by-area.py: the wasm build without
+// RTTI (the std::function lambdas' type names and __dynamic_cast left) and
+// the core's cold files and the bindings compiled -Oz (LTO keeps it per
+// function; the fits, the parser's per-line code and the tracker stay -O3):
+// main 250,662 -> 244,049 B, simulator 117,207 -> 115,090 B, device
+// protocol 70,159 -> 66,511 B. The budgets were lowered to just above
+// those sizes, so that the bytes won stay won.
+// Budgets: the sizes when set plus a little. The 150 KiB target of issue 13
+// and the 200,000 B of issue 31 are not reached (docs/performance.md, "The
+// main module by area", says where the bytes are and what is left).
+const MAIN_BUDGET_GZIP_BYTES = 244_500;
+const SIM_BUDGET_GZIP_BYTES = 115_500;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
-const DEVICE_BUDGET_GZIP_BYTES = 71_500;
+const DEVICE_BUDGET_GZIP_BYTES = 67_000;
 
 const size = (f) => {
   const raw = readFileSync(new URL(`../dist/${f}`, import.meta.url));
