@@ -71,12 +71,14 @@ import { gzipSync } from 'node:zlib';
 // function; the fits, the parser's per-line code and the tracker stay -O3):
 // main 250,662 -> 244,049 B, simulator 117,207 -> 115,090 B, device
 // protocol 70,159 -> 66,511 B. The budgets were lowered to just above
-// those sizes, so that the bytes won stay won.
+// those sizes, so that the bytes won stay won. Issue 27's rule that one turn
+// at one heading gets no correction (verify's turn count and its reason, in
+// the on-demand module): simulator 115,090 -> 115,816 B, budget 116,000 B.
 // Budgets: the sizes when set plus a little. The 150 KiB target of issue 13
 // and the 200,000 B of issue 31 are not reached (docs/performance.md, "The
 // main module by area", says where the bytes are and what is left).
 const MAIN_BUDGET_GZIP_BYTES = 244_500;
-const SIM_BUDGET_GZIP_BYTES = 115_500;
+const SIM_BUDGET_GZIP_BYTES = 116_000;
 const BOTH_BUDGET_GZIP_BYTES = MAIN_BUDGET_GZIP_BYTES + SIM_BUDGET_GZIP_BYTES;
 const DEVICE_BUDGET_GZIP_BYTES = 67_000;
 
