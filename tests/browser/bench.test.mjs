@@ -415,7 +415,7 @@ test('two tabs: one writes the stored session, the other says so and saves nothi
   }
 });
 
-test('exported samples (CSV) are read by the native and the Node CLI with the page\'s K and b; the session JSON only by the Node CLI', { timeout: 120_000 }, async () => {
+test('exported samples (CSV) and the exported session (JSON) are read by the native and the Node CLI with the page\'s K and b', { timeout: 120_000 }, async () => {
   const { page, context, errors } = await calibratedPage();
   try {
     const K = JSON.parse(await page.getAttribute('#cal-values', 'data-k'));
@@ -427,14 +427,12 @@ test('exported samples (CSV) are read by the native and the Node CLI with the pa
     const jsonPath = join(tmpdir(), `magcal-bench-export-${process.pid}.json`);
     await dj.saveAs(jsonPath);
     const rel = (a, w) => Math.abs(a - w) / Math.max(Math.abs(w), 1e-300);
-    const node = JSON.parse(execFileSync(process.execPath, [here('../../js/bin/magcal.js'), 'calibrate', csvPath, '--json'], { encoding: 'utf8' }));
-    const runs = [['Node CLI', node]];
+    const nodeCli = (file) => JSON.parse(execFileSync(process.execPath, [here('../../js/bin/magcal.js'), 'calibrate', file, '--json'], { encoding: 'utf8' }));
+    // The session document goes through the same C++ reader in both CLIs (cli/session_input.cpp).
+    const runs = [['Node CLI, CSV', nodeCli(csvPath)], ['Node CLI, session', nodeCli(jsonPath)]];
     if (existsSync(CLI)) {
-      runs.push(['native CLI', JSON.parse(execFileSync(CLI, ['calibrate', csvPath, '--json'], { encoding: 'utf8' }))]);
-      // The session document is one line of JSON: the native parser's 4096-byte line limit refuses it (a core rule, kept).
-      let failed = null;
-      try { execFileSync(CLI, ['calibrate', jsonPath, '--json'], { encoding: 'utf8', stdio: 'pipe' }); } catch (e) { failed = String(e.stderr); }
-      assert.match(failed ?? '', /longer than|LINE_TOO_LONG|line/i, 'the native CLI does not read the session JSON');
+      for (const [what, file] of [['CSV', csvPath], ['session', jsonPath]])
+        runs.push([`native CLI, ${what}`, JSON.parse(execFileSync(CLI, ['calibrate', file, '--json'], { encoding: 'utf8' }))]);
     } else console.log(`# ${CLI} not built: the native CLI part is skipped`);
     for (const [who, doc] of runs) {
       assert.equal(doc.report.azimuths.reduce((n, a) => n + a.samples, 0), 2880, who);
@@ -443,10 +441,7 @@ test('exported samples (CSV) are read by the native and the Node CLI with the pa
         for (let j = 0; j < 2; j++) assert.ok(rel(doc.K[i][j], K[i][j]) <= 1e-9, `${who}: K[${i}][${j}] ${doc.K[i][j]} vs ${K[i][j]}`);
       }
     }
-    // The Node CLI reads the session document too.
-    const fromJson = JSON.parse(execFileSync(process.execPath, [here('../../js/bin/magcal.js'), 'calibrate', jsonPath, '--json'], { encoding: 'utf8' }));
-    assert.ok(rel(fromJson.b[0], b[0]) <= 1e-9);
-    console.log(`# exported CSV: ${runs.map(([w]) => w).join(' and ')} give the page's K and b (1e-9 relative)`);
+    console.log(`# exported CSV and session: ${runs.map(([w]) => w).join(', ')} give the page's K and b (1e-9 relative)`);
     await rm(csvPath, { force: true });
     await rm(jsonPath, { force: true });
     assert.deepEqual(errors, []);
