@@ -7,6 +7,7 @@
 #include <string>
 
 #include "magcal/batch_summary.hpp"
+#include "magcal/limits.hpp"
 #include "magcal/option_table.hpp"
 #include "magcal/report_fields.hpp"
 #include "magcal/stream_parser.hpp"
@@ -106,6 +107,12 @@ val describe_js() {
   // The library_version column's value: the version of the core that
   // calibrates (the native CLI's magcal_version()).
   d.set("libraryVersion", MAGCAL_LIBRARY_VERSION);
+  // A capture session's caps (magcal/limits.hpp), the capture session's
+  // defaults, which the CLIs' session reader enforces.
+  val session = val::object();
+  session.set("maxSamplesPerAzimuth", static_cast<double>(limits::session_max_samples_per_azimuth));
+  session.set("maxTotalSamples", static_cast<double>(limits::session_max_total_samples));
+  d.set("session", session);
   return d;
 }
 

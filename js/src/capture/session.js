@@ -9,6 +9,7 @@ import { disposeSymbol } from '../dispose.js';
 import { AzimuthSet } from './azimuth-set.js';
 import { sessionFromJSON, sessionFromJSONAsync, sessionToJSON } from './serialise.js';
 import { fnv1a } from './encoding.js';
+import description from '../generated/description.js';
 
 /** The document's eight azimuths. */
 export const DEFAULT_AZIMUTHS = Object.freeze([0, 45, 90, 135, 180, 225, 270, 315]);
@@ -19,10 +20,12 @@ export const SESSION_DEFAULTS = Object.freeze({
   /**
    * 24 bytes a sample (x, y, t doubles): 500k samples = 12 MB per azimuth
    * (its columns grow by doubling, so up to 12.6 MB reserved), 5000 s at
-   * 100 Hz; 4M in all = 96 MB, room for 8 x 400,000 (76.8 MB).
+   * 100 Hz; 4M in all = 96 MB, room for 8 x 400,000 (76.8 MB). The core's
+   * (magcal/limits.hpp, through the build's description), which the CLIs'
+   * session reader enforces.
    */
-  maxSamplesPerAzimuth: 500_000,
-  maxTotalSamples: 4_000_000,
+  maxSamplesPerAzimuth: description.session?.maxSamplesPerAzimuth,
+  maxTotalSamples: description.session?.maxTotalSamples,
   /** Refit the live ellipse every this many samples (1 = after each one). */
   refitEvery: 1,
   /** Coverage (O(n) in wasm) is recomputed every this many samples of a set... */
