@@ -36,10 +36,20 @@ set(MAGCAL_FP_FLAGS -ffp-contract=off -fno-fast-math)
 if(MAGCAL_BUILD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # C programs that link the C++ library need UBSan's C++ part (the vptr
+    # checks) and the C++ runtime it calls; clang's C driver links neither.
+    add_link_options(-fsanitize-link-c++-runtime $<$<LINK_LANGUAGE:C>:-lstdc++>)
+  endif()
 endif()
 if(MAGCAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # C programs that link the C++ library need UBSan's C++ part (the vptr
+    # checks) and the C++ runtime it calls; clang's C driver links neither.
+    add_link_options(-fsanitize-link-c++-runtime $<$<LINK_LANGUAGE:C>:-lstdc++>)
+  endif()
 endif()
 
 if(EMSCRIPTEN)

@@ -28,8 +28,12 @@ target_include_directories(magcal_shared PUBLIC ${MAGCAL_PUBLIC_INCLUDE})
 target_link_libraries(magcal_shared PRIVATE magcal_core)
 target_link_options(magcal_shared PRIVATE
   "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/magcal.map"
-  "LINKER:--exclude-libs,ALL"
-  "LINKER:--no-undefined")
+  "LINKER:--exclude-libs,ALL")
+# Every symbol resolved at link time, except under the sanitizers: clang links
+# their runtime into executables only, and the library finds it there.
+if(NOT MAGCAL_SANITIZE)
+  target_link_options(magcal_shared PRIVATE "LINKER:--no-undefined")
+endif()
 set_target_properties(magcal_shared PROPERTIES
   OUTPUT_NAME magcal EXPORT_NAME magcal LINKER_LANGUAGE CXX
   # From 0.3 the ABI rule holds (capi/include/magcal.h: no struct or

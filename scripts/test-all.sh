@@ -38,14 +38,18 @@ step "ASan + UBSan build of the C++ and C API tests (build-asan/)"
 rm -rf build-asan
 # Tests that link an outside program against the library (python, the
 # find_package and pkg-config consumers) need an uninstrumented host.
-# -O1 -g: Eigen code compiles several times faster than at -O2 under ASan,
-# and -O1 keeps the instrumented tests quick to run.
+# clang, not g++: the same ASan + UBSan checks (clang's UBSan adds the enum
+# range check) compile in well under half g++'s time on Eigen's templates.
+# -O1: Eigen code compiles several times faster than at -O2 under ASan, and
+# the instrumented tests stay quick to run. -g1: line tables, all a
+# sanitizer's stack trace needs; full debug info was a third of the compile.
 # A unity build (CMake's batches of 8 sources per target): each batch parses
 # Eigen and instantiates its templates once instead of eight times. build-ci/
 # stays one file per translation unit, so a missing #include still fails
 # there. MAGCAL_BUILD_EVAL=OFF: the evaluation tool, which no test runs (the
 # library the tests link is still built).
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g -DNDEBUG" -DCMAKE_C_FLAGS_DEBUG="-O1 -g -DNDEBUG" \
+CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
+  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_DEBUG="-O1 -g1 -DNDEBUG" \
   -DMAGCAL_SANITIZE=ON -DCMAKE_UNITY_BUILD=ON -DMAGCAL_BUILD_EVAL=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
 step "ASan + UBSan tests (ctest in build-asan/)"

@@ -133,7 +133,11 @@ unsigned magcal_set_worker_threads(unsigned n) {
 }
 
 const char* magcal_status_string(magcal_status s) {
-  const int v = static_cast<int>(s);
+  // A C caller may pass any int; reading it as the C++ enum would be
+  // undefined past the enum's range, so its bits are read as an int.
+  static_assert(sizeof(magcal_status) == sizeof(int), "a C enum is an int");
+  int v;
+  std::memcpy(&v, &s, sizeof v);
   if (v < 0 || v > MAGCAL_INTERNAL) return "UNKNOWN";
   return magcal::status_name(static_cast<magcal::Status>(v));
 }

@@ -222,7 +222,10 @@ TEST_CASE("the offset model weighs each centre by its covariance: shorter noisy 
     }
     return all;
   };
-  for (const auto& [noise, drift] : {std::pair<double, double>{30, 0}, {4, 20}}) {
+  for (const auto& [noise_value, drift_value] : {std::pair<double, double>{30, 0}, {4, 20}}) {
+    // Named copies: doctest's CAPTURE is a lambda, and C++17 lambdas cannot
+    // capture structured bindings (g++ allows it, clang does not).
+    const double noise = noise_value, drift = drift_value;
     CAPTURE(noise);
     CAPTURE(drift);
     double weighted = 0, plain = 0;

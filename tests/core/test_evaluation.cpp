@@ -23,7 +23,8 @@ Table reduced(bool no_coupling) {
 }  // namespace
 
 TEST_CASE("reduced evaluation: the default method is within 10% of the best the data allow") {
-  for (auto& [scenario, m] : reduced(false)) {
+  for (auto& [scenario_name, m] : reduced(false)) {
+    const std::string& scenario = scenario_name;  // CAPTURE's lambda cannot capture a structured binding (C++17)
     CAPTURE(scenario);
     const auto& best = m.at("best the data allow");
     const auto& def = m.at("joint robust (default)");
@@ -57,7 +58,8 @@ TEST_CASE("reduced evaluation: the default method is within 10% of the best the 
 }
 
 TEST_CASE("reduced evaluation without the axial coupling: the calibration itself against the document's") {
-  for (auto& [scenario, m] : reduced(true)) {
+  for (auto& [scenario_name, m] : reduced(true)) {
+    const std::string& scenario = scenario_name;  // CAPTURE's lambda cannot capture a structured binding (C++17)
     CAPTURE(scenario);
     const auto& best = m.at("best the data allow");
     const auto& def = m.at("joint robust (default)");

@@ -273,7 +273,8 @@ TEST_CASE("the systematic scenarios run, with and without the coupling, and give
     std::map<std::string, std::map<std::string, eval::Row>> t;
     for (const auto& r : rows) t[r.scenario][r.method] = r;
     REQUIRE(t.size() == 6);
-    for (auto& [scenario, m] : t) {
+    for (auto& [scenario_name, m] : t) {
+      const std::string& scenario = scenario_name;  // CAPTURE's lambda cannot capture a structured binding (C++17)
       CAPTURE(scenario);
       CAPTURE(no_coupling);
       for (const char* name : {"truth (floor)", "best the data allow", "document (mse, lsq)", "joint robust (default)"}) {
