@@ -64,7 +64,7 @@ class CalibrationDb {
   CalibrationDb() = default;
   bool exec(const char* sql, std::string* err);
   bool fail(const std::string& what, std::string* err);
-  sqlite3* db_ = nullptr;  // natively; the Node CLI's is handle_ (wasm/cli_db_node.cpp)
+  [[maybe_unused]] sqlite3* db_ = nullptr;  // natively; the Node CLI's is handle_ (wasm/cli_db_node.cpp)
   [[maybe_unused]] std::int64_t handle_ = 0;  // the Node CLI's only
   [[maybe_unused]] bool dirty_ = false;  // Node: written since the file was last saved
   std::string path_;

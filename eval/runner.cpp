@@ -166,7 +166,12 @@ std::vector<Row> run(const std::vector<Scenario>& sc, const std::vector<MethodSp
       const Simulation hd = held_out(s, seed, true), hn = held_out(s, seed, false);
       const Simulation hl = held_like(s, seed, 0), hl3 = held_like(s, seed, 3);
       std::vector<AzimuthInput> in;
-      for (const auto& set : sim.sets) in.push_back({set.azimuth_deg, PointSpan{set.xy.data(), set.xy.size() / 2}});
+      for (const auto& set : sim.sets) {
+        AzimuthInput a;
+        a.azimuth_deg = set.azimuth_deg;
+        a.points = PointSpan{set.xy.data(), set.xy.size() / 2};
+        in.push_back(a);
+      }
       for (std::size_t k = 0; k < ms.size(); ++k) {
         Row& row = acc[k];
         Calibration cal;

@@ -68,6 +68,14 @@ else()
   set(MAGCAL_WASM_BIND_OPT)
 endif()
 
+# The core as a unity build (batches of 8 sources): with -flto its compile
+# is mostly parsing Eigen, once per batch instead of once per file. The
+# device protocol stays a file of its own: in a batch, the other files'
+# static initialisers came with it into the device module (1.5 KB gzip).
+set_target_properties(magcal_core PROPERTIES UNITY_BUILD ON)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/core/src/device/device_protocol.cpp
+  TARGET_DIRECTORY magcal_core PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
 # ENVIRONMENT=web: 3.1.6's ES6 glue breaks in Node's ESM scope, so Node gets a
 # small entry (js/src/loader.node.js) that hands the .wasm bytes in as wasmBinary.
 # No exception machinery: the core returns status codes, the bindings return

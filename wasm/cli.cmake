@@ -44,7 +44,12 @@ target_compile_options(magcal_cli_wasm PRIVATE ${MAGCAL_FP_FLAGS} ${MAGCAL_WASM_
 # round trip (invoke_*) per call that could throw, which cost most of the
 # start-up; the text is the build's own, so a parse error is a build bug.
 set_source_files_properties(${cli_dir}/definition.cpp PROPERTIES COMPILE_OPTIONS -fno-exceptions)
-set_target_properties(magcal_cli_wasm PROPERTIES OUTPUT_NAME magcal_cli SUFFIX ".cjs")
+# A unity build (batches of 8 sources): each batch parses Eigen, nlohmann and
+# the CLI's headers once; with -flto the compile is mostly that parse, and
+# this is the largest target of the wasm build. The page's modules stay one
+# file per translation unit: their bytes, and so their size budgets, are
+# what the size tests measure.
+set_target_properties(magcal_cli_wasm PROPERTIES OUTPUT_NAME magcal_cli SUFFIX ".cjs" UNITY_BUILD ON)
 target_link_options(magcal_cli_wasm PRIVATE
   ${MAGCAL_WASM_LTO_FLAGS} ${MAGCAL_CLI_WASM_LINK_OPT}
   -fexceptions -sDISABLE_EXCEPTION_CATCHING=0

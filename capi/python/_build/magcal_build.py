@@ -98,8 +98,12 @@ def _build_library():
                          "Eigen 3, nlohmann-json and fast_float (Debian: apt-get install cmake g++ libeigen3-dev nlohmann-json3-dev libfast-float-dev)")
     os.makedirs(build, exist_ok=True)
     off = ["-DMAGCAL_BUILD_TESTS=OFF", "-DMAGCAL_BUILD_CLI=OFF", "-DMAGCAL_BUILD_EXAMPLES=OFF", "-DMAGCAL_BUILD_EVAL=OFF"]
+    # A unity build (batches of 8 sources): each batch parses Eigen once, a
+    # quarter less compiler time for an install; the same code and digits
+    # (no fast-math, no FMA contraction: inlining cannot change a result).
+    unity = ["-DCMAKE_UNITY_BUILD=ON"]
     # CMake's output goes to stderr: pip shows it with -v and on failure.
-    _run([cmake, "-S", src, "-B", build, "-DCMAKE_BUILD_TYPE=Release"] + off, sys.stderr)
+    _run([cmake, "-S", src, "-B", build, "-DCMAKE_BUILD_TYPE=Release"] + off + unity, sys.stderr)
     _run([cmake, "--build", build, "--target", "magcal_shared", "-j", os.environ.get("MAGCAL_BUILD_JOBS", "2")],
          sys.stderr)
     for root, _, files in os.walk(os.path.join(build, "capi")):
