@@ -56,13 +56,21 @@ step "ASan + UBSan tests (ctest in build-asan/)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs" -E 'python|consumer|valgrind|pkgconfig'
 
-if [ -x scripts/valgrind.sh ]; then
-  step "Valgrind on the C API tests"
-  bash scripts/valgrind.sh build-ci
-fi
-
-step "determinism: byte-identical JSON across runs and -O0/-O3 (build-det-O0/ against build-ci/)"
+# Valgrind runs one test binary at a time and the determinism check one CLI
+# at a time after its build, so each leaves a core idle: they run side by
+# side, Valgrind's output held in a log and printed when it ends.
+step "Valgrind on the C API tests, beside the determinism check: byte-identical JSON across runs and -O0/-O3 (build-det-O0/ against build-ci/)"
+valgrind_log=$(mktemp)
+bash scripts/valgrind.sh build-ci >"$valgrind_log" 2>&1 &
+valgrind_pid=$!
+trap 'kill "$valgrind_pid" 2>/dev/null || true' EXIT  # the determinism check failed first
 MAGCAL_JOBS=$jobs MAGCAL_DET_O3_DIR=build-ci bash scripts/determinism.sh
+valgrind_rc=0
+wait "$valgrind_pid" || valgrind_rc=$?
+trap - EXIT
+cat "$valgrind_log"
+rm -f "$valgrind_log"
+[ "$valgrind_rc" -eq 0 ] || { echo "test-all: Valgrind failed (exit $valgrind_rc)" >&2; exit "$valgrind_rc"; }
 
 step "WebAssembly build and JS tests"
 bash scripts/test-js.sh
