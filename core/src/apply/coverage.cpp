@@ -6,6 +6,7 @@
 
 #include "util/fast_atan2.hpp"
 #include "util/simd_clones.hpp"
+#include "util/turn_counter.hpp"
 #include "magcal/compensation.hpp"
 
 namespace magcal {
@@ -135,23 +136,9 @@ Result<Ellipse> circle_fit(const PointSpan& p) {
 
 std::vector<std::size_t> turn_starts(const PointSpan& p, const Ellipse& e) {
   std::vector<std::size_t> starts;
-  double prev = 0, swept = 0;
-  bool first = true;
+  TurnCounter turns;
   for_each_phase(p, e, nullptr, [&](std::size_t i, double a) {
-    if (first) {
-      starts.push_back(i);
-      first = false;
-    } else {
-      double d = a - prev;
-      if (d > M_PI) d -= 2 * M_PI;
-      if (d < -M_PI) d += 2 * M_PI;
-      swept += d;
-      if (std::abs(swept) >= 2 * M_PI) {
-        starts.push_back(i);
-        swept -= std::copysign(2 * M_PI, swept);
-      }
-    }
-    prev = a;
+    if (turns.start(a)) starts.push_back(i);
   });
   return starts;
 }

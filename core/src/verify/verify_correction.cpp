@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "util/turn_counter.hpp"
 #include "verify/verify_stats.hpp"
 
 namespace magcal::detail {
@@ -94,15 +95,16 @@ bool fit(const std::vector<double>& roll, const std::vector<double>& r, const st
 }
 
 // The turn of each sample of one set, in sample order: 0 until the
-// calibrated roll has travelled a full turn from the first sample (net, so
-// that a hand turning back does not count twice), then 1, and so on.
+// calibrated roll has swept a full turn from the first sample, then 1, and
+// so on, by the coverage's rule (util/turn_counter.hpp), so that each
+// held-out turn covers the circle once whichever way the hand turned.
 std::vector<std::size_t> turn_of_samples(const std::vector<double>& roll, const std::vector<std::size_t>& set) {
   std::vector<std::size_t> turn(set.size(), 0);
-  double travelled = 0;
-  for (std::size_t j = 1; j < set.size(); ++j) {
-    const double step = wrap_deg(roll[set[j]] - roll[set[j - 1]]);
-    if (std::isfinite(step)) travelled += step;
-    turn[j] = static_cast<std::size_t>(std::fabs(travelled) / 360);
+  TurnCounter turns;
+  std::size_t started = 0;  // turns begun so far
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    if (turns.start(wrap_deg(roll[set[j]]) * (M_PI / 180))) ++started;
+    turn[j] = started == 0 ? 0 : started - 1;
   }
   return turn;
 }
