@@ -26,5 +26,18 @@ install(TARGETS magcal_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/generate.cmake)
 magcal_cli_generate(magcal_cli_objects)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/magcal_cli_objects_generated/magcal.bash
-  DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions COMPONENT cli)
+# The installed bash completion is the built CLI's own output (magcal
+# completion bash, cli/completion.cpp), so it completes what that binary takes.
+set(MAGCAL_COMPLETION ${CMAKE_CURRENT_BINARY_DIR}/magcal.bash)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/write_completion.cmake [[
+execute_process(COMMAND "${CLI}" completion bash OUTPUT_FILE "${OUT}" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${CLI} completion bash: ${rc}")
+endif()
+]])
+add_custom_command(OUTPUT ${MAGCAL_COMPLETION}
+  COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:magcal_cli> -DOUT=${MAGCAL_COMPLETION}
+          -P ${CMAKE_CURRENT_BINARY_DIR}/write_completion.cmake
+  DEPENDS magcal_cli VERBATIM)
+add_custom_target(magcal_completion ALL DEPENDS ${MAGCAL_COMPLETION})
+install(FILES ${MAGCAL_COMPLETION} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions COMPONENT cli)

@@ -5,7 +5,6 @@
 #include "magcal/number_text.hpp"
 #include "magcal/option_table.hpp"
 
-#include "generated/completion_text.hpp"
 #include "generated/definition_text.hpp"
 
 namespace cli {
@@ -38,11 +37,33 @@ std::string synopsis_lines(const plain_json& synopsis) {
   return out;
 }
 
+// The public names of a core choice option, in the table's order
+// (lowest..highest: the hidden values past highest, which validate() keeps
+// for the core's own tests, are refused by the CLI and so never offered).
+std::vector<std::string> core_choices(const std::string& option) {
+  const magcal::OptionSpec* spec =
+      option.empty() ? nullptr : magcal::find_option(magcal::OptionFamily::calibration, option.c_str());
+  std::vector<std::string> names;
+  if (spec && spec->kind == magcal::OptionKind::choice)
+    for (int i = static_cast<int>(spec->lowest); i <= static_cast<int>(spec->highest); ++i)
+      names.push_back(spec->choice_name(i));
+  return names;
+}
+
+// An entry's own "choices" (the values of an option that is no core option,
+// or the core names an option offers beside a number, --radius
+// unit|mean|VALUE), else the core's names of the option it sets, so that
+// the definition restates none of them.
+std::vector<std::string> choices_of(const plain_json& o) {
+  if (o.contains("choices")) return o.at("choices").get<std::vector<std::string>>();
+  return o.contains("value") ? core_choices(o.value("option", "")) : std::vector<std::string>{};
+}
+
 OptionDef option_of(const plain_json& o) {
   OptionDef d;
   d.name = o.at("name").get<std::string>();
   d.takes_value = o.contains("value");
-  if (o.contains("choices")) d.choices = o.at("choices").get<std::vector<std::string>>();
+  d.choices = choices_of(o);
   d.file = o.value("complete", "") == "file";
   d.option = o.value("option", "");
   d.has_set_to = o.contains("set_to");
@@ -70,17 +91,14 @@ std::string help_line(std::string line, const plain_json& o) {
   return line;
 }
 
-void add_option_usage(std::string& usage, const plain_json& o, std::size_t column) {
+void add_option_usage(std::string& usage, const plain_json& o, const OptionDef& d, std::size_t column) {
   if (o.contains("usage") && o.at("usage").is_null()) return;  // listed on another option's line
   std::string left = o.value("usage", "");
   if (left.empty()) {
     // --name a|b|c for a closed set of values, else --name VALUE.
-    std::string value = o.value("value", "");
-    if (o.contains("choices")) {
-      value.clear();
-      for (const plain_json& c : o.at("choices")) value += (value.empty() ? "" : "|") + c.get<std::string>();
-    }
-    left = "--" + o.at("name").get<std::string>() + (o.contains("value") ? " " + value : "");
+    std::string value = d.choices.empty() ? o.value("value", "") : "";
+    for (const std::string& c : d.choices) value += (value.empty() ? "" : "|") + c;
+    left = "--" + d.name + (d.takes_value ? " " + value : "");
   }
   const std::vector<std::string> help = o.value("help", std::vector<std::string>{});
   for (std::size_t i = 0; i < help.size(); ++i)
@@ -97,6 +115,7 @@ CommandDef command_of(const plain_json& c, const plain_json& globals) {
   d.operands_variadic = c.value("operands_variadic", false);
   d.operand_name = c.value("operand_name", "INPUT file");
   d.operand_file = c.value("operand_complete", "") == "file";
+  d.operand_choices = c.value("operand_choices", std::vector<std::string>{});
   d.own_options = c.value("own_options", false);
   if (d.own_options) return d;
   const std::size_t column = c.value("column", 28);
@@ -107,7 +126,7 @@ CommandDef command_of(const plain_json& c, const plain_json& globals) {
     for (const plain_json& o : *list)
       if (for_this_cli(o)) {
         d.options.push_back(option_of(o));
-        add_option_usage(d.usage, o, column);
+        add_option_usage(d.usage, o, d.options.back(), column);
       }
   for (const plain_json& line : c.value("epilogue", plain_json::array())) d.usage += line.get<std::string>() + "\n";
   return d;
@@ -147,6 +166,6 @@ const CommandDef* find_command(const std::string& name) {
 
 const std::string& program_usage() { return definition().usage; }
 
-const char* bash_completion() { return kCompletionScript; }
+const char* this_cli() { return kThisCli; }
 
 }  // namespace cli

@@ -12,7 +12,10 @@ namespace cli {
 struct OptionDef {
   std::string name;                  // without the leading "--"
   bool takes_value = false;
-  std::vector<std::string> choices;  // for completion and the name-table test; empty: free value
+  // The values it takes, for the usage line and the completion: the entry's
+  // "choices", else the public names of the core's choice option it sets
+  // (`option`); empty: a free value.
+  std::vector<std::string> choices;
   bool file = false;                 // the value is a path
   // The core's calibration option this sets (its name in the option table,
   // core/src/tables/option_table.cpp), "" for none: its kind, choices, range
@@ -32,6 +35,7 @@ struct CommandDef {
   int operands = 0;                  // positional arguments required (the least, when variadic)
   bool operands_variadic = false;    // any number of operands from `operands` up
   bool operand_file = false;         // the operands are paths
+  std::vector<std::string> operand_choices;  // the words an operand may be ("bash"); empty: any
   std::string operand_name;          // in "expected one NAME": "INPUT file" unless the definition names it
   bool own_options = false;          // the command parses its own arguments
   std::vector<OptionDef> options;    // the command's, then the global ones
@@ -44,7 +48,8 @@ const std::vector<CommandDef>& commands();
 const CommandDef* find_command(const std::string& name);
 // The top-level usage: the program line and one line per command.
 const std::string& program_usage();
-// The bash completion script generated from the definition (cli/completion.cmake).
-const char* bash_completion();
+// Which CLI's view of the definition this build takes: "native", or "node"
+// (the wasm build of this CLI that js/bin/magcal.js runs).
+const char* this_cli();
 
 }  // namespace cli

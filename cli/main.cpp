@@ -8,6 +8,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "completion.hpp"
 #include "definition.hpp"
 #include "magcal.h"
 
@@ -36,7 +37,7 @@ int run_completion(int argc, char** argv) {
   cli::Args a;
   if (const int rc = cli::begin_command("completion", argc, argv, &a); rc >= 0) return rc;
   if (a.positional[0] != "bash") return cli::fail("completion", "'" + a.positional[0] + "': only bash is supported", 2);
-  std::fputs(cli::bash_completion(), stdout);
+  std::fputs(cli::bash_completion().c_str(), stdout);
   return 0;
 }
 

@@ -51,10 +51,11 @@ if [ ! -f "$root/js/src/generated/description.js" ]; then
 fi
 node "$root/js/scripts/describe.mjs"
 
-# The command-line definition the Node CLI reads, and its bash completion
-# (generated from it as for the native CLI): one source, cli/commands.json.
+# The command-line definition the Node CLI reads, and its bash completion:
+# the Node CLI's own output (magcal completion bash, cli/completion.cpp), so
+# that it completes what that CLI takes.
 cmp -s "$root/cli/commands.json" "$dist/commands.json" || cp "$root/cli/commands.json" "$dist/commands.json"
-cmake -DDEFINITION="$root/cli/commands.json" -DCLI=node -DOUT="$dist/magcal.bash.new" -P "$root/cli/completion.cmake"
+node "$root/js/bin/magcal.js" completion bash >"$dist/magcal.bash.new"
 if cmp -s "$dist/magcal.bash.new" "$dist/magcal.bash"; then rm "$dist/magcal.bash.new"; else mv "$dist/magcal.bash.new" "$dist/magcal.bash"; fi
 
 # Sizes, raw and gzip -9; js/test/size.test.mjs compares them with its budget.

@@ -59,4 +59,4 @@ target_link_options(magcal_cli_wasm PRIVATE
   -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=${MAGCAL_WASM_MAX_MEMORY}
   -sINCOMING_MODULE_JS_API=[wasmBinary,thisProgram,onExit,quit,print,printErr])
 include(${cli_dir}/generate.cmake)
-magcal_cli_generate(magcal_cli_wasm node)
+magcal_cli_generate(magcal_cli_wasm)

@@ -74,33 +74,45 @@ test('only evaluate parses its own options; app and send are declared', () => {
   assert.match(r.stderr, /^magcal send: option --calibration needs a value\nusage: magcal send /);
 });
 
-test('choices of enum options are exactly the core\'s names', async () => {
+/** The options of a command that set a core enum by its names (not --radius, whose value may be a number). */
+const enumOptions = (m, c) => c.options.filter((o) => o.option && !o.number_option && m.optionNames[camel(o.option)]);
+
+test('choices of enum options are exactly the core\'s names, in each CLI\'s usage and completion', async () => {
   const m = await createMagcal();
   let checked = 0;
-  for (const c of definition.commands)
-    for (const o of c.options ?? [])
-      if (o.option && o.choices && !o.number_option) {
-        assert.deepEqual([...o.choices].sort(), [...m.optionNames[camel(o.option)]].sort(), `${c.name} --${o.name}`);
+  for (const [cli, run] of [['node', js], ...(native ? [['native', nat]] : [])]) {
+    const script = run(['completion', 'bash']).stdout;
+    for (const c of definition.commands.filter((x) => x.options && !x.only)) {
+      const usage = run([c.name, '--help']).stdout.split('\n');
+      for (const o of enumOptions(m, c)) {
+        const names = m.optionNames[camel(o.option)];
+        assert.equal(o.choices, undefined, `${c.name} --${o.name}: the definition restates the core's names`);
+        assert.ok(usage.some((l) => l.startsWith(`  --${o.name} ${names.join('|')} `)), `${cli} ${c.name} --help: --${o.name} ${names.join('|')}`);
+        assert.deepEqual(complete(script, ['magcal', c.name, `--${o.name}`, '']), names, `${cli} completion: ${c.name} --${o.name}`);
         checked++;
       }
-  assert.ok(checked >= 4, `${checked} enum options checked`);
+    }
+  }
+  assert.ok(checked >= 8, `${checked} enum options checked`);
 });
 
 test('both CLIs take exactly the choices of enum options: the others, the core\'s hidden ones too, refused alike', async () => {
   const m = await createMagcal();
   const calibrate = definition.commands.find((c) => c.name === 'calibrate');
+  const script = js(['completion', 'bash']).stdout;
   let checked = 0;
-  for (const o of calibrate.options.filter((x) => x.option && x.choices && !x.number_option)) {
+  for (const o of enumOptions(m, calibrate)) {
+    const names = m.optionNames[camel(o.option)];
     // document_raw: the core's hidden k_form, for its own tests (it once passed the native CLI only).
     for (const bad of ['nope', 'document_raw']) {
-      if (o.choices.includes(bad)) continue;
+      if (names.includes(bad)) continue;
       const args = ['calibrate', 'no-such-input.csv', `--${o.name}`, bad];
       const r = js(args);
       assert.equal(r.status, 2, args.join(' '));
       const listed = r.stderr.match(/\(([^)]*)\)\n/);
       assert.ok(listed, r.stderr);
-      assert.deepEqual(listed[1].split(', ').sort(), [...o.choices].sort(), `--${o.name}: the message lists the choices`);
-      assert.deepEqual(listed[1].split(', '), m.optionNames[camel(o.option)], `--${o.name}: in the core's order`);
+      assert.deepEqual(listed[1].split(', '), names, `--${o.name}: the message lists the core's names, in its order`);
+      assert.deepEqual(listed[1].split(', '), complete(script, ['magcal', 'calibrate', `--${o.name}`, '']), `--${o.name}: what completion offers`);
       if (native) {
         const n = nat(args);
         assert.equal(n.status, 2, `native ${args.join(' ')}`);
@@ -110,6 +122,24 @@ test('both CLIs take exactly the choices of enum options: the others, the core\'
     }
   }
   assert.ok(checked >= 8, `${checked} refusals checked`);
+});
+
+test('every choice the completion offers after a calibrate option is taken by both CLIs', () => {
+  const calibrate = definition.commands.find((c) => c.name === 'calibrate');
+  let checked = 0;
+  for (const [cli, run] of [['node', js], ...(native ? [['native', nat]] : [])]) {
+    const script = run(['completion', 'bash']).stdout;
+    for (const o of calibrate.options.filter((x) => 'value' in x && x.complete !== 'file')) {
+      for (const word of complete(script, ['magcal', 'calibrate', `--${o.name}`, ''])) {
+        // The options are checked before the input is read: a choice taken ends at the missing file.
+        const r = run(['calibrate', 'no-such-input.csv', `--${o.name}`, word]);
+        assert.equal(r.status, 1, `${cli} calibrate --${o.name} ${word}: ${r.stderr}`);
+        assert.match(r.stderr, /no-such-input\.csv/, `${cli} calibrate --${o.name} ${word}`);
+        checked++;
+      }
+    }
+  }
+  assert.ok(checked >= 20, `${checked} offered choices checked`);
 });
 
 test('an option the definition does not declare is refused with the same message', () => {
@@ -160,6 +190,11 @@ function complete(script, words) {
   assert.equal(r.status, 0, r.stderr);
   return r.stdout.split('\n').filter(Boolean);
 }
+
+test('the packaged completion is the Node CLI\'s own output', () => {
+  const packaged = readFileSync(new URL('../dist/magcal.bash', import.meta.url), 'utf8');
+  assert.equal(packaged, js(['completion', 'bash']).stdout, 'run scripts/build-wasm.sh');
+});
 
 test('bash completion from the definition: commands, options, choices', () => {
   const r = js(['completion', 'bash']);

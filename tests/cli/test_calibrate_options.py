@@ -36,6 +36,15 @@ def options_of(*args):
     return json.loads(r.stdout)["options"] if r.returncode == 0 else {}
 
 
+def usage_choices(flag):
+    """The names `calibrate --help` lists for a flag (--method mse|traditional|joint):
+    an option that sets a core choice lists none in the definition, the CLI
+    takes them from the core's table."""
+    r = subprocess.run([cli, "calibrate", "--help"], capture_output=True, text=True)
+    m = re.search(rf"^  {re.escape(flag)} ([a-z_]+(?:\|[a-z_]+)+) ", r.stdout, re.M)
+    return m.group(1).split("|") if m else None
+
+
 def refused(args, pattern):
     r = run(*args)
     check(r.returncode == 2 and re.match(pattern, r.stderr),
@@ -63,8 +72,9 @@ for o in command["options"]:
         refused([flag, o["number_choice"]], rf"^magcal calibrate: option {flag}: '{o['number_choice']}' is not a finite "
                                             rf"number \(or [a-z, ]+\)\n$")
         refused([flag, "-5"], rf"^magcal calibrate: option {flag}: must be \[[^]]+\], got -5\n$")
-    elif "choices" in o:
-        for choice in o["choices"]:
+    elif "choices" in o or usage_choices(flag):
+        check("choices" not in o, f"{flag}: the definition restates the core's names")
+        for choice in usage_choices(flag):
             got = options_of(flag, choice)
             # Under the joint method --fit is the starting fit, which the report keeps too.
             check(got.get(row) == choice, f"{flag} {choice}: options.{row} is {got.get(row)!r}")

@@ -26,6 +26,9 @@ const synopsisLines = (synopsis) =>
 function optionUsage(o, column) {
   if (o.usage === null) return '';  // listed on another option's line
   let left = o.usage ?? '';
+  // The commands whose usage is printed from here set no core option, so
+  // every choice they take is listed in the definition (the others' come
+  // from the core's table, cli/definition.cpp).
   if (!left) left = `--${o.name}${'value' in o ? ` ${o.choices ? o.choices.join('|') : o.value}` : ''}`;
   const help = o.help ?? [];
   if (!help.length) return `  ${left}\n`;
