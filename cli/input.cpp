@@ -9,17 +9,11 @@
 #include <nlohmann/json.hpp>
 
 #include "args.hpp"
+#include "owned_file.hpp"
 #include "report_json.hpp"
 
 namespace cli {
 namespace {
-
-struct FileCloser {
-  void operator()(std::FILE* f) const {
-    if (f && f != stdin) std::fclose(f);
-  }
-};
-using File = std::unique_ptr<std::FILE, FileCloser>;
 
 File open_input(const std::string& path) {
   if (path == "-") return File(stdin);

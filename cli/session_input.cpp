@@ -14,6 +14,7 @@
 #include "magcal/ellipse_fit.hpp"
 #include "magcal/limits.hpp"
 #include "magcal/turn_selection.hpp"
+#include "owned_file.hpp"
 #include "report_json.hpp"
 
 namespace cli {
@@ -25,11 +26,6 @@ constexpr int kSessionVersion = 1;
 constexpr const char* kNotSession = "not a magcal.session document: ";
 // The largest integer every double holds exactly (JS Number.isSafeInteger).
 constexpr double kMaxSafeInteger = 9007199254740991.0;
-
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-using File = std::unique_ptr<std::FILE, FileCloser>;
 
 // A refusal: the message and its status name, as the C++ CLI prints them.
 struct Refusal {
