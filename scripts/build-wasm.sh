@@ -57,6 +57,12 @@ node "$root/js/scripts/describe.mjs"
 cmp -s "$root/cli/commands.json" "$dist/commands.json" || cp "$root/cli/commands.json" "$dist/commands.json"
 node "$root/js/bin/magcal.js" completion bash >"$dist/magcal.bash.new"
 if cmp -s "$dist/magcal.bash.new" "$dist/magcal.bash"; then rm "$dist/magcal.bash.new"; else mv "$dist/magcal.bash.new" "$dist/magcal.bash"; fi
+# The Node CLI's answer to --version, saved so that js/bin/magcal.js prints
+# it without compiling the CLI module: a version check is a Node start-up
+# and a file read. Removed first: with no file, magcal.js asks the module.
+rm -f "$dist/version.txt"
+node "$root/js/bin/magcal.js" --version >"$dist/version.txt.new"
+mv -f "$dist/version.txt.new" "$dist/version.txt"
 
 # Sizes, raw and gzip -9; js/test/size.test.mjs compares them with its budget.
 size_of() { stat -c %s "$1"; }

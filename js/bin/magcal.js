@@ -4,7 +4,7 @@
 // handlers, checks and messages. Only what needs Node is JS: capture and send
 // (a serial port) and app (the page's server). A capture session given to
 // magcal calibrate is read by the C++ too (cli/session_input.hpp).
-import { runWasmCli } from '../src/cli/wasm-cli.js';
+import { readFileSync } from 'node:fs';
 
 /** @type {Record<string, () => Promise<(argv: string[], load: () => Promise<any>) => Promise<number>>>} */
 const nodeOnly = {
@@ -39,12 +39,30 @@ async function runNodeOnly(cmd, rest) {
   }
 }
 
+/**
+ * `magcal --version` (or `magcal version`) alone: the C++ CLI's own answer,
+ * saved by the build (dist/version.txt, scripts/build-wasm.sh), so that a rig
+ * script's version check costs a Node start-up, not the compile of the CLI
+ * module. Null when the file is missing: the module is asked instead.
+ * @param {string[]} argv
+ */
+function savedVersion(argv) {
+  if (argv.length !== 1 || (argv[0] !== '--version' && argv[0] !== 'version')) return null;
+  try {
+    return readFileSync(new URL('../dist/version.txt', import.meta.url));
+  } catch {
+    return null;
+  }
+}
+
 async function main(/** @type {string[]} */ argv) {
+  const version = savedVersion(argv);
+  if (version) return process.stdout.write(version), 0;
   // magcal help CMD: the command's own usage.
   if (argv[0] === 'help' && argv.length >= 2 && Object.hasOwn(nodeOnly, argv[1])) argv = [argv[1], '--help'];
   const [cmd, ...rest] = argv;
   if (cmd !== undefined && Object.hasOwn(nodeOnly, cmd)) return runNodeOnly(cmd, rest);
-  return runWasmCli(argv);
+  return (await import('../src/cli/wasm-cli.js')).runWasmCli(argv);
 }
 
 process.exitCode = await main(process.argv.slice(2));

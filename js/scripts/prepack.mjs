@@ -9,7 +9,7 @@ import { fileURLToPath } from 'node:url';
 const pkg = fileURLToPath(new URL('..', import.meta.url));
 const dist = process.env.MAGCAL_DIST_DIR ?? `${pkg}dist/`;
 const problems = [];
-for (const f of ['magcal_wasm.wasm', 'magcal_wasm.mjs', 'magcal_sim.mjs', 'magcal_device.mjs', 'magcal_cli.cjs', 'magcal_cli.wasm', 'commands.json', 'magcal.bash']) {
+for (const f of ['magcal_wasm.wasm', 'magcal_wasm.mjs', 'magcal_sim.mjs', 'magcal_device.mjs', 'magcal_cli.cjs', 'magcal_cli.wasm', 'commands.json', 'magcal.bash', 'version.txt']) {
   const p = `${dist}${f}`;
   if (!existsSync(p)) problems.push(`${p} is missing`);
   else if (statSync(p).size === 0) problems.push(`${p} is empty`);

@@ -43,6 +43,25 @@ test('stdin input, --help and version', () => {
   assert.match(run('version').stdout, /^magcal \d+\.\d+\.\d+/);
 });
 
+test('--version alone prints the answer the build saved from the CLI module, byte for byte the module\'s own', () => {
+  const saved = readFileSync(new URL('../dist/version.txt', import.meta.url), 'utf8');
+  const wasmCli = new URL('../src/cli/wasm-cli.js', import.meta.url).href;
+  for (const arg of ['--version', 'version']) {
+    // The module itself, past bin/magcal.js's shortcut.
+    const fromModule = spawnSync(process.execPath, ['--input-type=module', '-e',
+      `const { runWasmCli } = await import(${JSON.stringify(wasmCli)}); process.exitCode = await runWasmCli([${JSON.stringify(arg)}]);`],
+    { encoding: 'utf8' });
+    assert.equal(fromModule.status, 0, fromModule.stderr);
+    assert.equal(fromModule.stdout, saved, arg);
+    const r = run(arg);
+    assert.equal(r.status, 0, r.stderr);
+    assert.equal(r.stdout, saved, arg);
+  }
+  // With anything else on the line the module answers, as before.
+  const extra = run('version', 'extra');
+  assert.notEqual(extra.status, 0);
+});
+
 test('errors: usage exits 2, bad data exits 1, both say where', () => {
   let r = run('calibrate');
   assert.equal(r.status, 2);
