@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "magcal/line_counts.hpp"
 #include "magcal/number_text.hpp"
 #include "magcal/option_table.hpp"
 
@@ -50,12 +51,20 @@ std::vector<std::string> core_choices(const std::string& option) {
   return names;
 }
 
+// The parser's input formats, by the core's names ("names": "line_format").
+std::vector<std::string> line_format_choices() {
+  std::vector<std::string> names;
+  for (magcal::LineFormat f : magcal::kLineFormats) names.push_back(magcal::line_format_name(f));
+  return names;
+}
+
 // An entry's own "choices" (the values of an option that is no core option,
 // or the core names an option offers beside a number, --radius
 // unit|mean|VALUE), else the core's names of the option it sets, so that
 // the definition restates none of them.
 std::vector<std::string> choices_of(const plain_json& o) {
   if (o.contains("choices")) return o.at("choices").get<std::vector<std::string>>();
+  if (o.value("names", "") == "line_format") return line_format_choices();
   return o.contains("value") ? core_choices(o.value("option", "")) : std::vector<std::string>{};
 }
 

@@ -18,6 +18,10 @@ enum class LineFormat : int {
   keyvalue = 3,
 };
 
+// Every format, in order: what a caller offers (a CLI's choices and its
+// messages take the names from here).
+inline constexpr LineFormat kLineFormats[] = {LineFormat::automatic, LineFormat::csv, LineFormat::raw,
+                                              LineFormat::keyvalue};
 const char* line_format_name(LineFormat f) noexcept;  // "auto", "csv", "raw", "keyvalue"
 bool parse_line_format(const char* name, LineFormat* out) noexcept;
 
