@@ -157,16 +157,6 @@ magcal::ColumnRef to_column(const std::string& text) {
   return c;
 }
 
-namespace {
-// "auto, csv, raw, keyvalue": the core's names of the input formats, for a
-// refusal that lists what --format takes.
-std::string line_format_list() {
-  std::string list;
-  for (magcal::LineFormat f : magcal::kLineFormats) list += (list.empty() ? "" : ", ") + std::string(magcal::line_format_name(f));
-  return list;
-}
-}  // namespace
-
 bool to_delimiter(const std::string& text, char* out, std::string* err) {
   if (text == "tab" || text == "\\t") *out = '\t';
   else if (text == "space") *out = ' ';
@@ -222,7 +212,7 @@ bool parser_options_from(const Args& a, magcal::ParserOptions* po, std::string* 
     if (!to_delimiter(*v, &po->delimiter, err)) return false;
   if (const std::string* v = a.value("format"))
     if (!magcal::parse_line_format(v->c_str(), &po->format))
-      return *err = "option --format: unknown format '" + *v + "' (" + line_format_list() + ")", false;
+      return *err = "option --format: unknown format '" + *v + "' (" + joined(line_format_names(), ", ") + ")", false;
   if (const std::string* v = a.value("rows")) {
     double lo = 0, hi = 2147483647;
     if (!to_range("rows", *v, true, &lo, &hi, err)) return false;

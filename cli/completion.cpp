@@ -7,18 +7,12 @@
 namespace cli {
 namespace {
 
-std::string space_separated(const std::vector<std::string>& words) {
-  std::string s;
-  for (const std::string& w : words) s += (s.empty() ? "" : " ") + w;
-  return s;
-}
-
 // What the first word completes to: the commands, "help" first (help
 // completes a command name too).
 std::string command_names() {
   std::vector<std::string> names{"help"};
   for (const CommandDef& c : commands()) names.push_back(c.name);
-  return space_separated(names);
+  return joined(names, " ");
 }
 
 // What "-..." completes to: --help and every option the command takes (its
@@ -26,7 +20,7 @@ std::string command_names() {
 std::string option_names(const CommandDef& c) {
   std::vector<std::string> names{"--help"};
   for (const OptionDef& o : c.options) names.push_back("--" + o.name);
-  return space_separated(names);
+  return joined(names, " ");
 }
 
 // The case arm for the word after an option that takes a value: a path,
@@ -35,14 +29,14 @@ std::string value_arm(const OptionDef& o) {
   const std::string arm = "        --" + o.name + ") ";
   if (o.file) return arm + "COMPREPLY=($(compgen -f -- \"$cur\")); return ;;\n";
   if (!o.choices.empty())
-    return arm + "COMPREPLY=($(compgen -W \"" + space_separated(o.choices) + "\" -- \"$cur\")); return ;;\n";
+    return arm + "COMPREPLY=($(compgen -W \"" + joined(o.choices, " ") + "\" -- \"$cur\")); return ;;\n";
   return arm + "return ;;  # a free value\n";
 }
 
 // What an operand completes to: its words (completion bash), paths, or
 // nothing; as shell assignments ahead of the command's opts.
 std::string operand_setting(const CommandDef& c) {
-  if (!c.operand_choices.empty()) return "words=\"" + space_separated(c.operand_choices) + "\"; ";
+  if (!c.operand_choices.empty()) return "words=\"" + joined(c.operand_choices, " ") + "\"; ";
   if (c.operand_file) return "files=1; ";
   return "";
 }

@@ -51,20 +51,13 @@ std::vector<std::string> core_choices(const std::string& option) {
   return names;
 }
 
-// The parser's input formats, by the core's names ("names": "line_format").
-std::vector<std::string> line_format_choices() {
-  std::vector<std::string> names;
-  for (magcal::LineFormat f : magcal::kLineFormats) names.push_back(magcal::line_format_name(f));
-  return names;
-}
-
 // An entry's own "choices" (the values of an option that is no core option,
 // or the core names an option offers beside a number, --radius
 // unit|mean|VALUE), else the core's names of the option it sets, so that
 // the definition restates none of them.
 std::vector<std::string> choices_of(const plain_json& o) {
   if (o.contains("choices")) return o.at("choices").get<std::vector<std::string>>();
-  if (o.value("names", "") == "line_format") return line_format_choices();
+  if (o.value("names", "") == "line_format") return line_format_names();
   return o.contains("value") ? core_choices(o.value("option", "")) : std::vector<std::string>{};
 }
 
@@ -105,8 +98,7 @@ void add_option_usage(std::string& usage, const plain_json& o, const OptionDef& 
   std::string left = o.value("usage", "");
   if (left.empty()) {
     // --name a|b|c for a closed set of values, else --name VALUE.
-    std::string value = d.choices.empty() ? o.value("value", "") : "";
-    for (const std::string& c : d.choices) value += (value.empty() ? "" : "|") + c;
+    const std::string value = d.choices.empty() ? o.value("value", "") : joined(d.choices, "|");
     left = "--" + d.name + (d.takes_value ? " " + value : "");
   }
   const std::vector<std::string> help = o.value("help", std::vector<std::string>{});
@@ -176,5 +168,17 @@ const CommandDef* find_command(const std::string& name) {
 const std::string& program_usage() { return definition().usage; }
 
 const char* this_cli() { return kThisCli; }
+
+std::vector<std::string> line_format_names() {
+  std::vector<std::string> names;
+  for (magcal::LineFormat f : magcal::kLineFormats) names.push_back(magcal::line_format_name(f));
+  return names;
+}
+
+std::string joined(const std::vector<std::string>& words, const char* separator) {
+  std::string s;
+  for (const std::string& w : words) s += (s.empty() ? "" : separator) + w;
+  return s;
+}
 
 }  // namespace cli

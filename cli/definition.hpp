@@ -51,5 +51,10 @@ const std::string& program_usage();
 // Which CLI's view of the definition this build takes: "native", or "node"
 // (the wasm build of this CLI that js/bin/magcal.js runs).
 const char* this_cli();
+// The parser's input formats by the core's names (magcal::kLineFormats), in
+// order: --format's choices and the list its refusal names.
+std::vector<std::string> line_format_names();
+// The words with `separator` between them ("a|b|c", "a, b, c").
+std::string joined(const std::vector<std::string>& words, const char* separator);
 
 }  // namespace cli
